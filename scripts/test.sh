@@ -1,0 +1,13 @@
+#!/usr/bin/env bash
+# Quick start 2: install what is missing, build, run the whole test suite through ctest.
+#   scripts/test.sh [release|debug|asan] [--werror]
+set -euo pipefail
+root=$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)
+preset=release
+for arg in "$@"; do
+  case "$arg" in release|debug|asan) preset=$arg ;; esac
+done
+bash "$root/scripts/setup.sh"
+bash "$root/scripts/build.sh" "$@"
+cd "$root"
+exec ctest --preset "$preset"

@@ -1,0 +1,6 @@
+# One target per layer; each layer's folder lists its own sources.
+add_subdirectory(core)
+add_subdirectory(sim)
+add_subdirectory(analysis)
+add_subdirectory(io)
+add_subdirectory(app)

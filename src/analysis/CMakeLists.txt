@@ -1,0 +1,2 @@
+add_library(phasespace_analysis INTERFACE)
+target_link_libraries(phasespace_analysis INTERFACE phasespace_sim)

@@ -1,0 +1,15 @@
+#pragma once
+// The `phasespace` subcommands. Each adds itself to the CLI11 app; its callback runs the
+// command and stores the command's exit code in `status`. Errors are thrown (core/error.h).
+
+namespace CLI {
+class App;
+}
+
+namespace phasespace::app {
+
+void add_simulate_command(CLI::App& app, int& status);
+void add_schemes_command(CLI::App& app, int& status);
+void add_demo_command(CLI::App& app, int& status);
+
+}  // namespace phasespace::app

@@ -1,0 +1,7 @@
+#include <CLI/CLI.hpp>
+
+#include "app/commands.h"
+
+namespace phasespace::app {
+void add_schemes_command(CLI::App&, int&) {}
+}  // namespace phasespace::app

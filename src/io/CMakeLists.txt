@@ -1,0 +1,4 @@
+add_library(phasespace_io STATIC
+  atomic_file.cpp
+)
+target_link_libraries(phasespace_io PUBLIC phasespace_core)

@@ -1,0 +1,145 @@
+#include "io/atomic_file.h"
+
+#include <fcntl.h>
+#include <sys/stat.h>
+#include <unistd.h>
+
+#include <cerrno>
+#include <cstring>
+#include <string>
+#include <utility>
+
+#include "core/error.h"
+
+namespace phasespace::io {
+namespace {
+
+constexpr std::size_t kBufferSize = 1 << 20;
+
+std::string errno_text(int err) { return std::strerror(err); }
+
+[[noreturn]] void fail(const std::filesystem::path& path, const std::string& what, int err) {
+    throw Error("cannot write '" + path.string() + "': " + what + ": " + errno_text(err));
+}
+
+}  // namespace
+
+AtomicFile::AtomicFile(std::filesystem::path destination) : destination_(std::move(destination)) {
+    namespace fs = std::filesystem;
+    struct stat st {};
+    const bool exists = ::stat(destination_.c_str(), &st) == 0;
+    if (exists && S_ISDIR(st.st_mode)) {
+        throw Error("cannot write '" + destination_.string() + "': it is a directory");
+    }
+    if (exists && !S_ISREG(st.st_mode)) {
+        fd_ = ::open(destination_.c_str(), O_WRONLY | O_CLOEXEC);
+        if (fd_ < 0) fail(destination_, "open", errno);
+    } else {
+        fs::path folder = destination_.parent_path();
+        if (folder.empty()) folder = ".";
+        std::error_code ec;
+        fs::create_directories(folder, ec);
+        if (ec) {
+            throw Error("cannot write '" + destination_.string() + "': cannot create folder '" +
+                        folder.string() + "': " + ec.message());
+        }
+        std::string pattern =
+            (folder / ("." + destination_.filename().string() + ".XXXXXX.tmp")).string();
+        fd_ = ::mkstemps(pattern.data(), 4);
+        if (fd_ < 0) fail(destination_, "create temporary file", errno);
+        temporary_ = pattern;
+        ::fchmod(fd_, 0644 & ~[] {
+            mode_t m = ::umask(0);
+            ::umask(m);
+            return m;
+        }());
+    }
+    buffer_ = new std::byte[kBufferSize];
+}
+
+AtomicFile::~AtomicFile() { discard(); }
+
+AtomicFile::AtomicFile(AtomicFile&& other) noexcept
+    : destination_(std::move(other.destination_)),
+      temporary_(std::move(other.temporary_)),
+      fd_(std::exchange(other.fd_, -1)),
+      buffer_(std::exchange(other.buffer_, nullptr)),
+      used_(std::exchange(other.used_, 0)) {}
+
+AtomicFile& AtomicFile::operator=(AtomicFile&& other) noexcept {
+    if (this != &other) {
+        discard();
+        destination_ = std::move(other.destination_);
+        temporary_ = std::move(other.temporary_);
+        fd_ = std::exchange(other.fd_, -1);
+        buffer_ = std::exchange(other.buffer_, nullptr);
+        used_ = std::exchange(other.used_, 0);
+    }
+    return *this;
+}
+
+void AtomicFile::write(std::span<const std::byte> bytes) {
+    if (fd_ < 0) throw Error("cannot write '" + destination_.string() + "': file is closed");
+    while (!bytes.empty()) {
+        if (used_ == kBufferSize) flush();
+        const std::size_t n = std::min(bytes.size(), kBufferSize - used_);
+        std::memcpy(buffer_ + used_, bytes.data(), n);
+        used_ += n;
+        bytes = bytes.subspan(n);
+    }
+}
+
+void AtomicFile::write(std::string_view text) { write(std::as_bytes(std::span(text))); }
+
+void AtomicFile::flush() {
+    std::size_t done = 0;
+    while (done < used_) {
+        const ssize_t n = ::write(fd_, buffer_ + done, used_ - done);
+        if (n < 0) {
+            if (errno == EINTR) continue;
+            const int err = errno;
+            discard();
+            fail(destination_, "write", err);
+        }
+        done += static_cast<std::size_t>(n);
+    }
+    used_ = 0;
+}
+
+void AtomicFile::commit() {
+    if (fd_ < 0) throw Error("cannot write '" + destination_.string() + "': file is closed");
+    flush();
+    const int fd = std::exchange(fd_, -1);
+    if (::close(fd) != 0) {
+        const int err = errno;
+        discard();
+        fail(destination_, "close", err);
+    }
+    if (!temporary_.empty()) {
+        if (::rename(temporary_.c_str(), destination_.c_str()) != 0) {
+            const int err = errno;
+            discard();
+            fail(destination_, "rename", err);
+        }
+        temporary_.clear();
+    }
+    delete[] std::exchange(buffer_, nullptr);
+}
+
+void AtomicFile::discard() noexcept {
+    if (fd_ >= 0) ::close(std::exchange(fd_, -1));
+    if (!temporary_.empty()) {
+        ::unlink(temporary_.c_str());
+        temporary_.clear();
+    }
+    delete[] std::exchange(buffer_, nullptr);
+    used_ = 0;
+}
+
+void write_file_atomic(const std::filesystem::path& destination, std::span<const std::byte> bytes) {
+    AtomicFile file(destination);
+    file.write(bytes);
+    file.commit();
+}
+
+}  // namespace phasespace::io

@@ -1,0 +1,1 @@
+# phasespace_bench: Google Benchmark executable (run by hand, never by ctest).
