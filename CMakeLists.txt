@@ -38,6 +38,7 @@ find_package(Threads REQUIRED)
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 find_package(CLI11 2.1 REQUIRED)
 
+include(src/core/embed.cmake)
 add_subdirectory(src)
 
 if(PHASESPACE_BUILD_TESTS)

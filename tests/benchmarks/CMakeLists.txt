@@ -1,1 +1,8 @@
-# phasespace_bench: Google Benchmark executable (run by hand, never by ctest).
+# phasespace_bench: Google Benchmark executable (run by hand, never by ctest):
+#   build/release/bin/phasespace_bench [--benchmark_filter=REGEX]
+add_executable(phasespace_bench
+  sim_bench.cpp
+)
+target_link_libraries(phasespace_bench PRIVATE phasespace_sim phasespace_analysis
+                      benchmark::benchmark benchmark::benchmark_main)
+set_target_properties(phasespace_bench PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/bin)
