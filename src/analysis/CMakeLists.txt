@@ -1,2 +1,2 @@
-add_library(phasespace_analysis INTERFACE)
-target_link_libraries(phasespace_analysis INTERFACE phasespace_sim)
+add_library(phasespace_analysis STATIC convergence.cpp exact.cpp step_matrix.cpp)
+    target_link_libraries(phasespace_analysis PUBLIC phasespace_sim)

@@ -3,6 +3,7 @@ add_executable(phasespace
   simulate.cpp
   schemes.cpp
   demo.cpp
+  options.cpp
 )
 target_link_libraries(phasespace PRIVATE phasespace_sim phasespace_analysis phasespace_io
                       CLI11::CLI11)

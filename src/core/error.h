@@ -16,18 +16,18 @@ inline constexpr int usage = 2;    ///< Bad usage or an invalid value.
 
 /// A failure the user can act on; `what()` is one line, `exit_code()` what `main` returns.
 class Error : public std::runtime_error {
-public:
+  public:
     explicit Error(const std::string& message, int code = exit_code::failure)
         : std::runtime_error(message), code_(code) {}
     int exit_code() const noexcept { return code_; }
 
-private:
+  private:
     int code_;
 };
 
 /// An invalid value or option given by the user (exit code 2).
 class InvalidInput : public Error {
-public:
+  public:
     explicit InvalidInput(const std::string& message) : Error(message, exit_code::usage) {}
 };
 

@@ -43,18 +43,30 @@ AtomicFile::AtomicFile(std::filesystem::path destination) : destination_(std::mo
             throw Error("cannot write '" + destination_.string() + "': cannot create folder '" +
                         folder.string() + "': " + ec.message());
         }
-        std::string pattern =
-            (folder / ("." + destination_.filename().string() + ".XXXXXX.tmp")).string();
+        std::string name(".");
+        name += destination_.filename().string();
+        name += ".XXXXXX.tmp";
+        std::string pattern = (folder / name).string();
         fd_ = ::mkstemps(pattern.data(), 4);
         if (fd_ < 0) fail(destination_, "create temporary file", errno);
         temporary_ = pattern;
-        ::fchmod(fd_, 0644 & ~[] {
-            mode_t m = ::umask(0);
-            ::umask(m);
-            return m;
-        }());
+        ::fchmod(
+            fd_, 0644 & ~[] {
+                mode_t m = ::umask(0);
+                ::umask(m);
+                return m;
+            }());
     }
     buffer_ = new std::byte[kBufferSize];
+}
+
+AtomicFile AtomicFile::standard_output() {
+    AtomicFile out;
+    out.destination_ = "-";
+    out.fd_ = ::dup(STDOUT_FILENO);
+    if (out.fd_ < 0) fail("-", "duplicate standard output", errno);
+    out.buffer_ = new std::byte[kBufferSize];
+    return out;
 }
 
 AtomicFile::~AtomicFile() { discard(); }

@@ -14,8 +14,10 @@ namespace phasespace::io {
 /// Destroying an uncommitted AtomicFile removes the temporary file. Errors throw
 /// phasespace::Error naming the destination.
 class AtomicFile {
-public:
+  public:
     explicit AtomicFile(std::filesystem::path destination);
+    /// A writer to the process's standard output (named "-" in messages).
+    static AtomicFile standard_output();
     ~AtomicFile();
     AtomicFile(const AtomicFile&) = delete;
     AtomicFile& operator=(const AtomicFile&) = delete;
@@ -30,7 +32,8 @@ public:
 
     const std::filesystem::path& destination() const { return destination_; }
 
-private:
+  private:
+    AtomicFile() = default;
     void flush();
     void discard() noexcept;
 

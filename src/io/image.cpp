@@ -6,8 +6,8 @@ namespace phasespace::io {
 
 Image::Image(int width, int height, Rgba8 fill) : width_(width), height_(height) {
     if (width < 0 || height < 0) {
-        throw InvalidInput("image size " + std::to_string(width) + " x " +
-                           std::to_string(height) + " is negative");
+        throw InvalidInput("image size " + std::to_string(width) + " x " + std::to_string(height) +
+                           " is negative");
     }
     pixels_.resize(static_cast<std::size_t>(width) * static_cast<std::size_t>(height) * 4);
     for (std::size_t i = 0; i < pixels_.size(); i += 4) {

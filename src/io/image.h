@@ -15,7 +15,7 @@ struct Rgba8 {
 };
 
 class Image {
-public:
+  public:
     Image() = default;
     /// A width x height image filled with `fill`.
     Image(int width, int height, Rgba8 fill = {});
@@ -41,7 +41,7 @@ public:
 
     friend bool operator==(const Image&, const Image&) = default;
 
-private:
+  private:
     std::size_t index(int x, int y) const {
         return (static_cast<std::size_t>(y) * static_cast<std::size_t>(width_) +
                 static_cast<std::size_t>(x)) *

@@ -1,4 +1,21 @@
 add_library(phasespace_sim STATIC
-  placeholder.cpp
+  ensemble.cpp
+  initial_conditions.cpp
+  registry.cpp
+  run.cpp
+  trajectory.cpp
+  schemes/backward_euler.cpp
+  schemes/butcher.cpp
+  schemes/forward_euler.cpp
+  schemes/heun.cpp
+  schemes/implicit_midpoint.cpp
+  schemes/midpoint.cpp
+  schemes/ralston.cpp
+  schemes/rk3.cpp
+  schemes/rk4.cpp
+  schemes/symplectic_euler.cpp
+  schemes/symplectic_euler_q.cpp
+  schemes/velocity_verlet.cpp
+  schemes/yoshida4.cpp
 )
 target_link_libraries(phasespace_sim PUBLIC phasespace_core Eigen3::Eigen Threads::Threads)

@@ -1,0 +1,40 @@
+#include "analysis/convergence.h"
+
+#include <cmath>
+
+#include "sim/run.h"
+
+namespace phasespace::analysis {
+
+double fit_loglog_slope(const std::vector<ConvergencePoint>& points) {
+    double sx = 0, sy = 0, sxx = 0, sxy = 0;
+    const double n = static_cast<double>(points.size());
+    for (const ConvergencePoint& p : points) {
+        const double x = std::log(p.dt), y = std::log(p.error);
+        sx += x, sy += y, sxx += x * x, sxy += x * y;
+    }
+    return (n * sxy - sx * sy) / (n * sxx - sx * sx);
+}
+
+ConvergenceStudy measure_convergence(const sim::Scheme& scheme, double m, double k, double c,
+                                     State start, double duration, long steps0, int halvings) {
+    ConvergenceStudy study;
+    const State exact = exact_state(m, k, c, start, duration);
+    const double w0 = std::sqrt(k / m);
+    for (int h = 0; h <= halvings; ++h) {
+        const long steps = steps0 << h;
+        sim::Ensemble e;
+        e.add(start.q, start.v, m, k, c);
+        sim::RunParams p;
+        p.dt = duration / static_cast<double>(steps);
+        p.steps = steps;
+        p.threads = 1;
+        sim::run(scheme, e, p);
+        const double dq = e.q[0] - exact.q, dv = (e.v[0] - exact.v) / w0;
+        study.points.push_back({p.dt, std::hypot(dq, dv)});
+    }
+    study.slope = fit_loglog_slope(study.points);
+    return study;
+}
+
+}  // namespace phasespace::analysis

@@ -1,0 +1,29 @@
+#pragma once
+// Measured order of accuracy: global error at a fixed time against dt.
+
+#include <vector>
+
+#include "analysis/exact.h"
+#include "sim/scheme.h"
+
+namespace phasespace::analysis {
+
+struct ConvergencePoint {
+    double dt = 0;     ///< [s]
+    double error = 0;  ///< sqrt(dq^2 + (dv / omega0)^2) at time T [m]
+};
+
+struct ConvergenceStudy {
+    std::vector<ConvergencePoint> points;  ///< dt from largest to smallest
+    double slope = 0;                      ///< least-squares slope of log error against log dt
+};
+
+/// Runs `scheme` from `start` to time `duration` with dt = duration / n for
+/// n = steps0, 2 steps0, ..., 2^halvings steps0, and fits the order.
+ConvergenceStudy measure_convergence(const sim::Scheme& scheme, double m, double k, double c,
+                                     State start, double duration, long steps0, int halvings);
+
+/// Least-squares slope of log(error) against log(dt).
+double fit_loglog_slope(const std::vector<ConvergencePoint>& points);
+
+}  // namespace phasespace::analysis

@@ -1,0 +1,26 @@
+#pragma once
+// `phasespace simulate`: springs stepped under schemes, samples written as CSV.
+
+#include <cstdint>
+#include <string>
+
+namespace phasespace::app {
+
+/// The command line of `simulate`, with the lecture's spring as defaults.
+struct SimulateOptions {
+    std::string schemes = "lecture";
+    std::string dt = "0.01";
+    std::int64_t steps = 1000;
+    std::string m = "1", k = "100", c = "0";
+    double q0 = 1, v0 = 0;
+    std::string ensemble = "single";
+    std::int64_t every = 1;
+    int threads = 0;
+    std::string memory_budget = "2G";
+    std::string output = "-";
+};
+
+/// Runs `simulate`; returns the exit code, throws on errors.
+int run_simulate(const SimulateOptions& options);
+
+}  // namespace phasespace::app

@@ -1,0 +1,42 @@
+#include "sim/ensemble.h"
+
+#include <cmath>
+#include <string>
+
+#include "core/error.h"
+#include "core/format.h"
+
+namespace phasespace::sim {
+
+void Ensemble::add(double q0, double v0, double mass, double stiffness, double damping) {
+    q.push_back(q0), v.push_back(v0), m.push_back(mass), k.push_back(stiffness),
+        c.push_back(damping);
+}
+
+void Ensemble::reserve(std::size_t n) {
+    q.reserve(n), v.reserve(n), m.reserve(n), k.reserve(n), c.reserve(n);
+}
+
+void validate(const Ensemble& e) {
+    const std::size_t n = e.size();
+    if (n == 0) throw InvalidInput("the ensemble has no springs");
+    if (e.v.size() != n || e.m.size() != n || e.k.size() != n || e.c.size() != n) {
+        throw InvalidInput("ensemble columns have different lengths");
+    }
+    auto bad = [](std::size_t i, const char* what, double x, const char* rule) {
+        return InvalidInput("spring " + std::to_string(i) + ": " + what + " = " + format_number(x) +
+                            " " + rule);
+    };
+    for (std::size_t i = 0; i < n; ++i) {
+        if (!(std::isfinite(e.m[i]) && e.m[i] > 0))
+            throw bad(i, "mass m", e.m[i], "must be finite and > 0");
+        if (!(std::isfinite(e.k[i]) && e.k[i] > 0))
+            throw bad(i, "stiffness k", e.k[i], "must be finite and > 0");
+        if (!(std::isfinite(e.c[i]) && e.c[i] >= 0))
+            throw bad(i, "damping c", e.c[i], "must be finite and >= 0");
+        if (!std::isfinite(e.q[i])) throw bad(i, "position q", e.q[i], "must be finite");
+        if (!std::isfinite(e.v[i])) throw bad(i, "velocity v", e.v[i], "must be finite");
+    }
+}
+
+}  // namespace phasespace::sim

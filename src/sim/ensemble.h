@@ -1,0 +1,34 @@
+#pragma once
+// An ensemble of independent springs m q'' = -k q - c q', held as columns.
+
+#include <cstddef>
+#include <vector>
+
+namespace phasespace::sim {
+
+/// Default memory budget for an ensemble and its trajectory [bytes].
+inline constexpr std::size_t kDefaultMemoryBudget = std::size_t{2} << 30;
+
+/// Structure of arrays, one entry per spring.
+struct Ensemble {
+    std::vector<double> q;  ///< positions [m]
+    std::vector<double> v;  ///< velocities [m/s]
+    std::vector<double> m;  ///< masses [kg], > 0
+    std::vector<double> k;  ///< stiffnesses [N/m], > 0
+    std::vector<double> c;  ///< damping coefficients [N s/m], >= 0
+
+    std::size_t size() const { return q.size(); }
+    /// Appends one spring.
+    void add(double q0, double v0, double mass, double stiffness, double damping);
+    /// Reserves room for n springs.
+    void reserve(std::size_t n);
+};
+
+/// Bytes an ensemble of n springs takes.
+constexpr double ensemble_bytes(double n) { return n * 5 * sizeof(double); }
+
+/// Throws InvalidInput naming the first invalid value: an empty ensemble, columns of
+/// different lengths, m or k not finite and positive, c not finite and >= 0, q or v not finite.
+void validate(const Ensemble& ensemble);
+
+}  // namespace phasespace::sim

@@ -1,0 +1,200 @@
+#include "sim/run.h"
+
+#include <algorithm>
+#include <cmath>
+#include <cstring>
+#include <string>
+#include <thread>
+
+#include "core/error.h"
+#include "core/format.h"
+
+namespace phasespace::sim {
+namespace {
+
+/// Steps between non-finite checks; a spring found non-finite is replayed to its exact step.
+constexpr std::int64_t kCheckInterval = 256;
+
+struct Tile {
+    Pack q[kTilePacks], v[kTilePacks];
+};
+
+bool finite_lane(const Tile& t, std::size_t lane) {
+    const double* q = reinterpret_cast<const double*>(t.q);
+    const double* v = reinterpret_cast<const double*>(t.v);
+    return std::isfinite(q[lane]) && std::isfinite(v[lane]);
+}
+
+double* lanes(Pack* p) { return reinterpret_cast<double*>(p); }
+
+/// Steps springs [first, first + count) (count <= kTileSprings) of the ensemble.
+void run_tile(const Scheme& scheme, Ensemble& e, std::size_t first, std::size_t count,
+              const RunParams& params, Trajectory* traj, std::int64_t* nonfinite_step) {
+    Tile tile{};
+    TileParams tp{};
+    std::memcpy(lanes(tile.q), &e.q[first], count * sizeof(double));
+    std::memcpy(lanes(tile.v), &e.v[first], count * sizeof(double));
+    for (std::size_t i = 0; i < count; ++i) {
+        lanes(tp.w2)[i] = e.k[first + i] / e.m[first + i];
+        lanes(tp.g)[i] = e.c[first + i] / e.m[first + i];
+    }
+    TileRecorder rec;
+    if (traj != nullptr) {
+        rec = {.q = traj->q_row(0) + first,
+               .v = traj->v_row(0) + first,
+               .stride = traj->springs(),
+               .lanes = count,
+               .every = params.every,
+               .first_step = 0};
+        std::memcpy(rec.q, lanes(tile.q), count * sizeof(double));
+        std::memcpy(rec.v, lanes(tile.v), count * sizeof(double));
+    }
+    std::uint64_t flagged = 0;  // lanes already known to be non-finite
+    const std::uint64_t all = count == 64 ? ~std::uint64_t{0} : (std::uint64_t{1} << count) - 1;
+    for (std::int64_t s0 = 0; s0 < params.steps; s0 += kCheckInterval) {
+        const std::int64_t n = std::min(kCheckInterval, params.steps - s0);
+        const Tile start = tile;
+        rec.first_step = s0;
+        scheme.advance(tile.q, tile.v, tp, params.dt, n, traj != nullptr ? &rec : nullptr);
+        if (flagged == all) continue;
+        std::uint64_t fresh = 0;
+        for (std::size_t i = 0; i < count; ++i) {
+            if (!(flagged >> i & 1) && !finite_lane(tile, i)) fresh |= std::uint64_t{1} << i;
+        }
+        if (fresh == 0) continue;
+        // Replay this interval step by step to find the exact step each lane overflowed.
+        Tile replay = start;
+        for (std::int64_t j = 1; j <= n && fresh != 0; ++j) {
+            scheme.advance(replay.q, replay.v, tp, params.dt, 1, nullptr);
+            for (std::size_t i = 0; i < count; ++i) {
+                if ((fresh >> i & 1) && !finite_lane(replay, i)) {
+                    nonfinite_step[first + i] = s0 + j;
+                    fresh &= ~(std::uint64_t{1} << i);
+                    flagged |= std::uint64_t{1} << i;
+                }
+            }
+        }
+    }
+    if (traj != nullptr && params.steps % params.every != 0) {
+        const std::size_t last = traj->samples() - 1;
+        std::memcpy(traj->q_row(last) + first, lanes(tile.q), count * sizeof(double));
+        std::memcpy(traj->v_row(last) + first, lanes(tile.v), count * sizeof(double));
+    }
+    std::memcpy(&e.q[first], lanes(tile.q), count * sizeof(double));
+    std::memcpy(&e.v[first], lanes(tile.v), count * sizeof(double));
+}
+
+std::string samples_text(std::size_t springs, const RunParams& p) {
+    const double samples = static_cast<double>(p.steps / p.every + 1 + (p.steps % p.every != 0));
+    return format_number(static_cast<double>(springs)) + " springs x " + format_number(samples) +
+           " samples";
+}
+
+}  // namespace
+
+std::size_t RunResult::diverged() const {
+    return static_cast<std::size_t>(
+        std::count_if(nonfinite_step.begin(), nonfinite_step.end(), [](auto s) { return s >= 0; }));
+}
+
+int resolve_threads(int threads) {
+    if (threads > 0) return threads;
+    return std::max(1, static_cast<int>(std::thread::hardware_concurrency()));
+}
+
+void validate(const RunParams& p) {
+    if (!(std::isfinite(p.dt) && p.dt > 0)) {
+        throw InvalidInput("time step dt = " + format_number(p.dt) + " must be finite and > 0");
+    }
+    if (p.steps < 0) {
+        throw InvalidInput("steps = " + std::to_string(p.steps) + " must be >= 0");
+    }
+    if (p.every < 1) {
+        throw InvalidInput("recording stride every = " + std::to_string(p.every) + " must be >= 1");
+    }
+    if (p.threads < 0 || p.threads > 4096) {
+        throw InvalidInput("threads = " + std::to_string(p.threads) +
+                           " must be between 0 (all cores) and 4096");
+    }
+}
+
+void check_trajectory_budget(std::size_t springs, const RunParams& p) {
+    const double samples = static_cast<double>(p.steps / p.every + 1 + (p.steps % p.every != 0));
+    const double bytes = Trajectory::bytes(static_cast<double>(springs), samples);
+    if (bytes > static_cast<double>(p.memory_budget)) {
+        throw InvalidInput("recording " + samples_text(springs, p) + " needs " +
+                           format_bytes(bytes) + ", over the memory budget of " +
+                           format_bytes(static_cast<double>(p.memory_budget)) +
+                           "; record every n-th step (--every), or use fewer steps or springs, "
+                           "or raise the budget (--memory-budget)");
+    }
+}
+
+RunResult run(const Scheme& scheme, Ensemble& ensemble, const RunParams& params,
+              Trajectory* trajectory) {
+    validate(params);
+    validate(ensemble);
+    const std::size_t n = ensemble.size();
+    if (trajectory != nullptr) {
+        check_trajectory_budget(n, params);
+        trajectory->reset(n, params.steps, params.every, params.dt);
+    }
+    RunResult result;
+    result.nonfinite_step.assign(n, -1);
+    const std::size_t tiles = (n + kTileSprings - 1) / kTileSprings;
+    const std::size_t workers =
+        std::min<std::size_t>(static_cast<std::size_t>(resolve_threads(params.threads)), tiles);
+    auto work = [&](std::size_t worker) {
+        const std::size_t begin = tiles * worker / workers, end = tiles * (worker + 1) / workers;
+        for (std::size_t t = begin; t < end; ++t) {
+            const std::size_t first = t * kTileSprings;
+            run_tile(scheme, ensemble, first, std::min(kTileSprings, n - first), params, trajectory,
+                     result.nonfinite_step.data());
+        }
+    };
+    if (workers == 1) {
+        work(0);
+    } else {
+        std::vector<std::jthread> pool;
+        pool.reserve(workers - 1);
+        for (std::size_t w = 1; w < workers; ++w) pool.emplace_back(work, w);
+        work(0);
+    }
+    return result;
+}
+
+std::vector<BatchRun> run_batch(const std::vector<RunSpec>& specs, const Ensemble& initial,
+                                const RunParams& params) {
+    validate(params);
+    validate(initial);
+    double total = 0;
+    for (const RunSpec& spec : specs) {
+        RunParams p = params;
+        p.dt = spec.dt;
+        validate(p);
+        check_trajectory_budget(initial.size(), p);
+        const double samples =
+            static_cast<double>(p.steps / p.every + 1 + (p.steps % p.every != 0));
+        total += Trajectory::bytes(static_cast<double>(initial.size()), samples);
+    }
+    if (total > static_cast<double>(params.memory_budget)) {
+        throw InvalidInput("the batch of " + std::to_string(specs.size()) + " runs needs " +
+                           format_bytes(total) +
+                           " for its trajectories, over the memory budget of " +
+                           format_bytes(static_cast<double>(params.memory_budget)) +
+                           "; record every n-th step (--every) or use fewer runs");
+    }
+    std::vector<BatchRun> out;
+    out.reserve(specs.size());
+    for (const RunSpec& spec : specs) {
+        BatchRun& r = out.emplace_back();
+        r.spec = spec;
+        r.final_state = initial;
+        RunParams p = params;
+        p.dt = spec.dt;
+        r.result = run(*spec.scheme, r.final_state, p, &r.trajectory);
+    }
+    return out;
+}
+
+}  // namespace phasespace::sim

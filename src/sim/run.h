@@ -1,0 +1,67 @@
+#pragma once
+// The stepping loop: a scheme, a time step and a number of steps applied to an ensemble,
+// multi-threaded across springs, optionally recording a trajectory.
+
+#include <cstddef>
+#include <cstdint>
+#include <vector>
+
+#include "sim/ensemble.h"
+#include "sim/registry.h"
+#include "sim/trajectory.h"
+
+namespace phasespace::sim {
+
+struct RunParams {
+    double dt = 0.01;           ///< time step [s], finite and > 0
+    std::int64_t steps = 1000;  ///< steps to take, >= 0
+    std::int64_t every = 1;     ///< record every `every`-th step (and the last), >= 1
+    int threads = 0;            ///< worker threads, 0 = one per core
+    std::size_t memory_budget = kDefaultMemoryBudget;  ///< bytes a trajectory may take
+};
+
+/// What happened to each spring.
+struct RunResult {
+    /// Per spring: the first step after which q or v was not finite, or -1.
+    std::vector<std::int64_t> nonfinite_step;
+    /// Number of springs that became non-finite.
+    std::size_t diverged() const;
+};
+
+/// Throws InvalidInput for dt not finite and > 0, steps < 0, every < 1, threads < 0.
+void validate(const RunParams& params);
+
+/// Throws InvalidInput (saying how many samples were asked and how to reduce them) when
+/// recording `springs` springs under `params` would exceed the memory budget.
+void check_trajectory_budget(std::size_t springs, const RunParams& params);
+
+/// Steps every spring of `ensemble` in place by params.steps steps of `scheme`. When
+/// `trajectory` is not null it is reset (buffers reused) and receives the samples. Springs
+/// that overflow are flagged and left non-finite; the others are unaffected. Results are
+/// bit-identical for any thread count. Validates everything before any work.
+RunResult run(const Scheme& scheme, Ensemble& ensemble, const RunParams& params,
+              Trajectory* trajectory = nullptr);
+
+/// One run of a batch: a scheme at a time step.
+struct RunSpec {
+    SchemePtr scheme;
+    double dt = 0.01;
+};
+
+/// The outcome of one run of a batch.
+struct BatchRun {
+    RunSpec spec;
+    Ensemble final_state;
+    Trajectory trajectory;
+    RunResult result;
+};
+
+/// Runs every spec on a copy of `initial` (schemes x dt values), recording trajectories.
+/// The combined memory of all trajectories is checked against params.memory_budget first.
+std::vector<BatchRun> run_batch(const std::vector<RunSpec>& specs, const Ensemble& initial,
+                                const RunParams& params);
+
+/// The number of worker threads `threads` means (0 = hardware concurrency, at least 1).
+int resolve_threads(int threads);
+
+}  // namespace phasespace::sim

@@ -1,0 +1,54 @@
+#pragma once
+// The time-integration scheme interface and the facts the registry carries for each scheme.
+
+#include <cstddef>
+#include <cstdint>
+#include <string>
+
+#include "sim/pack.h"
+
+namespace phasespace::sim {
+
+/// What a user asks about a scheme.
+struct SchemeInfo {
+    std::string name;           ///< kebab-case, used on the command line and in scene files
+    std::string title;          ///< for legends, e.g. "Forward Euler"
+    int order = 1;              ///< order of accuracy of the global error
+    bool implicit = false;      ///< solves for the new state (closed form for the linear model)
+    bool symplectic = false;    ///< preserves phase-space area when undamped (c = 0)
+    int force_evaluations = 1;  ///< force evaluations per step (FSAL reuse counted once)
+    int stages = 1;             ///< stages per step
+};
+
+/// The per-spring parameters of one tile, as the kernels use them.
+struct TileParams {
+    Pack w2[kTilePacks];  ///< k / m  [1/s^2]
+    Pack g[kTilePacks];   ///< c / m  [1/s]
+};
+
+/// Where a tile writes recorded samples: sample row r of spring lane i is at
+/// q[r * stride + i] (and v likewise). Rows are recorded after every `every`-th step.
+struct TileRecorder {
+    double* q = nullptr;
+    double* v = nullptr;
+    std::size_t stride = 0;       ///< distance between sample rows [doubles]
+    std::size_t lanes = 0;        ///< valid lanes in this tile (<= kTileSprings)
+    std::int64_t every = 1;       ///< record after each `every`-th step
+    std::int64_t first_step = 0;  ///< global index of the step before this call's first step
+};
+
+/// A time integrator for m q'' = -k q - c q'. The shared step signature: advance a tile of
+/// kTileSprings springs (state q, v in place) by `steps` steps of size `dt` [s], optionally
+/// recording samples. Implementations are stateless and safe to call from many threads.
+class Scheme {
+  public:
+    virtual ~Scheme() = default;
+    virtual const SchemeInfo& info() const = 0;
+    /// @param[in,out] q, v  kTilePacks packs of positions [m] and velocities [m/s]
+    /// @param[in] params    the tile's k/m and c/m
+    /// @param[in] rec       where to record samples, or nullptr
+    virtual void advance(Pack* q, Pack* v, const TileParams& params, double dt, std::int64_t steps,
+                         const TileRecorder* rec) const = 0;
+};
+
+}  // namespace phasespace::sim

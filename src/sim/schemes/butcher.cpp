@@ -1,0 +1,184 @@
+#include "sim/schemes/butcher.h"
+
+#include <charconv>
+#include <cmath>
+#include <sstream>
+
+#include "core/error.h"
+#include "sim/scheme_kernel.h"
+
+namespace phasespace::sim {
+namespace {
+
+constexpr int kMaxStages = 16;
+
+std::vector<std::string_view> split(std::string_view text, char sep) {
+    std::vector<std::string_view> parts;
+    std::size_t start = 0;
+    while (true) {
+        const std::size_t end = text.find(sep, start);
+        parts.push_back(text.substr(start, end - start));
+        if (end == std::string_view::npos) return parts;
+        start = end + 1;
+    }
+}
+
+std::string_view trim(std::string_view s) {
+    while (!s.empty() && s.front() == ' ') s.remove_prefix(1);
+    while (!s.empty() && s.back() == ' ') s.remove_suffix(1);
+    return s;
+}
+
+double parse_number(std::string_view text, std::string_view spec) {
+    text = trim(text);
+    auto fail = [&] {
+        return InvalidInput("tableau '" + std::string(spec) + "': '" + std::string(text) +
+                            "' is not a number or fraction");
+    };
+    const std::size_t slash = text.find('/');
+    auto parse = [&](std::string_view s) {
+        double x = 0;
+        const auto [end, ec] = std::from_chars(s.data(), s.data() + s.size(), x);
+        if (s.empty() || ec != std::errc() || end != s.data() + s.size() || !std::isfinite(x)) {
+            throw fail();
+        }
+        return x;
+    };
+    if (slash == std::string_view::npos) return parse(text);
+    const double den = parse(text.substr(slash + 1));
+    if (den == 0) throw fail();
+    return parse(text.substr(0, slash)) / den;
+}
+
+/// Explicit RK kernel driven by a tableau.
+struct TableauKernel {
+    ButcherTableau t;
+    struct Coeffs {
+        Pack w2, g;
+        double dt;
+    };
+    Coeffs prepare(Pack w2, Pack g, double dt) const { return {w2, g, dt}; }
+    void step(Pack& q, Pack& v, const Coeffs& c) const {
+        Pack kv[kMaxStages], kq[kMaxStages];
+        for (int i = 0; i < t.stages; ++i) {
+            Pack dv{}, dq{};
+            bool any = false;
+            for (int j = 0; j < i; ++j) {
+                const double a = t.at(i, j);
+                if (a == 0) continue;
+                dv = any ? dv + a * kv[j] : a * kv[j];
+                dq = any ? dq + a * kq[j] : a * kq[j];
+                any = true;
+            }
+            const Pack vi = any ? v + c.dt * dv : v;
+            const Pack qi = any ? q + c.dt * dq : q;
+            kv[i] = acceleration(qi, vi, c.w2, c.g);
+            kq[i] = vi;
+        }
+        Pack dv{}, dq{};
+        bool any = false;
+        for (int i = 0; i < t.stages; ++i) {
+            const double b = t.b[static_cast<std::size_t>(i)];
+            if (b == 0) continue;
+            dv = any ? dv + b * kv[i] : b * kv[i];
+            dq = any ? dq + b * kq[i] : b * kq[i];
+            any = true;
+        }
+        v = v + c.dt * dv;
+        q = q + c.dt * dq;
+    }
+};
+
+}  // namespace
+
+ButcherTableau parse_butcher_tableau(std::string_view spec) {
+    const std::size_t colon = spec.rfind(':');
+    if (colon == std::string_view::npos) {
+        throw InvalidInput("tableau '" + std::string(spec) +
+                           "': expected 'A-rows:b', e.g. '1/2;0,1/2;0,0,1:1/6,1/3,1/3,1/6'");
+    }
+    ButcherTableau t;
+    for (std::string_view w : split(spec.substr(colon + 1), ','))
+        t.b.push_back(parse_number(w, spec));
+    t.stages = static_cast<int>(t.b.size());
+    if (t.stages > kMaxStages) {
+        throw InvalidInput("tableau '" + std::string(spec) + "': " + std::to_string(t.stages) +
+                           " stages, at most " + std::to_string(kMaxStages) + " are supported");
+    }
+    t.a.assign(static_cast<std::size_t>(t.stages * t.stages), 0.0);
+    const std::string_view rows_text = trim(spec.substr(0, colon));
+    const std::vector<std::string_view> rows =
+        rows_text.empty() ? std::vector<std::string_view>{} : split(rows_text, ';');
+    if (static_cast<int>(rows.size()) != t.stages - 1) {
+        throw InvalidInput("tableau '" + std::string(spec) + "': " + std::to_string(t.stages) +
+                           " weights need " + std::to_string(t.stages - 1) + " rows of A, got " +
+                           std::to_string(rows.size()));
+    }
+    for (int i = 1; i < t.stages; ++i) {
+        const std::vector<std::string_view> entries =
+            split(rows[static_cast<std::size_t>(i - 1)], ',');
+        if (static_cast<int>(entries.size()) != i) {
+            throw InvalidInput("tableau '" + std::string(spec) + "': row " + std::to_string(i) +
+                               " of A needs " + std::to_string(i) + " entries, got " +
+                               std::to_string(entries.size()));
+        }
+        for (int j = 0; j < i; ++j) {
+            t.a[static_cast<std::size_t>(i * t.stages + j)] =
+                parse_number(entries[static_cast<std::size_t>(j)], spec);
+        }
+    }
+    return t;
+}
+
+int butcher_order(const ButcherTableau& t) {
+    const int s = t.stages;
+    std::vector<double> c(static_cast<std::size_t>(s), 0.0);
+    for (int i = 0; i < s; ++i)
+        for (int j = 0; j < i; ++j) c[static_cast<std::size_t>(i)] += t.at(i, j);
+    auto sum = [&](auto term) {
+        double total = 0;
+        for (int i = 0; i < s; ++i) total += term(i);
+        return total;
+    };
+    auto b = [&](int i) { return t.b[static_cast<std::size_t>(i)]; };
+    auto ci = [&](int i) { return c[static_cast<std::size_t>(i)]; };
+    auto ac = [&](int i, auto f) {  // sum_j a_ij f(j)
+        double total = 0;
+        for (int j = 0; j < i; ++j) total += t.at(i, j) * f(j);
+        return total;
+    };
+    auto near = [](double x, double want) { return std::abs(x - want) <= 1e-12; };
+    if (!near(sum([&](int i) { return b(i); }), 1.0)) return 0;
+    if (!near(sum([&](int i) { return b(i) * ci(i); }), 0.5)) return 1;
+    if (!near(sum([&](int i) { return b(i) * ci(i) * ci(i); }), 1.0 / 3) ||
+        !near(sum([&](int i) { return b(i) * ac(i, ci); }), 1.0 / 6)) {
+        return 2;
+    }
+    auto acc = [&](int j) { return ac(j, ci); };
+    if (!near(sum([&](int i) { return b(i) * ci(i) * ci(i) * ci(i); }), 0.25) ||
+        !near(sum([&](int i) { return b(i) * ci(i) * ac(i, ci); }), 1.0 / 8) ||
+        !near(sum([&](int i) { return b(i) * ac(i, [&](int j) { return ci(j) * ci(j); }); }),
+              1.0 / 12) ||
+        !near(sum([&](int i) { return b(i) * ac(i, acc); }), 1.0 / 24)) {
+        return 3;
+    }
+    return 4;
+}
+
+std::unique_ptr<Scheme> make_explicit_runge_kutta(std::string name, std::string title,
+                                                  const ButcherTableau& tableau) {
+    const int order = butcher_order(tableau);
+    if (order < 1) {
+        throw InvalidInput("tableau '" + name + "': weights b must sum to 1 (consistency)");
+    }
+    SchemeInfo info{.name = std::move(name),
+                    .title = std::move(title),
+                    .order = order,
+                    .implicit = false,
+                    .symplectic = false,
+                    .force_evaluations = tableau.stages,
+                    .stages = tableau.stages};
+    return std::make_unique<TileScheme<TableauKernel>>(std::move(info), TableauKernel{tableau});
+}
+
+}  // namespace phasespace::sim
