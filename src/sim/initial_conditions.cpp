@@ -12,13 +12,14 @@
 namespace phasespace::sim {
 namespace {
 
-/// Largest number of points a generator accepts (the memory budget usually bites first).
-constexpr std::size_t kMaxPoints = std::size_t{1} << 36;
+/// Largest number of points a generator accepts (2 GiB of points), checked before allocating.
+constexpr std::size_t kMaxPoints = std::size_t{1} << 27;
 
 void check_count(std::size_t n, const char* what) {
     if (n == 0) throw InvalidInput(std::string(what) + ": the number of points must be >= 1");
     if (n > kMaxPoints) {
-        throw InvalidInput(std::string(what) + ": " + std::to_string(n) + " points is too many");
+        throw InvalidInput(std::string(what) + ": " + std::to_string(n) +
+                           " points is too many (at most 2^27)");
     }
 }
 
@@ -67,7 +68,7 @@ std::uint64_t to_count(std::string_view field, std::string_view spec, const char
 std::vector<PhasePoint> grid_points(std::size_t nq, std::size_t nv, const PhaseBox& box) {
     check_count(nq, "grid (q)");
     check_count(nv, "grid (v)");
-    if (nq > kMaxPoints / nv) throw InvalidInput("grid: too many points");
+    if (nq > kMaxPoints / nv) throw InvalidInput("grid: too many points (at most 2^27)");
     std::vector<PhasePoint> out;
     out.reserve(nq * nv);
     for (std::size_t j = 0; j < nv; ++j)

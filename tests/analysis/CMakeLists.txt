@@ -1,1 +1,7 @@
-# tests of src/analysis
+phasespace_add_test(phasespace_analysis_tests
+  SOURCES
+    convergence_test.cpp
+    energy_test.cpp
+    exact_test.cpp
+    step_matrix_test.cpp
+  LIBRARIES phasespace_analysis GTest::gmock)

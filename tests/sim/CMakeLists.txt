@@ -1,1 +1,7 @@
-# tests of src/sim
+phasespace_add_test(phasespace_sim_tests
+  SOURCES
+    butcher_test.cpp
+    initial_conditions_test.cpp
+    notes_schemes_test.cpp
+    run_test.cpp
+  LIBRARIES phasespace_sim GTest::gmock)
