@@ -42,8 +42,7 @@ void run_tile(const Scheme& scheme, Ensemble& e, std::size_t first, std::size_t 
     if (traj != nullptr) {
         rec = {.q = traj->q_row(0) + first,
                .v = traj->v_row(0) + first,
-               .stride = traj->springs(),
-               .lanes = count,
+               .stride = traj->stride(),
                .every = params.every,
                .first_step = 0};
         std::memcpy(rec.q, lanes(tile.q), count * sizeof(double));

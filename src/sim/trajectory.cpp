@@ -34,10 +34,12 @@ void SampleBuffer::reserve(std::size_t n) {
     if (n <= capacity_) return;
     if (data_ != nullptr) ::munmap(data_, bytes_);
     data_ = nullptr, capacity_ = 0, bytes_ = 0;
-    const std::size_t bytes = (n * sizeof(double) + kHugePage - 1) / kHugePage * kHugePage;
+    const bool huge = n * sizeof(double) >= kHugePage;
+    const std::size_t page = huge ? kHugePage : 4096;
+    const std::size_t bytes = (n * sizeof(double) + page - 1) / page * page;
     void* p = ::mmap(nullptr, bytes, PROT_READ | PROT_WRITE, MAP_PRIVATE | MAP_ANONYMOUS, -1, 0);
     if (p == MAP_FAILED) throw std::bad_alloc();
-    ::madvise(p, bytes, MADV_HUGEPAGE);
+    if (huge) ::madvise(p, bytes, MADV_HUGEPAGE);
     data_ = static_cast<double*>(p);
     bytes_ = bytes;
     capacity_ = bytes / sizeof(double);
@@ -54,11 +56,12 @@ std::vector<std::int64_t> Trajectory::sample_steps(std::int64_t steps, std::int6
 
 void Trajectory::reset(std::size_t springs, std::int64_t steps, std::int64_t every, double dt) {
     springs_ = springs;
+    stride_ = (springs + kTileSprings - 1) / kTileSprings * kTileSprings;
     every_ = every;
     dt_ = dt;
     steps_ = sample_steps(steps, every);
-    q_.reserve(springs * steps_.size());
-    v_.reserve(springs * steps_.size());
+    q_.reserve(stride_ * steps_.size());
+    v_.reserve(stride_ * steps_.size());
 }
 
 }  // namespace phasespace::sim

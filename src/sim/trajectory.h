@@ -2,10 +2,13 @@
 // Recorded samples of a run, held as columns: sample-major (a row per recorded step), so a
 // stepping tile writes contiguous memory.
 
+#include <cmath>
 #include <cstddef>
 #include <cstdint>
 #include <memory>
 #include <vector>
+
+#include "sim/pack.h"
 
 namespace phasespace::sim {
 
@@ -39,7 +42,10 @@ class Trajectory {
     /// The sample steps of a run of `steps` steps recording every `every`-th.
     static std::vector<std::int64_t> sample_steps(std::int64_t steps, std::int64_t every);
     /// Bytes a trajectory of `springs` springs and `samples` samples takes.
-    static double bytes(double springs, double samples) { return springs * samples * 16; }
+    static double bytes(double springs, double samples) {
+        const double tile = static_cast<double>(kTileSprings);
+        return std::ceil(springs / tile) * tile * samples * 16;
+    }
 
     /// Sizes the trajectory for a run, reusing its buffers.
     void reset(std::size_t springs, std::int64_t steps, std::int64_t every, double dt);
@@ -53,16 +59,19 @@ class Trajectory {
     /// Time of sample s [s].
     double t(std::size_t s) const { return static_cast<double>(steps_[s]) * dt_; }
 
-    double q(std::size_t spring, std::size_t s) const { return q_.data()[s * springs_ + spring]; }
-    double v(std::size_t spring, std::size_t s) const { return v_.data()[s * springs_ + spring]; }
-    /// Sample s of every spring.
-    const double* q_row(std::size_t s) const { return q_.data() + s * springs_; }
-    const double* v_row(std::size_t s) const { return v_.data() + s * springs_; }
-    double* q_row(std::size_t s) { return q_.data() + s * springs_; }
-    double* v_row(std::size_t s) { return v_.data() + s * springs_; }
+    double q(std::size_t spring, std::size_t s) const { return q_.data()[s * stride_ + spring]; }
+    double v(std::size_t spring, std::size_t s) const { return v_.data()[s * stride_ + spring]; }
+    /// Sample s of every spring: springs() values, then padding up to stride().
+    const double* q_row(std::size_t s) const { return q_.data() + s * stride_; }
+    const double* v_row(std::size_t s) const { return v_.data() + s * stride_; }
+    double* q_row(std::size_t s) { return q_.data() + s * stride_; }
+    double* v_row(std::size_t s) { return v_.data() + s * stride_; }
+    /// Distance between rows [doubles]: springs() rounded up to whole tiles.
+    std::size_t stride() const { return stride_; }
 
   private:
     std::size_t springs_ = 0;
+    std::size_t stride_ = 0;
     double dt_ = 0;
     std::int64_t every_ = 1;
     std::vector<std::int64_t> steps_;

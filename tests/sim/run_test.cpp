@@ -72,8 +72,10 @@ TEST_P(EveryScheme, OneTwoAndSevenThreadsGiveIdenticalBits) {
         const auto& a = trajs[0];
         const auto& b = trajs[static_cast<std::size_t>(t)];
         ASSERT_EQ(a.samples(), b.samples());
-        EXPECT_EQ(std::memcmp(a.q_row(0), b.q_row(0), a.samples() * a.springs() * 8), 0);
-        EXPECT_EQ(std::memcmp(a.v_row(0), b.v_row(0), a.samples() * a.springs() * 8), 0);
+        for (std::size_t r = 0; r < a.samples(); ++r) {
+            ASSERT_EQ(std::memcmp(a.q_row(r), b.q_row(r), a.springs() * 8), 0) << r;
+            ASSERT_EQ(std::memcmp(a.v_row(r), b.v_row(r), a.springs() * 8), 0) << r;
+        }
     }
 }
 
@@ -248,7 +250,7 @@ TEST(Batch, RunsSchemesTimesDtsAndChecksTheirCombinedBudget) {
         EXPECT_EQ(r.final_state.q[1], q);
         EXPECT_EQ(r.trajectory.v(1, 50), v);
     }
-    p.memory_budget = 3 * 51 * 16 * 3;  // room for three of the four trajectories
+    p.memory_budget = 3 * 64 * 51 * 16;  // rows padded to 64 springs: room for three of four
     EXPECT_THAT(error_of([&] { sim::run_batch(specs, e, p); }), HasSubstr("batch of 4 runs"));
 }
 

@@ -13,6 +13,7 @@ struct BackwardEuler {
     Coeffs prepare(Pack w2, Pack g, double dt) const {
         return {dt * w2, 1.0 / (1.0 + dt * g + dt * dt * w2), dt};
     }
+    template <class D>
     void step(Pack& q, Pack& v, const Coeffs& c) const {
         v = (v - c.a * q) * c.inv;
         q = q + c.dt * v;

@@ -54,10 +54,11 @@ double parse_number(std::string_view text, std::string_view spec) {
 struct TableauKernel {
     ButcherTableau t;
     struct Coeffs {
-        Pack w2, g;
+        Pack nw2, g;  // -k/m, c/m
         double dt;
     };
-    Coeffs prepare(Pack w2, Pack g, double dt) const { return {w2, g, dt}; }
+    Coeffs prepare(Pack w2, Pack g, double dt) const { return {-w2, g, dt}; }
+    template <class D>
     void step(Pack& q, Pack& v, const Coeffs& c) const {
         Pack kv[kMaxStages], kq[kMaxStages];
         for (int i = 0; i < t.stages; ++i) {
@@ -72,7 +73,7 @@ struct TableauKernel {
             }
             const Pack vi = any ? v + c.dt * dv : v;
             const Pack qi = any ? q + c.dt * dq : q;
-            kv[i] = acceleration(qi, vi, c.w2, c.g);
+            kv[i] = acceleration<D>(qi, vi, c.nw2, c.g);
             kq[i] = vi;
         }
         Pack dv{}, dq{};

@@ -15,6 +15,7 @@ struct ImplicitMidpoint {
         const Pack inv = 1.0 / (1.0 + h * g + h * h * w2);
         return {(1.0 - h * g - h * h * w2) * inv, dt * w2 * inv, h};
     }
+    template <class D>
     void step(Pack& q, Pack& v, const Coeffs& c) const {
         const Pack v1 = c.alpha * v - c.beta * q;
         q = q + c.h * (v + v1);

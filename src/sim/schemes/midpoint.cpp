@@ -7,14 +7,15 @@ namespace {
 
 struct Midpoint {
     struct Coeffs {
-        Pack w2, g;
+        Pack nw2, g;  // -k/m, c/m
         double dt, half_dt;
     };
-    Coeffs prepare(Pack w2, Pack g, double dt) const { return {w2, g, dt, dt / 2}; }
+    Coeffs prepare(Pack w2, Pack g, double dt) const { return {-w2, g, dt, dt / 2}; }
+    template <class D>
     void step(Pack& q, Pack& v, const Coeffs& c) const {
-        const Pack k1v = acceleration(q, v, c.w2, c.g), k1q = v;
+        const Pack k1v = acceleration<D>(q, v, c.nw2, c.g), k1q = v;
         const Pack v2 = v + c.half_dt * k1v, q2 = q + c.half_dt * k1q;
-        const Pack k2v = acceleration(q2, v2, c.w2, c.g), k2q = v2;
+        const Pack k2v = acceleration<D>(q2, v2, c.nw2, c.g), k2q = v2;
         v = v + c.dt * k2v;
         q = q + c.dt * k2q;
     }

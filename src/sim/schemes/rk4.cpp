@@ -7,18 +7,19 @@ namespace {
 
 struct Rk4 {
     struct Coeffs {
-        Pack w2, g;
+        Pack nw2, g;  // -k/m, c/m
         double dt, half_dt, sixth_dt;
     };
-    Coeffs prepare(Pack w2, Pack g, double dt) const { return {w2, g, dt, dt / 2, dt / 6}; }
+    Coeffs prepare(Pack w2, Pack g, double dt) const { return {-w2, g, dt, dt / 2, dt / 6}; }
+    template <class D>
     void step(Pack& q, Pack& v, const Coeffs& c) const {
-        const Pack k1v = acceleration(q, v, c.w2, c.g), k1q = v;
+        const Pack k1v = acceleration<D>(q, v, c.nw2, c.g), k1q = v;
         const Pack v2 = v + c.half_dt * k1v, q2 = q + c.half_dt * k1q;
-        const Pack k2v = acceleration(q2, v2, c.w2, c.g), k2q = v2;
+        const Pack k2v = acceleration<D>(q2, v2, c.nw2, c.g), k2q = v2;
         const Pack v3 = v + c.half_dt * k2v, q3 = q + c.half_dt * k2q;
-        const Pack k3v = acceleration(q3, v3, c.w2, c.g), k3q = v3;
+        const Pack k3v = acceleration<D>(q3, v3, c.nw2, c.g), k3q = v3;
         const Pack v4 = v + c.dt * k3v, q4 = q + c.dt * k3q;
-        const Pack k4v = acceleration(q4, v4, c.w2, c.g), k4q = v4;
+        const Pack k4v = acceleration<D>(q4, v4, c.nw2, c.g), k4q = v4;
         v = v + c.sixth_dt * (k1v + 2.0 * k2v + 2.0 * k3v + k4v);
         q = q + c.sixth_dt * (k1q + 2.0 * k2q + 2.0 * k3q + k4q);
     }

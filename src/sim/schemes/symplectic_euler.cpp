@@ -11,8 +11,9 @@ struct SymplecticEuler {
         double dt;
     };
     Coeffs prepare(Pack w2, Pack g, double dt) const { return {dt * w2, dt * g, dt}; }
+    template <class D>
     void step(Pack& q, Pack& v, const Coeffs& c) const {
-        v = v - c.a * q - c.b * v;
+        v = damp<D>(v - c.a * q, c.b, v);
         q = q + c.dt * v;
     }
 };

@@ -11,9 +11,10 @@ struct SymplecticEulerQ {
         double dt;
     };
     Coeffs prepare(Pack w2, Pack g, double dt) const { return {dt * w2, dt * g, dt}; }
+    template <class D>
     void step(Pack& q, Pack& v, const Coeffs& c) const {
         q = q + c.dt * v;
-        v = v - c.a * q - c.b * v;
+        v = damp<D>(v - c.a * q, c.b, v);
     }
 };
 

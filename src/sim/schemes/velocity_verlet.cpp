@@ -14,10 +14,11 @@ struct VelocityVerlet {
         const double h = 0.5 * dt;
         return {h * w2, h * g, 1.0 / (1.0 + h * g), dt};
     }
+    template <class D>
     void step(Pack& q, Pack& v, const Coeffs& c) const {
-        const Pack vh = (v - c.a * q) * c.inv;
+        const Pack vh = damp_implicit<D>(v - c.a * q, c.inv);
         q = q + c.dt * vh;
-        v = vh - c.a * q - c.b * vh;
+        v = damp<D>(vh - c.a * q, c.b, vh);
     }
 };
 

@@ -24,15 +24,17 @@ struct Yoshida4 {
         const double w1 = 1.0 / (2.0 - cbrt2), w0 = -cbrt2 * w1;
         return {substep(w2, g, w1 * dt), substep(w2, g, w0 * dt)};
     }
+    template <class D>
     static void verlet(Pack& q, Pack& v, const Substep& c) {
-        const Pack vh = (v - c.a * q) * c.inv;
+        const Pack vh = damp_implicit<D>(v - c.a * q, c.inv);
         q = q + c.dt * vh;
-        v = vh - c.a * q - c.b * vh;
+        v = damp<D>(vh - c.a * q, c.b, vh);
     }
+    template <class D>
     void step(Pack& q, Pack& v, const Coeffs& c) const {
-        verlet(q, v, c.outer);
-        verlet(q, v, c.inner);
-        verlet(q, v, c.outer);
+        verlet<D>(q, v, c.outer);
+        verlet<D>(q, v, c.inner);
+        verlet<D>(q, v, c.outer);
     }
 };
 
