@@ -23,6 +23,14 @@ inline std::string format_number(double x) {
     return std::string(buf, format_number(buf, x));
 }
 
+/// A count held in a double, as an integer when it is one (no exponent).
+inline std::string format_count(double n) {
+    if (n >= 0 && n < 9e18 && n == std::floor(n)) {
+        return std::to_string(static_cast<unsigned long long>(n));
+    }
+    return format_number(n);
+}
+
 /// A byte count for messages, e.g. "1.5 GiB".
 inline std::string format_bytes(double bytes) {
     const char* units[] = {"bytes", "KiB", "MiB", "GiB", "TiB", "PiB", "EiB"};

@@ -225,7 +225,7 @@ Ensemble make_ensemble(const std::vector<PhasePoint>& states, const std::vector<
     const double n = static_cast<double>(states.size()) * static_cast<double>(m.size()) *
                      static_cast<double>(k.size()) * static_cast<double>(c.size());
     if (ensemble_bytes(n) > static_cast<double>(memory_budget)) {
-        throw InvalidInput("an ensemble of " + format_number(n) + " springs needs " +
+        throw InvalidInput("an ensemble of " + format_count(n) + " springs needs " +
                            format_bytes(ensemble_bytes(n)) + ", over the memory budget of " +
                            format_bytes(static_cast<double>(memory_budget)) +
                            "; use fewer initial states or parameter values");

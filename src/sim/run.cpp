@@ -84,9 +84,8 @@ void run_tile(const Scheme& scheme, Ensemble& e, std::size_t first, std::size_t 
 }
 
 std::string samples_text(std::size_t springs, const RunParams& p) {
-    const double samples = static_cast<double>(p.steps / p.every + 1 + (p.steps % p.every != 0));
-    return format_number(static_cast<double>(springs)) + " springs x " + format_number(samples) +
-           " samples";
+    const std::int64_t samples = p.steps / p.every + 1 + (p.steps % p.every != 0);
+    return std::to_string(springs) + " springs x " + std::to_string(samples) + " samples";
 }
 
 }  // namespace

@@ -1,1 +1,5 @@
-# tests of src/app
+phasespace_add_test(
+    phasespace_app_tests SOURCES simulate_cli_test.cpp LIBRARIES phasespace_core GTest::gmock)
+    target_compile_definitions(
+        phasespace_app_tests PRIVATE PHASESPACE_EXE = "$<TARGET_FILE:phasespace>")
+        add_dependencies(phasespace_app_tests phasespace)

@@ -1,0 +1,174 @@
+// `phasespace simulate`, `schemes` and the exit codes, run as a user would.
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+
+#include "cli_test.h"
+
+namespace phasespace {
+namespace {
+
+using ::testing::HasSubstr;
+using ::testing::StartsWith;
+
+std::vector<std::string> lines(const std::string& text) {
+    std::vector<std::string> out;
+    std::stringstream ss(text);
+    for (std::string l; std::getline(ss, l);) out.push_back(l);
+    return out;
+}
+
+TEST(Cli, VersionAndHelp) {
+    const auto v = test::run_phasespace("--version");
+    EXPECT_EQ(v.exit_code, 0);
+    EXPECT_EQ(v.out, "phasespace " PHASESPACE_VERSION "\n");
+    const auto h = test::run_phasespace("simulate --help");
+    EXPECT_EQ(h.exit_code, 0);
+    EXPECT_THAT(h.out, HasSubstr("--scheme"));
+    EXPECT_THAT(h.out, HasSubstr("--ensemble"));
+}
+
+TEST(Cli, SimulateWritesTheLectureSpringAsCsv) {
+    const auto dir = test::scratch_dir("simulate-csv");
+    const auto r = test::run_phasespace("simulate --scheme forward-euler --steps 2 -o '" +
+                                        (dir / "sub/out.csv").string() + "'");
+    ASSERT_EQ(r.exit_code, 0) << r.err;
+    const auto rows = lines(test::read_text(dir / "sub/out.csv"));
+    ASSERT_EQ(rows.size(), 4u);
+    EXPECT_EQ(rows[0], "scheme,dt,spring,step,t,q,v,energy");
+    EXPECT_EQ(rows[1], "forward-euler,0.01,0,0,0,1,0,50");
+    // v1 = 0 - 0.01 * 100 * 1 = -1, q1 = 1, E = 1/2 + 50
+    EXPECT_EQ(rows[2], "forward-euler,0.01,0,1,0.01,1,-1,50.5");
+    // v2 = -1 - 1 * 1 = -2, q2 = 1 + 0.01 * -1 = 0.99, E = 2 + 50 * 0.9801 = 51.005
+    EXPECT_EQ(rows[3], "forward-euler,0.01,0,2,0.02,0.99,-2,51.005");
+    // nothing but the output is left in the folder (no temporary file)
+    EXPECT_EQ(std::distance(std::filesystem::directory_iterator(dir / "sub"),
+                            std::filesystem::directory_iterator{}),
+              1);
+}
+
+TEST(Cli, NumbersRoundTrip) {
+    const auto r = test::run_phasespace("simulate --scheme rk4 --steps 7 --every 7");
+    ASSERT_EQ(r.exit_code, 0);
+    const auto rows = lines(r.out);
+    ASSERT_EQ(rows.size(), 3u);
+    std::stringstream ss(rows[2]);
+    std::string field;
+    std::vector<std::string> f;
+    while (std::getline(ss, field, ',')) f.push_back(field);
+    ASSERT_EQ(f.size(), 8u);
+    const double q = std::stod(f[5]);
+    char buf[64];
+    std::snprintf(buf, sizeof buf, "%.17g", q);
+    EXPECT_EQ(std::stod(buf), q);
+    EXPECT_EQ(std::strtod(f[5].c_str(), nullptr), q);
+}
+
+TEST(Cli, BatchOfSchemesTimesDtsAndEnsembles) {
+    const auto r = test::run_phasespace(
+        "simulate --scheme heun,backward-euler --dt 0.01,0.02 --steps 10 --every 5 "
+        "--ensemble ring:3:0.1 --k 50,100");
+    ASSERT_EQ(r.exit_code, 0) << r.err;
+    // 2 schemes x 2 dts x (3 states x 2 k) springs x 3 samples + header
+    EXPECT_EQ(test::line_count(r.out), 1 + 2 * 2 * 6 * 3);
+    EXPECT_THAT(r.out, HasSubstr("\nbackward-euler,0.02,5,10,0.2,"));
+}
+
+TEST(Cli, ThreadCountDoesNotChangeTheBytes) {
+    const std::string args = "simulate --scheme all --steps 50 --every 10 --ensemble disk:300:0.5 ";
+    const auto one = test::run_phasespace(args + "--threads 1");
+    const auto two = test::run_phasespace(args + "--threads 2");
+    const auto seven = test::run_phasespace(args + "--threads 7");
+    ASSERT_EQ(one.exit_code, 0);
+    EXPECT_GT(one.out.size(), 100000u);
+    EXPECT_EQ(one.out, two.out);
+    EXPECT_EQ(one.out, seven.out);
+}
+
+TEST(Cli, OverflowIsReportedAndTheRunGoesOn) {
+    const auto r = test::run_phasespace(
+        "simulate --scheme forward-euler,symplectic-euler --dt 0.5 --steps 2000 --every 1000 "
+        "--k 100,0.01");
+    EXPECT_EQ(r.exit_code, 0);
+    EXPECT_THAT(r.err, HasSubstr("forward-euler at dt = 0.5: 1 of 2 springs became non-finite"));
+    EXPECT_THAT(r.out, HasSubstr("forward-euler,0.5,0,2000,1000,nan,nan,nan"));
+    // the stable spring's last row is finite
+    EXPECT_THAT(r.out, ::testing::Not(HasSubstr("forward-euler,0.5,1,2000,1000,nan")));
+}
+
+struct BadInput {
+    const char* args;
+    const char* message;
+};
+
+void PrintTo(const BadInput& b, std::ostream* os) { *os << b.args; }
+
+class CliBadInput : public ::testing::TestWithParam<BadInput> {};
+
+TEST_P(CliBadInput, ExitsTwoWithOneLineNamingTheProblemAndWritesNothing) {
+    const auto dir =
+        test::scratch_dir(std::string("bad-input-") +
+                          ::testing::UnitTest::GetInstance()->current_test_info()->name());
+    const auto r = test::run_phasespace(std::string("simulate ") + GetParam().args + " -o '" +
+                                        (dir / "out.csv").string() + "'");
+    EXPECT_EQ(r.exit_code, 2);
+    EXPECT_EQ(test::line_count(r.err), 1) << r.err;
+    EXPECT_THAT(r.err, HasSubstr(GetParam().message));
+    EXPECT_THAT(r.err, StartsWith("phasespace: "));
+    EXPECT_FALSE(std::filesystem::exists(dir / "out.csv"));
+    EXPECT_TRUE(std::filesystem::is_empty(dir));
+}
+
+INSTANTIATE_TEST_SUITE_P(
+    Values, CliBadInput,
+    ::testing::Values(BadInput{"--m -1", "mass m = -1 must be finite and > 0"},
+                      BadInput{"--k 0", "stiffness k = 0"},
+                      BadInput{"--c -0.1", "damping c = -0.1"},
+                      BadInput{"--c nan", "damping c = nan"},
+                      BadInput{"--dt 0", "dt = 0 must be finite and > 0"},
+                      BadInput{"--dt inf", "dt = inf"}, BadInput{"--dt 0.01,-1", "dt = -1"},
+                      BadInput{"--steps -5", "steps = -5"}, BadInput{"--every 0", "every = 0"},
+                      BadInput{"--scheme euler", "unknown scheme 'euler'"},
+                      BadInput{"--ensemble ring:0:1", "number of points must be >= 1"},
+                      BadInput{"--ensemble blob:3", "unknown kind"},
+                      BadInput{"--ensemble grid:1000:1000:-1:1:-1:1 --steps 1000",
+                               "1000000 springs x 1001 samples"},
+                      BadInput{"--memory-budget lots", "--memory-budget 'lots'"},
+                      BadInput{"--q0 x", "--q0"}, BadInput{"--frobnicate", "frobnicate"}));
+
+TEST(Cli, UnwritableDestinationsFailWithExitOne) {
+    const auto full = test::run_phasespace("simulate --steps 100000 -o /dev/full");
+    EXPECT_EQ(full.exit_code, 1);
+    EXPECT_THAT(full.err, HasSubstr("cannot write '/dev/full'"));
+    EXPECT_THAT(full.err, HasSubstr("No space left on device"));
+    EXPECT_EQ(test::line_count(full.err), 1);
+    const auto dir = test::scratch_dir("unwritable");
+    const auto isdir = test::run_phasespace("simulate -o '" + dir.string() + "'");
+    EXPECT_EQ(isdir.exit_code, 1);
+    EXPECT_THAT(isdir.err, HasSubstr("is a directory"));
+}
+
+TEST(Cli, SchemesListsTheRegistryWithVerdicts) {
+    const auto r = test::run_phasespace("schemes");
+    ASSERT_EQ(r.exit_code, 0);
+    EXPECT_EQ(test::line_count(r.out), 2 + 13);
+    EXPECT_THAT(r.out, HasSubstr("omega dt = 0.1"));
+    const auto rows = lines(r.out);
+    auto row = [&](const std::string& name) {
+        for (const auto& l : rows)
+            if (l.rfind(name + " ", 0) == 0) return l;
+        return std::string();
+    };
+    EXPECT_THAT(row("forward-euler"), HasSubstr("spirals out"));
+    EXPECT_THAT(row("forward-euler"), HasSubstr(" 1.01 "));
+    EXPECT_THAT(row("backward-euler"), HasSubstr("spirals in"));
+    EXPECT_THAT(row("symplectic-euler"), HasSubstr("closed"));
+    EXPECT_THAT(row("rk4"), HasSubstr("spirals in"));
+    EXPECT_THAT(row("heun"), HasSubstr("spirals out"));
+    const auto big = test::run_phasespace("schemes --dt 0.3 --scheme symplectic-euler");
+    EXPECT_THAT(big.out, HasSubstr("spirals out"));  // omega dt = 3 > 2
+    const auto bad = test::run_phasespace("schemes --m 0");
+    EXPECT_EQ(bad.exit_code, 2);
+}
+
+}  // namespace
+}  // namespace phasespace
