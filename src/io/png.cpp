@@ -1,0 +1,204 @@
+#include "io/png.h"
+
+#include <fcntl.h>
+#include <libdeflate.h>
+#include <stb_image.h>
+#include <stb_image_write.h>
+#include <sys/stat.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <cerrno>
+#include <climits>
+#include <cstdlib>
+#include <cstring>
+#include <limits>
+#include <memory>
+
+#include "io/atomic_file.h"
+#include "io/png_zlib.h"
+
+namespace phasespace::io {
+namespace {
+
+// Measured on a 1024x1024 figure-like image (tests/benchmarks/png_bench.cpp): with a flat
+// background, no row filter plus libdeflate level 1 gave both the fastest encode and the smallest
+// file (RGB: 9 ms, 579 kB; Up 13 ms, 681 kB; stb's adaptive choice 23 ms, 630 kB; higher levels
+// cost 20-50% more time for 1-3% fewer bytes).
+constexpr int kDeflateLevel = 1;
+constexpr int kRowFilter = 0;  // PNG filter type: 0 none, 1 sub, 2 up, 3 average, 4 paeth
+
+constexpr unsigned char kSignature[8] = {137, 80, 78, 71, 13, 10, 26, 10};
+
+/// Sets stb_image_write's process-wide row filter once, before the first encode; nothing else
+/// in phasespace writes it, so concurrent encodes only read it.
+void configure_stb_once() {
+    static const bool configured = [] {
+        stbi_write_force_png_filter = kRowFilter;
+        return true;
+    }();
+    (void)configured;
+}
+
+std::uint32_t read_be32(const unsigned char* p) {
+    return (std::uint32_t{p[0]} << 24) | (std::uint32_t{p[1]} << 16) | (std::uint32_t{p[2]} << 8) |
+           std::uint32_t{p[3]};
+}
+
+[[noreturn]] void unreadable(UnreadableImage::Reason reason, const std::string& name,
+                             const std::string& why) {
+    throw UnreadableImage(reason, "cannot read PNG '" + name + "': " + why);
+}
+
+/// Walks the chunk structure: throws not_png, truncated or corrupt (bad CRC, IHDR not first).
+void check_structure(std::span<const unsigned char> png, const std::string& name) {
+    using Reason = UnreadableImage::Reason;
+    if (png.size() < sizeof kSignature || std::memcmp(png.data(), kSignature, 8) != 0) {
+        unreadable(Reason::not_png, name, "not a PNG file (no PNG signature)");
+    }
+    std::size_t at = 8;
+    bool first = true;
+    while (true) {
+        if (png.size() - at < 12) unreadable(Reason::truncated, name, "truncated (no IEND chunk)");
+        const std::uint32_t length = read_be32(&png[at]);
+        if (length > png.size() - at - 12) {
+            unreadable(Reason::truncated, name, "truncated inside a chunk");
+        }
+        const unsigned char* type = &png[at + 4];
+        if (first && std::memcmp(type, "IHDR", 4) != 0) {
+            unreadable(Reason::corrupt, name, "corrupt (first chunk is not IHDR)");
+        }
+        const std::uint32_t crc = read_be32(&png[at + 8 + length]);
+        if (libdeflate_crc32(0, type, length + 4) != crc) {
+            unreadable(Reason::corrupt, name,
+                       "corrupt (CRC mismatch in chunk '" + std::string(type, type + 4) + "')");
+        }
+        if (std::memcmp(type, "IEND", 4) == 0) return;
+        at += 12 + length;
+        first = false;
+    }
+}
+
+}  // namespace
+
+namespace detail {
+
+unsigned char* zlib_compress(unsigned char* data, int data_len, int* out_len, int /*quality*/) {
+    libdeflate_compressor* compressor = libdeflate_alloc_compressor(kDeflateLevel);
+    if (compressor == nullptr) return nullptr;
+    const std::size_t in = static_cast<std::size_t>(data_len);
+    const std::size_t bound = libdeflate_zlib_compress_bound(compressor, in);
+    auto* out = static_cast<unsigned char*>(std::malloc(bound));
+    std::size_t n = 0;
+    if (out != nullptr) n = libdeflate_zlib_compress(compressor, data, in, out, bound);
+    libdeflate_free_compressor(compressor);
+    if (n == 0 || n > static_cast<std::size_t>(INT_MAX)) {
+        std::free(out);
+        return nullptr;
+    }
+    *out_len = static_cast<int>(n);
+    return out;
+}
+
+unsigned int crc32(unsigned char* buffer, int len) {
+    return libdeflate_crc32(0, buffer, static_cast<std::size_t>(len));
+}
+
+}  // namespace detail
+
+std::vector<std::byte> encode_png(const Image& image, const PngOptions& options) {
+    if (image.empty()) throw InvalidInput("cannot encode an empty image as PNG");
+    if (static_cast<long long>(image.width()) * image.height() * 4 + image.height() >
+        std::numeric_limits<int>::max() / 2) {
+        throw InvalidInput("image " + std::to_string(image.width()) + " x " +
+                           std::to_string(image.height()) + " is too large for PNG encoding");
+    }
+    configure_stb_once();
+    const std::span<const std::uint8_t> rgba = image.bytes();
+    int channels = 4;
+    std::unique_ptr<std::uint8_t[]> rgb;  // not zero-filled: every byte is written below
+    const std::uint8_t* pixels = rgba.data();
+    if (options.rgb_when_opaque) {
+        bool all_opaque = true;
+        for (std::size_t i = 3; i < rgba.size(); i += 4) {
+            if (rgba[i] != 255) {
+                all_opaque = false;
+                break;
+            }
+        }
+        if (all_opaque) {
+            rgb = std::make_unique_for_overwrite<std::uint8_t[]>(rgba.size() / 4 * 3);
+            for (std::size_t i = 0, j = 0; i < rgba.size(); i += 4, j += 3) {
+                rgb[j] = rgba[i], rgb[j + 1] = rgba[i + 1], rgb[j + 2] = rgba[i + 2];
+            }
+            channels = 3;
+            pixels = rgb.get();
+        }
+    }
+    std::vector<std::byte> png;
+    const auto append = [](void* context, void* data, int size) {
+        auto* out = static_cast<std::vector<std::byte>*>(context);
+        const auto* first = static_cast<const std::byte*>(data);
+        out->insert(out->end(), first, first + size);
+    };
+    if (stbi_write_png_to_func(append, &png, image.width(), image.height(), channels, pixels,
+                               image.width() * channels) == 0) {
+        throw Error("PNG encoding failed (out of memory)");
+    }
+    return png;
+}
+
+void write_png(const std::filesystem::path& path, const Image& image, const PngOptions& options) {
+    const std::vector<std::byte> bytes = encode_png(image, options);
+    write_file_atomic(path, bytes);
+}
+
+Image decode_png(std::span<const std::byte> bytes, const std::string& name) {
+    const std::span<const unsigned char> png(reinterpret_cast<const unsigned char*>(bytes.data()),
+                                             bytes.size());
+    check_structure(png, name);
+    if (png.size() > static_cast<std::size_t>(std::numeric_limits<int>::max())) {
+        unreadable(UnreadableImage::Reason::corrupt, name, "file too large");
+    }
+    int width = 0, height = 0, channels_in_file = 0;
+    std::unique_ptr<stbi_uc, decltype(&stbi_image_free)> pixels(
+        stbi_load_from_memory(png.data(), static_cast<int>(png.size()), &width, &height,
+                              &channels_in_file, 4),
+        &stbi_image_free);
+    if (!pixels) {
+        unreadable(UnreadableImage::Reason::corrupt, name,
+                   std::string("corrupt (") + stbi_failure_reason() + ")");
+    }
+    Image image(width, height);
+    std::memcpy(image.bytes().data(), pixels.get(), image.bytes().size());
+    return image;
+}
+
+Image read_png(const std::filesystem::path& path) {
+    const auto fail = [&](const std::string& why) -> void {
+        throw UnreadableImage(UnreadableImage::Reason::missing,
+                              "cannot read PNG '" + path.string() + "': " + why);
+    };
+    const int fd = ::open(path.c_str(), O_RDONLY | O_CLOEXEC);
+    if (fd < 0) fail(std::strerror(errno));
+    struct Closer {
+        int fd;
+        ~Closer() { ::close(fd); }
+    } closer{fd};
+    struct stat st {};
+    if (::fstat(fd, &st) != 0) fail(std::strerror(errno));
+    if (!S_ISREG(st.st_mode)) fail("not a regular file");
+    std::vector<std::byte> bytes(static_cast<std::size_t>(st.st_size));
+    std::size_t done = 0;
+    while (done < bytes.size()) {
+        const ssize_t n = ::read(fd, bytes.data() + done, bytes.size() - done);
+        if (n < 0 && errno == EINTR) continue;
+        if (n < 0) fail(std::strerror(errno));
+        if (n == 0) break;
+        done += static_cast<std::size_t>(n);
+    }
+    bytes.resize(done);
+    return decode_png(bytes, path.string());
+}
+
+}  // namespace phasespace::io

@@ -1,0 +1,58 @@
+#pragma once
+// PNG files: deterministic, fast encoding (stb_image_write + libdeflate) and decoding of any
+// 8- or 16-bit PNG into RGBA8 (stb_image).
+
+#include <cstddef>
+#include <filesystem>
+#include <span>
+#include <string>
+#include <vector>
+
+#include "core/error.h"
+#include "io/image.h"
+
+namespace phasespace::io {
+
+/// Exit code of a PNG (or other image) that cannot be read.
+inline constexpr int unreadable_image_exit_code = 3;
+
+/// An input image that cannot be read; `reason()` says why, `what()` names the file.
+class UnreadableImage : public Error {
+  public:
+    enum class Reason {
+        missing,    ///< the file does not exist or cannot be opened
+        not_png,    ///< the bytes do not start with the PNG signature
+        truncated,  ///< the chunk structure ends before IEND
+        corrupt,    ///< complete but undecodable (bad header, zlib stream, ...)
+    };
+    UnreadableImage(Reason reason, const std::string& message)
+        : Error(message, unreadable_image_exit_code), reason_(reason) {}
+    Reason reason() const noexcept { return reason_; }
+
+  private:
+    Reason reason_;
+};
+
+struct PngOptions {
+    /// Store an image whose alpha is 255 everywhere as RGB (colour type 2): about 3/4 of the
+    /// bytes to compress. Decoding gives the same RGBA8 image back either way.
+    bool rgb_when_opaque = true;
+};
+
+/// The PNG file bytes of `image` (rows top-down). Same image and options -> same bytes.
+/// Throws InvalidInput for an empty image.
+std::vector<std::byte> encode_png(const Image& image, const PngOptions& options = {});
+
+/// Writes `image` as a PNG to `path` atomically (see AtomicFile); throws phasespace::Error
+/// naming the path on failure, leaving no partial or temporary file behind.
+void write_png(const std::filesystem::path& path, const Image& image,
+               const PngOptions& options = {});
+
+/// Decodes PNG bytes (grey, grey+alpha, RGB, RGBA, palette; 8 or 16 bit) into RGBA8;
+/// `name` is used in error messages. Throws UnreadableImage.
+Image decode_png(std::span<const std::byte> bytes, const std::string& name = "<memory>");
+
+/// Reads the PNG file at `path` into RGBA8; throws UnreadableImage naming the file.
+Image read_png(const std::filesystem::path& path);
+
+}  // namespace phasespace::io
