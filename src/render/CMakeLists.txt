@@ -1,10 +1,13 @@
 # ---------------------------------------------------------------------------------------------
 # Text, CPU side (no GL): font loading, glyph atlas, markup layout and measurement.
 # ---------------------------------------------------------------------------------------------
+find_package(glm REQUIRED)
+# DejaVu Sans (Bitstream Vera licence, assets/fonts/LICENSE-DejaVu.txt) compiled into the binary.
+phasespace_embed(phasespace_fonts fonts FILES ${PROJECT_SOURCE_DIR}/assets/fonts/DejaVuSans.ttf)
 add_library(phasespace_text STATIC
-  text_placeholder.cpp
+  font.cpp
 )
-target_link_libraries(phasespace_text PUBLIC phasespace_io)
+target_link_libraries(phasespace_text PUBLIC phasespace_io glm::glm PRIVATE phasespace_fonts)
 
 
 # ---------------------------------------------------------------------------------------------

@@ -1,0 +1,104 @@
+#pragma once
+// Text on the CPU side: a font's glyphs baked into a signed-distance-field atlas, and layout of
+// a small math markup into textured quads (pixel coordinates, y down). No GL here: the GL layer
+// uploads atlas() as an R8 texture and draws the quads.
+//
+// Markup (one line of UTF-8):
+//   _x  ^x            subscript / superscript of one character (or one \command)
+//   _{...}  ^{...}    subscript / superscript of a group; scripts nest (0.7x size per level)
+//   \dot{q}  \dot q   a dot accent centred over the ink of q (or of a group)
+//   \\ \_ \^ \{ \}    the literal characters;  { ... } alone only groups
+//   \name             a Greek letter or symbol, see symbol_names() (\omega -> ω, \Delta -> Δ)
+// Anything else is literal text; an unknown \name is shown as typed. Invalid UTF-8 becomes
+// U+FFFD; a character outside the atlas' glyph set is drawn as U+FFFD (or '?' if the font lacks
+// it). Tabs and line breaks are drawn as spaces (one line only).
+
+#include <array>
+#include <cstdint>
+#include <filesystem>
+#include <memory>
+#include <span>
+#include <string_view>
+#include <utility>
+#include <vector>
+
+#include <glm/vec2.hpp>
+
+namespace phasespace::render {
+
+enum class HAlign { left, center, right };
+/// top = ascender line, bottom = descender line, middle = halfway between them ((ascent +
+/// descent) / 2, close to half the cap height), baseline = the baseline.
+enum class VAlign { top, middle, baseline, bottom };
+
+struct TextStyle {
+    float size_px = 16;  ///< em size in output pixels (as CSS font-size)
+    HAlign halign = HAlign::left;
+    VAlign valign = VAlign::baseline;
+    bool vertical = false;  ///< rotated 90 deg counter-clockwise, reads bottom to top
+};
+
+/// One glyph: pixel coords (y down) of its 4 corners in order top-left, top-right,
+/// bottom-right, bottom-left of the glyph as read, and the matching atlas uv in [0,1]
+/// (v = 0 is the atlas' first row).
+struct GlyphQuad {
+    glm::vec2 pos[4];
+    glm::vec2 uv[4];
+};
+
+/// Pixel-space bounding box of the ink (min = top-left, max = bottom-right).
+struct TextBox {
+    glm::vec2 min, max;
+    float width() const { return max.x - min.x; }
+    float height() const { return max.y - min.y; }
+};
+
+/// A TrueType font baked into an SDF atlas. Cheap to copy (shares its immutable data); all
+/// const members are safe to call from several threads.
+class Font {
+  public:
+    /// The embedded DejaVu Sans.
+    static Font load_default();
+    /// A TrueType/OpenType file; throws phasespace::Error naming the file (missing, not a font).
+    static Font load(const std::filesystem::path& ttf);
+
+    int atlas_width() const;
+    int atlas_height() const;
+    /// R8 signed-distance-field atlas, atlas_width() * atlas_height() bytes, top row first;
+    /// values above sdf_edge() are inside a glyph.
+    std::span<const std::uint8_t> atlas() const;
+    /// Atlas value (0..1) on the glyph outline: 128/255 (about 0.5).
+    float sdf_edge() const;
+    /// Output pixels spanned by one unit (0..1) of atlas value at this text size:
+    /// alpha = clamp(0.5 + (d - sdf_edge()) * sdf_px_per_unit(size_px), 0, 1) is AA coverage.
+    float sdf_px_per_unit(float size_px) const;
+
+    /// Quads of `utf8_markup` drawn at `anchor` (pixels) with `style`; whitespace gives no quad.
+    std::vector<GlyphQuad> layout(std::string_view utf8_markup, glm::vec2 anchor,
+                                  const TextStyle& style) const;
+    /// The ink bounding box of what layout() draws (glyph outlines, without SDF padding);
+    /// {anchor, anchor} when nothing is drawn.
+    TextBox measure(std::string_view utf8_markup, glm::vec2 anchor, const TextStyle& style) const;
+    /// Horizontal advance of the laid-out markup in pixels (pen travel, includes spaces).
+    float advance(std::string_view utf8_markup, float size_px) const;
+
+    /// Ascender and descender (negative, below the baseline) in pixels at `size_px`.
+    float ascent(float size_px) const;
+    float descent(float size_px) const;
+    /// Whether `codepoint` has its own glyph in the atlas (else it is drawn as U+FFFD or '?').
+    bool has_glyph(char32_t codepoint) const;
+    /// Atlas rectangle {x, y, width, height} in texels of the glyph drawn for `codepoint`
+    /// (width 0 for blank glyphs such as the space).
+    std::array<int, 4> atlas_rect(char32_t codepoint) const;
+
+    /// The \names the markup knows, with their code points (sorted by name).
+    static std::span<const std::pair<std::string_view, char32_t>> symbol_names();
+
+    struct Impl;
+
+  private:
+    explicit Font(std::shared_ptr<const Impl> impl) : impl_(std::move(impl)) {}
+    std::shared_ptr<const Impl> impl_;
+};
+
+}  // namespace phasespace::render
