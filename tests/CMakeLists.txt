@@ -11,7 +11,7 @@ function(phasespace_add_test name)
 endfunction()
 
 add_subdirectory(sim)
+add_subdirectory(text)
 add_subdirectory(analysis)
 add_subdirectory(io)
-add_subdirectory(text)
 add_subdirectory(app)

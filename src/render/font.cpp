@@ -343,8 +343,8 @@ class Layouter {
                std::isalpha(static_cast<int>(text_[at_]))) {
             name += static_cast<char>(text_[at_++]);
         }
+        if (!name.empty() && at_ < text_.size() && text_[at_] == U' ') ++at_;  // as TeX does
         if (name == "dot" && depth_ < kMaxDepth) {
-            if (at_ < text_.size() && text_[at_] == U' ') ++at_;
             dot(em, baseline);
             return;
         }
@@ -536,6 +536,7 @@ std::vector<GlyphQuad> Font::layout(std::string_view utf8_markup, glm::vec2 anch
         q.uv[1] = {uv1.x, uv0.y};
         q.uv[2] = uv1;
         q.uv[3] = {uv0.x, uv1.y};
+        q.size_px = p.unit_px / impl_->unit_px;
         quads.push_back(q);
     }
     return quads;

@@ -4,14 +4,31 @@
 // uploads atlas() as an R8 texture and draws the quads.
 //
 // Markup (one line of UTF-8):
-//   _x  ^x            subscript / superscript of one character (or one \command)
-//   _{...}  ^{...}    subscript / superscript of a group; scripts nest (0.7x size per level)
-//   \dot{q}  \dot q   a dot accent centred over the ink of q (or of a group)
-//   \\ \_ \^ \{ \}    the literal characters;  { ... } alone only groups
-//   \name             a Greek letter or symbol, see symbol_names() (\omega -> ω, \Delta -> Δ)
-// Anything else is literal text; an unknown \name is shown as typed. Invalid UTF-8 becomes
-// U+FFFD; a character outside the atlas' glyph set is drawn as U+FFFD (or '?' if the font lacks
-// it). Tabs and line breaks are drawn as spaces (one line only).
+//   _x  ^x            subscript / superscript of one character (or one \command); 0.7x the size,
+//                     baseline 0.2 em lower / 0.38 em higher; scripts nest and follow each other
+//                     (x_1^2 puts the 2 after the 1, not above it)
+//   _{...}  ^{...}    subscript / superscript of a group
+//   \dot{q}  \dot q   a dot accent (U+02D9) centred over the ink of q (or of a group), 0.08 em
+//                     above it; it adds no advance
+//   \\ \_ \^ \{ \}    the literal characters ("\ " is a space); { ... } alone only groups
+//   \name             a Greek letter or symbol, TeX names; as in TeX one space after a name is
+//                     swallowed ("\Delta t" is Δt, "\Delta\ t" is Δ t):
+//   \Delta Δ \Gamma Γ \Lambda Λ \Omega Ω \Phi Φ \Pi Π \Psi Ψ \Sigma Σ \Theta Θ \Upsilon Υ \Xi Ξ
+//   \alpha α \approx ≈ \beta β \cdot ⋅ \chi χ \deg ° \delta δ \ell ℓ \epsilon ϵ \equiv ≡ \eta η
+//   \gamma γ \ge ≥ \geq ≥ \hbar ℏ \in ∈ \infty ∞ \int ∫ \iota ι \kappa κ \lambda λ \langle ⟨
+//   \ldots … \le ≤ \leftarrow ← \leq ≤ \mapsto ↦ \minus − \mp ∓ \mu μ \nabla ∇ \neq ≠ \nu ν
+//   \omega ω \omicron ο \partial ∂ \phi ϕ \pi π \pm ± \prime ′ \prod ∏ \propto ∝ \psi ψ \rangle ⟩
+//   \rho ρ \rightarrow → \sigma σ \sim ∼ \sqrt √ \sum ∑ \tau τ \theta θ \times × \to → \upsilon υ
+//   \varepsilon ε \varphi φ \varrho ϱ \vartheta ϑ \xi ξ \zeta ζ
+// Anything else is literal text; an unknown \name is shown as typed. Nesting deeper than 32
+// levels is shown literally.
+//
+// Glyph set baked into the atlas (fixed, in this order, so the atlas bytes are identical on
+// every run): printable ASCII, Latin-1 U+00A0-U+00FF, Greek capitals and small letters
+// (Α..Ω, α..ω, with ς ϑ ϕ ϵ ϱ ϖ), the named symbols above and a few more (− ⋅ ∙ ′ ″ ˙ U+0307 …
+// – — ‘ ’ “ ” ‖ † • € ∮ ⇒ ∀ ∃ U+FFFD). Invalid UTF-8 becomes U+FFFD; a character outside the
+// set is drawn as U+FFFD (or '?' if the font lacks it, or .notdef). Tabs and line breaks are
+// drawn as spaces (one line only).
 
 #include <array>
 #include <cstdint>
@@ -26,6 +43,8 @@
 
 namespace phasespace::render {
 
+/// Horizontal anchoring of the ink box: its left edge, centre or right edge on the anchor (text
+/// with no ink uses its advance instead).
 enum class HAlign { left, center, right };
 /// top = ascender line, bottom = descender line, middle = halfway between them ((ascent +
 /// descent) / 2, close to half the cap height), baseline = the baseline.
@@ -44,6 +63,9 @@ struct TextStyle {
 struct GlyphQuad {
     glm::vec2 pos[4];
     glm::vec2 uv[4];
+    /// Em size this glyph is drawn at: TextStyle::size_px, smaller in sub/superscripts. Use
+    /// sdf_px_per_unit(size_px) of the quad for an exactly one-pixel antialiasing ramp.
+    float size_px = 0;
 };
 
 /// Pixel-space bounding box of the ink (min = top-left, max = bottom-right).

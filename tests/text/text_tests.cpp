@@ -48,7 +48,7 @@ struct Raster {
     int width, height;
     std::vector<float> alpha;
 
-    Raster(const Font& f, const std::vector<GlyphQuad>& quads, float size_px, int w, int h)
+    Raster(const Font& f, const std::vector<GlyphQuad>& quads, int w, int h)
         : width(w), height(h), alpha(static_cast<std::size_t>(w) * h, 0.0f) {
         for (const GlyphQuad& q : quads) {
             const glm::vec2 lo =
@@ -67,7 +67,7 @@ struct Raster {
                     const glm::vec2 uv =
                         q.uv[0] + s * (q.uv[1] - q.uv[0]) + t * (q.uv[3] - q.uv[0]);
                     const float a = std::clamp(
-                        0.5f + (sample_atlas(f, uv) - f.sdf_edge()) * f.sdf_px_per_unit(size_px),
+                        0.5f + (sample_atlas(f, uv) - f.sdf_edge()) * f.sdf_px_per_unit(q.size_px),
                         0.0f, 1.0f);
                     float& out = alpha[static_cast<std::size_t>(y) * w + x];
                     out = std::max(out, a);
@@ -137,6 +137,8 @@ TEST(Font, SubscriptGlyphsAreSmallerAndLowerThanTheBase) {
     const float base_h = base[0].pos[3].y - base[0].pos[0].y;
     const float sub_h = sub[1].pos[3].y - sub[1].pos[0].y;
     EXPECT_NEAR(sub_h / base_h, 0.7f, 0.01f);
+    EXPECT_FLOAT_EQ(sub[0].size_px, size);
+    EXPECT_NEAR(sub[1].size_px, 0.7f * size, 1e-4f);
     EXPECT_GT(sub[1].pos[3].y, base[0].pos[3].y + 3.0f) << "subscript bottom lower";
     EXPECT_LT(sup[1].pos[0].y, base[0].pos[0].y - 3.0f) << "superscript top higher";
     EXPECT_GT(sub[1].pos[0].x, sub[0].pos[0].x) << "after the base";
@@ -240,7 +242,9 @@ TEST(Font, SymbolNamesMapToTheirGlyphs) {
     EXPECT_TRUE(quad_shows(font(), q[1], U'Δ'));
     EXPECT_TRUE(quad_shows(font(), q[2], U'λ'));
     EXPECT_TRUE(quad_shows(font(), q[3], U'π'));
-    EXPECT_EQ(font().layout("\\omega t", {0, 0}, style(20)).size(), 2u) << "space ends the name";
+    EXPECT_FLOAT_EQ(font().advance("\\Delta t", 20), font().advance("Δt", 20))
+        << "one space after a name is swallowed";
+    EXPECT_FLOAT_EQ(font().advance("\\Delta\\ t", 20), font().advance("Δ t", 20));
 }
 
 TEST(Font, EscapesGiveTheLiteralCharacters) {
@@ -381,7 +385,7 @@ TEST(Font, RasterisedQuadsHaveTheInkBoxOfMeasure) {
         const glm::vec2 anchor{200.5f, 120.25f};
         const auto quads = font().layout(c.text, anchor, c.style);
         const TextBox expected = font().measure(c.text, anchor, c.style);
-        const Raster raster(font(), quads, c.style.size_px, 400, 240);
+        const Raster raster(font(), quads, 400, 240);
         expect_box_near(raster.ink(), expected, 1.0f, c.text);
         // Padding really is padding: nothing is drawn more than a pixel outside the ink box.
         const TextBox faint = raster.ink(0.02f);
