@@ -74,6 +74,18 @@ void BM_png_encode_phasespace(benchmark::State& state) {
 }
 BENCHMARK(BM_png_encode_phasespace)->Unit(benchmark::kMillisecond);
 
+void BM_png_encode_phasespace_opaque_as_rgb(benchmark::State& state) {
+    const Image image = figure_like(1024, 1024);
+    std::size_t size = 0;
+    for (auto _ : state) {
+        const auto png = phasespace::io::encode_png(image, {.rgb_when_opaque = true});
+        size = png.size();
+        benchmark::DoNotOptimize(png.data());
+    }
+    state.counters["bytes"] = static_cast<double>(size);
+}
+BENCHMARK(BM_png_encode_phasespace_opaque_as_rgb)->Unit(benchmark::kMillisecond);
+
 void BM_png_encode_phasespace_rgba(benchmark::State& state) {
     const Image image = figure_like(1024, 1024, 200);
     std::size_t size = 0;

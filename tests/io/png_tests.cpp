@@ -147,14 +147,16 @@ TEST(Png, RoundTripOf6x5WithAlphaIsByteExact) {
     EXPECT_EQ(decode_png(encode_png(image)), image);
 }
 
-TEST(Png, OpaqueImageIsStoredAsRgbAndRoundTrips) {
+TEST(Png, OpaqueImageCanBeStoredAsRgbAndRoundTrips) {
     const Image image = asymmetric_6x5(/*opaque=*/true);
-    const auto rgb = encode_png(image);
+    const auto rgb = encode_png(image, PngOptions{.rgb_when_opaque = true});
     EXPECT_EQ(std::to_integer<int>(rgb[8 + 8 + 9]), 2) << "IHDR colour type RGB";
     EXPECT_EQ(decode_png(rgb), image);
-    const auto rgba = encode_png(image, PngOptions{.rgb_when_opaque = false});
-    EXPECT_EQ(std::to_integer<int>(rgba[8 + 8 + 9]), 6) << "IHDR colour type RGBA";
+    const auto rgba = encode_png(image);
+    EXPECT_EQ(std::to_integer<int>(rgba[8 + 8 + 9]), 6) << "IHDR colour type RGBA by default";
     EXPECT_EQ(decode_png(rgba), image);
+    const auto translucent = encode_png(asymmetric_6x5(), PngOptions{.rgb_when_opaque = true});
+    EXPECT_EQ(std::to_integer<int>(translucent[8 + 8 + 9]), 6) << "alpha kept when not opaque";
 }
 
 TEST(Png, IndependentDecoderReadsTheSamePixels) {
@@ -162,6 +164,7 @@ TEST(Png, IndependentDecoderReadsTheSamePixels) {
     EXPECT_EQ(independent_decode(encode_png(translucent)), translucent);
     const Image opaque = asymmetric_6x5(true);
     EXPECT_EQ(independent_decode(encode_png(opaque)), opaque);
+    EXPECT_EQ(independent_decode(encode_png(opaque, {.rgb_when_opaque = true})), opaque);
     Image large(301, 97, Rgba8{250, 248, 245, 255});
     for (int x = 0; x < 301; ++x)
         large.set(x, (x * 7) % 97, Rgba8{static_cast<std::uint8_t>(x), 9, 200, 255});
