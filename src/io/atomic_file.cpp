@@ -43,16 +43,20 @@ AtomicFile::AtomicFile(std::filesystem::path destination) : destination_(std::mo
             throw Error("cannot write '" + destination_.string() + "': cannot create folder '" +
                         folder.string() + "': " + ec.message());
         }
-        std::string pattern =
-            (folder / ("." + destination_.filename().string() + ".XXXXXX.tmp")).string();
+        // Appended piecewise: GCC 12 at -O3 reports a false -Wrestrict for "." + std::string.
+        std::string name = ".";
+        name += destination_.filename().string();
+        name += ".XXXXXX.tmp";
+        std::string pattern = (folder / name).string();
         fd_ = ::mkstemps(pattern.data(), 4);
         if (fd_ < 0) fail(destination_, "create temporary file", errno);
         temporary_ = pattern;
-        ::fchmod(fd_, 0644 & ~[] {
-            mode_t m = ::umask(0);
-            ::umask(m);
-            return m;
-        }());
+        ::fchmod(
+            fd_, 0644 & ~[] {
+                mode_t m = ::umask(0);
+                ::umask(m);
+                return m;
+            }());
     }
     buffer_ = new std::byte[kBufferSize];
 }
