@@ -6,6 +6,7 @@
 
 #include <cerrno>
 #include <cstring>
+#include <random>
 #include <string>
 #include <utility>
 
@@ -43,20 +44,24 @@ AtomicFile::AtomicFile(std::filesystem::path destination) : destination_(std::mo
             throw Error("cannot write '" + destination_.string() + "': cannot create folder '" +
                         folder.string() + "': " + ec.message());
         }
-        // Appended piecewise: GCC 12 at -O3 reports a false -Wrestrict for "." + std::string.
-        std::string name = ".";
-        name += destination_.filename().string();
-        name += ".XXXXXX.tmp";
-        std::string pattern = (folder / name).string();
-        fd_ = ::mkstemps(pattern.data(), 4);
-        if (fd_ < 0) fail(destination_, "create temporary file", errno);
-        temporary_ = pattern;
-        ::fchmod(
-            fd_, 0644 & ~[] {
-                mode_t m = ::umask(0);
-                ::umask(m);
-                return m;
-            }());
+        // open(O_CREAT | O_EXCL, 0644) lets the kernel apply the umask: reading it with umask()
+        // would briefly set it process-wide and race with other threads creating files.
+        std::random_device random;
+        for (int attempt = 0; fd_ < 0; ++attempt) {
+            // Appended piecewise: GCC 12 at -O3 reports a false -Wrestrict for "." + std::string.
+            std::string name = ".";
+            name += destination_.filename().string();
+            name += '.';
+            name += std::to_string(random() % 1000000000u);
+            name += ".tmp";
+            const fs::path candidate = folder / name;
+            fd_ = ::open(candidate.c_str(), O_WRONLY | O_CREAT | O_EXCL | O_CLOEXEC, 0644);
+            if (fd_ >= 0) {
+                temporary_ = candidate;
+            } else if (errno != EEXIST || attempt == 100) {
+                fail(destination_, "create temporary file", errno);
+            }
+        }
     }
     buffer_ = new std::byte[kBufferSize];
 }

@@ -1,12 +1,15 @@
 #include "io/atomic_file.h"
 
 #include <gtest/gtest.h>
+#include <sys/stat.h>
 #include <unistd.h>
 
 #include <filesystem>
 #include <fstream>
 #include <iterator>
 #include <string>
+#include <thread>
+#include <vector>
 
 #include "core/error.h"
 
@@ -83,6 +86,39 @@ TEST(AtomicFile, LargeWritesSpanSeveralBuffers) {
     for (std::size_t i = 0; i < text.size(); i += 4093) text[i] = static_cast<char>('a' + i % 26);
     write_file_atomic(dir / "big.bin", std::as_bytes(std::span(text)));
     EXPECT_EQ(read_text(dir / "big.bin"), text);
+    fs::remove_all(dir);
+}
+
+TEST(AtomicFile, CommittedFileHasPermissions0644LessTheUmask) {
+    const fs::path dir = scratch_dir("mode");
+    const mode_t mask = ::umask(022);
+    write_file_atomic(dir / "out.txt", std::as_bytes(std::span(std::string_view("x"))));
+    ::umask(mask);
+    struct stat st {};
+    ASSERT_EQ(::stat((dir / "out.txt").c_str(), &st), 0);
+    EXPECT_EQ(st.st_mode & 0777, 0644u);
+    fs::remove_all(dir);
+}
+
+TEST(AtomicFile, ConcurrentWritersInOneFolderDoNotInterfere) {
+    const fs::path dir = scratch_dir("threads");
+    std::vector<std::thread> threads;
+    for (int t = 0; t < 6; ++t) {
+        threads.emplace_back([&dir, t] {
+            for (int i = 0; i < 40; ++i) {
+                const std::string text = std::to_string(t) + ":" + std::to_string(i);
+                std::string name = std::to_string(t);  // (no "f" + string: GCC 12 -Wrestrict)
+                name += '_';
+                name += std::to_string(i);
+                write_file_atomic(dir / name, std::as_bytes(std::span(text)));
+                write_file_atomic(dir / "shared.txt", std::as_bytes(std::span(text)));
+            }
+        });
+    }
+    for (std::thread& thread : threads) thread.join();
+    EXPECT_EQ(entries(dir), 6 * 40 + 1) << "every file, no temporary left";
+    EXPECT_EQ(read_text(dir / "3_17"), "3:17");
+    EXPECT_EQ(read_text(dir / "shared.txt").back(), '9') << "one complete write won";
     fs::remove_all(dir);
 }
 
