@@ -8,6 +8,7 @@
 #include <filesystem>
 #include <fstream>
 #include <string>
+#include <thread>
 
 namespace phasespace::io {
 namespace {
@@ -192,6 +193,21 @@ TEST(Png, EncodingIsDeterministic) {
     EXPECT_EQ(slurp(dir / "a.png"), slurp(dir / "b.png"));
     EXPECT_EQ(slurp(dir / "a.png"), a);
     fs::remove_all(dir);
+}
+
+TEST(Png, ConcurrentEncodesGiveTheSameBytes) {
+    Image image(97, 61, Rgba8{250, 248, 245, 255});
+    for (int x = 0; x < 97; ++x) image.set(x, (x * 5) % 61, Rgba8{31, 119, 180, 255});
+    const auto expected = encode_png(image);
+    std::vector<std::vector<std::byte>> results(4);
+    std::vector<std::thread> threads;
+    for (auto& result : results) {
+        threads.emplace_back([&image, &result] {
+            for (int i = 0; i < 20; ++i) result = encode_png(image);
+        });
+    }
+    for (auto& thread : threads) thread.join();
+    for (const auto& result : results) EXPECT_EQ(result, expected);
 }
 
 TEST(Png, EmptyImageIsRejected) { EXPECT_THROW(encode_png(Image{}), InvalidInput); }
