@@ -36,7 +36,7 @@ class UnreadableImage : public Error {
 struct PngOptions {
     /// Store an image whose alpha is 255 everywhere as RGB (colour type 2); decoding gives the
     /// same RGBA8 image back. Off by default: on a 1024x1024 figure it saves ~3% of the bytes
-    /// but the conversion costs ~20% more encode time (see tests/benchmarks/png_bench.cpp).
+    /// for ~10% more encode time (the RGBA -> RGB copy; see tests/benchmarks/png_bench.cpp).
     bool rgb_when_opaque = false;
 };
 
