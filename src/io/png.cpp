@@ -21,11 +21,12 @@
 namespace phasespace::io {
 namespace {
 
-// Measured on a 1024x1024 figure-like image (tests/benchmarks/png_bench.cpp and a sweep of all
-// filter x level pairs): with a flat background, no row filter plus libdeflate level 1 gave both
-// the fastest encode and the smallest file (RGB: 9 ms, 579 kB; Up 13 ms, 681 kB; Paeth 19 ms,
-// 645 kB; stb's adaptive choice 23 ms, 630 kB; levels 2-6 cost 20-50% more time for 1-3% fewer
-// bytes). A banded-gradient background did not change the ranking.
+// Chosen by a sweep of every filter x level pair over stbi_write_png_to_mem with this deflate
+// hook, on the 1024x1024 figure-like image of tests/benchmarks/png_bench.cpp (3-channel input,
+// best of 7): no row filter with libdeflate level 1 was both the fastest and the smallest
+// (9 ms, 579 kB; Up 13 ms, 681 kB; Paeth 19 ms, 645 kB; stb's per-row adaptive choice 23 ms,
+// 630 kB; levels 2-6 cost 20-50% more time for 1-3% fewer bytes). A banded-gradient background
+// did not change the ranking. Flat backgrounds deflate best as long unfiltered runs.
 constexpr int kDeflateLevel = 1;
 constexpr int kRowFilter = 0;  // PNG filter type: 0 none, 1 sub, 2 up, 3 average, 4 paeth
 
