@@ -10,3 +10,61 @@ target_link_libraries(phasespace_text PUBLIC phasespace_io)
 # ---------------------------------------------------------------------------------------------
 # GL: context backends (OSMesa, EGL), loader, RAII objects, shaders, Canvas, readback.
 # ---------------------------------------------------------------------------------------------
+# The GL loader is generated at build time by glad 2 (Debian python3-glad) into the build tree,
+# as a multi-context ("mx") loader: every GlContext owns its own function table, so an OSMesa
+# and an EGL context can live in one process. It is never linked against libGL (OpenGL::GL):
+# with libGL first in the link line every GL call under OSMesa is a silent no-op.
+find_program(PHASESPACE_GLAD glad REQUIRED)
+find_package(glm REQUIRED)
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(OSMESA IMPORTED_TARGET osmesa)
+pkg_check_modules(EGL IMPORTED_TARGET egl)
+if(NOT OSMESA_FOUND AND NOT EGL_FOUND)
+  message(FATAL_ERROR "phasespace_render needs OSMesa or EGL: neither pkg-config module 'osmesa' "
+                      "nor 'egl' was found (Debian: apt-get install libosmesa6-dev libegl-dev)")
+endif()
+
+set(glad_dir ${CMAKE_CURRENT_BINARY_DIR}/glad)
+add_custom_command(
+  OUTPUT ${glad_dir}/src/gl.c ${glad_dir}/include/glad/gl.h ${glad_dir}/include/KHR/khrplatform.h
+  COMMAND ${PHASESPACE_GLAD} --quiet --reproducible --api gl:core=4.5 --extensions=
+          --out-path ${glad_dir} c --mx
+  COMMENT "Generating the GL 4.5 core loader with glad"
+  VERBATIM)
+# Generated code: compiled without the project's warning flags.
+add_library(phasespace_glad STATIC ${glad_dir}/src/gl.c)
+target_include_directories(phasespace_glad SYSTEM PUBLIC ${glad_dir}/include)
+
+phasespace_embed(phasespace_shaders shaders FILES
+  ${PROJECT_SOURCE_DIR}/shaders/polyline.vert
+  ${PROJECT_SOURCE_DIR}/shaders/polyline.geom
+  ${PROJECT_SOURCE_DIR}/shaders/polyline.frag
+  ${PROJECT_SOURCE_DIR}/shaders/marker.vert
+  ${PROJECT_SOURCE_DIR}/shaders/marker.geom
+  ${PROJECT_SOURCE_DIR}/shaders/marker.frag
+  ${PROJECT_SOURCE_DIR}/shaders/fill.vert
+  ${PROJECT_SOURCE_DIR}/shaders/fill.frag
+  ${PROJECT_SOURCE_DIR}/shaders/text.vert
+  ${PROJECT_SOURCE_DIR}/shaders/text.frag
+)
+
+add_library(phasespace_render STATIC
+  backend.cpp
+  gl_context.cpp
+  gl_loader.cpp
+  gl_objects.cpp
+  shader_library.cpp
+  canvas.cpp
+)
+if(OSMESA_FOUND)
+  target_sources(phasespace_render PRIVATE osmesa_context.cpp)
+  target_link_libraries(phasespace_render PRIVATE PkgConfig::OSMESA)
+  target_compile_definitions(phasespace_render PRIVATE PHASESPACE_HAVE_OSMESA=1)
+endif()
+if(EGL_FOUND)
+  target_sources(phasespace_render PRIVATE egl_context.cpp)
+  target_link_libraries(phasespace_render PRIVATE PkgConfig::EGL)
+  target_compile_definitions(phasespace_render PRIVATE PHASESPACE_HAVE_EGL=1)
+endif()
+target_link_libraries(phasespace_render PUBLIC phasespace_io glm::glm PRIVATE phasespace_glad
+                      phasespace_shaders)

@@ -1,0 +1,48 @@
+#version 450 core
+// Analytic antialiasing: coverage of the pixel (a 1 px box across the line) by the capsule
+// of one segment, times the dash pattern along the arc length. Output is premultiplied.
+//
+// Modes: 0 colour; 1 translucent polyline (two passes: depth pass keeps the maximum
+// coverage per pixel in the depth buffer, colour pass draws only that fragment); 2 polygon
+// edge fringe (coverage from the distance to the nearest edge, inside or outside).
+
+in vec2 g_local;
+flat in float g_length;
+flat in float g_half;
+flat in vec4 g_color0;
+flat in vec4 g_color1;
+flat in vec3 g_dash;
+
+uniform int u_mode;
+uniform float u_depth_top;  // top of this draw's depth band, in 24-bit depth units
+uniform bool u_inside;      // mode 2: fragments inside the polygon (else outside)
+
+layout(location = 0) out vec4 o_color;
+
+void main() {
+    float along = clamp(g_local.x, 0.0, g_length);
+    float dist = length(vec2(g_local.x - along, g_local.y));
+    float coverage;
+    float depth_level;
+    if (u_mode == 2) {
+        if (dist >= 1.0) discard;
+        coverage = clamp(u_inside ? 0.5 + dist : 0.5 - dist, 0.0, 1.0);
+        depth_level = 255.0 - floor(dist * 255.0 + 0.5);
+    } else {
+        coverage = max(0.0, min(dist + 0.5, g_half) - max(dist - 0.5, -g_half));
+        float period = g_dash.y + g_dash.z;
+        if (g_dash.z > 0.0 && period > 0.0) {
+            float u = mod(g_dash.x + along, period);
+            float sd = u < g_dash.y ? -min(u, g_dash.y - u) : min(u - g_dash.y, period - u);
+            coverage *= clamp(0.5 - sd, 0.0, 1.0);
+        }
+        depth_level = floor(coverage * 255.0 + 0.5);
+    }
+    if (coverage <= 0.0) discard;
+#ifdef PHASESPACE_DEPTH
+    gl_FragDepth = (u_depth_top - depth_level) / 16777215.0;
+#endif
+    vec4 c = mix(g_color0, g_color1, g_length > 0.0 ? along / g_length : 0.0);
+    float a = c.a * coverage;
+    o_color = vec4(c.rgb * a, a);
+}

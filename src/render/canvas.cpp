@@ -1,0 +1,675 @@
+#include "render/canvas.h"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include <glm/common.hpp>
+#include <glm/geometric.hpp>
+#include <glm/vec3.hpp>
+
+#include "core/error.h"
+#include "render/gl_objects.h"
+#include "render/shader_library.h"
+
+namespace phasespace::render {
+
+namespace {
+
+/// Straight-alpha colour packed as RGBA8 (r in the lowest byte), as the shaders read it.
+std::uint32_t pack(Color c) {
+    auto byte = [](float v) {
+        return static_cast<std::uint32_t>(std::lround(std::clamp(v, 0.0f, 1.0f) * 255.0f));
+    };
+    return byte(c.r) | byte(c.g) << 8 | byte(c.b) << 16 | byte(c.a) << 24;
+}
+bool opaque(std::uint32_t packed) { return (packed >> 24) == 255; }
+
+struct LineVertex {
+    glm::vec2 pos;
+    std::uint32_t color;
+    float arc;
+    glm::vec3 style;  // half width, dash, gap
+};
+static_assert(sizeof(LineVertex) == 28);
+
+struct MarkerVertex {
+    glm::vec2 center;
+    glm::vec2 half;
+    std::uint32_t fill;
+    std::uint32_t outline;
+    float outline_width;
+    float shape;
+};
+static_assert(sizeof(MarkerVertex) == 32);
+
+enum class Kind { lines, translucent_lines, markers, polygon };
+
+/// One recorded draw: a range of the vertex array of its kind.
+struct Command {
+    Kind kind;
+    GLint first;
+    GLsizei count;
+    Color color{};         // polygon fill
+    glm::vec2 lo{}, hi{};  // polygon bounding box, output px
+};
+
+constexpr float aa_margin = 1.0f;       // px beyond a shape's edge that the quads reach
+constexpr float merge_distance = 0.5f;  // output px: closer points are merged
+constexpr int depth_band = 256;         // depth units per two-pass draw (8-bit levels)
+constexpr int max_bands = 65000;        // (2^24 - 1) / 256, minus slack
+
+std::string with_define(std::string source, std::string_view define) {
+    const std::size_t eol = source.find('\n');
+    const std::size_t at = eol == std::string::npos ? source.size() : eol + 1;
+    source.insert(at, "#define " + std::string(define) + " 1\n");
+    return source;
+}
+
+}  // namespace
+
+struct Canvas::Impl {
+    RenderParams params;
+    std::unique_ptr<GlContext> context;
+    const GladGLContext* gl = nullptr;
+
+    gl::Program line_program, line_depth_program, marker_program, fill_program;
+    gl::Buffer line_buffer, marker_buffer;
+    gl::VertexArray line_vao, fill_vao, marker_vao;
+
+    // Targets; re-created when the size changes.
+    int target_width = 0, target_height = 0;
+    gl::Renderbuffer color_rb, depth_stencil_rb, resolve_rb;
+    gl::Framebuffer fbo, resolve_fbo;
+
+    // The frame.
+    Color background{0, 0, 0, 0};
+    std::vector<LineVertex> line_vertices;
+    std::vector<MarkerVertex> marker_vertices;
+    std::vector<Command> commands;
+    std::size_t segments = 0;
+
+    // Per-render counters of the depth/stencil tricks.
+    int band = 0;
+    int stencil_ref = 0;
+
+    explicit Impl(const RenderParams& p) : params(p) {
+        if (params.samples != 1 && params.samples != 4) {
+            throw InvalidInput("samples must be 1 or 4, not " + std::to_string(params.samples));
+        }
+        if (!(params.scale > 0) || !std::isfinite(params.scale)) {
+            throw InvalidInput("render scale must be positive");
+        }
+        context = create_context({params.backend, 16, 16});
+        gl = &context->gl();
+        build_programs(ShaderLibrary(params.shader_dir));
+        create_vertex_arrays();
+    }
+
+    ~Impl() {
+        // GL names must be deleted with their own context current.
+        try {
+            context->make_current();
+        } catch (const Error&) {
+        }
+    }
+
+    int output_width() const { return static_cast<int>(std::lround(params.width * params.scale)); }
+    int output_height() const {
+        return static_cast<int>(std::lround(params.height * params.scale));
+    }
+
+    void build_programs(const ShaderLibrary& library) {
+        auto compile = [&](GLenum type, const std::string& file, std::string_view define = {}) {
+            std::string source = library.source(file);
+            if (!define.empty()) source = with_define(std::move(source), define);
+            return gl::compile_shader(*gl, type, source, library.origin(file));
+        };
+        {
+            const gl::Shader vert = compile(GL_VERTEX_SHADER, "polyline.vert");
+            const gl::Shader geom = compile(GL_GEOMETRY_SHADER, "polyline.geom");
+            const gl::Shader frag = compile(GL_FRAGMENT_SHADER, "polyline.frag");
+            const gl::Shader frag_depth =
+                compile(GL_FRAGMENT_SHADER, "polyline.frag", "PHASESPACE_DEPTH");
+            line_program = gl::link_program(*gl, {&vert, &geom, &frag}, "polyline shaders");
+            line_depth_program =
+                gl::link_program(*gl, {&vert, &geom, &frag_depth}, "polyline shaders (depth)");
+        }
+        {
+            const gl::Shader vert = compile(GL_VERTEX_SHADER, "marker.vert");
+            const gl::Shader geom = compile(GL_GEOMETRY_SHADER, "marker.geom");
+            const gl::Shader frag = compile(GL_FRAGMENT_SHADER, "marker.frag");
+            marker_program = gl::link_program(*gl, {&vert, &geom, &frag}, "marker shaders");
+        }
+        {
+            const gl::Shader vert = compile(GL_VERTEX_SHADER, "fill.vert");
+            const gl::Shader frag = compile(GL_FRAGMENT_SHADER, "fill.frag");
+            fill_program = gl::link_program(*gl, {&vert, &frag}, "fill shaders");
+        }
+        for (const gl::Program* p : {&line_program, &line_depth_program, &marker_program}) {
+            set_uniform(*p, "u_margin", aa_margin);
+        }
+    }
+
+    void set_uniform(const gl::Program& program, const char* name, float value) const {
+        gl->ProgramUniform1f(program.id(), gl->GetUniformLocation(program.id(), name), value);
+    }
+    void set_uniform(const gl::Program& program, const char* name, int value) const {
+        gl->ProgramUniform1i(program.id(), gl->GetUniformLocation(program.id(), name), value);
+    }
+    void set_uniform(const gl::Program& program, const char* name, glm::vec2 value) const {
+        gl->ProgramUniform2f(program.id(), gl->GetUniformLocation(program.id(), name), value.x,
+                             value.y);
+    }
+    void set_uniform(const gl::Program& program, const char* name, glm::vec4 value) const {
+        gl->ProgramUniform4f(program.id(), gl->GetUniformLocation(program.id(), name), value.x,
+                             value.y, value.z, value.w);
+    }
+
+    void create_vertex_arrays() {
+        line_buffer = gl::Buffer(*gl);
+        marker_buffer = gl::Buffer(*gl);
+        line_vao = gl::VertexArray(*gl);
+        fill_vao = gl::VertexArray(*gl);
+        marker_vao = gl::VertexArray(*gl);
+        const GLuint lv = line_vao.id();
+        gl->VertexArrayVertexBuffer(lv, 0, line_buffer.id(), 0, sizeof(LineVertex));
+        auto attrib = [&](GLuint vao, GLuint index, GLint size, GLenum type, bool normalized,
+                          std::size_t offset) {
+            gl->EnableVertexArrayAttrib(vao, index);
+            gl->VertexArrayAttribFormat(vao, index, size, type, normalized ? GL_TRUE : GL_FALSE,
+                                        static_cast<GLuint>(offset));
+            gl->VertexArrayAttribBinding(vao, index, 0);
+        };
+        attrib(lv, 0, 2, GL_FLOAT, false, offsetof(LineVertex, pos));
+        attrib(lv, 1, 4, GL_UNSIGNED_BYTE, true, offsetof(LineVertex, color));
+        attrib(lv, 2, 1, GL_FLOAT, false, offsetof(LineVertex, arc));
+        attrib(lv, 3, 3, GL_FLOAT, false, offsetof(LineVertex, style));
+        const GLuint fv = fill_vao.id();
+        gl->VertexArrayVertexBuffer(fv, 0, line_buffer.id(), 0, sizeof(LineVertex));
+        attrib(fv, 0, 2, GL_FLOAT, false, offsetof(LineVertex, pos));
+        const GLuint mv = marker_vao.id();
+        gl->VertexArrayVertexBuffer(mv, 0, marker_buffer.id(), 0, sizeof(MarkerVertex));
+        attrib(mv, 0, 2, GL_FLOAT, false, offsetof(MarkerVertex, center));
+        attrib(mv, 1, 2, GL_FLOAT, false, offsetof(MarkerVertex, half));
+        attrib(mv, 2, 4, GL_UNSIGNED_BYTE, true, offsetof(MarkerVertex, fill));
+        attrib(mv, 3, 4, GL_UNSIGNED_BYTE, true, offsetof(MarkerVertex, outline));
+        attrib(mv, 4, 1, GL_FLOAT, false, offsetof(MarkerVertex, outline_width));
+        attrib(mv, 5, 1, GL_FLOAT, false, offsetof(MarkerVertex, shape));
+        gl::check_error(*gl, "vertex arrays");
+    }
+
+    void ensure_targets() {
+        const int w = output_width(), h = output_height();
+        if (w == target_width && h == target_height && fbo) return;
+        if (w < 1 || h < 1) {
+            throw InvalidInput("render size must be at least 1x1, not " + std::to_string(w) + "x" +
+                               std::to_string(h));
+        }
+        GLint max_size = 0, max_samples = 0;
+        gl->GetIntegerv(GL_MAX_RENDERBUFFER_SIZE, &max_size);
+        gl->GetIntegerv(GL_MAX_SAMPLES, &max_samples);
+        if (w > max_size || h > max_size) {
+            throw Error("render size " + std::to_string(w) + "x" + std::to_string(h) +
+                        " exceeds this GL's maximum of " + std::to_string(max_size));
+        }
+        if (params.samples > max_samples) {
+            throw Error(std::to_string(params.samples) + " samples requested, this GL has " +
+                        std::to_string(max_samples));
+        }
+        fbo.reset();
+        resolve_fbo.reset();
+        color_rb = gl::Renderbuffer(*gl);
+        depth_stencil_rb = gl::Renderbuffer(*gl);
+        fbo = gl::Framebuffer(*gl);
+        const int s = params.samples > 1 ? params.samples : 0;
+        gl->NamedRenderbufferStorageMultisample(color_rb.id(), s, GL_RGBA8, w, h);
+        gl->NamedRenderbufferStorageMultisample(depth_stencil_rb.id(), s, GL_DEPTH24_STENCIL8, w,
+                                                h);
+        gl->NamedFramebufferRenderbuffer(fbo.id(), GL_COLOR_ATTACHMENT0, GL_RENDERBUFFER,
+                                         color_rb.id());
+        gl->NamedFramebufferRenderbuffer(fbo.id(), GL_DEPTH_STENCIL_ATTACHMENT, GL_RENDERBUFFER,
+                                         depth_stencil_rb.id());
+        check_complete(fbo, "render framebuffer");
+        if (s > 0) {
+            resolve_rb = gl::Renderbuffer(*gl);
+            resolve_fbo = gl::Framebuffer(*gl);
+            gl->NamedRenderbufferStorage(resolve_rb.id(), GL_RGBA8, w, h);
+            gl->NamedFramebufferRenderbuffer(resolve_fbo.id(), GL_COLOR_ATTACHMENT0,
+                                             GL_RENDERBUFFER, resolve_rb.id());
+            check_complete(resolve_fbo, "resolve framebuffer");
+        } else {
+            resolve_rb.reset();
+        }
+        gl::check_error(*gl, "framebuffer " + std::to_string(w) + "x" + std::to_string(h));
+        target_width = w;
+        target_height = h;
+    }
+
+    void check_complete(const gl::Framebuffer& f, const char* what) const {
+        const GLenum status = gl->CheckNamedFramebufferStatus(f.id(), GL_FRAMEBUFFER);
+        if (status != GL_FRAMEBUFFER_COMPLETE) {
+            throw Error(std::string(what) + " is incomplete (status " + std::to_string(status) +
+                        ")");
+        }
+    }
+
+    // --- recording -------------------------------------------------------------------------
+
+    void add_polyline(std::span<const glm::vec2> points, std::span<const Color> colors,
+                      Color uniform_color, const LineStyle& style) {
+        const float s = params.scale;
+        const glm::vec3 line_style{0.5f * std::max(style.width, 0.0f) * s,
+                                   std::max(style.dash, 0.0f) * s, std::max(style.gap, 0.0f) * s};
+        std::size_t i = 0;
+        while (i < points.size()) {
+            while (i < points.size() && !(std::isfinite(points[i].x) && std::isfinite(points[i].y)))
+                ++i;
+            std::size_t end = i;
+            while (end < points.size() && std::isfinite(points[end].x) &&
+                   std::isfinite(points[end].y))
+                ++end;
+            if (end > i) add_run(points, colors, uniform_color, line_style, i, end);
+            i = end;
+        }
+    }
+
+    /// One run of finite points [begin, end): merged, with arc lengths, as one line strip.
+    void add_run(std::span<const glm::vec2> points, std::span<const Color> colors,
+                 Color uniform_color, glm::vec3 line_style, std::size_t begin, std::size_t end) {
+        const float s = params.scale;
+        const auto first = static_cast<GLint>(line_vertices.size());
+        auto color_at = [&](std::size_t k) {
+            return pack(colors.empty() ? uniform_color : colors[k]);
+        };
+        bool all_opaque = true;
+        float arc = 0;
+        std::size_t last_index = begin;
+        for (std::size_t k = begin; k < end; ++k) {
+            const glm::vec2 p = points[k] * s;
+            if (k == begin) {
+                line_vertices.push_back({p, color_at(k), 0.0f, line_style});
+            } else {
+                const glm::vec2 prev = line_vertices.back().pos;
+                const float d = glm::distance(p, prev);
+                if (d < merge_distance) continue;
+                arc += d;
+                line_vertices.push_back({p, color_at(k), arc, line_style});
+            }
+            last_index = k;
+        }
+        if (last_index != end - 1) {
+            // The run's last point was merged: keep the end point exactly.
+            const glm::vec2 p = points[end - 1] * s;
+            auto count = static_cast<GLint>(line_vertices.size()) - first;
+            if (count > 1) {
+                LineVertex& back = line_vertices.back();
+                arc =
+                    back.arc - glm::distance(back.pos, line_vertices[line_vertices.size() - 2].pos);
+                back.pos = p;
+                back.color = color_at(end - 1);
+                back.arc = arc + glm::distance(p, line_vertices[line_vertices.size() - 2].pos);
+            } else {
+                line_vertices.push_back(
+                    {p, color_at(end - 1), glm::distance(p, line_vertices.back().pos), line_style});
+            }
+        }
+        if (static_cast<GLint>(line_vertices.size()) - first == 1) {
+            line_vertices.push_back(line_vertices.back());  // a dot: one zero-length segment
+        }
+        for (auto k = static_cast<std::size_t>(first); k < line_vertices.size(); ++k) {
+            all_opaque = all_opaque && opaque(line_vertices[k].color);
+        }
+        const auto count = static_cast<GLsizei>(line_vertices.size()) - first;
+        commands.push_back({all_opaque ? Kind::lines : Kind::translucent_lines, first, count});
+    }
+
+    void add_marker(glm::vec2 center, glm::vec2 half, MarkerShape shape, Color fill, Color outline,
+                    float outline_width) {
+        const float s = params.scale;
+        const auto first = static_cast<GLint>(marker_vertices.size());
+        marker_vertices.push_back({center * s, half * s, pack(fill), pack(outline),
+                                   std::max(outline_width, 0.0f) * s,
+                                   static_cast<float>(static_cast<int>(shape))});
+        commands.push_back({Kind::markers, first, 1});
+    }
+
+    void add_polygon(std::span<const glm::vec2> points, Color fill) {
+        const float s = params.scale;
+        if (points.size() < 3) return;
+        const auto first = static_cast<GLint>(line_vertices.size());
+        glm::vec2 lo{INFINITY, INFINITY}, hi{-INFINITY, -INFINITY};
+        const std::uint32_t color = pack(fill);
+        for (const glm::vec2& q : points) {
+            if (!std::isfinite(q.x) || !std::isfinite(q.y)) continue;
+            const glm::vec2 p = q * s;
+            lo = glm::min(lo, p);
+            hi = glm::max(hi, p);
+            line_vertices.push_back({p, color, 0.0f, glm::vec3(0.0f)});
+        }
+        const auto count = static_cast<GLsizei>(line_vertices.size()) - first;
+        if (count < 3) {
+            line_vertices.resize(static_cast<std::size_t>(first));
+            return;
+        }
+        // The cover quad, beyond the edge fringe.
+        const glm::vec2 a = lo - 2.0f, b = hi + 2.0f;
+        for (glm::vec2 p : {a, glm::vec2{b.x, a.y}, glm::vec2{a.x, b.y}, b}) {
+            line_vertices.push_back({p, color, 0.0f, glm::vec3(0.0f)});
+        }
+        commands.push_back({Kind::polygon, first, count, fill, a, b});
+    }
+
+    // --- rendering -------------------------------------------------------------------------
+
+    void render_into(io::Image& image) {
+        context->make_current();
+        ensure_targets();
+        const int w = target_width, h = target_height;
+        const glm::vec2 viewport{static_cast<float>(w), static_cast<float>(h)};
+        for (const gl::Program* p :
+             {&line_program, &line_depth_program, &marker_program, &fill_program}) {
+            set_uniform(*p, "u_viewport", viewport);
+        }
+        gl->BindFramebuffer(GL_FRAMEBUFFER, fbo.id());
+        gl->Viewport(0, 0, w, h);
+        gl->Disable(GL_SCISSOR_TEST);
+        gl->Disable(GL_DEPTH_TEST);
+        gl->Disable(GL_STENCIL_TEST);
+        gl->Disable(GL_CULL_FACE);
+        gl->ColorMask(GL_TRUE, GL_TRUE, GL_TRUE, GL_TRUE);
+        gl->DepthMask(GL_TRUE);
+        gl->StencilMask(0xFF);
+        const float a = std::clamp(background.a, 0.0f, 1.0f);
+        gl->ClearColor(background.r * a, background.g * a, background.b * a, a);
+        gl->ClearDepth(1.0);
+        gl->ClearStencil(0);
+        gl->Clear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT | GL_STENCIL_BUFFER_BIT);
+        gl->DepthMask(GL_FALSE);
+        gl->Enable(GL_BLEND);
+        gl->BlendEquation(GL_FUNC_ADD);
+        gl->BlendFunc(GL_ONE, GL_ONE_MINUS_SRC_ALPHA);  // premultiplied "over"
+        band = 0;
+        stencil_ref = 0;
+
+        gl->NamedBufferData(line_buffer.id(),
+                            static_cast<GLsizeiptr>(line_vertices.size() * sizeof(LineVertex)),
+                            line_vertices.empty() ? nullptr : line_vertices.data(), GL_STREAM_DRAW);
+        gl->NamedBufferData(marker_buffer.id(),
+                            static_cast<GLsizeiptr>(marker_vertices.size() * sizeof(MarkerVertex)),
+                            marker_vertices.empty() ? nullptr : marker_vertices.data(),
+                            GL_STREAM_DRAW);
+
+        segments = 0;
+        std::vector<GLint> firsts;
+        std::vector<GLsizei> counts;
+        for (std::size_t i = 0; i < commands.size();) {
+            const Command& c = commands[i];
+            std::size_t j = i + 1;
+            switch (c.kind) {
+                case Kind::lines: {
+                    firsts.clear();
+                    counts.clear();
+                    for (j = i; j < commands.size() && commands[j].kind == Kind::lines; ++j) {
+                        firsts.push_back(commands[j].first);
+                        counts.push_back(commands[j].count);
+                        segments += static_cast<std::size_t>(commands[j].count - 1);
+                    }
+                    draw_lines(firsts, counts);
+                    break;
+                }
+                case Kind::translucent_lines:
+                    segments += static_cast<std::size_t>(c.count - 1);
+                    draw_translucent_lines(c);
+                    break;
+                case Kind::markers: {
+                    GLsizei n = 0;
+                    for (j = i; j < commands.size() && commands[j].kind == Kind::markers &&
+                                commands[j].first == c.first + n;
+                         ++j) {
+                        n += commands[j].count;
+                    }
+                    gl->UseProgram(marker_program.id());
+                    gl->BindVertexArray(marker_vao.id());
+                    gl->DrawArrays(GL_POINTS, c.first, n);
+                    break;
+                }
+                case Kind::polygon:
+                    draw_polygon(c);
+                    break;
+            }
+            i = j;
+        }
+        gl::check_error(*gl, "rendering");
+        read_back(image);
+    }
+
+    void draw_lines(const std::vector<GLint>& firsts, const std::vector<GLsizei>& counts) {
+        gl->UseProgram(line_program.id());
+        set_uniform(line_program, "u_mode", 0);
+        gl->BindVertexArray(line_vao.id());
+        gl->MultiDrawArrays(GL_LINE_STRIP, firsts.data(), counts.data(),
+                            static_cast<GLsizei>(firsts.size()));
+    }
+
+    /// The top of a fresh depth band; later bands lie in front of earlier ones.
+    float next_band() {
+        if (band >= max_bands) {
+            gl->DepthMask(GL_TRUE);
+            gl->Clear(GL_DEPTH_BUFFER_BIT);
+            band = 0;
+        }
+        const int top = 16777214 - band * depth_band;
+        ++band;
+        return static_cast<float>(top);
+    }
+    /// A stencil value no pixel holds yet.
+    int next_stencil_ref() {
+        if (++stencil_ref > 255) {
+            gl->StencilMask(0xFF);
+            gl->Clear(GL_STENCIL_BUFFER_BIT);
+            stencil_ref = 1;
+        }
+        return stencil_ref;
+    }
+
+    /// Two passes so overlapping segment quads of one polyline blend once per pixel, with the
+    /// highest coverage: the depth pass keeps it in the depth buffer (higher coverage, lower
+    /// depth), the colour pass draws the fragment equal to it, once (stencil).
+    void draw_translucent_lines(const Command& c) {
+        gl->UseProgram(line_depth_program.id());
+        set_uniform(line_depth_program, "u_mode", 1);
+        set_uniform(line_depth_program, "u_depth_top", next_band());
+        const int ref = next_stencil_ref();
+        gl->BindVertexArray(line_vao.id());
+        gl->Enable(GL_DEPTH_TEST);
+        gl->ColorMask(GL_FALSE, GL_FALSE, GL_FALSE, GL_FALSE);
+        gl->DepthMask(GL_TRUE);
+        gl->DepthFunc(GL_LESS);
+        gl->DrawArrays(GL_LINE_STRIP, c.first, c.count);
+        gl->ColorMask(GL_TRUE, GL_TRUE, GL_TRUE, GL_TRUE);
+        gl->DepthMask(GL_FALSE);
+        gl->DepthFunc(GL_EQUAL);
+        gl->Enable(GL_STENCIL_TEST);
+        gl->StencilMask(0xFF);
+        gl->StencilFunc(GL_NOTEQUAL, ref, 0xFF);
+        gl->StencilOp(GL_KEEP, GL_KEEP, GL_REPLACE);
+        gl->DrawArrays(GL_LINE_STRIP, c.first, c.count);
+        gl->Disable(GL_STENCIL_TEST);
+        gl->Disable(GL_DEPTH_TEST);
+    }
+
+    /// Stencil-then-cover with an antialiased edge. Stencil bit 0: inside (even-odd, at pixel
+    /// centres); bit 1: done. The edge fringe keeps the distance to the nearest edge in the
+    /// depth buffer and draws coverage 0.5 +- distance inside / outside, then the cover quad
+    /// fills the rest of the inside and zeroes the stencil.
+    void draw_polygon(const Command& c) {
+        const int h = target_height;
+        const int x0 = std::max(0, static_cast<int>(std::floor(c.lo.x)));
+        const int y0 = std::max(0, static_cast<int>(std::floor(c.lo.y)));
+        const int x1 = std::min(target_width, static_cast<int>(std::ceil(c.hi.x)));
+        const int y1 = std::min(h, static_cast<int>(std::ceil(c.hi.y)));
+        if (x1 <= x0 || y1 <= y0) return;
+        gl->Enable(GL_SCISSOR_TEST);
+        gl->Scissor(x0, h - y1, x1 - x0, y1 - y0);
+        gl->StencilMask(0xFF);
+        gl->Clear(GL_STENCIL_BUFFER_BIT);
+        gl->Disable(GL_SCISSOR_TEST);
+
+        gl->Enable(GL_STENCIL_TEST);
+        gl->ColorMask(GL_FALSE, GL_FALSE, GL_FALSE, GL_FALSE);
+        gl->UseProgram(fill_program.id());
+        gl->BindVertexArray(fill_vao.id());
+        gl->StencilMask(0x01);
+        gl->StencilFunc(GL_ALWAYS, 0, 0xFF);
+        gl->StencilOp(GL_KEEP, GL_KEEP, GL_INVERT);
+        gl->DrawArrays(GL_TRIANGLE_FAN, c.first, c.count);
+
+        gl->UseProgram(line_depth_program.id());
+        set_uniform(line_depth_program, "u_mode", 2);
+        set_uniform(line_depth_program, "u_depth_top", next_band());
+        gl->BindVertexArray(line_vao.id());
+        gl->Disable(GL_STENCIL_TEST);
+        gl->Enable(GL_DEPTH_TEST);
+        gl->DepthMask(GL_TRUE);
+        gl->DepthFunc(GL_LESS);
+        gl->DrawArrays(GL_LINE_LOOP, c.first, c.count);
+
+        gl->ColorMask(GL_TRUE, GL_TRUE, GL_TRUE, GL_TRUE);
+        gl->DepthMask(GL_FALSE);
+        gl->DepthFunc(GL_EQUAL);
+        gl->Enable(GL_STENCIL_TEST);
+        gl->StencilMask(0x02);
+        gl->StencilOp(GL_KEEP, GL_KEEP, GL_INVERT);
+        for (const bool inside : {true, false}) {
+            set_uniform(line_depth_program, "u_inside", inside ? 1 : 0);
+            gl->StencilFunc(GL_EQUAL, inside ? 1 : 0, 0x03);
+            gl->DrawArrays(GL_LINE_LOOP, c.first, c.count);
+        }
+        gl->Disable(GL_DEPTH_TEST);
+
+        gl->UseProgram(fill_program.id());
+        const float a = std::clamp(c.color.a, 0.0f, 1.0f);
+        set_uniform(fill_program, "u_color", glm::vec4(glm::vec3(c.color) * a, a));
+        gl->BindVertexArray(fill_vao.id());
+        gl->StencilMask(0xFF);
+        gl->StencilFunc(GL_EQUAL, 1, 0x03);
+        gl->StencilOp(GL_ZERO, GL_ZERO, GL_ZERO);
+        gl->DrawArrays(GL_TRIANGLE_STRIP, c.first + c.count, 4);
+        gl->Disable(GL_STENCIL_TEST);
+    }
+
+    /// Resolves MSAA, reads the pixels, flips them to top-down rows and un-premultiplies.
+    void read_back(io::Image& image) {
+        const int w = target_width, h = target_height;
+        GLuint source = fbo.id();
+        if (resolve_fbo) {
+            gl->BlitNamedFramebuffer(fbo.id(), resolve_fbo.id(), 0, 0, w, h, 0, 0, w, h,
+                                     GL_COLOR_BUFFER_BIT, GL_NEAREST);
+            source = resolve_fbo.id();
+        }
+        if (image.width() != w || image.height() != h) image = io::Image(w, h);
+        gl->BindFramebuffer(GL_READ_FRAMEBUFFER, source);
+        gl->ReadBuffer(GL_COLOR_ATTACHMENT0);
+        gl->PixelStorei(GL_PACK_ALIGNMENT, 1);
+        gl->ReadPixels(0, 0, w, h, GL_RGBA, GL_UNSIGNED_BYTE, image.bytes().data());
+        gl->BindFramebuffer(GL_READ_FRAMEBUFFER, 0);
+        gl::check_error(*gl, "reading back the frame");
+
+        std::uint8_t* px = image.bytes().data();
+        const std::size_t row = static_cast<std::size_t>(w) * 4;
+        std::vector<std::uint8_t> tmp(row);
+        for (int y = 0; y < h / 2; ++y) {
+            std::uint8_t* top = px + static_cast<std::size_t>(y) * row;
+            std::uint8_t* bottom = px + static_cast<std::size_t>(h - 1 - y) * row;
+            std::copy(top, top + row, tmp.data());
+            std::copy(bottom, bottom + row, top);
+            std::copy(tmp.data(), tmp.data() + row, bottom);
+        }
+        const std::size_t n = static_cast<std::size_t>(w) * static_cast<std::size_t>(h);
+        for (std::size_t i = 0; i < n; ++i) {
+            std::uint8_t* p = px + i * 4;
+            const unsigned alpha = p[3];
+            if (alpha == 255) continue;
+            if (alpha == 0) {
+                p[0] = p[1] = p[2] = 0;
+                continue;
+            }
+            for (int k = 0; k < 3; ++k) {
+                const unsigned v = (p[k] * 255u + alpha / 2) / alpha;
+                p[k] = static_cast<std::uint8_t>(std::min(v, 255u));
+            }
+        }
+    }
+};
+
+Canvas::Canvas(const RenderParams& params) : impl_(std::make_unique<Impl>(params)) {}
+Canvas::~Canvas() = default;
+Canvas::Canvas(Canvas&&) noexcept = default;
+Canvas& Canvas::operator=(Canvas&&) noexcept = default;
+
+int Canvas::width() const { return impl_->output_width(); }
+int Canvas::height() const { return impl_->output_height(); }
+float Canvas::scale() const { return impl_->params.scale; }
+int Canvas::samples() const { return impl_->params.samples; }
+void Canvas::resize(int width, int height) {
+    impl_->params.width = width;
+    impl_->params.height = height;
+}
+GlContext& Canvas::context() { return *impl_->context; }
+
+void Canvas::clear(Color background) {
+    impl_->background = background;
+    impl_->line_vertices.clear();
+    impl_->marker_vertices.clear();
+    impl_->commands.clear();
+}
+
+void Canvas::polyline(std::span<const glm::vec2> points, const LineStyle& style) {
+    impl_->add_polyline(points, {}, style.color, style);
+}
+void Canvas::polyline(std::span<const glm::vec2> points, std::span<const Color> colors,
+                      const LineStyle& style) {
+    if (colors.size() != points.size()) {
+        throw InvalidInput("polyline has " + std::to_string(points.size()) + " points but " +
+                           std::to_string(colors.size()) + " colours");
+    }
+    impl_->add_polyline(points, colors, style.color, style);
+}
+void Canvas::line(glm::vec2 a, glm::vec2 b, const LineStyle& style) {
+    const glm::vec2 points[] = {a, b};
+    impl_->add_polyline(points, {}, style.color, style);
+}
+void Canvas::marker(glm::vec2 center, const MarkerStyle& style) {
+    impl_->add_marker(center, glm::vec2(0.5f * style.size), style.shape, style.fill, style.outline,
+                      style.outline_width);
+}
+void Canvas::markers(std::span<const glm::vec2> centers, const MarkerStyle& style) {
+    for (const glm::vec2& c : centers) marker(c, style);
+}
+void Canvas::rect(glm::vec2 min, glm::vec2 max, Color fill, Color outline, float outline_width) {
+    const glm::vec2 lo = glm::min(min, max), hi = glm::max(min, max);
+    impl_->add_marker(0.5f * (lo + hi), 0.5f * (hi - lo), MarkerShape::square, fill, outline,
+                      outline_width);
+}
+void Canvas::polygon(std::span<const glm::vec2> points, Color fill,
+                     const std::optional<LineStyle>& outline) {
+    impl_->add_polygon(points, fill);
+    if (outline && points.size() >= 2) {
+        std::vector<glm::vec2> closed(points.begin(), points.end());
+        closed.push_back(points.front());
+        impl_->add_polyline(closed, {}, outline->color, *outline);
+    }
+}
+
+io::Image Canvas::render() {
+    io::Image image;
+    impl_->render_into(image);
+    return image;
+}
+void Canvas::render_into(io::Image& image) { impl_->render_into(image); }
+std::size_t Canvas::segment_count() const { return impl_->segments; }
+
+}  // namespace phasespace::render

@@ -1,0 +1,112 @@
+#pragma once
+// Canvas: collects 2D draws (polylines, markers, rectangles, polygons, text) in pixel units
+// (origin top-left, y down), renders them in one pass into its own framebuffer and reads the
+// result back as an io::Image with straight alpha. The GL context, shaders and buffers live
+// as long as the Canvas: clear(), draw, render(), frame after frame.
+
+#include <cstddef>
+#include <filesystem>
+#include <memory>
+#include <optional>
+#include <span>
+#include <string_view>
+
+#include <glm/vec2.hpp>
+#include <glm/vec4.hpp>
+
+#include "io/image.h"
+#include "render/backend.h"
+#include "render/gl_context.h"
+
+namespace phasespace::render {
+
+/// A colour with straight (not premultiplied) alpha, components in [0, 1].
+using Color = glm::vec4;
+
+/// What to render into and with what.
+struct RenderParams {
+    int width = 1024;  ///< logical width, px (the image is width * scale pixels wide)
+    int height = 768;  ///< logical height, px
+    float scale = 1;   ///< output pixels per logical pixel (2, 3 for high-resolution output)
+    int samples = 1;   ///< 1 (analytic antialiasing only) or 4 (plus 4x MSAA)
+    Backend backend = Backend::auto_;
+    std::filesystem::path shader_dir;  ///< shader override; empty: $PHASESPACE_SHADER_DIR,
+                                       ///< else the shaders embedded in the binary
+};
+
+/// How a polyline is stroked; lengths in logical px.
+struct LineStyle {
+    float width = 1;
+    Color color{0, 0, 0, 1};  ///< used when no per-vertex colours are given
+    float dash = 0;           ///< dash length along the arc; with gap > 0 the line is dashed
+    float gap = 0;            ///< gap length between dashes (0: solid)
+};
+
+enum class MarkerShape { disc, square, diamond, plus, cross };
+
+/// How a marker is drawn; lengths in logical px.
+struct MarkerStyle {
+    MarkerShape shape = MarkerShape::disc;
+    float size = 6;  ///< diameter / side length
+    Color fill{0, 0, 0, 1};
+    Color outline{0, 0, 0, 0};
+    float outline_width = 0;  ///< centred on the shape's edge
+};
+
+class Canvas {
+  public:
+    /// Creates the context (throws Error with the backend's message), compiles the shaders
+    /// (throws Error naming the shader file) and the framebuffer of the requested size.
+    explicit Canvas(const RenderParams& params = {});
+    ~Canvas();
+    Canvas(Canvas&&) noexcept;
+    Canvas& operator=(Canvas&&) noexcept;
+
+    /// Output size in pixels (logical size times scale).
+    int width() const;
+    int height() const;
+    float scale() const;
+    int samples() const;
+    /// Changes the logical size; the framebuffer is re-created at the next render.
+    void resize(int width, int height);
+
+    /// The context, e.g. for its info().
+    GlContext& context();
+
+    /// Starts a new frame: drops all draws, the background becomes `background`.
+    void clear(Color background);
+
+    /// A polyline in one colour; points closer than half an output pixel are merged and
+    /// non-finite points split the line.
+    void polyline(std::span<const glm::vec2> points, const LineStyle& style);
+    /// A polyline with one colour per point (ramps, fading trails); style.color is unused.
+    void polyline(std::span<const glm::vec2> points, std::span<const Color> colors,
+                  const LineStyle& style);
+    /// A straight line from a to b (round caps).
+    void line(glm::vec2 a, glm::vec2 b, const LineStyle& style);
+    /// One marker centred on `center`.
+    void marker(glm::vec2 center, const MarkerStyle& style);
+    /// The same marker at every centre.
+    void markers(std::span<const glm::vec2> centers, const MarkerStyle& style);
+    /// An axis-aligned rectangle from `min` to `max` (top-left, bottom-right), filled and/or
+    /// with an outline centred on its edge.
+    void rect(glm::vec2 min, glm::vec2 max, Color fill, Color outline = {0, 0, 0, 0},
+              float outline_width = 0);
+    /// A filled polygon (convex or not, even-odd rule), antialiased edges, optional outline.
+    void polygon(std::span<const glm::vec2> points, Color fill,
+                 const std::optional<LineStyle>& outline = std::nullopt);
+
+    /// Renders the frame's draws; the image has width() x height() pixels, rows top-down.
+    io::Image render();
+    /// As render(), into `image` (re-allocated only if its size differs).
+    void render_into(io::Image& image);
+
+    /// Segments the last render() drew (after merging close points), for benchmarks.
+    std::size_t segment_count() const;
+
+  private:
+    struct Impl;
+    std::unique_ptr<Impl> impl_;
+};
+
+}  // namespace phasespace::render

@@ -1,0 +1,59 @@
+#include "render/gl_context.h"
+
+#include <glad/gl.h>
+
+#include <string>
+
+#include "core/error.h"
+#include "render/gl_loader.h"
+
+namespace phasespace::render {
+
+namespace {
+std::string gl_string(const GladGLContext& gl, GLenum name) {
+    const GLubyte* s = gl.GetString(name);
+    return s != nullptr ? reinterpret_cast<const char*>(s) : "";
+}
+int gl_int(const GladGLContext& gl, GLenum name) {
+    GLint value = 0;
+    gl.GetIntegerv(name, &value);
+    return value;
+}
+}  // namespace
+
+GlInfo GlContext::info() {
+    make_current();
+    const GladGLContext& g = gl();
+    GlInfo info;
+    info.version = gl_string(g, GL_VERSION);
+    info.renderer = gl_string(g, GL_RENDERER);
+    info.glsl_version = gl_string(g, GL_SHADING_LANGUAGE_VERSION);
+    info.max_samples = gl_int(g, GL_MAX_SAMPLES);
+    info.max_renderbuffer_size = gl_int(g, GL_MAX_RENDERBUFFER_SIZE);
+    info.max_texture_size = gl_int(g, GL_MAX_TEXTURE_SIZE);
+    return info;
+}
+
+std::unique_ptr<GlContext> create_context(const ContextParams& params) {
+    const Backend backend = resolve_backend(params.backend);
+    if (!backend_available(backend)) {
+        throw Error("GL backend '" + std::string(render::backend_name(backend)) +
+                    "' is not built into this phasespace");
+    }
+    switch (backend) {
+#ifdef PHASESPACE_HAVE_OSMESA
+        case Backend::osmesa:
+            return detail::create_osmesa_context(params);
+#endif
+#ifdef PHASESPACE_HAVE_EGL
+        case Backend::egl:
+            return detail::create_egl_context(params);
+#endif
+        default:
+            break;
+    }
+    throw Error("GL backend '" + std::string(render::backend_name(backend)) +
+                "' is not built into this phasespace");
+}
+
+}  // namespace phasespace::render

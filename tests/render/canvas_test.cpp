@@ -1,0 +1,381 @@
+#include <gtest/gtest.h>
+
+#include <unistd.h>
+#include <cmath>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <numbers>
+#include <sstream>
+#include <vector>
+
+#include "core/error.h"
+#include "render/canvas.h"
+
+namespace phasespace::render {
+namespace {
+
+using io::Image;
+using io::Rgba8;
+
+const Color red{1, 0, 0, 1};
+const Color blue{0, 0, 1, 1};
+const Color white{1, 1, 1, 1};
+const Color transparent{0, 0, 0, 0};
+
+RenderParams params(int w, int h, int samples = 1, Backend backend = Backend::auto_) {
+    RenderParams p;
+    p.width = w;
+    p.height = h;
+    p.samples = samples;
+    p.backend = backend;
+    return p;
+}
+
+/// Sum of alpha / 255 over the pixels of column x.
+double column_coverage(const Image& im, int x) {
+    double sum = 0;
+    for (int y = 0; y < im.height(); ++y) sum += im.get(x, y).a / 255.0;
+    return sum;
+}
+
+/// Sum of alpha / 255 over the whole image: the covered area in px^2.
+double covered_area(const Image& im) {
+    double sum = 0;
+    for (int y = 0; y < im.height(); ++y) {
+        for (int x = 0; x < im.width(); ++x) sum += im.get(x, y).a / 255.0;
+    }
+    return sum;
+}
+
+double shoelace(const std::vector<glm::vec2>& p) {
+    double twice = 0;
+    for (std::size_t i = 0; i < p.size(); ++i) {
+        const glm::vec2 a = p[i], b = p[(i + 1) % p.size()];
+        twice += double(a.x) * b.y - double(b.x) * a.y;
+    }
+    return std::abs(twice) / 2;
+}
+
+/// A scene with every primitive, translucent and opaque.
+void draw_scene(Canvas& c) {
+    c.clear({0.1f, 0.2f, 0.3f, 0.5f});
+    std::vector<glm::vec2> spiral;
+    std::vector<Color> ramp;
+    for (int i = 0; i < 400; ++i) {
+        const float t = i * 0.05f, r = 5 + t * 2;
+        spiral.push_back({60 + r * std::cos(t), 45 + r * std::sin(t)});
+        ramp.push_back({1 - i / 400.0f, 0.5f, i / 400.0f, 0.3f + 0.7f * i / 400.0f});
+    }
+    c.polyline(spiral, ramp, {.width = 2});
+    c.polyline(spiral, {.width = 1.5f, .color = {0, 1, 0, 1}, .dash = 5, .gap = 3});
+    c.polygon(std::vector<glm::vec2>{{10, 10}, {50, 20}, {30, 30}, {45, 70}, {5, 60}},
+              {1, 0.5f, 0, 0.6f}, LineStyle{.width = 1, .color = {0, 0, 0, 1}});
+    c.rect({70, 5}, {110, 25}, {0, 0, 1, 0.5f}, {1, 1, 1, 1}, 1.5f);
+    for (int k = 0; k < 5; ++k) {
+        c.marker({20.0f + 18 * k, 80}, {.shape = static_cast<MarkerShape>(k),
+                                        .size = 10,
+                                        .fill = {1, 0, 1, 0.8f},
+                                        .outline = {0, 0, 0, 1},
+                                        .outline_width = 1});
+    }
+    c.line({0, 89.5f}, {120, 89.5f}, {.width = 1, .color = white});
+}
+
+TEST(Canvas, OddSizeKeepsOrientationAndChannels) {
+    Canvas c(params(67, 45));
+    c.clear(transparent);
+    c.marker({10, 10}, {.shape = MarkerShape::disc, .size = 12, .fill = red});
+    c.rect({50, 30}, {67, 45}, blue);
+    const Image im = c.render();
+    ASSERT_EQ(im.width(), 67);
+    ASSERT_EQ(im.height(), 45);
+    EXPECT_EQ(im.get(10, 10), (Rgba8{255, 0, 0, 255}));  // red disc top-left, not flipped
+    EXPECT_EQ(im.get(58, 37), (Rgba8{0, 0, 255, 255}));  // blue square bottom-right
+    EXPECT_EQ(im.get(58, 7), (Rgba8{0, 0, 0, 0}));       // top-right is empty
+    EXPECT_EQ(im.get(10, 37), (Rgba8{0, 0, 0, 0}));      // bottom-left is empty
+    EXPECT_EQ(im.get(66, 44), (Rgba8{0, 0, 255, 255}));  // the last pixel is reached
+    EXPECT_EQ(im.get(66, 29), (Rgba8{0, 0, 0, 0}));
+}
+
+TEST(Canvas, TranslucentFillOverTransparentHasStraightAlpha) {
+    Canvas c(params(31, 17));
+    c.clear(transparent);
+    c.rect({0, 0}, {31, 17}, {1, 0, 0, 0.5f});
+    const Image im = c.render();
+    const Rgba8 p = im.get(15, 8);
+    EXPECT_EQ(p.r, 255);
+    EXPECT_EQ(p.g, 0);
+    EXPECT_EQ(p.b, 0);
+    EXPECT_NEAR(p.a, 128, 1);
+}
+
+TEST(Canvas, TranslucentFillOverOpaqueBlendsOver) {
+    Canvas c(params(9, 7));
+    c.clear(white);
+    c.rect({0, 0}, {9, 7}, {1, 0, 0, 0.5f});
+    const Rgba8 p = c.render().get(4, 3);
+    EXPECT_EQ(p.r, 255);
+    EXPECT_NEAR(p.g, 128, 1);
+    EXPECT_NEAR(p.b, 128, 1);
+    EXPECT_EQ(p.a, 255);
+}
+
+TEST(Canvas, TwoPixelLineMeasuresTwoPixelsAcross) {
+    Canvas c(params(80, 60));
+    c.clear(transparent);
+    c.line({5, 20.3f}, {75, 20.3f}, {.width = 2, .color = red});
+    // 30 degrees: a column crosses the line over width / cos(30 deg).
+    c.line({5, 35}, {75, 35 + 70 * std::tan(std::numbers::pi_v<float> / 6)},
+           {.width = 2, .color = blue});
+    const Image im = c.render();
+    double horizontal = 0;
+    for (int y = 10; y < 30; ++y) horizontal += im.get(40, y).a / 255.0;
+    EXPECT_NEAR(horizontal, 2.0, 0.1);
+    double slanted = 0;
+    for (int y = 31; y < 60; ++y) slanted += im.get(40, y).a / 255.0;
+    EXPECT_NEAR(slanted * std::cos(std::numbers::pi / 6), 2.0, 0.1);
+    EXPECT_EQ(im.get(40, 20).r, 255);
+    EXPECT_EQ(im.get(40, 20).b, 0);
+}
+
+TEST(Canvas, DashedLineHasTheDashPeriodAsked) {
+    Canvas c(params(120, 10));
+    c.clear(transparent);
+    c.line({2, 5}, {118, 5}, {.width = 2, .color = red, .dash = 6, .gap = 4});
+    const Image im = c.render();
+    std::vector<int> rises;
+    int on_pixels = 0;
+    for (int x = 1; x < im.width(); ++x) {
+        const bool was = im.get(x - 1, 5).a >= 128, is = im.get(x, 5).a >= 128;
+        if (is && !was) rises.push_back(x);
+        if (x > 10 && x < 110 && is) ++on_pixels;
+    }
+    ASSERT_GE(rises.size(), 10u);
+    for (std::size_t i = 1; i < rises.size(); ++i) EXPECT_EQ(rises[i] - rises[i - 1], 10);
+    EXPECT_NEAR(on_pixels / 99.0, 0.6, 0.05);  // dash / (dash + gap)
+}
+
+TEST(Canvas, NonConvexPolygonCoversItsShoelaceArea) {
+    const std::vector<glm::vec2> l_shape{{10.3f, 8.7f},  {60.2f, 8.7f},  {60.2f, 25.1f},
+                                         {28.6f, 25.1f}, {28.6f, 70.4f}, {10.3f, 70.4f}};
+    std::vector<glm::vec2> star;
+    for (int k = 0; k < 10; ++k) {
+        const double t = std::numbers::pi * k / 5, r = k % 2 == 0 ? 30 : 12;
+        star.push_back({float(100 + r * std::sin(t)), float(45 - r * std::cos(t))});
+    }
+    const std::vector<glm::vec2>* shapes[] = {&l_shape, &star};
+    for (const std::vector<glm::vec2>* shape : shapes) {
+        Canvas c(params(140, 90));
+        c.clear(transparent);
+        c.polygon(*shape, {0.2f, 0.8f, 0.3f, 1});
+        const Image im = c.render();
+        EXPECT_NEAR(covered_area(im) / shoelace(*shape), 1.0, 0.01);
+    }
+}
+
+TEST(Canvas, TranslucentPolylineHasNoBeadAtJoints) {
+    Canvas c(params(60, 60));
+    c.clear(transparent);
+    // A right angle and a sharp zig, 6 px wide, alpha 0.5.
+    const std::vector<glm::vec2> pts{{10, 10}, {40, 10}, {40, 40}, {12, 48}};
+    c.polyline(pts, {.width = 6, .color = {1, 0, 0, 0.5f}});
+    const Image im = c.render();
+    const int mid = im.get(25, 10).a;
+    EXPECT_NEAR(mid, 128, 1);
+    EXPECT_NEAR(im.get(40, 10).a, mid, 1);  // the joints
+    EXPECT_NEAR(im.get(40, 40).a, mid, 1);
+    EXPECT_NEAR(im.get(39, 39).a, mid, 1);
+    EXPECT_NEAR(im.get(41, 11).a, mid, 1);
+    EXPECT_EQ(im.get(40, 10).r, 255);
+}
+
+TEST(Canvas, PerVertexColourRampShowsAtBothEnds) {
+    Canvas c(params(100, 20));
+    c.clear(transparent);
+    const std::vector<glm::vec2> pts{{5, 10}, {50, 10}, {95, 10}};
+    const std::vector<Color> colors{red, {0.5f, 0, 0.5f, 1}, blue};
+    c.polyline(pts, colors, {.width = 4});
+    const Image im = c.render();
+    const Rgba8 start = im.get(6, 10), middle = im.get(50, 10), end = im.get(94, 10);
+    EXPECT_GE(start.r, 245);
+    EXPECT_LE(start.b, 10);
+    EXPECT_LE(end.r, 10);
+    EXPECT_GE(end.b, 245);
+    EXPECT_NEAR(middle.r, 128, 2);
+    EXPECT_NEAR(middle.b, 128, 2);
+}
+
+TEST(Canvas, FadingTrailAlphaFollowsTheVertices) {
+    Canvas c(params(100, 20));
+    c.clear(transparent);
+    std::vector<glm::vec2> pts;
+    std::vector<Color> colors;
+    for (int i = 0; i <= 90; ++i) {
+        pts.push_back({5.0f + i, 10});
+        colors.push_back({1, 0, 0, i / 90.0f});
+    }
+    c.polyline(pts, colors, {.width = 4});
+    const Image im = c.render();
+    EXPECT_NEAR(im.get(50, 10).a, 255 * 45 / 90.0, 3);
+    EXPECT_NEAR(im.get(20, 10).a, 255 * 15 / 90.0, 3);
+    EXPECT_EQ(im.get(50, 10).r, 255);
+}
+
+TEST(Canvas, MarkersCoverTheirShapesArea) {
+    struct Case {
+        MarkerShape shape;
+        double area;  // of a 20 px marker
+    };
+    for (const Case& k : {Case{MarkerShape::disc, std::numbers::pi * 100},
+                          Case{MarkerShape::square, 400}, Case{MarkerShape::diamond, 200}}) {
+        Canvas c(params(41, 37));
+        c.clear(transparent);
+        c.marker({20.3f, 18.6f}, {.shape = k.shape, .size = 20, .fill = blue});
+        EXPECT_NEAR(covered_area(c.render()) / k.area, 1.0, 0.01);
+    }
+}
+
+TEST(Canvas, MarkerOutlineIsDrawnOverTheFill) {
+    Canvas c(params(41, 41));
+    c.clear(transparent);
+    c.marker({20.5f, 20.5f}, {.size = 30, .fill = blue, .outline = red, .outline_width = 3});
+    const Image im = c.render();
+    EXPECT_EQ(im.get(20, 20), (Rgba8{0, 0, 255, 255}));
+    EXPECT_EQ(im.get(20, 5), (Rgba8{255, 0, 0, 255}));  // on the edge (radius 15)
+    EXPECT_EQ(im.get(20, 2), (Rgba8{0, 0, 0, 0}));
+}
+
+TEST(Canvas, CloseVerticesAreMergedBeforeUpload) {
+    Canvas c(params(50, 50));
+    c.clear(transparent);
+    std::vector<glm::vec2> pts;
+    for (int i = 0; i <= 1000; ++i) pts.push_back({5 + 0.04f * i, 25});  // 0.04 px apart
+    c.polyline(pts, {.width = 2, .color = red});
+    const Image im = c.render();
+    // 40 px: no segment shorter than 0.5 px, none much longer than the 0.04 px spacing more.
+    EXPECT_LE(c.segment_count(), 80u);
+    EXPECT_GE(c.segment_count(), 75u);
+    EXPECT_NEAR(column_coverage(im, 25), 2.0, 0.1);
+    EXPECT_EQ(im.get(44, 25).a, 255);  // the end point is kept
+}
+
+TEST(Canvas, ScaleMultipliesTheOutput) {
+    RenderParams p = params(30, 20);
+    p.scale = 2;
+    Canvas c(p);
+    EXPECT_EQ(c.width(), 60);
+    EXPECT_EQ(c.height(), 40);
+    c.clear(transparent);
+    c.line({2, 10}, {28, 10}, {.width = 2, .color = red});
+    const Image im = c.render();
+    EXPECT_NEAR(column_coverage(im, 30), 4.0, 0.1);
+    EXPECT_EQ(im.get(30, 20).a, 255);
+}
+
+TEST(Canvas, RendersTheSameBytesTwiceAndAfterReuse) {
+    Canvas c(params(121, 91));
+    draw_scene(c);
+    const Image first = c.render();
+    const Image second = c.render();
+    EXPECT_TRUE(first == second);
+    c.clear(red);
+    c.rect({0, 0}, {10, 10}, blue);
+    const Image other = c.render();
+    EXPECT_FALSE(other == first);
+    draw_scene(c);
+    Image again;
+    c.render_into(again);
+    EXPECT_TRUE(again == first);
+}
+
+TEST(Canvas, OsmesaAndEglRenderIdenticalBytes) {
+    Canvas a(params(121, 91, 1, Backend::osmesa));
+    Canvas b(params(121, 91, 1, Backend::egl));
+    EXPECT_EQ(a.context().backend(), Backend::osmesa);
+    EXPECT_EQ(b.context().backend(), Backend::egl);
+    draw_scene(a);
+    draw_scene(b);
+    const Image ia = a.render();
+    const Image ib = b.render();
+    EXPECT_TRUE(ia == ib);
+    EXPECT_GT(covered_area(ia), 0);
+}
+
+TEST(Canvas, FourSamplesWorkAndAgreeWithOne) {
+    Canvas one(params(121, 91, 1));
+    Canvas four(params(121, 91, 4));
+    EXPECT_EQ(four.samples(), 4);
+    draw_scene(one);
+    draw_scene(four);
+    const Image a = one.render(), b = four.render();
+    EXPECT_FALSE(a == b);
+    double diff = 0;
+    for (std::size_t i = 0; i < a.bytes().size(); ++i)
+        diff += std::abs(a.bytes()[i] - b.bytes()[i]);
+    EXPECT_LT(diff / a.bytes().size(), 3.0);  // mean difference under 3 levels
+    four.clear(transparent);
+    four.marker({10, 10}, {.size = 12, .fill = red});
+    EXPECT_EQ(four.render().get(10, 10), (Rgba8{255, 0, 0, 255}));
+}
+
+TEST(Canvas, RejectsBadSamplesAndSizes) {
+    EXPECT_THROW(Canvas(params(10, 10, 3)), InvalidInput);
+    Canvas c(params(10, 10));
+    c.resize(20000, 10);
+    c.clear(transparent);
+    EXPECT_THROW(c.render(), Error);
+}
+
+class ShaderOverride : public ::testing::Test {
+  protected:
+    void SetUp() override {
+        dir_ = std::filesystem::temp_directory_path() /
+               ("phasespace-shaders-" + std::to_string(::getpid()));
+        std::filesystem::remove_all(dir_);
+        std::filesystem::copy(std::filesystem::path(PHASESPACE_SOURCE_DIR) / "shaders", dir_);
+    }
+    void TearDown() override { std::filesystem::remove_all(dir_); }
+    std::filesystem::path dir_;
+};
+
+TEST_F(ShaderOverride, ACopyOfTheShadersRendersTheSame) {
+    RenderParams p = params(121, 91);
+    Canvas embedded(p);
+    p.shader_dir = dir_;
+    Canvas from_disk(p);
+    draw_scene(embedded);
+    draw_scene(from_disk);
+    EXPECT_TRUE(embedded.render() == from_disk.render());
+}
+
+TEST_F(ShaderOverride, ABrokenShaderReportsItsFileAndTheGlslLog) {
+    std::ofstream(dir_ / "polyline.frag") << "#version 450 core\nvoid main() { oops; }\n";
+    RenderParams p = params(10, 10);
+    p.shader_dir = dir_;
+    try {
+        Canvas c(p);
+        FAIL() << "no error";
+    } catch (const Error& e) {
+        const std::string what = e.what();
+        EXPECT_NE(what.find((dir_ / "polyline.frag").string()), std::string::npos) << what;
+        EXPECT_NE(what.find("oops"), std::string::npos) << what;
+        EXPECT_EQ(what.find('\n'), std::string::npos) << what;
+    }
+}
+
+TEST_F(ShaderOverride, AMissingShaderFileIsNamed) {
+    std::filesystem::remove(dir_ / "marker.geom");
+    RenderParams p = params(10, 10);
+    p.shader_dir = dir_;
+    try {
+        Canvas c(p);
+        FAIL() << "no error";
+    } catch (const Error& e) {
+        EXPECT_NE(std::string(e.what()).find((dir_ / "marker.geom").string()), std::string::npos)
+            << e.what();
+    }
+}
+
+}  // namespace
+}  // namespace phasespace::render
