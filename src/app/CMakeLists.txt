@@ -3,7 +3,9 @@ add_executable(phasespace
   simulate.cpp
   schemes.cpp
   demo.cpp
+  info.cpp
+  render_options.cpp
 )
 target_link_libraries(phasespace PRIVATE phasespace_sim phasespace_analysis phasespace_io
-                      CLI11::CLI11)
+                      phasespace_render CLI11::CLI11)
 set_target_properties(phasespace PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/bin)

@@ -7,15 +7,17 @@
 
 int main(int argc, char** argv) {
     using namespace phasespace;
-    CLI::App cli{"phasespace: steps 1D mass-spring systems under time integrators and renders "
-                 "their phase-space orbits offscreen.",
-                 "phasespace"};
+    CLI::App cli{
+        "phasespace: steps 1D mass-spring systems under time integrators and renders "
+        "their phase-space orbits offscreen.",
+        "phasespace"};
     cli.set_version_flag("--version", "phasespace " PHASESPACE_VERSION);
     cli.require_subcommand(1);
     int status = exit_code::ok;
     app::add_simulate_command(cli, status);
     app::add_schemes_command(cli, status);
     app::add_demo_command(cli, status);
+    app::add_info_command(cli, status);
     try {
         cli.parse(argc, argv);
     } catch (const CLI::Success& e) {

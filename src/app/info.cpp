@@ -1,0 +1,57 @@
+// `phasespace info`: the fingerprint of the renderer for bug reports and golden images.
+#include <CLI/CLI.hpp>
+#include <iostream>
+#include <memory>
+
+#include "app/commands.h"
+#include "app/render_options.h"
+#include "core/error.h"
+#include "render/canvas.h"
+
+namespace phasespace::app {
+
+namespace {
+struct InfoOptions {
+    render::Backend backend = render::Backend::auto_;
+    int samples = 1;
+};
+
+/// Creates a canvas with the options, renders one frame to prove it works, prints the facts.
+void run_info(const InfoOptions& options) {
+    render::RenderParams params;
+    params.width = 16;
+    params.height = 16;
+    params.samples = options.samples;
+    params.backend = options.backend;
+    render::Canvas canvas(params);
+    canvas.clear({0, 0, 0, 0});
+    canvas.marker({8, 8}, {});
+    (void)canvas.render();
+    const render::GlInfo info = canvas.context().info();
+    std::cout << "phasespace     " << PHASESPACE_VERSION << "\n"
+              << "backend        " << canvas.context().backend_name() << "\n"
+              << "GL_VERSION     " << info.version << "\n"
+              << "GL_RENDERER    " << info.renderer << "\n"
+              << "GLSL           " << info.glsl_version << "\n"
+              << "max samples    " << info.max_samples << "\n"
+              << "max size       " << info.max_renderbuffer_size << " (renderbuffer), "
+              << info.max_texture_size << " (texture)\n"
+              << "samples        " << canvas.samples() << "\n";
+}
+}  // namespace
+
+void add_info_command(CLI::App& app, int& status) {
+    auto options = std::make_shared<InfoOptions>();
+    CLI::App* command = app.add_subcommand(
+        "info",
+        "Print the GL backend, version, renderer and limits: the fingerprint that bug "
+        "reports and golden images need");
+    add_backend_option(*command, options->backend);
+    add_samples_option(*command, options->samples);
+    command->callback([options, &status] {
+        run_info(*options);
+        status = exit_code::ok;
+    });
+}
+
+}  // namespace phasespace::app
