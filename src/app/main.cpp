@@ -7,10 +7,9 @@
 
 int main(int argc, char** argv) {
     using namespace phasespace;
-    CLI::App cli{
-        "phasespace: steps 1D mass-spring systems under time integrators and renders "
-        "their phase-space orbits offscreen.",
-        "phasespace"};
+    CLI::App cli{"phasespace: steps 1D mass-spring systems under time integrators and renders "
+                 "their phase-space orbits offscreen.",
+                 "phasespace"};
     cli.set_version_flag("--version", "phasespace " PHASESPACE_VERSION);
     cli.require_subcommand(1);
     int status = exit_code::ok;
