@@ -1,8 +1,11 @@
 #version 450 core
-// Expands each segment of a line strip into a quad around its capsule (the segment swept by
-// a disc of the half width, plus an antialiasing margin), in the segment's own frame.
-
-layout(lines) in;
+// Expands each segment of a line strip with adjacency into a quad around its capsule (the
+// segment swept by a disc of the half width, plus an antialiasing margin), in the segment's
+// own frame. At a gentle joint (turn under 90 degrees, neighbours long enough) both quads end
+// on the joint's bisector, computed identically for both, so every pixel there is shaded
+// exactly once by the segment nearest to it: no double blending at joints. At a cap, a sharp
+// turn or a very short neighbour the quad reaches the full radius past the end (round join).
+layout(lines_adjacency) in;
 layout(triangle_strip, max_vertices = 4) out;
 
 in Vertex {
@@ -27,27 +30,59 @@ vec4 to_clip(vec2 p) {
     return vec4(2.0 * p.x / u_viewport.x - 1.0, 1.0 - 2.0 * p.y / u_viewport.y, 0.0, 1.0);
 }
 
-void corner(vec2 origin, vec2 t, vec2 n, vec2 local, float len) {
-    g_local = local;
+void corner(vec2 p, vec2 origin, vec2 t, vec2 n, float len) {
+    g_local = vec2(dot(p - origin, t), dot(p - origin, n));
     g_length = len;
-    g_half = v_in[0].style.x;
-    g_color0 = v_in[0].color;
-    g_color1 = v_in[1].color;
-    g_dash = vec3(v_in[0].arc, v_in[0].style.y, v_in[0].style.z);
-    gl_Position = to_clip(origin + t * local.x + n * local.y);
+    g_half = v_in[1].style.x;
+    g_color0 = v_in[1].color;
+    g_color1 = v_in[2].color;
+    g_dash = vec3(v_in[1].arc, v_in[1].style.y, v_in[1].style.z);
+    gl_Position = to_clip(p);
     EmitVertex();
 }
 
+// The two corners (at +n side, at -n side) where quads meet at the joint b between
+// prev -> b -> next, on the bisector; false if the joint needs round-join overlap instead.
+// Written so that both segments at a joint evaluate it on the same three points.
+bool miter(vec2 prev, vec2 b, vec2 next, float r, out vec2 plus_n, out vec2 minus_n) {
+    vec2 d0 = b - prev, d1 = next - b;
+    float l0 = length(d0), l1 = length(d1);
+    if (l0 <= 0.0 || l1 <= 0.0) return false;
+    vec2 t0 = d0 / l0, t1 = d1 / l1;
+    float c = dot(t0, t1);
+    if (c <= 0.0) return false;
+    vec2 m = vec2(-t0.y, t0.x) + vec2(-t1.y, t1.x);
+    float ml = length(m);
+    vec2 mu = m / ml;
+    // r * tan(turn / 2): how far the bisector cuts into each neighbour's inner side.
+    float cut = r * abs(t0.x * t1.y - t0.y * t1.x) / (1.0 + c);
+    if (cut > 0.5 * min(l0, l1)) return false;
+    float reach = r / dot(mu, vec2(-t0.y, t0.x));
+    plus_n = b + mu * reach;
+    minus_n = b - mu * reach;
+    return true;
+}
+
 void main() {
-    vec2 a = v_in[0].pos;
-    vec2 d = v_in[1].pos - a;
+    vec2 a = v_in[1].pos;
+    vec2 b = v_in[2].pos;
+    vec2 d = b - a;
     float len = length(d);
     vec2 t = len > 0.0 ? d / len : vec2(1.0, 0.0);
     vec2 n = vec2(-t.y, t.x);
-    float r = v_in[0].style.x + u_margin;
-    corner(a, t, n, vec2(-r, -r), len);
-    corner(a, t, n, vec2(-r, r), len);
-    corner(a, t, n, vec2(len + r, -r), len);
-    corner(a, t, n, vec2(len + r, r), len);
+    float r = v_in[1].style.x + u_margin;
+    vec2 s0p, s0m, e0p, e0m;
+    if (!miter(v_in[0].pos, a, b, r, s0p, s0m)) {
+        s0p = a - t * r + n * r;
+        s0m = a - t * r - n * r;
+    }
+    if (!miter(a, b, v_in[3].pos, r, e0p, e0m)) {
+        e0p = b + t * r + n * r;
+        e0m = b + t * r - n * r;
+    }
+    corner(s0m, a, t, n, len);
+    corner(s0p, a, t, n, len);
+    corner(e0m, a, t, n, len);
+    corner(e0p, a, t, n, len);
     EndPrimitive();
 }

@@ -56,7 +56,6 @@ struct Command {
     glm::vec2 lo{}, hi{};  // polygon bounding box, output px
 };
 
-constexpr float aa_margin = 1.0f;       // px beyond a shape's edge that the quads reach
 constexpr float merge_distance = 0.5f;  // output px: closer points are merged
 constexpr int depth_band = 256;         // depth units per two-pass draw (8-bit levels)
 constexpr int max_bands = 65000;        // (2^24 - 1) / 256, minus slack
@@ -89,6 +88,7 @@ struct Canvas::Impl {
     std::vector<LineVertex> line_vertices;
     std::vector<MarkerVertex> marker_vertices;
     std::vector<Command> commands;
+    std::vector<LineVertex> run;  // scratch of add_run
     std::size_t segments = 0;
 
     // Per-render counters of the depth/stencil tricks.
@@ -115,6 +115,10 @@ struct Canvas::Impl {
         } catch (const Error&) {
         }
     }
+
+    /// How far past a shape's edge its quad reaches: every pixel centre with coverage (within
+    /// half a pixel of the edge), with MSAA every sample of such a pixel.
+    float aa_margin() const { return params.samples > 1 ? 1.0f : 0.5f; }
 
     int output_width() const { return static_cast<int>(std::lround(params.width * params.scale)); }
     int output_height() const {
@@ -149,7 +153,7 @@ struct Canvas::Impl {
             fill_program = gl::link_program(*gl, {&vert, &frag}, "fill shaders");
         }
         for (const gl::Program* p : {&line_program, &line_depth_program, &marker_program}) {
-            set_uniform(*p, "u_margin", aa_margin);
+            set_uniform(*p, "u_margin", aa_margin());
         }
     }
 
@@ -276,54 +280,74 @@ struct Canvas::Impl {
         }
     }
 
-    /// One run of finite points [begin, end): merged, with arc lengths, as one line strip.
+    /// One run of finite points [begin, end): close points merged, arc lengths, as one line
+    /// strip with adjacency (the end points repeated, which marks the caps).
     void add_run(std::span<const glm::vec2> points, std::span<const Color> colors,
                  Color uniform_color, glm::vec3 line_style, std::size_t begin, std::size_t end) {
         const float s = params.scale;
-        const auto first = static_cast<GLint>(line_vertices.size());
         auto color_at = [&](std::size_t k) {
             return pack(colors.empty() ? uniform_color : colors[k]);
         };
-        bool all_opaque = true;
-        float arc = 0;
-        std::size_t last_index = begin;
-        for (std::size_t k = begin; k < end; ++k) {
+        run.clear();
+        run.push_back({points[begin] * s, color_at(begin), 0.0f, line_style});
+        for (std::size_t k = begin + 1; k < end; ++k) {
             const glm::vec2 p = points[k] * s;
-            if (k == begin) {
-                line_vertices.push_back({p, color_at(k), 0.0f, line_style});
-            } else {
-                const glm::vec2 prev = line_vertices.back().pos;
-                const float d = glm::distance(p, prev);
-                if (d < merge_distance) continue;
-                arc += d;
-                line_vertices.push_back({p, color_at(k), arc, line_style});
-            }
-            last_index = k;
-        }
-        if (last_index != end - 1) {
-            // The run's last point was merged: keep the end point exactly.
-            const glm::vec2 p = points[end - 1] * s;
-            auto count = static_cast<GLint>(line_vertices.size()) - first;
-            if (count > 1) {
-                LineVertex& back = line_vertices.back();
-                arc =
-                    back.arc - glm::distance(back.pos, line_vertices[line_vertices.size() - 2].pos);
-                back.pos = p;
-                back.color = color_at(end - 1);
-                back.arc = arc + glm::distance(p, line_vertices[line_vertices.size() - 2].pos);
-            } else {
-                line_vertices.push_back(
-                    {p, color_at(end - 1), glm::distance(p, line_vertices.back().pos), line_style});
+            const float d = glm::distance(p, run.back().pos);
+            if (d >= merge_distance) {
+                run.push_back({p, color_at(k), run.back().arc + d, line_style});
+            } else if (k == end - 1) {
+                // The last point was too close to the one kept before it: it replaces that
+                // one, so the line ends exactly where it should.
+                if (run.size() > 1) run.pop_back();
+                run.push_back({p, color_at(k), run.back().arc + glm::distance(p, run.back().pos),
+                               line_style});
             }
         }
-        if (static_cast<GLint>(line_vertices.size()) - first == 1) {
-            line_vertices.push_back(line_vertices.back());  // a dot: one zero-length segment
-        }
-        for (auto k = static_cast<std::size_t>(first); k < line_vertices.size(); ++k) {
-            all_opaque = all_opaque && opaque(line_vertices[k].color);
-        }
+        if (params.simplify_tolerance > 0) simplify();
+        if (run.size() == 1) run.push_back(run.back());  // a dot: one zero-length segment
+        bool all_opaque = true;
+        for (const LineVertex& v : run) all_opaque = all_opaque && opaque(v.color);
+        const auto first = static_cast<GLint>(line_vertices.size());
+        line_vertices.push_back(run.front());
+        line_vertices.insert(line_vertices.end(), run.begin(), run.end());
+        line_vertices.push_back(run.back());
         const auto count = static_cast<GLsizei>(line_vertices.size()) - first;
         commands.push_back({all_opaque ? Kind::lines : Kind::translucent_lines, first, count});
+    }
+
+    /// Drops vertices of `run` that lie within simplify_tolerance of the chord that replaces
+    /// them, in order along it, with colours within one level of the interpolated ones.
+    void simplify() {
+        constexpr std::size_t max_span = 16;
+        const float tolerance = params.simplify_tolerance;
+        auto fits = [&](std::size_t a, std::size_t c) {
+            const glm::vec2 p = run[a].pos, chord = run[c].pos - p;
+            const float length = glm::length(chord);
+            const float arc = run[c].arc - run[a].arc;
+            if (length <= 0 || arc <= 0) return false;
+            for (std::size_t k = a + 1; k < c; ++k) {
+                const glm::vec2 d = run[k].pos - p;
+                if (std::abs(chord.x * d.y - chord.y * d.x) > tolerance * length) return false;
+                const float along = glm::dot(chord, d) / length;
+                if (along < 0 || along > length) return false;
+                const float f = (run[k].arc - run[a].arc) / arc;
+                for (int shift = 0; shift < 32; shift += 8) {
+                    const float ca = static_cast<float>(run[a].color >> shift & 255u);
+                    const float cc = static_cast<float>(run[c].color >> shift & 255u);
+                    const float ck = static_cast<float>(run[k].color >> shift & 255u);
+                    if (std::abs(ca + (cc - ca) * f - ck) > 1.0f) return false;
+                }
+            }
+            return true;
+        };
+        std::size_t kept = 0;  // run[0..kept] is the simplified line so far
+        for (std::size_t a = 0; a + 1 < run.size();) {
+            std::size_t e = a + 1;
+            while (e + 1 < run.size() && e + 1 - a <= max_span && fits(a, e + 1)) ++e;
+            run[++kept] = run[e];
+            a = e;
+        }
+        run.resize(kept + 1);
     }
 
     void add_marker(glm::vec2 center, glm::vec2 half, MarkerShape shape, Color fill, Color outline,
@@ -354,6 +378,13 @@ struct Canvas::Impl {
             line_vertices.resize(static_cast<std::size_t>(first));
             return;
         }
+        // The closed outline as a strip with adjacency: last, 0, 1, ..., last, 0, 1.
+        const auto fan = static_cast<std::size_t>(first);
+        const auto n = static_cast<std::size_t>(count);
+        line_vertices.push_back(line_vertices[fan + n - 1]);
+        for (std::size_t k = 0; k < n; ++k) line_vertices.push_back(line_vertices[fan + k]);
+        line_vertices.push_back(line_vertices[fan]);
+        line_vertices.push_back(line_vertices[fan + 1]);
         // The cover quad, beyond the edge fringe.
         const glm::vec2 a = lo - 2.0f, b = hi + 2.0f;
         for (glm::vec2 p : {a, glm::vec2{b.x, a.y}, glm::vec2{a.x, b.y}, b}) {
@@ -364,7 +395,7 @@ struct Canvas::Impl {
 
     // --- rendering -------------------------------------------------------------------------
 
-    void render_into(io::Image& image) {
+    void draw() {
         context->make_current();
         ensure_targets();
         const int w = target_width, h = target_height;
@@ -415,13 +446,13 @@ struct Canvas::Impl {
                     for (j = i; j < commands.size() && commands[j].kind == Kind::lines; ++j) {
                         firsts.push_back(commands[j].first);
                         counts.push_back(commands[j].count);
-                        segments += static_cast<std::size_t>(commands[j].count - 1);
+                        segments += static_cast<std::size_t>(commands[j].count - 3);
                     }
                     draw_lines(firsts, counts);
                     break;
                 }
                 case Kind::translucent_lines:
-                    segments += static_cast<std::size_t>(c.count - 1);
+                    segments += static_cast<std::size_t>(c.count - 3);
                     draw_translucent_lines(c);
                     break;
                 case Kind::markers: {
@@ -442,15 +473,15 @@ struct Canvas::Impl {
             }
             i = j;
         }
+        gl->Finish();
         gl::check_error(*gl, "rendering");
-        read_back(image);
     }
 
     void draw_lines(const std::vector<GLint>& firsts, const std::vector<GLsizei>& counts) {
         gl->UseProgram(line_program.id());
         set_uniform(line_program, "u_mode", 0);
         gl->BindVertexArray(line_vao.id());
-        gl->MultiDrawArrays(GL_LINE_STRIP, firsts.data(), counts.data(),
+        gl->MultiDrawArrays(GL_LINE_STRIP_ADJACENCY, firsts.data(), counts.data(),
                             static_cast<GLsizei>(firsts.size()));
     }
 
@@ -488,7 +519,7 @@ struct Canvas::Impl {
         gl->ColorMask(GL_FALSE, GL_FALSE, GL_FALSE, GL_FALSE);
         gl->DepthMask(GL_TRUE);
         gl->DepthFunc(GL_LESS);
-        gl->DrawArrays(GL_LINE_STRIP, c.first, c.count);
+        gl->DrawArrays(GL_LINE_STRIP_ADJACENCY, c.first, c.count);
         gl->ColorMask(GL_TRUE, GL_TRUE, GL_TRUE, GL_TRUE);
         gl->DepthMask(GL_FALSE);
         gl->DepthFunc(GL_EQUAL);
@@ -496,7 +527,7 @@ struct Canvas::Impl {
         gl->StencilMask(0xFF);
         gl->StencilFunc(GL_NOTEQUAL, ref, 0xFF);
         gl->StencilOp(GL_KEEP, GL_KEEP, GL_REPLACE);
-        gl->DrawArrays(GL_LINE_STRIP, c.first, c.count);
+        gl->DrawArrays(GL_LINE_STRIP_ADJACENCY, c.first, c.count);
         gl->Disable(GL_STENCIL_TEST);
         gl->Disable(GL_DEPTH_TEST);
     }
@@ -535,7 +566,7 @@ struct Canvas::Impl {
         gl->Enable(GL_DEPTH_TEST);
         gl->DepthMask(GL_TRUE);
         gl->DepthFunc(GL_LESS);
-        gl->DrawArrays(GL_LINE_LOOP, c.first, c.count);
+        gl->DrawArrays(GL_LINE_STRIP_ADJACENCY, c.first + c.count, c.count + 3);
 
         gl->ColorMask(GL_TRUE, GL_TRUE, GL_TRUE, GL_TRUE);
         gl->DepthMask(GL_FALSE);
@@ -546,7 +577,7 @@ struct Canvas::Impl {
         for (const bool inside : {true, false}) {
             set_uniform(line_depth_program, "u_inside", inside ? 1 : 0);
             gl->StencilFunc(GL_EQUAL, inside ? 1 : 0, 0x03);
-            gl->DrawArrays(GL_LINE_LOOP, c.first, c.count);
+            gl->DrawArrays(GL_LINE_STRIP_ADJACENCY, c.first + c.count, c.count + 3);
         }
         gl->Disable(GL_DEPTH_TEST);
 
@@ -557,12 +588,14 @@ struct Canvas::Impl {
         gl->StencilMask(0xFF);
         gl->StencilFunc(GL_EQUAL, 1, 0x03);
         gl->StencilOp(GL_ZERO, GL_ZERO, GL_ZERO);
-        gl->DrawArrays(GL_TRIANGLE_STRIP, c.first + c.count, 4);
+        gl->DrawArrays(GL_TRIANGLE_STRIP, c.first + 2 * c.count + 3, 4);
         gl->Disable(GL_STENCIL_TEST);
     }
 
     /// Resolves MSAA, reads the pixels, flips them to top-down rows and un-premultiplies.
     void read_back(io::Image& image) {
+        context->make_current();
+        if (!fbo) throw Error("read_into() before draw()");
         const int w = target_width, h = target_height;
         GLuint source = fbo.id();
         if (resolve_fbo) {
@@ -666,10 +699,15 @@ void Canvas::polygon(std::span<const glm::vec2> points, Color fill,
 
 io::Image Canvas::render() {
     io::Image image;
-    impl_->render_into(image);
+    render_into(image);
     return image;
 }
-void Canvas::render_into(io::Image& image) { impl_->render_into(image); }
+void Canvas::render_into(io::Image& image) {
+    impl_->draw();
+    impl_->read_back(image);
+}
+void Canvas::draw() { impl_->draw(); }
+void Canvas::read_into(io::Image& image) { impl_->read_back(image); }
 std::size_t Canvas::segment_count() const { return impl_->segments; }
 
 }  // namespace phasespace::render

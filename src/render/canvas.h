@@ -29,6 +29,10 @@ struct RenderParams {
     int height = 768;  ///< logical height, px
     float scale = 1;   ///< output pixels per logical pixel (2, 3 for high-resolution output)
     int samples = 1;   ///< 1 (analytic antialiasing only) or 4 (plus 4x MSAA)
+    /// Polyline vertices whose removal moves the line by at most this much (output px) and
+    /// changes no colour by more than one level are dropped; 0 keeps every vertex that is at
+    /// least half a pixel from the previous one.
+    float simplify_tolerance = 0.05f;
     Backend backend = Backend::auto_;
     std::filesystem::path shader_dir;  ///< shader override; empty: $PHASESPACE_SHADER_DIR,
                                        ///< else the shaders embedded in the binary
@@ -100,6 +104,11 @@ class Canvas {
     io::Image render();
     /// As render(), into `image` (re-allocated only if its size differs).
     void render_into(io::Image& image);
+
+    /// The two halves of render_into(), for timing: draw() uploads and draws the frame and
+    /// waits for GL to finish; read_into() resolves MSAA and reads the pixels back.
+    void draw();
+    void read_into(io::Image& image);
 
     /// Segments the last render() drew (after merging close points), for benchmarks.
     std::size_t segment_count() const;

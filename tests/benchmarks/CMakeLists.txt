@@ -2,7 +2,8 @@
 #   build/release/bin/phasespace_bench [--benchmark_filter=REGEX]
 add_executable(phasespace_bench
   sim_bench.cpp
+  render_bench.cpp
 )
-target_link_libraries(phasespace_bench PRIVATE phasespace_sim phasespace_analysis
+target_link_libraries(phasespace_bench PRIVATE phasespace_sim phasespace_analysis phasespace_render
                       benchmark::benchmark benchmark::benchmark_main)
 set_target_properties(phasespace_bench PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/bin)

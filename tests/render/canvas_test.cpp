@@ -247,7 +247,9 @@ TEST(Canvas, MarkerOutlineIsDrawnOverTheFill) {
 }
 
 TEST(Canvas, CloseVerticesAreMergedBeforeUpload) {
-    Canvas c(params(50, 50));
+    RenderParams p = params(50, 50);
+    p.simplify_tolerance = 0;
+    Canvas c(p);
     c.clear(transparent);
     std::vector<glm::vec2> pts;
     for (int i = 0; i <= 1000; ++i) pts.push_back({5 + 0.04f * i, 25});  // 0.04 px apart
@@ -258,6 +260,41 @@ TEST(Canvas, CloseVerticesAreMergedBeforeUpload) {
     EXPECT_GE(c.segment_count(), 75u);
     EXPECT_NEAR(column_coverage(im, 25), 2.0, 0.1);
     EXPECT_EQ(im.get(44, 25).a, 255);  // the end point is kept
+}
+
+TEST(Canvas, SmoothCurvesAreSimplifiedWithinTolerance) {
+    std::vector<glm::vec2> circle;
+    std::vector<Color> ramp;
+    for (int i = 0; i <= 1000; ++i) {
+        const double t = 2 * std::numbers::pi * i / 1000;
+        circle.push_back({float(120 + 100 * std::cos(t)), float(120 + 100 * std::sin(t))});
+        ramp.push_back({i / 1000.0f, 0, 1 - i / 1000.0f, 1});
+    }
+    RenderParams exact = params(240, 240);
+    exact.simplify_tolerance = 0;
+    Canvas a(exact), b(params(240, 240));
+    for (Canvas* c : {&a, &b}) {
+        c->clear(transparent);
+        c->polyline(circle, ramp, {.width = 2});
+    }
+    const Image ia = a.render(), ib = b.render();
+    EXPECT_EQ(a.segment_count(), 1000u);  // 0.63 px apart: nothing merged
+    EXPECT_LT(b.segment_count(), 250u);
+    // Premultiplied values (what the eye sees over any background) agree within 0.05 px of
+    // edge coverage (13 levels).
+    int worst = 0;
+    for (int y = 0; y < 240; ++y) {
+        for (int x = 0; x < 240; ++x) {
+            const Rgba8 p = ia.get(x, y), q = ib.get(x, y);
+            for (auto [u, v] : {std::pair{p.r, q.r}, {p.g, q.g}, {p.b, q.b}}) {
+                worst = std::max(worst, std::abs(u * p.a - v * q.a) / 255);
+            }
+            worst = std::max(worst, std::abs(p.a - q.a));
+        }
+    }
+    EXPECT_LE(worst, 13);
+    EXPECT_NEAR(covered_area(ia), covered_area(ib), 0.001 * covered_area(ia));
+    EXPECT_NEAR(covered_area(ia), 2 * 2 * std::numbers::pi * 100, 0.002 * covered_area(ia));
 }
 
 TEST(Canvas, ScaleMultipliesTheOutput) {

@@ -1,0 +1,91 @@
+// Rendering throughput: 1000 orbits of 1000 points each (a million 2 px antialiased segments)
+// at 1024^2 and 2048^2, timed in parts: record (CPU: merge, arc length), draw (upload + GL
+// until glFinish), read (MSAA resolve + glReadPixels + flip + un-premultiply).
+//   build/release/bin/phasespace_bench --benchmark_filter=Render
+#include <benchmark/benchmark.h>
+
+#include <chrono>
+#include <cmath>
+#include <cstdint>
+#include <vector>
+
+#include "render/canvas.h"
+
+namespace {
+
+using namespace phasespace;
+using Clock = std::chrono::steady_clock;
+
+/// 1000 slowly decaying elliptical orbits (like damped oscillators in phase space), each of
+/// 1000 points, in a 1024 x 1024 logical frame; consecutive points 0.6-3 px apart.
+std::vector<std::vector<glm::vec2>> orbits() {
+    std::vector<std::vector<glm::vec2>> out(1000);
+    std::uint32_t seed = 12345;
+    auto uniform = [&seed] {
+        seed = seed * 1664525u + 1013904223u;
+        return static_cast<float>(seed >> 8) / 16777216.0f;
+    };
+    for (auto& orbit : out) {
+        const glm::vec2 center{200 + 624 * uniform(), 200 + 624 * uniform()};
+        const float a = 100 + 100 * uniform(), b = 100 + 100 * uniform();
+        const float phase = 6.2831853f * uniform();
+        orbit.reserve(1000);
+        for (int i = 0; i < 1000; ++i) {
+            const float t = phase + 0.0125f * static_cast<float>(i);
+            const float decay = std::exp(-0.0004f * static_cast<float>(i));
+            orbit.push_back(center + decay * glm::vec2{a * std::cos(t), b * std::sin(t)});
+        }
+    }
+    return out;
+}
+
+void render_orbits(benchmark::State& state) {
+    const int size = static_cast<int>(state.range(0));
+    const int samples = static_cast<int>(state.range(1));
+    const bool translucent = state.range(2) != 0;
+    render::RenderParams params;
+    params.width = 1024;
+    params.height = 1024;
+    params.scale = static_cast<float>(size) / 1024.0f;
+    params.samples = samples;
+    render::Canvas canvas(params);
+    const auto data = orbits();
+    const render::LineStyle style{.width = 2, .color = {0.1f, 0.3f, 0.8f, translucent ? 0.6f : 1}};
+    io::Image image;
+    double record = 0, draw = 0, read = 0;
+    for (auto _ : state) {
+        const auto t0 = Clock::now();
+        canvas.clear({1, 1, 1, 1});
+        for (const auto& orbit : data) canvas.polyline(orbit, style);
+        const auto t1 = Clock::now();
+        canvas.draw();
+        const auto t2 = Clock::now();
+        canvas.read_into(image);
+        const auto t3 = Clock::now();
+        record += std::chrono::duration<double>(t1 - t0).count();
+        draw += std::chrono::duration<double>(t2 - t1).count();
+        read += std::chrono::duration<double>(t3 - t2).count();
+        state.SetIterationTime(std::chrono::duration<double>(t3 - t0).count());
+        benchmark::DoNotOptimize(image.bytes().data());
+    }
+    const double n = static_cast<double>(state.iterations());
+    const double segments = static_cast<double>(canvas.segment_count());
+    state.counters["segments"] = segments;
+    state.counters["record_ms"] = 1e3 * record / n;
+    state.counters["draw_ms"] = 1e3 * draw / n;
+    state.counters["read_ms"] = 1e3 * read / n;
+    state.counters["Mseg/s(draw+read)"] = segments * n / (draw + read) / 1e6;
+}
+
+}  // namespace
+
+// Arguments: output size, samples, translucent.
+BENCHMARK(render_orbits)
+    ->ArgNames({"size", "samples", "translucent"})
+    ->Args({1024, 1, 0})
+    ->Args({2048, 1, 0})
+    ->Args({1024, 4, 0})
+    ->Args({1024, 1, 1})
+    ->UseManualTime()
+    ->Unit(benchmark::kMillisecond)
+    ->MinTime(2.0);
