@@ -1,12 +1,31 @@
+phasespace_embed(phasespace_scenes scenes FILES
+  ${PROJECT_SOURCE_DIR}/assets/scenes/five-schemes.toml
+  ${PROJECT_SOURCE_DIR}/assets/scenes/explicit-implicit.toml
+  ${PROJECT_SOURCE_DIR}/assets/scenes/symplectic-ellipse.toml
+  ${PROJECT_SOURCE_DIR}/assets/scenes/phase-area.toml
+  ${PROJECT_SOURCE_DIR}/assets/scenes/energy.toml
+  ${PROJECT_SOURCE_DIR}/assets/scenes/stability.toml
+  ${PROJECT_SOURCE_DIR}/assets/scenes/convergence.toml
+  ${PROJECT_SOURCE_DIR}/assets/scenes/damped.toml
+  ${PROJECT_SOURCE_DIR}/assets/scenes/ensemble.toml
+)
+
+# The app layer as a library, so tests can drive the commands' building blocks.
+add_library(phasespace_app STATIC
+  options.cpp
+  render.cpp
+  render_options.cpp
+  scene_figure.cpp
+  simulate.cpp
+)
+target_link_libraries(phasespace_app PUBLIC phasespace_sim phasespace_analysis phasespace_io
+                      phasespace_render phasespace_plot phasespace_scene CLI11::CLI11)
+
 add_executable(phasespace
   main.cpp
-  simulate.cpp
-  schemes.cpp
   demo.cpp
-  options.cpp
   info.cpp
-  render_options.cpp
+  schemes.cpp
 )
-target_link_libraries(phasespace PRIVATE phasespace_sim phasespace_analysis phasespace_io
-                      phasespace_render CLI11::CLI11)
+target_link_libraries(phasespace PRIVATE phasespace_app phasespace_scenes)
 set_target_properties(phasespace PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/bin)

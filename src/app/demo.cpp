@@ -1,26 +1,52 @@
+// `phasespace demo`: the main job, the lecture figure set rendered into output/.
 #include <CLI/CLI.hpp>
+#include <chrono>
 #include <iostream>
 #include <memory>
 #include <string>
 
 #include "app/commands.h"
-#include "app/simulate.h"
+#include "app/render.h"
+#include "app/render_options.h"
+#include "core/error.h"
+#include "embedded/scenes.h"
+#include "io/png.h"
 
 namespace phasespace::app {
 namespace {
 
+/// The lecture figure set, in lecture order (assets/scenes/, compiled into the binary).
+constexpr const char* kLectureScenes[] = {
+    "five-schemes.toml", "explicit-implicit.toml", "symplectic-ellipse.toml", "phase-area.toml",
+    "energy.toml",       "stability.toml",         "convergence.toml",        "damped.toml",
+    "ensemble.toml",
+};
+
 struct DemoOptions {
     std::string output = "output";
+    render::Backend backend = render::Backend::auto_;
 };
 
 int run_demo(const DemoOptions& o) {
-    // Until the lecture figure set exists, the main job simulates the lecture's default
-    // spring (m = 1, k = 100, dt = 0.01, q0 = 1, v0 = 0) under the notes' five schemes.
-    SimulateOptions sim;
-    sim.output = o.output + "/lecture-spring.csv";
-    const int status = run_simulate(sim);
-    std::cout << sim.output << "\n";
-    return status;
+    const auto start = std::chrono::steady_clock::now();
+    std::vector<scene::Scene> scenes;
+    for (const char* name : kLectureScenes) {
+        const auto bytes = embedded::scenes(name);
+        if (bytes.empty()) throw Error(std::string("lecture scene ") + name + " is not embedded");
+        scenes.push_back(scene::parse_scene(
+            std::string_view(reinterpret_cast<const char*>(bytes.data()), bytes.size()),
+            std::filesystem::path("assets/scenes") / name));
+    }
+    SceneRenderer renderer(o.backend);
+    for (const scene::Scene& s : scenes) {
+        const std::filesystem::path dest = output_path(s, o.output, false);
+        io::write_png(dest, renderer.render(s));
+        std::cout << dest.string() << "\n";
+    }
+    const double s =
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    std::cerr << "phasespace: rendered " << scenes.size() << " figures in " << s << " s\n";
+    return exit_code::ok;
 }
 
 }  // namespace
@@ -28,8 +54,9 @@ int run_demo(const DemoOptions& o) {
 void add_demo_command(CLI::App& app, int& status) {
     auto o = std::make_shared<DemoOptions>();
     CLI::App* cmd = app.add_subcommand(
-        "demo", "Run the main job: write the lecture set into the output folder, print the paths");
+        "demo", "Run the main job: render the lecture figure set into the output folder");
     cmd->add_option("--output,-o", o->output, "Folder to write into")->capture_default_str();
+    add_backend_option(*cmd, o->backend);
     cmd->callback([o, &status] { status = run_demo(*o); });
 }
 

@@ -16,6 +16,7 @@ int main(int argc, char** argv) {
     int status = exit_code::ok;
     app::add_simulate_command(cli, status);
     app::add_schemes_command(cli, status);
+    app::add_render_command(cli, status);
     app::add_demo_command(cli, status);
     app::add_info_command(cli, status);
     try {

@@ -45,7 +45,15 @@ struct MarkerVertex {
 };
 static_assert(sizeof(MarkerVertex) == 32);
 
-enum class Kind { lines, translucent_lines, markers, polygon };
+struct TextVertex {
+    glm::vec2 pos;
+    glm::vec2 uv;
+    Color color;
+    float px_per_unit;
+};
+static_assert(sizeof(TextVertex) == 36);
+
+enum class Kind { lines, translucent_lines, markers, polygon, text };
 
 /// One recorded draw: a range of the vertex array of its kind.
 struct Command {
@@ -74,9 +82,11 @@ struct Canvas::Impl {
     std::unique_ptr<GlContext> context;
     const GladGLContext* gl = nullptr;
 
-    gl::Program line_program, line_depth_program, marker_program, fill_program;
-    gl::Buffer line_buffer, marker_buffer;
-    gl::VertexArray line_vao, fill_vao, marker_vao;
+    gl::Program line_program, line_depth_program, marker_program, fill_program, text_program;
+    gl::Buffer line_buffer, marker_buffer, text_buffer;
+    gl::VertexArray line_vao, fill_vao, marker_vao, text_vao;
+    std::optional<Font> font;  // loaded at the first text draw
+    gl::Texture atlas;
 
     // Targets; re-created when the size changes.
     int target_width = 0, target_height = 0;
@@ -87,6 +97,7 @@ struct Canvas::Impl {
     Color background{0, 0, 0, 0};
     std::vector<LineVertex> line_vertices;
     std::vector<MarkerVertex> marker_vertices;
+    std::vector<TextVertex> text_vertices;
     std::vector<Command> commands;
     std::vector<LineVertex> run;  // scratch of add_run
     std::size_t segments = 0;
@@ -152,6 +163,11 @@ struct Canvas::Impl {
             const gl::Shader frag = compile(GL_FRAGMENT_SHADER, "fill.frag");
             fill_program = gl::link_program(*gl, {&vert, &frag}, "fill shaders");
         }
+        {
+            const gl::Shader vert = compile(GL_VERTEX_SHADER, "text.vert");
+            const gl::Shader frag = compile(GL_FRAGMENT_SHADER, "text.frag");
+            text_program = gl::link_program(*gl, {&vert, &frag}, "text shaders");
+        }
         for (const gl::Program* p : {&line_program, &line_depth_program, &marker_program}) {
             set_uniform(*p, "u_margin", aa_margin());
         }
@@ -202,6 +218,14 @@ struct Canvas::Impl {
         attrib(mv, 3, 4, GL_UNSIGNED_BYTE, true, offsetof(MarkerVertex, outline));
         attrib(mv, 4, 1, GL_FLOAT, false, offsetof(MarkerVertex, outline_width));
         attrib(mv, 5, 1, GL_FLOAT, false, offsetof(MarkerVertex, shape));
+        text_buffer = gl::Buffer(*gl);
+        text_vao = gl::VertexArray(*gl);
+        const GLuint tv = text_vao.id();
+        gl->VertexArrayVertexBuffer(tv, 0, text_buffer.id(), 0, sizeof(TextVertex));
+        attrib(tv, 0, 2, GL_FLOAT, false, offsetof(TextVertex, pos));
+        attrib(tv, 1, 2, GL_FLOAT, false, offsetof(TextVertex, uv));
+        attrib(tv, 2, 4, GL_FLOAT, false, offsetof(TextVertex, color));
+        attrib(tv, 3, 1, GL_FLOAT, false, offsetof(TextVertex, px_per_unit));
         gl::check_error(*gl, "vertex arrays");
     }
 
@@ -393,6 +417,43 @@ struct Canvas::Impl {
         commands.push_back({Kind::polygon, first, count, fill, a, b});
     }
 
+    const Font& get_font() {
+        if (!font) font = Font::load_default();
+        return *font;
+    }
+
+    /// Uploads the font's atlas as an R8 texture (once).
+    void ensure_atlas() {
+        if (atlas) return;
+        const Font& f = get_font();
+        atlas = gl::Texture(*gl, GL_TEXTURE_2D);
+        gl->TextureStorage2D(atlas.id(), 1, GL_R8, f.atlas_width(), f.atlas_height());
+        gl->PixelStorei(GL_UNPACK_ALIGNMENT, 1);
+        gl->TextureSubImage2D(atlas.id(), 0, 0, 0, f.atlas_width(), f.atlas_height(), GL_RED,
+                              GL_UNSIGNED_BYTE, f.atlas().data());
+        gl->TextureParameteri(atlas.id(), GL_TEXTURE_MIN_FILTER, GL_LINEAR);
+        gl->TextureParameteri(atlas.id(), GL_TEXTURE_MAG_FILTER, GL_LINEAR);
+        gl->TextureParameteri(atlas.id(), GL_TEXTURE_WRAP_S, GL_CLAMP_TO_EDGE);
+        gl->TextureParameteri(atlas.id(), GL_TEXTURE_WRAP_T, GL_CLAMP_TO_EDGE);
+        set_uniform(text_program, "u_atlas", 0);
+        set_uniform(text_program, "u_edge", f.sdf_edge());
+        gl::check_error(*gl, "font atlas");
+    }
+
+    void add_text(std::string_view markup, glm::vec2 anchor, const TextStyle& style, Color color) {
+        const Font& f = get_font();
+        const std::vector<GlyphQuad> quads = f.layout(markup, anchor, style);
+        if (quads.empty()) return;
+        const auto first = static_cast<GLint>(text_vertices.size());
+        for (const GlyphQuad& q : quads) {
+            const float ppu = f.sdf_px_per_unit(q.size_px);
+            for (int k : {0, 1, 2, 0, 2, 3})
+                text_vertices.push_back({q.pos[k], q.uv[k], color, ppu});
+        }
+        commands.push_back(
+            {Kind::text, first, static_cast<GLsizei>(text_vertices.size()) - first, color, {}, {}});
+    }
+
     // --- rendering -------------------------------------------------------------------------
 
     void draw() {
@@ -401,7 +462,7 @@ struct Canvas::Impl {
         const int w = target_width, h = target_height;
         const glm::vec2 viewport{static_cast<float>(w), static_cast<float>(h)};
         for (const gl::Program* p :
-             {&line_program, &line_depth_program, &marker_program, &fill_program}) {
+             {&line_program, &line_depth_program, &marker_program, &fill_program, &text_program}) {
             set_uniform(*p, "u_viewport", viewport);
         }
         gl->BindFramebuffer(GL_FRAMEBUFFER, fbo.id());
@@ -432,6 +493,12 @@ struct Canvas::Impl {
                             static_cast<GLsizeiptr>(marker_vertices.size() * sizeof(MarkerVertex)),
                             marker_vertices.empty() ? nullptr : marker_vertices.data(),
                             GL_STREAM_DRAW);
+        if (!text_vertices.empty()) {
+            ensure_atlas();
+            gl->NamedBufferData(text_buffer.id(),
+                                static_cast<GLsizeiptr>(text_vertices.size() * sizeof(TextVertex)),
+                                text_vertices.data(), GL_STREAM_DRAW);
+        }
 
         segments = 0;
         std::vector<GLint> firsts;
@@ -470,6 +537,19 @@ struct Canvas::Impl {
                 case Kind::polygon:
                     draw_polygon(c);
                     break;
+                case Kind::text: {
+                    GLsizei n = 0;
+                    for (j = i; j < commands.size() && commands[j].kind == Kind::text &&
+                                commands[j].first == c.first + n;
+                         ++j) {
+                        n += commands[j].count;
+                    }
+                    gl->UseProgram(text_program.id());
+                    gl->BindTextureUnit(0, atlas.id());
+                    gl->BindVertexArray(text_vao.id());
+                    gl->DrawArrays(GL_TRIANGLES, c.first, n);
+                    break;
+                }
             }
             i = j;
         }
@@ -657,6 +737,7 @@ void Canvas::clear(Color background) {
     impl_->background = background;
     impl_->line_vertices.clear();
     impl_->marker_vertices.clear();
+    impl_->text_vertices.clear();
     impl_->commands.clear();
 }
 
@@ -696,6 +777,11 @@ void Canvas::polygon(std::span<const glm::vec2> points, Color fill,
         impl_->add_polyline(closed, {}, outline->color, *outline);
     }
 }
+
+void Canvas::text(std::string_view markup, glm::vec2 anchor, const TextStyle& style, Color color) {
+    impl_->add_text(markup, anchor, style, color);
+}
+const Font& Canvas::font() { return impl_->get_font(); }
 
 io::Image Canvas::render() {
     io::Image image;

@@ -16,6 +16,7 @@
 
 #include "io/image.h"
 #include "render/backend.h"
+#include "render/font.h"
 #include "render/gl_context.h"
 
 namespace phasespace::render {
@@ -99,6 +100,12 @@ class Canvas {
     /// A filled polygon (convex or not, even-odd rule), antialiased edges, optional outline.
     void polygon(std::span<const glm::vec2> points, Color fill,
                  const std::optional<LineStyle>& outline = std::nullopt);
+
+    /// Text in the default font (DejaVu Sans, loaded at the first use): markup as font.h
+    /// describes, anchored at `anchor` (output px) as `style` says; sizes in output px.
+    void text(std::string_view markup, glm::vec2 anchor, const TextStyle& style, Color color);
+    /// The font text() draws with, for measuring layouts.
+    const Font& font();
 
     /// Renders the frame's draws; the image has width() x height() pixels, rows top-down.
     io::Image render();

@@ -1,0 +1,39 @@
+#pragma once
+// Wires a scene to a figure: runs the scene's simulations and turns trajectories, exact
+// solutions, step matrices and convergence studies into plot panels.
+
+#include <string>
+#include <vector>
+
+#include "plot/figure.h"
+#include "scene/scene.h"
+#include "sim/run.h"
+
+namespace phasespace::app {
+
+/// The runs of a scene: every scheme of sim.schemes at every sim.dt, on the scene's ensemble.
+std::vector<sim::BatchRun> simulate_scene(const scene::Scene& scene);
+
+/// What one drawn panel shows (for tests and captions).
+struct PanelContent {
+    scene::PanelKind kind = scene::PanelKind::phase;
+    std::vector<std::string> schemes;
+    std::vector<double> dts;
+};
+
+struct SceneFigure {
+    plot::Figure figure;
+    std::vector<PanelContent> contents;  ///< one per figure.panels entry
+};
+
+/// Builds the figure of `scene` from its runs (as simulate_scene returns them).
+SceneFigure build_scene_figure(const scene::Scene& scene, const std::vector<sim::BatchRun>& runs);
+
+/// The exact orbit's half-widths (q amplitude, v amplitude) of a spring started at (q0, v0).
+std::pair<double, double> exact_amplitudes(double m, double k, double q0, double v0);
+
+/// Convex hull (counter-clockwise) and its area: the phase area of an ensemble.
+std::vector<glm::dvec2> convex_hull(std::vector<glm::dvec2> points);
+double polygon_area(const std::vector<glm::dvec2>& polygon);
+
+}  // namespace phasespace::app

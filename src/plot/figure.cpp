@@ -1,0 +1,443 @@
+#include "plot/figure.h"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+#include "plot/ticks.h"
+
+namespace phasespace::plot {
+namespace {
+
+using glm::dvec2;
+using glm::vec2;
+using render::HAlign;
+using render::TextStyle;
+using render::VAlign;
+
+constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+
+struct Rect {
+    vec2 min, max;
+    float w() const { return max.x - min.x; }
+    float h() const { return max.y - min.y; }
+};
+
+/// The cell of each panel and the room its decorations take.
+struct Cell {
+    Rect plot;
+    vec2 title_anchor;
+};
+
+double axis_value(double v, bool log) { return log ? std::log10(v) : v; }
+
+std::pair<double, double> data_range(const Panel& p, bool y) {
+    double lo = std::numeric_limits<double>::infinity(), hi = -lo;
+    const bool log = y ? p.y.log : p.x.log;
+    auto take = [&](dvec2 pt) {
+        const double v = y ? pt.y : pt.x;
+        if (!std::isfinite(v) || (log && v <= 0)) return;
+        lo = std::min(lo, v), hi = std::max(hi, v);
+    };
+    for (const Series& s : p.series)
+        for (dvec2 pt : s.points) take(pt);
+    for (const Markers& m : p.markers)
+        for (dvec2 pt : m.points) take(pt);
+    for (const Fill& f : p.fills)
+        for (dvec2 pt : f.polygon) take(pt);
+    return {lo, hi};
+}
+
+std::pair<double, double> auto_limits(const Panel& p, bool y) {
+    const Axis& axis = y ? p.y : p.x;
+    if (axis.limits) return *axis.limits;
+    auto [lo, hi] = data_range(p, y);
+    if (axis.log) {
+        if (!(lo > 0) || !std::isfinite(hi)) return {1e-3, 1};
+        if (hi <= lo) hi = lo * 10;
+        return {std::pow(10.0, std::floor(std::log10(lo) + 1e-9)),
+                std::pow(10.0, std::ceil(std::log10(hi) - 1e-9))};
+    }
+    if (!std::isfinite(lo)) return {-1, 1};
+    const double pad = (hi - lo) * 0.04;
+    return nice_limits(lo - pad, hi + pad);
+}
+
+/// Stretches one axis so that the x:y pixel scale is `aspect` (px per x unit = aspect * px per
+/// y unit), keeping the centre.
+void apply_aspect(std::pair<double, double>& x, std::pair<double, double>& y, double aspect,
+                  const Rect& r) {
+    const double dx = x.second - x.first, dy = y.second - y.first;
+    // px per x unit = r.w / dx, px per y unit = r.h / dy; want (r.w/dx) = aspect (r.h/dy)
+    const double want_dx = r.w() * dy / (aspect * r.h());
+    if (want_dx >= dx) {
+        const double c = 0.5 * (x.first + x.second);
+        x = {c - 0.5 * want_dx, c + 0.5 * want_dx};
+    } else {
+        const double want_dy = aspect * r.h() * dx / r.w();
+        const double c = 0.5 * (y.first + y.second);
+        y = {c - 0.5 * want_dy, c + 0.5 * want_dy};
+    }
+}
+
+/// Liang-Barsky: clips segment a-b to r; false when nothing is left.
+bool clip_segment(vec2& a, vec2& b, const Rect& r) {
+    float t0 = 0, t1 = 1;
+    const vec2 d = b - a;
+    const float p[4] = {-d.x, d.x, -d.y, d.y};
+    const float q[4] = {a.x - r.min.x, r.max.x - a.x, a.y - r.min.y, r.max.y - a.y};
+    for (int i = 0; i < 4; ++i) {
+        if (p[i] == 0) {
+            if (q[i] < 0) return false;
+        } else {
+            const float t = q[i] / p[i];
+            if (p[i] < 0)
+                t0 = std::max(t0, t);
+            else
+                t1 = std::min(t1, t);
+        }
+    }
+    if (t0 > t1) return false;
+    const vec2 a0 = a;
+    a = a0 + t0 * d;
+    b = a0 + t1 * d;
+    return true;
+}
+
+bool finite(vec2 p) { return std::isfinite(p.x) && std::isfinite(p.y); }
+
+/// Draws a series clipped to the plot rectangle (breaks become NaN points for the Canvas).
+void draw_series(render::Canvas& canvas, const Series& s, const PanelGeometry& g, float scale) {
+    const Rect r{g.min, g.max};
+    std::vector<vec2> pts;
+    std::vector<Color> cols;
+    pts.reserve(s.points.size());
+    const bool ramp = !s.colors.empty();
+    const vec2 nan(static_cast<float>(kNaN));
+    auto push = [&](vec2 p, Color c) {
+        pts.push_back(p);
+        if (ramp) cols.push_back(c);
+    };
+    bool open = false;  // the last pushed point continues the line
+    for (std::size_t i = 0; i + 1 < s.points.size(); ++i) {
+        vec2 a = g.to_pixel(s.points[i]), b = g.to_pixel(s.points[i + 1]);
+        const Color ca = ramp ? s.colors[i] : s.color, cb = ramp ? s.colors[i + 1] : s.color;
+        if (!finite(a) || !finite(b) || !clip_segment(a, b, r)) {
+            if (open) push(nan, ca);
+            open = false;
+            continue;
+        }
+        if (!open) push(a, ca);
+        push(b, cb);
+        const bool clipped_end = b != g.to_pixel(s.points[i + 1]);
+        open = !clipped_end;
+        if (clipped_end) push(nan, cb);
+    }
+    if (pts.size() < 2) return;
+    render::LineStyle style{
+        .width = s.width * scale, .color = s.color, .dash = s.dash * scale, .gap = s.gap * scale};
+    if (ramp) {
+        canvas.polyline(pts, cols, style);
+    } else {
+        canvas.polyline(pts, style);
+    }
+}
+
+/// Sutherland-Hodgman against the plot rectangle.
+std::vector<vec2> clip_polygon(std::vector<vec2> poly, const Rect& r) {
+    auto clip = [](const std::vector<vec2>& in, auto inside, auto cross) {
+        std::vector<vec2> out;
+        for (std::size_t i = 0; i < in.size(); ++i) {
+            const vec2 a = in[i], b = in[(i + 1) % in.size()];
+            const bool ia = inside(a), ib = inside(b);
+            if (ia) out.push_back(a);
+            if (ia != ib) out.push_back(cross(a, b));
+        }
+        return out;
+    };
+    auto edge = [&](int axis, float v, bool keep_greater) {
+        poly = clip(
+            poly, [&](vec2 p) { return keep_greater ? p[axis] >= v : p[axis] <= v; },
+            [&](vec2 a, vec2 b) {
+                const float t = (v - a[axis]) / (b[axis] - a[axis]);
+                return a + t * (b - a);
+            });
+    };
+    edge(0, r.min.x, true);
+    edge(0, r.max.x, false);
+    edge(1, r.min.y, true);
+    edge(1, r.max.y, false);
+    return poly;
+}
+
+bool inside(vec2 p, const Rect& r) {
+    return p.x >= r.min.x && p.x <= r.max.x && p.y >= r.min.y && p.y <= r.max.y;
+}
+
+struct Metrics {
+    float margin, header, title_h, left, bottom, right, top;
+};
+
+Metrics metrics(const Figure& f, const Theme& t, float width) {
+    Metrics m{};
+    m.margin = std::max(12.0f, 0.012f * width);
+    m.header = 0;
+    if (!f.title.empty()) m.header += t.title_size * 1.35f;
+    if (!f.subtitle.empty()) m.header += t.subtitle_size * 1.35f;
+    if (m.header > 0) m.header += t.subtitle_size * 0.4f;
+    m.title_h = t.panel_title_size * 1.45f;
+    m.left = t.tick_size * 3.6f + t.label_size * 1.7f;
+    m.bottom = t.tick_size * 1.7f + t.label_size * 1.9f;
+    m.right = t.tick_size * 1.2f;
+    m.top = t.tick_size * 0.6f;
+    return m;
+}
+
+std::vector<Cell> cells(const Figure& f, const Theme& t, int width, int height) {
+    const Metrics m = metrics(f, t, static_cast<float>(width));
+    const auto [rows, cols] = grid_shape(static_cast<int>(f.panels.size()), f.rows, f.columns);
+    const float x0 = m.margin, y0 = m.margin + m.header;
+    const float cw = (static_cast<float>(width) - 2 * m.margin) / static_cast<float>(cols);
+    const float ch = (static_cast<float>(height) - y0 - m.margin) / static_cast<float>(rows);
+    std::vector<Cell> out;
+    for (std::size_t i = 0; i < f.panels.size(); ++i) {
+        const int r = static_cast<int>(i) / cols, c = static_cast<int>(i) % cols;
+        const vec2 cmin(x0 + cw * static_cast<float>(c), y0 + ch * static_cast<float>(r));
+        const float title = f.panels[i].title.empty() ? 0 : m.title_h;
+        Cell cell;
+        cell.plot = {cmin + vec2(m.left, m.top + title), cmin + vec2(cw - m.right, ch - m.bottom)};
+        cell.title_anchor =
+            vec2(0.5f * (cell.plot.min.x + cell.plot.max.x), cmin.y + t.panel_title_size * 1.05f);
+        out.push_back(cell);
+    }
+    return out;
+}
+
+}  // namespace
+
+glm::vec2 PanelGeometry::to_pixel(glm::dvec2 p) const {
+    const double xa = axis_value(x.first, x_log), xb = axis_value(x.second, x_log);
+    const double ya = axis_value(y.first, y_log), yb = axis_value(y.second, y_log);
+    const double u = (axis_value(p.x, x_log) - xa) / (xb - xa);
+    const double w = (axis_value(p.y, y_log) - ya) / (yb - ya);
+    return {static_cast<float>(min.x + u * (max.x - min.x)),
+            static_cast<float>(max.y - w * (max.y - min.y))};
+}
+
+std::pair<int, int> grid_shape(int n, int rows, int columns) {
+    n = std::max(n, 1);
+    if (rows > 0 && columns > 0) return {rows, columns};
+    if (columns > 0) return {(n + columns - 1) / columns, columns};
+    if (rows > 0) return {rows, (n + rows - 1) / rows};
+    if (n <= 3) return {1, n};
+    const int c = static_cast<int>(std::ceil(std::sqrt(static_cast<double>(n) * 16.0 / 9.0)));
+    return {(n + c - 1) / c, c};
+}
+
+FigureLayout layout_figure(const Figure& f, const Theme& t, const render::Font&, int width,
+                           int height) {
+    const std::vector<Cell> cs = cells(f, t, width, height);
+    FigureLayout out;
+    for (std::size_t i = 0; i < f.panels.size(); ++i) {
+        const Panel& p = f.panels[i];
+        PanelGeometry g;
+        g.min = cs[i].plot.min;
+        g.max = cs[i].plot.max;
+        g.x_log = p.x.log;
+        g.y_log = p.y.log;
+        g.x = auto_limits(p, false);
+        g.y = auto_limits(p, true);
+        out.panels.push_back(g);
+    }
+    auto share = [&](bool y) {
+        double lo = std::numeric_limits<double>::infinity(), hi = -lo;
+        for (const PanelGeometry& g : out.panels) {
+            const auto& r = y ? g.y : g.x;
+            lo = std::min(lo, r.first), hi = std::max(hi, r.second);
+        }
+        for (PanelGeometry& g : out.panels) (y ? g.y : g.x) = {lo, hi};
+    };
+    if (f.share_x) share(false);
+    if (f.share_y) share(true);
+    for (std::size_t i = 0; i < f.panels.size(); ++i) {
+        const Panel& p = f.panels[i];
+        PanelGeometry& g = out.panels[i];
+        if (p.aspect && !p.x.log && !p.y.log) apply_aspect(g.x, g.y, *p.aspect, cs[i].plot);
+    }
+    return out;
+}
+
+FigureLayout draw_figure(const Figure& f, const Theme& t, render::Canvas& canvas, int width,
+                         int height) {
+    const render::Font& font = canvas.font();
+    const FigureLayout layout = layout_figure(f, t, font, width, height);
+    const std::vector<Cell> cs = cells(f, t, width, height);
+    const Metrics m = metrics(f, t, static_cast<float>(width));
+    const float s = canvas.scale();
+    auto px = [&](vec2 p) { return p * s; };
+    auto text = [&](const std::string& str, vec2 at, float size, HAlign h, VAlign v, Color c,
+                    bool vertical = false) {
+        if (str.empty()) return;
+        canvas.text(str, px(at),
+                    TextStyle{.size_px = size * s, .halign = h, .valign = v, .vertical = vertical},
+                    c);
+    };
+
+    canvas.clear(t.background);
+    float y = m.margin;
+    if (!f.title.empty()) {
+        y += t.title_size;
+        text(f.title, {m.margin, y}, t.title_size, HAlign::left, VAlign::baseline, t.text);
+        y += t.title_size * 0.35f;
+    }
+    if (!f.subtitle.empty()) {
+        y += t.subtitle_size;
+        text(f.subtitle, {m.margin, y}, t.subtitle_size, HAlign::left, VAlign::baseline, t.muted);
+    }
+
+    for (std::size_t i = 0; i < f.panels.size(); ++i) {
+        const Panel& p = f.panels[i];
+        const PanelGeometry& g = layout.panels[i];
+        const Rect r{g.min, g.max};
+        PanelGeometry gp = g;  // in output pixels
+        gp.min = px(g.min), gp.max = px(g.max);
+        const Rect rp{gp.min, gp.max};
+
+        if (t.panel.a > 0) canvas.rect(rp.min, rp.max, t.panel);
+        // grid and ticks
+        const Ticks xt =
+            p.x.log ? log_ticks(g.x.first, g.x.second)
+                    : nice_ticks(g.x.first, g.x.second, std::max(3, static_cast<int>(r.w() / 160)));
+        const Ticks yt =
+            p.y.log ? log_ticks(g.y.first, g.y.second)
+                    : nice_ticks(g.y.first, g.y.second, std::max(3, static_cast<int>(r.h() / 110)));
+        const render::LineStyle grid{.width = 1.0f * s, .color = t.grid};
+        const render::LineStyle tick{.width = t.frame_width * s, .color = t.frame};
+        for (double v : xt.values) {
+            const float x = gp.to_pixel({v, g.y.first}).x;
+            if (x < rp.min.x - 0.5f || x > rp.max.x + 0.5f) continue;
+            canvas.line({x, rp.min.y}, {x, rp.max.y}, grid);
+            canvas.line({x, rp.max.y}, {x, rp.max.y + 6 * s}, tick);
+            text(p.x.log ? log_tick_label(v) : tick_label(v, xt.step),
+                 {x / s, r.max.y + 8 + t.tick_size * 0.2f}, t.tick_size, HAlign::center,
+                 VAlign::top, t.muted);
+        }
+        for (double v : yt.values) {
+            const float yy = gp.to_pixel({g.x.first, v}).y;
+            if (yy < rp.min.y - 0.5f || yy > rp.max.y + 0.5f) continue;
+            canvas.line({rp.min.x, yy}, {rp.max.x, yy}, grid);
+            canvas.line({rp.min.x - 6 * s, yy}, {rp.min.x, yy}, tick);
+            text(p.y.log ? log_tick_label(v) : tick_label(v, yt.step), {r.min.x - 10, yy / s},
+                 t.tick_size, HAlign::right, VAlign::middle, t.muted);
+        }
+        // content, clipped to the plot rectangle
+        for (const Fill& fill : p.fills) {
+            std::vector<vec2> poly;
+            for (dvec2 q : fill.polygon) poly.push_back(gp.to_pixel(q));
+            poly = clip_polygon(std::move(poly), rp);
+            if (poly.size() >= 3) {
+                std::optional<render::LineStyle> outline = fill.outline;
+                if (outline) outline->width *= s;
+                canvas.polygon(poly, fill.fill, outline);
+            }
+        }
+        for (const Series& ser : p.series) draw_series(canvas, ser, gp, s);
+        for (const Arrow& a : p.arrows) {
+            const vec2 b = gp.to_pixel(a.to), f0 = gp.to_pixel(a.from);
+            if (!finite(b) || !finite(f0) || !inside(b, rp) || !inside(f0, rp)) continue;
+            const vec2 d = b - f0;
+            const float len = std::sqrt(d.x * d.x + d.y * d.y);
+            if (len < 1e-3f) continue;
+            const vec2 u = d / len, nrm(-u.y, u.x);
+            const float head = a.head * s;
+            const vec2 base = b - u * head;
+            if (len > head) {
+                canvas.line(f0, base + u * (0.3f * head),
+                            render::LineStyle{.width = a.width * s, .color = a.color});
+            }
+            const vec2 tri[3] = {b, base + nrm * (0.45f * head), base - nrm * (0.45f * head)};
+            canvas.polygon(tri, a.color);
+        }
+        for (const Markers& mk : p.markers) {
+            std::vector<vec2> pts;
+            for (dvec2 q : mk.points) {
+                const vec2 pp = gp.to_pixel(q);
+                if (finite(pp) && inside(pp, rp)) pts.push_back(pp);
+            }
+            render::MarkerStyle st = mk.style;
+            st.size *= s, st.outline_width *= s;
+            canvas.markers(pts, st);
+        }
+        canvas.rect(rp.min, rp.max, {0, 0, 0, 0}, t.frame, t.frame_width * s);
+        // labels
+        text(p.title, cs[i].title_anchor, t.panel_title_size, HAlign::center, VAlign::baseline,
+             t.text);
+        text(p.x.label, {0.5f * (r.min.x + r.max.x), r.max.y + m.bottom - t.label_size * 0.35f},
+             t.label_size, HAlign::center, VAlign::bottom, t.text);
+        text(p.y.label, {r.min.x - m.left + t.label_size * 0.2f, 0.5f * (r.min.y + r.max.y)},
+             t.label_size, HAlign::center, VAlign::top, t.text, true);
+        // notes
+        for (const Note& note : p.notes) {
+            vec2 at = note.in_data ? gp.to_pixel(note.at) / s
+                                   : vec2(r.min.x + static_cast<float>(note.at.x) * r.w(),
+                                          r.min.y + static_cast<float>(note.at.y) * r.h());
+            if (!finite(at)) continue;
+            text(note.text, at, note.size > 0 ? note.size : t.annotation_size, note.halign,
+                 note.valign, note.color.value_or(t.text));
+        }
+        // legend: top-right inside the panel
+        if (p.legend) {
+            struct Entry {
+                std::string label;
+                Color color;
+                float dash, gap;
+                bool marker;
+                render::MarkerStyle ms;
+            };
+            std::vector<Entry> entries;
+            for (const Series& ser : p.series)
+                if (!ser.label.empty())
+                    entries.push_back({ser.label, ser.color, ser.dash, ser.gap, false, {}});
+            for (const Markers& mk : p.markers)
+                if (!mk.label.empty())
+                    entries.push_back({mk.label, mk.style.fill, 0, 0, true, mk.style});
+            if (!entries.empty()) {
+                const float row = t.legend_size * 1.45f, sample = t.legend_size * 2.0f;
+                float text_w = 0;
+                for (const Entry& e : entries) {
+                    const render::TextBox b =
+                        font.measure(e.label, {0, 0}, TextStyle{.size_px = t.legend_size});
+                    text_w = std::max(text_w, b.width());
+                }
+                const float pad = t.legend_size * 0.5f;
+                const float w = pad * 3 + sample + text_w;
+                const float h =
+                    pad * 2 + row * static_cast<float>(entries.size()) - t.legend_size * 0.45f;
+                const vec2 bmax(r.max.x - 10, r.min.y + 10 + h), bmin(bmax.x - w, r.min.y + 10);
+                canvas.rect(px(bmin), px(bmax), t.legend_fill, with_alpha(t.frame, 0.35f),
+                            1.0f * s);
+                for (std::size_t k = 0; k < entries.size(); ++k) {
+                    const Entry& e = entries[k];
+                    const float cy =
+                        bmin.y + pad + row * (static_cast<float>(k) + 0.5f) - t.legend_size * 0.2f;
+                    if (e.marker) {
+                        render::MarkerStyle st = e.ms;
+                        st.size *= s, st.outline_width *= s;
+                        canvas.marker(px({bmin.x + pad + sample * 0.5f, cy}), st);
+                    } else {
+                        canvas.line(px({bmin.x + pad, cy}), px({bmin.x + pad + sample, cy}),
+                                    render::LineStyle{.width = t.line_width * s,
+                                                      .color = e.color,
+                                                      .dash = e.dash * s,
+                                                      .gap = e.gap * s});
+                    }
+                    text(e.label, {bmin.x + pad * 2 + sample, cy}, t.legend_size, HAlign::left,
+                         VAlign::middle, t.text);
+                }
+            }
+        }
+    }
+    return layout;
+}
+
+}  // namespace phasespace::plot

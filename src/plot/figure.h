@@ -1,0 +1,113 @@
+#pragma once
+// A figure as data series in panels, and the layout that turns it into Canvas draws: axes with
+// nice ticks, labels, legends, clipping to the panel, small multiples in a grid.
+
+#include <glm/vec2.hpp>
+#include <optional>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "plot/theme.h"
+#include "render/canvas.h"
+#include "render/font.h"
+
+namespace phasespace::plot {
+
+/// A curve in data coordinates. Non-finite points break it.
+struct Series {
+    std::vector<glm::dvec2> points;
+    std::vector<Color> colors;  ///< per point (a ramp or a fading trail); empty = `color`
+    Color color{0, 0, 0, 1};
+    float width = 3;          ///< logical px
+    float dash = 0, gap = 0;  ///< dashed when gap > 0 (logical px)
+    std::string label;        ///< legend entry; empty = none
+};
+
+/// Markers at data points.
+struct Markers {
+    std::vector<glm::dvec2> points;
+    render::MarkerStyle style;
+    std::string label;  ///< legend entry; empty = none
+};
+
+/// A filled region in data coordinates (convex or not).
+struct Fill {
+    std::vector<glm::dvec2> polygon;
+    Color fill{0, 0, 0, 0.2f};
+    std::optional<render::LineStyle> outline;
+};
+
+/// An arrow in data coordinates, head at `to`.
+struct Arrow {
+    glm::dvec2 from, to;
+    Color color{0, 0, 0, 1};
+    float width = 2;  ///< logical px
+    float head = 12;  ///< head length, logical px
+};
+
+/// Text placed in the panel: `at` in panel fractions (0, 0) top-left .. (1, 1) bottom-right,
+/// or in data coordinates when `in_data` is set.
+struct Note {
+    std::string text;  ///< markup
+    glm::dvec2 at{0.03, 0.05};
+    bool in_data = false;
+    render::HAlign halign = render::HAlign::left;
+    render::VAlign valign = render::VAlign::top;
+    std::optional<Color> color;  ///< default: the theme's text colour
+    float size = 0;              ///< 0 = theme's annotation size
+};
+
+struct Axis {
+    std::string label;                                ///< markup
+    std::optional<std::pair<double, double>> limits;  ///< fixed; none = from the data
+    bool log = false;
+};
+
+struct Panel {
+    std::string title;  ///< markup
+    Axis x, y;
+    /// When set: one unit of x spans as many pixels as `aspect` units of y (a phase portrait
+    /// with aspect = omega shows the exact orbit as a circle).
+    std::optional<double> aspect;
+    std::vector<Fill> fills;
+    std::vector<Series> series;
+    std::vector<Arrow> arrows;
+    std::vector<Markers> markers;
+    std::vector<Note> notes;
+    bool legend = true;
+};
+
+struct Figure {
+    std::string title, subtitle;  ///< markup
+    int rows = 0, columns = 0;    ///< 0 = chosen from the panel count
+    bool share_x = false, share_y = false;
+    std::vector<Panel> panels;
+};
+
+/// Where a panel ended up, for tests and overlays drawn afterwards.
+struct PanelGeometry {
+    glm::vec2 min, max;              ///< plot rectangle, logical px
+    std::pair<double, double> x, y;  ///< data limits
+    bool x_log = false, y_log = false;
+    /// Pixel position of a data point.
+    glm::vec2 to_pixel(glm::dvec2 p) const;
+};
+
+struct FigureLayout {
+    std::vector<PanelGeometry> panels;
+};
+
+/// The panels' data limits after auto-ranging, equal aspect and sharing, in a width x height
+/// figure (logical px).
+FigureLayout layout_figure(const Figure& figure, const Theme& theme, const render::Font& font,
+                           int width, int height);
+
+/// Clears the canvas to the theme's background and draws the figure; returns its layout.
+FigureLayout draw_figure(const Figure& figure, const Theme& theme, render::Canvas& canvas,
+                         int width, int height);
+
+/// Grid shape for n panels when the figure does not say: up to 3 in a row, then near-square.
+std::pair<int, int> grid_shape(int n, int rows, int columns);
+
+}  // namespace phasespace::plot

@@ -1,0 +1,61 @@
+#include "plot/theme.h"
+
+#include <string>
+
+#include "core/error.h"
+
+namespace phasespace::plot {
+namespace {
+
+Color hex(unsigned rgb) {
+    return {static_cast<float>((rgb >> 16) & 0xff) / 255.0f,
+            static_cast<float>((rgb >> 8) & 0xff) / 255.0f, static_cast<float>(rgb & 0xff) / 255.0f,
+            1.0f};
+}
+
+}  // namespace
+
+Theme make_theme(std::string_view name) {
+    Theme t;
+    if (name == "light") return t;
+    if (name == "dark" || name == "transparent") {
+        t.background = name == "dark" ? Color{0.07f, 0.08f, 0.1f, 1} : Color{0, 0, 0, 0};
+        t.panel = name == "dark" ? Color{0.1f, 0.11f, 0.14f, 1} : Color{0, 0, 0, 0};
+        t.frame = {0.85f, 0.85f, 0.85f, 1};
+        t.grid = {1, 1, 1, 0.12f};
+        t.text = {0.95f, 0.95f, 0.95f, 1};
+        t.muted = {0.7f, 0.7f, 0.72f, 1};
+        t.legend_fill = {0.1f, 0.11f, 0.14f, 0.85f};
+        return t;
+    }
+    throw InvalidInput("unknown theme '" + std::string(name) +
+                       "' (expected light, dark or transparent)");
+}
+
+Color scheme_color(std::string_view name) {
+    struct Entry {
+        std::string_view name;
+        unsigned rgb;
+    };
+    static constexpr Entry kColors[] = {
+        {"forward-euler", 0xD55E00},       // vermillion
+        {"heun", 0xE69F00},                // orange
+        {"rk4", 0x009E73},                 // bluish green
+        {"backward-euler", 0x0072B2},      // blue
+        {"symplectic-euler", 0xCC79A7},    // reddish purple
+        {"symplectic-euler-q", 0x56B4E9},  // sky blue
+        {"velocity-verlet", 0x332288},     // indigo
+        {"implicit-midpoint", 0x882255},   // wine
+        {"midpoint", 0x44AA99},            // teal
+        {"ralston", 0x999933},             // olive
+        {"rk3", 0x117733},                 // green
+        {"yoshida4", 0xAA4499},            // purple
+        {"rk38", 0x6699CC},                // steel blue
+    };
+    for (const Entry& e : kColors) {
+        if (e.name == name) return hex(e.rgb);
+    }
+    return hex(0x777777);
+}
+
+}  // namespace phasespace::plot

@@ -1,0 +1,44 @@
+#pragma once
+// Themes and the fixed, colour-blind-safe colour of each scheme.
+
+#include <string_view>
+
+#include "render/canvas.h"
+
+namespace phasespace::plot {
+
+using render::Color;
+
+/// Colours and sizes of a figure; sizes in logical px, chosen to read at 1920 px on a
+/// projector.
+struct Theme {
+    Color background{1, 1, 1, 1};
+    Color panel{1, 1, 1, 1};  ///< panel background
+    Color frame{0.15f, 0.15f, 0.15f, 1};
+    Color grid{0, 0, 0, 0.09f};
+    Color text{0.1f, 0.1f, 0.1f, 1};
+    Color muted{0.35f, 0.35f, 0.35f, 1};  ///< tick labels, subtitles, exact curves
+    Color legend_fill{1, 1, 1, 0.85f};
+    float title_size = 40;
+    float subtitle_size = 26;
+    float panel_title_size = 26;
+    float label_size = 22;
+    float tick_size = 19;
+    float legend_size = 20;
+    float annotation_size = 19;
+    float line_width = 3;
+    float frame_width = 1.5f;
+};
+
+/// "light" (white, for slides), "dark", or "transparent" (light colours, no background);
+/// throws InvalidInput for anything else.
+Theme make_theme(std::string_view name);
+
+/// The colour of a scheme: fixed per registry name (Okabe-Ito and Tol palettes), grey for
+/// unknown names such as tableau schemes.
+Color scheme_color(std::string_view scheme_name);
+
+/// `c` with its alpha multiplied by `alpha`.
+inline Color with_alpha(Color c, float alpha) { return {c.r, c.g, c.b, c.a * alpha}; }
+
+}  // namespace phasespace::plot
