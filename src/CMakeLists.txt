@@ -2,6 +2,7 @@
 add_subdirectory(core)
 add_subdirectory(sim)
 add_subdirectory(analysis)
+add_subdirectory(scene)
 add_subdirectory(io)
 add_subdirectory(render)
 add_subdirectory(app)

@@ -21,6 +21,8 @@ struct Model {
     std::vector<double> m{1};    ///< masses [kg]
     std::vector<double> k{100};  ///< stiffnesses [N/m]
     std::vector<double> c{0};    ///< damping coefficients [N s/m]
+
+    bool operator==(const Model&) const = default;
 };
 
 enum class InitialKind { single, ring, disk, grid, line, random };
@@ -28,28 +30,32 @@ enum class InitialKind { single, ring, disk, grid, line, random };
 /// [initial]: the initial states.
 struct Initial {
     InitialKind kind = InitialKind::single;
-    double q0 = 1, v0 = 0;         ///< single: the state; ring, disk: the centre [m], [m/s]
-    std::size_t n = 1;             ///< ring, disk, line, random: number of states
-    double radius = 0.2;           ///< ring, disk: radius along q [m]
-    double radius_v = 2;           ///< ring, disk: radius along v [m/s]
-    std::size_t nq = 10, nv = 10;  ///< grid: points along q and v
+    double q0 = 1, v0 = 0;                 ///< single: the state; ring, disk: the centre [m], [m/s]
+    std::size_t n = 1;                     ///< ring, disk, line, random: number of states
+    double radius = 0.2;                   ///< ring, disk: radius along q [m]
+    double radius_v = 2;                   ///< ring, disk: radius along v [m/s]
+    std::size_t nq = 10, nv = 10;          ///< grid: points along q and v
     std::array<double, 2> q_range{-1, 1};  ///< grid, random [m]
     std::array<double, 2> v_range{-1, 1};  ///< grid, random [m/s]
     std::array<double, 2> from{0, 0};      ///< line: first state (q, v)
     std::array<double, 2> to{1, 0};        ///< line: last state (q, v)
     std::uint64_t seed = 1;                ///< random
+
+    bool operator==(const Initial&) const = default;
 };
 
 /// [sim]: what is run.
 struct Simulation {
     std::vector<std::string> schemes{"forward-euler", "heun", "rk4", "backward-euler",
                                      "symplectic-euler"};  ///< registry names
-    std::vector<double> dt{0.01};       ///< time steps [s]; runs are schemes x dt
-    std::int64_t steps = 1000;          ///< steps per run (when duration is not set)
-    std::optional<double> duration;     ///< simulated time [s]: steps = round(duration / dt)
-    std::int64_t every = 1;             ///< record every n-th step (and the last)
-    int threads = 0;                    ///< 0 = all cores
+    std::vector<double> dt{0.01};    ///< time steps [s]; runs are schemes x dt
+    std::int64_t steps = 1000;       ///< steps per run (when duration is not set)
+    std::optional<double> duration;  ///< simulated time [s]: steps = round(duration / dt)
+    std::int64_t every = 1;          ///< record every n-th step (and the last)
+    int threads = 0;                 ///< 0 = all cores
     std::size_t memory_budget = sim::kDefaultMemoryBudget;  ///< bytes
+
+    bool operator==(const Simulation&) const = default;
 };
 
 enum class PanelKind { phase, energy, position, stability, convergence };
@@ -71,33 +77,37 @@ enum class Overlay {
 struct Panel {
     PanelKind kind = PanelKind::phase;
     Repeat repeat = Repeat::none;
-    std::string title;  ///< markup; "{scheme}" and "{dt}" expand per repeated panel
+    std::string title;                 ///< markup; "{scheme}" and "{dt}" expand per repeated panel
     std::vector<std::string> schemes;  ///< subset of sim.schemes; empty = all
     std::vector<double> dt;            ///< subset of sim.dt; empty = all
     std::vector<Overlay> overlays;
     std::optional<std::array<double, 2>> x_limits, y_limits;  ///< fixed limits; none = auto
-    bool equal_aspect = true;  ///< phase panels: one unit of q as long as omega units of v
-    bool log_y = false;        ///< energy and convergence panels
+    bool equal_aspect = true;      ///< phase panels: one unit of q as long as omega units of v
+    bool log_y = false;            ///< energy and convergence panels
     std::string x_label, y_label;  ///< markup; empty = the kind's default
     bool legend = true;
     // convergence panels
-    double convergence_duration = 1.0;  ///< T of the global error [s]
+    double convergence_duration = 1.0;                ///< T of the global error [s]
     std::array<double, 2> convergence_dt{1e-3, 0.1};  ///< dt range [s]
-    int convergence_points = 8;         ///< dt values, log-spaced
+    int convergence_points = 8;                       ///< dt values, log-spaced
+
+    bool operator==(const Panel&) const = default;
 };
 
 enum class Theme { light, dark, transparent };
 
 /// [figure]: the image.
 struct Figure {
-    std::string title, subtitle;  ///< markup
+    std::string title, subtitle;      ///< markup
     int width = 1920, height = 1080;  ///< logical px
     float scale = 1;                  ///< output px per logical px
     Theme theme = Theme::light;
-    int samples = 1;     ///< 1 or 4 (MSAA)
-    int rows = 0, columns = 0;  ///< panel grid; 0 = chosen from the panel count
+    int samples = 1;                        ///< 1 or 4 (MSAA)
+    int rows = 0, columns = 0;              ///< panel grid; 0 = chosen from the panel count
     bool share_x = false, share_y = false;  ///< shared axis limits across panels
     std::string output;  ///< file name in the output folder; empty = scene file stem + ".png"
+
+    bool operator==(const Figure&) const = default;
 };
 
 struct Scene {
@@ -107,6 +117,8 @@ struct Scene {
     Initial initial;
     Simulation sim;
     std::vector<Panel> panels;  ///< empty = one phase panel repeated per scheme
+
+    bool operator==(const Scene&) const = default;
 };
 
 /// Reads and validates a scene file, applying `overrides` ("key.path=value", as in

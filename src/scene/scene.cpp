@@ -1,0 +1,62 @@
+// Scenes: reading files, and what a scene means for the simulation.
+
+#include "scene/scene.h"
+
+#include <cerrno>
+#include <cmath>
+#include <cstring>
+#include <fstream>
+#include <sstream>
+
+#include "core/error.h"
+
+namespace phasespace::scene {
+
+Scene load_scene(const std::filesystem::path& path, const std::vector<std::string>& overrides) {
+    std::ifstream in(path, std::ios::binary);
+    if (!in) {
+        throw InvalidInput(path.string() + ": cannot read the scene file (" + std::strerror(errno) +
+                           ")");
+    }
+    std::ostringstream text;
+    text << in.rdbuf();
+    if (in.bad()) throw InvalidInput(path.string() + ": cannot read the scene file");
+    return parse_scene(text.str(), path, overrides);
+}
+
+std::vector<sim::PhasePoint> initial_states(const Scene& scene) {
+    const Initial& in = scene.initial;
+    const sim::PhaseBox box{in.q_range[0], in.q_range[1], in.v_range[0], in.v_range[1]};
+    switch (in.kind) {
+        case InitialKind::single:
+            return {{in.q0, in.v0}};
+        case InitialKind::ring:
+            return sim::ring_points(in.n, {in.q0, in.v0}, in.radius, in.radius_v);
+        case InitialKind::disk:
+            return sim::disk_points(in.n, {in.q0, in.v0}, in.radius, in.radius_v);
+        case InitialKind::grid:
+            return sim::grid_points(in.nq, in.nv, box);
+        case InitialKind::line:
+            return sim::segment_points(in.n, {in.from[0], in.from[1]}, {in.to[0], in.to[1]});
+        case InitialKind::random:
+            return sim::random_points(in.n, in.seed, box);
+    }
+    return {};
+}
+
+sim::Ensemble make_ensemble(const Scene& scene) {
+    return sim::make_ensemble(initial_states(scene), scene.model.m, scene.model.k, scene.model.c,
+                              scene.sim.memory_budget);
+}
+
+sim::RunParams run_params(const Scene& scene, double dt) {
+    sim::RunParams p;
+    p.dt = dt;
+    p.steps = scene.sim.duration ? std::llround(*scene.sim.duration / dt) : scene.sim.steps;
+    p.every = scene.sim.every;
+    p.threads = scene.sim.threads;
+    p.memory_budget = scene.sim.memory_budget;
+    return p;
+}
+
+}  // namespace phasespace::scene

@@ -1,0 +1,145 @@
+// Scenes back to TOML: every value written, so that the file parses to the same Scene.
+
+#include <string>
+#include <vector>
+
+#include "scene/names.h"
+#include "scene/scene.h"
+#include "scene/toml_text.h"
+
+namespace phasespace::scene {
+namespace {
+
+std::string numbers(const std::vector<double>& xs) {
+    std::string out = "[";
+    for (std::size_t i = 0; i < xs.size(); ++i) out += (i ? ", " : "") + toml_number(xs[i]);
+    return out + "]";
+}
+
+std::string pair(const std::array<double, 2>& a) {
+    std::string out = "[";  // piecewise: GCC 12 -O3 warns falsely (-Wrestrict) on "[" + string
+    out += toml_number(a[0]);
+    out += ", ";
+    out += toml_number(a[1]);
+    return out + "]";
+}
+
+std::string strings(const std::vector<std::string>& xs) {
+    std::string out = "[";
+    for (std::size_t i = 0; i < xs.size(); ++i) out += (i ? ", " : "") + toml_string(xs[i]);
+    return out + "]";
+}
+
+std::string boolean(bool b) { return b ? "true" : "false"; }
+
+std::string quoted(std::string_view name) { return toml_string(name); }
+
+/// Appends "key = value\n".
+void line(std::string& out, std::string_view key, const std::string& value) {
+    out += key;
+    out += " = ";
+    out += value;
+    out += '\n';
+}
+
+}  // namespace
+
+std::string to_toml(const Scene& s) {
+    std::string out;
+    const Figure& f = s.figure;
+    out += "[figure]\n";
+    line(out, "title", toml_string(f.title));
+    line(out, "subtitle", toml_string(f.subtitle));
+    line(out, "width", std::to_string(f.width));
+    line(out, "height", std::to_string(f.height));
+    line(out, "scale", toml_number(f.scale));
+    line(out, "theme", quoted(name_of(kThemeNames, f.theme)));
+    line(out, "samples", std::to_string(f.samples));
+    line(out, "rows", std::to_string(f.rows));
+    line(out, "columns", std::to_string(f.columns));
+    line(out, "share_x", boolean(f.share_x));
+    line(out, "share_y", boolean(f.share_y));
+    if (!f.output.empty()) line(out, "output", toml_string(f.output));
+
+    out += "\n[model]\n";
+    line(out, "m", numbers(s.model.m));
+    line(out, "k", numbers(s.model.k));
+    line(out, "c", numbers(s.model.c));
+
+    const Initial& in = s.initial;
+    out += "\n[initial]\n";
+    line(out, "kind", quoted(name_of(kInitialKindNames, in.kind)));
+    switch (in.kind) {
+        case InitialKind::single:
+            line(out, "q0", toml_number(in.q0));
+            line(out, "v0", toml_number(in.v0));
+            break;
+        case InitialKind::ring:
+        case InitialKind::disk:
+            line(out, "q0", toml_number(in.q0));
+            line(out, "v0", toml_number(in.v0));
+            line(out, "n", std::to_string(in.n));
+            line(out, "radius", toml_number(in.radius));
+            line(out, "radius_v", toml_number(in.radius_v));
+            break;
+        case InitialKind::grid:
+            line(out, "nq", std::to_string(in.nq));
+            line(out, "nv", std::to_string(in.nv));
+            line(out, "q_range", pair(in.q_range));
+            line(out, "v_range", pair(in.v_range));
+            break;
+        case InitialKind::line:
+            line(out, "n", std::to_string(in.n));
+            line(out, "from", pair(in.from));
+            line(out, "to", pair(in.to));
+            break;
+        case InitialKind::random:
+            line(out, "n", std::to_string(in.n));
+            line(out, "q_range", pair(in.q_range));
+            line(out, "v_range", pair(in.v_range));
+            line(out, "seed", std::to_string(in.seed));
+            break;
+    }
+
+    const Simulation& sim = s.sim;
+    out += "\n[sim]\n";
+    line(out, "schemes", strings(sim.schemes));
+    line(out, "dt", numbers(sim.dt));
+    if (sim.duration) {
+        line(out, "duration", toml_number(*sim.duration));
+    } else {
+        line(out, "steps", std::to_string(sim.steps));
+    }
+    line(out, "every", std::to_string(sim.every));
+    line(out, "threads", std::to_string(sim.threads));
+    line(out, "memory_budget", std::to_string(sim.memory_budget));
+
+    for (const Panel& p : s.panels) {
+        out += "\n[[panel]]\n";
+        line(out, "kind", quoted(name_of(kPanelKindNames, p.kind)));
+        line(out, "repeat", quoted(name_of(kRepeatNames, p.repeat)));
+        line(out, "title", toml_string(p.title));
+        if (!p.schemes.empty()) line(out, "schemes", strings(p.schemes));
+        if (!p.dt.empty()) line(out, "dt", numbers(p.dt));
+        std::vector<std::string> overlays;
+        for (const Overlay o : p.overlays) overlays.emplace_back(name_of(kOverlayNames, o));
+        line(out, "overlays", strings(overlays));
+        if (p.x_limits) line(out, "x_limits", pair(*p.x_limits));
+        if (p.y_limits) line(out, "y_limits", pair(*p.y_limits));
+        line(out, "equal_aspect", boolean(p.equal_aspect));
+        if (p.kind == PanelKind::energy || p.kind == PanelKind::convergence) {
+            line(out, "log_y", boolean(p.log_y));
+        }
+        line(out, "x_label", toml_string(p.x_label));
+        line(out, "y_label", toml_string(p.y_label));
+        line(out, "legend", boolean(p.legend));
+        if (p.kind == PanelKind::convergence) {
+            line(out, "convergence_duration", toml_number(p.convergence_duration));
+            line(out, "convergence_dt", pair(p.convergence_dt));
+            line(out, "convergence_points", std::to_string(p.convergence_points));
+        }
+    }
+    return out;
+}
+
+}  // namespace phasespace::scene
