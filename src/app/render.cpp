@@ -79,8 +79,9 @@ io::Image SceneRenderer::render(const scene::Scene& s) {
     const SceneFigure fig = build_scene_figure(s, simulate_scene(s));
     static const char* const kThemes[] = {"light", "dark", "transparent"};
     render::Canvas& canvas = canvas_for(s);
-    plot::draw_figure(fig.figure, plot::make_theme(kThemes[static_cast<int>(s.figure.theme)]),
-                      canvas, s.figure.width, s.figure.height);
+    layout_ =
+        plot::draw_figure(fig.figure, plot::make_theme(kThemes[static_cast<int>(s.figure.theme)]),
+                          canvas, s.figure.width, s.figure.height);
     return canvas.render();
 }
 

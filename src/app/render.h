@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "io/image.h"
+#include "plot/figure.h"
 #include "render/backend.h"
 #include "render/canvas.h"
 #include "scene/scene.h"
@@ -20,12 +21,15 @@ class SceneRenderer {
 
     /// The image of `scene`.
     io::Image render(const scene::Scene& scene);
+    /// Where the panels of the last render() went (logical px).
+    const plot::FigureLayout& last_layout() const { return layout_; }
 
   private:
     render::Canvas& canvas_for(const scene::Scene& scene);
 
     render::Backend backend_;
     std::optional<render::Canvas> canvas_;
+    plot::FigureLayout layout_;
     float scale_ = 0;
     int samples_ = 0;
 };

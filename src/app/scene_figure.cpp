@@ -5,6 +5,7 @@
 #include <cstdio>
 #include <numbers>
 
+#include "analysis/convergence.h"
 #include "analysis/energy.h"
 #include "analysis/exact.h"
 #include "analysis/step_matrix.h"
@@ -134,6 +135,15 @@ std::vector<dvec2> modified_ellipse(double m, double k, double dt, dvec2 start, 
     return pts;
 }
 
+/// `c` at opacity `alpha` over the panel background, as an opaque colour.
+plot::Color blend_over(plot::Color c, float alpha, const plot::Theme& theme) {
+    const plot::Color under = theme.panel.a > 0        ? theme.panel
+                              : theme.background.a > 0 ? theme.background
+                                                       : plot::Color{1, 1, 1, 1};
+    return {under.r + (c.r - under.r) * alpha, under.g + (c.g - under.g) * alpha,
+            under.b + (c.b - under.b) * alpha, 1.0f};
+}
+
 struct Limits {
     std::pair<double, double> q, v;
 };
@@ -163,8 +173,8 @@ double max_abs(const sim::Trajectory& t, std::size_t spring, bool q) {
     return m;
 }
 
-plot::Panel phase_panel(const scene::Scene& s, const Instance& in,
-                        const std::vector<sim::BatchRun>& runs, const plot::Theme& theme) {
+plot::Panel phase_panel(const Instance& in, const std::vector<sim::BatchRun>& runs,
+                        const plot::Theme& theme) {
     const scene::Panel& spec = in.spec;
     plot::Panel p;
     p.title = in.title;
@@ -260,7 +270,9 @@ plot::Panel phase_panel(const scene::Scene& s, const Instance& in,
                 ser.points.reserve(t.samples());
                 for (std::size_t smp = 0; smp < t.samples(); ++smp)
                     ser.points.push_back({t.q(i, smp), t.v(i, smp)});
-                ser.color = plot::with_alpha(col, alpha);
+                // Many orbits: the colour pre-blended over the panel, drawn opaque (translucent
+                // polylines cost a depth pass each on the Canvas).
+                ser.color = many ? blend_over(col, alpha, theme) : col;
                 ser.width = width;
                 if (i == 0) ser.label = label;
                 p.series.push_back(std::move(ser));
@@ -364,9 +376,11 @@ plot::Panel time_panel(const scene::Scene& s, const Instance& in,
         spec.y_label.empty() ? (energy ? "energy E / E_0" : "position q [m]") : spec.y_label;
     p.y.log = energy && spec.log_y;
     p.legend = spec.legend;
+    p.legend_corner = plot::Corner::top_left;
     if (spec.x_limits) p.x.limits = std::pair{(*spec.x_limits)[0], (*spec.x_limits)[1]};
     if (spec.y_limits) p.y.limits = std::pair{(*spec.y_limits)[0], (*spec.y_limits)[1]};
     bool exact_done = false;
+    double t_end = 0;
     for (const auto& sc : in.schemes) {
         for (double dt : in.dts) {
             const sim::BatchRun* run = find_run(runs, sc, dt);
@@ -384,6 +398,7 @@ plot::Panel time_panel(const scene::Scene& s, const Instance& in,
             ser.color = plot::scheme_color(sc);
             ser.width = theme.line_width;
             ser.label = title_of(sc) + (in.dts.size() > 1 ? ", \\Delta t = " + dt_text(dt) : "");
+            t_end = std::max(t_end, t.t(t.samples() - 1));
             p.series.push_back(std::move(ser));
             if (has(spec, Overlay::exact) && !exact_done) {
                 plot::Series ex;
@@ -414,6 +429,7 @@ plot::Panel time_panel(const scene::Scene& s, const Instance& in,
             }
         }
     }
+    if (!p.x.limits && t_end > 0) p.x.limits = std::pair{0.0, t_end};
     if (energy && !p.y.limits && !p.y.log) {
         // keep a diverging energy from squashing the others: clip at 3x the start
         double hi = 1.05;
@@ -447,9 +463,9 @@ plot::Panel stability_panel(const scene::Scene& s, const Instance& in, const plo
     p.aspect = 1.0;
     // axes through the origin
     p.series.push_back(
-        {{{xl.first, 0}, {xl.second, 0}}, {}, plot::with_alpha(theme.muted, 0.6f), 1.5f});
+        {{{xl.first, 0}, {xl.second, 0}}, {}, plot::with_alpha(theme.muted, 0.6f), 1.5f, 0, 0, ""});
     p.series.push_back(
-        {{{0, yl.first}, {0, yl.second}}, {}, plot::with_alpha(theme.muted, 0.6f), 1.5f});
+        {{{0, yl.first}, {0, yl.second}}, {}, plot::with_alpha(theme.muted, 0.6f), 1.5f, 0, 0, ""});
     const int nx = 221, ny = 281;
     std::vector<double> g(static_cast<std::size_t>(nx * ny));
     for (const auto& sc : in.schemes) {
@@ -520,6 +536,7 @@ plot::Panel convergence_panel(const scene::Scene& s, const Instance& in, const p
     p.y.label = spec.y_label.empty() ? "global error at T [m]" : spec.y_label;
     p.x.log = p.y.log = true;
     p.legend = spec.legend;
+    p.legend_corner = plot::Corner::bottom_right;
     const double m = s.model.m[0], k = s.model.k[0], c = s.model.c[0];
     const auto states = scene::initial_states(s);
     const analysis::State start{states[0].q, states[0].v};
@@ -527,7 +544,6 @@ plot::Panel convergence_panel(const scene::Scene& s, const Instance& in, const p
     const analysis::State exact = analysis::exact_state(m, k, c, start, T);
     const double w0 = std::sqrt(k / m);
     const int np = spec.convergence_points;
-    std::size_t row = 0;
     for (const auto& sc : in.schemes) {
         const sim::SchemePtr scheme = sim::find_scheme(sc);
         std::vector<analysis::ConvergencePoint> pts;
@@ -559,17 +575,9 @@ plot::Panel convergence_panel(const scene::Scene& s, const Instance& in, const p
         plot::Markers mk;
         mk.points = ser.points;
         mk.style = {render::MarkerShape::disc, 8, ser.color, {0, 0, 0, 0}, 0};
-        if (!ser.points.empty()) {
-            p.notes.push_back({"slope " + std::string(buf).substr(std::string(buf).rfind(' ') + 1),
-                               ser.points.front(), true, render::HAlign::left,
-                               render::VAlign::middle, ser.color, 0});
-            p.notes.back().at = ser.points.front();
-        }
         p.series.push_back(std::move(ser));
         p.markers.push_back(std::move(mk));
-        ++row;
     }
-    (void)row;
     return p;
 }
 
@@ -637,7 +645,7 @@ SceneFigure build_scene_figure(const scene::Scene& s, const std::vector<sim::Bat
     for (const Instance& in : expand_panels(s)) {
         switch (in.spec.kind) {
             case PanelKind::phase:
-                out.figure.panels.push_back(phase_panel(s, in, runs, theme));
+                out.figure.panels.push_back(phase_panel(in, runs, theme));
                 break;
             case PanelKind::energy:
                 out.figure.panels.push_back(time_panel(s, in, runs, theme, true));

@@ -413,7 +413,13 @@ FigureLayout draw_figure(const Figure& f, const Theme& t, render::Canvas& canvas
                 const float w = pad * 3 + sample + text_w;
                 const float h =
                     pad * 2 + row * static_cast<float>(entries.size()) - t.legend_size * 0.45f;
-                const vec2 bmax(r.max.x - 10, r.min.y + 10 + h), bmin(bmax.x - w, r.min.y + 10);
+                const bool right =
+                    p.legend_corner == Corner::top_right || p.legend_corner == Corner::bottom_right;
+                const bool top =
+                    p.legend_corner == Corner::top_right || p.legend_corner == Corner::top_left;
+                const vec2 bmin(right ? r.max.x - 10 - w : r.min.x + 10,
+                                top ? r.min.y + 10 : r.max.y - 10 - h);
+                const vec2 bmax = bmin + vec2(w, h);
                 canvas.rect(px(bmin), px(bmax), t.legend_fill, with_alpha(t.frame, 0.35f),
                             1.0f * s);
                 for (std::size_t k = 0; k < entries.size(); ++k) {

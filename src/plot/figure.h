@@ -64,6 +64,8 @@ struct Axis {
     bool log = false;
 };
 
+enum class Corner { top_right, top_left, bottom_right, bottom_left };
+
 struct Panel {
     std::string title;  ///< markup
     Axis x, y;
@@ -76,6 +78,7 @@ struct Panel {
     std::vector<Markers> markers;
     std::vector<Note> notes;
     bool legend = true;
+    Corner legend_corner = Corner::top_right;
 };
 
 struct Figure {

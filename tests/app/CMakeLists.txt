@@ -3,3 +3,7 @@ phasespace_add_test(phasespace_app_tests
   LIBRARIES phasespace_core GTest::gmock)
 target_compile_definitions(phasespace_app_tests PRIVATE PHASESPACE_EXE="$<TARGET_FILE:phasespace>")
 add_dependencies(phasespace_app_tests phasespace)
+
+phasespace_add_test(phasespace_figure_tests
+  SOURCES figure_test.cpp
+  LIBRARIES phasespace_app GTest::gmock)

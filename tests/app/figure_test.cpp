@@ -1,0 +1,211 @@
+// Facts measured on rendered lecture figures: the pixels, not only "a file exists".
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <numbers>
+
+#include "analysis/energy.h"
+#include "app/render.h"
+#include "app/scene_figure.h"
+#include "plot/theme.h"
+#include "scene/scene.h"
+
+namespace phasespace {
+namespace {
+
+std::filesystem::path scene_file(const char* name) {
+    return std::filesystem::path(PHASESPACE_SOURCE_DIR) / "assets" / "scenes" / name;
+}
+
+/// Renders a lecture scene (smaller, for speed) and keeps its layout.
+struct Rendered {
+    io::Image image;
+    plot::FigureLayout layout;
+};
+
+Rendered render_scene(const char* name, std::vector<std::string> sets = {}) {
+    static app::SceneRenderer renderer(render::Backend::auto_);
+    const scene::Scene s = scene::load_scene(scene_file(name), sets);
+    Rendered r;
+    r.image = renderer.render(s);
+    r.layout = renderer.last_layout();
+    return r;
+}
+
+bool near_color(io::Rgba8 p, plot::Color c, int tolerance = 40) {
+    auto ch = [](float v) { return static_cast<int>(std::lround(v * 255)); };
+    return std::abs(p.r - ch(c.r)) + std::abs(p.g - ch(c.g)) + std::abs(p.b - ch(c.b)) <=
+               tolerance &&
+           p.a == 255;
+}
+
+/// Pixels of the panel's plot rectangle close to `color`.
+std::vector<glm::vec2> pixels_of(const Rendered& r, std::size_t panel, plot::Color color) {
+    const auto& g = r.layout.panels[panel];
+    std::vector<glm::vec2> out;
+    for (int y = static_cast<int>(g.min.y) + 3; y < static_cast<int>(g.max.y) - 3; ++y)
+        for (int x = static_cast<int>(g.min.x) + 3; x < static_cast<int>(g.max.x) - 3; ++x)
+            if (near_color(r.image.get(x, y), color)) out.push_back({x + 0.5f, y + 0.5f});
+    return out;
+}
+
+/// Distance in pixels from the origin of the panel's data, with the exact orbit of the
+/// lecture spring (q amplitude 1, v amplitude 10) mapped to the unit circle.
+double exact_radius_units(const plot::PanelGeometry& g, glm::vec2 px) {
+    const glm::vec2 o = g.to_pixel({0, 0});
+    const float sx = g.to_pixel({1, 0}).x - o.x, sy = o.y - g.to_pixel({0, 10}).y;
+    return std::hypot((px.x - o.x) / sx, (px.y - o.y) / sy);
+}
+
+TEST(LectureFigures, FiveSchemesOrbitsSpiralTheWayTheLectureSays) {
+    // without markers and arrows, whose ink would not lie on the orbits
+    const Rendered r = render_scene("five-schemes.toml", {"panel.0.overlays=[\"exact\"]"});
+    ASSERT_EQ(r.layout.panels.size(), 5u);  // forward Euler, Heun, RK4, backward Euler, SE
+    const auto& g = r.layout.panels;
+    const float px_per_unit = g[0].to_pixel({1, 0}).x - g[0].to_pixel({0, 0}).x;
+    ASSERT_GT(px_per_unit, 50);
+    const double tol = 3.0 / px_per_unit;  // line half-width and antialiasing, in orbit units
+
+    auto radii = [&](std::size_t panel, const char* scheme) {
+        std::vector<double> out;
+        for (glm::vec2 p : pixels_of(r, panel, plot::scheme_color(scheme)))
+            out.push_back(exact_radius_units(g[panel], p));
+        std::sort(out.begin(), out.end());
+        return out;
+    };
+    const auto fe = radii(0, "forward-euler");
+    const auto be = radii(3, "backward-euler");
+    const auto se = radii(4, "symplectic-euler");
+    ASSERT_GT(fe.size(), 200u);
+    ASSERT_GT(be.size(), 200u);
+    ASSERT_GT(se.size(), 200u);
+    // forward Euler's outermost pixels lie well outside the exact circle (radius 1)
+    EXPECT_GT(fe.back(), 1.3);
+    // backward Euler's lie inside it (it starts on it), and most of its ink is far inside
+    EXPECT_LT(be.back(), 1 + tol);
+    EXPECT_LT(be[be.size() / 2], 0.8);
+    // symplectic Euler stays on its ellipse x^2 + y^2 - dt omega x y = 1 (x = q, y = v/omega),
+    // whose radii are 1/sqrt(1 +- dt omega / 2) = 0.976 and 1.026 at dt omega = 0.1
+    EXPECT_GT(se.front(), 1 / std::sqrt(1.05) - tol);
+    EXPECT_LT(se.back(), 1 / std::sqrt(0.95) + tol);
+    EXPECT_LT(se.front(), 0.99);  // and it is not the circle: it reaches inside and outside
+    EXPECT_GT(se.back(), 1.01);
+}
+
+TEST(LectureFigures, SymplecticEulerStaysOnItsConservedEllipse) {
+    // the orbit alone: no overlay or legend whose ink has the scheme's colour
+    const Rendered r =
+        render_scene("symplectic-ellipse.toml", {"panel.0.overlays=[]", "panel.0.legend=false"});
+    ASSERT_EQ(r.layout.panels.size(), 1u);
+    const auto& g = r.layout.panels[0];
+    const double m = 1, k = 100, dt = 0.1;
+    const double e0 = analysis::symplectic_euler_modified_energy(m, k, dt, 1, 0);
+    const float px_per_q = g.to_pixel({1, 0}).x - g.to_pixel({0, 0}).x;
+    std::size_t on = 0, total = 0;
+    // Symplectic Euler's steps are corners on the conserved ellipse joined by straight
+    // segments (a chord), so test its vertices: the orbit's pixels nearest each step's state.
+    const auto pix = pixels_of(r, 0, plot::scheme_color("symplectic-euler"));
+    ASSERT_GT(pix.size(), 500u);
+    double q = 1, v = 0;
+    for (int n = 0; n < 40; ++n) {
+        const double v1 = v - dt * k / m * q;
+        q = q + dt * v1;
+        v = v1;
+        EXPECT_NEAR(analysis::symplectic_euler_modified_energy(m, k, dt, q, v), e0, 1e-12);
+        const glm::vec2 at = g.to_pixel({q, v});
+        float best = 1e9f;
+        for (glm::vec2 p : pix) best = std::min(best, std::hypot(p.x - at.x, p.y - at.y));
+        ++total;
+        if (best < 3) ++on;
+    }
+    EXPECT_EQ(on, total);  // every step's state is drawn where the ellipse says
+    // The chords between them lie inside the (convex) ellipse: no ink outside it, beyond the
+    // line's half width. In pixels: the level E(q, v) = e0 scaled by (1 + 3 px / radius)^2.
+    const double slack = std::pow(1 + 3.0 / px_per_q, 2);
+    const glm::vec2 o = g.to_pixel({0, 0});
+    const float px_per_v = o.y - g.to_pixel({0, 1}).y;
+    std::size_t outside = 0;
+    for (glm::vec2 p : pix) {
+        const double pq = (p.x - o.x) / px_per_q, pv = (o.y - p.y) / px_per_v;
+        outside += analysis::symplectic_euler_modified_energy(m, k, dt, pq, pv) > e0 * slack;
+    }
+    EXPECT_EQ(outside, 0u);
+    // and the vertices are not on the exact circle: ink reaches radius > 1.3 in (q, v/omega)
+    double widest = 0;
+    for (glm::vec2 p : pix) {
+        widest = std::max(widest, static_cast<double>(std::hypot((p.x - o.x) / px_per_q,
+                                                                 (o.y - p.y) / px_per_v / 10)));
+    }
+    EXPECT_GT(widest, 1.3);
+}
+
+TEST(LectureFigures, TitlesLabelsAndLegendAreWhereTheLayoutSays) {
+    const Rendered r = render_scene("symplectic-ellipse.toml");
+    const auto& g = r.layout.panels[0];
+    const plot::Theme theme = plot::make_theme("light");
+    auto dark_pixels = [&](int x0, int y0, int x1, int y1) {
+        int n = 0;
+        for (int y = y0; y < y1; ++y)
+            for (int x = x0; x < x1; ++x) {
+                const io::Rgba8 p = r.image.get(x, y);
+                if (p.r < 90 && p.g < 90 && p.b < 90) ++n;
+            }
+        return n;
+    };
+    // the figure title in the top band, nothing dark in the empty corner to its right
+    EXPECT_GT(dark_pixels(0, 0, r.image.width() / 2, static_cast<int>(g.min.y) - 40), 500);
+    // x label below the plot, y label left of it (tick labels are grey, not dark)
+    EXPECT_GT(dark_pixels(static_cast<int>(g.min.x), static_cast<int>(g.max.y) + 30,
+                          static_cast<int>(g.max.x), r.image.height()),
+              200);
+    EXPECT_GT(dark_pixels(0, static_cast<int>(g.min.y), static_cast<int>(g.min.x) - 40,
+                          static_cast<int>(g.max.y)),
+              200);
+    // legend top-right inside the plot: the scheme's colour sample and dark text
+    const int lx0 = static_cast<int>(g.max.x) - 300, ly1 = static_cast<int>(g.min.y) + 140;
+    int legend_colour = 0;
+    for (int y = static_cast<int>(g.min.y); y < ly1; ++y)
+        for (int x = lx0; x < static_cast<int>(g.max.x); ++x)
+            legend_colour += near_color(r.image.get(x, y), plot::scheme_color("symplectic-euler"));
+    EXPECT_GT(legend_colour, 40);
+    EXPECT_GT(dark_pixels(lx0, static_cast<int>(g.min.y), static_cast<int>(g.max.x), ly1), 300);
+    (void)theme;
+}
+
+TEST(LectureFigures, PhaseAreaGrowsShrinksAndStays) {
+    const scene::Scene s = scene::load_scene(scene_file("phase-area.toml"));
+    const auto runs = app::simulate_scene(s);
+    ASSERT_EQ(runs.size(), 3u);
+    const double expected[] = {std::pow(1.04, 30), std::pow(1 / 1.04, 30), 1.0};
+    for (std::size_t i = 0; i < 3; ++i) {
+        const auto& t = runs[i].trajectory;
+        std::vector<glm::dvec2> a, b;
+        for (std::size_t k = 0; k < t.springs(); ++k) {
+            a.push_back({t.q(k, 0), t.v(k, 0)});
+            b.push_back({t.q(k, t.samples() - 1), t.v(k, t.samples() - 1)});
+        }
+        const double ratio =
+            app::polygon_area(app::convex_hull(b)) / app::polygon_area(app::convex_hull(a));
+        EXPECT_NEAR(ratio, expected[i], 1e-9 * expected[i]) << runs[i].spec.scheme->info().name;
+    }
+}
+
+TEST(LectureFigures, HullAndAreaOfKnownShapes) {
+    const std::vector<glm::dvec2> square{{0, 0}, {2, 0}, {2, 2}, {0, 2}, {1, 1}, {0.5, 1.5}};
+    const auto hull = app::convex_hull(square);
+    EXPECT_EQ(hull.size(), 4u);
+    EXPECT_DOUBLE_EQ(app::polygon_area(hull), 4.0);
+}
+
+TEST(LectureFigures, RenderingTwiceGivesIdenticalBytes) {
+    const Rendered a =
+        render_scene("explicit-implicit.toml", {"figure.width=640", "figure.height=360"});
+    const Rendered b =
+        render_scene("explicit-implicit.toml", {"figure.width=640", "figure.height=360"});
+    EXPECT_EQ(a.image.width(), 640);
+    EXPECT_TRUE(a.image == b.image);
+}
+
+}  // namespace
+}  // namespace phasespace
