@@ -24,14 +24,27 @@ struct Rendered {
     plot::FigureLayout layout;
 };
 
-Rendered render_scene(const char* name, std::vector<std::string> sets = {}) {
-    static app::SceneRenderer renderer(render::Backend::auto_);
-    const scene::Scene s = scene::load_scene(scene_file(name), sets);
-    Rendered r;
-    r.image = renderer.render(s);
-    r.layout = renderer.last_layout();
-    return r;
-}
+/// One renderer (GL context) for the suite, released before the process exits: GL
+/// teardown from a static destructor runs after Mesa's own and crashes.
+class LectureFigures : public ::testing::Test {
+  protected:
+    static void SetUpTestSuite() { renderer_ = new app::SceneRenderer(render::Backend::auto_); }
+    static void TearDownTestSuite() {
+        delete renderer_;
+        renderer_ = nullptr;
+    }
+    static Rendered render_scene(const char* name, std::vector<std::string> sets = {}) {
+        const scene::Scene s = scene::load_scene(scene_file(name), sets);
+        Rendered r;
+        r.image = renderer_->render(s);
+        r.layout = renderer_->last_layout();
+        return r;
+    }
+
+  private:
+    static app::SceneRenderer* renderer_;
+};
+app::SceneRenderer* LectureFigures::renderer_ = nullptr;
 
 bool near_color(io::Rgba8 p, plot::Color c, int tolerance = 40) {
     auto ch = [](float v) { return static_cast<int>(std::lround(v * 255)); };
@@ -58,7 +71,7 @@ double exact_radius_units(const plot::PanelGeometry& g, glm::vec2 px) {
     return std::hypot((px.x - o.x) / sx, (px.y - o.y) / sy);
 }
 
-TEST(LectureFigures, FiveSchemesOrbitsSpiralTheWayTheLectureSays) {
+TEST_F(LectureFigures, FiveSchemesOrbitsSpiralTheWayTheLectureSays) {
     // without markers and arrows, whose ink would not lie on the orbits
     const Rendered r = render_scene("five-schemes.toml", {"panel.0.overlays=[\"exact\"]"});
     ASSERT_EQ(r.layout.panels.size(), 5u);  // forward Euler, Heun, RK4, backward Euler, SE
@@ -93,7 +106,7 @@ TEST(LectureFigures, FiveSchemesOrbitsSpiralTheWayTheLectureSays) {
     EXPECT_GT(se.back(), 1.01);
 }
 
-TEST(LectureFigures, SymplecticEulerStaysOnItsConservedEllipse) {
+TEST_F(LectureFigures, SymplecticEulerStaysOnItsConservedEllipse) {
     // the orbit alone: no overlay or legend whose ink has the scheme's colour
     const Rendered r =
         render_scene("symplectic-ellipse.toml", {"panel.0.overlays=[]", "panel.0.legend=false"});
@@ -140,7 +153,7 @@ TEST(LectureFigures, SymplecticEulerStaysOnItsConservedEllipse) {
     EXPECT_GT(widest, 1.3);
 }
 
-TEST(LectureFigures, TitlesLabelsAndLegendAreWhereTheLayoutSays) {
+TEST_F(LectureFigures, TitlesLabelsAndLegendAreWhereTheLayoutSays) {
     const Rendered r = render_scene("symplectic-ellipse.toml");
     const auto& g = r.layout.panels[0];
     const plot::Theme theme = plot::make_theme("light");
@@ -173,7 +186,7 @@ TEST(LectureFigures, TitlesLabelsAndLegendAreWhereTheLayoutSays) {
     (void)theme;
 }
 
-TEST(LectureFigures, PhaseAreaGrowsShrinksAndStays) {
+TEST_F(LectureFigures, PhaseAreaGrowsShrinksAndStays) {
     const scene::Scene s = scene::load_scene(scene_file("phase-area.toml"));
     const auto runs = app::simulate_scene(s);
     ASSERT_EQ(runs.size(), 3u);
@@ -191,14 +204,14 @@ TEST(LectureFigures, PhaseAreaGrowsShrinksAndStays) {
     }
 }
 
-TEST(LectureFigures, HullAndAreaOfKnownShapes) {
+TEST_F(LectureFigures, HullAndAreaOfKnownShapes) {
     const std::vector<glm::dvec2> square{{0, 0}, {2, 0}, {2, 2}, {0, 2}, {1, 1}, {0.5, 1.5}};
     const auto hull = app::convex_hull(square);
     EXPECT_EQ(hull.size(), 4u);
     EXPECT_DOUBLE_EQ(app::polygon_area(hull), 4.0);
 }
 
-TEST(LectureFigures, RenderingTwiceGivesIdenticalBytes) {
+TEST_F(LectureFigures, RenderingTwiceGivesIdenticalBytes) {
     const Rendered a =
         render_scene("explicit-implicit.toml", {"figure.width=640", "figure.height=360"});
     const Rendered b =

@@ -172,3 +172,67 @@ TEST(Cli, SchemesListsTheRegistryWithVerdicts) {
 
 }  // namespace
 }  // namespace phasespace
+
+namespace phasespace {
+namespace {
+
+TEST(CliRender, DemoWritesTheNineLectureFigures) {
+    const auto dir = test::scratch_dir("demo");
+    const auto r = test::run_phasespace("demo -o '" + dir.string() + "'");
+    ASSERT_EQ(r.exit_code, 0) << r.err;
+    EXPECT_EQ(test::line_count(r.out), 9);
+    for (const char* name :
+         {"five-schemes", "explicit-implicit", "symplectic-ellipse", "phase-area", "energy",
+          "stability", "convergence", "damped", "ensemble"}) {
+        const auto png = dir / (std::string(name) + ".png");
+        EXPECT_THAT(r.out, ::testing::HasSubstr(png.string()));
+        ASSERT_TRUE(std::filesystem::exists(png)) << png;
+        const std::string bytes = test::read_text(png);
+        ASSERT_GT(bytes.size(), 10000u) << png;
+        EXPECT_EQ(bytes.substr(1, 3), "PNG");
+    }
+    // nothing else (no temporary files) in the folder
+    EXPECT_EQ(std::distance(std::filesystem::directory_iterator(dir),
+                            std::filesystem::directory_iterator{}),
+              9);
+}
+
+TEST(CliRender, ThreadCountAndRepeatsGiveIdenticalImages) {
+    const auto dir = test::scratch_dir("render-threads");
+    const std::string scene = std::string(PHASESPACE_SOURCE_DIR) + "/assets/scenes/phase-area.toml";
+    const std::string size = " --width 800 --height 300 ";
+    const auto a =
+        test::run_phasespace("render '" + scene + "'" + size + "--set sim.threads=1 -o '" +
+                             (dir / "a.png").string() + "'");
+    const auto b =
+        test::run_phasespace("render '" + scene + "'" + size + "--set sim.threads=2 -o '" +
+                             (dir / "b.png").string() + "'");
+    const auto c =
+        test::run_phasespace("render '" + scene + "'" + size + "--set sim.threads=7 -o '" +
+                             (dir / "c.png").string() + "'");
+    ASSERT_EQ(a.exit_code, 0) << a.err;
+    ASSERT_EQ(b.exit_code, 0) << b.err;
+    ASSERT_EQ(c.exit_code, 0) << c.err;
+    const std::string pa = test::read_text(dir / "a.png");
+    EXPECT_GT(pa.size(), 5000u);
+    EXPECT_EQ(pa, test::read_text(dir / "b.png"));
+    EXPECT_EQ(pa, test::read_text(dir / "c.png"));
+}
+
+TEST(CliRender, BadScenesAndOverridesExitTwoNamingTheProblem) {
+    const auto dir = test::scratch_dir("render-bad");
+    const std::string scene =
+        std::string(PHASESPACE_SOURCE_DIR) + "/assets/scenes/five-schemes.toml";
+    const auto bad_set =
+        test::run_phasespace("render '" + scene + "' --set sim.dt=-1 -o '" + dir.string() + "'");
+    EXPECT_EQ(bad_set.exit_code, 2);
+    EXPECT_THAT(bad_set.err, ::testing::HasSubstr("sim.dt"));
+    EXPECT_EQ(test::line_count(bad_set.err), 1);
+    const auto missing = test::run_phasespace("render '" + (dir / "nope.toml").string() + "'");
+    EXPECT_EQ(missing.exit_code, 2);
+    EXPECT_THAT(missing.err, ::testing::HasSubstr("nope.toml"));
+    EXPECT_TRUE(std::filesystem::is_empty(dir));
+}
+
+}  // namespace
+}  // namespace phasespace
