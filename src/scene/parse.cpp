@@ -475,9 +475,10 @@ Initial read_initial(const Reader& r, const Table& t, const Model& model) {
         return x;
     };
     if (t.get("radius")) in.radius = radius("radius");
+    const bool round = in.kind == InitialKind::ring || in.kind == InitialKind::disk;
     if (t.get("radius_v")) {
         in.radius_v = radius("radius_v");
-    } else {
+    } else if (round) {
         // a ring that the exact flow keeps round: v scaled by omega = sqrt(k/m)
         in.radius_v = in.radius * std::sqrt(model.k.front() / model.m.front());
         if (!std::isfinite(in.radius_v)) {
@@ -972,8 +973,14 @@ Scene parse_scene(std::string_view toml_text, const std::filesystem::path& sourc
     } catch (const toml::parse_error& e) {
         throw InvalidInput(where(e.source(), name) + ": " + one_line(e.description()));
     }
-    for (const std::string& o : overrides) apply_override(root, o);
-    return convert(Reader(name), root, source.empty() ? std::filesystem::path("<string>") : source);
+    try {
+        for (const std::string& o : overrides) apply_override(root, o);
+        return convert(Reader(name), root,
+                       source.empty() ? std::filesystem::path("<string>") : source);
+    } catch (const InvalidInput& e) {
+        // keys and overrides may hold any character; the message stays one line
+        throw InvalidInput(one_line(e.what()));
+    }
 }
 
 }  // namespace phasespace::scene

@@ -252,6 +252,14 @@ TEST(SceneErrors, MessagesNameTheSource) {
                 HasSubstr("no/such/file.toml: cannot read the scene file (No such file"));
 }
 
+TEST(SceneErrors, ControlCharactersInKeysAndOverridesStayOnOneLine) {
+    EXPECT_EQ(error_of("[sim]\n\"a\\nb\" = 1\n"),
+              "x.toml:2:1: sim.a\\x0ab: unknown key (allowed in [sim]: schemes, dt, steps, "
+              "duration, every, threads, memory_budget)");
+    EXPECT_EQ(error_of("", {"figure.width=a\nb"}),
+              "--set figure.width=a\\x0ab: figure.width: expected an integer, got a string");
+}
+
 // The sample files in tests/data/bad/scenes.
 
 TEST(SceneBadFiles, EmptyFileIsValid) { EXPECT_EQ(file_error_of("bad/scenes/empty.toml"), ""); }

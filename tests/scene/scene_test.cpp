@@ -141,6 +141,16 @@ TEST(Scene, DefaultRadiusVMakesTheRingRoundInThePhasePortrait) {
     }
 }
 
+TEST(Scene, RadiusVIsOnlyDerivedForRingsAndDisks) {
+    // sqrt(k/m) overflows, but a grid has no radius_v to derive
+    const scene::Scene s = scene::parse_scene(
+        "[model]\nk = 1e300\nm = 1e-300\n[initial]\nkind = \"grid\"\n", "x.toml");
+    EXPECT_EQ(s.initial.radius_v, scene::Initial{}.radius_v);
+    EXPECT_EQ(test::error_of("[model]\nk = 1e300\nm = 1e-300\n[initial]\nkind = \"ring\"\n"),
+              "x.toml:4:1: initial: radius x sqrt(k/m) of the first spring is not finite; give "
+              "radius_v");
+}
+
 TEST(Scene, MakeEnsembleIsStatesTimesMTimesKTimesC) {
     const scene::Scene s = scene::parse_scene(R"(
         [model]
