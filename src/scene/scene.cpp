@@ -13,6 +13,10 @@
 namespace phasespace::scene {
 
 Scene load_scene(const std::filesystem::path& path, const std::vector<std::string>& overrides) {
+    std::error_code ec;
+    if (std::filesystem::is_directory(path, ec)) {
+        throw InvalidInput(path.string() + ": cannot read the scene file (it is a folder)");
+    }
     std::ifstream in(path, std::ios::binary);
     if (!in) {
         throw InvalidInput(path.string() + ": cannot read the scene file (" + std::strerror(errno) +

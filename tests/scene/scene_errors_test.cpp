@@ -250,6 +250,8 @@ TEST(SceneErrors, MessagesNameTheSource) {
               "<string>:2:9: sim.every: must be >= 1, got 0");
     EXPECT_THAT(file_error_of("no/such/file.toml"),
                 HasSubstr("no/such/file.toml: cannot read the scene file (No such file"));
+    EXPECT_THAT(file_error_of("bad/scenes"),
+                HasSubstr("bad/scenes: cannot read the scene file (it is a folder)"));
 }
 
 TEST(SceneErrors, ControlCharactersInKeysAndOverridesStayOnOneLine) {
