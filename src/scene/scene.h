@@ -30,10 +30,12 @@ enum class InitialKind { single, ring, disk, grid, line, random };
 /// [initial]: the initial states.
 struct Initial {
     InitialKind kind = InitialKind::single;
-    double q0 = 1, v0 = 0;                 ///< single: the state; ring, disk: the centre [m], [m/s]
-    std::size_t n = 1;                     ///< ring, disk, line, random: number of states
-    double radius = 0.2;                   ///< ring, disk: radius along q [m]
-    double radius_v = 2;                   ///< ring, disk: radius along v [m/s]
+    double q0 = 1, v0 = 0;  ///< single: the state; ring, disk: the centre [m], [m/s]
+    std::size_t n = 1;      ///< ring, disk, line, random: number of states
+    double radius = 0.2;    ///< ring, disk: radius along q [m]
+    /// ring, disk: radius along v [m/s]; a file without it gets radius * sqrt(k/m) of the
+    /// first spring, so that the ring is round in a phase portrait with equal aspect
+    double radius_v = 2;
     std::size_t nq = 10, nv = 10;          ///< grid: points along q and v
     std::array<double, 2> q_range{-1, 1};  ///< grid, random [m]
     std::array<double, 2> v_range{-1, 1};  ///< grid, random [m/s]
@@ -82,7 +84,9 @@ struct Panel {
     std::vector<double> dt;            ///< subset of sim.dt; empty = all
     std::vector<Overlay> overlays;
     std::optional<std::array<double, 2>> x_limits, y_limits;  ///< fixed limits; none = auto
-    bool equal_aspect = true;      ///< phase panels: one unit of q as long as omega units of v
+    /// one unit of q as long as omega units of v; a file without it gets true for phase
+    /// panels and false for the others
+    bool equal_aspect = true;
     bool log_y = false;            ///< energy and convergence panels
     std::string x_label, y_label;  ///< markup; empty = the kind's default
     bool legend = true;
