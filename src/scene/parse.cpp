@@ -646,6 +646,10 @@ Panel read_panel(const Reader& r, const Table& t, const Scene& scene) {
     if (const auto* n = t.get("schemes")) {
         const toml::array* a = n->as_array();
         if (!a) r.expected(*n, t.key("schemes"), "an array of scheme names");
+        if (a->empty()) {
+            r.fail(*n, t.key("schemes"),
+                   "must name at least one scheme (leave it out for all of sim.schemes)");
+        }
         const bool any_scheme = p.kind == PanelKind::stability || convergence;
         for (std::size_t i = 0; i < a->size(); ++i) {
             const std::string k = t.key("schemes") + "[" + std::to_string(i) + "]";

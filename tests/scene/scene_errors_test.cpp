@@ -60,6 +60,8 @@ TEST(SceneErrors, WrongTypesNameTheExpectedType) {
     EXPECT_EQ(error_of("[initial]\nkind = \"line\"\nfrom = [1, 2, 3]\n"),
               "x.toml:3:8: initial.from: expected an array of two numbers [q, v], got an array "
               "of 3");
+    EXPECT_EQ(error_of("[sim]\nsteps = 2024-01-01\n"),
+              "x.toml:2:9: sim.steps: expected an integer, got a date");
     EXPECT_EQ(error_of("[figure]\ntheme = \"sepia\"\n"),
               "x.toml:2:9: figure.theme: expected one of \"light\", \"dark\" or \"transparent\", "
               "got \"sepia\"");
@@ -171,6 +173,9 @@ TEST(SceneErrors, SchemesAreCheckedByTheRegistry) {
               "");
     EXPECT_THAT(error_of("[[panel]]\nkind = \"convergence\"\nschemes = [\"rk9\"]\n"),
                 StartsWith("x.toml:3:12: panel[0].schemes[0]: unknown scheme 'rk9'"));
+    EXPECT_EQ(error_of("[[panel]]\nschemes = []\n"),
+              "x.toml:2:11: panel[0].schemes: must name at least one scheme (leave it out for all "
+              "of sim.schemes)");
     EXPECT_EQ(error_of("[sim]\ndt = [0.1, 0.2]\n[[panel]]\ndt = [0.2, 0.3]\n"),
               "x.toml:4:12: panel[0].dt[1]: dt = 0.3 is not in sim.dt (0.1, 0.2)");
 }
