@@ -475,9 +475,10 @@ Initial read_initial(const Reader& r, const Table& t, const Model& model) {
         return x;
     };
     if (t.get("radius")) in.radius = radius("radius");
+    const bool round = in.kind == InitialKind::ring || in.kind == InitialKind::disk;
     if (t.get("radius_v")) {
         in.radius_v = radius("radius_v");
-    } else {
+    } else if (round) {
         // a ring that the exact flow keeps round: v scaled by omega = sqrt(k/m)
         in.radius_v = in.radius * std::sqrt(model.k.front() / model.m.front());
         if (!std::isfinite(in.radius_v)) {
@@ -645,6 +646,10 @@ Panel read_panel(const Reader& r, const Table& t, const Scene& scene) {
     if (const auto* n = t.get("schemes")) {
         const toml::array* a = n->as_array();
         if (!a) r.expected(*n, t.key("schemes"), "an array of scheme names");
+        if (a->empty()) {
+            r.fail(*n, t.key("schemes"),
+                   "must name at least one scheme (leave it out for all of sim.schemes)");
+        }
         const bool any_scheme = p.kind == PanelKind::stability || convergence;
         for (std::size_t i = 0; i < a->size(); ++i) {
             const std::string k = t.key("schemes") + "[" + std::to_string(i) + "]";
@@ -972,8 +977,14 @@ Scene parse_scene(std::string_view toml_text, const std::filesystem::path& sourc
     } catch (const toml::parse_error& e) {
         throw InvalidInput(where(e.source(), name) + ": " + one_line(e.description()));
     }
-    for (const std::string& o : overrides) apply_override(root, o);
-    return convert(Reader(name), root, source.empty() ? std::filesystem::path("<string>") : source);
+    try {
+        for (const std::string& o : overrides) apply_override(root, o);
+        return convert(Reader(name), root,
+                       source.empty() ? std::filesystem::path("<string>") : source);
+    } catch (const InvalidInput& e) {
+        // keys and overrides may hold any character; the message stays one line
+        throw InvalidInput(one_line(e.what()));
+    }
 }
 
 }  // namespace phasespace::scene
