@@ -1,0 +1,60 @@
+// A whole figure through the plot layer: 1000 orbits x 1000 points, 1024 x 1024, antialiased,
+// laid out with axes and labels, rendered, read back and encoded as PNG; the counterpart of
+// matplotlib_figure.py (same orbits, same size).
+//   phasespace_bench --benchmark_filter=Figure
+#include <benchmark/benchmark.h>
+
+#include <cmath>
+
+#include "io/png.h"
+#include "plot/figure.h"
+#include "plot/theme.h"
+#include "render/canvas.h"
+
+namespace {
+
+using namespace phasespace;
+
+plot::Figure orbit_figure() {
+    plot::Figure f;
+    plot::Panel p;
+    p.x.label = "position q [m]";
+    p.y.label = "velocity \\dot{q} [m/s]";
+    p.x.limits = std::pair{-2.0, 2.0};
+    p.y.limits = std::pair{-25.0, 25.0};
+    p.legend = false;
+    for (int i = 0; i < 1000; ++i) {
+        plot::Series s;
+        const double w = std::sqrt(50.0 + 150.0 * i / 999);
+        for (int j = 0; j < 1000; ++j) {
+            const double t = 2.0 * j / 999, g = std::exp(0.25 * t);
+            s.points.push_back({g * std::cos(w * t), -g * w * std::sin(w * t)});
+        }
+        s.color = plot::scheme_color("forward-euler");
+        s.width = 2;
+        p.series.push_back(std::move(s));
+    }
+    f.panels.push_back(std::move(p));
+    return f;
+}
+
+void figure_1000x1000(benchmark::State& state) {
+    const plot::Figure fig = orbit_figure();
+    const plot::Theme theme = plot::make_theme("light");
+    render::RenderParams params;
+    params.width = params.height = 1024;
+    render::Canvas canvas(params);
+    io::Image image;
+    std::size_t bytes = 0;
+    for (auto _ : state) {
+        plot::draw_figure(fig, theme, canvas, 1024, 1024);
+        canvas.render_into(image);
+        bytes = io::encode_png(image).size();
+        benchmark::DoNotOptimize(bytes);
+    }
+    state.counters["segments"] = static_cast<double>(canvas.segment_count());
+    state.counters["png_bytes"] = static_cast<double>(bytes);
+}
+BENCHMARK(figure_1000x1000)->Name("Figure/1000x1000/1024")->Unit(benchmark::kMillisecond)->UseRealTime();
+
+}  // namespace
