@@ -11,6 +11,7 @@
 
 #include "core/error.h"
 #include "core/format.h"
+#include "core/text.h"
 #include "scene/names.h"
 #include "scene/scene.h"
 #include "scene/toml_include.h"
@@ -86,23 +87,6 @@ std::string number_list(const std::vector<double>& xs) {
     std::string out;
     for (const double x : xs) out += (out.empty() ? "" : ", ") + format_number(x);
     return out;
-}
-
-/// Bytes from 2147483648, "512M", "2G", "1.5GiB", ...; nullopt when it is not a size.
-std::optional<std::size_t> parse_bytes(std::string_view text) {
-    double x = 0;
-    const auto [end, ec] = std::from_chars(text.data(), text.data() + text.size(), x);
-    const std::string_view unit(end, static_cast<std::size_t>(text.data() + text.size() - end));
-    double scale = 0;
-    if (unit.empty() || unit == "B") scale = 1;
-    if (unit == "K" || unit == "KiB") scale = 1024.0;
-    if (unit == "M" || unit == "MiB") scale = 1024.0 * 1024;
-    if (unit == "G" || unit == "GiB") scale = 1024.0 * 1024 * 1024;
-    if (unit == "T" || unit == "TiB") scale = 1024.0 * 1024 * 1024 * 1024;
-    if (ec != std::errc() || scale == 0 || !std::isfinite(x) || x * scale < 1 || x * scale > 1e18) {
-        return std::nullopt;
-    }
-    return static_cast<std::size_t>(x * scale);
 }
 
 /// A table of the file and its key path ("figure", "panel[0]"; "" for the root).
@@ -579,7 +563,7 @@ Simulation read_sim(const Reader& r, const Table& t) {
         if (const auto* i = n->as_integer()) {
             if (i->get() > 0) bytes = static_cast<std::size_t>(i->get());
         } else if (const auto* str = n->as_string()) {
-            bytes = parse_bytes(str->get());
+            bytes = parse_byte_size(str->get());
         } else {
             r.expected(*n, t.key("memory_budget"),
                        "a size in bytes (an integer, or a string such as \"512M\" or \"2G\")");

@@ -8,6 +8,7 @@
 
 #include "core/error.h"
 #include "core/format.h"
+#include "core/text.h"
 
 namespace phasespace::sim {
 namespace {
@@ -26,17 +27,6 @@ void check_count(std::size_t n, const char* what) {
 double lerp(double a, double b, std::size_t i, std::size_t n) {
     return n == 1 ? 0.5 * (a + b)
                   : a + (b - a) * static_cast<double>(i) / static_cast<double>(n - 1);
-}
-
-std::vector<std::string_view> split(std::string_view text, char sep) {
-    std::vector<std::string_view> parts;
-    std::size_t start = 0;
-    while (true) {
-        const std::size_t end = text.find(sep, start);
-        parts.push_back(text.substr(start, end - start));
-        if (end == std::string_view::npos) return parts;
-        start = end + 1;
-    }
 }
 
 double to_double(std::string_view field, std::string_view spec, const char* name) {

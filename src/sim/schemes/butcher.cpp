@@ -5,23 +5,13 @@
 #include <sstream>
 
 #include "core/error.h"
+#include "core/text.h"
 #include "sim/scheme_kernel.h"
 
 namespace phasespace::sim {
 namespace {
 
 constexpr int kMaxStages = 16;
-
-std::vector<std::string_view> split(std::string_view text, char sep) {
-    std::vector<std::string_view> parts;
-    std::size_t start = 0;
-    while (true) {
-        const std::size_t end = text.find(sep, start);
-        parts.push_back(text.substr(start, end - start));
-        if (end == std::string_view::npos) return parts;
-        start = end + 1;
-    }
-}
 
 std::string_view trim(std::string_view s) {
     while (!s.empty() && s.front() == ' ') s.remove_prefix(1);
