@@ -106,12 +106,20 @@ bool clip_segment(vec2& a, vec2& b, const Rect& r) {
 
 bool finite(vec2 p) { return std::isfinite(p.x) && std::isfinite(p.y); }
 
-/// Draws a series clipped to the plot rectangle (breaks become NaN points for the Canvas).
-void draw_series(render::Canvas& canvas, const Series& s, const PanelGeometry& g, float scale) {
-    const Rect r{g.min, g.max};
+/// Scratch buffers reused across series, so drawing many does not allocate for each.
+struct Scratch {
     std::vector<vec2> pts;
     std::vector<Color> cols;
-    pts.reserve(s.points.size());
+};
+
+/// Draws a series clipped to the plot rectangle (breaks become NaN points for the Canvas).
+void draw_series(render::Canvas& canvas, const Series& s, const PanelGeometry& g, float scale,
+                 Scratch& scratch) {
+    const Rect r{g.min, g.max};
+    std::vector<vec2>& pts = scratch.pts;
+    std::vector<Color>& cols = scratch.cols;
+    pts.clear();
+    cols.clear();
     const bool ramp = !s.colors.empty();
     const vec2 nan(static_cast<float>(kNaN));
     auto push = [&](vec2 p, Color c) {
@@ -284,6 +292,7 @@ FigureLayout draw_figure(const Figure& f, const Theme& t, render::Canvas& canvas
     };
 
     canvas.clear(t.background);
+    Scratch scratch;
     float y = m.margin;
     if (!f.title.empty()) {
         y += t.title_size;
@@ -341,7 +350,7 @@ FigureLayout draw_figure(const Figure& f, const Theme& t, render::Canvas& canvas
                 canvas.polygon(poly, fill.fill, outline);
             }
         }
-        for (const Series& ser : p.series) draw_series(canvas, ser, gp, s);
+        for (const Series& ser : p.series) draw_series(canvas, ser, gp, s, scratch);
         for (const Arrow& a : p.arrows) {
             const vec2 b = gp.to_pixel(a.to), f0 = gp.to_pixel(a.from);
             if (!finite(b) || !finite(f0) || !inside(b, rp) || !inside(f0, rp)) continue;

@@ -4,6 +4,7 @@
 //   phasespace_bench --benchmark_filter=Figure
 #include <benchmark/benchmark.h>
 
+#include <chrono>
 #include <cmath>
 
 #include "io/png.h"
@@ -46,15 +47,37 @@ void figure_1000x1000(benchmark::State& state) {
     render::Canvas canvas(params);
     io::Image image;
     std::size_t bytes = 0;
+    double layout_s = 0, draw_s = 0, read_s = 0, png_s = 0;
+    using clock = std::chrono::steady_clock;
+    auto since = [](clock::time_point t) {
+        return std::chrono::duration<double>(clock::now() - t).count();
+    };
     for (auto _ : state) {
+        auto t = clock::now();
         plot::draw_figure(fig, theme, canvas, 1024, 1024);
-        canvas.render_into(image);
+        layout_s += since(t);
+        t = clock::now();
+        canvas.draw();
+        draw_s += since(t);
+        t = clock::now();
+        canvas.read_into(image);
+        read_s += since(t);
+        t = clock::now();
         bytes = io::encode_png(image).size();
+        png_s += since(t);
         benchmark::DoNotOptimize(bytes);
     }
+    const double n = static_cast<double>(state.iterations());
+    state.counters["plot_ms"] = 1e3 * layout_s / n;
+    state.counters["draw_ms"] = 1e3 * draw_s / n;
+    state.counters["read_ms"] = 1e3 * read_s / n;
+    state.counters["png_ms"] = 1e3 * png_s / n;
     state.counters["segments"] = static_cast<double>(canvas.segment_count());
     state.counters["png_bytes"] = static_cast<double>(bytes);
 }
-BENCHMARK(figure_1000x1000)->Name("Figure/1000x1000/1024")->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK(figure_1000x1000)
+    ->Name("Figure/1000x1000/1024")
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime();
 
 }  // namespace
