@@ -1,6 +1,7 @@
 #include "sim/run.h"
 
 #include <algorithm>
+#include <bitset>
 #include <cmath>
 #include <cstring>
 #include <string>
@@ -48,28 +49,27 @@ void run_tile(const Scheme& scheme, Ensemble& e, std::size_t first, std::size_t 
         std::memcpy(rec.q, lanes(tile.q), count * sizeof(double));
         std::memcpy(rec.v, lanes(tile.v), count * sizeof(double));
     }
-    std::uint64_t flagged = 0;  // lanes already known to be non-finite
-    const std::uint64_t all = count == 64 ? ~std::uint64_t{0} : (std::uint64_t{1} << count) - 1;
+    std::bitset<kTileSprings> flagged;  // lanes already known to be non-finite
     for (std::int64_t s0 = 0; s0 < params.steps; s0 += kCheckInterval) {
         const std::int64_t n = std::min(kCheckInterval, params.steps - s0);
         const Tile start = tile;
         rec.first_step = s0;
         scheme.advance(tile.q, tile.v, tp, params.dt, n, traj != nullptr ? &rec : nullptr);
-        if (flagged == all) continue;
-        std::uint64_t fresh = 0;
+        if (flagged.count() == count) continue;
+        std::bitset<kTileSprings> fresh;
         for (std::size_t i = 0; i < count; ++i) {
-            if (!(flagged >> i & 1) && !finite_lane(tile, i)) fresh |= std::uint64_t{1} << i;
+            if (!flagged[i] && !finite_lane(tile, i)) fresh.set(i);
         }
-        if (fresh == 0) continue;
+        if (fresh.none()) continue;
         // Replay this interval step by step to find the exact step each lane overflowed.
         Tile replay = start;
-        for (std::int64_t j = 1; j <= n && fresh != 0; ++j) {
+        for (std::int64_t j = 1; j <= n && fresh.any(); ++j) {
             scheme.advance(replay.q, replay.v, tp, params.dt, 1, nullptr);
             for (std::size_t i = 0; i < count; ++i) {
-                if ((fresh >> i & 1) && !finite_lane(replay, i)) {
+                if (fresh[i] && !finite_lane(replay, i)) {
                     nonfinite_step[first + i] = s0 + j;
-                    fresh &= ~(std::uint64_t{1} << i);
-                    flagged |= std::uint64_t{1} << i;
+                    fresh.reset(i);
+                    flagged.set(i);
                 }
             }
         }
