@@ -135,6 +135,15 @@ std::vector<dvec2> modified_ellipse(double m, double k, double dt, dvec2 start, 
     return pts;
 }
 
+/// The earliest step at which any spring of the run became non-finite (-1: none).
+std::int64_t first_nonfinite(const sim::RunResult& r) {
+    std::int64_t first = -1;
+    for (std::int64_t st : r.nonfinite_step) {
+        if (st >= 0 && (first < 0 || st < first)) first = st;
+    }
+    return first;
+}
+
 /// `c` at opacity `alpha` over the panel background, as an opaque colour.
 plot::Color blend_over(plot::Color c, float alpha, const plot::Theme& theme) {
     const plot::Color under = theme.panel.a > 0        ? theme.panel
@@ -346,12 +355,9 @@ plot::Panel phase_panel(const Instance& in, const std::vector<sim::BatchRun>& ru
                                    0});
             }
             if (has(spec, Overlay::divergence) && run->result.diverged() > 0) {
-                std::int64_t first_step = -1;
-                for (auto st : run->result.nonfinite_step)
-                    if (st >= 0 && (first_step < 0 || st < first_step)) first_step = st;
                 char buf[160];
                 std::snprintf(buf, sizeof buf, "%s diverged at t = %.4g s", title_of(sc).c_str(),
-                              static_cast<double>(first_step) * dt);
+                              static_cast<double>(first_nonfinite(run->result)) * dt);
                 p.notes.push_back({buf,
                                    {0.97, 0.96 - 0.07 * static_cast<double>(p.notes.size())},
                                    false,
@@ -418,7 +424,7 @@ plot::Panel time_panel(const scene::Scene& s, const Instance& in,
             if (has(spec, Overlay::divergence) && run->result.diverged() > 0) {
                 char buf[160];
                 std::snprintf(buf, sizeof buf, "%s diverged at t = %.4g s", title_of(sc).c_str(),
-                              static_cast<double>(run->result.nonfinite_step[0]) * dt);
+                              static_cast<double>(first_nonfinite(run->result)) * dt);
                 p.notes.push_back({buf,
                                    {0.03, 0.96 - 0.07 * static_cast<double>(p.notes.size())},
                                    false,
