@@ -222,3 +222,71 @@ TEST_F(LectureFigures, RenderingTwiceGivesIdenticalBytes) {
 
 }  // namespace
 }  // namespace phasespace
+
+namespace phasespace {
+namespace {
+
+TEST(SceneFigure, ADivergingRunIsClippedAndNotedAndLeavesTheOtherPanelsAlone) {
+    const scene::Scene s = scene::parse_scene(R"(
+[sim]
+schemes = ["forward-euler", "symplectic-euler"]
+dt = 0.5
+steps = 2000
+[[panel]]
+kind = "phase"
+repeat = "scheme"
+overlays = ["divergence", "exact"]
+)",
+                                              "diverging.toml");
+    const auto runs = app::simulate_scene(s);
+    ASSERT_EQ(runs.size(), 2u);
+    EXPECT_EQ(runs[0].result.diverged(), 1u);  // forward Euler at omega dt = 5 overflows
+    const app::SceneFigure fig = app::build_scene_figure(s, runs);
+    ASSERT_EQ(fig.figure.panels.size(), 2u);
+    const plot::Panel& fe = fig.figure.panels[0];
+    // the window is set by the exact orbit (amplitude 1 m, 10 m/s), not by the blow-up
+    ASSERT_TRUE(fe.x.limits && fe.y.limits);
+    EXPECT_LT(fe.x.limits->second, 2);
+    EXPECT_LT(fe.y.limits->second, 20);
+    EXPECT_EQ(fe.x.limits, fig.figure.panels[1].x.limits);
+    bool noted = false, leaves = false;
+    for (const plot::Note& n : fe.notes) {
+        noted |= n.text.find("diverged at t = ") != std::string::npos;
+        leaves |= n.text.find("leaves the window") != std::string::npos;
+    }
+    EXPECT_TRUE(noted);
+    EXPECT_TRUE(leaves);
+    // the diverged step times dt is the time printed
+    const std::int64_t step = *std::max_element(runs[0].result.nonfinite_step.begin(),
+                                                runs[0].result.nonfinite_step.end());
+    char want[64];
+    std::snprintf(want, sizeof want, "t = %.4g s", static_cast<double>(step) * 0.5);
+    bool exact_time = false;
+    for (const plot::Note& n : fe.notes) exact_time |= n.text.find(want) != std::string::npos;
+    EXPECT_TRUE(exact_time) << want;
+}
+
+TEST(SceneFigure, RepeatExpandsPanelsPerSchemeAndDt) {
+    const scene::Scene s = scene::parse_scene(R"(
+[sim]
+schemes = ["heun", "rk4"]
+dt = [0.01, 0.02, 0.04]
+steps = 10
+[[panel]]
+kind = "phase"
+repeat = "scheme-dt"
+title = "{scheme} at {dt}"
+[[panel]]
+kind = "energy"
+)",
+                                              "grid.toml");
+    const app::SceneFigure fig = app::build_scene_figure(s, app::simulate_scene(s));
+    ASSERT_EQ(fig.figure.panels.size(), 2u * 3u + 1u);
+    EXPECT_EQ(fig.figure.panels[0].title, "Heun (RK2) at 0.01");
+    EXPECT_EQ(fig.figure.panels[5].title, "RK4 at 0.04");
+    EXPECT_EQ(fig.contents[6].kind, scene::PanelKind::energy);
+    EXPECT_EQ(fig.figure.panels[6].series.size(), 6u);  // every scheme x dt on one energy panel
+}
+
+}  // namespace
+}  // namespace phasespace
