@@ -211,6 +211,29 @@ TEST_F(LectureFigures, HullAndAreaOfKnownShapes) {
     EXPECT_DOUBLE_EQ(app::polygon_area(hull), 4.0);
 }
 
+TEST_F(LectureFigures, ThemesChangeTheBackgroundAndTransparentIsReallyTransparent) {
+    const std::vector<std::string> small{"figure.width=700", "figure.height=300"};
+    auto with = [&](const char* theme) {
+        std::vector<std::string> sets = small;
+        sets.push_back(std::string("figure.theme=") + theme);
+        return render_scene("explicit-implicit.toml", sets);
+    };
+    const Rendered light = with("light"), dark = with("dark"), clear = with("transparent");
+    EXPECT_EQ(light.image.get(2, 2), (io::Rgba8{255, 255, 255, 255}));
+    const io::Rgba8 d = dark.image.get(2, 2);
+    EXPECT_LT(d.r + d.g + d.b, 120);
+    EXPECT_EQ(d.a, 255);
+    EXPECT_EQ(clear.image.get(2, 2).a, 0);
+    // the orbits keep their exact colour, opaque, on the transparent background
+    const auto& g = clear.layout.panels[0];
+    int exact_opaque = 0;
+    for (int y = static_cast<int>(g.min.y); y < static_cast<int>(g.max.y); ++y)
+        for (int x = static_cast<int>(g.min.x); x < static_cast<int>(g.max.x); ++x)
+            exact_opaque +=
+                near_color(clear.image.get(x, y), plot::scheme_color("forward-euler"), 6);
+    EXPECT_GT(exact_opaque, 100);
+}
+
 TEST_F(LectureFigures, RenderingTwiceGivesIdenticalBytes) {
     const Rendered a =
         render_scene("explicit-implicit.toml", {"figure.width=640", "figure.height=360"});
