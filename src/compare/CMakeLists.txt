@@ -1,0 +1,8 @@
+# Image comparison: pixelmatch-compatible counts, metrics, clusters, diff images.
+add_library(phasespace_compare STATIC
+  compare.cpp
+  diff_image.cpp
+  metrics.cpp
+  pixel_diff.cpp
+)
+target_link_libraries(phasespace_compare PUBLIC phasespace_io)

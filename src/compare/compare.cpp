@@ -1,0 +1,146 @@
+#include "compare/compare.h"
+
+#include <algorithm>
+#include <cstring>
+
+namespace phasespace::compare {
+
+namespace {
+
+std::string size_text(int width, int height) {
+    return std::to_string(width) + "x" + std::to_string(height);
+}
+
+/// `image`'s top-left width x height area; outside `image`, transparent black.
+io::Image resized(const io::Image& image, int width, int height) {
+    if (image.width() == width && image.height() == height) return image;
+    io::Image out(width, height);
+    const int w = std::min(width, image.width()), h = std::min(height, image.height());
+    for (int y = 0; y < h; ++y) {
+        std::memcpy(&out.bytes()[std::size_t(y) * std::size_t(width) * 4],
+                    &image.bytes()[std::size_t(y) * std::size_t(image.width()) * 4],
+                    std::size_t(w) * 4);
+    }
+    return out;
+}
+
+/// The ignore flags of the compared area, or an empty vector when nothing is ignored.
+std::vector<std::uint8_t> ignore_flags(const CompareParams& params, int width, int height) {
+    std::vector<std::uint8_t> flags;
+    if (params.ignore.empty() && !params.mask) return flags;
+    flags.assign(std::size_t(width) * std::size_t(height), 0);
+    for (const Rect& r : params.ignore) {
+        const int x0 = std::max(r.x, 0), y0 = std::max(r.y, 0);
+        const int x1 = std::min<long long>(width, (long long)r.x + r.width);
+        const int y1 = std::min<long long>(height, (long long)r.y + r.height);
+        for (int y = y0; y < y1; ++y) {
+            for (int x = x0; x < x1; ++x) flags[std::size_t(y) * std::size_t(width) + x] = 1;
+        }
+    }
+    if (params.mask) {
+        const io::Image& mask = *params.mask;
+        const int w = std::min(width, mask.width()), h = std::min(height, mask.height());
+        for (int y = 0; y < h; ++y) {
+            for (int x = 0; x < w; ++x) {
+                const io::Rgba8 m = mask.get(x, y);
+                if ((m.r | m.g | m.b) != 0 && m.a != 0) {
+                    flags[std::size_t(y) * std::size_t(width) + std::size_t(x)] = 1;
+                }
+            }
+        }
+    }
+    return flags;
+}
+
+std::string number_text(double value) {
+    std::string s = std::to_string(value);
+    while (s.size() > 1 && s.back() == '0') s.pop_back();
+    if (!s.empty() && s.back() == '.') s.pop_back();
+    return s;
+}
+
+}  // namespace
+
+CompareResult compare_images(const io::Image& expected, const io::Image& actual,
+                             const CompareParams& params) {
+    CompareResult r;
+    r.expected_width = expected.width(), r.expected_height = expected.height();
+    r.actual_width = actual.width(), r.actual_height = actual.height();
+    const std::string sizes = "expected " + size_text(expected.width(), expected.height()) +
+                              ", actual " + size_text(actual.width(), actual.height());
+    if (params.mask &&
+        (params.mask->width() != expected.width() || params.mask->height() != expected.height())) {
+        throw SizeMismatch("mask is " + size_text(params.mask->width(), params.mask->height()) +
+                           " but the expected image is " +
+                           size_text(expected.width(), expected.height()));
+    }
+    r.width = expected.width(), r.height = expected.height();
+    if (expected.width() != actual.width() || expected.height() != actual.height()) {
+        switch (params.size_policy) {
+            case SizePolicy::fail:
+                throw SizeMismatch("image sizes differ: " + sizes +
+                                   " (--size-mismatch crop|pad compares them anyway)");
+            case SizePolicy::crop:
+                r.width = std::min(expected.width(), actual.width());
+                r.height = std::min(expected.height(), actual.height());
+                r.notes.push_back("image sizes differ (" + sizes + "): compared the common " +
+                                  size_text(r.width, r.height) + " top-left area");
+                break;
+            case SizePolicy::pad:
+                r.width = std::max(expected.width(), actual.width());
+                r.height = std::max(expected.height(), actual.height());
+                r.notes.push_back("image sizes differ (" + sizes + "): padded both to " +
+                                  size_text(r.width, r.height) + " with transparent pixels");
+                break;
+        }
+    }
+    r.expected = resized(expected, r.width, r.height);
+    r.actual = resized(actual, r.width, r.height);
+    const std::vector<std::uint8_t> ignore = ignore_flags(params, r.width, r.height);
+    const long long total = (long long)r.width * r.height;
+    r.ignored_pixels = (long long)std::count(ignore.begin(), ignore.end(), std::uint8_t{1});
+    r.compared_pixels = total - r.ignored_pixels;
+
+    const std::span<const std::uint8_t> a = r.expected.bytes(), b = r.actual.bytes();
+    r.identical = a.size() == b.size() && std::memcmp(a.data(), b.data(), a.size()) == 0;
+    if (r.identical) {
+        r.classes.assign(std::size_t(total), PixelClass::same);
+        for (std::size_t i = 0; i < ignore.size(); ++i) {
+            if (ignore[i]) r.classes[i] = PixelClass::ignored;
+        }
+    } else {
+        r.classes = classify_pixels(r.expected, r.actual, ignore, params.pixel);
+        for (PixelClass c : r.classes) {
+            r.diff_pixels += is_different(c);
+            r.aa_pixels += c == PixelClass::antialiased;
+        }
+        r.mse = mean_squared_error(r.expected, r.actual, ignore);
+        r.rms = rms_error(r.mse);
+        r.ssim = ssim(r.expected, r.actual, ignore);
+        r.clusters = find_clusters(r.classes, r.width, r.height, params.max_boxes);
+    }
+    r.psnr = psnr_db(r.mse);
+    r.diff_ratio = r.compared_pixels == 0 ? 0.0 : double(r.diff_pixels) / double(r.compared_pixels);
+
+    const std::string counted = std::to_string(r.diff_pixels) + " differing pixels";
+    if (!params.max_diff_pixels && !params.max_diff_ratio && r.diff_pixels > 0) {
+        r.failures.push_back(counted + " (none allowed)");
+    }
+    if (params.max_diff_pixels && r.diff_pixels > *params.max_diff_pixels) {
+        r.failures.push_back(counted + " > --max-diff-pixels " +
+                             std::to_string(*params.max_diff_pixels));
+    }
+    if (params.max_diff_ratio && r.diff_ratio > *params.max_diff_ratio) {
+        r.failures.push_back("differing ratio " + number_text(r.diff_ratio) +
+                             " > --max-diff-ratio " + number_text(*params.max_diff_ratio));
+    }
+    if (params.max_aa_pixels && r.aa_pixels > *params.max_aa_pixels) {
+        r.failures.push_back(std::to_string(r.aa_pixels) +
+                             " anti-aliased pixels > --max-aa-pixels " +
+                             std::to_string(*params.max_aa_pixels));
+    }
+    r.pass = r.failures.empty();
+    return r;
+}
+
+}  // namespace phasespace::compare

@@ -1,0 +1,79 @@
+#pragma once
+// One comparison of an expected and an actual image: size policy, masks, the pixelmatch-
+// compatible counts, error metrics, clusters and the verdict (see assets/docs/compare.md).
+
+#include <optional>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "compare/metrics.h"
+#include "compare/pixel_diff.h"
+#include "core/error.h"
+#include "io/image.h"
+
+namespace phasespace::compare {
+
+/// Exit codes of `phasespace compare`.
+namespace exit_code {
+inline constexpr int match = 0;
+inline constexpr int differs = 1;  ///< differs beyond the tolerances
+inline constexpr int size_mismatch =
+    2;                                ///< image (or mask) sizes differ under --size-mismatch fail
+inline constexpr int unreadable = 3;  ///< missing or unreadable input (io::UnreadableImage)
+inline constexpr int usage = 64;      ///< bad command line (EX_USAGE)
+}  // namespace exit_code
+
+/// Sizes that do not match (exit code 2).
+class SizeMismatch : public Error {
+  public:
+    explicit SizeMismatch(const std::string& message) : Error(message, exit_code::size_mismatch) {}
+};
+
+/// What to do when the two images differ in size.
+enum class SizePolicy {
+    fail,  ///< throw SizeMismatch
+    crop,  ///< compare the common top-left area
+    pad,   ///< pad both to the larger width and height with transparent black
+};
+inline constexpr std::string_view size_policy_names[] = {"fail", "crop", "pad"};
+
+/// A rectangle of pixels; the parts outside the image are ignored.
+struct Rect {
+    int x = 0, y = 0, width = 0, height = 0;
+};
+
+struct CompareParams {
+    PixelDiffParams pixel;
+    SizePolicy size_policy = SizePolicy::fail;
+    std::vector<Rect> ignore;       ///< regions left out of every count and metric
+    std::optional<io::Image> mask;  ///< expected-sized; pixels with RGB != 0 and A != 0 ignored
+    std::optional<long long> max_diff_pixels;  ///< pass bound on differing pixels
+    std::optional<double> max_diff_ratio;      ///< pass bound on differing / compared pixels
+    std::optional<long long> max_aa_pixels;    ///< pass bound on anti-aliased pixels
+    int max_boxes = 5;                         ///< largest clusters reported
+};
+
+struct CompareResult {
+    int expected_width = 0, expected_height = 0, actual_width = 0, actual_height = 0;
+    int width = 0, height = 0;  ///< the compared area (after the size policy)
+    bool identical = false;     ///< the compared pixel bytes are equal (fast path)
+    long long compared_pixels = 0, ignored_pixels = 0;
+    long long diff_pixels = 0, aa_pixels = 0;
+    double diff_ratio = 0;  ///< diff_pixels / compared_pixels (0 when nothing is compared)
+    double mse = 0, rms = 0, psnr = 0, ssim = 1;
+    Clusters clusters;
+    bool pass = true;
+    std::vector<std::string> notes;     ///< what was not silent: size policies applied, ...
+    std::vector<std::string> failures;  ///< why `pass` is false, one line each
+    // The compared images and per-pixel classes, for diff images.
+    io::Image expected, actual;
+    std::vector<PixelClass> classes;
+};
+
+/// Compares `actual` with `expected`. Throws SizeMismatch (exit 2) for different sizes under
+/// SizePolicy::fail or a mask whose size is not the expected image's.
+CompareResult compare_images(const io::Image& expected, const io::Image& actual,
+                             const CompareParams& params);
+
+}  // namespace phasespace::compare
