@@ -23,9 +23,10 @@ target_link_libraries(phasespace_app PUBLIC phasespace_sim phasespace_analysis p
 
 add_executable(phasespace
   main.cpp
+  compare.cpp
   demo.cpp
   info.cpp
   schemes.cpp
 )
-target_link_libraries(phasespace PRIVATE phasespace_app phasespace_scenes)
+target_link_libraries(phasespace PRIVATE phasespace_app phasespace_compare phasespace_scenes)
 set_target_properties(phasespace PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/bin)

@@ -1,0 +1,340 @@
+// `phasespace compare EXPECTED ACTUAL`: pixelmatch-compatible image comparison with metrics,
+// masks, size policies, diff images and a JSON report (assets/docs/compare.md).
+#include <CLI/CLI.hpp>
+#include <algorithm>
+#include <charconv>
+#include <cmath>
+#include <iostream>
+#include <optional>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "app/commands.h"
+#include "compare/compare.h"
+#include "compare/diff_image.h"
+#include "core/error.h"
+#include "io/png.h"
+
+namespace phasespace::app {
+
+namespace {
+
+using compare::exit_code::usage;
+
+/// A bad value on the compare command line (exit 64, not the global 2).
+[[noreturn]] void usage_error(const std::string& message) {
+    throw Error(message + " (see phasespace compare --help)", usage);
+}
+
+struct CompareCli {
+    std::string expected, actual, diff, mask;
+    double threshold = 0.1;
+    bool include_aa = false;
+    std::string alpha_background = "checkerboard";
+    std::optional<long long> max_diff_pixels, max_aa_pixels;
+    std::optional<double> max_diff_ratio;
+    std::vector<std::string> ignore;
+    std::string size_mismatch = "fail";
+    std::string diff_mode = "overlay";
+    double alpha = 0.1;
+    std::string aa_color = "255,255,0", diff_color = "255,0,0", diff_color_alt;
+    int heat_gain = 4;
+    bool json = false;
+};
+
+/// "a,b,c,..." -> exactly `n` integers, or a usage error naming `flag`.
+std::vector<long long> parse_integers(const std::string& text, std::size_t n,
+                                      const std::string& flag, const std::string& form) {
+    std::vector<long long> values;
+    const char* p = text.data();
+    const char* end = p + text.size();
+    while (true) {
+        long long v = 0;
+        const auto [next, ec] = std::from_chars(p, end, v);
+        if (ec != std::errc{}) break;
+        values.push_back(v);
+        p = next;
+        if (p == end || *p != ',') break;
+        ++p;
+    }
+    if (p != end || values.size() != n) {
+        usage_error(flag + " '" + text + "' is not " + form);
+    }
+    return values;
+}
+
+compare::Rgb8 parse_colour(const std::string& text, const std::string& flag) {
+    const std::vector<long long> v = parse_integers(text, 3, flag, "R,G,B");
+    for (long long c : v) {
+        if (c < 0 || c > 255) usage_error(flag + " '" + text + "': channels must be 0..255");
+    }
+    return {std::uint8_t(v[0]), std::uint8_t(v[1]), std::uint8_t(v[2])};
+}
+
+template <class Enum, std::size_t N>
+Enum parse_name(const std::string& text, const std::string_view (&names)[N],
+                const std::string& flag) {
+    for (std::size_t i = 0; i < N; ++i) {
+        if (names[i] == text) return static_cast<Enum>(i);
+    }
+    std::string all;
+    for (std::string_view name : names) all += (all.empty() ? "" : "|") + std::string(name);
+    usage_error(flag + " '" + text + "' is not one of " + all);
+}
+
+struct Validated {
+    compare::CompareParams compare;
+    compare::DiffImageParams diff;
+};
+
+Validated validate(const CompareCli& o) {
+    Validated v;
+    if (!(o.threshold >= 0 && o.threshold <= 1)) usage_error("--threshold must be within 0..1");
+    v.compare.pixel.threshold = o.threshold;
+    v.compare.pixel.include_aa = o.include_aa;
+    static constexpr std::string_view backgrounds[] = {"checkerboard", "white"};
+    v.compare.pixel.background =
+        parse_name<compare::AlphaBackground>(o.alpha_background, backgrounds, "--alpha-background");
+    if (o.max_diff_pixels && *o.max_diff_pixels < 0) usage_error("--max-diff-pixels must be >= 0");
+    if (o.max_aa_pixels && *o.max_aa_pixels < 0) usage_error("--max-aa-pixels must be >= 0");
+    if (o.max_diff_ratio && !(*o.max_diff_ratio >= 0 && *o.max_diff_ratio <= 1)) {
+        usage_error("--max-diff-ratio must be within 0..1");
+    }
+    v.compare.max_diff_pixels = o.max_diff_pixels;
+    v.compare.max_aa_pixels = o.max_aa_pixels;
+    v.compare.max_diff_ratio = o.max_diff_ratio;
+    for (const std::string& text : o.ignore) {
+        const std::vector<long long> r = parse_integers(text, 4, "--ignore", "X,Y,W,H");
+        if (r[2] < 0 || r[3] < 0) usage_error("--ignore '" + text + "': W and H must be >= 0");
+        for (long long c : r) {
+            if (c < -(1LL << 30) || c > (1LL << 30))
+                usage_error("--ignore '" + text + "' is out of range");
+        }
+        v.compare.ignore.push_back({int(r[0]), int(r[1]), int(r[2]), int(r[3])});
+    }
+    v.compare.size_policy = parse_name<compare::SizePolicy>(
+        o.size_mismatch, compare::size_policy_names, "--size-mismatch");
+    v.diff.mode =
+        parse_name<compare::DiffMode>(o.diff_mode, compare::diff_mode_names, "--diff-mode");
+    if (!(o.alpha >= 0 && o.alpha <= 1)) usage_error("--alpha must be within 0..1");
+    v.diff.alpha = o.alpha;
+    v.diff.aa_color = parse_colour(o.aa_color, "--aa-color");
+    v.diff.diff_color = parse_colour(o.diff_color, "--diff-color");
+    if (!o.diff_color_alt.empty())
+        v.diff.diff_color_alt = parse_colour(o.diff_color_alt, "--diff-color-alt");
+    if (o.heat_gain < 1 || o.heat_gain > 255) usage_error("--heat-gain must be within 1..255");
+    v.diff.heat_gain = o.heat_gain;
+    return v;
+}
+
+std::string json_string(std::string_view s) {
+    std::string out = "\"";
+    for (const char ch : s) {
+        const auto c = static_cast<unsigned char>(ch);
+        switch (c) {
+            case '"':
+                out += "\\\"";
+                break;
+            case '\\':
+                out += "\\\\";
+                break;
+            case '\b':
+                out += "\\b";
+                break;
+            case '\f':
+                out += "\\f";
+                break;
+            case '\n':
+                out += "\\n";
+                break;
+            case '\r':
+                out += "\\r";
+                break;
+            case '\t':
+                out += "\\t";
+                break;
+            default:
+                if (c < 0x20 || c == 0x7f) {
+                    static const char hex[] = "0123456789abcdef";
+                    out += "\\u00";
+                    out += hex[c >> 4];
+                    out += hex[c & 15];
+                } else {
+                    out += ch;  // UTF-8 passes through; JSON allows it unescaped
+                }
+        }
+    }
+    return out + "\"";
+}
+
+/// The shortest text that reads back as `value`; null for NaN and infinities.
+std::string json_number(double value) {
+    if (!std::isfinite(value)) return "null";
+    char buffer[64];
+    const auto [end, ec] = std::to_chars(buffer, buffer + sizeof buffer, value);
+    return ec == std::errc{} ? std::string(buffer, end) : "null";
+}
+
+std::string json_size(int width, int height) {
+    return "{\"width\": " + std::to_string(width) + ", \"height\": " + std::to_string(height) + "}";
+}
+
+std::string json_strings(const std::vector<std::string>& items) {
+    std::string out = "[";
+    for (std::size_t i = 0; i < items.size(); ++i) out += (i ? ", " : "") + json_string(items[i]);
+    return out + "]";
+}
+
+std::string to_json(const CompareCli& o, const compare::CompareResult& r, int code) {
+    std::ostringstream j;
+    j << "{\"expected\": " << json_string(o.expected) << ", \"actual\": " << json_string(o.actual)
+      << ", \"expected_size\": " << json_size(r.expected_width, r.expected_height)
+      << ", \"actual_size\": " << json_size(r.actual_width, r.actual_height)
+      << ", \"compared_size\": " << json_size(r.width, r.height)
+      << ", \"size_mismatch\": " << json_string(o.size_mismatch)
+      << ", \"threshold\": " << json_number(o.threshold)
+      << ", \"include_aa\": " << (o.include_aa ? "true" : "false")
+      << ", \"alpha_background\": " << json_string(o.alpha_background)
+      << ", \"identical\": " << (r.identical ? "true" : "false")
+      << ", \"compared_pixels\": " << r.compared_pixels
+      << ", \"ignored_pixels\": " << r.ignored_pixels << ", \"diff_pixels\": " << r.diff_pixels
+      << ", \"diff_ratio\": " << json_number(r.diff_ratio) << ", \"aa_pixels\": " << r.aa_pixels
+      << ", \"mse\": " << json_number(r.mse) << ", \"rms\": " << json_number(r.rms)
+      << ", \"psnr_db\": " << json_number(r.psnr) << ", \"ssim\": " << json_number(r.ssim)
+      << ", \"clusters\": " << r.clusters.count << ", \"largest_clusters\": [";
+    for (std::size_t i = 0; i < r.clusters.largest.size(); ++i) {
+        const compare::Cluster& c = r.clusters.largest[i];
+        j << (i ? ", " : "") << "{\"x\": " << c.x << ", \"y\": " << c.y
+          << ", \"width\": " << c.width << ", \"height\": " << c.height
+          << ", \"pixels\": " << c.pixels << "}";
+    }
+    j << "], \"diff_image\": " << (o.diff.empty() ? "null" : json_string(o.diff))
+      << ", \"diff_mode\": " << json_string(o.diff_mode) << ", \"notes\": " << json_strings(r.notes)
+      << ", \"failures\": " << json_strings(r.failures)
+      << ", \"pass\": " << (r.pass ? "true" : "false")
+      << ", \"verdict\": " << json_string(r.pass ? "match" : "differs")
+      << ", \"exit_code\": " << code << "}\n";
+    return j.str();
+}
+
+std::string to_text(const CompareCli& o, const compare::CompareResult& r) {
+    std::ostringstream t;
+    const auto percent = [](double ratio) {
+        std::ostringstream s;
+        s.precision(4);
+        s << 100 * ratio << "%";
+        return s.str();
+    };
+    t << (r.pass ? "match" : "DIFFERS") << ": " << o.expected << " vs " << o.actual << " ("
+      << r.width << "x" << r.height << (r.identical ? ", identical" : "") << ")\n";
+    for (const std::string& f : r.failures) t << "  fails: " << f << "\n";
+    t << "  differing  " << r.diff_pixels << " of " << r.compared_pixels << " pixels ("
+      << percent(r.diff_ratio) << "), anti-aliased " << r.aa_pixels << ", ignored "
+      << r.ignored_pixels << "\n";
+    t.precision(6);
+    t << "  rms " << r.rms << "  psnr ";
+    if (std::isfinite(r.psnr)) {
+        t << r.psnr << " dB";
+    } else {
+        t << "inf";
+    }
+    t << "  ssim " << r.ssim << "\n";
+    t << "  clusters   " << r.clusters.count;
+    for (const compare::Cluster& c : r.clusters.largest) {
+        t << (&c == &r.clusters.largest.front() ? ": " : ", ") << c.pixels << " px in " << c.width
+          << "x" << c.height << "+" << c.x << "+" << c.y;
+    }
+    t << "\n";
+    if (!o.diff.empty()) t << "  diff image " << o.diff << " (" << o.diff_mode << ")\n";
+    return t.str();
+}
+
+int run_compare(const CompareCli& o) {
+    Validated v = validate(o);
+    const io::Image expected = io::read_png(o.expected);
+    const io::Image actual = io::read_png(o.actual);
+    if (!o.mask.empty()) v.compare.mask = io::read_png(o.mask);
+    const compare::CompareResult r = compare::compare_images(expected, actual, v.compare);
+    for (const std::string& note : r.notes)
+        std::cerr << "phasespace compare: note: " << note << "\n";
+    if (!o.diff.empty()) {
+        io::write_png(o.diff, compare::make_diff_image(r.expected, r.actual, r.classes, v.diff));
+    }
+    const int code = r.pass ? compare::exit_code::match : compare::exit_code::differs;
+    std::cout << (o.json ? to_json(o, r, code) : to_text(o, r)) << std::flush;
+    return code;
+}
+
+/// The compare command line proper, parsed apart from the global one so that its usage errors
+/// exit with 64 (EX_USAGE) as image-comparison tools do, not the global 2 (size mismatch here).
+int parse_and_run(std::vector<std::string> args) {
+    CLI::App cli{
+        "Compare an ACTUAL PNG with the EXPECTED one, pixelmatch-compatible. Exit codes: 0 "
+        "match, 1 differs beyond tolerance, 2 size mismatch, 3 unreadable or missing input, 64 "
+        "usage error. See assets/docs/compare.md.",
+        "phasespace compare"};
+    CompareCli o;
+    cli.add_option("EXPECTED", o.expected, "The reference PNG")->required();
+    cli.add_option("ACTUAL", o.actual, "The PNG to check")->required();
+    cli.add_option("--diff", o.diff, "Write a diff image PNG here (atomically)");
+    cli.add_option("--diff-mode", o.diff_mode, "overlay (pixelmatch's), heat or side")
+        ->capture_default_str();
+    cli.add_option("--threshold", o.threshold,
+                   "pixelmatch threshold 0..1: a pixel differs when its squared YIQ distance "
+                   "exceeds 35215 threshold^2")
+        ->capture_default_str();
+    cli.add_flag("--include-aa", o.include_aa,
+                 "Count anti-aliased pixels as different (pixelmatch includeAA)");
+    cli.add_option("--alpha-background", o.alpha_background,
+                   "Blend semi-transparent pixels against pixelmatch 7's checkerboard or white")
+        ->capture_default_str();
+    cli.add_option("--max-diff-pixels", o.max_diff_pixels, "Pass with at most N differing pixels");
+    cli.add_option("--max-diff-ratio", o.max_diff_ratio,
+                   "Pass with at most this fraction (0..1) of compared pixels differing");
+    cli.add_option("--max-aa-pixels", o.max_aa_pixels, "Fail with more than N anti-aliased pixels");
+    cli.add_option("--ignore", o.ignore, "Ignore the rectangle X,Y,W,H (repeatable)")
+        ->allow_extra_args(false);
+    cli.add_option("--mask", o.mask,
+                   "PNG of the expected image's size; pixels with colour and alpha non-zero are "
+                   "ignored");
+    cli.add_option("--size-mismatch", o.size_mismatch, "fail (exit 2), crop or pad")
+        ->capture_default_str();
+    cli.add_option("--alpha", o.alpha,
+                   "Opacity 0..1 of unchanged pixels in the overlay (pixelmatch alpha)")
+        ->capture_default_str();
+    cli.add_option("--aa-color", o.aa_color, "R,G,B of anti-aliased pixels in the overlay")
+        ->capture_default_str();
+    cli.add_option("--diff-color", o.diff_color, "R,G,B of differing pixels in the overlay")
+        ->capture_default_str();
+    cli.add_option("--diff-color-alt", o.diff_color_alt,
+                   "R,G,B of differing pixels where ACTUAL is darker (default: --diff-color)");
+    cli.add_option("--heat-gain", o.heat_gain, "heat mode: |difference| multiplier 1..255")
+        ->capture_default_str();
+    cli.add_flag("--json", o.json, "Print every metric and the verdict as one JSON object");
+    std::reverse(args.begin(), args.end());  // CLI11's vector form takes the arguments reversed
+    try {
+        cli.parse(args);
+    } catch (const CLI::Success&) {
+        std::cout << cli.help();
+        return compare::exit_code::match;
+    } catch (const CLI::ParseError& e) {
+        usage_error(e.what());
+    }
+    return run_compare(o);
+}
+
+}  // namespace
+
+void add_compare_command(CLI::App& app, int& status) {
+    CLI::App* command = app.add_subcommand(
+        "compare",
+        "Compare an ACTUAL PNG with the EXPECTED one (pixelmatch-compatible counts, RMS, PSNR, "
+        "SSIM, clusters, diff images); see 'phasespace compare --help'");
+    // Everything after `compare` goes to the compare parser, --help included.
+    command->set_help_flag();
+    command->prefix_command();
+    command->callback([command, &status] { status = parse_and_run(command->remaining()); });
+}
+
+}  // namespace phasespace::app
