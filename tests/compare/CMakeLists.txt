@@ -1,0 +1,18 @@
+# tests of src/compare and of the `phasespace compare` command
+phasespace_add_test(phasespace_compare_tests
+  SOURCES pixel_diff_test.cpp metrics_test.cpp compare_test.cpp compare_cli_test.cpp
+  LIBRARIES phasespace_compare GTest::gmock)
+target_compile_definitions(phasespace_compare_tests PRIVATE
+                           PHASESPACE_EXE="$<TARGET_FILE:phasespace>")
+add_dependencies(phasespace_compare_tests phasespace)
+
+# The counts and overlay image against the real pixelmatch 7 (node + PIXELMATCH_DIR, else skipped).
+find_program(NODE_EXECUTABLE node)
+if(NODE_EXECUTABLE)
+  add_test(NAME CompareAgainstPixelmatch
+           COMMAND ${NODE_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/pixelmatch_check.mjs
+                   $<TARGET_FILE:phasespace> ${CMAKE_CURRENT_BINARY_DIR}/pixelmatch-check)
+  set_tests_properties(CompareAgainstPixelmatch PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 300)
+else()
+  message(STATUS "node not found: the CompareAgainstPixelmatch test is not added")
+endif()

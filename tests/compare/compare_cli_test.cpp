@@ -1,0 +1,170 @@
+// `phasespace compare` run as a user runs it: exit codes, messages, the JSON report.
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+
+#include <fstream>
+
+#include "../app/cli_test.h"
+#include "io/png.h"
+
+namespace phasespace {
+namespace {
+
+namespace fs = std::filesystem;
+using test::run_phasespace;
+using ::testing::HasSubstr;
+
+struct Files {
+    fs::path dir, a, b, same, small, mask;
+};
+
+/// 10x8 grey images: `a`, `b` with black pixels at (2, 2) and (7, 5), `same` = a, `small` 9x8.
+Files make_files(const std::string& name) {
+    Files f;
+    f.dir = test::scratch_dir("compare-cli-" + name);
+    io::Image a(10, 8, {100, 150, 200, 255}), b = a;
+    b.set(2, 2, {0, 0, 0, 255});
+    b.set(7, 5, {0, 0, 0, 255});
+    f.a = f.dir / "a.png", f.b = f.dir / "b.png", f.same = f.dir / "same.png";
+    f.small = f.dir / "small.png", f.mask = f.dir / "mask.png";
+    io::write_png(f.a, a);
+    io::write_png(f.b, b);
+    io::write_png(f.same, a);
+    io::write_png(f.small, io::Image(9, 8, {100, 150, 200, 255}));
+    io::Image mask(10, 8, {0, 0, 0, 255});
+    mask.set(7, 5, {255, 255, 255, 255});
+    io::write_png(f.mask, mask);
+    return f;
+}
+
+/// `p` quoted for the shell (the names here hold no single quote).
+std::string q(const fs::path& p) {
+    std::string s(1, '\'');
+    s.append(p.string()).push_back('\'');
+    return s;
+}
+
+TEST(CompareCli, IdenticalImagesMatch) {
+    const Files f = make_files("identical");
+    const auto r = run_phasespace("compare " + q(f.a) + " " + q(f.same));
+    EXPECT_EQ(r.exit_code, 0) << r.err;
+    EXPECT_THAT(r.out, HasSubstr("match"));
+    EXPECT_THAT(r.out, HasSubstr("identical"));
+}
+
+TEST(CompareCli, DifferingImagesExitOneAndToleranceMakesThemPass) {
+    const Files f = make_files("differs");
+    auto r = run_phasespace("compare " + q(f.a) + " " + q(f.b));
+    EXPECT_EQ(r.exit_code, 1) << r.err;
+    EXPECT_THAT(r.out, HasSubstr("differing  2 of 80 pixels"));
+    r = run_phasespace("compare " + q(f.a) + " " + q(f.b) + " --max-diff-pixels 2");
+    EXPECT_EQ(r.exit_code, 0) << r.err;
+    r = run_phasespace("compare " + q(f.a) + " " + q(f.b) + " --ignore 0,0,4,4 --mask " +
+                       q(f.mask));
+    EXPECT_EQ(r.exit_code, 0) << r.err;
+}
+
+TEST(CompareCli, JsonReportsEveryMetricAndTheVerdict) {
+    const Files f = make_files("json");
+    const fs::path diff = f.dir / "diff.png";
+    const auto r = run_phasespace("compare " + q(f.a) + " " + q(f.b) + " --json --ignore 0,7,1,1 " +
+                                  "--diff " + q(diff));
+    EXPECT_EQ(r.exit_code, 1) << r.err;
+    EXPECT_EQ(test::line_count(r.out), 1);
+    for (const std::string& key :
+         {"\"expected\": \"" + f.a.string() + "\"", std::string("\"compared_pixels\": 79"),
+          std::string("\"ignored_pixels\": 1"), std::string("\"diff_pixels\": 2"),
+          std::string("\"aa_pixels\": 0"), std::string("\"identical\": false"),
+          std::string("\"clusters\": 2"), std::string("\"pass\": false"),
+          std::string("\"verdict\": \"differs\""), std::string("\"exit_code\": 1"),
+          std::string("\"compared_size\": {\"width\": 10, \"height\": 8}"),
+          std::string("\"largest_clusters\": [{\"x\": 2, \"y\": 2, \"width\": 1, \"height\": 1, "
+                      "\"pixels\": 1}, {\"x\": 7, \"y\": 5, \"width\": 1, \"height\": 1, "
+                      "\"pixels\": 1}]"),
+          std::string("\"threshold\": 0.1"), std::string("\"psnr_db\": "),
+          std::string("\"ssim\": "), std::string("\"rms\": "), std::string("\"diff_ratio\": "),
+          std::string("\"notes\": []"), std::string("\"diff_image\": \"")}) {
+        EXPECT_THAT(r.out, HasSubstr(key));
+    }
+    EXPECT_EQ(r.out.front(), '{');
+    EXPECT_EQ(r.out.substr(r.out.size() - 2), "}\n");
+    const io::Image d = io::read_png(diff);
+    EXPECT_EQ(d.width(), 10);
+    EXPECT_EQ(d.get(2, 2), (io::Rgba8{255, 0, 0, 255}));
+}
+
+TEST(CompareCli, JsonOfIdenticalImagesHasNullPsnrAndSsimOne) {
+    const Files f = make_files("json-identical");
+    const auto r = run_phasespace("compare " + q(f.a) + " " + q(f.same) + " --json");
+    EXPECT_EQ(r.exit_code, 0) << r.err;
+    EXPECT_THAT(r.out, HasSubstr("\"psnr_db\": null"));
+    EXPECT_THAT(r.out, HasSubstr("\"ssim\": 1,"));
+    EXPECT_THAT(r.out, HasSubstr("\"rms\": 0,"));
+    EXPECT_THAT(r.out, HasSubstr("\"identical\": true"));
+}
+
+TEST(CompareCli, JsonEscapesFileNames) {
+    const Files f = make_files("json-escape");
+    const fs::path odd = f.dir / "a \"quoted\" \\ name.png";
+    fs::copy_file(f.a, odd);
+    const auto r = run_phasespace("compare '" + odd.string() + "' " + q(f.same) + " --json");
+    EXPECT_EQ(r.exit_code, 0) << r.err;
+    EXPECT_THAT(r.out, HasSubstr("a \\\"quoted\\\" \\\\ name.png\""));
+}
+
+TEST(CompareCli, SizeMismatchExitsTwoNamingBothSizes) {
+    const Files f = make_files("sizes");
+    auto r = run_phasespace("compare " + q(f.a) + " " + q(f.small));
+    EXPECT_EQ(r.exit_code, 2);
+    EXPECT_THAT(r.err, HasSubstr("expected 10x8, actual 9x8"));
+    r = run_phasespace("compare " + q(f.a) + " " + q(f.small) + " --size-mismatch crop --json");
+    EXPECT_EQ(r.exit_code, 0) << r.err;
+    EXPECT_THAT(r.err, HasSubstr("note: image sizes differ"));
+    EXPECT_THAT(r.out, HasSubstr("\"notes\": [\"image sizes differ"));
+    r = run_phasespace("compare " + q(f.a) + " " + q(f.small) + " --size-mismatch pad");
+    EXPECT_EQ(r.exit_code, 1);  // column 9 is transparent in the padded actual image
+    EXPECT_THAT(r.out, HasSubstr("differing  8 of 80 pixels"));
+    r = run_phasespace("compare " + q(f.a) + " " + q(f.b) + " --mask " + q(f.small));
+    EXPECT_EQ(r.exit_code, 2);
+    EXPECT_THAT(r.err, HasSubstr("mask is 9x8"));
+}
+
+TEST(CompareCli, MissingCorruptAndTruncatedInputsExitThreeNamingTheFile) {
+    const Files f = make_files("unreadable");
+    const fs::path text = f.dir / "text.png", cut = f.dir / "cut.png";
+    std::ofstream(text) << "not a png\n";
+    const std::string png = test::read_text(f.a);
+    std::ofstream(cut, std::ios::binary) << png.substr(0, png.size() / 2);
+    for (const fs::path& bad : {f.dir / "missing.png", text, cut}) {
+        auto r = run_phasespace("compare " + q(f.a) + " " + q(bad));
+        EXPECT_EQ(r.exit_code, 3) << bad;
+        EXPECT_THAT(r.err, HasSubstr(bad.string()));
+        EXPECT_EQ(test::line_count(r.err), 1) << r.err;
+        r = run_phasespace("compare " + q(bad) + " " + q(f.a));
+        EXPECT_EQ(r.exit_code, 3) << bad;
+    }
+    const auto r = run_phasespace("compare " + q(f.a) + " " + q(f.b) + " --mask " + q(cut));
+    EXPECT_EQ(r.exit_code, 3);
+}
+
+TEST(CompareCli, UsageErrorsExitSixtyFour) {
+    const Files f = make_files("usage");
+    const std::string ab = q(f.a) + " " + q(f.b);
+    for (const std::string& args :
+         {std::string("compare ") + q(f.a), "compare " + ab + " --no-such-option",
+          "compare " + ab + " --threshold 1.5", "compare " + ab + " --threshold abc",
+          "compare " + ab + " --ignore 1,2,3", "compare " + ab + " --ignore 0,0,-1,4",
+          "compare " + ab + " --size-mismatch stretch", "compare " + ab + " --diff-mode x",
+          "compare " + ab + " --aa-color 256,0,0", "compare " + ab + " --max-diff-pixels -1",
+          "compare " + ab + " --max-diff-ratio 2", "compare " + ab + " --alpha-background grey"}) {
+        const auto r = run_phasespace(args);
+        EXPECT_EQ(r.exit_code, 64) << args << "\n" << r.err;
+        EXPECT_EQ(test::line_count(r.err), 1) << args << "\n" << r.err;
+    }
+    const auto help = run_phasespace("compare --help");
+    EXPECT_EQ(help.exit_code, 0);
+    EXPECT_THAT(help.out, HasSubstr("--max-diff-ratio"));
+}
+
+}  // namespace
+}  // namespace phasespace
