@@ -4,6 +4,8 @@
 #include <algorithm>
 #include <charconv>
 #include <cmath>
+#include <exception>
+#include <future>
 #include <iostream>
 #include <optional>
 #include <sstream>
@@ -252,10 +254,20 @@ std::string to_text(const CompareCli& o, const compare::CompareResult& r) {
 
 int run_compare(const CompareCli& o) {
     Validated v = validate(o);
-    const io::Image expected = io::read_png(o.expected);
-    const io::Image actual = io::read_png(o.actual);
+    // The two decodes are independent: run them on two threads (most of the time is decoding).
+    auto expected_png = std::async(std::launch::async, [&] { return io::read_png(o.expected); });
+    io::Image actual;
+    std::exception_ptr actual_error;
+    try {
+        actual = io::read_png(o.actual);
+    } catch (...) {
+        actual_error = std::current_exception();
+    }
+    io::Image expected = expected_png.get();  // rethrows: the expected file's error comes first
+    if (actual_error) std::rethrow_exception(actual_error);
     if (!o.mask.empty()) v.compare.mask = io::read_png(o.mask);
-    const compare::CompareResult r = compare::compare_images(expected, actual, v.compare);
+    const compare::CompareResult r =
+        compare::compare_images(std::move(expected), std::move(actual), v.compare);
     for (const std::string& note : r.notes)
         std::cerr << "phasespace compare: note: " << note << "\n";
     if (!o.diff.empty()) {

@@ -12,7 +12,7 @@ std::string size_text(int width, int height) {
 }
 
 /// `image`'s top-left width x height area; outside `image`, transparent black.
-io::Image resized(const io::Image& image, int width, int height) {
+io::Image resized(io::Image image, int width, int height) {
     if (image.width() == width && image.height() == height) return image;
     io::Image out(width, height);
     const int w = std::min(width, image.width()), h = std::min(height, image.height());
@@ -61,8 +61,7 @@ std::string number_text(double value) {
 
 }  // namespace
 
-CompareResult compare_images(const io::Image& expected, const io::Image& actual,
-                             const CompareParams& params) {
+CompareResult compare_images(io::Image expected, io::Image actual, const CompareParams& params) {
     CompareResult r;
     r.expected_width = expected.width(), r.expected_height = expected.height();
     r.actual_width = actual.width(), r.actual_height = actual.height();
@@ -94,8 +93,8 @@ CompareResult compare_images(const io::Image& expected, const io::Image& actual,
                 break;
         }
     }
-    r.expected = resized(expected, r.width, r.height);
-    r.actual = resized(actual, r.width, r.height);
+    r.expected = resized(std::move(expected), r.width, r.height);
+    r.actual = resized(std::move(actual), r.width, r.height);
     const std::vector<std::uint8_t> ignore = ignore_flags(params, r.width, r.height);
     const long long total = (long long)r.width * r.height;
     r.ignored_pixels = (long long)std::count(ignore.begin(), ignore.end(), std::uint8_t{1});

@@ -71,9 +71,9 @@ struct CompareResult {
     std::vector<PixelClass> classes;
 };
 
-/// Compares `actual` with `expected`. Throws SizeMismatch (exit 2) for different sizes under
-/// SizePolicy::fail or a mask whose size is not the expected image's.
-CompareResult compare_images(const io::Image& expected, const io::Image& actual,
-                             const CompareParams& params);
+/// Compares `actual` with `expected` (taken by value: move them in to avoid copies; the
+/// result holds them, cropped or padded). Throws SizeMismatch (exit 2) for different sizes
+/// under SizePolicy::fail or a mask whose size is not the expected image's.
+CompareResult compare_images(io::Image expected, io::Image actual, const CompareParams& params);
 
 }  // namespace phasespace::compare

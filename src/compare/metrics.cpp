@@ -35,19 +35,36 @@ double psnr_db(double mse) {
 
 namespace {
 
-/// Luma of every pixel composited over white; ignored pixels take `fallback`'s value.
-std::vector<double> luma_over_white(const io::Image& image, const io::Image& fallback,
-                                    std::span<const std::uint8_t> ignore) {
-    const std::size_t n = image.bytes().size() / 4;
-    std::vector<double> y(n);
-    for (std::size_t i = 0; i < n; ++i) {
-        const bool use_fallback = !ignore.empty() && ignore[i] != 0;
-        const std::uint8_t* p = &(use_fallback ? fallback : image).bytes()[4 * i];
-        const double a = p[3] / 255.0;
-        const auto over_white = [a](std::uint8_t c) { return c * a + 255.0 * (1.0 - a); };
-        y[i] = 0.299 * over_white(p[0]) + 0.587 * over_white(p[1]) + 0.114 * over_white(p[2]);
+/// Luma of an RGBA8 pixel composited over white.
+double luma_over_white(const std::uint8_t* p) {
+    const double a = p[3] / 255.0;
+    const auto over_white = [a](std::uint8_t c) { return c * a + 255.0 * (1.0 - a); };
+    return 0.299 * over_white(p[0]) + 0.587 * over_white(p[1]) + 0.114 * over_white(p[2]);
+}
+
+}  // namespace
+
+namespace {
+
+constexpr double ssim_c1 = (0.01 * 255) * (0.01 * 255), ssim_c2 = (0.03 * 255) * (0.03 * 255);
+
+/// Sums of the luma p (expected), q (actual) and their products over some pixels.
+struct Moments {
+    double p = 0, q = 0, pp = 0, qq = 0, pq = 0;
+    void add(double x, double y) { p += x, q += y, pp += x * x, qq += y * y, pq += x * y; }
+    Moments& operator+=(const Moments& m) {
+        p += m.p, q += m.q, pp += m.pp, qq += m.qq, pq += m.pq;
+        return *this;
     }
-    return y;
+};
+
+/// SSIM of one window from its sums over `count` pixels (population statistics).
+double window_ssim(const Moments& m, double count) {
+    const double ma = m.p / count, mb = m.q / count;
+    const double va = m.pp / count - ma * ma, vb = m.qq / count - mb * mb;
+    const double cov = m.pq / count - ma * mb;
+    return ((2 * ma * mb + ssim_c1) * (2 * cov + ssim_c2)) /
+           ((ma * ma + mb * mb + ssim_c1) * (va + vb + ssim_c2));
 }
 
 }  // namespace
@@ -57,34 +74,53 @@ double ssim(const io::Image& expected, const io::Image& actual,
     assert(expected.width() == actual.width() && expected.height() == actual.height());
     const int width = expected.width(), height = expected.height();
     if (width == 0 || height == 0) return 1.0;
-    const std::vector<double> ya = luma_over_white(expected, expected, ignore);
-    const std::vector<double> yb = luma_over_white(actual, expected, ignore);
-    const int wx = std::min(8, width), wy = std::min(8, height);
-    constexpr int stride = 4;
-    constexpr double c1 = (0.01 * 255) * (0.01 * 255), c2 = (0.03 * 255) * (0.03 * 255);
-    const double count = double(wx) * double(wy);
-    double total = 0;
-    long long windows = 0;
-    for (int y0 = 0; y0 + wy <= height; y0 += stride) {
-        for (int x0 = 0; x0 + wx <= width; x0 += stride) {
-            double sa = 0, sb = 0, saa = 0, sbb = 0, sab = 0;
-            for (int y = y0; y < y0 + wy; ++y) {
-                const std::size_t row = static_cast<std::size_t>(y) * std::size_t(width);
-                for (int x = x0; x < x0 + wx; ++x) {
-                    const double p = ya[row + std::size_t(x)], q = yb[row + std::size_t(x)];
-                    sa += p, sb += q, saa += p * p, sbb += q * q, sab += p * q;
+    const std::uint8_t* a = expected.bytes().data();
+    const std::uint8_t* b = actual.bytes().data();
+    const auto luma_pair = [&](std::size_t i) {
+        const double p = luma_over_white(a + 4 * i);
+        return std::pair{p, (!ignore.empty() && ignore[i] != 0) ? p : luma_over_white(b + 4 * i)};
+    };
+    if (width < 8 || height < 8) {
+        // Windows as tall and wide as the image allows, still at stride 4.
+        const int wx = std::min(8, width), wy = std::min(8, height);
+        double total = 0;
+        long long windows = 0;
+        for (int y0 = 0; y0 + wy <= height; y0 += 4) {
+            for (int x0 = 0; x0 + wx <= width; x0 += 4) {
+                Moments m;
+                for (int y = y0; y < y0 + wy; ++y) {
+                    for (int x = x0; x < x0 + wx; ++x) {
+                        const auto [p, q] = luma_pair(std::size_t(y) * std::size_t(width) + x);
+                        m.add(p, q);
+                    }
                 }
+                total += window_ssim(m, double(wx) * wy);
+                ++windows;
             }
-            const double ma = sa / count, mb = sb / count;
-            const double va = saa / count - ma * ma;
-            const double vb = sbb / count - mb * mb;
-            const double cov = sab / count - ma * mb;
-            total +=
-                ((2 * ma * mb + c1) * (2 * cov + c2)) / ((ma * ma + mb * mb + c1) * (va + vb + c2));
-            ++windows;
+        }
+        return total / double(windows);
+    }
+    // An 8x8 window at stride 4 is 2x2 blocks of 4x4 pixels: sum each block once.
+    const int bw = width / 4, bh = height / 4;
+    std::vector<Moments> blocks(std::size_t(bw) * std::size_t(bh));
+    for (int y = 0; y < 4 * bh; ++y) {
+        Moments* row = &blocks[std::size_t(y / 4) * std::size_t(bw)];
+        for (int x = 0; x < 4 * bw; ++x) {
+            const auto [p, q] = luma_pair(std::size_t(y) * std::size_t(width) + x);
+            row[x / 4].add(p, q);
         }
     }
-    return total / double(windows);
+    double total = 0;
+    for (int j = 0; j + 1 < bh; ++j) {
+        for (int i = 0; i + 1 < bw; ++i) {
+            Moments m = blocks[std::size_t(j) * bw + i];
+            m += blocks[std::size_t(j) * bw + i + 1];
+            m += blocks[std::size_t(j + 1) * bw + i];
+            m += blocks[std::size_t(j + 1) * bw + i + 1];
+            total += window_ssim(m, 64.0);
+        }
+    }
+    return total / (double(bw - 1) * double(bh - 1));
 }
 
 Clusters find_clusters(std::span<const PixelClass> classes, int width, int height, int max_boxes) {
