@@ -9,6 +9,7 @@ namespace phasespace::compare {
 namespace {
 
 using io::Image;
+using io::Rgba8;
 
 TEST(CompareMetrics, EveryChannelOffByTenGivesRmsTenAndItsPsnr) {
     const Image a(7, 5, {100, 110, 120, 200}), b(7, 5, {110, 100, 130, 190});
@@ -63,6 +64,62 @@ TEST(CompareMetrics, SsimOfInvertedNoiseIsNegative) {
         }
     }
     EXPECT_LT(ssim(a, b), 0.0);
+}
+
+/// SSIM straight from the definition: every 8x8 window at stride 4 inside the image.
+double reference_ssim(const Image& a, const Image& b) {
+    const auto luma = [](Rgba8 p) {
+        const double t = p.a / 255.0;
+        return 0.299 * (p.r * t + 255 * (1 - t)) + 0.587 * (p.g * t + 255 * (1 - t)) +
+               0.114 * (p.b * t + 255 * (1 - t));
+    };
+    const double c1 = 6.5025, c2 = 58.5225;
+    double total = 0;
+    int windows = 0;
+    for (int y0 = 0; y0 + 8 <= a.height(); y0 += 4) {
+        for (int x0 = 0; x0 + 8 <= a.width(); x0 += 4) {
+            double ma = 0, mb = 0;
+            for (int y = y0; y < y0 + 8; ++y)
+                for (int x = x0; x < x0 + 8; ++x) ma += luma(a.get(x, y)), mb += luma(b.get(x, y));
+            ma /= 64, mb /= 64;
+            double va = 0, vb = 0, cov = 0;
+            for (int y = y0; y < y0 + 8; ++y) {
+                for (int x = x0; x < x0 + 8; ++x) {
+                    const double p = luma(a.get(x, y)) - ma, q = luma(b.get(x, y)) - mb;
+                    va += p * p, vb += q * q, cov += p * q;
+                }
+            }
+            va /= 64, vb /= 64, cov /= 64;
+            total +=
+                (2 * ma * mb + c1) * (2 * cov + c2) / ((ma * ma + mb * mb + c1) * (va + vb + c2));
+            ++windows;
+        }
+    }
+    return total / windows;
+}
+
+Image noise_image(int width, int height, unsigned seed) {
+    Image image(width, height);
+    for (int y = 0; y < height; ++y) {
+        for (int x = 0; x < width; ++x) {
+            seed = seed * 1103515245u + 12345u;
+            const auto v = std::uint8_t(seed >> 24);
+            image.set(x, y,
+                      {v, std::uint8_t(255 - v), std::uint8_t(v / 2), std::uint8_t(200 + v % 56)});
+        }
+    }
+    return image;
+}
+
+TEST(CompareMetrics, SsimIsTheMeanOverEightByEightWindowsAtStrideFour) {
+    // 13x9: windows at x0 = 0, 4 and y0 = 0 only; 16x16: 3 x 3 windows.
+    for (const auto& [w, h] : {std::pair{13, 9}, std::pair{16, 16}, std::pair{37, 22}}) {
+        const Image a = noise_image(w, h, 7), b = noise_image(w, h, 8);
+        EXPECT_NEAR(ssim(a, b), reference_ssim(a, b), 1e-9) << w << "x" << h;
+        Image c = a;
+        c.set(3, 3, {0, 0, 0, 255});
+        EXPECT_NEAR(ssim(a, c), reference_ssim(a, c), 1e-9) << w << "x" << h;
+    }
 }
 
 std::vector<PixelClass> classes_from(const std::vector<std::string>& rows) {
