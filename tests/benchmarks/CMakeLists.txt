@@ -4,7 +4,9 @@ add_executable(phasespace_bench
   sim_bench.cpp
   png_bench.cpp
   render_bench.cpp
+  compare_bench.cpp
 )
 target_link_libraries(phasespace_bench PRIVATE phasespace_sim phasespace_analysis phasespace_io
-                      phasespace_render benchmark::benchmark benchmark::benchmark_main)
+                      phasespace_render phasespace_compare
+                      benchmark::benchmark benchmark::benchmark_main)
 set_target_properties(phasespace_bench PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/bin)

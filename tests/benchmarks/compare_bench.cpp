@@ -1,0 +1,70 @@
+// Image comparison of a 2048x2048 pair (no decoding): the pixelmatch-compatible classification,
+// the metrics, the whole compare_images, and the identical fast path.
+#include <benchmark/benchmark.h>
+
+#include <algorithm>
+#include <cmath>
+
+#include "compare/compare.h"
+#include "compare/metrics.h"
+#include "compare/pixel_diff.h"
+
+namespace {
+
+using phasespace::io::Image;
+
+/// A gradient with 1-px anti-aliased diagonal lines every 64 px; `shift` moves the lines.
+Image lines(int n, int shift) {
+    Image image(n, n);
+    for (int y = 0; y < n; ++y) {
+        for (int x = 0; x < n; ++x) {
+            const int t = ((x + shift - y) % 64 + 64) % 64;
+            const double cover = std::clamp(1.5 - std::abs(t - 32), 0.0, 1.0);
+            const auto mix = [cover](int c, int ink) {
+                return static_cast<std::uint8_t>(c * (1 - cover) + ink * cover);
+            };
+            image.set(x, y,
+                      {mix((x / 8) & 255, 0), mix((y / 8) & 255, 0), mix(((x + y) / 16) & 255, 255),
+                       255});
+        }
+    }
+    return image;
+}
+
+const Image& expected() {
+    static const Image image = lines(2048, 0);
+    return image;
+}
+const Image& actual() {
+    static const Image image = lines(2048, 1);
+    return image;
+}
+
+void BM_compare_classify_2048(benchmark::State& state) {
+    for (auto _ : state) {
+        benchmark::DoNotOptimize(
+            phasespace::compare::classify_pixels(expected(), actual(), {}, {}));
+    }
+}
+BENCHMARK(BM_compare_classify_2048)->Unit(benchmark::kMillisecond);
+
+void BM_compare_ssim_2048(benchmark::State& state) {
+    for (auto _ : state) benchmark::DoNotOptimize(phasespace::compare::ssim(expected(), actual()));
+}
+BENCHMARK(BM_compare_ssim_2048)->Unit(benchmark::kMillisecond);
+
+void BM_compare_images_2048(benchmark::State& state) {
+    for (auto _ : state) {
+        benchmark::DoNotOptimize(phasespace::compare::compare_images(expected(), actual(), {}));
+    }
+}
+BENCHMARK(BM_compare_images_2048)->Unit(benchmark::kMillisecond);
+
+void BM_compare_identical_2048(benchmark::State& state) {
+    for (auto _ : state) {
+        benchmark::DoNotOptimize(phasespace::compare::compare_images(expected(), expected(), {}));
+    }
+}
+BENCHMARK(BM_compare_identical_2048)->Unit(benchmark::kMillisecond);
+
+}  // namespace
