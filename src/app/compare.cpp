@@ -16,6 +16,7 @@
 #include "compare/compare.h"
 #include "compare/diff_image.h"
 #include "core/error.h"
+#include "core/format.h"
 #include "io/png.h"
 
 namespace phasespace::app {
@@ -172,10 +173,7 @@ std::string json_string(std::string_view s) {
 
 /// The shortest text that reads back as `value`; null for NaN and infinities.
 std::string json_number(double value) {
-    if (!std::isfinite(value)) return "null";
-    char buffer[64];
-    const auto [end, ec] = std::to_chars(buffer, buffer + sizeof buffer, value);
-    return ec == std::errc{} ? std::string(buffer, end) : "null";
+    return std::isfinite(value) ? format_number(value) : "null";
 }
 
 std::string json_size(int width, int height) {

@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <cstring>
 
+#include "core/format.h"
+
 namespace phasespace::compare {
 
 namespace {
@@ -50,13 +52,6 @@ std::vector<std::uint8_t> ignore_flags(const CompareParams& params, int width, i
         }
     }
     return flags;
-}
-
-std::string number_text(double value) {
-    std::string s = std::to_string(value);
-    while (s.size() > 1 && s.back() == '0') s.pop_back();
-    if (!s.empty() && s.back() == '.') s.pop_back();
-    return s;
 }
 
 }  // namespace
@@ -130,8 +125,8 @@ CompareResult compare_images(io::Image expected, io::Image actual, const Compare
                              std::to_string(*params.max_diff_pixels));
     }
     if (params.max_diff_ratio && r.diff_ratio > *params.max_diff_ratio) {
-        r.failures.push_back("differing ratio " + number_text(r.diff_ratio) +
-                             " > --max-diff-ratio " + number_text(*params.max_diff_ratio));
+        r.failures.push_back("differing ratio " + format_number(r.diff_ratio) +
+                             " > --max-diff-ratio " + format_number(*params.max_diff_ratio));
     }
     if (params.max_aa_pixels && r.aa_pixels > *params.max_aa_pixels) {
         r.failures.push_back(std::to_string(r.aa_pixels) +
