@@ -5,7 +5,9 @@ add_executable(phasespace_bench
   png_bench.cpp
   render_bench.cpp
   figure_bench.cpp
+  compare_bench.cpp
 )
 target_link_libraries(phasespace_bench PRIVATE phasespace_sim phasespace_analysis phasespace_io
-                      phasespace_render phasespace_plot benchmark::benchmark benchmark::benchmark_main)
+                      phasespace_render phasespace_plot phasespace_compare
+                      benchmark::benchmark benchmark::benchmark_main)
 set_target_properties(phasespace_bench PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/bin)
