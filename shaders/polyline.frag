@@ -7,11 +7,9 @@
 // edge fringe (coverage from the distance to the nearest edge, inside or outside).
 
 in vec2 g_local;
-flat in float g_length;
-flat in float g_half;
-flat in vec4 g_color0;
-flat in vec4 g_color1;
-flat in vec3 g_dash;
+flat in vec4 g_segment;
+flat in float g_gap;
+flat in uvec2 g_colors;
 
 uniform int u_mode;
 uniform float u_depth_top;  // top of this draw's depth band, in 24-bit depth units
@@ -20,6 +18,9 @@ uniform bool u_inside;      // mode 2: fragments inside the polygon (else outsid
 layout(location = 0) out vec4 o_color;
 
 void main() {
+    float g_length = g_segment.x;
+    float g_half = g_segment.y;
+    vec3 g_dash = vec3(g_segment.z, g_segment.w, g_gap);
     float along = clamp(g_local.x, 0.0, g_length);
     float dist = length(vec2(g_local.x - along, g_local.y));
     float coverage;
@@ -42,7 +43,7 @@ void main() {
 #ifdef PHASESPACE_DEPTH
     gl_FragDepth = (u_depth_top - depth_level) / 16777215.0;
 #endif
-    vec4 c = mix(g_color0, g_color1, g_length > 0.0 ? along / g_length : 0.0);
+    vec4 c = mix(unpackUnorm4x8(g_colors.x), unpackUnorm4x8(g_colors.y), g_length > 0.0 ? along / g_length : 0.0);
     float a = c.a * coverage;
     o_color = vec4(c.rgb * a, a);
 }

@@ -20,11 +20,9 @@ uniform vec2 u_viewport;  // output size, px
 uniform float u_margin;   // antialiasing margin around the capsule, px
 
 out vec2 g_local;          // (along the segment from its start, across it), px
-flat out float g_length;   // segment length, px
-flat out float g_half;     // half line width, px
-flat out vec4 g_color0;    // colour at the start
-flat out vec4 g_color1;    // colour at the end
-flat out vec3 g_dash;      // arc length at the start, dash, gap
+flat out vec4 g_segment;   // segment length, half line width, arc length at the start, dash
+flat out float g_gap;      // dash gap
+flat out uvec2 g_colors;   // colours at the start and the end, packed RGBA8
 
 vec4 to_clip(vec2 p) {
     return vec4(2.0 * p.x / u_viewport.x - 1.0, 1.0 - 2.0 * p.y / u_viewport.y, 0.0, 1.0);
@@ -32,11 +30,9 @@ vec4 to_clip(vec2 p) {
 
 void corner(vec2 p, vec2 origin, vec2 t, vec2 n, float len) {
     g_local = vec2(dot(p - origin, t), dot(p - origin, n));
-    g_length = len;
-    g_half = v_in[1].style.x;
-    g_color0 = v_in[1].color;
-    g_color1 = v_in[2].color;
-    g_dash = vec3(v_in[1].arc, v_in[1].style.y, v_in[1].style.z);
+    g_segment = vec4(len, v_in[1].style.x, v_in[1].arc, v_in[1].style.y);
+    g_gap = v_in[1].style.z;
+    g_colors = uvec2(packUnorm4x8(v_in[1].color), packUnorm4x8(v_in[2].color));
     gl_Position = to_clip(p);
     EmitVertex();
 }

@@ -320,6 +320,8 @@ struct Canvas::Impl {
     void simplify() {
         constexpr std::size_t max_span = 16;
         const float tolerance = params.simplify_tolerance;
+        bool one_color = true;
+        for (const LineVertex& v : run) one_color = one_color && v.color == run.front().color;
         auto fits = [&](std::size_t a, std::size_t c) {
             const glm::vec2 p = run[a].pos, chord = run[c].pos - p;
             const float length = glm::length(chord);
@@ -330,6 +332,7 @@ struct Canvas::Impl {
                 if (std::abs(chord.x * d.y - chord.y * d.x) > tolerance * length) return false;
                 const float along = glm::dot(chord, d) / length;
                 if (along < 0 || along > length) return false;
+                if (one_color) continue;
                 const float f = (run[k].arc - run[a].arc) / arc;
                 for (int shift = 0; shift < 32; shift += 8) {
                     const float ca = static_cast<float>(run[a].color >> shift & 255u);

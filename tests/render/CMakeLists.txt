@@ -1,16 +1,20 @@
 # tests of src/render
+# Mesa's libOSMesa leaks a little per context; suppressed for Mesa only (see the file).
+set(render_lsan LSAN_OPTIONS=suppressions=${PROJECT_SOURCE_DIR}/tests/lsan-mesa.supp:print_suppressions=0)
 phasespace_add_test(render_tests
   SOURCES canvas_test.cpp context_test.cpp
-  LIBRARIES phasespace_render)
+  LIBRARIES phasespace_render
+  ENVIRONMENT ${render_lsan})
 
 # The `phasespace info` fingerprint, per backend, and its one-line error for a bad shader dir.
 foreach(backend osmesa egl)
   add_test(NAME phasespace_info_${backend}
            COMMAND phasespace info --backend ${backend} --samples 4)
-  set_tests_properties(phasespace_info_${backend} PROPERTIES PASS_REGULAR_EXPRESSION
+  set_tests_properties(phasespace_info_${backend} PROPERTIES ENVIRONMENT ${render_lsan}
+    PASS_REGULAR_EXPRESSION
     "phasespace +[0-9.]+\nbackend +${backend}\nGL_VERSION +4\\.5[^\n]*\nGL_RENDERER +[^\n]+\nGLSL +4\\.50\nmax samples +[4-9]\nmax size +16384[^\n]*\nsamples +4\n")
 endforeach()
 add_test(NAME phasespace_info_missing_shader_dir COMMAND phasespace info)
 set_tests_properties(phasespace_info_missing_shader_dir PROPERTIES
-  ENVIRONMENT PHASESPACE_SHADER_DIR=/nonexistent-shader-dir
+  ENVIRONMENT "PHASESPACE_SHADER_DIR=/nonexistent-shader-dir;${render_lsan}"
   PASS_REGULAR_EXPRESSION "^phasespace: error: /nonexistent-shader-dir/polyline.vert: cannot read shader file\n$")

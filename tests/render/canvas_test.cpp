@@ -339,6 +339,36 @@ TEST(Canvas, OsmesaAndEglRenderIdenticalBytes) {
     EXPECT_GT(covered_area(ia), 0);
 }
 
+/// The scene's bytes as rendered by a child process with LP_NUM_THREADS=`threads`.
+std::string render_in_child(int threads) {
+    const auto file =
+        std::filesystem::temp_directory_path() /
+        ("phasespace-lp-" + std::to_string(::getpid()) + "-" + std::to_string(threads));
+    const std::string command =
+        "LP_NUM_THREADS=" + std::to_string(threads) + " PHASESPACE_TEST_DUMP=" + file.string() +
+        " " + std::filesystem::read_symlink("/proc/self/exe").string() +
+        " --gtest_filter=Canvas.SameBytesForAnyLlvmpipeThreadCount >/dev/null";
+    EXPECT_EQ(std::system(command.c_str()), 0) << command;
+    std::ifstream in(file, std::ios::binary);
+    std::stringstream bytes;
+    bytes << in.rdbuf();
+    std::filesystem::remove(file);
+    return bytes.str();
+}
+
+TEST(Canvas, SameBytesForAnyLlvmpipeThreadCount) {
+    Canvas c(params(121, 91));
+    draw_scene(c);
+    const Image im = c.render();
+    const std::string here(reinterpret_cast<const char*>(im.bytes().data()), im.bytes().size());
+    if (const char* dump = std::getenv("PHASESPACE_TEST_DUMP")) {
+        std::ofstream(dump, std::ios::binary) << here;
+        return;
+    }
+    EXPECT_TRUE(render_in_child(1) == here);
+    EXPECT_TRUE(render_in_child(3) == here);
+}
+
 TEST(Canvas, FourSamplesWorkAndAgreeWithOne) {
     Canvas one(params(121, 91, 1));
     Canvas four(params(121, 91, 4));
