@@ -1,6 +1,8 @@
 // Rendering throughput: 1000 orbits of 1000 points each (a million 2 px antialiased segments)
-// at 1024^2 and 2048^2, timed in parts: record (CPU: merge, arc length), draw (upload + GL
-// until glFinish), read (MSAA resolve + glReadPixels + flip + un-premultiply).
+// at 1024^2 and 2048^2, timed in parts: record (CPU: merge, simplify, arc length), draw
+// (upload + GL until glFinish), read (MSAA resolve + glReadPixels + flip + un-premultiply).
+// Mseg/s counts the segments given; drawn_segments is what is left after the merging of
+// points closer than 0.5 px and the 0.05 px simplification (RenderParams).
 //   build/release/bin/phasespace_bench --benchmark_filter=Render
 #include <benchmark/benchmark.h>
 
@@ -69,8 +71,10 @@ void render_orbits(benchmark::State& state) {
         benchmark::DoNotOptimize(image.bytes().data());
     }
     const double n = static_cast<double>(state.iterations());
-    const double segments = static_cast<double>(canvas.segment_count());
+    double segments = 0;  // as given, before merging and simplification
+    for (const auto& orbit : data) segments += static_cast<double>(orbit.size() - 1);
     state.counters["segments"] = segments;
+    state.counters["drawn_segments"] = static_cast<double>(canvas.segment_count());
     state.counters["record_ms"] = 1e3 * record / n;
     state.counters["draw_ms"] = 1e3 * draw / n;
     state.counters["read_ms"] = 1e3 * read / n;

@@ -190,6 +190,38 @@ TEST(Canvas, TranslucentPolylineHasNoBeadAtJoints) {
     EXPECT_EQ(im.get(40, 10).r, 255);
 }
 
+TEST(Canvas, SmoothCurvesHaveNoSeamsOrOverlapsAtJoints) {
+    // 400 joints, each shared by two bisector-cut quads: inside the band every pixel is
+    // covered exactly once, for opaque (one pass) and translucent (two-pass) lines alike.
+    std::vector<glm::vec2> circle;
+    for (int i = 0; i <= 400; ++i) {
+        const double t = 2 * std::numbers::pi * i / 400;
+        circle.push_back({float(60.3 + 50 * std::cos(t)), float(60.6 + 50 * std::sin(t))});
+    }
+    for (const float alpha : {1.0f, 0.5f}) {
+        RenderParams p = params(121, 121);
+        p.simplify_tolerance = 0;
+        Canvas c(p);
+        c.clear(transparent);
+        c.polyline(circle, {.width = 8, .color = {0, 0, 1, alpha}});
+        const Image im = c.render();
+        const int expected = static_cast<int>(std::lround(alpha * 255));
+        int inside = 0;
+        for (int y = 0; y < 121; ++y) {
+            for (int x = 0; x < 121; ++x) {
+                const double r = std::hypot(x + 0.5 - 60.3, y + 0.5 - 60.6);
+                if (std::abs(r - 50) < 3.4) {
+                    ++inside;
+                    ASSERT_NEAR(im.get(x, y).a, expected, 1) << x << "," << y << " alpha " << alpha;
+                }
+            }
+        }
+        EXPECT_GT(inside, 2000);
+        // The ring's area, 2 pi r w, to 0.5%.
+        EXPECT_NEAR(covered_area(im) / alpha, 2 * std::numbers::pi * 50 * 8, 0.005 * 2513);
+    }
+}
+
 TEST(Canvas, PerVertexColourRampShowsAtBothEnds) {
     Canvas c(params(100, 20));
     c.clear(transparent);
