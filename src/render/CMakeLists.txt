@@ -16,13 +16,30 @@ target_link_libraries(phasespace_text PUBLIC phasespace_io)
 # with libGL first in the link line every GL call under OSMesa is a silent no-op.
 find_program(PHASESPACE_GLAD glad REQUIRED)
 find_package(glm REQUIRED)
+# Each backend is built if its library is found (and not switched off); OSMesa is gone from
+# Mesa 25.1 on, EGL keeps the tool working there.
+option(PHASESPACE_OSMESA "Build the OSMesa context backend if libOSMesa is found" ON)
+option(PHASESPACE_EGL "Build the EGL (surfaceless) context backend if libEGL is found" ON)
 find_package(PkgConfig REQUIRED)
-pkg_check_modules(OSMESA IMPORTED_TARGET osmesa)
-pkg_check_modules(EGL IMPORTED_TARGET egl)
+if(PHASESPACE_OSMESA)
+  pkg_check_modules(OSMESA IMPORTED_TARGET osmesa)
+endif()
+if(PHASESPACE_EGL)
+  pkg_check_modules(EGL IMPORTED_TARGET egl)
+endif()
 if(NOT OSMESA_FOUND AND NOT EGL_FOUND)
   message(FATAL_ERROR "phasespace_render needs OSMesa or EGL: neither pkg-config module 'osmesa' "
-                      "nor 'egl' was found (Debian: apt-get install libosmesa6-dev libegl-dev)")
+                      "nor 'egl' was found or enabled (Debian: apt-get install libosmesa6-dev "
+                      "libegl-dev; options PHASESPACE_OSMESA, PHASESPACE_EGL)")
 endif()
+set(backends)
+if(OSMESA_FOUND)
+  list(APPEND backends OSMesa)
+endif()
+if(EGL_FOUND)
+  list(APPEND backends EGL)
+endif()
+message(STATUS "phasespace GL backends: ${backends}")
 
 set(glad_dir ${CMAKE_CURRENT_BINARY_DIR}/glad)
 add_custom_command(

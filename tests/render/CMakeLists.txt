@@ -18,3 +18,8 @@ add_test(NAME phasespace_info_missing_shader_dir COMMAND phasespace info)
 set_tests_properties(phasespace_info_missing_shader_dir PROPERTIES
   ENVIRONMENT "PHASESPACE_SHADER_DIR=/nonexistent-shader-dir;${render_lsan}"
   PASS_REGULAR_EXPRESSION "^phasespace: error: /nonexistent-shader-dir/polyline.vert: cannot read shader file\n$")
+
+# libGL must never be linked: before libOSMesa it turns every GL call into a silent no-op.
+add_test(NAME phasespace_links_no_libGL
+         COMMAND sh -c "! readelf -d \"$1\" | grep -E 'NEEDED.*\\[lib(GL|GLX|OpenGL)\\.so'"
+                 sh $<TARGET_FILE:phasespace>)

@@ -359,6 +359,9 @@ TEST(Canvas, RendersTheSameBytesTwiceAndAfterReuse) {
 }
 
 TEST(Canvas, OsmesaAndEglRenderIdenticalBytes) {
+    if (!backend_available(Backend::osmesa) || !backend_available(Backend::egl)) {
+        GTEST_SKIP() << "needs both backends";
+    }
     Canvas a(params(121, 91, 1, Backend::osmesa));
     Canvas b(params(121, 91, 1, Backend::egl));
     EXPECT_EQ(a.context().backend(), Backend::osmesa);
@@ -416,6 +419,19 @@ TEST(Canvas, FourSamplesWorkAndAgreeWithOne) {
     four.clear(transparent);
     four.marker({10, 10}, {.size = 12, .fill = red});
     EXPECT_EQ(four.render().get(10, 10), (Rgba8{255, 0, 0, 255}));
+}
+
+TEST(Canvas, RendersAtTheMaximumWidthAndHeight) {
+    for (const auto& [w, h] : {std::pair{16384, 6}, std::pair{6, 16384}}) {
+        Canvas c(params(w, h));
+        c.clear(transparent);
+        c.rect({float(w - 3), float(h - 3)}, {float(w), float(h)}, red);
+        c.rect({0, 0}, {3, 3}, blue);
+        const Image im = c.render();
+        EXPECT_EQ(im.get(w - 1, h - 1), (Rgba8{255, 0, 0, 255}));
+        EXPECT_EQ(im.get(1, 1), (Rgba8{0, 0, 255, 255}));
+        EXPECT_EQ(im.get(w / 2, h / 2), (Rgba8{0, 0, 0, 0}));
+    }
 }
 
 TEST(Canvas, RejectsBadSamplesAndSizes) {

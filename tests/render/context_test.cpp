@@ -14,11 +14,26 @@ TEST(Backend, NamesRoundTripAndUnknownNamesAreRejected) {
     }
     EXPECT_THROW(parse_backend("vulkan"), InvalidInput);
     EXPECT_NE(resolve_backend(Backend::auto_), Backend::auto_);
+    EXPECT_EQ(resolve_backend(Backend::auto_),
+              backend_available(Backend::osmesa) ? Backend::osmesa : Backend::egl);
+}
+
+TEST(Backend, AnUnbuiltBackendIsAnErrorNamingIt) {
+    for (const Backend b : {Backend::osmesa, Backend::egl}) {
+        if (backend_available(b)) continue;
+        try {
+            create_context({b, 16, 16});
+            ADD_FAILURE() << "no error";
+        } catch (const Error& e) {
+            EXPECT_NE(std::string(e.what()).find(backend_name(b)), std::string::npos);
+        }
+    }
 }
 
 class ContextTest : public ::testing::TestWithParam<Backend> {};
 
 TEST_P(ContextTest, GivesOpenGl45CoreWithGlsl450AndMultisampling) {
+    if (!backend_available(GetParam())) GTEST_SKIP() << "backend not built";
     auto context = create_context({GetParam(), 16, 16});
     EXPECT_EQ(context->backend(), GetParam());
     const GlInfo info = context->info();
@@ -31,6 +46,7 @@ TEST_P(ContextTest, GivesOpenGl45CoreWithGlsl450AndMultisampling) {
 }
 
 TEST_P(ContextTest, TwoContextsOfOneBackendCoexist) {
+    if (!backend_available(GetParam())) GTEST_SKIP() << "backend not built";
     auto a = create_context({GetParam(), 16, 16});
     auto b = create_context({GetParam(), 16, 16});
     EXPECT_EQ(a->info().version, b->info().version);
