@@ -541,10 +541,13 @@ struct Canvas::Impl {
     /// fills the rest of the inside and zeroes the stencil.
     void draw_polygon(const Command& c) {
         const int h = target_height;
-        const int x0 = std::max(0, static_cast<int>(std::floor(c.lo.x)));
-        const int y0 = std::max(0, static_cast<int>(std::floor(c.lo.y)));
-        const int x1 = std::min(target_width, static_cast<int>(std::ceil(c.hi.x)));
-        const int y1 = std::min(h, static_cast<int>(std::ceil(c.hi.y)));
+        auto pixel = [](float v, int size) {  // clamped before the cast: no overflow
+            return static_cast<int>(std::clamp(v, 0.0f, static_cast<float>(size)));
+        };
+        const int x0 = pixel(std::floor(c.lo.x), target_width);
+        const int y0 = pixel(std::floor(c.lo.y), h);
+        const int x1 = pixel(std::ceil(c.hi.x), target_width);
+        const int y1 = pixel(std::ceil(c.hi.y), h);
         if (x1 <= x0 || y1 <= y0) return;
         gl->Enable(GL_SCISSOR_TEST);
         gl->Scissor(x0, h - y1, x1 - x0, y1 - y0);

@@ -5,6 +5,7 @@
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <limits>
 #include <numbers>
 #include <sstream>
 #include <vector>
@@ -432,6 +433,23 @@ TEST(Canvas, RendersAtTheMaximumWidthAndHeight) {
         EXPECT_EQ(im.get(1, 1), (Rgba8{0, 0, 255, 255}));
         EXPECT_EQ(im.get(w / 2, h / 2), (Rgba8{0, 0, 0, 0}));
     }
+}
+
+TEST(Canvas, NonFiniteAndFarAwayPointsAreHarmless) {
+    Canvas c(params(40, 30));
+    c.clear(transparent);
+    const float nan = std::numeric_limits<float>::quiet_NaN();
+    const float inf = std::numeric_limits<float>::infinity();
+    // NaN splits the polyline into two pieces; the far-away polygon is clipped.
+    c.polyline(std::vector<glm::vec2>{{2, 5}, {18, 5}, {nan, 3}, {22, 5}, {38, 5}},
+               {.width = 2, .color = red});
+    c.polygon(std::vector<glm::vec2>{{-1e30f, -1e30f}, {1e30f, 20}, {10, 1e30f}}, blue);
+    c.polygon(std::vector<glm::vec2>{{0, 0}, {inf, 0}, {5, 5}}, blue);
+    c.marker({inf, 3}, {});
+    const Image im = c.render();
+    EXPECT_EQ(im.get(10, 5).r, 255);
+    EXPECT_EQ(im.get(30, 5).r, 255);
+    EXPECT_LT(im.get(20, 5).a, 10);  // the gap where the NaN was
 }
 
 TEST(Canvas, RejectsBadSamplesAndSizes) {
