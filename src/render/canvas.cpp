@@ -126,6 +126,13 @@ struct Canvas::Impl {
     }
 
     void build_programs(const ShaderLibrary& library) {
+        // Link errors name the files: "<dir>/polyline.vert + polyline.geom + polyline.frag".
+        auto files = [&](std::initializer_list<const char*> names) {
+            std::string joined;
+            for (const char* n : names)
+                joined += joined.empty() ? library.origin(n) : " + " + std::string(n);
+            return joined;
+        };
         auto compile = [&](GLenum type, const std::string& file, std::string_view define = {}) {
             std::string source = library.source(file);
             if (!define.empty()) source = with_define(std::move(source), define);
@@ -137,20 +144,24 @@ struct Canvas::Impl {
             const gl::Shader frag = compile(GL_FRAGMENT_SHADER, "polyline.frag");
             const gl::Shader frag_depth =
                 compile(GL_FRAGMENT_SHADER, "polyline.frag", "PHASESPACE_DEPTH");
-            line_program = gl::link_program(*gl, {&vert, &geom, &frag}, "polyline shaders");
-            line_depth_program =
-                gl::link_program(*gl, {&vert, &geom, &frag_depth}, "polyline shaders (depth)");
+            line_program =
+                gl::link_program(*gl, {&vert, &geom, &frag},
+                                 files({"polyline.vert", "polyline.geom", "polyline.frag"}));
+            line_depth_program = gl::link_program(
+                *gl, {&vert, &geom, &frag_depth},
+                files({"polyline.vert", "polyline.geom", "polyline.frag"}) + " (depth variant)");
         }
         {
             const gl::Shader vert = compile(GL_VERTEX_SHADER, "marker.vert");
             const gl::Shader geom = compile(GL_GEOMETRY_SHADER, "marker.geom");
             const gl::Shader frag = compile(GL_FRAGMENT_SHADER, "marker.frag");
-            marker_program = gl::link_program(*gl, {&vert, &geom, &frag}, "marker shaders");
+            marker_program = gl::link_program(*gl, {&vert, &geom, &frag},
+                                              files({"marker.vert", "marker.geom", "marker.frag"}));
         }
         {
             const gl::Shader vert = compile(GL_VERTEX_SHADER, "fill.vert");
             const gl::Shader frag = compile(GL_FRAGMENT_SHADER, "fill.frag");
-            fill_program = gl::link_program(*gl, {&vert, &frag}, "fill shaders");
+            fill_program = gl::link_program(*gl, {&vert, &frag}, files({"fill.vert", "fill.frag"}));
         }
         for (const gl::Program* p : {&line_program, &line_depth_program, &marker_program}) {
             set_uniform(*p, "u_margin", aa_margin());

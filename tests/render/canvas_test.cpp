@@ -497,6 +497,24 @@ TEST_F(ShaderOverride, ABrokenShaderReportsItsFileAndTheGlslLog) {
     }
 }
 
+TEST_F(ShaderOverride, ALinkErrorNamesTheFiles) {
+    // Compiles alone, but the fragment shader's input matches no geometry shader output.
+    std::ofstream(dir_ / "marker.frag")
+        << "#version 450 core\nin vec3 no_such_input;\nout vec4 o;\n"
+           "void main() { o = vec4(no_such_input, 1.0); }\n";
+    RenderParams p = params(10, 10);
+    p.shader_dir = dir_;
+    try {
+        Canvas c(p);
+        FAIL() << "no error";
+    } catch (const Error& e) {
+        const std::string what = e.what();
+        EXPECT_NE(what.find((dir_ / "marker.vert").string()), std::string::npos) << what;
+        EXPECT_NE(what.find("marker.frag"), std::string::npos) << what;
+        EXPECT_NE(what.find("link error"), std::string::npos) << what;
+    }
+}
+
 TEST_F(ShaderOverride, AMissingShaderFileIsNamed) {
     std::filesystem::remove(dir_ / "marker.geom");
     RenderParams p = params(10, 10);
