@@ -46,12 +46,14 @@ void render_orbits(benchmark::State& state) {
     const int samples = static_cast<int>(state.range(1));
     const bool translucent = state.range(2) != 0;
     render::RenderParams params;
-    params.width = 1024;
-    params.height = 1024;
-    params.scale = static_cast<float>(size) / 1024.0f;
+    params.width = size;  // 2 px lines at either size: the orbits are scaled, not the lines
+    params.height = size;
     params.samples = samples;
     render::Canvas canvas(params);
-    const auto data = orbits();
+    auto data = orbits();
+    for (auto& orbit : data) {
+        for (auto& p : orbit) p *= static_cast<float>(size) / 1024.0f;
+    }
     const render::LineStyle style{.width = 2, .color = {0.1f, 0.3f, 0.8f, translucent ? 0.6f : 1}};
     io::Image image;
     double record = 0, draw = 0, read = 0;
