@@ -395,6 +395,7 @@ struct Canvas::Impl {
         // The closed outline as a strip with adjacency: last, 0, 1, ..., last, 0, 1.
         const auto fan = static_cast<std::size_t>(first);
         const auto n = static_cast<std::size_t>(count);
+        line_vertices.reserve(line_vertices.size() + n + 3 + 4);  // no reallocation below
         line_vertices.push_back(line_vertices[fan + n - 1]);
         for (std::size_t k = 0; k < n; ++k) line_vertices.push_back(line_vertices[fan + k]);
         line_vertices.push_back(line_vertices[fan]);
