@@ -2,11 +2,13 @@
 #include <CLI/CLI.hpp>
 #include <iostream>
 #include <memory>
+#include <string>
 
 #include "app/commands.h"
 #include "app/render_options.h"
 #include "core/error.h"
 #include "render/canvas.h"
+#include "render/shader_library.h"
 
 namespace phasespace::app {
 
@@ -28,6 +30,7 @@ void run_info(const InfoOptions& options) {
     canvas.marker({8, 8}, {});
     (void)canvas.render();
     const render::GlInfo info = canvas.context().info();
+    const render::ShaderLibrary shaders;  // where the canvas read its shaders from
     std::cout << "phasespace     " << PHASESPACE_VERSION << "\n"
               << "backend        " << canvas.context().backend_name() << "\n"
               << "GL_VERSION     " << info.version << "\n"
@@ -36,7 +39,10 @@ void run_info(const InfoOptions& options) {
               << "max samples    " << info.max_samples << "\n"
               << "max size       " << info.max_renderbuffer_size << " (renderbuffer), "
               << info.max_texture_size << " (texture)\n"
-              << "samples        " << canvas.samples() << "\n";
+              << "samples        " << canvas.samples() << "\n"
+              << "shaders        "
+              << (shaders.dir().empty() ? std::string("embedded") : shaders.dir().string())
+              << "\n";
 }
 }  // namespace
 
