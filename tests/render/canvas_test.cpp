@@ -359,6 +359,23 @@ TEST(Canvas, RendersTheSameBytesTwiceAndAfterReuse) {
     EXPECT_TRUE(again == first);
 }
 
+TEST(Canvas, ResizeKeepsTheContextAndRendersTheNewSize) {
+    Canvas c(params(40, 30));
+    GlContext* context = &c.context();
+    c.clear(transparent);
+    c.marker({35, 25}, {.size = 8, .fill = red});
+    EXPECT_EQ(c.render().get(35, 25), (Rgba8{255, 0, 0, 255}));
+    c.resize(23, 61);
+    c.clear(blue);
+    c.marker({20, 55}, {.size = 4, .fill = red});
+    const Image im = c.render();
+    EXPECT_EQ(&c.context(), context);
+    ASSERT_EQ(im.width(), 23);
+    ASSERT_EQ(im.height(), 61);
+    EXPECT_EQ(im.get(20, 55), (Rgba8{255, 0, 0, 255}));
+    EXPECT_EQ(im.get(2, 2), (Rgba8{0, 0, 255, 255}));
+}
+
 TEST(Canvas, OsmesaAndEglRenderIdenticalBytes) {
     if (!backend_available(Backend::osmesa) || !backend_available(Backend::egl)) {
         GTEST_SKIP() << "needs both backends";
