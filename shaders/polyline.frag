@@ -10,6 +10,7 @@ in vec2 g_local;
 flat in vec4 g_segment;
 flat in float g_gap;
 flat in uvec2 g_colors;
+flat in vec2 g_caps;
 
 uniform int u_mode;
 uniform float u_depth_top;  // top of this draw's depth band, in 24-bit depth units
@@ -30,11 +31,21 @@ void main() {
         coverage = clamp(u_inside ? 0.5 + dist : 0.5 - dist, 0.0, 1.0);
         depth_level = 255.0 - floor(dist * 255.0 + 0.5);
     } else {
-        coverage = max(0.0, min(dist + 0.5, g_half) - max(dist - 0.5, -g_half));
+        // Butt / square ends cut the line across (a 1 px box along it); round ends and joins
+        // are the distance to the end point.
+        float u = g_local.x;
+        float cu = u;
+        if (g_caps.x < 0.0) cu = max(cu, 0.0);
+        if (g_caps.y < 0.0) cu = min(cu, g_length);
+        float d = length(vec2(u - cu, g_local.y));
+        coverage = max(0.0, min(d + 0.5, g_half) - max(d - 0.5, -g_half));
+        if (g_caps.x >= 0.0) coverage *= clamp(g_caps.x + 0.5 + u, 0.0, 1.0);
+        if (g_caps.y >= 0.0) coverage *= clamp(g_caps.y + 0.5 - (u - g_length), 0.0, 1.0);
         float period = g_dash.y + g_dash.z;
         if (g_dash.z > 0.0 && period > 0.0) {
-            float u = mod(g_dash.x + along, period);
-            float sd = u < g_dash.y ? -min(u, g_dash.y - u) : min(u - g_dash.y, period - u);
+            float phase = mod(g_dash.x + along, period);
+            float sd = phase < g_dash.y ? -min(phase, g_dash.y - phase)
+                                        : min(phase - g_dash.y, period - phase);
             coverage *= clamp(0.5 - sd, 0.0, 1.0);
         }
         depth_level = floor(coverage * 255.0 + 0.5);

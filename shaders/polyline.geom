@@ -12,7 +12,7 @@ in Vertex {
     vec2 pos;
     vec4 color;
     float arc;
-    vec3 style;
+    vec4 style;
 }
 v_in[];
 
@@ -23,12 +23,15 @@ out vec2 g_local;          // (along the segment from its start, across it), px
 flat out vec4 g_segment;   // segment length, half line width, arc length at the start, dash
 flat out float g_gap;      // dash gap
 flat out uvec2 g_colors;   // colours at the start and the end, packed RGBA8
+flat out vec2 g_caps;      // how far a butt / square cap ends past the start, the end (px);
+                           // negative: a round cap or a join
 
 vec4 to_clip(vec2 p) {
     return vec4(2.0 * p.x / u_viewport.x - 1.0, 1.0 - 2.0 * p.y / u_viewport.y, 0.0, 1.0);
 }
 
-void corner(vec2 p, vec2 origin, vec2 t, vec2 n, float len) {
+void corner(vec2 p, vec2 origin, vec2 t, vec2 n, float len, vec2 caps) {
+    g_caps = caps;
     g_local = vec2(dot(p - origin, t), dot(p - origin, n));
     g_segment = vec4(len, v_in[1].style.x, v_in[1].arc, v_in[1].style.y);
     g_gap = v_in[1].style.z;
@@ -67,18 +70,26 @@ void main() {
     vec2 t = len > 0.0 ? d / len : vec2(1.0, 0.0);
     vec2 n = vec2(-t.y, t.x);
     float r = v_in[1].style.x + u_margin;
+    // A butt cap ends at the end point, a square one half a width past it (plus the margin
+    // for antialiasing); round caps and joins reach the full radius.
+    int cap = int(v_in[1].style.w + 0.5);
+    float cap_end = cap == 1 ? 0.0 : (cap == 2 ? v_in[1].style.x : -1.0);
+    bool start_cap = v_in[0].pos == a, end_cap = v_in[3].pos == b;
+    vec2 caps = vec2(start_cap ? cap_end : -1.0, end_cap ? cap_end : -1.0);
+    float back = caps.x >= 0.0 ? caps.x + u_margin : r;
+    float ahead = caps.y >= 0.0 ? caps.y + u_margin : r;
     vec2 s0p, s0m, e0p, e0m;
     if (!miter(v_in[0].pos, a, b, r, s0p, s0m)) {
-        s0p = a - t * r + n * r;
-        s0m = a - t * r - n * r;
+        s0p = a - t * back + n * r;
+        s0m = a - t * back - n * r;
     }
     if (!miter(a, b, v_in[3].pos, r, e0p, e0m)) {
-        e0p = b + t * r + n * r;
-        e0m = b + t * r - n * r;
+        e0p = b + t * ahead + n * r;
+        e0m = b + t * ahead - n * r;
     }
-    corner(s0m, a, t, n, len);
-    corner(s0p, a, t, n, len);
-    corner(e0m, a, t, n, len);
-    corner(e0p, a, t, n, len);
+    corner(s0m, a, t, n, len, caps);
+    corner(s0p, a, t, n, len, caps);
+    corner(e0m, a, t, n, len, caps);
+    corner(e0p, a, t, n, len, caps);
     EndPrimitive();
 }

@@ -9,6 +9,7 @@
 #include <glm/common.hpp>
 #include <glm/geometric.hpp>
 #include <glm/vec3.hpp>
+#include <glm/vec4.hpp>
 
 #include "core/error.h"
 #include "render/gl_objects.h"
@@ -31,9 +32,9 @@ struct LineVertex {
     glm::vec2 pos;
     std::uint32_t color;
     float arc;
-    glm::vec3 style;  // half width, dash, gap
+    glm::vec4 style;  // half width, dash, gap, cap (LineCap as a number)
 };
-static_assert(sizeof(LineVertex) == 28);
+static_assert(sizeof(LineVertex) == 32);
 
 struct MarkerVertex {
     glm::vec2 center;
@@ -201,7 +202,7 @@ struct Canvas::Impl {
         attrib(lv, 0, 2, GL_FLOAT, false, offsetof(LineVertex, pos));
         attrib(lv, 1, 4, GL_UNSIGNED_BYTE, true, offsetof(LineVertex, color));
         attrib(lv, 2, 1, GL_FLOAT, false, offsetof(LineVertex, arc));
-        attrib(lv, 3, 3, GL_FLOAT, false, offsetof(LineVertex, style));
+        attrib(lv, 3, 4, GL_FLOAT, false, offsetof(LineVertex, style));
         const GLuint fv = fill_vao.id();
         gl->VertexArrayVertexBuffer(fv, 0, line_buffer.id(), 0, sizeof(LineVertex));
         attrib(fv, 0, 2, GL_FLOAT, false, offsetof(LineVertex, pos));
@@ -276,8 +277,9 @@ struct Canvas::Impl {
     void add_polyline(std::span<const glm::vec2> points, std::span<const Color> colors,
                       Color uniform_color, const LineStyle& style) {
         const float s = params.scale;
-        const glm::vec3 line_style{0.5f * std::max(style.width, 0.0f) * s,
-                                   std::max(style.dash, 0.0f) * s, std::max(style.gap, 0.0f) * s};
+        const glm::vec4 line_style{0.5f * std::max(style.width, 0.0f) * s,
+                                   std::max(style.dash, 0.0f) * s, std::max(style.gap, 0.0f) * s,
+                                   static_cast<float>(static_cast<int>(style.cap))};
         std::size_t i = 0;
         while (i < points.size()) {
             while (i < points.size() && !(std::isfinite(points[i].x) && std::isfinite(points[i].y)))
@@ -294,7 +296,7 @@ struct Canvas::Impl {
     /// One run of finite points [begin, end): close points merged, arc lengths, as one line
     /// strip with adjacency (the end points repeated, which marks the caps).
     void add_run(std::span<const glm::vec2> points, std::span<const Color> colors,
-                 Color uniform_color, glm::vec3 line_style, std::size_t begin, std::size_t end) {
+                 Color uniform_color, glm::vec4 line_style, std::size_t begin, std::size_t end) {
         const float s = params.scale;
         auto color_at = [&](std::size_t k) {
             return pack(colors.empty() ? uniform_color : colors[k]);
@@ -385,7 +387,7 @@ struct Canvas::Impl {
             const glm::vec2 p = q * s;
             lo = glm::min(lo, p);
             hi = glm::max(hi, p);
-            line_vertices.push_back({p, color, 0.0f, glm::vec3(0.0f)});
+            line_vertices.push_back({p, color, 0.0f, glm::vec4(0.0f)});
         }
         const auto count = static_cast<GLsizei>(line_vertices.size()) - first;
         if (count < 3) {
@@ -403,7 +405,7 @@ struct Canvas::Impl {
         // The cover quad, beyond the edge fringe.
         const glm::vec2 a = lo - 2.0f, b = hi + 2.0f;
         for (glm::vec2 p : {a, glm::vec2{b.x, a.y}, glm::vec2{a.x, b.y}, b}) {
-            line_vertices.push_back({p, color, 0.0f, glm::vec3(0.0f)});
+            line_vertices.push_back({p, color, 0.0f, glm::vec4(0.0f)});
         }
         commands.push_back({Kind::polygon, first, count, fill, a, b});
     }

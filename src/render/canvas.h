@@ -38,12 +38,16 @@ struct RenderParams {
                                        ///< else the shaders embedded in the binary
 };
 
+/// The ends of an open polyline: a half disc, none (ends at the end point), or a half square.
+enum class LineCap { round, butt, square };
+
 /// How a polyline is stroked; lengths in logical px.
 struct LineStyle {
     float width = 1;
-    Color color{0, 0, 0, 1};  ///< used when no per-vertex colours are given
-    float dash = 0;           ///< dash length along the arc; with gap > 0 the line is dashed
-    float gap = 0;            ///< gap length between dashes (0: solid)
+    Color color{0, 0, 0, 1};       ///< used when no per-vertex colours are given
+    float dash = 0;                ///< dash length along the arc; with gap > 0 the line is dashed
+    float gap = 0;                 ///< gap length between dashes (0: solid)
+    LineCap cap = LineCap::round;  ///< joins are always round
 };
 
 enum class MarkerShape { disc, square, diamond, plus, cross };

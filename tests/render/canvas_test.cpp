@@ -140,6 +140,29 @@ TEST(Canvas, TwoPixelLineMeasuresTwoPixelsAcross) {
     EXPECT_EQ(im.get(40, 20).b, 0);
 }
 
+TEST(Canvas, CapsEndTheLineWhereAsked) {
+    // A 2 px line 20.4 px long: butt adds nothing, square 1 px each end, round a half disc.
+    struct Case {
+        LineCap cap;
+        double area;
+    };
+    for (const Case& k : {Case{LineCap::butt, 2 * 20.4}, Case{LineCap::square, 2 * 22.4},
+                          Case{LineCap::round, 2 * 20.4 + std::numbers::pi}}) {
+        Canvas c(params(40, 20));
+        c.clear(transparent);
+        c.line({9.8f, 10.3f}, {30.2f, 10.3f}, {.width = 2, .color = red, .cap = k.cap});
+        const Image im = c.render();
+        // (The radial box filter of a round cap overestimates its half discs by ~0.25 px^2.)
+        EXPECT_NEAR(covered_area(im), k.area, k.cap == LineCap::round ? 0.3 : 0.05)
+            << static_cast<int>(k.cap);
+        if (k.cap == LineCap::butt) {
+            EXPECT_NEAR(column_coverage(im, 9), 0.2 * 2, 0.02);  // the line starts at x = 9.8
+            EXPECT_EQ(column_coverage(im, 8), 0);
+            EXPECT_NEAR(column_coverage(im, 30), 0.2 * 2, 0.02);  // and ends at x = 30.2
+        }
+    }
+}
+
 TEST(Canvas, DashedLineHasTheDashPeriodAsked) {
     Canvas c(params(120, 10));
     c.clear(transparent);
