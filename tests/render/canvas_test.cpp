@@ -199,19 +199,22 @@ TEST(Canvas, NonConvexPolygonCoversItsShoelaceArea) {
 }
 
 TEST(Canvas, TranslucentPolylineHasNoBeadAtJoints) {
-    Canvas c(params(60, 60));
-    c.clear(transparent);
-    // A right angle and a sharp zig, 6 px wide, alpha 0.5.
-    const std::vector<glm::vec2> pts{{10, 10}, {40, 10}, {40, 40}, {12, 48}};
-    c.polyline(pts, {.width = 6, .color = {1, 0, 0, 0.5f}});
-    const Image im = c.render();
-    const int mid = im.get(25, 10).a;
-    EXPECT_NEAR(mid, 128, 1);
-    EXPECT_NEAR(im.get(40, 10).a, mid, 1);  // the joints
-    EXPECT_NEAR(im.get(40, 40).a, mid, 1);
-    EXPECT_NEAR(im.get(39, 39).a, mid, 1);
-    EXPECT_NEAR(im.get(41, 11).a, mid, 1);
-    EXPECT_EQ(im.get(40, 10).r, 255);
+    for (const int samples : {1, 4}) {
+        SCOPED_TRACE(samples);
+        Canvas c(params(60, 60, samples));
+        c.clear(transparent);
+        // A right angle and a sharp zig, 6 px wide, alpha 0.5.
+        const std::vector<glm::vec2> pts{{10, 10}, {40, 10}, {40, 40}, {12, 48}};
+        c.polyline(pts, {.width = 6, .color = {1, 0, 0, 0.5f}});
+        const Image im = c.render();
+        const int mid = im.get(25, 10).a;
+        EXPECT_NEAR(mid, 128, 1);
+        EXPECT_NEAR(im.get(40, 10).a, mid, 1);  // the joints
+        EXPECT_NEAR(im.get(40, 40).a, mid, 1);
+        EXPECT_NEAR(im.get(39, 39).a, mid, 1);
+        EXPECT_NEAR(im.get(41, 11).a, mid, 1);
+        EXPECT_EQ(im.get(40, 10).r, 255);
+    }
 }
 
 TEST(Canvas, SmoothCurvesHaveNoSeamsOrOverlapsAtJoints) {
