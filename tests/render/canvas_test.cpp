@@ -217,6 +217,25 @@ TEST(Canvas, TranslucentPolylineHasNoBeadAtJoints) {
     }
 }
 
+TEST(Canvas, DistinctTranslucentPolylinesBlendOverEachOther) {
+    // More translucent polylines than the 8-bit stencil has values: the per-polyline
+    // exclusivity must not leak from one polyline to the next, before or after it wraps.
+    Canvas c(params(64, 64));
+    c.clear(transparent);
+    const Color half_red{1, 0, 0, 0.5f};
+    for (int i = 0; i < 300; ++i) {
+        const float y = 2.5f + static_cast<float>(i % 20) * 3;
+        c.line({40, y}, {60, y}, {.width = 1, .color = half_red});  // 15 on top of each other
+    }
+    c.line({5, 20.5f}, {30, 20.5f}, {.width = 3, .color = half_red});
+    c.line({17.5f, 5}, {17.5f, 35}, {.width = 3, .color = half_red});
+    const Image im = c.render();
+    EXPECT_NEAR(im.get(10, 20).a, 128, 1);
+    EXPECT_NEAR(im.get(17, 30).a, 128, 1);
+    EXPECT_NEAR(im.get(17, 20).a, 191, 1);  // 1 - (1 - 0.5)^2
+    EXPECT_NEAR(im.get(50, 2).a, 255 * (1 - std::pow(0.5, 15)), 1);
+}
+
 TEST(Canvas, SmoothCurvesHaveNoSeamsOrOverlapsAtJoints) {
     // 400 joints, each shared by two bisector-cut quads: inside the band every pixel is
     // covered exactly once, for opaque (one pass) and translucent (two-pass) lines alike.
