@@ -86,5 +86,5 @@ if(EGL_FOUND)
   target_link_libraries(phasespace_render PRIVATE PkgConfig::EGL)
   target_compile_definitions(phasespace_render PRIVATE PHASESPACE_HAVE_EGL=1)
 endif()
-target_link_libraries(phasespace_render PUBLIC phasespace_io glm::glm PRIVATE phasespace_glad
+target_link_libraries(phasespace_render PUBLIC phasespace_io phasespace_text glm::glm PRIVATE phasespace_glad
                       phasespace_shaders)

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -46,7 +47,15 @@ struct MarkerVertex {
 };
 static_assert(sizeof(MarkerVertex) == 32);
 
-enum class Kind { lines, translucent_lines, markers, polygon };
+struct TextVertex {
+    glm::vec2 pos;
+    glm::vec2 uv;
+    std::uint32_t color;
+    float px_per_unit;
+};
+static_assert(sizeof(TextVertex) == 24);
+
+enum class Kind { lines, translucent_lines, markers, polygon, text };
 
 /// One recorded draw: a range of the vertex array of its kind.
 struct Command {
@@ -75,9 +84,13 @@ struct Canvas::Impl {
     std::unique_ptr<GlContext> context;
     const GladGLContext* gl = nullptr;
 
-    gl::Program line_program, line_depth_program, marker_program, fill_program;
-    gl::Buffer line_buffer, marker_buffer;
-    gl::VertexArray line_vao, fill_vao, marker_vao;
+    gl::Program line_program, line_depth_program, marker_program, fill_program, text_program;
+    gl::Buffer line_buffer, marker_buffer, text_buffer;
+    gl::VertexArray line_vao, fill_vao, marker_vao, text_vao;
+
+    // Text: the font and its atlas texture (uploaded at the first render after set_font).
+    std::optional<Font> font;
+    gl::Texture atlas;
 
     // Targets; re-created when the size changes.
     int target_width = 0, target_height = 0;
@@ -88,6 +101,7 @@ struct Canvas::Impl {
     Color background{0, 0, 0, 0};
     std::vector<LineVertex> line_vertices;
     std::vector<MarkerVertex> marker_vertices;
+    std::vector<TextVertex> text_vertices;
     std::vector<Command> commands;
     std::vector<LineVertex> run;  // scratch of add_run
     std::size_t segments = 0;
@@ -164,6 +178,12 @@ struct Canvas::Impl {
             const gl::Shader frag = compile(GL_FRAGMENT_SHADER, "fill.frag");
             fill_program = gl::link_program(*gl, {&vert, &frag}, files({"fill.vert", "fill.frag"}));
         }
+        {
+            const gl::Shader vert = compile(GL_VERTEX_SHADER, "text.vert");
+            const gl::Shader frag = compile(GL_FRAGMENT_SHADER, "text.frag");
+            text_program = gl::link_program(*gl, {&vert, &frag}, "text shaders");
+            set_uniform(text_program, "u_atlas", 0);
+        }
         for (const gl::Program* p : {&line_program, &line_depth_program, &marker_program}) {
             set_uniform(*p, "u_margin", aa_margin());
         }
@@ -187,7 +207,9 @@ struct Canvas::Impl {
     void create_vertex_arrays() {
         line_buffer = gl::Buffer(*gl);
         marker_buffer = gl::Buffer(*gl);
+        text_buffer = gl::Buffer(*gl);
         line_vao = gl::VertexArray(*gl);
+        text_vao = gl::VertexArray(*gl);
         fill_vao = gl::VertexArray(*gl);
         marker_vao = gl::VertexArray(*gl);
         const GLuint lv = line_vao.id();
@@ -214,6 +236,12 @@ struct Canvas::Impl {
         attrib(mv, 3, 4, GL_UNSIGNED_BYTE, true, offsetof(MarkerVertex, outline));
         attrib(mv, 4, 1, GL_FLOAT, false, offsetof(MarkerVertex, outline_width));
         attrib(mv, 5, 1, GL_FLOAT, false, offsetof(MarkerVertex, shape));
+        const GLuint tv = text_vao.id();
+        gl->VertexArrayVertexBuffer(tv, 0, text_buffer.id(), 0, sizeof(TextVertex));
+        attrib(tv, 0, 2, GL_FLOAT, false, offsetof(TextVertex, pos));
+        attrib(tv, 1, 2, GL_FLOAT, false, offsetof(TextVertex, uv));
+        attrib(tv, 2, 4, GL_UNSIGNED_BYTE, true, offsetof(TextVertex, color));
+        attrib(tv, 3, 1, GL_FLOAT, false, offsetof(TextVertex, px_per_unit));
         gl::check_error(*gl, "vertex arrays");
     }
 
@@ -410,6 +438,46 @@ struct Canvas::Impl {
         commands.push_back({Kind::polygon, first, count, fill, a, b});
     }
 
+    void add_text(std::string_view markup, glm::vec2 anchor, const TextStyle& style, Color color) {
+        if (!font) set_font(Font::load_default());
+        const float s = params.scale;
+        TextStyle scaled = style;
+        scaled.size_px = style.size_px * s;
+        const std::vector<GlyphQuad> quads = font->layout(markup, anchor * s, scaled);
+        if (quads.empty()) return;
+        const auto first = static_cast<GLint>(text_vertices.size());
+        const std::uint32_t packed = pack(color);
+        for (const GlyphQuad& q : quads) {
+            const float ppu = font->sdf_px_per_unit(q.size_px > 0 ? q.size_px : scaled.size_px);
+            for (int k : {0, 1, 2, 0, 2, 3}) {
+                text_vertices.push_back({q.pos[k], q.uv[k], packed, ppu});
+            }
+        }
+        commands.push_back({Kind::text, first, static_cast<GLsizei>(text_vertices.size()) - first});
+    }
+
+    void set_font(const Font& f) {
+        font = f;
+        atlas.reset();
+    }
+
+    /// Uploads the font's atlas as an R8 texture (row 0 = the atlas' top row = v 0).
+    void ensure_atlas() {
+        if (atlas || !font) return;
+        atlas = gl::Texture(*gl, GL_TEXTURE_2D);
+        const GLuint id = atlas.id();
+        gl->TextureStorage2D(id, 1, GL_R8, font->atlas_width(), font->atlas_height());
+        gl->PixelStorei(GL_UNPACK_ALIGNMENT, 1);
+        gl->TextureSubImage2D(id, 0, 0, 0, font->atlas_width(), font->atlas_height(), GL_RED,
+                              GL_UNSIGNED_BYTE, font->atlas().data());
+        gl->TextureParameteri(id, GL_TEXTURE_MIN_FILTER, GL_LINEAR);
+        gl->TextureParameteri(id, GL_TEXTURE_MAG_FILTER, GL_LINEAR);
+        gl->TextureParameteri(id, GL_TEXTURE_WRAP_S, GL_CLAMP_TO_EDGE);
+        gl->TextureParameteri(id, GL_TEXTURE_WRAP_T, GL_CLAMP_TO_EDGE);
+        set_uniform(text_program, "u_edge", font->sdf_edge());
+        gl::check_error(*gl, "font atlas texture");
+    }
+
     // --- rendering -------------------------------------------------------------------------
 
     void draw() {
@@ -418,7 +486,7 @@ struct Canvas::Impl {
         const int w = target_width, h = target_height;
         const glm::vec2 viewport{static_cast<float>(w), static_cast<float>(h)};
         for (const gl::Program* p :
-             {&line_program, &line_depth_program, &marker_program, &fill_program}) {
+             {&line_program, &line_depth_program, &marker_program, &fill_program, &text_program}) {
             set_uniform(*p, "u_viewport", viewport);
         }
         gl->BindFramebuffer(GL_FRAMEBUFFER, fbo.id());
@@ -449,6 +517,10 @@ struct Canvas::Impl {
                             static_cast<GLsizeiptr>(marker_vertices.size() * sizeof(MarkerVertex)),
                             marker_vertices.empty() ? nullptr : marker_vertices.data(),
                             GL_STREAM_DRAW);
+        gl->NamedBufferData(text_buffer.id(),
+                            static_cast<GLsizeiptr>(text_vertices.size() * sizeof(TextVertex)),
+                            text_vertices.empty() ? nullptr : text_vertices.data(), GL_STREAM_DRAW);
+        if (!text_vertices.empty()) ensure_atlas();
 
         segments = 0;
         std::vector<GLint> firsts;
@@ -487,6 +559,19 @@ struct Canvas::Impl {
                 case Kind::polygon:
                     draw_polygon(c);
                     break;
+                case Kind::text: {
+                    GLsizei n = 0;
+                    for (j = i; j < commands.size() && commands[j].kind == Kind::text &&
+                                commands[j].first == c.first + n;
+                         ++j) {
+                        n += commands[j].count;
+                    }
+                    gl->UseProgram(text_program.id());
+                    gl->BindVertexArray(text_vao.id());
+                    gl->BindTextureUnit(0, atlas.id());
+                    gl->DrawArrays(GL_TRIANGLES, c.first, n);
+                    break;
+                }
             }
             i = j;
         }
@@ -677,6 +762,7 @@ void Canvas::clear(Color background) {
     impl_->background = background;
     impl_->line_vertices.clear();
     impl_->marker_vertices.clear();
+    impl_->text_vertices.clear();
     impl_->commands.clear();
 }
 
@@ -715,6 +801,11 @@ void Canvas::polygon(std::span<const glm::vec2> points, Color fill,
         closed.push_back(points.front());
         impl_->add_polyline(closed, {}, outline->color, *outline);
     }
+}
+
+void Canvas::set_font(const Font& font) { impl_->set_font(font); }
+void Canvas::text(std::string_view markup, glm::vec2 anchor, const TextStyle& style, Color color) {
+    impl_->add_text(markup, anchor, style, color);
 }
 
 io::Image Canvas::render() {

@@ -16,6 +16,7 @@
 
 #include "io/image.h"
 #include "render/backend.h"
+#include "render/font.h"
 #include "render/gl_context.h"
 
 namespace phasespace::render {
@@ -103,6 +104,12 @@ class Canvas {
     /// A filled polygon (convex or not, even-odd rule), antialiased edges, optional outline.
     void polygon(std::span<const glm::vec2> points, Color fill,
                  const std::optional<LineStyle>& outline = std::nullopt);
+
+    /// The font text() uses; until one is set, the embedded DejaVu Sans (loaded on first use).
+    void set_font(const Font& font);
+    /// Text (the markup of font.h) anchored at `anchor`, size and position in logical px,
+    /// antialiased from the font's signed-distance-field atlas.
+    void text(std::string_view markup, glm::vec2 anchor, const TextStyle& style, Color color);
 
     /// Renders the frame's draws; the image has width() x height() pixels, rows top-down.
     io::Image render();
