@@ -1,6 +1,7 @@
 // Rendering throughput: 1000 orbits of 1000 points each (a million 2 px antialiased segments)
 // at 1024^2 and 2048^2, timed in parts: record (CPU: merge, simplify, arc length), draw
-// (upload + GL until glFinish), read (MSAA resolve + glReadPixels + flip + un-premultiply).
+// (upload + GL until glFinish), read (MSAA resolve + glReadPixels + flip + un-premultiply),
+// png (io::encode_png in memory); frame_ms is all four.
 // Mseg/s counts the segments given; drawn_segments is what is left after the merging of
 // points closer than 0.5 px and the 0.05 px simplification (RenderParams).
 //   build/release/bin/phasespace_bench --benchmark_filter=Render
@@ -11,6 +12,7 @@
 #include <cstdint>
 #include <vector>
 
+#include "io/png.h"
 #include "render/canvas.h"
 
 namespace {
@@ -56,7 +58,7 @@ void render_orbits(benchmark::State& state) {
     }
     const render::LineStyle style{.width = 2, .color = {0.1f, 0.3f, 0.8f, translucent ? 0.6f : 1}};
     io::Image image;
-    double record = 0, draw = 0, read = 0;
+    double record = 0, draw = 0, read = 0, png = 0;
     for (auto _ : state) {
         const auto t0 = Clock::now();
         canvas.clear({1, 1, 1, 1});
@@ -66,11 +68,14 @@ void render_orbits(benchmark::State& state) {
         const auto t2 = Clock::now();
         canvas.read_into(image);
         const auto t3 = Clock::now();
+        const std::vector<std::byte> file = io::encode_png(image);
+        const auto t4 = Clock::now();
         record += std::chrono::duration<double>(t1 - t0).count();
         draw += std::chrono::duration<double>(t2 - t1).count();
         read += std::chrono::duration<double>(t3 - t2).count();
-        state.SetIterationTime(std::chrono::duration<double>(t3 - t0).count());
-        benchmark::DoNotOptimize(image.bytes().data());
+        png += std::chrono::duration<double>(t4 - t3).count();
+        state.SetIterationTime(std::chrono::duration<double>(t4 - t0).count());
+        benchmark::DoNotOptimize(file.data());
     }
     const double n = static_cast<double>(state.iterations());
     double segments = 0;  // as given, before merging and simplification
@@ -80,6 +85,8 @@ void render_orbits(benchmark::State& state) {
     state.counters["record_ms"] = 1e3 * record / n;
     state.counters["draw_ms"] = 1e3 * draw / n;
     state.counters["read_ms"] = 1e3 * read / n;
+    state.counters["png_ms"] = 1e3 * png / n;
+    state.counters["frame_ms"] = 1e3 * (record + draw + read + png) / n;
     state.counters["Mseg/s(draw+read)"] = segments * n / (draw + read) / 1e6;
 }
 
