@@ -41,8 +41,7 @@ void run_info(const InfoOptions& options) {
               << info.max_texture_size << " (texture)\n"
               << "samples        " << canvas.samples() << "\n"
               << "shaders        "
-              << (shaders.dir().empty() ? std::string("embedded") : shaders.dir().string())
-              << "\n";
+              << (shaders.dir().empty() ? std::string("embedded") : shaders.dir().string()) << "\n";
 }
 }  // namespace
 
