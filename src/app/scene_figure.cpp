@@ -344,8 +344,7 @@ plot::Panel phase_panel(const Instance& in, const std::vector<sim::BatchRun>& ru
             for (std::size_t i = 0; i < n; ++i) worst = std::max(worst, max_abs(t, i, true));
             if (!spec.x_limits && worst > p.x.limits->second) {
                 char buf[160];
-                std::snprintf(buf, sizeof buf, "%s leaves the window: |q| reaches %.3g",
-                              title_of(sc).c_str(), worst);
+                std::snprintf(buf, sizeof buf, "off the window: |q| reaches %.3g", worst);
                 p.notes.push_back({buf,
                                    {0.03, 0.96 - 0.07 * static_cast<double>(p.notes.size())},
                                    false,

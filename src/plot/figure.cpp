@@ -113,7 +113,7 @@ struct Scratch {
 };
 
 /// Draws a series clipped to the plot rectangle (breaks become NaN points for the Canvas).
-void draw_series(render::Canvas& canvas, const Series& s, const PanelGeometry& g, float scale,
+void draw_series(render::Canvas& canvas, const Series& s, const PanelGeometry& g,
                  Scratch& scratch) {
     const Rect r{g.min, g.max};
     std::vector<vec2>& pts = scratch.pts;
@@ -142,8 +142,7 @@ void draw_series(render::Canvas& canvas, const Series& s, const PanelGeometry& g
         if (clipped_end) push(nan, cb);
     }
     if (pts.size() < 2) return;
-    render::LineStyle style{
-        .width = s.width * scale, .color = s.color, .dash = s.dash * scale, .gap = s.gap * scale};
+    render::LineStyle style{.width = s.width, .color = s.color, .dash = s.dash, .gap = s.gap};
     if (ramp) {
         canvas.polyline(pts, cols, style);
     } else {
@@ -281,14 +280,11 @@ FigureLayout draw_figure(const Figure& f, const Theme& t, render::Canvas& canvas
     const FigureLayout layout = layout_figure(f, t, font, width, height);
     const std::vector<Cell> cs = cells(f, t, width, height);
     const Metrics m = metrics(f, t, static_cast<float>(width));
-    const float s = canvas.scale();
-    auto px = [&](vec2 p) { return p * s; };
     auto text = [&](const std::string& str, vec2 at, float size, HAlign h, VAlign v, Color c,
                     bool vertical = false) {
         if (str.empty()) return;
-        canvas.text(str, px(at),
-                    TextStyle{.size_px = size * s, .halign = h, .valign = v, .vertical = vertical},
-                    c);
+        canvas.text(str, at,
+                    TextStyle{.size_px = size, .halign = h, .valign = v, .vertical = vertical}, c);
     };
 
     canvas.clear(t.background);
@@ -308,9 +304,8 @@ FigureLayout draw_figure(const Figure& f, const Theme& t, render::Canvas& canvas
         const Panel& p = f.panels[i];
         const PanelGeometry& g = layout.panels[i];
         const Rect r{g.min, g.max};
-        PanelGeometry gp = g;  // in output pixels
-        gp.min = px(g.min), gp.max = px(g.max);
-        const Rect rp{gp.min, gp.max};
+        const PanelGeometry& gp = g;
+        const Rect& rp = r;
 
         if (t.panel.a > 0) canvas.rect(rp.min, rp.max, t.panel);
         // grid and ticks
@@ -320,23 +315,23 @@ FigureLayout draw_figure(const Figure& f, const Theme& t, render::Canvas& canvas
         const Ticks yt =
             p.y.log ? log_ticks(g.y.first, g.y.second)
                     : nice_ticks(g.y.first, g.y.second, std::max(3, static_cast<int>(r.h() / 110)));
-        const render::LineStyle grid{.width = 1.0f * s, .color = t.grid};
-        const render::LineStyle tick{.width = t.frame_width * s, .color = t.frame};
+        const render::LineStyle grid{.width = 1.0f, .color = t.grid};
+        const render::LineStyle tick{.width = t.frame_width, .color = t.frame};
         for (double v : xt.values) {
             const float x = gp.to_pixel({v, g.y.first}).x;
             if (x < rp.min.x - 0.5f || x > rp.max.x + 0.5f) continue;
             canvas.line({x, rp.min.y}, {x, rp.max.y}, grid);
-            canvas.line({x, rp.max.y}, {x, rp.max.y + 6 * s}, tick);
+            canvas.line({x, rp.max.y}, {x, rp.max.y + 6}, tick);
             text(p.x.log ? log_tick_label(v) : tick_label(v, xt.step),
-                 {x / s, r.max.y + 8 + t.tick_size * 0.2f}, t.tick_size, HAlign::center,
-                 VAlign::top, t.muted);
+                 {x, r.max.y + 8 + t.tick_size * 0.2f}, t.tick_size, HAlign::center, VAlign::top,
+                 t.muted);
         }
         for (double v : yt.values) {
             const float yy = gp.to_pixel({g.x.first, v}).y;
             if (yy < rp.min.y - 0.5f || yy > rp.max.y + 0.5f) continue;
             canvas.line({rp.min.x, yy}, {rp.max.x, yy}, grid);
-            canvas.line({rp.min.x - 6 * s, yy}, {rp.min.x, yy}, tick);
-            text(p.y.log ? log_tick_label(v) : tick_label(v, yt.step), {r.min.x - 10, yy / s},
+            canvas.line({rp.min.x - 6, yy}, {rp.min.x, yy}, tick);
+            text(p.y.log ? log_tick_label(v) : tick_label(v, yt.step), {r.min.x - 10, yy},
                  t.tick_size, HAlign::right, VAlign::middle, t.muted);
         }
         // content, clipped to the plot rectangle
@@ -346,11 +341,10 @@ FigureLayout draw_figure(const Figure& f, const Theme& t, render::Canvas& canvas
             poly = clip_polygon(std::move(poly), rp);
             if (poly.size() >= 3) {
                 std::optional<render::LineStyle> outline = fill.outline;
-                if (outline) outline->width *= s;
                 canvas.polygon(poly, fill.fill, outline);
             }
         }
-        for (const Series& ser : p.series) draw_series(canvas, ser, gp, s, scratch);
+        for (const Series& ser : p.series) draw_series(canvas, ser, gp, scratch);
         for (const Arrow& a : p.arrows) {
             const vec2 b = gp.to_pixel(a.to), f0 = gp.to_pixel(a.from);
             if (!finite(b) || !finite(f0) || !inside(b, rp) || !inside(f0, rp)) continue;
@@ -358,11 +352,11 @@ FigureLayout draw_figure(const Figure& f, const Theme& t, render::Canvas& canvas
             const float len = std::sqrt(d.x * d.x + d.y * d.y);
             if (len < 1e-3f) continue;
             const vec2 u = d / len, nrm(-u.y, u.x);
-            const float head = a.head * s;
+            const float head = a.head;
             const vec2 base = b - u * head;
             if (len > head) {
                 canvas.line(f0, base + u * (0.3f * head),
-                            render::LineStyle{.width = a.width * s, .color = a.color});
+                            render::LineStyle{.width = a.width, .color = a.color});
             }
             const vec2 tri[3] = {b, base + nrm * (0.45f * head), base - nrm * (0.45f * head)};
             canvas.polygon(tri, a.color);
@@ -374,10 +368,10 @@ FigureLayout draw_figure(const Figure& f, const Theme& t, render::Canvas& canvas
                 if (finite(pp) && inside(pp, rp)) pts.push_back(pp);
             }
             render::MarkerStyle st = mk.style;
-            st.size *= s, st.outline_width *= s;
+
             canvas.markers(pts, st);
         }
-        canvas.rect(rp.min, rp.max, {0, 0, 0, 0}, t.frame, t.frame_width * s);
+        canvas.rect(rp.min, rp.max, {0, 0, 0, 0}, t.frame, t.frame_width);
         // labels
         text(p.title, cs[i].title_anchor, t.panel_title_size, HAlign::center, VAlign::baseline,
              t.text);
@@ -387,7 +381,7 @@ FigureLayout draw_figure(const Figure& f, const Theme& t, render::Canvas& canvas
              t.label_size, HAlign::center, VAlign::top, t.text, true);
         // notes
         for (const Note& note : p.notes) {
-            vec2 at = note.in_data ? gp.to_pixel(note.at) / s
+            vec2 at = note.in_data ? gp.to_pixel(note.at)
                                    : vec2(r.min.x + static_cast<float>(note.at.x) * r.w(),
                                           r.min.y + static_cast<float>(note.at.y) * r.h());
             if (!finite(at)) continue;
@@ -429,22 +423,21 @@ FigureLayout draw_figure(const Figure& f, const Theme& t, render::Canvas& canvas
                 const vec2 bmin(right ? r.max.x - 10 - w : r.min.x + 10,
                                 top ? r.min.y + 10 : r.max.y - 10 - h);
                 const vec2 bmax = bmin + vec2(w, h);
-                canvas.rect(px(bmin), px(bmax), t.legend_fill, with_alpha(t.frame, 0.35f),
-                            1.0f * s);
+                canvas.rect(bmin, bmax, t.legend_fill, with_alpha(t.frame, 0.35f), 1.0f);
                 for (std::size_t k = 0; k < entries.size(); ++k) {
                     const Entry& e = entries[k];
                     const float cy =
                         bmin.y + pad + row * (static_cast<float>(k) + 0.5f) - t.legend_size * 0.2f;
                     if (e.marker) {
                         render::MarkerStyle st = e.ms;
-                        st.size *= s, st.outline_width *= s;
-                        canvas.marker(px({bmin.x + pad + sample * 0.5f, cy}), st);
+
+                        canvas.marker({bmin.x + pad + sample * 0.5f, cy}, st);
                     } else {
-                        canvas.line(px({bmin.x + pad, cy}), px({bmin.x + pad + sample, cy}),
-                                    render::LineStyle{.width = t.line_width * s,
+                        canvas.line({bmin.x + pad, cy}, {bmin.x + pad + sample, cy},
+                                    render::LineStyle{.width = t.line_width,
                                                       .color = e.color,
-                                                      .dash = e.dash * s,
-                                                      .gap = e.gap * s});
+                                                      .dash = e.dash,
+                                                      .gap = e.gap});
                     }
                     text(e.label, {bmin.x + pad * 2 + sample, cy}, t.legend_size, HAlign::left,
                          VAlign::middle, t.text);

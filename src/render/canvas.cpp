@@ -3,12 +3,14 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
+#include <optional>
 #include <string>
 #include <vector>
 
 #include <glm/common.hpp>
 #include <glm/geometric.hpp>
 #include <glm/vec3.hpp>
+#include <glm/vec4.hpp>
 
 #include "core/error.h"
 #include "render/gl_objects.h"
@@ -31,9 +33,9 @@ struct LineVertex {
     glm::vec2 pos;
     std::uint32_t color;
     float arc;
-    glm::vec3 style;  // half width, dash, gap
+    glm::vec4 style;  // half width, dash, gap, cap (LineCap as a number)
 };
-static_assert(sizeof(LineVertex) == 28);
+static_assert(sizeof(LineVertex) == 32);
 
 struct MarkerVertex {
     glm::vec2 center;
@@ -48,10 +50,10 @@ static_assert(sizeof(MarkerVertex) == 32);
 struct TextVertex {
     glm::vec2 pos;
     glm::vec2 uv;
-    Color color;
+    std::uint32_t color;
     float px_per_unit;
 };
-static_assert(sizeof(TextVertex) == 36);
+static_assert(sizeof(TextVertex) == 24);
 
 enum class Kind { lines, translucent_lines, markers, polygon, text };
 
@@ -85,7 +87,9 @@ struct Canvas::Impl {
     gl::Program line_program, line_depth_program, marker_program, fill_program, text_program;
     gl::Buffer line_buffer, marker_buffer, text_buffer;
     gl::VertexArray line_vao, fill_vao, marker_vao, text_vao;
-    std::optional<Font> font;  // loaded at the first text draw
+
+    // Text: the font and its atlas texture (uploaded at the first render after set_font).
+    std::optional<Font> font;
     gl::Texture atlas;
 
     // Targets; re-created when the size changes.
@@ -137,6 +141,13 @@ struct Canvas::Impl {
     }
 
     void build_programs(const ShaderLibrary& library) {
+        // Link errors name the files: "<dir>/polyline.vert + polyline.geom + polyline.frag".
+        auto files = [&](std::initializer_list<const char*> names) {
+            std::string joined;
+            for (const char* n : names)
+                joined += joined.empty() ? library.origin(n) : " + " + std::string(n);
+            return joined;
+        };
         auto compile = [&](GLenum type, const std::string& file, std::string_view define = {}) {
             std::string source = library.source(file);
             if (!define.empty()) source = with_define(std::move(source), define);
@@ -148,25 +159,30 @@ struct Canvas::Impl {
             const gl::Shader frag = compile(GL_FRAGMENT_SHADER, "polyline.frag");
             const gl::Shader frag_depth =
                 compile(GL_FRAGMENT_SHADER, "polyline.frag", "PHASESPACE_DEPTH");
-            line_program = gl::link_program(*gl, {&vert, &geom, &frag}, "polyline shaders");
-            line_depth_program =
-                gl::link_program(*gl, {&vert, &geom, &frag_depth}, "polyline shaders (depth)");
+            line_program =
+                gl::link_program(*gl, {&vert, &geom, &frag},
+                                 files({"polyline.vert", "polyline.geom", "polyline.frag"}));
+            line_depth_program = gl::link_program(
+                *gl, {&vert, &geom, &frag_depth},
+                files({"polyline.vert", "polyline.geom", "polyline.frag"}) + " (depth variant)");
         }
         {
             const gl::Shader vert = compile(GL_VERTEX_SHADER, "marker.vert");
             const gl::Shader geom = compile(GL_GEOMETRY_SHADER, "marker.geom");
             const gl::Shader frag = compile(GL_FRAGMENT_SHADER, "marker.frag");
-            marker_program = gl::link_program(*gl, {&vert, &geom, &frag}, "marker shaders");
+            marker_program = gl::link_program(*gl, {&vert, &geom, &frag},
+                                              files({"marker.vert", "marker.geom", "marker.frag"}));
         }
         {
             const gl::Shader vert = compile(GL_VERTEX_SHADER, "fill.vert");
             const gl::Shader frag = compile(GL_FRAGMENT_SHADER, "fill.frag");
-            fill_program = gl::link_program(*gl, {&vert, &frag}, "fill shaders");
+            fill_program = gl::link_program(*gl, {&vert, &frag}, files({"fill.vert", "fill.frag"}));
         }
         {
             const gl::Shader vert = compile(GL_VERTEX_SHADER, "text.vert");
             const gl::Shader frag = compile(GL_FRAGMENT_SHADER, "text.frag");
             text_program = gl::link_program(*gl, {&vert, &frag}, "text shaders");
+            set_uniform(text_program, "u_atlas", 0);
         }
         for (const gl::Program* p : {&line_program, &line_depth_program, &marker_program}) {
             set_uniform(*p, "u_margin", aa_margin());
@@ -191,7 +207,9 @@ struct Canvas::Impl {
     void create_vertex_arrays() {
         line_buffer = gl::Buffer(*gl);
         marker_buffer = gl::Buffer(*gl);
+        text_buffer = gl::Buffer(*gl);
         line_vao = gl::VertexArray(*gl);
+        text_vao = gl::VertexArray(*gl);
         fill_vao = gl::VertexArray(*gl);
         marker_vao = gl::VertexArray(*gl);
         const GLuint lv = line_vao.id();
@@ -206,7 +224,7 @@ struct Canvas::Impl {
         attrib(lv, 0, 2, GL_FLOAT, false, offsetof(LineVertex, pos));
         attrib(lv, 1, 4, GL_UNSIGNED_BYTE, true, offsetof(LineVertex, color));
         attrib(lv, 2, 1, GL_FLOAT, false, offsetof(LineVertex, arc));
-        attrib(lv, 3, 3, GL_FLOAT, false, offsetof(LineVertex, style));
+        attrib(lv, 3, 4, GL_FLOAT, false, offsetof(LineVertex, style));
         const GLuint fv = fill_vao.id();
         gl->VertexArrayVertexBuffer(fv, 0, line_buffer.id(), 0, sizeof(LineVertex));
         attrib(fv, 0, 2, GL_FLOAT, false, offsetof(LineVertex, pos));
@@ -218,13 +236,11 @@ struct Canvas::Impl {
         attrib(mv, 3, 4, GL_UNSIGNED_BYTE, true, offsetof(MarkerVertex, outline));
         attrib(mv, 4, 1, GL_FLOAT, false, offsetof(MarkerVertex, outline_width));
         attrib(mv, 5, 1, GL_FLOAT, false, offsetof(MarkerVertex, shape));
-        text_buffer = gl::Buffer(*gl);
-        text_vao = gl::VertexArray(*gl);
         const GLuint tv = text_vao.id();
         gl->VertexArrayVertexBuffer(tv, 0, text_buffer.id(), 0, sizeof(TextVertex));
         attrib(tv, 0, 2, GL_FLOAT, false, offsetof(TextVertex, pos));
         attrib(tv, 1, 2, GL_FLOAT, false, offsetof(TextVertex, uv));
-        attrib(tv, 2, 4, GL_FLOAT, false, offsetof(TextVertex, color));
+        attrib(tv, 2, 4, GL_UNSIGNED_BYTE, true, offsetof(TextVertex, color));
         attrib(tv, 3, 1, GL_FLOAT, false, offsetof(TextVertex, px_per_unit));
         gl::check_error(*gl, "vertex arrays");
     }
@@ -289,8 +305,9 @@ struct Canvas::Impl {
     void add_polyline(std::span<const glm::vec2> points, std::span<const Color> colors,
                       Color uniform_color, const LineStyle& style) {
         const float s = params.scale;
-        const glm::vec3 line_style{0.5f * std::max(style.width, 0.0f) * s,
-                                   std::max(style.dash, 0.0f) * s, std::max(style.gap, 0.0f) * s};
+        const glm::vec4 line_style{0.5f * std::max(style.width, 0.0f) * s,
+                                   std::max(style.dash, 0.0f) * s, std::max(style.gap, 0.0f) * s,
+                                   static_cast<float>(static_cast<int>(style.cap))};
         std::size_t i = 0;
         while (i < points.size()) {
             while (i < points.size() && !(std::isfinite(points[i].x) && std::isfinite(points[i].y)))
@@ -307,7 +324,7 @@ struct Canvas::Impl {
     /// One run of finite points [begin, end): close points merged, arc lengths, as one line
     /// strip with adjacency (the end points repeated, which marks the caps).
     void add_run(std::span<const glm::vec2> points, std::span<const Color> colors,
-                 Color uniform_color, glm::vec3 line_style, std::size_t begin, std::size_t end) {
+                 Color uniform_color, glm::vec4 line_style, std::size_t begin, std::size_t end) {
         const float s = params.scale;
         auto color_at = [&](std::size_t k) {
             return pack(colors.empty() ? uniform_color : colors[k]);
@@ -344,6 +361,8 @@ struct Canvas::Impl {
     void simplify() {
         constexpr std::size_t max_span = 16;
         const float tolerance = params.simplify_tolerance;
+        bool one_color = true;
+        for (const LineVertex& v : run) one_color = one_color && v.color == run.front().color;
         auto fits = [&](std::size_t a, std::size_t c) {
             const glm::vec2 p = run[a].pos, chord = run[c].pos - p;
             const float length = glm::length(chord);
@@ -354,6 +373,7 @@ struct Canvas::Impl {
                 if (std::abs(chord.x * d.y - chord.y * d.x) > tolerance * length) return false;
                 const float along = glm::dot(chord, d) / length;
                 if (along < 0 || along > length) return false;
+                if (one_color) continue;
                 const float f = (run[k].arc - run[a].arc) / arc;
                 for (int shift = 0; shift < 32; shift += 8) {
                     const float ca = static_cast<float>(run[a].color >> shift & 255u);
@@ -395,7 +415,7 @@ struct Canvas::Impl {
             const glm::vec2 p = q * s;
             lo = glm::min(lo, p);
             hi = glm::max(hi, p);
-            line_vertices.push_back({p, color, 0.0f, glm::vec3(0.0f)});
+            line_vertices.push_back({p, color, 0.0f, glm::vec4(0.0f)});
         }
         const auto count = static_cast<GLsizei>(line_vertices.size()) - first;
         if (count < 3) {
@@ -405,6 +425,7 @@ struct Canvas::Impl {
         // The closed outline as a strip with adjacency: last, 0, 1, ..., last, 0, 1.
         const auto fan = static_cast<std::size_t>(first);
         const auto n = static_cast<std::size_t>(count);
+        line_vertices.reserve(line_vertices.size() + n + 3 + 4);  // no reallocation below
         line_vertices.push_back(line_vertices[fan + n - 1]);
         for (std::size_t k = 0; k < n; ++k) line_vertices.push_back(line_vertices[fan + k]);
         line_vertices.push_back(line_vertices[fan]);
@@ -412,46 +433,49 @@ struct Canvas::Impl {
         // The cover quad, beyond the edge fringe.
         const glm::vec2 a = lo - 2.0f, b = hi + 2.0f;
         for (glm::vec2 p : {a, glm::vec2{b.x, a.y}, glm::vec2{a.x, b.y}, b}) {
-            line_vertices.push_back({p, color, 0.0f, glm::vec3(0.0f)});
+            line_vertices.push_back({p, color, 0.0f, glm::vec4(0.0f)});
         }
         commands.push_back({Kind::polygon, first, count, fill, a, b});
     }
 
-    const Font& get_font() {
-        if (!font) font = Font::load_default();
-        return *font;
-    }
-
-    /// Uploads the font's atlas as an R8 texture (once).
-    void ensure_atlas() {
-        if (atlas) return;
-        const Font& f = get_font();
-        atlas = gl::Texture(*gl, GL_TEXTURE_2D);
-        gl->TextureStorage2D(atlas.id(), 1, GL_R8, f.atlas_width(), f.atlas_height());
-        gl->PixelStorei(GL_UNPACK_ALIGNMENT, 1);
-        gl->TextureSubImage2D(atlas.id(), 0, 0, 0, f.atlas_width(), f.atlas_height(), GL_RED,
-                              GL_UNSIGNED_BYTE, f.atlas().data());
-        gl->TextureParameteri(atlas.id(), GL_TEXTURE_MIN_FILTER, GL_LINEAR);
-        gl->TextureParameteri(atlas.id(), GL_TEXTURE_MAG_FILTER, GL_LINEAR);
-        gl->TextureParameteri(atlas.id(), GL_TEXTURE_WRAP_S, GL_CLAMP_TO_EDGE);
-        gl->TextureParameteri(atlas.id(), GL_TEXTURE_WRAP_T, GL_CLAMP_TO_EDGE);
-        set_uniform(text_program, "u_atlas", 0);
-        set_uniform(text_program, "u_edge", f.sdf_edge());
-        gl::check_error(*gl, "font atlas");
-    }
-
     void add_text(std::string_view markup, glm::vec2 anchor, const TextStyle& style, Color color) {
-        const Font& f = get_font();
-        const std::vector<GlyphQuad> quads = f.layout(markup, anchor, style);
+        if (!font) set_font(Font::load_default());
+        const float s = params.scale;
+        TextStyle scaled = style;
+        scaled.size_px = style.size_px * s;
+        const std::vector<GlyphQuad> quads = font->layout(markup, anchor * s, scaled);
         if (quads.empty()) return;
         const auto first = static_cast<GLint>(text_vertices.size());
+        const std::uint32_t packed = pack(color);
         for (const GlyphQuad& q : quads) {
-            const float ppu = f.sdf_px_per_unit(q.size_px);
-            for (int k : {0, 1, 2, 0, 2, 3})
-                text_vertices.push_back({q.pos[k], q.uv[k], color, ppu});
+            const float ppu = font->sdf_px_per_unit(q.size_px > 0 ? q.size_px : scaled.size_px);
+            for (int k : {0, 1, 2, 0, 2, 3}) {
+                text_vertices.push_back({q.pos[k], q.uv[k], packed, ppu});
+            }
         }
-        commands.push_back(
-            {Kind::text, first, static_cast<GLsizei>(text_vertices.size()) - first, color, {}, {}});
+        commands.push_back({Kind::text, first, static_cast<GLsizei>(text_vertices.size()) - first});
+    }
+
+    void set_font(const Font& f) {
+        font = f;
+        atlas.reset();
+    }
+
+    /// Uploads the font's atlas as an R8 texture (row 0 = the atlas' top row = v 0).
+    void ensure_atlas() {
+        if (atlas || !font) return;
+        atlas = gl::Texture(*gl, GL_TEXTURE_2D);
+        const GLuint id = atlas.id();
+        gl->TextureStorage2D(id, 1, GL_R8, font->atlas_width(), font->atlas_height());
+        gl->PixelStorei(GL_UNPACK_ALIGNMENT, 1);
+        gl->TextureSubImage2D(id, 0, 0, 0, font->atlas_width(), font->atlas_height(), GL_RED,
+                              GL_UNSIGNED_BYTE, font->atlas().data());
+        gl->TextureParameteri(id, GL_TEXTURE_MIN_FILTER, GL_LINEAR);
+        gl->TextureParameteri(id, GL_TEXTURE_MAG_FILTER, GL_LINEAR);
+        gl->TextureParameteri(id, GL_TEXTURE_WRAP_S, GL_CLAMP_TO_EDGE);
+        gl->TextureParameteri(id, GL_TEXTURE_WRAP_T, GL_CLAMP_TO_EDGE);
+        set_uniform(text_program, "u_edge", font->sdf_edge());
+        gl::check_error(*gl, "font atlas texture");
     }
 
     // --- rendering -------------------------------------------------------------------------
@@ -493,12 +517,10 @@ struct Canvas::Impl {
                             static_cast<GLsizeiptr>(marker_vertices.size() * sizeof(MarkerVertex)),
                             marker_vertices.empty() ? nullptr : marker_vertices.data(),
                             GL_STREAM_DRAW);
-        if (!text_vertices.empty()) {
-            ensure_atlas();
-            gl->NamedBufferData(text_buffer.id(),
-                                static_cast<GLsizeiptr>(text_vertices.size() * sizeof(TextVertex)),
-                                text_vertices.data(), GL_STREAM_DRAW);
-        }
+        gl->NamedBufferData(text_buffer.id(),
+                            static_cast<GLsizeiptr>(text_vertices.size() * sizeof(TextVertex)),
+                            text_vertices.empty() ? nullptr : text_vertices.data(), GL_STREAM_DRAW);
+        if (!text_vertices.empty()) ensure_atlas();
 
         segments = 0;
         std::vector<GLint> firsts;
@@ -545,8 +567,8 @@ struct Canvas::Impl {
                         n += commands[j].count;
                     }
                     gl->UseProgram(text_program.id());
-                    gl->BindTextureUnit(0, atlas.id());
                     gl->BindVertexArray(text_vao.id());
+                    gl->BindTextureUnit(0, atlas.id());
                     gl->DrawArrays(GL_TRIANGLES, c.first, n);
                     break;
                 }
@@ -618,10 +640,13 @@ struct Canvas::Impl {
     /// fills the rest of the inside and zeroes the stencil.
     void draw_polygon(const Command& c) {
         const int h = target_height;
-        const int x0 = std::max(0, static_cast<int>(std::floor(c.lo.x)));
-        const int y0 = std::max(0, static_cast<int>(std::floor(c.lo.y)));
-        const int x1 = std::min(target_width, static_cast<int>(std::ceil(c.hi.x)));
-        const int y1 = std::min(h, static_cast<int>(std::ceil(c.hi.y)));
+        auto pixel = [](float v, int size) {  // clamped before the cast: no overflow
+            return static_cast<int>(std::clamp(v, 0.0f, static_cast<float>(size)));
+        };
+        const int x0 = pixel(std::floor(c.lo.x), target_width);
+        const int y0 = pixel(std::floor(c.lo.y), h);
+        const int x1 = pixel(std::ceil(c.hi.x), target_width);
+        const int y1 = pixel(std::ceil(c.hi.y), h);
         if (x1 <= x0 || y1 <= y0) return;
         gl->Enable(GL_SCISSOR_TEST);
         gl->Scissor(x0, h - y1, x1 - x0, y1 - y0);
@@ -778,10 +803,14 @@ void Canvas::polygon(std::span<const glm::vec2> points, Color fill,
     }
 }
 
+void Canvas::set_font(const Font& font) { impl_->set_font(font); }
+const Font& Canvas::font() {
+    if (!impl_->font) impl_->set_font(Font::load_default());
+    return *impl_->font;
+}
 void Canvas::text(std::string_view markup, glm::vec2 anchor, const TextStyle& style, Color color) {
     impl_->add_text(markup, anchor, style, color);
 }
-const Font& Canvas::font() { return impl_->get_font(); }
 
 io::Image Canvas::render() {
     io::Image image;

@@ -39,12 +39,16 @@ struct RenderParams {
                                        ///< else the shaders embedded in the binary
 };
 
+/// The ends of an open polyline: a half disc, none (ends at the end point), or a half square.
+enum class LineCap { round, butt, square };
+
 /// How a polyline is stroked; lengths in logical px.
 struct LineStyle {
     float width = 1;
-    Color color{0, 0, 0, 1};  ///< used when no per-vertex colours are given
-    float dash = 0;           ///< dash length along the arc; with gap > 0 the line is dashed
-    float gap = 0;            ///< gap length between dashes (0: solid)
+    Color color{0, 0, 0, 1};       ///< used when no per-vertex colours are given
+    float dash = 0;                ///< dash length along the arc; with gap > 0 the line is dashed
+    float gap = 0;                 ///< gap length between dashes (0: solid)
+    LineCap cap = LineCap::round;  ///< joins are always round
 };
 
 enum class MarkerShape { disc, square, diamond, plus, cross };
@@ -101,11 +105,13 @@ class Canvas {
     void polygon(std::span<const glm::vec2> points, Color fill,
                  const std::optional<LineStyle>& outline = std::nullopt);
 
-    /// Text in the default font (DejaVu Sans, loaded at the first use): markup as font.h
-    /// describes, anchored at `anchor` (output px) as `style` says; sizes in output px.
-    void text(std::string_view markup, glm::vec2 anchor, const TextStyle& style, Color color);
-    /// The font text() draws with, for measuring layouts.
+    /// The font text() uses; until one is set, the embedded DejaVu Sans (loaded on first use).
+    void set_font(const Font& font);
+    /// The font text() uses (the default is loaded here if none was set), for measuring.
     const Font& font();
+    /// Text (the markup of font.h) anchored at `anchor`, size and position in logical px,
+    /// antialiased from the font's signed-distance-field atlas.
+    void text(std::string_view markup, glm::vec2 anchor, const TextStyle& style, Color color);
 
     /// Renders the frame's draws; the image has width() x height() pixels, rows top-down.
     io::Image render();

@@ -275,7 +275,7 @@ overlays = ["divergence", "exact"]
     bool noted = false, leaves = false;
     for (const plot::Note& n : fe.notes) {
         noted |= n.text.find("diverged at t = ") != std::string::npos;
-        leaves |= n.text.find("leaves the window") != std::string::npos;
+        leaves |= n.text.find("off the window") != std::string::npos;
     }
     EXPECT_TRUE(noted);
     EXPECT_TRUE(leaves);

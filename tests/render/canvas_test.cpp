@@ -5,6 +5,7 @@
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <limits>
 #include <numbers>
 #include <sstream>
 #include <vector>
@@ -80,6 +81,9 @@ void draw_scene(Canvas& c) {
                                         .outline_width = 1});
     }
     c.line({0, 89.5f}, {120, 89.5f}, {.width = 1, .color = white});
+    c.text("E(q, \\dot{q}) = \\omega^2", {60, 60}, {.size_px = 14, .halign = HAlign::center},
+           {0, 0, 0, 0.9f});
+    c.text("q_1", {115, 80}, {.size_px = 11, .vertical = true}, white);
 }
 
 TEST(Canvas, OddSizeKeepsOrientationAndChannels) {
@@ -139,6 +143,29 @@ TEST(Canvas, TwoPixelLineMeasuresTwoPixelsAcross) {
     EXPECT_EQ(im.get(40, 20).b, 0);
 }
 
+TEST(Canvas, CapsEndTheLineWhereAsked) {
+    // A 2 px line 20.4 px long: butt adds nothing, square 1 px each end, round a half disc.
+    struct Case {
+        LineCap cap;
+        double area;
+    };
+    for (const Case& k : {Case{LineCap::butt, 2 * 20.4}, Case{LineCap::square, 2 * 22.4},
+                          Case{LineCap::round, 2 * 20.4 + std::numbers::pi}}) {
+        Canvas c(params(40, 20));
+        c.clear(transparent);
+        c.line({9.8f, 10.3f}, {30.2f, 10.3f}, {.width = 2, .color = red, .cap = k.cap});
+        const Image im = c.render();
+        // (The radial box filter of a round cap overestimates its half discs by ~0.25 px^2.)
+        EXPECT_NEAR(covered_area(im), k.area, k.cap == LineCap::round ? 0.3 : 0.05)
+            << static_cast<int>(k.cap);
+        if (k.cap == LineCap::butt) {
+            EXPECT_NEAR(column_coverage(im, 9), 0.2 * 2, 0.02);  // the line starts at x = 9.8
+            EXPECT_EQ(column_coverage(im, 8), 0);
+            EXPECT_NEAR(column_coverage(im, 30), 0.2 * 2, 0.02);  // and ends at x = 30.2
+        }
+    }
+}
+
 TEST(Canvas, DashedLineHasTheDashPeriodAsked) {
     Canvas c(params(120, 10));
     c.clear(transparent);
@@ -175,19 +202,73 @@ TEST(Canvas, NonConvexPolygonCoversItsShoelaceArea) {
 }
 
 TEST(Canvas, TranslucentPolylineHasNoBeadAtJoints) {
-    Canvas c(params(60, 60));
+    for (const int samples : {1, 4}) {
+        SCOPED_TRACE(samples);
+        Canvas c(params(60, 60, samples));
+        c.clear(transparent);
+        // A right angle and a sharp zig, 6 px wide, alpha 0.5.
+        const std::vector<glm::vec2> pts{{10, 10}, {40, 10}, {40, 40}, {12, 48}};
+        c.polyline(pts, {.width = 6, .color = {1, 0, 0, 0.5f}});
+        const Image im = c.render();
+        const int mid = im.get(25, 10).a;
+        EXPECT_NEAR(mid, 128, 1);
+        EXPECT_NEAR(im.get(40, 10).a, mid, 1);  // the joints
+        EXPECT_NEAR(im.get(40, 40).a, mid, 1);
+        EXPECT_NEAR(im.get(39, 39).a, mid, 1);
+        EXPECT_NEAR(im.get(41, 11).a, mid, 1);
+        EXPECT_EQ(im.get(40, 10).r, 255);
+    }
+}
+
+TEST(Canvas, DistinctTranslucentPolylinesBlendOverEachOther) {
+    // More translucent polylines than the 8-bit stencil has values: the per-polyline
+    // exclusivity must not leak from one polyline to the next, before or after it wraps.
+    Canvas c(params(64, 64));
     c.clear(transparent);
-    // A right angle and a sharp zig, 6 px wide, alpha 0.5.
-    const std::vector<glm::vec2> pts{{10, 10}, {40, 10}, {40, 40}, {12, 48}};
-    c.polyline(pts, {.width = 6, .color = {1, 0, 0, 0.5f}});
+    const Color half_red{1, 0, 0, 0.5f};
+    for (int i = 0; i < 300; ++i) {
+        const float y = 2.5f + static_cast<float>(i % 20) * 3;
+        c.line({40, y}, {60, y}, {.width = 1, .color = half_red});  // 15 on top of each other
+    }
+    c.line({5, 20.5f}, {30, 20.5f}, {.width = 3, .color = half_red});
+    c.line({17.5f, 5}, {17.5f, 35}, {.width = 3, .color = half_red});
     const Image im = c.render();
-    const int mid = im.get(25, 10).a;
-    EXPECT_NEAR(mid, 128, 1);
-    EXPECT_NEAR(im.get(40, 10).a, mid, 1);  // the joints
-    EXPECT_NEAR(im.get(40, 40).a, mid, 1);
-    EXPECT_NEAR(im.get(39, 39).a, mid, 1);
-    EXPECT_NEAR(im.get(41, 11).a, mid, 1);
-    EXPECT_EQ(im.get(40, 10).r, 255);
+    EXPECT_NEAR(im.get(10, 20).a, 128, 1);
+    EXPECT_NEAR(im.get(17, 30).a, 128, 1);
+    EXPECT_NEAR(im.get(17, 20).a, 191, 1);  // 1 - (1 - 0.5)^2
+    EXPECT_NEAR(im.get(50, 2).a, 255 * (1 - std::pow(0.5, 15)), 1);
+}
+
+TEST(Canvas, SmoothCurvesHaveNoSeamsOrOverlapsAtJoints) {
+    // 400 joints, each shared by two bisector-cut quads: inside the band every pixel is
+    // covered exactly once, for opaque (one pass) and translucent (two-pass) lines alike.
+    std::vector<glm::vec2> circle;
+    for (int i = 0; i <= 400; ++i) {
+        const double t = 2 * std::numbers::pi * i / 400;
+        circle.push_back({float(60.3 + 50 * std::cos(t)), float(60.6 + 50 * std::sin(t))});
+    }
+    for (const float alpha : {1.0f, 0.5f}) {
+        RenderParams p = params(121, 121);
+        p.simplify_tolerance = 0;
+        Canvas c(p);
+        c.clear(transparent);
+        c.polyline(circle, {.width = 8, .color = {0, 0, 1, alpha}});
+        const Image im = c.render();
+        const int expected = static_cast<int>(std::lround(alpha * 255));
+        int inside = 0;
+        for (int y = 0; y < 121; ++y) {
+            for (int x = 0; x < 121; ++x) {
+                const double r = std::hypot(x + 0.5 - 60.3, y + 0.5 - 60.6);
+                if (std::abs(r - 50) < 3.4) {
+                    ++inside;
+                    ASSERT_NEAR(im.get(x, y).a, expected, 1) << x << "," << y << " alpha " << alpha;
+                }
+            }
+        }
+        EXPECT_GT(inside, 2000);
+        // The ring's area, 2 pi r w, to 0.5%.
+        EXPECT_NEAR(covered_area(im) / alpha, 2 * std::numbers::pi * 50 * 8, 0.005 * 2513);
+    }
 }
 
 TEST(Canvas, PerVertexColourRampShowsAtBothEnds) {
@@ -326,7 +407,27 @@ TEST(Canvas, RendersTheSameBytesTwiceAndAfterReuse) {
     EXPECT_TRUE(again == first);
 }
 
+TEST(Canvas, ResizeKeepsTheContextAndRendersTheNewSize) {
+    Canvas c(params(40, 30));
+    GlContext* context = &c.context();
+    c.clear(transparent);
+    c.marker({35, 25}, {.size = 8, .fill = red});
+    EXPECT_EQ(c.render().get(35, 25), (Rgba8{255, 0, 0, 255}));
+    c.resize(23, 61);
+    c.clear(blue);
+    c.marker({20, 55}, {.size = 4, .fill = red});
+    const Image im = c.render();
+    EXPECT_EQ(&c.context(), context);
+    ASSERT_EQ(im.width(), 23);
+    ASSERT_EQ(im.height(), 61);
+    EXPECT_EQ(im.get(20, 55), (Rgba8{255, 0, 0, 255}));
+    EXPECT_EQ(im.get(2, 2), (Rgba8{0, 0, 255, 255}));
+}
+
 TEST(Canvas, OsmesaAndEglRenderIdenticalBytes) {
+    if (!backend_available(Backend::osmesa) || !backend_available(Backend::egl)) {
+        GTEST_SKIP() << "needs both backends";
+    }
     Canvas a(params(121, 91, 1, Backend::osmesa));
     Canvas b(params(121, 91, 1, Backend::egl));
     EXPECT_EQ(a.context().backend(), Backend::osmesa);
@@ -337,6 +438,36 @@ TEST(Canvas, OsmesaAndEglRenderIdenticalBytes) {
     const Image ib = b.render();
     EXPECT_TRUE(ia == ib);
     EXPECT_GT(covered_area(ia), 0);
+}
+
+/// The scene's bytes as rendered by a child process with LP_NUM_THREADS=`threads`.
+std::string render_in_child(int threads) {
+    const auto file =
+        std::filesystem::temp_directory_path() /
+        ("phasespace-lp-" + std::to_string(::getpid()) + "-" + std::to_string(threads));
+    const std::string command =
+        "LP_NUM_THREADS=" + std::to_string(threads) + " PHASESPACE_TEST_DUMP=" + file.string() +
+        " " + std::filesystem::read_symlink("/proc/self/exe").string() +
+        " --gtest_filter=Canvas.SameBytesForAnyLlvmpipeThreadCount >/dev/null";
+    EXPECT_EQ(std::system(command.c_str()), 0) << command;
+    std::ifstream in(file, std::ios::binary);
+    std::stringstream bytes;
+    bytes << in.rdbuf();
+    std::filesystem::remove(file);
+    return bytes.str();
+}
+
+TEST(Canvas, SameBytesForAnyLlvmpipeThreadCount) {
+    Canvas c(params(121, 91));
+    draw_scene(c);
+    const Image im = c.render();
+    const std::string here(reinterpret_cast<const char*>(im.bytes().data()), im.bytes().size());
+    if (const char* dump = std::getenv("PHASESPACE_TEST_DUMP")) {
+        std::ofstream(dump, std::ios::binary) << here;
+        return;
+    }
+    EXPECT_TRUE(render_in_child(1) == here);
+    EXPECT_TRUE(render_in_child(3) == here);
 }
 
 TEST(Canvas, FourSamplesWorkAndAgreeWithOne) {
@@ -354,6 +485,36 @@ TEST(Canvas, FourSamplesWorkAndAgreeWithOne) {
     four.clear(transparent);
     four.marker({10, 10}, {.size = 12, .fill = red});
     EXPECT_EQ(four.render().get(10, 10), (Rgba8{255, 0, 0, 255}));
+}
+
+TEST(Canvas, RendersAtTheMaximumWidthAndHeight) {
+    for (const auto& [w, h] : {std::pair{16384, 6}, std::pair{6, 16384}}) {
+        Canvas c(params(w, h));
+        c.clear(transparent);
+        c.rect({float(w - 3), float(h - 3)}, {float(w), float(h)}, red);
+        c.rect({0, 0}, {3, 3}, blue);
+        const Image im = c.render();
+        EXPECT_EQ(im.get(w - 1, h - 1), (Rgba8{255, 0, 0, 255}));
+        EXPECT_EQ(im.get(1, 1), (Rgba8{0, 0, 255, 255}));
+        EXPECT_EQ(im.get(w / 2, h / 2), (Rgba8{0, 0, 0, 0}));
+    }
+}
+
+TEST(Canvas, NonFiniteAndFarAwayPointsAreHarmless) {
+    Canvas c(params(40, 30));
+    c.clear(transparent);
+    const float nan = std::numeric_limits<float>::quiet_NaN();
+    const float inf = std::numeric_limits<float>::infinity();
+    // NaN splits the polyline into two pieces; the far-away polygon is clipped.
+    c.polyline(std::vector<glm::vec2>{{2, 5}, {18, 5}, {nan, 3}, {22, 5}, {38, 5}},
+               {.width = 2, .color = red});
+    c.polygon(std::vector<glm::vec2>{{-1e30f, -1e30f}, {1e30f, 20}, {10, 1e30f}}, blue);
+    c.polygon(std::vector<glm::vec2>{{0, 0}, {inf, 0}, {5, 5}}, blue);
+    c.marker({inf, 3}, {});
+    const Image im = c.render();
+    EXPECT_EQ(im.get(10, 5).r, 255);
+    EXPECT_EQ(im.get(30, 5).r, 255);
+    EXPECT_LT(im.get(20, 5).a, 10);  // the gap where the NaN was
 }
 
 TEST(Canvas, RejectsBadSamplesAndSizes) {
@@ -398,6 +559,24 @@ TEST_F(ShaderOverride, ABrokenShaderReportsItsFileAndTheGlslLog) {
         EXPECT_NE(what.find((dir_ / "polyline.frag").string()), std::string::npos) << what;
         EXPECT_NE(what.find("oops"), std::string::npos) << what;
         EXPECT_EQ(what.find('\n'), std::string::npos) << what;
+    }
+}
+
+TEST_F(ShaderOverride, ALinkErrorNamesTheFiles) {
+    // Compiles alone, but the fragment shader's input matches no geometry shader output.
+    std::ofstream(dir_ / "marker.frag")
+        << "#version 450 core\nin vec3 no_such_input;\nout vec4 o;\n"
+           "void main() { o = vec4(no_such_input, 1.0); }\n";
+    RenderParams p = params(10, 10);
+    p.shader_dir = dir_;
+    try {
+        Canvas c(p);
+        FAIL() << "no error";
+    } catch (const Error& e) {
+        const std::string what = e.what();
+        EXPECT_NE(what.find((dir_ / "marker.vert").string()), std::string::npos) << what;
+        EXPECT_NE(what.find("marker.frag"), std::string::npos) << what;
+        EXPECT_NE(what.find("link error"), std::string::npos) << what;
     }
 }
 
