@@ -1,5 +1,6 @@
 #include "sim/schemes/butcher.h"
 
+#include <array>
 #include <charconv>
 #include <cmath>
 #include <sstream>
@@ -40,9 +41,13 @@ double parse_number(std::string_view text, std::string_view spec) {
     return parse(text.substr(0, slash)) / den;
 }
 
-/// Explicit RK kernel driven by a tableau.
+/// Explicit RK kernel driven by a tableau of S stages (fixed at compile time, so the stage
+/// loops unroll and the stages stay in registers). Zero coefficients are not skipped: for
+/// finite values x + 0 * k == x exactly, so the sums equal those of the hand-written schemes.
+template <int S>
 struct TableauKernel {
-    ButcherTableau t;
+    std::array<double, S * S> a{};
+    std::array<double, S> b{};
     struct Coeffs {
         Pack nw2, g;  // -k/m, c/m
         double dt;
@@ -50,35 +55,56 @@ struct TableauKernel {
     Coeffs prepare(Pack w2, Pack g, double dt) const { return {-w2, g, dt}; }
     template <class D>
     void step(Pack& q, Pack& v, const Coeffs& c) const {
-        Pack kv[kMaxStages], kq[kMaxStages];
-        for (int i = 0; i < t.stages; ++i) {
-            Pack dv{}, dq{};
-            bool any = false;
-            for (int j = 0; j < i; ++j) {
-                const double a = t.at(i, j);
-                if (a == 0) continue;
-                dv = any ? dv + a * kv[j] : a * kv[j];
-                dq = any ? dq + a * kq[j] : a * kq[j];
-                any = true;
+        Pack kv[S], kq[S];
+#pragma GCC unroll 16
+        for (int i = 0; i < S; ++i) {
+            Pack vi = v, qi = q;
+            if (i > 0) {
+                Pack dv = a[static_cast<std::size_t>(i * S)] * kv[0];
+                Pack dq = a[static_cast<std::size_t>(i * S)] * kq[0];
+#pragma GCC unroll 16
+                for (int j = 1; j < i; ++j) {
+                    dv = dv + a[static_cast<std::size_t>(i * S + j)] * kv[j];
+                    dq = dq + a[static_cast<std::size_t>(i * S + j)] * kq[j];
+                }
+                vi = v + c.dt * dv;
+                qi = q + c.dt * dq;
             }
-            const Pack vi = any ? v + c.dt * dv : v;
-            const Pack qi = any ? q + c.dt * dq : q;
             kv[i] = acceleration<D>(qi, vi, c.nw2, c.g);
             kq[i] = vi;
         }
-        Pack dv{}, dq{};
-        bool any = false;
-        for (int i = 0; i < t.stages; ++i) {
-            const double b = t.b[static_cast<std::size_t>(i)];
-            if (b == 0) continue;
-            dv = any ? dv + b * kv[i] : b * kv[i];
-            dq = any ? dq + b * kq[i] : b * kq[i];
-            any = true;
+        Pack dv = b[0] * kv[0], dq = b[0] * kq[0];
+#pragma GCC unroll 16
+        for (int i = 1; i < S; ++i) {
+            dv = dv + b[static_cast<std::size_t>(i)] * kv[i];
+            dq = dq + b[static_cast<std::size_t>(i)] * kq[i];
         }
         v = v + c.dt * dv;
         q = q + c.dt * dq;
     }
 };
+
+template <int S>
+std::unique_ptr<Scheme> make_fixed(SchemeInfo info, const ButcherTableau& t) {
+    TableauKernel<S> k;
+    for (int i = 0; i < S; ++i) {
+        k.b[static_cast<std::size_t>(i)] = t.b[static_cast<std::size_t>(i)];
+        for (int j = 0; j < S; ++j) k.a[static_cast<std::size_t>(i * S + j)] = t.at(i, j);
+    }
+    return std::make_unique<TileScheme<TableauKernel<S>>>(std::move(info), k);
+}
+
+/// The kernel for `stages` stages, 1 to kMaxStages.
+template <int S = 1>
+std::unique_ptr<Scheme> make_kernel(int stages, SchemeInfo info, const ButcherTableau& t) {
+    if constexpr (S <= kMaxStages) {
+        if (stages == S) return make_fixed<S>(std::move(info), t);
+        return make_kernel<S + 1>(stages, std::move(info), t);
+    } else {
+        throw InvalidInput("tableau with " + std::to_string(stages) + " stages: at most " +
+                           std::to_string(kMaxStages) + " are supported");
+    }
+}
 
 }  // namespace
 
@@ -169,7 +195,7 @@ std::unique_ptr<Scheme> make_explicit_runge_kutta(std::string name, std::string 
                     .symplectic = false,
                     .force_evaluations = tableau.stages,
                     .stages = tableau.stages};
-    return std::make_unique<TileScheme<TableauKernel>>(std::move(info), TableauKernel{tableau});
+    return make_kernel(tableau.stages, std::move(info), tableau);
 }
 
 }  // namespace phasespace::sim
