@@ -28,9 +28,12 @@ bool finite_lane(const Tile& t, std::size_t lane) {
 
 double* lanes(Pack* p) { return reinterpret_cast<double*>(p); }
 
-/// Steps springs [first, first + count) (count <= kTileSprings) of the ensemble.
-void run_tile(const Scheme& scheme, Ensemble& e, std::size_t first, std::size_t count,
-              const RunParams& params, Trajectory* traj, std::int64_t* nonfinite_step) {
+/// Steps springs [first, first + count) (count <= kTileSprings) of the ensemble through the
+/// steps [s0, s0 + n), recording into `traj` when it is set. Springs whose nonfinite_step is
+/// still -1 and that overflow in this interval are replayed step by step to find the step.
+void run_chunk(const Scheme& scheme, Ensemble& e, std::size_t first, std::size_t count,
+               const RunParams& params, Trajectory* traj, std::int64_t s0, std::int64_t n,
+               std::int64_t* nonfinite_step) {
     Tile tile{};
     TileParams tp{};
     std::memcpy(lanes(tile.q), &e.q[first], count * sizeof(double));
@@ -45,42 +48,34 @@ void run_tile(const Scheme& scheme, Ensemble& e, std::size_t first, std::size_t 
                .v = traj->v_row(0) + first,
                .stride = traj->stride(),
                .every = params.every,
-               .first_step = 0};
-        std::memcpy(rec.q, lanes(tile.q), count * sizeof(double));
-        std::memcpy(rec.v, lanes(tile.v), count * sizeof(double));
+               .first_step = s0};
     }
-    std::bitset<kTileSprings> flagged;  // lanes already known to be non-finite
-    for (std::int64_t s0 = 0; s0 < params.steps; s0 += kCheckInterval) {
-        const std::int64_t n = std::min(kCheckInterval, params.steps - s0);
-        const Tile start = tile;
-        rec.first_step = s0;
-        scheme.advance(tile.q, tile.v, tp, params.dt, n, traj != nullptr ? &rec : nullptr);
-        if (flagged.count() == count) continue;
-        std::bitset<kTileSprings> fresh;
+    const Tile start = tile;
+    scheme.advance(tile.q, tile.v, tp, params.dt, n, traj != nullptr ? &rec : nullptr);
+    std::bitset<kTileSprings> fresh;
+    for (std::size_t i = 0; i < count; ++i) {
+        if (nonfinite_step[first + i] < 0 && !finite_lane(tile, i)) fresh.set(i);
+    }
+    // Replay this interval step by step to find the exact step each lane overflowed.
+    Tile replay = start;
+    for (std::int64_t j = 1; j <= n && fresh.any(); ++j) {
+        scheme.advance(replay.q, replay.v, tp, params.dt, 1, nullptr);
         for (std::size_t i = 0; i < count; ++i) {
-            if (!flagged[i] && !finite_lane(tile, i)) fresh.set(i);
-        }
-        if (fresh.none()) continue;
-        // Replay this interval step by step to find the exact step each lane overflowed.
-        Tile replay = start;
-        for (std::int64_t j = 1; j <= n && fresh.any(); ++j) {
-            scheme.advance(replay.q, replay.v, tp, params.dt, 1, nullptr);
-            for (std::size_t i = 0; i < count; ++i) {
-                if (fresh[i] && !finite_lane(replay, i)) {
-                    nonfinite_step[first + i] = s0 + j;
-                    fresh.reset(i);
-                    flagged.set(i);
-                }
+            if (fresh[i] && !finite_lane(replay, i)) {
+                nonfinite_step[first + i] = s0 + j;
+                fresh.reset(i);
             }
         }
     }
-    if (traj != nullptr && params.steps % params.every != 0) {
-        const std::size_t last = traj->samples() - 1;
-        std::memcpy(traj->q_row(last) + first, lanes(tile.q), count * sizeof(double));
-        std::memcpy(traj->v_row(last) + first, lanes(tile.v), count * sizeof(double));
-    }
     std::memcpy(&e.q[first], lanes(tile.q), count * sizeof(double));
     std::memcpy(&e.v[first], lanes(tile.v), count * sizeof(double));
+}
+
+/// Copies the ensemble's current states of springs [first, first + count) into sample row s.
+void record_row(const Ensemble& e, std::size_t first, std::size_t count, Trajectory& traj,
+                std::size_t s) {
+    std::memcpy(traj.q_row(s) + first, &e.q[first], count * sizeof(double));
+    std::memcpy(traj.v_row(s) + first, &e.v[first], count * sizeof(double));
 }
 
 std::string samples_text(std::size_t springs, const RunParams& p) {
@@ -142,12 +137,34 @@ RunResult run(const Scheme& scheme, Ensemble& ensemble, const RunParams& params,
     const std::size_t tiles = (n + kTileSprings - 1) / kTileSprings;
     const std::size_t workers =
         std::min<std::size_t>(static_cast<std::size_t>(resolve_threads(params.threads)), tiles);
+    // Each worker owns whole tiles. The steps go in intervals of kCheckInterval, every tile
+    // of the worker through one interval before the next: recorded rows are then written
+    // close together in memory (the same bits as tile by tile: each spring takes the same
+    // steps in the same order).
     auto work = [&](std::size_t worker) {
         const std::size_t begin = tiles * worker / workers, end = tiles * (worker + 1) / workers;
-        for (std::size_t t = begin; t < end; ++t) {
-            const std::size_t first = t * kTileSprings;
-            run_tile(scheme, ensemble, first, std::min(kTileSprings, n - first), params, trajectory,
-                     result.nonfinite_step.data());
+        auto tile_springs = [&](std::size_t t) {
+            return std::pair{t * kTileSprings, std::min(kTileSprings, n - t * kTileSprings)};
+        };
+        if (trajectory != nullptr) {
+            for (std::size_t t = begin; t < end; ++t) {
+                const auto [first, count] = tile_springs(t);
+                record_row(ensemble, first, count, *trajectory, 0);
+            }
+        }
+        for (std::int64_t s0 = 0; s0 < params.steps; s0 += kCheckInterval) {
+            const std::int64_t steps = std::min(kCheckInterval, params.steps - s0);
+            for (std::size_t t = begin; t < end; ++t) {
+                const auto [first, count] = tile_springs(t);
+                run_chunk(scheme, ensemble, first, count, params, trajectory, s0, steps,
+                          result.nonfinite_step.data());
+            }
+        }
+        if (trajectory != nullptr && params.steps % params.every != 0) {
+            for (std::size_t t = begin; t < end; ++t) {
+                const auto [first, count] = tile_springs(t);
+                record_row(ensemble, first, count, *trajectory, trajectory->samples() - 1);
+            }
         }
     };
     if (workers == 1) {
