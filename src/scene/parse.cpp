@@ -730,6 +730,37 @@ Panel read_panel(const Reader& r, const Table& t, const Scene& scene) {
 }
 
 // ------------------------------------------------------------------------------------------
+// [animation]
+
+constexpr std::string_view kAnimationKeys[] = {"fps",   "duration", "frames", "time_scale",
+                                               "trail", "markers",  "label"};
+constexpr std::int64_t kMaxFrames = 1000000;
+
+Animation read_animation(const Reader& r, const Table& t) {
+    r.check_keys(t, kAnimationKeys, "[animation]");
+    Animation a;
+    if (const auto* n = t.get("fps")) a.fps = r.finite_in(*n, t.key("fps"), 1, 240, " frames/s");
+    if (t.get("duration") && t.get("frames")) {
+        r.fail(t, "duration and frames contradict each other; give one of them");
+    }
+    if (const auto* n = t.get("duration")) {
+        a.duration = r.positive(*n, t.key("duration"));
+        if (!(*a.duration * a.fps <= static_cast<double>(kMaxFrames))) {
+            r.fail(*n, t.key("duration"),
+                   "duration x fps = " + format_number(*a.duration * a.fps) +
+                       " frames is too many (at most 1000000)");
+        }
+    }
+    if (const auto* n = t.get("frames"))
+        a.frames = r.integer_in(*n, t.key("frames"), 1, kMaxFrames);
+    if (const auto* n = t.get("time_scale")) a.time_scale = r.positive(*n, t.key("time_scale"));
+    if (const auto* n = t.get("trail")) a.trail = r.positive(*n, t.key("trail"));
+    if (const auto* n = t.get("markers")) a.markers = r.boolean(*n, t.key("markers"));
+    if (const auto* n = t.get("label")) a.label = r.boolean(*n, t.key("label"));
+    return a;
+}
+
+// ------------------------------------------------------------------------------------------
 // The whole scene: what sim would reject, checked before anything runs.
 
 /// The key a message of sim::validate(RunParams) is about.
@@ -916,7 +947,7 @@ void apply_override(toml::table& root, const std::string& text) {
 
 // ------------------------------------------------------------------------------------------
 
-constexpr std::string_view kTopKeys[] = {"figure", "model", "initial", "sim", "panel"};
+constexpr std::string_view kTopKeys[] = {"figure", "model", "initial", "sim", "panel", "animation"};
 
 Scene convert(const Reader& r, const toml::table& root, const std::filesystem::path& source) {
     for (auto&& [k, v] : root) {
@@ -926,7 +957,8 @@ Scene convert(const Reader& r, const toml::table& root, const std::filesystem::p
         const toml::source_region& reg = k.source().path ? k.source() : v.source();
         r.fail(reg, std::string(k.str()),
                std::string(v.is_table() ? "unknown table" : "unknown key") +
-                   " (allowed at the top level: [figure], [model], [initial], [sim], [[panel]])");
+                   " (allowed at the top level: [figure], [model], [initial], [sim], [[panel]], "
+                   "[animation])");
     }
     Scene scene;
     scene.source = source;
@@ -945,6 +977,9 @@ Scene convert(const Reader& r, const toml::table& root, const std::filesystem::p
             const Table t{(*a)[i].as_table(), "panel[" + std::to_string(i) + "]"};
             scene.panels.push_back(read_panel(r, t, scene));
         }
+    }
+    if (const toml::node* n = root.get("animation")) {
+        scene.animation = read_animation(r, r.table(n, "animation"));
     }
     validate_runs(r, sim_table, initial, scene);
     return scene;

@@ -114,6 +114,20 @@ struct Figure {
     bool operator==(const Figure&) const = default;
 };
 
+/// [animation]: how `phasespace animate` turns the run into frames. Frame k shows the run up to
+/// t_k = k / fps * time_scale (clamped to the run's end).
+struct Animation {
+    double fps = 30;                     ///< frames per second of video, 1 ... 240
+    std::optional<double> duration;      ///< seconds of video; none = from frames or the run
+    std::optional<std::int64_t> frames;  ///< frame count; none = from duration or the run
+    double time_scale = 1;               ///< simulated seconds per second of video
+    std::optional<double> trail;         ///< seconds of history shown, fading; none = all
+    bool markers = true;                 ///< a marker at each orbit's current state
+    bool label = true;                   ///< the running label "t = 1.25 s"
+
+    bool operator==(const Animation&) const = default;
+};
+
 struct Scene {
     std::filesystem::path source;  ///< the file it was read from ("<string>" otherwise)
     Figure figure;
@@ -121,6 +135,9 @@ struct Scene {
     Initial initial;
     Simulation sim;
     std::vector<Panel> panels;  ///< empty = one phase panel repeated per scheme
+    /// set when the file has an [animation] table; a still render then draws the frame at the
+    /// run's end (current-state markers, label, trail)
+    std::optional<Animation> animation;
 
     bool operator==(const Scene&) const = default;
 };

@@ -139,6 +139,16 @@ std::string to_toml(const Scene& s) {
             line(out, "convergence_points", std::to_string(p.convergence_points));
         }
     }
+    if (const auto& a = s.animation) {
+        out += "\n[animation]\n";
+        line(out, "fps", toml_number(a->fps));
+        if (a->duration) line(out, "duration", toml_number(*a->duration));
+        if (a->frames) line(out, "frames", std::to_string(*a->frames));
+        line(out, "time_scale", toml_number(a->time_scale));
+        if (a->trail) line(out, "trail", toml_number(*a->trail));
+        line(out, "markers", boolean(a->markers));
+        line(out, "label", boolean(a->label));
+    }
     return out;
 }
 

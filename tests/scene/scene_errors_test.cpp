@@ -24,10 +24,10 @@ TEST(SceneErrors, UnknownKeysAndTablesListWhatIsAllowed) {
               "height, scale, theme, samples, rows, columns, share_x, share_y, output)");
     EXPECT_EQ(error_of("\n[camera]\nfov = 3\n"),
               "x.toml:2:2: camera: unknown table (allowed at the top level: [figure], [model], "
-              "[initial], [sim], [[panel]])");
+              "[initial], [sim], [[panel]], [animation])");
     EXPECT_EQ(error_of("title = \"x\"\n"),
               "x.toml:1:1: title: unknown key (allowed at the top level: [figure], [model], "
-              "[initial], [sim], [[panel]])");
+              "[initial], [sim], [[panel]], [animation])");
     EXPECT_EQ(error_of("[model]\nk = { lin = [1, 2, 3], step = 1 }\n"),
               "x.toml:2:24: model.k.step: unknown key (allowed in model.k: lin, log)");
     EXPECT_EQ(error_of("[[panel]]\nkind = \"phase\"\n[[panel]]\nlimits = [0, 1]\n"),
@@ -298,6 +298,34 @@ TEST(SceneBadFiles, BinaryGarbageIsASyntaxErrorOnOneLine) {
     const std::string message = file_error_of("bad/scenes/binary.toml");
     EXPECT_EQ(message, path + ":1:1: Encountered invalid utf-8 sequence");
     for (const char ch : message) EXPECT_GE(static_cast<unsigned char>(ch), 0x20);
+}
+
+TEST(SceneErrors, AnimationValuesAreCheckedWhereTheyAre) {
+    EXPECT_EQ(error_of("[animation]\nfps = 0\n"),
+              "x.toml:2:7: animation.fps: must be between 1 and 240 frames/s, got 0");
+    EXPECT_EQ(error_of("[animation]\nfps = 300\n"),
+              "x.toml:2:7: animation.fps: must be between 1 and 240 frames/s, got 300");
+    EXPECT_EQ(error_of("[animation]\nduration = 2\nframes = 60\n"),
+              "x.toml:1:1: animation: duration and frames contradict each other; give one of "
+              "them");
+    EXPECT_EQ(error_of("[animation]\nframes = 0\n"),
+              "x.toml:2:10: animation.frames: must be between 1 and 1000000, got 0");
+    EXPECT_EQ(error_of("[animation]\nframes = 2.5\n"),
+              "x.toml:2:10: animation.frames: expected an integer, got a floating-point number");
+    EXPECT_EQ(error_of("[animation]\ntime_scale = -1\n"),
+              "x.toml:2:14: animation.time_scale: must be > 0, got -1");
+    EXPECT_EQ(error_of("[animation]\ntrail = 0\n"),
+              "x.toml:2:9: animation.trail: must be > 0, got 0");
+    EXPECT_EQ(error_of("[animation]\nmarkers = 1\n"),
+              "x.toml:2:11: animation.markers: expected a boolean (true or false), got an integer");
+    EXPECT_EQ(error_of("[animation]\nloop = 1\n"),
+              "x.toml:2:1: animation.loop: unknown key (allowed in [animation]: fps, duration, "
+              "frames, time_scale, trail, markers, label)");
+    EXPECT_EQ(error_of("animation = 3\n"),
+              "x.toml:1:13: animation: expected a table, got an integer");
+    EXPECT_EQ(error_of("", {"animation.fps=1000"}),
+              "--set animation.fps=1000: animation.fps: must be between 1 and 240 frames/s, got "
+              "1000");
 }
 
 }  // namespace

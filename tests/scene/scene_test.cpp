@@ -341,6 +341,39 @@ TEST(SceneRoundTrip, ToTomlParsesBackToTheSameScene) {
     EXPECT_EQ(scene::parse_scene(scene::to_toml(defaults), "d.toml"), defaults);
 }
 
+TEST(SceneAnimation, AbsentTableMeansNoAnimationAndAnEmptyTableTheDefaults) {
+    EXPECT_FALSE(scene::parse_scene("", "a.toml").animation);
+    const scene::Scene s = scene::parse_scene("[animation]\n", "a.toml");
+    ASSERT_TRUE(s.animation);
+    EXPECT_EQ(s.animation->fps, 30);
+    EXPECT_EQ(s.animation->time_scale, 1);
+    EXPECT_FALSE(s.animation->duration);
+    EXPECT_FALSE(s.animation->frames);
+    EXPECT_FALSE(s.animation->trail);
+    EXPECT_TRUE(s.animation->markers);
+    EXPECT_TRUE(s.animation->label);
+}
+
+TEST(SceneAnimation, EveryKeyIsReadAndWrittenBack) {
+    const scene::Scene s = scene::parse_scene(
+        "[animation]\nfps = 24\nframes = 90\ntime_scale = 0.5\ntrail = 1.5\nmarkers = "
+        "false\nlabel = false\n",
+        "a.toml");
+    ASSERT_TRUE(s.animation);
+    EXPECT_EQ(s.animation->fps, 24);
+    EXPECT_EQ(s.animation->frames, 90);
+    EXPECT_EQ(s.animation->time_scale, 0.5);
+    EXPECT_EQ(s.animation->trail, 1.5);
+    EXPECT_FALSE(s.animation->markers);
+    EXPECT_FALSE(s.animation->label);
+    EXPECT_EQ(scene::parse_scene(scene::to_toml(s), "a.toml"), s) << scene::to_toml(s);
+    const scene::Scene d = scene::parse_scene("[animation]\nduration = 2.5\n", "a.toml");
+    EXPECT_EQ(d.animation->duration, 2.5);
+    EXPECT_EQ(scene::parse_scene(scene::to_toml(d), "a.toml"), d) << scene::to_toml(d);
+    // --set creates the table
+    EXPECT_EQ(scene::parse_scene("", "a.toml", {"animation.fps=12"}).animation->fps, 12);
+}
+
 TEST(SceneRoundTrip, EveryKindAndAwkwardValuesSurvive) {
     for (const char* initial :
          {"kind = \"single\"\nq0 = 0.1\nv0 = 1e-300", "kind = \"disk\"\nn = 7\nradius = 1e-7",
