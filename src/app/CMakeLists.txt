@@ -12,11 +12,13 @@ phasespace_embed(phasespace_scenes scenes FILES
 
 # The app layer as a library, so tests can drive the commands' building blocks.
 add_library(phasespace_app STATIC
+  animate.cpp
   options.cpp
   render.cpp
   render_options.cpp
   scene_figure.cpp
   simulate.cpp
+  video.cpp
 )
 target_link_libraries(phasespace_app PUBLIC phasespace_sim phasespace_analysis phasespace_io
                       phasespace_render phasespace_plot phasespace_scene CLI11::CLI11)

@@ -12,6 +12,7 @@ void add_simulate_command(CLI::App& app, int& status);
 void add_schemes_command(CLI::App& app, int& status);
 void add_demo_command(CLI::App& app, int& status);
 void add_render_command(CLI::App& app, int& status);
+void add_animate_command(CLI::App& app, int& status);
 void add_info_command(CLI::App& app, int& status);
 
 }  // namespace phasespace::app

@@ -17,6 +17,7 @@ int main(int argc, char** argv) {
     app::add_simulate_command(cli, status);
     app::add_schemes_command(cli, status);
     app::add_render_command(cli, status);
+    app::add_animate_command(cli, status);
     app::add_demo_command(cli, status);
     app::add_info_command(cli, status);
     try {

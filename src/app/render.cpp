@@ -75,8 +75,10 @@ render::Canvas& SceneRenderer::canvas_for(const scene::Scene& s) {
     return *canvas_;
 }
 
-io::Image SceneRenderer::render(const scene::Scene& s) {
-    const SceneFigure fig = build_scene_figure(s, simulate_scene(s));
+io::Image SceneRenderer::render(const scene::Scene& s) { return render(s, simulate_scene(s)); }
+
+io::Image SceneRenderer::render(const scene::Scene& s, const std::vector<sim::BatchRun>& runs) {
+    const SceneFigure fig = build_scene_figure(s, runs);
     static const char* const kThemes[] = {"light", "dark", "transparent"};
     render::Canvas& canvas = canvas_for(s);
     layout_ =

@@ -11,6 +11,7 @@
 #include "render/backend.h"
 #include "render/canvas.h"
 #include "scene/scene.h"
+#include "sim/run.h"
 
 namespace phasespace::app {
 
@@ -21,6 +22,8 @@ class SceneRenderer {
 
     /// The image of `scene`.
     io::Image render(const scene::Scene& scene);
+    /// The image of `scene` drawn from `runs` (as simulate_scene or runs_until give them).
+    io::Image render(const scene::Scene& scene, const std::vector<sim::BatchRun>& runs);
     /// Where the panels of the last render() went (logical px).
     const plot::FigureLayout& last_layout() const { return layout_; }
 

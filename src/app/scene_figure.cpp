@@ -1,6 +1,7 @@
 #include "app/scene_figure.h"
 
 #include <algorithm>
+#include <cassert>
 #include <cmath>
 #include <cstdio>
 #include <numbers>
@@ -21,6 +22,7 @@ using scene::Overlay;
 using scene::PanelKind;
 
 constexpr std::size_t kMaxExactOrbits = 8;
+constexpr std::size_t kMaxCurrentMarkers = 256;  ///< animation: current-state markers per run
 
 std::string dt_text(double dt) { return format_number(dt); }
 
@@ -174,7 +176,7 @@ double max_abs(const sim::Trajectory& t, std::size_t spring, bool q) {
 }
 
 plot::Panel phase_panel(const Instance& in, const std::vector<sim::BatchRun>& runs,
-                        const plot::Theme& theme) {
+                        const plot::Theme& theme, const scene::Animation* animation) {
     const scene::Panel& spec = in.spec;
     plot::Panel p;
     p.title = in.title;
@@ -265,17 +267,40 @@ plot::Panel phase_panel(const Instance& in, const std::vector<sim::BatchRun>& ru
             const float alpha =
                 many ? std::clamp(12.0f / std::sqrt(static_cast<float>(n)), 0.12f, 1.0f) : 1.0f;
             const std::size_t orbit_springs = has(spec, Overlay::area) ? 0 : n;
+            const double now = t.t(t.samples() - 1);
+            const double trail = animation && animation->trail ? *animation->trail : 0;
             for (std::size_t i = 0; i < orbit_springs; ++i) {
                 plot::Series ser;
                 ser.points.reserve(t.samples());
-                for (std::size_t smp = 0; smp < t.samples(); ++smp)
+                for (std::size_t smp = 0; smp < t.samples(); ++smp) {
+                    if (trail > 0) {
+                        // a trail fades linearly to the panel over `trail` simulated seconds
+                        const double age = now - t.t(smp);
+                        if (age > trail && smp + 1 < t.samples() && now - t.t(smp + 1) > trail)
+                            continue;
+                        const float fade =
+                            static_cast<float>(std::clamp(1.0 - age / trail, 0.0, 1.0));
+                        ser.colors.push_back(blend_over(col, alpha * fade, theme));
+                    }
                     ser.points.push_back({t.q(i, smp), t.v(i, smp)});
+                }
                 // Many orbits: the colour pre-blended over the panel, drawn opaque (translucent
                 // polylines cost a depth pass each on the Canvas).
                 ser.color = many ? blend_over(col, alpha, theme) : col;
                 ser.width = width;
                 if (i == 0) ser.label = label;
                 p.series.push_back(std::move(ser));
+            }
+            if (animation && animation->markers && n <= kMaxCurrentMarkers) {
+                plot::Markers now_at;
+                for (std::size_t i = 0; i < n; ++i) {
+                    const dvec2 q{t.q(i, t.samples() - 1), t.v(i, t.samples() - 1)};
+                    if (std::isfinite(q.x) && std::isfinite(q.y)) now_at.points.push_back(q);
+                }
+                const float size = many ? 7.0f : 15.0f;
+                now_at.style = {render::MarkerShape::disc, size, col, theme.text,
+                                many ? 0.0f : 2.0f};
+                p.markers.push_back(std::move(now_at));
             }
             if (has(spec, Overlay::exact) && n <= kMaxExactOrbits) {
                 for (std::size_t i = 0; i < n; ++i) {
@@ -619,14 +644,16 @@ double polygon_area(const std::vector<glm::dvec2>& poly) {
     return 0.5 * std::abs(a);
 }
 
-std::vector<sim::BatchRun> simulate_scene(const scene::Scene& s) {
+std::vector<sim::BatchRun> simulate_scene(const scene::Scene& s, bool every_step) {
     const sim::Ensemble initial = scene::make_ensemble(s);
     std::vector<sim::RunSpec> specs;
     for (const auto& name : s.sim.schemes)
         for (double dt : s.sim.dt) specs.push_back({sim::find_scheme(name), dt});
     std::vector<sim::BatchRun> out;
     for (const sim::RunSpec& spec : specs) {
-        auto one = sim::run_batch({spec}, initial, scene::run_params(s, spec.dt));
+        sim::RunParams p = scene::run_params(s, spec.dt);
+        if (every_step) p.every = 1;
+        auto one = sim::run_batch({spec}, initial, p);
         out.push_back(std::move(one.front()));
     }
     return out;
@@ -645,7 +672,8 @@ SceneFigure build_scene_figure(const scene::Scene& s, const std::vector<sim::Bat
     for (const Instance& in : expand_panels(s)) {
         switch (in.spec.kind) {
             case PanelKind::phase:
-                out.figure.panels.push_back(phase_panel(in, runs, theme));
+                out.figure.panels.push_back(
+                    phase_panel(in, runs, theme, s.animation ? &*s.animation : nullptr));
                 break;
             case PanelKind::energy:
                 out.figure.panels.push_back(time_panel(s, in, runs, theme, true));
@@ -661,6 +689,54 @@ SceneFigure build_scene_figure(const scene::Scene& s, const std::vector<sim::Bat
                 break;
         }
         out.contents.push_back({in.spec.kind, in.schemes, in.dts});
+    }
+    if (s.animation && s.animation->label && !out.figure.panels.empty()) {
+        double now = 0;
+        for (const sim::BatchRun& r : runs) {
+            const sim::Trajectory& t = r.trajectory;
+            if (t.samples() > 0) now = std::max(now, t.t(t.samples() - 1));
+        }
+        char buf[64];
+        std::snprintf(buf, sizeof buf, "t = %.2f s", now);
+        out.figure.panels.front().notes.push_back({buf,
+                                                   {0.97, 0.96},
+                                                   false,
+                                                   render::HAlign::right,
+                                                   render::VAlign::bottom,
+                                                   theme.text,
+                                                   0});
+    }
+    return out;
+}
+
+std::vector<sim::BatchRun> runs_until(const scene::Scene& s,
+                                      const std::vector<sim::BatchRun>& every_step, double t) {
+    std::vector<sim::BatchRun> out;
+    out.reserve(every_step.size());
+    for (const sim::BatchRun& full : every_step) {
+        const sim::Trajectory& src = full.trajectory;
+        assert(src.every() == 1);
+        const std::int64_t last = src.step(src.samples() - 1);
+        const std::int64_t steps =
+            std::clamp<std::int64_t>(std::llround(t / full.spec.dt), 0, last);
+        sim::BatchRun r;
+        r.spec = full.spec;
+        r.trajectory.reset(src.springs(), steps, s.sim.every, full.spec.dt);
+        for (std::size_t smp = 0; smp < r.trajectory.samples(); ++smp) {
+            const auto row = static_cast<std::size_t>(r.trajectory.step(smp));
+            std::copy_n(src.q_row(row), src.stride(), r.trajectory.q_row(smp));
+            std::copy_n(src.v_row(row), src.stride(), r.trajectory.v_row(smp));
+        }
+        r.final_state = full.final_state;
+        const std::size_t end = r.trajectory.samples() - 1;
+        for (std::size_t i = 0; i < r.final_state.size(); ++i) {
+            r.final_state.q[i] = r.trajectory.q(i, end);
+            r.final_state.v[i] = r.trajectory.v(i, end);
+        }
+        r.result = full.result;
+        for (std::int64_t& st : r.result.nonfinite_step)
+            if (st > steps) st = -1;
+        out.push_back(std::move(r));
     }
     return out;
 }

@@ -11,8 +11,15 @@
 
 namespace phasespace::app {
 
-/// The runs of a scene: every scheme of sim.schemes at every sim.dt, on the scene's ensemble.
-std::vector<sim::BatchRun> simulate_scene(const scene::Scene& scene);
+/// The runs of a scene: every scheme of sim.schemes at every sim.dt, on the scene's ensemble;
+/// recorded every sim.every steps, or every step when `every_step` is set (for runs_until).
+std::vector<sim::BatchRun> simulate_scene(const scene::Scene& scene, bool every_step = false);
+
+/// Copies of `every_step` (runs recorded at every step) cut at simulated time `t` [s]: a run at
+/// time step dt keeps its first round(t / dt) steps (at most all), recorded every sim.every
+/// steps and at the last, as if the scene had been run with sim.duration = t.
+std::vector<sim::BatchRun> runs_until(const scene::Scene& scene,
+                                      const std::vector<sim::BatchRun>& every_step, double t);
 
 /// What one drawn panel shows (for tests and captions).
 struct PanelContent {

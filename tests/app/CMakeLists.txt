@@ -7,3 +7,13 @@ add_dependencies(phasespace_app_tests phasespace)
 phasespace_add_test(phasespace_figure_tests
   SOURCES figure_test.cpp
   LIBRARIES phasespace_app GTest::gmock)
+
+phasespace_add_test(phasespace_animate_tests
+  SOURCES animate_test.cpp
+  LIBRARIES phasespace_app GTest::gmock)
+
+phasespace_add_test(phasespace_animate_cli_tests
+  SOURCES animate_cli_test.cpp
+  LIBRARIES phasespace_core GTest::gmock)
+target_compile_definitions(phasespace_animate_cli_tests PRIVATE PHASESPACE_EXE="$<TARGET_FILE:phasespace>")
+add_dependencies(phasespace_animate_cli_tests phasespace)

@@ -1,0 +1,337 @@
+// `phasespace animate SCENE`: scene files to PNG frames, animated GIFs or videos.
+#include "app/animate.h"
+
+#include <unistd.h>
+
+#include <CLI/CLI.hpp>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <iostream>
+#include <memory>
+#include <optional>
+
+#include "app/commands.h"
+#include "app/render_options.h"
+#include "app/scene_figure.h"
+#include "app/video.h"
+#include "core/error.h"
+#include "io/gif.h"
+#include "io/png.h"
+
+namespace phasespace::app {
+namespace {
+
+/// Where frames go, one at a time.
+class FrameSink {
+  public:
+    virtual ~FrameSink() = default;
+    virtual void add(const io::Image& frame, std::int64_t k) = 0;
+    /// Completes the output; a sink destroyed before finish() leaves no partial file.
+    virtual void finish() = 0;
+};
+
+class PngFrames final : public FrameSink {
+  public:
+    PngFrames(std::filesystem::path folder, std::int64_t frames)
+        : folder_(std::move(folder)), frames_(frames) {}
+    void add(const io::Image& frame, std::int64_t k) override {
+        io::write_png(folder_ / frame_name(k, frames_), frame);
+    }
+    void finish() override {}
+
+  private:
+    std::filesystem::path folder_;
+    std::int64_t frames_;
+};
+
+class GifFrames final : public FrameSink {
+  public:
+    GifFrames(const std::filesystem::path& path, double fps, int loop) : path_(path) {
+        options_.fps = fps;
+        options_.loop = loop;
+    }
+    void add(const io::Image& frame, std::int64_t) override {
+        if (!writer_) writer_.emplace(path_, frame.width(), frame.height(), options_);
+        writer_->add_frame(frame);
+    }
+    void finish() override {
+        if (writer_) writer_->finish();
+    }
+
+  private:
+    std::filesystem::path path_;
+    io::GifOptions options_;
+    std::optional<io::GifWriter> writer_;
+};
+
+class VideoFrames final : public FrameSink {
+  public:
+    VideoFrames(const std::filesystem::path& path, double fps, bool webm)
+        : path_(path), fps_(fps), webm_(webm) {
+        check_ffmpeg();  // before anything is simulated or rendered
+    }
+    void add(const io::Image& frame, std::int64_t) override {
+        if (!encoder_) {
+            encoder_ = std::make_unique<VideoEncoder>(path_, frame.width(), frame.height(), fps_,
+                                                      webm_ ? VideoCodec::vp9 : VideoCodec::h264);
+        }
+        encoder_->add_frame(frame);
+    }
+    void finish() override {
+        if (encoder_) encoder_->finish();
+    }
+
+  private:
+    std::filesystem::path path_;
+    double fps_;
+    bool webm_;
+    std::unique_ptr<VideoEncoder> encoder_;
+};
+
+std::string seconds_text(double s) {
+    char buf[32];
+    if (s >= 60) {
+        std::snprintf(buf, sizeof buf, "%dm%02ds", static_cast<int>(s) / 60,
+                      static_cast<int>(s) % 60);
+    } else {
+        std::snprintf(buf, sizeof buf, "%.0fs", s);
+    }
+    return buf;
+}
+
+}  // namespace
+
+double FramePlan::time(std::int64_t k) const {
+    return std::min(static_cast<double>(k) / fps * time_scale, run_end);
+}
+
+FramePlan plan_frames(const scene::Scene& s) {
+    const scene::Animation a = s.animation.value_or(scene::Animation{});
+    FramePlan plan;
+    plan.fps = a.fps;
+    plan.time_scale = a.time_scale;
+    for (const double dt : s.sim.dt) {
+        plan.run_end =
+            std::max(plan.run_end, static_cast<double>(scene::run_params(s, dt).steps) * dt);
+    }
+    if (a.frames) {
+        plan.frames = *a.frames;
+    } else if (a.duration) {
+        plan.frames = std::max<std::int64_t>(1, std::llround(*a.duration * a.fps));
+    } else {
+        const double video = plan.run_end / a.time_scale * a.fps;
+        plan.frames = static_cast<std::int64_t>(std::ceil(video - 1e-9)) + 1;
+    }
+    return plan;
+}
+
+scene::Scene animation_scene(scene::Scene s) {
+    if (!s.animation) s.animation = scene::Animation{};
+    const double end = plan_frames(s).run_end;
+    for (scene::Panel& p : s.panels) {
+        const bool in_time =
+            p.kind == scene::PanelKind::energy || p.kind == scene::PanelKind::position;
+        if (in_time && !p.x_limits && end > 0) p.x_limits = std::array<double, 2>{0, end};
+    }
+    return s;
+}
+
+AnimationFormat format_of(const std::filesystem::path& output) {
+    const std::string ext = output.extension().string();
+    if (ext == ".gif") return AnimationFormat::gif;
+    if (ext == ".mp4") return AnimationFormat::mp4;
+    if (ext == ".webm") return AnimationFormat::webm;
+    return AnimationFormat::frames;
+}
+
+std::string frame_name(std::int64_t k, std::int64_t frames) {
+    const std::size_t digits = std::max<std::size_t>(5, std::to_string(frames).size());
+    std::string number = std::to_string(k + 1);
+    if (number.size() < digits) number.insert(0, digits - number.size(), '0');
+    return "frame_" + number + ".png";
+}
+
+std::int64_t animate_scene(SceneRenderer& renderer, const scene::Scene& s,
+                           const AnimateParams& params) {
+    const FramePlan plan = plan_frames(s);
+    const std::int64_t first = params.first;
+    const std::int64_t last = params.last < 0 ? plan.frames - 1 : params.last;
+    if (first < 0 || last >= plan.frames || first > last) {
+        throw InvalidInput("--frames: frames " + std::to_string(first + 1) + ":" +
+                           std::to_string(last + 1) +
+                           " are not within the animation's 1:" + std::to_string(plan.frames));
+    }
+    std::unique_ptr<FrameSink> sink;
+    switch (params.format) {
+        case AnimationFormat::frames:
+            sink = std::make_unique<PngFrames>(params.output, plan.frames);
+            break;
+        case AnimationFormat::gif:
+            sink = std::make_unique<GifFrames>(params.output, plan.fps, params.loop);
+            break;
+        case AnimationFormat::mp4:
+        case AnimationFormat::webm:
+            sink = std::make_unique<VideoFrames>(params.output, plan.fps,
+                                                 params.format == AnimationFormat::webm);
+            break;
+    }
+    const auto stopped = [&] {
+        if (params.stop && *params.stop) {
+            const int sig = *params.stop;
+            throw Error(std::string("interrupted by ") + (sig == SIGTERM ? "SIGTERM" : "SIGINT") +
+                            "; " + params.output.string() + " was not written",
+                        128 + sig);
+        }
+    };
+    const std::vector<sim::BatchRun> runs = simulate_scene(s, true);
+    stopped();
+    const auto start = std::chrono::steady_clock::now();
+    const std::int64_t total = last - first + 1;
+    for (std::int64_t k = first; k <= last; ++k) {
+        sink->add(renderer.render(s, runs_until(s, runs, plan.time(k))), k);
+        stopped();
+        if (params.progress) {
+            const std::int64_t done = k - first + 1;
+            const double secs =
+                std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+            const double rate = secs > 0 ? static_cast<double>(done) / secs : 0;
+            const int width = 30;
+            const auto filled = static_cast<int>(width * done / total);
+            std::string bar(static_cast<std::size_t>(filled), '#');
+            bar.resize(width, '.');
+            std::fprintf(
+                stderr, "\r[%s] %lld/%lld frames  %.1f fps  %s left ", bar.c_str(),
+                static_cast<long long>(done), static_cast<long long>(total), rate,
+                seconds_text(rate > 0 ? static_cast<double>(total - done) / rate : 0).c_str());
+            if (done == total) std::fputc('\n', stderr);
+        }
+    }
+    sink->finish();
+    return total;
+}
+
+namespace {
+
+volatile std::sig_atomic_t g_stop = 0;  ///< the signal that asked animate to stop; 0 = none
+
+extern "C" void on_stop_signal(int sig) { g_stop = sig; }
+
+struct AnimateOptions {
+    std::string scene;
+    std::optional<std::string> output, format, frames;
+    std::optional<double> fps;
+    std::vector<std::string> sets;
+    int loop = 0;
+    bool quiet = false;
+    render::Backend backend = render::Backend::auto_;
+};
+
+/// "A:B", "A:", ":B" or "A" (1-based, inclusive) -> 0-based first, last (-1 = the end).
+std::pair<std::int64_t, std::int64_t> parse_frame_range(const std::string& text) {
+    const auto number = [&](const std::string& part, std::int64_t fallback) -> std::int64_t {
+        if (part.empty()) return fallback;
+        std::size_t used = 0;
+        long long v = 0;
+        try {
+            v = std::stoll(part, &used);
+        } catch (const std::exception&) {
+            used = 0;
+        }
+        if (used != part.size() || v < 1) {
+            throw InvalidInput("--frames " + text +
+                               ": expected A:B with frame numbers >= 1 (frame_00001.png is 1)");
+        }
+        return v;
+    };
+    const std::size_t colon = text.find(':');
+    if (colon == std::string::npos) {
+        const std::int64_t k = number(text, 1);
+        return {k - 1, k - 1};
+    }
+    const std::int64_t a = number(text.substr(0, colon), 1);
+    const std::int64_t b = number(text.substr(colon + 1), 0);
+    return {a - 1, b - 1};
+}
+
+int run_animate(const AnimateOptions& o) {
+    std::vector<std::string> sets = o.sets;
+    if (o.fps) sets.push_back("animation.fps=" + std::to_string(*o.fps));
+    const scene::Scene s = animation_scene(scene::load_scene(o.scene, sets));
+    AnimateParams p;
+    if (o.format) {
+        const std::pair<const char*, AnimationFormat> names[] = {
+            {"frames", AnimationFormat::frames},
+            {"gif", AnimationFormat::gif},
+            {"mp4", AnimationFormat::mp4},
+            {"webm", AnimationFormat::webm}};
+        bool found = false;
+        for (const auto& [name, f] : names)
+            if (*o.format == name) p.format = f, found = true;
+        if (!found) {
+            throw InvalidInput("--format " + *o.format + ": expected frames, gif, mp4 or webm");
+        }
+    } else {
+        p.format = o.output ? format_of(*o.output) : AnimationFormat::gif;
+    }
+    if (o.output) {
+        p.output = *o.output;
+    } else {
+        const char* ext[] = {"", ".gif", ".mp4", ".webm"};
+        p.output = std::filesystem::path("output") /
+                   (s.source.stem().string() + ext[static_cast<int>(p.format)]);
+    }
+    if (o.frames) std::tie(p.first, p.last) = parse_frame_range(*o.frames);
+    p.loop = o.loop;
+    p.progress = !o.quiet && ::isatty(STDERR_FILENO);
+    struct sigaction action {};
+    action.sa_handler = on_stop_signal;
+    action.sa_flags = SA_RESTART;
+    sigemptyset(&action.sa_mask);
+    sigaction(SIGINT, &action, nullptr);
+    sigaction(SIGTERM, &action, nullptr);
+    p.stop = &g_stop;
+    SceneRenderer renderer(o.backend);
+    const auto start = std::chrono::steady_clock::now();
+    const std::int64_t n = animate_scene(renderer, s, p);
+    const double secs =
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    std::cout << p.output.string() << "\n";
+    if (!o.quiet) {
+        std::fprintf(stderr, "phasespace: animated %s: %lld frames in %.2f s (%.1f frames/s)\n",
+                     s.source.string().c_str(), static_cast<long long>(n), secs,
+                     secs > 0 ? static_cast<double>(n) / secs : 0.0);
+    }
+    return exit_code::ok;
+}
+
+}  // namespace
+
+void add_animate_command(CLI::App& app, int& status) {
+    auto o = std::make_shared<AnimateOptions>();
+    CLI::App* cmd = app.add_subcommand(
+        "animate",
+        "Animate a scene: PNG frames, an animated GIF, or MP4/WebM through ffmpeg. Exit codes: "
+        "0 done, 1 failure, 2 bad usage, 130/143 stopped by SIGINT/SIGTERM");
+    cmd->add_option("scene", o->scene, "Scene file (TOML); its [animation] table sets the timing")
+        ->required()
+        ->check(CLI::ExistingFile);
+    cmd->add_option("--output,-o", o->output,
+                    "A .gif, .mp4 or .webm file, else a folder of frames (default: "
+                    "output/SCENE.gif)");
+    cmd->add_option("--format", o->format,
+                    "frames, gif, mp4 or webm (default: from the output's extension)");
+    cmd->add_option("--fps", o->fps, "Frames per second (sets animation.fps)");
+    cmd->add_option("--frames", o->frames,
+                    "Render only frames A:B (1-based, inclusive; A: and :B too), the same bytes "
+                    "as in a full run");
+    cmd->add_option("--set", o->sets, "Override a scene key: KEY=VALUE (repeatable)");
+    cmd->add_option("--loop", o->loop, "GIF loop count: 0 = forever, N = N more times, -1 = once")
+        ->capture_default_str()
+        ->check(CLI::Range(-1, 65535));
+    cmd->add_flag("--quiet,-q", o->quiet, "No progress and summary on stderr");
+    add_backend_option(*cmd, o->backend);
+    cmd->callback([o, &status] { status = run_animate(*o); });
+}
+
+}  // namespace phasespace::app

@@ -1,0 +1,163 @@
+// `phasespace animate` run the way a user runs it: frame folders, shards, errors, signals.
+#include <fcntl.h>
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+#include <spawn.h>
+#include <sys/wait.h>
+
+#include <chrono>
+#include <csignal>
+#include <fstream>
+#include <thread>
+
+#include "cli_test.h"
+
+extern char** environ;
+
+namespace phasespace {
+namespace {
+
+using test::read_text;
+using test::run_phasespace;
+using ::testing::HasSubstr;
+
+/// A small scene file in `dir`; `frames` frames at 10 fps.
+std::filesystem::path write_scene(const std::filesystem::path& dir, int frames, int size = 160) {
+    const auto path = dir / "orbit.toml";
+    std::ofstream(path) << "[figure]\nwidth = " << size << "\nheight = " << size
+                        << "\n[sim]\nschemes = [\"forward-euler\"]\ndt = 0.01\nduration = 3\n"
+                           "[animation]\nfps = 10\nframes = "
+                        << frames << "\n";
+    return path;
+}
+
+std::vector<std::string> files_in(const std::filesystem::path& dir) {
+    std::vector<std::string> out;
+    if (!std::filesystem::exists(dir)) return out;
+    for (const auto& e : std::filesystem::directory_iterator(dir))
+        out.push_back(e.path().filename().string());
+    std::sort(out.begin(), out.end());
+    return out;
+}
+
+TEST(AnimateCli, FramesFolderHoldsNumberedPngsAndShardsGiveTheSameBytes) {
+    const auto dir = test::scratch_dir("animate-cli-frames");
+    const auto scene = write_scene(dir, 6);
+    const auto full = dir / "full", shards = dir / "shards";
+    auto r = run_phasespace("animate '" + scene.string() + "' -o '" + full.string() +
+                            "' --format frames --quiet");
+    ASSERT_EQ(r.exit_code, 0) << r.err;
+    EXPECT_EQ(r.err, "");  // --quiet, and stderr is not a terminal
+    EXPECT_EQ(files_in(full),
+              (std::vector<std::string>{"frame_00001.png", "frame_00002.png", "frame_00003.png",
+                                        "frame_00004.png", "frame_00005.png", "frame_00006.png"}));
+    for (const char* range : {"1:3", "4:"}) {
+        r = run_phasespace("animate '" + scene.string() + "' -o '" + shards.string() +
+                           "' --format frames --frames " + range);
+        ASSERT_EQ(r.exit_code, 0) << r.err;
+    }
+    ASSERT_EQ(files_in(shards), files_in(full));
+    for (const std::string& f : files_in(full))
+        EXPECT_TRUE(read_text(full / f) == read_text(shards / f)) << f;
+    EXPECT_FALSE(read_text(full / "frame_00001.png") == read_text(full / "frame_00006.png"));
+}
+
+TEST(AnimateCli, FormatComesFromTheExtension) {
+    const auto dir = test::scratch_dir("animate-cli-gif");
+    const auto scene = write_scene(dir, 3);
+    const auto r =
+        run_phasespace("animate '" + scene.string() + "' -o '" + (dir / "a.gif").string() + "'");
+    ASSERT_EQ(r.exit_code, 0) << r.err;
+    EXPECT_EQ(read_text(dir / "a.gif").substr(0, 6), "GIF89a");
+    EXPECT_THAT(r.err, HasSubstr("3 frames"));
+}
+
+TEST(AnimateCli, BadRangesAndFormatsAreUsageErrors) {
+    const auto dir = test::scratch_dir("animate-cli-bad");
+    const auto scene = write_scene(dir, 6);
+    auto r = run_phasespace("animate '" + scene.string() + "' -o '" + (dir / "f").string() +
+                            "' --frames 5:9");
+    EXPECT_EQ(r.exit_code, 2);
+    EXPECT_THAT(r.err, HasSubstr("not within the animation's 1:6"));
+    r = run_phasespace("animate '" + scene.string() + "' --frames 0:2");
+    EXPECT_EQ(r.exit_code, 2);
+    r = run_phasespace("animate '" + scene.string() + "' --format avi");
+    EXPECT_EQ(r.exit_code, 2);
+    EXPECT_THAT(r.err, HasSubstr("expected frames, gif, mp4 or webm"));
+    r = run_phasespace("animate '" + scene.string() + "' --set animation.fps=0");
+    EXPECT_EQ(r.exit_code, 2);
+    EXPECT_THAT(r.err, HasSubstr("animation.fps: must be between 1 and 240"));
+}
+
+TEST(AnimateCli, MissingFfmpegNamesTheDebianPackage) {
+    const auto dir = test::scratch_dir("animate-cli-noffmpeg");
+    const auto scene = write_scene(dir, 3);
+    const std::string cmd = "PATH=/nonexistent '" + std::string(PHASESPACE_EXE) + "' animate '" +
+                            scene.string() + "' -o '" + (dir / "a.mp4").string() + "' 2>'" +
+                            (dir / "err").string() + "'";
+    const int status = std::system(cmd.c_str());
+    ASSERT_TRUE(WIFEXITED(status));
+    EXPECT_EQ(WEXITSTATUS(status), 1);
+    EXPECT_THAT(read_text(dir / "err"), HasSubstr("apt-get install ffmpeg"));
+    EXPECT_FALSE(std::filesystem::exists(dir / "a.mp4"));
+}
+
+/// Starts `phasespace animate SCENE -o OUT`, waits until `ready` exists (or a file appears in
+/// `watch`), sends SIGINT and returns the exit status.
+int interrupt_animate(const std::filesystem::path& scene, const std::filesystem::path& out,
+                      const std::filesystem::path& watch, const std::string& ready) {
+    std::vector<std::string> args = {PHASESPACE_EXE, "animate",    scene.string(),
+                                     "-o",           out.string(), "--quiet"};
+    std::vector<char*> argv;
+    for (auto& a : args) argv.push_back(a.data());
+    argv.push_back(nullptr);
+    pid_t pid = -1;
+    posix_spawn_file_actions_t fa;
+    posix_spawn_file_actions_init(&fa);
+    posix_spawn_file_actions_addopen(&fa, 1, "/dev/null", O_WRONLY, 0);
+    posix_spawn_file_actions_addopen(&fa, 2, "/dev/null", O_WRONLY, 0);
+    EXPECT_EQ(posix_spawn(&pid, argv[0], &fa, nullptr, argv.data(), environ), 0);
+    posix_spawn_file_actions_destroy(&fa);
+    const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(60);
+    while (std::chrono::steady_clock::now() < deadline) {
+        if (ready.empty() ? !files_in(watch).empty() : std::filesystem::exists(watch / ready))
+            break;
+        std::this_thread::sleep_for(std::chrono::milliseconds(5));
+    }
+    ::kill(pid, SIGINT);
+    int status = 0;
+    ::waitpid(pid, &status, 0);
+    return status;
+}
+
+TEST(AnimateCli, SigintStopsAGifAndLeavesNothingBehind) {
+    const auto dir = test::scratch_dir("animate-cli-sigint-gif");
+    const auto scene = write_scene(dir, 300, 320);
+    const auto out = dir / "out";
+    std::filesystem::create_directories(out);
+    const int status = interrupt_animate(scene, out / "x.gif", out, "");
+    ASSERT_TRUE(WIFEXITED(status));
+    EXPECT_EQ(WEXITSTATUS(status), 130);
+    EXPECT_TRUE(files_in(out).empty()) << files_in(out).front();
+}
+
+TEST(AnimateCli, SigintStopsFramesAndLeavesOnlyWholeFrames) {
+    const auto dir = test::scratch_dir("animate-cli-sigint-frames");
+    const auto scene = write_scene(dir, 300, 320);
+    const auto out = dir / "frames";
+    const int status = interrupt_animate(scene, out, out, "frame_00001.png");
+    ASSERT_TRUE(WIFEXITED(status));
+    EXPECT_EQ(WEXITSTATUS(status), 130);
+    const auto files = files_in(out);
+    ASSERT_FALSE(files.empty());
+    EXPECT_LT(files.size(), 300u);
+    for (std::size_t i = 0; i < files.size(); ++i) {
+        char want[32];
+        std::snprintf(want, sizeof want, "frame_%05zu.png", i + 1);
+        EXPECT_EQ(files[i], want);  // no temporary file, no gap
+        EXPECT_EQ(read_text(out / files[i]).substr(1, 3), "PNG");
+    }
+}
+
+}  // namespace
+}  // namespace phasespace

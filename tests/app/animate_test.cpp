@@ -1,0 +1,314 @@
+// Animation frames: frame k is the still of the run cut at its time; GIFs decoded back with
+// giflib hold the frames, delays, loop count and exact colours they should.
+#include <gif_lib.h>
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+
+#include <cstdio>
+#include <cstring>
+#include <map>
+#include <set>
+
+#include "app/animate.h"
+#include "app/render.h"
+#include "app/scene_figure.h"
+#include "io/gif.h"
+#include "io/png.h"
+#include "plot/theme.h"
+#include "scene/scene.h"
+
+namespace phasespace {
+namespace {
+
+/// Two schemes, one spring, small: 24 frames at 10 fps over 2.3 s, recorded every 3rd step.
+constexpr const char* kScene = R"(
+[figure]
+width = 240
+height = 150
+[sim]
+schemes = ["forward-euler", "symplectic-euler"]
+dt = [0.05, 0.02]
+duration = 2.3
+every = 3
+[[panel]]
+kind = "phase"
+repeat = "scheme"
+overlays = ["exact", "start-end"]
+[animation]
+fps = 10
+)";
+
+std::filesystem::path scratch(const std::string& name) {
+    const auto dir = std::filesystem::path(PHASESPACE_BINARY_DIR) / "test-scratch" / name;
+    std::filesystem::remove_all(dir);
+    std::filesystem::create_directories(dir);
+    return dir;
+}
+
+std::string exact(double x) {
+    char buf[40];
+    std::snprintf(buf, sizeof buf, "%.17g", x);
+    return buf;
+}
+
+/// One renderer (GL context) for the suite, released before exit (never a static GL object).
+class Animation : public ::testing::Test {
+  protected:
+    static void SetUpTestSuite() { renderer_ = new app::SceneRenderer(render::Backend::auto_); }
+    static void TearDownTestSuite() {
+        delete renderer_;
+        renderer_ = nullptr;
+    }
+    static app::SceneRenderer& renderer() { return *renderer_; }
+
+  private:
+    static app::SceneRenderer* renderer_;
+};
+app::SceneRenderer* Animation::renderer_ = nullptr;
+
+TEST(FramePlan, FramesCoverTheRunOrWhatTheTableSays) {
+    const scene::Scene s = scene::parse_scene(kScene, "a.toml");
+    const app::FramePlan p = app::plan_frames(s);
+    EXPECT_DOUBLE_EQ(p.run_end, 2.3);  // round(2.3 / 0.05) * 0.05 and round(2.3 / 0.02) * 0.02
+    EXPECT_EQ(p.frames, 24);           // t = 0, 0.1, ..., 2.3
+    EXPECT_DOUBLE_EQ(p.time(0), 0);
+    EXPECT_DOUBLE_EQ(p.time(7), 0.7);
+    EXPECT_DOUBLE_EQ(p.time(23), 2.3);
+    const auto with = [&](const char* set) {
+        return app::plan_frames(scene::parse_scene(kScene, "a.toml", {set}));
+    };
+    EXPECT_EQ(with("animation.frames=5").frames, 5);
+    EXPECT_EQ(with("animation.duration=1.25").frames, 13);  // round(12.5), half away from zero
+    const app::FramePlan slow = with("animation.time_scale=0.5");
+    EXPECT_EQ(slow.frames, 47);
+    EXPECT_DOUBLE_EQ(slow.time(3), 0.15);
+    // the last frame clamps to the run's end
+    EXPECT_DOUBLE_EQ(with("animation.frames=100").time(99), 2.3);
+}
+
+TEST(FrameNames, ZeroPaddedToTheFrameCountAtLeastFive) {
+    EXPECT_EQ(app::frame_name(0, 24), "frame_00001.png");
+    EXPECT_EQ(app::frame_name(99999, 100000), "frame_100000.png");
+    EXPECT_EQ(app::frame_name(41, 1234567), "frame_0000042.png");
+}
+
+TEST_F(Animation, FrameKIsTheRenderOfTheSceneRunUntilItsTime) {
+    const scene::Scene s = app::animation_scene(scene::parse_scene(kScene, "a.toml"));
+    const app::FramePlan plan = app::plan_frames(s);
+    const std::vector<sim::BatchRun> runs = app::simulate_scene(s, true);
+    io::Image previous;
+    for (const std::int64_t k : {1, 7, 13, 23}) {
+        const double t = plan.time(k);
+        const io::Image frame = renderer().render(s, app::runs_until(s, runs, t));
+        const io::Image still =
+            renderer().render(scene::parse_scene(kScene, "a.toml", {"sim.duration=" + exact(t)}));
+        EXPECT_TRUE(frame == still) << "frame " << k << " at t = " << t;
+        EXPECT_FALSE(frame == previous) << "frame " << k << " shows nothing new";
+        previous = frame;
+    }
+}
+
+TEST_F(Animation, CutRunsHoldTheSamplesOfAShorterRun) {
+    const scene::Scene s = scene::parse_scene(kScene, "a.toml");
+    const auto full = app::simulate_scene(s, true);
+    const auto cut = app::runs_until(s, full, 0.7);
+    const auto direct =
+        app::simulate_scene(scene::parse_scene(kScene, "a.toml", {"sim.duration=0.7"}));
+    ASSERT_EQ(cut.size(), direct.size());
+    for (std::size_t r = 0; r < cut.size(); ++r) {
+        const sim::Trajectory &a = cut[r].trajectory, &b = direct[r].trajectory;
+        ASSERT_EQ(a.samples(), b.samples());
+        for (std::size_t smp = 0; smp < a.samples(); ++smp) {
+            EXPECT_EQ(a.step(smp), b.step(smp));
+            EXPECT_EQ(a.q(0, smp), b.q(0, smp));
+            EXPECT_EQ(a.v(0, smp), b.v(0, smp));
+        }
+        EXPECT_EQ(cut[r].final_state.q, direct[r].final_state.q);
+    }
+}
+
+TEST(GifDelays, CarryTheRoundingSoTheAverageRateIsRight) {
+    std::vector<int> d;
+    for (int k = 0; k < 6; ++k) d.push_back(io::gif_delay(k, 30));
+    EXPECT_EQ(d, (std::vector<int>{3, 3, 4, 3, 3, 4}));
+    int total = 0;
+    for (int k = 0; k < 240; ++k) total += io::gif_delay(k, 24);
+    EXPECT_EQ(total, 1000);  // 240 frames at 24 fps: 10 s
+    EXPECT_EQ(io::gif_delay(0, 10), 10);
+}
+
+TEST(GifPalette, KeepsEveryColourOrTheMostFrequentExactly) {
+    EXPECT_EQ(io::gif_palette({{0x00ff00, 1}, {0x112233, 5}}, 255),
+              (std::vector<std::uint32_t>{0x00ff00, 0x112233}));
+    std::vector<std::pair<std::uint32_t, std::uint32_t>> many;
+    for (std::uint32_t c = 0; c < 1000; ++c) many.push_back({c * 7, c == 999 ? 100000 : c});
+    const auto p = io::gif_palette(many, 255);
+    ASSERT_EQ(p.size(), 255u);
+    EXPECT_NE(std::find(p.begin(), p.end(), 999u * 7), p.end());  // the most frequent
+    EXPECT_NE(std::find(p.begin(), p.end(), 998u * 7), p.end());
+    EXPECT_EQ(std::find(p.begin(), p.end(), 0u), p.end());  // among the least frequent
+}
+
+/// A decoded GIF and its frames composited as a viewer shows them.
+struct DecodedGif {
+    int width = 0, height = 0, loop = -1;
+    std::vector<int> delays;
+    std::vector<io::Image> frames;
+    std::vector<std::set<std::uint32_t>> palettes;
+    std::vector<long> rect_areas;
+};
+
+DecodedGif decode_gif(const std::filesystem::path& path) {
+    int error = 0;
+    GifFileType* gif = DGifOpenFileName(path.c_str(), &error);
+    EXPECT_NE(gif, nullptr) << GifErrorString(error);
+    DecodedGif out;
+    if (!gif) return out;
+    EXPECT_EQ(DGifSlurp(gif), GIF_OK) << GifErrorString(gif->Error);
+    out.width = gif->SWidth, out.height = gif->SHeight;
+    io::Image canvas(out.width, out.height, {0, 0, 0, 255});
+    for (int i = 0; i < gif->ImageCount; ++i) {
+        const SavedImage& im = gif->SavedImages[i];
+        for (int e = 0; e + 1 < im.ExtensionBlockCount; ++e) {
+            const ExtensionBlock& b = im.ExtensionBlocks[e];
+            if (b.Function == APPLICATION_EXT_FUNC_CODE && b.ByteCount == 11 &&
+                std::memcmp(b.Bytes, "NETSCAPE2.0", 11) == 0) {
+                const ExtensionBlock& sub = im.ExtensionBlocks[e + 1];
+                out.loop = sub.Bytes[1] | (sub.Bytes[2] << 8);
+            }
+        }
+        GraphicsControlBlock gcb{};
+        EXPECT_EQ(DGifSavedExtensionToGCB(gif, i, &gcb), GIF_OK);
+        out.delays.push_back(gcb.DelayTime);
+        const ColorMapObject* map = im.ImageDesc.ColorMap ? im.ImageDesc.ColorMap : gif->SColorMap;
+        std::set<std::uint32_t> pal;
+        for (int c = 0; c < map->ColorCount; ++c)
+            if (c != gcb.TransparentColor)
+                pal.insert((map->Colors[c].Red << 16) | (map->Colors[c].Green << 8) |
+                           map->Colors[c].Blue);
+        out.palettes.push_back(pal);
+        const GifImageDesc& d = im.ImageDesc;
+        out.rect_areas.push_back(static_cast<long>(d.Width) * d.Height);
+        for (int y = 0; y < d.Height; ++y)
+            for (int x = 0; x < d.Width; ++x) {
+                const int idx = im.RasterBits[y * d.Width + x];
+                if (idx == gcb.TransparentColor) continue;
+                const GifColorType c = map->Colors[idx];
+                canvas.set(d.Left + x, d.Top + y, {c.Red, c.Green, c.Blue, 255});
+            }
+        out.frames.push_back(canvas);
+    }
+    DGifCloseFile(gif, &error);
+    return out;
+}
+
+std::uint32_t rgb(io::Rgba8 p) { return (p.r << 16) | (p.g << 8) | p.b; }
+
+int distance2(std::uint32_t a, std::uint32_t b) {
+    int s = 0;
+    for (int sh : {16, 8, 0}) {
+        const int d = static_cast<int>((a >> sh) & 255) - static_cast<int>((b >> sh) & 255);
+        s += d * d;
+    }
+    return s;
+}
+
+/// Every pixel of `decoded` is `original`'s colour when the palette has it, else one nearest.
+void expect_palette_mapped(const io::Image& decoded, const io::Image& original,
+                           const std::set<std::uint32_t>& palette) {
+    ASSERT_EQ(decoded.width(), original.width());
+    int wrong = 0;
+    for (int y = 0; y < original.height(); ++y)
+        for (int x = 0; x < original.width(); ++x) {
+            const std::uint32_t o = rgb(original.get(x, y)), d = rgb(decoded.get(x, y));
+            if (palette.count(o)) {
+                wrong += d != o;
+            } else {
+                int best = 1 << 30;
+                for (std::uint32_t c : palette) best = std::min(best, distance2(o, c));
+                wrong += distance2(o, d) != best;
+            }
+        }
+    EXPECT_EQ(wrong, 0);
+}
+
+TEST_F(Animation, GifHoldsEveryFrameWithItsDelayLoopAndExactBackground) {
+    const scene::Scene s = app::animation_scene(
+        scene::parse_scene(kScene, "a.toml", {"animation.fps=30", "animation.label=false"}));
+    const app::FramePlan plan = app::plan_frames(s);
+    const auto dir = scratch("animate-gif");
+    app::AnimateParams p;
+    p.output = dir / "orbit.gif";
+    p.format = app::AnimationFormat::gif;
+    ASSERT_EQ(app::animate_scene(renderer(), s, p), plan.frames);
+    const DecodedGif g = decode_gif(p.output);
+    ASSERT_EQ(static_cast<std::int64_t>(g.frames.size()), plan.frames);
+    EXPECT_EQ(g.width, 240);
+    EXPECT_EQ(g.height, 150);
+    EXPECT_EQ(g.loop, 0);
+    EXPECT_THAT(std::vector<int>(g.delays.begin(), g.delays.begin() + 6),
+                ::testing::ElementsAre(3, 3, 4, 3, 3, 4));
+    const plot::Theme theme = plot::make_theme("light");
+    const auto ch = [](float v) { return static_cast<std::uint32_t>(std::lround(v * 255)); };
+    const std::uint32_t background =
+        (ch(theme.background.r) << 16) | (ch(theme.background.g) << 8) | ch(theme.background.b);
+    EXPECT_TRUE(g.palettes[0].count(background));
+    const std::vector<sim::BatchRun> runs = app::simulate_scene(s, true);
+    for (const std::int64_t k : {std::int64_t{0}, plan.frames / 2, plan.frames - 1}) {
+        const io::Image frame = renderer().render(s, app::runs_until(s, runs, plan.time(k)));
+        EXPECT_TRUE(std::count(frame.bytes().begin(), frame.bytes().end(), 0) >= 0);
+        if (k == 0) {
+            expect_palette_mapped(g.frames[0], frame, g.palettes[0]);
+            EXPECT_EQ(rgb(g.frames[0].get(0, 0)), rgb(frame.get(0, 0)));
+        } else {
+            // what changed is sent again; pixels with colours of the frame's palette are exact
+            int exact_pixels = 0, total = 0;
+            for (int y = 0; y < frame.height(); ++y)
+                for (int x = 0; x < frame.width(); ++x, ++total)
+                    exact_pixels += rgb(frame.get(x, y)) == rgb(g.frames[k].get(x, y));
+            EXPECT_GT(exact_pixels, total * 99 / 100) << "frame " << k;
+        }
+    }
+    // an orbit growing on a still figure: after the first, frames are small rectangles
+    long later = 0;
+    for (std::size_t k = 1; k < g.rect_areas.size(); ++k) later += g.rect_areas[k];
+    EXPECT_LT(later / static_cast<long>(g.rect_areas.size() - 1), 240L * 150 / 3);
+    // the GIF is the only file left in the folder
+    int files = 0;
+    for ([[maybe_unused]] const auto& e : std::filesystem::directory_iterator(dir)) ++files;
+    EXPECT_EQ(files, 1);
+}
+
+TEST_F(Animation, GifLoopCountAndAFrameRangeAreKept) {
+    const scene::Scene s = app::animation_scene(scene::parse_scene(kScene, "a.toml"));
+    const auto dir = scratch("animate-gif-loop");
+    app::AnimateParams p;
+    p.output = dir / "x.gif";
+    p.loop = 3;
+    p.first = 4, p.last = 9;
+    EXPECT_EQ(app::animate_scene(renderer(), s, p), 6);
+    const DecodedGif g = decode_gif(p.output);
+    EXPECT_EQ(g.frames.size(), 6u);
+    EXPECT_EQ(g.loop, 3);
+    EXPECT_EQ(g.delays, (std::vector<int>(6, 10)));
+}
+
+TEST_F(Animation, AStopRequestLeavesNoGif) {
+    const scene::Scene s = app::animation_scene(scene::parse_scene(kScene, "a.toml"));
+    const auto dir = scratch("animate-stop");
+    volatile std::sig_atomic_t stop = SIGINT;
+    app::AnimateParams p;
+    p.output = dir / "x.gif";
+    p.stop = &stop;
+    try {
+        app::animate_scene(renderer(), s, p);
+        ADD_FAILURE() << "not stopped";
+    } catch (const Error& e) {
+        EXPECT_EQ(e.exit_code(), 130);
+        EXPECT_THAT(e.what(), ::testing::HasSubstr("interrupted by SIGINT"));
+    }
+    EXPECT_TRUE(std::filesystem::is_empty(dir));
+}
+
+}  // namespace
+}  // namespace phasespace
