@@ -8,6 +8,9 @@ phasespace_embed(phasespace_scenes scenes FILES
   ${PROJECT_SOURCE_DIR}/assets/scenes/convergence.toml
   ${PROJECT_SOURCE_DIR}/assets/scenes/damped.toml
   ${PROJECT_SOURCE_DIR}/assets/scenes/ensemble.toml
+  ${PROJECT_SOURCE_DIR}/assets/scenes/euler-spirals-animation.toml
+  ${PROJECT_SOURCE_DIR}/assets/scenes/phase-area-animation.toml
+  ${PROJECT_SOURCE_DIR}/assets/scenes/rk4-heun-animation.toml
 )
 
 # The app layer as a library, so tests can drive the commands' building blocks.

@@ -5,6 +5,7 @@
 #include <memory>
 #include <string>
 
+#include "app/animate.h"
 #include "app/commands.h"
 #include "app/render.h"
 #include "app/render_options.h"
@@ -22,6 +23,13 @@ constexpr const char* kLectureScenes[] = {
     "ensemble.toml",
 };
 
+/// The lecture animations, written as GIFs next to the figures.
+constexpr const char* kLectureAnimations[] = {
+    "euler-spirals-animation.toml",
+    "phase-area-animation.toml",
+    "rk4-heun-animation.toml",
+};
+
 struct DemoOptions {
     std::string output = "output";
     render::Backend backend = render::Backend::auto_;
@@ -29,23 +37,33 @@ struct DemoOptions {
 
 int run_demo(const DemoOptions& o) {
     const auto start = std::chrono::steady_clock::now();
-    std::vector<scene::Scene> scenes;
-    for (const char* name : kLectureScenes) {
+    const auto load = [](const char* name) {
         const auto bytes = embedded::scenes(name);
         if (bytes.empty()) throw Error(std::string("lecture scene ") + name + " is not embedded");
-        scenes.push_back(scene::parse_scene(
+        return scene::parse_scene(
             std::string_view(reinterpret_cast<const char*>(bytes.data()), bytes.size()),
-            std::filesystem::path("assets/scenes") / name));
-    }
+            std::filesystem::path("assets/scenes") / name);
+    };
+    std::vector<scene::Scene> scenes, animations;
+    for (const char* name : kLectureScenes) scenes.push_back(load(name));
+    for (const char* name : kLectureAnimations) animations.push_back(animation_scene(load(name)));
     SceneRenderer renderer(o.backend);
     for (const scene::Scene& s : scenes) {
         const std::filesystem::path dest = output_path(s, o.output, false);
         io::write_png(dest, renderer.render(s));
         std::cout << dest.string() << "\n";
     }
+    for (const scene::Scene& s : animations) {
+        AnimateParams p;
+        p.output = std::filesystem::path(o.output) / (s.source.stem().string() + ".gif");
+        p.format = AnimationFormat::gif;
+        animate_scene(renderer, s, p);
+        std::cout << p.output.string() << "\n";
+    }
     const double s =
         std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-    std::cerr << "phasespace: rendered " << scenes.size() << " figures in " << s << " s\n";
+    std::cerr << "phasespace: rendered " << scenes.size() << " figures and " << animations.size()
+              << " animations in " << s << " s\n";
     return exit_code::ok;
 }
 

@@ -698,13 +698,16 @@ SceneFigure build_scene_figure(const scene::Scene& s, const std::vector<sim::Bat
         }
         char buf[64];
         std::snprintf(buf, sizeof buf, "t = %.2f s", now);
-        out.figure.panels.front().notes.push_back({buf,
-                                                   {0.97, 0.96},
-                                                   false,
-                                                   render::HAlign::right,
-                                                   render::VAlign::bottom,
-                                                   theme.text,
-                                                   0});
+        // top right, unless the legend is there
+        plot::Panel& first = out.figure.panels.front();
+        const bool top = !first.legend || first.legend_corner != plot::Corner::top_right;
+        first.notes.push_back({buf,
+                               {0.97, top ? 0.04 : 0.96},
+                               false,
+                               render::HAlign::right,
+                               top ? render::VAlign::top : render::VAlign::bottom,
+                               theme.text,
+                               0});
     }
     return out;
 }

@@ -176,11 +176,19 @@ TEST(Cli, SchemesListsTheRegistryWithVerdicts) {
 namespace phasespace {
 namespace {
 
-TEST(CliRender, DemoWritesTheNineLectureFigures) {
+TEST(CliRender, DemoWritesTheNineLectureFiguresAndThreeAnimations) {
     const auto dir = test::scratch_dir("demo");
     const auto r = test::run_phasespace("demo -o '" + dir.string() + "'");
     ASSERT_EQ(r.exit_code, 0) << r.err;
-    EXPECT_EQ(test::line_count(r.out), 9);
+    EXPECT_EQ(test::line_count(r.out), 12);
+    for (const char* name :
+         {"euler-spirals-animation", "phase-area-animation", "rk4-heun-animation"}) {
+        const auto gif = dir / (std::string(name) + ".gif");
+        EXPECT_THAT(r.out, ::testing::HasSubstr(gif.string()));
+        const std::string bytes = test::read_text(gif);
+        EXPECT_EQ(bytes.substr(0, 6), "GIF89a") << gif;
+        EXPECT_LT(bytes.size(), 2000000u) << gif;  // modest
+    }
     for (const char* name :
          {"five-schemes", "explicit-implicit", "symplectic-ellipse", "phase-area", "energy",
           "stability", "convergence", "damped", "ensemble"}) {
@@ -194,7 +202,7 @@ TEST(CliRender, DemoWritesTheNineLectureFigures) {
     // nothing else (no temporary files) in the folder
     EXPECT_EQ(std::distance(std::filesystem::directory_iterator(dir),
                             std::filesystem::directory_iterator{}),
-              9);
+              12);
 }
 
 TEST(CliRender, ThreadCountAndRepeatsGiveIdenticalImages) {
