@@ -102,6 +102,57 @@ TEST(AnimateCli, MissingFfmpegNamesTheDebianPackage) {
     EXPECT_FALSE(std::filesystem::exists(dir / "a.mp4"));
 }
 
+bool have_ffmpeg() {
+    return std::system("command -v ffmpeg >/dev/null 2>&1 && command -v ffprobe >/dev/null 2>&1") ==
+           0;
+}
+
+TEST(AnimateCli, Mp4AndWebmThroughFfmpegHoldEveryFrame) {
+    if (!have_ffmpeg())
+        GTEST_SKIP() << "ffmpeg/ffprobe not on PATH (Debian: apt-get install ffmpeg)";
+    const auto dir = test::scratch_dir("animate-cli-video");
+    const auto scene = write_scene(dir, 7, 161);  // odd: H.264 yuv420p needs padding
+    for (const char* ext : {"mp4", "webm"}) {
+        const auto out = dir / (std::string("a.") + ext);
+        const auto r = run_phasespace("animate '" + scene.string() + "' -o '" + out.string() + "'");
+        ASSERT_EQ(r.exit_code, 0) << r.err;
+        const std::string probe =
+            "ffprobe -v error -count_frames -select_streams v:0 "
+            "-show_entries stream=codec_name,pix_fmt,width,nb_read_frames "
+            "-of default=noprint_wrappers=1 '" +
+            out.string() + "' >'" + (dir / "probe").string() + "'";
+        ASSERT_EQ(std::system(probe.c_str()), 0);
+        const std::string info = read_text(dir / "probe");
+        EXPECT_THAT(info, HasSubstr(std::string("codec_name=") + (ext[0] == 'm' ? "h264" : "vp9")));
+        EXPECT_THAT(info, HasSubstr("pix_fmt=yuv420p"));
+        EXPECT_THAT(info, HasSubstr("width=162"));
+        EXPECT_THAT(info, HasSubstr("nb_read_frames=7"));
+    }
+    // only the two videos and the scene files: no temporary files
+    EXPECT_EQ(files_in(dir), (std::vector<std::string>{"a.mp4", "a.webm", "orbit.toml", "probe"}));
+}
+
+TEST(AnimateCli, ADyingFfmpegIsReportedWithItsStderr) {
+    const auto dir = test::scratch_dir("animate-cli-bad-ffmpeg");
+    const auto scene = write_scene(dir, 5);
+    std::filesystem::create_directories(dir / "bin");
+    std::ofstream(dir / "bin" / "ffmpeg")
+        << "#!/bin/sh\necho 'fake ffmpeg: the codec exploded' >&2\nexit 3\n";
+    std::filesystem::permissions(dir / "bin" / "ffmpeg", std::filesystem::perms::owner_all);
+    std::filesystem::create_directories(dir / "out");
+    const std::string cmd = "PATH='" + (dir / "bin").string() + "':/usr/bin:/bin '" +
+                            std::string(PHASESPACE_EXE) + "' animate '" + scene.string() +
+                            "' -o '" + (dir / "out" / "a.mp4").string() + "' 2>'" +
+                            (dir / "err").string() + "'";
+    const int status = std::system(cmd.c_str());
+    ASSERT_TRUE(WIFEXITED(status));
+    EXPECT_EQ(WEXITSTATUS(status), 1);
+    const std::string err = read_text(dir / "err");
+    EXPECT_THAT(err, HasSubstr("fake ffmpeg: the codec exploded"));
+    EXPECT_THAT(err, HasSubstr("exit code 3"));
+    EXPECT_TRUE(files_in(dir / "out").empty());
+}
+
 /// Starts `phasespace animate SCENE -o OUT`, waits until `ready` exists (or a file appears in
 /// `watch`), sends SIGINT and returns the exit status.
 int interrupt_animate(const std::filesystem::path& scene, const std::filesystem::path& out,
