@@ -93,18 +93,23 @@ TEST(FrameNames, ZeroPaddedToTheFrameCountAtLeastFive) {
 }
 
 TEST_F(Animation, FrameKIsTheRenderOfTheSceneRunUntilItsTime) {
-    const scene::Scene s = app::animation_scene(scene::parse_scene(kScene, "a.toml"));
-    const app::FramePlan plan = app::plan_frames(s);
-    const std::vector<sim::BatchRun> runs = app::simulate_scene(s, true);
-    io::Image previous;
-    for (const std::int64_t k : {1, 7, 13, 23}) {
-        const double t = plan.time(k);
-        const io::Image frame = renderer().render(s, app::runs_until(s, runs, t));
-        const io::Image still =
-            renderer().render(scene::parse_scene(kScene, "a.toml", {"sim.duration=" + exact(t)}));
-        EXPECT_TRUE(frame == still) << "frame " << k << " at t = " << t;
-        EXPECT_FALSE(frame == previous) << "frame " << k << " shows nothing new";
-        previous = frame;
+    for (const std::vector<std::string>& sets :
+         {std::vector<std::string>{}, std::vector<std::string>{"animation.trail=0.4"}}) {
+        const scene::Scene s = app::animation_scene(scene::parse_scene(kScene, "a.toml", sets));
+        const app::FramePlan plan = app::plan_frames(s);
+        const std::vector<sim::BatchRun> runs = app::simulate_scene(s, true);
+        io::Image previous;
+        for (const std::int64_t k : {1, 7, 13, 23}) {
+            const double t = plan.time(k);
+            const io::Image frame = renderer().render(s, app::runs_until(s, runs, t));
+            std::vector<std::string> still_sets = sets;
+            still_sets.push_back("sim.duration=" + exact(t));
+            const io::Image still =
+                renderer().render(scene::parse_scene(kScene, "a.toml", still_sets));
+            EXPECT_TRUE(frame == still) << "frame " << k << " at t = " << t;
+            EXPECT_FALSE(frame == previous) << "frame " << k << " shows nothing new";
+            previous = frame;
+        }
     }
 }
 
@@ -125,6 +130,55 @@ TEST_F(Animation, CutRunsHoldTheSamplesOfAShorterRun) {
         }
         EXPECT_EQ(cut[r].final_state.q, direct[r].final_state.q);
     }
+}
+
+TEST(AnimationFigure, TrailMarkersAndLabelShowTheCurrentState) {
+    const scene::Scene s =
+        scene::parse_scene(kScene, "a.toml", {"animation.trail=0.5", "sim.dt=0.02", "sim.every=1"});
+    const auto runs = app::runs_until(s, app::simulate_scene(s, true), 2.0);
+    const app::SceneFigure fig = app::build_scene_figure(s, runs);
+    ASSERT_EQ(fig.figure.panels.size(), 2u);
+    const plot::Panel& p = fig.figure.panels[0];  // forward Euler
+    const plot::Series* orbit = nullptr;
+    for (const auto& ser : p.series)
+        if (!ser.colors.empty()) orbit = &ser;
+    ASSERT_NE(orbit, nullptr);
+    // samples of the last 0.5 s (t = 1.5 ... 2.0, 26 of them) and one before, faded to zero
+    EXPECT_EQ(orbit->points.size(), 27u);
+    ASSERT_EQ(orbit->colors.size(), orbit->points.size());
+    const plot::Color col = plot::scheme_color("forward-euler");
+    EXPECT_NEAR(orbit->colors.back().r, col.r, 1e-6);
+    EXPECT_NEAR(orbit->colors.back().g, col.g, 1e-6);
+    const plot::Theme theme = plot::make_theme("light");
+    const plot::Color bg = theme.panel.a > 0 ? theme.panel : theme.background;
+    EXPECT_NEAR(orbit->colors.front().r, bg.r, 1e-6);
+    // the current state marked, the time written
+    const sim::Trajectory& t = runs[0].trajectory;
+    bool marked = false;
+    for (const auto& mk : p.markers)
+        for (const auto& pt : mk.points)
+            marked |= pt.x == t.q(0, t.samples() - 1) && pt.y == t.v(0, t.samples() - 1);
+    EXPECT_TRUE(marked);
+    bool labelled = false;
+    for (const auto& n : p.notes) labelled |= n.text == "t = 2.00 s";
+    EXPECT_TRUE(labelled);
+    // without the table: none of it
+    const scene::Scene still = scene::parse_scene(kScene, "a.toml", {"sim.dt=0.02"});
+    scene::Scene plain = still;
+    plain.animation.reset();
+    const app::SceneFigure f2 = app::build_scene_figure(plain, app::simulate_scene(plain));
+    for (const auto& ser : f2.figure.panels[0].series) EXPECT_TRUE(ser.colors.empty());
+    for (const auto& n : f2.figure.panels[0].notes) EXPECT_NE(n.text.substr(0, 4), "t = ");
+}
+
+TEST(AnimationScene, TimeAxesAreFixedToTheWholeRun) {
+    const scene::Scene s = app::animation_scene(scene::parse_scene(
+        "[sim]\ndt = 0.01\nduration = 3\n[[panel]]\nkind = \"energy\"\n[[panel]]\nkind = "
+        "\"phase\"\n",
+        "a.toml"));
+    ASSERT_TRUE(s.animation);  // defaults when the file has no [animation]
+    EXPECT_EQ(s.panels[0].x_limits, (std::array<double, 2>{0, 3}));
+    EXPECT_FALSE(s.panels[1].x_limits);
 }
 
 TEST(GifDelays, CarryTheRoundingSoTheAverageRateIsRight) {
