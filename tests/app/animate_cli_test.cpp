@@ -102,6 +102,36 @@ TEST(AnimateCli, MissingFfmpegNamesTheDebianPackage) {
     EXPECT_FALSE(std::filesystem::exists(dir / "a.mp4"));
 }
 
+TEST(AnimateCli, ProgressGoesToATerminalOnly) {
+    if (std::system("command -v script >/dev/null 2>&1") != 0) {
+        GTEST_SKIP() << "script (util-linux) not on PATH: no pseudo-terminal to test with";
+    }
+    const auto dir = test::scratch_dir("animate-cli-progress");
+    const auto scene = write_scene(dir, 4);
+    const std::string animate = "'" + std::string(PHASESPACE_EXE) + "' animate '" + scene.string() +
+                                "' -o '" + (dir / "a.gif").string() + "'";
+    for (const bool quiet : {false, true}) {
+        const std::string cmd = "script -qc \"" + animate + (quiet ? " --quiet" : "") +
+                                "\" /dev/null >'" + (dir / "tty").string() + "'";
+        ASSERT_EQ(std::system(cmd.c_str()), 0);
+        const std::string tty = read_text(dir / "tty");
+        if (quiet) {
+            EXPECT_THAT(tty, ::testing::Not(HasSubstr("frames")));
+        } else {
+            EXPECT_THAT(tty, HasSubstr("1/4 frames"));
+            EXPECT_THAT(tty, HasSubstr("4/4 frames"));
+            EXPECT_THAT(tty, HasSubstr("fps"));
+            EXPECT_THAT(tty, HasSubstr("left"));
+        }
+    }
+    // not a terminal: only the summary line
+    const auto r =
+        run_phasespace("animate '" + scene.string() + "' -o '" + (dir / "b.gif").string() + "'");
+    ASSERT_EQ(r.exit_code, 0);
+    EXPECT_EQ(test::line_count(r.err), 1) << r.err;
+    EXPECT_THAT(r.err, ::testing::Not(HasSubstr("/4 frames")));
+}
+
 bool have_ffmpeg() {
     return std::system("command -v ffmpeg >/dev/null 2>&1 && command -v ffprobe >/dev/null 2>&1") ==
            0;
