@@ -16,7 +16,7 @@ echo "== warm process, per figure"
 
 echo "== whole process, best of 5"
 best() {
-  local best=999999
+  local best=1000000000000000
   for _ in 1 2 3 4 5; do
     local t0 t1
     t0=$(date +%s%N)
