@@ -16,22 +16,26 @@ double fit_loglog_slope(const std::vector<ConvergencePoint>& points) {
     return (n * sxy - sx * sy) / (n * sxx - sx * sx);
 }
 
+double global_error(const sim::Scheme& scheme, double m, double k, double c, State start,
+                    double duration, long steps) {
+    const State exact = exact_state(m, k, c, start, duration);
+    sim::Ensemble e;
+    e.add(start.q, start.v, m, k, c);
+    sim::RunParams p;
+    p.dt = duration / static_cast<double>(steps);
+    p.steps = steps;
+    p.threads = 1;
+    sim::run(scheme, e, p);
+    return std::hypot(e.q[0] - exact.q, (e.v[0] - exact.v) / std::sqrt(k / m));
+}
+
 ConvergenceStudy measure_convergence(const sim::Scheme& scheme, double m, double k, double c,
                                      State start, double duration, long steps0, int halvings) {
     ConvergenceStudy study;
-    const State exact = exact_state(m, k, c, start, duration);
-    const double w0 = std::sqrt(k / m);
     for (int h = 0; h <= halvings; ++h) {
         const long steps = steps0 << h;
-        sim::Ensemble e;
-        e.add(start.q, start.v, m, k, c);
-        sim::RunParams p;
-        p.dt = duration / static_cast<double>(steps);
-        p.steps = steps;
-        p.threads = 1;
-        sim::run(scheme, e, p);
-        const double dq = e.q[0] - exact.q, dv = (e.v[0] - exact.v) / w0;
-        study.points.push_back({p.dt, std::hypot(dq, dv)});
+        study.points.push_back({duration / static_cast<double>(steps),
+                                global_error(scheme, m, k, c, start, duration, steps)});
     }
     study.slope = fit_loglog_slope(study.points);
     return study;

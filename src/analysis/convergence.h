@@ -18,6 +18,11 @@ struct ConvergenceStudy {
     double slope = 0;                      ///< least-squares slope of log error against log dt
 };
 
+/// The global error sqrt(dq^2 + (dv / omega0)^2) [m] at time `duration` of `steps` steps of
+/// `scheme` from `start`, against the exact solution.
+double global_error(const sim::Scheme& scheme, double m, double k, double c, State start,
+                    double duration, long steps);
+
 /// Runs `scheme` from `start` to time `duration` with dt = duration / n for
 /// n = steps0, 2 steps0, ..., 2^halvings steps0, and fits the order.
 ConvergenceStudy measure_convergence(const sim::Scheme& scheme, double m, double k, double c,

@@ -79,11 +79,9 @@ io::Image SceneRenderer::render(const scene::Scene& s) { return render(s, simula
 
 io::Image SceneRenderer::render(const scene::Scene& s, const std::vector<sim::BatchRun>& runs) {
     const SceneFigure fig = build_scene_figure(s, runs);
-    static const char* const kThemes[] = {"light", "dark", "transparent"};
     render::Canvas& canvas = canvas_for(s);
     layout_ =
-        plot::draw_figure(fig.figure, plot::make_theme(kThemes[static_cast<int>(s.figure.theme)]),
-                          canvas, s.figure.width, s.figure.height);
+        plot::draw_figure(fig.figure, scene_theme(s), canvas, s.figure.width, s.figure.height);
     return canvas.render();
 }
 

@@ -395,9 +395,8 @@ plot::Panel phase_panel(const Instance& in, const std::vector<sim::BatchRun>& ru
     return p;
 }
 
-plot::Panel time_panel(const scene::Scene& s, const Instance& in,
-                       const std::vector<sim::BatchRun>& runs, const plot::Theme& theme,
-                       bool energy) {
+plot::Panel time_panel(const Instance& in, const std::vector<sim::BatchRun>& runs,
+                       const plot::Theme& theme, bool energy) {
     const scene::Panel& spec = in.spec;
     plot::Panel p;
     p.title = in.title;
@@ -468,7 +467,6 @@ plot::Panel time_panel(const scene::Scene& s, const Instance& in,
                 if (std::isfinite(pt.y)) hi = std::max(hi, std::min(pt.y, 3.0));
         p.y.limits = std::pair{0.0, hi * 1.05};
     }
-    (void)s;
     return p;
 }
 
@@ -571,8 +569,6 @@ plot::Panel convergence_panel(const scene::Scene& s, const Instance& in, const p
     const auto states = scene::initial_states(s);
     const analysis::State start{states[0].q, states[0].v};
     const double T = spec.convergence_duration;
-    const analysis::State exact = analysis::exact_state(m, k, c, start, T);
-    const double w0 = std::sqrt(k / m);
     const int np = spec.convergence_points;
     for (const auto& sc : in.schemes) {
         const sim::SchemePtr scheme = sim::find_scheme(sc);
@@ -582,18 +578,12 @@ plot::Panel convergence_panel(const scene::Scene& s, const Instance& in, const p
             const double dt_try =
                 spec.convergence_dt[1] * std::pow(spec.convergence_dt[0] / spec.convergence_dt[1],
                                                   static_cast<double>(i) / (np - 1));
-            const auto steps = std::max<std::int64_t>(1, std::llround(T / dt_try));
-            sim::Ensemble e;
-            e.add(start.q, start.v, m, k, c);
-            sim::RunParams rp;
-            rp.dt = T / static_cast<double>(steps);
-            rp.steps = steps;
-            rp.threads = 1;
-            sim::run(*scheme, e, rp);
-            const double err = std::hypot(e.q[0] - exact.q, (e.v[0] - exact.v) / w0);
+            const long steps = std::max(1L, std::lround(T / dt_try));
+            const double dt = T / static_cast<double>(steps);
+            const double err = analysis::global_error(*scheme, m, k, c, start, T, steps);
             if (std::isfinite(err) && err > 1e-13 && err < 1e3) {
-                pts.push_back({rp.dt, err});
-                ser.points.push_back({rp.dt, err});
+                pts.push_back({dt, err});
+                ser.points.push_back({dt, err});
             }
         }
         ser.color = plot::scheme_color(sc);
@@ -612,6 +602,18 @@ plot::Panel convergence_panel(const scene::Scene& s, const Instance& in, const p
 }
 
 }  // namespace
+
+plot::Theme scene_theme(const scene::Scene& s) {
+    switch (s.figure.theme) {
+        case scene::Theme::dark:
+            return plot::make_theme("dark");
+        case scene::Theme::transparent:
+            return plot::make_theme("transparent");
+        case scene::Theme::light:
+            break;
+    }
+    return plot::make_theme("light");
+}
 
 std::pair<double, double> exact_amplitudes(double m, double k, double q0, double v0) {
     const double e = analysis::energy(m, k, q0, v0);
@@ -665,8 +667,7 @@ std::vector<sim::BatchRun> simulate_scene(const scene::Scene& s, bool every_step
 }
 
 SceneFigure build_scene_figure(const scene::Scene& s, const std::vector<sim::BatchRun>& runs) {
-    static const char* const kThemes[] = {"light", "dark", "transparent"};
-    const plot::Theme theme = plot::make_theme(kThemes[static_cast<int>(s.figure.theme)]);
+    const plot::Theme theme = scene_theme(s);
     SceneFigure out;
     out.figure.title = s.figure.title;
     out.figure.subtitle = s.figure.subtitle;
@@ -681,10 +682,10 @@ SceneFigure build_scene_figure(const scene::Scene& s, const std::vector<sim::Bat
                     phase_panel(in, runs, theme, s.animation ? &*s.animation : nullptr));
                 break;
             case PanelKind::energy:
-                out.figure.panels.push_back(time_panel(s, in, runs, theme, true));
+                out.figure.panels.push_back(time_panel(in, runs, theme, true));
                 break;
             case PanelKind::position:
-                out.figure.panels.push_back(time_panel(s, in, runs, theme, false));
+                out.figure.panels.push_back(time_panel(in, runs, theme, false));
                 break;
             case PanelKind::stability:
                 out.figure.panels.push_back(stability_panel(s, in, theme));

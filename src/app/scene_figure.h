@@ -11,6 +11,9 @@
 
 namespace phasespace::app {
 
+/// The plot theme the scene's figure.theme names.
+plot::Theme scene_theme(const scene::Scene& scene);
+
 /// The runs of a scene: every scheme of sim.schemes at every sim.dt, on the scene's ensemble;
 /// recorded every sim.every steps, or every step when `every_step` is set (for runs_until).
 std::vector<sim::BatchRun> simulate_scene(const scene::Scene& scene, bool every_step = false);

@@ -156,7 +156,6 @@ TEST_F(LectureFigures, SymplecticEulerStaysOnItsConservedEllipse) {
 TEST_F(LectureFigures, TitlesLabelsAndLegendAreWhereTheLayoutSays) {
     const Rendered r = render_scene("symplectic-ellipse.toml");
     const auto& g = r.layout.panels[0];
-    const plot::Theme theme = plot::make_theme("light");
     auto dark_pixels = [&](int x0, int y0, int x1, int y1) {
         int n = 0;
         for (int y = y0; y < y1; ++y)
@@ -183,7 +182,6 @@ TEST_F(LectureFigures, TitlesLabelsAndLegendAreWhereTheLayoutSays) {
             legend_colour += near_color(r.image.get(x, y), plot::scheme_color("symplectic-euler"));
     EXPECT_GT(legend_colour, 40);
     EXPECT_GT(dark_pixels(lx0, static_cast<int>(g.min.y), static_cast<int>(g.max.x), ly1), 300);
-    (void)theme;
 }
 
 TEST_F(LectureFigures, PhaseAreaGrowsShrinksAndStays) {

@@ -5,6 +5,7 @@
 
 #include "core/error.h"
 #include "sim/initial_conditions.h"
+#include "test_util.h"
 
 namespace phasespace {
 namespace {
@@ -88,29 +89,19 @@ TEST(InitialConditions, SpecsParseIntoTheGenerators) {
     EXPECT_EQ(sim::parse_initial_conditions("random:9:1:-1:1:-1:1", {}).size(), 9u);
 }
 
-template <class F>
-std::string error_of(F&& f) {
-    try {
-        f();
-    } catch (const InvalidInput& e) {
-        return e.what();
-    }
-    return "(no InvalidInput thrown)";
-}
-
 TEST(InitialConditions, BadSpecsNameTheProblem) {
     using ::testing::HasSubstr;
-    EXPECT_THAT(error_of([] { sim::parse_initial_conditions("ring:0:1", {}); }),
+    EXPECT_THAT(test::error_of([] { sim::parse_initial_conditions("ring:0:1", {}); }),
                 HasSubstr("number of points must be >= 1"));
-    EXPECT_THAT(error_of([] { sim::parse_initial_conditions("ring:5:-1", {}); }),
+    EXPECT_THAT(test::error_of([] { sim::parse_initial_conditions("ring:5:-1", {}); }),
                 HasSubstr("RADIUS = -1 must be >= 0"));
-    EXPECT_THAT(error_of([] { sim::parse_initial_conditions("ring:five:1", {}); }),
+    EXPECT_THAT(test::error_of([] { sim::parse_initial_conditions("ring:five:1", {}); }),
                 HasSubstr("N 'five'"));
-    EXPECT_THAT(error_of([] { sim::parse_initial_conditions("grid:2:2:1:0:0:1", {}); }),
+    EXPECT_THAT(test::error_of([] { sim::parse_initial_conditions("grid:2:2:1:0:0:1", {}); }),
                 HasSubstr("QMIN <= QMAX"));
-    EXPECT_THAT(error_of([] { sim::parse_initial_conditions("spiral:3", {}); }),
+    EXPECT_THAT(test::error_of([] { sim::parse_initial_conditions("spiral:3", {}); }),
                 HasSubstr("unknown kind"));
-    EXPECT_THAT(error_of([] { sim::parse_initial_conditions("disk:3:nan", {}); }),
+    EXPECT_THAT(test::error_of([] { sim::parse_initial_conditions("disk:3:nan", {}); }),
                 HasSubstr("must be finite"));
 }
 
@@ -123,7 +114,7 @@ TEST(ParameterValues, ListsAndRanges) {
     ASSERT_EQ(g.size(), 4u);
     EXPECT_NEAR(g[1], 10, 1e-12);
     EXPECT_NEAR(g[2], 100, 1e-10);
-    EXPECT_THAT(error_of([] { sim::parse_parameter_values("1,x", "--m"); }),
+    EXPECT_THAT(test::error_of([] { sim::parse_parameter_values("1,x", "--m"); }),
                 ::testing::HasSubstr("--m '1,x': 'x' is not a number"));
 }
 

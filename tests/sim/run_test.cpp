@@ -154,16 +154,6 @@ TEST(Overflow, FlagsTheFirstNonFiniteStepAndSparesTheOthers) {
     EXPECT_EQ(e.v[1], v1);
 }
 
-template <class F>
-std::string error_of(F&& f) {
-    try {
-        f();
-    } catch (const InvalidInput& e) {
-        return e.what();
-    }
-    return "(no InvalidInput thrown)";
-}
-
 TEST(Validation, EveryBadValueIsNamed) {
     auto run_with = [](double m, double k, double c, double dt, double q = 1) {
         sim::Ensemble e;
@@ -174,24 +164,26 @@ TEST(Validation, EveryBadValueIsNamed) {
         sim::run(*sim::find_scheme("rk4"), e, p);
     };
     const double nan = std::nan(""), inf = INFINITY;
-    EXPECT_THAT(error_of([&] { run_with(-1, 100, 0, 0.01); }), HasSubstr("mass m = -1"));
-    EXPECT_THAT(error_of([&] { run_with(0, 100, 0, 0.01); }), HasSubstr("mass m = 0"));
-    EXPECT_THAT(error_of([&] { run_with(nan, 100, 0, 0.01); }), HasSubstr("mass m = nan"));
-    EXPECT_THAT(error_of([&] { run_with(1, 0, 0, 0.01); }), HasSubstr("stiffness k = 0"));
-    EXPECT_THAT(error_of([&] { run_with(1, inf, 0, 0.01); }), HasSubstr("stiffness k = inf"));
-    EXPECT_THAT(error_of([&] { run_with(1, 100, -0.5, 0.01); }), HasSubstr("damping c = -0.5"));
-    EXPECT_THAT(error_of([&] { run_with(1, 100, nan, 0.01); }), HasSubstr("damping c = nan"));
-    EXPECT_THAT(error_of([&] { run_with(1, 100, 0, 0); }), HasSubstr("dt = 0"));
-    EXPECT_THAT(error_of([&] { run_with(1, 100, 0, -0.1); }), HasSubstr("dt = -0.1"));
-    EXPECT_THAT(error_of([&] { run_with(1, 100, 0, inf); }), HasSubstr("dt = inf"));
-    EXPECT_THAT(error_of([&] { run_with(1, 100, 0, nan); }), HasSubstr("dt = nan"));
-    EXPECT_THAT(error_of([&] { run_with(1, 100, 0, 0.01, nan); }), HasSubstr("position q = nan"));
-    EXPECT_THAT(error_of([&] {
+    EXPECT_THAT(test::error_of([&] { run_with(-1, 100, 0, 0.01); }), HasSubstr("mass m = -1"));
+    EXPECT_THAT(test::error_of([&] { run_with(0, 100, 0, 0.01); }), HasSubstr("mass m = 0"));
+    EXPECT_THAT(test::error_of([&] { run_with(nan, 100, 0, 0.01); }), HasSubstr("mass m = nan"));
+    EXPECT_THAT(test::error_of([&] { run_with(1, 0, 0, 0.01); }), HasSubstr("stiffness k = 0"));
+    EXPECT_THAT(test::error_of([&] { run_with(1, inf, 0, 0.01); }), HasSubstr("stiffness k = inf"));
+    EXPECT_THAT(test::error_of([&] { run_with(1, 100, -0.5, 0.01); }),
+                HasSubstr("damping c = -0.5"));
+    EXPECT_THAT(test::error_of([&] { run_with(1, 100, nan, 0.01); }), HasSubstr("damping c = nan"));
+    EXPECT_THAT(test::error_of([&] { run_with(1, 100, 0, 0); }), HasSubstr("dt = 0"));
+    EXPECT_THAT(test::error_of([&] { run_with(1, 100, 0, -0.1); }), HasSubstr("dt = -0.1"));
+    EXPECT_THAT(test::error_of([&] { run_with(1, 100, 0, inf); }), HasSubstr("dt = inf"));
+    EXPECT_THAT(test::error_of([&] { run_with(1, 100, 0, nan); }), HasSubstr("dt = nan"));
+    EXPECT_THAT(test::error_of([&] { run_with(1, 100, 0, 0.01, nan); }),
+                HasSubstr("position q = nan"));
+    EXPECT_THAT(test::error_of([&] {
                     sim::Ensemble e;
                     sim::run(*sim::find_scheme("rk4"), e, {});
                 }),
                 HasSubstr("no springs"));
-    EXPECT_THAT(error_of([&] {
+    EXPECT_THAT(test::error_of([&] {
                     sim::Ensemble e;
                     e.add(1, 0, 1, 1, 0);
                     sim::RunParams p;
@@ -199,7 +191,7 @@ TEST(Validation, EveryBadValueIsNamed) {
                     sim::run(*sim::find_scheme("rk4"), e, p);
                 }),
                 HasSubstr("steps = -3"));
-    EXPECT_THAT(error_of([&] {
+    EXPECT_THAT(test::error_of([&] {
                     sim::Ensemble e;
                     e.add(1, 0, 1, 1, 0);
                     sim::RunParams p;
@@ -212,7 +204,7 @@ TEST(Validation, EveryBadValueIsNamed) {
 TEST(Validation, SpringIndexIsNamed) {
     sim::Ensemble e = varied_ensemble(5);
     e.k[3] = -2;
-    EXPECT_THAT(error_of([&] { sim::validate(e); }), HasSubstr("spring 3: stiffness k = -2"));
+    EXPECT_THAT(test::error_of([&] { sim::validate(e); }), HasSubstr("spring 3: stiffness k = -2"));
 }
 
 TEST(Validation, MemoryBudgetIsCheckedBeforeAllocating) {
@@ -220,15 +212,17 @@ TEST(Validation, MemoryBudgetIsCheckedBeforeAllocating) {
     sim::RunParams p;
     p.steps = 1'000'000'000;
     sim::Trajectory traj;
-    const std::string msg = error_of([&] { sim::run(*sim::find_scheme("rk4"), e, p, &traj); });
+    const std::string msg =
+        test::error_of([&] { sim::run(*sim::find_scheme("rk4"), e, p, &traj); });
     EXPECT_THAT(msg, HasSubstr("1000 springs x 1000000001 samples"));
     EXPECT_THAT(msg, HasSubstr("memory budget of 2 GiB"));
     EXPECT_THAT(msg, HasSubstr("--every"));
     EXPECT_EQ(traj.samples(), 0u);  // nothing was sized
-    EXPECT_THAT(
-        error_of([&] { sim::make_ensemble(sim::grid_points(100000, 100000, {}), {1}, {1}, {0}); }),
-        HasSubstr("grid: too many points"));
-    EXPECT_THAT(error_of([&] {
+    EXPECT_THAT(test::error_of([&] {
+                    sim::make_ensemble(sim::grid_points(100000, 100000, {}), {1}, {1}, {0});
+                }),
+                HasSubstr("grid: too many points"));
+    EXPECT_THAT(test::error_of([&] {
                     sim::make_ensemble(sim::grid_points(100, 100, {}), {1, 2}, {1, 2, 3}, {0},
                                        std::size_t{1} << 20);
                 }),
@@ -251,7 +245,7 @@ TEST(Batch, RunsSchemesTimesDtsAndChecksTheirCombinedBudget) {
         EXPECT_EQ(r.trajectory.v(1, 50), v);
     }
     p.memory_budget = 3 * 64 * 51 * 16;  // rows padded to 64 springs: room for three of four
-    EXPECT_THAT(error_of([&] { sim::run_batch(specs, e, p); }), HasSubstr("batch of 4 runs"));
+    EXPECT_THAT(test::error_of([&] { sim::run_batch(specs, e, p); }), HasSubstr("batch of 4 runs"));
 }
 
 }  // namespace

@@ -9,6 +9,7 @@
 #include <string>
 #include <vector>
 
+#include "core/error.h"
 #include "sim/run.h"
 
 namespace phasespace::test {
@@ -42,6 +43,17 @@ inline std::string test_name(std::string name) {
 /// Test-name generator for scheme-name parameters.
 inline std::string scheme_param_name(const ::testing::TestParamInfo<std::string>& info) {
     return test_name(info.param);
+}
+
+/// The message of the InvalidInput that `f` throws.
+template <class F>
+std::string error_of(F&& f) {
+    try {
+        f();
+    } catch (const InvalidInput& e) {
+        return e.what();
+    }
+    return "(no InvalidInput thrown)";
 }
 
 /// |a - b| <= ulps * eps * max(|a|, |b|, floor).
