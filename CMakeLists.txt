@@ -14,6 +14,7 @@ option(PHASESPACE_NATIVE "Tune for this machine's CPU (-march=native)" ON)
 option(PHASESPACE_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 option(PHASESPACE_BUILD_TESTS "Build the GoogleTest suite" ON)
 option(PHASESPACE_BUILD_BENCHMARKS "Build phasespace_bench (Google Benchmark)" ON)
+option(PHASESPACE_FUZZ "Build only the libFuzzer targets of tests/fuzz and the layers they reach (clang)" OFF)
 
 # Warnings and code generation shared by every phasespace target.
 add_library(phasespace_options INTERFACE)
@@ -33,13 +34,24 @@ if(PHASESPACE_SANITIZE)
                          -fno-sanitize-recover=undefined -fno-omit-frame-pointer)
   target_link_options(phasespace_options INTERFACE -fsanitize=address,undefined)
 endif()
+if(PHASESPACE_FUZZ)
+  # Coverage for libFuzzer in every phasespace library; the fuzz executables link the fuzzer.
+  target_compile_options(phasespace_options INTERFACE -fsanitize=fuzzer-no-link,address,undefined
+                         -fno-sanitize-recover=undefined -fno-omit-frame-pointer)
+  target_link_options(phasespace_options INTERFACE -fsanitize=address,undefined)
+endif()
 
 find_package(Threads REQUIRED)
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
-find_package(CLI11 2.1 REQUIRED)
+if(NOT PHASESPACE_FUZZ)
+  find_package(CLI11 2.1 REQUIRED)
+endif()
 
 include(src/core/embed.cmake)
 add_subdirectory(src)
+if(PHASESPACE_FUZZ)
+  add_subdirectory(tests/fuzz)
+endif()
 
 if(PHASESPACE_BUILD_TESTS)
   enable_testing()

@@ -432,8 +432,9 @@ Initial read_initial(const Reader& r, const Table& t, const Model& model) {
         std::vector<std::string_view> allowed;
         for (const InitialKey& k : kInitialKeys) allowed.push_back(k.name);
         for (auto&& [k, v] : *t.t) {
+            const std::string_view name = k.str();  // clang 14 cannot capture a binding
             const auto* known = std::find_if(std::begin(kInitialKeys), std::end(kInitialKeys),
-                                             [&](const InitialKey& ik) { return ik.name == k; });
+                                             [&](const InitialKey& ik) { return ik.name == name; });
             const toml::source_region& where_key = k.source().path ? k.source() : v.source();
             if (known == std::end(kInitialKeys)) {
                 r.fail(where_key, t.key(k.str()),

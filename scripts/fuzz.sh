@@ -1,0 +1,86 @@
+#!/usr/bin/env bash
+# Fuzzing: builds the `fuzz` preset (clang-14, libFuzzer, ASan + UBSan) and runs each libFuzzer
+# target of tests/fuzz for a bounded time, all at once (about SECONDS of wall time in total).
+#   scripts/fuzz.sh [SECONDS]              seconds per target, default 60
+#   FUZZ_TARGETS="scene png" scripts/fuzz.sh 600
+# Exits non-zero when a target finds a crash, undefined behaviour, a leak, an out-of-memory or a
+# timeout (> 10 s for one input); the input is kept in build/fuzz/crashes/ and its path printed.
+# The corpus each target grows is kept in build/fuzz/corpus/TARGET for the next run; the seeds
+# (assets/scenes, everything under tests/data, generated PNGs) are rebuilt every run.
+set -euo pipefail
+root=$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)
+seconds=${1:-60}
+if ! [[ "$seconds" =~ ^[1-9][0-9]*$ ]]; then
+  echo "usage: scripts/fuzz.sh [SECONDS]   (SECONDS: a positive whole number, got '$seconds')" >&2
+  exit 2
+fi
+targets=${FUZZ_TARGETS:-scene set png}
+cd "$root"
+
+work=build/fuzz
+mkdir -p "$work"
+log="$work/build.log"
+started=$(date +%s)
+if ! { cmake --preset fuzz && cmake --build --preset fuzz -j"${FUZZ_BUILD_JOBS:-2}"; } >"$log" 2>&1; then
+  tail -n 40 "$log" >&2
+  echo "fuzz: the fuzz preset does not build (log: $log)" >&2
+  exit 1
+fi
+echo "fuzz: built the fuzz preset in $(($(date +%s) - started)) s"
+
+# Seeds: scene texts, --set lines derived from them ("table.key=value", panel[i].key=value),
+# PNGs; each target also gets its own regression inputs.
+seeds="$work/seeds"
+rm -rf "$seeds"
+mkdir -p "$seeds/scene" "$seeds/set" "$seeds/png"
+regressions=tests/data/fuzz-regressions
+mapfile -t scenes < <(find assets/scenes tests/data -type f -name '*.toml' -not -path "$regressions/*" | sort)
+i=0
+for f in "${scenes[@]}"; do
+  i=$((i + 1))
+  cp "$f" "$seeds/scene/$i-$(basename "$f")"
+  awk '
+    /^[ \t]*\[\[[^]]*\]\]/ { t = $0; gsub(/[][ \t]/, "", t); n[t]++; table = t "[" (n[t] - 1) "]"; next }
+    /^[ \t]*\[[^]]*\]/     { t = $0; gsub(/[][ \t]/, "", t); table = t; next }
+    /^[ \t]*#/ || !/=/     { next }
+    { eq = index($0, "="); key = substr($0, 1, eq - 1); gsub(/[ \t]/, "", key)
+      print (table == "" ? "" : table ".") key "=" substr($0, eq + 1) }
+  ' "$f" >"$seeds/set/$i-$(basename "$f" .toml).txt"
+done
+find tests/data -type f -name '*.png' -not -path "$regressions/*" -exec cp -t "$seeds/png" {} +
+python3 tests/fuzz/make_png_seeds.py "$seeds/png"
+for t in scene set png; do
+  if [ -d "$regressions/$t" ]; then cp -r "$regressions/$t/." "$seeds/$t/"; fi
+done
+
+crashes="$work/crashes"
+mkdir -p "$crashes"
+stamp="$work/run.stamp"
+touch "$stamp"
+declare -A pid dict=([scene]=tests/fuzz/scene.dict [set]=tests/fuzz/scene.dict [png]=tests/fuzz/png.dict)
+for t in $targets; do
+  [ -n "${dict[$t]:-}" ] || { echo "fuzz: unknown target '$t' (known: scene set png)" >&2; exit 2; }
+  mkdir -p "$work/corpus/$t"
+  "$work/bin/phasespace_${t}_fuzz" -max_total_time="$seconds" -timeout=10 -rss_limit_mb=2048 \
+    -dict="${dict[$t]}" -artifact_prefix="$crashes/$t-" -print_final_stats=1 \
+    "$work/corpus/$t" "$seeds/$t" >"$work/$t.log" 2>&1 &
+  pid[$t]=$!
+done
+
+failed=0
+for t in $targets; do
+  if wait "${pid[$t]}"; then
+    runs=$(sed -n 's/^stat::number_of_executed_units: *//p' "$work/$t.log")
+    cov=$(grep -o 'cov: [0-9]*' "$work/$t.log" | tail -n 1)
+    echo "fuzz: $t: ok, ${runs:-?} inputs in $seconds s, $cov, corpus $(find "$work/corpus/$t" -type f | wc -l) files"
+  else
+    failed=1
+    echo "fuzz: $t: FAILED; the end of its log ($work/$t.log):" >&2
+    grep -v '^#[0-9]' "$work/$t.log" | tail -n 60 >&2
+    while IFS= read -r input; do
+      echo "fuzz: $t: the failing input is kept at $input" >&2
+      echo "fuzz: $t: reproduce with $work/bin/phasespace_${t}_fuzz $input" >&2
+    done < <(find "$crashes" -type f -name "$t-*" -newer "$stamp")
+  fi
+done
+exit "$failed"

@@ -1,0 +1,130 @@
+#include "fuzz_checks.h"
+
+#include <cstdint>
+#include <cstring>
+#include <string>
+#include <vector>
+
+#include "core/error.h"
+#include "embedded/fuzz_base.h"
+#include "io/png.h"
+#include "scene/scene.h"
+
+namespace phasespace::fuzz {
+namespace {
+
+[[noreturn]] void violated(const std::string& what) { throw PropertyViolation(what); }
+
+/// A user-facing message: one non-empty line starting with one of `prefixes`.
+void check_message(const std::string& message, std::initializer_list<std::string_view> prefixes) {
+    if (message.empty()) violated("empty error message");
+    if (message.find_first_of("\n\r") != std::string::npos) {
+        violated("error message spans lines: " + message);
+    }
+    for (const std::string_view p : prefixes) {
+        if (message.starts_with(p)) return;
+    }
+    violated("error message does not name its source: " + message);
+}
+
+/// parse_scene with `overrides`: InvalidInput is an answer; a Scene must round-trip via to_toml.
+void parse_and_round_trip(std::string_view text, const std::vector<std::string>& overrides) {
+    const std::filesystem::path source{std::string(scene_file_name)};
+    scene::Scene s;
+    try {
+        s = scene::parse_scene(text, source, overrides);
+    } catch (const InvalidInput& e) {
+        check_message(e.what(), {scene_file_name, "--set "});
+        return;
+    }
+    const std::string written = scene::to_toml(s);
+    scene::Scene back;
+    try {
+        back = scene::parse_scene(written, source);
+    } catch (const InvalidInput& e) {
+        violated(std::string("to_toml wrote a scene that does not parse: ") + e.what() +
+                 "\n--- written:\n" + written);
+    }
+    if (!(back == s)) violated("to_toml wrote a scene that parses differently:\n" + written);
+}
+
+std::uint32_t read_be32(const unsigned char* p) {
+    return (std::uint32_t{p[0]} << 24) | (std::uint32_t{p[1]} << 16) | (std::uint32_t{p[2]} << 8) |
+           std::uint32_t{p[3]};
+}
+
+/// CRC-32 of PNG chunks (ISO 3309, reflected polynomial 0xedb88320), bit by bit.
+std::uint32_t crc32(const unsigned char* p, std::size_t n) {
+    std::uint32_t crc = 0xffffffffu;
+    for (std::size_t i = 0; i < n; ++i) {
+        crc ^= p[i];
+        for (int bit = 0; bit < 8; ++bit) crc = (crc >> 1) ^ (0xedb88320u & (0u - (crc & 1u)));
+    }
+    return ~crc;
+}
+
+/// A copy of `png` with the CRC of every complete chunk recomputed.
+std::vector<std::byte> with_fixed_crcs(std::span<const std::byte> png) {
+    std::vector<std::byte> out(png.begin(), png.end());
+    auto* p = reinterpret_cast<unsigned char*>(out.data());
+    std::size_t at = 8;
+    while (out.size() >= at + 12) {
+        const std::uint32_t length = read_be32(p + at);
+        if (length > out.size() - at - 12) break;
+        const std::uint32_t crc = crc32(p + at + 4, std::size_t{length} + 4);
+        for (int i = 0; i < 4; ++i) p[at + 8 + length + i] = (crc >> (24 - 8 * i)) & 0xff;
+        at += 12 + std::size_t{length};
+    }
+    return out;
+}
+
+constexpr const char* kPngName = "fuzz.png";
+
+/// decode_png: UnreadableImage is an answer; an image must be non-empty and re-encode to itself.
+void decode_and_round_trip(std::span<const std::byte> bytes) {
+    io::Image image;
+    try {
+        image = io::decode_png(bytes, kPngName);
+    } catch (const io::UnreadableImage& e) {
+        check_message(e.what(), {std::string("cannot read PNG '") + kPngName + "': "});
+        if (e.exit_code() != io::unreadable_image_exit_code) violated("wrong exit code");
+        return;
+    }
+    if (image.empty()) violated("decode_png returned an empty image");
+    if (image.bytes().size() != std::size_t(image.width()) * std::size_t(image.height()) * 4) {
+        violated("decoded image size does not match its width and height");
+    }
+    if (std::size_t(image.width()) * std::size_t(image.height()) > (std::size_t{1} << 20)) return;
+    const std::vector<std::byte> png = io::encode_png(image);
+    if (!(io::decode_png(png, "re-encoded") == image)) {
+        violated("a decoded image does not survive encode_png + decode_png");
+    }
+}
+
+}  // namespace
+
+void check_scene_text(std::string_view text) { parse_and_round_trip(text, {}); }
+
+void check_overrides(std::string_view text) {
+    const std::span<const unsigned char> full = embedded::fuzz_base("full.toml");
+    const std::string_view base(reinterpret_cast<const char*>(full.data()), full.size());
+    std::vector<std::string> overrides;
+    std::size_t start = 0;
+    while (start <= text.size()) {
+        std::size_t end = text.find('\n', start);
+        if (end == std::string_view::npos) end = text.size();
+        overrides.emplace_back(text.substr(start, end - start));
+        start = end + 1;
+    }
+    parse_and_round_trip(base, overrides);
+}
+
+void check_png(std::span<const std::byte> bytes) {
+    decode_and_round_trip(bytes);
+    const std::vector<std::byte> fixed = with_fixed_crcs(bytes);
+    if (fixed.size() >= 8 && std::memcmp(fixed.data(), bytes.data(), fixed.size()) != 0) {
+        decode_and_round_trip(fixed);
+    }
+}
+
+}  // namespace phasespace::fuzz

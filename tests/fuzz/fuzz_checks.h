@@ -1,0 +1,40 @@
+#pragma once
+// The properties the fuzz targets check, one function per target. Each returns normally when the
+// input was handled as documented (accepted, or refused with the documented error) and throws
+// PropertyViolation otherwise; any other exception escaping is a bug as well. The libFuzzer
+// targets call them, and so does the regression test that replays tests/data/fuzz-regressions.
+
+#include <cstddef>
+#include <span>
+#include <stdexcept>
+#include <string>
+#include <string_view>
+
+namespace phasespace::fuzz {
+
+/// The code under test broke its documented contract (a wrong result, not an error message).
+class PropertyViolation : public std::logic_error {
+  public:
+    using std::logic_error::logic_error;
+};
+
+/// The name scene texts are parsed under, as if the CLI had read a file of that name.
+inline constexpr std::string_view scene_file_name = "fuzz.toml";
+
+/// Scene parser: `parse_scene(text, "fuzz.toml")` (what `load_scene` does with the file's bytes)
+/// returns a Scene or throws InvalidInput with a one-line message naming "fuzz.toml"; a returned
+/// Scene writes back (`to_toml`) as TOML that parses to the same Scene.
+void check_scene_text(std::string_view text);
+
+/// `--set` parser: every line of `text` is one override (as `--set LINE` on the command line)
+/// applied to tests/data/scenes/full.toml, the scene with every key; same contract as above,
+/// with errors naming "--set ..." or the scene file.
+void check_overrides(std::string_view text);
+
+/// PNG reader: `decode_png` (what `read_png`, used by compare, does with the file's bytes)
+/// returns a non-empty RGBA8 image or throws UnreadableImage whose message names the file; the
+/// same holds for the bytes with every chunk CRC recomputed (so the mutated contents get past
+/// the CRC check); a decoded image of up to 1 Mpx encodes and decodes back to itself.
+void check_png(std::span<const std::byte> bytes);
+
+}  // namespace phasespace::fuzz

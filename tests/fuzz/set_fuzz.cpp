@@ -1,0 +1,11 @@
+// libFuzzer target: bytes -> `--set KEY=VALUE` overrides, one a line (see check_overrides).
+#include <cstddef>
+#include <cstdint>
+#include <string_view>
+
+#include "fuzz_checks.h"
+
+extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
+    phasespace::fuzz::check_overrides(std::string_view(reinterpret_cast<const char*>(data), size));
+    return 0;
+}
