@@ -14,6 +14,7 @@
 #include <cstring>
 #include <limits>
 #include <memory>
+#include <string_view>
 
 #include "io/atomic_file.h"
 #include "io/png_zlib.h"
@@ -52,6 +53,22 @@ std::uint32_t read_be32(const unsigned char* p) {
     throw UnreadableImage(reason, "cannot read PNG '" + name + "': " + why);
 }
 
+/// `text` for a one-line message: printable ASCII as it is, any other byte as \xNN (chunk types
+/// and stb_image's reasons carry the file's bytes).
+std::string printable(std::string_view text) {
+    std::string out;
+    for (const char ch : text) {
+        const auto u = static_cast<unsigned char>(ch);
+        if (u >= 0x20 && u < 0x7f) {
+            out += ch;
+        } else {
+            const char* hex = "0123456789abcdef";
+            out += "\\x", out += hex[u >> 4], out += hex[u & 15];
+        }
+    }
+    return out;
+}
+
 /// Walks the chunk structure: throws not_png, truncated or corrupt (bad CRC, IHDR not first).
 void check_structure(std::span<const unsigned char> png, const std::string& name) {
     using Reason = UnreadableImage::Reason;
@@ -73,7 +90,9 @@ void check_structure(std::span<const unsigned char> png, const std::string& name
         const std::uint32_t crc = read_be32(&png[at + 8 + length]);
         if (libdeflate_crc32(0, type, length + 4) != crc) {
             unreadable(Reason::corrupt, name,
-                       "corrupt (CRC mismatch in chunk '" + std::string(type, type + 4) + "')");
+                       "corrupt (CRC mismatch in chunk '" +
+                           printable(std::string_view(reinterpret_cast<const char*>(type), 4)) +
+                           "')");
         }
         if (std::memcmp(type, "IEND", 4) == 0) return;
         at += 12 + length;
@@ -169,7 +188,7 @@ Image decode_png(std::span<const std::byte> bytes, const std::string& name) {
         &stbi_image_free);
     if (!pixels) {
         unreadable(UnreadableImage::Reason::corrupt, name,
-                   std::string("corrupt (") + stbi_failure_reason() + ")");
+                   "corrupt (" + printable(stbi_failure_reason()) + ")");
     }
     Image image(width, height);
     std::memcpy(image.bytes().data(), pixels.get(), image.bytes().size());

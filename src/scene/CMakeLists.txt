@@ -5,6 +5,7 @@ find_package(tomlplusplus 3.3 REQUIRED)
 add_library(phasespace_scene STATIC
   parse.cpp
   scene.cpp
+  toml_guard.cpp
   write.cpp
 )
 if(PHASESPACE_FUZZ)

@@ -4,6 +4,7 @@
 #include <charconv>
 #include <cmath>
 #include <cstdint>
+#include <optional>
 #include <span>
 #include <string>
 #include <string_view>
@@ -14,6 +15,7 @@
 #include "core/text.h"
 #include "scene/names.h"
 #include "scene/scene.h"
+#include "scene/toml_guard.h"
 #include "scene/toml_include.h"
 #include "scene/toml_text.h"
 #include "sim/registry.h"
@@ -107,8 +109,10 @@ class Reader {
 
     [[noreturn]] void fail(const toml::source_region& r, const std::string& key,
                            const std::string& what) const {
-        throw InvalidInput(where(r, source_) + ": " + (key.empty() ? "" : key + ": ") +
-                           one_line(what));
+        // the whole message one line: keys and override labels may hold NUL and control bytes,
+        // and a NUL would end what() early
+        throw InvalidInput(
+            one_line(where(r, source_) + ": " + (key.empty() ? "" : key + ": ") + what));
     }
     [[noreturn]] void fail(const toml::node& n, const std::string& key,
                            const std::string& what) const {
@@ -497,10 +501,21 @@ Initial read_initial(const Reader& r, const Table& t, const Model& model) {
 constexpr std::string_view kSimKeys[] = {"schemes", "dt",      "steps",        "duration",
                                          "every",   "threads", "memory_budget"};
 
+/// No scheme name holds a control character; refused here, as sim's messages would carry it
+/// (a NUL would cut the message short).
+void check_no_control(const Reader& r, const toml::node& n, const std::string& key,
+                      const std::string& names) {
+    if (std::any_of(names.begin(), names.end(),
+                    [](char ch) { return static_cast<unsigned char>(ch) < 0x20 || ch == 0x7f; })) {
+        r.fail(n, key, "unknown scheme '" + names + "' (scheme names hold no control characters)");
+    }
+}
+
 std::vector<std::string> read_schemes(const Reader& r, const toml::node& n,
                                       const std::string& key) {
     std::vector<std::string> out;
     if (const auto* s = n.as_string()) {
+        check_no_control(r, n, key, s->get());
         try {
             for (const sim::SchemePtr& p : sim::parse_scheme_list(s->get())) {
                 out.push_back(p->info().name);
@@ -516,6 +531,7 @@ std::vector<std::string> read_schemes(const Reader& r, const toml::node& n,
     for (std::size_t i = 0; i < a->size(); ++i) {
         const std::string k = key + "[" + std::to_string(i) + "]";
         const std::string name = r.string((*a)[i], k);
+        check_no_control(r, (*a)[i], k, name);
         try {
             out.push_back(sim::find_scheme(name)->info().name);
         } catch (const InvalidInput& e) {
@@ -639,6 +655,7 @@ Panel read_panel(const Reader& r, const Table& t, const Scene& scene) {
         for (std::size_t i = 0; i < a->size(); ++i) {
             const std::string k = t.key("schemes") + "[" + std::to_string(i) + "]";
             const std::string name = r.string((*a)[i], k);
+            check_no_control(r, (*a)[i], k, name);
             const std::string canonical = canonical_scheme(name);
             if (any_scheme) {
                 try {
@@ -866,7 +883,8 @@ std::vector<std::string> split_key_path(std::string_view path, const std::string
     while (true) {
         const std::size_t end = normal.find('.', start);
         std::string seg(trim(std::string_view(normal).substr(start, end - start)));
-        if (seg.empty()) throw InvalidInput(label + ": empty key in '" + std::string(path) + "'");
+        if (seg.empty())
+            throw InvalidInput(one_line(label + ": empty key in '" + std::string(path) + "'"));
         out.push_back(std::move(seg));
         if (end == std::string::npos) return out;
         start = end + 1;
@@ -881,15 +899,18 @@ bool is_index(const std::string& s) {
 /// The value of an override as a one-key document named by the override, so that its node
 /// carries the override as its source; a value that is not TOML is a string.
 toml::table parse_override_value(std::string_view value, const std::string& label) {
+    const std::string text = "v = " + std::string(value);
     try {
-        toml::table doc = toml::parse("v = " + std::string(value), std::string_view(label));
-        if (doc.size() == 1 && doc.get("v")) return doc;
+        if (!find_toml_hazard(text)) {  // else it is not TOML: a string
+            toml::table doc = toml::parse(text, std::string_view(label));
+            if (doc.size() == 1 && doc.get("v")) return doc;
+        }
     } catch (const toml::parse_error&) {
     }
     try {
         return toml::parse("v = " + toml_string(value), std::string_view(label));
     } catch (const toml::parse_error& e) {
-        throw InvalidInput(label + ": " + one_line(e.description()));
+        throw InvalidInput(one_line(label + ": " + std::string(e.description())));
     }
 }
 
@@ -911,7 +932,7 @@ void put(toml::array& array, std::size_t index, toml::node&& node) {
 void apply_override(toml::table& root, const std::string& text) {
     const std::string label = std::string(kOverridePrefix) + text;
     const std::size_t eq = text.find('=');
-    if (eq == std::string::npos) throw InvalidInput(label + ": expected key.path=value");
+    if (eq == std::string::npos) throw InvalidInput(one_line(label + ": expected key.path=value"));
     const std::vector<std::string> path = split_key_path(trim(text.substr(0, eq)), label);
     toml::table value = parse_override_value(trim(std::string_view(text).substr(eq + 1)), label);
     toml::node* cur = &root;
@@ -929,18 +950,20 @@ void apply_override(toml::table& root, const std::string& text) {
             cur = t->get(seg);
         } else if (toml::array* a = cur->as_array()) {
             if (!is_index(seg)) {
-                throw InvalidInput(label + ": " + at + " is an array; expected an index, got '" +
-                                   seg + "'");
+                throw InvalidInput(one_line(label + ": " + at +
+                                            " is an array; expected an index, got '" + seg + "'"));
             }
             const std::size_t index = std::stoul(seg);
             if (index > a->size()) {
-                throw InvalidInput(label + ": " + at + " has " + std::to_string(a->size()) +
-                                   " entries; index " + seg + " is past the end");
+                throw InvalidInput(one_line(label + ": " + at + " has " +
+                                            std::to_string(a->size()) + " entries; index " + seg +
+                                            " is past the end"));
             }
             if (last || index == a->size()) put(*a, index, std::move(next));
             cur = a->get(index);
         } else {
-            throw InvalidInput(label + ": " + at + " is " + type_name(*cur) + ", not a table");
+            throw InvalidInput(
+                one_line(label + ": " + at + " is " + type_name(*cur) + ", not a table"));
         }
         at += (at.empty() ? "" : ".") + seg;
     }
@@ -991,11 +1014,15 @@ Scene convert(const Reader& r, const toml::table& root, const std::filesystem::p
 Scene parse_scene(std::string_view toml_text, const std::filesystem::path& source,
                   const std::vector<std::string>& overrides) {
     const std::string name = source.empty() ? "<string>" : source.string();
+    if (const std::optional<TomlHazard> h = find_toml_hazard(toml_text)) {
+        throw InvalidInput(one_line(name + ":" + std::to_string(h->line) + ":" +
+                                    std::to_string(h->column) + ": " + h->what));
+    }
     toml::table root;
     try {
         root = toml::parse(toml_text, std::string_view(name));
     } catch (const toml::parse_error& e) {
-        throw InvalidInput(where(e.source(), name) + ": " + one_line(e.description()));
+        throw InvalidInput(one_line(where(e.source(), name) + ": " + std::string(e.description())));
     }
     try {
         for (const std::string& o : overrides) apply_override(root, o);

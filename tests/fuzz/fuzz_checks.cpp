@@ -110,7 +110,7 @@ void check_overrides(std::string_view text) {
     const std::string_view base(reinterpret_cast<const char*>(full.data()), full.size());
     std::vector<std::string> overrides;
     std::size_t start = 0;
-    while (start <= text.size()) {
+    while (start < text.size()) {  // lines end at '\n' or at the end of the text
         std::size_t end = text.find('\n', start);
         if (end == std::string_view::npos) end = text.size();
         overrides.emplace_back(text.substr(start, end - start));

@@ -1,0 +1,188 @@
+// What the fuzz targets found, kept as tests: every input under tests/data/fuzz-regressions/
+// TARGET/ is replayed through its target's property check, and each finding has a test of its
+// own asserting the behaviour it was fixed to.
+
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "core/error.h"
+#include "fuzz_checks.h"
+#include "io/png.h"
+#include "scene/scene.h"
+
+namespace phasespace::fuzz {
+namespace {
+
+std::filesystem::path regressions() {
+    return std::filesystem::path(PHASESPACE_SOURCE_DIR) / "tests/data/fuzz-regressions";
+}
+
+std::string read_bytes(const std::filesystem::path& p) {
+    std::ifstream in(p, std::ios::binary);
+    std::ostringstream s;
+    s << in.rdbuf();
+    return s.str();
+}
+
+std::string regression(const std::string& target, const std::string& name) {
+    const std::filesystem::path p = regressions() / target / name;
+    EXPECT_TRUE(std::filesystem::is_regular_file(p)) << p;
+    return read_bytes(p);
+}
+
+std::span<const std::byte> as_bytes(const std::string& s) {
+    return std::as_bytes(std::span(s.data(), s.size()));
+}
+
+/// The message and reason decode_png refuses `bytes` with.
+std::pair<std::string, io::UnreadableImage::Reason> png_error(const std::string& bytes) {
+    try {
+        (void)io::decode_png(as_bytes(bytes), "f.png");
+    } catch (const io::UnreadableImage& e) {
+        return {e.what(), e.reason()};
+    }
+    return {"(decoded)", io::UnreadableImage::Reason::missing};
+}
+
+/// Every kept input of `target` still satisfies the target's properties.
+void replay(const std::string& target, void (*check)(const std::string&)) {
+    int n = 0;
+    for (const auto& entry : std::filesystem::directory_iterator(regressions() / target)) {
+        SCOPED_TRACE(entry.path().string());
+        EXPECT_NO_THROW(check(read_bytes(entry.path())));
+        ++n;
+    }
+    EXPECT_GT(n, 0) << "no inputs under " << (regressions() / target);
+}
+
+TEST(FuzzRegressions, EveryKeptSceneInputIsHandledAsDocumented) {
+    replay("scene", [](const std::string& s) { check_scene_text(s); });
+}
+
+TEST(FuzzRegressions, EveryKeptOverrideInputIsHandledAsDocumented) {
+    replay("set", [](const std::string& s) { check_overrides(s); });
+}
+
+TEST(FuzzRegressions, EveryKeptPngInputIsHandledAsDocumented) {
+    replay("png", [](const std::string& s) { check_png(as_bytes(s)); });
+}
+
+// png: a chunk type of control bytes went into the message as it was, breaking the one-line rule.
+TEST(FuzzRegressions, PngChunkTypeOfControlBytesIsEscapedInTheMessage) {
+    const auto [message, reason] = png_error(regression("png", "chunk-type-control-bytes.png"));
+    EXPECT_EQ(message, "cannot read PNG 'f.png': corrupt (CRC mismatch in chunk '\\x0dI\\xddo')");
+    EXPECT_EQ(reason, io::UnreadableImage::Reason::corrupt);
+}
+
+// png: stb_image names an unknown critical chunk by its raw type bytes ("I\rAT PNG chunk not
+// known"); its reason went into the message as it was.
+TEST(FuzzRegressions, PngStbReasonIsEscapedInTheMessage) {
+    const auto [message, reason] =
+        png_error(regression("png", "stb-reason-with-chunk-type-bytes.png"));
+    EXPECT_EQ(message, "cannot read PNG 'f.png': corrupt (I\\x0dAT PNG chunk not known)");
+    EXPECT_EQ(reason, io::UnreadableImage::Reason::corrupt);
+}
+
+/// The message parse_scene refuses `text` (named f.toml) with, or "(parsed)".
+std::string scene_error(const std::string& text, const std::vector<std::string>& overrides = {}) {
+    try {
+        (void)scene::parse_scene(text, "f.toml", overrides);
+    } catch (const InvalidInput& e) {
+        return e.what();
+    }
+    return "(parsed)";
+}
+
+// scene: toml++ 3.3 reached __builtin_unreachable (UBSan: "execution reached an unreachable
+// program point") classifying U+00DF where a value was expected; now refused before parsing.
+TEST(FuzzRegressions, NonAsciiOutsideStringsIsRefusedBeforeTheTomlParser) {
+    EXPECT_EQ(scene_error(regression("scene", "toml-non-ascii-after-equals.toml")),
+              "f.toml:3:8: unexpected character U+00DF outside a string or comment (TOML allows "
+              "only ASCII there)");
+    EXPECT_EQ(scene_error("[figure]\ntitle = \"x\" \xcf\x89\n"),
+              "f.toml:2:13: unexpected character U+03C9 outside a string or comment (TOML allows "
+              "only ASCII there)");
+    EXPECT_EQ(scene_error("\xff"),
+              "f.toml:1:1: unexpected character byte 0xFF outside a string or comment (TOML "
+              "allows only ASCII there)");
+}
+
+// scene: the same undefined behaviour after a backslash in a multi-line basic string.
+TEST(FuzzRegressions, NonAsciiAfterABackslashInAMultiLineStringIsRefused) {
+    EXPECT_EQ(scene_error(regression("scene", "toml-non-ascii-after-line-ending-backslash.toml")),
+              "f.toml:2:3: unexpected character U+00A7 after a line-ending backslash");
+    EXPECT_EQ(scene_error(regression("scene", "toml-non-ascii-after-backslash.toml")),
+              "f.toml:2:13: unexpected character U+00A7 after a backslash (not an escape "
+              "sequence)");
+}
+
+// The guard refuses nothing TOML allows: non-ASCII text in every kind of string and comment.
+TEST(FuzzRegressions, NonAsciiInStringsAndCommentsStillParses) {
+    const scene::Scene s = scene::parse_scene(R"(# § comment
+[figure]  # ω
+title = "ω \" ß"
+subtitle = '§'
+output = """\
+  aß.png"""
+[[panel]]
+title = '''ω''''
+x_label = """ω"""""
+)",
+                                              "f.toml");
+    EXPECT_EQ(s.figure.title, "ω \" ß");
+    EXPECT_EQ(s.figure.subtitle, "§");
+    EXPECT_EQ(s.figure.output, "aß.png");
+    ASSERT_EQ(s.panels.size(), 1u);
+    EXPECT_EQ(s.panels[0].title, "ω'");
+    EXPECT_EQ(s.panels[0].x_label, "ω\"\"");
+}
+
+// set: the same undefined behaviour in an override value ("v = VALUE" goes through toml++); a
+// value with non-ASCII outside quotes is not TOML, so it is the string it reads as.
+TEST(FuzzRegressions, OverrideValueWithNonAsciiIsAString) {
+    const std::string base = "[figure]\ntitle = \"x\"\n";
+    EXPECT_EQ(scene::parse_scene(base, "f.toml", {"figure.title=\xd1\xa6%"}).figure.title,
+              "\xd1\xa6%");
+    EXPECT_EQ(scene::parse_scene(base, "f.toml", {"figure.title = 1 §"}).figure.title, "1 §");
+    EXPECT_EQ(scene_error(base, {"figure.width=§"}),
+              "--set figure.width=§: figure.width: expected an integer, got a string");
+}
+
+/// The lines of a kept --set input, as check_overrides splits them.
+std::vector<std::string> override_lines(const std::string& text) {
+    std::vector<std::string> out;
+    std::size_t start = 0;
+    while (start < text.size()) {
+        const std::size_t end = std::min(text.find('\n', start), text.size());
+        out.push_back(text.substr(start, end - start));
+        start = end + 1;
+    }
+    return out;
+}
+
+// set: the fuzzer's input, two overrides with NUL bytes and U+0466 in their values. The second
+// one's unknown key was reported as "--set _iigurle=" only: the NUL in the label ended what().
+TEST(FuzzRegressions, OverrideWithNulBytesIsReportedWhole) {
+    const std::vector<std::string> lines =
+        override_lines(regression("set", "toml-non-ascii-in-value.txt"));
+    ASSERT_EQ(lines.size(), 2u);
+    EXPECT_EQ(scene_error("", lines),
+              "--set _iigurle=\\x00\xd1\xa6%\\x00@`n: _iigurle: unknown key (allowed at the "
+              "top level: [figure], [model], [initial], [sim], [[panel]], [animation])");
+    EXPECT_EQ(scene_error("", {std::string("figure.t\0x=1", 12)}),
+              "--set figure.t\\x00x=1: figure.t\\x00x: unknown key (allowed in [figure]: title, "
+              "subtitle, width, height, scale, theme, samples, rows, columns, share_x, share_y, "
+              "output)");
+    EXPECT_EQ(scene_error("[sim]\nschemes = [\"a\\u0000b\"]\n"),
+              "f.toml:2:12: sim.schemes[0]: unknown scheme 'a\\x00b' (scheme names hold no "
+              "control characters)");
+}
+
+}  // namespace
+}  // namespace phasespace::fuzz
