@@ -69,7 +69,55 @@ std::string printable(std::string_view text) {
     return out;
 }
 
-/// Walks the chunk structure: throws not_png, truncated or corrupt (bad CRC, IHDR not first).
+/// The IHDR fields that fix the size of the image data.
+struct Header {
+    std::uint32_t width = 0, height = 0;
+    unsigned depth = 0, colour_type = 0;
+};
+
+/// zlib's maximum compression factor: no deflate stream inflates to more than 1032 times its
+/// size (a 258-byte match per 2 bits).
+constexpr std::uint64_t kMaxInflateRatio = 1032;
+
+/// Refuses a header whose pixels cannot come from `image_data` bytes of deflate stream, before
+/// stb_image allocates the whole image for them (a 100-byte file that says 16384 x 16384 would
+/// cost a 1 GB allocation). Headers stb_image refuses anyway are left to it.
+void check_image_data_size(const Header& h, std::uint64_t image_data, const std::string& name) {
+    unsigned channels = 0;
+    switch (h.colour_type) {
+        case 0:
+        case 3:
+            channels = 1;
+            break;
+        case 2:
+            channels = 3;
+            break;
+        case 4:
+            channels = 2;
+            break;
+        case 6:
+            channels = 4;
+            break;
+        default:
+            return;
+    }
+    constexpr std::uint32_t kMaxSide = 1u << 24;  // stb_image's STBI_MAX_DIMENSIONS
+    if (h.width == 0 || h.height == 0 || h.width > kMaxSide || h.height > kMaxSide ||
+        h.depth == 0 || h.depth > 16) {
+        return;
+    }
+    // every pass and row layout holds at least this many bytes of samples
+    const std::uint64_t bits = std::uint64_t{h.width} * h.height * channels * h.depth;
+    if (bits / 8 > image_data * kMaxInflateRatio + 1024) {
+        unreadable(UnreadableImage::Reason::corrupt, name,
+                   "corrupt (IHDR says " + std::to_string(h.width) + " x " +
+                       std::to_string(h.height) + " pixels, more than its " +
+                       std::to_string(image_data) + " bytes of image data can hold)");
+    }
+}
+
+/// Walks the chunk structure: throws not_png, truncated or corrupt (bad CRC, IHDR not first,
+/// more pixels than the image data can hold).
 void check_structure(std::span<const unsigned char> png, const std::string& name) {
     using Reason = UnreadableImage::Reason;
     if (png.size() < sizeof kSignature || std::memcmp(png.data(), kSignature, 8) != 0) {
@@ -77,6 +125,8 @@ void check_structure(std::span<const unsigned char> png, const std::string& name
     }
     std::size_t at = 8;
     bool first = true;
+    Header header;
+    std::uint64_t image_data = 0;  // bytes of all IDAT chunks
     while (true) {
         if (png.size() - at < 12) unreadable(Reason::truncated, name, "truncated (no IEND chunk)");
         const std::uint32_t length = read_be32(&png[at]);
@@ -94,10 +144,16 @@ void check_structure(std::span<const unsigned char> png, const std::string& name
                            printable(std::string_view(reinterpret_cast<const char*>(type), 4)) +
                            "')");
         }
-        if (std::memcmp(type, "IEND", 4) == 0) return;
+        if (first && length >= 10) {
+            header = {read_be32(&png[at + 8]), read_be32(&png[at + 12]), png[at + 16],
+                      png[at + 17]};
+        }
+        if (std::memcmp(type, "IDAT", 4) == 0) image_data += length;
+        if (std::memcmp(type, "IEND", 4) == 0) break;
         at += 12 + length;
         first = false;
     }
+    check_image_data_size(header, image_data, name);
 }
 
 }  // namespace

@@ -89,6 +89,32 @@ TEST(FuzzRegressions, PngStbReasonIsEscapedInTheMessage) {
     EXPECT_EQ(reason, io::UnreadableImage::Reason::corrupt);
 }
 
+// png: IHDR said 16514824 x 11 RGB (16 bit, Adam7) over 410 bytes of image data; stb_image
+// allocated the whole raw image (1 GB) before finding too few pixels, 12 s under ASan. A
+// header now has to fit what its image data can inflate to (at most 1032:1).
+TEST(FuzzRegressions, PngHeaderLargerThanItsImageDataIsRefusedBeforeDecoding) {
+    EXPECT_EQ(png_error(regression("png", "huge-ihdr-interlaced-16bit.png")).first,
+              "cannot read PNG 'f.png': corrupt (IHDR says 16514824 x 11 pixels, more than its "
+              "410 bytes of image data can hold)");
+    EXPECT_EQ(png_error(regression("png", "huge-ihdr-tiny-idat.png")).first,
+              "cannot read PNG 'f.png': corrupt (IHDR says 16384 x 16384 pixels, more than its "
+              "12 bytes of image data can hold)");
+    const auto [message, reason] = png_error(regression("png", "huge-ihdr-tiny-idat-16bit.png"));
+    EXPECT_EQ(message,
+              "cannot read PNG 'f.png': corrupt (IHDR says 16000 x 16000 pixels, more than its "
+              "12 bytes of image data can hold)");
+    EXPECT_EQ(reason, io::UnreadableImage::Reason::corrupt);
+}
+
+// The bound refuses no real PNG: the seed images and a 2000 x 1500 flat image (deflate's best
+// case, ~1000:1) still decode.
+TEST(FuzzRegressions, PngImageDataBoundKeepsHighlyCompressedImages) {
+    const io::Image flat(2000, 1500, {10, 20, 30, 255});
+    const std::vector<std::byte> png = io::encode_png(flat);
+    EXPECT_LT(png.size(), 2000u * 1500u * 4u / 100u);  // over 100:1, so the bound is exercised
+    EXPECT_EQ(io::decode_png(png), flat);
+}
+
 /// The message parse_scene refuses `text` (named f.toml) with, or "(parsed)".
 std::string scene_error(const std::string& text, const std::vector<std::string>& overrides = {}) {
     try {
