@@ -1,27 +1,42 @@
 #!/usr/bin/env bash
 # Fuzzing: builds the `fuzz` preset (clang-14, libFuzzer, ASan + UBSan) and runs each libFuzzer
 # target of tests/fuzz for a bounded time, all at once (about SECONDS of wall time in total).
-#   scripts/fuzz.sh [SECONDS]              seconds per target, default 60
+#   scripts/fuzz.sh [SECONDS] [--werror]   seconds per target, default 60
 #   FUZZ_TARGETS="scene png" scripts/fuzz.sh 600
-# Exits non-zero when a target finds a crash, undefined behaviour, a leak, an out-of-memory or a
+# Exits 1 when the build fails or a target finds a crash, undefined behaviour, a leak, an out-of-memory or a
 # timeout (> 10 s for one input); the input is kept in build/fuzz/crashes/ and its path printed.
 # The corpus each target grows is kept in build/fuzz/corpus/TARGET for the next run; the seeds
-# (assets/scenes, everything under tests/data, generated PNGs) are rebuilt every run.
+# (assets/scenes, everything under tests/data, generated PNGs) are rebuilt every run. Exit 2 for
+# bad usage. --werror: warnings are errors, as in CI.
 set -euo pipefail
 root=$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)
-seconds=${1:-60}
-if ! [[ "$seconds" =~ ^[1-9][0-9]*$ ]]; then
-  echo "usage: scripts/fuzz.sh [SECONDS]   (SECONDS: a positive whole number, got '$seconds')" >&2
-  exit 2
-fi
+seconds=60
+werror=OFF
+for arg in "$@"; do
+  case "$arg" in
+    --werror) werror=ON ;;
+    *[!0-9]* | 0*)
+      echo "usage: scripts/fuzz.sh [SECONDS] [--werror] (SECONDS: a positive whole number," \
+        "got '$arg')" >&2
+      exit 2 ;;
+    *) seconds=$arg ;;
+  esac
+done
 targets=${FUZZ_TARGETS:-scene set png}
+for t in $targets; do
+  case "$t" in
+    scene|set|png) ;;
+    *) echo "fuzz: unknown target '$t' in FUZZ_TARGETS (known: scene set png)" >&2; exit 2 ;;
+  esac
+done
+bash "$root/scripts/setup.sh"  # clang-14 and libclang-rt-14-dev among the packages
 cd "$root"
 
 work=build/fuzz
 mkdir -p "$work"
 log="$work/build.log"
 started=$(date +%s)
-if ! { cmake --preset fuzz && cmake --build --preset fuzz -j"${FUZZ_BUILD_JOBS:-2}"; } >"$log" 2>&1; then
+if ! { cmake --preset fuzz -DPHASESPACE_WERROR="$werror" && cmake --build --preset fuzz -j"${FUZZ_BUILD_JOBS:-2}"; } >"$log" 2>&1; then
   tail -n 40 "$log" >&2
   echo "fuzz: the fuzz preset does not build (log: $log)" >&2
   exit 1
@@ -59,7 +74,6 @@ stamp="$work/run.stamp"
 touch "$stamp"
 declare -A pid dict=([scene]=tests/fuzz/scene.dict [set]=tests/fuzz/scene.dict [png]=tests/fuzz/png.dict)
 for t in $targets; do
-  [ -n "${dict[$t]:-}" ] || { echo "fuzz: unknown target '$t' (known: scene set png)" >&2; exit 2; }
   mkdir -p "$work/corpus/$t"
   "$work/bin/phasespace_${t}_fuzz" -max_total_time="$seconds" -timeout=10 -rss_limit_mb=2048 \
     -dict="${dict[$t]}" -artifact_prefix="$crashes/$t-" -print_final_stats=1 \
