@@ -30,6 +30,7 @@ add_executable(phasespace
   main.cpp
   compare.cpp
   demo.cpp
+  golden.cpp
   info.cpp
   schemes.cpp
 )

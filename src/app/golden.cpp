@@ -1,0 +1,357 @@
+// `phasespace golden run MANIFEST`: the golden-image workflow (assets/docs/golden.md): each
+// case's image, made in-process from a scene or by a command, against its baseline.
+#include <fcntl.h>
+#include <signal.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <CLI/CLI.hpp>
+#include <algorithm>
+#include <chrono>
+#include <cstdlib>
+#include <fstream>
+#include <iostream>
+#include <iterator>
+#include <memory>
+#include <optional>
+#include <thread>
+
+#include "app/animate.h"
+#include "app/commands.h"
+#include "app/render.h"
+#include "app/render_options.h"
+#include "app/scene_figure.h"
+#include "compare/golden_run.h"
+#include "core/error.h"
+#include "io/png.h"
+#include "render/canvas.h"
+
+namespace phasespace::app {
+namespace {
+
+namespace fs = std::filesystem;
+namespace golden = compare::golden;
+
+volatile std::sig_atomic_t g_stop = 0;  ///< the signal that asked the run to stop; 0 = none
+
+extern "C" void on_golden_stop(int sig) { g_stop = sig; }
+
+[[noreturn]] void usage_error(const std::string& message) {
+    throw Error(message + " (see phasespace golden run --help)", golden::exit_code::usage);
+}
+
+/// The rendering environment, as `phasespace info` reports it.
+golden::Fingerprint current_fingerprint(render::Backend backend) {
+    golden::Fingerprint f;
+    f.phasespace = PHASESPACE_VERSION;
+    try {
+        render::RenderParams params;
+        params.width = 16;
+        params.height = 16;
+        params.backend = backend;
+        render::Canvas canvas(params);
+        const render::GlInfo info = canvas.context().info();
+        f.backend = std::string(canvas.context().backend_name());
+        f.gl_renderer = info.renderer;
+        f.gl_version = info.version;
+        f.glsl = info.glsl_version;
+    } catch (const std::exception& e) {
+        f.backend = std::string("unavailable: ") + e.what();
+    }
+    return f;
+}
+
+/// A private temporary folder, removed with everything in it on destruction.
+class TempDir {
+  public:
+    TempDir() {
+        std::string pattern = (fs::temp_directory_path() / "phasespace-golden-XXXXXX").string();
+        if (!::mkdtemp(pattern.data())) {
+            throw Error("cannot create a temporary folder in " + fs::temp_directory_path().string(),
+                        golden::exit_code::runtime);
+        }
+        path_ = pattern;
+    }
+    ~TempDir() {
+        std::error_code ec;
+        fs::remove_all(path_, ec);
+    }
+    TempDir(const TempDir&) = delete;
+    TempDir& operator=(const TempDir&) = delete;
+    const fs::path& path() const { return path_; }
+
+  private:
+    fs::path path_;
+};
+
+std::string shell_quote(const std::string& s) {
+    std::string out = "'";
+    for (const char c : s) {
+        if (c == '\'') {
+            out += "'\\''";
+        } else {
+            out += c;
+        }
+    }
+    return out + "'";
+}
+
+std::string replace_all(std::string s, const std::string& from, const std::string& to) {
+    for (std::size_t at = s.find(from); at != std::string::npos;
+         at = s.find(from, at + to.size())) {
+        s.replace(at, from.size(), to);
+    }
+    return s;
+}
+
+std::string read_text(const fs::path& p) {
+    std::ifstream in(p, std::ios::binary);
+    return std::string((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+}
+
+/// The last `lines` lines of `text`, each prefixed.
+std::string tail_lines(const std::string& text, int lines) {
+    std::size_t start = text.size();
+    if (start > 0 && text[start - 1] == '\n') --start;
+    for (int n = 0; n < lines && start > 0; ++n) {
+        const std::size_t nl = text.rfind('\n', start - 1);
+        start = nl == std::string::npos ? 0 : nl + 1;
+        if (nl == std::string::npos) break;
+        if (n + 1 < lines) start = nl;
+    }
+    std::string out;
+    std::size_t i = start;
+    while (i < text.size()) {
+        if (text[i] == '\n') {
+            ++i;
+            continue;
+        }
+        std::size_t end = text.find('\n', i);
+        if (end == std::string::npos) end = text.size();
+        out += "\n  stderr: " + text.substr(i, end - i);
+        i = end;
+    }
+    return out;
+}
+
+/// Makes case images: scenes rendered in-process with one SceneRenderer, commands run in the
+/// manifest's folder with {out} (and {phasespace}) replaced.
+class CaseImages {
+  public:
+    CaseImages(render::Backend backend, const fs::path& manifest_dir)
+        : backend_(backend), dir_(manifest_dir.empty() ? fs::path(".") : manifest_dir) {}
+
+    std::vector<std::byte> operator()(const golden::Case& c) {
+        return c.kind == golden::CaseKind::scene ? scene_image(c) : command_image(c);
+    }
+
+  private:
+    std::vector<std::byte> scene_image(const golden::Case& c) {
+        if (!renderer_) renderer_.emplace(backend_);
+        if (!c.frame) return io::encode_png(renderer_->render(scene::load_scene(c.scene, c.sets)));
+        const scene::Scene s = animation_scene(scene::load_scene(c.scene, c.sets));
+        const FramePlan plan = plan_frames(s);
+        if (*c.frame > plan.frames) {
+            throw InvalidInput(c.where + ": frame " + std::to_string(*c.frame) + ": " +
+                               c.scene.string() + " has " + std::to_string(plan.frames) +
+                               " frames");
+        }
+        const std::vector<sim::BatchRun> runs = simulate_scene(s, true);
+        return io::encode_png(renderer_->render(s, runs_until(s, runs, plan.time(*c.frame - 1))));
+    }
+
+    std::vector<std::byte> command_image(const golden::Case& c) {
+        if (!temp_) temp_ = std::make_unique<TempDir>();
+        const fs::path out = temp_->path() / (c.name + ".png");
+        const fs::path log = temp_->path() / (c.name + ".stderr");
+        std::error_code ec;
+        fs::remove(out, ec);
+        const std::string self = fs::read_symlink("/proc/self/exe", ec).string();
+        std::vector<std::string> argv;
+        if (!c.shell.empty()) {
+            std::string line = replace_all(c.shell, "{out}", shell_quote(out.string()));
+            line = replace_all(line, "{phasespace}", shell_quote(self));
+            argv = {"/bin/sh", "-c", line};
+        } else {
+            for (const std::string& a : c.argv) {
+                argv.push_back(
+                    replace_all(replace_all(a, "{out}", out.string()), "{phasespace}", self));
+            }
+        }
+        std::vector<char*> args;
+        for (std::string& a : argv) args.push_back(a.data());
+        args.push_back(nullptr);
+        const std::string dir = dir_.string(), log_path = log.string();
+        const pid_t pid = ::fork();
+        if (pid < 0) throw Error("cannot start a process for case " + c.name);
+        if (pid == 0) {
+            // Child: its own process group (so a timeout or stop kills the whole tree), stdin
+            // from /dev/null, stdout and stderr to the log, in the manifest's folder.
+            ::setpgid(0, 0);
+            const int in = ::open("/dev/null", O_RDONLY);
+            const int err = ::open(log_path.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+            if (in >= 0) ::dup2(in, 0);
+            if (err >= 0) ::dup2(err, 1), ::dup2(err, 2);
+            if (::chdir(dir.c_str()) != 0) ::_exit(126);
+            ::execvp(args[0], args.data());
+            const char msg[] = "cannot execute the command\n";
+            [[maybe_unused]] const ssize_t w = ::write(2, msg, sizeof msg - 1);
+            ::_exit(127);
+        }
+        ::setpgid(pid, pid);
+        const auto start = std::chrono::steady_clock::now();
+        int status = 0;
+        bool timed_out = false;
+        while (true) {
+            const pid_t r = ::waitpid(pid, &status, WNOHANG);
+            if (r == pid) break;
+            if (r < 0 && errno != EINTR) throw Error("lost the process of case " + c.name);
+            const double secs =
+                std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+            if (g_stop || secs > c.timeout) {
+                timed_out = !g_stop;
+                ::kill(-pid, SIGTERM);
+                for (int i = 0; i < 200 && ::waitpid(pid, &status, WNOHANG) == 0; ++i) {
+                    std::this_thread::sleep_for(std::chrono::milliseconds(10));
+                }
+                if (::waitpid(pid, &status, WNOHANG) == 0) {
+                    ::kill(-pid, SIGKILL);
+                    ::waitpid(pid, &status, 0);
+                }
+                ::kill(-pid, SIGKILL);  // stragglers of the group
+                if (g_stop) {
+                    fs::remove(out, ec);
+                    throw golden::Interrupted(g_stop, "the report was not written");
+                }
+                break;
+            }
+            std::this_thread::sleep_for(std::chrono::milliseconds(5));
+        }
+        const std::string stderr_tail = tail_lines(read_text(log), 8);
+        if (timed_out) {
+            throw Error("the command timed out after " + std::to_string(c.timeout) +
+                        " s and was killed" + stderr_tail);
+        }
+        if (WIFSIGNALED(status)) {
+            throw Error("the command was killed by signal " + std::to_string(WTERMSIG(status)) +
+                        stderr_tail);
+        }
+        if (WEXITSTATUS(status) != 0) {
+            throw Error("the command exited with status " + std::to_string(WEXITSTATUS(status)) +
+                        stderr_tail);
+        }
+        if (!fs::is_regular_file(out)) {
+            throw Error("the command exited with status 0 but wrote no file at {out}" +
+                        stderr_tail);
+        }
+        std::ifstream in(out, std::ios::binary);
+        std::vector<char> chars((std::istreambuf_iterator<char>(in)),
+                                std::istreambuf_iterator<char>());
+        fs::remove(out, ec);
+        std::vector<std::byte> bytes(chars.size());
+        std::transform(chars.begin(), chars.end(), bytes.begin(),
+                       [](char ch) { return static_cast<std::byte>(ch); });
+        try {
+            (void)io::decode_png(bytes, "{out}");
+        } catch (const Error& e) {
+            throw Error(std::string("the command's output is not a PNG: ") + e.what() +
+                        stderr_tail);
+        }
+        return bytes;
+    }
+
+    render::Backend backend_;
+    fs::path dir_;
+    std::optional<SceneRenderer> renderer_;
+    std::unique_ptr<TempDir> temp_;
+};
+
+struct GoldenCli {
+    std::string manifest;
+    std::string update = "none";
+    std::string report = "output/golden-report";
+    std::vector<std::string> filters;
+    render::Backend backend = render::Backend::auto_;
+};
+
+int run_golden(const GoldenCli& o) {
+    golden::RunParams params;
+    bool found = false;
+    for (std::size_t i = 0; i < std::size(golden::update_mode_names); ++i) {
+        if (golden::update_mode_names[i] == o.update) {
+            params.update = static_cast<golden::UpdateMode>(i);
+            found = true;
+        }
+    }
+    if (!found) usage_error("--update '" + o.update + "' is not one of none|missing|changed|all");
+    const golden::Manifest manifest = golden::load_manifest(o.manifest);
+    (void)golden::select_cases(manifest, o.filters);  // a filter that selects nothing: usage error
+    const char* ci = std::getenv("CI");
+    params.ci = ci && *ci;
+    params.report_dir = o.report;
+    params.filters = o.filters;
+    params.stop = &g_stop;
+    struct sigaction action {};
+    action.sa_handler = on_golden_stop;
+    action.sa_flags = SA_RESTART;
+    sigemptyset(&action.sa_mask);
+    sigaction(SIGINT, &action, nullptr);
+    sigaction(SIGTERM, &action, nullptr);
+    params.fingerprint = current_fingerprint(o.backend);
+    CaseImages images(o.backend, manifest.dir);
+    const golden::RunSummary summary = golden::run_golden(
+        manifest, params, [&](const golden::Case& c) { return images(c); }, std::cout);
+    return summary.exit_code();
+}
+
+int parse_and_run(std::vector<std::string> args) {
+    CLI::App cli{
+        "Golden-image tests: render every case of a manifest and compare it with its baseline "
+        "(exact bytes, then the case's tolerance). Exit codes: 0 all passed, 1 a case failed, 3 "
+        "manifest unreadable, 4 baseline or report not writable, 64 usage or invalid manifest, "
+        "130/143 stopped by SIGINT/SIGTERM. See assets/docs/golden.md.",
+        "phasespace golden"};
+    cli.require_subcommand(1);
+    GoldenCli o;
+    CLI::App* run = cli.add_subcommand("run", "Run the cases of MANIFEST");
+    run->add_option("MANIFEST", o.manifest, "The manifest (TOML)")->required();
+    run->add_option("--update", o.update,
+                    "Which baselines to write: none, missing, changed (missing and failing) or "
+                    "all (missing and differing); with CI set, missing baselines always fail")
+        ->capture_default_str();
+    run->add_option("--report", o.report,
+                    "Folder for report.html, junit.xml and failed cases' actual and diff images")
+        ->capture_default_str();
+    run->add_option("--filter", o.filters,
+                    "Run only cases whose name matches: a glob (five-*) or a substring; "
+                    "repeatable")
+        ->allow_extra_args(false);
+    add_backend_option(*run, o.backend);
+    std::reverse(args.begin(), args.end());  // CLI11's vector form takes the arguments reversed
+    try {
+        cli.parse(args);
+    } catch (const CLI::CallForHelp&) {
+        std::cout << (run->parsed() ? run->help() : cli.help());
+        return golden::exit_code::passed;
+    } catch (const CLI::Success&) {
+        std::cout << cli.help();
+        return golden::exit_code::passed;
+    } catch (const CLI::ParseError& e) {
+        usage_error(e.what());
+    }
+    return run_golden(o);
+}
+
+}  // namespace
+
+void add_golden_command(CLI::App& app, int& status) {
+    CLI::App* command = app.add_subcommand(
+        "golden",
+        "Golden-image tests: 'phasespace golden run MANIFEST' renders each case and compares it "
+        "with its baseline; see 'phasespace golden --help'");
+    command->set_help_flag();
+    command->prefix_command();
+    command->callback([command, &status] { status = parse_and_run(command->remaining()); });
+}
+
+}  // namespace phasespace::app
