@@ -23,6 +23,7 @@
 #include "app/scene_figure.h"
 #include "compare/golden_run.h"
 #include "core/error.h"
+#include "core/format.h"
 #include "io/png.h"
 #include "render/canvas.h"
 
@@ -229,7 +230,7 @@ class CaseImages {
         }
         const std::string stderr_tail = tail_lines(read_text(log), 8);
         if (timed_out) {
-            throw Error("the command timed out after " + std::to_string(c.timeout) +
+            throw Error("the command timed out after " + format_number(c.timeout) +
                         " s and was killed" + stderr_tail);
         }
         if (WIFSIGNALED(status)) {

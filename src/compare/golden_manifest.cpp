@@ -243,8 +243,7 @@ class Reader {
             }
         }
         c.baseline = dir_ / (c.name + ".png");
-        if (const toml::node* n = t.get("baseline"))
-            c.baseline = file_path(*n, path + ".baseline");
+        if (const toml::node* n = t.get("baseline")) c.baseline = file_path(*n, path + ".baseline");
         tolerance(t, path, c.tolerance);
         return c;
     }
@@ -255,7 +254,8 @@ class Reader {
         m.path = path_;
         m.dir = dir_;
         m.fingerprint = dir_ / "fingerprint.toml";
-        if (const toml::node* n = root.get("fingerprint")) m.fingerprint = file_path(*n, "fingerprint");
+        if (const toml::node* n = root.get("fingerprint"))
+            m.fingerprint = file_path(*n, "fingerprint");
         Tolerance defaults;
         double timeout = 300;
         if (const toml::node* n = root.get("defaults")) {

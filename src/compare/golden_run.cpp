@@ -182,8 +182,9 @@ RunSummary run_golden(const Manifest& m, const RunParams& params, const ImageMak
         } catch (const std::exception& e) {
             res.status = Status::failed;
             res.failure = Failure::no_image;
-            res.summary = "no image";
-            res.details.push_back(e.what());
+            const std::string what = e.what();
+            res.summary = "no image: " + what.substr(0, what.find('\n'));
+            res.details.push_back(what);
         }
         check_stop("the report was not written");
         const auto fp = fingerprints.find(c.name);
@@ -301,7 +302,14 @@ RunSummary run_golden(const Manifest& m, const RunParams& params, const ImageMak
         }
         console << "\n";
         if (res.status == Status::failed) {
-            for (const std::string& d : res.details) console << "        " << d << "\n";
+            for (const std::string& d : res.details) {
+                std::string indented = d;
+                for (std::size_t at = indented.find('\n'); at != std::string::npos;
+                     at = indented.find('\n', at + 9)) {
+                    indented.replace(at, 1, "\n        ");
+                }
+                console << "        " << indented << "\n";
+            }
             if (!res.actual_file.empty())
                 console << "        actual " << res.actual_file.string() << "\n";
             if (!res.diff_file.empty())
