@@ -332,7 +332,7 @@ int parse_and_run(std::vector<std::string> args) {
     try {
         cli.parse(args);
     } catch (const CLI::CallForHelp&) {
-        std::cout << (run->parsed() ? run->help() : cli.help());
+        std::cout << (run->parsed() ? run->help("phasespace golden") : cli.help());
         return golden::exit_code::passed;
     } catch (const CLI::Success&) {
         std::cout << cli.help();
