@@ -110,27 +110,19 @@ std::string read_text(const fs::path& p) {
     return std::string((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
 }
 
-/// The last `lines` lines of `text`, each prefixed.
-std::string tail_lines(const std::string& text, int lines) {
-    std::size_t start = text.size();
-    if (start > 0 && text[start - 1] == '\n') --start;
-    for (int n = 0; n < lines && start > 0; ++n) {
-        const std::size_t nl = text.rfind('\n', start - 1);
-        start = nl == std::string::npos ? 0 : nl + 1;
-        if (nl == std::string::npos) break;
-        if (n + 1 < lines) start = nl;
+/// The last `lines` non-empty lines of a command's stderr, each on its own "  stderr: " line.
+std::string tail_lines(const std::string& text, std::size_t lines) {
+    std::vector<std::string> all;
+    std::size_t start = 0;
+    while (start < text.size()) {
+        std::size_t end = text.find('\n', start);
+        if (end == std::string::npos) end = text.size();
+        if (end > start) all.push_back(text.substr(start, end - start));
+        start = end + 1;
     }
     std::string out;
-    std::size_t i = start;
-    while (i < text.size()) {
-        if (text[i] == '\n') {
-            ++i;
-            continue;
-        }
-        std::size_t end = text.find('\n', i);
-        if (end == std::string::npos) end = text.size();
-        out += "\n  stderr: " + text.substr(i, end - i);
-        i = end;
+    for (std::size_t i = all.size() > lines ? all.size() - lines : 0; i < all.size(); ++i) {
+        out += "\n  stderr: " + all[i];
     }
     return out;
 }

@@ -430,7 +430,9 @@ TEST(GoldenCli, ACommandThatFailsOrWritesNoPngIsAClearFailingCase) {
         "[[case]]\nname = \"nofile\"\ncommand = [\"true\", \"{out}\"]\n"
         "[[case]]\nname = \"notpng\"\ncommand = \"echo hello > {out}\"\n"
         "[[case]]\nname = \"noprogram\"\ncommand = [\"./no-such-program\", \"{out}\"]\n"
-        "[[case]]\nname = \"slow\"\ncommand = \"sleep 30; {out}\"\ntimeout = 0.5\n");
+        "[[case]]\nname = \"slow\"\ncommand = \"sleep 30; {out}\"\ntimeout = 0.5\n"
+        "[[case]]\nname = \"chatty\"\ncommand = \"for i in $(seq 12); do echo line$i >&2; done; "
+        "exit 2; {out}\"\n");
     const auto r = golden(run_args(s, "--update missing"));
     EXPECT_EQ(r.exit_code, 1);
     EXPECT_THAT(r.out, HasSubstr("WROTE   a"));  // the other cases still run
@@ -442,8 +444,12 @@ TEST(GoldenCli, ACommandThatFailsOrWritesNoPngIsAClearFailingCase) {
     EXPECT_THAT(r.out,
                 HasSubstr("FAIL    noprogram: no image: the command exited with status 127"));
     EXPECT_THAT(r.out, HasSubstr("FAIL    slow: no image: the command timed out after 0.5 s"));
-    EXPECT_THAT(r.out, HasSubstr("0 passed, 5 failed, 3 written"));
-    for (const char* n : {"exits", "nofile", "notpng", "noprogram", "slow"}) {
+    // the last 8 lines of a command's stderr
+    EXPECT_THAT(r.out, HasSubstr("the command exited with status 2\n          stderr: line5\n"));
+    EXPECT_THAT(r.out, HasSubstr("stderr: line12\n"));
+    EXPECT_THAT(r.out, Not(HasSubstr("stderr: line4\n")));
+    EXPECT_THAT(r.out, HasSubstr("0 passed, 6 failed, 3 written"));
+    for (const char* n : {"exits", "nofile", "notpng", "noprogram", "slow", "chatty"}) {
         EXPECT_FALSE(fs::exists(s.dir / (std::string(n) + ".png"))) << n;
     }
 }
