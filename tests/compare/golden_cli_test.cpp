@@ -187,8 +187,7 @@ TEST(GoldenCli, UpdateNoneNeverRewritesAFailingBaseline) {
 
 TEST(GoldenCli, UpdateChangedRewritesOnlyTheFailingBaselines) {
     // b allows 5 differing pixels; a is exact.
-    const Suite s = make_suite("changed", "", "");
-    std::ofstream(s.manifest, std::ios::app) << "";
+    const Suite s = make_suite("changed");
     ASSERT_EQ(golden(run_args(s, "--update missing")).exit_code, 0);
     {
         std::string m = read_text(s.manifest);
@@ -200,7 +199,7 @@ TEST(GoldenCli, UpdateChangedRewritesOnlyTheFailingBaselines) {
     change_pixels(s.dir / "b.png", 4);  // b: differs but within its tolerance
     const std::string changed_b = read_text(s.dir / "b.png");
     const std::string c_before = read_text(s.dir / "c.png");
-    const auto fp_before = fs::last_write_time(s.dir / "c.png");
+    const auto c_time = fs::last_write_time(s.dir / "c.png");
     const auto r = golden(run_args(s, "--update changed"));
     EXPECT_EQ(r.exit_code, 0) << r.out;
     EXPECT_THAT(r.out, HasSubstr("UPDATED a: baseline rewritten (was: 2 differing pixels"));
@@ -209,7 +208,7 @@ TEST(GoldenCli, UpdateChangedRewritesOnlyTheFailingBaselines) {
     EXPECT_EQ(read_text(s.dir / "a.png"), fresh_a);    // rewritten with the current image
     EXPECT_EQ(read_text(s.dir / "b.png"), changed_b);  // untouched: within tolerance
     EXPECT_EQ(read_text(s.dir / "c.png"), c_before);
-    EXPECT_EQ(fs::last_write_time(s.dir / "c.png"), fp_before);
+    EXPECT_EQ(fs::last_write_time(s.dir / "c.png"), c_time);
     // --update all also rewrites b, which passes within its tolerance
     const auto all = golden(run_args(s, "--update all"));
     EXPECT_EQ(all.exit_code, 0) << all.out;
