@@ -20,18 +20,26 @@ add_library(phasespace_app STATIC
   render.cpp
   render_options.cpp
   scene_figure.cpp
+  session.cpp
+  session_commands.cpp
   simulate.cpp
   video.cpp
 )
 target_link_libraries(phasespace_app PUBLIC phasespace_sim phasespace_analysis phasespace_io
                       phasespace_render phasespace_plot phasespace_scene CLI11::CLI11)
+find_package(nlohmann_json 3.10 REQUIRED)
+target_link_libraries(phasespace_app PRIVATE nlohmann_json::nlohmann_json)
 
 add_executable(phasespace
   main.cpp
   compare.cpp
   demo.cpp
   info.cpp
+  interactive.cpp
   schemes.cpp
 )
 target_link_libraries(phasespace PRIVATE phasespace_app phasespace_compare phasespace_scenes)
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(READLINE REQUIRED IMPORTED_TARGET readline)
+target_link_libraries(phasespace PRIVATE PkgConfig::READLINE)
 set_target_properties(phasespace PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/bin)

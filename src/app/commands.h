@@ -15,5 +15,6 @@ void add_render_command(CLI::App& app, int& status);
 void add_animate_command(CLI::App& app, int& status);
 void add_info_command(CLI::App& app, int& status);
 void add_compare_command(CLI::App& app, int& status);
+void add_interactive_command(CLI::App& app, int& status);
 
 }  // namespace phasespace::app

@@ -21,6 +21,7 @@ int main(int argc, char** argv) {
     app::add_demo_command(cli, status);
     app::add_info_command(cli, status);
     app::add_compare_command(cli, status);
+    app::add_interactive_command(cli, status);
     try {
         cli.parse(argc, argv);
     } catch (const CLI::Success& e) {
