@@ -191,6 +191,7 @@ int run_interactive(const InteractiveOptions& o) {
     sigaction(SIGINT, &action, nullptr);
     sigaction(SIGTERM, &action, nullptr);
 
+    keep_freed_memory();
     SessionOptions so;
     so.preview = o.no_preview ? std::filesystem::path() : std::filesystem::path(o.preview);
     so.overrides = sets;

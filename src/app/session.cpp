@@ -1,9 +1,9 @@
 #include "app/session.h"
 
+#include <malloc.h>
 #include <algorithm>
 #include <cctype>
 #include <cmath>
-#include <limits>
 #include <span>
 
 #include "analysis/energy.h"
@@ -15,6 +15,7 @@
 #include "io/atomic_file.h"
 #include "io/png.h"
 #include "scene/toml_text.h"
+#include "sim/registry.h"
 
 namespace phasespace::app {
 namespace {
@@ -105,7 +106,7 @@ void Session::commit(scene::Scene base, Clock clock, std::string_view command) {
     base_ = std::move(base);
     clock_ = clock;
     current_ = std::move(current);
-    runs_.reset();
+    runs_valid_ = false;
     image_.reset();
     refresh_preview();
 }
@@ -201,8 +202,25 @@ void Session::reset() {
 }
 
 const std::vector<sim::BatchRun>& Session::runs() {
-    if (!runs_) runs_ = simulate_scene(current_);
-    return *runs_;
+    if (runs_valid_) return runs_;
+    // simulate_scene's runs (the same sim::run calls, so the same bits), each recorded into the
+    // trajectory of the previous runs, whose buffers are kept when they are large enough
+    const sim::Ensemble initial = scene::make_ensemble(current_);
+    std::vector<sim::BatchRun> out;
+    std::size_t reuse = 0;
+    for (const std::string& name : current_.sim.schemes) {
+        for (const double dt : current_.sim.dt) {
+            sim::BatchRun r = reuse < runs_.size() ? std::move(runs_[reuse++]) : sim::BatchRun{};
+            r.spec = {sim::find_scheme(name), dt};
+            r.final_state = initial;
+            r.result = sim::run(*r.spec.scheme, r.final_state, scene::run_params(current_, dt),
+                                &r.trajectory);
+            out.push_back(std::move(r));
+        }
+    }
+    runs_ = std::move(out);
+    runs_valid_ = true;
+    return runs_;
 }
 
 const io::Image& Session::image() {
@@ -298,6 +316,11 @@ std::vector<std::string> Session::keys() const {
         if (std::find(out.begin(), out.end(), key) == out.end()) out.emplace_back(key);
     }
     return out;
+}
+
+void keep_freed_memory() {
+    mallopt(M_MMAP_THRESHOLD, 256 << 20);  // buffers up to 256 MB come from the heap...
+    mallopt(M_TRIM_THRESHOLD, 1 << 30);    // ...which keeps up to 1 GB of freed memory
 }
 
 }  // namespace phasespace::app

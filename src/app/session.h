@@ -124,8 +124,16 @@ class Session {
     Clock clock_;
     scene::Scene current_;  ///< base_ at clock_
     SceneRenderer renderer_;
-    std::optional<std::vector<sim::BatchRun>> runs_;  ///< of current_, when simulated
-    std::optional<io::Image> image_;                  ///< of current_, when rendered
+    /// of current_ when runs_valid_; else their buffers wait to be reused by the next runs
+    std::vector<sim::BatchRun> runs_;
+    bool runs_valid_ = false;
+    std::optional<io::Image> image_;  ///< of current_, when rendered
 };
+
+/// Keeps freed memory in the process instead of returning it to the kernel: a session renders
+/// same-size buffers (the image, the PNG) after every command, and the page faults of fresh
+/// 4 MB buffers were about half of the preview latency on the project's machines. Process-wide
+/// (glibc mallopt); `phasespace interactive` and its benchmark call it once.
+void keep_freed_memory();
 
 }  // namespace phasespace::app

@@ -6,8 +6,10 @@ add_executable(phasespace_bench
   render_bench.cpp
   figure_bench.cpp
   compare_bench.cpp
+  interactive_bench.cpp
 )
 target_link_libraries(phasespace_bench PRIVATE phasespace_sim phasespace_analysis phasespace_io
-                      phasespace_render phasespace_plot phasespace_compare
+                      phasespace_render phasespace_plot phasespace_compare phasespace_app
                       benchmark::benchmark benchmark::benchmark_main)
 set_target_properties(phasespace_bench PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/bin)
+target_compile_definitions(phasespace_bench PRIVATE PHASESPACE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
