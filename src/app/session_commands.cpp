@@ -418,8 +418,8 @@ std::string reply_text(const Reply& r, Session& s) {
     std::snprintf(ms, sizeof ms, "%.0f ms", r.ms);
     if (r.changed) {
         std::string out = describe_clock(s);
-        if (!s.preview_path().empty()) out += ": " + s.preview_path().string();
-        return out + ", " + ms;
+        if (!s.preview_path().empty()) out += ": " + s.preview_path().string() + ", " + ms;
+        return out;
     }
     if (r.show) return show_table(s.status());
     if (!r.help.empty()) return r.help;

@@ -17,3 +17,14 @@ phasespace_add_test(phasespace_animate_cli_tests
   LIBRARIES phasespace_core GTest::gmock)
 target_compile_definitions(phasespace_animate_cli_tests PRIVATE PHASESPACE_EXE="$<TARGET_FILE:phasespace>")
 add_dependencies(phasespace_animate_cli_tests phasespace)
+
+find_package(nlohmann_json 3.10 REQUIRED)
+phasespace_add_test(phasespace_interactive_tests
+  SOURCES interactive_test.cpp
+  LIBRARIES phasespace_app GTest::gmock)
+
+phasespace_add_test(phasespace_interactive_cli_tests
+  SOURCES interactive_cli_test.cpp
+  LIBRARIES phasespace_core nlohmann_json::nlohmann_json GTest::gmock)
+target_compile_definitions(phasespace_interactive_cli_tests PRIVATE PHASESPACE_EXE="$<TARGET_FILE:phasespace>")
+add_dependencies(phasespace_interactive_cli_tests phasespace)
