@@ -144,13 +144,14 @@ class LineReader {
             return static_cast<bool>(std::getline(std::cin, line)) && g_signal == 0;
         }
         char* text = readline("phasespace> ");
-        if (!text) {
-            std::fputc('\n', rl_outstream);
-            return false;
-        }
+        if (!text) return false;
         line = text;
         std::free(text);
-        if (line.find_first_not_of(" \t") != std::string::npos) add_history(line.c_str());
+        const HIST_ENTRY* last =
+            history_length > 0 ? history_get(history_base + history_length - 1) : nullptr;
+        if (line.find_first_not_of(" \t") != std::string::npos && !(last && line == last->line)) {
+            add_history(line.c_str());
+        }
         return true;
     }
 

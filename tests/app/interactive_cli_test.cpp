@@ -3,6 +3,9 @@
 // continuation, the exit code at the end of input, and save -> render byte identity.
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
+#include <spawn.h>
+#include <sys/wait.h>
+#include <unistd.h>
 
 #include <cmath>
 #include <fstream>
@@ -10,6 +13,8 @@
 #include <sstream>
 
 #include "cli_test.h"
+
+extern char** environ;
 
 namespace phasespace {
 namespace {
@@ -384,6 +389,46 @@ TEST(InteractiveCli, HelpListsEveryCommandAndExplainsOne) {
     }
     EXPECT_THAT(r.out, HasSubstr("set KEY VALUE: set a scene key"));
     EXPECT_THAT(r.out, HasSubstr("set sim.dt keeps the simulated time"));
+}
+
+TEST(InteractiveCli, SigtermEndsAPipedSessionAfterTheCommandWithExitCode143) {
+    const auto dir = test::scratch_dir("interactive-sigterm");
+    int in[2], out[2];
+    ASSERT_EQ(::pipe(in), 0);
+    ASSERT_EQ(::pipe(out), 0);
+    posix_spawn_file_actions_t actions;
+    posix_spawn_file_actions_init(&actions);
+    posix_spawn_file_actions_adddup2(&actions, in[0], 0);
+    posix_spawn_file_actions_adddup2(&actions, out[1], 1);
+    posix_spawn_file_actions_addclose(&actions, in[1]);
+    posix_spawn_file_actions_addclose(&actions, out[0]);
+    const std::string exe = PHASESPACE_EXE, preview = (dir / "p.png").string();
+    const char* argv[] = {exe.c_str(), "interactive", "--json",   "--preview", preview.c_str(),
+                          "--width",   "200",         "--height", "120",       nullptr};
+    pid_t pid = 0;
+    ASSERT_EQ(posix_spawn(&pid, exe.c_str(), &actions, nullptr, const_cast<char**>(argv), environ),
+              0);
+    posix_spawn_file_actions_destroy(&actions);
+    ::close(in[0]);
+    ::close(out[1]);
+    // the reply to a request says that the session is up and waiting for the next line
+    const std::string request = "{\"cmd\":\"step\"}\n";
+    ASSERT_EQ(::write(in[1], request.data(), request.size()), static_cast<ssize_t>(request.size()));
+    std::string reply;
+    char ch = 0;
+    while (::read(out[0], &ch, 1) == 1 && ch != '\n') reply += ch;
+    EXPECT_EQ(json::parse(reply).at("ok"), true) << reply;
+    ::kill(pid, SIGTERM);
+    int status = 0;
+    ASSERT_EQ(::waitpid(pid, &status, 0), pid);
+    ::close(in[1]);
+    ::close(out[0]);
+    ASSERT_TRUE(WIFEXITED(status)) << "killed by signal " << WTERMSIG(status);
+    EXPECT_EQ(WEXITSTATUS(status), 143);
+    std::vector<std::string> files;
+    for (const auto& e : std::filesystem::directory_iterator(dir))
+        files.push_back(e.path().filename().string());
+    EXPECT_EQ(files, std::vector<std::string>{"p.png"});
 }
 
 }  // namespace
