@@ -19,6 +19,7 @@ add_library(phasespace_app STATIC
   options.cpp
   render.cpp
   render_options.cpp
+  render_watch.cpp
   scene_figure.cpp
   simulate.cpp
   video.cpp

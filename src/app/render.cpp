@@ -8,6 +8,7 @@
 
 #include "app/commands.h"
 #include "app/render_options.h"
+#include "app/render_watch.h"
 #include "app/scene_figure.h"
 #include "core/error.h"
 #include "io/png.h"
@@ -23,29 +24,97 @@ struct RenderOptions {
     std::optional<int> width, height;
     std::optional<float> scale;
     std::optional<std::string> theme;
+    std::optional<std::string> font, shader_dir;
+    bool watch = false;
     render::Backend backend = render::Backend::auto_;
 };
 
+/// A --set override that a flag stands for, and the flag as the user typed it.
+struct FlagOverride {
+    std::string set, flag;
+};
+
+std::vector<FlagOverride> flag_overrides(const RenderOptions& o) {
+    std::vector<FlagOverride> out;
+    if (o.width) out.push_back({"figure.width=" + std::to_string(*o.width), "--width"});
+    if (o.height) out.push_back({"figure.height=" + std::to_string(*o.height), "--height"});
+    if (o.scale) out.push_back({"figure.scale=" + std::to_string(*o.scale), "--scale"});
+    if (o.theme) out.push_back({"figure.theme=\"" + *o.theme + "\"", "--theme"});
+    return out;
+}
+
+/// "--set figure.width=100000: figure.width: ..." -> "--width: figure.width: ..." for the
+/// overrides the flags made.
+std::string name_flags(const std::string& message, const std::vector<FlagOverride>& flags) {
+    for (const FlagOverride& f : flags) {
+        const std::string prefix = "--set " + f.set + ":";
+        if (message.starts_with(prefix)) return f.flag + ":" + message.substr(prefix.size());
+    }
+    return message;
+}
+
+RenderOverrides render_overrides(const RenderOptions& o) {
+    RenderOverrides r;
+    if (o.font) r.font = *o.font;
+    if (o.shader_dir) {
+        std::error_code ec;
+        if (!std::filesystem::is_directory(*o.shader_dir, ec)) {
+            throw InvalidInput("--shader-dir " + *o.shader_dir + ": no such folder");
+        }
+        r.shader_dir = *o.shader_dir;
+    }
+    return r;
+}
+
+/// The renderer, with the --font file loaded: a font that cannot be loaded is a bad value.
+SceneRenderer make_renderer(render::Backend backend, const RenderOverrides& overrides) {
+    try {
+        return SceneRenderer(backend, overrides);
+    } catch (const Error& e) {
+        throw InvalidInput(std::string("--font: ") + e.what());
+    }
+}
+
 int run_render(const RenderOptions& o) {
+    const std::vector<FlagOverride> flags = flag_overrides(o);
     std::vector<std::string> sets = o.sets;
-    if (o.width) sets.push_back("figure.width=" + std::to_string(*o.width));
-    if (o.height) sets.push_back("figure.height=" + std::to_string(*o.height));
-    if (o.scale) sets.push_back("figure.scale=" + std::to_string(*o.scale));
-    if (o.theme) sets.push_back("figure.theme=\"" + *o.theme + "\"");
+    for (const FlagOverride& f : flags) sets.push_back(f.set);
+    const RenderOverrides overrides = render_overrides(o);
+    StopSignals stop;
+    if (o.watch) {
+        SceneRenderer renderer = make_renderer(o.backend, overrides);
+        WatchParams p;
+        p.scenes.assign(o.scenes.begin(), o.scenes.end());
+        p.sets = sets;
+        p.output = o.output;
+        p.overrides = overrides;
+        p.message = [flags](const std::string& m) { return name_flags(m, flags); };
+        return watch_scenes(p, renderer, stop);
+    }
     // Validate every scene before rendering any.
     std::vector<scene::Scene> scenes;
-    for (const std::string& path : o.scenes) scenes.push_back(scene::load_scene(path, sets));
+    try {
+        for (const std::string& path : o.scenes) scenes.push_back(scene::load_scene(path, sets));
+    } catch (const InvalidInput& e) {
+        throw InvalidInput(name_flags(e.what(), flags));
+    }
     const bool single = scenes.size() == 1;
     if (!single && std::filesystem::path(o.output).extension() == ".png") {
         throw InvalidInput("-o " + o.output + ": one file name for " +
                            std::to_string(scenes.size()) + " scenes; give a folder");
     }
-    SceneRenderer renderer(o.backend);
-    for (const scene::Scene& s : scenes) {
+    SceneRenderer renderer = make_renderer(o.backend, overrides);
+    for (std::size_t i = 0; i < scenes.size(); ++i) {
+        const scene::Scene& s = scenes[i];
         const auto start = std::chrono::steady_clock::now();
-        const io::Image image = renderer.render(s);
-        const std::filesystem::path dest = output_path(s, o.output, single);
-        io::write_png(dest, image);
+        std::filesystem::path dest;
+        try {
+            dest = render_scene_file(renderer, s, o.output, single, stop);
+        } catch (const Interrupted& e) {
+            throw Interrupted(stop.signal(), std::string(e.what()) + " (" + std::to_string(i) +
+                                                 " of " + std::to_string(scenes.size()) +
+                                                 " scenes written)");
+        }
         const double ms =
             std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start)
                 .count();
@@ -58,6 +127,18 @@ int run_render(const RenderOptions& o) {
 
 }  // namespace
 
+SceneRenderer::SceneRenderer(render::Backend backend, RenderOverrides overrides)
+    : backend_(backend), overrides_(std::move(overrides)) {
+    if (!overrides_.font.empty()) font_ = render::Font::load(overrides_.font);
+}
+
+void SceneRenderer::reload() {
+    std::optional<render::Font> font;  // loaded first: a font that fails keeps the old one
+    if (!overrides_.font.empty()) font = render::Font::load(overrides_.font);
+    canvas_.reset();
+    font_ = std::move(font);
+}
+
 render::Canvas& SceneRenderer::canvas_for(const scene::Scene& s) {
     if (!canvas_ || scale_ != s.figure.scale || samples_ != s.figure.samples) {
         canvas_.reset();
@@ -67,7 +148,9 @@ render::Canvas& SceneRenderer::canvas_for(const scene::Scene& s) {
         p.scale = s.figure.scale;
         p.samples = s.figure.samples;
         p.backend = backend_;
+        p.shader_dir = overrides_.shader_dir;
         canvas_.emplace(p);
+        if (font_) canvas_->set_font(*font_);
         scale_ = s.figure.scale;
         samples_ = s.figure.samples;
     }
@@ -95,7 +178,10 @@ std::filesystem::path output_path(const scene::Scene& s, const std::filesystem::
 
 void add_render_command(CLI::App& app, int& status) {
     auto o = std::make_shared<RenderOptions>();
-    CLI::App* cmd = app.add_subcommand("render", "Render scene files to PNG figures");
+    CLI::App* cmd = app.add_subcommand(
+        "render",
+        "Render scene files to PNG figures. Exit codes: 0 done, 1 failure, 2 bad usage, 130/143 "
+        "stopped by SIGINT/SIGTERM (--watch: 0)");
     cmd->add_option("scenes", o->scenes, "Scene files (TOML)")
         ->required()
         ->check(CLI::ExistingFile);
@@ -109,6 +195,14 @@ void add_render_command(CLI::App& app, int& status) {
     cmd->add_option("--height", o->height, "Figure height [logical px]");
     cmd->add_option("--scale", o->scale, "Output pixels per logical pixel (2, 3 for print)");
     cmd->add_option("--theme", o->theme, "light, dark or transparent");
+    cmd->add_option("--font", o->font, "A TrueType font for all text (default: DejaVu Sans)")
+        ->check(CLI::ExistingFile);
+    cmd->add_option("--shader-dir", o->shader_dir,
+                    "A folder of GLSL sources replacing the embedded shaders (default: "
+                    "$PHASESPACE_SHADER_DIR if set)");
+    cmd->add_flag("--watch,-w", o->watch,
+                  "Render, then render again whenever a scene file (or the --font file, or a "
+                  "shader in --shader-dir) changes, until SIGINT or SIGTERM (exit code 0)");
     add_backend_option(*cmd, o->backend);
     cmd->callback([o, &status] { status = run_render(*o); });
 }

@@ -10,15 +10,29 @@
 #include "plot/figure.h"
 #include "render/backend.h"
 #include "render/canvas.h"
+#include "render/font.h"
 #include "scene/scene.h"
 #include "sim/run.h"
 
 namespace phasespace::app {
 
+/// Files that replace what the binary embeds.
+struct RenderOverrides {
+    std::filesystem::path font;        ///< a TrueType font; empty: the embedded DejaVu Sans
+    std::filesystem::path shader_dir;  ///< GLSL sources; empty: $PHASESPACE_SHADER_DIR, else
+                                       ///< the shaders embedded in the binary
+};
+
 /// Renders scenes one after the other, keeping one Canvas (context, shaders) for all.
 class SceneRenderer {
   public:
-    SceneRenderer(render::Backend backend) : backend_(backend) {}
+    /// Loads the override font now (throws Error naming the file); the shaders are compiled at
+    /// the first render (throws Error naming the shader file).
+    explicit SceneRenderer(render::Backend backend, RenderOverrides overrides = {});
+
+    /// Re-reads the font now and the shaders at the next render: for when they changed on
+    /// disk. Throws as the constructor does, keeping the font it had.
+    void reload();
 
     /// The image of `scene`.
     io::Image render(const scene::Scene& scene);
@@ -31,6 +45,8 @@ class SceneRenderer {
     render::Canvas& canvas_for(const scene::Scene& scene);
 
     render::Backend backend_;
+    RenderOverrides overrides_;
+    std::optional<render::Font> font_;  ///< the override font, when there is one
     std::optional<render::Canvas> canvas_;
     plot::FigureLayout layout_;
     float scale_ = 0;

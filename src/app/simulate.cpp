@@ -83,6 +83,14 @@ int run_simulate(const SimulateOptions& o) {
         sim::parse_parameter_values(o.c, "--c"), params.memory_budget);
     sim::validate(initial);
     sim::check_trajectory_budget(initial.size(), params);
+    const double work = static_cast<double>(initial.size()) * static_cast<double>(params.steps) *
+                        static_cast<double>(schemes.size() * dts.size());
+    if (work > sim::kMaxSpringSteps) {
+        throw InvalidInput("--steps " + std::to_string(params.steps) + ": the runs take " +
+                           format_number(work) +
+                           " spring-steps (springs x steps x schemes x dt), over the limit of "
+                           "1e12; use fewer steps, springs or runs");
+    }
 
     io::AtomicFile out =
         o.output == "-" ? io::AtomicFile::standard_output() : io::AtomicFile(o.output);

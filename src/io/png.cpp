@@ -10,10 +10,12 @@
 #include <algorithm>
 #include <cerrno>
 #include <climits>
+#include <cstdint>
 #include <cstdlib>
 #include <cstring>
 #include <limits>
 #include <memory>
+#include <string>
 
 #include "io/atomic_file.h"
 #include "io/png_zlib.h"
@@ -29,6 +31,10 @@ namespace {
 // did not change the ranking. Flat backgrounds deflate best as long unfiltered runs.
 constexpr int kDeflateLevel = 1;
 constexpr int kRowFilter = 0;  // PNG filter type: 0 none, 1 sub, 2 up, 3 average, 4 paeth
+
+/// The most pixels a PNG may have to be read: 16384 x 16384 (1 GiB as RGBA8), the largest
+/// image phasespace renders.
+constexpr std::uint64_t kMaxPixels = std::uint64_t{1} << 28;
 
 constexpr unsigned char kSignature[8] = {137, 80, 78, 71, 13, 10, 26, 10};
 
@@ -74,6 +80,16 @@ void check_structure(std::span<const unsigned char> png, const std::string& name
         if (libdeflate_crc32(0, type, length + 4) != crc) {
             unreadable(Reason::corrupt, name,
                        "corrupt (CRC mismatch in chunk '" + std::string(type, type + 4) + "')");
+        }
+        if (first && length >= 8) {
+            // checked before decoding, so that a forged header cannot make us allocate it
+            const std::uint32_t width = read_be32(&png[at + 8]), height = read_be32(&png[at + 12]);
+            if (static_cast<double>(width) * height > static_cast<double>(kMaxPixels)) {
+                unreadable(Reason::corrupt, name,
+                           "too large (" + std::to_string(width) + " x " + std::to_string(height) +
+                               " pixels; at most " + std::to_string(kMaxPixels) +
+                               " pixels, 16384 x 16384, are read)");
+            }
         }
         if (std::memcmp(type, "IEND", 4) == 0) return;
         at += 12 + length;
@@ -168,8 +184,10 @@ Image decode_png(std::span<const std::byte> bytes, const std::string& name) {
                               &channels_in_file, 4),
         &stbi_image_free);
     if (!pixels) {
+        // stb_image leaves the reason unset (null) on some failures inside the zlib stream
+        const char* why = stbi_failure_reason();
         unreadable(UnreadableImage::Reason::corrupt, name,
-                   std::string("corrupt (") + stbi_failure_reason() + ")");
+                   std::string("corrupt (") + (why ? why : "undecodable image data") + ")");
     }
     Image image(width, height);
     std::memcpy(image.bytes().data(), pixels.get(), image.bytes().size());

@@ -50,7 +50,8 @@ void write_png(const std::filesystem::path& path, const Image& image,
                const PngOptions& options = {});
 
 /// Decodes PNG bytes (grey, grey+alpha, RGB, RGBA, palette; 8 or 16 bit) into RGBA8;
-/// `name` is used in error messages. Throws UnreadableImage.
+/// `name` is used in error messages. Throws UnreadableImage, also for an image of more than
+/// 2^28 pixels (16384 x 16384), rejected from its header before anything is allocated.
 Image decode_png(std::span<const std::byte> bytes, const std::string& name = "<memory>");
 
 /// Reads the PNG file at `path` into RGBA8; throws UnreadableImage naming the file.

@@ -45,6 +45,12 @@ std::string one_line(std::string_view text) {
     return out;
 }
 
+/// A key as messages show it: at most 64 characters (a longer one is cut, its length given).
+std::string shown_key(std::string_view key) {
+    if (key.size() <= 64) return std::string(key);
+    return std::string(key.substr(0, 48)) + "... (" + std::to_string(key.size()) + " characters)";
+}
+
 /// "file:line:column" of a region; nodes set by an override are named by the override.
 std::string where(const toml::source_region& r, const std::string& fallback) {
     const std::string file = r.path ? *r.path : fallback;
@@ -130,7 +136,7 @@ class Reader {
         for (auto&& [k, v] : *t.t) {
             if (std::find(allowed.begin(), allowed.end(), k.str()) != allowed.end()) continue;
             const toml::source_region& r = k.source().path ? k.source() : v.source();
-            fail(r, t.key(k.str()),
+            fail(r, t.key(shown_key(k.str())),
                  "unknown key (allowed in " + table_name + ": " + join(allowed) + ")");
         }
     }
@@ -436,7 +442,7 @@ Initial read_initial(const Reader& r, const Table& t, const Model& model) {
                                              [&](const InitialKey& ik) { return ik.name == k; });
             const toml::source_region& where_key = k.source().path ? k.source() : v.source();
             if (known == std::end(kInitialKeys)) {
-                r.fail(where_key, t.key(k.str()),
+                r.fail(where_key, t.key(shown_key(k.str())),
                        "unknown key (allowed in [initial]: " + join(allowed) + ")");
             }
             if (!(known->kinds & bit(in.kind))) {
@@ -799,7 +805,7 @@ void validate_runs(const Reader& r, const Table& sim_table, const Table& initial
                                   "; use fewer initial states or parameter values, or raise "
                                   "sim.memory_budget");
     }
-    double total = 0;
+    double total = 0, work = 0;
     for (const double dt : scene.sim.dt) {
         const sim::RunParams p = run_params(scene, dt);
         try {
@@ -819,6 +825,16 @@ void validate_runs(const Reader& r, const Table& sim_table, const Table& initial
             static_cast<double>(p.steps / p.every + 1 + (p.steps % p.every != 0));
         total += static_cast<double>(scene.sim.schemes.size()) *
                  sim::Trajectory::bytes(springs, samples);
+        work +=
+            static_cast<double>(scene.sim.schemes.size()) * springs * static_cast<double>(p.steps);
+    }
+    if (work > sim::kMaxSpringSteps) {
+        const char* key = scene.sim.duration ? "duration" : "steps";
+        const std::string what = "the runs take " + format_number(work) +
+                                 " spring-steps (springs x steps x schemes x dt), over the limit "
+                                 "of 1e12; use fewer steps, springs or runs";
+        if (const toml::node* n = sim_table.get(key)) r.fail(*n, sim_table.key(key), what);
+        r.fail(sim_table, what);
     }
     if (total > budget) {
         const std::size_t runs = scene.sim.schemes.size() * scene.sim.dt.size();
@@ -955,7 +971,7 @@ Scene convert(const Reader& r, const toml::table& root, const std::filesystem::p
             continue;
         }
         const toml::source_region& reg = k.source().path ? k.source() : v.source();
-        r.fail(reg, std::string(k.str()),
+        r.fail(reg, shown_key(k.str()),
                std::string(v.is_table() ? "unknown table" : "unknown key") +
                    " (allowed at the top level: [figure], [model], [initial], [sim], [[panel]], "
                    "[animation])");

@@ -7,10 +7,32 @@
 #include <cstring>
 #include <fstream>
 #include <sstream>
+#include <string_view>
 
 #include "core/error.h"
 
 namespace phasespace::scene {
+
+namespace {
+
+/// Whether TOML text holds only whitespace and comments (an empty or truncated-to-nothing file).
+bool is_blank_toml(std::string_view text) {
+    bool comment = false;
+    for (const char ch : text) {
+        if (ch == '\n') {
+            comment = false;
+        } else if (!comment) {
+            if (ch == '#') {
+                comment = true;
+            } else if (ch != ' ' && ch != '\t' && ch != '\r') {
+                return false;
+            }
+        }
+    }
+    return true;
+}
+
+}  // namespace
 
 Scene load_scene(const std::filesystem::path& path, const std::vector<std::string>& overrides) {
     std::error_code ec;
@@ -25,6 +47,11 @@ Scene load_scene(const std::filesystem::path& path, const std::vector<std::strin
     std::ostringstream text;
     text << in.rdbuf();
     if (in.bad()) throw InvalidInput(path.string() + ": cannot read the scene file");
+    if (is_blank_toml(text.view())) {
+        throw InvalidInput(path.string() +
+                           ": the scene file is empty (no tables or keys; see "
+                           "assets/docs/scene-format.md)");
+    }
     return parse_scene(text.str(), path, overrides);
 }
 

@@ -20,6 +20,10 @@ struct RunParams {
     std::size_t memory_budget = kDefaultMemoryBudget;  ///< bytes a trajectory may take
 };
 
+/// The most spring-steps (springs x steps, summed over runs) a scene or `simulate` may ask
+/// for: about 15 minutes at 1 G spring-steps/s. More is a mistake rejected before any work.
+inline constexpr double kMaxSpringSteps = 1e12;
+
 /// What happened to each spring.
 struct RunResult {
     /// Per spring: the first step after which q or v was not finite, or -1.

@@ -1,0 +1,284 @@
+// Stopping `render` on SIGINT/SIGTERM, and `render --watch`.
+#include "app/render_watch.h"
+
+#include <fcntl.h>
+#include <poll.h>
+#include <sys/inotify.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <cerrno>
+#include <csignal>
+#include <cstring>
+#include <ctime>
+#include <iostream>
+#include <map>
+#include <optional>
+#include <set>
+#include <utility>
+
+#include "app/scene_figure.h"
+#include "io/png.h"
+#include "render/shader_library.h"
+
+namespace phasespace::app {
+namespace {
+
+volatile std::sig_atomic_t g_signal = 0;  ///< the signal StopSignals caught; 0 = none
+int g_wake[2] = {-1, -1};                 ///< the self-pipe the handler writes to
+
+extern "C" void on_render_stop_signal(int sig) {
+    const int saved = errno;
+    g_signal = sig;
+    const char byte = 1;
+    if (g_wake[1] >= 0) (void)!::write(g_wake[1], &byte, 1);
+    errno = saved;
+}
+
+std::string signal_name(int sig) { return sig == SIGTERM ? "SIGTERM" : "SIGINT"; }
+
+struct sigaction g_previous[2];
+
+}  // namespace
+
+StopSignals::StopSignals() {
+    if (::pipe2(g_wake, O_CLOEXEC | O_NONBLOCK) != 0) {
+        throw Error(std::string("cannot set up signal handling: ") + std::strerror(errno));
+    }
+    g_signal = 0;
+    struct sigaction action {};
+    action.sa_handler = on_render_stop_signal;
+    // no SA_RESTART: a blocking poll() returns at once; SA_RESETHAND: a second signal ends the
+    // process even while a long simulation is not checking the flag
+    action.sa_flags = SA_RESETHAND;
+    sigemptyset(&action.sa_mask);
+    sigaction(SIGINT, &action, &g_previous[0]);
+    sigaction(SIGTERM, &action, &g_previous[1]);
+}
+
+StopSignals::~StopSignals() {
+    sigaction(SIGINT, &g_previous[0], nullptr);
+    sigaction(SIGTERM, &g_previous[1], nullptr);
+    for (int& fd : g_wake) ::close(std::exchange(fd, -1));
+}
+
+int StopSignals::signal() const { return g_signal; }
+
+int StopSignals::wake_fd() const { return g_wake[0]; }
+
+void StopSignals::check(const std::string& what) const {
+    if (const int sig = g_signal; sig != 0) {
+        throw Interrupted(sig, "interrupted by " + signal_name(sig) + "; " + what);
+    }
+}
+
+std::filesystem::path render_scene_file(SceneRenderer& renderer, const scene::Scene& s,
+                                        const std::filesystem::path& output, bool single,
+                                        const StopSignals& stop) {
+    const std::filesystem::path dest = output_path(s, output, single);
+    const std::string not_written = dest.string() + " was not written";
+    stop.check(not_written);
+    const std::vector<sim::BatchRun> runs = simulate_scene(s);
+    stop.check(not_written);
+    const io::Image image = renderer.render(s, runs);
+    stop.check(not_written);
+    io::write_png(dest, image);
+    return dest;
+}
+
+namespace {
+
+/// "14:03:27": the local time, for the lines of a watch.
+std::string clock_text() {
+    const std::time_t now = std::time(nullptr);
+    std::tm local{};
+    localtime_r(&now, &local);
+    char text[16];
+    std::strftime(text, sizeof text, "%H:%M:%S", &local);
+    return text;
+}
+
+bool is_shader_file(const std::string& name) {
+    const std::string ext = std::filesystem::path(name).extension().string();
+    for (const char* e : {".vert", ".frag", ".geom", ".comp", ".tesc", ".tese", ".glsl"}) {
+        if (ext == e) return true;
+    }
+    return false;
+}
+
+/// What a changed file means: a scene to render again, or the font / shaders.
+struct Target {
+    std::string name;   ///< file name in the folder; empty = any shader file
+    std::size_t scene;  ///< index into the scenes, or kAssets
+};
+constexpr std::size_t kAssets = static_cast<std::size_t>(-1);
+
+/// inotify watches on the folders of the watched files, filtered by name.
+class FolderWatch {
+  public:
+    FolderWatch() : fd_(::inotify_init1(IN_NONBLOCK | IN_CLOEXEC)) {
+        if (fd_ < 0)
+            throw Error(std::string("cannot watch files (inotify): ") + std::strerror(errno));
+    }
+    ~FolderWatch() { ::close(fd_); }
+    FolderWatch(const FolderWatch&) = delete;
+    FolderWatch& operator=(const FolderWatch&) = delete;
+
+    int fd() const { return fd_; }
+
+    void add(const std::filesystem::path& folder, Target target) {
+        const std::filesystem::path dir = folder.empty() ? "." : folder;
+        // IN_CLOSE_WRITE: written in place; IN_MOVED_TO: replaced by a rename (vim, emacs, VS
+        // Code); IN_CREATE: deleted and made anew; *_SELF: the folder itself went away
+        const int wd = ::inotify_add_watch(
+            fd_, dir.c_str(),
+            IN_CLOSE_WRITE | IN_MOVED_TO | IN_CREATE | IN_DELETE_SELF | IN_MOVE_SELF | IN_ONLYDIR);
+        if (wd < 0) {
+            throw Error("cannot watch the folder '" + dir.string() + "': " + std::strerror(errno));
+        }
+        folders_[wd].path = dir;
+        folders_[wd].targets.push_back(std::move(target));
+    }
+
+    /// Reads the pending events; adds the scenes they touch to `scenes` (kAssets for the font
+    /// or a shader). Returns whether any event touched a watched file; throws Error when a
+    /// watched folder was removed or moved.
+    bool read(std::set<std::size_t>& scenes) {
+        alignas(inotify_event) char buffer[16384];
+        bool touched = false;
+        while (true) {
+            const ssize_t n = ::read(fd_, buffer, sizeof buffer);
+            if (n < 0 && errno == EINTR) continue;
+            if (n <= 0) break;
+            for (ssize_t at = 0; at < n;) {
+                const auto* e = reinterpret_cast<const inotify_event*>(buffer + at);
+                at += static_cast<ssize_t>(sizeof(inotify_event) + e->len);
+                if (e->mask & IN_Q_OVERFLOW) {  // events were lost: assume everything changed
+                    for (const auto& [wd, f] : folders_)
+                        for (const Target& t : f.targets) scenes.insert(t.scene);
+                    touched = true;
+                    continue;
+                }
+                const auto folder = folders_.find(e->wd);
+                if (folder == folders_.end()) continue;
+                if (e->mask & (IN_DELETE_SELF | IN_MOVE_SELF | IN_IGNORED)) {
+                    throw Error("the folder '" + folder->second.path.string() +
+                                "' was removed or moved; stopped watching");
+                }
+                const std::string name = e->len > 0 ? std::string(e->name) : std::string();
+                for (const Target& t : folder->second.targets) {
+                    if (t.name == name || (t.name.empty() && is_shader_file(name))) {
+                        scenes.insert(t.scene);
+                        touched = true;
+                    }
+                }
+            }
+        }
+        return touched;
+    }
+
+  private:
+    struct Folder {
+        std::filesystem::path path;
+        std::vector<Target> targets;
+    };
+    int fd_;
+    std::map<int, Folder> folders_;
+};
+
+/// Waits for one of `fds` to be readable or `timeout_ms` (-1 = forever); returns the revents.
+std::vector<short> wait_for(std::initializer_list<int> fds, int timeout_ms) {
+    std::vector<pollfd> p;
+    for (const int fd : fds) p.push_back({fd, POLLIN, 0});
+    while (::poll(p.data(), p.size(), timeout_ms) < 0) {
+        if (errno != EINTR) throw Error(std::string("poll: ") + std::strerror(errno));
+        // a signal: the wake pipe is readable now
+    }
+    std::vector<short> out;
+    for (const pollfd& q : p) out.push_back(q.revents);
+    return out;
+}
+
+}  // namespace
+
+int watch_scenes(const WatchParams& params, SceneRenderer& renderer, const StopSignals& stop) {
+    FolderWatch watch;
+    for (std::size_t i = 0; i < params.scenes.size(); ++i) {
+        watch.add(params.scenes[i].parent_path(), {params.scenes[i].filename().string(), i});
+    }
+    if (!params.overrides.font.empty()) {
+        watch.add(params.overrides.font.parent_path(),
+                  {params.overrides.font.filename().string(), kAssets});
+    }
+    const std::filesystem::path shader_dir =
+        render::ShaderLibrary(params.overrides.shader_dir).dir();
+    if (!shader_dir.empty()) watch.add(shader_dir, {"", kAssets});
+
+    const bool single = params.scenes.size() == 1;
+    const auto error_line = [&](const std::string& what) {
+        std::cerr << "phasespace: " << clock_text() << " error: " << params.message(what)
+                  << std::endl;
+    };
+    // Renders the scenes in `which` (kAssets: re-read the font and shaders, then all scenes).
+    const auto render = [&](std::set<std::size_t> which) {
+        if (which.count(kAssets)) {
+            which.clear();
+            for (std::size_t i = 0; i < params.scenes.size(); ++i) which.insert(i);
+            try {
+                renderer.reload();
+            } catch (const Error& e) {
+                error_line(e.what());
+                return;
+            }
+        }
+        for (const std::size_t i : which) {
+            stop.check("stopped watching");
+            const auto start = std::chrono::steady_clock::now();
+            try {
+                const scene::Scene s = scene::load_scene(params.scenes[i], params.sets);
+                const std::filesystem::path dest =
+                    render_scene_file(renderer, s, params.output, single, stop);
+                const double ms = std::chrono::duration<double, std::milli>(
+                                      std::chrono::steady_clock::now() - start)
+                                      .count();
+                std::cout << "phasespace: " << clock_text() << " rendered "
+                          << params.scenes[i].string() << " -> " << dest.string() << " in "
+                          << static_cast<long long>(ms) << " ms" << std::endl;
+            } catch (const Interrupted&) {
+                throw;
+            } catch (const std::exception& e) {
+                error_line(e.what());
+            }
+        }
+    };
+
+    std::cerr << "phasespace: watching " << params.scenes.size() << (single ? " scene" : " scenes")
+              << " (Ctrl-C to stop)" << std::endl;
+    try {
+        std::set<std::size_t> all;
+        for (std::size_t i = 0; i < params.scenes.size(); ++i) all.insert(i);
+        render(all);
+        while (true) {
+            std::set<std::size_t> changed;
+            auto ready = wait_for({watch.fd(), stop.wake_fd()}, -1);
+            stop.check("stopped watching");
+            if (!watch.read(changed)) continue;
+            // settle: wait until the burst of events of one save is over
+            const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(2);
+            while (std::chrono::steady_clock::now() < deadline) {
+                ready =
+                    wait_for({watch.fd(), stop.wake_fd()}, static_cast<int>(params.settle.count()));
+                stop.check("stopped watching");
+                if (!(ready[0] & POLLIN)) break;
+                watch.read(changed);
+            }
+            render(std::move(changed));
+        }
+    } catch (const Interrupted&) {
+        std::cerr << "phasespace: " << clock_text() << " stopped watching ("
+                  << signal_name(stop.signal()) << ")" << std::endl;
+        return exit_code::ok;
+    }
+}
+
+}  // namespace phasespace::app

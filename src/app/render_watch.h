@@ -1,0 +1,64 @@
+#pragma once
+// `render` stopping on signals, and `render --watch`: re-rendering scenes when their files change.
+
+#include <chrono>
+#include <filesystem>
+#include <functional>
+#include <string>
+#include <vector>
+
+#include "app/render.h"
+#include "core/error.h"
+#include "scene/scene.h"
+
+namespace phasespace::app {
+
+/// Thrown by StopSignals::check: the command was asked to stop (exit code 128 + signal).
+class Interrupted : public Error {
+  public:
+    Interrupted(int signal, const std::string& message) : Error(message, 128 + signal) {}
+};
+
+/// Catches SIGINT and SIGTERM for as long as it lives (one at a time in a process): the first
+/// one is recorded and makes wake_fd() readable; a second one has the default effect (the
+/// process ends at once), for work that cannot stop at the next check.
+class StopSignals {
+  public:
+    StopSignals();
+    ~StopSignals();
+    StopSignals(const StopSignals&) = delete;
+    StopSignals& operator=(const StopSignals&) = delete;
+
+    /// The signal received (SIGINT or SIGTERM), 0 while none has come.
+    int signal() const;
+    /// A descriptor that becomes readable when a signal comes (for poll()).
+    int wake_fd() const;
+    /// Throws Interrupted "interrupted by SIGINT; `what`" once a signal has come.
+    void check(const std::string& what) const;
+};
+
+/// Renders `scene` into the PNG output_path(scene, output, single) names, checking `stop`
+/// between the simulation, the drawing and the writing; returns the path written.
+std::filesystem::path render_scene_file(SceneRenderer& renderer, const scene::Scene& scene,
+                                        const std::filesystem::path& output, bool single,
+                                        const StopSignals& stop);
+
+struct WatchParams {
+    std::vector<std::filesystem::path> scenes;  ///< scene files
+    std::vector<std::string> sets;              ///< --set overrides, applied at every load
+    std::filesystem::path output = "output";    ///< as for render: a .png (one scene) or a folder
+    RenderOverrides overrides;  ///< watched too: a change reloads them and renders every scene
+    /// quiet time after the last change before rendering: editors save in bursts of events
+    std::chrono::milliseconds settle{50};
+    /// rewrites an error message before it is printed (to name the flag an override came from)
+    std::function<std::string(const std::string&)> message = [](const std::string& m) { return m; };
+};
+
+/// Renders every scene, then again each time its file is written in place or replaced (inotify
+/// on the folders, filtered by name: IN_CLOSE_WRITE, IN_MOVED_TO, IN_CREATE), keeping the GL
+/// context and shaders between renders. Prints one line per render on stdout and one per
+/// error on stderr, and goes on. `renderer` is built with params.overrides. Returns
+/// exit_code::ok when `stop` gets its signal; throws Error when the folders cannot be watched.
+int watch_scenes(const WatchParams& params, SceneRenderer& renderer, const StopSignals& stop);
+
+}  // namespace phasespace::app
