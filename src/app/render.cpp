@@ -118,7 +118,8 @@ int run_render(const RenderOptions& o) {
         const double ms =
             std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start)
                 .count();
-        std::cout << dest.string() << "\n";
+        // a PNG sent to a device or pipe (-o /dev/stdout) is not followed by its name
+        if (std::filesystem::is_regular_file(dest)) std::cout << dest.string() << "\n";
         std::cerr << "phasespace: rendered " << s.source.string() << " in " << static_cast<int>(ms)
                   << " ms\n";
     }
@@ -171,6 +172,13 @@ io::Image SceneRenderer::render(const scene::Scene& s, const std::vector<sim::Ba
 std::filesystem::path output_path(const scene::Scene& s, const std::filesystem::path& output,
                                   bool single) {
     if (single && output.extension() == ".png") return output;
+    // a device or pipe (/dev/stdout, /dev/full, a FIFO) is written to, not made a folder
+    std::error_code ec;
+    const auto status = std::filesystem::status(output, ec);
+    if (single && !ec && std::filesystem::exists(status) &&
+        !std::filesystem::is_directory(status) && !std::filesystem::is_regular_file(status)) {
+        return output;
+    }
     std::string name = s.figure.output;
     if (name.empty()) name = s.source.stem().string() + ".png";
     return output / name;

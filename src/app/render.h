@@ -53,8 +53,9 @@ class SceneRenderer {
     int samples_ = 0;
 };
 
-/// Where a scene's PNG goes: `output` names a file when it ends in .png and there is one
-/// scene, else a folder that receives figure.output (or the scene file's stem + ".png").
+/// Where a scene's PNG goes: `output` names a file when there is one scene and it ends in .png
+/// or is a device or pipe (/dev/stdout), else a folder that receives figure.output (or the
+/// scene file's stem + ".png").
 std::filesystem::path output_path(const scene::Scene& scene, const std::filesystem::path& output,
                                   bool single);
 

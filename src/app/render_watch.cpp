@@ -64,6 +64,8 @@ StopSignals::~StopSignals() {
 
 int StopSignals::signal() const { return g_signal; }
 
+const volatile std::sig_atomic_t* StopSignals::flag() const { return &g_signal; }
+
 int StopSignals::wake_fd() const { return g_wake[0]; }
 
 void StopSignals::check(const std::string& what) const {
@@ -78,7 +80,7 @@ std::filesystem::path render_scene_file(SceneRenderer& renderer, const scene::Sc
     const std::filesystem::path dest = output_path(s, output, single);
     const std::string not_written = dest.string() + " was not written";
     stop.check(not_written);
-    const std::vector<sim::BatchRun> runs = simulate_scene(s);
+    const std::vector<sim::BatchRun> runs = simulate_scene(s, false, stop.flag());
     stop.check(not_written);
     const io::Image image = renderer.render(s, runs);
     stop.check(not_written);

@@ -2,6 +2,7 @@
 // `render` stopping on signals, and `render --watch`: re-rendering scenes when their files change.
 
 #include <chrono>
+#include <csignal>
 #include <filesystem>
 #include <functional>
 #include <string>
@@ -21,7 +22,7 @@ class Interrupted : public Error {
 
 /// Catches SIGINT and SIGTERM for as long as it lives (one at a time in a process): the first
 /// one is recorded and makes wake_fd() readable; a second one has the default effect (the
-/// process ends at once), for work that cannot stop at the next check.
+/// process ends at once), for work that does not look at the flag.
 class StopSignals {
   public:
     StopSignals();
@@ -31,6 +32,8 @@ class StopSignals {
 
     /// The signal received (SIGINT or SIGTERM), 0 while none has come.
     int signal() const;
+    /// The flag the handler sets (for sim::RunParams::stop).
+    const volatile std::sig_atomic_t* flag() const;
     /// A descriptor that becomes readable when a signal comes (for poll()).
     int wake_fd() const;
     /// Throws Interrupted "interrupted by SIGINT; `what`" once a signal has come.
@@ -38,7 +41,7 @@ class StopSignals {
 };
 
 /// Renders `scene` into the PNG output_path(scene, output, single) names, checking `stop`
-/// between the simulation, the drawing and the writing; returns the path written.
+/// during the simulation and before the drawing and the writing; returns the path written.
 std::filesystem::path render_scene_file(SceneRenderer& renderer, const scene::Scene& scene,
                                         const std::filesystem::path& output, bool single,
                                         const StopSignals& stop);

@@ -651,7 +651,8 @@ double polygon_area(const std::vector<glm::dvec2>& poly) {
     return 0.5 * std::abs(a);
 }
 
-std::vector<sim::BatchRun> simulate_scene(const scene::Scene& s, bool every_step) {
+std::vector<sim::BatchRun> simulate_scene(const scene::Scene& s, bool every_step,
+                                          const volatile std::sig_atomic_t* stop) {
     const sim::Ensemble initial = scene::make_ensemble(s);
     std::vector<sim::RunSpec> specs;
     for (const auto& name : s.sim.schemes)
@@ -660,6 +661,7 @@ std::vector<sim::BatchRun> simulate_scene(const scene::Scene& s, bool every_step
     for (const sim::RunSpec& spec : specs) {
         sim::RunParams p = scene::run_params(s, spec.dt);
         if (every_step) p.every = 1;
+        p.stop = stop;
         auto one = sim::run_batch({spec}, initial, p);
         out.push_back(std::move(one.front()));
     }

@@ -2,6 +2,7 @@
 // Wires a scene to a figure: runs the scene's simulations and turns trajectories, exact
 // solutions, step matrices and convergence studies into plot panels.
 
+#include <csignal>
 #include <string>
 #include <vector>
 
@@ -16,7 +17,9 @@ plot::Theme scene_theme(const scene::Scene& scene);
 
 /// The runs of a scene: every scheme of sim.schemes at every sim.dt, on the scene's ensemble;
 /// recorded every sim.every steps, or every step when `every_step` is set (for runs_until).
-std::vector<sim::BatchRun> simulate_scene(const scene::Scene& scene, bool every_step = false);
+/// When `stop` becomes non-zero the runs end early (see sim::RunParams::stop) and are garbage.
+std::vector<sim::BatchRun> simulate_scene(const scene::Scene& scene, bool every_step = false,
+                                          const volatile std::sig_atomic_t* stop = nullptr);
 
 /// Copies of `every_step` (runs recorded at every step) cut at simulated time `t` [s]: a run at
 /// time step dt keeps its first round(t / dt) steps (at most all), recorded every sim.every

@@ -1,4 +1,5 @@
 #include <CLI/CLI.hpp>
+#include <cmath>
 #include <iostream>
 #include <memory>
 #include <string>
@@ -51,6 +52,11 @@ void write_rows(io::AtomicFile& out, const std::string& scheme, double dt,
     out.write(buf);
 }
 
+/// "--dt 0,nan: ", the start of a message about a flag's value.
+std::string flag_text(const char* flag, const std::string& value) {
+    return std::string(flag) + " " + value + ": ";
+}
+
 void warn_diverged(const std::string& scheme, double dt, const sim::RunResult& r) {
     const std::size_t n = r.diverged();
     if (n == 0) return;
@@ -75,12 +81,26 @@ int run_simulate(const SimulateOptions& o) {
     params.memory_budget = parse_byte_size(o.memory_budget, "--memory-budget");
     for (double dt : dts) {
         params.dt = dt;
-        sim::validate(params);
+        try {
+            sim::validate(params);
+        } catch (const InvalidInput& e) {
+            throw InvalidInput(flag_text("--dt", o.dt) + e.what());
+        }
     }
     const auto states = sim::parse_initial_conditions(o.ensemble, {o.q0, o.v0});
-    const sim::Ensemble initial = sim::make_ensemble(
-        states, sim::parse_parameter_values(o.m, "--m"), sim::parse_parameter_values(o.k, "--k"),
-        sim::parse_parameter_values(o.c, "--c"), params.memory_budget);
+    const auto values = [&](const char* flag, const std::string& text, bool positive) {
+        std::vector<double> xs = sim::parse_parameter_values(text, flag);
+        for (const double x : xs) {
+            if (!std::isfinite(x) || (positive ? !(x > 0) : !(x >= 0))) {
+                throw InvalidInput(flag_text(flag, text) + "must be finite and " +
+                                   (positive ? "> 0" : ">= 0") + ", got " + format_number(x));
+            }
+        }
+        return xs;
+    };
+    const sim::Ensemble initial =
+        sim::make_ensemble(states, values("--m", o.m, true), values("--k", o.k, true),
+                           values("--c", o.c, false), params.memory_budget);
     sim::validate(initial);
     sim::check_trajectory_budget(initial.size(), params);
     const double work = static_cast<double>(initial.size()) * static_cast<double>(params.steps) *

@@ -153,6 +153,7 @@ RunResult run(const Scheme& scheme, Ensemble& ensemble, const RunParams& params,
             }
         }
         for (std::int64_t s0 = 0; s0 < params.steps; s0 += kCheckInterval) {
+            if (params.stop != nullptr && *params.stop != 0) return;
             const std::int64_t steps = std::min(kCheckInterval, params.steps - s0);
             for (std::size_t t = begin; t < end; ++t) {
                 const auto [first, count] = tile_springs(t);

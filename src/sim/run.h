@@ -2,6 +2,7 @@
 // The stepping loop: a scheme, a time step and a number of steps applied to an ensemble,
 // multi-threaded across springs, optionally recording a trajectory.
 
+#include <csignal>
 #include <cstddef>
 #include <cstdint>
 #include <vector>
@@ -18,6 +19,9 @@ struct RunParams {
     std::int64_t every = 1;     ///< record every `every`-th step (and the last), >= 1
     int threads = 0;            ///< worker threads, 0 = one per core
     std::size_t memory_budget = kDefaultMemoryBudget;  ///< bytes a trajectory may take
+    /// when set and non-zero (a signal handler sets it), the run stops within 256 steps; the
+    /// ensemble, trajectory and result are then incomplete and only fit for discarding
+    const volatile std::sig_atomic_t* stop = nullptr;
 };
 
 /// The most spring-steps (springs x steps, summed over runs) a scene or `simulate` may ask

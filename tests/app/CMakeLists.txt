@@ -17,3 +17,21 @@ phasespace_add_test(phasespace_animate_cli_tests
   LIBRARIES phasespace_core GTest::gmock)
 target_compile_definitions(phasespace_animate_cli_tests PRIVATE PHASESPACE_EXE="$<TARGET_FILE:phasespace>")
 add_dependencies(phasespace_animate_cli_tests phasespace)
+
+phasespace_add_test(phasespace_bad_input_tests
+  SOURCES bad_input_test.cpp
+  LIBRARIES phasespace_core GTest::gmock)
+target_compile_definitions(phasespace_bad_input_tests PRIVATE PHASESPACE_EXE="$<TARGET_FILE:phasespace>")
+add_dependencies(phasespace_bad_input_tests phasespace)
+
+phasespace_add_test(phasespace_render_watch_tests
+  SOURCES render_watch_test.cpp
+  LIBRARIES phasespace_core GTest::gmock)
+target_compile_definitions(phasespace_render_watch_tests PRIVATE PHASESPACE_EXE="$<TARGET_FILE:phasespace>")
+add_dependencies(phasespace_render_watch_tests phasespace)
+
+phasespace_add_test(phasespace_fault_tests
+  SOURCES fault_test.cpp
+  LIBRARIES phasespace_core GTest::gmock)
+target_compile_definitions(phasespace_fault_tests PRIVATE PHASESPACE_EXE="$<TARGET_FILE:phasespace>")
+add_dependencies(phasespace_fault_tests phasespace)

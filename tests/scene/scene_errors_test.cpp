@@ -269,7 +269,18 @@ TEST(SceneErrors, ControlCharactersInKeysAndOverridesStayOnOneLine) {
 
 // The sample files in tests/data/bad/scenes.
 
-TEST(SceneBadFiles, EmptyFileIsValid) { EXPECT_EQ(file_error_of("bad/scenes/empty.toml"), ""); }
+TEST(SceneBadFiles, AnEmptyOrCommentOnlyFileIsRefusedButEmptyTextParses) {
+    for (const char* name : {"empty.toml", "comments_only.toml"}) {
+        const std::string path = test::data_path(std::string("bad/scenes/") + name).string();
+        EXPECT_EQ(file_error_of(std::string("bad/scenes/") + name),
+                  path +
+                      ": the scene file is empty (no tables or keys; see "
+                      "assets/docs/scene-format.md)");
+    }
+    // the defaults stay reachable: from text, and from a file holding just a table header
+    EXPECT_EQ(error_of(""), "");
+    EXPECT_EQ(error_of("[sim]\n"), "");
+}
 
 TEST(SceneBadFiles, MalformedToml) {
     const std::string path = test::data_path("bad/scenes/malformed.toml").string();
@@ -298,6 +309,30 @@ TEST(SceneBadFiles, BinaryGarbageIsASyntaxErrorOnOneLine) {
     const std::string message = file_error_of("bad/scenes/binary.toml");
     EXPECT_EQ(message, path + ":1:1: Encountered invalid utf-8 sequence");
     for (const char ch : message) EXPECT_GE(static_cast<unsigned char>(ch), 0x20);
+}
+
+TEST(SceneErrors, MoreThan1e12SpringStepsAreRefusedAtStepsOrDuration) {
+    // five schemes x one spring x 2e11 steps is exactly the limit
+    EXPECT_EQ(error_of("[sim]\nsteps = 200000000000\nevery = 200000000000\n"), "");
+    EXPECT_EQ(error_of("[sim]\nsteps = 200000000001\nevery = 200000000000\n"),
+              "x.toml:2:9: sim.steps: the runs take 1.000000000005e+12 spring-steps (springs x "
+              "steps x schemes x dt), over the limit of 1e12; use fewer steps, springs or runs");
+    EXPECT_EQ(error_of("[sim]\nschemes = [\"rk4\"]\ndt = 1e-6\nduration = 2e6\n"
+                       "every = 1000000000000\n"),
+              "x.toml:4:12: sim.duration: the runs take 2e+12 spring-steps (springs x steps x "
+              "schemes x dt), over the limit of 1e12; use fewer steps, springs or runs");
+}
+
+TEST(SceneErrors, LongKeysAreCutInMessages) {
+    const std::string key(200, 'k');
+    EXPECT_EQ(error_of("[sim]\n" + key + " = 1\n"),
+              "x.toml:2:1: sim." + std::string(48, 'k') +
+                  "... (200 characters): unknown key (allowed in [sim]: schemes, dt, steps, "
+                  "duration, every, threads, memory_budget)");
+    EXPECT_EQ(error_of(key + " = 1\n"),
+              "x.toml:1:1: " + std::string(48, 'k') +
+                  "... (200 characters): unknown key (allowed at the top level: [figure], "
+                  "[model], [initial], [sim], [[panel]], [animation])");
 }
 
 TEST(SceneErrors, AnimationValuesAreCheckedWhereTheyAre) {
