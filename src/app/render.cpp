@@ -119,7 +119,9 @@ int run_render(const RenderOptions& o) {
             std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start)
                 .count();
         // a PNG sent to a device or pipe (-o /dev/stdout) is not followed by its name
-        if (std::filesystem::is_regular_file(dest)) std::cout << dest.string() << "\n";
+        if (!dest.string().starts_with("/dev/") && std::filesystem::is_regular_file(dest)) {
+            std::cout << dest.string() << "\n";
+        }
         std::cerr << "phasespace: rendered " << s.source.string() << " in " << static_cast<int>(ms)
                   << " ms\n";
     }
@@ -176,7 +178,8 @@ std::filesystem::path output_path(const scene::Scene& s, const std::filesystem::
     std::error_code ec;
     const auto status = std::filesystem::status(output, ec);
     if (single && !ec && std::filesystem::exists(status) &&
-        !std::filesystem::is_directory(status) && !std::filesystem::is_regular_file(status)) {
+        !std::filesystem::is_directory(status) &&
+        (!std::filesystem::is_regular_file(status) || output.string().starts_with("/dev/"))) {
         return output;
     }
     std::string name = s.figure.output;

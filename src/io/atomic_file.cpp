@@ -32,7 +32,8 @@ AtomicFile::AtomicFile(std::filesystem::path destination) : destination_(std::mo
     if (exists && S_ISDIR(st.st_mode)) {
         throw Error("cannot write '" + destination_.string() + "': it is a directory");
     }
-    if (exists && !S_ISREG(st.st_mode)) {
+    // /dev/stdout may lead to a regular file (a redirection): written in place, never replaced
+    if (exists && (!S_ISREG(st.st_mode) || destination_.string().starts_with("/dev/"))) {
         fd_ = ::open(destination_.c_str(), O_WRONLY | O_CLOEXEC);
         if (fd_ < 0) fail(destination_, "open", errno);
     } else {

@@ -10,7 +10,8 @@ namespace phasespace::io {
 
 /// A file written under a temporary name in its destination folder and renamed into place by
 /// commit(). Missing parent folders are created. If the destination already exists and is not
-/// a regular file (a device such as /dev/stdout or /dev/full), it is written directly.
+/// a regular file (a device such as /dev/stdout or /dev/full), or it is under /dev/ (where
+/// /dev/stdout may lead to a redirected regular file), it is written directly.
 /// Destroying an uncommitted AtomicFile removes the temporary file. Errors throw
 /// phasespace::Error naming the destination.
 class AtomicFile {

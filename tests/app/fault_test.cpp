@@ -87,6 +87,19 @@ TEST(Faults, RenderToAFullDiskIsAFailure) {
     expect_error(r, 1, "cannot write '/dev/full': write: No space left on device");
 }
 
+TEST(Faults, RenderToStandardOutputWritesThePngThereAndNothingElse) {
+    const auto dir = test::scratch_dir("fault-render-stdout");
+    small_scene(dir);
+    auto r = test::run_to_end({"render", "orbit.toml", "-o", "file.png"}, dir, dir / "logs");
+    ASSERT_EQ(r.exit_code, 0) << r.err;
+    // stdout is a regular file here (logs/stdout): written in place, /dev/stdout not replaced
+    r = test::run_to_end({"render", "orbit.toml", "-o", "/dev/stdout"}, dir, dir / "logs");
+    ASSERT_EQ(r.exit_code, 0) << r.err;
+    EXPECT_EQ(r.out, read_text(dir / "file.png"));
+    EXPECT_TRUE(std::filesystem::is_symlink("/dev/stdout") ||
+                !std::filesystem::is_regular_file("/dev/stdout"));
+}
+
 TEST(Faults, AnimateToAFullDiskIsAFailureForAGifAndForFrames) {
     const auto dir = test::scratch_dir("fault-full-animate");
     small_animation(dir);
