@@ -80,6 +80,10 @@ int run_render(const RenderOptions& o) {
     std::vector<std::string> sets = o.sets;
     for (const FlagOverride& f : flags) sets.push_back(f.set);
     const RenderOverrides overrides = render_overrides(o);
+    if (o.scenes.size() > 1 && std::filesystem::path(o.output).extension() == ".png") {
+        throw InvalidInput("-o " + o.output + ": one file name for " +
+                           std::to_string(o.scenes.size()) + " scenes; give a folder");
+    }
     StopSignals stop;
     if (o.watch) {
         SceneRenderer renderer = make_renderer(o.backend, overrides);
@@ -99,10 +103,6 @@ int run_render(const RenderOptions& o) {
         throw InvalidInput(name_flags(e.what(), flags));
     }
     const bool single = scenes.size() == 1;
-    if (!single && std::filesystem::path(o.output).extension() == ".png") {
-        throw InvalidInput("-o " + o.output + ": one file name for " +
-                           std::to_string(scenes.size()) + " scenes; give a folder");
-    }
     SceneRenderer renderer = make_renderer(o.backend, overrides);
     for (std::size_t i = 0; i < scenes.size(); ++i) {
         const scene::Scene& s = scenes[i];

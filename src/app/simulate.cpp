@@ -88,19 +88,21 @@ int run_simulate(const SimulateOptions& o) {
         }
     }
     const auto states = sim::parse_initial_conditions(o.ensemble, {o.q0, o.v0});
-    const auto values = [&](const char* flag, const std::string& text, bool positive) {
+    // "--m 0: mass m = 0 must be finite and > 0"
+    const auto values = [&](const char* flag, const std::string& text, const char* name,
+                            bool positive) {
         std::vector<double> xs = sim::parse_parameter_values(text, flag);
         for (const double x : xs) {
             if (!std::isfinite(x) || (positive ? !(x > 0) : !(x >= 0))) {
-                throw InvalidInput(flag_text(flag, text) + "must be finite and " +
-                                   (positive ? "> 0" : ">= 0") + ", got " + format_number(x));
+                throw InvalidInput(flag_text(flag, text) + name + " = " + format_number(x) +
+                                   " must be finite and " + (positive ? "> 0" : ">= 0"));
             }
         }
         return xs;
     };
-    const sim::Ensemble initial =
-        sim::make_ensemble(states, values("--m", o.m, true), values("--k", o.k, true),
-                           values("--c", o.c, false), params.memory_budget);
+    const sim::Ensemble initial = sim::make_ensemble(
+        states, values("--m", o.m, "mass m", true), values("--k", o.k, "stiffness k", true),
+        values("--c", o.c, "damping c", false), params.memory_budget);
     sim::validate(initial);
     sim::check_trajectory_budget(initial.size(), params);
     const double work = static_cast<double>(initial.size()) * static_cast<double>(params.steps) *

@@ -315,7 +315,7 @@ TEST(SceneErrors, MoreThan1e12SpringStepsAreRefusedAtStepsOrDuration) {
     // five schemes x one spring x 2e11 steps is exactly the limit
     EXPECT_EQ(error_of("[sim]\nsteps = 200000000000\nevery = 200000000000\n"), "");
     EXPECT_EQ(error_of("[sim]\nsteps = 200000000001\nevery = 200000000000\n"),
-              "x.toml:2:9: sim.steps: the runs take 1.000000000005e+12 spring-steps (springs x "
+              "x.toml:2:9: sim.steps: the runs take 1000000000005 spring-steps (springs x "
               "steps x schemes x dt), over the limit of 1e12; use fewer steps, springs or runs");
     EXPECT_EQ(error_of("[sim]\nschemes = [\"rk4\"]\ndt = 1e-6\nduration = 2e6\n"
                        "every = 1000000000000\n"),

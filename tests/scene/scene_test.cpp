@@ -103,10 +103,10 @@ TEST(Scene, FullExampleSetsEveryField) {
     EXPECT_TRUE(stab.equal_aspect);
 }
 
-TEST(Scene, EmptyFileIsAllDefaults) {
-    const scene::Scene s = scene::load_scene(test::data_path("bad/scenes/empty.toml"));
+TEST(Scene, AFileWithJustATableHeaderIsAllDefaults) {
+    const scene::Scene s = scene::load_scene(test::data_path("scenes/defaults.toml"));
     scene::Scene defaults;
-    defaults.source = test::data_path("bad/scenes/empty.toml");
+    defaults.source = test::data_path("scenes/defaults.toml");
     EXPECT_EQ(s, defaults);
     EXPECT_EQ(s.figure.width, 1920);
     EXPECT_THAT(s.model.k, ElementsAre(100));
