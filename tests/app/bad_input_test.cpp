@@ -24,6 +24,9 @@ struct BadCase {
     std::string args;     ///< with {bad} and {out}
 };
 
+/// How gtest (and so ctest's listing) shows a case: its arguments.
+void PrintTo(const BadCase& c, std::ostream* os) { *os << c.args; }
+
 std::string trim(const std::string& s) {
     const std::size_t a = s.find_first_not_of(" \t");
     if (a == std::string::npos) return "";
