@@ -8,9 +8,11 @@
 #include <cmath>
 #include <cstdio>
 #include <iostream>
+#include <map>
 #include <memory>
 #include <optional>
 
+#include "analysis/energy.h"
 #include "app/commands.h"
 #include "app/render_options.h"
 #include "app/scene_figure.h"
@@ -145,6 +147,123 @@ AnimationFormat format_of(const std::filesystem::path& output) {
     return AnimationFormat::frames;
 }
 
+scene::Scene with_energy_limits(scene::Scene s) {
+    const sim::Ensemble all = scene::make_ensemble(s);
+    if (all.size() == 0) return s;
+    // the time panels show the first spring only
+    sim::Ensemble first;
+    for (auto [to, from] :
+         {std::pair{&first.q, &all.q}, std::pair{&first.v, &all.v}, std::pair{&first.m, &all.m},
+          std::pair{&first.k, &all.k}, std::pair{&first.c, &all.c}})
+        to->push_back(from->front());
+    const double m = first.m[0], k = first.k[0];
+    const double e0 = analysis::energy(m, k, first.q[0], first.v[0]);
+    std::map<std::pair<std::string, double>, double> highest;  // per run: max E / E_0, <= 3
+    const auto run_high = [&](const std::string& name, double dt) {
+        const auto key = std::pair{name, dt};
+        if (const auto it = highest.find(key); it != highest.end()) return it->second;
+        sim::RunParams p = scene::run_params(s, dt);
+        const std::int64_t total = p.steps;
+        p.every = 1;
+        const sim::SchemePtr scheme = sim::find_scheme(name);
+        sim::Ensemble e = first;
+        sim::Trajectory t;
+        double hi = 0;
+        for (std::int64_t done = 0; done < total && hi < 3;) {
+            p.steps = std::min<std::int64_t>(4096, total - done);
+            sim::run(*scheme, e, p, &t);
+            for (std::size_t smp = 1; smp < t.samples(); ++smp) {
+                const double y = analysis::energy(m, k, t.q(0, smp), t.v(0, smp)) / e0;
+                if (std::isfinite(y)) hi = std::max(hi, std::min(y, 3.0));
+            }
+            done += p.steps;
+        }
+        return highest[key] = hi;
+    };
+    for (scene::Panel& p : s.panels) {
+        if (p.kind != scene::PanelKind::energy || p.y_limits || p.log_y || !(e0 > 0)) continue;
+        double hi = 1.05;
+        for (const std::string& name : p.schemes.empty() ? s.sim.schemes : p.schemes)
+            for (const double dt : p.dt.empty() ? s.sim.dt : p.dt)
+                hi = std::max(hi, run_high(name, dt));
+        p.y_limits = std::array<double, 2>{0, hi * 1.05};
+    }
+    return s;
+}
+
+StreamedRuns::StreamedRuns(const scene::Scene& s) {
+    const sim::Ensemble initial = scene::make_ensemble(s);
+    for (const std::string& name : s.sim.schemes) {
+        for (const double dt : s.sim.dt) {
+            Run r;
+            r.params = scene::run_params(s, dt);
+            r.at_mark = initial;
+            r.nonfinite.assign(initial.size(), -1);
+            sim::BatchRun b;
+            b.spec = {sim::find_scheme(name), dt};
+            b.final_state = initial;
+            b.result.nonfinite_step = r.nonfinite;
+            // room for the whole run at sim.every, written row by row as the frames come
+            b.trajectory.reset(initial.size(), r.params.steps, r.params.every, dt);
+            b.trajectory.reset(initial.size(), 0, r.params.every, dt);
+            std::copy(initial.q.begin(), initial.q.end(), b.trajectory.q_row(0));
+            std::copy(initial.v.begin(), initial.v.end(), b.trajectory.v_row(0));
+            runs_.push_back(std::move(r));
+            cut_.push_back(std::move(b));
+        }
+    }
+}
+
+const std::vector<sim::BatchRun>& StreamedRuns::until(double t) {
+    for (std::size_t i = 0; i < runs_.size(); ++i) {
+        Run& r = runs_[i];
+        sim::BatchRun& b = cut_[i];
+        const std::int64_t every = r.params.every;
+        const std::int64_t steps =
+            std::clamp<std::int64_t>(std::llround(t / b.spec.dt), 0, r.params.steps);
+        if (steps < r.steps) throw Error("StreamedRuns::until: time went backwards");
+        const std::size_t n = r.at_mark.size();
+        if (steps > r.steps) {
+            // from the last multiple of `every` (its samples are absolute multiples too)
+            sim::RunParams p = r.params;
+            p.steps = steps - r.mark;
+            sim::Ensemble e = r.at_mark;
+            const sim::RunResult res = sim::run(*b.spec.scheme, e, p, &scratch_);
+            for (std::size_t j = 0; j < n; ++j) {
+                const std::int64_t st = res.nonfinite_step[j];
+                if (st >= 0 && r.nonfinite[j] < 0) r.nonfinite[j] = r.mark + st;
+            }
+            b.trajectory.reset(n, steps, every, b.spec.dt);
+            for (std::size_t smp = 1; smp < scratch_.samples(); ++smp) {
+                const std::size_t row =
+                    static_cast<std::size_t>((r.mark + scratch_.step(smp) + every - 1) / every);
+                std::copy_n(scratch_.q_row(smp), n, b.trajectory.q_row(row));
+                std::copy_n(scratch_.v_row(smp), n, b.trajectory.v_row(row));
+            }
+            r.steps = steps;
+            const std::int64_t mark = steps / every * every;
+            if (mark != r.mark) {
+                const std::size_t row = static_cast<std::size_t>(mark / every);
+                std::copy_n(b.trajectory.q_row(row), n, r.at_mark.q.begin());
+                std::copy_n(b.trajectory.v_row(row), n, r.at_mark.v.begin());
+                r.mark = mark;
+            }
+            const std::size_t end = b.trajectory.samples() - 1;
+            std::copy_n(b.trajectory.q_row(end), n, b.final_state.q.begin());
+            std::copy_n(b.trajectory.v_row(end), n, b.final_state.v.begin());
+            b.result.nonfinite_step = r.nonfinite;
+        }
+    }
+    return cut_;
+}
+
+std::size_t StreamedRuns::recorded_bytes() const {
+    std::size_t bytes = 0;
+    for (const sim::BatchRun& b : cut_)
+        bytes += b.trajectory.samples() * b.trajectory.stride() * 2 * sizeof(double);
+    return bytes;
+}
+
 std::string frame_name(std::int64_t k, std::int64_t frames) {
     const std::size_t digits = std::max<std::size_t>(5, std::to_string(frames).size());
     std::string number = std::to_string(k + 1);
@@ -152,8 +271,9 @@ std::string frame_name(std::int64_t k, std::int64_t frames) {
     return "frame_" + number + ".png";
 }
 
-std::int64_t animate_scene(SceneRenderer& renderer, const scene::Scene& s,
+std::int64_t animate_scene(SceneRenderer& renderer, const scene::Scene& scene,
                            const AnimateParams& params) {
+    const scene::Scene s = with_energy_limits(scene);
     const FramePlan plan = plan_frames(s);
     const std::int64_t first = params.first;
     const std::int64_t last = params.last < 0 ? plan.frames - 1 : params.last;
@@ -184,12 +304,12 @@ std::int64_t animate_scene(SceneRenderer& renderer, const scene::Scene& s,
                         128 + sig);
         }
     };
-    const std::vector<sim::BatchRun> runs = simulate_scene(s, true);
+    StreamedRuns runs(s);
     stopped();
     const auto start = std::chrono::steady_clock::now();
     const std::int64_t total = last - first + 1;
     for (std::int64_t k = first; k <= last; ++k) {
-        sink->add(renderer.render(s, runs_until(s, runs, plan.time(k))), k);
+        sink->add(renderer.render(s, runs.until(plan.time(k))), k);
         stopped();
         if (params.progress) {
             const std::int64_t done = k - first + 1;

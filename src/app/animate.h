@@ -5,9 +5,11 @@
 #include <cstdint>
 #include <filesystem>
 #include <string>
+#include <vector>
 
 #include "app/render.h"
 #include "scene/scene.h"
+#include "sim/run.h"
 
 namespace phasespace::app {
 
@@ -41,6 +43,35 @@ struct AnimateParams {
     bool progress = false;              ///< a progress line on stderr
     /// set asynchronously (a signal handler) to stop after the frame in progress
     const volatile std::sig_atomic_t* stop = nullptr;
+};
+
+/// The energy panels of `scene` without y_limits (and not log_y) given the limits of the whole
+/// run, so that they do not move between frames: [0, 1.05 hi], hi the largest E / E_0 of the
+/// panel's runs at any step (at least 1.05, at most 3), as a still of the whole run draws them.
+scene::Scene with_energy_limits(scene::Scene scene);
+
+/// The runs of an animation's scene stepped forward frame by frame. Only what the frames show is
+/// recorded: the samples at multiples of sim.every and the frame's last step, as runs_until()
+/// cuts them from a run recorded at every step (the same values, bit for bit).
+class StreamedRuns {
+  public:
+    explicit StreamedRuns(const scene::Scene& scene);
+    /// The runs cut at simulated time t [s]; t must not decrease from one call to the next.
+    const std::vector<sim::BatchRun>& until(double t);
+    /// Bytes of samples the recording holds (its trajectories' rows).
+    std::size_t recorded_bytes() const;
+
+  private:
+    struct Run {
+        sim::RunParams params;                ///< of the whole run
+        sim::Ensemble at_mark;                ///< the state at step `mark`
+        std::int64_t mark = 0;                ///< the last recorded multiple of sim.every
+        std::int64_t steps = 0;               ///< of the last cut
+        std::vector<std::int64_t> nonfinite;  ///< per spring: first non-finite step, or -1
+    };
+    std::vector<Run> runs_;
+    std::vector<sim::BatchRun> cut_;
+    sim::Trajectory scratch_;
 };
 
 /// The name of frame k (0-based) of `frames`: frame_00001.png for k = 0, zero-padded to the
