@@ -91,6 +91,56 @@ class VideoFrames final : public FrameSink {
     std::unique_ptr<VideoEncoder> encoder_;
 };
 
+/// Renders an animation's frames with the pixels SceneRenderer::render gives each, keeping the
+/// finished pieces of growing orbits (plot::Series::chunk) in a canvas layer so that they are
+/// drawn once: a frame draws only the newest pieces, its markers, labels and frames.
+class FrameRenderer {
+  public:
+    FrameRenderer(SceneRenderer& renderer, const scene::Scene& s)
+        : renderer_(renderer), scene_(s), theme_(scene_theme(s)) {}
+
+    void render(const std::vector<sim::BatchRun>& runs, io::Image& image) {
+        const SceneFigure fig = build_scene_figure(scene_, runs);
+        render::Canvas& canvas = renderer_.canvas_for(scene_);
+        const int w = scene_.figure.width, h = scene_.figure.height;
+        bool pieces = false;
+        for (const plot::Panel& p : fig.figure.panels)
+            for (const plot::Series& ser : p.series) pieces |= ser.chunk >= 0;
+        if (!pieces) {
+            plot::draw_figure(fig.figure, theme_, canvas, w, h);
+            canvas.render_into(image);
+            return;
+        }
+        const int done = fig.finished_pieces;
+        // the layer holds the under pass and the finished pieces, if the under pass is the same
+        plot::draw_figure(fig.figure, theme_, canvas, w, h, {true, 0, 0, false});
+        const std::uint64_t under = canvas.draws_hash();
+        if (layer_pieces_ < 0 || !canvas.has_layer() || under != under_hash_ ||
+            done < layer_pieces_) {
+            plot::draw_figure(fig.figure, theme_, canvas, w, h, {true, 0, done, false});
+            canvas.draw();
+            canvas.save_layer();
+            under_hash_ = under, layer_pieces_ = done;
+        } else if (done > layer_pieces_) {
+            plot::draw_figure(fig.figure, theme_, canvas, w, h,
+                              {false, layer_pieces_, done, false});
+            canvas.draw_over_layer();
+            canvas.save_layer();
+            layer_pieces_ = done;
+        }
+        plot::draw_figure(fig.figure, theme_, canvas, w, h, {false, done, 1 << 30, true});
+        canvas.draw_over_layer();
+        canvas.read_into(image);
+    }
+
+  private:
+    SceneRenderer& renderer_;
+    const scene::Scene& scene_;
+    plot::Theme theme_;
+    std::uint64_t under_hash_ = 0;
+    int layer_pieces_ = -1;  ///< finished pieces in the layer; -1 = no layer yet
+};
+
 std::string seconds_text(double s) {
     char buf[32];
     if (s >= 60) {
@@ -308,8 +358,11 @@ std::int64_t animate_scene(SceneRenderer& renderer, const scene::Scene& scene,
     stopped();
     const auto start = std::chrono::steady_clock::now();
     const std::int64_t total = last - first + 1;
+    FrameRenderer frames(renderer, s);
+    io::Image image;
     for (std::int64_t k = first; k <= last; ++k) {
-        sink->add(renderer.render(s, runs.until(plan.time(k))), k);
+        frames.render(runs.until(plan.time(k)), image);
+        sink->add(image, k);
         stopped();
         if (params.progress) {
             const std::int64_t done = k - first + 1;

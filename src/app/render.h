@@ -26,10 +26,10 @@ class SceneRenderer {
     io::Image render(const scene::Scene& scene, const std::vector<sim::BatchRun>& runs);
     /// Where the panels of the last render() went (logical px).
     const plot::FigureLayout& last_layout() const { return layout_; }
-
-  private:
+    /// The canvas for `scene`'s size, scale and samples (kept while they stay the same).
     render::Canvas& canvas_for(const scene::Scene& scene);
 
+  private:
     render::Backend backend_;
     std::optional<render::Canvas> canvas_;
     plot::FigureLayout layout_;

@@ -23,6 +23,23 @@ using scene::PanelKind;
 
 constexpr std::size_t kMaxExactOrbits = 8;
 constexpr std::size_t kMaxCurrentMarkers = 256;  ///< animation: current-state markers per run
+constexpr std::int64_t kFramesPerPiece = 4;      ///< animation: frames per piece of an orbit
+
+/// The sample where piece m of a growing orbit starts (see plot::Series::chunk): the last
+/// multiple of sim.every at or before the step frame m * kFramesPerPiece shows.
+std::size_t piece_start(const scene::Animation& a, const sim::Trajectory& t, std::int64_t m) {
+    const double time = static_cast<double>(m * kFramesPerPiece) / a.fps * a.time_scale;
+    return static_cast<std::size_t>(std::llround(time / t.dt()) / t.every());
+}
+
+/// The pieces of a trajectory that no later frame changes: those ending at or before its last
+/// sample at a multiple of sim.every.
+int finished_pieces(const scene::Animation& a, const sim::Trajectory& t) {
+    const auto last = static_cast<std::size_t>(t.step(t.samples() - 1) / t.every());
+    int m = 0;
+    while (piece_start(a, t, m + 1) <= last && piece_start(a, t, m + 1) > piece_start(a, t, m)) ++m;
+    return m;
+}
 
 std::string dt_text(double dt) { return format_number(dt); }
 
@@ -185,9 +202,11 @@ double max_abs(const sim::Trajectory& t, std::size_t spring, bool q) {
 }
 
 plot::Panel phase_panel(const Instance& in, const std::vector<sim::BatchRun>& runs,
-                        const plot::Theme& theme, const scene::Animation* animation) {
+                        const plot::Theme& theme, const scene::Animation* animation,
+                        int* finished) {
     const scene::Panel& spec = in.spec;
     plot::Panel p;
+    std::vector<plot::Series> pieces;  ///< the growing orbits' pieces, drawn after the rest
     p.title = in.title;
     p.x.label = spec.x_label.empty() ? "position q [m]" : spec.x_label;
     p.y.label = spec.y_label.empty() ? "velocity \\dot{q} [m/s]" : spec.y_label;
@@ -278,7 +297,34 @@ plot::Panel phase_panel(const Instance& in, const std::vector<sim::BatchRun>& ru
             const std::size_t orbit_springs = has(spec, Overlay::area) ? 0 : n;
             const double now = t.t(t.samples() - 1);
             const double trail = animation && animation->trail ? *animation->trail : 0;
-            for (std::size_t i = 0; i < orbit_springs; ++i) {
+            // pieces of at least two samples, so that they start at distinct samples
+            const bool grow =
+                animation && trail <= 0 &&
+                static_cast<double>(kFramesPerPiece) / animation->fps * animation->time_scale >=
+                    2 * dt * static_cast<double>(t.every());
+            if (grow) {
+                // an orbit that only grows: drawn in pieces that later frames keep
+                if (orbit_springs > 0)
+                    *finished = std::min(*finished, finished_pieces(*animation, t));
+                for (std::size_t i = 0; i < orbit_springs; ++i) {
+                    for (std::int64_t m = 0;; ++m) {
+                        const std::size_t from = piece_start(*animation, t, m);
+                        if (from + 1 >= t.samples()) break;
+                        const std::size_t to =
+                            std::min(piece_start(*animation, t, m + 1), t.samples() - 1);
+                        plot::Series ser;
+                        ser.points.reserve(to - from + 1);
+                        for (std::size_t smp = from; smp <= to; ++smp)
+                            ser.points.push_back({t.q(i, smp), t.v(i, smp)});
+                        ser.color = many ? blend_over(col, alpha, theme) : col;
+                        ser.width = width;
+                        ser.chunk = static_cast<int>(m);
+                        if (i == 0 && m == 0) ser.label = label;
+                        pieces.push_back(std::move(ser));
+                    }
+                }
+            }
+            for (std::size_t i = 0; i < orbit_springs && !grow; ++i) {
                 plot::Series ser;
                 ser.points.reserve(t.samples());
                 for (std::size_t smp = 0; smp < t.samples(); ++smp) {
@@ -392,6 +438,7 @@ plot::Panel phase_panel(const Instance& in, const std::vector<sim::BatchRun>& ru
             }
         }
     }
+    for (plot::Series& ser : pieces) p.series.push_back(std::move(ser));
     return p;
 }
 
@@ -678,8 +725,8 @@ SceneFigure build_scene_figure(const scene::Scene& s, const std::vector<sim::Bat
     for (const Instance& in : expand_panels(s)) {
         switch (in.spec.kind) {
             case PanelKind::phase:
-                out.figure.panels.push_back(
-                    phase_panel(in, runs, theme, s.animation ? &*s.animation : nullptr));
+                out.figure.panels.push_back(phase_panel(
+                    in, runs, theme, s.animation ? &*s.animation : nullptr, &out.finished_pieces));
                 break;
             case PanelKind::energy:
                 out.figure.panels.push_back(time_panel(in, runs, theme, true));

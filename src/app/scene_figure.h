@@ -34,6 +34,9 @@ struct PanelContent {
 struct SceneFigure {
     plot::Figure figure;
     std::vector<PanelContent> contents;  ///< one per figure.panels entry
+    /// In an animation: the pieces of the growing orbits (plot::Series::chunk) below this
+    /// index are finished, the same in every later frame.
+    int finished_pieces = 1 << 30;
 };
 
 /// Builds the figure of `scene` from its runs (as simulate_scene returns them).

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <tuple>
 
 #include "plot/ticks.h"
 
@@ -275,7 +276,7 @@ FigureLayout layout_figure(const Figure& f, const Theme& t, const render::Font&,
 }
 
 FigureLayout draw_figure(const Figure& f, const Theme& t, render::Canvas& canvas, int width,
-                         int height) {
+                         int height, const DrawParts& parts) {
     const render::Font& font = canvas.font();
     const FigureLayout layout = layout_figure(f, t, font, width, height);
     const std::vector<Cell> cs = cells(f, t, width, height);
@@ -289,18 +290,29 @@ FigureLayout draw_figure(const Figure& f, const Theme& t, render::Canvas& canvas
 
     canvas.clear(t.background);
     Scratch scratch;
+    bool chunked = false;
+    for (const Panel& p : f.panels)
+        for (const Series& ser : p.series) chunked |= ser.chunk >= 0;
     float y = m.margin;
-    if (!f.title.empty()) {
+    if (chunked && !parts.under) {
+        // the titles belong to the under pass
+    } else if (!f.title.empty()) {
         y += t.title_size;
         text(f.title, {m.margin, y}, t.title_size, HAlign::left, VAlign::baseline, t.text);
         y += t.title_size * 0.35f;
     }
-    if (!f.subtitle.empty()) {
+    if (!f.subtitle.empty() && (!chunked || parts.under)) {
         y += t.subtitle_size;
         text(f.subtitle, {m.margin, y}, t.subtitle_size, HAlign::left, VAlign::baseline, t.muted);
     }
 
-    for (std::size_t i = 0; i < f.panels.size(); ++i) {
+    // a panel's series before its first piece are drawn in the under pass, after it in the over
+    const auto first_piece = [](const Panel& p) {
+        std::size_t k = 0;
+        while (k < p.series.size() && p.series[k].chunk < 0) ++k;
+        return k;
+    };
+    const auto under_pass = [&](std::size_t i) {
         const Panel& p = f.panels[i];
         const PanelGeometry& g = layout.panels[i];
         const Rect r{g.min, g.max};
@@ -344,7 +356,23 @@ FigureLayout draw_figure(const Figure& f, const Theme& t, render::Canvas& canvas
                 canvas.polygon(poly, fill.fill, outline);
             }
         }
-        for (const Series& ser : p.series) draw_series(canvas, ser, gp, scratch);
+        const std::size_t pieces = first_piece(p);
+        for (std::size_t k = 0; k < pieces; ++k) draw_series(canvas, p.series[k], gp, scratch);
+        if (!chunked) {
+            for (std::size_t k = pieces; k < p.series.size(); ++k)
+                draw_series(canvas, p.series[k], gp, scratch);
+        }
+    };
+    const auto over_pass = [&](std::size_t i) {
+        const Panel& p = f.panels[i];
+        const PanelGeometry& g = layout.panels[i];
+        const Rect r{g.min, g.max};
+        const PanelGeometry& gp = g;
+        const Rect& rp = r;
+        if (chunked) {
+            for (std::size_t k = first_piece(p); k < p.series.size(); ++k)
+                if (p.series[k].chunk < 0) draw_series(canvas, p.series[k], gp, scratch);
+        }
         for (const Arrow& a : p.arrows) {
             const vec2 b = gp.to_pixel(a.to), f0 = gp.to_pixel(a.from);
             if (!finite(b) || !finite(f0) || !inside(b, rp) || !inside(f0, rp)) continue;
@@ -444,7 +472,25 @@ FigureLayout draw_figure(const Figure& f, const Theme& t, render::Canvas& canvas
                 }
             }
         }
+    };
+    if (!chunked) {
+        for (std::size_t i = 0; i < f.panels.size(); ++i) under_pass(i), over_pass(i);
+        return layout;
     }
+    if (parts.under)
+        for (std::size_t i = 0; i < f.panels.size(); ++i) under_pass(i);
+    // the pieces in chunk order, then panel and series order
+    std::vector<std::tuple<int, std::size_t, std::size_t>> pieces;
+    for (std::size_t i = 0; i < f.panels.size(); ++i)
+        for (std::size_t k = 0; k < f.panels[i].series.size(); ++k) {
+            const int c = f.panels[i].series[k].chunk;
+            if (c >= parts.chunks_from && c < parts.chunks_to) pieces.emplace_back(c, i, k);
+        }
+    std::sort(pieces.begin(), pieces.end());
+    for (const auto& [c, i, k] : pieces)
+        draw_series(canvas, f.panels[i].series[k], layout.panels[i], scratch);
+    if (parts.over)
+        for (std::size_t i = 0; i < f.panels.size(); ++i) over_pass(i);
     return layout;
 }
 

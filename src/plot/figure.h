@@ -22,6 +22,11 @@ struct Series {
     float width = 3;          ///< logical px
     float dash = 0, gap = 0;  ///< dashed when gap > 0 (logical px)
     std::string label;        ///< legend entry; empty = none
+    /// >= 0: piece `chunk` of a curve that grows frame by frame in an animation. A figure with
+    /// such pieces is drawn in three passes: every panel's content but the pieces and what is
+    /// drawn after them (the under pass), then the pieces in chunk order across all panels,
+    /// then the rest (the over pass); an animation keeps the finished pieces in a layer.
+    int chunk = -1;
 };
 
 /// Markers at data points.
@@ -106,9 +111,17 @@ struct FigureLayout {
 FigureLayout layout_figure(const Figure& figure, const Theme& theme, const render::Font& font,
                            int width, int height);
 
-/// Clears the canvas to the theme's background and draws the figure; returns its layout.
+/// What draw_figure draws (see Series::chunk): all of it by default.
+struct DrawParts {
+    bool under = true;                         ///< the under pass
+    int chunks_from = 0, chunks_to = 1 << 30;  ///< the pieces with chunk in [from, to)
+    bool over = true;                          ///< the over pass
+};
+
+/// Clears the canvas to the theme's background and draws the figure (or the given parts of it);
+/// returns its layout.
 FigureLayout draw_figure(const Figure& figure, const Theme& theme, render::Canvas& canvas,
-                         int width, int height);
+                         int width, int height, const DrawParts& parts = {});
 
 /// Grid shape for n panels when the figure does not say: up to 3 in a row, then near-square.
 std::pair<int, int> grid_shape(int n, int rows, int columns);

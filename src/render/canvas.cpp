@@ -96,6 +96,11 @@ struct Canvas::Impl {
     int target_width = 0, target_height = 0;
     gl::Renderbuffer color_rb, depth_stencil_rb, resolve_rb;
     gl::Framebuffer fbo, resolve_fbo;
+    // The saved layer (save_layer): a copy of fbo and the depth/stencil counters.
+    gl::Renderbuffer layer_color_rb, layer_depth_stencil_rb;
+    gl::Framebuffer layer_fbo;
+    bool layer_saved = false;
+    int layer_band = 0, layer_stencil_ref = 0;
 
     // The frame.
     Color background{0, 0, 0, 0};
@@ -265,6 +270,8 @@ struct Canvas::Impl {
         }
         fbo.reset();
         resolve_fbo.reset();
+        layer_fbo.reset();
+        layer_saved = false;
         color_rb = gl::Renderbuffer(*gl);
         depth_stencil_rb = gl::Renderbuffer(*gl);
         fbo = gl::Framebuffer(*gl);
@@ -480,9 +487,55 @@ struct Canvas::Impl {
 
     // --- rendering -------------------------------------------------------------------------
 
-    void draw() {
+    void save_layer() {
+        context->make_current();
+        if (!fbo) throw Error("save_layer() before draw()");
+        const int w = target_width, h = target_height;
+        if (!layer_fbo) {
+            const int s = params.samples > 1 ? params.samples : 0;
+            layer_color_rb = gl::Renderbuffer(*gl);
+            layer_depth_stencil_rb = gl::Renderbuffer(*gl);
+            layer_fbo = gl::Framebuffer(*gl);
+            gl->NamedRenderbufferStorageMultisample(layer_color_rb.id(), s, GL_RGBA8, w, h);
+            gl->NamedRenderbufferStorageMultisample(layer_depth_stencil_rb.id(), s,
+                                                    GL_DEPTH24_STENCIL8, w, h);
+            gl->NamedFramebufferRenderbuffer(layer_fbo.id(), GL_COLOR_ATTACHMENT0, GL_RENDERBUFFER,
+                                             layer_color_rb.id());
+            gl->NamedFramebufferRenderbuffer(layer_fbo.id(), GL_DEPTH_STENCIL_ATTACHMENT,
+                                             GL_RENDERBUFFER, layer_depth_stencil_rb.id());
+            check_complete(layer_fbo, "layer framebuffer");
+        }
+        gl->BlitNamedFramebuffer(fbo.id(), layer_fbo.id(), 0, 0, w, h, 0, 0, w, h,
+                                 GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT | GL_STENCIL_BUFFER_BIT,
+                                 GL_NEAREST);
+        gl::check_error(*gl, "saving a layer");
+        layer_band = band;
+        layer_stencil_ref = stencil_ref;
+        layer_saved = true;
+    }
+
+    std::uint64_t draws_hash() const {
+        std::uint64_t h = 1469598103934665603ull;  // FNV-1a over the bytes
+        const auto add = [&h](const void* data, std::size_t n) {
+            const auto* b = static_cast<const unsigned char*>(data);
+            for (std::size_t i = 0; i < n; ++i) h = (h ^ b[i]) * 1099511628211ull;
+        };
+        add(&background, sizeof background);
+        add(line_vertices.data(), line_vertices.size() * sizeof(LineVertex));
+        add(marker_vertices.data(), marker_vertices.size() * sizeof(MarkerVertex));
+        add(text_vertices.data(), text_vertices.size() * sizeof(TextVertex));
+        for (const Command& c : commands) {
+            add(&c.kind, sizeof c.kind), add(&c.first, sizeof c.first);
+            add(&c.count, sizeof c.count), add(&c.color, sizeof c.color);
+            add(&c.lo, sizeof c.lo), add(&c.hi, sizeof c.hi);
+        }
+        return h;
+    }
+
+    void draw(bool over_layer = false) {
         context->make_current();
         ensure_targets();
+        if (over_layer && !layer_saved) throw Error("draw_over_layer() without a saved layer");
         const int w = target_width, h = target_height;
         const glm::vec2 viewport{static_cast<float>(w), static_cast<float>(h)};
         for (const gl::Program* p :
@@ -499,16 +552,26 @@ struct Canvas::Impl {
         gl->DepthMask(GL_TRUE);
         gl->StencilMask(0xFF);
         const float a = std::clamp(background.a, 0.0f, 1.0f);
-        gl->ClearColor(background.r * a, background.g * a, background.b * a, a);
-        gl->ClearDepth(1.0);
-        gl->ClearStencil(0);
-        gl->Clear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT | GL_STENCIL_BUFFER_BIT);
+        if (over_layer) {
+            gl->BlitNamedFramebuffer(
+                layer_fbo.id(), fbo.id(), 0, 0, w, h, 0, 0, w, h,
+                GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT | GL_STENCIL_BUFFER_BIT, GL_NEAREST);
+            gl::check_error(*gl, "restoring a layer");
+            gl->BindFramebuffer(GL_FRAMEBUFFER, fbo.id());
+            band = layer_band;
+            stencil_ref = layer_stencil_ref;
+        } else {
+            gl->ClearColor(background.r * a, background.g * a, background.b * a, a);
+            gl->ClearDepth(1.0);
+            gl->ClearStencil(0);
+            gl->Clear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT | GL_STENCIL_BUFFER_BIT);
+            band = 0;
+            stencil_ref = 0;
+        }
         gl->DepthMask(GL_FALSE);
         gl->Enable(GL_BLEND);
         gl->BlendEquation(GL_FUNC_ADD);
         gl->BlendFunc(GL_ONE, GL_ONE_MINUS_SRC_ALPHA);  // premultiplied "over"
-        band = 0;
-        stencil_ref = 0;
 
         gl->NamedBufferData(line_buffer.id(),
                             static_cast<GLsizeiptr>(line_vertices.size() * sizeof(LineVertex)),
@@ -822,6 +885,10 @@ void Canvas::render_into(io::Image& image) {
     impl_->read_back(image);
 }
 void Canvas::draw() { impl_->draw(); }
+void Canvas::save_layer() { impl_->save_layer(); }
+void Canvas::draw_over_layer() { impl_->draw(true); }
+bool Canvas::has_layer() const { return impl_->layer_saved; }
+std::uint64_t Canvas::draws_hash() const { return impl_->draws_hash(); }
 void Canvas::read_into(io::Image& image) { impl_->read_back(image); }
 std::size_t Canvas::segment_count() const { return impl_->segments; }
 

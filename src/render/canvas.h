@@ -5,6 +5,7 @@
 // as long as the Canvas: clear(), draw, render(), frame after frame.
 
 #include <cstddef>
+#include <cstdint>
 #include <filesystem>
 #include <memory>
 #include <optional>
@@ -122,6 +123,18 @@ class Canvas {
     /// waits for GL to finish; read_into() resolves MSAA and reads the pixels back.
     void draw();
     void read_into(io::Image& image);
+
+    /// Keeps a copy of the framebuffer as the last draw() left it (colour, depth, stencil): a
+    /// layer later frames continue from, so what does not change is drawn once.
+    void save_layer();
+    /// As draw(), but the frame starts from the saved layer instead of the background: the
+    /// pixels are those of one draw() of the layer's draws followed by this frame's.
+    void draw_over_layer();
+    /// Whether a layer is saved (none after a resize or a change of size).
+    bool has_layer() const;
+    /// A hash of the draws recorded since clear() (their vertices and kinds), to tell whether
+    /// a frame's draws are those a layer was made of.
+    std::uint64_t draws_hash() const;
 
     /// Segments the last render() drew (after merging close points), for benchmarks.
     std::size_t segment_count() const;

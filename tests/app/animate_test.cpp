@@ -4,6 +4,7 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <cstdio>
 #include <cstring>
 #include <map>
@@ -111,6 +112,99 @@ TEST_F(Animation, FrameKIsTheRenderOfTheSceneRunUntilItsTime) {
             previous = frame;
         }
     }
+}
+
+TEST_F(Animation, AnimatedFramesHaveTheBytesOfRendersStoppedAtTheirTimes) {
+    // animate keeps the finished pieces of the orbits in a layer and draws only what is new; its
+    // frames must still be the stills of the scene run until each frame's time
+    const std::vector<std::vector<std::string>> variants = {
+        {},
+        {"figure.width=640", "figure.height=360"},
+        {"animation.trail=0.4"},
+        {"animation.time_scale=0.5", "figure.samples=4"},
+        {"initial.kind=\"ring\"", "initial.n=5", "sim.every=1", "sim.dt=0.01"},
+    };
+    for (const std::vector<std::string>& sets : variants) {
+        const scene::Scene s = app::animation_scene(scene::parse_scene(kScene, "a.toml", sets));
+        const app::FramePlan plan = app::plan_frames(s);
+        const auto dir = scratch("animate-vs-render");
+        app::AnimateParams p;
+        p.output = dir;
+        p.format = app::AnimationFormat::frames;
+        ASSERT_EQ(app::animate_scene(renderer(), s, p), plan.frames);
+        for (const std::int64_t k :
+             {std::int64_t{1}, std::int64_t{2}, std::int64_t{5}, std::int64_t{8}, std::int64_t{10},
+              std::int64_t{13}, plan.frames - 1}) {
+            const io::Image frame = io::read_png(dir / app::frame_name(k, plan.frames));
+            std::vector<std::string> still_sets = sets;
+            still_sets.push_back("sim.duration=" + exact(plan.time(k)));
+            const io::Image still =
+                renderer().render(scene::parse_scene(kScene, "a.toml", still_sets));
+            EXPECT_TRUE(frame == still)
+                << "frame " << k << " at t = " << plan.time(k) << " with " << sets.size()
+                << " overrides" << (sets.empty() ? "" : ", first " + sets[0]);
+        }
+    }
+}
+
+TEST(StreamedRuns, HoldTheSamplesOfRunsRecordedAtEveryStepAndCut) {
+    for (const char* every : {"sim.every=1", "sim.every=3", "sim.every=7"}) {
+        const scene::Scene s = scene::parse_scene(kScene, "a.toml", {every});
+        const auto full = app::simulate_scene(s, true);
+        app::StreamedRuns streamed(s);
+        for (const double t : {0.0, 0.05, 0.31, 0.7, 0.71, 1.5, 2.3, 9.0}) {
+            const auto& a = streamed.until(t);
+            const auto b = app::runs_until(s, full, t);
+            ASSERT_EQ(a.size(), b.size());
+            for (std::size_t r = 0; r < a.size(); ++r) {
+                const sim::Trajectory &x = a[r].trajectory, &y = b[r].trajectory;
+                ASSERT_EQ(x.samples(), y.samples()) << every << " t = " << t;
+                for (std::size_t smp = 0; smp < x.samples(); ++smp) {
+                    EXPECT_EQ(x.step(smp), y.step(smp));
+                    EXPECT_EQ(x.q(0, smp), y.q(0, smp)) << every << " t = " << t << " " << smp;
+                    EXPECT_EQ(x.v(0, smp), y.v(0, smp));
+                }
+                EXPECT_EQ(a[r].final_state.q, b[r].final_state.q);
+                EXPECT_EQ(a[r].result.nonfinite_step, b[r].result.nonfinite_step);
+            }
+        }
+    }
+}
+
+TEST(StreamedRuns, RecordOnlyTheSamplesTheFramesShow) {
+    // 1 spring (rows padded to a tile of 64), 4 runs: 2 schemes x dt 0.05, 0.02 over 2.3 s
+    const scene::Scene s = scene::parse_scene(kScene, "a.toml", {"sim.every=10"});
+    app::StreamedRuns runs(s);
+    runs.until(2.3);
+    // samples at steps 0, 10, 20, ... and the last: 46 steps -> 6 samples, 115 -> 13
+    const std::size_t row = 64 * 2 * sizeof(double);
+    EXPECT_EQ(runs.recorded_bytes(), 2 * (6 + 13) * row);
+}
+
+TEST_F(Animation, AutoEnergyLimitsComeFromTheWholeRunAndStayPut) {
+    // forward Euler multiplies the energy by exactly 1 + dt^2 k / m per step
+    const scene::Scene s = app::with_energy_limits(app::animation_scene(
+        scene::parse_scene("[sim]\nschemes = [\"forward-euler\"]\ndt = 0.01\nduration = 1\n"
+                           "[[panel]]\nkind = \"energy\"\n[animation]\nfps = 10\n",
+                           "e.toml")));
+    ASSERT_TRUE(s.panels[0].y_limits);
+    const double hi = std::pow(1 + 0.01 * 0.01 * 100, 100);  // 2.70 after 100 steps
+    EXPECT_NEAR((*s.panels[0].y_limits)[1], hi * 1.05, 1e-9 * hi);
+    EXPECT_EQ((*s.panels[0].y_limits)[0], 0);
+    app::StreamedRuns runs(s);
+    std::vector<std::pair<double, double>> limits;
+    for (const double t : {0.1, 0.5, 1.0}) {
+        renderer().render(s, runs.until(t));
+        limits.push_back(renderer().last_layout().panels.at(0).y);
+    }
+    EXPECT_EQ(limits[0], limits[1]);
+    EXPECT_EQ(limits[0], limits[2]);
+    // a run that grows past 3 E_0 is clipped there, as in a still
+    const scene::Scene big = app::with_energy_limits(
+        scene::parse_scene("[sim]\nschemes = [\"forward-euler\"]\ndt = 0.05\nduration = 5\n"
+                           "[[panel]]\nkind = \"energy\"\n",
+                           "e.toml"));
+    EXPECT_NEAR((*big.panels[0].y_limits)[1], 3 * 1.05, 1e-12);
 }
 
 TEST_F(Animation, CutRunsHoldTheSamplesOfAShorterRun) {
