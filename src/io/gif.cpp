@@ -6,8 +6,9 @@
 #include <cmath>
 #include <cstring>
 #include <exception>
+#include <memory>
 #include <string>
-#include <unordered_map>
+#include <vector>
 
 #include "core/error.h"
 
@@ -49,6 +50,55 @@ std::vector<std::uint32_t> gif_palette(std::vector<std::pair<std::uint32_t, std:
     return out;
 }
 
+namespace {
+
+/// Colour -> value, open addressing; reused from frame to frame (clear() keeps the storage).
+class ColorTable {
+  public:
+    void clear(std::size_t expected) {
+        std::size_t cap = 1024;
+        while (cap < expected * 2) cap *= 2;
+        if (keys_.size() != cap)
+            keys_.assign(cap, kEmpty), values_.assign(cap, 0);
+        else
+            std::fill(keys_.begin(), keys_.end(), kEmpty);
+        used_.clear();
+    }
+    /// The value slot of colour c (0 when new).
+    std::uint32_t& operator[](std::uint32_t c) {
+        if (used_.size() * 2 >= keys_.size()) grow();
+        std::size_t i = slot(c);
+        if (keys_[i] == kEmpty) keys_[i] = c, values_[i] = 0, used_.push_back(c);
+        return values_[i];
+    }
+    std::uint32_t at(std::uint32_t c) const { return values_[slot(c)]; }
+    const std::vector<std::uint32_t>& colors() const { return used_; }
+
+  private:
+    static constexpr std::uint32_t kEmpty = 0xffffffffu;  // no 24-bit colour
+    std::size_t slot(std::uint32_t c) const {
+        const std::size_t mask = keys_.size() - 1;
+        std::size_t i = (c * 2654435761u) & mask;
+        while (keys_[i] != kEmpty && keys_[i] != c) i = (i + 1) & mask;
+        return i;
+    }
+    void grow() {
+        std::vector<std::uint32_t> colors = used_, values;
+        for (std::uint32_t c : colors) values.push_back(at(c));
+        keys_.assign(keys_.size() * 2, kEmpty), values_.assign(keys_.size(), 0), used_.clear();
+        for (std::size_t j = 0; j < colors.size(); ++j) (*this)[colors[j]] = values[j];
+    }
+    std::vector<std::uint32_t> keys_{std::vector<std::uint32_t>(1024, kEmpty)};
+    std::vector<std::uint32_t> values_ = std::vector<std::uint32_t>(1024, 0);
+    std::vector<std::uint32_t> used_;
+};
+
+}  // namespace
+
+struct GifWriter::Frame {
+    ColorTable table;
+};
+
 struct GifWriter::State {
     AtomicFile file;
     GifFileType* gif = nullptr;
@@ -57,6 +107,8 @@ struct GifWriter::State {
     std::vector<std::uint8_t> previous;  ///< the last frame's RGBA
     std::string write_error;             ///< set by the output callback
     std::vector<GifByteType> row;
+    bool alpha = false;            ///< the GIF has transparent pixels (from its first frame)
+    std::unique_ptr<Frame> frame;  ///< scratch of add_frame
 
     explicit State(std::filesystem::path destination) : file(std::move(destination)) {}
 
@@ -118,59 +170,77 @@ void GifWriter::add_frame(const Image& frame) {
                     ", not " + std::to_string(s.width) + "x" + std::to_string(s.height));
     }
     const std::uint8_t* px = frame.bytes().data();
+    const std::size_t row_bytes = static_cast<std::size_t>(s.width) * 4;
     const auto at = [&](int x, int y) {
-        return (static_cast<std::size_t>(y) * static_cast<std::size_t>(s.width) +
-                static_cast<std::size_t>(x)) *
-               4;
+        return static_cast<std::size_t>(y) * row_bytes + static_cast<std::size_t>(x) * 4;
     };
     const bool first = s.previous.empty();
-    const auto changed = [&](std::size_t i) {
-        return first || std::memcmp(px + i, s.previous.data() + i, 3) != 0;
-    };
-    // the bounding rectangle of the changed pixels
-    int x0 = s.width, y0 = s.height, x1 = -1, y1 = -1;
     if (first) {
+        // a transparent first frame makes the whole GIF one with transparency
+        for (std::size_t i = 3; i < frame.bytes().size() && !s.alpha; i += 4) s.alpha = px[i] < 128;
+    }
+    const auto clear = [&](std::size_t i) { return s.alpha && px[i + 3] < 128; };
+    // Opaque GIFs send what changed since the last frame, the rest transparent (kept). With
+    // transparency each frame is disposed to the (transparent) background after it is shown,
+    // so the next sends all its opaque pixels.
+    const auto changed = [&](std::size_t i) {
+        return first || s.alpha || std::memcmp(px + i, s.previous.data() + i, 3) != 0;
+    };
+    int x0 = s.width, y0 = s.height, x1 = -1, y1 = -1;
+    if (first && !s.alpha) {
         x0 = 0, y0 = 0, x1 = s.width - 1, y1 = s.height - 1;
     } else {
         for (int y = 0; y < s.height; ++y) {
             const std::uint8_t* a = px + at(0, y);
-            const std::uint8_t* b = s.previous.data() + at(0, y);
-            if (std::memcmp(a, b, static_cast<std::size_t>(s.width) * 4) == 0) continue;
+            if (!s.alpha && std::memcmp(a, s.previous.data() + at(0, y), row_bytes) == 0) continue;
+            const auto interesting = [&](int x) {
+                const std::size_t i = at(x, y);
+                return s.alpha ? !clear(i) : std::memcmp(px + i, s.previous.data() + i, 3) != 0;
+            };
+            int left = 0;
+            while (left < s.width && !interesting(left)) ++left;
+            if (left == s.width) continue;
+            int right = s.width - 1;
+            while (!interesting(right)) --right;
             y0 = std::min(y0, y), y1 = y;
-            for (int x = 0; x < s.width; ++x) {
-                if (std::memcmp(a + 4 * x, b + 4 * x, 3) != 0) {
-                    x0 = std::min(x0, x);
-                    break;
-                }
-            }
-            for (int x = s.width - 1; x >= 0; --x) {
-                if (std::memcmp(a + 4 * x, b + 4 * x, 3) != 0) {
-                    x1 = std::max(x1, x);
-                    break;
-                }
-            }
+            x0 = std::min(x0, left), x1 = std::max(x1, right);
         }
-        if (x1 < 0) x0 = 0, y0 = 0, x1 = 0, y1 = 0;  // nothing changed: one transparent pixel
+        if (x1 < 0) x0 = 0, y0 = 0, x1 = 0, y1 = 0;  // nothing to send: one transparent pixel
     }
-    // the rectangle's colours
-    std::unordered_map<std::uint32_t, std::uint32_t> count;
-    for (int y = y0; y <= y1; ++y)
-        for (int x = x0; x <= x1; ++x)
-            if (changed(at(x, y))) ++count[rgb_at(px + at(x, y))];
-    const std::size_t max_colors = first ? 256 : 255;
-    std::vector<std::uint32_t> palette = gif_palette({count.begin(), count.end()}, max_colors);
-    std::unordered_map<std::uint32_t, int> index;
-    for (std::size_t i = 0; i < palette.size(); ++i) index[palette[i]] = static_cast<int>(i);
-    for (const auto& [c, n] : count) {
-        if (index.count(c)) continue;
-        int best = 0;
+    // the rectangle's colours, counted
+    if (!s.frame) s.frame = std::make_unique<Frame>();
+    ColorTable& table = s.frame->table;
+    table.clear(1024);
+    for (int y = y0; y <= y1; ++y) {
+        std::uint32_t last = 0xffffffffu;
+        std::uint32_t* count = nullptr;
+        for (int x = x0; x <= x1; ++x) {
+            const std::size_t i = at(x, y);
+            if (!changed(i) || clear(i)) continue;
+            const std::uint32_t c = rgb_at(px + i);
+            if (c != last) count = &table[c], last = c;
+            ++*count;
+        }
+    }
+    std::vector<std::pair<std::uint32_t, std::uint32_t>> counts;
+    counts.reserve(table.colors().size());
+    for (std::uint32_t c : table.colors()) counts.emplace_back(c, table.at(c));
+    const bool transparency = !first || s.alpha;
+    const std::size_t max_colors = transparency ? 255 : 256;
+    std::vector<std::uint32_t> palette = gif_palette(std::move(counts), max_colors);
+    // each colour's index: its own, else the nearest palette colour's
+    for (std::uint32_t c : table.colors()) table[c] = 0xffffffffu;
+    for (std::size_t i = 0; i < palette.size(); ++i)
+        table[palette[i]] = static_cast<std::uint32_t>(i);
+    for (std::uint32_t c : table.colors()) {
+        if (table.at(c) != 0xffffffffu) continue;
+        std::size_t best = 0;
         for (std::size_t i = 1; i < palette.size(); ++i)
-            if (squared_distance(c, palette[i]) < squared_distance(c, palette[best]))
-                best = static_cast<int>(i);
-        index[c] = best;
+            if (squared_distance(c, palette[i]) < squared_distance(c, palette[best])) best = i;
+        table[c] = static_cast<std::uint32_t>(best);
     }
-    const int transparent = first ? NO_TRANSPARENT_COLOR : static_cast<int>(palette.size());
-    const std::size_t entries = palette.size() + (first ? 0 : 1);
+    const int transparent = transparency ? static_cast<int>(palette.size()) : NO_TRANSPARENT_COLOR;
+    const std::size_t entries = palette.size() + (transparency ? 1 : 0);
     int bits = 1;
     while ((std::size_t{1} << bits) < entries) ++bits;
     ColorMapObject* map = GifMakeMapObject(1 << bits, nullptr);
@@ -181,7 +251,7 @@ void GifWriter::add_frame(const Image& frame) {
                           static_cast<GifByteType>(c)};
     }
     GraphicsControlBlock gcb{};
-    gcb.DisposalMode = DISPOSE_DO_NOT;
+    gcb.DisposalMode = s.alpha ? DISPOSE_BACKGROUND : DISPOSE_DO_NOT;
     gcb.UserInputFlag = false;
     gcb.DelayTime = gif_delay(frames_, s.options.fps);
     gcb.TransparentColor = transparent;
@@ -195,10 +265,17 @@ void GifWriter::add_frame(const Image& frame) {
     s.check(result, "writing a frame");
     s.row.resize(static_cast<std::size_t>(x1 - x0 + 1));
     for (int y = y0; y <= y1; ++y) {
+        std::uint32_t last = 0xffffffffu;
+        GifByteType index = 0;
         for (int x = x0; x <= x1; ++x) {
             const std::size_t i = at(x, y);
-            s.row[static_cast<std::size_t>(x - x0)] =
-                static_cast<GifByteType>(changed(i) ? index[rgb_at(px + i)] : transparent);
+            GifByteType out = static_cast<GifByteType>(transparent);
+            if (changed(i) && !clear(i)) {
+                const std::uint32_t c = rgb_at(px + i);
+                if (c != last) index = static_cast<GifByteType>(table.at(c)), last = c;
+                out = index;
+            }
+            s.row[static_cast<std::size_t>(x - x0)] = out;
         }
         s.check(EGifPutLine(s.gif, s.row.data(), static_cast<int>(s.row.size())),
                 "writing a frame");

@@ -33,7 +33,11 @@ std::vector<std::uint32_t> gif_palette(std::vector<std::pair<std::uint32_t, std:
 /// previous frame is kept, for the difference), the file appears under its name at finish().
 /// Each frame after the first holds only the bounding rectangle of the pixels that changed,
 /// with the unchanged ones transparent; its local palette holds the rectangle's colours
-/// exactly when there are <= 255 (256 for the first frame). No dithering. Alpha is ignored.
+/// exactly when there are <= 255 (256 for the first frame). No dithering.
+/// Transparency: when the first frame has pixels with alpha < 128 (a transparent theme), those
+/// pixels get the GIF's transparent index (in the Graphics Control Extension) in every frame,
+/// and each frame, disposed to the transparent background after it is shown, holds the
+/// rectangle around its other pixels, which are opaque (GIF has no partial alpha).
 class GifWriter {
   public:
     GifWriter(std::filesystem::path destination, int width, int height, GifOptions options = {});
@@ -49,6 +53,7 @@ class GifWriter {
     std::int64_t frames() const { return frames_; }
 
   private:
+    struct Frame;
     struct State;
     std::unique_ptr<State> state_;
     std::int64_t frames_ = 0;

@@ -304,6 +304,7 @@ struct DecodedGif {
     std::vector<io::Image> frames;
     std::vector<std::set<std::uint32_t>> palettes;
     std::vector<long> rect_areas;
+    std::vector<int> transparent, disposal;  ///< per frame: the GCE's index (-1: none), disposal
 };
 
 DecodedGif decode_gif(const std::filesystem::path& path) {
@@ -314,7 +315,7 @@ DecodedGif decode_gif(const std::filesystem::path& path) {
     if (!gif) return out;
     EXPECT_EQ(DGifSlurp(gif), GIF_OK) << GifErrorString(gif->Error);
     out.width = gif->SWidth, out.height = gif->SHeight;
-    io::Image canvas(out.width, out.height, {0, 0, 0, 255});
+    io::Image canvas(out.width, out.height, {0, 0, 0, 0});  // a transparent screen
     for (int i = 0; i < gif->ImageCount; ++i) {
         const SavedImage& im = gif->SavedImages[i];
         for (int e = 0; e + 1 < im.ExtensionBlockCount; ++e) {
@@ -328,6 +329,8 @@ DecodedGif decode_gif(const std::filesystem::path& path) {
         GraphicsControlBlock gcb{};
         EXPECT_EQ(DGifSavedExtensionToGCB(gif, i, &gcb), GIF_OK);
         out.delays.push_back(gcb.DelayTime);
+        out.transparent.push_back(gcb.TransparentColor);
+        out.disposal.push_back(gcb.DisposalMode);
         const ColorMapObject* map = im.ImageDesc.ColorMap ? im.ImageDesc.ColorMap : gif->SColorMap;
         std::set<std::uint32_t> pal;
         for (int c = 0; c < map->ColorCount; ++c)
@@ -345,6 +348,10 @@ DecodedGif decode_gif(const std::filesystem::path& path) {
                 canvas.set(d.Left + x, d.Top + y, {c.Red, c.Green, c.Blue, 255});
             }
         out.frames.push_back(canvas);
+        if (gcb.DisposalMode == DISPOSE_BACKGROUND) {
+            for (int y = 0; y < d.Height; ++y)
+                for (int x = 0; x < d.Width; ++x) canvas.set(d.Left + x, d.Top + y, {0, 0, 0, 0});
+        }
     }
     DGifCloseFile(gif, &error);
     return out;
@@ -425,6 +432,49 @@ TEST_F(Animation, GifHoldsEveryFrameWithItsDelayLoopAndExactBackground) {
     int files = 0;
     for ([[maybe_unused]] const auto& e : std::filesystem::directory_iterator(dir)) ++files;
     EXPECT_EQ(files, 1);
+}
+
+TEST_F(Animation, ATransparentThemeGivesTransparentGifPixels) {
+    const std::vector<std::string> sets = {"figure.theme=transparent", "figure.width=480",
+                                           "figure.height=300"};
+    const scene::Scene s = app::animation_scene(scene::parse_scene(kScene, "a.toml", sets));
+    const app::FramePlan plan = app::plan_frames(s);
+    const auto dir = scratch("animate-gif-alpha");
+    app::AnimateParams p;
+    p.output = dir / "alpha.gif";
+    ASSERT_EQ(app::animate_scene(renderer(), s, p), plan.frames);
+    const DecodedGif g = decode_gif(p.output);
+    ASSERT_EQ(static_cast<std::int64_t>(g.frames.size()), plan.frames);
+    app::StreamedRuns runs(s);
+    for (std::int64_t k = 0; k < plan.frames; ++k) {
+        EXPECT_GE(g.transparent[k], 0) << "frame " << k << ": no transparent index";
+        EXPECT_EQ(g.disposal[k], DISPOSE_BACKGROUND);
+        const io::Image frame = renderer().render(s, runs.until(plan.time(k)));
+        if (k % 5 != 0 && k != plan.frames - 1) continue;
+        int see_through = 0, wrong = 0;
+        for (int y = 0; y < frame.height(); ++y)
+            for (int x = 0; x < frame.width(); ++x) {
+                const io::Rgba8 want = frame.get(x, y), got = g.frames[k].get(x, y);
+                if (want.a < 128) {
+                    ++see_through;
+                    wrong += got.a != 0;
+                } else {
+                    wrong += got.a != 255;
+                    // opaque pixels keep their colour when the palette has it (here: always)
+                    if (g.palettes[k].count(rgb(want))) wrong += rgb(got) != rgb(want);
+                }
+            }
+        EXPECT_EQ(wrong, 0) << "frame " << k;
+        EXPECT_GT(see_through, frame.width() * frame.height() / 4) << "frame " << k;
+    }
+    // an opaque theme keeps frame differences and no disposal
+    const scene::Scene light = app::animation_scene(scene::parse_scene(kScene, "a.toml"));
+    p.output = dir / "light.gif";
+    app::animate_scene(renderer(), light, p);
+    const DecodedGif l = decode_gif(p.output);
+    EXPECT_EQ(l.transparent[0], -1);
+    EXPECT_EQ(l.disposal[1], DISPOSE_DO_NOT);
+    for (const io::Image& f : l.frames) EXPECT_EQ(f.get(0, 0).a, 255);
 }
 
 TEST_F(Animation, GifLoopCountAndAFrameRangeAreKept) {
