@@ -6,11 +6,16 @@
 #include <CLI/CLI.hpp>
 #include <chrono>
 #include <cmath>
+#include <condition_variable>
 #include <cstdio>
+#include <deque>
+#include <exception>
 #include <iostream>
 #include <map>
 #include <memory>
+#include <mutex>
 #include <optional>
+#include <thread>
 
 #include "analysis/energy.h"
 #include "app/commands.h"
@@ -89,6 +94,85 @@ class VideoFrames final : public FrameSink {
     double fps_;
     bool webm_;
     std::unique_ptr<VideoEncoder> encoder_;
+};
+
+/// Runs another sink's add() on a second thread, so that PNG or GIF encoding overlaps the
+/// rendering of the next frame. Frames are handed over in order (at most two waiting), so the
+/// output is the same as without it; an error of the worker is thrown by the next add() or
+/// finish().
+class PipelinedFrames final : public FrameSink {
+  public:
+    explicit PipelinedFrames(std::unique_ptr<FrameSink> sink)
+        : sink_(std::move(sink)), worker_([this] { work(); }) {}
+    ~PipelinedFrames() override { stop(); }
+
+    void add(const io::Image& frame, std::int64_t k) override {
+        std::unique_lock lock(mutex_);
+        changed_.wait(lock, [&] { return queue_.size() < 2 || error_; });
+        rethrow();
+        io::Image copy;
+        if (!spare_.empty()) copy = std::move(spare_.back()), spare_.pop_back();
+        if (copy.width() != frame.width() || copy.height() != frame.height())
+            copy = frame;
+        else
+            std::copy(frame.bytes().begin(), frame.bytes().end(), copy.bytes().begin());
+        queue_.emplace_back(std::move(copy), k);
+        changed_.notify_all();
+    }
+    void finish() override {
+        {
+            std::unique_lock lock(mutex_);
+            changed_.wait(lock, [&] { return (queue_.empty() && !busy_) || error_; });
+            rethrow();
+        }
+        stop();
+        sink_->finish();
+    }
+
+  private:
+    void rethrow() {
+        if (error_) std::rethrow_exception(error_);
+    }
+    void stop() {
+        {
+            std::lock_guard lock(mutex_);
+            done_ = true;
+            changed_.notify_all();
+        }
+        if (worker_.joinable()) worker_.join();
+    }
+    void work() {
+        std::unique_lock lock(mutex_);
+        for (;;) {
+            changed_.wait(lock, [&] { return !queue_.empty() || done_; });
+            if (queue_.empty() || error_) return;
+            auto [frame, k] = std::move(queue_.front());
+            queue_.pop_front();
+            busy_ = true;
+            lock.unlock();
+            std::exception_ptr error;
+            try {
+                sink_->add(frame, k);
+            } catch (...) {
+                error = std::current_exception();
+            }
+            lock.lock();
+            busy_ = false;
+            spare_.push_back(std::move(frame));
+            if (error) error_ = error;
+            changed_.notify_all();
+            if (error_) return;
+        }
+    }
+
+    std::unique_ptr<FrameSink> sink_;
+    std::mutex mutex_;
+    std::condition_variable changed_;
+    std::deque<std::pair<io::Image, std::int64_t>> queue_;
+    std::vector<io::Image> spare_;  ///< images to reuse
+    bool busy_ = false, done_ = false;
+    std::exception_ptr error_;
+    std::thread worker_;  ///< last: started once the rest is ready
 };
 
 /// Renders an animation's frames with the pixels SceneRenderer::render gives each, keeping the
@@ -335,10 +419,12 @@ std::int64_t animate_scene(SceneRenderer& renderer, const scene::Scene& scene,
     std::unique_ptr<FrameSink> sink;
     switch (params.format) {
         case AnimationFormat::frames:
-            sink = std::make_unique<PngFrames>(params.output, plan.frames);
+            sink = std::make_unique<PipelinedFrames>(
+                std::make_unique<PngFrames>(params.output, plan.frames));
             break;
         case AnimationFormat::gif:
-            sink = std::make_unique<GifFrames>(params.output, plan.fps, params.loop);
+            sink = std::make_unique<PipelinedFrames>(
+                std::make_unique<GifFrames>(params.output, plan.fps, params.loop));
             break;
         case AnimationFormat::mp4:
         case AnimationFormat::webm:
