@@ -236,7 +236,74 @@ std::string seconds_text(double s) {
     return buf;
 }
 
+std::unique_ptr<FrameSink> make_sink(const AnimateParams& params, double fps, std::int64_t frames) {
+    switch (params.format) {
+        case AnimationFormat::frames:
+            return std::make_unique<PipelinedFrames>(
+                std::make_unique<PngFrames>(params.output, frames));
+        case AnimationFormat::gif:
+            return std::make_unique<PipelinedFrames>(
+                std::make_unique<GifFrames>(params.output, fps, params.loop));
+        case AnimationFormat::mp4:
+        case AnimationFormat::webm:
+            break;
+    }
+    return std::make_unique<VideoFrames>(params.output, fps,
+                                         params.format == AnimationFormat::webm);
+}
+
+[[noreturn]] void throw_stopped(int sig, const std::filesystem::path& output) {
+    throw Error(std::string("interrupted by ") + (sig == SIGTERM ? "SIGTERM" : "SIGINT") + "; " +
+                    output.string() + " was not written",
+                128 + sig);
+}
+
 }  // namespace
+
+std::vector<std::filesystem::path> frame_files(const std::filesystem::path& folder) {
+    std::vector<std::pair<long long, std::filesystem::path>> found;
+    std::error_code ec;
+    for (const auto& e : std::filesystem::directory_iterator(folder, ec)) {
+        const std::string name = e.path().filename().string();
+        if (name.size() < 11 || name.rfind("frame_", 0) != 0 ||
+            name.substr(name.size() - 4) != ".png")
+            continue;
+        const std::string digits = name.substr(6, name.size() - 10);
+        if (digits.empty() || digits.find_first_not_of("0123456789") != std::string::npos ||
+            digits.size() > 18)
+            continue;
+        found.emplace_back(std::stoll(digits), e.path());
+    }
+    if (ec) throw InvalidInput("--from-frames " + folder.string() + ": " + ec.message());
+    std::sort(found.begin(), found.end());
+    for (std::size_t i = 0; i < found.size(); ++i) {
+        if (found[i].first != static_cast<long long>(i) + found.front().first) {
+            throw InvalidInput("--from-frames " + folder.string() + ": frame " +
+                               std::to_string(static_cast<long long>(i) + found.front().first) +
+                               " is missing (the frames must be numbered without gaps)");
+        }
+    }
+    if (found.empty())
+        throw InvalidInput("--from-frames " + folder.string() + ": no frame_NNNNN.png files");
+    std::vector<std::filesystem::path> out;
+    for (auto& [n, path] : found) out.push_back(std::move(path));
+    return out;
+}
+
+std::int64_t assemble_frames(const std::filesystem::path& folder, double fps,
+                             const AnimateParams& params) {
+    if (params.format == AnimationFormat::frames)
+        throw InvalidInput("--from-frames: the output must be a .gif, .mp4 or .webm");
+    const std::vector<std::filesystem::path> files = frame_files(folder);
+    const auto n = static_cast<std::int64_t>(files.size());
+    std::unique_ptr<FrameSink> sink = make_sink(params, fps, n);
+    for (std::int64_t k = 0; k < n; ++k) {
+        sink->add(io::read_png(files[static_cast<std::size_t>(k)]), k);
+        if (params.stop && *params.stop) throw_stopped(*params.stop, params.output);
+    }
+    sink->finish();
+    return n;
+}
 
 double FramePlan::time(std::int64_t k) const {
     return std::min(static_cast<double>(k) / fps * time_scale, run_end);
@@ -416,22 +483,7 @@ std::int64_t animate_scene(SceneRenderer& renderer, const scene::Scene& scene,
                            std::to_string(last + 1) +
                            " are not within the animation's 1:" + std::to_string(plan.frames));
     }
-    std::unique_ptr<FrameSink> sink;
-    switch (params.format) {
-        case AnimationFormat::frames:
-            sink = std::make_unique<PipelinedFrames>(
-                std::make_unique<PngFrames>(params.output, plan.frames));
-            break;
-        case AnimationFormat::gif:
-            sink = std::make_unique<PipelinedFrames>(
-                std::make_unique<GifFrames>(params.output, plan.fps, params.loop));
-            break;
-        case AnimationFormat::mp4:
-        case AnimationFormat::webm:
-            sink = std::make_unique<VideoFrames>(params.output, plan.fps,
-                                                 params.format == AnimationFormat::webm);
-            break;
-    }
+    std::unique_ptr<FrameSink> sink = make_sink(params, plan.fps, plan.frames);
     const auto stopped = [&] {
         if (params.stop && *params.stop) {
             const int sig = *params.stop;
@@ -478,7 +530,7 @@ extern "C" void on_stop_signal(int sig) { g_stop = sig; }
 
 struct AnimateOptions {
     std::string scene;
-    std::optional<std::string> output, format, frames;
+    std::optional<std::string> output, format, frames, from_frames;
     std::optional<double> fps;
     std::vector<std::string> sets;
     int loop = 0;
@@ -516,7 +568,10 @@ std::pair<std::int64_t, std::int64_t> parse_frame_range(const std::string& text)
 int run_animate(const AnimateOptions& o) {
     std::vector<std::string> sets = o.sets;
     if (o.fps) sets.push_back("animation.fps=" + std::to_string(*o.fps));
-    const scene::Scene s = animation_scene(scene::load_scene(o.scene, sets));
+    if (o.scene.empty() && !o.from_frames)
+        throw InvalidInput("animate: a SCENE file is needed (or --from-frames DIR)");
+    std::optional<scene::Scene> loaded;
+    if (!o.scene.empty()) loaded = animation_scene(scene::load_scene(o.scene, sets));
     AnimateParams p;
     if (o.format) {
         const std::pair<const char*, AnimationFormat> names[] = {
@@ -537,8 +592,10 @@ int run_animate(const AnimateOptions& o) {
         p.output = *o.output;
     } else {
         const char* ext[] = {"", ".gif", ".mp4", ".webm"};
-        p.output = std::filesystem::path("output") /
-                   (s.source.stem().string() + ext[static_cast<int>(p.format)]);
+        const std::string stem =
+            loaded ? loaded->source.stem().string()
+                   : std::filesystem::path(*o.from_frames).lexically_normal().filename().string();
+        p.output = std::filesystem::path("output") / (stem + ext[static_cast<int>(p.format)]);
     }
     if (o.frames) std::tie(p.first, p.last) = parse_frame_range(*o.frames);
     p.loop = o.loop;
@@ -550,15 +607,22 @@ int run_animate(const AnimateOptions& o) {
     sigaction(SIGINT, &action, nullptr);
     sigaction(SIGTERM, &action, nullptr);
     p.stop = &g_stop;
-    SceneRenderer renderer(o.backend);
     const auto start = std::chrono::steady_clock::now();
-    const std::int64_t n = animate_scene(renderer, s, p);
+    std::int64_t n = 0;
+    if (o.from_frames) {
+        const double fps = o.fps ? *o.fps : loaded ? plan_frames(*loaded).fps : 30.0;
+        n = assemble_frames(*o.from_frames, fps, p);
+    } else {
+        SceneRenderer renderer(o.backend);
+        n = animate_scene(renderer, *loaded, p);
+    }
     const double secs =
         std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
     std::cout << p.output.string() << "\n";
     if (!o.quiet) {
         std::fprintf(stderr, "phasespace: animated %s: %lld frames in %.2f s (%.1f frames/s)\n",
-                     s.source.string().c_str(), static_cast<long long>(n), secs,
+                     loaded ? loaded->source.string().c_str() : o.from_frames->c_str(),
+                     static_cast<long long>(n), secs,
                      secs > 0 ? static_cast<double>(n) / secs : 0.0);
     }
     return exit_code::ok;
@@ -572,9 +636,14 @@ void add_animate_command(CLI::App& app, int& status) {
         "animate",
         "Animate a scene: PNG frames, an animated GIF, or MP4/WebM through ffmpeg. Exit codes: "
         "0 done, 1 failure, 2 bad usage, 130/143 stopped by SIGINT/SIGTERM");
-    cmd->add_option("scene", o->scene, "Scene file (TOML); its [animation] table sets the timing")
-        ->required()
+    cmd->add_option("scene", o->scene,
+                    "Scene file (TOML); its [animation] table sets the timing (optional with "
+                    "--from-frames)")
         ->check(CLI::ExistingFile);
+    cmd->add_option("--from-frames", o->from_frames,
+                    "Build the GIF or video -o names from the frame_N.png files of this folder "
+                    "(e.g. shards of --format frames); fps from --fps, else the scene, else 30")
+        ->check(CLI::ExistingDirectory);
     cmd->add_option("--output,-o", o->output,
                     "A .gif, .mp4 or .webm file, else a folder of frames (default: "
                     "output/SCENE.gif)");

@@ -74,6 +74,15 @@ class StreamedRuns {
     sim::Trajectory scratch_;
 };
 
+/// The frame_N.png files of a folder in frame order; throws InvalidInput when there are none or
+/// a number is missing between the first and the last.
+std::vector<std::filesystem::path> frame_files(const std::filesystem::path& folder);
+
+/// Builds params.output (a GIF or video) from the PNG frames of `folder` (as `animate --format
+/// frames` or its shards wrote them) at `fps`. Returns the number of frames.
+std::int64_t assemble_frames(const std::filesystem::path& folder, double fps,
+                             const AnimateParams& params);
+
 /// The name of frame k (0-based) of `frames`: frame_00001.png for k = 0, zero-padded to the
 /// digits of the frame count (at least 5).
 std::string frame_name(std::int64_t k, std::int64_t frames);

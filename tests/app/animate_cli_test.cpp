@@ -62,6 +62,39 @@ TEST(AnimateCli, FramesFolderHoldsNumberedPngsAndShardsGiveTheSameBytes) {
     EXPECT_FALSE(read_text(full / "frame_00001.png") == read_text(full / "frame_00006.png"));
 }
 
+TEST(AnimateCli, FromFramesBuildsTheGifOfAFullRunFromShards) {
+    const auto dir = test::scratch_dir("animate-cli-from-frames");
+    const auto scene = write_scene(dir, 7);
+    const auto shards = dir / "shards";
+    for (const char* range : {"5:", "1:4"}) {
+        const auto r = run_phasespace("animate '" + scene.string() + "' -o '" + shards.string() +
+                                      "' --format frames -q --frames " + range);
+        ASSERT_EQ(r.exit_code, 0) << r.err;
+    }
+    auto r = run_phasespace("animate '" + scene.string() + "' -q -o '" +
+                            (dir / "direct.gif").string() + "'");
+    ASSERT_EQ(r.exit_code, 0) << r.err;
+    // the scene's fps (10): the same GIF byte for byte
+    r = run_phasespace("animate '" + scene.string() + "' -q --from-frames '" + shards.string() +
+                       "' -o '" + (dir / "assembled.gif").string() + "'");
+    ASSERT_EQ(r.exit_code, 0) << r.err;
+    EXPECT_TRUE(read_text(dir / "direct.gif") == read_text(dir / "assembled.gif"));
+    // no scene: --fps 10 gives the same; a gap in the numbering is an error
+    r = run_phasespace("animate -q --fps 10 --from-frames '" + shards.string() + "' -o '" +
+                       (dir / "fps.gif").string() + "'");
+    ASSERT_EQ(r.exit_code, 0) << r.err;
+    EXPECT_TRUE(read_text(dir / "direct.gif") == read_text(dir / "fps.gif"));
+    std::filesystem::remove(shards / "frame_00003.png");
+    r = run_phasespace("animate -q --from-frames '" + shards.string() + "' -o '" +
+                       (dir / "gap.gif").string() + "'");
+    EXPECT_EQ(r.exit_code, 2);
+    EXPECT_THAT(r.err, HasSubstr("frame 3 is missing"));
+    EXPECT_FALSE(std::filesystem::exists(dir / "gap.gif"));
+    r = run_phasespace("animate -q -o '" + (dir / "none.gif").string() + "'");
+    EXPECT_EQ(r.exit_code, 2);
+    EXPECT_THAT(r.err, HasSubstr("--from-frames"));
+}
+
 TEST(AnimateCli, FormatComesFromTheExtension) {
     const auto dir = test::scratch_dir("animate-cli-gif");
     const auto scene = write_scene(dir, 3);

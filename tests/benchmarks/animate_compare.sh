@@ -1,0 +1,45 @@
+#!/usr/bin/env bash
+# phasespace animate against matplotlib's FuncAnimation for the same animations: 120 frames at
+# 512 x 512 of one forward Euler orbit growing (animation-1.toml) and of 100 (animation-100.toml),
+# written as a GIF, an MP4 and PNG frames. Whole process, best of 3 for phasespace (start-up,
+# simulation and the font atlas included); matplotlib's time is that of anim.save() alone.
+#   bash tests/benchmarks/animate_compare.sh [build/release]
+# Needs python3-matplotlib and ffmpeg (apt-get install python3-matplotlib ffmpeg).
+set -euo pipefail
+root=$(cd "$(dirname "${BASH_SOURCE[0]}")/../.." && pwd)
+build=${1:-$root/build/release}
+out=$(mktemp -d)
+trap 'rm -rf "$out"' EXIT
+frames=120
+
+best_ms() {
+  local best=1000000000000000
+  for _ in 1 2 3; do
+    rm -rf "$out/anim"
+    local t0 t1
+    t0=$(date +%s%N)
+    "$@" >/dev/null 2>&1
+    t1=$(date +%s%N)
+    best=$(( (t1 - t0) < best ? (t1 - t0) : best ))
+  done
+  echo $(( best / 1000000 ))
+}
+
+echo "load: $(cut -d' ' -f1-3 /proc/loadavg)"
+for orbits in 1 100; do
+  scene=$root/tests/benchmarks/animation-$orbits.toml
+  for writer in gif mp4 frames; do
+    case $writer in
+      gif) args=(-o "$out/anim.gif") ;;
+      mp4) args=(-o "$out/anim.mp4") ;;
+      frames) args=(-o "$out/anim" --format frames) ;;
+    esac
+    ms=$(best_ms "$build/bin/phasespace" animate "$scene" "${args[@]}" -q)
+    mpl=$(/usr/bin/python3 "$root/tests/benchmarks/matplotlib_animation.py" --orbits "$orbits" \
+      --writer "$writer" | sed -E 's/.*: ([0-9.]+) ms\/frame.*/\1/')
+    awk -v o="$orbits" -v w="$writer" -v ms="$ms" -v mpl="$mpl" -v n="$frames" 'BEGIN {
+      printf "%3d orbits %-6s phasespace %6.1f ms/frame  matplotlib %6.1f ms/frame  %5.1fx\n",
+             o, w, ms / n, mpl, mpl / (ms / n) }'
+  done
+done
+echo "load: $(cut -d' ' -f1-3 /proc/loadavg)"
