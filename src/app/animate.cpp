@@ -6,11 +6,18 @@
 #include <CLI/CLI.hpp>
 #include <chrono>
 #include <cmath>
+#include <condition_variable>
 #include <cstdio>
+#include <deque>
+#include <exception>
 #include <iostream>
+#include <map>
 #include <memory>
+#include <mutex>
 #include <optional>
+#include <thread>
 
+#include "analysis/energy.h"
 #include "app/commands.h"
 #include "app/render_options.h"
 #include "app/scene_figure.h"
@@ -89,6 +96,135 @@ class VideoFrames final : public FrameSink {
     std::unique_ptr<VideoEncoder> encoder_;
 };
 
+/// Runs another sink's add() on a second thread, so that PNG or GIF encoding overlaps the
+/// rendering of the next frame. Frames are handed over in order (at most two waiting), so the
+/// output is the same as without it; an error of the worker is thrown by the next add() or
+/// finish().
+class PipelinedFrames final : public FrameSink {
+  public:
+    explicit PipelinedFrames(std::unique_ptr<FrameSink> sink)
+        : sink_(std::move(sink)), worker_([this] { work(); }) {}
+    ~PipelinedFrames() override { stop(); }
+
+    void add(const io::Image& frame, std::int64_t k) override {
+        std::unique_lock lock(mutex_);
+        changed_.wait(lock, [&] { return queue_.size() < 2 || error_; });
+        rethrow();
+        io::Image copy;
+        if (!spare_.empty()) copy = std::move(spare_.back()), spare_.pop_back();
+        if (copy.width() != frame.width() || copy.height() != frame.height())
+            copy = frame;
+        else
+            std::copy(frame.bytes().begin(), frame.bytes().end(), copy.bytes().begin());
+        queue_.emplace_back(std::move(copy), k);
+        changed_.notify_all();
+    }
+    void finish() override {
+        {
+            std::unique_lock lock(mutex_);
+            changed_.wait(lock, [&] { return (queue_.empty() && !busy_) || error_; });
+            rethrow();
+        }
+        stop();
+        sink_->finish();
+    }
+
+  private:
+    void rethrow() {
+        if (error_) std::rethrow_exception(error_);
+    }
+    void stop() {
+        {
+            std::lock_guard lock(mutex_);
+            done_ = true;
+            changed_.notify_all();
+        }
+        if (worker_.joinable()) worker_.join();
+    }
+    void work() {
+        std::unique_lock lock(mutex_);
+        for (;;) {
+            changed_.wait(lock, [&] { return !queue_.empty() || done_; });
+            if (queue_.empty() || error_) return;
+            auto [frame, k] = std::move(queue_.front());
+            queue_.pop_front();
+            busy_ = true;
+            lock.unlock();
+            std::exception_ptr error;
+            try {
+                sink_->add(frame, k);
+            } catch (...) {
+                error = std::current_exception();
+            }
+            lock.lock();
+            busy_ = false;
+            spare_.push_back(std::move(frame));
+            if (error) error_ = error;
+            changed_.notify_all();
+            if (error_) return;
+        }
+    }
+
+    std::unique_ptr<FrameSink> sink_;
+    std::mutex mutex_;
+    std::condition_variable changed_;
+    std::deque<std::pair<io::Image, std::int64_t>> queue_;
+    std::vector<io::Image> spare_;  ///< images to reuse
+    bool busy_ = false, done_ = false;
+    std::exception_ptr error_;
+    std::thread worker_;  ///< last: started once the rest is ready
+};
+
+/// Renders an animation's frames with the pixels SceneRenderer::render gives each, keeping the
+/// finished pieces of growing orbits (plot::Series::chunk) in a canvas layer so that they are
+/// drawn once: a frame draws only the newest pieces, its markers, labels and frames.
+class FrameRenderer {
+  public:
+    FrameRenderer(SceneRenderer& renderer, const scene::Scene& s)
+        : renderer_(renderer), scene_(s), theme_(scene_theme(s)) {}
+
+    void render(const std::vector<sim::BatchRun>& runs, io::Image& image) {
+        const SceneFigure fig = build_scene_figure(scene_, runs);
+        render::Canvas& canvas = renderer_.canvas_for(scene_);
+        const int w = scene_.figure.width, h = scene_.figure.height;
+        bool pieces = false;
+        for (const plot::Panel& p : fig.figure.panels)
+            for (const plot::Series& ser : p.series) pieces |= ser.chunk >= 0;
+        if (!pieces) {
+            plot::draw_figure(fig.figure, theme_, canvas, w, h);
+            canvas.render_into(image);
+            return;
+        }
+        const int done = fig.finished_pieces;
+        // the layer holds the under pass and the finished pieces, if the under pass is the same
+        plot::draw_figure(fig.figure, theme_, canvas, w, h, {true, 0, 0, false});
+        const std::uint64_t under = canvas.draws_hash();
+        if (layer_pieces_ < 0 || !canvas.has_layer() || under != under_hash_ ||
+            done < layer_pieces_) {
+            plot::draw_figure(fig.figure, theme_, canvas, w, h, {true, 0, done, false});
+            canvas.draw();
+            canvas.save_layer();
+            under_hash_ = under, layer_pieces_ = done;
+        } else if (done > layer_pieces_) {
+            plot::draw_figure(fig.figure, theme_, canvas, w, h,
+                              {false, layer_pieces_, done, false});
+            canvas.draw_over_layer();
+            canvas.save_layer();
+            layer_pieces_ = done;
+        }
+        plot::draw_figure(fig.figure, theme_, canvas, w, h, {false, done, 1 << 30, true});
+        canvas.draw_over_layer();
+        canvas.read_into(image);
+    }
+
+  private:
+    SceneRenderer& renderer_;
+    const scene::Scene& scene_;
+    plot::Theme theme_;
+    std::uint64_t under_hash_ = 0;
+    int layer_pieces_ = -1;  ///< finished pieces in the layer; -1 = no layer yet
+};
+
 std::string seconds_text(double s) {
     char buf[32];
     if (s >= 60) {
@@ -100,7 +236,74 @@ std::string seconds_text(double s) {
     return buf;
 }
 
+std::unique_ptr<FrameSink> make_sink(const AnimateParams& params, double fps, std::int64_t frames) {
+    switch (params.format) {
+        case AnimationFormat::frames:
+            return std::make_unique<PipelinedFrames>(
+                std::make_unique<PngFrames>(params.output, frames));
+        case AnimationFormat::gif:
+            return std::make_unique<PipelinedFrames>(
+                std::make_unique<GifFrames>(params.output, fps, params.loop));
+        case AnimationFormat::mp4:
+        case AnimationFormat::webm:
+            break;
+    }
+    return std::make_unique<VideoFrames>(params.output, fps,
+                                         params.format == AnimationFormat::webm);
+}
+
+[[noreturn]] void throw_stopped(int sig, const std::filesystem::path& output) {
+    throw Error(std::string("interrupted by ") + (sig == SIGTERM ? "SIGTERM" : "SIGINT") + "; " +
+                    output.string() + " was not written",
+                128 + sig);
+}
+
 }  // namespace
+
+std::vector<std::filesystem::path> frame_files(const std::filesystem::path& folder) {
+    std::vector<std::pair<long long, std::filesystem::path>> found;
+    std::error_code ec;
+    for (const auto& e : std::filesystem::directory_iterator(folder, ec)) {
+        const std::string name = e.path().filename().string();
+        if (name.size() < 11 || name.rfind("frame_", 0) != 0 ||
+            name.substr(name.size() - 4) != ".png")
+            continue;
+        const std::string digits = name.substr(6, name.size() - 10);
+        if (digits.empty() || digits.find_first_not_of("0123456789") != std::string::npos ||
+            digits.size() > 18)
+            continue;
+        found.emplace_back(std::stoll(digits), e.path());
+    }
+    if (ec) throw InvalidInput("--from-frames " + folder.string() + ": " + ec.message());
+    std::sort(found.begin(), found.end());
+    for (std::size_t i = 0; i < found.size(); ++i) {
+        if (found[i].first != static_cast<long long>(i) + found.front().first) {
+            throw InvalidInput("--from-frames " + folder.string() + ": frame " +
+                               std::to_string(static_cast<long long>(i) + found.front().first) +
+                               " is missing (the frames must be numbered without gaps)");
+        }
+    }
+    if (found.empty())
+        throw InvalidInput("--from-frames " + folder.string() + ": no frame_NNNNN.png files");
+    std::vector<std::filesystem::path> out;
+    for (auto& [n, path] : found) out.push_back(std::move(path));
+    return out;
+}
+
+std::int64_t assemble_frames(const std::filesystem::path& folder, double fps,
+                             const AnimateParams& params) {
+    if (params.format == AnimationFormat::frames)
+        throw InvalidInput("--from-frames: the output must be a .gif, .mp4 or .webm");
+    const std::vector<std::filesystem::path> files = frame_files(folder);
+    const auto n = static_cast<std::int64_t>(files.size());
+    std::unique_ptr<FrameSink> sink = make_sink(params, fps, n);
+    for (std::int64_t k = 0; k < n; ++k) {
+        sink->add(io::read_png(files[static_cast<std::size_t>(k)]), k);
+        if (params.stop && *params.stop) throw_stopped(*params.stop, params.output);
+    }
+    sink->finish();
+    return n;
+}
 
 double FramePlan::time(std::int64_t k) const {
     return std::min(static_cast<double>(k) / fps * time_scale, run_end);
@@ -145,6 +348,123 @@ AnimationFormat format_of(const std::filesystem::path& output) {
     return AnimationFormat::frames;
 }
 
+scene::Scene with_energy_limits(scene::Scene s) {
+    const sim::Ensemble all = scene::make_ensemble(s);
+    if (all.size() == 0) return s;
+    // the time panels show the first spring only
+    sim::Ensemble first;
+    for (auto [to, from] :
+         {std::pair{&first.q, &all.q}, std::pair{&first.v, &all.v}, std::pair{&first.m, &all.m},
+          std::pair{&first.k, &all.k}, std::pair{&first.c, &all.c}})
+        to->push_back(from->front());
+    const double m = first.m[0], k = first.k[0];
+    const double e0 = analysis::energy(m, k, first.q[0], first.v[0]);
+    std::map<std::pair<std::string, double>, double> highest;  // per run: max E / E_0, <= 3
+    const auto run_high = [&](const std::string& name, double dt) {
+        const auto key = std::pair{name, dt};
+        if (const auto it = highest.find(key); it != highest.end()) return it->second;
+        sim::RunParams p = scene::run_params(s, dt);
+        const std::int64_t total = p.steps;
+        p.every = 1;
+        const sim::SchemePtr scheme = sim::find_scheme(name);
+        sim::Ensemble e = first;
+        sim::Trajectory t;
+        double hi = 0;
+        for (std::int64_t done = 0; done < total && hi < 3;) {
+            p.steps = std::min<std::int64_t>(4096, total - done);
+            sim::run(*scheme, e, p, &t);
+            for (std::size_t smp = 1; smp < t.samples(); ++smp) {
+                const double y = analysis::energy(m, k, t.q(0, smp), t.v(0, smp)) / e0;
+                if (std::isfinite(y)) hi = std::max(hi, std::min(y, 3.0));
+            }
+            done += p.steps;
+        }
+        return highest[key] = hi;
+    };
+    for (scene::Panel& p : s.panels) {
+        if (p.kind != scene::PanelKind::energy || p.y_limits || p.log_y || !(e0 > 0)) continue;
+        double hi = 1.05;
+        for (const std::string& name : p.schemes.empty() ? s.sim.schemes : p.schemes)
+            for (const double dt : p.dt.empty() ? s.sim.dt : p.dt)
+                hi = std::max(hi, run_high(name, dt));
+        p.y_limits = std::array<double, 2>{0, hi * 1.05};
+    }
+    return s;
+}
+
+StreamedRuns::StreamedRuns(const scene::Scene& s) {
+    const sim::Ensemble initial = scene::make_ensemble(s);
+    for (const std::string& name : s.sim.schemes) {
+        for (const double dt : s.sim.dt) {
+            Run r;
+            r.params = scene::run_params(s, dt);
+            r.at_mark = initial;
+            r.nonfinite.assign(initial.size(), -1);
+            sim::BatchRun b;
+            b.spec = {sim::find_scheme(name), dt};
+            b.final_state = initial;
+            b.result.nonfinite_step = r.nonfinite;
+            // room for the whole run at sim.every, written row by row as the frames come
+            b.trajectory.reset(initial.size(), r.params.steps, r.params.every, dt);
+            b.trajectory.reset(initial.size(), 0, r.params.every, dt);
+            std::copy(initial.q.begin(), initial.q.end(), b.trajectory.q_row(0));
+            std::copy(initial.v.begin(), initial.v.end(), b.trajectory.v_row(0));
+            runs_.push_back(std::move(r));
+            cut_.push_back(std::move(b));
+        }
+    }
+}
+
+const std::vector<sim::BatchRun>& StreamedRuns::until(double t) {
+    for (std::size_t i = 0; i < runs_.size(); ++i) {
+        Run& r = runs_[i];
+        sim::BatchRun& b = cut_[i];
+        const std::int64_t every = r.params.every;
+        const std::int64_t steps =
+            std::clamp<std::int64_t>(std::llround(t / b.spec.dt), 0, r.params.steps);
+        if (steps < r.steps) throw Error("StreamedRuns::until: time went backwards");
+        const std::size_t n = r.at_mark.size();
+        if (steps > r.steps) {
+            // from the last multiple of `every` (its samples are absolute multiples too)
+            sim::RunParams p = r.params;
+            p.steps = steps - r.mark;
+            sim::Ensemble e = r.at_mark;
+            const sim::RunResult res = sim::run(*b.spec.scheme, e, p, &scratch_);
+            for (std::size_t j = 0; j < n; ++j) {
+                const std::int64_t st = res.nonfinite_step[j];
+                if (st >= 0 && r.nonfinite[j] < 0) r.nonfinite[j] = r.mark + st;
+            }
+            b.trajectory.reset(n, steps, every, b.spec.dt);
+            for (std::size_t smp = 1; smp < scratch_.samples(); ++smp) {
+                const std::size_t row =
+                    static_cast<std::size_t>((r.mark + scratch_.step(smp) + every - 1) / every);
+                std::copy_n(scratch_.q_row(smp), n, b.trajectory.q_row(row));
+                std::copy_n(scratch_.v_row(smp), n, b.trajectory.v_row(row));
+            }
+            r.steps = steps;
+            const std::int64_t mark = steps / every * every;
+            if (mark != r.mark) {
+                const std::size_t row = static_cast<std::size_t>(mark / every);
+                std::copy_n(b.trajectory.q_row(row), n, r.at_mark.q.begin());
+                std::copy_n(b.trajectory.v_row(row), n, r.at_mark.v.begin());
+                r.mark = mark;
+            }
+            const std::size_t end = b.trajectory.samples() - 1;
+            std::copy_n(b.trajectory.q_row(end), n, b.final_state.q.begin());
+            std::copy_n(b.trajectory.v_row(end), n, b.final_state.v.begin());
+            b.result.nonfinite_step = r.nonfinite;
+        }
+    }
+    return cut_;
+}
+
+std::size_t StreamedRuns::recorded_bytes() const {
+    std::size_t bytes = 0;
+    for (const sim::BatchRun& b : cut_)
+        bytes += b.trajectory.samples() * b.trajectory.stride() * 2 * sizeof(double);
+    return bytes;
+}
+
 std::string frame_name(std::int64_t k, std::int64_t frames) {
     const std::size_t digits = std::max<std::size_t>(5, std::to_string(frames).size());
     std::string number = std::to_string(k + 1);
@@ -152,8 +472,9 @@ std::string frame_name(std::int64_t k, std::int64_t frames) {
     return "frame_" + number + ".png";
 }
 
-std::int64_t animate_scene(SceneRenderer& renderer, const scene::Scene& s,
+std::int64_t animate_scene(SceneRenderer& renderer, const scene::Scene& scene,
                            const AnimateParams& params) {
+    const scene::Scene s = with_energy_limits(scene);
     const FramePlan plan = plan_frames(s);
     const std::int64_t first = params.first;
     const std::int64_t last = params.last < 0 ? plan.frames - 1 : params.last;
@@ -162,20 +483,7 @@ std::int64_t animate_scene(SceneRenderer& renderer, const scene::Scene& s,
                            std::to_string(last + 1) +
                            " are not within the animation's 1:" + std::to_string(plan.frames));
     }
-    std::unique_ptr<FrameSink> sink;
-    switch (params.format) {
-        case AnimationFormat::frames:
-            sink = std::make_unique<PngFrames>(params.output, plan.frames);
-            break;
-        case AnimationFormat::gif:
-            sink = std::make_unique<GifFrames>(params.output, plan.fps, params.loop);
-            break;
-        case AnimationFormat::mp4:
-        case AnimationFormat::webm:
-            sink = std::make_unique<VideoFrames>(params.output, plan.fps,
-                                                 params.format == AnimationFormat::webm);
-            break;
-    }
+    std::unique_ptr<FrameSink> sink = make_sink(params, plan.fps, plan.frames);
     const auto stopped = [&] {
         if (params.stop && *params.stop) {
             const int sig = *params.stop;
@@ -184,12 +492,15 @@ std::int64_t animate_scene(SceneRenderer& renderer, const scene::Scene& s,
                         128 + sig);
         }
     };
-    const std::vector<sim::BatchRun> runs = simulate_scene(s, true);
+    StreamedRuns runs(s);
     stopped();
     const auto start = std::chrono::steady_clock::now();
     const std::int64_t total = last - first + 1;
+    FrameRenderer frames(renderer, s);
+    io::Image image;
     for (std::int64_t k = first; k <= last; ++k) {
-        sink->add(renderer.render(s, runs_until(s, runs, plan.time(k))), k);
+        frames.render(runs.until(plan.time(k)), image);
+        sink->add(image, k);
         stopped();
         if (params.progress) {
             const std::int64_t done = k - first + 1;
@@ -219,7 +530,7 @@ extern "C" void on_stop_signal(int sig) { g_stop = sig; }
 
 struct AnimateOptions {
     std::string scene;
-    std::optional<std::string> output, format, frames;
+    std::optional<std::string> output, format, frames, from_frames;
     std::optional<double> fps;
     std::vector<std::string> sets;
     int loop = 0;
@@ -257,7 +568,10 @@ std::pair<std::int64_t, std::int64_t> parse_frame_range(const std::string& text)
 int run_animate(const AnimateOptions& o) {
     std::vector<std::string> sets = o.sets;
     if (o.fps) sets.push_back("animation.fps=" + std::to_string(*o.fps));
-    const scene::Scene s = animation_scene(scene::load_scene(o.scene, sets));
+    if (o.scene.empty() && !o.from_frames)
+        throw InvalidInput("animate: a SCENE file is needed (or --from-frames DIR)");
+    std::optional<scene::Scene> loaded;
+    if (!o.scene.empty()) loaded = animation_scene(scene::load_scene(o.scene, sets));
     AnimateParams p;
     if (o.format) {
         const std::pair<const char*, AnimationFormat> names[] = {
@@ -278,8 +592,10 @@ int run_animate(const AnimateOptions& o) {
         p.output = *o.output;
     } else {
         const char* ext[] = {"", ".gif", ".mp4", ".webm"};
-        p.output = std::filesystem::path("output") /
-                   (s.source.stem().string() + ext[static_cast<int>(p.format)]);
+        const std::string stem =
+            loaded ? loaded->source.stem().string()
+                   : std::filesystem::path(*o.from_frames).lexically_normal().filename().string();
+        p.output = std::filesystem::path("output") / (stem + ext[static_cast<int>(p.format)]);
     }
     if (o.frames) std::tie(p.first, p.last) = parse_frame_range(*o.frames);
     p.loop = o.loop;
@@ -291,15 +607,22 @@ int run_animate(const AnimateOptions& o) {
     sigaction(SIGINT, &action, nullptr);
     sigaction(SIGTERM, &action, nullptr);
     p.stop = &g_stop;
-    SceneRenderer renderer(o.backend);
     const auto start = std::chrono::steady_clock::now();
-    const std::int64_t n = animate_scene(renderer, s, p);
+    std::int64_t n = 0;
+    if (o.from_frames) {
+        const double fps = o.fps ? *o.fps : loaded ? plan_frames(*loaded).fps : 30.0;
+        n = assemble_frames(*o.from_frames, fps, p);
+    } else {
+        SceneRenderer renderer(o.backend);
+        n = animate_scene(renderer, *loaded, p);
+    }
     const double secs =
         std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
     std::cout << p.output.string() << "\n";
     if (!o.quiet) {
         std::fprintf(stderr, "phasespace: animated %s: %lld frames in %.2f s (%.1f frames/s)\n",
-                     s.source.string().c_str(), static_cast<long long>(n), secs,
+                     loaded ? loaded->source.string().c_str() : o.from_frames->c_str(),
+                     static_cast<long long>(n), secs,
                      secs > 0 ? static_cast<double>(n) / secs : 0.0);
     }
     return exit_code::ok;
@@ -313,9 +636,14 @@ void add_animate_command(CLI::App& app, int& status) {
         "animate",
         "Animate a scene: PNG frames, an animated GIF, or MP4/WebM through ffmpeg. Exit codes: "
         "0 done, 1 failure, 2 bad usage, 130/143 stopped by SIGINT/SIGTERM");
-    cmd->add_option("scene", o->scene, "Scene file (TOML); its [animation] table sets the timing")
-        ->required()
+    cmd->add_option("scene", o->scene,
+                    "Scene file (TOML); its [animation] table sets the timing (optional with "
+                    "--from-frames)")
         ->check(CLI::ExistingFile);
+    cmd->add_option("--from-frames", o->from_frames,
+                    "Build the GIF or video -o names from the frame_N.png files of this folder "
+                    "(e.g. shards of --format frames); fps from --fps, else the scene, else 30")
+        ->check(CLI::ExistingDirectory);
     cmd->add_option("--output,-o", o->output,
                     "A .gif, .mp4 or .webm file, else a folder of frames (default: "
                     "output/SCENE.gif)");
