@@ -5,6 +5,31 @@
 // Modes: 0 colour; 1 translucent polyline (two passes: depth pass keeps the maximum
 // coverage per pixel in the depth buffer, colour pass draws only that fragment); 2 polygon
 // edge fringe (coverage from the distance to the nearest edge, inside or outside).
+// PHASESPACE_SOLID: mode 0 for solid lines with round caps and joins only; the same arithmetic
+// as mode 0 without the cap and dash terms (which are 1 for such lines), so the same pixels.
+
+#ifdef PHASESPACE_SOLID
+in vec4 g_local;  // along, across (px); segment length, half line width
+flat in uvec2 g_colors;
+
+layout(location = 0) out vec4 o_color;
+
+void main() {
+    float g_length = g_local.z;
+    float g_half = g_local.w;
+    float along = clamp(g_local.x, 0.0, g_length);
+    float u = g_local.x;
+    float cu = u;
+    cu = max(cu, 0.0);
+    cu = min(cu, g_length);
+    float d = length(vec2(u - cu, g_local.y));
+    float coverage = max(0.0, min(d + 0.5, g_half) - max(d - 0.5, -g_half));
+    if (coverage <= 0.0) discard;
+    vec4 c = mix(unpackUnorm4x8(g_colors.x), unpackUnorm4x8(g_colors.y), g_length > 0.0 ? along / g_length : 0.0);
+    float a = c.a * coverage;
+    o_color = vec4(c.rgb * a, a);
+}
+#else
 
 in vec2 g_local;
 flat in vec4 g_segment;
@@ -58,3 +83,4 @@ void main() {
     float a = c.a * coverage;
     o_color = vec4(c.rgb * a, a);
 }
+#endif

@@ -5,6 +5,8 @@
 // on the joint's bisector, computed identically for both, so every pixel there is shaded
 // exactly once by the segment nearest to it: no double blending at joints. At a cap, a sharp
 // turn or a very short neighbour the quad reaches the full radius past the end (round join).
+// PHASESPACE_SOLID: the variant for solid lines with round caps, which passes the fragment
+// shader only what it reads (fewer varyings: less set-up and interpolation per triangle).
 layout(lines_adjacency) in;
 layout(triangle_strip, max_vertices = 4) out;
 
@@ -19,22 +21,32 @@ v_in[];
 uniform vec2 u_viewport;  // output size, px
 uniform float u_margin;   // antialiasing margin around the capsule, px
 
+#ifdef PHASESPACE_SOLID
+out vec4 g_local;          // along the segment from its start, across it (px); segment
+                           // length, half line width (the same at every corner)
+flat out uvec2 g_colors;   // colours at the start and the end, packed RGBA8
+#else
 out vec2 g_local;          // (along the segment from its start, across it), px
 flat out vec4 g_segment;   // segment length, half line width, arc length at the start, dash
 flat out float g_gap;      // dash gap
 flat out uvec2 g_colors;   // colours at the start and the end, packed RGBA8
 flat out vec2 g_caps;      // how far a butt / square cap ends past the start, the end (px);
                            // negative: a round cap or a join
+#endif
 
 vec4 to_clip(vec2 p) {
     return vec4(2.0 * p.x / u_viewport.x - 1.0, 1.0 - 2.0 * p.y / u_viewport.y, 0.0, 1.0);
 }
 
 void corner(vec2 p, vec2 origin, vec2 t, vec2 n, float len, vec2 caps) {
+#ifdef PHASESPACE_SOLID
+    g_local = vec4(dot(p - origin, t), dot(p - origin, n), len, v_in[1].style.x);
+#else
     g_caps = caps;
     g_local = vec2(dot(p - origin, t), dot(p - origin, n));
     g_segment = vec4(len, v_in[1].style.x, v_in[1].arc, v_in[1].style.y);
     g_gap = v_in[1].style.z;
+#endif
     g_colors = uvec2(packUnorm4x8(v_in[1].color), packUnorm4x8(v_in[2].color));
     gl_Position = to_clip(p);
     EmitVertex();

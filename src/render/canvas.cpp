@@ -64,6 +64,7 @@ struct Command {
     GLsizei count;
     Color color{};         // polygon fill
     glm::vec2 lo{}, hi{};  // polygon bounding box, output px
+    bool solid = false;    // lines: no dashes, round caps (drawn by the lean shader variant)
 };
 
 constexpr float merge_distance = 0.5f;  // output px: closer points are merged
@@ -84,8 +85,12 @@ struct Canvas::Impl {
     std::unique_ptr<GlContext> context;
     const GladGLContext* gl = nullptr;
 
-    gl::Program line_program, line_depth_program, marker_program, fill_program, text_program;
+    gl::Program line_program, line_solid_program, line_depth_program, marker_program, fill_program,
+        text_program;
     gl::Buffer line_buffer, marker_buffer, text_buffer;
+    // Bytes allocated in each buffer: they only grow, so a frame's upload is a copy into
+    // memory the driver already has (re-allocating tens of MB each frame costs page faults).
+    std::size_t line_capacity = 0, marker_capacity = 0, text_capacity = 0;
     gl::VertexArray line_vao, fill_vao, marker_vao, text_vao;
 
     // Text: the font and its atlas texture (uploaded at the first render after set_font).
@@ -159,9 +164,16 @@ struct Canvas::Impl {
             const gl::Shader frag = compile(GL_FRAGMENT_SHADER, "polyline.frag");
             const gl::Shader frag_depth =
                 compile(GL_FRAGMENT_SHADER, "polyline.frag", "PHASESPACE_DEPTH");
+            const gl::Shader geom_solid =
+                compile(GL_GEOMETRY_SHADER, "polyline.geom", "PHASESPACE_SOLID");
+            const gl::Shader frag_solid =
+                compile(GL_FRAGMENT_SHADER, "polyline.frag", "PHASESPACE_SOLID");
             line_program =
                 gl::link_program(*gl, {&vert, &geom, &frag},
                                  files({"polyline.vert", "polyline.geom", "polyline.frag"}));
+            line_solid_program = gl::link_program(
+                *gl, {&vert, &geom_solid, &frag_solid},
+                files({"polyline.vert", "polyline.geom", "polyline.frag"}) + " (solid variant)");
             line_depth_program = gl::link_program(
                 *gl, {&vert, &geom, &frag_depth},
                 files({"polyline.vert", "polyline.geom", "polyline.frag"}) + " (depth variant)");
@@ -184,7 +196,8 @@ struct Canvas::Impl {
             text_program = gl::link_program(*gl, {&vert, &frag}, "text shaders");
             set_uniform(text_program, "u_atlas", 0);
         }
-        for (const gl::Program* p : {&line_program, &line_depth_program, &marker_program}) {
+        for (const gl::Program* p :
+             {&line_program, &line_solid_program, &line_depth_program, &marker_program}) {
             set_uniform(*p, "u_margin", aa_margin());
         }
     }
@@ -353,7 +366,9 @@ struct Canvas::Impl {
         line_vertices.insert(line_vertices.end(), run.begin(), run.end());
         line_vertices.push_back(run.back());
         const auto count = static_cast<GLsizei>(line_vertices.size()) - first;
-        commands.push_back({all_opaque ? Kind::lines : Kind::translucent_lines, first, count});
+        const bool solid = line_style.z <= 0.0f && line_style.w == 0.0f;  // no gap, round caps
+        commands.push_back(
+            {all_opaque ? Kind::lines : Kind::translucent_lines, first, count, {}, {}, {}, solid});
     }
 
     /// Drops vertices of `run` that lie within simplify_tolerance of the chord that replaces
@@ -485,8 +500,8 @@ struct Canvas::Impl {
         ensure_targets();
         const int w = target_width, h = target_height;
         const glm::vec2 viewport{static_cast<float>(w), static_cast<float>(h)};
-        for (const gl::Program* p :
-             {&line_program, &line_depth_program, &marker_program, &fill_program, &text_program}) {
+        for (const gl::Program* p : {&line_program, &line_solid_program, &line_depth_program,
+                                     &marker_program, &fill_program, &text_program}) {
             set_uniform(*p, "u_viewport", viewport);
         }
         gl->BindFramebuffer(GL_FRAMEBUFFER, fbo.id());
@@ -510,16 +525,9 @@ struct Canvas::Impl {
         band = 0;
         stencil_ref = 0;
 
-        gl->NamedBufferData(line_buffer.id(),
-                            static_cast<GLsizeiptr>(line_vertices.size() * sizeof(LineVertex)),
-                            line_vertices.empty() ? nullptr : line_vertices.data(), GL_STREAM_DRAW);
-        gl->NamedBufferData(marker_buffer.id(),
-                            static_cast<GLsizeiptr>(marker_vertices.size() * sizeof(MarkerVertex)),
-                            marker_vertices.empty() ? nullptr : marker_vertices.data(),
-                            GL_STREAM_DRAW);
-        gl->NamedBufferData(text_buffer.id(),
-                            static_cast<GLsizeiptr>(text_vertices.size() * sizeof(TextVertex)),
-                            text_vertices.empty() ? nullptr : text_vertices.data(), GL_STREAM_DRAW);
+        upload(line_buffer, line_capacity, line_vertices);
+        upload(marker_buffer, marker_capacity, marker_vertices);
+        upload(text_buffer, text_capacity, text_vertices);
         if (!text_vertices.empty()) ensure_atlas();
 
         segments = 0;
@@ -532,12 +540,14 @@ struct Canvas::Impl {
                 case Kind::lines: {
                     firsts.clear();
                     counts.clear();
-                    for (j = i; j < commands.size() && commands[j].kind == Kind::lines; ++j) {
+                    for (j = i; j < commands.size() && commands[j].kind == Kind::lines &&
+                                commands[j].solid == c.solid;
+                         ++j) {
                         firsts.push_back(commands[j].first);
                         counts.push_back(commands[j].count);
                         segments += static_cast<std::size_t>(commands[j].count - 3);
                     }
-                    draw_lines(firsts, counts);
+                    draw_lines(c.solid, firsts, counts);
                     break;
                 }
                 case Kind::translucent_lines:
@@ -579,12 +589,32 @@ struct Canvas::Impl {
         gl::check_error(*gl, "rendering");
     }
 
-    void draw_lines(const std::vector<GLint>& firsts, const std::vector<GLsizei>& counts) {
-        gl->UseProgram(line_program.id());
-        set_uniform(line_program, "u_mode", 0);
+    void draw_lines(bool solid, const std::vector<GLint>& firsts,
+                    const std::vector<GLsizei>& counts) {
+        if (solid) {
+            gl->UseProgram(line_solid_program.id());
+        } else {
+            gl->UseProgram(line_program.id());
+            set_uniform(line_program, "u_mode", 0);
+        }
         gl->BindVertexArray(line_vao.id());
         gl->MultiDrawArrays(GL_LINE_STRIP_ADJACENCY, firsts.data(), counts.data(),
                             static_cast<GLsizei>(firsts.size()));
+    }
+
+    /// Copies `vertices` to the start of `buffer`, growing its storage only when too small.
+    template <class Vertex>
+    void upload(const gl::Buffer& buffer, std::size_t& capacity,
+                const std::vector<Vertex>& vertices) {
+        const std::size_t bytes = vertices.size() * sizeof(Vertex);
+        if (bytes > capacity) {
+            capacity = std::max(bytes, capacity + capacity / 2);
+            gl->NamedBufferData(buffer.id(), static_cast<GLsizeiptr>(capacity), nullptr,
+                                GL_DYNAMIC_DRAW);
+        }
+        if (bytes > 0) {
+            gl->NamedBufferSubData(buffer.id(), 0, static_cast<GLsizeiptr>(bytes), vertices.data());
+        }
     }
 
     /// The top of a fresh depth band; later bands lie in front of earlier ones.

@@ -2,10 +2,13 @@
 // laid out with axes and labels, rendered, read back and encoded as PNG; the counterpart of
 // matplotlib_figure.py (same orbits, same size).
 //   phasespace_bench --benchmark_filter=Figure
+// With PHASESPACE_BENCH_FRAMES=DIR set, the last frame is written to DIR/figure_1000x1000.png.
 #include <benchmark/benchmark.h>
 
 #include <chrono>
 #include <cmath>
+#include <cstdlib>
+#include <string>
 
 #include "io/png.h"
 #include "plot/figure.h"
@@ -74,6 +77,9 @@ void figure_1000x1000(benchmark::State& state) {
     state.counters["png_ms"] = 1e3 * png_s / n;
     state.counters["segments"] = static_cast<double>(canvas.segment_count());
     state.counters["png_bytes"] = static_cast<double>(bytes);
+    if (const char* dir = std::getenv("PHASESPACE_BENCH_FRAMES")) {
+        io::write_png(std::string(dir) + "/figure_1000x1000.png", image);
+    }
 }
 BENCHMARK(figure_1000x1000)
     ->Name("Figure/1000x1000/1024")

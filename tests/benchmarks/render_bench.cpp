@@ -5,11 +5,15 @@
 // Mseg/s counts the segments given; drawn_segments is what is left after the merging of
 // points closer than 0.5 px and the 0.05 px simplification (RenderParams).
 //   build/release/bin/phasespace_bench --benchmark_filter=Render
+// With PHASESPACE_BENCH_FRAMES=DIR set, the last frame of each case is written to DIR (for
+// checking that a speed-up leaves the pixels alone: cmp the PNGs before and after).
 #include <benchmark/benchmark.h>
 
 #include <chrono>
 #include <cmath>
 #include <cstdint>
+#include <cstdlib>
+#include <string>
 #include <vector>
 
 #include "io/png.h"
@@ -88,12 +92,19 @@ void render_orbits(benchmark::State& state) {
     state.counters["png_ms"] = 1e3 * png / n;
     state.counters["frame_ms"] = 1e3 * (record + draw + read + png) / n;
     state.counters["Mseg/s(draw+read)"] = segments * n / (draw + read) / 1e6;
+    if (const char* dir = std::getenv("PHASESPACE_BENCH_FRAMES")) {
+        io::write_png(std::string(dir) + "/render_orbits_" + std::to_string(size) + "_" +
+                          std::to_string(samples) + "_" + std::to_string(translucent ? 1 : 0) +
+                          ".png",
+                      image);
+    }
 }
 
 }  // namespace
 
 // Arguments: output size, samples, translucent.
 BENCHMARK(render_orbits)
+    ->Name("Render/orbits")
     ->ArgNames({"size", "samples", "translucent"})
     ->Args({1024, 1, 0})
     ->Args({2048, 1, 0})
