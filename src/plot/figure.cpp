@@ -127,8 +127,12 @@ void draw_series(render::Canvas& canvas, const Series& s, const PanelGeometry& g
         if (ramp) cols.push_back(c);
     };
     bool open = false;  // the last pushed point continues the line
+    // Each point's pixel is computed once: `next` is point i + 1's, before clipping.
+    vec2 next = s.points.empty() ? nan : g.to_pixel(s.points[0]);
     for (std::size_t i = 0; i + 1 < s.points.size(); ++i) {
-        vec2 a = g.to_pixel(s.points[i]), b = g.to_pixel(s.points[i + 1]);
+        vec2 a = next;
+        next = g.to_pixel(s.points[i + 1]);
+        vec2 b = next;
         const Color ca = ramp ? s.colors[i] : s.color, cb = ramp ? s.colors[i + 1] : s.color;
         if (!finite(a) || !finite(b) || !clip_segment(a, b, r)) {
             if (open) push(nan, ca);
@@ -137,7 +141,7 @@ void draw_series(render::Canvas& canvas, const Series& s, const PanelGeometry& g
         }
         if (!open) push(a, ca);
         push(b, cb);
-        const bool clipped_end = b != g.to_pixel(s.points[i + 1]);
+        const bool clipped_end = b != next;
         open = !clipped_end;
         if (clipped_end) push(nan, cb);
     }

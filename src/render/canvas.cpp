@@ -108,7 +108,6 @@ struct Canvas::Impl {
     std::vector<MarkerVertex> marker_vertices;
     std::vector<TextVertex> text_vertices;
     std::vector<Command> commands;
-    std::vector<LineVertex> run;  // scratch of add_run
     std::size_t segments = 0;
 
     // Per-render counters of the depth/stencil tricks.
@@ -335,49 +334,72 @@ struct Canvas::Impl {
     }
 
     /// One run of finite points [begin, end): close points merged, arc lengths, as one line
-    /// strip with adjacency (the end points repeated, which marks the caps).
+    /// strip with adjacency (the end points repeated, which marks the caps). Written straight
+    /// into line_vertices.
     void add_run(std::span<const glm::vec2> points, std::span<const Color> colors,
                  Color uniform_color, glm::vec4 line_style, std::size_t begin, std::size_t end) {
         const float s = params.scale;
-        auto color_at = [&](std::size_t k) {
-            return pack(colors.empty() ? uniform_color : colors[k]);
-        };
-        run.clear();
-        run.push_back({points[begin] * s, color_at(begin), 0.0f, line_style});
+        const bool one_color = colors.empty();
+        const std::uint32_t uniform_packed = pack(uniform_color);
+        auto color_at = [&](std::size_t k) { return one_color ? uniform_packed : pack(colors[k]); };
+        std::vector<LineVertex>& v = line_vertices;
+        const std::size_t first = v.size();
+        const std::size_t start = first + 1;  // v[first] becomes a copy of the first vertex
+        glm::vec2 last = points[begin] * s;   // == v.back().pos, kept out of memory
+        float arc = 0.0f;                     // == v.back().arc
+        v.push_back({last, color_at(begin), arc, line_style});
+        v.push_back(v.back());
         for (std::size_t k = begin + 1; k < end; ++k) {
             const glm::vec2 p = points[k] * s;
-            const float d = glm::distance(p, run.back().pos);
+            const float d = glm::distance(p, last);
             if (d >= merge_distance) {
-                run.push_back({p, color_at(k), run.back().arc + d, line_style});
+                arc += d;
+                last = p;
+                v.push_back({p, color_at(k), arc, line_style});
             } else if (k == end - 1) {
                 // The last point was too close to the one kept before it: it replaces that
                 // one, so the line ends exactly where it should.
-                if (run.size() > 1) run.pop_back();
-                run.push_back({p, color_at(k), run.back().arc + glm::distance(p, run.back().pos),
-                               line_style});
+                if (v.size() - start > 1) v.pop_back();
+                v.push_back(
+                    {p, color_at(k), v.back().arc + glm::distance(p, v.back().pos), line_style});
             }
         }
-        if (params.simplify_tolerance > 0) simplify();
-        if (run.size() == 1) run.push_back(run.back());  // a dot: one zero-length segment
-        bool all_opaque = true;
-        for (const LineVertex& v : run) all_opaque = all_opaque && opaque(v.color);
-        const auto first = static_cast<GLint>(line_vertices.size());
-        line_vertices.push_back(run.front());
-        line_vertices.insert(line_vertices.end(), run.begin(), run.end());
-        line_vertices.push_back(run.back());
-        const auto count = static_cast<GLsizei>(line_vertices.size()) - first;
+        const std::span<LineVertex> run(v.data() + start, v.size() - start);
+        if (params.simplify_tolerance > 0) {
+            v.resize(start + simplify(run, one_color || uniform_colors(run)));
+        }
+        if (v.size() - start == 1) v.push_back(v.back());  // a dot: one zero-length segment
+        bool all_opaque = opaque(uniform_packed);
+        if (!one_color) {
+            all_opaque = true;
+            for (std::size_t k = start; k < v.size(); ++k)
+                all_opaque = all_opaque && opaque(v[k].color);
+        }
+        v.push_back(v.back());
+        const auto count = static_cast<GLsizei>(v.size() - first);
         const bool solid = line_style.z <= 0.0f && line_style.w == 0.0f;  // no gap, round caps
-        commands.push_back(
-            {all_opaque ? Kind::lines : Kind::translucent_lines, first, count, {}, {}, {}, solid});
+        commands.push_back({all_opaque ? Kind::lines : Kind::translucent_lines,
+                            static_cast<GLint>(first),
+                            count,
+                            {},
+                            {},
+                            {},
+                            solid});
+    }
+
+    static bool uniform_colors(std::span<const LineVertex> vertices) {
+        for (const LineVertex& v : vertices)
+            if (v.color != vertices.front().color) return false;
+        return true;
     }
 
     /// Drops vertices of `run` that lie within simplify_tolerance of the chord that replaces
-    /// them, in order along it, with colours within one level of the interpolated ones.
-    void simplify() {
+    /// them, in order along it, with colours within one level of the interpolated ones; the
+    /// kept ones move to the front. Returns how many are kept. `one_color`: every vertex of the
+    /// run has the same colour.
+    std::size_t simplify(std::span<LineVertex> run, bool one_color) const {
         constexpr std::size_t max_span = 16;
         const float tolerance = params.simplify_tolerance;
-        bool one_color = true;
-        for (const LineVertex& v : run) one_color = one_color && v.color == run.front().color;
         auto fits = [&](std::size_t a, std::size_t c) {
             const glm::vec2 p = run[a].pos, chord = run[c].pos - p;
             const float length = glm::length(chord);
@@ -406,7 +428,7 @@ struct Canvas::Impl {
             run[++kept] = run[e];
             a = e;
         }
-        run.resize(kept + 1);
+        return kept + 1;
     }
 
     void add_marker(glm::vec2 center, glm::vec2 half, MarkerShape shape, Color fill, Color outline,

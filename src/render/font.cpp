@@ -5,12 +5,15 @@
 #include <glm/common.hpp>
 
 #include <algorithm>
+#include <atomic>
 #include <cctype>
 #include <cmath>
 #include <cstring>
 #include <fstream>
 #include <iterator>
 #include <string>
+#include <system_error>
+#include <thread>
 #include <unordered_map>
 
 #include "core/error.h"
@@ -216,20 +219,35 @@ void Font::Impl::build(const unsigned char* data, const std::string& name) {
     // Distance fields, then deterministic shelf packing: tallest first, ties in slot order.
     const float scale = kAtlasEmPx * unit_px;
     std::vector<std::vector<std::uint8_t>> fields(glyphs.size());
-    for (std::size_t s = 0; s < glyphs.size(); ++s) {
+    auto bake = [&](std::size_t s) {
         Glyph& g = glyphs[s];
-        if (!g.ink) continue;
+        if (!g.ink) return;
         int w = 0, h = 0, xoff = 0, yoff = 0;
         unsigned char* field = stbtt_GetGlyphSDF(&info, scale, g.index, kPadding, kOnEdge,
                                                  kDistPerTexel, &w, &h, &xoff, &yoff);
         if (field == nullptr) {
             g.ink = false;
-            continue;
+            return;
         }
         fields[s].assign(field, field + static_cast<std::size_t>(w) * h);
         stbtt_FreeSDF(field, nullptr);
         g.width = w, g.height = h, g.xoff = xoff, g.yoff = yoff;
+    };
+    // Each glyph's field is computed on its own (stb_truetype only reads the font), so the
+    // glyphs are shared out over the cores; each lands in its own slot, so the atlas is the
+    // same whatever the thread count (and the calling thread bakes alone if none can start).
+    std::atomic<std::size_t> next{0};
+    auto work = [&] {
+        for (std::size_t s = next++; s < glyphs.size(); s = next++) bake(s);
+    };
+    std::vector<std::thread> helpers;
+    const unsigned cores = std::min(std::thread::hardware_concurrency(), 8u);
+    try {
+        for (unsigned t = 1; t < cores; ++t) helpers.emplace_back(work);
+    } catch (const std::system_error&) {
     }
+    work();
+    for (std::thread& t : helpers) t.join();
     std::vector<int> order(glyphs.size());
     for (std::size_t s = 0; s < order.size(); ++s) order[s] = static_cast<int>(s);
     std::stable_sort(order.begin(), order.end(),
@@ -480,11 +498,17 @@ Arranged arrange(const Font::Impl& font, std::string_view markup, glm::vec2 anch
 }  // namespace
 
 Font Font::load_default() {
-    const std::span<const unsigned char> bytes = embedded::fonts("DejaVuSans.ttf");
-    if (bytes.empty()) throw Error("the embedded font DejaVuSans.ttf is missing from this build");
-    auto impl = std::make_shared<Impl>();
-    impl->build(bytes.data(), "DejaVuSans.ttf (embedded)");
-    return Font(std::move(impl));
+    // Baked once per process (an immutable value; every Canvas and figure shares it).
+    static const std::shared_ptr<const Impl> baked = [] {
+        const std::span<const unsigned char> bytes = embedded::fonts("DejaVuSans.ttf");
+        if (bytes.empty()) {
+            throw Error("the embedded font DejaVuSans.ttf is missing from this build");
+        }
+        auto impl = std::make_shared<Impl>();
+        impl->build(bytes.data(), "DejaVuSans.ttf (embedded)");
+        return std::shared_ptr<const Impl>(std::move(impl));
+    }();
+    return Font(baked);
 }
 
 Font Font::load(const std::filesystem::path& ttf) {
