@@ -1,6 +1,7 @@
 #include <gtest/gtest.h>
 
 #include <unistd.h>
+#include <algorithm>
 #include <cmath>
 #include <cstdlib>
 #include <filesystem>
@@ -9,6 +10,8 @@
 #include <numbers>
 #include <sstream>
 #include <vector>
+
+#include <glm/geometric.hpp>
 
 #include "core/error.h"
 #include "render/canvas.h"
@@ -389,6 +392,69 @@ TEST(Canvas, ScaleMultipliesTheOutput) {
     const Image im = c.render();
     EXPECT_NEAR(column_coverage(im, 30), 4.0, 0.1);
     EXPECT_EQ(im.get(30, 20).a, 255);
+}
+
+TEST(Canvas, SolidLinesMatchTheFullLineShaderPixelForPixel) {
+    // Solid round-cap lines go through a lean shader variant; a dashed line whose dash is far
+    // longer than the line goes through the full shader, where the dash factor is exactly 1
+    // except for the antialiased start of the first dash (within half a pixel of the line's
+    // first point). Every other pixel must be the same byte for byte: opaque curves, a colour
+    // ramp, several widths, at 1x and 2x, without and with MSAA.
+    for (const auto& [scale, samples] :
+         {std::pair{1.0f, 1}, std::pair{2.0f, 1}, std::pair{1.0f, 4}}) {
+        RenderParams p = params(97, 83, samples);
+        p.scale = scale;
+        Canvas c(p);
+        std::vector<std::pair<glm::vec2, float>> starts;  // first point, width (logical px)
+        auto draw = [&](float dash, float gap) {
+            c.clear(white);
+            starts.clear();
+            for (int k = 0; k < 6; ++k) {
+                const float fk = static_cast<float>(k);
+                std::vector<glm::vec2> curve;
+                std::vector<Color> ramp;
+                for (int i = 0; i < 300; ++i) {
+                    const float fi = static_cast<float>(i);
+                    const float t = fi * 0.021f * (fk + 1), r = 8 + 5 * fk + 0.02f * fi;
+                    curve.push_back({48 + r * std::cos(t), 41 + 0.8f * r * std::sin(t)});
+                    ramp.push_back({fi / 300, 0.4f, 1 - fi / 300, 1});
+                }
+                const LineStyle style{.width = 0.7f + 0.9f * fk,
+                                      .color = {0.1f * fk, 0.3f, 0.6f, 1},
+                                      .dash = dash,
+                                      .gap = gap};
+                if (k % 2 == 0) {
+                    c.polyline(curve, style);
+                } else {
+                    c.polyline(curve, ramp, style);
+                }
+                starts.push_back({curve.front(), style.width});
+            }
+            c.line({3, 3}, {90, 70}, {.width = 2.5f, .color = red, .dash = dash, .gap = gap});
+            starts.push_back({{3, 3}, 2.5f});
+            return c.render();
+        };
+        const Image solid = draw(0, 0);
+        const Image full = draw(1e7f, 1);
+        ASSERT_EQ(solid.width(), full.width());
+        int compared = 0, differing = 0, inked = 0;
+        for (int y = 0; y < solid.height(); ++y) {
+            for (int x = 0; x < solid.width(); ++x) {
+                const glm::vec2 centre = (glm::vec2(x, y) + 0.5f) / scale;  // logical px
+                const bool near_start = std::ranges::any_of(starts, [&](const auto& st) {
+                    return glm::distance(centre, st.first) < 0.5f * st.second + 1.5f;
+                });
+                if (near_start) continue;
+                ++compared;
+                if (!(solid.get(x, y) == full.get(x, y))) ++differing;
+                if (!(solid.get(x, y) == Rgba8{255, 255, 255, 255})) ++inked;
+            }
+        }
+        EXPECT_EQ(differing, 0) << "of " << compared << " pixels, scale " << scale << ", samples "
+                                << samples;
+        EXPECT_GT(inked, compared / 10) << "the lines cover a good part of the image";
+        EXPECT_FALSE(solid == draw(4, 4)) << "a real dash pattern differs";
+    }
 }
 
 TEST(Canvas, RendersTheSameBytesTwiceAndAfterReuse) {

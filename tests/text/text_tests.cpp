@@ -330,6 +330,18 @@ TEST(Font, AtlasIsByteIdenticalAcrossLoads) {
     EXPECT_EQ(a.atlas().size(), static_cast<std::size_t>(a.atlas_width()) * a.atlas_height());
 }
 
+TEST(Font, DefaultIsBakedOncePerProcessAndFileBakesAgree) {
+    // The embedded font is baked once and shared: the second load is the same atlas memory.
+    EXPECT_EQ(Font::load_default().atlas().data(), Font::load_default().atlas().data());
+    // Files are baked on every load, their glyphs shared out over threads in whatever order
+    // they finish: two bakes still give the same bytes.
+    const Font a = Font::load(PHASESPACE_SOURCE_DIR "/assets/fonts/DejaVuSans.ttf");
+    const Font b = Font::load(PHASESPACE_SOURCE_DIR "/assets/fonts/DejaVuSans.ttf");
+    EXPECT_NE(a.atlas().data(), b.atlas().data());
+    EXPECT_TRUE(std::ranges::equal(a.atlas(), b.atlas()));
+    EXPECT_TRUE(std::ranges::equal(a.atlas(), Font::load_default().atlas()));
+}
+
 TEST(Font, SdfScaleFollowsTheTextSize) {
     EXPECT_NEAR(font().sdf_edge(), 0.5f, 0.01f);
     EXPECT_NEAR(font().sdf_px_per_unit(32), 2 * font().sdf_px_per_unit(16), 1e-4f);
