@@ -64,6 +64,7 @@ struct Command {
     GLsizei count;
     Color color{};         // polygon fill
     glm::vec2 lo{}, hi{};  // polygon bounding box, output px
+    bool solid = false;    // lines: no dashes, round caps (drawn by the lean shader variant)
 };
 
 constexpr float merge_distance = 0.5f;  // output px: closer points are merged
@@ -84,8 +85,12 @@ struct Canvas::Impl {
     std::unique_ptr<GlContext> context;
     const GladGLContext* gl = nullptr;
 
-    gl::Program line_program, line_depth_program, marker_program, fill_program, text_program;
+    gl::Program line_program, line_solid_program, line_depth_program, marker_program, fill_program,
+        text_program;
     gl::Buffer line_buffer, marker_buffer, text_buffer;
+    // Bytes allocated in each buffer: they only grow, so a frame's upload is a copy into
+    // memory the driver already has (re-allocating tens of MB each frame costs page faults).
+    std::size_t line_capacity = 0, marker_capacity = 0, text_capacity = 0;
     gl::VertexArray line_vao, fill_vao, marker_vao, text_vao;
 
     // Text: the font and its atlas texture (uploaded at the first render after set_font).
@@ -108,7 +113,6 @@ struct Canvas::Impl {
     std::vector<MarkerVertex> marker_vertices;
     std::vector<TextVertex> text_vertices;
     std::vector<Command> commands;
-    std::vector<LineVertex> run;  // scratch of add_run
     std::size_t segments = 0;
 
     // Per-render counters of the depth/stencil tricks.
@@ -164,9 +168,16 @@ struct Canvas::Impl {
             const gl::Shader frag = compile(GL_FRAGMENT_SHADER, "polyline.frag");
             const gl::Shader frag_depth =
                 compile(GL_FRAGMENT_SHADER, "polyline.frag", "PHASESPACE_DEPTH");
+            const gl::Shader geom_solid =
+                compile(GL_GEOMETRY_SHADER, "polyline.geom", "PHASESPACE_SOLID");
+            const gl::Shader frag_solid =
+                compile(GL_FRAGMENT_SHADER, "polyline.frag", "PHASESPACE_SOLID");
             line_program =
                 gl::link_program(*gl, {&vert, &geom, &frag},
                                  files({"polyline.vert", "polyline.geom", "polyline.frag"}));
+            line_solid_program = gl::link_program(
+                *gl, {&vert, &geom_solid, &frag_solid},
+                files({"polyline.vert", "polyline.geom", "polyline.frag"}) + " (solid variant)");
             line_depth_program = gl::link_program(
                 *gl, {&vert, &geom, &frag_depth},
                 files({"polyline.vert", "polyline.geom", "polyline.frag"}) + " (depth variant)");
@@ -189,7 +200,8 @@ struct Canvas::Impl {
             text_program = gl::link_program(*gl, {&vert, &frag}, "text shaders");
             set_uniform(text_program, "u_atlas", 0);
         }
-        for (const gl::Program* p : {&line_program, &line_depth_program, &marker_program}) {
+        for (const gl::Program* p :
+             {&line_program, &line_solid_program, &line_depth_program, &marker_program}) {
             set_uniform(*p, "u_margin", aa_margin());
         }
     }
@@ -329,47 +341,72 @@ struct Canvas::Impl {
     }
 
     /// One run of finite points [begin, end): close points merged, arc lengths, as one line
-    /// strip with adjacency (the end points repeated, which marks the caps).
+    /// strip with adjacency (the end points repeated, which marks the caps). Written straight
+    /// into line_vertices.
     void add_run(std::span<const glm::vec2> points, std::span<const Color> colors,
                  Color uniform_color, glm::vec4 line_style, std::size_t begin, std::size_t end) {
         const float s = params.scale;
-        auto color_at = [&](std::size_t k) {
-            return pack(colors.empty() ? uniform_color : colors[k]);
-        };
-        run.clear();
-        run.push_back({points[begin] * s, color_at(begin), 0.0f, line_style});
+        const bool one_color = colors.empty();
+        const std::uint32_t uniform_packed = pack(uniform_color);
+        auto color_at = [&](std::size_t k) { return one_color ? uniform_packed : pack(colors[k]); };
+        std::vector<LineVertex>& v = line_vertices;
+        const std::size_t first = v.size();
+        const std::size_t start = first + 1;  // v[first] becomes a copy of the first vertex
+        glm::vec2 last = points[begin] * s;   // == v.back().pos, kept out of memory
+        float arc = 0.0f;                     // == v.back().arc
+        v.push_back({last, color_at(begin), arc, line_style});
+        v.push_back(v.back());
         for (std::size_t k = begin + 1; k < end; ++k) {
             const glm::vec2 p = points[k] * s;
-            const float d = glm::distance(p, run.back().pos);
+            const float d = glm::distance(p, last);
             if (d >= merge_distance) {
-                run.push_back({p, color_at(k), run.back().arc + d, line_style});
+                arc += d;
+                last = p;
+                v.push_back({p, color_at(k), arc, line_style});
             } else if (k == end - 1) {
                 // The last point was too close to the one kept before it: it replaces that
                 // one, so the line ends exactly where it should.
-                if (run.size() > 1) run.pop_back();
-                run.push_back({p, color_at(k), run.back().arc + glm::distance(p, run.back().pos),
-                               line_style});
+                if (v.size() - start > 1) v.pop_back();
+                v.push_back(
+                    {p, color_at(k), v.back().arc + glm::distance(p, v.back().pos), line_style});
             }
         }
-        if (params.simplify_tolerance > 0) simplify();
-        if (run.size() == 1) run.push_back(run.back());  // a dot: one zero-length segment
-        bool all_opaque = true;
-        for (const LineVertex& v : run) all_opaque = all_opaque && opaque(v.color);
-        const auto first = static_cast<GLint>(line_vertices.size());
-        line_vertices.push_back(run.front());
-        line_vertices.insert(line_vertices.end(), run.begin(), run.end());
-        line_vertices.push_back(run.back());
-        const auto count = static_cast<GLsizei>(line_vertices.size()) - first;
-        commands.push_back({all_opaque ? Kind::lines : Kind::translucent_lines, first, count});
+        const std::span<LineVertex> run(v.data() + start, v.size() - start);
+        if (params.simplify_tolerance > 0) {
+            v.resize(start + simplify(run, one_color || uniform_colors(run)));
+        }
+        if (v.size() - start == 1) v.push_back(v.back());  // a dot: one zero-length segment
+        bool all_opaque = opaque(uniform_packed);
+        if (!one_color) {
+            all_opaque = true;
+            for (std::size_t k = start; k < v.size(); ++k)
+                all_opaque = all_opaque && opaque(v[k].color);
+        }
+        v.push_back(v.back());
+        const auto count = static_cast<GLsizei>(v.size() - first);
+        const bool solid = line_style.z <= 0.0f && line_style.w == 0.0f;  // no gap, round caps
+        commands.push_back({all_opaque ? Kind::lines : Kind::translucent_lines,
+                            static_cast<GLint>(first),
+                            count,
+                            {},
+                            {},
+                            {},
+                            solid});
+    }
+
+    static bool uniform_colors(std::span<const LineVertex> vertices) {
+        for (const LineVertex& v : vertices)
+            if (v.color != vertices.front().color) return false;
+        return true;
     }
 
     /// Drops vertices of `run` that lie within simplify_tolerance of the chord that replaces
-    /// them, in order along it, with colours within one level of the interpolated ones.
-    void simplify() {
+    /// them, in order along it, with colours within one level of the interpolated ones; the
+    /// kept ones move to the front. Returns how many are kept. `one_color`: every vertex of the
+    /// run has the same colour.
+    std::size_t simplify(std::span<LineVertex> run, bool one_color) const {
         constexpr std::size_t max_span = 16;
         const float tolerance = params.simplify_tolerance;
-        bool one_color = true;
-        for (const LineVertex& v : run) one_color = one_color && v.color == run.front().color;
         auto fits = [&](std::size_t a, std::size_t c) {
             const glm::vec2 p = run[a].pos, chord = run[c].pos - p;
             const float length = glm::length(chord);
@@ -398,7 +435,7 @@ struct Canvas::Impl {
             run[++kept] = run[e];
             a = e;
         }
-        run.resize(kept + 1);
+        return kept + 1;
     }
 
     void add_marker(glm::vec2 center, glm::vec2 half, MarkerShape shape, Color fill, Color outline,
@@ -538,8 +575,8 @@ struct Canvas::Impl {
         if (over_layer && !layer_saved) throw Error("draw_over_layer() without a saved layer");
         const int w = target_width, h = target_height;
         const glm::vec2 viewport{static_cast<float>(w), static_cast<float>(h)};
-        for (const gl::Program* p :
-             {&line_program, &line_depth_program, &marker_program, &fill_program, &text_program}) {
+        for (const gl::Program* p : {&line_program, &line_solid_program, &line_depth_program,
+                                     &marker_program, &fill_program, &text_program}) {
             set_uniform(*p, "u_viewport", viewport);
         }
         gl->BindFramebuffer(GL_FRAMEBUFFER, fbo.id());
@@ -573,16 +610,9 @@ struct Canvas::Impl {
         gl->BlendEquation(GL_FUNC_ADD);
         gl->BlendFunc(GL_ONE, GL_ONE_MINUS_SRC_ALPHA);  // premultiplied "over"
 
-        gl->NamedBufferData(line_buffer.id(),
-                            static_cast<GLsizeiptr>(line_vertices.size() * sizeof(LineVertex)),
-                            line_vertices.empty() ? nullptr : line_vertices.data(), GL_STREAM_DRAW);
-        gl->NamedBufferData(marker_buffer.id(),
-                            static_cast<GLsizeiptr>(marker_vertices.size() * sizeof(MarkerVertex)),
-                            marker_vertices.empty() ? nullptr : marker_vertices.data(),
-                            GL_STREAM_DRAW);
-        gl->NamedBufferData(text_buffer.id(),
-                            static_cast<GLsizeiptr>(text_vertices.size() * sizeof(TextVertex)),
-                            text_vertices.empty() ? nullptr : text_vertices.data(), GL_STREAM_DRAW);
+        upload(line_buffer, line_capacity, line_vertices);
+        upload(marker_buffer, marker_capacity, marker_vertices);
+        upload(text_buffer, text_capacity, text_vertices);
         if (!text_vertices.empty()) ensure_atlas();
 
         segments = 0;
@@ -595,12 +625,14 @@ struct Canvas::Impl {
                 case Kind::lines: {
                     firsts.clear();
                     counts.clear();
-                    for (j = i; j < commands.size() && commands[j].kind == Kind::lines; ++j) {
+                    for (j = i; j < commands.size() && commands[j].kind == Kind::lines &&
+                                commands[j].solid == c.solid;
+                         ++j) {
                         firsts.push_back(commands[j].first);
                         counts.push_back(commands[j].count);
                         segments += static_cast<std::size_t>(commands[j].count - 3);
                     }
-                    draw_lines(firsts, counts);
+                    draw_lines(c.solid, firsts, counts);
                     break;
                 }
                 case Kind::translucent_lines:
@@ -642,12 +674,32 @@ struct Canvas::Impl {
         gl::check_error(*gl, "rendering");
     }
 
-    void draw_lines(const std::vector<GLint>& firsts, const std::vector<GLsizei>& counts) {
-        gl->UseProgram(line_program.id());
-        set_uniform(line_program, "u_mode", 0);
+    void draw_lines(bool solid, const std::vector<GLint>& firsts,
+                    const std::vector<GLsizei>& counts) {
+        if (solid) {
+            gl->UseProgram(line_solid_program.id());
+        } else {
+            gl->UseProgram(line_program.id());
+            set_uniform(line_program, "u_mode", 0);
+        }
         gl->BindVertexArray(line_vao.id());
         gl->MultiDrawArrays(GL_LINE_STRIP_ADJACENCY, firsts.data(), counts.data(),
                             static_cast<GLsizei>(firsts.size()));
+    }
+
+    /// Copies `vertices` to the start of `buffer`, growing its storage only when too small.
+    template <class Vertex>
+    void upload(const gl::Buffer& buffer, std::size_t& capacity,
+                const std::vector<Vertex>& vertices) {
+        const std::size_t bytes = vertices.size() * sizeof(Vertex);
+        if (bytes > capacity) {
+            capacity = std::max(bytes, capacity + capacity / 2);
+            gl->NamedBufferData(buffer.id(), static_cast<GLsizeiptr>(capacity), nullptr,
+                                GL_DYNAMIC_DRAW);
+        }
+        if (bytes > 0) {
+            gl->NamedBufferSubData(buffer.id(), 0, static_cast<GLsizeiptr>(bytes), vertices.data());
+        }
     }
 
     /// The top of a fresh depth band; later bands lie in front of earlier ones.
