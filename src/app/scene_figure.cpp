@@ -162,12 +162,10 @@ struct Limits {
 /// A window around the exact orbits of the runs' springs, so a diverging run cannot squash
 /// the rest; what leaves it is clipped and noted.
 Limits phase_window(const sim::Ensemble& e) {
-    double qa = 0, va = 0, qc = 0, vc = 0;
+    double qa = 0, va = 0;
     for (std::size_t i = 0; i < e.size(); ++i) {
         const auto [aq, av] = exact_amplitudes(e.m[i], e.k[i], e.q[i], e.v[i]);
         qa = std::max(qa, aq), va = std::max(va, av);
-        qc += e.q[i] / static_cast<double>(e.size());
-        vc += e.v[i] / static_cast<double>(e.size());
     }
     if (qa == 0) qa = 1;
     if (va == 0) va = 1;
