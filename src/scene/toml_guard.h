@@ -20,8 +20,9 @@ struct TomlHazard {
 
 /// The first non-ASCII character of `text` outside strings and comments, or right after a
 /// backslash (or a line-ending backslash and its whitespace) in a multi-line basic string;
-/// nullopt when there is none. Text that is not valid TOML for other reasons is left to the
-/// parser.
+/// nullopt when there is none. Only the text before the first invalid UTF-8 sequence is looked
+/// at (toml++ refuses that sequence safely, with its own message); text that is not TOML for
+/// other reasons is left to the parser too.
 std::optional<TomlHazard> find_toml_hazard(std::string_view text);
 
 }  // namespace phasespace::scene

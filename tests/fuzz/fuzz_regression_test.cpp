@@ -134,9 +134,8 @@ TEST(FuzzRegressions, NonAsciiOutsideStringsIsRefusedBeforeTheTomlParser) {
     EXPECT_EQ(scene_error("[figure]\ntitle = \"x\" \xcf\x89\n"),
               "f.toml:2:13: unexpected character U+03C9 outside a string or comment (TOML allows "
               "only ASCII there)");
-    EXPECT_EQ(scene_error("\xff"),
-              "f.toml:1:1: unexpected character byte 0xFF outside a string or comment (TOML "
-              "allows only ASCII there)");
+    // invalid UTF-8 is toml++'s to refuse (safely, in its decoder), hazards after it never reached
+    EXPECT_EQ(scene_error("\xff = 1\n\xc3\x9f"), "f.toml:1:1: Encountered invalid utf-8 sequence");
 }
 
 // scene: the same undefined behaviour after a backslash in a multi-line basic string.
