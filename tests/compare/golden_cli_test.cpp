@@ -3,9 +3,9 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
+#include <cctype>
 #include <cstdlib>
 #include <fstream>
-#include <regex>
 
 #include "../app/cli_test.h"
 #include "compare/golden_fingerprint.h"
@@ -275,13 +275,18 @@ TEST(GoldenCli, TheHtmlReportHoldsEveryFailingCaseAndNothingExternal) {
     EXPECT_THAT(html, Not(HasSubstr("<script")));
     EXPECT_THAT(html, Not(HasSubstr("url(")));
     // The inlined images are the baseline, the kept actual image and the kept diff image.
-    const std::regex img(
-        "<figure><figcaption>([a-z]+)</figcaption><img alt=\"[a-z]+\" "
-        "src=\"data:image/png;base64,([A-Za-z0-9+/=]+)\">");
     std::vector<std::pair<std::string, std::vector<std::byte>>> images;
-    for (auto it = std::sregex_iterator(html.begin(), html.end(), img);
-         it != std::sregex_iterator(); ++it) {
-        images.emplace_back((*it)[1], unbase64((*it)[2]));
+    const std::string caption = "<figure><figcaption>", data = "src=\"data:image/png;base64,";
+    for (std::size_t at = html.find(caption); at != std::string::npos;
+         at = html.find(caption, at + 1)) {
+        const std::size_t label = at + caption.size();
+        const std::size_t label_end = html.find("</figcaption>", label);
+        const std::size_t figure_end = html.find("</figure>", label);
+        const std::size_t src = html.find(data, label);
+        if (src == std::string::npos || src > figure_end) continue;  // no image in this figure
+        const std::size_t b64 = src + data.size();
+        images.emplace_back(html.substr(label, label_end - label),
+                            unbase64(html.substr(b64, html.find('"', b64) - b64)));
     }
     ASSERT_EQ(images.size(), 6u);
     EXPECT_EQ(images[0].first, "expected");
@@ -304,6 +309,55 @@ TEST(GoldenCli, TheHtmlReportHoldsEveryFailingCaseAndNothingExternal) {
 
 /// Checks that `xml` is well formed as far as a report needs: one root, balanced and properly
 /// nested elements, quoted attributes, entities only from the predefined five or numeric.
+/// Every & in `text` starts one of XML's five predefined entities or a numeric reference.
+bool entities_ok(const std::string& text) {
+    for (std::size_t a = text.find('&'); a != std::string::npos; a = text.find('&', a + 1)) {
+        const std::size_t semi = text.find(';', a);
+        if (semi == std::string::npos) return false;
+        const std::string name = text.substr(a + 1, semi - a - 1);
+        const bool numeric = name.size() > 1 && name[0] == '#' &&
+                             name.find_first_not_of("0123456789", 1) == std::string::npos;
+        if (!numeric && name != "amp" && name != "lt" && name != "gt" && name != "quot" &&
+            name != "apos") {
+            return false;
+        }
+    }
+    return true;
+}
+
+bool name_char(char c, bool first) {
+    return std::isalpha(static_cast<unsigned char>(c)) || c == '_' ||
+           (!first && (std::isdigit(static_cast<unsigned char>(c)) || c == '-' || c == '.'));
+}
+
+/// Parses `tag` (between < and >, not a closing tag): its element name, and whether it is
+/// self-closing; false when it is not NAME (SPACE ATTR="VALUE")* [/].
+bool parse_start_tag(const std::string& tag, std::string& name, bool& self_closing) {
+    std::size_t i = 0;
+    while (i < tag.size() && name_char(tag[i], i == 0)) ++i;
+    if (i == 0) return false;
+    name = tag.substr(0, i);
+    self_closing = false;
+    while (i < tag.size()) {
+        const std::size_t before = i;
+        while (i < tag.size() && std::isspace(static_cast<unsigned char>(tag[i]))) ++i;
+        if (i == tag.size()) break;
+        if (tag[i] == '/' && i + 1 == tag.size()) {
+            self_closing = true;
+            break;
+        }
+        if (i == before) return false;  // attributes are separated by white space
+        const std::size_t attr = i;
+        while (i < tag.size() && name_char(tag[i], i == attr)) ++i;
+        if (i == attr || i + 1 >= tag.size() || tag[i] != '=' || tag[i + 1] != '"') return false;
+        const std::size_t close = tag.find('"', i + 2);
+        if (close == std::string::npos) return false;
+        if (!entities_ok(tag.substr(i + 2, close - i - 2))) return false;
+        i = close + 1;
+    }
+    return true;
+}
+
 ::testing::AssertionResult well_formed_xml(const std::string& xml) {
     std::vector<std::string> stack;
     std::size_t i = 0;
@@ -314,14 +368,7 @@ TEST(GoldenCli, TheHtmlReportHoldsEveryFailingCaseAndNothingExternal) {
         const std::size_t lt = xml.find('<', i);
         const std::string text =
             xml.substr(i, lt == std::string::npos ? std::string::npos : lt - i);
-        for (std::size_t a = text.find('&'); a != std::string::npos; a = text.find('&', a + 1)) {
-            const std::size_t semi = text.find(';', a);
-            const std::string ent = text.substr(a, semi - a + 1);
-            if (semi == std::string::npos ||
-                !std::regex_match(ent, std::regex("&(amp|lt|gt|quot|apos|#[0-9]+);"))) {
-                return ::testing::AssertionFailure() << "bad entity near " << text.substr(a, 10);
-            }
-        }
+        if (!entities_ok(text)) return ::testing::AssertionFailure() << "bad & in " << text;
         if (lt == std::string::npos) break;
         const std::size_t gt = xml.find('>', lt);
         if (gt == std::string::npos) return ::testing::AssertionFailure() << "unclosed tag";
@@ -333,14 +380,13 @@ TEST(GoldenCli, TheHtmlReportHoldsEveryFailingCaseAndNothingExternal) {
             }
             stack.pop_back();
         } else {
-            const std::regex element(
-                "([A-Za-z_][A-Za-z0-9_.-]*)(\\s+[A-Za-z_][A-Za-z0-9_.-]*=\"[^\"<]*\")*\\s*(/?)");
-            std::smatch m;
-            if (!std::regex_match(tag, m, element)) {
+            std::string name;
+            bool self_closing = false;
+            if (!parse_start_tag(tag, name, self_closing)) {
                 return ::testing::AssertionFailure() << "bad tag <" << tag << ">";
             }
             if (stack.empty()) ++roots;
-            if (m[3].length() == 0) stack.push_back(m[1]);
+            if (!self_closing) stack.push_back(name);
         }
         i = gt + 1;
     }
@@ -361,7 +407,14 @@ TEST(GoldenCli, JunitXmlIsWellFormedWithOneFailurePerFailedCase) {
     EXPECT_EQ(r.exit_code, 1);
     const std::string xml = read_text(s.report / "junit.xml");
     EXPECT_TRUE(well_formed_xml(xml)) << xml;
-    EXPECT_TRUE(well_formed_xml(xml.substr(0, xml.size() - 14)) == false);  // the checker checks
+    // the checker checks
+    EXPECT_FALSE(well_formed_xml(xml.substr(0, xml.size() - 14)));
+    EXPECT_TRUE(well_formed_xml("<?xml version=\"1.0\"?>\n<a x=\"1 &amp; 2\"><b/>t&#39;</a>\n"));
+    EXPECT_FALSE(well_formed_xml("<?xml version=\"1.0\"?>\n<a x=1></a>"));
+    EXPECT_FALSE(well_formed_xml("<?xml version=\"1.0\"?>\n<a x=\"&\"></a>"));
+    EXPECT_FALSE(well_formed_xml("<?xml version=\"1.0\"?>\n<a>&bogus;</a>"));
+    EXPECT_FALSE(well_formed_xml("<?xml version=\"1.0\"?>\n<a><b></a></b>"));
+    EXPECT_FALSE(well_formed_xml("<?xml version=\"1.0\"?>\n<a/><a/>"));
     EXPECT_THAT(xml, HasSubstr("<testsuite name=\"" + s.manifest.string() +
                                "\" tests=\"4\" failures=\"2\" errors=\"0\" skipped=\"0\""));
     EXPECT_EQ(count(xml, "<testcase "), 4);
