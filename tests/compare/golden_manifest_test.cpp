@@ -139,7 +139,7 @@ TEST(GoldenManifest, FiltersAreGlobsOrSubstringsAndMustSelectSomething) {
 TEST(GoldenReport, Base64IsRfc4648) {
     const auto b64 = [](const char* s) {
         std::vector<std::byte> bytes(std::strlen(s));
-        std::memcpy(bytes.data(), s, bytes.size());
+        if (!bytes.empty()) std::memcpy(bytes.data(), s, bytes.size());
         return base64(bytes);
     };
     // RFC 4648 section 10 test vectors
