@@ -26,9 +26,9 @@ inline constexpr std::string_view scene_file_name = "fuzz.toml";
 /// Scene writes back (`to_toml`) as TOML that parses to the same Scene.
 void check_scene_text(std::string_view text);
 
-/// `--set` parser: every line of `text` (ending at '\n' or at the end) is one override (as `--set LINE` on the command line)
-/// applied to tests/data/scenes/full.toml, the scene with every key; same contract as above,
-/// with errors naming "--set ..." or the scene file.
+/// `--set` parser: every line of `text` (ending at '\n' or at the end) is one override (as `--set
+/// LINE` on the command line) applied to tests/data/scenes/full.toml, the scene with every key;
+/// same contract as above, with errors naming "--set ..." or the scene file.
 void check_overrides(std::string_view text);
 
 /// PNG reader: `decode_png` (what `read_png`, used by compare, does with the file's bytes)
