@@ -21,6 +21,7 @@
 #include "app/commands.h"
 #include "app/render_options.h"
 #include "app/scene_figure.h"
+#include "app/stop_signals.h"
 #include "app/video.h"
 #include "core/error.h"
 #include "io/gif.h"
@@ -600,12 +601,7 @@ int run_animate(const AnimateOptions& o) {
     if (o.frames) std::tie(p.first, p.last) = parse_frame_range(*o.frames);
     p.loop = o.loop;
     p.progress = !o.quiet && ::isatty(STDERR_FILENO);
-    struct sigaction action {};
-    action.sa_handler = on_stop_signal;
-    action.sa_flags = SA_RESTART;
-    sigemptyset(&action.sa_mask);
-    sigaction(SIGINT, &action, nullptr);
-    sigaction(SIGTERM, &action, nullptr);
+    handle_stop_signals(on_stop_signal, true);
     p.stop = &g_stop;
     const auto start = std::chrono::steady_clock::now();
     std::int64_t n = 0;

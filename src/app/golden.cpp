@@ -21,6 +21,7 @@
 #include "app/render.h"
 #include "app/render_options.h"
 #include "app/scene_figure.h"
+#include "app/stop_signals.h"
 #include "compare/golden_run.h"
 #include "core/error.h"
 #include "core/format.h"
@@ -284,12 +285,7 @@ int run_golden(const GoldenCli& o) {
     params.report_dir = o.report;
     params.filters = o.filters;
     params.stop = &g_stop;
-    struct sigaction action {};
-    action.sa_handler = on_golden_stop;
-    action.sa_flags = SA_RESTART;
-    sigemptyset(&action.sa_mask);
-    sigaction(SIGINT, &action, nullptr);
-    sigaction(SIGTERM, &action, nullptr);
+    handle_stop_signals(on_golden_stop, true);
     params.fingerprint = current_fingerprint(o.backend);
     CaseImages images(o.backend, manifest.dir);
     const golden::RunSummary summary = golden::run_golden(

@@ -21,6 +21,7 @@
 #include "app/render_options.h"
 #include "app/session.h"
 #include "app/session_commands.h"
+#include "app/stop_signals.h"
 #include "core/error.h"
 #include "embedded/scenes.h"
 #include "sim/registry.h"
@@ -185,12 +186,7 @@ int run_interactive(const InteractiveOptions& o) {
 
     // SIGINT and SIGTERM stop an animation after its frame, interrupt the prompt, and end a
     // piped session after the command in progress (exit 130, 143).
-    struct sigaction action {};
-    action.sa_handler = on_signal;
-    action.sa_flags = 0;  // no SA_RESTART: a read waiting for input returns
-    sigemptyset(&action.sa_mask);
-    sigaction(SIGINT, &action, nullptr);
-    sigaction(SIGTERM, &action, nullptr);
+    handle_stop_signals(on_signal, false);  // a read waiting for input returns
 
     keep_freed_memory();
     SessionOptions so;

@@ -9,6 +9,7 @@
 #include <sstream>
 
 #include "core/format.h"
+#include "core/text.h"
 #include "scene/toml_include.h"
 
 namespace phasespace::compare::golden {
@@ -20,21 +21,6 @@ constexpr std::string_view kToleranceKeys[] = {
     "threshold",      "include_aa",    "alpha_background", "max_diff_pixels",
     "max_diff_ratio", "max_aa_pixels", "ignore",           "mask"};
 constexpr std::string_view kTopKeys[] = {"fingerprint", "defaults", "case"};
-
-/// Keeps a message on one line: control characters become \xNN.
-std::string one_line(std::string_view text) {
-    std::string out;
-    for (const char ch : text) {
-        const auto u = static_cast<unsigned char>(ch);
-        if (u < 0x20 || u == 0x7f) {
-            const char* hex = "0123456789abcdef";
-            out += "\\x", out += hex[u >> 4], out += hex[u & 15];
-        } else {
-            out += ch;
-        }
-    }
-    return out;
-}
 
 std::string join(std::span<const std::string_view> names) {
     std::string out;

@@ -5,10 +5,26 @@
 #include <cmath>
 #include <cstddef>
 #include <optional>
+#include <string>
 #include <string_view>
 #include <vector>
 
 namespace phasespace {
+
+/// Keeps a message on one line: control characters become \xNN.
+inline std::string one_line(std::string_view text) {
+    std::string out;
+    for (const char ch : text) {
+        const auto u = static_cast<unsigned char>(ch);
+        if (u < 0x20 || u == 0x7f) {
+            const char* hex = "0123456789abcdef";
+            out += "\\x", out += hex[u >> 4], out += hex[u & 15];
+        } else {
+            out += ch;
+        }
+    }
+    return out;
+}
 
 /// The pieces of `text` between `sep` characters (empty pieces kept; "" gives one piece).
 inline std::vector<std::string_view> split(std::string_view text, char sep) {

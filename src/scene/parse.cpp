@@ -32,21 +32,6 @@ constexpr int kMaxGrid = 64;        ///< figure rows, columns
 constexpr double kMaxSteps = 1e15;  ///< steps computed from a duration
 constexpr std::string_view kOverridePrefix = "--set ";
 
-/// Keeps a message on one line: control characters become \xNN.
-std::string one_line(std::string_view text) {
-    std::string out;
-    for (const char ch : text) {
-        const auto u = static_cast<unsigned char>(ch);
-        if (u < 0x20 || u == 0x7f) {
-            const char* hex = "0123456789abcdef";
-            out += "\\x", out += hex[u >> 4], out += hex[u & 15];
-        } else {
-            out += ch;
-        }
-    }
-    return out;
-}
-
 /// A key as messages show it: at most 64 characters (a longer one is cut, its length given).
 std::string shown_key(std::string_view key) {
     if (key.size() <= 64) return std::string(key);
