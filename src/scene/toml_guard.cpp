@@ -80,10 +80,21 @@ std::optional<TomlHazard> find_toml_hazard(std::string_view text) {
     const auto triple = [&](std::size_t i, char q) {
         return at(i, q) && at(i + 1, q) && at(i + 2, q);
     };
+    // A quote opens a string only where TOML can have one: at the start of a line (after
+    // spaces) or after '=', '[', ',', '{' or '.'. Elsewhere (as in `dt = 0.5"...`) the text is
+    // malformed, and toml++ scans a bare value on through the quote, classifying what follows.
+    const auto opens_string = [](char before) {
+        return before == '\n' || before == '=' || before == '[' || before == ',' || before == '{' ||
+               before == '.';
+    };
+    char before = '\n';  // the last character outside strings on this line that is not a blank
     std::size_t i = 0;
     while (i < n) {
         const char ch = text[i];
-        if (ch == '#') {
+        if ((ch == '"' || ch == '\'') && !opens_string(before)) {
+            before = ch;
+            ++i;
+        } else if (ch == '#') {
             while (i < n && text[i] != '\n') ++i;
         } else if ((ch == '"' || ch == '\'') && triple(i, ch)) {
             // multi-line string: up to two more quotes before the closing three are content
@@ -109,15 +120,22 @@ std::optional<TomlHazard> find_toml_hazard(std::string_view text) {
             }
             i += 3;
             for (int k = 0; k < 2 && at(i, ch); ++k) ++i;
+            before = ch;
         } else if (ch == '"' || ch == '\'') {
             ++i;
             while (i < n && text[i] != ch && text[i] != '\n') {
                 i += ch == '"' && text[i] == '\\' && !at(i + 1, '\n') ? 2 : 1;
             }
             ++i;
+            before = ch;
         } else if (!is_ascii(ch)) {
             return hazard_at(text, i, "outside a string or comment (TOML allows only ASCII there)");
         } else {
+            if (ch == '\n') {
+                before = '\n';
+            } else if (ch != ' ' && ch != '\t' && ch != '\r') {
+                before = ch;
+            }
             ++i;
         }
     }

@@ -15,6 +15,7 @@
 #include "fuzz_checks.h"
 #include "io/png.h"
 #include "scene/scene.h"
+#include "scene/toml_guard.h"
 
 namespace phasespace::fuzz {
 namespace {
@@ -145,6 +146,22 @@ TEST(FuzzRegressions, NonAsciiAfterABackslashInAMultiLineStringIsRefused) {
     EXPECT_EQ(scene_error(regression("scene", "toml-non-ascii-after-backslash.toml")),
               "f.toml:2:13: unexpected character U+00A7 after a backslash (not an escape "
               "sequence)");
+}
+
+// scene: the same undefined behaviour past a quote that cannot open a string: toml++ scans
+// the bare value `0.TTTTTTT` on through the quote (and NUL bytes) to U+03E6.
+TEST(FuzzRegressions, AQuoteAfterABareValueOpensNoString) {
+    EXPECT_EQ(scene_error(regression("scene", "toml-non-ascii-in-a-quote-after-a-bare-value.toml")),
+              "f.toml:2:30: unexpected character U+03E6 outside a string or comment (TOML "
+              "allows only ASCII there)");
+    EXPECT_EQ(scene_error("[sim]\ndt = 0.5\"\xcf\x89\"\n"),
+              "f.toml:2:10: unexpected character U+03C9 outside a string or comment (TOML "
+              "allows only ASCII there)");
+    // strings after '=', '[', ',', '{', '.' and at a line's start still take any text
+    EXPECT_FALSE(
+        scene::find_toml_hazard("a = [\"x\",\"\xcf\x89\",\n  '\xcf\x89']\n"
+                                "b = {c = \"\xcf\x89\"}\n\"\xcf\x89\" = 1\n"
+                                "d.\"\xcf\x89\" = 2\n  \"\xcf\x89\" = 3\n"));
 }
 
 // The guard refuses nothing TOML allows: non-ASCII text in every kind of string and comment.
