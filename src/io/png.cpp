@@ -15,8 +15,10 @@
 #include <cstring>
 #include <limits>
 #include <memory>
+#include <optional>
 #include <string>
 #include <string_view>
+#include <vector>
 
 #include "io/atomic_file.h"
 #include "io/png_zlib.h"
@@ -172,6 +174,29 @@ void check_structure(std::span<const unsigned char> png, const std::string& name
     check_image_data_size(header, image_data, name);
 }
 
+/// `png` without its zero-length IDAT chunks, or nullopt when it has none. stb_image appends
+/// each IDAT chunk to its buffer with memcpy, a zero-length one before any data from a null
+/// pointer (undefined behaviour, found by the PNG fuzzer); such chunks carry nothing. The
+/// structure was checked by check_structure.
+std::optional<std::vector<unsigned char>> without_empty_idat(std::span<const unsigned char> png) {
+    std::optional<std::vector<unsigned char>> out;
+    std::size_t at = 8, copied = 0;
+    while (png.size() - at >= 12) {
+        const std::uint32_t length = read_be32(&png[at]);
+        const unsigned char* type = &png[at + 4];
+        if (length == 0 && std::memcmp(type, "IDAT", 4) == 0) {
+            if (!out) out.emplace();
+            out->insert(out->end(), png.begin() + static_cast<std::ptrdiff_t>(copied),
+                        png.begin() + static_cast<std::ptrdiff_t>(at));
+            copied = at + 12;
+        }
+        if (std::memcmp(type, "IEND", 4) == 0) break;
+        at += 12 + length;
+    }
+    if (out) out->insert(out->end(), png.begin() + static_cast<std::ptrdiff_t>(copied), png.end());
+    return out;
+}
+
 }  // namespace
 
 namespace detail {
@@ -247,9 +272,11 @@ void write_png(const std::filesystem::path& path, const Image& image, const PngO
 }
 
 Image decode_png(std::span<const std::byte> bytes, const std::string& name) {
-    const std::span<const unsigned char> png(reinterpret_cast<const unsigned char*>(bytes.data()),
-                                             bytes.size());
+    std::span<const unsigned char> png(reinterpret_cast<const unsigned char*>(bytes.data()),
+                                       bytes.size());
     check_structure(png, name);
+    const std::optional<std::vector<unsigned char>> cleaned = without_empty_idat(png);
+    if (cleaned) png = *cleaned;
     if (png.size() > static_cast<std::size_t>(std::numeric_limits<int>::max())) {
         unreadable(UnreadableImage::Reason::corrupt, name, "file too large");
     }

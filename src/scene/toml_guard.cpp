@@ -112,8 +112,10 @@ std::optional<TomlHazard> find_toml_hazard(std::string_view text) {
                         if (j < n && !is_ascii(text[j])) {
                             return hazard_at(text, j, "after a line-ending backslash");
                         }
-                    } else if (i < n && !is_ascii(text[i])) {
-                        return hazard_at(text, i, "after a backslash (not an escape sequence)");
+                    } else if (j < n && !is_ascii(text[j])) {
+                        // toml++ skips the blanks after a backslash (a line-ending backslash
+                        // may have some) before it looks for the line end
+                        return hazard_at(text, j, "after a backslash (not an escape sequence)");
                     }
                 }
                 ++i;

@@ -148,6 +148,32 @@ TEST(FuzzRegressions, NonAsciiAfterABackslashInAMultiLineStringIsRefused) {
               "sequence)");
 }
 
+// png: stb_image memcpy'd a zero-length IDAT chunk before any image data from a null pointer
+// (UBSan); such chunks are dropped before decoding, and the image is the one without them.
+TEST(FuzzRegressions, ZeroLengthIdatChunksAreDroppedBeforeDecoding) {
+    io::Image image(5, 3);
+    for (std::size_t i = 0; i < image.bytes().size(); ++i)
+        image.bytes()[i] = static_cast<std::uint8_t>(17 * i + 3);
+    std::vector<std::byte> png = io::encode_png(image);
+    // after the signature (8) and IHDR (25): length 0, "IDAT", the CRC of "IDAT"
+    const unsigned char empty_idat[] = {0, 0, 0, 0, 'I', 'D', 'A', 'T', 0x35, 0xaf, 0x06, 0x1e};
+    const auto* first = reinterpret_cast<const std::byte*>(empty_idat);
+    png.insert(png.begin() + 33, first, first + sizeof empty_idat);
+    const io::Image decoded = io::decode_png(png, "empty-idat.png");
+    EXPECT_EQ(decoded.width(), 5);
+    EXPECT_EQ(decoded.height(), 3);
+    EXPECT_TRUE(std::equal(decoded.bytes().begin(), decoded.bytes().end(), image.bytes().begin(),
+                           image.bytes().end()));
+}
+
+// scene: after a backslash and a blank in a multi-line basic string, toml++ skips the blanks
+// and classifies the next character (U+00A7 here) as it looks for a line end.
+TEST(FuzzRegressions, NonAsciiAfterABackslashAndBlanksIsRefused) {
+    EXPECT_EQ(scene_error(regression("scene", "toml-non-ascii-after-a-backslash-and-a-blank.toml")),
+              "f.toml:1:10: unexpected character U+00A7 after a backslash (not an escape "
+              "sequence)");
+}
+
 // scene: the same undefined behaviour past a quote that cannot open a string: toml++ scans
 // the bare value `0.TTTTTTT` on through the quote (and NUL bytes) to U+03E6.
 TEST(FuzzRegressions, AQuoteAfterABareValueOpensNoString) {
