@@ -33,16 +33,24 @@ inline std::filesystem::path scratch_dir(const std::string& name) {
     return dir;
 }
 
-/// Runs `phasespace ARGS` (ARGS is shell syntax) with stdin from /dev/null.
-inline CommandResult run_phasespace(const std::string& args) {
-    const std::filesystem::path dir = scratch_dir("cmd-" + std::to_string(::getpid()));
-    const std::string cmd = std::string("'") + PHASESPACE_EXE + "' " + args + " </dev/null >'" +
-                            (dir / "out").string() + "' 2>'" + (dir / "err").string() + "'";
-    const int status = std::system(cmd.c_str());
+/// Runs the shell command `cmd` with stdout and stderr captured through files `out` and `err`
+/// in `dir`; the exit code is -1 when it did not exit normally (a signal).
+inline CommandResult run_shell(const std::string& cmd, const std::filesystem::path& dir) {
+    const std::string captured =
+        cmd + " >'" + (dir / "out").string() + "' 2>'" + (dir / "err").string() + "'";
+    const int status = std::system(captured.c_str());
     CommandResult r;
     r.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
     r.out = read_text(dir / "out");
     r.err = read_text(dir / "err");
+    return r;
+}
+
+/// Runs `phasespace ARGS` (ARGS is shell syntax) with stdin from /dev/null.
+inline CommandResult run_phasespace(const std::string& args) {
+    const std::filesystem::path dir = scratch_dir("cmd-" + std::to_string(::getpid()));
+    CommandResult r =
+        run_shell(std::string("'") + PHASESPACE_EXE + "' " + args + " </dev/null", dir);
     std::filesystem::remove_all(dir);
     return r;
 }

@@ -22,6 +22,7 @@ namespace {
 using nlohmann::json;
 using test::CommandResult;
 using test::read_text;
+using test::run_shell;
 using ::testing::HasSubstr;
 using ::testing::StartsWith;
 
@@ -33,14 +34,9 @@ const std::string kFiveSchemes =
 CommandResult interact(const std::filesystem::path& dir, const std::string& args,
                        const std::string& input) {
     std::ofstream(dir / "in.txt", std::ios::binary) << input;
-    const std::string cmd = "cd '" + dir.string() + "' && '" + PHASESPACE_EXE + "' interactive " +
-                            args + " <in.txt >out.txt 2>err.txt";
-    const int status = std::system(cmd.c_str());
-    CommandResult r;
-    r.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-    r.out = read_text(dir / "out.txt");
-    r.err = read_text(dir / "err.txt");
-    return r;
+    return run_shell(
+        "cd '" + dir.string() + "' && '" + PHASESPACE_EXE + "' interactive " + args + " <in.txt",
+        dir);
 }
 
 std::vector<std::string> lines_of(const std::string& text) {

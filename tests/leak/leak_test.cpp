@@ -19,16 +19,10 @@ const std::string kSource = PHASESPACE_SOURCE_DIR;
 /// the exit code, stdout and stderr.
 CommandResult run_with_leak_check(const std::string& exe, const std::string& args,
                                   const std::filesystem::path& dir) {
-    const std::string cmd =
+    return run_shell(
         "ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 LSAN_OPTIONS='suppressions=" + kSource +
-        "/tests/lsan-mesa.supp:print_suppressions=0' '" + exe + "' " + args + " </dev/null >'" +
-        (dir / "out").string() + "' 2>'" + (dir / "err").string() + "'";
-    const int status = std::system(cmd.c_str());
-    CommandResult r;
-    r.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-    r.out = read_text(dir / "out");
-    r.err = read_text(dir / "err");
-    return r;
+            "/tests/lsan-mesa.supp:print_suppressions=0' '" + exe + "' " + args + " </dev/null",
+        dir);
 }
 
 constexpr const char* kLeakReport = "ERROR: LeakSanitizer: detected memory leaks";
