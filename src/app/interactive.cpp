@@ -37,9 +37,7 @@ struct InteractiveOptions {
     bool no_preview = false;
     bool json = false;
     std::vector<std::string> sets;
-    std::optional<int> width, height;
-    std::optional<float> scale;
-    std::optional<std::string> theme;
+    FigureFlags figure;
     render::Backend backend = render::Backend::auto_;
 };
 
@@ -177,11 +175,9 @@ std::string scene_text(const InteractiveOptions& o, std::filesystem::path& sourc
 }
 
 int run_interactive(const InteractiveOptions& o) {
+    const std::vector<FlagOverride> flags = flag_overrides(o.figure);
     std::vector<std::string> sets = o.sets;
-    if (o.width) sets.push_back("figure.width=" + std::to_string(*o.width));
-    if (o.height) sets.push_back("figure.height=" + std::to_string(*o.height));
-    if (o.scale) sets.push_back("figure.scale=" + std::to_string(*o.scale));
-    if (o.theme) sets.push_back("figure.theme=\"" + *o.theme + "\"");
+    for (const FlagOverride& f : flags) sets.push_back(f.set);
     const bool terminal = !o.json && ::isatty(STDIN_FILENO);
 
     // SIGINT and SIGTERM stop an animation after its frame, interrupt the prompt, and end a
@@ -197,7 +193,14 @@ int run_interactive(const InteractiveOptions& o) {
     so.stop = &g_signal;
     std::filesystem::path source;
     std::string text = scene_text(o, source);
-    Session session(std::move(text), source, so);
+    const auto open_session = [&] {
+        try {
+            return Session(std::move(text), source, so);
+        } catch (const InvalidInput& e) {
+            throw InvalidInput(name_flags(e.what(), flags));
+        }
+    };
+    Session session = open_session();
     g_session = &session;
     struct Forget {
         ~Forget() { g_session = nullptr; }
@@ -262,10 +265,7 @@ void add_interactive_command(CLI::App& app, int& status) {
                   "One JSON object per line in and out, e.g. "
                   "{\"cmd\":\"set\",\"key\":\"sim.dt\",\"value\":0.05}");
     cmd->add_option("--set", o->sets, "Override a scene key first: KEY=VALUE (repeatable)");
-    cmd->add_option("--width", o->width, "Figure width [logical px]");
-    cmd->add_option("--height", o->height, "Figure height [logical px]");
-    cmd->add_option("--scale", o->scale, "Output pixels per logical pixel");
-    cmd->add_option("--theme", o->theme, "light, dark or transparent");
+    add_figure_flags(*cmd, o->figure);
     add_backend_option(*cmd, o->backend);
     cmd->callback([o, &status] { status = run_interactive(*o); });
 }

@@ -21,37 +21,11 @@ struct RenderOptions {
     std::vector<std::string> scenes;
     std::string output = "output";
     std::vector<std::string> sets;
-    std::optional<int> width, height;
-    std::optional<float> scale;
-    std::optional<std::string> theme;
+    FigureFlags figure;
     std::optional<std::string> font, shader_dir;
     bool watch = false;
     render::Backend backend = render::Backend::auto_;
 };
-
-/// A --set override that a flag stands for, and the flag as the user typed it.
-struct FlagOverride {
-    std::string set, flag;
-};
-
-std::vector<FlagOverride> flag_overrides(const RenderOptions& o) {
-    std::vector<FlagOverride> out;
-    if (o.width) out.push_back({"figure.width=" + std::to_string(*o.width), "--width"});
-    if (o.height) out.push_back({"figure.height=" + std::to_string(*o.height), "--height"});
-    if (o.scale) out.push_back({"figure.scale=" + std::to_string(*o.scale), "--scale"});
-    if (o.theme) out.push_back({"figure.theme=\"" + *o.theme + "\"", "--theme"});
-    return out;
-}
-
-/// "--set figure.width=100000: figure.width: ..." -> "--width: figure.width: ..." for the
-/// overrides the flags made.
-std::string name_flags(const std::string& message, const std::vector<FlagOverride>& flags) {
-    for (const FlagOverride& f : flags) {
-        const std::string prefix = "--set " + f.set + ":";
-        if (message.starts_with(prefix)) return f.flag + ":" + message.substr(prefix.size());
-    }
-    return message;
-}
 
 RenderOverrides render_overrides(const RenderOptions& o) {
     RenderOverrides r;
@@ -76,7 +50,7 @@ SceneRenderer make_renderer(render::Backend backend, const RenderOverrides& over
 }
 
 int run_render(const RenderOptions& o) {
-    const std::vector<FlagOverride> flags = flag_overrides(o);
+    const std::vector<FlagOverride> flags = flag_overrides(o.figure);
     std::vector<std::string> sets = o.sets;
     for (const FlagOverride& f : flags) sets.push_back(f.set);
     const RenderOverrides overrides = render_overrides(o);
@@ -202,10 +176,7 @@ void add_render_command(CLI::App& app, int& status) {
     cmd->add_option("--set", o->sets,
                     "Override a scene key: KEY=VALUE, e.g. sim.dt=0.05 "
                     "(repeatable)");
-    cmd->add_option("--width", o->width, "Figure width [logical px]");
-    cmd->add_option("--height", o->height, "Figure height [logical px]");
-    cmd->add_option("--scale", o->scale, "Output pixels per logical pixel (2, 3 for print)");
-    cmd->add_option("--theme", o->theme, "light, dark or transparent");
+    add_figure_flags(*cmd, o->figure);
     cmd->add_option("--font", o->font, "A TrueType font for all text (default: DejaVu Sans)")
         ->check(CLI::ExistingFile);
     cmd->add_option("--shader-dir", o->shader_dir,

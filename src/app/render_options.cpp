@@ -30,4 +30,28 @@ void add_samples_option(CLI::App& command, int& samples) {
         ->default_str("1");
 }
 
+void add_figure_flags(CLI::App& command, FigureFlags& flags) {
+    command.add_option("--width", flags.width, "Figure width [logical px]");
+    command.add_option("--height", flags.height, "Figure height [logical px]");
+    command.add_option("--scale", flags.scale, "Output pixels per logical pixel (2, 3 for print)");
+    command.add_option("--theme", flags.theme, "light, dark or transparent");
+}
+
+std::vector<FlagOverride> flag_overrides(const FigureFlags& f) {
+    std::vector<FlagOverride> out;
+    if (f.width) out.push_back({"figure.width=" + std::to_string(*f.width), "--width"});
+    if (f.height) out.push_back({"figure.height=" + std::to_string(*f.height), "--height"});
+    if (f.scale) out.push_back({"figure.scale=" + std::to_string(*f.scale), "--scale"});
+    if (f.theme) out.push_back({"figure.theme=\"" + *f.theme + "\"", "--theme"});
+    return out;
+}
+
+std::string name_flags(const std::string& message, const std::vector<FlagOverride>& flags) {
+    for (const FlagOverride& f : flags) {
+        const std::string prefix = "--set " + f.set + ":";
+        if (message.starts_with(prefix)) return f.flag + ":" + message.substr(prefix.size());
+    }
+    return message;
+}
+
 }  // namespace phasespace::app

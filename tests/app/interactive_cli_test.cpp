@@ -285,6 +285,12 @@ TEST(InteractiveCli, ABadSceneOrOverrideFailsBeforeTheSessionStarts) {
     EXPECT_EQ(r.out, "");
     r = interact(dir, "--set sim.steps=-3 '" + kFiveSchemes + "'", "show\n");
     EXPECT_EQ(r.exit_code, 2);
+    // a figure flag is named as typed, as render names it
+    r = interact(dir, "--width 100000 '" + kFiveSchemes + "'", "show\n");
+    EXPECT_EQ(r.exit_code, 2);
+    EXPECT_EQ(r.err,
+              "phasespace: error: --width: figure.width: must be between 16 and 16384 px, got "
+              "100000\n");
     EXPECT_FALSE(std::filesystem::exists(dir / "output"));
 }
 
