@@ -33,8 +33,9 @@ struct RenderParams {
     int samples = 1;   ///< 1 (analytic antialiasing only) or 4 (plus 4x MSAA)
     /// Polyline vertices whose removal moves the line by at most this much (output px) and
     /// changes no colour by more than one level are dropped; 0 keeps every vertex that is at
-    /// least half a pixel from the previous one.
-    float simplify_tolerance = 0.05f;
+    /// least half a pixel from the previous one. The default, 1/9 px, is matplotlib's
+    /// `path.simplify_threshold`: the same trade of exactness for speed as its figures make.
+    float simplify_tolerance = 1.0f / 9.0f;
     Backend backend = Backend::auto_;
     std::filesystem::path shader_dir;  ///< shader override; empty: $PHASESPACE_SHADER_DIR,
                                        ///< else the shaders embedded in the binary

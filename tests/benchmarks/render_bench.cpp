@@ -3,7 +3,7 @@
 // (upload + GL until glFinish), read (MSAA resolve + glReadPixels + flip + un-premultiply),
 // png (io::encode_png in memory); frame_ms is all four.
 // Mseg/s counts the segments given; drawn_segments is what is left after the merging of
-// points closer than 0.5 px and the 0.05 px simplification (RenderParams).
+// points closer than 0.5 px and the 1/9 px simplification (RenderParams).
 //   build/release/bin/phasespace_bench --benchmark_filter=Render
 // With PHASESPACE_BENCH_FRAMES=DIR set, the last frame of each case is written to DIR (for
 // checking that a speed-up leaves the pixels alone: cmp the PNGs before and after).

@@ -363,9 +363,9 @@ TEST(Canvas, SmoothCurvesAreSimplifiedWithinTolerance) {
     }
     const Image ia = a.render(), ib = b.render();
     EXPECT_EQ(a.segment_count(), 1000u);  // 0.63 px apart: nothing merged
-    EXPECT_LT(b.segment_count(), 250u);
-    // Premultiplied values (what the eye sees over any background) agree within 0.05 px of
-    // edge coverage (13 levels).
+    EXPECT_LT(b.segment_count(), 200u);
+    // Premultiplied values (what the eye sees over any background) agree within the
+    // tolerance's worth of edge coverage (1/9 px: 28.3 levels).
     int worst = 0;
     for (int y = 0; y < 240; ++y) {
         for (int x = 0; x < 240; ++x) {
@@ -376,8 +376,10 @@ TEST(Canvas, SmoothCurvesAreSimplifiedWithinTolerance) {
             worst = std::max(worst, std::abs(p.a - q.a));
         }
     }
-    EXPECT_LE(worst, 13);
-    EXPECT_NEAR(covered_area(ia), covered_area(ib), 0.001 * covered_area(ia));
+    EXPECT_LE(worst, 29);
+    // The chords lie up to the tolerance inside the circle: the ring shrinks by at most
+    // 1/9 px of radius in 100 (0.11%), plus what the joints take.
+    EXPECT_NEAR(covered_area(ia), covered_area(ib), 0.002 * covered_area(ia));
     EXPECT_NEAR(covered_area(ia), 2 * 2 * std::numbers::pi * 100, 0.002 * covered_area(ia));
 }
 
