@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
 #include <limits>
 #include <tuple>
 
@@ -411,16 +412,25 @@ FigureLayout draw_figure(const Figure& f, const Theme& t, render::Canvas& canvas
              t.label_size, HAlign::center, VAlign::bottom, t.text);
         text(p.y.label, {r.min.x - m.left + t.label_size * 0.2f, 0.5f * (r.min.y + r.max.y)},
              t.label_size, HAlign::center, VAlign::top, t.text, true);
-        // notes
+        // notes, each on a box of the legend's fill so that curves under it do not hide it
+        std::vector<render::TextBox> note_boxes;
         for (const Note& note : p.notes) {
             vec2 at = note.in_data ? gp.to_pixel(note.at)
                                    : vec2(r.min.x + static_cast<float>(note.at.x) * r.w(),
                                           r.min.y + static_cast<float>(note.at.y) * r.h());
-            if (!finite(at)) continue;
-            text(note.text, at, note.size > 0 ? note.size : t.annotation_size, note.halign,
-                 note.valign, note.color.value_or(t.text));
+            if (!finite(at) || note.text.empty()) continue;
+            const float size = note.size > 0 ? note.size : t.annotation_size;
+            render::TextBox box = font.measure(
+                note.text, at,
+                TextStyle{.size_px = size, .halign = note.halign, .valign = note.valign});
+            const float pad = 0.25f * size;
+            box.min -= pad;
+            box.max += pad;
+            note_boxes.push_back(box);
+            canvas.rect(box.min, box.max, t.legend_fill);
+            text(note.text, at, size, note.halign, note.valign, note.color.value_or(t.text));
         }
-        // legend: top-right inside the panel
+        // legend: in a corner inside the panel
         if (p.legend) {
             struct Entry {
                 std::string label;
@@ -448,12 +458,46 @@ FigureLayout draw_figure(const Figure& f, const Theme& t, render::Canvas& canvas
                 const float w = pad * 3 + sample + text_w;
                 const float h =
                     pad * 2 + row * static_cast<float>(entries.size()) - t.legend_size * 0.45f;
-                const bool right =
-                    p.legend_corner == Corner::top_right || p.legend_corner == Corner::bottom_right;
-                const bool top =
-                    p.legend_corner == Corner::top_right || p.legend_corner == Corner::top_left;
-                const vec2 bmin(right ? r.max.x - 10 - w : r.min.x + 10,
+                // The panel's corner, unless another one hides fewer curve points and no note.
+                auto box_at = [&](Corner c) {
+                    const bool right = c == Corner::top_right || c == Corner::bottom_right;
+                    const bool top = c == Corner::top_right || c == Corner::top_left;
+                    return vec2(right ? r.max.x - 10 - w : r.min.x + 10,
                                 top ? r.min.y + 10 : r.max.y - 10 - h);
+                };
+                auto hidden = [&](vec2 lo, std::size_t limit) {
+                    const vec2 hi = lo + vec2(w, h);
+                    std::size_t n = 0;
+                    for (const render::TextBox& b : note_boxes) {
+                        if (b.min.x < hi.x && b.max.x > lo.x && b.min.y < hi.y && b.max.y > lo.y)
+                            n += 1000000;
+                    }
+                    const Rect box{lo, hi};
+                    for (const Series& ser : p.series) {  // segments through the box
+                        vec2 a = ser.points.empty() ? vec2(0) : gp.to_pixel(ser.points[0]);
+                        for (std::size_t k = 1; k < ser.points.size() && n < limit; ++k) {
+                            const vec2 b = gp.to_pixel(ser.points[k]);
+                            vec2 ca = a, cb = b;
+                            if (std::max(a.x, b.x) >= lo.x && std::min(a.x, b.x) <= hi.x &&
+                                std::max(a.y, b.y) >= lo.y && std::min(a.y, b.y) <= hi.y &&
+                                finite(a) && finite(b) && clip_segment(ca, cb, box)) {
+                                ++n;
+                            }
+                            a = b;
+                        }
+                    }
+                    return n;
+                };
+                Corner corner = p.legend_corner;
+                std::size_t least = hidden(box_at(corner), SIZE_MAX);
+                for (const Corner c : {Corner::top_right, Corner::top_left, Corner::bottom_right,
+                                       Corner::bottom_left}) {
+                    if (least == 0) break;
+                    if (c == p.legend_corner) continue;
+                    const std::size_t n = hidden(box_at(c), least);
+                    if (n < least) least = n, corner = c;
+                }
+                const vec2 bmin = box_at(corner);
                 const vec2 bmax = bmin + vec2(w, h);
                 canvas.rect(bmin, bmax, t.legend_fill, with_alpha(t.frame, 0.35f), 1.0f);
                 for (std::size_t k = 0; k < entries.size(); ++k) {
