@@ -4,6 +4,7 @@
 #include <unistd.h>
 
 #include <CLI/CLI.hpp>
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <condition_variable>
@@ -39,11 +40,18 @@ class FrameSink {
     virtual void finish() = 0;
 };
 
+/// Numbered PNG files; add() may run on several threads at once (one file per frame, each
+/// written under a temporary name and renamed, so the order of completion does not matter).
 class PngFrames final : public FrameSink {
   public:
     PngFrames(std::filesystem::path folder, std::int64_t frames)
         : folder_(std::move(folder)), frames_(frames) {}
     void add(const io::Image& frame, std::int64_t k) override {
+        // the folder once, before any file: concurrent create_directories of one path may race
+        std::call_once(folder_made_, [&] {
+            std::error_code ec;
+            std::filesystem::create_directories(folder_, ec);
+        });
         io::write_png(folder_ / frame_name(k, frames_), frame);
     }
     void finish() override {}
@@ -51,6 +59,7 @@ class PngFrames final : public FrameSink {
   private:
     std::filesystem::path folder_;
     std::int64_t frames_;
+    std::once_flag folder_made_;
 };
 
 class GifFrames final : public FrameSink {
@@ -97,19 +106,23 @@ class VideoFrames final : public FrameSink {
     std::unique_ptr<VideoEncoder> encoder_;
 };
 
-/// Runs another sink's add() on a second thread, so that PNG or GIF encoding overlaps the
-/// rendering of the next frame. Frames are handed over in order (at most two waiting), so the
-/// output is the same as without it; an error of the worker is thrown by the next add() or
-/// finish().
+/// Runs another sink's add() on worker threads, so that PNG or GIF encoding overlaps the
+/// rendering of the next frames. With one worker the frames are handed over in order (a GIF);
+/// with more (PNG frames, whose add() is thread-safe and writes one file per frame) they are
+/// encoded concurrently. At most workers + 1 frames wait; the output is the same as without
+/// it. An error of a worker is thrown by the next add() or finish(); destroying the sink
+/// waits for the frames in progress (each then whole or absent) and drops those waiting.
 class PipelinedFrames final : public FrameSink {
   public:
-    explicit PipelinedFrames(std::unique_ptr<FrameSink> sink)
-        : sink_(std::move(sink)), worker_([this] { work(); }) {}
+    explicit PipelinedFrames(std::unique_ptr<FrameSink> sink, int workers = 1)
+        : sink_(std::move(sink)) {
+        for (int w = 0; w < std::max(1, workers); ++w) workers_.emplace_back([this] { work(); });
+    }
     ~PipelinedFrames() override { stop(); }
 
     void add(const io::Image& frame, std::int64_t k) override {
         std::unique_lock lock(mutex_);
-        changed_.wait(lock, [&] { return queue_.size() < 2 || error_; });
+        changed_.wait(lock, [&] { return queue_.size() <= workers_.size() || error_; });
         rethrow();
         io::Image copy;
         if (!spare_.empty()) copy = std::move(spare_.back()), spare_.pop_back();
@@ -123,7 +136,7 @@ class PipelinedFrames final : public FrameSink {
     void finish() override {
         {
             std::unique_lock lock(mutex_);
-            changed_.wait(lock, [&] { return (queue_.empty() && !busy_) || error_; });
+            changed_.wait(lock, [&] { return (queue_.empty() && busy_ == 0) || error_; });
             rethrow();
         }
         stop();
@@ -140,16 +153,17 @@ class PipelinedFrames final : public FrameSink {
             done_ = true;
             changed_.notify_all();
         }
-        if (worker_.joinable()) worker_.join();
+        for (std::thread& w : workers_)
+            if (w.joinable()) w.join();
     }
     void work() {
         std::unique_lock lock(mutex_);
         for (;;) {
             changed_.wait(lock, [&] { return !queue_.empty() || done_; });
-            if (queue_.empty() || error_) return;
+            if (queue_.empty() || error_ || done_) return;  // done_: finished, or dropped
             auto [frame, k] = std::move(queue_.front());
             queue_.pop_front();
-            busy_ = true;
+            ++busy_;
             lock.unlock();
             std::exception_ptr error;
             try {
@@ -158,7 +172,7 @@ class PipelinedFrames final : public FrameSink {
                 error = std::current_exception();
             }
             lock.lock();
-            busy_ = false;
+            --busy_;
             spare_.push_back(std::move(frame));
             if (error) error_ = error;
             changed_.notify_all();
@@ -171,9 +185,10 @@ class PipelinedFrames final : public FrameSink {
     std::condition_variable changed_;
     std::deque<std::pair<io::Image, std::int64_t>> queue_;
     std::vector<io::Image> spare_;  ///< images to reuse
-    bool busy_ = false, done_ = false;
+    int busy_ = 0;  ///< frames the workers are encoding
+    bool done_ = false;
     std::exception_ptr error_;
-    std::thread worker_;  ///< last: started once the rest is ready
+    std::vector<std::thread> workers_;  ///< last: started once the rest is ready
 };
 
 /// Renders an animation's frames with the pixels SceneRenderer::render gives each, keeping the
@@ -237,11 +252,17 @@ std::string seconds_text(double s) {
     return buf;
 }
 
+/// PNG encoders for frames: one per core, at most 4 (beyond that the rendering thread is the
+/// bottleneck), at least 2 so that encoding never waits for one slow file write.
+int png_workers() {
+    return std::clamp(static_cast<int>(std::thread::hardware_concurrency()), 2, 4);
+}
+
 std::unique_ptr<FrameSink> make_sink(const AnimateParams& params, double fps, std::int64_t frames) {
     switch (params.format) {
         case AnimationFormat::frames:
             return std::make_unique<PipelinedFrames>(
-                std::make_unique<PngFrames>(params.output, frames));
+                std::make_unique<PngFrames>(params.output, frames), png_workers());
         case AnimationFormat::gif:
             return std::make_unique<PipelinedFrames>(
                 std::make_unique<GifFrames>(params.output, fps, params.loop));

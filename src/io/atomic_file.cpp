@@ -64,7 +64,6 @@ AtomicFile::AtomicFile(std::filesystem::path destination) : destination_(std::mo
             }
         }
     }
-    buffer_ = new std::byte[kBufferSize];
 }
 
 AtomicFile AtomicFile::standard_output() {
@@ -72,7 +71,6 @@ AtomicFile AtomicFile::standard_output() {
     out.destination_ = "-";
     out.fd_ = ::dup(STDOUT_FILENO);
     if (out.fd_ < 0) fail("-", "duplicate standard output", errno);
-    out.buffer_ = new std::byte[kBufferSize];
     return out;
 }
 
@@ -99,21 +97,24 @@ AtomicFile& AtomicFile::operator=(AtomicFile&& other) noexcept {
 
 void AtomicFile::write(std::span<const std::byte> bytes) {
     if (fd_ < 0) throw Error("cannot write '" + destination_.string() + "': file is closed");
-    while (!bytes.empty()) {
-        if (used_ == kBufferSize) flush();
-        const std::size_t n = std::min(bytes.size(), kBufferSize - used_);
-        std::memcpy(buffer_ + used_, bytes.data(), n);
-        used_ += n;
-        bytes = bytes.subspan(n);
+    if (bytes.size() > kBufferSize - used_) {
+        // what does not fit goes to the file at once, without a copy into the buffer (a
+        // whole encoded image handed over in one write)
+        flush();
+        write_through(bytes.data(), bytes.size());
+        return;
     }
+    if (buffer_ == nullptr) buffer_ = new std::byte[kBufferSize];  // on the first small write
+    std::memcpy(buffer_ + used_, bytes.data(), bytes.size());
+    used_ += bytes.size();
 }
 
 void AtomicFile::write(std::string_view text) { write(std::as_bytes(std::span(text))); }
 
-void AtomicFile::flush() {
+void AtomicFile::write_through(const std::byte* data, std::size_t size) {
     std::size_t done = 0;
-    while (done < used_) {
-        const ssize_t n = ::write(fd_, buffer_ + done, used_ - done);
+    while (done < size) {
+        const ssize_t n = ::write(fd_, data + done, size - done);
         if (n < 0) {
             if (errno == EINTR) continue;
             const int err = errno;
@@ -122,6 +123,11 @@ void AtomicFile::flush() {
         }
         done += static_cast<std::size_t>(n);
     }
+}
+
+void AtomicFile::flush() {
+    if (used_ == 0) return;
+    write_through(buffer_, used_);
     used_ = 0;
 }
 

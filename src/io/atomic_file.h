@@ -36,12 +36,13 @@ class AtomicFile {
   private:
     AtomicFile() = default;
     void flush();
+    void write_through(const std::byte* data, std::size_t size);  ///< unbuffered, whole
     void discard() noexcept;
 
     std::filesystem::path destination_;
     std::filesystem::path temporary_;  ///< empty when writing the destination directly
     int fd_ = -1;
-    std::byte* buffer_ = nullptr;
+    std::byte* buffer_ = nullptr;  ///< allocated by the first write that is buffered
     std::size_t used_ = 0;
 };
 
