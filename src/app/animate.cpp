@@ -217,6 +217,13 @@ class FrameRenderer {
         const std::uint64_t under = canvas.draws_hash();
         if (layer_pieces_ < 0 || !canvas.has_layer() || under != under_hash_ ||
             done < layer_pieces_) {
+            for (const sim::BatchRun& r : runs) {
+                if (r.first_kept > 0) {
+                    // samples_needed_from() let the recording drop pieces the layer holds
+                    throw Error("animate: internal error: the layer of finished orbit pieces "
+                                "must be redrawn but their samples were dropped");
+                }
+            }
             plot::draw_figure(fig.figure, theme_, canvas, w, h, {true, 0, done, false});
             canvas.draw();
             canvas.save_layer();
@@ -231,6 +238,11 @@ class FrameRenderer {
         plot::draw_figure(fig.figure, theme_, canvas, w, h, {false, done, 1 << 30, true});
         canvas.draw_over_layer();
         canvas.read_into(image);
+    }
+
+    /// Per run of `runs` (those just rendered), the first sample a later frame reads.
+    std::vector<std::size_t> samples_needed(const std::vector<sim::BatchRun>& runs) const {
+        return samples_needed_from(scene_, runs, layer_pieces_);
     }
 
   private:
@@ -426,9 +438,9 @@ StreamedRuns::StreamedRuns(const scene::Scene& s) {
             b.spec = {sim::find_scheme(name), dt};
             b.final_state = initial;
             b.result.nonfinite_step = r.nonfinite;
-            // room for the whole run at sim.every, written row by row as the frames come
-            b.trajectory.reset(initial.size(), r.params.steps, r.params.every, dt);
+            b.dropped_max_abs_q.assign(initial.size(), 0.0);
             b.trajectory.reset(initial.size(), 0, r.params.every, dt);
+            r.capacity = 1;
             std::copy(initial.q.begin(), initial.q.end(), b.trajectory.q_row(0));
             std::copy(initial.v.begin(), initial.v.end(), b.trajectory.v_row(0));
             runs_.push_back(std::move(r));
@@ -436,6 +448,36 @@ StreamedRuns::StreamedRuns(const scene::Scene& s) {
         }
     }
 }
+
+namespace {
+
+/// The trajectory row of sample `smp` of a run that holds sample 0 and the samples from
+/// `first` on (first <= 1: every sample).
+std::size_t row_of(std::size_t smp, std::size_t first) {
+    return first <= 1 || smp == 0 ? smp : smp - first + 1;
+}
+
+/// Sizes `t` to `rows` rows keeping their values: a larger buffer (at least twice as large) is
+/// allocated and the rows copied when it has fewer than `rows`. The sample steps are those of
+/// `steps` steps when every sample is held (first <= 1), else only the row count is right.
+void resize_rows(sim::Trajectory& t, std::size_t& capacity, std::size_t rows, std::size_t first,
+                 std::int64_t steps, std::int64_t every, double dt) {
+    const std::size_t n = t.springs();
+    const auto fake = [&](std::size_t r) { return static_cast<std::int64_t>(r - 1) * every; };
+    if (rows > capacity) {
+        const std::size_t grown = std::max({rows, 2 * capacity, std::size_t{64}});
+        sim::Trajectory bigger;
+        bigger.reset(n, fake(grown), every, dt);
+        const std::size_t keep = std::min(t.samples(), rows);
+        std::copy_n(t.q_row(0), keep * t.stride(), bigger.q_row(0));
+        std::copy_n(t.v_row(0), keep * t.stride(), bigger.v_row(0));
+        t = std::move(bigger);
+        capacity = grown;
+    }
+    t.reset(n, first <= 1 ? steps : fake(rows), every, dt);
+}
+
+}  // namespace
 
 const std::vector<sim::BatchRun>& StreamedRuns::until(double t) {
     for (std::size_t i = 0; i < runs_.size(); ++i) {
@@ -456,17 +498,23 @@ const std::vector<sim::BatchRun>& StreamedRuns::until(double t) {
                 const std::int64_t st = res.nonfinite_step[j];
                 if (st >= 0 && r.nonfinite[j] < 0) r.nonfinite[j] = r.mark + st;
             }
-            b.trajectory.reset(n, steps, every, b.spec.dt);
+            const auto samples =
+                static_cast<std::size_t>(steps / every + 1 + (steps % every != 0 ? 1 : 0));
+            const std::size_t first = b.first_kept;
+            resize_rows(b.trajectory, r.capacity, row_of(samples - 1, first) + 1, first, steps,
+                        every, b.spec.dt);
             for (std::size_t smp = 1; smp < scratch_.samples(); ++smp) {
-                const std::size_t row =
-                    static_cast<std::size_t>((r.mark + scratch_.step(smp) + every - 1) / every);
+                const std::size_t row = row_of(
+                    static_cast<std::size_t>((r.mark + scratch_.step(smp) + every - 1) / every),
+                    first);
                 std::copy_n(scratch_.q_row(smp), n, b.trajectory.q_row(row));
                 std::copy_n(scratch_.v_row(smp), n, b.trajectory.v_row(row));
             }
             r.steps = steps;
+            b.last_step = steps;
             const std::int64_t mark = steps / every * every;
             if (mark != r.mark) {
-                const std::size_t row = static_cast<std::size_t>(mark / every);
+                const std::size_t row = row_of(static_cast<std::size_t>(mark / every), first);
                 std::copy_n(b.trajectory.q_row(row), n, r.at_mark.q.begin());
                 std::copy_n(b.trajectory.v_row(row), n, r.at_mark.v.begin());
                 r.mark = mark;
@@ -478,6 +526,35 @@ const std::vector<sim::BatchRun>& StreamedRuns::until(double t) {
         }
     }
     return cut_;
+}
+
+void StreamedRuns::release(const std::vector<std::size_t>& first_needed) {
+    for (std::size_t i = 0; i < runs_.size() && i < first_needed.size(); ++i) {
+        Run& r = runs_[i];
+        sim::BatchRun& b = cut_[i];
+        const std::size_t first = std::max<std::size_t>(b.first_kept, 1);
+        const std::size_t rows = b.trajectory.samples();
+        const std::size_t samples = first + rows - 1;
+        const std::size_t need = std::min(first_needed[i], samples - 1);
+        // rows go once as many can go as stay: each row is moved O(1) times on average, and
+        // the recording holds at most about twice what the frames read
+        if (need <= first || need - first < samples - need) continue;
+        const std::size_t n = r.at_mark.size(), stride = b.trajectory.stride();
+        const std::size_t from = row_of(need, first);
+        for (std::size_t row = 1; row < from; ++row)
+            for (std::size_t j = 0; j < n; ++j) {
+                const double x = b.trajectory.q_row(row)[j];
+                if (std::isfinite(x))
+                    b.dropped_max_abs_q[j] = std::max(b.dropped_max_abs_q[j], std::abs(x));
+            }
+        std::copy(b.trajectory.q_row(from), b.trajectory.q_row(0) + rows * stride,
+                  b.trajectory.q_row(1));
+        std::copy(b.trajectory.v_row(from), b.trajectory.v_row(0) + rows * stride,
+                  b.trajectory.v_row(1));
+        b.first_kept = need;
+        resize_rows(b.trajectory, r.capacity, rows - (from - 1), need, r.steps, r.params.every,
+                    b.spec.dt);
+    }
 }
 
 std::size_t StreamedRuns::recorded_bytes() const {
@@ -521,7 +598,9 @@ std::int64_t animate_scene(SceneRenderer& renderer, const scene::Scene& scene,
     FrameRenderer frames(renderer, s);
     io::Image image;
     for (std::int64_t k = first; k <= last; ++k) {
-        frames.render(runs.until(plan.time(k)), image);
+        const std::vector<sim::BatchRun>& cut = runs.until(plan.time(k));
+        frames.render(cut, image);
+        runs.release(frames.samples_needed(cut));  // memory flat in the length of the run
         sink->add(image, k);
         stopped();
         if (params.progress) {

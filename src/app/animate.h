@@ -52,12 +52,18 @@ scene::Scene with_energy_limits(scene::Scene scene);
 
 /// The runs of an animation's scene stepped forward frame by frame. Only what the frames show is
 /// recorded: the samples at multiples of sim.every and the frame's last step, as runs_until()
-/// cuts them from a run recorded at every step (the same values, bit for bit).
+/// cuts them from a run recorded at every step (the same values, bit for bit), and of those
+/// only the ones later frames still read once release() says which.
 class StreamedRuns {
   public:
     explicit StreamedRuns(const scene::Scene& scene);
     /// The runs cut at simulated time t [s]; t must not decrease from one call to the next.
     const std::vector<sim::BatchRun>& until(double t);
+    /// Lets the recording drop, per run, the samples before first_needed[r] (sample 0 is
+    /// always kept): the cut runs then hold a window (sim::BatchRun::first_kept), and their
+    /// memory does not grow with the length of the run. Samples go in batches, once as many
+    /// can go as stay.
+    void release(const std::vector<std::size_t>& first_needed);
     /// Bytes of samples the recording holds (its trajectories' rows).
     std::size_t recorded_bytes() const;
 
@@ -68,6 +74,7 @@ class StreamedRuns {
         std::int64_t mark = 0;                ///< the last recorded multiple of sim.every
         std::int64_t steps = 0;               ///< of the last cut
         std::vector<std::int64_t> nonfinite;  ///< per spring: first non-finite step, or -1
+        std::size_t capacity = 0;             ///< rows the trajectory's buffers have room for
     };
     std::vector<Run> runs_;
     std::vector<sim::BatchRun> cut_;

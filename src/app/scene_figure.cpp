@@ -10,6 +10,7 @@
 #include "analysis/energy.h"
 #include "analysis/exact.h"
 #include "analysis/step_matrix.h"
+#include "core/error.h"
 #include "core/format.h"
 #include "plot/theme.h"
 #include "sim/registry.h"
@@ -21,20 +22,69 @@ using glm::dvec2;
 using scene::Overlay;
 using scene::PanelKind;
 
+/// The samples of a run with the indices of the whole run, whether its trajectory holds every
+/// sample or a window of them (sim::BatchRun::first_kept); reading a sample that is not held
+/// throws, so a frame can never be drawn from missing data.
+class Samples {
+  public:
+    explicit Samples(const sim::BatchRun& r)
+        : t_(r.trajectory),
+          base_(r.first_kept),
+          samples_(r.first_kept > 0 ? r.first_kept + r.trajectory.samples() - 1
+                                    : r.trajectory.samples()),
+          last_step_(r.first_kept > 0 ? r.last_step : 0),
+          dropped_max_(r.first_kept > 0 ? &r.dropped_max_abs_q : nullptr) {}
+
+    std::size_t samples() const { return samples_; }
+    double dt() const { return t_.dt(); }
+    std::int64_t every() const { return t_.every(); }
+    std::int64_t step(std::size_t s) const {
+        if (base_ == 0) return t_.step(s);
+        return s + 1 == samples_ ? last_step_ : static_cast<std::int64_t>(s) * t_.every();
+    }
+    double t(std::size_t s) const { return static_cast<double>(step(s)) * t_.dt(); }
+    double q(std::size_t spring, std::size_t s) const { return t_.q(spring, row(s)); }
+    double v(std::size_t spring, std::size_t s) const { return t_.v(spring, row(s)); }
+    /// Whether sample s is held.
+    bool held(std::size_t s) const { return base_ == 0 || s == 0 || s >= base_; }
+    /// The largest finite |q| of a spring over every sample, held or not.
+    double max_abs_q(std::size_t spring) const {
+        double m = dropped_max_ != nullptr ? (*dropped_max_)[spring] : 0;
+        for (std::size_t s = 0; s < samples_; ++s) {
+            if (!held(s)) s = base_;
+            const double x = q(spring, s);
+            if (std::isfinite(x)) m = std::max(m, std::abs(x));
+        }
+        return m;
+    }
+
+  private:
+    std::size_t row(std::size_t s) const {
+        if (base_ == 0 || s == 0) return s;
+        if (s < base_) throw Error("animation: sample " + std::to_string(s) + " was dropped");
+        return s - base_ + 1;
+    }
+
+    const sim::Trajectory& t_;
+    std::size_t base_, samples_;
+    std::int64_t last_step_;
+    const std::vector<double>* dropped_max_;
+};
+
 constexpr std::size_t kMaxExactOrbits = 8;
 constexpr std::size_t kMaxCurrentMarkers = 256;  ///< animation: current-state markers per run
 constexpr std::int64_t kFramesPerPiece = 4;      ///< animation: frames per piece of an orbit
 
 /// The sample where piece m of a growing orbit starts (see plot::Series::chunk): the last
 /// multiple of sim.every at or before the step frame m * kFramesPerPiece shows.
-std::size_t piece_start(const scene::Animation& a, const sim::Trajectory& t, std::int64_t m) {
+std::size_t piece_start(const scene::Animation& a, const Samples& t, std::int64_t m) {
     const double time = static_cast<double>(m * kFramesPerPiece) / a.fps * a.time_scale;
     return static_cast<std::size_t>(std::llround(time / t.dt()) / t.every());
 }
 
 /// The pieces of a trajectory that no later frame changes: those ending at or before its last
 /// sample at a multiple of sim.every.
-int finished_pieces(const scene::Animation& a, const sim::Trajectory& t) {
+int finished_pieces(const scene::Animation& a, const Samples& t) {
     const auto last = static_cast<std::size_t>(t.step(t.samples() - 1) / t.every());
     int m = 0;
     while (piece_start(a, t, m + 1) <= last && piece_start(a, t, m + 1) > piece_start(a, t, m)) ++m;
@@ -190,14 +240,6 @@ Limits phase_window(const sim::Ensemble& e) {
     return {{-f * qa, f * qa}, {-f * va, f * va}};
 }
 
-double max_abs(const sim::Trajectory& t, std::size_t spring, bool q) {
-    double m = 0;
-    for (std::size_t s = 0; s < t.samples(); ++s) {
-        const double x = q ? t.q(spring, s) : t.v(spring, s);
-        if (std::isfinite(x)) m = std::max(m, std::abs(x));
-    }
-    return m;
-}
 
 plot::Panel phase_panel(const Instance& in, const std::vector<sim::BatchRun>& runs,
                         const plot::Theme& theme, const scene::Animation* animation,
@@ -215,7 +257,7 @@ plot::Panel phase_panel(const Instance& in, const std::vector<sim::BatchRun>& ru
             if (!first) first = find_run(runs, sc, dt);
     if (!first) return p;
     // the initial states are the trajectory's first sample
-    const sim::Trajectory& t0 = first->trajectory;
+    const Samples t0(*first);
     sim::Ensemble start = first->final_state;
     for (std::size_t i = 0; i < start.size(); ++i) start.q[i] = t0.q(i, 0), start.v[i] = t0.v(i, 0);
     const Limits win = phase_window(start);
@@ -257,7 +299,7 @@ plot::Panel phase_panel(const Instance& in, const std::vector<sim::BatchRun>& ru
         for (double dt : in.dts) {
             const sim::BatchRun* run = find_run(runs, sc, dt);
             if (!run) continue;
-            const sim::Trajectory& t = run->trajectory;
+            const Samples t(*run);
             const plot::Color col = plot::scheme_color(sc);
             const std::string label =
                 title_of(sc) + (in.dts.size() > 1 ? ", \\Delta t = " + dt_text(dt) : "");
@@ -308,6 +350,19 @@ plot::Panel phase_panel(const Instance& in, const std::vector<sim::BatchRun>& ru
                     for (std::int64_t m = 0;; ++m) {
                         const std::size_t from = piece_start(*animation, t, m);
                         if (from + 1 >= t.samples()) break;
+                        // a piece whose samples were dropped is in the frames' layer already;
+                        // the first keeps its legend entry
+                        if (!t.held(from) || !t.held(from + 1)) {
+                            if (i == 0 && m == 0) {
+                                plot::Series ser;
+                                ser.color = many ? blend_over(col, alpha, theme) : col;
+                                ser.width = width;
+                                ser.chunk = 0;
+                                ser.label = label;
+                                pieces.push_back(std::move(ser));
+                            }
+                            continue;
+                        }
                         const std::size_t to =
                             std::min(piece_start(*animation, t, m + 1), t.samples() - 1);
                         plot::Series ser;
@@ -410,7 +465,7 @@ plot::Panel phase_panel(const Instance& in, const std::vector<sim::BatchRun>& ru
             }
             // what leaves the window, and divergence
             double worst = 0;
-            for (std::size_t i = 0; i < n; ++i) worst = std::max(worst, max_abs(t, i, true));
+            for (std::size_t i = 0; i < n; ++i) worst = std::max(worst, t.max_abs_q(i));
             if (!spec.x_limits && worst > p.x.limits->second) {
                 char buf[160];
                 std::snprintf(buf, sizeof buf, "off the window: |q| reaches %.3g", worst);
@@ -459,7 +514,7 @@ plot::Panel time_panel(const Instance& in, const std::vector<sim::BatchRun>& run
         for (double dt : in.dts) {
             const sim::BatchRun* run = find_run(runs, sc, dt);
             if (!run) continue;
-            const sim::Trajectory& t = run->trajectory;
+            const Samples t(*run);
             const auto& e = run->final_state;
             const double m = e.m[0], k = e.k[0], c = e.c[0];
             const double e0 = analysis::energy(m, k, t.q(0, 0), t.v(0, 0));
@@ -746,7 +801,7 @@ SceneFigure build_scene_figure(const scene::Scene& s, const std::vector<sim::Bat
     if (s.animation && s.animation->label && !out.figure.panels.empty()) {
         double now = 0;
         for (const sim::BatchRun& r : runs) {
-            const sim::Trajectory& t = r.trajectory;
+            const Samples t(r);
             if (t.samples() > 0) now = std::max(now, t.t(t.samples() - 1));
         }
         char buf[64];
@@ -763,6 +818,74 @@ SceneFigure build_scene_figure(const scene::Scene& s, const std::vector<sim::Bat
                                0});
     }
     return out;
+}
+
+std::vector<std::size_t> samples_needed_from(const scene::Scene& s,
+                                             const std::vector<sim::BatchRun>& runs,
+                                             int layer_pieces) {
+    const std::vector<std::size_t> any(runs.size(), 0);
+    if (!s.animation) return any;
+    const scene::Animation& a = *s.animation;
+    const double trail = a.trail ? *a.trail : 0;
+    // runs no panel shows: the running label reads their last sample
+    std::vector<std::size_t> need;
+    for (const sim::BatchRun& r : runs) need.push_back(Samples(r).samples() - 1);
+    std::vector<bool> shown(runs.size(), false);
+    bool under_changes = false, grows = false;
+    for (const Instance& in : expand_panels(s)) {
+        const scene::Panel& spec = in.spec;
+        if (spec.kind == PanelKind::energy || spec.kind == PanelKind::position) return any;
+        if (spec.kind != PanelKind::phase) continue;
+        const sim::BatchRun* first = nullptr;
+        for (const auto& sc : in.schemes)
+            for (double dt : in.dts)
+                if (!first) first = find_run(runs, sc, dt);
+        if (!first) continue;
+        const Samples t0(*first);
+        const double duration = t0.t(t0.samples() - 1);
+        for (const auto& sc : in.schemes) {
+            for (double dt : in.dts) {
+                const sim::BatchRun* run = find_run(runs, sc, dt);
+                if (!run) continue;
+                const auto r = static_cast<std::size_t>(run - runs.data());
+                const Samples t(*run);
+                const sim::Ensemble& e = run->final_state;
+                const std::size_t n = e.size();
+                if (has(spec, Overlay::arrows) && n <= kMaxExactOrbits) return any;
+                if (has(spec, Overlay::area) && n >= 3) under_changes = true;
+                if (has(spec, Overlay::exact) && n <= kMaxExactOrbits) {
+                    // the exact orbit spans one period when undamped, else the whole run
+                    for (std::size_t i = 0; i < n; ++i)
+                        if (e.c[i] != 0 || duration < 2 * std::numbers::pi / std::sqrt(e.k[i] / e.m[i]))
+                            under_changes = true;
+                }
+                const bool grow = trail <= 0 && static_cast<double>(kFramesPerPiece) / a.fps *
+                                                        a.time_scale >=
+                                                    2 * dt * static_cast<double>(t.every());
+                std::size_t from = t.samples() - 1;  // markers, start and end, area: the last
+                if (!has(spec, Overlay::area) && n > 0) {
+                    if (grow) {
+                        grows = true;
+                        from = layer_pieces < 0
+                                   ? 0
+                                   : std::min(from, piece_start(a, t, layer_pieces));
+                    } else if (trail > 0) {
+                        // a trail skips the samples whose successor is older than `trail`
+                        const double now = t.t(t.samples() - 1);
+                        std::size_t k = t.samples() - 1;
+                        while (k > 0 && t.held(k - 1) && now - t.t(k) <= trail) --k;
+                        from = std::min(from, k);
+                    } else {
+                        from = 0;  // the whole orbit
+                    }
+                }
+                need[r] = shown[r] ? std::min(need[r], from) : from;
+                shown[r] = true;
+            }
+        }
+    }
+    if (grows && under_changes) return any;
+    return need;
 }
 
 std::vector<sim::BatchRun> runs_until(const scene::Scene& s,
