@@ -185,7 +185,7 @@ class PipelinedFrames final : public FrameSink {
     std::condition_variable changed_;
     std::deque<std::pair<io::Image, std::int64_t>> queue_;
     std::vector<io::Image> spare_;  ///< images to reuse
-    int busy_ = 0;  ///< frames the workers are encoding
+    int busy_ = 0;                  ///< frames the workers are encoding
     bool done_ = false;
     std::exception_ptr error_;
     std::vector<std::thread> workers_;  ///< last: started once the rest is ready
@@ -220,8 +220,9 @@ class FrameRenderer {
             for (const sim::BatchRun& r : runs) {
                 if (r.first_kept > 0) {
                     // samples_needed_from() let the recording drop pieces the layer holds
-                    throw Error("animate: internal error: the layer of finished orbit pieces "
-                                "must be redrawn but their samples were dropped");
+                    throw Error(
+                        "animate: internal error: the layer of finished orbit pieces "
+                        "must be redrawn but their samples were dropped");
                 }
             }
             plot::draw_figure(fig.figure, theme_, canvas, w, h, {true, 0, done, false});

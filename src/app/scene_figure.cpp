@@ -240,7 +240,6 @@ Limits phase_window(const sim::Ensemble& e) {
     return {{-f * qa, f * qa}, {-f * va, f * va}};
 }
 
-
 plot::Panel phase_panel(const Instance& in, const std::vector<sim::BatchRun>& runs,
                         const plot::Theme& theme, const scene::Animation* animation,
                         int* finished) {
@@ -856,19 +855,19 @@ std::vector<std::size_t> samples_needed_from(const scene::Scene& s,
                 if (has(spec, Overlay::exact) && n <= kMaxExactOrbits) {
                     // the exact orbit spans one period when undamped, else the whole run
                     for (std::size_t i = 0; i < n; ++i)
-                        if (e.c[i] != 0 || duration < 2 * std::numbers::pi / std::sqrt(e.k[i] / e.m[i]))
+                        if (e.c[i] != 0 ||
+                            duration < 2 * std::numbers::pi / std::sqrt(e.k[i] / e.m[i]))
                             under_changes = true;
                 }
-                const bool grow = trail <= 0 && static_cast<double>(kFramesPerPiece) / a.fps *
-                                                        a.time_scale >=
-                                                    2 * dt * static_cast<double>(t.every());
+                const bool grow =
+                    trail <= 0 && static_cast<double>(kFramesPerPiece) / a.fps * a.time_scale >=
+                                      2 * dt * static_cast<double>(t.every());
                 std::size_t from = t.samples() - 1;  // markers, start and end, area: the last
                 if (!has(spec, Overlay::area) && n > 0) {
                     if (grow) {
                         grows = true;
-                        from = layer_pieces < 0
-                                   ? 0
-                                   : std::min(from, piece_start(a, t, layer_pieces));
+                        from =
+                            layer_pieces < 0 ? 0 : std::min(from, piece_start(a, t, layer_pieces));
                     } else if (trail > 0) {
                         // a trail skips the samples whose successor is older than `trail`
                         const double now = t.t(t.samples() - 1);

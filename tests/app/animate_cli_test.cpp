@@ -3,6 +3,7 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 #include <spawn.h>
+#include <sys/resource.h>
 #include <sys/wait.h>
 
 #include <chrono>
@@ -271,6 +272,54 @@ TEST(AnimateCli, SigintStopsFramesAndLeavesOnlyWholeFrames) {
         EXPECT_EQ(files[i], want);  // no temporary file, no gap
         EXPECT_EQ(read_text(out / files[i]).substr(1, 3), "PNG");
     }
+}
+
+/// Runs `phasespace ARGS...` to completion; returns its peak resident set [bytes] (getrusage of
+/// the child, ru_maxrss) and sets `status`.
+long long peak_rss_bytes(std::vector<std::string> args, int& status) {
+    args.insert(args.begin(), PHASESPACE_EXE);
+    std::vector<char*> argv;
+    for (auto& a : args) argv.push_back(a.data());
+    argv.push_back(nullptr);
+    pid_t pid = -1;
+    posix_spawn_file_actions_t fa;
+    posix_spawn_file_actions_init(&fa);
+    posix_spawn_file_actions_addopen(&fa, 1, "/dev/null", O_WRONLY, 0);
+    posix_spawn_file_actions_addopen(&fa, 2, "/dev/null", O_WRONLY, 0);
+    EXPECT_EQ(posix_spawn(&pid, argv[0], &fa, nullptr, argv.data(), environ), 0);
+    posix_spawn_file_actions_destroy(&fa);
+    rusage usage{};
+    status = -1;
+    ::wait4(pid, &status, 0, &usage);
+    return static_cast<long long>(usage.ru_maxrss) * 1024;
+}
+
+TEST(AnimateCli, MemoryStaysFlatInTheFrameCount) {
+    // one orbit growing at every step (dt 1 ms, sim.every = 1), the run as long as the video:
+    // 30 frames per simulated second, 200 frames against 3000 (6.7 s against 100 s simulated)
+    const auto dir = test::scratch_dir("animate-cli-memory");
+    const auto scene = dir / "long.toml";
+    std::ofstream(scene) << "[figure]\nwidth = 128\nheight = 128\n[sim]\n"
+                            "schemes = [\"symplectic-euler\"]\ndt = 0.001\nduration = 100\n"
+                            "[[panel]]\nkind = \"phase\"\noverlays = [\"exact\"]\n"
+                            "[animation]\nfps = 30\nframes = 3000\n";
+    int status = 0;
+    const long long shorter =
+        peak_rss_bytes({"animate", scene.string(), "-o", (dir / "short.gif").string(), "--quiet",
+                        "--set", "animation.frames=200", "--set", "sim.duration=6.6666666667"},
+                       status);
+    ASSERT_TRUE(WIFEXITED(status) && WEXITSTATUS(status) == 0) << status;
+    const long long longer = peak_rss_bytes(
+        {"animate", scene.string(), "-o", (dir / "long.gif").string(), "--quiet"}, status);
+    ASSERT_TRUE(WIFEXITED(status) && WEXITSTATUS(status) == 0) << status;
+    // The whole history of the longer run: 100 000 samples of one spring, each a row of
+    // q and v padded to a tile of 64 springs (sim/trajectory.h), 102 MB; the curve's points
+    // for the figure are 1.6 MB more. Holding a fraction of it shows as growth.
+    const double whole_history = 100000.0 * 64 * 2 * sizeof(double);
+    EXPECT_LT(static_cast<double>(longer - shorter), whole_history / 8)
+        << "peak RSS " << shorter / 1024 << " kB at 200 frames, " << longer / 1024 << " kB at 3000";
+    EXPECT_TRUE(std::filesystem::file_size(dir / "long.gif") >
+                std::filesystem::file_size(dir / "short.gif"));
 }
 
 }  // namespace

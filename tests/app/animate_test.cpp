@@ -181,6 +181,97 @@ TEST(StreamedRuns, RecordOnlyTheSamplesTheFramesShow) {
     EXPECT_EQ(runs.recorded_bytes(), 2 * (6 + 13) * row);
 }
 
+TEST(StreamedRuns, ReleasedSamplesLeaveAWindowWithTheSameValues) {
+    const scene::Scene s = scene::parse_scene(kScene, "a.toml", {"sim.every=1", "sim.duration=6"});
+    const auto full = app::simulate_scene(s, true);
+    app::StreamedRuns streamed(s);
+    std::size_t most_bytes = 0;
+    for (double t = 0.1; t <= 6.0; t += 0.1) {
+        const auto& a = streamed.until(t);
+        const auto b = app::runs_until(s, full, t);
+        for (std::size_t r = 0; r < a.size(); ++r) {
+            const sim::Trajectory &x = a[r].trajectory, &y = b[r].trajectory;
+            const std::size_t first = std::max<std::size_t>(a[r].first_kept, 1);
+            ASSERT_EQ(first + x.samples() - 1, y.samples()) << "t = " << t;
+            EXPECT_EQ(x.q(0, 0), y.q(0, 0));  // sample 0 is always held
+            for (std::size_t row = 1; row < x.samples(); ++row) {
+                ASSERT_EQ(x.q(0, row), y.q(0, first + row - 1)) << "t = " << t << " row " << row;
+                ASSERT_EQ(x.v(0, row), y.v(0, first + row - 1));
+            }
+            if (a[r].first_kept > 0) {
+                EXPECT_EQ(a[r].last_step, y.step(y.samples() - 1));
+                double dropped = 0;
+                for (std::size_t smp = 1; smp < a[r].first_kept; ++smp)
+                    dropped = std::max(dropped, std::abs(y.q(0, smp)));
+                EXPECT_EQ(a[r].dropped_max_abs_q[0], dropped) << "t = " << t;
+            }
+            EXPECT_EQ(a[r].final_state.q, b[r].final_state.q);
+        }
+        // keep the last 0.5 s of every run
+        std::vector<std::size_t> need;
+        for (const sim::BatchRun& r : b)
+            need.push_back(r.trajectory.samples() -
+                           std::min<std::size_t>(r.trajectory.samples(),
+                                                 static_cast<std::size_t>(0.5 / r.spec.dt)));
+        streamed.release(need);
+        most_bytes = std::max(most_bytes, streamed.recorded_bytes());
+    }
+    // 6 s at dt 0.02 and 0.05 for 2 schemes: 2 x (301 + 121) rows of 64 springs x 2 doubles in
+    // all; a window of 0.5 s is 25 or 10 rows, held at most about twice over
+    const std::size_t row = 64 * 2 * sizeof(double);
+    EXPECT_LE(most_bytes, 2 * (2 * 25 + 2 * 10 + 4) * row);
+    EXPECT_GE(streamed.until(6.0)[0].first_kept, 121u - 2 * 11);  // 121 samples at dt 0.05
+}
+
+TEST(AnimationFigure, FramesReadOnlyTheSamplesTheirPictureNeeds) {
+    const auto needed = [](const std::vector<std::string>& sets, double t, int layer) {
+        const scene::Scene s = app::animation_scene(scene::parse_scene(kScene, "a.toml", sets));
+        return app::samples_needed_from(s, app::runs_until(s, app::simulate_scene(s, true), t),
+                                        layer);
+    };
+    // growing orbits (forward Euler at dt 0.05, every 3rd step): the pieces not in the layer,
+    // once the exact orbit under them is whole (one period, 2 pi / 10 s here)
+    const std::vector<std::size_t> grown = needed({"sim.duration=6"}, 5.0, 10);
+    ASSERT_EQ(grown.size(), 4u);  // 2 schemes x dt 0.05, 0.02
+    // piece 10 starts at frame 40, t = 4.0 s: step 80 at dt 0.05, sample 80 / 3
+    EXPECT_EQ(grown[0], 26u);
+    EXPECT_EQ(needed({"sim.duration=6"}, 0.5, 1), std::vector<std::size_t>(4, 0));   // < 1 period
+    EXPECT_EQ(needed({"sim.duration=6"}, 5.0, -1), std::vector<std::size_t>(4, 0));  // no layer
+    // a trail: the samples of its last 0.4 s and the one before (every 3rd step of 0.05 s)
+    const std::vector<std::size_t> trail =
+        needed({"sim.duration=6", "animation.trail=0.4"}, 5.0, -1);
+    EXPECT_EQ(trail[0], 30u);  // sample 30 at 4.5 s, its successor at 4.65 s is 0.35 s old
+    // the whole history: a time panel, arrows, a damped exact orbit under growing pieces
+    for (const char* more :
+         {"panel[0].kind=\"energy\"", "panel[0].overlays=[\"arrows\"]", "model.c=0.1"}) {
+        EXPECT_EQ(needed({"sim.duration=6", more}, 5.0, 10), std::vector<std::size_t>(4, 0))
+            << more;
+    }
+}
+
+TEST_F(Animation, LongAnimationsMatchRendersAfterTheirOldSamplesAreDropped) {
+    for (const std::vector<std::string>& sets :
+         {std::vector<std::string>{"sim.duration=8", "sim.every=1"},
+          std::vector<std::string>{"sim.duration=8", "animation.trail=0.6"}}) {
+        const scene::Scene s = app::animation_scene(scene::parse_scene(kScene, "a.toml", sets));
+        const app::FramePlan plan = app::plan_frames(s);
+        ASSERT_EQ(plan.frames, 81);
+        const auto dir = scratch("animate-dropped");
+        app::AnimateParams p;
+        p.output = dir;
+        p.format = app::AnimationFormat::frames;
+        ASSERT_EQ(app::animate_scene(renderer(), s, p), plan.frames);
+        for (const std::int64_t k : {30, 55, 80}) {
+            const io::Image frame = io::read_png(dir / app::frame_name(k, plan.frames));
+            std::vector<std::string> still_sets = sets;
+            still_sets.push_back("sim.duration=" + exact(plan.time(k)));
+            const io::Image still =
+                renderer().render(scene::parse_scene(kScene, "a.toml", still_sets));
+            EXPECT_TRUE(frame == still) << "frame " << k << " with " << sets.back();
+        }
+    }
+}
+
 TEST_F(Animation, AutoEnergyLimitsComeFromTheWholeRunAndStayPut) {
     // forward Euler multiplies the energy by exactly 1 + dt^2 k / m per step
     const scene::Scene s = app::with_energy_limits(app::animation_scene(
