@@ -199,7 +199,10 @@ class FrameRenderer {
     FrameRenderer(SceneRenderer& renderer, const scene::Scene& s)
         : renderer_(renderer), scene_(s), theme_(scene_theme(s)) {}
 
-    void render(const std::vector<sim::BatchRun>& runs, io::Image& image) {
+    /// Renders the frame of `runs` into `image`; without an image only brings the layer up to
+    /// that frame (a shard's frames before its first: the layer then holds what a full run's
+    /// holds, and the samples behind it can go).
+    void render(const std::vector<sim::BatchRun>& runs, io::Image* image) {
         const SceneFigure fig = build_scene_figure(scene_, runs);
         render::Canvas& canvas = renderer_.canvas_for(scene_);
         const int w = scene_.figure.width, h = scene_.figure.height;
@@ -207,8 +210,9 @@ class FrameRenderer {
         for (const plot::Panel& p : fig.figure.panels)
             for (const plot::Series& ser : p.series) pieces |= ser.chunk >= 0;
         if (!pieces) {
+            if (image == nullptr) return;
             plot::draw_figure(fig.figure, theme_, canvas, w, h);
-            canvas.render_into(image);
+            canvas.render_into(*image);
             return;
         }
         const int done = fig.finished_pieces;
@@ -236,9 +240,10 @@ class FrameRenderer {
             canvas.save_layer();
             layer_pieces_ = done;
         }
+        if (image == nullptr) return;
         plot::draw_figure(fig.figure, theme_, canvas, w, h, {false, done, 1 << 30, true});
         canvas.draw_over_layer();
-        canvas.read_into(image);
+        canvas.read_into(*image);
     }
 
     /// Per run of `runs` (those just rendered), the first sample a later frame reads.
@@ -594,13 +599,21 @@ std::int64_t animate_scene(SceneRenderer& renderer, const scene::Scene& scene,
     };
     StreamedRuns runs(s);
     stopped();
-    const auto start = std::chrono::steady_clock::now();
     const std::int64_t total = last - first + 1;
     FrameRenderer frames(renderer, s);
+    // a shard goes through the frames before its first as a full run does, without drawing
+    // them: its memory is then that of a full run (flat), not the whole history up to `first`
+    for (std::int64_t k = 0; k < first; ++k) {
+        const std::vector<sim::BatchRun>& cut = runs.until(plan.time(k));
+        frames.render(cut, nullptr);
+        runs.release(frames.samples_needed(cut));
+        stopped();
+    }
+    const auto start = std::chrono::steady_clock::now();
     io::Image image;
     for (std::int64_t k = first; k <= last; ++k) {
         const std::vector<sim::BatchRun>& cut = runs.until(plan.time(k));
-        frames.render(cut, image);
+        frames.render(cut, &image);
         runs.release(frames.samples_needed(cut));  // memory flat in the length of the run
         sink->add(image, k);
         stopped();

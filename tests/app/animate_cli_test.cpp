@@ -320,6 +320,16 @@ TEST(AnimateCli, MemoryStaysFlatInTheFrameCount) {
         << "peak RSS " << shorter / 1024 << " kB at 200 frames, " << longer / 1024 << " kB at 3000";
     EXPECT_TRUE(std::filesystem::file_size(dir / "long.gif") >
                 std::filesystem::file_size(dir / "short.gif"));
+    // a shard at the end goes through the 2990 frames before it without holding their history
+    const long long shard =
+        peak_rss_bytes({"animate", scene.string(), "-o", (dir / "shard").string(), "--quiet",
+                        "--format", "frames", "--frames", "2991:3000"},
+                       status);
+    ASSERT_TRUE(WIFEXITED(status) && WEXITSTATUS(status) == 0) << status;
+    EXPECT_LT(static_cast<double>(shard - shorter), whole_history / 8)
+        << "peak RSS " << shorter / 1024 << " kB at 200 frames, " << shard / 1024
+        << " kB for frames 2991:3000";
+    EXPECT_TRUE(std::filesystem::exists(dir / "shard" / "frame_03000.png"));
 }
 
 }  // namespace

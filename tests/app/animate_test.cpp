@@ -269,6 +269,17 @@ TEST_F(Animation, LongAnimationsMatchRendersAfterTheirOldSamplesAreDropped) {
                 renderer().render(scene::parse_scene(kScene, "a.toml", still_sets));
             EXPECT_TRUE(frame == still) << "frame " << k << " with " << sets.back();
         }
+        // a shard goes through the frames before it the same way: the same bytes
+        const auto shard = scratch("animate-dropped-shard");
+        p.output = shard;
+        p.first = 55, p.last = 80;
+        ASSERT_EQ(app::animate_scene(renderer(), s, p), 26);
+        for (const std::int64_t k : {55, 56, 80}) {
+            const std::string name = app::frame_name(k, plan.frames);
+            EXPECT_TRUE(io::read_png(shard / name) == io::read_png(dir / name))
+                << "frame " << k << " with " << sets.back();
+        }
+        EXPECT_FALSE(std::filesystem::exists(shard / app::frame_name(54, plan.frames)));
     }
 }
 
