@@ -91,6 +91,22 @@ int finished_pieces(const scene::Animation& a, const Samples& t) {
     return m;
 }
 
+/// Whether a run's curves grow in pieces (plot::Series::chunk) in an animation: no trail, and
+/// pieces of at least two samples, so that they start at distinct samples.
+bool grows_in_pieces(const scene::Animation* a, const Samples& t) {
+    return a != nullptr && !(a->trail && *a->trail > 0) &&
+           static_cast<double>(kFramesPerPiece) / a->fps * a->time_scale >=
+               2 * t.dt() * static_cast<double>(t.every());
+}
+
+/// Whether a time panel's curves grow in pieces: nothing under them may change from frame to
+/// frame (fixed limits, no exact curve over the run so far).
+bool time_panel_grows(const scene::Panel& spec, const scene::Animation* a, const Samples& t) {
+    return grows_in_pieces(a, t) && spec.x_limits && spec.y_limits &&
+           std::find(spec.overlays.begin(), spec.overlays.end(), Overlay::exact) ==
+               spec.overlays.end();
+}
+
 std::string dt_text(double dt) { return format_number(dt); }
 
 bool has(const scene::Panel& p, Overlay o) {
@@ -337,10 +353,7 @@ plot::Panel phase_panel(const Instance& in, const std::vector<sim::BatchRun>& ru
             const double now = t.t(t.samples() - 1);
             const double trail = animation && animation->trail ? *animation->trail : 0;
             // pieces of at least two samples, so that they start at distinct samples
-            const bool grow =
-                animation && trail <= 0 &&
-                static_cast<double>(kFramesPerPiece) / animation->fps * animation->time_scale >=
-                    2 * dt * static_cast<double>(t.every());
+            const bool grow = grows_in_pieces(animation, t);
             if (grow) {
                 // an orbit that only grows: drawn in pieces that later frames keep
                 if (orbit_springs > 0)
@@ -495,7 +508,8 @@ plot::Panel phase_panel(const Instance& in, const std::vector<sim::BatchRun>& ru
 }
 
 plot::Panel time_panel(const Instance& in, const std::vector<sim::BatchRun>& runs,
-                       const plot::Theme& theme, bool energy) {
+                       const plot::Theme& theme, bool energy, const scene::Animation* animation,
+                       int* finished) {
     const scene::Panel& spec = in.spec;
     plot::Panel p;
     p.title = in.title;
@@ -509,6 +523,7 @@ plot::Panel time_panel(const Instance& in, const std::vector<sim::BatchRun>& run
     if (spec.y_limits) p.y.limits = std::pair{(*spec.y_limits)[0], (*spec.y_limits)[1]};
     bool exact_done = false;
     double t_end = 0;
+    std::vector<plot::Series> pieces;  ///< the growing curves' pieces, drawn after the rest
     for (const auto& sc : in.schemes) {
         for (double dt : in.dts) {
             const sim::BatchRun* run = find_run(runs, sc, dt);
@@ -517,17 +532,42 @@ plot::Panel time_panel(const Instance& in, const std::vector<sim::BatchRun>& run
             const auto& e = run->final_state;
             const double m = e.m[0], k = e.k[0], c = e.c[0];
             const double e0 = analysis::energy(m, k, t.q(0, 0), t.v(0, 0));
+            const auto y_of = [&](std::size_t smp) {
+                return energy ? analysis::energy(m, k, t.q(0, smp), t.v(0, smp)) / e0 : t.q(0, smp);
+            };
             plot::Series ser;
-            for (std::size_t smp = 0; smp < t.samples(); ++smp) {
-                const double y =
-                    energy ? analysis::energy(m, k, t.q(0, smp), t.v(0, smp)) / e0 : t.q(0, smp);
-                ser.points.push_back({t.t(smp), y});
-            }
             ser.color = plot::scheme_color(sc);
             ser.width = theme.line_width;
             ser.label = title_of(sc) + (in.dts.size() > 1 ? ", \\Delta t = " + dt_text(dt) : "");
             t_end = std::max(t_end, t.t(t.samples() - 1));
-            p.series.push_back(std::move(ser));
+            if (time_panel_grows(spec, animation, t)) {
+                // a curve that only grows under fixed axes: in pieces that later frames keep, as
+                // the phase panels' orbits (the first keeps the legend entry)
+                *finished = std::min(*finished, finished_pieces(*animation, t));
+                for (std::int64_t mp = 0;; ++mp) {
+                    const std::size_t from = piece_start(*animation, t, mp);
+                    if (from + 1 >= t.samples()) break;
+                    plot::Series piece;
+                    piece.color = ser.color, piece.width = ser.width;
+                    piece.chunk = static_cast<int>(mp);
+                    if (mp == 0) piece.label = ser.label;
+                    if (t.held(from) && t.held(from + 1)) {
+                        const std::size_t to =
+                            std::min(piece_start(*animation, t, mp + 1), t.samples() - 1);
+                        piece.points.reserve(to - from + 1);
+                        for (std::size_t smp = from; smp <= to; ++smp)
+                            piece.points.push_back({t.t(smp), y_of(smp)});
+                    } else if (mp != 0) {
+                        continue;  // in the frames' layer already
+                    }
+                    pieces.push_back(std::move(piece));
+                }
+            } else {
+                ser.points.reserve(t.samples());
+                for (std::size_t smp = 0; smp < t.samples(); ++smp)
+                    ser.points.push_back({t.t(smp), y_of(smp)});
+                p.series.push_back(std::move(ser));  // its colour is read below: a POD
+            }
             if (has(spec, Overlay::exact) && !exact_done) {
                 plot::Series ex;
                 const double duration = t.t(t.samples() - 1);
@@ -557,6 +597,7 @@ plot::Panel time_panel(const Instance& in, const std::vector<sim::BatchRun>& run
             }
         }
     }
+    for (plot::Series& piece : pieces) p.series.push_back(std::move(piece));
     if (!p.x.limits && t_end > 0) p.x.limits = std::pair{0.0, t_end};
     if (energy && !p.y.limits && !p.y.log) {
         // keep a diverging energy from squashing the others: clip at 3x the start
@@ -783,10 +824,10 @@ SceneFigure build_scene_figure(const scene::Scene& s, const std::vector<sim::Bat
                     in, runs, theme, s.animation ? &*s.animation : nullptr, &out.finished_pieces));
                 break;
             case PanelKind::energy:
-                out.figure.panels.push_back(time_panel(in, runs, theme, true));
-                break;
             case PanelKind::position:
-                out.figure.panels.push_back(time_panel(in, runs, theme, false));
+                out.figure.panels.push_back(
+                    time_panel(in, runs, theme, in.spec.kind == PanelKind::energy,
+                               s.animation ? &*s.animation : nullptr, &out.finished_pieces));
                 break;
             case PanelKind::stability:
                 out.figure.panels.push_back(stability_panel(s, in, theme));
@@ -833,7 +874,25 @@ std::vector<std::size_t> samples_needed_from(const scene::Scene& s,
     bool under_changes = false, grows = false;
     for (const Instance& in : expand_panels(s)) {
         const scene::Panel& spec = in.spec;
-        if (spec.kind == PanelKind::energy || spec.kind == PanelKind::position) return any;
+        if (spec.kind == PanelKind::energy || spec.kind == PanelKind::position) {
+            // the first spring's curve, in pieces when nothing under it changes
+            for (const auto& sc : in.schemes)
+                for (double dt : in.dts) {
+                    const sim::BatchRun* run = find_run(runs, sc, dt);
+                    if (!run) continue;
+                    const auto r = static_cast<std::size_t>(run - runs.data());
+                    const Samples t(*run);
+                    if (!time_panel_grows(spec, &a, t)) return any;
+                    grows = true;
+                    const std::size_t from =
+                        layer_pieces < 0
+                            ? 0
+                            : std::min(t.samples() - 1, piece_start(a, t, layer_pieces));
+                    need[r] = shown[r] ? std::min(need[r], from) : from;
+                    shown[r] = true;
+                }
+            continue;
+        }
         if (spec.kind != PanelKind::phase) continue;
         const sim::BatchRun* first = nullptr;
         for (const auto& sc : in.schemes)
@@ -859,9 +918,7 @@ std::vector<std::size_t> samples_needed_from(const scene::Scene& s,
                             duration < 2 * std::numbers::pi / std::sqrt(e.k[i] / e.m[i]))
                             under_changes = true;
                 }
-                const bool grow =
-                    trail <= 0 && static_cast<double>(kFramesPerPiece) / a.fps * a.time_scale >=
-                                      2 * dt * static_cast<double>(t.every());
+                const bool grow = grows_in_pieces(&a, t);
                 std::size_t from = t.samples() - 1;  // markers, start and end, area: the last
                 if (!has(spec, Overlay::area) && n > 0) {
                     if (grow) {

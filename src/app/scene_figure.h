@@ -43,11 +43,12 @@ struct SceneFigure {
 };
 
 /// For an animation drawn frame by frame, with the finished pieces [0, layer_pieces) of its
-/// growing orbits kept in a layer (layer_pieces < 0: no layer): per run of `runs` (the cut of
+/// growing curves kept in a layer (layer_pieces < 0: no layer): per run of `runs` (the cut of
 /// the frame just drawn), the first sample that a later frame can read. Sample 0 and the
-/// samples from there on are read; 0 says any may be: time panels, arrows and whole orbits
-/// draw the whole history, and a layer is redrawn from every piece while what is drawn under
-/// the pieces still changes (area fills, the exact orbit in its first period or damped).
+/// samples from there on are read; 0 says any may be: arrows, whole orbits and time panels
+/// with an exact curve or automatic limits draw the whole history, and a layer is redrawn
+/// from every piece while what is drawn under the pieces still changes (area fills, the exact
+/// orbit in its first period or damped).
 std::vector<std::size_t> samples_needed_from(const scene::Scene& scene,
                                              const std::vector<sim::BatchRun>& runs,
                                              int layer_pieces);

@@ -249,6 +249,55 @@ TEST(AnimationFigure, FramesReadOnlyTheSamplesTheirPictureNeeds) {
     }
 }
 
+TEST_F(Animation, GrowingEnergyCurvesDropTheirOldSamplesAndMatchRenders) {
+    // a phase panel and an energy panel with fixed axes: both curves grow in pieces
+    constexpr const char* kTwo = R"(
+[figure]
+width = 320
+height = 160
+[sim]
+schemes = ["forward-euler", "symplectic-euler"]
+dt = 0.02
+duration = 8
+[[panel]]
+kind = "phase"
+overlays = ["exact"]
+[[panel]]
+kind = "energy"
+x_limits = [0, 8]
+y_limits = [0, 3]
+[animation]
+fps = 10
+)";
+    const scene::Scene s = app::animation_scene(scene::parse_scene(kTwo, "e.toml"));
+    const app::FramePlan plan = app::plan_frames(s);
+    ASSERT_EQ(plan.frames, 81);
+    // late in the run, with 60 pieces in the layer, the energy curves read only what follows
+    const auto cut = app::runs_until(s, app::simulate_scene(s, true), plan.time(79));
+    const std::vector<std::size_t> need = app::samples_needed_from(s, cut, 19);
+    ASSERT_EQ(need.size(), 2u);
+    EXPECT_EQ(need[0], 380u);  // piece 19 starts at frame 76, t = 7.6 s, step 380 at dt 0.02
+    EXPECT_EQ(app::samples_needed_from(s, cut, -1), std::vector<std::size_t>(2, 0));
+    // an exact energy curve (over the run so far) is drawn under the pieces: the whole history
+    const scene::Scene with_exact =
+        app::animation_scene(scene::parse_scene(kTwo, "e.toml", {"panel[1].overlays=[\"exact\"]"}));
+    EXPECT_EQ(app::samples_needed_from(with_exact, cut, 19), std::vector<std::size_t>(2, 0));
+    const auto dir = scratch("animate-energy-pieces");
+    app::AnimateParams p;
+    p.output = dir;
+    p.format = app::AnimationFormat::frames;
+    ASSERT_EQ(app::animate_scene(renderer(), s, p), plan.frames);
+    io::Image previous;
+    for (const std::int64_t k : {3, 40, 80}) {
+        const io::Image frame = io::read_png(dir / app::frame_name(k, plan.frames));
+        const io::Image still = renderer().render(
+            scene::parse_scene(kTwo, "e.toml", {"sim.duration=" + exact(plan.time(k))}));
+        EXPECT_TRUE(frame == still) << "frame " << k;
+        EXPECT_FALSE(frame == previous);
+        previous = frame;
+    }
+}
+
 TEST_F(Animation, LongAnimationsMatchRendersAfterTheirOldSamplesAreDropped) {
     for (const std::vector<std::string>& sets :
          {std::vector<std::string>{"sim.duration=8", "sim.every=1"},
