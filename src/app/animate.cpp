@@ -4,6 +4,7 @@
 #include <unistd.h>
 
 #include <CLI/CLI.hpp>
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <condition_variable>
@@ -39,11 +40,18 @@ class FrameSink {
     virtual void finish() = 0;
 };
 
+/// Numbered PNG files; add() may run on several threads at once (one file per frame, each
+/// written under a temporary name and renamed, so the order of completion does not matter).
 class PngFrames final : public FrameSink {
   public:
     PngFrames(std::filesystem::path folder, std::int64_t frames)
         : folder_(std::move(folder)), frames_(frames) {}
     void add(const io::Image& frame, std::int64_t k) override {
+        // the folder once, before any file: concurrent create_directories of one path may race
+        std::call_once(folder_made_, [&] {
+            std::error_code ec;
+            std::filesystem::create_directories(folder_, ec);
+        });
         io::write_png(folder_ / frame_name(k, frames_), frame);
     }
     void finish() override {}
@@ -51,6 +59,7 @@ class PngFrames final : public FrameSink {
   private:
     std::filesystem::path folder_;
     std::int64_t frames_;
+    std::once_flag folder_made_;
 };
 
 class GifFrames final : public FrameSink {
@@ -97,19 +106,23 @@ class VideoFrames final : public FrameSink {
     std::unique_ptr<VideoEncoder> encoder_;
 };
 
-/// Runs another sink's add() on a second thread, so that PNG or GIF encoding overlaps the
-/// rendering of the next frame. Frames are handed over in order (at most two waiting), so the
-/// output is the same as without it; an error of the worker is thrown by the next add() or
-/// finish().
+/// Runs another sink's add() on worker threads, so that PNG or GIF encoding overlaps the
+/// rendering of the next frames. With one worker the frames are handed over in order (a GIF);
+/// with more (PNG frames, whose add() is thread-safe and writes one file per frame) they are
+/// encoded concurrently. At most workers + 1 frames wait; the output is the same as without
+/// it. An error of a worker is thrown by the next add() or finish(); destroying the sink
+/// waits for the frames in progress (each then whole or absent) and drops those waiting.
 class PipelinedFrames final : public FrameSink {
   public:
-    explicit PipelinedFrames(std::unique_ptr<FrameSink> sink)
-        : sink_(std::move(sink)), worker_([this] { work(); }) {}
+    explicit PipelinedFrames(std::unique_ptr<FrameSink> sink, int workers = 1)
+        : sink_(std::move(sink)) {
+        for (int w = 0; w < std::max(1, workers); ++w) workers_.emplace_back([this] { work(); });
+    }
     ~PipelinedFrames() override { stop(); }
 
     void add(const io::Image& frame, std::int64_t k) override {
         std::unique_lock lock(mutex_);
-        changed_.wait(lock, [&] { return queue_.size() < 2 || error_; });
+        changed_.wait(lock, [&] { return queue_.size() <= workers_.size() || error_; });
         rethrow();
         io::Image copy;
         if (!spare_.empty()) copy = std::move(spare_.back()), spare_.pop_back();
@@ -123,7 +136,7 @@ class PipelinedFrames final : public FrameSink {
     void finish() override {
         {
             std::unique_lock lock(mutex_);
-            changed_.wait(lock, [&] { return (queue_.empty() && !busy_) || error_; });
+            changed_.wait(lock, [&] { return (queue_.empty() && busy_ == 0) || error_; });
             rethrow();
         }
         stop();
@@ -140,16 +153,17 @@ class PipelinedFrames final : public FrameSink {
             done_ = true;
             changed_.notify_all();
         }
-        if (worker_.joinable()) worker_.join();
+        for (std::thread& w : workers_)
+            if (w.joinable()) w.join();
     }
     void work() {
         std::unique_lock lock(mutex_);
         for (;;) {
             changed_.wait(lock, [&] { return !queue_.empty() || done_; });
-            if (queue_.empty() || error_) return;
+            if (queue_.empty() || error_ || done_) return;  // done_: finished, or dropped
             auto [frame, k] = std::move(queue_.front());
             queue_.pop_front();
-            busy_ = true;
+            ++busy_;
             lock.unlock();
             std::exception_ptr error;
             try {
@@ -158,7 +172,7 @@ class PipelinedFrames final : public FrameSink {
                 error = std::current_exception();
             }
             lock.lock();
-            busy_ = false;
+            --busy_;
             spare_.push_back(std::move(frame));
             if (error) error_ = error;
             changed_.notify_all();
@@ -171,9 +185,10 @@ class PipelinedFrames final : public FrameSink {
     std::condition_variable changed_;
     std::deque<std::pair<io::Image, std::int64_t>> queue_;
     std::vector<io::Image> spare_;  ///< images to reuse
-    bool busy_ = false, done_ = false;
+    int busy_ = 0;                  ///< frames the workers are encoding
+    bool done_ = false;
     std::exception_ptr error_;
-    std::thread worker_;  ///< last: started once the rest is ready
+    std::vector<std::thread> workers_;  ///< last: started once the rest is ready
 };
 
 /// Renders an animation's frames with the pixels SceneRenderer::render gives each, keeping the
@@ -184,7 +199,10 @@ class FrameRenderer {
     FrameRenderer(SceneRenderer& renderer, const scene::Scene& s)
         : renderer_(renderer), scene_(s), theme_(scene_theme(s)) {}
 
-    void render(const std::vector<sim::BatchRun>& runs, io::Image& image) {
+    /// Renders the frame of `runs` into `image`; without an image only brings the layer up to
+    /// that frame (a shard's frames before its first: the layer then holds what a full run's
+    /// holds, and the samples behind it can go).
+    void render(const std::vector<sim::BatchRun>& runs, io::Image* image) {
         const SceneFigure fig = build_scene_figure(scene_, runs);
         render::Canvas& canvas = renderer_.canvas_for(scene_);
         const int w = scene_.figure.width, h = scene_.figure.height;
@@ -192,8 +210,9 @@ class FrameRenderer {
         for (const plot::Panel& p : fig.figure.panels)
             for (const plot::Series& ser : p.series) pieces |= ser.chunk >= 0;
         if (!pieces) {
+            if (image == nullptr) return;
             plot::draw_figure(fig.figure, theme_, canvas, w, h);
-            canvas.render_into(image);
+            canvas.render_into(*image);
             return;
         }
         const int done = fig.finished_pieces;
@@ -202,6 +221,14 @@ class FrameRenderer {
         const std::uint64_t under = canvas.draws_hash();
         if (layer_pieces_ < 0 || !canvas.has_layer() || under != under_hash_ ||
             done < layer_pieces_) {
+            for (const sim::BatchRun& r : runs) {
+                if (r.first_kept > 0) {
+                    // samples_needed_from() let the recording drop pieces the layer holds
+                    throw Error(
+                        "animate: internal error: the layer of finished orbit pieces "
+                        "must be redrawn but their samples were dropped");
+                }
+            }
             plot::draw_figure(fig.figure, theme_, canvas, w, h, {true, 0, done, false});
             canvas.draw();
             canvas.save_layer();
@@ -213,9 +240,15 @@ class FrameRenderer {
             canvas.save_layer();
             layer_pieces_ = done;
         }
+        if (image == nullptr) return;
         plot::draw_figure(fig.figure, theme_, canvas, w, h, {false, done, 1 << 30, true});
         canvas.draw_over_layer();
-        canvas.read_into(image);
+        canvas.read_into(*image);
+    }
+
+    /// Per run of `runs` (those just rendered), the first sample a later frame reads.
+    std::vector<std::size_t> samples_needed(const std::vector<sim::BatchRun>& runs) const {
+        return samples_needed_from(scene_, runs, layer_pieces_);
     }
 
   private:
@@ -237,11 +270,17 @@ std::string seconds_text(double s) {
     return buf;
 }
 
+/// PNG encoders for frames: one per core, at most 4 (beyond that the rendering thread is the
+/// bottleneck), at least 2 so that encoding never waits for one slow file write.
+int png_workers() {
+    return std::clamp(static_cast<int>(std::thread::hardware_concurrency()), 2, 4);
+}
+
 std::unique_ptr<FrameSink> make_sink(const AnimateParams& params, double fps, std::int64_t frames) {
     switch (params.format) {
         case AnimationFormat::frames:
             return std::make_unique<PipelinedFrames>(
-                std::make_unique<PngFrames>(params.output, frames));
+                std::make_unique<PngFrames>(params.output, frames), png_workers());
         case AnimationFormat::gif:
             return std::make_unique<PipelinedFrames>(
                 std::make_unique<GifFrames>(params.output, fps, params.loop));
@@ -405,9 +444,9 @@ StreamedRuns::StreamedRuns(const scene::Scene& s) {
             b.spec = {sim::find_scheme(name), dt};
             b.final_state = initial;
             b.result.nonfinite_step = r.nonfinite;
-            // room for the whole run at sim.every, written row by row as the frames come
-            b.trajectory.reset(initial.size(), r.params.steps, r.params.every, dt);
+            b.dropped_max_abs_q.assign(initial.size(), 0.0);
             b.trajectory.reset(initial.size(), 0, r.params.every, dt);
+            r.capacity = 1;
             std::copy(initial.q.begin(), initial.q.end(), b.trajectory.q_row(0));
             std::copy(initial.v.begin(), initial.v.end(), b.trajectory.v_row(0));
             runs_.push_back(std::move(r));
@@ -415,6 +454,36 @@ StreamedRuns::StreamedRuns(const scene::Scene& s) {
         }
     }
 }
+
+namespace {
+
+/// The trajectory row of sample `smp` of a run that holds sample 0 and the samples from
+/// `first` on (first <= 1: every sample).
+std::size_t row_of(std::size_t smp, std::size_t first) {
+    return first <= 1 || smp == 0 ? smp : smp - first + 1;
+}
+
+/// Sizes `t` to `rows` rows keeping their values: a larger buffer (at least twice as large) is
+/// allocated and the rows copied when it has fewer than `rows`. The sample steps are those of
+/// `steps` steps when every sample is held (first <= 1), else only the row count is right.
+void resize_rows(sim::Trajectory& t, std::size_t& capacity, std::size_t rows, std::size_t first,
+                 std::int64_t steps, std::int64_t every, double dt) {
+    const std::size_t n = t.springs();
+    const auto fake = [&](std::size_t r) { return static_cast<std::int64_t>(r - 1) * every; };
+    if (rows > capacity) {
+        const std::size_t grown = std::max({rows, 2 * capacity, std::size_t{64}});
+        sim::Trajectory bigger;
+        bigger.reset(n, fake(grown), every, dt);
+        const std::size_t keep = std::min(t.samples(), rows);
+        std::copy_n(t.q_row(0), keep * t.stride(), bigger.q_row(0));
+        std::copy_n(t.v_row(0), keep * t.stride(), bigger.v_row(0));
+        t = std::move(bigger);
+        capacity = grown;
+    }
+    t.reset(n, first <= 1 ? steps : fake(rows), every, dt);
+}
+
+}  // namespace
 
 const std::vector<sim::BatchRun>& StreamedRuns::until(double t) {
     for (std::size_t i = 0; i < runs_.size(); ++i) {
@@ -435,17 +504,23 @@ const std::vector<sim::BatchRun>& StreamedRuns::until(double t) {
                 const std::int64_t st = res.nonfinite_step[j];
                 if (st >= 0 && r.nonfinite[j] < 0) r.nonfinite[j] = r.mark + st;
             }
-            b.trajectory.reset(n, steps, every, b.spec.dt);
+            const auto samples =
+                static_cast<std::size_t>(steps / every + 1 + (steps % every != 0 ? 1 : 0));
+            const std::size_t first = b.first_kept;
+            resize_rows(b.trajectory, r.capacity, row_of(samples - 1, first) + 1, first, steps,
+                        every, b.spec.dt);
             for (std::size_t smp = 1; smp < scratch_.samples(); ++smp) {
-                const std::size_t row =
-                    static_cast<std::size_t>((r.mark + scratch_.step(smp) + every - 1) / every);
+                const std::size_t row = row_of(
+                    static_cast<std::size_t>((r.mark + scratch_.step(smp) + every - 1) / every),
+                    first);
                 std::copy_n(scratch_.q_row(smp), n, b.trajectory.q_row(row));
                 std::copy_n(scratch_.v_row(smp), n, b.trajectory.v_row(row));
             }
             r.steps = steps;
+            b.last_step = steps;
             const std::int64_t mark = steps / every * every;
             if (mark != r.mark) {
-                const std::size_t row = static_cast<std::size_t>(mark / every);
+                const std::size_t row = row_of(static_cast<std::size_t>(mark / every), first);
                 std::copy_n(b.trajectory.q_row(row), n, r.at_mark.q.begin());
                 std::copy_n(b.trajectory.v_row(row), n, r.at_mark.v.begin());
                 r.mark = mark;
@@ -457,6 +532,35 @@ const std::vector<sim::BatchRun>& StreamedRuns::until(double t) {
         }
     }
     return cut_;
+}
+
+void StreamedRuns::release(const std::vector<std::size_t>& first_needed) {
+    for (std::size_t i = 0; i < runs_.size() && i < first_needed.size(); ++i) {
+        Run& r = runs_[i];
+        sim::BatchRun& b = cut_[i];
+        const std::size_t first = std::max<std::size_t>(b.first_kept, 1);
+        const std::size_t rows = b.trajectory.samples();
+        const std::size_t samples = first + rows - 1;
+        const std::size_t need = std::min(first_needed[i], samples - 1);
+        // rows go once as many can go as stay: each row is moved O(1) times on average, and
+        // the recording holds at most about twice what the frames read
+        if (need <= first || need - first < samples - need) continue;
+        const std::size_t n = r.at_mark.size(), stride = b.trajectory.stride();
+        const std::size_t from = row_of(need, first);
+        for (std::size_t row = 1; row < from; ++row)
+            for (std::size_t j = 0; j < n; ++j) {
+                const double x = b.trajectory.q_row(row)[j];
+                if (std::isfinite(x))
+                    b.dropped_max_abs_q[j] = std::max(b.dropped_max_abs_q[j], std::abs(x));
+            }
+        std::copy(b.trajectory.q_row(from), b.trajectory.q_row(0) + rows * stride,
+                  b.trajectory.q_row(1));
+        std::copy(b.trajectory.v_row(from), b.trajectory.v_row(0) + rows * stride,
+                  b.trajectory.v_row(1));
+        b.first_kept = need;
+        resize_rows(b.trajectory, r.capacity, rows - (from - 1), need, r.steps, r.params.every,
+                    b.spec.dt);
+    }
 }
 
 std::size_t StreamedRuns::recorded_bytes() const {
@@ -495,12 +599,22 @@ std::int64_t animate_scene(SceneRenderer& renderer, const scene::Scene& scene,
     };
     StreamedRuns runs(s);
     stopped();
-    const auto start = std::chrono::steady_clock::now();
     const std::int64_t total = last - first + 1;
     FrameRenderer frames(renderer, s);
+    // a shard goes through the frames before its first as a full run does, without drawing
+    // them: its memory is then that of a full run (flat), not the whole history up to `first`
+    for (std::int64_t k = 0; k < first; ++k) {
+        const std::vector<sim::BatchRun>& cut = runs.until(plan.time(k));
+        frames.render(cut, nullptr);
+        runs.release(frames.samples_needed(cut));
+        stopped();
+    }
+    const auto start = std::chrono::steady_clock::now();
     io::Image image;
     for (std::int64_t k = first; k <= last; ++k) {
-        frames.render(runs.until(plan.time(k)), image);
+        const std::vector<sim::BatchRun>& cut = runs.until(plan.time(k));
+        frames.render(cut, &image);
+        runs.release(frames.samples_needed(cut));  // memory flat in the length of the run
         sink->add(image, k);
         stopped();
         if (params.progress) {
