@@ -838,6 +838,11 @@ SceneFigure build_scene_figure(const scene::Scene& s, const std::vector<sim::Bat
         }
         out.contents.push_back({in.spec.kind, in.schemes, in.dts});
     }
+    // An animation's legend stays in its panel kind's corner: moving to where fewer curves
+    // are would make it jump between frames, and a frame must not depend on dropped samples.
+    if (s.animation) {
+        for (plot::Panel& p : out.figure.panels) p.legend_moves = false;
+    }
     if (s.animation && s.animation->label && !out.figure.panels.empty()) {
         double now = 0;
         for (const sim::BatchRun& r : runs) {

@@ -427,7 +427,8 @@ FigureLayout draw_figure(const Figure& f, const Theme& t, render::Canvas& canvas
             box.min -= pad;
             box.max += pad;
             note_boxes.push_back(box);
-            canvas.rect(box.min, box.max, t.legend_fill);
+            // Not on a transparent background: a slide's own colour would show the box.
+            if (t.background.a >= 1.0f) canvas.rect(box.min, box.max, t.legend_fill);
             text(note.text, at, size, note.halign, note.valign, note.color.value_or(t.text));
         }
         // legend: in a corner inside the panel
@@ -489,7 +490,7 @@ FigureLayout draw_figure(const Figure& f, const Theme& t, render::Canvas& canvas
                     return n;
                 };
                 Corner corner = p.legend_corner;
-                std::size_t least = hidden(box_at(corner), SIZE_MAX);
+                std::size_t least = p.legend_moves ? hidden(box_at(corner), SIZE_MAX) : 0;
                 for (const Corner c : {Corner::top_right, Corner::top_left, Corner::bottom_right,
                                        Corner::bottom_left}) {
                     if (least == 0) break;

@@ -83,9 +83,10 @@ struct Panel {
     std::vector<Markers> markers;
     std::vector<Note> notes;
     bool legend = true;
-    /// Where the legend goes; another corner when fewer curve segments cross it there (and no
-    /// note is under it).
+    /// Where the legend goes; with legend_moves, another corner when fewer curve segments
+    /// cross it there (and no note is under it).
     Corner legend_corner = Corner::top_right;
+    bool legend_moves = true;
 };
 
 struct Figure {
