@@ -219,10 +219,9 @@ TEST(AnimateCli, ADyingFfmpegIsReportedWithItsStderr) {
 
 /// Starts `phasespace animate SCENE -o OUT`, waits until `ready` exists (or a file appears in
 /// `watch`), sends SIGINT and returns the exit status.
-int interrupt_animate(const std::filesystem::path& scene, const std::filesystem::path& out,
-                      const std::filesystem::path& watch, const std::string& ready) {
-    std::vector<std::string> args = {PHASESPACE_EXE, "animate",    scene.string(),
-                                     "-o",           out.string(), "--quiet"};
+/// Starts `phasespace ARGS...` with stdout and stderr on /dev/null; returns its pid.
+pid_t spawn_phasespace(std::vector<std::string> args) {
+    args.insert(args.begin(), PHASESPACE_EXE);
     std::vector<char*> argv;
     for (auto& a : args) argv.push_back(a.data());
     argv.push_back(nullptr);
@@ -233,6 +232,12 @@ int interrupt_animate(const std::filesystem::path& scene, const std::filesystem:
     posix_spawn_file_actions_addopen(&fa, 2, "/dev/null", O_WRONLY, 0);
     EXPECT_EQ(posix_spawn(&pid, argv[0], &fa, nullptr, argv.data(), environ), 0);
     posix_spawn_file_actions_destroy(&fa);
+    return pid;
+}
+
+int interrupt_animate(const std::filesystem::path& scene, const std::filesystem::path& out,
+                      const std::filesystem::path& watch, const std::string& ready) {
+    const pid_t pid = spawn_phasespace({"animate", scene.string(), "-o", out.string(), "--quiet"});
     const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(60);
     while (std::chrono::steady_clock::now() < deadline) {
         if (ready.empty() ? !files_in(watch).empty() : std::filesystem::exists(watch / ready))
@@ -277,17 +282,7 @@ TEST(AnimateCli, SigintStopsFramesAndLeavesOnlyWholeFrames) {
 /// Runs `phasespace ARGS...` to completion; returns its peak resident set [bytes] (getrusage of
 /// the child, ru_maxrss) and sets `status`.
 long long peak_rss_bytes(std::vector<std::string> args, int& status) {
-    args.insert(args.begin(), PHASESPACE_EXE);
-    std::vector<char*> argv;
-    for (auto& a : args) argv.push_back(a.data());
-    argv.push_back(nullptr);
-    pid_t pid = -1;
-    posix_spawn_file_actions_t fa;
-    posix_spawn_file_actions_init(&fa);
-    posix_spawn_file_actions_addopen(&fa, 1, "/dev/null", O_WRONLY, 0);
-    posix_spawn_file_actions_addopen(&fa, 2, "/dev/null", O_WRONLY, 0);
-    EXPECT_EQ(posix_spawn(&pid, argv[0], &fa, nullptr, argv.data(), environ), 0);
-    posix_spawn_file_actions_destroy(&fa);
+    const pid_t pid = spawn_phasespace(std::move(args));
     rusage usage{};
     status = -1;
     ::wait4(pid, &status, 0, &usage);
