@@ -24,3 +24,14 @@ add_subdirectory(render)
 add_subdirectory(fuzz)
 add_subdirectory(leak)
 add_subdirectory(golden)
+
+# The GL backend libraries are opened with dlopen on first render, never linked (start-up of
+# commands that do not render); a library that cannot be loaded is a one-line error.
+add_test(NAME phasespace_links_no_gl_backend
+         COMMAND sh -c "! readelf -d \"$1\" | grep -E 'NEEDED.*\\[lib(OSMesa|EGL|LLVM)'"
+                 sh $<TARGET_FILE:phasespace>)
+add_test(NAME phasespace_backend_library_unloadable
+         COMMAND sh -c "d=$(mktemp -d) && : >\"$d/libOSMesa.so.8\" && : >\"$d/libOSMesa.so\" && LD_LIBRARY_PATH=\"$d\" \"$1\" info --backend osmesa; s=$?; rm -rf \"$d\"; exit $s"
+                 sh $<TARGET_FILE:phasespace>)
+set_tests_properties(phasespace_backend_library_unloadable PROPERTIES
+  PASS_REGULAR_EXPRESSION "^phasespace: error: osmesa: cannot load libOSMesa\\.so\\.8 or libOSMesa\\.so \\([^\n]*file too short[^\n]*\\); install it or choose another --backend\n$")

@@ -76,14 +76,20 @@ add_library(phasespace_render STATIC
   shader_library.cpp
   canvas.cpp
 )
+# The backend libraries are found here for their headers but not linked: they are opened with
+# dlopen on the first context (backend.cpp), so that commands which never render (compare,
+# simulate, ...) do not load libOSMesa and the libLLVM it pulls in.
+target_link_libraries(phasespace_render PRIVATE ${CMAKE_DL_LIBS})
 if(OSMESA_FOUND)
   target_sources(phasespace_render PRIVATE osmesa_context.cpp)
-  target_link_libraries(phasespace_render PRIVATE PkgConfig::OSMESA)
+  target_include_directories(phasespace_render SYSTEM PRIVATE ${OSMESA_INCLUDE_DIRS})
+  target_compile_options(phasespace_render PRIVATE ${OSMESA_CFLAGS_OTHER})
   target_compile_definitions(phasespace_render PRIVATE PHASESPACE_HAVE_OSMESA=1)
 endif()
 if(EGL_FOUND)
   target_sources(phasespace_render PRIVATE egl_context.cpp)
-  target_link_libraries(phasespace_render PRIVATE PkgConfig::EGL)
+  target_include_directories(phasespace_render SYSTEM PRIVATE ${EGL_INCLUDE_DIRS})
+  target_compile_options(phasespace_render PRIVATE ${EGL_CFLAGS_OTHER})
   target_compile_definitions(phasespace_render PRIVATE PHASESPACE_HAVE_EGL=1)
 endif()
 target_link_libraries(phasespace_render PUBLIC phasespace_io phasespace_text glm::glm PRIVATE phasespace_glad

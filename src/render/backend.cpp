@@ -1,8 +1,11 @@
 #include "render/backend.h"
 
+#include <dlfcn.h>
+
 #include <string>
 
 #include "core/error.h"
+#include "render/gl_loader.h"
 
 namespace phasespace::render {
 
@@ -47,5 +50,34 @@ Backend resolve_backend(Backend backend) {
     if (backend != Backend::auto_) return backend;
     return backend_available(Backend::osmesa) ? Backend::osmesa : Backend::egl;
 }
+
+namespace detail {
+
+void* open_backend_library(std::string_view backend, std::initializer_list<const char*> sonames) {
+    std::string reasons;
+    for (const char* soname : sonames) {
+        // RTLD_LOCAL: the GL entry points are reached through the backend's GetProcAddress
+        // only. Never dlclose'd: Mesa keeps per-process state (and threads) behind it.
+        if (void* library = ::dlopen(soname, RTLD_NOW | RTLD_LOCAL)) return library;
+        const char* why = ::dlerror();
+        reasons += reasons.empty() ? "" : "; ";
+        reasons += why != nullptr ? why : soname;
+    }
+    std::string names;
+    for (const char* soname : sonames) names += (names.empty() ? "" : " or ") + std::string(soname);
+    throw Error(std::string(backend) + ": cannot load " + names + " (" + reasons +
+                "); install it or choose another --backend");
+}
+
+void* backend_symbol(void* library, std::string_view backend, const char* symbol) {
+    ::dlerror();
+    void* address = ::dlsym(library, symbol);
+    if (address == nullptr) {
+        throw Error(std::string(backend) + ": the loaded GL library has no " + symbol);
+    }
+    return address;
+}
+
+}  // namespace detail
 
 }  // namespace phasespace::render

@@ -1,6 +1,7 @@
 #pragma once
 // Internal: loads glad's function table for the current context through a backend's getproc.
 
+#include <initializer_list>
 #include <memory>
 #include <string_view>
 
@@ -19,6 +20,26 @@ using GladTable = std::unique_ptr<GladGLContext, GladDeleter>;
 /// Loads the GL 4.5 core functions of the current context; throws Error naming `backend` if
 /// the context is not 4.5 core.
 GladTable load_gl(GetProcAddress get_proc, std::string_view backend);
+
+}  // namespace phasespace::render::detail
+
+namespace phasespace::render::detail {
+
+/// A backend's shared library, opened with dlopen on first use (so that commands which never
+/// render do not pay for loading and relocating the GL libraries) and kept open for the rest of
+/// the process. Tries `sonames` in order; throws Error "BACKEND: cannot load ..." with dlerror's
+/// reason if none loads.
+void* open_backend_library(std::string_view backend, std::initializer_list<const char*> sonames);
+
+/// The address of `symbol` in `library` (from open_backend_library); throws Error naming the
+/// backend and the symbol if it is missing.
+void* backend_symbol(void* library, std::string_view backend, const char* symbol);
+
+/// `backend_symbol` cast to the type of the declared function `F` (use with decltype(&fn)).
+template <class F>
+F backend_function(void* library, std::string_view backend, const char* symbol) {
+    return reinterpret_cast<F>(backend_symbol(library, backend, symbol));
+}
 
 }  // namespace phasespace::render::detail
 

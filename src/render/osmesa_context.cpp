@@ -1,5 +1,7 @@
 // The OSMesa backend: a core 4.5 context from OSMesaCreateContextAttribs with a small RGBA
-// buffer of its own (rendering goes into FBOs).
+// buffer of its own (rendering goes into FBOs). libOSMesa is opened with dlopen on the first
+// context (see open_backend_library): it pulls in libLLVM, whose relocation alone cost every
+// command ~0.1 s of start-up when it was linked.
 #include <GL/osmesa.h>
 
 #include <algorithm>
@@ -13,6 +15,33 @@
 namespace phasespace::render::detail {
 
 namespace {
+
+/// The OSMesa entry points phasespace calls, resolved from the library once.
+struct OsmesaApi {
+    decltype(&OSMesaCreateContextAttribs) create_context_attribs;
+    decltype(&OSMesaDestroyContext) destroy_context;
+    decltype(&OSMesaMakeCurrent) make_current;
+    decltype(&OSMesaGetCurrentContext) get_current_context;
+    decltype(&OSMesaGetProcAddress) get_proc_address;
+};
+
+/// Loads libOSMesa on first use; throws Error "osmesa: cannot load ..." if it is not there (and
+/// tries again on the next call).
+const OsmesaApi& osmesa() {
+    static const OsmesaApi api = [] {
+        void* lib = open_backend_library("osmesa", {"libOSMesa.so.8", "libOSMesa.so"});
+#define PHASESPACE_OSMESA_FN(name) backend_function<decltype(&name)>(lib, "osmesa", #name)
+        return OsmesaApi{
+            PHASESPACE_OSMESA_FN(OSMesaCreateContextAttribs),
+            PHASESPACE_OSMESA_FN(OSMesaDestroyContext),
+            PHASESPACE_OSMESA_FN(OSMesaMakeCurrent),
+            PHASESPACE_OSMESA_FN(OSMesaGetCurrentContext),
+            PHASESPACE_OSMESA_FN(OSMesaGetProcAddress),
+        };
+#undef PHASESPACE_OSMESA_FN
+    }();
+    return api;
+}
 
 class OsmesaContext final : public GlContext {
   public:
@@ -33,7 +62,7 @@ class OsmesaContext final : public GlContext {
                                OSMESA_CONTEXT_MINOR_VERSION,
                                5,
                                0};
-        context_ = OSMesaCreateContextAttribs(attribs, nullptr);
+        context_ = osmesa().create_context_attribs(attribs, nullptr);
         if (context_ == nullptr) {
             throw Error(
                 "osmesa: OSMesaCreateContextAttribs failed to create an OpenGL 4.5 core "
@@ -42,19 +71,20 @@ class OsmesaContext final : public GlContext {
         buffer_.resize(static_cast<std::size_t>(width_) * static_cast<std::size_t>(height_) * 4);
         try {
             make_current();
-            gl_ = load_gl(&OSMesaGetProcAddress, "osmesa");
+            gl_ = load_gl(osmesa().get_proc_address, "osmesa");
         } catch (...) {
-            OSMesaDestroyContext(context_);
+            osmesa().destroy_context(context_);
             throw;
         }
     }
     ~OsmesaContext() override {
-        if (OSMesaGetCurrentContext() == context_) OSMesaMakeCurrent(nullptr, nullptr, 0, 0, 0);
-        OSMesaDestroyContext(context_);
+        const OsmesaApi& api = osmesa();
+        if (api.get_current_context() == context_) api.make_current(nullptr, nullptr, 0, 0, 0);
+        api.destroy_context(context_);
     }
 
     void make_current() override {
-        if (!OSMesaMakeCurrent(context_, buffer_.data(), GL_UNSIGNED_BYTE, width_, height_)) {
+        if (!osmesa().make_current(context_, buffer_.data(), GL_UNSIGNED_BYTE, width_, height_)) {
             throw Error("osmesa: OSMesaMakeCurrent failed");
         }
     }
