@@ -1,15 +1,32 @@
 #include "io/image.h"
 
+#include <sys/mman.h>
+
+#include <cstdint>
+#include <string>
+
 #include "core/error.h"
 
 namespace phasespace::io {
 
-Image::Image(int width, int height, Rgba8 fill) : width_(width), height_(height) {
+void advise_huge_pages(void* data, std::size_t size) noexcept {
+    constexpr std::size_t kMin = std::size_t{4} << 20, kHuge = std::size_t{2} << 20;
+    if (data == nullptr || size < kMin) return;
+    const auto begin = reinterpret_cast<std::uintptr_t>(data);
+    const std::uintptr_t first = (begin + kHuge - 1) & ~(kHuge - 1);
+    const std::uintptr_t last = (begin + size) & ~(kHuge - 1);
+    if (last > first) ::madvise(reinterpret_cast<void*>(first), last - first, MADV_HUGEPAGE);
+}
+
+Image::Image(int width, int height, Uninitialized) : width_(width), height_(height) {
     if (width < 0 || height < 0) {
         throw InvalidInput("image size " + std::to_string(width) + " x " + std::to_string(height) +
                            " is negative");
     }
     pixels_.resize(static_cast<std::size_t>(width) * static_cast<std::size_t>(height) * 4);
+}
+
+Image::Image(int width, int height, Rgba8 fill) : Image(width, height, uninitialized) {
     for (std::size_t i = 0; i < pixels_.size(); i += 4) {
         pixels_[i] = fill.r, pixels_[i + 1] = fill.g, pixels_[i + 2] = fill.b,
         pixels_[i + 3] = fill.a;

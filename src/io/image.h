@@ -4,10 +4,48 @@
 #include <cassert>
 #include <cstddef>
 #include <cstdint>
+#include <memory>
+#include <new>
 #include <span>
+#include <utility>
 #include <vector>
 
 namespace phasespace::io {
+
+/// Asks the kernel to back the 2 MiB-aligned interior of [data, data + size) with transparent
+/// huge pages (madvise MADV_HUGEPAGE; ignored where THP is off): a 16 MiB image is then 8 page
+/// faults instead of 4096, which dominate the cost of filling a fresh buffer on a VM. Call it
+/// before the first write. Does nothing below 4 MiB.
+void advise_huge_pages(void* data, std::size_t size) noexcept;
+
+/// The allocator of image pixels: default-initialises (a resize does not zero-fill, so a
+/// decoder writes each byte once) and advises huge pages for large buffers.
+template <class T>
+struct PixelAllocator {
+    using value_type = T;
+    PixelAllocator() = default;
+    template <class U>
+    PixelAllocator(const PixelAllocator<U>&) noexcept {}
+    T* allocate(std::size_t n) {
+        T* p = std::allocator<T>{}.allocate(n);
+        advise_huge_pages(p, n * sizeof(T));
+        return p;
+    }
+    void deallocate(T* p, std::size_t n) noexcept { std::allocator<T>{}.deallocate(p, n); }
+    template <class U, class... Args>
+    void construct(U* p, Args&&... args) {
+        if constexpr (sizeof...(Args) == 0) {
+            ::new (static_cast<void*>(p)) U;  // default-initialised: no zero-fill
+        } else {
+            ::new (static_cast<void*>(p)) U(std::forward<Args>(args)...);
+        }
+    }
+    friend bool operator==(const PixelAllocator&, const PixelAllocator&) = default;
+};
+
+/// Tag of the Image constructor that leaves the pixels unset (for decoders that write them all).
+struct Uninitialized {};
+inline constexpr Uninitialized uninitialized{};
 
 struct Rgba8 {
     std::uint8_t r = 0, g = 0, b = 0, a = 0;
@@ -19,6 +57,9 @@ class Image {
     Image() = default;
     /// A width x height image filled with `fill`.
     Image(int width, int height, Rgba8 fill = {});
+    /// A width x height image whose pixel bytes are indeterminate until written: every byte
+    /// must be written before it is read.
+    Image(int width, int height, Uninitialized);
 
     int width() const { return width_; }
     int height() const { return height_; }
@@ -50,7 +91,7 @@ class Image {
 
     int width_ = 0;
     int height_ = 0;
-    std::vector<std::uint8_t> pixels_;
+    std::vector<std::uint8_t, PixelAllocator<std::uint8_t>> pixels_;
 };
 
 }  // namespace phasespace::io

@@ -8,6 +8,7 @@
 #include <unistd.h>
 
 #include <algorithm>
+#include <array>
 #include <cerrno>
 #include <climits>
 #include <cstdint>
@@ -197,6 +198,280 @@ std::optional<std::vector<unsigned char>> without_empty_idat(std::span<const uns
     return out;
 }
 
+// ---------------------------------------------------------------------------------------------
+// The fast decoder: 8-bit, non-interlaced grey, grey+alpha, RGB, RGBA and palette images, the
+// PNGs that renderers and screenshot tools write. It gathers the IDAT chunks, inflates them with
+// libdeflate into a buffer of exactly the size the header implies, unfilters the rows and
+// expands them to RGBA8 straight into an uninitialised Image. It declines (nullopt) anything
+// else and any stream that does not inflate cleanly to exactly that size, and stb_image then
+// decides with its own messages. It decodes to the same pixels as stb_image (tests/io and the
+// PNG fuzzer check this), except that it refuses a palette index beyond the PLTE, where
+// stb_image reads an uninitialised palette entry.
+
+/// The chunks the fast decoder needs, or nullopt where it declines.
+struct FastLayout {
+    std::uint32_t width = 0, height = 0;
+    unsigned colour_type = 0;
+    unsigned bytes_per_pixel = 0;
+    unsigned palette_entries = 0;
+    std::array<std::uint8_t, 256 * 4> palette{};       // RGBA; entries past the PLTE stay zero
+    std::vector<std::span<const unsigned char>> idat;  // non-empty IDAT chunk data, in order
+};
+
+/// Walks the chunks (check_structure passed) for the layouts the fast decoder takes; nullopt
+/// for everything stb_image should decide: other depths, interlacing, unknown critical chunks,
+/// repeated or misplaced IHDR, PLTE and tRNS, tRNS outside palette images, no image data.
+std::optional<FastLayout> fast_layout(std::span<const unsigned char> png) {
+    FastLayout layout;
+    bool have_header = false, have_palette = false, have_transparency = false;
+    std::size_t at = 8;
+    while (png.size() - at >= 12) {
+        const std::uint32_t length = read_be32(&png[at]);
+        const unsigned char* type = &png[at + 4];
+        const unsigned char* data = &png[at + 8];
+        const auto is = [type](const char* name) { return std::memcmp(type, name, 4) == 0; };
+        if (is("IEND")) break;
+        if (is("IHDR")) {
+            if (have_header || length != 13) return std::nullopt;
+            have_header = true;
+            layout.width = read_be32(data), layout.height = read_be32(data + 4);
+            const unsigned depth = data[8], colour = data[9];
+            if (depth != 8 || data[10] != 0 || data[11] != 0 || data[12] != 0) return std::nullopt;
+            constexpr std::uint32_t kMaxSide = 1u << 24;  // stb_image's STBI_MAX_DIMENSIONS
+            if (layout.width == 0 || layout.height == 0 || layout.width > kMaxSide ||
+                layout.height > kMaxSide) {
+                return std::nullopt;
+            }
+            switch (colour) {
+                case 0:
+                case 3:
+                    layout.bytes_per_pixel = 1;
+                    break;
+                case 2:
+                    layout.bytes_per_pixel = 3;
+                    break;
+                case 4:
+                    layout.bytes_per_pixel = 2;
+                    break;
+                case 6:
+                    layout.bytes_per_pixel = 4;
+                    break;
+                default:
+                    return std::nullopt;
+            }
+            layout.colour_type = colour;
+        } else if (!have_header) {
+            return std::nullopt;
+        } else if (is("PLTE")) {
+            if (have_palette || !layout.idat.empty() || length % 3 != 0 || length > 256 * 3) {
+                return std::nullopt;
+            }
+            have_palette = true;
+            layout.palette_entries = length / 3;
+            for (unsigned i = 0; i < layout.palette_entries; ++i) {
+                std::memcpy(&layout.palette[4 * i], data + 3 * i, 3);
+                layout.palette[4 * i + 3] = 255;
+            }
+        } else if (is("tRNS")) {
+            if (layout.colour_type != 3 || !have_palette || have_transparency ||
+                !layout.idat.empty() || length > layout.palette_entries) {
+                return std::nullopt;
+            }
+            have_transparency = true;
+            for (std::uint32_t i = 0; i < length; ++i) layout.palette[4 * i + 3] = data[i];
+        } else if (is("IDAT")) {
+            if (layout.colour_type == 3 && layout.palette_entries == 0) return std::nullopt;
+            if (length > 0) layout.idat.emplace_back(data, length);
+        } else if ((type[0] & 0x20) == 0) {
+            return std::nullopt;  // a critical chunk it does not know (CgBI, ...)
+        }
+        at += 12 + length;
+    }
+    if (!have_header || layout.idat.empty()) return std::nullopt;
+    return layout;
+}
+
+/// PNG's Paeth predictor, in the form of the specification (and of stb_image).
+inline std::uint8_t paeth(int a, int b, int c) {
+    const int pa = std::abs(b - c), pb = std::abs(a - c), pc = std::abs(a + b - 2 * c);
+    if (pa <= pb && pa <= pc) return static_cast<std::uint8_t>(a);
+    return static_cast<std::uint8_t>(pb <= pc ? b : c);
+}
+
+/// Unfilters one row of `n` bytes of `N`-byte pixels from `in` into `out` (which may be `in`),
+/// given the unfiltered row above (`prior`, zeros for the first row). false for a filter type
+/// above 4.
+template <unsigned N>
+bool unfilter_row(unsigned filter, const std::uint8_t* in, std::uint8_t* out,
+                  const std::uint8_t* prior, std::size_t n) {
+    switch (filter) {
+        case 0:
+            if (in != out) std::memcpy(out, in, n);
+            return true;
+        case 1:
+            for (std::size_t i = 0; i < N; ++i) out[i] = in[i];
+            for (std::size_t i = N; i < n; ++i)
+                out[i] = static_cast<std::uint8_t>(in[i] + out[i - N]);
+            return true;
+        case 2:
+            for (std::size_t i = 0; i < n; ++i)
+                out[i] = static_cast<std::uint8_t>(in[i] + prior[i]);
+            return true;
+        case 3:
+            for (std::size_t i = 0; i < N; ++i) {
+                out[i] = static_cast<std::uint8_t>(in[i] + (prior[i] >> 1));
+            }
+            for (std::size_t i = N; i < n; ++i) {
+                out[i] = static_cast<std::uint8_t>(in[i] + ((out[i - N] + prior[i]) >> 1));
+            }
+            return true;
+        case 4:
+            for (std::size_t i = 0; i < N; ++i)
+                out[i] = static_cast<std::uint8_t>(in[i] + prior[i]);
+            for (std::size_t i = N; i < n; ++i) {
+                out[i] =
+                    static_cast<std::uint8_t>(in[i] + paeth(out[i - N], prior[i], prior[i - N]));
+            }
+            return true;
+        default:
+            return false;
+    }
+}
+
+bool unfilter(unsigned bytes_per_pixel, unsigned filter, const std::uint8_t* in, std::uint8_t* out,
+              const std::uint8_t* prior, std::size_t n) {
+    switch (bytes_per_pixel) {
+        case 1:
+            return unfilter_row<1>(filter, in, out, prior, n);
+        case 2:
+            return unfilter_row<2>(filter, in, out, prior, n);
+        case 3:
+            return unfilter_row<3>(filter, in, out, prior, n);
+        default:
+            return unfilter_row<4>(filter, in, out, prior, n);
+    }
+}
+
+/// One unfiltered row of `width` pixels of `layout`'s colour type as RGBA8; returns the largest
+/// palette index seen (0 for other colour types).
+unsigned expand_row(const FastLayout& layout, const std::uint8_t* in, std::uint8_t* out,
+                    std::size_t width) {
+    switch (layout.colour_type) {
+        case 0:
+            for (std::size_t x = 0; x < width; ++x, out += 4) {
+                out[0] = out[1] = out[2] = in[x], out[3] = 255;
+            }
+            return 0;
+        case 4:
+            for (std::size_t x = 0; x < width; ++x, out += 4, in += 2) {
+                out[0] = out[1] = out[2] = in[0], out[3] = in[1];
+            }
+            return 0;
+        case 2:
+            for (std::size_t x = 0; x < width; ++x, out += 4, in += 3) {
+                out[0] = in[0], out[1] = in[1], out[2] = in[2], out[3] = 255;
+            }
+            return 0;
+        case 3: {
+            unsigned largest = 0;
+            for (std::size_t x = 0; x < width; ++x, out += 4) {
+                largest = std::max<unsigned>(largest, in[x]);
+                std::memcpy(out, &layout.palette[4 * std::size_t{in[x]}], 4);
+            }
+            return largest;
+        }
+        default:
+            std::memcpy(out, in, width * 4);
+            return 0;
+    }
+}
+
+/// The fast decoder on a PNG whose structure check_structure passed.
+std::optional<Image> decode_fast(std::span<const unsigned char> png, const std::string& name) {
+    std::optional<FastLayout> layout = fast_layout(png);
+    if (!layout) return std::nullopt;
+    const std::size_t width = layout->width, height = layout->height;
+    const std::size_t row_bytes = width * layout->bytes_per_pixel;
+    const std::size_t raw_size = height * (row_bytes + 1);
+
+    std::vector<unsigned char> joined;
+    std::span<const unsigned char> stream = layout->idat.front();
+    if (layout->idat.size() > 1) {
+        std::size_t total = 0;
+        for (const auto& chunk : layout->idat) total += chunk.size();
+        joined.reserve(total);
+        for (const auto& chunk : layout->idat)
+            joined.insert(joined.end(), chunk.begin(), chunk.end());
+        stream = joined;
+    }
+    const std::unique_ptr<libdeflate_decompressor, decltype(&libdeflate_free_decompressor)>
+        inflater(libdeflate_alloc_decompressor(), &libdeflate_free_decompressor);
+    if (!inflater) return std::nullopt;
+    auto raw = std::make_unique_for_overwrite<std::uint8_t[]>(raw_size);
+    advise_huge_pages(raw.get(), raw_size);
+    // Exactly raw_size bytes or nothing: a short, long or bad stream is left to stb_image.
+    if (libdeflate_zlib_decompress(inflater.get(), stream.data(), stream.size(), raw.get(),
+                                   raw_size, nullptr) != LIBDEFLATE_SUCCESS) {
+        return std::nullopt;
+    }
+    joined = {};
+
+    Image image(static_cast<int>(width), static_cast<int>(height), uninitialized);
+    std::uint8_t* pixels = image.bytes().data();
+    const std::vector<std::uint8_t> zeros(row_bytes, 0);
+    const std::uint8_t* prior = zeros.data();
+    unsigned largest_index = 0;
+    for (std::size_t y = 0; y < height; ++y) {
+        std::uint8_t* row = &raw[y * (row_bytes + 1)];
+        std::uint8_t* out = pixels + y * width * 4;
+        if (layout->colour_type == 6) {
+            // RGBA: unfiltered straight into the image; the row above is the image's
+            if (!unfilter(4, row[0], row + 1, out, prior, row_bytes)) return std::nullopt;
+            prior = out;
+        } else {
+            if (!unfilter(layout->bytes_per_pixel, row[0], row + 1, row + 1, prior, row_bytes)) {
+                return std::nullopt;
+            }
+            prior = row + 1;
+            largest_index = std::max(largest_index, expand_row(*layout, row + 1, out, width));
+        }
+    }
+    if (layout->colour_type == 3 && largest_index >= layout->palette_entries) {
+        unreadable(UnreadableImage::Reason::corrupt, name,
+                   "corrupt (palette index " + std::to_string(largest_index) +
+                       " but the PLTE has " + std::to_string(layout->palette_entries) +
+                       " entries)");
+    }
+    return image;
+}
+
+/// stb_image on a PNG whose structure check_structure passed.
+Image decode_stb(std::span<const unsigned char> png, const std::string& name) {
+    const std::optional<std::vector<unsigned char>> cleaned = without_empty_idat(png);
+    if (cleaned) png = *cleaned;
+    if (png.size() > static_cast<std::size_t>(std::numeric_limits<int>::max())) {
+        unreadable(UnreadableImage::Reason::corrupt, name, "file too large");
+    }
+    int width = 0, height = 0, channels_in_file = 0;
+    std::unique_ptr<stbi_uc, decltype(&stbi_image_free)> pixels(
+        stbi_load_from_memory(png.data(), static_cast<int>(png.size()), &width, &height,
+                              &channels_in_file, 4),
+        &stbi_image_free);
+    if (!pixels) {
+        // stb_image leaves the reason unset (null) on some failures inside the zlib stream
+        const char* why = stbi_failure_reason();
+        unreadable(UnreadableImage::Reason::corrupt, name,
+                   "corrupt (" + printable(why ? why : "undecodable image data") + ")");
+    }
+    Image image(width, height, uninitialized);
+    std::memcpy(image.bytes().data(), pixels.get(), image.bytes().size());
+    return image;
+}
+
+std::span<const unsigned char> as_bytes(std::span<const std::byte> bytes) {
+    return {reinterpret_cast<const unsigned char*>(bytes.data()), bytes.size()};
+}
+
 }  // namespace
 
 namespace detail {
@@ -272,29 +547,27 @@ void write_png(const std::filesystem::path& path, const Image& image, const PngO
 }
 
 Image decode_png(std::span<const std::byte> bytes, const std::string& name) {
-    std::span<const unsigned char> png(reinterpret_cast<const unsigned char*>(bytes.data()),
-                                       bytes.size());
+    const std::span<const unsigned char> png = as_bytes(bytes);
     check_structure(png, name);
-    const std::optional<std::vector<unsigned char>> cleaned = without_empty_idat(png);
-    if (cleaned) png = *cleaned;
-    if (png.size() > static_cast<std::size_t>(std::numeric_limits<int>::max())) {
-        unreadable(UnreadableImage::Reason::corrupt, name, "file too large");
-    }
-    int width = 0, height = 0, channels_in_file = 0;
-    std::unique_ptr<stbi_uc, decltype(&stbi_image_free)> pixels(
-        stbi_load_from_memory(png.data(), static_cast<int>(png.size()), &width, &height,
-                              &channels_in_file, 4),
-        &stbi_image_free);
-    if (!pixels) {
-        // stb_image leaves the reason unset (null) on some failures inside the zlib stream
-        const char* why = stbi_failure_reason();
-        unreadable(UnreadableImage::Reason::corrupt, name,
-                   "corrupt (" + printable(why ? why : "undecodable image data") + ")");
-    }
-    Image image(width, height);
-    std::memcpy(image.bytes().data(), pixels.get(), image.bytes().size());
-    return image;
+    if (std::optional<Image> image = decode_fast(png, name)) return std::move(*image);
+    return decode_stb(png, name);
 }
+
+namespace detail {
+
+std::optional<Image> decode_png_fast(std::span<const std::byte> bytes, const std::string& name) {
+    const std::span<const unsigned char> png = as_bytes(bytes);
+    check_structure(png, name);
+    return decode_fast(png, name);
+}
+
+Image decode_png_stb(std::span<const std::byte> bytes, const std::string& name) {
+    const std::span<const unsigned char> png = as_bytes(bytes);
+    check_structure(png, name);
+    return decode_stb(png, name);
+}
+
+}  // namespace detail
 
 Image read_png(const std::filesystem::path& path) {
     const auto fail = [&](const std::string& why) -> void {

@@ -1,9 +1,10 @@
 #pragma once
 // PNG files: deterministic, fast encoding (stb_image_write + libdeflate) and decoding of any
-// 8- or 16-bit PNG into RGBA8 (stb_image).
+// PNG into RGBA8 (a libdeflate fast path for 8-bit images, stb_image for the rest).
 
 #include <cstddef>
 #include <filesystem>
+#include <optional>
 #include <span>
 #include <string>
 #include <vector>
@@ -49,10 +50,25 @@ std::vector<std::byte> encode_png(const Image& image, const PngOptions& options 
 void write_png(const std::filesystem::path& path, const Image& image,
                const PngOptions& options = {});
 
-/// Decodes PNG bytes (grey, grey+alpha, RGB, RGBA, palette; 8 or 16 bit) into RGBA8;
-/// `name` is used in error messages. Throws UnreadableImage, also for an image of more than
-/// 2^28 pixels (16384 x 16384), rejected from its header before anything is allocated.
+/// Decodes PNG bytes (grey, grey+alpha, RGB, RGBA, palette; 1 to 16 bit; interlaced or not)
+/// into RGBA8; `name` is used in error messages. Throws UnreadableImage, also for an image of
+/// more than 2^28 pixels (16384 x 16384), rejected from its header before anything is
+/// allocated, and for a palette index beyond the PLTE. 8-bit non-interlaced images take a fast
+/// path (libdeflate, own unfiltering); the rest, and anything that path declines, stb_image.
 Image decode_png(std::span<const std::byte> bytes, const std::string& name = "<memory>");
+
+namespace detail {
+
+/// decode_png's fast path alone (for tests and the fuzzer): the same structure checks and
+/// messages, then the image, or nullopt where it declines (a layout it does not decode, or an
+/// image data stream that does not inflate cleanly to exactly the size of the header).
+/// Throws UnreadableImage as decode_png, and for a palette index beyond the PLTE.
+std::optional<Image> decode_png_fast(std::span<const std::byte> bytes, const std::string& name);
+
+/// decode_png's stb_image path alone (for tests and the fuzzer), after the same structure checks.
+Image decode_png_stb(std::span<const std::byte> bytes, const std::string& name);
+
+}  // namespace detail
 
 /// Reads the PNG file at `path` into RGBA8; throws UnreadableImage naming the file.
 Image read_png(const std::filesystem::path& path);

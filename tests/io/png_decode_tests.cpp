@@ -1,0 +1,442 @@
+// The fast PNG decode path (libdeflate + own unfiltering) against stb_image and against pixels
+// known by construction: every 8-bit colour type, each of the five row filters, odd sizes,
+// split image data, the layouts it must leave to stb_image, and truncated or corrupt streams.
+#include <gtest/gtest.h>
+#include <zlib.h>
+
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "io/png.h"
+
+namespace phasespace::io {
+namespace {
+
+namespace fs = std::filesystem;
+using Bytes = std::vector<unsigned char>;
+
+std::vector<std::byte> as_bytes(const Bytes& b) {
+    std::vector<std::byte> out(b.size());
+    if (!b.empty()) std::memcpy(out.data(), b.data(), b.size());
+    return out;
+}
+
+void put32(Bytes& out, std::uint32_t v) {
+    for (int s : {24, 16, 8, 0}) out.push_back(static_cast<unsigned char>(v >> s));
+}
+
+/// Appends a chunk with its CRC (zlib's crc32, independent of the code under test).
+void chunk(Bytes& out, const char* type, const Bytes& data) {
+    put32(out, static_cast<std::uint32_t>(data.size()));
+    Bytes body(type, type + 4);
+    body.insert(body.end(), data.begin(), data.end());
+    out.insert(out.end(), body.begin(), body.end());
+    put32(out, static_cast<std::uint32_t>(crc32(0, body.data(), static_cast<uInt>(body.size()))));
+}
+
+Bytes zlib(const Bytes& raw, int level = 6) {
+    uLongf n = compressBound(static_cast<uLong>(raw.size()));
+    Bytes z(n);
+    EXPECT_EQ(compress2(z.data(), &n, raw.data(), static_cast<uLong>(raw.size()), level), Z_OK);
+    z.resize(n);
+    return z;
+}
+
+int channels_of(int colour_type) {
+    switch (colour_type) {
+        case 0:
+        case 3:
+            return 1;
+        case 2:
+            return 3;
+        case 4:
+            return 2;
+        default:
+            return 4;
+    }
+}
+
+/// The PNG predictor of filter `f` from left a, above b, upper-left c (the specification's
+/// definitions, written out here independently of the decoder).
+int predict(int f, int a, int b, int c) {
+    switch (f) {
+        case 1:
+            return a;
+        case 2:
+            return b;
+        case 3:
+            return (a + b) / 2;
+        case 4: {
+            const int p = a + b - c, pa = std::abs(p - a), pb = std::abs(p - b),
+                      pc = std::abs(p - c);
+            return pa <= pb && pa <= pc ? a : pb <= pc ? b : c;
+        }
+        default:
+            return 0;
+    }
+}
+
+/// An 8-bit image of `colour_type` as its samples, row after row.
+struct Samples {
+    int width = 0, height = 0, colour_type = 6;
+    Bytes data;
+};
+
+/// Samples that vary in every channel and position (and cover the wrap-around of the filters).
+Samples pattern(int width, int height, int colour_type, int palette_entries = 256) {
+    Samples s{width, height, colour_type, {}};
+    const int n = channels_of(colour_type);
+    for (int y = 0; y < height; ++y) {
+        for (int x = 0; x < width; ++x) {
+            for (int c = 0; c < n; ++c) {
+                const unsigned v = static_cast<unsigned>(37 * x + 101 * y + 59 * c + x * y * 13 +
+                                                         ((x ^ y) & 3) * 71);
+                s.data.push_back(colour_type == 3 ? static_cast<unsigned char>(v % palette_entries)
+                                                  : static_cast<unsigned char>(v));
+            }
+        }
+    }
+    return s;
+}
+
+/// A palette of `entries` colours, and its tRNS alphas (fewer than the entries).
+Bytes palette_of(int entries) {
+    Bytes p;
+    for (int i = 0; i < entries; ++i) {
+        p.push_back(static_cast<unsigned char>(i * 7 + 1));
+        p.push_back(static_cast<unsigned char>(255 - i));
+        p.push_back(static_cast<unsigned char>(i * 31));
+    }
+    return p;
+}
+Bytes alphas_of(int entries) {
+    Bytes t;
+    for (int i = 0; i < entries / 2; ++i) t.push_back(static_cast<unsigned char>(i * 13 + 5));
+    return t;
+}
+
+struct PngSpec {
+    int filter = 0;          ///< 0..4, or 5: each row its own filter (y % 5)
+    int idat_chunks = 1;     ///< the stream split into this many IDAT chunks
+    bool ancillary = false;  ///< tEXt before and between the IDAT chunks
+    int palette_entries = 256;
+    bool transparency = false;  ///< tRNS (palette images)
+    int level = 6;
+};
+
+/// The raw (filtered) image data of `s`: each row its filter byte and its filtered bytes.
+Bytes filtered(const Samples& s, int filter) {
+    const int bpp = channels_of(s.colour_type);
+    const std::size_t stride = static_cast<std::size_t>(s.width) * bpp;
+    Bytes raw;
+    for (int y = 0; y < s.height; ++y) {
+        const int f = filter == 5 ? y % 5 : filter;
+        raw.push_back(static_cast<unsigned char>(f));
+        const unsigned char* cur = &s.data[y * stride];
+        const unsigned char* up = y > 0 ? &s.data[(y - 1) * stride] : nullptr;
+        for (std::size_t i = 0; i < stride; ++i) {
+            const int a = i >= std::size_t(bpp) ? cur[i - bpp] : 0;
+            const int b = up ? up[i] : 0;
+            const int c = up && i >= std::size_t(bpp) ? up[i - bpp] : 0;
+            raw.push_back(static_cast<unsigned char>(cur[i] - predict(f, a, b, c)));
+        }
+    }
+    return raw;
+}
+
+Bytes ihdr(int width, int height, int depth, int colour_type, int interlace = 0) {
+    Bytes h;
+    put32(h, static_cast<std::uint32_t>(width));
+    put32(h, static_cast<std::uint32_t>(height));
+    h.push_back(static_cast<unsigned char>(depth));
+    h.push_back(static_cast<unsigned char>(colour_type));
+    h.insert(h.end(), {0, 0, static_cast<unsigned char>(interlace)});
+    return h;
+}
+
+/// A whole PNG of `s` written as `spec` says, its image data `stream` (zlib of the filtered rows
+/// unless given).
+Bytes make_png(const Samples& s, const PngSpec& spec, std::optional<Bytes> stream = {}) {
+    Bytes out = {137, 80, 78, 71, 13, 10, 26, 10};
+    chunk(out, "IHDR", ihdr(s.width, s.height, 8, s.colour_type));
+    if (spec.ancillary) chunk(out, "tEXt", {'C', 'o', 'm', 'm', 'e', 'n', 't', 0, 'h', 'i'});
+    if (s.colour_type == 3) {
+        chunk(out, "PLTE", palette_of(spec.palette_entries));
+        if (spec.transparency) chunk(out, "tRNS", alphas_of(spec.palette_entries));
+    }
+    const Bytes z = stream ? *stream : zlib(filtered(s, spec.filter), spec.level);
+    const std::size_t parts = static_cast<std::size_t>(spec.idat_chunks);
+    for (std::size_t k = 0; k < parts; ++k) {
+        const std::size_t from = z.size() * k / parts, to = z.size() * (k + 1) / parts;
+        chunk(out, "IDAT", Bytes(z.begin() + std::ptrdiff_t(from), z.begin() + std::ptrdiff_t(to)));
+        if (spec.ancillary && k + 1 < parts) chunk(out, "tIME", {7, 234, 12, 13, 22, 0, 0});
+    }
+    chunk(out, "IEND", {});
+    return out;
+}
+
+/// The RGBA8 image `s` stands for, expanded here independently of the decoders.
+Image expected_image(const Samples& s, const PngSpec& spec) {
+    Image image(s.width, s.height);
+    const int n = channels_of(s.colour_type);
+    const Bytes plte = palette_of(spec.palette_entries);
+    const Bytes trns = spec.transparency ? alphas_of(spec.palette_entries) : Bytes{};
+    for (int y = 0; y < s.height; ++y) {
+        for (int x = 0; x < s.width; ++x) {
+            const unsigned char* p = &s.data[(std::size_t(y) * s.width + x) * n];
+            Rgba8 c;
+            switch (s.colour_type) {
+                case 0:
+                    c = {p[0], p[0], p[0], 255};
+                    break;
+                case 4:
+                    c = {p[0], p[0], p[0], p[1]};
+                    break;
+                case 2:
+                    c = {p[0], p[1], p[2], 255};
+                    break;
+                case 3:
+                    c = {plte[3 * p[0]], plte[3 * p[0] + 1], plte[3 * p[0] + 2],
+                         p[0] < trns.size() ? trns[p[0]] : std::uint8_t{255}};
+                    break;
+                default:
+                    c = {p[0], p[1], p[2], p[3]};
+            }
+            image.set(x, y, c);
+        }
+    }
+    return image;
+}
+
+std::string describe(const Samples& s, const PngSpec& spec) {
+    return "colour type " + std::to_string(s.colour_type) + ", " + std::to_string(s.width) + "x" +
+           std::to_string(s.height) + ", filter " + std::to_string(spec.filter) + ", " +
+           std::to_string(spec.idat_chunks) + " IDAT";
+}
+
+TEST(PngFastDecode, EveryColourTypeFilterAndOddSizeMatchesStbAndTheSourcePixels) {
+    int checked = 0;
+    for (const int colour_type : {0, 2, 3, 4, 6}) {
+        for (const auto& [w, h] : {std::pair{1, 1}, {1, 7}, {7, 1}, {3, 5}, {17, 13}, {64, 3}}) {
+            for (int filter = 0; filter <= 5; ++filter) {
+                for (const int parts : {1, 3}) {
+                    PngSpec spec;
+                    spec.filter = filter, spec.idat_chunks = parts, spec.ancillary = parts > 1;
+                    spec.transparency = colour_type == 3 && parts > 1;
+                    spec.palette_entries = colour_type == 3 ? 200 : 256;
+                    const Samples s = pattern(w, h, colour_type, spec.palette_entries);
+                    const auto png = as_bytes(make_png(s, spec));
+                    const std::string what = describe(s, spec);
+                    const std::optional<Image> fast = detail::decode_png_fast(png, "t.png");
+                    ASSERT_TRUE(fast.has_value()) << what;
+                    const Image stb = detail::decode_png_stb(png, "t.png");
+                    const Image want = expected_image(s, spec);
+                    EXPECT_EQ(stb, want) << what;
+                    EXPECT_EQ(*fast, want) << what;
+                    EXPECT_EQ(decode_png(png, "t.png"), want) << what;
+                    ++checked;
+                }
+            }
+        }
+    }
+    EXPECT_EQ(checked, 5 * 6 * 6 * 2);
+}
+
+TEST(PngFastDecode, LargeImageWithEachFilterMatchesStb) {
+    // Wide enough rows for the vectorised loops, with values that wrap in every filter.
+    for (const int colour_type : {2, 6}) {
+        const Samples s = pattern(1031, 67, colour_type);
+        for (int filter = 0; filter <= 5; ++filter) {
+            PngSpec spec;
+            spec.filter = filter;
+            const auto png = as_bytes(make_png(s, spec));
+            const std::optional<Image> fast = detail::decode_png_fast(png, "big.png");
+            ASSERT_TRUE(fast.has_value());
+            EXPECT_EQ(*fast, detail::decode_png_stb(png, "big.png")) << describe(s, spec);
+            EXPECT_EQ(*fast, expected_image(s, spec)) << describe(s, spec);
+        }
+    }
+}
+
+/// Every PNG under tests/ (golden baselines, bad-input corpus, fuzz regressions): where both
+/// decoders read it, the pixels are identical; where stb_image refuses it, the fast path does
+/// not decode it either.
+TEST(PngFastDecode, EveryPngUnderTestsDecodesAsWithStb) {
+    int both = 0, files = 0, golden = 0, golden_fast = 0;
+    for (const auto& entry :
+         fs::recursive_directory_iterator(fs::path(PHASESPACE_SOURCE_DIR) / "tests")) {
+        if (!entry.is_regular_file() || entry.path().extension() != ".png") continue;
+        ++files;
+        std::ifstream in(entry.path(), std::ios::binary);
+        const std::string text((std::istreambuf_iterator<char>(in)),
+                               std::istreambuf_iterator<char>());
+        std::vector<std::byte> png(text.size());
+        std::memcpy(png.data(), text.data(), text.size());
+        const std::string name = entry.path().string();
+        std::optional<Image> stb, fast;
+        std::string stb_error, fast_error;
+        try {
+            stb = detail::decode_png_stb(png, name);
+        } catch (const UnreadableImage& e) {
+            stb_error = e.what();
+        }
+        try {
+            fast = detail::decode_png_fast(png, name);
+        } catch (const UnreadableImage& e) {
+            fast_error = e.what();
+        }
+        if (stb && fast) {
+            EXPECT_EQ(*stb, *fast) << name;
+            ++both;
+        }
+        if (entry.path().parent_path().filename() == "golden") {
+            ++golden;
+            golden_fast += fast.has_value();
+        }
+        if (!stb) {
+            EXPECT_FALSE(fast.has_value()) << name << ": stb_image says " << stb_error;
+        }
+        // the structure checks come first in both: the same message for what they refuse
+        if (!stb && !fast_error.empty()) {
+            EXPECT_EQ(fast_error, stb_error) << name;
+        }
+    }
+    EXPECT_GE(files, 20);
+    EXPECT_GE(golden, 10);
+    EXPECT_EQ(golden_fast, golden);  // phasespace's own baselines all take the fast path
+    EXPECT_GE(both, golden);
+}
+
+TEST(PngFastDecode, LeavesOtherLayoutsToStb) {
+    const auto check_declined = [](const Bytes& file, const Image& want, const std::string& what) {
+        const auto png = as_bytes(file);
+        EXPECT_FALSE(detail::decode_png_fast(png, "x.png").has_value()) << what;
+        EXPECT_EQ(decode_png(png, "x.png"), want) << what;
+    };
+    // 16-bit RGBA, 1x1: reduced to 8 bits by stb_image
+    {
+        Bytes out = {137, 80, 78, 71, 13, 10, 26, 10};
+        chunk(out, "IHDR", ihdr(1, 1, 16, 6));
+        chunk(out, "IDAT", zlib({0, 0xff, 0xff, 0x80, 0x00, 0x00, 0x10, 0x7f, 0xff}));
+        chunk(out, "IEND", {});
+        Image want(1, 1, Rgba8{255, 128, 0, 127});
+        check_declined(out, want, "16-bit");
+    }
+    // 1-bit grey, 3x1: 101
+    {
+        Bytes out = {137, 80, 78, 71, 13, 10, 26, 10};
+        chunk(out, "IHDR", ihdr(3, 1, 1, 0));
+        chunk(out, "IDAT", zlib({0, 0xa0}));
+        chunk(out, "IEND", {});
+        Image want(3, 1, Rgba8{255, 255, 255, 255});
+        want.set(1, 0, {0, 0, 0, 255});
+        check_declined(out, want, "1-bit grey");
+    }
+    // interlaced 1x1 RGB (Adam7: only pass 1 has a pixel)
+    {
+        Bytes out = {137, 80, 78, 71, 13, 10, 26, 10};
+        chunk(out, "IHDR", ihdr(1, 1, 8, 2, 1));
+        chunk(out, "IDAT", zlib({0, 9, 8, 7}));
+        chunk(out, "IEND", {});
+        check_declined(out, Image(1, 1, Rgba8{9, 8, 7, 255}), "interlaced");
+    }
+    // RGB with a tRNS colour key: stb_image makes the keyed pixel transparent
+    {
+        Bytes out = {137, 80, 78, 71, 13, 10, 26, 10};
+        chunk(out, "IHDR", ihdr(2, 1, 8, 2));
+        chunk(out, "tRNS", {0, 9, 0, 8, 0, 7});
+        chunk(out, "IDAT", zlib({0, 9, 8, 7, 1, 2, 3}));
+        chunk(out, "IEND", {});
+        Image want(2, 1, Rgba8{9, 8, 7, 0});
+        want.set(1, 0, {1, 2, 3, 255});
+        check_declined(out, want, "RGB tRNS");
+    }
+    // a stream with bytes after its end (stb_image accepts them, the exact-size inflate not)
+    {
+        const Samples s = pattern(5, 4, 6);
+        PngSpec spec;
+        Bytes raw = filtered(s, 1);
+        raw.insert(raw.end(), 9, 0);
+        spec.filter = 1;
+        check_declined(make_png(s, spec, zlib(raw)), expected_image(s, spec), "extra data");
+    }
+    // a wrong Adler-32 (stb_image does not check it; libdeflate does)
+    {
+        const Samples s = pattern(5, 4, 2);
+        PngSpec spec;
+        Bytes z = zlib(filtered(s, 4));
+        z.back() ^= 0x55;
+        spec.filter = 4;
+        check_declined(make_png(s, spec, z), expected_image(s, spec), "bad Adler-32");
+    }
+}
+
+/// `file`'s UnreadableImage message from decode_png, and checks that stb_image's path gives the
+/// same one (the fast path must not change what a bad file says).
+std::string message_of(const Bytes& file) {
+    const auto png = as_bytes(file);
+    std::string message, stb_message;
+    try {
+        decode_png(png, "bad.png");
+        ADD_FAILURE() << "decoded";
+    } catch (const UnreadableImage& e) {
+        EXPECT_EQ(e.reason(), UnreadableImage::Reason::corrupt);
+        message = e.what();
+    }
+    try {
+        detail::decode_png_stb(png, "bad.png");
+    } catch (const UnreadableImage& e) {
+        stb_message = e.what();
+    }
+    EXPECT_EQ(message, stb_message);
+    return message;
+}
+
+TEST(PngFastDecode, CorruptStreamsKeepStbsMessages) {
+    const Samples s = pattern(9, 6, 6);
+    PngSpec spec;
+    const Bytes raw = filtered(s, 0);
+    // the stream cut short (the chunk structure intact): too few pixels
+    Bytes z = zlib(raw);
+    z.resize(z.size() / 2);
+    EXPECT_EQ(message_of(make_png(s, spec, z)).rfind("cannot read PNG 'bad.png': corrupt (", 0),
+              0u);
+    // a stream that inflates to fewer bytes than the header implies
+    EXPECT_EQ(message_of(make_png(s, spec, zlib(Bytes(raw.begin(), raw.end() - 10)))),
+              "cannot read PNG 'bad.png': corrupt (not enough pixels)");
+    // a filter type above 4
+    Bytes bad_filter = raw;
+    bad_filter[(9 * 4 + 1) * 2] = 5;
+    EXPECT_EQ(message_of(make_png(s, spec, zlib(bad_filter))),
+              "cannot read PNG 'bad.png': corrupt (invalid filter)");
+    // not a zlib stream at all
+    EXPECT_EQ(message_of(make_png(s, spec, Bytes{1, 2, 3, 4, 5, 6})),
+              "cannot read PNG 'bad.png': corrupt (bad zlib header)");
+}
+
+TEST(PngFastDecode, PaletteIndexBeyondThePlteIsCorrupt) {
+    Samples s = pattern(4, 2, 3, 4);
+    s.data[5] = 7;  // the PLTE has 4 entries
+    PngSpec spec;
+    spec.palette_entries = 4;
+    const auto png = as_bytes(make_png(s, spec));
+    try {
+        decode_png(png, "pal.png");
+        ADD_FAILURE() << "decoded";
+    } catch (const UnreadableImage& e) {
+        EXPECT_EQ(e.reason(), UnreadableImage::Reason::corrupt);
+        EXPECT_STREQ(e.what(),
+                     "cannot read PNG 'pal.png': corrupt (palette index 7 but the PLTE has 4 "
+                     "entries)");
+    }
+    // within the palette it decodes
+    s.data[5] = 3;
+    EXPECT_EQ(decode_png(as_bytes(make_png(s, spec)), "pal.png"), expected_image(s, spec));
+}
+
+}  // namespace
+}  // namespace phasespace::io
