@@ -10,4 +10,4 @@ add_library(phasespace_compare STATIC
   metrics.cpp
   pixel_diff.cpp
 )
-target_link_libraries(phasespace_compare PUBLIC phasespace_io PRIVATE tomlplusplus::tomlplusplus)
+target_link_libraries(phasespace_compare PUBLIC phasespace_io PRIVATE tomlplusplus::tomlplusplus Threads::Threads)

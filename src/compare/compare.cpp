@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cstring>
 
+#include "compare/parallel.h"
 #include "core/format.h"
 
 namespace phasespace::compare {
@@ -103,15 +104,29 @@ CompareResult compare_images(io::Image expected, io::Image actual, const Compare
             if (ignore[i]) r.classes[i] = PixelClass::ignored;
         }
     } else {
-        r.classes = classify_pixels(r.expected, r.actual, ignore, params.pixel);
-        for (PixelClass c : r.classes) {
-            r.diff_pixels += is_different(c);
-            r.aa_pixels += c == PixelClass::antialiased;
+        // Each pass over row bands on params.threads threads; integer counts and sums, and
+        // SSIM's window values summed in row order: the same result for every thread count.
+        r.classes = classify_pixels(r.expected, r.actual, ignore, params.pixel, params.threads);
+        const int bands = detail::thread_count(params.threads, r.height);
+        std::vector<long long> diff(std::size_t(bands), 0), aa(std::size_t(bands), 0);
+        detail::for_row_bands(r.height, bands, [&](int band, int y0, int y1) {
+            long long d = 0, n = 0;
+            const std::size_t w = std::size_t(r.width);
+            for (std::size_t i = std::size_t(y0) * w; i < std::size_t(y1) * w; ++i) {
+                d += is_different(r.classes[i]);
+                n += r.classes[i] == PixelClass::antialiased;
+            }
+            diff[std::size_t(band)] = d, aa[std::size_t(band)] = n;
+        });
+        for (int band = 0; band < bands; ++band) {
+            r.diff_pixels += diff[std::size_t(band)], r.aa_pixels += aa[std::size_t(band)];
         }
-        r.mse = mean_squared_error(r.expected, r.actual, ignore);
+        r.mse = mean_squared_error(r.expected, r.actual, ignore, params.threads);
         r.rms = rms_error(r.mse);
-        r.ssim = ssim(r.expected, r.actual, ignore);
-        r.clusters = find_clusters(r.classes, r.width, r.height, params.max_boxes);
+        r.ssim = ssim(r.expected, r.actual, ignore, params.threads);
+        if (r.diff_pixels > 0) {
+            r.clusters = find_clusters(r.classes, r.width, r.height, params.max_boxes);
+        }
     }
     r.psnr = psnr_db(r.mse);
     r.diff_ratio = r.compared_pixels == 0 ? 0.0 : double(r.diff_pixels) / double(r.compared_pixels);

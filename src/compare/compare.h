@@ -52,6 +52,9 @@ struct CompareParams {
     std::optional<double> max_diff_ratio;      ///< pass bound on differing / compared pixels
     std::optional<long long> max_aa_pixels;    ///< pass bound on anti-aliased pixels
     int max_boxes = 5;                         ///< largest clusters reported
+    /// Threads for the classification and metrics (0: the hardware's, at most 8); the result
+    /// is the same for every count.
+    int threads = 0;
 };
 
 struct CompareResult {

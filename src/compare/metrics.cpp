@@ -4,25 +4,36 @@
 #include <cassert>
 #include <cmath>
 #include <limits>
+#include <vector>
+
+#include "compare/parallel.h"
 
 namespace phasespace::compare {
 
 double mean_squared_error(const io::Image& expected, const io::Image& actual,
-                          std::span<const std::uint8_t> ignore) {
+                          std::span<const std::uint8_t> ignore, int threads) {
     assert(expected.width() == actual.width() && expected.height() == actual.height());
     const std::span<const std::uint8_t> a = expected.bytes(), b = actual.bytes();
-    const std::size_t n = a.size() / 4;
-    assert(ignore.empty() || ignore.size() == n);
-    // Integer sums are exact: 2048 x 2048 x 4 x 255^2 fits easily in 64 bits.
-    std::uint64_t sum = 0, values = 0;
-    for (std::size_t i = 0; i < n; ++i) {
-        if (!ignore.empty() && ignore[i] != 0) continue;
-        for (std::size_t c = 4 * i; c < 4 * i + 4; ++c) {
-            const int d = int(a[c]) - int(b[c]);
-            sum += static_cast<std::uint64_t>(d * d);
+    const std::size_t width = static_cast<std::size_t>(expected.width());
+    assert(ignore.empty() || ignore.size() == a.size() / 4);
+    // Integer sums are exact (2048 x 2048 x 4 x 255^2 fits easily in 64 bits), so the bands'
+    // partial sums add up to the same total in any order.
+    const int bands = detail::thread_count(threads, expected.height());
+    std::vector<std::uint64_t> sums(static_cast<std::size_t>(bands)), counts(sums.size());
+    detail::for_row_bands(expected.height(), bands, [&](int band, int y0, int y1) {
+        std::uint64_t sum = 0, values = 0;
+        for (std::size_t i = std::size_t(y0) * width; i < std::size_t(y1) * width; ++i) {
+            if (!ignore.empty() && ignore[i] != 0) continue;
+            for (std::size_t c = 4 * i; c < 4 * i + 4; ++c) {
+                const int d = int(a[c]) - int(b[c]);
+                sum += static_cast<std::uint64_t>(d * d);
+            }
+            values += 4;
         }
-        values += 4;
-    }
+        sums[std::size_t(band)] = sum, counts[std::size_t(band)] = values;
+    });
+    std::uint64_t sum = 0, values = 0;
+    for (std::size_t k = 0; k < sums.size(); ++k) sum += sums[k], values += counts[k];
     return values == 0 ? 0.0 : static_cast<double>(sum) / static_cast<double>(values);
 }
 
@@ -70,7 +81,7 @@ double window_ssim(const Moments& m, double count) {
 }  // namespace
 
 double ssim(const io::Image& expected, const io::Image& actual,
-            std::span<const std::uint8_t> ignore) {
+            std::span<const std::uint8_t> ignore, int threads) {
     assert(expected.width() == actual.width() && expected.height() == actual.height());
     const int width = expected.width(), height = expected.height();
     if (width == 0 || height == 0) return 1.0;
@@ -100,26 +111,36 @@ double ssim(const io::Image& expected, const io::Image& actual,
         }
         return total / double(windows);
     }
-    // An 8x8 window at stride 4 is 2x2 blocks of 4x4 pixels: sum each block once.
+    // An 8x8 window at stride 4 is 2x2 blocks of 4x4 pixels: sum each block once. Both passes
+    // go over row bands; every block and window value is computed as on one thread, and the
+    // window values are summed in row order afterwards, so the mean does not depend on the
+    // thread count.
     const int bw = width / 4, bh = height / 4;
     std::vector<Moments> blocks(std::size_t(bw) * std::size_t(bh));
-    for (int y = 0; y < 4 * bh; ++y) {
-        Moments* row = &blocks[std::size_t(y / 4) * std::size_t(bw)];
-        for (int x = 0; x < 4 * bw; ++x) {
-            const auto [p, q] = luma_pair(std::size_t(y) * std::size_t(width) + x);
-            row[x / 4].add(p, q);
+    detail::for_row_bands(bh, detail::thread_count(threads, height), [&](int, int j0, int j1) {
+        for (int y = 4 * j0; y < 4 * j1; ++y) {
+            Moments* row = &blocks[std::size_t(y / 4) * std::size_t(bw)];
+            for (int x = 0; x < 4 * bw; ++x) {
+                const auto [p, q] = luma_pair(std::size_t(y) * std::size_t(width) + x);
+                row[x / 4].add(p, q);
+            }
         }
-    }
+    });
+    const std::size_t wx = std::size_t(bw - 1);
+    std::vector<double> windows(wx * std::size_t(bh - 1));
+    detail::for_row_bands(bh - 1, detail::thread_count(threads, height), [&](int, int j0, int j1) {
+        for (int j = j0; j < j1; ++j) {
+            for (int i = 0; i + 1 < bw; ++i) {
+                Moments m = blocks[std::size_t(j) * bw + i];
+                m += blocks[std::size_t(j) * bw + i + 1];
+                m += blocks[std::size_t(j + 1) * bw + i];
+                m += blocks[std::size_t(j + 1) * bw + i + 1];
+                windows[std::size_t(j) * wx + std::size_t(i)] = window_ssim(m, 64.0);
+            }
+        }
+    });
     double total = 0;
-    for (int j = 0; j + 1 < bh; ++j) {
-        for (int i = 0; i + 1 < bw; ++i) {
-            Moments m = blocks[std::size_t(j) * bw + i];
-            m += blocks[std::size_t(j) * bw + i + 1];
-            m += blocks[std::size_t(j + 1) * bw + i];
-            m += blocks[std::size_t(j + 1) * bw + i + 1];
-            total += window_ssim(m, 64.0);
-        }
-    }
+    for (const double w : windows) total += w;
     return total / (double(bw - 1) * double(bh - 1));
 }
 

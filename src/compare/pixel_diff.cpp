@@ -5,6 +5,8 @@
 #include <cmath>
 #include <cstring>
 
+#include "compare/parallel.h"
+
 namespace phasespace::compare {
 
 namespace {
@@ -132,34 +134,44 @@ bool is_antialiased(std::span<const std::uint8_t> img, std::span<const std::uint
 
 std::vector<PixelClass> classify_pixels(const io::Image& expected, const io::Image& actual,
                                         std::span<const std::uint8_t> ignore,
-                                        const PixelDiffParams& params) {
+                                        const PixelDiffParams& params, int threads) {
     assert(expected.width() == actual.width() && expected.height() == actual.height());
     const int width = expected.width(), height = expected.height();
     const std::size_t n = static_cast<std::size_t>(width) * static_cast<std::size_t>(height);
     assert(ignore.empty() || ignore.size() == n);
     const std::span<const std::uint8_t> a = expected.bytes(), b = actual.bytes();
     const double max_delta = 35215 * params.threshold * params.threshold;
-    std::vector<PixelClass> classes(n, PixelClass::same);
-    for (std::size_t i = 0, pos = 0; i < n; ++i, pos += 4) {
-        if (!ignore.empty() && ignore[i] != 0) {
-            classes[i] = PixelClass::ignored;
-            continue;
+    std::vector<PixelClass> classes(n);  // each band writes every class of its rows
+    const auto classify_rows = [&](int, int y0, int y1) {
+        const std::size_t end = static_cast<std::size_t>(y1) * static_cast<std::size_t>(width);
+        for (std::size_t i = static_cast<std::size_t>(y0) * static_cast<std::size_t>(width),
+                         pos = 4 * i;
+             i < end; ++i, pos += 4) {
+            if (!ignore.empty() && ignore[i] != 0) {
+                classes[i] = PixelClass::ignored;
+                continue;
+            }
+            if (word(&a[pos]) == word(&b[pos])) {
+                classes[i] = PixelClass::same;
+                continue;
+            }
+            const double delta = yiq_delta(&a[pos], &b[pos], pos, params.background);
+            if (!(std::abs(delta) > max_delta)) {
+                classes[i] = PixelClass::similar;
+                continue;
+            }
+            const int x = static_cast<int>(i % static_cast<std::size_t>(width));
+            const int y = static_cast<int>(i / static_cast<std::size_t>(width));
+            if (!params.include_aa &&
+                (is_antialiased(a, b, x, y, width, height, params.background) ||
+                 is_antialiased(b, a, x, y, width, height, params.background))) {
+                classes[i] = PixelClass::antialiased;
+            } else {
+                classes[i] = delta < 0 ? PixelClass::different_darker : PixelClass::different;
+            }
         }
-        if (word(&a[pos]) == word(&b[pos])) continue;
-        const double delta = yiq_delta(&a[pos], &b[pos], pos, params.background);
-        if (!(std::abs(delta) > max_delta)) {
-            classes[i] = PixelClass::similar;
-            continue;
-        }
-        const int x = static_cast<int>(i % static_cast<std::size_t>(width));
-        const int y = static_cast<int>(i / static_cast<std::size_t>(width));
-        if (!params.include_aa && (is_antialiased(a, b, x, y, width, height, params.background) ||
-                                   is_antialiased(b, a, x, y, width, height, params.background))) {
-            classes[i] = PixelClass::antialiased;
-        } else {
-            classes[i] = delta < 0 ? PixelClass::different_darker : PixelClass::different;
-        }
-    }
+    };
+    detail::for_row_bands(height, detail::thread_count(threads, height), classify_rows);
     return classes;
 }
 

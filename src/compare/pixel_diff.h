@@ -52,8 +52,10 @@ bool is_antialiased(std::span<const std::uint8_t> img, std::span<const std::uint
 
 /// Classifies every pixel of two same-sized images, row after row from the top.
 /// @param[in] ignore  empty, or width * height flags; non-zero positions become `ignored`
+/// @param[in] threads  worker threads over row bands (0: the hardware's); the same classes
+///                     for every count
 std::vector<PixelClass> classify_pixels(const io::Image& expected, const io::Image& actual,
                                         std::span<const std::uint8_t> ignore,
-                                        const PixelDiffParams& params);
+                                        const PixelDiffParams& params, int threads = 1);
 
 }  // namespace phasespace::compare

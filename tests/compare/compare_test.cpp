@@ -3,7 +3,12 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <cmath>
+
 #include "compare/diff_image.h"
+#include "compare/metrics.h"
+#include "compare/pixel_diff.h"
 
 namespace phasespace::compare {
 namespace {
@@ -195,6 +200,58 @@ TEST(CompareDiffImage, SideBySideIsExpectedActualOverlay) {
     EXPECT_EQ(d.get(2, 2), grey);
     EXPECT_EQ(d.get(12, 2), black);
     EXPECT_EQ(d.get(22, 2), (Rgba8{255, 0, 0, 255}));
+}
+
+/// Flat 8x8 blocks with 1-px anti-aliased diagonal lines every 32 px, shifted by `shift`, with
+/// semi-transparent columns: differing, similar and anti-aliased pixels in every row band.
+Image striped(int width, int height, int shift) {
+    Image image(width, height);
+    for (int y = 0; y < height; ++y) {
+        for (int x = 0; x < width; ++x) {
+            const int t = ((x + shift - y) % 32 + 32) % 32;
+            const double cover = std::clamp(1.5 - std::abs(t - 16), 0.0, 1.0);
+            const auto mix = [cover](int c, int ink) {
+                return static_cast<std::uint8_t>(c * (1 - cover) + ink * cover);
+            };
+            image.set(x, y,
+                      {mix((x / 8 * 9) & 255, 0), mix((y / 8 * 7) & 255, 0),
+                       mix(((x + y) / 16) & 255, 255),
+                       static_cast<std::uint8_t>(x % 97 == 5 ? 128 + shift : 255)});
+        }
+    }
+    return image;
+}
+
+TEST(CompareImages, ResultsAreTheSameForEveryThreadCount) {
+    const Image a = striped(301, 517, 0), b = striped(301, 517, 1);
+    CompareParams params;
+    params.ignore.push_back({40, 100, 50, 60});
+    params.threads = 1;
+    const CompareResult one = compare_images(a, b, params);
+    ASSERT_GT(one.diff_pixels, 1000);
+    ASSERT_GT(one.aa_pixels, 100);
+    ASSERT_GT(one.clusters.count, 5);
+    // the serial passes, called one by one, are what compare_images reports
+    std::vector<std::uint8_t> ignore(std::size_t(301) * 517, 0);
+    for (int y = 100; y < 160; ++y) {
+        for (int x = 40; x < 90; ++x) ignore[std::size_t(y) * 301 + std::size_t(x)] = 1;
+    }
+    EXPECT_EQ(one.classes, classify_pixels(a, b, ignore, params.pixel, 1));
+    EXPECT_EQ(one.mse, mean_squared_error(a, b, ignore, 1));
+    EXPECT_EQ(one.ssim, ssim(a, b, ignore, 1));
+    for (const int threads : {2, 3, 8, 0}) {
+        params.threads = threads;
+        const CompareResult r = compare_images(a, b, params);
+        EXPECT_EQ(r.classes, one.classes) << threads;
+        EXPECT_EQ(r.diff_pixels, one.diff_pixels) << threads;
+        EXPECT_EQ(r.aa_pixels, one.aa_pixels) << threads;
+        EXPECT_EQ(r.ignored_pixels, one.ignored_pixels) << threads;
+        // bit-identical doubles, not merely close
+        EXPECT_EQ(r.mse, one.mse) << threads;
+        EXPECT_EQ(r.ssim, one.ssim) << threads;
+        EXPECT_EQ(r.clusters.count, one.clusters.count) << threads;
+        EXPECT_EQ(r.clusters.largest, one.clusters.largest) << threads;
+    }
 }
 
 }  // namespace

@@ -83,6 +83,23 @@ def main():
     cases["c2-d8-trns"] = png(4, 4, 2, 8, extra=chunk(b"tRNS", struct.pack(">HHH", 1, 2, 3)))
     cases["c0-d8-gama"] = png(3, 2, 0, 8, extra=chunk(b"gAMA", struct.pack(">I", 45455)))
     cases["c6-d8-1x1"] = png(1, 1, 6, 8)
+    # the fast decoder's inputs: image data split over IDAT chunks with an ancillary chunk
+    # between them, a palette with transparency and a wide image with every filter byte
+    body = png(13, 6, 2, 8)
+    at = body.index(b"IDAT") - 4
+    length = struct.unpack(">I", body[at:at + 4])[0]
+    data = body[at + 8:at + 8 + length]
+    cases["c2-d8-split-idat"] = (body[:at] + chunk(b"IDAT", data[:5]) + chunk(b"tEXt", b"a\0b") +
+                                 chunk(b"IDAT", data[5:11]) + chunk(b"IDAT", data[11:]) +
+                                 body[at + 12 + length:])
+    wide = bytearray()
+    for y in range(5):
+        wide.append(y)
+        wide += bytes((x * 11 + y * 5) % 256 for x in range(4 * 40))
+    cases["c6-d8-wide-filters"] = (b"\x89PNG\r\n\x1a\n" +
+                                   chunk(b"IHDR", struct.pack(">IIBBBBB", 40, 5, 8, 6, 0, 0, 0)) +
+                                   chunk(b"IDAT", zlib.compress(bytes(wide), 6)) +
+                                   chunk(b"IEND", b""))
     for name, data in cases.items():
         with open(os.path.join(out, name + ".png"), "wb") as f:
             f.write(data)
