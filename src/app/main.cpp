@@ -4,9 +4,11 @@
 
 #include "app/commands.h"
 #include "core/error.h"
+#include "core/process.h"
 
 int main(int argc, char** argv) {
     using namespace phasespace;
+    tune_malloc();
     CLI::App cli{
         "phasespace: steps 1D mass-spring systems under time integrators and renders "
         "their phase-space orbits offscreen.",

@@ -1,6 +1,7 @@
 # phasespace_bench: Google Benchmark executable (run by hand, never by ctest):
 #   build/release/bin/phasespace_bench [--benchmark_filter=REGEX]
 add_executable(phasespace_bench
+  bench_main.cpp
   sim_bench.cpp
   png_bench.cpp
   render_bench.cpp
@@ -10,6 +11,6 @@ add_executable(phasespace_bench
 )
 target_link_libraries(phasespace_bench PRIVATE phasespace_sim phasespace_analysis phasespace_io
                       phasespace_render phasespace_plot phasespace_compare phasespace_app
-                      benchmark::benchmark benchmark::benchmark_main)
+                      benchmark::benchmark)
 set_target_properties(phasespace_bench PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/bin)
 target_compile_definitions(phasespace_bench PRIVATE PHASESPACE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

@@ -4,10 +4,12 @@
 
 #include <algorithm>
 #include <cmath>
+#include <vector>
 
 #include "compare/compare.h"
 #include "compare/metrics.h"
 #include "compare/pixel_diff.h"
+#include "io/png.h"
 
 namespace {
 
@@ -58,7 +60,7 @@ void BM_compare_images_2048(benchmark::State& state) {
         benchmark::DoNotOptimize(phasespace::compare::compare_images(expected(), actual(), {}));
     }
 }
-BENCHMARK(BM_compare_images_2048)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_compare_images_2048)->Unit(benchmark::kMillisecond)->UseRealTime();
 
 void BM_compare_identical_2048(benchmark::State& state) {
     for (auto _ : state) {
@@ -66,5 +68,35 @@ void BM_compare_identical_2048(benchmark::State& state) {
     }
 }
 BENCHMARK(BM_compare_identical_2048)->Unit(benchmark::kMillisecond);
+
+const std::vector<std::byte>& expected_png() {
+    static const std::vector<std::byte> png = phasespace::io::encode_png(expected());
+    return png;
+}
+
+// Decoding the 2048x2048 figure-like PNG (phasespace's encoding: no row filter, libdeflate
+// level 1): the fast path that decode_png takes, and stb_image on the same bytes.
+void BM_png_decode_fast_2048(benchmark::State& state) {
+    for (auto _ : state) {
+        benchmark::DoNotOptimize(phasespace::io::detail::decode_png_fast(expected_png(), "b.png"));
+    }
+}
+BENCHMARK(BM_png_decode_fast_2048)->Unit(benchmark::kMillisecond);
+
+void BM_png_decode_stb_2048(benchmark::State& state) {
+    for (auto _ : state) {
+        benchmark::DoNotOptimize(phasespace::io::detail::decode_png_stb(expected_png(), "b.png"));
+    }
+}
+BENCHMARK(BM_png_decode_stb_2048)->Unit(benchmark::kMillisecond);
+
+void BM_compare_images_2048_one_thread(benchmark::State& state) {
+    phasespace::compare::CompareParams params;
+    params.threads = 1;
+    for (auto _ : state) {
+        benchmark::DoNotOptimize(phasespace::compare::compare_images(expected(), actual(), params));
+    }
+}
+BENCHMARK(BM_compare_images_2048_one_thread)->Unit(benchmark::kMillisecond)->UseRealTime();
 
 }  // namespace
