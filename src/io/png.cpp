@@ -7,6 +7,10 @@
 #include <sys/stat.h>
 #include <unistd.h>
 
+#if defined(__SSE2__)
+#include <emmintrin.h>
+#endif
+
 #include <algorithm>
 #include <array>
 #include <cerrno>
@@ -338,8 +342,71 @@ bool unfilter_row(unsigned filter, const std::uint8_t* in, std::uint8_t* out,
     }
 }
 
+#if defined(__SSE2__)
+/// Sub, Average and Paeth of 3- and 4-byte pixels with SSE2, one pixel's channels at once in
+/// 16-bit lanes (each pixel depends on the one to its left, so pixels stay in sequence; the
+/// scalar loops go channel by channel). Same results as unfilter_row; loads and stores exactly
+/// N bytes per pixel.
+template <unsigned N>
+bool unfilter_row_sse2(unsigned filter, const std::uint8_t* in, std::uint8_t* out,
+                       const std::uint8_t* prior, std::size_t n) {
+    const __m128i zero = _mm_setzero_si128(), low = _mm_set1_epi16(0xff);
+    const auto load = [zero](const std::uint8_t* p) {
+        std::uint32_t v = 0;
+        std::memcpy(&v, p, N);
+        return _mm_unpacklo_epi8(_mm_cvtsi32_si128(static_cast<int>(v)), zero);
+    };
+    const auto store = [](std::uint8_t* p, __m128i v) {
+        const auto w = static_cast<std::uint32_t>(_mm_cvtsi128_si32(_mm_packus_epi16(v, v)));
+        std::memcpy(p, &w, N);
+    };
+    const auto abs16 = [zero](__m128i x) { return _mm_max_epi16(x, _mm_sub_epi16(zero, x)); };
+    const auto select = [](__m128i mask, __m128i yes, __m128i no) {
+        return _mm_or_si128(_mm_and_si128(mask, yes), _mm_andnot_si128(mask, no));
+    };
+    __m128i a = zero, c = zero;  // the unfiltered pixel to the left, and above it
+    switch (filter) {
+        case 1:
+            for (std::size_t i = 0; i < n; i += N) {
+                a = _mm_and_si128(_mm_add_epi16(load(in + i), a), low);
+                store(out + i, a);
+            }
+            return true;
+        case 3:
+            for (std::size_t i = 0; i < n; i += N) {
+                const __m128i b = load(prior + i);
+                const __m128i average = _mm_srli_epi16(_mm_add_epi16(a, b), 1);
+                a = _mm_and_si128(_mm_add_epi16(load(in + i), average), low);
+                store(out + i, a);
+            }
+            return true;
+        case 4:
+            for (std::size_t i = 0; i < n; i += N) {
+                const __m128i b = load(prior + i);
+                // p - a = b - c, p - b = a - c, p - c = (b - c) + (a - c)
+                const __m128i pa_signed = _mm_sub_epi16(b, c), pb_signed = _mm_sub_epi16(a, c);
+                const __m128i pa = abs16(pa_signed), pb = abs16(pb_signed);
+                const __m128i pc = abs16(_mm_add_epi16(pa_signed, pb_signed));
+                const __m128i smallest = _mm_min_epi16(pc, _mm_min_epi16(pa, pb));
+                const __m128i predictor = select(_mm_cmpeq_epi16(smallest, pa), a,
+                                                 select(_mm_cmpeq_epi16(smallest, pb), b, c));
+                a = _mm_and_si128(_mm_add_epi16(load(in + i), predictor), low);
+                store(out + i, a);
+                c = b;
+            }
+            return true;
+        default:
+            return unfilter_row<N>(filter, in, out, prior, n);
+    }
+}
+#endif
+
 bool unfilter(unsigned bytes_per_pixel, unsigned filter, const std::uint8_t* in, std::uint8_t* out,
               const std::uint8_t* prior, std::size_t n) {
+#if defined(__SSE2__)
+    if (bytes_per_pixel == 4) return unfilter_row_sse2<4>(filter, in, out, prior, n);
+    if (bytes_per_pixel == 3) return unfilter_row_sse2<3>(filter, in, out, prior, n);
+#endif
     switch (bytes_per_pixel) {
         case 1:
             return unfilter_row<1>(filter, in, out, prior, n);
