@@ -4,6 +4,7 @@
 
 #include <cstdint>
 #include <string>
+#include <utility>
 
 #include "core/error.h"
 
@@ -24,6 +25,15 @@ Image::Image(int width, int height, Uninitialized) : width_(width), height_(heig
                            " is negative");
     }
     pixels_.resize(static_cast<std::size_t>(width) * static_cast<std::size_t>(height) * 4);
+}
+
+Image::Image(int width, int height, PixelBuffer pixels)
+    : width_(width), height_(height), pixels_(std::move(pixels)) {
+    if (width < 0 || height < 0 ||
+        pixels_.size() != static_cast<std::size_t>(width) * static_cast<std::size_t>(height) * 4) {
+        throw InvalidInput("image size " + std::to_string(width) + " x " + std::to_string(height) +
+                           " does not match its " + std::to_string(pixels_.size()) + " bytes");
+    }
 }
 
 Image::Image(int width, int height, Rgba8 fill) : Image(width, height, uninitialized) {

@@ -43,6 +43,9 @@ struct PixelAllocator {
     friend bool operator==(const PixelAllocator&, const PixelAllocator&) = default;
 };
 
+/// The storage of Image pixels.
+using PixelBuffer = std::vector<std::uint8_t, PixelAllocator<std::uint8_t>>;
+
 /// Tag of the Image constructor that leaves the pixels unset (for decoders that write them all).
 struct Uninitialized {};
 inline constexpr Uninitialized uninitialized{};
@@ -60,6 +63,10 @@ class Image {
     /// A width x height image whose pixel bytes are indeterminate until written: every byte
     /// must be written before it is read.
     Image(int width, int height, Uninitialized);
+    /// A width x height image that takes over `pixels` (4 * width * height bytes, RGBA rows
+    /// top-down; its capacity may be larger, as a decoder's buffer). Throws InvalidInput for
+    /// another size.
+    Image(int width, int height, PixelBuffer pixels);
 
     int width() const { return width_; }
     int height() const { return height_; }
@@ -91,7 +98,7 @@ class Image {
 
     int width_ = 0;
     int height_ = 0;
-    std::vector<std::uint8_t, PixelAllocator<std::uint8_t>> pixels_;
+    PixelBuffer pixels_;
 };
 
 }  // namespace phasespace::io

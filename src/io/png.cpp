@@ -302,15 +302,16 @@ inline std::uint8_t paeth(int a, int b, int c) {
     return static_cast<std::uint8_t>(pb <= pc ? b : c);
 }
 
-/// Unfilters one row of `n` bytes of `N`-byte pixels from `in` into `out` (which may be `in`),
-/// given the unfiltered row above (`prior`, zeros for the first row). false for a filter type
-/// above 4.
+/// Unfilters one row of `n` bytes of `N`-byte pixels from `in` into `out`, which may be `in` or
+/// overlap it from below (out <= in: each byte is read before anything is written over it),
+/// given the unfiltered row above (`prior`, zeros for the first row, not overlapping `out`).
+/// false for a filter type above 4.
 template <unsigned N>
 bool unfilter_row(unsigned filter, const std::uint8_t* in, std::uint8_t* out,
                   const std::uint8_t* prior, std::size_t n) {
     switch (filter) {
         case 0:
-            if (in != out) std::memcpy(out, in, n);
+            if (in != out) std::memmove(out, in, n);  // in and out may overlap
             return true;
         case 1:
             for (std::size_t i = 0; i < N; ++i) out[i] = in[i];
@@ -474,34 +475,41 @@ std::optional<Image> decode_fast(std::span<const unsigned char> png, const std::
     const std::unique_ptr<libdeflate_decompressor, decltype(&libdeflate_free_decompressor)>
         inflater(libdeflate_alloc_decompressor(), &libdeflate_free_decompressor);
     if (!inflater) return std::nullopt;
-    auto raw = std::make_unique_for_overwrite<std::uint8_t[]>(raw_size);
-    advise_huge_pages(raw.get(), raw_size);
+    // The inflated rows (a filter byte, then the filtered bytes). An RGBA image is unfiltered in
+    // place into the same buffer, each row moved down by the filter bytes before it (writes
+    // stay behind the reads), and the buffer becomes the Image's: no second 16 MiB for a
+    // 2048x2048 image, fresh pages being the dearest part of decoding.
+    PixelBuffer raw;
+    raw.resize(raw_size);
     // Exactly raw_size bytes or nothing: a short, long or bad stream is left to stb_image.
-    if (libdeflate_zlib_decompress(inflater.get(), stream.data(), stream.size(), raw.get(),
+    if (libdeflate_zlib_decompress(inflater.get(), stream.data(), stream.size(), raw.data(),
                                    raw_size, nullptr) != LIBDEFLATE_SUCCESS) {
         return std::nullopt;
     }
     joined = {};
-
-    Image image(static_cast<int>(width), static_cast<int>(height), uninitialized);
-    std::uint8_t* pixels = image.bytes().data();
     const std::vector<std::uint8_t> zeros(row_bytes, 0);
     const std::uint8_t* prior = zeros.data();
+    if (layout->colour_type == 6) {
+        for (std::size_t y = 0; y < height; ++y) {
+            const std::uint8_t* row = &raw[y * (row_bytes + 1)];
+            std::uint8_t* out = &raw[y * row_bytes];
+            if (!unfilter(4, row[0], row + 1, out, prior, row_bytes)) return std::nullopt;
+            prior = out;
+        }
+        raw.resize(height * row_bytes);
+        return Image(static_cast<int>(width), static_cast<int>(height), std::move(raw));
+    }
+    Image image(static_cast<int>(width), static_cast<int>(height), uninitialized);
+    std::uint8_t* pixels = image.bytes().data();
     unsigned largest_index = 0;
     for (std::size_t y = 0; y < height; ++y) {
         std::uint8_t* row = &raw[y * (row_bytes + 1)];
-        std::uint8_t* out = pixels + y * width * 4;
-        if (layout->colour_type == 6) {
-            // RGBA: unfiltered straight into the image; the row above is the image's
-            if (!unfilter(4, row[0], row + 1, out, prior, row_bytes)) return std::nullopt;
-            prior = out;
-        } else {
-            if (!unfilter(layout->bytes_per_pixel, row[0], row + 1, row + 1, prior, row_bytes)) {
-                return std::nullopt;
-            }
-            prior = row + 1;
-            largest_index = std::max(largest_index, expand_row(*layout, row + 1, out, width));
+        if (!unfilter(layout->bytes_per_pixel, row[0], row + 1, row + 1, prior, row_bytes)) {
+            return std::nullopt;
         }
+        prior = row + 1;
+        largest_index =
+            std::max(largest_index, expand_row(*layout, row + 1, pixels + y * width * 4, width));
     }
     if (layout->colour_type == 3 && largest_index >= layout->palette_entries) {
         unreadable(UnreadableImage::Reason::corrupt, name,
