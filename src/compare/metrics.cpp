@@ -111,32 +111,38 @@ double ssim(const io::Image& expected, const io::Image& actual,
         }
         return total / double(windows);
     }
-    // An 8x8 window at stride 4 is 2x2 blocks of 4x4 pixels: sum each block once. Both passes
-    // go over row bands; every block and window value is computed as on one thread, and the
-    // window values are summed in row order afterwards, so the mean does not depend on the
-    // thread count.
+    // An 8x8 window at stride 4 is 2x2 blocks of 4x4 pixels: sum each block once. Each thread
+    // takes a band of window rows and keeps two rows of blocks (a band's first row of blocks is
+    // also summed by the band above: the same sums); every window value is computed as on one
+    // thread, and the values are summed in row order afterwards, so the mean does not depend on
+    // the thread count.
     const int bw = width / 4, bh = height / 4;
-    std::vector<Moments> blocks(std::size_t(bw) * std::size_t(bh));
-    detail::for_row_bands(bh, detail::thread_count(threads, height), [&](int, int j0, int j1) {
-        for (int y = 4 * j0; y < 4 * j1; ++y) {
-            Moments* row = &blocks[std::size_t(y / 4) * std::size_t(bw)];
-            for (int x = 0; x < 4 * bw; ++x) {
-                const auto [p, q] = luma_pair(std::size_t(y) * std::size_t(width) + x);
-                row[x / 4].add(p, q);
-            }
-        }
-    });
     const std::size_t wx = std::size_t(bw - 1);
     std::vector<double> windows(wx * std::size_t(bh - 1));
+    const auto block_row = [&](int j, std::vector<Moments>& row) {
+        std::fill(row.begin(), row.end(), Moments{});
+        for (int y = 4 * j; y < 4 * j + 4; ++y) {
+            for (int x = 0; x < 4 * bw; ++x) {
+                const auto [p, q] = luma_pair(std::size_t(y) * std::size_t(width) + x);
+                row[std::size_t(x / 4)].add(p, q);
+            }
+        }
+    };
     detail::for_row_bands(bh - 1, detail::thread_count(threads, height), [&](int, int j0, int j1) {
+        if (j0 >= j1) return;
+        const std::size_t blocks = std::size_t(bw);
+        std::vector<Moments> upper(blocks), lower(blocks);
+        block_row(j0, upper);
         for (int j = j0; j < j1; ++j) {
+            block_row(j + 1, lower);
             for (int i = 0; i + 1 < bw; ++i) {
-                Moments m = blocks[std::size_t(j) * bw + i];
-                m += blocks[std::size_t(j) * bw + i + 1];
-                m += blocks[std::size_t(j + 1) * bw + i];
-                m += blocks[std::size_t(j + 1) * bw + i + 1];
+                Moments m = upper[std::size_t(i)];
+                m += upper[std::size_t(i) + 1];
+                m += lower[std::size_t(i)];
+                m += lower[std::size_t(i) + 1];
                 windows[std::size_t(j) * wx + std::size_t(i)] = window_ssim(m, 64.0);
             }
+            std::swap(upper, lower);
         }
     });
     double total = 0;

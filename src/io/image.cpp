@@ -27,13 +27,16 @@ Image::Image(int width, int height, Uninitialized) : width_(width), height_(heig
     pixels_.resize(static_cast<std::size_t>(width) * static_cast<std::size_t>(height) * 4);
 }
 
-Image::Image(int width, int height, PixelBuffer pixels)
-    : width_(width), height_(height), pixels_(std::move(pixels)) {
+Image Image::from_pixels(int width, int height, PixelBuffer pixels) {
     if (width < 0 || height < 0 ||
-        pixels_.size() != static_cast<std::size_t>(width) * static_cast<std::size_t>(height) * 4) {
+        pixels.size() != static_cast<std::size_t>(width) * static_cast<std::size_t>(height) * 4) {
         throw InvalidInput("image size " + std::to_string(width) + " x " + std::to_string(height) +
-                           " does not match its " + std::to_string(pixels_.size()) + " bytes");
+                           " does not match its " + std::to_string(pixels.size()) + " bytes");
     }
+    Image image;
+    image.width_ = width, image.height_ = height;
+    image.pixels_ = std::move(pixels);
+    return image;
 }
 
 Image::Image(int width, int height, Rgba8 fill) : Image(width, height, uninitialized) {

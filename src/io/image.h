@@ -47,7 +47,9 @@ struct PixelAllocator {
 using PixelBuffer = std::vector<std::uint8_t, PixelAllocator<std::uint8_t>>;
 
 /// Tag of the Image constructor that leaves the pixels unset (for decoders that write them all).
-struct Uninitialized {};
+struct Uninitialized {
+    explicit Uninitialized() = default;  // not from {}: Image(w, h, {}) stays the fill form
+};
 inline constexpr Uninitialized uninitialized{};
 
 struct Rgba8 {
@@ -66,7 +68,7 @@ class Image {
     /// A width x height image that takes over `pixels` (4 * width * height bytes, RGBA rows
     /// top-down; its capacity may be larger, as a decoder's buffer). Throws InvalidInput for
     /// another size.
-    Image(int width, int height, PixelBuffer pixels);
+    static Image from_pixels(int width, int height, PixelBuffer pixels);
 
     int width() const { return width_; }
     int height() const { return height_; }

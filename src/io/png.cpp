@@ -497,7 +497,8 @@ std::optional<Image> decode_fast(std::span<const unsigned char> png, const std::
             prior = out;
         }
         raw.resize(height * row_bytes);
-        return Image(static_cast<int>(width), static_cast<int>(height), std::move(raw));
+        return Image::from_pixels(static_cast<int>(width), static_cast<int>(height),
+                                  std::move(raw));
     }
     Image image(static_cast<int>(width), static_cast<int>(height), uninitialized);
     std::uint8_t* pixels = image.bytes().data();
