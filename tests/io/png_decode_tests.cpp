@@ -275,7 +275,7 @@ TEST(PngFastDecode, EveryPngUnderTestsDecodesAsWithStb) {
         const std::string text((std::istreambuf_iterator<char>(in)),
                                std::istreambuf_iterator<char>());
         std::vector<std::byte> png(text.size());
-        std::memcpy(png.data(), text.data(), text.size());
+        if (!text.empty()) std::memcpy(png.data(), text.data(), text.size());  // an empty file too
         const std::string name = entry.path().string();
         std::optional<Image> stb, fast;
         std::string stb_error, fast_error;
