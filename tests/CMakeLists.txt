@@ -26,7 +26,9 @@ add_subdirectory(leak)
 add_subdirectory(golden)
 
 # The GL backend libraries are opened with dlopen on first render, never linked (start-up of
-# commands that do not render); a library that cannot be loaded is a one-line error.
+# commands that do not render); a library that cannot be loaded is a one-line error. Not in the
+# sanitizer build, which links them (src/render/CMakeLists.txt).
+if(NOT PHASESPACE_SANITIZE)
 add_test(NAME phasespace_links_no_gl_backend
          COMMAND sh -c "! readelf -d \"$1\" | grep -E 'NEEDED.*\\[lib(OSMesa|EGL|LLVM)'"
                  sh $<TARGET_FILE:phasespace>)
@@ -35,3 +37,4 @@ add_test(NAME phasespace_backend_library_unloadable
                  sh $<TARGET_FILE:phasespace>)
 set_tests_properties(phasespace_backend_library_unloadable PROPERTIES
   PASS_REGULAR_EXPRESSION "^phasespace: error: osmesa: cannot load libOSMesa\\.so\\.8 or libOSMesa\\.so \\([^\n]*file too short[^\n]*\\); install it or choose another --backend\n$")
+endif()

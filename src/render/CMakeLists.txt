@@ -80,6 +80,17 @@ add_library(phasespace_render STATIC
 # dlopen on the first context (backend.cpp), so that commands which never render (compare,
 # simulate, ...) do not load libOSMesa and the libLLVM it pulls in.
 target_link_libraries(phasespace_render PRIVATE ${CMAKE_DL_LIBS})
+# Except under the sanitizers: LeakSanitizer's thread tracer crashes (SIGSEGV) on the dynamic
+# TLS of threads that a dlopen'ed Mesa starts, so there the libraries are linked and loaded at
+# start-up, and the dlopen in backend.cpp finds them already loaded.
+if(PHASESPACE_SANITIZE)
+  if(OSMESA_FOUND)
+    target_link_libraries(phasespace_render PRIVATE PkgConfig::OSMESA)
+  endif()
+  if(EGL_FOUND)
+    target_link_libraries(phasespace_render PRIVATE PkgConfig::EGL)
+  endif()
+endif()
 if(OSMESA_FOUND)
   target_sources(phasespace_render PRIVATE osmesa_context.cpp)
   target_include_directories(phasespace_render SYSTEM PRIVATE ${OSMESA_INCLUDE_DIRS})

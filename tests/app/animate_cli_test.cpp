@@ -290,6 +290,10 @@ long long peak_rss_bytes(std::vector<std::string> args, int& status) {
 }
 
 TEST(AnimateCli, MemoryStaysFlatInTheFrameCount) {
+#if defined(__SANITIZE_ADDRESS__)
+    GTEST_SKIP() << "AddressSanitizer keeps freed memory in quarantine and adds shadow memory, "
+                    "so peak RSS is not the program's; measured in the release build";
+#endif
     // one orbit growing at every step (dt 1 ms, sim.every = 1), the run as long as the video:
     // 30 frames per simulated second, 200 frames against 3000 (6.7 s against 100 s simulated)
     const auto dir = test::scratch_dir("animate-cli-memory");

@@ -4,7 +4,9 @@
 // name that is not complete.
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
+
 #include <sys/stat.h>
+#include <cstdio>
 
 #include <fstream>
 
@@ -108,15 +110,24 @@ TEST(Faults, AnimateToAFullDiskIsAFailureForAGifAndForFrames) {
     expect_error(r, 1, "'/dev/full'");
     EXPECT_THAT(r.err, HasSubstr("No space left on device"));
 
-    // the third frame's file is the full disk: frames 1 and 2 are whole, nothing after them
+    // the third frame's file is the full disk: frames 1 and 2 are whole; frames after it that
+    // other encoding workers finished meanwhile (at most a few) are whole too; nothing partial
     std::filesystem::create_directories(dir / "frames");
     std::filesystem::create_symlink("/dev/full", dir / "frames" / "frame_00003.png");
     r = test::run_to_end({"animate", "anim.toml", "--format", "frames", "-o", "frames"}, dir,
                          dir / "logs");
     expect_error(r, 1, "cannot write 'frames/frame_00003.png': write: No space left on device");
-    EXPECT_EQ(test::all_files(dir / "frames"),
-              (std::vector<std::string>{"frame_00001.png", "frame_00002.png", "frame_00003.png"}));
-    EXPECT_EQ(read_text(dir / "frames" / "frame_00001.png").substr(1, 3), "PNG");
+    const std::vector<std::string> files = test::all_files(dir / "frames");
+    ASSERT_GE(files.size(), 3u);
+    EXPECT_LE(files.size(), 3u + 4u);  // at most one more frame per worker
+    for (std::size_t i = 0; i < files.size(); ++i) {
+        char want[32];
+        std::snprintf(want, sizeof want, "frame_%05zu.png", i + 1);
+        EXPECT_EQ(files[i], want);  // no temporary file
+        if (i != 2) {
+            EXPECT_EQ(read_text(dir / "frames" / files[i]).substr(1, 3), "PNG");
+        }
+    }
     EXPECT_TRUE(std::filesystem::is_symlink(dir / "frames" / "frame_00003.png"));
 }
 
