@@ -459,7 +459,7 @@ FigureLayout draw_figure(const Figure& f, const Theme& t, render::Canvas& canvas
                 const float w = pad * 3 + sample + text_w;
                 const float h =
                     pad * 2 + row * static_cast<float>(entries.size()) - t.legend_size * 0.45f;
-                // The panel's corner, unless another one hides fewer curve points and no note.
+                // The panel's corner, unless fewer curve segments cross another one (and no note).
                 auto box_at = [&](Corner c) {
                     const bool right = c == Corner::top_right || c == Corner::bottom_right;
                     const bool top = c == Corner::top_right || c == Corner::top_left;
