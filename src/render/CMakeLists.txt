@@ -75,6 +75,7 @@ add_library(phasespace_render STATIC
   gl_objects.cpp
   shader_library.cpp
   canvas.cpp
+  cpu_lines.cpp
 )
 # The backend libraries are found here for their headers but not linked: they are opened with
 # dlopen on the first context (backend.cpp), so that commands which never render (compare,
@@ -105,3 +106,5 @@ if(EGL_FOUND)
 endif()
 target_link_libraries(phasespace_render PUBLIC phasespace_io phasespace_text glm::glm PRIVATE phasespace_glad
                       phasespace_shaders)
+# The CPU line path's pixel loops vectorise only when sqrt need not set errno (never read).
+set_source_files_properties(cpu_lines.cpp PROPERTIES COMPILE_OPTIONS -fno-math-errno)

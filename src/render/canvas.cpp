@@ -13,6 +13,7 @@
 #include <glm/vec4.hpp>
 
 #include "core/error.h"
+#include "render/cpu_lines.h"
 #include "render/gl_objects.h"
 #include "render/shader_library.h"
 
@@ -28,14 +29,6 @@ std::uint32_t pack(Color c) {
     return byte(c.r) | byte(c.g) << 8 | byte(c.b) << 16 | byte(c.a) << 24;
 }
 bool opaque(std::uint32_t packed) { return (packed >> 24) == 255; }
-
-struct LineVertex {
-    glm::vec2 pos;
-    std::uint32_t color;
-    float arc;
-    glm::vec4 style;  // half width, dash, gap, cap (LineCap as a number)
-};
-static_assert(sizeof(LineVertex) == 32);
 
 struct MarkerVertex {
     glm::vec2 center;
@@ -99,7 +92,13 @@ struct Canvas::Impl {
 
     // Targets; re-created when the size changes.
     int target_width = 0, target_height = 0;
+    // Without MSAA the colour target is a texture, so that the CPU line path can upload
+    // into it; with MSAA a multisample renderbuffer, resolved into resolve_rb.
     gl::Renderbuffer color_rb, depth_stencil_rb, resolve_rb;
+    gl::Texture color_tex;
+    CpuLines cpu_lines;
+    std::vector<std::uint8_t> cpu_pixels;
+    std::vector<LineRange> cpu_ranges;
     gl::Framebuffer fbo, resolve_fbo;
     // The saved layer (save_layer): a copy of fbo and the depth/stencil counters.
     gl::Renderbuffer layer_color_rb, layer_depth_stencil_rb;
@@ -113,7 +112,7 @@ struct Canvas::Impl {
     std::vector<MarkerVertex> marker_vertices;
     std::vector<TextVertex> text_vertices;
     std::vector<Command> commands;
-    std::size_t segments = 0;
+    std::size_t segments = 0, cpu_segments = 0;
 
     // Per-render counters of the depth/stencil tricks.
     int band = 0;
@@ -284,15 +283,23 @@ struct Canvas::Impl {
         resolve_fbo.reset();
         layer_fbo.reset();
         layer_saved = false;
-        color_rb = gl::Renderbuffer(*gl);
         depth_stencil_rb = gl::Renderbuffer(*gl);
         fbo = gl::Framebuffer(*gl);
         const int s = params.samples > 1 ? params.samples : 0;
-        gl->NamedRenderbufferStorageMultisample(color_rb.id(), s, GL_RGBA8, w, h);
+        if (s > 0) {
+            color_tex.reset();
+            color_rb = gl::Renderbuffer(*gl);
+            gl->NamedRenderbufferStorageMultisample(color_rb.id(), s, GL_RGBA8, w, h);
+            gl->NamedFramebufferRenderbuffer(fbo.id(), GL_COLOR_ATTACHMENT0, GL_RENDERBUFFER,
+                                             color_rb.id());
+        } else {
+            color_rb.reset();
+            color_tex = gl::Texture(*gl, GL_TEXTURE_2D);
+            gl->TextureStorage2D(color_tex.id(), 1, GL_RGBA8, w, h);
+            gl->NamedFramebufferTexture(fbo.id(), GL_COLOR_ATTACHMENT0, color_tex.id(), 0);
+        }
         gl->NamedRenderbufferStorageMultisample(depth_stencil_rb.id(), s, GL_DEPTH24_STENCIL8, w,
                                                 h);
-        gl->NamedFramebufferRenderbuffer(fbo.id(), GL_COLOR_ATTACHMENT0, GL_RENDERBUFFER,
-                                         color_rb.id());
         gl->NamedFramebufferRenderbuffer(fbo.id(), GL_DEPTH_STENCIL_ATTACHMENT, GL_RENDERBUFFER,
                                          depth_stencil_rb.id());
         check_complete(fbo, "render framebuffer");
@@ -616,6 +623,7 @@ struct Canvas::Impl {
         if (!text_vertices.empty()) ensure_atlas();
 
         segments = 0;
+        cpu_segments = 0;
         std::vector<GLint> firsts;
         std::vector<GLsizei> counts;
         for (std::size_t i = 0; i < commands.size();) {
@@ -625,14 +633,22 @@ struct Canvas::Impl {
                 case Kind::lines: {
                     firsts.clear();
                     counts.clear();
+                    std::size_t batch = 0;
                     for (j = i; j < commands.size() && commands[j].kind == Kind::lines &&
                                 commands[j].solid == c.solid;
                          ++j) {
                         firsts.push_back(commands[j].first);
                         counts.push_back(commands[j].count);
-                        segments += static_cast<std::size_t>(commands[j].count - 3);
+                        batch += static_cast<std::size_t>(commands[j].count - 3);
                     }
-                    draw_lines(c.solid, firsts, counts);
+                    segments += batch;
+                    if (c.solid && params.samples == 1 && params.cpu_lines_min_segments >= 0 &&
+                        batch >= static_cast<std::size_t>(params.cpu_lines_min_segments)) {
+                        draw_lines_on_cpu(firsts, counts);
+                        cpu_segments += batch;
+                    } else {
+                        draw_lines(c.solid, firsts, counts);
+                    }
                     break;
                 }
                 case Kind::translucent_lines:
@@ -685,6 +701,25 @@ struct Canvas::Impl {
         gl->BindVertexArray(line_vao.id());
         gl->MultiDrawArrays(GL_LINE_STRIP_ADJACENCY, firsts.data(), counts.data(),
                             static_cast<GLsizei>(firsts.size()));
+    }
+
+    /// The CPU line path (cpu_lines.h): the frame so far is read back, the lines are blended
+    /// into it in draw order, and it is uploaded again; GL draws on from there.
+    void draw_lines_on_cpu(const std::vector<GLint>& firsts, const std::vector<GLsizei>& counts) {
+        const int w = target_width, h = target_height;
+        cpu_pixels.resize(static_cast<std::size_t>(w) * static_cast<std::size_t>(h) * 4);
+        gl->PixelStorei(GL_PACK_ALIGNMENT, 1);
+        gl->ReadPixels(0, 0, w, h, GL_RGBA, GL_UNSIGNED_BYTE, cpu_pixels.data());
+        cpu_ranges.clear();
+        for (std::size_t k = 0; k < firsts.size(); ++k) {
+            cpu_ranges.push_back(
+                {static_cast<std::size_t>(firsts[k]), static_cast<std::size_t>(counts[k])});
+        }
+        cpu_lines.draw(line_vertices, cpu_ranges, cpu_pixels, w, h);
+        gl->PixelStorei(GL_UNPACK_ALIGNMENT, 1);
+        gl->TextureSubImage2D(color_tex.id(), 0, 0, 0, w, h, GL_RGBA, GL_UNSIGNED_BYTE,
+                              cpu_pixels.data());
+        gl::check_error(*gl, "drawing lines on the CPU");
     }
 
     /// Copies `vertices` to the start of `buffer`, growing its storage only when too small.
@@ -943,5 +978,6 @@ bool Canvas::has_layer() const { return impl_->layer_saved; }
 std::uint64_t Canvas::draws_hash() const { return impl_->draws_hash(); }
 void Canvas::read_into(io::Image& image) { impl_->read_back(image); }
 std::size_t Canvas::segment_count() const { return impl_->segments; }
+std::size_t Canvas::cpu_segment_count() const { return impl_->cpu_segments; }
 
 }  // namespace phasespace::render

@@ -36,6 +36,13 @@ struct RenderParams {
     /// least half a pixel from the previous one. The default, 1/9 px, is matplotlib's
     /// `path.simplify_threshold`: the same trade of exactness for speed as its figures make.
     float simplify_tolerance = 1.0f / 9.0f;
+    /// Runs of consecutive opaque solid polylines (no dashes, round caps) with at least this
+    /// many segments in all are drawn on the CPU (render/cpu_lines.h: the same geometry and
+    /// coverage, blended in draw order into the frame), without MSAA only; fewer go to GL,
+    /// which costs about 0.6 us a segment on llvmpipe against the CPU path's fixed cost of
+    /// reading the frame back and uploading it. The two may differ by a level of rounding
+    /// at some edge pixels. 0: always the CPU path; negative: never.
+    int cpu_lines_min_segments = 16384;
     Backend backend = Backend::auto_;
     std::filesystem::path shader_dir;  ///< shader override; empty: $PHASESPACE_SHADER_DIR,
                                        ///< else the shaders embedded in the binary
@@ -139,6 +146,8 @@ class Canvas {
 
     /// Segments the last render() drew (after merging close points), for benchmarks.
     std::size_t segment_count() const;
+    /// Of those, the segments drawn by the CPU line path (RenderParams::cpu_lines_min_segments).
+    std::size_t cpu_segment_count() const;
 
   private:
     struct Impl;

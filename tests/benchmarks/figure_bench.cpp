@@ -47,6 +47,7 @@ void figure_1000x1000(benchmark::State& state) {
     const plot::Theme theme = plot::make_theme("light");
     render::RenderParams params;
     params.width = params.height = 1024;
+    if (state.range(0) != 0) params.cpu_lines_min_segments = -1;  // the GL line path only
     render::Canvas canvas(params);
     io::Image image;
     std::size_t bytes = 0;
@@ -76,13 +77,21 @@ void figure_1000x1000(benchmark::State& state) {
     state.counters["read_ms"] = 1e3 * read_s / n;
     state.counters["png_ms"] = 1e3 * png_s / n;
     state.counters["segments"] = static_cast<double>(canvas.segment_count());
+    state.counters["cpu_segments"] = static_cast<double>(canvas.cpu_segment_count());
     state.counters["png_bytes"] = static_cast<double>(bytes);
     if (const char* dir = std::getenv("PHASESPACE_BENCH_FRAMES")) {
-        io::write_png(std::string(dir) + "/figure_1000x1000.png", image);
+        io::write_png(
+            std::string(dir) + "/figure_1000x1000" + (state.range(0) != 0 ? "_gl" : "") + ".png",
+            image);
     }
 }
+// Argument gl: 0 as the tool draws (the CPU line path for this many opaque lines), 1 the GL
+// line path only, for comparison.
 BENCHMARK(figure_1000x1000)
     ->Name("Figure/1000x1000/1024")
+    ->ArgName("gl")
+    ->Arg(0)
+    ->Arg(1)
     ->Unit(benchmark::kMillisecond)
     ->UseRealTime();
 

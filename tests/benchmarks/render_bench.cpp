@@ -51,7 +51,9 @@ void render_orbits(benchmark::State& state) {
     const int size = static_cast<int>(state.range(0));
     const int samples = static_cast<int>(state.range(1));
     const bool translucent = state.range(2) != 0;
+    const bool gl_only = state.range(3) != 0;
     render::RenderParams params;
+    if (gl_only) params.cpu_lines_min_segments = -1;
     params.width = size;  // 2 px lines at either size: the orbits are scaled, not the lines
     params.height = size;
     params.samples = samples;
@@ -86,6 +88,7 @@ void render_orbits(benchmark::State& state) {
     for (const auto& orbit : data) segments += static_cast<double>(orbit.size() - 1);
     state.counters["segments"] = segments;
     state.counters["drawn_segments"] = static_cast<double>(canvas.segment_count());
+    state.counters["cpu_segments"] = static_cast<double>(canvas.cpu_segment_count());
     state.counters["record_ms"] = 1e3 * record / n;
     state.counters["draw_ms"] = 1e3 * draw / n;
     state.counters["read_ms"] = 1e3 * read / n;
@@ -95,21 +98,24 @@ void render_orbits(benchmark::State& state) {
     if (const char* dir = std::getenv("PHASESPACE_BENCH_FRAMES")) {
         io::write_png(std::string(dir) + "/render_orbits_" + std::to_string(size) + "_" +
                           std::to_string(samples) + "_" + std::to_string(translucent ? 1 : 0) +
-                          ".png",
+                          (gl_only ? "_gl" : "") + ".png",
                       image);
     }
 }
 
 }  // namespace
 
-// Arguments: output size, samples, translucent.
+// Arguments: output size, samples, translucent, gl (1: the GL line path only, no CPU path;
+// the CPU path takes the opaque solid lines without MSAA, see RenderParams).
 BENCHMARK(render_orbits)
     ->Name("Render/orbits")
-    ->ArgNames({"size", "samples", "translucent"})
-    ->Args({1024, 1, 0})
-    ->Args({2048, 1, 0})
-    ->Args({1024, 4, 0})
-    ->Args({1024, 1, 1})
+    ->ArgNames({"size", "samples", "translucent", "gl"})
+    ->Args({1024, 1, 0, 0})
+    ->Args({1024, 1, 0, 1})
+    ->Args({2048, 1, 0, 0})
+    ->Args({2048, 1, 0, 1})
+    ->Args({1024, 4, 0, 0})
+    ->Args({1024, 1, 1, 0})
     ->UseManualTime()
     ->Unit(benchmark::kMillisecond)
     ->MinTime(2.0);

@@ -1,0 +1,237 @@
+#include "render/cpu_lines.h"
+
+#include <algorithm>
+#include <atomic>
+#include <cmath>
+#include <cstring>
+#include <functional>
+#include <thread>
+
+#include <glm/geometric.hpp>
+
+namespace phasespace::render {
+
+namespace {
+
+/// floor(v) clamped to [lo, hi] (lo for NaN), without overflowing the cast.
+int clamp_floor(float v, int lo, int hi) {
+    if (!(v >= static_cast<float>(lo))) return lo;
+    if (v >= static_cast<float>(hi)) return hi;
+    return static_cast<int>(std::floor(v));
+}
+
+float cross(glm::vec2 p, glm::vec2 q) { return p.x * q.y - p.y * q.x; }
+
+/// The bisector of the joint prev -> b -> next, as polyline.geom's miter() decides it: false
+/// where that shader gives the joint a round-join overlap instead (turn of 90 degrees or more,
+/// a neighbour too short, a zero-length neighbour). `mu` is the unit direction of the bisector
+/// line through b; the segment after the joint holds the pixels p with
+/// side * cross(mu, p - b) >= 0, the one before it the others. Both segments at a joint call
+/// this with the same three points, so they get the same line bit for bit.
+bool bisector(glm::vec2 prev, glm::vec2 b, glm::vec2 next, float r, glm::vec2& mu, float& side) {
+    const glm::vec2 d0 = b - prev, d1 = next - b;
+    const float l0 = glm::length(d0), l1 = glm::length(d1);
+    if (l0 <= 0.0f || l1 <= 0.0f) return false;
+    const glm::vec2 t0 = d0 / l0, t1 = d1 / l1;
+    const float c = glm::dot(t0, t1);
+    if (c <= 0.0f) return false;
+    const glm::vec2 m = glm::vec2(-t0.y, t0.x) + glm::vec2(-t1.y, t1.x);
+    mu = m / glm::length(m);
+    const float cut = r * std::abs(t0.x * t1.y - t0.y * t1.x) / (1.0f + c);
+    if (cut > 0.5f * std::min(l0, l1)) return false;
+    side = cross(mu, next - b) >= 0.0f ? 1.0f : -1.0f;
+    return true;
+}
+
+struct Rgb {
+    float r, g, b;
+};
+Rgb unpack(std::uint32_t c) {
+    return {static_cast<float>(c & 255u), static_cast<float>(c >> 8 & 255u),
+            static_cast<float>(c >> 16 & 255u)};
+}
+
+// Eight pixels at a time in GCC's vector extensions (AVX registers with -march=native, pairs
+// of SSE ones otherwise), without branches: a lane outside the line gets alpha 0, which
+// leaves its pixel's bytes as they are.
+constexpr int lanes = 8;
+using Floats = float __attribute__((vector_size(4 * lanes)));
+using Ints = std::int32_t __attribute__((vector_size(4 * lanes)));
+using Words = std::uint32_t __attribute__((vector_size(4 * lanes)));
+
+Floats splat(float f) { return Floats{} + f; }
+Floats min(Floats p, Floats q) { return p < q ? p : q; }
+Floats max(Floats p, Floats q) { return p > q ? p : q; }
+Floats sqrt(Floats p) {
+    Floats out;
+    for (int k = 0; k < lanes; ++k) out[k] = std::sqrt(p[k]);  // vsqrtps (-fno-math-errno)
+    return out;
+}
+
+/// "Over" of opaque colour (r, g, b: 0-255) with coverage `alpha` onto premultiplied RGBA8
+/// pixels, rounded to nearest.
+Words blend(Words dst, Floats alpha, Floats r, Floats g, Floats b) {
+    auto channel = [&](int shift, Floats src) {
+        const Floats d = __builtin_convertvector((dst >> shift) & 255u, Floats);
+        const Ints out = __builtin_convertvector(d + (src - d) * alpha + 0.5f, Ints);
+        return __builtin_convertvector(out, Words) << shift;
+    };
+    return channel(0, r) | channel(8, g) | channel(16, b) | channel(24, splat(255.0f));
+}
+
+}  // namespace
+
+void CpuLines::draw(std::span<const LineVertex> v, std::span<const LineRange> lines,
+                    std::span<std::uint8_t> pixels, int width, int height, int threads) {
+    if (width <= 0 || height <= 0 || lines.empty()) return;
+    const int band_count = (height + band_rows - 1) / band_rows;
+
+    // Bins: each band's segments in draw order (a counting sort: count, offsets, fill).
+    auto rows_of = [&](std::size_t i, int& lo, int& hi) {
+        const glm::vec2 a = v[i].pos, b = v[i + 1].pos;
+        const float r = v[i].style.x + 0.5f;
+        const float x0 = std::min(a.x, b.x) - r, x1 = std::max(a.x, b.x) + r;
+        const float y0 = std::min(a.y, b.y) - r, y1 = std::max(a.y, b.y) + r;
+        if (!(x1 >= 0.0f && x0 < static_cast<float>(width) && y1 >= 0.0f &&
+              y0 < static_cast<float>(height))) {
+            return false;  // off the frame, or not finite
+        }
+        lo = clamp_floor(y0, 0, height - 1);
+        hi = clamp_floor(y1, 0, height - 1);
+        return true;
+    };
+    auto for_each_segment = [&](auto&& visit) {
+        for (const LineRange& range : lines) {
+            for (std::size_t i = range.first + 1; i + 2 < range.first + range.count; ++i) {
+                int lo = 0, hi = 0;
+                if (rows_of(i, lo, hi)) visit(static_cast<std::uint32_t>(i), lo, hi);
+            }
+        }
+    };
+    bin_start_.assign(static_cast<std::size_t>(band_count) + 1, 0);
+    for_each_segment([&](std::uint32_t, int lo, int hi) {
+        for (int b = lo / band_rows; b <= hi / band_rows; ++b)
+            ++bin_start_[static_cast<std::size_t>(b) + 1];
+    });
+    for (std::size_t b = 1; b < bin_start_.size(); ++b) bin_start_[b] += bin_start_[b - 1];
+    entries_.resize(bin_start_.back());
+    {
+        std::vector<std::uint32_t> fill(bin_start_.begin(), bin_start_.end() - 1);
+        for_each_segment([&](std::uint32_t i, int lo, int hi) {
+            for (int b = lo / band_rows; b <= hi / band_rows; ++b)
+                entries_[fill[static_cast<std::size_t>(b)]++] = i;
+        });
+    }
+
+    const std::size_t row_bytes = static_cast<std::size_t>(width) * 4;
+    auto draw_band = [&](int band) {
+        const int band_y0 = band * band_rows;
+        const int band_y1 = std::min(height, band_y0 + band_rows);
+        const std::uint32_t end = bin_start_[static_cast<std::size_t>(band) + 1];
+        for (std::uint32_t e = bin_start_[static_cast<std::size_t>(band)]; e < end; ++e) {
+            if (e + 8 < end) {  // the vertices of a segment a few ahead: misses, otherwise
+                const LineVertex* ahead = &v[entries_[e + 8]];
+                __builtin_prefetch(ahead - 1);
+                __builtin_prefetch(ahead + 2);
+            }
+            const std::size_t i = entries_[e];
+            const LineVertex& va = v[i];
+            const LineVertex& vb = v[i + 1];
+            const glm::vec2 a = va.pos, b = vb.pos, d = b - a;
+            const float len = glm::length(d);
+            const glm::vec2 t = len > 0.0f ? d / len : glm::vec2(1.0f, 0.0f);
+            const float half = va.style.x, r = half + 0.5f;
+            // Gentle joints are cut on their bisector (see bisector()); caps, sharp turns and
+            // short neighbours overlap as round joins, as in polyline.geom.
+            glm::vec2 mu0{}, mu1{};
+            float side0 = 0, side1 = 0;
+            const bool cut0 = v[i - 1].pos != a && bisector(v[i - 1].pos, a, b, r, mu0, side0);
+            const bool cut1 = v[i + 2].pos != b && bisector(a, b, v[i + 2].pos, r, mu1, side1);
+            const Rgb c0 = unpack(va.color), c1 = unpack(vb.color);
+            const float dr = c1.r - c0.r, dg = c1.g - c0.g, db = c1.b - c0.b;
+            const float inv_len = len > 0.0f ? 1.0f / len : 0.0f;
+
+            // Rows of the capsule's box in this band; in each row, the pixel centres inside
+            // the rectangle u in [-r, len + r], |v| <= r (u along the segment from a, v across).
+            const int y_lo = std::max(band_y0, clamp_floor(std::min(a.y, b.y) - r, 0, height - 1));
+            const int y_hi =
+                std::min(band_y1 - 1, clamp_floor(std::max(a.y, b.y) + r, 0, height - 1));
+            const bool across_x = std::abs(t.x) > 1e-6f, across_y = std::abs(t.y) > 1e-6f;
+            const float inv_tx = across_x ? 1.0f / t.x : 0.0f;
+            const float inv_ty = across_y ? 1.0f / t.y : 0.0f;
+            for (int y = y_lo; y <= y_hi; ++y) {
+                const float py = static_cast<float>(y) + 0.5f;
+                const float dy = py - a.y;
+                // X = x - a.x within [lo, hi]: t.x X + t.y dy in [-r, len + r] and
+                // t.x dy - t.y X in [-r, r].
+                float lo = -INFINITY, hi = INFINITY;
+                if (across_x) {
+                    const float e0 = (-r - t.y * dy) * inv_tx, e1 = (len + r - t.y * dy) * inv_tx;
+                    lo = std::max(lo, std::min(e0, e1));
+                    hi = std::min(hi, std::max(e0, e1));
+                } else if (std::abs(t.y * dy - 0.5f * len) > 0.5f * len + r) {
+                    continue;
+                }
+                if (across_y) {
+                    const float e0 = (t.x * dy + r) * inv_ty, e1 = (t.x * dy - r) * inv_ty;
+                    lo = std::max(lo, std::min(e0, e1));
+                    hi = std::min(hi, std::max(e0, e1));
+                } else if (std::abs(t.x * dy) > r) {
+                    continue;
+                }
+                const int x_lo = clamp_floor(a.x + lo - 0.5f, 0, width - 1);
+                const int x_hi = clamp_floor(a.x + hi + 0.5f, -1, width - 1);
+                std::uint8_t* row =
+                    pixels.data() + static_cast<std::size_t>(height - 1 - y) * row_bytes;
+                Floats lane_px;
+                for (int k = 0; k < lanes; ++k) lane_px[k] = static_cast<float>(k) + 0.5f;
+                const float dy0 = py - a.y, dy1 = py - b.y;
+                for (int x0 = x_lo; x0 <= x_hi; x0 += lanes) {
+                    const Floats px = lane_px + static_cast<float>(x0);
+                    const Floats dx = px - a.x;
+                    const Floats u = t.x * dx + t.y * dy;
+                    const Floats w = t.x * dy - t.y * dx;
+                    const Floats cu = min(max(u, splat(0.0f)), splat(len));
+                    const Floats du = u - cu;
+                    const Floats dist = sqrt(du * du + w * w);
+                    Floats alpha = min(dist + 0.5f, splat(half)) - max(dist - 0.5f, splat(-half));
+                    alpha = min(max(alpha, splat(0.0f)), splat(1.0f));
+                    Ints inside = px < static_cast<float>(x_hi + 1);
+                    if (cut0) inside &= side0 * (mu0.x * dy0 - mu0.y * (px - a.x)) >= 0.0f;
+                    if (cut1) inside &= side1 * (mu1.x * dy1 - mu1.y * (px - b.x)) < 0.0f;
+                    alpha = inside ? alpha : splat(0.0f);
+                    const Floats f = cu * inv_len;
+                    const Floats cr = c0.r + dr * f, cg = c0.g + dg * f, cb = c0.b + db * f;
+                    std::uint8_t* p = row + static_cast<std::size_t>(x0) * 4;
+                    if (x0 + lanes <= width) {
+                        Words dst;
+                        std::memcpy(&dst, p, sizeof dst);
+                        dst = blend(dst, alpha, cr, cg, cb);
+                        std::memcpy(p, &dst, sizeof dst);
+                    } else {  // the row's own pixels only
+                        Words dst{};
+                        const auto n = static_cast<std::size_t>(width - x0) * 4;
+                        std::memcpy(&dst, p, n);
+                        dst = blend(dst, alpha, cr, cg, cb);
+                        std::memcpy(p, &dst, n);
+                    }
+                }
+            }
+        }
+    };
+
+    int n = threads > 0 ? threads : static_cast<int>(std::thread::hardware_concurrency());
+    n = std::clamp(n, 1, 16);
+    if (entries_.size() < 2048) n = 1;
+    n = std::min(n, band_count);
+    std::atomic<int> next{0};
+    auto work = [&] {
+        for (int band = next++; band < band_count; band = next++) draw_band(band);
+    };
+    std::vector<std::jthread> pool;
+    pool.reserve(static_cast<std::size_t>(n - 1));
+    for (int k = 1; k < n; ++k) pool.emplace_back(work);
+    work();
+}
+
+}  // namespace phasespace::render
