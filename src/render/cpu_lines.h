@@ -41,7 +41,7 @@ struct LineRange {
 class CpuLines {
   public:
     /// Rows per band: the unit of work of one thread.
-    static constexpr int band_rows = 16;
+    static constexpr int band_rows = 32;
 
     /// Blends the polylines `lines` of `vertices` (opaque colours, solid, round caps; other
     /// vertices are drawn as if they were) over `pixels`: premultiplied RGBA8, width x height,

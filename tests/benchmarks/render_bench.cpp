@@ -18,6 +18,7 @@
 
 #include "io/png.h"
 #include "render/canvas.h"
+#include "render/cpu_lines.h"
 
 namespace {
 
@@ -103,7 +104,45 @@ void render_orbits(benchmark::State& state) {
     }
 }
 
+/// The CPU line path alone (no GL, no simplification: all 999 000 segments of orbits()) at
+/// 1024^2 on `threads` threads, into a white frame; Mseg/s counts every segment.
+void cpu_lines(benchmark::State& state) {
+    const int threads = static_cast<int>(state.range(0));
+    std::vector<render::LineVertex> vertices;
+    std::vector<render::LineRange> ranges;
+    std::size_t segments = 0;
+    for (const auto& orbit : orbits()) {
+        const std::size_t first = vertices.size();
+        const render::LineVertex v{orbit.front(), 0xff993311u, 0, {1, 0, 0, 0}};
+        vertices.push_back(v);
+        for (const glm::vec2& p : orbit) vertices.push_back({p, v.color, 0, v.style});
+        vertices.push_back(vertices.back());
+        ranges.push_back({first, vertices.size() - first});
+        segments += orbit.size() - 1;
+    }
+    std::vector<std::uint8_t> pixels(1024 * 1024 * 4);
+    render::CpuLines lines;
+    for (auto _ : state) {
+        state.PauseTiming();
+        std::fill(pixels.begin(), pixels.end(), std::uint8_t{255});
+        state.ResumeTiming();
+        lines.draw(vertices, ranges, pixels, 1024, 1024, threads);
+        benchmark::DoNotOptimize(pixels.data());
+    }
+    state.counters["Mseg/s"] = benchmark::Counter(
+        static_cast<double>(segments) * static_cast<double>(state.iterations()) / 1e6,
+        benchmark::Counter::kIsRate);
+}
+
 }  // namespace
+
+BENCHMARK(cpu_lines)
+    ->Name("Render/cpu_lines")
+    ->ArgName("threads")
+    ->Arg(1)
+    ->Arg(2)
+    ->UseRealTime()
+    ->Unit(benchmark::kMillisecond);
 
 // Arguments: output size, samples, translucent, gl (1: the GL line path only, no CPU path;
 // the CPU path takes the opaque solid lines without MSAA, see RenderParams).
