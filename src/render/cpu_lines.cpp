@@ -4,10 +4,11 @@
 #include <atomic>
 #include <cmath>
 #include <cstring>
-#include <functional>
 #include <thread>
 
 #include <glm/geometric.hpp>
+
+#include "core/error.h"
 
 namespace phasespace::render {
 
@@ -84,6 +85,9 @@ Words blend(Words dst, Floats alpha, Floats r, Floats g, Floats b) {
 void CpuLines::draw(std::span<const LineVertex> v, std::span<const LineRange> lines,
                     std::span<std::uint8_t> pixels, int width, int height, int threads) {
     if (width <= 0 || height <= 0 || lines.empty()) return;
+    if (pixels.size() < static_cast<std::size_t>(width) * static_cast<std::size_t>(height) * 4) {
+        throw Error("CpuLines::draw: the pixels are fewer than width x height");
+    }
     const int band_count = (height + band_rows - 1) / band_rows;
 
     // Bins: each band's segments in draw order (a counting sort: count, offsets, fill).
@@ -96,6 +100,10 @@ void CpuLines::draw(std::span<const LineVertex> v, std::span<const LineRange> li
               y0 < static_cast<float>(height))) {
             return false;  // off the frame, or not finite
         }
+        // Ends 1e18 px away or more: the squared length may overflow a float, which leaves
+        // the GL shaders a degenerate quad; not drawn here either.
+        if (!(std::max({std::abs(a.x), std::abs(a.y), std::abs(b.x), std::abs(b.y)}) < 1e18f))
+            return false;
         lo = clamp_floor(y0, 0, height - 1);
         hi = clamp_floor(y1, 0, height - 1);
         return true;
@@ -185,7 +193,7 @@ void CpuLines::draw(std::span<const LineVertex> v, std::span<const LineRange> li
                     pixels.data() + static_cast<std::size_t>(height - 1 - y) * row_bytes;
                 Floats lane_px;
                 for (int k = 0; k < lanes; ++k) lane_px[k] = static_cast<float>(k) + 0.5f;
-                const float dy0 = py - a.y, dy1 = py - b.y;
+                const float dy1 = py - b.y;
                 for (int x0 = x_lo; x0 <= x_hi; x0 += lanes) {
                     const Floats px = lane_px + static_cast<float>(x0);
                     const Floats dx = px - a.x;
@@ -197,7 +205,7 @@ void CpuLines::draw(std::span<const LineVertex> v, std::span<const LineRange> li
                     Floats alpha = min(dist + 0.5f, splat(half)) - max(dist - 0.5f, splat(-half));
                     alpha = min(max(alpha, splat(0.0f)), splat(1.0f));
                     Ints inside = px < static_cast<float>(x_hi + 1);
-                    if (cut0) inside &= side0 * (mu0.x * dy0 - mu0.y * (px - a.x)) >= 0.0f;
+                    if (cut0) inside &= side0 * (mu0.x * dy - mu0.y * (px - a.x)) >= 0.0f;
                     if (cut1) inside &= side1 * (mu1.x * dy1 - mu1.y * (px - b.x)) < 0.0f;
                     alpha = inside ? alpha : splat(0.0f);
                     const Floats f = cu * inv_len;

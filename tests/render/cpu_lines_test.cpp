@@ -11,6 +11,7 @@
 
 #include <glm/geometric.hpp>
 
+#include "core/error.h"
 #include "render/canvas.h"
 #include "render/cpu_lines.h"
 
@@ -214,6 +215,30 @@ TEST(CpuLines, SameBytesForAnyThreadCount) {
         lines.draw(v, ranges, many, w, h, threads);
         EXPECT_EQ(many, one) << threads << " threads";
     }
+}
+
+TEST(CpuLines, FarAwayPointsAndTooFewPixelsAreHarmless) {
+    // A segment with ends 1e15 px away crosses the frame as the line through it; one whose
+    // length overflows a float (ends 1e30 px away) is not drawn, as the GL path draws nothing
+    // for it either; a buffer too small for the size asked is an error, not an overrun.
+    std::vector<LineVertex> v;
+    std::vector<LineRange> ranges;
+    add_strip(v, ranges, {{-1e15f, 20.25f}, {1e15f, 20.25f}}, 0xff0000ffu, 1);
+    add_strip(v, ranges, {{-1e30f, 5}, {1e30f, 5}}, 0xff00ff00u, 1);
+    add_strip(v, ranges, {{1e30f, -1e30f}, {1e30f, 1e30f}}, 0xff00ff00u, 1);  // off the frame
+    std::vector<std::uint8_t> pixels(40 * 30 * 4, 0);
+    CpuLines lines;
+    lines.draw(v, ranges, pixels, 40, 30);
+    const auto alpha = [&](int x, int y) { return pixels[((29 - y) * 40 + x) * 4 + 3]; };
+    EXPECT_EQ(alpha(0, 19), 191);
+    EXPECT_EQ(alpha(39, 20), 255);
+    EXPECT_EQ(alpha(20, 21), 64);
+    EXPECT_EQ(alpha(20, 25), 0);
+    int green = 0;
+    for (std::size_t i = 1; i < pixels.size(); i += 4) green += pixels[i];
+    EXPECT_EQ(green, 0);
+    std::vector<std::uint8_t> small(40 * 29 * 4);
+    EXPECT_THROW(lines.draw(v, ranges, small, 40, 30), Error);
 }
 
 TEST(CpuLines, TheCanvasSendsOnlyLargeOpaqueSolidBatchesWithoutMsaa) {
