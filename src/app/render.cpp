@@ -2,6 +2,7 @@
 #include "app/render.h"
 
 #include <CLI/CLI.hpp>
+#include <algorithm>
 #include <chrono>
 #include <iostream>
 #include <memory>
@@ -116,6 +117,19 @@ void SceneRenderer::reload() {
     font_ = std::move(font);
 }
 
+int cpu_lines_min_segments(const scene::Scene& s) {
+    // Orbits the scene draws (springs x schemes x dt values): at least this many, and its
+    // opaque solid lines all go to the CPU line path, else all to GL. Decided for the whole
+    // scene, not per batch of draws, and not from the run's length, so that a still, every
+    // frame of its animation (which adds its lines piece by piece over a saved layer, and
+    // equals the still of the scene stopped at the frame's time) and every shard draw each
+    // line the same way, to the byte.
+    constexpr std::size_t cpu_lines_scene_orbits = 200;
+    const std::size_t orbits =
+        scene::make_ensemble(s).size() * s.sim.schemes.size() * s.sim.dt.size();
+    return orbits >= cpu_lines_scene_orbits ? 0 : -1;
+}
+
 render::Canvas& SceneRenderer::canvas_for(const scene::Scene& s) {
     if (!canvas_ || scale_ != s.figure.scale || samples_ != s.figure.samples) {
         canvas_.reset();
@@ -132,6 +146,7 @@ render::Canvas& SceneRenderer::canvas_for(const scene::Scene& s) {
         samples_ = s.figure.samples;
     }
     canvas_->resize(s.figure.width, s.figure.height);
+    canvas_->set_cpu_lines_min_segments(cpu_lines_min_segments(s));
     return *canvas_;
 }
 

@@ -902,6 +902,9 @@ int Canvas::width() const { return impl_->output_width(); }
 int Canvas::height() const { return impl_->output_height(); }
 float Canvas::scale() const { return impl_->params.scale; }
 int Canvas::samples() const { return impl_->params.samples; }
+void Canvas::set_cpu_lines_min_segments(int segments) {
+    impl_->params.cpu_lines_min_segments = segments;
+}
 void Canvas::resize(int width, int height) {
     impl_->params.width = width;
     impl_->params.height = height;

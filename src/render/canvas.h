@@ -87,6 +87,8 @@ class Canvas {
     int samples() const;
     /// Changes the logical size; the framebuffer is re-created at the next render.
     void resize(int width, int height);
+    /// Changes RenderParams::cpu_lines_min_segments from the next render on.
+    void set_cpu_lines_min_segments(int segments);
 
     /// The context, e.g. for its info().
     GlContext& context();

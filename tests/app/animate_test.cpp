@@ -123,9 +123,13 @@ TEST_F(Animation, AnimatedFramesHaveTheBytesOfRendersStoppedAtTheirTimes) {
         {"animation.trail=0.4"},
         {"animation.time_scale=0.5", "figure.samples=4"},
         {"initial.kind=\"ring\"", "initial.n=5", "sim.every=1", "sim.dt=0.01"},
+        // 1 200 orbits: drawn by the CPU line path (app::cpu_lines_min_segments)
+        {"initial.kind=\"ring\"", "initial.n=300"},
     };
     for (const std::vector<std::string>& sets : variants) {
         const scene::Scene s = app::animation_scene(scene::parse_scene(kScene, "a.toml", sets));
+        EXPECT_EQ(app::cpu_lines_min_segments(s),
+                  sets.size() == 2 && sets[1] == "initial.n=300" ? 0 : -1);
         const app::FramePlan plan = app::plan_frames(s);
         const auto dir = scratch("animate-vs-render");
         app::AnimateParams p;
