@@ -136,6 +136,10 @@ void CpuLines::draw(std::span<const LineVertex> v, std::span<const LineRange> li
         const int band_y0 = band * band_rows;
         const int band_y1 = std::min(height, band_y0 + band_rows);
         const std::uint32_t end = bin_start_[static_cast<std::size_t>(band) + 1];
+        std::size_t last = 0;  // the previous entry's segment, and its joint at b
+        bool last_cut = false;
+        glm::vec2 last_mu{};
+        float last_side = 0;
         for (std::uint32_t e = bin_start_[static_cast<std::size_t>(band)]; e < end; ++e) {
             if (e + 8 < end) {  // the vertices of a segment a few ahead: misses, otherwise
                 const LineVertex* ahead = &v[entries_[e + 8]];
@@ -151,12 +155,21 @@ void CpuLines::draw(std::span<const LineVertex> v, std::span<const LineRange> li
             const float half = va.style.x, r = half + 0.5f;
             // Gentle joints are cut on their bisector (see bisector()); caps, sharp turns and
             // short neighbours overlap as round joins, as in polyline.geom.
+            // The joint at a is the one at the previous segment's b when that was the entry
+            // before: taken over, not computed again.
             glm::vec2 mu0{}, mu1{};
             float side0 = 0, side1 = 0;
-            const bool cut0 = v[i - 1].pos != a && bisector(v[i - 1].pos, a, b, r, mu0, side0);
+            bool cut0 = false;
+            if (i == last + 1) {
+                cut0 = last_cut, mu0 = last_mu, side0 = last_side;
+            } else {
+                cut0 = v[i - 1].pos != a && bisector(v[i - 1].pos, a, b, r, mu0, side0);
+            }
             const bool cut1 = v[i + 2].pos != b && bisector(a, b, v[i + 2].pos, r, mu1, side1);
+            last = i, last_cut = cut1, last_mu = mu1, last_side = side1;
             const Rgb c0 = unpack(va.color), c1 = unpack(vb.color);
             const float dr = c1.r - c0.r, dg = c1.g - c0.g, db = c1.b - c0.b;
+            const bool ramp = va.color != vb.color;
             const float inv_len = len > 0.0f ? 1.0f / len : 0.0f;
 
             // Rows of the capsule's box in this band; in each row, the pixel centres inside
@@ -208,8 +221,11 @@ void CpuLines::draw(std::span<const LineVertex> v, std::span<const LineRange> li
                     if (cut0) inside &= side0 * (mu0.x * dy - mu0.y * (px - a.x)) >= 0.0f;
                     if (cut1) inside &= side1 * (mu1.x * dy1 - mu1.y * (px - b.x)) < 0.0f;
                     alpha = inside ? alpha : splat(0.0f);
-                    const Floats f = cu * inv_len;
-                    const Floats cr = c0.r + dr * f, cg = c0.g + dg * f, cb = c0.b + db * f;
+                    Floats cr = splat(c0.r), cg = splat(c0.g), cb = splat(c0.b);
+                    if (ramp) {
+                        const Floats f = cu * inv_len;
+                        cr += dr * f, cg += dg * f, cb += db * f;
+                    }
                     std::uint8_t* p = row + static_cast<std::size_t>(x0) * 4;
                     if (x0 + lanes <= width) {
                         Words dst;
