@@ -5,58 +5,26 @@
 #include <glm/common.hpp>
 
 #include <algorithm>
-#include <atomic>
 #include <cctype>
 #include <cmath>
 #include <cstring>
 #include <fstream>
 #include <iterator>
 #include <string>
-#include <system_error>
-#include <thread>
-#include <unordered_map>
 
 #include "core/error.h"
+#include "embedded/font_atlas.h"
 #include "embedded/fonts.h"
+#include "render/font_impl.h"
 
 namespace phasespace::render {
+using namespace detail;
 namespace {
-
-constexpr float kAtlasEmPx = 48;  ///< em size (pixels) the distance fields are rendered at
-constexpr int kPadding = 7;       ///< texels of distance field around each glyph's bitmap box
-constexpr unsigned char kOnEdge = 128;
-/// Atlas value change per texel of distance: 0 is reached exactly at the padding's outer edge.
-constexpr float kDistPerTexel = 128.0f / kPadding;
-constexpr int kAtlasWidth = 1024;
-constexpr int kGap = 1;  ///< empty (far outside) texels between packed glyphs
 
 constexpr float kScriptScale = 0.7f;  ///< size of a sub/superscript relative to its base
 constexpr float kSubShift = 0.2f;     ///< subscript baseline drop, in em of the base
 constexpr float kSupShift = 0.38f;    ///< superscript baseline rise, in em of the base
 constexpr float kDotGap = 0.08f;      ///< gap between a glyph's ink top and its dot, in em
-
-constexpr char32_t kReplacement = 0xFFFD;
-constexpr char32_t kDotAbove = 0x02D9;
-
-/// The glyphs baked into every atlas, in baking order.
-std::vector<char32_t> glyph_set() {
-    std::vector<char32_t> set;
-    for (char32_t c = 0x20; c <= 0x7E; ++c) set.push_back(c);
-    for (char32_t c = 0xA0; c <= 0xFF; ++c) set.push_back(c);  // Latin-1 letters and signs
-    for (char32_t c = 0x391; c <= 0x3A9; ++c) {
-        if (c != 0x3A2) set.push_back(c);  // Greek capitals (0x3A2 is unassigned)
-    }
-    for (char32_t c = 0x3B1; c <= 0x3C9; ++c) set.push_back(c);  // Greek small, with final ς
-    for (char32_t c : {U'ϑ', U'ϕ', U'ϵ', U'ϱ', U'ϖ'}) set.push_back(c);
-    for (char32_t c :
-         {U'\u02D9', U'\u0307', U'−', U'∓', U'⋅', U'∙', U'≤', U'≥', U'≈', U'≠', U'≡', U'∝',
-          U'∼',      U'∞',      U'∂', U'∇', U'√', U'∫', U'∮', U'∑', U'∏', U'∆', U'→', U'←',
-          U'↔',      U'⇒',      U'↦', U'′', U'″', U'ℏ', U'ℓ', U'∈', U'∀', U'∃', U'…', U'–',
-          U'—',      U'‘',      U'’', U'“', U'”', U'‖', U'⟨', U'⟩', U'†', U'•', U'€', U'\uFFFD'}) {
-        set.push_back(c);
-    }
-    return set;
-}
 
 constexpr std::pair<std::string_view, char32_t> kSymbols[] = {
     {"Delta", U'Δ'},      {"Gamma", U'Γ'},    {"Lambda", U'Λ'},     {"Omega", U'Ω'},
@@ -150,130 +118,6 @@ std::string font_problem(std::span<const unsigned char> bytes) {
 }
 
 }  // namespace
-
-struct Font::Impl {
-    struct Glyph {
-        int index = 0;                       ///< glyph index in the font
-        int atlas_x = 0, atlas_y = 0;        ///< top-left texel in the atlas
-        int width = 0, height = 0;           ///< texels (0 for blank glyphs)
-        int xoff = 0, yoff = 0;              ///< bitmap top-left from the pen, atlas texels, y down
-        int advance = 0;                     ///< font units
-        int x0 = 0, y0 = 0, x1 = 0, y1 = 0;  ///< ink box, font units, y up
-        bool ink = false;
-    };
-
-    std::vector<unsigned char> owned;  ///< the font file for load(); empty for the embedded font
-    stbtt_fontinfo info{};
-    float unit_px = 0;  ///< pixels per font unit at a 1 px em
-    int ascent = 0, descent = 0;
-    std::vector<Glyph> glyphs;
-    std::unordered_map<char32_t, int> slot_of;  ///< code point -> glyphs[] index
-    int fallback = 0;                           ///< slot drawn for code points not in the set
-    int dot = 0;                                ///< slot of the dot accent
-    int atlas_width = kAtlasWidth, atlas_height = 0;
-    std::vector<std::uint8_t> atlas;
-
-    void build(const unsigned char* data, const std::string& name);
-    int slot(char32_t cp) const {
-        const auto it = slot_of.find(cp);
-        return it == slot_of.end() ? fallback : it->second;
-    }
-};
-
-void Font::Impl::build(const unsigned char* data, const std::string& name) {
-    const int offset = stbtt_GetFontOffsetForIndex(data, 0);
-    if (offset < 0 || stbtt_InitFont(&info, data, offset) == 0) {
-        throw Error("cannot load font '" + name + "': not a usable TrueType font");
-    }
-    unit_px = stbtt_ScaleForMappingEmToPixels(&info, 1.0f);
-    int line_gap = 0;
-    stbtt_GetFontVMetrics(&info, &ascent, &descent, &line_gap);
-
-    // One slot per distinct font glyph, in glyph-set order; .notdef (index 0) first.
-    std::unordered_map<int, int> slot_of_index;
-    const auto add = [&](int index) {
-        const auto [it, inserted] = slot_of_index.emplace(index, static_cast<int>(glyphs.size()));
-        if (inserted) {
-            Glyph g;
-            g.index = index;
-            int lsb = 0;
-            stbtt_GetGlyphHMetrics(&info, index, &g.advance, &lsb);
-            g.ink = stbtt_GetGlyphBox(&info, index, &g.x0, &g.y0, &g.x1, &g.y1) != 0 &&
-                    !stbtt_IsGlyphEmpty(&info, index);
-            glyphs.push_back(g);
-        }
-        return it->second;
-    };
-    add(0);
-    for (char32_t cp : glyph_set()) {
-        const int index = stbtt_FindGlyphIndex(&info, static_cast<int>(cp));
-        if (index != 0) slot_of.emplace(cp, add(index));
-    }
-    if (slot_of.contains(kReplacement)) {
-        fallback = slot_of.at(kReplacement);
-    } else if (slot_of.contains(U'?')) {
-        fallback = slot_of.at(U'?');
-    }
-    dot = slot_of.contains(kDotAbove) ? slot_of.at(kDotAbove) : slot(U'.');
-
-    // Distance fields, then deterministic shelf packing: tallest first, ties in slot order.
-    const float scale = kAtlasEmPx * unit_px;
-    std::vector<std::vector<std::uint8_t>> fields(glyphs.size());
-    auto bake = [&](std::size_t s) {
-        Glyph& g = glyphs[s];
-        if (!g.ink) return;
-        int w = 0, h = 0, xoff = 0, yoff = 0;
-        unsigned char* field = stbtt_GetGlyphSDF(&info, scale, g.index, kPadding, kOnEdge,
-                                                 kDistPerTexel, &w, &h, &xoff, &yoff);
-        if (field == nullptr) {
-            g.ink = false;
-            return;
-        }
-        fields[s].assign(field, field + static_cast<std::size_t>(w) * h);
-        stbtt_FreeSDF(field, nullptr);
-        g.width = w, g.height = h, g.xoff = xoff, g.yoff = yoff;
-    };
-    // Each glyph's field is computed on its own (stb_truetype only reads the font), so the
-    // glyphs are shared out over the cores; each lands in its own slot, so the atlas is the
-    // same whatever the thread count (and the calling thread bakes alone if none can start).
-    std::atomic<std::size_t> next{0};
-    auto work = [&] {
-        for (std::size_t s = next++; s < glyphs.size(); s = next++) bake(s);
-    };
-    std::vector<std::thread> helpers;
-    const unsigned cores = std::min(std::thread::hardware_concurrency(), 8u);
-    try {
-        for (unsigned t = 1; t < cores; ++t) helpers.emplace_back(work);
-    } catch (const std::system_error&) {
-    }
-    work();
-    for (std::thread& t : helpers) t.join();
-    std::vector<int> order(glyphs.size());
-    for (std::size_t s = 0; s < order.size(); ++s) order[s] = static_cast<int>(s);
-    std::stable_sort(order.begin(), order.end(),
-                     [&](int a, int b) { return glyphs[a].height > glyphs[b].height; });
-    int x = kGap, y = kGap, shelf = 0;
-    for (int s : order) {
-        Glyph& g = glyphs[s];
-        if (g.width == 0) continue;
-        if (x + g.width + kGap > atlas_width) {
-            x = kGap, y += shelf + kGap, shelf = 0;
-        }
-        g.atlas_x = x, g.atlas_y = y;
-        x += g.width + kGap;
-        shelf = std::max(shelf, g.height);
-    }
-    atlas_height = (y + shelf + kGap + 3) / 4 * 4;
-    atlas.assign(static_cast<std::size_t>(atlas_width) * atlas_height, 0);
-    for (std::size_t s = 0; s < glyphs.size(); ++s) {
-        const Glyph& g = glyphs[s];
-        for (int row = 0; row < g.height; ++row) {
-            std::memcpy(&atlas[static_cast<std::size_t>(g.atlas_y + row) * atlas_width + g.atlas_x],
-                        &fields[s][static_cast<std::size_t>(row) * g.width],
-                        static_cast<std::size_t>(g.width));
-        }
-    }
-}
 
 namespace {
 
@@ -498,15 +342,18 @@ Arranged arrange(const Font::Impl& font, std::string_view markup, glm::vec2 anch
 }  // namespace
 
 Font Font::load_default() {
-    // Baked once per process (an immutable value; every Canvas and figure shares it).
+    // Read (or, failing that, baked) once per process: an immutable value every Canvas and
+    // figure shares. The atlas and metrics come from the blob phasespace_bake_atlas baked at
+    // build time with the same Impl::build; a blob that does not match the embedded font and
+    // this build's bake parameters (a stale or broken build) is ignored and the font is baked
+    // here instead, with the same result, only slower (the font tests fail on such a build).
     static const std::shared_ptr<const Impl> baked = [] {
         const std::span<const unsigned char> bytes = embedded::fonts("DejaVuSans.ttf");
         if (bytes.empty()) {
             throw Error("the embedded font DejaVuSans.ttf is missing from this build");
         }
-        auto impl = std::make_shared<Impl>();
-        impl->build(bytes.data(), "DejaVuSans.ttf (embedded)");
-        return std::shared_ptr<const Impl>(std::move(impl));
+        return read_or_bake(embedded::font_atlas("DejaVuSans.atlas"), bytes,
+                            "DejaVuSans.ttf (embedded)");
     }();
     return Font(baked);
 }
@@ -531,6 +378,7 @@ int Font::atlas_width() const { return impl_->atlas_width; }
 int Font::atlas_height() const { return impl_->atlas_height; }
 std::span<const std::uint8_t> Font::atlas() const { return impl_->atlas; }
 float Font::sdf_edge() const { return kOnEdge / 255.0f; }
+bool Font::atlas_prebuilt() const { return impl_->prebuilt; }
 
 float Font::sdf_px_per_unit(float size_px) const {
     return 255.0f / kDistPerTexel * (size_px / kAtlasEmPx);

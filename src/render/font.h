@@ -89,6 +89,9 @@ class Font {
     /// R8 signed-distance-field atlas, atlas_width() * atlas_height() bytes, top row first;
     /// values above sdf_edge() are inside a glyph.
     std::span<const std::uint8_t> atlas() const;
+    /// Whether the atlas and metrics were baked at build time (the embedded DejaVu Sans, from the
+    /// blob compiled into the binary) rather than when the font was loaded.
+    bool atlas_prebuilt() const;
     /// Atlas value (0..1) on the glyph outline: 128/255 (about 0.5).
     float sdf_edge() const;
     /// Output pixels spanned by one unit (0..1) of atlas value at this text size:

@@ -5,6 +5,10 @@ phasespace_add_test(render_tests
   SOURCES canvas_test.cpp canvas_layer_test.cpp context_test.cpp gl_objects_test.cpp text_draw_test.cpp
   LIBRARIES phasespace_render phasespace_glad
   ENVIRONMENT ${render_lsan})
+# The build-time font atlas blob against a run-time bake (CPU only).
+phasespace_add_test(phasespace_font_atlas_tests
+  SOURCES font_atlas_test.cpp
+  LIBRARIES phasespace_text phasespace_fonts phasespace_font_atlas)
 
 # The `phasespace info` fingerprint, per backend, and its one-line error for a bad shader dir.
 foreach(backend osmesa egl)
