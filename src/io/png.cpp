@@ -3,7 +3,6 @@
 #include <fcntl.h>
 #include <libdeflate.h>
 #include <stb_image.h>
-#include <stb_image_write.h>
 #include <sys/stat.h>
 #include <unistd.h>
 
@@ -32,11 +31,12 @@ namespace phasespace::io {
 namespace {
 
 // Chosen by a sweep of every filter x level pair over stbi_write_png_to_mem with this deflate
-// hook, on the 1024x1024 figure-like image of tests/benchmarks/png_bench.cpp (3-channel input,
-// best of 7): no row filter with libdeflate level 1 was both the fastest and the smallest
-// (9 ms, 579 kB; Up 13 ms, 681 kB; Paeth 19 ms, 645 kB; stb's per-row adaptive choice 23 ms,
-// 630 kB; levels 2-6 cost 20-50% more time for 1-3% fewer bytes). A banded-gradient background
-// did not change the ranking. Flat backgrounds deflate best as long unfiltered runs.
+// hook (encode_into writes the same bytes without stb), on the 1024x1024 figure-like image of
+// tests/benchmarks/png_bench.cpp (3-channel input, best of 7): no row filter with libdeflate level
+// 1 was both the fastest and the smallest (9 ms, 579 kB; Up 13 ms, 681 kB; Paeth 19 ms, 645 kB;
+// stb's per-row adaptive choice 23 ms, 630 kB; levels 2-6 cost 20-50% more time for 1-3% fewer
+// bytes). A banded-gradient background did not change the ranking. Flat backgrounds deflate best as
+// long unfiltered runs.
 constexpr int kDeflateLevel = 1;
 constexpr int kRowFilter = 0;  // PNG filter type: 0 none, 1 sub, 2 up, 3 average, 4 paeth
 
@@ -45,16 +45,6 @@ constexpr int kRowFilter = 0;  // PNG filter type: 0 none, 1 sub, 2 up, 3 averag
 constexpr std::uint64_t kMaxPixels = std::uint64_t{1} << 28;
 
 constexpr unsigned char kSignature[8] = {137, 80, 78, 71, 13, 10, 26, 10};
-
-/// Sets stb_image_write's process-wide row filter once, before the first encode; nothing else
-/// in phasespace writes it, so concurrent encodes only read it.
-void configure_stb_once() {
-    static const bool configured = [] {
-        stbi_write_force_png_filter = kRowFilter;
-        return true;
-    }();
-    (void)configured;
-}
 
 std::uint32_t read_be32(const unsigned char* p) {
     return (std::uint32_t{p[0]} << 24) | (std::uint32_t{p[1]} << 16) | (std::uint32_t{p[2]} << 8) |
@@ -575,51 +565,141 @@ unsigned int crc32(unsigned char* buffer, int len) {
 
 }  // namespace detail
 
-std::vector<std::byte> encode_png(const Image& image, const PngOptions& options) {
+namespace {
+
+/// What encoding needs besides the image, kept per thread and reused from one encode to the
+/// next (a stream of animation frames allocates and page-faults nothing after its first frame):
+/// the deflate compressor, the filtered rows (the zlib stream's input) and the file bytes.
+/// Buffers larger than kKeepBytes are released after their encode.
+struct EncodeBuffers {
+    struct FreeCompressor {
+        void operator()(libdeflate_compressor* c) const { libdeflate_free_compressor(c); }
+    };
+    std::unique_ptr<libdeflate_compressor, FreeCompressor> compressor;
+    std::unique_ptr<std::uint8_t[]> rows, png;
+    std::size_t rows_capacity = 0, png_capacity = 0;
+
+    static constexpr std::size_t kKeepBytes = std::size_t{64} << 20;
+
+    static std::uint8_t* reserve(std::unique_ptr<std::uint8_t[]>& buffer, std::size_t& capacity,
+                                 std::size_t bytes) {
+        if (bytes > capacity) {
+            buffer.reset();
+            buffer = std::make_unique_for_overwrite<std::uint8_t[]>(bytes);
+            capacity = bytes;
+        }
+        return buffer.get();
+    }
+    void trim() {
+        if (rows_capacity > kKeepBytes) rows.reset(), rows_capacity = 0;
+        if (png_capacity > kKeepBytes) png.reset(), png_capacity = 0;
+    }
+};
+
+EncodeBuffers& encode_buffers() {
+    thread_local EncodeBuffers buffers;
+    return buffers;
+}
+
+void put_be32(std::uint8_t* p, std::uint32_t v) {
+    p[0] = static_cast<std::uint8_t>(v >> 24), p[1] = static_cast<std::uint8_t>(v >> 16);
+    p[2] = static_cast<std::uint8_t>(v >> 8), p[3] = static_cast<std::uint8_t>(v);
+}
+
+/// Whether every pixel's alpha is 255.
+bool opaque(std::span<const std::uint8_t> rgba) {
+    std::uint8_t all = 255;
+    const std::size_t n = rgba.size();
+    std::size_t i = 3;
+    for (; i + 4 * 63 < n; i += 4 * 64) {  // blocks of 64 pixels, then an early exit
+        for (std::size_t k = 0; k < 64; ++k) all &= rgba[i + 4 * k];
+        if (all != 255) return false;
+    }
+    for (; i < n; i += 4) all &= rgba[i];
+    return all == 255;
+}
+
+/// The PNG of `image` in `b`'s buffers (valid until the thread's next encode): signature, IHDR,
+/// one IDAT holding the zlib stream of the rows (filter type 0, libdeflate at kDeflateLevel),
+/// IEND; the bytes stb_image_write's PNG writer gives with that deflate (png_tests checks).
+std::span<const std::byte> encode_into(const Image& image, const PngOptions& options,
+                                       EncodeBuffers& b) {
     if (image.empty()) throw InvalidInput("cannot encode an empty image as PNG");
     if (static_cast<long long>(image.width()) * image.height() * 4 + image.height() >
         std::numeric_limits<int>::max() / 2) {
         throw InvalidInput("image " + std::to_string(image.width()) + " x " +
                            std::to_string(image.height()) + " is too large for PNG encoding");
     }
-    configure_stb_once();
     const std::span<const std::uint8_t> rgba = image.bytes();
-    int channels = 4;
-    std::unique_ptr<std::uint8_t[]> rgb;  // not zero-filled: every byte is written below
-    const std::uint8_t* pixels = rgba.data();
-    if (options.rgb_when_opaque) {
-        bool all_opaque = true;
-        for (std::size_t i = 3; i < rgba.size(); i += 4) {
-            if (rgba[i] != 255) {
-                all_opaque = false;
-                break;
-            }
+    const auto w = static_cast<std::size_t>(image.width());
+    const auto h = static_cast<std::size_t>(image.height());
+    const bool rgb = options.rgb_when_opaque && opaque(rgba);
+    const std::size_t channels = rgb ? 3 : 4;
+    const std::size_t row_bytes = 1 + w * channels;
+    const std::size_t raw = row_bytes * h;
+    std::uint8_t* rows = EncodeBuffers::reserve(b.rows, b.rows_capacity, raw);
+    for (std::size_t y = 0; y < h; ++y) {
+        std::uint8_t* out = rows + y * row_bytes;
+        const std::uint8_t* in = rgba.data() + y * w * 4;
+        *out++ = static_cast<std::uint8_t>(kRowFilter);
+        if (!rgb) {
+            std::memcpy(out, in, w * 4);
+            continue;
         }
-        if (all_opaque) {
-            rgb = std::make_unique_for_overwrite<std::uint8_t[]>(rgba.size() / 4 * 3);
-            for (std::size_t i = 0, j = 0; i < rgba.size(); i += 4, j += 3) {
-                rgb[j] = rgba[i], rgb[j + 1] = rgba[i + 1], rgb[j + 2] = rgba[i + 2];
-            }
-            channels = 3;
-            pixels = rgb.get();
+        for (std::size_t x = 0; x < w; ++x) {
+            out[3 * x] = in[4 * x], out[3 * x + 1] = in[4 * x + 1], out[3 * x + 2] = in[4 * x + 2];
         }
     }
-    std::vector<std::byte> png;
-    const auto append = [](void* context, void* data, int size) {
-        auto* out = static_cast<std::vector<std::byte>*>(context);
-        const auto* first = static_cast<const std::byte*>(data);
-        out->insert(out->end(), first, first + size);
-    };
-    if (stbi_write_png_to_func(append, &png, image.width(), image.height(), channels, pixels,
-                               image.width() * channels) == 0) {
-        throw Error("PNG encoding failed (out of memory)");
+    if (!b.compressor) {
+        b.compressor.reset(libdeflate_alloc_compressor(kDeflateLevel));
+        if (!b.compressor) throw Error("PNG encoding failed (out of memory)");
     }
-    return png;
+    const std::size_t bound = libdeflate_zlib_compress_bound(b.compressor.get(), raw);
+    constexpr std::size_t kIdatData = 8 + 25 + 8;  // signature, IHDR chunk, IDAT length and type
+    std::uint8_t* png = EncodeBuffers::reserve(b.png, b.png_capacity, kIdatData + bound + 4 + 12);
+    std::memcpy(png, kSignature, 8);
+    put_be32(png + 8, 13);
+    std::memcpy(png + 12, "IHDR", 4);
+    put_be32(png + 16, static_cast<std::uint32_t>(w));
+    put_be32(png + 20, static_cast<std::uint32_t>(h));
+    png[24] = 8;                      // bit depth
+    png[25] = rgb ? 2 : 6;            // colour type: RGB or RGBA
+    png[26] = png[27] = png[28] = 0;  // deflate, adaptive filtering, not interlaced
+    put_be32(png + 29, libdeflate_crc32(0, png + 12, 17));
+    const std::size_t n =
+        libdeflate_zlib_compress(b.compressor.get(), rows, raw, png + kIdatData, bound);
+    if (n == 0 || n > std::numeric_limits<std::uint32_t>::max() / 2) {
+        throw Error("PNG encoding failed (deflate)");
+    }
+    put_be32(png + 33, static_cast<std::uint32_t>(n));
+    std::memcpy(png + 37, "IDAT", 4);
+    std::uint8_t* end = png + kIdatData + n;
+    put_be32(end, libdeflate_crc32(0, png + 37, 4 + n));
+    end += 4;
+    put_be32(end, 0);
+    std::memcpy(end + 4, "IEND", 4);
+    put_be32(end + 8, libdeflate_crc32(0, end + 4, 4));
+    end += 12;
+    return std::as_bytes(std::span<const std::uint8_t>(png, end));
+}
+
+}  // namespace
+
+std::vector<std::byte> encode_png(const Image& image, const PngOptions& options) {
+    EncodeBuffers& b = encode_buffers();
+    const std::span<const std::byte> png = encode_into(image, options, b);
+    std::vector<std::byte> out(png.begin(), png.end());
+    b.trim();
+    return out;
 }
 
 void write_png(const std::filesystem::path& path, const Image& image, const PngOptions& options) {
-    const std::vector<std::byte> bytes = encode_png(image, options);
-    write_file_atomic(path, bytes);
+    EncodeBuffers& b = encode_buffers();
+    struct Trim {
+        EncodeBuffers& b;
+        ~Trim() { b.trim(); }
+    } trim{b};
+    write_file_atomic(path, encode_into(image, options, b));
 }
 
 Image decode_png(std::span<const std::byte> bytes, const std::string& name) {

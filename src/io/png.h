@@ -1,6 +1,7 @@
 #pragma once
-// PNG files: deterministic, fast encoding (stb_image_write + libdeflate) and decoding of any
-// PNG into RGBA8 (a libdeflate fast path for 8-bit images, stb_image for the rest).
+// PNG files: deterministic, fast encoding (own chunk writer + libdeflate, the bytes
+// stb_image_write would give with the same deflate) and decoding of any PNG into RGBA8 (a
+// libdeflate fast path for 8-bit images, stb_image for the rest).
 
 #include <cstddef>
 #include <filesystem>

@@ -1,8 +1,11 @@
 #include "io/png.h"
 
 #include <gtest/gtest.h>
+#include <stb_image_write.h>
 #include <unistd.h>
 #include <zlib.h>
+
+#include <random>
 
 #include <cstring>
 #include <filesystem>
@@ -208,6 +211,52 @@ TEST(Png, ConcurrentEncodesGiveTheSameBytes) {
     }
     for (auto& thread : threads) thread.join();
     for (const auto& result : results) EXPECT_EQ(result, expected);
+}
+
+/// The file stb_image_write's PNG writer makes of `image` with phasespace's deflate hook (the
+/// encoder phasespace used before its own): filter type 0, RGB when `rgb`.
+std::vector<std::byte> stb_png(const Image& image, bool rgb) {
+    stbi_write_force_png_filter = 0;
+    std::vector<std::uint8_t> pixels;
+    const int n = rgb ? 3 : 4;
+    for (std::size_t i = 0; i < image.bytes().size(); ++i) {
+        if (!rgb || i % 4 != 3) pixels.push_back(image.bytes()[i]);
+    }
+    std::vector<std::byte> out;
+    const auto append = [](void* context, void* data, int size) {
+        auto* bytes = static_cast<std::vector<std::byte>*>(context);
+        bytes->insert(bytes->end(), static_cast<std::byte*>(data),
+                      static_cast<std::byte*>(data) + size);
+    };
+    EXPECT_NE(stbi_write_png_to_func(append, &out, image.width(), image.height(), n, pixels.data(),
+                                     image.width() * n),
+              0);
+    return out;
+}
+
+TEST(Png, EncoderWritesTheBytesOfStbImageWrite) {
+    // Sizes that grow and shrink, so the encoder's per-thread buffers are reused with stale
+    // bytes in them; flat areas (long matches), noise (literals), opaque and translucent.
+    std::mt19937 rng(7);
+    for (const auto& [w, h] : {std::pair{1, 1}, {301, 97}, {6, 5}, {512, 512}, {3, 700}, {97, 2}}) {
+        for (const bool translucent : {false, true}) {
+            Image image(w, h, Rgba8{250, 248, 245, 255});
+            for (int y = 0; y < h; ++y)
+                for (int x = 0; x < w; ++x) {
+                    if ((x / 16 + y / 8) % 3 != 0) continue;
+                    image.set(x, y,
+                              Rgba8{static_cast<std::uint8_t>(rng()), static_cast<std::uint8_t>(x),
+                                    static_cast<std::uint8_t>(y), 255});
+                }
+            if (translucent) image.set(w - 1, h - 1, Rgba8{1, 2, 3, 254});
+            const std::string what = std::to_string(w) + "x" + std::to_string(h) +
+                                     (translucent ? " translucent" : " opaque");
+            EXPECT_EQ(encode_png(image), stb_png(image, false)) << what;
+            EXPECT_EQ(encode_png(image, {.rgb_when_opaque = true}), stb_png(image, !translucent))
+                << what;
+            EXPECT_EQ(decode_png(encode_png(image, {.rgb_when_opaque = true})), image) << what;
+        }
+    }
 }
 
 TEST(Png, EmptyImageIsRejected) { EXPECT_THROW(encode_png(Image{}), InvalidInput); }
