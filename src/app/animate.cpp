@@ -36,6 +36,9 @@ class FrameSink {
   public:
     virtual ~FrameSink() = default;
     virtual void add(const io::Image& frame, std::int64_t k) = 0;
+    /// add() of a frame the caller is done with: `frame` may be swapped for another image (of
+    /// any size and content) that the caller renders its next frame into.
+    virtual void add_recycling(io::Image& frame, std::int64_t k) { add(frame, k); }
     /// Completes the output; a sink destroyed before finish() leaves no partial file.
     virtual void finish() = 0;
 };
@@ -52,7 +55,9 @@ class PngFrames final : public FrameSink {
             std::error_code ec;
             std::filesystem::create_directories(folder_, ec);
         });
-        io::write_png(folder_ / frame_name(k, frames_), frame);
+        // Opaque frames (every theme but "transparent") are stored as RGB: a quarter less to
+        // deflate, the same pixels decoded; a frame with any alpha below 255 stays RGBA.
+        io::write_png(folder_ / frame_name(k, frames_), frame, {.rgb_when_opaque = true});
     }
     void finish() override {}
 
@@ -131,6 +136,17 @@ class PipelinedFrames final : public FrameSink {
         else
             std::copy(frame.bytes().begin(), frame.bytes().end(), copy.bytes().begin());
         queue_.emplace_back(std::move(copy), k);
+        changed_.notify_all();
+    }
+    /// As add(), without the copy: the frame is queued and `frame` gets a spare image back.
+    void add_recycling(io::Image& frame, std::int64_t k) override {
+        std::unique_lock lock(mutex_);
+        changed_.wait(lock, [&] { return queue_.size() <= workers_.size() || error_; });
+        rethrow();
+        io::Image next;
+        if (!spare_.empty()) next = std::move(spare_.back()), spare_.pop_back();
+        queue_.emplace_back(std::move(frame), k);
+        frame = std::move(next);
         changed_.notify_all();
     }
     void finish() override {
@@ -615,7 +631,7 @@ std::int64_t animate_scene(SceneRenderer& renderer, const scene::Scene& scene,
         const std::vector<sim::BatchRun>& cut = runs.until(plan.time(k));
         frames.render(cut, &image);
         runs.release(frames.samples_needed(cut));  // memory flat in the length of the run
-        sink->add(image, k);
+        sink->add_recycling(image, k);  // `image` may now be another (spare) frame buffer
         stopped();
         if (params.progress) {
             const std::int64_t done = k - first + 1;
