@@ -7,6 +7,7 @@
 #include <cmath>
 #include <cstdio>
 #include <cstring>
+#include <fstream>
 #include <map>
 #include <set>
 
@@ -143,6 +144,38 @@ TEST_F(Animation, AnimatedFramesHaveTheBytesOfRendersStoppedAtTheirTimes) {
             EXPECT_TRUE(frame == still)
                 << "frame " << k << " at t = " << plan.time(k) << " with " << sets.size()
                 << " overrides" << (sets.empty() ? "" : ", first " + sets[0]);
+        }
+    }
+}
+
+TEST_F(Animation, OpaqueFramesAreStoredAsRgbAndTransparentOnesKeepTheirAlpha) {
+    // PNG frames of an opaque theme are written with colour type 2 (RGB), a transparent theme's
+    // with 6 (RGBA); both decode to the pixels of the stills
+    const auto colour_type = [](const std::filesystem::path& png) {
+        std::ifstream in(png, std::ios::binary);
+        char header[26] = {};
+        in.read(header, sizeof header);
+        return std::string(header + 12, 4) == "IHDR" ? static_cast<int>(header[25]) : -1;
+    };
+    for (const bool transparent : {false, true}) {
+        std::vector<std::string> sets;
+        if (transparent) sets.push_back("figure.theme=transparent");
+        const scene::Scene s = app::animation_scene(scene::parse_scene(kScene, "a.toml", sets));
+        const app::FramePlan plan = app::plan_frames(s);
+        const auto dir = scratch("animate-frames-colour-type");
+        app::AnimateParams p;
+        p.output = dir;
+        p.format = app::AnimationFormat::frames;
+        ASSERT_EQ(app::animate_scene(renderer(), s, p), plan.frames);
+        app::StreamedRuns runs(s);
+        for (std::int64_t k = 0; k < plan.frames; ++k) {
+            const auto file = dir / app::frame_name(k, plan.frames);
+            EXPECT_EQ(colour_type(file), transparent ? 6 : 2) << "frame " << k;
+            const io::Image still = renderer().render(s, runs.until(plan.time(k)));
+            if (k % 7 != 0) continue;
+            const io::Image frame = io::read_png(file);
+            EXPECT_TRUE(frame == still) << "frame " << k << (transparent ? " transparent" : "");
+            EXPECT_EQ(frame.get(0, 0).a, transparent ? 0 : 255);
         }
     }
 }
