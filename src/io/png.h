@@ -37,8 +37,9 @@ class UnreadableImage : public Error {
 
 struct PngOptions {
     /// Store an image whose alpha is 255 everywhere as RGB (colour type 2); decoding gives the
-    /// same RGBA8 image back. Off by default: on a 1024x1024 figure it saves ~3% of the bytes
-    /// for ~10% more encode time (the RGBA -> RGB copy; see tests/benchmarks/png_bench.cpp).
+    /// same RGBA8 image back. A quarter less to deflate: on the 1024x1024 figure of
+    /// tests/benchmarks/png_bench.cpp 9.4 ms instead of 10.6 ms and 3% fewer bytes. Off by
+    /// default (the files `render` writes keep their bytes); `animate`'s PNG frames use it.
     bool rgb_when_opaque = false;
 };
 

@@ -9,6 +9,18 @@ phasespace_add_test(render_tests
 phasespace_add_test(phasespace_font_atlas_tests
   SOURCES font_atlas_test.cpp
   LIBRARIES phasespace_text phasespace_fonts phasespace_font_atlas)
+# The atlas generator's errors: bad usage (exit 2), a file that is not a font (exit 1, named,
+# no output left).
+add_test(NAME phasespace_bake_atlas_usage
+         COMMAND sh -c "\"$1\" 2>&1; echo \"exit $?\"" sh $<TARGET_FILE:phasespace_bake_atlas>)
+set_tests_properties(phasespace_bake_atlas_usage PROPERTIES
+  PASS_REGULAR_EXPRESSION "^usage: phasespace_bake_atlas FONT.ttf OUTPUT.atlas\nexit 2\n$")
+add_test(NAME phasespace_bake_atlas_not_a_font
+         COMMAND sh -c "\"$1\" \"$2\" \"$3\" 2>&1; echo \"exit $?\"; test -e \"$3\" && echo written" sh
+                 $<TARGET_FILE:phasespace_bake_atlas> ${PROJECT_SOURCE_DIR}/assets/fonts/LICENSE-DejaVu.txt
+                 ${CMAKE_CURRENT_BINARY_DIR}/not-a-font.atlas)
+set_tests_properties(phasespace_bake_atlas_not_a_font PROPERTIES
+  PASS_REGULAR_EXPRESSION "^phasespace_bake_atlas: error: cannot load font '[^']*LICENSE-DejaVu.txt': not a usable TrueType font\nexit 1\n$")
 
 # The `phasespace info` fingerprint, per backend, and its one-line error for a bad shader dir.
 foreach(backend osmesa egl)
