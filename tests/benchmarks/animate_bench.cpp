@@ -1,7 +1,7 @@
 // `phasespace animate` in-process: the 120 frames at 512 x 512 of one orbit growing
 // (animation-1.toml) and of 100 (animation-100.toml), as PNG frames, a GIF and an MP4 (when
 // ffmpeg is on PATH), simulation, rendering, encoding and writing included; start-up (GL
-// context, font atlas) is not: the renderer is made once per benchmark. The counterpart of
+// context, shaders) is not: the renderer is made once per benchmark. The counterpart of
 // animate_compare.sh, which times the whole process against matplotlib.
 //   phasespace_bench --benchmark_filter=Animate/
 // Counters: ms_per_frame (wall), cpu_ms_per_frame (user + system of every thread, the figure to

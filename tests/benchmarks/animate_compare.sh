@@ -1,8 +1,9 @@
 #!/usr/bin/env bash
 # phasespace animate against matplotlib's FuncAnimation for the same animations: 120 frames at
 # 512 x 512 of one forward Euler orbit growing (animation-1.toml) and of 100 (animation-100.toml),
-# written as a GIF, an MP4 and PNG frames. Whole process, best of 3 for phasespace (start-up,
-# simulation and the font atlas included); matplotlib's time is that of anim.save() alone.
+# written as a GIF, an MP4 and PNG frames. Whole process, best of 3 for phasespace (start-up:
+# GL context and shaders, and the simulation included; the font atlas is baked at build time);
+# matplotlib's time is that of anim.save() alone.
 #   bash tests/benchmarks/animate_compare.sh [build/release]
 # Needs python3-matplotlib and ffmpeg (apt-get install python3-matplotlib ffmpeg).
 set -euo pipefail
