@@ -5,6 +5,7 @@
 
 #include <CLI/CLI.hpp>
 #include <algorithm>
+#include <array>
 #include <chrono>
 #include <cmath>
 #include <condition_variable>
@@ -117,11 +118,20 @@ class VideoFrames final : public FrameSink {
 /// encoded concurrently. At most workers + 1 frames wait; the output is the same as without
 /// it. An error of a worker is thrown by the next add() or finish(); destroying the sink
 /// waits for the frames in progress (each then whole or absent) and drops those waiting.
+/// Given the frame size, each worker first makes two frame buffers for add_recycling() to hand
+/// out, while the renderer is still starting up (the first frames then allocate and
+/// page-fault nothing on the rendering thread).
 class PipelinedFrames final : public FrameSink {
   public:
-    explicit PipelinedFrames(std::unique_ptr<FrameSink> sink, int workers = 1)
+    explicit PipelinedFrames(std::unique_ptr<FrameSink> sink, int workers = 1, int width = 0,
+                             int height = 0)
         : sink_(std::move(sink)) {
-        for (int w = 0; w < std::max(1, workers); ++w) workers_.emplace_back([this] { work(); });
+        for (int w = 0; w < std::max(1, workers); ++w) {
+            workers_.emplace_back([this, width, height] {
+                prepare_spares(width, height);
+                work();
+            });
+        }
     }
     ~PipelinedFrames() override { stop(); }
 
@@ -171,6 +181,15 @@ class PipelinedFrames final : public FrameSink {
         }
         for (std::thread& w : workers_)
             if (w.joinable()) w.join();
+    }
+    void prepare_spares(int width, int height) {
+        if (width <= 0 || height <= 0) return;
+        for (int i = 0; i < 2; ++i) {
+            io::Image spare(width, height);  // zero-filled: its pages are touched here
+            std::lock_guard lock(mutex_);
+            if (done_) return;
+            spare_.push_back(std::move(spare));
+        }
     }
     void work() {
         std::unique_lock lock(mutex_);
@@ -292,14 +311,18 @@ int png_workers() {
     return std::clamp(static_cast<int>(std::thread::hardware_concurrency()), 2, 4);
 }
 
-std::unique_ptr<FrameSink> make_sink(const AnimateParams& params, double fps, std::int64_t frames) {
+/// The sink of `params.format`; `size` (width, height), when known, lets it prepare frame
+/// buffers of that size.
+std::unique_ptr<FrameSink> make_sink(const AnimateParams& params, double fps, std::int64_t frames,
+                                     std::array<int, 2> size = {0, 0}) {
     switch (params.format) {
         case AnimationFormat::frames:
             return std::make_unique<PipelinedFrames>(
-                std::make_unique<PngFrames>(params.output, frames), png_workers());
+                std::make_unique<PngFrames>(params.output, frames), png_workers(), size[0],
+                size[1]);
         case AnimationFormat::gif:
             return std::make_unique<PipelinedFrames>(
-                std::make_unique<GifFrames>(params.output, fps, params.loop));
+                std::make_unique<GifFrames>(params.output, fps, params.loop), 1, size[0], size[1]);
         case AnimationFormat::mp4:
         case AnimationFormat::webm:
             break;
@@ -604,7 +627,8 @@ std::int64_t animate_scene(SceneRenderer& renderer, const scene::Scene& scene,
                            std::to_string(last + 1) +
                            " are not within the animation's 1:" + std::to_string(plan.frames));
     }
-    std::unique_ptr<FrameSink> sink = make_sink(params, plan.fps, plan.frames);
+    std::unique_ptr<FrameSink> sink =
+        make_sink(params, plan.fps, plan.frames, {s.figure.width, s.figure.height});
     const auto stopped = [&] {
         if (params.stop && *params.stop) {
             const int sig = *params.stop;
