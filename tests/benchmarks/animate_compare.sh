@@ -7,8 +7,9 @@
 #   bash tests/benchmarks/animate_compare.sh [build/release]
 # Needs python3-matplotlib and ffmpeg (apt-get install python3-matplotlib ffmpeg).
 # 2026-12-14, load 0.6-1.5, medians of 3 runs, one orbit: GIF 3.4 ms/frame (18x), MP4 10.8 ms
-# (4.1x), PNG frames 4.4 ms (11.3x; 0.52 s whole process, 5.2 ms/frame before the build-time
-# font atlas and the PNG writer of this session); 100 orbits: 26x, 11.7x, 19.3x.
+# (4.1x), PNG frames 4.4 ms (11.3x; /usr/bin/time of the frames run 0.52 s, against 0.65 s for
+# the build before the build-time font atlas and the own PNG writer); 100 orbits: 26x, 11.7x,
+# 19.3x.
 set -euo pipefail
 root=$(cd "$(dirname "${BASH_SOURCE[0]}")/../.." && pwd)
 build=${1:-$root/build/release}
