@@ -5,6 +5,7 @@
 
 #include <CLI/CLI.hpp>
 #include <algorithm>
+#include <array>
 #include <chrono>
 #include <cmath>
 #include <condition_variable>
@@ -36,6 +37,9 @@ class FrameSink {
   public:
     virtual ~FrameSink() = default;
     virtual void add(const io::Image& frame, std::int64_t k) = 0;
+    /// add() of a frame the caller is done with: `frame` may be swapped for another image (of
+    /// any size and content) that the caller renders its next frame into.
+    virtual void add_recycling(io::Image& frame, std::int64_t k) { add(frame, k); }
     /// Completes the output; a sink destroyed before finish() leaves no partial file.
     virtual void finish() = 0;
 };
@@ -52,7 +56,9 @@ class PngFrames final : public FrameSink {
             std::error_code ec;
             std::filesystem::create_directories(folder_, ec);
         });
-        io::write_png(folder_ / frame_name(k, frames_), frame);
+        // Opaque frames (every theme but "transparent") are stored as RGB: a quarter less to
+        // deflate, the same pixels decoded; a frame with any alpha below 255 stays RGBA.
+        io::write_png(folder_ / frame_name(k, frames_), frame, {.rgb_when_opaque = true});
     }
     void finish() override {}
 
@@ -112,11 +118,20 @@ class VideoFrames final : public FrameSink {
 /// encoded concurrently. At most workers + 1 frames wait; the output is the same as without
 /// it. An error of a worker is thrown by the next add() or finish(); destroying the sink
 /// waits for the frames in progress (each then whole or absent) and drops those waiting.
+/// Given the frame size, each worker first makes two frame buffers for add_recycling() to hand
+/// out, while the renderer is still starting up (the first frames then allocate and
+/// page-fault nothing on the rendering thread).
 class PipelinedFrames final : public FrameSink {
   public:
-    explicit PipelinedFrames(std::unique_ptr<FrameSink> sink, int workers = 1)
+    explicit PipelinedFrames(std::unique_ptr<FrameSink> sink, int workers = 1, int width = 0,
+                             int height = 0)
         : sink_(std::move(sink)) {
-        for (int w = 0; w < std::max(1, workers); ++w) workers_.emplace_back([this] { work(); });
+        for (int w = 0; w < std::max(1, workers); ++w) {
+            workers_.emplace_back([this, width, height] {
+                prepare_spares(width, height);
+                work();
+            });
+        }
     }
     ~PipelinedFrames() override { stop(); }
 
@@ -131,6 +146,17 @@ class PipelinedFrames final : public FrameSink {
         else
             std::copy(frame.bytes().begin(), frame.bytes().end(), copy.bytes().begin());
         queue_.emplace_back(std::move(copy), k);
+        changed_.notify_all();
+    }
+    /// As add(), without the copy: the frame is queued and `frame` gets a spare image back.
+    void add_recycling(io::Image& frame, std::int64_t k) override {
+        std::unique_lock lock(mutex_);
+        changed_.wait(lock, [&] { return queue_.size() <= workers_.size() || error_; });
+        rethrow();
+        io::Image next;
+        if (!spare_.empty()) next = std::move(spare_.back()), spare_.pop_back();
+        queue_.emplace_back(std::move(frame), k);
+        frame = std::move(next);
         changed_.notify_all();
     }
     void finish() override {
@@ -155,6 +181,15 @@ class PipelinedFrames final : public FrameSink {
         }
         for (std::thread& w : workers_)
             if (w.joinable()) w.join();
+    }
+    void prepare_spares(int width, int height) {
+        if (width <= 0 || height <= 0) return;
+        for (int i = 0; i < 2; ++i) {
+            io::Image spare(width, height);  // zero-filled: its pages are touched here
+            std::lock_guard lock(mutex_);
+            if (done_) return;
+            spare_.push_back(std::move(spare));
+        }
     }
     void work() {
         std::unique_lock lock(mutex_);
@@ -276,14 +311,18 @@ int png_workers() {
     return std::clamp(static_cast<int>(std::thread::hardware_concurrency()), 2, 4);
 }
 
-std::unique_ptr<FrameSink> make_sink(const AnimateParams& params, double fps, std::int64_t frames) {
+/// The sink of `params.format`; `size` (width, height), when known, lets it prepare frame
+/// buffers of that size.
+std::unique_ptr<FrameSink> make_sink(const AnimateParams& params, double fps, std::int64_t frames,
+                                     std::array<int, 2> size = {0, 0}) {
     switch (params.format) {
         case AnimationFormat::frames:
             return std::make_unique<PipelinedFrames>(
-                std::make_unique<PngFrames>(params.output, frames), png_workers());
+                std::make_unique<PngFrames>(params.output, frames), png_workers(), size[0],
+                size[1]);
         case AnimationFormat::gif:
             return std::make_unique<PipelinedFrames>(
-                std::make_unique<GifFrames>(params.output, fps, params.loop));
+                std::make_unique<GifFrames>(params.output, fps, params.loop), 1, size[0], size[1]);
         case AnimationFormat::mp4:
         case AnimationFormat::webm:
             break;
@@ -588,7 +627,8 @@ std::int64_t animate_scene(SceneRenderer& renderer, const scene::Scene& scene,
                            std::to_string(last + 1) +
                            " are not within the animation's 1:" + std::to_string(plan.frames));
     }
-    std::unique_ptr<FrameSink> sink = make_sink(params, plan.fps, plan.frames);
+    std::unique_ptr<FrameSink> sink =
+        make_sink(params, plan.fps, plan.frames, {s.figure.width, s.figure.height});
     const auto stopped = [&] {
         if (params.stop && *params.stop) {
             const int sig = *params.stop;
@@ -615,7 +655,7 @@ std::int64_t animate_scene(SceneRenderer& renderer, const scene::Scene& scene,
         const std::vector<sim::BatchRun>& cut = runs.until(plan.time(k));
         frames.render(cut, &image);
         runs.release(frames.samples_needed(cut));  // memory flat in the length of the run
-        sink->add(image, k);
+        sink->add_recycling(image, k);  // `image` may now be another (spare) frame buffer
         stopped();
         if (params.progress) {
             const std::int64_t done = k - first + 1;

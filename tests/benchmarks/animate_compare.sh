@@ -1,10 +1,15 @@
 #!/usr/bin/env bash
 # phasespace animate against matplotlib's FuncAnimation for the same animations: 120 frames at
 # 512 x 512 of one forward Euler orbit growing (animation-1.toml) and of 100 (animation-100.toml),
-# written as a GIF, an MP4 and PNG frames. Whole process, best of 3 for phasespace (start-up,
-# simulation and the font atlas included); matplotlib's time is that of anim.save() alone.
+# written as a GIF, an MP4 and PNG frames. Whole process, best of 3 for phasespace (start-up:
+# GL context and shaders, and the simulation included; the font atlas is baked at build time);
+# matplotlib's time is that of anim.save() alone.
 #   bash tests/benchmarks/animate_compare.sh [build/release]
 # Needs python3-matplotlib and ffmpeg (apt-get install python3-matplotlib ffmpeg).
+# 2026-12-14, load 0.6-1.5, medians of 3 runs, one orbit: GIF 3.4 ms/frame (18x), MP4 10.8 ms
+# (4.1x), PNG frames 4.4 ms (11.3x; /usr/bin/time of the frames run 0.52 s, against 0.65 s for
+# the build before the build-time font atlas and the own PNG writer); 100 orbits: 26x, 11.7x,
+# 19.3x.
 set -euo pipefail
 root=$(cd "$(dirname "${BASH_SOURCE[0]}")/../.." && pwd)
 build=${1:-$root/build/release}
