@@ -15,6 +15,7 @@
 
 #include "core/error.h"
 #include "render/canvas.h"
+#include "spirals.h"
 
 namespace phasespace::render {
 namespace {
@@ -410,28 +411,7 @@ TEST(Canvas, SolidLinesMatchTheFullLineShaderPixelForPixel) {
         std::vector<std::pair<glm::vec2, float>> starts;  // first point, width (logical px)
         auto draw = [&](float dash, float gap) {
             c.clear(white);
-            starts.clear();
-            for (int k = 0; k < 6; ++k) {
-                const float fk = static_cast<float>(k);
-                std::vector<glm::vec2> curve;
-                std::vector<Color> ramp;
-                for (int i = 0; i < 300; ++i) {
-                    const float fi = static_cast<float>(i);
-                    const float t = fi * 0.021f * (fk + 1), r = 8 + 5 * fk + 0.02f * fi;
-                    curve.push_back({48 + r * std::cos(t), 41 + 0.8f * r * std::sin(t)});
-                    ramp.push_back({fi / 300, 0.4f, 1 - fi / 300, 1});
-                }
-                const LineStyle style{.width = 0.7f + 0.9f * fk,
-                                      .color = {0.1f * fk, 0.3f, 0.6f, 1},
-                                      .dash = dash,
-                                      .gap = gap};
-                if (k % 2 == 0) {
-                    c.polyline(curve, style);
-                } else {
-                    c.polyline(curve, ramp, style);
-                }
-                starts.push_back({curve.front(), style.width});
-            }
+            starts = test::draw_spirals(c, {48, 41}, 5, 0.02f, {.dash = dash, .gap = gap});
             c.line({3, 3}, {90, 70}, {.width = 2.5f, .color = red, .dash = dash, .gap = gap});
             starts.push_back({{3, 3}, 2.5f});
             return c.render();

@@ -14,6 +14,7 @@
 #include "core/error.h"
 #include "render/canvas.h"
 #include "render/cpu_lines.h"
+#include "spirals.h"
 
 namespace phasespace::render {
 namespace {
@@ -46,23 +47,7 @@ double capsule_coverage(glm::dvec2 p, glm::dvec2 a, glm::dvec2 b, double half) {
 /// a zigzag of sharp turns (round joins), dots, tiny segments, lines leaving every edge.
 void draw_curves(Canvas& c, Color background) {
     c.clear(background);
-    for (int k = 0; k < 6; ++k) {
-        const float fk = static_cast<float>(k);
-        std::vector<glm::vec2> curve;
-        std::vector<Color> ramp;
-        for (int i = 0; i < 300; ++i) {
-            const float fi = static_cast<float>(i);
-            const float t = fi * 0.021f * (fk + 1), r = 8 + 7 * fk + 0.03f * fi;
-            curve.push_back({60 + r * std::cos(t), 45 + 0.8f * r * std::sin(t)});
-            ramp.push_back({fi / 300, 0.4f, 1 - fi / 300, 1});
-        }
-        const LineStyle style{.width = 0.7f + 0.9f * fk, .color = {0.1f * fk, 0.3f, 0.6f, 1}};
-        if (k % 2 == 0) {
-            c.polyline(curve, style);
-        } else {
-            c.polyline(curve, ramp, style);
-        }
-    }
+    test::draw_spirals(c, {60, 45}, 7, 0.03f);
     std::vector<glm::vec2> zigzag;
     for (int i = 0; i < 12; ++i) zigzag.push_back({8.0f + 9 * i, i % 2 == 0 ? 70.0f : 84.0f});
     c.polyline(zigzag, {.width = 3, .color = {0.9f, 0.5f, 0.1f, 1}});
