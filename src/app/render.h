@@ -53,14 +53,14 @@ class SceneRenderer {
     int samples_ = 0;
 };
 
-/// Where a scene's PNG goes: `output` names a file when there is one scene and it ends in .png
-/// or is a device or pipe (/dev/stdout), else a folder that receives figure.output (or the
-/// scene file's stem + ".png").
 /// The RenderParams::cpu_lines_min_segments a scene is drawn with: 0 (every opaque solid line
 /// on the CPU line path) when it draws 200 orbits or more (springs x schemes x dt values),
 /// else -1 (GL only).
 int cpu_lines_min_segments(const scene::Scene& scene);
 
+/// Where a scene's PNG goes: `output` names a file when there is one scene and it ends in .png
+/// or is a device or pipe (/dev/stdout), else a folder that receives figure.output (or the
+/// scene file's stem + ".png").
 std::filesystem::path output_path(const scene::Scene& scene, const std::filesystem::path& output,
                                   bool single);
 

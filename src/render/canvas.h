@@ -40,8 +40,8 @@ struct RenderParams {
     /// many segments in all are drawn on the CPU (render/cpu_lines.h: the same geometry and
     /// coverage, blended in draw order into the frame), without MSAA only; fewer go to GL,
     /// which costs about 0.6 us a segment on llvmpipe against the CPU path's fixed cost of
-    /// reading the frame back and uploading it. The two may differ by a level of rounding
-    /// at some edge pixels. 0: always the CPU path; negative: never.
+    /// reading the frame back and uploading it. The two round their blending differently: a
+    /// level at a pixel per line over it, at most. 0: always the CPU path; negative: never.
     int cpu_lines_min_segments = 16384;
     Backend backend = Backend::auto_;
     std::filesystem::path shader_dir;  ///< shader override; empty: $PHASESPACE_SHADER_DIR,
