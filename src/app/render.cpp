@@ -125,8 +125,10 @@ int cpu_lines_min_segments(const scene::Scene& s) {
     // equals the still of the scene stopped at the frame's time) and every shard draw each
     // line the same way, to the byte.
     constexpr std::size_t cpu_lines_scene_orbits = 200;
-    const std::size_t orbits =
-        scene::make_ensemble(s).size() * s.sim.schemes.size() * s.sim.dt.size();
+    // springs: every combination of initial state x m x k x c (counted, not built)
+    const std::size_t orbits = scene::initial_states(s).size() * s.model.m.size() *
+                               s.model.k.size() * s.model.c.size() * s.sim.schemes.size() *
+                               s.sim.dt.size();
     return orbits >= cpu_lines_scene_orbits ? 0 : -1;
 }
 
