@@ -1,13 +1,38 @@
-# One target per layer; each layer's folder lists its own sources.
+# One library per folder, in layer order: each links only the layers before it, and sees only
+# the headers of what it links (phasespace_include_root), so an upward #include does not
+# compile. scripts/check_layers.py checks the same order over the #include lines (a ctest test).
+
+# phasespace_include_root(<target> <folder>): <target>, and every target that links it, includes
+# the headers of src/<folder> as "<folder>/name.h", through a root that holds that folder alone.
+function(phasespace_include_root target folder)
+  set(root ${PROJECT_BINARY_DIR}/include_roots/${folder})
+  if(NOT IS_SYMLINK ${root}/${folder})
+    file(MAKE_DIRECTORY ${root})
+    file(CREATE_LINK ${PROJECT_SOURCE_DIR}/src/${folder} ${root}/${folder} SYMBOLIC)
+  endif()
+  get_target_property(type ${target} TYPE)
+  if(type STREQUAL "INTERFACE_LIBRARY")
+    target_include_directories(${target} INTERFACE ${root})
+  else()
+    target_include_directories(${target} PUBLIC ${root})
+  endif()
+endfunction()
+
 add_subdirectory(core)
 add_subdirectory(sim)
 add_subdirectory(analysis)
+add_subdirectory(toml)
 add_subdirectory(scene)
 add_subdirectory(io)
 if(PHASESPACE_FUZZ)
   return()  # the fuzz targets reach the scene parser and the PNG reader only
 endif()
-add_subdirectory(compare)
+add_subdirectory(text)
 add_subdirectory(render)
 add_subdirectory(plot)
+add_subdirectory(figure)
+add_subdirectory(animation)
+add_subdirectory(compare)
+add_subdirectory(golden)
+add_subdirectory(session)
 add_subdirectory(app)

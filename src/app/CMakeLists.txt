@@ -13,21 +13,18 @@ phasespace_embed(phasespace_scenes scenes FILES
   ${PROJECT_SOURCE_DIR}/assets/scenes/rk4-heun-animation.toml
 )
 
-# The app layer as a library, so tests can drive the commands' building blocks.
+# The subcommands' building blocks as a library, so tests can drive them.
 add_library(phasespace_app STATIC
   animate.cpp
   options.cpp
   render.cpp
   render_options.cpp
   render_watch.cpp
-  scene_figure.cpp
-  session.cpp
-  session_commands.cpp
   simulate.cpp
-  video.cpp
 )
-target_link_libraries(phasespace_app PUBLIC phasespace_sim phasespace_analysis phasespace_io
-                      phasespace_render phasespace_plot phasespace_scene CLI11::CLI11)
+phasespace_include_root(phasespace_app app)
+target_link_libraries(phasespace_app PUBLIC phasespace_session phasespace_animation
+                      phasespace_figure phasespace_golden phasespace_compare CLI11::CLI11)
 find_package(nlohmann_json 3.10 REQUIRED)
 target_link_libraries(phasespace_app PRIVATE nlohmann_json::nlohmann_json)
 
@@ -40,7 +37,7 @@ add_executable(phasespace
   interactive.cpp
   schemes.cpp
 )
-target_link_libraries(phasespace PRIVATE phasespace_app phasespace_compare phasespace_scenes)
+target_link_libraries(phasespace PRIVATE phasespace_app phasespace_scenes nlohmann_json::nlohmann_json)
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(READLINE REQUIRED IMPORTED_TARGET readline)
 target_link_libraries(phasespace PRIVATE PkgConfig::READLINE)

@@ -5,12 +5,12 @@
 #include <memory>
 #include <string>
 
-#include "app/animate.h"
+#include "animation/animate.h"
 #include "app/commands.h"
-#include "app/render.h"
 #include "app/render_options.h"
 #include "core/error.h"
 #include "embedded/scenes.h"
+#include "figure/render.h"
 #include "io/png.h"
 
 namespace phasespace::app {
@@ -46,18 +46,19 @@ int run_demo(const DemoOptions& o) {
     };
     std::vector<scene::Scene> scenes, animations;
     for (const char* name : kLectureScenes) scenes.push_back(load(name));
-    for (const char* name : kLectureAnimations) animations.push_back(animation_scene(load(name)));
-    SceneRenderer renderer(o.backend);
+    for (const char* name : kLectureAnimations)
+        animations.push_back(animation::animation_scene(load(name)));
+    figure::SceneRenderer renderer(o.backend);
     for (const scene::Scene& s : scenes) {
-        const std::filesystem::path dest = output_path(s, o.output, false);
+        const std::filesystem::path dest = figure::output_path(s, o.output, false);
         io::write_png(dest, renderer.render(s));
         std::cout << dest.string() << "\n";
     }
     for (const scene::Scene& s : animations) {
-        AnimateParams p;
+        animation::AnimateParams p;
         p.output = std::filesystem::path(o.output) / (s.source.stem().string() + ".gif");
-        p.format = AnimationFormat::gif;
-        animate_scene(renderer, s, p);
+        p.format = animation::AnimationFormat::gif;
+        animation::animate_scene(renderer, s, p);
         std::cout << p.output.string() << "\n";
     }
     const double s =

@@ -16,15 +16,15 @@
 #include <optional>
 #include <thread>
 
-#include "app/animate.h"
+#include "animation/animate.h"
 #include "app/commands.h"
-#include "app/render.h"
 #include "app/render_options.h"
-#include "app/scene_figure.h"
-#include "app/stop_signals.h"
-#include "compare/golden_run.h"
 #include "core/error.h"
 #include "core/format.h"
+#include "core/stop.h"
+#include "figure/render.h"
+#include "figure/scene_figure.h"
+#include "golden/run.h"
 #include "io/png.h"
 #include "render/canvas.h"
 
@@ -32,7 +32,6 @@ namespace phasespace::app {
 namespace {
 
 namespace fs = std::filesystem;
-namespace golden = compare::golden;
 
 volatile std::sig_atomic_t g_stop = 0;  ///< the signal that asked the run to stop; 0 = none
 
@@ -143,15 +142,16 @@ class CaseImages {
     std::vector<std::byte> scene_image(const golden::Case& c) {
         if (!renderer_) renderer_.emplace(backend_);
         if (!c.frame) return io::encode_png(renderer_->render(scene::load_scene(c.scene, c.sets)));
-        const scene::Scene s = animation_scene(scene::load_scene(c.scene, c.sets));
-        const FramePlan plan = plan_frames(s);
+        const scene::Scene s = animation::animation_scene(scene::load_scene(c.scene, c.sets));
+        const animation::FramePlan plan = animation::plan_frames(s);
         if (*c.frame > plan.frames) {
             throw InvalidInput(c.where + ": frame " + std::to_string(*c.frame) + ": " +
                                c.scene.string() + " has " + std::to_string(plan.frames) +
                                " frames");
         }
-        const std::vector<sim::BatchRun> runs = simulate_scene(s, true);
-        return io::encode_png(renderer_->render(s, runs_until(s, runs, plan.time(*c.frame - 1))));
+        const std::vector<sim::BatchRun> runs = figure::simulate_scene(s, true);
+        return io::encode_png(
+            renderer_->render(s, figure::runs_until(s, runs, plan.time(*c.frame - 1))));
     }
 
     std::vector<std::byte> command_image(const golden::Case& c) {
@@ -188,7 +188,7 @@ class CaseImages {
             if (err >= 0) ::dup2(err, 1), ::dup2(err, 2);
             if (::chdir(dir.c_str()) != 0) ::_exit(126);
             ::execvp(args[0], args.data());
-            const char msg[] = "cannot execute the command\n";
+            const char msg[] = "cannot session::execute the command\n";
             [[maybe_unused]] const ssize_t w = ::write(2, msg, sizeof msg - 1);
             ::_exit(127);
         }
@@ -256,7 +256,7 @@ class CaseImages {
 
     render::Backend backend_;
     fs::path dir_;
-    std::optional<SceneRenderer> renderer_;
+    std::optional<figure::SceneRenderer> renderer_;
     std::unique_ptr<TempDir> temp_;
 };
 
@@ -285,7 +285,7 @@ int run_golden(const GoldenCli& o) {
     params.report_dir = o.report;
     params.filters = o.filters;
     params.stop = &g_stop;
-    handle_stop_signals(on_golden_stop, true);
+    core::handle_stop_signals(on_golden_stop, true);
     params.fingerprint = current_fingerprint(o.backend);
     CaseImages images(o.backend, manifest.dir);
     const golden::RunSummary summary = golden::run_golden(

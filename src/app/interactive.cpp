@@ -19,11 +19,11 @@
 
 #include "app/commands.h"
 #include "app/render_options.h"
-#include "app/session.h"
-#include "app/session_commands.h"
-#include "app/stop_signals.h"
 #include "core/error.h"
+#include "core/stop.h"
 #include "embedded/scenes.h"
+#include "session/session.h"
+#include "session/session_commands.h"
 #include "sim/registry.h"
 
 namespace phasespace::app {
@@ -48,7 +48,7 @@ extern "C" void on_signal(int sig) { g_signal = sig; }
 
 /// Readline's callbacks are plain C functions: they reach the session through this pointer,
 /// set only while the terminal loop runs.
-Session* g_session = nullptr;
+session::Session* g_session = nullptr;
 std::vector<std::string> g_candidates;
 std::size_t g_next_candidate = 0;
 
@@ -70,7 +70,7 @@ char** complete(const char* text, int start, int /*end*/) {
     for (std::string w; words >> w;) args.push_back(w);
     g_candidates.clear();
     if (args.empty()) {
-        g_candidates = command_names();
+        g_candidates = session::command_names();
     } else if (args[0] == "set" && args.size() == 1 && g_session) {
         g_candidates = g_session->keys();
     } else if (args[0] == "scheme") {
@@ -79,7 +79,7 @@ char** complete(const char* text, int start, int /*end*/) {
             g_candidates.push_back(s->info().name);
         }
     } else if (args[0] == "help" && args.size() == 1) {
-        g_candidates = command_names();
+        g_candidates = session::command_names();
     } else if (args[0] == "render" || args[0] == "animate" || args[0] == "save") {
         return nullptr;  // file names
     }
@@ -182,10 +182,10 @@ int run_interactive(const InteractiveOptions& o) {
 
     // SIGINT and SIGTERM stop an animation after its frame, interrupt the prompt, and end a
     // piped session after the command in progress (exit 130, 143).
-    handle_stop_signals(on_signal, false);  // a read waiting for input returns
+    core::handle_stop_signals(on_signal, false);  // a read waiting for input returns
 
-    keep_freed_memory();
-    SessionOptions so;
+    session::keep_freed_memory();
+    session::SessionOptions so;
     so.preview = o.no_preview ? std::filesystem::path() : std::filesystem::path(o.preview);
     so.overrides = sets;
     so.backend = o.backend;
@@ -195,12 +195,12 @@ int run_interactive(const InteractiveOptions& o) {
     std::string text = scene_text(o, source);
     const auto open_session = [&] {
         try {
-            return Session(std::move(text), source, so);
+            return session::Session(std::move(text), source, so);
         } catch (const InvalidInput& e) {
             throw InvalidInput(name_flags(e.what(), flags));
         }
     };
-    Session session = open_session();
+    session::Session session = open_session();
     g_session = &session;
     struct Forget {
         ~Forget() { g_session = nullptr; }
@@ -214,22 +214,22 @@ int run_interactive(const InteractiveOptions& o) {
     LineReader reader(terminal);
     std::string line;
     while (reader.next(line)) {
-        Reply reply;
+        session::Reply reply;
         if (o.json) {
             if (line.find_first_not_of(" \t\r") == std::string::npos) continue;
             try {
-                reply = execute(session, parse_json_command(line));
+                reply = session::execute(session, session::parse_json_command(line));
             } catch (const Error& e) {
                 reply.ok = false;
                 reply.error = e.what();
             }
-            std::cout << reply_json(reply, session) << std::endl;
+            std::cout << session::reply_json(reply, session) << std::endl;
         } else {
-            const Command command = parse_command(line);
+            const session::Command command = session::parse_command(line);
             if (command.name.empty()) continue;
-            reply = execute(session, command);
+            reply = session::execute(session, command);
             if (reply.ok) {
-                const std::string out = reply_text(reply, session);
+                const std::string out = session::reply_text(reply, session);
                 if (!out.empty()) std::cout << out << std::endl;
             } else {
                 std::cout.flush();

@@ -1,6 +1,4 @@
 // `phasespace render SCENE...`: scene files to PNG figures.
-#include "app/render.h"
-
 #include <CLI/CLI.hpp>
 #include <algorithm>
 #include <chrono>
@@ -10,8 +8,9 @@
 #include "app/commands.h"
 #include "app/render_options.h"
 #include "app/render_watch.h"
-#include "app/scene_figure.h"
 #include "core/error.h"
+#include "figure/render.h"
+#include "figure/scene_figure.h"
 #include "io/png.h"
 #include "plot/figure.h"
 
@@ -28,8 +27,8 @@ struct RenderOptions {
     render::Backend backend = render::Backend::auto_;
 };
 
-RenderOverrides render_overrides(const RenderOptions& o) {
-    RenderOverrides r;
+figure::RenderOverrides render_overrides(const RenderOptions& o) {
+    figure::RenderOverrides r;
     if (o.font) r.font = *o.font;
     if (o.shader_dir) {
         std::error_code ec;
@@ -42,9 +41,10 @@ RenderOverrides render_overrides(const RenderOptions& o) {
 }
 
 /// The renderer, with the --font file loaded: a font that cannot be loaded is a bad value.
-SceneRenderer make_renderer(render::Backend backend, const RenderOverrides& overrides) {
+figure::SceneRenderer make_renderer(render::Backend backend,
+                                    const figure::RenderOverrides& overrides) {
     try {
-        return SceneRenderer(backend, overrides);
+        return figure::SceneRenderer(backend, overrides);
     } catch (const Error& e) {
         throw InvalidInput(std::string("--font: ") + e.what());
     }
@@ -54,14 +54,14 @@ int run_render(const RenderOptions& o) {
     const std::vector<FlagOverride> flags = flag_overrides(o.figure);
     std::vector<std::string> sets = o.sets;
     for (const FlagOverride& f : flags) sets.push_back(f.set);
-    const RenderOverrides overrides = render_overrides(o);
+    const figure::RenderOverrides overrides = render_overrides(o);
     if (o.scenes.size() > 1 && std::filesystem::path(o.output).extension() == ".png") {
         throw InvalidInput("-o " + o.output + ": one file name for " +
                            std::to_string(o.scenes.size()) + " scenes; give a folder");
     }
     StopSignals stop;
     if (o.watch) {
-        SceneRenderer renderer = make_renderer(o.backend, overrides);
+        figure::SceneRenderer renderer = make_renderer(o.backend, overrides);
         WatchParams p;
         p.scenes.assign(o.scenes.begin(), o.scenes.end());
         p.sets = sets;
@@ -78,7 +78,7 @@ int run_render(const RenderOptions& o) {
         throw InvalidInput(name_flags(e.what(), flags));
     }
     const bool single = scenes.size() == 1;
-    SceneRenderer renderer = make_renderer(o.backend, overrides);
+    figure::SceneRenderer renderer = make_renderer(o.backend, overrides);
     for (std::size_t i = 0; i < scenes.size(); ++i) {
         const scene::Scene& s = scenes[i];
         const auto start = std::chrono::steady_clock::now();
@@ -104,79 +104,6 @@ int run_render(const RenderOptions& o) {
 }
 
 }  // namespace
-
-SceneRenderer::SceneRenderer(render::Backend backend, RenderOverrides overrides)
-    : backend_(backend), overrides_(std::move(overrides)) {
-    if (!overrides_.font.empty()) font_ = render::Font::load(overrides_.font);
-}
-
-void SceneRenderer::reload() {
-    std::optional<render::Font> font;  // loaded first: a font that fails keeps the old one
-    if (!overrides_.font.empty()) font = render::Font::load(overrides_.font);
-    canvas_.reset();
-    font_ = std::move(font);
-}
-
-int cpu_lines_min_segments(const scene::Scene& s) {
-    // Orbits the scene draws (springs x schemes x dt values): at least this many, and its
-    // opaque solid lines all go to the CPU line path, else all to GL. Decided for the whole
-    // scene, not per batch of draws, and not from the run's length, so that a still, every
-    // frame of its animation (which adds its lines piece by piece over a saved layer, and
-    // equals the still of the scene stopped at the frame's time) and every shard draw each
-    // line the same way, to the byte.
-    constexpr std::size_t cpu_lines_scene_orbits = 200;
-    // springs: every combination of initial state x m x k x c (counted, not built)
-    const std::size_t orbits = scene::initial_states(s).size() * s.model.m.size() *
-                               s.model.k.size() * s.model.c.size() * s.sim.schemes.size() *
-                               s.sim.dt.size();
-    return orbits >= cpu_lines_scene_orbits ? 0 : -1;
-}
-
-render::Canvas& SceneRenderer::canvas_for(const scene::Scene& s) {
-    if (!canvas_ || scale_ != s.figure.scale || samples_ != s.figure.samples) {
-        canvas_.reset();
-        render::RenderParams p;
-        p.width = s.figure.width;
-        p.height = s.figure.height;
-        p.scale = s.figure.scale;
-        p.samples = s.figure.samples;
-        p.backend = backend_;
-        p.shader_dir = overrides_.shader_dir;
-        canvas_.emplace(p);
-        if (font_) canvas_->set_font(*font_);
-        scale_ = s.figure.scale;
-        samples_ = s.figure.samples;
-    }
-    canvas_->resize(s.figure.width, s.figure.height);
-    canvas_->set_cpu_lines_min_segments(cpu_lines_min_segments(s));
-    return *canvas_;
-}
-
-io::Image SceneRenderer::render(const scene::Scene& s) { return render(s, simulate_scene(s)); }
-
-io::Image SceneRenderer::render(const scene::Scene& s, const std::vector<sim::BatchRun>& runs) {
-    const SceneFigure fig = build_scene_figure(s, runs);
-    render::Canvas& canvas = canvas_for(s);
-    layout_ =
-        plot::draw_figure(fig.figure, scene_theme(s), canvas, s.figure.width, s.figure.height);
-    return canvas.render();
-}
-
-std::filesystem::path output_path(const scene::Scene& s, const std::filesystem::path& output,
-                                  bool single) {
-    if (single && output.extension() == ".png") return output;
-    // a device or pipe (/dev/stdout, /dev/full, a FIFO) is written to, not made a folder
-    std::error_code ec;
-    const auto status = std::filesystem::status(output, ec);
-    if (single && !ec && std::filesystem::exists(status) &&
-        !std::filesystem::is_directory(status) &&
-        (!std::filesystem::is_regular_file(status) || output.string().starts_with("/dev/"))) {
-        return output;
-    }
-    std::string name = s.figure.output;
-    if (name.empty()) name = s.source.stem().string() + ".png";
-    return output / name;
-}
 
 void add_render_command(CLI::App& app, int& status) {
     auto o = std::make_shared<RenderOptions>();

@@ -17,7 +17,7 @@
 #include <set>
 #include <utility>
 
-#include "app/scene_figure.h"
+#include "figure/scene_figure.h"
 #include "io/png.h"
 #include "render/shader_library.h"
 
@@ -74,13 +74,13 @@ void StopSignals::check(const std::string& what) const {
     }
 }
 
-std::filesystem::path render_scene_file(SceneRenderer& renderer, const scene::Scene& s,
+std::filesystem::path render_scene_file(figure::SceneRenderer& renderer, const scene::Scene& s,
                                         const std::filesystem::path& output, bool single,
                                         const StopSignals& stop) {
-    const std::filesystem::path dest = output_path(s, output, single);
+    const std::filesystem::path dest = figure::output_path(s, output, single);
     const std::string not_written = dest.string() + " was not written";
     stop.check(not_written);
-    const std::vector<sim::BatchRun> runs = simulate_scene(s, false, stop.flag());
+    const std::vector<sim::BatchRun> runs = figure::simulate_scene(s, false, stop.flag());
     stop.check(not_written);
     const io::Image image = renderer.render(s, runs);
     stop.check(not_written);
@@ -203,7 +203,8 @@ std::vector<short> wait_for(std::initializer_list<int> fds, int timeout_ms) {
 
 }  // namespace
 
-int watch_scenes(const WatchParams& params, SceneRenderer& renderer, const StopSignals& stop) {
+int watch_scenes(const WatchParams& params, figure::SceneRenderer& renderer,
+                 const StopSignals& stop) {
     FolderWatch watch;
     for (std::size_t i = 0; i < params.scenes.size(); ++i) {
         watch.add(params.scenes[i].parent_path(), {params.scenes[i].filename().string(), i});

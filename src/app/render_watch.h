@@ -8,8 +8,8 @@
 #include <string>
 #include <vector>
 
-#include "app/render.h"
 #include "core/error.h"
+#include "figure/render.h"
 #include "scene/scene.h"
 
 namespace phasespace::app {
@@ -42,7 +42,7 @@ class StopSignals {
 
 /// Renders `scene` into the PNG output_path(scene, output, single) names, checking `stop`
 /// during the simulation and before the drawing and the writing; returns the path written.
-std::filesystem::path render_scene_file(SceneRenderer& renderer, const scene::Scene& scene,
+std::filesystem::path render_scene_file(figure::SceneRenderer& renderer, const scene::Scene& scene,
                                         const std::filesystem::path& output, bool single,
                                         const StopSignals& stop);
 
@@ -50,7 +50,8 @@ struct WatchParams {
     std::vector<std::filesystem::path> scenes;  ///< scene files
     std::vector<std::string> sets;              ///< --set overrides, applied at every load
     std::filesystem::path output = "output";    ///< as for render: a .png (one scene) or a folder
-    RenderOverrides overrides;  ///< watched too: a change reloads them and renders every scene
+    figure::RenderOverrides
+        overrides;  ///< watched too: a change reloads them and renders every scene
     /// quiet time after the last change before rendering: editors save in bursts of events
     std::chrono::milliseconds settle{50};
     /// rewrites an error message before it is printed (to name the flag an override came from)
@@ -62,6 +63,7 @@ struct WatchParams {
 /// context and shaders between renders. Prints one line per render on stdout and one per
 /// error on stderr, and goes on. `renderer` is built with params.overrides. Returns
 /// exit_code::ok when `stop` gets its signal; throws Error when the folders cannot be watched.
-int watch_scenes(const WatchParams& params, SceneRenderer& renderer, const StopSignals& stop);
+int watch_scenes(const WatchParams& params, figure::SceneRenderer& renderer,
+                 const StopSignals& stop);
 
 }  // namespace phasespace::app

@@ -3,8 +3,8 @@
 #include <algorithm>
 #include <cstring>
 
-#include "compare/parallel.h"
 #include "core/format.h"
+#include "core/parallel.h"
 
 namespace phasespace::compare {
 
@@ -107,9 +107,9 @@ CompareResult compare_images(io::Image expected, io::Image actual, const Compare
         // Each pass over row bands on params.threads threads; integer counts and sums, and
         // SSIM's window values summed in row order: the same result for every thread count.
         r.classes = classify_pixels(r.expected, r.actual, ignore, params.pixel, params.threads);
-        const int bands = detail::thread_count(params.threads, r.height);
+        const int bands = core::thread_count(params.threads, r.height);
         std::vector<long long> diff(std::size_t(bands), 0), aa(std::size_t(bands), 0);
-        detail::for_row_bands(r.height, bands, [&](int band, int y0, int y1) {
+        core::for_row_bands(r.height, bands, [&](int band, int y0, int y1) {
             long long d = 0, n = 0;
             const std::size_t w = std::size_t(r.width);
             for (std::size_t i = std::size_t(y0) * w; i < std::size_t(y1) * w; ++i) {

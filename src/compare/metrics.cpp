@@ -6,7 +6,7 @@
 #include <limits>
 #include <vector>
 
-#include "compare/parallel.h"
+#include "core/parallel.h"
 
 namespace phasespace::compare {
 
@@ -18,9 +18,9 @@ double mean_squared_error(const io::Image& expected, const io::Image& actual,
     assert(ignore.empty() || ignore.size() == a.size() / 4);
     // Integer sums are exact (2048 x 2048 x 4 x 255^2 fits easily in 64 bits), so the bands'
     // partial sums add up to the same total in any order.
-    const int bands = detail::thread_count(threads, expected.height());
+    const int bands = core::thread_count(threads, expected.height());
     std::vector<std::uint64_t> sums(static_cast<std::size_t>(bands)), counts(sums.size());
-    detail::for_row_bands(expected.height(), bands, [&](int band, int y0, int y1) {
+    core::for_row_bands(expected.height(), bands, [&](int band, int y0, int y1) {
         std::uint64_t sum = 0, values = 0;
         for (std::size_t i = std::size_t(y0) * width; i < std::size_t(y1) * width; ++i) {
             if (!ignore.empty() && ignore[i] != 0) continue;
@@ -128,7 +128,7 @@ double ssim(const io::Image& expected, const io::Image& actual,
             }
         }
     };
-    detail::for_row_bands(bh - 1, detail::thread_count(threads, height), [&](int, int j0, int j1) {
+    core::for_row_bands(bh - 1, core::thread_count(threads, height), [&](int, int j0, int j1) {
         if (j0 >= j1) return;
         const std::size_t blocks = std::size_t(bw);
         std::vector<Moments> upper(blocks), lower(blocks);

@@ -5,7 +5,7 @@
 #include <cmath>
 #include <cstring>
 
-#include "compare/parallel.h"
+#include "core/parallel.h"
 
 namespace phasespace::compare {
 
@@ -171,7 +171,7 @@ std::vector<PixelClass> classify_pixels(const io::Image& expected, const io::Ima
             }
         }
     };
-    detail::for_row_bands(height, detail::thread_count(threads, height), classify_rows);
+    core::for_row_bands(height, core::thread_count(threads, height), classify_rows);
     return classes;
 }
 

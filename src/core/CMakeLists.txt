@@ -1,5 +1,5 @@
 add_library(phasespace_core INTERFACE)
-target_include_directories(phasespace_core INTERFACE ${PROJECT_SOURCE_DIR}/src)
+phasespace_include_root(phasespace_core core)
 target_compile_definitions(phasespace_core INTERFACE
   PHASESPACE_VERSION="${PROJECT_VERSION}")
-target_link_libraries(phasespace_core INTERFACE phasespace_options)
+target_link_libraries(phasespace_core INTERFACE phasespace_options Threads::Threads)

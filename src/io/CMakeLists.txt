@@ -12,6 +12,7 @@ add_library(phasespace_io STATIC
   png.cpp
   stb_impl.cpp
 )
+phasespace_include_root(phasespace_io io)
 target_include_directories(phasespace_io SYSTEM PUBLIC ${STB_INCLUDE_DIR})
 target_link_libraries(phasespace_io PUBLIC phasespace_core PRIVATE PkgConfig::LIBDEFLATE
                       PUBLIC PkgConfig::GIFLIB)

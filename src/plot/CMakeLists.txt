@@ -3,4 +3,5 @@ add_library(phasespace_plot STATIC
   theme.cpp
   ticks.cpp
 )
-target_link_libraries(phasespace_plot PUBLIC phasespace_render)
+phasespace_include_root(phasespace_plot plot)
+target_link_libraries(phasespace_plot PUBLIC phasespace_render phasespace_text)

@@ -13,9 +13,9 @@ namespace {
 
 using glm::dvec2;
 using glm::vec2;
-using render::HAlign;
-using render::TextStyle;
-using render::VAlign;
+using text::HAlign;
+using text::TextStyle;
+using text::VAlign;
 
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 
@@ -247,7 +247,7 @@ std::pair<int, int> grid_shape(int n, int rows, int columns) {
     return {(n + c - 1) / c, c};
 }
 
-FigureLayout layout_figure(const Figure& f, const Theme& t, const render::Font&, int width,
+FigureLayout layout_figure(const Figure& f, const Theme& t, const text::Font&, int width,
                            int height) {
     const std::vector<Cell> cs = cells(f, t, width, height);
     FigureLayout out;
@@ -282,7 +282,7 @@ FigureLayout layout_figure(const Figure& f, const Theme& t, const render::Font&,
 
 FigureLayout draw_figure(const Figure& f, const Theme& t, render::Canvas& canvas, int width,
                          int height, const DrawParts& parts) {
-    const render::Font& font = canvas.font();
+    const text::Font& font = canvas.font();
     const FigureLayout layout = layout_figure(f, t, font, width, height);
     const std::vector<Cell> cs = cells(f, t, width, height);
     const Metrics m = metrics(f, t, static_cast<float>(width));
@@ -413,14 +413,14 @@ FigureLayout draw_figure(const Figure& f, const Theme& t, render::Canvas& canvas
         text(p.y.label, {r.min.x - m.left + t.label_size * 0.2f, 0.5f * (r.min.y + r.max.y)},
              t.label_size, HAlign::center, VAlign::top, t.text, true);
         // notes, each on a box of the legend's fill so that curves under it do not hide it
-        std::vector<render::TextBox> note_boxes;
+        std::vector<text::TextBox> note_boxes;
         for (const Note& note : p.notes) {
             vec2 at = note.in_data ? gp.to_pixel(note.at)
                                    : vec2(r.min.x + static_cast<float>(note.at.x) * r.w(),
                                           r.min.y + static_cast<float>(note.at.y) * r.h());
             if (!finite(at) || note.text.empty()) continue;
             const float size = note.size > 0 ? note.size : t.annotation_size;
-            render::TextBox box = font.measure(
+            text::TextBox box = font.measure(
                 note.text, at,
                 TextStyle{.size_px = size, .halign = note.halign, .valign = note.valign});
             const float pad = 0.25f * size;
@@ -451,7 +451,7 @@ FigureLayout draw_figure(const Figure& f, const Theme& t, render::Canvas& canvas
                 const float row = t.legend_size * 1.45f, sample = t.legend_size * 2.0f;
                 float text_w = 0;
                 for (const Entry& e : entries) {
-                    const render::TextBox b =
+                    const text::TextBox b =
                         font.measure(e.label, {0, 0}, TextStyle{.size_px = t.legend_size});
                     text_w = std::max(text_w, b.width());
                 }
@@ -469,7 +469,7 @@ FigureLayout draw_figure(const Figure& f, const Theme& t, render::Canvas& canvas
                 auto hidden = [&](vec2 lo, std::size_t limit) {
                     const vec2 hi = lo + vec2(w, h);
                     std::size_t n = 0;
-                    for (const render::TextBox& b : note_boxes) {
+                    for (const text::TextBox& b : note_boxes) {
                         if (b.min.x < hi.x && b.max.x > lo.x && b.min.y < hi.y && b.max.y > lo.y)
                             n += 1000000;
                     }

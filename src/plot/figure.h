@@ -10,7 +10,7 @@
 
 #include "plot/theme.h"
 #include "render/canvas.h"
-#include "render/font.h"
+#include "text/font.h"
 
 namespace phasespace::plot {
 
@@ -57,8 +57,8 @@ struct Note {
     std::string text;  ///< markup
     glm::dvec2 at{0.03, 0.05};
     bool in_data = false;
-    render::HAlign halign = render::HAlign::left;
-    render::VAlign valign = render::VAlign::top;
+    text::HAlign halign = text::HAlign::left;
+    text::VAlign valign = text::VAlign::top;
     std::optional<Color> color;  ///< default: the theme's text colour
     float size = 0;              ///< 0 = theme's annotation size
 };
@@ -111,7 +111,7 @@ struct FigureLayout {
 
 /// The panels' data limits after auto-ranging, equal aspect and sharing, in a width x height
 /// figure (logical px).
-FigureLayout layout_figure(const Figure& figure, const Theme& theme, const render::Font& font,
+FigureLayout layout_figure(const Figure& figure, const Theme& theme, const text::Font& font,
                            int width, int height);
 
 /// What draw_figure draws (see Series::chunk): all of it by default.

@@ -87,7 +87,7 @@ struct Canvas::Impl {
     gl::VertexArray line_vao, fill_vao, marker_vao, text_vao;
 
     // Text: the font and its atlas texture (uploaded at the first render after set_font).
-    std::optional<Font> font;
+    std::optional<text::Font> font;
     gl::Texture atlas;
 
     // Targets; re-created when the size changes.
@@ -489,16 +489,17 @@ struct Canvas::Impl {
         commands.push_back({Kind::polygon, first, count, fill, a, b});
     }
 
-    void add_text(std::string_view markup, glm::vec2 anchor, const TextStyle& style, Color color) {
-        if (!font) set_font(Font::load_default());
+    void add_text(std::string_view markup, glm::vec2 anchor, const text::TextStyle& style,
+                  Color color) {
+        if (!font) set_font(text::Font::load_default());
         const float s = params.scale;
-        TextStyle scaled = style;
+        text::TextStyle scaled = style;
         scaled.size_px = style.size_px * s;
-        const std::vector<GlyphQuad> quads = font->layout(markup, anchor * s, scaled);
+        const std::vector<text::GlyphQuad> quads = font->layout(markup, anchor * s, scaled);
         if (quads.empty()) return;
         const auto first = static_cast<GLint>(text_vertices.size());
         const std::uint32_t packed = pack(color);
-        for (const GlyphQuad& q : quads) {
+        for (const text::GlyphQuad& q : quads) {
             const float ppu = font->sdf_px_per_unit(q.size_px > 0 ? q.size_px : scaled.size_px);
             for (int k : {0, 1, 2, 0, 2, 3}) {
                 text_vertices.push_back({q.pos[k], q.uv[k], packed, ppu});
@@ -507,7 +508,7 @@ struct Canvas::Impl {
         commands.push_back({Kind::text, first, static_cast<GLsizei>(text_vertices.size()) - first});
     }
 
-    void set_font(const Font& f) {
+    void set_font(const text::Font& f) {
         font = f;
         atlas.reset();
     }
@@ -956,12 +957,13 @@ void Canvas::polygon(std::span<const glm::vec2> points, Color fill,
     }
 }
 
-void Canvas::set_font(const Font& font) { impl_->set_font(font); }
-const Font& Canvas::font() {
-    if (!impl_->font) impl_->set_font(Font::load_default());
+void Canvas::set_font(const text::Font& font) { impl_->set_font(font); }
+const text::Font& Canvas::font() {
+    if (!impl_->font) impl_->set_font(text::Font::load_default());
     return *impl_->font;
 }
-void Canvas::text(std::string_view markup, glm::vec2 anchor, const TextStyle& style, Color color) {
+void Canvas::text(std::string_view markup, glm::vec2 anchor, const text::TextStyle& style,
+                  Color color) {
     impl_->add_text(markup, anchor, style, color);
 }
 

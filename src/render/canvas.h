@@ -17,8 +17,8 @@
 
 #include "io/image.h"
 #include "render/backend.h"
-#include "render/font.h"
 #include "render/gl_context.h"
+#include "text/font.h"
 
 namespace phasespace::render {
 
@@ -117,12 +117,12 @@ class Canvas {
                  const std::optional<LineStyle>& outline = std::nullopt);
 
     /// The font text() uses; until one is set, the embedded DejaVu Sans (loaded on first use).
-    void set_font(const Font& font);
+    void set_font(const text::Font& font);
     /// The font text() uses (the default is loaded here if none was set), for measuring.
-    const Font& font();
+    const text::Font& font();
     /// Text (the markup of font.h) anchored at `anchor`, size and position in logical px,
     /// antialiased from the font's signed-distance-field atlas.
-    void text(std::string_view markup, glm::vec2 anchor, const TextStyle& style, Color color);
+    void text(std::string_view markup, glm::vec2 anchor, const text::TextStyle& style, Color color);
 
     /// Renders the frame's draws; the image has width() x height() pixels, rows top-down.
     io::Image render();

@@ -15,12 +15,12 @@
 #include "core/text.h"
 #include "scene/names.h"
 #include "scene/scene.h"
-#include "scene/toml_guard.h"
-#include "scene/toml_include.h"
-#include "scene/toml_text.h"
 #include "sim/registry.h"
 #include "sim/run.h"
 #include "sim/trajectory.h"
+#include "toml/guard.h"
+#include "toml/include.h"
+#include "toml/text.h"
 
 namespace phasespace::scene {
 namespace {
@@ -902,14 +902,14 @@ bool is_index(const std::string& s) {
 toml::table parse_override_value(std::string_view value, const std::string& label) {
     const std::string text = "v = " + std::string(value);
     try {
-        if (!find_toml_hazard(text)) {  // else it is not TOML: a string
+        if (!tomlio::find_toml_hazard(text)) {  // else it is not TOML: a string
             toml::table doc = toml::parse(text, std::string_view(label));
             if (doc.size() == 1 && doc.get("v")) return doc;
         }
     } catch (const toml::parse_error&) {
     }
     try {
-        return toml::parse("v = " + toml_string(value), std::string_view(label));
+        return toml::parse("v = " + tomlio::toml_string(value), std::string_view(label));
     } catch (const toml::parse_error& e) {
         throw InvalidInput(one_line(label + ": " + std::string(e.description())));
     }
@@ -1015,7 +1015,7 @@ Scene convert(const Reader& r, const toml::table& root, const std::filesystem::p
 Scene parse_scene(std::string_view toml_text, const std::filesystem::path& source,
                   const std::vector<std::string>& overrides) {
     const std::string name = source.empty() ? "<string>" : source.string();
-    if (const std::optional<TomlHazard> h = find_toml_hazard(toml_text)) {
+    if (const std::optional<tomlio::TomlHazard> h = tomlio::find_toml_hazard(toml_text)) {
         throw InvalidInput(one_line(name + ":" + std::to_string(h->line) + ":" +
                                     std::to_string(h->column) + ": " + h->what));
     }

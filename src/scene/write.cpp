@@ -5,34 +5,34 @@
 
 #include "scene/names.h"
 #include "scene/scene.h"
-#include "scene/toml_text.h"
+#include "toml/text.h"
 
 namespace phasespace::scene {
 namespace {
 
 std::string numbers(const std::vector<double>& xs) {
     std::string out = "[";
-    for (std::size_t i = 0; i < xs.size(); ++i) out += (i ? ", " : "") + toml_number(xs[i]);
+    for (std::size_t i = 0; i < xs.size(); ++i) out += (i ? ", " : "") + tomlio::toml_number(xs[i]);
     return out + "]";
 }
 
 std::string pair(const std::array<double, 2>& a) {
     std::string out = "[";  // piecewise: GCC 12 -O3 warns falsely (-Wrestrict) on "[" + string
-    out += toml_number(a[0]);
+    out += tomlio::toml_number(a[0]);
     out += ", ";
-    out += toml_number(a[1]);
+    out += tomlio::toml_number(a[1]);
     return out + "]";
 }
 
 std::string strings(const std::vector<std::string>& xs) {
     std::string out = "[";
-    for (std::size_t i = 0; i < xs.size(); ++i) out += (i ? ", " : "") + toml_string(xs[i]);
+    for (std::size_t i = 0; i < xs.size(); ++i) out += (i ? ", " : "") + tomlio::toml_string(xs[i]);
     return out + "]";
 }
 
 std::string boolean(bool b) { return b ? "true" : "false"; }
 
-std::string quoted(std::string_view name) { return toml_string(name); }
+std::string quoted(std::string_view name) { return tomlio::toml_string(name); }
 
 /// Appends "key = value\n".
 void line(std::string& out, std::string_view key, const std::string& value) {
@@ -48,18 +48,18 @@ std::string to_toml(const Scene& s) {
     std::string out;
     const Figure& f = s.figure;
     out += "[figure]\n";
-    line(out, "title", toml_string(f.title));
-    line(out, "subtitle", toml_string(f.subtitle));
+    line(out, "title", tomlio::toml_string(f.title));
+    line(out, "subtitle", tomlio::toml_string(f.subtitle));
     line(out, "width", std::to_string(f.width));
     line(out, "height", std::to_string(f.height));
-    line(out, "scale", toml_number(f.scale));
+    line(out, "scale", tomlio::toml_number(f.scale));
     line(out, "theme", quoted(name_of(kThemeNames, f.theme)));
     line(out, "samples", std::to_string(f.samples));
     line(out, "rows", std::to_string(f.rows));
     line(out, "columns", std::to_string(f.columns));
     line(out, "share_x", boolean(f.share_x));
     line(out, "share_y", boolean(f.share_y));
-    if (!f.output.empty()) line(out, "output", toml_string(f.output));
+    if (!f.output.empty()) line(out, "output", tomlio::toml_string(f.output));
 
     out += "\n[model]\n";
     line(out, "m", numbers(s.model.m));
@@ -71,16 +71,16 @@ std::string to_toml(const Scene& s) {
     line(out, "kind", quoted(name_of(kInitialKindNames, in.kind)));
     switch (in.kind) {
         case InitialKind::single:
-            line(out, "q0", toml_number(in.q0));
-            line(out, "v0", toml_number(in.v0));
+            line(out, "q0", tomlio::toml_number(in.q0));
+            line(out, "v0", tomlio::toml_number(in.v0));
             break;
         case InitialKind::ring:
         case InitialKind::disk:
-            line(out, "q0", toml_number(in.q0));
-            line(out, "v0", toml_number(in.v0));
+            line(out, "q0", tomlio::toml_number(in.q0));
+            line(out, "v0", tomlio::toml_number(in.v0));
             line(out, "n", std::to_string(in.n));
-            line(out, "radius", toml_number(in.radius));
-            line(out, "radius_v", toml_number(in.radius_v));
+            line(out, "radius", tomlio::toml_number(in.radius));
+            line(out, "radius_v", tomlio::toml_number(in.radius_v));
             break;
         case InitialKind::grid:
             line(out, "nq", std::to_string(in.nq));
@@ -106,7 +106,7 @@ std::string to_toml(const Scene& s) {
     line(out, "schemes", strings(sim.schemes));
     line(out, "dt", numbers(sim.dt));
     if (sim.duration) {
-        line(out, "duration", toml_number(*sim.duration));
+        line(out, "duration", tomlio::toml_number(*sim.duration));
     } else {
         line(out, "steps", std::to_string(sim.steps));
     }
@@ -118,7 +118,7 @@ std::string to_toml(const Scene& s) {
         out += "\n[[panel]]\n";
         line(out, "kind", quoted(name_of(kPanelKindNames, p.kind)));
         line(out, "repeat", quoted(name_of(kRepeatNames, p.repeat)));
-        line(out, "title", toml_string(p.title));
+        line(out, "title", tomlio::toml_string(p.title));
         if (!p.schemes.empty()) line(out, "schemes", strings(p.schemes));
         if (!p.dt.empty()) line(out, "dt", numbers(p.dt));
         std::vector<std::string> overlays;
@@ -130,22 +130,22 @@ std::string to_toml(const Scene& s) {
         if (p.kind == PanelKind::energy || p.kind == PanelKind::convergence) {
             line(out, "log_y", boolean(p.log_y));
         }
-        line(out, "x_label", toml_string(p.x_label));
-        line(out, "y_label", toml_string(p.y_label));
+        line(out, "x_label", tomlio::toml_string(p.x_label));
+        line(out, "y_label", tomlio::toml_string(p.y_label));
         line(out, "legend", boolean(p.legend));
         if (p.kind == PanelKind::convergence) {
-            line(out, "convergence_duration", toml_number(p.convergence_duration));
+            line(out, "convergence_duration", tomlio::toml_number(p.convergence_duration));
             line(out, "convergence_dt", pair(p.convergence_dt));
             line(out, "convergence_points", std::to_string(p.convergence_points));
         }
     }
     if (const auto& a = s.animation) {
         out += "\n[animation]\n";
-        line(out, "fps", toml_number(a->fps));
-        if (a->duration) line(out, "duration", toml_number(*a->duration));
+        line(out, "fps", tomlio::toml_number(a->fps));
+        if (a->duration) line(out, "duration", tomlio::toml_number(*a->duration));
         if (a->frames) line(out, "frames", std::to_string(*a->frames));
-        line(out, "time_scale", toml_number(a->time_scale));
-        if (a->trail) line(out, "trail", toml_number(*a->trail));
+        line(out, "time_scale", tomlio::toml_number(a->time_scale));
+        if (a->trail) line(out, "trail", tomlio::toml_number(*a->trail));
         line(out, "markers", boolean(a->markers));
         line(out, "label", boolean(a->label));
     }

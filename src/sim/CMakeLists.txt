@@ -18,4 +18,5 @@ add_library(phasespace_sim STATIC
   schemes/velocity_verlet.cpp
   schemes/yoshida4.cpp
 )
+phasespace_include_root(phasespace_sim sim)
 target_link_libraries(phasespace_sim PUBLIC phasespace_core Eigen3::Eigen Threads::Threads)

@@ -62,7 +62,7 @@ struct BatchRun {
     Ensemble final_state;
     Trajectory trajectory;
     RunResult result;
-    /// A streamed animation recording (app::StreamedRuns) may hold only the samples its next
+    /// A streamed animation recording (animation::StreamedRuns) may hold only the samples its next
     /// frames read: then (first_kept > 0) the trajectory's row 0 is sample 0, its row r >= 1 is
     /// sample first_kept + r - 1, the samples are at the multiples of trajectory.every() but
     /// the last, which is at step last_step, and dropped_max_abs_q holds per spring the largest

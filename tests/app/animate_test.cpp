@@ -11,9 +11,9 @@
 #include <map>
 #include <set>
 
-#include "app/animate.h"
-#include "app/render.h"
-#include "app/scene_figure.h"
+#include "animation/animate.h"
+#include "figure/render.h"
+#include "figure/scene_figure.h"
 #include "io/gif.h"
 #include "io/png.h"
 #include "plot/theme.h"
@@ -56,32 +56,32 @@ std::string exact(double x) {
 /// One renderer (GL context) for the suite, released before exit (never a static GL object).
 class Animation : public ::testing::Test {
   protected:
-    static void SetUpTestSuite() { renderer_ = new app::SceneRenderer(render::Backend::auto_); }
+    static void SetUpTestSuite() { renderer_ = new figure::SceneRenderer(render::Backend::auto_); }
     static void TearDownTestSuite() {
         delete renderer_;
         renderer_ = nullptr;
     }
-    static app::SceneRenderer& renderer() { return *renderer_; }
+    static figure::SceneRenderer& renderer() { return *renderer_; }
 
   private:
-    static app::SceneRenderer* renderer_;
+    static figure::SceneRenderer* renderer_;
 };
-app::SceneRenderer* Animation::renderer_ = nullptr;
+figure::SceneRenderer* Animation::renderer_ = nullptr;
 
 TEST(FramePlan, FramesCoverTheRunOrWhatTheTableSays) {
     const scene::Scene s = scene::parse_scene(kScene, "a.toml");
-    const app::FramePlan p = app::plan_frames(s);
+    const animation::FramePlan p = animation::plan_frames(s);
     EXPECT_DOUBLE_EQ(p.run_end, 2.3);  // round(2.3 / 0.05) * 0.05 and round(2.3 / 0.02) * 0.02
     EXPECT_EQ(p.frames, 24);           // t = 0, 0.1, ..., 2.3
     EXPECT_DOUBLE_EQ(p.time(0), 0);
     EXPECT_DOUBLE_EQ(p.time(7), 0.7);
     EXPECT_DOUBLE_EQ(p.time(23), 2.3);
     const auto with = [&](const char* set) {
-        return app::plan_frames(scene::parse_scene(kScene, "a.toml", {set}));
+        return animation::plan_frames(scene::parse_scene(kScene, "a.toml", {set}));
     };
     EXPECT_EQ(with("animation.frames=5").frames, 5);
     EXPECT_EQ(with("animation.duration=1.25").frames, 13);  // round(12.5), half away from zero
-    const app::FramePlan slow = with("animation.time_scale=0.5");
+    const animation::FramePlan slow = with("animation.time_scale=0.5");
     EXPECT_EQ(slow.frames, 47);
     EXPECT_DOUBLE_EQ(slow.time(3), 0.15);
     // the last frame clamps to the run's end
@@ -89,21 +89,22 @@ TEST(FramePlan, FramesCoverTheRunOrWhatTheTableSays) {
 }
 
 TEST(FrameNames, ZeroPaddedToTheFrameCountAtLeastFive) {
-    EXPECT_EQ(app::frame_name(0, 24), "frame_00001.png");
-    EXPECT_EQ(app::frame_name(99999, 100000), "frame_100000.png");
-    EXPECT_EQ(app::frame_name(41, 1234567), "frame_0000042.png");
+    EXPECT_EQ(animation::frame_name(0, 24), "frame_00001.png");
+    EXPECT_EQ(animation::frame_name(99999, 100000), "frame_100000.png");
+    EXPECT_EQ(animation::frame_name(41, 1234567), "frame_0000042.png");
 }
 
 TEST_F(Animation, FrameKIsTheRenderOfTheSceneRunUntilItsTime) {
     for (const std::vector<std::string>& sets :
          {std::vector<std::string>{}, std::vector<std::string>{"animation.trail=0.4"}}) {
-        const scene::Scene s = app::animation_scene(scene::parse_scene(kScene, "a.toml", sets));
-        const app::FramePlan plan = app::plan_frames(s);
-        const std::vector<sim::BatchRun> runs = app::simulate_scene(s, true);
+        const scene::Scene s =
+            animation::animation_scene(scene::parse_scene(kScene, "a.toml", sets));
+        const animation::FramePlan plan = animation::plan_frames(s);
+        const std::vector<sim::BatchRun> runs = figure::simulate_scene(s, true);
         io::Image previous;
         for (const std::int64_t k : {1, 7, 13, 23}) {
             const double t = plan.time(k);
-            const io::Image frame = renderer().render(s, app::runs_until(s, runs, t));
+            const io::Image frame = renderer().render(s, figure::runs_until(s, runs, t));
             std::vector<std::string> still_sets = sets;
             still_sets.push_back("sim.duration=" + exact(t));
             const io::Image still =
@@ -124,23 +125,24 @@ TEST_F(Animation, AnimatedFramesHaveTheBytesOfRendersStoppedAtTheirTimes) {
         {"animation.trail=0.4"},
         {"animation.time_scale=0.5", "figure.samples=4"},
         {"initial.kind=\"ring\"", "initial.n=5", "sim.every=1", "sim.dt=0.01"},
-        // 1 200 orbits: drawn by the CPU line path (app::cpu_lines_min_segments)
+        // 1 200 orbits: drawn by the CPU line path (figure::cpu_lines_min_segments)
         {"initial.kind=\"ring\"", "initial.n=300"},
     };
     for (const std::vector<std::string>& sets : variants) {
-        const scene::Scene s = app::animation_scene(scene::parse_scene(kScene, "a.toml", sets));
-        EXPECT_EQ(app::cpu_lines_min_segments(s),
+        const scene::Scene s =
+            animation::animation_scene(scene::parse_scene(kScene, "a.toml", sets));
+        EXPECT_EQ(figure::cpu_lines_min_segments(s),
                   sets.size() == 2 && sets[1] == "initial.n=300" ? 0 : -1);
-        const app::FramePlan plan = app::plan_frames(s);
+        const animation::FramePlan plan = animation::plan_frames(s);
         const auto dir = scratch("animate-vs-render");
-        app::AnimateParams p;
+        animation::AnimateParams p;
         p.output = dir;
-        p.format = app::AnimationFormat::frames;
-        ASSERT_EQ(app::animate_scene(renderer(), s, p), plan.frames);
+        p.format = animation::AnimationFormat::frames;
+        ASSERT_EQ(animation::animate_scene(renderer(), s, p), plan.frames);
         for (const std::int64_t k :
              {std::int64_t{1}, std::int64_t{2}, std::int64_t{5}, std::int64_t{8}, std::int64_t{10},
               std::int64_t{13}, plan.frames - 1}) {
-            const io::Image frame = io::read_png(dir / app::frame_name(k, plan.frames));
+            const io::Image frame = io::read_png(dir / animation::frame_name(k, plan.frames));
             std::vector<std::string> still_sets = sets;
             still_sets.push_back("sim.duration=" + exact(plan.time(k)));
             const io::Image still =
@@ -164,16 +166,17 @@ TEST_F(Animation, OpaqueFramesAreStoredAsRgbAndTransparentOnesKeepTheirAlpha) {
     for (const bool transparent : {false, true}) {
         std::vector<std::string> sets;
         if (transparent) sets.push_back("figure.theme=transparent");
-        const scene::Scene s = app::animation_scene(scene::parse_scene(kScene, "a.toml", sets));
-        const app::FramePlan plan = app::plan_frames(s);
+        const scene::Scene s =
+            animation::animation_scene(scene::parse_scene(kScene, "a.toml", sets));
+        const animation::FramePlan plan = animation::plan_frames(s);
         const auto dir = scratch("animate-frames-colour-type");
-        app::AnimateParams p;
+        animation::AnimateParams p;
         p.output = dir;
-        p.format = app::AnimationFormat::frames;
-        ASSERT_EQ(app::animate_scene(renderer(), s, p), plan.frames);
-        app::StreamedRuns runs(s);
+        p.format = animation::AnimationFormat::frames;
+        ASSERT_EQ(animation::animate_scene(renderer(), s, p), plan.frames);
+        animation::StreamedRuns runs(s);
         for (std::int64_t k = 0; k < plan.frames; ++k) {
-            const auto file = dir / app::frame_name(k, plan.frames);
+            const auto file = dir / animation::frame_name(k, plan.frames);
             EXPECT_EQ(colour_type(file), transparent ? 6 : 2) << "frame " << k;
             const io::Image still = renderer().render(s, runs.until(plan.time(k)));
             if (k % 7 != 0) continue;
@@ -187,11 +190,11 @@ TEST_F(Animation, OpaqueFramesAreStoredAsRgbAndTransparentOnesKeepTheirAlpha) {
 TEST(StreamedRuns, HoldTheSamplesOfRunsRecordedAtEveryStepAndCut) {
     for (const char* every : {"sim.every=1", "sim.every=3", "sim.every=7"}) {
         const scene::Scene s = scene::parse_scene(kScene, "a.toml", {every});
-        const auto full = app::simulate_scene(s, true);
-        app::StreamedRuns streamed(s);
+        const auto full = figure::simulate_scene(s, true);
+        animation::StreamedRuns streamed(s);
         for (const double t : {0.0, 0.05, 0.31, 0.7, 0.71, 1.5, 2.3, 9.0}) {
             const auto& a = streamed.until(t);
-            const auto b = app::runs_until(s, full, t);
+            const auto b = figure::runs_until(s, full, t);
             ASSERT_EQ(a.size(), b.size());
             for (std::size_t r = 0; r < a.size(); ++r) {
                 const sim::Trajectory &x = a[r].trajectory, &y = b[r].trajectory;
@@ -211,7 +214,7 @@ TEST(StreamedRuns, HoldTheSamplesOfRunsRecordedAtEveryStepAndCut) {
 TEST(StreamedRuns, RecordOnlyTheSamplesTheFramesShow) {
     // 1 spring (rows padded to a tile of 64), 4 runs: 2 schemes x dt 0.05, 0.02 over 2.3 s
     const scene::Scene s = scene::parse_scene(kScene, "a.toml", {"sim.every=10"});
-    app::StreamedRuns runs(s);
+    animation::StreamedRuns runs(s);
     runs.until(2.3);
     // samples at steps 0, 10, 20, ... and the last: 46 steps -> 6 samples, 115 -> 13
     const std::size_t row = 64 * 2 * sizeof(double);
@@ -220,12 +223,12 @@ TEST(StreamedRuns, RecordOnlyTheSamplesTheFramesShow) {
 
 TEST(StreamedRuns, ReleasedSamplesLeaveAWindowWithTheSameValues) {
     const scene::Scene s = scene::parse_scene(kScene, "a.toml", {"sim.every=1", "sim.duration=6"});
-    const auto full = app::simulate_scene(s, true);
-    app::StreamedRuns streamed(s);
+    const auto full = figure::simulate_scene(s, true);
+    animation::StreamedRuns streamed(s);
     std::size_t most_bytes = 0;
     for (double t = 0.1; t <= 6.0; t += 0.1) {
         const auto& a = streamed.until(t);
-        const auto b = app::runs_until(s, full, t);
+        const auto b = figure::runs_until(s, full, t);
         for (std::size_t r = 0; r < a.size(); ++r) {
             const sim::Trajectory &x = a[r].trajectory, &y = b[r].trajectory;
             const std::size_t first = std::max<std::size_t>(a[r].first_kept, 1);
@@ -262,9 +265,10 @@ TEST(StreamedRuns, ReleasedSamplesLeaveAWindowWithTheSameValues) {
 
 TEST(AnimationFigure, FramesReadOnlyTheSamplesTheirPictureNeeds) {
     const auto needed = [](const std::vector<std::string>& sets, double t, int layer) {
-        const scene::Scene s = app::animation_scene(scene::parse_scene(kScene, "a.toml", sets));
-        return app::samples_needed_from(s, app::runs_until(s, app::simulate_scene(s, true), t),
-                                        layer);
+        const scene::Scene s =
+            animation::animation_scene(scene::parse_scene(kScene, "a.toml", sets));
+        return figure::samples_needed_from(
+            s, figure::runs_until(s, figure::simulate_scene(s, true), t), layer);
     };
     // growing orbits (forward Euler at dt 0.05, every 3rd step): the pieces not in the layer,
     // once the exact orbit under them is whole (one period, 2 pi / 10 s here)
@@ -306,27 +310,27 @@ y_limits = [0, 3]
 [animation]
 fps = 10
 )";
-    const scene::Scene s = app::animation_scene(scene::parse_scene(kTwo, "e.toml"));
-    const app::FramePlan plan = app::plan_frames(s);
+    const scene::Scene s = animation::animation_scene(scene::parse_scene(kTwo, "e.toml"));
+    const animation::FramePlan plan = animation::plan_frames(s);
     ASSERT_EQ(plan.frames, 81);
     // late in the run, with 60 pieces in the layer, the energy curves read only what follows
-    const auto cut = app::runs_until(s, app::simulate_scene(s, true), plan.time(79));
-    const std::vector<std::size_t> need = app::samples_needed_from(s, cut, 19);
+    const auto cut = figure::runs_until(s, figure::simulate_scene(s, true), plan.time(79));
+    const std::vector<std::size_t> need = figure::samples_needed_from(s, cut, 19);
     ASSERT_EQ(need.size(), 2u);
     EXPECT_EQ(need[0], 380u);  // piece 19 starts at frame 76, t = 7.6 s, step 380 at dt 0.02
-    EXPECT_EQ(app::samples_needed_from(s, cut, -1), std::vector<std::size_t>(2, 0));
+    EXPECT_EQ(figure::samples_needed_from(s, cut, -1), std::vector<std::size_t>(2, 0));
     // an exact energy curve (over the run so far) is drawn under the pieces: the whole history
-    const scene::Scene with_exact =
-        app::animation_scene(scene::parse_scene(kTwo, "e.toml", {"panel[1].overlays=[\"exact\"]"}));
-    EXPECT_EQ(app::samples_needed_from(with_exact, cut, 19), std::vector<std::size_t>(2, 0));
+    const scene::Scene with_exact = animation::animation_scene(
+        scene::parse_scene(kTwo, "e.toml", {"panel[1].overlays=[\"exact\"]"}));
+    EXPECT_EQ(figure::samples_needed_from(with_exact, cut, 19), std::vector<std::size_t>(2, 0));
     const auto dir = scratch("animate-energy-pieces");
-    app::AnimateParams p;
+    animation::AnimateParams p;
     p.output = dir;
-    p.format = app::AnimationFormat::frames;
-    ASSERT_EQ(app::animate_scene(renderer(), s, p), plan.frames);
+    p.format = animation::AnimationFormat::frames;
+    ASSERT_EQ(animation::animate_scene(renderer(), s, p), plan.frames);
     io::Image previous;
     for (const std::int64_t k : {3, 40, 80}) {
-        const io::Image frame = io::read_png(dir / app::frame_name(k, plan.frames));
+        const io::Image frame = io::read_png(dir / animation::frame_name(k, plan.frames));
         const io::Image still = renderer().render(
             scene::parse_scene(kTwo, "e.toml", {"sim.duration=" + exact(plan.time(k))}));
         EXPECT_TRUE(frame == still) << "frame " << k;
@@ -339,16 +343,17 @@ TEST_F(Animation, LongAnimationsMatchRendersAfterTheirOldSamplesAreDropped) {
     for (const std::vector<std::string>& sets :
          {std::vector<std::string>{"sim.duration=8", "sim.every=1"},
           std::vector<std::string>{"sim.duration=8", "animation.trail=0.6"}}) {
-        const scene::Scene s = app::animation_scene(scene::parse_scene(kScene, "a.toml", sets));
-        const app::FramePlan plan = app::plan_frames(s);
+        const scene::Scene s =
+            animation::animation_scene(scene::parse_scene(kScene, "a.toml", sets));
+        const animation::FramePlan plan = animation::plan_frames(s);
         ASSERT_EQ(plan.frames, 81);
         const auto dir = scratch("animate-dropped");
-        app::AnimateParams p;
+        animation::AnimateParams p;
         p.output = dir;
-        p.format = app::AnimationFormat::frames;
-        ASSERT_EQ(app::animate_scene(renderer(), s, p), plan.frames);
+        p.format = animation::AnimationFormat::frames;
+        ASSERT_EQ(animation::animate_scene(renderer(), s, p), plan.frames);
         for (const std::int64_t k : {30, 55, 80}) {
-            const io::Image frame = io::read_png(dir / app::frame_name(k, plan.frames));
+            const io::Image frame = io::read_png(dir / animation::frame_name(k, plan.frames));
             std::vector<std::string> still_sets = sets;
             still_sets.push_back("sim.duration=" + exact(plan.time(k)));
             const io::Image still =
@@ -359,19 +364,19 @@ TEST_F(Animation, LongAnimationsMatchRendersAfterTheirOldSamplesAreDropped) {
         const auto shard = scratch("animate-dropped-shard");
         p.output = shard;
         p.first = 55, p.last = 80;
-        ASSERT_EQ(app::animate_scene(renderer(), s, p), 26);
+        ASSERT_EQ(animation::animate_scene(renderer(), s, p), 26);
         for (const std::int64_t k : {55, 56, 80}) {
-            const std::string name = app::frame_name(k, plan.frames);
+            const std::string name = animation::frame_name(k, plan.frames);
             EXPECT_TRUE(io::read_png(shard / name) == io::read_png(dir / name))
                 << "frame " << k << " with " << sets.back();
         }
-        EXPECT_FALSE(std::filesystem::exists(shard / app::frame_name(54, plan.frames)));
+        EXPECT_FALSE(std::filesystem::exists(shard / animation::frame_name(54, plan.frames)));
     }
 }
 
 TEST_F(Animation, AutoEnergyLimitsComeFromTheWholeRunAndStayPut) {
     // forward Euler multiplies the energy by exactly 1 + dt^2 k / m per step
-    const scene::Scene s = app::with_energy_limits(app::animation_scene(
+    const scene::Scene s = animation::with_energy_limits(animation::animation_scene(
         scene::parse_scene("[sim]\nschemes = [\"forward-euler\"]\ndt = 0.01\nduration = 1\n"
                            "[[panel]]\nkind = \"energy\"\n[animation]\nfps = 10\n",
                            "e.toml")));
@@ -379,7 +384,7 @@ TEST_F(Animation, AutoEnergyLimitsComeFromTheWholeRunAndStayPut) {
     const double hi = std::pow(1 + 0.01 * 0.01 * 100, 100);  // 2.70 after 100 steps
     EXPECT_NEAR((*s.panels[0].y_limits)[1], hi * 1.05, 1e-9 * hi);
     EXPECT_EQ((*s.panels[0].y_limits)[0], 0);
-    app::StreamedRuns runs(s);
+    animation::StreamedRuns runs(s);
     std::vector<std::pair<double, double>> limits;
     for (const double t : {0.1, 0.5, 1.0}) {
         renderer().render(s, runs.until(t));
@@ -388,7 +393,7 @@ TEST_F(Animation, AutoEnergyLimitsComeFromTheWholeRunAndStayPut) {
     EXPECT_EQ(limits[0], limits[1]);
     EXPECT_EQ(limits[0], limits[2]);
     // a run that grows past 3 E_0 is clipped there, as in a still
-    const scene::Scene big = app::with_energy_limits(
+    const scene::Scene big = animation::with_energy_limits(
         scene::parse_scene("[sim]\nschemes = [\"forward-euler\"]\ndt = 0.05\nduration = 5\n"
                            "[[panel]]\nkind = \"energy\"\n",
                            "e.toml"));
@@ -397,10 +402,10 @@ TEST_F(Animation, AutoEnergyLimitsComeFromTheWholeRunAndStayPut) {
 
 TEST_F(Animation, CutRunsHoldTheSamplesOfAShorterRun) {
     const scene::Scene s = scene::parse_scene(kScene, "a.toml");
-    const auto full = app::simulate_scene(s, true);
-    const auto cut = app::runs_until(s, full, 0.7);
+    const auto full = figure::simulate_scene(s, true);
+    const auto cut = figure::runs_until(s, full, 0.7);
     const auto direct =
-        app::simulate_scene(scene::parse_scene(kScene, "a.toml", {"sim.duration=0.7"}));
+        figure::simulate_scene(scene::parse_scene(kScene, "a.toml", {"sim.duration=0.7"}));
     ASSERT_EQ(cut.size(), direct.size());
     for (std::size_t r = 0; r < cut.size(); ++r) {
         const sim::Trajectory &a = cut[r].trajectory, &b = direct[r].trajectory;
@@ -417,8 +422,8 @@ TEST_F(Animation, CutRunsHoldTheSamplesOfAShorterRun) {
 TEST(AnimationFigure, TrailMarkersAndLabelShowTheCurrentState) {
     const scene::Scene s =
         scene::parse_scene(kScene, "a.toml", {"animation.trail=0.5", "sim.dt=0.02", "sim.every=1"});
-    const auto runs = app::runs_until(s, app::simulate_scene(s, true), 2.0);
-    const app::SceneFigure fig = app::build_scene_figure(s, runs);
+    const auto runs = figure::runs_until(s, figure::simulate_scene(s, true), 2.0);
+    const figure::SceneFigure fig = figure::build_scene_figure(s, runs);
     ASSERT_EQ(fig.figure.panels.size(), 2u);
     const plot::Panel& p = fig.figure.panels[0];  // forward Euler
     const plot::Series* orbit = nullptr;
@@ -448,13 +453,13 @@ TEST(AnimationFigure, TrailMarkersAndLabelShowTheCurrentState) {
     const scene::Scene still = scene::parse_scene(kScene, "a.toml", {"sim.dt=0.02"});
     scene::Scene plain = still;
     plain.animation.reset();
-    const app::SceneFigure f2 = app::build_scene_figure(plain, app::simulate_scene(plain));
+    const figure::SceneFigure f2 = figure::build_scene_figure(plain, figure::simulate_scene(plain));
     for (const auto& ser : f2.figure.panels[0].series) EXPECT_TRUE(ser.colors.empty());
     for (const auto& n : f2.figure.panels[0].notes) EXPECT_NE(n.text.substr(0, 4), "t = ");
 }
 
 TEST(AnimationScene, TimeAxesAreFixedToTheWholeRun) {
-    const scene::Scene s = app::animation_scene(scene::parse_scene(
+    const scene::Scene s = animation::animation_scene(scene::parse_scene(
         "[sim]\ndt = 0.01\nduration = 3\n[[panel]]\nkind = \"energy\"\n[[panel]]\nkind = "
         "\"phase\"\n",
         "a.toml"));
@@ -576,14 +581,14 @@ void expect_palette_mapped(const io::Image& decoded, const io::Image& original,
 }
 
 TEST_F(Animation, GifHoldsEveryFrameWithItsDelayLoopAndExactBackground) {
-    const scene::Scene s = app::animation_scene(
+    const scene::Scene s = animation::animation_scene(
         scene::parse_scene(kScene, "a.toml", {"animation.fps=30", "animation.label=false"}));
-    const app::FramePlan plan = app::plan_frames(s);
+    const animation::FramePlan plan = animation::plan_frames(s);
     const auto dir = scratch("animate-gif");
-    app::AnimateParams p;
+    animation::AnimateParams p;
     p.output = dir / "orbit.gif";
-    p.format = app::AnimationFormat::gif;
-    ASSERT_EQ(app::animate_scene(renderer(), s, p), plan.frames);
+    p.format = animation::AnimationFormat::gif;
+    ASSERT_EQ(animation::animate_scene(renderer(), s, p), plan.frames);
     const DecodedGif g = decode_gif(p.output);
     ASSERT_EQ(static_cast<std::int64_t>(g.frames.size()), plan.frames);
     EXPECT_EQ(g.width, 240);
@@ -596,9 +601,9 @@ TEST_F(Animation, GifHoldsEveryFrameWithItsDelayLoopAndExactBackground) {
     const std::uint32_t background =
         (ch(theme.background.r) << 16) | (ch(theme.background.g) << 8) | ch(theme.background.b);
     EXPECT_TRUE(g.palettes[0].count(background));
-    const std::vector<sim::BatchRun> runs = app::simulate_scene(s, true);
+    const std::vector<sim::BatchRun> runs = figure::simulate_scene(s, true);
     for (const std::int64_t k : {std::int64_t{0}, plan.frames / 2, plan.frames - 1}) {
-        const io::Image frame = renderer().render(s, app::runs_until(s, runs, plan.time(k)));
+        const io::Image frame = renderer().render(s, figure::runs_until(s, runs, plan.time(k)));
         EXPECT_TRUE(std::count(frame.bytes().begin(), frame.bytes().end(), 0) >= 0);
         if (k == 0) {
             expect_palette_mapped(g.frames[0], frame, g.palettes[0]);
@@ -625,15 +630,15 @@ TEST_F(Animation, GifHoldsEveryFrameWithItsDelayLoopAndExactBackground) {
 TEST_F(Animation, ATransparentThemeGivesTransparentGifPixels) {
     const std::vector<std::string> sets = {"figure.theme=transparent", "figure.width=480",
                                            "figure.height=300"};
-    const scene::Scene s = app::animation_scene(scene::parse_scene(kScene, "a.toml", sets));
-    const app::FramePlan plan = app::plan_frames(s);
+    const scene::Scene s = animation::animation_scene(scene::parse_scene(kScene, "a.toml", sets));
+    const animation::FramePlan plan = animation::plan_frames(s);
     const auto dir = scratch("animate-gif-alpha");
-    app::AnimateParams p;
+    animation::AnimateParams p;
     p.output = dir / "alpha.gif";
-    ASSERT_EQ(app::animate_scene(renderer(), s, p), plan.frames);
+    ASSERT_EQ(animation::animate_scene(renderer(), s, p), plan.frames);
     const DecodedGif g = decode_gif(p.output);
     ASSERT_EQ(static_cast<std::int64_t>(g.frames.size()), plan.frames);
-    app::StreamedRuns runs(s);
+    animation::StreamedRuns runs(s);
     for (std::int64_t k = 0; k < plan.frames; ++k) {
         EXPECT_GE(g.transparent[k], 0) << "frame " << k << ": no transparent index";
         EXPECT_EQ(g.disposal[k], DISPOSE_BACKGROUND);
@@ -656,9 +661,9 @@ TEST_F(Animation, ATransparentThemeGivesTransparentGifPixels) {
         EXPECT_GT(see_through, frame.width() * frame.height() / 4) << "frame " << k;
     }
     // an opaque theme keeps frame differences and no disposal
-    const scene::Scene light = app::animation_scene(scene::parse_scene(kScene, "a.toml"));
+    const scene::Scene light = animation::animation_scene(scene::parse_scene(kScene, "a.toml"));
     p.output = dir / "light.gif";
-    app::animate_scene(renderer(), light, p);
+    animation::animate_scene(renderer(), light, p);
     const DecodedGif l = decode_gif(p.output);
     EXPECT_EQ(l.transparent[0], -1);
     EXPECT_EQ(l.disposal[1], DISPOSE_DO_NOT);
@@ -666,13 +671,13 @@ TEST_F(Animation, ATransparentThemeGivesTransparentGifPixels) {
 }
 
 TEST_F(Animation, GifLoopCountAndAFrameRangeAreKept) {
-    const scene::Scene s = app::animation_scene(scene::parse_scene(kScene, "a.toml"));
+    const scene::Scene s = animation::animation_scene(scene::parse_scene(kScene, "a.toml"));
     const auto dir = scratch("animate-gif-loop");
-    app::AnimateParams p;
+    animation::AnimateParams p;
     p.output = dir / "x.gif";
     p.loop = 3;
     p.first = 4, p.last = 9;
-    EXPECT_EQ(app::animate_scene(renderer(), s, p), 6);
+    EXPECT_EQ(animation::animate_scene(renderer(), s, p), 6);
     const DecodedGif g = decode_gif(p.output);
     EXPECT_EQ(g.frames.size(), 6u);
     EXPECT_EQ(g.loop, 3);
@@ -680,14 +685,14 @@ TEST_F(Animation, GifLoopCountAndAFrameRangeAreKept) {
 }
 
 TEST_F(Animation, AStopRequestLeavesNoGif) {
-    const scene::Scene s = app::animation_scene(scene::parse_scene(kScene, "a.toml"));
+    const scene::Scene s = animation::animation_scene(scene::parse_scene(kScene, "a.toml"));
     const auto dir = scratch("animate-stop");
     volatile std::sig_atomic_t stop = SIGINT;
-    app::AnimateParams p;
+    animation::AnimateParams p;
     p.output = dir / "x.gif";
     p.stop = &stop;
     try {
-        app::animate_scene(renderer(), s, p);
+        animation::animate_scene(renderer(), s, p);
         ADD_FAILURE() << "not stopped";
     } catch (const Error& e) {
         EXPECT_EQ(e.exit_code(), 130);

@@ -6,8 +6,8 @@
 #include <numbers>
 
 #include "analysis/energy.h"
-#include "app/render.h"
-#include "app/scene_figure.h"
+#include "figure/render.h"
+#include "figure/scene_figure.h"
 #include "plot/theme.h"
 #include "scene/scene.h"
 
@@ -28,7 +28,7 @@ struct Rendered {
 /// teardown from a static destructor runs after Mesa's own and crashes.
 class LectureFigures : public ::testing::Test {
   protected:
-    static void SetUpTestSuite() { renderer_ = new app::SceneRenderer(render::Backend::auto_); }
+    static void SetUpTestSuite() { renderer_ = new figure::SceneRenderer(render::Backend::auto_); }
     static void TearDownTestSuite() {
         delete renderer_;
         renderer_ = nullptr;
@@ -42,9 +42,9 @@ class LectureFigures : public ::testing::Test {
     }
 
   private:
-    static app::SceneRenderer* renderer_;
+    static figure::SceneRenderer* renderer_;
 };
-app::SceneRenderer* LectureFigures::renderer_ = nullptr;
+figure::SceneRenderer* LectureFigures::renderer_ = nullptr;
 
 bool near_color(io::Rgba8 p, plot::Color c, int tolerance = 40) {
     auto ch = [](float v) { return static_cast<int>(std::lround(v * 255)); };
@@ -186,7 +186,7 @@ TEST_F(LectureFigures, TitlesLabelsAndLegendAreWhereTheLayoutSays) {
 
 TEST_F(LectureFigures, PhaseAreaGrowsShrinksAndStays) {
     const scene::Scene s = scene::load_scene(scene_file("phase-area.toml"));
-    const auto runs = app::simulate_scene(s);
+    const auto runs = figure::simulate_scene(s);
     ASSERT_EQ(runs.size(), 3u);
     const double expected[] = {std::pow(1.04, 30), std::pow(1 / 1.04, 30), 1.0};
     for (std::size_t i = 0; i < 3; ++i) {
@@ -196,17 +196,17 @@ TEST_F(LectureFigures, PhaseAreaGrowsShrinksAndStays) {
             a.push_back({t.q(k, 0), t.v(k, 0)});
             b.push_back({t.q(k, t.samples() - 1), t.v(k, t.samples() - 1)});
         }
-        const double ratio =
-            app::polygon_area(app::convex_hull(b)) / app::polygon_area(app::convex_hull(a));
+        const double ratio = figure::polygon_area(figure::convex_hull(b)) /
+                             figure::polygon_area(figure::convex_hull(a));
         EXPECT_NEAR(ratio, expected[i], 1e-9 * expected[i]) << runs[i].spec.scheme->info().name;
     }
 }
 
 TEST_F(LectureFigures, HullAndAreaOfKnownShapes) {
     const std::vector<glm::dvec2> square{{0, 0}, {2, 0}, {2, 2}, {0, 2}, {1, 1}, {0.5, 1.5}};
-    const auto hull = app::convex_hull(square);
+    const auto hull = figure::convex_hull(square);
     EXPECT_EQ(hull.size(), 4u);
-    EXPECT_DOUBLE_EQ(app::polygon_area(hull), 4.0);
+    EXPECT_DOUBLE_EQ(figure::polygon_area(hull), 4.0);
 }
 
 TEST_F(LectureFigures, ThemesChangeTheBackgroundAndTransparentIsReallyTransparent) {
@@ -259,10 +259,10 @@ repeat = "scheme"
 overlays = ["divergence", "exact"]
 )",
                                               "diverging.toml");
-    const auto runs = app::simulate_scene(s);
+    const auto runs = figure::simulate_scene(s);
     ASSERT_EQ(runs.size(), 2u);
     EXPECT_EQ(runs[0].result.diverged(), 1u);  // forward Euler at omega dt = 5 overflows
-    const app::SceneFigure fig = app::build_scene_figure(s, runs);
+    const figure::SceneFigure fig = figure::build_scene_figure(s, runs);
     ASSERT_EQ(fig.figure.panels.size(), 2u);
     const plot::Panel& fe = fig.figure.panels[0];
     // the window is set by the exact orbit (amplitude 1 m, 10 m/s), not by the blow-up
@@ -301,7 +301,7 @@ title = "{scheme} at {dt}"
 kind = "energy"
 )",
                                               "grid.toml");
-    const app::SceneFigure fig = app::build_scene_figure(s, app::simulate_scene(s));
+    const figure::SceneFigure fig = figure::build_scene_figure(s, figure::simulate_scene(s));
     ASSERT_EQ(fig.figure.panels.size(), 2u * 3u + 1u);
     EXPECT_EQ(fig.figure.panels[0].title, "Heun (RK2) at 0.01");
     EXPECT_EQ(fig.figure.panels[5].title, "RK4 at 0.04");

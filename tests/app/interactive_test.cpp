@@ -7,9 +7,9 @@
 #include <fstream>
 #include <sstream>
 
-#include "app/session.h"
-#include "app/session_commands.h"
 #include "core/error.h"
+#include "session/session.h"
+#include "session/session_commands.h"
 
 namespace phasespace {
 namespace {
@@ -36,7 +36,7 @@ class SessionTest : public ::testing::Test {
         dir_ = std::filesystem::path(PHASESPACE_BINARY_DIR) / "test-scratch" /
                ::testing::UnitTest::GetInstance()->current_test_info()->name();
         std::filesystem::remove_all(dir_);
-        app::SessionOptions o;
+        session::SessionOptions o;
         o.preview = dir_ / "preview.png";
         session_.emplace(kScene, "scene.toml", o);
     }
@@ -53,7 +53,7 @@ class SessionTest : public ::testing::Test {
     }
 
     std::filesystem::path dir_;
-    std::optional<app::Session> session_;
+    std::optional<session::Session> session_;
 };
 
 TEST_F(SessionTest, EveryChangeReplacesThePreviewByARenameLeavingNoOtherFile) {
@@ -106,7 +106,7 @@ TEST_F(SessionTest, AChangeThatFailsLeavesTheSceneAndThePreviewAsTheyWere) {
 TEST_F(SessionTest, ResetGoesBackToTheInitialStatesKeepingTheSettings) {
     session_->set("sim.dt", "0.1");
     session_->reset();
-    for (const app::RunStatus& r : session_->status()) {
+    for (const session::RunStatus& r : session_->status()) {
         EXPECT_EQ(r.step, 0);
         EXPECT_EQ(r.t, 0);
         EXPECT_EQ(r.q, 1);
@@ -129,36 +129,37 @@ TEST_F(SessionTest, KeysForCompletionNameTheScenesKeys) {
 }
 
 TEST(SessionCommands, LinesSplitIntoNameAndArguments) {
-    app::Command c = app::parse_command("  set   sim.dt   0.05 \r");
+    session::Command c = session::parse_command("  set   sim.dt   0.05 \r");
     EXPECT_EQ(c.name, "set");
     EXPECT_EQ(c.args, "sim.dt   0.05");
-    EXPECT_EQ(app::parse_command("# note").name, "");
-    EXPECT_EQ(app::parse_command("   ").name, "");
-    c = app::parse_command("render");
+    EXPECT_EQ(session::parse_command("# note").name, "");
+    EXPECT_EQ(session::parse_command("   ").name, "");
+    c = session::parse_command("render");
     EXPECT_EQ(c.name, "render");
     EXPECT_EQ(c.args, "");
 }
 
 TEST(SessionCommands, JsonRequestsBecomeTheSameCommandsAsLines) {
-    app::Command c = app::parse_json_command(R"({"cmd":"set","key":"sim.dt","value":0.05})");
+    session::Command c =
+        session::parse_json_command(R"({"cmd":"set","key":"sim.dt","value":0.05})");
     EXPECT_EQ(c.text(), "set sim.dt 0.05");
-    c = app::parse_json_command(R"({"cmd":"set","key":"sim.dt","value":[0.01, 0.1]})");
+    c = session::parse_json_command(R"({"cmd":"set","key":"sim.dt","value":[0.01, 0.1]})");
     EXPECT_EQ(c.text(), "set sim.dt [0.01, 0.1]");
-    c = app::parse_json_command(R"({"cmd":"set","key":"figure.title","value":"a \"b\""})");
+    c = session::parse_json_command(R"({"cmd":"set","key":"figure.title","value":"a \"b\""})");
     EXPECT_EQ(c.text(), "set figure.title \"a \\\"b\\\"\"");
-    c = app::parse_json_command(R"({"cmd":"set","key":"sim","value":{"steps":5}})");
+    c = session::parse_json_command(R"({"cmd":"set","key":"sim","value":{"steps":5}})");
     EXPECT_EQ(c.text(), "set sim {\"steps\" = 5}");
-    c = app::parse_json_command(R"({"cmd":"scheme","names":["rk4","heun"],"id":"a"})");
+    c = session::parse_json_command(R"({"cmd":"scheme","names":["rk4","heun"],"id":"a"})");
     EXPECT_EQ(c.text(), "scheme rk4,heun");
     EXPECT_EQ(c.id, "\"a\"");
-    EXPECT_EQ(app::parse_json_command(R"({"cmd":"step","n":12})").text(), "step 12");
-    EXPECT_EQ(app::parse_json_command(R"({"cmd":"run","t":0.25})").text(), "run 0.25");
-    EXPECT_EQ(app::parse_json_command(R"({"cmd":"render"})").text(), "render");
-    EXPECT_THROW(app::parse_json_command(R"({"cmd":"step","n":1.5})"), InvalidInput);
-    EXPECT_THROW(app::parse_json_command(R"({"cmd":"set","key":"sim.dt"})"), InvalidInput);
-    EXPECT_THROW(app::parse_json_command(R"({"cmd":"fly"})"), InvalidInput);
-    EXPECT_THROW(app::parse_json_command(R"({"step":1})"), InvalidInput);
-    EXPECT_THROW(app::parse_json_command("{"), InvalidInput);
+    EXPECT_EQ(session::parse_json_command(R"({"cmd":"step","n":12})").text(), "step 12");
+    EXPECT_EQ(session::parse_json_command(R"({"cmd":"run","t":0.25})").text(), "run 0.25");
+    EXPECT_EQ(session::parse_json_command(R"({"cmd":"render"})").text(), "render");
+    EXPECT_THROW(session::parse_json_command(R"({"cmd":"step","n":1.5})"), InvalidInput);
+    EXPECT_THROW(session::parse_json_command(R"({"cmd":"set","key":"sim.dt"})"), InvalidInput);
+    EXPECT_THROW(session::parse_json_command(R"({"cmd":"fly"})"), InvalidInput);
+    EXPECT_THROW(session::parse_json_command(R"({"step":1})"), InvalidInput);
+    EXPECT_THROW(session::parse_json_command("{"), InvalidInput);
 }
 
 }  // namespace

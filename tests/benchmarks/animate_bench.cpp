@@ -14,9 +14,9 @@
 #include <filesystem>
 #include <string>
 
-#include "app/animate.h"
-#include "app/render.h"
-#include "app/video.h"
+#include "animation/animate.h"
+#include "animation/video.h"
+#include "figure/render.h"
 #include "scene/scene.h"
 
 namespace {
@@ -39,22 +39,22 @@ std::uintmax_t size_of(const std::filesystem::path& p) {
     return n;
 }
 
-void animate(benchmark::State& state, const std::string& name, app::AnimationFormat format) {
-    if (format == app::AnimationFormat::mp4) {
+void animate(benchmark::State& state, const std::string& name, animation::AnimationFormat format) {
+    if (format == animation::AnimationFormat::mp4) {
         try {
-            app::check_ffmpeg();
+            animation::check_ffmpeg();
         } catch (const std::exception& e) {
             state.SkipWithError("ffmpeg is not on PATH (Debian: apt-get install ffmpeg)");
             return;
         }
     }
-    const scene::Scene s = app::animation_scene(scene::load_scene(
+    const scene::Scene s = animation::animation_scene(scene::load_scene(
         std::filesystem::path(PHASESPACE_SOURCE_DIR) / "tests/benchmarks" / (name + ".toml")));
-    app::SceneRenderer renderer(render::Backend::auto_);
+    figure::SceneRenderer renderer(render::Backend::auto_);
     char dir_template[] = "/tmp/phasespace-animate-bench-XXXXXX";
     const std::filesystem::path dir = ::mkdtemp(dir_template);
     const char* ext[] = {"frames", "anim.gif", "anim.mp4", "anim.webm"};
-    app::AnimateParams p;
+    animation::AnimateParams p;
     p.format = format;
     p.output = dir / ext[static_cast<int>(format)];
     using clock = std::chrono::steady_clock;
@@ -65,7 +65,7 @@ void animate(benchmark::State& state, const std::string& name, app::AnimationFor
         std::filesystem::remove_all(p.output);
         const auto t0 = clock::now();
         const double c0 = cpu_seconds();
-        frames = app::animate_scene(renderer, s, p);
+        frames = animation::animate_scene(renderer, s, p);
         cpu += cpu_seconds() - c0;
         wall += std::chrono::duration<double>(clock::now() - t0).count();
         state.PauseTiming();
@@ -82,9 +82,9 @@ void animate(benchmark::State& state, const std::string& name, app::AnimationFor
 
 void register_all() {
     for (const char* name : {"animation-1", "animation-100"}) {
-        for (const auto& [label, format] : {std::pair{"frames", app::AnimationFormat::frames},
-                                            std::pair{"gif", app::AnimationFormat::gif},
-                                            std::pair{"mp4", app::AnimationFormat::mp4}}) {
+        for (const auto& [label, format] : {std::pair{"frames", animation::AnimationFormat::frames},
+                                            std::pair{"gif", animation::AnimationFormat::gif},
+                                            std::pair{"mp4", animation::AnimationFormat::mp4}}) {
             benchmark::RegisterBenchmark((std::string("Animate/") + name + "/" + label).c_str(),
                                          animate, std::string(name), format)
                 ->Unit(benchmark::kMillisecond)

@@ -13,12 +13,12 @@
 #include <fstream>
 #include <sstream>
 
-#include "app/render.h"
-#include "app/scene_figure.h"
-#include "app/session.h"
+#include "figure/render.h"
+#include "figure/scene_figure.h"
 #include "io/atomic_file.h"
 #include "io/png.h"
 #include "scene/scene.h"
+#include "session/session.h"
 
 namespace {
 
@@ -51,11 +51,11 @@ std::filesystem::path preview_path() {
 }
 
 void set_dt(benchmark::State& state) {
-    app::keep_freed_memory();
-    app::SessionOptions o;
+    session::keep_freed_memory();
+    session::SessionOptions o;
     o.preview = preview_path();
     o.overrides = kSize;
-    app::Session session(read_text(kScene), kScene, o);
+    session::Session session(read_text(kScene), kScene, o);
     bool odd = false;
     double cpu_s = 0;
     for (auto _ : state) {
@@ -75,10 +75,10 @@ BENCHMARK(set_dt)
     ->UseRealTime();
 
 void set_dt_parts(benchmark::State& state) {
-    app::keep_freed_memory();
+    session::keep_freed_memory();
     const std::string text = read_text(kScene);
     const std::filesystem::path out = preview_path();
-    app::SceneRenderer renderer(render::Backend::auto_);
+    figure::SceneRenderer renderer(render::Backend::auto_);
     {  // the session has its canvas and shaders from its first preview
         const scene::Scene s = scene::parse_scene(text, kScene, kSize);
         renderer.render(s);
@@ -96,7 +96,7 @@ void set_dt_parts(benchmark::State& state) {
         const scene::Scene s = scene::parse_scene(text, kScene, sets);
         parse_s += since(t);
         t = Clock::now();
-        const auto runs = app::simulate_scene(s);
+        const auto runs = figure::simulate_scene(s);
         sim_s += since(t);
         t = Clock::now();
         const double cpu = process_cpu_s();

@@ -16,11 +16,3 @@ if(NODE_EXECUTABLE)
 else()
   message(STATUS "node not found: the CompareAgainstPixelmatch test is not added")
 endif()
-
-# the golden-image workflow: manifests, fingerprints, reports, and `phasespace golden run`
-phasespace_add_test(phasespace_golden_tests
-  SOURCES golden_manifest_test.cpp golden_cli_test.cpp
-  LIBRARIES phasespace_compare GTest::gmock)
-target_compile_definitions(phasespace_golden_tests PRIVATE
-                           PHASESPACE_EXE="$<TARGET_FILE:phasespace>")
-add_dependencies(phasespace_golden_tests phasespace)

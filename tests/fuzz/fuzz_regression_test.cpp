@@ -15,7 +15,7 @@
 #include "fuzz_checks.h"
 #include "io/png.h"
 #include "scene/scene.h"
-#include "scene/toml_guard.h"
+#include "toml/guard.h"
 
 namespace phasespace::fuzz {
 namespace {
@@ -185,9 +185,9 @@ TEST(FuzzRegressions, AQuoteAfterABareValueOpensNoString) {
               "allows only ASCII there)");
     // strings after '=', '[', ',', '{', '.' and at a line's start still take any text
     EXPECT_FALSE(
-        scene::find_toml_hazard("a = [\"x\",\"\xcf\x89\",\n  '\xcf\x89']\n"
-                                "b = {c = \"\xcf\x89\"}\n\"\xcf\x89\" = 1\n"
-                                "d.\"\xcf\x89\" = 2\n  \"\xcf\x89\" = 3\n"));
+        tomlio::find_toml_hazard("a = [\"x\",\"\xcf\x89\",\n  '\xcf\x89']\n"
+                                 "b = {c = \"\xcf\x89\"}\n\"\xcf\x89\" = 1\n"
+                                 "d.\"\xcf\x89\" = 2\n  \"\xcf\x89\" = 3\n"));
 }
 
 // The guard refuses nothing TOML allows: non-ASCII text in every kind of string and comment.

@@ -36,7 +36,7 @@ Series zigzag(double x0, double x1, double y0, double y1) {
 struct Drawn {
     io::Image image;
     PanelGeometry panel;
-    render::Font font;
+    text::Font font;
 };
 
 Drawn draw(const Panel& p) {
@@ -87,15 +87,15 @@ TEST(DrawFigure, ANoteHasABoxOfTheLegendFillOverTheCurvesUnderIt) {
     Note note;
     note.text = "a note";
     note.at = {0.5, 0.5};
-    note.halign = render::HAlign::center;
-    note.valign = render::VAlign::middle;
+    note.halign = text::HAlign::center;
+    note.valign = text::VAlign::middle;
     note.size = 40;  // its box reaches 10 px past the ink
     p.notes.push_back(note);
     const Drawn d = draw(p);
     const glm::vec2 at = 0.5f * (d.panel.min + d.panel.max);
-    const render::TextBox ink = d.font.measure(
+    const text::TextBox ink = d.font.measure(
         note.text, at,
-        {.size_px = 40, .halign = render::HAlign::center, .valign = render::VAlign::middle});
+        {.size_px = 40, .halign = text::HAlign::center, .valign = text::VAlign::middle});
     // Left of the ink, inside the box: the light fill (85% white over red), not red; further
     // left, outside the box, the red zigzag.
     int light = 0, red = 0;

@@ -9,8 +9,8 @@
 namespace phasespace {
 namespace {
 
-const render::Font& font() {
-    static const render::Font f = render::Font::load_default();
+const text::Font& font() {
+    static const text::Font f = text::Font::load_default();
     return f;
 }
 

@@ -85,7 +85,7 @@ void draw_scene(Canvas& c) {
                                         .outline_width = 1});
     }
     c.line({0, 89.5f}, {120, 89.5f}, {.width = 1, .color = white});
-    c.text("E(q, \\dot{q}) = \\omega^2", {60, 60}, {.size_px = 14, .halign = HAlign::center},
+    c.text("E(q, \\dot{q}) = \\omega^2", {60, 60}, {.size_px = 14, .halign = text::HAlign::center},
            {0, 0, 0, 0.9f});
     c.text("q_1", {115, 80}, {.size_px = 11, .vertical = true}, white);
 }

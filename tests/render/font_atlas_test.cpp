@@ -15,10 +15,10 @@
 
 #include "embedded/font_atlas.h"
 #include "embedded/fonts.h"
-#include "render/font.h"
-#include "render/font_impl.h"
+#include "text/font.h"
+#include "text/font_impl.h"
 
-namespace phasespace::render {
+namespace phasespace::text {
 namespace {
 
 using Impl = Font::Impl;
@@ -241,4 +241,4 @@ TEST(FontAtlas, RefusedBlobFallsBackToARunTimeBake) {
 }
 
 }  // namespace
-}  // namespace phasespace::render
+}  // namespace phasespace::text

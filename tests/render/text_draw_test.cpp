@@ -7,7 +7,7 @@
 #include <glm/common.hpp>
 
 #include "render/canvas.h"
-#include "render/font.h"
+#include "text/font.h"
 
 namespace phasespace::render {
 namespace {
@@ -15,8 +15,8 @@ namespace {
 using io::Image;
 using io::Rgba8;
 
-const Font& font() {
-    static const Font f = Font::load_default();
+const text::Font& font() {
+    static const text::Font f = text::Font::load_default();
     return f;
 }
 
@@ -29,8 +29,8 @@ Canvas canvas(int w, int h, float scale = 1) {
 }
 
 /// Bounding box of the pixels with alpha >= 128 (min inclusive, max exclusive, in px).
-TextBox ink_box(const Image& im) {
-    TextBox box{{1e9f, 1e9f}, {-1e9f, -1e9f}};
+text::TextBox ink_box(const Image& im) {
+    text::TextBox box{{1e9f, 1e9f}, {-1e9f, -1e9f}};
     for (int y = 0; y < im.height(); ++y) {
         for (int x = 0; x < im.width(); ++x) {
             if (im.get(x, y).a < 128) continue;
@@ -43,7 +43,7 @@ TextBox ink_box(const Image& im) {
 
 /// GL_LINEAR sample of the R8 atlas at uv (texel centres at (i + 0.5) / size, clamped).
 float sample_atlas(glm::vec2 uv) {
-    const Font& f = font();
+    const text::Font& f = font();
     const float x = uv.x * f.atlas_width() - 0.5f, y = uv.y * f.atlas_height() - 0.5f;
     const int x0 = static_cast<int>(std::floor(x)), y0 = static_cast<int>(std::floor(y));
     const float fx = x - x0, fy = y - y0;
@@ -59,11 +59,11 @@ float sample_atlas(glm::vec2 uv) {
 TEST(CanvasText, DrawsTheInkTheFontMeasures) {
     Canvas c = canvas(220, 70);
     c.clear({0, 0, 0, 0});
-    const TextStyle style{.size_px = 32};
+    const text::TextStyle style{.size_px = 32};
     c.text("Hxy\\omega", {10.3f, 45.6f}, style, {1, 0, 0, 1});
     const Image im = c.render();
-    const TextBox drawn = ink_box(im);
-    const TextBox measured = font().measure("Hxy\\omega", {10.3f, 45.6f}, style);
+    const text::TextBox drawn = ink_box(im);
+    const text::TextBox measured = font().measure("Hxy\\omega", {10.3f, 45.6f}, style);
     EXPECT_NEAR(drawn.min.x, measured.min.x, 1.0);
     EXPECT_NEAR(drawn.min.y, measured.min.y, 1.0);
     EXPECT_NEAR(drawn.max.x, measured.max.x, 1.0);
@@ -85,12 +85,12 @@ TEST(CanvasText, CoverageIsTheSdfFormulaOfTheAtlas) {
     // Horizontal text: every quad is an axis-aligned rectangle, uv linear across it.
     Canvas c = canvas(160, 50);
     c.clear({0, 0, 0, 0});
-    const TextStyle style{.size_px = 24};
+    const text::TextStyle style{.size_px = 24};
     const glm::vec2 anchor{8.4f, 34.2f};
     c.text("Rg\\alpha", anchor, style, {0, 0, 1, 1});
     const Image im = c.render();
     std::vector<float> expected(160 * 50, 0.0f);
-    for (const GlyphQuad& q : font().layout("Rg\\alpha", anchor, style)) {
+    for (const text::GlyphQuad& q : font().layout("Rg\\alpha", anchor, style)) {
         const float k = font().sdf_px_per_unit(q.size_px > 0 ? q.size_px : style.size_px);
         for (int y = 0; y < 50; ++y) {
             for (int x = 0; x < 160; ++x) {
@@ -121,14 +121,14 @@ TEST(CanvasText, CoverageIsTheSdfFormulaOfTheAtlas) {
 }
 
 TEST(CanvasText, VerticalTextIsRotatedAndScaleScalesIt) {
-    const TextStyle style{.size_px = 20, .vertical = true};
+    const text::TextStyle style{.size_px = 20, .vertical = true};
     Canvas c = canvas(40, 120, 2);
     c.clear({0, 0, 0, 0});
     c.text("phase", {25, 110}, style, {0, 0, 0, 1});
-    const TextBox drawn = ink_box(c.render());
-    TextStyle doubled = style;
+    const text::TextBox drawn = ink_box(c.render());
+    text::TextStyle doubled = style;
     doubled.size_px = 40;
-    const TextBox measured = font().measure("phase", {50, 220}, doubled);
+    const text::TextBox measured = font().measure("phase", {50, 220}, doubled);
     EXPECT_GT(drawn.max.y - drawn.min.y, 2 * (drawn.max.x - drawn.min.x));
     EXPECT_NEAR(drawn.min.x, measured.min.x, 1.5);
     EXPECT_NEAR(drawn.min.y, measured.min.y, 1.5);
@@ -142,7 +142,7 @@ TEST(CanvasText, TextIsDrawnInOrderWithOtherPrimitives) {
     c.text("M", {10, 32}, {.size_px = 32}, {0, 0, 0, 1});
     c.rect({0, 0}, {100, 40}, {1, 0, 0, 0.5f});  // over the text
     const Image im = c.render();
-    const TextBox m = font().measure("M", {10, 32}, {.size_px = 32});
+    const text::TextBox m = font().measure("M", {10, 32}, {.size_px = 32});
     const Rgba8 p = im.get(static_cast<int>(m.min.x) + 1, static_cast<int>(m.max.y) - 2);
     EXPECT_NEAR(p.r, 128, 2);  // black text under 50% red
     EXPECT_EQ(p.g, 0);

@@ -12,9 +12,9 @@
 #include <glm/glm.hpp>
 
 #include "core/error.h"
-#include "render/font.h"
+#include "text/font.h"
 
-namespace phasespace::render {
+namespace phasespace::text {
 namespace {
 
 /// Loading bakes ~300 distance fields; share one font across the tests.
@@ -406,4 +406,4 @@ TEST(Font, RasterisedQuadsHaveTheInkBoxOfMeasure) {
 }
 
 }  // namespace
-}  // namespace phasespace::render
+}  // namespace phasespace::text

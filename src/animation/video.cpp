@@ -1,0 +1,190 @@
+#include "animation/video.h"
+
+#include <fcntl.h>
+#include <spawn.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <cerrno>
+#include <csignal>
+#include <cstdio>
+#include <cstdlib>
+#include <cstring>
+#include <fstream>
+#include <sstream>
+#include <vector>
+
+#include "core/error.h"
+
+extern char** environ;
+
+namespace phasespace::animation {
+namespace {
+
+/// The last `lines` non-empty lines of a file, joined with " | " (one line for a message).
+std::string tail_of(const std::filesystem::path& path, std::size_t lines) {
+    std::ifstream in(path);
+    std::vector<std::string> all;
+    for (std::string line; std::getline(in, line);) {
+        if (!line.empty()) all.push_back(line);
+    }
+    std::string out;
+    for (std::size_t i = all.size() > lines ? all.size() - lines : 0; i < all.size(); ++i) {
+        if (!out.empty()) out += " | ";
+        out += all[i];
+    }
+    return out;
+}
+
+std::string number_text(double x) {
+    char buf[40];
+    std::snprintf(buf, sizeof buf, "%.17g", x);
+    return buf;
+}
+
+}  // namespace
+
+std::filesystem::path check_ffmpeg() {
+    const char* path = std::getenv("PATH");
+    std::string dirs = path ? path : "/usr/local/bin:/usr/bin:/bin";
+    std::size_t start = 0;
+    while (start <= dirs.size()) {
+        const std::size_t end = std::min(dirs.find(':', start), dirs.size());
+        const std::filesystem::path dir = dirs.substr(start, end - start);
+        const std::filesystem::path exe = (dir.empty() ? "." : dir) / "ffmpeg";
+        if (::access(exe.c_str(), X_OK) == 0 && !std::filesystem::is_directory(exe)) return exe;
+        start = end + 1;
+    }
+    throw Error(
+        "ffmpeg is not on PATH; MP4 and WebM output need it (Debian: apt-get install ffmpeg), "
+        "or write a GIF (-o NAME.gif) or PNG frames (--format frames)");
+}
+
+VideoEncoder::VideoEncoder(std::filesystem::path destination, int width, int height, double fps,
+                           VideoCodec codec)
+    : destination_(std::move(destination)), width_(width), height_(height) {
+    const std::filesystem::path ffmpeg = check_ffmpeg();
+    std::error_code ec;
+    if (destination_.has_parent_path())
+        std::filesystem::create_directories(destination_.parent_path(), ec);
+    std::string stem = ".";  // piecewise: GCC 12 -O3 warns falsely (-Wrestrict) on "." + string
+    stem += destination_.filename().string();
+    stem += ".tmp-";
+    stem += std::to_string(::getpid());
+    temporary_ = destination_.parent_path() / (stem + destination_.extension().string());
+    log_ = destination_.parent_path() / (stem + ".log");
+    std::vector<std::string> args = {ffmpeg.string(),
+                                     "-hide_banner",
+                                     "-nostdin",
+                                     "-loglevel",
+                                     "error",
+                                     "-y",
+                                     "-f",
+                                     "rawvideo",
+                                     "-pix_fmt",
+                                     "rgba",
+                                     "-s",
+                                     std::to_string(width) + "x" + std::to_string(height),
+                                     "-framerate",
+                                     number_text(fps),
+                                     "-i",
+                                     "-"};
+    if (codec == VideoCodec::h264) {
+        for (const char* a : {"-vf", "pad=ceil(iw/2)*2:ceil(ih/2)*2", "-c:v", "libx264", "-pix_fmt",
+                              "yuv420p", "-movflags", "+faststart", "-f", "mp4"})
+            args.emplace_back(a);
+    } else {
+        for (const char* a : {"-vf", "pad=ceil(iw/2)*2:ceil(ih/2)*2", "-c:v", "libvpx-vp9",
+                              "-pix_fmt", "yuv420p", "-b:v", "0", "-crf", "32", "-f", "webm"})
+            args.emplace_back(a);
+    }
+    args.push_back(temporary_.string());
+    std::vector<char*> argv;
+    for (std::string& a : args) argv.push_back(a.data());
+    argv.push_back(nullptr);
+
+    int fds[2];
+    if (::pipe2(fds, O_CLOEXEC) != 0) {
+        throw Error(destination_.string() + ": cannot start ffmpeg (" + std::strerror(errno) + ")");
+    }
+    // a dying ffmpeg must give EPIPE on write, not kill us
+    std::signal(SIGPIPE, SIG_IGN);
+    posix_spawn_file_actions_t actions;
+    posix_spawn_file_actions_init(&actions);
+    posix_spawn_file_actions_adddup2(&actions, fds[0], STDIN_FILENO);
+    posix_spawn_file_actions_addopen(&actions, STDOUT_FILENO, "/dev/null", O_WRONLY, 0);
+    posix_spawn_file_actions_addopen(&actions, STDERR_FILENO, log_.c_str(),
+                                     O_WRONLY | O_CREAT | O_TRUNC, 0644);
+    const int err = ::posix_spawn(&pid_, argv[0], &actions, nullptr, argv.data(), environ);
+    posix_spawn_file_actions_destroy(&actions);
+    ::close(fds[0]);
+    if (err != 0) {
+        ::close(fds[1]);
+        pid_ = -1;
+        throw Error(destination_.string() + ": cannot start " + ffmpeg.string() + " (" +
+                    std::strerror(err) + ")");
+    }
+    pipe_ = fds[1];
+}
+
+VideoEncoder::~VideoEncoder() {
+    if (pid_ > 0) {
+        ::kill(pid_, SIGTERM);
+        wait_child();
+    }
+    std::error_code ec;
+    std::filesystem::remove(temporary_, ec);
+    std::filesystem::remove(log_, ec);
+}
+
+int VideoEncoder::wait_child() {
+    if (pipe_ >= 0) ::close(pipe_), pipe_ = -1;
+    int status = 0;
+    while (pid_ > 0 && ::waitpid(pid_, &status, 0) < 0 && errno == EINTR) {
+    }
+    pid_ = -1;
+    return status;
+}
+
+void VideoEncoder::fail(const std::string& what) {
+    const int status = wait_child();
+    std::string how = WIFEXITED(status)     ? "exit code " + std::to_string(WEXITSTATUS(status))
+                      : WIFSIGNALED(status) ? "signal " + std::to_string(WTERMSIG(status))
+                                            : "status " + std::to_string(status);
+    const std::string tail = tail_of(log_, 3);
+    throw Error(destination_.string() + ": ffmpeg " + what + " (" + how + ")" +
+                (tail.empty() ? "" : ": " + tail));
+}
+
+void VideoEncoder::add_frame(const io::Image& frame) {
+    if (frame.width() != width_ || frame.height() != height_) {
+        throw Error(destination_.string() + ": a frame of another size");
+    }
+    const auto bytes = frame.bytes();
+    std::size_t done = 0;
+    while (done < bytes.size()) {
+        const ssize_t n = ::write(pipe_, bytes.data() + done, bytes.size() - done);
+        if (n < 0 && errno == EINTR) continue;
+        if (n <= 0) fail("stopped reading frames");
+        done += static_cast<std::size_t>(n);
+    }
+}
+
+void VideoEncoder::finish() {
+    const int status = wait_child();
+    if (!WIFEXITED(status) || WEXITSTATUS(status) != 0) {
+        pid_ = -1;
+        std::string tail = tail_of(log_, 3);
+        throw Error(destination_.string() + ": ffmpeg failed (" +
+                    (WIFEXITED(status) ? "exit code " + std::to_string(WEXITSTATUS(status))
+                                       : "signal " + std::to_string(WTERMSIG(status))) +
+                    ")" + (tail.empty() ? "" : ": " + tail));
+    }
+    std::error_code ec;
+    std::filesystem::rename(temporary_, destination_, ec);
+    if (ec)
+        throw Error(destination_.string() + ": cannot rename the video into place (" +
+                    ec.message() + ")");
+}
+
+}  // namespace phasespace::animation

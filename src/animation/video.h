@@ -1,0 +1,48 @@
+#pragma once
+// Videos through an ffmpeg child process: raw RGBA frames piped to its standard input.
+
+#include <sys/types.h>
+
+#include <filesystem>
+#include <string>
+
+#include "io/image.h"
+
+namespace phasespace::animation {
+
+enum class VideoCodec {
+    h264,  ///< MP4: H.264, yuv420p, even sizes (padded), +faststart
+    vp9,   ///< WebM: VP9, yuv420p
+};
+
+/// The path of `ffmpeg` on PATH; throws Error (exit code 1) naming the Debian package when
+/// there is none.
+std::filesystem::path check_ffmpeg();
+
+/// One video being encoded: frames are written to ffmpeg as they come (nothing is kept), into a
+/// temporary file renamed into place by finish(). Destroying an unfinished encoder stops
+/// ffmpeg and removes the temporary files. A failing ffmpeg throws Error with the tail of its
+/// standard error.
+class VideoEncoder {
+  public:
+    VideoEncoder(std::filesystem::path destination, int width, int height, double fps,
+                 VideoCodec codec);
+    ~VideoEncoder();
+    VideoEncoder(const VideoEncoder&) = delete;
+    VideoEncoder& operator=(const VideoEncoder&) = delete;
+
+    void add_frame(const io::Image& frame);
+    void finish();
+
+  private:
+    [[noreturn]] void fail(const std::string& what);
+    /// Closes the pipe and waits for ffmpeg; its exit status.
+    int wait_child();
+
+    std::filesystem::path destination_, temporary_, log_;
+    int width_, height_;
+    int pipe_ = -1;
+    pid_t pid_ = -1;
+};
+
+}  // namespace phasespace::animation

@@ -1,0 +1,89 @@
+// Scenes rendered to images with one kept canvas (SceneRenderer), and where their PNGs go.
+#include "figure/render.h"
+
+#include <algorithm>
+#include <chrono>
+#include <iostream>
+#include <memory>
+
+#include "core/error.h"
+#include "figure/scene_figure.h"
+#include "io/png.h"
+#include "plot/figure.h"
+
+namespace phasespace::figure {
+
+SceneRenderer::SceneRenderer(render::Backend backend, RenderOverrides overrides)
+    : backend_(backend), overrides_(std::move(overrides)) {
+    if (!overrides_.font.empty()) font_ = text::Font::load(overrides_.font);
+}
+
+void SceneRenderer::reload() {
+    std::optional<text::Font> font;  // loaded first: a font that fails keeps the old one
+    if (!overrides_.font.empty()) font = text::Font::load(overrides_.font);
+    canvas_.reset();
+    font_ = std::move(font);
+}
+
+int cpu_lines_min_segments(const scene::Scene& s) {
+    // Orbits the scene draws (springs x schemes x dt values): at least this many, and its
+    // opaque solid lines all go to the CPU line path, else all to GL. Decided for the whole
+    // scene, not per batch of draws, and not from the run's length, so that a still, every
+    // frame of its animation (which adds its lines piece by piece over a saved layer, and
+    // equals the still of the scene stopped at the frame's time) and every shard draw each
+    // line the same way, to the byte.
+    constexpr std::size_t cpu_lines_scene_orbits = 200;
+    // springs: every combination of initial state x m x k x c (counted, not built)
+    const std::size_t orbits = scene::initial_states(s).size() * s.model.m.size() *
+                               s.model.k.size() * s.model.c.size() * s.sim.schemes.size() *
+                               s.sim.dt.size();
+    return orbits >= cpu_lines_scene_orbits ? 0 : -1;
+}
+
+render::Canvas& SceneRenderer::canvas_for(const scene::Scene& s) {
+    if (!canvas_ || scale_ != s.figure.scale || samples_ != s.figure.samples) {
+        canvas_.reset();
+        render::RenderParams p;
+        p.width = s.figure.width;
+        p.height = s.figure.height;
+        p.scale = s.figure.scale;
+        p.samples = s.figure.samples;
+        p.backend = backend_;
+        p.shader_dir = overrides_.shader_dir;
+        canvas_.emplace(p);
+        if (font_) canvas_->set_font(*font_);
+        scale_ = s.figure.scale;
+        samples_ = s.figure.samples;
+    }
+    canvas_->resize(s.figure.width, s.figure.height);
+    canvas_->set_cpu_lines_min_segments(cpu_lines_min_segments(s));
+    return *canvas_;
+}
+
+io::Image SceneRenderer::render(const scene::Scene& s) { return render(s, simulate_scene(s)); }
+
+io::Image SceneRenderer::render(const scene::Scene& s, const std::vector<sim::BatchRun>& runs) {
+    const SceneFigure fig = build_scene_figure(s, runs);
+    render::Canvas& canvas = canvas_for(s);
+    layout_ =
+        plot::draw_figure(fig.figure, scene_theme(s), canvas, s.figure.width, s.figure.height);
+    return canvas.render();
+}
+
+std::filesystem::path output_path(const scene::Scene& s, const std::filesystem::path& output,
+                                  bool single) {
+    if (single && output.extension() == ".png") return output;
+    // a device or pipe (/dev/stdout, /dev/full, a FIFO) is written to, not made a folder
+    std::error_code ec;
+    const auto status = std::filesystem::status(output, ec);
+    if (single && !ec && std::filesystem::exists(status) &&
+        !std::filesystem::is_directory(status) &&
+        (!std::filesystem::is_regular_file(status) || output.string().starts_with("/dev/"))) {
+        return output;
+    }
+    std::string name = s.figure.output;
+    if (name.empty()) name = s.source.stem().string() + ".png";
+    return output / name;
+}
+
+}  // namespace phasespace::figure

@@ -1,0 +1,67 @@
+#pragma once
+// Rendering scenes to PNG: shared by `render` and `demo`.
+
+#include <filesystem>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "io/image.h"
+#include "plot/figure.h"
+#include "render/backend.h"
+#include "render/canvas.h"
+#include "scene/scene.h"
+#include "sim/run.h"
+#include "text/font.h"
+
+namespace phasespace::figure {
+
+/// Files that replace what the binary embeds.
+struct RenderOverrides {
+    std::filesystem::path font;        ///< a TrueType font; empty: the embedded DejaVu Sans
+    std::filesystem::path shader_dir;  ///< GLSL sources; empty: $PHASESPACE_SHADER_DIR, else
+                                       ///< the shaders embedded in the binary
+};
+
+/// Renders scenes one after the other, keeping one Canvas (context, shaders) for all.
+class SceneRenderer {
+  public:
+    /// Loads the override font now (throws Error naming the file); the shaders are compiled at
+    /// the first render (throws Error naming the shader file).
+    explicit SceneRenderer(render::Backend backend, RenderOverrides overrides = {});
+
+    /// Re-reads the font now and the shaders at the next render: for when they changed on
+    /// disk. Throws as the constructor does, keeping the font it had.
+    void reload();
+
+    /// The image of `scene`.
+    io::Image render(const scene::Scene& scene);
+    /// The image of `scene` drawn from `runs` (as simulate_scene or runs_until give them).
+    io::Image render(const scene::Scene& scene, const std::vector<sim::BatchRun>& runs);
+    /// Where the panels of the last render() went (logical px).
+    const plot::FigureLayout& last_layout() const { return layout_; }
+    /// The canvas for `scene`'s size, scale and samples (kept while they stay the same).
+    render::Canvas& canvas_for(const scene::Scene& scene);
+
+  private:
+    render::Backend backend_;
+    RenderOverrides overrides_;
+    std::optional<text::Font> font_;  ///< the override font, when there is one
+    std::optional<render::Canvas> canvas_;
+    plot::FigureLayout layout_;
+    float scale_ = 0;
+    int samples_ = 0;
+};
+
+/// The RenderParams::cpu_lines_min_segments a scene is drawn with: 0 (every opaque solid line
+/// on the CPU line path) when it draws 200 orbits or more (springs x schemes x dt values),
+/// else -1 (GL only).
+int cpu_lines_min_segments(const scene::Scene& scene);
+
+/// Where a scene's PNG goes: `output` names a file when there is one scene and it ends in .png
+/// or is a device or pipe (/dev/stdout), else a folder that receives figure.output (or the
+/// scene file's stem + ".png").
+std::filesystem::path output_path(const scene::Scene& scene, const std::filesystem::path& output,
+                                  bool single);
+
+}  // namespace phasespace::figure

@@ -1,0 +1,81 @@
+#pragma once
+// Golden-image manifests: TOML files listing the cases of a visual regression suite, each a
+// scene or a command that writes a PNG, its baseline and its tolerance (assets/docs/golden.md).
+
+#include <cstdint>
+#include <filesystem>
+#include <optional>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "compare/compare.h"
+#include "core/error.h"
+
+namespace phasespace::golden {
+
+/// Exit codes of `phasespace golden run` (the comparison family's, as `phasespace compare`).
+namespace exit_code {
+inline constexpr int passed = 0;
+inline constexpr int failed = 1;      ///< at least one case failed
+inline constexpr int unreadable = 3;  ///< the manifest cannot be read
+inline constexpr int runtime = 4;     ///< a baseline, the fingerprint or the report not writable
+inline constexpr int usage = 64;      ///< bad command line or invalid manifest (file:line)
+}  // namespace exit_code
+
+/// An invalid manifest: the message starts with file:line:column (exit code 64).
+class ManifestError : public Error {
+  public:
+    explicit ManifestError(const std::string& message) : Error(message, exit_code::usage) {}
+};
+
+/// A case's pass criteria and masks: `phasespace compare`'s options.
+struct Tolerance {
+    double threshold = 0.1;
+    bool include_aa = false;
+    compare::AlphaBackground background = compare::AlphaBackground::checkerboard;
+    std::optional<long long> max_diff_pixels, max_aa_pixels;
+    std::optional<double> max_diff_ratio;
+    std::vector<compare::Rect> ignore;
+    std::filesystem::path mask;  ///< empty: none; else resolved against the manifest's folder
+};
+
+enum class CaseKind { scene, command };
+
+struct Case {
+    std::string name;   ///< unique in the manifest; [A-Za-z0-9._-], used in file names
+    std::string where;  ///< "manifest.toml:12:1", for messages
+    CaseKind kind = CaseKind::scene;
+    // kind == scene
+    std::filesystem::path scene;        ///< resolved against the manifest's folder
+    std::vector<std::string> sets;      ///< --set overrides
+    std::optional<std::int64_t> frame;  ///< 1-based frame of the scene's animation
+    // kind == command: argv (run directly) or one shell line (run by /bin/sh -c)
+    std::vector<std::string> argv;
+    std::string shell;
+    double timeout = 300;            ///< seconds a command may run
+    std::filesystem::path baseline;  ///< resolved against the manifest's folder
+    Tolerance tolerance;
+
+    /// How the case makes its image, for reports ("scene x.toml, frame 3", "command ...").
+    std::string source_text() const;
+};
+
+struct Manifest {
+    std::filesystem::path path;         ///< the manifest file
+    std::filesystem::path dir;          ///< its folder: relative paths resolve here
+    std::filesystem::path fingerprint;  ///< where the baselines' fingerprints are stored
+    std::vector<Case> cases;
+};
+
+/// Reads and validates a manifest; throws Error (exit 3) when the file cannot be read and
+/// ManifestError naming file:line:column otherwise.
+Manifest load_manifest(const std::filesystem::path& path);
+
+/// The same from text; `path` names the file in messages and locates relative paths.
+Manifest parse_manifest(std::string_view toml_text, const std::filesystem::path& path);
+
+/// The compare parameters of a tolerance (mask not loaded).
+compare::CompareParams compare_params(const Tolerance& tolerance);
+
+}  // namespace phasespace::golden

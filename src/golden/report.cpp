@@ -1,0 +1,274 @@
+// The HTML and JUnit XML reports of a golden run.
+#include "golden/report.h"
+
+#include <cmath>
+#include <sstream>
+
+#include "core/format.h"
+
+namespace phasespace::golden {
+namespace {
+
+std::string number(double x, int precision = 6) {
+    if (std::isinf(x)) return x > 0 ? "inf" : "-inf";
+    if (std::isnan(x)) return "nan";
+    std::ostringstream s;
+    s.precision(precision);
+    s << x;
+    return s.str();
+}
+
+std::string optional_text(const std::optional<long long>& v) {
+    return v ? std::to_string(*v) : std::string("-");
+}
+std::string optional_text(const std::optional<double>& v) { return v ? number(*v) : "-"; }
+
+std::string data_uri(const std::vector<std::byte>& png) {
+    return "data:image/png;base64," + base64(png);
+}
+
+std::string figure(const char* label, const std::vector<std::byte>& png, const std::string& alt) {
+    std::string out = "<figure><figcaption>" + std::string(label) + "</figcaption>";
+    if (png.empty()) {
+        out += "<div class=\"none\">" + xml_escape(alt) + "</div>";
+    } else {
+        out += "<img alt=\"" + xml_escape(label) + "\" src=\"" + data_uri(png) + "\">";
+    }
+    return out + "</figure>\n";
+}
+
+constexpr const char* kCss = R"(
+body{font:14px/1.45 system-ui,-apple-system,"Segoe UI",sans-serif;margin:24px;color:#1d2330;background:#f6f7f9}
+h1{font-size:20px;margin:0 0 4px}h2{font-size:16px;margin:0 0 8px}
+table{border-collapse:collapse;margin:8px 0}td,th{padding:3px 10px;border-bottom:1px solid #dde1e7;text-align:left;vertical-align:top}
+th{background:#eceff3}td.n{text-align:right;font-variant-numeric:tabular-nums}
+.passed{color:#1a7f37}.failed{color:#cf222e;font-weight:600}.written,.updated{color:#9a6700;font-weight:600}
+section{background:#fff;border:1px solid #dde1e7;border-left:5px solid #cf222e;border-radius:4px;padding:12px 16px;margin:16px 0}
+section.written,section.updated{border-left-color:#d4a72c}
+.images{display:flex;gap:12px;flex-wrap:wrap}figure{margin:0;flex:1 1 30%;min-width:240px}
+figcaption{font-weight:600;margin-bottom:4px}img{max-width:100%;border:1px solid #ccd;background:repeating-conic-gradient(#ddd 0 25%,#fff 0 50%) 0 0/16px 16px}
+.none{padding:24px;border:1px dashed #ccd;color:#667}
+.env{color:#9a6700;font-weight:600}code,pre{font:12px ui-monospace,monospace}pre{white-space:pre-wrap;margin:4px 0}
+)";
+
+const char* status_class(Status s) { return status_names[static_cast<int>(s)].data(); }
+
+std::string metrics_table(const CaseResult& r) {
+    const Tolerance& t = r.c->tolerance;
+    std::ostringstream h;
+    h << "<table><tr><th>metric</th><th>value</th><th>tolerance</th></tr>\n";
+    if (r.metrics) {
+        const Metrics& m = *r.metrics;
+        h << "<tr><td>size</td><td class=\"n\">" << m.width << "x" << m.height
+          << "</td><td>baseline " << m.baseline_width << "x" << m.baseline_height << "</td></tr>\n"
+          << "<tr><td>differing pixels</td><td class=\"n\">" << m.diff_pixels << " of "
+          << m.compared_pixels << "</td><td>max " << std::to_string(t.max_diff_pixels.value_or(0))
+          << (t.max_diff_pixels ? "" : " (default)") << "</td></tr>\n"
+          << "<tr><td>differing ratio</td><td class=\"n\">" << number(m.diff_ratio)
+          << "</td><td>max " << optional_text(t.max_diff_ratio) << "</td></tr>\n"
+          << "<tr><td>anti-aliased pixels</td><td class=\"n\">" << m.aa_pixels << "</td><td>max "
+          << optional_text(t.max_aa_pixels) << (t.include_aa ? ", counted as differing" : "")
+          << "</td></tr>\n"
+          << "<tr><td>ignored pixels</td><td class=\"n\">" << m.ignored_pixels << "</td><td>"
+          << t.ignore.size() << " rectangle(s)"
+          << (t.mask.empty() ? "" : ", mask " + xml_escape(t.mask.filename().string()))
+          << "</td></tr>\n"
+          << "<tr><td>RMS</td><td class=\"n\">" << number(m.rms) << "</td><td></td></tr>\n"
+          << "<tr><td>PSNR</td><td class=\"n\">" << number(m.psnr) << " dB</td><td></td></tr>\n"
+          << "<tr><td>SSIM</td><td class=\"n\">" << number(m.ssim) << "</td><td></td></tr>\n"
+          << "<tr><td>clusters</td><td class=\"n\">" << m.clusters << "</td><td>";
+        for (const compare::Cluster& c : m.largest) {
+            h << c.pixels << " px in " << c.width << "x" << c.height << "+" << c.x << "+" << c.y
+              << (&c == &m.largest.back() ? "" : ", ");
+        }
+        h << "</td></tr>\n";
+    }
+    h << "<tr><td>threshold</td><td class=\"n\">" << number(t.threshold)
+      << "</td><td></td></tr>\n</table>\n";
+    return h.str();
+}
+
+}  // namespace
+
+std::string base64(std::span<const std::byte> bytes) {
+    static constexpr char kDigits[] =
+        "ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789+/";
+    std::string out;
+    out.reserve((bytes.size() + 2) / 3 * 4);
+    std::size_t i = 0;
+    for (; i + 3 <= bytes.size(); i += 3) {
+        const unsigned v = (std::to_integer<unsigned>(bytes[i]) << 16) |
+                           (std::to_integer<unsigned>(bytes[i + 1]) << 8) |
+                           std::to_integer<unsigned>(bytes[i + 2]);
+        out += kDigits[v >> 18], out += kDigits[(v >> 12) & 63], out += kDigits[(v >> 6) & 63],
+            out += kDigits[v & 63];
+    }
+    if (const std::size_t rest = bytes.size() - i) {
+        unsigned v = std::to_integer<unsigned>(bytes[i]) << 16;
+        if (rest == 2) v |= std::to_integer<unsigned>(bytes[i + 1]) << 8;
+        out += kDigits[v >> 18], out += kDigits[(v >> 12) & 63];
+        out += rest == 2 ? kDigits[(v >> 6) & 63] : '=';
+        out += '=';
+    }
+    return out;
+}
+
+std::string xml_escape(std::string_view text) {
+    std::string out;
+    out.reserve(text.size());
+    for (const char ch : text) {
+        const auto u = static_cast<unsigned char>(ch);
+        switch (ch) {
+            case '&':
+                out += "&amp;";
+                break;
+            case '<':
+                out += "&lt;";
+                break;
+            case '>':
+                out += "&gt;";
+                break;
+            case '"':
+                out += "&quot;";
+                break;
+            case '\'':
+                out += "&#39;";
+                break;
+            default:
+                if ((u < 0x20 && ch != '\n' && ch != '\t') || u == 0x7f) {
+                    out += "\xEF\xBF\xBD";
+                } else {
+                    out += ch;
+                }
+        }
+    }
+    return out;
+}
+
+std::string html_report(const Manifest& m, const RunParams& params, const RunSummary& s) {
+    std::ostringstream h;
+    const std::string title = "golden: " + m.path.filename().string() + " - " +
+                              std::to_string(s.failed) + " failed of " +
+                              std::to_string(s.results.size());
+    h << "<!DOCTYPE html>\n<html lang=\"en\">\n<head>\n<meta charset=\"utf-8\">\n<title>"
+      << xml_escape(title) << "</title>\n<style>" << kCss << "</style>\n</head>\n<body>\n<h1>"
+      << xml_escape(title) << "</h1>\n<p>Manifest <code>" << xml_escape(m.path.string())
+      << "</code>; " << s.passed << " passed, <span class=\"failed\">" << s.failed
+      << " failed</span>, " << s.written << " written, " << s.updated << " updated; --update "
+      << update_mode_names[static_cast<int>(params.update)]
+      << (params.ci ? ", CI set (missing baselines fail)" : "") << ".</p>\n";
+    const Fingerprint& f = params.fingerprint;
+    h << "<table><tr><th colspan=\"2\">rendering environment of this run</th></tr>\n"
+      << "<tr><td>phasespace</td><td>" << xml_escape(f.phasespace) << "</td></tr>\n"
+      << "<tr><td>backend</td><td>" << xml_escape(f.backend) << "</td></tr>\n"
+      << "<tr><td>GL_RENDERER</td><td>" << xml_escape(f.gl_renderer) << "</td></tr>\n"
+      << "<tr><td>GL_VERSION</td><td>" << xml_escape(f.gl_version) << "</td></tr>\n"
+      << "<tr><td>GLSL</td><td>" << xml_escape(f.glsl) << "</td></tr>\n</table>\n";
+    h << "<table><tr><th>case</th><th>status</th><th>result</th><th>time</th></tr>\n";
+    for (const CaseResult& r : s.results) {
+        const bool shown = r.status != Status::passed;
+        h << "<tr><td>"
+          << (shown ? "<a href=\"#case-" + xml_escape(r.c->name) + "\">" : std::string())
+          << xml_escape(r.c->name) << (shown ? "</a>" : "") << "</td><td class=\""
+          << status_class(r.status) << "\">" << status_names[static_cast<int>(r.status)]
+          << "</td><td>" << xml_escape(r.summary)
+          << (r.fingerprint_changes.empty() ? ""
+                                            : " <span class=\"env\">(environment differs)</span>")
+          << "</td><td class=\"n\">" << number(r.seconds, 3) << " s</td></tr>\n";
+    }
+    h << "</table>\n";
+    for (const CaseResult& r : s.results) {
+        if (r.status == Status::passed) continue;
+        const Case& c = *r.c;
+        h << "<section class=\"" << status_class(r.status) << "\" id=\"case-" << xml_escape(c.name)
+          << "\">\n<h2>" << xml_escape(c.name) << " <span class=\"" << status_class(r.status)
+          << "\">" << status_names[static_cast<int>(r.status)] << "</span></h2>\n<p>"
+          << xml_escape(r.summary) << "</p>\n<p>" << xml_escape(c.source_text())
+          << "<br>baseline <code>" << xml_escape(c.baseline.string()) << "</code> ("
+          << xml_escape(c.where) << ")</p>\n";
+        if (!r.fingerprint_changes.empty()) {
+            h << "<p class=\"env\">The rendering environment differs from the one the baseline "
+                 "was written in:</p><ul>";
+            for (const std::string& d : r.fingerprint_changes)
+                h << "<li>" << xml_escape(d) << "</li>";
+            h << "</ul>\n";
+        } else if (r.status == Status::failed && r.failure == Failure::mismatch &&
+                   !r.fingerprint_stored) {
+            h << "<p>No fingerprint is stored for this baseline.</p>\n";
+        }
+        if (!r.details.empty()) {
+            h << "<pre>";
+            for (const std::string& d : r.details) h << xml_escape(d) << "\n";
+            h << "</pre>\n";
+        }
+        h << metrics_table(r);
+        const bool updated = r.status == Status::updated;
+        h << "<div class=\"images\">\n"
+          << figure(updated                       ? "old baseline"
+                    : r.status == Status::written ? "new baseline"
+                                                  : "expected",
+                    r.expected_png, r.failure == Failure::missing_baseline ? "no baseline" : "none")
+          << figure(updated ? "new baseline" : "actual", r.actual_png, "no image")
+          << figure("diff", r.diff_png, "no diff image") << "</div>\n";
+        if (!r.actual_file.empty()) {
+            h << "<p>Kept: <code>" << xml_escape(r.actual_file.filename().string()) << "</code>";
+            if (!r.diff_file.empty())
+                h << ", <code>" << xml_escape(r.diff_file.filename().string()) << "</code>";
+            h << " next to this report.</p>\n";
+        }
+        h << "</section>\n";
+    }
+    h << "</body>\n</html>\n";
+    return h.str();
+}
+
+std::string junit_report(const Manifest& m, const RunParams& params, const RunSummary& s) {
+    double total = 0;
+    for (const CaseResult& r : s.results) total += r.seconds;
+    std::ostringstream x;
+    const std::string suite = xml_escape(m.path.string());
+    const std::string counts = "tests=\"" + std::to_string(s.results.size()) + "\" failures=\"" +
+                               std::to_string(s.failed) + "\" errors=\"0\" skipped=\"0\" time=\"" +
+                               number(total, 6) + "\"";
+    x << "<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n<testsuites name=\"phasespace golden\" "
+      << counts << ">\n  <testsuite name=\"" << suite << "\" " << counts << ">\n    <properties>\n";
+    const Fingerprint& f = params.fingerprint;
+    const std::pair<const char*, const std::string*> props[] = {{"phasespace", &f.phasespace},
+                                                                {"backend", &f.backend},
+                                                                {"gl_renderer", &f.gl_renderer},
+                                                                {"gl_version", &f.gl_version},
+                                                                {"glsl", &f.glsl}};
+    for (const auto& [name, value] : props) {
+        x << "      <property name=\"" << name << "\" value=\"" << xml_escape(*value) << "\"/>\n";
+    }
+    x << "      <property name=\"update\" value=\""
+      << update_mode_names[static_cast<int>(params.update)] << "\"/>\n    </properties>\n";
+    const std::string classname = "golden." + xml_escape(m.path.stem().string());
+    for (const CaseResult& r : s.results) {
+        x << "    <testcase classname=\"" << classname << "\" name=\"" << xml_escape(r.c->name)
+          << "\" file=\"" << xml_escape(r.c->where) << "\" time=\"" << number(r.seconds, 6) << "\"";
+        std::string body;
+        std::string text = r.c->source_text() + "\n";
+        for (const std::string& d : r.details) text += d + "\n";
+        if (!r.fingerprint_changes.empty()) {
+            text += "rendering environment differs from the baseline's:\n";
+            for (const std::string& d : r.fingerprint_changes) text += "  " + d + "\n";
+        }
+        if (!r.actual_file.empty()) text += "actual: " + r.actual_file.string() + "\n";
+        if (!r.diff_file.empty()) text += "diff: " + r.diff_file.string() + "\n";
+        if (r.status == Status::failed) {
+            std::string message = r.summary;
+            if (!r.fingerprint_changes.empty()) message += " (rendering environment differs)";
+            body = "      <failure type=\"" +
+                   std::string(failure_names[static_cast<int>(r.failure)]) + "\" message=\"" +
+                   xml_escape(message) + "\">" + xml_escape(text) + "</failure>\n";
+        } else {
+            body = "      <system-out>" + xml_escape(r.summary + "\n" + text) + "</system-out>\n";
+        }
+        x << ">\n" << body << "    </testcase>\n";
+    }
+    x << "  </testsuite>\n</testsuites>\n";
+    return x.str();
+}
+
+}  // namespace phasespace::golden

@@ -1,0 +1,31 @@
+#pragma once
+// The reports of a golden run: one self-contained HTML file (images inlined as data URIs, no
+// external asset) and a JUnit XML file for CI systems.
+
+#include <cstddef>
+#include <filesystem>
+#include <span>
+#include <string>
+#include <string_view>
+
+#include "golden/run.h"
+
+namespace phasespace::golden {
+
+/// RFC 4648 base64 of `bytes` (with padding).
+std::string base64(std::span<const std::byte> bytes);
+
+/// `text` with &, <, >, " and ' escaped for HTML and XML text and attributes; control
+/// characters other than tab and newline (not allowed in XML 1.0) become U+FFFD.
+std::string xml_escape(std::string_view text);
+
+/// The HTML report's text.
+std::string html_report(const Manifest& manifest, const RunParams& params,
+                        const RunSummary& summary);
+
+/// The JUnit XML report's text: one testsuite, one testcase per case run, failed cases with a
+/// <failure> (failures = the number of failed cases).
+std::string junit_report(const Manifest& manifest, const RunParams& params,
+                         const RunSummary& summary);
+
+}  // namespace phasespace::golden

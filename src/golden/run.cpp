@@ -1,0 +1,348 @@
+// The golden-image run: cases -> images -> verdicts, baselines and reports.
+#include "golden/run.h"
+
+#include <fnmatch.h>
+
+#include <chrono>
+#include <cmath>
+#include <fstream>
+#include <iterator>
+#include <ostream>
+#include <sstream>
+
+#include "compare/diff_image.h"
+#include "core/format.h"
+#include "golden/report.h"
+#include "io/atomic_file.h"
+#include "io/png.h"
+
+namespace phasespace::golden {
+namespace {
+
+namespace fs = std::filesystem;
+
+std::vector<std::byte> read_bytes(const fs::path& path) {
+    std::ifstream in(path, std::ios::binary);
+    if (!in)
+        throw io::UnreadableImage(io::UnreadableImage::Reason::missing,
+                                  path.string() + ": cannot be read");
+    std::vector<char> chars((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+    std::vector<std::byte> out(chars.size());
+    for (std::size_t i = 0; i < chars.size(); ++i) out[i] = static_cast<std::byte>(chars[i]);
+    return out;
+}
+
+void write_bytes(const fs::path& path, std::span<const std::byte> bytes) {
+    try {
+        io::write_file_atomic(path, bytes);
+    } catch (const Error& e) {
+        throw Error(e.what(), exit_code::runtime);
+    }
+}
+
+std::string percent(double ratio) {
+    std::ostringstream s;
+    s.precision(4);
+    s << 100 * ratio << "%";
+    return s.str();
+}
+
+Metrics metrics_of(const compare::CompareResult& r) {
+    Metrics m;
+    m.width = r.actual_width, m.height = r.actual_height;
+    m.baseline_width = r.expected_width, m.baseline_height = r.expected_height;
+    m.identical = r.identical;
+    m.compared_pixels = r.compared_pixels, m.ignored_pixels = r.ignored_pixels;
+    m.diff_pixels = r.diff_pixels, m.aa_pixels = r.aa_pixels;
+    m.diff_ratio = r.diff_ratio, m.rms = r.rms, m.psnr = r.psnr, m.ssim = r.ssim;
+    m.clusters = r.clusters.count;
+    m.largest = r.clusters.largest;
+    return m;
+}
+
+std::string seconds_text(double s) {
+    std::ostringstream t;
+    t.precision(s < 10 ? 2 : 3);
+    t << s << " s";
+    return t.str();
+}
+
+/// Compares and fills the verdict part of `res`; returns whether the tolerance passed.
+bool compare_with_baseline(const Case& c, const std::vector<std::byte>& baseline_png,
+                           const io::Image& actual, CaseResult& res) {
+    io::Image expected;
+    try {
+        expected = io::decode_png(baseline_png, c.baseline.string());
+    } catch (const Error& e) {
+        res.failure = Failure::mismatch;
+        res.summary = "the baseline is not a readable PNG";
+        res.details.push_back(e.what());
+        return false;
+    }
+    compare::CompareParams params = compare_params(c.tolerance);
+    if (!c.tolerance.mask.empty()) {
+        try {
+            params.mask = io::read_png(c.tolerance.mask);
+        } catch (const Error& e) {
+            res.failure = Failure::no_image;
+            res.summary = "the mask cannot be read";
+            res.details.push_back(e.what());
+            return false;
+        }
+    }
+    compare::CompareResult r;
+    bool size_mismatch = false;
+    try {
+        r = compare::compare_images(expected, actual, params);
+    } catch (const compare::SizeMismatch& e) {
+        size_mismatch = true;
+        res.details.push_back(e.what());
+        params.size_policy =
+            compare::SizePolicy::pad;  // for the diff image only; the verdict stays
+        params.mask.reset();
+        r = compare::compare_images(std::move(expected), actual, params);
+    }
+    res.metrics = metrics_of(r);
+    for (const std::string& n : r.notes) res.details.push_back("note: " + n);
+    const bool pass = r.pass && !size_mismatch;
+    if (!pass) {
+        res.diff_png =
+            io::encode_png(compare::make_diff_image(r.expected, r.actual, r.classes, {}));
+    }
+    if (size_mismatch) {
+        res.failure = Failure::size_mismatch;
+        res.summary = "size " + std::to_string(r.actual_width) + "x" +
+                      std::to_string(r.actual_height) + ", baseline " +
+                      std::to_string(r.expected_width) + "x" + std::to_string(r.expected_height);
+    } else if (!pass) {
+        res.failure = Failure::mismatch;
+        res.summary = std::to_string(r.diff_pixels) + " differing pixels (" +
+                      percent(r.diff_ratio) + "), " + std::to_string(r.aa_pixels) + " anti-aliased";
+        for (const std::string& f : r.failures)
+            res.details.insert(res.details.begin(), "fails: " + f);
+    } else if (r.identical) {
+        res.summary = "identical pixels (different PNG bytes)";
+    } else {
+        res.summary = "within tolerance: " + std::to_string(r.diff_pixels) + " differing pixels (" +
+                      percent(r.diff_ratio) + "), " + std::to_string(r.aa_pixels) + " anti-aliased";
+    }
+    return pass;
+}
+
+}  // namespace
+
+Interrupted::Interrupted(int signal, const std::string& what)
+    : Error(
+          std::string("interrupted by ") + (signal == SIGTERM ? "SIGTERM" : "SIGINT") + "; " + what,
+          128 + signal) {}
+
+std::vector<const Case*> select_cases(const Manifest& m, const std::vector<std::string>& filters) {
+    std::vector<const Case*> out;
+    for (const Case& c : m.cases) {
+        bool match = filters.empty();
+        for (const std::string& f : filters) {
+            const bool glob = f.find_first_of("*?[") != std::string::npos;
+            match |= glob ? ::fnmatch(f.c_str(), c.name.c_str(), 0) == 0
+                          : c.name.find(f) != std::string::npos;
+        }
+        if (match) out.push_back(&c);
+    }
+    if (out.empty()) {
+        std::string all;
+        for (const std::string& f : filters) all += (all.empty() ? "" : " ") + f;
+        throw Error("--filter " + all + " matches none of the " + std::to_string(m.cases.size()) +
+                        " cases of " + m.path.string(),
+                    exit_code::usage);
+    }
+    return out;
+}
+
+RunSummary run_golden(const Manifest& m, const RunParams& params, const ImageMaker& make,
+                      std::ostream& console) {
+    const std::vector<const Case*> cases = select_cases(m, params.filters);
+    const auto check_stop = [&](const std::string& what) {
+        if (params.stop && *params.stop) throw Interrupted(*params.stop, what);
+    };
+    Fingerprints fingerprints = read_fingerprints(m.fingerprint);
+    const bool may_create = params.update != UpdateMode::none && !params.ci;
+    RunSummary summary;
+    for (const Case* cp : cases) {
+        const Case& c = *cp;
+        check_stop("the report was not written");
+        const auto start = std::chrono::steady_clock::now();
+        CaseResult res;
+        res.c = &c;
+        std::vector<std::byte> actual_png;
+        io::Image actual;
+        bool have_image = false;
+        try {
+            actual_png = make(c);
+            actual = io::decode_png(actual_png, c.name + "'s image");
+            have_image = true;
+        } catch (const Interrupted&) {
+            throw;
+        } catch (const std::exception& e) {
+            res.status = Status::failed;
+            res.failure = Failure::no_image;
+            const std::string what = e.what();
+            res.summary = "no image: " + what.substr(0, what.find('\n'));
+            res.details.push_back(what);
+        }
+        check_stop("the report was not written");
+        const auto fp = fingerprints.find(c.name);
+        res.fingerprint_stored = fp != fingerprints.end();
+        const auto write_baseline = [&](Status status) {
+            write_bytes(c.baseline, actual_png);
+            fingerprints[c.name] = params.fingerprint;
+            try {
+                write_fingerprints(m.fingerprint, fingerprints);
+            } catch (const Error& e) {
+                throw Error(e.what(), exit_code::runtime);
+            }
+            res.status = status;
+            if (status == Status::written) res.expected_png = actual_png;
+        };
+        if (have_image) {
+            std::optional<std::vector<std::byte>> baseline;
+            if (fs::is_regular_file(c.baseline)) {
+                try {
+                    baseline = read_bytes(c.baseline);
+                } catch (const Error& e) {
+                    res.details.push_back(e.what());
+                    baseline = std::vector<std::byte>{};
+                }
+            }
+            if (!baseline) {
+                if (may_create) {
+                    write_baseline(Status::written);
+                    res.summary = "baseline written (it was missing)";
+                } else {
+                    res.status = Status::failed;
+                    res.failure = Failure::missing_baseline;
+                    res.summary = "baseline " + c.baseline.string() + " is missing";
+                    res.details.push_back(
+                        params.ci && params.update != UpdateMode::none
+                            ? "not written: the environment variable CI is set, so missing "
+                              "baselines fail (run without CI to create them)"
+                            : "run with --update missing to write it from this image");
+                }
+            } else if (*baseline == actual_png) {
+                res.summary = "identical bytes";
+                res.metrics = Metrics{};
+                res.metrics->width = res.metrics->baseline_width = actual.width();
+                res.metrics->height = res.metrics->baseline_height = actual.height();
+                res.metrics->identical = true;
+                res.metrics->compared_pixels =
+                    static_cast<long long>(actual.width()) * actual.height();
+            } else {
+                const bool pass = compare_with_baseline(c, *baseline, actual, res);
+                const bool rewrite =
+                    params.update == UpdateMode::all || (params.update == UpdateMode::changed &&
+                                                         !pass && res.failure != Failure::no_image);
+                if (rewrite) {
+                    res.expected_png = *baseline;  // shown as the old baseline
+                    res.actual_png = actual_png;
+                    const std::string was = res.summary;
+                    write_baseline(Status::updated);
+                    res.summary = "baseline rewritten (was: " + was + ")";
+                    res.failure = Failure::none;
+                } else if (!pass) {
+                    res.status = Status::failed;
+                    res.expected_png = *baseline;
+                }
+            }
+            if (res.status == Status::failed) res.actual_png = actual_png;
+        }
+        if (res.status == Status::failed && res.failure != Failure::missing_baseline &&
+            res.failure != Failure::no_image && res.fingerprint_stored) {
+            res.fingerprint_changes = fingerprint_differences(fp->second, params.fingerprint);
+        }
+        res.seconds =
+            std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+        // Failed cases keep their actual image and diff next to the report; others lose stale ones.
+        if (!params.report_dir.empty()) {
+            const fs::path actual_file = params.report_dir / (c.name + ".actual.png");
+            const fs::path diff_file = params.report_dir / (c.name + ".diff.png");
+            if (res.status == Status::failed && !res.actual_png.empty()) {
+                write_bytes(actual_file, res.actual_png);
+                res.actual_file = actual_file;
+            } else {
+                std::error_code ec;
+                fs::remove(actual_file, ec);
+            }
+            if (res.status == Status::failed && !res.diff_png.empty()) {
+                write_bytes(diff_file, res.diff_png);
+                res.diff_file = diff_file;
+            } else {
+                std::error_code ec;
+                fs::remove(diff_file, ec);
+            }
+        }
+        switch (res.status) {
+            case Status::passed:
+                ++summary.passed;
+                break;
+            case Status::failed:
+                ++summary.failed;
+                break;
+            case Status::written:
+                ++summary.written;
+                break;
+            case Status::updated:
+                ++summary.updated;
+                break;
+        }
+        static constexpr const char* kLabels[] = {"PASS   ", "FAIL   ", "WROTE  ", "UPDATED"};
+        console << kLabels[static_cast<int>(res.status)] << " " << c.name << ": " << res.summary
+                << " (" << seconds_text(res.seconds) << ")";
+        if (!res.fingerprint_changes.empty()) {
+            console << " [rendering environment differs from the baseline's: ";
+            for (std::size_t i = 0; i < res.fingerprint_changes.size(); ++i) {
+                console << (i ? "; " : "") << res.fingerprint_changes[i];
+            }
+            console << "]";
+        }
+        console << "\n";
+        if (res.status == Status::failed) {
+            for (const std::string& d : res.details) {
+                std::string indented = d;
+                for (std::size_t at = indented.find('\n'); at != std::string::npos;
+                     at = indented.find('\n', at + 9)) {
+                    indented.replace(at, 1, "\n        ");
+                }
+                console << "        " << indented << "\n";
+            }
+            if (!res.actual_file.empty())
+                console << "        actual " << res.actual_file.string() << "\n";
+            if (!res.diff_file.empty())
+                console << "        diff   " << res.diff_file.string() << "\n";
+        }
+        console << std::flush;
+        summary.results.push_back(std::move(res));
+    }
+    check_stop("the report was not written");
+    if (!params.report_dir.empty()) {
+        summary.html = params.report_dir / "report.html";
+        summary.junit = params.report_dir / "junit.xml";
+        const std::string html = html_report(m, params, summary);
+        const std::string junit = junit_report(m, params, summary);
+        try {
+            io::AtomicFile h(summary.html);
+            h.write(html);
+            io::AtomicFile j(summary.junit);
+            j.write(junit);
+            h.commit();
+            j.commit();
+        } catch (const Error& e) {
+            throw Error(e.what(), exit_code::runtime);
+        }
+    }
+    console << "golden: " << summary.passed << " passed, " << summary.failed << " failed, "
+            << summary.written << " written, " << summary.updated << " updated of "
+            << summary.results.size() << " cases";
+    if (!summary.html.empty()) console << "; report " << summary.html.string();
+    console << "\n" << std::flush;
+    return summary;
+}
+
+}  // namespace phasespace::golden

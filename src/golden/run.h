@@ -1,0 +1,102 @@
+#pragma once
+// `phasespace golden run`: each case's image against its baseline (exact bytes first, then the
+// case's tolerance), baselines written as --update allows, a report and JUnit XML at the end.
+
+#include <csignal>
+#include <cstddef>
+#include <filesystem>
+#include <functional>
+#include <iosfwd>
+#include <optional>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "golden/fingerprint.h"
+#include "golden/manifest.h"
+
+namespace phasespace::golden {
+
+/// Which baselines a run may write.
+enum class UpdateMode {
+    none,     ///< never (the default)
+    missing,  ///< create missing baselines
+    changed,  ///< create missing ones and rewrite those that fail their tolerance
+    all,      ///< create missing ones and rewrite every one whose bytes differ
+};
+inline constexpr std::string_view update_mode_names[] = {"none", "missing", "changed", "all"};
+
+/// A run stopped by SIGINT or SIGTERM (exit code 128 + signal).
+class Interrupted : public Error {
+  public:
+    explicit Interrupted(int signal, const std::string& what);
+};
+
+enum class Status { passed, failed, written, updated };
+inline constexpr std::string_view status_names[] = {"passed", "failed", "written", "updated"};
+
+/// Why a case failed, for JUnit's failure type.
+enum class Failure { none, mismatch, size_mismatch, missing_baseline, no_image };
+inline constexpr std::string_view failure_names[] = {"", "mismatch", "size-mismatch",
+                                                     "missing-baseline", "no-image"};
+
+/// The numbers of one comparison (CompareResult without its images).
+struct Metrics {
+    int width = 0, height = 0, baseline_width = 0, baseline_height = 0;
+    bool identical = false;
+    long long compared_pixels = 0, ignored_pixels = 0, diff_pixels = 0, aa_pixels = 0;
+    double diff_ratio = 0, rms = 0, psnr = 0, ssim = 1;
+    int clusters = 0;
+    std::vector<compare::Cluster> largest;
+};
+
+struct CaseResult {
+    const Case* c = nullptr;
+    Status status = Status::passed;
+    Failure failure = Failure::none;
+    std::string summary;               ///< one line: "identical bytes", "3 differing pixels ..."
+    std::vector<std::string> details;  ///< failed criteria, notes, a command's stderr
+    std::optional<Metrics> metrics;    ///< when the images were compared
+    /// The rendering environment differs from the baseline's: the differing fields.
+    std::vector<std::string> fingerprint_changes;
+    bool fingerprint_stored = false;  ///< the baseline has a fingerprint
+    double seconds = 0;
+    /// PNG bytes shown in the report (kept for failed, written and updated cases only).
+    std::vector<std::byte> expected_png, actual_png, diff_png;
+    /// Files kept next to the report for a failed case (empty when not written).
+    std::filesystem::path actual_file, diff_file;
+};
+
+struct RunParams {
+    UpdateMode update = UpdateMode::none;
+    bool ci = false;                   ///< the environment variable CI is set: never create
+    std::filesystem::path report_dir;  ///< empty: no report
+    std::vector<std::string> filters;  ///< case-name globs (or substrings); empty: all
+    Fingerprint fingerprint;           ///< the current rendering environment
+    const volatile std::sig_atomic_t* stop = nullptr;  ///< a signal number when asked to stop
+};
+
+/// Makes a case's image: the PNG file bytes. Throws Error with a user-facing message when it
+/// cannot (the case fails with it) or Interrupted (the run stops).
+using ImageMaker = std::function<std::vector<std::byte>(const Case&)>;
+
+struct RunSummary {
+    std::vector<CaseResult> results;
+    int passed = 0, failed = 0, written = 0, updated = 0;
+    std::filesystem::path html, junit;  ///< the report files (empty when not written)
+    int exit_code() const { return failed ? exit_code::failed : exit_code::passed; }
+};
+
+/// The cases whose names match any of `filters` (all when empty); throws ManifestError-coded
+/// Error (exit 64) when filters select none.
+std::vector<const Case*> select_cases(const Manifest& manifest,
+                                      const std::vector<std::string>& filters);
+
+/// Runs the selected cases in manifest order, printing one line per case on `console`, writes
+/// the report (when params.report_dir is set) and returns the outcome. Throws Interrupted when
+/// stopped (no report, no partial file), Error (exit 4) when a baseline or report cannot be
+/// written.
+RunSummary run_golden(const Manifest& manifest, const RunParams& params, const ImageMaker& make,
+                      std::ostream& console);
+
+}  // namespace phasespace::golden

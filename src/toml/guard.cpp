@@ -1,0 +1,147 @@
+#include "toml/guard.h"
+
+#include <cstdint>
+
+namespace phasespace::tomlio {
+namespace {
+
+bool is_ascii(char ch) { return static_cast<unsigned char>(ch) < 0x80; }
+
+/// "U+00DF" for the UTF-8 sequence at `at`, or "byte 0xNN" when it is not valid UTF-8.
+std::string character_name(std::string_view text, std::size_t at) {
+    const auto byte = [&](std::size_t i) { return static_cast<unsigned char>(text[i]); };
+    const unsigned char lead = byte(at);
+    const int extra = lead >= 0xf0 && lead < 0xf5 ? 3 : lead >= 0xe0 ? 2 : lead >= 0xc2 ? 1 : -1;
+    const char* hex = "0123456789ABCDEF";
+    std::uint32_t cp = extra == 3 ? lead & 0x07u : extra == 2 ? lead & 0x0fu : lead & 0x1fu;
+    bool valid = extra > 0 && text.size() - at > static_cast<std::size_t>(extra);
+    for (int i = 1; valid && i <= extra; ++i) {
+        const unsigned char c = byte(at + static_cast<std::size_t>(i));
+        valid = (c & 0xc0) == 0x80;
+        cp = (cp << 6) | (c & 0x3fu);
+    }
+    if (!valid) return std::string("byte 0x") + hex[lead >> 4] + hex[lead & 15];
+    std::string digits;
+    for (int shift = cp > 0xffff ? 20 : 12; shift >= 0; shift -= 4)
+        digits += hex[(cp >> shift) & 15];
+    return "U+" + digits;
+}
+
+/// The length of the valid UTF-8 prefix of `text` (RFC 3629: no overlong forms, surrogates or
+/// code points past U+10FFFF).
+std::size_t valid_utf8_prefix(std::string_view text) {
+    std::size_t i = 0;
+    while (i < text.size()) {
+        const auto b = [&](std::size_t k) { return static_cast<unsigned char>(text[i + k]); };
+        const unsigned char lead = b(0);
+        std::size_t n = 0;
+        unsigned char lo = 0x80, hi = 0xbf;  // the allowed range of the second byte
+        if (lead < 0x80) {
+            ++i;
+            continue;
+        } else if (lead >= 0xc2 && lead <= 0xdf) {
+            n = 2;
+        } else if (lead >= 0xe0 && lead <= 0xef) {
+            n = 3, lo = lead == 0xe0 ? 0xa0 : 0x80, hi = lead == 0xed ? 0x9f : 0xbf;
+        } else if (lead >= 0xf0 && lead <= 0xf4) {
+            n = 4, lo = lead == 0xf0 ? 0x90 : 0x80, hi = lead == 0xf4 ? 0x8f : 0xbf;
+        } else {
+            return i;
+        }
+        if (text.size() - i < n || b(1) < lo || b(1) > hi) return i;
+        for (std::size_t k = 2; k < n; ++k) {
+            if ((b(k) & 0xc0) != 0x80) return i;
+        }
+        i += n;
+    }
+    return i;
+}
+
+TomlHazard hazard_at(std::string_view text, std::size_t at, const std::string& where) {
+    TomlHazard h;
+    for (std::size_t i = 0; i < at; ++i) {
+        if (text[i] == '\n') {
+            ++h.line, h.column = 1;
+        } else if ((static_cast<unsigned char>(text[i]) & 0xc0) != 0x80) {
+            ++h.column;
+        }
+    }
+    h.what = "unexpected character " + character_name(text, at) + " " + where;
+    return h;
+}
+
+}  // namespace
+
+std::optional<TomlHazard> find_toml_hazard(std::string_view text) {
+    // toml++ decodes UTF-8 before it classifies anything and stops at the first invalid
+    // sequence with its own message; what follows that is never classified
+    const std::size_t n = valid_utf8_prefix(text);
+    const auto at = [&](std::size_t i, char ch) { return i < n && text[i] == ch; };
+    const auto triple = [&](std::size_t i, char q) {
+        return at(i, q) && at(i + 1, q) && at(i + 2, q);
+    };
+    // A quote opens a string only where TOML can have one: at the start of a line (after
+    // spaces) or after '=', '[', ',', '{' or '.'. Elsewhere (as in `dt = 0.5"...`) the text is
+    // malformed, and toml++ scans a bare value on through the quote, classifying what follows.
+    const auto opens_string = [](char before) {
+        return before == '\n' || before == '=' || before == '[' || before == ',' || before == '{' ||
+               before == '.';
+    };
+    char before = '\n';  // the last character outside strings on this line that is not a blank
+    std::size_t i = 0;
+    while (i < n) {
+        const char ch = text[i];
+        if ((ch == '"' || ch == '\'') && !opens_string(before)) {
+            before = ch;
+            ++i;
+        } else if (ch == '#') {
+            while (i < n && text[i] != '\n') ++i;
+        } else if ((ch == '"' || ch == '\'') && triple(i, ch)) {
+            // multi-line string: up to two more quotes before the closing three are content
+            i += 3;
+            while (i < n && !triple(i, ch)) {
+                if (ch == '"' && text[i] == '\\') {
+                    ++i;
+                    std::size_t j = i;
+                    while (j < n && (text[j] == ' ' || text[j] == '\t')) ++j;
+                    if (j < n && (text[j] == '\n' || text[j] == '\r')) {
+                        while (j < n && (text[j] == ' ' || text[j] == '\t' || text[j] == '\n' ||
+                                         text[j] == '\r')) {
+                            ++j;
+                        }
+                        if (j < n && !is_ascii(text[j])) {
+                            return hazard_at(text, j, "after a line-ending backslash");
+                        }
+                    } else if (j < n && !is_ascii(text[j])) {
+                        // toml++ skips the blanks after a backslash (a line-ending backslash
+                        // may have some) before it looks for the line end
+                        return hazard_at(text, j, "after a backslash (not an escape sequence)");
+                    }
+                }
+                ++i;
+            }
+            i += 3;
+            for (int k = 0; k < 2 && at(i, ch); ++k) ++i;
+            before = ch;
+        } else if (ch == '"' || ch == '\'') {
+            ++i;
+            while (i < n && text[i] != ch && text[i] != '\n') {
+                i += ch == '"' && text[i] == '\\' && !at(i + 1, '\n') ? 2 : 1;
+            }
+            ++i;
+            before = ch;
+        } else if (!is_ascii(ch)) {
+            return hazard_at(text, i, "outside a string or comment (TOML allows only ASCII there)");
+        } else {
+            if (ch == '\n') {
+                before = '\n';
+            } else if (ch != ' ' && ch != '\t' && ch != '\r') {
+                before = ch;
+            }
+            ++i;
+        }
+    }
+    return std::nullopt;
+}
+
+}  // namespace phasespace::tomlio
