@@ -188,7 +188,7 @@ class CaseImages {
             if (err >= 0) ::dup2(err, 1), ::dup2(err, 2);
             if (::chdir(dir.c_str()) != 0) ::_exit(126);
             ::execvp(args[0], args.data());
-            const char msg[] = "cannot session::execute the command\n";
+            const char msg[] = "cannot execute the command\n";
             [[maybe_unused]] const ssize_t w = ::write(2, msg, sizeof msg - 1);
             ::_exit(127);
         }
