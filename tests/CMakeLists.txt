@@ -24,6 +24,7 @@ add_subdirectory(render)
 add_subdirectory(fuzz)
 add_subdirectory(leak)
 add_subdirectory(golden)
+add_subdirectory(layers)
 
 # The GL backend libraries are opened with dlopen on first render, never linked (start-up of
 # commands that do not render); a library that cannot be loaded is a one-line error. Not in the

@@ -29,10 +29,6 @@
 namespace phasespace::app {
 namespace {
 
-volatile std::sig_atomic_t g_stop = 0;  ///< the signal that asked animate to stop; 0 = none
-
-extern "C" void on_stop_signal(int sig) { g_stop = sig; }
-
 struct AnimateOptions {
     std::string scene;
     std::optional<std::string> output, format, frames, from_frames;
@@ -105,8 +101,9 @@ int run_animate(const AnimateOptions& o) {
     if (o.frames) std::tie(p.first, p.last) = parse_frame_range(*o.frames);
     p.loop = o.loop;
     p.progress = !o.quiet && ::isatty(STDERR_FILENO);
-    core::handle_stop_signals(on_stop_signal, true);
-    p.stop = &g_stop;
+    // SA_RESTART: a frame written to ffmpeg's pipe is not cut short by the signal
+    const core::StopSignals stop({.restart = true, .second_signal_ends = false});
+    p.stop = stop.token().flag();
     const auto start = std::chrono::steady_clock::now();
     std::int64_t n = 0;
     if (o.from_frames) {

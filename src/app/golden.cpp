@@ -33,9 +33,7 @@ namespace {
 
 namespace fs = std::filesystem;
 
-volatile std::sig_atomic_t g_stop = 0;  ///< the signal that asked the run to stop; 0 = none
-
-extern "C" void on_golden_stop(int sig) { g_stop = sig; }
+core::StopToken g_stop;  ///< asks the run to stop: set while `golden run` runs
 
 [[noreturn]] void usage_error(const std::string& message) {
     throw Error(message + " (see phasespace golden run --help)", golden::exit_code::usage);
@@ -202,8 +200,8 @@ class CaseImages {
             if (r < 0 && errno != EINTR) throw Error("lost the process of case " + c.name);
             const double secs =
                 std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-            if (g_stop || secs > c.timeout) {
-                timed_out = !g_stop;
+            if (g_stop.requested() || secs > c.timeout) {
+                timed_out = !g_stop.requested();
                 ::kill(-pid, SIGTERM);
                 for (int i = 0; i < 200 && ::waitpid(pid, &status, WNOHANG) == 0; ++i) {
                     std::this_thread::sleep_for(std::chrono::milliseconds(10));
@@ -213,9 +211,9 @@ class CaseImages {
                     ::waitpid(pid, &status, 0);
                 }
                 ::kill(-pid, SIGKILL);  // stragglers of the group
-                if (g_stop) {
+                if (g_stop.requested()) {
                     fs::remove(out, ec);
-                    throw golden::Interrupted(g_stop, "the report was not written");
+                    throw core::Interrupted(g_stop.signal(), "the report was not written");
                 }
                 break;
             }
@@ -284,8 +282,9 @@ int run_golden(const GoldenCli& o) {
     params.ci = ci && *ci;
     params.report_dir = o.report;
     params.filters = o.filters;
-    params.stop = &g_stop;
-    core::handle_stop_signals(on_golden_stop, true);
+    const core::StopSignals stop({.restart = true, .second_signal_ends = false});
+    g_stop = stop.token();
+    params.stop = stop.token().flag();
     params.fingerprint = current_fingerprint(o.backend);
     CaseImages images(o.backend, manifest.dir);
     const golden::RunSummary summary = golden::run_golden(

@@ -41,10 +41,8 @@ struct InteractiveOptions {
     render::Backend backend = render::Backend::auto_;
 };
 
-/// The signal (SIGINT, SIGTERM) that arrived since it was last cleared; 0 = none.
-volatile std::sig_atomic_t g_signal = 0;
-
-extern "C" void on_signal(int sig) { g_signal = sig; }
+/// SIGINT and SIGTERM for the whole session; readline's key reader reaches it here.
+core::StopSignals* g_stop = nullptr;
 
 /// Readline's callbacks are plain C functions: they reach the session through this pointer,
 /// set only while the terminal loop runs.
@@ -96,14 +94,14 @@ int read_key(FILE* stream) {
         const ssize_t n = ::read(::fileno(stream), &ch, 1);
         if (n == 1) return ch;
         if (n == 0 || errno != EINTR) return EOF;
-        if (g_signal == SIGINT) {
-            g_signal = 0;
+        if (g_stop->signal() == SIGINT) {
+            g_stop->clear();
             rl_replace_line("", 0);
             std::fputs("^C", rl_outstream);
             rl_crlf();
             rl_on_new_line();
             rl_redisplay();
-        } else if (g_signal != 0) {
+        } else if (g_stop->signal() != 0) {
             rl_replace_line("", 0);
             return EOF;
         }
@@ -140,7 +138,7 @@ class LineReader {
     bool next(std::string& line) {
         if (!terminal_) {
             // a signal interrupts the read (no SA_RESTART): the session ends after it
-            return static_cast<bool>(std::getline(std::cin, line)) && g_signal == 0;
+            return static_cast<bool>(std::getline(std::cin, line)) && g_stop->signal() == 0;
         }
         char* text = readline("phasespace> ");
         if (!text) return false;
@@ -182,7 +180,10 @@ int run_interactive(const InteractiveOptions& o) {
 
     // SIGINT and SIGTERM stop an animation after its frame, interrupt the prompt, and end a
     // piped session after the command in progress (exit 130, 143).
-    core::handle_stop_signals(on_signal, false);  // a read waiting for input returns
+    // no SA_RESTART: a read waiting for input returns; a second Ctrl-C at a terminal clears
+    // the line again instead of ending the process
+    core::StopSignals stop({.restart = false, .second_signal_ends = false});
+    g_stop = &stop;
 
     session::keep_freed_memory();
     session::SessionOptions so;
@@ -190,7 +191,7 @@ int run_interactive(const InteractiveOptions& o) {
     so.overrides = sets;
     so.backend = o.backend;
     so.progress = ::isatty(STDERR_FILENO) != 0;
-    so.stop = &g_signal;
+    so.stop = stop.token().flag();
     std::filesystem::path source;
     std::string text = scene_text(o, source);
     const auto open_session = [&] {
@@ -237,12 +238,12 @@ int run_interactive(const InteractiveOptions& o) {
             }
         }
         if (reply.quit) break;
-        if (g_signal != 0) {
-            if (!terminal) return 128 + g_signal;
-            g_signal = 0;  // at a terminal, Ctrl-C stops what runs, not the session
+        if (stop.signal() != 0) {
+            if (!terminal) return exit_code::signal_base + stop.signal();
+            stop.clear();  // at a terminal, Ctrl-C stops what runs, not the session
         }
     }
-    if (g_signal != 0) return 128 + g_signal;
+    if (stop.signal() != 0) return exit_code::signal_base + stop.signal();
     return exit_code::ok;
 }
 

@@ -86,9 +86,8 @@ int run_render(const RenderOptions& o) {
         try {
             dest = render_scene_file(renderer, s, o.output, single, stop);
         } catch (const Interrupted& e) {
-            throw Interrupted(stop.signal(), std::string(e.what()) + " (" + std::to_string(i) +
-                                                 " of " + std::to_string(scenes.size()) +
-                                                 " scenes written)");
+            throw Interrupted(e.signal(), e.what_undone() + " (" + std::to_string(i) + " of " +
+                                              std::to_string(scenes.size()) + " scenes written)");
         }
         const double ms =
             std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start)

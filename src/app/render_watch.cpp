@@ -22,57 +22,6 @@
 #include "render/shader_library.h"
 
 namespace phasespace::app {
-namespace {
-
-volatile std::sig_atomic_t g_signal = 0;  ///< the signal StopSignals caught; 0 = none
-int g_wake[2] = {-1, -1};                 ///< the self-pipe the handler writes to
-
-extern "C" void on_render_stop_signal(int sig) {
-    const int saved = errno;
-    g_signal = sig;
-    const char byte = 1;
-    if (g_wake[1] >= 0) (void)!::write(g_wake[1], &byte, 1);
-    errno = saved;
-}
-
-std::string signal_name(int sig) { return sig == SIGTERM ? "SIGTERM" : "SIGINT"; }
-
-struct sigaction g_previous[2];
-
-}  // namespace
-
-StopSignals::StopSignals() {
-    if (::pipe2(g_wake, O_CLOEXEC | O_NONBLOCK) != 0) {
-        throw Error(std::string("cannot set up signal handling: ") + std::strerror(errno));
-    }
-    g_signal = 0;
-    struct sigaction action {};
-    action.sa_handler = on_render_stop_signal;
-    // no SA_RESTART: a blocking poll() returns at once; SA_RESETHAND: a second signal ends the
-    // process even while a long simulation is not checking the flag
-    action.sa_flags = SA_RESETHAND;
-    sigemptyset(&action.sa_mask);
-    sigaction(SIGINT, &action, &g_previous[0]);
-    sigaction(SIGTERM, &action, &g_previous[1]);
-}
-
-StopSignals::~StopSignals() {
-    sigaction(SIGINT, &g_previous[0], nullptr);
-    sigaction(SIGTERM, &g_previous[1], nullptr);
-    for (int& fd : g_wake) ::close(std::exchange(fd, -1));
-}
-
-int StopSignals::signal() const { return g_signal; }
-
-const volatile std::sig_atomic_t* StopSignals::flag() const { return &g_signal; }
-
-int StopSignals::wake_fd() const { return g_wake[0]; }
-
-void StopSignals::check(const std::string& what) const {
-    if (const int sig = g_signal; sig != 0) {
-        throw Interrupted(sig, "interrupted by " + signal_name(sig) + "; " + what);
-    }
-}
 
 std::filesystem::path render_scene_file(figure::SceneRenderer& renderer, const scene::Scene& s,
                                         const std::filesystem::path& output, bool single,
@@ -80,7 +29,7 @@ std::filesystem::path render_scene_file(figure::SceneRenderer& renderer, const s
     const std::filesystem::path dest = figure::output_path(s, output, single);
     const std::string not_written = dest.string() + " was not written";
     stop.check(not_written);
-    const std::vector<sim::BatchRun> runs = figure::simulate_scene(s, false, stop.flag());
+    const std::vector<sim::BatchRun> runs = figure::simulate_scene(s, false, stop.token());
     stop.check(not_written);
     const io::Image image = renderer.render(s, runs);
     stop.check(not_written);
@@ -279,7 +228,7 @@ int watch_scenes(const WatchParams& params, figure::SceneRenderer& renderer,
         }
     } catch (const Interrupted&) {
         std::cerr << "phasespace: " << clock_text() << " stopped watching ("
-                  << signal_name(stop.signal()) << ")" << std::endl;
+                  << core::signal_name(stop.signal()) << ")" << std::endl;
         return exit_code::ok;
     }
 }

@@ -9,36 +9,14 @@
 #include <vector>
 
 #include "core/error.h"
+#include "core/stop.h"
 #include "figure/render.h"
 #include "scene/scene.h"
 
 namespace phasespace::app {
 
-/// Thrown by StopSignals::check: the command was asked to stop (exit code 128 + signal).
-class Interrupted : public Error {
-  public:
-    Interrupted(int signal, const std::string& message) : Error(message, 128 + signal) {}
-};
-
-/// Catches SIGINT and SIGTERM for as long as it lives (one at a time in a process): the first
-/// one is recorded and makes wake_fd() readable; a second one has the default effect (the
-/// process ends at once), for work that does not look at the flag.
-class StopSignals {
-  public:
-    StopSignals();
-    ~StopSignals();
-    StopSignals(const StopSignals&) = delete;
-    StopSignals& operator=(const StopSignals&) = delete;
-
-    /// The signal received (SIGINT or SIGTERM), 0 while none has come.
-    int signal() const;
-    /// The flag the handler sets (for sim::RunParams::stop).
-    const volatile std::sig_atomic_t* flag() const;
-    /// A descriptor that becomes readable when a signal comes (for poll()).
-    int wake_fd() const;
-    /// Throws Interrupted "interrupted by SIGINT; `what`" once a signal has come.
-    void check(const std::string& what) const;
-};
+using core::Interrupted;
+using core::StopSignals;
 
 /// Renders `scene` into the PNG output_path(scene, output, single) names, checking `stop`
 /// during the simulation and before the drawing and the writing; returns the path written.

@@ -1,42 +1,50 @@
 #pragma once
-// Internal: row-band parallelism for the comparison passes. Every pass splits its rows into
-// contiguous bands, one per thread; what a band computes does not depend on the split, and
-// the bands' partial results are combined in row order, so the output is the same for every
-// thread count.
+// One pool of reused worker threads for every fan-out (stepping springs, CPU line bands, image
+// comparison bands, the font bake). Work is split into items whose results depend on the item
+// alone, so the output is the same bytes whatever the thread count; which thread runs an item
+// is left to the pool.
 
 #include <algorithm>
-#include <thread>
-#include <vector>
+#include <cstddef>
+#include <functional>
 
 namespace phasespace::core {
 
-/// The threads for a pass over `rows` rows: `requested`, or the hardware's when 0 (at most 8),
-/// never more than one per 64 rows (small images stay on the calling thread).
+/// The most threads one fan-out uses, the calling thread included.
+inline constexpr int kMaxThreads = 16;
+
+/// The threads `requested` means: itself when > 0, else one per core (at least 1); at most
+/// kMaxThreads either way.
+int thread_count(int requested);
+
+/// Calls body(i) for every i in [0, count) on up to `threads` threads (the calling thread
+/// takes part; thread_count(threads) of them at most) and returns when all calls are done.
+/// An exception from a body is rethrown here after the other calls ended (the first one).
+/// May be called from inside a body: the nested call is served by the caller too, so it
+/// cannot wait for itself.
+void parallel_for(std::size_t count, int threads, const std::function<void(std::size_t)>& body);
+
+/// The threads for a pass over `rows` image rows: thread_count(requested), never more than one
+/// per 64 rows (small images stay on the calling thread).
 inline int thread_count(int requested, int rows) {
-    int n = requested > 0 ? requested : static_cast<int>(std::thread::hardware_concurrency());
-    n = std::clamp(n, 1, requested > 0 ? requested : 8);
-    return std::max(1, std::min(n, rows / 64));
+    return std::max(1, std::min(thread_count(requested), rows / 64));
 }
 
-/// Calls body(band, first_row, end_row) for `bands` contiguous bands of `rows` rows, band 0 on
-/// the calling thread and the others on their own; returns when all are done. `body` must not
-/// throw.
+/// Calls body(band, first_row, end_row) for `bands` contiguous bands of `rows` rows, one band a
+/// thread; returns when all are done.
 template <class Body>
 void for_row_bands(int rows, int bands, const Body& body) {
     if (bands <= 1) {
         body(0, 0, rows);
         return;
     }
-    std::vector<std::jthread> workers;
-    workers.reserve(static_cast<std::size_t>(bands - 1));
     const auto first = [rows, bands](int band) {
         return static_cast<int>(static_cast<long long>(rows) * band / bands);
     };
-    for (int band = 1; band < bands; ++band) {
-        workers.emplace_back(
-            [&body, band, b0 = first(band), b1 = first(band + 1)] { body(band, b0, b1); });
-    }
-    body(0, 0, first(1));
-}  // the jthreads join here
+    parallel_for(static_cast<std::size_t>(bands), bands, [&](std::size_t b) {
+        const int band = static_cast<int>(b);
+        body(band, first(band), first(band + 1));
+    });
+}
 
 }  // namespace phasespace::core

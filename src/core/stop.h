@@ -1,21 +1,81 @@
 #pragma once
-// SIGINT and SIGTERM as requests to stop: the commands that honour them (animate, golden run,
-// interactive) route both to a handler that only stores the signal, and check it between units
-// of work, so nothing partial is left under a final name.
+// SIGINT and SIGTERM as requests to stop. A command holds one StopSignals while it runs; the
+// layers below poll the StopToken it hands out between units of work and end early, so that
+// nothing partial is left under a final name. The command then exits 128 + the signal.
 
 #include <csignal>
+#include <string>
+
+#include "core/error.h"
 
 namespace phasespace::core {
 
-/// Routes SIGINT and SIGTERM to `handler`; with `restart`, system calls they interrupt resume
-/// (SA_RESTART), without it a blocking read returns at once.
-inline void handle_stop_signals(void (*handler)(int), bool restart) {
-    struct sigaction action {};
-    action.sa_handler = handler;
-    action.sa_flags = restart ? SA_RESTART : 0;
-    sigemptyset(&action.sa_mask);
-    sigaction(SIGINT, &action, nullptr);
-    sigaction(SIGTERM, &action, nullptr);
-}
+/// Thrown where a stop request is noticed: exit code 128 + signal, message
+/// "interrupted by SIGINT; <what>".
+class Interrupted : public Error {
+  public:
+    Interrupted(int signal, const std::string& what);
+    int signal() const noexcept { return exit_code() - exit_code::signal_base; }
+    /// What was left undone: the message after "interrupted by SIGINT; ".
+    const std::string& what_undone() const noexcept { return what_; }
+
+  private:
+    std::string what_;
+};
+
+/// What the layers below a command poll: cheap to copy, async-signal-safe to set. A
+/// default-constructed token never asks to stop.
+class StopToken {
+  public:
+    StopToken() = default;
+    StopToken(const volatile std::sig_atomic_t* flag) : flag_(flag) {}  // NOLINT: implicit
+
+    /// The signal that asked to stop (SIGINT or SIGTERM), 0 while none has.
+    int signal() const noexcept { return flag_ != nullptr ? *flag_ : 0; }
+    bool requested() const noexcept { return signal() != 0; }
+    /// The flag itself (null: never stops), for code that stores the raw flag.
+    const volatile std::sig_atomic_t* flag() const noexcept { return flag_; }
+    /// Throws Interrupted "interrupted by SIGINT; `what`" once a stop was requested.
+    void throw_if_requested(const std::string& what) const;
+
+  private:
+    const volatile std::sig_atomic_t* flag_ = nullptr;
+};
+
+/// Catches SIGINT and SIGTERM for as long as it lives (one at a time in a process): the first
+/// signal is recorded, makes wake_fd() readable and is seen by every token().
+class StopSignals {
+  public:
+    struct Options {
+        /// System calls the signal interrupts resume (SA_RESTART); without it a blocking read
+        /// or poll returns at once with EINTR.
+        bool restart = false;
+        /// A second signal has the default effect (the process ends at once), for work that
+        /// does not look at the token (SA_RESETHAND).
+        bool second_signal_ends = true;
+    };
+    StopSignals() : StopSignals(Options{}) {}
+    explicit StopSignals(Options options);
+    ~StopSignals();
+    StopSignals(const StopSignals&) = delete;
+    StopSignals& operator=(const StopSignals&) = delete;
+
+    StopToken token() const;
+    /// The signal received (SIGINT or SIGTERM), 0 while none has come.
+    int signal() const;
+    /// A descriptor that becomes readable when a signal comes (for poll()).
+    int wake_fd() const;
+    /// Throws Interrupted "interrupted by SIGINT; `what`" once a signal has come.
+    void check(const std::string& what) const { token().throw_if_requested(what); }
+    /// Forgets the signal received and catches the next one again (an interactive session at
+    /// a terminal, where Ctrl-C stops what runs, not the session).
+    void clear();
+
+  private:
+    Options options_;
+};
+
+/// "SIGINT", "SIGTERM", else "signal N".
+std::string signal_name(int signal);
 
 }  // namespace phasespace::core

@@ -26,6 +26,46 @@ inline std::string one_line(std::string_view text) {
     return out;
 }
 
+/// `text` without the characters of `chars` at either end.
+inline std::string_view trim(std::string_view text, std::string_view chars = " \t") {
+    const std::size_t first = text.find_first_not_of(chars);
+    if (first == std::string_view::npos) return {};
+    return text.substr(first, text.find_last_not_of(chars) - first + 1);
+}
+
+/// One UTF-8 sequence read at the start of `text` (not empty).
+struct Utf8Char {
+    char32_t code_point = 0;  ///< when valid
+    std::size_t length = 1;   ///< bytes read: the whole sequence, or the invalid part of it
+    bool valid = false;       ///< RFC 3629: no overlong forms, surrogates or past U+10FFFF
+};
+
+/// Decodes the sequence at the start of `text`. An invalid one reports the lead byte and the
+/// continuation bytes that follow it (up to the length the lead announces) as its length.
+inline Utf8Char decode_utf8_char(std::string_view text) {
+    const auto* s = reinterpret_cast<const unsigned char*>(text.data());
+    const unsigned char b = s[0];
+    if (b < 0x80) return {b, 1, true};
+    std::size_t length = 0;
+    char32_t cp = 0, min = 0;
+    if ((b & 0xE0) == 0xC0) {
+        length = 2, cp = b & 0x1F, min = 0x80;
+    } else if ((b & 0xF0) == 0xE0) {
+        length = 3, cp = b & 0x0F, min = 0x800;
+    } else if ((b & 0xF8) == 0xF0) {
+        length = 4, cp = b & 0x07, min = 0x10000;
+    } else {
+        return {0, 1, false};
+    }
+    std::size_t k = 1;
+    for (; k < length && k < text.size() && (s[k] & 0xC0) == 0x80; ++k) {
+        cp = (cp << 6) | (s[k] & 0x3F);
+    }
+    const bool valid =
+        k == length && cp >= min && cp <= 0x10FFFF && !(cp >= 0xD800 && cp <= 0xDFFF);
+    return {valid ? cp : 0, k, valid};
+}
+
 /// The pieces of `text` between `sep` characters (empty pieces kept; "" gives one piece).
 inline std::vector<std::string_view> split(std::string_view text, char sep) {
     std::vector<std::string_view> parts;

@@ -792,7 +792,7 @@ double polygon_area(const std::vector<glm::dvec2>& poly) {
 }
 
 std::vector<sim::BatchRun> simulate_scene(const scene::Scene& s, bool every_step,
-                                          const volatile std::sig_atomic_t* stop) {
+                                          core::StopToken stop) {
     const sim::Ensemble initial = scene::make_ensemble(s);
     std::vector<sim::RunSpec> specs;
     for (const auto& name : s.sim.schemes)

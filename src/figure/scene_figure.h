@@ -6,6 +6,7 @@
 #include <string>
 #include <vector>
 
+#include "core/stop.h"
 #include "plot/figure.h"
 #include "scene/scene.h"
 #include "sim/run.h"
@@ -19,7 +20,7 @@ plot::Theme scene_theme(const scene::Scene& scene);
 /// recorded every sim.every steps, or every step when `every_step` is set (for runs_until).
 /// When `stop` becomes non-zero the runs end early (see sim::RunParams::stop) and are garbage.
 std::vector<sim::BatchRun> simulate_scene(const scene::Scene& scene, bool every_step = false,
-                                          const volatile std::sig_atomic_t* stop = nullptr);
+                                          core::StopToken stop = {});
 
 /// Copies of `every_step` (runs recorded at every step) cut at simulated time `t` [s]: a run at
 /// time step dt keeps its first round(t / dt) steps (at most all), recorded every sim.every

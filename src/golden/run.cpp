@@ -131,11 +131,6 @@ bool compare_with_baseline(const Case& c, const std::vector<std::byte>& baseline
 
 }  // namespace
 
-Interrupted::Interrupted(int signal, const std::string& what)
-    : Error(
-          std::string("interrupted by ") + (signal == SIGTERM ? "SIGTERM" : "SIGINT") + "; " + what,
-          128 + signal) {}
-
 std::vector<const Case*> select_cases(const Manifest& m, const std::vector<std::string>& filters) {
     std::vector<const Case*> out;
     for (const Case& c : m.cases) {

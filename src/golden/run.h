@@ -12,6 +12,7 @@
 #include <string_view>
 #include <vector>
 
+#include "core/stop.h"
 #include "golden/fingerprint.h"
 #include "golden/manifest.h"
 
@@ -26,11 +27,7 @@ enum class UpdateMode {
 };
 inline constexpr std::string_view update_mode_names[] = {"none", "missing", "changed", "all"};
 
-/// A run stopped by SIGINT or SIGTERM (exit code 128 + signal).
-class Interrupted : public Error {
-  public:
-    explicit Interrupted(int signal, const std::string& what);
-};
+using core::Interrupted;
 
 enum class Status { passed, failed, written, updated };
 inline constexpr std::string_view status_names[] = {"passed", "failed", "written", "updated"};

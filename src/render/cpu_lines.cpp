@@ -1,14 +1,13 @@
 #include "render/cpu_lines.h"
 
 #include <algorithm>
-#include <atomic>
 #include <cmath>
 #include <cstring>
-#include <thread>
 
 #include <glm/geometric.hpp>
 
 #include "core/error.h"
+#include "core/parallel.h"
 
 namespace phasespace::render {
 
@@ -244,18 +243,9 @@ void CpuLines::draw(std::span<const LineVertex> v, std::span<const LineRange> li
         }
     };
 
-    int n = threads > 0 ? threads : static_cast<int>(std::thread::hardware_concurrency());
-    n = std::clamp(n, 1, 16);
-    if (entries_.size() < 2048) n = 1;
-    n = std::min(n, band_count);
-    std::atomic<int> next{0};
-    auto work = [&] {
-        for (int band = next++; band < band_count; band = next++) draw_band(band);
-    };
-    std::vector<std::jthread> pool;
-    pool.reserve(static_cast<std::size_t>(n - 1));
-    for (int k = 1; k < n; ++k) pool.emplace_back(work);
-    work();
+    const int n = entries_.size() < 2048 ? 1 : std::min(core::thread_count(threads), band_count);
+    core::parallel_for(static_cast<std::size_t>(band_count), n,
+                       [&](std::size_t band) { draw_band(static_cast<int>(band)); });
 }
 
 }  // namespace phasespace::render

@@ -824,8 +824,7 @@ void validate_runs(const Reader& r, const Table& sim_table, const Table& initial
         } catch (const InvalidInput& e) {
             r.fail(sim_table, scene_terms(e.what()) + " (at dt = " + format_number(dt) + ")");
         }
-        const double samples =
-            static_cast<double>(p.steps / p.every + 1 + (p.steps % p.every != 0));
+        const double samples = static_cast<double>(sim::Trajectory::sample_count(p.steps, p.every));
         total += static_cast<double>(scene.sim.schemes.size()) *
                  sim::Trajectory::bytes(springs, samples);
         work +=
@@ -862,12 +861,6 @@ void validate_runs(const Reader& r, const Table& sim_table, const Table& initial
 
 // ------------------------------------------------------------------------------------------
 // Overrides
-
-std::string_view trim(std::string_view s) {
-    while (!s.empty() && (s.front() == ' ' || s.front() == '\t')) s.remove_prefix(1);
-    while (!s.empty() && (s.back() == ' ' || s.back() == '\t')) s.remove_suffix(1);
-    return s;
-}
 
 /// "panel[0].kind" and "panel.0.kind" -> {"panel", "0", "kind"}.
 std::vector<std::string> split_key_path(std::string_view path, const std::string& label) {

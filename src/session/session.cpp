@@ -1,4 +1,5 @@
 #include "session/session.h"
+#include "core/text.h"
 
 #include <malloc.h>
 #include <algorithm>
@@ -22,12 +23,6 @@ namespace {
 
 constexpr double kMaxSteps = 1e15;  ///< as scene files allow
 constexpr std::string_view kCheckSource = "<session>";
-
-std::string_view trim(std::string_view s) {
-    while (!s.empty() && (s.front() == ' ' || s.front() == '\t')) s.remove_prefix(1);
-    while (!s.empty() && (s.back() == ' ' || s.back() == '\t')) s.remove_suffix(1);
-    return s;
-}
 
 /// `message` with its leading `label` (the override it was given as) replaced by `command`,
 /// or `command` put in front.

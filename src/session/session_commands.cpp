@@ -1,4 +1,5 @@
 #include "session/session_commands.h"
+#include "core/text.h"
 
 #include <algorithm>
 #include <charconv>
@@ -62,11 +63,7 @@ const CommandHelp* find_help(std::string_view name) {
     return nullptr;
 }
 
-std::string_view trim(std::string_view s) {
-    while (!s.empty() && std::isspace(static_cast<unsigned char>(s.front()))) s.remove_prefix(1);
-    while (!s.empty() && std::isspace(static_cast<unsigned char>(s.back()))) s.remove_suffix(1);
-    return s;
-}
+std::string_view trim(std::string_view s) { return phasespace::trim(s, " \t\n\v\f\r"); }
 
 std::string unknown_command(std::string_view name) {
     std::string names;

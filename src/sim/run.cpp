@@ -1,5 +1,7 @@
 #include "sim/run.h"
 
+#include "core/parallel.h"
+
 #include <algorithm>
 #include <bitset>
 #include <cmath>
@@ -79,7 +81,7 @@ void record_row(const Ensemble& e, std::size_t first, std::size_t count, Traject
 }
 
 std::string samples_text(std::size_t springs, const RunParams& p) {
-    const std::int64_t samples = p.steps / p.every + 1 + (p.steps % p.every != 0);
+    const std::int64_t samples = Trajectory::sample_count(p.steps, p.every);
     return std::to_string(springs) + " springs x " + std::to_string(samples) + " samples";
 }
 
@@ -88,11 +90,6 @@ std::string samples_text(std::size_t springs, const RunParams& p) {
 std::size_t RunResult::diverged() const {
     return static_cast<std::size_t>(
         std::count_if(nonfinite_step.begin(), nonfinite_step.end(), [](auto s) { return s >= 0; }));
-}
-
-int resolve_threads(int threads) {
-    if (threads > 0) return threads;
-    return std::max(1, static_cast<int>(std::thread::hardware_concurrency()));
 }
 
 void validate(const RunParams& p) {
@@ -112,7 +109,7 @@ void validate(const RunParams& p) {
 }
 
 void check_trajectory_budget(std::size_t springs, const RunParams& p) {
-    const double samples = static_cast<double>(p.steps / p.every + 1 + (p.steps % p.every != 0));
+    const double samples = static_cast<double>(Trajectory::sample_count(p.steps, p.every));
     const double bytes = Trajectory::bytes(static_cast<double>(springs), samples);
     if (bytes > static_cast<double>(p.memory_budget)) {
         throw InvalidInput("recording " + samples_text(springs, p) + " needs " +
@@ -136,7 +133,7 @@ RunResult run(const Scheme& scheme, Ensemble& ensemble, const RunParams& params,
     result.nonfinite_step.assign(n, -1);
     const std::size_t tiles = (n + kTileSprings - 1) / kTileSprings;
     const std::size_t workers =
-        std::min<std::size_t>(static_cast<std::size_t>(resolve_threads(params.threads)), tiles);
+        std::min<std::size_t>(static_cast<std::size_t>(core::thread_count(params.threads)), tiles);
     // Each worker owns whole tiles. The steps go in intervals of kCheckInterval, every tile
     // of the worker through one interval before the next: recorded rows are then written
     // close together in memory (the same bits as tile by tile: each spring takes the same
@@ -153,7 +150,7 @@ RunResult run(const Scheme& scheme, Ensemble& ensemble, const RunParams& params,
             }
         }
         for (std::int64_t s0 = 0; s0 < params.steps; s0 += kCheckInterval) {
-            if (params.stop != nullptr && *params.stop != 0) return;
+            if (params.stop.requested()) return;
             const std::int64_t steps = std::min(kCheckInterval, params.steps - s0);
             for (std::size_t t = begin; t < end; ++t) {
                 const auto [first, count] = tile_springs(t);
@@ -168,14 +165,7 @@ RunResult run(const Scheme& scheme, Ensemble& ensemble, const RunParams& params,
             }
         }
     };
-    if (workers == 1) {
-        work(0);
-    } else {
-        std::vector<std::jthread> pool;
-        pool.reserve(workers - 1);
-        for (std::size_t w = 1; w < workers; ++w) pool.emplace_back(work, w);
-        work(0);
-    }
+    core::parallel_for(workers, static_cast<int>(workers), work);
     return result;
 }
 
@@ -189,8 +179,7 @@ std::vector<BatchRun> run_batch(const std::vector<RunSpec>& specs, const Ensembl
         p.dt = spec.dt;
         validate(p);
         check_trajectory_budget(initial.size(), p);
-        const double samples =
-            static_cast<double>(p.steps / p.every + 1 + (p.steps % p.every != 0));
+        const double samples = static_cast<double>(Trajectory::sample_count(p.steps, p.every));
         total += Trajectory::bytes(static_cast<double>(initial.size()), samples);
     }
     if (total > static_cast<double>(params.memory_budget)) {

@@ -7,6 +7,7 @@
 #include <cstdint>
 #include <vector>
 
+#include "core/stop.h"
 #include "sim/ensemble.h"
 #include "sim/registry.h"
 #include "sim/trajectory.h"
@@ -19,9 +20,9 @@ struct RunParams {
     std::int64_t every = 1;     ///< record every `every`-th step (and the last), >= 1
     int threads = 0;            ///< worker threads, 0 = one per core
     std::size_t memory_budget = kDefaultMemoryBudget;  ///< bytes a trajectory may take
-    /// when set and non-zero (a signal handler sets it), the run stops within 256 steps; the
-    /// ensemble, trajectory and result are then incomplete and only fit for discarding
-    const volatile std::sig_atomic_t* stop = nullptr;
+    /// once it asks to stop, the run stops within 256 steps; the ensemble, trajectory and
+    /// result are then incomplete and only fit for discarding
+    core::StopToken stop;
 };
 
 /// The most spring-steps (springs x steps, summed over runs) a scene or `simulate` may ask
@@ -76,8 +77,5 @@ struct BatchRun {
 /// The combined memory of all trajectories is checked against params.memory_budget first.
 std::vector<BatchRun> run_batch(const std::vector<RunSpec>& specs, const Ensemble& initial,
                                 const RunParams& params);
-
-/// The number of worker threads `threads` means (0 = hardware concurrency, at least 1).
-int resolve_threads(int threads);
 
 }  // namespace phasespace::sim

@@ -41,6 +41,10 @@ class Trajectory {
   public:
     /// The sample steps of a run of `steps` steps recording every `every`-th.
     static std::vector<std::int64_t> sample_steps(std::int64_t steps, std::int64_t every);
+    /// How many samples sample_steps(steps, every) holds.
+    static constexpr std::int64_t sample_count(std::int64_t steps, std::int64_t every) {
+        return steps / every + 1 + (steps % every != 0 ? 1 : 0);
+    }
     /// Bytes a trajectory of `springs` springs and `samples` samples takes.
     static double bytes(double springs, double samples) {
         const double tile = static_cast<double>(kTileSprings);

@@ -1,4 +1,5 @@
 #include "text/font.h"
+#include "core/text.h"
 
 #include <stb_truetype.h>
 
@@ -51,38 +52,10 @@ constexpr std::pair<std::string_view, char32_t> kSymbols[] = {
 std::vector<char32_t> decode_utf8(std::string_view text) {
     std::vector<char32_t> out;
     out.reserve(text.size());
-    const auto* s = reinterpret_cast<const unsigned char*>(text.data());
-    const std::size_t n = text.size();
-    std::size_t i = 0;
-    while (i < n) {
-        const unsigned char b = s[i];
-        int length = 0;
-        char32_t cp = 0, min = 0;
-        if (b < 0x80) {
-            out.push_back(b);
-            ++i;
-            continue;
-        } else if ((b & 0xE0) == 0xC0) {
-            length = 2, cp = b & 0x1F, min = 0x80;
-        } else if ((b & 0xF0) == 0xE0) {
-            length = 3, cp = b & 0x0F, min = 0x800;
-        } else if ((b & 0xF8) == 0xF0) {
-            length = 4, cp = b & 0x07, min = 0x10000;
-        } else {
-            out.push_back(kReplacement);
-            ++i;
-            continue;
-        }
-        int k = 1;
-        for (; k < length && i + k < n && (s[i + k] & 0xC0) == 0x80; ++k) {
-            cp = (cp << 6) | (s[i + k] & 0x3F);
-        }
-        if (k < length || cp < min || cp > 0x10FFFF || (cp >= 0xD800 && cp <= 0xDFFF)) {
-            out.push_back(kReplacement);
-        } else {
-            out.push_back(cp);
-        }
-        i += static_cast<std::size_t>(k);
+    while (!text.empty()) {
+        const Utf8Char c = decode_utf8_char(text);
+        out.push_back(c.valid ? c.code_point : kReplacement);
+        text.remove_prefix(c.length);
     }
     return out;
 }

@@ -4,13 +4,12 @@
 #include <libdeflate.h>
 
 #include <algorithm>
-#include <atomic>
 #include <cstring>
 #include <system_error>
-#include <thread>
 #include <unordered_map>
 
 #include "core/error.h"
+#include "core/parallel.h"
 #include "text/font_impl.h"
 
 namespace phasespace::text {
@@ -95,18 +94,7 @@ void Font::Impl::build(const unsigned char* data, const std::string& name) {
     // Each glyph's field is computed on its own (stb_truetype only reads the font), so the
     // glyphs are shared out over the cores; each lands in its own slot, so the atlas is the
     // same whatever the thread count (and the calling thread bakes alone if none can start).
-    std::atomic<std::size_t> next{0};
-    auto work = [&] {
-        for (std::size_t s = next++; s < glyphs.size(); s = next++) bake(s);
-    };
-    std::vector<std::thread> helpers;
-    const unsigned cores = std::min(std::thread::hardware_concurrency(), 8u);
-    try {
-        for (unsigned t = 1; t < cores; ++t) helpers.emplace_back(work);
-    } catch (const std::system_error&) {
-    }
-    work();
-    for (std::thread& t : helpers) t.join();
+    core::parallel_for(glyphs.size(), 0, bake);
     std::vector<int> order(glyphs.size());
     for (std::size_t s = 0; s < order.size(); ++s) order[s] = static_cast<int>(s);
     std::stable_sort(order.begin(), order.end(),

@@ -1,4 +1,5 @@
 #include "toml/guard.h"
+#include "core/text.h"
 
 #include <cstdint>
 
@@ -27,32 +28,13 @@ std::string character_name(std::string_view text, std::size_t at) {
     return "U+" + digits;
 }
 
-/// The length of the valid UTF-8 prefix of `text` (RFC 3629: no overlong forms, surrogates or
-/// code points past U+10FFFF).
+/// The length of the valid UTF-8 prefix of `text`.
 std::size_t valid_utf8_prefix(std::string_view text) {
     std::size_t i = 0;
     while (i < text.size()) {
-        const auto b = [&](std::size_t k) { return static_cast<unsigned char>(text[i + k]); };
-        const unsigned char lead = b(0);
-        std::size_t n = 0;
-        unsigned char lo = 0x80, hi = 0xbf;  // the allowed range of the second byte
-        if (lead < 0x80) {
-            ++i;
-            continue;
-        } else if (lead >= 0xc2 && lead <= 0xdf) {
-            n = 2;
-        } else if (lead >= 0xe0 && lead <= 0xef) {
-            n = 3, lo = lead == 0xe0 ? 0xa0 : 0x80, hi = lead == 0xed ? 0x9f : 0xbf;
-        } else if (lead >= 0xf0 && lead <= 0xf4) {
-            n = 4, lo = lead == 0xf0 ? 0x90 : 0x80, hi = lead == 0xf4 ? 0x8f : 0xbf;
-        } else {
-            return i;
-        }
-        if (text.size() - i < n || b(1) < lo || b(1) > hi) return i;
-        for (std::size_t k = 2; k < n; ++k) {
-            if ((b(k) & 0xc0) != 0x80) return i;
-        }
-        i += n;
+        const Utf8Char c = decode_utf8_char(text.substr(i));
+        if (!c.valid) return i;
+        i += c.length;
     }
     return i;
 }

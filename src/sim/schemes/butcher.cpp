@@ -14,11 +14,7 @@ namespace {
 
 constexpr int kMaxStages = 16;
 
-std::string_view trim(std::string_view s) {
-    while (!s.empty() && s.front() == ' ') s.remove_prefix(1);
-    while (!s.empty() && s.back() == ' ') s.remove_suffix(1);
-    return s;
-}
+std::string_view trim(std::string_view s) { return phasespace::trim(s, " "); }
 
 double parse_number(std::string_view text, std::string_view spec) {
     text = trim(text);
