@@ -2,6 +2,7 @@ add_library(phasespace_sim STATIC
   ensemble.cpp
   initial_conditions.cpp
   registry.cpp
+  recording.cpp
   run.cpp
   trajectory.cpp
   schemes/backward_euler.cpp

@@ -62,14 +62,12 @@ struct BatchRun {
     Ensemble final_state;
     Trajectory trajectory;
     RunResult result;
-    /// A streamed animation recording (animation::StreamedRuns) may hold only the samples its next
-    /// frames read: then (first_kept > 0) the trajectory's row 0 is sample 0, its row r >= 1 is
-    /// sample first_kept + r - 1, the samples are at the multiples of trajectory.every() but
-    /// the last, which is at step last_step, and dropped_max_abs_q holds per spring the largest
-    /// finite |q| of the samples not held. first_kept = 0: the trajectory holds every sample.
-    std::size_t first_kept = 0;
-    std::int64_t last_step = 0;
-    std::vector<double> dropped_max_abs_q;
+    /// The window of a sim::WindowedRecording (sim/recording.h), which may hold only the samples
+    /// its caller still reads; the layout of a windowed trajectory is documented there.
+    /// first_kept = 0 (every run but a windowed one): the trajectory holds every sample.
+    std::size_t first_kept = 0;             ///< first sample held after sample 0, or 0
+    std::int64_t last_step = 0;             ///< step of the last sample, when first_kept > 0
+    std::vector<double> dropped_max_abs_q;  ///< per spring: largest finite |q| not held
 };
 
 /// Runs every spec on a copy of `initial` (schemes x dt values), recording trajectories.

@@ -3,5 +3,6 @@ phasespace_add_test(phasespace_sim_tests
     butcher_test.cpp
     initial_conditions_test.cpp
     notes_schemes_test.cpp
+    recording_test.cpp
     run_test.cpp
   LIBRARIES phasespace_sim GTest::gmock)
