@@ -1,30 +1,27 @@
 // `phasespace animate SCENE`: scene files to PNG frames, animated GIFs or videos.
-#include "animation/animate.h"
 #include <unistd.h>
+
 #include <CLI/CLI.hpp>
-#include <algorithm>
-#include <array>
 #include <chrono>
-#include <cmath>
-#include <condition_variable>
+#include <csignal>
 #include <cstdio>
-#include <deque>
 #include <exception>
+#include <filesystem>
 #include <iostream>
-#include <map>
 #include <memory>
-#include <mutex>
 #include <optional>
-#include <thread>
-#include "analysis/energy.h"
-#include "animation/video.h"
+#include <string>
+#include <tuple>
+#include <utility>
+#include <vector>
+
+#include "animation/animate.h"
 #include "app/commands.h"
 #include "app/render_options.h"
 #include "core/error.h"
 #include "core/stop.h"
-#include "figure/scene_figure.h"
-#include "io/gif.h"
-#include "io/png.h"
+#include "figure/render.h"
+#include "scene/scene.h"
 
 namespace phasespace::app {
 namespace {

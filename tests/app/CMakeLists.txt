@@ -8,10 +8,6 @@ phasespace_add_test(phasespace_figure_tests
   SOURCES figure_test.cpp
   LIBRARIES phasespace_app GTest::gmock)
 
-phasespace_add_test(phasespace_animate_tests
-  SOURCES animate_test.cpp
-  LIBRARIES phasespace_app GTest::gmock)
-
 phasespace_add_test(phasespace_animate_cli_tests
   SOURCES animate_cli_test.cpp
   LIBRARIES phasespace_core GTest::gmock)

@@ -1,0 +1,57 @@
+#include "animation/frame_renderer.h"
+
+#include <cassert>
+
+#include "figure/scene_figure.h"
+#include "plot/figure.h"
+#include "render/canvas.h"
+
+namespace phasespace::animation {
+
+FrameRenderer::FrameRenderer(figure::SceneRenderer& renderer, const scene::Scene& s)
+    : renderer_(renderer), scene_(s), theme_(figure::scene_theme(s)) {}
+
+void FrameRenderer::render(const std::vector<sim::BatchRun>& runs, io::Image* image) {
+    const figure::SceneFigure fig = figure::build_scene_figure(scene_, runs);
+    render::Canvas& canvas = renderer_.canvas_for(scene_);
+    const int w = scene_.figure.width, h = scene_.figure.height;
+    bool pieces = false;
+    for (const plot::Panel& p : fig.figure.panels)
+        for (const plot::Series& ser : p.series) pieces |= ser.chunk >= 0;
+    if (!pieces) {
+        if (image == nullptr) return;
+        plot::draw_figure(fig.figure, theme_, canvas, w, h);
+        canvas.render_into(*image);
+        return;
+    }
+    const int done = fig.finished_pieces;
+    // the layer holds the under pass and the finished pieces, if the under pass is the same
+    plot::draw_figure(fig.figure, theme_, canvas, w, h, {true, 0, 0, false});
+    const std::uint64_t under = canvas.draws_hash();
+    if (layer_pieces_ < 0 || !canvas.has_layer() || under != under_hash_ || done < layer_pieces_) {
+        // samples_needed() lets the recording drop only samples of pieces the layer holds, so
+        // a layer drawn anew needs every sample still held
+        for ([[maybe_unused]] const sim::BatchRun& r : runs)
+            assert(r.first_kept == 0 && "the orbit pieces to redraw were dropped");
+        plot::draw_figure(fig.figure, theme_, canvas, w, h, {true, 0, done, false});
+        canvas.draw();
+        canvas.save_layer();
+        under_hash_ = under, layer_pieces_ = done;
+    } else if (done > layer_pieces_) {
+        plot::draw_figure(fig.figure, theme_, canvas, w, h, {false, layer_pieces_, done, false});
+        canvas.draw_over_layer();
+        canvas.save_layer();
+        layer_pieces_ = done;
+    }
+    if (image == nullptr) return;
+    plot::draw_figure(fig.figure, theme_, canvas, w, h, {false, done, 1 << 30, true});
+    canvas.draw_over_layer();
+    canvas.read_into(*image);
+}
+
+std::vector<std::size_t> FrameRenderer::samples_needed(
+    const std::vector<sim::BatchRun>& runs) const {
+    return figure::samples_needed_from(scene_, runs, layer_pieces_);
+}
+
+}  // namespace phasespace::animation

@@ -1,0 +1,5 @@
+phasespace_add_test(phasespace_animation_tests
+  SOURCES
+    animate_test.cpp
+    gif_test.cpp
+  LIBRARIES phasespace_animation GTest::gmock)
