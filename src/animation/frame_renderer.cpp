@@ -1,6 +1,5 @@
 #include "animation/frame_renderer.h"
-
-#include <cassert>
+#include "core/check.h"
 
 #include "figure/scene_figure.h"
 #include "plot/figure.h"
@@ -32,7 +31,7 @@ void FrameRenderer::render(const std::vector<sim::BatchRun>& runs, io::Image* im
         // samples_needed() lets the recording drop only samples of pieces the layer holds, so
         // a layer drawn anew needs every sample still held
         for ([[maybe_unused]] const sim::BatchRun& r : runs)
-            assert(r.first_kept == 0 && "the orbit pieces to redraw were dropped");
+            PHASESPACE_CHECK(r.first_kept == 0);  // the orbit pieces to redraw were dropped
         plot::draw_figure(fig.figure, theme_, canvas, w, h, {true, 0, done, false});
         canvas.draw();
         canvas.save_layer();

@@ -4,7 +4,7 @@
 
 #include "app/commands.h"
 #include "core/error.h"
-#include "core/process.h"
+#include "core/malloc_tuning.h"
 
 int main(int argc, char** argv) {
     using namespace phasespace;

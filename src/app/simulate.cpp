@@ -104,7 +104,13 @@ int run_simulate(const SimulateOptions& o) {
         states, values("--m", o.m, "mass m", true), values("--k", o.k, "stiffness k", true),
         values("--c", o.c, "damping c", false), params.memory_budget);
     sim::validate(initial);
-    sim::check_trajectory_budget(initial.size(), params);
+    try {
+        sim::check_trajectory_budget(initial.size(), params);
+    } catch (const sim::InvalidRunParams& e) {
+        throw InvalidInput(std::string(e.what()) +
+                           "; record every n-th step (--every), or use fewer steps or springs, "
+                           "or raise the budget (--memory-budget)");
+    }
     const double work = static_cast<double>(initial.size()) * static_cast<double>(params.steps) *
                         static_cast<double>(schemes.size() * dts.size());
     if (work > sim::kMaxSpringSteps) {

@@ -17,6 +17,14 @@ namespace phasespace::core {
 
 }  // namespace phasespace::core
 
-#define PHASESPACE_CHECK(condition)                                                          \
-    ((condition) ? static_cast<void>(0)                                                      \
+#define PHASESPACE_CHECK(condition)     \
+    ((condition) ? static_cast<void>(0) \
                  : ::phasespace::core::check_failed(#condition, __FILE__, __LINE__))
+
+/// PHASESPACE_DCHECK(condition): the same, in builds without NDEBUG only: for per-pixel and
+/// per-sample accessors, where a check in every call would cost.
+#ifdef NDEBUG
+#define PHASESPACE_DCHECK(condition) static_cast<void>(0)
+#else
+#define PHASESPACE_DCHECK(condition) PHASESPACE_CHECK(condition)
+#endif

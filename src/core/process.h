@@ -1,25 +1,69 @@
 #pragma once
-// Process-wide tuning done first thing in main() (phasespace and phasespace_bench).
+// Child processes: started with posix_spawn (no fork of a process that holds threads and a GL
+// context), waited for without polling (a pidfd), ended within a bound when a deadline passes
+// or a stop is requested: SIGTERM, then SIGKILL after a grace period.
 
-#if defined(__GLIBC__)
-#include <malloc.h>
-#endif
+#include <sys/types.h>
 
-namespace phasespace {
+#include <limits>
+#include <string>
+#include <vector>
 
-/// Makes glibc's malloc keep and reuse the big buffers phasespace allocates over and over
-/// (16 MiB RGBA frames and decoded images, GIF and video frames): by default a block of
-/// 128 KiB or more is its own mmap, returned to the kernel when freed, so that every frame
-/// pays its page faults again (4096 of them for 16 MiB, costly on a VM). Blocks up to 32 MiB
-/// (glibc's largest threshold) now come from the heap, which is trimmed only past 512 MiB of
-/// free space at its top and grows 64 MiB at a time. Images above 32 MiB are still mmaps.
-/// Elsewhere than glibc it does nothing.
-inline void tune_malloc() noexcept {
-#if defined(__GLIBC__)
-    mallopt(M_MMAP_THRESHOLD, 32 << 20);
-    mallopt(M_TRIM_THRESHOLD, 512 << 20);
-    mallopt(M_TOP_PAD, 64 << 20);
-#endif
-}
+#include "core/stop.h"
 
-}  // namespace phasespace
+namespace phasespace::core {
+
+struct SpawnOptions {
+    std::vector<std::string> argv;  ///< argv[0] is searched on PATH when it has no '/'
+    std::string working_dir;        ///< empty: the caller's
+    int stdin_fd = -1;              ///< the child's stdin (the parent keeps its copy); -1: /dev/null
+    std::string stdout_path;        ///< truncated and written; empty: /dev/null
+    std::string stderr_path;        ///< likewise; empty: /dev/null
+    bool stderr_to_stdout = false;  ///< stderr goes where stdout goes (stderr_path unused)
+    bool own_process_group = false; ///< a group of its own, so that ending it ends its children
+};
+
+/// How a child ended.
+struct ChildExit {
+    enum class How { exited, signaled, timed_out, stopped };
+    How how = How::exited;
+    int code = 0;  ///< exit status (exited) or signal number (signaled); 0 for the others
+
+    /// "exit code 3", "signal 9", "timed out", "stopped".
+    std::string describe() const;
+};
+
+/// A running child process; ended (terminate()) if still running when destroyed.
+class Child {
+  public:
+    /// Starts `options.argv`. Throws Error naming argv[0] when it cannot be started (a missing
+    /// program is found at once: posix_spawn reports the exec failure).
+    explicit Child(const SpawnOptions& options);
+    ~Child();
+    Child(const Child&) = delete;
+    Child& operator=(const Child&) = delete;
+
+    pid_t pid() const { return pid_; }
+
+    /// Waits until the child exits, `timeout_seconds` pass, or `stop` asks to stop; in the two
+    /// last cases the child is terminated (within `grace_seconds` + the time SIGKILL takes).
+    ChildExit wait(double timeout_seconds = std::numeric_limits<double>::infinity(),
+                   StopToken stop = {}, double grace_seconds = 2.0);
+
+    /// SIGTERM to the child (its group when it has one), SIGKILL after `grace_seconds`, then
+    /// the rest of its group; returns once it is reaped.
+    ChildExit terminate(double grace_seconds = 2.0);
+
+  private:
+    /// Waits at most `seconds` for the exit (also on the stop token's wake descriptor); true
+    /// when the child was reaped into `status_`.
+    bool await(double seconds, const StopToken& stop);
+    void signal_group(int sig) const;
+
+    pid_t pid_ = -1;
+    int pidfd_ = -1;
+    bool group_ = false;
+    int status_ = 0;
+};
+
+}  // namespace phasespace::core

@@ -62,7 +62,7 @@ StopSignals::~StopSignals() {
     g_signal = 0;
 }
 
-StopToken StopSignals::token() const { return StopToken(&g_signal); }
+StopToken StopSignals::token() const { return StopToken(&g_signal, g_wake[0]); }
 
 int StopSignals::signal() const { return g_signal; }
 

@@ -28,18 +28,22 @@ class Interrupted : public Error {
 class StopToken {
   public:
     StopToken() = default;
-    StopToken(const volatile std::sig_atomic_t* flag) : flag_(flag) {}  // NOLINT: implicit
+    StopToken(const volatile std::sig_atomic_t* flag, int wake_fd = -1)  // NOLINT: implicit
+        : flag_(flag), wake_fd_(wake_fd) {}
 
     /// The signal that asked to stop (SIGINT or SIGTERM), 0 while none has.
     int signal() const noexcept { return flag_ != nullptr ? *flag_ : 0; }
     bool requested() const noexcept { return signal() != 0; }
     /// The flag itself (null: never stops), for code that stores the raw flag.
     const volatile std::sig_atomic_t* flag() const noexcept { return flag_; }
+    /// A descriptor that becomes readable once a stop is requested (for poll()), or -1.
+    int wake_fd() const noexcept { return wake_fd_; }
     /// Throws Interrupted "interrupted by SIGINT; `what`" once a stop was requested.
     void throw_if_requested(const std::string& what) const;
 
   private:
     const volatile std::sig_atomic_t* flag_ = nullptr;
+    int wake_fd_ = -1;
 };
 
 /// Catches SIGINT and SIGTERM for as long as it lives (one at a time in a process): the first

@@ -1,7 +1,6 @@
 #pragma once
 // A small RGBA8 image value type: rows top-down, straight (not premultiplied) alpha.
 
-#include <cassert>
 #include <cstddef>
 #include <cstdint>
 #include <memory>
@@ -9,6 +8,8 @@
 #include <span>
 #include <utility>
 #include <vector>
+
+#include "core/check.h"
 
 namespace phasespace::io {
 
@@ -75,12 +76,12 @@ class Image {
     bool empty() const { return width_ == 0 || height_ == 0; }
 
     Rgba8 get(int x, int y) const {
-        assert(x >= 0 && x < width_ && y >= 0 && y < height_);
+        PHASESPACE_DCHECK(x >= 0 && x < width_ && y >= 0 && y < height_);
         const std::uint8_t* p = &pixels_[index(x, y)];
         return {p[0], p[1], p[2], p[3]};
     }
     void set(int x, int y, Rgba8 c) {
-        assert(x >= 0 && x < width_ && y >= 0 && y < height_);
+        PHASESPACE_DCHECK(x >= 0 && x < width_ && y >= 0 && y < height_);
         std::uint8_t* p = &pixels_[index(x, y)];
         p[0] = c.r, p[1] = c.g, p[2] = c.b, p[3] = c.a;
     }

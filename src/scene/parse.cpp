@@ -772,26 +772,21 @@ Animation read_animation(const Reader& r, const Table& t) {
 // ------------------------------------------------------------------------------------------
 // The whole scene: what sim would reject, checked before anything runs.
 
-/// The key a message of sim::validate(RunParams) is about.
-const char* run_param_key(std::string_view message, bool has_duration) {
-    if (message.starts_with("time step")) return "dt";
-    if (message.starts_with("steps")) return has_duration ? "duration" : "steps";
-    if (message.starts_with("recording stride")) return "every";
-    if (message.starts_with("threads")) return "threads";
-    return nullptr;
-}
-
-/// The simulation core's messages speak of command-line flags; a scene has keys.
-std::string scene_terms(std::string text) {
-    const std::pair<std::string_view, std::string_view> terms[] = {
-        {"--every", "sim.every"}, {"--memory-budget", "sim.memory_budget"}};
-    for (const auto& [flag, key] : terms) {
-        for (std::size_t at = text.find(flag); at != std::string::npos; at = text.find(flag, at)) {
-            text.replace(at, flag.size(), key);
-            at += key.size();
-        }
+/// The sim table's key a sim::RunParam is given by.
+const char* run_param_key(sim::RunParam param, bool has_duration) {
+    switch (param) {
+        case sim::RunParam::dt:
+            return "dt";
+        case sim::RunParam::steps:
+            return has_duration ? "duration" : "steps";
+        case sim::RunParam::every:
+            return "every";
+        case sim::RunParam::threads:
+            return "threads";
+        case sim::RunParam::memory_budget:
+            return "memory_budget";
     }
-    return text;
+    return nullptr;
 }
 
 void validate_runs(const Reader& r, const Table& sim_table, const Table& initial_table,
@@ -813,16 +808,19 @@ void validate_runs(const Reader& r, const Table& sim_table, const Table& initial
         const sim::RunParams p = run_params(scene, dt);
         try {
             sim::validate(p);
-        } catch (const InvalidInput& e) {
-            const char* key = run_param_key(e.what(), scene.sim.duration.has_value());
+        } catch (const sim::InvalidRunParams& e) {
+            const char* key = run_param_key(e.param, scene.sim.duration.has_value());
             if (key && sim_table.get(key))
                 r.fail(*sim_table.get(key), sim_table.key(key), e.what());
             r.fail(sim_table, e.what());
         }
         try {
             sim::check_trajectory_budget(static_cast<std::size_t>(springs), p);
-        } catch (const InvalidInput& e) {
-            r.fail(sim_table, scene_terms(e.what()) + " (at dt = " + format_number(dt) + ")");
+        } catch (const sim::InvalidRunParams& e) {
+            r.fail(sim_table, std::string(e.what()) +
+                                  "; record every n-th step (sim.every), or use fewer steps or "
+                                  "springs, or raise the budget (sim.memory_budget) (at dt = " +
+                                  format_number(dt) + ")");
         }
         const double samples = static_cast<double>(sim::Trajectory::sample_count(p.steps, p.every));
         total += static_cast<double>(scene.sim.schemes.size()) *

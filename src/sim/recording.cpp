@@ -1,7 +1,7 @@
 #include "sim/recording.h"
+#include "core/check.h"
 
 #include <algorithm>
-#include <cassert>
 #include <cmath>
 
 namespace phasespace::sim {
@@ -37,9 +37,9 @@ void resize_rows(Trajectory& t, std::size_t& capacity, std::size_t rows, std::si
 
 WindowedRecording::WindowedRecording(const std::vector<RunSpec>& specs, const Ensemble& initial,
                                      const std::vector<RunParams>& params) {
-    assert(specs.size() == params.size());
+    PHASESPACE_CHECK(specs.size() == params.size());
     for (std::size_t i = 0; i < specs.size(); ++i) {
-        assert(params[i].dt == specs[i].dt);
+        PHASESPACE_CHECK(params[i].dt == specs[i].dt);
         Progress r;
         r.params = params[i];
         r.at_mark = initial;
@@ -62,7 +62,8 @@ const std::vector<BatchRun>& WindowedRecording::until(double t) {
     for (std::size_t i = 0; i < progress_.size(); ++i) {
         const std::int64_t steps = std::clamp<std::int64_t>(std::llround(t / cut_[i].spec.dt), 0,
                                                             progress_[i].params.steps);
-        assert(steps >= progress_[i].steps && "WindowedRecording::until: time went backwards");
+        PHASESPACE_CHECK(steps >=
+                         progress_[i].steps);  // WindowedRecording::until: time went backwards
         if (steps > progress_[i].steps) advance(i, steps);
     }
     return cut_;
@@ -82,7 +83,7 @@ void WindowedRecording::advance(std::size_t i, std::int64_t steps) {
         const std::int64_t st = res.nonfinite_step[j];
         if (st >= 0 && r.nonfinite[j] < 0) r.nonfinite[j] = r.mark + st;
     }
-    const auto samples = static_cast<std::size_t>(steps / every + 1 + (steps % every != 0 ? 1 : 0));
+    const auto samples = static_cast<std::size_t>(Trajectory::sample_count(steps, every));
     const std::size_t first = b.first_kept;
     resize_rows(b.trajectory, r.capacity, row_of(samples - 1, first) + 1, first, steps, every,
                 b.spec.dt);

@@ -94,17 +94,20 @@ std::size_t RunResult::diverged() const {
 
 void validate(const RunParams& p) {
     if (!(std::isfinite(p.dt) && p.dt > 0)) {
-        throw InvalidInput("time step dt = " + format_number(p.dt) + " must be finite and > 0");
+        throw InvalidRunParams(RunParam::dt,
+                               "time step dt = " + format_number(p.dt) + " must be finite and > 0");
     }
     if (p.steps < 0) {
-        throw InvalidInput("steps = " + std::to_string(p.steps) + " must be >= 0");
+        throw InvalidRunParams(RunParam::steps,
+                               "steps = " + std::to_string(p.steps) + " must be >= 0");
     }
     if (p.every < 1) {
-        throw InvalidInput("recording stride every = " + std::to_string(p.every) + " must be >= 1");
+        throw InvalidRunParams(RunParam::every, "recording stride every = " +
+                                                    std::to_string(p.every) + " must be >= 1");
     }
     if (p.threads < 0 || p.threads > 4096) {
-        throw InvalidInput("threads = " + std::to_string(p.threads) +
-                           " must be between 0 (all cores) and 4096");
+        throw InvalidRunParams(RunParam::threads, "threads = " + std::to_string(p.threads) +
+                                                      " must be between 0 (all cores) and 4096");
     }
 }
 
@@ -112,11 +115,10 @@ void check_trajectory_budget(std::size_t springs, const RunParams& p) {
     const double samples = static_cast<double>(Trajectory::sample_count(p.steps, p.every));
     const double bytes = Trajectory::bytes(static_cast<double>(springs), samples);
     if (bytes > static_cast<double>(p.memory_budget)) {
-        throw InvalidInput("recording " + samples_text(springs, p) + " needs " +
-                           format_bytes(bytes) + ", over the memory budget of " +
-                           format_bytes(static_cast<double>(p.memory_budget)) +
-                           "; record every n-th step (--every), or use fewer steps or springs, "
-                           "or raise the budget (--memory-budget)");
+        throw InvalidRunParams(RunParam::memory_budget,
+                               "recording " + samples_text(springs, p) + " needs " +
+                                   format_bytes(bytes) + ", over the memory budget of " +
+                                   format_bytes(static_cast<double>(p.memory_budget)));
     }
 }
 

@@ -37,11 +37,25 @@ struct RunResult {
     std::size_t diverged() const;
 };
 
-/// Throws InvalidInput for dt not finite and > 0, steps < 0, every < 1, threads < 0.
+/// The RunParams field an InvalidRunParams is about.
+enum class RunParam { dt, steps, every, threads, memory_budget };
+
+/// A RunParams value sim refuses. The message speaks of the quantity ("time step dt = 0 must
+/// be finite and > 0"), not of how it was given: a caller that knows (a flag, a scene key)
+/// names that, from `param`.
+class InvalidRunParams : public InvalidInput {
+  public:
+    InvalidRunParams(RunParam which, const std::string& message)
+        : InvalidInput(message), param(which) {}
+    RunParam param;
+};
+
+/// Throws InvalidRunParams for dt not finite and > 0, steps < 0, every < 1, threads < 0.
 void validate(const RunParams& params);
 
-/// Throws InvalidInput (saying how many samples were asked and how to reduce them) when
-/// recording `springs` springs under `params` would exceed the memory budget.
+/// Throws InvalidRunParams (RunParam::memory_budget; saying how many samples were asked and
+/// what they need) when recording `springs` springs under `params` would exceed the memory
+/// budget. Callers add the remedy in their own terms (recording stride, budget).
 void check_trajectory_budget(std::size_t springs, const RunParams& params);
 
 /// Steps every spring of `ensemble` in place by params.steps steps of `scheme`. When

@@ -1,8 +1,8 @@
 #include "sim/trajectory.h"
+#include "core/check.h"
 
 #include <sys/mman.h>
 
-#include <cassert>
 #include <new>
 #include <utility>
 
@@ -46,7 +46,7 @@ void SampleBuffer::reserve(std::size_t n) {
 }
 
 std::vector<std::int64_t> Trajectory::sample_steps(std::int64_t steps, std::int64_t every) {
-    assert(steps >= 0 && every >= 1);
+    PHASESPACE_CHECK(steps >= 0 && every >= 1);
     std::vector<std::int64_t> out;
     out.reserve(static_cast<std::size_t>(steps / every + 2));
     for (std::int64_t s = 0; s <= steps; s += every) out.push_back(s);

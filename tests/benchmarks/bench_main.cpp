@@ -2,7 +2,7 @@
 // that the benchmarks measure what the tool does, then Google Benchmark's usual main.
 #include <benchmark/benchmark.h>
 
-#include "core/process.h"
+#include "core/malloc_tuning.h"
 
 int main(int argc, char** argv) {
     phasespace::tune_malloc();

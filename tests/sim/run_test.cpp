@@ -15,6 +15,7 @@ namespace phasespace {
 namespace {
 
 using ::testing::HasSubstr;
+using ::testing::Not;
 
 sim::Ensemble varied_ensemble(std::size_t n) {
     const auto pts = sim::random_points(n, 42, {-2, 2, -5, 5});
@@ -216,8 +217,8 @@ TEST(Validation, MemoryBudgetIsCheckedBeforeAllocating) {
         test::error_of([&] { sim::run(*sim::find_scheme("rk4"), e, p, &traj); });
     EXPECT_THAT(msg, HasSubstr("1000 springs x 1000000001 samples"));
     EXPECT_THAT(msg, HasSubstr("memory budget of 2 GiB"));
-    EXPECT_THAT(msg, HasSubstr("--every"));
-    EXPECT_EQ(traj.samples(), 0u);  // nothing was sized
+    EXPECT_THAT(msg, Not(HasSubstr("--")));  // sim knows no flags: its callers name them
+    EXPECT_EQ(traj.samples(), 0u);           // nothing was sized
     EXPECT_THAT(test::error_of([&] {
                     sim::make_ensemble(sim::grid_points(100000, 100000, {}), {1}, {1}, {0});
                 }),
