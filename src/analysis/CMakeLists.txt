@@ -1,3 +1,12 @@
-add_library(phasespace_analysis STATIC convergence.cpp exact.cpp step_matrix.cpp)
+# The mathematics of the model and its schemes (analysis.h says what it owns); sim and core only.
+find_package(glm REQUIRED)
+add_library(phasespace_analysis STATIC
+  convergence.cpp
+  exact.cpp
+  geometry.cpp
+  invariants.cpp
+  stability.cpp
+  step_matrix.cpp
+)
 phasespace_include_root(phasespace_analysis analysis)
-target_link_libraries(phasespace_analysis PUBLIC phasespace_sim)
+target_link_libraries(phasespace_analysis PUBLIC phasespace_sim glm::glm)

@@ -1,5 +1,6 @@
 #include "analysis/convergence.h"
 
+#include <algorithm>
 #include <cmath>
 
 #include "sim/run.h"
@@ -39,6 +40,21 @@ ConvergenceStudy measure_convergence(const sim::Scheme& scheme, double m, double
     }
     study.slope = fit_loglog_slope(study.points);
     return study;
+}
+
+std::vector<ConvergencePoint> error_sweep(const sim::Scheme& scheme, double m, double k, double c,
+                                          State start, double duration, double dt_min,
+                                          double dt_max, int points) {
+    std::vector<ConvergencePoint> out;
+    for (int i = 0; i < points; ++i) {
+        const double dt_try =
+            dt_max * std::pow(dt_min / dt_max, static_cast<double>(i) / (points - 1));
+        const long steps = std::max(1L, std::lround(duration / dt_try));
+        const double dt = duration / static_cast<double>(steps);
+        const double err = global_error(scheme, m, k, c, start, duration, steps);
+        if (std::isfinite(err) && err > 1e-13 && err < 1e3) out.push_back({dt, err});
+    }
+    return out;
 }
 
 }  // namespace phasespace::analysis

@@ -28,6 +28,14 @@ double global_error(const sim::Scheme& scheme, double m, double k, double c, Sta
 ConvergenceStudy measure_convergence(const sim::Scheme& scheme, double m, double k, double c,
                                      State start, double duration, long steps0, int halvings);
 
+/// The global error at time `duration` at `points` time steps from dt_max down to dt_min, evenly
+/// spaced in log dt and each rounded to end a whole number of steps at `duration`. A point whose
+/// error is not finite or outside (1e-13, 1e3) m, round-off or blow-up rather than truncation
+/// error, is left out.
+std::vector<ConvergencePoint> error_sweep(const sim::Scheme& scheme, double m, double k, double c,
+                                          State start, double duration, double dt_min,
+                                          double dt_max, int points);
+
 /// Least-squares slope of log(error) against log(dt).
 double fit_loglog_slope(const std::vector<ConvergencePoint>& points);
 

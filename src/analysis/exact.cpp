@@ -1,6 +1,10 @@
 #include "analysis/exact.h"
 
+#include <algorithm>
 #include <cmath>
+#include <numbers>
+
+#include "analysis/energy.h"
 
 namespace phasespace::analysis {
 
@@ -41,6 +45,23 @@ State exact_state(double m, double k, double c, State y0, double t) {
         }
     }
     return y0;
+}
+
+std::pair<double, double> exact_amplitudes(double m, double k, double q0, double v0) {
+    const double e = energy(m, k, q0, v0);
+    return {std::sqrt(2 * e / k), std::sqrt(2 * e / m)};
+}
+
+std::vector<glm::dvec2> exact_orbit(double m, double k, double c, State start, double duration) {
+    const double w = std::sqrt(k / m);
+    const double span = c == 0 ? std::min(duration, 2 * std::numbers::pi / w) : duration;
+    const int n = 720;
+    std::vector<glm::dvec2> pts;
+    for (int i = 0; i <= n; ++i) {
+        const State y = exact_state(m, k, c, start, span * i / n);
+        pts.push_back({y.q, y.v});
+    }
+    return pts;
 }
 
 }  // namespace phasespace::analysis

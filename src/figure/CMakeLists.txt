@@ -1,7 +1,17 @@
-# Scene -> plot: the scene's runs, its panels as plot panels, and its image through one canvas.
+# Scene -> plot (scene_figure.h says what it owns): the scene's runs, its panels as plot panels,
+# and its image through one canvas.
 add_library(phasespace_figure STATIC
+  area.cpp
+  convergence_panel.cpp
+  panel.cpp
+  phase_panel.cpp
+  pieces.cpp
   render.cpp
+  runs.cpp
   scene_figure.cpp
+  schemes.cpp
+  stability_panel.cpp
+  time_panel.cpp
 )
 phasespace_include_root(phasespace_figure figure)
 target_link_libraries(phasespace_figure PUBLIC phasespace_scene phasespace_analysis

@@ -1,5 +1,7 @@
 #include "plot/theme.h"
 
+#include <cstddef>
+#include <iterator>
 #include <string>
 
 #include "core/error.h"
@@ -32,30 +34,24 @@ Theme make_theme(std::string_view name) {
                        "' (expected light, dark or transparent)");
 }
 
-Color scheme_color(std::string_view name) {
-    struct Entry {
-        std::string_view name;
-        unsigned rgb;
+Color palette_color(int slot) {
+    static constexpr unsigned kPalette[] = {
+        0xD55E00,  // vermillion
+        0xE69F00,  // orange
+        0x009E73,  // bluish green
+        0x0072B2,  // blue
+        0xCC79A7,  // reddish purple
+        0x56B4E9,  // sky blue
+        0x332288,  // indigo
+        0x882255,  // wine
+        0x44AA99,  // teal
+        0x999933,  // olive
+        0x117733,  // green
+        0xAA4499,  // purple
+        0x6699CC,  // steel blue
     };
-    static constexpr Entry kColors[] = {
-        {"forward-euler", 0xD55E00},       // vermillion
-        {"heun", 0xE69F00},                // orange
-        {"rk4", 0x009E73},                 // bluish green
-        {"backward-euler", 0x0072B2},      // blue
-        {"symplectic-euler", 0xCC79A7},    // reddish purple
-        {"symplectic-euler-q", 0x56B4E9},  // sky blue
-        {"velocity-verlet", 0x332288},     // indigo
-        {"implicit-midpoint", 0x882255},   // wine
-        {"midpoint", 0x44AA99},            // teal
-        {"ralston", 0x999933},             // olive
-        {"rk3", 0x117733},                 // green
-        {"yoshida4", 0xAA4499},            // purple
-        {"rk38", 0x6699CC},                // steel blue
-    };
-    for (const Entry& e : kColors) {
-        if (e.name == name) return hex(e.rgb);
-    }
-    return hex(0x777777);
+    if (slot < 0 || static_cast<std::size_t>(slot) >= std::size(kPalette)) return hex(0x777777);
+    return hex(kPalette[slot]);
 }
 
 }  // namespace phasespace::plot

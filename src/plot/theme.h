@@ -1,5 +1,6 @@
 #pragma once
-// Themes and the fixed, colour-blind-safe colour of each scheme.
+// Themes and the fixed, colour-blind-safe palette that schemes are drawn in (each scheme's
+// slot is a registry fact, sim::SchemeInfo::color_slot; plot knows colours, not schemes).
 
 #include <string_view>
 
@@ -34,9 +35,9 @@ struct Theme {
 /// throws InvalidInput for anything else.
 Theme make_theme(std::string_view name);
 
-/// The colour of a scheme: fixed per registry name (Okabe-Ito and Tol palettes), grey for
-/// unknown names such as tableau schemes.
-Color scheme_color(std::string_view scheme_name);
+/// Colour `slot` of the scheme palette (Okabe-Ito, then Tol), grey for a slot outside it
+/// (-1: a scheme without a slot, such as a tableau given on the command line).
+Color palette_color(int slot);
 
 /// `c` with its alpha multiplied by `alpha`.
 inline Color with_alpha(Color c, float alpha) { return {c.r, c.g, c.b, c.a * alpha}; }

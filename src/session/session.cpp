@@ -11,10 +11,9 @@
 #include "animation/animate.h"
 #include "core/error.h"
 #include "core/format.h"
-#include "figure/scene_figure.h"
+#include "figure/runs.h"
 #include "io/atomic_file.h"
 #include "io/png.h"
-#include "sim/registry.h"
 #include "toml/text.h"
 
 namespace phasespace::session {
@@ -203,22 +202,8 @@ void Session::reset() {
 
 const std::vector<sim::BatchRun>& Session::runs() {
     if (runs_valid_) return runs_;
-    // simulate_scene's runs (the same sim::run calls, so the same bits), each recorded into the
-    // trajectory of the previous runs, whose buffers are kept when they are large enough
-    const sim::Ensemble initial = scene::make_ensemble(current_);
-    std::vector<sim::BatchRun> out;
-    std::size_t reuse = 0;
-    for (const std::string& name : current_.sim.schemes) {
-        for (const double dt : current_.sim.dt) {
-            sim::BatchRun r = reuse < runs_.size() ? std::move(runs_[reuse++]) : sim::BatchRun{};
-            r.spec = {sim::find_scheme(name), dt};
-            r.final_state = initial;
-            r.result = sim::run(*r.spec.scheme, r.final_state, scene::run_params(current_, dt),
-                                &r.trajectory);
-            out.push_back(std::move(r));
-        }
-    }
-    runs_ = std::move(out);
+    // into the previous runs, whose trajectory buffers are kept when they are large enough
+    figure::simulate_scene(current_, runs_);
     runs_valid_ = true;
     return runs_;
 }

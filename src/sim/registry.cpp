@@ -23,9 +23,9 @@ namespace {
 
 SchemePtr borrow(const Scheme& s) { return SchemePtr(SchemePtr{}, &s); }
 
-SchemePtr tableau(std::string name, std::string title, std::string_view spec) {
-    return make_explicit_runge_kutta(std::move(name), std::move(title),
-                                     parse_butcher_tableau(spec));
+SchemePtr tableau(std::string name, std::string title, std::string_view spec, int color_slot = -1) {
+    return make_explicit_runge_kutta(std::move(name), std::move(title), parse_butcher_tableau(spec),
+                                     color_slot);
 }
 
 const std::vector<SchemePtr>& registry() {
@@ -42,7 +42,7 @@ const std::vector<SchemePtr>& registry() {
         borrow(ralston()),
         borrow(rk3()),
         borrow(yoshida4()),
-        tableau("rk38", "RK4 3/8-rule", "1/3;-1/3,1;1,-1,1:1/8,3/8,3/8,1/8"),
+        tableau("rk38", "RK4 3/8-rule", "1/3;-1/3,1;1,-1,1:1/8,3/8,3/8,1/8", 12),
     };
     return schemes;
 }

@@ -1,6 +1,8 @@
 #pragma once
 // The scheme registry: every built-in scheme by name, plus explicit Runge-Kutta schemes of any
-// Butcher tableau named "tableau:A-rows:b".
+// Butcher tableau named "tableau:A-rows:b". A scheme's facts (sim::SchemeInfo: name, title,
+// colour slot, order, kind, symplectic, modified energy) are set in its own file; adding a
+// scheme is that file and one line in the registry's list.
 
 #include <memory>
 #include <span>

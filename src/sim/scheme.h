@@ -9,7 +9,17 @@
 
 namespace phasespace::sim {
 
-/// What a user asks about a scheme.
+/// A quadratic form a scheme conserves exactly on the undamped spring (c = 0): its orbits lie
+/// on the form's level sets, ellipses tilted by dt (analysis/invariants.h evaluates and draws
+/// them).
+enum class ModifiedEnergy {
+    none,
+    minus_qv,  ///< m v^2 / 2 + k q^2 / 2 - dt k q v / 2 (symplectic Euler, velocity first)
+    plus_qv,   ///< m v^2 / 2 + k q^2 / 2 + dt k q v / 2 (symplectic Euler, position first)
+};
+
+/// What a user asks about a scheme: everything its users need, so that no other layer tells
+/// schemes apart by name.
 struct SchemeInfo {
     std::string name;           ///< kebab-case, used on the command line and in scene files
     std::string title;          ///< for legends, e.g. "Forward Euler"
@@ -18,6 +28,8 @@ struct SchemeInfo {
     bool symplectic = false;    ///< preserves phase-space area when undamped (c = 0)
     int force_evaluations = 1;  ///< force evaluations per step (FSAL reuse counted once)
     int stages = 1;             ///< stages per step
+    int color_slot = -1;        ///< its fixed slot in plot's scheme palette; -1: none (grey)
+    ModifiedEnergy modified_energy = ModifiedEnergy::none;  ///< the one it conserves, if any
 };
 
 /// The per-spring parameters of one tile, as the kernels use them.

@@ -4,10 +4,6 @@ phasespace_add_test(phasespace_app_tests
 target_compile_definitions(phasespace_app_tests PRIVATE PHASESPACE_EXE="$<TARGET_FILE:phasespace>")
 add_dependencies(phasespace_app_tests phasespace)
 
-phasespace_add_test(phasespace_figure_tests
-  SOURCES figure_test.cpp
-  LIBRARIES phasespace_app GTest::gmock)
-
 phasespace_add_test(phasespace_animate_tests
   SOURCES animate_test.cpp
   LIBRARIES phasespace_app GTest::gmock)

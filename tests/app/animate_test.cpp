@@ -14,6 +14,7 @@
 #include "animation/animate.h"
 #include "figure/render.h"
 #include "figure/scene_figure.h"
+#include "figure/schemes.h"
 #include "io/gif.h"
 #include "io/png.h"
 #include "plot/theme.h"
@@ -433,7 +434,7 @@ TEST(AnimationFigure, TrailMarkersAndLabelShowTheCurrentState) {
     // samples of the last 0.5 s (t = 1.5 ... 2.0, 26 of them) and one before, faded to zero
     EXPECT_EQ(orbit->points.size(), 27u);
     ASSERT_EQ(orbit->colors.size(), orbit->points.size());
-    const plot::Color col = plot::scheme_color("forward-euler");
+    const plot::Color col = figure::scheme_color("forward-euler");
     EXPECT_NEAR(orbit->colors.back().r, col.r, 1e-6);
     EXPECT_NEAR(orbit->colors.back().g, col.g, 1e-6);
     const plot::Theme theme = plot::make_theme("light");

@@ -34,7 +34,7 @@ plot::Figure orbit_figure() {
             const double t = 2.0 * j / 999, g = std::exp(0.25 * t);
             s.points.push_back({g * std::cos(w * t), -g * w * std::sin(w * t)});
         }
-        s.color = plot::scheme_color("forward-euler");
+        s.color = plot::palette_color(0);
         s.width = 2;
         p.series.push_back(std::move(s));
     }

@@ -29,7 +29,8 @@ const Scheme& backward_euler() {
                                                    .implicit = true,
                                                    .symplectic = false,
                                                    .force_evaluations = 1,
-                                                   .stages = 1});
+                                                   .stages = 1,
+                                                   .color_slot = 3});
     return scheme;
 }
 

@@ -183,7 +183,7 @@ int butcher_order(const ButcherTableau& t) {
 }
 
 std::unique_ptr<Scheme> make_explicit_runge_kutta(std::string name, std::string title,
-                                                  const ButcherTableau& tableau) {
+                                                  const ButcherTableau& tableau, int color_slot) {
     const int order = butcher_order(tableau);
     if (order < 1) {
         throw InvalidInput("tableau '" + name + "': weights b must sum to 1 (consistency)");
@@ -194,7 +194,8 @@ std::unique_ptr<Scheme> make_explicit_runge_kutta(std::string name, std::string 
                     .implicit = false,
                     .symplectic = false,
                     .force_evaluations = tableau.stages,
-                    .stages = tableau.stages};
+                    .stages = tableau.stages,
+                    .color_slot = color_slot};
     return make_kernel(tableau.stages, std::move(info), tableau);
 }
 

@@ -25,8 +25,10 @@ ButcherTableau parse_butcher_tableau(std::string_view spec);
 /// The order of accuracy (0 to 4) the tableau's order conditions give, up to 4.
 int butcher_order(const ButcherTableau& tableau);
 
-/// An explicit Runge-Kutta scheme that steps with `tableau` (at most 16 stages).
+/// An explicit Runge-Kutta scheme that steps with `tableau` (at most 16 stages), drawn in
+/// palette slot `color_slot` (-1: grey).
 std::unique_ptr<Scheme> make_explicit_runge_kutta(std::string name, std::string title,
-                                                  const ButcherTableau& tableau);
+                                                  const ButcherTableau& tableau,
+                                                  int color_slot = -1);
 
 }  // namespace phasespace::sim

@@ -28,7 +28,8 @@ const Scheme& forward_euler() {
                                                   .implicit = false,
                                                   .symplectic = false,
                                                   .force_evaluations = 1,
-                                                  .stages = 1});
+                                                  .stages = 1,
+                                                  .color_slot = 0});
     return scheme;
 }
 

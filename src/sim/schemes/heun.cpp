@@ -30,7 +30,8 @@ const Scheme& heun() {
                                           .implicit = false,
                                           .symplectic = false,
                                           .force_evaluations = 2,
-                                          .stages = 2});
+                                          .stages = 2,
+                                          .color_slot = 1});
     return scheme;
 }
 

@@ -32,7 +32,8 @@ const Scheme& implicit_midpoint() {
                                                       .implicit = true,
                                                       .symplectic = true,
                                                       .force_evaluations = 1,
-                                                      .stages = 1});
+                                                      .stages = 1,
+                                                      .color_slot = 7});
     return scheme;
 }
 

@@ -30,7 +30,8 @@ const Scheme& ralston() {
                                              .implicit = false,
                                              .symplectic = false,
                                              .force_evaluations = 2,
-                                             .stages = 2});
+                                             .stages = 2,
+                                             .color_slot = 9});
     return scheme;
 }
 

@@ -32,7 +32,8 @@ const Scheme& rk3() {
                                          .implicit = false,
                                          .symplectic = false,
                                          .force_evaluations = 3,
-                                         .stages = 3});
+                                         .stages = 3,
+                                         .color_slot = 10});
     return scheme;
 }
 

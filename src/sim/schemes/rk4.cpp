@@ -34,7 +34,8 @@ const Scheme& rk4() {
                                          .implicit = false,
                                          .symplectic = false,
                                          .force_evaluations = 4,
-                                         .stages = 4});
+                                         .stages = 4,
+                                         .color_slot = 2});
     return scheme;
 }
 

@@ -27,7 +27,9 @@ const Scheme& symplectic_euler() {
                                                      .implicit = false,
                                                      .symplectic = true,
                                                      .force_evaluations = 1,
-                                                     .stages = 1});
+                                                     .stages = 1,
+                                                     .color_slot = 4,
+                                                     .modified_energy = ModifiedEnergy::minus_qv});
     return scheme;
 }
 

@@ -27,7 +27,9 @@ const Scheme& symplectic_euler_q() {
                                                       .implicit = false,
                                                       .symplectic = true,
                                                       .force_evaluations = 1,
-                                                      .stages = 1});
+                                                      .stages = 1,
+                                                      .color_slot = 5,
+                                                      .modified_energy = ModifiedEnergy::plus_qv});
     return scheme;
 }
 

@@ -31,7 +31,8 @@ const Scheme& velocity_verlet() {
                                                     .implicit = false,
                                                     .symplectic = true,
                                                     .force_evaluations = 1,
-                                                    .stages = 2});
+                                                    .stages = 2,
+                                                    .color_slot = 6});
     return scheme;
 }
 

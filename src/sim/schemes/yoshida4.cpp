@@ -47,7 +47,8 @@ const Scheme& yoshida4() {
                                               .implicit = false,
                                               .symplectic = true,
                                               .force_evaluations = 3,
-                                              .stages = 3});
+                                              .stages = 3,
+                                              .color_slot = 11});
     return scheme;
 }
 

@@ -6,9 +6,11 @@
 #include <numbers>
 
 #include "analysis/energy.h"
+#include "analysis/geometry.h"
 #include "figure/render.h"
+#include "figure/runs.h"
 #include "figure/scene_figure.h"
-#include "plot/theme.h"
+#include "figure/schemes.h"
 #include "scene/scene.h"
 
 namespace phasespace {
@@ -82,7 +84,7 @@ TEST_F(LectureFigures, FiveSchemesOrbitsSpiralTheWayTheLectureSays) {
 
     auto radii = [&](std::size_t panel, const char* scheme) {
         std::vector<double> out;
-        for (glm::vec2 p : pixels_of(r, panel, plot::scheme_color(scheme)))
+        for (glm::vec2 p : pixels_of(r, panel, figure::scheme_color(scheme)))
             out.push_back(exact_radius_units(g[panel], p));
         std::sort(out.begin(), out.end());
         return out;
@@ -118,7 +120,7 @@ TEST_F(LectureFigures, SymplecticEulerStaysOnItsConservedEllipse) {
     std::size_t on = 0, total = 0;
     // Symplectic Euler's steps are corners on the conserved ellipse joined by straight
     // segments (a chord), so test its vertices: the orbit's pixels nearest each step's state.
-    const auto pix = pixels_of(r, 0, plot::scheme_color("symplectic-euler"));
+    const auto pix = pixels_of(r, 0, figure::scheme_color("symplectic-euler"));
     ASSERT_GT(pix.size(), 500u);
     double q = 1, v = 0;
     for (int n = 0; n < 40; ++n) {
@@ -179,7 +181,7 @@ TEST_F(LectureFigures, TitlesLabelsAndLegendAreWhereTheLayoutSays) {
     int legend_colour = 0;
     for (int y = static_cast<int>(g.min.y); y < ly1; ++y)
         for (int x = lx0; x < static_cast<int>(g.max.x); ++x)
-            legend_colour += near_color(r.image.get(x, y), plot::scheme_color("symplectic-euler"));
+            legend_colour += near_color(r.image.get(x, y), figure::scheme_color("symplectic-euler"));
     EXPECT_GT(legend_colour, 40);
     EXPECT_GT(dark_pixels(lx0, static_cast<int>(g.min.y), static_cast<int>(g.max.x), ly1), 300);
 }
@@ -196,17 +198,17 @@ TEST_F(LectureFigures, PhaseAreaGrowsShrinksAndStays) {
             a.push_back({t.q(k, 0), t.v(k, 0)});
             b.push_back({t.q(k, t.samples() - 1), t.v(k, t.samples() - 1)});
         }
-        const double ratio = figure::polygon_area(figure::convex_hull(b)) /
-                             figure::polygon_area(figure::convex_hull(a));
+        const double ratio = analysis::polygon_area(analysis::convex_hull(b)) /
+                             analysis::polygon_area(analysis::convex_hull(a));
         EXPECT_NEAR(ratio, expected[i], 1e-9 * expected[i]) << runs[i].spec.scheme->info().name;
     }
 }
 
 TEST_F(LectureFigures, HullAndAreaOfKnownShapes) {
     const std::vector<glm::dvec2> square{{0, 0}, {2, 0}, {2, 2}, {0, 2}, {1, 1}, {0.5, 1.5}};
-    const auto hull = figure::convex_hull(square);
+    const auto hull = analysis::convex_hull(square);
     EXPECT_EQ(hull.size(), 4u);
-    EXPECT_DOUBLE_EQ(figure::polygon_area(hull), 4.0);
+    EXPECT_DOUBLE_EQ(analysis::polygon_area(hull), 4.0);
 }
 
 TEST_F(LectureFigures, ThemesChangeTheBackgroundAndTransparentIsReallyTransparent) {
@@ -228,7 +230,7 @@ TEST_F(LectureFigures, ThemesChangeTheBackgroundAndTransparentIsReallyTransparen
     for (int y = static_cast<int>(g.min.y); y < static_cast<int>(g.max.y); ++y)
         for (int x = static_cast<int>(g.min.x); x < static_cast<int>(g.max.x); ++x)
             exact_opaque +=
-                near_color(clear.image.get(x, y), plot::scheme_color("forward-euler"), 6);
+                near_color(clear.image.get(x, y), figure::scheme_color("forward-euler"), 6);
     EXPECT_GT(exact_opaque, 100);
 }
 

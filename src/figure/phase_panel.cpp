@@ -1,0 +1,321 @@
+#include "figure/phase_panel.h"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <optional>
+
+#include "analysis/exact.h"
+#include "analysis/invariants.h"
+#include "figure/area.h"
+#include "figure/pieces.h"
+#include "figure/samples.h"
+#include "figure/schemes.h"
+
+namespace phasespace::figure {
+namespace {
+
+using glm::dvec2;
+using scene::Overlay;
+
+constexpr std::size_t kMaxCurrentMarkers = 256;  ///< animation: current-state markers per run
+
+/// `c` at opacity `alpha` over the panel background, as an opaque colour.
+plot::Color blend_over(plot::Color c, float alpha, const plot::Theme& theme) {
+    const plot::Color under = theme.panel.a > 0        ? theme.panel
+                              : theme.background.a > 0 ? theme.background
+                                                       : plot::Color{1, 1, 1, 1};
+    return {under.r + (c.r - under.r) * alpha, under.g + (c.g - under.g) * alpha,
+            under.b + (c.b - under.b) * alpha, 1.0f};
+}
+
+/// A window around the exact orbits of the runs' springs, so a diverging run cannot squash
+/// the rest; what leaves it is clipped and noted.
+std::pair<std::pair<double, double>, std::pair<double, double>> phase_window(
+    const sim::Ensemble& e) {
+    double qa = 0, va = 0;
+    for (std::size_t i = 0; i < e.size(); ++i) {
+        const auto [aq, av] = analysis::exact_amplitudes(e.m[i], e.k[i], e.q[i], e.v[i]);
+        qa = std::max(qa, aq), va = std::max(va, av);
+    }
+    if (qa == 0) qa = 1;
+    if (va == 0) va = 1;
+    const double f = 1.45;
+    return {{-f * qa, f * qa}, {-f * va, f * va}};
+}
+
+/// Arrows of the vector field (q', v') of the first spring on a 13 x 13 grid over the window,
+/// scaled so that the longest spans 0.6 of a grid cell.
+void add_flow_field(plot::Panel& p, const sim::Ensemble& start, const plot::Theme& theme) {
+    const auto [q0, q1] = *p.x.limits;
+    const auto [v0, v1] = *p.y.limits;
+    const double m = start.m[0], k = start.k[0], c = start.c[0];
+    const int g = 13;
+    double vmax = 0;
+    for (int i = 0; i < g; ++i)
+        for (int j = 0; j < g; ++j) {
+            const double q = q0 + (q1 - q0) * (i + 0.5) / g, v = v0 + (v1 - v0) * (j + 0.5) / g;
+            vmax = std::max(vmax, std::hypot(v / (q1 - q0), (-(k * q + c * v) / m) / (v1 - v0)));
+        }
+    for (int i = 0; i < g; ++i)
+        for (int j = 0; j < g; ++j) {
+            const double q = q0 + (q1 - q0) * (i + 0.5) / g, v = v0 + (v1 - v0) * (j + 0.5) / g;
+            const double dq = v, dv = -(k * q + c * v) / m;
+            const double len = 0.6 / g / vmax;  // in window fractions
+            p.arrows.push_back({{q, v},
+                                {q + dq * len, v + dv * len},
+                                plot::with_alpha(theme.muted, 0.35f),
+                                1.5f,
+                                8});
+        }
+}
+
+/// What the runs of one phase panel share while they are added.
+struct PhaseContext {
+    const PanelInstance& in;
+    const plot::Theme& theme;
+    const scene::Animation* animation;
+    const sim::Ensemble& start;  ///< the springs and their initial states
+    double duration;             ///< of the first run [s]
+    int* finished;
+    std::vector<plot::Series> pieces;  ///< the growing orbits' pieces, drawn after the rest
+    bool exact_labelled = false, ellipse_labelled = false;
+
+    std::size_t n() const { return start.size(); }
+    bool many() const { return start.size() > 1; }
+    bool per_spring_overlays() const { return start.size() <= kMaxExactOrbits; }
+};
+
+/// How one run's orbits are drawn: many orbits thinner and fainter.
+struct OrbitStyle {
+    plot::Color color;  ///< the scheme's
+    float width, alpha;
+    std::string label;
+
+    /// Many orbits: the colour pre-blended over the panel, drawn opaque (translucent polylines
+    /// cost a depth pass each on the Canvas).
+    plot::Color line_color(const PhaseContext& ctx) const {
+        return ctx.many() ? blend_over(color, alpha, ctx.theme) : color;
+    }
+};
+
+OrbitStyle orbit_style(const PhaseContext& ctx, const std::string& scheme, double dt) {
+    const float n = static_cast<float>(ctx.n());
+    OrbitStyle s;
+    s.color = scheme_color(scheme);
+    s.width = ctx.many() ? std::clamp(6.0f / std::sqrt(n), 0.6f, 2.5f) : ctx.theme.line_width;
+    s.alpha = ctx.many() ? std::clamp(12.0f / std::sqrt(n), 0.12f, 1.0f) : 1.0f;
+    s.label = run_label(ctx.in, scheme, dt);
+    return s;
+}
+
+/// An orbit that only grows, in pieces that later frames keep: pieces whose samples were
+/// dropped are in the frames' layer already (the first keeps its legend entry).
+void add_orbit_pieces(PhaseContext& ctx, const Samples& t, std::size_t springs,
+                      const OrbitStyle& style) {
+    const scene::Animation& a = *ctx.animation;
+    if (springs > 0) *ctx.finished = std::min(*ctx.finished, finished_pieces(a, t));
+    for (std::size_t i = 0; i < springs; ++i) {
+        for (std::int64_t m = 0;; ++m) {
+            const std::size_t from = piece_start(a, t, m);
+            if (from + 1 >= t.samples()) break;
+            plot::Series ser;
+            ser.color = style.line_color(ctx);
+            ser.width = style.width;
+            ser.chunk = static_cast<int>(m);
+            if (i == 0 && m == 0) ser.label = style.label;
+            if (!t.held(from) || !t.held(from + 1)) {
+                if (i == 0 && m == 0) ctx.pieces.push_back(std::move(ser));
+                continue;
+            }
+            const std::size_t to = std::min(piece_start(a, t, m + 1), t.last());
+            ser.points.reserve(to - from + 1);
+            for (std::size_t smp = from; smp <= to; ++smp)
+                ser.points.push_back({t.q(i, smp), t.v(i, smp)});
+            ctx.pieces.push_back(std::move(ser));
+        }
+    }
+}
+
+/// Whole orbits, or their trails: a trail fades linearly to the panel over `trail` simulated
+/// seconds.
+void add_whole_orbits(plot::Panel& p, const PhaseContext& ctx, const Samples& t,
+                      std::size_t springs, const OrbitStyle& style) {
+    const double now = t.t(t.last());
+    const double trail = ctx.animation && ctx.animation->trail ? *ctx.animation->trail : 0;
+    for (std::size_t i = 0; i < springs; ++i) {
+        plot::Series ser;
+        ser.points.reserve(t.samples());
+        for (std::size_t smp = 0; smp < t.samples(); ++smp) {
+            if (trail > 0) {
+                const double age = now - t.t(smp);
+                if (age > trail && smp + 1 < t.samples() && now - t.t(smp + 1) > trail) continue;
+                const float fade = static_cast<float>(std::clamp(1.0 - age / trail, 0.0, 1.0));
+                ser.colors.push_back(blend_over(style.color, style.alpha * fade, ctx.theme));
+            }
+            ser.points.push_back({t.q(i, smp), t.v(i, smp)});
+        }
+        ser.color = style.line_color(ctx);
+        ser.width = style.width;
+        if (i == 0) ser.label = style.label;
+        p.series.push_back(std::move(ser));
+    }
+}
+
+/// An animation's markers at every spring's current state.
+void add_current_markers(plot::Panel& p, const PhaseContext& ctx, const Samples& t,
+                         plot::Color col) {
+    plot::Markers now_at;
+    for (std::size_t i = 0; i < ctx.n(); ++i) {
+        const dvec2 q{t.q(i, t.last()), t.v(i, t.last())};
+        if (std::isfinite(q.x) && std::isfinite(q.y)) now_at.points.push_back(q);
+    }
+    const float size = ctx.many() ? 7.0f : 15.0f;
+    now_at.style = {render::MarkerShape::disc, size, col, ctx.theme.text, ctx.many() ? 0.0f : 2.0f};
+    p.markers.push_back(std::move(now_at));
+}
+
+/// The exact orbit of each spring, dashed, under everything else.
+void add_exact_orbits(plot::Panel& p, PhaseContext& ctx, const Samples& t) {
+    for (std::size_t i = 0; i < ctx.n(); ++i) {
+        plot::Series ex;
+        ex.points = analysis::exact_orbit(ctx.start.m[i], ctx.start.k[i], ctx.start.c[i],
+                                          {t.q(i, 0), t.v(i, 0)}, ctx.duration);
+        ex.color = ctx.theme.text;
+        ex.width = 2;
+        ex.dash = 10, ex.gap = 8;
+        if (!ctx.exact_labelled) ex.label = "exact", ctx.exact_labelled = true;
+        p.series.insert(p.series.begin(), std::move(ex));
+    }
+}
+
+/// The level set of the modified energy `form` through each spring's start, dashed.
+void add_conserved_ellipses(plot::Panel& p, PhaseContext& ctx, const Samples& t,
+                            sim::ModifiedEnergy form, double dt, plot::Color col) {
+    for (std::size_t i = 0; i < ctx.n(); ++i) {
+        plot::Series el;
+        el.points = analysis::modified_energy_ellipse(form, ctx.start.m[i], ctx.start.k[i], dt,
+                                                      {t.q(i, 0), t.v(i, 0)});
+        el.color = plot::with_alpha(col, 0.9f);
+        el.width = 2;
+        el.dash = 4, el.gap = 6;
+        if (!ctx.ellipse_labelled) el.label = "conserved ellipse", ctx.ellipse_labelled = true;
+        p.series.push_back(std::move(el));
+    }
+}
+
+/// Hollow markers at the starts, filled ones at the ends.
+void add_start_end(plot::Panel& p, const PhaseContext& ctx, const Samples& t, plot::Color col) {
+    plot::Markers a, b;
+    for (std::size_t i = 0; i < ctx.n(); ++i) {
+        a.points.push_back({t.q(i, 0), t.v(i, 0)});
+        b.points.push_back({t.q(i, t.last()), t.v(i, t.last())});
+    }
+    const plot::Theme& theme = ctx.theme;
+    a.style = {render::MarkerShape::disc, 13, theme.panel.a > 0 ? theme.panel : theme.background,
+               theme.text, 2.5f};
+    b.style = {render::MarkerShape::disc, 13, col, theme.text, 1.5f};
+    p.markers.push_back(std::move(a));
+    p.markers.push_back(std::move(b));
+}
+
+/// Six short arrows along each orbit's direction, 4% of the window long, up to its first
+/// non-finite sample.
+void add_direction_arrows(plot::Panel& p, const PhaseContext& ctx, const Samples& t,
+                          plot::Color col) {
+    const std::size_t per = std::max<std::size_t>(1, t.samples() / 6);
+    for (std::size_t i = 0; i < ctx.n(); ++i)
+        for (std::size_t smp = per / 2; smp + 1 < t.samples(); smp += per) {
+            const dvec2 a{t.q(i, smp), t.v(i, smp)}, b{t.q(i, smp + 1), t.v(i, smp + 1)};
+            if (!std::isfinite(b.x) || !std::isfinite(b.y)) break;
+            const dvec2 d = b - a;
+            const double qs = p.x.limits->second - p.x.limits->first;
+            const double vs = p.y.limits->second - p.y.limits->first;
+            const double len = std::hypot(d.x / qs, d.y / vs);
+            if (len <= 0) continue;
+            p.arrows.push_back({a, a + d * (0.04 / len), col, 2.5f, 16});
+        }
+}
+
+/// A note when an orbit leaves the automatic window.
+void note_off_window(plot::Panel& p, const PhaseContext& ctx, const Samples& t, plot::Color col) {
+    double worst = 0;
+    for (std::size_t i = 0; i < ctx.n(); ++i) worst = std::max(worst, t.max_abs_q(i));
+    if (ctx.in.spec.x_limits || worst <= p.x.limits->second) return;
+    char buf[160];
+    std::snprintf(buf, sizeof buf, "off the window: |q| reaches %.3g", worst);
+    p.notes.push_back({buf,
+                       {0.03, 0.96 - 0.07 * static_cast<double>(p.notes.size())},
+                       false,
+                       text::HAlign::left,
+                       text::VAlign::bottom,
+                       col,
+                       0});
+}
+
+/// One run's orbits and overlays, in drawing order.
+void add_run(plot::Panel& p, PhaseContext& ctx, const std::string& sc, double dt,
+             const sim::BatchRun& run) {
+    const scene::Panel& spec = ctx.in.spec;
+    const Samples t(run);
+    const OrbitStyle style = orbit_style(ctx, sc, dt);
+    const plot::Color col = style.color;
+    const bool area = has(spec, Overlay::area);
+    if (area && ctx.n() >= 3)
+        add_area_overlay(p, t, ctx.n(), *run.spec.scheme, dt, ctx.start, col, ctx.theme);
+    const std::size_t orbit_springs = area ? 0 : ctx.n();
+    if (grows_in_pieces(ctx.animation, t))
+        add_orbit_pieces(ctx, t, orbit_springs, style);
+    else
+        add_whole_orbits(p, ctx, t, orbit_springs, style);
+    if (ctx.animation && ctx.animation->markers && ctx.n() <= kMaxCurrentMarkers)
+        add_current_markers(p, ctx, t, col);
+    if (has(spec, Overlay::exact) && ctx.per_spring_overlays()) add_exact_orbits(p, ctx, t);
+    const sim::ModifiedEnergy form = run.spec.scheme->info().modified_energy;
+    if (has(spec, Overlay::modified_ellipse) && form != sim::ModifiedEnergy::none &&
+        ctx.per_spring_overlays())
+        add_conserved_ellipses(p, ctx, t, form, dt, col);
+    if (has(spec, Overlay::start_end) && ctx.per_spring_overlays()) add_start_end(p, ctx, t, col);
+    if (has(spec, Overlay::arrows) && ctx.per_spring_overlays() && t.samples() > 8)
+        add_direction_arrows(p, ctx, t, col);
+    note_off_window(p, ctx, t, col);
+    if (has(spec, Overlay::divergence)) note_divergence(p, sc, run, 0.97, text::HAlign::right, col);
+}
+
+}  // namespace
+
+plot::Panel phase_panel(const PanelInstance& in, const std::vector<sim::BatchRun>& runs,
+                        const plot::Theme& theme, const scene::Animation* animation,
+                        int* finished) {
+    const scene::Panel& spec = in.spec;
+    plot::Panel p;
+    p.title = in.title;
+    p.x.label = spec.x_label.empty() ? "position q [m]" : spec.x_label;
+    p.y.label = spec.y_label.empty() ? "velocity \\dot{q} [m/s]" : spec.y_label;
+    p.legend = spec.legend;
+    const sim::BatchRun* first = first_run(in, runs);
+    if (!first) return p;
+    // the initial states are the trajectory's first sample
+    const Samples t0(*first);
+    sim::Ensemble start = first->final_state;
+    for (std::size_t i = 0; i < start.size(); ++i) start.q[i] = t0.q(i, 0), start.v[i] = t0.v(i, 0);
+    const auto [window_q, window_v] = phase_window(start);
+    p.x.limits = limits_or(spec.x_limits, window_q);
+    p.y.limits = limits_or(spec.y_limits, window_v);
+    if (spec.equal_aspect) p.aspect = std::sqrt(start.k[0] / start.m[0]);
+    if (has(spec, Overlay::flow_field)) add_flow_field(p, start, theme);
+    PhaseContext ctx{.in = in,
+                     .theme = theme,
+                     .animation = animation,
+                     .start = start,
+                     .duration = static_cast<double>(t0.step(t0.last())) * t0.dt(),
+                     .finished = finished,
+                     .pieces = {}};
+    for (const auto& sc : in.schemes)
+        for (double dt : in.dts)
+            if (const sim::BatchRun* run = find_run(runs, sc, dt)) add_run(p, ctx, sc, dt, *run);
+    for (plot::Series& ser : ctx.pieces) p.series.push_back(std::move(ser));
+    return p;
+}
+
+}  // namespace phasespace::figure

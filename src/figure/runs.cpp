@@ -1,0 +1,79 @@
+#include "figure/runs.h"
+
+#include <algorithm>
+#include <cassert>
+#include <cmath>
+#include <utility>
+
+#include "sim/registry.h"
+
+namespace phasespace::figure {
+
+std::vector<SceneRun> scene_runs(const scene::Scene& s) {
+    std::vector<SceneRun> out;
+    for (const auto& name : s.sim.schemes)
+        for (double dt : s.sim.dt)
+            out.push_back({{sim::find_scheme(name), dt}, scene::run_params(s, dt)});
+    return out;
+}
+
+void simulate_scene(const scene::Scene& s, std::vector<sim::BatchRun>& runs,
+                    const SimulateOptions& options) {
+    const sim::Ensemble initial = scene::make_ensemble(s);
+    std::vector<sim::BatchRun> out;
+    std::size_t reuse = 0;
+    for (SceneRun& run : scene_runs(s)) {
+        if (options.every_step) run.params.every = 1;
+        run.params.stop = options.stop;
+        sim::BatchRun r = reuse < runs.size() ? std::move(runs[reuse++]) : sim::BatchRun{};
+        r.spec = std::move(run.spec);
+        r.final_state = initial;
+        r.first_kept = 0;
+        r.last_step = 0;
+        r.dropped_max_abs_q.clear();
+        r.result = sim::run(*r.spec.scheme, r.final_state, run.params, &r.trajectory);
+        out.push_back(std::move(r));
+    }
+    runs = std::move(out);
+}
+
+std::vector<sim::BatchRun> simulate_scene(const scene::Scene& s, bool every_step,
+                                          const volatile std::sig_atomic_t* stop) {
+    std::vector<sim::BatchRun> runs;
+    simulate_scene(s, runs, {.every_step = every_step, .stop = stop});
+    return runs;
+}
+
+std::vector<sim::BatchRun> runs_until(const scene::Scene& s,
+                                      const std::vector<sim::BatchRun>& every_step, double t) {
+    std::vector<sim::BatchRun> out;
+    out.reserve(every_step.size());
+    for (const sim::BatchRun& full : every_step) {
+        const sim::Trajectory& src = full.trajectory;
+        assert(src.every() == 1);
+        const std::int64_t last = src.step(src.samples() - 1);
+        const std::int64_t steps =
+            std::clamp<std::int64_t>(std::llround(t / full.spec.dt), 0, last);
+        sim::BatchRun r;
+        r.spec = full.spec;
+        r.trajectory.reset(src.springs(), steps, s.sim.every, full.spec.dt);
+        for (std::size_t smp = 0; smp < r.trajectory.samples(); ++smp) {
+            const auto row = static_cast<std::size_t>(r.trajectory.step(smp));
+            std::copy_n(src.q_row(row), src.stride(), r.trajectory.q_row(smp));
+            std::copy_n(src.v_row(row), src.stride(), r.trajectory.v_row(smp));
+        }
+        r.final_state = full.final_state;
+        const std::size_t end = r.trajectory.samples() - 1;
+        for (std::size_t i = 0; i < r.final_state.size(); ++i) {
+            r.final_state.q[i] = r.trajectory.q(i, end);
+            r.final_state.v[i] = r.trajectory.v(i, end);
+        }
+        r.result = full.result;
+        for (std::int64_t& st : r.result.nonfinite_step)
+            if (st > steps) st = -1;
+        out.push_back(std::move(r));
+    }
+    return out;
+}
+
+}  // namespace phasespace::figure

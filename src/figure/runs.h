@@ -1,0 +1,47 @@
+#pragma once
+// A scene's runs: every scheme of sim.schemes at every sim.dt on the scene's ensemble. The one
+// place that expands a scene into runs, for render, animate, golden and interactive sessions.
+
+#include <csignal>
+#include <vector>
+
+#include "scene/scene.h"
+#include "sim/run.h"
+
+namespace phasespace::figure {
+
+/// One run of a scene: its scheme and time step, and the parameters it runs under.
+struct SceneRun {
+    sim::RunSpec spec;
+    sim::RunParams params;  ///< scene::run_params of the scene at spec.dt
+};
+
+/// The runs of a scene in order: each scheme of sim.schemes (outer) at each sim.dt (inner).
+/// Throws InvalidInput for a scheme the registry does not know.
+std::vector<SceneRun> scene_runs(const scene::Scene& scene);
+
+/// How simulate_scene records and stops.
+struct SimulateOptions {
+    /// record every step (for runs_until), not every sim.every steps
+    bool every_step = false;
+    /// when it becomes non-zero the runs end early (see sim::RunParams::stop) and are garbage
+    const volatile std::sig_atomic_t* stop = nullptr;
+};
+
+/// Simulates the runs of `scene` (scene_runs, from scene::make_ensemble) into `runs`, whose
+/// trajectories' buffers are reused where they are large enough; runs beyond the scene's are
+/// dropped.
+void simulate_scene(const scene::Scene& scene, std::vector<sim::BatchRun>& runs,
+                    const SimulateOptions& options = {});
+
+/// The runs of `scene`, as the overload above simulates them into an empty list.
+std::vector<sim::BatchRun> simulate_scene(const scene::Scene& scene, bool every_step = false,
+                                          const volatile std::sig_atomic_t* stop = nullptr);
+
+/// Copies of `every_step` (runs recorded at every step) cut at simulated time `t` [s]: a run at
+/// time step dt keeps its first round(t / dt) steps (at most all), recorded every sim.every
+/// steps and at the last, as if the scene had been run with sim.duration = t.
+std::vector<sim::BatchRun> runs_until(const scene::Scene& scene,
+                                      const std::vector<sim::BatchRun>& every_step, double t);
+
+}  // namespace phasespace::figure

@@ -1,0 +1,131 @@
+#include "figure/time_panel.h"
+
+#include <algorithm>
+#include <cmath>
+
+#include "analysis/energy.h"
+#include "analysis/exact.h"
+#include "figure/pieces.h"
+#include "figure/samples.h"
+#include "figure/schemes.h"
+
+namespace phasespace::figure {
+namespace {
+
+/// What a time panel plots of its first spring: E / E_0 or q, at a sample or of a state.
+struct Quantity {
+    bool energy;
+    double m, k, e0;
+
+    double of(double q, double v) const { return energy ? analysis::energy(m, k, q, v) / e0 : q; }
+};
+
+/// A curve that only grows under fixed axes, in pieces that later frames keep, as the phase
+/// panels' orbits (the first keeps the legend entry; the others whose samples were dropped are
+/// in the frames' layer already).
+void add_curve_pieces(std::vector<plot::Series>& pieces, const scene::Animation& a,
+                      const Samples& t, const Quantity& y, const plot::Series& style) {
+    for (std::int64_t mp = 0;; ++mp) {
+        const std::size_t from = piece_start(a, t, mp);
+        if (from + 1 >= t.samples()) break;
+        plot::Series piece;
+        piece.color = style.color, piece.width = style.width;
+        piece.chunk = static_cast<int>(mp);
+        if (mp == 0) piece.label = style.label;
+        if (t.held(from) && t.held(from + 1)) {
+            const std::size_t to = std::min(piece_start(a, t, mp + 1), t.last());
+            piece.points.reserve(to - from + 1);
+            for (std::size_t smp = from; smp <= to; ++smp)
+                piece.points.push_back({t.t(smp), y.of(t.q(0, smp), t.v(0, smp))});
+        } else if (mp != 0) {
+            continue;
+        }
+        pieces.push_back(std::move(piece));
+    }
+}
+
+/// The exact curve over the run, dashed, under everything else.
+plot::Series exact_curve(const Samples& t, double c, const Quantity& y, const plot::Theme& theme) {
+    plot::Series ex;
+    const double duration = t.t(t.last());
+    for (int i = 0; i <= 2000; ++i) {
+        const double tt = duration * i / 2000;
+        const auto s = analysis::exact_state(y.m, y.k, c, {t.q(0, 0), t.v(0, 0)}, tt);
+        ex.points.push_back({tt, y.of(s.q, s.v)});
+    }
+    ex.color = theme.text;
+    ex.width = 2;
+    ex.dash = 10, ex.gap = 8;
+    ex.label = "exact";
+    return ex;
+}
+
+/// Axis limits the scene does not fix: the whole run in time, and an energy window clipped at
+/// 3 E_0 so that a diverging energy does not squash the others.
+void automatic_limits(plot::Panel& p, bool energy, double t_end) {
+    if (!p.x.limits && t_end > 0) p.x.limits = std::pair{0.0, t_end};
+    if (energy && !p.y.limits && !p.y.log) {
+        double hi = 1.05;
+        for (const auto& ser : p.series)
+            for (const auto& pt : ser.points)
+                if (std::isfinite(pt.y)) hi = std::max(hi, std::min(pt.y, 3.0));
+        p.y.limits = std::pair{0.0, hi * 1.05};
+    }
+}
+
+}  // namespace
+
+plot::Panel time_panel(const PanelInstance& in, const std::vector<sim::BatchRun>& runs,
+                       const plot::Theme& theme, bool energy, const scene::Animation* animation,
+                       int* finished) {
+    const scene::Panel& spec = in.spec;
+    plot::Panel p;
+    p.title = in.title;
+    p.x.label = spec.x_label.empty() ? "time t [s]" : spec.x_label;
+    p.y.label =
+        spec.y_label.empty() ? (energy ? "energy E / E_0" : "position q [m]") : spec.y_label;
+    p.y.log = energy && spec.log_y;
+    p.legend = spec.legend;
+    p.legend_corner = plot::Corner::top_left;
+    if (spec.x_limits) p.x.limits = std::pair{(*spec.x_limits)[0], (*spec.x_limits)[1]};
+    if (spec.y_limits) p.y.limits = std::pair{(*spec.y_limits)[0], (*spec.y_limits)[1]};
+    bool exact_done = false;
+    double t_end = 0;
+    std::vector<plot::Series> pieces;  ///< the growing curves' pieces, drawn after the rest
+    for (const auto& sc : in.schemes) {
+        for (double dt : in.dts) {
+            const sim::BatchRun* run = find_run(runs, sc, dt);
+            if (!run) continue;
+            const Samples t(*run);
+            const auto& e = run->final_state;
+            const double m = e.m[0], k = e.k[0];
+            const Quantity y{energy, m, k, analysis::energy(m, k, t.q(0, 0), t.v(0, 0))};
+            plot::Series ser;
+            ser.color = scheme_color(sc);
+            ser.width = theme.line_width;
+            ser.label = run_label(in, sc, dt);
+            const plot::Color col = ser.color;
+            t_end = std::max(t_end, t.t(t.last()));
+            if (time_panel_grows(spec, animation, t)) {
+                *finished = std::min(*finished, finished_pieces(*animation, t));
+                add_curve_pieces(pieces, *animation, t, y, ser);
+            } else {
+                ser.points.reserve(t.samples());
+                for (std::size_t smp = 0; smp < t.samples(); ++smp)
+                    ser.points.push_back({t.t(smp), y.of(t.q(0, smp), t.v(0, smp))});
+                p.series.push_back(std::move(ser));
+            }
+            if (has(spec, scene::Overlay::exact) && !exact_done) {
+                p.series.insert(p.series.begin(), exact_curve(t, e.c[0], y, theme));
+                exact_done = true;
+            }
+            if (has(spec, scene::Overlay::divergence))
+                note_divergence(p, sc, *run, 0.03, text::HAlign::left, col);
+        }
+    }
+    for (plot::Series& piece : pieces) p.series.push_back(std::move(piece));
+    automatic_limits(p, energy, t_end);
+    return p;
+}
+
+}  // namespace phasespace::figure
