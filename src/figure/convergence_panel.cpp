@@ -12,12 +12,8 @@ namespace phasespace::figure {
 plot::Panel convergence_panel(const scene::Scene& s, const PanelInstance& in,
                               const plot::Theme& theme) {
     const scene::Panel& spec = in.spec;
-    plot::Panel p;
-    p.title = in.title;
-    p.x.label = spec.x_label.empty() ? "time step \\Delta t [s]" : spec.x_label;
-    p.y.label = spec.y_label.empty() ? "global error at T [m]" : spec.y_label;
+    plot::Panel p = titled_panel(in, "time step \\Delta t [s]", "global error at T [m]");
     p.x.log = p.y.log = true;
-    p.legend = spec.legend;
     p.legend_corner = plot::Corner::bottom_right;
     const double m = s.model.m[0], k = s.model.k[0], c = s.model.c[0];
     const auto states = scene::initial_states(s);

@@ -68,6 +68,16 @@ std::vector<PanelInstance> expand_panels(const scene::Scene& s) {
     return out;
 }
 
+plot::Panel titled_panel(const PanelInstance& in, const std::string& x_label,
+                         const std::string& y_label) {
+    plot::Panel p;
+    p.title = in.title;
+    p.x.label = in.spec.x_label.empty() ? x_label : in.spec.x_label;
+    p.y.label = in.spec.y_label.empty() ? y_label : in.spec.y_label;
+    p.legend = in.spec.legend;
+    return p;
+}
+
 bool has(const scene::Panel& p, scene::Overlay o) {
     return std::find(p.overlays.begin(), p.overlays.end(), o) != p.overlays.end();
 }

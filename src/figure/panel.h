@@ -31,6 +31,11 @@ struct PanelInstance {
 /// `repeat` says; a scene without panels draws one phase panel per scheme.
 std::vector<PanelInstance> expand_panels(const scene::Scene& scene);
 
+/// A panel with the instance's title and legend switch, and axis labels: the scene's, or the
+/// panel kind's `x_label` and `y_label`.
+plot::Panel titled_panel(const PanelInstance& in, const std::string& x_label,
+                         const std::string& y_label);
+
 /// Whether the panel draws overlay `o`.
 bool has(const scene::Panel& panel, scene::Overlay o);
 

@@ -288,11 +288,7 @@ plot::Panel phase_panel(const PanelInstance& in, const std::vector<sim::BatchRun
                         const plot::Theme& theme, const scene::Animation* animation,
                         int* finished) {
     const scene::Panel& spec = in.spec;
-    plot::Panel p;
-    p.title = in.title;
-    p.x.label = spec.x_label.empty() ? "position q [m]" : spec.x_label;
-    p.y.label = spec.y_label.empty() ? "velocity \\dot{q} [m/s]" : spec.y_label;
-    p.legend = spec.legend;
+    plot::Panel p = titled_panel(in, "position q [m]", "velocity \\dot{q} [m/s]");
     const sim::BatchRun* first = first_run(in, runs);
     if (!first) return p;
     // the initial states are the trajectory's first sample

@@ -29,11 +29,7 @@ plot::Markers spring_markers(const scene::Scene& s, const plot::Theme& theme) {
 plot::Panel stability_panel(const scene::Scene& s, const PanelInstance& in,
                             const plot::Theme& theme) {
     const scene::Panel& spec = in.spec;
-    plot::Panel p;
-    p.title = in.title;
-    p.x.label = spec.x_label.empty() ? "Re(\\lambda\\Delta t)" : spec.x_label;
-    p.y.label = spec.y_label.empty() ? "Im(\\lambda\\Delta t)" : spec.y_label;
-    p.legend = spec.legend;
+    plot::Panel p = titled_panel(in, "Re(\\lambda\\Delta t)", "Im(\\lambda\\Delta t)");
     const auto xl = limits_or(spec.x_limits, {-4.0, 1.5});
     const auto yl = limits_or(spec.y_limits, {-3.5, 3.5});
     p.x.limits = xl, p.y.limits = yl;

@@ -79,13 +79,8 @@ plot::Panel time_panel(const PanelInstance& in, const std::vector<sim::BatchRun>
                        const plot::Theme& theme, bool energy, const scene::Animation* animation,
                        int* finished) {
     const scene::Panel& spec = in.spec;
-    plot::Panel p;
-    p.title = in.title;
-    p.x.label = spec.x_label.empty() ? "time t [s]" : spec.x_label;
-    p.y.label =
-        spec.y_label.empty() ? (energy ? "energy E / E_0" : "position q [m]") : spec.y_label;
+    plot::Panel p = titled_panel(in, "time t [s]", energy ? "energy E / E_0" : "position q [m]");
     p.y.log = energy && spec.log_y;
-    p.legend = spec.legend;
     p.legend_corner = plot::Corner::top_left;
     if (spec.x_limits) p.x.limits = std::pair{(*spec.x_limits)[0], (*spec.x_limits)[1]};
     if (spec.y_limits) p.y.limits = std::pair{(*spec.y_limits)[0], (*spec.y_limits)[1]};
