@@ -17,19 +17,6 @@ namespace phasespace::animation {
 namespace {
 
 /// The scene's runs, schemes x dt in that order (the order of figure::simulate_scene).
-/// TODO(merge): use figure::run_specs, the one scene -> run specs expansion.
-std::vector<sim::RunSpec> run_specs(const scene::Scene& s) {
-    std::vector<sim::RunSpec> specs;
-    for (const std::string& name : s.sim.schemes)
-        for (const double dt : s.sim.dt) specs.push_back({sim::find_scheme(name), dt});
-    return specs;
-}
-
-[[noreturn]] void throw_stopped(int sig, const std::filesystem::path& output) {
-    throw Error(std::string("interrupted by ") + (sig == SIGTERM ? "SIGTERM" : "SIGINT") + "; " +
-                    output.string() + " was not written",
-                128 + sig);
-}
 
 std::string seconds_text(double s) {
     char buf[32];
@@ -61,9 +48,12 @@ void print_progress(std::int64_t done, std::int64_t total,
 }  // namespace
 
 sim::WindowedRecording record_scene(const scene::Scene& s) {
-    const std::vector<sim::RunSpec> specs = run_specs(s);
+    std::vector<sim::RunSpec> specs;
     std::vector<sim::RunParams> params;
-    for (const sim::RunSpec& spec : specs) params.push_back(scene::run_params(s, spec.dt));
+    for (const figure::SceneRun& run : figure::scene_runs(s)) {
+        specs.push_back(run.spec);
+        params.push_back(run.params);
+    }
     return sim::WindowedRecording(specs, scene::make_ensemble(s), params);
 }
 
@@ -86,7 +76,7 @@ std::int64_t animate_scene(figure::SceneRenderer& renderer, const scene::Scene& 
                                                  .width = s.figure.width,
                                                  .height = s.figure.height});
     const auto stopped = [&] {
-        if (params.stop && *params.stop) throw_stopped(*params.stop, params.output);
+        params.stop.throw_if_requested(params.output.string() + " was not written");
     };
     sim::WindowedRecording runs = record_scene(s);
     stopped();
@@ -127,7 +117,7 @@ std::int64_t assemble_frames(const std::filesystem::path& folder, double fps,
                                                  .loop = params.loop});
     for (std::int64_t k = 0; k < n; ++k) {
         sink->add(io::read_png(files[static_cast<std::size_t>(k)]), k);
-        if (params.stop && *params.stop) throw_stopped(*params.stop, params.output);
+        params.stop.throw_if_requested(params.output.string() + " was not written");
     }
     sink->finish();
     return n;

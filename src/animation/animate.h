@@ -14,6 +14,7 @@
 
 #include "animation/frame_plan.h"
 #include "animation/sinks.h"
+#include "core/stop.h"
 #include "figure/render.h"
 #include "scene/scene.h"
 #include "sim/recording.h"
@@ -26,8 +27,8 @@ struct AnimateParams {
     std::int64_t first = 0, last = -1;  ///< 0-based frame range, inclusive; last -1 = the end
     int loop = 0;                       ///< GIF loop count (0 = forever)
     bool progress = false;              ///< a progress line on stderr
-    /// set asynchronously (a signal handler) to stop after the frame in progress
-    const volatile std::sig_atomic_t* stop = nullptr;
+    /// asks to stop after the frame in progress
+    core::StopToken stop;
 };
 
 /// The runs of `scene` (schemes x dt, from its ensemble) as a windowed recording: only what the

@@ -100,7 +100,7 @@ int run_animate(const AnimateOptions& o) {
     p.progress = !o.quiet && ::isatty(STDERR_FILENO);
     // SA_RESTART: a frame written to ffmpeg's pipe is not cut short by the signal
     const core::StopSignals stop({.restart = true, .second_signal_ends = false});
-    p.stop = stop.token().flag();
+    p.stop = stop.token();
     const auto start = std::chrono::steady_clock::now();
     std::int64_t n = 0;
     if (o.from_frames) {

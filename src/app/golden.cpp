@@ -284,7 +284,7 @@ int run_golden(const GoldenCli& o) {
     params.filters = o.filters;
     const core::StopSignals stop({.restart = true, .second_signal_ends = false});
     g_stop = stop.token();
-    params.stop = stop.token().flag();
+    params.stop = stop.token();
     params.fingerprint = current_fingerprint(o.backend);
     CaseImages images(o.backend, manifest.dir);
     const golden::RunSummary summary = golden::run_golden(

@@ -191,7 +191,7 @@ int run_interactive(const InteractiveOptions& o) {
     so.overrides = sets;
     so.backend = o.backend;
     so.progress = ::isatty(STDERR_FILENO) != 0;
-    so.stop = stop.token().flag();
+    so.stop = stop.token();
     std::filesystem::path source;
     std::string text = scene_text(o, source);
     const auto open_session = [&] {

@@ -28,14 +28,12 @@ class Interrupted : public Error {
 class StopToken {
   public:
     StopToken() = default;
-    StopToken(const volatile std::sig_atomic_t* flag, int wake_fd = -1)  // NOLINT: implicit
+    explicit StopToken(const volatile std::sig_atomic_t* flag, int wake_fd = -1)
         : flag_(flag), wake_fd_(wake_fd) {}
 
     /// The signal that asked to stop (SIGINT or SIGTERM), 0 while none has.
     int signal() const noexcept { return flag_ != nullptr ? *flag_ : 0; }
     bool requested() const noexcept { return signal() != 0; }
-    /// The flag itself (null: never stops), for code that stores the raw flag.
-    const volatile std::sig_atomic_t* flag() const noexcept { return flag_; }
     /// A descriptor that becomes readable once a stop is requested (for poll()), or -1.
     int wake_fd() const noexcept { return wake_fd_; }
     /// Throws Interrupted "interrupted by SIGINT; `what`" once a stop was requested.

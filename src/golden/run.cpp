@@ -156,7 +156,7 @@ RunSummary run_golden(const Manifest& m, const RunParams& params, const ImageMak
                       std::ostream& console) {
     const std::vector<const Case*> cases = select_cases(m, params.filters);
     const auto check_stop = [&](const std::string& what) {
-        if (params.stop && *params.stop) throw Interrupted(*params.stop, what);
+        params.stop.throw_if_requested(what);
     };
     Fingerprints fingerprints = read_fingerprints(m.fingerprint);
     const bool may_create = params.update != UpdateMode::none && !params.ci;

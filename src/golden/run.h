@@ -70,7 +70,7 @@ struct RunParams {
     std::filesystem::path report_dir;  ///< empty: no report
     std::vector<std::string> filters;  ///< case-name globs (or substrings); empty: all
     Fingerprint fingerprint;           ///< the current rendering environment
-    const volatile std::sig_atomic_t* stop = nullptr;  ///< a signal number when asked to stop
+    core::StopToken stop;  ///< asks the run to stop
 };
 
 /// Makes a case's image: the PNG file bytes. Throws Error with a user-facing message when it

@@ -11,6 +11,7 @@
 #include <string_view>
 #include <vector>
 
+#include "core/stop.h"
 #include "figure/render.h"
 #include "io/image.h"
 #include "render/backend.h"
@@ -27,8 +28,8 @@ struct SessionOptions {
     render::Backend backend = render::Backend::auto_;
     /// `animate`: a progress line on stderr.
     bool progress = false;
-    /// `animate`: set asynchronously (a signal handler) to stop after the frame in progress.
-    const volatile std::sig_atomic_t* stop = nullptr;
+    /// `animate`: asks to stop after the frame in progress.
+    core::StopToken stop;
 };
 
 /// One run (a scheme at a time step) at the session's clock, as `show` reports it. The values

@@ -250,7 +250,7 @@ TEST_F(Animation, AStopRequestLeavesNoGif) {
     volatile std::sig_atomic_t stop = SIGINT;
     animation::AnimateParams p;
     p.output = dir / "x.gif";
-    p.stop = &stop;
+    p.stop = core::StopToken(&stop);
     try {
         animation::animate_scene(renderer(), s, p);
         ADD_FAILURE() << "not stopped";
