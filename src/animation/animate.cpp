@@ -2,6 +2,8 @@
 // handed to the sink of the output's format.
 #include "animation/animate.h"
 
+#include "figure/runs.h"
+
 #include <chrono>
 #include <cstdio>
 #include <memory>
