@@ -9,4 +9,5 @@ add_library(phasespace_analysis STATIC
   step_matrix.cpp
 )
 phasespace_include_root(phasespace_analysis analysis)
-target_link_libraries(phasespace_analysis PUBLIC phasespace_sim glm::glm)
+# Eigen for the step matrix (its type is part of step_matrix.h), and the solves to come.
+target_link_libraries(phasespace_analysis PUBLIC phasespace_sim glm::glm Eigen3::Eigen)

@@ -1,8 +1,6 @@
 #include "animation/video.h"
 
 #include <fcntl.h>
-#include <spawn.h>
-#include <sys/wait.h>
 #include <unistd.h>
 
 #include <cerrno>
@@ -15,8 +13,6 @@
 #include <vector>
 
 #include "core/error.h"
-
-extern char** environ;
 
 namespace phasespace::animation {
 namespace {
@@ -99,60 +95,47 @@ VideoEncoder::VideoEncoder(std::filesystem::path destination, int width, int hei
             args.emplace_back(a);
     }
     args.push_back(temporary_.string());
-    std::vector<char*> argv;
-    for (std::string& a : args) argv.push_back(a.data());
-    argv.push_back(nullptr);
-
     int fds[2];
     if (::pipe2(fds, O_CLOEXEC) != 0) {
         throw Error(destination_.string() + ": cannot start ffmpeg (" + std::strerror(errno) + ")");
     }
     // a dying ffmpeg must give EPIPE on write, not kill us
     std::signal(SIGPIPE, SIG_IGN);
-    posix_spawn_file_actions_t actions;
-    posix_spawn_file_actions_init(&actions);
-    posix_spawn_file_actions_adddup2(&actions, fds[0], STDIN_FILENO);
-    posix_spawn_file_actions_addopen(&actions, STDOUT_FILENO, "/dev/null", O_WRONLY, 0);
-    posix_spawn_file_actions_addopen(&actions, STDERR_FILENO, log_.c_str(),
-                                     O_WRONLY | O_CREAT | O_TRUNC, 0644);
-    const int err = ::posix_spawn(&pid_, argv[0], &actions, nullptr, argv.data(), environ);
-    posix_spawn_file_actions_destroy(&actions);
-    ::close(fds[0]);
-    if (err != 0) {
+    try {
+        core::SpawnOptions spawn;
+        spawn.argv = args;
+        spawn.stdin_fd = fds[0];
+        spawn.stderr_path = log_.string();
+        ffmpeg_.emplace(spawn);
+    } catch (const Error& e) {
+        ::close(fds[0]);
         ::close(fds[1]);
-        pid_ = -1;
-        throw Error(destination_.string() + ": cannot start " + ffmpeg.string() + " (" +
-                    std::strerror(err) + ")");
+        throw Error(destination_.string() + ": " + e.what());
     }
+    ::close(fds[0]);
     pipe_ = fds[1];
 }
 
 VideoEncoder::~VideoEncoder() {
-    if (pid_ > 0) {
-        ::kill(pid_, SIGTERM);
-        wait_child();
-    }
+    if (pipe_ >= 0) ::close(pipe_);
+    ffmpeg_.reset();  // still running: SIGTERM, then SIGKILL
     std::error_code ec;
     std::filesystem::remove(temporary_, ec);
     std::filesystem::remove(log_, ec);
 }
 
-int VideoEncoder::wait_child() {
+core::ChildExit VideoEncoder::wait_child() {
     if (pipe_ >= 0) ::close(pipe_), pipe_ = -1;
-    int status = 0;
-    while (pid_ > 0 && ::waitpid(pid_, &status, 0) < 0 && errno == EINTR) {
-    }
-    pid_ = -1;
-    return status;
+    if (!ffmpeg_) return {};
+    const core::ChildExit exit = ffmpeg_->wait();
+    ffmpeg_.reset();
+    return exit;
 }
 
 void VideoEncoder::fail(const std::string& what) {
-    const int status = wait_child();
-    std::string how = WIFEXITED(status)     ? "exit code " + std::to_string(WEXITSTATUS(status))
-                      : WIFSIGNALED(status) ? "signal " + std::to_string(WTERMSIG(status))
-                                            : "status " + std::to_string(status);
+    const core::ChildExit exit = wait_child();
     const std::string tail = tail_of(log_, 3);
-    throw Error(destination_.string() + ": ffmpeg " + what + " (" + how + ")" +
+    throw Error(destination_.string() + ": ffmpeg " + what + " (" + exit.describe() + ")" +
                 (tail.empty() ? "" : ": " + tail));
 }
 
@@ -171,14 +154,11 @@ void VideoEncoder::add_frame(const io::Image& frame) {
 }
 
 void VideoEncoder::finish() {
-    const int status = wait_child();
-    if (!WIFEXITED(status) || WEXITSTATUS(status) != 0) {
-        pid_ = -1;
-        std::string tail = tail_of(log_, 3);
-        throw Error(destination_.string() + ": ffmpeg failed (" +
-                    (WIFEXITED(status) ? "exit code " + std::to_string(WEXITSTATUS(status))
-                                       : "signal " + std::to_string(WTERMSIG(status))) +
-                    ")" + (tail.empty() ? "" : ": " + tail));
+    const core::ChildExit exit = wait_child();
+    if (exit.how != core::ChildExit::How::exited || exit.code != 0) {
+        const std::string tail = tail_of(log_, 3);
+        throw Error(destination_.string() + ": ffmpeg failed (" + exit.describe() + ")" +
+                    (tail.empty() ? "" : ": " + tail));
     }
     std::error_code ec;
     std::filesystem::rename(temporary_, destination_, ec);

@@ -1,11 +1,11 @@
 #pragma once
 // Videos through an ffmpeg child process: raw RGBA frames piped to its standard input.
 
-#include <sys/types.h>
-
 #include <filesystem>
+#include <optional>
 #include <string>
 
+#include "core/process.h"
 #include "io/image.h"
 
 namespace phasespace::animation {
@@ -36,13 +36,13 @@ class VideoEncoder {
 
   private:
     [[noreturn]] void fail(const std::string& what);
-    /// Closes the pipe and waits for ffmpeg; its exit status.
-    int wait_child();
+    /// Closes the pipe and waits for ffmpeg to end.
+    core::ChildExit wait_child();
 
     std::filesystem::path destination_, temporary_, log_;
     int width_, height_;
     int pipe_ = -1;
-    pid_t pid_ = -1;
+    std::optional<core::Child> ffmpeg_;
 };
 
 }  // namespace phasespace::animation

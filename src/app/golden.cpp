@@ -1,9 +1,5 @@
 // `phasespace golden run MANIFEST`: the golden-image workflow (assets/docs/golden.md): each
 // case's image, made in-process from a scene or by a command, against its baseline.
-#include <fcntl.h>
-#include <signal.h>
-#include <sys/wait.h>
-#include <unistd.h>
 
 #include <CLI/CLI.hpp>
 #include <algorithm>
@@ -14,13 +10,13 @@
 #include <iterator>
 #include <memory>
 #include <optional>
-#include <thread>
 
 #include "animation/animate.h"
 #include "app/commands.h"
 #include "app/render_options.h"
 #include "core/error.h"
 #include "core/format.h"
+#include "core/process.h"
 #include "core/stop.h"
 #include "figure/render.h"
 #include "figure/scene_figure.h"
@@ -170,66 +166,32 @@ class CaseImages {
                     replace_all(replace_all(a, "{out}", out.string()), "{phasespace}", self));
             }
         }
-        std::vector<char*> args;
-        for (std::string& a : argv) args.push_back(a.data());
-        args.push_back(nullptr);
-        const std::string dir = dir_.string(), log_path = log.string();
-        const pid_t pid = ::fork();
-        if (pid < 0) throw Error("cannot start a process for case " + c.name);
-        if (pid == 0) {
-            // Child: its own process group (so a timeout or stop kills the whole tree), stdin
-            // from /dev/null, stdout and stderr to the log, in the manifest's folder.
-            ::setpgid(0, 0);
-            const int in = ::open("/dev/null", O_RDONLY);
-            const int err = ::open(log_path.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
-            if (in >= 0) ::dup2(in, 0);
-            if (err >= 0) ::dup2(err, 1), ::dup2(err, 2);
-            if (::chdir(dir.c_str()) != 0) ::_exit(126);
-            ::execvp(args[0], args.data());
-            const char msg[] = "cannot execute the command\n";
-            [[maybe_unused]] const ssize_t w = ::write(2, msg, sizeof msg - 1);
-            ::_exit(127);
+        // Its own process group, so that a timeout or a stop ends the whole tree; stdin from
+        // /dev/null, stdout and stderr to the log, in the manifest's folder.
+        core::SpawnOptions spawn;
+        spawn.argv = argv;
+        spawn.working_dir = dir_.string();
+        spawn.stdout_path = log.string();
+        spawn.stderr_to_stdout = true;
+        spawn.own_process_group = true;
+        core::Child child(spawn);
+        const core::ChildExit exit = child.wait(c.timeout, g_stop);
+        if (exit.how == core::ChildExit::How::stopped) {
+            fs::remove(out, ec);
+            throw core::Interrupted(g_stop.signal(), "the report was not written");
         }
-        ::setpgid(pid, pid);
-        const auto start = std::chrono::steady_clock::now();
-        int status = 0;
-        bool timed_out = false;
-        while (true) {
-            const pid_t r = ::waitpid(pid, &status, WNOHANG);
-            if (r == pid) break;
-            if (r < 0 && errno != EINTR) throw Error("lost the process of case " + c.name);
-            const double secs =
-                std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-            if (g_stop.requested() || secs > c.timeout) {
-                timed_out = !g_stop.requested();
-                ::kill(-pid, SIGTERM);
-                for (int i = 0; i < 200 && ::waitpid(pid, &status, WNOHANG) == 0; ++i) {
-                    std::this_thread::sleep_for(std::chrono::milliseconds(10));
-                }
-                if (::waitpid(pid, &status, WNOHANG) == 0) {
-                    ::kill(-pid, SIGKILL);
-                    ::waitpid(pid, &status, 0);
-                }
-                ::kill(-pid, SIGKILL);  // stragglers of the group
-                if (g_stop.requested()) {
-                    fs::remove(out, ec);
-                    throw core::Interrupted(g_stop.signal(), "the report was not written");
-                }
-                break;
-            }
-            std::this_thread::sleep_for(std::chrono::milliseconds(5));
-        }
+        const bool timed_out = exit.how == core::ChildExit::How::timed_out;
         const std::string stderr_tail = tail_lines(read_text(log), 8);
         if (timed_out) {
             throw Error("the command timed out after " + format_number(c.timeout) +
                         " s and was killed" + stderr_tail);
         }
-        if (WIFSIGNALED(status)) {
-            throw Error("the command was killed by signal " + std::to_string(WTERMSIG(status)) +
+        if (exit.how == core::ChildExit::How::signaled) {
+            throw Error("the command was killed by signal " + std::to_string(exit.code) +
                         stderr_tail);
         }
-        if (WEXITSTATUS(status) != 0) {
-            throw Error("the command exited with status " + std::to_string(WEXITSTATUS(status)) +
+        if (exit.code != 0) {
+            throw Error("the command exited with status " + std::to_string(exit.code) +
                         stderr_tail);
         }
         if (!fs::is_regular_file(out)) {

@@ -4,7 +4,7 @@
 #include <poll.h>
 #include <signal.h>
 #include <spawn.h>
-#include <sys/pidfd.h>
+#include <sys/syscall.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -36,10 +36,14 @@ void open_into(FileActions& fa, int fd, const std::string& path, int flags) {
 
 std::string ChildExit::describe() const {
     switch (how) {
-        case How::exited: return "exit code " + std::to_string(code);
-        case How::signaled: return "signal " + std::to_string(code);
-        case How::timed_out: return "timed out";
-        case How::stopped: return "stopped";
+        case How::exited:
+            return "exit code " + std::to_string(code);
+        case How::signaled:
+            return "signal " + std::to_string(code);
+        case How::timed_out:
+            return "timed out";
+        case How::stopped:
+            return "stopped";
     }
     return "?";
 }
@@ -88,7 +92,9 @@ Child::Child(const SpawnOptions& o) : group_(o.own_process_group) {
         pid_ = -1;
         throw Error("cannot start " + o.argv[0] + ": " + std::strerror(err));
     }
-    pidfd_ = ::pidfd_open(pid_, 0);  // -1 on kernels before 5.3: await() then sleeps in steps
+    // -1 on kernels before 5.3: await() then waits in short steps (glibc 2.36's <sys/pidfd.h>
+    // lacks extern "C", hence the system call)
+    pidfd_ = static_cast<int>(::syscall(SYS_pidfd_open, pid_, 0));
 }
 
 Child::~Child() {
@@ -113,7 +119,8 @@ bool Child::await(double seconds, const StopToken& stop) {
             pid_ = -1;
             return true;
         }
-        if (r < 0 && errno != EINTR) throw Error("lost child process: " + std::string(std::strerror(errno)));
+        if (r < 0 && errno != EINTR)
+            throw Error("lost child process: " + std::string(std::strerror(errno)));
         if (stop.requested()) return false;
         const auto now = Clock::now();
         if (now >= deadline) return false;

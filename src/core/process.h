@@ -16,11 +16,11 @@ namespace phasespace::core {
 struct SpawnOptions {
     std::vector<std::string> argv;  ///< argv[0] is searched on PATH when it has no '/'
     std::string working_dir;        ///< empty: the caller's
-    int stdin_fd = -1;              ///< the child's stdin (the parent keeps its copy); -1: /dev/null
-    std::string stdout_path;        ///< truncated and written; empty: /dev/null
-    std::string stderr_path;        ///< likewise; empty: /dev/null
-    bool stderr_to_stdout = false;  ///< stderr goes where stdout goes (stderr_path unused)
-    bool own_process_group = false; ///< a group of its own, so that ending it ends its children
+    int stdin_fd = -1;        ///< the child's stdin (the parent keeps its copy); -1: /dev/null
+    std::string stdout_path;  ///< truncated and written; empty: /dev/null
+    std::string stderr_path;  ///< likewise; empty: /dev/null
+    bool stderr_to_stdout = false;   ///< stderr goes where stdout goes (stderr_path unused)
+    bool own_process_group = false;  ///< a group of its own, so that ending it ends its children
 };
 
 /// How a child ended.

@@ -20,4 +20,4 @@ add_library(phasespace_sim STATIC
   schemes/yoshida4.cpp
 )
 phasespace_include_root(phasespace_sim sim)
-target_link_libraries(phasespace_sim PUBLIC phasespace_core Eigen3::Eigen Threads::Threads)
+target_link_libraries(phasespace_sim PUBLIC phasespace_core)

@@ -492,8 +492,9 @@ TEST(GoldenCli, ACommandThatFailsOrWritesNoPngIsAClearFailingCase) {
     EXPECT_THAT(r.out, HasSubstr("FAIL    nofile: no image: the command exited with status 0 but "
                                  "wrote no file at {out}"));
     EXPECT_THAT(r.out, HasSubstr("FAIL    notpng: no image: the command's output is not a PNG"));
-    EXPECT_THAT(r.out,
-                HasSubstr("FAIL    noprogram: no image: the command exited with status 127"));
+    // a program that cannot be started is named by posix_spawn's error, not a 127 exit status
+    EXPECT_THAT(r.out, HasSubstr("FAIL    noprogram: no image: cannot start ./no-such-program: "
+                                 "No such file or directory"));
     EXPECT_THAT(r.out, HasSubstr("FAIL    slow: no image: the command timed out after 0.5 s"));
     // the last 8 lines of a command's stderr
     EXPECT_THAT(r.out, HasSubstr("the command exited with status 2\n          stderr: line5\n"));
