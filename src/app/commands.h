@@ -1,6 +1,8 @@
 #pragma once
-// The `phasespace` subcommands. Each adds itself to the CLI11 app; its callback runs the
-// command and stores the command's exit code in `status`. Errors are thrown (core/error.h).
+// app/: the `phasespace` executable: main.cpp and one thin file per subcommand (its options ->
+// calls into the libraries below -> an exit code from the one table in core/error.h). It may
+// use every layer; nothing uses it. Each subcommand adds itself to the CLI11 app; its callback
+// runs the command and stores the exit code in `status`. Errors are thrown (core/error.h).
 
 namespace CLI {
 class App;
