@@ -2,18 +2,13 @@
 
 #include <fcntl.h>
 #include <libdeflate.h>
-#include <stb_image.h>
+#include <spng.h>
 #include <sys/stat.h>
 #include <unistd.h>
-
-#if defined(__SSE2__)
-#include <emmintrin.h>
-#endif
 
 #include <algorithm>
 #include <array>
 #include <cerrno>
-#include <climits>
 #include <cstdint>
 #include <cstdlib>
 #include <cstring>
@@ -24,25 +19,23 @@
 #include <string_view>
 #include <vector>
 
+#include "core/check.h"
 #include "io/atomic_file.h"
-#include "io/png_zlib.h"
 
 namespace phasespace::io {
 namespace {
 
-// Chosen by a sweep of every filter x level pair over stbi_write_png_to_mem with this deflate
-// hook (encode_into writes the same bytes without stb), on the 1024x1024 figure-like image of
-// tests/benchmarks/png_bench.cpp (3-channel input, best of 7): no row filter with libdeflate level
-// 1 was both the fastest and the smallest (9 ms, 579 kB; Up 13 ms, 681 kB; Paeth 19 ms, 645 kB;
-// stb's per-row adaptive choice 23 ms, 630 kB; levels 2-6 cost 20-50% more time for 1-3% fewer
-// bytes). A banded-gradient background did not change the ranking. Flat backgrounds deflate best as
-// long unfiltered runs.
+// No row filter and libdeflate level 1: on figure-like images (flat backgrounds, thin lines;
+// tests/benchmarks/png_bench.cpp) both the fastest and the smallest of the filter x level
+// choices, flat areas deflating best as long unfiltered runs.
 constexpr int kDeflateLevel = 1;
 constexpr int kRowFilter = 0;  // PNG filter type: 0 none, 1 sub, 2 up, 3 average, 4 paeth
 
 /// The most pixels a PNG may have to be read: 16384 x 16384 (1 GiB as RGBA8), the largest
 /// image phasespace renders.
 constexpr std::uint64_t kMaxPixels = std::uint64_t{1} << 28;
+/// The widest and tallest PNG read (with at most kMaxPixels in all).
+constexpr std::uint32_t kMaxSide = 1u << 24;
 
 constexpr unsigned char kSignature[8] = {137, 80, 78, 71, 13, 10, 26, 10};
 
@@ -57,7 +50,7 @@ std::uint32_t read_be32(const unsigned char* p) {
 }
 
 /// `text` for a one-line message: printable ASCII as it is, any other byte as \xNN (chunk types
-/// and stb_image's reasons carry the file's bytes).
+/// carry the file's bytes).
 std::string printable(std::string_view text) {
     std::string out;
     for (const char ch : text) {
@@ -83,8 +76,8 @@ struct Header {
 constexpr std::uint64_t kMaxInflateRatio = 1032;
 
 /// Refuses a header whose pixels cannot come from `image_data` bytes of deflate stream, before
-/// stb_image allocates the whole image for them (a 100-byte file that says 16384 x 16384 would
-/// cost a 1 GB allocation). Headers stb_image refuses anyway are left to it.
+/// the whole image is allocated for them (a 100-byte file that says 16384 x 16384 would cost a
+/// 1 GB allocation). Headers the decoder refuses anyway are left to it.
 void check_image_data_size(const Header& h, std::uint64_t image_data, const std::string& name) {
     unsigned channels = 0;
     switch (h.colour_type) {
@@ -104,7 +97,6 @@ void check_image_data_size(const Header& h, std::uint64_t image_data, const std:
         default:
             return;
     }
-    constexpr std::uint32_t kMaxSide = 1u << 24;  // stb_image's STBI_MAX_DIMENSIONS
     if (h.width == 0 || h.height == 0 || h.width > kMaxSide || h.height > kMaxSide ||
         h.depth == 0 || h.depth > 16) {
         return;
@@ -169,368 +161,154 @@ void check_structure(std::span<const unsigned char> png, const std::string& name
     check_image_data_size(header, image_data, name);
 }
 
-/// `png` without its zero-length IDAT chunks, or nullopt when it has none. stb_image appends
-/// each IDAT chunk to its buffer with memcpy, a zero-length one before any data from a null
-/// pointer (undefined behaviour, found by the PNG fuzzer); such chunks carry nothing. The
-/// structure was checked by check_structure.
-std::optional<std::vector<unsigned char>> without_empty_idat(std::span<const unsigned char> png) {
-    std::optional<std::vector<unsigned char>> out;
-    std::size_t at = 8, copied = 0;
-    while (png.size() - at >= 12) {
-        const std::uint32_t length = read_be32(&png[at]);
-        const unsigned char* type = &png[at + 4];
-        if (length == 0 && std::memcmp(type, "IDAT", 4) == 0) {
-            if (!out) out.emplace();
-            out->insert(out->end(), png.begin() + static_cast<std::ptrdiff_t>(copied),
-                        png.begin() + static_cast<std::ptrdiff_t>(at));
-            copied = at + 12;
-        }
-        if (std::memcmp(type, "IEND", 4) == 0) break;
-        at += 12 + length;
-    }
-    if (out) out->insert(out->end(), png.begin() + static_cast<std::ptrdiff_t>(copied), png.end());
-    return out;
-}
-
 // ---------------------------------------------------------------------------------------------
-// The fast decoder: 8-bit, non-interlaced grey, grey+alpha, RGB, RGBA and palette images, the
-// PNGs that renderers and screenshot tools write. It gathers the IDAT chunks, inflates them with
-// libdeflate into a buffer of exactly the size the header implies, unfilters the rows and
-// expands them to RGBA8 straight into an uninitialised Image. It declines (nullopt) anything
-// else and any stream that does not inflate cleanly to exactly that size, and stb_image then
-// decides with its own messages. It decodes to the same pixels as stb_image (tests/io and the
-// PNG fuzzer check this), except that it refuses a palette index beyond the PLTE, where
-// stb_image reads an uninitialised palette entry.
+// Decoding: check_structure gives the messages of a broken chunk structure, then libspng (fuzzed
+// upstream, meant for untrusted files) decodes the pixels. The CRCs are checked already, so
+// libspng is told not to check them again; SPNG_CRC_USE also skips the zlib stream's Adler-32,
+// which decoders in the wild (stb_image, browsers) do not insist on either.
 
-/// The chunks the fast decoder needs, or nullopt where it declines.
-struct FastLayout {
-    std::uint32_t width = 0, height = 0;
-    unsigned colour_type = 0;
-    unsigned bytes_per_pixel = 0;
-    unsigned palette_entries = 0;
-    std::array<std::uint8_t, 256 * 4> palette{};       // RGBA; entries past the PLTE stay zero
-    std::vector<std::span<const unsigned char>> idat;  // non-empty IDAT chunk data, in order
+/// libspng's limits on what ancillary chunks may hold (text, ICC profiles): the pixels need
+/// none of them, and a forged chunk must not make libspng inflate or cache gigabytes.
+constexpr std::size_t kMaxChunkBytes = std::size_t{16} << 20;
+constexpr std::size_t kMaxChunkCacheBytes = std::size_t{64} << 20;
+
+struct FreeSpng {
+    void operator()(spng_ctx* ctx) const { spng_ctx_free(ctx); }
 };
+using Spng = std::unique_ptr<spng_ctx, FreeSpng>;
 
-/// Walks the chunks (check_structure passed) for the layouts the fast decoder takes; nullopt
-/// for everything stb_image should decide: other depths, interlacing, unknown critical chunks,
-/// repeated or misplaced IHDR, PLTE and tRNS, tRNS outside palette images, no image data.
-std::optional<FastLayout> fast_layout(std::span<const unsigned char> png) {
-    FastLayout layout;
-    bool have_header = false, have_palette = false, have_transparency = false;
-    std::size_t at = 8;
-    while (png.size() - at >= 12) {
+/// The first two bytes of the image data (the zlib header), or fewer if there are not two.
+std::vector<unsigned char> zlib_header(std::span<const unsigned char> png) {
+    std::vector<unsigned char> head;
+    for (std::size_t at = 8; png.size() - at >= 12 && head.size() < 2;) {
         const std::uint32_t length = read_be32(&png[at]);
-        const unsigned char* type = &png[at + 4];
-        const unsigned char* data = &png[at + 8];
-        const auto is = [type](const char* name) { return std::memcmp(type, name, 4) == 0; };
-        if (is("IEND")) break;
-        if (is("IHDR")) {
-            if (have_header || length != 13) return std::nullopt;
-            have_header = true;
-            layout.width = read_be32(data), layout.height = read_be32(data + 4);
-            const unsigned depth = data[8], colour = data[9];
-            if (depth != 8 || data[10] != 0 || data[11] != 0 || data[12] != 0) return std::nullopt;
-            constexpr std::uint32_t kMaxSide = 1u << 24;  // stb_image's STBI_MAX_DIMENSIONS
-            if (layout.width == 0 || layout.height == 0 || layout.width > kMaxSide ||
-                layout.height > kMaxSide) {
-                return std::nullopt;
+        if (std::memcmp(&png[at + 4], "IEND", 4) == 0) break;
+        if (std::memcmp(&png[at + 4], "IDAT", 4) == 0) {
+            for (std::uint32_t i = 0; i < length && head.size() < 2; ++i) {
+                head.push_back(png[at + 8 + i]);
             }
-            switch (colour) {
-                case 0:
-                case 3:
-                    layout.bytes_per_pixel = 1;
-                    break;
-                case 2:
-                    layout.bytes_per_pixel = 3;
-                    break;
-                case 4:
-                    layout.bytes_per_pixel = 2;
-                    break;
-                case 6:
-                    layout.bytes_per_pixel = 4;
-                    break;
-                default:
-                    return std::nullopt;
-            }
-            layout.colour_type = colour;
-        } else if (!have_header) {
-            return std::nullopt;
-        } else if (is("PLTE")) {
-            if (have_palette || !layout.idat.empty() || length % 3 != 0 || length > 256 * 3) {
-                return std::nullopt;
-            }
-            have_palette = true;
-            layout.palette_entries = length / 3;
-            for (unsigned i = 0; i < layout.palette_entries; ++i) {
-                std::memcpy(&layout.palette[4 * i], data + 3 * i, 3);
-                layout.palette[4 * i + 3] = 255;
-            }
-        } else if (is("tRNS")) {
-            if (layout.colour_type != 3 || !have_palette || have_transparency ||
-                !layout.idat.empty() || length > layout.palette_entries) {
-                return std::nullopt;
-            }
-            have_transparency = true;
-            for (std::uint32_t i = 0; i < length; ++i) layout.palette[4 * i + 3] = data[i];
-        } else if (is("IDAT")) {
-            if (layout.colour_type == 3 && layout.palette_entries == 0) return std::nullopt;
-            if (length > 0) layout.idat.emplace_back(data, length);
-        } else if ((type[0] & 0x20) == 0) {
-            return std::nullopt;  // a critical chunk it does not know (CgBI, ...)
         }
-        at += 12 + length;
+        at += 12 + std::size_t{length};
     }
-    if (!have_header || layout.idat.empty()) return std::nullopt;
-    return layout;
+    return head;
 }
 
-/// PNG's Paeth predictor, in the form of the specification (and of stb_image).
-inline std::uint8_t paeth(int a, int b, int c) {
-    const int pa = std::abs(b - c), pb = std::abs(a - c), pc = std::abs(a + b - 2 * c);
-    if (pa <= pb && pa <= pc) return static_cast<std::uint8_t>(a);
-    return static_cast<std::uint8_t>(pb <= pc ? b : c);
-}
-
-/// Unfilters one row of `n` bytes of `N`-byte pixels from `in` into `out`, which may be `in` or
-/// overlap it from below (out <= in: each byte is read before anything is written over it),
-/// given the unfiltered row above (`prior`, zeros for the first row, not overlapping `out`).
-/// false for a filter type above 4.
-template <unsigned N>
-bool unfilter_row(unsigned filter, const std::uint8_t* in, std::uint8_t* out,
-                  const std::uint8_t* prior, std::size_t n) {
-    switch (filter) {
-        case 0:
-            if (in != out) std::memmove(out, in, n);  // in and out may overlap
-            return true;
-        case 1:
-            for (std::size_t i = 0; i < N; ++i) out[i] = in[i];
-            for (std::size_t i = N; i < n; ++i)
-                out[i] = static_cast<std::uint8_t>(in[i] + out[i - N]);
-            return true;
-        case 2:
-            for (std::size_t i = 0; i < n; ++i)
-                out[i] = static_cast<std::uint8_t>(in[i] + prior[i]);
-            return true;
-        case 3:
-            for (std::size_t i = 0; i < N; ++i) {
-                out[i] = static_cast<std::uint8_t>(in[i] + (prior[i] >> 1));
-            }
-            for (std::size_t i = N; i < n; ++i) {
-                out[i] = static_cast<std::uint8_t>(in[i] + ((out[i - N] + prior[i]) >> 1));
-            }
-            return true;
-        case 4:
-            for (std::size_t i = 0; i < N; ++i)
-                out[i] = static_cast<std::uint8_t>(in[i] + prior[i]);
-            for (std::size_t i = N; i < n; ++i) {
-                out[i] =
-                    static_cast<std::uint8_t>(in[i] + paeth(out[i - N], prior[i], prior[i - N]));
-            }
-            return true;
-        default:
-            return false;
+/// The type of the first critical chunk that PNG does not define, printable, or "".
+std::string unknown_critical_chunk(std::span<const unsigned char> png) {
+    for (std::size_t at = 8; png.size() - at >= 12;) {
+        const std::string_view type(reinterpret_cast<const char*>(&png[at + 4]), 4);
+        if (type == "IEND") break;
+        if ((type[0] & 0x20) == 0 && type != "IHDR" && type != "PLTE" && type != "IDAT") {
+            return printable(type);
+        }
+        at += 12 + std::size_t{read_be32(&png[at])};
     }
+    return "";
 }
 
-#if defined(__SSE2__)
-/// Sub, Average and Paeth of 3- and 4-byte pixels with SSE2, one pixel's channels at once in
-/// 16-bit lanes (each pixel depends on the one to its left, so pixels stay in sequence; the
-/// scalar loops go channel by channel). Same results as unfilter_row; loads and stores exactly
-/// N bytes per pixel.
-template <unsigned N>
-bool unfilter_row_sse2(unsigned filter, const std::uint8_t* in, std::uint8_t* out,
-                       const std::uint8_t* prior, std::size_t n) {
-    const __m128i zero = _mm_setzero_si128(), low = _mm_set1_epi16(0xff);
-    const auto load = [zero](const std::uint8_t* p) {
-        std::uint32_t v = 0;
-        std::memcpy(&v, p, N);
-        return _mm_unpacklo_epi8(_mm_cvtsi32_si128(static_cast<int>(v)), zero);
-    };
-    const auto store = [](std::uint8_t* p, __m128i v) {
-        const auto w = static_cast<std::uint32_t>(_mm_cvtsi128_si32(_mm_packus_epi16(v, v)));
-        std::memcpy(p, &w, N);
-    };
-    const auto abs16 = [zero](__m128i x) { return _mm_max_epi16(x, _mm_sub_epi16(zero, x)); };
-    const auto select = [](__m128i mask, __m128i yes, __m128i no) {
-        return _mm_or_si128(_mm_and_si128(mask, yes), _mm_andnot_si128(mask, no));
-    };
-    __m128i a = zero, c = zero;  // the unfiltered pixel to the left, and above it
-    switch (filter) {
-        case 1:
-            for (std::size_t i = 0; i < n; i += N) {
-                a = _mm_and_si128(_mm_add_epi16(load(in + i), a), low);
-                store(out + i, a);
-            }
-            return true;
-        case 3:
-            for (std::size_t i = 0; i < n; i += N) {
-                const __m128i b = load(prior + i);
-                const __m128i average = _mm_srli_epi16(_mm_add_epi16(a, b), 1);
-                a = _mm_and_si128(_mm_add_epi16(load(in + i), average), low);
-                store(out + i, a);
-            }
-            return true;
-        case 4:
-            for (std::size_t i = 0; i < n; i += N) {
-                const __m128i b = load(prior + i);
-                // p - a = b - c, p - b = a - c, p - c = (b - c) + (a - c)
-                const __m128i pa_signed = _mm_sub_epi16(b, c), pb_signed = _mm_sub_epi16(a, c);
-                const __m128i pa = abs16(pa_signed), pb = abs16(pb_signed);
-                const __m128i pc = abs16(_mm_add_epi16(pa_signed, pb_signed));
-                const __m128i smallest = _mm_min_epi16(pc, _mm_min_epi16(pa, pb));
-                const __m128i predictor = select(_mm_cmpeq_epi16(smallest, pa), a,
-                                                 select(_mm_cmpeq_epi16(smallest, pb), b, c));
-                a = _mm_and_si128(_mm_add_epi16(load(in + i), predictor), low);
-                store(out + i, a);
-                c = b;
-            }
-            return true;
-        default:
-            return unfilter_row<N>(filter, in, out, prior, n);
-    }
-}
-#endif
-
-bool unfilter(unsigned bytes_per_pixel, unsigned filter, const std::uint8_t* in, std::uint8_t* out,
-              const std::uint8_t* prior, std::size_t n) {
-#if defined(__SSE2__)
-    if (bytes_per_pixel == 4) return unfilter_row_sse2<4>(filter, in, out, prior, n);
-    if (bytes_per_pixel == 3) return unfilter_row_sse2<3>(filter, in, out, prior, n);
-#endif
-    switch (bytes_per_pixel) {
-        case 1:
-            return unfilter_row<1>(filter, in, out, prior, n);
-        case 2:
-            return unfilter_row<2>(filter, in, out, prior, n);
-        case 3:
-            return unfilter_row<3>(filter, in, out, prior, n);
-        default:
-            return unfilter_row<4>(filter, in, out, prior, n);
-    }
-}
-
-/// One unfiltered row of `width` pixels of `layout`'s colour type as RGBA8; returns the largest
-/// palette index seen (0 for other colour types).
-unsigned expand_row(const FastLayout& layout, const std::uint8_t* in, std::uint8_t* out,
-                    std::size_t width) {
-    switch (layout.colour_type) {
-        case 0:
-            for (std::size_t x = 0; x < width; ++x, out += 4) {
-                out[0] = out[1] = out[2] = in[x], out[3] = 255;
-            }
-            return 0;
-        case 4:
-            for (std::size_t x = 0; x < width; ++x, out += 4, in += 2) {
-                out[0] = out[1] = out[2] = in[0], out[3] = in[1];
-            }
-            return 0;
-        case 2:
-            for (std::size_t x = 0; x < width; ++x, out += 4, in += 3) {
-                out[0] = in[0], out[1] = in[1], out[2] = in[2], out[3] = 255;
-            }
-            return 0;
-        case 3: {
-            unsigned largest = 0;
-            for (std::size_t x = 0; x < width; ++x, out += 4) {
-                largest = std::max<unsigned>(largest, in[x]);
-                std::memcpy(out, &layout.palette[4 * std::size_t{in[x]}], 4);
-            }
-            return largest;
+/// The reason in "corrupt (...)" for libspng's error `err` on `png`: the short phrases the
+/// documentation and tests name for the common cases, libspng's own text for the rest.
+std::string corrupt_reason(int err, std::span<const unsigned char> png, const spng_ihdr& ihdr) {
+    switch (err) {
+        case SPNG_EWIDTH:
+        case SPNG_EHEIGHT:
+            if (ihdr.width == 0 || ihdr.height == 0) return "0-pixel image";
+            break;
+        case SPNG_EBIT_DEPTH:
+            return "1/2/4/8/16-bit only";
+        case SPNG_EIDAT_TOO_SHORT:
+            return "not enough pixels";
+        case SPNG_EFILTER:
+            return "invalid filter";
+        case SPNG_ECHUNK_UNKNOWN_CRITICAL:
+            return "unknown critical chunk '" + unknown_critical_chunk(png) + "'";
+        case SPNG_EZLIB:
+        case SPNG_EIDAT_STREAM: {
+            const std::vector<unsigned char> h = zlib_header(png);
+            const bool header_ok = h.size() == 2 && (h[0] & 0x0f) == 8 && (h[0] >> 4) <= 7 &&
+                                   (h[0] * 256 + h[1]) % 31 == 0 && (h[1] & 0x20) == 0;
+            return header_ok ? "undecodable image data" : "bad zlib header";
         }
         default:
-            std::memcpy(out, in, width * 4);
-            return 0;
+            break;
     }
+    return printable(spng_strerror(err));
 }
 
-/// The fast decoder on a PNG whose structure check_structure passed.
-std::optional<Image> decode_fast(std::span<const unsigned char> png, const std::string& name) {
-    std::optional<FastLayout> layout = fast_layout(png);
-    if (!layout) return std::nullopt;
-    const std::size_t width = layout->width, height = layout->height;
-    const std::size_t row_bytes = width * layout->bytes_per_pixel;
-    const std::size_t raw_size = height * (row_bytes + 1);
+/// A libspng context reading `png` with phasespace's limits.
+Spng open_spng(std::span<const unsigned char> png) {
+    Spng ctx(spng_ctx_new(0));
+    if (!ctx) throw std::bad_alloc();
+    spng_set_crc_action(ctx.get(), SPNG_CRC_USE, SPNG_CRC_USE);
+    spng_set_image_limits(ctx.get(), kMaxSide, kMaxSide);
+    spng_set_chunk_limits(ctx.get(), kMaxChunkBytes, kMaxChunkCacheBytes);
+    spng_set_png_buffer(ctx.get(), png.data(), png.size());
+    return ctx;
+}
 
-    std::vector<unsigned char> joined;
-    std::span<const unsigned char> stream = layout->idat.front();
-    if (layout->idat.size() > 1) {
-        std::size_t total = 0;
-        for (const auto& chunk : layout->idat) total += chunk.size();
-        joined.reserve(total);
-        for (const auto& chunk : layout->idat)
-            joined.insert(joined.end(), chunk.begin(), chunk.end());
-        stream = joined;
-    }
-    const std::unique_ptr<libdeflate_decompressor, decltype(&libdeflate_free_decompressor)>
-        inflater(libdeflate_alloc_decompressor(), &libdeflate_free_decompressor);
-    if (!inflater) return std::nullopt;
-    // The inflated rows (a filter byte, then the filtered bytes). An RGBA image is unfiltered in
-    // place into the same buffer, each row moved down by the filter bytes before it (writes
-    // stay behind the reads), and the buffer becomes the Image's: no second 16 MiB for a
-    // 2048x2048 image, fresh pages being the dearest part of decoding.
-    PixelBuffer raw;
-    raw.resize(raw_size);
-    // Exactly raw_size bytes or nothing: a short, long or bad stream is left to stb_image.
-    if (libdeflate_zlib_decompress(inflater.get(), stream.data(), stream.size(), raw.data(),
-                                   raw_size, nullptr) != LIBDEFLATE_SUCCESS) {
-        return std::nullopt;
-    }
-    joined = {};
-    const std::vector<std::uint8_t> zeros(row_bytes, 0);
-    const std::uint8_t* prior = zeros.data();
-    if (layout->colour_type == 6) {
-        for (std::size_t y = 0; y < height; ++y) {
-            const std::uint8_t* row = &raw[y * (row_bytes + 1)];
-            std::uint8_t* out = &raw[y * row_bytes];
-            if (!unfilter(4, row[0], row + 1, out, prior, row_bytes)) return std::nullopt;
-            prior = out;
-        }
-        raw.resize(height * row_bytes);
-        return Image::from_pixels(static_cast<int>(width), static_cast<int>(height),
-                                  std::move(raw));
-    }
-    Image image(static_cast<int>(width), static_cast<int>(height), uninitialized);
-    std::uint8_t* pixels = image.bytes().data();
-    unsigned largest_index = 0;
-    for (std::size_t y = 0; y < height; ++y) {
-        std::uint8_t* row = &raw[y * (row_bytes + 1)];
-        if (!unfilter(layout->bytes_per_pixel, row[0], row + 1, row + 1, prior, row_bytes)) {
-            return std::nullopt;
-        }
-        prior = row + 1;
-        largest_index =
-            std::max(largest_index, expand_row(*layout, row + 1, pixels + y * width * 4, width));
-    }
-    if (layout->colour_type == 3 && largest_index >= layout->palette_entries) {
+/// The largest palette index in the image of `png` (a palette image of `depth` bits).
+unsigned largest_palette_index(std::span<const unsigned char> png, const spng_ihdr& ihdr,
+                               const std::string& name) {
+    const Spng ctx = open_spng(png);
+    std::size_t size = 0;
+    int err = spng_decoded_image_size(ctx.get(), SPNG_FMT_PNG, &size);
+    std::vector<unsigned char> indices(err == 0 ? size : 0);
+    if (err == 0) err = spng_decode_image(ctx.get(), indices.data(), size, SPNG_FMT_PNG, 0);
+    if (err != 0) {
         unreadable(UnreadableImage::Reason::corrupt, name,
-                   "corrupt (palette index " + std::to_string(largest_index) +
-                       " but the PLTE has " + std::to_string(layout->palette_entries) +
-                       " entries)");
+                   "corrupt (" + corrupt_reason(err, png, ihdr) + ")");
     }
-    return image;
+    // SPNG_FMT_PNG: the rows as the file packs them, each starting on a byte
+    const unsigned depth = ihdr.bit_depth, mask = (1u << depth) - 1;
+    const std::size_t row_bytes = (std::size_t{ihdr.width} * depth + 7) / 8;
+    unsigned largest = 0;
+    for (std::size_t y = 0; y < ihdr.height; ++y) {
+        const unsigned char* row = &indices[y * row_bytes];
+        for (std::size_t x = 0; x < ihdr.width; ++x) {
+            const std::size_t bit = x * depth;
+            largest = std::max(largest, (row[bit / 8] >> (8 - depth - bit % 8)) & mask);
+        }
+    }
+    return largest;
 }
 
-/// stb_image on a PNG whose structure check_structure passed.
-Image decode_stb(std::span<const unsigned char> png, const std::string& name) {
-    const std::optional<std::vector<unsigned char>> cleaned = without_empty_idat(png);
-    if (cleaned) png = *cleaned;
-    if (png.size() > static_cast<std::size_t>(std::numeric_limits<int>::max())) {
-        unreadable(UnreadableImage::Reason::corrupt, name, "file too large");
-    }
-    int width = 0, height = 0, channels_in_file = 0;
-    std::unique_ptr<stbi_uc, decltype(&stbi_image_free)> pixels(
-        stbi_load_from_memory(png.data(), static_cast<int>(png.size()), &width, &height,
-                              &channels_in_file, 4),
-        &stbi_image_free);
-    if (!pixels) {
-        // stb_image leaves the reason unset (null) on some failures inside the zlib stream
-        const char* why = stbi_failure_reason();
+/// libspng's decode of a PNG whose structure check_structure passed, into RGBA8.
+Image decode_spng(std::span<const unsigned char> png, const std::string& name) {
+    const Spng ctx = open_spng(png);
+    spng_ihdr ihdr{};
+    const auto fail = [&](int err) {
         unreadable(UnreadableImage::Reason::corrupt, name,
-                   "corrupt (" + printable(why ? why : "undecodable image data") + ")");
+                   "corrupt (" + corrupt_reason(err, png, ihdr) + ")");
+    };
+    if (const int err = spng_get_ihdr(ctx.get(), &ihdr); err != 0) {
+        // the fields as the file has them, for the reason of a header libspng refuses
+        if (png.size() >= 24) ihdr.width = read_be32(&png[16]), ihdr.height = read_be32(&png[20]);
+        fail(err);
     }
-    Image image(width, height, uninitialized);
-    std::memcpy(image.bytes().data(), pixels.get(), image.bytes().size());
+    std::size_t size = 0;
+    if (const int err = spng_decoded_image_size(ctx.get(), SPNG_FMT_RGBA8, &size); err != 0) {
+        fail(err);
+    }
+    Image image(static_cast<int>(ihdr.width), static_cast<int>(ihdr.height), uninitialized);
+    PHASESPACE_CHECK(size == image.bytes().size());
+    if (const int err = spng_decode_image(ctx.get(), image.bytes().data(), size, SPNG_FMT_RGBA8,
+                                          SPNG_DECODE_TRNS);
+        err != 0) {
+        fail(err);
+    }
+    if (ihdr.color_type == SPNG_COLOR_TYPE_INDEXED) {
+        // libspng draws an index beyond the PLTE as opaque black; such a file is corrupt
+        spng_plte plte{};
+        spng_get_plte(ctx.get(), &plte);
+        if (plte.n_entries < (1u << ihdr.bit_depth)) {
+            const unsigned largest = largest_palette_index(png, ihdr, name);
+            if (largest >= plte.n_entries) {
+                unreadable(UnreadableImage::Reason::corrupt, name,
+                           "corrupt (palette index " + std::to_string(largest) +
+                               " but the PLTE has " + std::to_string(plte.n_entries) + " entries)");
+            }
+        }
+    }
     return image;
 }
 
@@ -539,31 +317,6 @@ std::span<const unsigned char> as_bytes(std::span<const std::byte> bytes) {
 }
 
 }  // namespace
-
-namespace detail {
-
-unsigned char* zlib_compress(unsigned char* data, int data_len, int* out_len, int /*quality*/) {
-    libdeflate_compressor* compressor = libdeflate_alloc_compressor(kDeflateLevel);
-    if (compressor == nullptr) return nullptr;
-    const std::size_t in = static_cast<std::size_t>(data_len);
-    const std::size_t bound = libdeflate_zlib_compress_bound(compressor, in);
-    auto* out = static_cast<unsigned char*>(std::malloc(bound));
-    std::size_t n = 0;
-    if (out != nullptr) n = libdeflate_zlib_compress(compressor, data, in, out, bound);
-    libdeflate_free_compressor(compressor);
-    if (n == 0 || n > static_cast<std::size_t>(INT_MAX)) {
-        std::free(out);
-        return nullptr;
-    }
-    *out_len = static_cast<int>(n);
-    return out;
-}
-
-unsigned int crc32(unsigned char* buffer, int len) {
-    return libdeflate_crc32(0, buffer, static_cast<std::size_t>(len));
-}
-
-}  // namespace detail
 
 namespace {
 
@@ -705,25 +458,8 @@ void write_png(const std::filesystem::path& path, const Image& image, const PngO
 Image decode_png(std::span<const std::byte> bytes, const std::string& name) {
     const std::span<const unsigned char> png = as_bytes(bytes);
     check_structure(png, name);
-    if (std::optional<Image> image = decode_fast(png, name)) return std::move(*image);
-    return decode_stb(png, name);
+    return decode_spng(png, name);
 }
-
-namespace detail {
-
-std::optional<Image> decode_png_fast(std::span<const std::byte> bytes, const std::string& name) {
-    const std::span<const unsigned char> png = as_bytes(bytes);
-    check_structure(png, name);
-    return decode_fast(png, name);
-}
-
-Image decode_png_stb(std::span<const std::byte> bytes, const std::string& name) {
-    const std::span<const unsigned char> png = as_bytes(bytes);
-    check_structure(png, name);
-    return decode_stb(png, name);
-}
-
-}  // namespace detail
 
 Image read_png(const std::filesystem::path& path) {
     const auto fail = [&](const std::string& why) -> void {

@@ -1,11 +1,10 @@
 #pragma once
 // PNG files: deterministic, fast encoding (own chunk writer + libdeflate, the bytes
-// stb_image_write would give with the same deflate) and decoding of any PNG into RGBA8 (a
-// libdeflate fast path for 8-bit images, stb_image for the rest).
+// stb_image_write would give with the same deflate) and decoding of any PNG into RGBA8 (own
+// chunk-structure checks for one-line messages, then libspng, which is made for untrusted files).
 
 #include <cstddef>
 #include <filesystem>
-#include <optional>
 #include <span>
 #include <string>
 #include <vector>
@@ -15,11 +14,9 @@
 
 namespace phasespace::io {
 
-/// Exit code of a PNG (or other image) that cannot be read.
-inline constexpr int unreadable_image_exit_code = 3;
-
-/// An input image that cannot be read; `reason()` says why, `what()` names the file.
-class UnreadableImage : public Error {
+/// An input image that cannot be read (exit code 3, exit_code::unreadable); `reason()` says why,
+/// `what()` names the file.
+class UnreadableImage : public ReadError {
   public:
     enum class Reason {
         missing,    ///< the file does not exist or cannot be opened
@@ -28,7 +25,7 @@ class UnreadableImage : public Error {
         corrupt,    ///< complete but undecodable (bad header, zlib stream, ...)
     };
     UnreadableImage(Reason reason, const std::string& message)
-        : Error(message, unreadable_image_exit_code), reason_(reason) {}
+        : ReadError(message), reason_(reason) {}
     Reason reason() const noexcept { return reason_; }
 
   private:
@@ -52,25 +49,12 @@ std::vector<std::byte> encode_png(const Image& image, const PngOptions& options 
 void write_png(const std::filesystem::path& path, const Image& image,
                const PngOptions& options = {});
 
-/// Decodes PNG bytes (grey, grey+alpha, RGB, RGBA, palette; 1 to 16 bit; interlaced or not)
-/// into RGBA8; `name` is used in error messages. Throws UnreadableImage, also for an image of
-/// more than 2^28 pixels (16384 x 16384), rejected from its header before anything is
-/// allocated, and for a palette index beyond the PLTE. 8-bit non-interlaced images take a fast
-/// path (libdeflate, own unfiltering); the rest, and anything that path declines, stb_image.
+/// Decodes PNG bytes (grey, grey+alpha, RGB, RGBA, palette; 1 to 16 bit, 16-bit samples cut to
+/// their high byte; interlaced or not; tRNS applied) into RGBA8; `name` is used in error
+/// messages. Throws UnreadableImage, also for an image of more than 2^28 pixels (16384 x 16384)
+/// or more than 2^24 pixels a side, rejected from its header before anything is allocated, and
+/// for a palette index beyond the PLTE. Safe to call from several threads at once.
 Image decode_png(std::span<const std::byte> bytes, const std::string& name = "<memory>");
-
-namespace detail {
-
-/// decode_png's fast path alone (for tests and the fuzzer): the same structure checks and
-/// messages, then the image, or nullopt where it declines (a layout it does not decode, or an
-/// image data stream that does not inflate cleanly to exactly the size of the header).
-/// Throws UnreadableImage as decode_png, and for a palette index beyond the PLTE.
-std::optional<Image> decode_png_fast(std::span<const std::byte> bytes, const std::string& name);
-
-/// decode_png's stb_image path alone (for tests and the fuzzer), after the same structure checks.
-Image decode_png_stb(std::span<const std::byte> bytes, const std::string& name);
-
-}  // namespace detail
 
 /// Reads the PNG file at `path` into RGBA8; throws UnreadableImage naming the file.
 Image read_png(const std::filesystem::path& path);

@@ -6,8 +6,12 @@ pkg_check_modules(LIBDEFLATE REQUIRED IMPORTED_TARGET libdeflate)  # CRC-32 of t
 set(default_font ${PROJECT_SOURCE_DIR}/assets/fonts/DejaVuSans.ttf)
 phasespace_embed(phasespace_fonts fonts FILES ${default_font})
 # The SDF bake and the atlas blob format (font_impl.h), shared by the run time and the generator.
-add_library(phasespace_font_bake STATIC font_bake.cpp)
+find_path(STB_INCLUDE_DIR stb_truetype.h PATH_SUFFIXES stb REQUIRED)  # Debian: libstb-dev
+add_library(phasespace_font_bake STATIC font_bake.cpp stb_truetype.cpp)
 phasespace_include_root(phasespace_font_bake text)
+target_include_directories(phasespace_font_bake SYSTEM PUBLIC ${STB_INCLUDE_DIR})
+# Third-party code: keep our warnings for our files only.
+set_source_files_properties(stb_truetype.cpp PROPERTIES COMPILE_OPTIONS "-w")
 target_link_libraries(phasespace_font_bake PUBLIC phasespace_io glm::glm Threads::Threads
                       PRIVATE PkgConfig::LIBDEFLATE)
 # Its atlas is baked at build time by the same code (bake_atlas.cpp) and compiled in too, so

@@ -13,5 +13,8 @@ add_executable(phasespace_bench
 target_link_libraries(phasespace_bench PRIVATE phasespace_sim phasespace_analysis phasespace_io
                       phasespace_render phasespace_plot phasespace_compare phasespace_app
                       benchmark::benchmark)
+# png_bench.cpp compiles a private copy of stock stb_image_write to compare the encoder with.
+find_path(STB_INCLUDE_DIR stb_image_write.h PATH_SUFFIXES stb REQUIRED)
+target_include_directories(phasespace_bench SYSTEM PRIVATE ${STB_INCLUDE_DIR})
 set_target_properties(phasespace_bench PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/bin)
 target_compile_definitions(phasespace_bench PRIVATE PHASESPACE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

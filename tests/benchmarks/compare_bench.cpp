@@ -75,20 +75,13 @@ const std::vector<std::byte>& expected_png() {
 }
 
 // Decoding the 2048x2048 figure-like PNG (phasespace's encoding: no row filter, libdeflate
-// level 1): the fast path that decode_png takes, and stb_image on the same bytes.
-void BM_png_decode_fast_2048(benchmark::State& state) {
+// level 1), as compare decodes each of its two inputs.
+void BM_png_decode_2048(benchmark::State& state) {
     for (auto _ : state) {
-        benchmark::DoNotOptimize(phasespace::io::detail::decode_png_fast(expected_png(), "b.png"));
+        benchmark::DoNotOptimize(phasespace::io::decode_png(expected_png(), "b.png"));
     }
 }
-BENCHMARK(BM_png_decode_fast_2048)->Unit(benchmark::kMillisecond);
-
-void BM_png_decode_stb_2048(benchmark::State& state) {
-    for (auto _ : state) {
-        benchmark::DoNotOptimize(phasespace::io::detail::decode_png_stb(expected_png(), "b.png"));
-    }
-}
-BENCHMARK(BM_png_decode_stb_2048)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_png_decode_2048)->Unit(benchmark::kMillisecond);
 
 void BM_compare_images_2048_one_thread(benchmark::State& state) {
     phasespace::compare::CompareParams params;

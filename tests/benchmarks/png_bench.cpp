@@ -1,4 +1,4 @@
-// PNG encoding of a 1024x1024 figure-like image: phasespace's encoder (stb_image_write +
+// PNG encoding of a 1024x1024 figure-like image: phasespace's encoder (own chunk writer +
 // libdeflate, fixed filter) against stock stb_image_write (its own zlib, level 8, adaptive
 // filters). The stock encoder is a private static copy compiled only into this benchmark.
 #include <benchmark/benchmark.h>

@@ -2,7 +2,6 @@
 
 #include <cstdint>
 #include <cstring>
-#include <optional>
 #include <string>
 #include <vector>
 
@@ -88,7 +87,7 @@ void decode_and_round_trip(std::span<const std::byte> bytes) {
         image = io::decode_png(bytes, kPngName);
     } catch (const io::UnreadableImage& e) {
         check_message(e.what(), {std::string("cannot read PNG '") + kPngName + "': "});
-        if (e.exit_code() != io::unreadable_image_exit_code) violated("wrong exit code");
+        if (e.exit_code() != exit_code::unreadable) violated("wrong exit code");
         return;
     }
     if (image.empty()) violated("decode_png returned an empty image");
@@ -99,38 +98,6 @@ void decode_and_round_trip(std::span<const std::byte> bytes) {
     const std::vector<std::byte> png = io::encode_png(image);
     if (!(io::decode_png(png, "re-encoded") == image)) {
         violated("a decoded image does not survive encode_png + decode_png");
-    }
-}
-
-/// The two PNG decoders on the same bytes (decode_png uses the fast path where it decodes and
-/// stb_image otherwise):
-/// - both decode: identical pixels;
-/// - the fast path decodes only what stb_image decodes (it declines every stream it does not
-///   take, and stb_image then decides);
-/// - the fast path refuses (throws) only with the structure checks' message, which stb_image's
-///   path gives too, or for a palette index beyond the PLTE, which stb_image reads from an
-///   uninitialised palette entry.
-void check_decoders_agree(std::span<const std::byte> bytes) {
-    std::optional<io::Image> fast, stb;
-    std::string fast_error, stb_error;
-    try {
-        fast = io::detail::decode_png_fast(bytes, kPngName);
-    } catch (const io::UnreadableImage& e) {
-        fast_error = e.what();
-    }
-    try {
-        stb = io::detail::decode_png_stb(bytes, kPngName);
-    } catch (const io::UnreadableImage& e) {
-        stb_error = e.what();
-    }
-    if (fast && stb && !(*fast == *stb)) {
-        violated("the fast PNG path and stb_image decode different pixels");
-    }
-    if (fast && !stb) violated("the fast PNG path decodes what stb_image refuses: " + stb_error);
-    if (!fast_error.empty() && fast_error != stb_error &&
-        fast_error.find("corrupt (palette index ") == std::string::npos) {
-        violated("the fast PNG path refuses with '" + fast_error + "', stb_image's path with '" +
-                 (stb ? std::string("(decoded)") : stb_error) + "'");
     }
 }
 
@@ -154,11 +121,9 @@ void check_overrides(std::string_view text) {
 
 void check_png(std::span<const std::byte> bytes) {
     decode_and_round_trip(bytes);
-    check_decoders_agree(bytes);
     const std::vector<std::byte> fixed = with_fixed_crcs(bytes);
     if (fixed.size() >= 8 && std::memcmp(fixed.data(), bytes.data(), fixed.size()) != 0) {
         decode_and_round_trip(fixed);
-        check_decoders_agree(fixed);
     }
 }
 

@@ -81,12 +81,12 @@ TEST(FuzzRegressions, PngChunkTypeOfControlBytesIsEscapedInTheMessage) {
     EXPECT_EQ(reason, io::UnreadableImage::Reason::corrupt);
 }
 
-// png: stb_image names an unknown critical chunk by its raw type bytes ("I\rAT PNG chunk not
-// known"); its reason went into the message as it was.
-TEST(FuzzRegressions, PngStbReasonIsEscapedInTheMessage) {
+// png: a reason naming an unknown critical chunk by its raw type bytes ("I\rAT") went into the
+// message as it was.
+TEST(FuzzRegressions, PngUnknownChunkTypeIsEscapedInTheReason) {
     const auto [message, reason] =
         png_error(regression("png", "stb-reason-with-chunk-type-bytes.png"));
-    EXPECT_EQ(message, "cannot read PNG 'f.png': corrupt (I\\x0dAT PNG chunk not known)");
+    EXPECT_EQ(message, "cannot read PNG 'f.png': corrupt (unknown critical chunk 'I\\x0dAT')");
     EXPECT_EQ(reason, io::UnreadableImage::Reason::corrupt);
 }
 
@@ -148,9 +148,9 @@ TEST(FuzzRegressions, NonAsciiAfterABackslashInAMultiLineStringIsRefused) {
               "sequence)");
 }
 
-// png: stb_image memcpy'd a zero-length IDAT chunk before any image data from a null pointer
-// (UBSan); such chunks are dropped before decoding, and the image is the one without them.
-TEST(FuzzRegressions, ZeroLengthIdatChunksAreDroppedBeforeDecoding) {
+// png: a zero-length IDAT chunk before any image data made the decoder of the time memcpy from
+// a null pointer (UBSan); such chunks carry nothing, and the image is the one without them.
+TEST(FuzzRegressions, ZeroLengthIdatChunksCarryNothing) {
     io::Image image(5, 3);
     for (std::size_t i = 0; i < image.bytes().size(); ++i)
         image.bytes()[i] = static_cast<std::uint8_t>(17 * i + 3);

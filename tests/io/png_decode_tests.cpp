@@ -1,6 +1,6 @@
-// The fast PNG decode path (libdeflate + own unfiltering) against stb_image and against pixels
-// known by construction: every 8-bit colour type, each of the five row filters, odd sizes,
-// split image data, the layouts it must leave to stb_image, and truncated or corrupt streams.
+// PNG decoding against pixels known by construction: every colour type, each of the five row
+// filters, odd sizes, split image data, 1- to 16-bit samples, interlacing, transparency; the
+// messages of truncated or corrupt streams; and stb_image's pixels on phasespace's baselines.
 #include <gtest/gtest.h>
 #include <zlib.h>
 
@@ -9,9 +9,11 @@
 #include <fstream>
 #include <optional>
 #include <string>
+#include <thread>
 #include <vector>
 
 #include "io/png.h"
+#include "stb_reference.h"
 
 namespace phasespace::io {
 namespace {
@@ -122,7 +124,7 @@ Bytes alphas_of(int entries) {
 struct PngSpec {
     int filter = 0;          ///< 0..4, or 5: each row its own filter (y % 5)
     int idat_chunks = 1;     ///< the stream split into this many IDAT chunks
-    bool ancillary = false;  ///< tEXt before and between the IDAT chunks
+    bool ancillary = false;  ///< tEXt and tIME before the image data
     int palette_entries = 256;
     bool transparency = false;  ///< tRNS (palette images)
     int level = 6;
@@ -163,7 +165,10 @@ Bytes ihdr(int width, int height, int depth, int colour_type, int interlace = 0)
 Bytes make_png(const Samples& s, const PngSpec& spec, std::optional<Bytes> stream = {}) {
     Bytes out = {137, 80, 78, 71, 13, 10, 26, 10};
     chunk(out, "IHDR", ihdr(s.width, s.height, 8, s.colour_type));
-    if (spec.ancillary) chunk(out, "tEXt", {'C', 'o', 'm', 'm', 'e', 'n', 't', 0, 'h', 'i'});
+    if (spec.ancillary) {
+        chunk(out, "tEXt", {'C', 'o', 'm', 'm', 'e', 'n', 't', 0, 'h', 'i'});
+        chunk(out, "tIME", {7, 234, 12, 13, 22, 0, 0});
+    }
     if (s.colour_type == 3) {
         chunk(out, "PLTE", palette_of(spec.palette_entries));
         if (spec.transparency) chunk(out, "tRNS", alphas_of(spec.palette_entries));
@@ -173,13 +178,12 @@ Bytes make_png(const Samples& s, const PngSpec& spec, std::optional<Bytes> strea
     for (std::size_t k = 0; k < parts; ++k) {
         const std::size_t from = z.size() * k / parts, to = z.size() * (k + 1) / parts;
         chunk(out, "IDAT", Bytes(z.begin() + std::ptrdiff_t(from), z.begin() + std::ptrdiff_t(to)));
-        if (spec.ancillary && k + 1 < parts) chunk(out, "tIME", {7, 234, 12, 13, 22, 0, 0});
     }
     chunk(out, "IEND", {});
     return out;
 }
 
-/// The RGBA8 image `s` stands for, expanded here independently of the decoders.
+/// The RGBA8 image `s` stands for, expanded here independently of the decoder.
 Image expected_image(const Samples& s, const PngSpec& spec) {
     Image image(s.width, s.height);
     const int n = channels_of(s.colour_type);
@@ -218,7 +222,31 @@ std::string describe(const Samples& s, const PngSpec& spec) {
            std::to_string(spec.idat_chunks) + " IDAT";
 }
 
-TEST(PngFastDecode, EveryColourTypeFilterAndOddSizeMatchesStbAndTheSourcePixels) {
+/// The message of decode_png's UnreadableImage for `file` (which must be corrupt), or "".
+std::string message_of(const Bytes& file) {
+    try {
+        decode_png(as_bytes(file), "bad.png");
+        ADD_FAILURE() << "decoded";
+    } catch (const UnreadableImage& e) {
+        EXPECT_EQ(e.reason(), UnreadableImage::Reason::corrupt);
+        EXPECT_EQ(e.exit_code(), 3);
+        return e.what();
+    }
+    return "";
+}
+
+/// A PNG of one IHDR, the `before` chunks (type, data), one IDAT of zlib(`raw`) and IEND.
+Bytes small_png(const Bytes& header, const std::vector<std::pair<const char*, Bytes>>& before,
+                const Bytes& raw) {
+    Bytes out = {137, 80, 78, 71, 13, 10, 26, 10};
+    chunk(out, "IHDR", header);
+    for (const auto& [type, data] : before) chunk(out, type, data);
+    chunk(out, "IDAT", zlib(raw));
+    chunk(out, "IEND", {});
+    return out;
+}
+
+TEST(PngDecode, EveryColourTypeFilterAndOddSizeGivesTheSourcePixels) {
     int checked = 0;
     for (const int colour_type : {0, 2, 3, 4, 6}) {
         for (const auto& [w, h] : {std::pair{1, 1}, {1, 7}, {7, 1}, {3, 5}, {17, 13}, {64, 3}}) {
@@ -229,15 +257,9 @@ TEST(PngFastDecode, EveryColourTypeFilterAndOddSizeMatchesStbAndTheSourcePixels)
                     spec.transparency = colour_type == 3 && parts > 1;
                     spec.palette_entries = colour_type == 3 ? 200 : 256;
                     const Samples s = pattern(w, h, colour_type, spec.palette_entries);
-                    const auto png = as_bytes(make_png(s, spec));
-                    const std::string what = describe(s, spec);
-                    const std::optional<Image> fast = detail::decode_png_fast(png, "t.png");
-                    ASSERT_TRUE(fast.has_value()) << what;
-                    const Image stb = detail::decode_png_stb(png, "t.png");
-                    const Image want = expected_image(s, spec);
-                    EXPECT_EQ(stb, want) << what;
-                    EXPECT_EQ(*fast, want) << what;
-                    EXPECT_EQ(decode_png(png, "t.png"), want) << what;
+                    EXPECT_EQ(decode_png(as_bytes(make_png(s, spec)), "t.png"),
+                              expected_image(s, spec))
+                        << describe(s, spec);
                     ++checked;
                 }
             }
@@ -246,27 +268,24 @@ TEST(PngFastDecode, EveryColourTypeFilterAndOddSizeMatchesStbAndTheSourcePixels)
     EXPECT_EQ(checked, 5 * 6 * 6 * 2);
 }
 
-TEST(PngFastDecode, LargeImageWithEachFilterMatchesStb) {
-    // Wide enough rows for the vectorised loops, with values that wrap in every filter.
+TEST(PngDecode, LargeImageWithEachFilterGivesTheSourcePixels) {
+    // Wide rows, with values that wrap in every filter.
     for (const int colour_type : {2, 6}) {
         const Samples s = pattern(1031, 67, colour_type);
         for (int filter = 0; filter <= 5; ++filter) {
             PngSpec spec;
             spec.filter = filter;
-            const auto png = as_bytes(make_png(s, spec));
-            const std::optional<Image> fast = detail::decode_png_fast(png, "big.png");
-            ASSERT_TRUE(fast.has_value());
-            EXPECT_EQ(*fast, detail::decode_png_stb(png, "big.png")) << describe(s, spec);
-            EXPECT_EQ(*fast, expected_image(s, spec)) << describe(s, spec);
+            EXPECT_EQ(decode_png(as_bytes(make_png(s, spec)), "big.png"), expected_image(s, spec))
+                << describe(s, spec);
         }
     }
 }
 
-/// Every PNG under tests/ (golden baselines, bad-input corpus, fuzz regressions): where both
-/// decoders read it, the pixels are identical; where stb_image refuses it, the fast path does
-/// not decode it either.
-TEST(PngFastDecode, EveryPngUnderTestsDecodesAsWithStb) {
-    int both = 0, files = 0, golden = 0, golden_fast = 0;
+/// Every PNG under tests/ (golden baselines, bad-input corpus, fuzz regressions) decodes or is
+/// refused with a one-line message naming it; the golden baselines all decode, to the pixels
+/// stb_image gives.
+TEST(PngDecode, EveryPngUnderTestsDecodesOrIsRefusedInOneLine) {
+    int files = 0, golden = 0;
     for (const auto& entry :
          fs::recursive_directory_iterator(fs::path(PHASESPACE_SOURCE_DIR) / "tests")) {
         if (!entry.is_regular_file() || entry.path().extension() != ".png") continue;
@@ -277,126 +296,86 @@ TEST(PngFastDecode, EveryPngUnderTestsDecodesAsWithStb) {
         std::vector<std::byte> png(text.size());
         if (!text.empty()) std::memcpy(png.data(), text.data(), text.size());  // an empty file too
         const std::string name = entry.path().string();
-        std::optional<Image> stb, fast;
-        std::string stb_error, fast_error;
+        std::optional<Image> image;
         try {
-            stb = detail::decode_png_stb(png, name);
+            image = decode_png(png, name);
         } catch (const UnreadableImage& e) {
-            stb_error = e.what();
-        }
-        try {
-            fast = detail::decode_png_fast(png, name);
-        } catch (const UnreadableImage& e) {
-            fast_error = e.what();
-        }
-        if (stb && fast) {
-            EXPECT_EQ(*stb, *fast) << name;
-            ++both;
+            const std::string message = e.what();
+            EXPECT_EQ(message.rfind("cannot read PNG '" + name + "': ", 0), 0u) << message;
+            EXPECT_EQ(message.find('\n'), std::string::npos) << message;
         }
         if (entry.path().parent_path().filename() == "golden") {
             ++golden;
-            golden_fast += fast.has_value();
-        }
-        if (!stb) {
-            EXPECT_FALSE(fast.has_value()) << name << ": stb_image says " << stb_error;
-        }
-        // the structure checks come first in both: the same message for what they refuse
-        if (!stb && !fast_error.empty()) {
-            EXPECT_EQ(fast_error, stb_error) << name;
+            ASSERT_TRUE(image.has_value()) << name;
+            EXPECT_EQ(*image, test::stb_decode_png(png)) << name;
         }
     }
     EXPECT_GE(files, 20);
     EXPECT_GE(golden, 10);
-    EXPECT_EQ(golden_fast, golden);  // phasespace's own baselines all take the fast path
-    EXPECT_GE(both, golden);
 }
 
-TEST(PngFastDecode, LeavesOtherLayoutsToStb) {
-    const auto check_declined = [](const Bytes& file, const Image& want, const std::string& what) {
-        const auto png = as_bytes(file);
-        EXPECT_FALSE(detail::decode_png_fast(png, "x.png").has_value()) << what;
-        EXPECT_EQ(decode_png(png, "x.png"), want) << what;
+TEST(PngDecode, DeepShallowInterlacedAndKeyedLayouts) {
+    const auto check = [](const Bytes& file, const Image& want, const std::string& what) {
+        EXPECT_EQ(decode_png(as_bytes(file), "x.png"), want) << what;
     };
-    // 16-bit RGBA, 1x1: reduced to 8 bits by stb_image
-    {
-        Bytes out = {137, 80, 78, 71, 13, 10, 26, 10};
-        chunk(out, "IHDR", ihdr(1, 1, 16, 6));
-        chunk(out, "IDAT", zlib({0, 0xff, 0xff, 0x80, 0x00, 0x00, 0x10, 0x7f, 0xff}));
-        chunk(out, "IEND", {});
-        Image want(1, 1, Rgba8{255, 128, 0, 127});
-        check_declined(out, want, "16-bit");
-    }
+    // 16-bit RGBA, 1x1: each sample's high byte
+    check(small_png(ihdr(1, 1, 16, 6), {}, {0, 0xff, 0xff, 0x80, 0x00, 0x00, 0x10, 0x7f, 0xff}),
+          Image(1, 1, Rgba8{255, 128, 0, 127}), "16-bit");
     // 1-bit grey, 3x1: 101
     {
-        Bytes out = {137, 80, 78, 71, 13, 10, 26, 10};
-        chunk(out, "IHDR", ihdr(3, 1, 1, 0));
-        chunk(out, "IDAT", zlib({0, 0xa0}));
-        chunk(out, "IEND", {});
         Image want(3, 1, Rgba8{255, 255, 255, 255});
         want.set(1, 0, {0, 0, 0, 255});
-        check_declined(out, want, "1-bit grey");
+        check(small_png(ihdr(3, 1, 1, 0), {}, {0, 0xa0}), want, "1-bit grey");
+    }
+    // 2-bit grey, 4x1: 0 1 2 3 -> 0, 85, 170, 255
+    {
+        Image want(4, 1);
+        for (int x = 0; x < 4; ++x) {
+            const auto v = static_cast<std::uint8_t>(85 * x);
+            want.set(x, 0, {v, v, v, 255});
+        }
+        check(small_png(ihdr(4, 1, 2, 0), {}, {0, 0x1b}), want, "2-bit grey");
+    }
+    // 4-bit palette, 3x1: indices 2 0 1 (the second byte's low nibble is padding)
+    {
+        const Bytes plte = {10, 20, 30, 40, 50, 60, 70, 80, 90};
+        Image want(3, 1, Rgba8{70, 80, 90, 255});
+        want.set(1, 0, {10, 20, 30, 128});
+        want.set(2, 0, {40, 50, 60, 255});
+        check(small_png(ihdr(3, 1, 4, 3), {{"PLTE", plte}, {"tRNS", {128}}}, {0, 0x20, 0x10}), want,
+              "4-bit palette");
     }
     // interlaced 1x1 RGB (Adam7: only pass 1 has a pixel)
+    check(small_png(ihdr(1, 1, 8, 2, 1), {}, {0, 9, 8, 7}), Image(1, 1, Rgba8{9, 8, 7, 255}),
+          "interlaced");
+    // RGB with a tRNS colour key: the keyed pixel is transparent
     {
-        Bytes out = {137, 80, 78, 71, 13, 10, 26, 10};
-        chunk(out, "IHDR", ihdr(1, 1, 8, 2, 1));
-        chunk(out, "IDAT", zlib({0, 9, 8, 7}));
-        chunk(out, "IEND", {});
-        check_declined(out, Image(1, 1, Rgba8{9, 8, 7, 255}), "interlaced");
-    }
-    // RGB with a tRNS colour key: stb_image makes the keyed pixel transparent
-    {
-        Bytes out = {137, 80, 78, 71, 13, 10, 26, 10};
-        chunk(out, "IHDR", ihdr(2, 1, 8, 2));
-        chunk(out, "tRNS", {0, 9, 0, 8, 0, 7});
-        chunk(out, "IDAT", zlib({0, 9, 8, 7, 1, 2, 3}));
-        chunk(out, "IEND", {});
         Image want(2, 1, Rgba8{9, 8, 7, 0});
         want.set(1, 0, {1, 2, 3, 255});
-        check_declined(out, want, "RGB tRNS");
+        check(small_png(ihdr(2, 1, 8, 2), {{"tRNS", {0, 9, 0, 8, 0, 7}}}, {0, 9, 8, 7, 1, 2, 3}),
+              want, "RGB tRNS");
     }
-    // a stream with bytes after its end (stb_image accepts them, the exact-size inflate not)
+    // a stream with bytes after its end: they are ignored
     {
         const Samples s = pattern(5, 4, 6);
         PngSpec spec;
         Bytes raw = filtered(s, 1);
         raw.insert(raw.end(), 9, 0);
         spec.filter = 1;
-        check_declined(make_png(s, spec, zlib(raw)), expected_image(s, spec), "extra data");
+        check(make_png(s, spec, zlib(raw)), expected_image(s, spec), "extra data");
     }
-    // a wrong Adler-32 (stb_image does not check it; libdeflate does)
+    // a wrong Adler-32: not checked (the chunk CRCs are)
     {
         const Samples s = pattern(5, 4, 2);
         PngSpec spec;
         Bytes z = zlib(filtered(s, 4));
         z.back() ^= 0x55;
         spec.filter = 4;
-        check_declined(make_png(s, spec, z), expected_image(s, spec), "bad Adler-32");
+        check(make_png(s, spec, z), expected_image(s, spec), "bad Adler-32");
     }
 }
 
-/// `file`'s UnreadableImage message from decode_png, and checks that stb_image's path gives the
-/// same one (the fast path must not change what a bad file says).
-std::string message_of(const Bytes& file) {
-    const auto png = as_bytes(file);
-    std::string message, stb_message;
-    try {
-        decode_png(png, "bad.png");
-        ADD_FAILURE() << "decoded";
-    } catch (const UnreadableImage& e) {
-        EXPECT_EQ(e.reason(), UnreadableImage::Reason::corrupt);
-        message = e.what();
-    }
-    try {
-        detail::decode_png_stb(png, "bad.png");
-    } catch (const UnreadableImage& e) {
-        stb_message = e.what();
-    }
-    EXPECT_EQ(message, stb_message);
-    return message;
-}
-
-TEST(PngFastDecode, CorruptStreamsKeepStbsMessages) {
+TEST(PngDecode, CorruptStreamsSayWhatIsWrong) {
     const Samples s = pattern(9, 6, 6);
     PngSpec spec;
     const Bytes raw = filtered(s, 0);
@@ -416,26 +395,74 @@ TEST(PngFastDecode, CorruptStreamsKeepStbsMessages) {
     // not a zlib stream at all
     EXPECT_EQ(message_of(make_png(s, spec, Bytes{1, 2, 3, 4, 5, 6})),
               "cannot read PNG 'bad.png': corrupt (bad zlib header)");
+    // a zlib header, then no valid deflate data
+    Bytes garbage = {0x78, 0x9c};
+    garbage.insert(garbage.end(), 40, 0xff);
+    EXPECT_EQ(message_of(make_png(s, spec, garbage)),
+              "cannot read PNG 'bad.png': corrupt (undecodable image data)");
+    // the image data split by another chunk (IDAT chunks must be consecutive)
+    Bytes split = {137, 80, 78, 71, 13, 10, 26, 10};
+    chunk(split, "IHDR", ihdr(9, 6, 8, 6));
+    const Bytes whole = zlib(raw);
+    chunk(split, "IDAT", Bytes(whole.begin(), whole.begin() + 10));
+    chunk(split, "tIME", {7, 234, 12, 13, 22, 0, 0});
+    chunk(split, "IDAT", Bytes(whole.begin() + 10, whole.end()));
+    chunk(split, "IEND", {});
+    EXPECT_EQ(message_of(split), "cannot read PNG 'bad.png': corrupt (not enough pixels)");
+    // header values out of range
+    EXPECT_EQ(message_of(small_png(ihdr(0, 5, 8, 6), {}, {0})),
+              "cannot read PNG 'bad.png': corrupt (0-pixel image)");
+    EXPECT_EQ(message_of(small_png(ihdr(6, 5, 7, 6), {}, {0})),
+              "cannot read PNG 'bad.png': corrupt (1/2/4/8/16-bit only)");
 }
 
-TEST(PngFastDecode, PaletteIndexBeyondThePlteIsCorrupt) {
+TEST(PngDecode, PaletteIndexBeyondThePlteIsCorrupt) {
     Samples s = pattern(4, 2, 3, 4);
     s.data[5] = 7;  // the PLTE has 4 entries
     PngSpec spec;
     spec.palette_entries = 4;
-    const auto png = as_bytes(make_png(s, spec));
-    try {
-        decode_png(png, "pal.png");
-        ADD_FAILURE() << "decoded";
-    } catch (const UnreadableImage& e) {
-        EXPECT_EQ(e.reason(), UnreadableImage::Reason::corrupt);
-        EXPECT_STREQ(e.what(),
-                     "cannot read PNG 'pal.png': corrupt (palette index 7 but the PLTE has 4 "
-                     "entries)");
-    }
+    EXPECT_EQ(message_of(make_png(s, spec)),
+              "cannot read PNG 'bad.png': corrupt (palette index 7 but the PLTE has 4 entries)");
     // within the palette it decodes
     s.data[5] = 3;
     EXPECT_EQ(decode_png(as_bytes(make_png(s, spec)), "pal.png"), expected_image(s, spec));
+    // in a 2-bit image (4 indices per byte): 0 3 1 2 under a PLTE of 3 entries
+    const Bytes plte = {1, 2, 3, 4, 5, 6, 7, 8, 9};
+    EXPECT_EQ(message_of(small_png(ihdr(4, 1, 2, 3), {{"PLTE", plte}}, {0, 0x36})),
+              "cannot read PNG 'bad.png': corrupt (palette index 3 but the PLTE has 3 entries)");
+}
+
+TEST(PngDecode, ThreadsDecodingAtOnceGetTheirOwnPixelsAndMessages) {
+    const Samples s = pattern(33, 21, 6);
+    const PngSpec spec;
+    const auto good = as_bytes(make_png(s, spec));
+    const Image want = expected_image(s, spec);
+    const Bytes raw = filtered(s, 0);
+    const Bytes short_file = make_png(s, spec, zlib(Bytes(raw.begin(), raw.end() - 10)));
+    Bytes bad_filter = raw;
+    bad_filter[1 + 33 * 4] = 9;
+    const Bytes filter_file = make_png(s, spec, zlib(bad_filter));
+    std::vector<std::string> failures(4);
+    std::vector<std::thread> threads;
+    for (std::size_t t = 0; t < failures.size(); ++t) {
+        threads.emplace_back([&, t] {
+            const Bytes& bad = t % 2 ? short_file : filter_file;
+            const std::string reason = t % 2 ? "not enough pixels" : "invalid filter";
+            for (int i = 0; i < 50 && failures[t].empty(); ++i) {
+                if (!(decode_png(good, "good.png") == want)) failures[t] = "wrong pixels";
+                try {
+                    decode_png(as_bytes(bad), "bad.png");
+                    failures[t] = "decoded a bad file";
+                } catch (const UnreadableImage& e) {
+                    if (e.what() != "cannot read PNG 'bad.png': corrupt (" + reason + ")") {
+                        failures[t] = e.what();
+                    }
+                }
+            }
+        });
+    }
+    for (std::thread& thread : threads) thread.join();
+    for (const std::string& f : failures) EXPECT_EQ(f, "");
 }
 
 }  // namespace

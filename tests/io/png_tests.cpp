@@ -1,7 +1,6 @@
 #include "io/png.h"
 
 #include <gtest/gtest.h>
-#include <stb_image_write.h>
 #include <unistd.h>
 #include <zlib.h>
 
@@ -12,6 +11,8 @@
 #include <fstream>
 #include <string>
 #include <thread>
+
+#include "stb_reference.h"
 
 namespace phasespace::io {
 namespace {
@@ -213,27 +214,6 @@ TEST(Png, ConcurrentEncodesGiveTheSameBytes) {
     for (const auto& result : results) EXPECT_EQ(result, expected);
 }
 
-/// The file stb_image_write's PNG writer makes of `image` with phasespace's deflate hook (the
-/// encoder phasespace used before its own): filter type 0, RGB when `rgb`.
-std::vector<std::byte> stb_png(const Image& image, bool rgb) {
-    stbi_write_force_png_filter = 0;
-    std::vector<std::uint8_t> pixels;
-    const int n = rgb ? 3 : 4;
-    for (std::size_t i = 0; i < image.bytes().size(); ++i) {
-        if (!rgb || i % 4 != 3) pixels.push_back(image.bytes()[i]);
-    }
-    std::vector<std::byte> out;
-    const auto append = [](void* context, void* data, int size) {
-        auto* bytes = static_cast<std::vector<std::byte>*>(context);
-        bytes->insert(bytes->end(), static_cast<std::byte*>(data),
-                      static_cast<std::byte*>(data) + size);
-    };
-    EXPECT_NE(stbi_write_png_to_func(append, &out, image.width(), image.height(), n, pixels.data(),
-                                     image.width() * n),
-              0);
-    return out;
-}
-
 TEST(Png, EncoderWritesTheBytesOfStbImageWrite) {
     // Sizes that grow and shrink, so the encoder's per-thread buffers are reused with stale
     // bytes in them; flat areas (long matches), noise (literals), opaque and translucent.
@@ -251,8 +231,9 @@ TEST(Png, EncoderWritesTheBytesOfStbImageWrite) {
             if (translucent) image.set(w - 1, h - 1, Rgba8{1, 2, 3, 254});
             const std::string what = std::to_string(w) + "x" + std::to_string(h) +
                                      (translucent ? " translucent" : " opaque");
-            EXPECT_EQ(encode_png(image), stb_png(image, false)) << what;
-            EXPECT_EQ(encode_png(image, {.rgb_when_opaque = true}), stb_png(image, !translucent))
+            EXPECT_EQ(encode_png(image), test::stb_encode_png(image, false)) << what;
+            EXPECT_EQ(encode_png(image, {.rgb_when_opaque = true}),
+                      test::stb_encode_png(image, !translucent))
                 << what;
             EXPECT_EQ(decode_png(encode_png(image, {.rgb_when_opaque = true})), image) << what;
         }
