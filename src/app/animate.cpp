@@ -40,6 +40,7 @@ struct AnimateOptions {
     std::vector<std::string> sets;
     int loop = 0;
     bool quiet = false;
+    AssetFlags assets;
     render::Backend backend = render::Backend::auto_;
 };
 
@@ -75,6 +76,11 @@ int run_animate(const AnimateOptions& o) {
     if (o.fps) sets.push_back("animation.fps=" + std::to_string(*o.fps));
     if (o.scene.empty() && !o.from_frames)
         throw InvalidInput("animate: a SCENE file is needed (or --from-frames DIR)");
+    std::error_code ec;
+    if (o.from_frames && !std::filesystem::is_directory(*o.from_frames, ec)) {
+        throw ReadError("--from-frames " + *o.from_frames + ": no such folder");
+    }
+    const figure::RenderOverrides overrides = render_overrides(o.assets);
     std::optional<scene::Scene> loaded;
     if (!o.scene.empty()) loaded = animation::animation_scene(scene::load_scene(o.scene, sets));
     animation::AnimateParams p;
@@ -113,7 +119,7 @@ int run_animate(const AnimateOptions& o) {
         const double fps = o.fps ? *o.fps : loaded ? animation::plan_frames(*loaded).fps : 30.0;
         n = animation::assemble_frames(*o.from_frames, fps, p);
     } else {
-        figure::SceneRenderer renderer(o.backend);
+        figure::SceneRenderer renderer(o.backend, overrides);
         n = animation::animate_scene(renderer, *loaded, p);
     }
     const double secs =
@@ -134,16 +140,16 @@ void add_animate_command(CLI::App& app, int& status) {
     auto o = std::make_shared<AnimateOptions>();
     CLI::App* cmd = app.add_subcommand(
         "animate",
-        "Animate a scene: PNG frames, an animated GIF, or MP4/WebM through ffmpeg. Exit codes: "
-        "0 done, 1 failure, 2 bad usage, 130/143 stopped by SIGINT/SIGTERM");
+        "Animate a scene: PNG frames, an animated GIF, or MP4/WebM through ffmpeg. Exit codes "
+        "(the table of every command, see phasespace --help): 0 done, 2 bad usage or scene, 3 "
+        "unreadable input, 4 unwritable output, 5 environment failure (GL, shaders, ffmpeg), "
+        "130/143 stopped by SIGINT/SIGTERM");
     cmd->add_option("scene", o->scene,
                     "Scene file (TOML); its [animation] table sets the timing (optional with "
-                    "--from-frames)")
-        ->check(CLI::ExistingFile);
+                    "--from-frames)");
     cmd->add_option("--from-frames", o->from_frames,
                     "Build the GIF or video -o names from the frame_N.png files of this folder "
-                    "(e.g. shards of --format frames); fps from --fps, else the scene, else 30")
-        ->check(CLI::ExistingDirectory);
+                    "(e.g. shards of --format frames); fps from --fps, else the scene, else 30");
     cmd->add_option("--output,-o", o->output,
                     "A .gif, .mp4 or .webm file, else a folder of frames (default: "
                     "output/SCENE.gif)");
@@ -158,6 +164,7 @@ void add_animate_command(CLI::App& app, int& status) {
         ->capture_default_str()
         ->check(CLI::Range(-1, 65535));
     cmd->add_flag("--quiet,-q", o->quiet, "No progress and summary on stderr");
+    add_asset_flags(*cmd, o->assets);
     add_backend_option(*cmd, o->backend);
     cmd->callback([o, &status] { status = run_animate(*o); });
 }

@@ -12,22 +12,21 @@
 #include <string>
 #include <vector>
 
+#include <nlohmann/json.hpp>
+
 #include "app/commands.h"
 #include "compare/compare.h"
 #include "compare/diff_image.h"
 #include "core/error.h"
-#include "core/format.h"
 #include "io/png.h"
 
 namespace phasespace::app {
 
 namespace {
 
-using compare::exit_code::usage;
-
-/// A bad value on the compare command line (exit 64, not the global 2).
+/// A bad value on the compare command line (exit code 2).
 [[noreturn]] void usage_error(const std::string& message) {
-    throw Error(message + " (see phasespace compare --help)", usage);
+    throw InvalidInput(message + " (see phasespace compare --help)");
 }
 
 struct CompareCli {
@@ -131,91 +130,63 @@ Validated validate(const CompareCli& o) {
     return v;
 }
 
-std::string json_string(std::string_view s) {
-    std::string out = "\"";
-    for (const char ch : s) {
-        const auto c = static_cast<unsigned char>(ch);
-        switch (c) {
-            case '"':
-                out += "\\\"";
-                break;
-            case '\\':
-                out += "\\\\";
-                break;
-            case '\b':
-                out += "\\b";
-                break;
-            case '\f':
-                out += "\\f";
-                break;
-            case '\n':
-                out += "\\n";
-                break;
-            case '\r':
-                out += "\\r";
-                break;
-            case '\t':
-                out += "\\t";
-                break;
-            default:
-                if (c < 0x20 || c == 0x7f) {
-                    static const char hex[] = "0123456789abcdef";
-                    out += "\\u00";
-                    out += hex[c >> 4];
-                    out += hex[c & 15];
-                } else {
-                    out += ch;  // UTF-8 passes through; JSON allows it unescaped
-                }
-        }
+/// A metric for the report: an integral value as an integer ("ssim": 1, as format_number
+/// writes it), NaN and infinities as null.
+nlohmann::ordered_json json_number(double value) {
+    if (!std::isfinite(value)) return nullptr;
+    if (value == std::trunc(value) && std::abs(value) < 0x1p53) {
+        return static_cast<std::int64_t>(value);
     }
-    return out + "\"";
+    return value;
 }
 
-/// The shortest text that reads back as `value`; null for NaN and infinities.
-std::string json_number(double value) {
-    return std::isfinite(value) ? format_number(value) : "null";
+nlohmann::ordered_json json_size(int width, int height) {
+    return {{"width", width}, {"height", height}};
 }
 
-std::string json_size(int width, int height) {
-    return "{\"width\": " + std::to_string(width) + ", \"height\": " + std::to_string(height) + "}";
-}
-
-std::string json_strings(const std::vector<std::string>& items) {
-    std::string out = "[";
-    for (std::size_t i = 0; i < items.size(); ++i) out += (i ? ", " : "") + json_string(items[i]);
-    return out + "]";
-}
-
+/// The report as one line of JSON. Names are the file names as given, which need not be UTF-8:
+/// invalid bytes become U+FFFD rather than failing the report.
 std::string to_json(const CompareCli& o, const compare::CompareResult& r, int code) {
-    std::ostringstream j;
-    j << "{\"expected\": " << json_string(o.expected) << ", \"actual\": " << json_string(o.actual)
-      << ", \"expected_size\": " << json_size(r.expected_width, r.expected_height)
-      << ", \"actual_size\": " << json_size(r.actual_width, r.actual_height)
-      << ", \"compared_size\": " << json_size(r.width, r.height)
-      << ", \"size_mismatch\": " << json_string(o.size_mismatch)
-      << ", \"threshold\": " << json_number(o.threshold)
-      << ", \"include_aa\": " << (o.include_aa ? "true" : "false")
-      << ", \"alpha_background\": " << json_string(o.alpha_background)
-      << ", \"identical\": " << (r.identical ? "true" : "false")
-      << ", \"compared_pixels\": " << r.compared_pixels
-      << ", \"ignored_pixels\": " << r.ignored_pixels << ", \"diff_pixels\": " << r.diff_pixels
-      << ", \"diff_ratio\": " << json_number(r.diff_ratio) << ", \"aa_pixels\": " << r.aa_pixels
-      << ", \"mse\": " << json_number(r.mse) << ", \"rms\": " << json_number(r.rms)
-      << ", \"psnr_db\": " << json_number(r.psnr) << ", \"ssim\": " << json_number(r.ssim)
-      << ", \"clusters\": " << r.clusters.count << ", \"largest_clusters\": [";
-    for (std::size_t i = 0; i < r.clusters.largest.size(); ++i) {
-        const compare::Cluster& c = r.clusters.largest[i];
-        j << (i ? ", " : "") << "{\"x\": " << c.x << ", \"y\": " << c.y
-          << ", \"width\": " << c.width << ", \"height\": " << c.height
-          << ", \"pixels\": " << c.pixels << "}";
+    nlohmann::ordered_json clusters = nlohmann::ordered_json::array();
+    for (const compare::Cluster& c : r.clusters.largest) {
+        clusters.push_back({{"x", c.x},
+                            {"y", c.y},
+                            {"width", c.width},
+                            {"height", c.height},
+                            {"pixels", c.pixels}});
     }
-    j << "], \"diff_image\": " << (o.diff.empty() ? "null" : json_string(o.diff))
-      << ", \"diff_mode\": " << json_string(o.diff_mode) << ", \"notes\": " << json_strings(r.notes)
-      << ", \"failures\": " << json_strings(r.failures)
-      << ", \"pass\": " << (r.pass ? "true" : "false")
-      << ", \"verdict\": " << json_string(r.pass ? "match" : "differs")
-      << ", \"exit_code\": " << code << "}\n";
-    return j.str();
+    const nlohmann::ordered_json j = {
+        {"expected", o.expected},
+        {"actual", o.actual},
+        {"expected_size", json_size(r.expected_width, r.expected_height)},
+        {"actual_size", json_size(r.actual_width, r.actual_height)},
+        {"compared_size", json_size(r.width, r.height)},
+        {"size_mismatch", o.size_mismatch},
+        {"threshold", json_number(o.threshold)},
+        {"include_aa", o.include_aa},
+        {"alpha_background", o.alpha_background},
+        {"identical", r.identical},
+        {"compared_pixels", r.compared_pixels},
+        {"ignored_pixels", r.ignored_pixels},
+        {"diff_pixels", r.diff_pixels},
+        {"diff_ratio", json_number(r.diff_ratio)},
+        {"aa_pixels", r.aa_pixels},
+        {"mse", json_number(r.mse)},
+        {"rms", json_number(r.rms)},
+        {"psnr_db", json_number(r.psnr)},
+        {"ssim", json_number(r.ssim)},
+        {"clusters", r.clusters.count},
+        {"largest_clusters", clusters},
+        {"diff_image",
+         o.diff.empty() ? nlohmann::ordered_json(nullptr) : nlohmann::ordered_json(o.diff)},
+        {"diff_mode", o.diff_mode},
+        {"notes", r.notes},
+        {"failures", r.failures},
+        {"pass", r.pass},
+        {"verdict", r.pass ? "match" : "differs"},
+        {"exit_code", code},
+    };
+    return j.dump(-1, ' ', false, nlohmann::ordered_json::error_handler_t::replace) + "\n";
 }
 
 std::string to_text(const CompareCli& o, const compare::CompareResult& r) {
@@ -271,18 +242,19 @@ int run_compare(const CompareCli& o) {
     if (!o.diff.empty()) {
         io::write_png(o.diff, compare::make_diff_image(r.expected, r.actual, r.classes, v.diff));
     }
-    const int code = r.pass ? compare::exit_code::match : compare::exit_code::differs;
+    const int code = r.pass ? exit_code::ok : exit_code::differs;
     std::cout << (o.json ? to_json(o, r, code) : to_text(o, r)) << std::flush;
     return code;
 }
 
-/// The compare command line proper, parsed apart from the global one so that its usage errors
-/// exit with 64 (EX_USAGE) as image-comparison tools do, not the global 2 (size mismatch here).
+/// The compare command line proper, parsed apart from the global one: everything after `compare`
+/// is its own (its --help included).
 int parse_and_run(std::vector<std::string> args) {
     CLI::App cli{
-        "Compare an ACTUAL PNG with the EXPECTED one, pixelmatch-compatible. Exit codes: 0 "
-        "match, 1 differs beyond tolerance, 2 size mismatch, 3 unreadable or missing input, 64 "
-        "usage error. See assets/docs/compare.md.",
+        "Compare an ACTUAL PNG with the EXPECTED one, pixelmatch-compatible. Exit codes (the "
+        "table of every phasespace command): 0 match, 1 differs beyond tolerance, 2 usage error, "
+        "3 unreadable or missing input, 4 --diff not writable, 6 size mismatch. See "
+        "assets/docs/compare.md.",
         "phasespace compare"};
     CompareCli o;
     cli.add_option("EXPECTED", o.expected, "The reference PNG")->required();
@@ -308,7 +280,7 @@ int parse_and_run(std::vector<std::string> args) {
     cli.add_option("--mask", o.mask,
                    "PNG of the expected image's size; pixels with colour and alpha non-zero are "
                    "ignored");
-    cli.add_option("--size-mismatch", o.size_mismatch, "fail (exit 2), crop or pad")
+    cli.add_option("--size-mismatch", o.size_mismatch, "fail (exit 6), crop or pad")
         ->capture_default_str();
     cli.add_option("--alpha", o.alpha,
                    "Opacity 0..1 of unchanged pixels in the overlay (pixelmatch alpha)")
@@ -327,7 +299,7 @@ int parse_and_run(std::vector<std::string> args) {
         cli.parse(args);
     } catch (const CLI::Success&) {
         std::cout << cli.help();
-        return compare::exit_code::match;
+        return exit_code::ok;
     } catch (const CLI::ParseError& e) {
         usage_error(e.what());
     }

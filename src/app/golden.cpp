@@ -38,7 +38,7 @@ volatile std::sig_atomic_t g_stop = 0;  ///< the signal that asked the run to st
 extern "C" void on_golden_stop(int sig) { g_stop = sig; }
 
 [[noreturn]] void usage_error(const std::string& message) {
-    throw Error(message + " (see phasespace golden run --help)", golden::exit_code::usage);
+    throw InvalidInput(message + " (see phasespace golden run --help)");
 }
 
 /// The rendering environment, as `phasespace info` reports it.
@@ -68,8 +68,8 @@ class TempDir {
     TempDir() {
         std::string pattern = (fs::temp_directory_path() / "phasespace-golden-XXXXXX").string();
         if (!::mkdtemp(pattern.data())) {
-            throw Error("cannot create a temporary folder in " + fs::temp_directory_path().string(),
-                        golden::exit_code::runtime);
+            throw WriteError("cannot create a temporary folder in " +
+                             fs::temp_directory_path().string());
         }
         path_ = pattern;
     }
@@ -127,12 +127,19 @@ std::string tail_lines(const std::string& text, std::size_t lines) {
     return out;
 }
 
-/// Makes case images: scenes rendered in-process with one SceneRenderer, commands run in the
-/// manifest's folder with {out} (and {phasespace}) replaced.
+/// Makes case images: scenes rendered in-process with one SceneRenderer (with the --font and
+/// --shader-dir overrides), commands run in the manifest's folder with {out} (and {phasespace})
+/// replaced. A command is the manifest's own command line, so it names its own --font; a
+/// --shader-dir reaches it as $PHASESPACE_SHADER_DIR.
 class CaseImages {
   public:
-    CaseImages(render::Backend backend, const fs::path& manifest_dir)
-        : backend_(backend), dir_(manifest_dir.empty() ? fs::path(".") : manifest_dir) {}
+    /// Loads the --font now: one that cannot be read is the run's error, not every case's.
+    CaseImages(render::Backend backend, const figure::RenderOverrides& overrides,
+               const fs::path& manifest_dir)
+        : renderer_(backend, overrides),
+          shader_dir_(overrides.shader_dir.empty() ? fs::path()
+                                                   : fs::absolute(overrides.shader_dir)),
+          dir_(manifest_dir.empty() ? fs::path(".") : manifest_dir) {}
 
     std::vector<std::byte> operator()(const golden::Case& c) {
         return c.kind == golden::CaseKind::scene ? scene_image(c) : command_image(c);
@@ -140,8 +147,7 @@ class CaseImages {
 
   private:
     std::vector<std::byte> scene_image(const golden::Case& c) {
-        if (!renderer_) renderer_.emplace(backend_);
-        if (!c.frame) return io::encode_png(renderer_->render(scene::load_scene(c.scene, c.sets)));
+        if (!c.frame) return io::encode_png(renderer_.render(scene::load_scene(c.scene, c.sets)));
         const scene::Scene s = animation::animation_scene(scene::load_scene(c.scene, c.sets));
         const animation::FramePlan plan = animation::plan_frames(s);
         if (*c.frame > plan.frames) {
@@ -151,7 +157,7 @@ class CaseImages {
         }
         const std::vector<sim::BatchRun> runs = figure::simulate_scene(s, true);
         return io::encode_png(
-            renderer_->render(s, figure::runs_until(s, runs, plan.time(*c.frame - 1))));
+            renderer_.render(s, figure::runs_until(s, runs, plan.time(*c.frame - 1))));
     }
 
     std::vector<std::byte> command_image(const golden::Case& c) {
@@ -176,6 +182,10 @@ class CaseImages {
         for (std::string& a : argv) args.push_back(a.data());
         args.push_back(nullptr);
         const std::string dir = dir_.string(), log_path = log.string();
+        std::vector<std::string> env_strings = child_environment();
+        std::vector<char*> env;
+        for (std::string& e : env_strings) env.push_back(e.data());
+        env.push_back(nullptr);
         const pid_t pid = ::fork();
         if (pid < 0) throw Error("cannot start a process for case " + c.name);
         if (pid == 0) {
@@ -187,7 +197,7 @@ class CaseImages {
             if (in >= 0) ::dup2(in, 0);
             if (err >= 0) ::dup2(err, 1), ::dup2(err, 2);
             if (::chdir(dir.c_str()) != 0) ::_exit(126);
-            ::execvp(args[0], args.data());
+            ::execvpe(args[0], args.data(), env.data());
             const char msg[] = "cannot execute the command\n";
             [[maybe_unused]] const ssize_t w = ::write(2, msg, sizeof msg - 1);
             ::_exit(127);
@@ -254,9 +264,21 @@ class CaseImages {
         return bytes;
     }
 
-    render::Backend backend_;
+    /// This process's environment, with PHASESPACE_SHADER_DIR set to the --shader-dir if given
+    /// (made before fork: the child only calls async-signal-safe functions).
+    std::vector<std::string> child_environment() const {
+        std::vector<std::string> out;
+        const std::string key = "PHASESPACE_SHADER_DIR=";
+        for (char** e = environ; *e != nullptr; ++e) {
+            if (shader_dir_.empty() || !std::string_view(*e).starts_with(key)) out.emplace_back(*e);
+        }
+        if (!shader_dir_.empty()) out.push_back(key + shader_dir_.string());
+        return out;
+    }
+
+    figure::SceneRenderer renderer_;
+    fs::path shader_dir_;  ///< absolute: the commands run in the manifest's folder
     fs::path dir_;
-    std::optional<figure::SceneRenderer> renderer_;
     std::unique_ptr<TempDir> temp_;
 };
 
@@ -265,6 +287,7 @@ struct GoldenCli {
     std::string update = "none";
     std::string report = "output/golden-report";
     std::vector<std::string> filters;
+    AssetFlags assets;
     render::Backend backend = render::Backend::auto_;
 };
 
@@ -280,6 +303,7 @@ int run_golden(const GoldenCli& o) {
     if (!found) usage_error("--update '" + o.update + "' is not one of none|missing|changed|all");
     const golden::Manifest manifest = golden::load_manifest(o.manifest);
     (void)golden::select_cases(manifest, o.filters);  // a filter that selects nothing: usage error
+    CaseImages images(o.backend, render_overrides(o.assets), manifest.dir);
     const char* ci = std::getenv("CI");
     params.ci = ci && *ci;
     params.report_dir = o.report;
@@ -287,7 +311,6 @@ int run_golden(const GoldenCli& o) {
     params.stop = &g_stop;
     core::handle_stop_signals(on_golden_stop, true);
     params.fingerprint = current_fingerprint(o.backend);
-    CaseImages images(o.backend, manifest.dir);
     const golden::RunSummary summary = golden::run_golden(
         manifest, params, [&](const golden::Case& c) { return images(c); }, std::cout);
     return summary.exit_code();
@@ -296,8 +319,9 @@ int run_golden(const GoldenCli& o) {
 int parse_and_run(std::vector<std::string> args) {
     CLI::App cli{
         "Golden-image tests: render every case of a manifest and compare it with its baseline "
-        "(exact bytes, then the case's tolerance). Exit codes: 0 all passed, 1 a case failed, 3 "
-        "manifest unreadable, 4 baseline or report not writable, 64 usage or invalid manifest, "
+        "(exact bytes, then the case's tolerance). Exit codes (the table of every phasespace "
+        "command): 0 all passed, 1 a case failed, 2 usage error or invalid manifest, 3 manifest "
+        "unreadable, 4 baseline, fingerprint or report not writable, 5 environment failure, "
         "130/143 stopped by SIGINT/SIGTERM. See assets/docs/golden.md.",
         "phasespace golden"};
     cli.require_subcommand(1);
@@ -315,16 +339,17 @@ int parse_and_run(std::vector<std::string> args) {
                     "Run only cases whose name matches: a glob (five-*) or a substring; "
                     "repeatable")
         ->allow_extra_args(false);
+    add_asset_flags(*run, o.assets);
     add_backend_option(*run, o.backend);
     std::reverse(args.begin(), args.end());  // CLI11's vector form takes the arguments reversed
     try {
         cli.parse(args);
     } catch (const CLI::CallForHelp&) {
         std::cout << (run->parsed() ? run->help("phasespace golden") : cli.help());
-        return golden::exit_code::passed;
+        return exit_code::ok;
     } catch (const CLI::Success&) {
         std::cout << cli.help();
-        return golden::exit_code::passed;
+        return exit_code::ok;
     } catch (const CLI::ParseError& e) {
         usage_error(e.what());
     }

@@ -38,6 +38,7 @@ struct InteractiveOptions {
     bool json = false;
     std::vector<std::string> sets;
     FigureFlags figure;
+    AssetFlags assets;
     render::Backend backend = render::Backend::auto_;
 };
 
@@ -168,7 +169,7 @@ std::string scene_text(const InteractiveOptions& o, std::filesystem::path& sourc
     }
     source = *o.scene;
     std::ifstream in(source, std::ios::binary);
-    if (!in) throw InvalidInput(source.string() + ": cannot read the scene file");
+    if (!in) throw ReadError(source.string() + ": cannot read the scene file");
     std::ostringstream text;
     text << in.rdbuf();
     return text.str();
@@ -189,6 +190,7 @@ int run_interactive(const InteractiveOptions& o) {
     so.preview = o.no_preview ? std::filesystem::path() : std::filesystem::path(o.preview);
     so.overrides = sets;
     so.backend = o.backend;
+    so.render = render_overrides(o.assets);
     so.progress = ::isatty(STDERR_FILENO) != 0;
     so.stop = &g_signal;
     std::filesystem::path source;
@@ -254,10 +256,10 @@ void add_interactive_command(CLI::App& app, int& status) {
         "interactive",
         "Explore a scene live: set keys, step, run, show, render, animate, save; one command "
         "per line on stdin (help lists them), the preview PNG rewritten after every change. "
-        "Exit codes: 0 at the end of input or quit, 1 failure, 2 a bad scene, 130/143 SIGINT/"
-        "SIGTERM in piped mode");
-    cmd->add_option("scene", o->scene, "Scene file (TOML); default: the five-schemes figure")
-        ->check(CLI::ExistingFile);
+        "Exit codes (the table of every command, see phasespace --help): 0 at the end of input "
+        "or quit, 2 bad usage or scene, 3 unreadable input, 5 environment failure (GL, "
+        "shaders), 130/143 SIGINT/SIGTERM in piped mode");
+    cmd->add_option("scene", o->scene, "Scene file (TOML); default: the five-schemes figure");
     cmd->add_option("--preview", o->preview, "The preview PNG, rewritten after every change")
         ->capture_default_str();
     cmd->add_flag("--no-preview", o->no_preview, "Write no preview");
@@ -266,6 +268,7 @@ void add_interactive_command(CLI::App& app, int& status) {
                   "{\"cmd\":\"set\",\"key\":\"sim.dt\",\"value\":0.05}");
     cmd->add_option("--set", o->sets, "Override a scene key first: KEY=VALUE (repeatable)");
     add_figure_flags(*cmd, o->figure);
+    add_asset_flags(*cmd, o->assets);
     add_backend_option(*cmd, o->backend);
     cmd->callback([o, &status] { status = run_interactive(*o); });
 }

@@ -22,46 +22,29 @@ struct RenderOptions {
     std::string output = "output";
     std::vector<std::string> sets;
     FigureFlags figure;
-    std::optional<std::string> font, shader_dir;
+    AssetFlags assets;
     bool watch = false;
     render::Backend backend = render::Backend::auto_;
 };
-
-figure::RenderOverrides render_overrides(const RenderOptions& o) {
-    figure::RenderOverrides r;
-    if (o.font) r.font = *o.font;
-    if (o.shader_dir) {
-        std::error_code ec;
-        if (!std::filesystem::is_directory(*o.shader_dir, ec)) {
-            throw InvalidInput("--shader-dir " + *o.shader_dir + ": no such folder");
-        }
-        r.shader_dir = *o.shader_dir;
-    }
-    return r;
-}
-
-/// The renderer, with the --font file loaded: a font that cannot be loaded is a bad value.
-figure::SceneRenderer make_renderer(render::Backend backend,
-                                    const figure::RenderOverrides& overrides) {
-    try {
-        return figure::SceneRenderer(backend, overrides);
-    } catch (const Error& e) {
-        throw InvalidInput(std::string("--font: ") + e.what());
-    }
-}
 
 int run_render(const RenderOptions& o) {
     const std::vector<FlagOverride> flags = flag_overrides(o.figure);
     std::vector<std::string> sets = o.sets;
     for (const FlagOverride& f : flags) sets.push_back(f.set);
-    const figure::RenderOverrides overrides = render_overrides(o);
+    const figure::RenderOverrides overrides = render_overrides(o.assets);
     if (o.scenes.size() > 1 && std::filesystem::path(o.output).extension() == ".png") {
         throw InvalidInput("-o " + o.output + ": one file name for " +
                            std::to_string(o.scenes.size()) + " scenes; give a folder");
     }
     StopSignals stop;
     if (o.watch) {
-        figure::SceneRenderer renderer = make_renderer(o.backend, overrides);
+        // a scene that does not parse is rendered once it does, but a path that is not a file
+        // cannot be watched: load_scene's ReadError for it
+        for (const std::string& path : o.scenes) {
+            std::error_code ec;
+            if (!std::filesystem::is_regular_file(path, ec)) (void)scene::load_scene(path, sets);
+        }
+        figure::SceneRenderer renderer(o.backend, overrides);
         WatchParams p;
         p.scenes.assign(o.scenes.begin(), o.scenes.end());
         p.sets = sets;
@@ -78,7 +61,7 @@ int run_render(const RenderOptions& o) {
         throw InvalidInput(name_flags(e.what(), flags));
     }
     const bool single = scenes.size() == 1;
-    figure::SceneRenderer renderer = make_renderer(o.backend, overrides);
+    figure::SceneRenderer renderer(o.backend, overrides);
     for (std::size_t i = 0; i < scenes.size(); ++i) {
         const scene::Scene& s = scenes[i];
         const auto start = std::chrono::steady_clock::now();
@@ -109,11 +92,11 @@ void add_render_command(CLI::App& app, int& status) {
     auto o = std::make_shared<RenderOptions>();
     CLI::App* cmd = app.add_subcommand(
         "render",
-        "Render scene files to PNG figures. Exit codes: 0 done, 1 failure, 2 bad usage, 130/143 "
-        "stopped by SIGINT/SIGTERM (--watch: 0)");
-    cmd->add_option("scenes", o->scenes, "Scene files (TOML)")
-        ->required()
-        ->check(CLI::ExistingFile);
+        "Render scene files to PNG figures. Exit codes (the table of every command, see "
+        "phasespace --help): 0 done, 2 bad usage or scene, 3 unreadable input, 4 unwritable "
+        "output, 5 environment failure (GL, shaders), 130/143 stopped by SIGINT/SIGTERM "
+        "(--watch: 0)");
+    cmd->add_option("scenes", o->scenes, "Scene files (TOML)")->required();
     cmd->add_option("--output,-o", o->output,
                     "A .png file (one scene) or a folder (default: output)")
         ->capture_default_str();
@@ -121,11 +104,7 @@ void add_render_command(CLI::App& app, int& status) {
                     "Override a scene key: KEY=VALUE, e.g. sim.dt=0.05 "
                     "(repeatable)");
     add_figure_flags(*cmd, o->figure);
-    cmd->add_option("--font", o->font, "A TrueType font for all text (default: DejaVu Sans)")
-        ->check(CLI::ExistingFile);
-    cmd->add_option("--shader-dir", o->shader_dir,
-                    "A folder of GLSL sources replacing the embedded shaders (default: "
-                    "$PHASESPACE_SHADER_DIR if set)");
+    add_asset_flags(*cmd, o->assets);
     cmd->add_flag("--watch,-w", o->watch,
                   "Render, then render again whenever a scene file (or the --font file, or a "
                   "shader in --shader-dir) changes, until SIGINT or SIGTERM (exit code 0)");

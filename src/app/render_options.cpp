@@ -1,8 +1,12 @@
 #include "app/render_options.h"
 
 #include <CLI/CLI.hpp>
+#include <cstdlib>
+#include <filesystem>
 #include <string>
 #include <vector>
+
+#include "core/error.h"
 
 namespace phasespace::app {
 
@@ -28,6 +32,28 @@ void add_samples_option(CLI::App& command, int& samples) {
     command.add_option("--samples", samples, "samples per pixel: 1, or 4 for 4x MSAA")
         ->check(CLI::IsMember({1, 4}))
         ->default_str("1");
+}
+
+void add_asset_flags(CLI::App& command, AssetFlags& flags) {
+    command.add_option("--font", flags.font, "A TrueType font for all text (default: DejaVu Sans)");
+    command.add_option("--shader-dir", flags.shader_dir,
+                       "A folder of GLSL sources replacing the embedded shaders (default: "
+                       "$PHASESPACE_SHADER_DIR if set)");
+}
+
+figure::RenderOverrides render_overrides(const AssetFlags& flags) {
+    figure::RenderOverrides r;
+    if (flags.font) r.font = *flags.font;
+    // checked before anything renders, so that a missing folder is one error, not one per image
+    const char* env = std::getenv("PHASESPACE_SHADER_DIR");
+    const std::string dir = flags.shader_dir ? *flags.shader_dir : env ? env : "";
+    std::error_code ec;
+    if (!dir.empty() && !std::filesystem::is_directory(dir, ec)) {
+        throw ReadError((flags.shader_dir ? "--shader-dir " : "$PHASESPACE_SHADER_DIR ") + dir +
+                        ": no such folder");
+    }
+    if (flags.shader_dir) r.shader_dir = *flags.shader_dir;
+    return r;
 }
 
 void add_figure_flags(CLI::App& command, FigureFlags& flags) {

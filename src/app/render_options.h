@@ -5,6 +5,7 @@
 #include <string>
 #include <vector>
 
+#include "figure/render.h"
 #include "render/backend.h"
 
 namespace CLI {
@@ -18,6 +19,20 @@ void add_backend_option(CLI::App& command, render::Backend& backend);
 
 /// Adds `--samples 1|4` (multisampling of the framebuffer) to `command`, stored in `samples`.
 void add_samples_option(CLI::App& command, int& samples);
+
+/// --font and --shader-dir: files that replace what the binary embeds, for every command that
+/// renders.
+struct AssetFlags {
+    std::optional<std::string> font, shader_dir;
+};
+
+/// Adds --font and --shader-dir to `command`, stored in `flags`.
+void add_asset_flags(CLI::App& command, AssetFlags& flags);
+
+/// The overrides `flags` stand for; throws ReadError (exit code 3) when the shader folder
+/// (--shader-dir, else $PHASESPACE_SHADER_DIR) is not a folder. A --font that cannot be read is
+/// a ReadError too, when the SceneRenderer loads it.
+figure::RenderOverrides render_overrides(const AssetFlags& flags);
 
 /// --width, --height, --scale, --theme: each stands for a figure.* scene override.
 struct FigureFlags {

@@ -14,17 +14,7 @@
 
 namespace phasespace::compare {
 
-/// Exit codes of `phasespace compare`.
-namespace exit_code {
-inline constexpr int match = 0;
-inline constexpr int differs = 1;  ///< differs beyond the tolerances
-inline constexpr int size_mismatch =
-    2;                                ///< image (or mask) sizes differ under --size-mismatch fail
-inline constexpr int unreadable = 3;  ///< missing or unreadable input (io::UnreadableImage)
-inline constexpr int usage = 64;      ///< bad command line (EX_USAGE)
-}  // namespace exit_code
-
-/// Sizes that do not match (exit code 2).
+/// Sizes that do not match (exit code 6, exit_code::size_mismatch).
 class SizeMismatch : public Error {
   public:
     explicit SizeMismatch(const std::string& message) : Error(message, exit_code::size_mismatch) {}
@@ -75,7 +65,7 @@ struct CompareResult {
 };
 
 /// Compares `actual` with `expected` (taken by value: move them in to avoid copies; the
-/// result holds them, cropped or padded). Throws SizeMismatch (exit 2) for different sizes
+/// result holds them, cropped or padded). Throws SizeMismatch (exit 6) for different sizes
 /// under SizePolicy::fail or a mask whose size is not the expected image's.
 CompareResult compare_images(io::Image expected, io::Image actual, const CompareParams& params);
 

@@ -19,7 +19,7 @@ inline constexpr int differs = 1;        ///< compare: the images differ; golden
 inline constexpr int usage = 2;          ///< bad usage or an invalid value (flag, scene, manifest)
 inline constexpr int unreadable = 3;     ///< an input that cannot be read (image, manifest, file)
 inline constexpr int unwritable = 4;     ///< an output that cannot be written (file, stdout, ...)
-inline constexpr int failure = 1;        ///< the environment failed: GL set-up, ffmpeg, a child
+inline constexpr int failure = 5;        ///< the environment failed: GL set-up, ffmpeg, a child
 inline constexpr int size_mismatch = 6;  ///< compare: image (or mask) sizes differ
 inline constexpr int signal_base = 128;  ///< stopped by signal N: 128 + N (130 SIGINT, 143 SIGTERM)
 }  // namespace exit_code

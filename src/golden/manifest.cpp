@@ -309,8 +309,7 @@ Manifest parse_manifest(std::string_view toml_text, const std::filesystem::path&
 Manifest load_manifest(const std::filesystem::path& path) {
     std::ifstream in(path, std::ios::binary);
     if (!in || fs::is_directory(path)) {
-        throw Error(path.string() + ": cannot read the manifest (missing or not a file)",
-                    exit_code::unreadable);
+        throw ReadError(path.string() + ": cannot read the manifest (missing or not a file)");
     }
     std::stringstream text;
     text << in.rdbuf();

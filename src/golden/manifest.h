@@ -14,19 +14,10 @@
 
 namespace phasespace::golden {
 
-/// Exit codes of `phasespace golden run` (the comparison family's, as `phasespace compare`).
-namespace exit_code {
-inline constexpr int passed = 0;
-inline constexpr int failed = 1;      ///< at least one case failed
-inline constexpr int unreadable = 3;  ///< the manifest cannot be read
-inline constexpr int runtime = 4;     ///< a baseline, the fingerprint or the report not writable
-inline constexpr int usage = 64;      ///< bad command line or invalid manifest (file:line)
-}  // namespace exit_code
-
-/// An invalid manifest: the message starts with file:line:column (exit code 64).
-class ManifestError : public Error {
+/// An invalid manifest: the message starts with file:line:column (exit code 2).
+class ManifestError : public InvalidInput {
   public:
-    explicit ManifestError(const std::string& message) : Error(message, exit_code::usage) {}
+    explicit ManifestError(const std::string& message) : InvalidInput(message) {}
 };
 
 /// A case's pass criteria and masks: `phasespace compare`'s options.

@@ -32,14 +32,6 @@ std::vector<std::byte> read_bytes(const fs::path& path) {
     return out;
 }
 
-void write_bytes(const fs::path& path, std::span<const std::byte> bytes) {
-    try {
-        io::write_file_atomic(path, bytes);
-    } catch (const Error& e) {
-        throw Error(e.what(), exit_code::runtime);
-    }
-}
-
 std::string percent(double ratio) {
     std::ostringstream s;
     s.precision(4);
@@ -150,9 +142,8 @@ std::vector<const Case*> select_cases(const Manifest& m, const std::vector<std::
     if (out.empty()) {
         std::string all;
         for (const std::string& f : filters) all += (all.empty() ? "" : " ") + f;
-        throw Error("--filter " + all + " matches none of the " + std::to_string(m.cases.size()) +
-                        " cases of " + m.path.string(),
-                    exit_code::usage);
+        throw InvalidInput("--filter " + all + " matches none of the " +
+                           std::to_string(m.cases.size()) + " cases of " + m.path.string());
     }
     return out;
 }
@@ -192,13 +183,9 @@ RunSummary run_golden(const Manifest& m, const RunParams& params, const ImageMak
         const auto fp = fingerprints.find(c.name);
         res.fingerprint_stored = fp != fingerprints.end();
         const auto write_baseline = [&](Status status) {
-            write_bytes(c.baseline, actual_png);
+            io::write_file_atomic(c.baseline, actual_png);
             fingerprints[c.name] = params.fingerprint;
-            try {
-                write_fingerprints(m.fingerprint, fingerprints);
-            } catch (const Error& e) {
-                throw Error(e.what(), exit_code::runtime);
-            }
+            write_fingerprints(m.fingerprint, fingerprints);
             res.status = status;
             if (status == Status::written) res.expected_png = actual_png;
         };
@@ -264,14 +251,14 @@ RunSummary run_golden(const Manifest& m, const RunParams& params, const ImageMak
             const fs::path actual_file = params.report_dir / (c.name + ".actual.png");
             const fs::path diff_file = params.report_dir / (c.name + ".diff.png");
             if (res.status == Status::failed && !res.actual_png.empty()) {
-                write_bytes(actual_file, res.actual_png);
+                io::write_file_atomic(actual_file, res.actual_png);
                 res.actual_file = actual_file;
             } else {
                 std::error_code ec;
                 fs::remove(actual_file, ec);
             }
             if (res.status == Status::failed && !res.diff_png.empty()) {
-                write_bytes(diff_file, res.diff_png);
+                io::write_file_atomic(diff_file, res.diff_png);
                 res.diff_file = diff_file;
             } else {
                 std::error_code ec;
@@ -326,16 +313,12 @@ RunSummary run_golden(const Manifest& m, const RunParams& params, const ImageMak
         summary.junit = params.report_dir / "junit.xml";
         const std::string html = html_report(m, params, summary);
         const std::string junit = junit_report(m, params, summary);
-        try {
-            io::AtomicFile h(summary.html);
-            h.write(html);
-            io::AtomicFile j(summary.junit);
-            j.write(junit);
-            h.commit();
-            j.commit();
-        } catch (const Error& e) {
-            throw Error(e.what(), exit_code::runtime);
-        }
+        io::AtomicFile h(summary.html);
+        h.write(html);
+        io::AtomicFile j(summary.junit);
+        j.write(junit);
+        h.commit();
+        j.commit();
     }
     console << "golden: " << summary.passed << " passed, " << summary.failed << " failed, "
             << summary.written << " written, " << summary.updated << " updated of "

@@ -84,18 +84,20 @@ struct RunSummary {
     std::vector<CaseResult> results;
     int passed = 0, failed = 0, written = 0, updated = 0;
     std::filesystem::path html, junit;  ///< the report files (empty when not written)
-    int exit_code() const { return failed ? exit_code::failed : exit_code::passed; }
+    int exit_code() const {
+        return failed ? phasespace::exit_code::differs : phasespace::exit_code::ok;
+    }
 };
 
-/// The cases whose names match any of `filters` (all when empty); throws ManifestError-coded
-/// Error (exit 64) when filters select none.
+/// The cases whose names match any of `filters` (all when empty); throws InvalidInput (exit 2)
+/// when filters select none.
 std::vector<const Case*> select_cases(const Manifest& manifest,
                                       const std::vector<std::string>& filters);
 
 /// Runs the selected cases in manifest order, printing one line per case on `console`, writes
 /// the report (when params.report_dir is set) and returns the outcome. Throws Interrupted when
-/// stopped (no report, no partial file), Error (exit 4) when a baseline or report cannot be
-/// written.
+/// stopped (no report, no partial file), WriteError (exit 4) when a baseline, the fingerprint
+/// file or the report cannot be written.
 RunSummary run_golden(const Manifest& manifest, const RunParams& params, const ImageMaker& make,
                       std::ostream& console);
 

@@ -20,7 +20,7 @@ constexpr std::size_t kBufferSize = 1 << 20;
 std::string errno_text(int err) { return std::strerror(err); }
 
 [[noreturn]] void fail(const std::filesystem::path& path, const std::string& what, int err) {
-    throw Error("cannot write '" + path.string() + "': " + what + ": " + errno_text(err));
+    throw WriteError("cannot write '" + path.string() + "': " + what + ": " + errno_text(err));
 }
 
 }  // namespace
@@ -30,7 +30,7 @@ AtomicFile::AtomicFile(std::filesystem::path destination) : destination_(std::mo
     struct stat st {};
     const bool exists = ::stat(destination_.c_str(), &st) == 0;
     if (exists && S_ISDIR(st.st_mode)) {
-        throw Error("cannot write '" + destination_.string() + "': it is a directory");
+        throw WriteError("cannot write '" + destination_.string() + "': it is a directory");
     }
     // /dev/stdout may lead to a regular file (a redirection): written in place, never replaced
     if (exists && (!S_ISREG(st.st_mode) || destination_.string().starts_with("/dev/"))) {
@@ -42,8 +42,8 @@ AtomicFile::AtomicFile(std::filesystem::path destination) : destination_(std::mo
         std::error_code ec;
         fs::create_directories(folder, ec);
         if (ec) {
-            throw Error("cannot write '" + destination_.string() + "': cannot create folder '" +
-                        folder.string() + "': " + ec.message());
+            throw WriteError("cannot write '" + destination_.string() +
+                             "': cannot create folder '" + folder.string() + "': " + ec.message());
         }
         // open(O_CREAT | O_EXCL, 0644) lets the kernel apply the umask: reading it with umask()
         // would briefly set it process-wide and race with other threads creating files.
@@ -96,7 +96,7 @@ AtomicFile& AtomicFile::operator=(AtomicFile&& other) noexcept {
 }
 
 void AtomicFile::write(std::span<const std::byte> bytes) {
-    if (fd_ < 0) throw Error("cannot write '" + destination_.string() + "': file is closed");
+    if (fd_ < 0) throw WriteError("cannot write '" + destination_.string() + "': file is closed");
     if (bytes.size() > kBufferSize - used_) {
         // what does not fit goes to the file at once, without a copy into the buffer (a
         // whole encoded image handed over in one write)
@@ -132,7 +132,7 @@ void AtomicFile::flush() {
 }
 
 void AtomicFile::commit() {
-    if (fd_ < 0) throw Error("cannot write '" + destination_.string() + "': file is closed");
+    if (fd_ < 0) throw WriteError("cannot write '" + destination_.string() + "': file is closed");
     flush();
     const int fd = std::exchange(fd_, -1);
     if (::close(fd) != 0) {

@@ -13,7 +13,7 @@ namespace phasespace::io {
 /// a regular file (a device such as /dev/stdout or /dev/full), or it is under /dev/ (where
 /// /dev/stdout may lead to a redirected regular file), it is written directly.
 /// Destroying an uncommitted AtomicFile removes the temporary file. Errors throw
-/// phasespace::Error naming the destination.
+/// WriteError (exit code 4) naming the destination.
 class AtomicFile {
   public:
     explicit AtomicFile(std::filesystem::path destination);

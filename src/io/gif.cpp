@@ -116,7 +116,7 @@ struct GifWriter::State {
         std::string msg = file.destination().string() + ": cannot write the GIF (" + what;
         if (code != 0) msg += std::string(": ") + GifErrorString(code);
         if (!write_error.empty()) msg += ": " + write_error;
-        throw Error(msg + ")");
+        throw WriteError(msg + ")");
     }
     void check(int result, const char* what) const {
         if (result == GIF_ERROR) fail(what, gif ? gif->Error : 0);

@@ -23,7 +23,7 @@ std::string ShaderLibrary::source(std::string_view file_name) const {
     }
     const std::filesystem::path path = dir_ / std::string(file_name);
     std::ifstream in(path, std::ios::binary);
-    if (!in) throw Error(path.string() + ": cannot read shader file");
+    if (!in) throw ReadError(path.string() + ": cannot read shader file");
     std::ostringstream text;
     text << in.rdbuf();
     return text.str();

@@ -15,8 +15,8 @@ class ShaderLibrary {
     /// empty, else the embedded copies.
     explicit ShaderLibrary(std::filesystem::path dir = {});
 
-    /// The text of the shader file `file_name` ("polyline.vert"); throws Error naming the
-    /// path if the override directory lacks it.
+    /// The text of the shader file `file_name` ("polyline.vert"); throws ReadError (exit code
+    /// 3) naming the path if the override directory lacks it.
     std::string source(std::string_view file_name) const;
     /// What `source(file_name)` reads: the file's path, or "embedded <file_name>".
     std::string origin(std::string_view file_name) const;

@@ -37,16 +37,16 @@ bool is_blank_toml(std::string_view text) {
 Scene load_scene(const std::filesystem::path& path, const std::vector<std::string>& overrides) {
     std::error_code ec;
     if (std::filesystem::is_directory(path, ec)) {
-        throw InvalidInput(path.string() + ": cannot read the scene file (it is a folder)");
+        throw ReadError(path.string() + ": cannot read the scene file (it is a folder)");
     }
     std::ifstream in(path, std::ios::binary);
     if (!in) {
-        throw InvalidInput(path.string() + ": cannot read the scene file (" + std::strerror(errno) +
-                           ")");
+        throw ReadError(path.string() + ": cannot read the scene file (" + std::strerror(errno) +
+                        ")");
     }
     std::ostringstream text;
     text << in.rdbuf();
-    if (in.bad()) throw InvalidInput(path.string() + ": cannot read the scene file");
+    if (in.bad()) throw ReadError(path.string() + ": cannot read the scene file");
     if (is_blank_toml(text.view())) {
         throw InvalidInput(path.string() +
                            ": the scene file is empty (no tables or keys; see "

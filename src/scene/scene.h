@@ -145,7 +145,7 @@ struct Scene {
 /// Reads and validates a scene file, applying `overrides` ("key.path=value", as in
 /// `--set sim.dt=0.05`) before validation. Throws InvalidInput "file:line:column: key: what
 /// was expected" (or "--set ...: ..." for an override); a file with no keys (empty, blank or
-/// comments only) is an error too.
+/// comments only) is an error too; ReadError when the file cannot be read.
 Scene load_scene(const std::filesystem::path& path, const std::vector<std::string>& overrides = {});
 
 /// The same from text; `source` names it in messages.

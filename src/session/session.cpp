@@ -70,7 +70,7 @@ Session::Session(std::string scene_text, std::filesystem::path source, SessionOp
       base_(scene::parse_scene(text_, source_, overrides_)),
       clock_(clock_of(base_)),
       current_(with_clock(base_, clock_, "")),
-      renderer_(options_.backend) {
+      renderer_(options_.backend, options_.render) {
     refresh_preview();
 }
 

@@ -25,6 +25,7 @@ struct SessionOptions {
     /// "KEY=VALUE" overrides applied to the scene file first, as `render --set` does.
     std::vector<std::string> overrides;
     render::Backend backend = render::Backend::auto_;
+    figure::RenderOverrides render;  ///< --font and --shader-dir
     /// `animate`: a progress line on stderr.
     bool progress = false;
     /// `animate`: set asynchronously (a signal handler) to stop after the frame in progress.

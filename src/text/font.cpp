@@ -362,13 +362,14 @@ Font Font::load(const std::filesystem::path& ttf) {
     std::ifstream in(ttf, std::ios::binary);
     std::error_code ec;
     if (!in || std::filesystem::is_directory(ttf, ec)) {
-        throw Error("cannot load font '" + ttf.string() + "': " +
-                    (std::filesystem::exists(ttf, ec) ? "cannot open the file" : "no such file"));
+        throw ReadError(
+            "cannot load font '" + ttf.string() +
+            "': " + (std::filesystem::exists(ttf, ec) ? "cannot open the file" : "no such file"));
     }
     auto impl = std::make_shared<Impl>();
     impl->owned.assign(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
     if (const std::string problem = font_problem(impl->owned); !problem.empty()) {
-        throw Error("cannot load font '" + ttf.string() + "': " + problem);
+        throw ReadError("cannot load font '" + ttf.string() + "': " + problem);
     }
     impl->build(impl->owned.data(), ttf.string());
     return Font(std::move(impl));

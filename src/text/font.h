@@ -81,7 +81,7 @@ class Font {
   public:
     /// The embedded DejaVu Sans.
     static Font load_default();
-    /// A TrueType/OpenType file; throws phasespace::Error naming the file (missing, not a font).
+    /// A TrueType/OpenType file; throws ReadError naming the file (missing, not a font).
     static Font load(const std::filesystem::path& ttf);
 
     int atlas_width() const;

@@ -42,7 +42,7 @@ using namespace detail;
 void Font::Impl::build(const unsigned char* data, const std::string& name) {
     const int offset = stbtt_GetFontOffsetForIndex(data, 0);
     if (offset < 0 || stbtt_InitFont(&info, data, offset) == 0) {
-        throw Error("cannot load font '" + name + "': not a usable TrueType font");
+        throw ReadError("cannot load font '" + name + "': not a usable TrueType font");
     }
     unit_px = stbtt_ScaleForMappingEmToPixels(&info, 1.0f);
     int line_gap = 0;

@@ -131,7 +131,7 @@ TEST(AnimateCli, MissingFfmpegNamesTheDebianPackage) {
                             (dir / "err").string() + "'";
     const int status = std::system(cmd.c_str());
     ASSERT_TRUE(WIFEXITED(status));
-    EXPECT_EQ(WEXITSTATUS(status), 1);
+    EXPECT_EQ(WEXITSTATUS(status), 5);  // the environment failed
     EXPECT_THAT(read_text(dir / "err"), HasSubstr("apt-get install ffmpeg"));
     EXPECT_FALSE(std::filesystem::exists(dir / "a.mp4"));
 }
@@ -210,7 +210,7 @@ TEST(AnimateCli, ADyingFfmpegIsReportedWithItsStderr) {
                             (dir / "err").string() + "'";
     const int status = std::system(cmd.c_str());
     ASSERT_TRUE(WIFEXITED(status));
-    EXPECT_EQ(WEXITSTATUS(status), 1);
+    EXPECT_EQ(WEXITSTATUS(status), 5);  // a child process failed
     const std::string err = read_text(dir / "err");
     EXPECT_THAT(err, HasSubstr("fake ffmpeg: the codec exploded"));
     EXPECT_THAT(err, HasSubstr("exit code 3"));

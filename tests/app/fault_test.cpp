@@ -48,17 +48,17 @@ void expect_error(const test::Outcome& r, int code, const std::string& what) {
 // ------------------------------------------------------------------------------------------
 // Folders that cannot be written
 
-TEST(Faults, AFileWhereTheOutputFolderShouldBeIsAFailure) {
+TEST(Faults, AFileWhereTheOutputFolderShouldBeIsAWriteError) {
     const auto dir = test::scratch_dir("fault-file-in-the-way");
     small_scene(dir);
     std::ofstream(dir / "blocker") << "not a folder";
     const auto r =
         test::run_to_end({"render", "orbit.toml", "-o", "blocker/figures"}, dir, dir / "logs");
-    expect_error(r, 1, "cannot write 'blocker/figures/orbit.png': cannot create folder");
+    expect_error(r, 4, "cannot write 'blocker/figures/orbit.png': cannot create folder");
     EXPECT_EQ(read_text(dir / "blocker"), "not a folder");
 }
 
-TEST(Faults, AReadOnlyOutputFolderIsAFailureAndLeavesNothing) {
+TEST(Faults, AReadOnlyOutputFolderIsAWriteErrorAndLeavesNothing) {
     if (::geteuid() == 0) GTEST_SKIP() << "root writes into read-only folders";
     const auto dir = test::scratch_dir("fault-read-only");
     small_scene(dir);
@@ -66,27 +66,27 @@ TEST(Faults, AReadOnlyOutputFolderIsAFailureAndLeavesNothing) {
     ::chmod((dir / "locked").c_str(), 0555);
     const auto r = test::run_to_end({"render", "orbit.toml", "-o", "locked"}, dir, dir / "logs");
     ::chmod((dir / "locked").c_str(), 0755);
-    expect_error(r, 1, "cannot write 'locked/orbit.png': create temporary file: Permission denied");
+    expect_error(r, 4, "cannot write 'locked/orbit.png': create temporary file: Permission denied");
     EXPECT_TRUE(test::all_files(dir / "locked").empty());
 }
 
-TEST(Faults, AFolderOnAFileSystemThatRefusesFilesIsAFailure) {
+TEST(Faults, AFolderOnAFileSystemThatRefusesFilesIsAWriteError) {
     // /proc refuses new files even for root
     const auto dir = test::scratch_dir("fault-proc");
     small_scene(dir);
     const auto r =
         test::run_to_end({"render", "orbit.toml", "-o", "/proc/phasespace-out"}, dir, dir / "logs");
-    expect_error(r, 1, "cannot write '/proc/phasespace-out/orbit.png'");
+    expect_error(r, 4, "cannot write '/proc/phasespace-out/orbit.png'");
 }
 
 // ------------------------------------------------------------------------------------------
 // A full disk
 
-TEST(Faults, RenderToAFullDiskIsAFailure) {
+TEST(Faults, RenderToAFullDiskIsAWriteError) {
     const auto dir = test::scratch_dir("fault-full-render");
     small_scene(dir);
     const auto r = test::run_to_end({"render", "orbit.toml", "-o", "/dev/full"}, dir, dir / "logs");
-    expect_error(r, 1, "cannot write '/dev/full': write: No space left on device");
+    expect_error(r, 4, "cannot write '/dev/full': write: No space left on device");
 }
 
 TEST(Faults, RenderToStandardOutputWritesThePngThereAndNothingElse) {
@@ -102,12 +102,12 @@ TEST(Faults, RenderToStandardOutputWritesThePngThereAndNothingElse) {
                 !std::filesystem::is_regular_file("/dev/stdout"));
 }
 
-TEST(Faults, AnimateToAFullDiskIsAFailureForAGifAndForFrames) {
+TEST(Faults, AnimateToAFullDiskIsAWriteErrorForAGifAndForFrames) {
     const auto dir = test::scratch_dir("fault-full-animate");
     small_animation(dir);
     auto r = test::run_to_end({"animate", "anim.toml", "--format", "gif", "-o", "/dev/full"}, dir,
                               dir / "logs");
-    expect_error(r, 1, "'/dev/full'");
+    expect_error(r, 4, "'/dev/full'");
     EXPECT_THAT(r.err, HasSubstr("No space left on device"));
 
     // the third frame's file is the full disk: frames 1 and 2 are whole; frames after it that
@@ -116,7 +116,7 @@ TEST(Faults, AnimateToAFullDiskIsAFailureForAGifAndForFrames) {
     std::filesystem::create_symlink("/dev/full", dir / "frames" / "frame_00003.png");
     r = test::run_to_end({"animate", "anim.toml", "--format", "frames", "-o", "frames"}, dir,
                          dir / "logs");
-    expect_error(r, 1, "cannot write 'frames/frame_00003.png': write: No space left on device");
+    expect_error(r, 4, "cannot write 'frames/frame_00003.png': write: No space left on device");
     const std::vector<std::string> files = test::all_files(dir / "frames");
     ASSERT_GE(files.size(), 3u);
     EXPECT_LE(files.size(), 3u + 4u);  // at most one more frame per worker
@@ -131,26 +131,27 @@ TEST(Faults, AnimateToAFullDiskIsAFailureForAGifAndForFrames) {
     EXPECT_TRUE(std::filesystem::is_symlink(dir / "frames" / "frame_00003.png"));
 }
 
-TEST(Faults, CompareDiffToAFullDiskIsAFailure) {
+TEST(Faults, CompareDiffToAFullDiskIsAWriteErrorNotADifference) {
     const auto dir = test::scratch_dir("fault-full-compare");
     const std::string good = (kSource / "tests/data/bad/png/good.png").string();
     const auto r =
         test::run_to_end({"compare", good, good, "--diff", "/dev/full"}, dir, dir / "logs");
-    expect_error(r, 1, "cannot write '/dev/full': write: No space left on device");
+    expect_error(r, 4, "cannot write '/dev/full': write: No space left on device");
+    EXPECT_EQ(r.out, "");  // no verdict: the comparison did not finish
 }
 
 // ------------------------------------------------------------------------------------------
 // Font and shader overrides
 
-TEST(Faults, AMissingOrUnusableFontIsAUsageError) {
+TEST(Faults, AMissingOrUnusableFontIsAnUnreadableInput) {
     const auto dir = test::scratch_dir("fault-font");
     small_scene(dir);
     auto r = test::run_to_end({"render", "orbit.toml", "-o", "out", "--font", "no-such.ttf"}, dir,
                               dir / "logs");
-    expect_error(r, 2, "--font: File does not exist: no-such.ttf");
+    expect_error(r, 3, "cannot load font 'no-such.ttf': no such file");
     r = test::run_to_end({"render", "orbit.toml", "-o", "out", "--font", "orbit.toml"}, dir,
                          dir / "logs");
-    expect_error(r, 2, "--font: cannot load font 'orbit.toml'");
+    expect_error(r, 3, "cannot load font 'orbit.toml'");
     EXPECT_TRUE(test::all_files(dir / "out").empty());
 }
 
@@ -180,23 +181,23 @@ TEST(Faults, AMissingOrBrokenShaderOverrideIsReportedByFile) {
     small_scene(dir);
     auto r = test::run_to_end({"render", "orbit.toml", "-o", "out", "--shader-dir", "nowhere"}, dir,
                               dir / "logs");
-    expect_error(r, 2, "--shader-dir nowhere: no such folder");
+    expect_error(r, 3, "--shader-dir nowhere: no such folder");
 
     std::filesystem::create_directories(dir / "partial");
     r = test::run_to_end({"render", "orbit.toml", "-o", "out", "--shader-dir", "partial"}, dir,
                          dir / "logs");
-    expect_error(r, 1, "partial/");
+    expect_error(r, 3, "partial/");
     EXPECT_THAT(r.err, HasSubstr(": cannot read shader file"));
 
     std::filesystem::copy(kSource / "shaders", dir / "broken");
     std::ofstream(dir / "broken" / "polyline.frag", std::ios::app) << "\nthis is not GLSL\n";
     r = test::run_to_end({"render", "orbit.toml", "-o", "out", "--shader-dir", "broken"}, dir,
                          dir / "logs");
-    expect_error(r, 1, "broken/polyline.frag: GLSL compile error");
+    expect_error(r, 5, "broken/polyline.frag: GLSL compile error");
 
     r = test::run_to_end({"render", "orbit.toml", "-o", "out"}, dir, dir / "logs",
                          {"PHASESPACE_SHADER_DIR=" + (dir / "nowhere").string()});
-    expect_error(r, 1, (dir / "nowhere").string() + "/");
+    expect_error(r, 3, "$PHASESPACE_SHADER_DIR " + (dir / "nowhere").string() + ": no such folder");
     EXPECT_TRUE(test::all_files(dir / "out").empty());
 }
 
@@ -220,7 +221,7 @@ TEST(Faults, FfmpegDyingMidStreamIsAFailureAndLeavesNoVideoOrTemporaryFile) {
     std::filesystem::create_directories(dir / "out");
     const auto r = test::run_to_end({"animate", "anim.toml", "-o", "out/orbit.mp4"}, dir,
                                     dir / "logs", {path});
-    expect_error(r, 1, "out/orbit.mp4: ffmpeg stopped reading frames (exit code 1)");
+    expect_error(r, 5, "out/orbit.mp4: ffmpeg stopped reading frames (exit code 1)");
     EXPECT_THAT(r.err, HasSubstr("fake ffmpeg: encoder lost"));
     EXPECT_EQ(test::all_files(dir / "out"), std::vector<std::string>{});
 }

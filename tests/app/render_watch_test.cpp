@@ -190,12 +190,16 @@ TEST(RenderWatch, AChangedShaderInTheShaderDirRendersAgainAndABrokenOneIsReporte
     EXPECT_EQ(watch.png(), one_shot(scene_text(160), "orbit.toml", "shaders"));
 }
 
-TEST(RenderWatch, AMissingSceneOrFolderIsAUsageError) {
+TEST(RenderWatch, AMissingSceneOrFolderIsAnUnreadableInput) {
     const auto dir = test::scratch_dir("watch-missing");
-    const test::Outcome r = test::run_to_end({"render", "--watch", "nope.toml"}, dir, dir / "logs");
-    EXPECT_EQ(r.exit_code, 2);
-    EXPECT_THAT(r.err, HasSubstr("nope.toml"));
+    test::Outcome r = test::run_to_end({"render", "--watch", "nope.toml"}, dir, dir / "logs");
+    EXPECT_EQ(r.exit_code, 3);
+    EXPECT_THAT(r.err, HasSubstr("nope.toml: cannot read the scene file (No such file"));
     EXPECT_EQ(test::line_count(r.err), 1);
+    std::filesystem::create_directories(dir / "folder.toml");
+    r = test::run_to_end({"render", "--watch", "folder.toml"}, dir, dir / "logs");
+    EXPECT_EQ(r.exit_code, 3);
+    EXPECT_THAT(r.err, HasSubstr("folder.toml: cannot read the scene file (it is a folder)"));
 }
 
 }  // namespace

@@ -135,15 +135,15 @@ INSTANTIATE_TEST_SUITE_P(
                       BadInput{"--memory-budget lots", "--memory-budget 'lots'"},
                       BadInput{"--q0 x", "--q0"}, BadInput{"--frobnicate", "frobnicate"}));
 
-TEST(Cli, UnwritableDestinationsFailWithExitOne) {
+TEST(Cli, UnwritableDestinationsFailWithExitFour) {
     const auto full = test::run_phasespace("simulate --steps 100000 -o /dev/full");
-    EXPECT_EQ(full.exit_code, 1);
+    EXPECT_EQ(full.exit_code, 4);
     EXPECT_THAT(full.err, HasSubstr("cannot write '/dev/full'"));
     EXPECT_THAT(full.err, HasSubstr("No space left on device"));
     EXPECT_EQ(test::line_count(full.err), 1);
     const auto dir = test::scratch_dir("unwritable");
     const auto isdir = test::run_phasespace("simulate -o '" + dir.string() + "'");
-    EXPECT_EQ(isdir.exit_code, 1);
+    EXPECT_EQ(isdir.exit_code, 4);
     EXPECT_THAT(isdir.err, HasSubstr("is a directory"));
 }
 
@@ -227,7 +227,7 @@ TEST(CliRender, ThreadCountAndRepeatsGiveIdenticalImages) {
     EXPECT_EQ(pa, test::read_text(dir / "c.png"));
 }
 
-TEST(CliRender, BadScenesAndOverridesExitTwoNamingTheProblem) {
+TEST(CliRender, BadScenesAndOverridesExitTwoAndAMissingSceneThreeNamingTheProblem) {
     const auto dir = test::scratch_dir("render-bad");
     const std::string scene =
         std::string(PHASESPACE_SOURCE_DIR) + "/assets/scenes/five-schemes.toml";
@@ -237,8 +237,10 @@ TEST(CliRender, BadScenesAndOverridesExitTwoNamingTheProblem) {
     EXPECT_THAT(bad_set.err, ::testing::HasSubstr("sim.dt"));
     EXPECT_EQ(test::line_count(bad_set.err), 1);
     const auto missing = test::run_phasespace("render '" + (dir / "nope.toml").string() + "'");
-    EXPECT_EQ(missing.exit_code, 2);
-    EXPECT_THAT(missing.err, ::testing::HasSubstr("nope.toml"));
+    EXPECT_EQ(missing.exit_code, 3);
+    EXPECT_THAT(missing.err, ::testing::HasSubstr("nope.toml: cannot read the scene file (No such "
+                                                  "file or directory)"));
+    EXPECT_EQ(test::line_count(missing.err), 1);
     EXPECT_TRUE(std::filesystem::is_empty(dir));
 }
 

@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <fstream>
+#include <nlohmann/json.hpp>
 
 #include "../app/cli_test.h"
 #include "io/png.h"
@@ -11,6 +12,7 @@ namespace phasespace {
 namespace {
 
 namespace fs = std::filesystem;
+using nlohmann::json;
 using test::run_phasespace;
 using ::testing::HasSubstr;
 
@@ -64,43 +66,90 @@ TEST(CompareCli, DifferingImagesExitOneAndToleranceMakesThemPass) {
     EXPECT_EQ(r.exit_code, 0) << r.err;
 }
 
+/// The one line of JSON `out` holds.
+json parse_report(const std::string& out) {
+    EXPECT_EQ(test::line_count(out), 1) << out;
+    EXPECT_EQ(out.back(), '\n');
+    return json::parse(out);
+}
+
 TEST(CompareCli, JsonReportsEveryMetricAndTheVerdict) {
     const Files f = make_files("json");
     const fs::path diff = f.dir / "diff.png";
     const auto r = run_phasespace("compare " + q(f.a) + " " + q(f.b) + " --json --ignore 0,7,1,1 " +
                                   "--diff " + q(diff));
     EXPECT_EQ(r.exit_code, 1) << r.err;
-    EXPECT_EQ(test::line_count(r.out), 1);
-    for (const std::string& key :
-         {"\"expected\": \"" + f.a.string() + "\"", std::string("\"compared_pixels\": 79"),
-          std::string("\"ignored_pixels\": 1"), std::string("\"diff_pixels\": 2"),
-          std::string("\"aa_pixels\": 0"), std::string("\"identical\": false"),
-          std::string("\"clusters\": 2"), std::string("\"pass\": false"),
-          std::string("\"verdict\": \"differs\""), std::string("\"exit_code\": 1"),
-          std::string("\"compared_size\": {\"width\": 10, \"height\": 8}"),
-          std::string("\"largest_clusters\": [{\"x\": 2, \"y\": 2, \"width\": 1, \"height\": 1, "
-                      "\"pixels\": 1}, {\"x\": 7, \"y\": 5, \"width\": 1, \"height\": 1, "
-                      "\"pixels\": 1}]"),
-          std::string("\"threshold\": 0.1"), std::string("\"psnr_db\": "),
-          std::string("\"ssim\": "), std::string("\"rms\": "), std::string("\"diff_ratio\": "),
-          std::string("\"notes\": []"), std::string("\"diff_image\": \"")}) {
-        EXPECT_THAT(r.out, HasSubstr(key));
-    }
-    EXPECT_EQ(r.out.front(), '{');
-    EXPECT_EQ(r.out.substr(r.out.size() - 2), "}\n");
+    const json j = parse_report(r.out);
+    EXPECT_EQ(j["expected"], f.a.string());
+    EXPECT_EQ(j["actual"], f.b.string());
+    EXPECT_EQ(j["compared_pixels"], 79);
+    EXPECT_EQ(j["ignored_pixels"], 1);
+    EXPECT_EQ(j["diff_pixels"], 2);
+    EXPECT_EQ(j["aa_pixels"], 0);
+    EXPECT_EQ(j["identical"], false);
+    EXPECT_EQ(j["clusters"], 2);
+    EXPECT_EQ(j["pass"], false);
+    EXPECT_EQ(j["verdict"], "differs");
+    EXPECT_EQ(j["exit_code"], 1);
+    EXPECT_EQ(j["compared_size"], (json{{"width", 10}, {"height", 8}}));
+    EXPECT_EQ(j["largest_clusters"],
+              (json{{{"x", 2}, {"y", 2}, {"width", 1}, {"height", 1}, {"pixels", 1}},
+                    {{"x", 7}, {"y", 5}, {"width", 1}, {"height", 1}, {"pixels", 1}}}));
+    EXPECT_EQ(j["threshold"], 0.1);
+    EXPECT_DOUBLE_EQ(j["diff_ratio"].get<double>(), 2.0 / 79);
+    EXPECT_GT(j["rms"].get<double>(), 0);
+    EXPECT_GT(j["psnr_db"].get<double>(), 0);
+    EXPECT_LT(j["ssim"].get<double>(), 1);
+    EXPECT_EQ(j["notes"], json::array());
+    EXPECT_EQ(j["diff_image"], diff.string());
+    // the keys in the documented order (assets/docs/compare.md)
+    const nlohmann::ordered_json in_order = nlohmann::ordered_json::parse(r.out);
+    std::vector<std::string> keys;
+    for (const auto& item : in_order.items()) keys.push_back(item.key());
+    EXPECT_EQ(keys, (std::vector<std::string>{"expected",
+                                              "actual",
+                                              "expected_size",
+                                              "actual_size",
+                                              "compared_size",
+                                              "size_mismatch",
+                                              "threshold",
+                                              "include_aa",
+                                              "alpha_background",
+                                              "identical",
+                                              "compared_pixels",
+                                              "ignored_pixels",
+                                              "diff_pixels",
+                                              "diff_ratio",
+                                              "aa_pixels",
+                                              "mse",
+                                              "rms",
+                                              "psnr_db",
+                                              "ssim",
+                                              "clusters",
+                                              "largest_clusters",
+                                              "diff_image",
+                                              "diff_mode",
+                                              "notes",
+                                              "failures",
+                                              "pass",
+                                              "verdict",
+                                              "exit_code"}));
     const io::Image d = io::read_png(diff);
     EXPECT_EQ(d.width(), 10);
     EXPECT_EQ(d.get(2, 2), (io::Rgba8{255, 0, 0, 255}));
 }
 
-TEST(CompareCli, JsonOfIdenticalImagesHasNullPsnrAndSsimOne) {
+TEST(CompareCli, JsonOfIdenticalImagesHasNullPsnrAndIntegralMetricsAsIntegers) {
     const Files f = make_files("json-identical");
     const auto r = run_phasespace("compare " + q(f.a) + " " + q(f.same) + " --json");
     EXPECT_EQ(r.exit_code, 0) << r.err;
-    EXPECT_THAT(r.out, HasSubstr("\"psnr_db\": null"));
-    EXPECT_THAT(r.out, HasSubstr("\"ssim\": 1,"));
-    EXPECT_THAT(r.out, HasSubstr("\"rms\": 0,"));
-    EXPECT_THAT(r.out, HasSubstr("\"identical\": true"));
+    const json j = parse_report(r.out);
+    EXPECT_TRUE(j["psnr_db"].is_null());
+    EXPECT_TRUE(j["identical"].get<bool>());
+    EXPECT_TRUE(j["diff_image"].is_null());
+    // written as 1 and 0, not 1.0 and 0.0
+    EXPECT_THAT(r.out, HasSubstr("\"ssim\":1,"));
+    EXPECT_THAT(r.out, HasSubstr("\"rms\":0,"));
 }
 
 TEST(CompareCli, JsonEscapesFileNames) {
@@ -110,22 +159,35 @@ TEST(CompareCli, JsonEscapesFileNames) {
     const auto r = run_phasespace("compare '" + odd.string() + "' " + q(f.same) + " --json");
     EXPECT_EQ(r.exit_code, 0) << r.err;
     EXPECT_THAT(r.out, HasSubstr("a \\\"quoted\\\" \\\\ name.png\""));
+    EXPECT_EQ(parse_report(r.out)["expected"], odd.string());
 }
 
-TEST(CompareCli, SizeMismatchExitsTwoNamingBothSizes) {
+TEST(CompareCli, JsonOfANameThatIsNotUtf8ReplacesTheBadBytes) {
+    const Files f = make_files("json-latin1");
+    const fs::path odd = f.dir / "caf\xe9.png";  // Latin-1, not UTF-8
+    fs::copy_file(f.a, odd);
+    const auto r = run_phasespace("compare '" + odd.string() + "' " + q(f.same) + " --json");
+    EXPECT_EQ(r.exit_code, 0) << r.err;
+    const json j = parse_report(r.out);
+    EXPECT_EQ(j["expected"], (f.dir / "caf\xef\xbf\xbd.png").string());  // U+FFFD
+    EXPECT_EQ(j["verdict"], "match");
+}
+
+TEST(CompareCli, SizeMismatchExitsSixNamingBothSizes) {
     const Files f = make_files("sizes");
     auto r = run_phasespace("compare " + q(f.a) + " " + q(f.small));
-    EXPECT_EQ(r.exit_code, 2);
+    EXPECT_EQ(r.exit_code, 6);
     EXPECT_THAT(r.err, HasSubstr("expected 10x8, actual 9x8"));
     r = run_phasespace("compare " + q(f.a) + " " + q(f.small) + " --size-mismatch crop --json");
     EXPECT_EQ(r.exit_code, 0) << r.err;
     EXPECT_THAT(r.err, HasSubstr("note: image sizes differ"));
-    EXPECT_THAT(r.out, HasSubstr("\"notes\": [\"image sizes differ"));
+    EXPECT_THAT(parse_report(r.out)["notes"][0].get<std::string>(),
+                ::testing::StartsWith("image sizes differ"));
     r = run_phasespace("compare " + q(f.a) + " " + q(f.small) + " --size-mismatch pad");
     EXPECT_EQ(r.exit_code, 1);  // column 9 is transparent in the padded actual image
     EXPECT_THAT(r.out, HasSubstr("differing  8 of 80 pixels"));
     r = run_phasespace("compare " + q(f.a) + " " + q(f.b) + " --mask " + q(f.small));
-    EXPECT_EQ(r.exit_code, 2);
+    EXPECT_EQ(r.exit_code, 6);
     EXPECT_THAT(r.err, HasSubstr("mask is 9x8"));
 }
 
@@ -147,7 +209,7 @@ TEST(CompareCli, MissingCorruptAndTruncatedInputsExitThreeNamingTheFile) {
     EXPECT_EQ(r.exit_code, 3);
 }
 
-TEST(CompareCli, UsageErrorsExitSixtyFour) {
+TEST(CompareCli, UsageErrorsExitTwo) {
     const Files f = make_files("usage");
     const std::string ab = q(f.a) + " " + q(f.b);
     for (const std::string& args :
@@ -158,12 +220,14 @@ TEST(CompareCli, UsageErrorsExitSixtyFour) {
           "compare " + ab + " --aa-color 256,0,0", "compare " + ab + " --max-diff-pixels -1",
           "compare " + ab + " --max-diff-ratio 2", "compare " + ab + " --alpha-background grey"}) {
         const auto r = run_phasespace(args);
-        EXPECT_EQ(r.exit_code, 64) << args << "\n" << r.err;
+        EXPECT_EQ(r.exit_code, 2) << args << "\n" << r.err;
         EXPECT_EQ(test::line_count(r.err), 1) << args << "\n" << r.err;
     }
     const auto help = run_phasespace("compare --help");
     EXPECT_EQ(help.exit_code, 0);
     EXPECT_THAT(help.out, HasSubstr("--max-diff-ratio"));
+    EXPECT_THAT(help.out, HasSubstr("2 usage error"));
+    EXPECT_THAT(help.out, HasSubstr("6 size mismatch"));
 }
 
 }  // namespace

@@ -94,7 +94,7 @@ TEST(CompareImages, MaskOfAnotherSizeIsASizeMismatch) {
         compare_images(a, b, p);
         FAIL() << "no SizeMismatch";
     } catch (const SizeMismatch& e) {
-        EXPECT_EQ(e.exit_code(), 2);
+        EXPECT_EQ(e.exit_code(), 6);
         EXPECT_THAT(e.what(), HasSubstr("9x8"));
         EXPECT_THAT(e.what(), HasSubstr("10x8"));
     }

@@ -508,27 +508,30 @@ TEST(GoldenCli, ACommandThatFailsOrWritesNoPngIsAClearFailingCase) {
 TEST(GoldenCli, UsageAndManifestErrorsHaveTheirExitCodes) {
     const Suite s = make_suite("usage");
     auto r = golden(run_args(s, "--update sometimes"));
-    EXPECT_EQ(r.exit_code, 64);
+    EXPECT_EQ(r.exit_code, 2);
     EXPECT_THAT(r.err, HasSubstr("--update 'sometimes' is not one of none|missing|changed|all"));
     r = golden(run_args(s, "--colour"));
-    EXPECT_EQ(r.exit_code, 64);
+    EXPECT_EQ(r.exit_code, 2);
     r = golden("");
-    EXPECT_EQ(r.exit_code, 64);
+    EXPECT_EQ(r.exit_code, 2);
     r = golden(run_args(s, "--filter nothing-like-this"));
-    EXPECT_EQ(r.exit_code, 64);
+    EXPECT_EQ(r.exit_code, 2);
     EXPECT_THAT(r.err, HasSubstr("matches none of the 3 cases"));
     r = golden("run " + q(s.dir / "none.toml"));
     EXPECT_EQ(r.exit_code, 3);
     EXPECT_THAT(r.err, HasSubstr("none.toml: cannot read the manifest"));
     std::ofstream(s.manifest, std::ios::app) << "[[case]]\nname = \"d\"\nscene = 7\n";
     r = golden(run_args(s));
-    EXPECT_EQ(r.exit_code, 64);
+    EXPECT_EQ(r.exit_code, 2);
     EXPECT_THAT(r.err, HasSubstr(s.manifest.string() + ":12:9: case[3].scene: expected a string"));
     EXPECT_EQ(test::line_count(r.err), 1);
     EXPECT_FALSE(fs::exists(s.report));
     r = golden("run --help");
     EXPECT_EQ(r.exit_code, 0);
     EXPECT_THAT(r.out, HasSubstr("--update"));
+    r = golden("--help");
+    EXPECT_EQ(r.exit_code, 0);
+    EXPECT_THAT(r.out, HasSubstr("2 usage error or invalid manifest"));
 }
 
 TEST(GoldenCli, AnUnwritableReportIsExitCode4) {

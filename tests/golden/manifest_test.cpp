@@ -23,7 +23,7 @@ std::string manifest_error(const std::string& text) {
     try {
         (void)parse_manifest(text, "dir/m.toml");
     } catch (const ManifestError& e) {
-        EXPECT_EQ(e.exit_code(), 64);
+        EXPECT_EQ(e.exit_code(), 2);
         return e.what();
     }
     ADD_FAILURE() << "no error for:\n" << text;
@@ -131,7 +131,7 @@ TEST(GoldenManifest, FiltersAreGlobsOrSubstringsAndMustSelectSomething) {
         (void)select_cases(m, {"stability"});
         FAIL() << "no error";
     } catch (const Error& e) {
-        EXPECT_EQ(e.exit_code(), 64);
+        EXPECT_EQ(e.exit_code(), 2);
         EXPECT_THAT(e.what(), HasSubstr("matches none of the 3 cases"));
     }
 }

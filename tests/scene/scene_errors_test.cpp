@@ -253,9 +253,9 @@ TEST(SceneErrors, MessagesNameTheSource) {
               "scenes/orbit.toml:2:9: sim.every: must be >= 1, got 0");
     EXPECT_EQ(error_of("[sim]\nevery = 0\n", {}, ""),
               "<string>:2:9: sim.every: must be >= 1, got 0");
-    EXPECT_THAT(file_error_of("no/such/file.toml"),
+    EXPECT_THAT(file_error_of("no/such/file.toml", exit_code::unreadable),
                 HasSubstr("no/such/file.toml: cannot read the scene file (No such file"));
-    EXPECT_THAT(file_error_of("bad/scenes"),
+    EXPECT_THAT(file_error_of("bad/scenes", exit_code::unreadable),
                 HasSubstr("bad/scenes: cannot read the scene file (it is a folder)"));
 }
 

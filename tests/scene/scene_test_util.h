@@ -34,11 +34,11 @@ inline std::string error_of(std::string_view text, const std::vector<std::string
 }
 
 /// The same for a file under tests/data.
-inline std::string file_error_of(std::string_view name) {
+inline std::string file_error_of(std::string_view name, int code = exit_code::usage) {
     try {
         (void)scene::load_scene(data_path(name));
-    } catch (const InvalidInput& e) {
-        EXPECT_EQ(e.exit_code(), 2);
+    } catch (const Error& e) {
+        EXPECT_EQ(e.exit_code(), code);
         const std::string what = e.what();
         EXPECT_EQ(what.find('\n'), std::string::npos) << what;
         return what;
