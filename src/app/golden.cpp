@@ -32,7 +32,7 @@ namespace fs = std::filesystem;
 core::StopToken g_stop;  ///< asks the run to stop: set while `golden run` runs
 
 [[noreturn]] void usage_error(const std::string& message) {
-    throw Error(message + " (see phasespace golden run --help)", golden::exit_code::usage);
+    throw InvalidInput(message + " (see phasespace golden run --help)");
 }
 
 /// The rendering environment, as `phasespace info` reports it.
@@ -62,8 +62,8 @@ class TempDir {
     TempDir() {
         std::string pattern = (fs::temp_directory_path() / "phasespace-golden-XXXXXX").string();
         if (!::mkdtemp(pattern.data())) {
-            throw Error("cannot create a temporary folder in " + fs::temp_directory_path().string(),
-                        golden::exit_code::runtime);
+            throw WriteError("cannot create a temporary folder in " +
+                             fs::temp_directory_path().string());
         }
         path_ = pattern;
     }
@@ -121,12 +121,19 @@ std::string tail_lines(const std::string& text, std::size_t lines) {
     return out;
 }
 
-/// Makes case images: scenes rendered in-process with one SceneRenderer, commands run in the
-/// manifest's folder with {out} (and {phasespace}) replaced.
+/// Makes case images: scenes rendered in-process with one SceneRenderer (with the --font and
+/// --shader-dir overrides), commands run in the manifest's folder with {out} (and {phasespace})
+/// replaced. A command is the manifest's own command line, so it names its own --font; a
+/// --shader-dir reaches it as $PHASESPACE_SHADER_DIR.
 class CaseImages {
   public:
-    CaseImages(render::Backend backend, const fs::path& manifest_dir)
-        : backend_(backend), dir_(manifest_dir.empty() ? fs::path(".") : manifest_dir) {}
+    /// Loads the --font now: one that cannot be read is the run's error, not every case's.
+    CaseImages(render::Backend backend, const figure::RenderOverrides& overrides,
+               const fs::path& manifest_dir)
+        : renderer_(backend, overrides),
+          shader_dir_(overrides.shader_dir.empty() ? fs::path()
+                                                   : fs::absolute(overrides.shader_dir)),
+          dir_(manifest_dir.empty() ? fs::path(".") : manifest_dir) {}
 
     std::vector<std::byte> operator()(const golden::Case& c) {
         return c.kind == golden::CaseKind::scene ? scene_image(c) : command_image(c);
@@ -134,8 +141,7 @@ class CaseImages {
 
   private:
     std::vector<std::byte> scene_image(const golden::Case& c) {
-        if (!renderer_) renderer_.emplace(backend_);
-        if (!c.frame) return io::encode_png(renderer_->render(scene::load_scene(c.scene, c.sets)));
+        if (!c.frame) return io::encode_png(renderer_.render(scene::load_scene(c.scene, c.sets)));
         const scene::Scene s = animation::animation_scene(scene::load_scene(c.scene, c.sets));
         const animation::FramePlan plan = animation::plan_frames(s);
         if (*c.frame > plan.frames) {
@@ -145,7 +151,7 @@ class CaseImages {
         }
         const std::vector<sim::BatchRun> runs = figure::simulate_scene(s, true);
         return io::encode_png(
-            renderer_->render(s, figure::runs_until(s, runs, plan.time(*c.frame - 1))));
+            renderer_.render(s, figure::runs_until(s, runs, plan.time(*c.frame - 1))));
     }
 
     std::vector<std::byte> command_image(const golden::Case& c) {
@@ -174,6 +180,7 @@ class CaseImages {
         spawn.stdout_path = log.string();
         spawn.stderr_to_stdout = true;
         spawn.own_process_group = true;
+        spawn.environment = child_environment();
         core::Child child(spawn);
         const core::ChildExit exit = child.wait(c.timeout, g_stop);
         if (exit.how == core::ChildExit::How::stopped) {
@@ -214,9 +221,21 @@ class CaseImages {
         return bytes;
     }
 
-    render::Backend backend_;
+    /// This process's environment, with PHASESPACE_SHADER_DIR set to the --shader-dir if given
+    /// (made before fork: the child only calls async-signal-safe functions).
+    std::vector<std::string> child_environment() const {
+        std::vector<std::string> out;
+        const std::string key = "PHASESPACE_SHADER_DIR=";
+        for (char** e = environ; *e != nullptr; ++e) {
+            if (shader_dir_.empty() || !std::string_view(*e).starts_with(key)) out.emplace_back(*e);
+        }
+        if (!shader_dir_.empty()) out.push_back(key + shader_dir_.string());
+        return out;
+    }
+
+    figure::SceneRenderer renderer_;
+    fs::path shader_dir_;  ///< absolute: the commands run in the manifest's folder
     fs::path dir_;
-    std::optional<figure::SceneRenderer> renderer_;
     std::unique_ptr<TempDir> temp_;
 };
 
@@ -225,6 +244,7 @@ struct GoldenCli {
     std::string update = "none";
     std::string report = "output/golden-report";
     std::vector<std::string> filters;
+    AssetFlags assets;
     render::Backend backend = render::Backend::auto_;
 };
 
@@ -240,6 +260,7 @@ int run_golden(const GoldenCli& o) {
     if (!found) usage_error("--update '" + o.update + "' is not one of none|missing|changed|all");
     const golden::Manifest manifest = golden::load_manifest(o.manifest);
     (void)golden::select_cases(manifest, o.filters);  // a filter that selects nothing: usage error
+    CaseImages images(o.backend, render_overrides(o.assets), manifest.dir);
     const char* ci = std::getenv("CI");
     params.ci = ci && *ci;
     params.report_dir = o.report;
@@ -248,7 +269,6 @@ int run_golden(const GoldenCli& o) {
     g_stop = stop.token();
     params.stop = stop.token();
     params.fingerprint = current_fingerprint(o.backend);
-    CaseImages images(o.backend, manifest.dir);
     const golden::RunSummary summary = golden::run_golden(
         manifest, params, [&](const golden::Case& c) { return images(c); }, std::cout);
     return summary.exit_code();
@@ -257,8 +277,9 @@ int run_golden(const GoldenCli& o) {
 int parse_and_run(std::vector<std::string> args) {
     CLI::App cli{
         "Golden-image tests: render every case of a manifest and compare it with its baseline "
-        "(exact bytes, then the case's tolerance). Exit codes: 0 all passed, 1 a case failed, 3 "
-        "manifest unreadable, 4 baseline or report not writable, 64 usage or invalid manifest, "
+        "(exact bytes, then the case's tolerance). Exit codes (the table of every phasespace "
+        "command): 0 all passed, 1 a case failed, 2 usage error or invalid manifest, 3 manifest "
+        "unreadable, 4 baseline, fingerprint or report not writable, 5 environment failure, "
         "130/143 stopped by SIGINT/SIGTERM. See assets/docs/golden.md.",
         "phasespace golden"};
     cli.require_subcommand(1);
@@ -276,16 +297,17 @@ int parse_and_run(std::vector<std::string> args) {
                     "Run only cases whose name matches: a glob (five-*) or a substring; "
                     "repeatable")
         ->allow_extra_args(false);
+    add_asset_flags(*run, o.assets);
     add_backend_option(*run, o.backend);
     std::reverse(args.begin(), args.end());  // CLI11's vector form takes the arguments reversed
     try {
         cli.parse(args);
     } catch (const CLI::CallForHelp&) {
         std::cout << (run->parsed() ? run->help("phasespace golden") : cli.help());
-        return golden::exit_code::passed;
+        return exit_code::ok;
     } catch (const CLI::Success&) {
         std::cout << cli.help();
-        return golden::exit_code::passed;
+        return exit_code::ok;
     } catch (const CLI::ParseError& e) {
         usage_error(e.what());
     }

@@ -86,7 +86,12 @@ Child::Child(const SpawnOptions& o) : group_(o.own_process_group) {
         posix_spawnattr_setpgroup(&attr, 0);
     }
     posix_spawnattr_setflags(&attr, flags);
-    const int err = ::posix_spawnp(&pid_, argv[0], &fa.actions, &attr, argv.data(), environ);
+    std::vector<std::string> env_strings = o.environment;
+    std::vector<char*> env;
+    for (std::string& e : env_strings) env.push_back(e.data());
+    env.push_back(nullptr);
+    char** envp = o.environment.empty() ? environ : env.data();
+    const int err = ::posix_spawnp(&pid_, argv[0], &fa.actions, &attr, argv.data(), envp);
     posix_spawnattr_destroy(&attr);
     if (err != 0) {
         pid_ = -1;

@@ -21,6 +21,7 @@ struct SpawnOptions {
     std::string stderr_path;  ///< likewise; empty: /dev/null
     bool stderr_to_stdout = false;   ///< stderr goes where stdout goes (stderr_path unused)
     bool own_process_group = false;  ///< a group of its own, so that ending it ends its children
+    std::vector<std::string> environment;  ///< NAME=value entries; empty: the caller's
 };
 
 /// How a child ended.
