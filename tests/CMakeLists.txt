@@ -12,6 +12,7 @@ function(phasespace_add_test name)
                        ENVIRONMENT "${ARG_ENVIRONMENT}")
 endfunction()
 
+add_subdirectory(core)
 add_subdirectory(sim)
 add_subdirectory(text)
 add_subdirectory(analysis)

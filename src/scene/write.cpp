@@ -42,33 +42,33 @@ void line(std::string& out, std::string_view key, const std::string& value) {
     out += '\n';
 }
 
-}  // namespace
-
-std::string to_toml(const Scene& s) {
-    std::string out;
-    const Figure& f = s.figure;
+void write_figure(std::string& out, const Figure& f) {
     out += "[figure]\n";
     line(out, "title", tomlio::toml_string(f.title));
     line(out, "subtitle", tomlio::toml_string(f.subtitle));
     line(out, "width", std::to_string(f.width));
     line(out, "height", std::to_string(f.height));
     line(out, "scale", tomlio::toml_number(f.scale));
-    line(out, "theme", quoted(name_of(kThemeNames, f.theme)));
+    line(out, "theme", quoted(kThemeNames.name_of(f.theme)));
     line(out, "samples", std::to_string(f.samples));
     line(out, "rows", std::to_string(f.rows));
     line(out, "columns", std::to_string(f.columns));
     line(out, "share_x", boolean(f.share_x));
     line(out, "share_y", boolean(f.share_y));
     if (!f.output.empty()) line(out, "output", tomlio::toml_string(f.output));
+}
 
+void write_model(std::string& out, const Model& m) {
     out += "\n[model]\n";
-    line(out, "m", numbers(s.model.m));
-    line(out, "k", numbers(s.model.k));
-    line(out, "c", numbers(s.model.c));
+    line(out, "m", numbers(m.m));
+    line(out, "k", numbers(m.k));
+    line(out, "c", numbers(m.c));
+}
 
-    const Initial& in = s.initial;
+/// Only the keys the kind uses (the file would refuse the others).
+void write_initial(std::string& out, const Initial& in) {
     out += "\n[initial]\n";
-    line(out, "kind", quoted(name_of(kInitialKindNames, in.kind)));
+    line(out, "kind", quoted(kInitialKindNames.name_of(in.kind)));
     switch (in.kind) {
         case InitialKind::single:
             line(out, "q0", tomlio::toml_number(in.q0));
@@ -100,8 +100,9 @@ std::string to_toml(const Scene& s) {
             line(out, "seed", std::to_string(in.seed));
             break;
     }
+}
 
-    const Simulation& sim = s.sim;
+void write_sim(std::string& out, const Simulation& sim) {
     out += "\n[sim]\n";
     line(out, "schemes", strings(sim.schemes));
     line(out, "dt", numbers(sim.dt));
@@ -113,42 +114,56 @@ std::string to_toml(const Scene& s) {
     line(out, "every", std::to_string(sim.every));
     line(out, "threads", std::to_string(sim.threads));
     line(out, "memory_budget", std::to_string(sim.memory_budget));
+}
 
-    for (const Panel& p : s.panels) {
-        out += "\n[[panel]]\n";
-        line(out, "kind", quoted(name_of(kPanelKindNames, p.kind)));
-        line(out, "repeat", quoted(name_of(kRepeatNames, p.repeat)));
-        line(out, "title", tomlio::toml_string(p.title));
-        if (!p.schemes.empty()) line(out, "schemes", strings(p.schemes));
-        if (!p.dt.empty()) line(out, "dt", numbers(p.dt));
-        std::vector<std::string> overlays;
-        for (const Overlay o : p.overlays) overlays.emplace_back(name_of(kOverlayNames, o));
-        line(out, "overlays", strings(overlays));
-        if (p.x_limits) line(out, "x_limits", pair(*p.x_limits));
-        if (p.y_limits) line(out, "y_limits", pair(*p.y_limits));
-        line(out, "equal_aspect", boolean(p.equal_aspect));
-        if (p.kind == PanelKind::energy || p.kind == PanelKind::convergence) {
-            line(out, "log_y", boolean(p.log_y));
-        }
-        line(out, "x_label", tomlio::toml_string(p.x_label));
-        line(out, "y_label", tomlio::toml_string(p.y_label));
-        line(out, "legend", boolean(p.legend));
-        if (p.kind == PanelKind::convergence) {
-            line(out, "convergence_duration", tomlio::toml_number(p.convergence_duration));
-            line(out, "convergence_dt", pair(p.convergence_dt));
-            line(out, "convergence_points", std::to_string(p.convergence_points));
-        }
+/// Only the keys the kind uses (the file would refuse the others).
+void write_panel(std::string& out, const Panel& p) {
+    out += "\n[[panel]]\n";
+    line(out, "kind", quoted(kPanelKindNames.name_of(p.kind)));
+    line(out, "repeat", quoted(kRepeatNames.name_of(p.repeat)));
+    line(out, "title", tomlio::toml_string(p.title));
+    if (!p.schemes.empty()) line(out, "schemes", strings(p.schemes));
+    if (!p.dt.empty()) line(out, "dt", numbers(p.dt));
+    std::vector<std::string> overlays;
+    for (const Overlay o : p.overlays) overlays.emplace_back(kOverlayNames.name_of(o));
+    line(out, "overlays", strings(overlays));
+    if (p.x_limits) line(out, "x_limits", pair(*p.x_limits));
+    if (p.y_limits) line(out, "y_limits", pair(*p.y_limits));
+    line(out, "equal_aspect", boolean(p.equal_aspect));
+    if (p.kind == PanelKind::energy || p.kind == PanelKind::convergence) {
+        line(out, "log_y", boolean(p.log_y));
     }
-    if (const auto& a = s.animation) {
-        out += "\n[animation]\n";
-        line(out, "fps", tomlio::toml_number(a->fps));
-        if (a->duration) line(out, "duration", tomlio::toml_number(*a->duration));
-        if (a->frames) line(out, "frames", std::to_string(*a->frames));
-        line(out, "time_scale", tomlio::toml_number(a->time_scale));
-        if (a->trail) line(out, "trail", tomlio::toml_number(*a->trail));
-        line(out, "markers", boolean(a->markers));
-        line(out, "label", boolean(a->label));
+    line(out, "x_label", tomlio::toml_string(p.x_label));
+    line(out, "y_label", tomlio::toml_string(p.y_label));
+    line(out, "legend", boolean(p.legend));
+    if (p.kind == PanelKind::convergence) {
+        line(out, "convergence_duration", tomlio::toml_number(p.convergence_duration));
+        line(out, "convergence_dt", pair(p.convergence_dt));
+        line(out, "convergence_points", std::to_string(p.convergence_points));
     }
+}
+
+void write_animation(std::string& out, const Animation& a) {
+    out += "\n[animation]\n";
+    line(out, "fps", tomlio::toml_number(a.fps));
+    if (a.duration) line(out, "duration", tomlio::toml_number(*a.duration));
+    if (a.frames) line(out, "frames", std::to_string(*a.frames));
+    line(out, "time_scale", tomlio::toml_number(a.time_scale));
+    if (a.trail) line(out, "trail", tomlio::toml_number(*a.trail));
+    line(out, "markers", boolean(a.markers));
+    line(out, "label", boolean(a.label));
+}
+
+}  // namespace
+
+std::string to_toml(const Scene& s) {
+    std::string out;
+    write_figure(out, s.figure);
+    write_model(out, s.model);
+    write_initial(out, s.initial);
+    write_sim(out, s.sim);
+    for (const Panel& p : s.panels) write_panel(out, p);
+    if (s.animation) write_animation(out, *s.animation);
     return out;
 }
 

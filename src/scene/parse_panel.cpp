@@ -1,0 +1,205 @@
+// [[panel]]: one panel or a family of them, checked against the tables read before.
+
+#include <algorithm>
+#include <string>
+#include <vector>
+
+#include "core/error.h"
+#include "core/format.h"
+#include "scene/names.h"
+#include "scene/parse_impl.h"
+#include "sim/registry.h"
+
+namespace phasespace::scene::detail {
+namespace {
+
+constexpr std::string_view kPanelKeys[] = {"kind",
+                                           "repeat",
+                                           "title",
+                                           "schemes",
+                                           "dt",
+                                           "overlays",
+                                           "x_limits",
+                                           "y_limits",
+                                           "equal_aspect",
+                                           "log_y",
+                                           "x_label",
+                                           "y_label",
+                                           "legend",
+                                           "convergence_duration",
+                                           "convergence_dt",
+                                           "convergence_points"};
+
+/// The canonical registry name of `name`, or empty when it is not a scheme.
+std::string canonical_scheme(const std::string& name) {
+    try {
+        return sim::find_scheme(name)->info().name;
+    } catch (const InvalidInput&) {
+        return {};
+    }
+}
+
+/// "\"phase\"": the panel's kind for messages.
+std::string kind_text(PanelKind kind) {
+    std::string out = "\"";  // piecewise: GCC 12 -O3 warns falsely (-Wrestrict) on "x" + string
+    out += kPanelKindNames.name_of(kind);
+    return out + "\"";
+}
+
+/// Refuses the keys of other kinds (log_y, convergence_*).
+void check_kind_keys(const Reader& r, const Table& t, PanelKind kind) {
+    const std::string kind_name = kind_text(kind);
+    const auto only_with = [&](const char* key, bool allowed, const char* kinds) {
+        if (const auto* n = t.get(key); n && !allowed) {
+            r.fail(
+                *n, t.key(key),
+                std::string("only used with kind = ") + kinds + ", not with kind = " + kind_name);
+        }
+    };
+    const bool energy_like = kind == PanelKind::energy || kind == PanelKind::convergence;
+    const bool convergence = kind == PanelKind::convergence;
+    only_with("log_y", energy_like, "\"energy\" or \"convergence\"");
+    only_with("convergence_duration", convergence, "\"convergence\"");
+    only_with("convergence_dt", convergence, "\"convergence\"");
+    only_with("convergence_points", convergence, "\"convergence\"");
+}
+
+/// schemes: registry names; a subset of sim.schemes unless the kind runs its own
+/// (stability, convergence).
+std::vector<std::string> read_panel_schemes(const Reader& r, const Table& t, const toml::node& n,
+                                            PanelKind kind, const Scene& scene) {
+    const toml::array* a = n.as_array();
+    if (!a) r.expected(n, t.key("schemes"), "an array of scheme names");
+    if (a->empty()) {
+        r.fail(n, t.key("schemes"),
+               "must name at least one scheme (leave it out for all of sim.schemes)");
+    }
+    const bool any_scheme = kind == PanelKind::stability || kind == PanelKind::convergence;
+    std::vector<std::string> out;
+    for (std::size_t i = 0; i < a->size(); ++i) {
+        const std::string k = t.key("schemes") + "[" + std::to_string(i) + "]";
+        const std::string name = r.string((*a)[i], k);
+        check_no_control(r, (*a)[i], k, name);
+        const std::string canonical = canonical_scheme(name);
+        if (any_scheme) {
+            try {
+                (void)sim::find_scheme(name);
+            } catch (const InvalidInput& e) {
+                r.fail((*a)[i], k, e.what());
+            }
+        } else if (std::find(scene.sim.schemes.begin(), scene.sim.schemes.end(), canonical) ==
+                   scene.sim.schemes.end()) {
+            std::string list;
+            for (const auto& s : scene.sim.schemes) list += (list.empty() ? "" : ", ") + s;
+            r.fail((*a)[i], k, "scheme '" + name + "' is not in sim.schemes (" + list + ")");
+        }
+        if (std::find(out.begin(), out.end(), canonical) != out.end()) {
+            r.fail((*a)[i], k, "scheme '" + name + "' is listed twice");
+        }
+        out.push_back(canonical);
+    }
+    return out;
+}
+
+/// dt: a subset of sim.dt.
+std::vector<double> read_panel_dt(const Reader& r, const Table& t, const toml::node& n,
+                                  const Scene& scene) {
+    std::vector<double> dt = read_values(r, n, t.key("dt"), Sign::positive, false);
+    for (std::size_t i = 0; i < dt.size(); ++i) {
+        const toml::node& e = n.is_array() ? *n.as_array()->get(i) : n;
+        const std::string k =
+            n.is_array() ? t.key("dt") + "[" + std::to_string(i) + "]" : t.key("dt");
+        if (std::find(scene.sim.dt.begin(), scene.sim.dt.end(), dt[i]) == scene.sim.dt.end()) {
+            r.fail(e, k,
+                   "dt = " + format_number(dt[i]) + " is not in sim.dt (" +
+                       number_list(scene.sim.dt) + ")");
+        }
+        if (std::find(dt.begin(), dt.begin() + i, dt[i]) != dt.begin() + i) {
+            r.fail(e, k, "dt = " + format_number(dt[i]) + " is listed twice");
+        }
+    }
+    return dt;
+}
+
+/// overlays: each once, each one the panel and the ensemble can draw.
+std::vector<Overlay> read_overlays(const Reader& r, const Table& t, const toml::node& n,
+                                   PanelKind kind, const Scene& scene) {
+    const toml::array* a = n.as_array();
+    if (!a) r.expected(n, t.key("overlays"), "an array of overlay names");
+    const bool round_ensemble =
+        scene.initial.kind == InitialKind::ring || scene.initial.kind == InitialKind::disk;
+    std::vector<Overlay> out;
+    for (std::size_t i = 0; i < a->size(); ++i) {
+        const std::string k = t.key("overlays") + "[" + std::to_string(i) + "]";
+        const Overlay o = r.choice((*a)[i], k, kOverlayNames);
+        if (o == Overlay::area && !round_ensemble) {
+            r.fail((*a)[i], k,
+                   "\"area\" needs a ring or disk ensemble (initial.kind = \"ring\" or "
+                   "\"disk\")");
+        }
+        if (o == Overlay::modified_ellipse && kind != PanelKind::phase) {
+            r.fail((*a)[i], k,
+                   "\"modified-ellipse\" is only drawn on phase panels, not on kind = " +
+                       kind_text(kind));
+        }
+        if (std::find(out.begin(), out.end(), o) != out.end()) {
+            r.fail((*a)[i], k,
+                   "overlay \"" + std::string(kOverlayNames.name_of(o)) + "\" is listed twice");
+        }
+        out.push_back(o);
+    }
+    return out;
+}
+
+/// Limits, aspect, log scale, labels and legend.
+void read_axes(const Reader& r, const Table& t, Panel& p) {
+    if (const auto* n = t.get("x_limits")) p.x_limits = r.range(*n, t.key("x_limits"), false);
+    if (const auto* n = t.get("y_limits")) p.y_limits = r.range(*n, t.key("y_limits"), false);
+    p.equal_aspect = p.kind == PanelKind::phase;
+    if (const auto* n = t.get("equal_aspect")) {
+        p.equal_aspect = r.boolean(*n, t.key("equal_aspect"));
+    }
+    if (const auto* n = t.get("log_y")) p.log_y = r.boolean(*n, t.key("log_y"));
+    if (const auto* n = t.get("x_label")) p.x_label = r.string(*n, t.key("x_label"));
+    if (const auto* n = t.get("y_label")) p.y_label = r.string(*n, t.key("y_label"));
+    if (const auto* n = t.get("legend")) p.legend = r.boolean(*n, t.key("legend"));
+}
+
+/// The convergence study's duration, dt range and point count.
+void read_convergence(const Reader& r, const Table& t, Panel& p) {
+    if (const auto* n = t.get("convergence_duration")) {
+        p.convergence_duration = r.positive(*n, t.key("convergence_duration"));
+    }
+    if (const auto* n = t.get("convergence_dt")) {
+        const std::string k = t.key("convergence_dt");
+        p.convergence_dt = r.range(*n, k, false);
+        if (!(p.convergence_dt[0] > 0)) {
+            r.fail(*n, k,
+                   "expected [min, max] with 0 < min < max, got min = " +
+                       format_number(p.convergence_dt[0]));
+        }
+    }
+    if (const auto* n = t.get("convergence_points")) {
+        p.convergence_points =
+            static_cast<int>(r.integer_in(*n, t.key("convergence_points"), 2, 64));
+    }
+}
+
+}  // namespace
+
+Panel read_panel(const Reader& r, const Table& t, const Scene& scene) {
+    r.check_keys(t, kPanelKeys, "[[panel]]");
+    Panel p;
+    if (const auto* n = t.get("kind")) p.kind = r.choice(*n, t.key("kind"), kPanelKindNames);
+    check_kind_keys(r, t, p.kind);
+    if (const auto* n = t.get("repeat")) p.repeat = r.choice(*n, t.key("repeat"), kRepeatNames);
+    if (const auto* n = t.get("title")) p.title = r.string(*n, t.key("title"));
+    if (const auto* n = t.get("schemes")) p.schemes = read_panel_schemes(r, t, *n, p.kind, scene);
+    if (const auto* n = t.get("dt")) p.dt = read_panel_dt(r, t, *n, scene);
+    if (const auto* n = t.get("overlays")) p.overlays = read_overlays(r, t, *n, p.kind, scene);
+    read_axes(r, t, p);
+    read_convergence(r, t, p);
+    return p;
+}
+
+}  // namespace phasespace::scene::detail

@@ -1,0 +1,101 @@
+// The whole scene: what sim would reject, checked before anything runs.
+
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "core/error.h"
+#include "core/format.h"
+#include "core/names.h"
+#include "scene/parse_impl.h"
+#include "sim/ensemble.h"
+#include "sim/run.h"
+#include "sim/trajectory.h"
+
+namespace phasespace::scene::detail {
+namespace {
+
+/// The sim table's key each sim::RunParam is given by (steps: duration when that is set).
+constexpr auto kRunParamKeys = name_table<sim::RunParam>({
+    {sim::RunParam::dt, "dt"},
+    {sim::RunParam::steps, "steps"},
+    {sim::RunParam::every, "every"},
+    {sim::RunParam::threads, "threads"},
+    {sim::RunParam::memory_budget, "memory_budget"},
+});
+
+std::string_view run_param_key(sim::RunParam param, bool has_duration) {
+    if (param == sim::RunParam::steps && has_duration) return "duration";
+    return kRunParamKeys.name_of(param);
+}
+
+}  // namespace
+
+void validate_runs(const Reader& r, const Table& sim_table, const Table& initial_table,
+                   const Scene& scene) {
+    const double springs = state_count(scene.initial) * static_cast<double>(scene.model.m.size()) *
+                           static_cast<double>(scene.model.k.size()) *
+                           static_cast<double>(scene.model.c.size());
+    const double budget = static_cast<double>(scene.sim.memory_budget);
+    if (sim::ensemble_bytes(springs) > budget) {
+        r.fail(initial_table, "an ensemble of " + format_count(springs) +
+                                  " springs (initial states x m x k x c) needs " +
+                                  format_bytes(sim::ensemble_bytes(springs)) +
+                                  ", over the memory budget of " + format_bytes(budget) +
+                                  "; use fewer initial states or parameter values, or raise "
+                                  "sim.memory_budget");
+    }
+    double total = 0, work = 0;
+    for (const double dt : scene.sim.dt) {
+        const sim::RunParams p = run_params(scene, dt);
+        try {
+            sim::validate(p);
+        } catch (const sim::InvalidRunParams& e) {
+            const std::string_view key = run_param_key(e.param, scene.sim.duration.has_value());
+            if (sim_table.get(key)) r.fail(*sim_table.get(key), sim_table.key(key), e.what());
+            r.fail(sim_table, e.what());
+        }
+        try {
+            sim::check_trajectory_budget(static_cast<std::size_t>(springs), p);
+        } catch (const sim::InvalidRunParams& e) {
+            r.fail(sim_table, std::string(e.what()) +
+                                  "; record every n-th step (sim.every), or use fewer steps or "
+                                  "springs, or raise the budget (sim.memory_budget) (at dt = " +
+                                  format_number(dt) + ")");
+        }
+        const double samples = static_cast<double>(sim::Trajectory::sample_count(p.steps, p.every));
+        total += static_cast<double>(scene.sim.schemes.size()) *
+                 sim::Trajectory::bytes(springs, samples);
+        work +=
+            static_cast<double>(scene.sim.schemes.size()) * springs * static_cast<double>(p.steps);
+    }
+    if (work > sim::kMaxSpringSteps) {
+        const char* key = scene.sim.duration ? "duration" : "steps";
+        const std::string what = "the runs take " + format_number(work) +
+                                 " spring-steps (springs x steps x schemes x dt), over the limit "
+                                 "of 1e12; use fewer steps, springs or runs";
+        if (const toml::node* n = sim_table.get(key)) r.fail(*n, sim_table.key(key), what);
+        r.fail(sim_table, what);
+    }
+    if (total > budget) {
+        const std::size_t runs = scene.sim.schemes.size() * scene.sim.dt.size();
+        r.fail(sim_table,
+               "the " + std::to_string(runs) + " runs (schemes x dt) need " + format_bytes(total) +
+                   " for their trajectories, over the memory budget of " + format_bytes(budget) +
+                   "; record every n-th step (sim.every), use fewer runs, steps or "
+                   "springs, or raise sim.memory_budget");
+    }
+    // The ensemble of the states at the first m, k, c: every state checked by sim itself (the
+    // m, k and c lists were checked value by value above).
+    try {
+        const std::vector<sim::PhasePoint> states = initial_states(scene);
+        sim::Ensemble e =
+            sim::make_ensemble(states, {scene.model.m.front()}, {scene.model.k.front()},
+                               {scene.model.c.front()}, scene.sim.memory_budget);
+        sim::validate(e);
+    } catch (const InvalidInput& e) {
+        r.fail(initial_table, e.what());
+    }
+}
+
+}  // namespace phasespace::scene::detail

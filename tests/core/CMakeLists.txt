@@ -1,0 +1,4 @@
+phasespace_add_test(phasespace_core_tests
+  SOURCES
+    names_test.cpp
+  LIBRARIES phasespace_core)
