@@ -63,6 +63,10 @@ add_library(phasespace_render STATIC
   gl_loader.cpp
   gl_objects.cpp
   shader_library.cpp
+  path.cpp
+  draw_list.cpp
+  canvas_programs.cpp
+  layer.cpp
   canvas.cpp
   cpu_lines.cpp
 )

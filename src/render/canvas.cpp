@@ -8,68 +8,23 @@
 #include <vector>
 
 #include <glm/common.hpp>
-#include <glm/geometric.hpp>
 #include <glm/vec3.hpp>
 #include <glm/vec4.hpp>
 
 #include "core/error.h"
+#include "render/canvas_programs.h"
 #include "render/cpu_lines.h"
+#include "render/draw_list.h"
 #include "render/gl_objects.h"
+#include "render/layer.h"
 #include "render/shader_library.h"
 
 namespace phasespace::render {
 
 namespace {
 
-/// Straight-alpha colour packed as RGBA8 (r in the lowest byte), as the shaders read it.
-std::uint32_t pack(Color c) {
-    auto byte = [](float v) {
-        return static_cast<std::uint32_t>(std::lround(std::clamp(v, 0.0f, 1.0f) * 255.0f));
-    };
-    return byte(c.r) | byte(c.g) << 8 | byte(c.b) << 16 | byte(c.a) << 24;
-}
-bool opaque(std::uint32_t packed) { return (packed >> 24) == 255; }
-
-struct MarkerVertex {
-    glm::vec2 center;
-    glm::vec2 half;
-    std::uint32_t fill;
-    std::uint32_t outline;
-    float outline_width;
-    float shape;
-};
-static_assert(sizeof(MarkerVertex) == 32);
-
-struct TextVertex {
-    glm::vec2 pos;
-    glm::vec2 uv;
-    std::uint32_t color;
-    float px_per_unit;
-};
-static_assert(sizeof(TextVertex) == 24);
-
-enum class Kind { lines, translucent_lines, markers, polygon, text };
-
-/// One recorded draw: a range of the vertex array of its kind.
-struct Command {
-    Kind kind;
-    GLint first;
-    GLsizei count;
-    Color color{};         // polygon fill
-    glm::vec2 lo{}, hi{};  // polygon bounding box, output px
-    bool solid = false;    // lines: no dashes, round caps (drawn by the lean shader variant)
-};
-
-constexpr float merge_distance = 0.5f;  // output px: closer points are merged
-constexpr int depth_band = 256;         // depth units per two-pass draw (8-bit levels)
-constexpr int max_bands = 65000;        // (2^24 - 1) / 256, minus slack
-
-std::string with_define(std::string source, std::string_view define) {
-    const std::size_t eol = source.find('\n');
-    const std::size_t at = eol == std::string::npos ? source.size() : eol + 1;
-    source.insert(at, "#define " + std::string(define) + " 1\n");
-    return source;
-}
+constexpr int depth_band = 256;   // depth units per two-pass draw (8-bit levels)
+constexpr int max_bands = 65000;  // (2^24 - 1) / 256, minus slack
 
 }  // namespace
 
@@ -78,8 +33,7 @@ struct Canvas::Impl {
     std::unique_ptr<GlContext> context;
     const GladGLContext* gl = nullptr;
 
-    gl::Program line_program, line_solid_program, line_depth_program, marker_program, fill_program,
-        text_program;
+    CanvasPrograms programs;
     gl::Buffer line_buffer, marker_buffer, text_buffer;
     // Bytes allocated in each buffer: they only grow, so a frame's upload is a copy into
     // memory the driver already has (re-allocating tens of MB each frame costs page faults).
@@ -100,25 +54,15 @@ struct Canvas::Impl {
     std::vector<std::uint8_t> cpu_pixels;
     std::vector<LineRange> cpu_ranges;
     gl::Framebuffer fbo, resolve_fbo;
-    // The saved layer (save_layer): a copy of fbo and the depth/stencil counters.
-    gl::Renderbuffer layer_color_rb, layer_depth_stencil_rb;
-    gl::Framebuffer layer_fbo;
-    bool layer_saved = false;
-    int layer_band = 0, layer_stencil_ref = 0;
+    Layer layer;
 
     // The frame.
-    Color background{0, 0, 0, 0};
-    std::vector<LineVertex> line_vertices;
-    std::vector<MarkerVertex> marker_vertices;
-    std::vector<TextVertex> text_vertices;
-    std::vector<Command> commands;
+    DrawList list;
     std::size_t segments = 0, cpu_segments = 0;
-
     // Per-render counters of the depth/stencil tricks.
-    int band = 0;
-    int stencil_ref = 0;
+    DepthStencilCounters counters;
 
-    explicit Impl(const RenderParams& p) : params(p) {
+    explicit Impl(const RenderParams& p) : params(p), list(p.scale, p.simplify_tolerance) {
         if (params.samples != 1 && params.samples != 4) {
             throw InvalidInput("samples must be 1 or 4, not " + std::to_string(params.samples));
         }
@@ -127,7 +71,7 @@ struct Canvas::Impl {
         }
         context = create_context({params.backend, 16, 16});
         gl = &context->gl();
-        build_programs(ShaderLibrary(params.shader_dir));
+        programs = build_canvas_programs(*gl, ShaderLibrary(params.shader_dir), aa_margin());
         create_vertex_arrays();
     }
 
@@ -148,76 +92,9 @@ struct Canvas::Impl {
         return static_cast<int>(std::lround(params.height * params.scale));
     }
 
-    void build_programs(const ShaderLibrary& library) {
-        // Link errors name the files: "<dir>/polyline.vert + polyline.geom + polyline.frag".
-        auto files = [&](std::initializer_list<const char*> names) {
-            std::string joined;
-            for (const char* n : names)
-                joined += joined.empty() ? library.origin(n) : " + " + std::string(n);
-            return joined;
-        };
-        auto compile = [&](GLenum type, const std::string& file, std::string_view define = {}) {
-            std::string source = library.source(file);
-            if (!define.empty()) source = with_define(std::move(source), define);
-            return gl::compile_shader(*gl, type, source, library.origin(file));
-        };
-        {
-            const gl::Shader vert = compile(GL_VERTEX_SHADER, "polyline.vert");
-            const gl::Shader geom = compile(GL_GEOMETRY_SHADER, "polyline.geom");
-            const gl::Shader frag = compile(GL_FRAGMENT_SHADER, "polyline.frag");
-            const gl::Shader frag_depth =
-                compile(GL_FRAGMENT_SHADER, "polyline.frag", "PHASESPACE_DEPTH");
-            const gl::Shader geom_solid =
-                compile(GL_GEOMETRY_SHADER, "polyline.geom", "PHASESPACE_SOLID");
-            const gl::Shader frag_solid =
-                compile(GL_FRAGMENT_SHADER, "polyline.frag", "PHASESPACE_SOLID");
-            line_program =
-                gl::link_program(*gl, {&vert, &geom, &frag},
-                                 files({"polyline.vert", "polyline.geom", "polyline.frag"}));
-            line_solid_program = gl::link_program(
-                *gl, {&vert, &geom_solid, &frag_solid},
-                files({"polyline.vert", "polyline.geom", "polyline.frag"}) + " (solid variant)");
-            line_depth_program = gl::link_program(
-                *gl, {&vert, &geom, &frag_depth},
-                files({"polyline.vert", "polyline.geom", "polyline.frag"}) + " (depth variant)");
-        }
-        {
-            const gl::Shader vert = compile(GL_VERTEX_SHADER, "marker.vert");
-            const gl::Shader geom = compile(GL_GEOMETRY_SHADER, "marker.geom");
-            const gl::Shader frag = compile(GL_FRAGMENT_SHADER, "marker.frag");
-            marker_program = gl::link_program(*gl, {&vert, &geom, &frag},
-                                              files({"marker.vert", "marker.geom", "marker.frag"}));
-        }
-        {
-            const gl::Shader vert = compile(GL_VERTEX_SHADER, "fill.vert");
-            const gl::Shader frag = compile(GL_FRAGMENT_SHADER, "fill.frag");
-            fill_program = gl::link_program(*gl, {&vert, &frag}, files({"fill.vert", "fill.frag"}));
-        }
-        {
-            const gl::Shader vert = compile(GL_VERTEX_SHADER, "text.vert");
-            const gl::Shader frag = compile(GL_FRAGMENT_SHADER, "text.frag");
-            text_program = gl::link_program(*gl, {&vert, &frag}, "text shaders");
-            set_uniform(text_program, "u_atlas", 0);
-        }
-        for (const gl::Program* p :
-             {&line_program, &line_solid_program, &line_depth_program, &marker_program}) {
-            set_uniform(*p, "u_margin", aa_margin());
-        }
-    }
-
-    void set_uniform(const gl::Program& program, const char* name, float value) const {
-        gl->ProgramUniform1f(program.id(), gl->GetUniformLocation(program.id(), name), value);
-    }
-    void set_uniform(const gl::Program& program, const char* name, int value) const {
-        gl->ProgramUniform1i(program.id(), gl->GetUniformLocation(program.id(), name), value);
-    }
-    void set_uniform(const gl::Program& program, const char* name, glm::vec2 value) const {
-        gl->ProgramUniform2f(program.id(), gl->GetUniformLocation(program.id(), name), value.x,
-                             value.y);
-    }
-    void set_uniform(const gl::Program& program, const char* name, glm::vec4 value) const {
-        gl->ProgramUniform4f(program.id(), gl->GetUniformLocation(program.id(), name), value.x,
-                             value.y, value.z, value.w);
+    template <class T>
+    void set_uniform(const gl::Program& program, const char* name, T value) const {
+        render::set_uniform(*gl, program, name, value);
     }
 
     void create_vertex_arrays() {
@@ -260,7 +137,6 @@ struct Canvas::Impl {
         attrib(tv, 3, 1, GL_FLOAT, false, offsetof(TextVertex, px_per_unit));
         gl::check_error(*gl, "vertex arrays");
     }
-
     void ensure_targets() {
         const int w = output_width(), h = output_height();
         if (w == target_width && h == target_height && fbo) return;
@@ -281,8 +157,7 @@ struct Canvas::Impl {
         }
         fbo.reset();
         resolve_fbo.reset();
-        layer_fbo.reset();
-        layer_saved = false;
+        layer.drop();
         depth_stencil_rb = gl::Renderbuffer(*gl);
         fbo = gl::Framebuffer(*gl);
         const int s = params.samples > 1 ? params.samples : 0;
@@ -319,193 +194,13 @@ struct Canvas::Impl {
     }
 
     void check_complete(const gl::Framebuffer& f, const char* what) const {
-        const GLenum status = gl->CheckNamedFramebufferStatus(f.id(), GL_FRAMEBUFFER);
-        if (status != GL_FRAMEBUFFER_COMPLETE) {
-            throw Error(std::string(what) + " is incomplete (status " + std::to_string(status) +
-                        ")");
-        }
-    }
-
-    // --- recording -------------------------------------------------------------------------
-
-    void add_polyline(std::span<const glm::vec2> points, std::span<const Color> colors,
-                      Color uniform_color, const LineStyle& style) {
-        const float s = params.scale;
-        const glm::vec4 line_style{0.5f * std::max(style.width, 0.0f) * s,
-                                   std::max(style.dash, 0.0f) * s, std::max(style.gap, 0.0f) * s,
-                                   static_cast<float>(static_cast<int>(style.cap))};
-        std::size_t i = 0;
-        while (i < points.size()) {
-            while (i < points.size() && !(std::isfinite(points[i].x) && std::isfinite(points[i].y)))
-                ++i;
-            std::size_t end = i;
-            while (end < points.size() && std::isfinite(points[end].x) &&
-                   std::isfinite(points[end].y))
-                ++end;
-            if (end > i) add_run(points, colors, uniform_color, line_style, i, end);
-            i = end;
-        }
-    }
-
-    /// One run of finite points [begin, end): close points merged, arc lengths, as one line
-    /// strip with adjacency (the end points repeated, which marks the caps). Written straight
-    /// into line_vertices.
-    void add_run(std::span<const glm::vec2> points, std::span<const Color> colors,
-                 Color uniform_color, glm::vec4 line_style, std::size_t begin, std::size_t end) {
-        const float s = params.scale;
-        const bool one_color = colors.empty();
-        const std::uint32_t uniform_packed = pack(uniform_color);
-        auto color_at = [&](std::size_t k) { return one_color ? uniform_packed : pack(colors[k]); };
-        std::vector<LineVertex>& v = line_vertices;
-        const std::size_t first = v.size();
-        const std::size_t start = first + 1;  // v[first] becomes a copy of the first vertex
-        glm::vec2 last = points[begin] * s;   // == v.back().pos, kept out of memory
-        float arc = 0.0f;                     // == v.back().arc
-        v.push_back({last, color_at(begin), arc, line_style});
-        v.push_back(v.back());
-        for (std::size_t k = begin + 1; k < end; ++k) {
-            const glm::vec2 p = points[k] * s;
-            const float d = glm::distance(p, last);
-            if (d >= merge_distance) {
-                arc += d;
-                last = p;
-                v.push_back({p, color_at(k), arc, line_style});
-            } else if (k == end - 1) {
-                // The last point was too close to the one kept before it: it replaces that
-                // one, so the line ends exactly where it should.
-                if (v.size() - start > 1) v.pop_back();
-                v.push_back(
-                    {p, color_at(k), v.back().arc + glm::distance(p, v.back().pos), line_style});
-            }
-        }
-        const std::span<LineVertex> run(v.data() + start, v.size() - start);
-        if (params.simplify_tolerance > 0) {
-            v.resize(start + simplify(run, one_color || uniform_colors(run)));
-        }
-        if (v.size() - start == 1) v.push_back(v.back());  // a dot: one zero-length segment
-        bool all_opaque = opaque(uniform_packed);
-        if (!one_color) {
-            all_opaque = true;
-            for (std::size_t k = start; k < v.size(); ++k)
-                all_opaque = all_opaque && opaque(v[k].color);
-        }
-        v.push_back(v.back());
-        const auto count = static_cast<GLsizei>(v.size() - first);
-        const bool solid = line_style.z <= 0.0f && line_style.w == 0.0f;  // no gap, round caps
-        commands.push_back({all_opaque ? Kind::lines : Kind::translucent_lines,
-                            static_cast<GLint>(first),
-                            count,
-                            {},
-                            {},
-                            {},
-                            solid});
-    }
-
-    static bool uniform_colors(std::span<const LineVertex> vertices) {
-        for (const LineVertex& v : vertices)
-            if (v.color != vertices.front().color) return false;
-        return true;
-    }
-
-    /// Drops vertices of `run` that lie within simplify_tolerance of the chord that replaces
-    /// them, in order along it, with colours within one level of the interpolated ones; the
-    /// kept ones move to the front. Returns how many are kept. `one_color`: every vertex of the
-    /// run has the same colour.
-    std::size_t simplify(std::span<LineVertex> run, bool one_color) const {
-        constexpr std::size_t max_span = 16;
-        const float tolerance = params.simplify_tolerance;
-        auto fits = [&](std::size_t a, std::size_t c) {
-            const glm::vec2 p = run[a].pos, chord = run[c].pos - p;
-            const float length = glm::length(chord);
-            const float arc = run[c].arc - run[a].arc;
-            if (length <= 0 || arc <= 0) return false;
-            for (std::size_t k = a + 1; k < c; ++k) {
-                const glm::vec2 d = run[k].pos - p;
-                if (std::abs(chord.x * d.y - chord.y * d.x) > tolerance * length) return false;
-                const float along = glm::dot(chord, d) / length;
-                if (along < 0 || along > length) return false;
-                if (one_color) continue;
-                const float f = (run[k].arc - run[a].arc) / arc;
-                for (int shift = 0; shift < 32; shift += 8) {
-                    const float ca = static_cast<float>(run[a].color >> shift & 255u);
-                    const float cc = static_cast<float>(run[c].color >> shift & 255u);
-                    const float ck = static_cast<float>(run[k].color >> shift & 255u);
-                    if (std::abs(ca + (cc - ca) * f - ck) > 1.0f) return false;
-                }
-            }
-            return true;
-        };
-        std::size_t kept = 0;  // run[0..kept] is the simplified line so far
-        for (std::size_t a = 0; a + 1 < run.size();) {
-            std::size_t e = a + 1;
-            while (e + 1 < run.size() && e + 1 - a <= max_span && fits(a, e + 1)) ++e;
-            run[++kept] = run[e];
-            a = e;
-        }
-        return kept + 1;
-    }
-
-    void add_marker(glm::vec2 center, glm::vec2 half, MarkerShape shape, Color fill, Color outline,
-                    float outline_width) {
-        const float s = params.scale;
-        const auto first = static_cast<GLint>(marker_vertices.size());
-        marker_vertices.push_back({center * s, half * s, pack(fill), pack(outline),
-                                   std::max(outline_width, 0.0f) * s,
-                                   static_cast<float>(static_cast<int>(shape))});
-        commands.push_back({Kind::markers, first, 1});
-    }
-
-    void add_polygon(std::span<const glm::vec2> points, Color fill) {
-        const float s = params.scale;
-        if (points.size() < 3) return;
-        const auto first = static_cast<GLint>(line_vertices.size());
-        glm::vec2 lo{INFINITY, INFINITY}, hi{-INFINITY, -INFINITY};
-        const std::uint32_t color = pack(fill);
-        for (const glm::vec2& q : points) {
-            if (!std::isfinite(q.x) || !std::isfinite(q.y)) continue;
-            const glm::vec2 p = q * s;
-            lo = glm::min(lo, p);
-            hi = glm::max(hi, p);
-            line_vertices.push_back({p, color, 0.0f, glm::vec4(0.0f)});
-        }
-        const auto count = static_cast<GLsizei>(line_vertices.size()) - first;
-        if (count < 3) {
-            line_vertices.resize(static_cast<std::size_t>(first));
-            return;
-        }
-        // The closed outline as a strip with adjacency: last, 0, 1, ..., last, 0, 1.
-        const auto fan = static_cast<std::size_t>(first);
-        const auto n = static_cast<std::size_t>(count);
-        line_vertices.reserve(line_vertices.size() + n + 3 + 4);  // no reallocation below
-        line_vertices.push_back(line_vertices[fan + n - 1]);
-        for (std::size_t k = 0; k < n; ++k) line_vertices.push_back(line_vertices[fan + k]);
-        line_vertices.push_back(line_vertices[fan]);
-        line_vertices.push_back(line_vertices[fan + 1]);
-        // The cover quad, beyond the edge fringe.
-        const glm::vec2 a = lo - 2.0f, b = hi + 2.0f;
-        for (glm::vec2 p : {a, glm::vec2{b.x, a.y}, glm::vec2{a.x, b.y}, b}) {
-            line_vertices.push_back({p, color, 0.0f, glm::vec4(0.0f)});
-        }
-        commands.push_back({Kind::polygon, first, count, fill, a, b});
+        gl::check_complete(*gl, f, what);
     }
 
     void add_text(std::string_view markup, glm::vec2 anchor, const text::TextStyle& style,
                   Color color) {
         if (!font) set_font(text::Font::load_default());
-        const float s = params.scale;
-        text::TextStyle scaled = style;
-        scaled.size_px = style.size_px * s;
-        const std::vector<text::GlyphQuad> quads = font->layout(markup, anchor * s, scaled);
-        if (quads.empty()) return;
-        const auto first = static_cast<GLint>(text_vertices.size());
-        const std::uint32_t packed = pack(color);
-        for (const text::GlyphQuad& q : quads) {
-            const float ppu = font->sdf_px_per_unit(q.size_px > 0 ? q.size_px : scaled.size_px);
-            for (int k : {0, 1, 2, 0, 2, 3}) {
-                text_vertices.push_back({q.pos[k], q.uv[k], packed, ppu});
-            }
-        }
-        commands.push_back({Kind::text, first, static_cast<GLsizei>(text_vertices.size()) - first});
+        list.add_text(*font, markup, anchor, style, color);
     }
 
     void set_font(const text::Font& f) {
@@ -526,7 +221,7 @@ struct Canvas::Impl {
         gl->TextureParameteri(id, GL_TEXTURE_MAG_FILTER, GL_LINEAR);
         gl->TextureParameteri(id, GL_TEXTURE_WRAP_S, GL_CLAMP_TO_EDGE);
         gl->TextureParameteri(id, GL_TEXTURE_WRAP_T, GL_CLAMP_TO_EDGE);
-        set_uniform(text_program, "u_edge", font->sdf_edge());
+        set_uniform(programs.text, "u_edge", font->sdf_edge());
         gl::check_error(*gl, "font atlas texture");
     }
 
@@ -535,56 +230,34 @@ struct Canvas::Impl {
     void save_layer() {
         context->make_current();
         if (!fbo) throw Error("save_layer() before draw()");
-        const int w = target_width, h = target_height;
-        if (!layer_fbo) {
-            const int s = params.samples > 1 ? params.samples : 0;
-            layer_color_rb = gl::Renderbuffer(*gl);
-            layer_depth_stencil_rb = gl::Renderbuffer(*gl);
-            layer_fbo = gl::Framebuffer(*gl);
-            gl->NamedRenderbufferStorageMultisample(layer_color_rb.id(), s, GL_RGBA8, w, h);
-            gl->NamedRenderbufferStorageMultisample(layer_depth_stencil_rb.id(), s,
-                                                    GL_DEPTH24_STENCIL8, w, h);
-            gl->NamedFramebufferRenderbuffer(layer_fbo.id(), GL_COLOR_ATTACHMENT0, GL_RENDERBUFFER,
-                                             layer_color_rb.id());
-            gl->NamedFramebufferRenderbuffer(layer_fbo.id(), GL_DEPTH_STENCIL_ATTACHMENT,
-                                             GL_RENDERBUFFER, layer_depth_stencil_rb.id());
-            check_complete(layer_fbo, "layer framebuffer");
-        }
-        gl->BlitNamedFramebuffer(fbo.id(), layer_fbo.id(), 0, 0, w, h, 0, 0, w, h,
-                                 GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT | GL_STENCIL_BUFFER_BIT,
-                                 GL_NEAREST);
-        gl::check_error(*gl, "saving a layer");
-        layer_band = band;
-        layer_stencil_ref = stencil_ref;
-        layer_saved = true;
-    }
-
-    std::uint64_t draws_hash() const {
-        std::uint64_t h = 1469598103934665603ull;  // FNV-1a over the bytes
-        const auto add = [&h](const void* data, std::size_t n) {
-            const auto* b = static_cast<const unsigned char*>(data);
-            for (std::size_t i = 0; i < n; ++i) h = (h ^ b[i]) * 1099511628211ull;
-        };
-        add(&background, sizeof background);
-        add(line_vertices.data(), line_vertices.size() * sizeof(LineVertex));
-        add(marker_vertices.data(), marker_vertices.size() * sizeof(MarkerVertex));
-        add(text_vertices.data(), text_vertices.size() * sizeof(TextVertex));
-        for (const Command& c : commands) {
-            add(&c.kind, sizeof c.kind), add(&c.first, sizeof c.first);
-            add(&c.count, sizeof c.count), add(&c.color, sizeof c.color);
-            add(&c.lo, sizeof c.lo), add(&c.hi, sizeof c.hi);
-        }
-        return h;
+        layer.save(*gl, fbo, target_width, target_height, params.samples, counters);
     }
 
     void draw(bool over_layer = false) {
         context->make_current();
         ensure_targets();
-        if (over_layer && !layer_saved) throw Error("draw_over_layer() without a saved layer");
+        if (over_layer && !layer.saved()) throw Error("draw_over_layer() without a saved layer");
+        begin_frame(over_layer);
+        upload(line_buffer, line_capacity, list.line_vertices());
+        upload(marker_buffer, marker_capacity, list.marker_vertices());
+        upload(text_buffer, text_capacity, list.text_vertices());
+        if (!list.text_vertices().empty()) ensure_atlas();
+
+        segments = 0;
+        cpu_segments = 0;
+        const std::vector<DrawCommand>& commands = list.commands();
+        for (std::size_t i = 0; i < commands.size();) i = draw_commands_from(i);
+        gl->Finish();
+        gl::check_error(*gl, "rendering");
+    }
+
+    /// Binds the framebuffer and sets the state every draw starts from; the frame starts from
+    /// the saved layer or is cleared to the background.
+    void begin_frame(bool over_layer) {
         const int w = target_width, h = target_height;
         const glm::vec2 viewport{static_cast<float>(w), static_cast<float>(h)};
-        for (const gl::Program* p : {&line_program, &line_solid_program, &line_depth_program,
-                                     &marker_program, &fill_program, &text_program}) {
+        for (const gl::Program* p : {&programs.line, &programs.line_solid, &programs.line_depth,
+                                     &programs.marker, &programs.fill, &programs.text}) {
             set_uniform(*p, "u_viewport", viewport);
         }
         gl->BindFramebuffer(GL_FRAMEBUFFER, fbo.id());
@@ -596,108 +269,109 @@ struct Canvas::Impl {
         gl->ColorMask(GL_TRUE, GL_TRUE, GL_TRUE, GL_TRUE);
         gl->DepthMask(GL_TRUE);
         gl->StencilMask(0xFF);
+        const Color background = list.background();
         const float a = std::clamp(background.a, 0.0f, 1.0f);
         if (over_layer) {
-            gl->BlitNamedFramebuffer(
-                layer_fbo.id(), fbo.id(), 0, 0, w, h, 0, 0, w, h,
-                GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT | GL_STENCIL_BUFFER_BIT, GL_NEAREST);
-            gl::check_error(*gl, "restoring a layer");
-            gl->BindFramebuffer(GL_FRAMEBUFFER, fbo.id());
-            band = layer_band;
-            stencil_ref = layer_stencil_ref;
+            counters = layer.restore(*gl, fbo, w, h);
         } else {
             gl->ClearColor(background.r * a, background.g * a, background.b * a, a);
             gl->ClearDepth(1.0);
             gl->ClearStencil(0);
             gl->Clear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT | GL_STENCIL_BUFFER_BIT);
-            band = 0;
-            stencil_ref = 0;
+            counters = {};
         }
         gl->DepthMask(GL_FALSE);
         gl->Enable(GL_BLEND);
         gl->BlendEquation(GL_FUNC_ADD);
         gl->BlendFunc(GL_ONE, GL_ONE_MINUS_SRC_ALPHA);  // premultiplied "over"
-
-        upload(line_buffer, line_capacity, line_vertices);
-        upload(marker_buffer, marker_capacity, marker_vertices);
-        upload(text_buffer, text_capacity, text_vertices);
-        if (!text_vertices.empty()) ensure_atlas();
-
-        segments = 0;
-        cpu_segments = 0;
-        std::vector<GLint> firsts;
-        std::vector<GLsizei> counts;
-        for (std::size_t i = 0; i < commands.size();) {
-            const Command& c = commands[i];
-            std::size_t j = i + 1;
-            switch (c.kind) {
-                case Kind::lines: {
-                    firsts.clear();
-                    counts.clear();
-                    std::size_t batch = 0;
-                    for (j = i; j < commands.size() && commands[j].kind == Kind::lines &&
-                                commands[j].solid == c.solid;
-                         ++j) {
-                        firsts.push_back(commands[j].first);
-                        counts.push_back(commands[j].count);
-                        batch += static_cast<std::size_t>(commands[j].count - 3);
-                    }
-                    segments += batch;
-                    if (c.solid && params.samples == 1 && params.cpu_lines_min_segments >= 0 &&
-                        batch >= static_cast<std::size_t>(params.cpu_lines_min_segments)) {
-                        draw_lines_on_cpu(firsts, counts);
-                        cpu_segments += batch;
-                    } else {
-                        draw_lines(c.solid, firsts, counts);
-                    }
-                    break;
-                }
-                case Kind::translucent_lines:
-                    segments += static_cast<std::size_t>(c.count - 3);
-                    draw_translucent_lines(c);
-                    break;
-                case Kind::markers: {
-                    GLsizei n = 0;
-                    for (j = i; j < commands.size() && commands[j].kind == Kind::markers &&
-                                commands[j].first == c.first + n;
-                         ++j) {
-                        n += commands[j].count;
-                    }
-                    gl->UseProgram(marker_program.id());
-                    gl->BindVertexArray(marker_vao.id());
-                    gl->DrawArrays(GL_POINTS, c.first, n);
-                    break;
-                }
-                case Kind::polygon:
-                    draw_polygon(c);
-                    break;
-                case Kind::text: {
-                    GLsizei n = 0;
-                    for (j = i; j < commands.size() && commands[j].kind == Kind::text &&
-                                commands[j].first == c.first + n;
-                         ++j) {
-                        n += commands[j].count;
-                    }
-                    gl->UseProgram(text_program.id());
-                    gl->BindVertexArray(text_vao.id());
-                    gl->BindTextureUnit(0, atlas.id());
-                    gl->DrawArrays(GL_TRIANGLES, c.first, n);
-                    break;
-                }
-            }
-            i = j;
-        }
-        gl->Finish();
-        gl::check_error(*gl, "rendering");
     }
+
+    /// Draws the command at `i` and those after it that go in the same GL call; returns the
+    /// index of the first command not drawn.
+    std::size_t draw_commands_from(std::size_t i) {
+        const DrawCommand& c = list.commands()[i];
+        switch (c.kind) {
+            case DrawKind::lines:
+                return draw_line_batch(i);
+            case DrawKind::translucent_lines:
+                segments += static_cast<std::size_t>(c.count - 3);
+                draw_translucent_lines(c);
+                return i + 1;
+            case DrawKind::markers: {
+                GLsizei n = 0;
+                const std::size_t j = contiguous_run(i, n);
+                gl->UseProgram(programs.marker.id());
+                gl->BindVertexArray(marker_vao.id());
+                gl->DrawArrays(GL_POINTS, c.first, n);
+                return j;
+            }
+            case DrawKind::polygon:
+                draw_polygon(c);
+                return i + 1;
+            case DrawKind::text: {
+                GLsizei n = 0;
+                const std::size_t j = contiguous_run(i, n);
+                gl->UseProgram(programs.text.id());
+                gl->BindVertexArray(text_vao.id());
+                gl->BindTextureUnit(0, atlas.id());
+                gl->DrawArrays(GL_TRIANGLES, c.first, n);
+                return j;
+            }
+        }
+        return i + 1;
+    }
+
+    /// The end of the run of commands from `i` of i's kind whose vertices follow each other,
+    /// and in `n` how many vertices they have.
+    std::size_t contiguous_run(std::size_t i, GLsizei& n) const {
+        const std::vector<DrawCommand>& commands = list.commands();
+        const DrawCommand& c = commands[i];
+        n = 0;
+        std::size_t j = i;
+        for (;
+             j < commands.size() && commands[j].kind == c.kind && commands[j].first == c.first + n;
+             ++j) {
+            n += commands[j].count;
+        }
+        return j;
+    }
+
+    /// The opaque polylines from `i` of one variant (solid or not) in one call: on the CPU
+    /// when they are many (RenderParams::cpu_lines_min_segments), else in one GL multi-draw.
+    std::size_t draw_line_batch(std::size_t i) {
+        const std::vector<DrawCommand>& commands = list.commands();
+        const DrawCommand& c = commands[i];
+        batch_firsts.clear();
+        batch_counts.clear();
+        std::size_t batch = 0;
+        std::size_t j = i;
+        for (; j < commands.size() && commands[j].kind == DrawKind::lines &&
+               commands[j].solid == c.solid;
+             ++j) {
+            batch_firsts.push_back(commands[j].first);
+            batch_counts.push_back(commands[j].count);
+            batch += static_cast<std::size_t>(commands[j].count - 3);
+        }
+        segments += batch;
+        if (c.solid && params.samples == 1 && params.cpu_lines_min_segments >= 0 &&
+            batch >= static_cast<std::size_t>(params.cpu_lines_min_segments)) {
+            draw_lines_on_cpu(batch_firsts, batch_counts);
+            cpu_segments += batch;
+        } else {
+            draw_lines(c.solid, batch_firsts, batch_counts);
+        }
+        return j;
+    }
+    std::vector<GLint> batch_firsts;  // draw_line_batch's scratch
+    std::vector<GLsizei> batch_counts;
 
     void draw_lines(bool solid, const std::vector<GLint>& firsts,
                     const std::vector<GLsizei>& counts) {
         if (solid) {
-            gl->UseProgram(line_solid_program.id());
+            gl->UseProgram(programs.line_solid.id());
         } else {
-            gl->UseProgram(line_program.id());
-            set_uniform(line_program, "u_mode", 0);
+            gl->UseProgram(programs.line.id());
+            set_uniform(programs.line, "u_mode", 0);
         }
         gl->BindVertexArray(line_vao.id());
         gl->MultiDrawArrays(GL_LINE_STRIP_ADJACENCY, firsts.data(), counts.data(),
@@ -716,7 +390,7 @@ struct Canvas::Impl {
             cpu_ranges.push_back(
                 {static_cast<std::size_t>(firsts[k]), static_cast<std::size_t>(counts[k])});
         }
-        cpu_lines.draw(line_vertices, cpu_ranges, cpu_pixels, w, h);
+        cpu_lines.draw(list.line_vertices(), cpu_ranges, cpu_pixels, w, h);
         gl->PixelStorei(GL_UNPACK_ALIGNMENT, 1);
         gl->TextureSubImage2D(color_tex.id(), 0, 0, 0, w, h, GL_RGBA, GL_UNSIGNED_BYTE,
                               cpu_pixels.data());
@@ -740,32 +414,32 @@ struct Canvas::Impl {
 
     /// The top of a fresh depth band; later bands lie in front of earlier ones.
     float next_band() {
-        if (band >= max_bands) {
+        if (counters.band >= max_bands) {
             gl->DepthMask(GL_TRUE);
             gl->Clear(GL_DEPTH_BUFFER_BIT);
-            band = 0;
+            counters.band = 0;
         }
-        const int top = 16777214 - band * depth_band;
-        ++band;
+        const int top = 16777214 - counters.band * depth_band;
+        ++counters.band;
         return static_cast<float>(top);
     }
     /// A stencil value no pixel holds yet.
     int next_stencil_ref() {
-        if (++stencil_ref > 255) {
+        if (++counters.stencil_ref > 255) {
             gl->StencilMask(0xFF);
             gl->Clear(GL_STENCIL_BUFFER_BIT);
-            stencil_ref = 1;
+            counters.stencil_ref = 1;
         }
-        return stencil_ref;
+        return counters.stencil_ref;
     }
 
     /// Two passes so overlapping segment quads of one polyline blend once per pixel, with the
     /// highest coverage: the depth pass keeps it in the depth buffer (higher coverage, lower
     /// depth), the colour pass draws the fragment equal to it, once (stencil).
-    void draw_translucent_lines(const Command& c) {
-        gl->UseProgram(line_depth_program.id());
-        set_uniform(line_depth_program, "u_mode", 1);
-        set_uniform(line_depth_program, "u_depth_top", next_band());
+    void draw_translucent_lines(const DrawCommand& c) {
+        gl->UseProgram(programs.line_depth.id());
+        set_uniform(programs.line_depth, "u_mode", 1);
+        set_uniform(programs.line_depth, "u_depth_top", next_band());
         const int ref = next_stencil_ref();
         gl->BindVertexArray(line_vao.id());
         gl->Enable(GL_DEPTH_TEST);
@@ -789,7 +463,7 @@ struct Canvas::Impl {
     /// centres); bit 1: done. The edge fringe keeps the distance to the nearest edge in the
     /// depth buffer and draws coverage 0.5 +- distance inside / outside, then the cover quad
     /// fills the rest of the inside and zeroes the stencil.
-    void draw_polygon(const Command& c) {
+    void draw_polygon(const DrawCommand& c) {
         const int h = target_height;
         auto pixel = [](float v, int size) {  // clamped before the cast: no overflow
             return static_cast<int>(std::clamp(v, 0.0f, static_cast<float>(size)));
@@ -807,16 +481,16 @@ struct Canvas::Impl {
 
         gl->Enable(GL_STENCIL_TEST);
         gl->ColorMask(GL_FALSE, GL_FALSE, GL_FALSE, GL_FALSE);
-        gl->UseProgram(fill_program.id());
+        gl->UseProgram(programs.fill.id());
         gl->BindVertexArray(fill_vao.id());
         gl->StencilMask(0x01);
         gl->StencilFunc(GL_ALWAYS, 0, 0xFF);
         gl->StencilOp(GL_KEEP, GL_KEEP, GL_INVERT);
         gl->DrawArrays(GL_TRIANGLE_FAN, c.first, c.count);
 
-        gl->UseProgram(line_depth_program.id());
-        set_uniform(line_depth_program, "u_mode", 2);
-        set_uniform(line_depth_program, "u_depth_top", next_band());
+        gl->UseProgram(programs.line_depth.id());
+        set_uniform(programs.line_depth, "u_mode", 2);
+        set_uniform(programs.line_depth, "u_depth_top", next_band());
         gl->BindVertexArray(line_vao.id());
         gl->Disable(GL_STENCIL_TEST);
         gl->Enable(GL_DEPTH_TEST);
@@ -831,15 +505,15 @@ struct Canvas::Impl {
         gl->StencilMask(0x02);
         gl->StencilOp(GL_KEEP, GL_KEEP, GL_INVERT);
         for (const bool inside : {true, false}) {
-            set_uniform(line_depth_program, "u_inside", inside ? 1 : 0);
+            set_uniform(programs.line_depth, "u_inside", inside ? 1 : 0);
             gl->StencilFunc(GL_EQUAL, inside ? 1 : 0, 0x03);
             gl->DrawArrays(GL_LINE_STRIP_ADJACENCY, c.first + c.count, c.count + 3);
         }
         gl->Disable(GL_DEPTH_TEST);
 
-        gl->UseProgram(fill_program.id());
+        gl->UseProgram(programs.fill.id());
         const float a = std::clamp(c.color.a, 0.0f, 1.0f);
-        set_uniform(fill_program, "u_color", glm::vec4(glm::vec3(c.color) * a, a));
+        set_uniform(programs.fill, "u_color", glm::vec4(glm::vec3(c.color) * a, a));
         gl->BindVertexArray(fill_vao.id());
         gl->StencilMask(0xFF);
         gl->StencilFunc(GL_EQUAL, 1, 0x03);
@@ -912,16 +586,10 @@ void Canvas::resize(int width, int height) {
 }
 GlContext& Canvas::context() { return *impl_->context; }
 
-void Canvas::clear(Color background) {
-    impl_->background = background;
-    impl_->line_vertices.clear();
-    impl_->marker_vertices.clear();
-    impl_->text_vertices.clear();
-    impl_->commands.clear();
-}
+void Canvas::clear(Color background) { impl_->list.clear(background); }
 
 void Canvas::polyline(std::span<const glm::vec2> points, const LineStyle& style) {
-    impl_->add_polyline(points, {}, style.color, style);
+    impl_->list.add_polyline(points, {}, style.color, style);
 }
 void Canvas::polyline(std::span<const glm::vec2> points, std::span<const Color> colors,
                       const LineStyle& style) {
@@ -929,31 +597,31 @@ void Canvas::polyline(std::span<const glm::vec2> points, std::span<const Color> 
         throw InvalidInput("polyline has " + std::to_string(points.size()) + " points but " +
                            std::to_string(colors.size()) + " colours");
     }
-    impl_->add_polyline(points, colors, style.color, style);
+    impl_->list.add_polyline(points, colors, style.color, style);
 }
 void Canvas::line(glm::vec2 a, glm::vec2 b, const LineStyle& style) {
     const glm::vec2 points[] = {a, b};
-    impl_->add_polyline(points, {}, style.color, style);
+    impl_->list.add_polyline(points, {}, style.color, style);
 }
 void Canvas::marker(glm::vec2 center, const MarkerStyle& style) {
-    impl_->add_marker(center, glm::vec2(0.5f * style.size), style.shape, style.fill, style.outline,
-                      style.outline_width);
+    impl_->list.add_marker(center, glm::vec2(0.5f * style.size), style.shape, style.fill,
+                           style.outline, style.outline_width);
 }
 void Canvas::markers(std::span<const glm::vec2> centers, const MarkerStyle& style) {
     for (const glm::vec2& c : centers) marker(c, style);
 }
 void Canvas::rect(glm::vec2 min, glm::vec2 max, Color fill, Color outline, float outline_width) {
     const glm::vec2 lo = glm::min(min, max), hi = glm::max(min, max);
-    impl_->add_marker(0.5f * (lo + hi), 0.5f * (hi - lo), MarkerShape::square, fill, outline,
-                      outline_width);
+    impl_->list.add_marker(0.5f * (lo + hi), 0.5f * (hi - lo), MarkerShape::square, fill, outline,
+                           outline_width);
 }
 void Canvas::polygon(std::span<const glm::vec2> points, Color fill,
                      const std::optional<LineStyle>& outline) {
-    impl_->add_polygon(points, fill);
+    impl_->list.add_polygon(points, fill);
     if (outline && points.size() >= 2) {
         std::vector<glm::vec2> closed(points.begin(), points.end());
         closed.push_back(points.front());
-        impl_->add_polyline(closed, {}, outline->color, *outline);
+        impl_->list.add_polyline(closed, {}, outline->color, *outline);
     }
 }
 
@@ -979,8 +647,8 @@ void Canvas::render_into(io::Image& image) {
 void Canvas::draw() { impl_->draw(); }
 void Canvas::save_layer() { impl_->save_layer(); }
 void Canvas::draw_over_layer() { impl_->draw(true); }
-bool Canvas::has_layer() const { return impl_->layer_saved; }
-std::uint64_t Canvas::draws_hash() const { return impl_->draws_hash(); }
+bool Canvas::has_layer() const { return impl_->layer.saved(); }
+std::uint64_t Canvas::draws_hash() const { return impl_->list.hash(); }
 void Canvas::read_into(io::Image& image) { impl_->read_back(image); }
 std::size_t Canvas::segment_count() const { return impl_->segments; }
 std::size_t Canvas::cpu_segment_count() const { return impl_->cpu_segments; }

@@ -72,4 +72,12 @@ void check_error(const GladGLContext& gl, std::string_view what) {
     }
 }
 
+void check_complete(const GladGLContext& gl, const Framebuffer& framebuffer,
+                    std::string_view what) {
+    const GLenum status = gl.CheckNamedFramebufferStatus(framebuffer.id(), GL_FRAMEBUFFER);
+    if (status != GL_FRAMEBUFFER_COMPLETE) {
+        throw Error(std::string(what) + " is incomplete (status " + std::to_string(status) + ")");
+    }
+}
+
 }  // namespace phasespace::render::gl

@@ -114,4 +114,7 @@ Program link_program(const GladGLContext& gl, std::initializer_list<const Shader
 /// Throws Error "<what>: GL error 0x...." if the context has a pending error.
 void check_error(const GladGLContext& gl, std::string_view what);
 
+/// Throws Error "<what> is incomplete (status N)" unless `framebuffer` is complete.
+void check_complete(const GladGLContext& gl, const Framebuffer& framebuffer, std::string_view what);
+
 }  // namespace phasespace::render::gl

@@ -3,7 +3,7 @@
 set(render_lsan LSAN_OPTIONS=suppressions=${PROJECT_SOURCE_DIR}/tests/lsan-mesa.supp:print_suppressions=0)
 phasespace_add_test(render_tests
   SOURCES canvas_test.cpp canvas_layer_test.cpp context_test.cpp cpu_lines_test.cpp gl_objects_test.cpp
-          text_draw_test.cpp
+          path_test.cpp text_draw_test.cpp
   LIBRARIES phasespace_render phasespace_glad
   ENVIRONMENT ${render_lsan})
 # The build-time font atlas blob against a run-time bake (CPU only).

@@ -1,0 +1,169 @@
+#include "render/draw_list.h"
+
+#include <algorithm>
+#include <cmath>
+
+#include <glm/common.hpp>
+#include <glm/geometric.hpp>
+
+#include "render/path.h"
+
+namespace phasespace::render {
+
+namespace {
+
+constexpr float merge_distance = 0.5f;  // output px: closer points are merged
+
+bool opaque(std::uint32_t packed) { return (packed >> 24) == 255; }
+
+}  // namespace
+
+std::uint32_t pack(Color c) {
+    auto byte = [](float v) {
+        return static_cast<std::uint32_t>(std::lround(std::clamp(v, 0.0f, 1.0f) * 255.0f));
+    };
+    return byte(c.r) | byte(c.g) << 8 | byte(c.b) << 16 | byte(c.a) << 24;
+}
+
+void DrawList::clear(Color background) {
+    background_ = background;
+    line_vertices_.clear();
+    marker_vertices_.clear();
+    text_vertices_.clear();
+    commands_.clear();
+}
+
+void DrawList::add_polyline(std::span<const glm::vec2> points, std::span<const Color> colors,
+                            Color uniform_color, const LineStyle& style) {
+    const float s = scale_;
+    const glm::vec4 line_style{0.5f * std::max(style.width, 0.0f) * s,
+                               std::max(style.dash, 0.0f) * s, std::max(style.gap, 0.0f) * s,
+                               static_cast<float>(static_cast<int>(style.cap))};
+    for_each_finite_run(points, [&](std::size_t begin, std::size_t end) {
+        add_run(points.subspan(begin, end - begin),
+                colors.empty() ? colors : colors.subspan(begin, end - begin), uniform_color,
+                line_style);
+    });
+}
+
+/// One run of finite points, written straight into line_vertices_: v[first] is the adjacency
+/// copy of the first vertex, the run's vertices follow from v[start], then the copy of the
+/// last one.
+void DrawList::add_run(std::span<const glm::vec2> points, std::span<const Color> colors,
+                       Color uniform_color, glm::vec4 line_style) {
+    const bool one_color = colors.empty();
+    const std::uint32_t uniform_packed = pack(uniform_color);
+    std::vector<LineVertex>& v = line_vertices_;
+    const std::size_t first = v.size();
+    const std::size_t start = first + 1;
+    v.emplace_back();
+    merge_close(points, scale_, merge_distance, v, [&](std::size_t k, glm::vec2 pos, float arc) {
+        return LineVertex{pos, one_color ? uniform_packed : pack(colors[k]), arc, line_style};
+    });
+    v[first] = v[start];
+    const std::span<LineVertex> run(v.data() + start, v.size() - start);
+    if (simplify_tolerance_ > 0) {
+        const bool run_one_color = one_color || uniform_colors(std::span<const LineVertex>(run));
+        v.resize(start + simplify(run, simplify_tolerance_, run_one_color));
+    }
+    if (v.size() - start == 1) v.push_back(v.back());  // a dot: one zero-length segment
+    bool all_opaque = opaque(uniform_packed);
+    if (!one_color) {
+        all_opaque = true;
+        for (std::size_t k = start; k < v.size(); ++k)
+            all_opaque = all_opaque && opaque(v[k].color);
+    }
+    v.push_back(v.back());
+    const auto count = static_cast<int>(v.size() - first);
+    const bool solid = line_style.z <= 0.0f && line_style.w == 0.0f;  // no gap, round caps
+    commands_.push_back({all_opaque ? DrawKind::lines : DrawKind::translucent_lines,
+                         static_cast<int>(first),
+                         count,
+                         {},
+                         {},
+                         {},
+                         solid});
+}
+
+void DrawList::add_marker(glm::vec2 center, glm::vec2 half, MarkerShape shape, Color fill,
+                          Color outline, float outline_width) {
+    const float s = scale_;
+    const auto first = static_cast<int>(marker_vertices_.size());
+    marker_vertices_.push_back({center * s, half * s, pack(fill), pack(outline),
+                                std::max(outline_width, 0.0f) * s,
+                                static_cast<float>(static_cast<int>(shape))});
+    commands_.push_back({DrawKind::markers, first, 1});
+}
+
+void DrawList::add_polygon(std::span<const glm::vec2> points, Color fill) {
+    const float s = scale_;
+    if (points.size() < 3) return;
+    std::vector<LineVertex>& v = line_vertices_;
+    const auto first = static_cast<int>(v.size());
+    glm::vec2 lo{INFINITY, INFINITY}, hi{-INFINITY, -INFINITY};
+    const std::uint32_t color = pack(fill);
+    for (const glm::vec2& q : points) {
+        if (!std::isfinite(q.x) || !std::isfinite(q.y)) continue;
+        const glm::vec2 p = q * s;
+        lo = glm::min(lo, p);
+        hi = glm::max(hi, p);
+        v.push_back({p, color, 0.0f, glm::vec4(0.0f)});
+    }
+    const auto count = static_cast<int>(v.size()) - first;
+    if (count < 3) {
+        v.resize(static_cast<std::size_t>(first));
+        return;
+    }
+    // The closed outline as a strip with adjacency: last, 0, 1, ..., last, 0, 1.
+    const auto fan = static_cast<std::size_t>(first);
+    const auto n = static_cast<std::size_t>(count);
+    v.reserve(v.size() + n + 3 + 4);  // no reallocation below
+    v.push_back(v[fan + n - 1]);
+    for (std::size_t k = 0; k < n; ++k) v.push_back(v[fan + k]);
+    v.push_back(v[fan]);
+    v.push_back(v[fan + 1]);
+    // The cover quad, beyond the edge fringe.
+    const glm::vec2 a = lo - 2.0f, b = hi + 2.0f;
+    for (glm::vec2 p : {a, glm::vec2{b.x, a.y}, glm::vec2{a.x, b.y}, b}) {
+        v.push_back({p, color, 0.0f, glm::vec4(0.0f)});
+    }
+    commands_.push_back({DrawKind::polygon, first, count, fill, a, b});
+}
+
+void DrawList::add_text(const text::Font& font, std::string_view markup, glm::vec2 anchor,
+                        const text::TextStyle& style, Color color) {
+    const float s = scale_;
+    text::TextStyle scaled = style;
+    scaled.size_px = style.size_px * s;
+    const std::vector<text::GlyphQuad> quads = font.layout(markup, anchor * s, scaled);
+    if (quads.empty()) return;
+    const auto first = static_cast<int>(text_vertices_.size());
+    const std::uint32_t packed = pack(color);
+    for (const text::GlyphQuad& q : quads) {
+        const float ppu = font.sdf_px_per_unit(q.size_px > 0 ? q.size_px : scaled.size_px);
+        for (int k : {0, 1, 2, 0, 2, 3}) {
+            text_vertices_.push_back({q.pos[k], q.uv[k], packed, ppu});
+        }
+    }
+    commands_.push_back({DrawKind::text, first, static_cast<int>(text_vertices_.size()) - first});
+}
+
+std::uint64_t DrawList::hash() const {
+    std::uint64_t h = 1469598103934665603ull;  // FNV-1a over the bytes
+    const auto add = [&h](const void* data, std::size_t n) {
+        const auto* b = static_cast<const unsigned char*>(data);
+        for (std::size_t i = 0; i < n; ++i) h = (h ^ b[i]) * 1099511628211ull;
+    };
+    add(&background_, sizeof background_);
+    add(line_vertices_.data(), line_vertices_.size() * sizeof(LineVertex));
+    add(marker_vertices_.data(), marker_vertices_.size() * sizeof(MarkerVertex));
+    add(text_vertices_.data(), text_vertices_.size() * sizeof(TextVertex));
+    for (const DrawCommand& c : commands_) {
+        add(&c.kind, sizeof c.kind), add(&c.first, sizeof c.first);
+        add(&c.count, sizeof c.count), add(&c.color, sizeof c.color);
+        add(&c.lo, sizeof c.lo), add(&c.hi, sizeof c.hi);
+    }
+    return h;
+}
+
+}  // namespace phasespace::render

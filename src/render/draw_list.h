@@ -1,0 +1,97 @@
+#pragma once
+// Internal: what a Canvas records between clear() and render(). The draws of a frame, in
+// order, as ranges of three vertex arrays laid out as the GL shaders read them (lines and
+// polygons, markers, text), in output pixels. No GL here: the Canvas uploads the arrays and
+// walks the commands.
+
+#include <cstddef>
+#include <cstdint>
+#include <span>
+#include <string_view>
+#include <vector>
+
+#include <glm/vec2.hpp>
+
+#include "render/canvas.h"
+#include "render/cpu_lines.h"
+#include "text/font.h"
+
+namespace phasespace::render {
+
+/// Straight-alpha colour packed as RGBA8 (r in the lowest byte), as the shaders read it.
+std::uint32_t pack(Color c);
+
+struct MarkerVertex {
+    glm::vec2 center;
+    glm::vec2 half;
+    std::uint32_t fill;
+    std::uint32_t outline;
+    float outline_width;
+    float shape;
+};
+static_assert(sizeof(MarkerVertex) == 32);
+
+struct TextVertex {
+    glm::vec2 pos;
+    glm::vec2 uv;
+    std::uint32_t color;
+    float px_per_unit;
+};
+static_assert(sizeof(TextVertex) == 24);
+
+enum class DrawKind { lines, translucent_lines, markers, polygon, text };
+
+/// One recorded draw: a range of the vertex array of its kind.
+struct DrawCommand {
+    DrawKind kind;
+    int first;
+    int count;
+    Color color{};         // polygon fill
+    glm::vec2 lo{}, hi{};  // polygon bounding box, output px
+    bool solid = false;    // lines: no dashes, round caps (drawn by the lean shader variant)
+};
+
+class DrawList {
+  public:
+    /// `scale`: output px per logical px; `simplify_tolerance`: RenderParams'.
+    DrawList(float scale, float simplify_tolerance)
+        : scale_(scale), simplify_tolerance_(simplify_tolerance) {}
+
+    /// Drops every draw; the frame's background becomes `background`.
+    void clear(Color background);
+
+    /// A polyline (path.h's stages, then a line strip with adjacency: its end points repeated,
+    /// which marks the caps); `colors` empty: `uniform_color` throughout.
+    void add_polyline(std::span<const glm::vec2> points, std::span<const Color> colors,
+                      Color uniform_color, const LineStyle& style);
+    void add_marker(glm::vec2 center, glm::vec2 half, MarkerShape shape, Color fill, Color outline,
+                    float outline_width);
+    /// The fan of the finite points, the closed outline as a strip with adjacency, and a cover
+    /// quad past the bounding box.
+    void add_polygon(std::span<const glm::vec2> points, Color fill);
+    void add_text(const text::Font& font, std::string_view markup, glm::vec2 anchor,
+                  const text::TextStyle& style, Color color);
+
+    /// FNV-1a over the background, the vertices and the commands.
+    std::uint64_t hash() const;
+
+    Color background() const { return background_; }
+    const std::vector<LineVertex>& line_vertices() const { return line_vertices_; }
+    const std::vector<MarkerVertex>& marker_vertices() const { return marker_vertices_; }
+    const std::vector<TextVertex>& text_vertices() const { return text_vertices_; }
+    const std::vector<DrawCommand>& commands() const { return commands_; }
+
+  private:
+    void add_run(std::span<const glm::vec2> points, std::span<const Color> colors,
+                 Color uniform_color, glm::vec4 line_style);
+
+    float scale_;
+    float simplify_tolerance_;
+    Color background_{0, 0, 0, 0};
+    std::vector<LineVertex> line_vertices_;
+    std::vector<MarkerVertex> marker_vertices_;
+    std::vector<TextVertex> text_vertices_;
+    std::vector<DrawCommand> commands_;
+};
+
+}  // namespace phasespace::render
