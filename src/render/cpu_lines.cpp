@@ -79,6 +79,129 @@ Words blend(Words dst, Floats alpha, Floats r, Floats g, Floats b) {
     return channel(0, r) | channel(8, g) | channel(16, b) | channel(24, splat(255.0f));
 }
 
+/// One segment a-b of a polyline, set up for shading: its frame, colours and joint cuts.
+struct Segment {
+    glm::vec2 a, b, t;  // end points, unit direction (x axis when zero-length)
+    float len, half, r, inv_len;
+    // Gentle joints are cut on their bisector (see bisector()); caps, sharp turns and short
+    // neighbours overlap as round joins, as in polyline.geom.
+    bool cut0, cut1;
+    glm::vec2 mu0, mu1;
+    float side0, side1;
+    Rgb c0;
+    float dr, dg, db;
+    bool ramp;
+    bool across_x, across_y;
+    float inv_tx, inv_ty;
+};
+
+/// The joint at a segment's far end, carried to the next entry of a band: when that is the
+/// following segment its joint at a is this one, taken over rather than computed again.
+struct Joint {
+    std::size_t segment = 0;
+    bool cut = false;
+    glm::vec2 mu{};
+    float side = 0;
+};
+
+[[gnu::always_inline]] inline Segment set_up(std::span<const LineVertex> v, std::size_t i,
+                                             Joint& last) {
+    Segment s;
+    const LineVertex& va = v[i];
+    const LineVertex& vb = v[i + 1];
+    s.a = va.pos, s.b = vb.pos;
+    const glm::vec2 d = s.b - s.a;
+    s.len = glm::length(d);
+    s.t = s.len > 0.0f ? d / s.len : glm::vec2(1.0f, 0.0f);
+    s.half = va.style.x, s.r = s.half + 0.5f;
+    s.mu0 = {}, s.mu1 = {};
+    s.side0 = 0, s.side1 = 0;
+    s.cut0 = false;
+    if (i == last.segment + 1) {
+        s.cut0 = last.cut, s.mu0 = last.mu, s.side0 = last.side;
+    } else {
+        s.cut0 = v[i - 1].pos != s.a && bisector(v[i - 1].pos, s.a, s.b, s.r, s.mu0, s.side0);
+    }
+    s.cut1 = v[i + 2].pos != s.b && bisector(s.a, s.b, v[i + 2].pos, s.r, s.mu1, s.side1);
+    last = {i, s.cut1, s.mu1, s.side1};
+    s.c0 = unpack(va.color);
+    const Rgb c1 = unpack(vb.color);
+    s.dr = c1.r - s.c0.r, s.dg = c1.g - s.c0.g, s.db = c1.b - s.c0.b;
+    s.ramp = va.color != vb.color;
+    s.inv_len = s.len > 0.0f ? 1.0f / s.len : 0.0f;
+    s.across_x = std::abs(s.t.x) > 1e-6f, s.across_y = std::abs(s.t.y) > 1e-6f;
+    s.inv_tx = s.across_x ? 1.0f / s.t.x : 0.0f;
+    s.inv_ty = s.across_y ? 1.0f / s.t.y : 0.0f;
+    return s;
+}
+
+/// The range [lo, hi] of X = x - a.x in the row dy = y - a.y where the pixel centres lie in
+/// the segment's rectangle u in [-r, len + r], |v| <= r (u along it from a, v across):
+/// t.x X + t.y dy in [-r, len + r] and t.x dy - t.y X in [-r, r]. False: none do.
+[[gnu::always_inline]] inline bool row_extent(const Segment& s, float dy, float& lo, float& hi) {
+    const glm::vec2 t = s.t;
+    const float r = s.r, len = s.len;
+    lo = -INFINITY, hi = INFINITY;
+    if (s.across_x) {
+        const float e0 = (-r - t.y * dy) * s.inv_tx, e1 = (len + r - t.y * dy) * s.inv_tx;
+        lo = std::max(lo, std::min(e0, e1));
+        hi = std::min(hi, std::max(e0, e1));
+    } else if (std::abs(t.y * dy - 0.5f * len) > 0.5f * len + r) {
+        return false;
+    }
+    if (s.across_y) {
+        const float e0 = (t.x * dy + r) * s.inv_ty, e1 = (t.x * dy - r) * s.inv_ty;
+        lo = std::max(lo, std::min(e0, e1));
+        hi = std::min(hi, std::max(e0, e1));
+    } else if (std::abs(t.x * dy) > r) {
+        return false;
+    }
+    return true;
+}
+
+/// Blends the segment into the pixels [x_lo, x_hi] of `row` (pixel centre height py), a lane
+/// group at a time; lanes past x_hi get alpha 0, and past the row's end are not touched.
+[[gnu::always_inline]] inline void shade_row(const Segment& s, std::uint8_t* row, int x_lo,
+                                             int x_hi, float py, int width) {
+    const glm::vec2 a = s.a, b = s.b, t = s.t;
+    const float dy = py - a.y, dy1 = py - b.y;
+    Floats lane_px;
+    for (int k = 0; k < lanes; ++k) lane_px[k] = static_cast<float>(k) + 0.5f;
+    for (int x0 = x_lo; x0 <= x_hi; x0 += lanes) {
+        const Floats px = lane_px + static_cast<float>(x0);
+        const Floats dx = px - a.x;
+        const Floats u = t.x * dx + t.y * dy;
+        const Floats w = t.x * dy - t.y * dx;
+        const Floats cu = min(max(u, splat(0.0f)), splat(s.len));
+        const Floats du = u - cu;
+        const Floats dist = sqrt(du * du + w * w);
+        Floats alpha = min(dist + 0.5f, splat(s.half)) - max(dist - 0.5f, splat(-s.half));
+        alpha = min(max(alpha, splat(0.0f)), splat(1.0f));
+        Ints inside = px < static_cast<float>(x_hi + 1);
+        if (s.cut0) inside &= s.side0 * (s.mu0.x * dy - s.mu0.y * (px - a.x)) >= 0.0f;
+        if (s.cut1) inside &= s.side1 * (s.mu1.x * dy1 - s.mu1.y * (px - b.x)) < 0.0f;
+        alpha = inside ? alpha : splat(0.0f);
+        Floats cr = splat(s.c0.r), cg = splat(s.c0.g), cb = splat(s.c0.b);
+        if (s.ramp) {
+            const Floats f = cu * s.inv_len;
+            cr += s.dr * f, cg += s.dg * f, cb += s.db * f;
+        }
+        std::uint8_t* p = row + static_cast<std::size_t>(x0) * 4;
+        if (x0 + lanes <= width) {
+            Words dst;
+            std::memcpy(&dst, p, sizeof dst);
+            dst = blend(dst, alpha, cr, cg, cb);
+            std::memcpy(p, &dst, sizeof dst);
+        } else {  // the row's own pixels only
+            Words dst{};
+            const auto n = static_cast<std::size_t>(width - x0) * 4;
+            std::memcpy(&dst, p, n);
+            dst = blend(dst, alpha, cr, cg, cb);
+            std::memcpy(p, &dst, n);
+        }
+    }
+}
+
 }  // namespace
 
 void CpuLines::draw(std::span<const LineVertex> v, std::span<const LineRange> lines,
@@ -135,110 +258,28 @@ void CpuLines::draw(std::span<const LineVertex> v, std::span<const LineRange> li
         const int band_y0 = band * band_rows;
         const int band_y1 = std::min(height, band_y0 + band_rows);
         const std::uint32_t end = bin_start_[static_cast<std::size_t>(band) + 1];
-        std::size_t last = 0;  // the previous entry's segment, and its joint at b
-        bool last_cut = false;
-        glm::vec2 last_mu{};
-        float last_side = 0;
+        Joint last;
         for (std::uint32_t e = bin_start_[static_cast<std::size_t>(band)]; e < end; ++e) {
             if (e + 8 < end) {  // the vertices of a segment a few ahead: misses, otherwise
                 const LineVertex* ahead = &v[entries_[e + 8]];
                 __builtin_prefetch(ahead - 1);
                 __builtin_prefetch(ahead + 2);
             }
-            const std::size_t i = entries_[e];
-            const LineVertex& va = v[i];
-            const LineVertex& vb = v[i + 1];
-            const glm::vec2 a = va.pos, b = vb.pos, d = b - a;
-            const float len = glm::length(d);
-            const glm::vec2 t = len > 0.0f ? d / len : glm::vec2(1.0f, 0.0f);
-            const float half = va.style.x, r = half + 0.5f;
-            // Gentle joints are cut on their bisector (see bisector()); caps, sharp turns and
-            // short neighbours overlap as round joins, as in polyline.geom.
-            // The joint at a is the one at the previous segment's b when that was the entry
-            // before: taken over, not computed again.
-            glm::vec2 mu0{}, mu1{};
-            float side0 = 0, side1 = 0;
-            bool cut0 = false;
-            if (i == last + 1) {
-                cut0 = last_cut, mu0 = last_mu, side0 = last_side;
-            } else {
-                cut0 = v[i - 1].pos != a && bisector(v[i - 1].pos, a, b, r, mu0, side0);
-            }
-            const bool cut1 = v[i + 2].pos != b && bisector(a, b, v[i + 2].pos, r, mu1, side1);
-            last = i, last_cut = cut1, last_mu = mu1, last_side = side1;
-            const Rgb c0 = unpack(va.color), c1 = unpack(vb.color);
-            const float dr = c1.r - c0.r, dg = c1.g - c0.g, db = c1.b - c0.b;
-            const bool ramp = va.color != vb.color;
-            const float inv_len = len > 0.0f ? 1.0f / len : 0.0f;
-
-            // Rows of the capsule's box in this band; in each row, the pixel centres inside
-            // the rectangle u in [-r, len + r], |v| <= r (u along the segment from a, v across).
-            const int y_lo = std::max(band_y0, clamp_floor(std::min(a.y, b.y) - r, 0, height - 1));
+            const Segment s = set_up(v, entries_[e], last);
+            // Rows of the capsule's box in this band.
+            const int y_lo =
+                std::max(band_y0, clamp_floor(std::min(s.a.y, s.b.y) - s.r, 0, height - 1));
             const int y_hi =
-                std::min(band_y1 - 1, clamp_floor(std::max(a.y, b.y) + r, 0, height - 1));
-            const bool across_x = std::abs(t.x) > 1e-6f, across_y = std::abs(t.y) > 1e-6f;
-            const float inv_tx = across_x ? 1.0f / t.x : 0.0f;
-            const float inv_ty = across_y ? 1.0f / t.y : 0.0f;
+                std::min(band_y1 - 1, clamp_floor(std::max(s.a.y, s.b.y) + s.r, 0, height - 1));
             for (int y = y_lo; y <= y_hi; ++y) {
                 const float py = static_cast<float>(y) + 0.5f;
-                const float dy = py - a.y;
-                // X = x - a.x within [lo, hi]: t.x X + t.y dy in [-r, len + r] and
-                // t.x dy - t.y X in [-r, r].
-                float lo = -INFINITY, hi = INFINITY;
-                if (across_x) {
-                    const float e0 = (-r - t.y * dy) * inv_tx, e1 = (len + r - t.y * dy) * inv_tx;
-                    lo = std::max(lo, std::min(e0, e1));
-                    hi = std::min(hi, std::max(e0, e1));
-                } else if (std::abs(t.y * dy - 0.5f * len) > 0.5f * len + r) {
-                    continue;
-                }
-                if (across_y) {
-                    const float e0 = (t.x * dy + r) * inv_ty, e1 = (t.x * dy - r) * inv_ty;
-                    lo = std::max(lo, std::min(e0, e1));
-                    hi = std::min(hi, std::max(e0, e1));
-                } else if (std::abs(t.x * dy) > r) {
-                    continue;
-                }
-                const int x_lo = clamp_floor(a.x + lo - 0.5f, 0, width - 1);
-                const int x_hi = clamp_floor(a.x + hi + 0.5f, -1, width - 1);
+                float lo = 0, hi = 0;
+                if (!row_extent(s, py - s.a.y, lo, hi)) continue;
+                const int x_lo = clamp_floor(s.a.x + lo - 0.5f, 0, width - 1);
+                const int x_hi = clamp_floor(s.a.x + hi + 0.5f, -1, width - 1);
                 std::uint8_t* row =
                     pixels.data() + static_cast<std::size_t>(height - 1 - y) * row_bytes;
-                Floats lane_px;
-                for (int k = 0; k < lanes; ++k) lane_px[k] = static_cast<float>(k) + 0.5f;
-                const float dy1 = py - b.y;
-                for (int x0 = x_lo; x0 <= x_hi; x0 += lanes) {
-                    const Floats px = lane_px + static_cast<float>(x0);
-                    const Floats dx = px - a.x;
-                    const Floats u = t.x * dx + t.y * dy;
-                    const Floats w = t.x * dy - t.y * dx;
-                    const Floats cu = min(max(u, splat(0.0f)), splat(len));
-                    const Floats du = u - cu;
-                    const Floats dist = sqrt(du * du + w * w);
-                    Floats alpha = min(dist + 0.5f, splat(half)) - max(dist - 0.5f, splat(-half));
-                    alpha = min(max(alpha, splat(0.0f)), splat(1.0f));
-                    Ints inside = px < static_cast<float>(x_hi + 1);
-                    if (cut0) inside &= side0 * (mu0.x * dy - mu0.y * (px - a.x)) >= 0.0f;
-                    if (cut1) inside &= side1 * (mu1.x * dy1 - mu1.y * (px - b.x)) < 0.0f;
-                    alpha = inside ? alpha : splat(0.0f);
-                    Floats cr = splat(c0.r), cg = splat(c0.g), cb = splat(c0.b);
-                    if (ramp) {
-                        const Floats f = cu * inv_len;
-                        cr += dr * f, cg += dg * f, cb += db * f;
-                    }
-                    std::uint8_t* p = row + static_cast<std::size_t>(x0) * 4;
-                    if (x0 + lanes <= width) {
-                        Words dst;
-                        std::memcpy(&dst, p, sizeof dst);
-                        dst = blend(dst, alpha, cr, cg, cb);
-                        std::memcpy(p, &dst, sizeof dst);
-                    } else {  // the row's own pixels only
-                        Words dst{};
-                        const auto n = static_cast<std::size_t>(width - x0) * 4;
-                        std::memcpy(&dst, p, n);
-                        dst = blend(dst, alpha, cr, cg, cb);
-                        std::memcpy(p, &dst, n);
-                    }
-                }
+                shade_row(s, row, x_lo, x_hi, py, width);
             }
         }
     };
