@@ -226,6 +226,265 @@ std::vector<Cell> cells(const Figure& f, const Theme& t, int width, int height) 
     return out;
 }
 
+/// What the drawing of one figure shares.
+struct Painter {
+    render::Canvas& canvas;
+    const Theme& t;
+    const text::Font& font;
+
+    void text(const std::string& str, vec2 at, float size, HAlign h, VAlign v, Color c,
+              bool vertical = false) const {
+        if (str.empty()) return;
+        canvas.text(str, at,
+                    TextStyle{.size_px = size, .halign = h, .valign = v, .vertical = vertical}, c);
+    }
+};
+
+/// The index of a panel's first piece (series of an animation chunk): the series before it are
+/// drawn in the under pass, the ones after it in the over pass.
+std::size_t first_piece(const Panel& p) {
+    std::size_t k = 0;
+    while (k < p.series.size() && p.series[k].chunk < 0) ++k;
+    return k;
+}
+
+/// Arrows from `from` to `to`, each a line and a head; those not inside the plot are left out.
+void draw_arrows(const Painter& d, const Panel& p, const PanelGeometry& g, const Rect& r) {
+    for (const Arrow& a : p.arrows) {
+        const vec2 b = g.to_pixel(a.to), f0 = g.to_pixel(a.from);
+        if (!finite(b) || !finite(f0) || !inside(b, r) || !inside(f0, r)) continue;
+        const vec2 dir = b - f0;
+        const float len = std::sqrt(dir.x * dir.x + dir.y * dir.y);
+        if (len < 1e-3f) continue;
+        const vec2 u = dir / len, nrm(-u.y, u.x);
+        const float head = a.head;
+        const vec2 base = b - u * head;
+        if (len > head) {
+            d.canvas.line(f0, base + u * (0.3f * head),
+                          render::LineStyle{.width = a.width, .color = a.color});
+        }
+        const vec2 tri[3] = {b, base + nrm * (0.45f * head), base - nrm * (0.45f * head)};
+        d.canvas.polygon(tri, a.color);
+    }
+}
+
+void draw_markers(const Painter& d, const Panel& p, const PanelGeometry& g, const Rect& r) {
+    for (const Markers& mk : p.markers) {
+        std::vector<vec2> pts;
+        for (dvec2 q : mk.points) {
+            const vec2 pp = g.to_pixel(q);
+            if (finite(pp) && inside(pp, r)) pts.push_back(pp);
+        }
+        d.canvas.markers(pts, mk.style);
+    }
+}
+
+/// The panel's title and axis labels.
+void draw_labels(const Painter& d, const Panel& p, const Rect& r, const Cell& cell,
+                 const Metrics& m) {
+    const Theme& t = d.t;
+    d.text(p.title, cell.title_anchor, t.panel_title_size, HAlign::center, VAlign::baseline,
+           t.text);
+    d.text(p.x.label, {0.5f * (r.min.x + r.max.x), r.max.y + m.bottom - t.label_size * 0.35f},
+           t.label_size, HAlign::center, VAlign::bottom, t.text);
+    d.text(p.y.label, {r.min.x - m.left + t.label_size * 0.2f, 0.5f * (r.min.y + r.max.y)},
+           t.label_size, HAlign::center, VAlign::top, t.text, true);
+}
+
+/// Notes, each on a box of the legend's fill so that curves under it do not hide it; the boxes.
+std::vector<text::TextBox> draw_notes(const Painter& d, const Panel& p, const PanelGeometry& g,
+                                      const Rect& r) {
+    const Theme& t = d.t;
+    std::vector<text::TextBox> boxes;
+    for (const Note& note : p.notes) {
+        vec2 at = note.in_data ? g.to_pixel(note.at)
+                               : vec2(r.min.x + static_cast<float>(note.at.x) * r.w(),
+                                      r.min.y + static_cast<float>(note.at.y) * r.h());
+        if (!finite(at) || note.text.empty()) continue;
+        const float size = note.size > 0 ? note.size : t.annotation_size;
+        text::TextBox box = d.font.measure(
+            note.text, at,
+            TextStyle{.size_px = size, .halign = note.halign, .valign = note.valign});
+        const float pad = 0.25f * size;
+        box.min -= pad;
+        box.max += pad;
+        boxes.push_back(box);
+        // Not on a transparent background: a slide's own colour would show the box.
+        if (t.background.a >= 1.0f) d.canvas.rect(box.min, box.max, t.legend_fill);
+        d.text(note.text, at, size, note.halign, note.valign, note.color.value_or(t.text));
+    }
+    return boxes;
+}
+
+struct LegendEntry {
+    std::string label;
+    Color color;
+    float dash, gap;
+    bool marker;
+    render::MarkerStyle ms;
+};
+
+std::vector<LegendEntry> legend_entries(const Panel& p) {
+    std::vector<LegendEntry> entries;
+    for (const Series& ser : p.series)
+        if (!ser.label.empty())
+            entries.push_back({ser.label, ser.color, ser.dash, ser.gap, false, {}});
+    for (const Markers& mk : p.markers)
+        if (!mk.label.empty()) entries.push_back({mk.label, mk.style.fill, 0, 0, true, mk.style});
+    return entries;
+}
+
+/// The top-left of a w x h legend box in corner `c` of the plot.
+vec2 legend_origin(Corner c, const Rect& r, vec2 size) {
+    const bool right = c == Corner::top_right || c == Corner::bottom_right;
+    const bool top = c == Corner::top_right || c == Corner::top_left;
+    return vec2(right ? r.max.x - 10 - size.x : r.min.x + 10,
+                top ? r.min.y + 10 : r.max.y - 10 - size.y);
+}
+
+/// How much a legend box at `lo` hides: curve segments crossing it (counted up to `limit`),
+/// a note under it as a million.
+std::size_t legend_hides(const Panel& p, const PanelGeometry& g, vec2 lo, vec2 size,
+                         const std::vector<text::TextBox>& notes, std::size_t limit) {
+    const vec2 hi = lo + size;
+    std::size_t n = 0;
+    for (const text::TextBox& b : notes) {
+        if (b.min.x < hi.x && b.max.x > lo.x && b.min.y < hi.y && b.max.y > lo.y) n += 1000000;
+    }
+    const Rect box{lo, hi};
+    for (const Series& ser : p.series) {  // segments through the box
+        vec2 a = ser.points.empty() ? vec2(0) : g.to_pixel(ser.points[0]);
+        for (std::size_t k = 1; k < ser.points.size() && n < limit; ++k) {
+            const vec2 b = g.to_pixel(ser.points[k]);
+            vec2 ca = a, cb = b;
+            if (std::max(a.x, b.x) >= lo.x && std::min(a.x, b.x) <= hi.x &&
+                std::max(a.y, b.y) >= lo.y && std::min(a.y, b.y) <= hi.y && finite(a) &&
+                finite(b) && clip_segment(ca, cb, box)) {
+                ++n;
+            }
+            a = b;
+        }
+    }
+    return n;
+}
+
+/// The panel's legend corner, unless fewer curve segments cross another one (and no note).
+Corner legend_corner(const Panel& p, const PanelGeometry& g, const Rect& r, vec2 size,
+                     const std::vector<text::TextBox>& notes) {
+    Corner corner = p.legend_corner;
+    std::size_t least =
+        p.legend_moves ? legend_hides(p, g, legend_origin(corner, r, size), size, notes, SIZE_MAX)
+                       : 0;
+    for (const Corner c :
+         {Corner::top_right, Corner::top_left, Corner::bottom_right, Corner::bottom_left}) {
+        if (least == 0) break;
+        if (c == p.legend_corner) continue;
+        const std::size_t n = legend_hides(p, g, legend_origin(c, r, size), size, notes, least);
+        if (n < least) least = n, corner = c;
+    }
+    return corner;
+}
+
+/// The legend, in a corner inside the panel.
+void draw_legend(const Painter& d, const Panel& p, const PanelGeometry& g, const Rect& r,
+                 const std::vector<text::TextBox>& notes) {
+    const Theme& t = d.t;
+    const std::vector<LegendEntry> entries = legend_entries(p);
+    if (entries.empty()) return;
+    const float row = t.legend_size * 1.45f, sample = t.legend_size * 2.0f;
+    float text_w = 0;
+    for (const LegendEntry& e : entries) {
+        const text::TextBox b =
+            d.font.measure(e.label, {0, 0}, TextStyle{.size_px = t.legend_size});
+        text_w = std::max(text_w, b.width());
+    }
+    const float pad = t.legend_size * 0.5f;
+    const vec2 size(pad * 3 + sample + text_w,
+                    pad * 2 + row * static_cast<float>(entries.size()) - t.legend_size * 0.45f);
+    const vec2 bmin = legend_origin(legend_corner(p, g, r, size, notes), r, size);
+    d.canvas.rect(bmin, bmin + size, t.legend_fill, with_alpha(t.frame, 0.35f), 1.0f);
+    for (std::size_t k = 0; k < entries.size(); ++k) {
+        const LegendEntry& e = entries[k];
+        const float cy = bmin.y + pad + row * (static_cast<float>(k) + 0.5f) - t.legend_size * 0.2f;
+        if (e.marker) {
+            d.canvas.marker({bmin.x + pad + sample * 0.5f, cy}, e.ms);
+        } else {
+            d.canvas.line(
+                {bmin.x + pad, cy}, {bmin.x + pad + sample, cy},
+                render::LineStyle{
+                    .width = t.line_width, .color = e.color, .dash = e.dash, .gap = e.gap});
+        }
+        d.text(e.label, {bmin.x + pad * 2 + sample, cy}, t.legend_size, HAlign::left,
+               VAlign::middle, t.text);
+    }
+}
+
+/// A panel's background, grid, ticks, fills and the series before its first piece (all of them
+/// when the figure has no pieces).
+void draw_panel_under(const Painter& d, const Panel& p, const PanelGeometry& g, bool chunked,
+                      Scratch& scratch) {
+    const Theme& t = d.t;
+    render::Canvas& canvas = d.canvas;
+    const Rect r{g.min, g.max};
+    if (t.panel.a > 0) canvas.rect(r.min, r.max, t.panel);
+    // grid and ticks
+    const Ticks xt =
+        p.x.log ? log_ticks(g.x.first, g.x.second)
+                : nice_ticks(g.x.first, g.x.second, std::max(3, static_cast<int>(r.w() / 160)));
+    const Ticks yt =
+        p.y.log ? log_ticks(g.y.first, g.y.second)
+                : nice_ticks(g.y.first, g.y.second, std::max(3, static_cast<int>(r.h() / 110)));
+    const render::LineStyle grid{.width = 1.0f, .color = t.grid};
+    const render::LineStyle tick{.width = t.frame_width, .color = t.frame};
+    for (double v : xt.values) {
+        const float x = g.to_pixel({v, g.y.first}).x;
+        if (x < r.min.x - 0.5f || x > r.max.x + 0.5f) continue;
+        canvas.line({x, r.min.y}, {x, r.max.y}, grid);
+        canvas.line({x, r.max.y}, {x, r.max.y + 6}, tick);
+        d.text(p.x.log ? log_tick_label(v) : tick_label(v, xt.step),
+               {x, r.max.y + 8 + t.tick_size * 0.2f}, t.tick_size, HAlign::center, VAlign::top,
+               t.muted);
+    }
+    for (double v : yt.values) {
+        const float yy = g.to_pixel({g.x.first, v}).y;
+        if (yy < r.min.y - 0.5f || yy > r.max.y + 0.5f) continue;
+        canvas.line({r.min.x, yy}, {r.max.x, yy}, grid);
+        canvas.line({r.min.x - 6, yy}, {r.min.x, yy}, tick);
+        d.text(p.y.log ? log_tick_label(v) : tick_label(v, yt.step), {r.min.x - 10, yy},
+               t.tick_size, HAlign::right, VAlign::middle, t.muted);
+    }
+    // content, clipped to the plot rectangle
+    for (const Fill& fill : p.fills) {
+        std::vector<vec2> poly;
+        for (dvec2 q : fill.polygon) poly.push_back(g.to_pixel(q));
+        poly = clip_polygon(std::move(poly), r);
+        if (poly.size() >= 3) canvas.polygon(poly, fill.fill, fill.outline);
+    }
+    const std::size_t pieces = first_piece(p);
+    for (std::size_t k = 0; k < pieces; ++k) draw_series(canvas, p.series[k], g, scratch);
+    if (!chunked) {
+        for (std::size_t k = pieces; k < p.series.size(); ++k)
+            draw_series(canvas, p.series[k], g, scratch);
+    }
+}
+
+/// What is drawn over a panel's series: the series after its pieces that are not pieces,
+/// arrows, markers, the frame, labels, notes and the legend.
+void draw_panel_over(const Painter& d, const Panel& p, const PanelGeometry& g, const Cell& cell,
+                     const Metrics& m, bool chunked, Scratch& scratch) {
+    const Rect r{g.min, g.max};
+    if (chunked) {
+        for (std::size_t k = first_piece(p); k < p.series.size(); ++k)
+            if (p.series[k].chunk < 0) draw_series(d.canvas, p.series[k], g, scratch);
+    }
+    draw_arrows(d, p, g, r);
+    draw_markers(d, p, g, r);
+    d.canvas.rect(r.min, r.max, {0, 0, 0, 0}, d.t.frame, d.t.frame_width);
+    draw_labels(d, p, r, cell, m);
+    const std::vector<text::TextBox> notes = draw_notes(d, p, g, r);
+    if (p.legend) draw_legend(d, p, g, r, notes);
+}
+
 }  // namespace
 
 glm::vec2 PanelGeometry::to_pixel(glm::dvec2 p) const {
@@ -286,12 +545,7 @@ FigureLayout draw_figure(const Figure& f, const Theme& t, render::Canvas& canvas
     const FigureLayout layout = layout_figure(f, t, font, width, height);
     const std::vector<Cell> cs = cells(f, t, width, height);
     const Metrics m = metrics(f, t, static_cast<float>(width));
-    auto text = [&](const std::string& str, vec2 at, float size, HAlign h, VAlign v, Color c,
-                    bool vertical = false) {
-        if (str.empty()) return;
-        canvas.text(str, at,
-                    TextStyle{.size_px = size, .halign = h, .valign = v, .vertical = vertical}, c);
-    };
+    const Painter d{canvas, t, font};
 
     canvas.clear(t.background);
     Scratch scratch;
@@ -303,224 +557,18 @@ FigureLayout draw_figure(const Figure& f, const Theme& t, render::Canvas& canvas
         // the titles belong to the under pass
     } else if (!f.title.empty()) {
         y += t.title_size;
-        text(f.title, {m.margin, y}, t.title_size, HAlign::left, VAlign::baseline, t.text);
+        d.text(f.title, {m.margin, y}, t.title_size, HAlign::left, VAlign::baseline, t.text);
         y += t.title_size * 0.35f;
     }
     if (!f.subtitle.empty() && (!chunked || parts.under)) {
         y += t.subtitle_size;
-        text(f.subtitle, {m.margin, y}, t.subtitle_size, HAlign::left, VAlign::baseline, t.muted);
+        d.text(f.subtitle, {m.margin, y}, t.subtitle_size, HAlign::left, VAlign::baseline, t.muted);
     }
-
-    // a panel's series before its first piece are drawn in the under pass, after it in the over
-    const auto first_piece = [](const Panel& p) {
-        std::size_t k = 0;
-        while (k < p.series.size() && p.series[k].chunk < 0) ++k;
-        return k;
-    };
     const auto under_pass = [&](std::size_t i) {
-        const Panel& p = f.panels[i];
-        const PanelGeometry& g = layout.panels[i];
-        const Rect r{g.min, g.max};
-        const PanelGeometry& gp = g;
-        const Rect& rp = r;
-
-        if (t.panel.a > 0) canvas.rect(rp.min, rp.max, t.panel);
-        // grid and ticks
-        const Ticks xt =
-            p.x.log ? log_ticks(g.x.first, g.x.second)
-                    : nice_ticks(g.x.first, g.x.second, std::max(3, static_cast<int>(r.w() / 160)));
-        const Ticks yt =
-            p.y.log ? log_ticks(g.y.first, g.y.second)
-                    : nice_ticks(g.y.first, g.y.second, std::max(3, static_cast<int>(r.h() / 110)));
-        const render::LineStyle grid{.width = 1.0f, .color = t.grid};
-        const render::LineStyle tick{.width = t.frame_width, .color = t.frame};
-        for (double v : xt.values) {
-            const float x = gp.to_pixel({v, g.y.first}).x;
-            if (x < rp.min.x - 0.5f || x > rp.max.x + 0.5f) continue;
-            canvas.line({x, rp.min.y}, {x, rp.max.y}, grid);
-            canvas.line({x, rp.max.y}, {x, rp.max.y + 6}, tick);
-            text(p.x.log ? log_tick_label(v) : tick_label(v, xt.step),
-                 {x, r.max.y + 8 + t.tick_size * 0.2f}, t.tick_size, HAlign::center, VAlign::top,
-                 t.muted);
-        }
-        for (double v : yt.values) {
-            const float yy = gp.to_pixel({g.x.first, v}).y;
-            if (yy < rp.min.y - 0.5f || yy > rp.max.y + 0.5f) continue;
-            canvas.line({rp.min.x, yy}, {rp.max.x, yy}, grid);
-            canvas.line({rp.min.x - 6, yy}, {rp.min.x, yy}, tick);
-            text(p.y.log ? log_tick_label(v) : tick_label(v, yt.step), {r.min.x - 10, yy},
-                 t.tick_size, HAlign::right, VAlign::middle, t.muted);
-        }
-        // content, clipped to the plot rectangle
-        for (const Fill& fill : p.fills) {
-            std::vector<vec2> poly;
-            for (dvec2 q : fill.polygon) poly.push_back(gp.to_pixel(q));
-            poly = clip_polygon(std::move(poly), rp);
-            if (poly.size() >= 3) {
-                std::optional<render::LineStyle> outline = fill.outline;
-                canvas.polygon(poly, fill.fill, outline);
-            }
-        }
-        const std::size_t pieces = first_piece(p);
-        for (std::size_t k = 0; k < pieces; ++k) draw_series(canvas, p.series[k], gp, scratch);
-        if (!chunked) {
-            for (std::size_t k = pieces; k < p.series.size(); ++k)
-                draw_series(canvas, p.series[k], gp, scratch);
-        }
+        draw_panel_under(d, f.panels[i], layout.panels[i], chunked, scratch);
     };
     const auto over_pass = [&](std::size_t i) {
-        const Panel& p = f.panels[i];
-        const PanelGeometry& g = layout.panels[i];
-        const Rect r{g.min, g.max};
-        const PanelGeometry& gp = g;
-        const Rect& rp = r;
-        if (chunked) {
-            for (std::size_t k = first_piece(p); k < p.series.size(); ++k)
-                if (p.series[k].chunk < 0) draw_series(canvas, p.series[k], gp, scratch);
-        }
-        for (const Arrow& a : p.arrows) {
-            const vec2 b = gp.to_pixel(a.to), f0 = gp.to_pixel(a.from);
-            if (!finite(b) || !finite(f0) || !inside(b, rp) || !inside(f0, rp)) continue;
-            const vec2 d = b - f0;
-            const float len = std::sqrt(d.x * d.x + d.y * d.y);
-            if (len < 1e-3f) continue;
-            const vec2 u = d / len, nrm(-u.y, u.x);
-            const float head = a.head;
-            const vec2 base = b - u * head;
-            if (len > head) {
-                canvas.line(f0, base + u * (0.3f * head),
-                            render::LineStyle{.width = a.width, .color = a.color});
-            }
-            const vec2 tri[3] = {b, base + nrm * (0.45f * head), base - nrm * (0.45f * head)};
-            canvas.polygon(tri, a.color);
-        }
-        for (const Markers& mk : p.markers) {
-            std::vector<vec2> pts;
-            for (dvec2 q : mk.points) {
-                const vec2 pp = gp.to_pixel(q);
-                if (finite(pp) && inside(pp, rp)) pts.push_back(pp);
-            }
-            render::MarkerStyle st = mk.style;
-
-            canvas.markers(pts, st);
-        }
-        canvas.rect(rp.min, rp.max, {0, 0, 0, 0}, t.frame, t.frame_width);
-        // labels
-        text(p.title, cs[i].title_anchor, t.panel_title_size, HAlign::center, VAlign::baseline,
-             t.text);
-        text(p.x.label, {0.5f * (r.min.x + r.max.x), r.max.y + m.bottom - t.label_size * 0.35f},
-             t.label_size, HAlign::center, VAlign::bottom, t.text);
-        text(p.y.label, {r.min.x - m.left + t.label_size * 0.2f, 0.5f * (r.min.y + r.max.y)},
-             t.label_size, HAlign::center, VAlign::top, t.text, true);
-        // notes, each on a box of the legend's fill so that curves under it do not hide it
-        std::vector<text::TextBox> note_boxes;
-        for (const Note& note : p.notes) {
-            vec2 at = note.in_data ? gp.to_pixel(note.at)
-                                   : vec2(r.min.x + static_cast<float>(note.at.x) * r.w(),
-                                          r.min.y + static_cast<float>(note.at.y) * r.h());
-            if (!finite(at) || note.text.empty()) continue;
-            const float size = note.size > 0 ? note.size : t.annotation_size;
-            text::TextBox box = font.measure(
-                note.text, at,
-                TextStyle{.size_px = size, .halign = note.halign, .valign = note.valign});
-            const float pad = 0.25f * size;
-            box.min -= pad;
-            box.max += pad;
-            note_boxes.push_back(box);
-            // Not on a transparent background: a slide's own colour would show the box.
-            if (t.background.a >= 1.0f) canvas.rect(box.min, box.max, t.legend_fill);
-            text(note.text, at, size, note.halign, note.valign, note.color.value_or(t.text));
-        }
-        // legend: in a corner inside the panel
-        if (p.legend) {
-            struct Entry {
-                std::string label;
-                Color color;
-                float dash, gap;
-                bool marker;
-                render::MarkerStyle ms;
-            };
-            std::vector<Entry> entries;
-            for (const Series& ser : p.series)
-                if (!ser.label.empty())
-                    entries.push_back({ser.label, ser.color, ser.dash, ser.gap, false, {}});
-            for (const Markers& mk : p.markers)
-                if (!mk.label.empty())
-                    entries.push_back({mk.label, mk.style.fill, 0, 0, true, mk.style});
-            if (!entries.empty()) {
-                const float row = t.legend_size * 1.45f, sample = t.legend_size * 2.0f;
-                float text_w = 0;
-                for (const Entry& e : entries) {
-                    const text::TextBox b =
-                        font.measure(e.label, {0, 0}, TextStyle{.size_px = t.legend_size});
-                    text_w = std::max(text_w, b.width());
-                }
-                const float pad = t.legend_size * 0.5f;
-                const float w = pad * 3 + sample + text_w;
-                const float h =
-                    pad * 2 + row * static_cast<float>(entries.size()) - t.legend_size * 0.45f;
-                // The panel's corner, unless fewer curve segments cross another one (and no note).
-                auto box_at = [&](Corner c) {
-                    const bool right = c == Corner::top_right || c == Corner::bottom_right;
-                    const bool top = c == Corner::top_right || c == Corner::top_left;
-                    return vec2(right ? r.max.x - 10 - w : r.min.x + 10,
-                                top ? r.min.y + 10 : r.max.y - 10 - h);
-                };
-                auto hidden = [&](vec2 lo, std::size_t limit) {
-                    const vec2 hi = lo + vec2(w, h);
-                    std::size_t n = 0;
-                    for (const text::TextBox& b : note_boxes) {
-                        if (b.min.x < hi.x && b.max.x > lo.x && b.min.y < hi.y && b.max.y > lo.y)
-                            n += 1000000;
-                    }
-                    const Rect box{lo, hi};
-                    for (const Series& ser : p.series) {  // segments through the box
-                        vec2 a = ser.points.empty() ? vec2(0) : gp.to_pixel(ser.points[0]);
-                        for (std::size_t k = 1; k < ser.points.size() && n < limit; ++k) {
-                            const vec2 b = gp.to_pixel(ser.points[k]);
-                            vec2 ca = a, cb = b;
-                            if (std::max(a.x, b.x) >= lo.x && std::min(a.x, b.x) <= hi.x &&
-                                std::max(a.y, b.y) >= lo.y && std::min(a.y, b.y) <= hi.y &&
-                                finite(a) && finite(b) && clip_segment(ca, cb, box)) {
-                                ++n;
-                            }
-                            a = b;
-                        }
-                    }
-                    return n;
-                };
-                Corner corner = p.legend_corner;
-                std::size_t least = p.legend_moves ? hidden(box_at(corner), SIZE_MAX) : 0;
-                for (const Corner c : {Corner::top_right, Corner::top_left, Corner::bottom_right,
-                                       Corner::bottom_left}) {
-                    if (least == 0) break;
-                    if (c == p.legend_corner) continue;
-                    const std::size_t n = hidden(box_at(c), least);
-                    if (n < least) least = n, corner = c;
-                }
-                const vec2 bmin = box_at(corner);
-                const vec2 bmax = bmin + vec2(w, h);
-                canvas.rect(bmin, bmax, t.legend_fill, with_alpha(t.frame, 0.35f), 1.0f);
-                for (std::size_t k = 0; k < entries.size(); ++k) {
-                    const Entry& e = entries[k];
-                    const float cy =
-                        bmin.y + pad + row * (static_cast<float>(k) + 0.5f) - t.legend_size * 0.2f;
-                    if (e.marker) {
-                        render::MarkerStyle st = e.ms;
-
-                        canvas.marker({bmin.x + pad + sample * 0.5f, cy}, st);
-                    } else {
-                        canvas.line({bmin.x + pad, cy}, {bmin.x + pad + sample, cy},
-                                    render::LineStyle{.width = t.line_width,
-                                                      .color = e.color,
-                                                      .dash = e.dash,
-                                                      .gap = e.gap});
-                    }
-                    text(e.label, {bmin.x + pad * 2 + sample, cy}, t.legend_size, HAlign::left,
-                         VAlign::middle, t.text);
-                }
-            }
-        }
+        draw_panel_over(d, f.panels[i], layout.panels[i], cs[i], m, chunked, scratch);
     };
     if (!chunked) {
         for (std::size_t i = 0; i < f.panels.size(); ++i) under_pass(i), over_pass(i);
