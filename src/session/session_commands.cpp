@@ -173,6 +173,101 @@ std::string toml_of(const json& v) {
     }
 }
 
+/// The fields of one JSON command, and the ones read so far (the fields it takes).
+class JsonFields {
+  public:
+    JsonFields(const json& j, std::string name) : j_(j), name_(std::move(name)) {}
+
+    const json* field(const char* name) {
+        allowed_.insert(name);
+        const auto it = j_.find(name);
+        return it == j_.end() ? nullptr : &*it;
+    }
+    [[noreturn]] void fail(const std::string& what) const {
+        throw InvalidInput(name_ + ": " + what);
+    }
+    std::string string_field(const char* name, bool required) {
+        const json* f = field(name);
+        if (!f) {
+            if (required) fail(std::string("expected \"") + name + "\"");
+            return std::string();
+        }
+        if (!f->is_string()) fail(std::string("\"") + name + "\" must be a string");
+        return f->get<std::string>();
+    }
+    /// Refuses a field no read asked for, naming the ones that were.
+    void check_unknown() const {
+        for (const auto& [k, v] : j_.items()) {
+            if (allowed_.count(k)) continue;
+            std::string fields;
+            for (const std::string& a : allowed_) {
+                if (a != "cmd" && a != "id") fields += (fields.empty() ? "" : ", ") + a;
+            }
+            fail("unknown field \"" + k + "\" (" +
+                 (fields.empty() ? std::string("it takes none") : "fields: " + fields) + ")");
+        }
+    }
+
+  private:
+    const json& j_;
+    std::string name_;
+    std::set<std::string> allowed_ = {"cmd", "id"};
+};
+
+json parse_json_object(std::string_view line) {
+    json j;
+    try {
+        j = json::parse(line);
+    } catch (const json::parse_error& e) {
+        std::string what = e.what();
+        if (const std::size_t at = what.find("] "); at != std::string::npos) what.erase(0, at + 2);
+        throw InvalidInput("invalid JSON: " + what);
+    }
+    if (!j.is_object()) throw InvalidInput("expected a JSON object such as {\"cmd\":\"show\"}");
+    return j;
+}
+
+/// scheme's "names": a string or an array of strings, as the comma-separated list.
+std::string scheme_names_arg(JsonFields& fields) {
+    const json* names = fields.field("names");
+    if (!names) fields.fail("expected \"names\": a string or an array of scheme names");
+    if (names->is_string()) return names->get<std::string>();
+    if (!names->is_array()) fields.fail("\"names\" must be a string or an array of strings");
+    std::string args;
+    for (const json& x : *names) {
+        if (!x.is_string()) fields.fail("\"names\" must hold strings");
+        if (!args.empty()) args += ',';
+        args += x.get<std::string>();
+    }
+    return args;
+}
+
+/// The argument text of command `n` from the fields it takes.
+std::string json_args(const std::string& n, JsonFields& fields) {
+    if (n == "set") {
+        const std::string key = fields.string_field("key", true);
+        const json* value = fields.field("value");
+        if (!value || value->is_null()) fields.fail("expected \"value\"");
+        return key + " " + toml_of(*value);
+    }
+    if (n == "scheme") return scheme_names_arg(fields);
+    if (n == "step") {
+        const json* f = fields.field("n");
+        if (!f) return {};
+        if (!f->is_number_integer()) fields.fail("\"n\" must be an integer");
+        return f->dump();
+    }
+    if (n == "run") {
+        const json* f = fields.field("t");
+        if (!f || !f->is_number()) fields.fail("expected \"t\": simulated seconds");
+        return f->is_number_float() ? format_number(f->get<double>()) : f->dump();
+    }
+    if (n == "render") return fields.string_field("path", false);
+    if (n == "animate" || n == "save") return fields.string_field("path", true);
+    if (n == "help") return fields.string_field("command", false);
+    return {};
+}
+
 }  // namespace
 
 const std::vector<std::string>& command_names() {
@@ -217,15 +312,7 @@ Command parse_command(std::string_view line) {
 std::string toml_of_json(std::string_view text) { return toml_of(json::parse(text)); }
 
 Command parse_json_command(std::string_view line) {
-    json j;
-    try {
-        j = json::parse(line);
-    } catch (const json::parse_error& e) {
-        std::string what = e.what();
-        if (const std::size_t at = what.find("] "); at != std::string::npos) what.erase(0, at + 2);
-        throw InvalidInput("invalid JSON: " + what);
-    }
-    if (!j.is_object()) throw InvalidInput("expected a JSON object such as {\"cmd\":\"show\"}");
+    const json j = parse_json_object(line);
     Command c;
     if (const auto id = j.find("id"); id != j.end()) c.id = id->dump();
     const auto cmd = j.find("cmd");
@@ -233,70 +320,10 @@ Command parse_json_command(std::string_view line) {
         throw InvalidInput("expected \"cmd\": a command name such as \"show\"");
     }
     c.name = cmd->get<std::string>();
-    const CommandHelp* help = find_help(c.name);
-    if (!help) throw InvalidInput(unknown_command(c.name));
-    // The fields each command takes, and the argument text they make.
-    const std::string& n = c.name;
-    std::set<std::string> allowed = {"cmd", "id"};
-    const auto field = [&](const char* name) -> const json* {
-        allowed.insert(name);
-        const auto it = j.find(name);
-        return it == j.end() ? nullptr : &*it;
-    };
-    const auto fail = [&](const std::string& what) -> void { throw InvalidInput(n + ": " + what); };
-    const auto string_field = [&](const char* name, bool required) {
-        const json* f = field(name);
-        if (!f) {
-            if (required) fail(std::string("expected \"") + name + "\"");
-            return std::string();
-        }
-        if (!f->is_string()) fail(std::string("\"") + name + "\" must be a string");
-        return f->get<std::string>();
-    };
-    if (n == "set") {
-        const std::string key = string_field("key", true);
-        const json* value = field("value");
-        if (!value || value->is_null()) fail("expected \"value\"");
-        c.args = key + " " + toml_of(*value);
-    } else if (n == "scheme") {
-        const json* names = field("names");
-        if (!names) fail("expected \"names\": a string or an array of scheme names");
-        if (names->is_string()) {
-            c.args = names->get<std::string>();
-        } else if (names->is_array()) {
-            for (const json& x : *names) {
-                if (!x.is_string()) fail("\"names\" must hold strings");
-                c.args += (c.args.empty() ? "" : ",") + x.get<std::string>();
-            }
-        } else {
-            fail("\"names\" must be a string or an array of strings");
-        }
-    } else if (n == "step") {
-        if (const json* f = field("n")) {
-            if (!f->is_number_integer()) fail("\"n\" must be an integer");
-            c.args = f->dump();
-        }
-    } else if (n == "run") {
-        const json* f = field("t");
-        if (!f || !f->is_number()) fail("expected \"t\": simulated seconds");
-        c.args = f->is_number_float() ? format_number(f->get<double>()) : f->dump();
-    } else if (n == "render") {
-        c.args = string_field("path", false);
-    } else if (n == "animate" || n == "save") {
-        c.args = string_field("path", true);
-    } else if (n == "help") {
-        c.args = string_field("command", false);
-    }
-    for (const auto& [k, v] : j.items()) {
-        if (!allowed.count(k)) {
-            std::string fields;
-            for (const std::string& a : allowed) {
-                if (a != "cmd" && a != "id") fields += (fields.empty() ? "" : ", ") + a;
-            }
-            fail("unknown field \"" + k + "\" (" +
-                 (fields.empty() ? std::string("it takes none") : "fields: " + fields) + ")");
-        }
-    }
+    if (!find_help(c.name)) throw InvalidInput(unknown_command(c.name));
+    JsonFields fields(j, c.name);
+    c.args = json_args(c.name, fields);
+    fields.check_unknown();
     return c;
 }
 
