@@ -20,17 +20,7 @@ Eigen::Matrix2d step_matrix(const sim::Scheme& scheme, double dt, double m, doub
     return mat;
 }
 
-std::string_view verdict_name(Verdict verdict) {
-    switch (verdict) {
-        case Verdict::spirals_out:
-            return "spirals out";
-        case Verdict::spirals_in:
-            return "spirals in";
-        case Verdict::closed:
-            return "closed";
-    }
-    return "?";
-}
+std::string_view verdict_name(Verdict verdict) { return kVerdictNames.name_of(verdict); }
 
 StepAnalysis analyse_step(const sim::Scheme& scheme, double dt, double m, double k, double c,
                           double tolerance) {

@@ -4,6 +4,7 @@
 #include <Eigen/Dense>
 #include <string_view>
 
+#include "core/names.h"
 #include "sim/scheme.h"
 
 namespace phasespace::analysis {
@@ -14,6 +15,12 @@ Eigen::Matrix2d step_matrix(const sim::Scheme& scheme, double dt, double m, doub
 
 /// Whether orbits grow, shrink or keep their size.
 enum class Verdict { spirals_out, spirals_in, closed };
+
+inline constexpr auto kVerdictNames = name_table<Verdict>({
+    {Verdict::spirals_out, "spirals out"},
+    {Verdict::spirals_in, "spirals in"},
+    {Verdict::closed, "closed"},
+});
 
 /// "spirals out", "spirals in" or "closed".
 std::string_view verdict_name(Verdict verdict);

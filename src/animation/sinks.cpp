@@ -93,10 +93,7 @@ int png_workers() {
 
 AnimationFormat format_of(const std::filesystem::path& output) {
     const std::string ext = output.extension().string();
-    if (ext == ".gif") return AnimationFormat::gif;
-    if (ext == ".mp4") return AnimationFormat::mp4;
-    if (ext == ".webm") return AnimationFormat::webm;
-    return AnimationFormat::frames;
+    return kFormatExtensions.find(ext).value_or(AnimationFormat::frames);
 }
 
 std::unique_ptr<FrameSink> make_sink(const SinkParams& params) {

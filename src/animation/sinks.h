@@ -6,11 +6,19 @@
 #include <filesystem>
 #include <memory>
 
+#include "core/names.h"
 #include "io/image.h"
 
 namespace phasespace::animation {
 
 enum class AnimationFormat { frames, gif, mp4, webm };
+
+/// The file extensions of the formats that are one file (frames is a folder).
+inline constexpr auto kFormatExtensions = name_table<AnimationFormat>({
+    {AnimationFormat::gif, ".gif"},
+    {AnimationFormat::mp4, ".mp4"},
+    {AnimationFormat::webm, ".webm"},
+});
 
 /// The format a path's extension names: .gif, .mp4, .webm, anything else a folder of frames.
 AnimationFormat format_of(const std::filesystem::path& output);
