@@ -1,4 +1,9 @@
 #pragma once
+// The plot layer owns figures as data (panels of series, markers, fills, arrows and notes), their
+// layout (grid, ticks, legend placement, clipping) and the Canvas draws that make them, with
+// the theme's palette by registry colour slot. It may use core, text and render; it knows
+// nothing of springs, schemes or scenes (figure/ turns those into plots).
+//
 // A figure as data series in panels, and the layout that turns it into Canvas draws: axes with
 // nice ticks, labels, legends, clipping to the panel, small multiples in a grid.
 

@@ -1,4 +1,10 @@
 #pragma once
+// The scene layer owns the scene file: its data model (this header), the parser split by table
+// (parse_*.cpp over the located-error Reader of reader.h), --set overrides, the checks that
+// refuse what sim would reject before anything runs (validate.cpp), and writing a scene back
+// (write.cpp). It may use core, sim (scheme names, run parameters, ensembles) and toml; it
+// knows nothing of figures, rendering or the command line.
+//
 // A scene: everything one figure needs, read from a TOML file (see assets/docs/scene-format.md)
 // and validated, so that nothing downstream has to check it again.
 

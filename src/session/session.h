@@ -1,4 +1,9 @@
 #pragma once
+// The session layer owns `phasespace interactive`: a scene kept alive with its runs and canvas,
+// and the text and JSON commands that change, step, show, render and save it. It may use the
+// layers below it (core through animation: scene, figure, animation, analysis, render, io);
+// only app is above it, and app does the terminal I/O.
+//
 // An interactive session: one scene, its simulation and one GL canvas kept alive while the
 // scene is changed, stepped and looked at (`phasespace interactive`). No terminal I/O here:
 // the drivers (app/interactive.cpp) read commands and print replies.

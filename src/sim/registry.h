@@ -1,4 +1,10 @@
 #pragma once
+// The sim layer owns the physics of the mass-spring ensemble: the schemes (one file each under
+// schemes/, one step signature), this registry with the facts their users need, ensembles as
+// structure-of-arrays columns, runs over the thread pool, trajectories and the windowed
+// recording animations use. It may use only core (and Eigen); nothing here knows of files, GL
+// or plots.
+//
 // The scheme registry: every built-in scheme by name, plus explicit Runge-Kutta schemes of any
 // Butcher tableau named "tableau:A-rows:b". A scheme's facts (sim::SchemeInfo: name, title,
 // colour slot, order, kind, symplectic, modified energy) are set in its own file; adding a

@@ -1,4 +1,8 @@
 #pragma once
+// The toml layer owns what scene files and golden manifests share about TOML: toml++ behind one
+// include (include.h), this lexical guard in front of its parser, and literals for writing
+// (text.h). It may use only core.
+//
 // A lexical pre-check of scene text for what the TOML parser must not see. Debian 12's toml++
 // 3.3.0 reaches __builtin_unreachable (undefined behaviour) when it asks whether a non-ASCII
 // character in U+00A1-U+0499, U+2BCE-U+2FC7 or U+FB06-U+FEFE is whitespace
