@@ -121,6 +121,22 @@ struct GifWriter::State {
     void check(int result, const char* what) const {
         if (result == GIF_ERROR) fail(what, gif ? gif->Error : 0);
     }
+    /// The Graphics Control Extension (disposal, delay in 1/100 s, transparent index) and the
+    /// image descriptor of a frame's rectangle with its local colour map, which is freed.
+    void put_frame_header(int delay, int transparent, int x, int y, int w, int h,
+                          ColorMapObject* map) {
+        GraphicsControlBlock gcb{};
+        gcb.DisposalMode = alpha ? DISPOSE_BACKGROUND : DISPOSE_DO_NOT;
+        gcb.UserInputFlag = false;
+        gcb.DelayTime = delay;
+        gcb.TransparentColor = transparent;
+        GifByteType ext[4];
+        const std::size_t ext_len = EGifGCBToExtension(&gcb, ext);
+        int result = EGifPutExtension(gif, GRAPHICS_EXT_FUNC_CODE, static_cast<int>(ext_len), ext);
+        if (result != GIF_ERROR) result = EGifPutImageDesc(gif, x, y, w, h, false, map);
+        GifFreeMapObject(map);
+        check(result, "writing a frame");
+    }
 };
 
 GifWriter::GifWriter(std::filesystem::path destination, int width, int height, GifOptions options)
@@ -162,73 +178,81 @@ GifWriter::~GifWriter() {
     }
 }
 
-void GifWriter::add_frame(const Image& frame) {
-    State& s = *state_;
-    if (frame.width() != s.width || frame.height() != s.height) {
-        throw Error(s.file.destination().string() + ": frame " + std::to_string(frames_ + 1) +
-                    " is " + std::to_string(frame.width()) + "x" + std::to_string(frame.height()) +
-                    ", not " + std::to_string(s.width) + "x" + std::to_string(s.height));
-    }
-    const std::uint8_t* px = frame.bytes().data();
-    const std::size_t row_bytes = static_cast<std::size_t>(s.width) * 4;
-    const auto at = [&](int x, int y) {
+namespace {
+
+/// Which pixels of a frame go out: `changed` ones (all in the first frame and with
+/// transparency, else those whose RGB differs from the previous frame's) that are not `clear`
+/// (transparent, in a GIF with transparency).
+struct FramePixels {
+    const std::uint8_t* px;
+    const std::uint8_t* previous;
+    std::size_t row_bytes;
+    bool first, alpha;
+
+    std::size_t at(int x, int y) const {
         return static_cast<std::size_t>(y) * row_bytes + static_cast<std::size_t>(x) * 4;
-    };
-    const bool first = s.previous.empty();
-    if (first) {
-        // a transparent first frame makes the whole GIF one with transparency
-        for (std::size_t i = 3; i < frame.bytes().size() && !s.alpha; i += 4) s.alpha = px[i] < 128;
     }
-    const auto clear = [&](std::size_t i) { return s.alpha && px[i + 3] < 128; };
+    bool clear(std::size_t i) const { return alpha && px[i + 3] < 128; }
     // Opaque GIFs send what changed since the last frame, the rest transparent (kept). With
     // transparency each frame is disposed to the (transparent) background after it is shown,
     // so the next sends all its opaque pixels.
-    const auto changed = [&](std::size_t i) {
-        return first || s.alpha || std::memcmp(px + i, s.previous.data() + i, 3) != 0;
-    };
-    int x0 = s.width, y0 = s.height, x1 = -1, y1 = -1;
-    if (first && !s.alpha) {
-        x0 = 0, y0 = 0, x1 = s.width - 1, y1 = s.height - 1;
-    } else {
-        for (int y = 0; y < s.height; ++y) {
-            const std::uint8_t* a = px + at(0, y);
-            if (!s.alpha && std::memcmp(a, s.previous.data() + at(0, y), row_bytes) == 0) continue;
-            const auto interesting = [&](int x) {
-                const std::size_t i = at(x, y);
-                return s.alpha ? !clear(i) : std::memcmp(px + i, s.previous.data() + i, 3) != 0;
-            };
-            int left = 0;
-            while (left < s.width && !interesting(left)) ++left;
-            if (left == s.width) continue;
-            int right = s.width - 1;
-            while (!interesting(right)) --right;
-            y0 = std::min(y0, y), y1 = y;
-            x0 = std::min(x0, left), x1 = std::max(x1, right);
-        }
-        if (x1 < 0) x0 = 0, y0 = 0, x1 = 0, y1 = 0;  // nothing to send: one transparent pixel
+    bool changed(std::size_t i) const {
+        return first || alpha || std::memcmp(px + i, previous + i, 3) != 0;
     }
-    // the rectangle's colours, counted
-    if (!s.frame) s.frame = std::make_unique<Frame>();
-    ColorTable& table = s.frame->table;
+    bool sent(std::size_t i) const { return changed(i) && !clear(i); }
+};
+
+/// The rectangle [x0, x1] x [y0, y1] a frame sends: all of the first opaque frame, else the
+/// bounding box of its changed (with transparency: opaque) pixels, else one pixel.
+struct Rect {
+    int x0, y0, x1, y1;
+};
+
+Rect frame_rect(const FramePixels& f, int width, int height) {
+    if (f.first && !f.alpha) return {0, 0, width - 1, height - 1};
+    Rect r{width, height, -1, -1};
+    for (int y = 0; y < height; ++y) {
+        const std::uint8_t* a = f.px + f.at(0, y);
+        if (!f.alpha && std::memcmp(a, f.previous + f.at(0, y), f.row_bytes) == 0) continue;
+        const auto interesting = [&](int x) {
+            const std::size_t i = f.at(x, y);
+            return f.alpha ? !f.clear(i) : std::memcmp(f.px + i, f.previous + i, 3) != 0;
+        };
+        int left = 0;
+        while (left < width && !interesting(left)) ++left;
+        if (left == width) continue;
+        int right = width - 1;
+        while (!interesting(right)) --right;
+        r.y0 = std::min(r.y0, y), r.y1 = y;
+        r.x0 = std::min(r.x0, left), r.x1 = std::max(r.x1, right);
+    }
+    if (r.x1 < 0) r = {0, 0, 0, 0};  // nothing to send: one transparent pixel
+    return r;
+}
+
+/// Counts the colours the rectangle sends into `table`.
+void count_colors(const FramePixels& f, Rect r, ColorTable& table) {
     table.clear(1024);
-    for (int y = y0; y <= y1; ++y) {
+    for (int y = r.y0; y <= r.y1; ++y) {
         std::uint32_t last = 0xffffffffu;
         std::uint32_t* count = nullptr;
-        for (int x = x0; x <= x1; ++x) {
-            const std::size_t i = at(x, y);
-            if (!changed(i) || clear(i)) continue;
-            const std::uint32_t c = rgb_at(px + i);
+        for (int x = r.x0; x <= r.x1; ++x) {
+            const std::size_t i = f.at(x, y);
+            if (!f.sent(i)) continue;
+            const std::uint32_t c = rgb_at(f.px + i);
             if (c != last) count = &table[c], last = c;
             ++*count;
         }
     }
+}
+
+/// The palette of the counted colours; each colour's value in `table` becomes its index: its
+/// own, else the nearest palette colour's.
+std::vector<std::uint32_t> index_colors(ColorTable& table, std::size_t max_colors) {
     std::vector<std::pair<std::uint32_t, std::uint32_t>> counts;
     counts.reserve(table.colors().size());
     for (std::uint32_t c : table.colors()) counts.emplace_back(c, table.at(c));
-    const bool transparency = !first || s.alpha;
-    const std::size_t max_colors = transparency ? 255 : 256;
     std::vector<std::uint32_t> palette = gif_palette(std::move(counts), max_colors);
-    // each colour's index: its own, else the nearest palette colour's
     for (std::uint32_t c : table.colors()) table[c] = 0xffffffffu;
     for (std::size_t i = 0; i < palette.size(); ++i)
         table[palette[i]] = static_cast<std::uint32_t>(i);
@@ -239,43 +263,66 @@ void GifWriter::add_frame(const Image& frame) {
             if (squared_distance(c, palette[i]) < squared_distance(c, palette[best])) best = i;
         table[c] = static_cast<std::uint32_t>(best);
     }
-    const int transparent = transparency ? static_cast<int>(palette.size()) : NO_TRANSPARENT_COLOR;
-    const std::size_t entries = palette.size() + (transparency ? 1 : 0);
+    return palette;
+}
+
+/// A giflib colour map of `palette` padded to a power of two with room for `extra` entries;
+/// nullptr when out of memory. The caller frees it (GifFreeMapObject).
+ColorMapObject* color_map(const std::vector<std::uint32_t>& palette, std::size_t extra) {
+    const std::size_t entries = palette.size() + extra;
     int bits = 1;
     while ((std::size_t{1} << bits) < entries) ++bits;
     ColorMapObject* map = GifMakeMapObject(1 << bits, nullptr);
-    if (!map) throw Error(s.file.destination().string() + ": out of memory for a GIF palette");
+    if (!map) return nullptr;
     for (int i = 0; i < (1 << bits); ++i) {
         const std::uint32_t c = static_cast<std::size_t>(i) < palette.size() ? palette[i] : 0;
         map->Colors[i] = {static_cast<GifByteType>(c >> 16), static_cast<GifByteType>(c >> 8),
                           static_cast<GifByteType>(c)};
     }
-    GraphicsControlBlock gcb{};
-    gcb.DisposalMode = s.alpha ? DISPOSE_BACKGROUND : DISPOSE_DO_NOT;
-    gcb.UserInputFlag = false;
-    gcb.DelayTime = gif_delay(frames_, s.options.fps);
-    gcb.TransparentColor = transparent;
-    GifByteType ext[4];
-    const std::size_t ext_len = EGifGCBToExtension(&gcb, ext);
-    int result = EGifPutExtension(s.gif, GRAPHICS_EXT_FUNC_CODE, static_cast<int>(ext_len), ext);
-    if (result != GIF_ERROR) {
-        result = EGifPutImageDesc(s.gif, x0, y0, x1 - x0 + 1, y1 - y0 + 1, false, map);
+    return map;
+}
+
+}  // namespace
+
+void GifWriter::add_frame(const Image& frame) {
+    State& s = *state_;
+    if (frame.width() != s.width || frame.height() != s.height) {
+        throw Error(s.file.destination().string() + ": frame " + std::to_string(frames_ + 1) +
+                    " is " + std::to_string(frame.width()) + "x" + std::to_string(frame.height()) +
+                    ", not " + std::to_string(s.width) + "x" + std::to_string(s.height));
     }
-    GifFreeMapObject(map);
-    s.check(result, "writing a frame");
-    s.row.resize(static_cast<std::size_t>(x1 - x0 + 1));
-    for (int y = y0; y <= y1; ++y) {
+    const std::uint8_t* px = frame.bytes().data();
+    const bool first = s.previous.empty();
+    if (first) {
+        // a transparent first frame makes the whole GIF one with transparency
+        for (std::size_t i = 3; i < frame.bytes().size() && !s.alpha; i += 4) s.alpha = px[i] < 128;
+    }
+    const FramePixels f{px, s.previous.data(), static_cast<std::size_t>(s.width) * 4, first,
+                        s.alpha};
+    const Rect r = frame_rect(f, s.width, s.height);
+    if (!s.frame) s.frame = std::make_unique<Frame>();
+    ColorTable& table = s.frame->table;
+    count_colors(f, r, table);
+    const bool transparency = !first || s.alpha;
+    const std::vector<std::uint32_t> palette = index_colors(table, transparency ? 255 : 256);
+    const int transparent = transparency ? static_cast<int>(palette.size()) : NO_TRANSPARENT_COLOR;
+    ColorMapObject* map = color_map(palette, transparency ? 1 : 0);
+    if (!map) throw Error(s.file.destination().string() + ": out of memory for a GIF palette");
+    s.put_frame_header(gif_delay(frames_, s.options.fps), transparent, r.x0, r.y0, r.x1 - r.x0 + 1,
+                       r.y1 - r.y0 + 1, map);
+    s.row.resize(static_cast<std::size_t>(r.x1 - r.x0 + 1));
+    for (int y = r.y0; y <= r.y1; ++y) {
         std::uint32_t last = 0xffffffffu;
         GifByteType index = 0;
-        for (int x = x0; x <= x1; ++x) {
-            const std::size_t i = at(x, y);
+        for (int x = r.x0; x <= r.x1; ++x) {
+            const std::size_t i = f.at(x, y);
             GifByteType out = static_cast<GifByteType>(transparent);
-            if (changed(i) && !clear(i)) {
+            if (f.sent(i)) {
                 const std::uint32_t c = rgb_at(px + i);
                 if (c != last) index = static_cast<GifByteType>(table.at(c)), last = c;
                 out = index;
             }
-            s.row[static_cast<std::size_t>(x - x0)] = out;
+            s.row[static_cast<std::size_t>(x - r.x0)] = out;
         }
         s.check(EGifPutLine(s.gif, s.row.data(), static_cast<int>(s.row.size())),
                 "writing a frame");
