@@ -38,50 +38,48 @@ std::vector<char32_t> glyph_set() {
 
 using namespace detail;
 
-void Font::Impl::build(const unsigned char* data, const std::string& name) {
-    const int offset = stbtt_GetFontOffsetForIndex(data, 0);
-    if (offset < 0 || stbtt_InitFont(&info, data, offset) == 0) {
-        throw Error("cannot load font '" + name + "': not a usable TrueType font");
-    }
-    unit_px = stbtt_ScaleForMappingEmToPixels(&info, 1.0f);
-    int line_gap = 0;
-    stbtt_GetFontVMetrics(&info, &ascent, &descent, &line_gap);
+namespace {
 
-    // One slot per distinct font glyph, in glyph-set order; .notdef (index 0) first.
+/// One slot per distinct font glyph, in glyph-set order, .notdef (index 0) first, with its
+/// metrics; the code point map, the fallback and the dot accent's slot.
+void collect_glyphs(Font::Impl& f) {
     std::unordered_map<int, int> slot_of_index;
     const auto add = [&](int index) {
-        const auto [it, inserted] = slot_of_index.emplace(index, static_cast<int>(glyphs.size()));
+        const auto [it, inserted] = slot_of_index.emplace(index, static_cast<int>(f.glyphs.size()));
         if (inserted) {
-            Glyph g;
+            Font::Impl::Glyph g;
             g.index = index;
             int lsb = 0;
-            stbtt_GetGlyphHMetrics(&info, index, &g.advance, &lsb);
-            g.ink = stbtt_GetGlyphBox(&info, index, &g.x0, &g.y0, &g.x1, &g.y1) != 0 &&
-                    !stbtt_IsGlyphEmpty(&info, index);
-            glyphs.push_back(g);
+            stbtt_GetGlyphHMetrics(&f.info, index, &g.advance, &lsb);
+            g.ink = stbtt_GetGlyphBox(&f.info, index, &g.x0, &g.y0, &g.x1, &g.y1) != 0 &&
+                    !stbtt_IsGlyphEmpty(&f.info, index);
+            f.glyphs.push_back(g);
         }
         return it->second;
     };
     add(0);
     for (char32_t cp : glyph_set()) {
-        const int index = stbtt_FindGlyphIndex(&info, static_cast<int>(cp));
-        if (index != 0) slot_of.emplace(cp, add(index));
+        const int index = stbtt_FindGlyphIndex(&f.info, static_cast<int>(cp));
+        if (index != 0) f.slot_of.emplace(cp, add(index));
     }
-    if (slot_of.contains(kReplacement)) {
-        fallback = slot_of.at(kReplacement);
-    } else if (slot_of.contains(U'?')) {
-        fallback = slot_of.at(U'?');
+    if (f.slot_of.contains(kReplacement)) {
+        f.fallback = f.slot_of.at(kReplacement);
+    } else if (f.slot_of.contains(U'?')) {
+        f.fallback = f.slot_of.at(U'?');
     }
-    dot = slot_of.contains(kDotAbove) ? slot_of.at(kDotAbove) : slot(U'.');
+    f.dot = f.slot_of.contains(kDotAbove) ? f.slot_of.at(kDotAbove) : f.slot(U'.');
+}
 
-    // Distance fields, then deterministic shelf packing: tallest first, ties in slot order.
-    const float scale = kAtlasEmPx * unit_px;
-    std::vector<std::vector<std::uint8_t>> fields(glyphs.size());
+/// Each inked glyph's distance field (its size and offset go into the glyph); a glyph whose
+/// field stb_truetype cannot make loses its ink.
+std::vector<std::vector<std::uint8_t>> bake_fields(Font::Impl& f) {
+    const float scale = kAtlasEmPx * f.unit_px;
+    std::vector<std::vector<std::uint8_t>> fields(f.glyphs.size());
     auto bake = [&](std::size_t s) {
-        Glyph& g = glyphs[s];
+        Font::Impl::Glyph& g = f.glyphs[s];
         if (!g.ink) return;
         int w = 0, h = 0, xoff = 0, yoff = 0;
-        unsigned char* field = stbtt_GetGlyphSDF(&info, scale, g.index, kPadding, kOnEdge,
+        unsigned char* field = stbtt_GetGlyphSDF(&f.info, scale, g.index, kPadding, kOnEdge,
                                                  kDistPerTexel, &w, &h, &xoff, &yoff);
         if (field == nullptr) {
             g.ink = false;
@@ -94,34 +92,60 @@ void Font::Impl::build(const unsigned char* data, const std::string& name) {
     // Each glyph's field is computed on its own (stb_truetype only reads the font), so the
     // glyphs are shared out over the cores; each lands in its own slot, so the atlas is the
     // same whatever the thread count (and the calling thread bakes alone if none can start).
-    core::parallel_for(glyphs.size(), 0, bake);
-    std::vector<int> order(glyphs.size());
+    core::parallel_for(f.glyphs.size(), 0, bake);
+    return fields;
+}
+
+/// Deterministic shelf packing: tallest first, ties in slot order; sets each glyph's place
+/// and the atlas height (a multiple of 4).
+void pack_shelves(Font::Impl& f) {
+    std::vector<int> order(f.glyphs.size());
     for (std::size_t s = 0; s < order.size(); ++s) order[s] = static_cast<int>(s);
     std::stable_sort(order.begin(), order.end(),
-                     [&](int a, int b) { return glyphs[a].height > glyphs[b].height; });
+                     [&](int a, int b) { return f.glyphs[a].height > f.glyphs[b].height; });
     int x = kGap, y = kGap, shelf = 0;
     for (int s : order) {
-        Glyph& g = glyphs[s];
+        Font::Impl::Glyph& g = f.glyphs[s];
         if (g.width == 0) continue;
-        if (x + g.width + kGap > atlas_width) {
+        if (x + g.width + kGap > f.atlas_width) {
             x = kGap, y += shelf + kGap, shelf = 0;
         }
         g.atlas_x = x, g.atlas_y = y;
         x += g.width + kGap;
         shelf = std::max(shelf, g.height);
     }
-    atlas_height = (y + shelf + kGap + 3) / 4 * 4;
-    atlas_owned.assign(static_cast<std::size_t>(atlas_width) * atlas_height, 0);
-    for (std::size_t s = 0; s < glyphs.size(); ++s) {
-        const Glyph& g = glyphs[s];
+    f.atlas_height = (y + shelf + kGap + 3) / 4 * 4;
+}
+
+/// The atlas the font owns, with every field copied to its glyph's place.
+void fill_atlas(Font::Impl& f, const std::vector<std::vector<std::uint8_t>>& fields) {
+    f.atlas_owned.assign(static_cast<std::size_t>(f.atlas_width) * f.atlas_height, 0);
+    for (std::size_t s = 0; s < f.glyphs.size(); ++s) {
+        const Font::Impl::Glyph& g = f.glyphs[s];
         for (int row = 0; row < g.height; ++row) {
-            std::memcpy(
-                &atlas_owned[static_cast<std::size_t>(g.atlas_y + row) * atlas_width + g.atlas_x],
-                &fields[s][static_cast<std::size_t>(row) * g.width],
-                static_cast<std::size_t>(g.width));
+            std::memcpy(&f.atlas_owned[static_cast<std::size_t>(g.atlas_y + row) * f.atlas_width +
+                                       g.atlas_x],
+                        &fields[s][static_cast<std::size_t>(row) * g.width],
+                        static_cast<std::size_t>(g.width));
         }
     }
-    atlas = atlas_owned;
+    f.atlas = f.atlas_owned;
+}
+
+}  // namespace
+
+void Font::Impl::build(const unsigned char* data, const std::string& name) {
+    const int offset = stbtt_GetFontOffsetForIndex(data, 0);
+    if (offset < 0 || stbtt_InitFont(&info, data, offset) == 0) {
+        throw Error("cannot load font '" + name + "': not a usable TrueType font");
+    }
+    unit_px = stbtt_ScaleForMappingEmToPixels(&info, 1.0f);
+    int line_gap = 0;
+    stbtt_GetFontVMetrics(&info, &ascent, &descent, &line_gap);
+    collect_glyphs(*this);
+    const std::vector<std::vector<std::uint8_t>> fields = bake_fields(*this);
+    pack_shelves(*this);
+    fill_atlas(*this, fields);
     prebuilt = false;
 }
 
