@@ -1,4 +1,9 @@
 #pragma once
+// The io layer: images and the files they go to and come from. It owns the Image value type
+// (this header), PNG encoding and decoding (png.h), animated GIF writing (gif.h) and files
+// that appear under their name only when complete (atomic_file.h). It may use core alone:
+// it knows pixels and bytes, not what they show.
+//
 // A small RGBA8 image value type: rows top-down, straight (not premultiplied) alpha.
 
 #include <cstddef>

@@ -1,4 +1,12 @@
 #pragma once
+// The render layer: offscreen OpenGL 4.5 core drawing into images. It owns the GL contexts
+// (OSMesa, EGL: backend.h, gl_context.h) and their loader (gl_loader.h), RAII GL objects
+// (gl_objects.h), the shaders (shader_library.h, canvas_programs.h), the polyline
+// preparation stages (path.h), what a frame records (draw_list.h), the saved layer (layer.h),
+// the CPU path for large batches of lines (cpu_lines.h) and, over all of them, the Canvas
+// below. It may use core, io (Image) and text (fonts and layout) and nothing above them: it
+// knows 2D draws in pixels, not springs, plots or scenes.
+//
 // Canvas: collects 2D draws (polylines, markers, rectangles, polygons, text) in pixel units
 // (origin top-left, y down), renders them in one pass into its own framebuffer and reads the
 // result back as an io::Image with straight alpha. The GL context, shaders and buffers live
@@ -39,8 +47,8 @@ struct RenderParams {
     /// Runs of consecutive opaque solid polylines (no dashes, round caps) with at least this
     /// many segments in all are drawn on the CPU (render/cpu_lines.h: the same geometry and
     /// coverage, blended in draw order into the frame), without MSAA only; fewer go to GL,
-    /// which costs about 0.6 us a segment on llvmpipe against the CPU path's fixed cost of
-    /// reading the frame back and uploading it. The two round their blending differently: a
+    /// whose cost per segment on llvmpipe is then below the CPU path's fixed cost of reading
+    /// the frame back and uploading it (tests/benchmarks/render_bench.cpp measures both). The two round their blending differently: a
     /// level at a pixel per line over it, at most. 0: always the CPU path; negative: never.
     int cpu_lines_min_segments = 16384;
     Backend backend = Backend::auto_;

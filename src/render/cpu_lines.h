@@ -6,8 +6,9 @@
 // in draw order straight into the framebuffer's premultiplied RGBA8 pixels.
 //
 // Why: on llvmpipe every segment costs two triangles of set-up and binning and a fragment
-// shader call per 4 x 4 block it touches, about 0.6 us a segment; a thousand dense orbits
-// spend most of a figure's time there. Here a segment costs a few short rows of arithmetic.
+// shader call per 4 x 4 block it touches; a thousand dense orbits spend most of a figure's
+// time there (tests/benchmarks/render_bench.cpp: Render/cpu_lines, Render/orbits). Here a
+// segment costs a few short rows of arithmetic.
 //
 // Rows are cut into bands that threads take in turn; every pixel is computed by one thread
 // from the segments in draw order, so the bytes do not depend on the thread count.

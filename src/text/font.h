@@ -1,4 +1,9 @@
 #pragma once
+// The text layer: fonts (TrueType through stb_truetype), their signed-distance-field atlas
+// (baked at run time or at build time by bake_atlas.cpp, font_bake.cpp) and the layout of a
+// small math markup. It may use core (errors, the thread pool, UTF-8) and io (the atlas
+// generator's atomic output file), nothing above: it knows no GL, which the render layer adds.
+//
 // Text on the CPU side: a font's glyphs baked into a signed-distance-field atlas, and layout of
 // a small math markup into textured quads (pixel coordinates, y down). No GL here: the GL layer
 // uploads atlas() as an R8 texture and draws the quads.
