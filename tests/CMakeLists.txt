@@ -32,9 +32,40 @@ if(NOT PHASESPACE_SANITIZE)
 add_test(NAME phasespace_links_no_gl_backend
          COMMAND sh -c "! readelf -d \"$1\" | grep -E 'NEEDED.*\\[lib(OSMesa|EGL|LLVM)'"
                  sh $<TARGET_FILE:phasespace>)
-add_test(NAME phasespace_backend_library_unloadable
-         COMMAND sh -c "d=$(mktemp -d) && : >\"$d/libOSMesa.so.8\" && : >\"$d/libOSMesa.so\" && LD_LIBRARY_PATH=\"$d\" \"$1\" info --backend osmesa; s=$?; rm -rf \"$d\"; exit $s"
-                 sh $<TARGET_FILE:phasespace>)
+# fake_gl(<name> <libraries> <args>): runs `phasespace <args>` (stderr into the output, $d the
+# fake folder) with empty files standing for <libraries> first on LD_LIBRARY_PATH (dlopen: "file
+# too short"), then prints "exit N".
+function(fake_gl name libraries args)
+  set(files "")
+  foreach(lib ${libraries})
+    string(APPEND files ": >\"$d/${lib}\" && ")
+  endforeach()
+  add_test(NAME ${name}
+           COMMAND sh -c "d=$(mktemp -d) && ${files}LD_LIBRARY_PATH=\"$d\" \"$1\" 2>&1 ${args}; s=$?; rm -rf \"$d\"; echo \"exit $s\""
+                   sh $<TARGET_FILE:phasespace>)
+endfunction()
+set(fake_osmesa "libOSMesa.so.8;libOSMesa.so")
+set(fake_egl "libEGL.so.1;libEGL.so")
+# an explicit backend that cannot be loaded: one line, the environment's exit code
+fake_gl(phasespace_backend_library_unloadable "${fake_osmesa}" "info --backend osmesa")
 set_tests_properties(phasespace_backend_library_unloadable PROPERTIES
-  PASS_REGULAR_EXPRESSION "^phasespace: error: osmesa: cannot load libOSMesa\\.so\\.8 or libOSMesa\\.so \\([^\n]*file too short[^\n]*\\); install it or choose another --backend\n$")
+  PASS_REGULAR_EXPRESSION "^phasespace: error: osmesa: cannot load libOSMesa\\.so\\.8 or libOSMesa\\.so \\([^\n]*file too short[^\n]*\\); install it or choose another --backend\nexit 5\n$")
+fake_gl(phasespace_backend_egl_library_unloadable "${fake_egl}" "info --backend egl")
+set_tests_properties(phasespace_backend_egl_library_unloadable PROPERTIES
+  PASS_REGULAR_EXPRESSION "^phasespace: error: egl: cannot load libEGL\\.so\\.1 or libEGL\\.so \\([^\n]*file too short[^\n]*\\); install it or choose another --backend\nexit 5\n$")
+# auto passes over a backend whose library does not load, says so, and renders with the next
+fake_gl(phasespace_backend_auto_falls_back_to_egl "${fake_osmesa}" "info --backend auto")
+set_tests_properties(phasespace_backend_auto_falls_back_to_egl PROPERTIES
+  PASS_REGULAR_EXPRESSION "^phasespace +[0-9.]+\nbackend +egl \\(chosen by auto; osmesa: cannot load libOSMesa\\.so\\.8 [^\n]*file too short[^\n]*\\)\nGL_VERSION +4\\.5[^\n]*\n.*exit 0\n$")
+fake_gl(phasespace_backend_auto_renders_without_osmesa "${fake_osmesa}"
+        "render ${PROJECT_SOURCE_DIR}/tests/data/scenes/full.toml -o $d/full.png >/dev/null")
+set_tests_properties(phasespace_backend_auto_renders_without_osmesa PROPERTIES
+  PASS_REGULAR_EXPRESSION "^phasespace: rendered [^\n]*full\\.toml in [0-9]+ ms\nexit 0\n$")
+fake_gl(phasespace_backend_auto_without_egl_uses_osmesa "${fake_egl}" "info --backend auto")
+set_tests_properties(phasespace_backend_auto_without_egl_uses_osmesa PROPERTIES
+  PASS_REGULAR_EXPRESSION "^phasespace +[0-9.]+\nbackend +osmesa\nGL_VERSION +4\\.5[^\n]*\n.*exit 0\n$")
+# no backend loads: one line naming both reasons
+fake_gl(phasespace_backend_auto_none_loads "${fake_osmesa};${fake_egl}" "info --backend auto")
+set_tests_properties(phasespace_backend_auto_none_loads PROPERTIES
+  PASS_REGULAR_EXPRESSION "^phasespace: error: osmesa: cannot load libOSMesa\\.so\\.8 [^\n]*; egl: cannot load libEGL\\.so\\.1 [^\n]*\nexit 5\n$")
 endif()

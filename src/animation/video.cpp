@@ -65,8 +65,11 @@ VideoEncoder::VideoEncoder(std::filesystem::path destination, int width, int hei
     : destination_(std::move(destination)), width_(width), height_(height) {
     const std::filesystem::path ffmpeg = check_ffmpeg();
     std::error_code ec;
-    if (destination_.has_parent_path())
-        std::filesystem::create_directories(destination_.parent_path(), ec);
+    if (destination_.has_parent_path() &&
+        (std::filesystem::create_directories(destination_.parent_path(), ec), ec)) {
+        throw WriteError("cannot write '" + destination_.string() + "': cannot create folder '" +
+                         destination_.parent_path().string() + "': " + ec.message());
+    }
     std::string stem = ".";  // piecewise: GCC 12 -O3 warns falsely (-Wrestrict) on "." + string
     stem += destination_.filename().string();
     stem += ".tmp-";
@@ -183,8 +186,8 @@ void VideoEncoder::finish() {
     std::error_code ec;
     std::filesystem::rename(temporary_, destination_, ec);
     if (ec)
-        throw Error(destination_.string() + ": cannot rename the video into place (" +
-                    ec.message() + ")");
+        throw WriteError(destination_.string() + ": cannot rename the video into place (" +
+                         ec.message() + ")");
 }
 
 }  // namespace phasespace::animation

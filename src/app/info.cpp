@@ -31,8 +31,10 @@ void run_info(const InfoOptions& options) {
     (void)canvas.render();
     const render::GlInfo info = canvas.context().info();
     const render::ShaderLibrary shaders;  // where the canvas read its shaders from
+    const std::string& fallback = canvas.context().fallback_reason();
     std::cout << "phasespace     " << PHASESPACE_VERSION << "\n"
-              << "backend        " << canvas.context().backend_name() << "\n"
+              << "backend        " << canvas.context().backend_name()
+              << (fallback.empty() ? "" : " (chosen by auto; " + fallback + ")") << "\n"
               << "GL_VERSION     " << info.version << "\n"
               << "GL_RENDERER    " << info.renderer << "\n"
               << "GLSL           " << info.glsl_version << "\n"

@@ -65,15 +65,15 @@ void* open_backend_library(std::string_view backend, std::initializer_list<const
     }
     std::string names;
     for (const char* soname : sonames) names += (names.empty() ? "" : " or ") + std::string(soname);
-    throw Error(std::string(backend) + ": cannot load " + names + " (" + reasons +
-                "); install it or choose another --backend");
+    throw LibraryUnavailable(std::string(backend) + ": cannot load " + names + " (" + reasons +
+                             "); install it or choose another --backend");
 }
 
 void* backend_symbol(void* library, std::string_view backend, const char* symbol) {
     ::dlerror();
     void* address = ::dlsym(library, symbol);
     if (address == nullptr) {
-        throw Error(std::string(backend) + ": the loaded GL library has no " + symbol);
+        throw LibraryUnavailable(std::string(backend) + ": the loaded GL library has no " + symbol);
     }
     return address;
 }

@@ -8,7 +8,7 @@ namespace phasespace::render {
 
 /// Which library creates the offscreen GL context.
 enum class Backend {
-    auto_,   ///< OSMesa if it was built, else EGL.
+    auto_,   ///< OSMesa, else EGL: the first built backend whose library loads.
     osmesa,  ///< Mesa's OSMesa (OSMesaCreateContextAttribs, core 4.5).
     egl,     ///< EGL on the surfaceless platform (EGL_MESA_platform_surfaceless, core 4.5).
 };
@@ -34,7 +34,7 @@ Backend parse_backend(std::string_view name);
 /// Whether this build contains `backend` (auto_ is available if any backend is).
 bool backend_available(Backend backend);
 
-/// The concrete backend `auto_` stands for in this build; other values are returned unchanged.
+/// The backend `auto_` tries first in this build; other values are returned unchanged.
 Backend resolve_backend(Backend backend);
 
 }  // namespace phasespace::render

@@ -34,12 +34,9 @@ GlInfo GlContext::info() {
     return info;
 }
 
-std::unique_ptr<GlContext> create_context(const ContextParams& params) {
-    const Backend backend = resolve_backend(params.backend);
-    if (!backend_available(backend)) {
-        throw Error("GL backend '" + std::string(render::backend_name(backend)) +
-                    "' is not built into this phasespace");
-    }
+namespace {
+
+std::unique_ptr<GlContext> create_backend_context(Backend backend, const ContextParams& params) {
     switch (backend) {
 #ifdef PHASESPACE_HAVE_OSMESA
         case Backend::osmesa:
@@ -54,6 +51,25 @@ std::unique_ptr<GlContext> create_context(const ContextParams& params) {
     }
     throw Error("GL backend '" + std::string(render::backend_name(backend)) +
                 "' is not built into this phasespace");
+}
+
+}  // namespace
+
+std::unique_ptr<GlContext> create_context(const ContextParams& params) {
+    if (params.backend != Backend::auto_) return create_backend_context(params.backend, params);
+    std::string reasons;  // of the backends whose libraries did not load, in order
+    for (const Backend backend : {Backend::osmesa, Backend::egl}) {
+        if (!backend_available(backend)) continue;
+        try {
+            std::unique_ptr<GlContext> context = create_backend_context(backend, params);
+            context->fallback_reason_ = reasons;
+            return context;
+        } catch (const detail::LibraryUnavailable& e) {
+            reasons += (reasons.empty() ? "" : "; ") + std::string(e.what());
+        }
+    }
+    if (reasons.empty()) throw Error("no GL backend is built into this phasespace");
+    throw Error(reasons);
 }
 
 }  // namespace phasespace::render

@@ -45,12 +45,21 @@ class GlContext {
 
     /// The backend's name ("osmesa", "egl").
     std::string_view backend_name() const { return render::backend_name(backend()); }
+    /// Why Backend::auto_ passed over the backends it tried before this one (their libraries
+    /// would not load), one line; empty when it did not.
+    const std::string& fallback_reason() const { return fallback_reason_; }
     /// Version strings and limits; makes the context current.
     GlInfo info();
+
+  private:
+    friend std::unique_ptr<GlContext> create_context(const ContextParams& params);
+    std::string fallback_reason_;
 };
 
-/// Creates a context with the given backend (auto_: OSMesa if built, else EGL) and makes it
-/// current; throws Error with the backend's message if that fails.
+/// Creates a context with the given backend and makes it current; throws Error with the
+/// backend's message if that fails. auto_ tries OSMesa, then EGL, each that was built: a backend
+/// whose library cannot be loaded is passed over (see GlContext::fallback_reason), and when none
+/// loads the error names every one's reason.
 std::unique_ptr<GlContext> create_context(const ContextParams& params = {});
 
 }  // namespace phasespace::render

@@ -5,6 +5,8 @@
 #include <memory>
 #include <string_view>
 
+#include "core/error.h"
+
 struct GladGLContext;
 
 namespace phasespace::render::detail {
@@ -25,14 +27,20 @@ GladTable load_gl(GetProcAddress get_proc, std::string_view backend);
 
 namespace phasespace::render::detail {
 
+/// A backend whose library cannot be loaded or lacks an entry point: `auto` tries the next one.
+class LibraryUnavailable : public Error {
+  public:
+    using Error::Error;
+};
+
 /// A backend's shared library, opened with dlopen on first use (so that commands which never
 /// render do not pay for loading and relocating the GL libraries) and kept open for the rest of
-/// the process. Tries `sonames` in order; throws Error "BACKEND: cannot load ..." with dlerror's
-/// reason if none loads.
+/// the process. Tries `sonames` in order; throws LibraryUnavailable "BACKEND: cannot load ..."
+/// with dlerror's reason if none loads.
 void* open_backend_library(std::string_view backend, std::initializer_list<const char*> sonames);
 
-/// The address of `symbol` in `library` (from open_backend_library); throws Error naming the
-/// backend and the symbol if it is missing.
+/// The address of `symbol` in `library` (from open_backend_library); throws LibraryUnavailable
+/// naming the backend and the symbol if it is missing.
 void* backend_symbol(void* library, std::string_view backend, const char* symbol);
 
 /// `backend_symbol` cast to the type of the declared function `F` (use with decltype(&fn)).

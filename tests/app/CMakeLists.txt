@@ -45,3 +45,14 @@ phasespace_add_test(phasespace_fault_tests
   LIBRARIES phasespace_core GTest::gmock)
 target_compile_definitions(phasespace_fault_tests PRIVATE PHASESPACE_EXE="$<TARGET_FILE:phasespace>")
 add_dependencies(phasespace_fault_tests phasespace)
+
+# An exception no layer turned into an Error (here std::bad_alloc: the 10000 springs x 3001
+# samples of this run need more than the 400 MB the address space is capped at) is still one
+# line and the environment's exit code. Not under the sanitizers, which reserve terabytes.
+if(NOT PHASESPACE_SANITIZE)
+  add_test(NAME phasespace_out_of_memory_is_one_line_and_exit_5
+           COMMAND sh -c "ulimit -v 400000 && \"$1\" simulate --ensemble grid:100:100:-1:1:-1:1 --steps 3000 -o /dev/null 2>&1; echo \"exit $?\""
+                   sh $<TARGET_FILE:phasespace>)
+  set_tests_properties(phasespace_out_of_memory_is_one_line_and_exit_5 PROPERTIES
+                       PASS_REGULAR_EXPRESSION "^phasespace: error: out of memory\nexit 5\n$")
+endif()

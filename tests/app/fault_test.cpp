@@ -226,6 +226,17 @@ TEST(Faults, FfmpegDyingMidStreamIsAFailureAndLeavesNoVideoOrTemporaryFile) {
     EXPECT_EQ(test::all_files(dir / "out"), std::vector<std::string>{});
 }
 
+TEST(Faults, AVideoWhereItsFolderCannotBeMadeIsAWriteErrorNotAnFfmpegFailure) {
+    const auto dir = test::scratch_dir("fault-ffmpeg-folder");
+    small_animation(dir);
+    const std::string path = fake_ffmpeg(dir, "cat >/dev/null\n");
+    std::ofstream(dir / "blocker") << "not a folder";
+    const auto r = test::run_to_end({"animate", "anim.toml", "-o", "blocker/orbit.mp4"}, dir,
+                                    dir / "logs", {path});
+    expect_error(r, 4, "cannot write 'blocker/orbit.mp4': cannot create folder 'blocker'");
+    EXPECT_EQ(read_text(dir / "blocker"), "not a folder");
+}
+
 TEST(Faults, SigintWhileFfmpegEncodesLeavesNoVideoOrTemporaryFile) {
     const auto dir = test::scratch_dir("fault-ffmpeg-sigint");
     small_scene(dir, "anim.toml", "[animation]\nfps = 10\nframes = 100000\n");
