@@ -164,8 +164,8 @@ class FolderWatch {
                 const auto folder = folders_.find(e->wd);
                 if (folder == folders_.end()) continue;
                 if (e->mask & (IN_DELETE_SELF | IN_MOVE_SELF | IN_IGNORED)) {
-                    throw Error("the folder '" + folder->second.path.string() +
-                                "' was removed or moved; stopped watching");
+                    throw ReadError("the folder '" + folder->second.path.string() +
+                                    "' was removed or moved; stopped watching");
                 }
                 const std::string name = e->len > 0 ? std::string(e->name) : std::string();
                 for (const Target& t : folder->second.targets) {

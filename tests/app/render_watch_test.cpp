@@ -190,6 +190,21 @@ TEST(RenderWatch, AChangedShaderInTheShaderDirRendersAgainAndABrokenOneIsReporte
     EXPECT_EQ(watch.png(), one_shot(scene_text(160), "orbit.toml", "shaders"));
 }
 
+TEST(RenderWatch, AWatchedFolderThatIsRemovedEndsTheWatchAsAnUnreadableInput) {
+    const auto dir = test::scratch_dir("watch-folder-removed");
+    std::filesystem::create_directories(dir / "scenes");
+    write_in_place(dir / "scenes" / "orbit.toml", scene_text(160));
+    const test::Child child = test::spawn_phasespace(
+        {"render", "--watch", "scenes/orbit.toml", "-o", "out"}, dir, dir / "logs");
+    ASSERT_TRUE(test::eventually([&] { return count_of(read_text(child.out), " rendered ") >= 1; }))
+        << read_text(child.err);
+    std::filesystem::remove_all(dir / "scenes");
+    const test::Outcome r = test::wait_for(child);
+    EXPECT_EQ(r.exit_code, 3) << r.err;
+    EXPECT_THAT(r.err, HasSubstr("the folder 'scenes' was removed or moved; stopped watching"));
+    EXPECT_EQ(test::line_count(r.err), 2) << r.err;  // "watching 1 scene", then the error
+}
+
 TEST(RenderWatch, AMissingSceneOrFolderIsAnUnreadableInput) {
     const auto dir = test::scratch_dir("watch-missing");
     test::Outcome r = test::run_to_end({"render", "--watch", "nope.toml"}, dir, dir / "logs");
