@@ -505,6 +505,32 @@ TEST(GoldenCli, ACommandThatFailsOrWritesNoPngIsAClearFailingCase) {
     }
 }
 
+TEST(GoldenCli, FontAndShaderDirReachSceneCasesAndTheShaderDirCommandCases) {
+    const Suite s = make_suite("assets",
+                               "[[case]]\nname = \"env\"\ncommand = \"echo "
+                               "shaders=$PHASESPACE_SHADER_DIR >&2; exit 1; {out}\"\n");
+    const fs::path source = PHASESPACE_SOURCE_DIR;
+    fs::copy(source / "shaders", s.dir / "shaders");
+    auto r = golden(run_args(s, "--update missing --shader-dir " + q(s.dir / "shaders")));
+    EXPECT_EQ(r.exit_code, 1) << r.err;  // the env case fails, printing what it was given
+    EXPECT_THAT(r.out, HasSubstr("WROTE   a"));
+    EXPECT_THAT(r.out, HasSubstr("stderr: shaders=" + (s.dir / "shaders").string() + "\n"));
+    // the scene cases compile the folder's shaders
+    fs::copy(source / "shaders", s.dir / "broken");
+    std::ofstream(s.dir / "broken" / "polyline.frag", std::ios::app) << "\nthis is not GLSL\n";
+    r = golden(run_args(s, "--filter a --shader-dir " + q(s.dir / "broken")));
+    EXPECT_EQ(r.exit_code, 1) << r.err;
+    EXPECT_THAT(r.out, HasSubstr("broken/polyline.frag: GLSL compile error"));
+    // the embedded font is assets/fonts/DejaVuSans.ttf: the same pixels; a bold one: others
+    r = golden(run_args(s, "--filter a --font " + q(source / "assets/fonts/DejaVuSans.ttf")));
+    EXPECT_EQ(r.exit_code, 0) << r.out << r.err;
+    const fs::path bold = "/usr/share/fonts/truetype/dejavu/DejaVuSans-Bold.ttf";
+    if (!fs::exists(bold)) GTEST_SKIP() << bold << " missing (fonts-dejavu-core)";
+    r = golden(run_args(s, "--filter a --font " + q(bold)));
+    EXPECT_EQ(r.exit_code, 1) << r.out << r.err;
+    EXPECT_THAT(r.out, HasSubstr("FAIL    a: "));
+}
+
 TEST(GoldenCli, UsageAndManifestErrorsHaveTheirExitCodes) {
     const Suite s = make_suite("usage");
     auto r = golden(run_args(s, "--update sometimes"));
