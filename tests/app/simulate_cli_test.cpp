@@ -25,6 +25,19 @@ TEST(Cli, VersionAndHelp) {
     EXPECT_EQ(h.exit_code, 0);
     EXPECT_THAT(h.out, HasSubstr("--scheme"));
     EXPECT_THAT(h.out, HasSubstr("--ensemble"));
+    // the one exit-code table, under every command's list
+    const auto top = test::run_phasespace("--help");
+    EXPECT_EQ(top.exit_code, 0);
+    EXPECT_THAT(top.out, HasSubstr("Exit codes, the same for every command: 0 success"));
+    EXPECT_THAT(top.out, HasSubstr("4 an output that cannot be written, 5 the environment failed"));
+    EXPECT_THAT(top.out, HasSubstr("6 compare: the image sizes differ, 128+N stopped by signal N"));
+    for (const char* command : {"render", "animate", "interactive"}) {
+        const auto c = test::run_phasespace(std::string(command) + " --help");
+        EXPECT_THAT(c.out, HasSubstr("3 unreadable input")) << command;
+        EXPECT_THAT(c.out, HasSubstr("5 environment failure")) << command;
+        EXPECT_THAT(c.out, HasSubstr("--font")) << command;
+        EXPECT_THAT(c.out, HasSubstr("--shader-dir")) << command;
+    }
 }
 
 TEST(Cli, SimulateWritesTheLectureSpringAsCsv) {

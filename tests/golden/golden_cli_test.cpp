@@ -555,6 +555,8 @@ TEST(GoldenCli, UsageAndManifestErrorsHaveTheirExitCodes) {
     r = golden("run --help");
     EXPECT_EQ(r.exit_code, 0);
     EXPECT_THAT(r.out, HasSubstr("--update"));
+    EXPECT_THAT(r.out, HasSubstr("--font"));
+    EXPECT_THAT(r.out, HasSubstr("--shader-dir"));
     r = golden("--help");
     EXPECT_EQ(r.exit_code, 0);
     EXPECT_THAT(r.out, HasSubstr("2 usage error or invalid manifest"));
