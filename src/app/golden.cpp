@@ -222,7 +222,7 @@ class CaseImages {
     }
 
     /// This process's environment, with PHASESPACE_SHADER_DIR set to the --shader-dir if given
-    /// (made before fork: the child only calls async-signal-safe functions).
+    /// (core::Child passes it to posix_spawn).
     std::vector<std::string> child_environment() const {
         std::vector<std::string> out;
         const std::string key = "PHASESPACE_SHADER_DIR=";

@@ -55,12 +55,10 @@ std::vector<std::uint8_t> ignore_flags(const CompareParams& params, int width, i
     return flags;
 }
 
-}  // namespace
-
-CompareResult compare_images(io::Image expected, io::Image actual, const CompareParams& params) {
-    CompareResult r;
-    r.expected_width = expected.width(), r.expected_height = expected.height();
-    r.actual_width = actual.width(), r.actual_height = actual.height();
+/// The compared size (r.width, r.height) under params.size_policy, and its note; throws
+/// SizeMismatch for a mask of another size or sizes that differ under SizePolicy::fail.
+void choose_size(CompareResult& r, const io::Image& expected, const io::Image& actual,
+                 const CompareParams& params) {
     const std::string sizes = "expected " + size_text(expected.width(), expected.height()) +
                               ", actual " + size_text(actual.width(), actual.height());
     if (params.mask &&
@@ -70,67 +68,55 @@ CompareResult compare_images(io::Image expected, io::Image actual, const Compare
                            size_text(expected.width(), expected.height()));
     }
     r.width = expected.width(), r.height = expected.height();
-    if (expected.width() != actual.width() || expected.height() != actual.height()) {
-        switch (params.size_policy) {
-            case SizePolicy::fail:
-                throw SizeMismatch("image sizes differ: " + sizes +
-                                   " (--size-mismatch crop|pad compares them anyway)");
-            case SizePolicy::crop:
-                r.width = std::min(expected.width(), actual.width());
-                r.height = std::min(expected.height(), actual.height());
-                r.notes.push_back("image sizes differ (" + sizes + "): compared the common " +
-                                  size_text(r.width, r.height) + " top-left area");
-                break;
-            case SizePolicy::pad:
-                r.width = std::max(expected.width(), actual.width());
-                r.height = std::max(expected.height(), actual.height());
-                r.notes.push_back("image sizes differ (" + sizes + "): padded both to " +
-                                  size_text(r.width, r.height) + " with transparent pixels");
-                break;
-        }
+    if (expected.width() == actual.width() && expected.height() == actual.height()) return;
+    switch (params.size_policy) {
+        case SizePolicy::fail:
+            throw SizeMismatch("image sizes differ: " + sizes +
+                               " (--size-mismatch crop|pad compares them anyway)");
+        case SizePolicy::crop:
+            r.width = std::min(expected.width(), actual.width());
+            r.height = std::min(expected.height(), actual.height());
+            r.notes.push_back("image sizes differ (" + sizes + "): compared the common " +
+                              size_text(r.width, r.height) + " top-left area");
+            break;
+        case SizePolicy::pad:
+            r.width = std::max(expected.width(), actual.width());
+            r.height = std::max(expected.height(), actual.height());
+            r.notes.push_back("image sizes differ (" + sizes + "): padded both to " +
+                              size_text(r.width, r.height) + " with transparent pixels");
+            break;
     }
-    r.expected = resized(std::move(expected), r.width, r.height);
-    r.actual = resized(std::move(actual), r.width, r.height);
-    const std::vector<std::uint8_t> ignore = ignore_flags(params, r.width, r.height);
-    const long long total = (long long)r.width * r.height;
-    r.ignored_pixels = (long long)std::count(ignore.begin(), ignore.end(), std::uint8_t{1});
-    r.compared_pixels = total - r.ignored_pixels;
+}
 
-    const std::span<const std::uint8_t> a = r.expected.bytes(), b = r.actual.bytes();
-    r.identical = a.size() == b.size() && std::memcmp(a.data(), b.data(), a.size()) == 0;
-    if (r.identical) {
-        r.classes.assign(std::size_t(total), PixelClass::same);
-        for (std::size_t i = 0; i < ignore.size(); ++i) {
-            if (ignore[i]) r.classes[i] = PixelClass::ignored;
+/// Classes, counts, metrics and clusters of two images of the same size that differ.
+void measure_differences(CompareResult& r, const std::vector<std::uint8_t>& ignore,
+                         const CompareParams& params) {
+    // Each pass over row bands on params.threads threads; integer counts and sums, and
+    // SSIM's window values summed in row order: the same result for every thread count.
+    r.classes = classify_pixels(r.expected, r.actual, ignore, params.pixel, params.threads);
+    const int bands = core::thread_count(params.threads, r.height);
+    std::vector<long long> diff(std::size_t(bands), 0), aa(std::size_t(bands), 0);
+    core::for_row_bands(r.height, bands, [&](int band, int y0, int y1) {
+        long long d = 0, n = 0;
+        const std::size_t w = std::size_t(r.width);
+        for (std::size_t i = std::size_t(y0) * w; i < std::size_t(y1) * w; ++i) {
+            d += is_different(r.classes[i]);
+            n += r.classes[i] == PixelClass::antialiased;
         }
-    } else {
-        // Each pass over row bands on params.threads threads; integer counts and sums, and
-        // SSIM's window values summed in row order: the same result for every thread count.
-        r.classes = classify_pixels(r.expected, r.actual, ignore, params.pixel, params.threads);
-        const int bands = core::thread_count(params.threads, r.height);
-        std::vector<long long> diff(std::size_t(bands), 0), aa(std::size_t(bands), 0);
-        core::for_row_bands(r.height, bands, [&](int band, int y0, int y1) {
-            long long d = 0, n = 0;
-            const std::size_t w = std::size_t(r.width);
-            for (std::size_t i = std::size_t(y0) * w; i < std::size_t(y1) * w; ++i) {
-                d += is_different(r.classes[i]);
-                n += r.classes[i] == PixelClass::antialiased;
-            }
-            diff[std::size_t(band)] = d, aa[std::size_t(band)] = n;
-        });
-        for (int band = 0; band < bands; ++band) {
-            r.diff_pixels += diff[std::size_t(band)], r.aa_pixels += aa[std::size_t(band)];
-        }
-        r.mse = mean_squared_error(r.expected, r.actual, ignore, params.threads);
-        r.rms = rms_error(r.mse);
-        r.ssim = ssim(r.expected, r.actual, ignore, params.threads);
-        if (r.diff_pixels > 0) {
-            r.clusters = find_clusters(r.classes, r.width, r.height, params.max_boxes);
-        }
+        diff[std::size_t(band)] = d, aa[std::size_t(band)] = n;
+    });
+    for (int band = 0; band < bands; ++band) {
+        r.diff_pixels += diff[std::size_t(band)], r.aa_pixels += aa[std::size_t(band)];
     }
-    r.psnr = psnr_db(r.mse);
-    r.diff_ratio = r.compared_pixels == 0 ? 0.0 : double(r.diff_pixels) / double(r.compared_pixels);
+    r.mse = mean_squared_error(r.expected, r.actual, ignore, params.threads);
+    r.rms = rms_error(r.mse);
+    r.ssim = ssim(r.expected, r.actual, ignore, params.threads);
+    if (r.diff_pixels > 0)
+        r.clusters = find_clusters(r.classes, r.width, r.height, params.max_boxes);
+}
 
+/// r.failures and r.pass from the tolerances of `params`.
+void judge(CompareResult& r, const CompareParams& params) {
     const std::string counted = std::to_string(r.diff_pixels) + " differing pixels";
     if (!params.max_diff_pixels && !params.max_diff_ratio && r.diff_pixels > 0) {
         r.failures.push_back(counted + " (none allowed)");
@@ -149,6 +135,35 @@ CompareResult compare_images(io::Image expected, io::Image actual, const Compare
                              std::to_string(*params.max_aa_pixels));
     }
     r.pass = r.failures.empty();
+}
+
+}  // namespace
+
+CompareResult compare_images(io::Image expected, io::Image actual, const CompareParams& params) {
+    CompareResult r;
+    r.expected_width = expected.width(), r.expected_height = expected.height();
+    r.actual_width = actual.width(), r.actual_height = actual.height();
+    choose_size(r, expected, actual, params);
+    r.expected = resized(std::move(expected), r.width, r.height);
+    r.actual = resized(std::move(actual), r.width, r.height);
+    const std::vector<std::uint8_t> ignore = ignore_flags(params, r.width, r.height);
+    const long long total = (long long)r.width * r.height;
+    r.ignored_pixels = (long long)std::count(ignore.begin(), ignore.end(), std::uint8_t{1});
+    r.compared_pixels = total - r.ignored_pixels;
+
+    const std::span<const std::uint8_t> a = r.expected.bytes(), b = r.actual.bytes();
+    r.identical = a.size() == b.size() && std::memcmp(a.data(), b.data(), a.size()) == 0;
+    if (r.identical) {
+        r.classes.assign(std::size_t(total), PixelClass::same);
+        for (std::size_t i = 0; i < ignore.size(); ++i) {
+            if (ignore[i]) r.classes[i] = PixelClass::ignored;
+        }
+    } else {
+        measure_differences(r, ignore, params);
+    }
+    r.psnr = psnr_db(r.mse);
+    r.diff_ratio = r.compared_pixels == 0 ? 0.0 : double(r.diff_pixels) / double(r.compared_pixels);
+    judge(r, params);
     return r;
 }
 
