@@ -1,5 +1,5 @@
 #pragma once
-// Internal to the text layer (src/render/font*.cpp, the atlas generator and the font tests):
+// Internal to the text layer (src/text/font*.cpp, the atlas generator and the font tests):
 // Font's data, the SDF atlas bake, and the atlas blob that carries a bake from build time to
 // run time.
 //

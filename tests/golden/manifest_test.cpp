@@ -1,4 +1,4 @@
-// Golden-image manifests, fingerprints and report helpers (src/compare/golden_*).
+// Golden-image manifests, fingerprints and report helpers (src/golden/).
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
