@@ -13,7 +13,7 @@
 #include <vector>
 
 #include "io/png.h"
-#include "stb_reference.h"
+#include "reference_codec.h"
 
 namespace phasespace::io {
 namespace {

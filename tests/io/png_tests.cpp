@@ -12,7 +12,7 @@
 #include <string>
 #include <thread>
 
-#include "stb_reference.h"
+#include "reference_codec.h"
 
 namespace phasespace::io {
 namespace {

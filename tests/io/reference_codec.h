@@ -1,5 +1,6 @@
 #pragma once
-// stb_image and stb_image_write as references for the PNG tests only: the encoder must write
+// The reference codec of the PNG tests, Debian's libstb-dev (stb_image, stb_image_write) behind
+// our own two functions, compiled into the tests only: the encoder must write
 // the bytes of stb_image_write (with libdeflate at phasespace's level behind it), and the
 // decoder must give the pixels stb_image gives on well-formed files.
 

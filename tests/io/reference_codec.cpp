@@ -1,4 +1,4 @@
-#include "stb_reference.h"
+#include "reference_codec.h"
 
 #include <libdeflate.h>
 
