@@ -90,7 +90,10 @@ TEST(Process, AProgramThatDoesNotExistIsAnErrorNamingIt) {
 
 TEST(Process, ADeadlineEndsAChildThatIgnoresSigterm) {
     // SIGTERM is ignored by the child: it takes the SIGKILL after the grace period.
-    Child c(command({"sh", "-c", "trap '' TERM; sleep 30"}));
+    // Its own group: the SIGKILL reaches the shell's sleep too, so nothing outlives the test.
+    SpawnOptions o = command({"sh", "-c", "trap '' TERM; sleep 30"});
+    o.own_process_group = true;
+    Child c(o);
     const ChildExit e = c.wait(0.1, StopToken(), 0.1);
     EXPECT_EQ(e.how, ChildExit::How::timed_out);
     EXPECT_EQ(c.pid(), -1);  // reaped
