@@ -75,14 +75,9 @@ compare::Rgb8 parse_colour(const std::string& text, const std::string& flag) {
 }
 
 template <class Enum, std::size_t N>
-Enum parse_name(const std::string& text, const std::string_view (&names)[N],
-                const std::string& flag) {
-    for (std::size_t i = 0; i < N; ++i) {
-        if (names[i] == text) return static_cast<Enum>(i);
-    }
-    std::string all;
-    for (std::string_view name : names) all += (all.empty() ? "" : "|") + std::string(name);
-    usage_error(flag + " '" + text + "' is not one of " + all);
+Enum parse_name(const std::string& text, const NameTable<Enum, N>& names, const std::string& flag) {
+    if (const std::optional<Enum> value = names.find(text)) return *value;
+    usage_error(flag + " '" + text + "' is not one of " + names.bar_list());
 }
 
 struct Validated {
@@ -95,9 +90,8 @@ Validated validate(const CompareCli& o) {
     if (!(o.threshold >= 0 && o.threshold <= 1)) usage_error("--threshold must be within 0..1");
     v.compare.pixel.threshold = o.threshold;
     v.compare.pixel.include_aa = o.include_aa;
-    static constexpr std::string_view backgrounds[] = {"checkerboard", "white"};
     v.compare.pixel.background =
-        parse_name<compare::AlphaBackground>(o.alpha_background, backgrounds, "--alpha-background");
+        parse_name(o.alpha_background, compare::kAlphaBackgroundNames, "--alpha-background");
     if (o.max_diff_pixels && *o.max_diff_pixels < 0) usage_error("--max-diff-pixels must be >= 0");
     if (o.max_aa_pixels && *o.max_aa_pixels < 0) usage_error("--max-aa-pixels must be >= 0");
     if (o.max_diff_ratio && !(*o.max_diff_ratio >= 0 && *o.max_diff_ratio <= 1)) {
@@ -115,10 +109,9 @@ Validated validate(const CompareCli& o) {
         }
         v.compare.ignore.push_back({int(r[0]), int(r[1]), int(r[2]), int(r[3])});
     }
-    v.compare.size_policy = parse_name<compare::SizePolicy>(
-        o.size_mismatch, compare::size_policy_names, "--size-mismatch");
-    v.diff.mode =
-        parse_name<compare::DiffMode>(o.diff_mode, compare::diff_mode_names, "--diff-mode");
+    v.compare.size_policy =
+        parse_name(o.size_mismatch, compare::kSizePolicyNames, "--size-mismatch");
+    v.diff.mode = parse_name(o.diff_mode, compare::kDiffModeNames, "--diff-mode");
     if (!(o.alpha >= 0 && o.alpha <= 1)) usage_error("--alpha must be within 0..1");
     v.diff.alpha = o.alpha;
     v.diff.aa_color = parse_colour(o.aa_color, "--aa-color");

@@ -250,14 +250,12 @@ struct GoldenCli {
 
 int run_golden(const GoldenCli& o) {
     golden::RunParams params;
-    bool found = false;
-    for (std::size_t i = 0; i < std::size(golden::update_mode_names); ++i) {
-        if (golden::update_mode_names[i] == o.update) {
-            params.update = static_cast<golden::UpdateMode>(i);
-            found = true;
-        }
+    const std::optional<golden::UpdateMode> update = golden::kUpdateModeNames.find(o.update);
+    if (!update) {
+        usage_error("--update '" + o.update + "' is not one of " +
+                    golden::kUpdateModeNames.bar_list());
     }
-    if (!found) usage_error("--update '" + o.update + "' is not one of none|missing|changed|all");
+    params.update = *update;
     const golden::Manifest manifest = golden::load_manifest(o.manifest);
     (void)golden::select_cases(manifest, o.filters);  // a filter that selects nothing: usage error
     CaseImages images(o.backend, render_overrides(o.assets), manifest.dir);

@@ -10,6 +10,7 @@
 #include "compare/metrics.h"
 #include "compare/pixel_diff.h"
 #include "core/error.h"
+#include "core/names.h"
 #include "io/image.h"
 
 namespace phasespace::compare {
@@ -26,7 +27,11 @@ enum class SizePolicy {
     crop,  ///< compare the common top-left area
     pad,   ///< pad both to the larger width and height with transparent black
 };
-inline constexpr std::string_view size_policy_names[] = {"fail", "crop", "pad"};
+inline constexpr auto kSizePolicyNames = name_table<SizePolicy>({
+    {SizePolicy::fail, "fail"},
+    {SizePolicy::crop, "crop"},
+    {SizePolicy::pad, "pad"},
+});
 
 /// A rectangle of pixels; the parts outside the image are ignored.
 struct Rect {

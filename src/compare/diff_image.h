@@ -7,6 +7,7 @@
 #include <string_view>
 
 #include "compare/pixel_diff.h"
+#include "core/names.h"
 #include "io/image.h"
 
 namespace phasespace::compare {
@@ -17,8 +18,12 @@ enum class DiffMode {
     side,  ///< expected | actual | overlay, side by side
 };
 
-/// The command-line names of the diff modes, in enum order.
-inline constexpr std::string_view diff_mode_names[] = {"overlay", "heat", "side"};
+/// The command-line names of the diff modes.
+inline constexpr auto kDiffModeNames = name_table<DiffMode>({
+    {DiffMode::overlay, "overlay"},
+    {DiffMode::heat, "heat"},
+    {DiffMode::side, "side"},
+});
 
 struct Rgb8 {
     std::uint8_t r = 0, g = 0, b = 0;

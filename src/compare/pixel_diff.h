@@ -8,6 +8,7 @@
 #include <span>
 #include <vector>
 
+#include "core/names.h"
 #include "io/image.h"
 
 namespace phasespace::compare {
@@ -32,6 +33,10 @@ enum class AlphaBackground {
     checkerboard,  ///< pixelmatch 7.x default (`checkerboard: true`): a position-dependent pattern
     white,         ///< pixelmatch's `checkerboard: false`
 };
+inline constexpr auto kAlphaBackgroundNames = name_table<AlphaBackground>({
+    {AlphaBackground::checkerboard, "checkerboard"},
+    {AlphaBackground::white, "white"},
+});
 
 struct PixelDiffParams {
     double threshold = 0.1;   ///< 0..1; squared YIQ distances above 35215 * threshold^2 differ

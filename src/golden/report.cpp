@@ -51,7 +51,7 @@ figcaption{font-weight:600;margin-bottom:4px}img{max-width:100%;border:1px solid
 .env{color:#9a6700;font-weight:600}code,pre{font:12px ui-monospace,monospace}pre{white-space:pre-wrap;margin:4px 0}
 )";
 
-const char* status_class(Status s) { return status_names[static_cast<int>(s)].data(); }
+const char* status_class(Status s) { return kStatusNames.name_of(s).data(); }
 
 std::string metrics_table(const CaseResult& r) {
     const Tolerance& t = r.c->tolerance;
@@ -155,7 +155,7 @@ std::string html_report(const Manifest& m, const RunParams& params, const RunSum
       << xml_escape(title) << "</h1>\n<p>Manifest <code>" << xml_escape(m.path.string())
       << "</code>; " << s.passed << " passed, <span class=\"failed\">" << s.failed
       << " failed</span>, " << s.written << " written, " << s.updated << " updated; --update "
-      << update_mode_names[static_cast<int>(params.update)]
+      << kUpdateModeNames.name_of(params.update)
       << (params.ci ? ", CI set (missing baselines fail)" : "") << ".</p>\n";
     const Fingerprint& f = params.fingerprint;
     h << "<table><tr><th colspan=\"2\">rendering environment of this run</th></tr>\n"
@@ -170,8 +170,8 @@ std::string html_report(const Manifest& m, const RunParams& params, const RunSum
         h << "<tr><td>"
           << (shown ? "<a href=\"#case-" + xml_escape(r.c->name) + "\">" : std::string())
           << xml_escape(r.c->name) << (shown ? "</a>" : "") << "</td><td class=\""
-          << status_class(r.status) << "\">" << status_names[static_cast<int>(r.status)]
-          << "</td><td>" << xml_escape(r.summary)
+          << status_class(r.status) << "\">" << kStatusNames.name_of(r.status) << "</td><td>"
+          << xml_escape(r.summary)
           << (r.fingerprint_changes.empty() ? ""
                                             : " <span class=\"env\">(environment differs)</span>")
           << "</td><td class=\"n\">" << number(r.seconds, 3) << " s</td></tr>\n";
@@ -182,10 +182,9 @@ std::string html_report(const Manifest& m, const RunParams& params, const RunSum
         const Case& c = *r.c;
         h << "<section class=\"" << status_class(r.status) << "\" id=\"case-" << xml_escape(c.name)
           << "\">\n<h2>" << xml_escape(c.name) << " <span class=\"" << status_class(r.status)
-          << "\">" << status_names[static_cast<int>(r.status)] << "</span></h2>\n<p>"
-          << xml_escape(r.summary) << "</p>\n<p>" << xml_escape(c.source_text())
-          << "<br>baseline <code>" << xml_escape(c.baseline.string()) << "</code> ("
-          << xml_escape(c.where) << ")</p>\n";
+          << "\">" << kStatusNames.name_of(r.status) << "</span></h2>\n<p>" << xml_escape(r.summary)
+          << "</p>\n<p>" << xml_escape(c.source_text()) << "<br>baseline <code>"
+          << xml_escape(c.baseline.string()) << "</code> (" << xml_escape(c.where) << ")</p>\n";
         if (!r.fingerprint_changes.empty()) {
             h << "<p class=\"env\">The rendering environment differs from the one the baseline "
                  "was written in:</p><ul>";
@@ -241,8 +240,8 @@ std::string junit_report(const Manifest& m, const RunParams& params, const RunSu
     for (const auto& [name, value] : props) {
         x << "      <property name=\"" << name << "\" value=\"" << xml_escape(*value) << "\"/>\n";
     }
-    x << "      <property name=\"update\" value=\""
-      << update_mode_names[static_cast<int>(params.update)] << "\"/>\n    </properties>\n";
+    x << "      <property name=\"update\" value=\"" << kUpdateModeNames.name_of(params.update)
+      << "\"/>\n    </properties>\n";
     const std::string classname = "golden." + xml_escape(m.path.stem().string());
     for (const CaseResult& r : s.results) {
         x << "    <testcase classname=\"" << classname << "\" name=\"" << xml_escape(r.c->name)
@@ -259,9 +258,9 @@ std::string junit_report(const Manifest& m, const RunParams& params, const RunSu
         if (r.status == Status::failed) {
             std::string message = r.summary;
             if (!r.fingerprint_changes.empty()) message += " (rendering environment differs)";
-            body = "      <failure type=\"" +
-                   std::string(failure_names[static_cast<int>(r.failure)]) + "\" message=\"" +
-                   xml_escape(message) + "\">" + xml_escape(text) + "</failure>\n";
+            body = "      <failure type=\"" + std::string(kFailureNames.name_of(r.failure)) +
+                   "\" message=\"" + xml_escape(message) + "\">" + xml_escape(text) +
+                   "</failure>\n";
         } else {
             body = "      <system-out>" + xml_escape(r.summary + "\n" + text) + "</system-out>\n";
         }

@@ -12,6 +12,7 @@
 #include <string_view>
 #include <vector>
 
+#include "core/names.h"
 #include "core/stop.h"
 #include "golden/fingerprint.h"
 #include "golden/manifest.h"
@@ -25,17 +26,32 @@ enum class UpdateMode {
     changed,  ///< create missing ones and rewrite those that fail their tolerance
     all,      ///< create missing ones and rewrite every one whose bytes differ
 };
-inline constexpr std::string_view update_mode_names[] = {"none", "missing", "changed", "all"};
+inline constexpr auto kUpdateModeNames = name_table<UpdateMode>({
+    {UpdateMode::none, "none"},
+    {UpdateMode::missing, "missing"},
+    {UpdateMode::changed, "changed"},
+    {UpdateMode::all, "all"},
+});
 
 using core::Interrupted;
 
 enum class Status { passed, failed, written, updated };
-inline constexpr std::string_view status_names[] = {"passed", "failed", "written", "updated"};
+inline constexpr auto kStatusNames = name_table<Status>({
+    {Status::passed, "passed"},
+    {Status::failed, "failed"},
+    {Status::written, "written"},
+    {Status::updated, "updated"},
+});
 
 /// Why a case failed, for JUnit's failure type.
 enum class Failure { none, mismatch, size_mismatch, missing_baseline, no_image };
-inline constexpr std::string_view failure_names[] = {"", "mismatch", "size-mismatch",
-                                                     "missing-baseline", "no-image"};
+inline constexpr auto kFailureNames = name_table<Failure>({
+    {Failure::none, ""},
+    {Failure::mismatch, "mismatch"},
+    {Failure::size_mismatch, "size-mismatch"},
+    {Failure::missing_baseline, "missing-baseline"},
+    {Failure::no_image, "no-image"},
+});
 
 /// The numbers of one comparison (CompareResult without its images).
 struct Metrics {
@@ -70,7 +86,7 @@ struct RunParams {
     std::filesystem::path report_dir;  ///< empty: no report
     std::vector<std::string> filters;  ///< case-name globs (or substrings); empty: all
     Fingerprint fingerprint;           ///< the current rendering environment
-    core::StopToken stop;  ///< asks the run to stop
+    core::StopToken stop;              ///< asks the run to stop
 };
 
 /// Makes a case's image: the PNG file bytes. Throws Error with a user-facing message when it

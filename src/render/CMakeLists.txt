@@ -68,6 +68,7 @@ add_library(phasespace_render STATIC
   canvas_programs.cpp
   layer.cpp
   canvas.cpp
+  targets.cpp
   cpu_lines.cpp
 )
 # The backend libraries are found here for their headers but not linked: they are opened with

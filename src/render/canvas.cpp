@@ -18,6 +18,7 @@
 #include "render/gl_objects.h"
 #include "render/layer.h"
 #include "render/shader_library.h"
+#include "render/targets.h"
 
 namespace phasespace::render {
 
@@ -45,15 +46,10 @@ struct Canvas::Impl {
     gl::Texture atlas;
 
     // Targets; re-created when the size changes.
-    int target_width = 0, target_height = 0;
-    // Without MSAA the colour target is a texture, so that the CPU line path can upload
-    // into it; with MSAA a multisample renderbuffer, resolved into resolve_rb.
-    gl::Renderbuffer color_rb, depth_stencil_rb, resolve_rb;
-    gl::Texture color_tex;
+    RenderTargets targets;
     CpuLines cpu_lines;
     std::vector<std::uint8_t> cpu_pixels;
     std::vector<LineRange> cpu_ranges;
-    gl::Framebuffer fbo, resolve_fbo;
     Layer layer;
 
     // The frame.
@@ -138,63 +134,7 @@ struct Canvas::Impl {
         gl::check_error(*gl, "vertex arrays");
     }
     void ensure_targets() {
-        const int w = output_width(), h = output_height();
-        if (w == target_width && h == target_height && fbo) return;
-        if (w < 1 || h < 1) {
-            throw InvalidInput("render size must be at least 1x1, not " + std::to_string(w) + "x" +
-                               std::to_string(h));
-        }
-        GLint max_size = 0, max_samples = 0;
-        gl->GetIntegerv(GL_MAX_RENDERBUFFER_SIZE, &max_size);
-        gl->GetIntegerv(GL_MAX_SAMPLES, &max_samples);
-        if (w > max_size || h > max_size) {
-            throw Error("render size " + std::to_string(w) + "x" + std::to_string(h) +
-                        " exceeds this GL's maximum of " + std::to_string(max_size));
-        }
-        if (params.samples > max_samples) {
-            throw Error(std::to_string(params.samples) + " samples requested, this GL has " +
-                        std::to_string(max_samples));
-        }
-        fbo.reset();
-        resolve_fbo.reset();
-        layer.drop();
-        depth_stencil_rb = gl::Renderbuffer(*gl);
-        fbo = gl::Framebuffer(*gl);
-        const int s = params.samples > 1 ? params.samples : 0;
-        if (s > 0) {
-            color_tex.reset();
-            color_rb = gl::Renderbuffer(*gl);
-            gl->NamedRenderbufferStorageMultisample(color_rb.id(), s, GL_RGBA8, w, h);
-            gl->NamedFramebufferRenderbuffer(fbo.id(), GL_COLOR_ATTACHMENT0, GL_RENDERBUFFER,
-                                             color_rb.id());
-        } else {
-            color_rb.reset();
-            color_tex = gl::Texture(*gl, GL_TEXTURE_2D);
-            gl->TextureStorage2D(color_tex.id(), 1, GL_RGBA8, w, h);
-            gl->NamedFramebufferTexture(fbo.id(), GL_COLOR_ATTACHMENT0, color_tex.id(), 0);
-        }
-        gl->NamedRenderbufferStorageMultisample(depth_stencil_rb.id(), s, GL_DEPTH24_STENCIL8, w,
-                                                h);
-        gl->NamedFramebufferRenderbuffer(fbo.id(), GL_DEPTH_STENCIL_ATTACHMENT, GL_RENDERBUFFER,
-                                         depth_stencil_rb.id());
-        check_complete(fbo, "render framebuffer");
-        if (s > 0) {
-            resolve_rb = gl::Renderbuffer(*gl);
-            resolve_fbo = gl::Framebuffer(*gl);
-            gl->NamedRenderbufferStorage(resolve_rb.id(), GL_RGBA8, w, h);
-            gl->NamedFramebufferRenderbuffer(resolve_fbo.id(), GL_COLOR_ATTACHMENT0,
-                                             GL_RENDERBUFFER, resolve_rb.id());
-            check_complete(resolve_fbo, "resolve framebuffer");
-        } else {
-            resolve_rb.reset();
-        }
-        gl::check_error(*gl, "framebuffer " + std::to_string(w) + "x" + std::to_string(h));
-        target_width = w;
-        target_height = h;
-    }
-
-    void check_complete(const gl::Framebuffer& f, const char* what) const {
-        gl::check_complete(*gl, f, what);
+        if (targets.ensure(*gl, output_width(), output_height(), params.samples)) layer.drop();
     }
 
     void add_text(std::string_view markup, glm::vec2 anchor, const text::TextStyle& style,
@@ -229,8 +169,9 @@ struct Canvas::Impl {
 
     void save_layer() {
         context->make_current();
-        if (!fbo) throw Error("save_layer() before draw()");
-        layer.save(*gl, fbo, target_width, target_height, params.samples, counters);
+        if (!targets.ready()) throw Error("save_layer() before draw()");
+        layer.save(*gl, targets.framebuffer(), targets.width(), targets.height(), params.samples,
+                   counters);
     }
 
     void draw(bool over_layer = false) {
@@ -254,13 +195,13 @@ struct Canvas::Impl {
     /// Binds the framebuffer and sets the state every draw starts from; the frame starts from
     /// the saved layer or is cleared to the background.
     void begin_frame(bool over_layer) {
-        const int w = target_width, h = target_height;
+        const int w = targets.width(), h = targets.height();
         const glm::vec2 viewport{static_cast<float>(w), static_cast<float>(h)};
         for (const gl::Program* p : {&programs.line, &programs.line_solid, &programs.line_depth,
                                      &programs.marker, &programs.fill, &programs.text}) {
             set_uniform(*p, "u_viewport", viewport);
         }
-        gl->BindFramebuffer(GL_FRAMEBUFFER, fbo.id());
+        gl->BindFramebuffer(GL_FRAMEBUFFER, targets.framebuffer().id());
         gl->Viewport(0, 0, w, h);
         gl->Disable(GL_SCISSOR_TEST);
         gl->Disable(GL_DEPTH_TEST);
@@ -272,7 +213,7 @@ struct Canvas::Impl {
         const Color background = list.background();
         const float a = std::clamp(background.a, 0.0f, 1.0f);
         if (over_layer) {
-            counters = layer.restore(*gl, fbo, w, h);
+            counters = layer.restore(*gl, targets.framebuffer(), w, h);
         } else {
             gl->ClearColor(background.r * a, background.g * a, background.b * a, a);
             gl->ClearDepth(1.0);
@@ -381,7 +322,7 @@ struct Canvas::Impl {
     /// The CPU line path (cpu_lines.h): the frame so far is read back, the lines are blended
     /// into it in draw order, and it is uploaded again; GL draws on from there.
     void draw_lines_on_cpu(const std::vector<GLint>& firsts, const std::vector<GLsizei>& counts) {
-        const int w = target_width, h = target_height;
+        const int w = targets.width(), h = targets.height();
         cpu_pixels.resize(static_cast<std::size_t>(w) * static_cast<std::size_t>(h) * 4);
         gl->PixelStorei(GL_PACK_ALIGNMENT, 1);
         gl->ReadPixels(0, 0, w, h, GL_RGBA, GL_UNSIGNED_BYTE, cpu_pixels.data());
@@ -392,8 +333,8 @@ struct Canvas::Impl {
         }
         cpu_lines.draw(list.line_vertices(), cpu_ranges, cpu_pixels, w, h);
         gl->PixelStorei(GL_UNPACK_ALIGNMENT, 1);
-        gl->TextureSubImage2D(color_tex.id(), 0, 0, 0, w, h, GL_RGBA, GL_UNSIGNED_BYTE,
-                              cpu_pixels.data());
+        gl->TextureSubImage2D(targets.color_texture().id(), 0, 0, 0, w, h, GL_RGBA,
+                              GL_UNSIGNED_BYTE, cpu_pixels.data());
         gl::check_error(*gl, "drawing lines on the CPU");
     }
 
@@ -464,13 +405,13 @@ struct Canvas::Impl {
     /// depth buffer and draws coverage 0.5 +- distance inside / outside, then the cover quad
     /// fills the rest of the inside and zeroes the stencil.
     void draw_polygon(const DrawCommand& c) {
-        const int h = target_height;
+        const int h = targets.height();
         auto pixel = [](float v, int size) {  // clamped before the cast: no overflow
             return static_cast<int>(std::clamp(v, 0.0f, static_cast<float>(size)));
         };
-        const int x0 = pixel(std::floor(c.lo.x), target_width);
+        const int x0 = pixel(std::floor(c.lo.x), targets.width());
         const int y0 = pixel(std::floor(c.lo.y), h);
-        const int x1 = pixel(std::ceil(c.hi.x), target_width);
+        const int x1 = pixel(std::ceil(c.hi.x), targets.width());
         const int y1 = pixel(std::ceil(c.hi.y), h);
         if (x1 <= x0 || y1 <= y0) return;
         gl->Enable(GL_SCISSOR_TEST);
@@ -522,49 +463,10 @@ struct Canvas::Impl {
         gl->Disable(GL_STENCIL_TEST);
     }
 
-    /// Resolves MSAA, reads the pixels, flips them to top-down rows and un-premultiplies.
     void read_back(io::Image& image) {
         context->make_current();
-        if (!fbo) throw Error("read_into() before draw()");
-        const int w = target_width, h = target_height;
-        GLuint source = fbo.id();
-        if (resolve_fbo) {
-            gl->BlitNamedFramebuffer(fbo.id(), resolve_fbo.id(), 0, 0, w, h, 0, 0, w, h,
-                                     GL_COLOR_BUFFER_BIT, GL_NEAREST);
-            source = resolve_fbo.id();
-        }
-        if (image.width() != w || image.height() != h) image = io::Image(w, h);
-        gl->BindFramebuffer(GL_READ_FRAMEBUFFER, source);
-        gl->ReadBuffer(GL_COLOR_ATTACHMENT0);
-        gl->PixelStorei(GL_PACK_ALIGNMENT, 1);
-        gl->ReadPixels(0, 0, w, h, GL_RGBA, GL_UNSIGNED_BYTE, image.bytes().data());
-        gl->BindFramebuffer(GL_READ_FRAMEBUFFER, 0);
-        gl::check_error(*gl, "reading back the frame");
-
-        std::uint8_t* px = image.bytes().data();
-        const std::size_t row = static_cast<std::size_t>(w) * 4;
-        std::vector<std::uint8_t> tmp(row);
-        for (int y = 0; y < h / 2; ++y) {
-            std::uint8_t* top = px + static_cast<std::size_t>(y) * row;
-            std::uint8_t* bottom = px + static_cast<std::size_t>(h - 1 - y) * row;
-            std::copy(top, top + row, tmp.data());
-            std::copy(bottom, bottom + row, top);
-            std::copy(tmp.data(), tmp.data() + row, bottom);
-        }
-        const std::size_t n = static_cast<std::size_t>(w) * static_cast<std::size_t>(h);
-        for (std::size_t i = 0; i < n; ++i) {
-            std::uint8_t* p = px + i * 4;
-            const unsigned alpha = p[3];
-            if (alpha == 255) continue;
-            if (alpha == 0) {
-                p[0] = p[1] = p[2] = 0;
-                continue;
-            }
-            for (int k = 0; k < 3; ++k) {
-                const unsigned v = (p[k] * 255u + alpha / 2) / alpha;
-                p[k] = static_cast<std::uint8_t>(std::min(v, 255u));
-            }
-        }
+        if (!targets.ready()) throw Error("read_into() before draw()");
+        targets.read_back(*gl, image);
     }
 };
 

@@ -1,7 +1,7 @@
 // The OSMesa backend: a core 4.5 context from OSMesaCreateContextAttribs with a small RGBA
 // buffer of its own (rendering goes into FBOs). libOSMesa is opened with dlopen on the first
-// context (see open_backend_library): it pulls in libLLVM, whose relocation alone cost every
-// command ~0.1 s of start-up when it was linked.
+// context (see open_backend_library): it pulls in libLLVM, whose relocations alone would cost
+// every command ~0.1 s of start-up if it were linked.
 #include <GL/osmesa.h>
 
 #include <algorithm>

@@ -10,6 +10,7 @@
 #include <string_view>
 
 #include "core/error.h"
+#include "sim/registry.h"
 
 namespace phasespace::scene {
 
@@ -53,6 +54,12 @@ Scene load_scene(const std::filesystem::path& path, const std::vector<std::strin
                            "assets/docs/scene-format.md)");
     }
     return parse_scene(text.str(), path, overrides);
+}
+
+std::vector<std::string> lecture_scheme_names() {
+    std::vector<std::string> names;
+    for (const sim::SchemePtr& s : sim::lecture_schemes()) names.push_back(s->info().name);
+    return names;
 }
 
 std::vector<sim::PhasePoint> initial_states(const Scene& scene) {

@@ -52,10 +52,12 @@ struct Initial {
     bool operator==(const Initial&) const = default;
 };
 
+/// The registry names of the lecture's five schemes (sim::lecture_schemes()), the default.
+std::vector<std::string> lecture_scheme_names();
+
 /// [sim]: what is run.
 struct Simulation {
-    std::vector<std::string> schemes{"forward-euler", "heun", "rk4", "backward-euler",
-                                     "symplectic-euler"};  ///< registry names
+    std::vector<std::string> schemes = lecture_scheme_names();  ///< registry names
     std::vector<double> dt{0.01};    ///< time steps [s]; runs are schemes x dt
     std::int64_t steps = 1000;       ///< steps per run (when duration is not set)
     std::optional<double> duration;  ///< simulated time [s]: steps = round(duration / dt)
