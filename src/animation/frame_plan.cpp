@@ -14,7 +14,9 @@
 namespace phasespace::animation {
 
 double FramePlan::time(std::int64_t k) const {
-    return std::min(static_cast<double>(k) / fps * time_scale, run_end);
+    // k * time_scale is exact for the scales one writes (3.75, 0.5, 2) and k < 2^40: one
+    // rounding, in the division, so that 80 * 3.75 / 15 is 20 exactly
+    return std::min(static_cast<double>(k) * time_scale / fps, run_end);
 }
 
 FramePlan plan_frames(const scene::Scene& s) {

@@ -17,7 +17,8 @@ struct FramePlan {
     double fps = 30;
     double time_scale = 1;
     double run_end = 0;  ///< simulated time of the longest run [s]
-    /// Simulated time frame k (0-based) shows: k / fps * time_scale, at most run_end [s].
+    /// Simulated time frame k (0-based) shows: k time_scale / fps (the double nearest to it when
+    /// k time_scale is exact), at most run_end [s]; the frame's label "t = ... s" is this.
     double time(std::int64_t k) const;
 };
 

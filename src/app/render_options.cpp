@@ -60,7 +60,10 @@ void add_figure_flags(CLI::App& command, FigureFlags& flags) {
     command.add_option("--width", flags.width, "Figure width [logical px]");
     command.add_option("--height", flags.height, "Figure height [logical px]");
     command.add_option("--scale", flags.scale, "Output pixels per logical pixel (2, 3 for print)");
-    command.add_option("--theme", flags.theme, "light, dark or transparent");
+    command.add_option("--theme", flags.theme,
+                       "light, dark, transparent-light (dark text, for white slides), "
+                       "transparent-dark (light text, for dark slides); transparent = "
+                       "transparent-light");
 }
 
 std::vector<FlagOverride> flag_overrides(const FigureFlags& f) {

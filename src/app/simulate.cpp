@@ -1,5 +1,6 @@
 #include <CLI/CLI.hpp>
 #include <cmath>
+#include <cstdint>
 #include <iostream>
 #include <memory>
 #include <string>
@@ -17,9 +18,18 @@
 namespace phasespace::app {
 namespace {
 
-/// Appends the CSV rows of one run: spring-major, then by sample.
-void write_rows(io::AtomicFile& out, const std::string& scheme, double dt,
-                const sim::Ensemble& params, const sim::Trajectory& traj) {
+/// The first row of a run whose energy overflowed while q and v are finite.
+struct EnergyOverflow {
+    std::size_t rows = 0;  ///< how many rows
+    std::size_t spring = 0;
+    std::int64_t step = 0;
+};
+
+/// Appends the CSV rows of one run: spring-major, then by sample. Returns the rows whose energy
+/// is not finite though q and v are (the first by spring, then step).
+EnergyOverflow write_rows(io::AtomicFile& out, const std::string& scheme, double dt,
+                          const sim::Ensemble& params, const sim::Trajectory& traj) {
+    EnergyOverflow overflow;
     std::string buf;
     buf.reserve(1 << 16);
     char num[32];
@@ -41,7 +51,11 @@ void write_rows(io::AtomicFile& out, const std::string& scheme, double dt,
             field(traj.t(s));
             field(q);
             field(v);
-            buf.append(num, format_number(num, analysis::energy(params.m[i], params.k[i], q, v)));
+            const double energy = analysis::energy(params.m[i], params.k[i], q, v);
+            if (!std::isfinite(energy) && std::isfinite(q) && std::isfinite(v)) {
+                if (overflow.rows++ == 0) overflow.spring = i, overflow.step = traj.step(s);
+            }
+            buf.append(num, format_number(num, energy));
             buf.push_back('\n');
             if (buf.size() > (1 << 16) - 512) {
                 out.write(buf);
@@ -50,6 +64,15 @@ void write_rows(io::AtomicFile& out, const std::string& scheme, double dt,
         }
     }
     out.write(buf);
+    return overflow;
+}
+
+/// One warning per run whose energy column overflowed where q and v did not.
+void warn_energy_overflow(const std::string& scheme, double dt, const EnergyOverflow& o) {
+    if (o.rows == 0) return;
+    std::cerr << "phasespace: warning: " << scheme << " at dt = " << format_number(dt) << ": "
+              << o.rows << " rows have energy inf while q and v are finite (spring " << o.spring
+              << " at step " << o.step << "): k q^2/2 + m v^2/2 overflows the doubles\n";
 }
 
 /// "--dt 0,nan: ", the start of a message about a flag's value.
@@ -87,7 +110,6 @@ int run_simulate(const SimulateOptions& o) {
             throw InvalidInput(flag_text("--dt", o.dt) + e.what());
         }
     }
-    const auto states = sim::parse_initial_conditions(o.ensemble, {o.q0, o.v0});
     // "--m 0: mass m = 0 must be finite and > 0"
     const auto values = [&](const char* flag, const std::string& text, const char* name,
                             bool positive) {
@@ -100,9 +122,14 @@ int run_simulate(const SimulateOptions& o) {
         }
         return xs;
     };
-    const sim::Ensemble initial = sim::make_ensemble(
-        states, values("--m", o.m, "mass m", true), values("--k", o.k, "stiffness k", true),
-        values("--c", o.c, "damping c", false), params.memory_budget);
+    const std::vector<double> ms = values("--m", o.m, "mass m", true);
+    const std::vector<double> ks = values("--k", o.k, "stiffness k", true);
+    const std::vector<double> cs = values("--c", o.c, "damping c", false);
+    // a ring's or disk's velocity radius defaults to R sqrt(k/m) of the first spring, as in a
+    // scene's [initial] table
+    const auto states =
+        sim::parse_initial_conditions(o.ensemble, {o.q0, o.v0}, ms.front(), ks.front());
+    const sim::Ensemble initial = sim::make_ensemble(states, ms, ks, cs, params.memory_budget);
     sim::validate(initial);
     try {
         sim::check_trajectory_budget(initial.size(), params);
@@ -129,8 +156,9 @@ int run_simulate(const SimulateOptions& o) {
             sim::Ensemble e = initial;
             params.dt = dt;
             const sim::RunResult r = sim::run(*scheme, e, params, &traj);
-            write_rows(out, scheme->info().name, dt, initial, traj);
+            const EnergyOverflow overflow = write_rows(out, scheme->info().name, dt, initial, traj);
             warn_diverged(scheme->info().name, dt, r);
+            warn_energy_overflow(scheme->info().name, dt, overflow);
         }
     }
     out.commit();
@@ -160,7 +188,9 @@ void add_simulate_command(CLI::App& app, int& status) {
     cmd->add_option("--ensemble,-e", o->ensemble,
                     "Initial states: single | ring:N:R[:RV] | disk:N:R[:RV] | "
                     "grid:NQ:NV:QMIN:QMAX:VMIN:VMAX | line:N:QA:VA:QB:VB | "
-                    "random:N:SEED:QMIN:QMAX:VMIN:VMAX")
+                    "random:N:SEED:QMIN:QMAX:VMIN:VMAX; ring and disk: radius R along q and RV "
+                    "along v around (q0, v0), RV = R sqrt(k/m) of the first --m and --k "
+                    "when not given (as a scene's [initial] radius_v)")
         ->capture_default_str();
     cmd->add_option("--every", o->every, "Record every n-th step (and the last)")
         ->capture_default_str();

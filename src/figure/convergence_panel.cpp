@@ -13,7 +13,8 @@ plot::Panel convergence_panel(const scene::Scene& s, const PanelInstance& in,
                               const plot::Theme& theme) {
     const scene::Panel& spec = in.spec;
     plot::Panel p = titled_panel(in, "time step \\Delta t [s]", "global error at T [m]");
-    p.x.log = p.y.log = true;
+    p.x.log = true;
+    p.y.log = spec.log_y;  // scene-format.md: log_y, true unless the panel says false
     p.legend_corner = plot::Corner::bottom_right;
     const double m = s.model.m[0], k = s.model.k[0], c = s.model.c[0];
     const auto states = scene::initial_states(s);
@@ -24,7 +25,7 @@ plot::Panel convergence_panel(const scene::Scene& s, const PanelInstance& in,
             spec.convergence_dt[0], spec.convergence_dt[1], spec.convergence_points);
         plot::Series ser;
         for (const analysis::ConvergencePoint& pt : pts) ser.points.push_back({pt.dt, pt.error});
-        ser.color = scheme_color(sc);
+        ser.color = scheme_color(sc, theme);
         ser.width = theme.line_width;
         char buf[128];
         const double slope = pts.size() >= 2 ? analysis::fit_loglog_slope(pts) : std::nan("");

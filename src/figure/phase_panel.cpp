@@ -24,7 +24,7 @@ constexpr std::size_t kMaxCurrentMarkers = 256;  ///< animation: current-state m
 plot::Color blend_over(plot::Color c, float alpha, const plot::Theme& theme) {
     const plot::Color under = theme.panel.a > 0        ? theme.panel
                               : theme.background.a > 0 ? theme.background
-                                                       : plot::Color{1, 1, 1, 1};
+                                                       : theme.slide;
     return {under.r + (c.r - under.r) * alpha, under.g + (c.g - under.g) * alpha,
             under.b + (c.b - under.b) * alpha, 1.0f};
 }
@@ -102,7 +102,7 @@ struct OrbitStyle {
 OrbitStyle orbit_style(const PhaseContext& ctx, const std::string& scheme, double dt) {
     const float n = static_cast<float>(ctx.n());
     OrbitStyle s;
-    s.color = scheme_color(scheme);
+    s.color = scheme_color(scheme, ctx.theme);
     s.width = ctx.many() ? std::clamp(6.0f / std::sqrt(n), 0.6f, 2.5f) : ctx.theme.line_width;
     s.alpha = ctx.many() ? std::clamp(12.0f / std::sqrt(n), 0.12f, 1.0f) : 1.0f;
     s.label = run_label(ctx.in, scheme, dt);
@@ -298,6 +298,7 @@ plot::Panel phase_panel(const PanelInstance& in, const std::vector<sim::BatchRun
     const auto [window_q, window_v] = phase_window(start);
     p.x.limits = limits_or(spec.x_limits, window_q);
     p.y.limits = limits_or(spec.y_limits, window_v);
+    p.x.exact = spec.x_limits.has_value(), p.y.exact = spec.y_limits.has_value();
     if (spec.equal_aspect) p.aspect = std::sqrt(start.k[0] / start.m[0]);
     if (has(spec, Overlay::flow_field)) add_flow_field(p, start, theme);
     PhaseContext ctx{.in = in,

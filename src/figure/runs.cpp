@@ -62,6 +62,7 @@ std::vector<sim::BatchRun> runs_until(const scene::Scene& s,
             std::copy_n(src.q_row(row), src.stride(), r.trajectory.q_row(smp));
             std::copy_n(src.v_row(row), src.stride(), r.trajectory.v_row(smp));
         }
+        r.cut_time = t;
         r.final_state = full.final_state;
         const std::size_t end = r.trajectory.samples() - 1;
         for (std::size_t i = 0; i < r.final_state.size(); ++i) {

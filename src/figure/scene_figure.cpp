@@ -12,19 +12,33 @@
 #include "plot/theme.h"
 
 namespace phasespace::figure {
+
+double shown_time(const std::vector<sim::BatchRun>& runs) {
+    double now = 0;
+    for (const sim::BatchRun& r : runs) {
+        if (r.cut_time >= 0) {
+            now = std::max(now, r.cut_time);  // a frame: its exact time
+            continue;
+        }
+        const Samples t(r);
+        if (t.samples() > 0) now = std::max(now, t.t(t.last()));
+    }
+    return now;
+}
+
+std::string time_label(double t) {
+    char buf[64];
+    std::snprintf(buf, sizeof buf, "t = %.2f s", t);
+    return buf;
+}
+
 namespace {
 
 /// An animation's running time label "t = ... s" on the first panel: top right, unless the
 /// legend is there.
 void add_time_label(plot::Panel& first, const std::vector<sim::BatchRun>& runs,
                     const plot::Theme& theme) {
-    double now = 0;
-    for (const sim::BatchRun& r : runs) {
-        const Samples t(r);
-        if (t.samples() > 0) now = std::max(now, t.t(t.last()));
-    }
-    char buf[64];
-    std::snprintf(buf, sizeof buf, "t = %.2f s", now);
+    const std::string buf = time_label(shown_time(runs));
     const bool top = !first.legend || first.legend_corner != plot::Corner::top_right;
     first.notes.push_back({buf,
                            {0.97, top ? 0.04 : 0.96},
@@ -41,8 +55,10 @@ plot::Theme scene_theme(const scene::Scene& s) {
     switch (s.figure.theme) {
         case scene::Theme::dark:
             return plot::make_theme("dark");
-        case scene::Theme::transparent:
-            return plot::make_theme("transparent");
+        case scene::Theme::transparent_light:
+            return plot::make_theme("transparent-light");
+        case scene::Theme::transparent_dark:
+            return plot::make_theme("transparent-dark");
         case scene::Theme::light:
             break;
     }

@@ -36,6 +36,13 @@ struct SceneFigure {
     int finished_pieces = 1 << 30;
 };
 
+/// The time an animation frame of `runs` shows: the time their cut was asked for
+/// (sim::BatchRun::cut_time), else the last sample's time (a still of whole runs) [s].
+double shown_time(const std::vector<sim::BatchRun>& runs);
+
+/// The running label of an animation frame at time t: "t = 1.25 s" (rounded to 0.01 s).
+std::string time_label(double t);
+
 /// Builds the figure of `scene` from its runs (as simulate_scene returns them).
 SceneFigure build_scene_figure(const scene::Scene& scene, const std::vector<sim::BatchRun>& runs);
 

@@ -14,14 +14,24 @@ std::string scheme_title(const std::string& name) {
     }
 }
 
-plot::Color scheme_color(std::string_view name) {
-    int slot = -1;
+namespace {
+
+/// The registry colour slot of the scheme called `name`, -1 without one.
+int color_slot(std::string_view name) {
     try {
-        slot = sim::find_scheme(name)->info().color_slot;
+        return sim::find_scheme(name)->info().color_slot;
     } catch (const std::exception&) {
         // a name the registry does not know (a malformed tableau) is drawn without a slot
     }
-    return plot::palette_color(slot);
+    return -1;
+}
+
+}  // namespace
+
+plot::Color scheme_color(std::string_view name) { return plot::palette_color(color_slot(name)); }
+
+plot::Color scheme_color(std::string_view name, const plot::Theme& theme) {
+    return plot::palette_color(theme, color_slot(name));
 }
 
 }  // namespace phasespace::figure

@@ -16,4 +16,7 @@ std::string scheme_title(const std::string& name);
 /// without one (plot::palette_color).
 plot::Color scheme_color(std::string_view name);
 
+/// The colour of the scheme called `name` in `theme`'s palette (plot::palette_color).
+plot::Color scheme_color(std::string_view name, const plot::Theme& theme);
+
 }  // namespace phasespace::figure

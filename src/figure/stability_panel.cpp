@@ -33,6 +33,7 @@ plot::Panel stability_panel(const scene::Scene& s, const PanelInstance& in,
     const auto xl = limits_or(spec.x_limits, {-4.0, 1.5});
     const auto yl = limits_or(spec.y_limits, {-3.5, 3.5});
     p.x.limits = xl, p.y.limits = yl;
+    p.x.exact = spec.x_limits.has_value(), p.y.exact = spec.y_limits.has_value();
     p.aspect = 1.0;
     // axes through the origin
     p.series.push_back(
@@ -41,7 +42,7 @@ plot::Panel stability_panel(const scene::Scene& s, const PanelInstance& in,
         {{{0, yl.first}, {0, yl.second}}, {}, plot::with_alpha(theme.muted, 0.6f), 1.5f, 0, 0, ""});
     for (const auto& sc : in.schemes) {
         plot::Series contour;
-        contour.color = scheme_color(sc);
+        contour.color = scheme_color(sc, theme);
         contour.width = theme.line_width;
         contour.label = scheme_title(sc);
         contour.points = analysis::stability_boundary(*sim::find_scheme(sc), xl, yl, 221, 281);

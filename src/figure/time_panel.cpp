@@ -96,7 +96,7 @@ plot::Panel time_panel(const PanelInstance& in, const std::vector<sim::BatchRun>
             const double m = e.m[0], k = e.k[0];
             const Quantity y{energy, m, k, analysis::energy(m, k, t.q(0, 0), t.v(0, 0))};
             plot::Series ser;
-            ser.color = scheme_color(sc);
+            ser.color = scheme_color(sc, theme);
             ser.width = theme.line_width;
             ser.label = run_label(in, sc, dt);
             const plot::Color col = ser.color;

@@ -82,6 +82,37 @@ void apply_aspect(std::pair<double, double>& x, std::pair<double, double>& y, do
     }
 }
 
+/// Equal aspect where axes may be exact (Axis::exact, the user's limits): widens an axis that is
+/// not exact as apply_aspect would, and where that cannot give the aspect, narrows the plot
+/// rectangle (keeping its centre) so that the exact limits are the ones shown.
+void fit_aspect(PanelGeometry& g, const Panel& p, double aspect) {
+    if (!p.x.exact && !p.y.exact) {
+        apply_aspect(g.x, g.y, aspect, Rect{g.min, g.max});
+        return;
+    }
+    const double w = g.max.x - g.min.x, h = g.max.y - g.min.y;
+    double dx = g.x.second - g.x.first, dy = g.y.second - g.y.first;
+    if (!(dx > 0) || !(dy > 0) || !(w > 0) || !(h > 0)) return;
+    const double want_dx = w * dy / (aspect * h);
+    if (want_dx >= dx && !p.x.exact) {
+        const double c = 0.5 * (g.x.first + g.x.second);
+        g.x = {c - 0.5 * want_dx, c + 0.5 * want_dx};
+    } else if (want_dx < dx && !p.y.exact) {
+        const double want_dy = aspect * h * dx / w;
+        const double c = 0.5 * (g.y.first + g.y.second);
+        g.y = {c - 0.5 * want_dy, c + 0.5 * want_dy};
+    }
+    dx = g.x.second - g.x.first, dy = g.y.second - g.y.first;
+    const double px_x = w / dx, px_y = aspect * h / dy;  // px per x unit, as they must be equal
+    if (px_x > px_y * (1 + 1e-9)) {
+        const auto nw = static_cast<float>(px_y * dx), cx = 0.5f * (g.min.x + g.max.x);
+        g.min.x = cx - 0.5f * nw, g.max.x = cx + 0.5f * nw;
+    } else if (px_y > px_x * (1 + 1e-9)) {
+        const auto nh = static_cast<float>(px_x * dy / aspect), cy = 0.5f * (g.min.y + g.max.y);
+        g.min.y = cy - 0.5f * nh, g.max.y = cy + 0.5f * nh;
+    }
+}
+
 /// Liang-Barsky: clips segment a-b to r; false when nothing is left.
 bool clip_segment(vec2& a, vec2& b, const Rect& r) {
     float t0 = 0, t1 = 1;
@@ -231,12 +262,27 @@ struct Painter {
     render::Canvas& canvas;
     const Theme& t;
     const text::Font& font;
+    std::vector<LaidText>* laid = nullptr;  ///< the texts drawn, for FigureLayout::texts
+    mutable int panel = -1;                 ///< the panel being drawn
+    mutable int group = 0;                  ///< the group of the next text (see LaidText)
 
-    void text(const std::string& str, vec2 at, float size, HAlign h, VAlign v, Color c,
-              bool vertical = false) const {
+    /// A text of its own group, recorded in `laid`.
+    void text(LaidText::Kind kind, const std::string& str, vec2 at, float size, HAlign h, VAlign v,
+              Color c, bool vertical = false) const {
+        ++group;
+        text_in_group(kind, str, at, size, h, v, c, vertical);
+    }
+    /// A text of the current group (a legend entry, a note on its box).
+    void text_in_group(LaidText::Kind kind, const std::string& str, vec2 at, float size, HAlign h,
+                       VAlign v, Color c, bool vertical = false) const {
         if (str.empty()) return;
-        canvas.text(str, at,
-                    TextStyle{.size_px = size, .halign = h, .valign = v, .vertical = vertical}, c);
+        const TextStyle style{.size_px = size, .halign = h, .valign = v, .vertical = vertical};
+        canvas.text(str, at, style, c);
+        record(kind, font.measure(str, at, style), str);
+    }
+    /// A box (a legend's, a note's) of the current group.
+    void record(LaidText::Kind kind, const text::TextBox& box, const std::string& str) const {
+        if (laid) laid->push_back({kind, panel, group, box, str});
     }
 };
 
@@ -283,12 +329,64 @@ void draw_markers(const Painter& d, const Panel& p, const PanelGeometry& g, cons
 void draw_labels(const Painter& d, const Panel& p, const Rect& r, const Cell& cell,
                  const Metrics& m) {
     const Theme& t = d.t;
-    d.text(p.title, cell.title_anchor, t.panel_title_size, HAlign::center, VAlign::baseline,
-           t.text);
-    d.text(p.x.label, {0.5f * (r.min.x + r.max.x), r.max.y + m.bottom - t.label_size * 0.35f},
-           t.label_size, HAlign::center, VAlign::bottom, t.text);
-    d.text(p.y.label, {r.min.x - m.left + t.label_size * 0.2f, 0.5f * (r.min.y + r.max.y)},
-           t.label_size, HAlign::center, VAlign::top, t.text, true);
+    d.text(LaidText::Kind::panel_title, p.title, cell.title_anchor, t.panel_title_size,
+           HAlign::center, VAlign::baseline, t.text);
+    d.text(LaidText::Kind::axis_label, p.x.label,
+           {0.5f * (r.min.x + r.max.x), r.max.y + m.bottom - t.label_size * 0.35f}, t.label_size,
+           HAlign::center, VAlign::bottom, t.text);
+    d.text(LaidText::Kind::axis_label, p.y.label,
+           {r.min.x - m.left + t.label_size * 0.2f, 0.5f * (r.min.y + r.max.y)}, t.label_size,
+           HAlign::center, VAlign::top, t.text, true);
+}
+
+/// The box of a note at `at` in `size`: its ink box padded by a quarter of the size.
+text::TextBox padded_note_box(const text::Font& font, const Note& note, vec2 at, float size) {
+    text::TextBox box = font.measure(
+        note.text, at, TextStyle{.size_px = size, .halign = note.halign, .valign = note.valign});
+    const float pad = 0.25f * size;
+    box.min -= pad;
+    box.max += pad;
+    return box;
+}
+
+bool overlaps(const text::TextBox& a, const text::TextBox& b) {
+    return a.min.x < b.max.x && b.min.x < a.max.x && a.min.y < b.max.y && b.min.y < a.max.y;
+}
+
+/// Where a note in panel fractions goes: set smaller (down to 60 %) when wider than the plot,
+/// moved into the plot when it would leave it, and moved off the notes placed before it (down
+/// from the top half, up from the bottom half) while it stays in the plot. Sets `at`, `size`
+/// and the padded `box`.
+void place_note(const text::Font& font, const Note& note, const Rect& r,
+                const std::vector<text::TextBox>& placed, vec2& at, float& size,
+                text::TextBox& box) {
+    const float room = r.w() - 8;
+    box = padded_note_box(font, note, at, size);
+    if (box.width() > room && box.width() > 0) {
+        size = std::max(size * 0.6f, size * room / box.width() * 0.98f);
+        box = padded_note_box(font, note, at, size);
+    }
+    // into the plot (4 px from its frame)
+    vec2 shift(0);
+    if (box.max.x > r.max.x - 4) shift.x = r.max.x - 4 - box.max.x;
+    if (box.min.x + shift.x < r.min.x + 4) shift.x = r.min.x + 4 - box.min.x;
+    if (box.max.y > r.max.y - 4) shift.y = r.max.y - 4 - box.max.y;
+    if (box.min.y + shift.y < r.min.y + 4) shift.y = r.min.y + 4 - box.min.y;
+    // off the notes before it
+    const bool down = at.y + shift.y < 0.5f * (r.min.y + r.max.y);
+    for (int tries = 0; tries < 16; ++tries) {
+        const text::TextBox moved{box.min + shift, box.max + shift};
+        const text::TextBox* hit = nullptr;
+        for (const text::TextBox& b : placed)
+            if (overlaps(moved, b)) hit = &b;
+        if (!hit) break;
+        const float dy = down ? hit->max.y + 2 - moved.min.y : hit->min.y - 2 - moved.max.y;
+        if (moved.min.y + dy < r.min.y || moved.max.y + dy > r.max.y) break;  // no room
+        shift.y += dy;
+    }
+    at += shift;
+    box.min += shift;
+    box.max += shift;
 }
 
 /// Notes, each on a box of the legend's fill so that curves under it do not hide it; the boxes.
@@ -301,17 +399,20 @@ std::vector<text::TextBox> draw_notes(const Painter& d, const Panel& p, const Pa
                                : vec2(r.min.x + static_cast<float>(note.at.x) * r.w(),
                                       r.min.y + static_cast<float>(note.at.y) * r.h());
         if (!finite(at) || note.text.empty()) continue;
-        const float size = note.size > 0 ? note.size : t.annotation_size;
-        text::TextBox box = d.font.measure(
-            note.text, at,
-            TextStyle{.size_px = size, .halign = note.halign, .valign = note.valign});
-        const float pad = 0.25f * size;
-        box.min -= pad;
-        box.max += pad;
+        float size = note.size > 0 ? note.size : t.annotation_size;
+        text::TextBox box;
+        if (note.in_data) {
+            box = padded_note_box(d.font, note, at, size);
+        } else {
+            place_note(d.font, note, r, boxes, at, size, box);
+        }
         boxes.push_back(box);
+        ++d.group;
+        d.record(LaidText::Kind::note, box, "");
         // Not on a transparent background: a slide's own colour would show the box.
         if (t.background.a >= 1.0f) d.canvas.rect(box.min, box.max, t.legend_fill);
-        d.text(note.text, at, size, note.halign, note.valign, note.color.value_or(t.text));
+        d.text_in_group(LaidText::Kind::note, note.text, at, size, note.halign, note.valign,
+                        note.color.value_or(t.text));
     }
     return boxes;
 }
@@ -403,6 +504,8 @@ void draw_legend(const Painter& d, const Panel& p, const PanelGeometry& g, const
                     pad * 2 + row * static_cast<float>(entries.size()) - t.legend_size * 0.45f);
     const vec2 bmin = legend_origin(legend_corner(p, g, r, size, notes), r, size);
     d.canvas.rect(bmin, bmin + size, t.legend_fill, with_alpha(t.frame, 0.35f), 1.0f);
+    ++d.group;
+    d.record(LaidText::Kind::legend, text::TextBox{bmin, bmin + size}, "");
     for (std::size_t k = 0; k < entries.size(); ++k) {
         const LegendEntry& e = entries[k];
         const float cy = bmin.y + pad + row * (static_cast<float>(k) + 0.5f) - t.legend_size * 0.2f;
@@ -414,8 +517,8 @@ void draw_legend(const Painter& d, const Panel& p, const PanelGeometry& g, const
                 render::LineStyle{
                     .width = t.line_width, .color = e.color, .dash = e.dash, .gap = e.gap});
         }
-        d.text(e.label, {bmin.x + pad * 2 + sample, cy}, t.legend_size, HAlign::left,
-               VAlign::middle, t.text);
+        d.text_in_group(LaidText::Kind::legend, e.label, {bmin.x + pad * 2 + sample, cy},
+                        t.legend_size, HAlign::left, VAlign::middle, t.text);
     }
 }
 
@@ -441,7 +544,7 @@ void draw_panel_under(const Painter& d, const Panel& p, const PanelGeometry& g, 
         if (x < r.min.x - 0.5f || x > r.max.x + 0.5f) continue;
         canvas.line({x, r.min.y}, {x, r.max.y}, grid);
         canvas.line({x, r.max.y}, {x, r.max.y + 6}, tick);
-        d.text(p.x.log ? log_tick_label(v) : tick_label(v, xt.step),
+        d.text(LaidText::Kind::tick_label, p.x.log ? log_tick_label(v) : tick_label(v, xt.step),
                {x, r.max.y + 8 + t.tick_size * 0.2f}, t.tick_size, HAlign::center, VAlign::top,
                t.muted);
     }
@@ -450,8 +553,8 @@ void draw_panel_under(const Painter& d, const Panel& p, const PanelGeometry& g, 
         if (yy < r.min.y - 0.5f || yy > r.max.y + 0.5f) continue;
         canvas.line({r.min.x, yy}, {r.max.x, yy}, grid);
         canvas.line({r.min.x - 6, yy}, {r.min.x, yy}, tick);
-        d.text(p.y.log ? log_tick_label(v) : tick_label(v, yt.step), {r.min.x - 10, yy},
-               t.tick_size, HAlign::right, VAlign::middle, t.muted);
+        d.text(LaidText::Kind::tick_label, p.y.log ? log_tick_label(v) : tick_label(v, yt.step),
+               {r.min.x - 10, yy}, t.tick_size, HAlign::right, VAlign::middle, t.muted);
     }
     // content, clipped to the plot rectangle
     for (const Fill& fill : p.fills) {
@@ -534,7 +637,7 @@ FigureLayout layout_figure(const Figure& f, const Theme& t, const text::Font&, i
     for (std::size_t i = 0; i < f.panels.size(); ++i) {
         const Panel& p = f.panels[i];
         PanelGeometry& g = out.panels[i];
-        if (p.aspect && !p.x.log && !p.y.log) apply_aspect(g.x, g.y, *p.aspect, cs[i].plot);
+        if (p.aspect && !p.x.log && !p.y.log) fit_aspect(g, p, *p.aspect);
     }
     return out;
 }
@@ -542,10 +645,10 @@ FigureLayout layout_figure(const Figure& f, const Theme& t, const text::Font&, i
 FigureLayout draw_figure(const Figure& f, const Theme& t, render::Canvas& canvas, int width,
                          int height, const DrawParts& parts) {
     const text::Font& font = canvas.font();
-    const FigureLayout layout = layout_figure(f, t, font, width, height);
+    FigureLayout layout = layout_figure(f, t, font, width, height);
     const std::vector<Cell> cs = cells(f, t, width, height);
     const Metrics m = metrics(f, t, static_cast<float>(width));
-    const Painter d{canvas, t, font};
+    const Painter d{canvas, t, font, &layout.texts, -1, 0};
 
     canvas.clear(t.background);
     Scratch scratch;
@@ -557,17 +660,21 @@ FigureLayout draw_figure(const Figure& f, const Theme& t, render::Canvas& canvas
         // the titles belong to the under pass
     } else if (!f.title.empty()) {
         y += t.title_size;
-        d.text(f.title, {m.margin, y}, t.title_size, HAlign::left, VAlign::baseline, t.text);
+        d.text(LaidText::Kind::title, f.title, {m.margin, y}, t.title_size, HAlign::left,
+               VAlign::baseline, t.text);
         y += t.title_size * 0.35f;
     }
     if (!f.subtitle.empty() && (!chunked || parts.under)) {
         y += t.subtitle_size;
-        d.text(f.subtitle, {m.margin, y}, t.subtitle_size, HAlign::left, VAlign::baseline, t.muted);
+        d.text(LaidText::Kind::subtitle, f.subtitle, {m.margin, y}, t.subtitle_size, HAlign::left,
+               VAlign::baseline, t.muted);
     }
     const auto under_pass = [&](std::size_t i) {
+        d.panel = static_cast<int>(i);
         draw_panel_under(d, f.panels[i], layout.panels[i], chunked, scratch);
     };
     const auto over_pass = [&](std::size_t i) {
+        d.panel = static_cast<int>(i);
         draw_panel_over(d, f.panels[i], layout.panels[i], cs[i], m, chunked, scratch);
     };
     if (!chunked) {

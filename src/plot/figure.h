@@ -72,6 +72,8 @@ struct Axis {
     std::string label;                                ///< markup
     std::optional<std::pair<double, double>> limits;  ///< fixed; none = from the data
     bool log = false;
+    /// The limits are the user's: Panel::aspect never widens this axis (fit_aspect).
+    bool exact = false;
 };
 
 enum class Corner { top_right, top_left, bottom_right, bottom_left };
@@ -80,7 +82,9 @@ struct Panel {
     std::string title;  ///< markup
     Axis x, y;
     /// When set: one unit of x spans as many pixels as `aspect` units of y (a phase portrait
-    /// with aspect = omega shows the exact orbit as a circle).
+    /// with aspect = omega shows the exact orbit as a circle). An axis that is not `exact` is
+    /// widened for it; when that is not enough (both axes exact, or the free axis would have to
+    /// shrink) the plot rectangle is narrowed instead, centred in its cell.
     std::optional<double> aspect;
     std::vector<Fill> fills;
     std::vector<Series> series;
@@ -110,8 +114,22 @@ struct PanelGeometry {
     glm::vec2 to_pixel(glm::dvec2 p) const;
 };
 
+/// A text, legend or note box as draw_figure laid it out (logical px), for tests of placement.
+struct LaidText {
+    enum class Kind { title, subtitle, panel_title, axis_label, tick_label, note, legend };
+    Kind kind = Kind::title;
+    int panel = -1;  ///< the panel's index; -1: the figure's title and subtitle
+    /// The texts of one legend (its box and entries) or one note (its box and text) share a
+    /// group: they overlap on purpose. Every other text has a group of its own.
+    int group = 0;
+    text::TextBox box;
+    std::string text;  ///< markup; "" for a legend's box
+};
+
 struct FigureLayout {
     std::vector<PanelGeometry> panels;
+    /// The texts draw_figure drew, in drawing order (empty from layout_figure).
+    std::vector<LaidText> texts;
 };
 
 /// The panels' data limits after auto-ranging, equal aspect and sharing, in a width x height
@@ -127,7 +145,10 @@ struct DrawParts {
 };
 
 /// Clears the canvas to the theme's background and draws the figure (or the given parts of it);
-/// returns its layout.
+/// returns its layout with the texts drawn. A note (Panel::notes, in panel fractions) too wide
+/// for its panel is set smaller, one that would leave the plot is moved into it, and one that
+/// would cover an earlier note is moved off it (place_note); a legend goes to the corner where
+/// it hides the fewest curve segments and no note.
 FigureLayout draw_figure(const Figure& figure, const Theme& theme, render::Canvas& canvas,
                          int width, int height, const DrawParts& parts = {});
 

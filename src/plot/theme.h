@@ -2,6 +2,7 @@
 // Themes and the fixed, colour-blind-safe palette that schemes are drawn in (each scheme's
 // slot is a registry fact, sim::SchemeInfo::color_slot; plot knows colours, not schemes).
 
+#include <array>
 #include <string_view>
 
 #include "render/canvas.h"
@@ -29,15 +30,35 @@ struct Theme {
     float annotation_size = 19;
     float line_width = 3;
     float frame_width = 1.5f;
+    /// What the figure is seen on, for contrast: the background when it is opaque, else the
+    /// slide colour the transparent theme is made for (white; or the lightest dark slide,
+    /// #303030, a transparent-dark figure is checked against).
+    Color slide{1, 1, 1, 1};
+    /// The scheme palette by colour slot (palette_color), each colour of WCAG 2 contrast
+    /// >= 4.5 against the background, the panel and the slide (so a line or a note in it reads).
+    std::array<Color, 13> palette{};
+    Color unslotted{0.463f, 0.463f, 0.463f, 1};  ///< a scheme without a slot
 };
 
-/// "light" (white, for slides), "dark", or "transparent" (light colours, no background);
-/// throws InvalidInput for anything else.
+/// The theme names, in the order of make_theme's message: "light", "dark", "transparent-light",
+/// "transparent-dark".
+inline constexpr std::array<std::string_view, 4> kThemes{"light", "dark", "transparent-light",
+                                                         "transparent-dark"};
+
+/// "light" (white, for slides), "dark" (near-black background, light text and colours),
+/// "transparent-light" (no background; dark text and colours for a white slide),
+/// "transparent-dark" (no background; light text and colours for a dark slide), or
+/// "transparent", the old name, an alias of "transparent-light"; throws InvalidInput for
+/// anything else.
 Theme make_theme(std::string_view name);
 
-/// Colour `slot` of the scheme palette (Okabe-Ito, then Tol), grey for a slot outside it
-/// (-1: a scheme without a slot, such as a tableau given on the command line).
+/// Colour `slot` of the light theme's scheme palette (Okabe-Ito, then Tol, darkened to a
+/// contrast of 4.5 on white), grey for a slot outside it (-1: a scheme without a slot, such as
+/// a tableau given on the command line).
 Color palette_color(int slot);
+
+/// Colour `slot` of `theme`'s palette, theme.unslotted for a slot outside it.
+Color palette_color(const Theme& theme, int slot);
 
 /// `c` with its alpha multiplied by `alpha`.
 inline Color with_alpha(Color c, float alpha) { return {c.r, c.g, c.b, c.a * alpha}; }

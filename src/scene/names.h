@@ -43,7 +43,9 @@ inline constexpr auto kOverlayNames = name_table<Overlay>({
 inline constexpr auto kThemeNames = name_table<Theme>({
     {Theme::light, "light"},
     {Theme::dark, "dark"},
-    {Theme::transparent, "transparent"},
+    {Theme::transparent_light, "transparent-light"},
+    {Theme::transparent_dark, "transparent-dark"},
+    {Theme::transparent_light, "transparent"},  // the old name: an alias, written as the above
 });
 
 }  // namespace phasespace::scene

@@ -9,6 +9,7 @@
 #include "core/format.h"
 #include "scene/names.h"
 #include "scene/parse_impl.h"
+#include "sim/initial_conditions.h"
 
 namespace phasespace::scene::detail {
 namespace {
@@ -98,7 +99,7 @@ Initial read_initial(const Reader& r, const Table& t, const Model& model) {
         in.radius_v = radius("radius_v");
     } else if (round) {
         // a ring that the exact flow keeps round: v scaled by omega = sqrt(k/m)
-        in.radius_v = in.radius * std::sqrt(model.k.front() / model.m.front());
+        in.radius_v = sim::default_radius_v(in.radius, model.m.front(), model.k.front());
         if (!std::isfinite(in.radius_v)) {
             r.fail(t, "radius x sqrt(k/m) of the first spring is not finite; give radius_v");
         }

@@ -159,6 +159,7 @@ void read_axes(const Reader& r, const Table& t, Panel& p) {
     if (const auto* n = t.get("equal_aspect")) {
         p.equal_aspect = r.boolean(*n, t.key("equal_aspect"));
     }
+    p.log_y = p.kind == PanelKind::convergence;  // errors over decades; energy: linear
     if (const auto* n = t.get("log_y")) p.log_y = r.boolean(*n, t.key("log_y"));
     if (const auto* n = t.get("x_label")) p.x_label = r.string(*n, t.key("x_label"));
     if (const auto* n = t.get("y_label")) p.y_label = r.string(*n, t.key("y_label"));

@@ -93,7 +93,7 @@ struct Panel {
     /// one unit of q as long as omega units of v; a file without it gets true for phase
     /// panels and false for the others
     bool equal_aspect = true;
-    bool log_y = false;            ///< energy and convergence panels
+    bool log_y = false;            ///< energy and convergence panels (parsed: true for convergence)
     std::string x_label, y_label;  ///< markup; empty = the kind's default
     bool legend = true;
     // convergence panels
@@ -104,7 +104,8 @@ struct Panel {
     bool operator==(const Panel&) const = default;
 };
 
-enum class Theme { light, dark, transparent };
+/// plot::make_theme's names; "transparent" (the old name) reads as transparent_light.
+enum class Theme { light, dark, transparent_light, transparent_dark };
 
 /// [figure]: the image.
 struct Figure {

@@ -117,7 +117,10 @@ std::vector<PhasePoint> random_points(std::size_t n, std::uint64_t seed, const P
     return out;
 }
 
-std::vector<PhasePoint> parse_initial_conditions(std::string_view spec, PhasePoint centre) {
+double default_radius_v(double radius, double m, double k) { return radius * std::sqrt(k / m); }
+
+std::vector<PhasePoint> parse_initial_conditions(std::string_view spec, PhasePoint centre, double m,
+                                                 double k) {
     const std::vector<std::string_view> f = split(spec, ':');
     const std::string_view kind = f[0];
     auto need = [&](std::size_t lo, std::size_t hi, const char* form) {
@@ -153,7 +156,12 @@ std::vector<PhasePoint> parse_initial_conditions(std::string_view spec, PhasePoi
         need(3, 4, "ring|disk:N:RADIUS[:RADIUS_V]");
         const std::size_t n = count(1, "N");
         const double rq = radius(2, "RADIUS");
-        const double rv = f.size() == 4 ? radius(3, "RADIUS_V") : rq;
+        const double rv = f.size() == 4 ? radius(3, "RADIUS_V") : default_radius_v(rq, m, k);
+        if (!std::isfinite(rv)) {
+            throw InvalidInput("ensemble '" + std::string(spec) +
+                               "': RADIUS x sqrt(k/m) of the first spring is not finite; give "
+                               "RADIUS_V");
+        }
         return kind == "ring" ? ring_points(n, centre, rq, rv) : disk_points(n, centre, rq, rv);
     }
     if (kind == "grid") {

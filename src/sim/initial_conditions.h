@@ -40,11 +40,19 @@ std::vector<PhasePoint> segment_points(std::size_t n, PhasePoint a, PhasePoint b
 /// the same seed on every platform).
 std::vector<PhasePoint> random_points(std::size_t n, std::uint64_t seed, const PhaseBox& box);
 
+/// The velocity radius of a ring or disk of position radius `radius` when none is given, the one
+/// rule for `simulate --ensemble ring:N:R` and a scene's [initial] ring: radius * sqrt(k / m),
+/// with m and k the first spring's, so that the exact flow (which turns (q, v / omega) on
+/// circles) keeps the ring an ellipse of the same shape. Not finite when k / m overflows.
+double default_radius_v(double radius, double m, double k);
+
 /// Parses an --ensemble spec, with `centre` = (q0, v0) for ring and disk:
 ///   single | ring:N:R[:RV] | disk:N:R[:RV] | grid:NQ:NV:QMIN:QMAX:VMIN:VMAX |
 ///   line:N:QA:VA:QB:VB | random:N:SEED:QMIN:QMAX:VMIN:VMAX
+/// RV defaults to default_radius_v(R, m, k), m and k the first spring's mass and stiffness.
 /// Throws InvalidInput naming the bad field.
-std::vector<PhasePoint> parse_initial_conditions(std::string_view spec, PhasePoint centre);
+std::vector<PhasePoint> parse_initial_conditions(std::string_view spec, PhasePoint centre,
+                                                 double m = 1, double k = 1);
 
 /// Parses a parameter's values: "100", a list "50,100,200", or "lin:A:B:N" / "log:A:B:N" for
 /// N values from A to B evenly or geometrically spaced. `what` names the option in errors.

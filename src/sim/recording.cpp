@@ -65,6 +65,7 @@ const std::vector<BatchRun>& WindowedRecording::until(double t) {
         PHASESPACE_CHECK(steps >=
                          progress_[i].steps);  // WindowedRecording::until: time went backwards
         if (steps > progress_[i].steps) advance(i, steps);
+        cut_[i].cut_time = t;
     }
     return cut_;
 }

@@ -83,6 +83,10 @@ struct BatchRun {
     std::size_t first_kept = 0;             ///< first sample held after sample 0, or 0
     std::int64_t last_step = 0;             ///< step of the last sample, when first_kept > 0
     std::vector<double> dropped_max_abs_q;  ///< per spring: largest finite |q| not held
+    /// The simulated time a cut of a run was asked for (WindowedRecording::until, the
+    /// figure's runs_until: an animation frame's exact time, which the last sample at
+    /// round(t / dt) steps may miss by up to dt / 2); -1 for a whole run.
+    double cut_time = -1;
 };
 
 /// Runs every spec on a copy of `initial` (schemes x dt values), recording trajectories.

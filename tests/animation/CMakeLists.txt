@@ -2,4 +2,6 @@ phasespace_add_test(phasespace_animation_tests
   SOURCES
     animate_test.cpp
     gif_test.cpp
+    frame_time_test.cpp
+    text_layout_test.cpp
   LIBRARIES phasespace_animation GTest::gmock)

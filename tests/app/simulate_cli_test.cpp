@@ -108,6 +108,57 @@ TEST(Cli, OverflowIsReportedAndTheRunGoesOn) {
     EXPECT_THAT(r.out, ::testing::Not(HasSubstr("forward-euler,0.5,1,2000,1000,nan")));
 }
 
+TEST(Cli, EnergyOverflowWithFiniteStateWarnsOnce) {
+    // q0 = 1e160: k q^2 / 2 = 5e321 overflows while q and v stay finite for the first steps
+    const auto r =
+        test::run_phasespace("simulate --scheme symplectic-euler,rk4 --steps 3 --q0 1e160 --k 100");
+    EXPECT_EQ(r.exit_code, 0) << r.err;
+    EXPECT_THAT(r.out, HasSubstr("symplectic-euler,0.01,0,0,0,1e+160,0,inf"));
+    // one warning per run, naming the first such row
+    const std::string w1 =
+        "phasespace: warning: symplectic-euler at dt = 0.01: 4 rows have energy inf while q and "
+        "v are finite (spring 0 at step 0)";
+    const std::string w2 = "phasespace: warning: rk4 at dt = 0.01: 4 rows have energy inf";
+    EXPECT_THAT(r.err, HasSubstr(w1));
+    EXPECT_THAT(r.err, HasSubstr(w2));
+    EXPECT_EQ(test::line_count(r.err), 2) << r.err;
+    // a finite energy warns nothing
+    const auto fine = test::run_phasespace("simulate --scheme rk4 --steps 3 --q0 1e150");
+    EXPECT_EQ(fine.exit_code, 0);
+    EXPECT_EQ(fine.err, "");
+}
+
+TEST(Cli, RingIsTheSceneRingOfTheSameRadius) {
+    // the scene test DefaultRadiusVMakesTheRingRoundInThePhasePortrait (tests/scene) has the same
+    // ring from a scene: m = 4 (first), k = 25, radius 0.3 around (1, 0), 8 states
+    const auto r = test::run_phasespace(
+        "simulate --scheme rk4 --steps 1 --every 1 --m 4,1 --k 25 --q0 1 --ensemble ring:8:0.3");
+    ASSERT_EQ(r.exit_code, 0) << r.err;
+    const auto rows = lines(r.out);
+    // springs: state-major, then m; spring 2 i is state i with m = 4; row of step 0 is 1 + 2 s
+    const double pi = 3.14159265358979323846, omega = 2.5;  // sqrt(25 / 4)
+    for (int i = 0; i < 8; ++i) {
+        const std::string& row = rows[static_cast<std::size_t>(1 + 2 * (2 * i))];
+        std::vector<std::string> f;
+        std::stringstream ss(row);
+        for (std::string x; std::getline(ss, x, ',');) f.push_back(x);
+        ASSERT_EQ(f.size(), 8u) << row;
+        ASSERT_EQ(f[2], std::to_string(2 * i)) << row;
+        ASSERT_EQ(f[3], "0") << row;
+        // closed form: (1 + R cos a, R omega sin a), a = 2 pi i / 8
+        const double a = 2 * pi * i / 8;
+        EXPECT_NEAR(std::stod(f[5]), 1 + 0.3 * std::cos(a), 1e-15) << row;
+        EXPECT_NEAR(std::stod(f[6]), 0.3 * omega * std::sin(a), 1e-15) << row;
+    }
+    // RV given: it wins
+    const auto given = test::run_phasespace(
+        "simulate --scheme forward-euler --steps 1 --k 25 --q0 0 --ensemble ring:4:0.3:0.5");
+    ASSERT_EQ(given.exit_code, 0) << given.err;
+    EXPECT_THAT(given.out, HasSubstr("\nforward-euler,0.01,1,0,0,"));
+    const auto grows = lines(given.out);
+    EXPECT_THAT(grows[3], HasSubstr(",0.5,"));  // spring 1, step 0: (0, RV)
+}
+
 struct BadInput {
     const char* args;
     const char* message;

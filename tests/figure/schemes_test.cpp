@@ -16,20 +16,21 @@ unsigned rgb(plot::Color c) {
 }
 
 TEST(SchemeLook, EveryBuiltinSchemeKeepsItsFixedColour) {
+    // the light palette: Okabe-Ito then Tol, darkened to a contrast of 4.5 on white
     const std::pair<const char*, unsigned> expected[] = {
-        {"forward-euler", 0xD55E00},
-        {"heun", 0xE69F00},
-        {"rk4", 0x009E73},
+        {"forward-euler", 0xC05500},
+        {"heun", 0x9C6C00},
+        {"rk4", 0x008561},
         {"backward-euler", 0x0072B2},
-        {"symplectic-euler", 0xCC79A7},
-        {"symplectic-euler-q", 0x56B4E9},
+        {"symplectic-euler", 0xA26085},
+        {"symplectic-euler-q", 0x3B7BA0},
         {"velocity-verlet", 0x332288},
         {"implicit-midpoint", 0x882255},
-        {"midpoint", 0x44AA99},
-        {"ralston", 0x999933},
+        {"midpoint", 0x348174},
+        {"ralston", 0x787828},
         {"rk3", 0x117733},
         {"yoshida4", 0xAA4499},
-        {"rk38", 0x6699CC},
+        {"rk38", 0x5078A1},
     };
     for (const auto& [name, colour] : expected) {
         EXPECT_EQ(rgb(figure::scheme_color(name)), colour) << name;
@@ -47,10 +48,10 @@ TEST(SchemeLook, BuiltinSchemesHaveDistinctColourSlots) {
 }
 
 TEST(SchemeLook, SchemesWithoutASlotAreGrey) {
-    EXPECT_EQ(rgb(figure::scheme_color("tableau::1")), 0x777777u);
-    EXPECT_EQ(rgb(figure::scheme_color("no-such-scheme")), 0x777777u);
-    EXPECT_EQ(rgb(plot::palette_color(-1)), 0x777777u);
-    EXPECT_EQ(rgb(plot::palette_color(1000)), 0x777777u);
+    EXPECT_EQ(rgb(figure::scheme_color("tableau::1")), 0x767676u);
+    EXPECT_EQ(rgb(figure::scheme_color("no-such-scheme")), 0x767676u);
+    EXPECT_EQ(rgb(plot::palette_color(-1)), 0x767676u);
+    EXPECT_EQ(rgb(plot::palette_color(1000)), 0x767676u);
 }
 
 TEST(SchemeLook, TitlesComeFromTheRegistryAndUnknownNamesStayAsGiven) {

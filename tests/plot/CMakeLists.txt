@@ -2,6 +2,7 @@ phasespace_add_test(phasespace_plot_tests
   SOURCES
     layout_test.cpp
     ticks_test.cpp
+    theme_test.cpp
   LIBRARIES phasespace_plot)
 
 # draw_figure on a Canvas (GL): legend and note placement on rendered pixels.

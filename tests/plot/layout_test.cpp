@@ -3,6 +3,7 @@
 
 #include <cmath>
 #include <numbers>
+#include <tuple>
 
 #include "plot/figure.h"
 
@@ -79,6 +80,57 @@ TEST(Layout, LogAxesMapDecadesEvenly) {
     EXPECT_NEAR(b - a, c - b, 0.01);
     EXPECT_NEAR(g.to_pixel({1e-2, 1e-8}).y, g.max.y, 0.01);
     EXPECT_NEAR(g.to_pixel({1e-2, 1.0}).y, g.min.y, 0.01);
+}
+
+TEST(Layout, ExactLimitsWinOverEqualAspect) {
+    // the orbit q = cos, v = 10 sin with aspect 10 (omega), y fixed to [-10, 10] by the user:
+    // the old layout widened y to about +-29 in a wide panel
+    const plot::Theme theme = plot::make_theme("light");
+    for (const auto [both, width, height] :
+         {std::tuple{false, 1600, 600}, std::tuple{true, 1600, 600}, std::tuple{false, 700, 900},
+          std::tuple{true, 700, 900}}) {
+        plot::Figure f;
+        f.panels.push_back(circle_panel(1, 10));
+        plot::Panel& p = f.panels.back();
+        p.aspect = 10.0;
+        p.y.limits = std::pair{-10.0, 10.0};
+        p.y.exact = true;
+        if (both) p.x.limits = std::pair{-2.0, 2.0}, p.x.exact = true;
+        const plot::FigureLayout layout = plot::layout_figure(f, theme, font(), width, height);
+        const auto& g = layout.panels[0];
+        EXPECT_EQ(g.y, (std::pair{-10.0, 10.0})) << both << " " << width;
+        // the mapped range is the given one: -10 at the bottom edge, 10 at the top
+        EXPECT_NEAR(g.to_pixel({0, -10}).y, g.max.y, 1e-3) << both << " " << width;
+        EXPECT_NEAR(g.to_pixel({0, 10}).y, g.min.y, 1e-3) << both << " " << width;
+        if (both) {
+            EXPECT_EQ(g.x, (std::pair{-2.0, 2.0}));
+            EXPECT_NEAR(g.to_pixel({-2, 0}).x, g.min.x, 1e-3);
+            EXPECT_NEAR(g.to_pixel({2, 0}).x, g.max.x, 1e-3);
+        }
+        // and equal aspect still holds: one unit of q as long as 10 units of v
+        const glm::vec2 o = g.to_pixel({0, 0}), qx = g.to_pixel({1, 0}), vy = g.to_pixel({0, 10});
+        EXPECT_NEAR(qx.x - o.x, o.y - vy.y, 0.01) << both << " " << width;
+        // in a wide panel the free axis (x) is widened; both fixed, the plot rectangle is
+        // narrowed to a 2 : 1 box (4 units of q, 20 / 10 units of v); in a tall panel (the old
+        // layout widened y there) the rectangle is narrowed vertically
+        if (both) {
+            EXPECT_NEAR((g.max.x - g.min.x) / (g.max.y - g.min.y), 2.0, 1e-3);
+        } else if (width > height) {
+            EXPECT_LT(g.x.first, -1.5);
+        }
+    }
+    // fixed x that leaves too little room for the free y: y keeps its data, the box narrows
+    plot::Figure f;
+    f.panels.push_back(circle_panel(1, 10));
+    f.panels[0].aspect = 10.0;
+    f.panels[0].x.limits = std::pair{-1.1, 1.1};
+    f.panels[0].x.exact = true;
+    const auto g = plot::layout_figure(f, theme, font(), 1600, 600).panels[0];
+    EXPECT_EQ(g.x, (std::pair{-1.1, 1.1}));
+    EXPECT_LE(g.y.first, -10);
+    EXPECT_GE(g.y.second, 10);
+    const glm::vec2 o = g.to_pixel({0, 0}), qx = g.to_pixel({1, 0}), vy = g.to_pixel({0, 10});
+    EXPECT_NEAR(qx.x - o.x, o.y - vy.y, 0.01);
 }
 
 }  // namespace

@@ -63,8 +63,8 @@ TEST(SceneErrors, WrongTypesNameTheExpectedType) {
     EXPECT_EQ(error_of("[sim]\nsteps = 2024-01-01\n"),
               "x.toml:2:9: sim.steps: expected an integer, got a date");
     EXPECT_EQ(error_of("[figure]\ntheme = \"sepia\"\n"),
-              "x.toml:2:9: figure.theme: expected one of \"light\", \"dark\" or \"transparent\", "
-              "got \"sepia\"");
+              "x.toml:2:9: figure.theme: expected one of \"light\", \"dark\", "
+              "\"transparent-light\", \"transparent-dark\" or \"transparent\", got \"sepia\"");
     EXPECT_EQ(error_of("[sim]\nmemory_budget = \"lots\"\n"),
               "x.toml:2:17: sim.memory_budget: expected a positive size such as 2147483648, "
               "\"512M\" or \"2G\"");
