@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <string>
@@ -20,19 +21,27 @@
 namespace phasespace {
 namespace {
 
-/// The most of a panel's data points a legend may cover: 3 % (measured: see the report's
-/// number printed below).
-constexpr double kLegendShare = 0.03;
+/// The most of a panel's data points (curves sampled every 2 px, and markers) a legend may
+/// cover: 2 %. Measured on the lecture set (2026-12-16): 1.16 % at worst (the ensemble's first
+/// panel); the tests print the worst case.
+constexpr double kLegendShare = 0.02;
 
 const char* kind_name(plot::LaidText::Kind k) {
     switch (k) {
-        case plot::LaidText::Kind::title: return "title";
-        case plot::LaidText::Kind::subtitle: return "subtitle";
-        case plot::LaidText::Kind::panel_title: return "panel title";
-        case plot::LaidText::Kind::axis_label: return "axis label";
-        case plot::LaidText::Kind::tick_label: return "tick label";
-        case plot::LaidText::Kind::note: return "note";
-        case plot::LaidText::Kind::legend: return "legend";
+        case plot::LaidText::Kind::title:
+            return "title";
+        case plot::LaidText::Kind::subtitle:
+            return "subtitle";
+        case plot::LaidText::Kind::panel_title:
+            return "panel title";
+        case plot::LaidText::Kind::axis_label:
+            return "axis label";
+        case plot::LaidText::Kind::tick_label:
+            return "tick label";
+        case plot::LaidText::Kind::note:
+            return "note";
+        case plot::LaidText::Kind::legend:
+            return "legend";
     }
     return "?";
 }
@@ -82,27 +91,33 @@ void check(const plot::Figure& fig, const plot::FigureLayout& layout, int width,
         const plot::Panel& p = fig.panels.at(static_cast<std::size_t>(t.panel));
         const plot::PanelGeometry& g = layout.panels.at(static_cast<std::size_t>(t.panel));
         std::size_t inside = 0, under = 0;
-        const auto take = [&](glm::dvec2 q) {
-            const glm::vec2 px = g.to_pixel(q);
-            if (!(px.x >= g.min.x && px.x <= g.max.x && px.y >= g.min.y && px.y <= g.max.y))
-                return;
+        const auto take = [&](glm::vec2 px) {
+            if (!(px.x >= g.min.x && px.x <= g.max.x && px.y >= g.min.y && px.y <= g.max.y)) return;
             ++inside;
             under += px.x >= t.box.min.x && px.x <= t.box.max.x && px.y >= t.box.min.y &&
                      px.y <= t.box.max.y;
         };
-        for (const plot::Series& s : p.series)
-            for (const glm::dvec2 q : s.points) take(q);
+        // curves sampled every 2 px or closer along each segment, so that a line through the
+        // legend counts however far apart its vertices are
+        for (const plot::Series& s : p.series) {
+            for (std::size_t k = 0; k + 1 < s.points.size(); ++k) {
+                const glm::vec2 a = g.to_pixel(s.points[k]), b = g.to_pixel(s.points[k + 1]);
+                if (!std::isfinite(a.x + a.y + b.x + b.y)) continue;
+                const float len = std::hypot(b.x - a.x, b.y - a.y);
+                const int n = std::clamp(static_cast<int>(len / 2), 1, 4000);
+                for (int j = 0; j < n; ++j) take(a + (static_cast<float>(j) / n) * (b - a));
+            }
+        }
         for (const plot::Markers& m : p.markers)
-            for (const glm::dvec2 q : m.points) take(q);
+            for (const glm::dvec2 q : m.points) take(g.to_pixel(q));
         if (inside == 0) continue;
         const double share = static_cast<double>(under) / static_cast<double>(inside);
         if (share > c.worst_legend_share) {
             c.worst_legend_share = share;
             c.worst_legend = what + ", panel " + std::to_string(t.panel);
         }
-        EXPECT_LE(share, kLegendShare) << what << ": the legend of panel " << t.panel
-                                       << " covers " << under << " of " << inside
-                                       << " data points";
+        EXPECT_LE(share, kLegendShare) << what << ": the legend of panel " << t.panel << " covers "
+                                       << under << " of " << inside << " data points";
     }
 }
 

@@ -86,8 +86,7 @@ convergence_points = 5
                 c = lin.to_pixel({0.01, 1}).y;
     EXPECT_NEAR(a - b, b - c, 1e-3);
     // an energy panel's default stays linear
-    const scene::Scene energy =
-        scene::parse_scene("[[panel]]\nkind = \"energy\"\n", "e.toml");
+    const scene::Scene energy = scene::parse_scene("[[panel]]\nkind = \"energy\"\n", "e.toml");
     EXPECT_FALSE(energy.panels[0].log_y);
 }
 
