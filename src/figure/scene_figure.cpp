@@ -36,9 +36,14 @@ namespace {
 
 /// An animation's running time label "t = ... s" on the first panel: top right, unless the
 /// legend is there.
-void add_time_label(plot::Panel& first, const std::vector<sim::BatchRun>& runs,
-                    const plot::Theme& theme) {
-    const std::string buf = time_label(shown_time(runs));
+void add_time_label(plot::Panel& first, const scene::Scene& s,
+                    const std::vector<sim::BatchRun>& runs, const plot::Theme& theme) {
+    // a still of whole runs shows the time the scene asks for (sim.duration), as the frame of
+    // that time does, not round(duration / dt) dt
+    const bool cut = std::any_of(runs.begin(), runs.end(),
+                                 [](const sim::BatchRun& r) { return r.cut_time >= 0; });
+    const double now = !cut && s.sim.duration ? *s.sim.duration : shown_time(runs);
+    const std::string buf = time_label(now);
     const bool top = !first.legend || first.legend_corner != plot::Corner::top_right;
     first.notes.push_back({buf,
                            {0.97, top ? 0.04 : 0.96},
@@ -102,7 +107,7 @@ SceneFigure build_scene_figure(const scene::Scene& s, const std::vector<sim::Bat
         for (plot::Panel& p : out.figure.panels) p.legend_moves = false;
     }
     if (s.animation && s.animation->label && !out.figure.panels.empty())
-        add_time_label(out.figure.panels.front(), runs, theme);
+        add_time_label(out.figure.panels.front(), s, runs, theme);
     return out;
 }
 

@@ -37,7 +37,8 @@ struct SceneFigure {
 };
 
 /// The time an animation frame of `runs` shows: the time their cut was asked for
-/// (sim::BatchRun::cut_time), else the last sample's time (a still of whole runs) [s].
+/// (sim::BatchRun::cut_time), else the last sample's time [s]. (A still of whole runs of a scene
+/// with sim.duration shows that duration, as the frame of that time does.)
 double shown_time(const std::vector<sim::BatchRun>& runs);
 
 /// The running label of an animation frame at time t: "t = 1.25 s" (rounded to 0.01 s).

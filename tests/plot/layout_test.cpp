@@ -84,9 +84,9 @@ TEST(Layout, LogAxesMapDecadesEvenly) {
 
 TEST(Layout, ExactLimitsWinOverEqualAspect) {
     // the orbit q = cos, v = 10 sin with aspect 10 (omega), y fixed to [-10, 10] by the user:
-    // the old layout widened y to about +-29 in a wide panel
+    // the old layout widened y (to about +-29 for the lecture spring) in a tall panel
     const plot::Theme theme = plot::make_theme("light");
-    for (const auto [both, width, height] :
+    for (const auto& [both, width, height] :
          {std::tuple{false, 1600, 600}, std::tuple{true, 1600, 600}, std::tuple{false, 700, 900},
           std::tuple{true, 700, 900}}) {
         plot::Figure f;
