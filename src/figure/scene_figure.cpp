@@ -12,19 +12,38 @@
 #include "plot/theme.h"
 
 namespace phasespace::figure {
+
+double shown_time(const std::vector<sim::BatchRun>& runs) {
+    double now = 0;
+    for (const sim::BatchRun& r : runs) {
+        if (r.cut_time >= 0) {
+            now = std::max(now, r.cut_time);  // a frame: its exact time
+            continue;
+        }
+        const Samples t(r);
+        if (t.samples() > 0) now = std::max(now, t.t(t.last()));
+    }
+    return now;
+}
+
+std::string time_label(double t) {
+    char buf[64];
+    std::snprintf(buf, sizeof buf, "t = %.2f s", t);
+    return buf;
+}
+
 namespace {
 
 /// An animation's running time label "t = ... s" on the first panel: top right, unless the
 /// legend is there.
-void add_time_label(plot::Panel& first, const std::vector<sim::BatchRun>& runs,
-                    const plot::Theme& theme) {
-    double now = 0;
-    for (const sim::BatchRun& r : runs) {
-        const Samples t(r);
-        if (t.samples() > 0) now = std::max(now, t.t(t.last()));
-    }
-    char buf[64];
-    std::snprintf(buf, sizeof buf, "t = %.2f s", now);
+void add_time_label(plot::Panel& first, const scene::Scene& s,
+                    const std::vector<sim::BatchRun>& runs, const plot::Theme& theme) {
+    // a still of whole runs shows the time the scene asks for (sim.duration), as the frame of
+    // that time does, not round(duration / dt) dt
+    const bool cut = std::any_of(runs.begin(), runs.end(),
+                                 [](const sim::BatchRun& r) { return r.cut_time >= 0; });
+    const double now = !cut && s.sim.duration ? *s.sim.duration : shown_time(runs);
+    const std::string buf = time_label(now);
     const bool top = !first.legend || first.legend_corner != plot::Corner::top_right;
     first.notes.push_back({buf,
                            {0.97, top ? 0.04 : 0.96},
@@ -41,8 +60,10 @@ plot::Theme scene_theme(const scene::Scene& s) {
     switch (s.figure.theme) {
         case scene::Theme::dark:
             return plot::make_theme("dark");
-        case scene::Theme::transparent:
-            return plot::make_theme("transparent");
+        case scene::Theme::transparent_light:
+            return plot::make_theme("transparent-light");
+        case scene::Theme::transparent_dark:
+            return plot::make_theme("transparent-dark");
         case scene::Theme::light:
             break;
     }
@@ -86,7 +107,7 @@ SceneFigure build_scene_figure(const scene::Scene& s, const std::vector<sim::Bat
         for (plot::Panel& p : out.figure.panels) p.legend_moves = false;
     }
     if (s.animation && s.animation->label && !out.figure.panels.empty())
-        add_time_label(out.figure.panels.front(), runs, theme);
+        add_time_label(out.figure.panels.front(), s, runs, theme);
     return out;
 }
 
