@@ -5,6 +5,8 @@ phasespace_embed(phasespace_scenes scenes FILES
   ${PROJECT_SOURCE_DIR}/assets/scenes/phase-area.toml
   ${PROJECT_SOURCE_DIR}/assets/scenes/energy.toml
   ${PROJECT_SOURCE_DIR}/assets/scenes/stability.toml
+  ${PROJECT_SOURCE_DIR}/assets/scenes/stability-sweep.toml
+  ${PROJECT_SOURCE_DIR}/assets/scenes/eigenvalues.toml
   ${PROJECT_SOURCE_DIR}/assets/scenes/convergence.toml
   ${PROJECT_SOURCE_DIR}/assets/scenes/damped.toml
   ${PROJECT_SOURCE_DIR}/assets/scenes/ensemble.toml

@@ -18,8 +18,16 @@ namespace {
 
 /// The lecture figure set, in lecture order (assets/scenes/, compiled into the binary).
 constexpr const char* kLectureScenes[] = {
-    "five-schemes.toml", "explicit-implicit.toml", "symplectic-ellipse.toml", "phase-area.toml",
-    "energy.toml",       "stability.toml",         "convergence.toml",        "damped.toml",
+    "five-schemes.toml",
+    "explicit-implicit.toml",
+    "symplectic-ellipse.toml",
+    "phase-area.toml",
+    "energy.toml",
+    "stability.toml",
+    "stability-sweep.toml",
+    "eigenvalues.toml",
+    "convergence.toml",
+    "damped.toml",
     "ensemble.toml",
 };
 

@@ -6,7 +6,7 @@
 
 namespace phasespace::app {
 
-/// The command line of `simulate`, with the lecture's spring as defaults.
+/// The command line of `simulate`, with our default spring (m = 1, k = 100) and dt as defaults.
 struct SimulateOptions {
     std::string schemes = "lecture";
     std::string dt = "0.01";

@@ -11,6 +11,7 @@ add_library(phasespace_figure STATIC
   scene_figure.cpp
   schemes.cpp
   stability_panel.cpp
+  sweep_panel.cpp
   time_panel.cpp
 )
 phasespace_include_root(phasespace_figure figure)

@@ -8,6 +8,7 @@
 #include "figure/phase_panel.h"
 #include "figure/samples.h"
 #include "figure/stability_panel.h"
+#include "figure/sweep_panel.h"
 #include "figure/time_panel.h"
 #include "plot/theme.h"
 
@@ -76,6 +77,14 @@ SceneFigure build_scene_figure(const scene::Scene& s, const std::vector<sim::Bat
                 break;
             case scene::PanelKind::convergence:
                 out.figure.panels.push_back(convergence_panel(s, in, theme));
+                break;
+            case scene::PanelKind::spectral_radius:
+            case scene::PanelKind::period_error:
+                out.figure.panels.push_back(
+                    sweep_panel(in, theme, in.spec.kind == scene::PanelKind::period_error));
+                break;
+            case scene::PanelKind::eigenvalues:
+                out.figure.panels.push_back(eigenvalue_panel(in, theme));
                 break;
         }
         out.contents.push_back({in.spec.kind, in.schemes, in.dts});

@@ -1,6 +1,8 @@
 #include "figure/stability_panel.h"
 
 #include <cmath>
+#include <string>
+#include <vector>
 
 #include "analysis/stability.h"
 #include "figure/schemes.h"
@@ -24,13 +26,19 @@ plot::Markers spring_markers(const scene::Scene& s, const plot::Theme& theme) {
     return mk;
 }
 
+// Grid resolutions: the shading's rows and columns, the contour's grid, the label's cells.
+constexpr int kFillColumns = 241, kFillRows = 321;
+constexpr int kContourX = 221, kContourY = 281;
+constexpr int kLabelX = 110, kLabelY = 140;
+
 }  // namespace
 
 plot::Panel stability_panel(const scene::Scene& s, const PanelInstance& in,
                             const plot::Theme& theme) {
     const scene::Panel& spec = in.spec;
     plot::Panel p = titled_panel(in, "Re(\\lambda\\Delta t)", "Im(\\lambda\\Delta t)");
-    const auto xl = limits_or(spec.x_limits, {-4.0, 1.5});
+    // wide enough for backward Euler's whole circle |z - 1| = 1
+    const auto xl = limits_or(spec.x_limits, {-4.5, 2.5});
     const auto yl = limits_or(spec.y_limits, {-3.5, 3.5});
     p.x.limits = xl, p.y.limits = yl;
     p.aspect = 1.0;
@@ -39,22 +47,55 @@ plot::Panel stability_panel(const scene::Scene& s, const PanelInstance& in,
         {{{xl.first, 0}, {xl.second, 0}}, {}, plot::with_alpha(theme.muted, 0.6f), 1.5f, 0, 0, ""});
     p.series.push_back(
         {{{0, yl.first}, {0, yl.second}}, {}, plot::with_alpha(theme.muted, 0.6f), 1.5f, 0, 0, ""});
+    // only schemes with a stability function R(z); coincident ones (same step on the linear
+    // model) are drawn once with one legend entry
+    std::vector<sim::SchemePtr> kept;
+    std::vector<std::string> kept_names, dropped;
     for (const auto& sc : in.schemes) {
+        sim::SchemePtr scheme = sim::find_scheme(sc);
+        if (analysis::has_stability_function(*scheme)) {
+            kept.push_back(std::move(scheme));
+            kept_names.push_back(sc);
+        } else {
+            dropped.push_back(scheme_title(sc));
+        }
+    }
+    std::vector<const sim::Scheme*> raw;
+    for (const auto& k : kept) raw.push_back(k.get());
+    const auto groups = analysis::coincident_groups(raw);
+    // one region: a clear tint; overlapping regions: lighter, so that they add up
+    const float fill_alpha = groups.size() > 1 ? 0.16f : 0.26f;
+    for (const auto& group : groups) {
+        const sim::Scheme& scheme = *kept[group.front()];
+        const std::string& first = kept_names[group.front()];
+        const plot::Color color = scheme_color(first);
+        for (auto& poly : analysis::stable_polygons(scheme, xl, yl, kFillColumns, kFillRows))
+            p.fills.push_back({std::move(poly), plot::with_alpha(color, fill_alpha), {}});
         plot::Series contour;
-        contour.color = scheme_color(sc);
+        contour.color = color;
         contour.width = theme.line_width;
-        contour.label = scheme_title(sc);
-        contour.points = analysis::stability_boundary(*sim::find_scheme(sc), xl, yl, 221, 281);
+        for (std::size_t i : group) {
+            if (!contour.label.empty()) contour.label += " = ";
+            contour.label += scheme_title(kept_names[i]);
+        }
+        contour.points = analysis::stability_boundary(scheme, xl, yl, kContourX, kContourY);
         p.series.push_back(std::move(contour));
+        if (const auto at = analysis::stable_label_point(scheme, xl, yl, kLabelX, kLabelY)) {
+            p.notes.push_back(
+                {"stable", *at, true, text::HAlign::center, text::VAlign::middle, theme.text, 0});
+        }
     }
     p.markers.push_back(spring_markers(s, theme));
-    p.notes.push_back({"stable where |R(\\lambda\\Delta t)| \\le 1",
-                       {0.03, 0.04},
-                       false,
-                       text::HAlign::left,
-                       text::VAlign::top,
-                       theme.muted,
-                       0});
+    std::string note = "shaded: stable, |R(\\lambda\\Delta t)| \\le 1";
+    if (!dropped.empty()) {
+        note += "; not drawn (partitioned, no R(z)): ";
+        for (std::size_t i = 0; i < dropped.size(); ++i) {
+            if (i > 0) note += ", ";
+            note += dropped[i];
+        }
+    }
+    p.notes.push_back(
+        {note, {0.03, 0.04}, false, text::HAlign::left, text::VAlign::top, theme.muted, 0});
     return p;
 }
 

@@ -21,6 +21,9 @@ inline constexpr auto kPanelKindNames = name_table<PanelKind>({
     {PanelKind::position, "position"},
     {PanelKind::stability, "stability"},
     {PanelKind::convergence, "convergence"},
+    {PanelKind::spectral_radius, "spectral-radius"},
+    {PanelKind::period_error, "period-error"},
+    {PanelKind::eigenvalues, "eigenvalues"},
 });
 
 inline constexpr auto kRepeatNames = name_table<Repeat>({

@@ -28,7 +28,14 @@ constexpr std::string_view kPanelKeys[] = {"kind",
                                            "legend",
                                            "convergence_duration",
                                            "convergence_dt",
-                                           "convergence_points"};
+                                           "convergence_points",
+                                           "omega_dt"};
+
+/// The kinds that sweep omega dt on the undamped spring.
+bool sweeps(PanelKind kind) {
+    return kind == PanelKind::spectral_radius || kind == PanelKind::period_error ||
+           kind == PanelKind::eigenvalues;
+}
 
 /// The canonical registry name of `name`, or empty when it is not a scheme.
 std::string canonical_scheme(const std::string& name) {
@@ -62,6 +69,7 @@ void check_kind_keys(const Reader& r, const Table& t, PanelKind kind) {
     only_with("convergence_duration", convergence, "\"convergence\"");
     only_with("convergence_dt", convergence, "\"convergence\"");
     only_with("convergence_points", convergence, "\"convergence\"");
+    only_with("omega_dt", sweeps(kind), "\"spectral-radius\", \"period-error\" or \"eigenvalues\"");
 }
 
 /// schemes: registry names; a subset of sim.schemes unless the kind runs its own
@@ -74,7 +82,8 @@ std::vector<std::string> read_panel_schemes(const Reader& r, const Table& t, con
         r.fail(n, t.key("schemes"),
                "must name at least one scheme (leave it out for all of sim.schemes)");
     }
-    const bool any_scheme = kind == PanelKind::stability || kind == PanelKind::convergence;
+    const bool any_scheme =
+        kind == PanelKind::stability || kind == PanelKind::convergence || sweeps(kind);
     std::vector<std::string> out;
     for (std::size_t i = 0; i < a->size(); ++i) {
         const std::string k = t.key("schemes") + "[" + std::to_string(i) + "]";
@@ -185,6 +194,20 @@ void read_convergence(const Reader& r, const Table& t, Panel& p) {
     }
 }
 
+/// The omega dt range of a sweeping panel: [from, to] with 0 <= from < to <= 100.
+void read_omega_dt(const Reader& r, const Table& t, Panel& p) {
+    if (p.kind == PanelKind::eigenvalues) p.omega_dt = {0, 2.5};
+    if (const auto* n = t.get("omega_dt")) {
+        const std::string k = t.key("omega_dt");
+        p.omega_dt = r.range(*n, k, false);
+        if (!(p.omega_dt[0] >= 0) || !(p.omega_dt[1] <= 100)) {
+            r.fail(*n, k,
+                   "expected [from, to] with 0 <= from < to <= 100, got [" +
+                       format_number(p.omega_dt[0]) + ", " + format_number(p.omega_dt[1]) + "]");
+        }
+    }
+}
+
 }  // namespace
 
 Panel read_panel(const Reader& r, const Table& t, const Scene& scene) {
@@ -199,6 +222,7 @@ Panel read_panel(const Reader& r, const Table& t, const Scene& scene) {
     if (const auto* n = t.get("overlays")) p.overlays = read_overlays(r, t, *n, p.kind, scene);
     read_axes(r, t, p);
     read_convergence(r, t, p);
+    read_omega_dt(r, t, p);
     return p;
 }
 

@@ -66,7 +66,19 @@ struct Simulation {
     bool operator==(const Simulation&) const = default;
 };
 
-enum class PanelKind { phase, energy, position, stability, convergence };
+/// stability: |R(z)| <= 1 regions in the complex plane (schemes with a stability function);
+/// spectral_radius, period_error: the undamped step against omega dt; eigenvalues: the step
+/// matrix's eigenvalues in the complex plane as omega dt sweeps a range.
+enum class PanelKind {
+    phase,
+    energy,
+    position,
+    stability,
+    convergence,
+    spectral_radius,
+    period_error,
+    eigenvalues
+};
 
 /// What a panel repeats over when the figure is a grid of small multiples.
 enum class Repeat { none, scheme, dt, scheme_dt };
@@ -100,6 +112,8 @@ struct Panel {
     double convergence_duration = 1.0;                ///< T of the global error [s]
     std::array<double, 2> convergence_dt{1e-3, 0.1};  ///< dt range [s]
     int convergence_points = 8;                       ///< dt values, log-spaced
+    // spectral-radius, period-error and eigenvalues panels: the omega dt range swept
+    std::array<double, 2> omega_dt{0, 3};
 
     bool operator==(const Panel&) const = default;
 };

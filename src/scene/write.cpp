@@ -141,6 +141,10 @@ void write_panel(std::string& out, const Panel& p) {
         line(out, "convergence_dt", pair(p.convergence_dt));
         line(out, "convergence_points", std::to_string(p.convergence_points));
     }
+    if (p.kind == PanelKind::spectral_radius || p.kind == PanelKind::period_error ||
+        p.kind == PanelKind::eigenvalues) {
+        line(out, "omega_dt", pair(p.omega_dt));
+    }
 }
 
 void write_animation(std::string& out, const Animation& a) {

@@ -51,7 +51,7 @@ struct RunStatus {
     double drift = 0;     ///< energy / energy0 - 1 (energy - energy0 when energy0 = 0)
     double det = 0;       ///< det M: phase-area factor per step
     double spectral_radius = 0;
-    std::string verdict;  ///< "spirals out", "spirals in" or "closed"
+    std::string verdict;  ///< "spirals out", "spirals in", "closed" or "grows linearly"
     std::size_t springs = 0;
     std::size_t diverged = 0;  ///< springs that left the finite numbers
 };

@@ -21,3 +21,5 @@ add_library(phasespace_sim STATIC
 )
 phasespace_include_root(phasespace_sim sim)
 target_link_libraries(phasespace_sim PUBLIC phasespace_core)
+# libquadmath (GCC's, with g++) for the __float128 step matrices (scheme.h: Real)
+target_link_libraries(phasespace_sim PUBLIC quadmath)

@@ -28,8 +28,21 @@ struct SchemeInfo {
     bool symplectic = false;    ///< preserves phase-space area when undamped (c = 0)
     int force_evaluations = 1;  ///< force evaluations per step (FSAL reuse counted once)
     int stages = 1;             ///< stages per step
+    std::string damping;        ///< how the damping term -c v / m enters the step (one line)
     int color_slot = -1;        ///< its fixed slot in plot's scheme palette; -1: none (grey)
     ModifiedEnergy modified_energy = ModifiedEnergy::none;  ///< the one it conserves, if any
+};
+
+/// Quadruple precision for the step-matrix analysis (GCC's __float128, a 113-bit mantissa:
+/// 2^-113 ~ 1e-34; libquadmath for its functions), so that det M - 1 and |lambda| - 1 down to
+/// ~1e-30 keep their sign and leading digits (RK4 at omega dt = 1e-3: det M - 1 = -1.4e-20).
+__extension__ typedef __float128 Real;
+
+/// The matrix M of one step of the linear model, Y' = M Y with Y = (v, q), each entry computed
+/// by the scheme's own kernel instantiated on Real (one lane, no SIMD).
+struct RealStepMatrix {
+    Real vv = 1, vq = 0;  ///< v' = vv v + vq q
+    Real qv = 0, qq = 1;  ///< q' = qv v + qq q
 };
 
 /// The per-spring parameters of one tile, as the kernels use them.
@@ -61,6 +74,9 @@ class Scheme {
     /// @param[in] rec       where to record samples, or nullptr
     virtual void advance(Pack* q, Pack* v, const TileParams& params, double dt, std::int64_t steps,
                          const TileRecorder* rec) const = 0;
+    /// The step matrix at (dt, w2 = k/m, g = c/m), in extended precision: the same kernel as
+    /// `advance`, run once on the unit states (1, 0) and (0, 1) in Real arithmetic.
+    virtual RealStepMatrix step_matrix(Real dt, Real w2, Real g) const = 0;
 };
 
 }  // namespace phasespace::sim

@@ -1,19 +1,60 @@
 #pragma once
-// The tile driver every scheme shares: a scheme file defines a small kernel type S with
+// The tile driver every scheme shares: a scheme file defines a small kernel template K<T>, T the
+// value type (Pack: 8 springs at once; Real: one spring in extended precision), R = Scalar<T>:
 //   struct Coeffs;                                     per-pack constants for one dt
-//   Coeffs prepare(Pack w2, Pack g, double dt) const;  w2 = k/m, g = c/m
+//   Coeffs prepare(T w2, T g, R dt) const;             w2 = k/m, g = c/m
 //   template <class D>
-//   void step(Pack& q, Pack& v, const Coeffs& c) const;  one step of 8 springs
-// and TileScheme<S> runs it over a tile, keeping the tile's state in registers across steps.
+//   void step(T& q, T& v, const Coeffs& c) const;      one step
+// and TileScheme<K> runs K<Pack> over a tile, keeping the tile's state in registers across
+// steps, and K<Real> once on the unit states for the step matrix (analysis/step_matrix.h), so
+// the analysed matrix is the stepped one, from one definition per scheme.
 // D is Damped or Undamped: a tile whose springs all have c = 0 runs without the damping
 // arithmetic, which gives the same bits for finite states (x - 0 * v = x). Included by
 // scheme sources only.
 
+#include <quadmath.h>
+
+#include <cmath>
+#include <cstddef>
+#include <type_traits>
 #include <utility>
 
 #include "sim/scheme.h"
 
 namespace phasespace::sim {
+
+/// The scalar of a kernel value type: double for Pack, T itself for a scalar.
+template <class T>
+struct ScalarOf {
+    using type = T;
+};
+template <>
+struct ScalarOf<Pack> {
+    using type = double;
+};
+template <class T>
+using Scalar = typename ScalarOf<T>::type;
+
+/// The library functions kernels need, for double and Real alike.
+inline double exp_of(double x) { return std::exp(x); }
+inline Real exp_of(Real x) { return expq(x); }
+inline double expm1_of(double x) { return std::expm1(x); }
+inline Real expm1_of(Real x) { return expm1q(x); }
+inline double cbrt_of(double x) { return std::cbrt(x); }
+inline Real cbrt_of(Real x) { return cbrtq(x); }
+
+/// f applied to every lane of x (to x itself for a scalar): for per-spring constants that need
+/// a library function (exp, expm1), computed once per run in `prepare`.
+template <class T, class F>
+inline T lanewise(T x, F f) {
+    if constexpr (std::is_same_v<T, Pack>) {
+        Pack out;
+        for (std::size_t i = 0; i < kPackLanes; ++i) out[i] = f(x[i]);
+        return out;
+    } else {
+        return f(x);
+    }
+}
 
 /// Damping policies a kernel's step is instantiated for.
 struct Damped {
@@ -24,8 +65,8 @@ struct Undamped {
 };
 
 /// The model's acceleration a = -(k q + c v) / m, with nw2 = -k/m and g = c/m.
-template <class D>
-inline Pack acceleration(Pack q, Pack v, Pack nw2, Pack g) {
+template <class D, class T>
+inline T acceleration(T q, T v, T nw2, T g) {
     if constexpr (D::on) {
         return nw2 * q - g * v;
     } else {
@@ -34,8 +75,8 @@ inline Pack acceleration(Pack q, Pack v, Pack nw2, Pack g) {
 }
 
 /// x - b v: an explicit damping term (b = dt c/m).
-template <class D>
-inline Pack damp(Pack x, Pack b, Pack v) {
+template <class D, class T>
+inline T damp(T x, T b, T v) {
     if constexpr (D::on) {
         return x - b * v;
     } else {
@@ -44,8 +85,8 @@ inline Pack damp(Pack x, Pack b, Pack v) {
 }
 
 /// x * inv with inv = 1 / (1 + dt c/m): an implicit damping solve.
-template <class D>
-inline Pack damp_implicit(Pack x, Pack inv) {
+template <class D, class T>
+inline T damp_implicit(T x, T inv) {
     if constexpr (D::on) {
         return x * inv;
     } else {
@@ -53,13 +94,18 @@ inline Pack damp_implicit(Pack x, Pack inv) {
     }
 }
 
-template <class S>
+template <template <class> class K>
 class TileScheme final : public Scheme {
   public:
-    explicit TileScheme(SchemeInfo info, S kernel = {})
-        : info_(std::move(info)), kernel_(std::move(kernel)) {}
+    using S = K<Pack>;
+    explicit TileScheme(SchemeInfo info, K<Pack> kernel = {}, K<Real> real_kernel = {})
+        : info_(std::move(info)), kernel_(std::move(kernel)), real_(std::move(real_kernel)) {}
 
     const SchemeInfo& info() const override { return info_; }
+
+    RealStepMatrix step_matrix(Real dt, Real w2, Real g) const override {
+        return g != 0 ? real_step<Damped>(dt, w2, g) : real_step<Undamped>(dt, w2, g);
+    }
 
     void advance(Pack* q, Pack* v, const TileParams& params, double dt, std::int64_t steps,
                  const TileRecorder* rec) const override {
@@ -74,6 +120,15 @@ class TileScheme final : public Scheme {
     }
 
   private:
+    template <class D>
+    RealStepMatrix real_step(Real dt, Real w2, Real g) const {
+        const typename K<Real>::Coeffs c = real_.prepare(w2, g, dt);
+        Real q0 = 0, v0 = 1, q1 = 1, v1 = 0;
+        real_.template step<D>(q0, v0, c);
+        real_.template step<D>(q1, v1, c);
+        return {.vv = v0, .vq = v1, .qv = q0, .qq = q1};
+    }
+
     template <class D>
     void run(Pack* q, Pack* v, const TileParams& params, double dt, std::int64_t steps,
              const TileRecorder* rec) const {
@@ -120,6 +175,7 @@ class TileScheme final : public Scheme {
 
     SchemeInfo info_;
     S kernel_;
+    K<Real> real_;
 };
 
 }  // namespace phasespace::sim

@@ -2,6 +2,10 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
+#include <cmath>
+#include <numbers>
+#include <utility>
+
 #include "analysis/step_matrix.h"
 #include "sim/registry.h"
 
@@ -62,14 +66,88 @@ TEST(StepMatrix, SymplecticEulerIsUnstableBeyondTwoOverOmega) {
     EXPECT_EQ(analysis::analyse_step(s, 0.21, 1, 100, 0).verdict, analysis::Verdict::spirals_out);
 }
 
-TEST(StepMatrix, PhasePerStepAndPeriodError) {
+TEST(StepMatrix, PhasePerStepPeriodAndFrequencyError) {
     const double m = 1, k = 1, dt = 0.1;
     const auto a = analysis::analyse_step(*sim::find_scheme("symplectic-euler"), dt, m, k, 0);
-    // trace = 2 - dt^2 => cos(theta) = 1 - dt^2 / 2
-    EXPECT_NEAR(a.phase_per_step, std::acos(1 - dt * dt / 2), 1e-14);
-    EXPECT_NEAR(a.exact_phase_per_step, dt, 1e-15);
-    EXPECT_NEAR(a.period_error, std::acos(1 - dt * dt / 2) / dt - 1, 1e-13);
-    EXPECT_GT(a.period_error, 0);
+    // trace = 2 - dt^2 => cos(theta) = 1 - dt^2 / 2; the period 2 pi dt / theta is shorter
+    const double theta = std::acos(1 - dt * dt / 2);
+    EXPECT_NEAR(a.phase_per_step, theta, 1e-14);
+    ASSERT_TRUE(a.exact_phase_per_step.has_value());
+    EXPECT_NEAR(*a.exact_phase_per_step, dt, 1e-15);
+    ASSERT_TRUE(a.period_error && a.frequency_error);
+    EXPECT_NEAR(*a.period_error, dt / theta - 1, 1e-13);
+    EXPECT_NEAR(*a.frequency_error, theta / dt - 1, 1e-13);
+    EXPECT_LT(*a.period_error, 0);
+}
+
+// The numbers the issue quotes for the old "period error" (+0.047 and -0.21, the frequency
+// error with the sign flipped): at omega dt = 1 symplectic Euler closes its orbit in 6 steps
+// (theta = pi / 3: T = 0.6 s against 0.628 s), forward Euler turns by pi / 4 per step.
+TEST(StepMatrix, PeriodErrorIsTheRatioOfPeriodsMinusOne) {
+    const auto se = analysis::analyse_step(*sim::find_scheme("symplectic-euler"), 0.1, 1, 100, 0);
+    ASSERT_TRUE(se.period_error);
+    EXPECT_NEAR(*se.period_error, 3 / std::numbers::pi - 1, 1e-15);  // -0.0451
+    EXPECT_NEAR(*se.period_error, -0.045, 1e-3);
+    const auto fe = analysis::analyse_step(*sim::find_scheme("forward-euler"), 0.1, 1, 100, 0);
+    ASSERT_TRUE(fe.period_error);
+    EXPECT_NEAR(*fe.period_error, 4 / std::numbers::pi - 1, 1e-15);  // +0.273
+    EXPECT_NEAR(*fe.period_error, 0.27, 5e-3);
+}
+
+TEST(StepMatrix, ADoubleEigenvalueMinusOneGrowsLinearly) {
+    for (const char* n : {"symplectic-euler", "symplectic-euler-q", "velocity-verlet"}) {
+        // dt = 1/4, k/m = 64: omega dt = 2 exactly in binary; and dt = 0.2, k = 100 as typed
+        for (const auto& [dt, k] : {std::pair{0.25, 64.0}, std::pair{0.2, 100.0}}) {
+            const auto a = analysis::analyse_step(*sim::find_scheme(n), dt, 1, k, 0);
+            EXPECT_EQ(a.verdict, analysis::Verdict::grows_linearly) << n << " dt " << dt;
+            EXPECT_TRUE(a.defective) << n;
+            EXPECT_EQ(a.radius_minus_one, 0) << n;
+            EXPECT_EQ(a.phase_per_step, std::numbers::pi) << n;
+        }
+        EXPECT_EQ(analysis::analyse_step(*sim::find_scheme(n), 0.199, 1, 100, 0).verdict,
+                  analysis::Verdict::closed);
+        EXPECT_EQ(analysis::analyse_step(*sim::find_scheme(n), 0.201, 1, 100, 0).verdict,
+                  analysis::Verdict::spirals_out);
+    }
+}
+
+TEST(StepMatrix, TinyDriftsKeepTheirSign) {
+    // RK4: det M = 1 - z^6 / 72 + z^8 / 576 (z = omega dt = 0.01): -1.39e-14
+    const auto rk4 = analysis::analyse_step(*sim::find_scheme("rk4"), 0.001, 1, 100, 0);
+    const double z = 0.01;
+    EXPECT_NEAR(rk4.det_minus_one, -std::pow(z, 6) / 72 + std::pow(z, 8) / 576, 1e-19);
+    EXPECT_EQ(rk4.verdict, analysis::Verdict::spirals_in);
+    // Heun: det M = 1 + z^4 / 4 (z = 1e-3): 2.5e-13
+    const auto heun = analysis::analyse_step(*sim::find_scheme("heun"), 1e-4, 1, 100, 0);
+    EXPECT_NEAR(heun.det_minus_one, 2.5e-13, 1e-18);
+    EXPECT_EQ(heun.verdict, analysis::Verdict::spirals_out);
+    EXPECT_NEAR(heun.radius_minus_one, 1.25e-13, 1e-18);
+    // RK4 at omega dt = 1e-3: det M - 1 = -1.4e-20, far below double's 1e-16
+    const auto tiny = analysis::analyse_step(*sim::find_scheme("rk4"), 1e-4, 1, 100, 0);
+    EXPECT_NEAR(tiny.det_minus_one, -1e-18 / 72, 1e-26);
+    EXPECT_EQ(tiny.verdict, analysis::Verdict::spirals_in);
+}
+
+TEST(StepMatrix, ForwardEulerIsNeutralAtDtEqualToCOverK) {
+    // det M = 1 - dt c/m + dt^2 k/m = 1 at dt = c/k (here 0.02 = 2 / 100): closed at the
+    // decimal inputs, although 0.02 in binary is off by 1e-18
+    const auto a = analysis::analyse_step(*sim::find_scheme("forward-euler"), 0.02, 1, 100, 2);
+    EXPECT_EQ(a.det_minus_one, 0);
+    EXPECT_EQ(a.verdict, analysis::Verdict::closed);
+    EXPECT_EQ(analysis::analyse_step(*sim::find_scheme("forward-euler"), 0.021, 1, 100, 2).verdict,
+              analysis::Verdict::spirals_out);
+    EXPECT_EQ(analysis::analyse_step(*sim::find_scheme("forward-euler"), 0.019, 1, 100, 2).verdict,
+              analysis::Verdict::spirals_in);
+}
+
+TEST(StepMatrix, PeriodIsUndefinedWhenTheExactSolutionDoesNotOscillate) {
+    for (const double c : {20.0, 50.0}) {  // critical (c^2 = 4 k m) and over-damped
+        const auto a = analysis::analyse_step(*sim::find_scheme("rk4"), 0.01, 1, 100, c);
+        EXPECT_FALSE(a.exact_phase_per_step.has_value()) << c;
+        EXPECT_FALSE(a.period_error.has_value()) << c;
+        EXPECT_FALSE(a.frequency_error.has_value()) << c;
+        EXPECT_EQ(a.verdict, analysis::Verdict::spirals_in);
+    }
 }
 
 }  // namespace

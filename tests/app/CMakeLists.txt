@@ -48,3 +48,10 @@ if(NOT PHASESPACE_SANITIZE)
   set_tests_properties(phasespace_out_of_memory_is_one_line_and_exit_5 PROPERTIES
                        PASS_REGULAR_EXPRESSION "^phasespace: error: out of memory\nexit 5\n$")
 endif()
+
+find_package(Boost 1.74 REQUIRED)
+phasespace_add_test(phasespace_schemes_cli_tests
+  SOURCES schemes_cli_test.cpp
+  LIBRARIES phasespace_core nlohmann_json::nlohmann_json Boost::headers GTest::gmock)
+target_compile_definitions(phasespace_schemes_cli_tests PRIVATE PHASESPACE_EXE="$<TARGET_FILE:phasespace>")
+add_dependencies(phasespace_schemes_cli_tests phasespace)

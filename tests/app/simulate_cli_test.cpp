@@ -163,7 +163,7 @@ TEST(Cli, UnwritableDestinationsFailWithExitFour) {
 TEST(Cli, SchemesListsTheRegistryWithVerdicts) {
     const auto r = test::run_phasespace("schemes");
     ASSERT_EQ(r.exit_code, 0);
-    EXPECT_EQ(test::line_count(r.out), 2 + 13);
+    EXPECT_EQ(test::line_count(r.out), 3 + 13);
     EXPECT_THAT(r.out, HasSubstr("omega dt = 0.1"));
     const auto rows = lines(r.out);
     auto row = [&](const std::string& name) {
@@ -172,7 +172,7 @@ TEST(Cli, SchemesListsTheRegistryWithVerdicts) {
         return std::string();
     };
     EXPECT_THAT(row("forward-euler"), HasSubstr("spirals out"));
-    EXPECT_THAT(row("forward-euler"), HasSubstr(" 1.01 "));
+    EXPECT_THAT(row("forward-euler"), HasSubstr(" +1.0000e-02 "));  // det M - 1 = dt^2 k/m
     EXPECT_THAT(row("backward-euler"), HasSubstr("spirals in"));
     EXPECT_THAT(row("symplectic-euler"), HasSubstr("closed"));
     EXPECT_THAT(row("rk4"), HasSubstr("spirals in"));
@@ -189,11 +189,11 @@ TEST(Cli, SchemesListsTheRegistryWithVerdicts) {
 namespace phasespace {
 namespace {
 
-TEST(CliRender, DemoWritesTheNineLectureFiguresAndThreeAnimations) {
+TEST(CliRender, DemoWritesTheElevenLectureFiguresAndThreeAnimations) {
     const auto dir = test::scratch_dir("demo");
     const auto r = test::run_phasespace("demo -o '" + dir.string() + "'");
     ASSERT_EQ(r.exit_code, 0) << r.err;
-    EXPECT_EQ(test::line_count(r.out), 12);
+    EXPECT_EQ(test::line_count(r.out), 14);
     for (const char* name :
          {"euler-spirals-animation", "phase-area-animation", "rk4-heun-animation"}) {
         const auto gif = dir / (std::string(name) + ".gif");
@@ -204,7 +204,7 @@ TEST(CliRender, DemoWritesTheNineLectureFiguresAndThreeAnimations) {
     }
     for (const char* name :
          {"five-schemes", "explicit-implicit", "symplectic-ellipse", "phase-area", "energy",
-          "stability", "convergence", "damped", "ensemble"}) {
+          "stability", "stability-sweep", "eigenvalues", "convergence", "damped", "ensemble"}) {
         const auto png = dir / (std::string(name) + ".png");
         EXPECT_THAT(r.out, ::testing::HasSubstr(png.string()));
         ASSERT_TRUE(std::filesystem::exists(png)) << png;

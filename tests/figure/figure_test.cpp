@@ -66,7 +66,7 @@ std::vector<glm::vec2> pixels_of(const Rendered& r, std::size_t panel, plot::Col
 }
 
 /// Distance in pixels from the origin of the panel's data, with the exact orbit of the
-/// lecture spring (q amplitude 1, v amplitude 10) mapped to the unit circle.
+/// default spring (q amplitude 1, v amplitude 10) mapped to the unit circle.
 double exact_radius_units(const plot::PanelGeometry& g, glm::vec2 px) {
     const glm::vec2 o = g.to_pixel({0, 0});
     const float sx = g.to_pixel({1, 0}).x - o.x, sy = o.y - g.to_pixel({0, 10}).y;
@@ -181,7 +181,8 @@ TEST_F(LectureFigures, TitlesLabelsAndLegendAreWhereTheLayoutSays) {
     int legend_colour = 0;
     for (int y = static_cast<int>(g.min.y); y < ly1; ++y)
         for (int x = lx0; x < static_cast<int>(g.max.x); ++x)
-            legend_colour += near_color(r.image.get(x, y), figure::scheme_color("symplectic-euler"));
+            legend_colour +=
+                near_color(r.image.get(x, y), figure::scheme_color("symplectic-euler"));
     EXPECT_GT(legend_colour, 40);
     EXPECT_GT(dark_pixels(lx0, static_cast<int>(g.min.y), static_cast<int>(g.max.x), ly1), 300);
 }

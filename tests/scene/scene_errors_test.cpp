@@ -33,7 +33,8 @@ TEST(SceneErrors, UnknownKeysAndTablesListWhatIsAllowed) {
     EXPECT_EQ(error_of("[[panel]]\nkind = \"phase\"\n[[panel]]\nlimits = [0, 1]\n"),
               "x.toml:4:1: panel[1].limits: unknown key (allowed in [[panel]]: kind, repeat, "
               "title, schemes, dt, overlays, x_limits, y_limits, equal_aspect, log_y, x_label, "
-              "y_label, legend, convergence_duration, convergence_dt, convergence_points)");
+              "y_label, legend, convergence_duration, convergence_dt, convergence_points, "
+              "omega_dt)");
     EXPECT_EQ(error_of("[initial]\nradius_q = 1\n"),
               "x.toml:2:1: initial.radius_q: unknown key (allowed in [initial]: kind, q0, v0, n, "
               "radius, radius_v, nq, nv, q_range, v_range, from, to, seed)");
@@ -361,6 +362,34 @@ TEST(SceneErrors, AnimationValuesAreCheckedWhereTheyAre) {
     EXPECT_EQ(error_of("", {"animation.fps=1000"}),
               "--set animation.fps=1000: animation.fps: must be between 1 and 240 frames/s, got "
               "1000");
+}
+
+TEST(SceneErrors, OmegaDtBelongsToTheSweepingKindsAndIsARange) {
+    EXPECT_EQ(error_of("[[panel]]\nkind = \"phase\"\nomega_dt = [0, 2]\n"),
+              "x.toml:3:12: panel[0].omega_dt: only used with kind = \"spectral-radius\", "
+              "\"period-error\" or \"eigenvalues\", not with kind = \"phase\"");
+    EXPECT_THAT(error_of("[[panel]]\nkind = \"eigenvalues\"\nomega_dt = [-1, 2]\n"),
+                HasSubstr("panel[0].omega_dt: expected [from, to] with 0 <= from < to <= 100"));
+}
+
+TEST(SceneSweeps, DefaultsAndTheRoundTrip) {
+    const scene::Scene s = scene::parse_scene(
+        "[[panel]]\nkind = \"eigenvalues\"\nschemes = [\"rk4\"]\n"
+        "[[panel]]\nkind = \"spectral-radius\"\n"
+        "[[panel]]\nkind = \"period-error\"\nomega_dt = [0.5, 2]\n",
+        "x.toml");
+    ASSERT_EQ(s.panels.size(), 3u);
+    EXPECT_EQ(s.panels[0].kind, scene::PanelKind::eigenvalues);
+    EXPECT_EQ(s.panels[0].omega_dt, (std::array<double, 2>{0, 2.5}));
+    EXPECT_EQ(s.panels[0].schemes, std::vector<std::string>{"rk4"});  // any registry scheme
+    EXPECT_EQ(s.panels[1].omega_dt, (std::array<double, 2>{0, 3}));
+    EXPECT_EQ(s.panels[2].kind, scene::PanelKind::period_error);
+    EXPECT_EQ(s.panels[2].omega_dt, (std::array<double, 2>{0.5, 2}));
+    EXPECT_EQ(scene::parse_scene(scene::to_toml(s), "y.toml"), [&] {
+        scene::Scene t = s;
+        t.source = "y.toml";
+        return t;
+    }());
 }
 
 }  // namespace

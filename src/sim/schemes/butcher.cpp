@@ -41,53 +41,60 @@ double parse_number(std::string_view text, std::string_view spec) {
 /// loops unroll and the stages stay in registers). Zero coefficients are not skipped: for
 /// finite values x + 0 * k == x exactly, so the sums equal those of the hand-written schemes.
 template <int S>
-struct TableauKernel {
-    std::array<double, S * S> a{};
-    std::array<double, S> b{};
-    struct Coeffs {
-        Pack nw2, g;  // -k/m, c/m
-        double dt;
-    };
-    Coeffs prepare(Pack w2, Pack g, double dt) const { return {-w2, g, dt}; }
-    template <class D>
-    void step(Pack& q, Pack& v, const Coeffs& c) const {
-        Pack kv[S], kq[S];
+struct Tableau {
+    template <class T>
+    struct Kernel {
+        std::array<double, S * S> a{};
+        std::array<double, S> b{};
+        struct Coeffs {
+            T nw2, g;  // -k/m, c/m
+            Scalar<T> dt;
+        };
+        Coeffs prepare(T w2, T g, Scalar<T> dt) const { return {-w2, g, dt}; }
+        template <class D>
+        void step(T& q, T& v, const Coeffs& c) const {
+            T kv[S], kq[S];
 #pragma GCC unroll 16
-        for (int i = 0; i < S; ++i) {
-            Pack vi = v, qi = q;
-            if (i > 0) {
-                Pack dv = a[static_cast<std::size_t>(i * S)] * kv[0];
-                Pack dq = a[static_cast<std::size_t>(i * S)] * kq[0];
+            for (int i = 0; i < S; ++i) {
+                T vi = v, qi = q;
+                if (i > 0) {
+                    T dv = a[static_cast<std::size_t>(i * S)] * kv[0];
+                    T dq = a[static_cast<std::size_t>(i * S)] * kq[0];
 #pragma GCC unroll 16
-                for (int j = 1; j < i; ++j) {
-                    dv = dv + a[static_cast<std::size_t>(i * S + j)] * kv[j];
-                    dq = dq + a[static_cast<std::size_t>(i * S + j)] * kq[j];
+                    for (int j = 1; j < i; ++j) {
+                        dv = dv + a[static_cast<std::size_t>(i * S + j)] * kv[j];
+                        dq = dq + a[static_cast<std::size_t>(i * S + j)] * kq[j];
+                    }
+                    vi = v + c.dt * dv;
+                    qi = q + c.dt * dq;
                 }
-                vi = v + c.dt * dv;
-                qi = q + c.dt * dq;
+                kv[i] = acceleration<D>(qi, vi, c.nw2, c.g);
+                kq[i] = vi;
             }
-            kv[i] = acceleration<D>(qi, vi, c.nw2, c.g);
-            kq[i] = vi;
-        }
-        Pack dv = b[0] * kv[0], dq = b[0] * kq[0];
+            T dv = b[0] * kv[0], dq = b[0] * kq[0];
 #pragma GCC unroll 16
-        for (int i = 1; i < S; ++i) {
-            dv = dv + b[static_cast<std::size_t>(i)] * kv[i];
-            dq = dq + b[static_cast<std::size_t>(i)] * kq[i];
+            for (int i = 1; i < S; ++i) {
+                dv = dv + b[static_cast<std::size_t>(i)] * kv[i];
+                dq = dq + b[static_cast<std::size_t>(i)] * kq[i];
+            }
+            v = v + c.dt * dv;
+            q = q + c.dt * dq;
         }
-        v = v + c.dt * dv;
-        q = q + c.dt * dq;
-    }
+    };
 };
 
 template <int S>
 std::unique_ptr<Scheme> make_fixed(SchemeInfo info, const ButcherTableau& t) {
-    TableauKernel<S> k;
+    typename Tableau<S>::template Kernel<Pack> k;
+    typename Tableau<S>::template Kernel<Real> r;
     for (int i = 0; i < S; ++i) {
-        k.b[static_cast<std::size_t>(i)] = t.b[static_cast<std::size_t>(i)];
-        for (int j = 0; j < S; ++j) k.a[static_cast<std::size_t>(i * S + j)] = t.at(i, j);
+        k.b[static_cast<std::size_t>(i)] = r.b[static_cast<std::size_t>(i)] =
+            t.b[static_cast<std::size_t>(i)];
+        for (int j = 0; j < S; ++j)
+            k.a[static_cast<std::size_t>(i * S + j)] = r.a[static_cast<std::size_t>(i * S + j)] =
+                t.at(i, j);
     }
-    return std::make_unique<TileScheme<TableauKernel<S>>>(std::move(info), k);
+    return std::make_unique<TileScheme<Tableau<S>::template Kernel>>(std::move(info), k, r);
 }
 
 /// The kernel for `stages` stages, 1 to kMaxStages.
@@ -191,6 +198,7 @@ std::unique_ptr<Scheme> make_explicit_runge_kutta(std::string name, std::string 
                     .symplectic = false,
                     .force_evaluations = tableau.stages,
                     .stages = tableau.stages,
+                    .damping = "explicit: the force -k q - c v at every stage",
                     .color_slot = color_slot};
     return make_kernel(tableau.stages, std::move(info), tableau);
 }

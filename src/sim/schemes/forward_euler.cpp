@@ -5,15 +5,16 @@
 namespace phasespace::sim {
 namespace {
 
+template <class T>
 struct ForwardEuler {
     struct Coeffs {
-        Pack a, b;  // dt k/m, dt c/m
-        double dt;
+        T a, b;  // dt k/m, dt c/m
+        Scalar<T> dt;
     };
-    Coeffs prepare(Pack w2, Pack g, double dt) const { return {dt * w2, dt * g, dt}; }
+    Coeffs prepare(T w2, T g, Scalar<T> dt) const { return {dt * w2, dt * g, dt}; }
     template <class D>
-    void step(Pack& q, Pack& v, const Coeffs& c) const {
-        const Pack v1 = damp<D>(v - c.a * q, c.b, v);
+    void step(T& q, T& v, const Coeffs& c) const {
+        const T v1 = damp<D>(v - c.a * q, c.b, v);
         q = q + c.dt * v;
         v = v1;
     }
@@ -22,14 +23,16 @@ struct ForwardEuler {
 }  // namespace
 
 const Scheme& forward_euler() {
-    static const TileScheme<ForwardEuler> scheme({.name = "forward-euler",
-                                                  .title = "Forward Euler",
-                                                  .order = 1,
-                                                  .implicit = false,
-                                                  .symplectic = false,
-                                                  .force_evaluations = 1,
-                                                  .stages = 1,
-                                                  .color_slot = 0});
+    static const TileScheme<ForwardEuler> scheme(
+        {.name = "forward-euler",
+         .title = "Forward Euler",
+         .order = 1,
+         .implicit = false,
+         .symplectic = false,
+         .force_evaluations = 1,
+         .stages = 1,
+         .damping = "explicit: v' = v + dt (-k q - c v) / m, the force at the old state",
+         .color_slot = 0});
     return scheme;
 }
 

@@ -5,14 +5,15 @@
 namespace phasespace::sim {
 namespace {
 
+template <class T>
 struct SymplecticEulerQ {
     struct Coeffs {
-        Pack a, b;  // dt k/m, dt c/m
-        double dt;
+        T a, b;  // dt k/m, dt c/m
+        Scalar<T> dt;
     };
-    Coeffs prepare(Pack w2, Pack g, double dt) const { return {dt * w2, dt * g, dt}; }
+    Coeffs prepare(T w2, T g, Scalar<T> dt) const { return {dt * w2, dt * g, dt}; }
     template <class D>
-    void step(Pack& q, Pack& v, const Coeffs& c) const {
+    void step(T& q, T& v, const Coeffs& c) const {
         q = q + c.dt * v;
         v = damp<D>(v - c.a * q, c.b, v);
     }
@@ -21,15 +22,18 @@ struct SymplecticEulerQ {
 }  // namespace
 
 const Scheme& symplectic_euler_q() {
-    static const TileScheme<SymplecticEulerQ> scheme({.name = "symplectic-euler-q",
-                                                      .title = "Symplectic Euler (q first)",
-                                                      .order = 1,
-                                                      .implicit = false,
-                                                      .symplectic = true,
-                                                      .force_evaluations = 1,
-                                                      .stages = 1,
-                                                      .color_slot = 5,
-                                                      .modified_energy = ModifiedEnergy::plus_qv});
+    static const TileScheme<SymplecticEulerQ> scheme(
+        {.name = "symplectic-euler-q",
+         .title = "Symplectic Euler (q first)",
+         .order = 1,
+         .implicit = false,
+         .symplectic = true,
+         .force_evaluations = 1,
+         .stages = 1,
+         .damping = "explicit in the kick: q' = q + dt v, then v' = v - dt (k q' + c v) / m (area "
+                    "shrinks by 1 - dt c/m per step)",
+         .color_slot = 5,
+         .modified_energy = ModifiedEnergy::plus_qv});
     return scheme;
 }
 
