@@ -27,8 +27,8 @@ plot::Markers spring_markers(const scene::Scene& s, const plot::Theme& theme) {
 }
 
 // Grid resolutions: the shading's rows and columns, the contour's grid, the label's cells.
-constexpr int kFillColumns = 241, kFillRows = 321;
-constexpr int kContourX = 221, kContourY = 281;
+constexpr int kFillColumns = 481, kFillRows = 641;
+constexpr int kContourX = 441, kContourY = 561;
 constexpr int kLabelX = 110, kLabelY = 140;
 
 }  // namespace
@@ -42,11 +42,16 @@ plot::Panel stability_panel(const scene::Scene& s, const PanelInstance& in,
     const auto yl = limits_or(spec.y_limits, {-3.5, 3.5});
     p.x.limits = xl, p.y.limits = yl;
     p.aspect = 1.0;
+    // equal aspect may show more than the limits: shade, trace and draw the axes over a window
+    // half as large again on every side (the panel clips them)
+    const double wx = 0.5 * (xl.second - xl.first), wy = 0.5 * (yl.second - yl.first);
+    const std::pair<double, double> xw{xl.first - wx, xl.second + wx},
+        yw{yl.first - wy, yl.second + wy};
     // axes through the origin
     p.series.push_back(
-        {{{xl.first, 0}, {xl.second, 0}}, {}, plot::with_alpha(theme.muted, 0.6f), 1.5f, 0, 0, ""});
+        {{{xw.first, 0}, {xw.second, 0}}, {}, plot::with_alpha(theme.muted, 0.6f), 1.5f, 0, 0, ""});
     p.series.push_back(
-        {{{0, yl.first}, {0, yl.second}}, {}, plot::with_alpha(theme.muted, 0.6f), 1.5f, 0, 0, ""});
+        {{{0, yw.first}, {0, yw.second}}, {}, plot::with_alpha(theme.muted, 0.6f), 1.5f, 0, 0, ""});
     // only schemes with a stability function R(z); coincident ones (same step on the linear
     // model) are drawn once with one legend entry
     std::vector<sim::SchemePtr> kept;
@@ -69,7 +74,7 @@ plot::Panel stability_panel(const scene::Scene& s, const PanelInstance& in,
         const sim::Scheme& scheme = *kept[group.front()];
         const std::string& first = kept_names[group.front()];
         const plot::Color color = scheme_color(first);
-        for (auto& poly : analysis::stable_polygons(scheme, xl, yl, kFillColumns, kFillRows))
+        for (auto& poly : analysis::stable_polygons(scheme, xw, yw, kFillColumns, kFillRows))
             p.fills.push_back({std::move(poly), plot::with_alpha(color, fill_alpha), {}});
         plot::Series contour;
         contour.color = color;
@@ -78,7 +83,7 @@ plot::Panel stability_panel(const scene::Scene& s, const PanelInstance& in,
             if (!contour.label.empty()) contour.label += " = ";
             contour.label += scheme_title(kept_names[i]);
         }
-        contour.points = analysis::stability_boundary(scheme, xl, yl, kContourX, kContourY);
+        contour.points = analysis::stability_boundary(scheme, xw, yw, kContourX, kContourY);
         p.series.push_back(std::move(contour));
         if (const auto at = analysis::stable_label_point(scheme, xl, yl, kLabelX, kLabelY)) {
             p.notes.push_back(

@@ -55,11 +55,11 @@ double omega_dt_at(const scene::Panel& spec, int i, int n) {
 std::string limit_text(const std::optional<double>& limit, double range_end) {
     char buf[96];
     if (!limit) {
-        std::snprintf(buf, sizeof buf, "stable up to \\omega\\Delta t = %.3g", range_end);
+        std::snprintf(buf, sizeof buf, "always stable (to %.3g)", range_end);
     } else if (*limit == 0) {
         std::snprintf(buf, sizeof buf, "never stable");
     } else {
-        std::snprintf(buf, sizeof buf, "stable for \\omega\\Delta t < %.4f", *limit);
+        std::snprintf(buf, sizeof buf, "stable for \\omega\\Delta t < %.4g", *limit);
     }
     return buf;
 }
@@ -83,6 +83,22 @@ plot::Panel sweep_panel(const PanelInstance& in, const plot::Theme& theme, bool 
                         6,
                         ""});
     const double search_to = std::max(4.0, spec.omega_dt[1]);
+    // curves of different schemes that coincide (symplectic Euler, its twin and Verlet; forward
+    // and backward Euler's period error) share a legend entry when their limits agree too, and
+    // are drawn dashed over the first otherwise, so that neither hides the other
+    struct Entry {
+        std::size_t series;
+        std::string titles, limit;
+    };
+    std::vector<Entry> entries;
+    auto same_curve = [](const plot::Series& a, const plot::Series& b) {
+        for (std::size_t i = 0; i < a.points.size(); ++i) {
+            const double u = a.points[i].y, v = b.points[i].y;
+            if (std::isnan(u) != std::isnan(v)) return false;
+            if (!std::isnan(u) && std::abs(u - v) > 1e-9 * std::max(1.0, std::abs(u))) return false;
+        }
+        return true;
+    };
     for (const Group& g : groups_of(in.schemes)) {
         plot::Series ser;
         ser.color = g.color;
@@ -98,7 +114,7 @@ plot::Panel sweep_panel(const PanelInstance& in, const plot::Theme& theme, bool 
             ser.points.push_back({x, y});
         }
         const std::optional<double> limit = analysis::stability_limit(*g.scheme, search_to);
-        ser.label = g.title + ": " + limit_text(limit, search_to);
+        const std::string limit_label = limit_text(limit, search_to);
         if (limit && *limit > 0 && *limit <= spec.omega_dt[1]) {
             const analysis::StepAnalysis at = analysis::analyse_step(*g.scheme, *limit, 1, 1, 0);
             const double y = period ? at.period_error.value_or(std::nan("")) : 1.0;
@@ -109,8 +125,24 @@ plot::Panel sweep_panel(const PanelInstance& in, const plot::Theme& theme, bool 
                 p.markers.push_back(std::move(mk));
             }
         }
+        bool merged = false, dashed = false;
+        for (Entry& e : entries) {
+            if (!same_curve(p.series[e.series], ser)) continue;
+            if (e.limit == limit_label) {
+                e.titles += " = ";
+                e.titles += g.title;
+                merged = true;
+            } else {
+                dashed = true;
+            }
+            break;
+        }
+        if (merged) continue;
+        if (dashed) ser.dash = 12, ser.gap = 10;
+        entries.push_back({p.series.size(), g.title, limit_label});
         p.series.push_back(std::move(ser));
     }
+    for (const Entry& e : entries) p.series[e.series].label = e.titles + ": " + e.limit;
     p.notes.push_back({period ? "n/a (gap): the step's eigenvalues are real and positive"
                               : "diamonds: each scheme's stability limit (computed)",
                        {0.03, 0.04},
@@ -119,7 +151,7 @@ plot::Panel sweep_panel(const PanelInstance& in, const plot::Theme& theme, bool 
                        text::VAlign::top,
                        theme.muted,
                        0});
-    p.legend_corner = plot::Corner::top_right;
+    p.legend_corner = period ? plot::Corner::bottom_left : plot::Corner::top_right;
     return p;
 }
 
@@ -139,7 +171,6 @@ plot::Panel eigenvalue_panel(const PanelInstance& in, const plot::Theme& theme) 
     circle.width = 1.5f;
     circle.dash = 8, circle.gap = 6;
     circle.label = "|\\lambda| = 1";
-    p.series.push_back(std::move(circle));
     constexpr int kPoints = 501;
     std::string collisions;
     for (const Group& g : groups_of(in.schemes)) {
@@ -181,6 +212,7 @@ plot::Panel eigenvalue_panel(const PanelInstance& in, const plot::Theme& theme) 
         p.series.push_back(std::move(upper));
         p.series.push_back(std::move(lower));
     }
+    p.series.push_back(std::move(circle));  // last: visible over the tracks that run on it
     char range[96];
     std::snprintf(range, sizeof range, "\\omega\\Delta t from %.3g to %.3g; dots: the end",
                   spec.omega_dt[0], spec.omega_dt[1]);

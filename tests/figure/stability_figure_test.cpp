@@ -99,7 +99,7 @@ TEST_F(StabilityFigures, CoincidentSchemesShareOneLegendEntryAndPartitionedOnesA
     std::vector<std::string> labels;
     for (const auto& s : r.built.figure.panels[1].series)
         if (!s.label.empty()) labels.push_back(s.label);
-    EXPECT_EQ(labels, (std::vector<std::string>{"Heun = Explicit midpoint = Ralston"}));
+    EXPECT_EQ(labels, (std::vector<std::string>{"Heun (RK2) = Explicit midpoint = Ralston"}));
     bool noted = false;
     for (const auto& n : r.built.figure.panels[1].notes)
         noted |= n.text.find("not drawn") != std::string::npos &&
@@ -118,9 +118,11 @@ TEST_F(StabilityFigures, SweepMarksComputedLimitsAndCrossesOneAtThem) {
     const std::string se_title = figure::scheme_title("symplectic-euler");
     const plot::Series* se = nullptr;
     for (const auto& s : radius.series)
-        if (s.label.rfind(se_title, 0) == 0 && s.label.find(" = ") == std::string::npos) se = &s;
+        if (s.label.rfind(se_title, 0) == 0) se = &s;
     ASSERT_NE(se, nullptr);
-    EXPECT_THAT(se->label, ::testing::HasSubstr("< 2.0000"));
+    // coincident with its twin and Verlet (same eigenvalues): one entry, the limit computed
+    EXPECT_THAT(se->label, ::testing::HasSubstr("= Velocity Verlet"));
+    EXPECT_THAT(se->label, ::testing::HasSubstr("t < 2"));
     for (const auto& pt : se->points) {
         if (pt.x > 0.05 && pt.x < 1.99) {
             EXPECT_NEAR(pt.y, 1.0, 1e-12) << pt.x;
