@@ -215,7 +215,7 @@ TEST(CliRender, DemoWritesTheElevenLectureFiguresAndThreeAnimations) {
     // nothing else (no temporary files) in the folder
     EXPECT_EQ(std::distance(std::filesystem::directory_iterator(dir),
                             std::filesystem::directory_iterator{}),
-              12);
+              14);
 }
 
 TEST(CliRender, ThreadCountAndRepeatsGiveIdenticalImages) {

@@ -3,6 +3,7 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <numbers>
 #include <string>
@@ -137,6 +138,20 @@ TEST_F(StabilityFigures, SweepMarksComputedLimitsAndCrossesOneAtThem) {
         for (const auto& pt : m.points)
             rk4_marked |= std::abs(pt.x - 2 * std::sqrt(2.0)) < 1e-6 && pt.y == 1.0;
     EXPECT_TRUE(rk4_marked);
+    // in the image: RK4's colour (its diamond) at (2 sqrt 2, 1), none at (2.6, 1) (below its
+    // limit the RK4 curve is under 1 there: radius 0.6)
+    auto best_near = [&](glm::dvec2 z, plot::Color c) {
+        const glm::vec2 px = r.layout.panels[0].to_pixel(z);
+        int best = 1 << 30;
+        for (int dy = -3; dy <= 3; ++dy)
+            for (int dx = -3; dx <= 3; ++dx)
+                best = std::min(best, distance(r.image.get(static_cast<int>(px.x) + dx,
+                                                           static_cast<int>(px.y) + dy),
+                                               c));
+        return best;
+    };
+    EXPECT_LE(best_near({2 * std::sqrt(2.0), 1.0}, figure::scheme_color("rk4")), 30);
+    EXPECT_GT(best_near({2.6, 1.0}, figure::scheme_color("rk4")), 30);
     // the period-error panel: symplectic Euler at omega dt = 1 is 3 / pi - 1
     const plot::Panel& period = r.built.figure.panels[1];
     bool found = false;
