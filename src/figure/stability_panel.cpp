@@ -27,8 +27,8 @@ plot::Markers spring_markers(const scene::Scene& s, const plot::Theme& theme) {
 }
 
 // Grid resolutions: the shading's rows and columns, the contour's grid, the label's cells.
-constexpr int kFillColumns = 481, kFillRows = 641;
-constexpr int kContourX = 441, kContourY = 561;
+constexpr int kFillColumns = 241, kFillRows = 481;
+constexpr int kContourX = 331, kContourY = 421;
 constexpr int kLabelX = 110, kLabelY = 140;
 
 }  // namespace
