@@ -12,8 +12,8 @@ namespace phasespace::figure {
 /// know it).
 std::string scheme_title(const std::string& name);
 
-/// The colour of the scheme called `name`: its registry colour slot in plot's palette, grey
-/// without one (plot::palette_color).
+/// The colour of the scheme called `name` in the light theme: its registry colour slot in plot's
+/// palette, grey without one (plot::palette_color).
 plot::Color scheme_color(std::string_view name);
 
 /// The colour of the scheme called `name` in `theme`'s palette (plot::palette_color).

@@ -3,4 +3,5 @@ phasespace_add_test(phasespace_figure_tests
     figure_test.cpp
     schemes_test.cpp
     limits_test.cpp
+    stability_figure_test.cpp
   LIBRARIES phasespace_figure GTest::gmock)
