@@ -13,6 +13,7 @@
 #include "animation/frame_renderer.h"
 #include "core/error.h"
 #include "io/png.h"
+#include "scene/cost.h"
 #include "sim/registry.h"
 
 namespace phasespace::animation {
@@ -47,6 +48,20 @@ void print_progress(std::int64_t done, std::int64_t total,
     if (done == total) std::fputc('\n', stderr);
 }
 
+/// The cost model's name of what `format` writes.
+scene::Request cost_request(AnimationFormat format) {
+    switch (format) {
+        case AnimationFormat::frames:
+            return scene::Request::frames;
+        case AnimationFormat::gif:
+            return scene::Request::gif;
+        case AnimationFormat::mp4:
+        case AnimationFormat::webm:
+            break;
+    }
+    return scene::Request::video;
+}
+
 }  // namespace
 
 sim::WindowedRecording record_scene(const scene::Scene& s) {
@@ -61,6 +76,9 @@ sim::WindowedRecording record_scene(const scene::Scene& s) {
 
 std::int64_t animate_scene(figure::SceneRenderer& renderer, const scene::Scene& scene,
                            const AnimateParams& params) {
+    // the cost model of these frames, before the energy pre-pass, the runs or any frame
+    scene::check_cost(scene, scene::estimate_cost(scene, cost_request(params.format)),
+                      scene.source.string() + ": ");
     const scene::Scene s = with_energy_limits(scene);
     const FramePlan plan = plan_frames(s);
     const std::int64_t first = params.first;
@@ -76,7 +94,8 @@ std::int64_t animate_scene(figure::SceneRenderer& renderer, const scene::Scene& 
                                                  .frames = plan.frames,
                                                  .loop = params.loop,
                                                  .width = s.figure.width,
-                                                 .height = s.figure.height});
+                                                 .height = s.figure.height,
+                                                 .stop = params.stop});
     const auto stopped = [&] {
         params.stop.throw_if_requested(params.output.string() + " was not written");
     };
@@ -116,7 +135,10 @@ std::int64_t assemble_frames(const std::filesystem::path& folder, double fps,
                                                  .format = params.format,
                                                  .fps = fps,
                                                  .frames = n,
-                                                 .loop = params.loop});
+                                                 .loop = params.loop,
+                                                 .width = 0,
+                                                 .height = 0,
+                                                 .stop = params.stop});
     for (std::int64_t k = 0; k < n; ++k) {
         sink->add(io::read_png(files[static_cast<std::size_t>(k)]), k);
         params.stop.throw_if_requested(params.output.string() + " was not written");

@@ -8,6 +8,7 @@
 
 #include "analysis/energy.h"
 #include "core/error.h"
+#include "scene/cost.h"
 #include "sim/registry.h"
 #include "sim/run.h"
 
@@ -26,14 +27,7 @@ FramePlan plan_frames(const scene::Scene& s) {
         plan.run_end =
             std::max(plan.run_end, static_cast<double>(scene::run_params(s, dt).steps) * dt);
     }
-    if (a.frames) {
-        plan.frames = *a.frames;
-    } else if (a.duration) {
-        plan.frames = std::max<std::int64_t>(1, std::llround(*a.duration * a.fps));
-    } else {
-        const double video = plan.run_end / a.time_scale * a.fps;
-        plan.frames = static_cast<std::int64_t>(std::ceil(video - 1e-9)) + 1;
-    }
+    plan.frames = scene::animation_frames(s);  // the cost model's count (scene/cost.h)
     return plan;
 }
 

@@ -61,14 +61,15 @@ class GifFrames final : public FrameSink {
 
 class VideoFrames final : public FrameSink {
   public:
-    VideoFrames(const std::filesystem::path& path, double fps, bool webm)
-        : path_(path), fps_(fps), webm_(webm) {
+    VideoFrames(const std::filesystem::path& path, double fps, bool webm, core::StopToken stop)
+        : path_(path), fps_(fps), webm_(webm), stop_(stop) {
         check_ffmpeg();  // before anything is simulated or rendered
     }
     void add(const io::Image& frame, std::int64_t) override {
         if (!encoder_) {
-            encoder_ = std::make_unique<VideoEncoder>(path_, frame.width(), frame.height(), fps_,
-                                                      webm_ ? VideoCodec::vp9 : VideoCodec::h264);
+            encoder_ =
+                std::make_unique<VideoEncoder>(path_, frame.width(), frame.height(), fps_,
+                                               webm_ ? VideoCodec::vp9 : VideoCodec::h264, stop_);
         }
         encoder_->add_frame(frame);
     }
@@ -80,6 +81,7 @@ class VideoFrames final : public FrameSink {
     std::filesystem::path path_;
     double fps_;
     bool webm_;
+    core::StopToken stop_;
     std::unique_ptr<VideoEncoder> encoder_;
 };
 
@@ -111,7 +113,7 @@ std::unique_ptr<FrameSink> make_sink(const SinkParams& params) {
             break;
     }
     return std::make_unique<VideoFrames>(params.output, params.fps,
-                                         params.format == AnimationFormat::webm);
+                                         params.format == AnimationFormat::webm, params.stop);
 }
 
 }  // namespace phasespace::animation

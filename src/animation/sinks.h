@@ -7,6 +7,7 @@
 #include <memory>
 
 #include "core/names.h"
+#include "core/stop.h"
 #include "io/image.h"
 
 namespace phasespace::animation {
@@ -43,6 +44,8 @@ struct SinkParams {
     int loop = 0;             ///< GIF loop count (0 = forever)
     /// the frame size when known (else 0): lets the sink prepare frame buffers of that size
     int width = 0, height = 0;
+    /// a video sink's waits on ffmpeg end when it asks to stop (core::Interrupted)
+    core::StopToken stop;
 };
 
 /// The sink of params.format. PNG frames and GIFs are encoded on worker threads while the next

@@ -1,6 +1,7 @@
 #include "animation/video.h"
 
 #include <fcntl.h>
+#include <poll.h>
 #include <unistd.h>
 
 #include <cerrno>
@@ -9,6 +10,7 @@
 #include <cstdlib>
 #include <cstring>
 #include <fstream>
+#include <limits>
 #include <sstream>
 #include <vector>
 
@@ -57,8 +59,8 @@ std::filesystem::path check_ffmpeg() {
 }
 
 VideoEncoder::VideoEncoder(std::filesystem::path destination, int width, int height, double fps,
-                           VideoCodec codec)
-    : destination_(std::move(destination)), width_(width), height_(height) {
+                           VideoCodec codec, core::StopToken stop)
+    : destination_(std::move(destination)), width_(width), height_(height), stop_(stop) {
     const std::filesystem::path ffmpeg = check_ffmpeg();
     std::error_code ec;
     if (destination_.has_parent_path() &&
@@ -109,6 +111,7 @@ VideoEncoder::VideoEncoder(std::filesystem::path destination, int width, int hei
         spawn.argv = args;
         spawn.stdin_fd = fds[0];
         spawn.stderr_path = log_.string();
+        spawn.own_process_group = true;  // ending it ends what it started (a wrapper's children)
         ffmpeg_.emplace(spawn);
     } catch (const Error& e) {
         ::close(fds[0]);
@@ -117,11 +120,15 @@ VideoEncoder::VideoEncoder(std::filesystem::path destination, int width, int hei
     }
     ::close(fds[0]);
     pipe_ = fds[1];
+    // non-blocking: a frame is written as ffmpeg takes it, between polls that also watch the
+    // stop token, so that an ffmpeg that stops reading cannot hold the command
+    ::fcntl(pipe_, F_SETFL, ::fcntl(pipe_, F_GETFL) | O_NONBLOCK);
 }
 
 VideoEncoder::~VideoEncoder() {
     if (pipe_ >= 0) ::close(pipe_);
-    ffmpeg_.reset();  // still running: SIGTERM, then SIGKILL
+    if (ffmpeg_) ffmpeg_->terminate(kGraceSeconds);  // still running: SIGTERM, then SIGKILL
+    ffmpeg_.reset();
     std::error_code ec;
     std::filesystem::remove(temporary_, ec);
     std::filesystem::remove(log_, ec);
@@ -130,9 +137,15 @@ VideoEncoder::~VideoEncoder() {
 core::ChildExit VideoEncoder::wait_child() {
     if (pipe_ >= 0) ::close(pipe_), pipe_ = -1;
     if (!ffmpeg_) return {};
-    const core::ChildExit exit = ffmpeg_->wait();
+    const core::ChildExit exit =
+        ffmpeg_->wait(std::numeric_limits<double>::infinity(), stop_, kGraceSeconds);
     ffmpeg_.reset();
+    if (exit.how == core::ChildExit::How::stopped) interrupted();
     return exit;
+}
+
+void VideoEncoder::interrupted() {
+    throw core::Interrupted(stop_.signal(), destination_.string() + " was not written");
 }
 
 void VideoEncoder::fail(const std::string& what) {
@@ -149,10 +162,16 @@ void VideoEncoder::add_frame(const io::Image& frame) {
     const auto bytes = frame.bytes();
     std::size_t done = 0;
     while (done < bytes.size()) {
+        if (stop_.requested()) interrupted();
         const ssize_t n = ::write(pipe_, bytes.data() + done, bytes.size() - done);
-        if (n < 0 && errno == EINTR) continue;
-        if (n <= 0) fail("stopped reading frames");
-        done += static_cast<std::size_t>(n);
+        if (n > 0) {
+            done += static_cast<std::size_t>(n);
+        } else if (n < 0 && (errno == EAGAIN || errno == EWOULDBLOCK || errno == EINTR)) {
+            pollfd fds[2] = {{pipe_, POLLOUT, 0}, {stop_.wake_fd(), POLLIN, 0}};
+            (void)::poll(fds, 2, -1);  // EINTR: look again
+        } else {
+            fail("stopped reading frames");
+        }
     }
 }
 

@@ -21,12 +21,16 @@ std::filesystem::path check_ffmpeg();
 
 /// One video being encoded: frames are written to ffmpeg as they come (nothing is kept), into a
 /// temporary file renamed into place by finish(). Destroying an unfinished encoder stops
-/// ffmpeg and removes the temporary files. A failing ffmpeg throws Error with the tail of its
-/// standard error.
+/// ffmpeg (SIGTERM to its process group, SIGKILL after kGraceSeconds) and removes the
+/// temporary files. A failing ffmpeg throws Error with the tail of its standard error. Every
+/// wait (a frame written to a pipe ffmpeg stops reading, ffmpeg's exit) also ends when `stop`
+/// asks to: core::Interrupted "DESTINATION was not written".
 class VideoEncoder {
   public:
     VideoEncoder(std::filesystem::path destination, int width, int height, double fps,
-                 VideoCodec codec);
+                 VideoCodec codec, core::StopToken stop = {});
+    /// How long ffmpeg has to end after SIGTERM before SIGKILL [s].
+    static constexpr double kGraceSeconds = 0.5;
     ~VideoEncoder();
     VideoEncoder(const VideoEncoder&) = delete;
     VideoEncoder& operator=(const VideoEncoder&) = delete;
@@ -36,12 +40,14 @@ class VideoEncoder {
 
   private:
     [[noreturn]] void fail(const std::string& what);
+    [[noreturn]] void interrupted();
     /// Closes the pipe and waits for ffmpeg to end.
     core::ChildExit wait_child();
 
     std::filesystem::path destination_, temporary_, log_;
     int width_, height_;
     int pipe_ = -1;
+    core::StopToken stop_;
     std::optional<core::Child> ffmpeg_;
 };
 

@@ -30,7 +30,7 @@ struct AnimateOptions {
     std::string scene;
     std::optional<std::string> output, format, frames, from_frames;
     std::optional<double> fps;
-    std::vector<std::string> sets;
+    std::vector<std::string> sets, budgets;
     int loop = 0;
     bool quiet = false;
     AssetFlags assets;
@@ -66,6 +66,7 @@ std::pair<std::int64_t, std::int64_t> parse_frame_range(const std::string& text)
 
 int run_animate(const AnimateOptions& o) {
     std::vector<std::string> sets = o.sets;
+    append_budget_overrides(o.budgets, sets);
     if (o.fps) sets.push_back("animation.fps=" + std::to_string(*o.fps));
     if (o.scene.empty() && !o.from_frames)
         throw InvalidInput("animate: a SCENE file is needed (or --from-frames DIR)");
@@ -104,8 +105,9 @@ int run_animate(const AnimateOptions& o) {
     if (o.frames) std::tie(p.first, p.last) = parse_frame_range(*o.frames);
     p.loop = o.loop;
     p.progress = !o.quiet && ::isatty(STDERR_FILENO);
-    // SA_RESTART: a frame written to ffmpeg's pipe is not cut short by the signal
-    const core::StopSignals stop({.restart = true, .second_signal_ends = false});
+    // every wait polls the stop token (ffmpeg's pipe and exit too); a second signal ends the
+    // process at once
+    const core::StopSignals stop({.restart = true, .second_signal_ends = true});
     p.stop = stop.token();
     const auto start = std::chrono::steady_clock::now();
     std::int64_t n = 0;
@@ -159,6 +161,7 @@ void add_animate_command(CLI::App& app, int& status) {
         ->check(CLI::Range(-1, 65535));
     cmd->add_flag("--quiet,-q", o->quiet, "No progress and summary on stderr");
     add_asset_flags(*cmd, o->assets);
+    add_budget_option(*cmd, o->budgets);
     add_backend_option(*cmd, o->backend);
     cmd->callback([o, &status] { status = run_animate(*o); });
 }

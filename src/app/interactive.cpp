@@ -36,7 +36,7 @@ struct InteractiveOptions {
     std::string preview = "output/preview.png";
     bool no_preview = false;
     bool json = false;
-    std::vector<std::string> sets;
+    std::vector<std::string> sets, budgets;
     FigureFlags figure;
     AssetFlags assets;
     render::Backend backend = render::Backend::auto_;
@@ -176,6 +176,7 @@ std::string scene_text(const InteractiveOptions& o, std::filesystem::path& sourc
 int run_interactive(const InteractiveOptions& o) {
     const std::vector<FlagOverride> flags = flag_overrides(o.figure);
     std::vector<std::string> sets = o.sets;
+    append_budget_overrides(o.budgets, sets);
     for (const FlagOverride& f : flags) sets.push_back(f.set);
     const bool terminal = !o.json && ::isatty(STDIN_FILENO);
 
@@ -270,6 +271,7 @@ void add_interactive_command(CLI::App& app, int& status) {
     cmd->add_option("--set", o->sets, "Override a scene key first: KEY=VALUE (repeatable)");
     add_figure_flags(*cmd, o->figure);
     add_asset_flags(*cmd, o->assets);
+    add_budget_option(*cmd, o->budgets);
     add_backend_option(*cmd, o->backend);
     cmd->callback([o, &status] { status = run_interactive(*o); });
 }

@@ -20,7 +20,7 @@ namespace {
 struct RenderOptions {
     std::vector<std::string> scenes;
     std::string output = "output";
-    std::vector<std::string> sets;
+    std::vector<std::string> sets, budgets;
     FigureFlags figure;
     AssetFlags assets;
     bool watch = false;
@@ -30,6 +30,7 @@ struct RenderOptions {
 int run_render(const RenderOptions& o) {
     const std::vector<FlagOverride> flags = flag_overrides(o.figure);
     std::vector<std::string> sets = o.sets;
+    append_budget_overrides(o.budgets, sets);
     for (const FlagOverride& f : flags) sets.push_back(f.set);
     const figure::RenderOverrides overrides = render_overrides(o.assets);
     if (o.scenes.size() > 1 && std::filesystem::path(o.output).extension() == ".png") {
@@ -104,6 +105,7 @@ void add_render_command(CLI::App& app, int& status) {
                     "(repeatable)");
     add_figure_flags(*cmd, o->figure);
     add_asset_flags(*cmd, o->assets);
+    add_budget_option(*cmd, o->budgets);
     cmd->add_flag("--watch,-w", o->watch,
                   "Render, then render again whenever a scene file (or the --font file, or a "
                   "shader in --shader-dir) changes, until SIGINT or SIGTERM (exit code 0)");

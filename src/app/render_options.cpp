@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "core/error.h"
+#include "scene/cost.h"
 
 namespace phasespace::app {
 
@@ -78,6 +79,19 @@ std::string name_flags(const std::string& message, const std::vector<FlagOverrid
         if (message.starts_with(prefix)) return f.flag + ":" + message.substr(prefix.size());
     }
     return message;
+}
+
+void add_budget_option(CLI::App& command, std::vector<std::string>& budgets) {
+    command.add_option("--budget", budgets,
+                       "Raise or lower a budget the request is checked against before any work: "
+                       "work=N (spring-steps, default 1e12), memory=SIZE (default 2G), "
+                       "output=SIZE (bytes written, default 16G); repeatable; the same as "
+                       "--set sim.work_budget=..., sim.memory_budget, sim.output_budget");
+}
+
+void append_budget_overrides(const std::vector<std::string>& budgets,
+                             std::vector<std::string>& sets) {
+    for (const std::string& b : budgets) sets.push_back(scene::budget_override(b));
 }
 
 }  // namespace phasespace::app

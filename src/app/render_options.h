@@ -34,6 +34,15 @@ void add_asset_flags(CLI::App& command, AssetFlags& flags);
 /// a ReadError too, when the SceneRenderer loads it.
 figure::RenderOverrides render_overrides(const AssetFlags& flags);
 
+/// Adds `--budget KEY=VALUE` (repeatable; work=N spring-steps, memory=SIZE, output=SIZE) to
+/// `command`, stored in `budgets`.
+void add_budget_option(CLI::App& command, std::vector<std::string>& budgets);
+
+/// The --set overrides the --budget values stand for (scene::budget_override), appended to
+/// `sets`.
+void append_budget_overrides(const std::vector<std::string>& budgets,
+                             std::vector<std::string>& sets);
+
 /// --width, --height, --scale, --theme: each stands for a figure.* scene override.
 struct FigureFlags {
     std::optional<int> width, height;

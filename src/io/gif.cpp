@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "core/error.h"
+#include "core/limits.h"
 
 namespace phasespace::io {
 namespace {
@@ -142,6 +143,10 @@ struct GifWriter::State {
 GifWriter::GifWriter(std::filesystem::path destination, int width, int height, GifOptions options)
     : state_(std::make_unique<State>(std::move(destination))) {
     State& s = *state_;
+    if (width < 1 || height < 1 || width > limits::kMaxGifSide || height > limits::kMaxGifSide) {
+        throw InvalidInput("a GIF of " + std::to_string(width) + " x " + std::to_string(height) +
+                           " px: each side must be 1 ... 65535 px");
+    }
     s.width = width, s.height = height, s.options = options;
     int error = 0;
     s.gif = EGifOpen(

@@ -20,6 +20,7 @@
 #include <vector>
 
 #include "core/check.h"
+#include "core/limits.h"
 #include "io/atomic_file.h"
 
 namespace phasespace::io {
@@ -378,8 +379,7 @@ bool opaque(std::span<const std::uint8_t> rgba) {
 std::span<const std::byte> encode_into(const Image& image, const PngOptions& options,
                                        EncodeBuffers& b) {
     if (image.empty()) throw InvalidInput("cannot encode an empty image as PNG");
-    if (static_cast<long long>(image.width()) * image.height() * 4 + image.height() >
-        std::numeric_limits<int>::max() / 2) {
+    if (!limits::png_encodable(image.width(), image.height())) {
         throw InvalidInput("image " + std::to_string(image.width()) + " x " +
                            std::to_string(image.height()) + " is too large for PNG encoding");
     }

@@ -1,8 +1,10 @@
 // [figure]: the image's size, theme, panel grid and output name.
 
+#include <cmath>
 #include <string>
 
 #include "core/format.h"
+#include "core/limits.h"
 #include "scene/names.h"
 #include "scene/parse_impl.h"
 
@@ -58,6 +60,16 @@ Figure read_figure(const Reader& r, const Table& t) {
         const std::string what = "width x scale and height x scale must be <= 16384 px, got " +
                                  format_number(out_w) + " x " + format_number(out_h) + " px";
         if (const auto* n = t.get("scale")) r.fail(*n, t.key("scale"), what);
+        r.fail(t, what);
+    }
+    if (!limits::png_encodable(std::lround(out_w), std::lround(out_h))) {
+        const std::string what = "an image of " + format_number(std::lround(out_w)) + " x " +
+                                 format_number(std::lround(out_h)) +
+                                 " px is over the PNG encoder's limit of " +
+                                 format_bytes(static_cast<double>(limits::kMaxPngRawBytes)) +
+                                 " of pixels (4 bytes each); use a smaller width, height or scale";
+        if (const auto* n = t.get("scale")) r.fail(*n, t.key("scale"), what);
+        if (const auto* n = t.get("width")) r.fail(*n, t.key("width"), what);
         r.fail(t, what);
     }
     if (const auto* n = t.get("theme")) f.theme = r.choice(*n, t.key("theme"), kThemeNames);

@@ -17,8 +17,23 @@ namespace {
 
 constexpr double kMaxSteps = 1e15;  ///< steps computed from a duration
 
-constexpr std::string_view kSimKeys[] = {"schemes", "dt",      "steps",        "duration",
-                                         "every",   "threads", "memory_budget"};
+constexpr std::string_view kSimKeys[] = {"schemes",       "dt",          "steps",
+                                         "duration",      "every",       "threads",
+                                         "memory_budget", "work_budget", "output_budget"};
+
+/// A size in bytes: a positive integer or a string such as "512M".
+std::size_t read_size(const Reader& r, const toml::node& n, const std::string& key) {
+    std::optional<std::size_t> bytes;
+    if (const auto* i = n.as_integer()) {
+        if (i->get() > 0) bytes = static_cast<std::size_t>(i->get());
+    } else if (const auto* str = n.as_string()) {
+        bytes = parse_byte_size(str->get());
+    } else {
+        r.expected(n, key, "a size in bytes (an integer, or a string such as \"512M\" or \"2G\")");
+    }
+    if (!bytes) r.fail(n, key, "expected a positive size such as 2147483648, \"512M\" or \"2G\"");
+    return *bytes;
+}
 
 std::vector<std::string> read_schemes(const Reader& r, const toml::node& n,
                                       const std::string& key) {
@@ -94,22 +109,11 @@ Simulation read_sim(const Reader& r, const Table& t) {
     if (const auto* n = t.get("threads")) {
         s.threads = static_cast<int>(r.integer_in(*n, t.key("threads"), 0, 4096));
     }
-    if (const auto* n = t.get("memory_budget")) {
-        std::optional<std::size_t> bytes;
-        if (const auto* i = n->as_integer()) {
-            if (i->get() > 0) bytes = static_cast<std::size_t>(i->get());
-        } else if (const auto* str = n->as_string()) {
-            bytes = parse_byte_size(str->get());
-        } else {
-            r.expected(*n, t.key("memory_budget"),
-                       "a size in bytes (an integer, or a string such as \"512M\" or \"2G\")");
-        }
-        if (!bytes) {
-            r.fail(*n, t.key("memory_budget"),
-                   "expected a positive size such as 2147483648, \"512M\" or \"2G\"");
-        }
-        s.memory_budget = *bytes;
-    }
+    if (const auto* n = t.get("memory_budget"))
+        s.memory_budget = read_size(r, *n, t.key("memory_budget"));
+    if (const auto* n = t.get("output_budget"))
+        s.output_budget = read_size(r, *n, t.key("output_budget"));
+    if (const auto* n = t.get("work_budget")) s.work_budget = r.positive(*n, t.key("work_budget"));
     return s;
 }
 

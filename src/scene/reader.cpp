@@ -141,8 +141,15 @@ bool Reader::boolean(const toml::node& n, const std::string& key) const {
 }
 
 std::string Reader::string(const toml::node& n, const std::string& key) const {
-    if (const auto* s = n.as_string()) return s->get();
-    expected(n, key, "a string");
+    const auto* s = n.as_string();
+    if (!s) expected(n, key, "a string");
+    // a 10 MB title took 3 GB to lay out: text is bounded where it is read
+    if (s->get().size() > kMaxStringBytes) {
+        fail(n, key,
+             "a string of " + std::to_string(s->get().size()) + " bytes, over the limit of " +
+                 std::to_string(kMaxStringBytes));
+    }
+    return s->get();
 }
 
 std::array<double, 2> Reader::pair(const toml::node& n, const std::string& key,

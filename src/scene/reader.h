@@ -82,7 +82,9 @@ class Reader {
     std::int64_t integer_at_least(const toml::node& n, const std::string& key,
                                   std::int64_t lo) const;
     bool boolean(const toml::node& n, const std::string& key) const;
+    /// A string of at most kMaxStringBytes.
     std::string string(const toml::node& n, const std::string& key) const;
+    static constexpr std::size_t kMaxStringBytes = 4096;
     /// One of the names of `names`.
     template <class E, std::size_t N>
     E choice(const toml::node& n, const std::string& key, const NameTable<E, N>& names) const {

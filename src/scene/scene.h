@@ -52,6 +52,9 @@ struct Initial {
     bool operator==(const Initial&) const = default;
 };
 
+/// The default of sim.output_budget: 16 GiB.
+inline constexpr std::size_t kDefaultOutputBudget = std::size_t{16} << 30;
+
 /// [sim]: what is run.
 struct Simulation {
     std::vector<std::string> schemes{"forward-euler", "heun", "rk4", "backward-euler",
@@ -61,7 +64,9 @@ struct Simulation {
     std::optional<double> duration;  ///< simulated time [s]: steps = round(duration / dt)
     std::int64_t every = 1;          ///< record every n-th step (and the last)
     int threads = 0;                 ///< 0 = all cores
-    std::size_t memory_budget = sim::kDefaultMemoryBudget;  ///< bytes
+    std::size_t memory_budget = sim::kDefaultMemoryBudget;  ///< bytes (scene/cost.h)
+    double work_budget = sim::kMaxSpringSteps;              ///< spring-steps (scene/cost.h)
+    std::size_t output_budget = kDefaultOutputBudget;       ///< bytes written (scene/cost.h)
 
     bool operator==(const Simulation&) const = default;
 };

@@ -7,6 +7,7 @@
 #include "core/error.h"
 #include "core/format.h"
 #include "core/names.h"
+#include "scene/cost.h"
 #include "scene/parse_impl.h"
 #include "sim/ensemble.h"
 #include "sim/run.h"
@@ -45,7 +46,7 @@ void validate_runs(const Reader& r, const Table& sim_table, const Table& initial
                                   "; use fewer initial states or parameter values, or raise "
                                   "sim.memory_budget");
     }
-    double total = 0, work = 0;
+    double total = 0;
     for (const double dt : scene.sim.dt) {
         const sim::RunParams p = run_params(scene, dt);
         try {
@@ -66,16 +67,6 @@ void validate_runs(const Reader& r, const Table& sim_table, const Table& initial
         const double samples = static_cast<double>(sim::Trajectory::sample_count(p.steps, p.every));
         total += static_cast<double>(scene.sim.schemes.size()) *
                  sim::Trajectory::bytes(springs, samples);
-        work +=
-            static_cast<double>(scene.sim.schemes.size()) * springs * static_cast<double>(p.steps);
-    }
-    if (work > sim::kMaxSpringSteps) {
-        const char* key = scene.sim.duration ? "duration" : "steps";
-        const std::string what = "the runs take " + format_number(work) +
-                                 " spring-steps (springs x steps x schemes x dt), over the limit "
-                                 "of 1e12; use fewer steps, springs or runs";
-        if (const toml::node* n = sim_table.get(key)) r.fail(*n, sim_table.key(key), what);
-        r.fail(sim_table, what);
     }
     if (total > budget) {
         const std::size_t runs = scene.sim.schemes.size() * scene.sim.dt.size();
@@ -84,6 +75,17 @@ void validate_runs(const Reader& r, const Table& sim_table, const Table& initial
                    " for their trajectories, over the memory budget of " + format_bytes(budget) +
                    "; record every n-th step (sim.every), use fewer runs, steps or "
                    "springs, or raise sim.memory_budget");
+    }
+    // The cost model (scene/cost.h) of a still render; animate checks its frames' itself.
+    const Cost cost = estimate_cost(scene, Request::still);
+    try {
+        check_cost(scene, cost);
+    } catch (const InvalidInput& e) {
+        // the runs alone over the work budget: at the key that sets their length
+        const char* key = scene.sim.duration ? "duration" : "steps";
+        const toml::node* n = sim_table.get(key);
+        if (cost.run_steps > scene.sim.work_budget && n) r.fail(*n, sim_table.key(key), e.what());
+        r.fail(sim_table, e.what());
     }
     // The ensemble of the states at the first m, k, c: every state checked by sim itself (the
     // m, k and c lists were checked value by value above).

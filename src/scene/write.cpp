@@ -114,6 +114,8 @@ void write_sim(std::string& out, const Simulation& sim) {
     line(out, "every", std::to_string(sim.every));
     line(out, "threads", std::to_string(sim.threads));
     line(out, "memory_budget", std::to_string(sim.memory_budget));
+    line(out, "work_budget", tomlio::toml_number(sim.work_budget));
+    line(out, "output_budget", std::to_string(sim.output_budget));
 }
 
 /// Only the keys the kind uses (the file would refuse the others).

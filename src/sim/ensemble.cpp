@@ -17,7 +17,9 @@ void Ensemble::reserve(std::size_t n) {
     q.reserve(n), v.reserve(n), m.reserve(n), k.reserve(n), c.reserve(n);
 }
 
-void validate(const Ensemble& e) {
+namespace {
+
+void check(const Ensemble& e, bool states) {
     const std::size_t n = e.size();
     if (n == 0) throw InvalidInput("the ensemble has no springs");
     if (e.v.size() != n || e.m.size() != n || e.k.size() != n || e.c.size() != n) {
@@ -34,9 +36,16 @@ void validate(const Ensemble& e) {
             throw bad(i, "stiffness k", e.k[i], "must be finite and > 0");
         if (!(std::isfinite(e.c[i]) && e.c[i] >= 0))
             throw bad(i, "damping c", e.c[i], "must be finite and >= 0");
+        if (!states) continue;
         if (!std::isfinite(e.q[i])) throw bad(i, "position q", e.q[i], "must be finite");
         if (!std::isfinite(e.v[i])) throw bad(i, "velocity v", e.v[i], "must be finite");
     }
 }
+
+}  // namespace
+
+void validate(const Ensemble& e) { check(e, true); }
+
+void validate_parameters(const Ensemble& e) { check(e, false); }
 
 }  // namespace phasespace::sim

@@ -31,4 +31,8 @@ constexpr double ensemble_bytes(double n) { return n * 5 * sizeof(double); }
 /// different lengths, m or k not finite and positive, c not finite and >= 0, q or v not finite.
 void validate(const Ensemble& ensemble);
 
+/// validate() without the q and v checks: for the state a run has reached, where springs that
+/// overflowed hold non-finite values (sim::resume).
+void validate_parameters(const Ensemble& ensemble);
+
 }  // namespace phasespace::sim

@@ -78,7 +78,9 @@ void WindowedRecording::advance(std::size_t i, std::int64_t steps) {
     RunParams p = r.params;
     p.steps = steps - r.mark;
     Ensemble e = r.at_mark;
-    const RunResult res = run(*b.spec.scheme, e, p, &scratch_);
+    // resume(): a spring that overflowed in an earlier piece is non-finite at the mark, which
+    // run() would refuse; it is stepped on as the single run of a still render steps it
+    const RunResult res = resume(*b.spec.scheme, e, p, &scratch_);
     for (std::size_t j = 0; j < n; ++j) {
         const std::int64_t st = res.nonfinite_step[j];
         if (st >= 0 && r.nonfinite[j] < 0) r.nonfinite[j] = r.mark + st;

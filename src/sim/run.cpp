@@ -3,6 +3,7 @@
 #include "core/parallel.h"
 
 #include <algorithm>
+#include <atomic>
 #include <bitset>
 #include <cmath>
 #include <cstring>
@@ -16,6 +17,15 @@ namespace {
 
 /// Steps between non-finite checks; a spring found non-finite is replayed to its exact step.
 constexpr std::int64_t kCheckInterval = 256;
+
+/// spring_steps_taken()
+std::atomic<std::uint64_t> g_spring_steps{0};
+
+void count_steps(std::size_t springs, std::int64_t steps) {
+    g_spring_steps.fetch_add(
+        static_cast<std::uint64_t>(springs) * static_cast<std::uint64_t>(steps),
+        std::memory_order_relaxed);
+}
 
 struct Tile {
     Pack q[kTilePacks], v[kTilePacks];
@@ -53,6 +63,7 @@ void run_chunk(const Scheme& scheme, Ensemble& e, std::size_t first, std::size_t
     }
     const Tile start = tile;
     scheme.advance(tile.q, tile.v, tp, params.dt, n, traj != nullptr ? &rec : nullptr);
+    count_steps(count, n);
     std::bitset<kTileSprings> fresh;
     for (std::size_t i = 0; i < count; ++i) {
         if (nonfinite_step[first + i] < 0 && !finite_lane(tile, i)) fresh.set(i);
@@ -61,6 +72,7 @@ void run_chunk(const Scheme& scheme, Ensemble& e, std::size_t first, std::size_t
     Tile replay = start;
     for (std::int64_t j = 1; j <= n && fresh.any(); ++j) {
         scheme.advance(replay.q, replay.v, tp, params.dt, 1, nullptr);
+        count_steps(count, 1);
         for (std::size_t i = 0; i < count; ++i) {
             if (fresh[i] && !finite_lane(replay, i)) {
                 nonfinite_step[first + i] = s0 + j;
@@ -121,10 +133,13 @@ void check_trajectory_budget(std::size_t springs, const RunParams& p) {
     }
 }
 
-RunResult run(const Scheme& scheme, Ensemble& ensemble, const RunParams& params,
-              Trajectory* trajectory) {
-    validate(params);
-    validate(ensemble);
+std::uint64_t spring_steps_taken() { return g_spring_steps.load(std::memory_order_relaxed); }
+
+namespace {
+
+/// run() and resume() once their ensemble is validated.
+RunResult run_validated(const Scheme& scheme, Ensemble& ensemble, const RunParams& params,
+                        Trajectory* trajectory) {
     const std::size_t n = ensemble.size();
     if (trajectory != nullptr) {
         check_trajectory_budget(n, params);
@@ -168,6 +183,22 @@ RunResult run(const Scheme& scheme, Ensemble& ensemble, const RunParams& params,
     };
     core::parallel_for(workers, static_cast<int>(workers), work);
     return result;
+}
+
+}  // namespace
+
+RunResult run(const Scheme& scheme, Ensemble& ensemble, const RunParams& params,
+              Trajectory* trajectory) {
+    validate(params);
+    validate(ensemble);
+    return run_validated(scheme, ensemble, params, trajectory);
+}
+
+RunResult resume(const Scheme& scheme, Ensemble& ensemble, const RunParams& params,
+                 Trajectory* trajectory) {
+    validate(params);
+    validate_parameters(ensemble);
+    return run_validated(scheme, ensemble, params, trajectory);
 }
 
 std::vector<BatchRun> run_batch(const std::vector<RunSpec>& specs, const Ensemble& initial,

@@ -65,6 +65,18 @@ void check_trajectory_budget(std::size_t springs, const RunParams& params);
 RunResult run(const Scheme& scheme, Ensemble& ensemble, const RunParams& params,
               Trajectory* trajectory = nullptr);
 
+/// run() continued from a state an earlier run() of the same springs reached (a run stepped
+/// in pieces, as sim::WindowedRecording does): springs that overflowed before hold non-finite
+/// q or v and are stepped on as run() steps them (they stay non-finite; their nonfinite_step
+/// here is 1), where run() would refuse the ensemble. m, k and c are validated as by run().
+RunResult resume(const Scheme& scheme, Ensemble& ensemble, const RunParams& params,
+                 Trajectory* trajectory = nullptr);
+
+/// Spring-steps the scheme kernels have taken in this process (springs x steps of every
+/// run(), resume() and their replays of an overflowing interval): the count the cost model's
+/// estimate (scene/cost.h) is tested against. Relaxed atomic; cheap (once per tile interval).
+std::uint64_t spring_steps_taken();
+
 /// One run of a batch: a scheme at a time step.
 struct RunSpec {
     SchemePtr scheme;

@@ -38,6 +38,16 @@ phasespace_add_test(phasespace_fault_tests
 target_compile_definitions(phasespace_fault_tests PRIVATE PHASESPACE_EXE="$<TARGET_FILE:phasespace>")
 add_dependencies(phasespace_fault_tests phasespace)
 
+# Peak RSS against the memory budget (not under the sanitizers, whose shadow memory is not the
+# program's).
+if(NOT PHASESPACE_SANITIZE)
+  phasespace_add_test(phasespace_budget_rss_tests
+    SOURCES budget_test.cpp
+    LIBRARIES phasespace_scene GTest::gmock)
+  target_compile_definitions(phasespace_budget_rss_tests PRIVATE PHASESPACE_EXE="$<TARGET_FILE:phasespace>")
+  add_dependencies(phasespace_budget_rss_tests phasespace)
+endif()
+
 # An exception no layer turned into an Error (here std::bad_alloc: the 10000 springs x 3001
 # samples of this run need more than the 400 MB the address space is capped at) is still one
 # line and the environment's exit code. Not under the sanitizers, which reserve terabytes.

@@ -253,6 +253,51 @@ TEST(Faults, SigintWhileFfmpegEncodesLeavesNoVideoOrTemporaryFile) {
     EXPECT_EQ(test::all_files(dir / "out"), std::vector<std::string>{});
 }
 
+/// True while process `pid` exists (and is not a zombie).
+bool process_alive(pid_t pid) {
+    std::ifstream stat("/proc/" + std::to_string(pid) + "/stat");
+    std::string line;
+    if (!std::getline(stat, line)) return false;
+    const std::size_t close = line.rfind(')');
+    return close != std::string::npos && close + 2 < line.size() && line[close + 2] != 'Z';
+}
+
+TEST(Faults, SignalsEndAnimateWhileFfmpegStopsReadingAndEndFfmpegToo) {
+    for (const int sig : {SIGINT, SIGTERM}) {
+        const auto dir = test::scratch_dir("fault-ffmpeg-stalled-" + std::to_string(sig));
+        small_animation(dir);
+        // reads nothing: the first frame (76800 bytes) fills the pipe and the write waits;
+        // its child `sleep` must end with it (ffmpeg runs in a process group of its own)
+        const std::string path =
+            fake_ffmpeg(dir, "sleep 600 &\necho $! > '" + (dir / "sleep.pid").string() +
+                                 "'\necho $$ > '" + (dir / "ffmpeg.pid").string() + "'\nwait\n");
+        std::filesystem::create_directories(dir / "out");
+        const test::Child c = test::spawn_phasespace(
+            {"animate", "anim.toml", "-o", "out/orbit.mp4", "--quiet"}, dir, dir / "logs", {path});
+        ASSERT_TRUE(test::eventually([&] {
+            return !read_text(dir / "sleep.pid").empty() && !read_text(dir / "ffmpeg.pid").empty();
+        }));
+        std::this_thread::sleep_for(std::chrono::milliseconds(300));  // the write is waiting
+        const auto start = std::chrono::steady_clock::now();
+        ::kill(c.pid, sig);
+        const test::Outcome r = test::wait_for(c);
+        const double secs =
+            std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+        std::printf("animate ended %.3f s after %s (target 1 s)\n", secs,
+                    sig == SIGINT ? "SIGINT" : "SIGTERM");
+        EXPECT_LT(secs, 10.0);  // a bound against a hang, not a speed check
+        const std::string name = sig == SIGINT ? "SIGINT" : "SIGTERM";
+        expect_error(r, 128 + sig, "interrupted by " + name + "; out/orbit.mp4 was not written");
+        EXPECT_EQ(test::all_files(dir / "out"), std::vector<std::string>{});
+        for (const char* file : {"sleep.pid", "ffmpeg.pid"}) {
+            const pid_t pid = std::stoi(read_text(dir / file));
+            EXPECT_TRUE(
+                test::eventually([&] { return !process_alive(pid); }, std::chrono::seconds(10)))
+                << file << " " << pid << " is still running";
+        }
+    }
+}
+
 // ------------------------------------------------------------------------------------------
 // SIGINT and SIGTERM during render
 

@@ -2,4 +2,5 @@ phasespace_add_test(phasespace_figure_tests
   SOURCES
     figure_test.cpp
     schemes_test.cpp
+    cost_test.cpp
   LIBRARIES phasespace_figure GTest::gmock)

@@ -2,4 +2,5 @@ phasespace_add_test(phasespace_scene_tests
   SOURCES
     scene_test.cpp
     scene_errors_test.cpp
+    budget_test.cpp
   LIBRARIES phasespace_scene GTest::gmock)

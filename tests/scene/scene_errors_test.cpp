@@ -262,7 +262,7 @@ TEST(SceneErrors, MessagesNameTheSource) {
 TEST(SceneErrors, ControlCharactersInKeysAndOverridesStayOnOneLine) {
     EXPECT_EQ(error_of("[sim]\n\"a\\nb\" = 1\n"),
               "x.toml:2:1: sim.a\\x0ab: unknown key (allowed in [sim]: schemes, dt, steps, "
-              "duration, every, threads, memory_budget)");
+              "duration, every, threads, memory_budget, work_budget, output_budget)");
     EXPECT_EQ(error_of("", {"figure.width=a\nb"}),
               "--set figure.width=a\\x0ab: figure.width: expected an integer, got a string");
 }
@@ -301,7 +301,7 @@ TEST(SceneBadFiles, UnknownKey) {
     EXPECT_EQ(file_error_of("bad/scenes/unknown_key.toml"),
               path +
                   ":3:1: sim.step: unknown key (allowed in [sim]: schemes, dt, steps, "
-                  "duration, every, threads, memory_budget)");
+                  "duration, every, threads, memory_budget, work_budget, output_budget)");
 }
 
 TEST(SceneBadFiles, BinaryGarbageIsASyntaxErrorOnOneLine) {
@@ -315,12 +315,15 @@ TEST(SceneErrors, MoreThan1e12SpringStepsAreRefusedAtStepsOrDuration) {
     // five schemes x one spring x 2e11 steps is exactly the limit
     EXPECT_EQ(error_of("[sim]\nsteps = 200000000000\nevery = 200000000000\n"), "");
     EXPECT_EQ(error_of("[sim]\nsteps = 200000000001\nevery = 200000000000\n"),
-              "x.toml:2:9: sim.steps: the runs take 1000000000005 spring-steps (springs x "
-              "steps x schemes x dt), over the limit of 1e12; use fewer steps, springs or runs");
+              "x.toml:2:9: sim.steps: the scene takes 1000000000005 spring-steps (runs "
+              "1000000000005), over the work budget of 1e+12; use fewer steps, springs, schemes "
+              "or dt values, a larger convergence_dt, or raise the budget (--budget work=N or "
+              "sim.work_budget)");
     EXPECT_EQ(error_of("[sim]\nschemes = [\"rk4\"]\ndt = 1e-6\nduration = 2e6\n"
                        "every = 1000000000000\n"),
-              "x.toml:4:12: sim.duration: the runs take 2e+12 spring-steps (springs x steps x "
-              "schemes x dt), over the limit of 1e12; use fewer steps, springs or runs");
+              "x.toml:4:12: sim.duration: the scene takes 2e+12 spring-steps (runs 2e+12), over "
+              "the work budget of 1e+12; use fewer steps, springs, schemes or dt values, a larger "
+              "convergence_dt, or raise the budget (--budget work=N or sim.work_budget)");
 }
 
 TEST(SceneErrors, LongKeysAreCutInMessages) {
@@ -328,7 +331,7 @@ TEST(SceneErrors, LongKeysAreCutInMessages) {
     EXPECT_EQ(error_of("[sim]\n" + key + " = 1\n"),
               "x.toml:2:1: sim." + std::string(48, 'k') +
                   "... (200 characters): unknown key (allowed in [sim]: schemes, dt, steps, "
-                  "duration, every, threads, memory_budget)");
+                  "duration, every, threads, memory_budget, work_budget, output_budget)");
     EXPECT_EQ(error_of(key + " = 1\n"),
               "x.toml:1:1: " + std::string(48, 'k') +
                   "... (200 characters): unknown key (allowed at the top level: [figure], "

@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstring>
+#include <utility>
 #include <vector>
 
 #include "sim/recording.h"
@@ -36,11 +37,19 @@ struct Runs {
     std::vector<sim::Trajectory> every_step;
     std::vector<sim::RunResult> every_step_result;
 
-    Runs() {
+    Runs() : Runs(10) {}
+    /// The runs of `run_specs` from `start` over `duration` [s].
+    Runs(std::vector<sim::RunSpec> run_specs, sim::Ensemble start, double duration)
+        : specs(std::move(run_specs)), initial(std::move(start)) {
+        init(duration);
+    }
+    explicit Runs(double duration) { init(duration); }
+
+    void init(double duration) {
         for (const sim::RunSpec& spec : specs) {
             sim::RunParams p;
             p.dt = spec.dt;
-            p.steps = std::llround(10 / spec.dt);
+            p.steps = std::llround(duration / spec.dt);
             p.every = 3;
             params.push_back(p);
             p.every = 1;
@@ -128,6 +137,26 @@ TEST(WindowedRecording, AReleasedRecordingHoldsSampleZeroAndTheLatestSamplesInAt
     EXPECT_EQ(windowed, std::vector<bool>(runs.specs.size(), true));
     // a row is 64 springs (one tile) of q and v
     EXPECT_LE(rec.recorded_bytes(), 2 * 2 * keep * 64 * 2 * sizeof(double));
+}
+
+TEST(WindowedRecording, ARunThatOverflowsGoesOnAsTheSingleRunDoes) {
+    // the orbit: forward Euler at k = 100, dt = 0.5 grows by sqrt(1 + 25) a step and
+    // overflows after about 430 steps (t = 215 s); the animation cut it at every 75 s
+    sim::Ensemble spring;
+    spring.add(1.0, 0.0, 1.0, 100.0, 0.0);
+    spring.add(0.5, 0.0, 1.0, 1.0, 0.0);  // a spring that stays finite, in the same tile
+    const Runs runs({{sim::find_scheme("forward-euler"), 0.5}}, spring, 300);
+    const std::int64_t overflow = runs.every_step_result[0].nonfinite_step[0];
+    ASSERT_GT(overflow, 0);
+    ASSERT_LT(overflow, 600);
+    EXPECT_EQ(runs.every_step_result[0].nonfinite_step[1], -1);
+    sim::WindowedRecording rec(runs.specs, runs.initial, runs.params);
+    for (const double t : {0.0, 75.0, 150.0, 225.0, 300.0}) {
+        const std::vector<sim::BatchRun>& cut = rec.until(t);
+        expect_cut_of_full(runs, 0, cut[0], t);
+        EXPECT_EQ(cut[0].result.nonfinite_step[0],
+                  t >= 0.5 * static_cast<double>(overflow) ? overflow : -1);
+    }
 }
 
 }  // namespace
