@@ -3,6 +3,7 @@
 #include <iostream>
 #include <memory>
 #include <string>
+#include <vector>
 
 #include "analysis/energy.h"
 #include "app/commands.h"
@@ -10,6 +11,7 @@
 #include "app/simulate.h"
 #include "core/error.h"
 #include "core/format.h"
+#include "core/text.h"
 #include "io/atomic_file.h"
 #include "sim/initial_conditions.h"
 #include "sim/run.h"
@@ -68,6 +70,42 @@ void warn_diverged(const std::string& scheme, double dt, const sim::RunResult& r
               << "); their rows show inf/nan from there on\n";
 }
 
+/// The budgets of a `simulate` (scene/cost.h's, given by flags): --memory-budget, then
+/// --budget work=N, memory=SIZE, output=SIZE.
+struct Budgets {
+    std::size_t memory = 0;
+    double work = sim::kMaxSpringSteps;
+    double output = static_cast<double>(std::size_t{16} << 30);
+};
+
+Budgets parse_budgets(const SimulateOptions& o) {
+    Budgets b;
+    b.memory = parse_byte_size(o.memory_budget, "--memory-budget");
+    for (const std::string& entry : o.budgets) {
+        const std::size_t eq = entry.find('=');
+        const std::string key = entry.substr(0, eq), value = entry.substr(eq + 1);
+        const std::string flag = "--budget " + one_line(entry.substr(0, 60)) + ": ";
+        if (eq == std::string::npos || value.empty())
+            throw InvalidInput(flag + "expected KEY=VALUE with KEY work, memory or output");
+        if (key == "work") {
+            const std::vector<double> x = sim::parse_parameter_values(value, "--budget work", 1);
+            if (x.size() != 1 || !std::isfinite(x[0]) || !(x[0] > 0))
+                throw InvalidInput(flag + "expected a positive number of spring-steps");
+            b.work = x[0];
+        } else if (key == "memory") {
+            b.memory = parse_byte_size(value, "--budget memory");
+        } else if (key == "output") {
+            b.output = static_cast<double>(parse_byte_size(value, "--budget output"));
+        } else {
+            throw InvalidInput(flag + "unknown budget (known: work, memory, output)");
+        }
+    }
+    return b;
+}
+
+/// The most bytes a CSV row takes: the scheme name and seven numbers of at most 24 characters.
+constexpr double kCsvRowBytes = 32 + 7 * 25;
+
 }  // namespace
 
 int run_simulate(const SimulateOptions& o) {
@@ -78,7 +116,8 @@ int run_simulate(const SimulateOptions& o) {
     params.steps = o.steps;
     params.every = o.every;
     params.threads = o.threads;
-    params.memory_budget = parse_byte_size(o.memory_budget, "--memory-budget");
+    const Budgets budgets = parse_budgets(o);
+    params.memory_budget = budgets.memory;
     for (double dt : dts) {
         params.dt = dt;
         try {
@@ -87,11 +126,15 @@ int run_simulate(const SimulateOptions& o) {
             throw InvalidInput(flag_text("--dt", o.dt) + e.what());
         }
     }
-    const auto states = sim::parse_initial_conditions(o.ensemble, {o.q0, o.v0});
+    // every state and value is at least one spring: more than the budget holds is refused
+    // before the lists are built
+    const auto most = static_cast<std::size_t>(static_cast<double>(params.memory_budget) /
+                                               sim::ensemble_bytes(1));
+    const auto states = sim::parse_initial_conditions(o.ensemble, {o.q0, o.v0}, most);
     // "--m 0: mass m = 0 must be finite and > 0"
     const auto values = [&](const char* flag, const std::string& text, const char* name,
                             bool positive) {
-        std::vector<double> xs = sim::parse_parameter_values(text, flag);
+        std::vector<double> xs = sim::parse_parameter_values(text, flag, most);
         for (const double x : xs) {
             if (!std::isfinite(x) || (positive ? !(x > 0) : !(x >= 0))) {
                 throw InvalidInput(flag_text(flag, text) + name + " = " + format_number(x) +
@@ -113,11 +156,26 @@ int run_simulate(const SimulateOptions& o) {
     }
     const double work = static_cast<double>(initial.size()) * static_cast<double>(params.steps) *
                         static_cast<double>(schemes.size() * dts.size());
-    if (work > sim::kMaxSpringSteps) {
+    if (work > budgets.work) {
         throw InvalidInput("--steps " + std::to_string(params.steps) + ": the runs take " +
                            format_number(work) +
-                           " spring-steps (springs x steps x schemes x dt), over the limit of "
-                           "1e12; use fewer steps, springs or runs");
+                           " spring-steps (springs x steps x schemes x dt), over the work budget "
+                           "of " +
+                           format_number(budgets.work) +
+                           "; use fewer steps, springs or runs, or raise the budget (--budget "
+                           "work=N)");
+    }
+    const double rows =
+        static_cast<double>(initial.size()) *
+        static_cast<double>(sim::Trajectory::sample_count(params.steps, params.every)) *
+        static_cast<double>(schemes.size() * dts.size());
+    if (rows * kCsvRowBytes > budgets.output) {
+        throw InvalidInput("--steps " + std::to_string(params.steps) + ": the CSV of " +
+                           format_count(rows) + " rows may take up to " +
+                           format_bytes(rows * kCsvRowBytes) + ", over the output budget of " +
+                           format_bytes(budgets.output) +
+                           "; record every n-th step (--every), use fewer steps, springs or "
+                           "runs, or raise the budget (--budget output=SIZE)");
     }
 
     io::AtomicFile out =
@@ -169,6 +227,10 @@ void add_simulate_command(CLI::App& app, int& status) {
     cmd->add_option("--memory-budget", o->memory_budget,
                     "Most memory a trajectory may take (bytes, or with K/M/G suffix)")
         ->capture_default_str();
+    cmd->add_option("--budget", o->budgets,
+                    "A budget checked before any work: work=N (spring-steps, default 1e12), "
+                    "memory=SIZE (as --memory-budget), output=SIZE (CSV bytes, default 16G); "
+                    "repeatable");
     cmd->add_option("--output,-o", o->output, "CSV file to write ('-' = standard output)")
         ->capture_default_str();
     cmd->callback([o, &status] { status = run_simulate(*o); });

@@ -3,6 +3,7 @@
 
 #include <cstdint>
 #include <string>
+#include <vector>
 
 namespace phasespace::app {
 
@@ -17,6 +18,7 @@ struct SimulateOptions {
     std::int64_t every = 1;
     int threads = 0;
     std::string memory_budget = "2G";
+    std::vector<std::string> budgets;  ///< --budget KEY=VALUE: work, memory, output
     std::string output = "-";
 };
 

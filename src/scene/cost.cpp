@@ -18,9 +18,12 @@ namespace {
 
 // The memory model, calibrated against the peak RSS of `phasespace render` on llvmpipe
 // (tests/app/budget_test.cpp keeps it an upper bound): bytes per ...
-constexpr double kBytesPerDrawnPoint = 48;  ///< orbit point drawn (vertices, CPU line path)
-constexpr double kBytesPerSeries = 16384;   ///< drawn run (its series, legend entry, labels)
-constexpr double kBytesPerPanel = 262144;   ///< panel (axes, ticks, text layouts)
+/// orbit point drawn: the points of one panel are built (vertices, CPU line path) while the
+/// panel is drawn, 96 bytes each at most (measured: 77 for a 10 M-point panel); every point of
+/// every panel keeps 4 more (the plot's series)
+constexpr double kBytesPerPanelPoint = 96, kBytesPerDrawnPoint = 4;
+constexpr double kBytesPerSeries = 49152;  ///< drawn run: series, legend entry (measured 35 K)
+constexpr double kBytesPerPanel = 131072;  ///< panel: axes, ticks, text layouts (measured 44 K)
 /// output pixel: the canvas's colour and MSAA buffers, the read-back image and the PNG
 /// encoder's raw rows (4 bytes each); per MSAA sample 8 bytes more
 constexpr double kBytesPerPixel = 24, kBytesPerSamplePixel = 8;
@@ -97,7 +100,16 @@ Cost estimate_cost(const Scene& s, Request request) {
             c.convergence_steps += sweep * ns * (per_dt ? nd : 1);
             series += ns * (per_dt ? nd : 1);
         } else if (p.kind != PanelKind::stability) {
-            for (const double dt : dts) c.drawn_points += ns * springs * samples_at(dt);
+            double all = 0, largest = 0;  // points of every run the spec draws, of one dt's run
+            for (const double dt : dts) {
+                all += ns * springs * samples_at(dt);
+                largest = std::max(largest, springs * samples_at(dt));
+            }
+            c.drawn_points += all;
+            // the points of the largest panel instance
+            const double one =
+                per_scheme ? (per_dt ? largest : all / ns) : (per_dt ? ns * largest : all);
+            c.largest_panel_points = std::max(c.largest_panel_points, one);
             series += ns * nd;
         }
     }
@@ -113,6 +125,7 @@ Cost estimate_cost(const Scene& s, Request request) {
     const double image = c.pixels * (kBytesPerPixel + kBytesPerSamplePixel * s.figure.samples) +
                          (animated ? kFramesHeld * c.pixels * 4 : 0);
     c.memory_bytes = sim::ensemble_bytes(springs) * (runs + 2) + recorded +
+                     c.largest_panel_points * kBytesPerPanelPoint +
                      c.drawn_points * kBytesPerDrawnPoint + series * kBytesPerSeries +
                      c.panels * kBytesPerPanel + image;
     const double frames = static_cast<double>(c.frames);

@@ -29,16 +29,17 @@ enum class Request {
 inline constexpr double kWorkFactor = 2;
 
 struct Cost {
-    double run_steps = 0;          ///< spring-steps of the runs (springs x steps x schemes x dt)
-    double convergence_steps = 0;  ///< spring-steps of the convergence panels' error sweeps
-    double energy_steps = 0;       ///< spring-steps of an animation's energy pre-pass
-    double samples = 0;            ///< samples kept: springs x samples summed over the runs
-    double panels = 0;             ///< panels drawn (after repeat)
-    double drawn_points = 0;       ///< orbit points drawn, over all panels
-    double pixels = 0;             ///< output pixels of one image
-    std::int64_t frames = 1;       ///< images drawn
-    double memory_bytes = 0;       ///< estimated peak memory beyond the process's base
-    double output_bytes = 0;       ///< at most this many bytes are written
+    double run_steps = 0;             ///< spring-steps of the runs (springs x steps x schemes x dt)
+    double convergence_steps = 0;     ///< spring-steps of the convergence panels' error sweeps
+    double energy_steps = 0;          ///< spring-steps of an animation's energy pre-pass
+    double samples = 0;               ///< samples kept: springs x samples summed over the runs
+    double panels = 0;                ///< panels drawn (after repeat)
+    double drawn_points = 0;          ///< orbit points drawn, over all panels
+    double largest_panel_points = 0;  ///< orbit points of the panel that draws the most
+    double pixels = 0;                ///< output pixels of one image
+    std::int64_t frames = 1;          ///< images drawn
+    double memory_bytes = 0;          ///< estimated peak memory beyond the process's base
+    double output_bytes = 0;          ///< at most this many bytes are written
 
     double spring_steps() const { return run_steps + convergence_steps + energy_steps; }
 };

@@ -66,7 +66,7 @@ Figure read_figure(const Reader& r, const Table& t) {
         const std::string what = "an image of " + format_number(std::lround(out_w)) + " x " +
                                  format_number(std::lround(out_h)) +
                                  " px is over the PNG encoder's limit of " +
-                                 format_bytes(static_cast<double>(limits::kMaxPngRawBytes)) +
+                                 format_bytes(static_cast<double>(limits::kMaxPngRawBytes + 1)) +
                                  " of pixels (4 bytes each); use a smaller width, height or scale";
         if (const auto* n = t.get("scale")) r.fail(*n, t.key("scale"), what);
         if (const auto* n = t.get("width")) r.fail(*n, t.key("width"), what);

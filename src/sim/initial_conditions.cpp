@@ -117,7 +117,8 @@ std::vector<PhasePoint> random_points(std::size_t n, std::uint64_t seed, const P
     return out;
 }
 
-std::vector<PhasePoint> parse_initial_conditions(std::string_view spec, PhasePoint centre) {
+std::vector<PhasePoint> parse_initial_conditions(std::string_view spec, PhasePoint centre,
+                                                 std::size_t max_points) {
     const std::vector<std::string_view> f = split(spec, ':');
     const std::string_view kind = f[0];
     auto need = [&](std::size_t lo, std::size_t hi, const char* form) {
@@ -126,8 +127,17 @@ std::vector<PhasePoint> parse_initial_conditions(std::string_view spec, PhasePoi
         }
     };
     auto num = [&](std::size_t i, const char* name) { return to_double(f[i], spec, name); };
+    auto at_most = [&](double n) {
+        if (n > static_cast<double>(max_points)) {
+            throw InvalidInput("ensemble '" + std::string(spec) + "': " + format_count(n) +
+                               " points, over the " + format_count(static_cast<double>(max_points)) +
+                               " the memory budget allows; use fewer points or raise the budget");
+        }
+    };
     auto count = [&](std::size_t i, const char* name) {
-        return static_cast<std::size_t>(to_count(f[i], spec, name));
+        const auto n = static_cast<std::size_t>(to_count(f[i], spec, name));
+        at_most(static_cast<double>(n));
+        return n;
     };
     auto radius = [&](std::size_t i, const char* name) {
         const double r = num(i, name);
@@ -158,6 +168,7 @@ std::vector<PhasePoint> parse_initial_conditions(std::string_view spec, PhasePoi
     }
     if (kind == "grid") {
         need(7, 7, "grid:NQ:NV:QMIN:QMAX:VMIN:VMAX");
+        at_most(static_cast<double>(count(1, "NQ")) * static_cast<double>(count(2, "NV")));
         return grid_points(count(1, "NQ"), count(2, "NV"), box(3));
     }
     if (kind == "line") {
@@ -173,7 +184,8 @@ std::vector<PhasePoint> parse_initial_conditions(std::string_view spec, PhasePoi
                        "': unknown kind (expected single, ring, disk, grid, line or random)");
 }
 
-std::vector<double> parse_parameter_values(std::string_view spec, std::string_view what) {
+std::vector<double> parse_parameter_values(std::string_view spec, std::string_view what,
+                                           std::size_t max_values) {
     const std::string label = std::string(what) + " '" + std::string(spec) + "'";
     auto num = [&](std::string_view field) {
         double x = 0;
@@ -189,6 +201,11 @@ std::vector<double> parse_parameter_values(std::string_view spec, std::string_vi
         const double a = num(f[1]), b = num(f[2]);
         const std::uint64_t n = to_count(f[3], spec, "N");
         if (n == 0 || n > kMaxPoints) throw InvalidInput(label + ": N must be between 1 and 2^36");
+        if (n > max_values) {
+            throw InvalidInput(label + ": " + std::to_string(n) + " values, over the " +
+                               std::to_string(max_values) +
+                               " the memory budget allows; use fewer values or raise the budget");
+        }
         const bool geometric = f[0] == "log";
         if (geometric && !(a > 0 && b > 0)) {
             throw InvalidInput(label + ": log spacing needs A > 0 and B > 0");

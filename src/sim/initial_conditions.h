@@ -43,12 +43,16 @@ std::vector<PhasePoint> random_points(std::size_t n, std::uint64_t seed, const P
 /// Parses an --ensemble spec, with `centre` = (q0, v0) for ring and disk:
 ///   single | ring:N:R[:RV] | disk:N:R[:RV] | grid:NQ:NV:QMIN:QMAX:VMIN:VMAX |
 ///   line:N:QA:VA:QB:VB | random:N:SEED:QMIN:QMAX:VMIN:VMAX
-/// Throws InvalidInput naming the bad field.
-std::vector<PhasePoint> parse_initial_conditions(std::string_view spec, PhasePoint centre);
+/// Throws InvalidInput naming the bad field, and (before allocating) when the spec asks for
+/// more than `max_points` points.
+std::vector<PhasePoint> parse_initial_conditions(std::string_view spec, PhasePoint centre,
+                                                 std::size_t max_points = SIZE_MAX);
 
 /// Parses a parameter's values: "100", a list "50,100,200", or "lin:A:B:N" / "log:A:B:N" for
-/// N values from A to B evenly or geometrically spaced. `what` names the option in errors.
-std::vector<double> parse_parameter_values(std::string_view spec, std::string_view what);
+/// N values from A to B evenly or geometrically spaced. `what` names the option in errors; more
+/// than `max_values` values are refused before allocating.
+std::vector<double> parse_parameter_values(std::string_view spec, std::string_view what,
+                                           std::size_t max_values = SIZE_MAX);
 
 /// The ensemble of every combination of initial state x m x k x c, in that nesting order
 /// (spring index = ((state * |m| + im) * |k| + ik) * |c| + ic). Throws InvalidInput when

@@ -63,6 +63,30 @@ TEST(AnimateCli, FramesFolderHoldsNumberedPngsAndShardsGiveTheSameBytes) {
     EXPECT_FALSE(read_text(full / "frame_00001.png") == read_text(full / "frame_00006.png"));
 }
 
+TEST(AnimateCli, AnOrbitThatOverflowsIsAnimatedAsItIsRendered) {
+    // the orbit: forward Euler at omega dt = 5 overflows near t = 215 s; frames every
+    // 75 s cut the run after it (they failed: "spring 0: position q = nan must be finite")
+    const auto dir = test::scratch_dir("animate-cli-overflow");
+    const auto scene = dir / "overflow.toml";
+    std::ofstream(scene) << "[figure]\nwidth = 320\nheight = 240\n[model]\nk = 100\n[sim]\n"
+                            "schemes = [\"forward-euler\"]\ndt = 0.5\nduration = 300\n"
+                            "[animation]\nfps = 1\ntime_scale = 75\n";
+    auto r = run_phasespace("animate '" + scene.string() + "' -o '" + (dir / "frames").string() +
+                            "' --format frames --quiet");
+    ASSERT_EQ(r.exit_code, 0) << r.err;
+    EXPECT_EQ(files_in(dir / "frames"),
+              (std::vector<std::string>{"frame_00001.png", "frame_00002.png", "frame_00003.png",
+                                        "frame_00004.png", "frame_00005.png"}));
+    r = run_phasespace("render '" + scene.string() + "' -o '" + (dir / "still.png").string() + "'");
+    ASSERT_EQ(r.exit_code, 0) << r.err;
+    // the last frame (t = 300 s, the run's end) has the still's pixels (the PNG of the still
+    // is RGB, a frame RGBA: compared by pixel)
+    r = run_phasespace("compare '" + (dir / "still.png").string() + "' '" +
+                       (dir / "frames" / "frame_00005.png").string() + "' --threshold 0");
+    EXPECT_EQ(r.exit_code, 0) << r.out << r.err;
+    EXPECT_THAT(r.out, HasSubstr("(320x240, identical)"));
+}
+
 TEST(AnimateCli, FromFramesBuildsTheGifOfAFullRunFromShards) {
     const auto dir = test::scratch_dir("animate-cli-from-frames");
     const auto scene = write_scene(dir, 7);

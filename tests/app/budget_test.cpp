@@ -70,15 +70,22 @@ TEST(BudgetRss, ARenderNearItsMemoryBudgetPeaksUnderTheBudgetPlusTheBase) {
         const double est = scene::estimate_cost(s, scene::Request::still).memory_bytes;
         (est <= 0.9 * budget ? lo : hi) = mid;
     }
-    std::ofstream(dir / "near.toml") << ring_scene(500, lo);
+    const double estimate = scene::estimate_cost(scene::parse_scene(ring_scene(1000, lo), "x.toml"),
+                                                 scene::Request::still)
+                                .memory_bytes;
+    std::ofstream(dir / "near.toml") << ring_scene(1000, lo);
     const Measured m =
         run_measured({"render", "near.toml", "-o", "near.png", "--budget", "memory=256M"}, dir);
     ASSERT_EQ(m.outcome.exit_code, 0) << m.outcome.err;
-    std::printf("steps %lld: peak RSS %.0f MiB, base %.0f MiB, budget %.0f MiB\n",
-                static_cast<long long>(lo), m.peak_bytes / kMiB, base / kMiB, budget / kMiB);
+    std::printf(
+        "steps %lld: estimate %.0f MiB, peak RSS %.0f MiB, base %.0f MiB, budget %.0f MiB\n",
+        static_cast<long long>(lo), estimate / kMiB, m.peak_bytes / kMiB, base / kMiB,
+        budget / kMiB);
     EXPECT_LE(m.peak_bytes, budget + base);
+    // and the estimate is not a loose bound: the render really takes most of it
+    EXPECT_GE(m.peak_bytes - base, 0.5 * estimate);
     // twice the steps are refused, at once and without taking the memory
-    std::ofstream(dir / "over.toml") << ring_scene(500, 2 * lo);
+    std::ofstream(dir / "over.toml") << ring_scene(1000, 2 * lo);
     const Measured over =
         run_measured({"render", "over.toml", "-o", "over.png", "--budget", "memory=256M"}, dir);
     EXPECT_EQ(over.outcome.exit_code, 2) << over.outcome.err;
@@ -89,8 +96,8 @@ TEST(BudgetRss, ARenderNearItsMemoryBudgetPeaksUnderTheBudgetPlusTheBase) {
 TEST(BudgetRss, TheIssuesQuotedRequestsAreRefusedWithoutTakingMemory) {
     const auto dir = test::scratch_dir("budget-rss-quoted");
     const double base = base_peak(dir);
-    std::string dts = "[figure]\nwidth = 160\nheight = 120\n[sim]\nsteps = 1\ndt = [0.01";
-    for (int i = 1; i < 100000; ++i) dts += ", 0.01";
+    std::string dts = "[figure]\nwidth = 160\nheight = 120\n[sim]\nsteps = 1\ndt = [1e-6";
+    for (int i = 2; i <= 100000; ++i) dts += ", " + std::to_string(i) + "e-6";
     std::ofstream(dir / "dts.toml") << dts << "]\n";
     std::ofstream(dir / "huge.toml") << "[figure]\nwidth = 16384\nheight = 16384\n";
     std::ofstream(dir / "title.toml")

@@ -3,7 +3,9 @@
 // sim::spring_steps_taken()) lie within scene::kWorkFactor of the estimate, either way.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cstdint>
+#include <iterator>
 #include <random>
 #include <sstream>
 #include <string>
@@ -35,14 +37,17 @@ std::string random_scene(std::mt19937& rng) {
         default:
             t << "kind = \"line\"\nn = " << pick(2, 100) << "\n";
     }
-    t << "[model]\nk = [" << pick(1, 100);
-    if (pick(0, 1)) t << ", " << pick(1, 100);
+    // lists of distinct values (a value listed twice is an error)
+    const int k0 = pick(1, 50);
+    t << "[model]\nk = [" << k0;
+    if (pick(0, 1)) t << ", " << k0 + pick(1, 50);
     t << "]\n[sim]\nschemes = [";
+    std::shuffle(std::begin(schemes), std::end(schemes), rng);
     const int ns = pick(1, 3);
-    for (int i = 0; i < ns; ++i) t << (i ? ", " : "") << '"' << schemes[pick(0, 4)] << '"';
+    for (int i = 0; i < ns; ++i) t << (i ? ", " : "") << '"' << schemes[i] << '"';
     t << "]\ndt = [";
-    const int nd = pick(1, 3);
-    for (int i = 0; i < nd; ++i) t << (i ? ", " : "") << 0.001 * pick(1, 300);
+    const int nd = pick(1, 3), dt0 = pick(1, 100);
+    for (int i = 0; i < nd; ++i) t << (i ? ", " : "") << 0.001 * (dt0 + 100 * i);
     t << "]\n";
     if (pick(0, 1)) {
         t << "steps = " << pick(0, 3000) << "\n";

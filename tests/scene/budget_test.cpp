@@ -4,6 +4,7 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <string>
 
 #include "scene/cost.h"
@@ -20,10 +21,15 @@ TEST(Budgets, AConvergencePanelWithATinyDtIsOverTheWorkBudget) {
     // 8 points from 0.1 down to 1e-12 over T = 1 s: the last alone is 1e12 steps, x 5 schemes
     const std::string e =
         error_of("[[panel]]\nkind = \"convergence\"\nconvergence_dt = [1e-12, 0.1]\n");
-    EXPECT_THAT(e, StartsWith("x.toml:1:1: sim: the scene takes 5.1"));
-    EXPECT_THAT(e, HasSubstr("spring-steps (runs 5000, convergence panels 5.1"));
-    EXPECT_THAT(e, HasSubstr("over the work budget of 1e+12; use fewer steps"));
-    EXPECT_THAT(e, HasSubstr("raise the budget (--budget work=N or sim.work_budget)"));
+    // the sweep: sum over i of round(1 / (0.1 x 1e-11^(i/7))) steps, 5 schemes, one spring
+    double sweep = 0;
+    for (int i = 0; i < 8; ++i) sweep += std::round(1 / (0.1 * std::pow(1e-11, i / 7.0)));
+    EXPECT_NEAR(sweep * 5, 5137832414140, 1);
+    EXPECT_EQ(e,
+              "x.toml: sim: the scene takes 5137832419140 spring-steps (runs 5000, "
+              "convergence panels 5137832414140), over the work budget of 1e+12; use fewer "
+              "steps, springs, schemes or dt values, a larger convergence_dt, or raise the "
+              "budget (--budget work=N or sim.work_budget)");
     // raised, it is accepted
     EXPECT_EQ(error_of("[sim]\nwork_budget = 1e13\n[[panel]]\nkind = \"convergence\"\n"
                        "convergence_dt = [1e-12, 0.1]\n"),
@@ -31,8 +37,8 @@ TEST(Budgets, AConvergencePanelWithATinyDtIsOverTheWorkBudget) {
 }
 
 TEST(Budgets, AHundredThousandDtValuesAreOverTheMemoryBudget) {
-    std::string dts = "[sim]\nsteps = 1\ndt = [0.01";
-    for (int i = 1; i < 100000; ++i) dts += ", 0.01";
+    std::string dts = "[sim]\nsteps = 1\ndt = [1e-6";
+    for (int i = 2; i <= 100000; ++i) dts += ", " + std::to_string(i) + "e-6";
     dts += "]\n[figure]\nwidth = 160\nheight = 120\n";
     const std::string e = error_of(dts);
     EXPECT_THAT(e, StartsWith("x.toml:1:1: sim: the scene needs about "));
@@ -44,11 +50,15 @@ TEST(Budgets, AHundredThousandDtValuesAreOverTheMemoryBudget) {
 TEST(Budgets, AFigureOverThePngEncodersLimitIsRefusedWhereItIsGiven) {
     EXPECT_EQ(error_of("[figure]\nwidth = 16384\nheight = 16384\n"),
               "x.toml:2:9: figure.width: an image of 16384 x 16384 px is over the PNG encoder's "
-              "limit of 1024 MiB of pixels (4 bytes each); use a smaller width, height or scale");
+              "limit of 1 GiB of pixels (4 bytes each); use a smaller width, height or scale");
     EXPECT_EQ(error_of("[figure]\nwidth = 8192\nheight = 8192\nscale = 2\n"),
               "x.toml:4:9: figure.scale: an image of 16384 x 16384 px is over the PNG encoder's "
-              "limit of 1024 MiB of pixels (4 bytes each); use a smaller width, height or scale");
-    EXPECT_EQ(error_of("[figure]\nwidth = 16384\nheight = 16383\n"), "");
+              "limit of 1 GiB of pixels (4 bytes each); use a smaller width, height or scale");
+    // within the encoder's limit, refused by the memory budget only
+    EXPECT_THAT(error_of("[figure]\nwidth = 16384\nheight = 16383\n"),
+                HasSubstr("over the memory budget of 2 GiB"));
+    EXPECT_EQ(error_of("[figure]\nwidth = 16384\nheight = 16383\n[sim]\nmemory_budget = \"16G\"\n"),
+              "");
 }
 
 TEST(Budgets, ATenMegabyteTitleIsRefusedWhereItIsGiven) {

@@ -216,7 +216,7 @@ TEST(Scene, RunParamsTakeStepsFromDuration) {
         duration = 2
         every = 3
         threads = 5
-        memory_budget = 1048576
+        memory_budget = 268435456
     )",
                                               "x.toml");
     const sim::RunParams a = scene::run_params(s, 0.1);
@@ -224,7 +224,7 @@ TEST(Scene, RunParamsTakeStepsFromDuration) {
     EXPECT_EQ(a.steps, 20);
     EXPECT_EQ(a.every, 3);
     EXPECT_EQ(a.threads, 5);
-    EXPECT_EQ(a.memory_budget, 1048576u);
+    EXPECT_EQ(a.memory_budget, 268435456u);
     EXPECT_EQ(scene::run_params(s, 0.03).steps, 67);  // round(66.67)
 
     const scene::Scene fixed = scene::parse_scene("[sim]\nsteps = 250\ndt = 0.5", "x.toml");
@@ -249,7 +249,8 @@ TEST(Scene, MemoryBudgetTakesSizes) {
     };
     EXPECT_EQ(budget("\"2G\""), std::size_t{2} << 30);
     EXPECT_EQ(budget("\"1.5GiB\""), std::size_t{3} << 29);
-    EXPECT_EQ(budget("\"64M\""), std::size_t{64} << 20);
+    // (a still of the default 1920 x 1080 figure is estimated at about 70 MiB: scene/cost.h)
+    EXPECT_EQ(budget("\"128M\""), std::size_t{128} << 20);
     EXPECT_EQ(budget("123456789"), 123456789u);
 }
 
