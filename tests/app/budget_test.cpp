@@ -43,11 +43,14 @@ Measured run_measured(const std::vector<std::string>& args, const std::filesyste
 
 constexpr double kMiB = 1 << 20;
 
-/// The scene text of a ring of `n` springs, one scheme, `steps` steps recorded at every step.
+/// The scene text of a ring of `n` springs, one scheme, `steps` steps recorded at every step,
+/// drawn as a stability panel: the memory is the trajectory's (recorded, not drawn), and the
+/// render takes a fraction of a second.
 std::string ring_scene(int n, std::int64_t steps) {
     return "[figure]\nwidth = 320\nheight = 240\n[initial]\nkind = \"ring\"\nn = " +
            std::to_string(n) +
-           "\n[sim]\nschemes = [\"rk4\"]\ndt = 0.01\nsteps = " + std::to_string(steps) + "\n";
+           "\n[sim]\nschemes = [\"rk4\"]\ndt = 0.01\nsteps = " + std::to_string(steps) +
+           "\n[[panel]]\nkind = \"stability\"\n";
 }
 
 double base_peak(const std::filesystem::path& dir) {
@@ -62,15 +65,16 @@ TEST(BudgetRss, ARenderNearItsMemoryBudgetPeaksUnderTheBudgetPlusTheBase) {
     const double base = base_peak(dir);
     const double budget = 256 * kMiB;
     // the most steps whose estimate stays within 90 % of the budget
-    std::int64_t lo = 1, hi = 1 << 22;
+    std::int64_t lo = 1, hi = 1 << 16;
     while (hi - lo > 1) {
         const std::int64_t mid = (lo + hi) / 2;
         scene::Scene s =
-            scene::parse_scene(ring_scene(500, mid), "x.toml", {"sim.memory_budget=\"64G\""});
+            scene::parse_scene(ring_scene(1000, mid), "x.toml", {"sim.memory_budget=\"1T\""});
         const double est = scene::estimate_cost(s, scene::Request::still).memory_bytes;
         (est <= 0.9 * budget ? lo : hi) = mid;
     }
-    const double estimate = scene::estimate_cost(scene::parse_scene(ring_scene(1000, lo), "x.toml"),
+    const double estimate = scene::estimate_cost(scene::parse_scene(ring_scene(1000, lo), "x.toml",
+                                                                    {"sim.memory_budget=\"1T\""}),
                                                  scene::Request::still)
                                 .memory_bytes;
     std::ofstream(dir / "near.toml") << ring_scene(1000, lo);
