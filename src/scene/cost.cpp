@@ -66,13 +66,19 @@ Cost estimate_cost(const Scene& s, Request request) {
     };
     const double schemes = static_cast<double>(s.sim.schemes.size());
     double trajectories = 0;
+    // animate's energy pre-pass (animation::with_energy_limits): the runs of spring 0 once more,
+    // for energy panels without fixed or log limits
+    const bool energy_pass =
+        request != Request::still && std::any_of(s.panels.begin(), s.panels.end(), [](auto& p) {
+            return p.kind == PanelKind::energy && !p.y_limits && !p.log_y;
+        });
     for (const double dt : s.sim.dt) {
         const double steps = static_cast<double>(run_params(s, dt).steps);
         c.run_steps += schemes * springs * steps;
         c.samples += schemes * springs * samples_at(dt);
         trajectories +=
             schemes * (sim::Trajectory::bytes(springs, samples_at(dt)) + 8 * samples_at(dt));
-        if (request != Request::still || s.animation) c.energy_steps += schemes * steps;
+        if (energy_pass) c.energy_steps += schemes * steps;  // one spring
     }
     std::vector<Panel> panels = s.panels;
     if (panels.empty()) {

@@ -1,7 +1,8 @@
 #pragma once
 // The scene layer owns the scene file: its data model (this header), the parser split by table
 // (parse_*.cpp over the located-error Reader of reader.h), --set overrides, the checks that
-// refuse what sim would reject before anything runs (validate.cpp), and writing a scene back
+// refuse what sim would reject before anything runs (validate.cpp), the cost model of a request
+// checked against its budgets (cost.h), and writing a scene back
 // (write.cpp). It may use core, sim (scheme names, run parameters, ensembles) and toml; it
 // knows nothing of figures, rendering or the command line.
 //

@@ -68,6 +68,24 @@ void validate_runs(const Reader& r, const Table& sim_table, const Table& initial
         total += static_cast<double>(scene.sim.schemes.size()) *
                  sim::Trajectory::bytes(springs, samples);
     }
+    // The cost model (scene/cost.h) of a still render; animate checks its frames' itself. The
+    // work first (a run too long is that, before its trajectories are too large), the rest
+    // after the trajectories' own checks above.
+    const Cost cost = estimate_cost(scene, Request::still);
+    const auto check = [&](const Cost& c) {
+        try {
+            check_cost(scene, c);
+        } catch (const InvalidInput& e) {
+            // the runs alone over the work budget: at the key that sets their length
+            const char* key = scene.sim.duration ? "duration" : "steps";
+            const toml::node* n = sim_table.get(key);
+            if (c.run_steps > scene.sim.work_budget && n) r.fail(*n, sim_table.key(key), e.what());
+            r.fail(sim_table, e.what());
+        }
+    };
+    Cost work = cost;
+    work.memory_bytes = work.output_bytes = 0;
+    check(work);
     if (total > budget) {
         const std::size_t runs = scene.sim.schemes.size() * scene.sim.dt.size();
         r.fail(sim_table,
@@ -76,17 +94,7 @@ void validate_runs(const Reader& r, const Table& sim_table, const Table& initial
                    "; record every n-th step (sim.every), use fewer runs, steps or "
                    "springs, or raise sim.memory_budget");
     }
-    // The cost model (scene/cost.h) of a still render; animate checks its frames' itself.
-    const Cost cost = estimate_cost(scene, Request::still);
-    try {
-        check_cost(scene, cost);
-    } catch (const InvalidInput& e) {
-        // the runs alone over the work budget: at the key that sets their length
-        const char* key = scene.sim.duration ? "duration" : "steps";
-        const toml::node* n = sim_table.get(key);
-        if (cost.run_steps > scene.sim.work_budget && n) r.fail(*n, sim_table.key(key), e.what());
-        r.fail(sim_table, e.what());
-    }
+    check(cost);
     // The ensemble of the states at the first m, k, c: every state checked by sim itself (the
     // m, k and c lists were checked value by value above).
     try {

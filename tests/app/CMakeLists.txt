@@ -53,7 +53,7 @@ endif()
 # line and the environment's exit code. Not under the sanitizers, which reserve terabytes.
 if(NOT PHASESPACE_SANITIZE)
   add_test(NAME phasespace_out_of_memory_is_one_line_and_exit_5
-           COMMAND sh -c "ulimit -v 400000 && \"$1\" simulate --ensemble grid:100:100:-1:1:-1:1 --steps 3000 -o /dev/null 2>&1; echo \"exit $?\""
+           COMMAND sh -c "ulimit -v 400000 && \"$1\" simulate --ensemble grid:100:100:-1:1:-1:1 --steps 3000 --budget output=64G -o /dev/null 2>&1; echo \"exit $?\""
                    sh $<TARGET_FILE:phasespace>)
   set_tests_properties(phasespace_out_of_memory_is_one_line_and_exit_5 PROPERTIES
                        PASS_REGULAR_EXPRESSION "^phasespace: error: out of memory\nexit 5\n$")

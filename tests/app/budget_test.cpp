@@ -119,5 +119,43 @@ TEST(BudgetRss, TheIssuesQuotedRequestsAreRefusedWithoutTakingMemory) {
     EXPECT_FALSE(std::filesystem::exists(dir / "x.png"));
 }
 
+TEST(BudgetFlag, EveryCommandTakesBudgetsAndNamesThemInItsError) {
+    const auto dir = test::scratch_dir("budget-flag");
+    std::ofstream(dir / "s.toml") << "[figure]\nwidth = 160\nheight = 120\n[sim]\nsteps = 100\n"
+                                     "[animation]\nfps = 10\nframes = 50\n";
+    // 5 schemes x 1 spring x 100 steps = 500 spring-steps
+    auto m = run_measured({"render", "s.toml", "-o", "s.png", "--budget", "work=499"}, dir);
+    EXPECT_EQ(m.outcome.exit_code, 2);
+    EXPECT_THAT(m.outcome.err,
+                HasSubstr("s.toml:5:9: sim.steps: the scene takes 500 spring-steps (runs "
+                          "500), over the work budget of 499;"));
+    m = run_measured({"render", "s.toml", "-o", "s.png", "--budget", "work=500"}, dir);
+    EXPECT_EQ(m.outcome.exit_code, 0) << m.outcome.err;
+    // animate: 50 GIF frames of 19200 px, at most 1.5 bytes a pixel and 2 KiB a frame
+    m = run_measured({"animate", "s.toml", "-o", "s.gif", "--budget", "output=1M"}, dir);
+    EXPECT_EQ(m.outcome.exit_code, 2);
+    EXPECT_THAT(m.outcome.err,
+                HasSubstr("s.toml: the output may take up to 1.47 MiB (50 frames of 19200 px), "
+                          "over the output budget of 1 MiB;"));
+    EXPECT_FALSE(std::filesystem::exists(dir / "s.gif"));
+    m = run_measured({"render", "s.toml", "--budget", "speed=3"}, dir);
+    EXPECT_EQ(m.outcome.exit_code, 2);
+    EXPECT_THAT(m.outcome.err,
+                HasSubstr("--budget speed=3: unknown budget speed (known: work, memory, output)"));
+    // simulate: 1001 rows of a CSV at most 207 bytes each
+    m = run_measured({"simulate", "-o", "x.csv", "--scheme", "rk4", "--budget", "output=100K"},
+                     dir);
+    EXPECT_EQ(m.outcome.exit_code, 2);
+    EXPECT_THAT(m.outcome.err, HasSubstr("the CSV of 1001 rows may take up to 202 KiB, over the "
+                                         "output budget of 100 KiB"));
+    m = run_measured(
+        {"simulate", "-o", "x.csv", "--ensemble", "ring:100000000:0.1", "--budget", "memory=64M"},
+        dir);
+    EXPECT_EQ(m.outcome.exit_code, 2);
+    EXPECT_THAT(m.outcome.err, HasSubstr("ensemble 'ring:100000000:0.1': 100000000 points, over "
+                                         "the 1677721 the memory budget allows"));
+    EXPECT_LE(m.peak_bytes, 64 * kMiB);  // refused before the 1.6 GB of states are built
+}
+
 }  // namespace
 }  // namespace phasespace

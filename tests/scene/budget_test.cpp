@@ -99,13 +99,15 @@ TEST(Budgets, TheBudgetFlagIsASceneOverride) {
 
 TEST(Budgets, TheAnimationFramesAreCountedAsAnimatePlansThem) {
     // 10 s run (1000 steps of 0.01) at 30 fps, time_scale 1: frames at 0, 1/30, ..., 10 s
-    const scene::Scene s = scene::parse_scene("[animation]\nfps = 30\n", "x.toml");
+    const scene::Scene s =
+        scene::parse_scene("[animation]\nfps = 30\n[[panel]]\nkind = \"energy\"\n", "x.toml");
     EXPECT_EQ(scene::animation_frames(s), 301);
     const scene::Cost gif = scene::estimate_cost(s, scene::Request::gif);
     EXPECT_EQ(gif.frames, 301);
     EXPECT_EQ(gif.pixels, 1920.0 * 1080);
     EXPECT_EQ(gif.output_bytes, 301 * (1920.0 * 1080 * 1.5 + 2048) + 2048);
-    EXPECT_GT(gif.energy_steps, 0);
+    EXPECT_EQ(gif.energy_steps, 5 * 1000);  // spring 0 of each of the 5 runs, once more
+    EXPECT_EQ(scene::estimate_cost(s, scene::Request::still).energy_steps, 0);
 }
 
 }  // namespace
