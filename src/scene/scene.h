@@ -1,7 +1,8 @@
 #pragma once
 // The scene layer owns the scene file: its data model (this header), the parser split by table
 // (parse_*.cpp over the located-error Reader of reader.h), --set overrides, the checks that
-// refuse what sim would reject before anything runs (validate.cpp), and writing a scene back
+// refuse what sim would reject before anything runs (validate.cpp), the cost model of a request
+// checked against its budgets (cost.h), and writing a scene back
 // (write.cpp). It may use core, sim (scheme names, run parameters, ensembles) and toml; it
 // knows nothing of figures, rendering or the command line.
 //
@@ -55,6 +56,9 @@ struct Initial {
 /// The registry names of the lecture's five schemes (sim::lecture_schemes()), the default.
 std::vector<std::string> lecture_scheme_names();
 
+/// The default of sim.output_budget: 16 GiB.
+inline constexpr std::size_t kDefaultOutputBudget = std::size_t{16} << 30;
+
 /// [sim]: what is run.
 struct Simulation {
     std::vector<std::string> schemes = lecture_scheme_names();  ///< registry names
@@ -63,7 +67,9 @@ struct Simulation {
     std::optional<double> duration;  ///< simulated time [s]: steps = round(duration / dt)
     std::int64_t every = 1;          ///< record every n-th step (and the last)
     int threads = 0;                 ///< 0 = all cores
-    std::size_t memory_budget = sim::kDefaultMemoryBudget;  ///< bytes
+    std::size_t memory_budget = sim::kDefaultMemoryBudget;  ///< bytes (scene/cost.h)
+    double work_budget = sim::kMaxSpringSteps;              ///< spring-steps (scene/cost.h)
+    std::size_t output_budget = kDefaultOutputBudget;       ///< bytes written (scene/cost.h)
 
     bool operator==(const Simulation&) const = default;
 };

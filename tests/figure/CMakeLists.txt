@@ -4,4 +4,5 @@ phasespace_add_test(phasespace_figure_tests
     schemes_test.cpp
     limits_test.cpp
     stability_figure_test.cpp
+    cost_test.cpp
   LIBRARIES phasespace_figure GTest::gmock)
