@@ -17,6 +17,39 @@ double fit_loglog_slope(const std::vector<ConvergencePoint>& points) {
     return (n * sxy - sx * sy) / (n * sxx - sx * sx);
 }
 
+AsymptoticFit asymptotic_fit(const std::vector<ConvergencePoint>& points) {
+    AsymptoticFit fit;
+    const std::size_t n = points.size();
+    if (n < 2) return fit;
+    std::vector<double> local(n - 1);
+    for (std::size_t j = 0; j + 1 < n; ++j)
+        local[j] = std::log(points[j + 1].error / points[j].error) /
+                   std::log(points[j + 1].dt / points[j].dt);
+    std::size_t best_a = 0, best_len = 0;  // pairs [a, a + len)
+    for (std::size_t a = 0; a < local.size(); ++a) {
+        double lo = local[a], hi = local[a];
+        std::size_t len = 1;
+        while (a + len < local.size()) {
+            const double s = local[a + len];
+            if (!std::isfinite(s) || std::max(hi, s) - std::min(lo, s) > kAsymptoticSpread) break;
+            lo = std::min(lo, s), hi = std::max(hi, s), ++len;
+        }
+        if (std::isfinite(local[a]) && len >= best_len) best_a = a, best_len = len;
+    }
+    if (best_len >= 2) {
+        fit.first = best_a;
+        fit.last = best_a + best_len;
+        fit.asymptotic = true;
+    } else {
+        fit.first = 0;
+        fit.last = n - 1;
+    }
+    fit.slope = fit_loglog_slope(
+        std::vector<ConvergencePoint>(points.begin() + static_cast<std::ptrdiff_t>(fit.first),
+                                      points.begin() + static_cast<std::ptrdiff_t>(fit.last) + 1));
+    return fit;
+}
+
 double global_error(const sim::Scheme& scheme, double m, double k, double c, State start,
                     double duration, long steps) {
     const State exact = exact_state(m, k, c, start, duration);

@@ -39,4 +39,22 @@ std::vector<ConvergencePoint> error_sweep(const sim::Scheme& scheme, double m, d
 /// Least-squares slope of log(error) against log(dt).
 double fit_loglog_slope(const std::vector<ConvergencePoint>& points);
 
+/// The largest local-slope spread of the asymptotic range (see asymptotic_fit).
+inline constexpr double kAsymptoticSpread = 0.01;
+
+/// A fit of the order over the asymptotic range of a sweep.
+struct AsymptoticFit {
+    std::size_t first = 0, last = 0;  ///< the points fitted: [first, last] of the sweep
+    double slope = 0;                 ///< least-squares log-log slope over them
+    bool asymptotic = false;          ///< false: no 3 points agree, all points were fitted
+};
+
+/// The order of accuracy fitted where the error is in its asymptotic range: the local slopes
+/// s_j = log(e_j+1 / e_j) / log(dt_j+1 / dt_j) of consecutive points of `points` (dt from
+/// largest to smallest) are computed, and the fit uses the longest run of at least two
+/// consecutive pairs whose local slopes differ by at most kAsymptoticSpread (the run at the
+/// smallest dt among equally long ones). At large dt the higher-order terms bend the curve;
+/// at the smallest dt of a high-order scheme round-off flattens it: both leave the range.
+AsymptoticFit asymptotic_fit(const std::vector<ConvergencePoint>& points);
+
 }  // namespace phasespace::analysis

@@ -1,9 +1,12 @@
 phasespace_embed(phasespace_scenes scenes FILES
+  ${PROJECT_SOURCE_DIR}/assets/scenes/phase-plane.toml
   ${PROJECT_SOURCE_DIR}/assets/scenes/five-schemes.toml
   ${PROJECT_SOURCE_DIR}/assets/scenes/explicit-implicit.toml
   ${PROJECT_SOURCE_DIR}/assets/scenes/symplectic-ellipse.toml
+  ${PROJECT_SOURCE_DIR}/assets/scenes/symplectic-limit.toml
   ${PROJECT_SOURCE_DIR}/assets/scenes/phase-area.toml
   ${PROJECT_SOURCE_DIR}/assets/scenes/energy.toml
+  ${PROJECT_SOURCE_DIR}/assets/scenes/positions.toml
   ${PROJECT_SOURCE_DIR}/assets/scenes/stability.toml
   ${PROJECT_SOURCE_DIR}/assets/scenes/convergence.toml
   ${PROJECT_SOURCE_DIR}/assets/scenes/damped.toml

@@ -18,8 +18,17 @@ namespace {
 
 /// The lecture figure set, in lecture order (assets/scenes/, compiled into the binary).
 constexpr const char* kLectureScenes[] = {
-    "five-schemes.toml", "explicit-implicit.toml", "symplectic-ellipse.toml", "phase-area.toml",
-    "energy.toml",       "stability.toml",         "convergence.toml",        "damped.toml",
+    "phase-plane.toml",
+    "five-schemes.toml",
+    "explicit-implicit.toml",
+    "symplectic-ellipse.toml",
+    "symplectic-limit.toml",
+    "phase-area.toml",
+    "energy.toml",
+    "positions.toml",
+    "stability.toml",
+    "convergence.toml",
+    "damped.toml",
     "ensemble.toml",
 };
 

@@ -1,23 +1,37 @@
 #include "figure/panel.h"
 
 #include <algorithm>
+#include <cmath>
 #include <cstdio>
+#include <numbers>
 
 #include "core/format.h"
 #include "figure/schemes.h"
+#include "scene/caption.h"
 
 namespace phasespace::figure {
 namespace {
 
-std::string expand(std::string title, const std::string& scheme, const std::string& dt) {
-    auto replace = [&](const std::string& key, const std::string& value) {
-        for (std::size_t at; (at = title.find(key)) != std::string::npos;) {
-            title.replace(at, key.size(), value);
-        }
-    };
-    replace("{scheme}", scheme);
-    replace("{dt}", dt);
-    return title;
+/// A panel's title or axis label: "{scheme}" replaced by the scheme's title, the other
+/// placeholders filled from the runs at `dts` (scene/caption.h).
+std::string expand(std::string title, const std::string& scheme, const scene::Scene& s,
+                   const std::vector<double>& dts, const std::string& where) {
+    for (std::size_t at; (at = title.find("{scheme}")) != std::string::npos;) {
+        title.replace(at, 8, scheme);
+    }
+    return scene::fill_caption(title, s, dts, where);
+}
+
+/// The instance of panel `index` for `schemes` at `dts`, its title and labels filled.
+PanelInstance instance(const scene::Scene& s, const scene::Panel& p, std::size_t index,
+                       std::vector<std::string> schemes, std::vector<double> dts,
+                       const std::string& scheme_title_text) {
+    const std::string key = "panel." + std::to_string(index) + ".";
+    PanelInstance in{p, std::move(schemes), std::move(dts), {}};
+    in.title = expand(p.title, scheme_title_text, s, in.dts, key + "title");
+    in.spec.x_label = expand(p.x_label, scheme_title_text, s, in.dts, key + "x_label");
+    in.spec.y_label = expand(p.y_label, scheme_title_text, s, in.dts, key + "y_label");
+    return in;
 }
 
 /// The earliest step at which any spring of the run became non-finite (-1: none).
@@ -41,27 +55,25 @@ std::vector<PanelInstance> expand_panels(const scene::Scene& s) {
         specs.push_back(p);
     }
     std::vector<PanelInstance> out;
-    for (const scene::Panel& p : specs) {
+    for (std::size_t index = 0; index < specs.size(); ++index) {
+        const scene::Panel& p = specs[index];
         const std::vector<std::string> schemes = p.schemes.empty() ? s.sim.schemes : p.schemes;
         const std::vector<double> dts = p.dt.empty() ? s.sim.dt : p.dt;
-        const std::string one_dt = dts.size() == 1 ? dt_text(dts[0]) : "";
         switch (p.repeat) {
             case scene::Repeat::none:
-                out.push_back({p, schemes, dts, expand(p.title, "", one_dt)});
+                out.push_back(instance(s, p, index, schemes, dts, ""));
                 break;
             case scene::Repeat::scheme:
                 for (const auto& sc : schemes)
-                    out.push_back({p, {sc}, dts, expand(p.title, scheme_title(sc), one_dt)});
+                    out.push_back(instance(s, p, index, {sc}, dts, scheme_title(sc)));
                 break;
             case scene::Repeat::dt:
-                for (double dt : dts)
-                    out.push_back({p, schemes, {dt}, expand(p.title, "", dt_text(dt))});
+                for (double dt : dts) out.push_back(instance(s, p, index, schemes, {dt}, ""));
                 break;
             case scene::Repeat::scheme_dt:
                 for (const auto& sc : schemes)
                     for (double dt : dts)
-                        out.push_back(
-                            {p, {sc}, {dt}, expand(p.title, scheme_title(sc), dt_text(dt))});
+                        out.push_back(instance(s, p, index, {sc}, {dt}, scheme_title(sc)));
                 break;
         }
     }
@@ -106,6 +118,37 @@ std::string run_label(const PanelInstance& in, const std::string& scheme, double
 std::pair<double, double> limits_or(const std::optional<std::array<double, 2>>& limits,
                                     std::pair<double, double> fallback) {
     return limits ? std::pair{(*limits)[0], (*limits)[1]} : fallback;
+}
+
+DrawMode draw_mode(const scene::Panel& spec, double omega, double sample_dt) {
+    switch (spec.draw) {
+        case scene::Draw::lines:
+            return {true, false};
+        case scene::Draw::markers:
+            return {false, true};
+        case scene::Draw::both:
+            return {true, true};
+        case scene::Draw::automatic:
+            break;
+    }
+    const double per_period = 2 * std::numbers::pi / (omega * sample_dt);
+    if (per_period < scene::kMarkersBelowSamplesPerPeriod) return {false, true};
+    return {true, false};
+}
+
+double fastest_omega(const sim::Ensemble& e) {
+    double w = 0;
+    for (std::size_t i = 0; i < e.size(); ++i) w = std::max(w, std::sqrt(e.k[i] / e.m[i]));
+    return w;
+}
+
+plot::Markers iterate_markers(std::vector<glm::dvec2> points, plot::Color color, float size,
+                              std::string label) {
+    plot::Markers mk;
+    mk.points = std::move(points);
+    mk.style = {render::MarkerShape::disc, size, color, {0, 0, 0, 0}, 0};
+    mk.label = std::move(label);
+    return mk;
 }
 
 void note_divergence(plot::Panel& p, const std::string& scheme, const sim::BatchRun& run, double x,

@@ -56,6 +56,23 @@ std::string run_label(const PanelInstance& in, const std::string& scheme, double
 std::pair<double, double> limits_or(const std::optional<std::array<double, 2>>& limits,
                                     std::pair<double, double> fallback);
 
+/// Whether a panel joins a run's samples by lines, marks them, or both.
+struct DrawMode {
+    bool lines = true, markers = false;
+};
+
+/// The panel's `draw`; "auto" marks the samples (and draws no lines) when a period of the
+/// fastest spring (angular frequency `omega` [1/s]) spans fewer than
+/// scene::kMarkersBelowSamplesPerPeriod samples `sample_dt` [s] apart.
+DrawMode draw_mode(const scene::Panel& spec, double omega, double sample_dt);
+
+/// The largest sqrt(k/m) of the ensemble [1/s].
+double fastest_omega(const sim::Ensemble& e);
+
+/// Markers at the samples `points`, in `color`, `size` px wide (the iterates of a run).
+plot::Markers iterate_markers(std::vector<glm::dvec2> points, plot::Color color, float size,
+                              std::string label);
+
 /// When `run` diverged: a note "<title> diverged at t = ..." at x (a window fraction), stacked
 /// upwards from the bottom under the panel's earlier notes.
 void note_divergence(plot::Panel& p, const std::string& scheme, const sim::BatchRun& run, double x,

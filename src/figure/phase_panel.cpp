@@ -11,6 +11,7 @@
 #include "figure/pieces.h"
 #include "figure/samples.h"
 #include "figure/schemes.h"
+#include "plot/colormap.h"
 
 namespace phasespace::figure {
 namespace {
@@ -29,6 +30,11 @@ plot::Color blend_over(plot::Color c, float alpha, const plot::Theme& theme) {
             under.b + (c.b - under.b) * alpha, 1.0f};
 }
 
+/// The values of the spring parameter `by` (not none) of each spring.
+const std::vector<double>& parameter_values(const sim::Ensemble& e, scene::ColorBy by) {
+    return by == scene::ColorBy::m ? e.m : by == scene::ColorBy::k ? e.k : e.c;
+}
+
 /// A window around the exact orbits of the runs' springs, so a diverging run cannot squash
 /// the rest; what leaves it is clipped and noted.
 std::pair<std::pair<double, double>, std::pair<double, double>> phase_window(
@@ -42,6 +48,38 @@ std::pair<std::pair<double, double>, std::pair<double, double>> phase_window(
     if (va == 0) va = 1;
     const double f = 1.45;
     return {{-f * qa, f * qa}, {-f * va, f * va}};
+}
+
+/// window = "orbits": a window around everything the panel's runs draw (their finite samples
+/// and the exact window), symmetric about the origin, with a 12 % margin.
+std::pair<std::pair<double, double>, std::pair<double, double>> orbits_window(
+    const PanelInstance& in, const std::vector<sim::BatchRun>& runs,
+    std::pair<std::pair<double, double>, std::pair<double, double>> exact) {
+    double qa = exact.first.second / 1.45, va = exact.second.second / 1.45;
+    for (const auto& sc : in.schemes)
+        for (double dt : in.dts)
+            if (const sim::BatchRun* run = find_run(runs, sc, dt)) {
+                const Samples t(*run);
+                for (std::size_t i = 0; i < run->final_state.size(); ++i)
+                    for (std::size_t s = 0; s < t.samples(); ++s) {
+                        if (!t.held(s)) continue;
+                        const double q = t.q(i, s), v = t.v(i, s);
+                        if (std::isfinite(q) && std::isfinite(v))
+                            qa = std::max(qa, std::abs(q)), va = std::max(va, std::abs(v));
+                    }
+            }
+    const double f = 1.12;
+    return {{-f * qa, f * qa}, {-f * va, f * va}};
+}
+
+/// The colour bar of a panel that maps `by` to colour.
+plot::ColorBar parameter_bar(const sim::Ensemble& e, scene::ColorBy by) {
+    const std::vector<double>& v = parameter_values(e, by);
+    const auto [lo, hi] = std::minmax_element(v.begin(), v.end());
+    const char* label = by == scene::ColorBy::m   ? "mass m [kg]"
+                        : by == scene::ColorBy::k ? "stiffness k [N/m]"
+                                                  : "damping c [N s/m]";
+    return {*lo, *hi, label};
 }
 
 /// Arrows of the vector field (q', v') of the first spring on a 13 x 13 grid over the window,
@@ -68,6 +106,51 @@ void add_flow_field(plot::Panel& p, const sim::Ensemble& start, const plot::Them
                                 1.5f,
                                 8});
         }
+}
+
+/// The notes' first sketch over the window: the axes q = 0 and v = 0 with what happens on them,
+/// and two arrows from the first spring's exact orbit, one outward ("gaining energy") and one
+/// inward ("losing energy"): the energy (m v^2 + k q^2) / 2 is constant on the orbit's ellipse
+/// and grows with its size.
+void add_energy_sketch(plot::Panel& p, const sim::Ensemble& start, const plot::Theme& theme) {
+    const auto [q0, q1] = *p.x.limits;
+    const auto [v0, v1] = *p.y.limits;
+    const render::LineStyle axis{.width = 1.5f, .color = theme.frame};
+    plot::Series qaxis, vaxis;
+    // far beyond the window, which equal aspect may still widen; clipped to the panel
+    qaxis.points = {{20 * q0, 0}, {20 * q1, 0}};
+    vaxis.points = {{0, 20 * v0}, {0, 20 * v1}};
+    for (plot::Series* s : {&qaxis, &vaxis}) {
+        s->color = axis.color;
+        s->width = axis.width;
+        p.series.insert(p.series.begin(), std::move(*s));
+    }
+    const plot::Color ink = theme.text;
+    p.notes.push_back({"v = 0: turning points, |q| largest",
+                       {q1 - 0.02 * (q1 - q0), 0.02 * (v1 - v0)},
+                       true,
+                       text::HAlign::right,
+                       text::VAlign::bottom,
+                       ink,
+                       0});
+    p.notes.push_back({"q = 0: spring relaxed, |v| largest",
+                       {0.02 * (q1 - q0), v1 - 0.03 * (v1 - v0)},
+                       true,
+                       text::HAlign::left,
+                       text::VAlign::top,
+                       ink,
+                       0});
+    const auto [aq, av] =
+        analysis::exact_amplitudes(start.m[0], start.k[0], start.q[0], start.v[0]);
+    const double s = std::sqrt(0.5);
+    const dvec2 out_at{aq * s, av * s}, in_at{-aq * s, -av * s};
+    const plot::Color gain = scheme_color("forward-euler"), lose = scheme_color("backward-euler");
+    p.arrows.push_back({out_at, out_at * 1.3, gain, 3.0f, 16});
+    p.arrows.push_back({in_at, in_at * 0.7, lose, 3.0f, 16});
+    p.notes.push_back({"outward = gaining energy", out_at * 1.33, true, text::HAlign::left,
+                       text::VAlign::bottom, gain, 0});
+    p.notes.push_back({"inward = losing energy", in_at * 1.04, true, text::HAlign::right,
+                       text::VAlign::top, lose, 0});
 }
 
 /// What the runs of one phase panel share while they are added.
@@ -137,13 +220,35 @@ void add_orbit_pieces(PhaseContext& ctx, const Samples& t, std::size_t springs,
     }
 }
 
+/// The colour of spring i: its parameter on the colour map when the panel maps one (then drawn
+/// opaque, so that the map's colours stay true), the run's otherwise.
+plot::Color spring_color(const PhaseContext& ctx, std::size_t i, const OrbitStyle& style) {
+    if (ctx.in.spec.color_by == scene::ColorBy::none) return style.line_color(ctx);
+    const std::vector<double>& v = parameter_values(ctx.start, ctx.in.spec.color_by);
+    const auto [lo, hi] = std::minmax_element(v.begin(), v.end());
+    return plot::perceptual_color(*hi > *lo ? (v[i] - *lo) / (*hi - *lo) : 0.5);
+}
+
 /// Whole orbits, or their trails: a trail fades linearly to the panel over `trail` simulated
-/// seconds.
+/// seconds. Lines, markers at the samples, or both, as the panel's `draw` says.
 void add_whole_orbits(plot::Panel& p, const PhaseContext& ctx, const Samples& t,
                       std::size_t springs, const OrbitStyle& style) {
     const double now = t.t(t.last());
     const double trail = ctx.animation && ctx.animation->trail ? *ctx.animation->trail : 0;
+    const DrawMode mode =
+        draw_mode(ctx.in.spec, fastest_omega(ctx.start), t.dt() * static_cast<double>(t.every()));
+    const float marker_size = ctx.many() ? std::clamp(style.width * 2.5f, 3.0f, 7.0f) : 10.0f;
     for (std::size_t i = 0; i < springs; ++i) {
+        const plot::Color col = spring_color(ctx, i, style);
+        if (mode.markers) {
+            std::vector<dvec2> pts;
+            pts.reserve(t.samples());
+            for (std::size_t smp = 0; smp < t.samples(); ++smp)
+                pts.push_back({t.q(i, smp), t.v(i, smp)});
+            p.markers.push_back(iterate_markers(std::move(pts), col, marker_size,
+                                                i == 0 && !mode.lines ? style.label : ""));
+        }
+        if (!mode.lines) continue;
         plot::Series ser;
         ser.points.reserve(t.samples());
         for (std::size_t smp = 0; smp < t.samples(); ++smp) {
@@ -155,8 +260,8 @@ void add_whole_orbits(plot::Panel& p, const PhaseContext& ctx, const Samples& t,
             }
             ser.points.push_back({t.q(i, smp), t.v(i, smp)});
         }
-        ser.color = style.line_color(ctx);
-        ser.width = style.width;
+        ser.color = col;
+        ser.width = mode.markers ? std::max(1.0f, style.width * 0.5f) : style.width;
         if (i == 0) ser.label = style.label;
         p.series.push_back(std::move(ser));
     }
@@ -196,6 +301,7 @@ void add_conserved_ellipses(plot::Panel& p, PhaseContext& ctx, const Samples& t,
         plot::Series el;
         el.points = analysis::modified_energy_ellipse(form, ctx.start.m[i], ctx.start.k[i], dt,
                                                       {t.q(i, 0), t.v(i, 0)});
+        if (el.points.size() < 2) continue;  // no ellipse: past the scheme's stability limit
         el.color = plot::with_alpha(col, 0.9f);
         el.width = 2;
         el.dash = 4, el.gap = 6;
@@ -295,11 +401,15 @@ plot::Panel phase_panel(const PanelInstance& in, const std::vector<sim::BatchRun
     const Samples t0(*first);
     sim::Ensemble start = first->final_state;
     for (std::size_t i = 0; i < start.size(); ++i) start.q[i] = t0.q(i, 0), start.v[i] = t0.v(i, 0);
-    const auto [window_q, window_v] = phase_window(start);
+    auto window = phase_window(start);
+    if (spec.window == scene::Window::orbits) window = orbits_window(in, runs, window);
+    const auto [window_q, window_v] = window;
+    if (spec.color_by != scene::ColorBy::none) p.color_bar = parameter_bar(start, spec.color_by);
     p.x.limits = limits_or(spec.x_limits, window_q);
     p.y.limits = limits_or(spec.y_limits, window_v);
     if (spec.equal_aspect) p.aspect = std::sqrt(start.k[0] / start.m[0]);
     if (has(spec, Overlay::flow_field)) add_flow_field(p, start, theme);
+    if (has(spec, Overlay::energy_sketch)) add_energy_sketch(p, start, theme);
     PhaseContext ctx{.in = in,
                      .theme = theme,
                      .animation = animation,

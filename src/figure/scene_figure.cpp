@@ -10,6 +10,7 @@
 #include "figure/stability_panel.h"
 #include "figure/time_panel.h"
 #include "plot/theme.h"
+#include "scene/caption.h"
 
 namespace phasespace::figure {
 namespace {
@@ -53,8 +54,8 @@ SceneFigure build_scene_figure(const scene::Scene& s, const std::vector<sim::Bat
     const plot::Theme theme = scene_theme(s);
     const scene::Animation* animation = s.animation ? &*s.animation : nullptr;
     SceneFigure out;
-    out.figure.title = s.figure.title;
-    out.figure.subtitle = s.figure.subtitle;
+    out.figure.title = scene::fill_caption(s.figure.title, s, s.sim.dt, "figure.title");
+    out.figure.subtitle = scene::fill_caption(s.figure.subtitle, s, s.sim.dt, "figure.subtitle");
     out.figure.rows = s.figure.rows;
     out.figure.columns = s.figure.columns;
     out.figure.share_x = s.figure.share_x;

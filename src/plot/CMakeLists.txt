@@ -1,4 +1,5 @@
 add_library(phasespace_plot STATIC
+  colormap.cpp
   figure.cpp
   theme.cpp
   ticks.cpp

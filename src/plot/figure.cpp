@@ -187,6 +187,18 @@ bool inside(vec2 p, const Rect& r) {
     return p.x >= r.min.x && p.x <= r.max.x && p.y >= r.min.y && p.y <= r.max.y;
 }
 
+/// The width a panel's colour bar takes right of its plot rectangle (0: none): gap, bar, tick
+/// labels and the vertical label.
+float color_bar_room(const Panel& p, const Theme& t) {
+    return p.color_bar ? t.tick_size * 5.2f + t.label_size * 1.8f + 30.0f : 0.0f;
+}
+
+/// The colour bar's rectangle right of plot rectangle `r`.
+Rect color_bar_rect(const Rect& r, const Theme& t) {
+    const float x0 = r.max.x + 0.6f * t.tick_size + 8.0f;
+    return {{x0, r.min.y}, {x0 + 20.0f, r.max.y}};
+}
+
 struct Metrics {
     float margin, header, title_h, left, bottom, right, top;
 };
@@ -219,6 +231,7 @@ std::vector<Cell> cells(const Figure& f, const Theme& t, int width, int height) 
         const float title = f.panels[i].title.empty() ? 0 : m.title_h;
         Cell cell;
         cell.plot = {cmin + vec2(m.left, m.top + title), cmin + vec2(cw - m.right, ch - m.bottom)};
+        cell.plot.max.x -= color_bar_room(f.panels[i], t);
         cell.title_anchor =
             vec2(0.5f * (cell.plot.min.x + cell.plot.max.x), cmin.y + t.panel_title_size * 1.05f);
         out.push_back(cell);
@@ -419,6 +432,34 @@ void draw_legend(const Painter& d, const Panel& p, const PanelGeometry& g, const
     }
 }
 
+/// A colour bar in `bar`: the map in thin bands from min (bottom) to max (top), framed, with
+/// ticks and labels right of it and the bar's label beyond them.
+void draw_color_bar(const Painter& d, const ColorBar& cb, const Rect& bar) {
+    const Theme& t = d.t;
+    const int bands = std::max(2, static_cast<int>(bar.h() / 2));
+    for (int i = 0; i < bands; ++i) {
+        const float y1 = bar.max.y - bar.h() * static_cast<float>(i) / static_cast<float>(bands);
+        const float y0 =
+            bar.max.y - bar.h() * static_cast<float>(i + 1) / static_cast<float>(bands);
+        const double u = (i + 0.5) / bands;
+        d.canvas.rect({bar.min.x, y0}, {bar.max.x, y1}, perceptual_color(u));
+    }
+    d.canvas.rect(bar.min, bar.max, {0, 0, 0, 0}, t.frame, t.frame_width);
+    if (!(cb.max > cb.min)) return;
+    const Ticks ticks = nice_ticks(cb.min, cb.max, std::max(3, static_cast<int>(bar.h() / 110)));
+    const render::LineStyle tick{.width = t.frame_width, .color = t.frame};
+    for (double v : ticks.values) {
+        if (v < cb.min - 1e-9 * (cb.max - cb.min) || v > cb.max + 1e-9 * (cb.max - cb.min))
+            continue;
+        const float y = bar.max.y - static_cast<float>((v - cb.min) / (cb.max - cb.min)) * bar.h();
+        d.canvas.line({bar.max.x, y}, {bar.max.x + 6, y}, tick);
+        d.text(tick_label(v, ticks.step), {bar.max.x + 9, y}, t.tick_size, HAlign::left,
+               VAlign::middle, t.muted);
+    }
+    d.text(cb.label, {bar.max.x + t.tick_size * 4.2f + 9, 0.5f * (bar.min.y + bar.max.y)},
+           t.label_size, HAlign::center, VAlign::top, t.text, true);
+}
+
 /// A panel's background, grid, ticks, fills and the series before its first piece (all of them
 /// when the figure has no pieces).
 void draw_panel_under(const Painter& d, const Panel& p, const PanelGeometry& g, bool chunked,
@@ -481,6 +522,7 @@ void draw_panel_over(const Painter& d, const Panel& p, const PanelGeometry& g, c
     draw_markers(d, p, g, r);
     d.canvas.rect(r.min, r.max, {0, 0, 0, 0}, d.t.frame, d.t.frame_width);
     draw_labels(d, p, r, cell, m);
+    if (p.color_bar) draw_color_bar(d, *p.color_bar, color_bar_rect(r, d.t));
     const std::vector<text::TextBox> notes = draw_notes(d, p, g, r);
     if (p.legend) draw_legend(d, p, g, r, notes);
 }
@@ -517,6 +559,10 @@ FigureLayout layout_figure(const Figure& f, const Theme& t, const text::Font&, i
         g.max = cs[i].plot.max;
         g.x_log = p.x.log;
         g.y_log = p.y.log;
+        if (p.color_bar) {
+            const Rect bar = color_bar_rect(cs[i].plot, t);
+            g.bar_min = bar.min, g.bar_max = bar.max;
+        }
         g.x = auto_limits(p, false);
         g.y = auto_limits(p, true);
         out.panels.push_back(g);

@@ -13,6 +13,7 @@
 #include <utility>
 #include <vector>
 
+#include "plot/colormap.h"
 #include "plot/theme.h"
 #include "render/canvas.h"
 #include "text/font.h"
@@ -92,6 +93,8 @@ struct Panel {
     /// cross it there (and no note is under it).
     Corner legend_corner = Corner::top_right;
     bool legend_moves = true;
+    /// A colour bar right of the plot rectangle (which it narrows), for colour-mapped data.
+    std::optional<ColorBar> color_bar;
 };
 
 struct Figure {
@@ -106,6 +109,8 @@ struct PanelGeometry {
     glm::vec2 min, max;              ///< plot rectangle, logical px
     std::pair<double, double> x, y;  ///< data limits
     bool x_log = false, y_log = false;
+    /// The colour bar's rectangle, logical px (min == max: none).
+    glm::vec2 bar_min{0}, bar_max{0};
     /// Pixel position of a data point.
     glm::vec2 to_pixel(glm::dvec2 p) const;
 };

@@ -1,4 +1,5 @@
 add_library(phasespace_scene STATIC
+  caption.cpp
   overrides.cpp
   parse.cpp
   parse_animation.cpp

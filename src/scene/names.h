@@ -38,6 +38,26 @@ inline constexpr auto kOverlayNames = name_table<Overlay>({
     {Overlay::flow_field, "flow-field"},
     {Overlay::area, "area"},
     {Overlay::divergence, "divergence"},
+    {Overlay::energy_sketch, "energy-sketch"},
+});
+
+inline constexpr auto kDrawNames = name_table<Draw>({
+    {Draw::automatic, "auto"},
+    {Draw::lines, "lines"},
+    {Draw::markers, "markers"},
+    {Draw::both, "both"},
+});
+
+inline constexpr auto kWindowNames = name_table<Window>({
+    {Window::exact, "exact"},
+    {Window::orbits, "orbits"},
+});
+
+inline constexpr auto kColorByNames = name_table<ColorBy>({
+    {ColorBy::none, "none"},
+    {ColorBy::m, "m"},
+    {ColorBy::k, "k"},
+    {ColorBy::c, "c"},
 });
 
 inline constexpr auto kThemeNames = name_table<Theme>({

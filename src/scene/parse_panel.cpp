@@ -26,6 +26,9 @@ constexpr std::string_view kPanelKeys[] = {"kind",
                                            "x_label",
                                            "y_label",
                                            "legend",
+                                           "draw",
+                                           "window",
+                                           "color_by",
                                            "convergence_duration",
                                            "convergence_dt",
                                            "convergence_points"};
@@ -59,6 +62,11 @@ void check_kind_keys(const Reader& r, const Table& t, PanelKind kind) {
     const bool energy_like = kind == PanelKind::energy || kind == PanelKind::convergence;
     const bool convergence = kind == PanelKind::convergence;
     only_with("log_y", energy_like, "\"energy\" or \"convergence\"");
+    const bool curves =
+        kind == PanelKind::phase || kind == PanelKind::energy || kind == PanelKind::position;
+    only_with("draw", curves, "\"phase\", \"energy\" or \"position\"");
+    only_with("window", kind == PanelKind::phase, "\"phase\"");
+    only_with("color_by", kind == PanelKind::phase, "\"phase\"");
     only_with("convergence_duration", convergence, "\"convergence\"");
     only_with("convergence_dt", convergence, "\"convergence\"");
     only_with("convergence_points", convergence, "\"convergence\"");
@@ -137,9 +145,15 @@ std::vector<Overlay> read_overlays(const Reader& r, const Table& t, const toml::
                    "\"area\" needs a ring or disk ensemble (initial.kind = \"ring\" or "
                    "\"disk\")");
         }
-        if (o == Overlay::modified_ellipse && kind != PanelKind::phase) {
+        if (o == Overlay::modified_ellipse && kind != PanelKind::phase &&
+            kind != PanelKind::energy) {
             r.fail((*a)[i], k,
-                   "\"modified-ellipse\" is only drawn on phase panels, not on kind = " +
+                   "\"modified-ellipse\" is only drawn on phase and energy panels, not on kind = " +
+                       kind_text(kind));
+        }
+        if (o == Overlay::energy_sketch && kind != PanelKind::phase) {
+            r.fail((*a)[i], k,
+                   "\"energy-sketch\" is only drawn on phase panels, not on kind = " +
                        kind_text(kind));
         }
         if (std::find(out.begin(), out.end(), o) != out.end()) {
@@ -163,6 +177,11 @@ void read_axes(const Reader& r, const Table& t, Panel& p) {
     if (const auto* n = t.get("x_label")) p.x_label = r.string(*n, t.key("x_label"));
     if (const auto* n = t.get("y_label")) p.y_label = r.string(*n, t.key("y_label"));
     if (const auto* n = t.get("legend")) p.legend = r.boolean(*n, t.key("legend"));
+    if (const auto* n = t.get("draw")) p.draw = r.choice(*n, t.key("draw"), kDrawNames);
+    if (const auto* n = t.get("window")) p.window = r.choice(*n, t.key("window"), kWindowNames);
+    if (const auto* n = t.get("color_by")) {
+        p.color_by = r.choice(*n, t.key("color_by"), kColorByNames);
+    }
 }
 
 /// The convergence study's duration, dt range and point count.

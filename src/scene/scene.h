@@ -79,7 +79,24 @@ enum class Overlay {
     flow_field,        ///< the exact flow field as light arrows
     area,              ///< the phase-area polygon of a ring/disk ensemble, with its area
     divergence,        ///< "diverged at t = ..." where a run leaves the finite numbers
+    energy_sketch,     ///< the axes q = 0, v = 0 annotated; inward/outward = losing/gaining energy
 };
+
+/// How a panel draws a run's samples: joined by lines, as markers (iterates), or both.
+enum class Draw { automatic, lines, markers, both };
+
+/// The samples per period below which `draw = "auto"` draws markers: fewer, and the straight
+/// segments between iterates visibly leave the orbit they lie on.
+inline constexpr double kMarkersBelowSamplesPerPeriod = 16;
+
+/// What a phase panel's automatic window fits.
+enum class Window {
+    exact,   ///< the exact orbits (x 1.45); a run that leaves it is clipped and noted
+    orbits,  ///< the drawn orbits, whole, with a margin
+};
+
+/// The spring parameter a phase panel maps to colour (with a colour bar).
+enum class ColorBy { none, m, k, c };
 
 /// [[panel]]: one panel, or a family of them (see `repeat`).
 struct Panel {
@@ -96,6 +113,9 @@ struct Panel {
     bool log_y = false;            ///< energy and convergence panels
     std::string x_label, y_label;  ///< markup; empty = the kind's default
     bool legend = true;
+    Draw draw = Draw::automatic;       ///< phase, energy and position panels
+    Window window = Window::exact;     ///< phase panels
+    ColorBy color_by = ColorBy::none;  ///< phase panels
     // convergence panels
     double convergence_duration = 1.0;                ///< T of the global error [s]
     std::array<double, 2> convergence_dt{1e-3, 0.1};  ///< dt range [s]

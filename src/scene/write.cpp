@@ -136,6 +136,14 @@ void write_panel(std::string& out, const Panel& p) {
     line(out, "x_label", tomlio::toml_string(p.x_label));
     line(out, "y_label", tomlio::toml_string(p.y_label));
     line(out, "legend", boolean(p.legend));
+    if (p.kind == PanelKind::phase || p.kind == PanelKind::energy ||
+        p.kind == PanelKind::position) {
+        line(out, "draw", quoted(kDrawNames.name_of(p.draw)));
+    }
+    if (p.kind == PanelKind::phase) {
+        line(out, "window", quoted(kWindowNames.name_of(p.window)));
+        line(out, "color_by", quoted(kColorByNames.name_of(p.color_by)));
+    }
     if (p.kind == PanelKind::convergence) {
         line(out, "convergence_duration", tomlio::toml_number(p.convergence_duration));
         line(out, "convergence_dt", pair(p.convergence_dt));

@@ -193,7 +193,7 @@ TEST(CliRender, DemoWritesTheNineLectureFiguresAndThreeAnimations) {
     const auto dir = test::scratch_dir("demo");
     const auto r = test::run_phasespace("demo -o '" + dir.string() + "'");
     ASSERT_EQ(r.exit_code, 0) << r.err;
-    EXPECT_EQ(test::line_count(r.out), 12);
+    EXPECT_EQ(test::line_count(r.out), 15);
     for (const char* name :
          {"euler-spirals-animation", "phase-area-animation", "rk4-heun-animation"}) {
         const auto gif = dir / (std::string(name) + ".gif");
@@ -202,9 +202,9 @@ TEST(CliRender, DemoWritesTheNineLectureFiguresAndThreeAnimations) {
         EXPECT_EQ(bytes.substr(0, 6), "GIF89a") << gif;
         EXPECT_LT(bytes.size(), 2000000u) << gif;  // modest
     }
-    for (const char* name :
-         {"five-schemes", "explicit-implicit", "symplectic-ellipse", "phase-area", "energy",
-          "stability", "convergence", "damped", "ensemble"}) {
+    for (const char* name : {"phase-plane", "five-schemes", "explicit-implicit",
+                             "symplectic-ellipse", "symplectic-limit", "phase-area", "energy",
+                             "positions", "stability", "convergence", "damped", "ensemble"}) {
         const auto png = dir / (std::string(name) + ".png");
         EXPECT_THAT(r.out, ::testing::HasSubstr(png.string()));
         ASSERT_TRUE(std::filesystem::exists(png)) << png;
@@ -215,7 +215,7 @@ TEST(CliRender, DemoWritesTheNineLectureFiguresAndThreeAnimations) {
     // nothing else (no temporary files) in the folder
     EXPECT_EQ(std::distance(std::filesystem::directory_iterator(dir),
                             std::filesystem::directory_iterator{}),
-              12);
+              15);
 }
 
 TEST(CliRender, ThreadCountAndRepeatsGiveIdenticalImages) {

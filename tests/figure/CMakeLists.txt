@@ -1,5 +1,6 @@
 phasespace_add_test(phasespace_figure_tests
   SOURCES
     figure_test.cpp
+    lecture_figs_test.cpp
     schemes_test.cpp
   LIBRARIES phasespace_figure GTest::gmock)

@@ -110,11 +110,14 @@ TEST_F(LectureFigures, FiveSchemesOrbitsSpiralTheWayTheLectureSays) {
 
 TEST_F(LectureFigures, SymplecticEulerStaysOnItsConservedEllipse) {
     // the orbit alone: no overlay or legend whose ink has the scheme's colour
+    // drawn with lines: the chords between iterates are what this test checks
     const Rendered r =
-        render_scene("symplectic-ellipse.toml", {"panel.0.overlays=[]", "panel.0.legend=false"});
+        render_scene("symplectic-ellipse.toml",
+                     {"panel.0.overlays=[]", "panel.0.legend=false", "panel.0.draw=\"lines\""});
     ASSERT_EQ(r.layout.panels.size(), 1u);
     const auto& g = r.layout.panels[0];
-    const double m = 1, k = 100, dt = 0.1;
+    const scene::Scene s = scene::load_scene(scene_file("symplectic-ellipse.toml"));
+    const double m = s.model.m[0], k = s.model.k[0], dt = s.sim.dt[0];
     const double e0 = analysis::symplectic_euler_modified_energy(m, k, dt, 1, 0);
     const float px_per_q = g.to_pixel({1, 0}).x - g.to_pixel({0, 0}).x;
     std::size_t on = 0, total = 0;
@@ -146,13 +149,15 @@ TEST_F(LectureFigures, SymplecticEulerStaysOnItsConservedEllipse) {
         outside += analysis::symplectic_euler_modified_energy(m, k, dt, pq, pv) > e0 * slack;
     }
     EXPECT_EQ(outside, 0u);
-    // and the vertices are not on the exact circle: ink reaches radius > 1.3 in (q, v/omega)
+    // and the vertices are not on the exact circle: ink reaches beyond it in (q, v/omega),
+    // towards the ellipse's long semi-axis 1/sqrt(1 - omega dt/2) (1.24 at omega dt = 0.7)
+    const double long_axis = 1 / std::sqrt(1 - std::sqrt(k / m) * dt / 2);
     double widest = 0;
     for (glm::vec2 p : pix) {
         widest = std::max(widest, static_cast<double>(std::hypot((p.x - o.x) / px_per_q,
                                                                  (o.y - p.y) / px_per_v / 10)));
     }
-    EXPECT_GT(widest, 1.3);
+    EXPECT_GT(widest, 1 + 0.8 * (long_axis - 1));
 }
 
 TEST_F(LectureFigures, TitlesLabelsAndLegendAreWhereTheLayoutSays) {
@@ -181,7 +186,8 @@ TEST_F(LectureFigures, TitlesLabelsAndLegendAreWhereTheLayoutSays) {
     int legend_colour = 0;
     for (int y = static_cast<int>(g.min.y); y < ly1; ++y)
         for (int x = lx0; x < static_cast<int>(g.max.x); ++x)
-            legend_colour += near_color(r.image.get(x, y), figure::scheme_color("symplectic-euler"));
+            legend_colour +=
+                near_color(r.image.get(x, y), figure::scheme_color("symplectic-euler"));
     EXPECT_GT(legend_colour, 40);
     EXPECT_GT(dark_pixels(lx0, static_cast<int>(g.min.y), static_cast<int>(g.max.x), ly1), 300);
 }
@@ -308,7 +314,10 @@ kind = "energy"
     EXPECT_EQ(fig.figure.panels[0].title, "Heun (RK2) at 0.01");
     EXPECT_EQ(fig.figure.panels[5].title, "RK4 at 0.04");
     EXPECT_EQ(fig.contents[6].kind, scene::PanelKind::energy);
-    EXPECT_EQ(fig.figure.panels[6].series.size(), 6u);  // every scheme x dt on one energy panel
+    // every scheme x dt on one energy panel: at omega dt = 0.4 (15.7 samples per period) as
+    // markers (draw = "auto"), the others as lines
+    EXPECT_EQ(fig.figure.panels[6].series.size(), 4u);
+    EXPECT_EQ(fig.figure.panels[6].markers.size(), 2u);
 }
 
 }  // namespace
