@@ -7,6 +7,7 @@
 
 #include "analysis/convergence.h"
 #include "figure/schemes.h"
+#include "scene/caption.h"
 #include "sim/registry.h"
 
 namespace phasespace::figure {
@@ -61,6 +62,23 @@ void add_slope_triangle(plot::Panel& p, const Group& g, int order, plot::Color c
                        0});
 }
 
+/// The convergence study's own placeholders in a panel title: {T}, {dt_min}, {dt_max} and
+/// {omega_dt_max} (scene-format.md); the scene's were filled before.
+std::string study_title(std::string title, const scene::Panel& spec, double omega) {
+    const std::pair<const char*, double> fields[] = {
+        {"{T}", spec.convergence_duration},
+        {"{dt_min}", spec.convergence_dt[0]},
+        {"{dt_max}", spec.convergence_dt[1]},
+        {"{omega_dt_max}", omega * spec.convergence_dt[1]}};
+    for (const auto& [key, value] : fields) {
+        const std::string text = scene::caption_number(value);
+        const std::size_t len = std::char_traits<char>::length(key);
+        for (std::size_t at; (at = title.find(key)) != std::string::npos;)
+            title.replace(at, len, text);
+    }
+    return title;
+}
+
 }  // namespace
 
 plot::Panel convergence_panel(const scene::Scene& s, const PanelInstance& in,
@@ -72,6 +90,7 @@ plot::Panel convergence_panel(const scene::Scene& s, const PanelInstance& in,
     p.x.log = p.y.log = true;
     p.legend_corner = plot::Corner::bottom_right;
     const double m = s.model.m[0], k = s.model.k[0], c = s.model.c[0];
+    p.title = study_title(p.title, spec, std::sqrt(k / m));
     const auto states = scene::initial_states(s);
     const analysis::State start{states[0].q, states[0].v};
     std::vector<Group> groups;

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <numbers>
 #include <optional>
 
 #include "analysis/exact.h"
@@ -235,8 +236,10 @@ void add_whole_orbits(plot::Panel& p, const PhaseContext& ctx, const Samples& t,
                       std::size_t springs, const OrbitStyle& style) {
     const double now = t.t(t.last());
     const double trail = ctx.animation && ctx.animation->trail ? *ctx.animation->trail : 0;
-    const DrawMode mode =
-        draw_mode(ctx.in.spec, fastest_omega(ctx.start), t.dt() * static_cast<double>(t.every()));
+    // an animation draws lines: its frames may no longer hold the older samples
+    const DrawMode mode = ctx.animation ? DrawMode{}
+                                        : draw_mode(ctx.in.spec, fastest_omega(ctx.start),
+                                                    t.dt() * static_cast<double>(t.every()));
     const float marker_size = ctx.many() ? std::clamp(style.width * 2.5f, 3.0f, 7.0f) : 10.0f;
     for (std::size_t i = 0; i < springs; ++i) {
         const plot::Color col = spring_color(ctx, i, style);
@@ -294,6 +297,18 @@ void add_exact_orbits(plot::Panel& p, PhaseContext& ctx, const Samples& t) {
     }
 }
 
+/// Whether the modified energy `form` is positive in every direction of the phase plane, so
+/// that its level sets are ellipses (symplectic Euler: omega dt < 2; beyond, hyperbolas).
+bool definite(sim::ModifiedEnergy form, double m, double k, double dt) {
+    const double w = std::sqrt(k / m);
+    for (int j = 0; j < 64; ++j) {
+        const double a = 2 * std::numbers::pi * j / 64;
+        if (!(analysis::modified_energy(form, m, k, dt, std::cos(a), w * std::sin(a)) > 0))
+            return false;
+    }
+    return true;
+}
+
 /// The level set of the modified energy `form` through each spring's start, dashed.
 void add_conserved_ellipses(plot::Panel& p, PhaseContext& ctx, const Samples& t,
                             sim::ModifiedEnergy form, double dt, plot::Color col) {
@@ -301,7 +316,8 @@ void add_conserved_ellipses(plot::Panel& p, PhaseContext& ctx, const Samples& t,
         plot::Series el;
         el.points = analysis::modified_energy_ellipse(form, ctx.start.m[i], ctx.start.k[i], dt,
                                                       {t.q(i, 0), t.v(i, 0)});
-        if (el.points.size() < 2) continue;  // no ellipse: past the scheme's stability limit
+        if (el.points.size() < 2 || !definite(form, ctx.start.m[i], ctx.start.k[i], dt))
+            continue;  // no ellipse: past the scheme's stability limit
         el.color = plot::with_alpha(col, 0.9f);
         el.width = 2;
         el.dash = 4, el.gap = 6;
@@ -402,7 +418,9 @@ plot::Panel phase_panel(const PanelInstance& in, const std::vector<sim::BatchRun
     sim::Ensemble start = first->final_state;
     for (std::size_t i = 0; i < start.size(); ++i) start.q[i] = t0.q(i, 0), start.v[i] = t0.v(i, 0);
     auto window = phase_window(start);
-    if (spec.window == scene::Window::orbits) window = orbits_window(in, runs, window);
+    // not in an animation: the window must not depend on the samples a frame still holds
+    if (spec.window == scene::Window::orbits && !animation)
+        window = orbits_window(in, runs, window);
     const auto [window_q, window_v] = window;
     if (spec.color_by != scene::ColorBy::none) p.color_bar = parameter_bar(start, spec.color_by);
     p.x.limits = limits_or(spec.x_limits, window_q);

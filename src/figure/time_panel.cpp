@@ -116,8 +116,10 @@ plot::Panel time_panel(const PanelInstance& in, const std::vector<sim::BatchRun>
             const auto& e = run->final_state;
             const std::size_t n = e.size();
             const plot::Color col = scheme_color(sc);
-            const DrawMode mode =
-                draw_mode(spec, fastest_omega(e), t.dt() * static_cast<double>(t.every()));
+            // an animation draws lines: its frames may no longer hold the older samples
+            const DrawMode mode = animation ? DrawMode{}
+                                            : draw_mode(spec, fastest_omega(e),
+                                                        t.dt() * static_cast<double>(t.every()));
             t_end = std::max(t_end, t.t(t.last()));
             // every spring of the ensemble, thinner when there are many; the legend says how many
             const std::string label =
@@ -151,7 +153,7 @@ plot::Panel time_panel(const PanelInstance& in, const std::vector<sim::BatchRun>
                     p.series.push_back(std::move(ser));
                 }
                 const sim::ModifiedEnergy form = run->spec.scheme->info().modified_energy;
-                if (energy && i == 0 && form != sim::ModifiedEnergy::none &&
+                if (energy && i == 0 && !animation && form != sim::ModifiedEnergy::none &&
                     has(spec, scene::Overlay::modified_ellipse))
                     p.series.push_back(modified_energy_curve(t, form, m, k, dt, sc, theme));
                 if (has(spec, scene::Overlay::exact) && !exact_done && i < kMaxExactOrbits) {

@@ -38,6 +38,18 @@ std::string fixed(double x, int digits) {
     return buf;
 }
 
+/// Symplectic Euler's iterates (kick, then drift) from (1, 0), computed here.
+std::vector<glm::dvec2> symplectic_iterates_for_test(double m, double k, double dt, int n) {
+    std::vector<glm::dvec2> out{{1, 0}};
+    double q = 1, v = 0;
+    for (int i = 0; i < n; ++i) {
+        v -= dt * k / m * q;
+        q += dt * v;
+        out.push_back({q, v});
+    }
+    return out;
+}
+
 // ---- numbers in titles ----------------------------------------------------------------------
 
 TEST(Captions, SymplecticEllipseTitleCountsTheStepsOfItsRun) {
@@ -218,6 +230,11 @@ TEST(Convergence, AxesHugTheDataAndTheLabelDefinesTheError) {
     const scene::Scene s = scene::load_scene(scene_file("convergence.toml"));
     const figure::SceneFigure fig = build(s);
     const plot::Panel& p = fig.figure.panels[0];
+    // the study's numbers in the title, from the panel's keys
+    const scene::Panel& spec = s.panels[0];
+    const double omega_dt_max = std::sqrt(s.model.k[0] / s.model.m[0]) * spec.convergence_dt[1];
+    EXPECT_EQ(p.title, "the lecture's five: T = " + fixed(spec.convergence_duration, 0) +
+                           " s, \\omega\\Delta t \\leq " + fixed(omega_dt_max, 1));
     EXPECT_NE(p.y.label.find("\\Delta q"), std::string::npos);
     EXPECT_NE(p.y.label.find("[m]"), std::string::npos);
     double lo = 1e300, hi = 0;
@@ -274,6 +291,88 @@ kind = "position"
             EXPECT_NEAR(last.y, std::cos(std::sqrt(200.0)), 1e-4);
         }
     }
+}
+
+// ---- the new figures -------------------------------------------------------------------------
+
+TEST(NewFigures, PhasePlaneSketchSaysInwardLosesAndOutwardGainsEnergy) {
+    const scene::Scene s = scene::load_scene(scene_file("phase-plane.toml"));
+    const figure::SceneFigure fig = build(s);
+    ASSERT_EQ(fig.figure.panels.size(), 1u);
+    const plot::Panel& p = fig.figure.panels[0];
+    const double m = s.model.m[0], k = s.model.k[0];
+    const auto energy = [&](glm::dvec2 x) { return (m * x.y * x.y + k * x.x * x.x) / 2; };
+    int out = 0, in = 0;
+    for (const plot::Arrow& a : p.arrows) {
+        if (a.width < 2.5f) continue;  // the flow field's light arrows
+        const bool gains = energy(a.to) > energy(a.from) * 1.01;
+        const bool loses = energy(a.to) < energy(a.from) * 0.99;
+        for (const plot::Note& n : p.notes) {
+            if (n.color != a.color) continue;
+            if (n.text == "outward = gaining energy") out += gains;
+            if (n.text == "inward = losing energy") in += loses;
+        }
+    }
+    EXPECT_EQ(out, 1);
+    EXPECT_EQ(in, 1);
+    int axes_notes = 0;
+    for (const plot::Note& n : p.notes)
+        axes_notes += n.text.rfind("q = 0:", 0) == 0 || n.text.rfind("v = 0:", 0) == 0;
+    EXPECT_EQ(axes_notes, 2);
+}
+
+TEST(NewFigures, SymplecticEulerIsBoundedBelowTwoAndBlowsUpAbove) {
+    const scene::Scene s = scene::load_scene(scene_file("symplectic-limit.toml"));
+    const figure::SceneFigure fig = build(s);
+    ASSERT_EQ(fig.figure.panels.size(), 2u);
+    const double m = s.model.m[0], k = s.model.k[0], w = std::sqrt(k / m);
+    for (std::size_t i = 0; i < 2; ++i) {
+        const double dt = s.sim.dt[i];
+        const std::string want = "\\omega\\Delta t = " + fixed(w * dt, 1) + ": " +
+                                 std::to_string(s.sim.steps) + " steps";
+        EXPECT_EQ(fig.figure.panels[i].title, want);
+        // the iterates, computed here
+        const auto it = symplectic_iterates_for_test(m, k, dt, static_cast<int>(s.sim.steps));
+        double qmax = 0;
+        for (const auto& x : it) qmax = std::max(qmax, std::abs(x.x));
+        bool ellipse = false;
+        for (const plot::Series& ser : fig.figure.panels[i].series)
+            ellipse |= ser.label == "conserved ellipse";
+        if (w * dt < 2) {
+            EXPECT_LT(qmax, 5.0);  // bounded: on the modified ellipse
+            EXPECT_TRUE(ellipse);
+        } else {
+            EXPECT_GT(qmax, 500.0);  // an eigenvalue below -1: |q| grows ~ 1.88^n
+            EXPECT_FALSE(ellipse);   // the modified energy is indefinite: no ellipse
+        }
+        // the whole orbit is in the window
+        const plot::Panel& p = fig.figure.panels[i];
+        ASSERT_TRUE(p.x.limits);
+        EXPECT_GE(p.x.limits->second, qmax);
+        // drawn as dots on a thin line (draw = "both")
+        EXPECT_FALSE(p.markers.empty());
+    }
+}
+
+TEST(NewFigures, PositionsShowEveryLectureSchemeAndForwardEulersGrowth) {
+    const scene::Scene s = scene::load_scene(scene_file("positions.toml"));
+    const figure::SceneFigure fig = build(s);
+    ASSERT_EQ(fig.figure.panels.size(), 1u);
+    const plot::Panel& p = fig.figure.panels[0];
+    int named = 0;
+    for (const std::string& sc : s.sim.schemes)
+        for (const plot::Series& ser : p.series) named += ser.label == figure::scheme_title(sc);
+    EXPECT_EQ(named, 5);
+    // forward Euler's last q against the closed form r^n cos(n phi)
+    const double w = std::sqrt(s.model.k[0] / s.model.m[0]), dt = s.sim.dt[0];
+    const long n = std::lround(*s.sim.duration / dt);
+    const double want = std::pow(1 + w * w * dt * dt, 0.5 * static_cast<double>(n)) *
+                        std::cos(static_cast<double>(n) * std::atan(w * dt));
+    for (const plot::Series& ser : p.series)
+        if (ser.label == figure::scheme_title("forward-euler")) {
+            EXPECT_NEAR(ser.points.back().x, *s.sim.duration, 1e-12);
+            EXPECT_NEAR(ser.points.back().y, want, 1e-9 * std::abs(want) + 1e-12);
+        }
 }
 
 // ---- colour map -----------------------------------------------------------------------------

@@ -33,7 +33,8 @@ TEST(SceneErrors, UnknownKeysAndTablesListWhatIsAllowed) {
     EXPECT_EQ(error_of("[[panel]]\nkind = \"phase\"\n[[panel]]\nlimits = [0, 1]\n"),
               "x.toml:4:1: panel[1].limits: unknown key (allowed in [[panel]]: kind, repeat, "
               "title, schemes, dt, overlays, x_limits, y_limits, equal_aspect, log_y, x_label, "
-              "y_label, legend, convergence_duration, convergence_dt, convergence_points)");
+              "y_label, legend, draw, window, color_by, convergence_duration, convergence_dt, "
+              "convergence_points)");
     EXPECT_EQ(error_of("[initial]\nradius_q = 1\n"),
               "x.toml:2:1: initial.radius_q: unknown key (allowed in [initial]: kind, q0, v0, n, "
               "radius, radius_v, nq, nv, q_range, v_range, from, to, seed)");
@@ -181,18 +182,29 @@ TEST(SceneErrors, SchemesAreCheckedByTheRegistry) {
 }
 
 TEST(SceneErrors, OverlaysMustFitThePanelAndEnsemble) {
-    EXPECT_EQ(
-        error_of("[[panel]]\noverlays = [\"exact\", \"halo\"]\n"),
-        "x.toml:2:22: panel[0].overlays[1]: expected one of \"exact\", \"modified-ellipse\", "
-        "\"start-end\", \"arrows\", \"flow-field\", \"area\" or \"divergence\", got \"halo\"");
+    EXPECT_EQ(error_of("[[panel]]\noverlays = [\"exact\", \"halo\"]\n"),
+              "x.toml:2:22: panel[0].overlays[1]: expected one of \"exact\", \"modified-ellipse\", "
+              "\"start-end\", \"arrows\", \"flow-field\", \"area\", \"divergence\" or "
+              "\"energy-sketch\", got \"halo\"");
     EXPECT_EQ(error_of("[[panel]]\noverlays = [\"area\"]\n"),
               "x.toml:2:13: panel[0].overlays[0]: \"area\" needs a ring or disk ensemble "
               "(initial.kind = \"ring\" or \"disk\")");
     EXPECT_EQ(error_of("[initial]\nkind = \"disk\"\nn = 10\n[[panel]]\noverlays = [\"area\"]\n"),
               "");
-    EXPECT_EQ(error_of("[[panel]]\nkind = \"energy\"\noverlays = [\"modified-ellipse\"]\n"),
+    // on energy panels it is the modified energy over time; not on position panels
+    EXPECT_EQ(error_of("[[panel]]\nkind = \"energy\"\noverlays = [\"modified-ellipse\"]\n"), "");
+    EXPECT_EQ(error_of("[[panel]]\nkind = \"position\"\noverlays = [\"modified-ellipse\"]\n"),
               "x.toml:3:13: panel[0].overlays[0]: \"modified-ellipse\" is only drawn on phase "
+              "and energy panels, not on kind = \"position\"");
+    EXPECT_EQ(error_of("[[panel]]\nkind = \"energy\"\noverlays = [\"energy-sketch\"]\n"),
+              "x.toml:3:13: panel[0].overlays[0]: \"energy-sketch\" is only drawn on phase "
               "panels, not on kind = \"energy\"");
+    EXPECT_EQ(error_of("[[panel]]\nkind = \"energy\"\nwindow = \"orbits\"\n"),
+              "x.toml:3:10: panel[0].window: only used with kind = \"phase\", not with kind = "
+              "\"energy\"");
+    EXPECT_EQ(error_of("[[panel]]\ndraw = \"dots\"\n"),
+              "x.toml:2:8: panel[0].draw: expected one of \"auto\", \"lines\", \"markers\" or "
+              "\"both\", got \"dots\"");
     EXPECT_EQ(error_of("[[panel]]\noverlays = [\"exact\", \"exact\"]\n"),
               "x.toml:2:22: panel[0].overlays[1]: overlay \"exact\" is listed twice");
 }
