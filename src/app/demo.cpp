@@ -18,11 +18,14 @@ namespace {
 
 /// The lecture figure set, in lecture order (assets/scenes/, compiled into the binary).
 constexpr const char* kLectureScenes[] = {
+    "phase-plane.toml",
     "five-schemes.toml",
     "explicit-implicit.toml",
     "symplectic-ellipse.toml",
+    "symplectic-limit.toml",
     "phase-area.toml",
     "energy.toml",
+    "positions.toml",
     "stability.toml",
     "stability-sweep.toml",
     "eigenvalues.toml",

@@ -1,5 +1,6 @@
 add_library(phasespace_scene STATIC
   cost.cpp
+  caption.cpp
   overrides.cpp
   parse.cpp
   parse_animation.cpp

@@ -240,11 +240,11 @@ TEST(Cli, SchemesListsTheRegistryWithVerdicts) {
 namespace phasespace {
 namespace {
 
-TEST(CliRender, DemoWritesTheElevenLectureFiguresAndThreeAnimations) {
+TEST(CliRender, DemoWritesTheFourteenLectureFiguresAndThreeAnimations) {
     const auto dir = test::scratch_dir("demo");
     const auto r = test::run_phasespace("demo -o '" + dir.string() + "'");
     ASSERT_EQ(r.exit_code, 0) << r.err;
-    EXPECT_EQ(test::line_count(r.out), 14);
+    EXPECT_EQ(test::line_count(r.out), 17);
     for (const char* name :
          {"euler-spirals-animation", "phase-area-animation", "rk4-heun-animation"}) {
         const auto gif = dir / (std::string(name) + ".gif");
@@ -254,8 +254,9 @@ TEST(CliRender, DemoWritesTheElevenLectureFiguresAndThreeAnimations) {
         EXPECT_LT(bytes.size(), 2000000u) << gif;  // modest
     }
     for (const char* name :
-         {"five-schemes", "explicit-implicit", "symplectic-ellipse", "phase-area", "energy",
-          "stability", "stability-sweep", "eigenvalues", "convergence", "damped", "ensemble"}) {
+         {"phase-plane", "five-schemes", "explicit-implicit", "symplectic-ellipse",
+          "symplectic-limit", "phase-area", "energy", "positions", "stability", "stability-sweep",
+          "eigenvalues", "convergence", "damped", "ensemble"}) {
         const auto png = dir / (std::string(name) + ".png");
         EXPECT_THAT(r.out, ::testing::HasSubstr(png.string()));
         ASSERT_TRUE(std::filesystem::exists(png)) << png;
@@ -266,7 +267,7 @@ TEST(CliRender, DemoWritesTheElevenLectureFiguresAndThreeAnimations) {
     // nothing else (no temporary files) in the folder
     EXPECT_EQ(std::distance(std::filesystem::directory_iterator(dir),
                             std::filesystem::directory_iterator{}),
-              14);
+              17);
 }
 
 TEST(CliRender, ThreadCountAndRepeatsGiveIdenticalImages) {

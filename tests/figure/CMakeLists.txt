@@ -1,6 +1,7 @@
 phasespace_add_test(phasespace_figure_tests
   SOURCES
     figure_test.cpp
+    lecture_figs_test.cpp
     schemes_test.cpp
     limits_test.cpp
     stability_figure_test.cpp
