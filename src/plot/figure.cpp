@@ -556,11 +556,12 @@ void draw_color_bar(const Painter& d, const ColorBar& cb, const Rect& bar) {
             continue;
         const float y = bar.max.y - static_cast<float>((v - cb.min) / (cb.max - cb.min)) * bar.h();
         d.canvas.line({bar.max.x, y}, {bar.max.x + 6, y}, tick);
-        d.text(tick_label(v, ticks.step), {bar.max.x + 9, y}, t.tick_size, HAlign::left,
-               VAlign::middle, t.muted);
+        d.text(LaidText::Kind::tick_label, tick_label(v, ticks.step), {bar.max.x + 9, y},
+               t.tick_size, HAlign::left, VAlign::middle, t.muted);
     }
-    d.text(cb.label, {bar.max.x + t.tick_size * 4.2f + 9, 0.5f * (bar.min.y + bar.max.y)},
-           t.label_size, HAlign::center, VAlign::top, t.text, true);
+    d.text(LaidText::Kind::axis_label, cb.label,
+           {bar.max.x + t.tick_size * 4.2f + 9, 0.5f * (bar.min.y + bar.max.y)}, t.label_size,
+           HAlign::center, VAlign::top, t.text, true);
 }
 
 /// A panel's background, grid, ticks, fills and the series before its first piece (all of them
