@@ -9,10 +9,12 @@
 #include <cstdlib>
 #include <cstring>
 #include <fstream>
+#include <span>
 #include <sstream>
 #include <vector>
 
 #include "core/error.h"
+#include "io/atomic_file.h"
 
 namespace phasespace::animation {
 namespace {
@@ -61,7 +63,7 @@ VideoEncoder::VideoEncoder(std::filesystem::path destination, int width, int hei
     : destination_(std::move(destination)), width_(width), height_(height) {
     const std::filesystem::path ffmpeg = check_ffmpeg();
     std::error_code ec;
-    if (destination_.has_parent_path() &&
+    if (!io::is_stream_output(destination_) && destination_.has_parent_path() &&
         (std::filesystem::create_directories(destination_.parent_path(), ec), ec)) {
         throw WriteError("cannot write '" + destination_.string() + "': cannot create folder '" +
                          destination_.parent_path().string() + "': " + ec.message());
@@ -70,8 +72,24 @@ VideoEncoder::VideoEncoder(std::filesystem::path destination, int width, int hei
     stem += destination_.filename().string();
     stem += ".tmp-";
     stem += std::to_string(::getpid());
-    temporary_ = destination_.parent_path() / (stem + destination_.extension().string());
-    log_ = destination_.parent_path() / (stem + ".log");
+    if (io::is_stream_output(destination_)) {
+        // a device, pipe or stdout is never replaced: ffmpeg writes a private temporary file
+        // (it seeks for +faststart) whose bytes finish() writes to the destination, checked
+        std::string pattern =
+            (std::filesystem::temp_directory_path(ec) / "phasespace-video-XXXXXX").string();
+        if (::mkdtemp(pattern.data()) == nullptr) {
+            throw WriteError("cannot write '" + destination_.string() +
+                             "': cannot create a temporary folder: " + std::strerror(errno));
+        }
+        private_dir_ = pattern;
+        temporary_ = private_dir_ / ("video" + destination_.extension().string());
+        if (temporary_.extension().empty())
+            temporary_ += codec == VideoCodec::h264 ? ".mp4" : ".webm";
+        log_ = private_dir_ / "ffmpeg.log";
+    } else {
+        temporary_ = destination_.parent_path() / (stem + destination_.extension().string());
+        log_ = destination_.parent_path() / (stem + ".log");
+    }
     std::vector<std::string> args = {ffmpeg.string(),
                                      "-hide_banner",
                                      "-nostdin",
@@ -125,6 +143,7 @@ VideoEncoder::~VideoEncoder() {
     std::error_code ec;
     std::filesystem::remove(temporary_, ec);
     std::filesystem::remove(log_, ec);
+    if (!private_dir_.empty()) std::filesystem::remove_all(private_dir_, ec);
 }
 
 core::ChildExit VideoEncoder::wait_child() {
@@ -163,11 +182,41 @@ void VideoEncoder::finish() {
         throw Error(destination_.string() + ": ffmpeg failed (" + exit.describe() + ")" +
                     (tail.empty() ? "" : ": " + tail));
     }
-    std::error_code ec;
-    std::filesystem::rename(temporary_, destination_, ec);
-    if (ec)
-        throw WriteError(destination_.string() + ": cannot rename the video into place (" +
-                         ec.message() + ")");
+    // through the one output mechanism: a device or pipe gets the bytes (every write checked),
+    // a file gets them under a temporary name, fsync'ed and renamed
+    if (private_dir_.empty()) {
+        const int fd = ::open(temporary_.c_str(), O_RDONLY | O_CLOEXEC);
+        const bool synced = fd >= 0 && ::fsync(fd) == 0;
+        const int err = errno;
+        if (fd >= 0) ::close(fd);
+        if (!synced) {
+            throw WriteError("cannot write '" + destination_.string() +
+                             "': fsync: " + std::strerror(err));
+        }
+        std::error_code ec;
+        std::filesystem::rename(temporary_, destination_, ec);
+        if (ec) {
+            throw WriteError("cannot write '" + destination_.string() +
+                             "': rename: " + ec.message());
+        }
+        return;
+    }
+    const int fd = ::open(temporary_.c_str(), O_RDONLY | O_CLOEXEC);
+    if (fd < 0) throw Error(destination_.string() + ": ffmpeg wrote no video");
+    struct Closer {
+        int fd;
+        ~Closer() { ::close(fd); }
+    } closer{fd};
+    io::AtomicFile out(destination_);
+    std::vector<std::byte> chunk(std::size_t{1} << 20);
+    for (;;) {
+        const ssize_t n = ::read(fd, chunk.data(), chunk.size());
+        if (n < 0 && errno == EINTR) continue;
+        if (n < 0) throw Error(destination_.string() + ": cannot read the video ffmpeg wrote");
+        if (n == 0) break;
+        out.write(std::span(chunk.data(), static_cast<std::size_t>(n)));
+    }
+    out.commit();
 }
 
 }  // namespace phasespace::animation

@@ -40,6 +40,7 @@ class VideoEncoder {
     core::ChildExit wait_child();
 
     std::filesystem::path destination_, temporary_, log_;
+    std::filesystem::path private_dir_;  ///< the temporary folder of a device or pipe output
     int width_, height_;
     int pipe_ = -1;
     std::optional<core::Child> ffmpeg_;

@@ -3,6 +3,7 @@
 
 #include <CLI/CLI.hpp>
 #include <chrono>
+#include <cmath>
 #include <csignal>
 #include <cstdio>
 #include <exception>
@@ -17,10 +18,15 @@
 
 #include "animation/animate.h"
 #include "app/commands.h"
+#include "app/options.h"
 #include "app/render_options.h"
+#include "core/bounded_read.h"
 #include "core/error.h"
+#include "core/format.h"
 #include "core/stop.h"
+#include "core/streams.h"
 #include "figure/render.h"
+#include "io/atomic_file.h"
 #include "scene/scene.h"
 
 namespace phasespace::app {
@@ -66,6 +72,12 @@ std::pair<std::int64_t, std::int64_t> parse_frame_range(const std::string& text)
 
 int run_animate(const AnimateOptions& o) {
     std::vector<std::string> sets = o.sets;
+    if (o.fps && !(std::isfinite(*o.fps) && *o.fps > 0)) {
+        throw InvalidInput("--fps " + format_number(*o.fps) +
+                           ": expected a positive finite number");
+    }
+    if (o.output)
+        check_output_extension(*o.output, {".gif", ".mp4", ".webm"}, true, "-o", "animate");
     if (o.fps) sets.push_back("animation.fps=" + std::to_string(*o.fps));
     if (o.scene.empty() && !o.from_frames)
         throw InvalidInput("animate: a SCENE file is needed (or --from-frames DIR)");
@@ -102,6 +114,8 @@ int run_animate(const AnimateOptions& o) {
         p.output = std::filesystem::path("output") / (stem + ext[static_cast<int>(p.format)]);
     }
     if (o.frames) std::tie(p.first, p.last) = parse_frame_range(*o.frames);
+    if (o.from_frames) note_input(*o.from_frames);
+    io::claim_output(p.output, "-o");
     p.loop = o.loop;
     p.progress = !o.quiet && ::isatty(STDERR_FILENO);
     // SA_RESTART: a frame written to ffmpeg's pipe is not cut short by the signal
@@ -118,7 +132,10 @@ int run_animate(const AnimateOptions& o) {
     }
     const double secs =
         std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-    std::cout << p.output.string() << "\n";
+    // nothing but the animation goes to stdout when it is the output
+    if (!io::is_stream_output(p.output) && !core::stdout_claimed()) {
+        std::cout << p.output.string() << "\n";
+    }
     if (!o.quiet) {
         std::fprintf(stderr, "phasespace: animated %s: %lld frames in %.2f s (%.1f frames/s)\n",
                      loaded ? loaded->source.string().c_str() : o.from_frames->c_str(),

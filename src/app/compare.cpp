@@ -15,9 +15,12 @@
 #include <nlohmann/json.hpp>
 
 #include "app/commands.h"
+#include "app/options.h"
 #include "compare/compare.h"
 #include "compare/diff_image.h"
+#include "core/bounded_read.h"
 #include "core/error.h"
+#include "io/atomic_file.h"
 #include "io/png.h"
 
 namespace phasespace::app {
@@ -223,6 +226,11 @@ std::string to_text(const CompareCli& o, const compare::CompareResult& r) {
 
 int run_compare(const CompareCli& o) {
     Validated v = validate(o);
+    // before any work: the diff image must not replace an input (the baseline above all)
+    for (const std::string& input : {o.expected, o.actual, o.mask}) {
+        if (!input.empty()) note_input(input);
+    }
+    if (!o.diff.empty()) io::claim_output(o.diff, "--diff");
     // The two decodes are independent: run them on two threads (most of the time is decoding).
     auto expected_png = std::async(std::launch::async, [&] { return io::read_png(o.expected); });
     io::Image actual;
@@ -295,6 +303,7 @@ int parse_and_run(std::vector<std::string> args) {
         ->capture_default_str();
     cli.add_flag("--json", o.json, "Print every metric and the verdict as one JSON object");
     std::reverse(args.begin(), args.end());  // CLI11's vector form takes the arguments reversed
+    refuse_meaningless_values(cli);
     try {
         cli.parse(args);
     } catch (const CLI::Success&) {

@@ -13,7 +13,9 @@
 
 #include "animation/animate.h"
 #include "app/commands.h"
+#include "app/options.h"
 #include "app/render_options.h"
+#include "core/bounded_read.h"
 #include "core/error.h"
 #include "core/format.h"
 #include "core/process.h"
@@ -99,10 +101,8 @@ std::string replace_all(std::string s, const std::string& from, const std::strin
     return s;
 }
 
-std::string read_text(const fs::path& p) {
-    std::ifstream in(p, std::ios::binary);
-    return std::string((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
-}
+/// The last 64 KiB of a command's log: a command may print gigabytes, the report needs lines.
+std::string read_text(const fs::path& p) { return read_tail(p, std::size_t{64} << 10); }
 
 /// The last `lines` non-empty lines of a command's stderr, each on its own "  stderr: " line.
 std::string tail_lines(const std::string& text, std::size_t lines) {
@@ -205,16 +205,13 @@ class CaseImages {
             throw Error("the command exited with status 0 but wrote no file at {out}" +
                         stderr_tail);
         }
-        std::ifstream in(out, std::ios::binary);
-        std::vector<char> chars((std::istreambuf_iterator<char>(in)),
-                                std::istreambuf_iterator<char>());
-        fs::remove(out, ec);
-        std::vector<std::byte> bytes(chars.size());
-        std::transform(chars.begin(), chars.end(), bytes.begin(),
-                       [](char ch) { return static_cast<std::byte>(ch); });
+        std::vector<std::byte> bytes;
         try {
+            bytes = io::read_png_bytes(out, "{out}");
+            fs::remove(out, ec);
             (void)io::decode_png(bytes, "{out}");
         } catch (const Error& e) {
+            fs::remove(out, ec);
             throw Error(std::string("the command's output is not a PNG: ") + e.what() +
                         stderr_tail);
         }
@@ -300,6 +297,7 @@ int parse_and_run(std::vector<std::string> args) {
     add_asset_flags(*run, o.assets);
     add_backend_option(*run, o.backend);
     std::reverse(args.begin(), args.end());  // CLI11's vector form takes the arguments reversed
+    refuse_meaningless_values(cli);
     try {
         cli.parse(args);
     } catch (const CLI::CallForHelp&) {

@@ -18,10 +18,13 @@
 #include <sstream>
 
 #include "app/commands.h"
+#include "app/options.h"
 #include "app/render_options.h"
+#include "core/bounded_read.h"
 #include "core/error.h"
 #include "core/stop.h"
 #include "embedded/scenes.h"
+#include "io/atomic_file.h"
 #include "session/session.h"
 #include "session/session_commands.h"
 #include "sim/registry.h"
@@ -166,11 +169,7 @@ std::string scene_text(const InteractiveOptions& o, std::filesystem::path& sourc
         return std::string(reinterpret_cast<const char*>(bytes.data()), bytes.size());
     }
     source = *o.scene;
-    std::ifstream in(source, std::ios::binary);
-    if (!in) throw ReadError(source.string() + ": cannot read the scene file");
-    std::ostringstream text;
-    text << in.rdbuf();
-    return text.str();
+    return read_bounded(source, InputKind::scene);
 }
 
 int run_interactive(const InteractiveOptions& o) {
@@ -196,6 +195,10 @@ int run_interactive(const InteractiveOptions& o) {
     so.stop = stop.token();
     std::filesystem::path source;
     std::string text = scene_text(o, source);
+    if (!so.preview.empty()) {
+        check_output_extension(o.preview, {".png"}, false, "--preview", "interactive");
+        io::claim_output(so.preview, "--preview");  // never the scene it edits
+    }
     const auto open_session = [&] {
         try {
             return session::Session(std::move(text), source, so);

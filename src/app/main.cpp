@@ -1,13 +1,18 @@
 #include <CLI/CLI.hpp>
 #include <algorithm>
+#include <cerrno>
+#include <cstring>
 #include <exception>
 #include <iostream>
 #include <new>
 #include <string>
+#include <vector>
 
 #include "app/commands.h"
+#include "app/options.h"
 #include "core/error.h"
 #include "core/malloc_tuning.h"
+#include "core/streams.h"
 
 namespace {
 
@@ -22,6 +27,9 @@ std::string one_line(std::string text) {
 
 int main(int argc, char** argv) {
     using namespace phasespace;
+    // before anything opens a file: closed fds 0-2 onto /dev/null, SIGPIPE and SIGXFSZ ignored
+    // (a failed write is then an error with its errno, exit code 4, not a kill)
+    core::prepare_standard_streams();
     tune_malloc();
     CLI::App cli{
         "phasespace: steps 1D mass-spring systems under time integrators and renders "
@@ -46,6 +54,24 @@ int main(int argc, char** argv) {
     app::add_compare_command(cli, status);
     app::add_golden_command(cli, status);
     app::add_interactive_command(cli, status);
+    app::refuse_meaningless_values(cli);
+    // "phasespace rendr": name the unknown command (CLI11 would only say "not expected")
+    const std::vector<CLI::App*> commands = cli.get_subcommands([](CLI::App*) { return true; });
+    const bool known = argc > 1 && std::any_of(commands.begin(), commands.end(), [&](CLI::App* c) {
+                           return c->get_name() == argv[1];
+                       });
+    if (argc > 1 && argv[1][0] != '-' && !known) {
+        std::string names;
+        for (const CLI::App* sub : commands) {
+            names += names.empty() ? "" : ", ";
+            names += sub->get_name();
+        }
+        std::string shown = one_line(argv[1]);
+        if (shown.size() > 64) shown = shown.substr(0, 64) + "...";
+        std::cerr << "phasespace: unknown command '" << shown << "' (commands: " << names
+                  << "; see --help)\n";
+        return exit_code::usage;
+    }
     try {
         cli.parse(argc, argv);
     } catch (const CLI::Success& e) {
@@ -66,6 +92,14 @@ int main(int argc, char** argv) {
     } catch (...) {
         std::cerr << "phasespace: error: unexpected exception\n";
         return exit_code::failure;
+    }
+    // what went to stdout (a path, a report) must have arrived: a closed pipe is an error
+    errno = 0;
+    if (!(std::cout << std::flush)) {
+        const int err = errno;
+        std::cerr << "phasespace: error: cannot write '-' (standard output): "
+                  << (err != 0 ? std::strerror(err) : "write failed") << "\n";
+        return exit_code::unwritable;
     }
     return status;
 }

@@ -6,11 +6,14 @@
 #include <memory>
 
 #include "app/commands.h"
+#include "app/options.h"
 #include "app/render_options.h"
 #include "app/render_watch.h"
 #include "core/error.h"
+#include "core/streams.h"
 #include "figure/render.h"
 #include "figure/scene_figure.h"
+#include "io/atomic_file.h"
 #include "io/png.h"
 #include "plot/figure.h"
 
@@ -31,6 +34,7 @@ int run_render(const RenderOptions& o) {
     const std::vector<FlagOverride> flags = flag_overrides(o.figure);
     std::vector<std::string> sets = o.sets;
     for (const FlagOverride& f : flags) sets.push_back(f.set);
+    check_output_extension(o.output, {".png"}, true, "-o", "render");
     const figure::RenderOverrides overrides = render_overrides(o.assets);
     if (o.scenes.size() > 1 && std::filesystem::path(o.output).extension() == ".png") {
         throw InvalidInput("-o " + o.output + ": one file name for " +
@@ -61,6 +65,13 @@ int run_render(const RenderOptions& o) {
         throw InvalidInput(name_flags(e.what(), flags));
     }
     const bool single = scenes.size() == 1;
+    // every output before any work: none may be an input, no two the same file
+    for (const scene::Scene& s : scenes) {
+        const std::filesystem::path dest = figure::output_path(s, o.output, single);
+        io::claim_output(
+            dest, single ? std::string("-o")
+                         : "-o " + o.output + " (figure.output of " + s.source.string() + ")");
+    }
     figure::SceneRenderer renderer(o.backend, overrides);
     for (std::size_t i = 0; i < scenes.size(); ++i) {
         const scene::Scene& s = scenes[i];
@@ -76,7 +87,7 @@ int run_render(const RenderOptions& o) {
             std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start)
                 .count();
         // a PNG sent to a device or pipe (-o /dev/stdout) is not followed by its name
-        if (!dest.string().starts_with("/dev/") && std::filesystem::is_regular_file(dest)) {
+        if (!io::is_stream_output(dest) && !core::stdout_claimed()) {
             std::cout << dest.string() << "\n";
         }
         std::cerr << "phasespace: rendered " << s.source.string() << " in " << static_cast<int>(ms)

@@ -72,6 +72,10 @@ void warn_diverged(const std::string& scheme, double dt, const sim::RunResult& r
 
 int run_simulate(const SimulateOptions& o) {
     // Validate everything before any work.
+    if (o.output != "-") {
+        check_output_extension(o.output, {".csv"}, false, "-o", "simulate");
+        io::claim_output(o.output, "-o");
+    }
     const auto schemes = sim::parse_scheme_list(o.schemes);
     const std::vector<double> dts = sim::parse_parameter_values(o.dt, "--dt");
     sim::RunParams params;

@@ -1,5 +1,6 @@
 // fingerprint.toml: one table per case, [case.NAME] with the fingerprint's fields.
 #include "golden/fingerprint.h"
+#include "core/bounded_read.h"
 
 #include <fstream>
 #include <sstream>
@@ -44,13 +45,12 @@ std::vector<std::string> fingerprint_differences(const Fingerprint& stored,
 }
 
 Fingerprints read_fingerprints(const std::filesystem::path& path) {
-    std::ifstream in(path, std::ios::binary);
-    if (!in) return {};
-    std::stringstream text;
-    text << in.rdbuf();
+    std::error_code ec;
+    if (!std::filesystem::exists(path, ec)) return {};
+    const std::string text = read_bounded(path, InputKind::manifest);
     toml::table root;
     try {
-        root = toml::parse(text.str(), std::string_view(path.string()));
+        root = toml::parse(text, std::string_view(path.string()));
     } catch (const toml::parse_error& e) {
         throw ManifestError(where(path, e.source()) + ": " + std::string(e.description()));
     }
@@ -81,7 +81,7 @@ void write_fingerprints(const std::filesystem::path& path, const Fingerprints& f
             text += std::string(f.key) + " = " + tomlio::toml_string(fp.*f.member) + "\n";
         }
     }
-    io::AtomicFile file(path);
+    io::AtomicFile file(path, io::InputReplace::allowed);  // read at the start of the run
     file.write(text);
     file.commit();
 }

@@ -1,5 +1,6 @@
 // Golden-image manifests: TOML -> validated cases, every error located at its key.
 #include "golden/manifest.h"
+#include "core/bounded_read.h"
 
 #include <algorithm>
 #include <cmath>
@@ -307,13 +308,7 @@ Manifest parse_manifest(std::string_view toml_text, const std::filesystem::path&
 }
 
 Manifest load_manifest(const std::filesystem::path& path) {
-    std::ifstream in(path, std::ios::binary);
-    if (!in || fs::is_directory(path)) {
-        throw ReadError(path.string() + ": cannot read the manifest (missing or not a file)");
-    }
-    std::stringstream text;
-    text << in.rdbuf();
-    return parse_manifest(text.str(), path);
+    return parse_manifest(read_bounded(path, InputKind::manifest), path);
 }
 
 compare::CompareParams compare_params(const Tolerance& t) {

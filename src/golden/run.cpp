@@ -11,6 +11,7 @@
 #include <sstream>
 
 #include "compare/diff_image.h"
+#include "core/bounded_read.h"
 #include "core/format.h"
 #include "golden/report.h"
 #include "io/atomic_file.h"
@@ -21,16 +22,7 @@ namespace {
 
 namespace fs = std::filesystem;
 
-std::vector<std::byte> read_bytes(const fs::path& path) {
-    std::ifstream in(path, std::ios::binary);
-    if (!in)
-        throw io::UnreadableImage(io::UnreadableImage::Reason::missing,
-                                  path.string() + ": cannot be read");
-    std::vector<char> chars((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
-    std::vector<std::byte> out(chars.size());
-    for (std::size_t i = 0; i < chars.size(); ++i) out[i] = static_cast<std::byte>(chars[i]);
-    return out;
-}
+std::vector<std::byte> read_bytes(const fs::path& path) { return io::read_png_bytes(path); }
 
 std::string percent(double ratio) {
     std::ostringstream s;
@@ -146,11 +138,24 @@ std::vector<const Case*> select_cases(const Manifest& m, const std::vector<std::
 RunSummary run_golden(const Manifest& m, const RunParams& params, const ImageMaker& make,
                       std::ostream& console) {
     const std::vector<const Case*> cases = select_cases(m, params.filters);
-    const auto check_stop = [&](const std::string& what) {
-        params.stop.throw_if_requested(what);
-    };
+    const auto check_stop = [&](const std::string& what) { params.stop.throw_if_requested(what); };
     Fingerprints fingerprints = read_fingerprints(m.fingerprint);
     const bool may_create = params.update != UpdateMode::none && !params.ci;
+    if (may_create) {
+        // before any work: no baseline may replace the manifest, the fingerprint file, a scene
+        // or a file a command names, and no two cases may share one
+        for (const Case* c : cases) {
+            if (c->kind == CaseKind::scene) note_input(c->scene);
+            for (const std::string& a : c->argv) {
+                std::error_code ec;
+                const fs::path arg = fs::path(a).is_absolute() ? fs::path(a) : m.dir / a;
+                if (a.find('{') == std::string::npos && fs::is_regular_file(arg, ec)) {
+                    note_input(arg);
+                }
+            }
+        }
+        for (const Case* c : cases) io::claim_output(c->baseline, c->where + ": baseline");
+    }
     RunSummary summary;
     for (const Case* cp : cases) {
         const Case& c = *cp;
@@ -178,7 +183,8 @@ RunSummary run_golden(const Manifest& m, const RunParams& params, const ImageMak
         const auto fp = fingerprints.find(c.name);
         res.fingerprint_stored = fp != fingerprints.end();
         const auto write_baseline = [&](Status status) {
-            io::write_file_atomic(c.baseline, actual_png);
+            // the baseline was read to be compared: replacing it is the point of --update
+            io::write_file_atomic(c.baseline, actual_png, io::InputReplace::allowed);
             fingerprints[c.name] = params.fingerprint;
             write_fingerprints(m.fingerprint, fingerprints);
             res.status = status;

@@ -19,6 +19,7 @@
 #include <string_view>
 #include <vector>
 
+#include "core/bounded_read.h"
 #include "core/check.h"
 #include "io/atomic_file.h"
 
@@ -461,31 +462,48 @@ Image decode_png(std::span<const std::byte> bytes, const std::string& name) {
     return decode_spng(png, name);
 }
 
-Image read_png(const std::filesystem::path& path) {
-    const auto fail = [&](const std::string& why) -> void {
-        throw UnreadableImage(UnreadableImage::Reason::missing,
-                              "cannot read PNG '" + path.string() + "': " + why);
-    };
-    const int fd = ::open(path.c_str(), O_RDONLY | O_CLOEXEC);
-    if (fd < 0) fail(std::strerror(errno));
-    struct Closer {
-        int fd;
-        ~Closer() { ::close(fd); }
-    } closer{fd};
-    struct stat st {};
-    if (::fstat(fd, &st) != 0) fail(std::strerror(errno));
-    if (!S_ISREG(st.st_mode)) fail("not a regular file");
-    std::vector<std::byte> bytes(static_cast<std::size_t>(st.st_size));
-    std::size_t done = 0;
-    while (done < bytes.size()) {
-        const ssize_t n = ::read(fd, bytes.data() + done, bytes.size() - done);
-        if (n < 0 && errno == EINTR) continue;
-        if (n < 0) fail(std::strerror(errno));
-        if (n == 0) break;
-        done += static_cast<std::size_t>(n);
+namespace {
+
+/// The most bytes a PNG file with this IHDR can need: its pixel rows at the header's depth,
+/// deflate's stored-block overhead and 16 MiB of ancillary chunks (text, ICC profile).
+std::size_t file_cap_from_header(std::string_view head, const std::string& name) {
+    const auto* png = reinterpret_cast<const unsigned char*>(head.data());
+    if (head.size() < sizeof kSignature || std::memcmp(png, kSignature, 8) != 0) {
+        unreadable(UnreadableImage::Reason::not_png, name, "not a PNG file (no PNG signature)");
     }
-    bytes.resize(done);
-    return decode_png(bytes, path.string());
+    constexpr std::size_t kUnknown = std::size_t{64} << 20;  // the decoder reports what is wrong
+    if (head.size() < 33 || std::memcmp(png + 12, "IHDR", 4) != 0) return kUnknown;
+    const std::uint64_t width = read_be32(png + 16), height = read_be32(png + 20);
+    if (static_cast<double>(width) * static_cast<double>(height) >
+        static_cast<double>(kMaxPixels)) {
+        unreadable(UnreadableImage::Reason::corrupt, name,
+                   "too large (" + std::to_string(width) + " x " + std::to_string(height) +
+                       " pixels; at most " + std::to_string(kMaxPixels) +
+                       " pixels, 16384 x 16384, are read)");
+    }
+    const std::uint64_t raw = height * (1 + (width * 4 * 16 + 7) / 8);  // RGBA at 16 bit
+    return static_cast<std::size_t>(raw + raw / 4096 + 1024 + kMaxChunkBytes);
+}
+
+}  // namespace
+
+std::vector<std::byte> read_png_bytes(const std::filesystem::path& path, const std::string& name) {
+    const std::string shown = name.empty() ? path.string() : name;
+    std::string bytes;
+    try {
+        bytes = read_bounded(
+            path, BoundedRead{"PNG", input_cap(InputKind::image), 33, [&](std::string_view head) {
+                                  return file_cap_from_header(head, shown);
+                              }});
+    } catch (const InputError& e) {
+        unreadable(UnreadableImage::Reason::missing, shown, e.reason());
+    }
+    const auto* data = reinterpret_cast<const std::byte*>(bytes.data());
+    return std::vector<std::byte>(data, data + bytes.size());
+}
+
+Image read_png(const std::filesystem::path& path) {
+    return decode_png(read_png_bytes(path), path.string());
 }
 
 }  // namespace phasespace::io

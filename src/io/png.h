@@ -56,6 +56,12 @@ void write_png(const std::filesystem::path& path, const Image& image,
 /// for a palette index beyond the PLTE. Safe to call from several threads at once.
 Image decode_png(std::span<const std::byte> bytes, const std::string& name = "<memory>");
 
+/// The bytes of the PNG file at `path` (`name` in messages, the path when empty), read through
+/// the bounded reader (core/bounded_read.h): the signature and IHDR are read first and the
+/// file may hold no more than the header's pixels can need; a FIFO or pipe works.
+std::vector<std::byte> read_png_bytes(const std::filesystem::path& path,
+                                      const std::string& name = "");
+
 /// Reads the PNG file at `path` into RGBA8; throws UnreadableImage naming the file.
 Image read_png(const std::filesystem::path& path);
 

@@ -1,4 +1,5 @@
 #include "render/shader_library.h"
+#include "core/bounded_read.h"
 
 #include <cstdlib>
 #include <fstream>
@@ -22,11 +23,7 @@ std::string ShaderLibrary::source(std::string_view file_name) const {
         return {reinterpret_cast<const char*>(bytes.data()), bytes.size()};
     }
     const std::filesystem::path path = dir_ / std::string(file_name);
-    std::ifstream in(path, std::ios::binary);
-    if (!in) throw ReadError(path.string() + ": cannot read shader file");
-    std::ostringstream text;
-    text << in.rdbuf();
-    return text.str();
+    return read_bounded(path, InputKind::shader);
 }
 
 std::string ShaderLibrary::origin(std::string_view file_name) const {

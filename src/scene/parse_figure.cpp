@@ -18,8 +18,15 @@ constexpr std::string_view kFigureKeys[] = {"title",   "subtitle", "width",   "h
 
 void check_output_name(const Reader& r, const toml::node& n, const std::string& key,
                        const std::string& name) {
+    for (const char ch : name) {
+        const auto u = static_cast<unsigned char>(ch);
+        if (u < 0x20 || u == 0x7f) {
+            r.fail(n, key, "a control character (NUL, newline, ...) in the file name");
+        }
+    }
     if (name.size() < 4 || !name.ends_with(".png")) {
-        r.fail(n, key, "expected a file name ending in .png, got \"" + name + "\"");
+        std::string shown = name.size() > 64 ? name.substr(0, 64) + "..." : name;
+        r.fail(n, key, "expected a file name ending in .png, got \"" + shown + "\"");
     }
     if (name.starts_with('/') || name.starts_with('\\')) {
         r.fail(n, key, "must be a file name in the output folder, not an absolute path");

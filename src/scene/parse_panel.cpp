@@ -160,6 +160,12 @@ void read_axes(const Reader& r, const Table& t, Panel& p) {
         p.equal_aspect = r.boolean(*n, t.key("equal_aspect"));
     }
     if (const auto* n = t.get("log_y")) p.log_y = r.boolean(*n, t.key("log_y"));
+    // a log axis has no place for 0 or a negative number
+    if (p.log_y && p.y_limits && !((*p.y_limits)[0] > 0)) {
+        r.fail(*t.get("y_limits"), t.key("y_limits"),
+               "a log axis (log_y = true) needs limits > 0, got min = " +
+                   format_number((*p.y_limits)[0]));
+    }
     if (const auto* n = t.get("x_label")) p.x_label = r.string(*n, t.key("x_label"));
     if (const auto* n = t.get("y_label")) p.y_label = r.string(*n, t.key("y_label"));
     if (const auto* n = t.get("legend")) p.legend = r.boolean(*n, t.key("legend"));

@@ -9,6 +9,7 @@
 #include <sstream>
 #include <string_view>
 
+#include "core/bounded_read.h"
 #include "core/error.h"
 
 namespace phasespace::scene {
@@ -35,24 +36,13 @@ bool is_blank_toml(std::string_view text) {
 }  // namespace
 
 Scene load_scene(const std::filesystem::path& path, const std::vector<std::string>& overrides) {
-    std::error_code ec;
-    if (std::filesystem::is_directory(path, ec)) {
-        throw ReadError(path.string() + ": cannot read the scene file (it is a folder)");
-    }
-    std::ifstream in(path, std::ios::binary);
-    if (!in) {
-        throw ReadError(path.string() + ": cannot read the scene file (" + std::strerror(errno) +
-                        ")");
-    }
-    std::ostringstream text;
-    text << in.rdbuf();
-    if (in.bad()) throw ReadError(path.string() + ": cannot read the scene file");
-    if (is_blank_toml(text.view())) {
+    const std::string text = read_bounded(path, InputKind::scene);
+    if (is_blank_toml(text)) {
         throw InvalidInput(path.string() +
                            ": the scene file is empty (no tables or keys; see "
                            "assets/docs/scene-format.md)");
     }
-    return parse_scene(text.str(), path, overrides);
+    return parse_scene(text, path, overrides);
 }
 
 std::vector<sim::PhasePoint> initial_states(const Scene& scene) {

@@ -243,8 +243,10 @@ void Session::save(const std::filesystem::path& path) const {
     if (printable) text += " from " + origin;
     text += "\n";
     text += scene::to_toml(current_);
+    // saving the edited scene over the file it came from is what an editor does
     io::write_file_atomic(path,
-                          std::span(reinterpret_cast<const std::byte*>(text.data()), text.size()));
+                          std::span(reinterpret_cast<const std::byte*>(text.data()), text.size()),
+                          io::InputReplace::allowed);
 }
 
 std::vector<RunStatus> Session::status() {

@@ -1,4 +1,5 @@
 #include "text/font.h"
+#include "core/bounded_read.h"
 #include "core/text.h"
 
 #include <stb_truetype.h>
@@ -332,15 +333,15 @@ Font Font::load_default() {
 }
 
 Font Font::load(const std::filesystem::path& ttf) {
-    std::ifstream in(ttf, std::ios::binary);
-    std::error_code ec;
-    if (!in || std::filesystem::is_directory(ttf, ec)) {
-        throw ReadError(
-            "cannot load font '" + ttf.string() +
-            "': " + (std::filesystem::exists(ttf, ec) ? "cannot open the file" : "no such file"));
+    std::string bytes;
+    try {
+        bytes = read_bounded(ttf, InputKind::font);
+    } catch (const InputError& e) {
+        throw ReadError("cannot load font '" + ttf.string() + "': " +
+                        (e.error_number() == ENOENT ? std::string("no such file") : e.reason()));
     }
     auto impl = std::make_shared<Impl>();
-    impl->owned.assign(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
+    impl->owned.assign(bytes.begin(), bytes.end());
     if (const std::string problem = font_problem(impl->owned); !problem.empty()) {
         throw ReadError("cannot load font '" + ttf.string() + "': " + problem);
     }

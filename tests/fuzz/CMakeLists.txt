@@ -6,11 +6,12 @@ phasespace_embed(phasespace_fuzz_base fuzz_base FILES
 )
 add_library(phasespace_fuzz_checks STATIC fuzz_checks.cpp)
 target_include_directories(phasespace_fuzz_checks PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(phasespace_fuzz_checks PUBLIC phasespace_scene phasespace_io
+target_link_libraries(phasespace_fuzz_checks PUBLIC phasespace_scene phasespace_io phasespace_golden
+                      phasespace_session
                       PRIVATE phasespace_fuzz_base)
 
 if(PHASESPACE_FUZZ)
-  foreach(target scene set png)
+  foreach(target scene set png manifest command)
     add_executable(phasespace_${target}_fuzz ${target}_fuzz.cpp)
     target_link_libraries(phasespace_${target}_fuzz PRIVATE phasespace_fuzz_checks)
     target_link_options(phasespace_${target}_fuzz PRIVATE -fsanitize=fuzzer)

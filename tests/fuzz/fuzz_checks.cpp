@@ -1,14 +1,19 @@
 #include "fuzz_checks.h"
 
+#include <algorithm>
 #include <cstdint>
 #include <cstring>
+#include <set>
 #include <string>
 #include <vector>
 
 #include "core/error.h"
+#include "core/text.h"
 #include "embedded/fuzz_base.h"
+#include "golden/manifest.h"
 #include "io/png.h"
 #include "scene/scene.h"
+#include "session/session_commands.h"
 
 namespace phasespace::fuzz {
 namespace {
@@ -124,6 +129,62 @@ void check_png(std::span<const std::byte> bytes) {
     const std::vector<std::byte> fixed = with_fixed_crcs(bytes);
     if (fixed.size() >= 8 && std::memcmp(fixed.data(), bytes.data(), fixed.size()) != 0) {
         decode_and_round_trip(fixed);
+    }
+}
+
+void check_manifest(std::string_view text) {
+    golden::Manifest m;
+    try {
+        m = golden::parse_manifest(text, std::filesystem::path(std::string(manifest_file_name)));
+    } catch (const InvalidInput& e) {
+        check_message(e.what(), {manifest_file_name});
+        return;
+    }
+    std::set<std::string> names;
+    for (const golden::Case& c : m.cases) {
+        if (c.name.empty()) violated("a case without a name");
+        if (!names.insert(c.name).second) violated("two cases named " + c.name);
+        if (c.baseline.empty()) violated("case " + c.name + " has no baseline");
+        const bool command = !c.argv.empty() || !c.shell.empty();
+        if ((c.kind == golden::CaseKind::scene) == command ||
+            (!c.argv.empty() && !c.shell.empty())) {
+            violated("case " + c.name + " is not exactly one of scene, argv, shell");
+        }
+        if (c.kind == golden::CaseKind::scene && c.scene.empty()) {
+            violated("scene case " + c.name + " has no scene");
+        }
+        if (!(c.timeout > 0)) violated("case " + c.name + " has a timeout <= 0");
+    }
+}
+
+void check_commands(std::string_view text) {
+    const std::vector<std::string>& known = session::command_names();
+    std::size_t start = 0;
+    while (start <= text.size()) {
+        std::size_t end = text.find('\n', start);
+        if (end == std::string_view::npos) end = text.size();
+        const std::string_view line = text.substr(start, end - start);
+        start = end + 1;
+        try {
+            const session::Command c = session::parse_command(line);
+            const std::string_view trimmed = trim(line, " \t\r");
+            if (!c.name.empty()) {
+                if (!trimmed.starts_with(c.name)) {
+                    violated("command name '" + c.name + "' is not the line's first word");
+                }
+                if (c.args != trim(c.args, " \t\r")) violated("arguments not trimmed: " + c.args);
+            }
+        } catch (const InvalidInput& e) {
+            check_message(e.what(), {""});
+        }
+        try {
+            const session::Command c = session::parse_json_command(line);
+            if (std::find(known.begin(), known.end(), c.name) == known.end()) {
+                violated("JSON request parsed to an unknown command '" + c.name + "'");
+            }
+        } catch (const InvalidInput& e) {
+            check_message(e.what(), {""});
+        }
     }
 }
 

@@ -37,4 +37,20 @@ void check_overrides(std::string_view text);
 /// the CRC check); a decoded image of up to 1 Mpx encodes and decodes back to itself.
 void check_png(std::span<const std::byte> bytes);
 
+/// The name manifest texts are parsed under.
+inline constexpr std::string_view manifest_file_name = "fuzz-manifest.toml";
+
+/// Golden manifest parser: `parse_manifest(text, "fuzz-manifest.toml")` (what `load_manifest`
+/// does with the file's bytes) returns a Manifest whose cases have unique, non-empty names, a
+/// baseline, and a scene or a command (not both), or throws InvalidInput with one line naming
+/// the file.
+void check_manifest(std::string_view text);
+
+/// The interactive session's command language: every line of `text` is parsed as a command
+/// line (`parse_command`) and as a JSON request (`parse_json_command`); each returns a command
+/// or throws InvalidInput with one line; a parsed line gives back its own words (a command's
+/// name is its first word, its text the trimmed line), and a JSON request's name is one of
+/// command_names().
+void check_commands(std::string_view text);
+
 }  // namespace phasespace::fuzz
