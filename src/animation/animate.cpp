@@ -7,6 +7,7 @@
 #include <chrono>
 #include <cstdio>
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -112,6 +113,25 @@ std::int64_t assemble_frames(const std::filesystem::path& folder, double fps,
         throw InvalidInput("--from-frames: the output must be a .gif, .mp4 or .webm");
     const std::vector<std::filesystem::path> files = frame_files(folder);
     const auto n = static_cast<std::int64_t>(files.size());
+    // every frame's header before any is decoded: one frame of another size or depth (or a
+    // device named like a frame) ends the run before the work, not after it
+    const auto describe = [](const io::PngHeader& h) {
+        return std::to_string(h.width) + " x " + std::to_string(h.height) + ", " +
+               std::to_string(h.bit_depth) + "-bit";
+    };
+    std::optional<io::PngHeader> first;
+    for (const std::filesystem::path& f : files) {
+        const io::PngHeader h = io::read_png_header(f);
+        if (!first) {
+            first = h;
+        } else if (h.width != first->width || h.height != first->height ||
+                   h.bit_depth != first->bit_depth) {  // RGB and RGBA frames may mix
+            throw InvalidInput("--from-frames " + folder.string() + ": " + f.filename().string() +
+                               " is " + describe(h) + ", unlike " +
+                               files.front().filename().string() + " (" + describe(*first) +
+                               "); every frame must match the first");
+        }
+    }
     std::unique_ptr<FrameSink> sink = make_sink({.output = params.output,
                                                  .format = params.format,
                                                  .fps = fps,

@@ -7,10 +7,12 @@
 
 #include "animation/animate.h"
 #include "app/commands.h"
+#include "app/options.h"
 #include "app/render_options.h"
 #include "core/error.h"
 #include "embedded/scenes.h"
 #include "figure/render.h"
+#include "io/atomic_file.h"
 #include "io/png.h"
 
 namespace phasespace::app {
@@ -36,6 +38,10 @@ struct DemoOptions {
 };
 
 int run_demo(const DemoOptions& o) {
+    if (!names_a_folder(o.output)) {
+        throw InvalidInput("-o '" + o.output +
+                           "': demo writes a folder of figures (end the folder's name with /)");
+    }
     const auto start = std::chrono::steady_clock::now();
     const auto load = [](const char* name) {
         const auto bytes = embedded::scenes(name);
@@ -48,6 +54,14 @@ int run_demo(const DemoOptions& o) {
     for (const char* name : kLectureScenes) scenes.push_back(load(name));
     for (const char* name : kLectureAnimations)
         animations.push_back(animation::animation_scene(load(name)));
+    // every output before any work (two lecture scenes must not share a figure.output)
+    for (const scene::Scene& s : scenes) {
+        io::claim_output(figure::output_path(s, o.output, false), "-o");
+    }
+    for (const scene::Scene& s : animations) {
+        io::claim_output(std::filesystem::path(o.output) / (s.source.stem().string() + ".gif"),
+                         "-o");
+    }
     figure::SceneRenderer renderer(o.backend);
     for (const scene::Scene& s : scenes) {
         const std::filesystem::path dest = figure::output_path(s, o.output, false);

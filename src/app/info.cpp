@@ -20,6 +20,8 @@ struct InfoOptions {
 
 /// Creates a canvas with the options, renders one frame to prove it works, prints the facts.
 void run_info(const InfoOptions& options) {
+    // $PHASESPACE_SHADER_DIR checked as every rendering command checks it: the same line, code 3
+    (void)render_overrides(AssetFlags{});
     render::RenderParams params;
     params.width = 16;
     params.height = 16;

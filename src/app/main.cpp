@@ -1,10 +1,13 @@
+#include <unistd.h>
 #include <CLI/CLI.hpp>
+
 #include <algorithm>
 #include <cerrno>
 #include <cstring>
 #include <exception>
 #include <iostream>
 #include <new>
+#include <streambuf>
 #include <string>
 #include <vector>
 
@@ -16,12 +19,71 @@
 
 namespace {
 
-/// `text` on one line: line breaks become spaces.
+/// `text` as one bounded line: line breaks and other control characters become spaces, a run of
+/// more than 256 characters without a blank (a 100 MB scene line, a 4 MB tableau quoted by a
+/// message) is cut to its first 96 and its length, and the whole line to 4096 characters. Every
+/// error line of every command goes through here.
 std::string one_line(std::string text) {
     std::replace_if(
-        text.begin(), text.end(), [](char c) { return c == '\n' || c == '\r'; }, ' ');
-    return text;
+        text.begin(), text.end(),
+        [](char c) { return static_cast<unsigned char>(c) < 0x20 || c == 0x7f; }, ' ');
+    constexpr std::size_t kLongestRun = 256, kKept = 96, kLongestLine = 4096;
+    std::string out;
+    std::size_t at = 0;
+    while (at < text.size() && out.size() < kLongestLine) {
+        const std::size_t blank = text.find(' ', at);
+        const std::size_t end = blank == std::string::npos ? text.size() : blank;
+        if (end - at > kLongestRun) {
+            out.append(text, at, kKept);
+            out += "... (" + std::to_string(end - at) + " characters)";
+        } else {
+            out.append(text, at, end - at);
+        }
+        if (blank != std::string::npos) out += ' ';
+        at = end + 1;
+    }
+    if (out.size() > kLongestLine) out.resize(kLongestLine), out += "...";
+    return out;
 }
+
+/// std::cout's buffer: writes to fd 1 and keeps the errno of the first failed write, so that
+/// a closed pipe or a full device on stdout is reported with its reason at exit (and a stdout
+/// that was closed at start fails with EBADF, as it would have without the /dev/null onto it).
+class StdoutBuffer : public std::streambuf {
+  public:
+    StdoutBuffer() { setp(buffer_, buffer_ + sizeof buffer_); }
+    int error() const { return error_; }
+
+  protected:
+    int_type overflow(int_type ch) override {
+        if (!drain()) return traits_type::eof();
+        if (!traits_type::eq_int_type(ch, traits_type::eof())) {
+            *pptr() = traits_type::to_char_type(ch);
+            pbump(1);
+        }
+        return traits_type::not_eof(ch);
+    }
+    int sync() override { return drain() ? 0 : -1; }
+
+  private:
+    bool drain() {
+        const char* p = pbase();
+        const char* end = pptr();
+        setp(buffer_, buffer_ + sizeof buffer_);
+        if (error_ != 0) return false;
+        if (p != end && phasespace::core::stdout_was_closed()) error_ = EBADF;
+        while (p < end && error_ == 0) {
+            const ssize_t n = ::write(STDOUT_FILENO, p, static_cast<std::size_t>(end - p));
+            if (n < 0 && errno == EINTR) continue;
+            if (n < 0) error_ = errno;
+            if (n > 0) p += n;
+        }
+        return error_ == 0;
+    }
+
+    char buffer_[1 << 14];
+    int error_ = 0;
+};
 
 }  // namespace
 
@@ -30,6 +92,9 @@ int main(int argc, char** argv) {
     // before anything opens a file: closed fds 0-2 onto /dev/null, SIGPIPE and SIGXFSZ ignored
     // (a failed write is then an error with its errno, exit code 4, not a kill)
     core::prepare_standard_streams();
+    // never destroyed: std::cout is flushed after main returns, through this buffer
+    auto* stdout_buffer = new StdoutBuffer;
+    std::cout.rdbuf(stdout_buffer);
     tune_malloc();
     CLI::App cli{
         "phasespace: steps 1D mass-spring systems under time integrators and renders "
@@ -77,10 +142,10 @@ int main(int argc, char** argv) {
     } catch (const CLI::Success& e) {
         return cli.exit(e);  // --help, --help-all, --version
     } catch (const CLI::ParseError& e) {
-        std::cerr << "phasespace: " << e.what() << " (see --help)\n";
+        std::cerr << "phasespace: " << one_line(e.what()) << " (see --help)\n";
         return exit_code::usage;
     } catch (const Error& e) {
-        std::cerr << "phasespace: error: " << e.what() << "\n";
+        std::cerr << "phasespace: error: " << one_line(e.what()) << "\n";
         return e.exit_code();
     } catch (const std::bad_alloc&) {
         std::cerr << "phasespace: error: out of memory\n";
@@ -94,11 +159,10 @@ int main(int argc, char** argv) {
         return exit_code::failure;
     }
     // what went to stdout (a path, a report) must have arrived: a closed pipe is an error
-    errno = 0;
-    if (!(std::cout << std::flush)) {
-        const int err = errno;
+    std::cout.flush();
+    if (stdout_buffer->error() != 0) {
         std::cerr << "phasespace: error: cannot write '-' (standard output): "
-                  << (err != 0 ? std::strerror(err) : "write failed") << "\n";
+                  << std::strerror(stdout_buffer->error()) << "\n";
         return exit_code::unwritable;
     }
     return status;

@@ -66,7 +66,13 @@ void check_output_extension(const std::string& path,
         known += e;
     }
     std::string message = std::string(flag) + " '" + one_line(path) + "': ";
-    message += ext.empty() ? std::string("no file extension") : "'" + one_line(ext) + "' files";
+    if (ext.empty()) {
+        message += "no file extension";
+    } else {
+        message += '\'';
+        message += one_line(ext);
+        message += "' files";
+    }
     message += " cannot be written by " + std::string(command) + " (it writes " + known;
     message += folder_ok ? std::string("; end a folder's name with /)") : std::string(")");
     throw InvalidInput(message);

@@ -10,6 +10,7 @@
 #include <cstring>
 #include <map>
 #include <mutex>
+#include <new>
 #include <utility>
 
 #include "core/error.h"
@@ -53,7 +54,9 @@ void remember(const struct stat& st, const std::filesystem::path& path) {
     std::string message = path.string();
     message += ": the ";
     message += what;
-    std::string reason = "larger than " + byte_size_text(cap) + " (the limit for a ";
+    std::string reason = "larger than ";
+    reason += byte_size_text(cap);
+    reason += " (the limit for a ";
     reason += what;
     reason += ")";
     message += " is " + reason;
@@ -108,11 +111,26 @@ std::string byte_size_text(std::size_t bytes) {
     return buf;
 }
 
+static std::string read_bounded_unguarded(const std::filesystem::path& path,
+                                          const BoundedRead& how);
+
 std::string read_bounded(const std::filesystem::path& path, InputKind kind) {
     return read_bounded(path, BoundedRead{input_name(kind), input_cap(kind), 0, {}});
 }
 
 std::string read_bounded(const std::filesystem::path& path, const BoundedRead& how) {
+    try {
+        return read_bounded_unguarded(path, how);
+    } catch (const std::bad_alloc&) {
+        std::string message = path.string();
+        message += ": out of memory reading the ";
+        message += how.what;
+        throw Error(message + " (at most " + byte_size_text(how.cap) + ")", exit_code::failure);
+    }
+}
+
+static std::string read_bounded_unguarded(const std::filesystem::path& path,
+                                          const BoundedRead& how) {
     if (path.empty()) cannot(path, how.what, "empty path", 0);
     const int fd = ::open(path.c_str(), O_RDONLY | O_CLOEXEC | O_NONBLOCK);
     if (fd < 0) cannot(path, how.what, errno);

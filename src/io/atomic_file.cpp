@@ -71,8 +71,12 @@ void refuse_input(const std::filesystem::path& path, std::string_view flag) {
     if (input.empty()) return;
     std::string message(flag);
     if (!message.empty()) message += ' ';
-    message += "'" + path.string() + "': the output is the input '" + input +
-               "' of this command (refused: writing it would destroy the input)";
+    // appended piecewise: GCC 12 -O3 reports a false -Wrestrict for "'" + std::string
+    message += '\'';
+    message += path.string();
+    message += "': the output is the input '";
+    message += input;
+    message += "' of this command (refused: writing it would destroy the input)";
     throw InvalidInput(message);
 }
 

@@ -14,6 +14,7 @@
 #include <cstring>
 #include <limits>
 #include <memory>
+#include <new>
 #include <optional>
 #include <string>
 #include <string_view>
@@ -459,13 +460,26 @@ void write_png(const std::filesystem::path& path, const Image& image, const PngO
 Image decode_png(std::span<const std::byte> bytes, const std::string& name) {
     const std::span<const unsigned char> png = as_bytes(bytes);
     check_structure(png, name);
-    return decode_spng(png, name);
+    try {
+        return decode_spng(png, name);
+    } catch (const std::bad_alloc&) {
+        // the allocation's purpose is known here: name it, not "std::bad_alloc"
+        std::string size = "?";
+        if (png.size() >= 24) {
+            size =
+                std::to_string(read_be32(&png[16])) + " x " + std::to_string(read_be32(&png[20]));
+        }
+        throw Error("out of memory decoding PNG '" + name + "' (" + size + " pixels as RGBA8)",
+                    exit_code::failure);
+    }
 }
 
 namespace {
 
-/// The most bytes a PNG file with this IHDR can need: its pixel rows at the header's depth,
-/// deflate's stored-block overhead and 16 MiB of ancillary chunks (text, ICC profile).
+/// The most bytes a PNG file with this IHDR may have: its pixel rows as 16-bit RGBA (the most
+/// any colour type needs) stored uncompressed, the framing of IDAT chunks and 16 MiB of
+/// ancillary chunks (text, ICC profile). Refuses, before anything else is read, a file that
+/// is not a PNG or whose header has more pixels than are read.
 std::size_t file_cap_from_header(std::string_view head, const std::string& name) {
     const auto* png = reinterpret_cast<const unsigned char*>(head.data());
     if (head.size() < sizeof kSignature || std::memcmp(png, kSignature, 8) != 0) {
@@ -482,7 +496,8 @@ std::size_t file_cap_from_header(std::string_view head, const std::string& name)
                        " pixels, 16384 x 16384, are read)");
     }
     const std::uint64_t raw = height * (1 + (width * 4 * 16 + 7) / 8);  // RGBA at 16 bit
-    return static_cast<std::size_t>(raw + raw / 4096 + 1024 + kMaxChunkBytes);
+    // IDAT chunks of 192 bytes or more: their 12 bytes of framing are at most 1/16 of the data
+    return static_cast<std::size_t>(raw + raw / 16 + 1024 + kMaxChunkBytes);
 }
 
 }  // namespace
@@ -500,6 +515,39 @@ std::vector<std::byte> read_png_bytes(const std::filesystem::path& path, const s
     }
     const auto* data = reinterpret_cast<const std::byte*>(bytes.data());
     return std::vector<std::byte>(data, data + bytes.size());
+}
+
+PngHeader read_png_header(const std::filesystem::path& path) {
+    const std::string name = path.string();
+    const int fd = ::open(path.c_str(), O_RDONLY | O_CLOEXEC | O_NONBLOCK);
+    if (fd < 0) unreadable(UnreadableImage::Reason::missing, name, std::strerror(errno));
+    struct Closer {
+        int fd;
+        ~Closer() { ::close(fd); }
+    } closer{fd};
+    struct stat st {};
+    if (::fstat(fd, &st) == 0 && S_ISDIR(st.st_mode)) {
+        unreadable(UnreadableImage::Reason::missing, name, "it is a folder");
+    }
+    ::fcntl(fd, F_SETFL, ::fcntl(fd, F_GETFL) & ~O_NONBLOCK);
+    unsigned char head[33];
+    std::size_t done = 0;
+    while (done < sizeof head) {
+        const ssize_t n = ::read(fd, head + done, sizeof head - done);
+        if (n < 0 && errno == EINTR) continue;
+        if (n < 0) unreadable(UnreadableImage::Reason::missing, name, std::strerror(errno));
+        if (n == 0) break;
+        done += static_cast<std::size_t>(n);
+    }
+    if (done < 8 || std::memcmp(head, kSignature, 8) != 0) {
+        unreadable(UnreadableImage::Reason::not_png, name, "not a PNG file (no PNG signature)");
+    }
+    if (done < sizeof head) unreadable(UnreadableImage::Reason::truncated, name, "truncated");
+    if (read_be32(head + 8) != 13 || std::memcmp(head + 12, "IHDR", 4) != 0) {
+        unreadable(UnreadableImage::Reason::corrupt, name, "corrupt (first chunk is not IHDR)");
+    }
+    (void)file_cap_from_header(std::string_view(reinterpret_cast<const char*>(head), done), name);
+    return {read_be32(head + 16), read_be32(head + 20), head[24], head[25]};
 }
 
 Image read_png(const std::filesystem::path& path) {

@@ -4,6 +4,7 @@
 // chunk-structure checks for one-line messages, then libspng, which is made for untrusted files).
 
 #include <cstddef>
+#include <cstdint>
 #include <filesystem>
 #include <span>
 #include <string>
@@ -61,6 +62,18 @@ Image decode_png(std::span<const std::byte> bytes, const std::string& name = "<m
 /// file may hold no more than the header's pixels can need; a FIFO or pipe works.
 std::vector<std::byte> read_png_bytes(const std::filesystem::path& path,
                                       const std::string& name = "");
+
+/// The IHDR fields of a PNG file: what a frame must share with the first of a sequence.
+struct PngHeader {
+    std::uint32_t width = 0, height = 0;
+    unsigned bit_depth = 0, colour_type = 0;
+    bool operator==(const PngHeader&) const = default;
+};
+
+/// Reads only the signature and IHDR of the PNG file at `path` (33 bytes, whatever the file's
+/// size: a device or a huge file costs nothing); throws UnreadableImage naming the file for a
+/// file that cannot be opened, is not a PNG or starts with no valid IHDR.
+PngHeader read_png_header(const std::filesystem::path& path);
 
 /// Reads the PNG file at `path` into RGBA8; throws UnreadableImage naming the file.
 Image read_png(const std::filesystem::path& path);

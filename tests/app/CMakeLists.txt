@@ -38,6 +38,12 @@ phasespace_add_test(phasespace_fault_tests
 target_compile_definitions(phasespace_fault_tests PRIVATE PHASESPACE_EXE="$<TARGET_FILE:phasespace>")
 add_dependencies(phasespace_fault_tests phasespace)
 
+phasespace_add_test(phasespace_harden_tests
+  SOURCES harden_test.cpp
+  LIBRARIES phasespace_core GTest::gmock)
+target_compile_definitions(phasespace_harden_tests PRIVATE PHASESPACE_EXE="$<TARGET_FILE:phasespace>")
+add_dependencies(phasespace_harden_tests phasespace)
+
 # An exception no layer turned into an Error (here std::bad_alloc: the 10000 springs x 3001
 # samples of this run need more than the 400 MB the address space is capped at) is still one
 # line and the environment's exit code. Not under the sanitizers, which reserve terabytes.

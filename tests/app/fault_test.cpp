@@ -187,7 +187,7 @@ TEST(Faults, AMissingOrBrokenShaderOverrideIsReportedByFile) {
     r = test::run_to_end({"render", "orbit.toml", "-o", "out", "--shader-dir", "partial"}, dir,
                          dir / "logs");
     expect_error(r, 3, "partial/");
-    EXPECT_THAT(r.err, HasSubstr(": cannot read shader file"));
+    EXPECT_THAT(r.err, HasSubstr(": cannot read the shader file (No such file or directory)"));
 
     std::filesystem::copy(kSource / "shaders", dir / "broken");
     std::ofstream(dir / "broken" / "polyline.frag", std::ios::app) << "\nthis is not GLSL\n";

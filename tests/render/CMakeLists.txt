@@ -34,7 +34,7 @@ endforeach()
 add_test(NAME phasespace_info_missing_shader_dir COMMAND phasespace info)
 set_tests_properties(phasespace_info_missing_shader_dir PROPERTIES
   ENVIRONMENT "PHASESPACE_SHADER_DIR=/nonexistent-shader-dir;${render_lsan}"
-  PASS_REGULAR_EXPRESSION "^phasespace: error: /nonexistent-shader-dir/polyline.vert: cannot read shader file\n$")
+  PASS_REGULAR_EXPRESSION "^phasespace: error: \\$PHASESPACE_SHADER_DIR /nonexistent-shader-dir: no such folder\n$")
 
 # libGL must never be linked: before libOSMesa it turns every GL call into a silent no-op.
 add_test(NAME phasespace_links_no_libGL
