@@ -132,7 +132,8 @@ std::string read_bounded(const std::filesystem::path& path, const BoundedRead& h
 static std::string read_bounded_unguarded(const std::filesystem::path& path,
                                           const BoundedRead& how) {
     if (path.empty()) cannot(path, how.what, "empty path", 0);
-    const int fd = ::open(path.c_str(), O_RDONLY | O_CLOEXEC | O_NONBLOCK);
+    // a FIFO's open waits for its writer (a non-blocking open would read an early EOF)
+    const int fd = ::open(path.c_str(), O_RDONLY | O_CLOEXEC);
     if (fd < 0) cannot(path, how.what, errno);
     struct Closer {
         int fd;
@@ -141,9 +142,6 @@ static std::string read_bounded_unguarded(const std::filesystem::path& path,
     struct stat st {};
     if (::fstat(fd, &st) != 0) cannot(path, how.what, errno);
     if (S_ISDIR(st.st_mode)) cannot(path, how.what, "it is a folder", 0);
-    // O_NONBLOCK only kept open() of a FIFO without a writer from blocking; reads block
-    const int flags = ::fcntl(fd, F_GETFL);
-    if (flags >= 0) ::fcntl(fd, F_SETFL, flags & ~O_NONBLOCK);
     std::size_t cap = how.cap;
     if (S_ISREG(st.st_mode) && static_cast<std::size_t>(st.st_size) > cap && !how.cap_from_header) {
         too_large(path, how.what, cap);

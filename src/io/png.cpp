@@ -519,7 +519,7 @@ std::vector<std::byte> read_png_bytes(const std::filesystem::path& path, const s
 
 PngHeader read_png_header(const std::filesystem::path& path) {
     const std::string name = path.string();
-    const int fd = ::open(path.c_str(), O_RDONLY | O_CLOEXEC | O_NONBLOCK);
+    const int fd = ::open(path.c_str(), O_RDONLY | O_CLOEXEC);
     if (fd < 0) unreadable(UnreadableImage::Reason::missing, name, std::strerror(errno));
     struct Closer {
         int fd;
@@ -529,7 +529,6 @@ PngHeader read_png_header(const std::filesystem::path& path) {
     if (::fstat(fd, &st) == 0 && S_ISDIR(st.st_mode)) {
         unreadable(UnreadableImage::Reason::missing, name, "it is a folder");
     }
-    ::fcntl(fd, F_SETFL, ::fcntl(fd, F_GETFL) & ~O_NONBLOCK);
     unsigned char head[33];
     std::size_t done = 0;
     while (done < sizeof head) {
