@@ -13,6 +13,7 @@
 
 #include "app/commands.h"
 #include "app/options.h"
+#include "core/bounded_read.h"
 #include "core/error.h"
 #include "core/malloc_tuning.h"
 #include "core/streams.h"
@@ -92,6 +93,8 @@ int main(int argc, char** argv) {
     // before anything opens a file: closed fds 0-2 onto /dev/null, SIGPIPE and SIGXFSZ ignored
     // (a failed write is then an error with its errno, exit code 4, not a kill)
     core::prepare_standard_streams();
+    // the process is one run: every input read is remembered so no output replaces it
+    const RunScope run;
     // never destroyed: std::cout is flushed after main returns, through this buffer
     auto* stdout_buffer = new StdoutBuffer;
     std::cout.rdbuf(stdout_buffer);

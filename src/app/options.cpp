@@ -57,6 +57,9 @@ void check_output_extension(const std::string& path,
     if (io::is_stream_output(path)) return;
     if (folder_ok && names_a_folder(path)) return;
     const std::string ext = std::filesystem::path(path).extension().string();
+    // a command that writes one file takes a name without an extension as it is (an existing
+    // folder of that name is its write error)
+    if (!folder_ok && ext.empty()) return;
     for (const std::string_view e : extensions) {
         if (ext == e) return;
     }

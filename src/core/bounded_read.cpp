@@ -21,6 +21,8 @@ namespace {
 struct Inputs {
     std::mutex mutex;
     std::map<std::pair<dev_t, ino_t>, std::string> files;
+    std::map<std::string, std::string> outputs;  ///< claimed output key -> its name
+    int runs = 0;                                ///< active RunScopes
 };
 
 Inputs& inputs() {
@@ -33,7 +35,7 @@ void remember(const struct stat& st, const std::filesystem::path& path) {
     if (!S_ISREG(st.st_mode)) return;
     Inputs& in = inputs();
     const std::lock_guard lock(in.mutex);
-    in.files.emplace(std::pair{st.st_dev, st.st_ino}, path.string());
+    if (in.runs > 0) in.files.emplace(std::pair{st.st_dev, st.st_ino}, path.string());
 }
 
 [[noreturn]] void cannot(const std::filesystem::path& path, std::string_view what,
@@ -201,6 +203,28 @@ std::string read_tail(const std::filesystem::path& path, std::size_t bytes) {
     }
     out.resize(done);
     return out;
+}
+
+RunScope::RunScope() {
+    Inputs& in = inputs();
+    const std::lock_guard lock(in.mutex);
+    ++in.runs;
+}
+
+RunScope::~RunScope() {
+    Inputs& in = inputs();
+    const std::lock_guard lock(in.mutex);
+    if (--in.runs > 0) return;
+    in.files.clear();
+    in.outputs.clear();
+}
+
+std::string claim_output_key(const std::string& key, const std::string& shown) {
+    Inputs& in = inputs();
+    const std::lock_guard lock(in.mutex);
+    if (in.runs == 0) return {};
+    const auto [it, fresh] = in.outputs.emplace(key, shown);
+    return fresh ? std::string() : it->second;
 }
 
 void note_input(const std::filesystem::path& path) {

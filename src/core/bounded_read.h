@@ -68,6 +68,22 @@ std::string byte_size_text(std::size_t bytes);
 /// a bounded tail of a log that may be of any size.
 std::string read_tail(const std::filesystem::path& path, std::size_t bytes);
 
+/// A run of a command: inputs are remembered and outputs claimed only while one is active
+/// (main holds one for the whole process; golden's run_golden holds its own, so a test or tool
+/// calling it in-process is unaffected by what it read). When the outermost ends, what was
+/// read and claimed is forgotten.
+class RunScope {
+  public:
+    RunScope();
+    ~RunScope();
+    RunScope(const RunScope&) = delete;
+    RunScope& operator=(const RunScope&) = delete;
+};
+
+/// Claims the output `key` (a device + inode or a path, see io::claim_output) for this run
+/// under the name `shown`; returns "" or the name of the output that claimed it before.
+std::string claim_output_key(const std::string& key, const std::string& shown);
+
 /// Records `path` (if it exists) as an input of this run, as read_bounded does for what it
 /// reads: for inputs read by someone else (a child process, a library).
 void note_input(const std::filesystem::path& path);

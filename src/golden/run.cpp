@@ -137,13 +137,15 @@ std::vector<const Case*> select_cases(const Manifest& m, const std::vector<std::
 
 RunSummary run_golden(const Manifest& m, const RunParams& params, const ImageMaker& make,
                       std::ostream& console) {
+    // what this run read and claimed is forgotten when it returns (a caller may run again)
+    const RunScope scope;
     const std::vector<const Case*> cases = select_cases(m, params.filters);
     const auto check_stop = [&](const std::string& what) { params.stop.throw_if_requested(what); };
     Fingerprints fingerprints = read_fingerprints(m.fingerprint);
     const bool may_create = params.update != UpdateMode::none && !params.ci;
     if (may_create) {
         // before any work: no baseline may replace the manifest, the fingerprint file, a scene
-        // or a file a command names, and no two cases may share one
+        // or a file a command names (two cases may share a baseline: two ways to one image)
         for (const Case* c : cases) {
             if (c->kind == CaseKind::scene) note_input(c->scene);
             for (const std::string& a : c->argv) {
@@ -154,7 +156,7 @@ RunSummary run_golden(const Manifest& m, const RunParams& params, const ImageMak
                 }
             }
         }
-        for (const Case* c : cases) io::claim_output(c->baseline, c->where + ": baseline");
+        for (const Case* c : cases) io::refuse_input(c->baseline, c->where + ": baseline");
     }
     RunSummary summary;
     for (const Case* cp : cases) {

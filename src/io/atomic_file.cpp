@@ -64,7 +64,7 @@ std::filesystem::path link_target(const std::filesystem::path& path) {
 }
 
 /// Refuses `path` when it is a file this run has read; `flag` names the option in the message.
-void refuse_input(const std::filesystem::path& path, std::string_view flag) {
+void refuse_input_path(const std::filesystem::path& path, std::string_view flag) {
     struct stat st {};
     if (::stat(path.c_str(), &st) != 0 || !S_ISREG(st.st_mode)) return;
     const std::string input = input_path(st.st_dev, st.st_ino);
@@ -80,17 +80,11 @@ void refuse_input(const std::filesystem::path& path, std::string_view flag) {
     throw InvalidInput(message);
 }
 
-struct Claims {
-    std::mutex mutex;
-    std::map<std::string, std::string> outputs;  ///< file key -> flag and path as given
-};
-
-Claims& claims() {
-    static Claims* all = new Claims;  // used until exit, from any thread
-    return *all;
-}
-
 }  // namespace
+
+void refuse_input(const std::filesystem::path& path, std::string_view flag) {
+    refuse_input_path(path, flag);
+}
 
 bool is_stream_output(const std::filesystem::path& path) {
     if (path == "-" || own_fd(path) >= 0) return true;
@@ -106,7 +100,7 @@ void claim_output(const std::filesystem::path& path, std::string_view flag) {
             throw InvalidInput(shown + ": a control character in the path");
         }
     }
-    refuse_input(path, flag);
+    refuse_input_path(path, flag);
     std::string key;
     if (path == "-" || own_fd(path) == STDOUT_FILENO) {
         key = "fd:1";
@@ -123,11 +117,8 @@ void claim_output(const std::filesystem::path& path, std::string_view flag) {
                   std::filesystem::weakly_canonical(std::filesystem::absolute(path), ec).string();
         }
     }
-    Claims& c = claims();
-    const std::lock_guard lock(c.mutex);
-    const auto [it, fresh] = c.outputs.emplace(key, shown);
-    if (!fresh) {
-        throw InvalidInput(shown + ": the same file as the output " + it->second +
+    if (const std::string before = claim_output_key(key, shown); !before.empty()) {
+        throw InvalidInput(shown + ": the same file as the output " + before +
                            " of this run (refused: one would overwrite the other)");
     }
 }
@@ -146,7 +137,7 @@ AtomicFile::AtomicFile(std::filesystem::path destination, InputReplace replace)
         if (own == STDOUT_FILENO) core::claim_stdout();
         return;
     }
-    if (replace == InputReplace::refused) refuse_input(destination_, "");
+    if (replace == InputReplace::refused) refuse_input_path(destination_, "");
     // a symlink is written through: the temporary file goes beside its target
     const fs::path target = link_target(destination_);
     struct stat st {};

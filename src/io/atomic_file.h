@@ -26,6 +26,10 @@ enum class InputReplace { refused, allowed };
 /// of the run, or is the same file as an output claimed before.
 void claim_output(const std::filesystem::path& path, std::string_view flag);
 
+/// The input half of claim_output: throws InvalidInput naming `flag` when `path` is a file
+/// this run has read (for outputs that several producers may share, such as golden baselines).
+void refuse_input(const std::filesystem::path& path, std::string_view flag);
+
 /// Whether `path` names a stream rather than a file to be replaced: the process's standard
 /// output or error, an fd, an existing character device, FIFO or socket. Nothing but the
 /// output's bytes may then go to stdout when it is stdout (see core/streams.h).

@@ -218,7 +218,9 @@ json parse_json_object(std::string_view line) {
     json j;
     try {
         j = json::parse(line);
-    } catch (const json::parse_error& e) {
+    } catch (const json::exception& e) {
+        // parse_error, and out_of_range for a number past a double (1e3080; found by
+        // tests/fuzz/command_fuzz.cpp)
         std::string what = e.what();
         if (const std::size_t at = what.find("] "); at != std::string::npos) what.erase(0, at + 2);
         throw InvalidInput("invalid JSON: " + what);

@@ -15,6 +15,7 @@
 #include "fuzz_checks.h"
 #include "io/png.h"
 #include "scene/scene.h"
+#include "session/session_commands.h"
 #include "toml/guard.h"
 
 namespace phasespace::fuzz {
@@ -68,6 +69,21 @@ TEST(FuzzRegressions, EveryKeptSceneInputIsHandledAsDocumented) {
 
 TEST(FuzzRegressions, EveryKeptOverrideInputIsHandledAsDocumented) {
     replay("set", [](const std::string& s) { check_overrides(s); });
+}
+
+TEST(FuzzRegressions, EveryKeptCommandInputIsHandledAsDocumented) {
+    replay("command", [](const std::string& s) { check_commands(s); });
+}
+
+// command (found in seconds): a JSON number past a double escaped parse_json_command as
+// nlohmann's out_of_range instead of an InvalidInput naming it.
+TEST(FuzzRegressions, AJsonNumberPastADoubleIsInvalidJson) {
+    try {
+        (void)session::parse_json_command(R"({"cmd":"set","key":"sim.dt","value":1e3080})");
+        ADD_FAILURE() << "accepted";
+    } catch (const InvalidInput& e) {
+        EXPECT_EQ(std::string(e.what()), "invalid JSON: number overflow parsing '1e3080'");
+    }
 }
 
 TEST(FuzzRegressions, EveryKeptPngInputIsHandledAsDocumented) {

@@ -198,7 +198,21 @@ TEST(BoundedPng, AFileLargerThanItsHeaderCanNeedIsRefusedBeforeItIsAllRead) {
 // ------------------------------------------------------------------------------------------
 // Outputs
 
+TEST(Outputs, OutsideARunNothingIsRememberedAndARunForgetsWhenItEnds) {
+    const auto dir = scratch_dir("out-scope");
+    std::ofstream(dir / "in.png") << "x";
+    (void)read_bounded(dir / "in.png", InputKind::scene);  // no run: a library caller
+    io::claim_output(dir / "in.png", "-o");
+    {
+        const RunScope run;
+        (void)read_bounded(dir / "in.png", InputKind::scene);
+        EXPECT_THROW(io::claim_output(dir / "in.png", "-o"), InvalidInput);
+    }
+    io::claim_output(dir / "in.png", "-o");  // the run ended: forgotten
+}
+
 TEST(Outputs, AnOutputThatIsAnInputIsRefusedAndReplacingItCanBeAllowed) {
+    const RunScope run;  // as main holds for a command
     const auto dir = scratch_dir("out-input");
     std::ofstream(dir / "in.toml") << "[sim]\n";
     (void)read_bounded(dir / "in.toml", InputKind::scene);
@@ -217,6 +231,7 @@ TEST(Outputs, AnOutputThatIsAnInputIsRefusedAndReplacingItCanBeAllowed) {
 }
 
 TEST(Outputs, TwoOutputsThatAreOneFileAreRefusedAndEmptyOrControlCharactersToo) {
+    const RunScope run;
     const auto dir = scratch_dir("out-twice");
     io::claim_output(dir / "x" / "a.png", "-o");
     EXPECT_NE(message_of([&] {
