@@ -69,6 +69,12 @@ void refuse_input_path(const std::filesystem::path& path, std::string_view flag)
     if (::stat(path.c_str(), &st) != 0 || !S_ISREG(st.st_mode)) return;
     const std::string input = input_path(st.st_dev, st.st_ino);
     if (input.empty()) return;
+    // an input deleted or replaced since (a watched scene saved by rename) no longer owns its
+    // inode, which the file system may give to a new file
+    struct stat now {};
+    if (::stat(input.c_str(), &now) != 0 || now.st_dev != st.st_dev || now.st_ino != st.st_ino) {
+        return;
+    }
     std::string message(flag);
     if (!message.empty()) message += ' ';
     // appended piecewise: GCC 12 -O3 reports a false -Wrestrict for "'" + std::string
