@@ -14,11 +14,13 @@
 #include <cstring>
 #include <limits>
 #include <memory>
+#include <new>
 #include <optional>
 #include <string>
 #include <string_view>
 #include <vector>
 
+#include "core/bounded_read.h"
 #include "core/check.h"
 #include "core/limits.h"
 #include "io/atomic_file.h"
@@ -458,34 +460,97 @@ void write_png(const std::filesystem::path& path, const Image& image, const PngO
 Image decode_png(std::span<const std::byte> bytes, const std::string& name) {
     const std::span<const unsigned char> png = as_bytes(bytes);
     check_structure(png, name);
-    return decode_spng(png, name);
+    try {
+        return decode_spng(png, name);
+    } catch (const std::bad_alloc&) {
+        // the allocation's purpose is known here: name it, not "std::bad_alloc"
+        std::string size = "?";
+        if (png.size() >= 24) {
+            size =
+                std::to_string(read_be32(&png[16])) + " x " + std::to_string(read_be32(&png[20]));
+        }
+        throw Error("out of memory decoding PNG '" + name + "' (" + size + " pixels as RGBA8)",
+                    exit_code::failure);
+    }
 }
 
-Image read_png(const std::filesystem::path& path) {
-    const auto fail = [&](const std::string& why) -> void {
-        throw UnreadableImage(UnreadableImage::Reason::missing,
-                              "cannot read PNG '" + path.string() + "': " + why);
-    };
+namespace {
+
+/// The most bytes a PNG file with this IHDR may have: its pixel rows as 16-bit RGBA (the most
+/// any colour type needs) stored uncompressed, the framing of IDAT chunks and 16 MiB of
+/// ancillary chunks (text, ICC profile). Refuses, before anything else is read, a file that
+/// is not a PNG or whose header has more pixels than are read.
+std::size_t file_cap_from_header(std::string_view head, const std::string& name) {
+    const auto* png = reinterpret_cast<const unsigned char*>(head.data());
+    if (head.size() < sizeof kSignature || std::memcmp(png, kSignature, 8) != 0) {
+        unreadable(UnreadableImage::Reason::not_png, name, "not a PNG file (no PNG signature)");
+    }
+    constexpr std::size_t kUnknown = std::size_t{64} << 20;  // the decoder reports what is wrong
+    if (head.size() < 33 || std::memcmp(png + 12, "IHDR", 4) != 0) return kUnknown;
+    const std::uint64_t width = read_be32(png + 16), height = read_be32(png + 20);
+    if (static_cast<double>(width) * static_cast<double>(height) >
+        static_cast<double>(kMaxPixels)) {
+        unreadable(UnreadableImage::Reason::corrupt, name,
+                   "too large (" + std::to_string(width) + " x " + std::to_string(height) +
+                       " pixels; at most " + std::to_string(kMaxPixels) +
+                       " pixels, 16384 x 16384, are read)");
+    }
+    const std::uint64_t raw = height * (1 + (width * 4 * 16 + 7) / 8);  // RGBA at 16 bit
+    // IDAT chunks of 192 bytes or more: their 12 bytes of framing are at most 1/16 of the data
+    return static_cast<std::size_t>(raw + raw / 16 + 1024 + kMaxChunkBytes);
+}
+
+}  // namespace
+
+std::vector<std::byte> read_png_bytes(const std::filesystem::path& path, const std::string& name) {
+    const std::string shown = name.empty() ? path.string() : name;
+    std::string bytes;
+    try {
+        bytes = read_bounded(
+            path, BoundedRead{"PNG", input_cap(InputKind::image), 33, [&](std::string_view head) {
+                                  return file_cap_from_header(head, shown);
+                              }});
+    } catch (const InputError& e) {
+        unreadable(UnreadableImage::Reason::missing, shown, e.reason());
+    }
+    const auto* data = reinterpret_cast<const std::byte*>(bytes.data());
+    return std::vector<std::byte>(data, data + bytes.size());
+}
+
+PngHeader read_png_header(const std::filesystem::path& path) {
+    const std::string name = path.string();
     const int fd = ::open(path.c_str(), O_RDONLY | O_CLOEXEC);
-    if (fd < 0) fail(std::strerror(errno));
+    if (fd < 0) unreadable(UnreadableImage::Reason::missing, name, std::strerror(errno));
     struct Closer {
         int fd;
         ~Closer() { ::close(fd); }
     } closer{fd};
     struct stat st {};
-    if (::fstat(fd, &st) != 0) fail(std::strerror(errno));
-    if (!S_ISREG(st.st_mode)) fail("not a regular file");
-    std::vector<std::byte> bytes(static_cast<std::size_t>(st.st_size));
+    if (::fstat(fd, &st) == 0 && S_ISDIR(st.st_mode)) {
+        unreadable(UnreadableImage::Reason::missing, name, "it is a folder");
+    }
+    unsigned char head[33];
     std::size_t done = 0;
-    while (done < bytes.size()) {
-        const ssize_t n = ::read(fd, bytes.data() + done, bytes.size() - done);
+    while (done < sizeof head) {
+        const ssize_t n = ::read(fd, head + done, sizeof head - done);
         if (n < 0 && errno == EINTR) continue;
-        if (n < 0) fail(std::strerror(errno));
+        if (n < 0) unreadable(UnreadableImage::Reason::missing, name, std::strerror(errno));
         if (n == 0) break;
         done += static_cast<std::size_t>(n);
     }
-    bytes.resize(done);
-    return decode_png(bytes, path.string());
+    if (done < 8 || std::memcmp(head, kSignature, 8) != 0) {
+        unreadable(UnreadableImage::Reason::not_png, name, "not a PNG file (no PNG signature)");
+    }
+    if (done < sizeof head) unreadable(UnreadableImage::Reason::truncated, name, "truncated");
+    if (read_be32(head + 8) != 13 || std::memcmp(head + 12, "IHDR", 4) != 0) {
+        unreadable(UnreadableImage::Reason::corrupt, name, "corrupt (first chunk is not IHDR)");
+    }
+    (void)file_cap_from_header(std::string_view(reinterpret_cast<const char*>(head), done), name);
+    return {read_be32(head + 16), read_be32(head + 20), head[24], head[25]};
+}
+
+Image read_png(const std::filesystem::path& path) {
+    return decode_png(read_png_bytes(path), path.string());
 }
 
 }  // namespace phasespace::io

@@ -4,6 +4,7 @@
 // chunk-structure checks for one-line messages, then libspng, which is made for untrusted files).
 
 #include <cstddef>
+#include <cstdint>
 #include <filesystem>
 #include <span>
 #include <string>
@@ -55,6 +56,24 @@ void write_png(const std::filesystem::path& path, const Image& image,
 /// or more than 2^24 pixels a side, rejected from its header before anything is allocated, and
 /// for a palette index beyond the PLTE. Safe to call from several threads at once.
 Image decode_png(std::span<const std::byte> bytes, const std::string& name = "<memory>");
+
+/// The bytes of the PNG file at `path` (`name` in messages, the path when empty), read through
+/// the bounded reader (core/bounded_read.h): the signature and IHDR are read first and the
+/// file may hold no more than the header's pixels can need; a FIFO or pipe works.
+std::vector<std::byte> read_png_bytes(const std::filesystem::path& path,
+                                      const std::string& name = "");
+
+/// The IHDR fields of a PNG file: what a frame must share with the first of a sequence.
+struct PngHeader {
+    std::uint32_t width = 0, height = 0;
+    unsigned bit_depth = 0, colour_type = 0;
+    bool operator==(const PngHeader&) const = default;
+};
+
+/// Reads only the signature and IHDR of the PNG file at `path` (33 bytes, whatever the file's
+/// size: a device or a huge file costs nothing); throws UnreadableImage naming the file for a
+/// file that cannot be opened, is not a PNG or starts with no valid IHDR.
+PngHeader read_png_header(const std::filesystem::path& path);
 
 /// Reads the PNG file at `path` into RGBA8; throws UnreadableImage naming the file.
 Image read_png(const std::filesystem::path& path);

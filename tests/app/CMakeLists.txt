@@ -47,6 +47,11 @@ if(NOT PHASESPACE_SANITIZE)
   target_compile_definitions(phasespace_budget_rss_tests PRIVATE PHASESPACE_EXE="$<TARGET_FILE:phasespace>")
   add_dependencies(phasespace_budget_rss_tests phasespace)
 endif()
+phasespace_add_test(phasespace_harden_tests
+  SOURCES harden_test.cpp
+  LIBRARIES phasespace_core GTest::gmock)
+target_compile_definitions(phasespace_harden_tests PRIVATE PHASESPACE_EXE="$<TARGET_FILE:phasespace>")
+add_dependencies(phasespace_harden_tests phasespace)
 
 # An exception no layer turned into an Error (here std::bad_alloc: the 10000 springs x 3001
 # samples of this run need more than the 400 MB the address space is capped at) is still one
