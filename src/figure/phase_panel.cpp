@@ -145,7 +145,8 @@ void add_energy_sketch(plot::Panel& p, const sim::Ensemble& start, const plot::T
         analysis::exact_amplitudes(start.m[0], start.k[0], start.q[0], start.v[0]);
     const double s = std::sqrt(0.5);
     const dvec2 out_at{aq * s, av * s}, in_at{-aq * s, -av * s};
-    const plot::Color gain = scheme_color("forward-euler"), lose = scheme_color("backward-euler");
+    const plot::Color gain = scheme_color("forward-euler", theme),
+                      lose = scheme_color("backward-euler", theme);
     p.arrows.push_back({out_at, out_at * 1.3, gain, 3.0f, 16});
     p.arrows.push_back({in_at, in_at * 0.7, lose, 3.0f, 16});
     p.notes.push_back({"outward = gaining energy", out_at * 1.33, true, text::HAlign::left,

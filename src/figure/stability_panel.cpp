@@ -49,10 +49,16 @@ plot::Panel stability_panel(const scene::Scene& s, const PanelInstance& in,
     const std::pair<double, double> xw{xl.first - wx, xl.second + wx},
         yw{yl.first - wy, yl.second + wy};
     // axes through the origin
-    p.series.push_back(
-        {{{xw.first, 0}, {xw.second, 0}}, {}, plot::with_alpha(theme.muted, 0.6f), 1.5f, 0, 0, ""});
-    p.series.push_back(
-        {{{0, yw.first}, {0, yw.second}}, {}, plot::with_alpha(theme.muted, 0.6f), 1.5f, 0, 0, ""});
+    for (const std::vector<glm::dvec2>& axis :
+         {std::vector<glm::dvec2>{{xw.first, 0}, {xw.second, 0}},
+          std::vector<glm::dvec2>{{0, yw.first}, {0, yw.second}}}) {
+        plot::Series line;
+        line.points = axis;
+        line.color = plot::with_alpha(theme.muted, 0.6f);
+        line.width = 1.5f;
+        line.guide = true;
+        p.series.push_back(std::move(line));
+    }
     // only schemes with a stability function R(z); coincident ones (same step on the linear
     // model) are drawn once with one legend entry
     std::vector<sim::SchemePtr> kept;
@@ -92,16 +98,17 @@ plot::Panel stability_panel(const scene::Scene& s, const PanelInstance& in,
         }
     }
     p.markers.push_back(spring_markers(s, theme));
-    std::string note = "shaded: stable, |R(\\lambda\\Delta t)| \\le 1";
+    // what the shading means is written inside each region ("stable"); the note names only
+    // the schemes that have no region
     if (!dropped.empty()) {
-        note += "; not drawn (partitioned, no R(z)): ";
+        std::string note = "not drawn (partitioned, no R(z)): ";
         for (std::size_t i = 0; i < dropped.size(); ++i) {
             if (i > 0) note += ", ";
             note += dropped[i];
         }
+        p.notes.push_back(
+            {note, {0.03, 0.04}, false, text::HAlign::left, text::VAlign::top, theme.muted, 0});
     }
-    p.notes.push_back(
-        {note, {0.03, 0.04}, false, text::HAlign::left, text::VAlign::top, theme.muted, 0});
     return p;
 }
 

@@ -456,8 +456,8 @@ vec2 legend_origin(Corner c, const Rect& r, vec2 size) {
                 top ? r.min.y + 10 : r.max.y - 10 - size.y);
 }
 
-/// How much a legend box at `lo` hides: curve segments crossing it (counted up to `limit`),
-/// a note under it as a million.
+/// How much a legend box at `lo` hides: the length of curve inside it (in 2 px samples) and
+/// the markers under it (counted up to `limit`), a note under it as a million.
 std::size_t legend_hides(const Panel& p, const PanelGeometry& g, vec2 lo, vec2 size,
                          const std::vector<text::TextBox>& notes, std::size_t limit) {
     const vec2 hi = lo + size;
@@ -467,6 +467,7 @@ std::size_t legend_hides(const Panel& p, const PanelGeometry& g, vec2 lo, vec2 s
     }
     const Rect box{lo, hi};
     for (const Series& ser : p.series) {  // segments through the box
+        if (ser.guide) continue;
         vec2 a = ser.points.empty() ? vec2(0) : g.to_pixel(ser.points[0]);
         for (std::size_t k = 1; k < ser.points.size() && n < limit; ++k) {
             const vec2 b = g.to_pixel(ser.points[k]);
@@ -474,9 +475,18 @@ std::size_t legend_hides(const Panel& p, const PanelGeometry& g, vec2 lo, vec2 s
             if (std::max(a.x, b.x) >= lo.x && std::min(a.x, b.x) <= hi.x &&
                 std::max(a.y, b.y) >= lo.y && std::min(a.y, b.y) <= hi.y && finite(a) &&
                 finite(b) && clip_segment(ca, cb, box)) {
-                ++n;
+                // by length (a sample every 2 px), so that one long segment counts as much
+                // as the many short ones of a curve drawn through the same place
+                n += std::max<std::size_t>(
+                    1, static_cast<std::size_t>(std::hypot(cb.x - ca.x, cb.y - ca.y) / 2));
             }
             a = b;
+        }
+    }
+    for (const Markers& m : p.markers) {  // marker centres in the box
+        for (std::size_t k = 0; k < m.points.size() && n < limit; ++k) {
+            const vec2 c = g.to_pixel(m.points[k]);
+            if (finite(c) && c.x >= lo.x && c.x <= hi.x && c.y >= lo.y && c.y <= hi.y) ++n;
         }
     }
     return n;

@@ -33,6 +33,8 @@ struct Series {
     /// drawn after them (the under pass), then the pieces in chunk order across all panels,
     /// then the rest (the over pass); an animation keeps the finished pieces in a layer.
     int chunk = -1;
+    /// A reference line (axes through the origin, a zero line), not data: a legend may cover it.
+    bool guide = false;
 };
 
 /// Markers at data points.

@@ -162,9 +162,9 @@ double slope_of(const std::string& label) {
 TEST(Convergence, FittedSlopesReadTheTheoreticalOrder) {
     const scene::Scene s = scene::load_scene(scene_file("convergence.toml"));
     const figure::SceneFigure fig = build(s);
-    ASSERT_EQ(fig.figure.panels.size(), 2u);
+    ASSERT_EQ(fig.figure.panels.size(), 3u);
     int lines = 0;
-    for (std::size_t k = 0; k < 2; ++k) {
+    for (std::size_t k = 0; k < fig.figure.panels.size(); ++k) {
         for (const plot::Series& ser : fig.figure.panels[k].series) {
             if (ser.label.empty()) continue;
             ++lines;
