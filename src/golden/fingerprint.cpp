@@ -3,10 +3,13 @@
 #include "core/bounded_read.h"
 
 #include <fstream>
+#include <optional>
 #include <sstream>
+#include <string>
 
 #include "golden/manifest.h"
 #include "io/atomic_file.h"
+#include "toml/guard.h"
 #include "toml/include.h"
 #include "toml/text.h"
 
@@ -48,6 +51,10 @@ Fingerprints read_fingerprints(const std::filesystem::path& path) {
     std::error_code ec;
     if (!std::filesystem::exists(path, ec)) return {};
     const std::string text = read_bounded(path, InputKind::manifest);
+    if (const std::optional<tomlio::TomlHazard> h = tomlio::find_toml_hazard(text)) {
+        throw ManifestError(path.string() + ":" + std::to_string(h->line) + ":" +
+                            std::to_string(h->column) + ": " + h->what);
+    }
     toml::table root;
     try {
         root = toml::parse(text, std::string_view(path.string()));

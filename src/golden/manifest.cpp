@@ -5,12 +5,15 @@
 #include <algorithm>
 #include <cmath>
 #include <fstream>
+#include <optional>
 #include <set>
 #include <span>
 #include <sstream>
+#include <string>
 
 #include "core/format.h"
 #include "core/text.h"
+#include "toml/guard.h"
 #include "toml/include.h"
 
 namespace phasespace::golden {
@@ -298,6 +301,11 @@ std::string Case::source_text() const {
 
 Manifest parse_manifest(std::string_view toml_text, const std::filesystem::path& path) {
     const Reader reader(path);
+    // what toml++ 3.3 must not see (toml/guard.h), refused as the scene parser refuses it
+    if (const std::optional<tomlio::TomlHazard> h = tomlio::find_toml_hazard(toml_text)) {
+        throw ManifestError(path.string() + ":" + std::to_string(h->line) + ":" +
+                            std::to_string(h->column) + ": " + one_line(h->what));
+    }
     toml::table root;
     try {
         root = toml::parse(toml_text, std::string_view(path.string()));

@@ -167,12 +167,14 @@ void check_commands(std::string_view text) {
         start = end + 1;
         try {
             const session::Command c = session::parse_command(line);
-            const std::string_view trimmed = trim(line, " \t\r");
+            // the language's whitespace (session_commands.cpp): space, tab, CR, LF, VT, FF
+            const std::string_view trimmed = trim(line, " \t\n\v\f\r");
             if (!c.name.empty()) {
                 if (!trimmed.starts_with(c.name)) {
                     violated("command name '" + c.name + "' is not the line's first word");
                 }
-                if (c.args != trim(c.args, " \t\r")) violated("arguments not trimmed: " + c.args);
+                if (c.args != trim(c.args, " \t\n\v\f\r"))
+                    violated("arguments not trimmed: " + c.args);
             }
         } catch (const InvalidInput& e) {
             check_message(e.what(), {""});

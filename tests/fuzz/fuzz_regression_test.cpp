@@ -13,6 +13,7 @@
 
 #include "core/error.h"
 #include "fuzz_checks.h"
+#include "golden/manifest.h"
 #include "io/png.h"
 #include "scene/scene.h"
 #include "session/session_commands.h"
@@ -73,6 +74,24 @@ TEST(FuzzRegressions, EveryKeptOverrideInputIsHandledAsDocumented) {
 
 TEST(FuzzRegressions, EveryKeptCommandInputIsHandledAsDocumented) {
     replay("command", [](const std::string& s) { check_commands(s); });
+}
+
+TEST(FuzzRegressions, EveryKeptManifestInputIsHandledAsDocumented) {
+    replay("manifest", [](const std::string& s) { check_manifest(s); });
+}
+
+// manifest (found in seconds): U+FEF5 outside a string reached toml++ 3.3's
+// __builtin_unreachable (UBSan: "execution reached an unreachable program point"); the golden
+// manifest and fingerprint parsers now run the scene parser's lexical guard first.
+TEST(FuzzRegressions, AManifestWithANonAsciiCharacterOutsideStringsIsRefusedWhereItIs) {
+    const std::string text = regression("manifest", "unicode-whitespace-u+fef5.toml");
+    try {
+        (void)golden::parse_manifest(text, "m.toml");
+        ADD_FAILURE() << "parsed";
+    } catch (const golden::ManifestError& e) {
+        EXPECT_EQ(std::string(e.what()).rfind("m.toml:2:1: ", 0), 0u) << e.what();
+        EXPECT_EQ(e.exit_code(), exit_code::usage);
+    }
 }
 
 // command (found in seconds): a JSON number past a double escaped parse_json_command as
