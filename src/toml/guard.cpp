@@ -2,6 +2,7 @@
 #include "core/text.h"
 
 #include <cstdint>
+#include <string>
 
 namespace phasespace::tomlio {
 namespace {
@@ -70,9 +71,38 @@ std::optional<TomlHazard> find_toml_hazard(std::string_view text) {
                before == '.';
     };
     char before = '\n';  // the last character outside strings on this line that is not a blank
+    // Where a value starts: after '=', and after '[' or ',' inside an array. There a character
+    // that opens neither a string, an array nor an inline table starts a bare value (a number,
+    // a boolean, a date), which toml++ scans up to a delimiter, through any quote: in
+    // `x = 1<~="...` the quote opens no string. Arrays and inline tables nest ('[' or '{').
+    std::string nesting;
+    const auto value_starts = [&] {
+        return before == '=' ||
+               ((before == '[' || before == ',') && !nesting.empty() && nesting.back() == '[');
+    };
+    const auto ends_bare = [](char c) {
+        return c == ' ' || c == '\t' || c == '\r' || c == '\n' || c == ',' || c == ']' ||
+               c == '}' || c == '#';
+    };
     std::size_t i = 0;
     while (i < n) {
         const char ch = text[i];
+        if (value_starts() && ch != '"' && ch != '\'' && ch != '[' && ch != '{' && !ends_bare(ch)) {
+            for (; i < n && !ends_bare(text[i]); ++i) {
+                if (!is_ascii(text[i])) {
+                    return hazard_at(text, i,
+                                     "outside a string or comment (TOML allows only ASCII there)");
+                }
+            }
+            before = 'v';  // a value ended: what follows on the line is no value start
+            continue;
+        }
+        if (ch == '[' || ch == '{') {
+            // an array or inline table in a value; '[' elsewhere starts a table header
+            nesting += value_starts() || ch == '{' ? ch : 'h';
+        } else if ((ch == ']' || ch == '}') && !nesting.empty()) {
+            nesting.pop_back();
+        }
         if ((ch == '"' || ch == '\'') && !opens_string(before)) {
             before = ch;
             ++i;

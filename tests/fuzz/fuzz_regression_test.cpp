@@ -225,6 +225,25 @@ TEST(FuzzRegressions, AQuoteAfterABareValueOpensNoString) {
                                  "d.\"\xcf\x89\" = 2\n  \"\xcf\x89\" = 3\n"));
 }
 
+// scene and manifest (found in seconds once the manifest target existed): a quote after a
+// second '=' inside a bare value (`4=1<~="...`) opened a string for the guard, not for toml++,
+// which scans the bare value on through the quote and reached its unreachable on U+FEDF.
+TEST(FuzzRegressions, AQuoteInsideABareValueOpensNoString) {
+    EXPECT_EQ(scene_error(regression("scene", "quote-inside-a-bare-value.toml")),
+              "f.toml:1:8: unexpected character U+FEDF outside a string or comment (TOML "
+              "allows only ASCII there)");
+    const auto hazard =
+        tomlio::find_toml_hazard(regression("manifest", "quote-inside-a-bare-value.toml"));
+    ASSERT_TRUE(hazard);
+    EXPECT_EQ(hazard->line, 1u);
+    EXPECT_EQ(hazard->column, 13u);
+    // strings in table headers, multi-line arrays and inline tables still take any text
+    EXPECT_FALSE(
+        tomlio::find_toml_hazard("[a.\"\xcf\x89\"]\nx = [\n  1,\n  \"\xcf\x89\",\n]\n"
+                                 "y = {k = \"\xcf\x89\", j = [1, \"\xcf\x89\"]}\n"
+                                 "[[b]]\nz = 1.5 # \xcf\x89\n"));
+}
+
 // The guard refuses nothing TOML allows: non-ASCII text in every kind of string and comment.
 TEST(FuzzRegressions, NonAsciiInStringsAndCommentsStillParses) {
     const scene::Scene s = scene::parse_scene(R"(# § comment
