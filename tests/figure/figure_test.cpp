@@ -11,42 +11,17 @@
 #include "figure/runs.h"
 #include "figure/scene_figure.h"
 #include "figure/schemes.h"
+#include "figure_fixture.h"
 #include "scene/scene.h"
 
 namespace phasespace {
 namespace {
 
-std::filesystem::path scene_file(const char* name) {
-    return std::filesystem::path(PHASESPACE_SOURCE_DIR) / "assets" / "scenes" / name;
-}
+using test::scene_file;
 
-/// Renders a lecture scene (smaller, for speed) and keeps its layout.
-struct Rendered {
-    io::Image image;
-    plot::FigureLayout layout;
-};
+using test::Rendered;
 
-/// One renderer (GL context) for the suite, released before the process exits: GL
-/// teardown from a static destructor runs after Mesa's own and crashes.
-class LectureFigures : public ::testing::Test {
-  protected:
-    static void SetUpTestSuite() { renderer_ = new figure::SceneRenderer(render::Backend::auto_); }
-    static void TearDownTestSuite() {
-        delete renderer_;
-        renderer_ = nullptr;
-    }
-    static Rendered render_scene(const char* name, std::vector<std::string> sets = {}) {
-        const scene::Scene s = scene::load_scene(scene_file(name), sets);
-        Rendered r;
-        r.image = renderer_->render(s);
-        r.layout = renderer_->last_layout();
-        return r;
-    }
-
-  private:
-    static figure::SceneRenderer* renderer_;
-};
-figure::SceneRenderer* LectureFigures::renderer_ = nullptr;
+class LectureFigures : public test::FigureSuite {};
 
 bool near_color(io::Rgba8 p, plot::Color c, int tolerance = 40) {
     auto ch = [](float v) { return static_cast<int>(std::lround(v * 255)); };

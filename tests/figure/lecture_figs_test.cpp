@@ -15,6 +15,7 @@
 #include "figure/runs.h"
 #include "figure/scene_figure.h"
 #include "figure/schemes.h"
+#include "figure_fixture.h"
 #include "plot/colormap.h"
 #include "scene/caption.h"
 #include "scene/scene.h"
@@ -23,9 +24,7 @@
 namespace phasespace {
 namespace {
 
-std::filesystem::path scene_file(const char* name) {
-    return std::filesystem::path(PHASESPACE_SOURCE_DIR) / "assets" / "scenes" / name;
-}
+using test::scene_file;
 
 figure::SceneFigure build(const scene::Scene& s) {
     return figure::build_scene_figure(s, figure::simulate_scene(s));
@@ -400,30 +399,14 @@ TEST(ColorMap, LightnessRisesMonotonicallyAndColoursAreInGamut) {
 
 // ---- rendered pixel facts ----------------------------------------------------------------------
 
-/// One renderer (GL context) for the suite, released before the process exits.
-class PartBFigures : public ::testing::Test {
-  protected:
-    struct Rendered {
-        io::Image image;
-        plot::FigureLayout layout;
-    };
-    static void SetUpTestSuite() { renderer_ = new figure::SceneRenderer(render::Backend::auto_); }
-    static void TearDownTestSuite() {
-        delete renderer_;
-        renderer_ = nullptr;
-    }
-    static Rendered render(const char* name, const std::vector<std::string>& sets = {}) {
-        const scene::Scene s = scene::load_scene(scene_file(name), sets);
-        Rendered r;
-        r.image = renderer_->render(s);
-        r.layout = renderer_->last_layout();
-        return r;
-    }
+using test::Rendered;
 
-  private:
-    static figure::SceneRenderer* renderer_;
+class PartBFigures : public test::FigureSuite {
+  protected:
+    static Rendered render(const char* name, const std::vector<std::string>& sets = {}) {
+        return render_scene(name, sets);
+    }
 };
-figure::SceneRenderer* PartBFigures::renderer_ = nullptr;
 
 bool near_color(io::Rgba8 p, plot::Color c, int tolerance = 40) {
     auto ch = [](float v) { return static_cast<int>(std::lround(v * 255)); };

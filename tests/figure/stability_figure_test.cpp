@@ -13,41 +13,23 @@
 #include "figure/runs.h"
 #include "figure/scene_figure.h"
 #include "figure/schemes.h"
+#include "figure_fixture.h"
 #include "scene/scene.h"
 
 namespace phasespace {
 namespace {
 
-std::filesystem::path scene_file(const char* name) {
-    return std::filesystem::path(PHASESPACE_SOURCE_DIR) / "assets" / "scenes" / name;
-}
+using test::scene_file;
 
-struct Rendered {
-    io::Image image;
-    plot::FigureLayout layout;
-    figure::SceneFigure built;
-};
+using test::Rendered;
 
-class StabilityFigures : public ::testing::Test {
+/// Renders and also builds the figure (its panels' series, notes and legends).
+class StabilityFigures : public test::FigureSuite {
   protected:
-    static void SetUpTestSuite() { renderer_ = new figure::SceneRenderer(render::Backend::auto_); }
-    static void TearDownTestSuite() {
-        delete renderer_;
-        renderer_ = nullptr;
+    static Rendered render_scene(const char* name, const std::vector<std::string>& sets = {}) {
+        return FigureSuite::render_scene(name, sets, true);
     }
-    static Rendered render_scene(const char* name, std::vector<std::string> sets = {}) {
-        const scene::Scene s = scene::load_scene(scene_file(name), sets);
-        Rendered r;
-        r.image = renderer_->render(s);
-        r.layout = renderer_->last_layout();
-        r.built = figure::build_scene_figure(s, figure::simulate_scene(s));
-        return r;
-    }
-
-  private:
-    static figure::SceneRenderer* renderer_;
 };
-figure::SceneRenderer* StabilityFigures::renderer_ = nullptr;
 
 int distance(io::Rgba8 p, plot::Color c) {
     auto ch = [](float v) { return static_cast<int>(std::lround(v * 255)); };
