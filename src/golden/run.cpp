@@ -142,8 +142,10 @@ RunSummary run_golden(const Manifest& m, const RunParams& params, const ImageMak
     const std::vector<const Case*> cases = select_cases(m, params.filters);
     const auto check_stop = [&](const std::string& what) { params.stop.throw_if_requested(what); };
     Fingerprints fingerprints = read_fingerprints(m.fingerprint);
+    // CI set: a missing baseline fails instead of being written; --update all|changed still
+    // rewrites the existing ones
     const bool may_create = params.update != UpdateMode::none && !params.ci;
-    if (may_create) {
+    if (params.update != UpdateMode::none) {
         // before any work: no baseline may replace the manifest, the fingerprint file, a scene
         // or a file a command names (two cases may share a baseline: two ways to one image)
         for (const Case* c : cases) {

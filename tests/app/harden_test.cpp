@@ -279,24 +279,30 @@ TEST(Inputs, AHardLinkToTheExpectedImageIsRefusedAsTheDiff) {
     EXPECT_EQ(read_text(dir / "a.png"), before);
 }
 
+// With CI set too: missing baselines are not written then, but --update all still rewrites
+// the existing ones, so the check holds in both (a CI runner sets CI for every test)
 TEST(Inputs, AGoldenBaselineNamingTheManifestOrASceneIsRefusedUnderUpdate) {
-    const auto dir = test::scratch_dir("harden-golden-baseline");
-    small_scene(dir);
-    const std::string manifest =
-        "[[case]]\nname = \"a\"\nscene = \"orbit.toml\"\nbaseline = \"manifest.toml\"\n";
-    std::ofstream(dir / "manifest.toml") << manifest;
-    auto r =
-        test::run_to_end({"golden", "run", "manifest.toml", "--update", "all"}, dir, dir / "logs");
-    expect_error(r, 2, "manifest.toml:1:1: baseline '");
-    EXPECT_THAT(r.err, HasSubstr("the output is the input"));
-    EXPECT_EQ(read_text(dir / "manifest.toml"), manifest);
+    for (const std::string ci : {"CI=", "CI=1"}) {
+        SCOPED_TRACE(ci);
+        const auto dir = test::scratch_dir("harden-golden-baseline");
+        small_scene(dir);
+        const std::string manifest =
+            "[[case]]\nname = \"a\"\nscene = \"orbit.toml\"\nbaseline = \"manifest.toml\"\n";
+        std::ofstream(dir / "manifest.toml") << manifest;
+        auto r = test::run_to_end({"golden", "run", "manifest.toml", "--update", "all"}, dir,
+                                  dir / "logs", {ci});
+        expect_error(r, 2, "manifest.toml:1:1: baseline '");
+        EXPECT_THAT(r.err, HasSubstr("the output is the input"));
+        EXPECT_EQ(read_text(dir / "manifest.toml"), manifest);
 
-    const std::string scene = read_text(dir / "orbit.toml");
-    std::ofstream(dir / "manifest.toml")
-        << "[[case]]\nname = \"a\"\nscene = \"orbit.toml\"\nbaseline = \"orbit.toml\"\n";
-    r = test::run_to_end({"golden", "run", "manifest.toml", "--update", "all"}, dir, dir / "logs");
-    expect_error(r, 2, "the output is the input");
-    EXPECT_EQ(read_text(dir / "orbit.toml"), scene);
+        const std::string scene = read_text(dir / "orbit.toml");
+        std::ofstream(dir / "manifest.toml")
+            << "[[case]]\nname = \"a\"\nscene = \"orbit.toml\"\nbaseline = \"orbit.toml\"\n";
+        r = test::run_to_end({"golden", "run", "manifest.toml", "--update", "all"}, dir,
+                             dir / "logs", {ci});
+        expect_error(r, 2, "the output is the input");
+        EXPECT_EQ(read_text(dir / "orbit.toml"), scene);
+    }
 }
 
 TEST(Inputs, InteractivesPreviewNamingTheSceneIsRefused) {
