@@ -65,16 +65,19 @@ VideoEncoder::VideoEncoder(std::filesystem::path destination, int width, int hei
     : destination_(std::move(destination)), width_(width), height_(height), stop_(stop) {
     const std::filesystem::path ffmpeg = check_ffmpeg();
     std::error_code ec;
-    if (!io::is_stream_output(destination_) && destination_.has_parent_path() &&
-        (std::filesystem::create_directories(destination_.parent_path(), ec), ec)) {
+    const bool stream = io::is_stream_output(destination_);
+    // a symlink is written through (as io::AtomicFile does): the video replaces its target
+    if (!stream) target_ = io::written_path(destination_);
+    if (!stream && target_.has_parent_path() &&
+        (std::filesystem::create_directories(target_.parent_path(), ec), ec)) {
         throw WriteError("cannot write '" + destination_.string() + "': cannot create folder '" +
-                         destination_.parent_path().string() + "': " + ec.message());
+                         target_.parent_path().string() + "': " + ec.message());
     }
     std::string stem = ".";  // piecewise: GCC 12 -O3 warns falsely (-Wrestrict) on "." + string
     stem += destination_.filename().string();
     stem += ".tmp-";
     stem += std::to_string(::getpid());
-    if (io::is_stream_output(destination_)) {
+    if (stream) {
         // a device, pipe or stdout is never replaced: ffmpeg writes a private temporary file
         // (it seeks for +faststart) whose bytes finish() writes to the destination, checked
         std::string pattern =
@@ -89,8 +92,8 @@ VideoEncoder::VideoEncoder(std::filesystem::path destination, int width, int hei
             temporary_ += codec == VideoCodec::h264 ? ".mp4" : ".webm";
         log_ = private_dir_ / "ffmpeg.log";
     } else {
-        temporary_ = destination_.parent_path() / (stem + destination_.extension().string());
-        log_ = destination_.parent_path() / (stem + ".log");
+        temporary_ = target_.parent_path() / (stem + destination_.extension().string());
+        log_ = target_.parent_path() / (stem + ".log");
     }
     std::vector<std::string> args = {ffmpeg.string(),
                                      "-hide_banner",
@@ -213,7 +216,7 @@ void VideoEncoder::finish() {
                              "': fsync: " + std::strerror(err));
         }
         std::error_code ec;
-        std::filesystem::rename(temporary_, destination_, ec);
+        std::filesystem::rename(temporary_, target_, ec);
         if (ec) {
             throw WriteError("cannot write '" + destination_.string() +
                              "': rename: " + ec.message());

@@ -44,7 +44,7 @@ class VideoEncoder {
     /// Closes the pipe and waits for ffmpeg to end.
     core::ChildExit wait_child();
 
-    std::filesystem::path destination_, temporary_, log_;
+    std::filesystem::path destination_, target_, temporary_, log_;  ///< target_: links followed
     std::filesystem::path private_dir_;  ///< the temporary folder of a device or pipe output
     int width_, height_;
     int pipe_ = -1;

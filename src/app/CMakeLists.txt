@@ -43,6 +43,11 @@ add_executable(phasespace
   schemes.cpp
 )
 target_link_libraries(phasespace PRIVATE phasespace_app phasespace_scenes nlohmann_json::nlohmann_json)
+# The subcommands' option parsing and dispatch only: CLI11 (header-only in Debian) costs a third
+# less to compile at -O1 than at -O3 in each of these files, and nothing here is a hot loop.
+if(CMAKE_BUILD_TYPE STREQUAL "Release")
+  target_compile_options(phasespace PRIVATE -O1)
+endif()
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(READLINE REQUIRED IMPORTED_TARGET readline)
 target_link_libraries(phasespace PRIVATE PkgConfig::READLINE)

@@ -15,11 +15,12 @@ namespace {
 /// A panel's title or axis label: "{scheme}" replaced by the scheme's title, the other
 /// placeholders filled from the runs at `dts` (scene/caption.h).
 std::string expand(std::string title, const std::string& scheme, const scene::Scene& s,
-                   const std::vector<double>& dts, const std::string& where) {
+                   const scene::Panel& p, const std::vector<double>& dts,
+                   const std::string& where) {
     for (std::size_t at; (at = title.find("{scheme}")) != std::string::npos;) {
         title.replace(at, 8, scheme);
     }
-    return scene::fill_caption(title, s, dts, where);
+    return scene::fill_caption(title, s, dts, where, &p);
 }
 
 /// The instance of panel `index` for `schemes` at `dts`, its title and labels filled.
@@ -28,9 +29,9 @@ PanelInstance instance(const scene::Scene& s, const scene::Panel& p, std::size_t
                        const std::string& scheme_title_text) {
     const std::string key = "panel." + std::to_string(index) + ".";
     PanelInstance in{p, std::move(schemes), std::move(dts), {}};
-    in.title = expand(p.title, scheme_title_text, s, in.dts, key + "title");
-    in.spec.x_label = expand(p.x_label, scheme_title_text, s, in.dts, key + "x_label");
-    in.spec.y_label = expand(p.y_label, scheme_title_text, s, in.dts, key + "y_label");
+    in.title = expand(p.title, scheme_title_text, s, p, in.dts, key + "title");
+    in.spec.x_label = expand(p.x_label, scheme_title_text, s, p, in.dts, key + "x_label");
+    in.spec.y_label = expand(p.y_label, scheme_title_text, s, p, in.dts, key + "y_label");
     return in;
 }
 

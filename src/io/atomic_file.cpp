@@ -88,6 +88,8 @@ void refuse_input_path(const std::filesystem::path& path, std::string_view flag)
 
 }  // namespace
 
+std::filesystem::path written_path(const std::filesystem::path& path) { return link_target(path); }
+
 void refuse_input(const std::filesystem::path& path, std::string_view flag) {
     refuse_input_path(path, flag);
 }

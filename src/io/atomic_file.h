@@ -30,6 +30,12 @@ void claim_output(const std::filesystem::path& path, std::string_view flag);
 /// this run has read (for outputs that several producers may share, such as golden baselines).
 void refuse_input(const std::filesystem::path& path, std::string_view flag);
 
+/// The file a write to `path` replaces: where a chain of symlinks at `path` ends (a dangling
+/// link names the file to create), `path` itself when it is no symlink. Writers that cannot
+/// use AtomicFile (ffmpeg's output) put their temporary file beside it and rename onto it, so
+/// that a link is written through as AtomicFile does. Throws WriteError past 40 links.
+std::filesystem::path written_path(const std::filesystem::path& path);
+
 /// Whether `path` names a stream rather than a file to be replaced: the process's standard
 /// output or error, an fd, an existing character device, FIFO or socket. Nothing but the
 /// output's bytes may then go to stdout when it is stdout (see core/streams.h).

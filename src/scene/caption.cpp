@@ -6,6 +6,7 @@
 #include <complex>
 #include <cstdio>
 #include <numbers>
+#include <optional>
 
 #include "core/error.h"
 
@@ -61,6 +62,10 @@ const std::vector<CaptionField>& caption_fields() {
          "|1 + lambda dt| for the first spring's eigenvalue lambda: the factor by which forward "
          "Euler's orbit radius grows (> 1) or shrinks each step"},
         {"fps", "[animation] fps (0 without an animation)"},
+        {"x_min", "the panel's x_limits[0] (panel captions of a panel with x_limits)"},
+        {"x_max", "the panel's x_limits[1]"},
+        {"y_min", "the panel's y_limits[0] (panel captions of a panel with y_limits)"},
+        {"y_max", "the panel's y_limits[1]"},
     };
     return fields;
 }
@@ -139,8 +144,29 @@ std::string caption_number(double x) {
     return trim_zeros(buf);
 }
 
+namespace {
+
+/// The value of a panel-limit placeholder (x_min, x_max, y_min, y_max), or nullopt when `name`
+/// is not one; InvalidInput when it is one but `p` has no such limits.
+std::optional<double> limit_value(const std::string& name, const Panel* p, const Scene& s,
+                                  const std::string& where) {
+    const bool x = name == "x_min" || name == "x_max";
+    if (!x && name != "y_min" && name != "y_max") return std::nullopt;
+    const std::optional<std::array<double, 2>>* limits =
+        p == nullptr ? nullptr : (x ? &p->x_limits : &p->y_limits);
+    if (limits == nullptr || !limits->has_value()) {
+        throw InvalidInput(
+            s.source.string() + ": " + where + ": \"{" + name + "}\" needs the " +
+            (p == nullptr ? std::string("a panel's caption and its ") : std::string("panel's ")) +
+            (x ? "x_limits" : "y_limits"));
+    }
+    return (**limits)[name.ends_with("_min") ? 0 : 1];
+}
+
+}  // namespace
+
 std::string fill_caption(const std::string& text, const Scene& s, const std::vector<double>& dts,
-                         const std::string& where) {
+                         const std::string& where, const Panel* panel_limits) {
     std::string out;
     std::size_t i = 0;
     while (i < text.size()) {
@@ -160,7 +186,9 @@ std::string fill_caption(const std::string& text, const Scene& s, const std::vec
         const std::size_t colon = inside.find(':');
         const std::string name = inside.substr(0, colon);
         double value = 0;
-        if (!caption_value(s, dts, name, value)) {
+        if (const std::optional<double> limit = limit_value(name, panel_limits, s, where)) {
+            value = *limit;
+        } else if (!caption_value(s, dts, name, value)) {
             out += '{';
             i = open + 1;
             continue;

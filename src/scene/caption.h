@@ -29,8 +29,11 @@ bool caption_value(const Scene& scene, const std::vector<double>& dts, const std
 /// digit) replaced by its value for the runs of `scene` at `dts`. A brace group that follows a
 /// letter, '^' or '_' is markup ("\dot{q}", "10^{-3}") and is kept, as is one whose name is not
 /// a placeholder. `where` names the key for the error an unknown format raises (InvalidInput).
+/// `panel_limits`: a panel's x_limits and y_limits for the placeholders x_min, x_max, y_min,
+/// y_max (null outside a panel, or for a panel without them: those placeholders are an error).
 std::string fill_caption(const std::string& text, const Scene& scene,
-                         const std::vector<double>& dts, const std::string& where);
+                         const std::vector<double>& dts, const std::string& where,
+                         const Panel* panel_limits = nullptr);
 
 /// A number as a caption prints it by default: an integer without decimals, otherwise 4
 /// significant digits without trailing zeros.

@@ -353,6 +353,27 @@ TEST(Devices, ASymlinkAtTheOutputIsWrittenThroughAndStaysALink) {
     EXPECT_EQ(test::all_files(dir / "store"), std::vector<std::string>{"real.png"});
 }
 
+// ffmpeg writes its own file: the video goes beside the link's target and replaces the target,
+// the link stays (as for every other output)
+TEST(Devices, ASymlinkAtAnMp4OutputIsWrittenThroughAndStaysALink) {
+    std::error_code ec;
+    if (!fs::exists("/usr/bin/ffmpeg", ec)) GTEST_SKIP() << "no /usr/bin/ffmpeg";
+    const auto dir = test::scratch_dir("harden-symlink-mp4");
+    small_scene(dir, "anim.toml", "[animation]\nfps = 10\nframes = 4\n");
+    fs::create_directories(dir / "store");
+    fs::create_symlink("store/real.mp4", dir / "link.mp4");
+    const auto r =
+        test::run_to_end({"animate", "anim.toml", "-o", "link.mp4", "--quiet"}, dir, dir / "logs");
+    ASSERT_EQ(r.exit_code, 0) << r.err;
+    EXPECT_TRUE(fs::is_symlink(dir / "link.mp4"));
+    // an MP4 (ISO base media) file: a box size, then "ftyp"
+    EXPECT_EQ(read_text(dir / "store" / "real.mp4").substr(4, 4), "ftyp");
+    EXPECT_EQ(test::all_files(dir / "store"), std::vector<std::string>{"real.mp4"});
+    EXPECT_EQ(test::all_files(dir),
+              (std::vector<std::string>{"anim.toml", "link.mp4", "logs", "logs/stderr",
+                                        "logs/stdout", "store", "store/real.mp4"}));
+}
+
 // ------------------------------------------------------------------------------------------
 // Class 7: streams that stay clean, bounded error lines
 

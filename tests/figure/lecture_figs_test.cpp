@@ -1,8 +1,10 @@
 // The lecture figures of issue 14 part B: numbers in captions from the run, iterates as
 // markers, the convergence fit over the asymptotic range, whole spirals, colour by parameter.
 // Every expected value is computed here from the scene's numbers or from closed forms.
+#include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
+#include <array>
 #include <cmath>
 #include <complex>
 #include <cstdio>
@@ -139,6 +141,34 @@ fps = 24
     EXPECT_THROW((void)scene::fill_caption("{dt:%d}", s, one, "t"), InvalidInput);
     EXPECT_EQ(scene::caption_number(0.7000000000000001), "0.7");
     EXPECT_EQ(scene::caption_number(3.0), "3");
+
+    // a panel's limits: from its x_limits / y_limits, an error where it has none
+    scene::Panel p;
+    p.x_limits = std::array<double, 2>{0, 12.5};
+    EXPECT_EQ(scene::fill_caption("t in [{x_min}, {x_max}] s", s, one, "t", &p),
+              "t in [0, 12.5] s");
+    EXPECT_THROW((void)scene::fill_caption("{y_max}", s, one, "t", &p), InvalidInput);
+    EXPECT_THROW((void)scene::fill_caption("{x_max}", s, one, "t"), InvalidInput);
+}
+
+// The numbers that the energy and stability captions used to type by hand come from the scene:
+// the log panel's "first 10 s" is its x_limits, the stability subtitle lists sim.dt.
+TEST(Captions, TheLogPanelsSpanAndTheStabilityStepsComeFromTheScene) {
+    const scene::Scene energy = scene::load_scene(scene_file("energy.toml"));
+    ASSERT_TRUE(energy.panels.at(0).x_limits.has_value());
+    const figure::SceneFigure e = build(energy);
+    EXPECT_EQ(e.figure.panels.at(0).title,
+              "E(t) / E(0), log scale, the first " +
+                  scene::caption_number((*energy.panels[0].x_limits)[1]) + " s");
+    EXPECT_EQ((*energy.panels[0].x_limits)[1], 10.0);
+
+    const scene::Scene stability = scene::load_scene(scene_file("stability.toml"));
+    std::string dts;
+    for (const double dt : stability.sim.dt)
+        dts += (dts.empty() ? "" : ", ") + scene::caption_number(dt);
+    EXPECT_EQ(dts, "0.01, 0.1, 0.2");
+    EXPECT_THAT(build(stability).figure.subtitle,
+                ::testing::HasSubstr("\\Delta t = " + dts + " s"));
 }
 
 // ---- convergence ----------------------------------------------------------------------------
