@@ -14,7 +14,7 @@ import re
 import sys
 
 LAYERS = ["core", "sim", "analysis", "toml", "scene", "io", "text", "render", "plot", "figure",
-          "animation", "compare", "golden", "session", "app"]
+          "animation", "compare", "golden", "session", "server", "app"]
 # Headers generated into the build tree (phasespace_embed); whoever links them may use them.
 NEUTRAL = {"embedded"}
 INCLUDE = re.compile(r'^\s*#\s*include\s*"([^"/]+)/[^"]*"')

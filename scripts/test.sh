@@ -8,6 +8,7 @@ for arg in "$@"; do
   case "$arg" in release|debug|asan) preset=$arg ;; esac
 done
 bash "$root/scripts/setup.sh"
+bash "$root/scripts/install-puppeteer.sh"  # the browser test of phasespace serve
 bash "$root/scripts/build.sh" "$@"
 cd "$root"
 exec ctest --preset "$preset"

@@ -40,9 +40,11 @@ add_executable(phasespace
   golden.cpp
   info.cpp
   interactive.cpp
+  serve.cpp
   schemes.cpp
 )
-target_link_libraries(phasespace PRIVATE phasespace_app phasespace_scenes nlohmann_json::nlohmann_json)
+target_link_libraries(phasespace PRIVATE phasespace_app phasespace_server phasespace_scenes
+                      nlohmann_json::nlohmann_json)
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(READLINE REQUIRED IMPORTED_TARGET readline)
 target_link_libraries(phasespace PRIVATE PkgConfig::READLINE)

@@ -19,5 +19,6 @@ void add_info_command(CLI::App& app, int& status);
 void add_compare_command(CLI::App& app, int& status);
 void add_golden_command(CLI::App& app, int& status);
 void add_interactive_command(CLI::App& app, int& status);
+void add_serve_command(CLI::App& app, int& status);
 
 }  // namespace phasespace::app

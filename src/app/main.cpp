@@ -122,6 +122,7 @@ int main(int argc, char** argv) {
     app::add_compare_command(cli, status);
     app::add_golden_command(cli, status);
     app::add_interactive_command(cli, status);
+    app::add_serve_command(cli, status);
     app::refuse_meaningless_values(cli);
     // "phasespace rendr": name the unknown command (CLI11 would only say "not expected")
     const std::vector<CLI::App*> commands = cli.get_subcommands([](CLI::App*) { return true; });

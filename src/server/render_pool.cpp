@@ -1,0 +1,84 @@
+#include "server/render_pool.h"
+
+#include <algorithm>
+#include <exception>
+#include <new>
+
+#include "core/error.h"
+#include "io/png.h"
+
+namespace phasespace::server {
+
+RenderPool::RenderPool(RenderPoolOptions options) : options_(std::move(options)) {
+    const int n = std::clamp(options_.contexts, 1, 16);
+    for (int i = 0; i < n; ++i) workers_.emplace_back([this] { work(); });
+}
+
+RenderPool::~RenderPool() {
+    {
+        const std::lock_guard lock(mutex_);
+        stopping_ = true;
+        for (Job& job : waiting_) job.promise.set_value({RenderResult::Status::stale, {}, {}});
+        waiting_.clear();
+    }
+    wake_.notify_all();
+    for (std::thread& t : workers_) t.join();
+}
+
+std::future<RenderResult> RenderPool::submit(std::uint64_t client, std::uint64_t seq,
+                                             scene::Scene scene) {
+    Job job{client, seq, std::move(scene), {}};
+    std::future<RenderResult> result = job.promise.get_future();
+    {
+        const std::lock_guard lock(mutex_);
+        const auto same = std::find_if(waiting_.begin(), waiting_.end(),
+                                       [&](const Job& j) { return j.client == client; });
+        if (same != waiting_.end()) {
+            if (same->seq > seq) {
+                job.promise.set_value({RenderResult::Status::stale, {}, {}});
+                return result;
+            }
+            same->promise.set_value({RenderResult::Status::stale, {}, {}});
+            *same = std::move(job);  // keeps the client's place in the queue
+        } else if (stopping_ || waiting_.size() >= options_.max_waiting) {
+            job.promise.set_value({RenderResult::Status::busy, {}, "the server is busy"});
+            return result;
+        } else {
+            waiting_.push_back(std::move(job));
+        }
+    }
+    wake_.notify_one();
+    return result;
+}
+
+void RenderPool::work() {
+    std::optional<figure::SceneRenderer> renderer;
+    while (true) {
+        Job job;
+        {
+            std::unique_lock lock(mutex_);
+            wake_.wait(lock, [&] { return stopping_ || !waiting_.empty(); });
+            if (stopping_) return;
+            job = std::move(waiting_.front());
+            waiting_.pop_front();
+        }
+        RenderResult r;
+        try {
+            if (!renderer) renderer.emplace(options_.backend, options_.render);
+            r.png = io::encode_png(renderer->render(job.scene));
+        } catch (const InvalidInput& e) {
+            r.status = RenderResult::Status::invalid;
+            r.error = e.what();
+        } catch (const std::bad_alloc&) {
+            r.status = RenderResult::Status::failed;
+            r.error = "out of memory";
+        } catch (const std::exception& e) {
+            r.status = RenderResult::Status::failed;
+            r.error = e.what();
+            renderer.reset();  // a context that failed is made again for the next job
+        }
+        job.promise.set_value(std::move(r));
+    }
+}
+
+}  // namespace phasespace::server

@@ -1,0 +1,207 @@
+// `phasespace serve` in a real browser: Debian's chromium, headless, driven by puppeteer-core
+// (npm, installed into the build folder by scripts/test.sh and .ci/run).
+//   node serve_browser_test.mjs PHASESPACE WORKDIR EULER_SCENE FIVE_SCHEMES_SCENE
+// ($SERVE_SCREENSHOT: where to write a screenshot of the page)
+// Exit 0 pass, 1 fail, 77 skipped (no chromium). Prints the slider-to-image latency p50/p95 at
+// 1280x720 (five-schemes figure); no assertion on speed.
+import { spawn, execFileSync } from 'node:child_process';
+import { createRequire } from 'node:module';
+import fs from 'node:fs';
+import path from 'node:path';
+
+const [exe, workDir, sceneFile, fiveSchemes] = process.argv.slice(2);
+const screenshot = process.env.SERVE_SCREENSHOT;
+const chromium = process.env.CHROMIUM ||
+  ['/usr/bin/chromium', '/usr/bin/chromium-browser'].find((p) => fs.existsSync(p));
+if (!chromium) {
+  console.log('SKIP: chromium is not installed (Debian: apt-get install chromium)');
+  process.exit(77);
+}
+const pdir = process.env.PUPPETEER_DIR;
+let puppeteer;
+try {
+  puppeteer = createRequire(path.join(pdir, 'package.json'))('puppeteer-core');
+} catch (e) {
+  console.error(`FAIL: puppeteer-core is not installed in PUPPETEER_DIR=${pdir} ` +
+                `(scripts/test.sh installs it: npm install puppeteer-core@24): ${e.message}`);
+  process.exit(1);
+}
+
+let failures = 0;
+function check(ok, what) {
+  console.log(`${ok ? 'ok  ' : 'FAIL'} ${what}`);
+  if (!ok) failures++;
+}
+
+fs.rmSync(workDir, { recursive: true, force: true });
+fs.mkdirSync(workDir, { recursive: true });
+const downloads = path.join(workDir, 'downloads');
+fs.mkdirSync(downloads);
+
+// the server, on a free port; its first stdout line is the URL
+const server = spawn(exe, ['serve', '--port', '0', sceneFile, fiveSchemes],
+                     { stdio: ['ignore', 'pipe', 'inherit'] });
+const serverExit = new Promise((resolve) => server.on('exit', (code, signal) => resolve({ code, signal })));
+const url = await new Promise((resolve, reject) => {
+  let out = '';
+  server.stdout.on('data', (d) => {
+    out += d;
+    const nl = out.indexOf('\n');
+    if (nl >= 0) resolve(out.slice(0, nl).trim());
+  });
+  server.on('exit', () => reject(new Error('serve ended before printing its URL')));
+});
+const base = url.slice(0, url.indexOf('/?token='));
+check(/^http:\/\/127\.0\.0\.1:\d+\/\?token=[0-9a-f]{32}$/.test(url), `one URL with a token: ${url}`);
+
+// a request without the token is refused
+const refused = await fetch(base + '/api/scenes');
+const refusedBody = await refused.json();
+check(refused.status === 403 && refusedBody.ok === false, `without the token: ${refused.status} ${refusedBody.error}`);
+
+const browser = await puppeteer.launch({
+  executablePath: chromium, headless: true,
+  args: ['--no-sandbox', '--disable-gpu', '--disable-dev-shm-usage'],
+});
+try {
+  const page = await browser.newPage();
+  page.on('pageerror', (e) => console.log(`page error: ${e.message}`));
+  page.on('console', (m) => { if (m.type() === 'error') console.log(`page console: ${m.text()}`); });
+  await page.setViewport({ width: 1280, height: 720, deviceScaleFactor: 1 });
+  const cdp = await page.createCDPSession();
+  await cdp.send('Page.setDownloadBehavior', { behavior: 'allow', downloadPath: downloads });
+  await page.goto(url);
+  const idle = () => page.waitForFunction(() => window.phasespace.idle, { timeout: 60000 });
+  await page.waitForFunction(() => window.phasespace.renders >= 1, { timeout: 60000 });
+  await idle();
+  check(await page.evaluate(() => location.search === ''), 'the token left the address bar');
+
+  await page.select('#size', '800x600');
+  await page.waitForFunction(() => window.phasespace.renders >= 2, { timeout: 60000 });
+  await idle();
+
+  // the coloured ink's horizontal extent in the image on screen (the orbit: no legend)
+  const extent = () => page.evaluate(() => {
+    const img = document.getElementById('image');
+    const c = document.createElement('canvas');
+    c.width = img.naturalWidth; c.height = img.naturalHeight;
+    const g = c.getContext('2d');
+    g.drawImage(img, 0, 0);
+    const d = g.getImageData(0, 0, c.width, c.height).data;
+    let lo = c.width, hi = -1;
+    for (let y = 0; y < c.height; y++) {
+      for (let x = 0; x < c.width; x++) {
+        const i = 4 * (y * c.width + x);
+        const r = d[i], gg = d[i + 1], b = d[i + 2];
+        if (Math.max(r, gg, b) - Math.min(r, gg, b) > 80) { lo = Math.min(lo, x); hi = Math.max(hi, x); }
+      }
+    }
+    return { width: img.naturalWidth, height: img.naturalHeight, extent: hi - lo + 1 };
+  });
+  const moveDt = async (value) => {
+    const before = await page.evaluate(() => window.phasespace.renders);
+    await page.evaluate((v) => {
+      const s = document.getElementById('control-sim.dt');
+      s.value = v;
+      s.dispatchEvent(new Event('input', { bubbles: true }));
+    }, value);
+    await page.waitForFunction((n) => window.phasespace.renders > n && window.phasespace.idle,
+                               { timeout: 60000 }, before);
+  };
+  await moveDt(500);
+  const small = await extent();
+  await moveDt(700);
+  const large = await extent();
+  check(small.width === 800 && small.height === 600, `the image is the figure size: ${small.width}x${small.height}`);
+  check(large.extent > 1.5 * small.extent,
+        `forward Euler reaches further as dt grows: ${small.extent} px at slider 500, ${large.extent} px at 700`);
+
+  // a dragged slider: only the newest value is rendered
+  const rendersBefore = await page.evaluate(() => window.phasespace.renders);
+  await page.evaluate(() => {
+    const s = document.getElementById('control-sim.dt');
+    for (let v = 600; v < 640; v++) {
+      s.value = v;
+      s.dispatchEvent(new Event('input', { bubbles: true }));
+    }
+  });
+  await page.waitForFunction((n) => window.phasespace.renders > n && window.phasespace.idle,
+                             { timeout: 60000 }, rendersBefore);
+  const dragged = await page.evaluate(() => window.phasespace.renders) - rendersBefore;
+  const controls = await page.evaluate(async () =>
+    (await (await fetch(`/api/controls?client=${document.getElementById('download-png').href.split('=')[1]}`)).json()));
+  const expectedDt = Number((0.01 / 30 * Math.pow(900, 639 / 1000)).toPrecision(4));
+  check(dragged <= 2 && Math.abs(controls.controls.dt - expectedDt) < 1e-12,
+        `40 slider moves, ${dragged} render(s), the last at dt = ${controls.controls.dt} (expected ${expectedDt})`);
+
+  // a broken scene: the error inline at its line and column
+  const good = await page.$eval('#text', (t) => t.value);
+  const lines = good.split('\n');
+  const kLine = lines.findIndex((l) => l.startsWith('k = ')) + 1;
+  lines[kLine - 1] = 'k = -3';
+  await page.evaluate((text) => {
+    const t = document.getElementById('text');
+    t.value = text;
+    t.dispatchEvent(new Event('input', { bubbles: true }));
+  }, lines.join('\n'));
+  await page.waitForFunction(() => !document.getElementById('error').hidden, { timeout: 60000 });
+  const err = await page.evaluate(() => ({
+    text: document.getElementById('error').textContent,
+    line: Number(document.getElementById('marks').dataset.line),
+    marked: document.querySelector('#marks .err-line .err-col')?.textContent,
+  }));
+  check(err.line === kLine && err.text.startsWith(`line ${kLine}, column 5: serve-euler.toml:${kLine}:5: model.k`) &&
+        err.marked === '-3', `inline error: "${err.text}", line ${err.line} marked at "${err.marked}"`);
+  await page.evaluate((text) => {
+    const t = document.getElementById('text');
+    t.value = text;
+    t.dispatchEvent(new Event('input', { bubbles: true }));
+  }, good);
+  await page.waitForFunction(() => document.getElementById('error').hidden && window.phasespace.idle,
+                             { timeout: 60000 });
+
+  // download the PNG and the scene; `phasespace render` of the scene gives the same bytes
+  await page.click('#download-png');
+  await page.click('#download-scene');
+  const pngPath = path.join(downloads, 'serve-euler.png'), tomlPath = path.join(downloads, 'serve-euler.toml');
+  for (let i = 0; i < 600 && !(fs.existsSync(pngPath) && fs.existsSync(tomlPath)); i++)
+    await new Promise((r) => setTimeout(r, 50));
+  check(fs.existsSync(pngPath) && fs.existsSync(tomlPath), 'PNG and scene downloaded');
+  const rendered = path.join(workDir, 'rendered.png');
+  execFileSync(exe, ['render', tomlPath, '-o', rendered], { stdio: ['ignore', 'ignore', 'inherit'] });
+  const same = fs.readFileSync(rendered).equals(fs.readFileSync(pngPath));
+  check(same, `phasespace render of the downloaded scene gives the downloaded PNG byte for byte (${fs.statSync(pngPath).size} bytes)`);
+
+  // latency at 1280x720, the five-schemes figure
+  await page.select('#scene', '1');
+  await page.waitForFunction(() => window.phasespace.idle && document.getElementById('download-png').download === 'five-schemes.png',
+                             { timeout: 60000 });
+  await page.select('#size', '1280x720');
+  await page.waitForFunction(() => window.phasespace.idle && document.getElementById('image').naturalWidth === 1280,
+                             { timeout: 60000 });
+  const latencies = [];
+  for (let i = 0; i < 30; i++) {
+    await moveDt(450 + 5 * i);
+    latencies.push(await page.evaluate(() => window.phasespace.latencies.at(-1)));
+  }
+  latencies.sort((a, b) => a - b);
+  const q = (p) => latencies[Math.min(latencies.length - 1, Math.floor(p * latencies.length))];
+  console.log(`latency slider input -> image decoded, five-schemes at 1280x720, 30 moves: ` +
+              `p50 ${q(0.5).toFixed(1)} ms, p95 ${q(0.95).toFixed(1)} ms (max ${latencies.at(-1).toFixed(1)} ms)`);
+  if (screenshot) {
+    await page.setViewport({ width: 1280 + 400, height: 720 + 60, deviceScaleFactor: 1 });
+    await page.select('#size', 'fit');
+    await page.waitForFunction(() => window.phasespace.idle, { timeout: 60000 });
+    await page.screenshot({ path: screenshot });
+    console.log(`screenshot: ${screenshot}`);
+  }
+} catch (e) {
+  check(false, `browser session: ${e.stack || e}`);
+} finally {
+  await browser.close();
+}
+
+server.kill('SIGTERM');
+const end = await serverExit;
+check(end.code === 0, `SIGTERM stops the server with exit code 0 (got ${end.code ?? end.signal})`);
+process.exit(failures ? 1 : 0);
