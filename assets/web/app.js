@@ -10,6 +10,7 @@ const state = {
   pending: null,       // {text?, set: {KEY: VALUE}} not yet sent
   pendingSince: 0,     // performance.now() of the newest change in pending
   schemes: [], themes: [], controls: null, objectUrl: '',
+  play: null,          // {t, end} while playing
 };
 window.phasespace = { latencies: [], shownSeq: 0, error: '', renders: 0, idle: false };
 
@@ -109,6 +110,7 @@ async function pump() {
       status(`${size.width}×${size.height} in ${ms.toFixed(0)} ms`);
       showError('');
       if (p.text !== undefined) await refreshControls();
+      if (state.play) setTimeout(playStep, 0);
     } else {
       const j = await res.json().catch(() => ({ error: `HTTP ${res.status}` }));
       if (!j.stale) {
@@ -122,6 +124,21 @@ async function pump() {
     state.inFlight = false;
   }
   pump();
+}
+
+// Play: the run grows from 0 to the duration it had, one render after the other (each frame
+// is requested when the previous one is on screen, so the rate is what the server renders).
+function playStep() {
+  const p = state.play;
+  if (!p) return;
+  p.t = Math.min(p.end, p.t + p.end / 90);
+  if (p.t >= p.end) stopPlay();
+  change({ set: { 'sim.duration': Number(p.t.toPrecision(6)) } });
+}
+
+function stopPlay() {
+  state.play = null;
+  $('play').textContent = '▶ play';
 }
 
 function fmt(x) {
@@ -239,6 +256,13 @@ async function start() {
   j.scenes.forEach((name, i) => $('scene').append(new Option(name, i)));
   $('scene').addEventListener('change', () => open(Number($('scene').value)));
   $('size').addEventListener('change', () => change({}));
+  $('play').addEventListener('click', () => {
+    if (state.play) { stopPlay(); return; }
+    if (!state.controls) return;
+    state.play = { t: 0, end: state.controls.duration };
+    $('play').textContent = '❚❚ pause';
+    playStep();
+  });
   let editTimer = 0;
   $('text').addEventListener('input', () => {
     markError(0, 0);

@@ -3,6 +3,8 @@
 #include <httplib.h>
 
 #include <algorithm>
+#include <cctype>
+#include <charconv>
 #include <chrono>
 #include <cmath>
 #include <map>
@@ -51,6 +53,17 @@ struct Client {
     std::string scene_toml;  ///< the scene file that renders png
     Clock::time_point used = Clock::now();
 };
+
+/// `name` with every character but A-Z a-z 0-9 . _ - replaced by '_': safe in a file name, a
+/// header and a TOML comment.
+std::string safe_name(std::string_view name) {
+    std::string out(name.empty() ? "scene" : name);
+    for (char& ch : out) {
+        if (!std::isalnum(static_cast<unsigned char>(ch)) && ch != '.' && ch != '_' && ch != '-')
+            ch = '_';
+    }
+    return out;
+}
 
 std::string dump(const json& j) { return j.dump(-1, ' ', false, json::error_handler_t::replace); }
 
@@ -286,7 +299,8 @@ struct Server::Impl {
             } catch (const InvalidInput& e) {
                 throw BadRequest(400, e.what());
             }
-            toml = "# Rendered by phasespace serve from " + options.scenes[c->scene].name +
+            toml = "# Rendered by phasespace serve from " +
+                   safe_name(options.scenes[c->scene].name) +
                    "; `phasespace render` of this file gives the same PNG\n" +
                    scene::to_toml(sized->scene());
             // what is rendered is what the file says, read back
@@ -335,7 +349,7 @@ struct Server::Impl {
         const std::shared_ptr<Client> c = client_of(req);
         const std::lock_guard lock(c->mutex);
         if (c->shown_seq == 0) throw BadRequest(404, "nothing rendered yet");
-        const std::string name = options.scenes[c->scene].name;
+        const std::string name = safe_name(options.scenes[c->scene].name);
         if (png) {
             res.set_content(reinterpret_cast<const char*>(c->png.data()), c->png.size(),
                             "image/png");

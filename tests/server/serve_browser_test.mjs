@@ -160,6 +160,18 @@ try {
   await page.waitForFunction(() => document.getElementById('error').hidden && window.phasespace.idle,
                              { timeout: 60000 });
 
+  // play: the run grows frame by frame from t = 0; pause stops it part way
+  const playFrom = await page.evaluate(() => window.phasespace.renders);
+  await page.click('#play');
+  await page.waitForFunction((n) => window.phasespace.renders >= n + 3, { timeout: 60000 }, playFrom);
+  await page.click('#play');
+  await page.waitForFunction(() => window.phasespace.idle, { timeout: 60000 });
+  const clientId = await page.evaluate(() => document.getElementById('download-png').href.split('=')[1]);
+  const paused = await page.evaluate(async (id) => (await (await fetch(`/api/controls?client=${id}`)).json()), clientId);
+  check(paused.controls.duration > 0 && paused.controls.duration < 0.5 &&
+        await page.evaluate(() => document.getElementById('play').textContent.includes('play')),
+        `play then pause: the run stopped at t = ${paused.controls.duration} s of 1 s`);
+
   // download the PNG and the scene; `phasespace render` of the scene gives the same bytes
   await page.click('#download-png');
   await page.click('#download-scene');

@@ -1,0 +1,55 @@
+// Load test of `phasespace serve` on loopback (not run by ctest): N clients (default 20) each
+// changing sliders for S seconds (default 30), one request at a time each, as the page does.
+//   node tests/benchmarks/serve_load.mjs build/release/bin/phasespace [CLIENTS] [SECONDS] [SCENE]
+// Prints requests, failures (anything but 200 and a 409 stale), p50/p95/p99 latency and the
+// server's RSS after a warm-up (the first 20 % of the time) and at the end.
+import { spawn } from 'node:child_process';
+import fs from 'node:fs';
+
+const [exe, clientsArg = '20', secondsArg = '30', scene = 'assets/scenes/five-schemes.toml'] =
+  process.argv.slice(2);
+const clients = Number(clientsArg), seconds = Number(secondsArg);
+const server = spawn(exe, ['serve', '--port', '0', scene], { stdio: ['ignore', 'pipe', 'inherit'] });
+const url = await new Promise((resolve) => {
+  let out = '';
+  server.stdout.on('data', (d) => { out += d; if (out.includes('\n')) resolve(out.split('\n')[0]); });
+});
+const base = url.slice(0, url.indexOf('/?token='));
+const token = url.slice(url.indexOf('token=') + 6);
+const headers = { 'Content-Type': 'application/json', 'X-Phasespace-Token': token };
+const rss = () => Number(/VmRSS:\s+(\d+)/.exec(fs.readFileSync(`/proc/${server.pid}/status`, 'utf8'))[1]) / 1024;
+
+const latencies = [];
+let failures = 0, stale = 0, requests = 0;
+const start = performance.now();
+const end = start + seconds * 1000;
+let warm = 0;
+setTimeout(() => { warm = rss(); }, seconds * 200);
+async function client(i) {
+  const r = await fetch(base + '/api/clients', { method: 'POST', headers, body: '{}' });
+  const id = (await r.json()).client;
+  let seq = 0;
+  while (performance.now() < end) {
+    const dt = 0.002 * Math.pow(50, Math.random());
+    const body = { client: id, seq: ++seq, width: 640, height: 360, scale: 1, set: { 'sim.dt': dt } };
+    const t0 = performance.now();
+    const res = await fetch(base + '/api/render', { method: 'POST', headers, body: JSON.stringify(body) });
+    await res.arrayBuffer();
+    requests++;
+    if (res.status === 200) latencies.push(performance.now() - t0);
+    else if (res.status === 409) stale++;
+    else { failures++; console.error(`client ${i}: HTTP ${res.status}`); }
+  }
+}
+await Promise.all(Array.from({ length: clients }, (_, i) => client(i)));
+const last = rss();
+latencies.sort((a, b) => a - b);
+const q = (p) => latencies[Math.min(latencies.length - 1, Math.floor(p * latencies.length))].toFixed(0);
+console.log(`${clients} clients x ${seconds} s on ${scene} at 640x360: ${requests} requests, ` +
+            `${failures} failed, ${stale} stale; latency p50 ${q(0.5)} ms, p95 ${q(0.95)} ms, ` +
+            `p99 ${q(0.99)} ms; RSS ${warm.toFixed(0)} MB after warm-up, ${last.toFixed(0)} MB at the end ` +
+            `(${(100 * (last / warm - 1)).toFixed(1)} %)`);
+server.kill('SIGTERM');
+const code = await new Promise((resolve) => server.on('exit', (c) => resolve(c)));
+console.log(`server exit code ${code}`);
+process.exit(failures || code !== 0 ? 1 : 0);
