@@ -462,6 +462,7 @@ struct Server::Impl {
             [](const httplib::Request&, httplib::Response& res, std::exception_ptr) {
                 reply_json(res, 500, json::parse(json_error("internal error")));
             });
+        http.Get("/favicon.ico", [](const auto&, auto& res) { res.status = 204; });
         http.Get("/", guarded([this](const auto&, auto& res) {
                      asset(res, "index.html", "text/html; charset=utf-8");
                  }));

@@ -26,3 +26,23 @@ if(NODE_EXECUTABLE)
 else()
   message(STATUS "node not found: the ServeInTheBrowser test is not added")
 endif()
+
+# The command line: SIGINT ends the server with exit code 0 (the URL is waited for, not slept
+# for); bad flags, scenes and addresses are one line and the table's exit code.
+add_test(NAME ServeStopsOnSigintWithExitZero
+         COMMAND sh -c "rm -f \"$2\"; \"$1\" serve --port 0 >\"$2\" 2>/dev/null & p=$!; i=0; while ! grep -q token \"$2\" 2>/dev/null && [ $i -lt 1200 ]; do sleep 0.05; i=$((i+1)); done; kill -INT $p; wait $p; echo \"exit $?\"; sed 's/=.*/=/' \"$2\""
+                 sh $<TARGET_FILE:phasespace> ${CMAKE_CURRENT_BINARY_DIR}/sigint-url.txt)
+set_tests_properties(ServeStopsOnSigintWithExitZero PROPERTIES TIMEOUT 120
+  PASS_REGULAR_EXPRESSION "^exit 0\nhttp://127\\.0\\.0\\.1:[0-9]+/\\?token=\n$")
+function(serve_fails name regex)
+  add_test(NAME ${name} COMMAND sh -c "\"$0\" serve \"$@\" 2>&1; echo \"exit $?\"" $<TARGET_FILE:phasespace> ${ARGN})
+  set_tests_properties(${name} PROPERTIES TIMEOUT 60 PASS_REGULAR_EXPRESSION "${regex}")
+endfunction()
+serve_fails(ServeRefusesAMissingScene "^phasespace: error: [^\n]*no-such-scene\\.toml[^\n]*\nexit 3\n$"
+            ${CMAKE_CURRENT_BINARY_DIR}/no-such-scene.toml --port 0)
+serve_fails(ServeRefusesABadScene "^phasespace: error: --set model\\.k=-1: model\\.k: [^\n]*\nexit 2\n$"
+            ${PROJECT_SOURCE_DIR}/tests/data/scenes/serve-euler.toml --set model.k=-1 --port 0)
+serve_fails(ServeRefusesABadPort "^phasespace: error: --port: expected 0 \\.\\.\\. 65535\nexit 2\n$" --port 70000)
+serve_fails(ServeCannotBindAForeignAddress
+            "^phasespace: warning: serving on 192\\.0\\.2\\.1[^\n]*\nphasespace: error: serve: cannot listen on 192\\.0\\.2\\.1:0 [^\n]*\nexit 5\n$"
+            --host 192.0.2.1 --port 0)
