@@ -22,11 +22,11 @@ for arg in "$@"; do
     *) seconds=$arg ;;
   esac
 done
-targets=${FUZZ_TARGETS:-scene set png manifest command}
+targets=${FUZZ_TARGETS:-scene set png manifest command request}
 for t in $targets; do
   case "$t" in
-    scene|set|png|manifest|command) ;;
-    *) echo "fuzz: unknown target '$t' in FUZZ_TARGETS (known: scene set png manifest command)" >&2; exit 2 ;;
+    scene|set|png|manifest|command|request) ;;
+    *) echo "fuzz: unknown target '$t' in FUZZ_TARGETS (known: scene set png manifest command request)" >&2; exit 2 ;;
   esac
 done
 bash "$root/scripts/setup.sh"  # clang-14 and libclang-rt-14-dev among the packages
@@ -47,7 +47,7 @@ echo "fuzz: built the fuzz preset in $(($(date +%s) - started)) s"
 # PNGs; each target also gets its own regression inputs.
 seeds="$work/seeds"
 rm -rf "$seeds"
-mkdir -p "$seeds/scene" "$seeds/set" "$seeds/png" "$seeds/manifest" "$seeds/command"
+mkdir -p "$seeds/scene" "$seeds/set" "$seeds/png" "$seeds/manifest" "$seeds/command" "$seeds/request"
 regressions=tests/data/fuzz-regressions
 mapfile -t scenes < <(find assets/scenes tests/data -type f -name '*.toml' -not -path "$regressions/*" | sort)
 i=0
@@ -69,7 +69,7 @@ python3 tests/fuzz/make_png_seeds.py "$seeds/png"
 find tests/golden tests/data -type f -name '*.toml' -not -path "$regressions/*" -exec cp -t "$seeds/manifest" {} +
 find tests/data -type f \( -name '*.txt' -o -name '*.jsonl' \) -not -path "$regressions/*" -exec cp -t "$seeds/command" {} +
 grep -hE '^\s*(set|step|run|render|animate|save|show|help|reset|quit|\{)' assets/docs/*.md >"$seeds/command/docs.txt" || true
-for t in scene set png manifest command; do
+for t in scene set png manifest command request; do
   if [ -d "$regressions/$t" ]; then cp -r "$regressions/$t/." "$seeds/$t/"; fi
 done
 
@@ -78,7 +78,7 @@ mkdir -p "$crashes"
 stamp="$work/run.stamp"
 touch "$stamp"
 declare -A pid dict=([scene]=tests/fuzz/scene.dict [set]=tests/fuzz/scene.dict [png]=tests/fuzz/png.dict
-  [manifest]=tests/fuzz/scene.dict [command]=tests/fuzz/command.dict)
+  [manifest]=tests/fuzz/scene.dict [command]=tests/fuzz/command.dict [request]=tests/fuzz/request.dict)
 for t in $targets; do
   mkdir -p "$work/corpus/$t"
   "$work/bin/phasespace_${t}_fuzz" -max_total_time="$seconds" -timeout=10 -rss_limit_mb=2048 \

@@ -35,7 +35,9 @@ std::pair<std::string, int> split_authority(std::string_view authority) {
     const std::string_view digits = authority.substr(colon + 1);
     int port = -1;
     const auto [end, ec] = std::from_chars(digits.data(), digits.data() + digits.size(), port);
-    if (ec != std::errc() || end != digits.data() + digits.size() || digits.empty()) port = -1;
+    if (ec != std::errc() || end != digits.data() + digits.size() || digits.empty() ||
+        (digits.size() > 1 && digits.front() == '0'))
+        port = -1;  // only the port as a browser writes it: no sign, no leading zero
     return {lower(authority.substr(0, colon)), port};
 }
 

@@ -298,6 +298,8 @@ TEST(ServeRequests, HostOriginCookieAndLocationParsers) {
     EXPECT_TRUE(host_allowed(a, "[::1]:8717"));
     EXPECT_FALSE(host_allowed(a, "127.0.0.1"));
     EXPECT_FALSE(host_allowed(a, "127.0.0.1:8717x"));
+    EXPECT_FALSE(host_allowed(a, "127.0.0.1:08717"));
+    EXPECT_FALSE(host_allowed(a, "127.0.0.1:+8717"));
     EXPECT_FALSE(host_allowed(a, "attacker.example:8717"));
     EXPECT_TRUE(origin_allowed(a, "", "127.0.0.1:8717"));
     EXPECT_FALSE(origin_allowed(a, "http://127.0.0.1:8717/path", "127.0.0.1:8717"));
