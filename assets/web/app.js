@@ -12,7 +12,7 @@ const state = {
   schemes: [], themes: [], controls: null, objectUrl: '',
   play: null,          // {t, end} while playing
 };
-window.phasespace = { latencies: [], shownSeq: 0, error: '', renders: 0, idle: false };
+window.phasespace = { latencies: [], timings: [], shownSeq: 0, error: '', renders: 0, idle: false };
 
 async function api(path, body) {
   const init = body === undefined ? {} :
@@ -107,7 +107,11 @@ async function pump() {
       window.phasespace.shownSeq = seq;
       window.phasespace.renders++;
       window.phasespace.latencies.push(ms);
-      status(`${size.width}×${size.height} in ${ms.toFixed(0)} ms`);
+      const timing = Object.fromEntries((res.headers.get('Server-Timing') || '').split(',')
+        .map((e) => /(\w+);dur=([\d.]+)/.exec(e)).filter(Boolean).map((m) => [m[1], Number(m[2])]));
+      window.phasespace.timings.push(timing);
+      status(`${size.width}×${size.height} in ${ms.toFixed(0)} ms` +
+             (timing.render !== undefined ? ` (render ${timing.render.toFixed(0)}, PNG ${timing.encode.toFixed(0)} ms)` : ''));
       showError('');
       if (p.text !== undefined) await refreshControls();
       if (state.play) setTimeout(playStep, 0);

@@ -65,7 +65,14 @@ void RenderPool::work() {
         RenderResult r;
         try {
             if (!renderer) renderer.emplace(options_.backend, options_.render);
-            r.png = io::encode_png(renderer->render(job.scene));
+            using Clock = std::chrono::steady_clock;
+            const auto t0 = Clock::now();
+            const io::Image image = renderer->render(job.scene);
+            const auto t1 = Clock::now();
+            r.png = io::encode_png(image);
+            const auto t2 = Clock::now();
+            r.render_ms = std::chrono::duration<double, std::milli>(t1 - t0).count();
+            r.encode_ms = std::chrono::duration<double, std::milli>(t2 - t1).count();
         } catch (const InvalidInput& e) {
             r.status = RenderResult::Status::invalid;
             r.error = e.what();

@@ -3,6 +3,7 @@
 // (its GL context stays on that thread), taking jobs from one queue. A client has at most one
 // job waiting: a newer one replaces it and the older is answered stale.
 
+#include <chrono>
 #include <condition_variable>
 #include <cstddef>
 #include <cstdint>
@@ -24,6 +25,8 @@ struct RenderResult {
     enum class Status { ok, stale, busy, invalid, failed } status = Status::ok;
     std::vector<std::byte> png;  ///< the PNG bytes `phasespace render` writes for the scene
     std::string error;           ///< invalid, failed: one line
+    double render_ms = 0;        ///< simulating and drawing [ms]
+    double encode_ms = 0;        ///< PNG encoding [ms]
 };
 
 struct RenderPoolOptions {

@@ -7,6 +7,7 @@
 #include <charconv>
 #include <chrono>
 #include <cmath>
+#include <cstdio>
 #include <map>
 #include <mutex>
 #include <thread>
@@ -63,6 +64,12 @@ std::string safe_name(std::string_view name) {
             ch = '_';
     }
     return out;
+}
+
+std::string format_fixed(double ms) {
+    char buffer[32];
+    std::snprintf(buffer, sizeof buffer, "%.1f", std::max(0.0, ms));
+    return buffer;
 }
 
 std::string dump(const json& j) { return j.dump(-1, ' ', false, json::error_handler_t::replace); }
@@ -274,6 +281,7 @@ struct Server::Impl {
         const json body = parse_body(req);
         const std::shared_ptr<Client> c = client_of(uint_field(body, "client"));
         const std::uint64_t seq = uint_field(body, "seq");
+        const auto received = Clock::now();
         std::vector<std::string> size;
         for (const char* key : {"width", "height", "scale"}) {
             if (const auto it = body.find(key); it != body.end()) {
@@ -306,7 +314,12 @@ struct Server::Impl {
             // what is rendered is what the file says, read back
             scene = scene::parse_scene(toml, page_source(*c));
         }
+        const auto submitted = Clock::now();
+        const double parse_ms =
+            std::chrono::duration<double, std::milli>(submitted - received).count();
         RenderResult r = pool.submit(c->id, seq, std::move(scene)).get();
+        const double total_ms =
+            std::chrono::duration<double, std::milli>(Clock::now() - submitted).count();
         switch (r.status) {
             case RenderResult::Status::ok:
                 break;
@@ -333,6 +346,11 @@ struct Server::Impl {
         }
         res.status = 200;
         res.set_header("X-Phasespace-Seq", std::to_string(seq));
+        // where the time went, for the page's status line and the latency measurement
+        res.set_header("Server-Timing", "parse;dur=" + format_fixed(parse_ms) + ", queue;dur=" +
+                                            format_fixed(total_ms - r.render_ms - r.encode_ms) +
+                                            ", render;dur=" + format_fixed(r.render_ms) +
+                                            ", encode;dur=" + format_fixed(r.encode_ms));
         res.set_content(reinterpret_cast<const char*>(r.png.data()), r.png.size(), "image/png");
     }
 

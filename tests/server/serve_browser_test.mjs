@@ -191,15 +191,19 @@ try {
   await page.select('#size', '1280x720');
   await page.waitForFunction(() => window.phasespace.idle && document.getElementById('image').naturalWidth === 1280,
                              { timeout: 60000 });
-  const latencies = [];
+  const latencies = [], serverMs = { parse: 0, queue: 0, render: 0, encode: 0 };
   for (let i = 0; i < 30; i++) {
     await moveDt(450 + 5 * i);
     latencies.push(await page.evaluate(() => window.phasespace.latencies.at(-1)));
+    const t = await page.evaluate(() => window.phasespace.timings.at(-1));
+    for (const k of Object.keys(serverMs)) serverMs[k] += (t[k] || 0) / 30;
   }
   latencies.sort((a, b) => a - b);
   const q = (p) => latencies[Math.min(latencies.length - 1, Math.floor(p * latencies.length))];
   console.log(`latency slider input -> image decoded, five-schemes at 1280x720, 30 moves: ` +
-              `p50 ${q(0.5).toFixed(1)} ms, p95 ${q(0.95).toFixed(1)} ms (max ${latencies.at(-1).toFixed(1)} ms)`);
+              `p50 ${q(0.5).toFixed(1)} ms, p95 ${q(0.95).toFixed(1)} ms (max ${latencies.at(-1).toFixed(1)} ms); ` +
+              `server means: scene checks ${serverMs.parse.toFixed(1)}, queue ${serverMs.queue.toFixed(1)}, render ${serverMs.render.toFixed(1)}, ` +
+              `PNG ${serverMs.encode.toFixed(1)} ms`);
   if (screenshot) {
     await page.setViewport({ width: 1280 + 400, height: 720 + 60, deviceScaleFactor: 1 });
     await page.select('#size', 'fit');

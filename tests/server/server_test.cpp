@@ -7,6 +7,7 @@
 #include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
+#include <regex>
 #include <sstream>
 
 #include "core/error.h"
@@ -215,6 +216,12 @@ TEST_F(ServeTest, ARenderIsThePngThatPhasespaceRenderMakesOfTheDownloadedScene) 
                                         {"set", {{"sim.dt", 0.08}}}});
     ASSERT_EQ(r->status, 200) << r->body;
     EXPECT_EQ(r->get_header_value("Content-Type"), "image/png");
+    EXPECT_EQ(r->get_header_value("X-Phasespace-Seq"), "1");
+    EXPECT_TRUE(std::regex_match(
+        r->get_header_value("Server-Timing"),
+        std::regex(
+            R"(parse;dur=[0-9]+\.[0-9], queue;dur=[0-9]+\.[0-9], render;dur=[0-9]+\.[0-9], encode;dur=[0-9]+\.[0-9])")))
+        << r->get_header_value("Server-Timing");
     const auto png = client().Get(("/api/png?client=" + std::to_string(id)).c_str(), auth());
     EXPECT_EQ(png->body, r->body);
     const auto toml = client().Get(("/api/scene?client=" + std::to_string(id)).c_str(), auth());
