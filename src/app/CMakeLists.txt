@@ -40,9 +40,11 @@ add_executable(phasespace
   golden.cpp
   info.cpp
   interactive.cpp
+  serve.cpp
   schemes.cpp
 )
-target_link_libraries(phasespace PRIVATE phasespace_app phasespace_scenes nlohmann_json::nlohmann_json)
+target_link_libraries(phasespace PRIVATE phasespace_app phasespace_server phasespace_scenes
+                      nlohmann_json::nlohmann_json)
 # The subcommands' option parsing and dispatch only: CLI11 (header-only in Debian) costs a third
 # less to compile at -O1 than at -O3 in each of these files, and nothing here is a hot loop.
 if(CMAKE_BUILD_TYPE STREQUAL "Release")
