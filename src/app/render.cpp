@@ -4,6 +4,8 @@
 #include <chrono>
 #include <iostream>
 #include <memory>
+#include <optional>
+#include <span>
 
 #include "app/commands.h"
 #include "app/options.h"
@@ -16,6 +18,8 @@
 #include "io/atomic_file.h"
 #include "io/png.h"
 #include "plot/figure.h"
+#include "render/vector.h"
+#include "scene/names.h"
 
 namespace phasespace::app {
 namespace {
@@ -26,20 +30,62 @@ struct RenderOptions {
     std::vector<std::string> sets, budgets;
     FigureFlags figure;
     AssetFlags assets;
+    std::optional<std::string> format;
     bool watch = false;
     render::Backend backend = render::Backend::auto_;
 };
+
+/// Several scenes as the pages of one PDF (a handout), in the order given.
+int render_handout(figure::SceneRenderer& renderer, const std::vector<scene::Scene>& scenes,
+                   const std::filesystem::path& dest, const StopSignals& stop) {
+    render::VectorDocument document(figure::vector_params(scene::Format::pdf));
+    const std::string not_written = dest.string() + " was not written";
+    for (std::size_t i = 0; i < scenes.size(); ++i) {
+        const scene::Scene& s = scenes[i];
+        const auto start = std::chrono::steady_clock::now();
+        try {
+            stop.check(not_written);
+            const std::vector<sim::BatchRun> runs = figure::simulate_scene(s, false, stop.token());
+            stop.check(not_written);
+            renderer.render_page(s, runs, document);
+        } catch (const Interrupted& e) {
+            throw Interrupted(e.signal(), e.what_undone() + " (" + std::to_string(i) + " of " +
+                                              std::to_string(scenes.size()) + " pages drawn)");
+        }
+        const double ms =
+            std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start)
+                .count();
+        std::cerr << "phasespace: page " << i + 1 << ": " << s.source.string() << " in "
+                  << static_cast<int>(ms) << " ms\n";
+    }
+    const std::string bytes = document.finish();
+    stop.check(not_written);
+    io::write_file_atomic(dest, std::as_bytes(std::span(bytes.data(), bytes.size())));
+    if (!io::is_stream_output(dest) && !core::stdout_claimed()) {
+        std::cout << dest.string() << "\n";
+    }
+    return exit_code::ok;
+}
 
 int run_render(const RenderOptions& o) {
     const std::vector<FlagOverride> flags = flag_overrides(o.figure);
     std::vector<std::string> sets = o.sets;
     append_budget_overrides(o.budgets, sets);
     for (const FlagOverride& f : flags) sets.push_back(f.set);
-    check_output_extension(o.output, {".png"}, true, "-o", "render");
+    check_output_extension(o.output, {".png", ".pdf", ".svg"}, true, "-o", "render");
     const figure::RenderOverrides overrides = render_overrides(o.assets);
-    if (o.scenes.size() > 1 && std::filesystem::path(o.output).extension() == ".png") {
+    std::optional<scene::Format> forced;
+    if (o.format) forced = scene::kFormatNames.find(*o.format);
+    const std::optional<scene::Format> named = figure::format_of(o.output);
+    if (forced && named && *forced != *named) {
+        throw InvalidInput("--format " + *o.format + ": -o " + o.output + " names a " +
+                           figure::extension_of(*named) + " file");
+    }
+    const bool handout = o.scenes.size() > 1 && named == scene::Format::pdf;
+    if (o.scenes.size() > 1 && named && !handout) {
         throw InvalidInput("-o " + o.output + ": one file name for " +
-                           std::to_string(o.scenes.size()) + " scenes; give a folder");
+                           std::to_string(o.scenes.size()) + " scenes; give a folder" +
+                           (named == scene::Format::png ? "" : " or a .pdf (one page per scene)"));
     }
     StopSignals stop;
     if (o.watch) {
@@ -65,10 +111,15 @@ int run_render(const RenderOptions& o) {
     } catch (const InvalidInput& e) {
         throw InvalidInput(name_flags(e.what(), flags));
     }
+    if (handout) {
+        io::claim_output(o.output, "-o");
+        figure::SceneRenderer renderer(o.backend, overrides);
+        return render_handout(renderer, scenes, o.output, stop);
+    }
     const bool single = scenes.size() == 1;
     // every output before any work: none may be an input, no two the same file
     for (const scene::Scene& s : scenes) {
-        const std::filesystem::path dest = figure::output_path(s, o.output, single);
+        const std::filesystem::path dest = figure::output_path(s, o.output, single, forced);
         io::claim_output(
             dest, single ? std::string("-o")
                          : "-o " + o.output + " (figure.output of " + s.source.string() + ")");
@@ -79,7 +130,7 @@ int run_render(const RenderOptions& o) {
         const auto start = std::chrono::steady_clock::now();
         std::filesystem::path dest;
         try {
-            dest = render_scene_file(renderer, s, o.output, single, stop);
+            dest = render_scene_file(renderer, s, o.output, single, stop, forced);
         } catch (const Interrupted& e) {
             throw Interrupted(e.signal(), e.what_undone() + " (" + std::to_string(i) + " of " +
                                               std::to_string(scenes.size()) + " scenes written)");
@@ -103,17 +154,25 @@ void add_render_command(CLI::App& app, int& status) {
     auto o = std::make_shared<RenderOptions>();
     CLI::App* cmd = app.add_subcommand(
         "render",
-        "Render scene files to PNG figures. Exit codes (the table of every command, see "
+        "Render scene files to PNG, PDF or SVG figures (by -o's extension, --format or the "
+        "scene's figure.format; several scenes and -o FILE.pdf: one page per scene). Exit codes "
+        "(the table of every command, see "
         "phasespace --help): 0 done, 2 bad usage or scene, 3 unreadable input, 4 unwritable "
         "output, 5 environment failure (GL, shaders), 130/143 stopped by SIGINT/SIGTERM "
         "(--watch: 0)");
     cmd->add_option("scenes", o->scenes, "Scene files (TOML)")->required();
-    cmd->add_option("--output,-o", o->output,
-                    "A .png file (one scene) or a folder (default: output)")
+    cmd->add_option(
+           "--output,-o", o->output,
+           "A .png, .pdf or .svg file (one scene), a .pdf for several (a handout: one page per "
+           "scene, in order), or a folder (default: output)")
         ->capture_default_str();
     cmd->add_option("--set", o->sets,
                     "Override a scene key: KEY=VALUE, e.g. sim.dt=0.05 "
                     "(repeatable)");
+    cmd->add_option("--format", o->format,
+                    "png, pdf or svg: the format of the figures written into a folder (default: "
+                    "the scene's figure.format, else png)")
+        ->check(CLI::IsMember({"png", "pdf", "svg"}));
     add_figure_flags(*cmd, o->figure);
     add_asset_flags(*cmd, o->assets);
     add_budget_option(*cmd, o->budgets);

@@ -58,6 +58,19 @@ figure::RenderOverrides render_overrides(const AssetFlags& flags) {
 }
 
 void add_figure_flags(CLI::App& command, FigureFlags& flags) {
+    std::vector<std::string> names;
+    std::string help = "A physical figure size (figure.size; text keeps its size in pt):";
+    for (const FigurePreset& p : figure_presets) {
+        names.emplace_back(p.name);
+        help += ' ';
+        help += p.name;
+        help += " (";
+        help += p.size;
+        help += ", ";
+        help += p.what;
+        help += ')';
+    }
+    command.add_option("--preset", flags.preset, help)->check(CLI::IsMember(names));
     command.add_option("--width", flags.width, "Figure width [logical px]");
     command.add_option("--height", flags.height, "Figure height [logical px]");
     command.add_option("--scale", flags.scale, "Output pixels per logical pixel (2, 3 for print)");
@@ -69,6 +82,15 @@ void add_figure_flags(CLI::App& command, FigureFlags& flags) {
 
 std::vector<FlagOverride> flag_overrides(const FigureFlags& f) {
     std::vector<FlagOverride> out;
+    if (f.preset) {
+        for (const FigurePreset& p : figure_presets) {
+            if (*f.preset != p.name) continue;
+            std::string set = "figure.size=\"";
+            set += p.size;
+            set += '"';
+            out.push_back({set, "--preset " + *f.preset});
+        }
+    }
     if (f.width) out.push_back({"figure.width=" + std::to_string(*f.width), "--width"});
     if (f.height) out.push_back({"figure.height=" + std::to_string(*f.height), "--height"});
     if (f.scale) out.push_back({"figure.scale=" + std::to_string(*f.scale), "--scale"});

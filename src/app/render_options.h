@@ -43,14 +43,27 @@ void add_budget_option(CLI::App& command, std::vector<std::string>& budgets);
 void append_budget_overrides(const std::vector<std::string>& budgets,
                              std::vector<std::string>& sets);
 
-/// --width, --height, --scale, --theme: each stands for a figure.* scene override.
+/// --preset, --width, --height, --scale, --theme: each stands for figure.* scene overrides.
 struct FigureFlags {
+    std::optional<std::string> preset;  ///< beamer, paper-column, projector (figure_presets)
     std::optional<int> width, height;
     std::optional<float> scale;
     std::optional<std::string> theme;
 };
 
-/// Adds the four figure flags to `command`, stored in `flags`.
+/// A --preset: its name and the figure.size it stands for.
+struct FigurePreset {
+    const char* name;
+    const char* size;
+    const char* what;
+};
+inline constexpr FigurePreset figure_presets[] = {
+    {"beamer", "12.8cm x 7.2cm", "a 16:9 beamer slide"},
+    {"paper-column", "8.5cm x 6.375cm", "one column of a two-column paper, 4:3"},
+    {"projector", "20in x 11.25in", "1920 x 1080 px"},
+};
+
+/// Adds the five figure flags to `command`, stored in `flags`.
 void add_figure_flags(CLI::App& command, FigureFlags& flags);
 
 /// A --set override that a flag stands for, and the flag as the user typed it.

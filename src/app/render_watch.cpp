@@ -15,22 +15,35 @@
 #include <map>
 #include <optional>
 #include <set>
+#include <span>
 #include <utility>
 
 #include "figure/scene_figure.h"
+#include "io/atomic_file.h"
 #include "io/png.h"
 #include "render/shader_library.h"
+#include "render/vector.h"
 
 namespace phasespace::app {
 
 std::filesystem::path render_scene_file(figure::SceneRenderer& renderer, const scene::Scene& s,
                                         const std::filesystem::path& output, bool single,
-                                        const StopSignals& stop) {
-    const std::filesystem::path dest = figure::output_path(s, output, single);
+                                        const StopSignals& stop,
+                                        std::optional<scene::Format> format) {
+    const std::filesystem::path dest = figure::output_path(s, output, single, format);
+    const scene::Format f = figure::output_format(s, dest, format);
     const std::string not_written = dest.string() + " was not written";
     stop.check(not_written);
     const std::vector<sim::BatchRun> runs = figure::simulate_scene(s, false, stop.token());
     stop.check(not_written);
+    if (f != scene::Format::png) {
+        render::VectorDocument document(figure::vector_params(f));
+        renderer.render_page(s, runs, document);
+        const std::string bytes = document.finish();
+        stop.check(not_written);
+        io::write_file_atomic(dest, std::as_bytes(std::span(bytes.data(), bytes.size())));
+        return dest;
+    }
     const io::Image image = renderer.render(s, runs);
     stop.check(not_written);
     io::write_png(dest, image);

@@ -5,6 +5,7 @@
 #include <csignal>
 #include <filesystem>
 #include <functional>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -18,11 +19,13 @@ namespace phasespace::app {
 using core::Interrupted;
 using core::StopSignals;
 
-/// Renders `scene` into the PNG output_path(scene, output, single) names, checking `stop`
-/// during the simulation and before the drawing and the writing; returns the path written.
+/// Renders `scene` into the file output_path(scene, output, single, format) names (a PNG, PDF
+/// or SVG: figure::output_format), checking `stop` during the simulation and before the
+/// drawing and the writing; returns the path written.
 std::filesystem::path render_scene_file(figure::SceneRenderer& renderer, const scene::Scene& scene,
                                         const std::filesystem::path& output, bool single,
-                                        const StopSignals& stop);
+                                        const StopSignals& stop,
+                                        std::optional<scene::Format> format = std::nullopt);
 
 struct WatchParams {
     std::vector<std::filesystem::path> scenes;  ///< scene files

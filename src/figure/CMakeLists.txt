@@ -16,4 +16,4 @@ add_library(phasespace_figure STATIC
 )
 phasespace_include_root(phasespace_figure figure)
 target_link_libraries(phasespace_figure PUBLIC phasespace_scene phasespace_analysis
-                      phasespace_plot phasespace_render phasespace_io)
+                      phasespace_plot phasespace_render phasespace_render_vector phasespace_io)

@@ -87,6 +87,17 @@ plot::Panel titled_panel(const PanelInstance& in, const std::string& x_label,
     p.x.label = in.spec.x_label.empty() ? x_label : in.spec.x_label;
     p.y.label = in.spec.y_label.empty() ? y_label : in.spec.y_label;
     p.legend = in.spec.legend;
+    switch (in.spec.raster) {
+        case scene::Raster::always:
+            p.raster = render::RegionRaster::always;
+            break;
+        case scene::Raster::never:
+            p.raster = render::RegionRaster::never;
+            break;
+        case scene::Raster::automatic:
+            p.raster = render::RegionRaster::automatic;
+            break;
+    }
     return p;
 }
 

@@ -2,7 +2,9 @@
 #include "figure/render.h"
 
 #include <algorithm>
+#include <cerrno>
 #include <chrono>
+#include <cstdlib>
 #include <iostream>
 #include <memory>
 
@@ -70,9 +72,80 @@ io::Image SceneRenderer::render(const scene::Scene& s, const std::vector<sim::Ba
     return canvas.render();
 }
 
+render::VectorPageStats SceneRenderer::render_page(const scene::Scene& s,
+                                                   const std::vector<sim::BatchRun>& runs,
+                                                   render::VectorDocument& document) {
+    const SceneFigure fig = build_scene_figure(s, runs);
+    if (!recorder_ || recorder_->scale() != s.figure.scale) {
+        render::RenderParams p;
+        p.width = s.figure.width;
+        p.height = s.figure.height;
+        p.scale = s.figure.scale;
+        p.record_only = true;
+        recorder_.emplace(p);
+        if (font_) recorder_->set_font(*font_);
+    }
+    recorder_->resize(s.figure.width, s.figure.height);
+    layout_ =
+        plot::draw_figure(fig.figure, scene_theme(s), *recorder_, s.figure.width, s.figure.height);
+    const std::array<double, 2> pt = page_size_pt(s);
+    return document.add_page({recorder_->draw_list(), recorder_->font(), recorder_->width(),
+                              recorder_->height(), pt[0], pt[1]});
+}
+
+std::array<double, 2> page_size_pt(const scene::Scene& s) {
+    if (s.figure.size_pt) return *s.figure.size_pt;
+    return {s.figure.width * 0.75, s.figure.height * 0.75};
+}
+
+std::optional<scene::Format> format_of(const std::filesystem::path& path) {
+    const std::string ext = path.extension().string();
+    if (ext == ".png") return scene::Format::png;
+    if (ext == ".pdf") return scene::Format::pdf;
+    if (ext == ".svg") return scene::Format::svg;
+    return std::nullopt;
+}
+
+std::string extension_of(scene::Format format) {
+    switch (format) {
+        case scene::Format::pdf:
+            return ".pdf";
+        case scene::Format::svg:
+            return ".svg";
+        case scene::Format::png:
+            break;
+    }
+    return ".png";
+}
+
+scene::Format output_format(const scene::Scene& s, const std::filesystem::path& dest,
+                            std::optional<scene::Format> forced) {
+    if (forced) return *forced;
+    if (const auto f = format_of(dest)) return *f;
+    return s.figure.format.value_or(scene::Format::png);
+}
+
+render::VectorParams vector_params(scene::Format format) {
+    render::VectorParams p;
+    p.format = format == scene::Format::svg ? render::VectorFormat::svg : render::VectorFormat::pdf;
+    if (const char* epoch = std::getenv("SOURCE_DATE_EPOCH"); epoch && *epoch) {
+        char* end = nullptr;
+        errno = 0;
+        const long long v = std::strtoll(epoch, &end, 10);
+        if (*end != '\0' || errno != 0 || v < 0 || v > 253402300799LL) {
+            std::string what = "SOURCE_DATE_EPOCH '";
+            what += std::string(epoch).substr(0, 40);
+            what += "': expected seconds since 1970-01-01 (an integer >= 0)";
+            throw InvalidInput(what);
+        }
+        p.creation_time = v;
+    }
+    return p;
+}
+
 std::filesystem::path output_path(const scene::Scene& s, const std::filesystem::path& output,
-                                  bool single) {
-    if (single && output.extension() == ".png") return output;
+                                  bool single, std::optional<scene::Format> format) {
+    if (single && format_of(output)) return output;
     // a device or pipe (/dev/stdout, /dev/full, a FIFO) is written to, not made a folder
     std::error_code ec;
     const auto status = std::filesystem::status(output, ec);
@@ -82,7 +155,12 @@ std::filesystem::path output_path(const scene::Scene& s, const std::filesystem::
         return output;
     }
     std::string name = s.figure.output;
-    if (name.empty()) name = s.source.stem().string() + ".png";
+    if (name.empty()) {
+        name = s.source.stem().string();
+        name += extension_of(format.value_or(s.figure.format.value_or(scene::Format::png)));
+    } else if (format && format_of(name) != format) {
+        name = std::filesystem::path(name).replace_extension(extension_of(*format)).string();
+    }
     return output / name;
 }
 

@@ -1,6 +1,7 @@
 #pragma once
 // Rendering scenes to PNG: shared by `render` and `demo`.
 
+#include <array>
 #include <filesystem>
 #include <optional>
 #include <string>
@@ -10,6 +11,7 @@
 #include "plot/figure.h"
 #include "render/backend.h"
 #include "render/canvas.h"
+#include "render/vector.h"
 #include "scene/scene.h"
 #include "sim/run.h"
 #include "text/font.h"
@@ -38,6 +40,11 @@ class SceneRenderer {
     io::Image render(const scene::Scene& scene);
     /// The image of `scene` drawn from `runs` (as simulate_scene or runs_until give them).
     io::Image render(const scene::Scene& scene, const std::vector<sim::BatchRun>& runs);
+    /// Draws `scene` from `runs` as the next page of `document` (page_size_pt's size), through
+    /// a recording canvas (no GL context).
+    render::VectorPageStats render_page(const scene::Scene& scene,
+                                        const std::vector<sim::BatchRun>& runs,
+                                        render::VectorDocument& document);
     /// Where the panels of the last render() went (logical px).
     const plot::FigureLayout& last_layout() const { return layout_; }
     /// The canvas for `scene`'s size, scale and samples (kept while they stay the same).
@@ -48,6 +55,7 @@ class SceneRenderer {
     RenderOverrides overrides_;
     std::optional<text::Font> font_;  ///< the override font, when there is one
     std::optional<render::Canvas> canvas_;
+    std::optional<render::Canvas> recorder_;  ///< render_page's
     plot::FigureLayout layout_;
     float scale_ = 0;
     int samples_ = 0;
@@ -58,10 +66,30 @@ class SceneRenderer {
 /// else -1 (GL only).
 int cpu_lines_min_segments(const scene::Scene& scene);
 
-/// Where a scene's PNG goes: `output` names a file when there is one scene and it ends in .png
-/// or is a device or pipe (/dev/stdout), else a folder that receives figure.output (or the
-/// scene file's stem + ".png").
+/// A vector page's size in points: figure.size, else width x height logical px at 0.75 pt each
+/// (96 px per inch).
+std::array<double, 2> page_size_pt(const scene::Scene& scene);
+
+/// The format a file name's extension names (.png, .pdf, .svg); none for another.
+std::optional<scene::Format> format_of(const std::filesystem::path& path);
+
+/// The extension of `format` (".png", ".pdf", ".svg").
+std::string extension_of(scene::Format format);
+
+/// Where a scene's figure goes: `output` names a file when there is one scene and it ends in
+/// .png, .pdf or .svg or is a device or pipe (/dev/stdout), else a folder that receives
+/// figure.output (or the scene file's stem + the extension of `format`, else of figure.format,
+/// else ".png").
 std::filesystem::path output_path(const scene::Scene& scene, const std::filesystem::path& output,
-                                  bool single);
+                                  bool single, std::optional<scene::Format> format = std::nullopt);
+
+/// The format a scene's figure is written in: `forced` (--format), else the extension of
+/// `dest`, else figure.format, else PNG.
+scene::Format output_format(const scene::Scene& scene, const std::filesystem::path& dest,
+                            std::optional<scene::Format> forced = std::nullopt);
+
+/// The vector settings of the figures written now: the creation date from $SOURCE_DATE_EPOCH
+/// when it is set (seconds since 1970, else a usage error naming it), else none.
+render::VectorParams vector_params(scene::Format format);
 
 }  // namespace phasespace::figure

@@ -609,6 +609,7 @@ void draw_panel_under(const Painter& d, const Panel& p, const PanelGeometry& g, 
                {r.min.x - 10, yy}, t.tick_size, HAlign::right, VAlign::middle, t.muted);
     }
     // content, clipped to the plot rectangle
+    canvas.begin_region(r.min, r.max, p.raster);
     for (const Fill& fill : p.fills) {
         std::vector<vec2> poly;
         for (dvec2 q : fill.polygon) poly.push_back(g.to_pixel(q));
@@ -621,6 +622,7 @@ void draw_panel_under(const Painter& d, const Panel& p, const PanelGeometry& g, 
         for (std::size_t k = pieces; k < p.series.size(); ++k)
             draw_series(canvas, p.series[k], g, scratch);
     }
+    canvas.end_region();
 }
 
 /// What is drawn over a panel's series: the series after its pieces that are not pieces,

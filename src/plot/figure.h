@@ -101,6 +101,9 @@ struct Panel {
     bool legend_moves = true;
     /// A colour bar right of the plot rectangle (which it narrows), for colour-mapped data.
     std::optional<ColorBar> color_bar;
+    /// Whether a vector back end draws the fills and series as an embedded image (dense
+    /// panels: see render/vector.h); the axes, text and legend stay vector.
+    render::RegionRaster raster = render::RegionRaster::automatic;
 };
 
 struct Figure {

@@ -103,3 +103,12 @@ target_link_libraries(phasespace_render PUBLIC phasespace_io phasespace_text glm
                       phasespace_shaders)
 # The CPU line path's pixel loops vectorise only when sqrt need not set errno (never read).
 set_source_files_properties(cpu_lines.cpp PROPERTIES COMPILE_OPTIONS -fno-math-errno)
+
+# ---------------------------------------------------------------------------------------------
+# The vector back end (vector.h): the Canvas's draw list through cairo onto PDF and SVG pages,
+# with the font's outlines through cairo-ft (FreeType). A library of its own in this layer, so
+# that only what writes vector figures links cairo.
+# ---------------------------------------------------------------------------------------------
+pkg_check_modules(CAIRO REQUIRED IMPORTED_TARGET cairo cairo-pdf cairo-svg cairo-ft freetype2)
+add_library(phasespace_render_vector STATIC vector.cpp)
+target_link_libraries(phasespace_render_vector PUBLIC phasespace_render PRIVATE PkgConfig::CAIRO)

@@ -65,6 +65,7 @@ struct Canvas::Impl {
         if (!(params.scale > 0) || !std::isfinite(params.scale)) {
             throw InvalidInput("render scale must be positive");
         }
+        if (params.record_only) return;
         context = create_context({params.backend, 16, 16});
         gl = &context->gl();
         programs = build_canvas_programs(*gl, ShaderLibrary(params.shader_dir), aa_margin());
@@ -74,7 +75,7 @@ struct Canvas::Impl {
     ~Impl() {
         // GL names must be deleted with their own context current.
         try {
-            context->make_current();
+            if (context) context->make_current();
         } catch (const Error&) {
         }
     }
@@ -167,7 +168,12 @@ struct Canvas::Impl {
 
     // --- rendering -------------------------------------------------------------------------
 
+    void require_context() const {
+        if (!context) throw Error("a recording canvas (RenderParams::record_only) does not draw");
+    }
+
     void save_layer() {
+        require_context();
         context->make_current();
         if (!targets.ready()) throw Error("save_layer() before draw()");
         layer.save(*gl, targets.framebuffer(), targets.width(), targets.height(), params.samples,
@@ -175,6 +181,7 @@ struct Canvas::Impl {
     }
 
     void draw(bool over_layer = false) {
+        require_context();
         context->make_current();
         ensure_targets();
         if (over_layer && !layer.saved()) throw Error("draw_over_layer() without a saved layer");
@@ -464,6 +471,7 @@ struct Canvas::Impl {
     }
 
     void read_back(io::Image& image) {
+        require_context();
         context->make_current();
         if (!targets.ready()) throw Error("read_into() before draw()");
         targets.read_back(*gl, image);
@@ -486,7 +494,15 @@ void Canvas::resize(int width, int height) {
     impl_->params.width = width;
     impl_->params.height = height;
 }
-GlContext& Canvas::context() { return *impl_->context; }
+GlContext& Canvas::context() {
+    impl_->require_context();
+    return *impl_->context;
+}
+void Canvas::begin_region(glm::vec2 min, glm::vec2 max, RegionRaster raster) {
+    impl_->list.begin_region(min, max, raster);
+}
+void Canvas::end_region() { impl_->list.end_region(); }
+const DrawList& Canvas::draw_list() const { return impl_->list; }
 
 void Canvas::clear(Color background) { impl_->list.clear(background); }
 

@@ -48,10 +48,14 @@ struct RenderParams {
     /// many segments in all are drawn on the CPU (render/cpu_lines.h: the same geometry and
     /// coverage, blended in draw order into the frame), without MSAA only; fewer go to GL,
     /// whose cost per segment on llvmpipe is then below the CPU path's fixed cost of reading
-    /// the frame back and uploading it (tests/benchmarks/render_bench.cpp measures both). The two round their blending differently: a
-    /// level at a pixel per line over it, at most. 0: always the CPU path; negative: never.
+    /// the frame back and uploading it (tests/benchmarks/render_bench.cpp measures both). The two
+    /// round their blending differently: a level at a pixel per line over it, at most. 0: always
+    /// the CPU path; negative: never.
     int cpu_lines_min_segments = 16384;
     Backend backend = Backend::auto_;
+    /// No GL context: the canvas only records its draws (draw_list()) for a back end that
+    /// is not GL (render/vector.h); draw() and render() throw.
+    bool record_only = false;
     std::filesystem::path shader_dir;  ///< shader override; empty: $PHASESPACE_SHADER_DIR,
                                        ///< else the shaders embedded in the binary
 };
@@ -78,6 +82,12 @@ struct MarkerStyle {
     Color outline{0, 0, 0, 0};
     float outline_width = 0;  ///< centred on the shape's edge
 };
+
+/// Whether a vector back end draws a region (Canvas::begin_region) as an embedded image:
+/// automatic (when it has more segments than the back end's threshold), always or never.
+enum class RegionRaster { automatic, always, never };
+
+class DrawList;
 
 class Canvas {
   public:
@@ -123,6 +133,13 @@ class Canvas {
     /// A filled polygon (convex or not, even-odd rule), antialiased edges, optional outline.
     void polygon(std::span<const glm::vec2> points, Color fill,
                  const std::optional<LineStyle>& outline = std::nullopt);
+
+    /// Marks the draws from now on, until end_region(), as the content of the plot rectangle
+    /// min .. max (logical px): a vector back end may draw them as one image (`raster`).
+    void begin_region(glm::vec2 min, glm::vec2 max, RegionRaster raster = RegionRaster::automatic);
+    void end_region();
+    /// The draws recorded since clear(), for other back ends (render/vector.h).
+    const DrawList& draw_list() const;
 
     /// The font text() uses; until one is set, the embedded DejaVu Sans (loaded on first use).
     void set_font(const text::Font& font);

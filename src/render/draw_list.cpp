@@ -31,6 +31,17 @@ void DrawList::clear(Color background) {
     marker_vertices_.clear();
     text_vertices_.clear();
     commands_.clear();
+    text_runs_.clear();
+    regions_.clear();
+}
+
+void DrawList::begin_region(glm::vec2 min, glm::vec2 max, RegionRaster raster) {
+    const auto at = static_cast<int>(commands_.size());
+    regions_.push_back({at, at, min * scale_, max * scale_, raster});
+}
+
+void DrawList::end_region() {
+    if (!regions_.empty()) regions_.back().last = static_cast<int>(commands_.size());
 }
 
 void DrawList::add_polyline(std::span<const glm::vec2> points, std::span<const Color> colors,
@@ -146,6 +157,7 @@ void DrawList::add_text(const text::Font& font, std::string_view markup, glm::ve
         }
     }
     commands_.push_back({DrawKind::text, first, static_cast<int>(text_vertices_.size()) - first});
+    text_runs_.push_back({std::string(markup), anchor * s, scaled, color});
 }
 
 std::uint64_t DrawList::hash() const {

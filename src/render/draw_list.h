@@ -7,6 +7,7 @@
 #include <cstddef>
 #include <cstdint>
 #include <span>
+#include <string>
 #include <string_view>
 #include <vector>
 
@@ -38,6 +39,23 @@ struct TextVertex {
     float px_per_unit;
 };
 static_assert(sizeof(TextVertex) == 24);
+
+/// A text as it was asked for (output px, the style's size scaled), for back ends that draw the
+/// font's outlines rather than the atlas quads (render/vector.h).
+struct TextRun {
+    std::string markup;
+    glm::vec2 anchor{0};
+    text::TextStyle style;
+    Color color{0, 0, 0, 1};
+};
+
+/// A stretch of commands [first, last) that drew the content of one plot rectangle (min, max,
+/// output px), for back ends that may draw it as an image (Canvas::begin_region).
+struct Region {
+    int first = 0, last = 0;
+    glm::vec2 min{0}, max{0};
+    RegionRaster raster = RegionRaster::automatic;
+};
 
 enum class DrawKind { lines, translucent_lines, markers, polygon, text };
 
@@ -72,6 +90,11 @@ class DrawList {
     void add_text(const text::Font& font, std::string_view markup, glm::vec2 anchor,
                   const text::TextStyle& style, Color color);
 
+    /// Marks the commands from now on as drawn in the rectangle min .. max (logical px) until
+    /// end_region().
+    void begin_region(glm::vec2 min, glm::vec2 max, RegionRaster raster);
+    void end_region();
+
     /// FNV-1a over the background, the vertices and the commands.
     std::uint64_t hash() const;
 
@@ -80,6 +103,9 @@ class DrawList {
     const std::vector<MarkerVertex>& marker_vertices() const { return marker_vertices_; }
     const std::vector<TextVertex>& text_vertices() const { return text_vertices_; }
     const std::vector<DrawCommand>& commands() const { return commands_; }
+    /// The texts, one per text command, in command order.
+    const std::vector<TextRun>& text_runs() const { return text_runs_; }
+    const std::vector<Region>& regions() const { return regions_; }
 
   private:
     void add_run(std::span<const glm::vec2> points, std::span<const Color> colors,
@@ -92,6 +118,8 @@ class DrawList {
     std::vector<MarkerVertex> marker_vertices_;
     std::vector<TextVertex> text_vertices_;
     std::vector<DrawCommand> commands_;
+    std::vector<TextRun> text_runs_;
+    std::vector<Region> regions_;
 };
 
 }  // namespace phasespace::render

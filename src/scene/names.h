@@ -51,6 +51,18 @@ inline constexpr auto kDrawNames = name_table<Draw>({
     {Draw::both, "both"},
 });
 
+inline constexpr auto kRasterNames = name_table<Raster>({
+    {Raster::automatic, "auto"},
+    {Raster::always, "always"},
+    {Raster::never, "never"},
+});
+
+inline constexpr auto kFormatNames = name_table<Format>({
+    {Format::png, "png"},
+    {Format::pdf, "pdf"},
+    {Format::svg, "svg"},
+});
+
 inline constexpr auto kWindowNames = name_table<Window>({
     {Window::exact, "exact"},
     {Window::orbits, "orbits"},

@@ -1,6 +1,9 @@
 // [figure]: the image's size, theme, panel grid and output name.
 
+#include <cctype>
 #include <cmath>
+#include <cstdlib>
+#include <optional>
 #include <string>
 
 #include "core/format.h"
@@ -14,9 +17,61 @@ namespace {
 constexpr int kMinPixels = 16, kMaxPixels = 16384;
 constexpr int kMaxGrid = 64;  ///< figure rows, columns
 
-constexpr std::string_view kFigureKeys[] = {"title",   "subtitle", "width",   "height",
-                                            "scale",   "theme",    "samples", "rows",
-                                            "columns", "share_x",  "share_y", "output"};
+constexpr std::string_view kFigureKeys[] = {"title",   "subtitle", "width", "height",  "scale",
+                                            "theme",   "samples",  "rows",  "columns", "share_x",
+                                            "share_y", "output",   "size",  "dpi",     "format"};
+
+/// Logical px per inch of a figure with a physical size (CSS px: 1 px = 0.75 pt).
+constexpr double kPxPerInch = 96;
+
+/// Points in one `unit` ("cm", "mm", "in", "pt"); 0 for another.
+double points_per(std::string_view unit) {
+    if (unit == "cm") return 72 / 2.54;
+    if (unit == "mm") return 72 / 25.4;
+    if (unit == "in") return 72;
+    if (unit == "pt") return 1;
+    return 0;
+}
+
+/// "16cm x 9cm" (cm, mm, in, pt; 'x' or U+00D7; spaces anywhere between) in points; none when
+/// it is not of that form.
+std::optional<std::array<double, 2>> parse_size(std::string_view text) {
+    std::array<double, 2> out{};
+    std::size_t at = 0;
+    const auto skip = [&] {
+        while (at < text.size() && text[at] == ' ') ++at;
+    };
+    for (int k = 0; k < 2; ++k) {
+        skip();
+        const std::size_t start = at;
+        while (at < text.size() &&
+               (std::isdigit(static_cast<unsigned char>(text[at])) || text[at] == '.')) {
+            ++at;
+        }
+        if (at == start || at - start > 12) return std::nullopt;
+        const std::string number(text.substr(start, at - start));
+        char* end = nullptr;
+        const double v = std::strtod(number.c_str(), &end);
+        if (end != number.c_str() + number.size()) return std::nullopt;
+        skip();
+        const double per = at + 2 <= text.size() ? points_per(text.substr(at, 2)) : 0;
+        if (per == 0) return std::nullopt;
+        at += 2;
+        out[static_cast<std::size_t>(k)] = v * per;
+        skip();
+        if (k == 0) {
+            if (at < text.size() && (text[at] == 'x' || text[at] == 'X')) {
+                ++at;
+            } else if (text.substr(at, 2) == "\xC3\x97") {
+                at += 2;
+            } else {
+                return std::nullopt;
+            }
+        }
+    }
+    if (at != text.size()) return std::nullopt;
+    return out;
+}
 
 void check_output_name(const Reader& r, const toml::node& n, const std::string& key,
                        const std::string& name) {
@@ -61,6 +116,40 @@ Figure read_figure(const Reader& r, const Table& t) {
     if (const auto* n = t.get("scale")) {
         f.scale = static_cast<float>(r.finite_in(*n, t.key("scale"), 0.25, 8));
     }
+    if (const auto* n = t.get("size")) {
+        const std::string key = t.key("size");
+        const std::string text = r.string(*n, key);
+        const auto size = parse_size(text);
+        if (!size) {
+            std::string what = "expected \"WIDTH x HEIGHT\" with units cm, mm, in or pt ";
+            what += "(\"16cm x 9cm\"), got \"";
+            what += text.substr(0, 64);
+            what += '"';
+            r.fail(*n, key, what);
+        }
+        for (const double pt : *size) {
+            const double side_px = pt / 72 * kPxPerInch;
+            if (!(side_px >= kMinPixels && side_px <= kMaxPixels)) {
+                std::string what = "each side must be ";
+                what += format_number(kMinPixels * 72 / kPxPerInch);
+                what += " pt to ";
+                what += format_number(kMaxPixels * 72 / kPxPerInch);
+                what += " pt, got ";
+                what += format_number(pt);
+                what += " pt";
+                r.fail(*n, key, what);
+            }
+        }
+        f.size_pt = size;
+        f.width = static_cast<int>(std::lround((*size)[0] / 72 * kPxPerInch));
+        f.height = static_cast<int>(std::lround((*size)[1] / 72 * kPxPerInch));
+    }
+    if (const auto* n = t.get("dpi")) {
+        if (t.get("scale")) r.fail(*n, t.key("dpi"), "give figure.dpi or figure.scale, not both");
+        f.dpi = r.finite_in(*n, t.key("dpi"), 24, 768);
+        f.scale = static_cast<float>(*f.dpi / kPxPerInch);
+    }
+    if (const auto* n = t.get("format")) f.format = r.choice(*n, t.key("format"), kFormatNames);
     const double out_w = f.width * static_cast<double>(f.scale);
     const double out_h = f.height * static_cast<double>(f.scale);
     if (out_w > kMaxPixels || out_h > kMaxPixels) {

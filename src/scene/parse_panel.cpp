@@ -26,6 +26,7 @@ constexpr std::string_view kPanelKeys[] = {"kind",
                                            "x_label",
                                            "y_label",
                                            "legend",
+                                           "raster",
                                            "draw",
                                            "window",
                                            "color_by",
@@ -249,6 +250,7 @@ Panel read_panel(const Reader& r, const Table& t, const Scene& scene) {
     read_axes(r, t, p);
     read_convergence(r, t, p);
     read_omega_dt(r, t, p);
+    if (const auto* n = t.get("raster")) p.raster = r.choice(*n, t.key("raster"), kRasterNames);
     return p;
 }
 

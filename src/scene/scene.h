@@ -118,6 +118,12 @@ enum class Window {
 /// The spring parameter a phase panel maps to colour (with a colour bar).
 enum class ColorBy { none, m, k, c };
 
+/// Whether a vector figure draws a panel's curves and fills as an embedded image.
+enum class Raster { automatic, always, never };
+
+/// What `render` writes: a PNG, or a vector figure (PDF, SVG).
+enum class Format { png, pdf, svg };
+
 /// [[panel]]: one panel, or a family of them (see `repeat`).
 struct Panel {
     PanelKind kind = PanelKind::phase;
@@ -142,6 +148,8 @@ struct Panel {
     int convergence_points = 8;                       ///< dt values, log-spaced
     // spectral-radius, period-error and eigenvalues panels: the omega dt range swept
     std::array<double, 2> omega_dt{0, 3};
+    /// vector output: the curves and fills as an image (automatic: above a segment count)
+    Raster raster = Raster::automatic;
 
     bool operator==(const Panel&) const = default;
 };
@@ -159,6 +167,13 @@ struct Figure {
     int rows = 0, columns = 0;              ///< panel grid; 0 = chosen from the panel count
     bool share_x = false, share_y = false;  ///< shared axis limits across panels
     std::string output;  ///< file name in the output folder; empty = scene file stem + ".png"
+    /// The physical size in points (1/72 in) when figure.size gives one: width and height are
+    /// then size x 96 / 72 logical px (1 px = 0.75 pt, as in CSS).
+    std::optional<std::array<double, 2>> size_pt;
+    /// Output px per inch of a PNG when figure.dpi gives it (scale is then dpi / 96); a vector
+    /// page is width x 0.75 pt wide (size_pt when given), whatever the dpi.
+    std::optional<double> dpi;
+    std::optional<Format> format;  ///< none: from the output's extension, else PNG
 
     bool operator==(const Figure&) const = default;
 };

@@ -46,9 +46,20 @@ void write_figure(std::string& out, const Figure& f) {
     out += "[figure]\n";
     line(out, "title", tomlio::toml_string(f.title));
     line(out, "subtitle", tomlio::toml_string(f.subtitle));
-    line(out, "width", std::to_string(f.width));
-    line(out, "height", std::to_string(f.height));
-    line(out, "scale", tomlio::toml_number(f.scale));
+    if (f.size_pt) {
+        line(out, "size",
+             tomlio::toml_string(tomlio::toml_number((*f.size_pt)[0]) + "pt x " +
+                                 tomlio::toml_number((*f.size_pt)[1]) + "pt"));
+    } else {
+        line(out, "width", std::to_string(f.width));
+        line(out, "height", std::to_string(f.height));
+    }
+    if (f.dpi) {
+        line(out, "dpi", tomlio::toml_number(*f.dpi));
+    } else {
+        line(out, "scale", tomlio::toml_number(f.scale));
+    }
+    if (f.format) line(out, "format", quoted(kFormatNames.name_of(*f.format)));
     line(out, "theme", quoted(kThemeNames.name_of(f.theme)));
     line(out, "samples", std::to_string(f.samples));
     line(out, "rows", std::to_string(f.rows));
@@ -138,6 +149,7 @@ void write_panel(std::string& out, const Panel& p) {
     line(out, "x_label", tomlio::toml_string(p.x_label));
     line(out, "y_label", tomlio::toml_string(p.y_label));
     line(out, "legend", boolean(p.legend));
+    if (p.raster != Raster::automatic) line(out, "raster", quoted(kRasterNames.name_of(p.raster)));
     if (p.kind == PanelKind::phase || p.kind == PanelKind::energy ||
         p.kind == PanelKind::position) {
         line(out, "draw", quoted(kDrawNames.name_of(p.draw)));

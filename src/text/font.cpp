@@ -103,6 +103,7 @@ struct Placed {
     int slot;
     glm::vec2 pen;
     float unit_px;
+    char32_t codepoint = 0;  ///< the character it stands for (the dot accent: U+02D9)
 };
 
 /// Recursive-descent layout of the markup into placed glyphs (see font.h for the syntax).
@@ -217,7 +218,7 @@ class Layouter {
         const float u = font_.unit_px * em;
         const glm::vec2 pen{(left + right) / 2 - (d.x0 + d.x1) / 2.0f * u,
                             top - kDotGap * em + d.y0 * u};
-        placed_.push_back({font_.dot, pen, u});
+        placed_.push_back({font_.dot, pen, u, kDotAbove});
     }
 
     void emit(char32_t c, float em, float baseline) {
@@ -228,7 +229,7 @@ class Layouter {
         if (prev_ >= 0) {
             x_ += stbtt_GetGlyphKernAdvance(&font_.info, font_.glyphs[prev_].index, g.index) * u;
         }
-        placed_.push_back({slot, {x_, baseline}, u});
+        placed_.push_back({slot, {x_, baseline}, u, c});
         x_ += g.advance * u;
         prev_ = slot;
     }
@@ -387,6 +388,24 @@ std::vector<GlyphQuad> Font::layout(std::string_view utf8_markup, glm::vec2 anch
         quads.push_back(q);
     }
     return quads;
+}
+
+std::vector<PlacedGlyph> Font::glyphs(std::string_view utf8_markup, glm::vec2 anchor,
+                                      const TextStyle& style) const {
+    const Arranged a = arrange(*impl_, utf8_markup, anchor, style);
+    std::vector<PlacedGlyph> out;
+    out.reserve(a.placed.size());
+    for (const Placed& p : a.placed) {
+        const Glyph& g = impl_->glyphs[p.slot];
+        if (!g.ink) continue;
+        out.push_back({g.index, p.codepoint, a.to_pixels(p.pen), p.unit_px / impl_->unit_px});
+    }
+    return out;
+}
+
+std::span<const unsigned char> Font::file_bytes() const {
+    if (!impl_->owned.empty()) return impl_->owned;
+    return embedded::fonts("DejaVuSans.ttf");
 }
 
 TextBox Font::measure(std::string_view utf8_markup, glm::vec2 anchor,

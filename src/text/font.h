@@ -73,6 +73,16 @@ struct GlyphQuad {
     float size_px = 0;
 };
 
+/// One glyph for an outline renderer (PDF, SVG): the font's glyph index, the character it
+/// stands for, its pen (baseline origin, pixels; for vertical text the baseline runs up from
+/// it) and its em size in pixels.
+struct PlacedGlyph {
+    int index = 0;
+    char32_t codepoint = 0;
+    glm::vec2 pen{0};
+    float size_px = 0;
+};
+
 /// Pixel-space bounding box of the ink (min = top-left, max = bottom-right).
 struct TextBox {
     glm::vec2 min, max;
@@ -106,6 +116,12 @@ class Font {
     /// Quads of `utf8_markup` drawn at `anchor` (pixels) with `style`; whitespace gives no quad.
     std::vector<GlyphQuad> layout(std::string_view utf8_markup, glm::vec2 anchor,
                                   const TextStyle& style) const;
+    /// The glyphs with ink that layout() draws quads for, placed at the same pens and sizes, for
+    /// drawing the font's outlines instead of the atlas.
+    std::vector<PlacedGlyph> glyphs(std::string_view utf8_markup, glm::vec2 anchor,
+                                    const TextStyle& style) const;
+    /// The font file (TrueType bytes), for a renderer that embeds the font.
+    std::span<const unsigned char> file_bytes() const;
     /// The ink bounding box of what layout() draws (glyph outlines, without SDF padding);
     /// {anchor, anchor} when nothing is drawn.
     TextBox measure(std::string_view utf8_markup, glm::vec2 anchor, const TextStyle& style) const;

@@ -70,3 +70,23 @@ phasespace_add_test(phasespace_schemes_cli_tests
   LIBRARIES phasespace_core nlohmann_json::nlohmann_json Boost::headers GTest::gmock)
 target_compile_definitions(phasespace_schemes_cli_tests PRIVATE PHASESPACE_EXE="$<TARGET_FILE:phasespace>")
 add_dependencies(phasespace_schemes_cli_tests phasespace)
+
+# Vector figures (render -o fig.pdf|fig.svg): one ctest test per case of vector_cli_test.py,
+# and one SSIM case per lecture figure (light and dark theme).
+set(vector_cases text fonts page_size svg handout deterministic errors raster pixel_fact)
+foreach(case ${vector_cases})
+  add_test(NAME VectorFigures.${case}
+           COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/vector_cli_test.py
+                   --phasespace $<TARGET_FILE:phasespace> --source ${PROJECT_SOURCE_DIR} ${case})
+  set_tests_properties(VectorFigures.${case} PROPERTIES TIMEOUT 300)
+endforeach()
+set(lecture_scenes convergence damped eigenvalues energy ensemble euler-spirals-animation
+    explicit-implicit five-schemes phase-area-animation phase-area phase-plane positions
+    rk4-heun-animation stability-sweep stability symplectic-ellipse symplectic-limit)
+foreach(name ${lecture_scenes})
+  add_test(NAME VectorFigures.ssim.${name}
+           COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/vector_cli_test.py
+                   --phasespace $<TARGET_FILE:phasespace> --source ${PROJECT_SOURCE_DIR}
+                   ssim ${name}.toml)
+  set_tests_properties(VectorFigures.ssim.${name} PROPERTIES TIMEOUT 300)
+endforeach()
