@@ -108,13 +108,14 @@ def case_text():
     pdf = TMP / "five.pdf"
     phasespace("render", scene("five-schemes.toml"), "-o", pdf)
     text = pdftotext(pdf)
-    for want in ["Five schemes", "position q [m]", "velocity", "forward Euler", "symplectic Euler"]:
-        check(want.lower() in text.lower(), f"pdftotext lacks {want!r}:\n{text[:2000]}")
+    for want in ["Five time integrators on one spring", "position q [m]", "velocity", "[m/s]",
+                 "Forward Euler", "Symplectic Euler", "\u0394t = 0.01 s"]:
+        check(want in text, f"pdftotext lacks {want!r}:\n{text[:2000]}")
     check(re.search(r"(^|\s)[\u2212-]?1(\.0)?(\s|$)", text), "no tick label 1 in the text")
     # every glyph class of the figures: Greek, sub/superscripts, the minus sign, the dot accent
     s = write_scene("glyphs.toml", """
 [figure]
-title = "\\\\Delta t = 0.1 s, \\\\omega_0^2 = k/m, E_{kin} \\\\minus 3, \\\\dot{q} \\\\lambda"
+title = "\\\\lambda \\\\Delta t = 0.1 s, \\\\omega_0^2 = k/m, E_{kin} \\\\minus 3, \\\\dot{q}"
 width = 640
 height = 360
 [sim]
@@ -256,8 +257,13 @@ def case_raster():
     images = run(["pdfimages", "-list", str(pdf)]).stdout.decode().splitlines()[2:]
     check(len(images) == 2, f"expected two panel images:\n{images}")
     w0, h0 = map(int, images[0].split()[3:5])
-    check(w0 > 700 and h0 > 600, f"image at the output resolution: {w0} x {h0}")
-    check("forward Euler" in pdftotext(pdf), "panel titles not text")
+    pdf2x = TMP / "ensemble2x.pdf"
+    phasespace("render", scene("ensemble.toml"), "--scale", "2", "-o", pdf2x)
+    images2x = run(["pdfimages", "-list", str(pdf2x)]).stdout.decode().splitlines()[2:]
+    w1, h1 = map(int, images2x[0].split()[3:5])
+    check(abs(w1 - 2 * w0) <= 2 and abs(h1 - 2 * h0) <= 2,
+          f"images at the output resolution: {w0} x {h0} at scale 1, {w1} x {h1} at 2")
+    check("Forward Euler" in pdftotext(pdf), "panel titles not text")
     text = scene("ensemble.toml").read_text() + 'raster = "never"\n'
     never = write_scene("ensemble-never.toml", text)
     pdf2 = TMP / "ensemble-never.pdf"
@@ -268,19 +274,22 @@ def case_raster():
 
 
 def case_ssim(name):
-    """The rasterised PDF (pdftoppm) against the PNG at its size, light and dark theme."""
+    """The rasterised PDF against the PNG at its own size, light and dark theme: SSIM >= 0.97
+    with poppler's cairo rasteriser (pdftocairo); poppler's Splash one (pdftoppm), whose
+    antialiasing of thin lines and small text is coarser, is printed beside it."""
     results = []
     for theme in ["light", "dark"]:
         png = TMP / f"{theme}.png"
         pdf = TMP / f"{theme}.pdf"
-        common = ["--scale", "0.5", "--theme", theme]
-        phasespace("render", scene(name), *common, "-o", png)
-        phasespace("render", scene(name), *common, "-o", pdf)
+        phasespace("render", scene(name), "--theme", theme, "-o", png)
+        phasespace("render", scene(name), "--theme", theme, "-o", pdf)
         w, h = png_size(png)
-        raster = rasterise_pdf(pdf, w, h, TMP / f"{theme}-pdf")
-        value = ssim(png, raster)
+        dpi = str(96 * w / round(float(re.findall(r"[\d.]+", pdfinfo(pdf)["Page size"])[0]) / 0.75))
+        run(["pdftocairo", "-png", "-singlefile", "-r", dpi, str(pdf), str(TMP / f"{theme}-c")])
+        value = ssim(png, TMP / f"{theme}-c.png")
+        splash = ssim(png, rasterise_pdf(pdf, w, h, TMP / f"{theme}-s"))
         results.append((theme, value))
-        print(f"{name} {theme} ssim {value:.4f}")
+        print(f"{name} {theme} ssim {value:.4f} (pdftoppm {splash:.4f})")
     for theme, value in results:
         check(value >= 0.97, f"{name} {theme}: SSIM {value:.4f} < 0.97")
 
@@ -295,6 +304,9 @@ def case_pixel_fact():
 [figure]
 width = 600
 height = 600
+[model]
+m = 1.0
+k = 1.0
 [initial]
 q0 = 1.0
 v0 = 0.0
@@ -319,16 +331,21 @@ legend = false
         html = run(["pdftotext", "-bbox", str(pdf), "-"]).stdout.decode()
         words = re.findall(r'<word xMin="([\d.]+)" yMin="([\d.]+)" xMax="([\d.]+)" '
                            r'yMax="([\d.]+)">([^<]*)</word>', html)
-        xs, ys = {}, {}
+        numbers = []
         for x0, y0, x1, y1, w in words:
             try:
                 v = float(w.replace("\u2212", "-"))
             except ValueError:
                 continue
-            cx, cy = (float(x0) + float(x1)) / 2 * W / pw, (float(y0) + float(y1)) / 2 * H / ph
-            # x tick labels sit in one row below the plot, y tick labels in one column left of it
-            (xs if cy > H * 0.8 else ys if cx < W * 0.2 else {}).setdefault(v, []).append(
-                (cx, cy))
+            numbers.append((v, float(x0) * W / pw, float(y0) * H / ph, float(x1) * W / pw,
+                            float(y1) * H / ph))
+        # the x tick labels share a row (their top), the y tick labels a right edge
+        row = max({round(n[2]) for n in numbers},
+                  key=lambda t: sum(round(n[2]) == t for n in numbers))
+        xs = {n[0]: [((n[1] + n[3]) / 2, 0)] for n in numbers if round(n[2]) == row}
+        rest = [n for n in numbers if round(n[2]) != row]
+        col = max({round(n[3]) for n in rest}, key=lambda t: sum(round(n[3]) == t for n in rest))
+        ys = {n[0]: [(0, (n[2] + n[4]) / 2)] for n in rest if round(n[3]) == col}
         check(len(xs) >= 3 and len(ys) >= 3, f"tick labels: x {xs} y {ys}")
         xv = sorted(xs)
         yv = sorted(ys)
@@ -336,7 +353,7 @@ legend = false
         ay = np.polyfit(yv, [ys[v][0][1] for v in yv], 1)
         img = load_rgb(raster)
         r, g, b = img[..., 0], img[..., 1], img[..., 2]
-        sat = (np.max(img, axis=2) - np.min(img, axis=2)) > 80  # scheme colours, not greys
+        sat = (np.max(img, axis=2) - np.min(img, axis=2)) > 45  # scheme colours, not greys
         py, px = np.nonzero(sat)
         q = (px - ax[1]) / ax[0]
         v = (py - ay[1]) / ay[0]
