@@ -40,3 +40,9 @@ set_tests_properties(phasespace_info_missing_shader_dir PROPERTIES
 add_test(NAME phasespace_links_no_libGL
          COMMAND sh -c "! readelf -d \"$1\" | grep -E 'NEEDED.*\\[lib(GL|GLX|OpenGL)\\.so'"
                  sh $<TARGET_FILE:phasespace>)
+
+# The vector back end against the GL canvas (pages rasterised by pdftocairo, poppler-utils).
+phasespace_add_test(phasespace_vector_tests
+  SOURCES vector_test.cpp
+  LIBRARIES phasespace_render_vector phasespace_compare phasespace_io
+  ENVIRONMENT ${render_lsan})
