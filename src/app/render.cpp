@@ -87,6 +87,10 @@ int run_render(const RenderOptions& o) {
                            std::to_string(o.scenes.size()) + " scenes; give a folder" +
                            (named == scene::Format::png ? "" : " or a .pdf (one page per scene)"));
     }
+    if (handout && o.watch) {
+        throw InvalidInput("--watch: -o " + o.output +
+                           " (several scenes into one PDF) is not watched; give a folder");
+    }
     StopSignals stop;
     if (o.watch) {
         // a scene that does not parse is rendered once it does, but a path that is not a file
@@ -100,6 +104,7 @@ int run_render(const RenderOptions& o) {
         p.scenes.assign(o.scenes.begin(), o.scenes.end());
         p.sets = sets;
         p.output = o.output;
+        p.format = forced;
         p.overrides = overrides;
         p.message = [flags](const std::string& m) { return name_flags(m, flags); };
         return watch_scenes(p, renderer, stop);

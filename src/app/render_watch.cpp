@@ -202,7 +202,7 @@ int watch_scenes(const WatchParams& params, figure::SceneRenderer& renderer,
             try {
                 const scene::Scene s = scene::load_scene(params.scenes[i], params.sets);
                 const std::filesystem::path dest =
-                    render_scene_file(renderer, s, params.output, single, stop);
+                    render_scene_file(renderer, s, params.output, single, stop, params.format);
                 const double ms = std::chrono::duration<double, std::milli>(
                                       std::chrono::steady_clock::now() - start)
                                       .count();

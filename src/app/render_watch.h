@@ -30,7 +30,8 @@ std::filesystem::path render_scene_file(figure::SceneRenderer& renderer, const s
 struct WatchParams {
     std::vector<std::filesystem::path> scenes;  ///< scene files
     std::vector<std::string> sets;              ///< --set overrides, applied at every load
-    std::filesystem::path output = "output";    ///< as for render: a .png (one scene) or a folder
+    std::filesystem::path output = "output";    ///< as for render: a .png/.pdf/.svg or a folder
+    std::optional<scene::Format> format;        ///< --format; none: by -o or figure.format
     figure::RenderOverrides
         overrides;  ///< watched too: a change reloads them and renders every scene
     /// quiet time after the last change before rendering: editors save in bursts of events

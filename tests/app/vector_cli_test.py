@@ -275,8 +275,9 @@ def case_raster():
 
 def case_ssim(name):
     """The rasterised PDF against the PNG at its own size, light and dark theme: SSIM >= 0.97
-    with poppler's cairo rasteriser (pdftocairo); poppler's Splash one (pdftoppm), whose
-    antialiasing of thin lines and small text is coarser, is printed beside it."""
+    with poppler's cairo rasteriser (pdftocairo); with $PHASESPACE_VECTOR_SPLASH set, the SSIM
+    through poppler's Splash rasteriser (pdftoppm, coarser antialiasing of thin lines and small
+    text) is printed beside it."""
     results = []
     for theme in ["light", "dark"]:
         png = TMP / f"{theme}.png"
@@ -287,9 +288,11 @@ def case_ssim(name):
         dpi = str(96 * w / round(float(re.findall(r"[\d.]+", pdfinfo(pdf)["Page size"])[0]) / 0.75))
         run(["pdftocairo", "-png", "-singlefile", "-r", dpi, str(pdf), str(TMP / f"{theme}-c")])
         value = ssim(png, TMP / f"{theme}-c.png")
-        splash = ssim(png, rasterise_pdf(pdf, w, h, TMP / f"{theme}-s"))
         results.append((theme, value))
-        print(f"{name} {theme} ssim {value:.4f} (pdftoppm {splash:.4f})")
+        print(f"{name} {theme} ssim {value:.4f}")
+        if os.environ.get("PHASESPACE_VECTOR_SPLASH"):  # for the report, not a bar
+            splash = ssim(png, rasterise_pdf(pdf, w, h, TMP / f"{theme}-s"))
+            print(f"{name} {theme} ssim through pdftoppm {splash:.4f}")
     for theme, value in results:
         check(value >= 0.97, f"{name} {theme}: SSIM {value:.4f} < 0.97")
 

@@ -220,7 +220,8 @@ TEST(SceneErrors, OutputNamesStayInTheOutputFolder) {
               "x.toml:2:10: figure.output: must be a file name in the output folder, not an "
               "absolute path");
     EXPECT_EQ(error_of("[figure]\noutput = \"plot.jpg\"\n"),
-              "x.toml:2:10: figure.output: expected a file name ending in .png, got \"plot.jpg\"");
+              "x.toml:2:10: figure.output: expected a file name ending in .png, .pdf or .svg, got "
+              "\"plot.jpg\"");
     EXPECT_EQ(error_of("[figure]\noutput = \"sub/dir/a..b.png\"\n"), "");
 }
 
