@@ -67,7 +67,7 @@ int run_demo(const DemoOptions& o) {
         animations.push_back(animation::animation_scene(load(name)));
     // every output before any work (two lecture scenes must not share a figure.output)
     for (const scene::Scene& s : scenes) {
-        io::claim_output(figure::output_path(s, o.output, false), "-o");
+        io::claim_output(figure::output_path(s, o.output, false, scene::Format::png), "-o");
     }
     for (const scene::Scene& s : animations) {
         io::claim_output(std::filesystem::path(o.output) / (s.source.stem().string() + ".gif"),
@@ -75,7 +75,8 @@ int run_demo(const DemoOptions& o) {
     }
     figure::SceneRenderer renderer(o.backend);
     for (const scene::Scene& s : scenes) {
-        const std::filesystem::path dest = figure::output_path(s, o.output, false);
+        const std::filesystem::path dest =
+            figure::output_path(s, o.output, false, scene::Format::png);
         io::write_png(dest, renderer.render(s));
         std::cout << dest.string() << "\n";
     }

@@ -9,13 +9,16 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstddef>
 #include <ctime>
-#include <mutex>
 #include <span>
 #include <string>
 #include <vector>
 
+#include <glm/vec2.hpp>
+
 #include "core/error.h"
+#include "render/cpu_lines.h"
 #include "render/draw_list.h"
 
 namespace phasespace::render {
@@ -137,6 +140,7 @@ struct VectorDocument::Impl {
     cairo_font_face_t* face = nullptr;
     int pages = 0;
     bool finished = false;
+    CpuLines cpu_lines;  ///< the raster regions' dense lines
 
     explicit Impl(const VectorParams& p) : params(p) {
         font_options = cairo_font_options_create();
@@ -184,9 +188,12 @@ struct VectorDocument::Impl {
         if (face) cairo_font_face_destroy(face);
         face = nullptr;
         FT_Face ft = nullptr;
-        if (FT_New_Memory_Face(freetype(), file.data(), static_cast<FT_Long>(file.size()), 0,
-                               &ft) != 0) {
-            throw Error("FreeType cannot read the font for the vector output");
+        if (const FT_Error e = FT_New_Memory_Face(freetype(), file.data(),
+                                                  static_cast<FT_Long>(file.size()), 0, &ft);
+            e != 0) {
+            throw ReadError("the font cannot be embedded in the " +
+                            std::string(vector_format_name(params.format)) +
+                            ": FreeType cannot read it (error " + std::to_string(e) + ")");
         }
         cairo_font_face_t* cf = cairo_ft_font_face_create_for_ft_face(ft, 0);
         if (cairo_font_face_set_user_data(cf, &kFaceKey, ft, done_face) != CAIRO_STATUS_SUCCESS) {
@@ -213,10 +220,16 @@ class Painter {
 
     /// Commands [from, to).
     void commands(std::size_t from, std::size_t to) {
+        seek(from);
+        const std::vector<DrawCommand>& cmds = list_.commands();
+        for (std::size_t i = from; i < to; ++i) command(cmds[i]);
+    }
+
+    /// The next command() is command `at` (it finds its text run).
+    void seek(std::size_t at) {
         const std::vector<DrawCommand>& cmds = list_.commands();
         text_index_ = 0;
-        for (std::size_t i = 0; i < from; ++i) text_index_ += cmds[i].kind == DrawKind::text;
-        for (std::size_t i = from; i < to; ++i) command(cmds[i]);
+        for (std::size_t i = 0; i < at; ++i) text_index_ += cmds[i].kind == DrawKind::text;
     }
 
     void command(const DrawCommand& c) {
@@ -405,6 +418,62 @@ class Painter {
     std::size_t text_index_ = 0;
 };
 
+/// Draws commands [from, to) into `image` (a cairo image surface whose pixel 0, 0 is output px
+/// `origin`) through `painter`, which draws on it; runs of opaque solid polylines go to the CPU
+/// line path (cpu_lines.h), as the GL canvas draws dense ones, at its speed.
+void rasterise(Painter& painter, cairo_surface_t* image, const DrawList& list, std::size_t from,
+               std::size_t to, glm::ivec2 origin, CpuLines& cpu_lines) {
+    const std::vector<DrawCommand>& cmds = list.commands();
+    const int w = cairo_image_surface_get_width(image), h = cairo_image_surface_get_height(image);
+    const int stride = cairo_image_surface_get_stride(image);
+    const bool alpha = cairo_image_surface_get_format(image) == CAIRO_FORMAT_ARGB32;
+    std::vector<LineVertex> vertices;
+    std::vector<LineRange> ranges;
+    std::vector<std::uint8_t> rgba;
+    painter.seek(from);
+    std::size_t i = from;
+    while (i < to) {
+        if (cmds[i].kind != DrawKind::lines || !cmds[i].solid) {
+            painter.command(cmds[i++]);
+            continue;
+        }
+        vertices.clear();
+        ranges.clear();
+        const glm::vec2 shift(origin);
+        for (; i < to && cmds[i].kind == DrawKind::lines && cmds[i].solid; ++i) {
+            const DrawCommand& c = cmds[i];
+            ranges.push_back({vertices.size(), static_cast<std::size_t>(c.count)});
+            for (int k = 0; k < c.count; ++k) {
+                LineVertex v = list.line_vertices()[static_cast<std::size_t>(c.first + k)];
+                v.pos -= shift;
+                vertices.push_back(v);
+            }
+        }
+        // cairo's premultiplied native-endian ARGB (B, G, R, A bytes), rows top-down <->
+        // premultiplied RGBA bytes, rows bottom-up (as glReadPixels gives them)
+        cairo_surface_flush(image);
+        unsigned char* data = cairo_image_surface_get_data(image);
+        rgba.resize(static_cast<std::size_t>(w) * static_cast<std::size_t>(h) * 4);
+        for (int y = 0; y < h; ++y) {
+            const unsigned char* src = data + static_cast<std::ptrdiff_t>(y) * stride;
+            std::uint8_t* dst = rgba.data() + static_cast<std::size_t>(h - 1 - y) * w * 4;
+            for (int x = 0; x < w; ++x, src += 4, dst += 4) {
+                dst[0] = src[2], dst[1] = src[1], dst[2] = src[0];
+                dst[3] = alpha ? src[3] : 255;
+            }
+        }
+        cpu_lines.draw(vertices, ranges, rgba, w, h);
+        for (int y = 0; y < h; ++y) {
+            unsigned char* dst = data + static_cast<std::ptrdiff_t>(y) * stride;
+            const std::uint8_t* src = rgba.data() + static_cast<std::size_t>(h - 1 - y) * w * 4;
+            for (int x = 0; x < w; ++x, src += 4, dst += 4) {
+                dst[0] = src[2], dst[1] = src[1], dst[2] = src[0], dst[3] = src[3];
+            }
+        }
+        cairo_surface_mark_dirty(image);
+    }
+}
+
 /// Fills the rectangle 0, 0 .. w, h with `background` (nothing when it is transparent).
 void paint_background(cairo_t* cr, Color background, double w, double h) {
     if (!(background.a > 0)) return;
@@ -472,8 +541,8 @@ VectorPageStats VectorDocument::add_page(const VectorPage& page) {
             cairo_clip(ic);
             paint_background(ic, list.background(), page.px_width, page.px_height);
             Painter pixels(ic, list, page.font, face, d.font_options);
-            pixels.commands(static_cast<std::size_t>(previous_end),
-                            static_cast<std::size_t>(r->last));
+            rasterise(pixels, image, list, static_cast<std::size_t>(previous_end),
+                      static_cast<std::size_t>(r->last), {x0, y0}, d.cpu_lines);
             cairo_destroy(ic);
             cairo_surface_flush(image);
             cairo_save(cr);

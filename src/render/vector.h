@@ -61,7 +61,7 @@ class VectorDocument {
     VectorDocument& operator=(const VectorDocument&) = delete;
 
     /// Draws one page. An SVG document takes one page only (throws InvalidInput at a second);
-    /// throws Error naming the font when cairo cannot use it.
+    /// throws ReadError (exit code 3) when FreeType cannot read the font to embed it.
     VectorPageStats add_page(const VectorPage& page);
     /// Pages added so far.
     int pages() const;

@@ -15,6 +15,7 @@
 #include "figure/runs.h"
 #include "io/atomic_file.h"
 #include "io/png.h"
+#include "render/vector.h"
 #include "toml/text.h"
 
 namespace phasespace::session {
@@ -216,6 +217,14 @@ void Session::refresh_preview() {
 std::filesystem::path Session::render(const std::filesystem::path& path) {
     const std::filesystem::path dest =
         figure::output_path(current_, path.empty() ? std::filesystem::path("output") : path, true);
+    const scene::Format format = figure::output_format(current_, dest);
+    if (format != scene::Format::png) {
+        render::VectorDocument document(figure::vector_params(format));
+        renderer_.render_page(current_, runs(), document);
+        const std::string bytes = document.finish();
+        io::write_file_atomic(dest, std::as_bytes(std::span(bytes.data(), bytes.size())));
+        return dest;
+    }
     io::write_png(dest, image());
     return dest;
 }
