@@ -48,7 +48,7 @@ std::optional<std::array<double, 2>> parse_size(std::string_view text) {
                (std::isdigit(static_cast<unsigned char>(text[at])) || text[at] == '.')) {
             ++at;
         }
-        if (at == start || at - start > 12) return std::nullopt;
+        if (at == start || at - start > 24) return std::nullopt;
         const std::string number(text.substr(start, at - start));
         char* end = nullptr;
         const double v = std::strtod(number.c_str(), &end);
@@ -81,9 +81,10 @@ void check_output_name(const Reader& r, const toml::node& n, const std::string& 
             r.fail(n, key, "a control character (NUL, newline, ...) in the file name");
         }
     }
-    if (name.size() < 4 || !name.ends_with(".png")) {
+    if (name.size() < 4 ||
+        !(name.ends_with(".png") || name.ends_with(".pdf") || name.ends_with(".svg"))) {
         std::string shown = name.size() > 64 ? name.substr(0, 64) + "..." : name;
-        r.fail(n, key, "expected a file name ending in .png, got \"" + shown + "\"");
+        r.fail(n, key, "expected a file name ending in .png, .pdf or .svg, got \"" + shown + "\"");
     }
     if (name.starts_with('/') || name.starts_with('\\')) {
         r.fail(n, key, "must be a file name in the output folder, not an absolute path");
@@ -135,7 +136,7 @@ Figure read_figure(const Reader& r, const Table& t) {
                 what += " pt to ";
                 what += format_number(kMaxPixels * 72 / kPxPerInch);
                 what += " pt, got ";
-                what += format_number(pt);
+                what += format_number(std::round(pt * 1000) / 1000);
                 what += " pt";
                 r.fail(*n, key, what);
             }

@@ -39,6 +39,18 @@ std::filesystem::path temp_dir() {
     return dir;
 }
 
+/// Removes temp_dir() at the end of the run unless $PHASESPACE_KEEP_TEST_FILES is set.
+class TempCleanup : public ::testing::Environment {
+  public:
+    void TearDown() override {
+        if (!std::getenv("PHASESPACE_KEEP_TEST_FILES")) {
+            std::error_code ec;
+            std::filesystem::remove_all(temp_dir(), ec);
+        }
+    }
+};
+const auto* const kCleanup = ::testing::AddGlobalTestEnvironment(new TempCleanup);
+
 render::RenderParams params(bool record) {
     render::RenderParams p;
     p.width = kW;
@@ -91,6 +103,7 @@ void expect_same(const std::string& name, const std::function<void(Canvas&)>& dr
         draw(*c);
     }
     const io::Image png = gl.render();
+    io::write_png(temp_dir() / (name + "-gl.png"), png);
     const io::Image pdf = rasterise(pdf_of(rec), name);
     ASSERT_EQ(pdf.width(), png.width());
     ASSERT_EQ(pdf.height(), png.height());
@@ -108,7 +121,9 @@ TEST(VectorPage, PolylinesWithWidthsCapsAndDashes) {
     expect_same("lines", [](Canvas& c) {
         const glm::vec2 zig[] = {{10, 20}, {40, 60}, {70, 15}, {100, 70}, {150, 30}};
         c.polyline(zig, render::LineStyle{.width = 3, .color = kRed});
-        c.line({10, 90}, {150, 90}, render::LineStyle{.width = 1, .color = kBlue});
+        // thin lines on pixel centres: PDF viewers snap hairlines to pixels (poppler's stroke
+        // adjustment), the GL canvas draws them where they are
+        c.line({10, 90.5f}, {150, 90.5f}, render::LineStyle{.width = 1, .color = kBlue});
         c.line({20, 105}, {60, 105},
                render::LineStyle{.width = 8, .color = kBlue, .cap = render::LineCap::butt});
         c.line({90, 105}, {130, 105},
@@ -186,7 +201,9 @@ TEST(VectorPage, DenseRegionsBecomeImagesByTheirSegmentCount) {
         c.polyline(pts, render::LineStyle{.width = 1, .color = kRed});
         c.end_region();
         c.text("axis", {30, 115}, text::TextStyle{}, {0, 0, 0, 1});
-        render::VectorDocument doc(render::VectorParams{.raster_min_segments = 100});
+        render::VectorParams vp;
+        vp.raster_min_segments = 100;
+        render::VectorDocument doc(vp);
         const render::VectorPageStats stats =
             doc.add_page({c.draw_list(), c.font(), c.width(), c.height(), 120, 90});
         (void)doc.finish();
@@ -215,9 +232,11 @@ TEST(VectorPage, ARasterisedRegionLooksAsTheVectorOne) {
         }
         c->polyline(pts, render::LineStyle{.width = 2, .color = kBlue});
         c->end_region();
-        c->rect({20, 20}, {140, 100}, {0, 0, 0, 0}, {0, 0, 0, 1}, 1);
+        c->rect({20.5f, 20.5f}, {139.5f, 99.5f}, {0, 0, 0, 0}, {0, 0, 0, 1},
+                1);  // on pixel centres
     }
     const io::Image png = gl.render();
+    io::write_png(temp_dir() / "region-gl.png", png);
     const io::Image pdf = rasterise(pdf_of(rec), "region");
     EXPECT_GE(compare::ssim(png, pdf), 0.97);
     EXPECT_NEAR(ink(pdf, 255) / ink(png, 255), 1.0, 0.1);
@@ -240,8 +259,12 @@ TEST(VectorDocument, PagesDeterministicBytesAndDates) {
     EXPECT_EQ(a, b);
     EXPECT_EQ(a.find("CreationDate"), std::string::npos);
     EXPECT_EQ(a.find("ModDate"), std::string::npos);
-    const std::string dated = three_pages(render::VectorParams{.creation_time = 0});
-    EXPECT_NE(dated.find("/CreationDate (D:19700101000000"), std::string::npos);
+    render::VectorParams dated_params;
+    dated_params.creation_time = 0;
+    const std::string dated = three_pages(dated_params);
+    // cairo 1.16 writes the date without PDF's "D:" prefix, which readers take as well
+    EXPECT_NE(dated.find("/CreationDate ("), std::string::npos);
+    EXPECT_NE(dated.find("19700101000000"), std::string::npos);
     const std::filesystem::path f = temp_dir() / "three.pdf";
     std::ofstream(f, std::ios::binary) << a;
     const std::string cmd =
@@ -258,7 +281,9 @@ TEST(VectorDocument, SvgHoldsOnePage) {
     Canvas c(params(true));
     c.clear({1, 1, 1, 1});
     c.text("one", {10, 50}, text::TextStyle{}, {0, 0, 0, 1});
-    render::VectorDocument doc(render::VectorParams{.format = render::VectorFormat::svg});
+    render::VectorParams svg_params;
+    svg_params.format = render::VectorFormat::svg;
+    render::VectorDocument doc(svg_params);
     doc.add_page({c.draw_list(), c.font(), c.width(), c.height(), 120, 90});
     EXPECT_THROW(doc.add_page({c.draw_list(), c.font(), c.width(), c.height(), 120, 90}),
                  InvalidInput);

@@ -64,7 +64,7 @@ TEST(FigureSize, BadSizesNameTheKeyAndThePlace) {
               std::string::npos);
     EXPECT_NE(error_of("[figure]\nsize = 16\n").find("figure.size"), std::string::npos);
     EXPECT_EQ(error_of("[figure]\nsize = \"1mm x 9cm\"\n"),
-              "x.toml:2:8: figure.size: each side must be 12 pt to 12288 pt, got 2.83465 pt");
+              "x.toml:2:8: figure.size: each side must be 12 pt to 12288 pt, got 2.835 pt");
     EXPECT_NE(error_of("[figure]\nsize = \"200in x 9cm\"\n").find("each side must be"),
               std::string::npos);
     EXPECT_EQ(error_of("[figure]\nscale = 2\ndpi = 300\n"),

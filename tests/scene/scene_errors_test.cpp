@@ -21,7 +21,8 @@ TEST(SceneErrors, SyntaxErrorsGiveTomlsDescriptionAndPlace) {
 TEST(SceneErrors, UnknownKeysAndTablesListWhatIsAllowed) {
     EXPECT_EQ(error_of("[figure]\nwidht = 100\n"),
               "x.toml:2:1: figure.widht: unknown key (allowed in [figure]: title, subtitle, width, "
-              "height, scale, theme, samples, rows, columns, share_x, share_y, output)");
+              "height, scale, theme, samples, rows, columns, share_x, share_y, output, size, dpi, "
+              "format)");
     EXPECT_EQ(error_of("\n[camera]\nfov = 3\n"),
               "x.toml:2:2: camera: unknown table (allowed at the top level: [figure], [model], "
               "[initial], [sim], [[panel]], [animation])");
@@ -30,11 +31,12 @@ TEST(SceneErrors, UnknownKeysAndTablesListWhatIsAllowed) {
               "[initial], [sim], [[panel]], [animation])");
     EXPECT_EQ(error_of("[model]\nk = { lin = [1, 2, 3], step = 1 }\n"),
               "x.toml:2:24: model.k.step: unknown key (allowed in model.k: lin, log)");
-    EXPECT_EQ(error_of("[[panel]]\nkind = \"phase\"\n[[panel]]\nlimits = [0, 1]\n"),
-              "x.toml:4:1: panel[1].limits: unknown key (allowed in [[panel]]: kind, repeat, "
-              "title, schemes, dt, overlays, x_limits, y_limits, equal_aspect, log_y, x_label, "
-              "y_label, legend, draw, window, color_by, convergence_duration, convergence_dt, "
-              "convergence_points, omega_dt)");
+    EXPECT_EQ(
+        error_of("[[panel]]\nkind = \"phase\"\n[[panel]]\nlimits = [0, 1]\n"),
+        "x.toml:4:1: panel[1].limits: unknown key (allowed in [[panel]]: kind, repeat, "
+        "title, schemes, dt, overlays, x_limits, y_limits, equal_aspect, log_y, x_label, "
+        "y_label, legend, raster, draw, window, color_by, convergence_duration, convergence_dt, "
+        "convergence_points, omega_dt)");
     EXPECT_EQ(error_of("[initial]\nradius_q = 1\n"),
               "x.toml:2:1: initial.radius_q: unknown key (allowed in [initial]: kind, q0, v0, n, "
               "radius, radius_v, nq, nv, q_range, v_range, from, to, seed)");
