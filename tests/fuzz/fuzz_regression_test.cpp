@@ -300,7 +300,7 @@ TEST(FuzzRegressions, OverrideWithNulBytesIsReportedWhole) {
     EXPECT_EQ(scene_error("", {std::string("figure.t\0x=1", 12)}),
               "--set figure.t\\x00x=1: figure.t\\x00x: unknown key (allowed in [figure]: title, "
               "subtitle, width, height, scale, theme, samples, rows, columns, share_x, share_y, "
-              "output)");
+              "output, size, dpi, format)");
     EXPECT_EQ(scene_error("[sim]\nschemes = [\"a\\u0000b\"]\n"),
               "f.toml:2:12: sim.schemes[0]: unknown scheme 'a\\x00b' (scheme names hold no "
               "control characters)");
