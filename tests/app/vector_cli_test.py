@@ -246,6 +246,18 @@ def case_errors():
     check(not list(TMP.glob("**/*.tmp*")), "temporary files left")
 
 
+def case_interactive():
+    """`render PATH` in an interactive session writes a PDF or SVG by the extension."""
+    pdf, svg = TMP / "i.pdf", TMP / "i.svg"
+    p = subprocess.run([ARGS.phasespace, "interactive", str(scene("five-schemes.toml"))],
+                       input=f"render {pdf}\nrender {svg}\nquit\n".encode(), capture_output=True,
+                       timeout=120)
+    check(p.returncode == 0, p.stderr)
+    check(pdf.read_bytes().startswith(b"%PDF-"), "not a PDF")
+    check("Five time integrators on one spring" in pdftotext(pdf), "no title text")
+    run(["xmllint", "--noout", str(svg)])
+
+
 def case_raster():
     """The ensemble's dense panels are images inside a small PDF; raster = "never" draws them as
     vectors (a far larger file); axes and text stay vector either way."""
