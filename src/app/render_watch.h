@@ -5,6 +5,7 @@
 #include <csignal>
 #include <filesystem>
 #include <functional>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -18,16 +19,19 @@ namespace phasespace::app {
 using core::Interrupted;
 using core::StopSignals;
 
-/// Renders `scene` into the PNG output_path(scene, output, single) names, checking `stop`
-/// during the simulation and before the drawing and the writing; returns the path written.
+/// Renders `scene` into the file output_path(scene, output, single, format) names (a PNG, PDF
+/// or SVG: figure::output_format), checking `stop` during the simulation and before the
+/// drawing and the writing; returns the path written.
 std::filesystem::path render_scene_file(figure::SceneRenderer& renderer, const scene::Scene& scene,
                                         const std::filesystem::path& output, bool single,
-                                        const StopSignals& stop);
+                                        const StopSignals& stop,
+                                        std::optional<scene::Format> format = std::nullopt);
 
 struct WatchParams {
     std::vector<std::filesystem::path> scenes;  ///< scene files
     std::vector<std::string> sets;              ///< --set overrides, applied at every load
-    std::filesystem::path output = "output";    ///< as for render: a .png (one scene) or a folder
+    std::filesystem::path output = "output";    ///< as for render: a .png/.pdf/.svg or a folder
+    std::optional<scene::Format> format;        ///< --format; none: by -o or figure.format
     figure::RenderOverrides
         overrides;  ///< watched too: a change reloads them and renders every scene
     /// quiet time after the last change before rendering: editors save in bursts of events
