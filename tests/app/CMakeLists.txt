@@ -84,6 +84,11 @@ endforeach()
 set(lecture_scenes convergence damped eigenvalues energy ensemble euler-spirals-animation
     explicit-implicit five-schemes phase-area-animation phase-area phase-plane positions
     rk4-heun-animation stability-sweep stability symplectic-ellipse symplectic-limit)
+# The SSIM cases check geometry, not memory: the sanitizer build (three to five times slower
+# per render) runs two of them, the Release build all seventeen.
+if(PHASESPACE_SANITIZE)
+  set(lecture_scenes five-schemes convergence)
+endif()
 foreach(name ${lecture_scenes})
   add_test(NAME VectorFigures.ssim.${name}
            COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/vector_cli_test.py
