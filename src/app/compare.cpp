@@ -38,7 +38,7 @@ struct CompareCli {
     bool include_aa = false;
     std::string alpha_background = "checkerboard";
     std::optional<long long> max_diff_pixels, max_aa_pixels;
-    std::optional<double> max_diff_ratio;
+    std::optional<double> max_diff_ratio, min_ssim, max_delta_e;
     std::vector<std::string> ignore;
     std::string size_mismatch = "fail";
     std::string diff_mode = "overlay";
@@ -100,6 +100,14 @@ Validated validate(const CompareCli& o) {
     if (o.max_diff_ratio && !(*o.max_diff_ratio >= 0 && *o.max_diff_ratio <= 1)) {
         usage_error("--max-diff-ratio must be within 0..1");
     }
+    if (o.min_ssim && !(*o.min_ssim >= -1 && *o.min_ssim <= 1)) {
+        usage_error("--min-ssim must be within -1..1");
+    }
+    if (o.max_delta_e && !(*o.max_delta_e >= 0 && *o.max_delta_e <= 1000)) {
+        usage_error("--max-delta-e must be within 0..1000");
+    }
+    v.compare.min_ssim = o.min_ssim;
+    v.compare.max_delta_e = o.max_delta_e;
     v.compare.max_diff_pixels = o.max_diff_pixels;
     v.compare.max_aa_pixels = o.max_aa_pixels;
     v.compare.max_diff_ratio = o.max_diff_ratio;
@@ -134,6 +142,11 @@ nlohmann::ordered_json json_number(double value) {
         return static_cast<std::int64_t>(value);
     }
     return value;
+}
+
+/// json_number of a value that may be absent (null).
+nlohmann::ordered_json optional_number(const std::optional<double>& value) {
+    return value ? json_number(*value) : nlohmann::ordered_json(nullptr);
 }
 
 nlohmann::ordered_json json_size(int width, int height) {
@@ -171,6 +184,11 @@ std::string to_json(const CompareCli& o, const compare::CompareResult& r, int co
         {"rms", json_number(r.rms)},
         {"psnr_db", json_number(r.psnr)},
         {"ssim", json_number(r.ssim)},
+        {"box_ssim", json_number(r.box_ssim)},
+        {"min_ssim", optional_number(o.min_ssim)},
+        {"delta_e_max", optional_number(r.delta_e_max)},
+        {"delta_e_pixels", r.delta_e_pixels},
+        {"max_delta_e", optional_number(o.max_delta_e)},
         {"clusters", r.clusters.count},
         {"largest_clusters", clusters},
         {"diff_image",
@@ -206,7 +224,9 @@ std::string to_text(const CompareCli& o, const compare::CompareResult& r) {
     } else {
         t << "inf";
     }
-    t << "  ssim " << r.ssim << "\n";
+    t << "  ssim " << r.ssim << "  box ssim " << r.box_ssim;
+    if (r.delta_e_max) t << "  delta E max " << *r.delta_e_max << " (" << r.delta_e_pixels << " above)";
+    t << "\n";
     t << "  clusters   " << r.clusters.count;
     for (const compare::Cluster& c : r.clusters.largest) {
         t << (&c == &r.clusters.largest.front() ? ": " : ", ") << c.pixels << " px in " << c.width
@@ -276,6 +296,11 @@ int parse_and_run(std::vector<std::string> args) {
     cli.add_option("--max-diff-ratio", o.max_diff_ratio,
                    "Pass with at most this fraction (0..1) of compared pixels differing");
     cli.add_option("--max-aa-pixels", o.max_aa_pixels, "Fail with more than N anti-aliased pixels");
+    cli.add_option("--min-ssim", o.min_ssim,
+                   "Pass only with a Gaussian SSIM (Wang 2004, skimage's) of at least this");
+    cli.add_option("--max-delta-e", o.max_delta_e,
+                   "Pass only when no pixel's CIEDE2000 colour difference exceeds this (2.3: "
+                   "just noticeable)");
     cli.add_option("--ignore", o.ignore, "Ignore the rectangle X,Y,W,H (repeatable)")
         ->allow_extra_args(false);
     cli.add_option("--mask", o.mask,

@@ -110,7 +110,13 @@ void measure_differences(CompareResult& r, const std::vector<std::uint8_t>& igno
     }
     r.mse = mean_squared_error(r.expected, r.actual, ignore, params.threads);
     r.rms = rms_error(r.mse);
-    r.ssim = ssim(r.expected, r.actual, ignore, params.threads);
+    r.ssim = gaussian_ssim(r.expected, r.actual, ignore, params.threads);
+    r.box_ssim = box_ssim(r.expected, r.actual, ignore, params.threads);
+    if (params.max_delta_e) {
+        const DeltaEStats e =
+            delta_e(r.expected, r.actual, *params.max_delta_e, ignore, params.threads);
+        r.delta_e_max = e.max, r.delta_e_pixels = e.above;
+    }
     if (r.diff_pixels > 0)
         r.clusters = find_clusters(r.classes, r.width, r.height, params.max_boxes);
 }
@@ -118,7 +124,10 @@ void measure_differences(CompareResult& r, const std::vector<std::uint8_t>& igno
 /// r.failures and r.pass from the tolerances of `params`.
 void judge(CompareResult& r, const CompareParams& params) {
     const std::string counted = std::to_string(r.diff_pixels) + " differing pixels";
-    if (!params.max_diff_pixels && !params.max_diff_ratio && r.diff_pixels > 0) {
+    // no bound given at all: any differing pixel fails; else every bound given must hold
+    const bool any_bound = params.max_diff_pixels || params.max_diff_ratio || params.min_ssim ||
+                           params.max_delta_e;
+    if (!any_bound && r.diff_pixels > 0) {
         r.failures.push_back(counted + " (none allowed)");
     }
     if (params.max_diff_pixels && r.diff_pixels > *params.max_diff_pixels) {
@@ -133,6 +142,15 @@ void judge(CompareResult& r, const CompareParams& params) {
         r.failures.push_back(std::to_string(r.aa_pixels) +
                              " anti-aliased pixels > --max-aa-pixels " +
                              std::to_string(*params.max_aa_pixels));
+    }
+    if (params.min_ssim && r.ssim < *params.min_ssim) {
+        r.failures.push_back("SSIM " + format_number(r.ssim) + " < --min-ssim " +
+                             format_number(*params.min_ssim));
+    }
+    if (params.max_delta_e && r.delta_e_max.value_or(0) > *params.max_delta_e) {
+        r.failures.push_back(std::to_string(r.delta_e_pixels) + " pixels with CIEDE2000 > " +
+                             "--max-delta-e " + format_number(*params.max_delta_e) +
+                             " (largest " + format_number(*r.delta_e_max) + ")");
     }
     r.pass = r.failures.empty();
 }
@@ -161,6 +179,7 @@ CompareResult compare_images(io::Image expected, io::Image actual, const Compare
     } else {
         measure_differences(r, ignore, params);
     }
+    if (r.identical && params.max_delta_e) r.delta_e_max = 0.0;
     r.psnr = psnr_db(r.mse);
     r.diff_ratio = r.compared_pixels == 0 ? 0.0 : double(r.diff_pixels) / double(r.compared_pixels);
     judge(r, params);

@@ -7,8 +7,10 @@
 #include <string_view>
 #include <vector>
 
+#include "compare/delta_e.h"
 #include "compare/metrics.h"
 #include "compare/pixel_diff.h"
+#include "compare/ssim.h"
 #include "core/error.h"
 #include "core/names.h"
 #include "io/image.h"
@@ -46,6 +48,8 @@ struct CompareParams {
     std::optional<long long> max_diff_pixels;  ///< pass bound on differing pixels
     std::optional<double> max_diff_ratio;      ///< pass bound on differing / compared pixels
     std::optional<long long> max_aa_pixels;    ///< pass bound on anti-aliased pixels
+    std::optional<double> min_ssim;     ///< pass bound: the Gaussian SSIM at least this
+    std::optional<double> max_delta_e;  ///< pass bound: no pixel's CIEDE2000 above this
     int max_boxes = 5;                         ///< largest clusters reported
     /// Threads for the classification and metrics (0: the hardware's, at most 8); the result
     /// is the same for every count.
@@ -59,7 +63,13 @@ struct CompareResult {
     long long compared_pixels = 0, ignored_pixels = 0;
     long long diff_pixels = 0, aa_pixels = 0;
     double diff_ratio = 0;  ///< diff_pixels / compared_pixels (0 when nothing is compared)
-    double mse = 0, rms = 0, psnr = 0, ssim = 1;
+    double mse = 0, rms = 0, psnr = 0;
+    double ssim = 1;      ///< the standard Gaussian SSIM (compare/ssim.h)
+    double box_ssim = 1;  ///< the fast 8x8 box SSIM (compare/metrics.h)
+    /// CIEDE2000 (compare/delta_e.h), computed only when max_delta_e is given: the largest
+    /// over the compared pixels and the pixels above max_delta_e.
+    std::optional<double> delta_e_max;
+    long long delta_e_pixels = 0;
     Clusters clusters;
     bool pass = true;
     std::vector<std::string> notes;     ///< what was not silent: size policies applied, ...

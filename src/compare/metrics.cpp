@@ -80,7 +80,7 @@ double window_ssim(const Moments& m, double count) {
 
 }  // namespace
 
-double ssim(const io::Image& expected, const io::Image& actual,
+double box_ssim(const io::Image& expected, const io::Image& actual,
             std::span<const std::uint8_t> ignore, int threads) {
     assert(expected.width() == actual.width() && expected.height() == actual.height());
     const int width = expected.width(), height = expected.height();

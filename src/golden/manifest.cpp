@@ -23,7 +23,8 @@ namespace fs = std::filesystem;
 
 constexpr std::string_view kToleranceKeys[] = {
     "threshold",      "include_aa",    "alpha_background", "max_diff_pixels",
-    "max_diff_ratio", "max_aa_pixels", "ignore",           "mask"};
+    "max_diff_ratio", "max_aa_pixels", "ignore",           "mask",
+    "min_ssim",       "max_delta_e"};
 constexpr std::string_view kTopKeys[] = {"fingerprint", "defaults", "case"};
 
 std::string join(std::span<const std::string_view> names) {
@@ -137,6 +138,18 @@ class Reader {
                 fail(*n, key("max_diff_ratio"), "must be between 0 and 1");
             }
         }
+        if (const toml::node* n = t.get("min_ssim")) {
+            tol.min_ssim = number(*n, key("min_ssim"));
+            if (!(*tol.min_ssim >= -1 && *tol.min_ssim <= 1)) {
+                fail(*n, key("min_ssim"), "must be between -1 and 1");
+            }
+        }
+        if (const toml::node* n = t.get("max_delta_e")) {
+            tol.max_delta_e = number(*n, key("max_delta_e"));
+            if (!(*tol.max_delta_e >= 0 && *tol.max_delta_e <= 1000)) {
+                fail(*n, key("max_delta_e"), "must be between 0 and 1000");
+            }
+        }
         if (const toml::node* n = t.get("ignore")) {
             const auto* a = n->as_array();
             if (!a) fail(*n, key("ignore"), "expected an array of [x, y, width, height]");
@@ -173,7 +186,9 @@ class Reader {
                                                          "max_diff_ratio",
                                                          "max_aa_pixels",
                                                          "ignore",
-                                                         "mask"};
+                                                         "mask",
+                                                         "min_ssim",
+                                                         "max_delta_e"};
         check_keys(t, path, kCaseKeys);
         Case c;
         c.where = where(t.source());
@@ -327,6 +342,8 @@ compare::CompareParams compare_params(const Tolerance& t) {
     p.max_diff_pixels = t.max_diff_pixels;
     p.max_diff_ratio = t.max_diff_ratio;
     p.max_aa_pixels = t.max_aa_pixels;
+    p.min_ssim = t.min_ssim;
+    p.max_delta_e = t.max_delta_e;
     p.ignore = t.ignore;
     return p;
 }

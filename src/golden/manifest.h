@@ -27,6 +27,8 @@ struct Tolerance {
     compare::AlphaBackground background = compare::AlphaBackground::checkerboard;
     std::optional<long long> max_diff_pixels, max_aa_pixels;
     std::optional<double> max_diff_ratio;
+    std::optional<double> min_ssim;     ///< the Gaussian SSIM must be at least this
+    std::optional<double> max_delta_e;  ///< no pixel's CIEDE2000 may exceed this
     std::vector<compare::Rect> ignore;
     std::filesystem::path mask;  ///< empty: none; else resolved against the manifest's folder
 };

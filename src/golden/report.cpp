@@ -75,8 +75,16 @@ std::string metrics_table(const CaseResult& r) {
           << "</td></tr>\n"
           << "<tr><td>RMS</td><td class=\"n\">" << number(m.rms) << "</td><td></td></tr>\n"
           << "<tr><td>PSNR</td><td class=\"n\">" << number(m.psnr) << " dB</td><td></td></tr>\n"
-          << "<tr><td>SSIM</td><td class=\"n\">" << number(m.ssim) << "</td><td></td></tr>\n"
-          << "<tr><td>clusters</td><td class=\"n\">" << m.clusters << "</td><td>";
+          << "<tr><td>SSIM (Gaussian)</td><td class=\"n\">" << number(m.ssim) << "</td><td>"
+          << (t.min_ssim ? "min " + number(*t.min_ssim) : "") << "</td></tr>\n"
+          << "<tr><td>box SSIM</td><td class=\"n\">" << number(m.box_ssim)
+          << "</td><td></td></tr>\n";
+        if (m.delta_e_max) {
+            h << "<tr><td>largest CIEDE2000</td><td class=\"n\">" << number(*m.delta_e_max)
+              << " (" << m.delta_e_pixels << " pixels above)</td><td>max "
+              << optional_text(t.max_delta_e) << "</td></tr>\n";
+        }
+        h << "<tr><td>clusters</td><td class=\"n\">" << m.clusters << "</td><td>";
         for (const compare::Cluster& c : m.largest) {
             h << c.pixels << " px in " << c.width << "x" << c.height << "+" << c.x << "+" << c.y
               << (&c == &m.largest.back() ? "" : ", ");

@@ -39,6 +39,7 @@ Metrics metrics_of(const compare::CompareResult& r) {
     m.compared_pixels = r.compared_pixels, m.ignored_pixels = r.ignored_pixels;
     m.diff_pixels = r.diff_pixels, m.aa_pixels = r.aa_pixels;
     m.diff_ratio = r.diff_ratio, m.rms = r.rms, m.psnr = r.psnr, m.ssim = r.ssim;
+    m.box_ssim = r.box_ssim, m.delta_e_max = r.delta_e_max, m.delta_e_pixels = r.delta_e_pixels;
     m.clusters = r.clusters.count;
     m.largest = r.clusters.largest;
     return m;

@@ -238,7 +238,8 @@ TEST(CompareImages, ResultsAreTheSameForEveryThreadCount) {
     }
     EXPECT_EQ(one.classes, classify_pixels(a, b, ignore, params.pixel, 1));
     EXPECT_EQ(one.mse, mean_squared_error(a, b, ignore, 1));
-    EXPECT_EQ(one.ssim, ssim(a, b, ignore, 1));
+    EXPECT_EQ(one.ssim, gaussian_ssim(a, b, ignore, 1));
+    EXPECT_EQ(one.box_ssim, box_ssim(a, b, ignore, 1));
     for (const int threads : {2, 3, 8, 0}) {
         params.threads = threads;
         const CompareResult r = compare_images(a, b, params);
@@ -249,6 +250,7 @@ TEST(CompareImages, ResultsAreTheSameForEveryThreadCount) {
         // bit-identical doubles, not merely close
         EXPECT_EQ(r.mse, one.mse) << threads;
         EXPECT_EQ(r.ssim, one.ssim) << threads;
+        EXPECT_EQ(r.box_ssim, one.box_ssim) << threads;
         EXPECT_EQ(r.clusters.count, one.clusters.count) << threads;
         EXPECT_EQ(r.clusters.largest, one.clusters.largest) << threads;
     }

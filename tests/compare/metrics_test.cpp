@@ -41,7 +41,7 @@ TEST(CompareMetrics, IdenticalImagesHaveInfinitePsnrAndSsimOne) {
             a.set(x, y, {std::uint8_t(x * 12), std::uint8_t(y * 19), 7, 255});
     }
     EXPECT_EQ(psnr_db(mean_squared_error(a, a)), std::numeric_limits<double>::infinity());
-    EXPECT_DOUBLE_EQ(ssim(a, a), 1.0);
+    EXPECT_DOUBLE_EQ(box_ssim(a, a), 1.0);
 }
 
 TEST(CompareMetrics, SsimOfAConstantLumaOffsetIsItsLuminanceTerm) {
@@ -49,7 +49,7 @@ TEST(CompareMetrics, SsimOfAConstantLumaOffsetIsItsLuminanceTerm) {
     const Image a(16, 16, {100, 100, 100, 255}), b(16, 16, {120, 120, 120, 255});
     const double c1 = (0.01 * 255) * (0.01 * 255);
     const double mu1 = 100 * (0.299 + 0.587 + 0.114), mu2 = 120 * (0.299 + 0.587 + 0.114);
-    EXPECT_NEAR(ssim(a, b), (2 * mu1 * mu2 + c1) / (mu1 * mu1 + mu2 * mu2 + c1), 1e-12);
+    EXPECT_NEAR(box_ssim(a, b), (2 * mu1 * mu2 + c1) / (mu1 * mu1 + mu2 * mu2 + c1), 1e-12);
 }
 
 TEST(CompareMetrics, SsimOfInvertedNoiseIsNegative) {
@@ -63,11 +63,11 @@ TEST(CompareMetrics, SsimOfInvertedNoiseIsNegative) {
             b.set(x, y, {std::uint8_t(255 - v), std::uint8_t(255 - v), std::uint8_t(255 - v), 255});
         }
     }
-    EXPECT_LT(ssim(a, b), 0.0);
+    EXPECT_LT(box_ssim(a, b), 0.0);
 }
 
 /// SSIM straight from the definition: every 8x8 window at stride 4 inside the image.
-double reference_ssim(const Image& a, const Image& b) {
+double reference_box_ssim(const Image& a, const Image& b) {
     const auto luma = [](Rgba8 p) {
         const double t = p.a / 255.0;
         return 0.299 * (p.r * t + 255 * (1 - t)) + 0.587 * (p.g * t + 255 * (1 - t)) +
@@ -115,10 +115,10 @@ TEST(CompareMetrics, SsimIsTheMeanOverEightByEightWindowsAtStrideFour) {
     // 13x9: windows at x0 = 0, 4 and y0 = 0 only; 16x16: 3 x 3 windows.
     for (const auto& [w, h] : {std::pair{13, 9}, std::pair{16, 16}, std::pair{37, 22}}) {
         const Image a = noise_image(w, h, 7), b = noise_image(w, h, 8);
-        EXPECT_NEAR(ssim(a, b), reference_ssim(a, b), 1e-9) << w << "x" << h;
+        EXPECT_NEAR(box_ssim(a, b), reference_box_ssim(a, b), 1e-9) << w << "x" << h;
         Image c = a;
         c.set(3, 3, {0, 0, 0, 255});
-        EXPECT_NEAR(ssim(a, c), reference_ssim(a, c), 1e-9) << w << "x" << h;
+        EXPECT_NEAR(box_ssim(a, c), reference_box_ssim(a, c), 1e-9) << w << "x" << h;
     }
 }
 
