@@ -225,7 +225,8 @@ std::string to_text(const CompareCli& o, const compare::CompareResult& r) {
         t << "inf";
     }
     t << "  ssim " << r.ssim << "  box ssim " << r.box_ssim;
-    if (r.delta_e_max) t << "  delta E max " << *r.delta_e_max << " (" << r.delta_e_pixels << " above)";
+    if (r.delta_e_max)
+        t << "  delta E max " << *r.delta_e_max << " (" << r.delta_e_pixels << " above)";
     t << "\n";
     t << "  clusters   " << r.clusters.count;
     for (const compare::Cluster& c : r.clusters.largest) {

@@ -22,6 +22,7 @@
 #include "core/stop.h"
 #include "figure/render.h"
 #include "figure/scene_figure.h"
+#include "golden/baselines.h"
 #include "golden/run.h"
 #include "io/png.h"
 #include "render/canvas.h"
@@ -241,6 +242,7 @@ struct GoldenCli {
     std::string update = "none";
     std::string report = "output/golden-report";
     std::vector<std::string> filters;
+    bool dry_run = false;
     AssetFlags assets;
     render::Backend backend = render::Backend::auto_;
 };
@@ -269,6 +271,19 @@ int run_golden(const GoldenCli& o) {
     return summary.exit_code();
 }
 
+/// `golden prune MANIFEST [--dry-run]`: the unused files of the baseline sets, removed.
+int run_prune(const GoldenCli& o) {
+    const golden::Manifest manifest = golden::load_manifest(o.manifest);
+    const golden::PruneResult r = golden::prune_baselines(manifest, o.dry_run);
+    for (const std::string& line : r.unused) {
+        std::cout << (o.dry_run ? "unused  " : "removed ") << line << "\n";
+    }
+    std::cout << "golden prune: " << r.unused.size()
+              << (o.dry_run ? " unused (nothing removed: --dry-run)" : " removed") << "\n"
+              << std::flush;
+    return exit_code::ok;
+}
+
 int parse_and_run(std::vector<std::string> args) {
     CLI::App cli{
         "Golden-image tests: render every case of a manifest and compare it with its baseline "
@@ -294,12 +309,20 @@ int parse_and_run(std::vector<std::string> args) {
         ->allow_extra_args(false);
     add_asset_flags(*run, o.assets);
     add_backend_option(*run, o.backend);
+    CLI::App* prune = cli.add_subcommand(
+        "prune",
+        "Remove the baselines (and hash and fingerprint entries) no case of MANIFEST uses");
+    prune->add_option("MANIFEST", o.manifest, "The manifest (TOML), with a 'baselines' folder")
+        ->required();
+    prune->add_flag("--dry-run", o.dry_run, "Only list them");
     std::reverse(args.begin(), args.end());  // CLI11's vector form takes the arguments reversed
     refuse_meaningless_values(cli);
     try {
         cli.parse(args);
     } catch (const CLI::CallForHelp&) {
-        std::cout << (run->parsed() ? run->help("phasespace golden") : cli.help());
+        std::cout << (run->parsed()     ? run->help("phasespace golden")
+                      : prune->parsed() ? prune->help("phasespace golden")
+                                        : cli.help());
         return exit_code::ok;
     } catch (const CLI::Success&) {
         std::cout << cli.help();
@@ -307,7 +330,7 @@ int parse_and_run(std::vector<std::string> args) {
     } catch (const CLI::ParseError& e) {
         usage_error(e.what());
     }
-    return run_golden(o);
+    return prune->parsed() ? run_prune(o) : run_golden(o);
 }
 
 }  // namespace

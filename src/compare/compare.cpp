@@ -125,8 +125,8 @@ void measure_differences(CompareResult& r, const std::vector<std::uint8_t>& igno
 void judge(CompareResult& r, const CompareParams& params) {
     const std::string counted = std::to_string(r.diff_pixels) + " differing pixels";
     // no bound given at all: any differing pixel fails; else every bound given must hold
-    const bool any_bound = params.max_diff_pixels || params.max_diff_ratio || params.min_ssim ||
-                           params.max_delta_e;
+    const bool any_bound =
+        params.max_diff_pixels || params.max_diff_ratio || params.min_ssim || params.max_delta_e;
     if (!any_bound && r.diff_pixels > 0) {
         r.failures.push_back(counted + " (none allowed)");
     }
@@ -149,8 +149,8 @@ void judge(CompareResult& r, const CompareParams& params) {
     }
     if (params.max_delta_e && r.delta_e_max.value_or(0) > *params.max_delta_e) {
         r.failures.push_back(std::to_string(r.delta_e_pixels) + " pixels with CIEDE2000 > " +
-                             "--max-delta-e " + format_number(*params.max_delta_e) +
-                             " (largest " + format_number(*r.delta_e_max) + ")");
+                             "--max-delta-e " + format_number(*params.max_delta_e) + " (largest " +
+                             format_number(*r.delta_e_max) + ")");
     }
     r.pass = r.failures.empty();
 }

@@ -48,8 +48,8 @@ struct CompareParams {
     std::optional<long long> max_diff_pixels;  ///< pass bound on differing pixels
     std::optional<double> max_diff_ratio;      ///< pass bound on differing / compared pixels
     std::optional<long long> max_aa_pixels;    ///< pass bound on anti-aliased pixels
-    std::optional<double> min_ssim;     ///< pass bound: the Gaussian SSIM at least this
-    std::optional<double> max_delta_e;  ///< pass bound: no pixel's CIEDE2000 above this
+    std::optional<double> min_ssim;            ///< pass bound: the Gaussian SSIM at least this
+    std::optional<double> max_delta_e;         ///< pass bound: no pixel's CIEDE2000 above this
     int max_boxes = 5;                         ///< largest clusters reported
     /// Threads for the classification and metrics (0: the hardware's, at most 8); the result
     /// is the same for every count.

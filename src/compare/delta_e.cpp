@@ -79,10 +79,9 @@ double ciede2000(const Lab& p, const Lab& q) {
             h_mean = h1 + h2 < 360 ? (h1 + h2 + 360) / 2 : (h1 + h2 - 360) / 2;
         }
     }
-    const double t = 1 - 0.17 * std::cos(radians(h_mean - 30)) +
-                     0.24 * std::cos(radians(2 * h_mean)) +
-                     0.32 * std::cos(radians(3 * h_mean + 6)) -
-                     0.20 * std::cos(radians(4 * h_mean - 63));
+    const double t =
+        1 - 0.17 * std::cos(radians(h_mean - 30)) + 0.24 * std::cos(radians(2 * h_mean)) +
+        0.32 * std::cos(radians(3 * h_mean + 6)) - 0.20 * std::cos(radians(4 * h_mean - 63));
     const double d_theta = 30 * std::exp(-((h_mean - 275) / 25) * ((h_mean - 275) / 25));
     const double cp_mean7 = std::pow(cp_mean, 7);
     const double rc = 2 * std::sqrt(cp_mean7 / (cp_mean7 + std::pow(25.0, 7)));
@@ -114,7 +113,8 @@ DeltaEStats delta_e(const io::Image& expected, const io::Image& actual, double b
         parts[std::size_t(band)] = s;
     });
     DeltaEStats total;
-    for (const DeltaEStats& s : parts) total.max = std::max(total.max, s.max), total.above += s.above;
+    for (const DeltaEStats& s : parts)
+        total.max = std::max(total.max, s.max), total.above += s.above;
     return total;
 }
 

@@ -21,8 +21,8 @@ Lab srgb_to_lab(std::uint8_t r, std::uint8_t g, std::uint8_t b);
 
 /// The largest Delta E over the pixels and how many exceed a bound.
 struct DeltaEStats {
-    double max = 0;           ///< largest CIEDE2000 over the compared pixels
-    long long above = 0;      ///< pixels whose Delta E exceeds `bound`
+    double max = 0;       ///< largest CIEDE2000 over the compared pixels
+    long long above = 0;  ///< pixels whose Delta E exceeds `bound`
 };
 
 /// CIEDE2000 of every pixel pair, each composited over white (pixels with equal RGBA bytes

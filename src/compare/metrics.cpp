@@ -81,7 +81,7 @@ double window_ssim(const Moments& m, double count) {
 }  // namespace
 
 double box_ssim(const io::Image& expected, const io::Image& actual,
-            std::span<const std::uint8_t> ignore, int threads) {
+                std::span<const std::uint8_t> ignore, int threads) {
     assert(expected.width() == actual.width() && expected.height() == actual.height());
     const int width = expected.width(), height = expected.height();
     if (width == 0 || height == 0) return 1.0;

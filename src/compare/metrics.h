@@ -15,7 +15,7 @@ namespace phasespace::compare {
 /// `ignore` flag is zero (all pixels when `ignore` is empty); 0 when nothing is compared.
 /// `threads`: worker threads over row bands (0: the hardware's); the same value for every count.
 double mean_squared_error(const io::Image& expected, const io::Image& actual,
-                              std::span<const std::uint8_t> ignore = {}, int threads = 1);
+                          std::span<const std::uint8_t> ignore = {}, int threads = 1);
 
 /// matplotlib's calculate_rms: sqrt(mean_squared_error).
 double rms_error(double mse);
@@ -23,8 +23,8 @@ double rms_error(double mse);
 /// Peak signal-to-noise ratio in dB, 10 log10(255^2 / mse); +infinity when mse is 0.
 double psnr_db(double mse);
 
-/// The fast box SSIM: mean SSIM (Wang et al. 2004, C1 = (0.01 * 255)^2, C2 = (0.03 * 255)^2) of the luma
-/// Y = 0.299 R + 0.587 G + 0.114 B of each pixel composited over white, over 8x8 windows at
+/// The fast box SSIM: mean SSIM (Wang et al. 2004, C1 = (0.01 * 255)^2, C2 = (0.03 * 255)^2) of the
+/// luma Y = 0.299 R + 0.587 G + 0.114 B of each pixel composited over white, over 8x8 windows at
 /// stride 4 (one window of the whole image when a side is below 8), population statistics.
 /// Pixels with a non-zero `ignore` flag take the expected value in both images. 1 when equal.
 /// `threads`: worker threads over row bands (0: the hardware's); bit-identical for every count.

@@ -92,8 +92,7 @@ double gaussian_ssim(const io::Image& expected, const io::Image& actual,
                 const bool same = !ignore.empty() && ignore[i] != 0;
                 for (int c = 0; c < kChannels; ++c) {
                     const double p = over_white(a[4 * i + std::size_t(c)], a[4 * i + 3]);
-                    const double q =
-                        same ? p : over_white(b[4 * i + std::size_t(c)], b[4 * i + 3]);
+                    const double q = same ? p : over_white(b[4 * i + std::size_t(c)], b[4 * i + 3]);
                     values[(std::size_t(x) * kChannels + std::size_t(c)) * 2] = p;
                     values[(std::size_t(x) * kChannels + std::size_t(c)) * 2 + 1] = q;
                 }

@@ -1,5 +1,7 @@
-# Golden image runs: manifests, fingerprints of the rendering environment, runs, reports.
+# Golden image runs: manifests, fingerprints of the rendering environment, baseline sets, runs,
+# reports.
 add_library(phasespace_golden STATIC
+  baselines.cpp
   fingerprint.cpp
   manifest.cpp
   report.cpp

@@ -25,7 +25,7 @@ constexpr std::string_view kToleranceKeys[] = {
     "threshold",      "include_aa",    "alpha_background", "max_diff_pixels",
     "max_diff_ratio", "max_aa_pixels", "ignore",           "mask",
     "min_ssim",       "max_delta_e"};
-constexpr std::string_view kTopKeys[] = {"fingerprint", "defaults", "case"};
+constexpr std::string_view kTopKeys[] = {"fingerprint", "baselines", "defaults", "case"};
 
 std::string join(std::span<const std::string_view> names) {
     std::string out;
@@ -170,8 +170,14 @@ class Reader {
         if (const toml::node* n = t.get("mask")) tol.mask = file_path(*n, key("mask"));
     }
 
+    Store store(const toml::node& n, const std::string& key) const {
+        const std::string s = string(n, key);
+        if (const std::optional<Store> v = kStoreNames.find(s)) return *v;
+        fail(n, key, "'" + s + "' is not one of " + kStoreNames.bar_list());
+    }
+
     Case one_case(const toml::table& t, const std::string& path, const Tolerance& defaults,
-                  double default_timeout) const {
+                  double default_timeout, Store default_store, bool sets) const {
         static constexpr std::string_view kCaseKeys[] = {"name",
                                                          "scene",
                                                          "set",
@@ -188,12 +194,15 @@ class Reader {
                                                          "ignore",
                                                          "mask",
                                                          "min_ssim",
-                                                         "max_delta_e"};
+                                                         "max_delta_e",
+                                                         "store",
+                                                         "retries"};
         check_keys(t, path, kCaseKeys);
         Case c;
         c.where = where(t.source());
         c.tolerance = defaults;
         c.timeout = default_timeout;
+        c.store = default_store;
         const toml::node* name = t.get("name");
         if (!name) fail(t.source(), path, "missing key 'name'");
         c.name = string(*name, path + ".name");
@@ -248,7 +257,29 @@ class Reader {
             }
         }
         c.baseline = dir_ / (c.name + ".png");
-        if (const toml::node* n = t.get("baseline")) c.baseline = file_path(*n, path + ".baseline");
+        c.baseline_file = c.name + ".png";
+        if (const toml::node* n = t.get("baseline")) {
+            c.baseline = file_path(*n, path + ".baseline");
+            c.baseline_file = fs::path(string(*n, path + ".baseline")).lexically_normal();
+            const std::string f = c.baseline_file.string();
+            if (sets && (c.baseline_file.is_absolute() || f.starts_with("..") ||
+                         c.baseline_file.filename() == "hashes.toml" ||
+                         c.baseline_file.filename() == "fingerprint.toml")) {
+                fail(*n, path + ".baseline",
+                     "with 'baselines', a path inside the set folder (no '..', not absolute)");
+            }
+        }
+        if (const toml::node* n = t.get("store")) {
+            c.store = store(*n, path + ".store");
+            if (c.store != Store::image && !sets) {
+                fail(*n, path + ".store", "hash baselines need the top-level 'baselines' folder");
+            }
+        }
+        if (const toml::node* n = t.get("retries")) {
+            if (c.kind != CaseKind::command)
+                fail(*n, path + ".retries", "only command cases retry");
+            c.retries = int(integer(*n, path + ".retries", 0, 10));
+        }
         tolerance(t, path, c.tolerance);
         return c;
     }
@@ -261,7 +292,16 @@ class Reader {
         m.fingerprint = dir_ / "fingerprint.toml";
         if (const toml::node* n = root.get("fingerprint"))
             m.fingerprint = file_path(*n, "fingerprint");
+        if (const toml::node* n = root.get("baselines")) {
+            m.baselines = file_path(*n, "baselines");
+            if (const toml::node* f = root.get("fingerprint")) {
+                fail(*f, "fingerprint",
+                     "with 'baselines', each set keeps its own fingerprint.toml");
+            }
+        }
+        const bool sets = !m.baselines.empty();
         Tolerance defaults;
+        Store default_store = Store::image;
         double timeout = 300;
         if (const toml::node* n = root.get("defaults")) {
             const auto* t = n->as_table();
@@ -269,8 +309,16 @@ class Reader {
             std::vector<std::string_view> allowed(std::begin(kToleranceKeys),
                                                   std::end(kToleranceKeys));
             allowed.push_back("timeout");
+            allowed.push_back("store");
             check_keys(*t, "defaults", allowed);
             tolerance(*t, "defaults", defaults);
+            if (const toml::node* st = t->get("store")) {
+                default_store = store(*st, "defaults.store");
+                if (default_store != Store::image && !sets) {
+                    fail(*st, "defaults.store",
+                         "hash baselines need the top-level 'baselines' folder");
+                }
+            }
             if (const toml::node* to = t->get("timeout")) {
                 timeout = number(*to, "defaults.timeout");
                 if (!(timeout > 0 && timeout <= 86400)) {
@@ -285,7 +333,7 @@ class Reader {
         std::set<std::string> names;
         for (std::size_t i = 0; i < a->size(); ++i) {
             const std::string key = "case[" + std::to_string(i) + "]";
-            Case c = one_case(*a->get(i)->as_table(), key, defaults, timeout);
+            Case c = one_case(*a->get(i)->as_table(), key, defaults, timeout, default_store, sets);
             if (!names.insert(c.name).second) {
                 fail(*a->get(i)->as_table()->get("name"), key + ".name",
                      "'" + c.name + "' names another case too");

@@ -11,6 +11,7 @@
 
 #include "compare/compare.h"
 #include "core/error.h"
+#include "core/names.h"
 
 namespace phasespace::golden {
 
@@ -35,6 +36,14 @@ struct Tolerance {
 
 enum class CaseKind { scene, command };
 
+/// What a written baseline keeps: the PNG, the SHA-256 of its pixels, or both.
+enum class Store { image, hash, both };
+inline constexpr auto kStoreNames = name_table<Store>({
+    {Store::image, "image"},
+    {Store::hash, "hash"},
+    {Store::both, "both"},
+});
+
 struct Case {
     std::string name;   ///< unique in the manifest; [A-Za-z0-9._-], used in file names
     std::string where;  ///< "manifest.toml:12:1", for messages
@@ -47,7 +56,11 @@ struct Case {
     std::vector<std::string> argv;
     std::string shell;
     double timeout = 300;            ///< seconds a command may run
-    std::filesystem::path baseline;  ///< resolved against the manifest's folder
+    std::filesystem::path baseline;  ///< resolved against the manifest's folder (no sets)
+    /// With baseline sets: the baseline's path inside a set (default NAME.png).
+    std::filesystem::path baseline_file;
+    Store store = Store::image;  ///< what --update writes
+    int retries = 0;             ///< command cases: runs after a failed one
     Tolerance tolerance;
 
     /// How the case makes its image, for reports ("scene x.toml, frame 3", "command ...").
@@ -58,6 +71,9 @@ struct Manifest {
     std::filesystem::path path;         ///< the manifest file
     std::filesystem::path dir;          ///< its folder: relative paths resolve here
     std::filesystem::path fingerprint;  ///< where the baselines' fingerprints are stored
+    /// The folder of the baseline sets (baselines/<key>/NAME.png); empty: the baselines are
+    /// next to the manifest (each set keeps its own fingerprint.toml and hashes.toml).
+    std::filesystem::path baselines;
     std::vector<Case> cases;
 };
 

@@ -80,9 +80,9 @@ std::string metrics_table(const CaseResult& r) {
           << "<tr><td>box SSIM</td><td class=\"n\">" << number(m.box_ssim)
           << "</td><td></td></tr>\n";
         if (m.delta_e_max) {
-            h << "<tr><td>largest CIEDE2000</td><td class=\"n\">" << number(*m.delta_e_max)
-              << " (" << m.delta_e_pixels << " pixels above)</td><td>max "
-              << optional_text(t.max_delta_e) << "</td></tr>\n";
+            h << "<tr><td>largest CIEDE2000</td><td class=\"n\">" << number(*m.delta_e_max) << " ("
+              << m.delta_e_pixels << " pixels above)</td><td>max " << optional_text(t.max_delta_e)
+              << "</td></tr>\n";
         }
         h << "<tr><td>clusters</td><td class=\"n\">" << m.clusters << "</td><td>";
         for (const compare::Cluster& c : m.largest) {
@@ -192,7 +192,12 @@ std::string html_report(const Manifest& m, const RunParams& params, const RunSum
           << "\">\n<h2>" << xml_escape(c.name) << " <span class=\"" << status_class(r.status)
           << "\">" << kStatusNames.name_of(r.status) << "</span></h2>\n<p>" << xml_escape(r.summary)
           << "</p>\n<p>" << xml_escape(c.source_text()) << "<br>baseline <code>"
-          << xml_escape(c.baseline.string()) << "</code> (" << xml_escape(c.where) << ")</p>\n";
+          << xml_escape(r.baseline.string()) << "</code>"
+          << (r.baseline_set.empty() ? ""
+                                     : " (set <code>" + xml_escape(r.baseline_set) + "</code>" +
+                                           (r.baseline_fallback ? ", a fallback" : "") + ")")
+          << (r.hash_baseline ? ", pixel hash stored" : "") << " (" << xml_escape(c.where)
+          << ")</p>\n";
         if (!r.fingerprint_changes.empty()) {
             h << "<p class=\"env\">The rendering environment differs from the one the baseline "
                  "was written in:</p><ul>";

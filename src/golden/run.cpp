@@ -3,6 +3,8 @@
 
 #include <fnmatch.h>
 
+#include <map>
+
 #include <chrono>
 #include <cmath>
 #include <fstream>
@@ -13,6 +15,7 @@
 #include "compare/diff_image.h"
 #include "core/bounded_read.h"
 #include "core/format.h"
+#include "golden/baselines.h"
 #include "golden/report.h"
 #include "io/atomic_file.h"
 #include "io/png.h"
@@ -57,7 +60,7 @@ bool compare_with_baseline(const Case& c, const std::vector<std::byte>& baseline
                            const io::Image& actual, CaseResult& res) {
     io::Image expected;
     try {
-        expected = io::decode_png(baseline_png, c.baseline.string());
+        expected = io::decode_png(baseline_png, res.baseline.string());
     } catch (const Error& e) {
         res.failure = Failure::mismatch;
         res.summary = "the baseline is not a readable PNG";
@@ -142,7 +145,35 @@ RunSummary run_golden(const Manifest& m, const RunParams& params, const ImageMak
     const RunScope scope;
     const std::vector<const Case*> cases = select_cases(m, params.filters);
     const auto check_stop = [&](const std::string& what) { params.stop.throw_if_requested(what); };
-    Fingerprints fingerprints = read_fingerprints(m.fingerprint);
+    const bool sets = !m.baselines.empty();
+    const std::vector<std::string> chain = baseline_set_chain(params.fingerprint);
+    // the fingerprints (and hashes) of each set, read when first needed; without sets, one file
+    std::map<std::string, Fingerprints> fingerprints_by_set;
+    std::map<std::string, Hashes> hashes_by_set;
+    const auto fingerprint_file = [&](const std::string& set) {
+        return sets ? m.baselines / set / "fingerprint.toml" : m.fingerprint;
+    };
+    const auto fingerprints_of = [&](const std::string& set) -> Fingerprints& {
+        auto it = fingerprints_by_set.find(set);
+        if (it == fingerprints_by_set.end()) {
+            it = fingerprints_by_set.emplace(set, read_fingerprints(fingerprint_file(set))).first;
+        }
+        return it->second;
+    };
+    /// Where a case's baseline is read from and where a new one goes.
+    const auto locate = [&](const Case& c, CaseResult& res) {
+        if (!sets) {
+            res.baseline = c.baseline;
+            return;
+        }
+        const BaselineLookup b =
+            find_baseline(m.baselines, chain, c.baseline_file, c.name, hashes_by_set);
+        res.baseline = b.image, res.baseline_set = b.set, res.baseline_fallback = b.fallback;
+        res.hash_baseline = b.hash.has_value();
+    };
+    const auto write_target = [&](const Case& c) {
+        return sets ? m.baselines / chain.front() / c.baseline_file : c.baseline;
+    };
     const bool may_create = params.update != UpdateMode::none && !params.ci;
     if (may_create) {
         // before any work: no baseline may replace the manifest, the fingerprint file, a scene
@@ -157,7 +188,7 @@ RunSummary run_golden(const Manifest& m, const RunParams& params, const ImageMak
                 }
             }
         }
-        for (const Case* c : cases) io::refuse_input(c->baseline, c->where + ": baseline");
+        for (const Case* c : cases) io::refuse_input(write_target(*c), c->where + ": baseline");
     }
     RunSummary summary;
     for (const Case* cp : cases) {
@@ -183,48 +214,85 @@ RunSummary run_golden(const Manifest& m, const RunParams& params, const ImageMak
             res.details.push_back(what);
         }
         check_stop("the report was not written");
-        const auto fp = fingerprints.find(c.name);
-        res.fingerprint_stored = fp != fingerprints.end();
+        locate(c, res);
+        Fingerprints* stored_fingerprints = &fingerprints_of(sets ? res.baseline_set : "");
+        const auto fp = stored_fingerprints->find(c.name);
+        res.fingerprint_stored = fp != stored_fingerprints->end();
+        const Fingerprint stored_fp = res.fingerprint_stored ? fp->second : Fingerprint{};
         const auto write_baseline = [&](Status status) {
             // the baseline was read to be compared: replacing it is the point of --update
-            io::write_file_atomic(c.baseline, actual_png, io::InputReplace::allowed);
-            fingerprints[c.name] = params.fingerprint;
-            write_fingerprints(m.fingerprint, fingerprints);
+            const fs::path target = write_target(c);
+            std::error_code ec;
+            if (sets) fs::create_directories(target.parent_path(), ec);
+            if (c.store != Store::hash) {
+                io::write_file_atomic(target, actual_png, io::InputReplace::allowed);
+            }
+            if (c.store != Store::image) {
+                Hashes& hashes = hashes_by_set[chain.front()];
+                hashes[c.name] = pixel_sha256(actual);
+                write_hashes(m.baselines / chain.front() / "hashes.toml", hashes);
+            }
+            const std::string set = sets ? chain.front() : "";
+            Fingerprints& f = fingerprints_of(set);
+            f[c.name] = params.fingerprint;
+            write_fingerprints(fingerprint_file(set), f);
+            res.baseline = target, res.baseline_set = set, res.baseline_fallback = false;
             res.status = status;
             if (status == Status::written) res.expected_png = actual_png;
         };
         if (have_image) {
             std::optional<std::vector<std::byte>> baseline;
-            if (fs::is_regular_file(c.baseline)) {
+            std::error_code ec;
+            if (fs::is_regular_file(res.baseline, ec)) {
                 try {
-                    baseline = read_bytes(c.baseline);
+                    baseline = read_bytes(res.baseline);
                 } catch (const Error& e) {
                     res.details.push_back(e.what());
                     baseline = std::vector<std::byte>{};
                 }
             }
-            if (!baseline) {
-                if (may_create) {
-                    write_baseline(Status::written);
-                    res.summary = "baseline written (it was missing)";
-                } else {
-                    res.status = Status::failed;
-                    res.failure = Failure::missing_baseline;
-                    res.summary = "baseline " + c.baseline.string() + " is missing";
-                    res.details.push_back(
-                        params.ci && params.update != UpdateMode::none
-                            ? "not written: the environment variable CI is set, so missing "
-                              "baselines fail (run without CI to create them)"
-                            : "run with --update missing to write it from this image");
-                }
-            } else if (*baseline == actual_png) {
-                res.summary = "identical bytes";
+            const std::optional<std::string> hash =
+                res.hash_baseline ? std::optional(hashes_by_set[res.baseline_set][c.name])
+                                  : std::nullopt;
+            const bool hash_matches = hash && *hash == pixel_sha256(actual);
+            if (hash_matches || (baseline && *baseline == actual_png)) {
+                res.summary = hash_matches ? "pixel hash matches" : "identical bytes";
                 res.metrics = Metrics{};
                 res.metrics->width = res.metrics->baseline_width = actual.width();
                 res.metrics->height = res.metrics->baseline_height = actual.height();
                 res.metrics->identical = true;
                 res.metrics->compared_pixels =
                     static_cast<long long>(actual.width()) * actual.height();
+            } else if (hash && !baseline) {
+                // a hash alone: nothing to compare with a tolerance
+                const bool rewrite =
+                    params.update == UpdateMode::all || params.update == UpdateMode::changed;
+                res.summary =
+                    "pixel hash differs from the baseline's (no image baseline to compare)";
+                if (rewrite) {
+                    const std::string was = res.summary;
+                    write_baseline(Status::updated);
+                    res.summary = "baseline rewritten (was: " + was + ")";
+                    res.actual_png = actual_png;
+                } else {
+                    res.status = Status::failed;
+                    res.failure = Failure::mismatch;
+                    res.details.push_back("hash " + *hash + ", image " + pixel_sha256(actual));
+                }
+            } else if (!baseline) {
+                if (may_create) {
+                    write_baseline(Status::written);
+                    res.summary = "baseline written (it was missing)";
+                } else {
+                    res.status = Status::failed;
+                    res.failure = Failure::missing_baseline;
+                    res.summary = "baseline " + res.baseline.string() + " is missing";
+                    res.details.push_back(
+                        params.ci && params.update != UpdateMode::none
+                            ? "not written: the environment variable CI is set, so missing "
+                              "baselines fail (run without CI to create them)"
+                            : "run with --update missing to write it from this image");
+                }
             } else {
                 const bool pass = compare_with_baseline(c, *baseline, actual, res);
                 const bool rewrite =
@@ -246,7 +314,7 @@ RunSummary run_golden(const Manifest& m, const RunParams& params, const ImageMak
         }
         if (res.status == Status::failed && res.failure != Failure::missing_baseline &&
             res.failure != Failure::no_image && res.fingerprint_stored) {
-            res.fingerprint_changes = fingerprint_differences(fp->second, params.fingerprint);
+            res.fingerprint_changes = fingerprint_differences(stored_fp, params.fingerprint);
         }
         res.seconds =
             std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
@@ -286,6 +354,10 @@ RunSummary run_golden(const Manifest& m, const RunParams& params, const ImageMak
         static constexpr const char* kLabels[] = {"PASS   ", "FAIL   ", "WROTE  ", "UPDATED"};
         console << kLabels[static_cast<int>(res.status)] << " " << c.name << ": " << res.summary
                 << " (" << seconds_text(res.seconds) << ")";
+        if (sets) {
+            console << " [baselines " << res.baseline_set
+                    << (res.baseline_fallback ? ", a fallback of " + chain.front() : "") << "]";
+        }
         if (!res.fingerprint_changes.empty()) {
             console << " [rendering environment differs from the baseline's: ";
             for (std::size_t i = 0; i < res.fingerprint_changes.size(); ++i) {

@@ -76,6 +76,13 @@ struct CaseResult {
     std::vector<std::string> fingerprint_changes;
     bool fingerprint_stored = false;  ///< the baseline has a fingerprint
     double seconds = 0;
+    /// The baseline used or written: its image path, and with baseline sets its set.
+    std::filesystem::path baseline;
+    std::string baseline_set;
+    bool baseline_fallback = false;  ///< the set is a fallback of the environment's own
+    bool hash_baseline = false;      ///< the set holds a pixel hash for the case
+    int attempts = 1;                ///< runs of a command case (retries + 1 at most)
+    bool flaky = false;              ///< passed on a retry after a failed run
     /// PNG bytes shown in the report (kept for failed, written and updated cases only).
     std::vector<std::byte> expected_png, actual_png, diff_png;
     /// Files kept next to the report for a failed case (empty when not written).

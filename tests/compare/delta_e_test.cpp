@@ -96,9 +96,9 @@ TEST(Ciede2000, SrgbPairsMatchScikitImage) {
 
 TEST(DeltaE, CountsThePixelsAboveTheBoundAndComposesOverWhite) {
     Image a(4, 3, {200, 100, 50, 255}), b = a;
-    b.set(0, 0, {200, 100, 52, 255});   // a small change
-    b.set(3, 2, {20, 200, 250, 255});   // a large one
-    b.set(1, 1, {200, 100, 50, 254});   // alpha: over white, nearly the same colour
+    b.set(0, 0, {200, 100, 52, 255});  // a small change
+    b.set(3, 2, {20, 200, 250, 255});  // a large one
+    b.set(1, 1, {200, 100, 50, 254});  // alpha: over white, nearly the same colour
     const DeltaEStats s = delta_e(a, b, 2.3);
     EXPECT_EQ(s.above, 1);
     EXPECT_NEAR(s.max, ciede2000(srgb_to_lab(200, 100, 50), srgb_to_lab(20, 200, 250)), 1e-12);

@@ -50,7 +50,8 @@ TEST(GaussianSsim, TheCommittedPairsSpanTheRange) {
 TEST(GaussianSsim, EqualImagesGiveExactlyOne) {
     Image a(40, 30);
     for (int y = 0; y < 30; ++y) {
-        for (int x = 0; x < 40; ++x) a.set(x, y, {std::uint8_t(x * 6), std::uint8_t(y * 8), 9, 255});
+        for (int x = 0; x < 40; ++x)
+            a.set(x, y, {std::uint8_t(x * 6), std::uint8_t(y * 8), 9, 255});
     }
     EXPECT_EQ(gaussian_ssim(a, a), 1.0);
     EXPECT_EQ(gaussian_ssim(Image(5, 3, {1, 2, 3, 255}), Image(5, 3, {1, 2, 3, 255})), 1.0);

@@ -264,7 +264,7 @@ TEST(GoldenCli, TheHtmlReportHoldsEveryFailingCaseAndNothingExternal) {
     EXPECT_THAT(html, Not(HasSubstr("id=\"case-b\"")));  // passing cases: one table row
     EXPECT_THAT(html, HasSubstr("<td>differing pixels</td><td class=\"n\">2 of 19200</td>"));
     EXPECT_THAT(html, HasSubstr("<td>differing pixels</td><td class=\"n\">5 of 19200</td>"));
-    EXPECT_THAT(html, HasSubstr("<td>SSIM</td>"));
+    EXPECT_THAT(html, HasSubstr("<td>SSIM (Gaussian)</td>"));
     // expected, actual and diff of both failing cases, inlined
     EXPECT_EQ(count(html, "src=\"data:image/png;base64,"), 6);
     EXPECT_EQ(count(html, "src="), 6);
