@@ -243,6 +243,7 @@ struct GoldenCli {
     std::string report = "output/golden-report";
     std::vector<std::string> filters;
     bool dry_run = false;
+    std::string baseline_set;
     AssetFlags assets;
     render::Backend backend = render::Backend::auto_;
 };
@@ -262,6 +263,19 @@ int run_golden(const GoldenCli& o) {
     params.ci = ci && *ci;
     params.report_dir = o.report;
     params.filters = o.filters;
+    if (!o.baseline_set.empty()) {
+        const bool safe =
+            o.baseline_set != "." && o.baseline_set != ".." &&
+            o.baseline_set.find_first_not_of(
+                "abcdefghijklmnopqrstuvwxyzABCDEFGHIJKLMNOPQRSTUVWXYZ0123456789._-") ==
+                std::string::npos;
+        if (!safe)
+            usage_error("--baseline-set '" + o.baseline_set + "': letters, digits, '.', '_', '-'");
+        if (manifest.baselines.empty()) {
+            usage_error("--baseline-set: " + o.manifest + " has no 'baselines' folder");
+        }
+    }
+    params.baseline_set = o.baseline_set;
     const core::StopSignals stop({.restart = true, .second_signal_ends = false});
     g_stop = stop.token();
     params.stop = stop.token();
@@ -307,6 +321,9 @@ int parse_and_run(std::vector<std::string> args) {
                     "Run only cases whose name matches: a glob (five-*) or a substring; "
                     "repeatable")
         ->allow_extra_args(false);
+    run->add_option("--baseline-set", o.baseline_set,
+                    "With baseline sets: look in this set first and write new baselines into it "
+                    "(default: the rendering environment's, as 'phasespace info' gives it)");
     add_asset_flags(*run, o.assets);
     add_backend_option(*run, o.backend);
     CLI::App* prune = cli.add_subcommand(

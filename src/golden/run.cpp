@@ -146,7 +146,11 @@ RunSummary run_golden(const Manifest& m, const RunParams& params, const ImageMak
     const std::vector<const Case*> cases = select_cases(m, params.filters);
     const auto check_stop = [&](const std::string& what) { params.stop.throw_if_requested(what); };
     const bool sets = !m.baselines.empty();
-    const std::vector<std::string> chain = baseline_set_chain(params.fingerprint);
+    std::vector<std::string> chain = baseline_set_chain(params.fingerprint);
+    if (!params.baseline_set.empty()) {
+        std::erase(chain, params.baseline_set);
+        chain.insert(chain.begin(), params.baseline_set);
+    }
     // the fingerprints (and hashes) of each set, read when first needed; without sets, one file
     std::map<std::string, Fingerprints> fingerprints_by_set;
     std::map<std::string, Hashes> hashes_by_set;

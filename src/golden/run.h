@@ -95,6 +95,8 @@ struct RunParams {
     std::filesystem::path report_dir;  ///< empty: no report
     std::vector<std::string> filters;  ///< case-name globs (or substrings); empty: all
     Fingerprint fingerprint;           ///< the current rendering environment
+    /// With baseline sets: the set looked in first and written to (empty: the environment's).
+    std::string baseline_set;
     core::StopToken stop;              ///< asks the run to stop
 };
 

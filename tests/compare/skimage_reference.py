@@ -22,7 +22,8 @@ from skimage.color import deltaE_ciede2000, rgb2lab
 from skimage.metrics import structural_similarity
 
 HERE = os.path.join(os.path.dirname(os.path.abspath(__file__)), "skimage")
-GOLDEN = os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "golden")
+GOLDEN = os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "golden", "baselines",
+                      "default")
 rng = np.random.default_rng(20261222)
 
 
