@@ -4,12 +4,14 @@
 #include <CLI/CLI.hpp>
 #include <algorithm>
 #include <chrono>
+#include <cstdio>
 #include <cstdlib>
 #include <fstream>
 #include <iostream>
 #include <iterator>
 #include <memory>
 #include <optional>
+#include <sstream>
 
 #include "animation/animate.h"
 #include "app/commands.h"
@@ -23,6 +25,8 @@
 #include "figure/render.h"
 #include "figure/scene_figure.h"
 #include "golden/baselines.h"
+#include "golden/merge.h"
+#include "golden/report.h"
 #include "golden/run.h"
 #include "io/png.h"
 #include "render/canvas.h"
@@ -243,6 +247,9 @@ struct GoldenCli {
     std::string report = "output/golden-report";
     std::vector<std::string> filters;
     bool dry_run = false;
+    std::vector<std::string> merge_dirs;
+    std::string shard, annotations;
+    bool json = false;
     std::string baseline_set;
     AssetFlags assets;
     render::Backend backend = render::Backend::auto_;
@@ -276,12 +283,29 @@ int run_golden(const GoldenCli& o) {
         }
     }
     params.baseline_set = o.baseline_set;
+    if (!o.shard.empty()) {
+        int i = 0, n = 0;
+        char rest = 0;
+        if (std::sscanf(o.shard.c_str(), "%d/%d%c", &i, &n, &rest) != 2 || n < 1 || i < 1 ||
+            i > n || n > 10000) {
+            usage_error("--shard '" + o.shard + "' is not I/N with 1 <= I <= N");
+        }
+        params.shard_index = i, params.shard_count = n;
+    }
+    if (!o.annotations.empty() && o.annotations != "github") {
+        usage_error("--annotations '" + o.annotations + "' is not one of github");
+    }
     const core::StopSignals stop({.restart = true, .second_signal_ends = false});
     g_stop = stop.token();
     params.stop = stop.token();
     params.fingerprint = current_fingerprint(o.backend);
+    std::ostringstream quiet;  // --json: the summary replaces the per-case lines
     const golden::RunSummary summary = golden::run_golden(
-        manifest, params, [&](const golden::Case& c) { return images(c); }, std::cout);
+        manifest, params, [&](const golden::Case& c) { return images(c); },
+        o.json ? static_cast<std::ostream&>(quiet) : std::cout);
+    if (o.json) std::cout << golden::json_report(manifest, params, summary);
+    if (o.annotations == "github") std::cout << golden::github_annotations(manifest, summary);
+    std::cout << std::flush;
     return summary.exit_code();
 }
 
@@ -296,6 +320,18 @@ int run_prune(const GoldenCli& o) {
               << (o.dry_run ? " unused (nothing removed: --dry-run)" : " removed") << "\n"
               << std::flush;
     return exit_code::ok;
+}
+
+/// `golden merge-reports DIR... [--report OUT]`: the shards' reports as one.
+int run_merge(const GoldenCli& o) {
+    std::vector<fs::path> dirs(o.merge_dirs.begin(), o.merge_dirs.end());
+    const golden::MergeSummary m = golden::merge_reports(dirs, o.report);
+    std::cout << "golden: " << m.reports << " reports merged: " << m.passed << " passed, "
+              << m.failed << " failed, " << m.written << " written, " << m.updated << " updated of "
+              << m.cases << " cases";
+    if (m.flaky) std::cout << " (" << m.flaky << " flaky)";
+    std::cout << "; report " << m.html.string() << "\n" << std::flush;
+    return m.exit_code();
 }
 
 int parse_and_run(std::vector<std::string> args) {
@@ -324,6 +360,14 @@ int parse_and_run(std::vector<std::string> args) {
     run->add_option("--baseline-set", o.baseline_set,
                     "With baseline sets: look in this set first and write new baselines into it "
                     "(default: the rendering environment's, as 'phasespace info' gives it)");
+    run->add_option("--shard", o.shard,
+                    "Run shard I of N (I/N): the selected cases at positions I, I+N, I+2N, ...");
+    run->add_flag("--json", o.json,
+                  "Print the run's JSON summary instead of the per-case lines (also written as "
+                  "report.json in the report folder)");
+    run->add_option("--annotations", o.annotations,
+                    "github: print GitHub Actions ::error/::warning lines for failed and flaky "
+                    "cases");
     add_asset_flags(*run, o.assets);
     add_backend_option(*run, o.backend);
     CLI::App* prune = cli.add_subcommand(
@@ -332,6 +376,13 @@ int parse_and_run(std::vector<std::string> args) {
     prune->add_option("MANIFEST", o.manifest, "The manifest (TOML), with a 'baselines' folder")
         ->required();
     prune->add_flag("--dry-run", o.dry_run, "Only list them");
+    CLI::App* merge = cli.add_subcommand(
+        "merge-reports", "Merge the report folders of several runs (shards) into one report");
+    merge->add_option("DIR", o.merge_dirs, "Report folders holding report.json")->required();
+    merge
+        ->add_option("--report", o.report,
+                     "Folder for the merged report.html, junit.xml, report.json")
+        ->capture_default_str();
     std::reverse(args.begin(), args.end());  // CLI11's vector form takes the arguments reversed
     refuse_meaningless_values(cli);
     try {
@@ -339,6 +390,7 @@ int parse_and_run(std::vector<std::string> args) {
     } catch (const CLI::CallForHelp&) {
         std::cout << (run->parsed()     ? run->help("phasespace golden")
                       : prune->parsed() ? prune->help("phasespace golden")
+                      : merge->parsed() ? merge->help("phasespace golden")
                                         : cli.help());
         return exit_code::ok;
     } catch (const CLI::Success&) {
@@ -347,6 +399,7 @@ int parse_and_run(std::vector<std::string> args) {
     } catch (const CLI::ParseError& e) {
         usage_error(e.what());
     }
+    if (merge->parsed()) return run_merge(o);
     return prune->parsed() ? run_prune(o) : run_golden(o);
 }
 

@@ -4,8 +4,11 @@ add_library(phasespace_golden STATIC
   baselines.cpp
   fingerprint.cpp
   manifest.cpp
+  merge.cpp
   report.cpp
   run.cpp
 )
 phasespace_include_root(phasespace_golden golden)
-target_link_libraries(phasespace_golden PUBLIC phasespace_compare phasespace_toml phasespace_io)
+find_package(nlohmann_json 3.10 REQUIRED)
+target_link_libraries(phasespace_golden PUBLIC phasespace_compare phasespace_toml phasespace_io
+                      PRIVATE nlohmann_json::nlohmann_json)

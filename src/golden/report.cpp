@@ -1,6 +1,8 @@
 // The HTML and JUnit XML reports of a golden run.
 #include "golden/report.h"
 
+#include <nlohmann/json.hpp>
+
 #include <cmath>
 #include <sstream>
 
@@ -37,7 +39,9 @@ std::string figure(const char* label, const std::vector<std::byte>& png, const s
     return out + "</figure>\n";
 }
 
-constexpr const char* kCss = R"(
+}  // namespace
+
+const char* const kReportCss = R"(
 body{font:14px/1.45 system-ui,-apple-system,"Segoe UI",sans-serif;margin:24px;color:#1d2330;background:#f6f7f9}
 h1{font-size:20px;margin:0 0 4px}h2{font-size:16px;margin:0 0 8px}
 table{border-collapse:collapse;margin:8px 0}td,th{padding:3px 10px;border-bottom:1px solid #dde1e7;text-align:left;vertical-align:top}
@@ -50,6 +54,8 @@ figcaption{font-weight:600;margin-bottom:4px}img{max-width:100%;border:1px solid
 .none{padding:24px;border:1px dashed #ccd;color:#667}
 .env{color:#9a6700;font-weight:600}code,pre{font:12px ui-monospace,monospace}pre{white-space:pre-wrap;margin:4px 0}
 )";
+
+namespace {
 
 const char* status_class(Status s) { return kStatusNames.name_of(s).data(); }
 
@@ -153,13 +159,77 @@ std::string xml_escape(std::string_view text) {
     return out;
 }
 
+namespace {
+
+/// One row of the HTML report's table of cases.
+std::string html_row(const CaseResult& r) {
+    std::ostringstream h;
+    const bool shown = r.status != Status::passed;
+    h << "<tr><td>" << (shown ? "<a href=\"#case-" + xml_escape(r.c->name) + "\">" : std::string())
+      << xml_escape(r.c->name) << (shown ? "</a>" : "") << "</td><td class=\""
+      << status_class(r.status) << "\">" << kStatusNames.name_of(r.status) << "</td><td>"
+      << xml_escape(r.summary) << (r.flaky ? " <span class=\"written\">(flaky)</span>" : "")
+      << (r.fingerprint_changes.empty() ? "" : " <span class=\"env\">(environment differs)</span>")
+      << "</td><td class=\"n\">" << number(r.seconds, 3) << " s</td></tr>\n";
+    return h.str();
+}
+
+/// The HTML section of a failed, written or updated case (empty for a passed one).
+std::string html_section(const CaseResult& r) {
+    if (r.status == Status::passed) return "";
+    std::ostringstream h;
+    const Case& c = *r.c;
+    h << "<section class=\"" << status_class(r.status) << "\" id=\"case-" << xml_escape(c.name)
+      << "\">\n<h2>" << xml_escape(c.name) << " <span class=\"" << status_class(r.status) << "\">"
+      << kStatusNames.name_of(r.status) << "</span></h2>\n<p>" << xml_escape(r.summary)
+      << "</p>\n<p>" << xml_escape(c.source_text()) << "<br>baseline <code>"
+      << xml_escape(r.baseline.string()) << "</code>"
+      << (r.baseline_set.empty() ? ""
+                                 : " (set <code>" + xml_escape(r.baseline_set) + "</code>" +
+                                       (r.baseline_fallback ? ", a fallback" : "") + ")")
+      << (r.hash_baseline ? ", pixel hash stored" : "") << " (" << xml_escape(c.where) << ")</p>\n";
+    if (!r.fingerprint_changes.empty()) {
+        h << "<p class=\"env\">The rendering environment differs from the one the baseline "
+             "was written in:</p><ul>";
+        for (const std::string& d : r.fingerprint_changes) h << "<li>" << xml_escape(d) << "</li>";
+        h << "</ul>\n";
+    } else if (r.status == Status::failed && r.failure == Failure::mismatch &&
+               !r.fingerprint_stored) {
+        h << "<p>No fingerprint is stored for this baseline.</p>\n";
+    }
+    if (!r.details.empty()) {
+        h << "<pre>";
+        for (const std::string& d : r.details) h << xml_escape(d) << "\n";
+        h << "</pre>\n";
+    }
+    h << metrics_table(r);
+    const bool updated = r.status == Status::updated;
+    h << "<div class=\"images\">\n"
+      << figure(updated                       ? "old baseline"
+                : r.status == Status::written ? "new baseline"
+                                              : "expected",
+                r.expected_png, r.failure == Failure::missing_baseline ? "no baseline" : "none")
+      << figure(updated ? "new baseline" : "actual", r.actual_png, "no image")
+      << figure("diff", r.diff_png, "no diff image") << "</div>\n";
+    if (!r.actual_file.empty()) {
+        h << "<p>Kept: <code>" << xml_escape(r.actual_file.filename().string()) << "</code>";
+        if (!r.diff_file.empty())
+            h << ", <code>" << xml_escape(r.diff_file.filename().string()) << "</code>";
+        h << " next to this report.</p>\n";
+    }
+    h << "</section>\n";
+    return h.str();
+}
+
+}  // namespace
+
 std::string html_report(const Manifest& m, const RunParams& params, const RunSummary& s) {
     std::ostringstream h;
     const std::string title = "golden: " + m.path.filename().string() + " - " +
                               std::to_string(s.failed) + " failed of " +
                               std::to_string(s.results.size());
     h << "<!DOCTYPE html>\n<html lang=\"en\">\n<head>\n<meta charset=\"utf-8\">\n<title>"
-      << xml_escape(title) << "</title>\n<style>" << kCss << "</style>\n</head>\n<body>\n<h1>"
+      << xml_escape(title) << "</title>\n<style>" << kReportCss << "</style>\n</head>\n<body>\n<h1>"
       << xml_escape(title) << "</h1>\n<p>Manifest <code>" << xml_escape(m.path.string())
       << "</code>; " << s.passed << " passed, <span class=\"failed\">" << s.failed
       << " failed</span>, " << s.written << " written, " << s.updated << " updated; --update "
@@ -173,66 +243,48 @@ std::string html_report(const Manifest& m, const RunParams& params, const RunSum
       << "<tr><td>GL_VERSION</td><td>" << xml_escape(f.gl_version) << "</td></tr>\n"
       << "<tr><td>GLSL</td><td>" << xml_escape(f.glsl) << "</td></tr>\n</table>\n";
     h << "<table><tr><th>case</th><th>status</th><th>result</th><th>time</th></tr>\n";
-    for (const CaseResult& r : s.results) {
-        const bool shown = r.status != Status::passed;
-        h << "<tr><td>"
-          << (shown ? "<a href=\"#case-" + xml_escape(r.c->name) + "\">" : std::string())
-          << xml_escape(r.c->name) << (shown ? "</a>" : "") << "</td><td class=\""
-          << status_class(r.status) << "\">" << kStatusNames.name_of(r.status) << "</td><td>"
-          << xml_escape(r.summary)
-          << (r.fingerprint_changes.empty() ? ""
-                                            : " <span class=\"env\">(environment differs)</span>")
-          << "</td><td class=\"n\">" << number(r.seconds, 3) << " s</td></tr>\n";
-    }
+    for (const CaseResult& r : s.results) h << html_row(r);
     h << "</table>\n";
-    for (const CaseResult& r : s.results) {
-        if (r.status == Status::passed) continue;
-        const Case& c = *r.c;
-        h << "<section class=\"" << status_class(r.status) << "\" id=\"case-" << xml_escape(c.name)
-          << "\">\n<h2>" << xml_escape(c.name) << " <span class=\"" << status_class(r.status)
-          << "\">" << kStatusNames.name_of(r.status) << "</span></h2>\n<p>" << xml_escape(r.summary)
-          << "</p>\n<p>" << xml_escape(c.source_text()) << "<br>baseline <code>"
-          << xml_escape(r.baseline.string()) << "</code>"
-          << (r.baseline_set.empty() ? ""
-                                     : " (set <code>" + xml_escape(r.baseline_set) + "</code>" +
-                                           (r.baseline_fallback ? ", a fallback" : "") + ")")
-          << (r.hash_baseline ? ", pixel hash stored" : "") << " (" << xml_escape(c.where)
-          << ")</p>\n";
-        if (!r.fingerprint_changes.empty()) {
-            h << "<p class=\"env\">The rendering environment differs from the one the baseline "
-                 "was written in:</p><ul>";
-            for (const std::string& d : r.fingerprint_changes)
-                h << "<li>" << xml_escape(d) << "</li>";
-            h << "</ul>\n";
-        } else if (r.status == Status::failed && r.failure == Failure::mismatch &&
-                   !r.fingerprint_stored) {
-            h << "<p>No fingerprint is stored for this baseline.</p>\n";
-        }
-        if (!r.details.empty()) {
-            h << "<pre>";
-            for (const std::string& d : r.details) h << xml_escape(d) << "\n";
-            h << "</pre>\n";
-        }
-        h << metrics_table(r);
-        const bool updated = r.status == Status::updated;
-        h << "<div class=\"images\">\n"
-          << figure(updated                       ? "old baseline"
-                    : r.status == Status::written ? "new baseline"
-                                                  : "expected",
-                    r.expected_png, r.failure == Failure::missing_baseline ? "no baseline" : "none")
-          << figure(updated ? "new baseline" : "actual", r.actual_png, "no image")
-          << figure("diff", r.diff_png, "no diff image") << "</div>\n";
-        if (!r.actual_file.empty()) {
-            h << "<p>Kept: <code>" << xml_escape(r.actual_file.filename().string()) << "</code>";
-            if (!r.diff_file.empty())
-                h << ", <code>" << xml_escape(r.diff_file.filename().string()) << "</code>";
-            h << " next to this report.</p>\n";
-        }
-        h << "</section>\n";
-    }
+    for (const CaseResult& r : s.results) h << html_section(r);
     h << "</body>\n</html>\n";
     return h.str();
 }
+
+namespace {
+
+/// One <testcase> of the JUnit report.
+std::string junit_testcase(const std::string& classname, const CaseResult& r) {
+    std::ostringstream x;
+    x << "    <testcase classname=\"" << classname << "\" name=\"" << xml_escape(r.c->name)
+      << "\" file=\"" << xml_escape(r.c->where) << "\" time=\"" << number(r.seconds, 6) << "\"";
+    std::string body;
+    std::string text = r.c->source_text() + "\n";
+    for (const std::string& d : r.details) text += d + "\n";
+    if (!r.fingerprint_changes.empty()) {
+        text += "rendering environment differs from the baseline's:\n";
+        for (const std::string& d : r.fingerprint_changes) text += "  " + d + "\n";
+    }
+    if (!r.actual_file.empty()) text += "actual: " + r.actual_file.string() + "\n";
+    if (!r.diff_file.empty()) text += "diff: " + r.diff_file.string() + "\n";
+    if (r.status == Status::failed) {
+        std::string message = r.summary;
+        if (!r.fingerprint_changes.empty()) message += " (rendering environment differs)";
+        body = "      <failure type=\"" + std::string(kFailureNames.name_of(r.failure)) +
+               "\" message=\"" + xml_escape(message) + "\">" + xml_escape(text) + "</failure>\n";
+    } else {
+        body = "      <system-out>" + xml_escape(r.summary + "\n" + text) + "</system-out>\n";
+    }
+    // the attempts before the last, as Maven Surefire reports reruns
+    for (const std::string& failed : r.flaky_failures) {
+        body += std::string("      <") +
+                (r.status == Status::failed ? "rerunFailure" : "flakyFailure") + " message=\"" +
+                xml_escape(failed) + "\"/>\n";
+    }
+    x << ">\n" << body << "    </testcase>\n";
+    return x.str();
+}
+
+}  // namespace
 
 std::string junit_report(const Manifest& m, const RunParams& params, const RunSummary& s) {
     double total = 0;
@@ -256,31 +308,150 @@ std::string junit_report(const Manifest& m, const RunParams& params, const RunSu
     x << "      <property name=\"update\" value=\"" << kUpdateModeNames.name_of(params.update)
       << "\"/>\n    </properties>\n";
     const std::string classname = "golden." + xml_escape(m.path.stem().string());
-    for (const CaseResult& r : s.results) {
-        x << "    <testcase classname=\"" << classname << "\" name=\"" << xml_escape(r.c->name)
-          << "\" file=\"" << xml_escape(r.c->where) << "\" time=\"" << number(r.seconds, 6) << "\"";
-        std::string body;
-        std::string text = r.c->source_text() + "\n";
-        for (const std::string& d : r.details) text += d + "\n";
-        if (!r.fingerprint_changes.empty()) {
-            text += "rendering environment differs from the baseline's:\n";
-            for (const std::string& d : r.fingerprint_changes) text += "  " + d + "\n";
-        }
-        if (!r.actual_file.empty()) text += "actual: " + r.actual_file.string() + "\n";
-        if (!r.diff_file.empty()) text += "diff: " + r.diff_file.string() + "\n";
-        if (r.status == Status::failed) {
-            std::string message = r.summary;
-            if (!r.fingerprint_changes.empty()) message += " (rendering environment differs)";
-            body = "      <failure type=\"" + std::string(kFailureNames.name_of(r.failure)) +
-                   "\" message=\"" + xml_escape(message) + "\">" + xml_escape(text) +
-                   "</failure>\n";
-        } else {
-            body = "      <system-out>" + xml_escape(r.summary + "\n" + text) + "</system-out>\n";
-        }
-        x << ">\n" << body << "    </testcase>\n";
-    }
+    for (const CaseResult& r : s.results) x << junit_testcase(classname, r);
     x << "  </testsuite>\n</testsuites>\n";
     return x.str();
+}
+
+}  // namespace phasespace::golden
+
+namespace phasespace::golden {
+namespace {
+
+namespace fs = std::filesystem;
+
+nlohmann::ordered_json number_or_null(double x) {
+    if (!std::isfinite(x)) return nullptr;
+    return x;
+}
+
+nlohmann::ordered_json fingerprint_json(const Fingerprint& f) {
+    return {{"phasespace", f.phasespace},
+            {"backend", f.backend},
+            {"gl_renderer", f.gl_renderer},
+            {"gl_version", f.gl_version},
+            {"glsl", f.glsl}};
+}
+
+/// file=..,line=.. of "path:line:column".
+std::string annotation_place(const std::string& where) {
+    const std::size_t col = where.rfind(':');
+    const std::size_t line = col == std::string::npos ? col : where.rfind(':', col - 1);
+    if (line == std::string::npos) return "file=" + where;
+    return "file=" + where.substr(0, line) + ",line=" + where.substr(line + 1, col - line - 1) +
+           ",col=" + where.substr(col + 1);
+}
+
+/// GitHub's escaping of workflow-command data (%, CR, LF) and properties (also : and ,).
+std::string escape_data(const std::string& s, bool property) {
+    std::string out;
+    for (const char c : s) {
+        if (c == '%')
+            out += "%25";
+        else if (c == '\r')
+            out += "%0D";
+        else if (c == '\n')
+            out += "%0A";
+        else if (property && c == ':')
+            out += "%3A";
+        else if (property && c == ',')
+            out += "%2C";
+        else
+            out += c;
+    }
+    return out;
+}
+
+}  // namespace
+
+std::string json_report(const Manifest& m, const RunParams& params, const RunSummary& s) {
+    nlohmann::ordered_json cases = nlohmann::ordered_json::array();
+    const std::string classname = "golden." + xml_escape(m.path.stem().string());
+    for (const CaseResult& r : s.results) {
+        nlohmann::ordered_json kept = nlohmann::ordered_json::array();
+        for (const fs::path& f : {r.actual_file, r.diff_file}) {
+            if (!f.empty()) kept.push_back(f.filename().string());
+        }
+        nlohmann::ordered_json metrics = nullptr;
+        if (r.metrics) {
+            const Metrics& x = *r.metrics;
+            metrics = {
+                {"width", x.width},
+                {"height", x.height},
+                {"identical", x.identical},
+                {"compared_pixels", x.compared_pixels},
+                {"diff_pixels", x.diff_pixels},
+                {"aa_pixels", x.aa_pixels},
+                {"diff_ratio", x.diff_ratio},
+                {"rms", x.rms},
+                {"psnr_db", x.identical ? nlohmann::ordered_json(nullptr) : number_or_null(x.psnr)},
+                {"ssim", x.ssim},
+                {"delta_e_max", x.delta_e_max ? nlohmann::ordered_json(*x.delta_e_max)
+                                              : nlohmann::ordered_json(nullptr)}};
+        }
+        cases.push_back(
+            {{"name", r.c->name},
+             {"where", r.c->where},
+             {"status", kStatusNames.name_of(r.status)},
+             {"failure", r.failure == Failure::none
+                             ? nlohmann::ordered_json(nullptr)
+                             : nlohmann::ordered_json(kFailureNames.name_of(r.failure))},
+             {"summary", r.summary},
+             {"details", r.details},
+             {"baseline", r.baseline.string()},
+             {"baseline_set", r.baseline_set.empty() ? nlohmann::ordered_json(nullptr)
+                                                     : nlohmann::ordered_json(r.baseline_set)},
+             {"baseline_fallback", r.baseline_fallback},
+             {"attempts", r.attempts},
+             {"flaky", r.flaky},
+             {"flaky_failures", r.flaky_failures},
+             {"environment_changes", r.fingerprint_changes},
+             {"seconds", r.seconds},
+             {"metrics", metrics},
+             // the report's own fragments, for golden merge-reports
+             {"html_row", html_row(r)},
+             {"html_section", html_section(r)},
+             {"junit_testcase", junit_testcase(classname, r)},
+             {"kept", kept}});
+    }
+    const nlohmann::ordered_json j = {
+        {"manifest", m.path.string()},
+        {"title", m.path.filename().string()},
+        {"shard", params.shard_count > 1
+                      ? nlohmann::ordered_json(std::to_string(params.shard_index) + "/" +
+                                               std::to_string(params.shard_count))
+                      : nlohmann::ordered_json(nullptr)},
+        {"update", kUpdateModeNames.name_of(params.update)},
+        {"fingerprint", fingerprint_json(params.fingerprint)},
+        {"cases_run", s.results.size()},
+        {"passed", s.passed},
+        {"failed", s.failed},
+        {"written", s.written},
+        {"updated", s.updated},
+        {"flaky", s.flaky},
+        {"exit_code", s.exit_code()},
+        {"cases", cases},
+    };
+    return j.dump(-1, ' ', false, nlohmann::ordered_json::error_handler_t::replace) + "\n";
+}
+
+std::string github_annotations(const Manifest& m, const RunSummary& s) {
+    (void)m;
+    std::string out;
+    for (const CaseResult& r : s.results) {
+        if (r.status != Status::failed && !r.flaky) continue;
+        const bool failed = r.status == Status::failed;
+        std::string message = r.summary;
+        for (const std::string& d : failed ? r.details : r.flaky_failures) message += "\n" + d;
+        if (!r.fingerprint_changes.empty()) {
+            message += "\nrendering environment differs from the baseline's";
+        }
+        out += std::string(failed ? "::error " : "::warning ") +
+               escape_data(annotation_place(r.c->where), false) + ",title=" +
+               escape_data("golden " + r.c->name + (failed ? " failed" : " is flaky"), true) +
+               "::" + escape_data(message, false) + "\n";
+    }
+    return out;
 }
 
 }  // namespace phasespace::golden

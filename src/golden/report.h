@@ -12,6 +12,9 @@
 
 namespace phasespace::golden {
 
+/// The reports' style sheet (inlined in every report.html).
+extern const char* const kReportCss;
+
 /// RFC 4648 base64 of `bytes` (with padding).
 std::string base64(std::span<const std::byte> bytes);
 
@@ -27,5 +30,14 @@ std::string html_report(const Manifest& manifest, const RunParams& params,
 /// <failure> (failures = the number of failed cases).
 std::string junit_report(const Manifest& manifest, const RunParams& params,
                          const RunSummary& summary);
+
+/// The JSON summary (`--json`, and report.json in the report folder): the run's counts and
+/// fingerprint and one object per case (assets/docs/golden.md#json), one line.
+std::string json_report(const Manifest& manifest, const RunParams& params,
+                        const RunSummary& summary);
+
+/// GitHub Actions workflow commands: `::error file=F,line=L,title=...::message` per failed
+/// case, `::warning` per flaky one (`--annotations github`).
+std::string github_annotations(const Manifest& manifest, const RunSummary& summary);
 
 }  // namespace phasespace::golden

@@ -143,7 +143,18 @@ RunSummary run_golden(const Manifest& m, const RunParams& params, const ImageMak
                       std::ostream& console) {
     // what this run read and claimed is forgotten when it returns (a caller may run again)
     const RunScope scope;
-    const std::vector<const Case*> cases = select_cases(m, params.filters);
+    std::vector<const Case*> cases = select_cases(m, params.filters);
+    if (params.shard_count > 1) {
+        // round robin over the selected cases in manifest order: shard I of N takes the cases
+        // whose position p (0-based) has p mod N = I - 1
+        std::vector<const Case*> share;
+        for (std::size_t p = 0; p < cases.size(); ++p) {
+            if (int(p % std::size_t(params.shard_count)) == params.shard_index - 1) {
+                share.push_back(cases[p]);
+            }
+        }
+        cases = std::move(share);
+    }
     const auto check_stop = [&](const std::string& what) { params.stop.throw_if_requested(what); };
     const bool sets = !m.baselines.empty();
     std::vector<std::string> chain = baseline_set_chain(params.fingerprint);
@@ -199,127 +210,143 @@ RunSummary run_golden(const Manifest& m, const RunParams& params, const ImageMak
         const Case& c = *cp;
         check_stop("the report was not written");
         const auto start = std::chrono::steady_clock::now();
-        CaseResult res;
-        res.c = &c;
-        std::vector<std::byte> actual_png;
-        io::Image actual;
-        bool have_image = false;
-        try {
-            actual_png = make(c);
-            actual = io::decode_png(actual_png, c.name + "'s image");
-            have_image = true;
-        } catch (const Interrupted&) {
-            throw;
-        } catch (const std::exception& e) {
-            res.status = Status::failed;
-            res.failure = Failure::no_image;
-            const std::string what = e.what();
-            res.summary = "no image: " + what.substr(0, what.find('\n'));
-            res.details.push_back(what);
-        }
-        check_stop("the report was not written");
-        locate(c, res);
-        Fingerprints* stored_fingerprints = &fingerprints_of(sets ? res.baseline_set : "");
-        const auto fp = stored_fingerprints->find(c.name);
-        res.fingerprint_stored = fp != stored_fingerprints->end();
-        const Fingerprint stored_fp = res.fingerprint_stored ? fp->second : Fingerprint{};
-        const auto write_baseline = [&](Status status) {
-            // the baseline was read to be compared: replacing it is the point of --update
-            const fs::path target = write_target(c);
-            std::error_code ec;
-            if (sets) fs::create_directories(target.parent_path(), ec);
-            if (c.store != Store::hash) {
-                io::write_file_atomic(target, actual_png, io::InputReplace::allowed);
+        // one attempt: the image made and judged; a failed attempt writes nothing
+        const auto attempt = [&]() -> CaseResult {
+            CaseResult res;
+            res.c = &c;
+            std::vector<std::byte> actual_png;
+            io::Image actual;
+            bool have_image = false;
+            try {
+                actual_png = make(c);
+                actual = io::decode_png(actual_png, c.name + "'s image");
+                have_image = true;
+            } catch (const Interrupted&) {
+                throw;
+            } catch (const std::exception& e) {
+                res.status = Status::failed;
+                res.failure = Failure::no_image;
+                const std::string what = e.what();
+                res.summary = "no image: " + what.substr(0, what.find('\n'));
+                res.details.push_back(what);
             }
-            if (c.store != Store::image) {
-                Hashes& hashes = hashes_by_set[chain.front()];
-                hashes[c.name] = pixel_sha256(actual);
-                write_hashes(m.baselines / chain.front() / "hashes.toml", hashes);
+            check_stop("the report was not written");
+            locate(c, res);
+            Fingerprints* stored_fingerprints = &fingerprints_of(sets ? res.baseline_set : "");
+            const auto fp = stored_fingerprints->find(c.name);
+            res.fingerprint_stored = fp != stored_fingerprints->end();
+            const Fingerprint stored_fp = res.fingerprint_stored ? fp->second : Fingerprint{};
+            const auto write_baseline = [&](Status status) {
+                // the baseline was read to be compared: replacing it is the point of --update
+                const fs::path target = write_target(c);
+                std::error_code ec;
+                if (sets) fs::create_directories(target.parent_path(), ec);
+                if (c.store != Store::hash) {
+                    io::write_file_atomic(target, actual_png, io::InputReplace::allowed);
+                }
+                if (c.store != Store::image) {
+                    Hashes& hashes = hashes_by_set[chain.front()];
+                    hashes[c.name] = pixel_sha256(actual);
+                    write_hashes(m.baselines / chain.front() / "hashes.toml", hashes);
+                }
+                const std::string set = sets ? chain.front() : "";
+                Fingerprints& f = fingerprints_of(set);
+                f[c.name] = params.fingerprint;
+                write_fingerprints(fingerprint_file(set), f);
+                res.baseline = target, res.baseline_set = set, res.baseline_fallback = false;
+                res.status = status;
+                if (status == Status::written) res.expected_png = actual_png;
+            };
+            if (have_image) {
+                std::optional<std::vector<std::byte>> baseline;
+                std::error_code ec;
+                if (fs::is_regular_file(res.baseline, ec)) {
+                    try {
+                        baseline = read_bytes(res.baseline);
+                    } catch (const Error& e) {
+                        res.details.push_back(e.what());
+                        baseline = std::vector<std::byte>{};
+                    }
+                }
+                const std::optional<std::string> hash =
+                    res.hash_baseline ? std::optional(hashes_by_set[res.baseline_set][c.name])
+                                      : std::nullopt;
+                const bool hash_matches = hash && *hash == pixel_sha256(actual);
+                if (hash_matches || (baseline && *baseline == actual_png)) {
+                    res.summary = hash_matches ? "pixel hash matches" : "identical bytes";
+                    res.metrics = Metrics{};
+                    res.metrics->width = res.metrics->baseline_width = actual.width();
+                    res.metrics->height = res.metrics->baseline_height = actual.height();
+                    res.metrics->identical = true;
+                    res.metrics->compared_pixels =
+                        static_cast<long long>(actual.width()) * actual.height();
+                } else if (hash && !baseline) {
+                    // a hash alone: nothing to compare with a tolerance
+                    const bool rewrite =
+                        params.update == UpdateMode::all || params.update == UpdateMode::changed;
+                    res.summary =
+                        "pixel hash differs from the baseline's (no image baseline to compare)";
+                    if (rewrite) {
+                        const std::string was = res.summary;
+                        write_baseline(Status::updated);
+                        res.summary = "baseline rewritten (was: " + was + ")";
+                        res.actual_png = actual_png;
+                    } else {
+                        res.status = Status::failed;
+                        res.failure = Failure::mismatch;
+                        res.details.push_back("hash " + *hash + ", image " + pixel_sha256(actual));
+                    }
+                } else if (!baseline) {
+                    if (may_create) {
+                        write_baseline(Status::written);
+                        res.summary = "baseline written (it was missing)";
+                    } else {
+                        res.status = Status::failed;
+                        res.failure = Failure::missing_baseline;
+                        res.summary = "baseline " + res.baseline.string() + " is missing";
+                        res.details.push_back(
+                            params.ci && params.update != UpdateMode::none
+                                ? "not written: the environment variable CI is set, so missing "
+                                  "baselines fail (run without CI to create them)"
+                                : "run with --update missing to write it from this image");
+                    }
+                } else {
+                    const bool pass = compare_with_baseline(c, *baseline, actual, res);
+                    const bool rewrite = params.update == UpdateMode::all ||
+                                         (params.update == UpdateMode::changed && !pass &&
+                                          res.failure != Failure::no_image);
+                    if (rewrite) {
+                        res.expected_png = *baseline;  // shown as the old baseline
+                        res.actual_png = actual_png;
+                        const std::string was = res.summary;
+                        write_baseline(Status::updated);
+                        res.summary = "baseline rewritten (was: " + was + ")";
+                        res.failure = Failure::none;
+                    } else if (!pass) {
+                        res.status = Status::failed;
+                        res.expected_png = *baseline;
+                    }
+                }
+                if (res.status == Status::failed) res.actual_png = actual_png;
             }
-            const std::string set = sets ? chain.front() : "";
-            Fingerprints& f = fingerprints_of(set);
-            f[c.name] = params.fingerprint;
-            write_fingerprints(fingerprint_file(set), f);
-            res.baseline = target, res.baseline_set = set, res.baseline_fallback = false;
-            res.status = status;
-            if (status == Status::written) res.expected_png = actual_png;
+            if (res.status == Status::failed && res.failure != Failure::missing_baseline &&
+                res.failure != Failure::no_image && res.fingerprint_stored) {
+                res.fingerprint_changes = fingerprint_differences(stored_fp, params.fingerprint);
+            }
+            return res;
         };
-        if (have_image) {
-            std::optional<std::vector<std::byte>> baseline;
-            std::error_code ec;
-            if (fs::is_regular_file(res.baseline, ec)) {
-                try {
-                    baseline = read_bytes(res.baseline);
-                } catch (const Error& e) {
-                    res.details.push_back(e.what());
-                    baseline = std::vector<std::byte>{};
-                }
-            }
-            const std::optional<std::string> hash =
-                res.hash_baseline ? std::optional(hashes_by_set[res.baseline_set][c.name])
-                                  : std::nullopt;
-            const bool hash_matches = hash && *hash == pixel_sha256(actual);
-            if (hash_matches || (baseline && *baseline == actual_png)) {
-                res.summary = hash_matches ? "pixel hash matches" : "identical bytes";
-                res.metrics = Metrics{};
-                res.metrics->width = res.metrics->baseline_width = actual.width();
-                res.metrics->height = res.metrics->baseline_height = actual.height();
-                res.metrics->identical = true;
-                res.metrics->compared_pixels =
-                    static_cast<long long>(actual.width()) * actual.height();
-            } else if (hash && !baseline) {
-                // a hash alone: nothing to compare with a tolerance
-                const bool rewrite =
-                    params.update == UpdateMode::all || params.update == UpdateMode::changed;
-                res.summary =
-                    "pixel hash differs from the baseline's (no image baseline to compare)";
-                if (rewrite) {
-                    const std::string was = res.summary;
-                    write_baseline(Status::updated);
-                    res.summary = "baseline rewritten (was: " + was + ")";
-                    res.actual_png = actual_png;
-                } else {
-                    res.status = Status::failed;
-                    res.failure = Failure::mismatch;
-                    res.details.push_back("hash " + *hash + ", image " + pixel_sha256(actual));
-                }
-            } else if (!baseline) {
-                if (may_create) {
-                    write_baseline(Status::written);
-                    res.summary = "baseline written (it was missing)";
-                } else {
-                    res.status = Status::failed;
-                    res.failure = Failure::missing_baseline;
-                    res.summary = "baseline " + res.baseline.string() + " is missing";
-                    res.details.push_back(
-                        params.ci && params.update != UpdateMode::none
-                            ? "not written: the environment variable CI is set, so missing "
-                              "baselines fail (run without CI to create them)"
-                            : "run with --update missing to write it from this image");
-                }
-            } else {
-                const bool pass = compare_with_baseline(c, *baseline, actual, res);
-                const bool rewrite =
-                    params.update == UpdateMode::all || (params.update == UpdateMode::changed &&
-                                                         !pass && res.failure != Failure::no_image);
-                if (rewrite) {
-                    res.expected_png = *baseline;  // shown as the old baseline
-                    res.actual_png = actual_png;
-                    const std::string was = res.summary;
-                    write_baseline(Status::updated);
-                    res.summary = "baseline rewritten (was: " + was + ")";
-                    res.failure = Failure::none;
-                } else if (!pass) {
-                    res.status = Status::failed;
-                    res.expected_png = *baseline;
-                }
-            }
-            if (res.status == Status::failed) res.actual_png = actual_png;
+        CaseResult res = attempt();
+        // a command case that fails runs again, up to `retries` times; passing then is flaky
+        while (res.status == Status::failed && res.attempts <= c.retries) {
+            check_stop("the report was not written");
+            std::vector<std::string> failures = std::move(res.flaky_failures);
+            failures.push_back("attempt " + std::to_string(res.attempts) + ": " + res.summary);
+            const int attempts = res.attempts + 1;
+            res = attempt();
+            res.attempts = attempts;
+            res.flaky_failures = std::move(failures);
         }
-        if (res.status == Status::failed && res.failure != Failure::missing_baseline &&
-            res.failure != Failure::no_image && res.fingerprint_stored) {
-            res.fingerprint_changes = fingerprint_differences(stored_fp, params.fingerprint);
-        }
+        res.flaky = res.status != Status::failed && res.attempts > 1;
         res.seconds =
             std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
         // Failed cases keep their actual image and diff next to the report; others lose stale ones.
@@ -369,6 +396,14 @@ RunSummary run_golden(const Manifest& m, const RunParams& params, const ImageMak
             }
             console << "]";
         }
+        if (res.attempts > 1) {
+            console << (res.flaky ? " [flaky: passed on attempt " : " [failed all ")
+                    << (res.flaky
+                            ? std::to_string(res.attempts) + " of " + std::to_string(c.retries + 1)
+                            : std::to_string(res.attempts) + " attempts")
+                    << "]";
+        }
+        summary.flaky += res.flaky;
         console << "\n";
         if (res.status == Status::failed) {
             for (const std::string& d : res.details) {
@@ -391,18 +426,27 @@ RunSummary run_golden(const Manifest& m, const RunParams& params, const ImageMak
     if (!params.report_dir.empty()) {
         summary.html = params.report_dir / "report.html";
         summary.junit = params.report_dir / "junit.xml";
+        summary.json = params.report_dir / "report.json";
         const std::string html = html_report(m, params, summary);
         const std::string junit = junit_report(m, params, summary);
+        const std::string json = json_report(m, params, summary);
         io::AtomicFile h(summary.html);
         h.write(html);
         io::AtomicFile j(summary.junit);
         j.write(junit);
+        io::AtomicFile js(summary.json);
+        js.write(json);
         h.commit();
         j.commit();
+        js.commit();
     }
     console << "golden: " << summary.passed << " passed, " << summary.failed << " failed, "
             << summary.written << " written, " << summary.updated << " updated of "
             << summary.results.size() << " cases";
+    if (summary.flaky) console << " (" << summary.flaky << " flaky)";
+    if (params.shard_count > 1) {
+        console << " in shard " << params.shard_index << "/" << params.shard_count;
+    }
     if (!summary.html.empty()) console << "; report " << summary.html.string();
     console << "\n" << std::flush;
     return summary;

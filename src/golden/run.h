@@ -79,10 +79,11 @@ struct CaseResult {
     /// The baseline used or written: its image path, and with baseline sets its set.
     std::filesystem::path baseline;
     std::string baseline_set;
-    bool baseline_fallback = false;  ///< the set is a fallback of the environment's own
-    bool hash_baseline = false;      ///< the set holds a pixel hash for the case
-    int attempts = 1;                ///< runs of a command case (retries + 1 at most)
-    bool flaky = false;              ///< passed on a retry after a failed run
+    bool baseline_fallback = false;           ///< the set is a fallback of the environment's own
+    bool hash_baseline = false;               ///< the set holds a pixel hash for the case
+    int attempts = 1;                         ///< runs of a command case (retries + 1 at most)
+    bool flaky = false;                       ///< passed on a retry after a failed run
+    std::vector<std::string> flaky_failures;  ///< "attempt N: summary" of each failed attempt
     /// PNG bytes shown in the report (kept for failed, written and updated cases only).
     std::vector<std::byte> expected_png, actual_png, diff_png;
     /// Files kept next to the report for a failed case (empty when not written).
@@ -97,7 +98,8 @@ struct RunParams {
     Fingerprint fingerprint;           ///< the current rendering environment
     /// With baseline sets: the set looked in first and written to (empty: the environment's).
     std::string baseline_set;
-    core::StopToken stop;              ///< asks the run to stop
+    int shard_index = 1, shard_count = 1;  ///< --shard I/N: this run's share of the cases
+    core::StopToken stop;                  ///< asks the run to stop
 };
 
 /// Makes a case's image: the PNG file bytes. Throws Error with a user-facing message when it
@@ -106,8 +108,8 @@ using ImageMaker = std::function<std::vector<std::byte>(const Case&)>;
 
 struct RunSummary {
     std::vector<CaseResult> results;
-    int passed = 0, failed = 0, written = 0, updated = 0;
-    std::filesystem::path html, junit;  ///< the report files (empty when not written)
+    int passed = 0, failed = 0, written = 0, updated = 0, flaky = 0;
+    std::filesystem::path html, junit, json;  ///< the report files (empty when not written)
     int exit_code() const {
         return failed ? phasespace::exit_code::differs : phasespace::exit_code::ok;
     }
