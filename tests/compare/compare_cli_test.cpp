@@ -235,5 +235,38 @@ TEST(CompareCli, UsageErrorsExitTwo) {
     EXPECT_THAT(help.out, HasSubstr("6 size mismatch"));
 }
 
+TEST(CompareCli, MinSsimAndMaxDeltaEAreBoundsOfTheirOwnAndCombine) {
+    const std::string dir = std::string(PHASESPACE_SOURCE_DIR) + "/tests/compare/skimage/";
+    const std::string pair = "compare '" + dir + "one-pixel.a.png' '" + dir + "one-pixel.b.png'";
+    // one pixel black in a blue figure: SSIM 0.9978 (skimage), Delta E of blue -> black large
+    auto r = run_phasespace(pair + " --json --min-ssim 0.99");
+    EXPECT_EQ(r.exit_code, 0) << r.out << r.err;
+    json j = json::parse(r.out);
+    EXPECT_NEAR(j["ssim"].get<double>(), 0.997806114158661, 1e-6);
+    EXPECT_EQ(j["min_ssim"], 0.99);
+    EXPECT_TRUE(j["delta_e_max"].is_null());
+    r = run_phasespace(pair + " --json --min-ssim 0.999");
+    EXPECT_EQ(r.exit_code, 1);
+    j = json::parse(r.out);
+    EXPECT_EQ(j["failures"].size(), 1u);
+    EXPECT_THAT(j["failures"][0].get<std::string>(), HasSubstr("SSIM 0.99780"));
+    r = run_phasespace(pair + " --json --max-delta-e 2.3");
+    EXPECT_EQ(r.exit_code, 1);
+    j = json::parse(r.out);
+    EXPECT_EQ(j["delta_e_pixels"], 1);
+    EXPECT_GT(j["delta_e_max"].get<double>(), 30);
+    EXPECT_THAT(j["failures"][0].get<std::string>(),
+                HasSubstr("1 pixels with CIEDE2000 > --max-delta-e 2.3"));
+    // both given: both must hold
+    r = run_phasespace(pair + " --min-ssim 0.99 --max-delta-e 100");
+    EXPECT_EQ(r.exit_code, 0) << r.out;
+    EXPECT_THAT(r.out, HasSubstr("delta E max"));
+    r = run_phasespace(pair + " --min-ssim 0.99 --max-delta-e 100 --max-diff-pixels 0");
+    EXPECT_EQ(r.exit_code, 1) << r.out;
+    // out of range: usage errors
+    EXPECT_EQ(run_phasespace(pair + " --min-ssim 2").exit_code, 2);
+    EXPECT_EQ(run_phasespace(pair + " --max-delta-e -1").exit_code, 2);
+}
+
 }  // namespace
 }  // namespace phasespace

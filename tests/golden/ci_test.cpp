@@ -67,8 +67,9 @@ TEST(GoldenCi, ShardsTakeEveryNthCaseAndTogetherAllOnce) {
     const fs::path dir = command_suite("shards", 7);
     std::multiset<std::string> seen;
     for (int i = 1; i <= 3; ++i) {
-        const auto r = golden("run " + q(dir / "manifest.toml") + " --report " +
-                              q(dir / numbered("r", i)) + " --json --shard " + numbered("", i, "/3"));
+        const auto r =
+            golden("run " + q(dir / "manifest.toml") + " --report " + q(dir / numbered("r", i)) +
+                   " --json --shard " + numbered("", i, "/3"));
         ASSERT_EQ(r.exit_code, 0) << r.out << r.err;
         const nlohmann::json j = nlohmann::json::parse(r.out);
         EXPECT_EQ(j["shard"], numbered("", i, "/3"));
@@ -85,20 +86,20 @@ TEST(GoldenCi, ShardsTakeEveryNthCaseAndTogetherAllOnce) {
     EXPECT_EQ(golden("run " + q(dir / "manifest.toml") + " --shard 4/3").exit_code, 2);
     EXPECT_EQ(golden("run " + q(dir / "manifest.toml") + " --shard 0/3").exit_code, 2);
     EXPECT_EQ(golden("run " + q(dir / "manifest.toml") + " --shard 1/x").exit_code, 2);
-    const auto empty = golden("run " + q(dir / "manifest.toml") + " --report " + q(dir / "e") +
-                              " --shard 9/9");
+    const auto empty =
+        golden("run " + q(dir / "manifest.toml") + " --report " + q(dir / "e") + " --shard 9/9");
     EXPECT_EQ(empty.exit_code, 0) << empty.out;
     EXPECT_THAT(empty.out, HasSubstr("of 0 cases in shard 9/9"));
 }
 
 TEST(GoldenCi, ACommandCaseThatPassesOnARetryIsFlaky) {
     // fails on its first run (no state file yet), then writes the image
-    const fs::path dir = command_suite(
-        "flaky", 1,
-        "[[case]]\nname = \"f\"\ncommand = \"test -f state && cp image.png {out} || "
-        "{ touch state; exit 3; }\"\nretries = 2\nbaseline = \"c0.png\"\n"
-        "[[case]]\nname = \"never\"\ncommand = \"exit 4; echo {out}\"\nretries = 1\n"
-        "baseline = \"c0.png\"\n");
+    const fs::path dir =
+        command_suite("flaky", 1,
+                      "[[case]]\nname = \"f\"\ncommand = \"test -f state && cp image.png {out} || "
+                      "{ touch state; exit 3; }\"\nretries = 2\nbaseline = \"c0.png\"\n"
+                      "[[case]]\nname = \"never\"\ncommand = \"exit 4; echo {out}\"\nretries = 1\n"
+                      "baseline = \"c0.png\"\n");
     const auto r = golden("run " + q(dir / "manifest.toml") + " --report " + q(dir / "report") +
                           " --annotations github");
     EXPECT_EQ(r.exit_code, 1) << r.out << r.err;
@@ -142,8 +143,8 @@ TEST(GoldenCi, JsonSummaryReplacesTheLinesAndCountsAgree) {
     // c2 differs: one pixel changed in its baseline
     fs::copy_file(std::string(PHASESPACE_SOURCE_DIR) + "/tests/compare/skimage/one-pixel.b.png",
                   dir / "c2.png", fs::copy_options::overwrite_existing);
-    const auto r = golden("run " + q(dir / "manifest.toml") + " --report " + q(dir / "report") +
-                          " --json");
+    const auto r =
+        golden("run " + q(dir / "manifest.toml") + " --report " + q(dir / "report") + " --json");
     EXPECT_EQ(r.exit_code, 1);
     EXPECT_THAT(r.out, Not(HasSubstr("PASS ")));
     const nlohmann::json j = nlohmann::json::parse(r.out);
@@ -165,8 +166,8 @@ TEST(GoldenCi, MergedShardReportsHoldEveryCaseOnce) {
     fs::copy_file(std::string(PHASESPACE_SOURCE_DIR) + "/tests/compare/skimage/one-pixel.b.png",
                   dir / "c3.png", fs::copy_options::overwrite_existing);
     for (int i = 1; i <= 2; ++i) {
-        golden("run " + q(dir / "manifest.toml") + " --report " +
-               q(dir / numbered("shard", i)) + " --shard " + numbered("", i, "/2"));
+        golden("run " + q(dir / "manifest.toml") + " --report " + q(dir / numbered("shard", i)) +
+               " --shard " + numbered("", i, "/2"));
     }
     const auto r = golden("merge-reports " + q(dir / "shard1") + " " + q(dir / "shard2") +
                           " --report " + q(dir / "merged"));

@@ -180,5 +180,23 @@ TEST(GoldenFingerprint, RoundTripsAndNamesEachDifferingField) {
     EXPECT_TRUE(fingerprint_differences(other, other).empty());
 }
 
+TEST(GoldenManifest, MinSsimAndMaxDeltaEAreToleranceKeysThatReachTheComparison) {
+    const Manifest m = parse_manifest(
+        "[defaults]\nmin_ssim = 0.98\n[[case]]\nname = \"a\"\nscene = \"a.toml\"\n"
+        "max_delta_e = 2.3\n[[case]]\nname = \"b\"\nscene = \"b.toml\"\nmin_ssim = -0.5\n",
+        "dir/m.toml");
+    EXPECT_EQ(m.cases[0].tolerance.min_ssim, 0.98);
+    EXPECT_EQ(m.cases[0].tolerance.max_delta_e, 2.3);
+    EXPECT_EQ(m.cases[1].tolerance.min_ssim, -0.5);
+    EXPECT_FALSE(m.cases[1].tolerance.max_delta_e);
+    const compare::CompareParams p = compare_params(m.cases[0].tolerance);
+    EXPECT_EQ(p.min_ssim, 0.98);
+    EXPECT_EQ(p.max_delta_e, 2.3);
+    EXPECT_THAT(manifest_error(kCase + "min_ssim = 1.5\n"),
+                StartsWith("dir/m.toml:4:12: case[0].min_ssim: must be between -1 and 1"));
+    EXPECT_THAT(manifest_error(kCase + "max_delta_e = -1\n"),
+                StartsWith("dir/m.toml:4:15: case[0].max_delta_e: must be between 0 and 1000"));
+}
+
 }  // namespace
 }  // namespace phasespace::golden
