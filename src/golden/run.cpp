@@ -244,10 +244,14 @@ RunSummary run_golden(const Manifest& m, const RunParams& params, const ImageMak
                 if (c.store != Store::hash) {
                     io::write_file_atomic(target, actual_png, io::InputReplace::allowed);
                 }
-                if (c.store != Store::image) {
+                if (sets) {
+                    // the set's hash follows the new image (or goes when only the PNG is kept)
                     Hashes& hashes = hashes_by_set[chain.front()];
-                    hashes[c.name] = pixel_sha256(actual);
-                    write_hashes(m.baselines / chain.front() / "hashes.toml", hashes);
+                    const bool had = hashes.erase(c.name) > 0;
+                    if (c.store != Store::image) hashes[c.name] = pixel_sha256(actual);
+                    if (had || c.store != Store::image) {
+                        write_hashes(m.baselines / chain.front() / "hashes.toml", hashes);
+                    }
                 }
                 const std::string set = sets ? chain.front() : "";
                 Fingerprints& f = fingerprints_of(set);

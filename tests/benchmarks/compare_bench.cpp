@@ -50,10 +50,26 @@ void BM_compare_classify_2048(benchmark::State& state) {
 }
 BENCHMARK(BM_compare_classify_2048)->Unit(benchmark::kMillisecond);
 
-void BM_compare_ssim_2048(benchmark::State& state) {
-    for (auto _ : state) benchmark::DoNotOptimize(phasespace::compare::ssim(expected(), actual()));
+void BM_compare_box_ssim_2048(benchmark::State& state) {
+    for (auto _ : state) {
+        benchmark::DoNotOptimize(phasespace::compare::box_ssim(expected(), actual()));
+    }
 }
-BENCHMARK(BM_compare_ssim_2048)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_compare_box_ssim_2048)->Unit(benchmark::kMillisecond);
+
+void BM_compare_gaussian_ssim_2048(benchmark::State& state) {
+    for (auto _ : state) {
+        benchmark::DoNotOptimize(phasespace::compare::gaussian_ssim(expected(), actual()));
+    }
+}
+BENCHMARK(BM_compare_gaussian_ssim_2048)->Unit(benchmark::kMillisecond);
+
+void BM_compare_delta_e_2048(benchmark::State& state) {
+    for (auto _ : state) {
+        benchmark::DoNotOptimize(phasespace::compare::delta_e(expected(), actual(), 2.3));
+    }
+}
+BENCHMARK(BM_compare_delta_e_2048)->Unit(benchmark::kMillisecond);
 
 void BM_compare_images_2048(benchmark::State& state) {
     for (auto _ : state) {

@@ -172,6 +172,13 @@ TEST(BaselineSets, AHashBaselineStoresNoImageAndFallsBackToOneWhenPresent) {
     r = golden(run);
     EXPECT_EQ(r.exit_code, 0) << r.out;
     EXPECT_THAT(r.out, HasSubstr("PASS    a: within tolerance"));
+    // stored as an image again: the rewrite drops the stale hash
+    std::ofstream(dir / "manifest.toml")
+        << "baselines = \"sets\"\n[[case]]\nname = \"a\"\nscene = \"a.toml\"\n";
+    r = golden(run + " --update all");
+    EXPECT_EQ(r.exit_code, 0) << r.out;
+    EXPECT_EQ(read_hashes(dir / "sets" / key / "hashes.toml").count("a"), 0u);
+    EXPECT_TRUE(fs::is_regular_file(dir / "sets" / key / "a.png"));
 }
 
 TEST(BaselineSets, PruneListsAndRemovesWhatNoCaseUses) {

@@ -1,0 +1,64 @@
+#!/usr/bin/env bash
+# A golden run of 100 cases of 1024x1024 PNGs in one process against 100 `odiff` processes on
+# the same pairs (issue 18's speed target: >= 3x), for identical pairs and for pairs with 5 % of
+# the pixels differing. Prints the wall and CPU time of each, with the load average.
+#
+#   tests/benchmarks/golden_vs_odiff.sh [PHASESPACE] [WORK_DIR]
+#
+# PHASESPACE: default build/release/bin/phasespace. WORK_DIR: default build/golden-vs-odiff.
+# odiff: $ODIFF, else `odiff` on PATH, else the native binary of the odiff-bin npm package that
+# tests/benchmarks/compare_peers.sh installs into build/compare-peers/npm; without one the odiff
+# half is skipped (odiff is not a Debian package). The images are made with /usr/bin/python3
+# (numpy, PIL): a smooth 1024x1024 RGBA picture, and a copy with 5 % of its pixels changed.
+set -euo pipefail
+root=$(cd "$(dirname "${BASH_SOURCE[0]}")/../.." && pwd)
+phasespace=$(realpath "${1:-$root/build/release/bin/phasespace}")
+work=$(realpath -m "${2:-$root/build/golden-vs-odiff}")
+[ -x "$phasespace" ] || { echo "golden_vs_odiff: no phasespace binary at $phasespace" >&2; exit 2; }
+odiff=${ODIFF:-$(command -v odiff || true)}
+if [ -z "$odiff" ]; then
+  odiff=$(find "$root/build/compare-peers/npm/node_modules" -path '*odiff*' -name 'odiff*.exe' \
+          -type f 2>/dev/null | head -1 || true)
+fi
+mkdir -p "$work"
+cd "$work"
+if [ ! -f expected.png ]; then
+  /usr/bin/python3 - <<'PY'
+import numpy as np
+from PIL import Image
+n = 1024
+y, x = np.mgrid[0:n, 0:n]
+img = np.dstack([(x * 255 // n), (y * 255 // n), ((x + y) * 127 // n), np.full((n, n), 255)])
+Image.fromarray(img.astype(np.uint8), "RGBA").save("expected.png")
+Image.fromarray(img.astype(np.uint8), "RGBA").save("identical.png", compress_level=9)
+rng = np.random.default_rng(1)
+mask = rng.random((n, n)) < 0.05
+d = img.copy()
+d[mask, 0] = 255 - d[mask, 0]
+Image.fromarray(d.astype(np.uint8), "RGBA").save("differing.png")
+PY
+fi
+for kind in identical differing; do
+  mkdir -p "$kind"
+  {
+    echo "[defaults]"
+    echo "max_diff_ratio = 0.1"
+    for i in $(seq -w 1 100); do
+      cp -f expected.png "$kind/case$i.png"
+      printf '[[case]]\nname = "case%s"\ncommand = ["cp", "%s/%s.png", "{out}"]\n' "$i" "$work" "$kind"
+    done
+  } > "$kind/manifest.toml"
+done
+seconds() { /usr/bin/time -f "%e s wall, %U+%S s CPU" "$@" 2>&1 >/dev/null | tail -1; }
+echo "load before: $(cut -d' ' -f1-3 /proc/loadavg)"
+for kind in identical differing; do
+  echo "$kind: phasespace golden run (100 cases, one process): $(seconds "$phasespace" golden run \
+    "$kind/manifest.toml" --report "$work/report-$kind")"
+  if [ -n "$odiff" ]; then
+    echo "$kind: 100 odiff processes: $(seconds bash -c "for i in \$(seq 100); do \
+      '$odiff' --aa '$work/expected.png' '$work/$kind.png' '$work/odiff-diff.png' >/dev/null || true; done")"
+  else
+    echo "$kind: odiff not found (set ODIFF, or run compare_peers.sh once): skipped"
+  fi
+done
+echo "load after: $(cut -d' ' -f1-3 /proc/loadavg)"
