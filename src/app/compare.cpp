@@ -21,6 +21,7 @@
 #include "core/bounded_read.h"
 #include "core/error.h"
 #include "io/atomic_file.h"
+#include "io/image_file.h"
 #include "io/png.h"
 
 namespace phasespace::app {
@@ -246,11 +247,12 @@ int run_compare(const CompareCli& o) {
     }
     if (!o.diff.empty()) io::claim_output(o.diff, "--diff");
     // The two decodes are independent: run them on two threads (most of the time is decoding).
-    auto expected_png = std::async(std::launch::async, [&] { return io::read_png(o.expected); });
+    // PNG, JPEG or WebP, by the first bytes (io/image_file.h)
+    auto expected_png = std::async(std::launch::async, [&] { return io::read_image(o.expected); });
     io::Image actual;
     std::exception_ptr actual_error;
     try {
-        actual = io::read_png(o.actual);
+        actual = io::read_image(o.actual);
     } catch (...) {
         actual_error = std::current_exception();
     }

@@ -2,13 +2,16 @@ find_package(PkgConfig REQUIRED)
 pkg_check_modules(LIBDEFLATE REQUIRED IMPORTED_TARGET libdeflate)
 pkg_check_modules(GIFLIB REQUIRED IMPORTED_TARGET libgif)
 pkg_check_modules(SPNG REQUIRED IMPORTED_TARGET spng)  # Debian: libspng-dev
+pkg_check_modules(TURBOJPEG REQUIRED IMPORTED_TARGET libturbojpeg)  # Debian: libturbojpeg0-dev
+pkg_check_modules(WEBP REQUIRED IMPORTED_TARGET libwebp)  # Debian: libwebp-dev
 
 add_library(phasespace_io STATIC
   atomic_file.cpp
   gif.cpp
   image.cpp
+  image_file.cpp
   png.cpp
 )
 phasespace_include_root(phasespace_io io)
 target_link_libraries(phasespace_io PUBLIC phasespace_core PRIVATE PkgConfig::LIBDEFLATE
-                      PkgConfig::SPNG PUBLIC PkgConfig::GIFLIB)
+                      PkgConfig::SPNG PkgConfig::TURBOJPEG PkgConfig::WEBP PUBLIC PkgConfig::GIFLIB)

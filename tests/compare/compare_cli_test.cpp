@@ -268,5 +268,24 @@ TEST(CompareCli, MinSsimAndMaxDeltaEAreBoundsOfTheirOwnAndCombine) {
     EXPECT_EQ(run_phasespace(pair + " --max-delta-e -1").exit_code, 2);
 }
 
+TEST(CompareCli, JpegAndWebpInputsAreComparedAsTheirDecodedPixels) {
+    const std::string dir = std::string(PHASESPACE_SOURCE_DIR) + "/tests/io/jpeg_webp/";
+    // Pillow's decode of each file, as PNG: the same pixels
+    for (const char* name : {"rgb-420.jpg", "lossless-alpha.webp"}) {
+        const auto r =
+            run_phasespace("compare '" + dir + name + ".png' '" + dir + name + "' --json");
+        EXPECT_EQ(r.exit_code, 0) << name << r.err;
+        EXPECT_TRUE(json::parse(r.out)["identical"].get<bool>()) << name;
+    }
+    // a lossy WebP against the JPEG of the same picture: both 8-bit inputs, compared as usual
+    const auto r = run_phasespace("compare '" + dir + "rgb-420.jpg' '" + dir +
+                                  "rgb-444-progressive.jpg' --json --min-ssim 0.9");
+    EXPECT_EQ(r.exit_code, 0) << r.out << r.err;
+    const auto bad = run_phasespace("compare '" + dir + "rgb-420.jpg' '" + PHASESPACE_SOURCE_DIR +
+                                    "/README.md'");
+    EXPECT_EQ(bad.exit_code, 3);
+    EXPECT_THAT(bad.err, HasSubstr("not a PNG, JPEG or WebP image"));
+}
+
 }  // namespace
 }  // namespace phasespace

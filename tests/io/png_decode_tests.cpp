@@ -304,7 +304,8 @@ TEST(PngDecode, EveryPngUnderTestsDecodesOrIsRefusedInOneLine) {
             EXPECT_EQ(message.rfind("cannot read PNG '" + name + "': ", 0), 0u) << message;
             EXPECT_EQ(message.find('\n'), std::string::npos) << message;
         }
-        if (entry.path().parent_path().filename() == "golden") {
+        // the project's golden baselines (tests/golden/baselines/SET/) must all decode
+        if (name.find("/tests/golden/") != std::string::npos) {
             ++golden;
             ASSERT_TRUE(image.has_value()) << name;
             EXPECT_EQ(*image, test::stb_decode_png(png)) << name;
