@@ -92,12 +92,15 @@ Image read_image(const std::filesystem::path& path) {
         got = static_cast<std::size_t>(in.gcount());
     }
     const ImageFormat format = sniff_image_format(std::span(head, got));
-    if (format == ImageFormat::png || format == ImageFormat::unknown) {
-        if (format == ImageFormat::unknown && got > 0) {
-            throw UnreadableImage(UnreadableImage::Reason::not_png,
-                                  path.string() + ": not a PNG, JPEG or WebP image");
+    if (format == ImageFormat::png) return read_png(path);
+    if (format == ImageFormat::unknown) {
+        // the PNG reader's messages (empty, truncated signature, ...), and the other formats
+        try {
+            return read_png(path);
+        } catch (const UnreadableImage& e) {
+            if (e.reason() != UnreadableImage::Reason::not_png) throw;
+            throw UnreadableImage(e.reason(), std::string(e.what()) + "; nor a JPEG or WebP image");
         }
-        return read_png(path);  // its own messages (empty files, FIFOs, ...)
     }
     const std::string what = format == ImageFormat::jpeg ? "JPEG" : "WebP";
     const std::string text = read_bounded(path, BoundedRead{what, std::size_t{256} << 20, 0, {}});

@@ -28,7 +28,8 @@ Image decode_webp(std::span<const std::byte> bytes, const std::string& name = "<
 
 /// Reads a PNG, JPEG or WebP file into RGBA8 (PNG through read_png, with its bounded reading;
 /// JPEG and WebP files up to 256 MiB). Throws UnreadableImage naming the file: missing, not
-/// one of the three formats ("not a PNG, JPEG or WebP image"), truncated or corrupt.
+/// one of the three formats (the PNG reader's message, then "; nor a JPEG or WebP image"),
+/// truncated or corrupt.
 Image read_image(const std::filesystem::path& path);
 
 }  // namespace phasespace::io

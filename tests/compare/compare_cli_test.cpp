@@ -277,14 +277,15 @@ TEST(CompareCli, JpegAndWebpInputsAreComparedAsTheirDecodedPixels) {
         EXPECT_EQ(r.exit_code, 0) << name << r.err;
         EXPECT_TRUE(json::parse(r.out)["identical"].get<bool>()) << name;
     }
-    // a lossy WebP against the JPEG of the same picture: both 8-bit inputs, compared as usual
+    // two JPEGs of one noisy picture, 4:2:0 and 4:4:4: chroma subsampling costs SSIM 0.2
     const auto r = run_phasespace("compare '" + dir + "rgb-420.jpg' '" + dir +
-                                  "rgb-444-progressive.jpg' --json --min-ssim 0.9");
+                                  "rgb-444-progressive.jpg' --json --min-ssim 0.75");
     EXPECT_EQ(r.exit_code, 0) << r.out << r.err;
+    EXPECT_LT(json::parse(r.out)["ssim"].get<double>(), 0.85);
     const auto bad = run_phasespace("compare '" + dir + "rgb-420.jpg' '" + PHASESPACE_SOURCE_DIR +
                                     "/README.md'");
     EXPECT_EQ(bad.exit_code, 3);
-    EXPECT_THAT(bad.err, HasSubstr("not a PNG, JPEG or WebP image"));
+    EXPECT_THAT(bad.err, HasSubstr("not a PNG file (no PNG signature); nor a JPEG or WebP image"));
 }
 
 }  // namespace

@@ -54,7 +54,8 @@ TEST(ImageFile, BrokenFilesAreUnreadableImagesNamingTheFile) {
         }
     };
     std::ofstream(dir + "text.bin") << "hello, not an image";
-    expect_unreadable(dir + "text.bin", "not a PNG, JPEG or WebP image");
+    expect_unreadable(dir + "text.bin",
+                      "not a PNG file (no PNG signature); nor a JPEG or WebP image");
     expect_unreadable(dir + "missing.jpg", "");
     for (const char* name : {"rgb-420.jpg", "lossy.webp"}) {
         std::ifstream in(kDir + name, std::ios::binary);
