@@ -85,32 +85,30 @@ double gaussian_ssim(const io::Image& expected, const io::Image& actual,
         const int ring = 2 * r + 1;
         std::vector<double> filtered(std::size_t(ring) * stride);
         std::vector<int> tag(std::size_t(ring), -1);
-        std::vector<double> values(std::size_t(width) * kChannels * 2);
+        // a row's p, q, p^2, q^2, p q per channel, padded by `r` reflected pixels at each end,
+        // so that the filter reads contiguous values (the same sums in the same order)
+        constexpr std::size_t kValues = std::size_t(kChannels) * kMoments;
+        const int padded = width + 2 * r;
+        std::vector<double> values(std::size_t(padded) * kValues);
+        std::vector<double> acc;
         const auto filter_row = [&](int y, double* out) {
-            for (int x = 0; x < width; ++x) {
-                const std::size_t i = pixel(x, y);
+            for (int xp = 0; xp < padded; ++xp) {
+                const std::size_t i = pixel(reflect(xp - r, width), y);
                 const bool same = !ignore.empty() && ignore[i] != 0;
+                double* v = values.data() + std::size_t(xp) * kValues;
                 for (int c = 0; c < kChannels; ++c) {
                     const double p = over_white(a[4 * i + std::size_t(c)], a[4 * i + 3]);
                     const double q = same ? p : over_white(b[4 * i + std::size_t(c)], b[4 * i + 3]);
-                    values[(std::size_t(x) * kChannels + std::size_t(c)) * 2] = p;
-                    values[(std::size_t(x) * kChannels + std::size_t(c)) * 2 + 1] = q;
+                    double* m = v + std::size_t(c) * kMoments;
+                    m[0] = p, m[1] = q, m[2] = p * p, m[3] = q * q, m[4] = p * q;
                 }
             }
-            for (int x = 0; x < width; ++x) {
-                double m[kChannels][kMoments] = {};
-                for (int k = -r; k <= r; ++k) {
-                    const double wk = w[std::size_t(k + r)];
-                    const std::size_t xs = std::size_t(reflect(x + k, width));
-                    for (int c = 0; c < kChannels; ++c) {
-                        const double p = values[(xs * kChannels + std::size_t(c)) * 2];
-                        const double q = values[(xs * kChannels + std::size_t(c)) * 2 + 1];
-                        m[c][0] += wk * p, m[c][1] += wk * q, m[c][2] += wk * (p * p);
-                        m[c][3] += wk * (q * q), m[c][4] += wk * (p * q);
-                    }
-                }
-                std::copy(&m[0][0], &m[0][0] + kChannels * kMoments,
-                          out + std::size_t(x) * kChannels * kMoments);
+            const std::size_t n = std::size_t(width) * kValues;
+            std::fill(out, out + n, 0.0);
+            for (int k = -r; k <= r; ++k) {
+                const double wk = w[std::size_t(k + r)];
+                const double* v = values.data() + std::size_t(k + r) * kValues;
+                for (std::size_t e = 0; e < n; ++e) out[e] += wk * v[e];
             }
         };
         const auto filtered_row = [&](int y) -> const double* {
@@ -138,22 +136,29 @@ double gaussian_ssim(const io::Image& expected, const io::Image& actual,
             for (int k = -r; k <= r; ++k) {
                 window[std::size_t(k + r)] = filtered_row(reflect(y + k, height));
             }
+            // the columns whose window reaches a differing pixel (all when a reflected border
+            // can bring one from the far side: a window wider than the image)
+            const bool all = 2 * r + 1 > width;
+            const int xa = all ? x0 : std::max(x0, lo - r),
+                      xb = all ? x1 : std::min(x1, hi + r + 1);
+            if (xa < xb) {
+                const std::size_t first = std::size_t(xa) * kValues;
+                const std::size_t n = std::size_t(xb - xa) * kValues;
+                acc.assign(n, 0.0);
+                for (int k = -r; k <= r; ++k) {
+                    const double wk = w[std::size_t(k + r)];
+                    const double* v = window[std::size_t(k + r)] + first;
+                    for (std::size_t e = 0; e < n; ++e) acc[e] += wk * v[e];
+                }
+            }
             for (int x = x0; x < x1; ++x) {
-                // a reflected border can bring a differing pixel from the far side only when the
-                // window is wider than the image; then every column is computed
-                const bool near = 2 * r + 1 > width || (x + r >= lo && x - r <= hi);
-                if (!near) {
+                if (x < xa || x >= xb) {
                     for (double& s : sums) s += 1.0;
                     continue;
                 }
                 for (int c = 0; c < kChannels; ++c) {
-                    double m[kMoments] = {};
-                    for (int k = -r; k <= r; ++k) {
-                        const double wk = w[std::size_t(k + r)];
-                        const double* v = window[std::size_t(k + r)] +
-                                          (std::size_t(x) * kChannels + std::size_t(c)) * kMoments;
-                        for (int n = 0; n < kMoments; ++n) m[n] += wk * v[n];
-                    }
+                    const double* m =
+                        acc.data() + std::size_t(x - xa) * kValues + std::size_t(c) * kMoments;
                     const double ux = m[0], uy = m[1];
                     const double vx = m[2] - ux * ux, vy = m[3] - uy * uy, vxy = m[4] - ux * uy;
                     sums[std::size_t(c)] += ((2 * ux * uy + c1) * (2 * vxy + c2)) /
