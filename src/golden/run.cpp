@@ -3,6 +3,8 @@
 
 #include <fnmatch.h>
 
+#include <map>
+
 #include <chrono>
 #include <cmath>
 #include <fstream>
@@ -13,6 +15,7 @@
 #include "compare/diff_image.h"
 #include "core/bounded_read.h"
 #include "core/format.h"
+#include "golden/baselines.h"
 #include "golden/report.h"
 #include "io/atomic_file.h"
 #include "io/png.h"
@@ -39,6 +42,7 @@ Metrics metrics_of(const compare::CompareResult& r) {
     m.compared_pixels = r.compared_pixels, m.ignored_pixels = r.ignored_pixels;
     m.diff_pixels = r.diff_pixels, m.aa_pixels = r.aa_pixels;
     m.diff_ratio = r.diff_ratio, m.rms = r.rms, m.psnr = r.psnr, m.ssim = r.ssim;
+    m.box_ssim = r.box_ssim, m.delta_e_max = r.delta_e_max, m.delta_e_pixels = r.delta_e_pixels;
     m.clusters = r.clusters.count;
     m.largest = r.clusters.largest;
     return m;
@@ -56,7 +60,7 @@ bool compare_with_baseline(const Case& c, const std::vector<std::byte>& baseline
                            const io::Image& actual, CaseResult& res) {
     io::Image expected;
     try {
-        expected = io::decode_png(baseline_png, c.baseline.string());
+        expected = io::decode_png(baseline_png, res.baseline.string());
     } catch (const Error& e) {
         res.failure = Failure::mismatch;
         res.summary = "the baseline is not a readable PNG";
@@ -139,9 +143,52 @@ RunSummary run_golden(const Manifest& m, const RunParams& params, const ImageMak
                       std::ostream& console) {
     // what this run read and claimed is forgotten when it returns (a caller may run again)
     const RunScope scope;
-    const std::vector<const Case*> cases = select_cases(m, params.filters);
+    std::vector<const Case*> cases = select_cases(m, params.filters);
+    if (params.shard_count > 1) {
+        // round robin over the selected cases in manifest order: shard I of N takes the cases
+        // whose position p (0-based) has p mod N = I - 1
+        std::vector<const Case*> share;
+        for (std::size_t p = 0; p < cases.size(); ++p) {
+            if (int(p % std::size_t(params.shard_count)) == params.shard_index - 1) {
+                share.push_back(cases[p]);
+            }
+        }
+        cases = std::move(share);
+    }
     const auto check_stop = [&](const std::string& what) { params.stop.throw_if_requested(what); };
-    Fingerprints fingerprints = read_fingerprints(m.fingerprint);
+    const bool sets = !m.baselines.empty();
+    std::vector<std::string> chain = baseline_set_chain(params.fingerprint);
+    if (!params.baseline_set.empty()) {
+        std::erase(chain, params.baseline_set);
+        chain.insert(chain.begin(), params.baseline_set);
+    }
+    // the fingerprints (and hashes) of each set, read when first needed; without sets, one file
+    std::map<std::string, Fingerprints> fingerprints_by_set;
+    std::map<std::string, Hashes> hashes_by_set;
+    const auto fingerprint_file = [&](const std::string& set) {
+        return sets ? m.baselines / set / "fingerprint.toml" : m.fingerprint;
+    };
+    const auto fingerprints_of = [&](const std::string& set) -> Fingerprints& {
+        auto it = fingerprints_by_set.find(set);
+        if (it == fingerprints_by_set.end()) {
+            it = fingerprints_by_set.emplace(set, read_fingerprints(fingerprint_file(set))).first;
+        }
+        return it->second;
+    };
+    /// Where a case's baseline is read from and where a new one goes.
+    const auto locate = [&](const Case& c, CaseResult& res) {
+        if (!sets) {
+            res.baseline = c.baseline;
+            return;
+        }
+        const BaselineLookup b =
+            find_baseline(m.baselines, chain, c.baseline_file, c.name, hashes_by_set);
+        res.baseline = b.image, res.baseline_set = b.set, res.baseline_fallback = b.fallback;
+        res.hash_baseline = b.hash.has_value();
+    };
+    const auto write_target = [&](const Case& c) {
+        return sets ? m.baselines / chain.front() / c.baseline_file : c.baseline;
+    };
     // CI set: a missing baseline fails instead of being written; --update all|changed still
     // rewrites the existing ones
     const bool may_create = params.update != UpdateMode::none && !params.ci;
@@ -158,97 +205,154 @@ RunSummary run_golden(const Manifest& m, const RunParams& params, const ImageMak
                 }
             }
         }
-        for (const Case* c : cases) io::refuse_input(c->baseline, c->where + ": baseline");
+        for (const Case* c : cases) io::refuse_input(write_target(*c), c->where + ": baseline");
     }
     RunSummary summary;
     for (const Case* cp : cases) {
         const Case& c = *cp;
         check_stop("the report was not written");
         const auto start = std::chrono::steady_clock::now();
-        CaseResult res;
-        res.c = &c;
-        std::vector<std::byte> actual_png;
-        io::Image actual;
-        bool have_image = false;
-        try {
-            actual_png = make(c);
-            actual = io::decode_png(actual_png, c.name + "'s image");
-            have_image = true;
-        } catch (const Interrupted&) {
-            throw;
-        } catch (const std::exception& e) {
-            res.status = Status::failed;
-            res.failure = Failure::no_image;
-            const std::string what = e.what();
-            res.summary = "no image: " + what.substr(0, what.find('\n'));
-            res.details.push_back(what);
-        }
-        check_stop("the report was not written");
-        const auto fp = fingerprints.find(c.name);
-        res.fingerprint_stored = fp != fingerprints.end();
-        const auto write_baseline = [&](Status status) {
-            // the baseline was read to be compared: replacing it is the point of --update
-            io::write_file_atomic(c.baseline, actual_png, io::InputReplace::allowed);
-            fingerprints[c.name] = params.fingerprint;
-            write_fingerprints(m.fingerprint, fingerprints);
-            res.status = status;
-            if (status == Status::written) res.expected_png = actual_png;
-        };
-        if (have_image) {
-            std::optional<std::vector<std::byte>> baseline;
-            if (fs::is_regular_file(c.baseline)) {
-                try {
-                    baseline = read_bytes(c.baseline);
-                } catch (const Error& e) {
-                    res.details.push_back(e.what());
-                    baseline = std::vector<std::byte>{};
-                }
+        // one attempt: the image made and judged; a failed attempt writes nothing
+        const auto attempt = [&]() -> CaseResult {
+            CaseResult res;
+            res.c = &c;
+            std::vector<std::byte> actual_png;
+            io::Image actual;
+            bool have_image = false;
+            try {
+                actual_png = make(c);
+                actual = io::decode_png(actual_png, c.name + "'s image");
+                have_image = true;
+            } catch (const Interrupted&) {
+                throw;
+            } catch (const std::exception& e) {
+                res.status = Status::failed;
+                res.failure = Failure::no_image;
+                const std::string what = e.what();
+                res.summary = "no image: " + what.substr(0, what.find('\n'));
+                res.details.push_back(what);
             }
-            if (!baseline) {
-                if (may_create) {
-                    write_baseline(Status::written);
-                    res.summary = "baseline written (it was missing)";
+            check_stop("the report was not written");
+            locate(c, res);
+            Fingerprints* stored_fingerprints = &fingerprints_of(sets ? res.baseline_set : "");
+            const auto fp = stored_fingerprints->find(c.name);
+            res.fingerprint_stored = fp != stored_fingerprints->end();
+            const Fingerprint stored_fp = res.fingerprint_stored ? fp->second : Fingerprint{};
+            const auto write_baseline = [&](Status status) {
+                // the baseline was read to be compared: replacing it is the point of --update
+                const fs::path target = write_target(c);
+                std::error_code ec;
+                if (sets) fs::create_directories(target.parent_path(), ec);
+                if (c.store != Store::hash) {
+                    io::write_file_atomic(target, actual_png, io::InputReplace::allowed);
+                }
+                if (sets) {
+                    // the set's hash follows the new image (or goes when only the PNG is kept)
+                    Hashes& hashes = hashes_by_set[chain.front()];
+                    const bool had = hashes.erase(c.name) > 0;
+                    if (c.store != Store::image) hashes[c.name] = pixel_sha256(actual);
+                    if (had || c.store != Store::image) {
+                        write_hashes(m.baselines / chain.front() / "hashes.toml", hashes);
+                    }
+                }
+                const std::string set = sets ? chain.front() : "";
+                Fingerprints& f = fingerprints_of(set);
+                f[c.name] = params.fingerprint;
+                write_fingerprints(fingerprint_file(set), f);
+                res.baseline = target, res.baseline_set = set, res.baseline_fallback = false;
+                res.status = status;
+                if (status == Status::written) res.expected_png = actual_png;
+            };
+            if (have_image) {
+                std::optional<std::vector<std::byte>> baseline;
+                std::error_code ec;
+                if (fs::is_regular_file(res.baseline, ec)) {
+                    try {
+                        baseline = read_bytes(res.baseline);
+                    } catch (const Error& e) {
+                        res.details.push_back(e.what());
+                        baseline = std::vector<std::byte>{};
+                    }
+                }
+                const std::optional<std::string> hash =
+                    res.hash_baseline ? std::optional(hashes_by_set[res.baseline_set][c.name])
+                                      : std::nullopt;
+                const bool hash_matches = hash && *hash == pixel_sha256(actual);
+                if (hash_matches || (baseline && *baseline == actual_png)) {
+                    res.summary = hash_matches ? "pixel hash matches" : "identical bytes";
+                    res.metrics = Metrics{};
+                    res.metrics->width = res.metrics->baseline_width = actual.width();
+                    res.metrics->height = res.metrics->baseline_height = actual.height();
+                    res.metrics->identical = true;
+                    res.metrics->compared_pixels =
+                        static_cast<long long>(actual.width()) * actual.height();
+                } else if (hash && !baseline) {
+                    // a hash alone: nothing to compare with a tolerance
+                    const bool rewrite =
+                        params.update == UpdateMode::all || params.update == UpdateMode::changed;
+                    res.summary =
+                        "pixel hash differs from the baseline's (no image baseline to compare)";
+                    if (rewrite) {
+                        const std::string was = res.summary;
+                        write_baseline(Status::updated);
+                        res.summary = "baseline rewritten (was: " + was + ")";
+                        res.actual_png = actual_png;
+                    } else {
+                        res.status = Status::failed;
+                        res.failure = Failure::mismatch;
+                        res.details.push_back("hash " + *hash + ", image " + pixel_sha256(actual));
+                    }
+                } else if (!baseline) {
+                    if (may_create) {
+                        write_baseline(Status::written);
+                        res.summary = "baseline written (it was missing)";
+                    } else {
+                        res.status = Status::failed;
+                        res.failure = Failure::missing_baseline;
+                        res.summary = "baseline " + res.baseline.string() + " is missing";
+                        res.details.push_back(
+                            params.ci && params.update != UpdateMode::none
+                                ? "not written: the environment variable CI is set, so missing "
+                                  "baselines fail (run without CI to create them)"
+                                : "run with --update missing to write it from this image");
+                    }
                 } else {
-                    res.status = Status::failed;
-                    res.failure = Failure::missing_baseline;
-                    res.summary = "baseline " + c.baseline.string() + " is missing";
-                    res.details.push_back(
-                        params.ci && params.update != UpdateMode::none
-                            ? "not written: the environment variable CI is set, so missing "
-                              "baselines fail (run without CI to create them)"
-                            : "run with --update missing to write it from this image");
+                    const bool pass = compare_with_baseline(c, *baseline, actual, res);
+                    const bool rewrite = params.update == UpdateMode::all ||
+                                         (params.update == UpdateMode::changed && !pass &&
+                                          res.failure != Failure::no_image);
+                    if (rewrite) {
+                        res.expected_png = *baseline;  // shown as the old baseline
+                        res.actual_png = actual_png;
+                        const std::string was = res.summary;
+                        write_baseline(Status::updated);
+                        res.summary = "baseline rewritten (was: " + was + ")";
+                        res.failure = Failure::none;
+                    } else if (!pass) {
+                        res.status = Status::failed;
+                        res.expected_png = *baseline;
+                    }
                 }
-            } else if (*baseline == actual_png) {
-                res.summary = "identical bytes";
-                res.metrics = Metrics{};
-                res.metrics->width = res.metrics->baseline_width = actual.width();
-                res.metrics->height = res.metrics->baseline_height = actual.height();
-                res.metrics->identical = true;
-                res.metrics->compared_pixels =
-                    static_cast<long long>(actual.width()) * actual.height();
-            } else {
-                const bool pass = compare_with_baseline(c, *baseline, actual, res);
-                const bool rewrite =
-                    params.update == UpdateMode::all || (params.update == UpdateMode::changed &&
-                                                         !pass && res.failure != Failure::no_image);
-                if (rewrite) {
-                    res.expected_png = *baseline;  // shown as the old baseline
-                    res.actual_png = actual_png;
-                    const std::string was = res.summary;
-                    write_baseline(Status::updated);
-                    res.summary = "baseline rewritten (was: " + was + ")";
-                    res.failure = Failure::none;
-                } else if (!pass) {
-                    res.status = Status::failed;
-                    res.expected_png = *baseline;
-                }
+                if (res.status == Status::failed) res.actual_png = actual_png;
             }
-            if (res.status == Status::failed) res.actual_png = actual_png;
+            if (res.status == Status::failed && res.failure != Failure::missing_baseline &&
+                res.failure != Failure::no_image && res.fingerprint_stored) {
+                res.fingerprint_changes = fingerprint_differences(stored_fp, params.fingerprint);
+            }
+            return res;
+        };
+        CaseResult res = attempt();
+        // a command case that fails runs again, up to `retries` times; passing then is flaky
+        while (res.status == Status::failed && res.attempts <= c.retries) {
+            check_stop("the report was not written");
+            std::vector<std::string> failures = std::move(res.flaky_failures);
+            failures.push_back("attempt " + std::to_string(res.attempts) + ": " + res.summary);
+            const int attempts = res.attempts + 1;
+            res = attempt();
+            res.attempts = attempts;
+            res.flaky_failures = std::move(failures);
         }
-        if (res.status == Status::failed && res.failure != Failure::missing_baseline &&
-            res.failure != Failure::no_image && res.fingerprint_stored) {
-            res.fingerprint_changes = fingerprint_differences(fp->second, params.fingerprint);
-        }
+        res.flaky = res.status != Status::failed && res.attempts > 1;
         res.seconds =
             std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
         // Failed cases keep their actual image and diff next to the report; others lose stale ones.
@@ -287,6 +391,10 @@ RunSummary run_golden(const Manifest& m, const RunParams& params, const ImageMak
         static constexpr const char* kLabels[] = {"PASS   ", "FAIL   ", "WROTE  ", "UPDATED"};
         console << kLabels[static_cast<int>(res.status)] << " " << c.name << ": " << res.summary
                 << " (" << seconds_text(res.seconds) << ")";
+        if (sets) {
+            console << " [baselines " << res.baseline_set
+                    << (res.baseline_fallback ? ", a fallback of " + chain.front() : "") << "]";
+        }
         if (!res.fingerprint_changes.empty()) {
             console << " [rendering environment differs from the baseline's: ";
             for (std::size_t i = 0; i < res.fingerprint_changes.size(); ++i) {
@@ -294,6 +402,14 @@ RunSummary run_golden(const Manifest& m, const RunParams& params, const ImageMak
             }
             console << "]";
         }
+        if (res.attempts > 1) {
+            console << (res.flaky ? " [flaky: passed on attempt " : " [failed all ")
+                    << (res.flaky
+                            ? std::to_string(res.attempts) + " of " + std::to_string(c.retries + 1)
+                            : std::to_string(res.attempts) + " attempts")
+                    << "]";
+        }
+        summary.flaky += res.flaky;
         console << "\n";
         if (res.status == Status::failed) {
             for (const std::string& d : res.details) {
@@ -316,18 +432,27 @@ RunSummary run_golden(const Manifest& m, const RunParams& params, const ImageMak
     if (!params.report_dir.empty()) {
         summary.html = params.report_dir / "report.html";
         summary.junit = params.report_dir / "junit.xml";
+        summary.json = params.report_dir / "report.json";
         const std::string html = html_report(m, params, summary);
         const std::string junit = junit_report(m, params, summary);
+        const std::string json = json_report(m, params, summary);
         io::AtomicFile h(summary.html);
         h.write(html);
         io::AtomicFile j(summary.junit);
         j.write(junit);
+        io::AtomicFile js(summary.json);
+        js.write(json);
         h.commit();
         j.commit();
+        js.commit();
     }
     console << "golden: " << summary.passed << " passed, " << summary.failed << " failed, "
             << summary.written << " written, " << summary.updated << " updated of "
             << summary.results.size() << " cases";
+    if (summary.flaky) console << " (" << summary.flaky << " flaky)";
+    if (params.shard_count > 1) {
+        console << " in shard " << params.shard_index << "/" << params.shard_count;
+    }
     if (!summary.html.empty()) console << "; report " << summary.html.string();
     console << "\n" << std::flush;
     return summary;

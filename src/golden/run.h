@@ -58,7 +58,9 @@ struct Metrics {
     int width = 0, height = 0, baseline_width = 0, baseline_height = 0;
     bool identical = false;
     long long compared_pixels = 0, ignored_pixels = 0, diff_pixels = 0, aa_pixels = 0;
-    double diff_ratio = 0, rms = 0, psnr = 0, ssim = 1;
+    double diff_ratio = 0, rms = 0, psnr = 0, ssim = 1, box_ssim = 1;
+    std::optional<double> delta_e_max;  ///< when the case bounds it
+    long long delta_e_pixels = 0;
     int clusters = 0;
     std::vector<compare::Cluster> largest;
 };
@@ -74,6 +76,14 @@ struct CaseResult {
     std::vector<std::string> fingerprint_changes;
     bool fingerprint_stored = false;  ///< the baseline has a fingerprint
     double seconds = 0;
+    /// The baseline used or written: its image path, and with baseline sets its set.
+    std::filesystem::path baseline;
+    std::string baseline_set;
+    bool baseline_fallback = false;           ///< the set is a fallback of the environment's own
+    bool hash_baseline = false;               ///< the set holds a pixel hash for the case
+    int attempts = 1;                         ///< runs of a command case (retries + 1 at most)
+    bool flaky = false;                       ///< passed on a retry after a failed run
+    std::vector<std::string> flaky_failures;  ///< "attempt N: summary" of each failed attempt
     /// PNG bytes shown in the report (kept for failed, written and updated cases only).
     std::vector<std::byte> expected_png, actual_png, diff_png;
     /// Files kept next to the report for a failed case (empty when not written).
@@ -86,7 +96,10 @@ struct RunParams {
     std::filesystem::path report_dir;  ///< empty: no report
     std::vector<std::string> filters;  ///< case-name globs (or substrings); empty: all
     Fingerprint fingerprint;           ///< the current rendering environment
-    core::StopToken stop;              ///< asks the run to stop
+    /// With baseline sets: the set looked in first and written to (empty: the environment's).
+    std::string baseline_set;
+    int shard_index = 1, shard_count = 1;  ///< --shard I/N: this run's share of the cases
+    core::StopToken stop;                  ///< asks the run to stop
 };
 
 /// Makes a case's image: the PNG file bytes. Throws Error with a user-facing message when it
@@ -95,8 +108,8 @@ using ImageMaker = std::function<std::vector<std::byte>(const Case&)>;
 
 struct RunSummary {
     std::vector<CaseResult> results;
-    int passed = 0, failed = 0, written = 0, updated = 0;
-    std::filesystem::path html, junit;  ///< the report files (empty when not written)
+    int passed = 0, failed = 0, written = 0, updated = 0, flaky = 0;
+    std::filesystem::path html, junit, json;  ///< the report files (empty when not written)
     int exit_code() const {
         return failed ? phasespace::exit_code::differs : phasespace::exit_code::ok;
     }
