@@ -25,6 +25,7 @@ add_library(phasespace_app STATIC
   render.cpp
   render_options.cpp
   render_watch.cpp
+  sample_output.cpp
   simulate.cpp
 )
 phasespace_include_root(phasespace_app app)
@@ -40,6 +41,7 @@ add_executable(phasespace
   golden.cpp
   info.cpp
   interactive.cpp
+  merge.cpp
   schemes.cpp
 )
 target_link_libraries(phasespace PRIVATE phasespace_app phasespace_scenes nlohmann_json::nlohmann_json)

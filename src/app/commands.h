@@ -11,6 +11,7 @@ class App;
 namespace phasespace::app {
 
 void add_simulate_command(CLI::App& app, int& status);
+void add_merge_command(CLI::App& app, int& status);
 void add_schemes_command(CLI::App& app, int& status);
 void add_demo_command(CLI::App& app, int& status);
 void add_render_command(CLI::App& app, int& status);

@@ -114,6 +114,7 @@ int main(int argc, char** argv) {
         "SIGINT, 143 SIGTERM).");
     int status = exit_code::ok;
     app::add_simulate_command(cli, status);
+    app::add_merge_command(cli, status);
     app::add_schemes_command(cli, status);
     app::add_render_command(cli, status);
     app::add_animate_command(cli, status);

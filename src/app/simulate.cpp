@@ -9,6 +9,7 @@
 #include "analysis/energy.h"
 #include "app/commands.h"
 #include "app/options.h"
+#include "app/sample_output.h"
 #include "app/simulate.h"
 #include "core/error.h"
 #include "core/format.h"
@@ -19,55 +20,6 @@
 
 namespace phasespace::app {
 namespace {
-
-/// The first row of a run whose energy overflowed while q and v are finite.
-struct EnergyOverflow {
-    std::size_t rows = 0;  ///< how many rows
-    std::size_t spring = 0;
-    std::int64_t step = 0;
-};
-
-/// Appends the CSV rows of one run: spring-major, then by sample. Returns the rows whose energy
-/// is not finite though q and v are (the first by spring, then step).
-EnergyOverflow write_rows(io::AtomicFile& out, const std::string& scheme, double dt,
-                          const sim::Ensemble& params, const sim::Trajectory& traj) {
-    EnergyOverflow overflow;
-    std::string buf;
-    buf.reserve(1 << 16);
-    char num[32];
-    auto field = [&](double x) {
-        buf.append(num, format_number(num, x));
-        buf.push_back(',');
-    };
-    std::string prefix = scheme + ",";
-    prefix.append(num, format_number(num, dt));
-    prefix.push_back(',');
-    for (std::size_t i = 0; i < traj.springs(); ++i) {
-        for (std::size_t s = 0; s < traj.samples(); ++s) {
-            buf += prefix;
-            buf += std::to_string(i);
-            buf.push_back(',');
-            buf += std::to_string(traj.step(s));
-            buf.push_back(',');
-            const double q = traj.q(i, s), v = traj.v(i, s);
-            field(traj.t(s));
-            field(q);
-            field(v);
-            const double energy = analysis::energy(params.m[i], params.k[i], q, v);
-            if (!std::isfinite(energy) && std::isfinite(q) && std::isfinite(v)) {
-                if (overflow.rows++ == 0) overflow.spring = i, overflow.step = traj.step(s);
-            }
-            buf.append(num, format_number(num, energy));
-            buf.push_back('\n');
-            if (buf.size() > (1 << 16) - 512) {
-                out.write(buf);
-                buf.clear();
-            }
-        }
-    }
-    out.write(buf);
-    return overflow;
-}
 
 /// One warning per run whose energy column overflowed where q and v did not.
 void warn_energy_overflow(const std::string& scheme, double dt, const EnergyOverflow& o) {
@@ -82,14 +34,16 @@ std::string flag_text(const char* flag, const std::string& value) {
     return std::string(flag) + " " + value + ": ";
 }
 
-void warn_diverged(const std::string& scheme, double dt, const sim::RunResult& r) {
+/// `r` holds the springs from `first_spring` on.
+void warn_diverged(const std::string& scheme, double dt, const sim::RunResult& r,
+                   std::size_t first_spring) {
     const std::size_t n = r.diverged();
     if (n == 0) return;
     std::size_t first = 0;
     while (r.nonfinite_step[first] < 0) ++first;
     std::cerr << "phasespace: warning: " << scheme << " at dt = " << format_number(dt) << ": " << n
-              << " of " << r.nonfinite_step.size() << " springs became non-finite (spring " << first
-              << " at step " << r.nonfinite_step[first]
+              << " of " << r.nonfinite_step.size() << " springs became non-finite (spring "
+              << first_spring + first << " at step " << r.nonfinite_step[first]
               << "); their rows show inf/nan from there on\n";
 }
 
@@ -133,10 +87,14 @@ constexpr double kCsvRowBytes = 32 + 7 * 25;
 
 int run_simulate(const SimulateOptions& o) {
     // Validate everything before any work.
+    const DataFormat format = data_format(o.format, o.output);
     if (o.output != "-") {
-        check_output_extension(o.output, {".csv"}, false, "-o", "simulate");
+        check_output_extension(o.output, {".csv", ".npy", ".h5", ".hdf5"}, false, "-o", "simulate");
         io::claim_output(o.output, "-o");
     }
+    if (format == DataFormat::hdf5 && (o.output == "-" || io::is_stream_output(o.output)))
+        throw InvalidInput("-o " + one_line(o.output) +
+                           ": an HDF5 file needs a file to seek in, not a stream");
     const auto schemes = sim::parse_scheme_list(o.schemes);
     const std::vector<double> dts = sim::parse_parameter_values(o.dt, "--dt");
     sim::RunParams params;
@@ -176,10 +134,20 @@ int run_simulate(const SimulateOptions& o) {
     // scene's [initial] table
     const auto states =
         sim::parse_initial_conditions(o.ensemble, {o.q0, o.v0}, ms.front(), ks.front(), most);
-    const sim::Ensemble initial = sim::make_ensemble(states, ms, ks, cs, params.memory_budget);
-    sim::validate(initial);
+    const sim::Ensemble whole = sim::make_ensemble(states, ms, ks, cs, params.memory_budget);
+    sim::validate(whole);
+    // the springs of this run (a shard's slice: each spring has the values of the whole run)
+    const SpringSlice slice = parse_spring_slice(o.springs, whole.size());
+    sim::Ensemble initial;
+    initial.reserve(slice.end - slice.begin);
+    for (std::size_t i = slice.begin; i < slice.end; ++i)
+        initial.add(whole.q[i], whole.v[i], whole.m[i], whole.k[i], whole.c[i]);
+    // the runs are stepped and written a block of springs at a time
+    const std::size_t samples =
+        static_cast<std::size_t>(sim::Trajectory::sample_count(params.steps, params.every));
+    const std::size_t block = std::min(sample_block_springs(samples), initial.size());
     try {
-        sim::check_trajectory_budget(initial.size(), params);
+        sim::check_trajectory_budget(block, params);
     } catch (const sim::InvalidRunParams& e) {
         throw InvalidInput(std::string(e.what()) +
                            "; record every n-th step (--every), or use fewer steps or springs, "
@@ -209,21 +177,41 @@ int run_simulate(const SimulateOptions& o) {
                            "runs, or raise the budget (--budget output=SIZE)");
     }
 
-    io::AtomicFile out =
-        o.output == "-" ? io::AtomicFile::standard_output() : io::AtomicFile(o.output);
-    out.write("scheme,dt,spring,step,t,q,v,energy\n");
-    sim::Trajectory traj;  // reused across runs
+    SampleFileSpec spec;
     for (const sim::SchemePtr& scheme : schemes) {
         for (double dt : dts) {
-            sim::Ensemble e = initial;
-            params.dt = dt;
-            const sim::RunResult r = sim::run(*scheme, e, params, &traj);
-            const EnergyOverflow overflow = write_rows(out, scheme->info().name, dt, initial, traj);
-            warn_diverged(scheme->info().name, dt, r);
-            warn_energy_overflow(scheme->info().name, dt, overflow);
+            spec.layout.schemes.push_back(scheme->info().name);
+            spec.layout.dt.push_back(dt);
         }
     }
-    out.commit();
+    spec.layout.steps = params.steps;
+    spec.layout.every = params.every;
+    spec.layout.sample_steps = sim::Trajectory::sample_steps(params.steps, params.every);
+    spec.layout.springs = initial.size();
+    spec.first_spring = slice.begin;
+    spec.header = slice.begin == 0 && !o.no_header;
+    const std::unique_ptr<SampleSink> sink = make_sample_sink(format, o.output, spec, initial);
+    sim::Trajectory traj;  // reused across blocks and runs
+    for (std::size_t run = 0; run < spec.layout.runs(); ++run) {
+        const sim::Scheme& scheme = *schemes[run / dts.size()];
+        params.dt = spec.layout.dt[run];
+        sim::RunResult result;
+        EnergyOverflow overflow;
+        for (std::size_t first = 0; first < initial.size(); first += block) {
+            sim::Ensemble e;
+            const std::size_t end = std::min(first + block, initial.size());
+            e.reserve(end - first);
+            for (std::size_t i = first; i < end; ++i)
+                e.add(initial.q[i], initial.v[i], initial.m[i], initial.k[i], initial.c[i]);
+            const sim::RunResult r = sim::run(scheme, e, params, &traj);
+            result.nonfinite_step.insert(result.nonfinite_step.end(), r.nonfinite_step.begin(),
+                                         r.nonfinite_step.end());
+            sink->write_block(run, first, e, traj, overflow);
+        }
+        warn_diverged(spec.layout.schemes[run], params.dt, result, slice.begin);
+        warn_energy_overflow(spec.layout.schemes[run], params.dt, overflow);
+    }
+    sink->commit();
     return exit_code::ok;
 }
 
@@ -265,8 +253,18 @@ void add_simulate_command(CLI::App& app, int& status) {
                     "A budget checked before any work: work=N (spring-steps, default 1e12), "
                     "memory=SIZE (as --memory-budget), output=SIZE (CSV bytes, default 16G); "
                     "repeatable");
-    cmd->add_option("--output,-o", o->output, "CSV file to write ('-' = standard output)")
+    cmd->add_option("--output,-o", o->output,
+                    "File to write ('-' = standard output): .csv, .npy or .h5/.hdf5")
         ->capture_default_str();
+    cmd->add_option("--format,-f", o->format,
+                    "csv (default), npy (a structured array, one record per CSV row) or hdf5 "
+                    "(datasets q, v, energy [run][spring][sample]); default: by -o's extension");
+    cmd->add_option("--springs", o->springs,
+                    "A shard: springs A to B - 1 of the ensemble (0-based; A: and :B run to the "
+                    "ends), with the values they have in the whole run; a CSV from A > 0 has no "
+                    "header, so that the shards of one run concatenate to the whole; "
+                    "`phasespace merge` joins any shards");
+    cmd->add_flag("--no-header", o->no_header, "CSV: no header line");
     cmd->callback([o, &status] { status = run_simulate(*o); });
 }
 

@@ -20,6 +20,9 @@ struct SimulateOptions {
     std::string memory_budget = "2G";
     std::vector<std::string> budgets;  ///< --budget KEY=VALUE: work, memory, output
     std::string output = "-";
+    std::string format;   ///< csv, npy or hdf5; "" = by the extension of `output`
+    std::string springs;  ///< "A:B": a shard of the ensemble; "" = all
+    bool no_header = false;
 };
 
 /// Runs `simulate`; returns the exit code, throws on errors.

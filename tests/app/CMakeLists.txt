@@ -53,12 +53,13 @@ phasespace_add_test(phasespace_harden_tests
 target_compile_definitions(phasespace_harden_tests PRIVATE PHASESPACE_EXE="$<TARGET_FILE:phasespace>")
 add_dependencies(phasespace_harden_tests phasespace)
 
-# An exception no layer turned into an Error (here std::bad_alloc: the 10000 springs x 3001
-# samples of this run need more than the 400 MB the address space is capped at) is still one
-# line and the environment's exit code. Not under the sanitizers, which reserve terabytes.
+# An exception no layer turned into an Error (here std::bad_alloc: the 16 million initial states
+# and springs of this run, 256 + 640 MB, need more than the 400 MB the address space is capped
+# at; the runs themselves are streamed) is still one line and the environment's exit code. Not
+# under the sanitizers, which reserve terabytes.
 if(NOT PHASESPACE_SANITIZE)
   add_test(NAME phasespace_out_of_memory_is_one_line_and_exit_5
-           COMMAND sh -c "ulimit -v 400000 && \"$1\" simulate --ensemble grid:100:100:-1:1:-1:1 --steps 3000 --budget output=64G -o /dev/null 2>&1; echo \"exit $?\""
+           COMMAND sh -c "ulimit -v 400000 && \"$1\" simulate --ensemble grid:4000:4000:-1:1:-1:1 --steps 0 --budget output=64G -o /dev/null 2>&1; echo \"exit $?\""
                    sh $<TARGET_FILE:phasespace>)
   set_tests_properties(phasespace_out_of_memory_is_one_line_and_exit_5 PROPERTIES
                        PASS_REGULAR_EXPRESSION "^phasespace: error: out of memory\nexit 5\n$")
@@ -70,3 +71,11 @@ phasespace_add_test(phasespace_schemes_cli_tests
   LIBRARIES phasespace_core nlohmann_json::nlohmann_json Boost::headers GTest::gmock)
 target_compile_definitions(phasespace_schemes_cli_tests PRIVATE PHASESPACE_EXE="$<TARGET_FILE:phasespace>")
 add_dependencies(phasespace_schemes_cli_tests phasespace)
+
+# simulate --format csv|npy|hdf5, --springs shards and merge; NPY and HDF5 read back with
+# Debian's numpy and h5py (read_samples.py), shards through GNU parallel
+phasespace_add_test(phasespace_sample_files_tests
+  SOURCES sample_files_test.cpp
+  LIBRARIES phasespace_core GTest::gmock)
+target_compile_definitions(phasespace_sample_files_tests PRIVATE PHASESPACE_EXE="$<TARGET_FILE:phasespace>")
+add_dependencies(phasespace_sample_files_tests phasespace)

@@ -1,0 +1,57 @@
+// `phasespace merge`: the shards of a `simulate --springs A:B` run joined into its whole file.
+#include <CLI/CLI.hpp>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "app/commands.h"
+#include "app/options.h"
+#include "app/sample_output.h"
+#include "core/error.h"
+#include "core/text.h"
+#include "io/atomic_file.h"
+
+namespace phasespace::app {
+namespace {
+
+struct MergeOptions {
+    std::vector<std::string> shards;
+    std::string output;
+    std::string format;
+};
+
+int run_merge(const MergeOptions& o) {
+    const DataFormat format = data_format(o.format, o.output);
+    for (const std::string& shard : o.shards) {
+        if (data_format("", shard) != format)
+            throw InvalidInput(std::string("merge: '") + one_line(shard) +
+                               "' is not a file of the format -o '" + one_line(o.output) +
+                               "' names");
+    }
+    if (o.output != "-") {
+        check_output_extension(o.output, {".csv", ".npy", ".h5", ".hdf5"}, false, "-o", "merge");
+        io::claim_output(o.output, "-o");
+    }
+    if (format == DataFormat::hdf5 && (o.output == "-" || io::is_stream_output(o.output)))
+        throw InvalidInput(std::string("-o ") + one_line(o.output) +
+                           ": an HDF5 file needs a file to seek in, not a stream");
+    merge_sample_files(format, o.shards, o.output);
+    return exit_code::ok;
+}
+
+}  // namespace
+
+void add_merge_command(CLI::App& app, int& status) {
+    auto o = std::make_shared<MergeOptions>();
+    CLI::App* cmd = app.add_subcommand(
+        "merge",
+        "Join the shards of a `simulate --springs A:B` run (in spring order, one format: CSV, "
+        "NPY or HDF5) into the file the whole run writes, byte for byte");
+    cmd->add_option("shards", o->shards, "Shard files, in spring order")->required();
+    cmd->add_option("--output,-o", o->output, "File to write ('-' = standard output; not HDF5)")
+        ->required();
+    cmd->add_option("--format,-f", o->format, "csv, npy or hdf5; default: by -o's extension");
+    cmd->callback([o, &status] { status = run_merge(*o); });
+}
+
+}  // namespace phasespace::app

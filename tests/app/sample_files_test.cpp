@@ -1,0 +1,223 @@
+// `simulate --format csv|npy|hdf5`, `--springs A:B` shards and `merge`, run as a user would:
+// NPY and HDF5 read back with Debian's numpy and h5py (tests/app/read_samples.py) equal the CSV
+// of the same run value for value; the bytes do not depend on the thread count; the shards of
+// a run, run 4-way through GNU parallel, concatenate (CSV of one run) or merge to the whole
+// run's file byte for byte; the runs are streamed (peak RSS far below the whole trajectory).
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+
+#include <sys/resource.h>
+
+#include <string>
+#include <vector>
+
+#include "fault_util.h"
+
+namespace phasespace {
+namespace {
+
+using ::testing::HasSubstr;
+using ::testing::StartsWith;
+
+const std::string kExe = std::string("'") + PHASESPACE_EXE + "'";
+const std::string kReader =
+    std::string("/usr/bin/python3 '") + PHASESPACE_SOURCE_DIR + "/tests/app/read_samples.py'";
+
+/// A run with 3 schemes x 2 dt values x 2 k values x a ring of 5, recorded every 3rd step and
+/// the last, with c > 0 on some springs: 8 samples.
+const std::string kRun =
+    "simulate -s forward-euler,backward-euler,rk4 --dt 0.01,0.13 --k 50,100 --c 0,0.5 "
+    "--ensemble ring:5:0.5 --steps 19 --every 3";
+
+std::string q(const std::filesystem::path& p) {
+    std::string out = "'";  // piecewise: GCC 12 warns falsely (-Wrestrict) on "x" + string
+    out += p.string();
+    return out + "'";
+}
+
+/// Runs a shell command in `dir`, its output captured in dir/.capture.
+test::CommandResult in_dir(const std::string& cmd, const std::filesystem::path& dir) {
+    std::filesystem::create_directories(dir / ".capture");
+    return test::run_shell(std::string("cd ") + q(dir) + " && { " + cmd + "; }", dir / ".capture");
+}
+
+/// Runs a shell command in `dir`; fails the test when it does not exit 0.
+test::CommandResult sh(const std::string& cmd, const std::filesystem::path& dir) {
+    const auto r = in_dir(cmd, dir);
+    EXPECT_EQ(r.exit_code, 0) << cmd << "\n" << r.err << r.out;
+    return r;
+}
+
+std::string bytes(const std::filesystem::path& p) { return test::read_text(p); }
+
+TEST(SampleFiles, NpyReadsBackEqualToTheCsv) {
+    const auto dir = test::scratch_dir("samples-npy");
+    sh(kExe + " " + kRun + " -o run.csv", dir);
+    sh(kExe + " " + kRun + " -o run.npy", dir);
+    const auto r = sh(kReader + " npy run.csv run.npy", dir);
+    // 3 x 2 runs x 20 springs x 8 samples (0, 3, ..., 18, 19)
+    EXPECT_EQ(r.out, "equal 960 rows\n");
+    // --format npy to standard output: the same bytes
+    sh(kExe + " " + kRun + " --format npy > stdout.npy", dir);
+    EXPECT_TRUE(bytes(dir / "stdout.npy") == bytes(dir / "run.npy"));
+    // the header: NumPy 1.0, padded to 64 bytes
+    const std::string npy = bytes(dir / "run.npy");
+    EXPECT_EQ(npy.substr(0, 8), std::string("\x93NUMPY\x01\x00", 8));
+    const std::size_t header =
+        10 + static_cast<unsigned char>(npy[8]) + 256 * static_cast<unsigned char>(npy[9]);
+    EXPECT_EQ(header % 64, 0u);
+    EXPECT_EQ(npy.size(), header + 960 * 88);
+}
+
+TEST(SampleFiles, Hdf5ReadsBackEqualToTheCsv) {
+    const auto dir = test::scratch_dir("samples-hdf5");
+    sh(kExe + " " + kRun + " -o run.csv", dir);
+    sh(kExe + " " + kRun + " -o run.h5", dir);
+    EXPECT_EQ(sh(kReader + " hdf5 run.csv run.h5", dir).out, "equal 960 rows\n");
+    // attributes and columns as h5py sees them
+    const auto a = sh(
+        "/usr/bin/python3 -c \"import h5py; f = h5py.File('run.h5'); "
+        "print(list(f.attrs['scheme']), list(f.attrs['dt']), f.attrs['steps'], f.attrs['every'], "
+        "list(f['k'][:4]), list(f['c'][:4]), list(f['step']), f['q'].shape)\"",
+        dir);
+    EXPECT_EQ(a.out,
+              "['forward-euler', 'forward-euler', 'backward-euler', 'backward-euler', 'rk4', "
+              "'rk4'] [0.01, 0.13, 0.01, 0.13, 0.01, 0.13] 19 3 [50.0, 50.0, 100.0, 100.0] "
+              "[0.0, 0.5, 0.0, 0.5] [0, 3, 6, 9, 12, 15, 18, 19] (6, 20, 8)\n");
+}
+
+TEST(SampleFiles, BytesDoNotDependOnThreadsOrRun) {
+    const auto dir = test::scratch_dir("samples-determinism");
+    for (const char* ext : {"csv", "npy", "h5"}) {
+        sh(kExe + " " + kRun + " -j 1 -o one." + ext, dir);
+        sh(kExe + " " + kRun + " -j 2 -o two." + ext, dir);
+        sh(kExe + " " + kRun + " -j 2 -o three." + ext, dir);
+        EXPECT_TRUE(bytes(dir / std::string("one.").append(ext)) ==
+                    bytes(dir / std::string("two.").append(ext)))
+            << ext;
+        EXPECT_TRUE(bytes(dir / std::string("two.").append(ext)) ==
+                    bytes(dir / std::string("three.").append(ext)))
+            << ext;
+    }
+}
+
+TEST(SampleFiles, ShardsConcatenateOrMergeToTheWholeRun) {
+    const auto dir = test::scratch_dir("samples-shards");
+    // one run: the CSV shards concatenate; random initial states keep their values
+    const std::string one =
+        "simulate -s symplectic-euler --ensemble random:23:7:-1:1:-2:2 "
+        "--k log:10:1000:23 --steps 30 --every 4";
+    sh(kExe + " " + one + " -o whole.csv", dir);
+    sh(kExe + " " + one + " --springs :5 -o a.csv", dir);
+    sh(kExe + " " + one + " --springs 5:17 -o b.csv", dir);
+    sh(kExe + " " + one + " --springs 17: -o c.csv", dir);
+    EXPECT_THAT(bytes(dir / "a.csv"), StartsWith("scheme,"));
+    EXPECT_THAT(bytes(dir / "b.csv"), StartsWith("symplectic-euler,0.01,5,0,"));
+    EXPECT_TRUE(bytes(dir / "a.csv") + bytes(dir / "b.csv") + bytes(dir / "c.csv") ==
+                bytes(dir / "whole.csv"));
+    // many runs, every format: merge
+    for (const char* ext : {"csv", "npy", "h5"}) {
+        const std::string e = ext;
+        sh(kExe + " " + kRun + " -o whole." + e, dir);
+        sh(kExe + " " + kRun + " --springs 0:7 -o s1." + e, dir);
+        sh(kExe + " " + kRun + " --springs 7:8 -o s2." + e, dir);
+        sh(kExe + " " + kRun + " --springs 8: -o s3." + e, dir);
+        sh(kExe + " merge s1." + e + " s2." + e + " s3." + e + " -o merged." + e, dir);
+        EXPECT_TRUE(bytes(dir / ("merged." + e)) == bytes(dir / ("whole." + e))) << e;
+        // a merge of the later shards is the run of their slice
+        sh(kExe + " " + kRun + " --springs 7: -o tail." + e, dir);
+        sh(kExe + " merge s2." + e + " s3." + e + " -o merged-tail." + e, dir);
+        EXPECT_TRUE(bytes(dir / ("merged-tail." + e)) == bytes(dir / ("tail." + e))) << e;
+    }
+}
+
+TEST(SampleFiles, GnuParallelRunsFourShards) {
+    const auto dir = test::scratch_dir("samples-parallel");
+    ASSERT_EQ(std::system("command -v parallel >/dev/null"), 0)
+        << "GNU parallel (Debian: parallel, in scripts/debian-packages.txt) is not installed";
+    const std::string run =
+        "simulate -s forward-euler,symplectic-euler --ensemble disk:100:0.3 "
+        "--steps 200 --every 10";
+    for (const char* ext : {"csv", "h5"}) {
+        const std::string e = ext;
+        sh(kExe + " " + run + " -o whole." + e, dir);
+        // {#} is the job's number: shard_1 holds springs 0 to 24, ...
+        sh("parallel --will-cite -j 2 " + kExe + " " + run + " --springs {} -o shard_{#}." + e +
+               " ::: 0:25 25:50 50:75 75:",
+           dir);
+        sh(kExe + " merge shard_1." + e + " shard_2." + e + " shard_3." + e + " shard_4." + e +
+               " -o merged." + e,
+           dir);
+        EXPECT_TRUE(bytes(dir / ("merged." + e)) == bytes(dir / ("whole." + e))) << e;
+    }
+}
+
+TEST(SampleFiles, BadFormatsSlicesAndShardsAreOneLine) {
+    const auto dir = test::scratch_dir("samples-bad");
+    sh(kExe + " " + kRun + " --springs 0:10 -o a.csv", dir);
+    sh(kExe + " " + kRun + " --springs 11: -o b.csv", dir);
+    sh(kExe + " simulate -s rk4 --ensemble ring:20:0.5 --steps 19 --every 3 --springs 10: -o c.csv",
+       dir);
+    struct Case {
+        std::string args, message;
+    };
+    const std::vector<Case> cases{
+        {kRun + " --springs 5:3 -o x.csv", "phasespace: error: --springs 5:3: an empty slice"},
+        {kRun + " --springs 0:21 -o x.csv",
+         "phasespace: error: --springs 0:21: past the ensemble's 20 springs"},
+        {kRun + " --springs 1-3 -o x.csv", "phasespace: error: --springs 1-3: expected A:B"},
+        {kRun + " --format xml -o x.csv",
+         "phasespace: error: --format xml: unknown format (known: csv, npy, hdf5)"},
+        {kRun + " --format npy -o x.csv",
+         "phasespace: error: --format npy: -o 'x.csv' is a '.csv' file"},
+        {kRun + " --format hdf5", "phasespace: error: -o -: an HDF5 file needs a file"},
+        {kRun + " -o x.txt", "phasespace: error: -o 'x.txt': '.txt' files cannot be written"},
+        {"merge a.csv b.csv -o x.csv",
+         "phasespace: error: merge: 'b.csv' starts at spring 11, not at 10 where 'a.csv' ends"},
+        {"merge a.csv c.csv -o x.csv", "phasespace: error: merge: 'c.csv' holds other runs"},
+        {"merge a.csv missing.csv -o x.csv", "phasespace: error: 'missing.csv': cannot be read"},
+        {"merge a.csv b.npy -o x.csv", "phasespace: error: merge: 'b.npy' is not a file of"},
+    };
+    for (const Case& c : cases) {
+        const auto r = in_dir(kExe + " " + c.args, dir);
+        EXPECT_TRUE(r.exit_code == 2 || r.exit_code == 3) << c.args << ": " << r.exit_code;
+        EXPECT_THAT(r.err, StartsWith(c.message)) << c.args;
+        EXPECT_EQ(test::line_count(r.err), 1) << c.args << ": " << r.err;
+        EXPECT_FALSE(std::filesystem::exists(dir / "x.csv")) << c.args;
+    }
+    const auto m = in_dir(kExe + " merge a.csv missing.csv -o x.csv", dir);
+    EXPECT_EQ(m.exit_code, 3);
+}
+
+/// Peak RSS of `phasespace args` in `dir` [bytes], from wait4()'s rusage.
+double peak_rss(const std::vector<std::string>& args, const std::filesystem::path& dir) {
+    const test::Child c = test::spawn_phasespace(args, dir, dir / "logs");
+    int status = 0;
+    rusage ru{};
+    while (::wait4(c.pid, &status, 0, &ru) < 0 && errno == EINTR) {
+    }
+    EXPECT_TRUE(WIFEXITED(status) && WEXITSTATUS(status) == 0) << test::read_text(c.err);
+    return static_cast<double>(ru.ru_maxrss) * 1024;
+}
+
+TEST(SampleFiles, RunsAreStreamedABlockOfSpringsAtATime) {
+    const auto dir = test::scratch_dir("samples-stream");
+    // 10 000 springs x 1001 samples: the whole trajectory would take 160 MB; one block of
+    // 512 springs takes 8 MB
+    const auto peak = [&](const std::string& ensemble, const std::string& format,
+                          const std::string& out) {
+        return peak_rss({"simulate", "-s", "symplectic-euler", "--ensemble", ensemble, "--q0", "0",
+                         "--steps", "1000", "--format", format, "-o", out},
+                        dir);
+    };
+    const double small_npy = peak("disk:100:0.5", "npy", "/dev/null");
+    const double large_npy = peak("disk:10000:0.5", "npy", "/dev/null");
+    EXPECT_LT(large_npy - small_npy, 32.0 * (1 << 20)) << small_npy << " " << large_npy;
+    // HDF5 (zeros, which deflate fast): the spring-major copies of a block take 12 MB more
+    const double small_h5 = peak("disk:100:0", "hdf5", "small.h5");
+    const double large_h5 = peak("disk:10000:0", "hdf5", "large.h5");
+    EXPECT_LT(large_h5 - small_h5, 48.0 * (1 << 20)) << small_h5 << " " << large_h5;
+}
+
+}  // namespace
+}  // namespace phasespace
