@@ -127,6 +127,7 @@ DrawMode draw_mode(const scene::Panel& spec, double omega, double sample_dt) {
         case scene::Draw::markers:
             return {false, true};
         case scene::Draw::both:
+        case scene::Draw::density:  // time panels do not take it (scene/parse_panel.cpp)
             return {true, true};
         case scene::Draw::automatic:
             break;

@@ -80,7 +80,7 @@ plot::ColorBar parameter_bar(const sim::Ensemble& e, scene::ColorBy by) {
     const char* label = by == scene::ColorBy::m   ? "mass m [kg]"
                         : by == scene::ColorBy::k ? "stiffness k [N/m]"
                                                   : "damping c [N s/m]";
-    return {*lo, *hi, label};
+    return {*lo, *hi, label, false};
 }
 
 /// Arrows of the vector field (q', v') of the first spring on a 13 x 13 grid over the window,
@@ -405,6 +405,29 @@ void add_run(plot::Panel& p, PhaseContext& ctx, const std::string& sc, double dt
     if (has(spec, Overlay::divergence)) note_divergence(p, sc, run, 0.97, text::HAlign::right, col);
 }
 
+/// draw = "density": the runs' current states (their last samples) binned per pixel, with
+/// the area overlay's hulls and note and the divergence note; no orbits.
+void add_density(plot::Panel& p, const PhaseContext& ctx, const std::vector<sim::BatchRun>& runs) {
+    const scene::Panel& spec = ctx.in.spec;
+    plot::Density d;
+    d.log = spec.density_log;
+    for (const auto& sc : ctx.in.schemes)
+        for (double dt : ctx.in.dts)
+            if (const sim::BatchRun* run = find_run(runs, sc, dt)) {
+                const Samples t(*run);
+                for (std::size_t i = 0; i < ctx.n(); ++i)
+                    d.points.push_back({t.q(i, t.last()), t.v(i, t.last())});
+                const plot::Color col = orbit_style(ctx, sc, dt).color;
+                if (has(spec, Overlay::area) && ctx.n() >= 3)
+                    add_area_overlay(p, t, ctx.n(), *run->spec.scheme, dt, ctx.start, col,
+                                     ctx.theme);
+                if (has(spec, Overlay::divergence))
+                    note_divergence(p, sc, *run, 0.97, text::HAlign::right, col);
+            }
+    p.density = std::move(d);
+    p.color_bar = plot::ColorBar{0, 1, "springs per pixel", spec.density_log};
+}
+
 }  // namespace
 
 plot::Panel phase_panel(const PanelInstance& in, const std::vector<sim::BatchRun>& runs,
@@ -437,6 +460,10 @@ plot::Panel phase_panel(const PanelInstance& in, const std::vector<sim::BatchRun
                      .duration = static_cast<double>(t0.step(t0.last())) * t0.dt(),
                      .finished = finished,
                      .pieces = {}};
+    if (spec.draw == scene::Draw::density) {
+        add_density(p, ctx, runs);
+        return p;
+    }
     for (const auto& sc : in.schemes)
         for (double dt : in.dts)
             if (const sim::BatchRun* run = find_run(runs, sc, dt)) add_run(p, ctx, sc, dt, *run);

@@ -69,7 +69,8 @@ NpyHeader npy_parse_header(std::string_view bytes, const std::filesystem::path& 
     h.descr = std::string(dict.substr(descr_key.size(), shape_at - descr_key.size()));
     const char* first = dict.data() + shape_at + shape_key.size();
     const auto [end, ec] = std::from_chars(first, dict.data() + dict.size(), h.records);
-    if (ec != std::errc{} || std::string_view(end, 4) != ",), ") throw bad("not a 1-D shape");
+    const std::string_view rest(end, static_cast<std::size_t>(dict.data() + dict.size() - end));
+    if (ec != std::errc{} || rest.substr(0, 4) != ",), ") throw bad("not a 1-D shape");
     return h;
 }
 

@@ -26,6 +26,7 @@ double oklab_lightness(Color c);
 struct ColorBar {
     double min = 0, max = 1;
     std::string label;  ///< markup, e.g. "stiffness k [N/m]"
+    bool log = false;   ///< the map runs over log(value) (min > 0), with decade ticks
 };
 
 }  // namespace phasespace::plot

@@ -558,20 +558,43 @@ void draw_color_bar(const Painter& d, const ColorBar& cb, const Rect& bar) {
         d.canvas.rect({bar.min.x, y0}, {bar.max.x, y1}, perceptual_color(u));
     }
     d.canvas.rect(bar.min, bar.max, {0, 0, 0, 0}, t.frame, t.frame_width);
-    if (!(cb.max > cb.min)) return;
-    const Ticks ticks = nice_ticks(cb.min, cb.max, std::max(3, static_cast<int>(bar.h() / 110)));
+    if (!(cb.max > cb.min) || (cb.log && !(cb.min > 0))) return;
+    const Ticks ticks =
+        cb.log ? log_ticks(cb.min, cb.max)
+               : nice_ticks(cb.min, cb.max, std::max(3, static_cast<int>(bar.h() / 110)));
+    const double lo = axis_value(cb.min, cb.log), hi = axis_value(cb.max, cb.log);
     const render::LineStyle tick{.width = t.frame_width, .color = t.frame};
     for (double v : ticks.values) {
-        if (v < cb.min - 1e-9 * (cb.max - cb.min) || v > cb.max + 1e-9 * (cb.max - cb.min))
-            continue;
-        const float y = bar.max.y - static_cast<float>((v - cb.min) / (cb.max - cb.min)) * bar.h();
+        const double u = (axis_value(v, cb.log) - lo) / (hi - lo);
+        if (!(u >= -1e-9 && u <= 1 + 1e-9)) continue;
+        const float y = bar.max.y - static_cast<float>(u) * bar.h();
         d.canvas.line({bar.max.x, y}, {bar.max.x + 6, y}, tick);
-        d.text(LaidText::Kind::tick_label, tick_label(v, ticks.step), {bar.max.x + 9, y},
-               t.tick_size, HAlign::left, VAlign::middle, t.muted);
+        d.text(LaidText::Kind::tick_label, cb.log ? log_tick_label(v) : tick_label(v, ticks.step),
+               {bar.max.x + 9, y}, t.tick_size, HAlign::left, VAlign::middle, t.muted);
     }
     d.text(LaidText::Kind::axis_label, cb.label,
            {bar.max.x + t.tick_size * 4.2f + 9, 0.5f * (bar.min.y + bar.max.y)}, t.label_size,
            HAlign::center, VAlign::top, t.text, true);
+}
+
+/// The density's bins as pixel-exact rectangles: each row's runs of one colour level.
+void draw_density(render::Canvas& canvas, const DensityGrid& grid, bool log) {
+    const float s = canvas.scale();
+    for (int row = 0; row < grid.height; ++row) {
+        const std::uint32_t* c = grid.counts.data() + static_cast<std::size_t>(row) * grid.width;
+        for (int a = 0; a < grid.width;) {
+            const int level = density_level(c[a], grid.max_count, log);
+            int b = a + 1;
+            while (b < grid.width && density_level(c[b], grid.max_count, log) == level) ++b;
+            if (level > 0) {
+                const float y = static_cast<float>(grid.y0 + row);
+                canvas.rect({static_cast<float>(grid.x0 + a) / s, y / s},
+                            {static_cast<float>(grid.x0 + b) / s, (y + 1) / s},
+                            perceptual_color((level - 1) / 255.0));
+            }
+            a = b;
+        }
+    }
 }
 
 /// A panel's background, grid, ticks, fills and the series before its first piece (all of them
@@ -626,17 +649,31 @@ void draw_panel_under(const Painter& d, const Panel& p, const PanelGeometry& g, 
 /// What is drawn over a panel's series: the series after its pieces that are not pieces,
 /// arrows, markers, the frame, labels, notes and the legend.
 void draw_panel_over(const Painter& d, const Panel& p, const PanelGeometry& g, const Cell& cell,
-                     const Metrics& m, bool chunked, Scratch& scratch) {
+                     const Metrics& m, bool chunked, Scratch& scratch, std::uint32_t density_max) {
     const Rect r{g.min, g.max};
     if (chunked) {
         for (std::size_t k = first_piece(p); k < p.series.size(); ++k)
             if (p.series[k].chunk < 0) draw_series(d.canvas, p.series[k], g, scratch);
     }
+    DensityGrid grid;
+    if (p.density) {
+        grid = bin_density(*p.density, g, d.canvas.scale());
+        grid.max_count = std::max(grid.max_count, density_max);
+        draw_density(d.canvas, grid, p.density->log);
+    }
     draw_arrows(d, p, g, r);
     draw_markers(d, p, g, r);
     d.canvas.rect(r.min, r.max, {0, 0, 0, 0}, d.t.frame, d.t.frame_width);
     draw_labels(d, p, r, cell, m);
-    if (p.color_bar) draw_color_bar(d, *p.color_bar, color_bar_rect(r, d.t));
+    if (p.color_bar) {
+        ColorBar cb = *p.color_bar;
+        if (p.density) {  // the counts: 1 (log) or 0 (linear) to the most in a pixel
+            cb.log = p.density->log;
+            cb.min = cb.log ? 1 : 0;
+            cb.max = std::max<double>(grid.max_count, 1);
+        }
+        draw_color_bar(d, cb, color_bar_rect(r, d.t));
+    }
     const std::vector<text::TextBox> notes = draw_notes(d, p, g, r);
     if (p.legend) draw_legend(d, p, g, r, notes);
 }
@@ -650,6 +687,44 @@ glm::vec2 PanelGeometry::to_pixel(glm::dvec2 p) const {
     const double w = (axis_value(p.y, y_log) - ya) / (yb - ya);
     return {static_cast<float>(min.x + u * (max.x - min.x)),
             static_cast<float>(max.y - w * (max.y - min.y))};
+}
+
+DensityGrid bin_density(const Density& density, const PanelGeometry& g, float scale) {
+    DensityGrid grid;
+    const double s = scale;
+    // the output pixels i whose centres i + 1/2 lie in [min, max)
+    grid.x0 = static_cast<int>(std::ceil(g.min.x * s - 0.5));
+    grid.y0 = static_cast<int>(std::ceil(g.min.y * s - 0.5));
+    grid.width = std::max(0, static_cast<int>(std::ceil(g.max.x * s - 0.5)) - grid.x0);
+    grid.height = std::max(0, static_cast<int>(std::ceil(g.max.y * s - 0.5)) - grid.y0);
+    grid.counts.assign(static_cast<std::size_t>(grid.width) * grid.height, 0);
+    const double xa = axis_value(g.x.first, g.x_log), xb = axis_value(g.x.second, g.x_log);
+    const double ya = axis_value(g.y.first, g.y_log), yb = axis_value(g.y.second, g.y_log);
+    for (const dvec2 p : density.points) {
+        const double u = (axis_value(p.x, g.x_log) - xa) / (xb - xa);
+        const double w = (axis_value(p.y, g.y_log) - ya) / (yb - ya);
+        const double px = (g.min.x + u * (g.max.x - g.min.x)) * s;
+        const double py = (g.max.y - w * (g.max.y - g.min.y)) * s;
+        if (!std::isfinite(px) || !std::isfinite(py)) continue;
+        const double ix = std::floor(px) - grid.x0, iy = std::floor(py) - grid.y0;
+        if (ix < 0 || iy < 0 || ix >= grid.width || iy >= grid.height) continue;
+        std::uint32_t& c =
+            grid.counts[static_cast<std::size_t>(iy) * grid.width + static_cast<std::size_t>(ix)];
+        grid.max_count = std::max(grid.max_count, ++c);
+        ++grid.total;
+    }
+    return grid;
+}
+
+int density_level(std::uint32_t count, std::uint32_t max_count, bool log) {
+    if (count == 0) return 0;
+    double t = 1;
+    if (log) {
+        if (max_count > 1) t = std::log(static_cast<double>(count)) / std::log(max_count);
+    } else {
+        t = static_cast<double>(count) / max_count;
+    }
+    return 1 + static_cast<int>(std::lround(std::clamp(t, 0.0, 1.0) * 255));
 }
 
 std::pair<int, int> grid_shape(int n, int rows, int columns) {
@@ -730,9 +805,16 @@ FigureLayout draw_figure(const Figure& f, const Theme& t, render::Canvas& canvas
         d.panel = static_cast<int>(i);
         draw_panel_under(d, f.panels[i], layout.panels[i], chunked, scratch);
     };
+    // the density panels share one colour scale: the most springs in a pixel of any of them
+    std::uint32_t density_max = 0;
+    for (std::size_t i = 0; i < f.panels.size(); ++i)
+        if (f.panels[i].density)
+            density_max = std::max(
+                density_max,
+                bin_density(*f.panels[i].density, layout.panels[i], canvas.scale()).max_count);
     const auto over_pass = [&](std::size_t i) {
         d.panel = static_cast<int>(i);
-        draw_panel_over(d, f.panels[i], layout.panels[i], cs[i], m, chunked, scratch);
+        draw_panel_over(d, f.panels[i], layout.panels[i], cs[i], m, chunked, scratch, density_max);
     };
     if (!chunked) {
         for (std::size_t i = 0; i < f.panels.size(); ++i) under_pass(i), over_pass(i);

@@ -7,6 +7,7 @@
 // A figure as data series in panels, and the layout that turns it into Canvas draws: axes with
 // nice ticks, labels, legends, clipping to the panel, small multiples in a grid.
 
+#include <cstdint>
 #include <glm/vec2.hpp>
 #include <optional>
 #include <string>
@@ -79,6 +80,23 @@ struct Axis {
     bool exact = false;
 };
 
+/// Points binned per output pixel of the plot rectangle (a million springs' states), drawn
+/// through perceptual_color; the panel's colour bar then shows the counts. Only the counts are
+/// kept while drawing: memory is that of the points and one count per pixel.
+struct Density {
+    std::vector<glm::dvec2> points;  ///< data coordinates; non-finite points are skipped
+    bool log = true;                 ///< colour by log(count) / log(max), else count / max
+};
+
+/// The counts of a Density in its panel: one bin per output pixel of the plot rectangle.
+struct DensityGrid {
+    int x0 = 0, y0 = 0;                 ///< output pixel of bin (0, 0) (top-left)
+    int width = 0, height = 0;          ///< bins
+    std::vector<std::uint32_t> counts;  ///< row-major, top row first
+    std::uint32_t max_count = 0;
+    std::uint64_t total = 0;  ///< the points inside the plot rectangle
+};
+
 enum class Corner { top_right, top_left, bottom_right, bottom_left };
 
 struct Panel {
@@ -101,6 +119,10 @@ struct Panel {
     bool legend_moves = true;
     /// A colour bar right of the plot rectangle (which it narrows), for colour-mapped data.
     std::optional<ColorBar> color_bar;
+    /// Drawn over the fills and curves (in the over pass: it changes every animation frame);
+    /// with a colour bar, the bar shows its counts (1 to the most in a pixel). The density
+    /// panels of a figure share one scale (the most in a pixel of any), so that they compare.
+    std::optional<Density> density;
 };
 
 struct Figure {
@@ -158,6 +180,14 @@ struct DrawParts {
 /// it hides the fewest curve segments and no note.
 FigureLayout draw_figure(const Figure& figure, const Theme& theme, render::Canvas& canvas,
                          int width, int height, const DrawParts& parts = {});
+
+/// The bins of `density` in the panel laid out as `g`, at `scale` output px per logical px: the
+/// output pixels whose centres lie in the plot rectangle; a point falls in the pixel that
+/// contains its position.
+DensityGrid bin_density(const Density& density, const PanelGeometry& g, float scale);
+
+/// The colour level (0 = empty, 1 ... 256) of a count: perceptual_color((level - 1) / 255).
+int density_level(std::uint32_t count, std::uint32_t max_count, bool log);
 
 /// Grid shape for n panels when the figure does not say: up to 3 in a row, then near-square.
 std::pair<int, int> grid_shape(int n, int rows, int columns);

@@ -49,6 +49,13 @@ inline constexpr auto kDrawNames = name_table<Draw>({
     {Draw::lines, "lines"},
     {Draw::markers, "markers"},
     {Draw::both, "both"},
+    {Draw::density, "density"},
+});
+
+/// density_scale: true = log.
+inline constexpr auto kDensityScaleNames = name_table<bool>({
+    {true, "log"},
+    {false, "linear"},
 });
 
 inline constexpr auto kWindowNames = name_table<Window>({

@@ -29,6 +29,7 @@ constexpr std::string_view kPanelKeys[] = {"kind",
                                            "draw",
                                            "window",
                                            "color_by",
+                                           "density_scale",
                                            "convergence_duration",
                                            "convergence_dt",
                                            "convergence_points",
@@ -197,6 +198,15 @@ void read_axes(const Reader& r, const Table& t, Panel& p) {
     if (const auto* n = t.get("window")) p.window = r.choice(*n, t.key("window"), kWindowNames);
     if (const auto* n = t.get("color_by")) {
         p.color_by = r.choice(*n, t.key("color_by"), kColorByNames);
+    }
+    if (p.draw == Draw::density && p.kind != PanelKind::phase) {
+        r.fail(*t.get("draw"), t.key("draw"),
+               "\"density\" is only drawn on phase panels, not on kind = " + kind_text(p.kind));
+    }
+    if (const auto* n = t.get("density_scale")) {
+        if (p.draw != Draw::density)
+            r.fail(*n, t.key("density_scale"), "only used with draw = \"density\"");
+        p.density_log = r.choice(*n, t.key("density_scale"), kDensityScaleNames);
     }
 }
 

@@ -103,7 +103,8 @@ enum class Overlay {
 };
 
 /// How a panel draws a run's samples: joined by lines, as markers (iterates), or both.
-enum class Draw { automatic, lines, markers, both };
+/// density (phase panels): every spring's current state binned per pixel, colour-mapped.
+enum class Draw { automatic, lines, markers, both, density };
 
 /// The samples per period below which `draw = "auto"` draws markers: fewer, and the straight
 /// segments between iterates visibly leave the orbit they lie on.
@@ -136,6 +137,7 @@ struct Panel {
     Draw draw = Draw::automatic;       ///< phase, energy and position panels
     Window window = Window::exact;     ///< phase panels
     ColorBy color_by = ColorBy::none;  ///< phase panels
+    bool density_log = true;           ///< draw = "density": log (true) or linear colour scale
     // convergence panels
     double convergence_duration = 1.0;                ///< T of the global error [s]
     std::array<double, 2> convergence_dt{1e-3, 0.1};  ///< dt range [s]

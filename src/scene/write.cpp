@@ -145,6 +145,8 @@ void write_panel(std::string& out, const Panel& p) {
     if (p.kind == PanelKind::phase) {
         line(out, "window", quoted(kWindowNames.name_of(p.window)));
         line(out, "color_by", quoted(kColorByNames.name_of(p.color_by)));
+        if (p.draw == Draw::density)
+            line(out, "density_scale", quoted(kDensityScaleNames.name_of(p.density_log)));
     }
     if (p.kind == PanelKind::convergence) {
         line(out, "convergence_duration", tomlio::toml_number(p.convergence_duration));

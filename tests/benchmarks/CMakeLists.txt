@@ -9,6 +9,7 @@ add_executable(phasespace_bench
   compare_bench.cpp
   interactive_bench.cpp
   animate_bench.cpp
+  density_bench.cpp
 )
 target_link_libraries(phasespace_bench PRIVATE phasespace_sim phasespace_analysis phasespace_io
                       phasespace_render phasespace_plot phasespace_compare phasespace_app

@@ -6,4 +6,5 @@ phasespace_add_test(phasespace_figure_tests
     limits_test.cpp
     stability_figure_test.cpp
     cost_test.cpp
+    density_figure_test.cpp
   LIBRARIES phasespace_figure GTest::gmock)

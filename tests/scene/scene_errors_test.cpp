@@ -203,8 +203,18 @@ TEST(SceneErrors, OverlaysMustFitThePanelAndEnsemble) {
               "x.toml:3:10: panel[0].window: only used with kind = \"phase\", not with kind = "
               "\"energy\"");
     EXPECT_EQ(error_of("[[panel]]\ndraw = \"dots\"\n"),
-              "x.toml:2:8: panel[0].draw: expected one of \"auto\", \"lines\", \"markers\" or "
-              "\"both\", got \"dots\"");
+              "x.toml:2:8: panel[0].draw: expected one of \"auto\", \"lines\", \"markers\", "
+              "\"both\" or \"density\", got \"dots\"");
+    // density: phase panels only; density_scale only with it
+    EXPECT_EQ(error_of("[[panel]]\nkind = \"energy\"\ndraw = \"density\"\n"),
+              "x.toml:3:8: panel[0].draw: \"density\" is only drawn on phase panels, not on kind "
+              "= \"energy\"");
+    EXPECT_EQ(error_of("[[panel]]\ndensity_scale = \"log\"\n"),
+              "x.toml:2:17: panel[0].density_scale: only used with draw = \"density\"");
+    EXPECT_EQ(error_of("[[panel]]\ndraw = \"density\"\ndensity_scale = \"cubic\"\n"),
+              "x.toml:3:17: panel[0].density_scale: expected one of \"log\" or \"linear\", got "
+              "\"cubic\"");
+    EXPECT_EQ(error_of("[[panel]]\ndraw = \"density\"\ndensity_scale = \"linear\"\n"), "");
     EXPECT_EQ(error_of("[[panel]]\noverlays = [\"exact\", \"exact\"]\n"),
               "x.toml:2:22: panel[0].overlays[1]: overlay \"exact\" is listed twice");
 }

@@ -1,0 +1,70 @@
+// draw = "density" on phase panels: the lecture scene (a disk of springs under the three Euler
+// variants, here with 20 000 springs) bins every spring's final state, the counts summing to
+// the springs inside the window (counted independently from the final states), and the panel
+// keeps the area overlay's note.
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+
+#include "figure_fixture.h"
+#include "plot/figure.h"
+
+namespace phasespace {
+namespace {
+
+using ::testing::HasSubstr;
+
+class DensityFigure : public test::FigureSuite {};
+
+TEST_F(DensityFigure, EverySpringInsideThePanelIsCountedOnce) {
+    const test::Rendered r =
+        render_scene("phase-area-density.toml", {"initial.n=20000", "figure.width=900"}, true);
+    const scene::Scene s = scene::load_scene(test::scene_file("phase-area-density.toml"),
+                                             {"initial.n=20000", "figure.width=900"});
+    const std::vector<sim::BatchRun> runs = figure::simulate_scene(s);
+    ASSERT_EQ(r.built.figure.panels.size(), 3u);
+    ASSERT_EQ(runs.size(), 3u);
+    for (std::size_t i = 0; i < 3; ++i) {
+        const plot::Panel& p = r.built.figure.panels[i];
+        ASSERT_TRUE(p.density.has_value());
+        ASSERT_EQ(p.density->points.size(), 20000u);
+        ASSERT_TRUE(p.series.empty());  // no orbits
+        ASSERT_TRUE(p.color_bar.has_value());
+        EXPECT_TRUE(p.color_bar->log);
+        // independently: the final states inside the fixed window, 1 px (in data units) away
+        // from its edges, and none in the 1 px band along them
+        const plot::PanelGeometry& g = r.layout.panels[i];
+        const double px_q = (g.x.second - g.x.first) / (g.max.x - g.min.x);
+        const double px_v = (g.y.second - g.y.first) / (g.max.y - g.min.y);
+        std::uint64_t inside = 0, edge = 0;
+        const sim::Ensemble& e = runs[i].final_state;
+        for (std::size_t k = 0; k < e.size(); ++k) {
+            const double q = e.q[k], v = e.v[k];
+            const bool in = q > g.x.first + px_q && q < g.x.second - px_q && v > g.y.first + px_v &&
+                            v < g.y.second - px_v;
+            const bool out = q < g.x.first - px_q || q > g.x.second + px_q ||
+                             v < g.y.first - px_v || v > g.y.second + px_v;
+            inside += in;
+            edge += !in && !out;
+        }
+        ASSERT_EQ(edge, 0u) << i;
+        const plot::DensityGrid grid = plot::bin_density(*p.density, g, 1.0f);
+        EXPECT_EQ(grid.total, inside) << i;
+        std::uint64_t sum = 0;
+        for (const std::uint32_t c : grid.counts) sum += c;
+        EXPECT_EQ(sum, inside) << i;
+        EXPECT_GT(inside, 19000u) << i;
+        ASSERT_FALSE(p.notes.empty());
+        EXPECT_THAT(p.notes[0].text, HasSubstr("area \u00d7")) << i;
+    }
+    // forward Euler spreads the disk over more pixels than backward Euler packs it into
+    const auto occupied = [&](std::size_t i) {
+        const plot::DensityGrid grid =
+            plot::bin_density(*r.built.figure.panels[i].density, r.layout.panels[i], 1.0f);
+        return std::count_if(grid.counts.begin(), grid.counts.end(),
+                             [](std::uint32_t c) { return c > 0; });
+    };
+    EXPECT_GT(occupied(0), 2 * occupied(1));
+}
+
+}  // namespace
+}  // namespace phasespace
