@@ -16,10 +16,9 @@ using ::testing::HasSubstr;
 class DensityFigure : public test::FigureSuite {};
 
 TEST_F(DensityFigure, EverySpringInsideThePanelIsCountedOnce) {
-    const test::Rendered r =
-        render_scene("phase-area-density.toml", {"initial.n=20000", "figure.width=900"}, true);
-    const scene::Scene s = scene::load_scene(test::scene_file("phase-area-density.toml"),
-                                             {"initial.n=20000", "figure.width=900"});
+    const test::Rendered r = render_scene("phase-area-density.toml", {"initial.n=20000"}, true);
+    const scene::Scene s =
+        scene::load_scene(test::scene_file("phase-area-density.toml"), {"initial.n=20000"});
     const std::vector<sim::BatchRun> runs = figure::simulate_scene(s);
     ASSERT_EQ(r.built.figure.panels.size(), 3u);
     ASSERT_EQ(runs.size(), 3u);
@@ -48,7 +47,10 @@ TEST_F(DensityFigure, EverySpringInsideThePanelIsCountedOnce) {
         }
         ASSERT_EQ(edge, 0u) << i;
         const plot::DensityGrid grid = plot::bin_density(*p.density, g, 1.0f);
-        EXPECT_EQ(grid.total, inside) << i;
+        EXPECT_EQ(grid.total, inside)
+            << i << ": plot " << g.min.x << "," << g.min.y << " - " << g.max.x << "," << g.max.y
+            << ", limits " << g.x.first << " " << g.x.second << ", " << grid.width << " x "
+            << grid.height;
         std::uint64_t sum = 0;
         for (const std::uint32_t c : grid.counts) sum += c;
         EXPECT_EQ(sum, inside) << i;
