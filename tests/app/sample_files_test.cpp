@@ -193,19 +193,19 @@ TEST(SampleFiles, BadFormatsSlicesAndShardsAreOneLine) {
 TEST(DensityCli, AnimationFramesBinEachFramesStates) {
     const auto dir = test::scratch_dir("density-animation");
     std::ofstream(dir / "d.toml")
-        << "[figure]\nwidth = 240\nheight = 160\n[initial]\nkind = \"disk\"\nn = 3000\n"
+        << "[figure]\nwidth = 480\nheight = 320\n[initial]\nkind = \"disk\"\nn = 3000\n"
            "radius = 0.25\n[sim]\nschemes = [\"forward-euler\"]\ndt = 0.02\nduration = 0.6\n"
            "[[panel]]\ndraw = \"density\"\nx_limits = [-2.5, 2.5]\ny_limits = [-20, 20]\n"
-           "[animation]\nframes = 3\n";
+           "[animation]\nfps = 50\nframes = 3\n";
     sh(kExe + " animate d.toml -q --format frames -o frames/", dir);
     const std::string a = bytes(dir / "frames/frame_00001.png"),
                       b = bytes(dir / "frames/frame_00002.png"),
                       c = bytes(dir / "frames/frame_00003.png");
     EXPECT_FALSE(a.empty());
     EXPECT_TRUE(a != b && b != c);  // the disk moves and spreads
-    // frame 3 (t = 2/30 s, 3 steps) is the still render of a run of 3 steps
-    sh(kExe + " render d.toml --set sim.duration=0.06 -o still.png", dir);
-    EXPECT_TRUE(bytes(dir / "still.png") == c);
+    // frame 3 (t = 2/50 s, 2 steps) has the pixels of the still render of a run of 2 steps
+    sh(kExe + " render d.toml --set sim.duration=0.04 -o still.png", dir);
+    sh(kExe + " compare still.png frames/frame_00003.png", dir);
 }
 
 /// Peak RSS of `phasespace args` in `dir` [bytes], from wait4()'s rusage.

@@ -194,8 +194,9 @@ INSTANTIATE_TEST_SUITE_P(
                       BadInput{"--scheme euler", "unknown scheme 'euler'"},
                       BadInput{"--ensemble ring:0:1", "number of points must be >= 1"},
                       BadInput{"--ensemble blob:3", "unknown kind"},
-                      BadInput{"--ensemble grid:1000:1000:-1:1:-1:1 --steps 1000",
-                               "1000000 springs x 1001 samples"},
+                      // the runs are written a block of springs at a time: the memory budget
+                      // holds one block (here one spring) of the trajectory
+                      BadInput{"--steps 200000000", "1 springs x 200000001 samples"},
                       BadInput{"--memory-budget lots", "--memory-budget 'lots'"},
                       BadInput{"--q0 x", "--q0"}, BadInput{"--frobnicate", "frobnicate"}));
 
