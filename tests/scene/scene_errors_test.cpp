@@ -33,7 +33,8 @@ TEST(SceneErrors, UnknownKeysAndTablesListWhatIsAllowed) {
     EXPECT_EQ(error_of("[[panel]]\nkind = \"phase\"\n[[panel]]\nlimits = [0, 1]\n"),
               "x.toml:4:1: panel[1].limits: unknown key (allowed in [[panel]]: kind, repeat, "
               "title, schemes, dt, overlays, x_limits, y_limits, equal_aspect, log_y, x_label, "
-              "y_label, legend, draw, window, color_by, density_scale, convergence_duration, convergence_dt, "
+              "y_label, legend, draw, window, color_by, density_scale, convergence_duration, "
+              "convergence_dt, "
               "convergence_points, omega_dt)");
     EXPECT_EQ(error_of("[initial]\nradius_q = 1\n"),
               "x.toml:2:1: initial.radius_q: unknown key (allowed in [initial]: kind, q0, v0, n, "
