@@ -35,8 +35,8 @@ TEST(SceneErrors, UnknownKeysAndTablesListWhatIsAllowed) {
         error_of("[[panel]]\nkind = \"phase\"\n[[panel]]\nlimits = [0, 1]\n"),
         "x.toml:4:1: panel[1].limits: unknown key (allowed in [[panel]]: kind, repeat, "
         "title, schemes, dt, overlays, x_limits, y_limits, equal_aspect, log_y, x_label, "
-        "y_label, legend, raster, draw, window, color_by, convergence_duration, convergence_dt, "
-        "convergence_points, omega_dt)");
+        "y_label, legend, raster, draw, window, color_by, density_scale, convergence_duration, "
+        "convergence_dt, convergence_points, omega_dt)");
     EXPECT_EQ(error_of("[initial]\nradius_q = 1\n"),
               "x.toml:2:1: initial.radius_q: unknown key (allowed in [initial]: kind, q0, v0, n, "
               "radius, radius_v, nq, nv, q_range, v_range, from, to, seed)");
@@ -205,8 +205,18 @@ TEST(SceneErrors, OverlaysMustFitThePanelAndEnsemble) {
               "x.toml:3:10: panel[0].window: only used with kind = \"phase\", not with kind = "
               "\"energy\"");
     EXPECT_EQ(error_of("[[panel]]\ndraw = \"dots\"\n"),
-              "x.toml:2:8: panel[0].draw: expected one of \"auto\", \"lines\", \"markers\" or "
-              "\"both\", got \"dots\"");
+              "x.toml:2:8: panel[0].draw: expected one of \"auto\", \"lines\", \"markers\", "
+              "\"both\" or \"density\", got \"dots\"");
+    // density: phase panels only; density_scale only with it
+    EXPECT_EQ(error_of("[[panel]]\nkind = \"energy\"\ndraw = \"density\"\n"),
+              "x.toml:3:8: panel[0].draw: \"density\" is only drawn on phase panels, not on kind "
+              "= \"energy\"");
+    EXPECT_EQ(error_of("[[panel]]\ndensity_scale = \"log\"\n"),
+              "x.toml:2:17: panel[0].density_scale: only used with draw = \"density\"");
+    EXPECT_EQ(error_of("[[panel]]\ndraw = \"density\"\ndensity_scale = \"cubic\"\n"),
+              "x.toml:3:17: panel[0].density_scale: expected one of \"log\" or \"linear\", got "
+              "\"cubic\"");
+    EXPECT_EQ(error_of("[[panel]]\ndraw = \"density\"\ndensity_scale = \"linear\"\n"), "");
     EXPECT_EQ(error_of("[[panel]]\noverlays = [\"exact\", \"exact\"]\n"),
               "x.toml:2:22: panel[0].overlays[1]: overlay \"exact\" is listed twice");
 }
