@@ -153,7 +153,12 @@ TEST_F(TextLayout, EveryLectureFigureHasItsTextInTheImageAndApart) {
     const auto files = lecture_scenes(false);
     ASSERT_GE(files.size(), 9u);
     for (const auto& file : files) {
-        const scene::Scene s = scene::load_scene(file);
+        // the million-spring density scene at 20 000 springs: the same texts, a fiftieth of
+        // the stepping (the density's counts do not move a text)
+        const std::vector<std::string> sets = file.filename() == "phase-area-density.toml"
+                                                  ? std::vector<std::string>{"initial.n=20000"}
+                                                  : std::vector<std::string>{};
+        const scene::Scene s = scene::load_scene(file, sets);
         const figure::SceneFigure fig = figure::build_scene_figure(s, figure::simulate_scene(s));
         render::Canvas& canvas = renderer_->canvas_for(s);
         const plot::FigureLayout layout = plot::draw_figure(

@@ -16,6 +16,7 @@
 #include <vector>
 
 #include "compare/metrics.h"
+#include "compare/ssim.h"
 #include "core/error.h"
 #include "io/png.h"
 #include "render/canvas.h"
@@ -107,7 +108,7 @@ void expect_same(const std::string& name, const std::function<void(Canvas&)>& dr
     const io::Image pdf = rasterise(pdf_of(rec), name);
     ASSERT_EQ(pdf.width(), png.width());
     ASSERT_EQ(pdf.height(), png.height());
-    const double s = compare::ssim(png, pdf);
+    const double s = compare::gaussian_ssim(png, pdf);
     EXPECT_GE(s, min_ssim) << name;
     const double a = ink(png, 255), b = ink(pdf, 255);
     EXPECT_GT(a, 0) << name;
@@ -238,7 +239,7 @@ TEST(VectorPage, ARasterisedRegionLooksAsTheVectorOne) {
     const io::Image png = gl.render();
     io::write_png(temp_dir() / "region-gl.png", png);
     const io::Image pdf = rasterise(pdf_of(rec), "region");
-    EXPECT_GE(compare::ssim(png, pdf), 0.97);
+    EXPECT_GE(compare::gaussian_ssim(png, pdf), 0.97);
     EXPECT_NEAR(ink(pdf, 255) / ink(png, 255), 1.0, 0.1);
 }
 
