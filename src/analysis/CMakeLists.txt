@@ -3,6 +3,7 @@ find_package(glm REQUIRED)
 add_library(phasespace_analysis STATIC
   convergence.cpp
   exact.cpp
+  force_analysis.cpp
   geometry.cpp
   invariants.cpp
   stability.cpp

@@ -21,6 +21,7 @@ phasespace_embed(phasespace_scenes scenes FILES
 # The subcommands' building blocks as a library, so tests can drive them.
 add_library(phasespace_app STATIC
   animate.cpp
+  force_options.cpp
   options.cpp
   render.cpp
   render_options.cpp

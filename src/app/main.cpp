@@ -107,7 +107,8 @@ int main(int argc, char** argv) {
     cli.require_subcommand(1);
     cli.footer(
         "Exit codes, the same for every command: 0 success (compare: the images match; golden "
-        "run: every case passed), 1 compare: the images differ, golden run: a case failed, 2 bad "
+        "run: every case passed), 1 compare: the images differ, golden run: a case failed, a "
+        "run-time numerical failure (Newton's method under a general force law), 2 bad "
         "usage or an invalid value (flag, scene, manifest), 3 an input that cannot be read, 4 an "
         "output that cannot be written, 5 the environment failed (GL set-up, shaders, ffmpeg, a "
         "child process), 6 compare: the image sizes differ, 128+N stopped by signal N (130 "

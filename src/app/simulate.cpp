@@ -3,11 +3,14 @@
 #include <cstdint>
 #include <iostream>
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
 #include "analysis/energy.h"
+#include "analysis/force_analysis.h"
 #include "app/commands.h"
+#include "app/force_options.h"
 #include "app/options.h"
 #include "app/simulate.h"
 #include "core/error.h"
@@ -53,12 +56,19 @@ EnergyOverflow write_rows(io::AtomicFile& out, const std::string& scheme, double
             field(traj.t(s));
             field(q);
             field(v);
-            const double energy = analysis::energy(params.m[i], params.k[i], q, v);
-            if (!std::isfinite(energy) && std::isfinite(q) && std::isfinite(v)) {
-                if (overflow.rows++ == 0) overflow.spring = i, overflow.step = traj.step(s);
+            if (params.general_force()) {
+                // empty where the law conserves no energy (it depends on v or t)
+                const std::optional<double> e = analysis::spring_energy(params, i, q, v);
+                if (e) buf.append(num, format_number(num, *e));
+                buf.push_back('\n');
+            } else {
+                const double energy = analysis::energy(params.m[i], params.k[i], q, v);
+                if (!std::isfinite(energy) && std::isfinite(q) && std::isfinite(v)) {
+                    if (overflow.rows++ == 0) overflow.spring = i, overflow.step = traj.step(s);
+                }
+                buf.append(num, format_number(num, energy));
+                buf.push_back('\n');
             }
-            buf.append(num, format_number(num, energy));
-            buf.push_back('\n');
             if (buf.size() > (1 << 16) - 512) {
                 out.write(buf);
                 buf.clear();
@@ -145,11 +155,18 @@ int run_simulate(const SimulateOptions& o) {
     params.threads = o.threads;
     const Budgets budgets = parse_budgets(o);
     params.memory_budget = budgets.memory;
+    params.newton_tolerance = o.newton_tolerance;
+    params.newton_iterations = o.newton_iterations;
+    const ForceChoice force = parse_force_options(o.force, o.params);
     for (double dt : dts) {
         params.dt = dt;
         try {
             sim::validate(params);
-        } catch (const InvalidInput& e) {
+        } catch (const sim::InvalidRunParams& e) {
+            if (e.param == sim::RunParam::newton) {
+                throw InvalidInput(std::string("--newton-tolerance/--newton-iterations: ") +
+                                   e.what());
+            }
             throw InvalidInput(flag_text("--dt", o.dt) + e.what());
         }
     }
@@ -161,6 +178,14 @@ int run_simulate(const SimulateOptions& o) {
     const auto values = [&](const char* flag, const std::string& text, const char* name,
                             bool positive) {
         std::vector<double> xs = sim::parse_parameter_values(text, flag, most);
+        // a general force law takes any finite k (a double well has k < 0)
+        if (force.law && std::string_view(flag) == "--k") {
+            for (const double x : xs) {
+                if (!std::isfinite(x))
+                    throw InvalidInput(flag_text(flag, text) + name + " must be finite");
+            }
+            return xs;
+        }
         for (const double x : xs) {
             if (!std::isfinite(x) || (positive ? !(x > 0) : !(x >= 0))) {
                 throw InvalidInput(flag_text(flag, text) + name + " = " + format_number(x) +
@@ -176,8 +201,10 @@ int run_simulate(const SimulateOptions& o) {
     // scene's [initial] table
     const auto states =
         sim::parse_initial_conditions(o.ensemble, {o.q0, o.v0}, ms.front(), ks.front(), most);
-    const sim::Ensemble initial = sim::make_ensemble(states, ms, ks, cs, params.memory_budget);
+    const sim::Ensemble initial =
+        sim::make_ensemble(states, ms, ks, cs, force.law, force.columns, params.memory_budget);
     sim::validate(initial);
+    sim::check_initial_force(initial);
     try {
         sim::check_trajectory_budget(initial.size(), params);
     } catch (const sim::InvalidRunParams& e) {
@@ -266,6 +293,24 @@ void add_simulate_command(CLI::App& app, int& status) {
                     "memory=SIZE (as --memory-budget), output=SIZE (CSV bytes, default 16G); "
                     "repeatable");
     cmd->add_option("--output,-o", o->output, "CSV file to write ('-' = standard output)")
+        ->capture_default_str();
+    cmd->add_option("--force", o->force,
+                    "Force law m q'' = f(t, q, v): linear, duffing, pendulum, van-der-pol, morse, "
+                    "or an expression of t, q, v, m, k, c and --param names, e.g. "
+                    "'-k*q - c*v - beta*q^3 + F0*cos(Omega*t)'; the energy column is empty for "
+                    "a law that depends on v or t")
+        ->capture_default_str();
+    cmd->add_option("--param", o->params,
+                    "A force parameter NAME=VALUES (values as --k; repeatable): duffing beta, "
+                    "pendulum g and L, van-der-pol mu, morse D and a; F0 and Omega on a preset "
+                    "add the drive F0 cos(Omega t)");
+    cmd->add_option("--newton-tolerance", o->newton_tolerance,
+                    "Implicit schemes under a general force: Newton stops at |residual| <= "
+                    "tol max(1, |v'|) [m/s]")
+        ->capture_default_str();
+    cmd->add_option("--newton-iterations", o->newton_iterations,
+                    "Implicit schemes under a general force: Newton iterations per step before "
+                    "the run fails with exit code 1")
         ->capture_default_str();
     cmd->callback([o, &status] { status = run_simulate(*o); });
 }

@@ -20,6 +20,10 @@ struct SimulateOptions {
     std::string memory_budget = "2G";
     std::vector<std::string> budgets;  ///< --budget KEY=VALUE: work, memory, output
     std::string output = "-";
+    std::string force = "linear";     ///< --force: a preset or an expression
+    std::vector<std::string> params;  ///< --param NAME=VALUES
+    double newton_tolerance = 1e-12;  ///< --newton-tolerance
+    int newton_iterations = 50;       ///< --newton-iterations
 };
 
 /// Runs `simulate`; returns the exit code, throws on errors.

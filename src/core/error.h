@@ -16,6 +16,7 @@ namespace phasespace {
 namespace exit_code {
 inline constexpr int ok = 0;             ///< success; compare: the images match; golden: all pass
 inline constexpr int differs = 1;        ///< compare: the images differ; golden run: a case failed
+inline constexpr int numerical = 1;      ///< a run-time numerical failure (Newton did not converge)
 inline constexpr int usage = 2;          ///< bad usage or an invalid value (flag, scene, manifest)
 inline constexpr int unreadable = 3;     ///< an input that cannot be read (image, manifest, file)
 inline constexpr int unwritable = 4;     ///< an output that cannot be written (file, stdout, ...)
@@ -39,6 +40,12 @@ class Error : public std::runtime_error {
 class InvalidInput : public Error {
   public:
     explicit InvalidInput(const std::string& message) : Error(message, exit_code::usage) {}
+};
+
+/// A numerical method that failed while running on valid input (exit code 1).
+class NumericalFailure : public Error {
+  public:
+    explicit NumericalFailure(const std::string& message) : Error(message, exit_code::numerical) {}
 };
 
 /// An input that cannot be read (exit code 3).

@@ -42,7 +42,11 @@ std::pair<std::pair<double, double>, std::pair<double, double>> phase_window(
     const sim::Ensemble& e) {
     double qa = 0, va = 0;
     for (std::size_t i = 0; i < e.size(); ++i) {
-        const auto [aq, av] = analysis::exact_amplitudes(e.m[i], e.k[i], e.q[i], e.v[i]);
+        // a general force law has no exact orbit: the initial states (window = "orbits" fits
+        // the runs)
+        const auto [aq, av] = e.general_force()
+                                  ? std::pair{std::abs(e.q[i]), std::abs(e.v[i])}
+                                  : analysis::exact_amplitudes(e.m[i], e.k[i], e.q[i], e.v[i]);
         qa = std::max(qa, aq), va = std::max(va, av);
     }
     if (qa == 0) qa = 1;
@@ -393,9 +397,12 @@ void add_run(plot::Panel& p, PhaseContext& ctx, const std::string& sc, double dt
         add_whole_orbits(p, ctx, t, orbit_springs, style);
     if (ctx.animation && ctx.animation->markers && ctx.n() <= kMaxCurrentMarkers)
         add_current_markers(p, ctx, t, col);
-    if (has(spec, Overlay::exact) && ctx.per_spring_overlays()) add_exact_orbits(p, ctx, t);
+    // the exact orbits and modified ellipses are the linear model's
+    const bool linear = !ctx.start.general_force();
+    if (linear && has(spec, Overlay::exact) && ctx.per_spring_overlays())
+        add_exact_orbits(p, ctx, t);
     const sim::ModifiedEnergy form = run.spec.scheme->info().modified_energy;
-    if (has(spec, Overlay::modified_ellipse) && form != sim::ModifiedEnergy::none &&
+    if (linear && has(spec, Overlay::modified_ellipse) && form != sim::ModifiedEnergy::none &&
         ctx.per_spring_overlays())
         add_conserved_ellipses(p, ctx, t, form, dt, col);
     if (has(spec, Overlay::start_end) && ctx.per_spring_overlays()) add_start_end(p, ctx, t, col);

@@ -34,9 +34,9 @@ int cpu_lines_min_segments(const scene::Scene& s) {
     // line the same way, to the byte.
     constexpr std::size_t cpu_lines_scene_orbits = 200;
     // springs: every combination of initial state x m x k x c (counted, not built)
-    const std::size_t orbits = scene::initial_states(s).size() * s.model.m.size() *
-                               s.model.k.size() * s.model.c.size() * s.sim.schemes.size() *
-                               s.sim.dt.size();
+    const std::size_t orbits = scene::initial_states(s).size() *
+                               static_cast<std::size_t>(s.model.combinations()) *
+                               s.sim.schemes.size() * s.sim.dt.size();
     return orbits >= cpu_lines_scene_orbits ? 0 : -1;
 }
 

@@ -6,6 +6,7 @@
 
 #include "analysis/energy.h"
 #include "analysis/exact.h"
+#include "analysis/force_analysis.h"
 #include "analysis/invariants.h"
 #include "figure/pieces.h"
 #include "figure/samples.h"
@@ -18,8 +19,17 @@ namespace {
 struct Quantity {
     bool energy;
     double m, k, e0;
+    /// a general force law's ensemble and spring: its energy m v^2/2 + V(q) instead
+    const sim::Ensemble* general = nullptr;
+    std::size_t spring = 0;
 
-    double of(double q, double v) const { return energy ? analysis::energy(m, k, q, v) / e0 : q; }
+    double of(double q, double v) const {
+        if (!energy) return q;
+        if (general != nullptr) {
+            return analysis::spring_energy(*general, spring, q, v).value_or(std::nan("")) / e0;
+        }
+        return analysis::energy(m, k, q, v) / e0;
+    }
 };
 
 /// A curve that only grows under fixed axes, in pieces that later frames keep, as the phase
@@ -125,9 +135,27 @@ plot::Panel time_panel(const PanelInstance& in, const std::vector<sim::BatchRun>
             const std::string label =
                 run_label(in, sc, dt) +
                 (n > 1 ? " (all " + std::to_string(n) + " springs)" : std::string());
+            if (energy && e.general_force() && !e.force->conservative()) {
+                if (p.notes.empty()) {
+                    p.notes.push_back({"no conserved energy: the force depends on " +
+                                           std::string(e.force->depends_on_v() ? "v" : "t"),
+                                       {0.5, 0.5},
+                                       false,
+                                       text::HAlign::center,
+                                       text::VAlign::middle,
+                                       std::nullopt,
+                                       0});
+                }
+                continue;
+            }
             for (std::size_t i = 0; i < n; ++i) {
                 const double m = e.m[i], k = e.k[i];
-                const Quantity y{energy, m, k, analysis::energy(m, k, t.q(i, 0), t.v(i, 0))};
+                Quantity y{energy, m, k, analysis::energy(m, k, t.q(i, 0), t.v(i, 0))};
+                if (e.general_force()) {
+                    y.general = &e;
+                    y.spring = i;
+                    y.e0 = analysis::spring_energy(e, i, t.q(i, 0), t.v(i, 0)).value_or(1);
+                }
                 plot::Series ser;
                 ser.color = col;
                 ser.width = n > 1 ? std::clamp(6.0f / std::sqrt(static_cast<float>(n)), 0.6f,
@@ -154,9 +182,10 @@ plot::Panel time_panel(const PanelInstance& in, const std::vector<sim::BatchRun>
                 }
                 const sim::ModifiedEnergy form = run->spec.scheme->info().modified_energy;
                 if (energy && i == 0 && !animation && form != sim::ModifiedEnergy::none &&
-                    has(spec, scene::Overlay::modified_ellipse))
+                    !e.general_force() && has(spec, scene::Overlay::modified_ellipse))
                     p.series.push_back(modified_energy_curve(t, form, m, k, dt, sc, theme));
-                if (has(spec, scene::Overlay::exact) && !exact_done && i < kMaxExactOrbits) {
+                if (has(spec, scene::Overlay::exact) && !exact_done && i < kMaxExactOrbits &&
+                    !e.general_force()) {
                     p.series.insert(p.series.begin(), exact_curve(t, i, e.c[i], y, theme));
                     if (i + 1 == std::min(n, kMaxExactOrbits)) exact_done = true;
                 }

@@ -17,8 +17,7 @@ double max_of(const std::vector<double>& v) { return *std::max_element(v.begin()
 
 /// The number of springs make_ensemble builds, without building it.
 double spring_count(const Scene& s) {
-    return static_cast<double>(initial_states(s).size() * s.model.m.size() * s.model.k.size() *
-                               s.model.c.size());
+    return static_cast<double>(initial_states(s).size()) * s.model.combinations();
 }
 
 /// Strips trailing zeros (and a trailing point) from a printf "%f"/"%g" text.

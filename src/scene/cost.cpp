@@ -40,8 +40,7 @@ std::string excerpt(const std::string& text) {
 }
 
 double springs_of(const Scene& s) {
-    return detail::state_count(s.initial) * static_cast<double>(s.model.m.size()) *
-           static_cast<double>(s.model.k.size()) * static_cast<double>(s.model.c.size());
+    return detail::state_count(s.initial) * s.model.combinations();
 }
 
 }  // namespace

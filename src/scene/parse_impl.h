@@ -13,8 +13,8 @@ namespace phasespace::scene::detail {
 
 inline constexpr std::int64_t kMaxStates = std::int64_t{1} << 27;  ///< as sim's generators
 
-/// What a value must be: > 0 or >= 0.
-enum class Sign { positive, non_negative };
+/// What a value must be: > 0, >= 0 or any finite number.
+enum class Sign { positive, non_negative, any };
 
 /// A number, an array of numbers or (when `ranges`) { lin = [a, b, n] } / { log = [a, b, n] },
 /// every value of `sign`.

@@ -17,9 +17,17 @@ namespace {
 
 constexpr double kMaxSteps = 1e15;  ///< steps computed from a duration
 
-constexpr std::string_view kSimKeys[] = {"schemes",       "dt",          "steps",
-                                         "duration",      "every",       "threads",
-                                         "memory_budget", "work_budget", "output_budget"};
+constexpr std::string_view kSimKeys[] = {"schemes",
+                                         "dt",
+                                         "steps",
+                                         "duration",
+                                         "every",
+                                         "threads",
+                                         "memory_budget",
+                                         "work_budget",
+                                         "output_budget",
+                                         "newton_tolerance",
+                                         "newton_iterations"};
 
 /// A size in bytes: a positive integer or a string such as "512M".
 std::size_t read_size(const Reader& r, const toml::node& n, const std::string& key) {
@@ -108,6 +116,15 @@ Simulation read_sim(const Reader& r, const Table& t) {
     if (const auto* n = t.get("every")) s.every = r.integer_at_least(*n, t.key("every"), 1);
     if (const auto* n = t.get("threads")) {
         s.threads = static_cast<int>(r.integer_in(*n, t.key("threads"), 0, 4096));
+    }
+    if (const auto* n = t.get("newton_tolerance")) {
+        s.newton_tolerance = r.finite(*n, t.key("newton_tolerance"));
+        if (!(s.newton_tolerance > 0 && s.newton_tolerance < 1))
+            r.fail(*n, t.key("newton_tolerance"), "must be > 0 and < 1");
+    }
+    if (const auto* n = t.get("newton_iterations")) {
+        s.newton_iterations =
+            static_cast<int>(r.integer_in(*n, t.key("newton_iterations"), 1, 10000));
     }
     if (const auto* n = t.get("memory_budget"))
         s.memory_budget = read_size(r, *n, t.key("memory_budget"));

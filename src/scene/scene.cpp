@@ -72,9 +72,38 @@ std::vector<sim::PhasePoint> initial_states(const Scene& scene) {
     return {};
 }
 
+sim::ForcePtr Model::force_law() const {
+    std::vector<std::string> names;
+    for (const auto& [name, values] : params) {
+        if (!drive || (name != "F0" && name != "Omega")) names.push_back(name);
+    }
+    if (force == "linear" && !drive) return nullptr;
+    return sim::ForceLaw::make(force, names, drive);
+}
+
+std::vector<double> Model::param_values(const sim::ForceParam& p) const {
+    for (const auto& [name, values] : params)
+        if (name == p.name) return values;
+    return {p.default_value};
+}
+
+double Model::combinations() const {
+    double n = static_cast<double>(m.size()) * static_cast<double>(k.size()) *
+               static_cast<double>(c.size());
+    for (const auto& [name, values] : params) n *= static_cast<double>(values.size());
+    return n;
+}
+
 sim::Ensemble make_ensemble(const Scene& scene) {
+    const sim::ForcePtr law = scene.model.force_law();
+    if (!law) {
+        return sim::make_ensemble(initial_states(scene), scene.model.m, scene.model.k,
+                                  scene.model.c, scene.sim.memory_budget);
+    }
+    std::vector<std::vector<double>> columns;
+    for (const sim::ForceParam& p : law->params()) columns.push_back(scene.model.param_values(p));
     return sim::make_ensemble(initial_states(scene), scene.model.m, scene.model.k, scene.model.c,
-                              scene.sim.memory_budget);
+                              law, columns, scene.sim.memory_budget);
 }
 
 sim::RunParams run_params(const Scene& scene, double dt) {
@@ -83,6 +112,8 @@ sim::RunParams run_params(const Scene& scene, double dt) {
     p.steps = scene.sim.duration ? std::llround(*scene.sim.duration / dt) : scene.sim.steps;
     p.every = scene.sim.every;
     p.threads = scene.sim.threads;
+    p.newton_tolerance = scene.sim.newton_tolerance;
+    p.newton_iterations = scene.sim.newton_iterations;
     p.memory_budget = scene.sim.memory_budget;
     return p;
 }

@@ -15,6 +15,7 @@
 #include <filesystem>
 #include <optional>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "sim/ensemble.h"
@@ -28,8 +29,21 @@ struct Model {
     std::vector<double> m{1};    ///< masses [kg]
     std::vector<double> k{100};  ///< stiffnesses [N/m]
     std::vector<double> c{0};    ///< damping coefficients [N s/m]
+    /// the force law: "linear", a preset (sim/force.h) or an expression of t, q, v, m, k, c
+    /// and the params
+    std::string force = "linear";
+    /// named parameters of the force law (preset parameters, expression names, and the drive's
+    /// F0 and Omega), each a value, a list or a range, in file order
+    std::vector<std::pair<std::string, std::vector<double>>> params;
+    bool drive = false;  ///< [model] drive = { F0, Omega } adds F0 cos(Omega t) to a preset
 
     bool operator==(const Model&) const = default;
+    /// The force law (parsed again; the scene's parse validated it).
+    sim::ForcePtr force_law() const;
+    /// The values of a force parameter: the file's, else the law's default.
+    std::vector<double> param_values(const sim::ForceParam& p) const;
+    /// Springs per initial state: |m| |k| |c| and the product of the parameters' counts.
+    double combinations() const;
 };
 
 enum class InitialKind { single, ring, disk, grid, line, random };
@@ -70,6 +84,8 @@ struct Simulation {
     std::size_t memory_budget = sim::kDefaultMemoryBudget;  ///< bytes (scene/cost.h)
     double work_budget = sim::kMaxSpringSteps;              ///< spring-steps (scene/cost.h)
     std::size_t output_budget = kDefaultOutputBudget;       ///< bytes written (scene/cost.h)
+    double newton_tolerance = 1e-12;  ///< implicit schemes under a general force (sim/run.h)
+    int newton_iterations = 50;       ///< Newton iterations per step at most
 
     bool operator==(const Simulation&) const = default;
 };

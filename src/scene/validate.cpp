@@ -34,9 +34,7 @@ std::string_view run_param_key(sim::RunParam param, bool has_duration) {
 
 void validate_runs(const Reader& r, const Table& sim_table, const Table& initial_table,
                    const Scene& scene) {
-    const double springs = state_count(scene.initial) * static_cast<double>(scene.model.m.size()) *
-                           static_cast<double>(scene.model.k.size()) *
-                           static_cast<double>(scene.model.c.size());
+    const double springs = state_count(scene.initial) * scene.model.combinations();
     const double budget = static_cast<double>(scene.sim.memory_budget);
     if (sim::ensemble_bytes(springs) > budget) {
         r.fail(initial_table, "an ensemble of " + format_count(springs) +
@@ -99,10 +97,17 @@ void validate_runs(const Reader& r, const Table& sim_table, const Table& initial
     // m, k and c lists were checked value by value above).
     try {
         const std::vector<sim::PhasePoint> states = initial_states(scene);
+        const sim::ForcePtr law = scene.model.force_law();
+        std::vector<std::vector<double>> first_params;
+        if (law) {
+            for (const sim::ForceParam& p : law->params())
+                first_params.push_back({scene.model.param_values(p).front()});
+        }
         sim::Ensemble e =
             sim::make_ensemble(states, {scene.model.m.front()}, {scene.model.k.front()},
-                               {scene.model.c.front()}, scene.sim.memory_budget);
+                               {scene.model.c.front()}, law, first_params, scene.sim.memory_budget);
         sim::validate(e);
+        sim::check_initial_force(e);
     } catch (const InvalidInput& e) {
         r.fail(initial_table, e.what());
     }

@@ -63,6 +63,19 @@ void write_model(std::string& out, const Model& m) {
     line(out, "m", numbers(m.m));
     line(out, "k", numbers(m.k));
     line(out, "c", numbers(m.c));
+    if (m.force == "linear" && !m.drive) return;  // the linear model's keys only, as before
+    line(out, "force", tomlio::toml_string(m.force));
+    std::string params = "{", drive = "{";
+    for (const auto& [name, values] : m.params) {
+        const bool driven = m.drive && (name == "F0" || name == "Omega");
+        std::string& into = driven ? drive : params;
+        if (into.size() > 1) into += ", ";
+        into += name;
+        into += " = ";
+        into += numbers(values);
+    }
+    if (params.size() > 1) line(out, "params", params + " }");
+    if (m.drive) line(out, "drive", drive + " }");
 }
 
 /// Only the keys the kind uses (the file would refuse the others).
@@ -116,6 +129,10 @@ void write_sim(std::string& out, const Simulation& sim) {
     line(out, "memory_budget", std::to_string(sim.memory_budget));
     line(out, "work_budget", tomlio::toml_number(sim.work_budget));
     line(out, "output_budget", std::to_string(sim.output_budget));
+    if (sim.newton_tolerance != 1e-12)
+        line(out, "newton_tolerance", tomlio::toml_number(sim.newton_tolerance));
+    if (sim.newton_iterations != 50)
+        line(out, "newton_iterations", std::to_string(sim.newton_iterations));
 }
 
 /// Only the keys the kind uses (the file would refuse the others).

@@ -29,10 +29,27 @@ void check(const Ensemble& e, bool states) {
         return InvalidInput("spring " + std::to_string(i) + ": " + what + " = " + format_number(x) +
                             " " + rule);
     };
+    const bool general = e.general_force();
+    if (general && e.p.size() != e.force->params().size()) {
+        throw InvalidInput("the force law has " + std::to_string(e.force->params().size()) +
+                           " parameters, the ensemble " + std::to_string(e.p.size()) + " columns");
+    }
+    for (std::size_t j = 0; general && j < e.p.size(); ++j) {
+        if (e.p[j].size() != n) throw InvalidInput("ensemble columns have different lengths");
+        for (std::size_t i = 0; i < n; ++i) {
+            if (!std::isfinite(e.p[j][i])) {
+                throw InvalidInput("spring " + std::to_string(i) + ": parameter " +
+                                   e.force->params()[j].name + " = " + format_number(e.p[j][i]) +
+                                   " must be finite");
+            }
+        }
+    }
     for (std::size_t i = 0; i < n; ++i) {
         if (!(std::isfinite(e.m[i]) && e.m[i] > 0))
             throw bad(i, "mass m", e.m[i], "must be finite and > 0");
-        if (!(std::isfinite(e.k[i]) && e.k[i] > 0))
+        if (general && !std::isfinite(e.k[i]))
+            throw bad(i, "stiffness k", e.k[i], "must be finite");
+        if (!general && !(std::isfinite(e.k[i]) && e.k[i] > 0))
             throw bad(i, "stiffness k", e.k[i], "must be finite and > 0");
         if (!(std::isfinite(e.c[i]) && e.c[i] >= 0))
             throw bad(i, "damping c", e.c[i], "must be finite and >= 0");

@@ -4,6 +4,8 @@
 #include <cstddef>
 #include <vector>
 
+#include "sim/force.h"
+
 namespace phasespace::sim {
 
 /// Default memory budget for an ensemble and its trajectory [bytes].
@@ -16,6 +18,13 @@ struct Ensemble {
     std::vector<double> m;  ///< masses [kg], > 0
     std::vector<double> k;  ///< stiffnesses [N/m], > 0
     std::vector<double> c;  ///< damping coefficients [N s/m], >= 0
+    /// The force law; null or linear without drive: m q'' = -k q - c q' (the schemes' kernels)
+    ForcePtr force;
+    /// The force law's parameter columns, one per force->params(), each of size() values
+    std::vector<std::vector<double>> p;
+
+    /// Whether the springs follow a law other than the linear one (sim/force_step.h).
+    bool general_force() const { return force && !force->is_linear(); }
 
     std::size_t size() const { return q.size(); }
     /// Appends one spring.
@@ -28,7 +37,8 @@ struct Ensemble {
 constexpr double ensemble_bytes(double n) { return n * 5 * sizeof(double); }
 
 /// Throws InvalidInput naming the first invalid value: an empty ensemble, columns of
-/// different lengths, m or k not finite and positive, c not finite and >= 0, q or v not finite.
+/// different lengths, m or k not finite and positive (k only finite under a general force; a
+/// parameter column not finite), c not finite and >= 0, q or v not finite.
 void validate(const Ensemble& ensemble);
 
 /// validate() without the q and v checks: for the state a run has reached, where springs that

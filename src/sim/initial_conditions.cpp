@@ -254,4 +254,51 @@ Ensemble make_ensemble(const std::vector<PhasePoint>& states, const std::vector<
     return e;
 }
 
+Ensemble make_ensemble(const std::vector<PhasePoint>& states, const std::vector<double>& m,
+                       const std::vector<double>& k, const std::vector<double>& c,
+                       const ForcePtr& force, const std::vector<std::vector<double>>& params,
+                       std::size_t memory_budget) {
+    if (!force || force->is_linear()) return make_ensemble(states, m, k, c, memory_budget);
+    if (params.size() != force->params().size()) {
+        throw InvalidInput("the force law " + force->name() + " has " +
+                           std::to_string(force->params().size()) + " parameters, got values for " +
+                           std::to_string(params.size()));
+    }
+    double combos = 1;
+    for (std::size_t j = 0; j < params.size(); ++j) {
+        if (params[j].empty()) {
+            throw InvalidInput("parameter " + force->params()[j].name + " has no values");
+        }
+        combos *= static_cast<double>(params[j].size());
+    }
+    const double n = static_cast<double>(states.size()) * static_cast<double>(m.size()) *
+                     static_cast<double>(k.size()) * static_cast<double>(c.size()) * combos;
+    const double bytes =
+        ensemble_bytes(n) + n * static_cast<double>(params.size()) * sizeof(double);
+    if (bytes > static_cast<double>(memory_budget)) {
+        throw InvalidInput("an ensemble of " + format_count(n) + " springs needs " +
+                           format_bytes(bytes) + ", over the memory budget of " +
+                           format_bytes(static_cast<double>(memory_budget)) +
+                           "; use fewer initial states or parameter values");
+    }
+    const Ensemble base = make_ensemble(states, m, k, c, memory_budget);
+    const auto per = static_cast<std::size_t>(combos);
+    Ensemble e;
+    e.reserve(base.size() * per);
+    e.force = force;
+    e.p.assign(params.size(), {});
+    for (auto& col : e.p) col.reserve(base.size() * per);
+    for (std::size_t i = 0; i < base.size(); ++i) {
+        for (std::size_t combo = 0; combo < per; ++combo) {
+            e.add(base.q[i], base.v[i], base.m[i], base.k[i], base.c[i]);
+            std::size_t rest = combo;
+            for (std::size_t j = params.size(); j-- > 0;) {
+                e.p[j].push_back(params[j][rest % params[j].size()]);
+                rest /= params[j].size();
+            }
+        }
+    }
+    return e;
+}
+
 }  // namespace phasespace::sim

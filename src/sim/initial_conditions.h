@@ -69,4 +69,11 @@ Ensemble make_ensemble(const std::vector<PhasePoint>& states, const std::vector<
                        const std::vector<double>& k, const std::vector<double>& c,
                        std::size_t memory_budget = kDefaultMemoryBudget);
 
+/// make_ensemble() under a force law: every combination of state x m x k x c x the law's
+/// parameters (params[j] the values of force->params()[j]; the last varies fastest).
+Ensemble make_ensemble(const std::vector<PhasePoint>& states, const std::vector<double>& m,
+                       const std::vector<double>& k, const std::vector<double>& c,
+                       const ForcePtr& force, const std::vector<std::vector<double>>& params,
+                       std::size_t memory_budget = kDefaultMemoryBudget);
+
 }  // namespace phasespace::sim

@@ -78,6 +78,7 @@ void WindowedRecording::advance(std::size_t i, std::int64_t steps) {
     // from the last multiple of `every`, so that the new samples are absolute multiples too
     RunParams p = r.params;
     p.steps = steps - r.mark;
+    p.first_step = r.mark;  // the time of a force law that depends on t
     Ensemble e = r.at_mark;
     // resume(): a spring that overflowed in an earlier piece is non-finite at the mark, which
     // run() would refuse; it is stepped on as the single run of a still render steps it

@@ -6,11 +6,15 @@
 #include <atomic>
 #include <bitset>
 #include <cmath>
+#include <cstdio>
 #include <cstring>
+#include <memory>
+#include <optional>
 #include <string>
 
 #include "core/error.h"
 #include "core/format.h"
+#include "sim/force_step.h"
 
 namespace phasespace::sim {
 namespace {
@@ -116,6 +120,16 @@ void validate(const RunParams& p) {
         throw InvalidRunParams(RunParam::every, "recording stride every = " +
                                                     std::to_string(p.every) + " must be >= 1");
     }
+    if (!(std::isfinite(p.newton_tolerance) && p.newton_tolerance > 0)) {
+        throw InvalidRunParams(
+            RunParam::newton,
+            "Newton tolerance " + format_number(p.newton_tolerance) + " must be finite and > 0");
+    }
+    if (p.newton_iterations < 1 || p.newton_iterations > 10000) {
+        throw InvalidRunParams(RunParam::newton, "Newton iterations " +
+                                                     std::to_string(p.newton_iterations) +
+                                                     " must be between 1 and 10000");
+    }
     if (p.threads < 0 || p.threads > 4096) {
         throw InvalidRunParams(RunParam::threads, "threads = " + std::to_string(p.threads) +
                                                       " must be between 0 (all cores) and 4096");
@@ -137,6 +151,79 @@ std::uint64_t spring_steps_taken() { return g_spring_steps.load(std::memory_orde
 
 namespace {
 
+/// The parameter columns of springs [first, first + n).
+ForceColumns columns_at(const Ensemble& e, std::size_t first) {
+    ForceColumns c{.m = &e.m[first], .k = &e.k[first], .c = &e.c[first], .p = {}};
+    for (const std::vector<double>& col : e.p) c.p.push_back(&col[first]);
+    return c;
+}
+
+/// run_validated() for a general force law: blocks of kForceBlock springs through
+/// advance_force_block, the first Newton failure (lowest step, then spring) thrown.
+RunResult run_general(const Scheme& scheme, Ensemble& ensemble, const RunParams& params,
+                      Trajectory* trajectory) {
+    const std::size_t n = ensemble.size();
+    RunResult result;
+    result.nonfinite_step.assign(n, -1);
+    const std::size_t blocks = (n + kForceBlock - 1) / kForceBlock;
+    const std::size_t workers =
+        std::min<std::size_t>(static_cast<std::size_t>(core::thread_count(params.threads)), blocks);
+    struct Failure {
+        std::size_t spring = 0;
+        NewtonFailureAt at;
+    };
+    std::vector<std::optional<Failure>> failures(blocks);
+    const ForceStepParams fp{.dt = params.dt,
+                             .first_step = params.first_step,
+                             .steps = params.steps,
+                             .newton_tolerance = params.newton_tolerance,
+                             .newton_iterations = params.newton_iterations};
+    auto work = [&](std::size_t worker) {
+        const std::size_t begin = blocks * worker / workers, end = blocks * (worker + 1) / workers;
+        const std::unique_ptr<ForceEvaluator> eval = ensemble.force->evaluator();
+        for (std::size_t b = begin; b < end; ++b) {
+            const std::size_t first = b * kForceBlock, count = std::min(kForceBlock, n - first);
+            TileRecorder rec;
+            if (trajectory != nullptr) {
+                record_row(ensemble, first, count, *trajectory, 0);
+                rec = {.q = trajectory->q_row(0) + first,
+                       .v = trajectory->v_row(0) + first,
+                       .stride = trajectory->stride(),
+                       .lanes = count,
+                       .every = params.every,
+                       .first_step = 0};
+            }
+            eval->bind(columns_at(ensemble, first), count);
+            const auto failed = advance_force_block(scheme.info().method, *eval, &ensemble.m[first],
+                                                    count, &ensemble.q[first], &ensemble.v[first],
+                                                    fp, trajectory != nullptr ? &rec : nullptr,
+                                                    &result.nonfinite_step[first], &params.stop);
+            count_steps(count, params.steps);
+            if (failed) failures[b] = Failure{first + failed->lane, *failed};
+            if (trajectory != nullptr && params.steps % params.every != 0)
+                record_row(ensemble, first, count, *trajectory, trajectory->samples() - 1);
+        }
+    };
+    core::parallel_for(workers, static_cast<int>(workers), work);
+    const Failure* first = nullptr;
+    for (const auto& f : failures) {
+        if (f && (first == nullptr || f->at.step < first->at.step)) first = &*f;
+    }
+    if (first != nullptr) {
+        char residual[32];
+        std::snprintf(residual, sizeof residual, "%.3g", first->at.residual);
+        throw NumericalFailure(
+            scheme.info().name + " at dt = " + format_number(params.dt) +
+            ": Newton's method did not converge at spring " + std::to_string(first->spring) +
+            ", step " + std::to_string(first->at.step) +
+            " (t = " + format_number(static_cast<double>(first->at.step) * params.dt) +
+            "): residual " + residual + " m/s after " + std::to_string(first->at.iterations) +
+            " iterations (tolerance " + format_number(params.newton_tolerance) +
+            "); use a smaller dt or more iterations (sim.newton_iterations)");
+    }
+    return result;
+}
+
 /// run() and resume() once their ensemble is validated.
 RunResult run_validated(const Scheme& scheme, Ensemble& ensemble, const RunParams& params,
                         Trajectory* trajectory) {
@@ -145,6 +232,7 @@ RunResult run_validated(const Scheme& scheme, Ensemble& ensemble, const RunParam
         check_trajectory_budget(n, params);
         trajectory->reset(n, params.steps, params.every, params.dt);
     }
+    if (ensemble.general_force()) return run_general(scheme, ensemble, params, trajectory);
     RunResult result;
     result.nonfinite_step.assign(n, -1);
     const std::size_t tiles = (n + kTileSprings - 1) / kTileSprings;
@@ -187,10 +275,30 @@ RunResult run_validated(const Scheme& scheme, Ensemble& ensemble, const RunParam
 
 }  // namespace
 
+void check_initial_force(const Ensemble& e) {
+    if (!e.general_force()) return;
+    const std::unique_ptr<ForceEvaluator> eval = e.force->evaluator();
+    double f[kForceBlock];
+    for (std::size_t first = 0; first < e.size(); first += kForceBlock) {
+        const std::size_t count = std::min(kForceBlock, e.size() - first);
+        eval->bind(columns_at(e, first), count);
+        eval->force(0, &e.q[first], &e.v[first], f);
+        for (std::size_t i = 0; i < count; ++i) {
+            if (!std::isfinite(f[i])) {
+                throw InvalidInput("the force " + e.force->formula() + " is " +
+                                   format_number(f[i]) + " at spring " + std::to_string(first + i) +
+                                   "'s initial state (q = " + format_number(e.q[first + i]) +
+                                   ", v = " + format_number(e.v[first + i]) + ", t = 0)");
+            }
+        }
+    }
+}
+
 RunResult run(const Scheme& scheme, Ensemble& ensemble, const RunParams& params,
               Trajectory* trajectory) {
     validate(params);
     validate(ensemble);
+    check_initial_force(ensemble);
     return run_validated(scheme, ensemble, params, trajectory);
 }
 

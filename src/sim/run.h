@@ -23,6 +23,12 @@ struct RunParams {
     /// once it asks to stop, the run stops within 256 steps; the ensemble, trajectory and
     /// result are then incomplete and only fit for discarding
     core::StopToken stop;
+    /// a general force law's implicit schemes: Newton stops at |residual| <= tol max(1, |v'|)
+    double newton_tolerance = 1e-12;
+    int newton_iterations = 50;  ///< and fails (NumericalFailure, exit 1) after this many
+    /// steps taken before this run (a resumed piece): a general force law's time starts at
+    /// first_step dt; recorded rows still count from this run's start
+    std::int64_t first_step = 0;
 };
 
 /// The most spring-steps (springs x steps, summed over runs) a scene or `simulate` may ask
@@ -38,7 +44,7 @@ struct RunResult {
 };
 
 /// The RunParams field an InvalidRunParams is about.
-enum class RunParam { dt, steps, every, threads, memory_budget };
+enum class RunParam { dt, steps, every, threads, memory_budget, newton };
 
 /// A RunParams value sim refuses. The message speaks of the quantity ("time step dt = 0 must
 /// be finite and > 0"), not of how it was given: a caller that knows (a flag, a scene key)
@@ -58,10 +64,16 @@ void validate(const RunParams& params);
 /// budget. Callers add the remedy in their own terms (recording stride, budget).
 void check_trajectory_budget(std::size_t springs, const RunParams& params);
 
+/// Throws InvalidInput naming the first spring whose force is not finite at its initial state
+/// (a general force law only; t = 0).
+void check_initial_force(const Ensemble& ensemble);
+
 /// Steps every spring of `ensemble` in place by params.steps steps of `scheme`. When
 /// `trajectory` is not null it is reset (buffers reused) and receives the samples. Springs
 /// that overflow are flagged and left non-finite; the others are unaffected. Results are
-/// bit-identical for any thread count. Validates everything before any work.
+/// bit-identical for any thread count. Validates everything before any work. Under a general
+/// force law (Ensemble::force) every scheme steps through sim/force_step.h; a Newton failure
+/// of an implicit scheme throws NumericalFailure naming the spring, step and residual.
 RunResult run(const Scheme& scheme, Ensemble& ensemble, const RunParams& params,
               Trajectory* trajectory = nullptr);
 

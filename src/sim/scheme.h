@@ -4,6 +4,7 @@
 #include <cstddef>
 #include <cstdint>
 #include <string>
+#include <vector>
 
 #include "sim/pack.h"
 
@@ -18,6 +19,33 @@ enum class ModifiedEnergy {
     plus_qv,   ///< m v^2 / 2 + k q^2 / 2 + dt k q v / 2 (symplectic Euler, position first)
 };
 
+/// How a scheme steps a general force law a = f(t, q, v) / m (sim/force_step.h): the linear
+/// model keeps each scheme's own kernel; a general force goes through the one stepper of its
+/// family. Explicit Runge-Kutta schemes carry their tableau (stage i at t + c_i dt).
+struct ForceMethod {
+    enum class Kind {
+        runge_kutta,         ///< explicit RK over Y = (v, q) with tableau a, b
+        symplectic_euler,    ///< v' = v + dt a(t, q, v), q' = q + dt v'
+        symplectic_euler_q,  ///< q' = q + dt v, v' = v + dt a(t + dt, q', v)
+        velocity_verlet,     ///< half kick at (t, q, v), drift, half kick at (t + dt, q', v_h)
+        yoshida4,            ///< three Verlet substeps of weights w1, w0, w1
+        backward_euler,      ///< v' = v + dt a(t + dt, q + dt v', v') by Newton in v'
+        implicit_midpoint,   ///< v' = v + dt a(t + dt/2, q + dt/4 (v + v'), (v + v')/2), Newton in
+                             ///< v'
+    };
+    Kind kind = Kind::runge_kutta;
+    int stages = 0;         ///< runge_kutta: stages s
+    std::vector<double> a;  ///< runge_kutta: s x s, row-major, zero on and above the diagonal
+    std::vector<double> b;  ///< runge_kutta: s weights
+};
+
+/// The ForceMethod of a family without a tableau.
+inline ForceMethod force_method(ForceMethod::Kind kind) {
+    ForceMethod m;
+    m.kind = kind;
+    return m;
+}
+
 /// What a user asks about a scheme: everything its users need, so that no other layer tells
 /// schemes apart by name.
 struct SchemeInfo {
@@ -31,6 +59,7 @@ struct SchemeInfo {
     std::string damping;        ///< how the damping term -c v / m enters the step (one line)
     int color_slot = -1;        ///< its fixed slot in plot's scheme palette; -1: none (grey)
     ModifiedEnergy modified_energy = ModifiedEnergy::none;  ///< the one it conserves, if any
+    ForceMethod method;                                     ///< how it steps a general force law
 };
 
 /// Quadruple precision for the step-matrix analysis (GCC's __float128, a 113-bit mantissa:

@@ -11,7 +11,7 @@ target_link_libraries(phasespace_fuzz_checks PUBLIC phasespace_scene phasespace_
                       PRIVATE phasespace_fuzz_base)
 
 if(PHASESPACE_FUZZ)
-  foreach(target scene set png manifest command)
+  foreach(target scene set png manifest command expression)
     add_executable(phasespace_${target}_fuzz ${target}_fuzz.cpp)
     target_link_libraries(phasespace_${target}_fuzz PRIVATE phasespace_fuzz_checks)
     target_link_options(phasespace_${target}_fuzz PRIVATE -fsanitize=fuzzer)

@@ -1,6 +1,7 @@
 #include "fuzz_checks.h"
 
 #include <algorithm>
+#include <cmath>
 #include <cstdint>
 #include <cstring>
 #include <set>
@@ -14,6 +15,8 @@
 #include "io/png.h"
 #include "scene/scene.h"
 #include "session/session_commands.h"
+#include "sim/expression.h"
+#include "sim/force.h"
 
 namespace phasespace::fuzz {
 namespace {
@@ -187,6 +190,53 @@ void check_commands(std::string_view text) {
         } catch (const InvalidInput& e) {
             check_message(e.what(), {""});
         }
+    }
+}
+
+namespace {
+
+/// a and b agree: both NaN, equal (infinities too), or within 1e-9 relative.
+bool same_value(double a, double b) {
+    if (std::isnan(a) || std::isnan(b)) return std::isnan(a) && std::isnan(b);
+    if (a == b) return true;
+    return std::fabs(a - b) <= 1e-9 * std::max(std::fabs(a), std::fabs(b));
+}
+
+}  // namespace
+
+void check_expression(std::string_view text) {
+    sim::ForcePtr law;
+    try {
+        law = sim::ForceLaw::make(std::string(text), {"a", "b"});
+    } catch (const sim::ExpressionError& e) {
+        if (e.column < 1 || e.column > text.size() + 1)
+            throw PropertyViolation("expression error column " + std::to_string(e.column) +
+                                    " outside 1.." + std::to_string(text.size() + 1));
+        if (std::string_view(e.what()).find('\n') != std::string_view::npos)
+            throw PropertyViolation("expression error of more than one line");
+        return;
+    }
+    if (law->preset() != sim::ForcePreset::expression) return;
+    const double qs[] = {-1.25, 0, 0.5}, vs[] = {0.75, -2, 0};
+    constexpr std::size_t n = 3;
+    const double m[n] = {1, 2, 0.5}, k[n] = {1, -3, 2}, c[n] = {0.1, 0, 1}, a[n] = {2, 0.5, -1},
+                 b[n] = {-0.5, 3, 1};
+    sim::ForceColumns cols{.m = m, .k = k, .c = c, .p = {a, b}};
+    const auto eval = law->evaluator();
+    eval->bind(cols, n);
+    double f[n], fq[n], fv[n];
+    eval->force(0.3, qs, vs, f);
+    eval->jacobian(0.3, qs, vs, fq, fv);
+    const sim::ExprPtr back =
+        sim::parse_expression(sim::muparser_text(*law->tree()), law->variables());
+    for (std::size_t i = 0; i < n; ++i) {
+        const std::vector<double> x = {0.3, qs[i], vs[i], m[i], k[i], c[i], a[i], b[i]};
+        const double tf = sim::evaluate(*law->tree(), x);
+        if (!same_value(f[i], tf) || !same_value(sim::evaluate(*back, x), tf))
+            throw PropertyViolation("muParser's force differs from the tree's");
+        if (!same_value(fq[i], sim::evaluate(*law->tree_dq(), x)) ||
+            !same_value(fv[i], sim::evaluate(*law->tree_dv(), x)))
+            throw PropertyViolation("muParser's derivative differs from the tree's");
     }
 }
 

@@ -76,6 +76,10 @@ TEST(FuzzRegressions, EveryKeptCommandInputIsHandledAsDocumented) {
     replay("command", [](const std::string& s) { check_commands(s); });
 }
 
+TEST(FuzzRegressions, EveryKeptExpressionInputStillPasses) {
+    replay("expression", [](const std::string& s) { check_expression(s); });
+}
+
 TEST(FuzzRegressions, EveryKeptManifestInputIsHandledAsDocumented) {
     replay("manifest", [](const std::string& s) { check_manifest(s); });
 }

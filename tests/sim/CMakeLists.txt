@@ -1,6 +1,7 @@
 phasespace_add_test(phasespace_sim_tests
   SOURCES
     butcher_test.cpp
+    force_test.cpp
     initial_conditions_test.cpp
     notes_schemes_test.cpp
     recording_test.cpp

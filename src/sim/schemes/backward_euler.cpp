@@ -33,7 +33,8 @@ const Scheme& backward_euler() {
          .force_evaluations = 1,
          .stages = 1,
          .damping = "implicit: v' = v + dt (-k q' - c v') / m, solved in closed form",
-         .color_slot = 3});
+         .color_slot = 3,
+         .method = force_method(ForceMethod::Kind::backward_euler)});
     return scheme;
 }
 

@@ -185,6 +185,13 @@ int butcher_order(const ButcherTableau& t) {
     return 4;
 }
 
+ForceMethod runge_kutta_method(const ButcherTableau& tableau) {
+    return {.kind = ForceMethod::Kind::runge_kutta,
+            .stages = tableau.stages,
+            .a = tableau.a,
+            .b = tableau.b};
+}
+
 std::unique_ptr<Scheme> make_explicit_runge_kutta(std::string name, std::string title,
                                                   const ButcherTableau& tableau, int color_slot) {
     const int order = butcher_order(tableau);
@@ -199,7 +206,8 @@ std::unique_ptr<Scheme> make_explicit_runge_kutta(std::string name, std::string 
                     .force_evaluations = tableau.stages,
                     .stages = tableau.stages,
                     .damping = "explicit: the force -k q - c v at every stage",
-                    .color_slot = color_slot};
+                    .color_slot = color_slot,
+                    .method = runge_kutta_method(tableau)};
     return make_kernel(tableau.stages, std::move(info), tableau);
 }
 

@@ -25,6 +25,9 @@ ButcherTableau parse_butcher_tableau(std::string_view spec);
 /// The order of accuracy (0 to 4) the tableau's order conditions give, up to 4.
 int butcher_order(const ButcherTableau& tableau);
 
+/// The general-force stepping of an explicit RK scheme with this tableau.
+ForceMethod runge_kutta_method(const ButcherTableau& tableau);
+
 /// An explicit Runge-Kutta scheme that steps with `tableau` (at most 16 stages), drawn in
 /// palette slot `color_slot` (-1: grey).
 std::unique_ptr<Scheme> make_explicit_runge_kutta(std::string name, std::string title,

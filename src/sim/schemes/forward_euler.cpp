@@ -1,6 +1,7 @@
 #include "sim/schemes/forward_euler.h"
 
 #include "sim/scheme_kernel.h"
+#include "sim/schemes/butcher.h"
 
 namespace phasespace::sim {
 namespace {
@@ -32,7 +33,8 @@ const Scheme& forward_euler() {
          .force_evaluations = 1,
          .stages = 1,
          .damping = "explicit: v' = v + dt (-k q - c v) / m, the force at the old state",
-         .color_slot = 0});
+         .color_slot = 0,
+         .method = runge_kutta_method(parse_butcher_tableau(":1"))});
     return scheme;
 }
 

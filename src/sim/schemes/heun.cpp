@@ -1,6 +1,7 @@
 #include "sim/schemes/heun.h"
 
 #include "sim/scheme_kernel.h"
+#include "sim/schemes/butcher.h"
 
 namespace phasespace::sim {
 namespace {
@@ -34,7 +35,8 @@ const Scheme& heun() {
          .force_evaluations = 2,
          .stages = 2,
          .damping = "explicit: the force -k q - c v at both stages",
-         .color_slot = 1});
+         .color_slot = 1,
+         .method = runge_kutta_method(parse_butcher_tableau("1:1/2,1/2"))});
     return scheme;
 }
 

@@ -37,7 +37,8 @@ const Scheme& implicit_midpoint() {
          .stages = 1,
          .damping =
              "implicit: the force -k q - c v at the midpoint (Y + Y') / 2, solved in closed form",
-         .color_slot = 7});
+         .color_slot = 7,
+         .method = force_method(ForceMethod::Kind::implicit_midpoint)});
     return scheme;
 }
 

@@ -1,6 +1,7 @@
 #include "sim/schemes/midpoint.h"
 
 #include "sim/scheme_kernel.h"
+#include "sim/schemes/butcher.h"
 
 namespace phasespace::sim {
 namespace {
@@ -34,7 +35,8 @@ const Scheme& midpoint() {
          .force_evaluations = 2,
          .stages = 2,
          .damping = "explicit: the force -k q - c v at both stages",
-         .color_slot = 8});
+         .color_slot = 8,
+         .method = runge_kutta_method(parse_butcher_tableau("1/2:0,1"))});
     return scheme;
 }
 

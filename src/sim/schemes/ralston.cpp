@@ -1,6 +1,7 @@
 #include "sim/schemes/ralston.h"
 
 #include "sim/scheme_kernel.h"
+#include "sim/schemes/butcher.h"
 
 namespace phasespace::sim {
 namespace {
@@ -34,7 +35,8 @@ const Scheme& ralston() {
          .force_evaluations = 2,
          .stages = 2,
          .damping = "explicit: the force -k q - c v at both stages",
-         .color_slot = 9});
+         .color_slot = 9,
+         .method = runge_kutta_method(parse_butcher_tableau("2/3:1/4,3/4"))});
     return scheme;
 }
 

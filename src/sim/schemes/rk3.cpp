@@ -1,6 +1,7 @@
 #include "sim/schemes/rk3.h"
 
 #include "sim/scheme_kernel.h"
+#include "sim/schemes/butcher.h"
 
 namespace phasespace::sim {
 namespace {
@@ -36,7 +37,8 @@ const Scheme& rk3() {
          .force_evaluations = 3,
          .stages = 3,
          .damping = "explicit: the force -k q - c v at all three stages",
-         .color_slot = 10});
+         .color_slot = 10,
+         .method = runge_kutta_method(parse_butcher_tableau("1/2;-1,2:1/6,2/3,1/6"))});
     return scheme;
 }
 

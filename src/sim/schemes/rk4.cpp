@@ -1,6 +1,7 @@
 #include "sim/schemes/rk4.h"
 
 #include "sim/scheme_kernel.h"
+#include "sim/schemes/butcher.h"
 
 namespace phasespace::sim {
 namespace {
@@ -38,7 +39,8 @@ const Scheme& rk4() {
          .force_evaluations = 4,
          .stages = 4,
          .damping = "explicit: the force -k q - c v at all four stages",
-         .color_slot = 2});
+         .color_slot = 2,
+         .method = runge_kutta_method(parse_butcher_tableau("1/2;0,1/2;0,0,1:1/6,1/3,1/3,1/6"))});
     return scheme;
 }
 

@@ -33,7 +33,8 @@ const Scheme& symplectic_euler() {
          .damping = "explicit in the kick: v' = v - dt (k q + c v) / m, then q' = q + dt v' (area "
                     "shrinks by 1 - dt c/m per step)",
          .color_slot = 4,
-         .modified_energy = ModifiedEnergy::minus_qv});
+         .modified_energy = ModifiedEnergy::minus_qv,
+         .method = force_method(ForceMethod::Kind::symplectic_euler)});
     return scheme;
 }
 

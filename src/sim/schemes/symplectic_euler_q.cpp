@@ -33,7 +33,8 @@ const Scheme& symplectic_euler_q() {
          .damping = "explicit in the kick: q' = q + dt v, then v' = v - dt (k q' + c v) / m (area "
                     "shrinks by 1 - dt c/m per step)",
          .color_slot = 5,
-         .modified_energy = ModifiedEnergy::plus_qv});
+         .modified_energy = ModifiedEnergy::plus_qv,
+         .method = force_method(ForceMethod::Kind::symplectic_euler_q)});
     return scheme;
 }
 

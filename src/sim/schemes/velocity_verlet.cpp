@@ -36,7 +36,8 @@ const Scheme& velocity_verlet() {
          .stages = 2,
          .damping = "first half kick implicit in c, second explicit: v_h = (v - h k q / m) / (1 + "
                     "h c/m), v' = v_h - h (k q' + c v_h) / m, h = dt/2 (symmetric)",
-         .color_slot = 6});
+         .color_slot = 6,
+         .method = force_method(ForceMethod::Kind::velocity_verlet)});
     return scheme;
 }
 

@@ -74,7 +74,8 @@ const Scheme& yoshida4() {
          .damping = "each half kick of each Verlet substep (weight w, h = w dt/2, w < 0 in the "
                     "middle) is the exact flow of v' = -(k q + c v)/m at fixed q: v' = e^(-h c/m) "
                     "v - (k/c) (1 - e^(-h c/m)) q; no pole for any c, symmetric, order 4",
-         .color_slot = 11});
+         .color_slot = 11,
+         .method = force_method(ForceMethod::Kind::yoshida4)});
     return scheme;
 }
 

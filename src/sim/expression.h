@@ -1,0 +1,68 @@
+#pragma once
+// Force-law expressions of t, q, v and named parameters: a small parser to an expression tree,
+// its symbolic derivatives, its evaluation, and a canonical text that muParser compiles for the
+// column kernels (sim/force.h). The grammar, loosest binding first:
+//   sum     = product (('+' | '-') product)*
+//   product = unary (('*' | '/') unary)*
+//   unary   = ('-' | '+') unary | power
+//   power   = atom ('^' unary)?            (right-associative: 2^3^2 = 2^9, -q^2 = -(q^2))
+//   atom    = number | name | name '(' sum ')' | '(' sum ')'
+// Functions: sin cos tan asin acos atan sinh cosh tanh exp log (natural) sqrt abs sign.
+// Constants: pi.
+
+#include <cstddef>
+#include <memory>
+#include <span>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "core/error.h"
+
+namespace phasespace::sim {
+
+/// The most characters an expression may have.
+inline constexpr std::size_t kMaxExpressionLength = 1000;
+
+/// An expression that does not parse: `column` is 1-based inside the expression text, the
+/// message one line without the place (callers add where the expression came from).
+class ExpressionError : public InvalidInput {
+  public:
+    ExpressionError(std::size_t col, const std::string& message)
+        : InvalidInput("column " + std::to_string(col) + " of the expression: " + message),
+          column(col),
+          detail(message) {}
+    std::size_t column;
+    std::string detail;
+};
+
+/// One node of an expression tree.
+struct Expr {
+    enum class Op { number, variable, add, sub, mul, div, pow, neg, call };
+    Op op = Op::number;
+    double value = 0;      ///< number
+    std::size_t slot = 0;  ///< variable: index into the variable names the parse was given
+    std::string name;      ///< variable or function name
+    std::shared_ptr<const Expr> a, b;
+};
+using ExprPtr = std::shared_ptr<const Expr>;
+
+/// Parses `text` over the variables `names` (their index is Expr::slot). Throws ExpressionError
+/// for syntax errors, unknown names (listing the allowed ones) and text over
+/// kMaxExpressionLength characters.
+ExprPtr parse_expression(std::string_view text, std::span<const std::string> names);
+
+/// The derivative of `e` with respect to variable `slot`, simplified (0 and 1 folded).
+ExprPtr differentiate(const ExprPtr& e, std::size_t slot);
+
+/// The value of `e` with variable i = vars[i].
+double evaluate(const Expr& e, std::span<const double> vars);
+
+/// Whether `e` reads variable `slot`.
+bool depends_on(const Expr& e, std::size_t slot);
+
+/// Fully parenthesised text muParser reads with the same meaning (numbers round-trip, `log`
+/// written `ln`).
+std::string muparser_text(const Expr& e);
+
+}  // namespace phasespace::sim
