@@ -118,7 +118,8 @@ LinearisedStep linearised_step(const sim::Scheme& scheme, double dt, double m, d
     (void)sim::advance_force_block(scheme.info().method, *eval, ms, 2, q, v, p, nullptr, nonfinite);
     LinearisedStep out;
     out.matrix << q[0], q[1], v[0], v[1];
-    const double tr = out.matrix.trace(), det = out.matrix.determinant();
+    const Eigen::Matrix2d& a = out.matrix;
+    const double tr = a(0, 0) + a(1, 1), det = a(0, 0) * a(1, 1) - a(0, 1) * a(1, 0);
     const std::complex<double> root = std::sqrt(std::complex<double>(tr * tr / 4 - det));
     out.spectral_radius = std::max(std::abs(tr / 2 + root), std::abs(tr / 2 - root));
     return out;

@@ -32,7 +32,8 @@ struct SchemesOptions {
 };
 
 /// Force evaluations per step of the general-force stepper ("1+2n": a predictor, then f and
-/// its derivatives per Newton iteration).
+/// its derivatives per Newton iteration; Verlet's second kick is a Newton solve when f depends
+/// on v, n = 0 otherwise).
 std::string general_evaluations(const sim::ForceMethod& m) {
     using K = sim::ForceMethod::Kind;
     switch (m.kind) {
@@ -42,15 +43,62 @@ std::string general_evaluations(const sim::ForceMethod& m) {
         case K::symplectic_euler_q:
             return "1";
         case K::velocity_verlet:
-            return "2";
+            return "2+2n";
         case K::yoshida4:
-            return "6";
+            return "6+6n";
         case K::backward_euler:
         case K::implicit_midpoint:
             break;
     }
     return "1+2n";
 }
+
+/// How the velocity enters a scheme family's step under a general force law.
+const char* force_entry(const sim::ForceMethod& m) {
+    using K = sim::ForceMethod::Kind;
+    switch (m.kind) {
+        case K::runge_kutta:
+            return "explicit: f(t + c_i dt, q_i, v_i) at every stage";
+        case K::symplectic_euler:
+            return "explicit kick at the old state: v' = v + dt f(t, q, v)/m, q' = q + dt v'";
+        case K::symplectic_euler_q:
+            return "drift first, kick with the old v: q' = q + dt v, v' = v + dt f(t + dt, q', "
+                   "v)/m";
+        case K::velocity_verlet:
+            return "first half kick explicit, second implicit in v (Newton): v_h = v + h f(t, q, "
+                   "v)/m, q' = q + dt v_h, v' = v_h + h f(t + dt, q', v')/m (h = dt/2; symmetric, "
+                   "order 2)";
+        case K::yoshida4:
+            return "three such Verlet substeps (weights w1, w0, w1; order 4)";
+        case K::backward_euler:
+            return "implicit: v' = v + dt f(t + dt, q + dt v', v')/m, Newton in v'";
+        case K::implicit_midpoint:
+            return "implicit: v' = v + dt f(t + dt/2, (q + q')/2, (v + v')/2)/m, Newton in v'";
+    }
+    return "";
+}
+
+/// A small signed quantity for the table: "0" when exactly zero, else 4 significant digits.
+std::string small_text(double x) {
+    if (x == 0) return "0";
+    char buf[32];
+    std::snprintf(buf, sizeof buf, "%+.4e", x);
+    return buf;
+}
+
+std::string optional_text(const std::optional<double>& x) {
+    if (!x) return "n/a";
+    char buf[32];
+    std::snprintf(buf, sizeof buf, "%+.6g", *x);
+    return buf;
+}
+
+nlohmann::ordered_json json_value(const std::optional<double>& x) {
+    if (!x || !std::isfinite(*x)) return nullptr;
+    return *x;
+}
+
+nlohmann::ordered_json json_value(double x) { return json_value(std::optional<double>(x)); }
 
 /// "[-5, 5]" from --window QMIN:QMAX.
 std::pair<double, double> parse_window(const std::string& w) {
@@ -173,52 +221,6 @@ int run_schemes_force(const SchemesOptions& o, const ForceChoice& force) {
     }
     return exit_code::ok;
 }
-
-/// How the velocity enters a scheme family's step under a general force law.
-const char* force_entry(const sim::ForceMethod& m) {
-    using K = sim::ForceMethod::Kind;
-    switch (m.kind) {
-        case K::runge_kutta:
-            return "explicit: f(t + c_i dt, q_i, v_i) at every stage";
-        case K::symplectic_euler:
-            return "explicit kick at the old state: v' = v + dt f(t, q, v)/m, q' = q + dt v'";
-        case K::symplectic_euler_q:
-            return "drift first, kick with the old v: q' = q + dt v, v' = v + dt f(t + dt, q', "
-                   "v)/m";
-        case K::velocity_verlet:
-            return "each half kick explicit in v: v_h = v + h f(t, q, v)/m, q' = q + dt v_h, v' = "
-                   "v_h + h f(t + dt, q', v_h)/m (h = dt/2; not symmetric when f depends on v)";
-        case K::yoshida4:
-            return "three Verlet substeps (weights w1, w0, w1), each half kick explicit in v";
-        case K::backward_euler:
-            return "implicit: v' = v + dt f(t + dt, q + dt v', v')/m, Newton in v'";
-        case K::implicit_midpoint:
-            return "implicit: v' = v + dt f(t + dt/2, (q + q')/2, (v + v')/2)/m, Newton in v'";
-    }
-    return "";
-}
-
-/// A small signed quantity for the table: "0" when exactly zero, else 4 significant digits.
-std::string small_text(double x) {
-    if (x == 0) return "0";
-    char buf[32];
-    std::snprintf(buf, sizeof buf, "%+.4e", x);
-    return buf;
-}
-
-std::string optional_text(const std::optional<double>& x) {
-    if (!x) return "n/a";
-    char buf[32];
-    std::snprintf(buf, sizeof buf, "%+.6g", *x);
-    return buf;
-}
-
-nlohmann::ordered_json json_value(const std::optional<double>& x) {
-    if (!x || !std::isfinite(*x)) return nullptr;
-    return *x;
-}
-
-nlohmann::ordered_json json_value(double x) { return json_value(std::optional<double>(x)); }
 
 int run_schemes(const SchemesOptions& o) {
     const ForceChoice force = parse_force_options(o.force, o.params);

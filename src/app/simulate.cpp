@@ -305,8 +305,8 @@ void add_simulate_command(CLI::App& app, int& status) {
                     "pendulum g and L, van-der-pol mu, morse D and a; F0 and Omega on a preset "
                     "add the drive F0 cos(Omega t)");
     cmd->add_option("--newton-tolerance", o->newton_tolerance,
-                    "Implicit schemes under a general force: Newton stops at |residual| <= "
-                    "tol max(1, |v'|) [m/s]")
+                    "Implicit schemes under a general force: Newton stops at |r| <= "
+                    "tol max(1, |v|, |v'|, |dt f/m|), r = v' - v - dt f/m [m/s]")
         ->capture_default_str();
     cmd->add_option("--newton-iterations", o->newton_iterations,
                     "Implicit schemes under a general force: Newton iterations per step before "

@@ -50,15 +50,13 @@ class Stepper {
                 for (std::size_t i = 0; i < n_; ++i) v[i] = v[i] + dt * s_.f[i];
                 break;
             case ForceMethod::Kind::velocity_verlet:
-                verlet(t, dt, q, v);
-                break;
+                return verlet(t, dt, step, q, v);
             case ForceMethod::Kind::yoshida4: {
                 const double cbrt2 = std::cbrt(2.0);
                 const double w1 = 1 / (2 - cbrt2), w0 = -cbrt2 * w1;
-                verlet(t, w1 * dt, q, v);
-                verlet(t + w1 * dt, w0 * dt, q, v);
-                verlet(t + (w1 + w0) * dt, w1 * dt, q, v);
-                break;
+                if (auto failed = verlet(t, w1 * dt, step, q, v)) return failed;
+                if (auto failed = verlet(t + w1 * dt, w0 * dt, step, q, v)) return failed;
+                return verlet(t + (w1 + w0) * dt, w1 * dt, step, q, v);
             }
             case ForceMethod::Kind::backward_euler:
                 return newton(t, step, q, v, false);
@@ -75,12 +73,53 @@ class Stepper {
         for (std::size_t i = 0; i < n_; ++i) a[i] = a[i] / m_[i];
     }
 
-    void verlet(double t, double h2, double* q, double* v) {
+    /// A Verlet step of size h2: half kick explicit at (t, q, v), drift, and the second half
+    /// kick v' = v_h + h a(t + h2, q', v') implicit in v' (its adjoint, so that the step is
+    /// symmetric and of order 2 when f depends on v; for f of q alone it is the explicit kick).
+    std::optional<NewtonFailureAt> verlet(double t, double h2, std::int64_t step, double* q,
+                                          double* v) {
         const double h = 0.5 * h2;
         accel(t, q, v, s_.f);
         for (std::size_t i = 0; i < n_; ++i) v[i] = v[i] + h * s_.f[i], q[i] = q[i] + h2 * v[i];
         accel(t + h2, q, v, s_.f);
-        for (std::size_t i = 0; i < n_; ++i) v[i] = v[i] + h * s_.f[i];
+        if (!p_.v_dependent) {
+            for (std::size_t i = 0; i < n_; ++i) v[i] = v[i] + h * s_.f[i];
+            return std::nullopt;
+        }
+        for (std::size_t i = 0; i < n_; ++i) {
+            s_.w[i] = v[i] + h * s_.f[i];
+            s_.done[i] = !(std::isfinite(q[i]) && std::isfinite(v[i]));
+        }
+        int it = 0;
+        for (;; ++it) {
+            eval_.force(t + h2, q, s_.w, s_.f);
+            bool all = true;
+            for (std::size_t i = 0; i < n_; ++i) {
+                if (s_.done[i]) continue;
+                const double kick = h * s_.f[i] / m_[i];
+                s_.r[i] = s_.w[i] - v[i] - kick;
+                const double scale =
+                    std::max({1.0, std::fabs(s_.w[i]), std::fabs(v[i]), std::fabs(kick)});
+                if (std::fabs(s_.r[i]) <= p_.newton_tolerance * scale) {
+                    s_.done[i] = true;
+                } else {
+                    all = false;
+                }
+            }
+            if (all || it >= p_.newton_iterations) break;
+            eval_.jacobian(t + h2, q, s_.w, s_.fq, s_.fv);
+            for (std::size_t i = 0; i < n_; ++i) {
+                if (!s_.done[i]) s_.w[i] = s_.w[i] - s_.r[i] / (1 - h * s_.fv[i] / m_[i]);
+            }
+        }
+        for (std::size_t i = 0; i < n_; ++i) {
+            if (!s_.done[i]) {
+                return NewtonFailureAt{
+                    .lane = i, .step = step + 1, .residual = std::fabs(s_.r[i]), .iterations = it};
+            }
+            if (std::isfinite(q[i]) && std::isfinite(v[i])) v[i] = s_.w[i];
+        }
+        return std::nullopt;
     }
 
     void runge_kutta(double t, double* q, double* v) {
@@ -140,8 +179,12 @@ class Stepper {
             bool all = true;
             for (std::size_t i = 0; i < n_; ++i) {
                 if (s_.done[i]) continue;
-                s_.r[i] = s_.w[i] - v[i] - dt * s_.f[i] / m_[i];
-                if (std::fabs(s_.r[i]) <= p_.newton_tolerance * std::max(1.0, std::fabs(s_.w[i]))) {
+                const double kick = dt * s_.f[i] / m_[i];
+                s_.r[i] = s_.w[i] - v[i] - kick;
+                // relative to the terms the residual is made of (their rounding is its floor)
+                const double scale =
+                    std::max({1.0, std::fabs(s_.w[i]), std::fabs(v[i]), std::fabs(kick)});
+                if (std::fabs(s_.r[i]) <= p_.newton_tolerance * scale) {
                     s_.done[i] = true;
                 } else {
                     all = false;

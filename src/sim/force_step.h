@@ -18,11 +18,15 @@ namespace phasespace::sim {
 
 /// One block's stepping request.
 struct ForceStepParams {
-    double dt = 0.01;                 ///< time step [s]
-    std::int64_t first_step = 0;      ///< steps taken before (t = first_step dt at the start)
-    std::int64_t steps = 0;           ///< steps to take
-    double newton_tolerance = 1e-12;  ///< |residual| <= tol max(1, |v'|) [m/s]
-    int newton_iterations = 50;       ///< Newton iterations at most per step
+    double dt = 0.01;             ///< time step [s]
+    std::int64_t first_step = 0;  ///< steps taken before (t = first_step dt at the start)
+    std::int64_t steps = 0;       ///< steps to take
+    /// Newton stops at |r| <= tol max(1, |v'|, |v|, |dt f / m|), r = v' - v - dt f / m [m/s]
+    double newton_tolerance = 1e-12;
+    int newton_iterations = 50;  ///< Newton iterations at most per step
+    /// f depends on v (the law's v-dependence or a damping c != 0 in the block): Verlet's
+    /// second half kick is then solved by Newton too
+    bool v_dependent = true;
 };
 
 /// Where Newton failed: the first failing lane of a block (lowest step, then lane).

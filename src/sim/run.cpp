@@ -194,9 +194,13 @@ RunResult run_general(const Scheme& scheme, Ensemble& ensemble, const RunParams&
                        .first_step = 0};
             }
             eval->bind(columns_at(ensemble, first), count);
+            ForceStepParams block = fp;
+            block.v_dependent = ensemble.force->depends_on_v() ||
+                                std::any_of(&ensemble.c[first], &ensemble.c[first] + count,
+                                            [](double c) { return c != 0; });
             const auto failed = advance_force_block(scheme.info().method, *eval, &ensemble.m[first],
                                                     count, &ensemble.q[first], &ensemble.v[first],
-                                                    fp, trajectory != nullptr ? &rec : nullptr,
+                                                    block, trajectory != nullptr ? &rec : nullptr,
                                                     &result.nonfinite_step[first], &params.stop);
             count_steps(count, params.steps);
             if (failed) failures[b] = Failure{first + failed->lane, *failed};

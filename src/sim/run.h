@@ -23,7 +23,8 @@ struct RunParams {
     /// once it asks to stop, the run stops within 256 steps; the ensemble, trajectory and
     /// result are then incomplete and only fit for discarding
     core::StopToken stop;
-    /// a general force law's implicit schemes: Newton stops at |residual| <= tol max(1, |v'|)
+    /// a general force law's implicit schemes: Newton stops at |residual| <= tol times the
+    /// largest of 1, |v|, |v'| and |dt f / m| [m/s] (sim/force_step.h)
     double newton_tolerance = 1e-12;
     int newton_iterations = 50;  ///< and fails (NumericalFailure, exit 1) after this many
     /// steps taken before this run (a resumed piece): a general force law's time starts at

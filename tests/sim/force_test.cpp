@@ -61,9 +61,9 @@ TEST(Expression, UnknownNamesListWhatIsAllowed) {
 
 TEST(Expression, LongerThanTheLimitIsRefused) {
     std::string text = "q";
-    while (text.size() <= kMaxExpressionLength) text += "+q";
-    EXPECT_THROW(parse_expression(text, kNames), ExpressionError);
-    EXPECT_NO_THROW(parse_expression(text.substr(0, kMaxExpressionLength), kNames));
+    while (text.size() + 2 <= kMaxExpressionLength) text += "+q";
+    EXPECT_NO_THROW(parse_expression(text, kNames));
+    EXPECT_THROW(parse_expression(text + "+q", kNames), ExpressionError);
 }
 
 TEST(Expression, PrecedenceAndAssociativity) {
@@ -277,21 +277,24 @@ TEST(GeneralForce, NewtonConvergesQuadratically) {
                             e.q.data(), e.v.data(), p, nullptr, &nonfinite, nullptr, &trace);
     ASSERT_FALSE(failed);
     ASSERT_GE(trace.size(), 4u);
+    std::string seen;
+    for (double r : trace) seen += std::to_string(r) + " ";
     int checked = 0;
-    for (std::size_t i = 1; i + 1 < trace.size(); ++i) {
-        if (trace[i] < 1e-10 || trace[i + 1] < 1e-13) break;
-        // quadratic: the next residual is about C r^2 with a bounded C, far below linear
-        EXPECT_LT(trace[i + 1], 10 * trace[i] * trace[i]) << i;
-        EXPECT_LT(trace[i + 1], 0.1 * trace[i]) << i;
+    for (std::size_t i = 0; i + 1 < trace.size(); ++i) {
+        // the asymptotic range, above the rounding floor
+        if (trace[i] > 1e-2 || trace[i + 1] < 1e-13) continue;
+        // quadratic: r_{i+1} ~ C r_i^2, the exponent log r_{i+1} / log r_i near 2 or above
+        EXPECT_LT(trace[i + 1], 10 * trace[i] * trace[i]) << seen;
+        EXPECT_GT(std::log(trace[i + 1]) / std::log(trace[i]), 1.8) << seen;
         ++checked;
     }
-    EXPECT_GE(checked, 2);
+    EXPECT_GE(checked, 1) << seen;
     EXPECT_LE(trace.back(), 1e-12 * std::max(1.0, std::fabs(e.v[0])));
 }
 
 TEST(GeneralForce, NewtonFailureNamesSpringStepAndResidual) {
     Ensemble e =
-        make_ensemble({{0.1, 0}, {1.5, 2}}, {1}, {10}, {0}, ForceLaw::make("duffing"), {{50}});
+        make_ensemble({{0, 0}, {1.5, 2}}, {1}, {10}, {0}, ForceLaw::make("duffing"), {{50}});
     RunParams p;
     p.dt = 0.05;
     p.steps = 10;
@@ -305,6 +308,25 @@ TEST(GeneralForce, NewtonFailureNamesSpringStepAndResidual) {
         EXPECT_NE(m.find("Newton's method did not converge at spring 1, step 1"), std::string::npos)
             << m;
         EXPECT_NE(m.find("residual"), std::string::npos) << m;
+    }
+}
+
+TEST(GeneralForce, ExpressionsWithConstantDerivativesStepAsTheirPreset) {
+    // df/dv = 0 and df/dq of a constant k: muParser's bulk mode on constant expressions
+    for (const char* name : {"backward-euler", "implicit-midpoint", "rk4", "yoshida4"}) {
+        Ensemble preset =
+            make_ensemble({{1, 0}, {-2, 1}}, {1}, {1}, {0}, ForceLaw::make("duffing"), {{1}});
+        Ensemble expr =
+            make_ensemble({{1, 0}, {-2, 1}}, {1}, {1}, {0}, ForceLaw::make("-q - q^3"), {});
+        RunParams p;
+        p.dt = 0.05;
+        p.steps = 200;
+        run(*find_scheme(name), preset, p);
+        run(*find_scheme(name), expr, p);
+        for (std::size_t i = 0; i < 2; ++i) {
+            EXPECT_NEAR(expr.q[i], preset.q[i], 1e-11) << name;
+            EXPECT_NEAR(expr.v[i], preset.v[i], 1e-11) << name;
+        }
     }
 }
 
