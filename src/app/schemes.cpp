@@ -206,7 +206,8 @@ int run_schemes_force(const SchemesOptions& o, const ForceChoice& force) {
                 format_number(q_max).c_str(), eqs.size());
     for (const analysis::Equilibrium& e : eqs) {
         std::printf("# q* = %.17g: %s (df/dq = %.6g, df/dv = %.6g); the step linearised there:\n",
-                    e.q, std::string(analysis::equilibrium_name(e.kind)).c_str(), e.fq, e.fv);
+                    e.q, std::string(analysis::equilibrium_name(e.kind)).c_str(), e.fq + 0.0,
+                    e.fv + 0.0);
         for (const sim::SchemePtr& s : schemes) {
             const analysis::LinearisedStep l = analysis::linearised_step(*s, o.dt, o.m, e.fq, e.fv);
             std::printf("  %-20s spectral radius %20.17g  radius - 1 %12s  %s\n",

@@ -189,9 +189,10 @@ class Parser {
         while (i_ < s_.size() &&
                (std::isalnum(static_cast<unsigned char>(s_[i_])) || s_[i_] == '_'))
             ++i_;
-        const std::string id(s_.substr(start, i_ - start));
+        std::string id(s_.substr(start, i_ - start));
         skip();
         if (i_ < s_.size() && s_[i_] == '(') {
+            if (id == "ln") id = "log";  // muParser's name, which muparser_text writes
             bool known = false;
             for (std::string_view f : kFunctions) known |= f == id;
             if (!known) {

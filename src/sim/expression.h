@@ -7,7 +7,7 @@
 //   unary   = ('-' | '+') unary | power
 //   power   = atom ('^' unary)?            (right-associative: 2^3^2 = 2^9, -q^2 = -(q^2))
 //   atom    = number | name | name '(' sum ')' | '(' sum ')'
-// Functions: sin cos tan asin acos atan sinh cosh tanh exp log (natural) sqrt abs sign.
+// Functions: sin cos tan asin acos atan sinh cosh tanh exp log (natural; ln too) sqrt abs sign.
 // Constants: pi.
 
 #include <cstddef>

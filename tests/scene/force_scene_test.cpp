@@ -32,13 +32,17 @@ TEST(SceneForce, AnExpressionWithSweptParametersBuildsEveryCombination) {
     ASSERT_TRUE(e.general_force());
     EXPECT_EQ(e.force->preset(), sim::ForcePreset::expression);
     ASSERT_EQ(e.p.size(), 3u);
-    EXPECT_EQ(e.p[0][0], 0.5);  // beta, then F0, then Omega fastest
-    EXPECT_EQ(e.p[2][0], 1);
-    EXPECT_EQ(e.p[2][1], 2);
-    EXPECT_EQ(e.p[0][2], 1);
+    // sorted by name (F0, Omega, beta), the last fastest
+    EXPECT_EQ(e.force->params()[2].name, "beta");
+    EXPECT_EQ(e.p[0][0], 0.3);
+    EXPECT_EQ(e.p[2][0], 0.5);
+    EXPECT_EQ(e.p[2][1], 1);
+    EXPECT_EQ(e.p[2][2], 2);
+    EXPECT_EQ(e.p[1][2], 1);
+    EXPECT_EQ(e.p[1][3], 2);
     EXPECT_EQ(e.k[0], -1);
     EXPECT_EQ(e.q[6], 2);
-    EXPECT_EQ(parse_scene(to_toml(s), "back.toml"), s);
+    EXPECT_EQ(parse_scene(to_toml(s), "s.toml"), s) << to_toml(s);
 }
 
 TEST(SceneForce, APresetWithADriveWritesBack) {
@@ -56,7 +60,7 @@ TEST(SceneForce, APresetWithADriveWritesBack) {
     EXPECT_TRUE(e.force->depends_on_t());
     EXPECT_EQ(run_params(s, 0.01).newton_iterations, 7);
     EXPECT_EQ(run_params(s, 0.01).newton_tolerance, 1e-10);
-    EXPECT_EQ(parse_scene(to_toml(s), "back.toml"), s);
+    EXPECT_EQ(parse_scene(to_toml(s), "s.toml"), s) << to_toml(s);
 }
 
 TEST(SceneForce, TheLinearModelWritesAsBefore) {
