@@ -72,13 +72,13 @@ def main():
         ("duffing+drive", ["--param", "F0=0.3", "--param", "Omega=1.2"]),
         ("expression -k*q - c*v - beta*q^3", ["--param", "beta=1"]),
     ]
-    n = N // 10
+    n, steps = max(N // 100, 64), STEPS * 100  # many steps: the stepping dominates
     for scheme in ["rk4", "symplectic-euler"]:
         base = None
         for name, extra in laws:
             force = name.split(" ", 1)[1] if name.startswith("expression") else name.split("+")[0]
-            s = simulate_seconds(["-s", scheme, "--force", force, "--c", "0.1"] + extra, n, STEPS)
-            rate = n * STEPS / s
+            s = simulate_seconds(["-s", scheme, "--force", force, "--c", "0.1"] + extra, n, steps)
+            rate = n * steps / s
             base = base or rate
             print(f"{scheme:18s} {name:36s} {rate / 1e6:9.1f} M spring-steps/s  {rate / base:6.1%}")
     print("# 2. RK4 on the Duffing ensemble, N springs, one core")

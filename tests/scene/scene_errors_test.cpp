@@ -274,7 +274,8 @@ TEST(SceneErrors, MessagesNameTheSource) {
 TEST(SceneErrors, ControlCharactersInKeysAndOverridesStayOnOneLine) {
     EXPECT_EQ(error_of("[sim]\n\"a\\nb\" = 1\n"),
               "x.toml:2:1: sim.a\\x0ab: unknown key (allowed in [sim]: schemes, dt, steps, "
-              "duration, every, threads, memory_budget, work_budget, output_budget)");
+              "duration, every, threads, memory_budget, work_budget, output_budget, "
+              "newton_tolerance, newton_iterations)");
     EXPECT_EQ(error_of("", {"figure.width=a\nb"}),
               "--set figure.width=a\\x0ab: figure.width: expected an integer, got a string");
 }
@@ -313,7 +314,8 @@ TEST(SceneBadFiles, UnknownKey) {
     EXPECT_EQ(file_error_of("bad/scenes/unknown_key.toml"),
               path +
                   ":3:1: sim.step: unknown key (allowed in [sim]: schemes, dt, steps, "
-                  "duration, every, threads, memory_budget, work_budget, output_budget)");
+                  "duration, every, threads, memory_budget, work_budget, output_budget, "
+                  "newton_tolerance, newton_iterations)");
 }
 
 TEST(SceneBadFiles, BinaryGarbageIsASyntaxErrorOnOneLine) {
@@ -343,7 +345,8 @@ TEST(SceneErrors, LongKeysAreCutInMessages) {
     EXPECT_EQ(error_of("[sim]\n" + key + " = 1\n"),
               "x.toml:2:1: sim." + std::string(48, 'k') +
                   "... (200 characters): unknown key (allowed in [sim]: schemes, dt, steps, "
-                  "duration, every, threads, memory_budget, work_budget, output_budget)");
+                  "duration, every, threads, memory_budget, work_budget, output_budget, "
+                  "newton_tolerance, newton_iterations)");
     EXPECT_EQ(error_of(key + " = 1\n"),
               "x.toml:1:1: " + std::string(48, 'k') +
                   "... (200 characters): unknown key (allowed at the top level: [figure], "

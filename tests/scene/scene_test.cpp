@@ -322,7 +322,8 @@ TEST(SceneOverrides, BadOverridesSayWhichOne) {
               "--set panel.3.kind=energy: panel has 1 entries; index 3 is past the end");
     EXPECT_EQ(test::error_of("", {"sim.stepz=10"}),
               "--set sim.stepz=10: sim.stepz: unknown key (allowed in [sim]: schemes, dt, steps, "
-              "duration, every, threads, memory_budget, work_budget, output_budget)");
+              "duration, every, threads, memory_budget, work_budget, output_budget, "
+              "newton_tolerance, newton_iterations)");
     // the file's own errors keep their place
     EXPECT_EQ(test::error_of("[sim]\nsteps = 10\n", {"sim.duration=2"}),
               "x.toml:1:1: sim: steps and duration contradict each other; give one of them");
