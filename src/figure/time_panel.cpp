@@ -137,11 +137,11 @@ plot::Panel time_panel(const PanelInstance& in, const std::vector<sim::BatchRun>
                 (n > 1 ? " (all " + std::to_string(n) + " springs)" : std::string());
             if (energy && e.general_force() && !e.force->conservative()) {
                 if (p.notes.empty()) {
-                    p.notes.push_back({"no conserved energy: the force depends on " +
-                                           std::string(e.force->depends_on_v() ? "v" : "t"),
-                                       {0.5, 0.5},
+                    // f depends on v or t (ForceLaw::conservative)
+                    p.notes.push_back({"no conserved energy",
+                                       {0.03, 0.5},
                                        false,
-                                       text::HAlign::center,
+                                       text::HAlign::left,
                                        text::VAlign::middle,
                                        std::nullopt,
                                        0});
