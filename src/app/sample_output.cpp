@@ -7,8 +7,11 @@
 #include <cstring>
 #include <filesystem>
 #include <fstream>
+#include <limits>
+#include <optional>
 
 #include "analysis/energy.h"
+#include "analysis/force_analysis.h"
 #include "core/check.h"
 #include "core/error.h"
 #include "core/format.h"
@@ -36,14 +39,21 @@ const std::vector<io::NpyField>& npy_fields() {
     return fields;
 }
 
-/// The energy of a sample, counting an overflow (energy not finite where q and v are).
-double counted_energy(double m, double k, double q, double v, std::size_t spring, std::int64_t step,
-                      EnergyOverflow& o) {
-    const double energy = analysis::energy(m, k, q, v);
+/// The energy of spring `i` of `e` at (q, v), counting an overflow (energy not finite where q
+/// and v are); none under a force law that conserves no energy (it depends on v or t).
+std::optional<double> counted_energy(const sim::Ensemble& e, std::size_t i, double q, double v,
+                                     std::size_t spring, std::int64_t step, EnergyOverflow& o) {
+    if (e.general_force()) return analysis::spring_energy(e, i, q, v);
+    const double energy = analysis::energy(e.m[i], e.k[i], q, v);
     if (!std::isfinite(energy) && std::isfinite(q) && std::isfinite(v)) {
         if (o.rows++ == 0) o.spring = spring, o.step = step;
     }
     return energy;
+}
+
+/// The energy as NPY and HDF5 store it: NaN where the law conserves none.
+double stored_energy(const std::optional<double>& e) {
+    return e ? *e : std::numeric_limits<double>::quiet_NaN();
 }
 
 io::AtomicFile open_output(const std::string& output) {
@@ -81,9 +91,10 @@ class CsvSink final : public SampleSink {
                 field(traj.t(s));
                 field(q);
                 field(v);
-                buf_.append(
-                    num, format_number(num, counted_energy(params.m[i], params.k[i], q, v, spring,
-                                                           traj.step(s), overflow)));
+                // empty where the law conserves no energy
+                const std::optional<double> e =
+                    counted_energy(params, i, q, v, spring, traj.step(s), overflow);
+                if (e) buf_.append(num, format_number(num, *e));
                 buf_.push_back('\n');
                 if (buf_.size() > (1 << 16) - 512) {
                     out_.write(buf_);
@@ -125,8 +136,8 @@ class NpySink final : public SampleSink {
             for (std::size_t s = 0; s < traj.samples(); ++s) {
                 const std::int64_t step = traj.step(s);
                 const double t = traj.t(s), q = traj.q(i, s), v = traj.v(i, s);
-                const double e = counted_energy(params.m[i], params.k[i], q, v,
-                                                static_cast<std::size_t>(spring), step, overflow);
+                const double e = stored_energy(counted_energy(
+                    params, i, q, v, static_cast<std::size_t>(spring), step, overflow));
                 std::memcpy(record + 48, &step, 8);
                 std::memcpy(record + 56, &t, 8);
                 std::memcpy(record + 64, &q, 8);
@@ -180,9 +191,9 @@ class Hdf5Sink final : public SampleSink {
         }
         for (std::size_t i = 0; i < n; ++i)
             for (std::size_t s = 0; s < samples; ++s)
-                e_[i * samples + s] = counted_energy(
-                    params.m[i], params.k[i], q_[i * samples + s], v_[i * samples + s],
-                    spec_.first_spring + first + i, traj.step(s), overflow);
+                e_[i * samples + s] = stored_energy(
+                    counted_energy(params, i, q_[i * samples + s], v_[i * samples + s],
+                                   spec_.first_spring + first + i, traj.step(s), overflow));
         out_.write_block(run, first, n, q_.data(), v_.data(), e_.data());
     }
     void commit() override { out_.commit(); }

@@ -3,11 +3,14 @@
 #include <cstdint>
 #include <iostream>
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
 #include "analysis/energy.h"
+#include "analysis/force_analysis.h"
 #include "app/commands.h"
+#include "app/force_options.h"
 #include "app/options.h"
 #include "app/sample_output.h"
 #include "app/simulate.h"
@@ -83,6 +86,19 @@ Budgets parse_budgets(const SimulateOptions& o) {
 /// The most bytes a CSV row takes: the scheme name and seven numbers of at most 24 characters.
 constexpr double kCsvRowBytes = 32 + 7 * 25;
 
+/// Springs [begin, end) of `e` with their force law and parameter columns.
+sim::Ensemble springs_of(const sim::Ensemble& e, std::size_t begin, std::size_t end) {
+    sim::Ensemble out;
+    out.reserve(end - begin);
+    for (std::size_t i = begin; i < end; ++i) out.add(e.q[i], e.v[i], e.m[i], e.k[i], e.c[i]);
+    out.force = e.force;
+    for (const std::vector<double>& column : e.p) {
+        out.p.emplace_back(column.begin() + static_cast<std::ptrdiff_t>(begin),
+                           column.begin() + static_cast<std::ptrdiff_t>(end));
+    }
+    return out;
+}
+
 }  // namespace
 
 int run_simulate(const SimulateOptions& o) {
@@ -103,11 +119,18 @@ int run_simulate(const SimulateOptions& o) {
     params.threads = o.threads;
     const Budgets budgets = parse_budgets(o);
     params.memory_budget = budgets.memory;
+    params.newton_tolerance = o.newton_tolerance;
+    params.newton_iterations = o.newton_iterations;
+    const ForceChoice force = parse_force_options(o.force, o.params);
     for (double dt : dts) {
         params.dt = dt;
         try {
             sim::validate(params);
-        } catch (const InvalidInput& e) {
+        } catch (const sim::InvalidRunParams& e) {
+            if (e.param == sim::RunParam::newton) {
+                throw InvalidInput(std::string("--newton-tolerance/--newton-iterations: ") +
+                                   e.what());
+            }
             throw InvalidInput(flag_text("--dt", o.dt) + e.what());
         }
     }
@@ -119,6 +142,14 @@ int run_simulate(const SimulateOptions& o) {
     const auto values = [&](const char* flag, const std::string& text, const char* name,
                             bool positive) {
         std::vector<double> xs = sim::parse_parameter_values(text, flag, most);
+        // a general force law takes any finite k (a double well has k < 0)
+        if (force.law && std::string_view(flag) == "--k") {
+            for (const double x : xs) {
+                if (!std::isfinite(x))
+                    throw InvalidInput(flag_text(flag, text) + name + " must be finite");
+            }
+            return xs;
+        }
         for (const double x : xs) {
             if (!std::isfinite(x) || (positive ? !(x > 0) : !(x >= 0))) {
                 throw InvalidInput(flag_text(flag, text) + name + " = " + format_number(x) +
@@ -134,14 +165,13 @@ int run_simulate(const SimulateOptions& o) {
     // scene's [initial] table
     const auto states =
         sim::parse_initial_conditions(o.ensemble, {o.q0, o.v0}, ms.front(), ks.front(), most);
-    const sim::Ensemble whole = sim::make_ensemble(states, ms, ks, cs, params.memory_budget);
+    const sim::Ensemble whole =
+        sim::make_ensemble(states, ms, ks, cs, force.law, force.columns, params.memory_budget);
     sim::validate(whole);
+    sim::check_initial_force(whole);
     // the springs of this run (a shard's slice: each spring has the values of the whole run)
     const SpringSlice slice = parse_spring_slice(o.springs, whole.size());
-    sim::Ensemble initial;
-    initial.reserve(slice.end - slice.begin);
-    for (std::size_t i = slice.begin; i < slice.end; ++i)
-        initial.add(whole.q[i], whole.v[i], whole.m[i], whole.k[i], whole.c[i]);
+    const sim::Ensemble initial = springs_of(whole, slice.begin, slice.end);
     // the runs are stepped and written a block of springs at a time
     const std::size_t samples =
         static_cast<std::size_t>(sim::Trajectory::sample_count(params.steps, params.every));
@@ -198,11 +228,8 @@ int run_simulate(const SimulateOptions& o) {
         sim::RunResult result;
         EnergyOverflow overflow;
         for (std::size_t first = 0; first < initial.size(); first += block) {
-            sim::Ensemble e;
-            const std::size_t end = std::min(first + block, initial.size());
-            e.reserve(end - first);
-            for (std::size_t i = first; i < end; ++i)
-                e.add(initial.q[i], initial.v[i], initial.m[i], initial.k[i], initial.c[i]);
+            const sim::Ensemble e =
+                springs_of(initial, first, std::min(first + block, initial.size()));
             const sim::RunResult r = sim::run(scheme, e, params, &traj);
             result.nonfinite_step.insert(result.nonfinite_step.end(), r.nonfinite_step.begin(),
                                          r.nonfinite_step.end());
@@ -265,6 +292,24 @@ void add_simulate_command(CLI::App& app, int& status) {
                     "header, so that the shards of one run concatenate to the whole; "
                     "`phasespace merge` joins any shards");
     cmd->add_flag("--no-header", o->no_header, "CSV: no header line");
+    cmd->add_option("--force", o->force,
+                    "Force law m q'' = f(t, q, v): linear, duffing, pendulum, van-der-pol, morse, "
+                    "or an expression of t, q, v, m, k, c and --param names, e.g. "
+                    "'-k*q - c*v - beta*q^3 + F0*cos(Omega*t)'; the energy column is empty for "
+                    "a law that depends on v or t")
+        ->capture_default_str();
+    cmd->add_option("--param", o->params,
+                    "A force parameter NAME=VALUES (values as --k; repeatable): duffing beta, "
+                    "pendulum g and L, van-der-pol mu, morse D and a; F0 and Omega on a preset "
+                    "add the drive F0 cos(Omega t)");
+    cmd->add_option("--newton-tolerance", o->newton_tolerance,
+                    "Implicit schemes under a general force: Newton stops at |r| <= "
+                    "tol max(1, |v|, |v'|, |dt f/m|), r = v' - v - dt f/m [m/s]")
+        ->capture_default_str();
+    cmd->add_option("--newton-iterations", o->newton_iterations,
+                    "Implicit schemes under a general force: Newton iterations per step before "
+                    "the run fails with exit code 1")
+        ->capture_default_str();
     cmd->callback([o, &status] { status = run_simulate(*o); });
 }
 

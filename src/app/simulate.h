@@ -23,6 +23,10 @@ struct SimulateOptions {
     std::string format;   ///< csv, npy or hdf5; "" = by the extension of `output`
     std::string springs;  ///< "A:B": a shard of the ensemble; "" = all
     bool no_header = false;
+    std::string force = "linear";     ///< --force: a preset or an expression
+    std::vector<std::string> params;  ///< --param NAME=VALUES
+    double newton_tolerance = 1e-12;  ///< --newton-tolerance
+    int newton_iterations = 50;       ///< --newton-iterations
 };
 
 /// Runs `simulate`; returns the exit code, throws on errors.

@@ -23,7 +23,7 @@ if(PHASESPACE_FUZZ)
   target_link_options(phasespace_request_fuzz PRIVATE -fsanitize=fuzzer)
   set_target_properties(phasespace_request_fuzz PROPERTIES
                         RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/bin)
-  foreach(target scene set png manifest command)
+  foreach(target scene set png manifest command expression)
     add_executable(phasespace_${target}_fuzz ${target}_fuzz.cpp)
     target_link_libraries(phasespace_${target}_fuzz PRIVATE phasespace_fuzz_checks)
     target_link_options(phasespace_${target}_fuzz PRIVATE -fsanitize=fuzzer)
