@@ -228,8 +228,7 @@ int run_simulate(const SimulateOptions& o) {
         sim::RunResult result;
         EnergyOverflow overflow;
         for (std::size_t first = 0; first < initial.size(); first += block) {
-            const sim::Ensemble e =
-                springs_of(initial, first, std::min(first + block, initial.size()));
+            sim::Ensemble e = springs_of(initial, first, std::min(first + block, initial.size()));
             const sim::RunResult r = sim::run(scheme, e, params, &traj);
             result.nonfinite_step.insert(result.nonfinite_step.end(), r.nonfinite_step.begin(),
                                          r.nonfinite_step.end());
