@@ -72,7 +72,8 @@ find tests/data -type f \( -name '*.txt' -o -name '*.jsonl' \) -not -path "$regr
 grep -hE '^\s*(set|step|run|render|animate|save|show|help|reset|quit|\{)' assets/docs/*.md >"$seeds/command/docs.txt" || true
 # force expressions: every `force = "..."` of the scenes and docs, one a file
 grep -hoE 'force = "[^"]*"' assets/scenes/*.toml assets/docs/*.md tests/data -r 2>/dev/null |
-  sed -e 's/^force = "//' -e 's/"$//' | sort -u | awk -v d="$seeds/expression" '{ print > (d "/" NR ".txt") }'
+  sed -e 's/^force = "//' -e 's/"$//' | sort -u |
+  awk -v d="$seeds/expression" '{ f = d "/" NR ".txt"; printf "%s", $0 > f; close(f) }' || true
 for t in scene set png manifest command request expression; do
   if [ -d "$regressions/$t" ]; then cp -r "$regressions/$t/." "$seeds/$t/"; fi
 done

@@ -6,6 +6,8 @@
 #include <cstdio>
 #include <numbers>
 
+#include "core/text.h"
+
 namespace phasespace::sim {
 namespace {
 
@@ -79,14 +81,15 @@ ExprPtr pow(ExprPtr a, ExprPtr b) {
 
 class Parser {
   public:
-    Parser(std::string_view text, std::span<const std::string> names) : s_(text), names_(names) {}
+    Parser(std::string_view text, std::span<const std::string> names, std::size_t max_length)
+        : s_(text), names_(names), max_length_(max_length) {}
 
     ExprPtr parse() {
-        if (s_.size() > kMaxExpressionLength) {
-            throw ExpressionError(kMaxExpressionLength + 1,
-                                  "the expression has " + std::to_string(s_.size()) +
-                                      " characters, over the limit of " +
-                                      std::to_string(kMaxExpressionLength));
+        if (s_.size() > max_length_) {
+            throw ExpressionError(max_length_ + 1, "the expression has " +
+                                                       std::to_string(s_.size()) +
+                                                       " characters, over the limit of " +
+                                                       std::to_string(max_length_));
         }
         skip();
         if (i_ == s_.size()) fail("the expression is empty");
@@ -97,8 +100,9 @@ class Parser {
     }
 
   private:
+    /// One line whatever the expression holds: a control character it quotes is written \xNN.
     [[noreturn]] void fail(const std::string& message) const {
-        throw ExpressionError(i_ + 1, message);
+        throw ExpressionError(i_ + 1, one_line(message));
     }
     void skip() {
         while (i_ < s_.size() && (s_[i_] == ' ' || s_[i_] == '\t')) ++i_;
@@ -230,6 +234,7 @@ class Parser {
 
     std::string_view s_;
     std::span<const std::string> names_;
+    std::size_t max_length_;
     std::size_t i_ = 0;
 };
 
@@ -270,8 +275,9 @@ double apply(const std::string& f, double x) {
 
 }  // namespace
 
-ExprPtr parse_expression(std::string_view text, std::span<const std::string> names) {
-    return Parser(text, names).parse();
+ExprPtr parse_expression(std::string_view text, std::span<const std::string> names,
+                         std::size_t max_length) {
+    return Parser(text, names, max_length).parse();
 }
 
 ExprPtr differentiate(const ExprPtr& e, std::size_t slot) {

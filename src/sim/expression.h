@@ -49,8 +49,10 @@ using ExprPtr = std::shared_ptr<const Expr>;
 
 /// Parses `text` over the variables `names` (their index is Expr::slot). Throws ExpressionError
 /// for syntax errors, unknown names (listing the allowed ones) and text over
-/// kMaxExpressionLength characters.
-ExprPtr parse_expression(std::string_view text, std::span<const std::string> names);
+/// `max_length` characters (kMaxExpressionLength for what a user writes; muparser_text's longer
+/// fully parenthesised form parses back with a larger one).
+ExprPtr parse_expression(std::string_view text, std::span<const std::string> names,
+                         std::size_t max_length = kMaxExpressionLength);
 
 /// The derivative of `e` with respect to variable `slot`, simplified (0 and 1 folded).
 ExprPtr differentiate(const ExprPtr& e, std::size_t slot);

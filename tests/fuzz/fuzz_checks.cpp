@@ -227,8 +227,9 @@ void check_expression(std::string_view text) {
     double f[n], fq[n], fv[n];
     eval->force(0.3, qs, vs, f);
     eval->jacobian(0.3, qs, vs, fq, fv);
-    const sim::ExprPtr back =
-        sim::parse_expression(sim::muparser_text(*law->tree()), law->variables());
+    // the parenthesised text may be longer than a user's expression may be
+    const std::string text_back = sim::muparser_text(*law->tree());
+    const sim::ExprPtr back = sim::parse_expression(text_back, law->variables(), text_back.size());
     for (std::size_t i = 0; i < n; ++i) {
         const std::vector<double> x = {0.3, qs[i], vs[i], m[i], k[i], c[i], a[i], b[i]};
         const double tf = sim::evaluate(*law->tree(), x);
