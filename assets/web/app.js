@@ -62,6 +62,15 @@ function figureSize() {
     return { width: w, height: h };
   }
   const box = $('figure');
+  const c = state.controls;
+  if (c && c.width > 0 && c.height > 0) {
+    // the scene's own layout (its width and height in logical px) scaled to the pane, so that
+    // titles and labels keep the room the scene gives them
+    const f = Math.min(box.clientWidth / c.width, box.clientHeight / c.height);
+    const scale = Math.max(0.25, Math.floor(f * 1000) / 1000);  // figure.scale >= 0.25
+    return { width: c.width, height: c.height, scale,
+             cssWidth: Math.round(c.width * scale), cssHeight: Math.round(c.height * scale) };
+  }
   return { width: Math.max(160, Math.floor(box.clientWidth)),
            height: Math.max(120, Math.floor(box.clientHeight)) };
 }
@@ -87,7 +96,7 @@ async function pump() {
   const seq = ++state.seq;
   const size = figureSize();
   const body = { client: state.client, seq, width: size.width, height: size.height,
-                 scale: window.devicePixelRatio || 1 };
+                 scale: (size.scale || 1) * (window.devicePixelRatio || 1) };
   if (p.text !== undefined) body.text = p.text;
   if (Object.keys(p.set).length) body.set = p.set;
   try {
@@ -98,8 +107,8 @@ async function pump() {
       const img = $('image');
       img.src = url;
       await img.decode();
-      img.style.width = size.width + 'px';
-      img.style.height = size.height + 'px';
+      img.style.width = (size.cssWidth || size.width) + 'px';
+      img.style.height = (size.cssHeight || size.height) + 'px';
       if (state.objectUrl) URL.revokeObjectURL(state.objectUrl);
       state.objectUrl = url;
       const ms = performance.now() - since;
@@ -110,7 +119,7 @@ async function pump() {
       const timing = Object.fromEntries((res.headers.get('Server-Timing') || '').split(',')
         .map((e) => /(\w+);dur=([\d.]+)/.exec(e)).filter(Boolean).map((m) => [m[1], Number(m[2])]));
       window.phasespace.timings.push(timing);
-      status(`${size.width}×${size.height} in ${ms.toFixed(0)} ms` +
+      status(`${img.naturalWidth}×${img.naturalHeight} in ${ms.toFixed(0)} ms` +
              (timing.render !== undefined ? ` (render ${timing.render.toFixed(0)}, PNG ${timing.encode.toFixed(0)} ms)` : ''));
       showError('');
       if (p.text !== undefined) await refreshControls();

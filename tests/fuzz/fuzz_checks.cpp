@@ -227,13 +227,21 @@ void check_expression(std::string_view text) {
     double f[n], fq[n], fv[n];
     eval->force(0.3, qs, vs, f);
     eval->jacobian(0.3, qs, vs, fq, fv);
-    // the parenthesised text may be longer than a user's expression may be
+    // the parenthesised text may be longer than a user's expression may be, and nest deeper
+    // (the limits are for what a user writes): only the nesting limit may refuse it
     const std::string text_back = sim::muparser_text(*law->tree());
-    const sim::ExprPtr back = sim::parse_expression(text_back, law->variables(), text_back.size());
+    sim::ExprPtr back;
+    try {
+        back = sim::parse_expression(text_back, law->variables(), text_back.size());
+    } catch (const sim::ExpressionError& e) {
+        if (std::string_view(e.what()).find("nested deeper than") == std::string_view::npos)
+            throw PropertyViolation(std::string("muParser's text does not parse back: ") +
+                                    e.what());
+    }
     for (std::size_t i = 0; i < n; ++i) {
         const std::vector<double> x = {0.3, qs[i], vs[i], m[i], k[i], c[i], a[i], b[i]};
         const double tf = sim::evaluate(*law->tree(), x);
-        if (!same_value(f[i], tf) || !same_value(sim::evaluate(*back, x), tf))
+        if (!same_value(f[i], tf) || (back && !same_value(sim::evaluate(*back, x), tf)))
             throw PropertyViolation("muParser's force differs from the tree's");
         if (!same_value(fq[i], sim::evaluate(*law->tree_dq(), x)) ||
             !same_value(fv[i], sim::evaluate(*law->tree_dv(), x)))
