@@ -6,6 +6,11 @@ find_package(nlohmann_json 3.10 REQUIRED)
 phasespace_add_test(phasespace_server_tests
   SOURCES server_test.cpp
   LIBRARIES phasespace_server PkgConfig::HTTPLIB nlohmann_json::nlohmann_json)
+# GCC 12 at -O2 with the sanitizers reports a false -Wmaybe-uninitialized inside libstdc++'s
+# <regex> (std::function in regex_automaton.h), which httplib.h includes: not this code.
+if(PHASESPACE_SANITIZE AND CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
+  target_compile_options(phasespace_server_tests PRIVATE -Wno-maybe-uninitialized)
+endif()
 
 # The page in headless chromium (skipped, saying so, without chromium). puppeteer-core comes
 # from npm into build/puppeteer (scripts/test.sh, .ci/run) or $PUPPETEER_DIR.
