@@ -220,6 +220,10 @@ double peak_rss(const std::vector<std::string>& args, const std::filesystem::pat
 }
 
 TEST(SampleFiles, RunsAreStreamedABlockOfSpringsAtATime) {
+#if defined(__SANITIZE_ADDRESS__)
+    GTEST_SKIP() << "AddressSanitizer keeps freed memory in quarantine (256 MB by default), so "
+                    "a peak RSS measures its quarantine; the Release build runs this test";
+#endif
     const auto dir = test::scratch_dir("samples-stream");
     // 10 000 springs x 1001 samples: the whole trajectory would take 160 MB; one block of
     // 512 springs takes 8 MB
