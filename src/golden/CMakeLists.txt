@@ -7,6 +7,7 @@ add_library(phasespace_golden STATIC
   merge.cpp
   report.cpp
   run.cpp
+  side_file.cpp
 )
 phasespace_include_root(phasespace_golden golden)
 find_package(nlohmann_json 3.10 REQUIRED)

@@ -4,11 +4,10 @@
 #include <cctype>
 #include <set>
 
-#include "core/bounded_read.h"
 #include "core/sha256.h"
 #include "golden/manifest.h"
+#include "golden/side_file.h"
 #include "io/atomic_file.h"
-#include "toml/guard.h"
 #include "toml/include.h"
 #include "toml/text.h"
 
@@ -30,11 +29,6 @@ std::string key_part(std::string_view text) {
     }
     while (!out.empty() && out.back() == '-') out.pop_back();
     return out;
-}
-
-std::string where(const fs::path& path, const toml::source_region& r) {
-    return path.string() + ":" + std::to_string(r.begin.line) + ":" +
-           std::to_string(r.begin.column);
 }
 
 }  // namespace
@@ -70,19 +64,9 @@ std::string pixel_sha256(const io::Image& image) {
 }
 
 Hashes read_hashes(const fs::path& path) {
-    std::error_code ec;
-    if (!fs::exists(path, ec)) return {};
-    const std::string text = read_bounded(path, InputKind::manifest);
-    if (const std::optional<tomlio::TomlHazard> h = tomlio::find_toml_hazard(text)) {
-        throw ManifestError(path.string() + ":" + std::to_string(h->line) + ":" +
-                            std::to_string(h->column) + ": " + h->what);
-    }
-    toml::table root;
-    try {
-        root = toml::parse(text, std::string_view(path.string()));
-    } catch (const toml::parse_error& e) {
-        throw ManifestError(where(path, e.source()) + ": " + std::string(e.description()));
-    }
+    const std::optional<toml::table> file = read_side_file(path);
+    if (!file) return {};
+    const toml::table& root = *file;
     Hashes out;
     const toml::node* hashes = root.get("hashes");
     if (!hashes) return out;

@@ -1,6 +1,5 @@
 // fingerprint.toml: one table per case, [case.NAME] with the fingerprint's fields.
 #include "golden/fingerprint.h"
-#include "core/bounded_read.h"
 
 #include <fstream>
 #include <optional>
@@ -8,8 +7,8 @@
 #include <string>
 
 #include "golden/manifest.h"
+#include "golden/side_file.h"
 #include "io/atomic_file.h"
-#include "toml/guard.h"
 #include "toml/include.h"
 #include "toml/text.h"
 
@@ -25,11 +24,6 @@ constexpr Field kFields[] = {{"phasespace", &Fingerprint::phasespace},
                              {"gl_renderer", &Fingerprint::gl_renderer},
                              {"gl_version", &Fingerprint::gl_version},
                              {"glsl", &Fingerprint::glsl}};
-
-std::string where(const std::filesystem::path& path, const toml::source_region& r) {
-    return path.string() + ":" + std::to_string(r.begin.line) + ":" +
-           std::to_string(r.begin.column);
-}
 
 }  // namespace
 
@@ -48,19 +42,9 @@ std::vector<std::string> fingerprint_differences(const Fingerprint& stored,
 }
 
 Fingerprints read_fingerprints(const std::filesystem::path& path) {
-    std::error_code ec;
-    if (!std::filesystem::exists(path, ec)) return {};
-    const std::string text = read_bounded(path, InputKind::manifest);
-    if (const std::optional<tomlio::TomlHazard> h = tomlio::find_toml_hazard(text)) {
-        throw ManifestError(path.string() + ":" + std::to_string(h->line) + ":" +
-                            std::to_string(h->column) + ": " + h->what);
-    }
-    toml::table root;
-    try {
-        root = toml::parse(text, std::string_view(path.string()));
-    } catch (const toml::parse_error& e) {
-        throw ManifestError(where(path, e.source()) + ": " + std::string(e.description()));
-    }
+    const std::optional<toml::table> file = read_side_file(path);
+    if (!file) return {};
+    const toml::table& root = *file;
     Fingerprints out;
     const toml::node* cases = root.get("case");
     if (!cases) return out;
