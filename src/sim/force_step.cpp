@@ -68,6 +68,26 @@ class Stepper {
 
   private:
     /// a = f / m at (t, q, v) into `a`.
+    /// Newton's residuals r = w - v - h f / m of the lanes not done (f at the current w), each
+    /// lane done once |r| <= tol max(1, |w|, |v|, |h f/m|): relative to the terms r is made of,
+    /// whose rounding is its floor. Whether every lane is done.
+    bool residuals(const double* v, double h) {
+        bool all = true;
+        for (std::size_t i = 0; i < n_; ++i) {
+            if (s_.done[i]) continue;
+            const double kick = h * s_.f[i] / m_[i];
+            s_.r[i] = s_.w[i] - v[i] - kick;
+            const double scale =
+                std::max({1.0, std::fabs(s_.w[i]), std::fabs(v[i]), std::fabs(kick)});
+            if (std::fabs(s_.r[i]) <= p_.newton_tolerance * scale) {
+                s_.done[i] = true;
+            } else {
+                all = false;
+            }
+        }
+        return all;
+    }
+
     void accel(double t, const double* q, const double* v, double* a) {
         eval_.force(t, q, v, a);
         for (std::size_t i = 0; i < n_; ++i) a[i] = a[i] / m_[i];
@@ -93,19 +113,7 @@ class Stepper {
         int it = 0;
         for (;; ++it) {
             eval_.force(t + h2, q, s_.w, s_.f);
-            bool all = true;
-            for (std::size_t i = 0; i < n_; ++i) {
-                if (s_.done[i]) continue;
-                const double kick = h * s_.f[i] / m_[i];
-                s_.r[i] = s_.w[i] - v[i] - kick;
-                const double scale =
-                    std::max({1.0, std::fabs(s_.w[i]), std::fabs(v[i]), std::fabs(kick)});
-                if (std::fabs(s_.r[i]) <= p_.newton_tolerance * scale) {
-                    s_.done[i] = true;
-                } else {
-                    all = false;
-                }
-            }
+            const bool all = residuals(v, h);
             if (all || it >= p_.newton_iterations) break;
             eval_.jacobian(t + h2, q, s_.w, s_.fq, s_.fv);
             for (std::size_t i = 0; i < n_; ++i) {
@@ -176,20 +184,7 @@ class Stepper {
         for (;; ++it) {
             for (std::size_t i = 0; i < n_; ++i) stage(i);
             eval_.force(te, s_.qs, s_.vs, s_.f);
-            bool all = true;
-            for (std::size_t i = 0; i < n_; ++i) {
-                if (s_.done[i]) continue;
-                const double kick = dt * s_.f[i] / m_[i];
-                s_.r[i] = s_.w[i] - v[i] - kick;
-                // relative to the terms the residual is made of (their rounding is its floor)
-                const double scale =
-                    std::max({1.0, std::fabs(s_.w[i]), std::fabs(v[i]), std::fabs(kick)});
-                if (std::fabs(s_.r[i]) <= p_.newton_tolerance * scale) {
-                    s_.done[i] = true;
-                } else {
-                    all = false;
-                }
-            }
+            const bool all = residuals(v, dt);
             if (trace_ != nullptr && step == 0 && n_ > 0) trace_->push_back(std::fabs(s_.r[0]));
             if (all || it >= p_.newton_iterations) break;
             eval_.jacobian(te, s_.qs, s_.vs, s_.fq, s_.fv);
