@@ -150,9 +150,8 @@ int run_animate(const AnimateOptions& o) {
 }  // namespace
 
 void add_animate_command(CLI::App& app, int& status) {
-    auto o = std::make_shared<AnimateOptions>();
-    CLI::App* cmd = app.add_subcommand(
-        "animate",
+    const auto [cmd, o] = add_command<AnimateOptions>(
+        app, status, run_animate, "animate",
         "Animate a scene: PNG frames, an animated GIF, or MP4/WebM through ffmpeg. Exit codes "
         "(the table of every command, see phasespace --help): 0 done, 2 bad usage or scene, 3 "
         "unreadable input, 4 unwritable output, 5 environment failure (GL, shaders, ffmpeg), "
@@ -180,7 +179,6 @@ void add_animate_command(CLI::App& app, int& status) {
     add_asset_flags(*cmd, o->assets);
     add_budget_option(*cmd, o->budgets);
     add_backend_option(*cmd, o->backend);
-    cmd->callback([o, &status] { status = run_animate(*o); });
 }
 
 }  // namespace phasespace::app

@@ -97,12 +97,11 @@ int run_demo(const DemoOptions& o) {
 }  // namespace
 
 void add_demo_command(CLI::App& app, int& status) {
-    auto o = std::make_shared<DemoOptions>();
-    CLI::App* cmd = app.add_subcommand(
-        "demo", "Run the main job: render the lecture figure set into the output folder");
+    const auto [cmd, o] = add_command<DemoOptions>(
+        app, status, run_demo, "demo",
+        "Run the main job: render the lecture figure set into the output folder");
     cmd->add_option("--output,-o", o->output, "Folder to write into")->capture_default_str();
     add_backend_option(*cmd, o->backend);
-    cmd->callback([o, &status] { status = run_demo(*o); });
 }
 
 }  // namespace phasespace::app

@@ -134,8 +134,9 @@ class CaseImages {
   public:
     /// Loads the --font now: one that cannot be read is the run's error, not every case's.
     CaseImages(render::Backend backend, const figure::RenderOverrides& overrides,
-               const fs::path& manifest_dir)
+               const fs::path& manifest_dir, std::vector<std::string> budget_sets)
         : renderer_(backend, overrides),
+          budget_sets_(std::move(budget_sets)),
           shader_dir_(overrides.shader_dir.empty() ? fs::path()
                                                    : fs::absolute(overrides.shader_dir)),
           dir_(manifest_dir.empty() ? fs::path(".") : manifest_dir) {}
@@ -146,8 +147,10 @@ class CaseImages {
 
   private:
     std::vector<std::byte> scene_image(const golden::Case& c) {
-        if (!c.frame) return io::encode_png(renderer_.render(scene::load_scene(c.scene, c.sets)));
-        const scene::Scene s = animation::animation_scene(scene::load_scene(c.scene, c.sets));
+        std::vector<std::string> sets = c.sets;
+        sets.insert(sets.end(), budget_sets_.begin(), budget_sets_.end());
+        if (!c.frame) return io::encode_png(renderer_.render(scene::load_scene(c.scene, sets)));
+        const scene::Scene s = animation::animation_scene(scene::load_scene(c.scene, sets));
         const animation::FramePlan plan = animation::plan_frames(s);
         if (*c.frame > plan.frames) {
             throw InvalidInput(c.where + ": frame " + std::to_string(*c.frame) + ": " +
@@ -236,7 +239,8 @@ class CaseImages {
     }
 
     figure::SceneRenderer renderer_;
-    fs::path shader_dir_;  ///< absolute: the commands run in the manifest's folder
+    std::vector<std::string> budget_sets_;  ///< --budget, as sim.*_budget overrides
+    fs::path shader_dir_;                   ///< absolute: the commands run in the manifest's folder
     fs::path dir_;
     std::unique_ptr<TempDir> temp_;
 };
@@ -252,6 +256,7 @@ struct GoldenCli {
     bool json = false;
     std::string baseline_set;
     AssetFlags assets;
+    std::vector<std::string> budgets;
     render::Backend backend = render::Backend::auto_;
 };
 
@@ -265,7 +270,9 @@ int run_golden(const GoldenCli& o) {
     params.update = *update;
     const golden::Manifest manifest = golden::load_manifest(o.manifest);
     (void)golden::select_cases(manifest, o.filters);  // a filter that selects nothing: usage error
-    CaseImages images(o.backend, render_overrides(o.assets), manifest.dir);
+    std::vector<std::string> budget_sets;
+    append_budget_overrides(o.budgets, budget_sets);
+    CaseImages images(o.backend, render_overrides(o.assets), manifest.dir, budget_sets);
     const char* ci = std::getenv("CI");
     params.ci = ci && *ci;
     params.report_dir = o.report;
@@ -295,7 +302,7 @@ int run_golden(const GoldenCli& o) {
     if (!o.annotations.empty() && o.annotations != "github") {
         usage_error("--annotations '" + o.annotations + "' is not one of github");
     }
-    const core::StopSignals stop({.restart = true, .second_signal_ends = false});
+    const core::StopSignals stop({.restart = true, .second_signal_ends = true});
     g_stop = stop.token();
     params.stop = stop.token();
     params.fingerprint = current_fingerprint(o.backend);
@@ -369,6 +376,7 @@ int parse_and_run(std::vector<std::string> args) {
                     "github: print GitHub Actions ::error/::warning lines for failed and flaky "
                     "cases");
     add_asset_flags(*run, o.assets);
+    add_budget_option(*run, o.budgets);
     add_backend_option(*run, o.backend);
     CLI::App* prune = cli.add_subcommand(
         "prune",

@@ -19,7 +19,7 @@ struct InfoOptions {
 };
 
 /// Creates a canvas with the options, renders one frame to prove it works, prints the facts.
-void run_info(const InfoOptions& options) {
+int run_info(const InfoOptions& options) {
     // $PHASESPACE_SHADER_DIR checked as every rendering command checks it: the same line, code 3
     (void)render_overrides(AssetFlags{});
     render::RenderParams params;
@@ -46,21 +46,17 @@ void run_info(const InfoOptions& options) {
               << "samples        " << canvas.samples() << "\n"
               << "shaders        "
               << (shaders.dir().empty() ? std::string("embedded") : shaders.dir().string()) << "\n";
+    return exit_code::ok;
 }
 }  // namespace
 
 void add_info_command(CLI::App& app, int& status) {
-    auto options = std::make_shared<InfoOptions>();
-    CLI::App* command = app.add_subcommand(
-        "info",
+    const auto [command, options] = add_command<InfoOptions>(
+        app, status, run_info, "info",
         "Print the GL backend, version, renderer and limits: the fingerprint that bug "
         "reports and golden images need");
     add_backend_option(*command, options->backend);
     add_samples_option(*command, options->samples);
-    command->callback([options, &status] {
-        run_info(*options);
-        status = exit_code::ok;
-    });
 }
 
 }  // namespace phasespace::app

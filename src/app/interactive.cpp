@@ -22,6 +22,7 @@
 #include "app/render_options.h"
 #include "core/bounded_read.h"
 #include "core/error.h"
+#include "core/message.h"
 #include "core/stop.h"
 #include "embedded/scenes.h"
 #include "io/atomic_file.h"
@@ -228,7 +229,7 @@ int run_interactive(const InteractiveOptions& o) {
                 reply = session::execute(session, session::parse_json_command(line));
             } catch (const Error& e) {
                 reply.ok = false;
-                reply.error = e.what();
+                reply.error = core::bounded_line(e.what());
             }
             std::cout << session::reply_json(reply, session) << std::endl;
         } else {
@@ -256,9 +257,8 @@ int run_interactive(const InteractiveOptions& o) {
 }  // namespace
 
 void add_interactive_command(CLI::App& app, int& status) {
-    auto o = std::make_shared<InteractiveOptions>();
-    CLI::App* cmd = app.add_subcommand(
-        "interactive",
+    const auto [cmd, o] = add_command<InteractiveOptions>(
+        app, status, run_interactive, "interactive",
         "Explore a scene live: set keys, step, run, show, render, animate, save; one command "
         "per line on stdin (help lists them), the preview PNG rewritten after every change. "
         "Exit codes (the table of every command, see phasespace --help): 0 at the end of input "
@@ -276,7 +276,6 @@ void add_interactive_command(CLI::App& app, int& status) {
     add_asset_flags(*cmd, o->assets);
     add_budget_option(*cmd, o->budgets);
     add_backend_option(*cmd, o->backend);
-    cmd->callback([o, &status] { status = run_interactive(*o); });
 }
 
 }  // namespace phasespace::app

@@ -3,6 +3,7 @@
 
 #include <algorithm>
 #include <cerrno>
+#include <cstdio>
 #include <cstring>
 #include <exception>
 #include <iostream>
@@ -16,36 +17,10 @@
 #include "core/bounded_read.h"
 #include "core/error.h"
 #include "core/malloc_tuning.h"
+#include "core/message.h"
 #include "core/streams.h"
 
 namespace {
-
-/// `text` as one bounded line: line breaks and other control characters become spaces, a run of
-/// more than 256 characters without a blank (a 100 MB scene line, a 4 MB tableau quoted by a
-/// message) is cut to its first 96 and its length, and the whole line to 4096 characters. Every
-/// error line of every command goes through here.
-std::string one_line(std::string text) {
-    std::replace_if(
-        text.begin(), text.end(),
-        [](char c) { return static_cast<unsigned char>(c) < 0x20 || c == 0x7f; }, ' ');
-    constexpr std::size_t kLongestRun = 256, kKept = 96, kLongestLine = 4096;
-    std::string out;
-    std::size_t at = 0;
-    while (at < text.size() && out.size() < kLongestLine) {
-        const std::size_t blank = text.find(' ', at);
-        const std::size_t end = blank == std::string::npos ? text.size() : blank;
-        if (end - at > kLongestRun) {
-            out.append(text, at, kKept);
-            out += "... (" + std::to_string(end - at) + " characters)";
-        } else {
-            out.append(text, at, end - at);
-        }
-        if (blank != std::string::npos) out += ' ';
-        at = end + 1;
-    }
-    if (out.size() > kLongestLine) out.resize(kLongestLine), out += "...";
-    return out;
-}
 
 /// std::cout's buffer: writes to fd 1 and keeps the errno of the first failed write, so that
 /// a closed pipe or a full device on stdout is reported with its reason at exit (and a stdout
@@ -137,7 +112,7 @@ int main(int argc, char** argv) {
             names += names.empty() ? "" : ", ";
             names += sub->get_name();
         }
-        std::string shown = one_line(argv[1]);
+        std::string shown = core::bounded_line(argv[1]);
         if (shown.size() > 64) shown = shown.substr(0, 64) + "...";
         std::cerr << "phasespace: unknown command '" << shown << "' (commands: " << names
                   << "; see --help)\n";
@@ -148,27 +123,35 @@ int main(int argc, char** argv) {
     } catch (const CLI::Success& e) {
         return cli.exit(e);  // --help, --help-all, --version
     } catch (const CLI::ParseError& e) {
-        std::cerr << "phasespace: " << one_line(e.what()) << " (see --help)\n";
+        std::cerr << "phasespace: " << core::bounded_line(e.what()) << " (see --help)\n";
         return exit_code::usage;
     } catch (const Error& e) {
-        std::cerr << "phasespace: error: " << one_line(e.what()) << "\n";
+        std::cerr << "phasespace: error: " << core::bounded_line(e.what()) << "\n";
         return e.exit_code();
     } catch (const std::bad_alloc&) {
-        std::cerr << "phasespace: error: out of memory\n";
+        const std::string asked = core::named_request();
+        std::cerr << "phasespace: error: out of memory"
+                  << (asked.empty() ? "" : " for " + core::bounded_line(asked)) << "\n";
         return exit_code::failure;
     } catch (const std::exception& e) {
         // an exception no layer turned into an Error: still one line and the environment's code
-        std::cerr << "phasespace: error: " << one_line(e.what()) << "\n";
+        std::cerr << "phasespace: error: " << core::bounded_line(e.what()) << "\n";
         return exit_code::failure;
     } catch (...) {
         std::cerr << "phasespace: error: unexpected exception\n";
         return exit_code::failure;
     }
     // what went to stdout (a path, a report) must have arrived: a closed pipe is an error
+    // (and what went through C's stdio: printf tables)
     std::cout.flush();
-    if (stdout_buffer->error() != 0) {
+    int error = stdout_buffer->error();
+    errno = 0;
+    if (std::fflush(stdout) != 0 || std::ferror(stdout)) {
+        if (error == 0) error = errno != 0 ? errno : EIO;
+    }
+    if (error != 0) {
         std::cerr << "phasespace: error: cannot write '-' (standard output): "
-                  << std::strerror(stdout_buffer->error()) << "\n";
+                  << std::strerror(error) << "\n";
         return exit_code::unwritable;
     }
     return status;

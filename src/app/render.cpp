@@ -156,9 +156,8 @@ int run_render(const RenderOptions& o) {
 }  // namespace
 
 void add_render_command(CLI::App& app, int& status) {
-    auto o = std::make_shared<RenderOptions>();
-    CLI::App* cmd = app.add_subcommand(
-        "render",
+    const auto [cmd, o] = add_command<RenderOptions>(
+        app, status, run_render, "render",
         "Render scene files to PNG, PDF or SVG figures (by -o's extension, --format or the "
         "scene's figure.format; several scenes and -o FILE.pdf: one page per scene). Exit codes "
         "(the table of every command, see "
@@ -185,7 +184,6 @@ void add_render_command(CLI::App& app, int& status) {
                   "Render, then render again whenever a scene file (or the --font file, or a "
                   "shader in --shader-dir) changes, until SIGINT or SIGTERM (exit code 0)");
     add_backend_option(*cmd, o->backend);
-    cmd->callback([o, &status] { status = run_render(*o); });
 }
 
 }  // namespace phasespace::app

@@ -18,6 +18,7 @@
 #include <span>
 #include <utility>
 
+#include "core/message.h"
 #include "figure/scene_figure.h"
 #include "io/atomic_file.h"
 #include "io/png.h"
@@ -181,8 +182,8 @@ int watch_scenes(const WatchParams& params, figure::SceneRenderer& renderer,
 
     const bool single = params.scenes.size() == 1;
     const auto error_line = [&](const std::string& what) {
-        std::cerr << "phasespace: " << clock_text() << " error: " << params.message(what)
-                  << std::endl;
+        std::cerr << "phasespace: " << clock_text()
+                  << " error: " << core::bounded_line(params.message(what)) << std::endl;
     };
     // Renders the scenes in `which` (kAssets: re-read the font and shaders, then all scenes).
     const auto render = [&](std::set<std::size_t> which) {

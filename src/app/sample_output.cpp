@@ -216,11 +216,19 @@ std::vector<Block> csv_blocks(const std::string& file, bool& header) {
     std::ifstream in(file, std::ios::binary);
     if (!in) throw ReadError(std::string("'") + file + "': cannot be read");
     std::vector<Block> blocks;
-    std::string line;
     std::uint64_t at = 0;
     header = false;
     std::size_t line_no = 0;
-    while (std::getline(in, line)) {
+    // a row of simulate's CSV is far shorter than this: a longer line is not one (and a file
+    // without line breaks is not read to its end first)
+    char row[4096];
+    while (in.getline(row, sizeof row) || in.gcount() == sizeof row - 1) {
+        if (in.fail()) {
+            throw ReadError(file + ":" + std::to_string(line_no + 1) +
+                            ": not a row of phasespace simulate's CSV (longer than " +
+                            std::to_string(sizeof row - 1) + " bytes)");
+        }
+        const std::string line(row, static_cast<std::size_t>(in.gcount()) - (in.eof() ? 0 : 1));
         const std::uint64_t begin = at;
         at += line.size() + 1;
         ++line_no;

@@ -295,9 +295,8 @@ int run_schemes(const SchemesOptions& o) {
 }  // namespace
 
 void add_schemes_command(CLI::App& app, int& status) {
-    auto o = std::make_shared<SchemesOptions>();
-    CLI::App* cmd = app.add_subcommand(
-        "schemes",
+    const auto [cmd, o] = add_command<SchemesOptions>(
+        app, status, run_schemes, "schemes",
         "List the schemes: order, explicit/implicit, symplectic, force evaluations, and at the "
         "given spring and dt the step matrix M's det M - 1 and spectral radius - 1 (computed in "
         "extended precision without cancellation), the period error T_num / T_exact - 1 "
@@ -329,7 +328,6 @@ void add_schemes_command(CLI::App& app, int& status) {
         ->capture_default_str();
     cmd->add_flag("--explain", o->explain,
                   "After the table, say how the damping term enters each scheme's step");
-    cmd->callback([o, &status] { status = run_schemes(*o); });
 }
 
 }  // namespace phasespace::app

@@ -108,9 +108,8 @@ int run_serve(const ServeFlags& f) {
 }  // namespace
 
 void add_serve_command(CLI::App& app, int& status) {
-    auto f = std::make_shared<ServeFlags>();
-    CLI::App* cmd = app.add_subcommand(
-        "serve",
+    const auto [cmd, f] = add_command<ServeFlags>(
+        app, status, run_serve, "serve",
         "Serve the renderer as a local web page: sliders for dt, m, k, c, q0, v0 and the "
         "duration, scheme toggles, the scene's TOML in an editor, PNG and scene downloads. "
         "Prints one URL with an access token; every request needs it (then a cookie). Binds "
@@ -133,7 +132,6 @@ void add_serve_command(CLI::App& app, int& status) {
     add_asset_flags(*cmd, f->assets);
     add_budget_option(*cmd, f->budgets);
     add_backend_option(*cmd, f->backend);
-    cmd->callback([f, &status] { status = run_serve(*f); });
 }
 
 }  // namespace phasespace::app

@@ -16,6 +16,8 @@
 #include "app/simulate.h"
 #include "core/error.h"
 #include "core/format.h"
+#include "core/message.h"
+#include "core/stop.h"
 #include "core/text.h"
 #include "io/atomic_file.h"
 #include "sim/initial_conditions.h"
@@ -163,8 +165,13 @@ int run_simulate(const SimulateOptions& o) {
     const std::vector<double> cs = values("--c", o.c, "damping c", false);
     // a ring's or disk's velocity radius defaults to R sqrt(k/m) of the first spring, as in a
     // scene's [initial] table
+    core::name_request("the initial states of --ensemble " + o.ensemble);
     const auto states =
         sim::parse_initial_conditions(o.ensemble, {o.q0, o.v0}, ms.front(), ks.front(), most);
+    const std::size_t springs = std::max({states.size(), ms.size(), ks.size(), cs.size()});
+    core::name_request("an ensemble of " + std::to_string(springs) + " springs (about " +
+                       format_bytes(sim::ensemble_bytes(static_cast<double>(springs))) +
+                       ") from --ensemble " + o.ensemble);
     const sim::Ensemble whole =
         sim::make_ensemble(states, ms, ks, cs, force.law, force.columns, params.memory_budget);
     sim::validate(whole);
@@ -183,6 +190,9 @@ int run_simulate(const SimulateOptions& o) {
                            "; record every n-th step (--every), or use fewer steps or springs, "
                            "or raise the budget (--memory-budget)");
     }
+    core::name_request("the runs of " + std::to_string(initial.size()) + " springs, " +
+                       std::to_string(block) + " at a time with " + std::to_string(samples) +
+                       " samples each");
     const double work = static_cast<double>(initial.size()) * static_cast<double>(params.steps) *
                         static_cast<double>(schemes.size() * dts.size());
     if (work > budgets.work) {
@@ -220,7 +230,11 @@ int run_simulate(const SimulateOptions& o) {
     spec.layout.springs = initial.size();
     spec.first_spring = slice.begin;
     spec.header = slice.begin == 0 && !o.no_header;
+    // SIGINT/SIGTERM: a run stops within 256 steps; the uncommitted file is discarded
+    const core::StopSignals stop;
+    params.stop = stop.token();
     const std::unique_ptr<SampleSink> sink = make_sample_sink(format, o.output, spec, initial);
+    const std::string stopped = "the samples were not all written (a file output is not left)";
     sim::Trajectory traj;  // reused across blocks and runs
     for (std::size_t run = 0; run < spec.layout.runs(); ++run) {
         const sim::Scheme& scheme = *schemes[run / dts.size()];
@@ -230,6 +244,7 @@ int run_simulate(const SimulateOptions& o) {
         for (std::size_t first = 0; first < initial.size(); first += block) {
             sim::Ensemble e = springs_of(initial, first, std::min(first + block, initial.size()));
             const sim::RunResult r = sim::run(scheme, e, params, &traj);
+            stop.check(stopped);
             result.nonfinite_step.insert(result.nonfinite_step.end(), r.nonfinite_step.begin(),
                                          r.nonfinite_step.end());
             sink->write_block(run, first, e, traj, overflow);
@@ -242,11 +257,10 @@ int run_simulate(const SimulateOptions& o) {
 }
 
 void add_simulate_command(CLI::App& app, int& status) {
-    auto o = std::make_shared<SimulateOptions>();
-    CLI::App* cmd =
-        app.add_subcommand("simulate",
-                           "Step springs under one or more schemes and write the samples as CSV "
-                           "(scheme,dt,spring,step,t,q,v,energy)");
+    const auto [cmd, o] = add_command<SimulateOptions>(
+        app, status, run_simulate, "simulate",
+        "Step springs under one or more schemes and write the samples as CSV "
+        "(scheme,dt,spring,step,t,q,v,energy)");
     cmd->add_option("--scheme,-s", o->schemes,
                     "Scheme name(s), comma-separated, 'lecture' (the notes' five) or 'all'")
         ->capture_default_str();
@@ -309,7 +323,6 @@ void add_simulate_command(CLI::App& app, int& status) {
                     "Implicit schemes under a general force: Newton iterations per step before "
                     "the run fails with exit code 1")
         ->capture_default_str();
-    cmd->callback([o, &status] { status = run_simulate(*o); });
 }
 
 }  // namespace phasespace::app

@@ -1,4 +1,4 @@
-add_library(phasespace_core STATIC bounded_read.cpp parallel.cpp process.cpp sha256.cpp stop.cpp
+add_library(phasespace_core STATIC bounded_read.cpp message.cpp parallel.cpp process.cpp sha256.cpp stop.cpp
                                    streams.cpp)
 phasespace_include_root(phasespace_core core)
 target_compile_definitions(phasespace_core PUBLIC PHASESPACE_VERSION="${PROJECT_VERSION}")

@@ -100,6 +100,12 @@ Child::Child(const SpawnOptions& o) : group_(o.own_process_group) {
     // -1 on kernels before 5.3: await() then waits in short steps (glibc 2.36's <sys/pidfd.h>
     // lacks extern "C", hence the system call)
     pidfd_ = static_cast<int>(::syscall(SYS_pidfd_open, pid_, 0));
+    register_child(group_ ? -pid_ : pid_);
+}
+
+void Child::reaped() {
+    unregister_child(group_ ? -pid_ : pid_);
+    pid_ = -1;
 }
 
 Child::~Child() {
@@ -121,7 +127,7 @@ bool Child::await(double seconds, const StopToken& stop) {
     while (true) {
         const pid_t r = ::waitpid(pid_, &status_, WNOHANG);
         if (r == pid_) {
-            pid_ = -1;
+            reaped();
             return true;
         }
         if (r < 0 && errno != EINTR)
@@ -163,7 +169,7 @@ ChildExit Child::terminate(double grace_seconds) {
         signal_group(SIGKILL);
         while (::waitpid(pid_, &status_, 0) < 0 && errno == EINTR) {
         }
-        pid_ = -1;
+        reaped();
     }
     if (group_) ::kill(-pid, SIGKILL);  // what is left of its group
     if (WIFSIGNALED(status_)) return {ChildExit::How::signaled, WTERMSIG(status_)};

@@ -60,6 +60,8 @@ class Child {
     /// when the child was reaped into `status_`.
     bool await(double seconds, const StopToken& stop);
     void signal_group(int sig) const;
+    /// Forgets the pid (and its registration for the second signal) once it is reaped.
+    void reaped();
 
     pid_t pid_ = -1;
     int pidfd_ = -1;

@@ -3,6 +3,8 @@
 // layers below poll the StopToken it hands out between units of work and end early, so that
 // nothing partial is left under a final name. The command then exits 128 + the signal.
 
+#include <sys/types.h>
+
 #include <csignal>
 #include <string>
 
@@ -52,8 +54,9 @@ class StopSignals {
         /// System calls the signal interrupts resume (SA_RESTART); without it a blocking read
         /// or poll returns at once with EINTR.
         bool restart = false;
-        /// A second signal has the default effect (the process ends at once), for work that
-        /// does not look at the token (SA_RESETHAND).
+        /// A second signal kills the registered children (register_child) and then has the
+        /// default effect: the process ends at once, also in work that does not look at the
+        /// token.
         bool second_signal_ends = true;
     };
     StopSignals() : StopSignals(Options{}) {}
@@ -76,6 +79,12 @@ class StopSignals {
   private:
     Options options_;
 };
+
+/// Records a running child for the second signal to kill: `target` is what kill() takes (the
+/// pid, or minus the process group). At most 16 at a time; more are not recorded.
+void register_child(pid_t target);
+/// Forgets a child recorded by register_child (it has been reaped).
+void unregister_child(pid_t target);
 
 /// "SIGINT", "SIGTERM", else "signal N".
 std::string signal_name(int signal);

@@ -7,6 +7,7 @@
 
 #include "core/error.h"
 #include "core/format.h"
+#include "core/message.h"
 #include "core/text.h"
 #include "scene/parse_impl.h"
 #include "sim/ensemble.h"
@@ -85,8 +86,9 @@ Cost estimate_cost(const Scene& s, Request request) {
         p.repeat = Repeat::scheme;
         panels.push_back(p);
     }
-    double series = 0;
-    for (const Panel& p : panels) {
+    double series = 0, heaviest = 0;
+    for (std::size_t index = 0; index < panels.size(); ++index) {
+        const Panel& p = panels[index];
         const double ns =
             static_cast<double>(p.schemes.empty() ? s.sim.schemes.size() : p.schemes.size());
         const std::vector<double>& dts = p.dt.empty() ? s.sim.dt : p.dt;
@@ -103,6 +105,10 @@ Cost estimate_cost(const Scene& s, Request request) {
                 sweep += std::max(1.0, std::round(p.convergence_duration / dt));
             }
             c.convergence_steps += sweep * ns * (per_dt ? nd : 1);
+            if (sweep * ns * (per_dt ? nd : 1) > heaviest && !s.panels.empty()) {
+                heaviest = sweep * ns * (per_dt ? nd : 1);
+                c.heaviest_convergence = static_cast<int>(index);
+            }
             series += ns * (per_dt ? nd : 1);
         } else if (p.kind != PanelKind::stability) {
             double all = 0, largest = 0;  // points of every run the spec draws, of one dt's run
@@ -152,6 +158,10 @@ Cost estimate_cost(const Scene& s, Request request) {
 }
 
 void check_cost(const Scene& s, const Cost& c, const std::string& where) {
+    core::name_request((where.empty() ? s.source.string() + ": " : where) + "a scene of about " +
+                       format_bytes(c.memory_bytes) + " (" + format_count(c.samples) +
+                       " samples kept, " + format_count(c.pixels) + " px" +
+                       (c.frames > 1 ? " x " + std::to_string(c.frames) + " frames" : "") + ")");
     const double work = c.spring_steps();
     if (work > s.sim.work_budget) {
         std::string parts = "runs " + format_number(c.run_steps);

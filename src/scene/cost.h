@@ -38,6 +38,7 @@ struct Cost {
     double largest_panel_points = 0;  ///< orbit points of the panel that draws the most
     double pixels = 0;                ///< output pixels of one image
     std::int64_t frames = 1;          ///< images drawn
+    int heaviest_convergence = -1;    ///< the scene panel whose error sweep takes the most steps
     double memory_bytes = 0;          ///< estimated peak memory beyond the process's base
     double output_bytes = 0;          ///< at most this many bytes are written
 

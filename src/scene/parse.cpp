@@ -42,20 +42,22 @@ Scene convert(const Reader& r, const toml::table& root, const std::filesystem::p
     scene.initial = detail::read_initial(r, initial, scene.model);
     const Table sim_table = r.table(root.get("sim"), "sim");
     scene.sim = detail::read_sim(r, sim_table);
+    std::vector<Table> panel_tables;
     if (const toml::node* n = root.get("panel")) {
         const toml::array* a = n->as_array();
         if (!a || !a->is_array_of_tables()) {
             if (!(a && a->empty())) r.expected(*n, "panel", "an array of tables ([[panel]])");
         }
         for (std::size_t i = 0; i < a->size(); ++i) {
-            const Table t{(*a)[i].as_table(), "panel[" + std::to_string(i) + "]"};
+            const Table& t = panel_tables.emplace_back(
+                Table{(*a)[i].as_table(), "panel[" + std::to_string(i) + "]"});
             scene.panels.push_back(detail::read_panel(r, t, scene));
         }
     }
     if (const toml::node* n = root.get("animation")) {
         scene.animation = detail::read_animation(r, r.table(n, "animation"));
     }
-    detail::validate_runs(r, sim_table, initial, scene);
+    detail::validate_runs(r, sim_table, initial, panel_tables, scene);
     return scene;
 }
 

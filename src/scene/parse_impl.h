@@ -39,9 +39,10 @@ Panel read_panel(const Reader& r, const Table& t, const Scene& scene);
 Animation read_animation(const Reader& r, const Table& t);
 
 /// What sim would reject of the whole scene (sizes, budgets, run parameters), checked before
-/// anything runs; errors point at the [sim] or [initial] table.
+/// anything runs; errors point at the [sim], [initial] or [[panel]] table (`panel_tables`: the
+/// scene's, in order).
 void validate_runs(const Reader& r, const Table& sim_table, const Table& initial_table,
-                   const Scene& scene);
+                   const std::vector<Table>& panel_tables, const Scene& scene);
 
 /// Applies one --set override "key.path=value" to the document.
 void apply_override(toml::table& root, const std::string& text);

@@ -33,7 +33,7 @@ std::string_view run_param_key(sim::RunParam param, bool has_duration) {
 }  // namespace
 
 void validate_runs(const Reader& r, const Table& sim_table, const Table& initial_table,
-                   const Scene& scene) {
+                   const std::vector<Table>& panel_tables, const Scene& scene) {
     const double springs = state_count(scene.initial) * scene.model.combinations();
     const double budget = static_cast<double>(scene.sim.memory_budget);
     if (sim::ensemble_bytes(springs) > budget) {
@@ -78,6 +78,15 @@ void validate_runs(const Reader& r, const Table& sim_table, const Table& initial
             const char* key = scene.sim.duration ? "duration" : "steps";
             const toml::node* n = sim_table.get(key);
             if (c.run_steps > scene.sim.work_budget && n) r.fail(*n, sim_table.key(key), e.what());
+            // the runs within it, a convergence sweep not: at the heaviest sweep's range
+            const auto panel = static_cast<std::size_t>(c.heaviest_convergence);
+            if (c.run_steps + c.energy_steps <= scene.sim.work_budget &&
+                c.heaviest_convergence >= 0 && panel < panel_tables.size()) {
+                const Table& t = panel_tables[panel];
+                if (const toml::node* dt = t.get("convergence_dt"))
+                    r.fail(*dt, t.key("convergence_dt"), e.what());
+                r.fail(t, e.what());
+            }
             r.fail(sim_table, e.what());
         }
     };

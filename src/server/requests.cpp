@@ -8,6 +8,7 @@
 #include <nlohmann/json.hpp>
 
 #include "core/error.h"
+#include "core/message.h"
 
 namespace phasespace::server {
 namespace {
@@ -132,7 +133,7 @@ Located locate(const std::string& message, std::string_view source) {
 }
 
 std::string json_error(const std::string& message, int line, int column) {
-    nlohmann::json j = {{"ok", false}, {"error", message}};
+    nlohmann::json j = {{"ok", false}, {"error", core::bounded_line(message)}};
     if (line > 0) {
         j["line"] = line;
         j["column"] = column;

@@ -12,6 +12,7 @@
 
 #include "core/error.h"
 #include "core/format.h"
+#include "core/message.h"
 #include "toml/text.h"
 
 namespace phasespace::session {
@@ -391,12 +392,12 @@ Reply execute(Session& s, const Command& c) {
         r.changed = false;
         const std::string what = e.what();
         // Every message names the command; the session's own checks start with it already.
-        r.error =
-            what.starts_with(text) || what.starts_with(c.name + ":") ? what : text + ": " + what;
+        r.error = core::bounded_line(
+            what.starts_with(text) || what.starts_with(c.name + ":") ? what : text + ": " + what);
     } catch (const std::exception& e) {
         r.ok = false;
         r.changed = false;
-        r.error = text + ": " + e.what();
+        r.error = core::bounded_line(text + ": " + e.what());
     }
     r.ms =
         std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();

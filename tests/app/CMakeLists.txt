@@ -48,21 +48,21 @@ if(NOT PHASESPACE_SANITIZE)
   add_dependencies(phasespace_budget_rss_tests phasespace)
 endif()
 phasespace_add_test(phasespace_harden_tests
-  SOURCES harden_test.cpp
+  SOURCES harden_test.cpp classes_test.cpp
   LIBRARIES phasespace_core GTest::gmock)
 target_compile_definitions(phasespace_harden_tests PRIVATE PHASESPACE_EXE="$<TARGET_FILE:phasespace>")
 add_dependencies(phasespace_harden_tests phasespace)
 
-# An exception no layer turned into an Error (here std::bad_alloc: the 16 million initial states
-# and springs of this run, 256 + 640 MB, need more than the 400 MB the address space is capped
-# at; the runs themselves are streamed) is still one line and the environment's exit code. Not
-# under the sanitizers, which reserve terabytes.
+# An out-of-memory names what was asked (core::name_request) in one line, with the environment's
+# exit code: here std::bad_alloc, as the 16 million initial states and springs of this run (256 +
+# 640 MB) need more than the 400 MB the address space is capped at (the runs themselves are
+# streamed). Not under the sanitizers, which reserve terabytes.
 if(NOT PHASESPACE_SANITIZE)
   add_test(NAME phasespace_out_of_memory_is_one_line_and_exit_5
            COMMAND sh -c "ulimit -v 400000 && \"$1\" simulate --ensemble grid:4000:4000:-1:1:-1:1 --steps 0 --budget output=64G -o /dev/null 2>&1; echo \"exit $?\""
                    sh $<TARGET_FILE:phasespace>)
   set_tests_properties(phasespace_out_of_memory_is_one_line_and_exit_5 PROPERTIES
-                       PASS_REGULAR_EXPRESSION "^phasespace: error: out of memory\nexit 5\n$")
+                       PASS_REGULAR_EXPRESSION "^phasespace: error: out of memory for an ensemble of 16000000 springs \\(about 610 MiB\\) from --ensemble grid:4000:4000:-1:1:-1:1\nexit 5\n$")
 endif()
 
 find_package(Boost 1.74 REQUIRED)

@@ -261,6 +261,33 @@ TEST(InteractiveCli, JsonErrorsAreRepliesWithOkFalseAndTheSessionGoesOn) {
     EXPECT_EQ(rs[4].at("runs").at(0).at("step"), 302);
 }
 
+TEST(InteractiveCli, AnErrorQuotingAHugeCommandIsOneBoundedLineInBothForms) {
+    const auto dir = test::scratch_dir("interactive-huge");
+    const std::string huge(std::size_t{1} << 20, 'x');
+    const CommandResult plain = interact(dir, "--no-preview '" + kFiveSchemes + "'",
+                                         "fly " + huge + "\nscheme " + huge + "\nshow\n");
+    ASSERT_EQ(plain.exit_code, 0) << plain.err.size();
+    const std::vector<std::string> err = lines_of(plain.err);
+    ASSERT_EQ(err.size(), 2u) << plain.err.size();
+    for (const std::string& line : err) {
+        EXPECT_THAT(line, StartsWith("phasespace: error: "));
+        EXPECT_THAT(line, HasSubstr("... (10485"));
+        EXPECT_LT(line.size(), 4200u);
+    }
+    EXPECT_EQ(lines_of(plain.out).size(), 6u);  // show still answers: t, the header, 5 runs
+    const CommandResult js =
+        interact(dir, "--json --no-preview '" + kFiveSchemes + "'",
+                 "{\"cmd\":\"" + huge + "\"}\n{\"cmd\":\"scheme\",\"names\":\"" + huge + "\"}\n");
+    ASSERT_EQ(js.exit_code, 0) << js.err.size();
+    const std::vector<json> rs = replies(js.out);
+    ASSERT_EQ(rs.size(), 2u);
+    for (const json& r : rs) {
+        EXPECT_FALSE(r.at("ok").get<bool>());
+        EXPECT_THAT(r.at("error").get<std::string>(), HasSubstr("... (10485"));
+        EXPECT_LT(r.at("error").get<std::string>().size(), 4200u);
+    }
+}
+
 TEST(InteractiveCli, EndOfInputAndQuitEndTheSessionWithExitCodeZero) {
     const auto dir = test::scratch_dir("interactive-quit");
     CommandResult r = interact(dir, "--no-preview '" + kFiveSchemes + "'", "");

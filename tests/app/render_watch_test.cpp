@@ -144,6 +144,14 @@ TEST(RenderWatch, ABrokenSaveIsReportedAndTheNextGoodSaveRendersAgain) {
     ASSERT_TRUE(test::eventually([&] { return test::lines_of(watch.err()).size() == 3; }));
     EXPECT_THAT(test::lines_of(watch.err())[2], HasSubstr(" error: orbit.toml:1:8: "));
 
+    // an error quoting a 1 MB value is still one bounded line
+    write_in_place(dir / "orbit.toml",
+                   "[sim]\nschemes = [\"" + std::string(std::size_t{1} << 20, 'x') + "\"]\n");
+    ASSERT_TRUE(test::eventually([&] { return test::lines_of(watch.err()).size() == 4; }))
+        << watch.err().size();
+    EXPECT_THAT(test::lines_of(watch.err())[3], HasSubstr(" error: orbit.toml:2:"));
+    EXPECT_LT(test::lines_of(watch.err())[3].size(), 4200u);
+
     const std::string good = scene_text(200, "backward-euler");
     write_by_rename(dir / "orbit.toml", good);
     ASSERT_TRUE(watch.shows(one_shot(good, "orbit.toml", "broken"))) << watch.err();

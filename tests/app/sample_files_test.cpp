@@ -176,7 +176,8 @@ TEST(SampleFiles, BadFormatsSlicesAndShardsAreOneLine) {
         {"merge a.csv b.csv -o x.csv",
          "phasespace: error: merge: 'b.csv' starts at spring 11, not at 10 where 'a.csv' ends"},
         {"merge a.csv c.csv -o x.csv", "phasespace: error: merge: 'c.csv' holds other runs"},
-        {"merge a.csv missing.csv -o x.csv", "phasespace: error: 'missing.csv': cannot be read"},
+        {"merge a.csv missing.csv -o x.csv",
+         "phasespace: error: merge: 'missing.csv': no such file"},
         {"merge a.csv b.npy -o x.csv", "phasespace: error: merge: 'b.npy' is not a file of"},
     };
     for (const Case& c : cases) {

@@ -11,6 +11,7 @@
 
 #include "core/check.h"
 #include "core/error.h"
+#include "core/message.h"
 #include "core/parallel.h"
 #include "core/process.h"
 #include "core/stop.h"
@@ -172,6 +173,21 @@ TEST(CheckDeathTest, AFailedCheckNamesTheFileTheLineAndTheCondition) {
     EXPECT_DEATH(PHASESPACE_CHECK(1 + 1 == 3),
                  "phasespace: internal error: .*core_test\\.cpp:[0-9]+: check `1 \\+ 1 == 3` "
                  "failed");
+}
+
+TEST(BoundedLine, ControlCharactersBecomeBlanksAndLongRunsAndLinesAreCut) {
+    EXPECT_EQ(bounded_line("a\nb\tc\x7f d"), "a b c  d");
+    EXPECT_EQ(bounded_line("short line"), "short line");
+    const std::string run(300, 'x');
+    EXPECT_EQ(bounded_line("at " + run + " end"),
+              "at " + std::string(96, 'x') + "... (300 characters) end");
+    EXPECT_EQ(bounded_line(std::string(256, 'y')), std::string(256, 'y'));  // the longest kept
+    std::string many;
+    for (int i = 0; i < 2000; ++i) many += "word ";
+    const std::string cut = bounded_line(many);
+    EXPECT_EQ(cut.size(), 4096u + 3);
+    EXPECT_TRUE(cut.ends_with("..."));
+    EXPECT_EQ(cut.substr(0, 10), "word word ");
 }
 
 }  // namespace

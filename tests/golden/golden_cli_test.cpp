@@ -3,11 +3,14 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
+#include <sys/resource.h>
+#include <sys/wait.h>
+
 #include <cctype>
 #include <cstdlib>
 #include <fstream>
 
-#include "../app/cli_test.h"
+#include "../app/fault_util.h"
 #include "golden/fingerprint.h"
 #include "io/png.h"
 
@@ -597,6 +600,82 @@ TEST(GoldenCli, SigtermStopsTheRunLeavingNoPartialFile) {
             EXPECT_THAT(e.path().filename().string(), Not(HasSubstr(".tmp")));
         }
     }
+}
+
+}  // namespace
+}  // namespace phasespace
+
+namespace phasespace {
+namespace {
+
+TEST(GoldenCli, BudgetReachesTheSceneCasesBeforeAnyWork) {
+    const Suite s = make_suite("budget");
+    ASSERT_EQ(golden(run_args(s, "--update missing")).exit_code, 0);
+    // a.toml: 2 s at dt 0.01 = 200 spring-steps, over a work budget of 100
+    const auto r = golden(run_args(s, "--budget work=100 --filter a"));
+    EXPECT_EQ(r.exit_code, 1) << r.out << r.err;
+    EXPECT_THAT(r.out, HasSubstr("the scene takes 200 spring-steps (runs 200), over the work "
+                                 "budget of 100"));
+    EXPECT_THAT(golden(run_args(s, "--budget work=200 --filter a")).out,
+                HasSubstr("PASS    a: identical bytes"));
+    const auto bad = golden(run_args(s, "--budget speed=3"));
+    EXPECT_EQ(bad.exit_code, 2);
+    EXPECT_THAT(bad.err, HasSubstr("--budget speed=3"));
+}
+
+TEST(GoldenCli, ACommandsGigabyteOfStderrLeavesItsLastLinesAndNoGrowth) {
+#if defined(__SANITIZE_ADDRESS__)
+    GTEST_SKIP() << "AddressSanitizer's shadow memory and quarantine are not the program's RSS";
+#endif
+    // 300 MB of stderr, then the line that says what went wrong: the report keeps a tail of the
+    // log (read from its file), never the whole log in memory
+    const Suite s = make_suite(
+        "stderr-tail",
+        "[[case]]\nname = \"loud\"\ncommand = \"head -c 300000000 /dev/zero | tr '\\\\0' x >&2; "
+        "echo; echo the last words >&2; exit 3; {out}\"\n");
+    const test::Child child = test::spawn_phasespace(
+        {"golden", "run", s.manifest.string(), "--report", s.report.string(), "--filter", "loud"},
+        s.dir, s.dir / "logs");
+    ASSERT_GT(child.pid, 0);
+    int status = 0;
+    rusage usage{};
+    ASSERT_EQ(::wait4(child.pid, &status, 0, &usage), child.pid);
+    const std::string out = read_text(child.out);
+    EXPECT_EQ(WEXITSTATUS(status), 1) << out << read_text(child.err);
+    EXPECT_THAT(out, HasSubstr("FAIL    loud: no image: the command exited with status 3"));
+    EXPECT_THAT(out, HasSubstr("stderr: the last words\n"));
+    EXPECT_LT(out.size(), 200000u);  // 8 lines, each bounded
+    EXPECT_LT(usage.ru_maxrss, 200 * 1024) << "peak RSS " << usage.ru_maxrss << " kB";
+}
+
+TEST(GoldenCli, ASecondSignalEndsTheRunAtOnceAndKillsTheCasesCommand) {
+    // the command ignores nothing but outlives SIGTERM: its shell traps it (and notes it), so
+    // the first SIGINT leaves golden waiting out the grace period before SIGKILL
+    const Suite s = make_suite(
+        "second-signal",
+        "[[case]]\nname = \"stubborn\"\ncommand = \"trap 'echo >> term' TERM; echo $$ > pid; "
+        "while :; do sleep 0.05; done; {out}\"\n");
+    const test::Child child =
+        test::spawn_phasespace({"golden", "run", s.manifest.string(), "--report", s.report.string(),
+                                "--filter", "stubborn"},
+                               s.dir, s.dir / "logs");
+    ASSERT_GT(child.pid, 0);
+    ASSERT_TRUE(test::eventually([&] { return read_text(s.dir / "pid").ends_with("\n"); }));
+    const pid_t shell = std::stoi(read_text(s.dir / "pid"));
+    ::kill(child.pid, SIGINT);
+    // golden has seen the first signal: it sent the command's group SIGTERM
+    ASSERT_TRUE(test::eventually([&] { return fs::exists(s.dir / "term"); }));
+    ::kill(child.pid, SIGINT);
+    const test::Outcome o = test::wait_for(child);
+    EXPECT_TRUE(o.signalled) << "exit " << o.exit_code << ": " << o.err;
+    EXPECT_EQ(o.signal, SIGINT);
+    // the command was killed before golden ended (its zombie is reaped by init)
+    EXPECT_TRUE(test::eventually([&] {
+        const std::string stat = read_text("/proc/" + std::to_string(shell) + "/stat");
+        return stat.empty() || stat.find(") Z ") != std::string::npos;
+    }));
+    EXPECT_FALSE(fs::exists(s.report / "report.html"));
+    EXPECT_FALSE(fs::exists(s.dir / "stubborn.png"));
 }
 
 }  // namespace

@@ -26,7 +26,8 @@ TEST(Budgets, AConvergencePanelWithATinyDtIsOverTheWorkBudget) {
     for (int i = 0; i < 8; ++i) sweep += std::round(1 / (0.1 * std::pow(1e-11, i / 7.0)));
     EXPECT_NEAR(sweep * 5, 5137832414140, 1);
     EXPECT_EQ(e,
-              "x.toml: sim: the scene takes 5137832419140 spring-steps (runs 5000, "
+              "x.toml:3:18: panel[0].convergence_dt: the scene takes 5137832419140 spring-steps "
+              "(runs 5000, "
               "convergence panels 5137832414140), over the work budget of 1e+12; use fewer "
               "steps, springs, schemes or dt values, a larger convergence_dt, or raise the "
               "budget (--budget work=N or sim.work_budget)");
