@@ -1,4 +1,6 @@
 add_library(phasespace_sim STATIC
+  column_program.cpp
+  elementary.cpp
   ensemble.cpp
   expression.cpp
   force.cpp
@@ -24,12 +26,6 @@ add_library(phasespace_sim STATIC
 )
 phasespace_include_root(phasespace_sim sim)
 target_link_libraries(phasespace_sim PUBLIC phasespace_core)
-# muParser 2.3 (Debian: libmuparser-dev) evaluates force-law expressions over columns; Debian
-# builds it with OpenMP, whose team each worker thread caps at one (force.cpp), so libgomp is
-# linked for omp_set_num_threads
-find_package(PkgConfig REQUIRED)
-pkg_check_modules(MUPARSER REQUIRED IMPORTED_TARGET muparser>=2.3)
-target_link_libraries(phasespace_sim PRIVATE PkgConfig::MUPARSER gomp)
 # libquadmath (GCC's, with g++) for the __float128 step matrices (scheme.h: Real)
 target_link_libraries(phasespace_sim PUBLIC quadmath)
 # Its header lives in GCC's own include folder, which other compilers (clang, the fuzz preset)

@@ -7,6 +7,7 @@
 #include <numbers>
 
 #include "core/text.h"
+#include "sim/elementary.h"
 
 namespace phasespace::sim {
 namespace {
@@ -256,22 +257,7 @@ ExprPtr outer_derivative(const std::string& f, const ExprPtr& a) {
     return number(0);  // sign: 0 almost everywhere
 }
 
-double apply(const std::string& f, double x) {
-    if (f == "sin") return std::sin(x);
-    if (f == "cos") return std::cos(x);
-    if (f == "tan") return std::tan(x);
-    if (f == "asin") return std::asin(x);
-    if (f == "acos") return std::acos(x);
-    if (f == "atan") return std::atan(x);
-    if (f == "sinh") return std::sinh(x);
-    if (f == "cosh") return std::cosh(x);
-    if (f == "tanh") return std::tanh(x);
-    if (f == "exp") return std::exp(x);
-    if (f == "log") return std::log(x);
-    if (f == "sqrt") return std::sqrt(x);
-    if (f == "abs") return std::fabs(x);
-    return x > 0 ? 1.0 : x < 0 ? -1.0 : 0.0;
-}
+double sign_of(double x) { return x > 0 ? 1.0 : x < 0 ? -1.0 : 0.0; }
 
 }  // namespace
 
@@ -328,14 +314,68 @@ double evaluate(const Expr& e, std::span<const double> vars) {
             return evaluate(*e.a, vars) * evaluate(*e.b, vars);
         case Op::div:
             return evaluate(*e.a, vars) / evaluate(*e.b, vars);
-        case Op::pow:
+        case Op::pow: {
+            int n = 0;
+            if (integer_exponent(*e.b, &n)) return int_power(evaluate(*e.a, vars), n);
             return std::pow(evaluate(*e.a, vars), evaluate(*e.b, vars));
+        }
         case Op::neg:
             return -evaluate(*e.a, vars);
         case Op::call:
-            return apply(e.name, evaluate(*e.a, vars));
+            return function_of(e.name)(evaluate(*e.a, vars));
     }
     return 0;
+}
+
+UnaryFunction function_of(std::string_view f) {
+    static constexpr struct {
+        std::string_view name;
+        UnaryFunction fn;
+    } table[] = {
+        {"sin", law_sin},
+        {"cos", law_cos},
+        {"tan", [](double x) { return std::tan(x); }},
+        {"asin", [](double x) { return std::asin(x); }},
+        {"acos", [](double x) { return std::acos(x); }},
+        {"atan", [](double x) { return std::atan(x); }},
+        {"sinh", [](double x) { return std::sinh(x); }},
+        {"cosh", [](double x) { return std::cosh(x); }},
+        {"tanh", [](double x) { return std::tanh(x); }},
+        {"exp", law_exp},
+        {"log", [](double x) { return std::log(x); }},
+        {"sqrt", [](double x) { return std::sqrt(x); }},
+        {"abs", [](double x) { return std::fabs(x); }},
+        {"sign", sign_of},
+    };
+    for (const auto& entry : table)
+        if (entry.name == f) return entry.fn;
+    return nullptr;
+}
+
+bool integer_exponent(const Expr& b, int* n) {
+    double x = 0;
+    if (b.op == Op::number) {
+        x = b.value;
+    } else if (b.op == Op::neg && b.a->op == Op::number) {
+        x = -b.a->value;
+    } else {
+        return false;
+    }
+    if (!(std::fabs(x) <= kMaxIntPower) || x != std::trunc(x)) return false;
+    *n = static_cast<int>(x);
+    return true;
+}
+
+double int_power(double x, int n) {
+    unsigned u = static_cast<unsigned>(n < 0 ? -n : n);
+    double r = 1, b = x;
+    bool one = true;  // r is still 1: the first factor is taken as it is (1 * b = b)
+    while (u != 0) {
+        if ((u & 1) != 0) r = one ? b : r * b, one = false;
+        u >>= 1;
+        if (u != 0) b = b * b;
+    }
+    return n < 0 ? 1 / r : r;
 }
 
 bool depends_on(const Expr& e, std::size_t slot) {

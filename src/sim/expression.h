@@ -60,6 +60,20 @@ ExprPtr differentiate(const ExprPtr& e, std::size_t slot);
 /// The value of `e` with variable i = vars[i].
 double evaluate(const Expr& e, std::span<const double> vars);
 
+/// A function of the grammar as evaluate() applies it (sin, cos, exp: sim/elementary.h's; the
+/// others libm's); nullptr for an unknown name.
+using UnaryFunction = double (*)(double);
+UnaryFunction function_of(std::string_view name);
+
+/// The exponent of x^b that evaluate() computes by repeated multiplication (int_power): b a
+/// number (or its negation) that is an integer of magnitude at most kMaxIntPower.
+inline constexpr int kMaxIntPower = 64;
+bool integer_exponent(const Expr& b, int* n);
+
+/// x^n by binary powering (x, x^2, x^4, ... multiplied in from the lowest bit; 1/x^|n| for
+/// n < 0), as evaluate() and the column programs compute an integer power.
+double int_power(double x, int n);
+
 /// Whether `e` reads variable `slot`.
 bool depends_on(const Expr& e, std::size_t slot);
 

@@ -1,15 +1,11 @@
 #include "sim/force.h"
 
-#include <muParser.h>
-
 #include <algorithm>
 #include <cmath>
-#include <cstring>
 
 #include "core/error.h"
-
-// libgomp's (Debian's muParser runs its bulk mode on an OpenMP team)
-extern "C" void omp_set_num_threads(int);
+#include "sim/column_program.h"
+#include "sim/force_kernels.h"
 
 namespace phasespace::sim {
 namespace {
@@ -35,7 +31,7 @@ const std::vector<PresetInfo>& presets() {
     return list;
 }
 
-/// The longest text muParser is given (its own limit is 20000 characters in 2.3).
+/// The longest fully parenthesised text (muparser_text) of a law or its derivatives.
 constexpr std::size_t kMaxCompiledLength = 15000;
 
 constexpr std::string_view kFixedVariables[] = {"t", "q", "v", "m", "k", "c"};
@@ -61,159 +57,46 @@ void check_param_name(const std::string& n) {
         if (f == n) throw InvalidInput("parameter name '" + n + "' is a reserved name");
 }
 
-/// Closed-form preset evaluation: plain loops the compiler vectorises.
-class PresetEvaluator final : public ForceEvaluator {
+/// Column programs of f, df/dq, df/dv (sim/column_program.h) over the bound columns.
+class ProgramEvaluator final : public ForceEvaluator {
   public:
-    PresetEvaluator(ForcePreset preset, bool drive) : preset_(preset), drive_(drive) {}
-
-    void bind(const ForceColumns& columns, std::size_t n) override { c_ = columns, n_ = n; }
-
-    void force(double t, const double* q, const double* v, double* f) override {
-        const double* m = c_.m;
-        const double* k = c_.k;
-        const double* c = c_.c;
-        const std::size_t n = n_;
-        switch (preset_) {
-            case ForcePreset::linear:
-                for (std::size_t i = 0; i < n; ++i) f[i] = -k[i] * q[i] - c[i] * v[i];
-                break;
-            case ForcePreset::duffing: {
-                const double* beta = c_.p[0];
-                for (std::size_t i = 0; i < n; ++i)
-                    f[i] = -k[i] * q[i] - c[i] * v[i] - beta[i] * (q[i] * q[i] * q[i]);
-                break;
-            }
-            case ForcePreset::pendulum: {
-                const double *g = c_.p[0], *len = c_.p[1];
-                for (std::size_t i = 0; i < n; ++i)
-                    f[i] = -m[i] * g[i] / len[i] * std::sin(q[i]) - c[i] * v[i];
-                break;
-            }
-            case ForcePreset::van_der_pol: {
-                const double* mu = c_.p[0];
-                for (std::size_t i = 0; i < n; ++i)
-                    f[i] = mu[i] * (1 - q[i] * q[i]) * v[i] - k[i] * q[i] - c[i] * v[i];
-                break;
-            }
-            case ForcePreset::morse: {
-                const double *d = c_.p[0], *a = c_.p[1];
-                for (std::size_t i = 0; i < n; ++i) {
-                    const double e = std::exp(-a[i] * q[i]);
-                    f[i] = -2 * d[i] * a[i] * e * (1 - e) - c[i] * v[i];
-                }
-                break;
-            }
-            case ForcePreset::expression:
-                break;
-        }
-        if (drive_) {
-            const std::size_t base = c_.p.size() - 2;
-            const double *f0 = c_.p[base], *omega = c_.p[base + 1];
-            for (std::size_t i = 0; i < n; ++i) f[i] += f0[i] * std::cos(omega[i] * t);
-        }
-    }
-
-    void jacobian(double, const double* q, const double* v, double* fq, double* fv) override {
-        const double* m = c_.m;
-        const double* k = c_.k;
-        const double* c = c_.c;
-        const std::size_t n = n_;
-        switch (preset_) {
-            case ForcePreset::linear:
-                for (std::size_t i = 0; i < n; ++i) fq[i] = -k[i], fv[i] = -c[i];
-                break;
-            case ForcePreset::duffing: {
-                const double* beta = c_.p[0];
-                for (std::size_t i = 0; i < n; ++i)
-                    fq[i] = -k[i] - 3 * beta[i] * q[i] * q[i], fv[i] = -c[i];
-                break;
-            }
-            case ForcePreset::pendulum: {
-                const double *g = c_.p[0], *len = c_.p[1];
-                for (std::size_t i = 0; i < n; ++i)
-                    fq[i] = -m[i] * g[i] / len[i] * std::cos(q[i]), fv[i] = -c[i];
-                break;
-            }
-            case ForcePreset::van_der_pol: {
-                const double* mu = c_.p[0];
-                for (std::size_t i = 0; i < n; ++i) {
-                    fq[i] = -2 * mu[i] * q[i] * v[i] - k[i];
-                    fv[i] = mu[i] * (1 - q[i] * q[i]) - c[i];
-                }
-                break;
-            }
-            case ForcePreset::morse: {
-                const double *d = c_.p[0], *a = c_.p[1];
-                for (std::size_t i = 0; i < n; ++i) {
-                    const double e = std::exp(-a[i] * q[i]);
-                    fq[i] = 2 * d[i] * a[i] * a[i] * e * (1 - 2 * e);
-                    fv[i] = -c[i];
-                }
-                break;
-            }
-            case ForcePreset::expression:
-                break;
-        }
-    }
-
-  private:
-    ForcePreset preset_;
-    bool drive_;
-    ForceColumns c_;
-    std::size_t n_ = 0;
-};
-
-/// muParser in bulk mode: every variable is a column of kForceBlock values.
-class ExpressionEvaluator final : public ForceEvaluator {
-  public:
-    explicit ExpressionEvaluator(const ForceLaw& law)
-        : vars_(law.variables().size(), std::vector<double>(kForceBlock)) {
-        // one thread per evaluator: the run's workers are the parallelism
-        omp_set_num_threads(1);
-        const std::string texts[3] = {muparser_text(*law.tree()), muparser_text(*law.tree_dq()),
-                                      muparser_text(*law.tree_dv())};
-        for (int j = 0; j < 3; ++j) {
-            for (std::size_t s = 0; s < vars_.size(); ++s)
-                parsers_[j].DefineVar(law.variables()[s], vars_[s].data());
-            parsers_[j].SetExpr(texts[j]);
-        }
+    explicit ProgramEvaluator(const ForceLaw& law)
+        : programs_{ColumnProgram(law.tree(), law.variables().size(), kSlotT),
+                    ColumnProgram(law.tree_dq(), law.variables().size(), kSlotT),
+                    ColumnProgram(law.tree_dv(), law.variables().size(), kSlotT)},
+          columns_(law.variables().size(), nullptr) {
+        std::size_t size = 0;
+        for (const ColumnProgram& p : programs_) size = std::max(size, p.scratch_size());
+        scratch_.resize(size);
     }
 
     void bind(const ForceColumns& columns, std::size_t n) override {
         n_ = n;
-        copy(kSlotM, columns.m);
-        copy(kSlotK, columns.k);
-        copy(kSlotC, columns.c);
-        for (std::size_t j = 0; j < columns.p.size(); ++j) copy(kSlotParams + j, columns.p[j]);
+        columns_[kSlotM] = columns.m;
+        columns_[kSlotK] = columns.k;
+        columns_[kSlotC] = columns.c;
+        for (std::size_t j = 0; j < columns.p.size(); ++j) columns_[kSlotParams + j] = columns.p[j];
     }
 
     void force(double t, const double* q, const double* v, double* f) override {
-        load(t, q, v);
-        eval(0, f);
+        run(0, t, q, v, f);
     }
 
     void jacobian(double t, const double* q, const double* v, double* fq, double* fv) override {
-        load(t, q, v);
-        eval(1, fq);
-        eval(2, fv);
+        run(1, t, q, v, fq);
+        run(2, t, q, v, fv);
     }
 
   private:
-    void copy(std::size_t slot, const double* x) {
-        std::memcpy(vars_[slot].data(), x, n_ * sizeof(double));
-    }
-    void load(double t, const double* q, const double* v) {
-        std::fill_n(vars_[kSlotT].data(), n_, t);
-        copy(kSlotQ, q);
-        copy(kSlotV, v);
-    }
-    void eval(int j, double* out) {
-        if (n_ == 0) return;
-        parsers_[j].Eval(out, static_cast<int>(n_));
+    void run(int j, double t, const double* q, const double* v, double* out) {
+        columns_[kSlotQ] = q;
+        columns_[kSlotV] = v;
+        programs_[j].run(columns_, t, n_, scratch_.data(), out);
     }
 
-    std::vector<std::vector<double>> vars_;
-    mu::Parser parsers_[3];
+    ColumnProgram programs_[3];
+    std::vector<const double*> columns_;
+    std::vector<double> scratch_;
     std::size_t n_ = 0;
 };
 
@@ -232,6 +115,175 @@ double simpson(const G& g, double a, double b, double fa, double fm, double fb, 
 }
 
 }  // namespace
+
+void PresetEvaluator::bind(const ForceColumns& columns, std::size_t n) {
+    c_ = columns, n_ = n;
+    const double* m = c_.m;
+    const double* k = c_.k;
+    const double* c = c_.c;
+    for (std::size_t i = 0; i < n; ++i) nk_[i] = -k[i] / m[i], g_[i] = c[i] / m[i];
+    switch (preset_) {
+        case ForcePreset::duffing:
+        case ForcePreset::van_der_pol:
+            for (std::size_t i = 0; i < n; ++i) p0_[i] = c_.p[0][i] / m[i];
+            break;
+        case ForcePreset::pendulum:
+            for (std::size_t i = 0; i < n; ++i) p0_[i] = c_.p[0][i] / c_.p[1][i];
+            break;
+        case ForcePreset::morse:
+            for (std::size_t i = 0; i < n; ++i) {
+                p0_[i] = 2 * c_.p[0][i] * c_.p[1][i] / m[i];
+                p1_[i] = c_.p[1][i];
+            }
+            break;
+        case ForcePreset::linear:
+        case ForcePreset::expression:
+            break;
+    }
+    if (drive_) {
+        const std::size_t base = c_.p.size() - 2;
+        for (std::size_t i = 0; i < n; ++i) f0_[i] = c_.p[base][i] / m[i];
+        std::copy_n(c_.p[base + 1], n, omega_);
+    }
+}
+
+void PresetEvaluator::drive_at(double t, double* d) {
+    const std::size_t n = n_;
+    for (std::size_t i = 0; i < n; ++i) scratch_[i] = omega_[i] * t;
+    cos_columns(scratch_, d, n);
+    for (std::size_t i = 0; i < n; ++i) d[i] = f0_[i] * d[i];
+}
+
+void PresetEvaluator::acceleration(double t, const double* q, const double* v, const double*,
+                                   std::size_t n, double* a) {
+    switch (preset_) {
+        case ForcePreset::linear:
+            for (std::size_t i = 0; i < n; ++i) a[i] = lane<ForcePreset::linear>(i, q[i], v[i]);
+            break;
+        case ForcePreset::duffing:
+            for (std::size_t i = 0; i < n; ++i) a[i] = lane<ForcePreset::duffing>(i, q[i], v[i]);
+            break;
+        case ForcePreset::van_der_pol:
+            for (std::size_t i = 0; i < n; ++i)
+                a[i] = lane<ForcePreset::van_der_pol>(i, q[i], v[i]);
+            break;
+        case ForcePreset::pendulum:
+            sin_columns(q, scratch_, n);
+            for (std::size_t i = 0; i < n; ++i) a[i] = -p0_[i] * scratch_[i] - g_[i] * v[i];
+            break;
+        case ForcePreset::morse:
+            for (std::size_t i = 0; i < n; ++i) scratch_[i] = -p1_[i] * q[i];
+            exp_columns(scratch_, scratch_, n);
+            for (std::size_t i = 0; i < n; ++i) {
+                const double e = scratch_[i];
+                a[i] = -p0_[i] * e * (1 - e) - g_[i] * v[i];
+            }
+            break;
+        case ForcePreset::expression:
+            break;
+    }
+    if (drive_) {
+        double d[kForceBlock];
+        drive_at(t, d);
+        for (std::size_t i = 0; i < n; ++i) a[i] = a[i] + d[i];
+    }
+}
+
+void PresetEvaluator::force(double t, const double* q, const double* v, double* f) {
+    const double* m = c_.m;
+    const double* k = c_.k;
+    const double* c = c_.c;
+    const std::size_t n = n_;
+    switch (preset_) {
+        case ForcePreset::linear:
+            for (std::size_t i = 0; i < n; ++i) f[i] = -k[i] * q[i] - c[i] * v[i];
+            break;
+        case ForcePreset::duffing: {
+            const double* beta = c_.p[0];
+            for (std::size_t i = 0; i < n; ++i)
+                f[i] = -k[i] * q[i] - c[i] * v[i] - beta[i] * (q[i] * q[i] * q[i]);
+            break;
+        }
+        case ForcePreset::pendulum: {
+            const double *g = c_.p[0], *len = c_.p[1];
+            sin_columns(q, scratch_, n);
+            for (std::size_t i = 0; i < n; ++i)
+                f[i] = -m[i] * g[i] / len[i] * scratch_[i] - c[i] * v[i];
+            break;
+        }
+        case ForcePreset::van_der_pol: {
+            const double* mu = c_.p[0];
+            for (std::size_t i = 0; i < n; ++i)
+                f[i] = mu[i] * (1 - q[i] * q[i]) * v[i] - k[i] * q[i] - c[i] * v[i];
+            break;
+        }
+        case ForcePreset::morse: {
+            const double *d = c_.p[0], *a = c_.p[1];
+            for (std::size_t i = 0; i < n; ++i) scratch_[i] = -a[i] * q[i];
+            exp_columns(scratch_, scratch_, n);
+            for (std::size_t i = 0; i < n; ++i) {
+                const double e = scratch_[i];
+                f[i] = -2 * d[i] * a[i] * e * (1 - e) - c[i] * v[i];
+            }
+            break;
+        }
+        case ForcePreset::expression:
+            break;
+    }
+    if (drive_) {
+        const std::size_t base = c_.p.size() - 2;
+        const double *f0 = c_.p[base], *omega = c_.p[base + 1];
+        for (std::size_t i = 0; i < n; ++i) scratch_[i] = omega[i] * t;
+        cos_columns(scratch_, scratch_, n);
+        for (std::size_t i = 0; i < n; ++i) f[i] += f0[i] * scratch_[i];
+    }
+}
+
+void PresetEvaluator::jacobian(double, const double* q, const double* v, double* fq, double* fv) {
+    const double* m = c_.m;
+    const double* k = c_.k;
+    const double* c = c_.c;
+    const std::size_t n = n_;
+    switch (preset_) {
+        case ForcePreset::linear:
+            for (std::size_t i = 0; i < n; ++i) fq[i] = -k[i], fv[i] = -c[i];
+            break;
+        case ForcePreset::duffing: {
+            const double* beta = c_.p[0];
+            for (std::size_t i = 0; i < n; ++i)
+                fq[i] = -k[i] - 3 * beta[i] * q[i] * q[i], fv[i] = -c[i];
+            break;
+        }
+        case ForcePreset::pendulum: {
+            const double *g = c_.p[0], *len = c_.p[1];
+            cos_columns(q, scratch_, n);
+            for (std::size_t i = 0; i < n; ++i)
+                fq[i] = -m[i] * g[i] / len[i] * scratch_[i], fv[i] = -c[i];
+            break;
+        }
+        case ForcePreset::van_der_pol: {
+            const double* mu = c_.p[0];
+            for (std::size_t i = 0; i < n; ++i) {
+                fq[i] = -2 * mu[i] * q[i] * v[i] - k[i];
+                fv[i] = mu[i] * (1 - q[i] * q[i]) - c[i];
+            }
+            break;
+        }
+        case ForcePreset::morse: {
+            const double *d = c_.p[0], *a = c_.p[1];
+            for (std::size_t i = 0; i < n; ++i) scratch_[i] = -a[i] * q[i];
+            exp_columns(scratch_, scratch_, n);
+            for (std::size_t i = 0; i < n; ++i) {
+                const double e = scratch_[i];
+                fq[i] = 2 * d[i] * a[i] * a[i] * e * (1 - 2 * e);
+                fv[i] = -c[i];
+            }
+            break;
+        }
+        case ForcePreset::expression:
+            break;
+    }
+}
 
 bool is_force_preset(std::string_view name) {
     return std::any_of(presets().begin(), presets().end(),
@@ -281,7 +333,7 @@ std::shared_ptr<const ForceLaw> ForceLaw::make(std::string_view name,
     law->dq_ = differentiate(law->tree_, kSlotQ);
     law->dv_ = differentiate(law->tree_, kSlotV);
     if (law->preset_ == ForcePreset::expression) {
-        // what muParser is given: refused here, not in a worker thread
+        // the derivatives' size bounds the column programs (and their recursive compilation)
         for (const ExprPtr& e : {law->tree_, law->dq_, law->dv_}) {
             const std::string text = muparser_text(*e);
             if (text.size() > kMaxCompiledLength) {
@@ -289,15 +341,6 @@ std::shared_ptr<const ForceLaw> ForceLaw::make(std::string_view name,
                                              std::to_string(text.size()) + " characters, at most " +
                                              std::to_string(kMaxCompiledLength) +
                                              "); simplify the expression");
-            }
-            try {
-                mu::Parser p;
-                double x = 0;
-                for (const std::string& v : law->variables_) p.DefineVar(v, &x);
-                p.SetExpr(text);
-                (void)p.Eval();
-            } catch (const mu::Parser::exception_type& err) {
-                throw ExpressionError(1, "muParser refuses it: " + err.GetMsg());
             }
         }
     }
@@ -315,7 +358,7 @@ std::string ForceLaw::name() const {
 }
 
 std::unique_ptr<ForceEvaluator> ForceLaw::evaluator() const {
-    if (preset_ == ForcePreset::expression) return std::make_unique<ExpressionEvaluator>(*this);
+    if (preset_ == ForcePreset::expression) return std::make_unique<ProgramEvaluator>(*this);
     return std::make_unique<PresetEvaluator>(preset_, drive_);
 }
 

@@ -1,9 +1,10 @@
 #pragma once
 // Force laws m q'' = f(t, q, v): the linear spring (the default, stepped by each scheme's own
 // kernel), the presets duffing, pendulum, van-der-pol and morse, and user expressions of t, q,
-// v, m, k, c and named parameters (sim/expression.h, evaluated over columns by muParser's bulk
-// mode). Any law but an expression may add a drive F0 cos(Omega t). Parameters are columns of
-// the ensemble (Ensemble::p), one value per spring, so that they vary across it like k, m, c.
+// v, m, k, c and named parameters (sim/expression.h, compiled into column programs,
+// sim/column_program.h). Any law but an expression may add a drive F0 cos(Omega t). Parameters are
+// columns of the ensemble (Ensemble::p), one value per spring, so that they vary across it like k,
+// m, c.
 
 #include <cstddef>
 #include <memory>
@@ -33,7 +34,7 @@ struct ForceColumns {
     std::vector<const double*> p;  ///< one per ForceLaw::params(), in that order
 };
 
-/// Evaluates a force law over a block of springs; one per thread (muParser keeps state).
+/// Evaluates a force law over a block of springs; one per thread (it keeps scratch columns).
 class ForceEvaluator {
   public:
     virtual ~ForceEvaluator() = default;
@@ -43,6 +44,14 @@ class ForceEvaluator {
     virtual void force(double t, const double* q, const double* v, double* f) = 0;
     /// @param[out] fq, fv  n partial derivatives df/dq [N/m], df/dv [N s/m]
     virtual void jacobian(double t, const double* q, const double* v, double* fq, double* fv) = 0;
+    /// @param[out] a  n accelerations f / m [m/s^2] at t, q, v; m the bound springs' masses.
+    /// The default divides force(); presets use per-spring coefficients computed by bind()
+    /// (-k/m, ...), whose last bits may differ from f / m.
+    virtual void acceleration(double t, const double* q, const double* v, const double* m,
+                              std::size_t n, double* a) {
+        force(t, q, v, a);
+        for (std::size_t i = 0; i < n; ++i) a[i] = a[i] / m[i];
+    }
 };
 
 /// Springs one evaluator call takes at most.
@@ -72,7 +81,7 @@ class ForceLaw {
     bool depends_on_v() const { return depends_v_; }
     bool depends_on_t() const { return depends_t_; }
 
-    /// A fresh evaluator (presets: closed-form C++ loops; expressions: muParser bulk mode).
+    /// A fresh evaluator (presets: closed-form C++ loops; expressions: column programs).
     std::unique_ptr<ForceEvaluator> evaluator() const;
 
     /// The variables of the expression tree: t, q, v, m, k, c, then params() (their slots).

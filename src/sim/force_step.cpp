@@ -4,6 +4,8 @@
 #include <cmath>
 #include <memory>
 
+#include "sim/force_kernels.h"
+
 namespace phasespace::sim {
 namespace {
 
@@ -24,20 +26,45 @@ class Stepper {
     Stepper(const ForceMethod& method, ForceEvaluator& eval, const double* m, std::size_t n,
             const ForceStepParams& p, std::vector<double>* trace)
         : method_(method), eval_(eval), m_(m), n_(n), p_(p), s_(method.stages), trace_(trace) {
-        for (int i = 0; i < method.stages; ++i) {
+        const int s = method.stages;
+        for (int i = 0; i < s; ++i) {
             double ci = 0;
-            for (int j = 0; j < i; ++j)
-                ci += method.a[static_cast<std::size_t>(i * method.stages + j)];
+            for (int j = 0; j < i; ++j) ci += method.a[static_cast<std::size_t>(i * s + j)];
             c_.push_back(ci);
         }
+        // dt a_ij and dt b_i as the stages multiply them in: (dt * a) * k
+        for (int i = 0; i < s; ++i) {
+            for (int j = 0; j < s; ++j)
+                da_.push_back(p.dt * method.a[static_cast<std::size_t>(i * s + j)]);
+            db_.push_back(p.dt * method.b[static_cast<std::size_t>(i)]);
+        }
+        auto* preset = dynamic_cast<PresetEvaluator*>(&eval);
+        if (preset != nullptr && preset->lanewise()) preset_ = preset;
     }
 
     /// One step from time t (global step index `step` before it). Returns a failure.
     std::optional<NewtonFailureAt> step(double t, std::int64_t step, double* q, double* v) {
+        if (preset_ != nullptr && fused(t, q, v)) return std::nullopt;
         const double dt = p_.dt;
         switch (method_.kind) {
             case ForceMethod::Kind::runge_kutta:
-                runge_kutta(t, q, v);
+                switch (method_.stages) {
+                    case 1:
+                        runge_kutta<1>(t, q, v);
+                        break;
+                    case 2:
+                        runge_kutta<2>(t, q, v);
+                        break;
+                    case 3:
+                        runge_kutta<3>(t, q, v);
+                        break;
+                    case 4:
+                        runge_kutta<4>(t, q, v);
+                        break;
+                    default:
+                        runge_kutta<0>(t, q, v);
+                        break;
+                }
                 break;
             case ForceMethod::Kind::symplectic_euler:
                 accel(t, q, v, s_.f);
@@ -89,8 +116,147 @@ class Stepper {
     }
 
     void accel(double t, const double* q, const double* v, double* a) {
-        eval_.force(t, q, v, a);
-        for (std::size_t i = 0; i < n_; ++i) a[i] = a[i] / m_[i];
+        eval_.acceleration(t, q, v, m_, n_, a);
+    }
+
+    /// A whole step of a preset whose acceleration is inline arithmetic (force_kernels.h),
+    /// fused into one loop over the block; the same operations per spring as the column path
+    /// below. Whether the scheme had such a step.
+    bool fused(double t, double* q, double* v) {
+        switch (preset_->preset()) {
+            case ForcePreset::linear:
+                return fused_as<ForcePreset::linear>(t, q, v);
+            case ForcePreset::duffing:
+                return fused_as<ForcePreset::duffing>(t, q, v);
+            case ForcePreset::van_der_pol:
+                return fused_as<ForcePreset::van_der_pol>(t, q, v);
+            default:
+                return false;
+        }
+    }
+    template <ForcePreset P>
+    bool fused_as(double t, double* q, double* v) {
+        return preset_->drive() ? fused_with<P, true>(t, q, v) : fused_with<P, false>(t, q, v);
+    }
+    template <ForcePreset P, bool Drive>
+    bool fused_with(double t, double* q, double* v) {
+        const double dt = p_.dt;
+        switch (method_.kind) {
+            case ForceMethod::Kind::runge_kutta:
+                switch (method_.stages) {
+                    case 1:
+                        fused_rk<P, Drive, 1>(t, q, v);
+                        return true;
+                    case 2:
+                        fused_rk<P, Drive, 2>(t, q, v);
+                        return true;
+                    case 3:
+                        fused_rk<P, Drive, 3>(t, q, v);
+                        return true;
+                    case 4:
+                        fused_rk<P, Drive, 4>(t, q, v);
+                        return true;
+                    default:
+                        return false;
+                }
+            case ForceMethod::Kind::symplectic_euler: {
+                const PresetEvaluator& e = *preset_;
+                const double* d = drive_column<Drive>(0, t);
+                for (std::size_t l = 0; l < n_; ++l) {
+                    double a = e.lane<P>(l, q[l], v[l]);
+                    if constexpr (Drive) a = a + d[l];
+                    const double vn = v[l] + dt * a;
+                    v[l] = vn, q[l] = q[l] + dt * vn;
+                }
+                return true;
+            }
+            case ForceMethod::Kind::symplectic_euler_q: {
+                const PresetEvaluator& e = *preset_;
+                const double* d = drive_column<Drive>(0, t + dt);
+                for (std::size_t l = 0; l < n_; ++l) {
+                    const double qn = q[l] + dt * v[l];
+                    double a = e.lane<P>(l, qn, v[l]);
+                    if constexpr (Drive) a = a + d[l];
+                    q[l] = qn, v[l] = v[l] + dt * a;
+                }
+                return true;
+            }
+            case ForceMethod::Kind::velocity_verlet:
+                if (p_.v_dependent) return false;
+                fused_verlet<P, Drive>(t, dt, q, v);
+                return true;
+            case ForceMethod::Kind::yoshida4: {
+                if (p_.v_dependent) return false;
+                const double cbrt2 = std::cbrt(2.0);
+                const double w1 = 1 / (2 - cbrt2), w0 = -cbrt2 * w1;
+                fused_verlet<P, Drive>(t, w1 * dt, q, v);
+                fused_verlet<P, Drive>(t + w1 * dt, w0 * dt, q, v);
+                fused_verlet<P, Drive>(t + (w1 + w0) * dt, w1 * dt, q, v);
+                return true;
+            }
+            case ForceMethod::Kind::backward_euler:
+            case ForceMethod::Kind::implicit_midpoint:
+                return false;
+        }
+        return false;
+    }
+
+    /// The drive's accelerations at time t in scratch column `slot` (nullptr without drive).
+    template <bool Drive>
+    const double* drive_column(int slot, double t) {
+        if constexpr (!Drive) {
+            return nullptr;
+        } else {
+            double* d = &drive_[static_cast<std::size_t>(slot) * B];
+            preset_->drive_at(t, d);
+            return d;
+        }
+    }
+
+    /// An explicit Runge-Kutta step of S stages, each spring's stages in registers.
+    template <ForcePreset P, bool Drive, int S>
+    void fused_rk(double t, double* q, double* v) {
+        const PresetEvaluator& e = *preset_;
+        const double* d[S] = {};
+        for (int i = 0; i < S; ++i)
+            d[i] = drive_column<Drive>(i, t + c_[static_cast<std::size_t>(i)] * p_.dt);
+        double da[S][S], db[S];
+        for (int i = 0; i < S; ++i) {
+            for (int j = 0; j < S; ++j) da[i][j] = da_[static_cast<std::size_t>(i * S + j)];
+            db[i] = db_[static_cast<std::size_t>(i)];
+        }
+        for (std::size_t l = 0; l < n_; ++l) {
+            const double q0 = q[l], v0 = v[l];
+            double kq[S], kv[S];
+            for (int i = 0; i < S; ++i) {
+                double qs = q0, vs = v0;
+                for (int j = 0; j < i; ++j) qs = qs + da[i][j] * kq[j], vs = vs + da[i][j] * kv[j];
+                double a = e.lane<P>(l, qs, vs);
+                if constexpr (Drive) a = a + d[i][l];
+                kq[i] = vs, kv[i] = a;
+            }
+            double qn = q0, vn = v0;
+            for (int i = 0; i < S; ++i) qn = qn + db[i] * kq[i], vn = vn + db[i] * kv[i];
+            q[l] = qn, v[l] = vn;
+        }
+    }
+
+    /// A Verlet step of size h2 for an acceleration of q alone (the explicit kicks).
+    template <ForcePreset P, bool Drive>
+    void fused_verlet(double t, double h2, double* q, double* v) {
+        const PresetEvaluator& e = *preset_;
+        const double h = 0.5 * h2;
+        const double* d0 = drive_column<Drive>(0, t);
+        const double* d1 = drive_column<Drive>(1, t + h2);
+        for (std::size_t l = 0; l < n_; ++l) {
+            double a = e.lane<P>(l, q[l], v[l]);
+            if constexpr (Drive) a = a + d0[l];
+            const double vh = v[l] + h * a;
+            const double qn = q[l] + h2 * vh;
+            double a2 = e.lane<P>(l, qn, vh);
+            if constexpr (Drive) a2 = a2 + d1[l];
+            q[l] = qn, v[l] = vh + h * a2;
+        }
     }
 
     /// A Verlet step of size h2: half kick explicit at (t, q, v), drift, and the second half
@@ -130,31 +296,41 @@ class Stepper {
         return std::nullopt;
     }
 
+    /// An explicit Runge-Kutta step over columns: stage i's state, then its accelerations.
+    /// S = method_.stages when known at compile time (1 to 4), 0 otherwise.
+    template <int S>
     void runge_kutta(double t, double* q, double* v) {
-        const int s = method_.stages;
+        const int s = S > 0 ? S : method_.stages;
         const double dt = p_.dt;
         for (int i = 0; i < s; ++i) {
-            for (std::size_t l = 0; l < n_; ++l) s_.qs[l] = q[l], s_.vs[l] = v[l];
-            for (int j = 0; j < i; ++j) {
-                const double a = method_.a[static_cast<std::size_t>(i * s + j)];
-                if (a == 0) continue;
-                const double* kq = &s_.kq[static_cast<std::size_t>(j) * B];
-                const double* kv = &s_.kv[static_cast<std::size_t>(j) * B];
-                for (std::size_t l = 0; l < n_; ++l)
-                    s_.qs[l] = s_.qs[l] + dt * a * kq[l], s_.vs[l] = s_.vs[l] + dt * a * kv[l];
-            }
             double* kq = &s_.kq[static_cast<std::size_t>(i) * B];
             double* kv = &s_.kv[static_cast<std::size_t>(i) * B];
-            accel(t + c_[static_cast<std::size_t>(i)] * dt, s_.qs, s_.vs, kv);
-            for (std::size_t l = 0; l < n_; ++l) kq[l] = s_.vs[l];
+            const double* a = &da_[static_cast<std::size_t>(i * s)];
+            if (i == 0) {
+                // the first stage is the state itself
+                accel(t + c_[0] * dt, q, v, kv);
+                std::copy_n(v, n_, kq);
+                continue;
+            }
+            for (std::size_t l = 0; l < n_; ++l) {
+                double qs = q[l], vs = v[l];
+                for (int j = 0; j < i; ++j) {
+                    qs = qs + a[j] * s_.kq[static_cast<std::size_t>(j) * B + l];
+                    vs = vs + a[j] * s_.kv[static_cast<std::size_t>(j) * B + l];
+                }
+                s_.qs[l] = qs, kq[l] = vs;
+            }
+            accel(t + c_[static_cast<std::size_t>(i)] * dt, s_.qs, kq, kv);
         }
-        for (int i = 0; i < s; ++i) {
-            const double b = method_.b[static_cast<std::size_t>(i)];
-            if (b == 0) continue;
-            const double* kq = &s_.kq[static_cast<std::size_t>(i) * B];
-            const double* kv = &s_.kv[static_cast<std::size_t>(i) * B];
-            for (std::size_t l = 0; l < n_; ++l)
-                q[l] = q[l] + dt * b * kq[l], v[l] = v[l] + dt * b * kv[l];
+        for (std::size_t l = 0; l < n_; ++l) {
+            double qn = q[l], vn = v[l];
+            for (int i = 0; i < s; ++i) {
+                qn = qn +
+                     db_[static_cast<std::size_t>(i)] * s_.kq[static_cast<std::size_t>(i) * B + l];
+                vn = vn +
+                     db_[static_cast<std::size_t>(i)] * s_.kv[static_cast<std::size_t>(i) * B + l];
+            }
+            q[l] = qn, v[l] = vn;
         }
     }
 
@@ -215,8 +391,10 @@ class Stepper {
     std::size_t n_;
     ForceStepParams p_;
     Scratch s_;
-    std::vector<double> c_;
+    std::vector<double> c_, da_, db_;
     std::vector<double>* trace_;
+    PresetEvaluator* preset_ = nullptr;  ///< the evaluator when its steps fuse
+    double drive_[4 * B];                ///< the drive at a step's stage times
 };
 
 }  // namespace

@@ -1,10 +1,12 @@
 #!/usr/bin/python3
 """General force laws, side by side (a benchmark, never run by ctest).
 
-1. spring-steps/s of `phasespace simulate` on one thread: the linear kernel against each preset
-   (and the Duffing law as a muParser expression), for the same scheme;
+1. spring-steps/s of `phasespace simulate` on one thread, for the same scheme: the linear
+   kernel, each preset (its ratio to the linear kernel: target >= 50 %), and each preset's
+   formula written as an expression (its ratio to that preset: target >= 25 %);
 2. numpy (Debian's python3-numpy) stepping a Duffing ensemble of N = 1e6 springs with the same
-   RK4 in one vectorised loop, against `phasespace simulate --force duffing -s rk4 -j 1`.
+   RK4 in one vectorised loop, against `phasespace simulate --force duffing -s rk4 -j 1`
+   (target >= 20x).
 
 The time of a run is the time of `simulate` with STEPS steps minus the time with 0 steps (the
 set-up and the CSV of the first and last samples are the same in both).
@@ -60,34 +62,47 @@ def numpy_rk4_duffing(n, steps, k=1.0, c=0.1, beta=1.0, m=1.0):
     return time.perf_counter() - t0, q, v
 
 
+# (label, --force, extra flags, the preset an expression is measured against)
+LAWS = [
+    ("linear", "linear", [], None),
+    ("duffing", "duffing", ["--param", "beta=1"], None),
+    ("pendulum", "pendulum", [], None),
+    ("van-der-pol", "van-der-pol", ["--k", "1"], None),
+    ("morse", "morse", [], None),
+    ("duffing+drive", "duffing", ["--param", "F0=0.3", "--param", "Omega=1.2"], None),
+    ("expr duffing", "-k*q - c*v - beta*q^3", ["--param", "beta=1"], "duffing"),
+    ("expr pendulum", "-m*g/L*sin(q) - c*v", ["--param", "g=9.81", "--param", "L=1"], "pendulum"),
+    ("expr van-der-pol", "mu*(1 - q^2)*v - k*q - c*v", ["--k", "1", "--param", "mu=1"],
+     "van-der-pol"),
+    ("expr morse", "-2*D*a*exp(-a*q)*(1 - exp(-a*q)) - c*v",
+     ["--param", "D=1", "--param", "a=1"], "morse"),
+]
+
+
 def main():
     print(f"# {os.uname().nodename}, load {os.getloadavg()[0]:.2f}, N = {N}, steps = {STEPS}")
-    print("# 1. spring-steps/s on one thread (rk4 and symplectic-euler), relative to the linear kernel")
-    laws = [
-        ("linear", []),
-        ("duffing", ["--param", "beta=1"]),
-        ("pendulum", []),
-        ("van-der-pol", ["--k", "1"]),
-        ("morse", []),
-        ("duffing+drive", ["--param", "F0=0.3", "--param", "Omega=1.2"]),
-        ("expression -k*q - c*v - beta*q^3", ["--param", "beta=1"]),
-    ]
+    print("# 1. spring-steps/s on one thread; 'vs linear': the linear kernel of the scheme, "
+          "'vs preset': the preset the expression writes out")
     n, steps = max(N // 100, 64), STEPS * 100  # many steps: the stepping dominates
     for scheme in ["rk4", "symplectic-euler"]:
-        base = None
-        for name, extra in laws:
-            force = name.split(" ", 1)[1] if name.startswith("expression") else name.split("+")[0]
+        rates = {}
+        print(f"{'scheme':18s} {'law':18s} {'M spring-steps/s':>17s} {'vs linear':>10s} "
+              f"{'vs preset':>10s}")
+        for label, force, extra, preset in LAWS:
             s = simulate_seconds(["-s", scheme, "--force", force, "--c", "0.1"] + extra, n, steps)
             rate = n * steps / s
-            base = base or rate
-            print(f"{scheme:18s} {name:36s} {rate / 1e6:9.1f} M spring-steps/s  {rate / base:6.1%}")
+            rates[label] = rate
+            vs_preset = f"{rate / rates[preset]:10.1%}" if preset else f"{'':10s}"
+            print(f"{scheme:18s} {label:18s} {rate / 1e6:17.1f} {rate / rates['linear']:10.1%} "
+                  f"{vs_preset}")
     print("# 2. RK4 on the Duffing ensemble, N springs, one core")
     t_np, q_np, _ = numpy_rk4_duffing(N, STEPS)
     t_ps = simulate_seconds(["-s", "rk4", "--force", "duffing", "--k", "1", "--c", "0.1",
                              "--param", "beta=1"], N, STEPS)
     print(f"numpy       {t_np:8.3f} s  {N * STEPS / t_np / 1e6:8.1f} M spring-steps/s")
     print(f"phasespace  {t_ps:8.3f} s  {N * STEPS / t_ps / 1e6:8.1f} M spring-steps/s")
-    print(f"ratio       {t_np / t_ps:8.1f} x faster")
+    print(f"ratio       {t_np / t_ps:8.1f} x faster (target 20x)")
+    print(f"# load at the end {os.getloadavg()[0]:.2f}")
 
 
 if __name__ == "__main__":

@@ -1,4 +1,4 @@
-// libFuzzer target: bytes -> force-law expression parser and muParser (see check_expression).
+// libFuzzer target: bytes -> force-law expression parser and its column programs (see check_expression).
 #include <cstddef>
 #include <cstdint>
 #include <string_view>

@@ -235,17 +235,17 @@ void check_expression(std::string_view text) {
         back = sim::parse_expression(text_back, law->variables(), text_back.size());
     } catch (const sim::ExpressionError& e) {
         if (std::string_view(e.what()).find("nested deeper than") == std::string_view::npos)
-            throw PropertyViolation(std::string("muParser's text does not parse back: ") +
+            throw PropertyViolation(std::string("the parenthesised text does not parse back: ") +
                                     e.what());
     }
     for (std::size_t i = 0; i < n; ++i) {
         const std::vector<double> x = {0.3, qs[i], vs[i], m[i], k[i], c[i], a[i], b[i]};
         const double tf = sim::evaluate(*law->tree(), x);
         if (!same_value(f[i], tf) || (back && !same_value(sim::evaluate(*back, x), tf)))
-            throw PropertyViolation("muParser's force differs from the tree's");
+            throw PropertyViolation("the column program's force differs from the tree's");
         if (!same_value(fq[i], sim::evaluate(*law->tree_dq(), x)) ||
             !same_value(fv[i], sim::evaluate(*law->tree_dv(), x)))
-            throw PropertyViolation("muParser's derivative differs from the tree's");
+            throw PropertyViolation("the column program's derivative differs from the tree's");
     }
 }
 

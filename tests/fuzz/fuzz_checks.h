@@ -55,9 +55,9 @@ void check_commands(std::string_view text);
 
 /// Force-law expressions: ForceLaw::make(text, {"a", "b"}) (what [model] force and --force do)
 /// returns a law or throws InvalidInput whose ExpressionError column lies in 1..size + 1 (one
-/// line); a law's muParser columns (f, df/dq, df/dv) equal the tree's own evaluation at a few
-/// points (both NaN, or within 1e-9 relative), and its muParser text parses back to a tree
-/// with the same values.
+/// line); a law's column programs (f, df/dq, df/dv) equal the tree's own evaluation at a few
+/// points (both NaN, or within 1e-9 relative), and its fully parenthesised text
+/// (muparser_text) parses back to a tree with the same values.
 void check_expression(std::string_view text);
 
 }  // namespace phasespace::fuzz

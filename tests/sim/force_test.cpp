@@ -312,7 +312,7 @@ TEST(GeneralForce, NewtonFailureNamesSpringStepAndResidual) {
 }
 
 TEST(GeneralForce, ExpressionsWithConstantDerivativesStepAsTheirPreset) {
-    // df/dv = 0 and df/dq of a constant k: muParser's bulk mode on constant expressions
+    // df/dv = 0 and df/dq of a constant k: column programs of constant expressions
     for (const char* name : {"backward-euler", "implicit-midpoint", "rk4", "yoshida4"}) {
         Ensemble preset =
             make_ensemble({{1, 0}, {-2, 1}}, {1}, {1}, {0}, ForceLaw::make("duffing"), {{1}});

@@ -1,0 +1,60 @@
+#pragma once
+// The presets' evaluator (sim/force.cpp makes it, sim/force_step.cpp steps with it): each
+// preset's acceleration a = f / m as one inline expression per spring over coefficient columns
+// computed once per bind (-k/m, c/m, beta/m, ...), so that the stepper fuses a whole step of a
+// block into one loop the compiler vectorises. Internal to the sim layer.
+
+#include <cstddef>
+
+#include "sim/elementary.h"
+#include "sim/force.h"
+
+namespace phasespace::sim {
+
+/// A preset's force, derivatives and acceleration over blocks of springs.
+class PresetEvaluator final : public ForceEvaluator {
+  public:
+    PresetEvaluator(ForcePreset preset, bool drive) : preset_(preset), drive_(drive) {}
+
+    void bind(const ForceColumns& columns, std::size_t n) override;
+    void force(double t, const double* q, const double* v, double* f) override;
+    void jacobian(double t, const double* q, const double* v, double* fq, double* fv) override;
+    void acceleration(double t, const double* q, const double* v, const double* m, std::size_t n,
+                      double* a) override;
+
+    ForcePreset preset() const { return preset_; }
+    bool drive() const { return drive_; }
+    /// Whether a step's accelerations are all inline arithmetic (no sin, exp of the state):
+    /// the presets the stepper fuses.
+    bool lanewise() const {
+        return preset_ == ForcePreset::linear || preset_ == ForcePreset::duffing ||
+               preset_ == ForcePreset::van_der_pol;
+    }
+
+    /// The drive's acceleration F0 cos(Omega t) / m of the bound springs at time t into d.
+    void drive_at(double t, double* d);
+
+    /// Spring i's acceleration but the drive, for the presets lanewise() names.
+    template <ForcePreset P>
+    double lane(std::size_t i, double q, double v) const {
+        if constexpr (P == ForcePreset::duffing) {
+            return nk_[i] * q - g_[i] * v - p0_[i] * (q * q * q);
+        } else if constexpr (P == ForcePreset::van_der_pol) {
+            return p0_[i] * (1 - q * q) * v + nk_[i] * q - g_[i] * v;
+        } else {
+            return nk_[i] * q - g_[i] * v;
+        }
+    }
+
+  private:
+    ForcePreset preset_;
+    bool drive_;
+    ForceColumns c_;
+    std::size_t n_ = 0;
+    // a = f / m's coefficients: -k/m, c/m; beta/m (duffing), mu/m (van der Pol), g/L
+    // (pendulum), 2 D a/m (morse); morse's a; F0/m, Omega (drive)
+    double nk_[kForceBlock], g_[kForceBlock], p0_[kForceBlock], p1_[kForceBlock], f0_[kForceBlock],
+        omega_[kForceBlock], scratch_[kForceBlock];
+};
+
+}  // namespace phasespace::sim

@@ -1,0 +1,147 @@
+// Column programs (sim/column_program.h) against the tree evaluator: random expressions and
+// their derivatives at random points give the same bits (or both NaN), whatever the block
+// length; integer powers are the tree's repeated multiplications.
+
+#include "sim/column_program.h"
+
+#include <gtest/gtest.h>
+
+#include <bit>
+#include <cmath>
+#include <random>
+#include <string>
+#include <vector>
+
+#include "sim/expression.h"
+
+namespace phasespace::sim {
+namespace {
+
+const std::vector<std::string> kVars = {"t", "q", "v", "m", "k", "c", "beta", "Omega"};
+constexpr std::size_t kT = 0;
+
+/// A random expression text of the grammar (every operator, function and power form).
+std::string random_expression(std::mt19937_64& rng, int depth) {
+    auto pick = [&](int n) { return static_cast<int>(rng() % static_cast<unsigned>(n)); };
+    if (depth <= 0 || pick(4) == 0) {
+        switch (pick(3)) {
+            case 0:
+                return kVars[static_cast<std::size_t>(pick(static_cast<int>(kVars.size())))];
+            case 1:
+                return std::to_string(pick(7));
+            default:
+                return std::to_string(pick(1000) / 100.0);
+        }
+    }
+    static const char* const functions[] = {"sin",  "cos",  "tan", "asin", "acos", "atan", "sinh",
+                                            "cosh", "tanh", "exp", "log",  "sqrt", "abs",  "sign"};
+    const std::string a = random_expression(rng, depth - 1);
+    switch (pick(9)) {
+        case 0:
+            return "(" + a + " + " + random_expression(rng, depth - 1) + ")";
+        case 1:
+            return "(" + a + " - " + random_expression(rng, depth - 1) + ")";
+        case 2:
+            return a + "*" + random_expression(rng, depth - 1);
+        case 3:
+            return "(" + a + ")/(" + random_expression(rng, depth - 1) + ")";
+        case 4:
+            return "(" + a + ")^" + std::to_string(pick(9) - 3);  // integer powers, negative too
+        case 5:
+            return "(" + a + ")^(" + random_expression(rng, depth - 1) + ")";
+        case 6:
+            return "-(" + a + ")";
+        default:
+            return std::string(functions[pick(14)]) + "(" + a + ")";
+    }
+}
+
+bool same_bits(double a, double b) {
+    return (std::isnan(a) && std::isnan(b)) ||
+           std::bit_cast<std::uint64_t>(a) == std::bit_cast<std::uint64_t>(b);
+}
+
+/// The program of e against the tree at n random points (t one value per call).
+void expect_program_equals_tree(const ExprPtr& e, std::mt19937_64& rng, std::size_t n,
+                                const std::string& text) {
+    const ColumnProgram program(e, kVars.size(), kT);
+    std::uniform_real_distribution<double> u(-3, 3);
+    std::vector<std::vector<double>> columns(kVars.size(), std::vector<double>(n));
+    for (auto& col : columns)
+        for (double& x : col) x = u(rng);
+    const double t = u(rng);
+    std::vector<const double*> ptr;
+    for (auto& col : columns) ptr.push_back(col.data());
+    std::vector<double> scratch(program.scratch_size()), out(n);
+    program.run(ptr, t, n, scratch.data(), out.data());
+    for (std::size_t i = 0; i < n; ++i) {
+        std::vector<double> x(kVars.size());
+        for (std::size_t s = 0; s < kVars.size(); ++s) x[s] = columns[s][i];
+        x[kT] = t;
+        const double tree = evaluate(*e, x);
+        ASSERT_TRUE(same_bits(out[i], tree))
+            << text << " at lane " << i << ": " << out[i] << " vs " << tree;
+    }
+}
+
+TEST(ColumnProgram, RandomExpressionsAndDerivativesEqualTheTreeBitForBit) {
+    std::mt19937_64 rng(2026);
+    for (int trial = 0; trial < 300; ++trial) {
+        const std::string text = random_expression(rng, 1 + trial % 5);
+        const ExprPtr e = parse_expression(text, kVars);
+        const std::size_t n =
+            trial % 3 == 0 ? kColumnBlock : 1 + static_cast<std::size_t>(trial) % 97;
+        expect_program_equals_tree(e, rng, n, text);
+        expect_program_equals_tree(differentiate(e, 1), rng, n, "d/dq " + text);
+        expect_program_equals_tree(differentiate(e, 2), rng, n, "d/dv " + text);
+    }
+}
+
+TEST(ColumnProgram, ScalarsOfTimeAndConstantsAreFoldedOutOfTheColumns) {
+    // 0.3*cos(1.2*t) (a scalar of t) and 2^3 (a constant) take no instruction of their own
+    const ExprPtr e = parse_expression("-k*q + 0.3*cos(1.2*t) + 2^3", kVars);
+    const ColumnProgram p(e, kVars.size(), kT);
+    EXPECT_EQ(p.size(), 4u);  // -k, * q, + the scalar of t, + 8
+    std::mt19937_64 rng(3);
+    expect_program_equals_tree(e, rng, 50, "scalars");
+    // an expression of t alone, and a lone variable, still fill the output
+    expect_program_equals_tree(parse_expression("sin(t) + 1", kVars), rng, 7, "t alone");
+    expect_program_equals_tree(parse_expression("q", kVars), rng, 7, "q");
+}
+
+TEST(ColumnProgram, DeepExpressionsReuseRegisters) {
+    std::string text = "q";
+    for (int i = 0; i < 40; ++i) text = "(" + text + " + v*" + std::to_string(i) + ")";
+    const ExprPtr e = parse_expression(text, kVars);
+    const ColumnProgram p(e, kVars.size(), kT);
+    EXPECT_LE(p.registers(), 2u);
+    std::mt19937_64 rng(4);
+    expect_program_equals_tree(e, rng, kColumnBlock, "deep");
+}
+
+TEST(ColumnProgram, IntegerPowersAreRepeatedMultiplications) {
+    std::mt19937_64 rng(5);
+    std::uniform_real_distribution<double> u(-4, 4);
+    for (int i = 0; i < 1000; ++i) {
+        const double x = u(rng);
+        EXPECT_EQ(int_power(x, 0), 1.0);
+        EXPECT_EQ(int_power(x, 1), x);
+        EXPECT_EQ(int_power(x, 2), x * x);
+        EXPECT_EQ(int_power(x, 3), x * (x * x));
+        EXPECT_EQ(int_power(x, 5), x * ((x * x) * (x * x)));
+        EXPECT_EQ(int_power(x, -2), 1 / (x * x));
+        // four roundings, the squares' errors doubled: within 8e-16 relative of libm's pow
+        EXPECT_NEAR(int_power(x, 7), std::pow(x, 7), 8e-16 * std::fabs(std::pow(x, 7)));
+    }
+    int n = 0;
+    EXPECT_TRUE(integer_exponent(*parse_expression("3", kVars), &n));
+    EXPECT_EQ(n, 3);
+    EXPECT_TRUE(integer_exponent(*parse_expression("-2", kVars), &n));
+    EXPECT_EQ(n, -2);
+    EXPECT_FALSE(integer_exponent(*parse_expression("2.5", kVars), &n));
+    EXPECT_FALSE(integer_exponent(*parse_expression("65", kVars), &n));
+    EXPECT_FALSE(integer_exponent(*parse_expression("q", kVars), &n));
+}
+
+}  // namespace
+}  // namespace phasespace::sim
