@@ -38,6 +38,7 @@ class Stepper {
                 da_.push_back(p.dt * method.a[static_cast<std::size_t>(i * s + j)]);
             db_.push_back(p.dt * method.b[static_cast<std::size_t>(i)]);
         }
+        if (method.kind == ForceMethod::Kind::runge_kutta) rk_shape_ = rk_shape(method);
         auto* preset = dynamic_cast<PresetEvaluator*>(&eval);
         if (preset != nullptr && preset->lanewise()) preset_ = preset;
     }
@@ -48,23 +49,7 @@ class Stepper {
         const double dt = p_.dt;
         switch (method_.kind) {
             case ForceMethod::Kind::runge_kutta:
-                switch (method_.stages) {
-                    case 1:
-                        runge_kutta<1>(t, q, v);
-                        break;
-                    case 2:
-                        runge_kutta<2>(t, q, v);
-                        break;
-                    case 3:
-                        runge_kutta<3>(t, q, v);
-                        break;
-                    case 4:
-                        runge_kutta<4>(t, q, v);
-                        break;
-                    default:
-                        runge_kutta<0>(t, q, v);
-                        break;
-                }
+                runge_kutta(t, q, v);
                 break;
             case ForceMethod::Kind::symplectic_euler:
                 accel(t, q, v, s_.f);
@@ -94,6 +79,22 @@ class Stepper {
     }
 
   private:
+    /// Which fused form an explicit tableau takes (column: none).
+    enum class RkShape { column, diagonal, dense };
+    static RkShape rk_shape(const ForceMethod& m) {
+        const int s = m.stages;
+        bool diagonal = true, dense = true;
+        for (int i = 0; i < s; ++i) {
+            if (m.b[static_cast<std::size_t>(i)] == 0) return RkShape::column;
+            for (int j = 0; j < i; ++j) {
+                const bool zero = m.a[static_cast<std::size_t>(i * s + j)] == 0;
+                dense &= !zero;
+                diagonal &= j == i - 1 ? !zero : zero;
+            }
+        }
+        return diagonal ? RkShape::diagonal : dense ? RkShape::dense : RkShape::column;
+    }
+
     /// a = f / m at (t, q, v) into `a`.
     /// Newton's residuals r = w - v - h f / m of the lanes not done (f at the current w), each
     /// lane done once |r| <= tol max(1, |w|, |v|, |h f/m|): relative to the terms r is made of,
@@ -143,22 +144,15 @@ class Stepper {
         const double dt = p_.dt;
         switch (method_.kind) {
             case ForceMethod::Kind::runge_kutta:
-                switch (method_.stages) {
-                    case 1:
-                        fused_rk<P, Drive, 1>(t, q, v);
-                        return true;
-                    case 2:
-                        fused_rk<P, Drive, 2>(t, q, v);
-                        return true;
-                    case 3:
-                        fused_rk<P, Drive, 3>(t, q, v);
-                        return true;
-                    case 4:
-                        fused_rk<P, Drive, 4>(t, q, v);
-                        return true;
-                    default:
+                switch (rk_shape_) {
+                    case RkShape::column:
                         return false;
+                    case RkShape::diagonal:
+                        return fused_rk_of<P, Drive, true>(t, q, v);
+                    case RkShape::dense:
+                        return fused_rk_of<P, Drive, false>(t, q, v);
                 }
+                return false;
             case ForceMethod::Kind::symplectic_euler: {
                 const PresetEvaluator& e = *preset_;
                 const double* d = drive_column<Drive>(0, t);
@@ -213,8 +207,31 @@ class Stepper {
         }
     }
 
-    /// An explicit Runge-Kutta step of S stages, each spring's stages in registers.
-    template <ForcePreset P, bool Drive, int S>
+    template <ForcePreset P, bool Drive, bool Diagonal>
+    bool fused_rk_of(double t, double* q, double* v) {
+        switch (method_.stages) {
+            case 1:
+                fused_rk<P, Drive, 1, Diagonal>(t, q, v);
+                return true;
+            case 2:
+                fused_rk<P, Drive, 2, Diagonal>(t, q, v);
+                return true;
+            case 3:
+                fused_rk<P, Drive, 3, Diagonal>(t, q, v);
+                return true;
+            case 4:
+                fused_rk<P, Drive, 4, Diagonal>(t, q, v);
+                return true;
+            default:
+                return false;
+        }
+    }
+
+    /// An explicit Runge-Kutta step of S stages, each spring's stages in registers. Diagonal:
+    /// stage i reads stage i - 1 alone (a_ij = 0 for j < i - 1, as in RK4); otherwise every
+    /// a_ij is non-zero. Every b_i is non-zero (rk_shape_), so that the terms are the column
+    /// path's, which skips zero coefficients.
+    template <ForcePreset P, bool Drive, int S, bool Diagonal>
     void fused_rk(double t, double* q, double* v) {
         const PresetEvaluator& e = *preset_;
         const double* d[S] = {};
@@ -228,14 +245,24 @@ class Stepper {
         for (std::size_t l = 0; l < n_; ++l) {
             const double q0 = q[l], v0 = v[l];
             double kq[S], kv[S];
+            // unrolled before the vectoriser sees the lane loop (it takes no nested loops)
+#pragma GCC unroll 4
             for (int i = 0; i < S; ++i) {
                 double qs = q0, vs = v0;
-                for (int j = 0; j < i; ++j) qs = qs + da[i][j] * kq[j], vs = vs + da[i][j] * kv[j];
+                if constexpr (Diagonal) {
+                    if (i > 0)
+                        qs = qs + da[i][i - 1] * kq[i - 1], vs = vs + da[i][i - 1] * kv[i - 1];
+                } else {
+#pragma GCC unroll 4
+                    for (int j = 0; j < i; ++j)
+                        qs = qs + da[i][j] * kq[j], vs = vs + da[i][j] * kv[j];
+                }
                 double a = e.lane<P>(l, qs, vs);
                 if constexpr (Drive) a = a + d[i][l];
                 kq[i] = vs, kv[i] = a;
             }
             double qn = q0, vn = v0;
+#pragma GCC unroll 4
             for (int i = 0; i < S; ++i) qn = qn + db[i] * kq[i], vn = vn + db[i] * kv[i];
             q[l] = qn, v[l] = vn;
         }
@@ -296,41 +323,32 @@ class Stepper {
         return std::nullopt;
     }
 
-    /// An explicit Runge-Kutta step over columns: stage i's state, then its accelerations.
-    /// S = method_.stages when known at compile time (1 to 4), 0 otherwise.
-    template <int S>
+    /// An explicit Runge-Kutta step over columns: stage i's state (zero a_ij skipped), then
+    /// its accelerations; the update (zero b_i skipped).
     void runge_kutta(double t, double* q, double* v) {
-        const int s = S > 0 ? S : method_.stages;
+        const int s = method_.stages;
         const double dt = p_.dt;
         for (int i = 0; i < s; ++i) {
+            std::copy_n(q, n_, s_.qs);
             double* kq = &s_.kq[static_cast<std::size_t>(i) * B];
             double* kv = &s_.kv[static_cast<std::size_t>(i) * B];
-            const double* a = &da_[static_cast<std::size_t>(i * s)];
-            if (i == 0) {
-                // the first stage is the state itself
-                accel(t + c_[0] * dt, q, v, kv);
-                std::copy_n(v, n_, kq);
-                continue;
-            }
-            for (std::size_t l = 0; l < n_; ++l) {
-                double qs = q[l], vs = v[l];
-                for (int j = 0; j < i; ++j) {
-                    qs = qs + a[j] * s_.kq[static_cast<std::size_t>(j) * B + l];
-                    vs = vs + a[j] * s_.kv[static_cast<std::size_t>(j) * B + l];
-                }
-                s_.qs[l] = qs, kq[l] = vs;
+            std::copy_n(v, n_, kq);
+            for (int j = 0; j < i; ++j) {
+                const double a = da_[static_cast<std::size_t>(i * s + j)];
+                if (a == 0) continue;
+                const double* kqj = &s_.kq[static_cast<std::size_t>(j) * B];
+                const double* kvj = &s_.kv[static_cast<std::size_t>(j) * B];
+                for (std::size_t l = 0; l < n_; ++l)
+                    s_.qs[l] = s_.qs[l] + a * kqj[l], kq[l] = kq[l] + a * kvj[l];
             }
             accel(t + c_[static_cast<std::size_t>(i)] * dt, s_.qs, kq, kv);
         }
-        for (std::size_t l = 0; l < n_; ++l) {
-            double qn = q[l], vn = v[l];
-            for (int i = 0; i < s; ++i) {
-                qn = qn +
-                     db_[static_cast<std::size_t>(i)] * s_.kq[static_cast<std::size_t>(i) * B + l];
-                vn = vn +
-                     db_[static_cast<std::size_t>(i)] * s_.kv[static_cast<std::size_t>(i) * B + l];
-            }
-            q[l] = qn, v[l] = vn;
+        for (int i = 0; i < s; ++i) {
+            const double b = db_[static_cast<std::size_t>(i)];
+            if (b == 0) continue;
+            const double* kq = &s_.kq[static_cast<std::size_t>(i) * B];
+            const double* kv = &s_.kv[static_cast<std::size_t>(i) * B];
+            for (std::size_t l = 0; l < n_; ++l) q[l] = q[l] + b * kq[l], v[l] = v[l] + b * kv[l];
         }
     }
 
@@ -394,7 +412,8 @@ class Stepper {
     std::vector<double> c_, da_, db_;
     std::vector<double>* trace_;
     PresetEvaluator* preset_ = nullptr;  ///< the evaluator when its steps fuse
-    double drive_[4 * B];                ///< the drive at a step's stage times
+    RkShape rk_shape_ = RkShape::column;
+    double drive_[4 * B];  ///< the drive at a step's stage times
 };
 
 }  // namespace
