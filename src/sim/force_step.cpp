@@ -137,7 +137,156 @@ class Stepper {
     }
     template <ForcePreset P>
     bool fused_as(double t, double* q, double* v) {
-        return preset_->drive() ? fused_with<P, true>(t, q, v) : fused_with<P, false>(t, q, v);
+        return preset_->drive() ? fused_with<P, true>(t, q, v) : fused_steps_as<P>(1, q, v);
+    }
+
+  public:
+    /// `steps` steps at once, each spring's state in registers across them, when the law is a
+    /// lanewise preset without drive and the scheme fuses; the same bits as one step at a time.
+    /// Whether it did.
+    bool fused_steps(std::int64_t steps, double* q, double* v) {
+        if (preset_ == nullptr || preset_->drive()) return false;
+        switch (preset_->preset()) {
+            case ForcePreset::linear:
+                return fused_steps_as<ForcePreset::linear>(steps, q, v);
+            case ForcePreset::duffing:
+                return fused_steps_as<ForcePreset::duffing>(steps, q, v);
+            case ForcePreset::van_der_pol:
+                return fused_steps_as<ForcePreset::van_der_pol>(steps, q, v);
+            default:
+                return false;
+        }
+    }
+
+  private:
+    /// Runs `step(l, q, v)` `steps` times on every spring l, eight springs at a time.
+    template <class StepLane>
+    void lanes(std::int64_t steps, double* q, double* v, const StepLane& step) {
+        constexpr std::size_t W = 64;
+        std::size_t l = 0;
+        for (; l + W <= n_; l += W) {
+            double qq[W], vv[W];
+            for (std::size_t j = 0; j < W; ++j) qq[j] = q[l + j], vv[j] = v[l + j];
+            for (std::int64_t k = 0; k < steps; ++k)
+                for (std::size_t j = 0; j < W; ++j) step(l + j, qq[j], vv[j]);
+            for (std::size_t j = 0; j < W; ++j) q[l + j] = qq[j], v[l + j] = vv[j];
+        }
+        for (; l < n_; ++l) {
+            double qq = q[l], vv = v[l];
+            for (std::int64_t k = 0; k < steps; ++k) step(l, qq, vv);
+            q[l] = qq, v[l] = vv;
+        }
+    }
+
+    template <ForcePreset P>
+    bool fused_steps_as(std::int64_t steps, double* q, double* v) {
+        const PresetEvaluator& e = *preset_;
+        const double dt = p_.dt;
+        switch (method_.kind) {
+            case ForceMethod::Kind::runge_kutta:
+                switch (rk_shape_) {
+                    case RkShape::column:
+                        return false;
+                    case RkShape::diagonal:
+                        return rk_steps_of<P, true>(steps, q, v);
+                    case RkShape::dense:
+                        return rk_steps_of<P, false>(steps, q, v);
+                }
+                return false;
+            case ForceMethod::Kind::symplectic_euler:
+                lanes(steps, q, v, [&](std::size_t l, double& x, double& u) {
+                    u = u + dt * e.lane<P>(l, x, u);
+                    x = x + dt * u;
+                });
+                return true;
+            case ForceMethod::Kind::symplectic_euler_q:
+                lanes(steps, q, v, [&](std::size_t l, double& x, double& u) {
+                    x = x + dt * u;
+                    u = u + dt * e.lane<P>(l, x, u);
+                });
+                return true;
+            case ForceMethod::Kind::velocity_verlet: {
+                if (p_.v_dependent) return false;
+                const double h2 = dt, h = 0.5 * h2;
+                lanes(steps, q, v, [&](std::size_t l, double& x, double& u) {
+                    const double vh = u + h * e.lane<P>(l, x, u);
+                    x = x + h2 * vh;
+                    u = vh + h * e.lane<P>(l, x, vh);
+                });
+                return true;
+            }
+            case ForceMethod::Kind::yoshida4: {
+                if (p_.v_dependent) return false;
+                const double cbrt2 = std::cbrt(2.0);
+                const double w1 = 1 / (2 - cbrt2), w0 = -cbrt2 * w1;
+                const double h2s[3] = {w1 * dt, w0 * dt, w1 * dt};
+                lanes(steps, q, v, [&](std::size_t l, double& x, double& u) {
+                    for (double h2 : h2s) {
+                        const double h = 0.5 * h2;
+                        const double vh = u + h * e.lane<P>(l, x, u);
+                        x = x + h2 * vh;
+                        u = vh + h * e.lane<P>(l, x, vh);
+                    }
+                });
+                return true;
+            }
+            case ForceMethod::Kind::backward_euler:
+            case ForceMethod::Kind::implicit_midpoint:
+                return false;
+        }
+        return false;
+    }
+
+    template <ForcePreset P, bool Diagonal>
+    bool rk_steps_of(std::int64_t steps, double* q, double* v) {
+        switch (method_.stages) {
+            case 1:
+                rk_steps<P, 1, Diagonal>(steps, q, v);
+                return true;
+            case 2:
+                rk_steps<P, 2, Diagonal>(steps, q, v);
+                return true;
+            case 3:
+                rk_steps<P, 3, Diagonal>(steps, q, v);
+                return true;
+            case 4:
+                rk_steps<P, 4, Diagonal>(steps, q, v);
+                return true;
+            default:
+                return false;
+        }
+    }
+
+    /// fused_rk's step without drive, `steps` times.
+    template <ForcePreset P, int S, bool Diagonal>
+    void rk_steps(std::int64_t steps, double* q, double* v) {
+        const PresetEvaluator& e = *preset_;
+        double da[S][S], db[S];
+        for (int i = 0; i < S; ++i) {
+            for (int j = 0; j < S; ++j) da[i][j] = da_[static_cast<std::size_t>(i * S + j)];
+            db[i] = db_[static_cast<std::size_t>(i)];
+        }
+        lanes(steps, q, v, [&](std::size_t l, double& x, double& u) {
+            const double q0 = x, v0 = u;
+            double kq[S], kv[S];
+#pragma GCC unroll 4
+            for (int i = 0; i < S; ++i) {
+                double qs = q0, vs = v0;
+                if constexpr (Diagonal) {
+                    if (i > 0)
+                        qs = qs + da[i][i - 1] * kq[i - 1], vs = vs + da[i][i - 1] * kv[i - 1];
+                } else {
+#pragma GCC unroll 4
+                    for (int j = 0; j < i; ++j)
+                        qs = qs + da[i][j] * kq[j], vs = vs + da[i][j] * kv[j];
+                }
+                kq[i] = vs, kv[i] = e.lane<P>(l, qs, vs);
+            }
+            double qn = q0, vn = v0;
+#pragma GCC unroll 4
+            for (int i = 0; i < S; ++i) qn = qn + db[i] * kq[i], vn = vn + db[i] * kv[i];
+            x = qn, u = vn;
+        });
     }
     template <ForcePreset P, bool Drive>
     bool fused_with(double t, double* q, double* v) {
@@ -423,8 +572,15 @@ std::optional<NewtonFailureAt> advance_force_block(
     double* v, const ForceStepParams& params, const TileRecorder* rec, std::int64_t* nonfinite_step,
     const core::StopToken* stop, std::vector<double>* trace) {
     auto stepper = std::make_unique<Stepper>(method, eval, m, n, params, trace);
-    for (std::int64_t s = 0; s < params.steps; ++s) {
-        if (stop != nullptr && s % 256 == 0 && stop->requested()) return std::nullopt;
+    auto record = [&](std::int64_t s) {
+        const std::int64_t rec_step = rec != nullptr ? rec->first_step + s + 1 : 0;
+        if (rec != nullptr && rec_step % rec->every == 0) {
+            const std::size_t row = static_cast<std::size_t>(rec_step / rec->every);
+            std::copy_n(q, n, rec->q + row * rec->stride);
+            std::copy_n(v, n, rec->v + row * rec->stride);
+        }
+    };
+    auto one_step = [&](std::int64_t s) -> std::optional<NewtonFailureAt> {
         const std::int64_t step = params.first_step + s;
         const double t = static_cast<double>(step) * params.dt;
         if (auto failure = stepper->step(t, step, q, v)) return failure;
@@ -432,12 +588,42 @@ std::optional<NewtonFailureAt> advance_force_block(
             if (nonfinite_step[i] < 0 && !(std::isfinite(q[i]) && std::isfinite(v[i])))
                 nonfinite_step[i] = step + 1;
         }
-        const std::int64_t rec_step = rec != nullptr ? rec->first_step + s + 1 : 0;
-        if (rec != nullptr && rec_step % rec->every == 0) {
-            const std::size_t row = static_cast<std::size_t>(rec_step / rec->every);
-            std::copy_n(q, n, rec->q + row * rec->stride);
-            std::copy_n(v, n, rec->v + row * rec->stride);
+        record(s);
+        return std::nullopt;
+    };
+    // steps of a lanewise preset run in chunks, up to the next stop check or recorded row; a
+    // chunk after which a spring is newly non-finite is taken again step by step (the same
+    // bits) to name the step
+    const bool chunked = stepper->fused_steps(0, q, v);
+    std::vector<double> saved_q, saved_v;
+    for (std::int64_t s = 0; s < params.steps;) {
+        if (stop != nullptr && s % 256 == 0 && stop->requested()) return std::nullopt;
+        std::int64_t chunk = 1;
+        if (chunked) {
+            chunk = std::min(params.steps - s, 256 - s % 256);
+            if (rec != nullptr) {
+                const std::int64_t r = (rec->first_step + s + 1) % rec->every;
+                chunk = std::min(chunk, (r == 0 ? 0 : rec->every - r) + 1);
+            }
         }
+        if (chunk > 1) {
+            saved_q.assign(q, q + n);
+            saved_v.assign(v, v + n);
+            stepper->fused_steps(chunk, q, v);
+            bool newly_nonfinite = false;
+            for (std::size_t i = 0; i < n; ++i)
+                newly_nonfinite |=
+                    nonfinite_step[i] < 0 && !(std::isfinite(q[i]) && std::isfinite(v[i]));
+            if (!newly_nonfinite) {
+                s += chunk;
+                record(s - 1);
+                continue;
+            }
+            std::copy(saved_q.begin(), saved_q.end(), q);
+            std::copy(saved_v.begin(), saved_v.end(), v);
+        }
+        for (const std::int64_t end = s + chunk; s < end; ++s)
+            if (auto failure = one_step(s)) return failure;
     }
     return std::nullopt;
 }
