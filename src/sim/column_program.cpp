@@ -44,7 +44,7 @@ void binary(Source a, Source b, double* y, std::size_t n, F f) {
 ColumnProgram::ColumnProgram(ExprPtr e, std::size_t n_vars, std::size_t t_slot)
     : tree_(std::move(e)), n_vars_(n_vars), t_slot_(t_slot) {
     std::vector<bool> busy;
-    result_ = compile(*tree_, busy);
+    result_ = plain(compile(*tree_, busy), busy);
     registers_ = busy.size();
     if (!code_.empty() && result_.kind == Kind::reg) {
         // the last instruction computes the result: it writes `out` directly
@@ -63,37 +63,78 @@ std::uint32_t ColumnProgram::allocate(std::vector<bool>& busy) {
     return static_cast<std::uint32_t>(busy.size() - 1);
 }
 
+ColumnProgram::Operand ColumnProgram::plain(Operand o, std::vector<bool>& busy) {
+    if (!o.negated) return o;
+    o.negated = false;
+    Instruction in;
+    in.code = Code::neg;
+    in.a = o;
+    if (o.kind == Kind::reg) busy[o.index] = false;
+    in.dst = allocate(busy);
+    code_.push_back(in);
+    return {Kind::reg, in.dst, false};
+}
+
 ColumnProgram::Operand ColumnProgram::compile(const Expr& e, std::vector<bool>& busy) {
     if (!reads_columns(e, t_slot_)) {
         if (depends_on(e, t_slot_)) {
             t_scalars_.push_back(&e);
-            return {Kind::t_scalar, static_cast<std::uint32_t>(t_scalars_.size() - 1)};
+            return {Kind::t_scalar, static_cast<std::uint32_t>(t_scalars_.size() - 1), false};
         }
         // constants: the tree's own value (its evaluation reads no variable)
         const std::vector<double> none(n_vars_, 0.0);
         constants_.push_back(evaluate(e, none));
-        return {Kind::constant, static_cast<std::uint32_t>(constants_.size() - 1)};
+        return {Kind::constant, static_cast<std::uint32_t>(constants_.size() - 1), false};
     }
-    if (e.op == Op::variable) return {Kind::column, static_cast<std::uint32_t>(e.slot)};
+    if (e.op == Op::variable) return {Kind::column, static_cast<std::uint32_t>(e.slot), false};
+    if (e.op == Op::neg) {
+        Operand o = compile(*e.a, busy);
+        o.negated = !o.negated;
+        return o;
+    }
     Instruction in;
+    bool negated = false;  // the instruction computes minus the node's value
     switch (e.op) {
         case Op::add:
-            in.code = Code::add;
+        case Op::sub: {
+            in.a = compile(*e.a, busy);
+            in.b = compile(*e.b, busy);
+            const bool add = e.op == Op::add;
+            // exact rewrites (IEEE: x - y = x + (-y)); the cases that would flip the sign of a
+            // zero sum (-(a + b) for (-a) + (-b)) take a's negation as an instruction
+            if (add ? in.a.negated && in.b.negated : in.a.negated && !in.b.negated)
+                in.a = plain(in.a, busy);
+            const bool na = in.a.negated, nb = in.b.negated;
+            in.a.negated = in.b.negated = false;
+            if (add) {
+                in.code = nb ? Code::sub : Code::add;                // a + (-b) = a - b
+                if (na) in.code = Code::sub, std::swap(in.a, in.b);  // (-a) + b = b - a
+            } else {
+                in.code = nb ? Code::add : Code::sub;                // a - (-b) = a + b
+                if (na) in.code = Code::sub, std::swap(in.a, in.b);  // (-a) - (-b) = b - a
+            }
             break;
-        case Op::sub:
-            in.code = Code::sub;
-            break;
+        }
         case Op::mul:
-            in.code = Code::mul;
-            break;
         case Op::div:
-            in.code = Code::div;
+            in.code = e.op == Op::mul ? Code::mul : Code::div;
+            in.a = compile(*e.a, busy);
+            in.b = compile(*e.b, busy);
+            negated = in.a.negated != in.b.negated;  // the sign of a product or quotient
+            in.a.negated = in.b.negated = false;
             break;
         case Op::pow:
-            in.code = integer_exponent(*e.b, &in.exponent) ? Code::pow_int : Code::pow;
-            break;
-        case Op::neg:
-            in.code = Code::neg;
+            if (integer_exponent(*e.b, &in.exponent)) {
+                in.code = Code::pow_int;
+                in.a = compile(*e.a, busy);
+                // (-x)^n = x^n or -(x^n): every product and 1/r is sign-symmetric
+                negated = in.a.negated && in.exponent % 2 != 0;
+                in.a.negated = false;
+            } else {
+                in.code = Code::pow;
+                in.a = plain(compile(*e.a, busy), busy);
+                in.b = plain(compile(*e.b, busy), busy);
+            }
             break;
         case Op::call:
             in.code = Code::call;
@@ -102,21 +143,20 @@ ColumnProgram::Operand ColumnProgram::compile(const Expr& e, std::vector<bool>& 
                         : e.name == "cos" ? Column::cos
                         : e.name == "exp" ? Column::exp
                                           : Column::none;
+            in.a = plain(compile(*e.a, busy), busy);
             break;
         case Op::number:
         case Op::variable:
+        case Op::neg:
             break;
     }
-    in.a = compile(*e.a, busy);
-    const bool binary_op =
-        in.code != Code::neg && in.code != Code::call && in.code != Code::pow_int;
-    if (binary_op) in.b = compile(*e.b, busy);
+    const bool binary_op = in.code != Code::call && in.code != Code::pow_int;
     // the operands' registers are free once read (an instruction may write over its operand)
     if (in.a.kind == Kind::reg) busy[in.a.index] = false;
     if (binary_op && in.b.kind == Kind::reg) busy[in.b.index] = false;
     in.dst = allocate(busy);
     code_.push_back(in);
-    return {Kind::reg, in.dst};
+    return {Kind::reg, in.dst, negated};
 }
 
 void ColumnProgram::run(std::span<const double* const> columns, double t, std::size_t n,
@@ -173,6 +213,22 @@ void ColumnProgram::run(std::span<const double* const> columns, double t, std::s
             case Code::pow_int: {
                 // int_power's steps, a column at a time: r *= b at each set bit, b squared
                 const double* x = a.column;
+                // the common powers in one pass each, int_power's products in its order
+                if (in.exponent == 2) {
+                    for (std::size_t i = 0; i < n; ++i) y[i] = x[i] * x[i];
+                    break;
+                }
+                if (in.exponent == 3) {
+                    for (std::size_t i = 0; i < n; ++i) y[i] = x[i] * (x[i] * x[i]);
+                    break;
+                }
+                if (in.exponent == 4) {
+                    for (std::size_t i = 0; i < n; ++i) {
+                        const double x2 = x[i] * x[i];
+                        y[i] = x2 * x2;
+                    }
+                    break;
+                }
                 unsigned u = static_cast<unsigned>(in.exponent < 0 ? -in.exponent : in.exponent);
                 if (u == 0) {
                     std::fill_n(y, n, 1.0);

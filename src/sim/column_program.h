@@ -3,8 +3,10 @@
 // instruction (add, mul, sin, an integer power, ...) runs over a block of up to kColumnBlock
 // values, so that each is one loop the compiler vectorises. Variables are read from their
 // columns in place; subtrees of constants and t alone are scalars, evaluated once per call by
-// the tree evaluator. Each value goes through the same operations as in sim::evaluate(), so a
-// program's results are the tree's, bit for bit (tests/sim/column_program_test.cpp).
+// the tree evaluator; a negation takes no pass of its own where the next operation absorbs it
+// exactly ((-a) * b = -(a * b), a + (-b) = a - b, (-x)^2 = x^2, ...). Each value goes through the
+// same operations as in sim::evaluate(), so a program's results are the tree's, bit for bit
+// (tests/sim/column_program_test.cpp).
 
 #include <cstddef>
 #include <cstdint>
@@ -41,6 +43,8 @@ class ColumnProgram {
     struct Operand {
         Kind kind = Kind::constant;
         std::uint32_t index = 0;  ///< variable slot, register, constant or scalar of t
+        /// the value is minus this (a negation the consumer absorbs: a + -b = a - b, ...)
+        bool negated = false;
     };
     enum class Code : std::uint8_t { add, sub, mul, div, pow, pow_int, neg, call };
     /// Calls with a vectorised column form (sim/elementary.h).
@@ -55,6 +59,8 @@ class ColumnProgram {
     };
 
     Operand compile(const Expr& e, std::vector<bool>& busy);
+    /// o itself, its pending negation emitted as an instruction.
+    Operand plain(Operand o, std::vector<bool>& busy);
     std::uint32_t allocate(std::vector<bool>& busy);
 
     std::vector<Instruction> code_;

@@ -1,7 +1,9 @@
 #include "sim/force.h"
 
 #include <algorithm>
+#include <bit>
 #include <cmath>
+#include <cstdint>
 
 #include "core/error.h"
 #include "sim/column_program.h"
@@ -76,6 +78,14 @@ class ProgramEvaluator final : public ForceEvaluator {
         columns_[kSlotK] = columns.k;
         columns_[kSlotC] = columns.c;
         for (std::size_t j = 0; j < columns.p.size(); ++j) columns_[kSlotParams + j] = columns.p[j];
+        for (std::size_t i = 0; i < n; ++i) inv_m_[i] = 1 / columns.m[i];
+    }
+
+    /// f times the springs' 1/m (a product, not a quotient: last bits may differ from f / m).
+    void acceleration(double t, const double* q, const double* v, const double*, std::size_t n,
+                      double* a) override {
+        run(0, t, q, v, a);
+        for (std::size_t i = 0; i < n; ++i) a[i] = a[i] * inv_m_[i];
     }
 
     void force(double t, const double* q, const double* v, double* f) override {
@@ -97,6 +107,7 @@ class ProgramEvaluator final : public ForceEvaluator {
     ColumnProgram programs_[3];
     std::vector<const double*> columns_;
     std::vector<double> scratch_;
+    double inv_m_[kForceBlock];
     std::size_t n_ = 0;
 };
 
@@ -144,11 +155,20 @@ void PresetEvaluator::bind(const ForceColumns& columns, std::size_t n) {
         const std::size_t base = c_.p.size() - 2;
         for (std::size_t i = 0; i < n; ++i) f0_[i] = c_.p[base][i] / m[i];
         std::copy_n(c_.p[base + 1], n, omega_);
+        uniform_omega_ = std::all_of(omega_, omega_ + n, [&](double w) {
+            return std::bit_cast<std::uint64_t>(w) == std::bit_cast<std::uint64_t>(omega_[0]);
+        });
     }
 }
 
 void PresetEvaluator::drive_at(double t, double* d) {
     const std::size_t n = n_;
+    if (uniform_omega_ && n > 0) {
+        // one Omega in the block: one cosine, the bits cos_columns gives every lane
+        const double c = law_cos(omega_[0] * t);
+        for (std::size_t i = 0; i < n; ++i) d[i] = f0_[i] * c;
+        return;
+    }
     for (std::size_t i = 0; i < n; ++i) scratch_[i] = omega_[i] * t;
     cos_columns(scratch_, d, n);
     for (std::size_t i = 0; i < n; ++i) d[i] = f0_[i] * d[i];

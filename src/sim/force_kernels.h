@@ -55,6 +55,7 @@ class PresetEvaluator final : public ForceEvaluator {
     // (pendulum), 2 D a/m (morse); morse's a; F0/m, Omega (drive)
     double nk_[kForceBlock], g_[kForceBlock], p0_[kForceBlock], p1_[kForceBlock], f0_[kForceBlock],
         omega_[kForceBlock], scratch_[kForceBlock];
+    bool uniform_omega_ = false;  ///< every bound spring has the same Omega
 };
 
 }  // namespace phasespace::sim

@@ -49,7 +49,7 @@ class Stepper {
         const double dt = p_.dt;
         switch (method_.kind) {
             case ForceMethod::Kind::runge_kutta:
-                runge_kutta(t, q, v);
+                if (!(rk_shape_ != RkShape::column && column_rk_of(t, q, v))) runge_kutta(t, q, v);
                 break;
             case ForceMethod::Kind::symplectic_euler:
                 accel(t, q, v, s_.f);
@@ -470,6 +470,69 @@ class Stepper {
             if (std::isfinite(q[i]) && std::isfinite(v[i])) v[i] = s_.w[i];
         }
         return std::nullopt;
+    }
+
+    /// runge_kutta() for a diagonal or dense tableau of at most 4 stages: each stage's state in
+    /// one pass, the update in one (the same terms: the skipped coefficients are the zero
+    /// ones). Whether the tableau was one.
+    bool column_rk_of(double t, double* q, double* v) {
+        const bool diagonal = rk_shape_ == RkShape::diagonal;
+        switch (method_.stages) {
+            case 1:
+                diagonal ? column_rk<1, true>(t, q, v) : column_rk<1, false>(t, q, v);
+                return true;
+            case 2:
+                diagonal ? column_rk<2, true>(t, q, v) : column_rk<2, false>(t, q, v);
+                return true;
+            case 3:
+                diagonal ? column_rk<3, true>(t, q, v) : column_rk<3, false>(t, q, v);
+                return true;
+            case 4:
+                diagonal ? column_rk<4, true>(t, q, v) : column_rk<4, false>(t, q, v);
+                return true;
+            default:
+                return false;
+        }
+    }
+    template <int S, bool Diagonal>
+    void column_rk(double t, double* q, double* v) {
+        const double dt = p_.dt;
+        double* kq[S];
+        double* kv[S];
+        for (int i = 0; i < S; ++i)
+            kq[i] = &s_.kq[static_cast<std::size_t>(i) * B],
+            kv[i] = &s_.kv[static_cast<std::size_t>(i) * B];
+        accel(t, q, v, kv[0]);
+#pragma GCC unroll 4
+        for (int i = 1; i < S; ++i) {
+            const double* a = &da_[static_cast<std::size_t>(i * S)];
+            double* qs = s_.qs;
+            double* vs = kq[i];
+            if constexpr (Diagonal) {
+                const double ai = a[i - 1];
+                const double* kqj = i == 1 ? v : kq[i - 1];
+                const double* kvj = kv[i - 1];
+                for (std::size_t l = 0; l < n_; ++l)
+                    qs[l] = q[l] + ai * kqj[l], vs[l] = v[l] + ai * kvj[l];
+            } else {
+                for (std::size_t l = 0; l < n_; ++l) {
+                    double x = q[l], u = v[l];
+#pragma GCC unroll 4
+                    for (int j = 0; j < i; ++j)
+                        x = x + a[j] * (j == 0 ? v[l] : kq[j][l]), u = u + a[j] * kv[j][l];
+                    qs[l] = x, vs[l] = u;
+                }
+            }
+            accel(t + c_[static_cast<std::size_t>(i)] * dt, qs, vs, kv[i]);
+        }
+        double b[S];
+        for (int i = 0; i < S; ++i) b[i] = db_[static_cast<std::size_t>(i)];
+        for (std::size_t l = 0; l < n_; ++l) {
+            double x = q[l] + b[0] * v[l], u = v[l] + b[0] * kv[0][l];
+#pragma GCC unroll 4
+            for (int i = 1; i < S; ++i) x = x + b[i] * kq[i][l], u = u + b[i] * kv[i][l];
+            q[l] = x, v[l] = u;
+        }
     }
 
     /// An explicit Runge-Kutta step over columns: stage i's state (zero a_ij skipped), then

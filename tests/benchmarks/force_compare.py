@@ -8,13 +8,16 @@
    RK4 in one vectorised loop, against `phasespace simulate --force duffing -s rk4 -j 1`
    (target >= 20x).
 
-The time of a run is the time of `simulate` with STEPS steps minus the time with 0 steps (the
-set-up and the CSV of the first and last samples are the same in both).
+The time of a run is the CPU time (user + system) of `simulate` with STEPS steps minus that with
+0 steps (the set-up and the CSV of the first and last samples are the same in both), and numpy's
+the CPU time of its loop: CPU time, not wall time, so that the figures hold on a shared, loaded
+machine (both run on one thread).
 
     tests/benchmarks/force_compare.py [build/release/bin/phasespace] [N] [STEPS]
 """
 
 import os
+import resource
 import subprocess
 import sys
 import time
@@ -29,14 +32,15 @@ DT = 1e-3
 
 
 def simulate_seconds(args, n, steps):
-    """Seconds `simulate` takes for the steps, best of two, set-up and CSV subtracted."""
+    """CPU seconds `simulate` takes for the steps, best of two, set-up and CSV subtracted."""
 
     def once(s):
         cmd = [EXE, "simulate", "-j", "1", "--every", str(max(s, 1)), "-n", str(s),
                "--dt", str(DT), "-e", f"line:{n}:-1:0:1:0.5", "-o", "-"] + args
-        t0 = time.perf_counter()
+        before = resource.getrusage(resource.RUSAGE_CHILDREN)
         subprocess.run(cmd, check=True, stdout=subprocess.DEVNULL)
-        return time.perf_counter() - t0
+        after = resource.getrusage(resource.RUSAGE_CHILDREN)
+        return (after.ru_utime + after.ru_stime) - (before.ru_utime + before.ru_stime)
 
     return min(once(steps) for _ in range(2)) - min(once(0) for _ in range(2))
 
@@ -48,7 +52,7 @@ def numpy_rk4_duffing(n, steps, k=1.0, c=0.1, beta=1.0, m=1.0):
     def acc(q, v):
         return (-k * q - c * v - beta * q**3) / m
 
-    t0 = time.perf_counter()
+    t0 = time.process_time()
     for _ in range(steps):
         k1v, k1q = acc(q, v), v
         v2, q2 = v + 0.5 * DT * k1v, q + 0.5 * DT * k1q
@@ -59,7 +63,7 @@ def numpy_rk4_duffing(n, steps, k=1.0, c=0.1, beta=1.0, m=1.0):
         k4v, k4q = acc(q4, v4), v4
         v = v + DT / 6 * (k1v + 2 * k2v + 2 * k3v + k4v)
         q = q + DT / 6 * (k1q + 2 * k2q + 2 * k3q + k4q)
-    return time.perf_counter() - t0, q, v
+    return time.process_time() - t0, q, v
 
 
 # (label, --force, extra flags, the preset an expression is measured against)

@@ -101,12 +101,42 @@ TEST(ColumnProgram, ScalarsOfTimeAndConstantsAreFoldedOutOfTheColumns) {
     // 0.3*cos(1.2*t) (a scalar of t) and 2^3 (a constant) take no instruction of their own
     const ExprPtr e = parse_expression("-k*q + 0.3*cos(1.2*t) + 2^3", kVars);
     const ColumnProgram p(e, kVars.size(), kT);
-    EXPECT_EQ(p.size(), 4u);  // -k, * q, + the scalar of t, + 8
+    // (-k) * q, then the scalar of t minus that (the negation absorbed), + 8
+    EXPECT_EQ(p.size(), 3u);
     std::mt19937_64 rng(3);
     expect_program_equals_tree(e, rng, 50, "scalars");
     // an expression of t alone, and a lone variable, still fill the output
     expect_program_equals_tree(parse_expression("sin(t) + 1", kVars), rng, 7, "t alone");
     expect_program_equals_tree(parse_expression("q", kVars), rng, 7, "q");
+}
+
+TEST(ColumnProgram, NegationsAreAbsorbedWithTheSignsOfZeros) {
+    // every sign pattern of + - * / and odd and even powers, at signed zeros and ordinary values
+    const char* texts[] = {
+        "-q + v", "q + -v", "-q + -v", "-q - v",    "q - -v", "-q - -v",           "-q*v",
+        "-q/-v",  "(-q)^3", "(-q)^2",  "-(q + -v)", "-(-q)",  "sin(-q) - -(-v*k)", "-(q^-3)",
+        "(-q)^-1"};
+    const std::vector<double> values = {0.0, -0.0, 1.5, -2.25};
+    for (const char* text : texts) {
+        const ExprPtr e = parse_expression(text, kVars);
+        const ColumnProgram p(e, kVars.size(), kT);
+        std::vector<std::vector<double>> columns(kVars.size());
+        for (double a : values)
+            for (double b : values)
+                for (auto& col : columns) col.push_back(&col == &columns[1] ? a : b);
+        const std::size_t n = columns[1].size();
+        std::vector<const double*> ptr;
+        for (auto& col : columns) ptr.push_back(col.data());
+        std::vector<double> scratch(p.scratch_size()), out(n);
+        p.run(ptr, 0.5, n, scratch.data(), out.data());
+        for (std::size_t i = 0; i < n; ++i) {
+            std::vector<double> x(kVars.size());
+            for (std::size_t s = 0; s < kVars.size(); ++s) x[s] = columns[s][i];
+            x[kT] = 0.5;
+            EXPECT_TRUE(same_bits(out[i], evaluate(*e, x)))
+                << text << " at q = " << x[1] << ", v = " << x[2];
+        }
+    }
 }
 
 TEST(ColumnProgram, DeepExpressionsReuseRegisters) {
