@@ -4,6 +4,7 @@
 // computed once per bind (-k/m, c/m, beta/m, ...), so that the stepper fuses a whole step of a
 // block into one loop the compiler vectorises. Internal to the sim layer.
 
+#include <cmath>
 #include <cstddef>
 
 #include "sim/elementary.h"
@@ -29,6 +30,30 @@ class PresetEvaluator final : public ForceEvaluator {
     bool lanewise() const {
         return preset_ == ForcePreset::linear || preset_ == ForcePreset::duffing ||
                preset_ == ForcePreset::van_der_pol;
+    }
+
+    /// Whether the acceleration is inline arithmetic and one sin or exp of the state whose
+    /// vectorised kernel holds on its fast range (pendulum, morse): fused with a range check.
+    bool kernel_lanes() const {
+        return preset_ == ForcePreset::pendulum || preset_ == ForcePreset::morse;
+    }
+
+    /// lane() for the presets kernel_lanes() names; `outside` += 1 when the argument of sin or
+    /// exp is past the kernel's range (the value is then not the law's: the caller retakes the
+    /// step by the column path, which is exact everywhere and the same bits on the range).
+    template <ForcePreset P>
+    double lane_checked(std::size_t i, double q, double v, double& outside) const {
+        if constexpr (P == ForcePreset::pendulum) {
+            const bool in = std::fabs(q) <= kTrigFastMax;
+            outside = outside + (in ? 0.0 : 1.0);
+            return -p0_[i] * sin_kernel(in ? q : 0.0) - g_[i] * v;
+        } else {
+            const double x = -p1_[i] * q;
+            const bool in = std::fabs(x) <= kExpFastMax;
+            outside = outside + (in ? 0.0 : 1.0);
+            const double e = exp_kernel(in ? x : 0.0);
+            return -p0_[i] * e * (1 - e) - g_[i] * v;
+        }
     }
 
     /// The drive's acceleration F0 cos(Omega t) / m of the bound springs at time t into d.

@@ -40,7 +40,7 @@ class Stepper {
         }
         if (method.kind == ForceMethod::Kind::runge_kutta) rk_shape_ = rk_shape(method);
         auto* preset = dynamic_cast<PresetEvaluator*>(&eval);
-        if (preset != nullptr && preset->lanewise()) preset_ = preset;
+        if (preset != nullptr && (preset->lanewise() || preset->kernel_lanes())) preset_ = preset;
     }
 
     /// One step from time t (global step index `step` before it). Returns a failure.
@@ -153,10 +153,17 @@ class Stepper {
                 return fused_steps_as<ForcePreset::duffing>(steps, q, v);
             case ForcePreset::van_der_pol:
                 return fused_steps_as<ForcePreset::van_der_pol>(steps, q, v);
+            case ForcePreset::pendulum:
+                return fused_steps_as<ForcePreset::pendulum>(steps, q, v);
+            case ForcePreset::morse:
+                return fused_steps_as<ForcePreset::morse>(steps, q, v);
             default:
                 return false;
         }
     }
+    /// Whether the last fused_steps() met an argument past a kernel's range (its result is
+    /// then to be retaken by single steps).
+    bool out_of_range() const { return out_of_range_; }
 
   private:
     /// Runs `step(l, q, v)` `steps` times on every spring l, eight springs at a time.
@@ -164,17 +171,31 @@ class Stepper {
     void lanes(std::int64_t steps, double* q, double* v, const StepLane& step) {
         constexpr std::size_t W = 64;
         std::size_t l = 0;
+        double outside = 0;
         for (; l + W <= n_; l += W) {
-            double qq[W], vv[W];
+            double qq[W], vv[W], oo[W] = {};
             for (std::size_t j = 0; j < W; ++j) qq[j] = q[l + j], vv[j] = v[l + j];
             for (std::int64_t k = 0; k < steps; ++k)
-                for (std::size_t j = 0; j < W; ++j) step(l + j, qq[j], vv[j]);
+                for (std::size_t j = 0; j < W; ++j) step(l + j, qq[j], vv[j], oo[j]);
             for (std::size_t j = 0; j < W; ++j) q[l + j] = qq[j], v[l + j] = vv[j];
+            for (std::size_t j = 0; j < W; ++j) outside = outside + oo[j];
         }
         for (; l < n_; ++l) {
-            double qq = q[l], vv = v[l];
-            for (std::int64_t k = 0; k < steps; ++k) step(l, qq, vv);
+            double qq = q[l], vv = v[l], oo = 0;
+            for (std::int64_t k = 0; k < steps; ++k) step(l, qq, vv, oo);
             q[l] = qq, v[l] = vv;
+            outside = outside + oo;
+        }
+        out_of_range_ = outside != 0;
+    }
+
+    /// Spring l's acceleration of preset P (drive aside), range-checked for sin and exp.
+    template <ForcePreset P>
+    static double acc(const PresetEvaluator& e, std::size_t l, double q, double v, double& o) {
+        if constexpr (P == ForcePreset::pendulum || P == ForcePreset::morse) {
+            return e.lane_checked<P>(l, q, v, o);
+        } else {
+            return e.lane<P>(l, q, v);
         }
     }
 
@@ -194,24 +215,24 @@ class Stepper {
                 }
                 return false;
             case ForceMethod::Kind::symplectic_euler:
-                lanes(steps, q, v, [&](std::size_t l, double& x, double& u) {
-                    u = u + dt * e.lane<P>(l, x, u);
+                lanes(steps, q, v, [&](std::size_t l, double& x, double& u, double& o) {
+                    u = u + dt * acc<P>(e, l, x, u, o);
                     x = x + dt * u;
                 });
                 return true;
             case ForceMethod::Kind::symplectic_euler_q:
-                lanes(steps, q, v, [&](std::size_t l, double& x, double& u) {
+                lanes(steps, q, v, [&](std::size_t l, double& x, double& u, double& o) {
                     x = x + dt * u;
-                    u = u + dt * e.lane<P>(l, x, u);
+                    u = u + dt * acc<P>(e, l, x, u, o);
                 });
                 return true;
             case ForceMethod::Kind::velocity_verlet: {
                 if (p_.v_dependent) return false;
                 const double h2 = dt, h = 0.5 * h2;
-                lanes(steps, q, v, [&](std::size_t l, double& x, double& u) {
-                    const double vh = u + h * e.lane<P>(l, x, u);
+                lanes(steps, q, v, [&](std::size_t l, double& x, double& u, double& o) {
+                    const double vh = u + h * acc<P>(e, l, x, u, o);
                     x = x + h2 * vh;
-                    u = vh + h * e.lane<P>(l, x, vh);
+                    u = vh + h * acc<P>(e, l, x, vh, o);
                 });
                 return true;
             }
@@ -220,12 +241,12 @@ class Stepper {
                 const double cbrt2 = std::cbrt(2.0);
                 const double w1 = 1 / (2 - cbrt2), w0 = -cbrt2 * w1;
                 const double h2s[3] = {w1 * dt, w0 * dt, w1 * dt};
-                lanes(steps, q, v, [&](std::size_t l, double& x, double& u) {
+                lanes(steps, q, v, [&](std::size_t l, double& x, double& u, double& o) {
                     for (double h2 : h2s) {
                         const double h = 0.5 * h2;
-                        const double vh = u + h * e.lane<P>(l, x, u);
+                        const double vh = u + h * acc<P>(e, l, x, u, o);
                         x = x + h2 * vh;
-                        u = vh + h * e.lane<P>(l, x, vh);
+                        u = vh + h * acc<P>(e, l, x, vh, o);
                     }
                 });
                 return true;
@@ -266,7 +287,7 @@ class Stepper {
             for (int j = 0; j < S; ++j) da[i][j] = da_[static_cast<std::size_t>(i * S + j)];
             db[i] = db_[static_cast<std::size_t>(i)];
         }
-        lanes(steps, q, v, [&](std::size_t l, double& x, double& u) {
+        lanes(steps, q, v, [&](std::size_t l, double& x, double& u, double& o) {
             const double q0 = x, v0 = u;
             double kq[S], kv[S];
 #pragma GCC unroll 4
@@ -280,7 +301,7 @@ class Stepper {
                     for (int j = 0; j < i; ++j)
                         qs = qs + da[i][j] * kq[j], vs = vs + da[i][j] * kv[j];
                 }
-                kq[i] = vs, kv[i] = e.lane<P>(l, qs, vs);
+                kq[i] = vs, kv[i] = acc<P>(e, l, qs, vs, o);
             }
             double qn = q0, vn = v0;
 #pragma GCC unroll 4
@@ -383,9 +404,10 @@ class Stepper {
     template <ForcePreset P, bool Drive, int S, bool Diagonal>
     void fused_rk(double t, double* q, double* v) {
         const PresetEvaluator& e = *preset_;
-        const double* d[S] = {};
         for (int i = 0; i < S; ++i)
-            d[i] = drive_column<Drive>(i, t + c_[static_cast<std::size_t>(i)] * p_.dt);
+            drive_column<Drive>(i, t + c_[static_cast<std::size_t>(i)] * p_.dt);
+        const double* d = drive_;  // stage i's drive at d[i * B + l]: one array the vectoriser
+                                   // sees apart from q and v
         double da[S][S], db[S];
         for (int i = 0; i < S; ++i) {
             for (int j = 0; j < S; ++j) da[i][j] = da_[static_cast<std::size_t>(i * S + j)];
@@ -407,7 +429,7 @@ class Stepper {
                         qs = qs + da[i][j] * kq[j], vs = vs + da[i][j] * kv[j];
                 }
                 double a = e.lane<P>(l, qs, vs);
-                if constexpr (Drive) a = a + d[i][l];
+                if constexpr (Drive) a = a + d[static_cast<std::size_t>(i) * B + l];
                 kq[i] = vs, kv[i] = a;
             }
             double qn = q0, vn = v0;
@@ -625,6 +647,7 @@ class Stepper {
     std::vector<double>* trace_;
     PresetEvaluator* preset_ = nullptr;  ///< the evaluator when its steps fuse
     RkShape rk_shape_ = RkShape::column;
+    bool out_of_range_ = false;
     double drive_[4 * B];  ///< the drive at a step's stage times
 };
 
@@ -655,8 +678,8 @@ std::optional<NewtonFailureAt> advance_force_block(
         return std::nullopt;
     };
     // steps of a lanewise preset run in chunks, up to the next stop check or recorded row; a
-    // chunk after which a spring is newly non-finite is taken again step by step (the same
-    // bits) to name the step
+    // chunk after which a spring is newly non-finite (or that met an argument past the range of
+    // a sin or exp kernel) is taken again step by step (the same bits) to name the step
     const bool chunked = stepper->fused_steps(0, q, v);
     std::vector<double> saved_q, saved_v;
     for (std::int64_t s = 0; s < params.steps;) {
@@ -677,7 +700,7 @@ std::optional<NewtonFailureAt> advance_force_block(
             for (std::size_t i = 0; i < n; ++i)
                 newly_nonfinite |=
                     nonfinite_step[i] < 0 && !(std::isfinite(q[i]) && std::isfinite(v[i]));
-            if (!newly_nonfinite) {
+            if (!newly_nonfinite && !stepper->out_of_range()) {
                 s += chunk;
                 record(s - 1);
                 continue;
