@@ -355,6 +355,39 @@ TEST(GeneralForce, SameBitsWhateverTheThreadCount) {
     }
 }
 
+TEST(GeneralForce, FusedStepsEqualTheColumnPathBitForBit) {
+    // a spring whose sin or exp argument is past the kernels' range sends its whole block of
+    // 256 through the column path (sin_columns, exp_columns): its neighbours' bits must not move
+    const std::vector<PhasePoint> states = {{0.5, 0.1}, {-2, 1}, {3, -0.5}, {0.1, 4}};
+    struct Case {
+        const char* law;
+        std::vector<std::vector<double>> params;
+        PhasePoint far;
+    };
+    const Case cases[] = {{"pendulum", {{9.81}, {1}}, {1e6, 0}}, {"morse", {{1}, {1}}, {800, 0}}};
+    for (const Case& c : cases) {
+        for (const char* name :
+             {"rk4", "heun", "rk3", "symplectic-euler", "symplectic-euler-q", "yoshida4"}) {
+            const ForcePtr law = ForceLaw::make(c.law);
+            Ensemble alone = make_ensemble(states, {1}, {1}, {0.0}, law, c.params);
+            std::vector<PhasePoint> with_far = states;
+            with_far.push_back(c.far);
+            Ensemble mixed = make_ensemble(with_far, {1}, {1}, {0.0}, law, c.params);
+            RunParams p;
+            p.dt = 0.01;
+            p.steps = 700;  // chunks of 256 steps and a remainder
+            run(*find_scheme(name), alone, p);
+            run(*find_scheme(name), mixed, p);
+            for (std::size_t i = 0; i < states.size(); ++i) {
+                EXPECT_EQ(alone.q[i], mixed.q[i]) << c.law << " " << name << " " << i;
+                EXPECT_EQ(alone.v[i], mixed.v[i]) << c.law << " " << name << " " << i;
+            }
+            // and the far spring itself follows libm there: it moved, and stayed finite
+            EXPECT_TRUE(std::isfinite(mixed.q.back()) && std::isfinite(mixed.v.back())) << name;
+        }
+    }
+}
+
 TEST(GeneralForce, ParametersVaryAcrossTheEnsembleLastFastest) {
     const Ensemble e = make_ensemble({{1, 0}, {2, 0}}, {1}, {1, 2}, {0}, ForceLaw::make("pendulum"),
                                      {{9, 10}, {1, 2, 3}});
