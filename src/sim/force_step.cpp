@@ -4,6 +4,8 @@
 #include <cmath>
 #include <memory>
 
+#include "sim/force_kernels.h"
+
 namespace phasespace::sim {
 namespace {
 
@@ -24,20 +26,30 @@ class Stepper {
     Stepper(const ForceMethod& method, ForceEvaluator& eval, const double* m, std::size_t n,
             const ForceStepParams& p, std::vector<double>* trace)
         : method_(method), eval_(eval), m_(m), n_(n), p_(p), s_(method.stages), trace_(trace) {
-        for (int i = 0; i < method.stages; ++i) {
+        const int s = method.stages;
+        for (int i = 0; i < s; ++i) {
             double ci = 0;
-            for (int j = 0; j < i; ++j)
-                ci += method.a[static_cast<std::size_t>(i * method.stages + j)];
+            for (int j = 0; j < i; ++j) ci += method.a[static_cast<std::size_t>(i * s + j)];
             c_.push_back(ci);
         }
+        // dt a_ij and dt b_i as the stages multiply them in: (dt * a) * k
+        for (int i = 0; i < s; ++i) {
+            for (int j = 0; j < s; ++j)
+                da_.push_back(p.dt * method.a[static_cast<std::size_t>(i * s + j)]);
+            db_.push_back(p.dt * method.b[static_cast<std::size_t>(i)]);
+        }
+        if (method.kind == ForceMethod::Kind::runge_kutta) rk_shape_ = rk_shape(method);
+        auto* preset = dynamic_cast<PresetEvaluator*>(&eval);
+        if (preset != nullptr && (preset->lanewise() || preset->kernel_lanes())) preset_ = preset;
     }
 
     /// One step from time t (global step index `step` before it). Returns a failure.
     std::optional<NewtonFailureAt> step(double t, std::int64_t step, double* q, double* v) {
+        if (preset_ != nullptr && fused(t, q, v)) return std::nullopt;
         const double dt = p_.dt;
         switch (method_.kind) {
             case ForceMethod::Kind::runge_kutta:
-                runge_kutta(t, q, v);
+                if (!(rk_shape_ != RkShape::column && column_rk_of(t, q, v))) runge_kutta(t, q, v);
                 break;
             case ForceMethod::Kind::symplectic_euler:
                 accel(t, q, v, s_.f);
@@ -67,6 +79,22 @@ class Stepper {
     }
 
   private:
+    /// Which fused form an explicit tableau takes (column: none).
+    enum class RkShape { column, diagonal, dense };
+    static RkShape rk_shape(const ForceMethod& m) {
+        const int s = m.stages;
+        bool diagonal = true, dense = true;
+        for (int i = 0; i < s; ++i) {
+            if (m.b[static_cast<std::size_t>(i)] == 0) return RkShape::column;
+            for (int j = 0; j < i; ++j) {
+                const bool zero = m.a[static_cast<std::size_t>(i * s + j)] == 0;
+                dense &= !zero;
+                diagonal &= j == i - 1 ? !zero : zero;
+            }
+        }
+        return diagonal ? RkShape::diagonal : dense ? RkShape::dense : RkShape::column;
+    }
+
     /// a = f / m at (t, q, v) into `a`.
     /// Newton's residuals r = w - v - h f / m of the lanes not done (f at the current w), each
     /// lane done once |r| <= tol max(1, |w|, |v|, |h f/m|): relative to the terms r is made of,
@@ -89,8 +117,344 @@ class Stepper {
     }
 
     void accel(double t, const double* q, const double* v, double* a) {
-        eval_.force(t, q, v, a);
-        for (std::size_t i = 0; i < n_; ++i) a[i] = a[i] / m_[i];
+        eval_.acceleration(t, q, v, m_, n_, a);
+    }
+
+    /// A whole step of a preset whose acceleration is inline arithmetic (force_kernels.h),
+    /// fused into one loop over the block; the same operations per spring as the column path
+    /// below. Whether the scheme had such a step.
+    bool fused(double t, double* q, double* v) {
+        switch (preset_->preset()) {
+            case ForcePreset::linear:
+                return fused_as<ForcePreset::linear>(t, q, v);
+            case ForcePreset::duffing:
+                return fused_as<ForcePreset::duffing>(t, q, v);
+            case ForcePreset::van_der_pol:
+                return fused_as<ForcePreset::van_der_pol>(t, q, v);
+            default:
+                return false;
+        }
+    }
+    template <ForcePreset P>
+    bool fused_as(double t, double* q, double* v) {
+        return preset_->drive() ? fused_with<P, true>(t, q, v) : fused_steps_as<P>(1, q, v);
+    }
+
+  public:
+    /// `steps` steps at once, each spring's state in registers across them, when the law is a
+    /// lanewise preset without drive and the scheme fuses; the same bits as one step at a time.
+    /// Whether it did.
+    bool fused_steps(std::int64_t steps, double* q, double* v) {
+        if (preset_ == nullptr || preset_->drive()) return false;
+        switch (preset_->preset()) {
+            case ForcePreset::linear:
+                return fused_steps_as<ForcePreset::linear>(steps, q, v);
+            case ForcePreset::duffing:
+                return fused_steps_as<ForcePreset::duffing>(steps, q, v);
+            case ForcePreset::van_der_pol:
+                return fused_steps_as<ForcePreset::van_der_pol>(steps, q, v);
+            case ForcePreset::pendulum:
+                return fused_steps_as<ForcePreset::pendulum>(steps, q, v);
+            case ForcePreset::morse:
+                return fused_steps_as<ForcePreset::morse>(steps, q, v);
+            default:
+                return false;
+        }
+    }
+    /// Whether the last fused_steps() met an argument past a kernel's range (its result is
+    /// then to be retaken by single steps).
+    bool out_of_range() const { return out_of_range_; }
+
+  private:
+    /// Runs `step(l, q, v)` `steps` times on every spring l, eight springs at a time.
+    template <class StepLane>
+    void lanes(std::int64_t steps, double* q, double* v, const StepLane& step) {
+        constexpr std::size_t W = 64;
+        std::size_t l = 0;
+        double outside = 0;
+        for (; l + W <= n_; l += W) {
+            double qq[W], vv[W], oo[W] = {};
+            for (std::size_t j = 0; j < W; ++j) qq[j] = q[l + j], vv[j] = v[l + j];
+            for (std::int64_t k = 0; k < steps; ++k)
+                for (std::size_t j = 0; j < W; ++j) step(l + j, qq[j], vv[j], oo[j]);
+            for (std::size_t j = 0; j < W; ++j) q[l + j] = qq[j], v[l + j] = vv[j];
+            for (std::size_t j = 0; j < W; ++j) outside = outside + oo[j];
+        }
+        for (; l < n_; ++l) {
+            double qq = q[l], vv = v[l], oo = 0;
+            for (std::int64_t k = 0; k < steps; ++k) step(l, qq, vv, oo);
+            q[l] = qq, v[l] = vv;
+            outside = outside + oo;
+        }
+        out_of_range_ = outside != 0;
+    }
+
+    /// Spring l's acceleration of preset P (drive aside), range-checked for sin and exp.
+    template <ForcePreset P>
+    static double acc(const PresetEvaluator& e, std::size_t l, double q, double v, double& o) {
+        if constexpr (P == ForcePreset::pendulum || P == ForcePreset::morse) {
+            return e.lane_checked<P>(l, q, v, o);
+        } else {
+            return e.lane<P>(l, q, v);
+        }
+    }
+
+    template <ForcePreset P>
+    bool fused_steps_as(std::int64_t steps, double* q, double* v) {
+        const PresetEvaluator& e = *preset_;
+        const double dt = p_.dt;
+        switch (method_.kind) {
+            case ForceMethod::Kind::runge_kutta:
+                switch (rk_shape_) {
+                    case RkShape::column:
+                        return false;
+                    case RkShape::diagonal:
+                        return rk_steps_of<P, true>(steps, q, v);
+                    case RkShape::dense:
+                        return rk_steps_of<P, false>(steps, q, v);
+                }
+                return false;
+            case ForceMethod::Kind::symplectic_euler:
+                lanes(steps, q, v, [&](std::size_t l, double& x, double& u, double& o) {
+                    u = u + dt * acc<P>(e, l, x, u, o);
+                    x = x + dt * u;
+                });
+                return true;
+            case ForceMethod::Kind::symplectic_euler_q:
+                lanes(steps, q, v, [&](std::size_t l, double& x, double& u, double& o) {
+                    x = x + dt * u;
+                    u = u + dt * acc<P>(e, l, x, u, o);
+                });
+                return true;
+            case ForceMethod::Kind::velocity_verlet: {
+                if (p_.v_dependent) return false;
+                const double h2 = dt, h = 0.5 * h2;
+                lanes(steps, q, v, [&](std::size_t l, double& x, double& u, double& o) {
+                    const double vh = u + h * acc<P>(e, l, x, u, o);
+                    x = x + h2 * vh;
+                    u = vh + h * acc<P>(e, l, x, vh, o);
+                });
+                return true;
+            }
+            case ForceMethod::Kind::yoshida4: {
+                if (p_.v_dependent) return false;
+                const double cbrt2 = std::cbrt(2.0);
+                const double w1 = 1 / (2 - cbrt2), w0 = -cbrt2 * w1;
+                const double h2s[3] = {w1 * dt, w0 * dt, w1 * dt};
+                lanes(steps, q, v, [&](std::size_t l, double& x, double& u, double& o) {
+                    for (double h2 : h2s) {
+                        const double h = 0.5 * h2;
+                        const double vh = u + h * acc<P>(e, l, x, u, o);
+                        x = x + h2 * vh;
+                        u = vh + h * acc<P>(e, l, x, vh, o);
+                    }
+                });
+                return true;
+            }
+            case ForceMethod::Kind::backward_euler:
+            case ForceMethod::Kind::implicit_midpoint:
+                return false;
+        }
+        return false;
+    }
+
+    template <ForcePreset P, bool Diagonal>
+    bool rk_steps_of(std::int64_t steps, double* q, double* v) {
+        switch (method_.stages) {
+            case 1:
+                rk_steps<P, 1, Diagonal>(steps, q, v);
+                return true;
+            case 2:
+                rk_steps<P, 2, Diagonal>(steps, q, v);
+                return true;
+            case 3:
+                rk_steps<P, 3, Diagonal>(steps, q, v);
+                return true;
+            case 4:
+                rk_steps<P, 4, Diagonal>(steps, q, v);
+                return true;
+            default:
+                return false;
+        }
+    }
+
+    /// fused_rk's step without drive, `steps` times.
+    template <ForcePreset P, int S, bool Diagonal>
+    void rk_steps(std::int64_t steps, double* q, double* v) {
+        const PresetEvaluator& e = *preset_;
+        double da[S][S], db[S];
+        for (int i = 0; i < S; ++i) {
+            for (int j = 0; j < S; ++j) da[i][j] = da_[static_cast<std::size_t>(i * S + j)];
+            db[i] = db_[static_cast<std::size_t>(i)];
+        }
+        lanes(steps, q, v, [&](std::size_t l, double& x, double& u, double& o) {
+            const double q0 = x, v0 = u;
+            double kq[S], kv[S];
+#pragma GCC unroll 4
+            for (int i = 0; i < S; ++i) {
+                double qs = q0, vs = v0;
+                if constexpr (Diagonal) {
+                    if (i > 0)
+                        qs = qs + da[i][i - 1] * kq[i - 1], vs = vs + da[i][i - 1] * kv[i - 1];
+                } else {
+#pragma GCC unroll 4
+                    for (int j = 0; j < i; ++j)
+                        qs = qs + da[i][j] * kq[j], vs = vs + da[i][j] * kv[j];
+                }
+                kq[i] = vs, kv[i] = acc<P>(e, l, qs, vs, o);
+            }
+            double qn = q0, vn = v0;
+#pragma GCC unroll 4
+            for (int i = 0; i < S; ++i) qn = qn + db[i] * kq[i], vn = vn + db[i] * kv[i];
+            x = qn, u = vn;
+        });
+    }
+    template <ForcePreset P, bool Drive>
+    bool fused_with(double t, double* q, double* v) {
+        const double dt = p_.dt;
+        switch (method_.kind) {
+            case ForceMethod::Kind::runge_kutta:
+                switch (rk_shape_) {
+                    case RkShape::column:
+                        return false;
+                    case RkShape::diagonal:
+                        return fused_rk_of<P, Drive, true>(t, q, v);
+                    case RkShape::dense:
+                        return fused_rk_of<P, Drive, false>(t, q, v);
+                }
+                return false;
+            case ForceMethod::Kind::symplectic_euler: {
+                const PresetEvaluator& e = *preset_;
+                const double* d = drive_column<Drive>(0, t);
+                for (std::size_t l = 0; l < n_; ++l) {
+                    double a = e.lane<P>(l, q[l], v[l]);
+                    if constexpr (Drive) a = a + d[l];
+                    const double vn = v[l] + dt * a;
+                    v[l] = vn, q[l] = q[l] + dt * vn;
+                }
+                return true;
+            }
+            case ForceMethod::Kind::symplectic_euler_q: {
+                const PresetEvaluator& e = *preset_;
+                const double* d = drive_column<Drive>(0, t + dt);
+                for (std::size_t l = 0; l < n_; ++l) {
+                    const double qn = q[l] + dt * v[l];
+                    double a = e.lane<P>(l, qn, v[l]);
+                    if constexpr (Drive) a = a + d[l];
+                    q[l] = qn, v[l] = v[l] + dt * a;
+                }
+                return true;
+            }
+            case ForceMethod::Kind::velocity_verlet:
+                if (p_.v_dependent) return false;
+                fused_verlet<P, Drive>(t, dt, q, v);
+                return true;
+            case ForceMethod::Kind::yoshida4: {
+                if (p_.v_dependent) return false;
+                const double cbrt2 = std::cbrt(2.0);
+                const double w1 = 1 / (2 - cbrt2), w0 = -cbrt2 * w1;
+                fused_verlet<P, Drive>(t, w1 * dt, q, v);
+                fused_verlet<P, Drive>(t + w1 * dt, w0 * dt, q, v);
+                fused_verlet<P, Drive>(t + (w1 + w0) * dt, w1 * dt, q, v);
+                return true;
+            }
+            case ForceMethod::Kind::backward_euler:
+            case ForceMethod::Kind::implicit_midpoint:
+                return false;
+        }
+        return false;
+    }
+
+    /// The drive's accelerations at time t in scratch column `slot` (nullptr without drive).
+    template <bool Drive>
+    const double* drive_column(int slot, double t) {
+        if constexpr (!Drive) {
+            return nullptr;
+        } else {
+            double* d = &drive_[static_cast<std::size_t>(slot) * B];
+            preset_->drive_at(t, d);
+            return d;
+        }
+    }
+
+    template <ForcePreset P, bool Drive, bool Diagonal>
+    bool fused_rk_of(double t, double* q, double* v) {
+        switch (method_.stages) {
+            case 1:
+                fused_rk<P, Drive, 1, Diagonal>(t, q, v);
+                return true;
+            case 2:
+                fused_rk<P, Drive, 2, Diagonal>(t, q, v);
+                return true;
+            case 3:
+                fused_rk<P, Drive, 3, Diagonal>(t, q, v);
+                return true;
+            case 4:
+                fused_rk<P, Drive, 4, Diagonal>(t, q, v);
+                return true;
+            default:
+                return false;
+        }
+    }
+
+    /// An explicit Runge-Kutta step of S stages, each spring's stages in registers. Diagonal:
+    /// stage i reads stage i - 1 alone (a_ij = 0 for j < i - 1, as in RK4); otherwise every
+    /// a_ij is non-zero. Every b_i is non-zero (rk_shape_), so that the terms are the column
+    /// path's, which skips zero coefficients.
+    template <ForcePreset P, bool Drive, int S, bool Diagonal>
+    void fused_rk(double t, double* q, double* v) {
+        const PresetEvaluator& e = *preset_;
+        for (int i = 0; i < S; ++i)
+            drive_column<Drive>(i, t + c_[static_cast<std::size_t>(i)] * p_.dt);
+        const double* d = drive_;  // stage i's drive at d[i * B + l]: one array the vectoriser
+                                   // sees apart from q and v
+        double da[S][S], db[S];
+        for (int i = 0; i < S; ++i) {
+            for (int j = 0; j < S; ++j) da[i][j] = da_[static_cast<std::size_t>(i * S + j)];
+            db[i] = db_[static_cast<std::size_t>(i)];
+        }
+        for (std::size_t l = 0; l < n_; ++l) {
+            const double q0 = q[l], v0 = v[l];
+            double kq[S], kv[S];
+            // unrolled before the vectoriser sees the lane loop (it takes no nested loops)
+#pragma GCC unroll 4
+            for (int i = 0; i < S; ++i) {
+                double qs = q0, vs = v0;
+                if constexpr (Diagonal) {
+                    if (i > 0)
+                        qs = qs + da[i][i - 1] * kq[i - 1], vs = vs + da[i][i - 1] * kv[i - 1];
+                } else {
+#pragma GCC unroll 4
+                    for (int j = 0; j < i; ++j)
+                        qs = qs + da[i][j] * kq[j], vs = vs + da[i][j] * kv[j];
+                }
+                double a = e.lane<P>(l, qs, vs);
+                if constexpr (Drive) a = a + d[static_cast<std::size_t>(i) * B + l];
+                kq[i] = vs, kv[i] = a;
+            }
+            double qn = q0, vn = v0;
+#pragma GCC unroll 4
+            for (int i = 0; i < S; ++i) qn = qn + db[i] * kq[i], vn = vn + db[i] * kv[i];
+            q[l] = qn, v[l] = vn;
+        }
+    }
+
+    /// A Verlet step of size h2 for an acceleration of q alone (the explicit kicks).
+    template <ForcePreset P, bool Drive>
+    void fused_verlet(double t, double h2, double* q, double* v) {
+        const PresetEvaluator& e = *preset_;
+        const double h = 0.5 * h2;
+        const double* d0 = drive_column<Drive>(0, t);
+        const double* d1 = drive_column<Drive>(1, t + h2);
+        for (std::size_t l = 0; l < n_; ++l) {
+            double a = e.lane<P>(l, q[l], v[l]);
+            if constexpr (Drive) a = a + d0[l];
+            const double vh = v[l] + h * a;
+            const double qn = q[l] + h2 * vh;
+            double a2 = e.lane<P>(l, qn, vh);
+            if constexpr (Drive) a2 = a2 + d1[l];
+            q[l] = qn, v[l] = vh + h * a2;
+        }
     }
 
     /// A Verlet step of size h2: half kick explicit at (t, q, v), drift, and the second half
@@ -130,31 +494,95 @@ class Stepper {
         return std::nullopt;
     }
 
+    /// runge_kutta() for a diagonal or dense tableau of at most 4 stages: each stage's state in
+    /// one pass, the update in one (the same terms: the skipped coefficients are the zero
+    /// ones). Whether the tableau was one.
+    bool column_rk_of(double t, double* q, double* v) {
+        const bool diagonal = rk_shape_ == RkShape::diagonal;
+        switch (method_.stages) {
+            case 1:
+                diagonal ? column_rk<1, true>(t, q, v) : column_rk<1, false>(t, q, v);
+                return true;
+            case 2:
+                diagonal ? column_rk<2, true>(t, q, v) : column_rk<2, false>(t, q, v);
+                return true;
+            case 3:
+                diagonal ? column_rk<3, true>(t, q, v) : column_rk<3, false>(t, q, v);
+                return true;
+            case 4:
+                diagonal ? column_rk<4, true>(t, q, v) : column_rk<4, false>(t, q, v);
+                return true;
+            default:
+                return false;
+        }
+    }
+    template <int S, bool Diagonal>
+    void column_rk(double t, double* q, double* v) {
+        const double dt = p_.dt;
+        double* kq[S];
+        double* kv[S];
+        for (int i = 0; i < S; ++i)
+            kq[i] = &s_.kq[static_cast<std::size_t>(i) * B],
+            kv[i] = &s_.kv[static_cast<std::size_t>(i) * B];
+        accel(t, q, v, kv[0]);
+#pragma GCC unroll 4
+        for (int i = 1; i < S; ++i) {
+            const double* a = &da_[static_cast<std::size_t>(i * S)];
+            double* qs = s_.qs;
+            double* vs = kq[i];
+            if constexpr (Diagonal) {
+                const double ai = a[i - 1];
+                const double* kqj = i == 1 ? v : kq[i - 1];
+                const double* kvj = kv[i - 1];
+                for (std::size_t l = 0; l < n_; ++l)
+                    qs[l] = q[l] + ai * kqj[l], vs[l] = v[l] + ai * kvj[l];
+            } else {
+                for (std::size_t l = 0; l < n_; ++l) {
+                    double x = q[l], u = v[l];
+#pragma GCC unroll 4
+                    for (int j = 0; j < i; ++j)
+                        x = x + a[j] * (j == 0 ? v[l] : kq[j][l]), u = u + a[j] * kv[j][l];
+                    qs[l] = x, vs[l] = u;
+                }
+            }
+            accel(t + c_[static_cast<std::size_t>(i)] * dt, qs, vs, kv[i]);
+        }
+        double b[S];
+        for (int i = 0; i < S; ++i) b[i] = db_[static_cast<std::size_t>(i)];
+        for (std::size_t l = 0; l < n_; ++l) {
+            double x = q[l] + b[0] * v[l], u = v[l] + b[0] * kv[0][l];
+#pragma GCC unroll 4
+            for (int i = 1; i < S; ++i) x = x + b[i] * kq[i][l], u = u + b[i] * kv[i][l];
+            q[l] = x, v[l] = u;
+        }
+    }
+
+    /// An explicit Runge-Kutta step over columns: stage i's state (zero a_ij skipped), then
+    /// its accelerations; the update (zero b_i skipped).
     void runge_kutta(double t, double* q, double* v) {
         const int s = method_.stages;
         const double dt = p_.dt;
         for (int i = 0; i < s; ++i) {
-            for (std::size_t l = 0; l < n_; ++l) s_.qs[l] = q[l], s_.vs[l] = v[l];
-            for (int j = 0; j < i; ++j) {
-                const double a = method_.a[static_cast<std::size_t>(i * s + j)];
-                if (a == 0) continue;
-                const double* kq = &s_.kq[static_cast<std::size_t>(j) * B];
-                const double* kv = &s_.kv[static_cast<std::size_t>(j) * B];
-                for (std::size_t l = 0; l < n_; ++l)
-                    s_.qs[l] = s_.qs[l] + dt * a * kq[l], s_.vs[l] = s_.vs[l] + dt * a * kv[l];
-            }
+            std::copy_n(q, n_, s_.qs);
             double* kq = &s_.kq[static_cast<std::size_t>(i) * B];
             double* kv = &s_.kv[static_cast<std::size_t>(i) * B];
-            accel(t + c_[static_cast<std::size_t>(i)] * dt, s_.qs, s_.vs, kv);
-            for (std::size_t l = 0; l < n_; ++l) kq[l] = s_.vs[l];
+            std::copy_n(v, n_, kq);
+            for (int j = 0; j < i; ++j) {
+                const double a = da_[static_cast<std::size_t>(i * s + j)];
+                if (a == 0) continue;
+                const double* kqj = &s_.kq[static_cast<std::size_t>(j) * B];
+                const double* kvj = &s_.kv[static_cast<std::size_t>(j) * B];
+                for (std::size_t l = 0; l < n_; ++l)
+                    s_.qs[l] = s_.qs[l] + a * kqj[l], kq[l] = kq[l] + a * kvj[l];
+            }
+            accel(t + c_[static_cast<std::size_t>(i)] * dt, s_.qs, kq, kv);
         }
         for (int i = 0; i < s; ++i) {
-            const double b = method_.b[static_cast<std::size_t>(i)];
+            const double b = db_[static_cast<std::size_t>(i)];
             if (b == 0) continue;
             const double* kq = &s_.kq[static_cast<std::size_t>(i) * B];
             const double* kv = &s_.kv[static_cast<std::size_t>(i) * B];
-            for (std::size_t l = 0; l < n_; ++l)
-                q[l] = q[l] + dt * b * kq[l], v[l] = v[l] + dt * b * kv[l];
+            for (std::size_t l = 0; l < n_; ++l) q[l] = q[l] + b * kq[l], v[l] = v[l] + b * kv[l];
         }
     }
 
@@ -215,8 +643,12 @@ class Stepper {
     std::size_t n_;
     ForceStepParams p_;
     Scratch s_;
-    std::vector<double> c_;
+    std::vector<double> c_, da_, db_;
     std::vector<double>* trace_;
+    PresetEvaluator* preset_ = nullptr;  ///< the evaluator when its steps fuse
+    RkShape rk_shape_ = RkShape::column;
+    bool out_of_range_ = false;
+    double drive_[4 * B];  ///< the drive at a step's stage times
 };
 
 }  // namespace
@@ -226,8 +658,15 @@ std::optional<NewtonFailureAt> advance_force_block(
     double* v, const ForceStepParams& params, const TileRecorder* rec, std::int64_t* nonfinite_step,
     const core::StopToken* stop, std::vector<double>* trace) {
     auto stepper = std::make_unique<Stepper>(method, eval, m, n, params, trace);
-    for (std::int64_t s = 0; s < params.steps; ++s) {
-        if (stop != nullptr && s % 256 == 0 && stop->requested()) return std::nullopt;
+    auto record = [&](std::int64_t s) {
+        const std::int64_t rec_step = rec != nullptr ? rec->first_step + s + 1 : 0;
+        if (rec != nullptr && rec_step % rec->every == 0) {
+            const std::size_t row = static_cast<std::size_t>(rec_step / rec->every);
+            std::copy_n(q, n, rec->q + row * rec->stride);
+            std::copy_n(v, n, rec->v + row * rec->stride);
+        }
+    };
+    auto one_step = [&](std::int64_t s) -> std::optional<NewtonFailureAt> {
         const std::int64_t step = params.first_step + s;
         const double t = static_cast<double>(step) * params.dt;
         if (auto failure = stepper->step(t, step, q, v)) return failure;
@@ -235,12 +674,42 @@ std::optional<NewtonFailureAt> advance_force_block(
             if (nonfinite_step[i] < 0 && !(std::isfinite(q[i]) && std::isfinite(v[i])))
                 nonfinite_step[i] = step + 1;
         }
-        const std::int64_t rec_step = rec != nullptr ? rec->first_step + s + 1 : 0;
-        if (rec != nullptr && rec_step % rec->every == 0) {
-            const std::size_t row = static_cast<std::size_t>(rec_step / rec->every);
-            std::copy_n(q, n, rec->q + row * rec->stride);
-            std::copy_n(v, n, rec->v + row * rec->stride);
+        record(s);
+        return std::nullopt;
+    };
+    // steps of a lanewise preset run in chunks, up to the next stop check or recorded row; a
+    // chunk after which a spring is newly non-finite (or that met an argument past the range of
+    // a sin or exp kernel) is taken again step by step (the same bits) to name the step
+    const bool chunked = stepper->fused_steps(0, q, v);
+    std::vector<double> saved_q, saved_v;
+    for (std::int64_t s = 0; s < params.steps;) {
+        if (stop != nullptr && s % 256 == 0 && stop->requested()) return std::nullopt;
+        std::int64_t chunk = 1;
+        if (chunked) {
+            chunk = std::min(params.steps - s, 256 - s % 256);
+            if (rec != nullptr) {
+                const std::int64_t r = (rec->first_step + s + 1) % rec->every;
+                chunk = std::min(chunk, (r == 0 ? 0 : rec->every - r) + 1);
+            }
         }
+        if (chunk > 1) {
+            saved_q.assign(q, q + n);
+            saved_v.assign(v, v + n);
+            stepper->fused_steps(chunk, q, v);
+            bool newly_nonfinite = false;
+            for (std::size_t i = 0; i < n; ++i)
+                newly_nonfinite |=
+                    nonfinite_step[i] < 0 && !(std::isfinite(q[i]) && std::isfinite(v[i]));
+            if (!newly_nonfinite && !stepper->out_of_range()) {
+                s += chunk;
+                record(s - 1);
+                continue;
+            }
+            std::copy(saved_q.begin(), saved_q.end(), q);
+            std::copy(saved_v.begin(), saved_v.end(), v);
+        }
+        for (const std::int64_t end = s + chunk; s < end; ++s)
+            if (auto failure = one_step(s)) return failure;
     }
     return std::nullopt;
 }

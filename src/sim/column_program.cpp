@@ -1,0 +1,279 @@
+#include "sim/column_program.h"
+
+#include <algorithm>
+#include <cmath>
+
+#include "sim/elementary.h"
+
+namespace phasespace::sim {
+namespace {
+
+using Op = Expr::Op;
+
+/// Whether e reads any variable but t.
+bool reads_columns(const Expr& e, std::size_t t_slot) {
+    if (e.op == Op::variable) return e.slot != t_slot;
+    return (e.a && reads_columns(*e.a, t_slot)) || (e.b && reads_columns(*e.b, t_slot));
+}
+
+/// A resolved operand: a column, or one value for every lane.
+struct Source {
+    const double* column = nullptr;
+    double value = 0;
+};
+
+/// y[i] = f(a[i], b[i]) over n lanes, a or b possibly one value (not both).
+template <class F>
+void binary(Source a, Source b, double* y, std::size_t n, F f) {
+    if (a.column != nullptr && b.column != nullptr) {
+        const double *x = a.column, *z = b.column;
+        for (std::size_t i = 0; i < n; ++i) y[i] = f(x[i], z[i]);
+    } else if (a.column != nullptr) {
+        const double* x = a.column;
+        const double s = b.value;
+        for (std::size_t i = 0; i < n; ++i) y[i] = f(x[i], s);
+    } else {
+        const double* z = b.column;
+        const double s = a.value;
+        for (std::size_t i = 0; i < n; ++i) y[i] = f(s, z[i]);
+    }
+}
+
+}  // namespace
+
+ColumnProgram::ColumnProgram(ExprPtr e, std::size_t n_vars, std::size_t t_slot)
+    : tree_(std::move(e)), n_vars_(n_vars), t_slot_(t_slot) {
+    std::vector<bool> busy;
+    result_ = plain(compile(*tree_, busy), busy);
+    registers_ = busy.size();
+    if (!code_.empty() && result_.kind == Kind::reg) {
+        // the last instruction computes the result: it writes `out` directly
+        code_.back().dst = UINT32_MAX;
+    }
+}
+
+std::uint32_t ColumnProgram::allocate(std::vector<bool>& busy) {
+    for (std::size_t r = 0; r < busy.size(); ++r) {
+        if (!busy[r]) {
+            busy[r] = true;
+            return static_cast<std::uint32_t>(r);
+        }
+    }
+    busy.push_back(true);
+    return static_cast<std::uint32_t>(busy.size() - 1);
+}
+
+ColumnProgram::Operand ColumnProgram::plain(Operand o, std::vector<bool>& busy) {
+    if (!o.negated) return o;
+    o.negated = false;
+    Instruction in;
+    in.code = Code::neg;
+    in.a = o;
+    if (o.kind == Kind::reg) busy[o.index] = false;
+    in.dst = allocate(busy);
+    code_.push_back(in);
+    return {Kind::reg, in.dst, false};
+}
+
+ColumnProgram::Operand ColumnProgram::compile(const Expr& e, std::vector<bool>& busy) {
+    if (!reads_columns(e, t_slot_)) {
+        if (depends_on(e, t_slot_)) {
+            t_scalars_.push_back(&e);
+            return {Kind::t_scalar, static_cast<std::uint32_t>(t_scalars_.size() - 1), false};
+        }
+        // constants: the tree's own value (its evaluation reads no variable)
+        const std::vector<double> none(n_vars_, 0.0);
+        constants_.push_back(evaluate(e, none));
+        return {Kind::constant, static_cast<std::uint32_t>(constants_.size() - 1), false};
+    }
+    if (e.op == Op::variable) return {Kind::column, static_cast<std::uint32_t>(e.slot), false};
+    if (e.op == Op::neg) {
+        Operand o = compile(*e.a, busy);
+        o.negated = !o.negated;
+        return o;
+    }
+    Instruction in;
+    bool negated = false;  // the instruction computes minus the node's value
+    switch (e.op) {
+        case Op::add:
+        case Op::sub: {
+            in.a = compile(*e.a, busy);
+            in.b = compile(*e.b, busy);
+            const bool add = e.op == Op::add;
+            // exact rewrites (IEEE: x - y = x + (-y)); the cases that would flip the sign of a
+            // zero sum (-(a + b) for (-a) + (-b)) take a's negation as an instruction
+            if (add ? in.a.negated && in.b.negated : in.a.negated && !in.b.negated)
+                in.a = plain(in.a, busy);
+            const bool na = in.a.negated, nb = in.b.negated;
+            in.a.negated = in.b.negated = false;
+            if (add) {
+                in.code = nb ? Code::sub : Code::add;                // a + (-b) = a - b
+                if (na) in.code = Code::sub, std::swap(in.a, in.b);  // (-a) + b = b - a
+            } else {
+                in.code = nb ? Code::add : Code::sub;                // a - (-b) = a + b
+                if (na) in.code = Code::sub, std::swap(in.a, in.b);  // (-a) - (-b) = b - a
+            }
+            break;
+        }
+        case Op::mul:
+        case Op::div:
+            in.code = e.op == Op::mul ? Code::mul : Code::div;
+            in.a = compile(*e.a, busy);
+            in.b = compile(*e.b, busy);
+            negated = in.a.negated != in.b.negated;  // the sign of a product or quotient
+            in.a.negated = in.b.negated = false;
+            break;
+        case Op::pow:
+            if (integer_exponent(*e.b, &in.exponent)) {
+                in.code = Code::pow_int;
+                in.a = compile(*e.a, busy);
+                // (-x)^n = x^n or -(x^n): every product and 1/r is sign-symmetric
+                negated = in.a.negated && in.exponent % 2 != 0;
+                in.a.negated = false;
+            } else {
+                in.code = Code::pow;
+                in.a = plain(compile(*e.a, busy), busy);
+                in.b = plain(compile(*e.b, busy), busy);
+            }
+            break;
+        case Op::call:
+            in.code = Code::call;
+            in.fn = function_of(e.name);
+            in.column = e.name == "sin"   ? Column::sin
+                        : e.name == "cos" ? Column::cos
+                        : e.name == "exp" ? Column::exp
+                                          : Column::none;
+            in.a = plain(compile(*e.a, busy), busy);
+            break;
+        case Op::number:
+        case Op::variable:
+        case Op::neg:
+            break;
+    }
+    const bool binary_op = in.code != Code::call && in.code != Code::pow_int;
+    // the operands' registers are free once read (an instruction may write over its operand)
+    if (in.a.kind == Kind::reg) busy[in.a.index] = false;
+    if (binary_op && in.b.kind == Kind::reg) busy[in.b.index] = false;
+    in.dst = allocate(busy);
+    code_.push_back(in);
+    return {Kind::reg, in.dst, negated};
+}
+
+void ColumnProgram::run(std::span<const double* const> columns, double t, std::size_t n,
+                        double* scratch, double* out) const {
+    double* const scalars = scratch + registers_ * kColumnBlock;
+    if (!t_scalars_.empty()) {
+        std::vector<double> vars(n_vars_, 0.0);
+        vars[t_slot_] = t;
+        for (std::size_t j = 0; j < t_scalars_.size(); ++j)
+            scalars[j] = evaluate(*t_scalars_[j], vars);
+    }
+    auto source = [&](const Operand& o) -> Source {
+        switch (o.kind) {
+            case Kind::column:
+                return {columns[o.index], 0};
+            case Kind::reg:
+                return {scratch + o.index * kColumnBlock, 0};
+            case Kind::constant:
+                return {nullptr, constants_[o.index]};
+            case Kind::t_scalar:
+                return {nullptr, scalars[o.index]};
+        }
+        return {};
+    };
+    if (code_.empty()) {
+        const Source s = source(result_);
+        for (std::size_t i = 0; i < n; ++i) out[i] = s.column != nullptr ? s.column[i] : s.value;
+        return;
+    }
+    for (const Instruction& in : code_) {
+        double* y = in.dst == UINT32_MAX ? out : scratch + in.dst * kColumnBlock;
+        const Source a = source(in.a);
+        switch (in.code) {
+            case Code::add:
+                binary(a, source(in.b), y, n, [](double x, double z) { return x + z; });
+                break;
+            case Code::sub:
+                binary(a, source(in.b), y, n, [](double x, double z) { return x - z; });
+                break;
+            case Code::mul:
+                binary(a, source(in.b), y, n, [](double x, double z) { return x * z; });
+                break;
+            case Code::div:
+                binary(a, source(in.b), y, n, [](double x, double z) { return x / z; });
+                break;
+            case Code::pow:
+                binary(a, source(in.b), y, n, [](double x, double z) { return std::pow(x, z); });
+                break;
+            case Code::neg: {
+                const double* x = a.column;
+                for (std::size_t i = 0; i < n; ++i) y[i] = -x[i];
+                break;
+            }
+            case Code::pow_int: {
+                // int_power's steps, a column at a time: r *= b at each set bit, b squared
+                const double* x = a.column;
+                // the common powers in one pass each, int_power's products in its order
+                if (in.exponent == 2) {
+                    for (std::size_t i = 0; i < n; ++i) y[i] = x[i] * x[i];
+                    break;
+                }
+                if (in.exponent == 3) {
+                    for (std::size_t i = 0; i < n; ++i) y[i] = x[i] * (x[i] * x[i]);
+                    break;
+                }
+                if (in.exponent == 4) {
+                    for (std::size_t i = 0; i < n; ++i) {
+                        const double x2 = x[i] * x[i];
+                        y[i] = x2 * x2;
+                    }
+                    break;
+                }
+                unsigned u = static_cast<unsigned>(in.exponent < 0 ? -in.exponent : in.exponent);
+                if (u == 0) {
+                    std::fill_n(y, n, 1.0);
+                    break;
+                }
+                double b[kColumnBlock];
+                std::copy_n(x, n, b);
+                bool one = true;
+                while (u != 0) {
+                    if ((u & 1) != 0) {
+                        if (one) {
+                            std::copy_n(b, n, y);
+                        } else {
+                            for (std::size_t i = 0; i < n; ++i) y[i] = y[i] * b[i];
+                        }
+                        one = false;
+                    }
+                    u >>= 1;
+                    if (u != 0)
+                        for (std::size_t i = 0; i < n; ++i) b[i] = b[i] * b[i];
+                }
+                if (in.exponent < 0)
+                    for (std::size_t i = 0; i < n; ++i) y[i] = 1 / y[i];
+                break;
+            }
+            case Code::call: {
+                const double* x = a.column;
+                switch (in.column) {
+                    case Column::sin:
+                        sin_columns(x, y, n);
+                        break;
+                    case Column::cos:
+                        cos_columns(x, y, n);
+                        break;
+                    case Column::exp:
+                        exp_columns(x, y, n);
+                        break;
+                    case Column::none:
+                        for (std::size_t i = 0; i < n; ++i) y[i] = in.fn(x[i]);
+                        break;
+                }
+                break;
+            }
+        }
+    }
+}
+
+}  // namespace phasespace::sim
