@@ -11,10 +11,13 @@ function(phasespace_include_root target folder)
     file(CREATE_LINK ${PROJECT_SOURCE_DIR}/src/${folder} ${root}/${folder} SYMBOLIC)
   endif()
   get_target_property(type ${target} TYPE)
+  # installed, the headers of every folder are under include/phasespace/<folder>
   if(type STREQUAL "INTERFACE_LIBRARY")
-    target_include_directories(${target} INTERFACE ${root})
+    target_include_directories(${target} INTERFACE $<BUILD_INTERFACE:${root}>
+                               $<INSTALL_INTERFACE:include/phasespace>)
   else()
-    target_include_directories(${target} PUBLIC ${root})
+    target_include_directories(${target} PUBLIC $<BUILD_INTERFACE:${root}>
+                               $<INSTALL_INTERFACE:include/phasespace>)
   endif()
 endfunction()
 
@@ -37,3 +40,4 @@ if(PHASESPACE_FUZZ)
   return()  # the fuzz targets reach the parsers (scene, --set, PNG, golden manifest, commands, requests)
 endif()
 add_subdirectory(app)
+include(${CMAKE_CURRENT_SOURCE_DIR}/install.cmake)

@@ -5,9 +5,11 @@
 #include <charconv>
 #include <cmath>
 #include <exception>
+#include <fstream>
 #include <future>
 #include <iostream>
 #include <optional>
+#include <span>
 #include <sstream>
 #include <string>
 #include <vector>
@@ -21,6 +23,7 @@
 #include "core/bounded_read.h"
 #include "core/error.h"
 #include "io/atomic_file.h"
+#include "io/gif_read.h"
 #include "io/image_file.h"
 #include "io/png.h"
 
@@ -239,6 +242,110 @@ std::string to_text(const CompareCli& o, const compare::CompareResult& r) {
     return t.str();
 }
 
+/// Whether the file at `path` starts as a GIF (false when it cannot be read: the image reader
+/// then reports it).
+bool looks_like_gif(const std::string& path) {
+    std::ifstream in(path, std::ios::binary);
+    char head[6] = {};
+    in.read(head, 6);
+    return in.gcount() == 6 &&
+           io::is_gif(std::as_bytes(std::span<const char>(head, std::size_t(in.gcount()))));
+}
+
+/// `compare A.gif B.gif`: frame counts, per-frame delays and per-frame comparisons, the worst
+/// frame (most differing pixels, the first of equals) named; --diff gets its diff image.
+int run_compare_gifs(const CompareCli& o, Validated& v) {
+    const io::GifAnimation e = io::read_gif(o.expected);
+    const io::GifAnimation a = io::read_gif(o.actual);
+    if (!o.mask.empty()) v.compare.mask = io::read_png(o.mask);
+    const std::size_t n = std::min(e.frames.size(), a.frames.size());
+    std::vector<compare::CompareResult> results;
+    std::size_t worst = 0;
+    bool frames_pass = true, delays_equal = true;
+    for (std::size_t k = 0; k < n; ++k) {
+        results.push_back(compare::compare_images(e.frames[k], a.frames[k], v.compare));
+        if (results[k].diff_pixels > results[worst].diff_pixels) worst = k;
+        frames_pass &= results[k].pass;
+        delays_equal &= e.delays[k] == a.delays[k];
+    }
+    const bool counts_equal = e.frames.size() == a.frames.size();
+    const bool pass = frames_pass && counts_equal && delays_equal;
+    const int code = pass ? exit_code::ok : exit_code::differs;
+    if (!o.diff.empty()) {
+        const compare::CompareResult& w = results[worst];
+        io::write_png(o.diff, compare::make_diff_image(w.expected, w.actual, w.classes, v.diff));
+    }
+    std::vector<std::string> failures;
+    if (!counts_equal) {
+        failures.push_back(std::to_string(a.frames.size()) + " frames, expected " +
+                           std::to_string(e.frames.size()));
+    }
+    for (std::size_t k = 0; k < n; ++k) {
+        if (e.delays[k] != a.delays[k]) {
+            failures.push_back("frame " + std::to_string(k + 1) + ": delay " +
+                               std::to_string(a.delays[k]) + " cs, expected " +
+                               std::to_string(e.delays[k]));
+        }
+        for (const std::string& f : results[k].failures) {
+            failures.push_back("frame " + std::to_string(k + 1) + ": " + f);
+        }
+    }
+    if (o.json) {
+        nlohmann::ordered_json frames = nlohmann::ordered_json::array();
+        for (std::size_t k = 0; k < n; ++k) {
+            const compare::CompareResult& r = results[k];
+            frames.push_back({{"frame", k + 1},
+                              {"delay_expected", e.delays[k]},
+                              {"delay_actual", a.delays[k]},
+                              {"identical", r.identical},
+                              {"diff_pixels", r.diff_pixels},
+                              {"aa_pixels", r.aa_pixels},
+                              {"diff_ratio", json_number(r.diff_ratio)},
+                              {"ssim", json_number(r.ssim)},
+                              {"pass", r.pass}});
+        }
+        const nlohmann::ordered_json j = {
+            {"expected", o.expected},
+            {"actual", o.actual},
+            {"animation", true},
+            {"expected_size", json_size(e.width, e.height)},
+            {"actual_size", json_size(a.width, a.height)},
+            {"frames_expected", e.frames.size()},
+            {"frames_actual", a.frames.size()},
+            {"frames_compared", n},
+            {"frames", frames},
+            {"worst_frame", worst + 1},
+            {"worst_diff_pixels", results[worst].diff_pixels},
+            {"diff_image",
+             o.diff.empty() ? nlohmann::ordered_json(nullptr) : nlohmann::ordered_json(o.diff)},
+            {"failures", failures},
+            {"pass", pass},
+            {"verdict", pass ? "match" : "differs"},
+            {"exit_code", code},
+        };
+        std::cout << j.dump(-1, ' ', false, nlohmann::ordered_json::error_handler_t::replace)
+                  << "\n"
+                  << std::flush;
+        return code;
+    }
+    std::ostringstream t;
+    t << (pass ? "match" : "DIFFERS") << ": " << o.expected << " vs " << o.actual << " (GIF, "
+      << a.width << "x" << a.height << ", " << a.frames.size() << " frames, expected "
+      << e.frames.size() << ")\n";
+    for (const std::string& f : failures) t << "  fails: " << f << "\n";
+    for (std::size_t k = 0; k < n; ++k) {
+        const compare::CompareResult& r = results[k];
+        t << "  frame " << k + 1 << ": " << r.diff_pixels << " differing pixels, " << r.aa_pixels
+          << " anti-aliased, delay " << a.delays[k] << " cs (expected " << e.delays[k] << ")"
+          << (r.identical ? ", identical" : "") << "\n";
+    }
+    t << "  worst frame " << worst + 1 << ": " << results[worst].diff_pixels
+      << " differing pixels\n";
+    if (!o.diff.empty()) t << "  diff image " << o.diff << " (frame " << worst + 1 << ")\n";
+    std::cout << t.str() << std::flush;
+    return code;
+}
+
 int run_compare(const CompareCli& o) {
     Validated v = validate(o);
     // before any work: the diff image must not replace an input (the baseline above all)
@@ -246,6 +353,13 @@ int run_compare(const CompareCli& o) {
         if (!input.empty()) note_input(input);
     }
     if (!o.diff.empty()) io::claim_output(o.diff, "--diff");
+    const bool gif_expected = looks_like_gif(o.expected), gif_actual = looks_like_gif(o.actual);
+    if (gif_expected != gif_actual) {
+        usage_error(std::string(gif_expected ? "EXPECTED" : "ACTUAL") + " '" +
+                    (gif_expected ? o.expected : o.actual) +
+                    "' is a GIF and the other is not: compare two GIFs or two images");
+    }
+    if (gif_expected) return run_compare_gifs(o, v);
     // The two decodes are independent: run them on two threads (most of the time is decoding).
     // PNG, JPEG or WebP, by the first bytes (io/image_file.h)
     auto expected_png = std::async(std::launch::async, [&] { return io::read_image(o.expected); });
@@ -277,8 +391,9 @@ int parse_and_run(std::vector<std::string> args) {
     CLI::App cli{
         "Compare an ACTUAL PNG with the EXPECTED one, pixelmatch-compatible. Exit codes (the "
         "table of every phasespace command): 0 match, 1 differs beyond tolerance, 2 usage error, "
-        "3 unreadable or missing input, 4 --diff not writable, 6 size mismatch. See "
-        "assets/docs/compare.md.",
+        "3 unreadable or missing input, 4 --diff not writable, 6 size mismatch. Two GIFs are "
+        "compared frame by frame (frame counts, delays, each frame; the worst frame named). "
+        "See assets/docs/compare.md.",
         "phasespace compare"};
     CompareCli o;
     cli.add_option("EXPECTED", o.expected, "The reference PNG")->required();

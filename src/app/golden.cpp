@@ -1,8 +1,11 @@
 // `phasespace golden run MANIFEST`: the golden-image workflow (assets/docs/golden.md): each
 // case's image, made in-process from a scene or by a command, against its baseline.
 
+#include <poll.h>
+
 #include <CLI/CLI.hpp>
 #include <algorithm>
+#include <cerrno>
 #include <chrono>
 #include <cstdio>
 #include <cstdlib>
@@ -24,12 +27,14 @@
 #include "core/stop.h"
 #include "figure/render.h"
 #include "figure/scene_figure.h"
+#include "golden/approve.h"
 #include "golden/baselines.h"
 #include "golden/merge.h"
 #include "golden/report.h"
 #include "golden/run.h"
 #include "io/png.h"
 #include "render/canvas.h"
+#include "server/review.h"
 
 namespace phasespace::app {
 namespace {
@@ -251,6 +256,9 @@ struct GoldenCli {
     std::string shard, annotations;
     bool json = false;
     std::string baseline_set;
+    std::vector<std::string> approve_cases;  ///< approve: REPORT_OR_MANIFEST then the cases
+    bool all_failed = false;
+    int port = 0;
     AssetFlags assets;
     render::Backend backend = render::Backend::auto_;
 };
@@ -334,6 +342,56 @@ int run_merge(const GoldenCli& o) {
     return m.exit_code();
 }
 
+/// `golden approve REPORT_OR_MANIFEST CASE...|--all-failed`: kept actual images as baselines.
+int run_approve(const GoldenCli& o) {
+    if (o.approve_cases.empty()) usage_error("golden approve: REPORT_OR_MANIFEST is required");
+    const fs::path given = o.approve_cases.front();
+    const std::vector<std::string> names(o.approve_cases.begin() + 1, o.approve_cases.end());
+    if (names.empty() == !o.all_failed) {
+        usage_error(o.all_failed ? "golden approve: --all-failed and case names exclude each other"
+                                 : "golden approve: name the cases to approve, or --all-failed");
+    }
+    std::error_code ec;
+    const bool is_report = fs::is_directory(given, ec);
+    golden::ApproveParams p;
+    p.report_dir = is_report ? given : fs::path(o.report);
+    p.cases = names;
+    p.all_failed = o.all_failed;
+    const golden::Manifest manifest =
+        golden::load_manifest(is_report ? golden::report_manifest(given) : given);
+    const std::vector<golden::Approved> done = golden::approve_baselines(manifest, p);
+    for (const golden::Approved& a : done) {
+        std::cout << "APPROVED " << a.name << ":";
+        for (const fs::path& f : a.written) std::cout << " " << f.string();
+        std::cout << "\n";
+    }
+    std::cout << "golden approve: " << done.size() << " baseline(s) written\n" << std::flush;
+    return exit_code::ok;
+}
+
+/// `golden review MANIFEST`: the run, then its report served with approve buttons until
+/// SIGINT or SIGTERM.
+int run_review(GoldenCli o) {
+    if (o.port < 0 || o.port > 65535) usage_error("--port: expected 0 ... 65535");
+    const int run_status = run_golden(o);
+    server::ReviewOptions r;
+    r.port = o.port;
+    r.manifest = golden::load_manifest(o.manifest);
+    r.report_dir = o.report;
+    core::StopSignals stop({.restart = true, .second_signal_ends = true});
+    server::ReviewServer server(std::move(r));
+    std::cout << server.url() << std::endl;
+    pollfd fd{stop.wake_fd(), POLLIN, 0};
+    while (stop.signal() == 0) {
+        if (::poll(&fd, 1, 1000) < 0 && errno != EINTR) break;
+    }
+    server.stop();
+    std::cerr << "phasespace golden review: stopped by " << core::signal_name(stop.signal()) << " ("
+              << server.approved() << " approved; the run "
+              << (run_status == 0 ? "passed" : "had failures") << ")\n";
+    return exit_code::ok;
+}
+
 int parse_and_run(std::vector<std::string> args) {
     CLI::App cli{
         "Golden-image tests: render every case of a manifest and compare it with its baseline "
@@ -383,15 +441,42 @@ int parse_and_run(std::vector<std::string> args) {
         ->add_option("--report", o.report,
                      "Folder for the merged report.html, junit.xml, report.json")
         ->capture_default_str();
+    CLI::App* approve = cli.add_subcommand(
+        "approve",
+        "Write the actual images a report kept as the new baselines (into the set the run "
+        "wrote to), with their fingerprints; refuses unknown or passing cases and a report "
+        "older than a baseline it would replace");
+    approve
+        ->add_option("REPORT_OR_MANIFEST CASE", o.approve_cases,
+                     "A report folder (holding report.json), or the manifest with --report; then "
+                     "the case names")
+        ->required();
+    approve->add_flag("--all-failed", o.all_failed, "Every failed case with a kept image");
+    approve->add_option("--report", o.report, "The report folder when a manifest is given")
+        ->capture_default_str();
+    CLI::App* review = cli.add_subcommand(
+        "review",
+        "Run MANIFEST, then serve its report on 127.0.0.1 with a token and approve buttons "
+        "(POST /api/approve) until SIGINT/SIGTERM (exit 0)");
+    review->add_option("MANIFEST", o.manifest, "The manifest (TOML)")->required();
+    review->add_option("--report", o.report, "Folder for the report")->capture_default_str();
+    review->add_option("--filter", o.filters, "As for golden run")->allow_extra_args(false);
+    review->add_option("--baseline-set", o.baseline_set, "As for golden run");
+    review->add_option("--port", o.port, "Port (0: any free one, printed in the URL)")
+        ->capture_default_str();
+    add_asset_flags(*review, o.assets);
+    add_backend_option(*review, o.backend);
     std::reverse(args.begin(), args.end());  // CLI11's vector form takes the arguments reversed
     refuse_meaningless_values(cli);
     try {
         cli.parse(args);
     } catch (const CLI::CallForHelp&) {
-        std::cout << (run->parsed()     ? run->help("phasespace golden")
-                      : prune->parsed() ? prune->help("phasespace golden")
-                      : merge->parsed() ? merge->help("phasespace golden")
-                                        : cli.help());
+        std::cout << (run->parsed()       ? run->help("phasespace golden")
+                      : prune->parsed()   ? prune->help("phasespace golden")
+                      : merge->parsed()   ? merge->help("phasespace golden")
+                      : approve->parsed() ? approve->help("phasespace golden")
+                      : review->parsed()  ? review->help("phasespace golden")
+                                          : cli.help());
         return exit_code::ok;
     } catch (const CLI::Success&) {
         std::cout << cli.help();
@@ -400,6 +485,8 @@ int parse_and_run(std::vector<std::string> args) {
         usage_error(e.what());
     }
     if (merge->parsed()) return run_merge(o);
+    if (approve->parsed()) return run_approve(o);
+    if (review->parsed()) return run_review(o);
     return prune->parsed() ? run_prune(o) : run_golden(o);
 }
 

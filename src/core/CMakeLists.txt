@@ -2,4 +2,6 @@ add_library(phasespace_core STATIC bounded_read.cpp parallel.cpp process.cpp sha
                                    streams.cpp)
 phasespace_include_root(phasespace_core core)
 target_compile_definitions(phasespace_core PUBLIC PHASESPACE_VERSION="${PROJECT_VERSION}")
-target_link_libraries(phasespace_core PUBLIC phasespace_options Threads::Threads)
+# the warning and code-generation flags stay in this build: an installed consumer has its own
+target_link_libraries(phasespace_core PUBLIC $<BUILD_INTERFACE:phasespace_options>
+                      Threads::Threads)

@@ -64,5 +64,5 @@ ${entries}    };
 ")
   configure_file(${out_dir}/${name}_index.cpp.in ${out_dir}/${name}_index.cpp COPYONLY)
   add_library(${target} STATIC ${out_dir}/${name}_index.cpp ${sources})
-  target_include_directories(${target} PUBLIC ${out_dir})
+  target_include_directories(${target} PUBLIC $<BUILD_INTERFACE:${out_dir}>)
 endfunction()

@@ -1,6 +1,7 @@
 # Golden image runs: manifests, fingerprints of the rendering environment, baseline sets, runs,
 # reports.
 add_library(phasespace_golden STATIC
+  approve.cpp
   baselines.cpp
   fingerprint.cpp
   manifest.cpp
@@ -10,6 +11,11 @@ add_library(phasespace_golden STATIC
   side_file.cpp
 )
 phasespace_include_root(phasespace_golden golden)
+# the review tool inlined in every report.html
+phasespace_embed(phasespace_review_web review_web FILES
+  ${PROJECT_SOURCE_DIR}/assets/web/review.js
+  ${PROJECT_SOURCE_DIR}/assets/web/review.css
+)
 find_package(nlohmann_json 3.10 REQUIRED)
 target_link_libraries(phasespace_golden PUBLIC phasespace_compare phasespace_toml phasespace_io
-                      PRIVATE nlohmann_json::nlohmann_json)
+                      PRIVATE nlohmann_json::nlohmann_json phasespace_review_web)

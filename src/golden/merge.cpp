@@ -110,7 +110,7 @@ MergeSummary merge_reports(const std::vector<fs::path>& dirs, const fs::path& ou
       << sources.str() << "</table>\n"
       << "<table><tr><th>case</th><th>status</th><th>result</th><th>time</th></tr>\n"
       << rows.str() << "</table>\n"
-      << sections.str() << "</body>\n</html>\n";
+      << sections.str() << review_tool() << "</body>\n</html>\n";
     std::ostringstream total;
     total.precision(6);
     total << total_seconds;

@@ -7,6 +7,8 @@
 #include <sstream>
 
 #include "core/format.h"
+#include "embedded/review_web.h"
+#include "golden/baselines.h"
 
 namespace phasespace::golden {
 namespace {
@@ -29,12 +31,15 @@ std::string data_uri(const std::vector<std::byte>& png) {
     return "data:image/png;base64," + base64(png);
 }
 
-std::string figure(const char* label, const std::vector<std::byte>& png, const std::string& alt) {
+/// One image of a case; `role` (expected, actual, diff) names it for the review tool.
+std::string figure(const char* label, const char* role, const std::vector<std::byte>& png,
+                   const std::string& alt) {
     std::string out = "<figure><figcaption>" + std::string(label) + "</figcaption>";
     if (png.empty()) {
         out += "<div class=\"none\">" + xml_escape(alt) + "</div>";
     } else {
-        out += "<img alt=\"" + xml_escape(label) + "\" src=\"" + data_uri(png) + "\">";
+        out += "<img alt=\"" + xml_escape(label) + "\" data-role=\"" + role + "\" src=\"" +
+               data_uri(png) + "\">";
     }
     return out + "</figure>\n";
 }
@@ -104,6 +109,15 @@ std::string metrics_table(const CaseResult& r) {
 
 }  // namespace
 
+std::string review_tool() {
+    const auto text = [](std::string_view file) {
+        const std::span<const unsigned char> bytes = embedded::review_web(file);
+        return std::string(reinterpret_cast<const char*>(bytes.data()), bytes.size());
+    };
+    return "<style>" + text("review.css") + "</style>\n" + std::string(kReviewMarker) +
+           "\n<script>" + text("review.js") + "</script>\n";
+}
+
 std::string base64(std::span<const std::byte> bytes) {
     static constexpr char kDigits[] =
         "ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789+/";
@@ -161,11 +175,25 @@ std::string xml_escape(std::string_view text) {
 
 namespace {
 
+/// Which kind of failure the review tool groups a case under (empty unless failed).
+std::string failure_kind(const CaseResult& r) {
+    if (r.status != Status::failed) return "";
+    if (r.failure != Failure::mismatch) return std::string(kFailureNames.name_of(r.failure));
+    for (const std::string& d : r.details) {
+        if (d.starts_with("fails: SSIM")) return "ssim";
+    }
+    for (const std::string& d : r.details) {
+        if (d.starts_with("fails: ") && d.find("CIEDE2000") != std::string::npos) return "delta-e";
+    }
+    return "pixels";
+}
+
 /// One row of the HTML report's table of cases.
 std::string html_row(const CaseResult& r) {
     std::ostringstream h;
     const bool shown = r.status != Status::passed;
-    h << "<tr><td>" << (shown ? "<a href=\"#case-" + xml_escape(r.c->name) + "\">" : std::string())
+    h << "<tr data-status=\"" << status_class(r.status) << "\"><td>"
+      << (shown ? "<a href=\"#case-" + xml_escape(r.c->name) + "\">" : std::string())
       << xml_escape(r.c->name) << (shown ? "</a>" : "") << "</td><td class=\""
       << status_class(r.status) << "\">" << kStatusNames.name_of(r.status) << "</td><td>"
       << xml_escape(r.summary) << (r.flaky ? " <span class=\"written\">(flaky)</span>" : "")
@@ -180,7 +208,15 @@ std::string html_section(const CaseResult& r) {
     std::ostringstream h;
     const Case& c = *r.c;
     h << "<section class=\"" << status_class(r.status) << "\" id=\"case-" << xml_escape(c.name)
-      << "\">\n<h2>" << xml_escape(c.name) << " <span class=\"" << status_class(r.status) << "\">"
+      << "\" data-case=\"" << xml_escape(c.name) << "\" data-kind=\"" << failure_kind(r)
+      << "\" data-clusters=\"[";
+    if (r.metrics) {
+        for (const compare::Cluster& b : r.metrics->largest) {
+            h << (&b == &r.metrics->largest.front() ? "" : ",") << "[" << b.x << "," << b.y << ","
+              << b.width << "," << b.height << "]";
+        }
+    }
+    h << "]\">\n<h2>" << xml_escape(c.name) << " <span class=\"" << status_class(r.status) << "\">"
       << kStatusNames.name_of(r.status) << "</span></h2>\n<p>" << xml_escape(r.summary)
       << "</p>\n<p>" << xml_escape(c.source_text()) << "<br>baseline <code>"
       << xml_escape(r.baseline.string()) << "</code>"
@@ -208,9 +244,10 @@ std::string html_section(const CaseResult& r) {
       << figure(updated                       ? "old baseline"
                 : r.status == Status::written ? "new baseline"
                                               : "expected",
-                r.expected_png, r.failure == Failure::missing_baseline ? "no baseline" : "none")
-      << figure(updated ? "new baseline" : "actual", r.actual_png, "no image")
-      << figure("diff", r.diff_png, "no diff image") << "</div>\n";
+                "expected", r.expected_png,
+                r.failure == Failure::missing_baseline ? "no baseline" : "none")
+      << figure(updated ? "new baseline" : "actual", "actual", r.actual_png, "no image")
+      << figure("diff", "diff", r.diff_png, "no diff image") << "</div>\n";
     if (!r.actual_file.empty()) {
         h << "<p>Kept: <code>" << xml_escape(r.actual_file.filename().string()) << "</code>";
         if (!r.diff_file.empty())
@@ -246,7 +283,7 @@ std::string html_report(const Manifest& m, const RunParams& params, const RunSum
     for (const CaseResult& r : s.results) h << html_row(r);
     h << "</table>\n";
     for (const CaseResult& r : s.results) h << html_section(r);
-    h << "</body>\n</html>\n";
+    h << review_tool() << "</body>\n</html>\n";
     return h.str();
 }
 
@@ -416,12 +453,20 @@ std::string json_report(const Manifest& m, const RunParams& params, const RunSum
     }
     const nlohmann::ordered_json j = {
         {"manifest", m.path.string()},
+        {"manifest_absolute", fs::absolute(m.path).lexically_normal().string()},
         {"title", m.path.filename().string()},
         {"shard", params.shard_count > 1
                       ? nlohmann::ordered_json(std::to_string(params.shard_index) + "/" +
                                                std::to_string(params.shard_count))
                       : nlohmann::ordered_json(nullptr)},
         {"update", kUpdateModeNames.name_of(params.update)},
+        // where `golden approve` writes: the set this run wrote new baselines to
+        {"baseline_write_set",
+         m.baselines.empty()
+             ? nlohmann::ordered_json(nullptr)
+             : nlohmann::ordered_json(params.baseline_set.empty()
+                                          ? baseline_set_chain(params.fingerprint).front()
+                                          : params.baseline_set)},
         {"fingerprint", fingerprint_json(params.fingerprint)},
         {"cases_run", s.results.size()},
         {"passed", s.passed},

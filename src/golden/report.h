@@ -15,6 +15,14 @@ namespace phasespace::golden {
 /// The reports' style sheet (inlined in every report.html).
 extern const char* const kReportCss;
 
+/// Where `golden review` puts its settings (the token) in a served report: before the tool.
+inline constexpr std::string_view kReviewMarker = "<!--phasespace-review-->";
+
+/// The review tool (assets/web/review.css and review.js, inlined): a viewer per case with
+/// side-by-side, swipe, onion-skin, blink and diff modes, synchronised zoom and pan, failures
+/// grouped by kind, keyboard navigation (assets/docs/golden.md#review).
+std::string review_tool();
+
 /// RFC 4648 base64 of `bytes` (with padding).
 std::string base64(std::span<const std::byte> bytes);
 

@@ -9,6 +9,7 @@ find_package(HDF5 REQUIRED COMPONENTS C)  # Debian: libhdf5-dev (simulate --form
 add_library(phasespace_io STATIC
   atomic_file.cpp
   gif.cpp
+  gif_read.cpp
   hdf5.cpp
   image.cpp
   image_file.cpp

@@ -21,8 +21,10 @@ phasespace_embed(phasespace_web web FILES
 )
 add_library(phasespace_server STATIC
   render_pool.cpp
+  review.cpp
   server.cpp
 )
 phasespace_include_root(phasespace_server server)
-target_link_libraries(phasespace_server PUBLIC phasespace_session phasespace_server_requests
+target_link_libraries(phasespace_server PUBLIC phasespace_session phasespace_golden
+                      phasespace_server_requests
                       PRIVATE PkgConfig::HTTPLIB nlohmann_json::nlohmann_json phasespace_web)

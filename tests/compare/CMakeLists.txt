@@ -2,7 +2,7 @@
 find_package(nlohmann_json 3.10 REQUIRED)
 phasespace_add_test(phasespace_compare_tests
   SOURCES pixel_diff_test.cpp metrics_test.cpp compare_test.cpp compare_cli_test.cpp ssim_test.cpp
-          delta_e_test.cpp
+          delta_e_test.cpp compare_gif_test.cpp
   LIBRARIES phasespace_compare nlohmann_json::nlohmann_json GTest::gmock)
 target_compile_definitions(phasespace_compare_tests PRIVATE
                            PHASESPACE_EXE="$<TARGET_FILE:phasespace>")

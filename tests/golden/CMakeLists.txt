@@ -13,3 +13,19 @@ phasespace_add_test(phasespace_golden_tests
 target_compile_definitions(phasespace_golden_tests PRIVATE
                            PHASESPACE_EXE="$<TARGET_FILE:phasespace>")
 add_dependencies(phasespace_golden_tests phasespace)
+
+# `golden review` in headless chromium (skipped, saying so, without chromium): the review tool's
+# views, zoom sync, keys and the approve button. puppeteer-core as for ServeInTheBrowser.
+find_program(NODE_EXECUTABLE node)
+if(NODE_EXECUTABLE)
+  if(DEFINED ENV{PUPPETEER_DIR})
+    set(puppeteer_dir $ENV{PUPPETEER_DIR})
+  else()
+    set(puppeteer_dir ${PROJECT_SOURCE_DIR}/build/puppeteer)
+  endif()
+  add_test(NAME GoldenReviewInTheBrowser
+           COMMAND ${NODE_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/review_browser_test.mjs
+                   $<TARGET_FILE:phasespace> ${CMAKE_CURRENT_BINARY_DIR}/review-browser-test)
+  set_tests_properties(GoldenReviewInTheBrowser PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 300
+    ENVIRONMENT "PUPPETEER_DIR=${puppeteer_dir}")
+endif()

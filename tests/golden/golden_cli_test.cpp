@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include <cctype>
+#include <chrono>
 #include <cstdlib>
 #include <fstream>
 
@@ -271,7 +272,11 @@ TEST(GoldenCli, TheHtmlReportHoldsEveryFailingCaseAndNothingExternal) {
     EXPECT_THAT(html, Not(HasSubstr("http:")));
     EXPECT_THAT(html, Not(HasSubstr("https:")));
     EXPECT_THAT(html, Not(HasSubstr("<link")));
-    EXPECT_THAT(html, Not(HasSubstr("<script")));
+    // the review tool is one inline script (no src), its style sheet inline
+    EXPECT_EQ(count(html, "<script"), 1);
+    EXPECT_THAT(html, HasSubstr("<script>"));
+    EXPECT_THAT(html, HasSubstr("window.phasespaceReview"));
+    EXPECT_THAT(html, HasSubstr("data-kind=\"pixels\""));
     EXPECT_THAT(html, Not(HasSubstr("url(")));
     // The inlined images are the baseline, the kept actual image and the kept diff image.
     std::vector<std::pair<std::string, std::vector<std::byte>>> images;
@@ -597,6 +602,103 @@ TEST(GoldenCli, SigtermStopsTheRunLeavingNoPartialFile) {
             EXPECT_THAT(e.path().filename().string(), Not(HasSubstr(".tmp")));
         }
     }
+}
+
+// `golden approve`: the kept actual images become the baselines, nothing else changes.
+
+TEST(GoldenApprove, WritesTheKeptActualImageAsTheBaselineWithItsFingerprint) {
+    const Suite s = make_suite("approve");
+    ASSERT_EQ(golden(run_args(s, "--update missing")).exit_code, 0);
+    change_pixels(s.dir / "a.png", 2);
+    change_pixels(s.dir / "c.png", 5);
+    const std::string manifest_before = read_text(s.manifest);
+    const std::string c_before = read_text(s.dir / "c.png");
+    ASSERT_EQ(golden(run_args(s)).exit_code, 1);
+    const auto r = golden("approve " + q(s.report) + " a");
+    EXPECT_EQ(r.exit_code, 0) << r.out << r.err;
+    EXPECT_THAT(r.out, HasSubstr("APPROVED a: " + (s.dir / "a.png").string()));
+    EXPECT_THAT(r.out, HasSubstr("golden approve: 1 baseline(s) written"));
+    // the baseline is the kept actual image, which is what render writes for the scene
+    EXPECT_EQ(read_text(s.dir / "a.png"), read_text(s.report / "a.actual.png"));
+    EXPECT_EQ(read_text(s.dir / "a.png"), rendered(s.dir / "a.toml", s.dir / "r.png"));
+    EXPECT_EQ(read_text(s.dir / "c.png"), c_before);  // not named: untouched
+    EXPECT_EQ(read_text(s.manifest), manifest_before);
+    const golden::Fingerprints f = golden::read_fingerprints(s.dir / "fingerprint.toml");
+    ASSERT_EQ(f.count("a"), 1u);
+    // the next run passes a and still fails c
+    const auto again = golden(run_args(s));
+    EXPECT_EQ(again.exit_code, 1);
+    EXPECT_THAT(again.out, HasSubstr("PASS    a: identical bytes"));
+    EXPECT_THAT(again.out, HasSubstr("FAIL    c:"));
+}
+
+TEST(GoldenApprove, AllFailedApprovesEveryFailedCaseAndTheManifestFormNeedsTheReport) {
+    const Suite s = make_suite("approve-all");
+    ASSERT_EQ(golden(run_args(s, "--update missing")).exit_code, 0);
+    change_pixels(s.dir / "a.png", 2);
+    change_pixels(s.dir / "c.png", 5);
+    ASSERT_EQ(golden(run_args(s)).exit_code, 1);
+    const auto r =
+        golden("approve " + q(s.manifest) + " --report " + q(s.report) + " --all-failed");
+    EXPECT_EQ(r.exit_code, 0) << r.out << r.err;
+    EXPECT_THAT(r.out, HasSubstr("golden approve: 2 baseline(s) written"));
+    EXPECT_EQ(golden(run_args(s)).exit_code, 0);
+}
+
+TEST(GoldenApprove, RefusesUnknownPassingAndStaleCasesWritingNothing) {
+    const Suite s = make_suite("approve-refuse");
+    ASSERT_EQ(golden(run_args(s, "--update missing")).exit_code, 0);
+    change_pixels(s.dir / "a.png", 2);
+    ASSERT_EQ(golden(run_args(s)).exit_code, 1);
+    const std::string a_before = read_text(s.dir / "a.png");
+    const std::string fp_before = read_text(s.dir / "fingerprint.toml");
+    auto r = golden("approve " + q(s.report) + " a no-such-case");
+    EXPECT_EQ(r.exit_code, 2);
+    EXPECT_THAT(r.err, HasSubstr("'no-such-case' is not a case of"));
+    r = golden("approve " + q(s.report) + " b");
+    EXPECT_EQ(r.exit_code, 2);
+    EXPECT_THAT(r.err, HasSubstr("'b' passed in"));
+    r = golden("approve " + q(s.report));
+    EXPECT_EQ(r.exit_code, 2);
+    EXPECT_THAT(r.err, HasSubstr("name the cases to approve, or --all-failed"));
+    r = golden("approve " + q(s.dir / "no-such-report") + " a");
+    EXPECT_EQ(r.exit_code, 3);
+    // a baseline changed after the report: the report is stale
+    fs::last_write_time(s.dir / "a.png",
+                        fs::last_write_time(s.report / "report.json") + std::chrono::seconds(5));
+    r = golden("approve " + q(s.report) + " a");
+    EXPECT_EQ(r.exit_code, 2);
+    EXPECT_THAT(r.err, HasSubstr("changed after the report was written"));
+    EXPECT_EQ(read_text(s.dir / "a.png"), a_before);
+    EXPECT_EQ(read_text(s.dir / "fingerprint.toml"), fp_before);
+}
+
+TEST(GoldenApprove, NeverWritesOverTheSceneOrTheManifest) {
+    const Suite s = make_suite(
+        "approve-scene", "[[case]]\nname = \"m\"\nscene = \"a.toml\"\nbaseline = \"a.toml\"\n");
+    ASSERT_EQ(golden(run_args(s, "--filter m")).exit_code, 1);  // a.toml is not a PNG: failed
+    ASSERT_TRUE(fs::exists(s.report / "m.actual.png"));
+    const std::string scene = read_text(s.dir / "a.toml");
+    const auto r = golden("approve " + q(s.report) + " m");
+    EXPECT_EQ(r.exit_code, 2) << r.out;
+    EXPECT_THAT(r.err, HasSubstr("an input of the manifest (refused)"));
+    EXPECT_EQ(read_text(s.dir / "a.toml"), scene);
+}
+
+TEST(GoldenApprove, WritesIntoTheSetTheRunWroteTo) {
+    const Suite s = make_suite("approve-sets", "", "baselines = \"baselines\"\n");
+    ASSERT_EQ(golden(run_args(s, "--update missing --baseline-set mine")).exit_code, 0);
+    ASSERT_TRUE(fs::exists(s.dir / "baselines" / "mine" / "a.png"));
+    change_pixels(s.dir / "baselines" / "mine" / "a.png", 3);
+    ASSERT_EQ(golden(run_args(s, "--baseline-set mine")).exit_code, 1);
+    const auto r = golden("approve " + q(s.report) + " a");
+    EXPECT_EQ(r.exit_code, 0) << r.out << r.err;
+    EXPECT_EQ(read_text(s.dir / "baselines" / "mine" / "a.png"),
+              read_text(s.report / "a.actual.png"));
+    EXPECT_EQ(
+        golden::read_fingerprints(s.dir / "baselines" / "mine" / "fingerprint.toml").count("a"),
+        1u);
+    EXPECT_EQ(golden(run_args(s, "--baseline-set mine")).exit_code, 0);
 }
 
 }  // namespace

@@ -4,7 +4,7 @@ find_package(PkgConfig REQUIRED)
 pkg_check_modules(HTTPLIB REQUIRED IMPORTED_TARGET cpp-httplib>=0.11)
 find_package(nlohmann_json 3.10 REQUIRED)
 phasespace_add_test(phasespace_server_tests
-  SOURCES server_test.cpp
+  SOURCES server_test.cpp review_test.cpp
   LIBRARIES phasespace_server PkgConfig::HTTPLIB nlohmann_json::nlohmann_json)
 # GCC 12 at -O2 with the sanitizers reports a false -Wmaybe-uninitialized inside libstdc++'s
 # <regex> (std::function in regex_automaton.h), which httplib.h includes: not this code.
