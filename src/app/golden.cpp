@@ -32,6 +32,7 @@
 #include "golden/merge.h"
 #include "golden/report.h"
 #include "golden/run.h"
+#include "io/gif_read.h"
 #include "io/png.h"
 #include "render/canvas.h"
 #include "server/review.h"
@@ -166,7 +167,8 @@ class CaseImages {
 
     std::vector<std::byte> command_image(const golden::Case& c) {
         if (!temp_) temp_ = std::make_unique<TempDir>();
-        const fs::path out = temp_->path() / (c.name + ".png");
+        // an animation case's command writes a GIF: {out} ends in .gif for tools that go by it
+        const fs::path out = temp_->path() / (c.name + (c.animation() ? ".gif" : ".png"));
         const fs::path log = temp_->path() / (c.name + ".stderr");
         std::error_code ec;
         fs::remove(out, ec);
@@ -217,13 +219,19 @@ class CaseImages {
         }
         std::vector<std::byte> bytes;
         try {
-            bytes = io::read_png_bytes(out, "{out}");
-            fs::remove(out, ec);
-            (void)io::decode_png(bytes, "{out}");
+            if (c.animation()) {
+                bytes = io::read_gif_bytes(out);
+                fs::remove(out, ec);
+                (void)io::decode_gif(bytes, "{out}");
+            } else {
+                bytes = io::read_png_bytes(out, "{out}");
+                fs::remove(out, ec);
+                (void)io::decode_png(bytes, "{out}");
+            }
         } catch (const Error& e) {
             fs::remove(out, ec);
-            throw Error(std::string("the command's output is not a PNG: ") + e.what() +
-                        stderr_tail);
+            throw Error(std::string("the command's output is not a ") +
+                        (c.animation() ? "GIF: " : "PNG: ") + e.what() + stderr_tail);
         }
         return bytes;
     }

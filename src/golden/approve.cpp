@@ -10,6 +10,7 @@
 #include "golden/baselines.h"
 #include "golden/fingerprint.h"
 #include "io/atomic_file.h"
+#include "io/gif_read.h"
 #include "io/png.h"
 
 namespace phasespace::golden {
@@ -161,15 +162,21 @@ std::vector<Approved> approve_baselines(const Manifest& m, const ApproveParams& 
             throw InvalidInput("golden approve: '" + name + "' " + rc.value("status", "?") +
                                " in " + report_file.string() + ": nothing to approve");
         }
-        const fs::path actual = p.report_dir / (name + ".actual.png");
+        const fs::path actual =
+            p.report_dir / (name + (c->animation() ? ".actual.gif" : ".actual.png"));
         if (!fs::is_regular_file(actual, ec)) {
             throw InvalidInput("golden approve: '" + name + "' kept no actual image in " +
                                p.report_dir.string() + " (" + rc.value("summary", "") + ")");
         }
         Planned planned;
         planned.c = c;
-        planned.png = io::read_png_bytes(actual);
-        planned.image = io::decode_png(planned.png, actual.string());
+        if (c->animation()) {
+            planned.png = io::read_gif_bytes(actual);
+            planned.image = io::decode_gif(planned.png, actual.string()).frames.front();
+        } else {
+            planned.png = io::read_png_bytes(actual);
+            planned.image = io::decode_png(planned.png, actual.string());
+        }
         planned.target = sets ? m.baselines / set / c->baseline_file : c->baseline;
         const fs::path hashes = sets ? m.baselines / set / "hashes.toml" : fs::path();
         if (newer_than(planned.target, report_time) ||

@@ -147,7 +147,9 @@ PruneResult prune_baselines(const Manifest& m, bool dry_run) {
         const fs::path label = shown / set.filename();
         std::vector<fs::path> pngs;
         for (const fs::directory_entry& e : fs::recursive_directory_iterator(set)) {
-            if (e.is_regular_file() && e.path().extension() == ".png") pngs.push_back(e.path());
+            if (e.is_regular_file() &&
+                (e.path().extension() == ".png" || e.path().extension() == ".gif"))
+                pngs.push_back(e.path());
         }
         std::sort(pngs.begin(), pngs.end());
         for (const fs::path& png : pngs) {

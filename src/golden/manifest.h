@@ -63,6 +63,12 @@ struct Case {
     int retries = 0;             ///< command cases: runs after a failed one
     Tolerance tolerance;
 
+    /// An animation case: its baseline is a GIF (`baseline = "NAME.gif"`), its command writes
+    /// one, and the two are compared frame by frame.
+    bool animation() const {
+        return (baseline_file.empty() ? baseline : baseline_file).extension() == ".gif";
+    }
+
     /// How the case makes its image, for reports ("scene x.toml, frame 3", "command ...").
     std::string source_text() const;
 };

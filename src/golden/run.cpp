@@ -3,7 +3,9 @@
 
 #include <fnmatch.h>
 
+#include <algorithm>
 #include <map>
+#include <optional>
 
 #include <chrono>
 #include <cmath>
@@ -18,6 +20,7 @@
 #include "golden/baselines.h"
 #include "golden/report.h"
 #include "io/atomic_file.h"
+#include "io/gif_read.h"
 #include "io/png.h"
 
 namespace phasespace::golden {
@@ -115,6 +118,78 @@ bool compare_with_baseline(const Case& c, const std::vector<std::byte>& baseline
                       percent(r.diff_ratio) + "), " + std::to_string(r.aa_pixels) + " anti-aliased";
     }
     return pass;
+}
+
+/// An animation case against its GIF baseline: frame counts, delays and every frame with the
+/// case's tolerance; `res` gets the worst frame's metrics and PNGs (expected, actual, diff).
+bool compare_animation_with_baseline(const Case& c, const std::vector<std::byte>& baseline_gif,
+                                     const io::GifAnimation& actual, CaseResult& res) {
+    io::GifAnimation expected;
+    try {
+        expected = io::decode_gif(baseline_gif, res.baseline.string());
+    } catch (const Error& e) {
+        res.failure = Failure::mismatch;
+        res.summary = "the baseline is not a readable GIF";
+        res.details.push_back(e.what());
+        return false;
+    }
+    if (expected.width != actual.width || expected.height != actual.height) {
+        res.failure = Failure::size_mismatch;
+        res.summary = "size " + std::to_string(actual.width) + "x" + std::to_string(actual.height) +
+                      ", baseline " + std::to_string(expected.width) + "x" +
+                      std::to_string(expected.height);
+        res.expected_png = io::encode_png(expected.frames.front());
+        res.actual_png = io::encode_png(actual.frames.front());
+        return false;
+    }
+    compare::CompareParams params = compare_params(c.tolerance);
+    if (!c.tolerance.mask.empty()) params.mask = io::read_png(c.tolerance.mask);
+    const std::size_t n = std::min(expected.frames.size(), actual.frames.size());
+    std::vector<std::string> failures;
+    if (expected.frames.size() != actual.frames.size()) {
+        failures.push_back("fails: " + std::to_string(actual.frames.size()) + " frames, expected " +
+                           std::to_string(expected.frames.size()));
+    }
+    std::optional<compare::CompareResult> worst;
+    std::size_t worst_frame = 0, failed_frames = 0;
+    for (std::size_t k = 0; k < n; ++k) {
+        if (expected.delays[k] != actual.delays[k]) {
+            failures.push_back("fails: frame " + std::to_string(k + 1) + ": delay " +
+                               std::to_string(actual.delays[k]) + " cs, expected " +
+                               std::to_string(expected.delays[k]));
+        }
+        compare::CompareResult r =
+            compare::compare_images(expected.frames[k], actual.frames[k], params);
+        if (!r.pass) {
+            ++failed_frames;
+            for (const std::string& f : r.failures) {
+                failures.push_back("fails: frame " + std::to_string(k + 1) + ": " + f);
+            }
+        }
+        if (!worst || r.diff_pixels > worst->diff_pixels) {
+            worst_frame = k;
+            worst = std::move(r);
+        }
+    }
+    res.metrics = metrics_of(*worst);
+    const bool pass = failures.empty();
+    const std::string frames = std::to_string(actual.frames.size()) + " frames";
+    if (pass) {
+        res.summary = "within tolerance: " + frames + ", worst frame " +
+                      std::to_string(worst_frame + 1) + ": " + std::to_string(worst->diff_pixels) +
+                      " differing pixels";
+        return true;
+    }
+    res.failure = Failure::mismatch;
+    res.summary = std::to_string(failed_frames) + " of " + frames + " differ; worst frame " +
+                  std::to_string(worst_frame + 1) + ": " + std::to_string(worst->diff_pixels) +
+                  " differing pixels (" + percent(worst->diff_ratio) + ")";
+    res.details.insert(res.details.begin(), failures.begin(), failures.end());
+    res.expected_png = io::encode_png(worst->expected);
+    res.actual_png = io::encode_png(worst->actual);
+    res.diff_png = io::encode_png(
+        compare::make_diff_image(worst->expected, worst->actual, worst->classes, {}));
+    return false;
 }
 
 }  // namespace
@@ -218,10 +293,22 @@ RunSummary run_golden(const Manifest& m, const RunParams& params, const ImageMak
             res.c = &c;
             std::vector<std::byte> actual_png;
             io::Image actual;
+            io::GifAnimation animation;  // an animation case's frames
             bool have_image = false;
             try {
+                if (c.animation() && (c.kind != CaseKind::command || c.store != Store::image)) {
+                    throw Error(c.kind != CaseKind::command
+                                    ? "a GIF baseline needs a command case (its command writes "
+                                      "the GIF at {out})"
+                                    : "a GIF baseline is stored as an image (store = \"image\")");
+                }
                 actual_png = make(c);
-                actual = io::decode_png(actual_png, c.name + "'s image");
+                if (c.animation()) {
+                    animation = io::decode_gif(actual_png, c.name + "'s GIF");
+                    actual = animation.frames.front();
+                } else {
+                    actual = io::decode_png(actual_png, c.name + "'s image");
+                }
                 have_image = true;
             } catch (const Interrupted&) {
                 throw;
@@ -268,7 +355,8 @@ RunSummary run_golden(const Manifest& m, const RunParams& params, const ImageMak
                 std::error_code ec;
                 if (fs::is_regular_file(res.baseline, ec)) {
                     try {
-                        baseline = read_bytes(res.baseline);
+                        baseline = c.animation() ? io::read_gif_bytes(res.baseline)
+                                                 : read_bytes(res.baseline);
                     } catch (const Error& e) {
                         res.details.push_back(e.what());
                         baseline = std::vector<std::byte>{};
@@ -317,7 +405,10 @@ RunSummary run_golden(const Manifest& m, const RunParams& params, const ImageMak
                                 : "run with --update missing to write it from this image");
                     }
                 } else {
-                    const bool pass = compare_with_baseline(c, *baseline, actual, res);
+                    const bool pass =
+                        c.animation()
+                            ? compare_animation_with_baseline(c, *baseline, animation, res)
+                            : compare_with_baseline(c, *baseline, actual, res);
                     const bool rewrite = params.update == UpdateMode::all ||
                                          (params.update == UpdateMode::changed && !pass &&
                                           res.failure != Failure::no_image);
@@ -330,10 +421,14 @@ RunSummary run_golden(const Manifest& m, const RunParams& params, const ImageMak
                         res.failure = Failure::none;
                     } else if (!pass) {
                         res.status = Status::failed;
-                        res.expected_png = *baseline;
+                        if (!c.animation()) res.expected_png = *baseline;
                     }
                 }
-                if (res.status == Status::failed) res.actual_png = actual_png;
+                if (res.status == Status::failed && c.animation()) {
+                    res.actual_animation = actual_png;  // the PNGs shown are the worst frame's
+                } else if (res.status == Status::failed) {
+                    res.actual_png = actual_png;
+                }
             }
             if (res.status == Status::failed && res.failure != Failure::missing_baseline &&
                 res.failure != Failure::no_image && res.fingerprint_stored) {
@@ -357,10 +452,13 @@ RunSummary run_golden(const Manifest& m, const RunParams& params, const ImageMak
             std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
         // Failed cases keep their actual image and diff next to the report; others lose stale ones.
         if (!params.report_dir.empty()) {
-            const fs::path actual_file = params.report_dir / (c.name + ".actual.png");
+            const fs::path actual_file =
+                params.report_dir / (c.name + (c.animation() ? ".actual.gif" : ".actual.png"));
             const fs::path diff_file = params.report_dir / (c.name + ".diff.png");
-            if (res.status == Status::failed && !res.actual_png.empty()) {
-                io::write_file_atomic(actual_file, res.actual_png);
+            const std::vector<std::byte>& kept =
+                c.animation() ? res.actual_animation : res.actual_png;
+            if (res.status == Status::failed && !kept.empty()) {
+                io::write_file_atomic(actual_file, kept);
                 res.actual_file = actual_file;
             } else {
                 std::error_code ec;

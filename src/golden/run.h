@@ -86,6 +86,9 @@ struct CaseResult {
     std::vector<std::string> flaky_failures;  ///< "attempt N: summary" of each failed attempt
     /// PNG bytes shown in the report (kept for failed, written and updated cases only).
     std::vector<std::byte> expected_png, actual_png, diff_png;
+    /// An animation case: the actual GIF's bytes (kept as NAME.actual.gif when it fails); the
+    /// PNGs above are then its worst frame's.
+    std::vector<std::byte> actual_animation;
     /// Files kept next to the report for a failed case (empty when not written).
     std::filesystem::path actual_file, diff_file;
 };

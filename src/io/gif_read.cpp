@@ -23,6 +23,20 @@ struct GifCloser {
     }
 };
 
+struct Reader {
+    std::span<const std::byte> bytes;
+    std::size_t at = 0;
+};
+
+int read_bytes(GifFileType* gif, GifByteType* out, int n) {
+    auto* r = static_cast<Reader*>(gif->UserData);
+    const std::size_t k =
+        std::min<std::size_t>(std::size_t(std::max(n, 0)), r->bytes.size() - r->at);
+    std::memcpy(out, r->bytes.data() + r->at, k);
+    r->at += k;
+    return int(k);
+}
+
 }  // namespace
 
 bool is_gif(std::span<const std::byte> head) {
@@ -30,15 +44,33 @@ bool is_gif(std::span<const std::byte> head) {
                                 std::memcmp(head.data(), "GIF89a", 6) == 0);
 }
 
-GifAnimation read_gif(const std::filesystem::path& path) {
+std::vector<std::byte> read_gif_bytes(const std::filesystem::path& path) {
     const std::string name = path.string();
     std::error_code ec;
     if (!std::filesystem::is_regular_file(path, ec)) {
         throw UnreadableImage(Reason::missing, name + ": cannot read the GIF (no such file)");
     }
-    note_input(path);
+    BoundedRead how;
+    how.what = "GIF";
+    how.cap = std::size_t{256} << 20;
+    std::string bytes;
+    try {
+        bytes = read_bounded(path, how);
+    } catch (const InputError& e) {
+        throw UnreadableImage(Reason::missing, name + ": cannot read the GIF (" + e.reason() + ")");
+    }
+    const auto* data = reinterpret_cast<const std::byte*>(bytes.data());
+    return std::vector<std::byte>(data, data + bytes.size());
+}
+
+GifAnimation read_gif(const std::filesystem::path& path) {
+    return decode_gif(read_gif_bytes(path), path.string());
+}
+
+GifAnimation decode_gif(std::span<const std::byte> bytes, const std::string& name) {
     int error = 0;
-    std::unique_ptr<GifFileType, GifCloser> gif(DGifOpenFileName(name.c_str(), &error));
+    Reader reader{bytes, 0};
+    std::unique_ptr<GifFileType, GifCloser> gif(DGifOpen(&reader, read_bytes, &error));
     if (!gif) {
         throw UnreadableImage(error == D_GIF_ERR_NOT_GIF_FILE ? Reason::not_png : Reason::corrupt,
                               name + ": not a GIF (" + GifErrorString(error) + ")");

@@ -5,6 +5,7 @@
 #include <cstddef>
 #include <filesystem>
 #include <span>
+#include <string>
 #include <vector>
 
 #include "io/image.h"
@@ -28,5 +29,11 @@ bool is_gif(std::span<const std::byte> head);
 /// UnreadableImage (exit 3) naming `path` when it is missing, not a GIF or corrupt, or holds
 /// more than 2^28 pixels over all its frames.
 GifAnimation read_gif(const std::filesystem::path& path);
+
+/// The bytes of a GIF file (at most 256 MiB); throws UnreadableImage naming `path`.
+std::vector<std::byte> read_gif_bytes(const std::filesystem::path& path);
+
+/// The same from the file's bytes; `name` in messages.
+GifAnimation decode_gif(std::span<const std::byte> bytes, const std::string& name);
 
 }  // namespace phasespace::io

@@ -10,6 +10,7 @@
 
 #include "../app/cli_test.h"
 #include "golden/fingerprint.h"
+#include "io/gif.h"
 #include "io/png.h"
 
 namespace phasespace {
@@ -699,6 +700,74 @@ TEST(GoldenApprove, WritesIntoTheSetTheRunWroteTo) {
         golden::read_fingerprints(s.dir / "baselines" / "mine" / "fingerprint.toml").count("a"),
         1u);
     EXPECT_EQ(golden(run_args(s, "--baseline-set mine")).exit_code, 0);
+}
+
+// Animation cases: a command writes a GIF, compared with a GIF baseline frame by frame.
+
+/// A 5-frame 12x9 GIF at `fps`: a dot moving right; `changed` pixels of frame 3 made black.
+void write_animation(const fs::path& path, int changed = 0, double fps = 30) {
+    io::GifOptions o;
+    o.fps = fps;
+    io::GifWriter w(path, 12, 9, o);
+    for (int k = 0; k < 5; ++k) {
+        io::Image f(12, 9, {90, 120, 160, 255});
+        f.set(1 + k, 4, {250, 30, 30, 255});
+        if (k == 2) {
+            for (int i = 0; i < changed; ++i) f.set(2 * i, 0, {0, 0, 0, 255});
+        }
+        w.add_frame(f);
+    }
+    w.finish();
+}
+
+TEST(GoldenAnimation, ACommandsGifIsComparedFrameByFrameKeptAndApproved) {
+    const fs::path dir = test::scratch_dir("golden-gif");
+    const fs::path manifest = dir / "manifest.toml", report = dir / "report";
+    std::ofstream(manifest) << "[[case]]\nname = \"anim\"\ncommand = \"cp made.gif {out}\"\n"
+                               "baseline = \"anim.gif\"\n";
+    write_animation(dir / "made.gif");
+    const std::string run = "run " + q(manifest) + " --report " + q(report);
+    auto r = golden(run + " --update missing");
+    ASSERT_EQ(r.exit_code, 0) << r.out << r.err;
+    EXPECT_EQ(read_text(dir / "anim.gif"), read_text(dir / "made.gif"));
+    r = golden(run);
+    EXPECT_EQ(r.exit_code, 0) << r.out;
+    EXPECT_THAT(r.out, HasSubstr("PASS    anim: identical bytes"));
+    // frame 3 changed: the case fails naming it, keeps the GIF and the worst frame's diff
+    write_animation(dir / "made.gif", 2);
+    r = golden(run);
+    EXPECT_EQ(r.exit_code, 1) << r.out;
+    EXPECT_THAT(r.out, HasSubstr("FAIL    anim: 1 of 5 frames differ; worst frame 3: 2 differing "
+                                 "pixels"));
+    EXPECT_THAT(r.out, HasSubstr("fails: frame 3: 2 differing pixels"));
+    EXPECT_EQ(read_text(report / "anim.actual.gif"), read_text(dir / "made.gif"));
+    const io::Image diff = io::read_png(report / "anim.diff.png");
+    EXPECT_EQ(diff.get(0, 0), (io::Rgba8{255, 0, 0, 255}));
+    EXPECT_EQ(diff.get(2, 0), (io::Rgba8{255, 0, 0, 255}));
+    EXPECT_THAT(read_text(report / "report.html"), HasSubstr("data-case=\"anim\""));
+    // within 2 pixels per frame it passes
+    std::ofstream(manifest, std::ios::app) << "max_diff_pixels = 2\n";
+    r = golden(run);
+    EXPECT_EQ(r.exit_code, 0) << r.out;
+    EXPECT_THAT(r.out, HasSubstr("within tolerance: 5 frames, worst frame 3: 2 differing pixels"));
+    // other delays fail even with equal pixels
+    write_animation(dir / "made.gif", 0, 20);
+    r = golden(run);
+    EXPECT_EQ(r.exit_code, 1) << r.out;
+    EXPECT_THAT(r.out, HasSubstr("fails: frame 1: delay 5 cs, expected 3"));
+    // approving the kept GIF makes it the baseline
+    r = golden("approve " + q(report) + " anim");
+    EXPECT_EQ(r.exit_code, 0) << r.out << r.err;
+    EXPECT_EQ(read_text(dir / "anim.gif"), read_text(dir / "made.gif"));
+    EXPECT_EQ(golden(run).exit_code, 0);
+}
+
+TEST(GoldenAnimation, AScenesCaseWithAGifBaselineFailsSayingWhy) {
+    const Suite s = make_suite(
+        "golden-gif-scene", "[[case]]\nname = \"g\"\nscene = \"a.toml\"\nbaseline = \"g.gif\"\n");
+    const auto r = golden(run_args(s, "--filter g"));
+    EXPECT_EQ(r.exit_code, 1) << r.out;
+    EXPECT_THAT(r.out, HasSubstr("a GIF baseline needs a command case"));
 }
 
 }  // namespace
