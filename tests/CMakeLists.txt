@@ -76,14 +76,17 @@ set_tests_properties(phasespace_backend_auto_none_loads PROPERTIES
 endif()
 
 # The installed package used by an out-of-tree project (tests/consumer): cmake --install into a
-# prefix under the build folder, configure, build and test the consumer against it.
-add_test(NAME ConsumerOfTheInstalledPackage
-         COMMAND ${CMAKE_COMMAND} -DBUILD=${PROJECT_BINARY_DIR} -DSOURCE=${PROJECT_SOURCE_DIR}
-                 -DWORK=${PROJECT_BINARY_DIR}/consumer -P
-                 ${PROJECT_SOURCE_DIR}/tests/consumer/run_consumer.cmake)
-set_tests_properties(ConsumerOfTheInstalledPackage PROPERTIES TIMEOUT 300)
-find_program(PHASESPACE_CCACHE ccache)
-if(PHASESPACE_CCACHE)  # the consumer's compile is cached across runs
-  set_tests_properties(ConsumerOfTheInstalledPackage PROPERTIES
-                       ENVIRONMENT "CMAKE_CXX_COMPILER_LAUNCHER=${PHASESPACE_CCACHE}")
+# prefix under the build folder, configure, build and test the consumer against it. Not under
+# the sanitizers: the consumer would need their flags to link the instrumented libraries.
+if(NOT PHASESPACE_SANITIZE)
+  add_test(NAME ConsumerOfTheInstalledPackage
+           COMMAND ${CMAKE_COMMAND} -DBUILD=${PROJECT_BINARY_DIR} -DSOURCE=${PROJECT_SOURCE_DIR}
+                   -DWORK=${PROJECT_BINARY_DIR}/consumer -P
+                   ${PROJECT_SOURCE_DIR}/tests/consumer/run_consumer.cmake)
+  set_tests_properties(ConsumerOfTheInstalledPackage PROPERTIES TIMEOUT 300)
+  find_program(PHASESPACE_CCACHE ccache)
+  if(PHASESPACE_CCACHE)  # the consumer's compile is cached across runs
+    set_tests_properties(ConsumerOfTheInstalledPackage PROPERTIES
+                         ENVIRONMENT "CMAKE_CXX_COMPILER_LAUNCHER=${PHASESPACE_CCACHE}")
+  endif()
 endif()

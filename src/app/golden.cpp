@@ -406,7 +406,9 @@ int parse_and_run(std::vector<std::string> args) {
         "(exact bytes, then the case's tolerance). Exit codes (the table of every phasespace "
         "command): 0 all passed, 1 a case failed, 2 usage error or invalid manifest, 3 manifest "
         "unreadable, 4 baseline, fingerprint or report not writable, 5 environment failure, "
-        "130/143 stopped by SIGINT/SIGTERM. See assets/docs/golden.md.",
+        "130/143 stopped by SIGINT/SIGTERM; approve: 0 written, 2 refused (an unknown, passing or "
+        "stale case), 3 no readable report.json; review: 0 when stopped. See "
+        "assets/docs/golden.md.",
         "phasespace golden"};
     cli.require_subcommand(1);
     GoldenCli o;
