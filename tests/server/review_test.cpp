@@ -35,7 +35,10 @@ std::string read_file(const fs::path& p) {
 class ReviewTest : public ::testing::Test {
   protected:
     void SetUp() override {
-        dir_ = fs::path(PHASESPACE_BINARY_DIR) / "test-scratch" / "review-server";
+        // one folder per test: ctest runs them in parallel processes
+        dir_ = fs::path(PHASESPACE_BINARY_DIR) / "test-scratch" /
+               (std::string("review-server-") +
+                ::testing::UnitTest::GetInstance()->current_test_info()->name());
         fs::remove_all(dir_);
         fs::create_directories(dir_);
         for (const char* scene : {"a.toml", "b.toml"}) std::ofstream(dir_ / scene) << "\n";
