@@ -5,6 +5,7 @@
 #include <charconv>
 #include <cmath>
 #include <exception>
+#include <filesystem>
 #include <fstream>
 #include <future>
 #include <iostream>
@@ -254,9 +255,30 @@ bool looks_like_gif(const std::string& path) {
 
 /// `compare A.gif B.gif`: frame counts, per-frame delays and per-frame comparisons, the worst
 /// frame (most differing pixels, the first of equals) named; --diff gets its diff image.
-int run_compare_gifs(const CompareCli& o, Validated& v) {
-    const io::GifAnimation e = io::read_gif(o.expected);
-    const io::GifAnimation a = io::read_gif(o.actual);
+/// The PNG files of a folder in name order, as an animation without delays (0 each); throws
+/// UnreadableImage (exit 3) when it has none.
+io::GifAnimation read_frames_folder(const std::string& dir) {
+    std::vector<std::filesystem::path> files;
+    for (const auto& e : std::filesystem::directory_iterator(dir)) {
+        if (e.is_regular_file() && e.path().extension() == ".png") files.push_back(e.path());
+    }
+    std::sort(files.begin(), files.end());
+    if (files.empty()) {
+        throw io::UnreadableImage(io::UnreadableImage::Reason::missing,
+                                  dir + ": a folder without PNG frames");
+    }
+    io::GifAnimation out;
+    for (const std::filesystem::path& f : files) {
+        out.frames.push_back(io::read_png(f));
+        out.delays.push_back(0);
+    }
+    out.width = out.frames.front().width(), out.height = out.frames.front().height();
+    return out;
+}
+
+int run_compare_gifs(const CompareCli& o, Validated& v, bool folders) {
+    const io::GifAnimation e = folders ? read_frames_folder(o.expected) : io::read_gif(o.expected);
+    const io::GifAnimation a = folders ? read_frames_folder(o.actual) : io::read_gif(o.actual);
     if (!o.mask.empty()) v.compare.mask = io::read_png(o.mask);
     const std::size_t n = std::min(e.frames.size(), a.frames.size());
     std::vector<compare::CompareResult> results;
@@ -307,7 +329,7 @@ int run_compare_gifs(const CompareCli& o, Validated& v) {
         const nlohmann::ordered_json j = {
             {"expected", o.expected},
             {"actual", o.actual},
-            {"animation", true},
+            {"animation", folders ? "frames" : "gif"},
             {"expected_size", json_size(e.width, e.height)},
             {"actual_size", json_size(a.width, a.height)},
             {"frames_expected", e.frames.size()},
@@ -329,9 +351,9 @@ int run_compare_gifs(const CompareCli& o, Validated& v) {
         return code;
     }
     std::ostringstream t;
-    t << (pass ? "match" : "DIFFERS") << ": " << o.expected << " vs " << o.actual << " (GIF, "
-      << a.width << "x" << a.height << ", " << a.frames.size() << " frames, expected "
-      << e.frames.size() << ")\n";
+    t << (pass ? "match" : "DIFFERS") << ": " << o.expected << " vs " << o.actual << " ("
+      << (folders ? "PNG frames, " : "GIF, ") << a.width << "x" << a.height << ", "
+      << a.frames.size() << " frames, expected " << e.frames.size() << ")\n";
     for (const std::string& f : failures) t << "  fails: " << f << "\n";
     for (std::size_t k = 0; k < n; ++k) {
         const compare::CompareResult& r = results[k];
@@ -353,13 +375,22 @@ int run_compare(const CompareCli& o) {
         if (!input.empty()) note_input(input);
     }
     if (!o.diff.empty()) io::claim_output(o.diff, "--diff");
+    std::error_code ec;
+    const bool dir_expected = std::filesystem::is_directory(o.expected, ec);
+    const bool dir_actual = std::filesystem::is_directory(o.actual, ec);
+    if (dir_expected != dir_actual) {
+        usage_error(std::string(dir_expected ? "EXPECTED" : "ACTUAL") + " '" +
+                    (dir_expected ? o.expected : o.actual) +
+                    "' is a folder and the other is not: compare two frame folders or two images");
+    }
+    if (dir_expected) return run_compare_gifs(o, v, true);
     const bool gif_expected = looks_like_gif(o.expected), gif_actual = looks_like_gif(o.actual);
     if (gif_expected != gif_actual) {
         usage_error(std::string(gif_expected ? "EXPECTED" : "ACTUAL") + " '" +
                     (gif_expected ? o.expected : o.actual) +
                     "' is a GIF and the other is not: compare two GIFs or two images");
     }
-    if (gif_expected) return run_compare_gifs(o, v);
+    if (gif_expected) return run_compare_gifs(o, v, false);
     // The two decodes are independent: run them on two threads (most of the time is decoding).
     // PNG, JPEG or WebP, by the first bytes (io/image_file.h)
     auto expected_png = std::async(std::launch::async, [&] { return io::read_image(o.expected); });
@@ -391,8 +422,9 @@ int parse_and_run(std::vector<std::string> args) {
     CLI::App cli{
         "Compare an ACTUAL PNG with the EXPECTED one, pixelmatch-compatible. Exit codes (the "
         "table of every phasespace command): 0 match, 1 differs beyond tolerance, 2 usage error, "
-        "3 unreadable or missing input, 4 --diff not writable, 6 size mismatch. Two GIFs are "
-        "compared frame by frame (frame counts, delays, each frame; the worst frame named). "
+        "3 unreadable or missing input, 4 --diff not writable, 6 size mismatch. Two GIFs (or two "
+        "folders of PNG frames, in name order) are compared frame by frame (frame counts, "
+        "delays, each frame; the worst frame named). "
         "See assets/docs/compare.md.",
         "phasespace compare"};
     CompareCli o;

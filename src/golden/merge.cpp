@@ -8,6 +8,7 @@
 #include "core/error.h"
 #include "golden/report.h"
 #include "io/atomic_file.h"
+#include "io/gif_read.h"
 #include "io/png.h"
 
 namespace phasespace::golden {
@@ -77,7 +78,9 @@ MergeSummary merge_reports(const std::vector<fs::path>& dirs, const fs::path& ou
                     std::error_code ec;
                     if (fs::is_regular_file(from, ec) && !fs::equivalent(dirs[k], out, ec)) {
                         io::write_file_atomic(out / name.get<std::string>(),
-                                              io::read_png_bytes(from));
+                                              from.extension() == ".gif"
+                                                  ? io::read_gif_bytes(from)
+                                                  : io::read_png_bytes(from));
                     }
                 }
             }

@@ -106,7 +106,7 @@ TEST(CompareGif, OneChangedFrameIsTheWorstFrameAndItsDiffIsWritten) {
     r = run_phasespace("compare " + q(dir / "a.gif") + " " + q(dir / "b.gif") + " --json");
     EXPECT_EQ(r.exit_code, 1);
     const json j = json::parse(r.out);
-    EXPECT_EQ(j["animation"], true);
+    EXPECT_EQ(j["animation"], "gif");
     EXPECT_EQ(j["worst_frame"], 3);
     EXPECT_EQ(j["worst_diff_pixels"], 2);
     EXPECT_EQ(j["frames"][2]["diff_pixels"], 2);
@@ -129,6 +129,29 @@ TEST(CompareGif, FrameCountsAndDelaysMustMatch) {
     r = run_phasespace("compare " + q(dir / "a.gif") + " " + q(dir / "slow.gif"));
     EXPECT_EQ(r.exit_code, 1) << r.out;
     EXPECT_THAT(r.out, HasSubstr("fails: frame 1: delay 5 cs, expected 3"));
+}
+
+TEST(CompareGif, TwoFoldersOfPngFramesCompareFrameByFrameInNameOrder) {
+    const fs::path dir = test::scratch_dir("compare-frames");
+    fs::create_directories(dir / "a");
+    fs::create_directories(dir / "b");
+    for (int k = 0; k < 4; ++k) {
+        const std::string name = "frame-" + std::to_string(k + 1) + ".png";
+        io::Image f = frame(k);
+        io::write_png(dir / "a" / name, f);
+        if (k == 1) f.set(0, 0, {0, 0, 0, 255});
+        io::write_png(dir / "b" / name, f);
+    }
+    auto r = run_phasespace("compare " + q(dir / "a") + " " + q(dir / "b"));
+    EXPECT_EQ(r.exit_code, 1) << r.out << r.err;
+    EXPECT_THAT(r.out, HasSubstr("(PNG frames, 12x9, 4 frames, expected 4)"));
+    EXPECT_THAT(r.out, HasSubstr("frame 2: 1 differing pixels"));
+    EXPECT_THAT(r.out, HasSubstr("worst frame 2: 1 differing pixels"));
+    r = run_phasespace("compare " + q(dir / "a") + " " + q(dir / "a"));
+    EXPECT_EQ(r.exit_code, 0) << r.out;
+    r = run_phasespace("compare " + q(dir / "a") + " " + q(dir / "a" / "frame-1.png"));
+    EXPECT_EQ(r.exit_code, 2);
+    EXPECT_THAT(r.err, HasSubstr("is a folder and the other is not"));
 }
 
 TEST(CompareGif, AGifAgainstAPngIsAUsageError) {

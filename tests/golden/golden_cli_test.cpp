@@ -745,6 +745,10 @@ TEST(GoldenAnimation, ACommandsGifIsComparedFrameByFrameKeptAndApproved) {
     EXPECT_EQ(diff.get(0, 0), (io::Rgba8{255, 0, 0, 255}));
     EXPECT_EQ(diff.get(2, 0), (io::Rgba8{255, 0, 0, 255}));
     EXPECT_THAT(read_text(report / "report.html"), HasSubstr("data-case=\"anim\""));
+    // merge-reports carries the kept GIF along
+    r = golden("merge-reports " + q(report) + " --report " + q(dir / "merged"));
+    EXPECT_EQ(r.exit_code, 1) << r.out << r.err;
+    EXPECT_EQ(read_text(dir / "merged" / "anim.actual.gif"), read_text(dir / "made.gif"));
     // within 2 pixels per frame it passes
     std::ofstream(manifest, std::ios::app) << "max_diff_pixels = 2\n";
     r = golden(run);
