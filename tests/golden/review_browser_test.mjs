@@ -175,6 +175,21 @@ try {
   check(synced, 'the wheel zooms every view of the case by the same transform (1.25^2)');
   check(same(await pixel(1), probe.a), 'the pixel under the pointer stays under it');
 
+  // the first cluster button zooms onto the largest cluster of differing pixels
+  const cluster = await R(() => {
+    const c = window.phasespaceReview.cases[0];
+    if (!c.clusters.length) return null;
+    window.phasespaceReview.jumpToCluster(0, 0);
+    const [x, y, w, h] = c.clusters[0];
+    const cx = c.ox + c.width / (2 * c.zoom), cy = c.oy + c.height / (2 * c.zoom);
+    // the box with a 4-pixel margin fills the view, at 1x to 16x
+    const fits = Math.max(1, Math.min(16, c.width / (w + 8), c.height / (h + 8)));
+    return { zoom: c.zoom, box: [x, y, w, h], fits: Math.abs(c.zoom - fits) < 1e-9,
+             centred: Math.abs(cx - (x + w / 2)) < 1e-6 && Math.abs(cy - (y + h / 2)) < 1e-6 };
+  });
+  check(cluster && cluster.fits && cluster.centred, `a cluster button centres and zooms onto it (${JSON.stringify(cluster)})`);
+  await R(() => window.phasespaceReview.fit(0));
+
   await page.keyboard.press('j');
   const next = await R(() => window.phasespaceReview.current);
   await page.keyboard.press('k');
