@@ -378,12 +378,8 @@ int run_compare(const CompareCli& o) {
     std::error_code ec;
     const bool dir_expected = std::filesystem::is_directory(o.expected, ec);
     const bool dir_actual = std::filesystem::is_directory(o.actual, ec);
-    if (dir_expected != dir_actual) {
-        usage_error(std::string(dir_expected ? "EXPECTED" : "ACTUAL") + " '" +
-                    (dir_expected ? o.expected : o.actual) +
-                    "' is a folder and the other is not: compare two frame folders or two images");
-    }
-    if (dir_expected) return run_compare_gifs(o, v, true);
+    // two folders: frames; one folder: the image reader refuses it (exit 3, "cannot read PNG")
+    if (dir_expected && dir_actual) return run_compare_gifs(o, v, true);
     const bool gif_expected = looks_like_gif(o.expected), gif_actual = looks_like_gif(o.actual);
     if (gif_expected != gif_actual) {
         usage_error(std::string(gif_expected ? "EXPECTED" : "ACTUAL") + " '" +
