@@ -8,6 +8,7 @@
 #include "core/error.h"
 #include "golden/report.h"
 #include "io/atomic_file.h"
+#include "io/gif_read.h"
 #include "io/png.h"
 
 namespace phasespace::golden {
@@ -77,7 +78,9 @@ MergeSummary merge_reports(const std::vector<fs::path>& dirs, const fs::path& ou
                     std::error_code ec;
                     if (fs::is_regular_file(from, ec) && !fs::equivalent(dirs[k], out, ec)) {
                         io::write_file_atomic(out / name.get<std::string>(),
-                                              io::read_png_bytes(from));
+                                              from.extension() == ".gif"
+                                                  ? io::read_gif_bytes(from)
+                                                  : io::read_png_bytes(from));
                     }
                 }
             }
@@ -110,7 +113,7 @@ MergeSummary merge_reports(const std::vector<fs::path>& dirs, const fs::path& ou
       << sources.str() << "</table>\n"
       << "<table><tr><th>case</th><th>status</th><th>result</th><th>time</th></tr>\n"
       << rows.str() << "</table>\n"
-      << sections.str() << "</body>\n</html>\n";
+      << sections.str() << review_tool() << "</body>\n</html>\n";
     std::ostringstream total;
     total.precision(6);
     total << total_seconds;

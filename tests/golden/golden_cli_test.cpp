@@ -7,11 +7,13 @@
 #include <sys/wait.h>
 
 #include <cctype>
+#include <chrono>
 #include <cstdlib>
 #include <fstream>
 
 #include "../app/fault_util.h"
 #include "golden/fingerprint.h"
+#include "io/gif.h"
 #include "io/png.h"
 
 namespace phasespace {
@@ -274,7 +276,11 @@ TEST(GoldenCli, TheHtmlReportHoldsEveryFailingCaseAndNothingExternal) {
     EXPECT_THAT(html, Not(HasSubstr("http:")));
     EXPECT_THAT(html, Not(HasSubstr("https:")));
     EXPECT_THAT(html, Not(HasSubstr("<link")));
-    EXPECT_THAT(html, Not(HasSubstr("<script")));
+    // the review tool is one inline script (no src), its style sheet inline
+    EXPECT_EQ(count(html, "<script"), 1);
+    EXPECT_THAT(html, HasSubstr("<script>"));
+    EXPECT_THAT(html, HasSubstr("window.phasespaceReview"));
+    EXPECT_THAT(html, HasSubstr("data-kind=\"pixels\""));
     EXPECT_THAT(html, Not(HasSubstr("url(")));
     // The inlined images are the baseline, the kept actual image and the kept diff image.
     std::vector<std::pair<std::string, std::vector<std::byte>>> images;
@@ -600,6 +606,175 @@ TEST(GoldenCli, SigtermStopsTheRunLeavingNoPartialFile) {
             EXPECT_THAT(e.path().filename().string(), Not(HasSubstr(".tmp")));
         }
     }
+}
+
+// `golden approve`: the kept actual images become the baselines, nothing else changes.
+
+TEST(GoldenApprove, WritesTheKeptActualImageAsTheBaselineWithItsFingerprint) {
+    const Suite s = make_suite("approve");
+    ASSERT_EQ(golden(run_args(s, "--update missing")).exit_code, 0);
+    change_pixels(s.dir / "a.png", 2);
+    change_pixels(s.dir / "c.png", 5);
+    const std::string manifest_before = read_text(s.manifest);
+    const std::string c_before = read_text(s.dir / "c.png");
+    ASSERT_EQ(golden(run_args(s)).exit_code, 1);
+    const auto r = golden("approve " + q(s.report) + " a");
+    EXPECT_EQ(r.exit_code, 0) << r.out << r.err;
+    EXPECT_THAT(r.out, HasSubstr("APPROVED a: " + (s.dir / "a.png").string()));
+    EXPECT_THAT(r.out, HasSubstr("golden approve: 1 baseline(s) written"));
+    // the baseline is the kept actual image, which is what render writes for the scene
+    EXPECT_EQ(read_text(s.dir / "a.png"), read_text(s.report / "a.actual.png"));
+    EXPECT_EQ(read_text(s.dir / "a.png"), rendered(s.dir / "a.toml", s.dir / "r.png"));
+    EXPECT_EQ(read_text(s.dir / "c.png"), c_before);  // not named: untouched
+    EXPECT_EQ(read_text(s.manifest), manifest_before);
+    const golden::Fingerprints f = golden::read_fingerprints(s.dir / "fingerprint.toml");
+    ASSERT_EQ(f.count("a"), 1u);
+    // the next run passes a and still fails c
+    const auto again = golden(run_args(s));
+    EXPECT_EQ(again.exit_code, 1);
+    EXPECT_THAT(again.out, HasSubstr("PASS    a: identical bytes"));
+    EXPECT_THAT(again.out, HasSubstr("FAIL    c:"));
+}
+
+TEST(GoldenApprove, AllFailedApprovesEveryFailedCaseAndTheManifestFormNeedsTheReport) {
+    const Suite s = make_suite("approve-all");
+    ASSERT_EQ(golden(run_args(s, "--update missing")).exit_code, 0);
+    change_pixels(s.dir / "a.png", 2);
+    change_pixels(s.dir / "c.png", 5);
+    ASSERT_EQ(golden(run_args(s)).exit_code, 1);
+    const auto r =
+        golden("approve " + q(s.manifest) + " --report " + q(s.report) + " --all-failed");
+    EXPECT_EQ(r.exit_code, 0) << r.out << r.err;
+    EXPECT_THAT(r.out, HasSubstr("golden approve: 2 baseline(s) written"));
+    EXPECT_EQ(golden(run_args(s)).exit_code, 0);
+}
+
+TEST(GoldenApprove, RefusesUnknownPassingAndStaleCasesWritingNothing) {
+    const Suite s = make_suite("approve-refuse");
+    ASSERT_EQ(golden(run_args(s, "--update missing")).exit_code, 0);
+    change_pixels(s.dir / "a.png", 2);
+    ASSERT_EQ(golden(run_args(s)).exit_code, 1);
+    const std::string a_before = read_text(s.dir / "a.png");
+    const std::string fp_before = read_text(s.dir / "fingerprint.toml");
+    auto r = golden("approve " + q(s.report) + " a no-such-case");
+    EXPECT_EQ(r.exit_code, 2);
+    EXPECT_THAT(r.err, HasSubstr("'no-such-case' is not a case of"));
+    r = golden("approve " + q(s.report) + " b");
+    EXPECT_EQ(r.exit_code, 2);
+    EXPECT_THAT(r.err, HasSubstr("'b' passed in"));
+    r = golden("approve " + q(s.report));
+    EXPECT_EQ(r.exit_code, 2);
+    EXPECT_THAT(r.err, HasSubstr("name the cases to approve, or --all-failed"));
+    r = golden("approve " + q(s.dir / "no-such-report") + " a");
+    EXPECT_EQ(r.exit_code, 3);
+    // a baseline changed after the report: the report is stale
+    fs::last_write_time(s.dir / "a.png",
+                        fs::last_write_time(s.report / "report.json") + std::chrono::seconds(5));
+    r = golden("approve " + q(s.report) + " a");
+    EXPECT_EQ(r.exit_code, 2);
+    EXPECT_THAT(r.err, HasSubstr("changed after the report was written"));
+    EXPECT_EQ(read_text(s.dir / "a.png"), a_before);
+    EXPECT_EQ(read_text(s.dir / "fingerprint.toml"), fp_before);
+}
+
+TEST(GoldenApprove, NeverWritesOverTheSceneOrTheManifest) {
+    const Suite s = make_suite(
+        "approve-scene", "[[case]]\nname = \"m\"\nscene = \"a.toml\"\nbaseline = \"a.toml\"\n");
+    ASSERT_EQ(golden(run_args(s, "--filter m")).exit_code, 1);  // a.toml is not a PNG: failed
+    ASSERT_TRUE(fs::exists(s.report / "m.actual.png"));
+    const std::string scene = read_text(s.dir / "a.toml");
+    const auto r = golden("approve " + q(s.report) + " m");
+    EXPECT_EQ(r.exit_code, 2) << r.out;
+    EXPECT_THAT(r.err, HasSubstr("an input of the manifest (refused)"));
+    EXPECT_EQ(read_text(s.dir / "a.toml"), scene);
+}
+
+TEST(GoldenApprove, WritesIntoTheSetTheRunWroteTo) {
+    const Suite s = make_suite("approve-sets", "", "baselines = \"baselines\"\n");
+    ASSERT_EQ(golden(run_args(s, "--update missing --baseline-set mine")).exit_code, 0);
+    ASSERT_TRUE(fs::exists(s.dir / "baselines" / "mine" / "a.png"));
+    change_pixels(s.dir / "baselines" / "mine" / "a.png", 3);
+    ASSERT_EQ(golden(run_args(s, "--baseline-set mine")).exit_code, 1);
+    const auto r = golden("approve " + q(s.report) + " a");
+    EXPECT_EQ(r.exit_code, 0) << r.out << r.err;
+    EXPECT_EQ(read_text(s.dir / "baselines" / "mine" / "a.png"),
+              read_text(s.report / "a.actual.png"));
+    EXPECT_EQ(
+        golden::read_fingerprints(s.dir / "baselines" / "mine" / "fingerprint.toml").count("a"),
+        1u);
+    EXPECT_EQ(golden(run_args(s, "--baseline-set mine")).exit_code, 0);
+}
+
+// Animation cases: a command writes a GIF, compared with a GIF baseline frame by frame.
+
+/// A 5-frame 12x9 GIF at `fps`: a dot moving right; `changed` pixels of frame 3 made black.
+void write_animation(const fs::path& path, int changed = 0, double fps = 30) {
+    io::GifOptions o;
+    o.fps = fps;
+    io::GifWriter w(path, 12, 9, o);
+    for (int k = 0; k < 5; ++k) {
+        io::Image f(12, 9, {90, 120, 160, 255});
+        f.set(1 + k, 4, {250, 30, 30, 255});
+        if (k == 2) {
+            for (int i = 0; i < changed; ++i) f.set(2 * i, 0, {0, 0, 0, 255});
+        }
+        w.add_frame(f);
+    }
+    w.finish();
+}
+
+TEST(GoldenAnimation, ACommandsGifIsComparedFrameByFrameKeptAndApproved) {
+    const fs::path dir = test::scratch_dir("golden-gif");
+    const fs::path manifest = dir / "manifest.toml", report = dir / "report";
+    std::ofstream(manifest) << "[[case]]\nname = \"anim\"\ncommand = \"cp made.gif {out}\"\n"
+                               "baseline = \"anim.gif\"\n";
+    write_animation(dir / "made.gif");
+    const std::string run = "run " + q(manifest) + " --report " + q(report);
+    auto r = golden(run + " --update missing");
+    ASSERT_EQ(r.exit_code, 0) << r.out << r.err;
+    EXPECT_EQ(read_text(dir / "anim.gif"), read_text(dir / "made.gif"));
+    r = golden(run);
+    EXPECT_EQ(r.exit_code, 0) << r.out;
+    EXPECT_THAT(r.out, HasSubstr("PASS    anim: identical bytes"));
+    // frame 3 changed: the case fails naming it, keeps the GIF and the worst frame's diff
+    write_animation(dir / "made.gif", 2);
+    r = golden(run);
+    EXPECT_EQ(r.exit_code, 1) << r.out;
+    EXPECT_THAT(r.out, HasSubstr("FAIL    anim: 1 of 5 frames differ; worst frame 3: 2 differing "
+                                 "pixels"));
+    EXPECT_THAT(r.out, HasSubstr("fails: frame 3: 2 differing pixels"));
+    EXPECT_EQ(read_text(report / "anim.actual.gif"), read_text(dir / "made.gif"));
+    const io::Image diff = io::read_png(report / "anim.diff.png");
+    EXPECT_EQ(diff.get(0, 0), (io::Rgba8{255, 0, 0, 255}));
+    EXPECT_EQ(diff.get(2, 0), (io::Rgba8{255, 0, 0, 255}));
+    EXPECT_THAT(read_text(report / "report.html"), HasSubstr("data-case=\"anim\""));
+    // merge-reports carries the kept GIF along
+    r = golden("merge-reports " + q(report) + " --report " + q(dir / "merged"));
+    EXPECT_EQ(r.exit_code, 1) << r.out << r.err;
+    EXPECT_EQ(read_text(dir / "merged" / "anim.actual.gif"), read_text(dir / "made.gif"));
+    // within 2 pixels per frame it passes
+    std::ofstream(manifest, std::ios::app) << "max_diff_pixels = 2\n";
+    r = golden(run);
+    EXPECT_EQ(r.exit_code, 0) << r.out;
+    EXPECT_THAT(r.out, HasSubstr("within tolerance: 5 frames, worst frame 3: 2 differing pixels"));
+    // other delays fail even with equal pixels
+    write_animation(dir / "made.gif", 0, 20);
+    r = golden(run);
+    EXPECT_EQ(r.exit_code, 1) << r.out;
+    EXPECT_THAT(r.out, HasSubstr("fails: frame 1: delay 5 cs, expected 3"));
+    // approving the kept GIF makes it the baseline
+    r = golden("approve " + q(report) + " anim");
+    EXPECT_EQ(r.exit_code, 0) << r.out << r.err;
+    EXPECT_EQ(read_text(dir / "anim.gif"), read_text(dir / "made.gif"));
+    EXPECT_EQ(golden(run).exit_code, 0);
+}
+
+TEST(GoldenAnimation, AScenesCaseWithAGifBaselineFailsSayingWhy) {
+    const Suite s = make_suite(
+        "golden-gif-scene", "[[case]]\nname = \"g\"\nscene = \"a.toml\"\nbaseline = \"g.gif\"\n");
+    const auto r = golden(run_args(s, "--filter g"));
+    EXPECT_EQ(r.exit_code, 1) << r.out;
+    EXPECT_THAT(r.out, HasSubstr("a GIF baseline needs a command case"));
 }
 
 }  // namespace
