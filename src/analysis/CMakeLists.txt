@@ -6,6 +6,7 @@ add_library(phasespace_analysis STATIC
   force_analysis.cpp
   geometry.cpp
   invariants.cpp
+  phase_portrait.cpp
   stability.cpp
   step_matrix.cpp
 )

@@ -5,6 +5,7 @@ phasespace_add_test(phasespace_analysis_tests
     exact_test.cpp
     geometry_test.cpp
     invariants_test.cpp
+    phase_portrait_test.cpp
     stability_test.cpp
     step_matrix_test.cpp
     step_matrix_exact_test.cpp
