@@ -13,6 +13,11 @@ phasespace_embed(phasespace_scenes scenes FILES
   ${PROJECT_SOURCE_DIR}/assets/scenes/convergence.toml
   ${PROJECT_SOURCE_DIR}/assets/scenes/damped.toml
   ${PROJECT_SOURCE_DIR}/assets/scenes/ensemble.toml
+  ${PROJECT_SOURCE_DIR}/assets/scenes/duffing-double-well.toml
+  ${PROJECT_SOURCE_DIR}/assets/scenes/pendulum.toml
+  ${PROJECT_SOURCE_DIR}/assets/scenes/van-der-pol.toml
+  ${PROJECT_SOURCE_DIR}/assets/scenes/driven-damped.toml
+  ${PROJECT_SOURCE_DIR}/assets/scenes/stiff-spring.toml
   ${PROJECT_SOURCE_DIR}/assets/scenes/euler-spirals-animation.toml
   ${PROJECT_SOURCE_DIR}/assets/scenes/phase-area-animation.toml
   ${PROJECT_SOURCE_DIR}/assets/scenes/rk4-heun-animation.toml

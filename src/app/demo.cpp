@@ -34,6 +34,11 @@ constexpr const char* kLectureScenes[] = {
     "convergence.toml",
     "damped.toml",
     "ensemble.toml",
+    "duffing-double-well.toml",
+    "pendulum.toml",
+    "van-der-pol.toml",
+    "driven-damped.toml",
+    "stiff-spring.toml",
 };
 
 /// The lecture animations, written as GIFs next to the figures.

@@ -6,6 +6,7 @@ add_library(phasespace_figure STATIC
   panel.cpp
   phase_panel.cpp
   pieces.cpp
+  portrait.cpp
   render.cpp
   runs.cpp
   scene_figure.cpp

@@ -10,6 +10,7 @@
 #include "analysis/invariants.h"
 #include "figure/area.h"
 #include "figure/pieces.h"
+#include "figure/portrait.h"
 #include "figure/samples.h"
 #include "figure/schemes.h"
 #include "plot/colormap.h"
@@ -458,8 +459,15 @@ plot::Panel phase_panel(const PanelInstance& in, const std::vector<sim::BatchRun
     p.y.limits = limits_or(spec.y_limits, window_v);
     p.x.exact = spec.x_limits.has_value(), p.y.exact = spec.y_limits.has_value();
     if (spec.equal_aspect) p.aspect = std::sqrt(start.k[0] / start.m[0]);
-    if (has(spec, Overlay::flow_field)) add_flow_field(p, start, theme);
+    if (spec.wrap_angle && !spec.x_limits) p.x.limits = {-std::numbers::pi, std::numbers::pi};
+    if (has(spec, Overlay::flow_field)) {
+        if (start.general_force())
+            add_general_flow_field(p, start, theme);
+        else
+            add_flow_field(p, start, theme);
+    }
     if (has(spec, Overlay::energy_sketch)) add_energy_sketch(p, start, theme);
+    add_portrait_underlays(p, spec, start, theme);
     PhaseContext ctx{.in = in,
                      .theme = theme,
                      .animation = animation,
@@ -469,12 +477,15 @@ plot::Panel phase_panel(const PanelInstance& in, const std::vector<sim::BatchRun
                      .pieces = {}};
     if (spec.draw == scene::Draw::density) {
         add_density(p, ctx, runs);
-        return p;
+    } else {
+        for (const auto& sc : in.schemes)
+            for (double dt : in.dts)
+                if (const sim::BatchRun* run = find_run(runs, sc, dt))
+                    add_run(p, ctx, sc, dt, *run);
+        for (plot::Series& ser : ctx.pieces) p.series.push_back(std::move(ser));
     }
-    for (const auto& sc : in.schemes)
-        for (double dt : in.dts)
-            if (const sim::BatchRun* run = find_run(runs, sc, dt)) add_run(p, ctx, sc, dt, *run);
-    for (plot::Series& ser : ctx.pieces) p.series.push_back(std::move(ser));
+    add_portrait_overlays(p, spec, start, ctx.duration, theme);
+    if (spec.wrap_angle) wrap_panel_angles(p);
     return p;
 }
 

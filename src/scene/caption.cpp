@@ -61,6 +61,8 @@ const std::vector<CaptionField>& caption_fields() {
          "|1 + lambda dt| for the first spring's eigenvalue lambda: the factor by which forward "
          "Euler's orbit radius grows (> 1) or shrinks each step"},
         {"fps", "[animation] fps (0 without an animation)"},
+        {"<param>",
+         "a force parameter by its name (beta, g, L, mu, F0, Omega, ...): its first value"},
         {"x_min", "the panel's x_limits[0] (panel captions of a panel with x_limits)"},
         {"x_max", "the panel's x_limits[1]"},
         {"y_min", "the panel's y_limits[0] (panel captions of a panel with y_limits)"},
@@ -68,6 +70,22 @@ const std::vector<CaptionField>& caption_fields() {
     };
     return fields;
 }
+
+namespace {
+
+/// The first value of the force law's parameter `name` (the file's, else its default).
+bool force_param_value(const Scene& s, const std::string& name, double& value) {
+    if (s.model.force == "linear" && !s.model.drive) return false;
+    const sim::ForcePtr law = s.model.force_law();
+    for (const sim::ForceParam& p : law->params())
+        if (p.name == name) {
+            value = s.model.param_values(p).front();
+            return true;
+        }
+    return false;
+}
+
+}  // namespace
 
 bool caption_value(const Scene& s, const std::vector<double>& dts, const std::string& name,
                    double& value) {
@@ -128,7 +146,7 @@ bool caption_value(const Scene& s, const std::vector<double>& dts, const std::st
     } else if (name == "fps")
         value = s.animation ? s.animation->fps : 0;
     else
-        return false;
+        return force_param_value(s, name, value);
     return true;
 }
 

@@ -42,6 +42,13 @@ inline constexpr auto kOverlayNames = name_table<Overlay>({
     {Overlay::area, "area"},
     {Overlay::divergence, "divergence"},
     {Overlay::energy_sketch, "energy-sketch"},
+    {Overlay::equilibria, "equilibria"},
+    {Overlay::nullclines, "nullclines"},
+    {Overlay::streamlines, "streamlines"},
+    {Overlay::levels, "levels"},
+    {Overlay::separatrices, "separatrices"},
+    {Overlay::reference, "reference"},
+    {Overlay::poincare, "poincare"},
 });
 
 inline constexpr auto kDrawNames = name_table<Draw>({

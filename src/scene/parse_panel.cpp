@@ -8,6 +8,7 @@
 #include "core/format.h"
 #include "scene/names.h"
 #include "scene/parse_impl.h"
+#include "sim/force.h"
 #include "sim/registry.h"
 
 namespace phasespace::scene::detail {
@@ -31,6 +32,7 @@ constexpr std::string_view kPanelKeys[] = {"kind",
                                            "window",
                                            "color_by",
                                            "density_scale",
+                                           "wrap_angle",
                                            "convergence_duration",
                                            "convergence_dt",
                                            "convergence_points",
@@ -76,6 +78,7 @@ void check_kind_keys(const Reader& r, const Table& t, PanelKind kind) {
     only_with("draw", curves, "\"phase\", \"energy\" or \"position\"");
     only_with("window", kind == PanelKind::phase, "\"phase\"");
     only_with("color_by", kind == PanelKind::phase, "\"phase\"");
+    only_with("wrap_angle", kind == PanelKind::phase, "\"phase\"");
     only_with("convergence_duration", convergence, "\"convergence\"");
     only_with("convergence_dt", convergence, "\"convergence\"");
     only_with("convergence_points", convergence, "\"convergence\"");
@@ -140,6 +143,46 @@ std::vector<double> read_panel_dt(const Reader& r, const Table& t, const toml::n
     return dt;
 }
 
+/// The phase-portrait overlays: phase panels only, and what each needs of the force law.
+void check_portrait_overlay(const Reader& r, const toml::node& n, const std::string& key, Overlay o,
+                            PanelKind kind, const Scene& scene) {
+    const bool portrait = o == Overlay::equilibria || o == Overlay::nullclines ||
+                          o == Overlay::streamlines || o == Overlay::levels ||
+                          o == Overlay::separatrices || o == Overlay::reference ||
+                          o == Overlay::poincare;
+    if (!portrait) return;
+    std::string name = "\"";
+    name += kOverlayNames.name_of(o);
+    name += "\"";
+    if (kind != PanelKind::phase) {
+        r.fail(n, key, name + " is only drawn on phase panels, not on kind = " + kind_text(kind));
+    }
+    sim::ForcePtr law = scene.model.force_law();
+    if (!law) law = sim::ForceLaw::make("linear");
+    std::string force = "force \"";
+    force += law->preset() == sim::ForcePreset::expression ? law->formula() : law->name();
+    force += "\"";
+    if ((o == Overlay::levels || o == Overlay::separatrices) && !law->conservative()) {
+        r.fail(n, key,
+               name + " needs a force of q alone (an energy), but " + force + " depends on " +
+                   (law->depends_on_v() ? "v" : "t"));
+    }
+    if (o == Overlay::equilibria && law->depends_on_t()) {
+        r.fail(n, key,
+               name + " needs a force without t (no rest points), but " + force + " depends on t");
+    }
+    const auto& ps = law->params();
+    const bool has_omega = std::any_of(ps.begin(), ps.end(),
+                                       [](const sim::ForceParam& p) { return p.name == "Omega"; });
+    if (o == Overlay::poincare && !(law->depends_on_t() && has_omega)) {
+        r.fail(n, key,
+               name +
+                   " needs a driven force (drive = { F0, Omega }, or an expression of t with "
+                   "a parameter Omega), not " +
+                   force);
+    }
+}
+
 /// overlays: each once, each one the panel and the ensemble can draw.
 std::vector<Overlay> read_overlays(const Reader& r, const Table& t, const toml::node& n,
                                    PanelKind kind, const Scene& scene) {
@@ -167,6 +210,7 @@ std::vector<Overlay> read_overlays(const Reader& r, const Table& t, const toml::
                    "\"energy-sketch\" is only drawn on phase panels, not on kind = " +
                        kind_text(kind));
         }
+        check_portrait_overlay(r, (*a)[i], k, o, kind, scene);
         if (std::find(out.begin(), out.end(), o) != out.end()) {
             r.fail((*a)[i], k,
                    "overlay \"" + std::string(kOverlayNames.name_of(o)) + "\" is listed twice");
@@ -204,6 +248,7 @@ void read_axes(const Reader& r, const Table& t, Panel& p) {
         r.fail(*t.get("draw"), t.key("draw"),
                "\"density\" is only drawn on phase panels, not on kind = " + kind_text(p.kind));
     }
+    if (const auto* n = t.get("wrap_angle")) p.wrap_angle = r.boolean(*n, t.key("wrap_angle"));
     if (const auto* n = t.get("density_scale")) {
         if (p.draw != Draw::density)
             r.fail(*n, t.key("density_scale"), "only used with draw = \"density\"");

@@ -116,6 +116,14 @@ enum class Overlay {
     area,              ///< the phase-area polygon of a ring/disk ensemble, with its area
     divergence,        ///< "diverged at t = ..." where a run leaves the finite numbers
     energy_sketch,     ///< the axes q = 0, v = 0 annotated; inward/outward = losing/gaining energy
+    // the phase portrait of the force law (analysis/phase_portrait.h), phase panels only
+    equilibria,    ///< rest points, one marker shape and legend entry per class
+    nullclines,    ///< q' = 0 (v = 0) and v' = 0 (f = 0), at t = 0
+    streamlines,   ///< evenly spaced streamlines of the field at t = 0
+    levels,        ///< energy level sets (a force of q alone)
+    separatrices,  ///< the energy level through each saddle (a force of q alone)
+    reference,     ///< RK4 refined until halving Delta t changes nothing visible
+    poincare,      ///< the state once per drive period, as dots (a driven force)
 };
 
 /// How a panel draws a run's samples: joined by lines, as markers (iterates), or both.
@@ -160,6 +168,7 @@ struct Panel {
     Window window = Window::exact;     ///< phase panels
     ColorBy color_by = ColorBy::none;  ///< phase panels
     bool density_log = true;           ///< draw = "density": log (true) or linear colour scale
+    bool wrap_angle = false;           ///< phase panels: q drawn wrapped into (-pi, pi] (an angle)
     // convergence panels
     double convergence_duration = 1.0;                ///< T of the global error [s]
     std::array<double, 2> convergence_dt{1e-3, 0.1};  ///< dt range [s]

@@ -176,6 +176,7 @@ void write_panel(std::string& out, const Panel& p) {
         line(out, "color_by", quoted(kColorByNames.name_of(p.color_by)));
         if (p.draw == Draw::density)
             line(out, "density_scale", quoted(kDensityScaleNames.name_of(p.density_log)));
+        if (p.wrap_angle) line(out, "wrap_angle", "true");
     }
     if (p.kind == PanelKind::convergence) {
         line(out, "convergence_duration", tomlio::toml_number(p.convergence_duration));

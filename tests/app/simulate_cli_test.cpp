@@ -241,11 +241,11 @@ TEST(Cli, SchemesListsTheRegistryWithVerdicts) {
 namespace phasespace {
 namespace {
 
-TEST(CliRender, DemoWritesTheFourteenLectureFiguresAndThreeAnimations) {
+TEST(CliRender, DemoWritesTheNineteenLectureFiguresAndThreeAnimations) {
     const auto dir = test::scratch_dir("demo");
     const auto r = test::run_phasespace("demo -o '" + dir.string() + "'");
     ASSERT_EQ(r.exit_code, 0) << r.err;
-    EXPECT_EQ(test::line_count(r.out), 17);
+    EXPECT_EQ(test::line_count(r.out), 22);
     for (const char* name :
          {"euler-spirals-animation", "phase-area-animation", "rk4-heun-animation"}) {
         const auto gif = dir / (std::string(name) + ".gif");
@@ -257,7 +257,8 @@ TEST(CliRender, DemoWritesTheFourteenLectureFiguresAndThreeAnimations) {
     for (const char* name :
          {"phase-plane", "five-schemes", "explicit-implicit", "symplectic-ellipse",
           "symplectic-limit", "phase-area", "energy", "positions", "stability", "stability-sweep",
-          "eigenvalues", "convergence", "damped", "ensemble"}) {
+          "eigenvalues", "convergence", "damped", "ensemble", "duffing-double-well", "pendulum",
+          "van-der-pol", "driven-damped", "stiff-spring"}) {
         const auto png = dir / (std::string(name) + ".png");
         EXPECT_THAT(r.out, ::testing::HasSubstr(png.string()));
         ASSERT_TRUE(std::filesystem::exists(png)) << png;
@@ -268,7 +269,7 @@ TEST(CliRender, DemoWritesTheFourteenLectureFiguresAndThreeAnimations) {
     // nothing else (no temporary files) in the folder
     EXPECT_EQ(std::distance(std::filesystem::directory_iterator(dir),
                             std::filesystem::directory_iterator{}),
-              17);
+              22);
 }
 
 TEST(CliRender, ThreadCountAndRepeatsGiveIdenticalImages) {

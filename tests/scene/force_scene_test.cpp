@@ -63,6 +63,18 @@ TEST(SceneForce, APresetWithADriveWritesBack) {
     EXPECT_EQ(parse_scene(to_toml(s), "s.toml"), s) << to_toml(s);
 }
 
+TEST(SceneForce, PortraitOverlaysAndTheWrappedAngleWriteBack) {
+    const Scene s = parse_scene(
+        "[model]\nforce = \"pendulum\"\nparams = { g = 9.81, L = 2 }\n[[panel]]\n"
+        "overlays = [\"equilibria\", \"nullclines\", \"streamlines\", \"levels\", "
+        "\"separatrices\", \"reference\"]\nwrap_angle = true\n",
+        "s.toml");
+    ASSERT_EQ(s.panels.size(), 1u);
+    EXPECT_TRUE(s.panels[0].wrap_angle);
+    EXPECT_EQ(s.panels[0].overlays.size(), 6u);
+    EXPECT_EQ(parse_scene(to_toml(s), "s.toml"), s) << to_toml(s);
+}
+
 TEST(SceneForce, TheLinearModelWritesAsBefore) {
     const Scene s = parse_scene("[model]\nk = 50\n", "s.toml");
     EXPECT_EQ(to_toml(s).find("force"), std::string::npos);

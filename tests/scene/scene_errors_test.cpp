@@ -31,12 +31,11 @@ TEST(SceneErrors, UnknownKeysAndTablesListWhatIsAllowed) {
               "[initial], [sim], [[panel]], [animation])");
     EXPECT_EQ(error_of("[model]\nk = { lin = [1, 2, 3], step = 1 }\n"),
               "x.toml:2:24: model.k.step: unknown key (allowed in model.k: lin, log)");
-    EXPECT_EQ(
-        error_of("[[panel]]\nkind = \"phase\"\n[[panel]]\nlimits = [0, 1]\n"),
-        "x.toml:4:1: panel[1].limits: unknown key (allowed in [[panel]]: kind, repeat, "
-        "title, schemes, dt, overlays, x_limits, y_limits, equal_aspect, log_y, x_label, "
-        "y_label, legend, raster, draw, window, color_by, density_scale, convergence_duration, "
-        "convergence_dt, convergence_points, omega_dt)");
+    EXPECT_EQ(error_of("[[panel]]\nkind = \"phase\"\n[[panel]]\nlimits = [0, 1]\n"),
+              "x.toml:4:1: panel[1].limits: unknown key (allowed in [[panel]]: kind, repeat, "
+              "title, schemes, dt, overlays, x_limits, y_limits, equal_aspect, log_y, x_label, "
+              "y_label, legend, raster, draw, window, color_by, density_scale, wrap_angle, "
+              "convergence_duration, convergence_dt, convergence_points, omega_dt)");
     EXPECT_EQ(error_of("[initial]\nradius_q = 1\n"),
               "x.toml:2:1: initial.radius_q: unknown key (allowed in [initial]: kind, q0, v0, n, "
               "radius, radius_v, nq, nv, q_range, v_range, from, to, seed)");
@@ -183,11 +182,44 @@ TEST(SceneErrors, SchemesAreCheckedByTheRegistry) {
               "x.toml:4:12: panel[0].dt[1]: dt = 0.3 is not in sim.dt (0.1, 0.2)");
 }
 
+TEST(SceneErrors, PortraitOverlaysNeedWhatTheForceLawGives) {
+    // levels and separatrices: a force of q alone
+    EXPECT_EQ(error_of("[model]\nforce = \"van-der-pol\"\n[[panel]]\noverlays = "
+                       "[\"equilibria\", \"levels\"]\n"),
+              "x.toml:4:27: panel[0].overlays[1]: \"levels\" needs a force of q alone (an "
+              "energy), but force \"van-der-pol\" depends on v");
+    EXPECT_EQ(error_of("[model]\nforce = \"-k*q + 0.1*cos(t)\"\n[[panel]]\noverlays = "
+                       "[\"separatrices\"]\n"),
+              "x.toml:4:13: panel[0].overlays[0]: \"separatrices\" needs a force of q alone (an "
+              "energy), but force \"-k*q + 0.1*cos(t)\" depends on t");
+    // a damped preset keeps its undamped energy levels
+    EXPECT_EQ(error_of("[model]\nforce = \"pendulum\"\nc = 0.5\n[[panel]]\noverlays = "
+                       "[\"levels\", \"separatrices\"]\n"),
+              "");
+    EXPECT_EQ(error_of("[model]\ndrive = { F0 = 1, Omega = 2 }\n[[panel]]\noverlays = "
+                       "[\"equilibria\"]\n"),
+              "x.toml:4:13: panel[0].overlays[0]: \"equilibria\" needs a force without t (no "
+              "rest points), but force \"linear\" depends on t");
+    EXPECT_EQ(error_of("[model]\nforce = \"duffing\"\n[[panel]]\noverlays = [\"poincare\"]\n"),
+              "x.toml:4:13: panel[0].overlays[0]: \"poincare\" needs a driven force (drive = { "
+              "F0, Omega }, or an expression of t with a parameter Omega), not force \"duffing\"");
+    EXPECT_EQ(error_of("[model]\ndrive = { F0 = 1, Omega = 2 }\n[[panel]]\noverlays = "
+                       "[\"poincare\", \"reference\", \"nullclines\", \"streamlines\"]\n"),
+              "");
+    EXPECT_EQ(error_of("[[panel]]\nkind = \"energy\"\noverlays = [\"nullclines\"]\n"),
+              "x.toml:3:13: panel[0].overlays[0]: \"nullclines\" is only drawn on phase panels, "
+              "not on kind = \"energy\"");
+    EXPECT_EQ(error_of("[[panel]]\nkind = \"energy\"\nwrap_angle = true\n"),
+              "x.toml:3:14: panel[0].wrap_angle: only used with kind = \"phase\", not with kind = "
+              "\"energy\"");
+}
+
 TEST(SceneErrors, OverlaysMustFitThePanelAndEnsemble) {
     EXPECT_EQ(error_of("[[panel]]\noverlays = [\"exact\", \"halo\"]\n"),
               "x.toml:2:22: panel[0].overlays[1]: expected one of \"exact\", \"modified-ellipse\", "
-              "\"start-end\", \"arrows\", \"flow-field\", \"area\", \"divergence\" or "
-              "\"energy-sketch\", got \"halo\"");
+              "\"start-end\", \"arrows\", \"flow-field\", \"area\", \"divergence\", "
+              "\"energy-sketch\", \"equilibria\", \"nullclines\", \"streamlines\", \"levels\", "
+              "\"separatrices\", \"reference\" or \"poincare\", got \"halo\"");
     EXPECT_EQ(error_of("[[panel]]\noverlays = [\"area\"]\n"),
               "x.toml:2:13: panel[0].overlays[0]: \"area\" needs a ring or disk ensemble "
               "(initial.kind = \"ring\" or \"disk\")");

@@ -1,0 +1,134 @@
+// The nonlinear lecture figures and their phase-portrait overlays, built from the scenes in
+// assets/scenes/: what each figure claims is checked on its runs and its plot items.
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <complex>
+#include <numbers>
+
+#include "figure_fixture.h"
+
+namespace phasespace {
+namespace {
+
+using test::scene_file;
+constexpr double kPi = std::numbers::pi;
+
+struct Built {
+    scene::Scene scene;
+    std::vector<sim::BatchRun> runs;
+    figure::SceneFigure fig;
+};
+
+Built build(const char* name) {
+    Built b{scene::load_scene(scene_file(name)), {}, {}};
+    b.runs = figure::simulate_scene(b.scene);
+    b.fig = figure::build_scene_figure(b.scene, b.runs);
+    return b;
+}
+
+const sim::BatchRun& run_of(const Built& b, const std::string& scheme) {
+    for (const sim::BatchRun& r : b.runs)
+        if (r.spec.scheme->info().name == scheme) return r;
+    throw std::runtime_error("no run of " + scheme);
+}
+
+const plot::Markers* markers_labelled(const plot::Panel& p, const std::string& label) {
+    for (const plot::Markers& m : p.markers)
+        if (m.label == label) return &m;
+    return nullptr;
+}
+
+const plot::Series* series_labelled(const plot::Panel& p, const std::string& label) {
+    for (const plot::Series& s : p.series)
+        if (s.label == label) return &s;
+    return nullptr;
+}
+
+TEST(PortraitFigures, PendulumForwardEulerCrossesTheSeparatrixSymplecticEulerDoesNot) {
+    const Built b = build("pendulum.toml");
+    const double g = 9.81, separatrix = 2 * g;  // m = L = 1: E = v^2 / 2 + g (1 - cos q)
+    auto energy = [&](const sim::BatchRun& r, std::size_t i) {
+        const double q = r.final_state.q[i], v = r.final_state.v[i];
+        return 0.5 * v * v + g * (1 - std::cos(q));
+    };
+    // the start q0 = 2.6 lies inside the eye: E = g (1 - cos 2.6) = 18.6 < 2 g
+    EXPECT_LT(g * (1 - std::cos(2.6)), separatrix);
+    EXPECT_GT(energy(run_of(b, "forward-euler"), 2), separatrix);
+    EXPECT_LT(energy(run_of(b, "symplectic-euler"), 2), separatrix);
+    ASSERT_EQ(b.fig.figure.panels.size(), 5u);
+    for (const plot::Panel& p : b.fig.figure.panels) {
+        // equilibria: the centre at 0, the saddles at -pi and pi, both shown at pi when wrapped
+        const plot::Markers* centre = markers_labelled(p, "centre");
+        const plot::Markers* saddle = markers_labelled(p, "saddle");
+        ASSERT_NE(centre, nullptr);
+        ASSERT_NE(saddle, nullptr);
+        ASSERT_EQ(centre->points.size(), 1u);
+        EXPECT_NEAR(centre->points[0].x, 0, 1e-12);
+        for (const glm::dvec2 s : saddle->points) EXPECT_NEAR(s.x, kPi, 1e-9);
+        ASSERT_NE(series_labelled(p, "separatrix"), nullptr);
+        ASSERT_NE(series_labelled(p, "energy levels"), nullptr);
+        // wrapped: every q in (-pi, pi], and no segment jumps across the panel
+        for (const plot::Series& s : p.series)
+            for (std::size_t j = 0; j < s.points.size(); ++j) {
+                const glm::dvec2 a = s.points[j];
+                if (!std::isfinite(a.x)) continue;
+                EXPECT_GT(a.x, -kPi - 1e-12);
+                EXPECT_LE(a.x, kPi + 1e-12);
+                if (j + 1 < s.points.size() && std::isfinite(s.points[j + 1].x)) {
+                    EXPECT_LE(std::fabs(s.points[j + 1].x - a.x), kPi);
+                }
+            }
+    }
+}
+
+TEST(PortraitFigures, VanDerPolRk4FollowsTheReferenceForwardEulerDoesNot) {
+    const Built b = build("van-der-pol.toml");
+    ASSERT_EQ(b.fig.figure.panels.size(), 2u);
+    const plot::Series* ref = series_labelled(b.fig.figure.panels[0], "reference");
+    ASSERT_NE(ref, nullptr);
+    EXPECT_NE(markers_labelled(b.fig.figure.panels[0], "unstable focus"), nullptr);
+    EXPECT_NE(series_labelled(b.fig.figure.panels[0], "nullcline \\dot{v} = 0"), nullptr);
+    // the reference of spring 0 (from inside) ends where RK4's run ends
+    const glm::dvec2 end = ref->points.back();
+    const sim::BatchRun& rk4 = run_of(b, "rk4");
+    const sim::BatchRun& fe = run_of(b, "forward-euler");
+    const double rk4_err = std::hypot(rk4.final_state.q[0] - end.x, rk4.final_state.v[0] - end.y);
+    const double fe_err = std::hypot(fe.final_state.q[0] - end.x, fe.final_state.v[0] - end.y);
+    EXPECT_LT(rk4_err, 0.05);
+    EXPECT_GT(fe_err, 0.5);
+}
+
+TEST(PortraitFigures, DrivenDampedPoincareSectionEndsAtTheSteadyState) {
+    const Built b = build("driven-damped.toml");
+    const plot::Markers* section =
+        markers_labelled(b.fig.figure.panels[0], "Poincar\u00e9 section, t = 2\\pi n / \\Omega");
+    ASSERT_NE(section, nullptr);
+    const double m = 1, k = 1, c = 0.2, F0 = 0.5, Om = 1.4;
+    // floor(60 Omega / 2 pi) + 1 periods, from the start
+    EXPECT_EQ(section->points.size(), 14u);
+    EXPECT_EQ(section->points[0], glm::dvec2(2, 0));
+    const std::complex<double> X = F0 / std::complex<double>(k - m * Om * Om, c * Om);
+    const glm::dvec2 last = section->points.back();
+    // the transient decays as exp(-c t / 2 m): at t = 13 x 2 pi / Omega, exp(-5.8) of its start
+    EXPECT_LT(std::hypot(last.x - X.real(), last.y + Om * X.imag()), 2 * std::exp(-5.8) * 1.5);
+    EXPECT_GT(std::hypot(section->points[1].x - X.real(), section->points[1].y + Om * X.imag()),
+              0.5);
+}
+
+TEST(PortraitFigures, StiffSpringForwardEulerGainsBackwardEulerLosesEnergy) {
+    const Built b = build("stiff-spring.toml");
+    auto energy = [](const sim::BatchRun& r) {
+        const double q = r.final_state.q[0], v = r.final_state.v[0];
+        return 0.5 * v * v + 200 * q * q + 100 * q * q * q * q;
+    };
+    const double start = 200 * 0.25 + 100 * 0.0625;
+    // forward Euler overflows (the note "diverged at t = ...")
+    EXPECT_GT(run_of(b, "forward-euler").result.diverged(), 0u);
+    EXPECT_EQ(run_of(b, "backward-euler").result.diverged(), 0u);
+    EXPECT_LT(energy(run_of(b, "backward-euler")), 0.5 * start);
+}
+
+}  // namespace
+}  // namespace phasespace
