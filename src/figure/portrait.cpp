@@ -194,7 +194,7 @@ void add_portrait_overlays(plot::Panel& p, const scene::Panel& spec, const sim::
             plot::Markers mk;
             mk.points = analysis::poincare_section(start, i, start.q[i], start.v[i], om, 0,
                                                    std::min<std::size_t>(periods, 20000));
-            mk.style = {render::MarkerShape::disc, 7, theme.text, {0, 0, 0, 0}, 0};
+            mk.style = {render::MarkerShape::disc, 9, theme.text, {0, 0, 0, 0}, 0};
             if (i == 0) mk.label = "Poincar\u00e9 section, t = 2\\pi n / \\Omega";
             p.markers.push_back(std::move(mk));
         }
