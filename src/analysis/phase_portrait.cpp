@@ -136,7 +136,15 @@ double SpringLaw::force(double t, double q, double v) const {
 
 dvec2 SpringLaw::rate(double t, double q, double v) const { return {v, force(t, q, v) / m_}; }
 
-std::optional<double> SpringLaw::potential(double q) const { return law_->potential(q, x_); }
+std::optional<double> SpringLaw::potential(double q) const {
+    if (law_->preset() != sim::ForcePreset::expression) return law_->potential(q, x_);
+    // an expression's V is a quadrature: grid columns and vertical edges share their q
+    if (const auto it = potential_cache_.find(q); it != potential_cache_.end()) return it->second;
+    const std::optional<double> p = law_->potential(q, x_);
+    if (potential_cache_.size() > 1000000) potential_cache_.clear();
+    potential_cache_.emplace(q, p);
+    return p;
+}
 
 std::optional<double> SpringLaw::energy(double q, double v) const {
     const std::optional<double> p = potential(q);

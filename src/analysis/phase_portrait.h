@@ -10,6 +10,7 @@
 #include <glm/vec2.hpp>
 #include <optional>
 #include <string>
+#include <unordered_map>
 #include <vector>
 
 #include "analysis/force_analysis.h"
@@ -41,6 +42,7 @@ class SpringLaw {
   private:
     sim::ForcePtr law_;
     mutable std::vector<double> x_;
+    mutable std::unordered_map<double, std::optional<double>> potential_cache_;
     double m_ = 1;
 };
 

@@ -173,6 +173,26 @@ TEST(EnergyLevels, LevelSetPointsHaveThatEnergy) {
     }
 }
 
+TEST(EnergyLevels, AnExpressionsQuadratureGivesThePresetsLevelSets) {
+    const sim::Ensemble preset = double_well();
+    const sim::Ensemble expr = one_spring("-k*q - beta*q^3", {{2}}, 1, -1, 0, {"beta"});
+    const PhaseWindow w{-2, 2, -2, 2};
+    const SpringLaw a(preset, 0), b(expr, 0);
+    const std::vector<double> la = energy_levels(a, w, 4), lb = energy_levels(b, w, 4);
+    ASSERT_EQ(la.size(), lb.size());
+    for (std::size_t j = 0; j < la.size(); ++j) {
+        EXPECT_NEAR(la[j], lb[j], 1e-9);
+        const auto pa = energy_level_set(a, w, la[j], 41, 41);
+        const auto pb = energy_level_set(b, w, la[j], 41, 41);
+        ASSERT_EQ(pa.size(), pb.size());
+        for (std::size_t k = 0; k < pa.size(); ++k) {
+            if (!std::isfinite(pa[k].x)) continue;
+            EXPECT_NEAR(pa[k].x, pb[k].x, 1e-8);
+            EXPECT_NEAR(pa[k].y, pb[k].y, 1e-8);
+        }
+    }
+}
+
 TEST(EnergyLevels, NoneForAVelocityDependentLaw) {
     const sim::Ensemble e = one_spring("van-der-pol", {{1}});
     EXPECT_TRUE(energy_levels(SpringLaw(e, 0), {-1, 1, -1, 1}).empty());
