@@ -31,6 +31,8 @@ analysis::PhaseWindow portrait_window(const plot::Panel& p) {
 plot::Series curve(std::vector<dvec2> points, plot::Color color, float width, float dash, float gap,
                    std::string label) {
     plot::Series s;
+    // the portrait's curves are references under the orbits, not data: a legend may cover them
+    s.guide = true;
     s.points = std::move(points);
     s.color = color;
     s.width = width;
@@ -162,9 +164,9 @@ void add_portrait_underlays(plot::Panel& p, const scene::Panel& spec, const sim:
     if (has(spec, Overlay::nullclines)) {
         analysis::Nullclines n = analysis::nullclines(law, 0, w, nx, ny);
         n.v_zero = {{w.q0 - (w.q1 - w.q0), 0}, {w.q1 + (w.q1 - w.q0), 0}};
-        p.series.push_back(curve(std::move(n.v_zero), plot::with_alpha(theme.text, 0.8f), 1.6f, 3,
+        p.series.push_back(curve(std::move(n.v_zero), plot::with_alpha(theme.muted, 0.9f), 1.6f, 3,
                                  4, "nullcline \\dot{q} = 0"));
-        p.series.push_back(curve(std::move(n.f_zero), plot::with_alpha(theme.text, 0.8f), 1.6f, 12,
+        p.series.push_back(curve(std::move(n.f_zero), plot::with_alpha(theme.muted, 0.9f), 1.6f, 12,
                                  4, "nullcline \\dot{v} = 0"));
     }
 }
@@ -180,8 +182,9 @@ void add_portrait_overlays(plot::Panel& p, const scene::Panel& spec, const sim::
         for (std::size_t i = 0; i < springs; ++i) {
             const analysis::Reference r =
                 analysis::reference_solution(start, i, start.q[i], start.v[i], duration, w, prm);
-            p.series.insert(p.series.begin(),
-                            curve(r.orbit, theme.text, 2, 10, 8, i == 0 ? "reference" : ""));
+            plot::Series ref = curve(r.orbit, theme.text, 2, 10, 8, i == 0 ? "reference" : "");
+            ref.guide = false;  // an orbit: data the legend should not hide
+            p.series.insert(p.series.begin(), std::move(ref));
         }
     }
     if (has(spec, Overlay::poincare)) {
