@@ -130,5 +130,44 @@ TEST(PortraitFigures, StiffSpringForwardEulerGainsBackwardEulerLosesEnergy) {
     EXPECT_LT(energy(run_of(b, "backward-euler")), 0.5 * start);
 }
 
+TEST(PortraitFigures, FlowFieldOfAGeneralForceFollowsItsRate) {
+    const scene::Scene s = scene::parse_scene(R"(
+[figure]
+width = 320
+height = 240
+[model]
+force = "pendulum"
+k = 1
+[initial]
+q0 = 1
+[sim]
+schemes = ["rk4"]
+dt = 0.05
+steps = 20
+[[panel]]
+overlays = ["flow-field", "streamlines"]
+x_limits = [-3, 3]
+y_limits = [-6, 6]
+equal_aspect = false
+)",
+                                              "flow.toml");
+    const figure::SceneFigure fig = figure::build_scene_figure(s, figure::simulate_scene(s));
+    const plot::Panel& p = fig.figure.panels.at(0);
+    const plot::Series* lines = series_labelled(p, "streamlines");
+    ASSERT_NE(lines, nullptr);
+    EXPECT_TRUE(lines->guide);
+    std::size_t field = 0;
+    for (const plot::Arrow& a : p.arrows) {
+        if (a.head != 8) continue;  // the field's arrows (streamline heads are 9 px)
+        ++field;
+        // (q', v') = (v, -(g / L) sin q), g = 9.81, L = 1, m = 1
+        const glm::dvec2 d = a.to - a.from;
+        const glm::dvec2 r{a.from.y, -9.81 * std::sin(a.from.x)};
+        EXPECT_NEAR(d.x * r.y - d.y * r.x, 0, 1e-9 * (1 + std::hypot(r.x, r.y)));
+        EXPECT_GE(d.x * r.x + d.y * r.y, 0);
+    }
+    EXPECT_EQ(field, 169u);  // 13 x 13
+}
+
 }  // namespace
 }  // namespace phasespace
