@@ -424,6 +424,7 @@ Reference reference_solution(const sim::Ensemble& e, std::size_t i, double q0, d
     std::vector<dvec2> coarse = orbit(per);
     const double sq = w.q1 - w.q0, sv = w.v1 - w.v0;
     for (int h = 0; h < prm.max_halvings; ++h) {
+        if (static_cast<double>(per) * 2 * static_cast<double>(samples - 1) > prm.max_steps) break;
         std::vector<dvec2> fine = orbit(per * 2);
         double dev = 0;
         for (std::size_t s = 0; s < samples; ++s) {

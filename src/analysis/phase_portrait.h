@@ -111,11 +111,13 @@ std::vector<glm::dvec2> wrap_orbit(const std::vector<glm::dvec2>& orbit);
 
 /// A reference solution for spring i from (q0, v0) over [0, duration]: RK4 at dt, halved until
 /// halving changes the orbit by at most `tolerance` (in window fractions, at every common
-/// sample), from dt_start down to at most `max_halvings` halvings.
+/// sample), from dt_start down to at most `max_halvings` halvings and `max_steps` steps a pass
+/// (converged = false when it stops there).
 struct ReferenceParams {
     double dt_start = 0.01;
     double tolerance = 1e-3;  ///< of the window's width and height
     int max_halvings = 12;
+    double max_steps = 2e7;      ///< RK4 steps one pass may take; no halving beyond
     std::size_t samples = 2000;  ///< points of the returned orbit (about)
 };
 struct Reference {

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <limits>
 #include <numbers>
 
@@ -185,6 +186,20 @@ void add_portrait_overlays(plot::Panel& p, const scene::Panel& spec, const sim::
             plot::Series ref = curve(r.orbit, theme.text, 2, 10, 8, i == 0 ? "reference" : "");
             ref.guide = false;  // an orbit: data the legend should not hide
             p.series.insert(p.series.begin(), std::move(ref));
+            if (!r.converged && i == 0) {
+                char buf[160];
+                std::snprintf(buf, sizeof buf,
+                              "reference not converged: halving \u0394t = %.3g moves it %.3g of "
+                              "the window",
+                              r.dt, r.deviation);
+                p.notes.push_back({buf,
+                                   {0.03, 0.04},
+                                   false,
+                                   text::HAlign::left,
+                                   text::VAlign::top,
+                                   theme.text,
+                                   0});
+            }
         }
     }
     if (has(spec, Overlay::poincare)) {

@@ -255,6 +255,17 @@ TEST(Reference, LinearSpringAgainstTheExactSolution) {
     }
 }
 
+TEST(Reference, StopsAtItsStepCapAndSaysItDidNotConverge) {
+    // a tolerance no RK4 run reaches; the cap stops the halvings at 4 x 200 steps
+    const sim::Ensemble e = one_spring("linear", {{0}, {1}}, 1, 1, 0, {}, true);
+    const PhaseWindow w{-1.5, 1.5, -1.5, 1.5};
+    const Reference r =
+        reference_solution(e, 0, 1, 0, 20, w, {.tolerance = 0, .max_steps = 8000, .samples = 201});
+    EXPECT_FALSE(r.converged);
+    EXPECT_DOUBLE_EQ(r.dt, 0.1 / 40);  // dt_start 0.01 = 0.1 / 10, halved twice
+    EXPECT_GT(r.deviation, 0);
+}
+
 TEST(Poincare, DrivenDampedLinearSpringConvergesToTheExactSteadyState) {
     // m q'' + c q' + k q = F0 cos(Omega t): steady state Re(X e^{i Omega t}),
     // X = F0 / (k - m Omega^2 + i c Omega); at t = 2 pi n / Omega: (Re X, -Omega Im X)
