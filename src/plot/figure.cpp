@@ -249,7 +249,11 @@ Metrics metrics(const Figure& f, const Theme& t, float width) {
     return m;
 }
 
-std::vector<Cell> cells(const Figure& f, const Theme& t, int width, int height) {
+/// The panels' cells; `legend_room[i]` (when given) is the height panel i's legend takes below
+/// its plot rectangle (0: the legend is inside): every plot rectangle of its row gives up the
+/// most any of the row takes, so that the row's axes stay aligned.
+std::vector<Cell> cells(const Figure& f, const Theme& t, int width, int height,
+                        const std::vector<float>& legend_room = {}) {
     const Metrics m = metrics(f, t, static_cast<float>(width));
     const auto [rows, cols] = grid_shape(static_cast<int>(f.panels.size()), f.rows, f.columns);
     const float x0 = m.margin, y0 = m.margin + m.header;
@@ -263,6 +267,11 @@ std::vector<Cell> cells(const Figure& f, const Theme& t, int width, int height) 
         Cell cell;
         cell.plot = {cmin + vec2(m.left, m.top + title), cmin + vec2(cw - m.right, ch - m.bottom)};
         cell.plot.max.x -= color_bar_room(f.panels[i], t);
+        float room = 0;
+        for (std::size_t j = static_cast<std::size_t>(r * cols);
+             j < std::min(legend_room.size(), static_cast<std::size_t>((r + 1) * cols)); ++j)
+            room = std::max(room, legend_room[j]);
+        cell.plot.max.y -= room;
         cell.title_anchor =
             vec2(0.5f * (cell.plot.min.x + cell.plot.max.x), cmin.y + t.panel_title_size * 1.05f);
         out.push_back(cell);
@@ -402,10 +411,20 @@ void place_note(const text::Font& font, const Note& note, const Rect& r,
     box.max += shift;
 }
 
-/// Notes, each on a box of the legend's fill so that curves under it do not hide it; the boxes.
-std::vector<text::TextBox> draw_notes(const Painter& d, const Panel& p, const PanelGeometry& g,
-                                      const Rect& r) {
-    const Theme& t = d.t;
+/// A note where place_note put it.
+struct PlacedNote {
+    const Note* note;
+    vec2 at;
+    float size;
+    text::TextBox box;  ///< padded
+};
+
+/// Where the panel's notes go (place_note), in order; notes without text or position are
+/// left out.
+std::vector<PlacedNote> place_notes(const text::Font& font, const Theme& t, const Panel& p,
+                                    const PanelGeometry& g) {
+    const Rect r{g.min, g.max};
+    std::vector<PlacedNote> out;
     std::vector<text::TextBox> boxes;
     for (const Note& note : p.notes) {
         vec2 at = note.in_data ? g.to_pixel(note.at)
@@ -415,19 +434,39 @@ std::vector<text::TextBox> draw_notes(const Painter& d, const Panel& p, const Pa
         float size = note.size > 0 ? note.size : t.annotation_size;
         text::TextBox box;
         if (note.in_data) {
-            box = padded_note_box(d.font, note, at, size);
+            box = padded_note_box(font, note, at, size);
         } else {
-            place_note(d.font, note, r, boxes, at, size, box);
+            place_note(font, note, r, boxes, at, size, box);
         }
         boxes.push_back(box);
-        ++d.group;
-        d.record(LaidText::Kind::note, box, "");
-        // Not on a transparent background: a slide's own colour would show the box.
-        if (t.background.a >= 1.0f) d.canvas.rect(box.min, box.max, t.legend_fill);
-        d.text_in_group(LaidText::Kind::note, note.text, at, size, note.halign, note.valign,
-                        note.color.value_or(t.text));
+        out.push_back({&note, at, size, box});
     }
-    return boxes;
+    return out;
+}
+
+std::vector<text::TextBox> boxes_of(const std::vector<PlacedNote>& notes) {
+    std::vector<text::TextBox> out;
+    for (const PlacedNote& n : notes) out.push_back(n.box);
+    return out;
+}
+
+/// Notes, each on a box so that curves under it do not hide it (the legend's fill; on a
+/// transparent background the slide's colour); the boxes.
+std::vector<text::TextBox> draw_notes(const Painter& d, const Panel& p, const PanelGeometry& g) {
+    const Theme& t = d.t;
+    const std::vector<PlacedNote> placed = place_notes(d.font, t, p, g);
+    for (const PlacedNote& n : placed) {
+        ++d.group;
+        d.record(LaidText::Kind::note, n.box, "");
+        // On a transparent background the box is the colour of the slide the theme is made
+        // for: unseen there where the note lies on nothing, and what keeps the note readable
+        // where it lies on data.
+        d.canvas.rect(n.box.min, n.box.max,
+                      t.background.a >= 1.0f ? t.legend_fill : with_alpha(t.slide, 0.85f));
+        d.text_in_group(LaidText::Kind::note, n.note->text, n.at, n.size, n.note->halign,
+                        n.note->valign, n.note->color.value_or(t.text));
+    }
+    return boxes_of(placed);
 }
 
 struct LegendEntry {
@@ -509,39 +548,91 @@ Corner legend_corner(const Panel& p, const PanelGeometry& g, const Rect& r, vec2
     return corner;
 }
 
-/// The legend, in a corner inside the panel.
+/// A legend's shape: its entries in `columns` columns of `column_w` px, filled row by row.
+struct LegendShape {
+    int columns = 1;
+    float column_w = 0;
+    vec2 size{0};  ///< the box; 0 x 0: no entries
+};
+
+/// The shape of the legend box of `entries` in as many columns as fit `max_width` px (at
+/// least one; max_width <= 0: one column).
+LegendShape legend_shape(const text::Font& font, const Theme& t,
+                         const std::vector<LegendEntry>& entries, float max_width = 0) {
+    LegendShape shape;
+    if (entries.empty()) return shape;
+    const float row = t.legend_size * 1.45f, sample = t.legend_size * 2.0f;
+    float text_w = 0;
+    for (const LegendEntry& e : entries) {
+        const text::TextBox b = font.measure(e.label, {0, 0}, TextStyle{.size_px = t.legend_size});
+        text_w = std::max(text_w, b.width());
+    }
+    const float pad = t.legend_size * 0.5f;
+    shape.column_w = pad * 2 + sample + text_w;
+    const int n = static_cast<int>(entries.size());
+    if (max_width > 0)
+        shape.columns = std::clamp(static_cast<int>((max_width - pad) / shape.column_w), 1, n);
+    const int rows = (n + shape.columns - 1) / shape.columns;
+    shape.size = vec2(pad + shape.column_w * static_cast<float>(shape.columns),
+                      pad * 2 + row * static_cast<float>(rows) - t.legend_size * 0.45f);
+    return shape;
+}
+
+/// The gap between the axis label under a plot rectangle and a legend below it.
+float below_legend_gap(const Theme& t) { return 0.2f * t.label_size; }
+
+/// The share of the data in the plot rectangle of the panel laid out as `g` that a moving
+/// legend of `size` hides in its best corner (curve length and markers, see legend_hides); 1
+/// when it would cover a note; 0 without data or legend.
+double legend_hidden_share(const text::Font& font, const Theme& t, const Panel& p,
+                           const PanelGeometry& g, vec2 size) {
+    if (!p.legend || !p.legend_moves || size.x <= 0) return 0;
+    const Rect r{g.min, g.max};
+    const std::vector<text::TextBox> notes = boxes_of(place_notes(font, t, p, g));
+    const std::size_t all = legend_hides(p, g, r.min, r.max - r.min, {}, SIZE_MAX);
+    const Corner c = legend_corner(p, g, r, size, notes);
+    const std::size_t hidden = legend_hides(p, g, legend_origin(c, r, size), size, notes, SIZE_MAX);
+    if (hidden >= 1000000) return 1;  // a note under it
+    return all > 0 ? static_cast<double>(hidden) / static_cast<double>(all) : 0.0;
+}
+
+/// The legend, in a corner inside the panel, or outside it: below the x axis label, centred
+/// under the plot rectangle, in as many columns as fit its width.
 void draw_legend(const Painter& d, const Panel& p, const PanelGeometry& g, const Rect& r,
-                 const std::vector<text::TextBox>& notes) {
+                 const Cell& cell, const Metrics& m, const std::vector<text::TextBox>& notes) {
     const Theme& t = d.t;
     const std::vector<LegendEntry> entries = legend_entries(p);
     if (entries.empty()) return;
     const float row = t.legend_size * 1.45f, sample = t.legend_size * 2.0f;
-    float text_w = 0;
-    for (const LegendEntry& e : entries) {
-        const text::TextBox b =
-            d.font.measure(e.label, {0, 0}, TextStyle{.size_px = t.legend_size});
-        text_w = std::max(text_w, b.width());
-    }
     const float pad = t.legend_size * 0.5f;
-    const vec2 size(pad * 3 + sample + text_w,
-                    pad * 2 + row * static_cast<float>(entries.size()) - t.legend_size * 0.45f);
-    const vec2 bmin = legend_origin(legend_corner(p, g, r, size, notes), r, size);
+    // columns as many as fit the cell's plot width (equal aspect may narrow the plot itself)
+    const LegendShape shape =
+        legend_shape(d.font, t, entries, g.legend_outside ? cell.plot.w() : 0);
+    const vec2 size = shape.size;
+    const vec2 bmin =
+        g.legend_outside
+            ? vec2(0.5f * (r.min.x + r.max.x - size.x), r.max.y + m.bottom + below_legend_gap(t))
+            : legend_origin(legend_corner(p, g, r, size, notes), r, size);
     d.canvas.rect(bmin, bmin + size, t.legend_fill, with_alpha(t.frame, 0.35f), 1.0f);
     ++d.group;
     d.record(LaidText::Kind::legend, text::TextBox{bmin, bmin + size}, "");
     for (std::size_t k = 0; k < entries.size(); ++k) {
         const LegendEntry& e = entries[k];
-        const float cy = bmin.y + pad + row * (static_cast<float>(k) + 0.5f) - t.legend_size * 0.2f;
+        const int col = static_cast<int>(k) % shape.columns;
+        const int line = static_cast<int>(k) / shape.columns;
+        const float x0 = bmin.x + pad + shape.column_w * static_cast<float>(col);
+        const float cy =
+            bmin.y + pad + row * (static_cast<float>(line) + 0.5f) - t.legend_size * 0.2f;
         if (e.marker) {
-            d.canvas.marker({bmin.x + pad + sample * 0.5f, cy}, e.ms);
+            d.canvas.marker({x0 + sample * 0.5f, cy}, e.ms);
         } else {
             d.canvas.line(
-                {bmin.x + pad, cy}, {bmin.x + pad + sample, cy},
+                {x0, cy}, {x0 + sample, cy},
                 render::LineStyle{
                     .width = t.line_width, .color = e.color, .dash = e.dash, .gap = e.gap});
         }
-        d.text_in_group(LaidText::Kind::legend, e.label, {bmin.x + pad * 2 + sample, cy},
-                        t.legend_size, HAlign::left, VAlign::middle, t.text);
+        d.text_in_group(LaidText::Kind::legend, e.label, {x0 + pad + sample, cy}, t.legend_size,
+                        HAlign::left, VAlign::middle, t.text);
     }
 }
 
@@ -676,8 +767,8 @@ void draw_panel_over(const Painter& d, const Panel& p, const PanelGeometry& g, c
         }
         draw_color_bar(d, cb, color_bar_rect(r, d.t));
     }
-    const std::vector<text::TextBox> notes = draw_notes(d, p, g, r);
-    if (p.legend) draw_legend(d, p, g, r, notes);
+    const std::vector<text::TextBox> notes = draw_notes(d, p, g);
+    if (p.legend) draw_legend(d, p, g, r, cell, m, notes);
 }
 
 }  // namespace
@@ -739,9 +830,10 @@ std::pair<int, int> grid_shape(int n, int rows, int columns) {
     return {(n + c - 1) / c, c};
 }
 
-FigureLayout layout_figure(const Figure& f, const Theme& t, const text::Font&, int width,
-                           int height) {
-    const std::vector<Cell> cs = cells(f, t, width, height);
+namespace {
+
+/// The layout of the panels in cells `cs` (limits, sharing, aspect).
+FigureLayout layout_in_cells(const Figure& f, const Theme& t, const std::vector<Cell>& cs) {
     FigureLayout out;
     for (std::size_t i = 0; i < f.panels.size(); ++i) {
         const Panel& p = f.panels[i];
@@ -776,11 +868,76 @@ FigureLayout layout_figure(const Figure& f, const Theme& t, const text::Font&, i
     return out;
 }
 
+/// What a panel's legend takes below its plot rectangle: the height, and the share of data it
+/// would hide in its best corner inside (legend_hidden_share).
+struct LegendRoom {
+    std::vector<float> below;   ///< the height a legend below takes (0: no legend that moves)
+    std::vector<double> share;  ///< in the layout it was measured on
+};
+
+LegendRoom legend_room(const Figure& f, const Theme& t, const text::Font& font,
+                       const std::vector<Cell>& cs, const FigureLayout& layout) {
+    const std::size_t n = f.panels.size();
+    LegendRoom out{std::vector<float>(n, 0.0f), std::vector<double>(n, 0.0)};
+    for (std::size_t i = 0; i < n; ++i) {
+        const Panel& p = f.panels[i];
+        if (!p.legend || !p.legend_moves) continue;
+        const std::vector<LegendEntry> entries = legend_entries(p);
+        if (entries.empty()) continue;
+        out.share[i] =
+            legend_hidden_share(font, t, p, layout.panels[i], legend_shape(font, t, entries).size);
+        out.below[i] =
+            legend_shape(font, t, entries, cs[i].plot.w()).size.y + below_legend_gap(t) + 2;
+    }
+    return out;
+}
+
+/// The cells and layout of a figure. A moving legend goes below its axes where every corner
+/// hides more than kLegendInsideShare of the data (or a note), its row giving up the height;
+/// then, in such a row, every other legend that hides any data in its best corner (on the
+/// narrowed layout) and fits the room goes below too.
+std::pair<std::vector<Cell>, FigureLayout> full_layout(const Figure& f, const Theme& t,
+                                                       const text::Font& font, int width,
+                                                       int height) {
+    std::vector<Cell> cs = cells(f, t, width, height);
+    FigureLayout out = layout_in_cells(f, t, cs);
+    const std::size_t n = f.panels.size();
+    const LegendRoom first = legend_room(f, t, font, cs, out);
+    std::vector<float> room(n, 0.0f);
+    for (std::size_t i = 0; i < n; ++i)
+        if (first.share[i] > kLegendInsideShare) room[i] = first.below[i];
+    if (std::all_of(room.begin(), room.end(), [](float w) { return w == 0; })) return {cs, out};
+    cs = cells(f, t, width, height, room);
+    out = layout_in_cells(f, t, cs);
+    const LegendRoom second = legend_room(f, t, font, cs, out);
+    const int cols = grid_shape(static_cast<int>(n), f.rows, f.columns).second;
+    for (std::size_t i = 0; i < n; ++i) {
+        bool below = room[i] > 0;
+        if (!below && second.share[i] > 0) {
+            const std::size_t row = i / static_cast<std::size_t>(cols);
+            float row_room = 0;
+            for (std::size_t j = row * cols; j < std::min(n, (row + 1) * cols); ++j)
+                row_room = std::max(row_room, room[j]);
+            below = second.below[i] <= row_room;
+        }
+        out.panels[i].legend_outside = below;
+    }
+    return {cs, out};
+}
+
+}  // namespace
+
+FigureLayout layout_figure(const Figure& f, const Theme& t, const text::Font& font, int width,
+                           int height) {
+    return full_layout(f, t, font, width, height).second;
+}
+
 FigureLayout draw_figure(const Figure& f, const Theme& t, render::Canvas& canvas, int width,
                          int height, const DrawParts& parts) {
     const text::Font& font = canvas.font();
-    FigureLayout layout = layout_figure(f, t, font, width, height);
-    const std::vector<Cell> cs = cells(f, t, width, height);
+    std::pair<std::vector<Cell>, FigureLayout> laid = full_layout(f, t, font, width, height);
+    const std::vector<Cell> cs = std::move(laid.first);
+    FigureLayout layout = std::move(laid.second);
     const Metrics m = metrics(f, t, static_cast<float>(width));
     const Painter d{canvas, t, font, &layout.texts, -1, 0};
 

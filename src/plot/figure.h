@@ -99,6 +99,10 @@ struct DensityGrid {
 
 enum class Corner { top_right, top_left, bottom_right, bottom_left };
 
+/// The most of a panel's data (curve length in 2 px samples, and markers, inside the plot
+/// rectangle) a legend inside the axes may hide; beyond it a moving legend goes outside.
+inline constexpr double kLegendInsideShare = 0.01;
+
 struct Panel {
     std::string title;  ///< markup
     Axis x, y;
@@ -114,7 +118,9 @@ struct Panel {
     std::vector<Note> notes;
     bool legend = true;
     /// Where the legend goes; with legend_moves, another corner when fewer curve segments
-    /// cross it there (and no note is under it).
+    /// cross it there (and no note is under it), and outside the axes, below the x axis label
+    /// (the plot rectangle gives it the room), when every corner would hide more than
+    /// kLegendInsideShare of the panel's data or a note.
     Corner legend_corner = Corner::top_right;
     bool legend_moves = true;
     /// A colour bar right of the plot rectangle (which it narrows), for colour-mapped data.
@@ -142,6 +148,8 @@ struct PanelGeometry {
     bool x_log = false, y_log = false;
     /// The colour bar's rectangle, logical px (min == max: none).
     glm::vec2 bar_min{0}, bar_max{0};
+    /// The legend is outside the axes, below the x axis label.
+    bool legend_outside = false;
     /// Pixel position of a data point.
     glm::vec2 to_pixel(glm::dvec2 p) const;
 };

@@ -22,11 +22,11 @@ namespace phasespace {
 namespace {
 
 /// The most of a panel's data points (curves sampled every 2 px, and markers; not reference
-/// lines) a legend may cover: 5 %. The legend goes to the corner that hides least; on the
-/// redesigned lecture set every corner of two panels hides some data (measured 2026-12-16:
-/// 4.2 % on the RK4 stability panel, 3.4 % on the lecture's-five convergence panel, both the
-/// edge of a curve); a legend outside the axes would take them to 0. The tests print the worst.
-constexpr double kLegendShare = 0.05;
+/// lines) a legend may cover: 2 %. The legend goes to the corner that hides least, and below
+/// the axes where every corner hides more than plot::kLegendInsideShare (1 %): the RK4
+/// stability panel (4.2 % in its best corner) and the lecture's-five convergence panel
+/// (3.4 %). The tests print the worst.
+constexpr double kLegendShare = 0.02;
 
 const char* kind_name(plot::LaidText::Kind k) {
     switch (k) {

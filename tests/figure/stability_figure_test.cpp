@@ -3,6 +3,8 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
+#include <complex>
+
 #include <algorithm>
 #include <cmath>
 #include <numbers>
@@ -73,6 +75,48 @@ TEST_F(StabilityFigures, RegionsAreShadedWhereStableOnly) {
     const plot::Color fe = over(figure::scheme_color("forward-euler"), 0.26f, theme.panel);
     EXPECT_LE(distance(pixel_at(r, 0, off_label(r, 0, {-1.5, 0.37})), fe), 12);
     EXPECT_LE(distance(pixel_at(r, 0, off_label(r, 0, {-2.5, 0.37})), theme.panel), 12);
+}
+
+TEST_F(StabilityFigures, Rk4sWholeRegionIsInItsWindowWithModestMarginsAndItsLegendBelow) {
+    const Rendered r = render_scene("stability.toml");
+    const plot::PanelGeometry& g = r.layout.panels[3];
+    // the region's extent from an independent computation: |R(z)| = 1 for RK4's
+    // R(z) = 1 + z + z^2/2 + z^3/6 + z^4/24, rays from z = -1 (inside: |R(-1)| = 0.375)
+    double re_lo = 0, re_hi = -10, im_hi = 0;
+    for (int i = 0; i < 3600; ++i) {
+        const double a = 2 * std::numbers::pi * i / 3600;
+        double lo = 0, hi = 4;  // along the ray, |R| crosses 1 once (star-shaped from -1)
+        for (int k = 0; k < 60; ++k) {
+            const double mid = 0.5 * (lo + hi);
+            const std::complex<double> z = std::complex<double>(-1, 0) + std::polar(mid, a);
+            const std::complex<double> R =
+                1.0 + z + z * z / 2.0 + z * z * z / 6.0 + z * z * z * z / 24.0;
+            (std::abs(R) <= 1 ? lo : hi) = mid;
+        }
+        const std::complex<double> z = std::complex<double>(-1, 0) + std::polar(lo, a);
+        re_lo = std::min(re_lo, z.real()), re_hi = std::max(re_hi, z.real());
+        im_hi = std::max(im_hi, std::abs(z.imag()));
+    }
+    EXPECT_NEAR(im_hi, 2.83, 0.02);    // the imaginary-axis limit 2 sqrt 2 (and a bit)
+    EXPECT_NEAR(re_lo, -2.785, 0.01);  // the real-axis limit
+    // the whole region inside the window, with a margin of at least 5 % of the span
+    const double wx = g.x.second - g.x.first, wy = g.y.second - g.y.first;
+    EXPECT_LE(g.x.first, re_lo - 0.05 * wx);
+    EXPECT_GE(g.x.second, re_hi + 0.05 * wx);
+    EXPECT_LE(g.y.first, -im_hi - 0.05 * wy);
+    EXPECT_GE(g.y.second, im_hi + 0.05 * wy);
+    // modest: the region spans most of the window's height
+    EXPECT_GE(2 * im_hi / wy, 0.7) << g.y.first << " .. " << g.y.second;
+    // every corner of the window holds part of the region or the diamonds: the legend below
+    EXPECT_TRUE(g.legend_outside);
+    bool found = false;
+    for (const plot::LaidText& t : r.layout.texts) {
+        if (t.kind != plot::LaidText::Kind::legend || t.panel != 3 || !t.text.empty()) continue;
+        found = true;
+        EXPECT_GT(t.box.min.y, g.max.y);  // below the plot (and its axis label)
+        EXPECT_LE(t.box.max.y, static_cast<float>(r.image.height()));
+    }
+    EXPECT_TRUE(found);
 }
 
 TEST_F(StabilityFigures, CoincidentSchemesShareOneLegendEntryAndPartitionedOnesAreLeftOut) {
