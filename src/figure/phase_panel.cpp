@@ -346,6 +346,60 @@ void add_start_end(plot::Panel& p, const PhaseContext& ctx, const Samples& t, pl
     p.markers.push_back(std::move(b));
 }
 
+/// The colour levels of the final-state dots: springs of one level share one Markers.
+constexpr int kFinalStateLevels = 64;
+/// The most final-state dots a run shows: every k-th spring beyond it, so that the dots stay
+/// apart enough to show their colours.
+constexpr std::size_t kMaxFinalStates = 120;
+
+/// A dot at the last state of every spring (every k-th of more than kMaxFinalStates, the first
+/// and last included), in the spring's orbit colour (with color_by, the map's colour of its
+/// level out of kFinalStateLevels) ringed in the text colour, over the orbits:
+/// springs that started together and drift apart in phase show as a spread-out chain.
+void add_final_states(plot::Panel& p, const PhaseContext& ctx, const Samples& t,
+                      const OrbitStyle& style) {
+    const std::size_t n = ctx.n();
+    const std::size_t every = (n + kMaxFinalStates - 1) / kMaxFinalStates;
+    std::vector<plot::Markers> levels(ctx.in.spec.color_by == scene::ColorBy::none
+                                          ? 1
+                                          : static_cast<std::size_t>(kFinalStateLevels));
+    const std::vector<double>* values = ctx.in.spec.color_by == scene::ColorBy::none
+                                            ? nullptr
+                                            : &parameter_values(ctx.start, ctx.in.spec.color_by);
+    double lo = 0, hi = 0;
+    if (values) {
+        const auto [a, b] = std::minmax_element(values->begin(), values->end());
+        lo = *a, hi = *b;
+    }
+    for (std::size_t i = 0; i < n; ++i) {
+        if (i % every != 0 && i + 1 != n) continue;
+        std::size_t level = 0;
+        if (values && hi > lo) {
+            level = static_cast<std::size_t>(
+                std::lround(((*values)[i] - lo) / (hi - lo) * (kFinalStateLevels - 1)));
+        } else if (values) {
+            level = kFinalStateLevels / 2;
+        }
+        levels[level].points.push_back({t.q(i, t.last()), t.v(i, t.last())});
+    }
+    bool labelled = false;
+    for (std::size_t l = 0; l < levels.size(); ++l) {
+        plot::Markers& mk = levels[l];
+        if (mk.points.empty()) continue;
+        const plot::Color fill =
+            values ? plot::perceptual_color(static_cast<double>(l) / (kFinalStateLevels - 1))
+                   : style.color;
+        mk.style = {render::MarkerShape::disc, 12, fill, ctx.theme.text, 1.5f};
+        if (!labelled) {
+            char buf[64];
+            std::snprintf(buf, sizeof buf, "state at t = %g s", t.t(t.last()));
+            mk.label = buf;
+            labelled = true;
+        }
+        p.markers.push_back(std::move(mk));
+    }
+}
+
 /// Six short arrows along each orbit's direction, 4% of the window long, up to its first
 /// non-finite sample.
 void add_direction_arrows(plot::Panel& p, const PhaseContext& ctx, const Samples& t,
@@ -406,6 +460,7 @@ void add_run(plot::Panel& p, PhaseContext& ctx, const std::string& sc, double dt
         ctx.per_spring_overlays())
         add_conserved_ellipses(p, ctx, t, form, dt, col);
     if (has(spec, Overlay::start_end) && ctx.per_spring_overlays()) add_start_end(p, ctx, t, col);
+    if (has(spec, Overlay::final_states) && !ctx.animation) add_final_states(p, ctx, t, style);
     if (has(spec, Overlay::arrows) && ctx.per_spring_overlays() && t.samples() > 8)
         add_direction_arrows(p, ctx, t, col);
     note_off_window(p, ctx, t, col);

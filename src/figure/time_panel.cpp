@@ -118,6 +118,8 @@ plot::Panel time_panel(const PanelInstance& in, const std::vector<sim::BatchRun>
     bool exact_done = false;
     double t_end = 0;
     std::vector<plot::Series> pieces;  ///< the growing curves' pieces, drawn after the rest
+    /// the modified energies, dashed over every scheme's curve: RK4's energy lies on 1 too
+    std::vector<plot::Series> on_top;
     for (const auto& sc : in.schemes) {
         for (double dt : in.dts) {
             const sim::BatchRun* run = find_run(runs, sc, dt);
@@ -183,7 +185,7 @@ plot::Panel time_panel(const PanelInstance& in, const std::vector<sim::BatchRun>
                 const sim::ModifiedEnergy form = run->spec.scheme->info().modified_energy;
                 if (energy && i == 0 && !animation && form != sim::ModifiedEnergy::none &&
                     !e.general_force() && has(spec, scene::Overlay::modified_ellipse))
-                    p.series.push_back(modified_energy_curve(t, form, m, k, dt, sc, theme));
+                    on_top.push_back(modified_energy_curve(t, form, m, k, dt, sc, theme));
                 if (has(spec, scene::Overlay::exact) && !exact_done && i < kMaxExactOrbits &&
                     !e.general_force()) {
                     p.series.insert(p.series.begin(), exact_curve(t, i, e.c[i], y, theme));
@@ -194,6 +196,7 @@ plot::Panel time_panel(const PanelInstance& in, const std::vector<sim::BatchRun>
                 note_divergence(p, sc, *run, 0.03, text::HAlign::left, col);
         }
     }
+    for (plot::Series& line : on_top) p.series.push_back(std::move(line));
     for (plot::Series& piece : pieces) p.series.push_back(std::move(piece));
     automatic_limits(p, energy, t_end);
     return p;

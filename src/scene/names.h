@@ -42,6 +42,7 @@ inline constexpr auto kOverlayNames = name_table<Overlay>({
     {Overlay::area, "area"},
     {Overlay::divergence, "divergence"},
     {Overlay::energy_sketch, "energy-sketch"},
+    {Overlay::final_states, "final-states"},
 });
 
 inline constexpr auto kDrawNames = name_table<Draw>({

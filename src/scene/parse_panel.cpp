@@ -167,6 +167,11 @@ std::vector<Overlay> read_overlays(const Reader& r, const Table& t, const toml::
                    "\"energy-sketch\" is only drawn on phase panels, not on kind = " +
                        kind_text(kind));
         }
+        if (o == Overlay::final_states && kind != PanelKind::phase) {
+            r.fail(
+                (*a)[i], k,
+                "\"final-states\" is only drawn on phase panels, not on kind = " + kind_text(kind));
+        }
         if (std::find(out.begin(), out.end(), o) != out.end()) {
             r.fail((*a)[i], k,
                    "overlay \"" + std::string(kOverlayNames.name_of(o)) + "\" is listed twice");

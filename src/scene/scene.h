@@ -116,6 +116,7 @@ enum class Overlay {
     area,              ///< the phase-area polygon of a ring/disk ensemble, with its area
     divergence,        ///< "diverged at t = ..." where a run leaves the finite numbers
     energy_sketch,     ///< the axes q = 0, v = 0 annotated; inward/outward = losing/gaining energy
+    final_states,      ///< phase panels: a dot at every spring's last state (dephasing)
 };
 
 /// How a panel draws a run's samples: joined by lines, as markers (iterates), or both.

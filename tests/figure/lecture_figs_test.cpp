@@ -4,6 +4,7 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <array>
 #include <cmath>
 #include <complex>
@@ -565,6 +566,116 @@ TEST_F(PartBFigures, EnsembleColoursSpringsByStiffnessWithAColourBar) {
     EXPECT_GT(soft, 20);
     EXPECT_GT(stiff, 20);
     (void)s;
+}
+
+TEST_F(PartBFigures, ModifiedEnergyIsDashedOverRk4sLineAtOne) {
+    // the linear panel: RK4's energy and symplectic Euler's modified energy both lie on E = 1
+    // (RK4 loses (omega dt)^6 / 72 per step: 1e-4 over the run, a tenth of a pixel); the
+    // modified energy, dashed in the text colour, is drawn over RK4, which shows in its gaps
+    const Rendered r = render("energy.toml", {"figure.width=1000", "figure.height=800"});
+    ASSERT_EQ(r.layout.panels.size(), 2u);
+    const auto& g = r.layout.panels[1];
+    const plot::Theme theme = plot::make_theme("light");
+    const plot::Color rk4 = figure::scheme_color("rk4");
+    const int y1 = static_cast<int>(g.to_pixel({0, 1.0}).y);
+    int columns = 0, dash_columns = 0, rk4_columns = 0;
+    // the second half of the run: away from the legend (top left) and the start
+    for (int x = static_cast<int>(0.5f * (g.min.x + g.max.x)); x < static_cast<int>(g.max.x) - 4;
+         ++x) {
+        ++columns;
+        bool dash = false, line = false;
+        for (int y = y1 - 2; y <= y1 + 2; ++y) {
+            dash |= near_color(r.image.get(x, y), theme.text, 60);
+            line |= near_color(r.image.get(x, y), rk4, 40);
+        }
+        dash_columns += dash, rk4_columns += line;
+    }
+    ASSERT_GT(columns, 100);
+    // a dash of 6 px and a gap of 5: about half the columns show each
+    EXPECT_GT(dash_columns, columns / 4) << dash_columns << " of " << columns;
+    EXPECT_GT(rk4_columns, columns / 4) << rk4_columns << " of " << columns;
+    EXPECT_LT(dash_columns, columns) << "no gaps: RK4 is hidden";
+}
+
+/// WCAG 2 relative luminance of an opaque colour (sRGB channels linearised).
+double wcag_luminance(plot::Color c) {
+    auto ch = [](double v) {
+        return v <= 0.04045 ? v / 12.92 : std::pow((v + 0.055) / 1.055, 2.4);
+    };
+    return 0.2126 * ch(c.r) + 0.7152 * ch(c.g) + 0.0722 * ch(c.b);
+}
+
+/// Pixel (x, y) of a transparent render composited over the opaque `slide`.
+plot::Color over_slide(const io::Image& img, int x, int y, plot::Color slide) {
+    const io::Rgba8 p = img.get(x, y);
+    const float a = p.a / 255.0f;
+    return {p.r / 255.0f * a + slide.r * (1 - a), p.g / 255.0f * a + slide.g * (1 - a),
+            p.b / 255.0f * a + slide.b * (1 - a), 1};
+}
+
+TEST_F(PartBFigures, NotesOnTheTransparentThemesReadOnTheirSlides) {
+    // On a transparent theme a note's box is the colour of the slide the theme is made for,
+    // 85 % opaque. Composited over that slide (white for transparent-light; black and #303030
+    // for transparent-dark), the text's ink against the box's median colour has a WCAG
+    // contrast of at least 4.5. Figures with notes over data: shaded regions (stability),
+    // the area notes (phase-area), the off-window note over the ensemble's dense orbits
+    // (without the box, measured 2026-12-22: 2.4 on transparent-dark over black).
+    struct Slide {
+        const char* theme;
+        plot::Color colour;
+    };
+    const Slide slides[] = {{"transparent-light", {1, 1, 1, 1}},
+                            {"transparent-dark", {0, 0, 0, 1}},
+                            {"transparent-dark", {48 / 255.0f, 48 / 255.0f, 48 / 255.0f, 1}}};
+    int checked = 0;
+    double worst = 1e9;
+    std::string worst_note;
+    for (const char* name : {"stability.toml", "phase-area.toml", "ensemble.toml"}) {
+        for (const char* theme : {"transparent-light", "transparent-dark"}) {
+            const Rendered r = render(name, {std::string("figure.theme=\"") + theme + "\"",
+                                             "figure.width=1200", "figure.height=720"});
+            for (const Slide& slide : slides) {
+                if (std::string(slide.theme) != theme) continue;
+                for (std::size_t n = 0; n < r.layout.texts.size(); ++n) {
+                    const plot::LaidText& box = r.layout.texts[n];
+                    if (box.kind != plot::LaidText::Kind::note || !box.text.empty()) continue;
+                    const plot::LaidText& text = r.layout.texts.at(n + 1);  // its text
+                    ASSERT_EQ(text.group, box.group);
+                    const int x0 = static_cast<int>(std::ceil(box.box.min.x)) + 1;
+                    const int y0 = static_cast<int>(std::ceil(box.box.min.y)) + 1;
+                    const int x1 = static_cast<int>(box.box.max.x) - 1;
+                    const int y1 = static_cast<int>(box.box.max.y) - 1;
+                    std::vector<double> lum;
+                    std::vector<plot::Color> px;
+                    for (int y = y0; y <= y1; ++y)
+                        for (int x = x0; x <= x1; ++x) {
+                            px.push_back(over_slide(r.image, x, y, slide.colour));
+                            lum.push_back(wcag_luminance(px.back()));
+                        }
+                    ASSERT_FALSE(px.empty());
+                    std::vector<double> sorted = lum;
+                    std::nth_element(sorted.begin(), sorted.begin() + sorted.size() / 2,
+                                     sorted.end());
+                    const double ground = sorted[sorted.size() / 2];
+                    // the ink: the pixel farthest in luminance from the ground
+                    double best = 1;
+                    for (const plot::Color& c : px) {
+                        const double l = wcag_luminance(c);
+                        best = std::max(
+                            best, (std::max(l, ground) + 0.05) / (std::min(l, ground) + 0.05));
+                    }
+                    ++checked;
+                    const std::string what =
+                        std::string(name) + " on " + theme + ": note '" + text.text + "'";
+                    if (best < worst) worst = best, worst_note = what;
+                    EXPECT_GE(best, 4.5) << what;
+                }
+            }
+        }
+    }
+    EXPECT_GE(checked, 20);
+    std::printf("[ measured ] %d notes on their slides; the least contrast %.2f (%s)\n", checked,
+                worst, worst_note.c_str());
 }
 
 }  // namespace
