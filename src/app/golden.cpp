@@ -11,6 +11,7 @@
 #include <iterator>
 #include <memory>
 #include <optional>
+#include <span>
 #include <sstream>
 
 #include "animation/animate.h"
@@ -28,8 +29,10 @@
 #include "golden/merge.h"
 #include "golden/report.h"
 #include "golden/run.h"
+#include "io/atomic_file.h"
 #include "io/png.h"
 #include "render/canvas.h"
+#include "render/vector.h"
 
 namespace phasespace::app {
 namespace {
@@ -126,10 +129,16 @@ std::string tail_lines(const std::string& text, std::size_t lines) {
     return out;
 }
 
+/// The extension of a case's output file (".png", ".pdf", ".svg").
+std::string extension_of(golden::Output o) {
+    return std::string(".") + std::string(golden::kOutputNames.name_of(o));
+}
+
 /// Makes case images: scenes rendered in-process with one SceneRenderer (with the --font and
 /// --shader-dir overrides), commands run in the manifest's folder with {out} (and {phasespace})
 /// replaced. A command is the manifest's own command line, so it names its own --font; a
-/// --shader-dir reaches it as $PHASESPACE_SHADER_DIR.
+/// --shader-dir reaches it as $PHASESPACE_SHADER_DIR. A PDF or SVG case's file is rasterised
+/// into the PNG compared (pdftocairo, rsvg-convert at the case's dpi).
 class CaseImages {
   public:
     /// Loads the --font now: one that cannot be read is the run's error, not every case's.
@@ -145,7 +154,64 @@ class CaseImages {
     }
 
   private:
+    /// The temporary folder, made at its first use.
+    const fs::path& temp() {
+        if (!temp_) temp_ = std::make_unique<TempDir>();
+        return temp_->path();
+    }
+
+    /// The PNG of the PDF or SVG file `in` at the case's dpi: pdftocairo (poppler-utils) or
+    /// rsvg-convert (librsvg2-bin), run as a command case is (its timeout, the stop token).
+    std::vector<std::byte> rasterise(const golden::Case& c, const fs::path& in) {
+        const fs::path out = temp() / (c.name + ".raster.png");
+        const fs::path log = temp() / (c.name + ".raster.stderr");
+        std::error_code ec;
+        fs::remove(out, ec);
+        const std::string dpi = format_number(c.dpi);
+        core::SpawnOptions spawn;
+        if (c.output == golden::Output::pdf) {
+            // pdftocairo appends ".png" to the name it is given
+            const fs::path stem = out.parent_path() / out.stem();
+            spawn.argv = {"pdftocairo", "-png",      "-singlefile", "-r",
+                          dpi,          in.string(), stem.string()};
+        } else {
+            spawn.argv = {"rsvg-convert", "--dpi-x", dpi,        "--dpi-y",    dpi,
+                          "--format",     "png",     "--output", out.string(), in.string()};
+        }
+        spawn.stdout_path = log.string();
+        spawn.stderr_to_stdout = true;
+        spawn.own_process_group = true;
+        const std::string tool = spawn.argv[0];
+        core::Child child(spawn);
+        const core::ChildExit exit = child.wait(c.timeout, g_stop);
+        if (exit.how == core::ChildExit::How::stopped)
+            throw core::Interrupted(g_stop.signal(), "the report was not written");
+        const std::string stderr_tail = tail_lines(read_text(log), 8);
+        if (exit.how != core::ChildExit::How::exited || exit.code != 0 || !fs::is_regular_file(out))
+            throw Error(tool + " could not rasterise the " +
+                        std::string(golden::kOutputNames.name_of(c.output)) + " (" +
+                        exit.describe() + ")" + stderr_tail);
+        std::vector<std::byte> bytes = io::read_png_bytes(out, tool + "'s PNG");
+        fs::remove(out, ec);
+        return bytes;
+    }
+
     std::vector<std::byte> scene_image(const golden::Case& c) {
+        if (!c.frame && c.output != golden::Output::png) {
+            const scene::Scene s = scene::load_scene(c.scene, c.sets);
+            const scene::Format format =
+                c.output == golden::Output::pdf ? scene::Format::pdf : scene::Format::svg;
+            render::VectorDocument document(figure::vector_params(format));
+            renderer_.render_page(s, figure::simulate_scene(s), document);
+            const std::string bytes = document.finish();
+            const fs::path file = temp() / (c.name + extension_of(c.output));
+            io::write_file_atomic(file,
+                                  std::as_bytes(std::span<const char>(bytes.data(), bytes.size())));
+            std::vector<std::byte> png = rasterise(c, file);
+            std::error_code ec;
+            fs::remove(file, ec);
+            return png;
+        }
         if (!c.frame) return io::encode_png(renderer_.render(scene::load_scene(c.scene, c.sets)));
         const scene::Scene s = animation::animation_scene(scene::load_scene(c.scene, c.sets));
         const animation::FramePlan plan = animation::plan_frames(s);
@@ -160,9 +226,8 @@ class CaseImages {
     }
 
     std::vector<std::byte> command_image(const golden::Case& c) {
-        if (!temp_) temp_ = std::make_unique<TempDir>();
-        const fs::path out = temp_->path() / (c.name + ".png");
-        const fs::path log = temp_->path() / (c.name + ".stderr");
+        const fs::path out = temp() / (c.name + extension_of(c.output));
+        const fs::path log = temp() / (c.name + ".stderr");
         std::error_code ec;
         fs::remove(out, ec);
         const std::string self = fs::read_symlink("/proc/self/exe", ec).string();
@@ -209,6 +274,11 @@ class CaseImages {
         if (!fs::is_regular_file(out)) {
             throw Error("the command exited with status 0 but wrote no file at {out}" +
                         stderr_tail);
+        }
+        if (c.output != golden::Output::png) {
+            std::vector<std::byte> png = rasterise(c, out);
+            fs::remove(out, ec);
+            return png;
         }
         std::vector<std::byte> bytes;
         try {

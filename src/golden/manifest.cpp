@@ -196,7 +196,9 @@ class Reader {
                                                          "min_ssim",
                                                          "max_delta_e",
                                                          "store",
-                                                         "retries"};
+                                                         "retries",
+                                                         "output",
+                                                         "dpi"};
         check_keys(t, path, kCaseKeys);
         Case c;
         c.where = where(t.source());
@@ -275,6 +277,24 @@ class Reader {
                 fail(*n, path + ".store", "hash baselines need the top-level 'baselines' folder");
             }
         }
+        if (const toml::node* n = t.get("output")) {
+            const std::string s = string(*n, path + ".output");
+            const std::optional<Output> o = kOutputNames.find(s);
+            if (!o)
+                fail(*n, path + ".output", "'" + s + "' is not one of " + kOutputNames.bar_list());
+            c.output = *o;
+            if (c.output != Output::png && c.frame) {
+                fail(*n, path + ".output", "an animation frame is a PNG: no vector output");
+            }
+        }
+        if (const toml::node* n = t.get("dpi")) {
+            if (c.output == Output::png) {
+                fail(*n, path + ".dpi", "only pdf and svg outputs are rasterised at a dpi");
+            }
+            c.dpi = number(*n, path + ".dpi");
+            if (!(c.dpi >= 10 && c.dpi <= 1200))
+                fail(*n, path + ".dpi", "must be between 10 and 1200");
+        }
         if (const toml::node* n = t.get("retries")) {
             if (c.kind != CaseKind::command)
                 fail(*n, path + ".retries", "only command cases retry");
@@ -349,17 +369,23 @@ class Reader {
 
 }  // namespace
 
+std::string Case::vector_text() const {
+    if (output == Output::png) return "";
+    return std::string(", ") + std::string(kOutputNames.name_of(output)) + " rasterised at " +
+           format_number(dpi) + " dpi";
+}
+
 std::string Case::source_text() const {
     if (kind == CaseKind::scene) {
         std::string s = "scene " + scene.lexically_normal().string();
         if (frame) s += ", frame " + std::to_string(*frame);
         for (const std::string& o : sets) s += ", --set " + o;
-        return s;
+        return s + vector_text();
     }
-    if (!shell.empty()) return "command " + shell;
+    if (!shell.empty()) return "command " + shell + vector_text();
     std::string s = "command";
     for (const std::string& a : argv) s += " " + a;
-    return s;
+    return s + vector_text();
 }
 
 Manifest parse_manifest(std::string_view toml_text, const std::filesystem::path& path) {

@@ -36,6 +36,15 @@ struct Tolerance {
 
 enum class CaseKind { scene, command };
 
+/// What a case's scene or command writes: a PNG, or a vector figure that the run rasterises
+/// (pdftocairo, rsvg-convert) at the case's dpi before comparing it like a PNG.
+enum class Output { png, pdf, svg };
+inline constexpr auto kOutputNames = name_table<Output>({
+    {Output::png, "png"},
+    {Output::pdf, "pdf"},
+    {Output::svg, "svg"},
+});
+
 /// What a written baseline keeps: the PNG, the SHA-256 of its pixels, or both.
 enum class Store { image, hash, both };
 inline constexpr auto kStoreNames = name_table<Store>({
@@ -56,6 +65,8 @@ struct Case {
     std::vector<std::string> argv;
     std::string shell;
     double timeout = 300;            ///< seconds a command may run
+    Output output = Output::png;     ///< what the scene is rendered to / the command writes
+    double dpi = 96;                 ///< pdf/svg: rasterised at this many px per inch
     std::filesystem::path baseline;  ///< resolved against the manifest's folder (no sets)
     /// With baseline sets: the baseline's path inside a set (default NAME.png).
     std::filesystem::path baseline_file;
@@ -65,6 +76,8 @@ struct Case {
 
     /// How the case makes its image, for reports ("scene x.toml, frame 3", "command ...").
     std::string source_text() const;
+    /// ", pdf rasterised at 96 dpi" for a vector case, "" for a PNG one.
+    std::string vector_text() const;
 };
 
 struct Manifest {

@@ -198,5 +198,31 @@ TEST(GoldenManifest, MinSsimAndMaxDeltaEAreToleranceKeysThatReachTheComparison) 
                 StartsWith("dir/m.toml:4:15: case[0].max_delta_e: must be between 0 and 1000"));
 }
 
+TEST(GoldenManifest, VectorOutputsAreRasterisedAtTheirDpi) {
+    const Manifest m = parse_manifest(kCase + "output = \"pdf\"\ndpi = 144\n" +
+                                          "[[case]]\nname = \"b\"\ncommand = \"x {out}\"\n"
+                                          "output = \"svg\"\n" +
+                                          "[[case]]\nname = \"c\"\nscene = \"c.toml\"\n",
+                                      "dir/m.toml");
+    ASSERT_EQ(m.cases.size(), 3u);
+    EXPECT_EQ(m.cases[0].output, Output::pdf);
+    EXPECT_EQ(m.cases[0].dpi, 144);
+    EXPECT_THAT(m.cases[0].source_text(), HasSubstr(", pdf rasterised at 144 dpi"));
+    EXPECT_EQ(m.cases[1].output, Output::svg);
+    EXPECT_EQ(m.cases[1].dpi, 96);  // the PNG's size: a page is 0.75 pt per logical px
+    EXPECT_EQ(m.cases[2].output, Output::png);
+    EXPECT_EQ(m.cases[2].source_text().find("rasterised"), std::string::npos);
+    EXPECT_THAT(manifest_error(kCase + "output = \"eps\"\n"),
+                AllOf(StartsWith("dir/m.toml:4:10: case[0].output:"), HasSubstr("png|pdf|svg")));
+    EXPECT_THAT(
+        manifest_error(kCase + "dpi = 72\n"),
+        AllOf(StartsWith("dir/m.toml:4:7: case[0].dpi:"), HasSubstr("only pdf and svg outputs")));
+    EXPECT_THAT(manifest_error(kCase + "output = \"svg\"\ndpi = 5\n"),
+                AllOf(StartsWith("dir/m.toml:5:7: case[0].dpi:"), HasSubstr("10 and 1200")));
+    EXPECT_THAT(manifest_error(kCase + "frame = 3\noutput = \"pdf\"\n"),
+                AllOf(StartsWith("dir/m.toml:5:10: case[0].output:"),
+                      HasSubstr("animation frame is a PNG")));
+}
+
 }  // namespace
 }  // namespace phasespace::golden
