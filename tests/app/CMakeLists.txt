@@ -75,7 +75,7 @@ add_dependencies(phasespace_schemes_cli_tests phasespace)
 # Vector figures (render -o fig.pdf|fig.svg): one ctest test per case of vector_cli_test.py,
 # and one SSIM case per lecture figure (light and dark theme).
 set(vector_cases text fonts page_size svg handout deterministic errors interactive raster
-    pixel_fact)
+    pixel_fact font_not_embeddable)
 foreach(case ${vector_cases})
   add_test(NAME VectorFigures.${case}
            COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/vector_cli_test.py

@@ -246,6 +246,35 @@ def case_errors():
     check(not list(TMP.glob("**/*.tmp*")), "temporary files left")
 
 
+def case_font_not_embeddable():
+    """A font the layout reads (stb_truetype) but FreeType cannot load for cairo to embed (its
+    'maxp' table renamed): the PNG renders, the PDF and SVG end with exit 3, one line, no file."""
+    import struct
+    data = bytearray((pathlib.Path(ARGS.source) / "assets" / "fonts" / "DejaVuSans.ttf").read_bytes())
+    tables = struct.unpack(">H", data[4:6])[0]
+    renamed = 0
+    for i in range(tables):
+        at = 12 + 16 * i
+        if data[at:at + 4] == b"maxp":
+            data[at:at + 4] = b"xaxp"
+            renamed += 1
+    check(renamed == 1, "DejaVuSans.ttf has no maxp table")
+    font = TMP / "no-maxp.ttf"
+    font.write_bytes(bytes(data))
+    s = scene("phase-plane.toml")
+    phasespace("render", s, "--font", font, "-o", TMP / "fig.png")
+    check((TMP / "fig.png").exists(), "the PNG was not written")
+    for ext in ("pdf", "svg"):
+        out = TMP / ("fig." + ext)
+        p = phasespace("render", s, "--font", font, "-o", out, ok=False)
+        err = p.stderr.decode()
+        check(p.returncode == 3, f"{ext}: exit {p.returncode}: {err}")
+        check(err.count("\n") == 1 and err.startswith("phasespace: "), err)
+        check("cannot be embedded" in err and ext in err, err)
+        check(not out.exists(), f"{out} was written")
+    check(not list(TMP.glob("**/*.tmp*")), "temporary files left")
+
+
 def case_interactive():
     """`render PATH` in an interactive session writes a PDF or SVG by the extension."""
     pdf, svg = TMP / "i.pdf", TMP / "i.svg"
