@@ -459,10 +459,9 @@ std::vector<text::TextBox> draw_notes(const Painter& d, const Panel& p, const Pa
         ++d.group;
         d.record(LaidText::Kind::note, n.box, "");
         // On a transparent background the box is the colour of the slide the theme is made
-        // for: unseen there where the note lies on nothing, and what keeps the note readable
-        // where it lies on data.
-        d.canvas.rect(n.box.min, n.box.max,
-                      t.background.a >= 1.0f ? t.legend_fill : with_alpha(t.slide, 0.85f));
+        // for, opaque: unseen there where the note lies on nothing, and the ground its colours
+        // are checked on (theme_test) where it lies on data.
+        d.canvas.rect(n.box.min, n.box.max, t.background.a >= 1.0f ? t.legend_fill : t.slide);
         d.text_in_group(LaidText::Kind::note, n.note->text, n.at, n.size, n.note->halign,
                         n.note->valign, n.note->color.value_or(t.text));
     }

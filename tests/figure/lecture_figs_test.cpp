@@ -615,7 +615,7 @@ plot::Color over_slide(const io::Image& img, int x, int y, plot::Color slide) {
 
 TEST_F(PartBFigures, NotesOnTheTransparentThemesReadOnTheirSlides) {
     // On a transparent theme a note's box is the colour of the slide the theme is made for,
-    // 85 % opaque. Composited over that slide (white for transparent-light; black and #303030
+    // opaque. Composited over that slide (white for transparent-light; black and #303030
     // for transparent-dark), the text's ink against the box's median colour has a WCAG
     // contrast of at least 4.5. Figures with notes over data: shaded regions (stability),
     // the area notes (phase-area), the off-window note over the ensemble's dense orbits

@@ -97,7 +97,9 @@ TEST_F(StabilityFigures, Rk4sWholeRegionIsInItsWindowWithModestMarginsAndItsLege
         re_lo = std::min(re_lo, z.real()), re_hi = std::max(re_hi, z.real());
         im_hi = std::max(im_hi, std::abs(z.imag()));
     }
-    EXPECT_NEAR(im_hi, 2.83, 0.02);    // the imaginary-axis limit 2 sqrt 2 (and a bit)
+    // beyond the imaginary-axis limit 2 sqrt 2: the region's lobes reach into Re z > 0
+    EXPECT_GT(im_hi, 2 * std::sqrt(2.0));
+    EXPECT_LT(im_hi, 3.0);
     EXPECT_NEAR(re_lo, -2.785, 0.01);  // the real-axis limit
     // the whole region inside the window, with a margin of at least 5 % of the span
     const double wx = g.x.second - g.x.first, wy = g.y.second - g.y.first;

@@ -474,6 +474,32 @@ TEST(GoldenCli, CommandCasesWriteTheirPngAtOut) {
     EXPECT_THAT(fail.out, HasSubstr("FAIL    shell: 2 differing pixels"));
 }
 
+TEST(GoldenCli, VectorCasesAreRasterisedAndComparedLikePngs) {
+    // a scene's PDF and a command's SVG, rasterised at 96 dpi, against the PNG render of the
+    // same scene: the same geometry (SSIM; at 160 x 120 measured 0.94 for the PDF), though not
+    // the same pixels; at 192 dpi the size
+    // doubles and the comparison says so; a file pdftocairo cannot read is a clear failure
+    const Suite s = make_suite(
+        "vector",
+        "[[case]]\nname = \"a-pdf\"\nscene = \"a.toml\"\noutput = \"pdf\"\n"
+        "baseline = \"a.png\"\nmin_ssim = 0.9\n"
+        "[[case]]\nname = \"a-svg\"\ncommand = [\"{phasespace}\", \"render\", \"a.toml\", "
+        "\"-o\", \"{out}\"]\noutput = \"svg\"\nbaseline = \"a.png\"\nmin_ssim = 0.9\n"
+        "[[case]]\nname = \"a-big\"\nscene = \"a.toml\"\noutput = \"pdf\"\ndpi = 192\n"
+        "baseline = \"a.png\"\nmin_ssim = 0.9\n"
+        "[[case]]\nname = \"not-pdf\"\ncommand = \"echo hello > {out}\"\noutput = \"pdf\"\n");
+    ASSERT_EQ(golden(run_args(s, "--update missing --filter '[a]'")).exit_code, 0);
+    const auto r = golden(run_args(s, "--filter 'a*' --filter not-pdf"));
+    EXPECT_EQ(r.exit_code, 1);
+    EXPECT_THAT(r.out, HasSubstr("PASS    a-pdf: within tolerance"));
+    EXPECT_THAT(r.out, HasSubstr("PASS    a-svg: within tolerance"));
+    EXPECT_THAT(r.out, HasSubstr("FAIL    a-big:"));
+    EXPECT_THAT(r.out, HasSubstr("FAIL    a-big: size 320x240, baseline 160x120"));
+    EXPECT_THAT(r.out,
+                HasSubstr("FAIL    not-pdf: no image: pdftocairo could not rasterise the pdf"));
+    EXPECT_FALSE(fs::exists(s.dir / "not-pdf.png"));
+}
+
 TEST(GoldenCli, ACommandThatFailsOrWritesNoPngIsAClearFailingCase) {
     const Suite s = make_suite(
         "command-fails",
