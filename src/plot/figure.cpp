@@ -547,6 +547,9 @@ Corner legend_corner(const Panel& p, const PanelGeometry& g, const Rect& r, vec2
     return corner;
 }
 
+/// The most of a plot rectangle's height a legend below it may take.
+constexpr float kLegendMostBelow = 0.35f;
+
 /// A legend's shape: its entries in `columns` columns of `column_w` px, filled row by row.
 struct LegendShape {
     int columns = 1;
@@ -903,8 +906,12 @@ std::pair<std::vector<Cell>, FigureLayout> full_layout(const Figure& f, const Th
     const std::size_t n = f.panels.size();
     const LegendRoom first = legend_room(f, t, font, cs, out);
     std::vector<float> room(n, 0.0f);
+    // not where the legend would take more than kLegendMostBelow of the plot's height (a small
+    // figure): it stays inside
     for (std::size_t i = 0; i < n; ++i)
-        if (first.share[i] > kLegendInsideShare) room[i] = first.below[i];
+        if (first.share[i] > kLegendInsideShare &&
+            first.below[i] <= kLegendMostBelow * cs[i].plot.h())
+            room[i] = first.below[i];
     if (std::all_of(room.begin(), room.end(), [](float w) { return w == 0; })) return {cs, out};
     cs = cells(f, t, width, height, room);
     out = layout_in_cells(f, t, cs);

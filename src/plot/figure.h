@@ -100,7 +100,8 @@ struct DensityGrid {
 enum class Corner { top_right, top_left, bottom_right, bottom_left };
 
 /// The most of a panel's data (curve length in 2 px samples, and markers, inside the plot
-/// rectangle) a legend inside the axes may hide; beyond it a moving legend goes outside.
+/// rectangle) a legend inside the axes may hide; beyond it a moving legend goes below the axes
+/// (unless it would take more than 35 % of the plot's height there: a small figure).
 inline constexpr double kLegendInsideShare = 0.01;
 
 struct Panel {

@@ -248,18 +248,21 @@ def case_errors():
 
 def case_font_not_embeddable():
     """A font the layout reads (stb_truetype) but FreeType cannot load for cairo to embed (its
-    'maxp' table renamed): the PNG renders, the PDF and SVG end with exit 3, one line, no file."""
+    'head' table's directory length cut below the 54 bytes FreeType requires; stb_truetype reads
+    the table by its offset): the PNG renders, the PDF and SVG end with exit 3, one line, no
+    file."""
     import struct
     data = bytearray((pathlib.Path(ARGS.source) / "assets" / "fonts" / "DejaVuSans.ttf").read_bytes())
     tables = struct.unpack(">H", data[4:6])[0]
-    renamed = 0
+    cut = 0
     for i in range(tables):
         at = 12 + 16 * i
-        if data[at:at + 4] == b"maxp":
-            data[at:at + 4] = b"xaxp"
-            renamed += 1
-    check(renamed == 1, "DejaVuSans.ttf has no maxp table")
-    font = TMP / "no-maxp.ttf"
+        if data[at:at + 4] == b"head":
+            check(struct.unpack(">I", data[at + 12:at + 16])[0] == 54, "head is not 54 bytes")
+            data[at + 12:at + 16] = struct.pack(">I", 32)
+            cut += 1
+    check(cut == 1, "DejaVuSans.ttf has no head table")
+    font = TMP / "short-head.ttf"
     font.write_bytes(bytes(data))
     s = scene("phase-plane.toml")
     phasespace("render", s, "--font", font, "-o", TMP / "fig.png")

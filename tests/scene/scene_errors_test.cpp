@@ -186,8 +186,8 @@ TEST(SceneErrors, SchemesAreCheckedByTheRegistry) {
 TEST(SceneErrors, OverlaysMustFitThePanelAndEnsemble) {
     EXPECT_EQ(error_of("[[panel]]\noverlays = [\"exact\", \"halo\"]\n"),
               "x.toml:2:22: panel[0].overlays[1]: expected one of \"exact\", \"modified-ellipse\", "
-              "\"start-end\", \"arrows\", \"flow-field\", \"area\", \"divergence\" or "
-              "\"energy-sketch\", got \"halo\"");
+              "\"start-end\", \"arrows\", \"flow-field\", \"area\", \"divergence\", "
+              "\"energy-sketch\" or \"final-states\", got \"halo\"");
     EXPECT_EQ(error_of("[[panel]]\noverlays = [\"area\"]\n"),
               "x.toml:2:13: panel[0].overlays[0]: \"area\" needs a ring or disk ensemble "
               "(initial.kind = \"ring\" or \"disk\")");
