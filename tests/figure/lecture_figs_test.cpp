@@ -579,9 +579,18 @@ TEST_F(PartBFigures, ModifiedEnergyIsDashedOverRk4sLineAtOne) {
     const plot::Color rk4 = figure::scheme_color("rk4");
     const int y1 = static_cast<int>(g.to_pixel({0, 1.0}).y);
     int columns = 0, dash_columns = 0, rk4_columns = 0;
-    // the second half of the run: away from the legend (top left) and the start
-    for (int x = static_cast<int>(0.5f * (g.min.x + g.max.x)); x < static_cast<int>(g.max.x) - 4;
-         ++x) {
+    // the columns where the legend's box (whichever corner it is in) covers the line at E = 1
+    const auto under_legend = [&](int x) {
+        for (const plot::LaidText& t : r.layout.texts)
+            if (t.kind == plot::LaidText::Kind::legend && t.panel == 1 && t.text.empty() &&
+                x >= t.box.min.x - 1 && x <= t.box.max.x + 1 && y1 + 3 >= t.box.min.y &&
+                y1 - 3 <= t.box.max.y)
+                return true;
+        return false;
+    };
+    // the run but its start (where Heun and symplectic Euler are still near 1), off the legend
+    for (int x = static_cast<int>(g.min.x) + 30; x < static_cast<int>(g.max.x) - 4; ++x) {
+        if (under_legend(x)) continue;
         ++columns;
         bool dash = false, line = false;
         for (int y = y1 - 2; y <= y1 + 2; ++y) {
@@ -590,7 +599,7 @@ TEST_F(PartBFigures, ModifiedEnergyIsDashedOverRk4sLineAtOne) {
         }
         dash_columns += dash, rk4_columns += line;
     }
-    ASSERT_GT(columns, 100);
+    ASSERT_GT(columns, 200);
     // a dash of 6 px and a gap of 5: about half the columns show each
     EXPECT_GT(dash_columns, columns / 4) << dash_columns << " of " << columns;
     EXPECT_GT(rk4_columns, columns / 4) << rk4_columns << " of " << columns;
