@@ -14,6 +14,7 @@
 #include <iterator>
 #include <memory>
 #include <optional>
+#include <span>
 #include <sstream>
 
 #include "animation/animate.h"
@@ -23,18 +24,19 @@
 #include "core/bounded_read.h"
 #include "core/error.h"
 #include "core/format.h"
-#include "core/process.h"
 #include "core/stop.h"
 #include "figure/render.h"
 #include "figure/scene_figure.h"
 #include "golden/approve.h"
 #include "golden/baselines.h"
+#include "golden/command_case.h"
 #include "golden/merge.h"
 #include "golden/report.h"
 #include "golden/run.h"
-#include "io/gif_read.h"
+#include "io/atomic_file.h"
 #include "io/png.h"
 #include "render/canvas.h"
+#include "render/vector.h"
 #include "server/review.h"
 
 namespace phasespace::app {
@@ -69,73 +71,11 @@ golden::Fingerprint current_fingerprint(render::Backend backend) {
     return f;
 }
 
-/// A private temporary folder, removed with everything in it on destruction.
-class TempDir {
-  public:
-    TempDir() {
-        std::string pattern = (fs::temp_directory_path() / "phasespace-golden-XXXXXX").string();
-        if (!::mkdtemp(pattern.data())) {
-            throw WriteError("cannot create a temporary folder in " +
-                             fs::temp_directory_path().string());
-        }
-        path_ = pattern;
-    }
-    ~TempDir() {
-        std::error_code ec;
-        fs::remove_all(path_, ec);
-    }
-    TempDir(const TempDir&) = delete;
-    TempDir& operator=(const TempDir&) = delete;
-    const fs::path& path() const { return path_; }
-
-  private:
-    fs::path path_;
-};
-
-std::string shell_quote(const std::string& s) {
-    std::string out = "'";
-    for (const char c : s) {
-        if (c == '\'') {
-            out += "'\\''";
-        } else {
-            out += c;
-        }
-    }
-    return out + "'";
-}
-
-std::string replace_all(std::string s, const std::string& from, const std::string& to) {
-    for (std::size_t at = s.find(from); at != std::string::npos;
-         at = s.find(from, at + to.size())) {
-        s.replace(at, from.size(), to);
-    }
-    return s;
-}
-
-/// The last 64 KiB of a command's log: a command may print gigabytes, the report needs lines.
-std::string read_text(const fs::path& p) { return read_tail(p, std::size_t{64} << 10); }
-
-/// The last `lines` non-empty lines of a command's stderr, each on its own "  stderr: " line.
-std::string tail_lines(const std::string& text, std::size_t lines) {
-    std::vector<std::string> all;
-    std::size_t start = 0;
-    while (start < text.size()) {
-        std::size_t end = text.find('\n', start);
-        if (end == std::string::npos) end = text.size();
-        if (end > start) all.push_back(text.substr(start, end - start));
-        start = end + 1;
-    }
-    std::string out;
-    for (std::size_t i = all.size() > lines ? all.size() - lines : 0; i < all.size(); ++i) {
-        out += "\n  stderr: " + all[i];
-    }
-    return out;
-}
-
 /// Makes case images: scenes rendered in-process with one SceneRenderer (with the --font and
 /// --shader-dir overrides), commands run in the manifest's folder with {out} (and {phasespace})
 /// replaced. A command is the manifest's own command line, so it names its own --font; a
-/// --shader-dir reaches it as $PHASESPACE_SHADER_DIR.
+/// --shader-dir reaches it as $PHASESPACE_SHADER_DIR. A PDF or SVG case's file is rasterised
+/// into the PNG compared (pdftocairo, rsvg-convert at the case's dpi).
 class CaseImages {
   public:
     /// Loads the --font now: one that cannot be read is the run's error, not every case's.
@@ -143,18 +83,32 @@ class CaseImages {
                const fs::path& manifest_dir, std::vector<std::string> budget_sets)
         : renderer_(backend, overrides),
           budget_sets_(std::move(budget_sets)),
-          shader_dir_(overrides.shader_dir.empty() ? fs::path()
-                                                   : fs::absolute(overrides.shader_dir)),
-          dir_(manifest_dir.empty() ? fs::path(".") : manifest_dir) {}
+          commands_(manifest_dir, overrides.shader_dir) {}
 
     std::vector<std::byte> operator()(const golden::Case& c) {
-        return c.kind == golden::CaseKind::scene ? scene_image(c) : command_image(c);
+        return c.kind == golden::CaseKind::scene ? scene_image(c) : commands_.image(c, g_stop);
     }
 
   private:
     std::vector<std::byte> scene_image(const golden::Case& c) {
         std::vector<std::string> sets = c.sets;
         sets.insert(sets.end(), budget_sets_.begin(), budget_sets_.end());
+        if (!c.frame && c.output != golden::Output::png) {
+            const scene::Scene s = scene::load_scene(c.scene, sets);
+            const scene::Format format =
+                c.output == golden::Output::pdf ? scene::Format::pdf : scene::Format::svg;
+            render::VectorDocument document(figure::vector_params(format));
+            renderer_.render_page(s, figure::simulate_scene(s), document);
+            const std::string bytes = document.finish();
+            const fs::path file = commands_.scratch(
+                c.name + "." + std::string(golden::kOutputNames.name_of(c.output)));
+            io::write_file_atomic(file,
+                                  std::as_bytes(std::span<const char>(bytes.data(), bytes.size())));
+            std::vector<std::byte> png = commands_.rasterise(c, file, g_stop);
+            std::error_code ec;
+            fs::remove(file, ec);
+            return png;
+        }
         if (!c.frame) return io::encode_png(renderer_.render(scene::load_scene(c.scene, sets)));
         const scene::Scene s = animation::animation_scene(scene::load_scene(c.scene, sets));
         const animation::FramePlan plan = animation::plan_frames(s);
@@ -168,94 +122,9 @@ class CaseImages {
             renderer_.render(s, figure::runs_until(s, runs, plan.time(*c.frame - 1))));
     }
 
-    std::vector<std::byte> command_image(const golden::Case& c) {
-        if (!temp_) temp_ = std::make_unique<TempDir>();
-        // an animation case's command writes a GIF: {out} ends in .gif for tools that go by it
-        const fs::path out = temp_->path() / (c.name + (c.animation() ? ".gif" : ".png"));
-        const fs::path log = temp_->path() / (c.name + ".stderr");
-        std::error_code ec;
-        fs::remove(out, ec);
-        const std::string self = fs::read_symlink("/proc/self/exe", ec).string();
-        std::vector<std::string> argv;
-        if (!c.shell.empty()) {
-            std::string line = replace_all(c.shell, "{out}", shell_quote(out.string()));
-            line = replace_all(line, "{phasespace}", shell_quote(self));
-            argv = {"/bin/sh", "-c", line};
-        } else {
-            for (const std::string& a : c.argv) {
-                argv.push_back(
-                    replace_all(replace_all(a, "{out}", out.string()), "{phasespace}", self));
-            }
-        }
-        // Its own process group, so that a timeout or a stop ends the whole tree; stdin from
-        // /dev/null, stdout and stderr to the log, in the manifest's folder.
-        core::SpawnOptions spawn;
-        spawn.argv = argv;
-        spawn.working_dir = dir_.string();
-        spawn.stdout_path = log.string();
-        spawn.stderr_to_stdout = true;
-        spawn.own_process_group = true;
-        spawn.environment = child_environment();
-        core::Child child(spawn);
-        const core::ChildExit exit = child.wait(c.timeout, g_stop);
-        if (exit.how == core::ChildExit::How::stopped) {
-            fs::remove(out, ec);
-            throw core::Interrupted(g_stop.signal(), "the report was not written");
-        }
-        const bool timed_out = exit.how == core::ChildExit::How::timed_out;
-        const std::string stderr_tail = tail_lines(read_text(log), 8);
-        if (timed_out) {
-            throw Error("the command timed out after " + format_number(c.timeout) +
-                        " s and was killed" + stderr_tail);
-        }
-        if (exit.how == core::ChildExit::How::signaled) {
-            throw Error("the command was killed by signal " + std::to_string(exit.code) +
-                        stderr_tail);
-        }
-        if (exit.code != 0) {
-            throw Error("the command exited with status " + std::to_string(exit.code) +
-                        stderr_tail);
-        }
-        if (!fs::is_regular_file(out)) {
-            throw Error("the command exited with status 0 but wrote no file at {out}" +
-                        stderr_tail);
-        }
-        std::vector<std::byte> bytes;
-        try {
-            if (c.animation()) {
-                bytes = io::read_gif_bytes(out);
-                fs::remove(out, ec);
-                (void)io::decode_gif(bytes, "{out}");
-            } else {
-                bytes = io::read_png_bytes(out, "{out}");
-                fs::remove(out, ec);
-                (void)io::decode_png(bytes, "{out}");
-            }
-        } catch (const Error& e) {
-            fs::remove(out, ec);
-            throw Error(std::string("the command's output is not a ") +
-                        (c.animation() ? "GIF: " : "PNG: ") + e.what() + stderr_tail);
-        }
-        return bytes;
-    }
-
-    /// This process's environment, with PHASESPACE_SHADER_DIR set to the --shader-dir if given
-    /// (core::Child passes it to posix_spawn).
-    std::vector<std::string> child_environment() const {
-        std::vector<std::string> out;
-        const std::string key = "PHASESPACE_SHADER_DIR=";
-        for (char** e = environ; *e != nullptr; ++e) {
-            if (shader_dir_.empty() || !std::string_view(*e).starts_with(key)) out.emplace_back(*e);
-        }
-        if (!shader_dir_.empty()) out.push_back(key + shader_dir_.string());
-        return out;
-    }
-
     figure::SceneRenderer renderer_;
     std::vector<std::string> budget_sets_;  ///< --budget, as sim.*_budget overrides
-    fs::path shader_dir_;                   ///< absolute: the commands run in the manifest's folder
-    fs::path dir_;
-    std::unique_ptr<TempDir> temp_;
+    golden::CommandCases commands_;
 };
 
 struct GoldenCli {

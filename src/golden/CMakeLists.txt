@@ -3,6 +3,7 @@
 add_library(phasespace_golden STATIC
   approve.cpp
   baselines.cpp
+  command_case.cpp
   fingerprint.cpp
   manifest.cpp
   merge.cpp

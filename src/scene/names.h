@@ -49,6 +49,7 @@ inline constexpr auto kOverlayNames = name_table<Overlay>({
     {Overlay::separatrices, "separatrices"},
     {Overlay::reference, "reference"},
     {Overlay::poincare, "poincare"},
+    {Overlay::final_states, "final-states"},
 });
 
 inline constexpr auto kDrawNames = name_table<Draw>({

@@ -211,6 +211,11 @@ std::vector<Overlay> read_overlays(const Reader& r, const Table& t, const toml::
                        kind_text(kind));
         }
         check_portrait_overlay(r, (*a)[i], k, o, kind, scene);
+        if (o == Overlay::final_states && kind != PanelKind::phase) {
+            r.fail(
+                (*a)[i], k,
+                "\"final-states\" is only drawn on phase panels, not on kind = " + kind_text(kind));
+        }
         if (std::find(out.begin(), out.end(), o) != out.end()) {
             r.fail((*a)[i], k,
                    "overlay \"" + std::string(kOverlayNames.name_of(o)) + "\" is listed twice");

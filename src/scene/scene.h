@@ -124,6 +124,7 @@ enum class Overlay {
     separatrices,  ///< the energy level through each saddle (a force of q alone)
     reference,     ///< RK4 refined until halving Delta t changes nothing visible
     poincare,      ///< the state once per drive period, as dots (a driven force)
+    final_states,  ///< phase panels: a dot at every spring's last state (dephasing)
 };
 
 /// How a panel draws a run's samples: joined by lines, as markers (iterates), or both.

@@ -219,7 +219,7 @@ TEST(SceneErrors, OverlaysMustFitThePanelAndEnsemble) {
               "x.toml:2:22: panel[0].overlays[1]: expected one of \"exact\", \"modified-ellipse\", "
               "\"start-end\", \"arrows\", \"flow-field\", \"area\", \"divergence\", "
               "\"energy-sketch\", \"equilibria\", \"nullclines\", \"streamlines\", \"levels\", "
-              "\"separatrices\", \"reference\" or \"poincare\", got \"halo\"");
+              "\"separatrices\", \"reference\", \"poincare\" or \"final-states\", got \"halo\"");
     EXPECT_EQ(error_of("[[panel]]\noverlays = [\"area\"]\n"),
               "x.toml:2:13: panel[0].overlays[0]: \"area\" needs a ring or disk ensemble "
               "(initial.kind = \"ring\" or \"disk\")");

@@ -1,0 +1,213 @@
+#include "golden/command_case.h"
+
+#include <stdlib.h>
+#include <unistd.h>
+
+#include <string_view>
+#include <system_error>
+
+#include "core/bounded_read.h"
+#include "core/error.h"
+#include "core/format.h"
+#include "core/process.h"
+#include "io/gif_read.h"
+#include "io/png.h"
+
+extern char** environ;
+
+namespace phasespace::golden {
+namespace fs = std::filesystem;
+
+/// A private temporary folder, removed with everything in it on destruction.
+class CommandCases::TempDir {
+  public:
+    TempDir() {
+        std::string pattern = (fs::temp_directory_path() / "phasespace-golden-XXXXXX").string();
+        if (!::mkdtemp(pattern.data())) {
+            throw WriteError("cannot create a temporary folder in " +
+                             fs::temp_directory_path().string());
+        }
+        path_ = pattern;
+    }
+    ~TempDir() {
+        std::error_code ec;
+        fs::remove_all(path_, ec);
+    }
+    TempDir(const TempDir&) = delete;
+    TempDir& operator=(const TempDir&) = delete;
+    const fs::path& path() const { return path_; }
+
+  private:
+    fs::path path_;
+};
+
+namespace {
+
+std::string shell_quote(const std::string& s) {
+    std::string out = "'";
+    for (const char c : s) {
+        if (c == '\'') {
+            out += "'\\''";
+        } else {
+            out += c;
+        }
+    }
+    return out + "'";
+}
+
+std::string replace_all(std::string s, const std::string& from, const std::string& to) {
+    for (std::size_t at = s.find(from); at != std::string::npos;
+         at = s.find(from, at + to.size())) {
+        s.replace(at, from.size(), to);
+    }
+    return s;
+}
+
+/// The last `lines` non-empty lines of the last 64 KiB of a command's log (a command may print
+/// gigabytes, the report needs lines), each on its own "  stderr: " line.
+std::string log_tail(const fs::path& log, std::size_t lines) {
+    const std::string text = read_tail(log, std::size_t{64} << 10);
+    std::vector<std::string> all;
+    std::size_t start = 0;
+    while (start < text.size()) {
+        std::size_t end = text.find('\n', start);
+        if (end == std::string::npos) end = text.size();
+        if (end > start) all.push_back(text.substr(start, end - start));
+        start = end + 1;
+    }
+    std::string out;
+    for (std::size_t i = all.size() > lines ? all.size() - lines : 0; i < all.size(); ++i) {
+        out += "\n  stderr: " + all[i];
+    }
+    return out;
+}
+
+}  // namespace
+
+CommandCases::CommandCases(fs::path manifest_dir, fs::path shader_dir)
+    : dir_(manifest_dir.empty() ? fs::path(".") : std::move(manifest_dir)),
+      shader_dir_(shader_dir.empty() ? fs::path() : fs::absolute(shader_dir)) {}
+
+CommandCases::~CommandCases() = default;
+
+fs::path CommandCases::scratch(const std::string& name) {
+    if (!temp_) temp_ = std::make_unique<TempDir>();
+    return temp_->path() / name;
+}
+
+std::vector<std::byte> CommandCases::image(const Case& c, const core::StopToken& stop) {
+    // {out} ends in the extension of what the command is to write, for tools that go by it: an
+    // animation case's GIF, or the case's output (png, pdf, svg)
+    const fs::path out = scratch(
+        c.name + (c.animation() ? std::string(".gif")
+                                : std::string(".") + std::string(kOutputNames.name_of(c.output))));
+    const fs::path log = scratch(c.name + ".stderr");
+    std::error_code ec;
+    fs::remove(out, ec);
+    const std::string self = fs::read_symlink("/proc/self/exe", ec).string();
+    std::vector<std::string> argv;
+    if (!c.shell.empty()) {
+        std::string line = replace_all(c.shell, "{out}", shell_quote(out.string()));
+        line = replace_all(line, "{phasespace}", shell_quote(self));
+        argv = {"/bin/sh", "-c", line};
+    } else {
+        for (const std::string& a : c.argv) {
+            argv.push_back(
+                replace_all(replace_all(a, "{out}", out.string()), "{phasespace}", self));
+        }
+    }
+    core::SpawnOptions spawn;
+    spawn.argv = argv;
+    spawn.working_dir = dir_.string();
+    spawn.stdout_path = log.string();
+    spawn.stderr_to_stdout = true;
+    spawn.own_process_group = true;
+    spawn.environment = child_environment();
+    core::Child child(spawn);
+    const core::ChildExit exit = child.wait(c.timeout, stop);
+    if (exit.how == core::ChildExit::How::stopped) {
+        fs::remove(out, ec);
+        throw core::Interrupted(stop.signal(), "the report was not written");
+    }
+    const std::string stderr_tail = log_tail(log, 8);
+    if (exit.how == core::ChildExit::How::timed_out) {
+        throw Error("the command timed out after " + format_number(c.timeout) +
+                    " s and was killed" + stderr_tail);
+    }
+    if (exit.how == core::ChildExit::How::signaled) {
+        throw Error("the command was killed by signal " + std::to_string(exit.code) + stderr_tail);
+    }
+    if (exit.code != 0) {
+        throw Error("the command exited with status " + std::to_string(exit.code) + stderr_tail);
+    }
+    if (!fs::is_regular_file(out)) {
+        throw Error("the command exited with status 0 but wrote no file at {out}" + stderr_tail);
+    }
+    if (c.output != Output::png) {
+        std::vector<std::byte> png = rasterise(c, out, stop);
+        fs::remove(out, ec);
+        return png;
+    }
+    std::vector<std::byte> bytes;
+    try {
+        if (c.animation()) {
+            bytes = io::read_gif_bytes(out);
+            fs::remove(out, ec);
+            (void)io::decode_gif(bytes, "{out}");
+        } else {
+            bytes = io::read_png_bytes(out, "{out}");
+            fs::remove(out, ec);
+            (void)io::decode_png(bytes, "{out}");
+        }
+    } catch (const Error& e) {
+        fs::remove(out, ec);
+        throw Error(std::string("the command's output is not a ") +
+                    (c.animation() ? "GIF: " : "PNG: ") + e.what() + stderr_tail);
+    }
+    return bytes;
+}
+
+std::vector<std::byte> CommandCases::rasterise(const Case& c, const fs::path& in,
+                                               const core::StopToken& stop) {
+    const fs::path out = scratch(c.name + ".raster.png");
+    const fs::path log = scratch(c.name + ".raster.stderr");
+    std::error_code ec;
+    fs::remove(out, ec);
+    const std::string dpi = format_number(c.dpi);
+    core::SpawnOptions spawn;
+    if (c.output == Output::pdf) {
+        // pdftocairo appends ".png" to the name it is given
+        const fs::path stem = out.parent_path() / out.stem();
+        spawn.argv = {"pdftocairo", "-png", "-singlefile", "-r", dpi, in.string(), stem.string()};
+    } else {
+        spawn.argv = {"rsvg-convert", "--dpi-x", dpi,        "--dpi-y",    dpi,
+                      "--format",     "png",     "--output", out.string(), in.string()};
+    }
+    spawn.stdout_path = log.string();
+    spawn.stderr_to_stdout = true;
+    spawn.own_process_group = true;
+    const std::string tool = spawn.argv[0];
+    core::Child child(spawn);
+    const core::ChildExit exit = child.wait(c.timeout, stop);
+    if (exit.how == core::ChildExit::How::stopped)
+        throw core::Interrupted(stop.signal(), "the report was not written");
+    if (exit.how != core::ChildExit::How::exited || exit.code != 0 || !fs::is_regular_file(out))
+        throw Error(tool + " could not rasterise the " +
+                    std::string(kOutputNames.name_of(c.output)) + " (" + exit.describe() + ")" +
+                    log_tail(log, 8));
+    std::vector<std::byte> bytes = io::read_png_bytes(out, tool + "'s PNG");
+    fs::remove(out, ec);
+    return bytes;
+}
+
+std::vector<std::string> CommandCases::child_environment() const {
+    std::vector<std::string> out;
+    const std::string key = "PHASESPACE_SHADER_DIR=";
+    for (char** e = environ; *e != nullptr; ++e) {
+        if (shader_dir_.empty() || !std::string_view(*e).starts_with(key)) out.emplace_back(*e);
+    }
+    if (!shader_dir_.empty()) out.push_back(key + shader_dir_.string());
+    return out;
+}
+
+}  // namespace phasespace::golden
