@@ -1,7 +1,8 @@
 // The page of `phasespace serve`: builds the controls from the scene the server reports, sends
 // each change with a render request and shows the PNG it returns. One request at a time per
 // page: changes made while one is in flight are merged, so only the newest value of a dragged
-// slider is rendered. window.phasespace exposes what the browser test reads.
+// slider is rendered. The time scrubber asks for one animation frame the same way; play opens
+// a Server-Sent Events stream of frames. window.phasespace exposes what the browser test reads.
 // (A module: its names stay out of window's, which has a status and an open of its own.)
 
 const $ = (id) => document.getElementById(id);
@@ -10,9 +11,12 @@ const state = {
   pending: null,       // {text?, set: {KEY: VALUE}} not yet sent
   pendingSince: 0,     // performance.now() of the newest change in pending
   schemes: [], themes: [], controls: null, objectUrl: '',
-  play: null,          // {t, end} while playing
+  pendingFrame: null,  // the scrubber's frame not yet asked for
+  play: null,          // the EventSource while playing
+  ffmpeg: false, forces: [], text: '',
 };
-window.phasespace = { latencies: [], timings: [], shownSeq: 0, error: '', renders: 0, idle: false };
+window.phasespace = { latencies: [], timings: [], shownSeq: 0, error: '', renders: 0, idle: false,
+                      frame: -1, frames: [], playing: false, played: null };
 
 async function api(path, body) {
   const init = body === undefined ? {} :
@@ -63,20 +67,23 @@ function figureSize() {
   }
   const box = $('figure');
   const c = state.controls;
+  const paneHeight = box.clientHeight - $('scrubber').offsetHeight;
   if (c && c.width > 0 && c.height > 0) {
     // the scene's own layout (its width and height in logical px) scaled to the pane, so that
     // titles and labels keep the room the scene gives them
-    const f = Math.min(box.clientWidth / c.width, box.clientHeight / c.height);
+    const f = Math.min(box.clientWidth / c.width, paneHeight / c.height);
     const scale = Math.max(0.25, Math.floor(f * 1000) / 1000);  // figure.scale >= 0.25
     return { width: c.width, height: c.height, scale,
              cssWidth: Math.round(c.width * scale), cssHeight: Math.round(c.height * scale) };
   }
   return { width: Math.max(160, Math.floor(box.clientWidth)),
-           height: Math.max(120, Math.floor(box.clientHeight)) };
+           height: Math.max(120, Math.floor(paneHeight)) };
 }
 
 // Queues a change ({text} or {set: {KEY: VALUE}}) and renders the newest state.
 function change(delta) {
+  if (state.play) stopPlay();
+  state.pendingFrame = null;
   const p = state.pending || { set: {} };
   if (delta.text !== undefined) { p.text = delta.text; p.set = {}; }
   Object.assign(p.set, delta.set || {});
@@ -85,9 +92,59 @@ function change(delta) {
   pump();
 }
 
+// Shows the PNG `blob` (at the CSS size `size`, when given); resolves once it is decoded.
+async function show(blob, size) {
+  const url = URL.createObjectURL(blob);
+  const img = $('image');
+  img.src = url;
+  await img.decode();
+  if (size) {
+    img.style.width = (size.cssWidth || size.width) + 'px';
+    img.style.height = (size.cssHeight || size.height) + 'px';
+  }
+  if (state.objectUrl) URL.revokeObjectURL(state.objectUrl);
+  state.objectUrl = url;
+}
+
+// The scrubber at frame k, time t [s].
+function scrubTo(k, t) {
+  $('scrub').value = k;
+  $('scrub-time').textContent = `${fmt(t)} s`;
+  window.phasespace.frame = k;
+}
+
+async function pumpFrame() {
+  const k = state.pendingFrame;
+  state.pendingFrame = null;
+  state.inFlight = true;
+  const seq = ++state.seq;
+  try {
+    const res = await fetch(`/api/frame?client=${state.client}&seq=${seq}&frame=${k}`);
+    if (res.ok) {
+      await show(await res.blob());
+      scrubTo(k, Number(res.headers.get('X-Phasespace-Time')));
+      window.phasespace.shownSeq = seq;
+      showError('');
+    } else {
+      const j = await res.json().catch(() => ({ error: `HTTP ${res.status}` }));
+      if (!j.stale) showError(j.error || `HTTP ${res.status}`);
+    }
+  } catch (e) {
+    showError(String(e));
+  } finally {
+    state.inFlight = false;
+  }
+  pump();
+}
+
 async function pump() {
-  window.phasespace.idle = !state.inFlight && !state.pending && state.client !== 0;
-  if (state.inFlight || !state.pending || !state.client) return;
+  window.phasespace.idle = !state.inFlight && !state.pending && state.pendingFrame === null &&
+                           state.client !== 0;
+  if (state.inFlight || !state.client) return;
+  if (!state.pending) {
+    if (state.pendingFrame !== null) pumpFrame();
+    return;
+  }
   window.phasespace.idle = false;
   const p = state.pending;
   const since = state.pendingSince;
@@ -102,15 +159,8 @@ async function pump() {
   try {
     const res = await api('/api/render', body);
     if (res.ok) {
-      const blob = await res.blob();
-      const url = URL.createObjectURL(blob);
+      await show(await res.blob(), size);
       const img = $('image');
-      img.src = url;
-      await img.decode();
-      img.style.width = (size.cssWidth || size.width) + 'px';
-      img.style.height = (size.cssHeight || size.height) + 'px';
-      if (state.objectUrl) URL.revokeObjectURL(state.objectUrl);
-      state.objectUrl = url;
       const ms = performance.now() - since;
       state.shownSeq = seq;
       window.phasespace.shownSeq = seq;
@@ -122,8 +172,9 @@ async function pump() {
       status(`${img.naturalWidth}×${img.naturalHeight} in ${ms.toFixed(0)} ms` +
              (timing.render !== undefined ? ` (render ${timing.render.toFixed(0)}, PNG ${timing.encode.toFixed(0)} ms)` : ''));
       showError('');
-      if (p.text !== undefined) await refreshControls();
-      if (state.play) setTimeout(playStep, 0);
+      if (p.text !== undefined || p.set['model.force'] !== undefined) await refreshControls();
+      else if (Object.keys(p.set).length) refreshText();
+      resetScrubber();
     } else {
       const j = await res.json().catch(() => ({ error: `HTTP ${res.status}` }));
       if (!j.stale) {
@@ -139,18 +190,59 @@ async function pump() {
   pump();
 }
 
-// Play: the run grows from 0 to the duration it had, one render after the other (each frame
-// is requested when the previous one is on screen, so the rate is what the server renders).
-function playStep() {
-  const p = state.play;
-  if (!p) return;
-  p.t = Math.min(p.end, p.t + p.end / 90);
-  if (p.t >= p.end) stopPlay();
-  change({ set: { 'sim.duration': Number(p.t.toPrecision(6)) } });
+// The scrubber over the animation's frames of the figure on screen, at its end (the still).
+function resetScrubber() {
+  const a = state.controls && state.controls.animation;
+  if (!a) return;
+  $('scrub').max = Math.max(0, a.frames - 1);
+  scrubTo(Math.max(0, a.frames - 1), Math.min(a.run_end, (a.frames - 1) * a.time_scale / a.fps));
+  window.phasespace.frame = -1;  // the still, not a frame
+}
+
+// Play: the server pushes the animation's frames (Server-Sent Events) from the scrubber's
+// frame (from 0 at its end) at the animation's fps, skipping frames it cannot render in time.
+function startPlay() {
+  if (!state.client || state.play) return;
+  const a = state.controls.animation;
+  const at = Number($('scrub').value);
+  const from = at >= a.frames - 1 ? 0 : at;
+  const es = new EventSource(`/api/play?client=${state.client}&from=${from}`);
+  state.play = es;
+  window.phasespace.playing = true;
+  window.phasespace.frames = [];
+  window.phasespace.played = null;
+  $('play').textContent = '❚❚ pause';
+  let showing = Promise.resolve();
+  es.addEventListener('frame', (ev) => {
+    const f = JSON.parse(ev.data);
+    const bytes = Uint8Array.from(atob(f.png), (ch) => ch.charCodeAt(0));
+    window.phasespace.frames.push({ frame: f.frame, dropped: f.dropped, bytes: bytes.length });
+    showing = showing.then(async () => {
+      if (state.play !== es) return;
+      await show(new Blob([bytes], { type: 'image/png' }));
+      scrubTo(f.frame, f.t);
+      status(`frame ${f.frame + 1} / ${f.frames}` + (f.dropped ? ` (${f.dropped} dropped)` : ''));
+    });
+  });
+  es.addEventListener('end', (ev) => {
+    const end = JSON.parse(ev.data);
+    showing.then(() => {
+      window.phasespace.played = end;
+      if (state.play === es) stopPlay();
+    });
+  });
+  es.addEventListener('failure', (ev) => {
+    showError(JSON.parse(ev.data).error);
+    stopPlay();
+  });
+  // a lost connection: no reconnection (it would start the animation again)
+  es.onerror = () => { if (state.play === es) stopPlay(); };
 }
 
 function stopPlay() {
+  if (state.play) state.play.close();
   state.play = null;
+  window.phasespace.playing = false;
   $('play').textContent = '▶ play';
 }
 
@@ -202,6 +294,25 @@ function buildControls(c) {
   const [v0, v1] = around(c.v0, 1);
   box.append(slider('initial.v0', 'v0 [m/s]', c.v0, v0, v1, false));
   box.append(slider('sim.duration', 'duration [s]', c.duration, c.duration / 20, c.duration * 4, true));
+  const forceRow = document.createElement('label');
+  forceRow.className = 'control';
+  const force = document.createElement('select');
+  force.id = 'control-model.force';
+  const forces = state.forces.includes(c.force) ? state.forces : [...state.forces, c.force];
+  for (const f of forces) {
+    force.append(new Option(f.length > 24 ? f.slice(0, 24) + '…' : f, f, false, f === c.force));
+  }
+  // another law: its parameters start at their defaults (the old law's go)
+  force.addEventListener('change',
+    () => change({ set: { 'model.force': force.value, 'model.params': {} } }));
+  forceRow.append('force', force, document.createElement('span'));
+  box.append(forceRow);
+  for (const p of c.params) {
+    const v = p.value;
+    const a = Math.max(Math.abs(v), Math.abs(p.default)) || 1;
+    const lo = Math.min(v, p.default) < 0 ? -4 * a : 0;
+    box.append(slider('model.params.' + p.name, p.name, v, lo, 4 * a, false));
+  }
   const schemes = document.createElement('div');
   schemes.className = 'schemes';
   for (const name of state.schemes) {
@@ -238,7 +349,64 @@ function buildControls(c) {
 
 async function refreshControls() {
   const res = await api(`/api/controls?client=${state.client}`);
-  if (res.ok) buildControls((await res.json()).controls);
+  if (!res.ok) return;
+  const j = await res.json();
+  buildControls(j.controls);
+  showSets(j.sets);
+}
+
+// The editor shows the keys the controls set, written into the scene's text.
+async function refreshText() {
+  const res = await api(`/api/controls?client=${state.client}`);
+  if (res.ok) showSets((await res.json()).sets);
+}
+
+function showSets(sets) {
+  if (document.activeElement === $('text')) return;  // not while typing
+  $('text').value = withSets(state.text, sets);
+  markError(0, 0);
+}
+
+// `text` (TOML) with each KEY = VALUE of `sets` ({"model.params.beta": "2"}, TOML values)
+// written in: the key replaced in its table, else added at the table's end (the table added
+// when absent); model.params.NAME goes into the inline params table when there is one.
+function withSets(text, sets) {
+  const lines = text.split('\n');
+  const esc = (x) => x.replace(/[.*+?^${}()|[\]\\]/g, '\\$&');
+  for (const [dotted, value] of Object.entries(sets)) {
+    const dot = dotted.indexOf('.');
+    const table = dotted.slice(0, dot);
+    const key = dotted.slice(dot + 1);
+    const header = new RegExp(`^\\s*\\[\\s*${esc(table)}\\s*\\]\\s*(#.*)?$`);
+    let start = lines.findIndex((l) => header.test(l));
+    if (start < 0) { lines.push('', `[${table}]`); start = lines.length - 1; }
+    let end = start + 1;
+    while (end < lines.length && !/^\s*\[/.test(lines[end])) end++;
+    const body = lines.slice(start + 1, end);
+    if (key.startsWith('params.')) {
+      const pi = body.findIndex((l) => /^\s*params\s*=\s*\{[^#]*\}\s*(#.*)?$/.test(l));
+      if (pi >= 0) {
+        const name = key.slice(7);
+        const i = start + 1 + pi;
+        const inner = lines[i].replace(/^\s*params\s*=\s*\{/, '').replace(/\}\s*(#.*)?$/, '');
+        const items = inner.split(',').map((x) => x.trim())
+          .filter((x) => x && !new RegExp(`^${esc(name)}\\s*=`).test(x));
+        items.push(`${name} = ${value}`);
+        lines[i] = `params = { ${items.join(', ')} }`;
+        continue;
+      }
+    }
+    const at = body.findIndex((l) => new RegExp(`^\\s*${esc(key)}\\s*=`).test(l));
+    if (at >= 0) {
+      lines[start + 1 + at] = `${key} = ${value}`;
+    } else {
+      let last = end;
+      while (last > start + 1 && lines[last - 1].trim() === '') last--;
+      lines.splice(last, 0, `${key} = ${value}`);
+      end++;
+    }
+  }
+  return lines.join('\n');
 }
 
 async function open(index) {
@@ -249,11 +417,25 @@ async function open(index) {
   state.name = j.name;
   state.seq = 0;
   $('text').value = j.text;
+  state.text = j.text;
   markError(0, 0);
   $('download-png').href = `/api/png?client=${j.client}`;
   $('download-png').download = j.name + '.png';
   $('download-scene').href = `/api/scene?client=${j.client}`;
   $('download-scene').download = j.name + '.toml';
+  for (const [id, path] of [['pdf', 'vector'], ['svg', 'vector'], ['gif', 'animation'],
+                            ['mp4', 'animation']]) {
+    const a = $('download-' + id);
+    a.href = `/api/${path}?client=${j.client}&format=${id}`;
+    a.download = j.name + '.' + id;
+  }
+  if (!state.ffmpeg) {
+    const a = $('download-mp4');
+    a.removeAttribute('href');
+    a.classList.add('off');
+    a.textContent = 'MP4 (needs ffmpeg)';
+    a.title = 'the server has no ffmpeg (Debian package ffmpeg)';
+  }
   buildControls(j.controls);
   change({});
 }
@@ -266,21 +448,28 @@ async function start() {
   if (!res.ok) { showError(j.error); return; }
   state.schemes = j.schemes;
   state.themes = j.themes;
+  state.forces = j.forces;
+  state.ffmpeg = j.ffmpeg;
   j.scenes.forEach((name, i) => $('scene').append(new Option(name, i)));
   $('scene').addEventListener('change', () => open(Number($('scene').value)));
   $('size').addEventListener('change', () => change({}));
   $('play').addEventListener('click', () => {
     if (state.play) { stopPlay(); return; }
-    if (!state.controls) return;
-    state.play = { t: 0, end: state.controls.duration };
-    $('play').textContent = '❚❚ pause';
-    playStep();
+    if (state.controls) startPlay();
+  });
+  $('scrub').addEventListener('input', () => {
+    if (state.play) stopPlay();
+    state.pendingFrame = Number($('scrub').value);
+    pump();
   });
   let editTimer = 0;
   $('text').addEventListener('input', () => {
     markError(0, 0);
     clearTimeout(editTimer);
-    editTimer = setTimeout(() => change({ text: $('text').value }), 250);
+    editTimer = setTimeout(() => {
+      state.text = $('text').value;
+      change({ text: state.text });
+    }, 250);
   });
   $('text').addEventListener('scroll', () => {
     $('marks').scrollTop = $('text').scrollTop;

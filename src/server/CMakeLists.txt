@@ -25,4 +25,5 @@ add_library(phasespace_server STATIC
 )
 phasespace_include_root(phasespace_server server)
 target_link_libraries(phasespace_server PUBLIC phasespace_session phasespace_server_requests
-                      PRIVATE PkgConfig::HTTPLIB nlohmann_json::nlohmann_json phasespace_web)
+                      PRIVATE PkgConfig::HTTPLIB nlohmann_json::nlohmann_json phasespace_web
+                              phasespace_golden)

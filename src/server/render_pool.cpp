@@ -27,7 +27,22 @@ RenderPool::~RenderPool() {
 
 std::future<RenderResult> RenderPool::submit(std::uint64_t client, std::uint64_t seq,
                                              scene::Scene scene) {
-    Job job{client, seq, std::move(scene), {}};
+    return submit_task(client, seq,
+                       [s = std::move(scene)](figure::SceneRenderer& renderer, RenderResult& r) {
+                           using Clock = std::chrono::steady_clock;
+                           const auto t0 = Clock::now();
+                           const io::Image image = renderer.render(s);
+                           const auto t1 = Clock::now();
+                           r.png = io::encode_png(image);
+                           const auto t2 = Clock::now();
+                           r.render_ms = std::chrono::duration<double, std::milli>(t1 - t0).count();
+                           r.encode_ms = std::chrono::duration<double, std::milli>(t2 - t1).count();
+                       });
+}
+
+std::future<RenderResult> RenderPool::submit_task(std::uint64_t client, std::uint64_t seq,
+                                                  Task task) {
+    Job job{client, seq, std::move(task), {}};
     std::future<RenderResult> result = job.promise.get_future();
     {
         const std::lock_guard lock(mutex_);
@@ -65,21 +80,17 @@ void RenderPool::work() {
         RenderResult r;
         try {
             if (!renderer) renderer.emplace(options_.backend, options_.render);
-            using Clock = std::chrono::steady_clock;
-            const auto t0 = Clock::now();
-            const io::Image image = renderer->render(job.scene);
-            const auto t1 = Clock::now();
-            r.png = io::encode_png(image);
-            const auto t2 = Clock::now();
-            r.render_ms = std::chrono::duration<double, std::milli>(t1 - t0).count();
-            r.encode_ms = std::chrono::duration<double, std::milli>(t2 - t1).count();
+            job.task(*renderer, r);
         } catch (const InvalidInput& e) {
+            r = {};
             r.status = RenderResult::Status::invalid;
             r.error = e.what();
         } catch (const std::bad_alloc&) {
+            r = {};
             r.status = RenderResult::Status::failed;
             r.error = "out of memory";
         } catch (const std::exception& e) {
+            r = {};
             r.status = RenderResult::Status::failed;
             r.error = e.what();
             renderer.reset();  // a context that failed is made again for the next job

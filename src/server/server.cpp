@@ -2,27 +2,39 @@
 
 #include <httplib.h>
 
+#include <unistd.h>
 #include <algorithm>
+#include <atomic>
 #include <cctype>
 #include <charconv>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
+#include <fstream>
 #include <map>
 #include <mutex>
 #include <thread>
 
 #include <nlohmann/json.hpp>
 
+#include "animation/animate.h"
+#include "animation/frame_plan.h"
+#include "animation/frame_renderer.h"
+#include "animation/video.h"
 #include "core/error.h"
 #include "core/format.h"
 #include "embedded/web.h"
+#include "figure/runs.h"
+#include "golden/report.h"
 #include "io/atomic_file.h"
+#include "io/png.h"
 #include "scene/names.h"
 #include "server/render_pool.h"
 #include "server/requests.h"
 #include "session/session.h"
 #include "session/session_commands.h"
+#include "sim/force.h"
 #include "sim/registry.h"
 
 namespace phasespace::server {
@@ -39,6 +51,80 @@ struct BadRequest : InvalidInput {
     int line, column;
 };
 
+/// One play stream (Server-Sent Events): a producer thread renders the animation's frames on the
+/// pool, paced to the animation's fps (a frame whose time has passed is skipped), into a
+/// bounded queue that the HTTP thread writes out; a reader that stops reading makes the queue
+/// drop its oldest frames, never the producer or the pool wait for it.
+struct Stream {
+    struct Frame {
+        std::int64_t k = 0;
+        double t = 0;
+        std::vector<std::byte> png;
+    };
+    explicit Stream(std::size_t capacity) : queue(capacity) {}
+    ~Stream() { end(); }
+    /// Ends the stream (the page left, a newer play, the server stopping) and joins the producer.
+    void end() {
+        queue.close();
+        {
+            const std::lock_guard lock(mutex);
+            ended = true;
+        }
+        wake.notify_all();
+        const std::lock_guard lock(join_mutex);
+        if (producer.joinable()) producer.join();
+    }
+    /// Waits until `when` or the end; true when ended.
+    bool wait_until(std::chrono::steady_clock::time_point when) {
+        std::unique_lock lock(mutex);
+        return wake.wait_until(lock, when, [&] { return ended; });
+    }
+    DroppingQueue<Frame> queue;
+    std::mutex mutex;
+    std::condition_variable wake;
+    bool ended = false;
+    std::int64_t frames = 0;   ///< the animation's frame count
+    std::int64_t skipped = 0;  ///< frames the producer skipped to keep time (its thread only)
+    std::string error;         ///< the producer's failure, sent as the last event (mutex)
+    std::mutex join_mutex;
+    std::thread producer;  ///< set before the stream is published
+};
+
+/// A private temporary folder (mode 0700), removed with what it holds.
+struct TempFolder {
+    TempFolder() {
+        std::string name =
+            (std::filesystem::temp_directory_path() / "phasespace-serve-XXXXXX").string();
+        if (::mkdtemp(name.data()) == nullptr) throw Error("serve: cannot make a temporary folder");
+        path = name;
+    }
+    ~TempFolder() {
+        std::error_code ec;
+        std::filesystem::remove_all(path, ec);
+    }
+    TempFolder(const TempFolder&) = delete;
+    TempFolder& operator=(const TempFolder&) = delete;
+    std::filesystem::path path;
+};
+
+/// The bytes of the file `path` (one the server just wrote).
+std::vector<std::byte> read_bytes(const std::filesystem::path& path) {
+    std::ifstream in(path, std::ios::binary);
+    const std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+    if (!in.good() && !in.eof()) throw Error("serve: cannot read " + path.string());
+    const auto* b = reinterpret_cast<const std::byte*>(text.data());
+    return {b, b + text.size()};
+}
+
+/// Frames a play stream holds for a slow reader; more drop the oldest.
+constexpr std::size_t kStreamQueue = 2;
+/// Play streams at once (each a producer thread and an HTTP thread).
+constexpr std::size_t kMaxStreams = 8;
+/// Pool lanes (RenderPool's client key) of a client's play frames and downloads, apart from
+/// its previews so that neither replaces the other.
+constexpr std::uint64_t kStreamLane = std::uint64_t{1} << 62;
+constexpr std::uint64_t kDownloadLane = std::uint64_t{1} << 63;
+
 /// One page: the scene text it edits, the controls it set (KEY=VALUE, one per key, in the order
 /// last set), the session they make, and its last figure.
 struct Client {
@@ -51,7 +137,8 @@ struct Client {
     std::uint64_t latest_seq = 0;  ///< the newest render asked
     std::uint64_t shown_seq = 0;   ///< the render of png
     std::vector<std::byte> png;
-    std::string scene_toml;  ///< the scene file that renders png
+    std::string scene_toml;          ///< the scene file that renders png
+    std::shared_ptr<Stream> stream;  ///< the play stream, if one runs
     Clock::time_point used = Clock::now();
 };
 
@@ -91,7 +178,21 @@ json controls_of(const scene::Scene& s) {
         {"theme", std::string(scene::kThemeNames.name_of(s.figure.theme))},
         {"width", s.figure.width},
         {"height", s.figure.height},
+        {"force", s.model.force},
     };
+    json params = json::array();
+    const sim::ForcePtr law = s.model.force_law();  // none: linear
+    for (const sim::ForceParam& p : law ? law->params() : std::vector<sim::ForceParam>{}) {
+        params.push_back({{"name", p.name},
+                          {"value", s.model.param_values(p).front()},
+                          {"default", p.default_value}});
+    }
+    j["params"] = params;
+    const animation::FramePlan plan = animation::plan_frames(animation::animation_scene(s));
+    j["animation"] = {{"frames", plan.frames},
+                      {"fps", plan.fps},
+                      {"time_scale", plan.time_scale},
+                      {"run_end", plan.run_end}};
     return j;
 }
 
@@ -144,6 +245,10 @@ struct Server::Impl {
     std::mutex clients_mutex;
     std::map<std::uint64_t, std::shared_ptr<Client>> clients;
     std::uint64_t next_client = 1;
+    std::atomic<std::uint64_t> next_download = 1;
+    std::mutex streams_mutex;
+    std::vector<std::weak_ptr<Stream>> streams;  ///< to end at stop()
+    bool stopping = false;
     httplib::Server http;
     std::thread listener;
     std::once_flag stopped;
@@ -232,6 +337,10 @@ struct Server::Impl {
                 refuse_file_key(key);
                 const std::string toml = toml_value(value);
                 std::erase_if(sets, [&](const auto& p) { return p.first == key; });
+                // another law or a new params table: the old law's parameters go with it
+                if (key == "model.force" || key == "model.params")
+                    std::erase_if(
+                        sets, [](const auto& p) { return p.first.starts_with("model.params."); });
                 sets.emplace_back(key, toml);
             }
             try {
@@ -352,6 +461,281 @@ struct Server::Impl {
                                             ", render;dur=" + format_fixed(r.render_ms) +
                                             ", encode;dur=" + format_fixed(r.encode_ms));
         res.set_content(reinterpret_cast<const char*>(r.png.data()), r.png.size(), "image/png");
+    }
+
+    /// The scene of `c`'s figure on screen (the downloaded scene file, read back), as
+    /// `phasespace render` / `animate` read that file. Throws 404 before the first render.
+    scene::Scene shown_scene(Client& c) {
+        const std::lock_guard lock(c.mutex);
+        c.used = Clock::now();
+        if (c.shown_seq == 0) throw BadRequest(404, "nothing rendered yet");
+        return scene::parse_scene(c.scene_toml, page_source(c));
+    }
+
+    /// The query parameter `name` as an integer in [lo, hi].
+    static std::int64_t int_param(const httplib::Request& req, const char* name, std::int64_t lo,
+                                  std::int64_t hi) {
+        const std::string v = req.get_param_value(name);
+        std::int64_t x = 0;
+        const auto [end, ec] = std::from_chars(v.data(), v.data() + v.size(), x);
+        if (v.empty() || ec != std::errc() || end != v.data() + v.size() || x < lo || x > hi)
+            throw BadRequest(400, std::string("query \"") + name + "\": expected an integer " +
+                                      std::to_string(lo) + " ... " + std::to_string(hi));
+        return x;
+    }
+
+    /// The PNG of animation frame `k` of `s` (an animation scene with energy limits): the bytes
+    /// `phasespace animate --format frames` writes for it.
+    static void render_frame(figure::SceneRenderer& renderer, const scene::Scene& s,
+                             const animation::FramePlan& plan, std::int64_t k,
+                             sim::WindowedRecording& runs, RenderResult& r) {
+        const auto t0 = Clock::now();
+        animation::FrameRenderer frames(renderer, s);
+        io::Image image;
+        frames.render(runs.until(plan.time(k)), &image);
+        const auto t1 = Clock::now();
+        r.png = io::encode_png(image, {.rgb_when_opaque = true});
+        r.render_ms = std::chrono::duration<double, std::milli>(t1 - t0).count();
+        r.encode_ms = std::chrono::duration<double, std::milli>(Clock::now() - t1).count();
+    }
+
+    /// GET /api/frame?client=N&seq=S&frame=K: the scrubber's frame K of the figure on screen
+    /// (the state at t = K time_scale / fps), as `animate --format frames` draws it.
+    void frame(const httplib::Request& req, httplib::Response& res) {
+        const std::shared_ptr<Client> c = client_of(req);
+        const auto seq = static_cast<std::uint64_t>(int_param(req, "seq", 1, INT64_MAX));
+        const scene::Scene s =
+            animation::with_energy_limits(animation::animation_scene(shown_scene(*c)));
+        const animation::FramePlan plan = animation::plan_frames(s);
+        const std::int64_t k = int_param(req, "frame", 0, plan.frames - 1);
+        {
+            const std::lock_guard lock(c->mutex);
+            if (seq <= c->latest_seq) {
+                reply_json(res, 409, {{"ok", false}, {"stale", true}, {"error", "stale request"}});
+                return;
+            }
+            c->latest_seq = seq;
+        }
+        RenderResult r =
+            pool.submit_task(c->id, seq,
+                             [&s, &plan, k](figure::SceneRenderer& renderer, RenderResult& out) {
+                                 sim::WindowedRecording runs = animation::record_scene(s);
+                                 render_frame(renderer, s, plan, k, runs, out);
+                             })
+                .get();
+        if (!reply_failed(res, r)) return;
+        res.set_header("X-Phasespace-Frame", std::to_string(k));
+        res.set_header("X-Phasespace-Time", format_number(plan.time(k)));
+        res.set_content(reinterpret_cast<const char*>(r.png.data()), r.png.size(), "image/png");
+    }
+
+    /// Answers a result that is not ok; true when it is ok (nothing answered).
+    static bool reply_failed(httplib::Response& res, const RenderResult& r) {
+        switch (r.status) {
+            case RenderResult::Status::ok:
+                return true;
+            case RenderResult::Status::stale:
+                reply_json(res, 409, {{"ok", false}, {"stale", true}, {"error", "stale request"}});
+                break;
+            case RenderResult::Status::busy:
+                reply_json(res, 503, {{"ok", false}, {"error", r.error}});
+                break;
+            case RenderResult::Status::invalid:
+                reply_json(res, 400, {{"ok", false}, {"error", r.error}});
+                break;
+            case RenderResult::Status::failed:
+                reply_json(res, 500, {{"ok", false}, {"error", r.error}});
+                break;
+        }
+        return false;
+    }
+
+    /// One Server-Sent Event: `event` with the one-line JSON `data`.
+    static std::string sse(const char* event, const json& data) {
+        std::string out = "event: ";
+        out += event;
+        out += "\ndata: ";
+        out += dump(data);
+        out += "\n\n";
+        return out;
+    }
+
+    /// GET /api/play?client=N&from=K: the animation of the figure on screen from frame K, pushed
+    /// as Server-Sent Events ("frame": {frame, frames, t, dropped, skipped, png (base64)}, then
+    /// "end"). A newer play of the client, the page going away or the server stopping ends it.
+    void play(const httplib::Request& req, httplib::Response& res) {
+        const std::shared_ptr<Client> c = client_of(req);
+        auto s = std::make_shared<const scene::Scene>(
+            animation::with_energy_limits(animation::animation_scene(shown_scene(*c))));
+        const animation::FramePlan plan = animation::plan_frames(*s);
+        const std::int64_t from =
+            req.has_param("from") ? int_param(req, "from", 0, plan.frames - 1) : 0;
+        auto stream = std::make_shared<Stream>(kStreamQueue);
+        stream->frames = plan.frames;
+        {
+            const std::lock_guard lock(streams_mutex);
+            if (stopping) throw BadRequest(503, "the server is stopping");
+            std::erase_if(streams, [](const std::weak_ptr<Stream>& w) { return w.expired(); });
+            if (streams.size() >= kMaxStreams)
+                throw BadRequest(
+                    503, "too many play streams (at most " + std::to_string(kMaxStreams) + ")");
+            streams.push_back(stream);  // its producer is not started: end() joins nothing yet
+        }
+        const std::uint64_t lane = c->id | kStreamLane;
+        Stream* raw = stream.get();
+        stream->producer = std::thread([this, raw, s, plan, from, lane] {
+            sim::WindowedRecording runs = animation::record_scene(*s);
+            const auto start = Clock::now();
+            std::uint64_t seq = 0;
+            for (std::int64_t k = from; k < plan.frames;) {
+                RenderResult r =
+                    pool.submit_task(lane, ++seq,
+                                     [&](figure::SceneRenderer& renderer, RenderResult& out) {
+                                         render_frame(renderer, *s, plan, k, runs, out);
+                                     })
+                        .get();
+                if (r.status == RenderResult::Status::busy) {
+                    // the pool is full: try this frame again at the next frame's time
+                    if (raw->wait_until(Clock::now() +
+                                        std::chrono::duration_cast<Clock::duration>(
+                                            std::chrono::duration<double>(1 / plan.fps))))
+                        return;
+                    continue;
+                }
+                if (r.status != RenderResult::Status::ok) {
+                    const std::lock_guard lock(raw->mutex);
+                    raw->error = r.error.empty() ? "the frame was not rendered" : r.error;
+                    break;
+                }
+                if (!raw->queue.push({k, plan.time(k), std::move(r.png)})) return;
+                // frame j is due at start + (j - from) / fps: wait for the next, or skip to the
+                // one due now when rendering is slower than the animation
+                const double elapsed = std::chrono::duration<double>(Clock::now() - start).count();
+                const auto due = static_cast<std::int64_t>(std::floor(elapsed * plan.fps)) + from;
+                const std::int64_t next = std::max(k + 1, std::min(due, plan.frames - 1));
+                if (next > k + 1 && k + 1 < plan.frames) raw->skipped += next - (k + 1);
+                k = next == k ? k + 1 : next;
+                if (k >= plan.frames) break;
+                const auto when =
+                    start +
+                    std::chrono::duration_cast<Clock::duration>(
+                        std::chrono::duration<double>(static_cast<double>(k - from) / plan.fps));
+                if (raw->wait_until(when)) return;
+            }
+            raw->queue.close();
+        });
+        std::shared_ptr<Stream> previous;
+        {
+            const std::lock_guard lock(c->mutex);
+            previous = std::exchange(c->stream, stream);
+        }
+        if (previous) previous->end();
+        res.set_header("X-Accel-Buffering", "no");
+        res.set_chunked_content_provider(
+            "text/event-stream",
+            [stream](std::size_t, httplib::DataSink& sink) {
+                std::optional<Stream::Frame> f = stream->queue.pop();
+                std::string event;
+                if (f) {
+                    event = sse("frame", {{"frame", f->k},
+                                          {"frames", stream->frames},
+                                          {"t", f->t},
+                                          {"dropped", stream->queue.dropped()},
+                                          {"png", golden::base64(f->png)}});
+                } else {
+                    std::lock_guard lock(stream->mutex);
+                    event = stream->ended ? sse("end", {{"stopped", true}})
+                            : stream->error.empty()
+                                ? sse("end", {{"frames", stream->frames},
+                                              {"dropped", stream->queue.dropped()}})
+                                : sse("failure", {{"error", stream->error}});
+                }
+                if (!sink.is_writable() || !sink.write(event.data(), event.size())) {
+                    stream->end();
+                    return false;
+                }
+                if (!f) sink.done();
+                return true;
+            },
+            [stream](bool) { stream->end(); });
+    }
+
+    /// GET /api/animation?client=N&format=gif|mp4: the animation of the figure on screen, the
+    /// bytes `phasespace animate` writes for the downloaded scene (through a private temporary
+    /// folder that is removed at once; the scene's budgets hold).
+    void animation_download(const httplib::Request& req, httplib::Response& res) {
+        const std::shared_ptr<Client> c = client_of(req);
+        const std::string format = req.get_param_value("format");
+        if (format != "gif" && format != "mp4")
+            throw BadRequest(400, "query \"format\": expected gif or mp4");
+        if (format == "mp4" && !ffmpeg_found())
+            throw BadRequest(501,
+                             "MP4 needs ffmpeg (Debian package ffmpeg), which is not installed");
+        const scene::Scene s = shown_scene(*c);
+        RenderResult r =
+            pool.submit_task(
+                    c->id | kDownloadLane, next_download++,
+                    [&](figure::SceneRenderer& renderer, RenderResult& out) {
+                        const TempFolder folder;
+                        const std::filesystem::path file = folder.path / ("animation." + format);
+                        const auto t0 = Clock::now();
+                        animation::AnimateParams params;
+                        params.output = file;
+                        params.format = format == "gif" ? animation::AnimationFormat::gif
+                                                        : animation::AnimationFormat::mp4;
+                        animation::animate_scene(renderer, animation::animation_scene(s), params);
+                        out.png = read_bytes(file);
+                        out.render_ms =
+                            std::chrono::duration<double, std::milli>(Clock::now() - t0).count();
+                    })
+                .get();
+        if (!reply_failed(res, r)) return;
+        attach(res, *c, r.png, format == "gif" ? "image/gif" : "video/mp4", "." + format);
+    }
+
+    /// GET /api/vector?client=N&format=pdf|svg: the figure on screen as `phasespace render -o
+    /// FILE.pdf` (.svg) of the downloaded scene writes it.
+    void vector_download(const httplib::Request& req, httplib::Response& res) {
+        const std::shared_ptr<Client> c = client_of(req);
+        const std::string format = req.get_param_value("format");
+        if (format != "pdf" && format != "svg")
+            throw BadRequest(400, "query \"format\": expected pdf or svg");
+        const scene::Scene s = shown_scene(*c);
+        const scene::Format f = format == "pdf" ? scene::Format::pdf : scene::Format::svg;
+        RenderResult r =
+            pool.submit_task(c->id | kDownloadLane, next_download++,
+                             [&](figure::SceneRenderer& renderer, RenderResult& out) {
+                                 const std::vector<sim::BatchRun> runs =
+                                     figure::simulate_scene(s, false);
+                                 render::VectorDocument document(figure::vector_params(f));
+                                 renderer.render_page(s, runs, document);
+                                 const std::string bytes = document.finish();
+                                 const auto* b = reinterpret_cast<const std::byte*>(bytes.data());
+                                 out.png.assign(b, b + bytes.size());
+                             })
+                .get();
+        if (!reply_failed(res, r)) return;
+        attach(res, *c, r.png, format == "pdf" ? "application/pdf" : "image/svg+xml", "." + format);
+    }
+
+    /// `bytes` as the reply, a download named after the client's scene with `extension`.
+    void attach(httplib::Response& res, const Client& c, const std::vector<std::byte>& bytes,
+                const char* type, const std::string& extension) {
+        res.set_content(reinterpret_cast<const char*>(bytes.data()), bytes.size(), type);
+        std::string disposition = "attachment; filename=\"";
+        disposition += safe_name(options.scenes[c.scene].name);
+        disposition += extension;
+        disposition += "\"";
+        res.set_header("Content-Disposition", disposition);
+    }
+
+    bool ffmpeg_found() const {
+        try {
+            (void)animation::check_ffmpeg();
+            return true;
+        } catch (const Error&) {
+            return false;
+        }
     }
 
     void controls(const httplib::Request& req, httplib::Response& res) {
@@ -503,6 +887,8 @@ struct Server::Impl {
                             {"scenes", names},
                             {"schemes", schemes},
                             {"themes", themes},
+                            {"forces", {"linear", "duffing", "pendulum", "van-der-pol", "morse"}},
+                            {"ffmpeg", ffmpeg_found()},
                             {"save", !options.allow_save.empty()}});
             }));
         http.Post("/api/clients",
@@ -514,6 +900,12 @@ struct Server::Impl {
                  guarded([this](const auto& req, auto& res) { download(req, res, true); }));
         http.Get("/api/scene",
                  guarded([this](const auto& req, auto& res) { download(req, res, false); }));
+        http.Get("/api/frame", guarded([this](const auto& req, auto& res) { frame(req, res); }));
+        http.Get("/api/play", guarded([this](const auto& req, auto& res) { play(req, res); }));
+        http.Get("/api/animation",
+                 guarded([this](const auto& req, auto& res) { animation_download(req, res); }));
+        http.Get("/api/vector",
+                 guarded([this](const auto& req, auto& res) { vector_download(req, res); }));
         http.Post("/api/save", guarded([this](const auto& req, auto& res) { save(req, res); }));
     }
 
@@ -537,6 +929,14 @@ struct Server::Impl {
 
     void stop() {
         std::call_once(stopped, [this] {
+            std::vector<std::shared_ptr<Stream>> open;
+            {
+                const std::lock_guard lock(streams_mutex);
+                stopping = true;
+                for (const std::weak_ptr<Stream>& w : streams)
+                    if (auto st = w.lock()) open.push_back(std::move(st));
+            }
+            for (const auto& st : open) st->end();
             http.stop();
             if (listener.joinable()) listener.join();
         });
