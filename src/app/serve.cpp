@@ -4,6 +4,7 @@
 
 #include <CLI/CLI.hpp>
 #include <cerrno>
+#include <cstdlib>
 #include <filesystem>
 #include <iostream>
 #include <memory>
@@ -89,8 +90,10 @@ int run_serve(const ServeFlags& f) {
     std::unique_ptr<core::Child> browser;
     if (f.open) {
         try {
+            // $BROWSER names the browser (as Python's webbrowser reads it), else xdg-open
+            const char* named = std::getenv("BROWSER");
             core::SpawnOptions spawn;
-            spawn.argv = {"xdg-open", server.url()};
+            spawn.argv = {named != nullptr && *named != '\0' ? named : "xdg-open", server.url()};
             browser = std::make_unique<core::Child>(spawn);
         } catch (const Error& e) {
             std::cerr << "phasespace: warning: --open: " << e.what() << "\n";
@@ -123,7 +126,7 @@ void add_serve_command(CLI::App& app, int& status) {
         ->capture_default_str();
     cmd->add_option("--port", f->port, "Port (0: any free one, printed in the URL)")
         ->capture_default_str();
-    cmd->add_flag("--open", f->open, "Open the URL with xdg-open");
+    cmd->add_flag("--open", f->open, "Open the URL with $BROWSER when set, else xdg-open");
     cmd->add_option("--allow-save", f->allow_save,
                     "A folder the page may save PNG and scene files into (nothing else is "
                     "written)");

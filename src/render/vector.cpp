@@ -13,6 +13,7 @@
 #include <ctime>
 #include <span>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include <glm/vec2.hpp>
@@ -122,6 +123,46 @@ void bars_path(cairo_t* cr, glm::vec2 center, glm::vec2 half, bool cross) {
         }
     }
     cairo_close_path(cr);
+}
+
+/// `svg` with the ids cairo numbers from counters of the process (surfaceN, imageN, patternN,
+/// clipN, maskN, sourceN, filterN: cairo's surface ids count every surface the process made)
+/// renumbered 1, 2, ... per kind in order of first appearance, so that a document's bytes do
+/// not depend on what the process drew before (a server, a watch, a handout's pages).
+std::string renumber_svg_ids(const std::string& svg) {
+    static constexpr std::string_view kKinds[] = {"surface", "image",  "pattern", "clip",
+                                                  "mask",    "source", "filter"};
+    std::vector<std::vector<std::pair<std::string, int>>> seen(std::size(kKinds));
+    std::string out;
+    out.reserve(svg.size());
+    std::size_t i = 0;
+    while (i < svg.size()) {
+        const char ch = svg[i];
+        out += ch;
+        ++i;
+        if (ch != '"' && ch != '#') continue;  // an id="..." value or a #reference
+        for (std::size_t kind = 0; kind < std::size(kKinds); ++kind) {
+            const std::string_view k = kKinds[kind];
+            if (svg.compare(i, k.size(), k) != 0) continue;
+            std::size_t end = i + k.size();
+            while (end < svg.size() && svg[end] >= '0' && svg[end] <= '9') ++end;
+            if (end == i + k.size()) break;  // no number: another word
+            if (end < svg.size() && svg[end] != '"' && svg[end] != ')') break;
+            const std::string number = svg.substr(i + k.size(), end - i - k.size());
+            auto& ids = seen[kind];
+            auto it = std::find_if(ids.begin(), ids.end(),
+                                   [&](const auto& p) { return p.first == number; });
+            if (it == ids.end()) {
+                ids.emplace_back(number, static_cast<int>(ids.size()) + 1);
+                it = ids.end() - 1;
+            }
+            out += k;
+            out += std::to_string(it->second);
+            i = end;
+            break;
+        }
+    }
+    return out;
 }
 
 }  // namespace
@@ -582,6 +623,7 @@ std::string VectorDocument::finish() {
         }
     }
     d.finished = true;
+    if (d.params.format == VectorFormat::svg) return renumber_svg_ids(d.bytes);
     return std::move(d.bytes);
 }
 

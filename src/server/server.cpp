@@ -83,9 +83,10 @@ struct Stream {
     std::mutex mutex;
     std::condition_variable wake;
     bool ended = false;
-    std::int64_t frames = 0;   ///< the animation's frame count
-    std::int64_t skipped = 0;  ///< frames the producer skipped to keep time (its thread only)
-    std::string error;         ///< the producer's failure, sent as the last event (mutex)
+    std::int64_t frames = 0;                ///< the animation's frame count
+    std::atomic<std::int64_t> skipped = 0;  ///< frames skipped to keep the animation's time
+    std::atomic<std::int64_t> sent = 0;     ///< frames written to the page
+    std::string error;  ///< the producer's failure, sent as the last event (mutex)
     std::mutex join_mutex;
     std::thread producer;  ///< set before the stream is published
 };
@@ -641,6 +642,7 @@ struct Server::Impl {
                                           {"frames", stream->frames},
                                           {"t", f->t},
                                           {"dropped", stream->queue.dropped()},
+                                          {"skipped", stream->skipped.load()},
                                           {"png", golden::base64(f->png)}});
                 } else {
                     std::lock_guard lock(stream->mutex);
@@ -654,6 +656,7 @@ struct Server::Impl {
                     stream->end();
                     return false;
                 }
+                if (f) ++stream->sent;
                 if (!f) sink.done();
                 return true;
             },
@@ -743,8 +746,18 @@ struct Server::Impl {
         const std::lock_guard lock(c->mutex);
         json sets = json::object();
         for (const auto& [k, v] : c->sets) sets[k] = v;
+        json play = nullptr;
+        if (c->stream) {
+            play = {{"playing", !c->stream->queue.closed()},
+                    {"sent", c->stream->sent.load()},
+                    {"dropped", c->stream->queue.dropped()},
+                    {"skipped", c->stream->skipped.load()}};
+        }
         reply_json(res, 200,
-                   {{"ok", true}, {"controls", controls_of(c->session->scene())}, {"sets", sets}});
+                   {{"ok", true},
+                    {"controls", controls_of(c->session->scene())},
+                    {"sets", sets},
+                    {"play", play}});
     }
 
     void download(const httplib::Request& req, httplib::Response& res, bool png) {

@@ -219,6 +219,29 @@ TEST(VectorPage, DenseRegionsBecomeImagesByTheirSegmentCount) {
     EXPECT_EQ(draw(render::RegionRaster::always, 3).regions_rasterised, 1);
 }
 
+TEST(VectorPage, AnSvgsBytesDoNotDependOnTheDocumentsTheProcessMadeBefore) {
+    // cairo numbers an SVG's surfaces and images from counters of the process; the ids are
+    // renumbered per document (a server or a watch makes many)
+    Canvas c(params(true));
+    c.clear({1, 1, 1, 1});
+    c.begin_region({20, 20}, {140, 100}, render::RegionRaster::always);  // an image in the SVG
+    const std::vector<glm::vec2> pts = {{20, 20}, {140, 100}};
+    c.polyline(pts, render::LineStyle{.width = 1, .color = kRed});
+    c.end_region();
+    const auto svg = [&] {
+        render::VectorParams vp;
+        vp.format = render::VectorFormat::svg;
+        render::VectorDocument doc(vp);
+        (void)doc.add_page({c.draw_list(), c.font(), c.width(), c.height(), 120, 90});
+        return doc.finish();
+    };
+    const std::string first = svg();
+    EXPECT_EQ(svg(), first);
+    EXPECT_NE(first.find("<g id=\"surface1\">"), std::string::npos);
+    EXPECT_NE(first.find("id=\"image1\""), std::string::npos) << first.substr(0, 2000);
+    EXPECT_NE(first.find("\"#image1\""), std::string::npos);
+}
+
 TEST(VectorPage, ARasterisedRegionLooksAsTheVectorOne) {
     Canvas gl(params(false));
     Canvas rec(params(true));

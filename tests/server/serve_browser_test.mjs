@@ -160,17 +160,34 @@ try {
   await page.waitForFunction(() => document.getElementById('error').hidden && window.phasespace.idle,
                              { timeout: 60000 });
 
-  // play: the run grows frame by frame from t = 0; pause stops it part way
-  const playFrom = await page.evaluate(() => window.phasespace.renders);
+  // play: the server pushes the animation's frames (Server-Sent Events) to the end, in order
+  const scrubMax = await page.$eval('#scrub', (e) => Number(e.max));
   await page.click('#play');
-  await page.waitForFunction((n) => window.phasespace.renders >= n + 3, { timeout: 60000 }, playFrom);
-  await page.click('#play');
-  await page.waitForFunction(() => window.phasespace.idle, { timeout: 60000 });
-  const clientId = await page.evaluate(() => document.getElementById('download-png').href.split('=')[1]);
-  const paused = await page.evaluate(async (id) => (await (await fetch(`/api/controls?client=${id}`)).json()), clientId);
-  check(paused.controls.duration > 0 && paused.controls.duration < 0.5 &&
+  await page.waitForFunction(() => window.phasespace.played !== null, { timeout: 60000 });
+  const played = await page.evaluate(() => ({ ...window.phasespace, latencies: 0, timings: 0 }));
+  const ks = played.frames.map((f) => f.frame);
+  check(ks.length >= 2 && ks[0] === 0 && ks.at(-1) === scrubMax && ks.every((k, i) => i === 0 || k > ks[i - 1]) &&
+        !played.playing && played.frame === scrubMax &&
         await page.evaluate(() => document.getElementById('play').textContent.includes('play')),
-        `play then pause: the run stopped at t = ${paused.controls.duration} s of 1 s`);
+        `play: ${ks.length} frames pushed, 0 ... ${ks.at(-1)} in order (of ${scrubMax + 1}), then stopped`);
+  // pause part way: the stream ends, the scrubber stays where it was
+  await page.click('#play');
+  await page.waitForFunction(() => window.phasespace.frames.length >= 2, { timeout: 60000 });
+  await page.click('#play');
+  const pausedAt = await page.evaluate(() => window.phasespace.frame);
+  check(!(await page.evaluate(() => window.phasespace.playing)) && pausedAt < scrubMax,
+        `pause stops the stream at frame ${pausedAt}`);
+  // the scrubber: frame 12 of 31 shows t = 12/30 s
+  await page.evaluate(() => {
+    const s = document.getElementById('scrub');
+    s.value = 12;
+    s.dispatchEvent(new Event('input', { bubbles: true }));
+  });
+  await page.waitForFunction(() => window.phasespace.frame === 12 && window.phasespace.idle, { timeout: 60000 });
+  const scrubLabel = await page.$eval('#scrub-time', (e) => e.textContent);
+  check(scrubLabel === '0.4 s', `the scrubber at frame 12 shows t = ${scrubLabel}`);
+  await moveDt(700);  // a change renders the still again
+  check(await page.evaluate(() => window.phasespace.frame === -1), 'a change shows the still again');
 
   // download the PNG and the scene; `phasespace render` of the scene gives the same bytes
   await page.click('#download-png');
@@ -183,6 +200,50 @@ try {
   execFileSync(exe, ['render', tomlPath, '-o', rendered], { stdio: ['ignore', 'ignore', 'inherit'] });
   const same = fs.readFileSync(rendered).equals(fs.readFileSync(pngPath));
   check(same, `phasespace render of the downloaded scene gives the downloaded PNG byte for byte (${fs.statSync(pngPath).size} bytes)`);
+
+  // GIF and PDF: the bytes `phasespace animate` / `render` write of the downloaded scene
+  await page.click('#download-gif');
+  await page.click('#download-pdf');
+  const gifPath = path.join(downloads, 'serve-euler.gif'), pdfPath = path.join(downloads, 'serve-euler.pdf');
+  for (let i = 0; i < 1200 && !(fs.existsSync(gifPath) && fs.existsSync(pdfPath)); i++)
+    await new Promise((r) => setTimeout(r, 50));
+  const animated = path.join(workDir, 'animated.gif'), vector = path.join(workDir, 'rendered.pdf');
+  execFileSync(exe, ['animate', tomlPath, '-o', animated], { stdio: ['ignore', 'ignore', 'inherit'] });
+  execFileSync(exe, ['render', tomlPath, '-o', vector], { stdio: ['ignore', 'ignore', 'inherit'] });
+  check(fs.existsSync(gifPath) && fs.readFileSync(gifPath).equals(fs.readFileSync(animated)),
+        'the GIF download is `phasespace animate` of the downloaded scene, byte for byte');
+  check(fs.existsSync(pdfPath) && fs.readFileSync(pdfPath).equals(fs.readFileSync(vector)),
+        'the PDF download is `phasespace render -o x.pdf` of the downloaded scene, byte for byte');
+
+  // the force law: a selector and its parameters' sliders, written into the editor
+  const rendersForce = await page.evaluate(() => window.phasespace.renders);
+  await page.select('#control-model.force', 'duffing');
+  await page.waitForFunction((n) => window.phasespace.renders > n && window.phasespace.idle &&
+                             document.getElementById('control-model.params.beta'), { timeout: 60000 }, rendersForce);
+  const rendersBeta = await page.evaluate(() => window.phasespace.renders);
+  await page.evaluate(() => {
+    const s = document.getElementById('control-model.params.beta');
+    s.value = 750;
+    s.dispatchEvent(new Event('input', { bubbles: true }));
+  });
+  await page.waitForFunction((n) => window.phasespace.renders > n && window.phasespace.idle &&
+                             document.getElementById('text').value.includes('beta = '), { timeout: 60000 }, rendersBeta);
+  const edited = await page.$eval('#text', (t) => t.value);
+  const beta = /params = \{ beta = ([\d.]+) \}/.exec(edited);
+  check(edited.includes('force = "duffing"') && beta && Number(beta[1]) === 3,
+        `the editor shows the force law and beta = ${beta && beta[1]} (slider 750 of 0 ... 4)`);
+  // the editor's text is a scene that renders as the controls did
+  const rendersText = await page.evaluate(() => window.phasespace.renders);
+  await page.evaluate(() => {
+    const t = document.getElementById('text');
+    t.dispatchEvent(new Event('input', { bubbles: true }));
+  });
+  await page.waitForFunction((n) => window.phasespace.renders > n && window.phasespace.idle, { timeout: 60000 }, rendersText);
+  const applied = await page.evaluate(async () => (await (await fetch(
+    `/api/controls?client=${document.getElementById('download-png').href.split('=')[1]}`)).json()));
+  check(applied.controls.force === 'duffing' && applied.controls.params[0].value === 3 &&
+        await page.evaluate(() => document.getElementById('error').hidden),
+        'the editor text, applied, is the same duffing scene (beta 3)');
 
   // latency at 1280x720, the five-schemes figure
   await page.select('#scene', '1');
