@@ -152,7 +152,7 @@ async function pump() {
   state.inFlight = true;
   const seq = ++state.seq;
   const size = figureSize();
-  const body = { client: state.client, seq, width: size.width, height: size.height,
+  const body = { client: state.client, seq, preview: true, width: size.width, height: size.height,
                  scale: (size.scale || 1) * (window.devicePixelRatio || 1) };
   if (p.text !== undefined) body.text = p.text;
   if (Object.keys(p.set).length) body.set = p.set;
@@ -224,8 +224,11 @@ function startPlay() {
       status(`frame ${f.frame + 1} / ${f.frames}` + (f.dropped ? ` (${f.dropped} dropped)` : ''));
     });
   });
+  let ended = false;
   es.addEventListener('end', (ev) => {
     const end = JSON.parse(ev.data);
+    ended = true;
+    es.close();  // no reconnection
     showing.then(() => {
       window.phasespace.played = end;
       if (state.play === es) stopPlay();
@@ -236,7 +239,7 @@ function startPlay() {
     stopPlay();
   });
   // a lost connection: no reconnection (it would start the animation again)
-  es.onerror = () => { if (state.play === es) stopPlay(); };
+  es.onerror = () => { if (state.play === es && !ended) stopPlay(); };
 }
 
 function stopPlay() {

@@ -114,8 +114,10 @@ void add_serve_command(CLI::App& app, int& status) {
     auto f = std::make_shared<ServeFlags>();
     CLI::App* cmd = app.add_subcommand(
         "serve",
-        "Serve the renderer as a local web page: sliders for dt, m, k, c, q0, v0 and the "
-        "duration, scheme toggles, the scene's TOML in an editor, PNG and scene downloads. "
+        "Serve the renderer as a local web page: sliders for dt, m, k, c, q0, v0, the "
+        "duration and the force law's parameters, a force selector, scheme toggles, the "
+        "scene's TOML in an editor, a time scrubber, play (frames pushed as Server-Sent "
+        "Events), PNG, PDF, SVG, GIF, MP4 and scene downloads. "
         "Prints one URL with an access token; every request needs it (then a cookie). Binds "
         "127.0.0.1 unless --host; writes nothing unless --allow-save. Exit codes (the table "
         "of every command, see phasespace --help): 0 stopped by SIGINT/SIGTERM, 2 bad usage or "

@@ -169,14 +169,15 @@ try {
   check(ks.length >= 2 && ks[0] === 0 && ks.at(-1) === scrubMax && ks.every((k, i) => i === 0 || k > ks[i - 1]) &&
         !played.playing && played.frame === scrubMax &&
         await page.evaluate(() => document.getElementById('play').textContent.includes('play')),
-        `play: ${ks.length} frames pushed, 0 ... ${ks.at(-1)} in order (of ${scrubMax + 1}), then stopped`);
+        `play: ${ks.length} frames pushed, 0 ... ${ks.at(-1)} in order (of ${scrubMax + 1}), then stopped ` +
+        `(${JSON.stringify({ first: ks[0], playing: played.playing, frame: played.frame, end: played.played })})`);
   // pause part way: the stream ends, the scrubber stays where it was
   await page.click('#play');
   await page.waitForFunction(() => window.phasespace.frames.length >= 2, { timeout: 60000 });
   await page.click('#play');
   const pausedAt = await page.evaluate(() => window.phasespace.frame);
   check(!(await page.evaluate(() => window.phasespace.playing)) && pausedAt < scrubMax,
-        `pause stops the stream at frame ${pausedAt}`);
+        `pause stops the stream at frame ${pausedAt} (of ${scrubMax + 1})`);
   // the scrubber: frame 12 of 31 shows t = 12/30 s
   await page.evaluate(() => {
     const s = document.getElementById('scrub');
@@ -217,7 +218,7 @@ try {
 
   // the force law: a selector and its parameters' sliders, written into the editor
   const rendersForce = await page.evaluate(() => window.phasespace.renders);
-  await page.select('#control-model.force', 'duffing');
+  await page.select('[id="control-model.force"]', 'duffing');
   await page.waitForFunction((n) => window.phasespace.renders > n && window.phasespace.idle &&
                              document.getElementById('control-model.params.beta'), { timeout: 60000 }, rendersForce);
   const rendersBeta = await page.evaluate(() => window.phasespace.renders);
