@@ -152,7 +152,7 @@ async function pump() {
   state.inFlight = true;
   const seq = ++state.seq;
   const size = figureSize();
-  const body = { client: state.client, seq, preview: true, width: size.width, height: size.height,
+  const body = { client: state.client, seq, width: size.width, height: size.height,
                  scale: (size.scale || 1) * (window.devicePixelRatio || 1) };
   if (p.text !== undefined) body.text = p.text;
   if (Object.keys(p.set).length) body.set = p.set;

@@ -332,7 +332,6 @@ struct EncodeBuffers {
         void operator()(libdeflate_compressor* c) const { libdeflate_free_compressor(c); }
     };
     std::unique_ptr<libdeflate_compressor, FreeCompressor> compressor;
-    int level = -1;  ///< the compressor's
     std::unique_ptr<std::uint8_t[]> rows, png;
     std::size_t rows_capacity = 0, png_capacity = 0;
 
@@ -406,11 +405,9 @@ std::span<const std::byte> encode_into(const Image& image, const PngOptions& opt
             out[3 * x] = in[4 * x], out[3 * x + 1] = in[4 * x + 1], out[3 * x + 2] = in[4 * x + 2];
         }
     }
-    const int level = options.stored ? 0 : kDeflateLevel;
-    if (!b.compressor || b.level != level) {
-        b.compressor.reset(libdeflate_alloc_compressor(level));
+    if (!b.compressor) {
+        b.compressor.reset(libdeflate_alloc_compressor(kDeflateLevel));
         if (!b.compressor) throw Error("PNG encoding failed (out of memory)");
-        b.level = level;
     }
     const std::size_t bound = libdeflate_zlib_compress_bound(b.compressor.get(), raw);
     constexpr std::size_t kIdatData = 8 + 25 + 8;  // signature, IHDR chunk, IDAT length and type

@@ -39,9 +39,6 @@ struct PngOptions {
     /// tests/benchmarks/png_bench.cpp 9.4 ms instead of 10.6 ms and 3% fewer bytes. Off by
     /// default (the files `render` writes keep their bytes); `animate`'s PNG frames use it.
     bool rgb_when_opaque = false;
-    /// Deflate's stored blocks (no compression): several times faster to write and to read,
-    /// about 3 bytes a pixel. For images that only cross a loopback socket (`serve`'s previews).
-    bool stored = false;
 };
 
 /// The PNG file bytes of `image` (rows top-down). Same image and options -> same bytes.

@@ -26,18 +26,18 @@ RenderPool::~RenderPool() {
 }
 
 std::future<RenderResult> RenderPool::submit(std::uint64_t client, std::uint64_t seq,
-                                             scene::Scene scene, io::PngOptions png) {
-    return submit_task(
-        client, seq, [s = std::move(scene), png](figure::SceneRenderer& renderer, RenderResult& r) {
-            using Clock = std::chrono::steady_clock;
-            const auto t0 = Clock::now();
-            const io::Image image = renderer.render(s);
-            const auto t1 = Clock::now();
-            r.png = io::encode_png(image, png);
-            const auto t2 = Clock::now();
-            r.render_ms = std::chrono::duration<double, std::milli>(t1 - t0).count();
-            r.encode_ms = std::chrono::duration<double, std::milli>(t2 - t1).count();
-        });
+                                             scene::Scene scene) {
+    return submit_task(client, seq,
+                       [s = std::move(scene)](figure::SceneRenderer& renderer, RenderResult& r) {
+                           using Clock = std::chrono::steady_clock;
+                           const auto t0 = Clock::now();
+                           const io::Image image = renderer.render(s);
+                           const auto t1 = Clock::now();
+                           r.png = io::encode_png(image);
+                           const auto t2 = Clock::now();
+                           r.render_ms = std::chrono::duration<double, std::milli>(t1 - t0).count();
+                           r.encode_ms = std::chrono::duration<double, std::milli>(t2 - t1).count();
+                       });
 }
 
 std::future<RenderResult> RenderPool::submit_task(std::uint64_t client, std::uint64_t seq,

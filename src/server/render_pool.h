@@ -19,7 +19,6 @@
 #include <vector>
 
 #include "figure/render.h"
-#include "io/png.h"
 #include "render/backend.h"
 #include "scene/scene.h"
 
@@ -109,9 +108,8 @@ class RenderPool {
 
     /// Queues `scene` for `client` (an id) at sequence number `seq`: a job of the same client
     /// still waiting is answered stale; so is this one if a newer seq of the client is queued
-    /// or rendered before it starts. `png`: how the PNG is encoded (default: `render`'s bytes).
-    std::future<RenderResult> submit(std::uint64_t client, std::uint64_t seq, scene::Scene scene,
-                                     io::PngOptions png = {});
+    /// or rendered before it starts.
+    std::future<RenderResult> submit(std::uint64_t client, std::uint64_t seq, scene::Scene scene);
 
     /// Work run on a worker with its renderer: fills the result's bytes (and timings); what it
     /// throws is the result's error (InvalidInput: invalid, else failed).

@@ -138,7 +138,6 @@ struct Client {
     std::uint64_t latest_seq = 0;  ///< the newest render asked
     std::uint64_t shown_seq = 0;   ///< the render of png
     std::vector<std::byte> png;
-    bool png_exact = false;          ///< png is `render`'s bytes (else a preview's)
     std::string scene_toml;          ///< the scene file that renders png
     std::shared_ptr<Stream> stream;  ///< the play stream, if one runs
     Clock::time_point used = Clock::now();
@@ -428,17 +427,7 @@ struct Server::Impl {
         const auto submitted = Clock::now();
         const double parse_ms =
             std::chrono::duration<double, std::milli>(submitted - received).count();
-        // a preview only crosses the loopback socket: stored deflate, several times faster to
-        // write and to decode; the PNG download is then rendered again with `render`'s bytes
-        bool preview = false;
-        if (const auto it = body.find("preview"); it != body.end()) {
-            if (!it->is_boolean())
-                throw BadRequest(400, "field \"preview\": expected true or false");
-            preview = it->get<bool>();
-        }
-        RenderResult r = pool.submit(c->id, seq, std::move(scene),
-                                     {.rgb_when_opaque = preview, .stored = preview})
-                             .get();
+        RenderResult r = pool.submit(c->id, seq, std::move(scene)).get();
         const double total_ms =
             std::chrono::duration<double, std::milli>(Clock::now() - submitted).count();
         switch (r.status) {
@@ -462,7 +451,6 @@ struct Server::Impl {
             if (seq > c->shown_seq) {
                 c->shown_seq = seq;
                 c->png = r.png;
-                c->png_exact = !preview;
                 c->scene_toml = toml;
             }
         }
@@ -772,40 +760,9 @@ struct Server::Impl {
                     {"play", play}});
     }
 
-    /// Locks `c` with its png `render`'s bytes of its scene file (rendering it again after a
-    /// preview). Throws 404 before the first render.
-    std::unique_lock<std::mutex> lock_exact_png(Client& c) {
-        for (int attempt = 0; attempt < 3; ++attempt) {
-            std::string toml;
-            std::uint64_t shown = 0;
-            {
-                std::unique_lock lock(c.mutex);
-                if (c.shown_seq == 0) throw BadRequest(404, "nothing rendered yet");
-                if (c.png_exact) return lock;
-                toml = c.scene_toml;
-                shown = c.shown_seq;
-            }
-            RenderResult r = pool.submit(c.id | kDownloadLane, next_download++,
-                                         scene::parse_scene(toml, page_source(c)))
-                                 .get();
-            if (r.status != RenderResult::Status::ok)
-                throw BadRequest(r.status == RenderResult::Status::busy ? 503 : 500,
-                                 r.error.empty() ? "the figure was not rendered" : r.error);
-            std::unique_lock lock(c.mutex);
-            if (c.shown_seq == shown) {
-                c.png = std::move(r.png);
-                c.png_exact = true;
-                return lock;
-            }
-            // a newer preview came meanwhile: its figure then
-        }
-        throw BadRequest(503, "the figure keeps changing; try again");
-    }
-
     void download(const httplib::Request& req, httplib::Response& res, bool png) {
         const std::shared_ptr<Client> c = client_of(req);
-        std::unique_lock<std::mutex> lock =
-            png ? lock_exact_png(*c) : std::unique_lock<std::mutex>(c->mutex);
+        const std::lock_guard lock(c->mutex);
         if (c->shown_seq == 0) throw BadRequest(404, "nothing rendered yet");
         const std::string name = safe_name(options.scenes[c->scene].name);
         if (png) {
@@ -826,7 +783,8 @@ struct Server::Impl {
         const json& name = field(body, "name");
         if (!name.is_string() || !valid_save_name(name.get<std::string>()))
             throw BadRequest(400, "field \"name\": expected 1-64 characters of A-Z a-z 0-9 _ -");
-        const std::unique_lock<std::mutex> lock = lock_exact_png(*c);
+        const std::lock_guard lock(c->mutex);
+        if (c->shown_seq == 0) throw BadRequest(404, "nothing rendered yet");
         const std::filesystem::path base = options.allow_save / name.get<std::string>();
         std::filesystem::path png = base, toml = base;
         png += ".png";

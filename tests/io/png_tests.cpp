@@ -164,19 +164,6 @@ TEST(Png, OpaqueImageCanBeStoredAsRgbAndRoundTrips) {
     EXPECT_EQ(std::to_integer<int>(translucent[8 + 8 + 9]), 6) << "alpha kept when not opaque";
 }
 
-TEST(Png, StoredBlocksRoundTripAndHoldThePixelsUncompressed) {
-    Image image(301, 97, Rgba8{250, 248, 245, 255});
-    for (int x = 0; x < 301; ++x)
-        image.set(x, (x * 7) % 97, Rgba8{static_cast<std::uint8_t>(x), 9, 200, 255});
-    const auto stored = encode_png(image, {.rgb_when_opaque = true, .stored = true});
-    EXPECT_EQ(decode_png(stored), image);
-    EXPECT_EQ(independent_decode(stored), image);
-    // 97 rows of 1 + 3 x 301 bytes, plus the blocks' and chunks' headers
-    EXPECT_GT(stored.size(), 97u * (1 + 3 * 301));
-    EXPECT_LT(stored.size(), 97u * (1 + 3 * 301) + 200);
-    EXPECT_LT(encode_png(image).size(), stored.size() / 10);
-}
-
 TEST(Png, IndependentDecoderReadsTheSamePixels) {
     const Image translucent = asymmetric_6x5();
     EXPECT_EQ(independent_decode(encode_png(translucent)), translucent);

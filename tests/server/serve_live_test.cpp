@@ -19,7 +19,6 @@
 
 #include "animation/animate.h"
 #include "animation/frame_plan.h"
-#include "io/png.h"
 #include "scene/scene.h"
 #include "server/server.h"
 
@@ -338,22 +337,6 @@ TEST_F(ServeLiveTest, DownloadsAreTheBytesAnimateAndRenderWriteOfTheDownloadedSc
     for (const auto& e :
          std::filesystem::directory_iterator(std::filesystem::temp_directory_path()))
         EXPECT_EQ(e.path().filename().string().rfind("phasespace-serve-", 0), std::string::npos);
-}
-
-TEST_F(ServeLiveTest, APreviewIsAStoredPngOfTheSamePixelsAndTheDownloadIsRendersBytes) {
-    const std::uint64_t id = rendered_client();
-    const std::string exact = get("/api/png" + q(id))->body;
-    const auto preview = post("/api/render", {{"client", id}, {"seq", 2}, {"preview", true}});
-    ASSERT_EQ(preview->status, 200) << preview->body;
-    EXPECT_GT(preview->body.size(), 3 * exact.size());  // no compression
-    const auto pixels = [](const std::string& png) {
-        return io::decode_png(
-            std::span(reinterpret_cast<const std::byte*>(png.data()), png.size()));
-    };
-    EXPECT_EQ(pixels(preview->body), pixels(exact));
-    // the download is rendered again: `render`'s bytes, not the preview's
-    EXPECT_EQ(get("/api/png" + q(id))->body, exact);
-    EXPECT_EQ(post("/api/render", {{"client", id}, {"seq", 3}, {"preview", 1}})->status, 400);
 }
 
 TEST_F(ServeLiveTest, TheForceSelectorAndItsParametersAreSceneKeys) {
