@@ -29,6 +29,7 @@
 #include "golden/report.h"
 #include "io/atomic_file.h"
 #include "io/png.h"
+#include "scene/cost.h"
 #include "scene/names.h"
 #include "server/render_pool.h"
 #include "server/requests.h"
@@ -120,7 +121,7 @@ std::vector<std::byte> read_bytes(const std::filesystem::path& path) {
 /// Frames a play stream holds for a slow reader; more drop the oldest.
 constexpr std::size_t kStreamQueue = 2;
 /// Play streams at once (each a producer thread and an HTTP thread).
-constexpr std::size_t kMaxStreams = 8;
+constexpr std::size_t kMaxStreams = 4;
 /// Pool lanes (RenderPool's client key) of a client's play frames and downloads, apart from
 /// its previews so that neither replaces the other.
 constexpr std::uint64_t kStreamLane = std::uint64_t{1} << 62;
@@ -568,6 +569,8 @@ struct Server::Impl {
         const std::shared_ptr<Client> c = client_of(req);
         auto s = std::make_shared<const scene::Scene>(
             animation::with_energy_limits(animation::animation_scene(shown_scene(*c))));
+        // the budgets of these frames, as `animate --format frames` checks them
+        scene::check_cost(*s, scene::Request::frames);
         const animation::FramePlan plan = animation::plan_frames(*s);
         const std::int64_t from =
             req.has_param("from") ? int_param(req, "from", 0, plan.frames - 1) : 0;
@@ -584,7 +587,7 @@ struct Server::Impl {
         }
         const std::uint64_t lane = c->id | kStreamLane;
         Stream* raw = stream.get();
-        stream->producer = std::thread([this, raw, s, plan, from, lane] {
+        const auto produce = [this, raw, s, plan, from, lane] {
             sim::WindowedRecording runs = animation::record_scene(*s);
             const auto start = Clock::now();
             std::uint64_t seq = 0;
@@ -614,8 +617,8 @@ struct Server::Impl {
                 const double elapsed = std::chrono::duration<double>(Clock::now() - start).count();
                 const auto due = static_cast<std::int64_t>(std::floor(elapsed * plan.fps)) + from;
                 const std::int64_t next = std::max(k + 1, std::min(due, plan.frames - 1));
-                if (next > k + 1 && k + 1 < plan.frames) raw->skipped += next - (k + 1);
-                k = next == k ? k + 1 : next;
+                if (next > k + 1) raw->skipped += next - (k + 1);
+                k = next;
                 if (k >= plan.frames) break;
                 const auto when =
                     start +
@@ -623,8 +626,19 @@ struct Server::Impl {
                         std::chrono::duration<double>(static_cast<double>(k - from) / plan.fps));
                 if (raw->wait_until(when)) return;
             }
-            raw->queue.close();
-        });
+        };
+        {
+            const std::lock_guard lock(stream->join_mutex);  // end() may run on another thread
+            stream->producer = std::thread([raw, produce] {
+                try {
+                    produce();
+                } catch (const std::exception& e) {  // the simulation's (out of memory, ...)
+                    const std::lock_guard error_lock(raw->mutex);
+                    raw->error = e.what();
+                }
+                raw->queue.close();
+            });
+        }
         std::shared_ptr<Stream> previous;
         {
             const std::lock_guard lock(c->mutex);

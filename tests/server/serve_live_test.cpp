@@ -19,6 +19,7 @@
 
 #include "animation/animate.h"
 #include "animation/frame_plan.h"
+#include "scene/cost.h"
 #include "scene/scene.h"
 #include "server/server.h"
 
@@ -337,6 +338,30 @@ TEST_F(ServeLiveTest, DownloadsAreTheBytesAnimateAndRenderWriteOfTheDownloadedSc
     for (const auto& e :
          std::filesystem::directory_iterator(std::filesystem::temp_directory_path()))
         EXPECT_EQ(e.path().filename().string().rfind("phasespace-serve-", 0), std::string::npos);
+}
+
+TEST(ServeLiveBudgets, PlayAndTheGifAreRefusedOverTheFramesBudgetsAsAnimateRefusesThem) {
+    // 100 KiB of output: enough for the still, not for 61 frames (4.72 MiB, the cost model's)
+    ServeOptions o;
+    o.port = 0;
+    o.scenes = {{"tiny", kScene, "tiny.toml"}};
+    o.overrides = {scene::budget_override("output=100K")};
+    o.contexts = 1;
+    Server server(o);
+    httplib::Client c("127.0.0.1", server.port());
+    c.set_read_timeout(60, 0);
+    const httplib::Headers h = {{"X-Phasespace-Token", server.token()}};
+    const auto made = c.Post("/api/clients", h, "{}", "application/json");
+    const std::uint64_t id = json::parse(made->body).at("client");
+    const json render = {{"client", id}, {"seq", 1}};
+    ASSERT_EQ(c.Post("/api/render", h, render.dump(), "application/json")->status, 200);
+    const std::string q = "?client=" + std::to_string(id);
+    for (const std::string& path : {"/api/play" + q, "/api/animation" + q + "&format=gif"}) {
+        const auto r = c.Get(path.c_str(), h);
+        ASSERT_TRUE(r) << path;
+        EXPECT_EQ(r->status, 400) << path;
+        EXPECT_NE(r->body.find("over the output budget of 100 KiB"), std::string::npos) << r->body;
+    }
 }
 
 TEST_F(ServeLiveTest, TheForceSelectorAndItsParametersAreSceneKeys) {
