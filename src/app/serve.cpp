@@ -4,6 +4,7 @@
 
 #include <CLI/CLI.hpp>
 #include <cerrno>
+#include <cstdlib>
 #include <filesystem>
 #include <iostream>
 #include <memory>
@@ -89,8 +90,10 @@ int run_serve(const ServeFlags& f) {
     std::unique_ptr<core::Child> browser;
     if (f.open) {
         try {
+            // $BROWSER names the browser (as Python's webbrowser reads it), else xdg-open
+            const char* named = std::getenv("BROWSER");
             core::SpawnOptions spawn;
-            spawn.argv = {"xdg-open", server.url()};
+            spawn.argv = {named != nullptr && *named != '\0' ? named : "xdg-open", server.url()};
             browser = std::make_unique<core::Child>(spawn);
         } catch (const Error& e) {
             std::cerr << "phasespace: warning: --open: " << e.what() << "\n";
@@ -110,8 +113,10 @@ int run_serve(const ServeFlags& f) {
 void add_serve_command(CLI::App& app, int& status) {
     const auto [cmd, f] = add_command<ServeFlags>(
         app, status, run_serve, "serve",
-        "Serve the renderer as a local web page: sliders for dt, m, k, c, q0, v0 and the "
-        "duration, scheme toggles, the scene's TOML in an editor, PNG and scene downloads. "
+        "Serve the renderer as a local web page: sliders for dt, m, k, c, q0, v0, the "
+        "duration and the force law's parameters, a force selector, scheme toggles, the "
+        "scene's TOML in an editor, a time scrubber, play (frames pushed as Server-Sent "
+        "Events), PNG, PDF, SVG, GIF, MP4 and scene downloads. "
         "Prints one URL with an access token; every request needs it (then a cookie). Binds "
         "127.0.0.1 unless --host; writes nothing unless --allow-save. Exit codes (the table "
         "of every command, see phasespace --help): 0 stopped by SIGINT/SIGTERM, 2 bad usage or "
@@ -122,7 +127,7 @@ void add_serve_command(CLI::App& app, int& status) {
         ->capture_default_str();
     cmd->add_option("--port", f->port, "Port (0: any free one, printed in the URL)")
         ->capture_default_str();
-    cmd->add_flag("--open", f->open, "Open the URL with xdg-open");
+    cmd->add_flag("--open", f->open, "Open the URL with $BROWSER when set, else xdg-open");
     cmd->add_option("--allow-save", f->allow_save,
                     "A folder the page may save PNG and scene files into (nothing else is "
                     "written)");
