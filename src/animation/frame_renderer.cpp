@@ -27,6 +27,13 @@ void FrameRenderer::render(const std::vector<sim::BatchRun>& runs, io::Image* im
     // the layer holds the under pass and the finished pieces, if the under pass is the same
     plot::draw_figure(fig.figure, theme_, canvas, w, h, {true, 0, 0, false});
     const std::uint64_t under = canvas.draws_hash();
+    // the framebuffer is the layer but for drawn_, unless another draw used the canvas
+    if (canvas.draws_done() != canvas_draws_) {
+        drawn_ = {0, 0, canvas.width(), canvas.height()};
+        frame_valid_ = false;
+    }
+    bool whole = false;               // the layer drawn anew: the frame is read back whole
+    render::PixelRect read = drawn_;  // where frame_ may differ from the framebuffer's end
     if (layer_pieces_ < 0 || !canvas.has_layer() || under != under_hash_ || done < layer_pieces_) {
         // samples_needed() lets the recording drop only samples of pieces the layer holds, so
         // a layer drawn anew needs every sample still held
@@ -36,16 +43,39 @@ void FrameRenderer::render(const std::vector<sim::BatchRun>& runs, io::Image* im
         canvas.draw();
         canvas.save_layer();
         under_hash_ = under, layer_pieces_ = done;
+        whole = true;
+        drawn_ = {};
     } else if (done > layer_pieces_) {
         plot::draw_figure(fig.figure, theme_, canvas, w, h, {false, layer_pieces_, done, false});
-        canvas.draw_over_layer();
-        canvas.save_layer();
+        const render::PixelRect added = canvas.draws_bounds();
+        canvas.draw_over_layer(drawn_.united(added));  // the framebuffer is the new layer
+        canvas.save_layer(added);
         layer_pieces_ = done;
+        read = read.united(added);
+        drawn_ = {};
     }
-    if (image == nullptr) return;
+    canvas_draws_ = canvas.draws_done();
+    if (image == nullptr) {
+        frame_valid_ = false;  // frame_ no longer follows the framebuffer
+        return;
+    }
     plot::draw_figure(fig.figure, theme_, canvas, w, h, {false, done, 1 << 30, true});
-    canvas.draw_over_layer();
-    canvas.read_into(*image);
+    const render::PixelRect now = canvas.draws_bounds();
+    canvas.draw_over_layer(drawn_.united(now));
+    canvas_draws_ = canvas.draws_done();
+    drawn_ = now;
+    if (whole || !frame_valid_ || frame_.width() != canvas.width() ||
+        frame_.height() != canvas.height()) {
+        canvas.read_into(frame_);
+        frame_valid_ = true;
+    } else {
+        canvas.read_rect_into(frame_, read.united(now));
+    }
+    if (image->width() != frame_.width() || image->height() != frame_.height()) {
+        *image = frame_;
+    } else {
+        std::copy(frame_.bytes().begin(), frame_.bytes().end(), image->bytes().begin());
+    }
 }
 
 std::vector<std::size_t> FrameRenderer::samples_needed(

@@ -9,6 +9,7 @@
 #include "figure/render.h"
 #include "io/image.h"
 #include "plot/theme.h"
+#include "render/canvas.h"
 #include "scene/scene.h"
 #include "sim/run.h"
 
@@ -16,7 +17,8 @@ namespace phasespace::animation {
 
 /// Renders an animation's frames with the pixels SceneRenderer::render gives each, keeping the
 /// finished pieces of growing orbits (plot::Series::chunk) in a canvas layer so that they are
-/// drawn once: a frame draws only the newest pieces, its markers, labels and frames.
+/// drawn once: a frame draws only the newest pieces, its markers, labels and frames, restores
+/// the layer and reads back only the rectangle those (and the last frame's) draws reach.
 class FrameRenderer {
   public:
     /// `scene` (an animation_scene) must outlive the renderer.
@@ -36,6 +38,13 @@ class FrameRenderer {
     plot::Theme theme_;
     std::uint64_t under_hash_ = 0;
     int layer_pieces_ = -1;  ///< finished pieces in the layer; -1 = no layer yet
+    /// The last frame read back whole or in part: each frame restores the layer and reads back
+    /// only where the last frame's and its own draws reach (the rest is the layer's pixels in
+    /// the framebuffer and in this image), then copies the image out.
+    io::Image frame_;
+    bool frame_valid_ = false;        ///< frame_ holds the framebuffer's pixels as last drawn
+    render::PixelRect drawn_;         ///< where the framebuffer differs from the layer
+    std::uint64_t canvas_draws_ = 0;  ///< the canvas's draws_done() after this renderer's draw
 };
 
 }  // namespace phasespace::animation

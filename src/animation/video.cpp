@@ -112,8 +112,12 @@ VideoEncoder::VideoEncoder(std::filesystem::path destination, int width, int hei
                                      "-i",
                                      "-"};
     if (codec == VideoCodec::h264) {
-        for (const char* a : {"-vf", "pad=ceil(iw/2)*2:ceil(ih/2)*2", "-c:v", "libx264", "-pix_fmt",
-                              "yuv420p", "-movflags", "+faststart", "-f", "mp4"})
+        // x264's ultrafast preset: at 1920 x 1080 it encodes 2x faster than the default (medium)
+        // and keeps SSIM >= 0.999 against the PNG frames on the lecture scenes (README,
+        // Performance); the files are about 2.7x larger (~1 KB a frame of euler-spirals at 1080p)
+        for (const char* a :
+             {"-vf", "pad=ceil(iw/2)*2:ceil(ih/2)*2", "-c:v", "libx264", "-preset", "ultrafast",
+              "-pix_fmt", "yuv420p", "-movflags", "+faststart", "-f", "mp4"})
             args.emplace_back(a);
     } else {
         for (const char* a : {"-vf", "pad=ceil(iw/2)*2:ceil(ih/2)*2", "-c:v", "libvpx-vp9",

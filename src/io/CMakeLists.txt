@@ -14,6 +14,7 @@ add_library(phasespace_io STATIC
   image_file.cpp
   npy.cpp
   png.cpp
+  run_deflate.cpp
 )
 phasespace_include_root(phasespace_io io)
 target_link_libraries(phasespace_io PUBLIC phasespace_core PRIVATE PkgConfig::LIBDEFLATE

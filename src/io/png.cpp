@@ -24,6 +24,7 @@
 #include "core/check.h"
 #include "core/limits.h"
 #include "io/atomic_file.h"
+#include "io/run_deflate.h"
 
 namespace phasespace::io {
 namespace {
@@ -405,11 +406,13 @@ std::span<const std::byte> encode_into(const Image& image, const PngOptions& opt
             out[3 * x] = in[4 * x], out[3 * x + 1] = in[4 * x + 1], out[3 * x + 2] = in[4 * x + 2];
         }
     }
-    if (!b.compressor) {
+    if (!b.compressor && !options.run_deflate) {
         b.compressor.reset(libdeflate_alloc_compressor(kDeflateLevel));
         if (!b.compressor) throw Error("PNG encoding failed (out of memory)");
     }
-    const std::size_t bound = libdeflate_zlib_compress_bound(b.compressor.get(), raw);
+    const std::size_t bound = options.run_deflate
+                                  ? run_deflate_bound(raw)
+                                  : libdeflate_zlib_compress_bound(b.compressor.get(), raw);
     constexpr std::size_t kIdatData = 8 + 25 + 8;  // signature, IHDR chunk, IDAT length and type
     std::uint8_t* png = EncodeBuffers::reserve(b.png, b.png_capacity, kIdatData + bound + 4 + 12);
     std::memcpy(png, kSignature, 8);
@@ -422,7 +425,9 @@ std::span<const std::byte> encode_into(const Image& image, const PngOptions& opt
     png[26] = png[27] = png[28] = 0;  // deflate, adaptive filtering, not interlaced
     put_be32(png + 29, libdeflate_crc32(0, png + 12, 17));
     const std::size_t n =
-        libdeflate_zlib_compress(b.compressor.get(), rows, raw, png + kIdatData, bound);
+        options.run_deflate
+            ? run_deflate_zlib(rows, raw, channels, row_bytes, png + kIdatData)
+            : libdeflate_zlib_compress(b.compressor.get(), rows, raw, png + kIdatData, bound);
     if (n == 0 || n > std::numeric_limits<std::uint32_t>::max() / 2) {
         throw Error("PNG encoding failed (deflate)");
     }

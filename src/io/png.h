@@ -39,6 +39,11 @@ struct PngOptions {
     /// tests/benchmarks/png_bench.cpp 9.4 ms instead of 10.6 ms and 3% fewer bytes. Off by
     /// default (the files `render` writes keep their bytes); `animate`'s PNG frames use it.
     bool rgb_when_opaque = false;
+    /// Deflate with the run encoder of io/run_deflate.h (copies of the pixel to the left or
+    /// above, one fixed-Huffman block) instead of libdeflate: the same pixels, other bytes. On a
+    /// 1920 x 1080 animation frame several times faster and a few times larger (README,
+    /// Performance); `animate`'s PNG frames use it, figures keep libdeflate.
+    bool run_deflate = false;
 };
 
 /// The PNG file bytes of `image` (rows top-down). Same image and options -> same bytes.

@@ -55,6 +55,7 @@ struct Canvas::Impl {
     // The frame.
     DrawList list;
     std::size_t segments = 0, cpu_segments = 0;
+    std::uint64_t draws_done = 0;  ///< draw() calls so far
     // Per-render counters of the depth/stencil tricks.
     DepthStencilCounters counters;
 
@@ -172,20 +173,37 @@ struct Canvas::Impl {
         if (!context) throw Error("a recording canvas (RenderParams::record_only) does not draw");
     }
 
-    void save_layer() {
+    void save_layer(const PixelRect* rect = nullptr) {
         require_context();
         context->make_current();
         if (!targets.ready()) throw Error("save_layer() before draw()");
+        if (rect != nullptr && layer.saved()) {
+            const GlRect r = gl_rect(*rect);
+            if (r.x1 > r.x0 && r.y1 > r.y0)
+                layer.save_rect(*gl, targets.framebuffer(), r.x0, r.y0, r.x1, r.y1, counters);
+            return;
+        }
         layer.save(*gl, targets.framebuffer(), targets.width(), targets.height(), params.samples,
                    counters);
     }
 
-    void draw(bool over_layer = false) {
+    /// `rect` (top-down) in GL's rows (bottom-up), clamped to the targets.
+    struct GlRect {
+        int x0, y0, x1, y1;
+    };
+    GlRect gl_rect(const PixelRect& rect) const {
+        const int w = targets.width(), h = targets.height();
+        const int x0 = std::clamp(rect.x0, 0, w), x1 = std::clamp(rect.x1, 0, w);
+        const int y0 = std::clamp(rect.y0, 0, h), y1 = std::clamp(rect.y1, 0, h);
+        return {x0, h - y1, x1, h - y0};
+    }
+
+    void draw(bool over_layer = false, const PixelRect* restore = nullptr) {
         require_context();
         context->make_current();
-        ensure_targets();
+        ensure_targets();  // new targets drop the layer: draw_over_layer() then throws
         if (over_layer && !layer.saved()) throw Error("draw_over_layer() without a saved layer");
-        begin_frame(over_layer);
+        begin_frame(over_layer, restore);
         upload(line_buffer, line_capacity, list.line_vertices());
         upload(marker_buffer, marker_capacity, list.marker_vertices());
         upload(text_buffer, text_capacity, list.text_vertices());
@@ -193,6 +211,7 @@ struct Canvas::Impl {
 
         segments = 0;
         cpu_segments = 0;
+        ++draws_done;
         const std::vector<DrawCommand>& commands = list.commands();
         for (std::size_t i = 0; i < commands.size();) i = draw_commands_from(i);
         gl->Finish();
@@ -201,7 +220,7 @@ struct Canvas::Impl {
 
     /// Binds the framebuffer and sets the state every draw starts from; the frame starts from
     /// the saved layer or is cleared to the background.
-    void begin_frame(bool over_layer) {
+    void begin_frame(bool over_layer, const PixelRect* restore) {
         const int w = targets.width(), h = targets.height();
         const glm::vec2 viewport{static_cast<float>(w), static_cast<float>(h)};
         for (const gl::Program* p : {&programs.line, &programs.line_solid, &programs.line_depth,
@@ -219,7 +238,12 @@ struct Canvas::Impl {
         gl->StencilMask(0xFF);
         const Color background = list.background();
         const float a = std::clamp(background.a, 0.0f, 1.0f);
-        if (over_layer) {
+        if (over_layer && restore != nullptr) {
+            const GlRect r = gl_rect(*restore);
+            counters = r.x1 > r.x0 && r.y1 > r.y0
+                           ? layer.restore_rect(*gl, targets.framebuffer(), r.x0, r.y0, r.x1, r.y1)
+                           : layer.restore_rect(*gl, targets.framebuffer(), 0, 0, 0, 0);
+        } else if (over_layer) {
             counters = layer.restore(*gl, targets.framebuffer(), w, h);
         } else {
             gl->ClearColor(background.r * a, background.g * a, background.b * a, a);
@@ -564,7 +588,19 @@ void Canvas::render_into(io::Image& image) {
 }
 void Canvas::draw() { impl_->draw(); }
 void Canvas::save_layer() { impl_->save_layer(); }
+void Canvas::save_layer(const PixelRect& rect) { impl_->save_layer(&rect); }
 void Canvas::draw_over_layer() { impl_->draw(true); }
+void Canvas::draw_over_layer(const PixelRect& restore) { impl_->draw(true, &restore); }
+std::uint64_t Canvas::draws_done() const { return impl_->draws_done; }
+PixelRect Canvas::draws_bounds() const {
+    return impl_->list.bounds(impl_->output_width(), impl_->output_height(), impl_->aa_margin());
+}
+void Canvas::read_rect_into(io::Image& image, const PixelRect& rect) {
+    impl_->require_context();
+    impl_->context->make_current();
+    if (!impl_->targets.ready()) throw Error("read_rect_into() before draw()");
+    impl_->targets.read_back_rect(*impl_->gl, image, rect.x0, rect.y0, rect.x1, rect.y1);
+}
 bool Canvas::has_layer() const { return impl_->layer.saved(); }
 std::uint64_t Canvas::draws_hash() const { return impl_->list.hash(); }
 void Canvas::read_into(io::Image& image) { impl_->read_back(image); }

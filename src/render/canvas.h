@@ -12,6 +12,7 @@
 // result back as an io::Image with straight alpha. The GL context, shaders and buffers live
 // as long as the Canvas: clear(), draw, render(), frame after frame.
 
+#include <algorithm>
 #include <cstddef>
 #include <cstdint>
 #include <filesystem>
@@ -89,6 +90,19 @@ enum class RegionRaster { automatic, always, never };
 
 class DrawList;
 
+/// A rectangle of output pixels [x0, x1) x [y0, y1), origin top-left, y down.
+struct PixelRect {
+    int x0 = 0, y0 = 0, x1 = 0, y1 = 0;
+    bool empty() const { return x1 <= x0 || y1 <= y0; }
+    /// The smallest rectangle holding both (an empty one adds nothing).
+    PixelRect united(const PixelRect& o) const {
+        if (empty()) return o;
+        if (o.empty()) return *this;
+        return {std::min(x0, o.x0), std::min(y0, o.y0), std::max(x1, o.x1), std::max(y1, o.y1)};
+    }
+    bool operator==(const PixelRect&) const = default;
+};
+
 class Canvas {
   public:
     /// Creates the context (throws Error with the backend's message), compiles the shaders
@@ -162,9 +176,24 @@ class Canvas {
     /// Keeps a copy of the framebuffer as the last draw() left it (colour, depth, stencil): a
     /// layer later frames continue from, so what does not change is drawn once.
     void save_layer();
+    /// As save_layer(), copying only `rect` (the rest of the layer stays as it was saved).
+    void save_layer(const PixelRect& rect);
     /// As draw(), but the frame starts from the saved layer instead of the background: the
     /// pixels are those of one draw() of the layer's draws followed by this frame's.
     void draw_over_layer();
+    /// As draw_over_layer(), restoring only `restore` of the layer: the rest of the framebuffer
+    /// keeps what the last draw left there, which must be the layer's pixels wherever this
+    /// frame's draws (draws_bounds()) do not reach.
+    void draw_over_layer(const PixelRect& restore);
+    /// A rectangle holding every pixel the draws recorded since clear() can touch (their
+    /// vertices, line widths, miter joins and antialiasing margins), within the canvas.
+    PixelRect draws_bounds() const;
+    /// How many frames this canvas has drawn (draw(), draw_over_layer(), render...): a caller
+    /// that keeps the framebuffer's pixels between its frames tells whether another drew.
+    std::uint64_t draws_done() const;
+    /// As read_into(), reading back only `rect`: `image` must be the canvas's size; its pixels
+    /// outside `rect` are left as they are.
+    void read_rect_into(io::Image& image, const PixelRect& rect);
     /// Whether a layer is saved (none after a resize or a change of size).
     bool has_layer() const;
     /// A hash of the draws recorded since clear() (their vertices and kinds), to tell whether

@@ -160,6 +160,35 @@ void DrawList::add_text(const text::Font& font, std::string_view markup, glm::ve
     text_runs_.push_back({std::string(markup), anchor * s, scaled, color});
 }
 
+PixelRect DrawList::bounds(int width, int height, float aa_margin) const {
+    glm::vec2 lo{INFINITY, INFINITY}, hi{-INFINITY, -INFINITY};
+    const auto add = [&](glm::vec2 p, glm::vec2 reach) {
+        if (!std::isfinite(p.x) || !std::isfinite(p.y)) return;
+        lo = glm::min(lo, p - reach);
+        hi = glm::max(hi, p + reach);
+    };
+    // miter joins reach r / cos(turn / 2) <= sqrt(2) r (sharper turns get round joins), and
+    // square caps half a width past the end point: 2 r covers both
+    for (const LineVertex& v : line_vertices_) add(v.pos, glm::vec2(2 * (v.style.x + aa_margin)));
+    for (const MarkerVertex& m : marker_vertices_)
+        add(m.center, m.half + glm::vec2(m.outline_width + 2 * aa_margin));
+    for (const TextVertex& t : text_vertices_) add(t.pos, glm::vec2(aa_margin));
+    for (const DrawCommand& c : commands_) {
+        if (c.kind != DrawKind::polygon) continue;
+        add(c.lo, glm::vec2(aa_margin));
+        add(c.hi, glm::vec2(aa_margin));
+    }
+    if (lo.x > hi.x) return {};
+    const auto clamp_x = [&](float x) {
+        return static_cast<int>(std::clamp(x, 0.0f, float(width)));
+    };
+    const auto clamp_y = [&](float y) {
+        return static_cast<int>(std::clamp(y, 0.0f, float(height)));
+    };
+    return {clamp_x(std::floor(lo.x - 2)), clamp_y(std::floor(lo.y - 2)),
+            clamp_x(std::ceil(hi.x + 2)), clamp_y(std::ceil(hi.y + 2))};
+}
+
 std::uint64_t DrawList::hash() const {
     std::uint64_t h = 1469598103934665603ull;  // FNV-1a over the bytes
     const auto add = [&h](const void* data, std::size_t n) {

@@ -95,6 +95,11 @@ class DrawList {
     void begin_region(glm::vec2 min, glm::vec2 max, RegionRaster raster);
     void end_region();
 
+    /// A rectangle holding every output pixel the draws can touch, within width x height: each
+    /// vertex with the reach of what is drawn around it (a line's miter joins reach 1.5 x its
+    /// half width plus `aa_margin`; markers their half size and outline), plus 2 px.
+    PixelRect bounds(int width, int height, float aa_margin) const;
+
     /// FNV-1a over the background, the vertices and the commands.
     std::uint64_t hash() const;
 

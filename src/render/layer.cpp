@@ -26,6 +26,25 @@ void Layer::save(const GladGLContext& gl, const gl::Framebuffer& source, int wid
     saved_ = true;
 }
 
+void Layer::save_rect(const GladGLContext& gl, const gl::Framebuffer& source, int x0, int y0,
+                      int x1, int y1, DepthStencilCounters counters) {
+    gl.BlitNamedFramebuffer(source.id(), fbo_.id(), x0, y0, x1, y1, x0, y0, x1, y1,
+                            GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT | GL_STENCIL_BUFFER_BIT,
+                            GL_NEAREST);
+    gl::check_error(gl, "saving a layer");
+    counters_ = counters;
+}
+
+DepthStencilCounters Layer::restore_rect(const GladGLContext& gl, const gl::Framebuffer& target,
+                                         int x0, int y0, int x1, int y1) const {
+    gl.BlitNamedFramebuffer(fbo_.id(), target.id(), x0, y0, x1, y1, x0, y0, x1, y1,
+                            GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT | GL_STENCIL_BUFFER_BIT,
+                            GL_NEAREST);
+    gl::check_error(gl, "restoring a layer");
+    gl.BindFramebuffer(GL_FRAMEBUFFER, target.id());
+    return counters_;
+}
+
 DepthStencilCounters Layer::restore(const GladGLContext& gl, const gl::Framebuffer& target,
                                     int width, int height) const {
     const int w = width, h = height;

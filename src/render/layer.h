@@ -20,9 +20,16 @@ class Layer {
     /// creating its storage on the first save after a drop().
     void save(const GladGLContext& gl, const gl::Framebuffer& source, int width, int height,
               int samples, DepthStencilCounters counters);
+    /// As save(), copying only GL's rectangle [x0, x1) x [y0, y1) (rows bottom-up) of `source`
+    /// into an existing layer of the same size.
+    void save_rect(const GladGLContext& gl, const gl::Framebuffer& source, int x0, int y0, int x1,
+                   int y1, DepthStencilCounters counters);
     /// Copies the layer into `target` and binds it; returns the counters saved with it.
     DepthStencilCounters restore(const GladGLContext& gl, const gl::Framebuffer& target, int width,
                                  int height) const;
+    /// As restore(), copying only GL's rectangle [x0, x1) x [y0, y1) (rows bottom-up).
+    DepthStencilCounters restore_rect(const GladGLContext& gl, const gl::Framebuffer& target,
+                                      int x0, int y0, int x1, int y1) const;
     /// Forgets the layer (the framebuffer's size changed); its storage is made anew.
     void drop();
     bool saved() const { return saved_; }

@@ -2,9 +2,11 @@
 
 #include <algorithm>
 #include <cstdint>
+#include <cstring>
 #include <string>
 #include <vector>
 
+#include "core/check.h"
 #include "core/error.h"
 
 namespace phasespace::render {
@@ -25,11 +27,9 @@ void flip_rows(io::Image& image) {
     }
 }
 
-/// Premultiplied RGBA (what the "over" blending leaves) to straight RGBA, rounding to nearest.
-void unpremultiply(io::Image& image) {
-    std::uint8_t* px = image.bytes().data();
-    const std::size_t n =
-        static_cast<std::size_t>(image.width()) * static_cast<std::size_t>(image.height());
+/// Premultiplied RGBA (what the "over" blending leaves) to straight RGBA, rounding to nearest,
+/// for `n` pixels from `px`.
+void unpremultiply_pixels(std::uint8_t* px, std::size_t n) {
     for (std::size_t i = 0; i < n; ++i) {
         std::uint8_t* p = px + i * 4;
         const unsigned alpha = p[3];
@@ -43,6 +43,11 @@ void unpremultiply(io::Image& image) {
             p[k] = static_cast<std::uint8_t>(std::min(v, 255u));
         }
     }
+}
+
+void unpremultiply(io::Image& image) {
+    unpremultiply_pixels(image.bytes().data(), static_cast<std::size_t>(image.width()) *
+                                                   static_cast<std::size_t>(image.height()));
 }
 
 std::string size_text(int w, int h) { return std::to_string(w) + "x" + std::to_string(h); }
@@ -119,6 +124,42 @@ void RenderTargets::read_back(const GladGLContext& gl, io::Image& image) const {
     gl::check_error(gl, "reading back the frame");
     flip_rows(image);
     unpremultiply(image);
+}
+
+void RenderTargets::read_back_rect(const GladGLContext& gl, io::Image& image, int x0, int y0,
+                                   int x1, int y1) const {
+    const int w = width_, h = height_;
+    PHASESPACE_CHECK(image.width() == w && image.height() == h);
+    x0 = std::clamp(x0, 0, w), x1 = std::clamp(x1, 0, w);
+    y0 = std::clamp(y0, 0, h), y1 = std::clamp(y1, 0, h);
+    if (x1 <= x0 || y1 <= y0) return;
+    const int gl_y0 = h - y1, gl_y1 = h - y0;  // GL's rows run bottom-up
+    GLuint source = fbo_.id();
+    if (resolve_fbo_) {
+        gl.BlitNamedFramebuffer(fbo_.id(), resolve_fbo_.id(), x0, gl_y0, x1, gl_y1, x0, gl_y0, x1,
+                                gl_y1, GL_COLOR_BUFFER_BIT, GL_NEAREST);
+        source = resolve_fbo_.id();
+    }
+    const auto rw = static_cast<std::size_t>(x1 - x0);
+    const auto rh = static_cast<std::size_t>(y1 - y0);
+    thread_local std::vector<std::uint8_t> rows;
+    rows.resize(rw * rh * 4);
+    gl.BindFramebuffer(GL_READ_FRAMEBUFFER, source);
+    gl.ReadBuffer(GL_COLOR_ATTACHMENT0);
+    gl.PixelStorei(GL_PACK_ALIGNMENT, 1);
+    gl.ReadPixels(x0, gl_y0, static_cast<GLsizei>(rw), static_cast<GLsizei>(rh), GL_RGBA,
+                  GL_UNSIGNED_BYTE, rows.data());
+    gl.BindFramebuffer(GL_READ_FRAMEBUFFER, 0);
+    gl::check_error(gl, "reading back the frame");
+    std::uint8_t* px = image.bytes().data();
+    const std::size_t stride = static_cast<std::size_t>(w) * 4;
+    for (std::size_t r = 0; r < rh; ++r) {
+        // GL row r (from the bottom of the rectangle) is image row y1 - 1 - r
+        std::uint8_t* out =
+            px + (static_cast<std::size_t>(y1) - 1 - r) * stride + static_cast<std::size_t>(x0) * 4;
+        std::memcpy(out, rows.data() + r * rw * 4, rw * 4);
+        unpremultiply_pixels(out, rw);
+    }
 }
 
 }  // namespace phasespace::render

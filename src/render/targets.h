@@ -27,6 +27,10 @@ class RenderTargets {
     /// Resolves MSAA, reads the pixels into `image` (resized to the targets), as top-down rows
     /// of straight (un-premultiplied) RGBA.
     void read_back(const GladGLContext& gl, io::Image& image) const;
+    /// As read_back(), only the rows [y0, y1) and columns [x0, x1) of the image (top-down),
+    /// into an image of the targets' size whose other pixels are left as they are.
+    void read_back_rect(const GladGLContext& gl, io::Image& image, int x0, int y0, int x1,
+                        int y1) const;
 
   private:
     int width_ = 0, height_ = 0;

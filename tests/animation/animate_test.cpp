@@ -114,6 +114,33 @@ TEST_F(Animation, AnimatedFramesHaveTheBytesOfRendersStoppedAtTheirTimes) {
     }
 }
 
+TEST_F(Animation, EveryFrameReadBackInPartsIsItsStill) {
+    // a frame restores the layer and reads back only where its and the last frame's draws reach:
+    // every frame, not only some, must be the still of its runs (an error in the rectangles
+    // would show in the frames after it), at odd sizes, with MSAA and a transparent theme
+    const std::vector<std::vector<std::string>> variants = {
+        {"figure.width=251", "figure.height=163"},
+        {"figure.samples=4", "animation.time_scale=0.5"},
+        {"figure.theme=transparent"},
+    };
+    for (const std::vector<std::string>& sets : variants) {
+        const scene::Scene s =
+            animation::animation_scene(scene::parse_scene(kScene, "a.toml", sets));
+        const animation::FramePlan plan = animation::plan_frames(s);
+        const auto dir = scratch("animate-every-frame");
+        animation::AnimateParams p;
+        p.output = dir;
+        p.format = animation::AnimationFormat::frames;
+        ASSERT_EQ(animation::animate_scene(renderer(), s, p), plan.frames);
+        sim::WindowedRecording runs = animation::record_scene(s);
+        for (std::int64_t k = 0; k < plan.frames; ++k) {
+            const io::Image still = renderer().render(s, runs.until(plan.time(k)));
+            const io::Image frame = io::read_png(dir / animation::frame_name(k, plan.frames));
+            EXPECT_TRUE(frame == still) << "frame " << k << ", first override " << sets[0];
+        }
+    }
+}
+
 TEST_F(Animation, OpaqueFramesAreStoredAsRgbAndTransparentOnesKeepTheirAlpha) {
     // PNG frames of an opaque theme are written with colour type 2 (RGB), a transparent theme's
     // with 6 (RGBA); both decode to the pixels of the stills

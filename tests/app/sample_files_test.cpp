@@ -8,6 +8,8 @@
 
 #include <sys/resource.h>
 
+#include <cstdio>
+#include <filesystem>
 #include <fstream>
 #include <string>
 #include <vector>
@@ -151,6 +153,54 @@ TEST(SampleFiles, GnuParallelRunsFourShards) {
            dir);
         EXPECT_TRUE(bytes(dir / ("merged." + e)) == bytes(dir / ("whole." + e))) << e;
     }
+}
+
+TEST(SampleFiles, GnuParallelAnimatesFourFrameShardsAndSlurmResumes) {
+    // animate --frames A:B 4-way through GNU parallel writes the frames of one full run, byte for
+    // byte, and the GIF built from them is the full run's; scripts/slurm-animate.sh, run as four
+    // array tasks after frames were lost, writes only the missing ones and gives the same frames
+    const auto dir = test::scratch_dir("animate-parallel");
+    ASSERT_EQ(std::system("command -v parallel >/dev/null"), 0)
+        << "GNU parallel (Debian: parallel, in scripts/debian-packages.txt) is not installed";
+    const std::string scene = std::string("'") + PHASESPACE_SOURCE_DIR +
+                              "/assets/scenes/euler-spirals-animation.toml'"
+                              " --set figure.width=160 --set figure.height=90";
+    sh(kExe + " animate " + scene + " -q --format frames -o whole", dir);
+    sh(kExe + " animate " + scene + " -q -o whole.gif", dir);
+    sh("parallel --will-cite -j 2 " + kExe + " animate " + scene +
+           " -q --format frames -o shards --frames {} ::: 1:16 17:32 33:48 49:",
+       dir);
+    sh(kExe + " animate " + scene + " -q --from-frames shards -o shards.gif", dir);
+    const auto frame = [](int k) {
+        char name[32];
+        std::snprintf(name, sizeof name, "frame_%05d.png", k);
+        return std::string(name);
+    };
+    int frames = 0;
+    for (; std::filesystem::exists(dir / "whole" / frame(frames + 1)); ++frames) {
+        EXPECT_TRUE(bytes(dir / "shards" / frame(frames + 1)) ==
+                    bytes(dir / "whole" / frame(frames + 1)))
+            << frame(frames + 1);
+    }
+    EXPECT_EQ(frames, 61);
+    EXPECT_FALSE(std::filesystem::exists(dir / "shards" / frame(62)));
+    EXPECT_TRUE(bytes(dir / "shards.gif") == bytes(dir / "whole.gif"));
+    // lose frames in two shards, then every task of the array once more
+    std::filesystem::remove(dir / "shards" / frame(3));
+    std::filesystem::remove(dir / "shards" / frame(40));
+    std::filesystem::remove(dir / "shards" / frame(61));
+    const auto kept = std::filesystem::last_write_time(dir / "shards" / frame(20));
+    for (int task = 0; task < 4; ++task) {
+        sh("FRAMES=61 PER_TASK=16 PHASESPACE=" + kExe +
+               " SLURM_ARRAY_TASK_ID=" + std::to_string(task) + " bash '" + PHASESPACE_SOURCE_DIR +
+               "/scripts/slurm-animate.sh' " + scene.substr(0, scene.find(" --set")) +
+               " shards --set figure.width=160 --set figure.height=90",
+           dir);
+    }
+    for (int k = 1; k <= 61; ++k)
+        EXPECT_TRUE(bytes(dir / "shards" / frame(k)) == bytes(dir / "whole" / frame(k))) << k;
+    EXPECT_EQ(std::filesystem::last_write_time(dir / "shards" / frame(20)), kept)
+        << "a complete shard is not written again";
 }
 
 TEST(SampleFiles, BadFormatsSlicesAndShardsAreOneLine) {

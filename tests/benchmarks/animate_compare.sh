@@ -5,6 +5,7 @@
 # GL context and shaders, and the simulation included; the font atlas is baked at build time);
 # matplotlib's time is that of anim.save() alone.
 #   bash tests/benchmarks/animate_compare.sh [build/release]
+# (ONLY_1080P=1: the 1080p60 rows alone; WRITERS="frames mp4": those writers for them)
 # Needs python3-matplotlib and ffmpeg (apt-get install python3-matplotlib ffmpeg).
 # 2026-12-14, load 0.6-1.5, medians of 3 runs, one orbit: GIF 3.4 ms/frame (18x), MP4 10.8 ms
 # (4.1x), PNG frames 4.4 ms (11.3x; /usr/bin/time of the frames run 0.52 s, against 0.65 s for
@@ -31,6 +32,26 @@ best_ms() {
 }
 
 echo "load: $(cut -d' ' -f1-3 /proc/loadavg)"
+# 1080p60: euler-spirals-animation.toml's three panels at 1920 x 1080, 60 fps, 600 frames (10 s
+# of video over sim.duration = 5: the orbits grow in every frame); matplotlib draws the same
+# (matplotlib_animation.py --orbits 0). The goal: >= 60 frames/s whole process.
+spirals=(animate "$root/assets/scenes/euler-spirals-animation.toml" --set figure.width=1920
+  --set figure.height=1080 --set animation.fps=60 --set animation.frames=600
+  --set sim.duration=5 -q)
+for writer in ${WRITERS:-frames mp4 gif}; do
+  case $writer in
+    gif) args=(-o "$out/anim.gif") ;;
+    mp4) args=(-o "$out/anim.mp4") ;;
+    frames) args=(-o "$out/anim" --format frames) ;;
+  esac
+  ms=$(best_ms "$build/bin/phasespace" "${spirals[@]}" "${args[@]}")
+  mpl=$(/usr/bin/python3 "$root/tests/benchmarks/matplotlib_animation.py" --orbits 0 \
+    --writer "$writer" | sed -E 's/.*: ([0-9.]+) ms\/frame.*/\1/')
+  awk -v w="$writer" -v ms="$ms" -v mpl="$mpl" 'BEGIN {
+    printf "1080p60 spirals %-6s phasespace %6.1f ms/frame (%5.1f frames/s)  matplotlib %6.1f ms/frame  %5.1fx\n",
+           w, ms / 600, 600000 / ms, mpl, mpl / (ms / 600) }'
+done
+[ -n "${ONLY_1080P:-}" ] && exit 0
 for orbits in 1 100; do
   scene=$root/tests/benchmarks/animation-$orbits.toml
   for writer in gif mp4 frames; do

@@ -7,7 +7,8 @@ matplotlib's own writers: PillowWriter (GIF), FFMpegWriter (MP4, H.264 yuv420p) 
     /usr/bin/python3 tests/benchmarks/matplotlib_animation.py [--orbits 1|100] [--writer gif|mp4|frames|all]
 
 Needs Debian's python3-matplotlib, python3-numpy, python3-pil and ffmpeg. Prints seconds per
-frame for each writer (120 frames, 512 x 512 px).
+frame for each writer (120 frames, 512 x 512 px; --orbits 0: the 1080p60 case of
+euler-spirals-animation.toml, 600 frames 1920 x 1080).
 
 The content matches phasespace's frames: forward Euler (dt = 0.002 s, 2000 steps, k = 100, or
 100 springs with k from 50 to 200) from (q, v) = (1, 0); frame k shows the run up to
@@ -99,13 +100,73 @@ def make_animation(orbits):
     return fig, animation.FuncAnimation(fig, update, frames=FRAMES, blit=False)
 
 
+SPIRAL_FRAMES, SPIRAL_FPS, SPIRAL_DT, SPIRAL_STEPS, SPIRAL_TIME_SCALE = 600, 60, 0.01, 500, 0.5
+
+
+def spiral_runs():
+    """Forward, backward and symplectic Euler at k = 100, m = 1, dt = 0.01 from (1, 0)."""
+    runs = []
+    for scheme in ["forward", "backward", "symplectic"]:
+        q = np.empty(SPIRAL_STEPS + 1)
+        v = np.empty_like(q)
+        q[0], v[0] = 1.0, 0.0
+        h, k = SPIRAL_DT, 100.0
+        for n in range(SPIRAL_STEPS):
+            if scheme == "forward":
+                q[n + 1], v[n + 1] = q[n] + h * v[n], v[n] - h * k * q[n]
+            elif scheme == "backward":  # (1 + h^2 k) v' = v - h k q, q' = q + h v'
+                v[n + 1] = (v[n] - h * k * q[n]) / (1 + h * h * k)
+                q[n + 1] = q[n] + h * v[n + 1]
+            else:
+                v[n + 1] = v[n] - h * k * q[n]
+                q[n + 1] = q[n] + h * v[n + 1]
+        runs.append((scheme, q, v))
+    return runs
+
+
+def make_spirals_animation():
+    """euler-spirals-animation.toml at 1920 x 1080, 60 fps, 600 frames, sim.duration 5: three
+    phase panels (title, axes labels, grid, the dashed exact orbit), each run's orbit growing
+    with a marker at its current state, a figure title and subtitle."""
+    fig, axes = plt.subplots(1, 3, figsize=(19.2, 10.8), dpi=100)
+    fig.suptitle("Three Euler schemes", x=0.02, ha="left", fontsize=26)
+    fig.text(0.02, 0.90, "$\\omega\\Delta t$ = 0.1 for 5 s (8.0 periods); dashed: the exact orbit",
+             fontsize=16)
+    a = np.linspace(0, 2 * np.pi, 721)
+    lines, dots = [], []
+    colours = ["#D55E00", "#0072B2", "#009E73"]
+    runs = spiral_runs()
+    for ax, (scheme, _, _), colour in zip(axes, runs, colours):
+        ax.set_title(f"{scheme} Euler")
+        ax.set_xlim(-3, 3)
+        ax.set_ylim(-30, 30)
+        ax.set_xlabel("position q [m]")
+        ax.set_ylabel("velocity $\\dot{q}$ [m/s]")
+        ax.grid(True, color="#e6e6e6")
+        ax.plot(np.cos(a), -10 * np.sin(a), "--", color="black", lw=1.5)
+        (line,) = ax.plot([], [], color=colour, lw=2.2)
+        lines.append(line)
+        dots.append(ax.scatter([], [], s=60, color=colour, edgecolors="black", zorder=3))
+
+    def update(k):
+        t = min(k / SPIRAL_FPS * SPIRAL_TIME_SCALE, SPIRAL_STEPS * SPIRAL_DT)
+        n = round(t / SPIRAL_DT)
+        for (_, q, v), line, dot in zip(runs, lines, dots):
+            line.set_data(q[: n + 1], v[: n + 1])
+            dot.set_offsets(np.column_stack([q[n], v[n]]))
+        return ()
+
+    return fig, animation.FuncAnimation(fig, update, frames=SPIRAL_FRAMES, blit=False)
+
+
 def run(orbits, writer, out):
-    fig, anim = make_animation(orbits)
+    fig, anim = make_spirals_animation() if orbits == 0 else make_animation(orbits)
+    fps = SPIRAL_FPS if orbits == 0 else FPS
     writers = {
-        "gif": (lambda: animation.PillowWriter(fps=FPS), "a.gif"),
-        "mp4": (lambda: animation.FFMpegWriter(fps=FPS, codec="libx264",
+        "gif": (lambda: animation.PillowWriter(fps=fps), "a.gif"),
+        "mp4": (lambda: animation.FFMpegWriter(fps=fps, codec="libx264",
                                                extra_args=["-pix_fmt", "yuv420p"]), "a.mp4"),
-        "frames": (lambda: PngFrames(fps=FPS), "frames"),
+        "frames": (lambda: PngFrames(fps=fps), "frames"),
     }
     make, name = writers[writer]
     start = time.perf_counter()
@@ -117,14 +178,17 @@ def run(orbits, writer, out):
 
 def main():
     parser = argparse.ArgumentParser()
-    parser.add_argument("--orbits", type=int, default=1, choices=[1, 100])
+    # 0: the 1080p60 case, euler-spirals-animation.toml's three panels (600 frames 1920 x 1080)
+    parser.add_argument("--orbits", type=int, default=1, choices=[0, 1, 100])
     parser.add_argument("--writer", default="all", choices=["gif", "mp4", "frames", "all"])
     args = parser.parse_args()
     with tempfile.TemporaryDirectory() as out:
         for writer in ["gif", "mp4", "frames"] if args.writer == "all" else [args.writer]:
             secs = run(args.orbits, writer, out)
+            frames, size = (SPIRAL_FRAMES, "1920x1080") if args.orbits == 0 else (
+                FRAMES, f"{SIZE}x{SIZE}")
             print(f"matplotlib {matplotlib.__version__} {writer:6s} {args.orbits:3d} orbits: "
-                  f"{secs / FRAMES * 1000:.1f} ms/frame ({FRAMES} frames {SIZE}x{SIZE}, "
+                  f"{secs / frames * 1000:.1f} ms/frame ({frames} frames {size}, "
                   f"{secs:.2f} s)")
             sys.stdout.flush()
 

@@ -240,6 +240,52 @@ TEST(Png, EncoderWritesTheBytesOfStbImageWrite) {
     }
 }
 
+TEST(Png, RunDeflateGivesThePixelsToZlibAndSpng) {
+    // zlib's inflate (independent_decode) and libspng (decode_png) read the same pixels back from
+    // the run encoder's stream: flat areas (left and up copies, runs longer than 258), noise
+    // (literals), rows wider than deflate's 32 KiB window (left copies only), odd sizes.
+    std::mt19937 rng(11);
+    for (const auto& [w, h] :
+         {std::pair{1, 1}, {6, 5}, {2, 300}, {301, 97}, {8200, 3}, {640, 360}}) {
+        for (const bool translucent : {false, true}) {
+            Image image(w, h, Rgba8{250, 248, 245, 255});
+            for (int y = 0; y < h; ++y)
+                for (int x = 0; x < w; ++x) {
+                    const int band = (x / 16 + y / 8) % 4;
+                    if (band == 1) {
+                        image.set(x, y,
+                                  Rgba8{static_cast<std::uint8_t>(rng()),
+                                        static_cast<std::uint8_t>(rng()),
+                                        static_cast<std::uint8_t>(x), 255});
+                    } else if (band == 2) {
+                        image.set(x, y, Rgba8{31, 119, static_cast<std::uint8_t>(y), 255});
+                    }
+                }
+            if (translucent) image.set(w - 1, h - 1, Rgba8{1, 2, 3, 254});
+            const std::string what = std::to_string(w) + "x" + std::to_string(h) +
+                                     (translucent ? " translucent" : " opaque");
+            for (const bool rgb : {false, true}) {
+                const auto png = encode_png(image, {.rgb_when_opaque = rgb, .run_deflate = true});
+                EXPECT_EQ(independent_decode(png), image) << what << " rgb " << rgb;
+                EXPECT_EQ(decode_png(png), image) << what << " rgb " << rgb;
+                EXPECT_EQ(png, encode_png(image, {.rgb_when_opaque = rgb, .run_deflate = true}))
+                    << "deterministic";
+            }
+        }
+    }
+}
+
+TEST(Png, RunDeflateStoresAFlatImageInAFewBytes) {
+    // a 1920 x 1080 flat frame is almost all copies of 258 bytes, 13 bits each (length symbol
+    // 285: 8 bits, distance 3: 5 bits): its 6 221 880 bytes of rows in 24 116 x 13 bits = 39.2 KB
+    // and a few copies of the row above at row ends
+    const Image flat(1920, 1080, Rgba8{255, 255, 255, 255});
+    const auto png = encode_png(flat, {.rgb_when_opaque = true, .run_deflate = true});
+    EXPECT_GT(png.size(), 39189u);
+    EXPECT_LT(png.size(), 42000u);
+    EXPECT_EQ(independent_decode(png), flat);
+}
+
 TEST(Png, EmptyImageIsRejected) { EXPECT_THROW(encode_png(Image{}), InvalidInput); }
 
 TEST(Png, WriteCreatesMissingFoldersAndReadsBack) {

@@ -83,6 +83,96 @@ TEST(CanvasLayer, DrawsHashTellsFramesApart) {
     EXPECT_NE(c.draws_hash(), b);
 }
 
+/// Whether every pixel of `image` outside `r` has alpha 0 (nothing drawn on a clear background).
+bool blank_outside(const io::Image& image, const PixelRect& r) {
+    for (int y = 0; y < image.height(); ++y)
+        for (int x = 0; x < image.width(); ++x) {
+            const bool inside = x >= r.x0 && x < r.x1 && y >= r.y0 && y < r.y1;
+            if (!inside && image.get(x, y).a != 0) return false;
+        }
+    return true;
+}
+
+TEST(CanvasLayer, DrawsBoundsHoldEveryPixelTheDrawsTouch) {
+    // wide lines with sharp miter joins and square caps, dashes, an outlined marker, a polygon
+    // and text, each alone on a clear canvas at scale 1 and 2: no pixel outside the bounds
+    for (const float scale : {1.0f, 2.0f}) {
+        for (const int samples : {1, 4}) {
+            RenderParams p = params(90, 70, samples);
+            p.scale = scale;
+            Canvas c(p);
+            const auto check = [&](const char* what) {
+                const PixelRect r = c.draws_bounds();
+                EXPECT_FALSE(r.empty()) << what;
+                const io::Image image = c.render();
+                EXPECT_TRUE(blank_outside(image, r)) << what << " scale " << scale;
+                EXPECT_TRUE(r.x0 >= 0 && r.y0 >= 0 && r.x1 <= image.width() &&
+                            r.y1 <= image.height())
+                    << what;
+            };
+            c.clear({0, 0, 0, 0});
+            const std::vector<glm::vec2> sharp = {{20, 20}, {60, 25}, {21, 30}, {70, 50}};
+            c.polyline(sharp, LineStyle{.width = 9, .color = {0.2f, 0.5f, 0.9f, 1}});
+            check("miter polyline");
+            c.clear({0, 0, 0, 0});
+            c.polyline(sharp, LineStyle{.width = 7,
+                                        .color = {0.9f, 0.5f, 0.1f, 0.6f},
+                                        .dash = 6,
+                                        .gap = 3,
+                                        .cap = LineCap::square});
+            check("dashed square caps");
+            c.clear({0, 0, 0, 0});
+            c.marker({45, 35}, MarkerStyle{.shape = MarkerShape::diamond,
+                                           .size = 14,
+                                           .fill = {1, 0, 0, 1},
+                                           .outline = {0, 0, 0, 1},
+                                           .outline_width = 3});
+            check("marker");
+            c.clear({0, 0, 0, 0});
+            const std::vector<glm::vec2> tri = {{30, 10}, {60, 40}, {35, 60}};
+            c.polygon(tri, {0.1f, 0.8f, 0.3f, 0.7f});
+            check("polygon");
+            c.clear({0, 0, 0, 0});
+            c.text("t = 1.25 s", {40, 30}, text::TextStyle{}, {0, 0, 0, 1});
+            check("text");
+        }
+    }
+}
+
+TEST(CanvasLayer, PartialRestoresAndReadsGiveTheWholeFrame) {
+    // frames drawn over the layer with only the rectangles the last and this frame's draws
+    // reach restored and read back: each frame equals a whole render of the layer and its draws
+    for (const int samples : {1, 4}) {
+        Canvas c(params(63, 41, samples)), whole(params(63, 41, samples));
+        layer_draws(c);
+        c.draw();
+        c.save_layer();
+        io::Image frame;
+        c.clear({0, 0, 0, 0});
+        c.draw_over_layer();
+        c.read_into(frame);
+        PixelRect drawn;
+        for (int k = 0; k < 6; ++k) {
+            const glm::vec2 at{8.0f + 9.0f * static_cast<float>(k), 12.0f + 3.0f * (k % 3)};
+            const auto draws = [&](Canvas& canvas) {
+                canvas.marker(at, MarkerStyle{.size = 7, .fill = {0, 0, 0, 1}});
+                const std::vector<glm::vec2> tail = {at, at + glm::vec2{6, 9}};
+                canvas.polyline(tail, LineStyle{.width = 3, .color = {0.9f, 0.1f, 0.1f, 0.5f}});
+            };
+            c.clear({0, 0, 0, 0});
+            draws(c);
+            const PixelRect now = c.draws_bounds();
+            EXPECT_LT((now.x1 - now.x0) * (now.y1 - now.y0), 63 * 41 / 3) << "a small rectangle";
+            c.draw_over_layer(drawn.united(now));
+            c.read_rect_into(frame, drawn.united(now));
+            drawn = now;
+            layer_draws(whole);
+            draws(whole);
+            EXPECT_TRUE(frame == whole.render()) << samples << " samples, frame " << k;
+        }
+    }
+}
+
 TEST(CanvasLayer, AResizeDropsTheLayer) {
     Canvas c(params(20, 20, 1));
     layer_draws(c);
