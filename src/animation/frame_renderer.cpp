@@ -29,11 +29,16 @@ void FrameRenderer::render(const std::vector<sim::BatchRun>& runs, io::Image* im
     const std::uint64_t under = canvas.draws_hash();
     // the framebuffer is the layer but for drawn_, unless another draw used the canvas
     if (canvas.draws_done() != canvas_draws_) {
-        drawn_ = {0, 0, canvas.width(), canvas.height()};
+        drawn_ = {render::PixelRect{0, 0, canvas.width(), canvas.height()}};
         frame_valid_ = false;
     }
-    bool whole = false;               // the layer drawn anew: the frame is read back whole
-    render::PixelRect read = drawn_;  // where frame_ may differ from the framebuffer's end
+    bool whole = false;  // the layer drawn anew: the frame is read back whole
+    std::vector<render::PixelRect> read = drawn_;  // where frame_ may differ from the end's
+    const auto with = [](std::vector<render::PixelRect> a,
+                         const std::vector<render::PixelRect>& b) {
+        a.insert(a.end(), b.begin(), b.end());
+        return a;
+    };
     if (layer_pieces_ < 0 || !canvas.has_layer() || under != under_hash_ || done < layer_pieces_) {
         // samples_needed() lets the recording drop only samples of pieces the layer holds, so
         // a layer drawn anew needs every sample still held
@@ -44,15 +49,15 @@ void FrameRenderer::render(const std::vector<sim::BatchRun>& runs, io::Image* im
         canvas.save_layer();
         under_hash_ = under, layer_pieces_ = done;
         whole = true;
-        drawn_ = {};
+        drawn_.clear();
     } else if (done > layer_pieces_) {
         plot::draw_figure(fig.figure, theme_, canvas, w, h, {false, layer_pieces_, done, false});
-        const render::PixelRect added = canvas.draws_bounds();
-        canvas.draw_over_layer(drawn_.united(added));  // the framebuffer is the new layer
+        const std::vector<render::PixelRect> added = canvas.draws_rects();
+        canvas.draw_over_layer(with(drawn_, added));  // the framebuffer is the new layer
         canvas.save_layer(added);
         layer_pieces_ = done;
-        read = read.united(added);
-        drawn_ = {};
+        read = with(read, added);
+        drawn_.clear();
     }
     canvas_draws_ = canvas.draws_done();
     if (image == nullptr) {
@@ -60,8 +65,8 @@ void FrameRenderer::render(const std::vector<sim::BatchRun>& runs, io::Image* im
         return;
     }
     plot::draw_figure(fig.figure, theme_, canvas, w, h, {false, done, 1 << 30, true});
-    const render::PixelRect now = canvas.draws_bounds();
-    canvas.draw_over_layer(drawn_.united(now));
+    const std::vector<render::PixelRect> now = canvas.draws_rects();
+    canvas.draw_over_layer(with(drawn_, now));
     canvas_draws_ = canvas.draws_done();
     drawn_ = now;
     if (whole || !frame_valid_ || frame_.width() != canvas.width() ||
@@ -69,7 +74,7 @@ void FrameRenderer::render(const std::vector<sim::BatchRun>& runs, io::Image* im
         canvas.read_into(frame_);
         frame_valid_ = true;
     } else {
-        canvas.read_rect_into(frame_, read.united(now));
+        canvas.read_rects_into(frame_, with(read, now));
     }
     if (image->width() != frame_.width() || image->height() != frame_.height()) {
         *image = frame_;

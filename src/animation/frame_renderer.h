@@ -42,8 +42,8 @@ class FrameRenderer {
     /// only where the last frame's and its own draws reach (the rest is the layer's pixels in
     /// the framebuffer and in this image), then copies the image out.
     io::Image frame_;
-    bool frame_valid_ = false;        ///< frame_ holds the framebuffer's pixels as last drawn
-    render::PixelRect drawn_;         ///< where the framebuffer differs from the layer
+    bool frame_valid_ = false;              ///< frame_ holds the framebuffer's pixels as last drawn
+    std::vector<render::PixelRect> drawn_;  ///< where the framebuffer differs from the layer
     std::uint64_t canvas_draws_ = 0;  ///< the canvas's draws_done() after this renderer's draw
 };
 

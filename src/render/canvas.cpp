@@ -173,14 +173,17 @@ struct Canvas::Impl {
         if (!context) throw Error("a recording canvas (RenderParams::record_only) does not draw");
     }
 
-    void save_layer(const PixelRect* rect = nullptr) {
+    void save_layer(const std::span<const PixelRect>* rects = nullptr) {
         require_context();
         context->make_current();
         if (!targets.ready()) throw Error("save_layer() before draw()");
-        if (rect != nullptr && layer.saved()) {
-            const GlRect r = gl_rect(*rect);
-            if (r.x1 > r.x0 && r.y1 > r.y0)
-                layer.save_rect(*gl, targets.framebuffer(), r.x0, r.y0, r.x1, r.y1, counters);
+        if (rects != nullptr && layer.saved()) {
+            layer.save_rect(*gl, targets.framebuffer(), 0, 0, 0, 0, counters);
+            for (const PixelRect& rect : *rects) {
+                const GlRect r = gl_rect(rect);
+                if (r.x1 > r.x0 && r.y1 > r.y0)
+                    layer.save_rect(*gl, targets.framebuffer(), r.x0, r.y0, r.x1, r.y1, counters);
+            }
             return;
         }
         layer.save(*gl, targets.framebuffer(), targets.width(), targets.height(), params.samples,
@@ -198,7 +201,7 @@ struct Canvas::Impl {
         return {x0, h - y1, x1, h - y0};
     }
 
-    void draw(bool over_layer = false, const PixelRect* restore = nullptr) {
+    void draw(bool over_layer = false, const std::span<const PixelRect>* restore = nullptr) {
         require_context();
         context->make_current();
         ensure_targets();  // new targets drop the layer: draw_over_layer() then throws
@@ -220,7 +223,7 @@ struct Canvas::Impl {
 
     /// Binds the framebuffer and sets the state every draw starts from; the frame starts from
     /// the saved layer or is cleared to the background.
-    void begin_frame(bool over_layer, const PixelRect* restore) {
+    void begin_frame(bool over_layer, const std::span<const PixelRect>* restore) {
         const int w = targets.width(), h = targets.height();
         const glm::vec2 viewport{static_cast<float>(w), static_cast<float>(h)};
         for (const gl::Program* p : {&programs.line, &programs.line_solid, &programs.line_depth,
@@ -239,10 +242,12 @@ struct Canvas::Impl {
         const Color background = list.background();
         const float a = std::clamp(background.a, 0.0f, 1.0f);
         if (over_layer && restore != nullptr) {
-            const GlRect r = gl_rect(*restore);
-            counters = r.x1 > r.x0 && r.y1 > r.y0
-                           ? layer.restore_rect(*gl, targets.framebuffer(), r.x0, r.y0, r.x1, r.y1)
-                           : layer.restore_rect(*gl, targets.framebuffer(), 0, 0, 0, 0);
+            counters = layer.restore_rect(*gl, targets.framebuffer(), 0, 0, 0, 0);
+            for (const PixelRect& rect : *restore) {
+                const GlRect r = gl_rect(rect);
+                if (r.x1 > r.x0 && r.y1 > r.y0)
+                    layer.restore_rect(*gl, targets.framebuffer(), r.x0, r.y0, r.x1, r.y1);
+            }
         } else if (over_layer) {
             counters = layer.restore(*gl, targets.framebuffer(), w, h);
         } else {
@@ -588,18 +593,22 @@ void Canvas::render_into(io::Image& image) {
 }
 void Canvas::draw() { impl_->draw(); }
 void Canvas::save_layer() { impl_->save_layer(); }
-void Canvas::save_layer(const PixelRect& rect) { impl_->save_layer(&rect); }
+void Canvas::save_layer(std::span<const PixelRect> rects) { impl_->save_layer(&rects); }
 void Canvas::draw_over_layer() { impl_->draw(true); }
-void Canvas::draw_over_layer(const PixelRect& restore) { impl_->draw(true, &restore); }
+void Canvas::draw_over_layer(std::span<const PixelRect> restore) { impl_->draw(true, &restore); }
 std::uint64_t Canvas::draws_done() const { return impl_->draws_done; }
 PixelRect Canvas::draws_bounds() const {
     return impl_->list.bounds(impl_->output_width(), impl_->output_height(), impl_->aa_margin());
 }
-void Canvas::read_rect_into(io::Image& image, const PixelRect& rect) {
+std::vector<PixelRect> Canvas::draws_rects() const {
+    return impl_->list.rects(impl_->output_width(), impl_->output_height(), impl_->aa_margin());
+}
+void Canvas::read_rects_into(io::Image& image, std::span<const PixelRect> rects) {
     impl_->require_context();
     impl_->context->make_current();
-    if (!impl_->targets.ready()) throw Error("read_rect_into() before draw()");
-    impl_->targets.read_back_rect(*impl_->gl, image, rect.x0, rect.y0, rect.x1, rect.y1);
+    if (!impl_->targets.ready()) throw Error("read_rects_into() before draw()");
+    for (const PixelRect& r : rects)
+        impl_->targets.read_back_rect(*impl_->gl, image, r.x0, r.y0, r.x1, r.y1);
 }
 bool Canvas::has_layer() const { return impl_->layer.saved(); }
 std::uint64_t Canvas::draws_hash() const { return impl_->list.hash(); }

@@ -20,6 +20,7 @@
 #include <optional>
 #include <span>
 #include <string_view>
+#include <vector>
 
 #include <glm/vec2.hpp>
 #include <glm/vec4.hpp>
@@ -176,24 +177,27 @@ class Canvas {
     /// Keeps a copy of the framebuffer as the last draw() left it (colour, depth, stencil): a
     /// layer later frames continue from, so what does not change is drawn once.
     void save_layer();
-    /// As save_layer(), copying only `rect` (the rest of the layer stays as it was saved).
-    void save_layer(const PixelRect& rect);
+    /// As save_layer(), copying only `rects` (the rest of the layer stays as it was saved).
+    void save_layer(std::span<const PixelRect> rects);
     /// As draw(), but the frame starts from the saved layer instead of the background: the
     /// pixels are those of one draw() of the layer's draws followed by this frame's.
     void draw_over_layer();
     /// As draw_over_layer(), restoring only `restore` of the layer: the rest of the framebuffer
     /// keeps what the last draw left there, which must be the layer's pixels wherever this
     /// frame's draws (draws_bounds()) do not reach.
-    void draw_over_layer(const PixelRect& restore);
+    void draw_over_layer(std::span<const PixelRect> restore);
     /// A rectangle holding every pixel the draws recorded since clear() can touch (their
     /// vertices, line widths, miter joins and antialiasing margins), within the canvas.
     PixelRect draws_bounds() const;
+    /// Rectangles that together hold every pixel the draws can touch: each draw's bounds, those
+    /// close together merged (markers in three panels stay three small rectangles).
+    std::vector<PixelRect> draws_rects() const;
     /// How many frames this canvas has drawn (draw(), draw_over_layer(), render...): a caller
     /// that keeps the framebuffer's pixels between its frames tells whether another drew.
     std::uint64_t draws_done() const;
     /// As read_into(), reading back only `rect`: `image` must be the canvas's size; its pixels
     /// outside `rect` are left as they are.
-    void read_rect_into(io::Image& image, const PixelRect& rect);
+    void read_rects_into(io::Image& image, std::span<const PixelRect> rects);
     /// Whether a layer is saved (none after a resize or a change of size).
     bool has_layer() const;
     /// A hash of the draws recorded since clear() (their vertices and kinds), to tell whether

@@ -2,6 +2,8 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
+#include <vector>
 
 #include <glm/common.hpp>
 #include <glm/geometric.hpp>
@@ -160,33 +162,100 @@ void DrawList::add_text(const text::Font& font, std::string_view markup, glm::ve
     text_runs_.push_back({std::string(markup), anchor * s, scaled, color});
 }
 
-PixelRect DrawList::bounds(int width, int height, float aa_margin) const {
+namespace {
+
+/// The reach of every pixel a draw command can touch, as float corners (lo > hi: none).
+struct Reach {
     glm::vec2 lo{INFINITY, INFINITY}, hi{-INFINITY, -INFINITY};
-    const auto add = [&](glm::vec2 p, glm::vec2 reach) {
+    void add(glm::vec2 p, glm::vec2 reach) {
         if (!std::isfinite(p.x) || !std::isfinite(p.y)) return;
         lo = glm::min(lo, p - reach);
         hi = glm::max(hi, p + reach);
-    };
-    // miter joins reach r / cos(turn / 2) <= sqrt(2) r (sharper turns get round joins), and
-    // square caps half a width past the end point: 2 r covers both
-    for (const LineVertex& v : line_vertices_) add(v.pos, glm::vec2(2 * (v.style.x + aa_margin)));
-    for (const MarkerVertex& m : marker_vertices_)
-        add(m.center, m.half + glm::vec2(m.outline_width + 2 * aa_margin));
-    for (const TextVertex& t : text_vertices_) add(t.pos, glm::vec2(aa_margin));
-    for (const DrawCommand& c : commands_) {
-        if (c.kind != DrawKind::polygon) continue;
-        add(c.lo, glm::vec2(aa_margin));
-        add(c.hi, glm::vec2(aa_margin));
     }
-    if (lo.x > hi.x) return {};
-    const auto clamp_x = [&](float x) {
-        return static_cast<int>(std::clamp(x, 0.0f, float(width)));
-    };
-    const auto clamp_y = [&](float y) {
-        return static_cast<int>(std::clamp(y, 0.0f, float(height)));
-    };
-    return {clamp_x(std::floor(lo.x - 2)), clamp_y(std::floor(lo.y - 2)),
-            clamp_x(std::ceil(hi.x + 2)), clamp_y(std::ceil(hi.y + 2))};
+    /// Widened by 2 px, rounded out and clamped to width x height.
+    PixelRect rect(int width, int height) const {
+        if (lo.x > hi.x) return {};
+        const auto cx = [&](float x) {
+            return static_cast<int>(std::clamp(x, 0.0f, static_cast<float>(width)));
+        };
+        const auto cy = [&](float y) {
+            return static_cast<int>(std::clamp(y, 0.0f, static_cast<float>(height)));
+        };
+        return {cx(std::floor(lo.x - 2)), cy(std::floor(lo.y - 2)), cx(std::ceil(hi.x + 2)),
+                cy(std::ceil(hi.y + 2))};
+    }
+};
+
+std::int64_t area(const PixelRect& r) {
+    return r.empty() ? 0 : std::int64_t{r.x1 - r.x0} * (r.y1 - r.y0);
+}
+
+/// Adds what command `c` can touch to `reach`: miter joins reach r / cos(turn / 2) <= sqrt(2) r
+/// (sharper turns get round joins), square caps half a width past the end point: 2 r covers
+/// both; a marker's quad is its half size, outline and margin.
+void add_command_reach(const DrawList& list, const DrawCommand& c, float aa_margin, Reach& reach) {
+    const auto from = static_cast<std::size_t>(c.first);
+    const auto to = from + static_cast<std::size_t>(c.count);
+    switch (c.kind) {
+        case DrawKind::lines:
+        case DrawKind::translucent_lines:
+            for (std::size_t i = from; i < to && i < list.line_vertices().size(); ++i) {
+                const LineVertex& v = list.line_vertices()[i];
+                reach.add(v.pos, glm::vec2(2 * (v.style.x + aa_margin)));
+            }
+            break;
+        case DrawKind::markers:
+            for (std::size_t i = from; i < to && i < list.marker_vertices().size(); ++i) {
+                const MarkerVertex& m = list.marker_vertices()[i];
+                reach.add(m.center, m.half + glm::vec2(m.outline_width + 2 * aa_margin));
+            }
+            break;
+        case DrawKind::text:
+            for (std::size_t i = from; i < to && i < list.text_vertices().size(); ++i)
+                reach.add(list.text_vertices()[i].pos, glm::vec2(aa_margin));
+            break;
+        case DrawKind::polygon:
+            reach.add(c.lo, glm::vec2(aa_margin));
+            reach.add(c.hi, glm::vec2(aa_margin));
+            break;
+    }
+}
+
+}  // namespace
+
+PixelRect DrawList::bounds(int width, int height, float aa_margin) const {
+    Reach reach;
+    for (const DrawCommand& c : commands_) add_command_reach(*this, c, aa_margin, reach);
+    return reach.rect(width, height);
+}
+
+std::vector<PixelRect> DrawList::rects(int width, int height, float aa_margin) const {
+    constexpr std::size_t kMaxApart = 64;
+    if (commands_.size() > kMaxApart) {
+        const PixelRect all = bounds(width, height, aa_margin);
+        return all.empty() ? std::vector<PixelRect>{} : std::vector<PixelRect>{all};
+    }
+    std::vector<PixelRect> out;
+    for (const DrawCommand& c : commands_) {
+        Reach reach;
+        add_command_reach(*this, c, aa_margin, reach);
+        const PixelRect r = reach.rect(width, height);
+        if (!r.empty()) out.push_back(r);
+    }
+    // merge while some pair's union costs at most 32 x 32 px more than the pair
+    for (bool merged = true; merged;) {
+        merged = false;
+        for (std::size_t i = 0; i < out.size() && !merged; ++i)
+            for (std::size_t j = i + 1; j < out.size() && !merged; ++j) {
+                const PixelRect u = out[i].united(out[j]);
+                if (area(u) <= area(out[i]) + area(out[j]) + 32 * 32) {
+                    out[i] = u;
+                    out.erase(out.begin() + static_cast<std::ptrdiff_t>(j));
+                    merged = true;
+                }
+            }
+    }
+    return out;
 }
 
 std::uint64_t DrawList::hash() const {

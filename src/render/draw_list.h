@@ -99,6 +99,9 @@ class DrawList {
     /// vertex with the reach of what is drawn around it (a line's miter joins reach 1.5 x its
     /// half width plus `aa_margin`; markers their half size and outline), plus 2 px.
     PixelRect bounds(int width, int height, float aa_margin) const;
+    /// bounds() per draw command, merged while two rectangles' union is not much larger than
+    /// the two (at most 64 commands are kept apart; more give bounds() alone).
+    std::vector<PixelRect> rects(int width, int height, float aa_margin) const;
 
     /// FNV-1a over the background, the vertices and the commands.
     std::uint64_t hash() const;

@@ -143,7 +143,7 @@ TEST(CanvasLayer, PartialRestoresAndReadsGiveTheWholeFrame) {
     // frames drawn over the layer with only the rectangles the last and this frame's draws
     // reach restored and read back: each frame equals a whole render of the layer and its draws
     for (const int samples : {1, 4}) {
-        Canvas c(params(63, 41, samples)), whole(params(63, 41, samples));
+        Canvas c(params(200, 120, samples)), whole(params(200, 120, samples));
         layer_draws(c);
         c.draw();
         c.save_layer();
@@ -151,20 +151,24 @@ TEST(CanvasLayer, PartialRestoresAndReadsGiveTheWholeFrame) {
         c.clear({0, 0, 0, 0});
         c.draw_over_layer();
         c.read_into(frame);
-        PixelRect drawn;
+        std::vector<PixelRect> drawn;
         for (int k = 0; k < 6; ++k) {
             const glm::vec2 at{8.0f + 9.0f * static_cast<float>(k), 12.0f + 3.0f * (k % 3)};
+            // a marker and a short line here, another marker far off: apart, two rectangles
             const auto draws = [&](Canvas& canvas) {
                 canvas.marker(at, MarkerStyle{.size = 7, .fill = {0, 0, 0, 1}});
                 const std::vector<glm::vec2> tail = {at, at + glm::vec2{6, 9}};
                 canvas.polyline(tail, LineStyle{.width = 3, .color = {0.9f, 0.1f, 0.1f, 0.5f}});
+                canvas.marker({190.0f - 2.0f * static_cast<float>(k), 110}, MarkerStyle{.size = 3});
             };
             c.clear({0, 0, 0, 0});
             draws(c);
-            const PixelRect now = c.draws_bounds();
-            EXPECT_LT((now.x1 - now.x0) * (now.y1 - now.y0), 63 * 41 / 3) << "a small rectangle";
-            c.draw_over_layer(drawn.united(now));
-            c.read_rect_into(frame, drawn.united(now));
+            const std::vector<PixelRect> now = c.draws_rects();
+            EXPECT_EQ(now.size(), 2u) << "the far marker apart";
+            std::vector<PixelRect> both = drawn;
+            both.insert(both.end(), now.begin(), now.end());
+            c.draw_over_layer(both);
+            c.read_rects_into(frame, both);
             drawn = now;
             layer_draws(whole);
             draws(whole);
