@@ -12,6 +12,7 @@
 #include "core/error.h"
 #include "golden/approve.h"
 #include "golden/report.h"
+#include "server/listen.h"
 #include "server/requests.h"
 
 namespace phasespace::server {
@@ -163,14 +164,7 @@ struct ReviewServer::Impl {
     }
 
     void start() {
-        int port = options.port;
-        const bool bound = port == 0 ? (port = http.bind_to_any_port(options.host)) > 0
-                                     : http.bind_to_port(options.host, port);
-        if (!bound) {
-            throw Error("golden review: cannot listen on " + options.host + ":" +
-                        std::to_string(options.port) +
-                        " (in use, or not an address of this machine)");
-        }
+        const int port = bind_listener(http, options.host, options.port, "golden review");
         authority = authority_for(options.host, port);
         options.port = port;
         listener = std::thread([this] { http.listen_after_bind(); });

@@ -31,6 +31,7 @@
 #include "io/png.h"
 #include "scene/cost.h"
 #include "scene/names.h"
+#include "server/listen.h"
 #include "server/render_pool.h"
 #include "server/requests.h"
 #include "session/session.h"
@@ -937,18 +938,7 @@ struct Server::Impl {
     }
 
     void start() {
-        int port = options.port;
-        bool bound = false;
-        if (port == 0) {
-            port = http.bind_to_any_port(options.host);
-            bound = port > 0;
-        } else {
-            bound = http.bind_to_port(options.host, port);
-        }
-        if (!bound)
-            throw Error("serve: cannot listen on " + options.host + ":" +
-                        std::to_string(options.port) +
-                        " (in use, or not an address of this machine)");
+        const int port = bind_listener(http, options.host, options.port, "serve");
         authority = authority_for(options.host, port);
         options.port = port;
         listener = std::thread([this] { http.listen_after_bind(); });
