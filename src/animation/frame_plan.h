@@ -7,6 +7,7 @@
 #include <string>
 #include <vector>
 
+#include "io/png.h"
 #include "scene/scene.h"
 
 namespace phasespace::animation {
@@ -37,6 +38,11 @@ scene::Scene with_energy_limits(scene::Scene scene);
 /// The name of frame k (0-based) of `frames`: frame_00001.png for k = 0, zero-padded to the
 /// digits of the frame count (at least 5).
 std::string frame_name(std::int64_t k, std::int64_t frames);
+
+/// How a frame file is encoded (`--format frames`, serve's scrubber): opaque frames as RGB (a
+/// quarter less to deflate, the same pixels), deflated by the run encoder (io/run_deflate.h: at
+/// 1080p several times faster than libdeflate's fastest level, the same pixels in larger files).
+inline constexpr io::PngOptions kFramePng{.rgb_when_opaque = true, .run_deflate = true};
 
 /// The frame_N.png files of a folder in frame order; throws InvalidInput when there are none or
 /// a number is missing between the first and the last.

@@ -27,12 +27,7 @@ class PngFrames final : public FrameSink {
             std::error_code ec;
             std::filesystem::create_directories(folder_, ec);
         });
-        // Opaque frames (every theme but "transparent") are stored as RGB: a quarter less to
-        // deflate, the same pixels decoded; a frame with any alpha below 255 stays RGBA.
-        // The run deflate (io/run_deflate.h): at 1080p several times faster than libdeflate's
-        // fastest level, the same pixels in larger files.
-        io::write_png(folder_ / frame_name(k, frames_), frame,
-                      {.rgb_when_opaque = true, .run_deflate = true});
+        io::write_png(folder_ / frame_name(k, frames_), frame, kFramePng);
     }
     void finish() override {}
 

@@ -497,7 +497,7 @@ struct Server::Impl {
         io::Image image;
         frames.render(runs.until(plan.time(k)), &image);
         const auto t1 = Clock::now();
-        r.png = io::encode_png(image, {.rgb_when_opaque = true});
+        r.png = io::encode_png(image, animation::kFramePng);
         r.render_ms = std::chrono::duration<double, std::milli>(t1 - t0).count();
         r.encode_ms = std::chrono::duration<double, std::milli>(Clock::now() - t1).count();
     }
