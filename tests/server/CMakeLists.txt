@@ -41,8 +41,17 @@ if(NODE_EXECUTABLE)
                    ${PROJECT_SOURCE_DIR}/assets/scenes/five-schemes.toml)
   set_tests_properties(ServeInTheBrowser PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 300
     ENVIRONMENT "PUPPETEER_DIR=${puppeteer_dir};SERVE_SCREENSHOT=${CMAKE_CURRENT_BINARY_DIR}/serve-page.png")
+  # 20 clients changing sliders for 30 s on loopback: no failed request, a clean exit, RSS at
+  # the end within 20 % of after warm-up (not under the sanitizers, whose quarantine grows)
+  if(NOT PHASESPACE_SANITIZE)
+    add_test(NAME ServeUnderLoad
+             COMMAND ${NODE_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/serve_load.mjs
+                     $<TARGET_FILE:phasespace> 20 30
+                     ${PROJECT_SOURCE_DIR}/assets/scenes/five-schemes.toml)
+    set_tests_properties(ServeUnderLoad PROPERTIES TIMEOUT 180)
+  endif()
 else()
-  message(STATUS "node not found: the ServeInTheBrowser test is not added")
+  message(STATUS "node not found: the ServeInTheBrowser and ServeUnderLoad tests are not added")
 endif()
 
 # The command line: SIGINT ends the server with exit code 0 (the URL is waited for, not slept

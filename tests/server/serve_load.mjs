@@ -1,8 +1,10 @@
-// Load test of `phasespace serve` on loopback (not run by ctest): N clients (default 20) each
-// changing sliders for S seconds (default 30), one request at a time each, as the page does.
-//   node tests/benchmarks/serve_load.mjs build/release/bin/phasespace [CLIENTS] [SECONDS] [SCENE]
+// Load test of `phasespace serve` on loopback (ctest: ServeUnderLoad): N clients (default 20)
+// each changing sliders for S seconds (default 30), one request at a time each, as the page does.
+//   node tests/server/serve_load.mjs build/release/bin/phasespace [CLIENTS] [SECONDS] [SCENE]
 // Prints requests, failures (anything but 200 and a 409 stale), p50/p95/p99 latency and the
-// server's RSS after a warm-up (the first 20 % of the time) and at the end.
+// server's RSS after a warm-up (the first 20 % of the time) and at the end. Fails (exit 1) on a
+// failed request, a server that does not end with 0 on SIGTERM, or an RSS at the end more than
+// 20 % above the RSS after warm-up. The latency is printed, never checked.
 import { spawn } from 'node:child_process';
 import fs from 'node:fs';
 
@@ -52,4 +54,6 @@ console.log(`${clients} clients x ${seconds} s on ${scene} at 640x360: ${request
 server.kill('SIGTERM');
 const code = await new Promise((resolve) => server.on('exit', (c) => resolve(c)));
 console.log(`server exit code ${code}`);
-process.exit(failures || code !== 0 ? 1 : 0);
+const grew = last > 1.2 * warm;
+if (grew) console.error(`RSS grew by more than 20 % after warm-up`);
+process.exit(failures || code !== 0 || grew || requests === 0 ? 1 : 0);
