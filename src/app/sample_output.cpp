@@ -60,12 +60,41 @@ io::AtomicFile open_output(const std::string& output) {
     return output == "-" ? io::AtomicFile::standard_output() : io::AtomicFile(output);
 }
 
-class CsvSink final : public SampleSink {
+/// What the CSV and NPY sinks share: the output, the spec and a buffer written out in pieces.
+class BufferedSink : public SampleSink {
+  public:
+    BufferedSink(const std::string& output, const SampleFileSpec& spec, std::size_t piece)
+        : out_(open_output(output)), spec_(spec), piece_(piece) {
+        buf_.reserve(piece);
+    }
+    void commit() override {
+        out_.write(buf_);
+        buf_.clear();
+        out_.commit();
+    }
+
+  protected:
+    /// Writes the buffer out once it holds a piece.
+    void write_full_piece() {
+        if (buf_.size() >= piece_) {
+            out_.write(buf_);
+            buf_.clear();
+        }
+    }
+
+    io::AtomicFile out_;
+    SampleFileSpec spec_;
+    std::string buf_;
+
+  private:
+    std::size_t piece_;
+};
+
+class CsvSink final : public BufferedSink {
   public:
     CsvSink(const std::string& output, const SampleFileSpec& spec)
-        : out_(open_output(output)), spec_(spec) {
+        : BufferedSink(output, spec, (1 << 16) - 512) {
         if (spec.header) out_.write(kCsvHeader);
-        buf_.reserve(1 << 16);
     }
     void write_block(std::size_t run, std::size_t first, const sim::Ensemble& params,
                      const sim::Trajectory& traj, EnergyOverflow& overflow) override {
@@ -96,33 +125,19 @@ class CsvSink final : public SampleSink {
                     counted_energy(params, i, q, v, spring, traj.step(s), overflow);
                 if (e) buf_.append(num, format_number(num, *e));
                 buf_.push_back('\n');
-                if (buf_.size() > (1 << 16) - 512) {
-                    out_.write(buf_);
-                    buf_.clear();
-                }
+                write_full_piece();
             }
         }
     }
-    void commit() override {
-        out_.write(buf_);
-        buf_.clear();
-        out_.commit();
-    }
-
-  private:
-    io::AtomicFile out_;
-    SampleFileSpec spec_;
-    std::string buf_;
 };
 
-class NpySink final : public SampleSink {
+class NpySink final : public BufferedSink {
   public:
     NpySink(const std::string& output, const SampleFileSpec& spec)
-        : out_(open_output(output)), spec_(spec) {
+        : BufferedSink(output, spec, kRecordBytes * 1024) {
         const std::uint64_t records = static_cast<std::uint64_t>(spec.layout.runs()) *
                                       spec.layout.springs * spec.layout.samples();
         out_.write(io::npy_header(npy_fields(), records));
-        buf_.reserve(kRecordBytes * 1024);
     }
     void write_block(std::size_t run, std::size_t first, const sim::Ensemble& params,
                      const sim::Trajectory& traj, EnergyOverflow& overflow) override {
@@ -144,23 +159,10 @@ class NpySink final : public SampleSink {
                 std::memcpy(record + 72, &v, 8);
                 std::memcpy(record + 80, &e, 8);
                 buf_.append(record, kRecordBytes);
-                if (buf_.size() >= kRecordBytes * 1024) {
-                    out_.write(buf_);
-                    buf_.clear();
-                }
+                write_full_piece();
             }
         }
     }
-    void commit() override {
-        out_.write(buf_);
-        buf_.clear();
-        out_.commit();
-    }
-
-  private:
-    io::AtomicFile out_;
-    SampleFileSpec spec_;
-    std::string buf_;
 };
 
 io::SpringColumns spring_columns(const sim::Ensemble& springs, std::size_t first) {

@@ -836,28 +836,9 @@ struct Server::Impl {
     }
 
     httplib::Server::HandlerResponse check(const httplib::Request& req, httplib::Response& res) {
-        const std::string host = req.get_header_value("Host");
-        if (!host_allowed(authority, host)) {
-            reply_json(res, 403,
-                       json::parse(json_error("the Host header does not name this server")));
-            return httplib::Server::HandlerResponse::Handled;
-        }
-        if (!origin_allowed(authority, req.get_header_value("Origin"), host)) {
-            reply_json(res, 403, json::parse(json_error("cross-origin request refused")));
-            return httplib::Server::HandlerResponse::Handled;
-        }
-        const std::string query = req.get_param_value("token");
-        const std::string header = req.get_header_value("X-Phasespace-Token");
-        const std::string cookie =
-            cookie_value(req.get_header_value("Cookie"), kTokenCookie).value_or("");
-        if (token_matches(query, token)) {
-            res.set_header("Set-Cookie", std::string(kTokenCookie) + "=" + token +
-                                             "; Path=/; HttpOnly; SameSite=Strict");
-        } else if (!token_matches(header, token) && !token_matches(cookie, token)) {
-            reply_json(
-                res, 403,
-                json::parse(json_error(
-                    "access token missing or wrong: open the URL phasespace serve printed")));
+        if (const std::string why = refused_access(req, res, authority, token, "phasespace serve");
+            !why.empty()) {
+            reply_json(res, 403, json::parse(json_error(why)));
             return httplib::Server::HandlerResponse::Handled;
         }
         return httplib::Server::HandlerResponse::Unhandled;
