@@ -10,6 +10,7 @@ const state = {
   client: 0, name: '', seq: 0, shownSeq: 0, inFlight: false,
   pending: null,       // {text?, set: {KEY: VALUE}} not yet sent
   pendingSince: 0,     // performance.now() of the newest change in pending
+  edits: 0,            // edits typed into the editor: a reply asked for before one is stale
   schemes: [], themes: [], controls: null, objectUrl: '',
   pendingFrame: null,  // the scrubber's frame not yet asked for
   play: null,          // the EventSource while playing
@@ -351,21 +352,26 @@ function buildControls(c) {
 }
 
 async function refreshControls() {
+  const edits = state.edits;
   const res = await api(`/api/controls?client=${state.client}`);
   if (!res.ok) return;
   const j = await res.json();
   buildControls(j.controls);
-  showSets(j.sets);
+  showSets(j.sets, edits);
 }
 
 // The editor shows the keys the controls set, written into the scene's text.
 async function refreshText() {
+  const edits = state.edits;
   const res = await api(`/api/controls?client=${state.client}`);
-  if (res.ok) showSets((await res.json()).sets);
+  if (res.ok) showSets((await res.json()).sets, edits);
 }
 
-function showSets(sets) {
+// Writes `sets` into the editor, unless the user has typed since `edits` (the count when the
+// reply was asked for): a slow reply never replaces what was typed after it was asked.
+function showSets(sets, edits) {
   if (document.activeElement === $('text')) return;  // not while typing
+  if (edits !== state.edits) return;
   $('text').value = withSets(state.text, sets);
   markError(0, 0);
 }
@@ -467,6 +473,7 @@ async function start() {
   });
   let editTimer = 0;
   $('text').addEventListener('input', () => {
+    state.edits++;
     markError(0, 0);
     clearTimeout(editTimer);
     editTimer = setTimeout(() => {
