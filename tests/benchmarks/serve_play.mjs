@@ -3,17 +3,10 @@
 // producer skipped to keep the fps and those dropped for the reader, and the time taken against
 // the animation's own duration (frames / fps).
 //   node tests/benchmarks/serve_play.mjs build/release/bin/phasespace [SCENE]
-import { spawn } from 'node:child_process';
+import { startServe } from '../server/serve_process.mjs';
 
 const [exe, scene = 'assets/scenes/euler-spirals-animation.toml'] = process.argv.slice(2);
-const server = spawn(exe, ['serve', '--port', '0', scene], { stdio: ['ignore', 'pipe', 'inherit'] });
-const url = await new Promise((resolve) => {
-  let out = '';
-  server.stdout.on('data', (d) => { out += d; if (out.includes('\n')) resolve(out.split('\n')[0]); });
-});
-const base = url.slice(0, url.indexOf('/?token='));
-const token = url.slice(url.indexOf('token=') + 6);
-const headers = { 'Content-Type': 'application/json', 'X-Phasespace-Token': token };
+const { server, base, headers } = await startServe(exe, scene);
 const id = (await (await fetch(base + '/api/clients', { method: 'POST', headers, body: '{}' })).json()).client;
 // the figure on screen first, as the page shows it before play
 const shown = await fetch(base + '/api/render', { method: 'POST', headers,

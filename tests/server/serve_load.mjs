@@ -5,20 +5,13 @@
 // server's RSS after a warm-up (the first 20 % of the time) and at the end. Fails (exit 1) on a
 // failed request, a server that does not end with 0 on SIGTERM, or an RSS at the end more than
 // 20 % above the RSS after warm-up. The latency is printed, never checked.
-import { spawn } from 'node:child_process';
+import { startServe } from './serve_process.mjs';
 import fs from 'node:fs';
 
 const [exe, clientsArg = '20', secondsArg = '30', scene = 'assets/scenes/five-schemes.toml'] =
   process.argv.slice(2);
 const clients = Number(clientsArg), seconds = Number(secondsArg);
-const server = spawn(exe, ['serve', '--port', '0', scene], { stdio: ['ignore', 'pipe', 'inherit'] });
-const url = await new Promise((resolve) => {
-  let out = '';
-  server.stdout.on('data', (d) => { out += d; if (out.includes('\n')) resolve(out.split('\n')[0]); });
-});
-const base = url.slice(0, url.indexOf('/?token='));
-const token = url.slice(url.indexOf('token=') + 6);
-const headers = { 'Content-Type': 'application/json', 'X-Phasespace-Token': token };
+const { server, base, headers } = await startServe(exe, scene);
 const rss = () => Number(/VmRSS:\s+(\d+)/.exec(fs.readFileSync(`/proc/${server.pid}/status`, 'utf8'))[1]) / 1024;
 
 const latencies = [];
