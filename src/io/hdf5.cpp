@@ -3,6 +3,8 @@
 #include <hdf5.h>
 #include <unistd.h>
 
+#include "io/hdf5_library.h"
+
 #include <algorithm>
 #include <memory>
 #include <system_error>
@@ -26,8 +28,8 @@ void silence_hdf5() {
     (void)silenced;
 }
 
-/// An hid_t closed by `close` on destruction.
-template <herr_t (*close)(hid_t)>
+/// An hid_t closed by `Close{}(id)` on destruction.
+template <class Close>
 struct Id {
     hid_t id = -1;
     Id() = default;
@@ -41,17 +43,28 @@ struct Id {
         return *this;
     }
     void reset() {
-        if (id >= 0) close(id);
+        if (id >= 0) Close{}(id);
         id = -1;
     }
     operator hid_t() const { return id; }
 };
-using Prop = Id<H5Pclose>;
-using Space = Id<H5Sclose>;
-using Type = Id<H5Tclose>;
-using Attr = Id<H5Aclose>;
-using Dataset = Id<H5Dclose>;
-using File = Id<H5Fclose>;
+#define PHASESPACE_HDF5_CLOSER(Name, close)          \
+    struct Name {                                    \
+        void operator()(hid_t i) const { close(i); } \
+    };
+PHASESPACE_HDF5_CLOSER(ClosePlist, H5Pclose)
+PHASESPACE_HDF5_CLOSER(CloseSpace, H5Sclose)
+PHASESPACE_HDF5_CLOSER(CloseType, H5Tclose)
+PHASESPACE_HDF5_CLOSER(CloseAttr, H5Aclose)
+PHASESPACE_HDF5_CLOSER(CloseDataset, H5Dclose)
+PHASESPACE_HDF5_CLOSER(CloseFile, H5Fclose)
+#undef PHASESPACE_HDF5_CLOSER
+using Prop = Id<ClosePlist>;
+using Space = Id<CloseSpace>;
+using Type = Id<CloseType>;
+using Attr = Id<CloseAttr>;
+using Dataset = Id<CloseDataset>;
+using File = Id<CloseFile>;
 
 /// A UTF-8 variable-length string type.
 Type string_type() {
