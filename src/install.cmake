@@ -13,6 +13,9 @@ foreach(lib IN LISTS phasespace_installed_libraries)
   set_target_properties(${lib} PROPERTIES EXPORT_NAME ${short})
 endforeach()
 install(TARGETS phasespace EXPORT PhasespaceTargets RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+# serve and golden review run in phasespace-serve, which phasespace looks for beside itself and
+# in ../libexec/phasespace (app/server_binary.h)
+install(TARGETS phasespace-serve RUNTIME DESTINATION libexec/phasespace)
 install(TARGETS ${phasespace_installed_libraries} EXPORT PhasespaceTargets
         ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR})
 foreach(folder core io toml compare golden)

@@ -40,25 +40,34 @@ target_link_libraries(phasespace_app PUBLIC phasespace_session phasespace_animat
 find_package(nlohmann_json 3.10 REQUIRED)
 target_link_libraries(phasespace_app PRIVATE nlohmann_json::nlohmann_json)
 
-add_executable(phasespace
-  main.cpp
+# The commands that do not serve HTTP, compiled once for both executables.
+add_library(phasespace_commands OBJECT
   compare.cpp
   demo.cpp
-  golden.cpp
   info.cpp
   interactive.cpp
-  serve.cpp
   merge.cpp
   schemes.cpp
 )
-target_link_libraries(phasespace PRIVATE phasespace_app phasespace_server phasespace_scenes
-                      nlohmann_json::nlohmann_json)
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(READLINE REQUIRED IMPORTED_TARGET readline)
+target_link_libraries(phasespace_commands PUBLIC phasespace_app phasespace_scenes
+                      nlohmann_json::nlohmann_json PkgConfig::READLINE)
+# `phasespace`, and `phasespace-serve` for serve and golden review: the only one that links the
+# HTTP server (app/server_binary.h); phasespace hands those two commands over to it by exec.
+foreach(exe phasespace phasespace-serve)
+  add_executable(${exe} main.cpp golden.cpp serve.cpp server_binary.cpp)
+  target_link_libraries(${exe} PRIVATE phasespace_commands)
+  set_target_properties(${exe} PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/bin)
+endforeach()
+target_compile_definitions(phasespace PRIVATE PHASESPACE_WITH_SERVER=0)
+target_compile_definitions(phasespace-serve PRIVATE PHASESPACE_WITH_SERVER=1)
+target_link_libraries(phasespace-serve PRIVATE phasespace_server)
+add_dependencies(phasespace phasespace-serve)  # building phasespace gives a working serve
 # The subcommands' option parsing and dispatch only: CLI11 (header-only in Debian) costs a third
 # less to compile at -O1 than at -O3 in each of these files, and nothing here is a hot loop.
 if(CMAKE_BUILD_TYPE STREQUAL "Release")
-  target_compile_options(phasespace PRIVATE -O1)
+  foreach(target phasespace_commands phasespace phasespace-serve)
+    target_compile_options(${target} PRIVATE -O1)
+  endforeach()
 endif()
-find_package(PkgConfig REQUIRED)
-pkg_check_modules(READLINE REQUIRED IMPORTED_TARGET readline)
-target_link_libraries(phasespace PRIVATE PkgConfig::READLINE)
-set_target_properties(phasespace PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/bin)

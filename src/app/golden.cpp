@@ -34,7 +34,9 @@
 #include "io/png.h"
 #include "render/canvas.h"
 #include "render/vector.h"
+#if PHASESPACE_WITH_SERVER
 #include "server/review.h"
+#endif
 
 namespace phasespace::app {
 namespace {
@@ -252,6 +254,7 @@ int run_approve(const GoldenCli& o) {
 
 /// `golden review MANIFEST`: the run, then its report served with approve buttons until
 /// SIGINT or SIGTERM.
+#if PHASESPACE_WITH_SERVER
 int run_review(GoldenCli o) {
     if (o.port < 0 || o.port > 65535) usage_error("--port: expected 0 ... 65535");
     const int run_status = run_golden(o);
@@ -272,6 +275,13 @@ int run_review(GoldenCli o) {
               << (run_status == 0 ? "passed" : "had failures") << ")\n";
     return exit_code::ok;
 }
+#else
+/// The phasespace executable hands `golden review` to phasespace-serve before parsing
+/// (app/server_binary.h), so this is not reached.
+int run_review(const GoldenCli&) {
+    throw Error("golden review runs in phasespace-serve (app/server_binary.h)");
+}
+#endif
 
 int parse_and_run(std::vector<std::string> args) {
     CLI::App cli{

@@ -14,6 +14,7 @@
 
 #include "app/commands.h"
 #include "app/options.h"
+#include "app/server_binary.h"
 #include "core/bounded_read.h"
 #include "core/error.h"
 #include "core/malloc_tuning.h"
@@ -65,6 +66,10 @@ class StdoutBuffer : public std::streambuf {
 
 int main(int argc, char** argv) {
     using namespace phasespace;
+#if !PHASESPACE_WITH_SERVER
+    // serve and golden review: the process becomes phasespace-serve, as it was started
+    if (app::runs_in_server_binary(argc, argv)) return app::exec_server_binary(argv);
+#endif
     // before anything opens a file: closed fds 0-2 onto /dev/null, SIGPIPE and SIGXFSZ ignored
     // (a failed write is then an error with its errno, exit code 4, not a kill)
     core::prepare_standard_streams();

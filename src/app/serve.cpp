@@ -16,7 +16,9 @@
 #include "core/process.h"
 #include "core/stop.h"
 #include "embedded/scenes.h"
+#if PHASESPACE_WITH_SERVER
 #include "server/server.h"
+#endif
 #include "session/session.h"
 
 namespace phasespace::app {
@@ -37,6 +39,7 @@ struct ServeFlags {
     render::Backend backend = render::Backend::auto_;
 };
 
+#if PHASESPACE_WITH_SERVER
 std::vector<server::SceneSource> scene_sources(const ServeFlags& f) {
     std::vector<server::SceneSource> out;
     if (f.scenes.empty()) {
@@ -107,6 +110,14 @@ int run_serve(const ServeFlags& f) {
     std::cerr << "phasespace serve: stopped by " << core::signal_name(stop.signal()) << "\n";
     return exit_code::ok;
 }
+
+#else
+/// The phasespace executable hands `serve` to phasespace-serve before parsing
+/// (app/server_binary.h), so this is not reached.
+int run_serve(const ServeFlags&) {
+    throw Error("serve runs in phasespace-serve (app/server_binary.h)");
+}
+#endif
 
 }  // namespace
 

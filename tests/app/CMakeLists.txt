@@ -104,3 +104,19 @@ phasespace_add_test(phasespace_sample_files_tests
   LIBRARIES phasespace_core GTest::gmock)
 target_compile_definitions(phasespace_sample_files_tests PRIVATE PHASESPACE_EXE="$<TARGET_FILE:phasespace>")
 add_dependencies(phasespace_sample_files_tests phasespace)
+
+# Start-up: phasespace itself loads neither HDF5 (loaded when an HDF5 file is first written or
+# read: io/hdf5_library.h) nor the HTTP server and its TLS (linked into phasespace-serve only:
+# app/server_binary.h); both cost a figure's process about 25 ms of CPU when they were linked.
+add_test(NAME Startup.PhasespaceLoadsNeitherHdf5NorTheHttpServer
+         COMMAND ldd $<TARGET_FILE:phasespace>)
+set_tests_properties(Startup.PhasespaceLoadsNeitherHdf5NorTheHttpServer PROPERTIES
+  PASS_REGULAR_EXPRESSION "libcairo"
+  FAIL_REGULAR_EXPRESSION "hdf5|libcurl|libssl|libcrypto|httplib|gnutls|krb5")
+# ... and hands serve over to phasespace-serve; without it, one line naming where it looked
+# and exit code 5
+add_test(NAME Startup.ServeWithoutPhasespaceServeSaysWhereItLookedAndExitsFive
+         COMMAND sh -c "d=$(mktemp -d) && cp \"$1\" \"$d/phasespace\" && \"$d/phasespace\" serve --port 0 2>&1; echo \"exit $?\"; rm -rf \"$d\""
+                 sh $<TARGET_FILE:phasespace>)
+set_tests_properties(Startup.ServeWithoutPhasespaceServeSaysWhereItLookedAndExitsFive PROPERTIES
+  PASS_REGULAR_EXPRESSION "^phasespace: error: serve runs in phasespace-serve, which cannot be started from [^\n]*/phasespace-serve or [^\n]*/libexec/phasespace/phasespace-serve: No such file or directory\nexit 5\n$")
