@@ -106,11 +106,7 @@ void add_flow_field(plot::Panel& p, const sim::Ensemble& start, const plot::Them
             const double q = q0 + (q1 - q0) * (i + 0.5) / g, v = v0 + (v1 - v0) * (j + 0.5) / g;
             const double dq = v, dv = -(k * q + c * v) / m;
             const double len = 0.6 / g / vmax;  // in window fractions
-            p.arrows.push_back({{q, v},
-                                {q + dq * len, v + dv * len},
-                                plot::with_alpha(theme.muted, 0.35f),
-                                1.5f,
-                                8});
+            p.arrows.push_back({{q, v}, {q + dq * len, v + dv * len}, theme.faint, 1.5f, 8});
         }
 }
 
@@ -233,7 +229,7 @@ plot::Color spring_color(const PhaseContext& ctx, std::size_t i, const OrbitStyl
     if (ctx.in.spec.color_by == scene::ColorBy::none) return style.line_color(ctx);
     const std::vector<double>& v = parameter_values(ctx.start, ctx.in.spec.color_by);
     const auto [lo, hi] = std::minmax_element(v.begin(), v.end());
-    return plot::perceptual_color(*hi > *lo ? (v[i] - *lo) / (*hi - *lo) : 0.5);
+    return plot::map_color(ctx.theme, *hi > *lo ? (v[i] - *lo) / (*hi - *lo) : 0.5);
 }
 
 /// Whole orbits, or their trails: a trail fades linearly to the panel over `trail` simulated
@@ -388,7 +384,7 @@ void add_final_states(plot::Panel& p, const PhaseContext& ctx, const Samples& t,
         plot::Markers& mk = levels[l];
         if (mk.points.empty()) continue;
         const plot::Color fill =
-            values ? plot::perceptual_color(static_cast<double>(l) / (kFinalStateLevels - 1))
+            values ? plot::map_color(ctx.theme, static_cast<double>(l) / (kFinalStateLevels - 1))
                    : style.color;
         mk.style = {render::MarkerShape::disc, 12, fill, ctx.theme.text, 1.5f};
         if (!labelled) {

@@ -97,7 +97,7 @@ void add_streamlines(plot::Panel& p, const analysis::SpringLaw& law, const analy
                      bool widened, const plot::Theme& theme) {
     analysis::StreamlineParams prm;
     if (widened) prm.separation *= 0.5, prm.step *= 0.5;
-    const plot::Color col = plot::with_alpha(theme.muted, 0.45f);
+    const plot::Color col = theme.faint;
     std::vector<dvec2> all;
     const double sq = w.q1 - w.q0, sv = w.v1 - w.v0;
     for (const auto& line : analysis::streamlines(law, 0, w, prm)) {
@@ -132,8 +132,7 @@ void add_general_flow_field(plot::Panel& p, const sim::Ensemble& start, const pl
         }
     if (!(vmax > 0)) return;
     const double len = 0.6 / g / vmax;  // in window fractions
-    for (const auto& [x, r] : at)
-        p.arrows.push_back({x, x + r * len, plot::with_alpha(theme.muted, 0.35f), 1.5f, 8});
+    for (const auto& [x, r] : at) p.arrows.push_back({x, x + r * len, theme.faint, 1.5f, 8});
 }
 
 void add_portrait_underlays(plot::Panel& p, const scene::Panel& spec, const sim::Ensemble& start,
@@ -149,8 +148,7 @@ void add_portrait_underlays(plot::Panel& p, const scene::Panel& spec, const sim:
             if (!all.empty() && !pts.empty()) all.push_back({std::nan(""), std::nan("")});
             all.insert(all.end(), pts.begin(), pts.end());
         }
-        p.series.push_back(curve(std::move(all), plot::with_alpha(theme.muted, 0.55f), 1.2f, 0, 0,
-                                 "energy levels"));
+        p.series.push_back(curve(std::move(all), theme.faint, 1.2f, 0, 0, "energy levels"));
     }
     if (has(spec, Overlay::separatrices)) {
         std::vector<dvec2> all;

@@ -54,7 +54,7 @@ plot::Panel stability_panel(const scene::Scene& s, const PanelInstance& in,
           std::vector<glm::dvec2>{{0, yw.first}, {0, yw.second}}}) {
         plot::Series line;
         line.points = axis;
-        line.color = plot::with_alpha(theme.muted, 0.6f);
+        line.color = theme.faint;
         line.width = 1.5f;
         line.guide = true;
         p.series.push_back(std::move(line));

@@ -30,11 +30,9 @@ bool in_gamut(const std::array<double, 3>& rgb) {
                        [](double x) { return x >= -1e-9 && x <= 1 + 1e-9; });
 }
 
-}  // namespace
-
-Color perceptual_color(double t) {
-    t = std::clamp(std::isfinite(t) ? t : 0.0, 0.0, 1.0);
-    const double L = 0.32 + 0.60 * t;
+/// The map's colour at Oklab lightness L and path position t in [0, 1]: the hue turns from 300
+/// to 105 degrees, the chroma grows from 0.10 to 0.17 and is reduced where sRGB cannot show it.
+Color color_at(double L, double t) {
     const double hue = (300.0 - 195.0 * t) * std::numbers::pi / 180;
     double chroma = 0.10 + 0.07 * t;
     std::array<double, 3> rgb = oklab_to_linear(L, chroma * std::cos(hue), chroma * std::sin(hue));
@@ -50,6 +48,22 @@ Color perceptual_color(double t) {
     }
     const auto ch = [](double x) { return static_cast<float>(encode(std::clamp(x, 0.0, 1.0))); };
     return {ch(rgb[0]), ch(rgb[1]), ch(rgb[2]), 1.0f};
+}
+
+}  // namespace
+
+Color perceptual_color(double t) {
+    t = std::clamp(std::isfinite(t) ? t : 0.0, 0.0, 1.0);
+    return color_at(0.32 + 0.60 * t, t);
+}
+
+Color perceptual_color(double t, double lightness_lo, double lightness_hi) {
+    t = std::clamp(std::isfinite(t) ? t : 0.0, 0.0, 1.0);
+    return color_at(lightness_lo + (lightness_hi - lightness_lo) * t, t);
+}
+
+Color map_color(const Theme& theme, double t) {
+    return perceptual_color(t, theme.map_lightness_lo, theme.map_lightness_hi);
 }
 
 double oklab_lightness(Color c) {

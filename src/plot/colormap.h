@@ -18,6 +18,14 @@ namespace phasespace::plot {
 /// so the map reads in order without hue and with the common colour-vision deficiencies.
 Color perceptual_color(double t);
 
+/// The same path with its lightness running from `lightness_lo` (t = 0) to `lightness_hi`
+/// (t = 1) instead of 0.32 ... 0.92; the hue and chroma follow t as before.
+Color perceptual_color(double t, double lightness_lo, double lightness_hi);
+
+/// The colour of `t` on `theme`'s part of the map (Theme::map_lightness_lo ... _hi): the map every
+/// colour-mapped mark (colour_by, final states, densities, colour bars) is drawn in.
+Color map_color(const Theme& theme, double t);
+
 /// The Oklab lightness of an sRGB colour (for tests and contrast checks).
 double oklab_lightness(Color c);
 

@@ -648,7 +648,7 @@ void draw_color_bar(const Painter& d, const ColorBar& cb, const Rect& bar) {
         const float y0 =
             bar.max.y - bar.h() * static_cast<float>(i + 1) / static_cast<float>(bands);
         const double u = (i + 0.5) / bands;
-        d.canvas.rect({bar.min.x, y0}, {bar.max.x, y1}, perceptual_color(u));
+        d.canvas.rect({bar.min.x, y0}, {bar.max.x, y1}, map_color(t, u));
     }
     d.canvas.rect(bar.min, bar.max, {0, 0, 0, 0}, t.frame, t.frame_width);
     if (!(cb.max > cb.min) || (cb.log && !(cb.min > 0))) return;
@@ -671,7 +671,7 @@ void draw_color_bar(const Painter& d, const ColorBar& cb, const Rect& bar) {
 }
 
 /// The density's bins as pixel-exact rectangles: each row's runs of one colour level.
-void draw_density(render::Canvas& canvas, const DensityGrid& grid, bool log) {
+void draw_density(render::Canvas& canvas, const DensityGrid& grid, bool log, const Theme& theme) {
     const float s = canvas.scale();
     for (int row = 0; row < grid.height; ++row) {
         const std::uint32_t* c = grid.counts.data() + static_cast<std::size_t>(row) * grid.width;
@@ -683,7 +683,7 @@ void draw_density(render::Canvas& canvas, const DensityGrid& grid, bool log) {
                 const float y = static_cast<float>(grid.y0 + row);
                 canvas.rect({static_cast<float>(grid.x0 + a) / s, y / s},
                             {static_cast<float>(grid.x0 + b) / s, (y + 1) / s},
-                            perceptual_color((level - 1) / 255.0));
+                            map_color(theme, (level - 1) / 255.0));
             }
             a = b;
         }
@@ -754,7 +754,7 @@ void draw_panel_over(const Painter& d, const Panel& p, const PanelGeometry& g, c
     if (p.density) {
         grid = bin_density(*p.density, g, d.canvas.scale());
         grid.max_count = std::max(grid.max_count, density_max);
-        draw_density(d.canvas, grid, p.density->log);
+        draw_density(d.canvas, grid, p.density->log, d.t);
     }
     draw_arrows(d, p, g, r);
     draw_markers(d, p, g, r);
@@ -948,6 +948,10 @@ FigureLayout draw_figure(const Figure& f, const Theme& t, render::Canvas& canvas
     const Painter d{canvas, t, font, &layout.texts, -1, 0};
 
     canvas.clear(t.background);
+    std::size_t line_points = 0;  // the series' points, each with its run's two end copies
+    for (const Panel& p : f.panels)
+        for (const Series& ser : p.series) line_points += ser.points.size() + 3;
+    canvas.reserve_line_points(line_points + 4096);  // + axes, ticks, legends, arrows
     Scratch scratch;
     bool chunked = false;
     for (const Panel& p : f.panels)

@@ -81,7 +81,7 @@ struct Axis {
 };
 
 /// Points binned per output pixel of the plot rectangle (a million springs' states), drawn
-/// through perceptual_color; the panel's colour bar then shows the counts. Only the counts are
+/// through the theme's map_color; the panel's colour bar then shows the counts. Only the counts are
 /// kept while drawing: memory is that of the points and one count per pixel.
 struct Density {
     std::vector<glm::dvec2> points;  ///< data coordinates; non-finite points are skipped
@@ -198,7 +198,7 @@ FigureLayout draw_figure(const Figure& figure, const Theme& theme, render::Canva
 /// contains its position.
 DensityGrid bin_density(const Density& density, const PanelGeometry& g, float scale);
 
-/// The colour level (0 = empty, 1 ... 256) of a count: perceptual_color((level - 1) / 255).
+/// The colour level (0 = empty, 1 ... 256) of a count: map_color(theme, (level - 1) / 255).
 int density_level(std::uint32_t count, std::uint32_t max_count, bool log);
 
 /// Grid shape for n panels when the figure does not say: up to 3 in a row, then near-square.

@@ -38,6 +38,14 @@ struct Theme {
     /// >= 4.5 against the background, the panel and the slide (so a line or a note in it reads).
     std::array<Color, 13> palette{};
     Color unslotted{0.463f, 0.463f, 0.463f, 1};  ///< a scheme without a slot
+    /// The Oklab lightness the colour map (plot/colormap.h, map_color) runs over on this theme:
+    /// the widest part of the map's 0.32 ... 0.92 whose every colour has a WCAG 2 contrast of
+    /// at least 3 against the panel, the background and the slide (a light slide loses the
+    /// yellow end, a dark one the violet end; the hue path stays whole).
+    double map_lightness_lo = 0.32, map_lightness_hi = 0.92;
+    /// Lines that carry meaning but stay behind the data (flow-field arrows, streamlines,
+    /// energy levels): `muted` towards the panel, opaque, to a contrast of 3.2 on every ground.
+    Color faint{0.56f, 0.56f, 0.56f, 1};
 };
 
 /// The theme names, in the order of make_theme's message: "light", "dark", "transparent-light",

@@ -534,6 +534,7 @@ void Canvas::end_region() { impl_->list.end_region(); }
 const DrawList& Canvas::draw_list() const { return impl_->list; }
 
 void Canvas::clear(Color background) { impl_->list.clear(background); }
+void Canvas::reserve_line_points(std::size_t points) { impl_->list.reserve_line_points(points); }
 
 void Canvas::polyline(std::span<const glm::vec2> points, const LineStyle& style) {
     impl_->list.add_polyline(points, {}, style.color, style);

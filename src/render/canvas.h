@@ -128,6 +128,9 @@ class Canvas {
 
     /// Starts a new frame: drops all draws, the background becomes `background`.
     void clear(Color background);
+    /// Room for `points` more polyline points (a hint: a figure of a million points grows its
+    /// arrays once instead of copying them at each doubling).
+    void reserve_line_points(std::size_t points);
 
     /// A polyline in one colour; points closer than half an output pixel are merged and
     /// non-finite points split the line.

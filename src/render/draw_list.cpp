@@ -37,6 +37,10 @@ void DrawList::clear(Color background) {
     regions_.clear();
 }
 
+void DrawList::reserve_line_points(std::size_t points) {
+    line_vertices_.reserve(line_vertices_.size() + points);
+}
+
 void DrawList::begin_region(glm::vec2 min, glm::vec2 max, RegionRaster raster) {
     const auto at = static_cast<int>(commands_.size());
     regions_.push_back({at, at, min * scale_, max * scale_, raster});

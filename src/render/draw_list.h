@@ -77,6 +77,8 @@ class DrawList {
 
     /// Drops every draw; the frame's background becomes `background`.
     void clear(Color background);
+    /// Room for `points` more polyline points (each run adds its two adjacency copies).
+    void reserve_line_points(std::size_t points);
 
     /// A polyline (path.h's stages, then a line strip with adjacency: its end points repeated,
     /// which marks the caps); `colors` empty: `uniform_color` throughout.

@@ -428,6 +428,31 @@ TEST(ColorMap, LightnessRisesMonotonicallyAndColoursAreInGamut) {
     EXPECT_GT(b.r + b.g, 2 * b.b + 0.5f);
 }
 
+TEST(ColorMap, EachThemeRunsOverTheLightnessThatReadsOnItsGround) {
+    // light grounds keep the map's dark end and lose its light one; dark grounds the reverse;
+    // within a theme's range the lightness still rises linearly along the whole hue path
+    const plot::Theme light = plot::make_theme("light"), dark = plot::make_theme("dark");
+    const plot::Theme tl = plot::make_theme("transparent-light");
+    const plot::Theme td = plot::make_theme("transparent-dark");
+    for (const plot::Theme* t : {&light, &tl}) {
+        EXPECT_DOUBLE_EQ(t->map_lightness_lo, 0.32);
+        EXPECT_GT(t->map_lightness_hi, 0.55);  // a usable range remains
+        EXPECT_LT(t->map_lightness_hi, 0.75);  // yellow on white (L 0.92) is gone
+    }
+    for (const plot::Theme* t : {&dark, &td}) {
+        EXPECT_DOUBLE_EQ(t->map_lightness_hi, 0.92);
+        EXPECT_GT(t->map_lightness_lo, 0.40);
+        EXPECT_LT(t->map_lightness_lo, 0.70);
+    }
+    for (const plot::Theme* t : {&light, &dark, &tl, &td})
+        for (int i = 0; i <= 16; ++i) {
+            const double u = i / 16.0;
+            EXPECT_NEAR(plot::oklab_lightness(plot::map_color(*t, u)),
+                        t->map_lightness_lo + (t->map_lightness_hi - t->map_lightness_lo) * u,
+                        2e-3);
+        }
+}
+
 // ---- rendered pixel facts ----------------------------------------------------------------------
 
 using test::Rendered;
@@ -534,6 +559,7 @@ TEST_F(PartBFigures, TheExplodingPanelShowsTheWholeSpiralAndItsEnd) {
 TEST_F(PartBFigures, EnsembleColoursSpringsByStiffnessWithAColourBar) {
     const scene::Scene s = scene::load_scene(scene_file("ensemble.toml"));
     const Rendered r = render("ensemble.toml", {"figure.width=1200", "figure.height=600"});
+    const plot::Theme light = plot::make_theme("light");  // the scene's
     for (const auto& g : r.layout.panels) {
         ASSERT_GT(g.bar_max.y - g.bar_min.y, 100);
         ASSERT_GT(g.bar_max.x - g.bar_min.x, 10);
@@ -552,16 +578,16 @@ TEST_F(PartBFigures, EnsembleColoursSpringsByStiffnessWithAColourBar) {
             previous = L;
         }
         EXPECT_GT(rises, (y0 - y1) / 8);
-        EXPECT_TRUE(near_color(r.image.get(x, y0), plot::perceptual_color(0), 24));
-        EXPECT_TRUE(near_color(r.image.get(x, y1), plot::perceptual_color(1), 24));
+        EXPECT_TRUE(near_color(r.image.get(x, y0), plot::map_color(light, 0), 24));
+        EXPECT_TRUE(near_color(r.image.get(x, y1), plot::map_color(light, 1), 24));
     }
     // the orbits wear the map's colours: the stiffest spring's yellow and the softest's violet
     const auto& g = r.layout.panels[1];  // symplectic Euler: closed orbits
     int soft = 0, stiff = 0;
     for (int y = static_cast<int>(g.min.y) + 2; y < static_cast<int>(g.max.y) - 2; ++y)
         for (int x = static_cast<int>(g.min.x) + 2; x < static_cast<int>(g.max.x) - 2; ++x) {
-            soft += near_color(r.image.get(x, y), plot::perceptual_color(0), 30);
-            stiff += near_color(r.image.get(x, y), plot::perceptual_color(1), 30);
+            soft += near_color(r.image.get(x, y), plot::map_color(light, 0), 30);
+            stiff += near_color(r.image.get(x, y), plot::map_color(light, 1), 30);
         }
     EXPECT_GT(soft, 20);
     EXPECT_GT(stiff, 20);

@@ -117,8 +117,8 @@ TEST(Density, EveryNonEmptyPixelHasTheColourOfItsLevel) {
         for (int x = 2; x < grid.width - 2; ++x) {
             const std::uint32_t c = grid.counts[static_cast<std::size_t>(y * grid.width + x)];
             if (c == 0) continue;
-            const Color want =
-                perceptual_color((density_level(c, grid.max_count, true) - 1) / 255.0);
+            const Color want = map_color(make_theme("light"),
+                                         (density_level(c, grid.max_count, true) - 1) / 255.0);
             const io::Rgba8 got = image.get(grid.x0 + x, grid.y0 + y);
             ASSERT_NEAR(got.r, want.r * 255, 1.01) << x << " " << y;
             ASSERT_NEAR(got.g, want.g * 255, 1.01) << x << " " << y;
