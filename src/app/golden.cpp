@@ -86,6 +86,22 @@ class CaseImages {
         return c.kind == golden::CaseKind::scene ? scene_image(c) : commands_.image(c, g_stop);
     }
 
+    /// A frames case's frames: a scene's animation rendered in-process (only the selected
+    /// frames, each as `frame = K` renders it), or what its command writes.
+    std::int64_t frames(const golden::Case& c, const golden::FrameSink& sink) {
+        if (c.kind == golden::CaseKind::command) return commands_.frames(c, sink, g_stop);
+        std::vector<std::string> sets = c.sets;
+        sets.insert(sets.end(), budget_sets_.begin(), budget_sets_.end());
+        const scene::Scene s = animation::animation_scene(scene::load_scene(c.scene, sets));
+        const animation::FramePlan plan = animation::plan_frames(s);
+        const std::vector<sim::BatchRun> runs = figure::simulate_scene(s, true);
+        for (const std::int64_t k : c.frames->indices(plan.frames)) {
+            g_stop.throw_if_requested("the report was not written");
+            sink(k, renderer_.render(s, figure::runs_until(s, runs, plan.time(k - 1))));
+        }
+        return plan.frames;
+    }
+
   private:
     std::vector<std::byte> scene_image(const golden::Case& c) {
         std::vector<std::string> sets = c.sets;
@@ -188,6 +204,9 @@ int run_golden(const GoldenCli& o) {
     g_stop = stop.token();
     params.stop = stop.token();
     params.fingerprint = current_fingerprint(o.backend);
+    params.make_frames = [&](const golden::Case& c, const golden::FrameSink& sink) {
+        return images.frames(c, sink);
+    };
     std::ostringstream quiet;  // --json: the summary replaces the per-case lines
     const golden::RunSummary summary = golden::run_golden(
         manifest, params, [&](const golden::Case& c) { return images(c); },

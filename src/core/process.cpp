@@ -62,7 +62,11 @@ Child::Child(const SpawnOptions& o) : group_(o.own_process_group) {
         open_into(fa, STDIN_FILENO, "", O_RDONLY);
     }
     const int out_flags = O_WRONLY | O_CREAT | O_TRUNC;
-    open_into(fa, STDOUT_FILENO, o.stdout_path, out_flags);
+    if (o.stdout_fd >= 0) {
+        posix_spawn_file_actions_adddup2(&fa.actions, o.stdout_fd, STDOUT_FILENO);
+    } else {
+        open_into(fa, STDOUT_FILENO, o.stdout_path, out_flags);
+    }
     if (o.stderr_to_stdout) {
         posix_spawn_file_actions_adddup2(&fa.actions, STDOUT_FILENO, STDERR_FILENO);
     } else {

@@ -18,6 +18,7 @@ struct SpawnOptions {
     std::string working_dir;        ///< empty: the caller's
     int stdin_fd = -1;        ///< the child's stdin (the parent keeps its copy); -1: /dev/null
     std::string stdout_path;  ///< truncated and written; empty: /dev/null
+    int stdout_fd = -1;       ///< the child's stdout (the parent keeps its copy); -1: stdout_path
     std::string stderr_path;  ///< likewise; empty: /dev/null
     bool stderr_to_stdout = false;   ///< stderr goes where stdout goes (stderr_path unused)
     bool own_process_group = false;  ///< a group of its own, so that ending it ends its children

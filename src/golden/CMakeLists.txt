@@ -5,6 +5,7 @@ add_library(phasespace_golden STATIC
   baselines.cpp
   command_case.cpp
   fingerprint.cpp
+  frames_case.cpp
   manifest.cpp
   merge.cpp
   report.cpp

@@ -9,6 +9,7 @@
 #include "core/error.h"
 #include "golden/baselines.h"
 #include "golden/fingerprint.h"
+#include "golden/frames_case.h"
 #include "io/atomic_file.h"
 #include "io/gif_read.h"
 #include "io/png.h"
@@ -23,7 +24,10 @@ struct Planned {
     const Case* c = nullptr;
     std::vector<std::byte> png;
     io::Image image;
-    fs::path target;  ///< the baseline PNG
+    fs::path target;  ///< the baseline PNG (a frames case: its hash file)
+    /// A frames case: the hash file's text and the kept keyframe images (index -> PNG bytes).
+    std::string frame_hashes;
+    std::map<std::int64_t, std::vector<std::byte>> keyframes;
 };
 
 nlohmann::json read_report(const fs::path& file) {
@@ -162,6 +166,45 @@ std::vector<Approved> approve_baselines(const Manifest& m, const ApproveParams& 
             throw InvalidInput("golden approve: '" + name + "' " + rc.value("status", "?") +
                                " in " + report_file.string() + ": nothing to approve");
         }
+        if (c->frames_case()) {
+            const fs::path actual = p.report_dir / (name + ".actual.frames.sha256");
+            if (!fs::is_regular_file(actual, ec)) {
+                throw InvalidInput("golden approve: '" + name + "' kept no frame hashes in " +
+                                   p.report_dir.string() + " (" + rc.value("summary", "") + ")");
+            }
+            Planned planned;
+            planned.c = c;
+            BoundedRead how;
+            how.what = "frame hash file";
+            how.cap = std::size_t{64} << 20;
+            planned.frame_hashes = read_bounded(actual, how);
+            (void)parse_frame_hashes(planned.frame_hashes, actual);
+            planned.target = sets ? m.baselines / set / c->baseline_file : c->baseline;
+            for (const std::int64_t k : c->keyframes) {
+                const fs::path kept =
+                    p.report_dir / (name + ".frame-" + std::to_string(k) + ".actual.png");
+                if (!fs::is_regular_file(kept, ec)) continue;  // unchanged keyframe
+                planned.keyframes[k] = io::read_png_bytes(kept);
+                (void)io::decode_png(planned.keyframes[k], kept.string());
+                const fs::path target =
+                    planned.target.parent_path() / c->keyframe_file(k).filename();
+                if (newer_than(target, report_time)) {
+                    throw InvalidInput("golden approve: '" + name + "': its keyframe " +
+                                       target.string() +
+                                       " changed after the report was written (run golden run "
+                                       "again)");
+                }
+                refuse_protected(target, name);
+            }
+            if (newer_than(planned.target, report_time)) {
+                throw InvalidInput("golden approve: '" + name + "': its baseline " +
+                                   planned.target.string() +
+                                   " changed after the report was written (run golden run again)");
+            }
+            refuse_protected(planned.target, name);
+            plan.push_back(std::move(planned));
+            continue;
+        }
         const fs::path actual =
             p.report_dir / (name + (c->animation() ? ".actual.gif" : ".actual.png"));
         if (!fs::is_regular_file(actual, ec)) {
@@ -199,6 +242,24 @@ std::vector<Approved> approve_baselines(const Manifest& m, const ApproveParams& 
         Approved a;
         a.name = x.c->name;
         if (sets) fs::create_directories(x.target.parent_path(), ec);
+        if (x.c->frames_case()) {
+            // the hash file and the changed keyframes, committed together
+            std::vector<io::AtomicFile> files;
+            files.emplace_back(x.target, io::InputReplace::allowed);
+            files.back().write(x.frame_hashes);
+            a.written.push_back(x.target);
+            for (const auto& [k, png] : x.keyframes) {
+                const fs::path target = x.target.parent_path() / x.c->keyframe_file(k).filename();
+                files.emplace_back(target, io::InputReplace::allowed);
+                files.back().write(png);
+                a.written.push_back(target);
+            }
+            for (io::AtomicFile& f : files) f.commit();
+            fingerprints[x.c->name] = fingerprint;
+            a.written.push_back(fingerprint_file);
+            out.push_back(std::move(a));
+            continue;
+        }
         if (x.c->store != Store::hash || !sets) {
             io::write_file_atomic(x.target, x.png, io::InputReplace::allowed);
             a.written.push_back(x.target);

@@ -133,7 +133,10 @@ PruneResult prune_baselines(const Manifest& m, bool dry_run) {
                            ": no 'baselines' folder: prune works on baseline sets");
     }
     std::set<std::string> files, names;
-    for (const Case& c : m.cases) files.insert(c.baseline_file.string()), names.insert(c.name);
+    for (const Case& c : m.cases) {
+        files.insert(c.baseline_file.string()), names.insert(c.name);
+        for (const std::int64_t k : c.keyframes) files.insert(c.keyframe_file(k).string());
+    }
     PruneResult result;
     std::error_code ec;
     if (!fs::is_directory(m.baselines, ec)) return result;
@@ -148,7 +151,8 @@ PruneResult prune_baselines(const Manifest& m, bool dry_run) {
         std::vector<fs::path> pngs;
         for (const fs::directory_entry& e : fs::recursive_directory_iterator(set)) {
             if (e.is_regular_file() &&
-                (e.path().extension() == ".png" || e.path().extension() == ".gif"))
+                (e.path().extension() == ".png" || e.path().extension() == ".gif" ||
+                 e.path().string().ends_with(".frames.sha256")))
                 pngs.push_back(e.path());
         }
         std::sort(pngs.begin(), pngs.end());

@@ -12,6 +12,7 @@
 #include "core/process.h"
 #include "io/gif_read.h"
 #include "io/png.h"
+#include "io/video_read.h"
 
 extern char** environ;
 
@@ -95,15 +96,10 @@ fs::path CommandCases::scratch(const std::string& name) {
     return temp_->path() / name;
 }
 
-std::vector<std::byte> CommandCases::image(const Case& c, const core::StopToken& stop) {
-    // {out} ends in the extension of what the command is to write, for tools that go by it: an
-    // animation case's GIF, or the case's output (png, pdf, svg)
-    const fs::path out = scratch(
-        c.name + (c.animation() ? std::string(".gif")
-                                : std::string(".") + std::string(kOutputNames.name_of(c.output))));
+std::string CommandCases::run_command(const Case& c, const fs::path& out,
+                                      const core::StopToken& stop) {
     const fs::path log = scratch(c.name + ".stderr");
     std::error_code ec;
-    fs::remove(out, ec);
     const std::string self = fs::read_symlink("/proc/self/exe", ec).string();
     std::vector<std::string> argv;
     if (!c.shell.empty()) {
@@ -126,7 +122,7 @@ std::vector<std::byte> CommandCases::image(const Case& c, const core::StopToken&
     core::Child child(spawn);
     const core::ChildExit exit = child.wait(c.timeout, stop);
     if (exit.how == core::ChildExit::How::stopped) {
-        fs::remove(out, ec);
+        fs::remove_all(out, ec);
         throw core::Interrupted(stop.signal(), "the report was not written");
     }
     const std::string stderr_tail = log_tail(log, 8);
@@ -140,6 +136,18 @@ std::vector<std::byte> CommandCases::image(const Case& c, const core::StopToken&
     if (exit.code != 0) {
         throw Error("the command exited with status " + std::to_string(exit.code) + stderr_tail);
     }
+    return stderr_tail;
+}
+
+std::vector<std::byte> CommandCases::image(const Case& c, const core::StopToken& stop) {
+    // {out} ends in the extension of what the command is to write, for tools that go by it: an
+    // animation case's GIF, or the case's output (png, pdf, svg)
+    const fs::path out = scratch(
+        c.name + (c.animation() ? std::string(".gif")
+                                : std::string(".") + std::string(kOutputNames.name_of(c.output))));
+    std::error_code ec;
+    fs::remove(out, ec);
+    const std::string stderr_tail = run_command(c, out, stop);
     if (!fs::is_regular_file(out)) {
         throw Error("the command exited with status 0 but wrote no file at {out}" + stderr_tail);
     }
@@ -165,6 +173,44 @@ std::vector<std::byte> CommandCases::image(const Case& c, const core::StopToken&
                     (c.animation() ? "GIF: " : "PNG: ") + e.what() + stderr_tail);
     }
     return bytes;
+}
+
+std::int64_t CommandCases::frames(const Case& c, const FrameSink& sink,
+                                  const core::StopToken& stop) {
+    // {out}: NAME.gif, NAME.mp4, or an empty folder NAME.frames for PNG frames
+    const fs::path out = scratch(c.name + (c.frames_from == FramesFrom::gif   ? ".gif"
+                                           : c.frames_from == FramesFrom::mp4 ? ".mp4"
+                                                                              : ".frames"));
+    std::error_code ec;
+    fs::remove_all(out, ec);
+    if (c.frames_from == FramesFrom::folder) fs::create_directories(out, ec);
+    const std::string stderr_tail = run_command(c, out, stop);
+    // the output goes when this returns, whatever happens
+    struct Remove {
+        fs::path path;
+        ~Remove() {
+            std::error_code e;
+            fs::remove_all(path, e);
+        }
+    } remove{out};
+    const bool folder = c.frames_from == FramesFrom::folder;
+    if (folder ? !fs::is_directory(out, ec) : !fs::is_regular_file(out, ec)) {
+        throw Error(std::string("the command exited with status 0 but wrote no ") +
+                    (folder ? "folder" : "file") + " at {out}" + stderr_tail);
+    }
+    try {
+        return io::read_animation(
+            out, c.frames_from == FramesFrom::mp4 ? "mp4" : "",
+            [&](std::int64_t k, const io::Image& frame) { sink(k, frame); }, stop);
+    } catch (const core::Interrupted&) {
+        throw;
+    } catch (const Error& e) {
+        throw Error(std::string("the command's output is not ") +
+                    (folder                             ? "a folder of PNG frames: "
+                     : c.frames_from == FramesFrom::gif ? "a GIF: "
+                                                        : "a readable video: ") +
+                    e.what() + stderr_tail);
+    }
 }
 
 std::vector<std::byte> CommandCases::rasterise(const Case& c, const fs::path& in,

@@ -11,6 +11,7 @@
 
 #include "core/stop.h"
 #include "golden/manifest.h"
+#include "golden/run.h"
 
 namespace phasespace::golden {
 
@@ -31,6 +32,11 @@ class CommandCases {
     /// lines of output; core::Interrupted when `stop` asks to stop (the command is then ended).
     std::vector<std::byte> image(const Case& c, const core::StopToken& stop);
 
+    /// A frames case's command run with {out} a GIF, an MP4 or an empty folder (the case's
+    /// `output`), then its frames given to `sink` one by one (a video's through ffmpeg, one in
+    /// memory at a time); returns the frame count. Throws as image() does.
+    std::int64_t frames(const Case& c, const FrameSink& sink, const core::StopToken& stop);
+
     /// The PNG of case `c`'s PDF or SVG file `in` at the case's dpi: pdftocairo (poppler-utils)
     /// or rsvg-convert (librsvg2-bin), run as a command is (its timeout, the stop token).
     std::vector<std::byte> rasterise(const Case& c, const std::filesystem::path& in,
@@ -41,6 +47,10 @@ class CommandCases {
 
   private:
     class TempDir;
+    /// Runs case `c`'s command with {out} = `out`; returns the tail of its output for messages.
+    /// Throws Error when it fails (exit status, signal, timeout), Interrupted when stopped.
+    std::string run_command(const Case& c, const std::filesystem::path& out,
+                            const core::StopToken& stop);
     std::vector<std::string> child_environment() const;
 
     std::filesystem::path dir_;

@@ -4,11 +4,14 @@
 //
 //   EXPECT_THAT(image, phasespace::MatchesGolden("baselines/gradient.png"));
 //   EXPECT_THAT(image, phasespace::MatchesGolden("baselines/plot.png", {.max_diff_pixels = 4}));
+//   EXPECT_THAT(image, phasespace::MatchesGolden(expected_image, options));  // options.name
 //
 // `image` is an io::Image (RGBA8). The baseline is read (PNG, JPEG or WebP) and compared as
 // `phasespace compare` does; on a mismatch the actual image and the diff image are written to
 // GoldenOptions::output_dir as NAME.actual.png and NAME.diff.png and the explanation names
 // them. A missing baseline fails, unless PHASESPACE_UPDATE_GOLDEN=1 is set: then it is written.
+// The overload taking an io::Image compares with that image (made in memory, or decoded by the
+// caller) instead of a file: its kept files are GoldenOptions::name.actual.png and .diff.png.
 
 #include <gmock/gmock.h>
 
@@ -37,6 +40,9 @@ struct GoldenOptions {
     bool include_aa = false;
     /// Where a failing comparison writes NAME.actual.png and NAME.diff.png.
     std::filesystem::path output_dir = "golden-output";
+    /// The kept files' NAME when the expected image is given as an io::Image (with a path, the
+    /// baseline's stem).
+    std::string name = "golden";
 };
 
 /// compare::compare_images with a GoldenOptions tolerance: the numbers `compare --json` prints.
@@ -68,15 +74,17 @@ class MatchesGoldenMatcher {
     using is_gtest_matcher = void;
     MatchesGoldenMatcher(std::filesystem::path baseline, GoldenOptions options)
         : baseline_(std::move(baseline)), options_(std::move(options)) {}
+    MatchesGoldenMatcher(io::Image expected, GoldenOptions options)
+        : expected_(std::move(expected)), options_(std::move(options)) {}
 
     bool MatchAndExplain(const io::Image& actual, std::ostream* why) const {
-        const std::string stem = baseline_.stem().string();
+        const std::string stem = expected_ ? options_.name : baseline_.stem().string();
         const std::filesystem::path actual_file = options_.output_dir / (stem + ".actual.png");
         const std::filesystem::path diff_file = options_.output_dir / (stem + ".diff.png");
         std::error_code ec;
         std::filesystem::remove(actual_file, ec);
         std::filesystem::remove(diff_file, ec);
-        if (!std::filesystem::exists(baseline_, ec)) {
+        if (!expected_ && !std::filesystem::exists(baseline_, ec)) {
             const char* update = std::getenv("PHASESPACE_UPDATE_GOLDEN");
             if (update && std::string(update) == "1") {
                 io::write_png(baseline_, actual);
@@ -91,8 +99,8 @@ class MatchesGoldenMatcher {
             }
             return false;
         }
-        const compare::CompareResult r =
-            phasespace::compare_images(io::read_image(baseline_), actual, options_);
+        const compare::CompareResult r = phasespace::compare_images(
+            expected_ ? *expected_ : io::read_image(baseline_), actual, options_);
         if (r.pass) {
             if (why) *why << r.diff_pixels << " differing pixels";
             return true;
@@ -107,15 +115,20 @@ class MatchesGoldenMatcher {
         }
         return false;
     }
-    void DescribeTo(std::ostream* os) const {
-        *os << "matches the golden image " << baseline_.string();
-    }
+    void DescribeTo(std::ostream* os) const { *os << "matches the golden image " << label(); }
     void DescribeNegationTo(std::ostream* os) const {
-        *os << "does not match the golden image " << baseline_.string();
+        *os << "does not match the golden image " << label();
     }
 
   private:
+    std::string label() const {
+        if (!expected_) return baseline_.string();
+        return options_.name + " (" + std::to_string(expected_->width()) + "x" +
+               std::to_string(expected_->height()) + ", in memory)";
+    }
+
     std::filesystem::path baseline_;
+    std::optional<io::Image> expected_;  ///< the expected image itself, instead of baseline_
     GoldenOptions options_;
 };
 
@@ -125,6 +138,13 @@ class MatchesGoldenMatcher {
 inline ::testing::Matcher<const io::Image&> MatchesGolden(std::filesystem::path baseline,
                                                           GoldenOptions options = {}) {
     return golden_detail::MatchesGoldenMatcher(std::move(baseline), std::move(options));
+}
+
+/// Matches an io::Image against the expected image `expected` (already in memory); a failure
+/// keeps GoldenOptions::name.actual.png and .diff.png in GoldenOptions::output_dir.
+inline ::testing::Matcher<const io::Image&> MatchesGolden(io::Image expected,
+                                                          GoldenOptions options = {}) {
+    return golden_detail::MatchesGoldenMatcher(std::move(expected), std::move(options));
 }
 
 }  // namespace phasespace

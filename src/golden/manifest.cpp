@@ -198,7 +198,9 @@ class Reader {
                                                          "store",
                                                          "retries",
                                                          "output",
-                                                         "dpi"};
+                                                         "dpi",
+                                                         "frames",
+                                                         "keyframes"};
         check_keys(t, path, kCaseKeys);
         Case c;
         c.where = where(t.source());
@@ -277,7 +279,20 @@ class Reader {
                 fail(*n, path + ".store", "hash baselines need the top-level 'baselines' folder");
             }
         }
-        if (const toml::node* n = t.get("output")) {
+        if (const toml::node* fo = t.get("output"); fo && t.get("frames")) {
+            const std::string s = string(*fo, path + ".output");
+            const std::optional<FramesFrom> f = kFramesFromNames.find(s);
+            if (c.kind == CaseKind::scene) {
+                fail(*fo, path + ".output", "a scene's frames are rendered: no 'output'");
+            }
+            if (!f || *f == FramesFrom::scene) {
+                fail(*fo, path + ".output",
+                     "'" + s +
+                         "' is not one of gif|mp4|frames (what the command writes at "
+                         "{out} for a frames case)");
+            }
+            c.frames_from = *f;
+        } else if (const toml::node* n = t.get("output")) {
             const std::string s = string(*n, path + ".output");
             const std::optional<Output> o = kOutputNames.find(s);
             if (!o)
@@ -301,7 +316,107 @@ class Reader {
             c.retries = int(integer(*n, path + ".retries", 0, 10));
         }
         tolerance(t, path, c.tolerance);
+        if (const toml::node* n = t.get("frames")) frames_keys(t, *n, path, c);
+        if (const toml::node* n = t.get("keyframes"); n && !c.frames) {
+            fail(*n, path + ".keyframes", "only frames cases (the 'frames' key) have keyframes");
+        }
         return c;
+    }
+
+    /// One element of `frames`: a frame number or a "FIRST:LAST[:STEP]" string (1-based, LAST
+    /// included).
+    FrameSelection::Range frame_range(const toml::node& n, const std::string& key) const {
+        constexpr std::int64_t kMax = std::int64_t{1} << 31;
+        FrameSelection::Range r;
+        if (n.is_integer()) {
+            r.start = integer(n, key, 1, kMax);
+            r.stop = r.start;
+            return r;
+        }
+        const std::string s = string(n, key);
+        const auto bad = [&]() {
+            fail(n, key,
+                 "'" + s + "' is not a frame range FIRST:LAST[:STEP] (1-based, LAST included)");
+        };
+        std::vector<std::string> parts{""};
+        for (const char ch : s) {
+            if (ch == ':') {
+                parts.emplace_back();
+            } else if (ch >= '0' && ch <= '9' && parts.back().size() < 10) {
+                parts.back().push_back(ch);
+            } else {
+                bad();
+            }
+        }
+        if (parts.size() < 2 || parts.size() > 3) bad();
+        if (!parts[0].empty()) r.start = std::stoll(parts[0]);
+        if (!parts[1].empty()) r.stop = std::stoll(parts[1]);
+        if (parts.size() == 3) {
+            if (parts[2].empty()) bad();
+            r.step = std::stoll(parts[2]);
+        }
+        if (r.start < 1) fail(n, key, "'" + s + "': frames are numbered from 1");
+        if (r.step < 1) fail(n, key, "'" + s + "': the step must be at least 1");
+        if (r.stop && *r.stop < r.start) fail(n, key, "'" + s + "' selects no frame");
+        if (r.start > kMax || (r.stop && *r.stop > kMax)) fail(n, key, "'" + s + "': too large");
+        return r;
+    }
+
+    /// The `frames`, `keyframes` and frame-source keys of an animation case.
+    void frames_keys(const toml::table& t, const toml::node& n, const std::string& path,
+                     Case& c) const {
+        const std::string key = path + ".frames";
+        FrameSelection sel;
+        if (n.is_string() && n.as_string()->get() == "all") {
+            sel.all = true;
+        } else if (const auto* a = n.as_array()) {
+            if (a->empty()) fail(n, key, "an empty list selects no frame");
+            for (const toml::node& e : *a) sel.ranges.push_back(frame_range(e, key));
+        } else if (n.is_string() || n.is_integer()) {
+            sel.ranges.push_back(frame_range(n, key));
+        } else {
+            fail(n, key,
+                 "expected \"all\", a frame number, a \"FIRST:LAST[:STEP]\" range or a list "
+                 "of them");
+        }
+        c.frames = sel;
+        if (const toml::node* f = t.get("frame")) {
+            fail(*f, path + ".frame", "a case checks one frame or 'frames', not both");
+        }
+        if (c.kind == CaseKind::command) {
+            const toml::node* o = t.get("output");
+            if (!o) {
+                fail(n, key,
+                     "a command's frames need 'output': gif|mp4|frames"
+                     " (what the command writes at {out})");
+            }
+        }
+        if (const toml::node* b = t.get("baseline")) {
+            fail(*b, path + ".baseline",
+                 "a frames case's baselines are NAME.frames.sha256 and NAME.frame-K.png");
+        }
+        if (const toml::node* s = t.get("store")) {
+            fail(*s, path + ".store", "a frames case stores frame hashes and keyframe images");
+        }
+        c.store = Store::image;
+        c.baseline = dir_ / (c.name + ".frames.sha256");
+        c.baseline_file = c.name + ".frames.sha256";
+        if (const toml::node* k = t.get("keyframes")) {
+            const auto* a = k->as_array();
+            if (!a) fail(*k, path + ".keyframes", "expected a list of frame numbers (1-based)");
+            for (const toml::node& e : *a) {
+                const std::int64_t f = integer(e, path + ".keyframes", 1, std::int64_t{1} << 31);
+                if (!sel.contains(f)) {
+                    fail(e, path + ".keyframes",
+                         "frame " + std::to_string(f) + " is not among the checked frames (" +
+                             sel.text() + ")");
+                }
+                c.keyframes.push_back(f);
+            }
+            std::sort(c.keyframes.begin(), c.keyframes.end());
+            c.keyframes.erase(std::unique(c.keyframes.begin(), c.keyframes.end()),
+                              c.keyframes.end());
+        }
     }
 
     Manifest manifest(const toml::table& root) const {
@@ -375,17 +490,66 @@ std::string Case::vector_text() const {
            format_number(dpi) + " dpi";
 }
 
+std::filesystem::path Case::keyframe_file(std::int64_t k) const {
+    return baseline_file.parent_path() / (name + ".frame-" + std::to_string(k) + ".png");
+}
+
+bool FrameSelection::contains(std::int64_t k) const {
+    if (all) return true;
+    for (const Range& r : ranges) {
+        if (k >= r.start && (!r.stop || k <= *r.stop) && (k - r.start) % r.step == 0) return true;
+    }
+    return false;
+}
+
+std::vector<std::int64_t> FrameSelection::indices(std::int64_t count) const {
+    std::vector<std::int64_t> out;
+    for (std::int64_t k = 1; k <= count; ++k) {
+        if (contains(k)) out.push_back(k);
+    }
+    return out;
+}
+
+std::vector<std::int64_t> FrameSelection::beyond(std::int64_t count) const {
+    std::vector<std::int64_t> out;
+    for (const Range& r : ranges) {
+        if (r.start > count) out.push_back(r.start);
+    }
+    return out;
+}
+
+std::string FrameSelection::text() const {
+    if (all) return "all";
+    // appended piecewise: GCC 12 warns falsely (-Wrestrict) on ":" + std::string
+    std::string out = ranges.size() == 1 ? "" : "[";
+    for (const Range& r : ranges) {
+        if (&r != &ranges.front()) out.append(", ");
+        out.append(std::to_string(r.start));
+        if (!r.stop || *r.stop != r.start || r.step != 1) {
+            out.push_back(':');
+            if (r.stop) out.append(std::to_string(*r.stop));
+            if (r.step != 1) out.push_back(':'), out.append(std::to_string(r.step));
+        }
+    }
+    if (ranges.size() != 1) out.push_back(']');
+    return out;
+}
+
 std::string Case::source_text() const {
     if (kind == CaseKind::scene) {
         std::string s = "scene " + scene.lexically_normal().string();
         if (frame) s += ", frame " + std::to_string(*frame);
+        if (frames) s += ", frames " + frames->text();
         for (const std::string& o : sets) s += ", --set " + o;
         return s + vector_text();
     }
-    if (!shell.empty()) return "command " + shell + vector_text();
+    const std::string what = frames ? ", frames " + frames->text() + " of its " +
+                                          std::string(kFramesFromNames.name_of(frames_from))
+                                    : vector_text();
+    if (!shell.empty()) return "command " + shell + what;
     std::string s = "command";
     for (const std::string& a : argv) s += " " + a;
-    return s + vector_text();
+    return s + what;
 }
 
 Manifest parse_manifest(std::string_view toml_text, const std::filesystem::path& path) {

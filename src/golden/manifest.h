@@ -53,6 +53,40 @@ inline constexpr auto kStoreNames = name_table<Store>({
     {Store::both, "both"},
 });
 
+/// Where the frames of an animation case come from: a command case's {out} is a GIF, a video
+/// (MP4, read through ffmpeg) or a folder the command fills with PNG frames (name order); a
+/// scene case renders its animation in-process (`scene`).
+enum class FramesFrom { scene, gif, mp4, folder };
+inline constexpr auto kFramesFromNames = name_table<FramesFrom>({
+    {FramesFrom::scene, "scene"},
+    {FramesFrom::gif, "gif"},
+    {FramesFrom::mp4, "mp4"},
+    {FramesFrom::folder, "frames"},
+});
+
+/// The frames an animation case checks (`frames = "all"`, `frames = "1:600:10"`, `frames =
+/// [1, 10, "20:30"]`): 1-based frame numbers as `frame` and `animate --frames` take them, ranges
+/// FIRST:LAST[:STEP] with LAST included (FIRST left out: 1; LAST left out: to the end).
+struct FrameSelection {
+    struct Range {
+        std::int64_t start = 1;
+        std::optional<std::int64_t> stop;  ///< included; none: to the last frame
+        std::int64_t step = 1;
+    };
+    bool all = false;
+    std::vector<Range> ranges;  ///< a single frame k is the range k:k
+
+    /// Whether frame `k` (1-based) is checked.
+    bool contains(std::int64_t k) const;
+    /// The checked frames of an animation of `count` frames, ascending, each once.
+    std::vector<std::int64_t> indices(std::int64_t count) const;
+    /// The indices named that a `count`-frame animation lacks (a range's first frame, a single
+    /// index): the case fails naming them.
+    std::vector<std::int64_t> beyond(std::int64_t count) const;
+    /// As written in the manifest: "all", "1:600:10", "[1, 10, 20:30]".
+    std::string text() const;
+};
+
 struct Case {
     std::string name;   ///< unique in the manifest; [A-Za-z0-9._-], used in file names
     std::string where;  ///< "manifest.toml:12:1", for messages
@@ -73,6 +107,16 @@ struct Case {
     Store store = Store::image;  ///< what --update writes
     int retries = 0;             ///< command cases: runs after a failed one
     Tolerance tolerance;
+    /// An animation case checked frame by frame against per-frame pixel hashes
+    /// (NAME.frames.sha256, its `baseline_file`) and keyframe images (NAME.frame-K.png).
+    std::optional<FrameSelection> frames;
+    std::vector<std::int64_t> keyframes;  ///< 1-based, ascending; each among `frames`
+    FramesFrom frames_from = FramesFrom::scene;
+
+    /// Whether this is a frames case (the `frames` key).
+    bool frames_case() const { return frames.has_value(); }
+    /// A keyframe's baseline file, beside the hash file: NAME.frame-K.png.
+    std::filesystem::path keyframe_file(std::int64_t k) const;
 
     /// An animation case: its baseline is a GIF (`baseline = "NAME.gif"`), its command writes
     /// one, and the two are compared frame by frame.

@@ -18,6 +18,7 @@
 #include "core/bounded_read.h"
 #include "core/format.h"
 #include "golden/baselines.h"
+#include "golden/frames_case.h"
 #include "golden/report.h"
 #include "io/atomic_file.h"
 #include "io/gif_read.h"
@@ -192,6 +193,39 @@ bool compare_animation_with_baseline(const Case& c, const std::vector<std::byte>
     return false;
 }
 
+/// A frames case's files next to the report: when it failed, NAME.actual.frames.sha256 and each
+/// kept frame's NAME.frame-K.actual.png (and .diff.png); stale ones of an earlier run go.
+void keep_frames(const fs::path& report_dir, CaseResult& res) {
+    const std::string& name = res.c->name;
+    std::error_code ec;
+    const std::string prefix = name + ".frame-";
+    if (fs::is_directory(report_dir, ec)) {
+        for (const auto& e : fs::directory_iterator(report_dir, ec)) {
+            const std::string f = e.path().filename().string();
+            if (f.starts_with(prefix) && (f.ends_with(".actual.png") || f.ends_with(".diff.png"))) {
+                fs::remove(e.path(), ec);
+            }
+        }
+    }
+    const fs::path hashes = report_dir / (name + ".actual.frames.sha256");
+    if (res.status != Status::failed || res.actual_frame_hashes.empty()) {
+        fs::remove(hashes, ec);
+        return;
+    }
+    fs::create_directories(report_dir, ec);
+    io::AtomicFile h(hashes);
+    h.write(res.actual_frame_hashes);
+    h.commit();
+    res.actual_file = hashes;
+    for (const FrameResult& f : res.frames) {
+        const std::string stem = prefix + std::to_string(f.index);
+        if (!f.actual_png.empty())
+            io::write_file_atomic(report_dir / (stem + ".actual.png"), f.actual_png);
+        if (!f.diff_png.empty())
+            io::write_file_atomic(report_dir / (stem + ".diff.png"), f.diff_png);
+    }
+}
+
 }  // namespace
 
 std::vector<const Case*> select_cases(const Manifest& m, const std::vector<std::string>& filters) {
@@ -282,6 +316,170 @@ RunSummary run_golden(const Manifest& m, const RunParams& params, const ImageMak
         }
         for (const Case* c : cases) io::refuse_input(write_target(*c), c->where + ": baseline");
     }
+    // a frames case: its frames against the hash file and keyframe images (frames_case.h)
+    const auto frames_attempt = [&](const Case& c) -> CaseResult {
+        CaseResult res;
+        res.c = &c;
+        locate(c, res);
+        std::optional<FrameHashes> stored;
+        std::optional<FramesCheck> check;
+        try {
+            stored = read_frame_hashes(res.baseline);
+        } catch (const Error& e) {
+            res.details.push_back(e.what());  // unreadable: as a missing baseline, rewritable
+        }
+        try {
+            if (!params.make_frames) throw Error("no frame maker: frames cases need one");
+            compare::CompareParams cp = compare_params(c.tolerance);
+            if (!c.tolerance.mask.empty()) cp.mask = io::read_png(c.tolerance.mask);
+            check = check_frames(c, stored, res.baseline.parent_path(), cp, params.make_frames);
+        } catch (const Interrupted&) {
+            throw;
+        } catch (const std::exception& e) {
+            res.status = Status::failed;
+            res.failure = Failure::no_image;
+            const std::string what = e.what();
+            res.summary = "no frames: " + what.substr(0, what.find('\n'));
+            res.details.push_back(what);
+            return res;
+        }
+        check_stop("the report was not written");
+        Fingerprints& stored_fingerprints = fingerprints_of(sets ? res.baseline_set : "");
+        const auto fp = stored_fingerprints.find(c.name);
+        res.fingerprint_stored = fp != stored_fingerprints.end();
+        const Fingerprint stored_fp = res.fingerprint_stored ? fp->second : Fingerprint{};
+        res.frames = std::move(check->frames);
+        res.frame_count = check->actual.count;
+        res.actual_frame_hashes = frame_hashes_text(check->actual);
+        const std::size_t checked = res.frames.size();
+        const std::string of = std::to_string(checked) + " checked frame" +
+                               (checked == 1 ? "" : "s") + " of " +
+                               std::to_string(check->actual.count);
+        // writes the hash file and the keyframes in `keyframes` (all: every keyframe), each
+        // atomically, committed together, with the fingerprint
+        const auto write_frames = [&](Status status, const std::vector<std::int64_t>& keyframes) {
+            const fs::path target = write_target(c);
+            std::error_code ec;
+            if (sets) fs::create_directories(target.parent_path(), ec);
+            std::vector<io::AtomicFile> files;
+            files.emplace_back(target, io::InputReplace::allowed);
+            files.back().write(res.actual_frame_hashes);
+            for (const std::int64_t k : keyframes) {
+                files.emplace_back(target.parent_path() / c.keyframe_file(k).filename(),
+                                   io::InputReplace::allowed);
+                files.back().write(check->keyframe_pngs.at(k));
+            }
+            for (io::AtomicFile& f : files) f.commit();
+            const std::string set = sets ? chain.front() : "";
+            Fingerprints& f = fingerprints_of(set);
+            f[c.name] = params.fingerprint;
+            write_fingerprints(fingerprint_file(set), f);
+            res.baseline = target, res.baseline_set = set, res.baseline_fallback = false;
+            res.status = status;
+        };
+        const bool pass = check->pass();
+        const bool same_hashes = stored && stored->count == check->actual.count && [&] {
+            for (const auto& [k, h] : check->actual.hashes) {
+                const auto it = stored->hashes.find(k);
+                if (it == stored->hashes.end() || it->second != h) return false;
+            }
+            return true;
+        }();
+        // the keyframes whose image baseline is missing or whose frame changed
+        std::vector<std::int64_t> changed_keyframes = check->missing_keyframes;
+        for (const FrameResult& f : res.frames) {
+            const bool differs = !stored || !stored->hashes.contains(f.index) ||
+                                 stored->hashes.at(f.index) != check->actual.hashes[f.index];
+            if (f.keyframe && differs) changed_keyframes.push_back(f.index);
+        }
+        std::sort(changed_keyframes.begin(), changed_keyframes.end());
+        changed_keyframes.erase(std::unique(changed_keyframes.begin(), changed_keyframes.end()),
+                                changed_keyframes.end());
+        if (!stored) {
+            if (may_create) {
+                write_frames(Status::written, c.keyframes);
+                res.summary = "baseline written (it was missing): " + of;
+            } else {
+                res.status = Status::failed;
+                res.failure = Failure::missing_baseline;
+                res.summary = "baseline " + res.baseline.string() + " is missing";
+                res.details.push_back(params.ci && params.update != UpdateMode::none
+                                          ? "not written: the environment variable CI is set, "
+                                            "so missing baselines fail (run without CI to "
+                                            "create them)"
+                                          : "run with --update missing to write it from these "
+                                            "frames");
+            }
+        } else if (pass && same_hashes && check->missing_keyframes.empty()) {
+            res.summary = "pixel hashes match: " + of;
+        } else if (pass && !same_hashes && params.update != UpdateMode::all &&
+                   check->missing_keyframes.empty()) {
+            res.summary = "within tolerance: " + of;
+        } else if (pass && same_hashes && !params.ci && params.update != UpdateMode::none) {
+            write_frames(Status::written, check->missing_keyframes);
+            res.summary = "keyframe images written (they were missing): " + of;
+        } else {
+            const bool rewrite =
+                params.update == UpdateMode::all || (params.update == UpdateMode::changed && !pass);
+            std::string why;
+            if (!pass) {
+                why = std::to_string(check->failed_frames) + " of " + of + " differ";
+                for (const FrameResult& f : res.frames) {
+                    if (!f.passed) {
+                        why += "; first frame " + std::to_string(f.index) + ": " + f.summary;
+                        break;
+                    }
+                }
+                if (check->failed_frames == 0 && !check->failures.empty()) {
+                    why = check->failures.front().substr(7);
+                }
+            } else if (!check->missing_keyframes.empty()) {
+                why = "keyframe " + std::to_string(check->missing_keyframes.front()) +
+                      " has no image baseline";
+            } else {
+                why = "within tolerance: " + of;
+            }
+            if (rewrite) {
+                write_frames(Status::updated, changed_keyframes);
+                res.summary = "baseline rewritten (was: " + why + ")";
+            } else {
+                res.status = Status::failed;
+                res.failure = check->missing_keyframes.empty() || !pass ? Failure::mismatch
+                                                                        : Failure::missing_baseline;
+                res.summary = why;
+                res.details.insert(res.details.end(), check->failures.begin(),
+                                   check->failures.end());
+                for (const std::int64_t k : check->missing_keyframes) {
+                    res.details.push_back(
+                        "keyframe " + std::to_string(k) + ": no image " +
+                        (res.baseline.parent_path() / c.keyframe_file(k).filename()).string());
+                }
+                // a keyframe that changed keeps its actual image (golden approve writes it)
+                for (FrameResult& f : res.frames) {
+                    if (std::binary_search(changed_keyframes.begin(), changed_keyframes.end(),
+                                           f.index) &&
+                        f.actual_png.empty()) {
+                        f.actual_png = check->keyframe_pngs.at(f.index);
+                    }
+                }
+            }
+        }
+        // the report shows the first failing frame (else the first keyframe) in the viewer
+        for (const FrameResult& f : res.frames) {
+            if (!f.passed || (res.status != Status::failed && f.keyframe)) {
+                res.expected_png = f.expected_png;
+                res.actual_png = f.actual_png.empty() && f.keyframe
+                                     ? check->keyframe_pngs.at(f.index)
+                                     : f.actual_png;
+                res.diff_png = f.diff_png;
+                break;
+            }
+        }
+        if (res.status == Status::failed && res.fingerprint_stored) {
+            res.fingerprint_changes = fingerprint_differences(stored_fp, params.fingerprint);
+        }
+        return res;
+    };
     RunSummary summary;
     for (const Case* cp : cases) {
         const Case& c = *cp;
@@ -289,6 +487,7 @@ RunSummary run_golden(const Manifest& m, const RunParams& params, const ImageMak
         const auto start = std::chrono::steady_clock::now();
         // one attempt: the image made and judged; a failed attempt writes nothing
         const auto attempt = [&]() -> CaseResult {
+            if (c.frames_case()) return frames_attempt(c);
             CaseResult res;
             res.c = &c;
             std::vector<std::byte> actual_png;
@@ -451,7 +650,9 @@ RunSummary run_golden(const Manifest& m, const RunParams& params, const ImageMak
         res.seconds =
             std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
         // Failed cases keep their actual image and diff next to the report; others lose stale ones.
-        if (!params.report_dir.empty()) {
+        if (!params.report_dir.empty() && c.frames_case()) {
+            keep_frames(params.report_dir, res);
+        } else if (!params.report_dir.empty()) {
             const fs::path actual_file =
                 params.report_dir / (c.name + (c.animation() ? ".actual.gif" : ".actual.png"));
             const fs::path diff_file = params.report_dir / (c.name + ".diff.png");

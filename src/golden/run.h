@@ -4,6 +4,7 @@
 
 #include <csignal>
 #include <cstddef>
+#include <cstdint>
 #include <filesystem>
 #include <functional>
 #include <iosfwd>
@@ -16,6 +17,7 @@
 #include "core/stop.h"
 #include "golden/fingerprint.h"
 #include "golden/manifest.h"
+#include "io/image.h"
 
 namespace phasespace::golden {
 
@@ -65,6 +67,21 @@ struct Metrics {
     std::vector<compare::Cluster> largest;
 };
 
+/// One checked frame of a frames case, for the report's frame strip.
+struct FrameResult {
+    std::int64_t index = 0;  ///< 1-based
+    bool passed = false;
+    bool keyframe = false;
+    std::string summary;         ///< "hash matches", "12 differing pixels", "pixel hash differs"
+    long long diff_pixels = -1;  ///< a compared keyframe's count; -1: not compared
+    /// PNG bytes shown in the strip (kept for failing frames, up to kMaxKeptFrames of them,
+    /// and for every keyframe whose hash changed).
+    std::vector<std::byte> expected_png, actual_png, diff_png;
+};
+
+/// Failing frames whose images a report keeps (besides keyframes): the rest are listed only.
+inline constexpr int kMaxKeptFrames = 24;
+
 struct CaseResult {
     const Case* c = nullptr;
     Status status = Status::passed;
@@ -91,7 +108,20 @@ struct CaseResult {
     std::vector<std::byte> actual_animation;
     /// Files kept next to the report for a failed case (empty when not written).
     std::filesystem::path actual_file, diff_file;
+    /// A frames case: its checked frames in order, and the animation's frame count.
+    std::vector<FrameResult> frames;
+    std::int64_t frame_count = 0;
+    /// A frames case: the actual hash file's text (kept as NAME.actual.frames.sha256 when the
+    /// case fails, for `golden approve`).
+    std::string actual_frame_hashes;
 };
+
+/// Receives a frames case's frames: the 1-based frame number and the pixels, indices ascending.
+using FrameSink = std::function<void(std::int64_t index, const io::Image& frame)>;
+/// Makes a frames case's frames: calls the sink for every frame of the selection that the
+/// animation has (it may call it for others too: they are skipped) and returns the animation's
+/// frame count. Throws as an ImageMaker does.
+using FrameMaker = std::function<std::int64_t(const Case&, const FrameSink&)>;
 
 struct RunParams {
     UpdateMode update = UpdateMode::none;
@@ -103,6 +133,8 @@ struct RunParams {
     std::string baseline_set;
     int shard_index = 1, shard_count = 1;  ///< --shard I/N: this run's share of the cases
     core::StopToken stop;                  ///< asks the run to stop
+    /// Makes the frames of frames cases; empty: such a case fails ("no frame maker").
+    FrameMaker make_frames;
 };
 
 /// Makes a case's image: the PNG file bytes. Throws Error with a user-facing message when it

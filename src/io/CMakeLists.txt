@@ -16,6 +16,7 @@ add_library(phasespace_io STATIC
   npy.cpp
   png.cpp
   run_deflate.cpp
+  video_read.cpp
 )
 phasespace_include_root(phasespace_io io)
 target_link_libraries(phasespace_io PUBLIC phasespace_core PRIVATE PkgConfig::LIBDEFLATE

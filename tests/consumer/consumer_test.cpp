@@ -57,6 +57,23 @@ TEST(Consumer, AChangedGradientFailsAndKeepsItsActualAndDiffImages) {
     EXPECT_FALSE(fs::exists("consumer-output/gradient.actual.png"));
 }
 
+TEST(Consumer, MatchesGoldenTakesTheExpectedImageItself) {
+    phasespace::GoldenOptions o = options();
+    o.name = "in-memory";
+    EXPECT_THAT(gradient(), phasespace::MatchesGolden(gradient(), o));
+    Image changed = gradient();
+    changed.set(7, 2, {0, 0, 0, 255});
+    ::testing::StringMatchResultListener why;
+    EXPECT_FALSE(
+        ::testing::ExplainMatchResult(phasespace::MatchesGolden(gradient(), o), changed, &why));
+    EXPECT_THAT(why.str(), ::testing::HasSubstr("1 differing pixels of 384"));
+    EXPECT_EQ(phasespace::io::read_png("consumer-output/in-memory.actual.png"), changed);
+    EXPECT_EQ(phasespace::io::read_png("consumer-output/in-memory.diff.png").get(7, 2),
+              (Rgba8{255, 0, 0, 255}));
+    // a size mismatch fails (the in-memory image is the baseline)
+    EXPECT_FALSE(::testing::Value(Image(24, 15), phasespace::MatchesGolden(gradient(), o)));
+}
+
 TEST(Consumer, CompareImagesCountsWhatComparePrints) {
     Image changed = gradient();
     changed.set(5, 5, {0, 0, 0, 255});
