@@ -2,8 +2,9 @@
 // `phasespace golden review`, which adds approve buttons). Each failed case gets a viewer:
 // 1 side by side, 2 swipe, 3 onion skin, 4 blink, 5 diff; zoom (wheel, +/-) and pan (drag)
 // shared by the case's views; a jump to each cluster of differing pixels. Keys: j/k next and
-// previous case, 1-5 modes, f failed only, a approve (when served). window.phasespaceReview is
-// the tool's state, for tests.
+// previous case, 1-5 modes, f failed only, a approve (when served). A frames case has a frame
+// strip: clicking a frame whose images the report kept shows them in the case's views.
+// window.phasespaceReview is the tool's state, for tests.
 (() => {
   'use strict';
   const MODES = ['side', 'swipe', 'onion', 'blink', 'diff'];
@@ -186,6 +187,23 @@
     }
   }
 
+  // frame k of case i (a frames case) in the case's views: its kept expected, actual and diff
+  async function showFrame(i, k) {
+    const c = cases[i];
+    const holder = c && c.section.querySelector(`.frame-images [data-frame="${k}"]`);
+    if (!holder) return false;
+    const role = (r) => holder.querySelector(`img[data-frame-role="${r}"]`);
+    const [expected, actual, diff] = await Promise.all(['expected', 'actual', 'diff'].map((r) => loaded(role(r))));
+    c.images = { expected, actual, diff };
+    c.frame = k;
+    const shown = [expected, actual, diff].filter(Boolean);
+    c.width = Math.max(1, ...shown.map((m) => m.naturalWidth));
+    c.height = Math.max(1, ...shown.map((m) => m.naturalHeight));
+    for (const b of c.frameButtons) b.classList.toggle('rv-frame-current', Number(b.dataset.frame) === k);
+    setMode(i, c.mode);
+    return true;
+  }
+
   async function approve(i) {
     const c = cases[i];
     if (!served || !c || c.approved) return;
@@ -221,6 +239,11 @@
       canvases: [], approved: false,
     };
     cases[index] = c;
+    c.frame = null;
+    c.frameButtons = [...section.querySelectorAll('.strip button[data-frame]')];
+    for (const b of c.frameButtons) {
+      b.addEventListener('click', () => { select(index); showFrame(index, Number(b.dataset.frame)); });
+    }
     c.modeButtons = MODES.map((m, k) => {
       const b = el('button', { type: 'button', 'data-mode': m, title: `key ${k + 1}`, text: `${k + 1} ${m}` });
       b.addEventListener('click', () => { select(index); setMode(index, m); });
@@ -315,7 +338,7 @@
     ready, cases, modes: MODES,
     get current() { return current; },
     get failedOnly() { return failedOnly; },
-    select, setMode, zoomAt, fit, jumpToCluster, approve, showFailedOnly,
+    select, setMode, zoomAt, fit, jumpToCluster, approve, showFailedOnly, showFrame,
     // the RGBA of canvas pixel (x, y) of view k of case i
     pixel(i, k, x, y) {
       return [...cases[i].canvases[k].getContext('2d').getImageData(x, y, 1, 1).data];

@@ -27,6 +27,7 @@
 #include "io/gif_read.h"
 #include "io/image_file.h"
 #include "io/png.h"
+#include "io/video_read.h"
 
 namespace phasespace::app {
 
@@ -368,6 +369,112 @@ int run_compare_gifs(const CompareCli& o, Validated& v, bool folders) {
     return code;
 }
 
+/// `compare A.mp4 B.mp4`: two videos decoded by ffmpeg side by side, one frame of each in
+/// memory at a time (and the worst pair's images for --diff); frame counts and every frame with
+/// the tolerance, the worst frame named. Videos carry no per-frame delays to compare.
+int run_compare_videos(const CompareCli& o, Validated& v) {
+    io::VideoReader expected(o.expected), actual(o.actual);
+    if (!o.mask.empty()) v.compare.mask = io::read_png(o.mask);
+    struct FrameCounts {
+        bool identical = false, pass = false;
+        long long diff_pixels = 0, aa_pixels = 0;
+        double diff_ratio = 0, ssim = 1;
+        std::vector<std::string> failures;
+    };
+    std::vector<FrameCounts> frames;
+    std::optional<compare::CompareResult> worst;
+    std::size_t worst_frame = 0;
+    io::Image e, a;
+    bool more_e = expected.next(e), more_a = actual.next(a);
+    const int width = more_a ? a.width() : 0, height = more_a ? a.height() : 0;
+    const int expected_width = more_e ? e.width() : 0, expected_height = more_e ? e.height() : 0;
+    while (more_e && more_a) {
+        compare::CompareResult r = compare::compare_images(e, a, v.compare);
+        frames.push_back(
+            {r.identical, r.pass, r.diff_pixels, r.aa_pixels, r.diff_ratio, r.ssim, r.failures});
+        if (!worst || r.diff_pixels > worst->diff_pixels) {
+            worst_frame = frames.size() - 1;
+            worst = std::move(r);
+        }
+        more_e = expected.next(e);
+        more_a = actual.next(a);
+    }
+    // the longer one's remaining frames are counted, not compared
+    while (more_e) more_e = expected.next(e);
+    while (more_a) more_a = actual.next(a);
+    const std::size_t n = frames.size();
+    const std::size_t count_e = std::size_t(expected.frames()),
+                      count_a = std::size_t(actual.frames());
+    std::vector<std::string> failures;
+    if (count_e != count_a) {
+        failures.push_back(std::to_string(count_a) + " frames, expected " +
+                           std::to_string(count_e));
+    }
+    bool frames_pass = true;
+    for (std::size_t k = 0; k < n; ++k) {
+        frames_pass &= frames[k].pass;
+        for (const std::string& f : frames[k].failures) {
+            failures.push_back("frame " + std::to_string(k + 1) + ": " + f);
+        }
+    }
+    const bool pass = frames_pass && count_e == count_a;
+    const int code = pass ? exit_code::ok : exit_code::differs;
+    if (!o.diff.empty()) {
+        io::write_png(o.diff, compare::make_diff_image(worst->expected, worst->actual,
+                                                       worst->classes, v.diff));
+    }
+    if (o.json) {
+        nlohmann::ordered_json list = nlohmann::ordered_json::array();
+        for (std::size_t k = 0; k < n; ++k) {
+            const FrameCounts& r = frames[k];
+            list.push_back({{"frame", k + 1},
+                            {"identical", r.identical},
+                            {"diff_pixels", r.diff_pixels},
+                            {"aa_pixels", r.aa_pixels},
+                            {"diff_ratio", json_number(r.diff_ratio)},
+                            {"ssim", json_number(r.ssim)},
+                            {"pass", r.pass}});
+        }
+        const nlohmann::ordered_json j = {
+            {"expected", o.expected},
+            {"actual", o.actual},
+            {"animation", "video"},
+            {"expected_size", json_size(expected_width, expected_height)},
+            {"actual_size", json_size(width, height)},
+            {"frames_expected", count_e},
+            {"frames_actual", count_a},
+            {"frames_compared", n},
+            {"frames", list},
+            {"worst_frame", worst_frame + 1},
+            {"worst_diff_pixels", frames[worst_frame].diff_pixels},
+            {"diff_image",
+             o.diff.empty() ? nlohmann::ordered_json(nullptr) : nlohmann::ordered_json(o.diff)},
+            {"failures", failures},
+            {"pass", pass},
+            {"verdict", pass ? "match" : "differs"},
+            {"exit_code", code},
+        };
+        std::cout << j.dump(-1, ' ', false, nlohmann::ordered_json::error_handler_t::replace)
+                  << "\n"
+                  << std::flush;
+        return code;
+    }
+    std::ostringstream t;
+    t << (pass ? "match" : "DIFFERS") << ": " << o.expected << " vs " << o.actual << " (video, "
+      << width << "x" << height << ", " << count_a << " frames, expected " << count_e << ")\n";
+    for (const std::string& f : failures) t << "  fails: " << f << "\n";
+    for (std::size_t k = 0; k < n; ++k) {
+        const FrameCounts& r = frames[k];
+        t << "  frame " << k + 1 << ": " << r.diff_pixels << " differing pixels, " << r.aa_pixels
+          << " anti-aliased, SSIM " << r.ssim << (r.identical ? ", identical" : "") << "\n";
+    }
+    t << "  worst frame " << worst_frame + 1 << ": " << frames[worst_frame].diff_pixels
+      << " differing pixels\n";
+    if (!o.diff.empty()) t << "  diff image " << o.diff << " (frame " << worst_frame + 1 << ")\n";
+    std::cout << t.str() << std::flush;
+    return code;
+}
+
 int run_compare(const CompareCli& o) {
     Validated v = validate(o);
     // before any work: the diff image must not replace an input (the baseline above all)
@@ -380,6 +487,14 @@ int run_compare(const CompareCli& o) {
     const bool dir_actual = std::filesystem::is_directory(o.actual, ec);
     // two folders: frames; one folder: the image reader refuses it (exit 3, "cannot read PNG")
     if (dir_expected && dir_actual) return run_compare_gifs(o, v, true);
+    const bool video_expected = io::is_video_path(o.expected),
+               video_actual = io::is_video_path(o.actual);
+    if (video_expected != video_actual) {
+        usage_error(std::string(video_expected ? "EXPECTED" : "ACTUAL") + " '" +
+                    (video_expected ? o.expected : o.actual) +
+                    "' is a video and the other is not: compare two videos, GIFs or images");
+    }
+    if (video_expected) return run_compare_videos(o, v);
     const bool gif_expected = looks_like_gif(o.expected), gif_actual = looks_like_gif(o.actual);
     if (gif_expected != gif_actual) {
         usage_error(std::string(gif_expected ? "EXPECTED" : "ACTUAL") + " '" +
@@ -420,7 +535,8 @@ int parse_and_run(std::vector<std::string> args) {
         "table of every phasespace command): 0 match, 1 differs beyond tolerance, 2 usage error, "
         "3 unreadable or missing input, 4 --diff not writable, 6 size mismatch. Two GIFs (or two "
         "folders of PNG frames, in name order) are compared frame by frame (frame counts, "
-        "delays, each frame; the worst frame named). "
+        "delays, each frame; the worst frame named), and so are two videos (.mp4, .webm, .mkv, "
+        ".mov, decoded by ffmpeg, which must be on PATH: exit 5 without it). "
         "See assets/docs/compare.md.",
         "phasespace compare"};
     CompareCli o;

@@ -57,6 +57,11 @@ section.written,section.updated{border-left-color:#d4a72c}
 .images{display:flex;gap:12px;flex-wrap:wrap}figure{margin:0;flex:1 1 30%;min-width:240px}
 figcaption{font-weight:600;margin-bottom:4px}img{max-width:100%;border:1px solid #ccd;background:repeating-conic-gradient(#ddd 0 25%,#fff 0 50%) 0 0/16px 16px}
 .none{padding:24px;border:1px dashed #ccd;color:#667}
+.strip{display:flex;flex-wrap:wrap;gap:2px;align-items:center;margin:8px 0}.strip span{margin-right:6px}
+.strip .frame{font:11px ui-monospace,monospace;min-width:26px;padding:1px 3px;border:1px solid #b7dfc1;border-radius:2px;background:#dafbe1;color:#1a7f37}
+.strip .frame.failed{background:#ffebe9;border-color:#cf222e;color:#cf222e;font-weight:600}
+.strip .frame.key{outline:2px solid #0969da;outline-offset:-1px}.strip .frame.shown{cursor:pointer}
+.strip .frame.rv-frame-current{background:#0969da;color:#fff}
 .env{color:#9a6700;font-weight:600}code,pre{font:12px ui-monospace,monospace}pre{white-space:pre-wrap;margin:4px 0}
 )";
 
@@ -202,6 +207,41 @@ std::string html_row(const CaseResult& r) {
     return h.str();
 }
 
+/// A frames case's strip: one button per checked frame (failed ones marked, keyframes framed),
+/// and the kept frames' images, which the review tool shows in its views when a frame is
+/// clicked (assets/web/review.js).
+std::string frame_strip(const CaseResult& r) {
+    if (r.frames.empty()) return "";
+    std::ostringstream h;
+    int failed = 0;
+    for (const FrameResult& f : r.frames) failed += !f.passed;
+    h << "<div class=\"strip\" data-frame-count=\"" << r.frame_count << "\"><span>frames ("
+      << r.frames.size() << " checked of " << r.frame_count << ", " << failed << " failed):</span>";
+    for (const FrameResult& f : r.frames) {
+        const bool images = !f.actual_png.empty();
+        h << "<button type=\"button\" class=\"frame " << (f.passed ? "passed" : "failed")
+          << (f.keyframe ? " key" : "") << (images ? " shown" : "") << "\" data-frame=\"" << f.index
+          << "\" data-passed=\"" << (f.passed ? "true" : "false") << "\" title=\"frame " << f.index
+          << (f.keyframe ? " (keyframe)" : "") << ": " << xml_escape(f.summary) << "\">" << f.index
+          << "</button>";
+    }
+    h << "</div>\n<div class=\"frame-images\" hidden>\n";
+    for (const FrameResult& f : r.frames) {
+        if (f.actual_png.empty()) continue;
+        h << "<div data-frame=\"" << f.index << "\">";
+        const std::pair<const char*, const std::vector<std::byte>*> roles[] = {
+            {"expected", &f.expected_png}, {"actual", &f.actual_png}, {"diff", &f.diff_png}};
+        for (const auto& [role, png] : roles) {
+            if (png->empty()) continue;
+            h << "<img alt=\"frame " << f.index << " " << role << "\" data-frame-role=\"" << role
+              << "\" src=\"" << data_uri(*png) << "\">";
+        }
+        h << "</div>\n";
+    }
+    h << "</div>\n";
+    return h.str();
+}
+
 /// The HTML section of a failed, written or updated case (empty for a passed one).
 std::string html_section(const CaseResult& r) {
     if (r.status == Status::passed) return "";
@@ -239,6 +279,7 @@ std::string html_section(const CaseResult& r) {
         h << "</pre>\n";
     }
     h << metrics_table(r);
+    h << frame_strip(r);
     const bool updated = r.status == Status::updated;
     h << "<div class=\"images\">\n"
       << figure(updated                       ? "old baseline"
@@ -449,7 +490,18 @@ std::string json_report(const Manifest& m, const RunParams& params, const RunSum
              {"html_row", html_row(r)},
              {"html_section", html_section(r)},
              {"junit_testcase", junit_testcase(classname, r)},
-             {"kept", kept}});
+             {"kept", kept},
+             {"frames", [&] {
+                  if (!r.c->frames_case()) return nlohmann::ordered_json(nullptr);
+                  nlohmann::ordered_json frames = nlohmann::ordered_json::array();
+                  for (const FrameResult& f : r.frames) {
+                      frames.push_back({{"frame", f.index},
+                                        {"passed", f.passed},
+                                        {"keyframe", f.keyframe},
+                                        {"summary", f.summary}});
+                  }
+                  return nlohmann::ordered_json{{"count", r.frame_count}, {"checked", frames}};
+              }()}});
     }
     const nlohmann::ordered_json j = {
         {"manifest", m.path.string()},

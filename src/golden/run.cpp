@@ -395,7 +395,13 @@ RunSummary run_golden(const Manifest& m, const RunParams& params, const ImageMak
         std::sort(changed_keyframes.begin(), changed_keyframes.end());
         changed_keyframes.erase(std::unique(changed_keyframes.begin(), changed_keyframes.end()),
                                 changed_keyframes.end());
-        if (!stored) {
+        if (!stored && !check->failures.empty()) {
+            // a selection naming frames the animation lacks: nothing is written
+            res.status = Status::failed;
+            res.failure = Failure::mismatch;
+            res.summary = check->failures.front().substr(7);
+            res.details = check->failures;
+        } else if (!stored) {
             if (may_create) {
                 write_frames(Status::written, c.keyframes);
                 res.summary = "baseline written (it was missing): " + of;

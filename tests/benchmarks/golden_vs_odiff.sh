@@ -6,9 +6,11 @@
 #   tests/benchmarks/golden_vs_odiff.sh [PHASESPACE] [WORK_DIR]
 #
 # PHASESPACE: default build/release/bin/phasespace. WORK_DIR: default build/golden-vs-odiff.
-# odiff: $ODIFF, else `odiff` on PATH, else the native binary of the odiff-bin npm package that
-# tests/benchmarks/compare_peers.sh installs into build/compare-peers/npm; without one the odiff
-# half is skipped (odiff is not a Debian package). The images are made with /usr/bin/python3
+# odiff: $ODIFF, else `odiff` on PATH, else the native binary of the odiff-bin npm package in
+# build/odiff (`npm install --prefix build/odiff odiff-bin`: odiff-bin 4 ships a prebuilt
+# linux-x64 binary as the optional package @odiff/linux-x64) or in build/compare-peers/npm
+# (tests/benchmarks/compare_peers.sh); without one the odiff half is skipped (odiff is not a
+# Debian package). The images are made with /usr/bin/python3
 # (numpy, PIL): a smooth 1024x1024 RGBA picture, and a copy with 5 % of its pixels changed.
 set -euo pipefail
 root=$(cd "$(dirname "${BASH_SOURCE[0]}")/../.." && pwd)
@@ -16,10 +18,12 @@ phasespace=$(realpath "${1:-$root/build/release/bin/phasespace}")
 work=$(realpath -m "${2:-$root/build/golden-vs-odiff}")
 [ -x "$phasespace" ] || { echo "golden_vs_odiff: no phasespace binary at $phasespace" >&2; exit 2; }
 odiff=${ODIFF:-$(command -v odiff || true)}
-if [ -z "$odiff" ]; then
-  odiff=$(find "$root/build/compare-peers/npm/node_modules" -path '*odiff*' -name 'odiff*.exe' \
-          -type f 2>/dev/null | head -1 || true)
-fi
+for npm_dir in "$root/build/odiff" "$root/build/compare-peers/npm"; do
+  [ -n "$odiff" ] && break
+  odiff=$(find "$npm_dir/node_modules" \( -path '*/@odiff/*/odiff' -o -name 'odiff*.exe' \) \
+          -type f -perm -u+x 2>/dev/null | head -1 || true)
+done
+[ -n "$odiff" ] && echo "odiff: $odiff ($("$odiff" --version 2>&1 | head -1))"
 mkdir -p "$work"
 cd "$work"
 if [ ! -f expected.png ]; then
@@ -50,7 +54,7 @@ for kind in identical differing; do
   } > "$kind/manifest.toml"
 done
 seconds() { /usr/bin/time -f "%e s wall, %U+%S s CPU" "$@" 2>&1 >/dev/null | tail -1; }
-echo "load before: $(cut -d' ' -f1-3 /proc/loadavg)"
+echo "load before: $(uptime)"
 for kind in identical differing; do
   echo "$kind: phasespace golden run (100 cases, one process): $(seconds "$phasespace" golden run \
     "$kind/manifest.toml" --report "$work/report-$kind")"
@@ -61,4 +65,4 @@ for kind in identical differing; do
     echo "$kind: odiff not found (set ODIFF, or run compare_peers.sh once): skipped"
   fi
 done
-echo "load after: $(cut -d' ' -f1-3 /proc/loadavg)"
+echo "load after: $(uptime)"

@@ -8,7 +8,7 @@ set_tests_properties(GoldenImages PROPERTIES ENVIRONMENT "CI=1" TIMEOUT 600)
 # the golden-image workflow: manifests, fingerprints, reports, and `phasespace golden run`
 find_package(nlohmann_json 3.10 REQUIRED)
 phasespace_add_test(phasespace_golden_tests
-  SOURCES manifest_test.cpp golden_cli_test.cpp baseline_sets_test.cpp ci_test.cpp
+  SOURCES manifest_test.cpp golden_cli_test.cpp baseline_sets_test.cpp ci_test.cpp frames_test.cpp
   LIBRARIES phasespace_golden nlohmann_json::nlohmann_json GTest::gmock)
 target_compile_definitions(phasespace_golden_tests PRIVATE
                            PHASESPACE_EXE="$<TARGET_FILE:phasespace>")
