@@ -299,7 +299,10 @@ int parse_and_run(std::vector<std::string> args) {
         "command): 0 all passed, 1 a case failed, 2 usage error or invalid manifest, 3 manifest "
         "unreadable, 4 baseline, fingerprint or report not writable, 5 environment failure, "
         "130/143 stopped by SIGINT/SIGTERM; approve: 0 written, 2 refused (an unknown, passing or "
-        "stale case), 3 no readable report.json; review: 0 when stopped. See "
+        "stale case), 3 no readable report.json; review: 0 when stopped. A case with frames = "
+        "\"all\" (or 1-based FIRST:LAST[:STEP] ranges) checks an animation frame by frame: a "
+        "scene's, or the GIF, MP4 (through ffmpeg) or PNG-frame folder its command writes, "
+        "against per-frame pixel hashes (NAME.frames.sha256) and keyframe images. See "
         "assets/docs/golden.md.",
         "phasespace golden"};
     cli.require_subcommand(1);

@@ -352,7 +352,7 @@ TEST(FramesCases, AnMp4PassesAgainstLosslessKeyframesWithinItsTolerance) {
     r = run(golden_run);
     EXPECT_EQ(r.exit_code, 1) << r.out;
     EXPECT_THAT(r.out, HasSubstr("fails: frame 3: "));
-    EXPECT_THAT(r.out, HasSubstr("differing pixels (none allowed)"));
+    EXPECT_THAT(r.out, HasSubstr("differing pixels > --max-diff-pixels 0"));
     manifest("threshold = 0\nmin_ssim = 0.9999\nmax_diff_ratio = 1\n");
     r = run(golden_run);
     EXPECT_EQ(r.exit_code, 1) << r.out;
