@@ -28,4 +28,10 @@ if(NODE_EXECUTABLE)
                    $<TARGET_FILE:phasespace> ${CMAKE_CURRENT_BINARY_DIR}/review-browser-test)
   set_tests_properties(GoldenReviewInTheBrowser PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 300
     ENVIRONMENT "PUPPETEER_DIR=${puppeteer_dir}")
+  # the frame strip of a frames case: a click on a frame shows its kept images in the views
+  add_test(NAME GoldenFrameStripInTheBrowser
+           COMMAND ${NODE_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/frames_browser_test.mjs
+                   $<TARGET_FILE:phasespace> ${CMAKE_CURRENT_BINARY_DIR}/frames-browser-test)
+  set_tests_properties(GoldenFrameStripInTheBrowser PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 300
+    ENVIRONMENT "PUPPETEER_DIR=${puppeteer_dir}")
 endif()
