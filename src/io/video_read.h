@@ -43,6 +43,7 @@ class VideoReader {
   private:
     /// Reads exactly `n` bytes; false at a clean end of the stream before the first byte.
     bool read_exact(unsigned char* out, std::size_t n);
+    /// Ends ffmpeg and throws UnreadableImage naming the file, `what` and ffmpeg's last lines.
     [[noreturn]] void fail(const std::string& what);
 
     std::filesystem::path file_, log_;

@@ -18,6 +18,12 @@ phasespace=$(realpath "${1:-$root/build/release/bin/phasespace}")
 work=$(realpath -m "${2:-$root/build/golden-vs-odiff}")
 [ -x "$phasespace" ] || { echo "golden_vs_odiff: no phasespace binary at $phasespace" >&2; exit 2; }
 odiff=${ODIFF:-$(command -v odiff || true)}
+if [ -z "$odiff" ] && [ ! -d "$root/build/odiff/node_modules/odiff-bin" ] && command -v npm >/dev/null; then
+  # odiff-bin 4.5.0 was measured (2026-12-22); its postinstall needs nothing but node
+  mkdir -p "$root/build/odiff"
+  npm install --prefix "$root/build/odiff" --silent --no-audit --no-fund odiff-bin@4 >/dev/null 2>&1 ||
+    echo "golden_vs_odiff: npm install odiff-bin failed" >&2
+fi
 for npm_dir in "$root/build/odiff" "$root/build/compare-peers/npm"; do
   [ -n "$odiff" ] && break
   odiff=$(find "$npm_dir/node_modules" \( -path '*/@odiff/*/odiff' -o -name 'odiff*.exe' \) \

@@ -10,5 +10,5 @@ target_link_libraries(phasespace_reference_codec PUBLIC phasespace_io PRIVATE Pk
 set_source_files_properties(reference_codec.cpp PROPERTIES COMPILE_OPTIONS "-w")
 phasespace_add_test(phasespace_io_tests
   SOURCES png_tests.cpp png_decode_tests.cpp atomic_file_tests.cpp bounded_io_tests.cpp
-          image_file_tests.cpp
+          image_file_tests.cpp video_read_tests.cpp
   LIBRARIES phasespace_io phasespace_reference_codec ZLIB::ZLIB)
