@@ -18,7 +18,7 @@ namespace fs = std::filesystem;
 using ::testing::HasSubstr;
 
 fs::path scratch_dir(const std::string& name) {
-    const fs::path dir = fs::path(PHASESPACE_BINARY_DIR) / "test-scratch" / ("video-read-" + name);
+    const fs::path dir = fs::path(PHASESPACE_BINARY_DIR) / "test-scratch" / "video-read" / name;
     fs::remove_all(dir);
     fs::create_directories(dir);
     return dir;
@@ -42,7 +42,11 @@ Image frame(int k) {
 TEST(VideoReader, ALosslessVideoDecodesToItsFramesExactly) {
     if (!have_ffmpeg()) GTEST_SKIP() << "no ffmpeg";
     const fs::path dir = scratch_dir("lossless");
-    for (int k = 0; k < 4; ++k) write_png(dir / ("f" + std::to_string(k) + ".png"), frame(k));
+    for (int k = 0; k < 4; ++k) {
+        std::string name(1, 'f');  // piecewise: GCC 12 warns falsely (-Wrestrict) on "f" + string
+        name.append(std::to_string(k)).append(".png");
+        write_png(dir / name, frame(k));
+    }
     const fs::path video = dir / "v.mkv";
     ASSERT_EQ(std::system(("ffmpeg -v error -framerate 5 -i '" + (dir / "f%d.png").string() +
                            "' -c:v ffv1 -pix_fmt bgra '" + video.string() + "'")
@@ -96,8 +100,9 @@ TEST(VideoReader, BadInputsAndAMissingFfmpegFailWithTheirExitCodes) {
             ADD_FAILURE() << "no error";
         } catch (const UnreadableImage& e) {
             EXPECT_EQ(e.exit_code(), 3);
-            EXPECT_THAT(e.what(), HasSubstr("cannot read video '" + (dir / "text.mp4").string() +
-                                            "': no frames (ffmpeg exit code"));
+            std::string expected = "cannot read video '";
+            expected.append((dir / "text.mp4").string()).append("': no frames (ffmpeg exit code");
+            EXPECT_THAT(e.what(), HasSubstr(expected));
         }
     }
     const char* path = std::getenv("PATH");
