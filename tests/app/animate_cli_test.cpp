@@ -174,7 +174,8 @@ TEST(AnimateCli, ProgressGoesToATerminalOnly) {
         ASSERT_EQ(std::system(cmd.c_str()), 0);
         const std::string tty = read_text(dir / "tty");
         if (quiet) {
-            EXPECT_THAT(tty, ::testing::Not(HasSubstr("frames")));
+            // "/4 frames", not "frames": the scratch path may hold that word (wt-frames)
+            EXPECT_THAT(tty, ::testing::Not(HasSubstr("/4 frames")));
         } else {
             EXPECT_THAT(tty, HasSubstr("1/4 frames"));
             EXPECT_THAT(tty, HasSubstr("4/4 frames"));

@@ -43,7 +43,9 @@ fs.writeFileSync(manifest, '[[case]]\nname = "orbit"\nscene = "orbit.toml"\nfram
 const report = path.join(workDir, 'report');
 const run = (...more) => {
   try {
-    execFileSync(exe, ['golden', 'run', manifest, '--report', report, ...more], { stdio: 'pipe' });
+    // CI unset: ctest runs with CI=1, under which --update missing writes nothing
+    execFileSync(exe, ['golden', 'run', manifest, '--report', report, ...more],
+      { stdio: 'pipe', env: { ...process.env, CI: '' } });
     return 0;
   } catch (e) {
     return e.status;
