@@ -244,6 +244,12 @@
     for (const b of c.frameButtons) {
       b.addEventListener('click', () => { select(index); showFrame(index, Number(b.dataset.frame)); });
     }
+    // the views start on the first failing frame (the images the section's figures hold)
+    const first = c.frameButtons.find((b) => b.classList.contains('failed') && b.classList.contains('shown'));
+    if (first) {
+      c.frame = Number(first.dataset.frame);
+      first.classList.add('rv-frame-current');
+    }
     c.modeButtons = MODES.map((m, k) => {
       const b = el('button', { type: 'button', 'data-mode': m, title: `key ${k + 1}`, text: `${k + 1} ${m}` });
       b.addEventListener('click', () => { select(index); setMode(index, m); });

@@ -67,8 +67,11 @@ try {
   const R = (f, ...args) => page.evaluate(f, ...args);
   const strip = await R(() => [...document.querySelectorAll('.strip button[data-frame]')]
     .map((b) => `${b.dataset.frame}:${b.className}`).join(' '));
-  check(strip === '1:frame failed shown 2:frame failed key shown 3:frame failed shown ' +
+  check(strip === '1:frame failed shown rv-frame-current 2:frame failed key shown 3:frame failed shown ' +
     '4:frame failed shown 5:frame failed shown 6:frame failed shown', `the strip: ${strip}`);
+  const start = await R(() => [window.phasespaceReview.cases[0].frame,
+    [...document.querySelectorAll('.strip .rv-frame-current')].map((b) => b.dataset.frame).join()]);
+  check(JSON.stringify(start) === '[1,"1"]', `the views start on the first failing frame (${start})`);
   // the RGBA of every pixel of frame k's kept image of `role`, decoded by the browser
   const kept = (k, role) => R((k, role) => {
     const img = document.querySelector(`.frame-images [data-frame="${k}"] img[data-frame-role="${role}"]`);
