@@ -8,7 +8,7 @@ set_tests_properties(GoldenImages PROPERTIES ENVIRONMENT "CI=1" TIMEOUT 600)
 # the golden-image workflow: manifests, fingerprints, reports, and `phasespace golden run`
 find_package(nlohmann_json 3.10 REQUIRED)
 phasespace_add_test(phasespace_golden_tests
-  SOURCES manifest_test.cpp golden_cli_test.cpp baseline_sets_test.cpp ci_test.cpp
+  SOURCES manifest_test.cpp golden_cli_test.cpp baseline_sets_test.cpp ci_test.cpp frames_test.cpp
   LIBRARIES phasespace_golden nlohmann_json::nlohmann_json GTest::gmock)
 target_compile_definitions(phasespace_golden_tests PRIVATE
                            PHASESPACE_EXE="$<TARGET_FILE:phasespace>")
@@ -27,5 +27,11 @@ if(NODE_EXECUTABLE)
            COMMAND ${NODE_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/review_browser_test.mjs
                    $<TARGET_FILE:phasespace> ${CMAKE_CURRENT_BINARY_DIR}/review-browser-test)
   set_tests_properties(GoldenReviewInTheBrowser PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 300
+    ENVIRONMENT "PUPPETEER_DIR=${puppeteer_dir}")
+  # the frame strip of a frames case: a click on a frame shows its kept images in the views
+  add_test(NAME GoldenFrameStripInTheBrowser
+           COMMAND ${NODE_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/frames_browser_test.mjs
+                   $<TARGET_FILE:phasespace> ${CMAKE_CURRENT_BINARY_DIR}/frames-browser-test)
+  set_tests_properties(GoldenFrameStripInTheBrowser PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 300
     ENVIRONMENT "PUPPETEER_DIR=${puppeteer_dir}")
 endif()
