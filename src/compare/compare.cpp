@@ -110,8 +110,12 @@ void measure_differences(CompareResult& r, const std::vector<std::uint8_t>& igno
     }
     r.mse = mean_squared_error(r.expected, r.actual, ignore, params.threads);
     r.rms = rms_error(r.mse);
-    r.ssim = gaussian_ssim(r.expected, r.actual, ignore, params.threads);
-    r.box_ssim = box_ssim(r.expected, r.actual, ignore, params.threads);
+    if (params.similarity || params.min_ssim) {
+        r.ssim = gaussian_ssim(r.expected, r.actual, ignore, params.threads);
+        r.box_ssim = box_ssim(r.expected, r.actual, ignore, params.threads);
+    } else {
+        r.similarity_computed = false;
+    }
     if (params.max_delta_e) {
         const DeltaEStats e =
             delta_e(r.expected, r.actual, *params.max_delta_e, ignore, params.threads);
@@ -184,6 +188,14 @@ CompareResult compare_images(io::Image expected, io::Image actual, const Compare
     r.diff_ratio = r.compared_pixels == 0 ? 0.0 : double(r.diff_pixels) / double(r.compared_pixels);
     judge(r, params);
     return r;
+}
+
+void add_similarity(CompareResult& r, const CompareParams& params) {
+    if (r.similarity_computed) return;
+    const std::vector<std::uint8_t> ignore = ignore_flags(params, r.width, r.height);
+    r.ssim = gaussian_ssim(r.expected, r.actual, ignore, params.threads);
+    r.box_ssim = box_ssim(r.expected, r.actual, ignore, params.threads);
+    r.similarity_computed = true;
 }
 
 }  // namespace phasespace::compare

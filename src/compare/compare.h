@@ -51,6 +51,11 @@ struct CompareParams {
     std::optional<double> min_ssim;            ///< pass bound: the Gaussian SSIM at least this
     std::optional<double> max_delta_e;         ///< pass bound: no pixel's CIEDE2000 above this
     int max_boxes = 5;                         ///< largest clusters reported
+    /// Compute the Gaussian and box SSIM of images that differ even where no min_ssim asks for
+    /// them (about half the cost of comparing two differing 1024^2 images); false leaves
+    /// CompareResult::similarity_computed false unless min_ssim is given (add_similarity
+    /// computes them later, for a failed golden case's report).
+    bool similarity = true;
     /// Threads for the classification and metrics (0: the hardware's, at most 8); the result
     /// is the same for every count.
     int threads = 0;
@@ -66,6 +71,9 @@ struct CompareResult {
     double mse = 0, rms = 0, psnr = 0;
     double ssim = 1;      ///< the standard Gaussian SSIM (compare/ssim.h)
     double box_ssim = 1;  ///< the fast 8x8 box SSIM (compare/metrics.h)
+    /// ssim and box_ssim hold the images' values (false: not computed, see
+    /// CompareParams::similarity; then they hold nothing true and must not be shown).
+    bool similarity_computed = true;
     /// CIEDE2000 (compare/delta_e.h), computed only when max_delta_e is given: the largest
     /// over the compared pixels and the pixels above max_delta_e.
     std::optional<double> delta_e_max;
@@ -83,5 +91,9 @@ struct CompareResult {
 /// result holds them, cropped or padded). Throws SizeMismatch (exit 6) for different sizes
 /// under SizePolicy::fail or a mask whose size is not the expected image's.
 CompareResult compare_images(io::Image expected, io::Image actual, const CompareParams& params);
+
+/// The Gaussian and box SSIM of a result compared without them (CompareParams::similarity
+/// false), with the same ignored pixels: the values compare_images would have given.
+void add_similarity(CompareResult& r, const CompareParams& params);
 
 }  // namespace phasespace::compare

@@ -22,6 +22,9 @@ std::string number(double x, int precision = 6) {
     return s.str();
 }
 
+/// A similarity a passing case without a min_ssim bound leaves out (Metrics::ssim).
+constexpr const char* kNotComputed = "not computed (passed; no min_ssim bound)";
+
 std::string optional_text(const std::optional<long long>& v) {
     return v ? std::to_string(*v) : std::string("-");
 }
@@ -91,10 +94,11 @@ std::string metrics_table(const CaseResult& r) {
           << "</td></tr>\n"
           << "<tr><td>RMS</td><td class=\"n\">" << number(m.rms) << "</td><td></td></tr>\n"
           << "<tr><td>PSNR</td><td class=\"n\">" << number(m.psnr) << " dB</td><td></td></tr>\n"
-          << "<tr><td>SSIM (Gaussian)</td><td class=\"n\">" << number(m.ssim) << "</td><td>"
+          << "<tr><td>SSIM (Gaussian)</td><td class=\"n\">"
+          << (m.ssim ? number(*m.ssim) : kNotComputed) << "</td><td>"
           << (t.min_ssim ? "min " + number(*t.min_ssim) : "") << "</td></tr>\n"
-          << "<tr><td>box SSIM</td><td class=\"n\">" << number(m.box_ssim)
-          << "</td><td></td></tr>\n";
+          << "<tr><td>box SSIM</td><td class=\"n\">"
+          << (m.box_ssim ? number(*m.box_ssim) : kNotComputed) << "</td><td></td></tr>\n";
         if (m.delta_e_max) {
             h << "<tr><td>largest CIEDE2000</td><td class=\"n\">" << number(*m.delta_e_max) << " ("
               << m.delta_e_pixels << " pixels above)</td><td>max " << optional_text(t.max_delta_e)
@@ -463,7 +467,8 @@ std::string json_report(const Manifest& m, const RunParams& params, const RunSum
                 {"diff_ratio", x.diff_ratio},
                 {"rms", x.rms},
                 {"psnr_db", x.identical ? nlohmann::ordered_json(nullptr) : number_or_null(x.psnr)},
-                {"ssim", x.ssim},
+                {"ssim",
+                 x.ssim ? nlohmann::ordered_json(*x.ssim) : nlohmann::ordered_json(nullptr)},
                 {"delta_e_max", x.delta_e_max ? nlohmann::ordered_json(*x.delta_e_max)
                                               : nlohmann::ordered_json(nullptr)}};
         }

@@ -45,8 +45,9 @@ Metrics metrics_of(const compare::CompareResult& r) {
     m.identical = r.identical;
     m.compared_pixels = r.compared_pixels, m.ignored_pixels = r.ignored_pixels;
     m.diff_pixels = r.diff_pixels, m.aa_pixels = r.aa_pixels;
-    m.diff_ratio = r.diff_ratio, m.rms = r.rms, m.psnr = r.psnr, m.ssim = r.ssim;
-    m.box_ssim = r.box_ssim, m.delta_e_max = r.delta_e_max, m.delta_e_pixels = r.delta_e_pixels;
+    m.diff_ratio = r.diff_ratio, m.rms = r.rms, m.psnr = r.psnr;
+    if (r.similarity_computed) m.ssim = r.ssim, m.box_ssim = r.box_ssim;
+    m.delta_e_max = r.delta_e_max, m.delta_e_pixels = r.delta_e_pixels;
     m.clusters = r.clusters.count;
     m.largest = r.clusters.largest;
     return m;
@@ -72,6 +73,7 @@ bool compare_with_baseline(const Case& c, const std::vector<std::byte>& baseline
         return false;
     }
     compare::CompareParams params = compare_params(c.tolerance);
+    params.similarity = false;  // unless the tolerance bounds it: added below for a failure
     if (!c.tolerance.mask.empty()) {
         try {
             params.mask = io::read_png(c.tolerance.mask);
@@ -98,6 +100,8 @@ bool compare_with_baseline(const Case& c, const std::vector<std::byte>& baseline
     for (const std::string& n : r.notes) res.details.push_back("note: " + n);
     const bool pass = r.pass && !size_mismatch;
     if (!pass) {
+        compare::add_similarity(r, params);
+        res.metrics = metrics_of(r);
         res.diff_png =
             io::encode_png(compare::make_diff_image(r.expected, r.actual, r.classes, {}));
     }

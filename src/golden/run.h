@@ -60,7 +60,10 @@ struct Metrics {
     int width = 0, height = 0, baseline_width = 0, baseline_height = 0;
     bool identical = false;
     long long compared_pixels = 0, ignored_pixels = 0, diff_pixels = 0, aa_pixels = 0;
-    double diff_ratio = 0, rms = 0, psnr = 0, ssim = 1, box_ssim = 1;
+    double diff_ratio = 0, rms = 0, psnr = 0;
+    /// Computed for every case that failed or has a min_ssim bound, and where the pixels are
+    /// identical (1); a passing case without the bound leaves them out (half its time).
+    std::optional<double> ssim, box_ssim;
     std::optional<double> delta_e_max;  ///< when the case bounds it
     long long delta_e_pixels = 0;
     int clusters = 0;
