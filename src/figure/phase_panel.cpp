@@ -515,14 +515,18 @@ plot::Panel phase_panel(const PanelInstance& in, const std::vector<sim::BatchRun
     p.x.exact = spec.x_limits.has_value(), p.y.exact = spec.y_limits.has_value();
     if (spec.equal_aspect) p.aspect = std::sqrt(start.k[0] / start.m[0]);
     if (spec.wrap_angle && !spec.x_limits) p.x.limits = {-std::numbers::pi, std::numbers::pi};
+    // a time-dependent force's field is drawn at the frame's time: under an animated orbit it
+    // moves with the drive (figure/pieces.cpp then redraws what lies under the orbits)
+    const double field_t =
+        underlay_time(start, animation, static_cast<double>(t0.step(t0.last())) * t0.dt());
     if (has(spec, Overlay::flow_field)) {
         if (start.general_force())
-            add_general_flow_field(p, start, theme);
+            add_general_flow_field(p, start, theme, field_t);
         else
             add_flow_field(p, start, theme);
     }
     if (has(spec, Overlay::energy_sketch)) add_energy_sketch(p, start, theme);
-    add_portrait_underlays(p, spec, start, theme);
+    add_portrait_underlays(p, spec, start, theme, field_t);
     PhaseContext ctx{.in = in,
                      .theme = theme,
                      .animation = animation,

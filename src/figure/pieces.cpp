@@ -88,6 +88,11 @@ bool phase_panel_needs(const PanelInstance& in, const std::vector<sim::BatchRun>
             const std::size_t n = e.size();
             if (has(spec, scene::Overlay::arrows) && n <= kMaxExactOrbits) return false;
             if (has(spec, scene::Overlay::area) && n >= 3) needs.under_changes = true;
+            // the field of a force of t moves with the frames (figure/portrait.h)
+            if (e.force && e.force->depends_on_t() &&
+                (has(spec, scene::Overlay::flow_field) || has(spec, scene::Overlay::streamlines) ||
+                 has(spec, scene::Overlay::nullclines)))
+                needs.under_changes = true;
             if (has(spec, scene::Overlay::exact) && n <= kMaxExactOrbits &&
                 exact_orbit_changes(e, duration))
                 needs.under_changes = true;

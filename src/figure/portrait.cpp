@@ -94,13 +94,13 @@ void add_equilibria(plot::Panel& p, const sim::Ensemble& start, const plot::Them
 }
 
 void add_streamlines(plot::Panel& p, const analysis::SpringLaw& law, const analysis::PhaseWindow& w,
-                     bool widened, const plot::Theme& theme) {
+                     bool widened, const plot::Theme& theme, double t) {
     analysis::StreamlineParams prm;
     if (widened) prm.separation *= 0.5, prm.step *= 0.5;
     const plot::Color col = plot::with_alpha(theme.muted, 0.45f);
     std::vector<dvec2> all;
     const double sq = w.q1 - w.q0, sv = w.v1 - w.v0;
-    for (const auto& line : analysis::streamlines(law, 0, w, prm)) {
+    for (const auto& line : analysis::streamlines(law, t, w, prm)) {
         if (!all.empty()) all.push_back({std::nan(""), std::nan("")});
         all.insert(all.end(), line.begin(), line.end());
         // an arrow head at the middle of each line long enough for one
@@ -115,7 +115,14 @@ void add_streamlines(plot::Panel& p, const analysis::SpringLaw& law, const analy
 
 }  // namespace
 
-void add_general_flow_field(plot::Panel& p, const sim::Ensemble& start, const plot::Theme& theme) {
+double underlay_time(const sim::Ensemble& start, const scene::Animation* animation,
+                     double frame_t) {
+    const bool moves = start.force && start.force->depends_on_t();
+    return animation != nullptr && moves ? frame_t : 0;
+}
+
+void add_general_flow_field(plot::Panel& p, const sim::Ensemble& start, const plot::Theme& theme,
+                            double t) {
     const auto [q0, q1] = *p.x.limits;
     const auto [v0, v1] = *p.y.limits;
     const analysis::SpringLaw law(start, 0);
@@ -125,7 +132,7 @@ void add_general_flow_field(plot::Panel& p, const sim::Ensemble& start, const pl
     for (int i = 0; i < g; ++i)
         for (int j = 0; j < g; ++j) {
             const double q = q0 + (q1 - q0) * (i + 0.5) / g, v = v0 + (v1 - v0) * (j + 0.5) / g;
-            const dvec2 r = law.rate(0, q, v);
+            const dvec2 r = law.rate(t, q, v);
             if (!std::isfinite(r.x) || !std::isfinite(r.y)) continue;
             at.push_back({{q, v}, r});
             vmax = std::max(vmax, std::hypot(r.x / (q1 - q0), r.y / (v1 - v0)));
@@ -137,7 +144,7 @@ void add_general_flow_field(plot::Panel& p, const sim::Ensemble& start, const pl
 }
 
 void add_portrait_underlays(plot::Panel& p, const scene::Panel& spec, const sim::Ensemble& start,
-                            const plot::Theme& theme) {
+                            const plot::Theme& theme, double t) {
     const analysis::PhaseWindow w = portrait_window(p);
     const bool widened = w.q1 - w.q0 > p.x.limits->second - p.x.limits->first;
     const int nx = widened ? 241 : 161, ny = widened ? 181 : 121;
@@ -161,9 +168,9 @@ void add_portrait_underlays(plot::Panel& p, const scene::Panel& spec, const sim:
         if (!all.empty())
             p.series.push_back(curve(std::move(all), theme.text, 2, 9, 5, "separatrix"));
     }
-    if (has(spec, Overlay::streamlines)) add_streamlines(p, law, w, widened, theme);
+    if (has(spec, Overlay::streamlines)) add_streamlines(p, law, w, widened, theme, t);
     if (has(spec, Overlay::nullclines)) {
-        analysis::Nullclines n = analysis::nullclines(law, 0, w, nx, ny);
+        analysis::Nullclines n = analysis::nullclines(law, t, w, nx, ny);
         n.v_zero = {{w.q0 - (w.q1 - w.q0), 0}, {w.q1 + (w.q1 - w.q0), 0}};
         p.series.push_back(curve(std::move(n.v_zero), plot::with_alpha(theme.muted, 0.9f), 1.6f, 3,
                                  4, "nullcline \\dot{q} = 0"));

@@ -1,10 +1,11 @@
 #pragma once
 // sin, cos and exp for force laws, written so that a loop over a column vectorises: branch-free
-// kernels (fdlibm's/musl's polynomials and their Cody-Waite reduction, every round always
-// taken) valid on a fast range, and libm past it. The scalar functions and the column ones give
-// the same bits for the same argument (the same operations; the build has no FMA contraction),
-// so a spring's result does not depend on which path evaluated it. Accuracy against libm:
-// tests/sim/elementary_test.cpp (at most 1 ulp apart on its sweep).
+// kernels (a reduction by pi and one polynomial for sin; musl's quadrant polynomials and their
+// Cody-Waite reduction for cos, every round always taken; a Taylor polynomial for exp) valid on
+// a fast range, and libm past it. The scalar functions and the column ones give the same bits
+// for the same argument (the same operations; the build has no FMA contraction), so a spring's
+// result does not depend on which path evaluated it. Accuracy against libm:
+// tests/sim/elementary_test.cpp (sin at most 2 ulp apart on its sweep, cos and exp 1 ulp).
 
 #include <bit>
 #include <cmath>
@@ -78,8 +79,39 @@ inline double sin_quadrant(double x, std::int64_t quadrant) {
 
 }  // namespace detail
 
-/// sin(x) for |x| <= kTrigFastMax (vectorisable; no special cases).
-inline double sin_kernel(double x) { return detail::sin_quadrant(x, 0); }
+/// sin(x) for |x| <= kTrigFastMax (vectorisable; no special cases): one reduction by pi,
+/// x = n pi + r with r in [-pi/2, pi/2] (Cody-Waite, pi in 33 + 33 + 53 bits, so that n P1 and
+/// n P2 are exact and r is kept as y0 + y1), then sin(x) = (-1)^n sin(r) by one odd polynomial
+/// r + r^3 P(r^2) of degree 17 (Chebyshev fit of (sin r - r)/r^3, 1.3e-18 relative), its sign
+/// set from n's parity in the bits of the rounding sum. About half the operations of the
+/// quadrant form (two polynomials and a select): at most 2 ulp from libm (tests/sim).
+inline double sin_kernel(double x) {
+    constexpr double kInvPi = 0x1.45f306dc9c883p-2, kShift = 0x1.8p52;
+    constexpr double P1 = 0x1.921fb544p+1, P2 = 0x1.0b4611a6p-33, P3 = 0x1.3198a2e037073p-68;
+    const double shifted = x * kInvPi + kShift;  // n in the low bits of its mantissa
+    const double fn = shifted - kShift;
+    const std::uint64_t sign = std::bit_cast<std::uint64_t>(shifted) << 63;
+    const double r1 = x - fn * P1;  // exact
+    const double w = fn * P2;       // exact
+    const double r = r1 - w;
+    // lo negated (r - nlo keeps the sign of a zero r: sin(-0) = -0)
+    const double nlo = fn * P3 - ((r1 - r) - w);
+    const double y0 = r - nlo;
+    const double y1 = (r - y0) - nlo;
+    const double z = y0 * y0;
+    double p = 2.7314447669863995e-15;
+    p = -7.643970296798572e-13 + z * p;
+    p = 1.6058977312464087e-10 + z * p;
+    p = -2.5052107616996182e-08 + z * p;
+    p = 2.7557319219163234e-06 + z * p;
+    p = -0.00019841269841254974 + z * p;
+    p = 0.008333333333333316 + z * p;
+    p = -0.16666666666666666 + z * p;
+    // sin(y0 + y1) = sin(y0) + y1 cos(y0), cos(y0) ~ 1 - z/2 to the bits y1 reaches
+    // sin(r) has the sign of r on [-pi/2, pi/2]: y0's sign on the sum restores a zero's
+    const double s = std::copysign(y0 + ((y0 * z) * p + y1 * (1.0 - 0.5 * z)), y0);
+    return std::bit_cast<double>(std::bit_cast<std::uint64_t>(s) ^ sign);
+}
 /// cos(x) for |x| <= kTrigFastMax.
 inline double cos_kernel(double x) { return detail::sin_quadrant(x, 1); }
 

@@ -197,7 +197,7 @@ class Parser {
         std::string id(s_.substr(start, i_ - start));
         skip();
         if (i_ < s_.size() && s_[i_] == '(') {
-            if (id == "ln") id = "log";  // muParser's name, which muparser_text writes
+            if (id == "ln") id = "log";  // the name muparser_text writes
             bool known = false;
             for (std::string_view f : kFunctions) known |= f == id;
             if (!known) {
@@ -385,7 +385,7 @@ bool depends_on(const Expr& e, std::size_t slot) {
 
 namespace {
 
-/// Appends e's muParser text to out (piecewise: no temporaries, no false -Wrestrict).
+/// Appends e's fully parenthesised text to out (piecewise: no temporaries, no false -Wrestrict).
 void append_text(const Expr& e, std::string& out) {
     auto binary = [&](char op) {
         out.push_back('(');

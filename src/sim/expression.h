@@ -1,7 +1,10 @@
 #pragma once
 // Force-law expressions of t, q, v and named parameters: a small parser to an expression tree,
-// its symbolic derivatives, its evaluation, and a canonical text that muParser compiles for the
-// column kernels (sim/force.h). The grammar, loosest binding first:
+// its symbolic derivatives, its evaluation, and a canonical fully parenthesised text (what bounds
+// the size of a law's compiled column programs, sim/column_program.h, and what the fuzz target
+// parses back). Laws are evaluated by the tree evaluator and column programs alone: no muParser
+// (the text keeps muParser's reading, `log` as `ln`; the function keeps its name from when
+// muParser compiled it). The grammar, loosest binding first:
 //   sum     = product (('+' | '-') product)*
 //   product = unary (('*' | '/') unary)*
 //   unary   = ('-' | '+') unary | power
@@ -77,8 +80,8 @@ double int_power(double x, int n);
 /// Whether `e` reads variable `slot`.
 bool depends_on(const Expr& e, std::size_t slot);
 
-/// Fully parenthesised text muParser reads with the same meaning (numbers round-trip, `log`
-/// written `ln`).
+/// Fully parenthesised text that parse_expression() reads back with the same meaning (numbers
+/// round-trip, `log` written `ln`).
 std::string muparser_text(const Expr& e);
 
 }  // namespace phasespace::sim

@@ -46,7 +46,8 @@ class PresetEvaluator final : public ForceEvaluator {
         if constexpr (P == ForcePreset::pendulum) {
             const bool in = std::fabs(q) <= kTrigFastMax;
             outside = outside + (in ? 0.0 : 1.0);
-            return -p0_[i] * sin_kernel(in ? q : 0.0) - g_[i] * v;
+            // sin_kernel is finite arithmetic for any finite q (no conversion): no select
+            return -p0_[i] * sin_kernel(q) - g_[i] * v;
         } else {
             const double x = -p1_[i] * q;
             const bool in = std::fabs(x) <= kExpFastMax;
@@ -58,6 +59,13 @@ class PresetEvaluator final : public ForceEvaluator {
 
     /// The drive's acceleration F0 cos(Omega t) / m of the bound springs at time t into d.
     void drive_at(double t, double* d);
+    /// Whether the law has a drive whose Omega is the same for every bound spring: drive_at()
+    /// is then drive_amplitude(i) * drive_cos(t), the same bits.
+    bool uniform_drive() const { return drive_ && uniform_omega_ && n_ > 0; }
+    /// cos(Omega t) of a uniform drive.
+    double drive_cos(double t) const { return law_cos(omega_[0] * t); }
+    /// Spring i's F0 / m.
+    double drive_amplitude(std::size_t i) const { return f0_[i]; }
 
     /// Spring i's acceleration but the drive, for the presets lanewise() names.
     template <ForcePreset P>

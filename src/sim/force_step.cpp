@@ -137,36 +137,114 @@ class Stepper {
     }
     template <ForcePreset P>
     bool fused_as(double t, double* q, double* v) {
-        return preset_->drive() ? fused_with<P, true>(t, q, v) : fused_steps_as<P>(1, q, v);
+        return preset_->drive() ? fused_with<P, true>(t, q, v) : fused_steps_as<P, false>(1, q, v);
     }
 
   public:
-    /// `steps` steps at once, each spring's state in registers across them, when the law is a
-    /// lanewise preset without drive and the scheme fuses; the same bits as one step at a time.
-    /// Whether it did.
-    bool fused_steps(std::int64_t steps, double* q, double* v) {
-        if (preset_ == nullptr || preset_->drive()) return false;
-        switch (preset_->preset()) {
-            case ForcePreset::linear:
-                return fused_steps_as<ForcePreset::linear>(steps, q, v);
-            case ForcePreset::duffing:
-                return fused_steps_as<ForcePreset::duffing>(steps, q, v);
-            case ForcePreset::van_der_pol:
-                return fused_steps_as<ForcePreset::van_der_pol>(steps, q, v);
-            case ForcePreset::pendulum:
-                return fused_steps_as<ForcePreset::pendulum>(steps, q, v);
-            case ForcePreset::morse:
-                return fused_steps_as<ForcePreset::morse>(steps, q, v);
-            default:
+    /// `steps` steps at once from global step `first`, each spring's state in registers across
+    /// them, when the law is a preset (without drive, or with one Omega in the block: its
+    /// cosines at the chunk's stage times are one table, each spring's drive F0/m times them, as
+    /// drive_at() gives) and the scheme fuses; the same bits as one step at a time. Whether it
+    /// did (steps = 0: whether it would).
+    bool fused_steps(std::int64_t first, std::int64_t steps, double* q, double* v) {
+        if (preset_ == nullptr) return false;
+        if (preset_->drive()) {
+            if (!preset_->uniform_drive()) return false;
+            if (!drive_table(first, steps)) return false;
+            return fused_steps_of<true>(steps, q, v);
+        }
+        return fused_steps_of<false>(steps, q, v);
+    }
+    /// Whether step() is explicit (no Newton solve, never fails): every Runge-Kutta tableau the
+    /// stepper takes, the symplectic Euler pair, and Verlet and Yoshida for f of q alone.
+    bool explicit_steps() const {
+        switch (method_.kind) {
+            case ForceMethod::Kind::runge_kutta:
+            case ForceMethod::Kind::symplectic_euler:
+            case ForceMethod::Kind::symplectic_euler_q:
+                return true;
+            case ForceMethod::Kind::velocity_verlet:
+            case ForceMethod::Kind::yoshida4:
+                return !p_.v_dependent;
+            case ForceMethod::Kind::backward_euler:
+            case ForceMethod::Kind::implicit_midpoint:
                 return false;
         }
+        return false;
     }
     /// Whether the last fused_steps() met an argument past a kernel's range (its result is
     /// then to be retaken by single steps).
     bool out_of_range() const { return out_of_range_; }
 
   private:
-    /// Runs `step(l, q, v)` `steps` times on every spring l, eight springs at a time.
+    template <bool Drive>
+    bool fused_steps_of(std::int64_t steps, double* q, double* v) {
+        switch (preset_->preset()) {
+            case ForcePreset::linear:
+                return fused_steps_as<ForcePreset::linear, Drive>(steps, q, v);
+            case ForcePreset::duffing:
+                return fused_steps_as<ForcePreset::duffing, Drive>(steps, q, v);
+            case ForcePreset::van_der_pol:
+                return fused_steps_as<ForcePreset::van_der_pol, Drive>(steps, q, v);
+            case ForcePreset::pendulum:
+                return fused_steps_as<ForcePreset::pendulum, Drive>(steps, q, v);
+            case ForcePreset::morse:
+                return fused_steps_as<ForcePreset::morse, Drive>(steps, q, v);
+            default:
+                return false;
+        }
+    }
+
+    /// The drive's cosines cos(Omega t) at the stage times of steps [first, first + steps), the
+    /// times one step at a time takes (t = step dt, then as each scheme's step forms them), into
+    /// drive_tab_ (evals_per_step_ a step). False for a scheme without a fused step.
+    bool drive_table(std::int64_t first, std::int64_t steps) {
+        const double dt = p_.dt;
+        std::vector<double> at;  // one step's stage times, offsets from t formed as below
+        auto times = [&](double t) {
+            at.clear();
+            switch (method_.kind) {
+                case ForceMethod::Kind::runge_kutta:
+                    for (int i = 0; i < method_.stages; ++i)
+                        at.push_back(t + c_[static_cast<std::size_t>(i)] * dt);
+                    break;
+                case ForceMethod::Kind::symplectic_euler:
+                    at.push_back(t);
+                    break;
+                case ForceMethod::Kind::symplectic_euler_q:
+                    at.push_back(t + dt);
+                    break;
+                case ForceMethod::Kind::velocity_verlet:
+                    at.push_back(t), at.push_back(t + dt);
+                    break;
+                case ForceMethod::Kind::yoshida4: {
+                    const double cbrt2 = std::cbrt(2.0);
+                    const double w1 = 1 / (2 - cbrt2), w0 = -cbrt2 * w1;
+                    const double t1 = t + w1 * dt, t2 = t + (w1 + w0) * dt;
+                    at.push_back(t), at.push_back(t + w1 * dt);
+                    at.push_back(t1), at.push_back(t1 + w0 * dt);
+                    at.push_back(t2), at.push_back(t2 + w1 * dt);
+                    break;
+                }
+                case ForceMethod::Kind::backward_euler:
+                case ForceMethod::Kind::implicit_midpoint:
+                    break;
+            }
+        };
+        times(0);
+        if (at.empty()) return false;
+        evals_per_step_ = at.size();
+        drive_tab_.resize(evals_per_step_ * static_cast<std::size_t>(steps));
+        for (std::int64_t k = 0; k < steps; ++k) {
+            times(static_cast<double>(first + k) * dt);
+            for (std::size_t i = 0; i < at.size(); ++i)
+                drive_tab_[static_cast<std::size_t>(k) * evals_per_step_ + i] =
+                    preset_->drive_cos(at[i]);
+        }
+        return true;
+    }
+
+    /// Runs `step(l, k, q, v, o)` for k = 0 .. steps - 1 on every spring l, 64 springs at a time.
     template <class StepLane>
     void lanes(std::int64_t steps, double* q, double* v, const StepLane& step) {
         constexpr std::size_t W = 64;
@@ -176,13 +254,13 @@ class Stepper {
             double qq[W], vv[W], oo[W] = {};
             for (std::size_t j = 0; j < W; ++j) qq[j] = q[l + j], vv[j] = v[l + j];
             for (std::int64_t k = 0; k < steps; ++k)
-                for (std::size_t j = 0; j < W; ++j) step(l + j, qq[j], vv[j], oo[j]);
+                for (std::size_t j = 0; j < W; ++j) step(l + j, k, qq[j], vv[j], oo[j]);
             for (std::size_t j = 0; j < W; ++j) q[l + j] = qq[j], v[l + j] = vv[j];
             for (std::size_t j = 0; j < W; ++j) outside = outside + oo[j];
         }
         for (; l < n_; ++l) {
             double qq = q[l], vv = v[l], oo = 0;
-            for (std::int64_t k = 0; k < steps; ++k) step(l, qq, vv, oo);
+            for (std::int64_t k = 0; k < steps; ++k) step(l, k, qq, vv, oo);
             q[l] = qq, v[l] = vv;
             outside = outside + oo;
         }
@@ -199,7 +277,19 @@ class Stepper {
         }
     }
 
-    template <ForcePreset P>
+    /// acc() plus, with a drive, spring l's F0/m times the cosine of evaluation `at` of step k
+    /// (drive_tab_): the acceleration drive_at() adds.
+    template <ForcePreset P, bool Drive>
+    double acc_at(const PresetEvaluator& e, std::size_t l, std::int64_t k, std::size_t at, double q,
+                  double v, double& o) const {
+        double a = acc<P>(e, l, q, v, o);
+        if constexpr (Drive)
+            a = a + e.drive_amplitude(l) *
+                        drive_tab_[static_cast<std::size_t>(k) * evals_per_step_ + at];
+        return a;
+    }
+
+    template <ForcePreset P, bool Drive>
     bool fused_steps_as(std::int64_t steps, double* q, double* v) {
         const PresetEvaluator& e = *preset_;
         const double dt = p_.dt;
@@ -209,31 +299,34 @@ class Stepper {
                     case RkShape::column:
                         return false;
                     case RkShape::diagonal:
-                        return rk_steps_of<P, true>(steps, q, v);
+                        return rk_steps_of<P, Drive, true>(steps, q, v);
                     case RkShape::dense:
-                        return rk_steps_of<P, false>(steps, q, v);
+                        return rk_steps_of<P, Drive, false>(steps, q, v);
                 }
                 return false;
             case ForceMethod::Kind::symplectic_euler:
-                lanes(steps, q, v, [&](std::size_t l, double& x, double& u, double& o) {
-                    u = u + dt * acc<P>(e, l, x, u, o);
-                    x = x + dt * u;
-                });
+                lanes(steps, q, v,
+                      [&](std::size_t l, std::int64_t k, double& x, double& u, double& o) {
+                          u = u + dt * acc_at<P, Drive>(e, l, k, 0, x, u, o);
+                          x = x + dt * u;
+                      });
                 return true;
             case ForceMethod::Kind::symplectic_euler_q:
-                lanes(steps, q, v, [&](std::size_t l, double& x, double& u, double& o) {
-                    x = x + dt * u;
-                    u = u + dt * acc<P>(e, l, x, u, o);
-                });
+                lanes(steps, q, v,
+                      [&](std::size_t l, std::int64_t k, double& x, double& u, double& o) {
+                          x = x + dt * u;
+                          u = u + dt * acc_at<P, Drive>(e, l, k, 0, x, u, o);
+                      });
                 return true;
             case ForceMethod::Kind::velocity_verlet: {
                 if (p_.v_dependent) return false;
                 const double h2 = dt, h = 0.5 * h2;
-                lanes(steps, q, v, [&](std::size_t l, double& x, double& u, double& o) {
-                    const double vh = u + h * acc<P>(e, l, x, u, o);
-                    x = x + h2 * vh;
-                    u = vh + h * acc<P>(e, l, x, vh, o);
-                });
+                lanes(steps, q, v,
+                      [&](std::size_t l, std::int64_t k, double& x, double& u, double& o) {
+                          const double vh = u + h * acc_at<P, Drive>(e, l, k, 0, x, u, o);
+                          x = x + h2 * vh;
+                          u = vh + h * acc_at<P, Drive>(e, l, k, 1, x, vh, o);
+                      });
                 return true;
             }
             case ForceMethod::Kind::yoshida4: {
@@ -241,14 +334,15 @@ class Stepper {
                 const double cbrt2 = std::cbrt(2.0);
                 const double w1 = 1 / (2 - cbrt2), w0 = -cbrt2 * w1;
                 const double h2s[3] = {w1 * dt, w0 * dt, w1 * dt};
-                lanes(steps, q, v, [&](std::size_t l, double& x, double& u, double& o) {
-                    for (double h2 : h2s) {
-                        const double h = 0.5 * h2;
-                        const double vh = u + h * acc<P>(e, l, x, u, o);
-                        x = x + h2 * vh;
-                        u = vh + h * acc<P>(e, l, x, vh, o);
-                    }
-                });
+                lanes(steps, q, v,
+                      [&](std::size_t l, std::int64_t k, double& x, double& u, double& o) {
+                          for (std::size_t j = 0; j < 3; ++j) {
+                              const double h2 = h2s[j], h = 0.5 * h2;
+                              const double vh = u + h * acc_at<P, Drive>(e, l, k, 2 * j, x, u, o);
+                              x = x + h2 * vh;
+                              u = vh + h * acc_at<P, Drive>(e, l, k, 2 * j + 1, x, vh, o);
+                          }
+                      });
                 return true;
             }
             case ForceMethod::Kind::backward_euler:
@@ -258,20 +352,20 @@ class Stepper {
         return false;
     }
 
-    template <ForcePreset P, bool Diagonal>
+    template <ForcePreset P, bool Drive, bool Diagonal>
     bool rk_steps_of(std::int64_t steps, double* q, double* v) {
         switch (method_.stages) {
             case 1:
-                rk_steps<P, 1, Diagonal>(steps, q, v);
+                rk_steps<P, Drive, 1, Diagonal>(steps, q, v);
                 return true;
             case 2:
-                rk_steps<P, 2, Diagonal>(steps, q, v);
+                rk_steps<P, Drive, 2, Diagonal>(steps, q, v);
                 return true;
             case 3:
-                rk_steps<P, 3, Diagonal>(steps, q, v);
+                rk_steps<P, Drive, 3, Diagonal>(steps, q, v);
                 return true;
             case 4:
-                rk_steps<P, 4, Diagonal>(steps, q, v);
+                rk_steps<P, Drive, 4, Diagonal>(steps, q, v);
                 return true;
             default:
                 return false;
@@ -279,7 +373,7 @@ class Stepper {
     }
 
     /// fused_rk's step without drive, `steps` times.
-    template <ForcePreset P, int S, bool Diagonal>
+    template <ForcePreset P, bool Drive, int S, bool Diagonal>
     void rk_steps(std::int64_t steps, double* q, double* v) {
         const PresetEvaluator& e = *preset_;
         double da[S][S], db[S];
@@ -287,7 +381,7 @@ class Stepper {
             for (int j = 0; j < S; ++j) da[i][j] = da_[static_cast<std::size_t>(i * S + j)];
             db[i] = db_[static_cast<std::size_t>(i)];
         }
-        lanes(steps, q, v, [&](std::size_t l, double& x, double& u, double& o) {
+        lanes(steps, q, v, [&](std::size_t l, std::int64_t k, double& x, double& u, double& o) {
             const double q0 = x, v0 = u;
             double kq[S], kv[S];
 #pragma GCC unroll 4
@@ -301,7 +395,8 @@ class Stepper {
                     for (int j = 0; j < i; ++j)
                         qs = qs + da[i][j] * kq[j], vs = vs + da[i][j] * kv[j];
                 }
-                kq[i] = vs, kv[i] = acc<P>(e, l, qs, vs, o);
+                kq[i] = vs,
+                kv[i] = acc_at<P, Drive>(e, l, k, static_cast<std::size_t>(i), qs, vs, o);
             }
             double qn = q0, vn = v0;
 #pragma GCC unroll 4
@@ -648,7 +743,9 @@ class Stepper {
     PresetEvaluator* preset_ = nullptr;  ///< the evaluator when its steps fuse
     RkShape rk_shape_ = RkShape::column;
     bool out_of_range_ = false;
-    double drive_[4 * B];  ///< the drive at a step's stage times
+    double drive_[4 * B];            ///< the drive at a step's stage times
+    std::vector<double> drive_tab_;  ///< drive_table(): a chunk's cosines, step by step
+    std::size_t evals_per_step_ = 0;
 };
 
 }  // namespace
@@ -680,7 +777,11 @@ std::optional<NewtonFailureAt> advance_force_block(
     // steps of a lanewise preset run in chunks, up to the next stop check or recorded row; a
     // chunk after which a spring is newly non-finite (or that met an argument past the range of
     // a sin or exp kernel) is taken again step by step (the same bits) to name the step
-    const bool chunked = stepper->fused_steps(0, q, v);
+    // the other explicit steps (no Newton) run in chunks too, each step by step() without the
+    // per-step scan for non-finite states: a state once non-finite stays so (x + h y), so the
+    // chunk's end tells whether a step of it needs naming
+    const bool fused = stepper->fused_steps(params.first_step, 0, q, v);
+    const bool chunked = fused || stepper->explicit_steps();
     std::vector<double> saved_q, saved_v;
     for (std::int64_t s = 0; s < params.steps;) {
         if (stop != nullptr && s % 256 == 0 && stop->requested()) return std::nullopt;
@@ -695,12 +796,19 @@ std::optional<NewtonFailureAt> advance_force_block(
         if (chunk > 1) {
             saved_q.assign(q, q + n);
             saved_v.assign(v, v + n);
-            stepper->fused_steps(chunk, q, v);
+            if (fused) {
+                stepper->fused_steps(params.first_step + s, chunk, q, v);
+            } else {
+                for (std::int64_t k = s; k < s + chunk; ++k) {
+                    const std::int64_t step = params.first_step + k;
+                    (void)stepper->step(static_cast<double>(step) * params.dt, step, q, v);
+                }
+            }
             bool newly_nonfinite = false;
             for (std::size_t i = 0; i < n; ++i)
                 newly_nonfinite |=
                     nonfinite_step[i] < 0 && !(std::isfinite(q[i]) && std::isfinite(v[i]));
-            if (!newly_nonfinite && !stepper->out_of_range()) {
+            if (!newly_nonfinite && !(fused && stepper->out_of_range())) {
                 s += chunk;
                 record(s - 1);
                 continue;

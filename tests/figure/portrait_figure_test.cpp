@@ -7,6 +7,8 @@
 #include <complex>
 #include <numbers>
 
+#include "figure/pieces.h"
+#include "figure/samples.h"
 #include "figure_fixture.h"
 
 namespace phasespace {
@@ -167,6 +169,75 @@ equal_aspect = false
         EXPECT_GE(d.x * r.x + d.y * r.y, 0);
     }
     EXPECT_EQ(field, 169u);  // 13 x 13
+}
+
+TEST(PortraitFigures, AnimatedFieldOfADrivenForceIsTheFramesNotTheStarts) {
+    // a driven undamped spring: (q', v') = (v, -q + 2 cos t), its nullcline v' = 0 the line
+    // q = 2 cos t, at q = 2 at t = 0 and near q = -2 at t = 3
+    constexpr const char* kDriven = R"(
+[figure]
+width = 320
+height = 240
+[model]
+k = 1
+drive = { F0 = 2, Omega = 1 }
+[initial]
+q0 = 0.5
+[sim]
+schemes = ["rk4"]
+dt = 0.01
+duration = 4
+[[panel]]
+overlays = ["flow-field", "nullclines", "streamlines"]
+x_limits = [-3, 3]
+y_limits = [-3, 3]
+equal_aspect = false
+[animation]
+fps = 10
+)";
+    const scene::Scene s = scene::parse_scene(kDriven, "driven.toml");
+    ASSERT_TRUE(s.animation);
+    const std::vector<sim::BatchRun> cut =
+        figure::runs_until(s, figure::simulate_scene(s, true), 3.0);
+    const figure::Samples last(cut.at(0));
+    const double t = static_cast<double>(last.step(last.last())) * last.dt();
+    ASSERT_NEAR(t, 3.0, 1e-9);
+    auto check = [](const plot::Panel& p, double at) {
+        std::size_t field = 0;
+        for (const plot::Arrow& a : p.arrows) {
+            if (a.head != 8) continue;
+            ++field;
+            const glm::dvec2 d = a.to - a.from;
+            const glm::dvec2 r{a.from.y, -a.from.x + 2 * std::cos(at)};
+            EXPECT_NEAR(d.x * r.y - d.y * r.x, 0, 1e-9 * (1 + std::hypot(r.x, r.y))) << at;
+            EXPECT_GE(d.x * r.x + d.y * r.y, 0) << at;
+        }
+        EXPECT_EQ(field, 169u);
+        const plot::Series* f_zero = series_labelled(p, "nullcline \\dot{v} = 0");
+        ASSERT_NE(f_zero, nullptr);
+        ASSERT_FALSE(f_zero->points.empty());
+        for (const glm::dvec2 x : f_zero->points)
+            if (std::isfinite(x.x)) {
+                EXPECT_NEAR(x.x, 2 * std::cos(at), 1e-6) << at;
+            }
+    };
+    // the frame at t = 3 draws the field of t = 3 (cos 3 = -0.99), not the start's
+    const figure::SceneFigure frame = figure::build_scene_figure(s, cut);
+    check(frame.figure.panels.at(0), t);
+    // the layer under the orbit is drawn anew each frame: every sample is kept
+    EXPECT_EQ(figure::samples_needed_from(s, cut, 5), std::vector<std::size_t>(1, 0));
+    // a still of the same runs draws the field at t = 0
+    scene::Scene still = s;
+    still.animation.reset();
+    check(figure::build_scene_figure(still, cut).figure.panels.at(0), 0.0);
+    // without the drive (an autonomous law) one field for every frame, drawn once: the frames
+    // read only the samples from the layer's last piece on
+    std::string text = kDriven;
+    text.erase(text.find("drive = "), std::string("drive = { F0 = 2, Omega = 1 }").size());
+    const scene::Scene free = scene::parse_scene(text, "free.toml");
+    const std::vector<sim::BatchRun> free_cut =
+        figure::runs_until(free, figure::simulate_scene(free, true), 3.0);
+    EXPECT_NE(figure::samples_needed_from(free, free_cut, 5), std::vector<std::size_t>(1, 0));
 }
 
 }  // namespace
