@@ -6,9 +6,12 @@
 
 #include <cmath>
 #include <cstddef>
+#include <cstring>
+#include <type_traits>
 
 #include "sim/elementary.h"
 #include "sim/force.h"
+#include "sim/pack.h"
 
 namespace phasespace::sim {
 
@@ -64,18 +67,35 @@ class PresetEvaluator final : public ForceEvaluator {
     bool uniform_drive() const { return drive_ && uniform_omega_ && n_ > 0; }
     /// cos(Omega t) of a uniform drive.
     double drive_cos(double t) const { return law_cos(omega_[0] * t); }
-    /// Spring i's F0 / m.
-    double drive_amplitude(std::size_t i) const { return f0_[i]; }
+    /// Spring i's F0 / m (T = Pack: springs i .. i + 7's).
+    template <class T = double>
+    T drive_amplitude(std::size_t i) const {
+        return at<T>(f0_, i);
+    }
 
-    /// Spring i's acceleration but the drive, for the presets lanewise() names.
-    template <ForcePreset P>
-    double lane(std::size_t i, double q, double v) const {
+    /// Spring i's acceleration but the drive, for the presets lanewise() names; T = Pack: the
+    /// eight springs from i, lane by lane the same operations.
+    template <ForcePreset P, class T>
+    T lane(std::size_t i, T q, T v) const {
+        const T nk = at<T>(nk_, i), g = at<T>(g_, i);
         if constexpr (P == ForcePreset::duffing) {
-            return nk_[i] * q - g_[i] * v - p0_[i] * (q * q * q);
+            return nk * q - g * v - at<T>(p0_, i) * (q * q * q);
         } else if constexpr (P == ForcePreset::van_der_pol) {
-            return p0_[i] * (1 - q * q) * v + nk_[i] * q - g_[i] * v;
+            return at<T>(p0_, i) * (1 - q * q) * v + nk * q - g * v;
         } else {
-            return nk_[i] * q - g_[i] * v;
+            return nk * q - g * v;
+        }
+    }
+
+    /// a[i] (T = double) or the pack a[i .. i + 7] (T = Pack).
+    template <class T>
+    static T at(const double* a, std::size_t i) {
+        if constexpr (std::is_same_v<T, double>) {
+            return a[i];
+        } else {
+            T x;
+            std::memcpy(&x, a + i, sizeof x);
+            return x;
         }
     }
 

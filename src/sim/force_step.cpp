@@ -2,7 +2,9 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstring>
 #include <memory>
+#include <type_traits>
 
 #include "sim/force_kernels.h"
 
@@ -10,6 +12,8 @@ namespace phasespace::sim {
 namespace {
 
 constexpr std::size_t B = kForceBlock;
+/// Packs of eight springs a fused tile keeps in registers across its steps (lanes()).
+constexpr std::size_t kLanePacks = 4;
 
 /// Scratch columns of one block.
 struct Scratch {
@@ -244,12 +248,32 @@ class Stepper {
         return true;
     }
 
-    /// Runs `step(l, k, q, v, o)` for k = 0 .. steps - 1 on every spring l, 64 springs at a time.
-    template <class StepLane>
+    /// Runs `step(l, k, q, v, o)` for k = 0 .. steps - 1 on every spring l: for the presets of
+    /// inline arithmetic on packs of eight springs (sim/pack.h), a tile of kLanePacks packs in
+    /// registers across the steps as in the linear kernels; otherwise 64 springs at a time
+    /// through arrays the compiler vectorises (the range-checked sin and exp); the rest one by
+    /// one. A pack's lanes take the scalar operations, so every spring gets the same bits.
+    template <ForcePreset P, class StepLane>
     void lanes(std::int64_t steps, double* q, double* v, const StepLane& step) {
         constexpr std::size_t W = 64;
         std::size_t l = 0;
         double outside = 0;
+        if constexpr (P == ForcePreset::linear || P == ForcePreset::duffing ||
+                      P == ForcePreset::van_der_pol) {
+            constexpr std::size_t K = kLanePacks, L = kPackLanes;
+            for (; l + K * L <= n_; l += K * L) {
+                Pack qq[K], vv[K];
+                double unused = 0;
+                std::memcpy(qq, q + l, sizeof qq);
+                std::memcpy(vv, v + l, sizeof vv);
+                for (std::int64_t k = 0; k < steps; ++k) {
+#pragma GCC unroll 8
+                    for (std::size_t j = 0; j < K; ++j) step(l + j * L, k, qq[j], vv[j], unused);
+                }
+                std::memcpy(q + l, qq, sizeof qq);
+                std::memcpy(v + l, vv, sizeof vv);
+            }
+        }
         for (; l + W <= n_; l += W) {
             double qq[W], vv[W], oo[W] = {};
             for (std::size_t j = 0; j < W; ++j) qq[j] = q[l + j], vv[j] = v[l + j];
@@ -267,9 +291,10 @@ class Stepper {
         out_of_range_ = outside != 0;
     }
 
-    /// Spring l's acceleration of preset P (drive aside), range-checked for sin and exp.
-    template <ForcePreset P>
-    static double acc(const PresetEvaluator& e, std::size_t l, double q, double v, double& o) {
+    /// Spring l's acceleration of preset P (drive aside), range-checked for sin and exp; T a
+    /// double, or a Pack of springs l .. l + 7 for the presets of inline arithmetic.
+    template <ForcePreset P, class T>
+    static T acc(const PresetEvaluator& e, std::size_t l, T q, T v, double& o) {
         if constexpr (P == ForcePreset::pendulum || P == ForcePreset::morse) {
             return e.lane_checked<P>(l, q, v, o);
         } else {
@@ -279,12 +304,12 @@ class Stepper {
 
     /// acc() plus, with a drive, spring l's F0/m times the cosine of evaluation `at` of step k
     /// (drive_tab_): the acceleration drive_at() adds.
-    template <ForcePreset P, bool Drive>
-    double acc_at(const PresetEvaluator& e, std::size_t l, std::int64_t k, std::size_t at, double q,
-                  double v, double& o) const {
-        double a = acc<P>(e, l, q, v, o);
+    template <ForcePreset P, bool Drive, class T>
+    T acc_at(const PresetEvaluator& e, std::size_t l, std::int64_t k, std::size_t at, T q, T v,
+             double& o) const {
+        T a = acc<P>(e, l, q, v, o);
         if constexpr (Drive)
-            a = a + e.drive_amplitude(l) *
+            a = a + e.template drive_amplitude<T>(l) *
                         drive_tab_[static_cast<std::size_t>(k) * evals_per_step_ + at];
         return a;
     }
@@ -305,28 +330,28 @@ class Stepper {
                 }
                 return false;
             case ForceMethod::Kind::symplectic_euler:
-                lanes(steps, q, v,
-                      [&](std::size_t l, std::int64_t k, double& x, double& u, double& o) {
-                          u = u + dt * acc_at<P, Drive>(e, l, k, 0, x, u, o);
-                          x = x + dt * u;
-                      });
+                lanes<P>(steps, q, v,
+                         [&](std::size_t l, std::int64_t k, auto& x, auto& u, double& o) {
+                             u = u + dt * acc_at<P, Drive>(e, l, k, 0, x, u, o);
+                             x = x + dt * u;
+                         });
                 return true;
             case ForceMethod::Kind::symplectic_euler_q:
-                lanes(steps, q, v,
-                      [&](std::size_t l, std::int64_t k, double& x, double& u, double& o) {
-                          x = x + dt * u;
-                          u = u + dt * acc_at<P, Drive>(e, l, k, 0, x, u, o);
-                      });
+                lanes<P>(steps, q, v,
+                         [&](std::size_t l, std::int64_t k, auto& x, auto& u, double& o) {
+                             x = x + dt * u;
+                             u = u + dt * acc_at<P, Drive>(e, l, k, 0, x, u, o);
+                         });
                 return true;
             case ForceMethod::Kind::velocity_verlet: {
                 if (p_.v_dependent) return false;
                 const double h2 = dt, h = 0.5 * h2;
-                lanes(steps, q, v,
-                      [&](std::size_t l, std::int64_t k, double& x, double& u, double& o) {
-                          const double vh = u + h * acc_at<P, Drive>(e, l, k, 0, x, u, o);
-                          x = x + h2 * vh;
-                          u = vh + h * acc_at<P, Drive>(e, l, k, 1, x, vh, o);
-                      });
+                lanes<P>(steps, q, v,
+                         [&](std::size_t l, std::int64_t k, auto& x, auto& u, double& o) {
+                             const auto vh = u + h * acc_at<P, Drive>(e, l, k, 0, x, u, o);
+                             x = x + h2 * vh;
+                             u = vh + h * acc_at<P, Drive>(e, l, k, 1, x, vh, o);
+                         });
                 return true;
             }
             case ForceMethod::Kind::yoshida4: {
@@ -334,15 +359,15 @@ class Stepper {
                 const double cbrt2 = std::cbrt(2.0);
                 const double w1 = 1 / (2 - cbrt2), w0 = -cbrt2 * w1;
                 const double h2s[3] = {w1 * dt, w0 * dt, w1 * dt};
-                lanes(steps, q, v,
-                      [&](std::size_t l, std::int64_t k, double& x, double& u, double& o) {
-                          for (std::size_t j = 0; j < 3; ++j) {
-                              const double h2 = h2s[j], h = 0.5 * h2;
-                              const double vh = u + h * acc_at<P, Drive>(e, l, k, 2 * j, x, u, o);
-                              x = x + h2 * vh;
-                              u = vh + h * acc_at<P, Drive>(e, l, k, 2 * j + 1, x, vh, o);
-                          }
-                      });
+                lanes<P>(steps, q, v,
+                         [&](std::size_t l, std::int64_t k, auto& x, auto& u, double& o) {
+                             for (std::size_t j = 0; j < 3; ++j) {
+                                 const double h2 = h2s[j], h = 0.5 * h2;
+                                 const auto vh = u + h * acc_at<P, Drive>(e, l, k, 2 * j, x, u, o);
+                                 x = x + h2 * vh;
+                                 u = vh + h * acc_at<P, Drive>(e, l, k, 2 * j + 1, x, vh, o);
+                             }
+                         });
                 return true;
             }
             case ForceMethod::Kind::backward_euler:
@@ -381,12 +406,13 @@ class Stepper {
             for (int j = 0; j < S; ++j) da[i][j] = da_[static_cast<std::size_t>(i * S + j)];
             db[i] = db_[static_cast<std::size_t>(i)];
         }
-        lanes(steps, q, v, [&](std::size_t l, std::int64_t k, double& x, double& u, double& o) {
-            const double q0 = x, v0 = u;
-            double kq[S], kv[S];
+        lanes<P>(steps, q, v, [&](std::size_t l, std::int64_t k, auto& x, auto& u, double& o) {
+            using T = std::remove_reference_t<decltype(x)>;
+            const T q0 = x, v0 = u;
+            T kq[S], kv[S];
 #pragma GCC unroll 4
             for (int i = 0; i < S; ++i) {
-                double qs = q0, vs = v0;
+                T qs = q0, vs = v0;
                 if constexpr (Diagonal) {
                     if (i > 0)
                         qs = qs + da[i][i - 1] * kq[i - 1], vs = vs + da[i][i - 1] * kv[i - 1];
@@ -398,7 +424,7 @@ class Stepper {
                 kq[i] = vs,
                 kv[i] = acc_at<P, Drive>(e, l, k, static_cast<std::size_t>(i), qs, vs, o);
             }
-            double qn = q0, vn = v0;
+            T qn = q0, vn = v0;
 #pragma GCC unroll 4
             for (int i = 0; i < S; ++i) qn = qn + db[i] * kq[i], vn = vn + db[i] * kv[i];
             x = qn, u = vn;

@@ -388,6 +388,83 @@ TEST(GeneralForce, FusedStepsEqualTheColumnPathBitForBit) {
     }
 }
 
+TEST(GeneralForce, ChunkedAndPackedStepsEqualSingleStepsBitForBit) {
+    // 40 states: the first 32 springs step as packs of 8 in registers (linear, duffing, van der
+    // Pol), the rest one by one; a drive with one Omega in the block steps in chunks from one
+    // table of cosines. Against the same springs stepped one step at a time (a second Omega in
+    // the block) and, without drive, against the first four alone (no pack)
+    std::vector<PhasePoint> states;
+    for (int i = 0; i < 40; ++i) states.push_back({-1.9 + 0.1 * i, 1.2 - 0.07 * i});
+    const std::vector<PhasePoint> four(states.begin(), states.begin() + 4);
+    struct Case {
+        const char* law;
+        std::vector<std::vector<double>> params;  // the law's, then F0 and Omega with a drive
+    };
+    const Case cases[] = {{"linear", {}},
+                          {"duffing", {{0.7}}},
+                          {"van-der-pol", {{1.5}}},
+                          {"pendulum", {{9.81}, {1}}},
+                          {"morse", {{1}, {1.2}}}};
+    for (const Case& c : cases) {
+        for (const char* name :
+             {"rk4", "heun", "rk3", "ralston", "forward-euler", "symplectic-euler",
+              "symplectic-euler-q", "velocity-verlet", "yoshida4"}) {
+            RunParams p;
+            p.dt = 0.01;
+            p.steps = 600;  // chunks of 256 steps and a remainder
+            // undriven: packs against single springs
+            const ForcePtr free = ForceLaw::make(c.law);
+            Ensemble all = make_ensemble(states, {1}, {2}, {0.0}, free, c.params);
+            Ensemble alone = make_ensemble(four, {1}, {2}, {0.0}, free, c.params);
+            run(*find_scheme(name), all, p);
+            run(*find_scheme(name), alone, p);
+            for (std::size_t i = 0; i < four.size(); ++i) {
+                EXPECT_EQ(all.q[i], alone.q[i]) << c.law << " " << name << " " << i;
+                EXPECT_EQ(all.v[i], alone.v[i]) << c.law << " " << name << " " << i;
+            }
+            // driven: one Omega (chunks) against two (every step through drive_at)
+            const ForcePtr driven = ForceLaw::make(c.law, {}, true);
+            std::vector<std::vector<double>> one = c.params, two = c.params;
+            one.push_back({0.4}), one.push_back({1.3});
+            two.push_back({0.4}), two.push_back({1.3, 0.9});
+            Ensemble chunked = make_ensemble(states, {1}, {2}, {0.0}, driven, one);
+            Ensemble stepped = make_ensemble(states, {1}, {2}, {0.0}, driven, two);
+            run(*find_scheme(name), chunked, p);
+            run(*find_scheme(name), stepped, p);
+            for (std::size_t i = 0; i < states.size(); ++i) {
+                // Omega varies fastest: spring 2 i has state i and Omega = 1.3
+                EXPECT_EQ(chunked.q[i], stepped.q[2 * i]) << c.law << " " << name << " " << i;
+                EXPECT_EQ(chunked.v[i], stepped.v[2 * i]) << c.law << " " << name << " " << i;
+            }
+            EXPECT_NE(chunked.q[0], all.q[0]) << c.law << " " << name;  // the drive acted
+        }
+    }
+}
+
+TEST(GeneralForce, ChunksOfExplicitStepsNameTheStepAStateOverflows) {
+    // v' = q^2 from q = 1: forward Euler's q, v pass the doubles' range at step 322;
+    // the chunk of steps in which that happens is retaken step by step to name the step
+    const ForcePtr law = ForceLaw::make("q^2");
+    Ensemble e = make_ensemble({{1, 0}, {0, 0}}, {1}, {1}, {0.0}, law, {});
+    RunParams p;
+    p.dt = 0.01;
+    p.steps = 2000;
+    const RunResult r = run(*find_scheme("forward-euler"), e, p);
+    double q = 1, v = 0;
+    std::int64_t expected = -1;
+    for (std::int64_t step = 1; step <= p.steps; ++step) {
+        const double a = q * q;
+        q = q + 0.01 * v, v = v + 0.01 * a;
+        if (!(std::isfinite(q) && std::isfinite(v))) {
+            expected = step;
+            break;
+        }
+    }
+    ASSERT_GT(expected, 256);  // past the first chunk
+    EXPECT_EQ(r.nonfinite_step[0], expected);
+    EXPECT_EQ(r.nonfinite_step[1], -1);
+}
+
 TEST(GeneralForce, ParametersVaryAcrossTheEnsembleLastFastest) {
     const Ensemble e = make_ensemble({{1, 0}, {2, 0}}, {1}, {1, 2}, {0}, ForceLaw::make("pendulum"),
                                      {{9, 10}, {1, 2, 3}});
