@@ -22,20 +22,40 @@ struct Source {
     double value = 0;
 };
 
-/// y[i] = f(a[i], b[i]) over n lanes, a or b possibly one value (not both).
-template <class F>
-void binary(Source a, Source b, double* y, std::size_t n, F f) {
+/// y[i] = f(a[i], b[i]) (times w[i] when Scaled) over n lanes, a or b possibly one value (not
+/// both).
+template <bool Scaled, class F>
+void binary_pass(Source a, Source b, double* y, std::size_t n, F f, const double* w) {
+    auto out = [&](std::size_t i, double value) {
+        if constexpr (Scaled) {
+            y[i] = value * w[i];
+        } else {
+            y[i] = value;
+        }
+    };
     if (a.column != nullptr && b.column != nullptr) {
         const double *x = a.column, *z = b.column;
-        for (std::size_t i = 0; i < n; ++i) y[i] = f(x[i], z[i]);
+        for (std::size_t i = 0; i < n; ++i) out(i, f(x[i], z[i]));
     } else if (a.column != nullptr) {
         const double* x = a.column;
         const double s = b.value;
-        for (std::size_t i = 0; i < n; ++i) y[i] = f(x[i], s);
+        for (std::size_t i = 0; i < n; ++i) out(i, f(x[i], s));
     } else {
         const double* z = b.column;
         const double s = a.value;
-        for (std::size_t i = 0; i < n; ++i) y[i] = f(s, z[i]);
+        for (std::size_t i = 0; i < n; ++i) out(i, f(s, z[i]));
+    }
+}
+
+/// binary_pass() of f or, `negate`, of -f; scaled by w[i] when w is given.
+template <class F>
+void binary(Source a, Source b, double* y, std::size_t n, F f, bool negate, const double* w) {
+    auto minus = [&](double x, double z) { return -f(x, z); };
+    if (negate) {
+        w != nullptr ? binary_pass<true>(a, b, y, n, minus, w)
+                     : binary_pass<false>(a, b, y, n, minus, w);
+    } else {
+        w != nullptr ? binary_pass<true>(a, b, y, n, f, w) : binary_pass<false>(a, b, y, n, f, w);
     }
 }
 
@@ -66,6 +86,23 @@ std::uint32_t ColumnProgram::allocate(std::vector<bool>& busy) {
 ColumnProgram::Operand ColumnProgram::plain(Operand o, std::vector<bool>& busy) {
     if (!o.negated) return o;
     o.negated = false;
+    if (o.kind == Kind::constant) {
+        constants_.push_back(-constants_[o.index]);  // exact
+        return {Kind::constant, static_cast<std::uint32_t>(constants_.size() - 1), false};
+    }
+    if (o.kind == Kind::reg) {
+        // a register holds one node's value, read once, here: an arithmetic instruction that
+        // wrote it writes it negated instead, in its own pass
+        for (auto in = code_.rbegin(); in != code_.rend(); ++in) {
+            if (in->dst != o.index) continue;
+            if (in->code == Code::add || in->code == Code::sub || in->code == Code::mul ||
+                in->code == Code::div || in->code == Code::pow) {
+                in->negate = !in->negate;
+                return o;
+            }
+            break;
+        }
+    }
     Instruction in;
     in.code = Code::neg;
     in.a = o;
@@ -160,7 +197,7 @@ ColumnProgram::Operand ColumnProgram::compile(const Expr& e, std::vector<bool>& 
 }
 
 void ColumnProgram::run(std::span<const double* const> columns, double t, std::size_t n,
-                        double* scratch, double* out) const {
+                        double* scratch, double* out, const double* scale) const {
     double* const scalars = scratch + registers_ * kColumnBlock;
     if (!t_scalars_.empty()) {
         std::vector<double> vars(n_vars_, 0.0);
@@ -184,26 +221,37 @@ void ColumnProgram::run(std::span<const double* const> columns, double t, std::s
     if (code_.empty()) {
         const Source s = source(result_);
         for (std::size_t i = 0; i < n; ++i) out[i] = s.column != nullptr ? s.column[i] : s.value;
+        if (scale != nullptr)
+            for (std::size_t i = 0; i < n; ++i) out[i] = out[i] * scale[i];
         return;
     }
     for (const Instruction& in : code_) {
-        double* y = in.dst == UINT32_MAX ? out : scratch + in.dst * kColumnBlock;
+        const bool last = in.dst == UINT32_MAX;
+        double* y = last ? out : scratch + in.dst * kColumnBlock;
         const Source a = source(in.a);
+        // the last instruction's pass scales its values, if it is one of add ... pow
+        const double* w = last ? scale : nullptr;
         switch (in.code) {
             case Code::add:
-                binary(a, source(in.b), y, n, [](double x, double z) { return x + z; });
+                binary(
+                    a, source(in.b), y, n, [](double x, double z) { return x + z; }, in.negate, w);
                 break;
             case Code::sub:
-                binary(a, source(in.b), y, n, [](double x, double z) { return x - z; });
+                binary(
+                    a, source(in.b), y, n, [](double x, double z) { return x - z; }, in.negate, w);
                 break;
             case Code::mul:
-                binary(a, source(in.b), y, n, [](double x, double z) { return x * z; });
+                binary(
+                    a, source(in.b), y, n, [](double x, double z) { return x * z; }, in.negate, w);
                 break;
             case Code::div:
-                binary(a, source(in.b), y, n, [](double x, double z) { return x / z; });
+                binary(
+                    a, source(in.b), y, n, [](double x, double z) { return x / z; }, in.negate, w);
                 break;
             case Code::pow:
-                binary(a, source(in.b), y, n, [](double x, double z) { return std::pow(x, z); });
+                binary(
+                    a, source(in.b), y, n, [](double x, double z) { return std::pow(x, z); },
+                    in.negate, w);
                 break;
             case Code::neg: {
                 const double* x = a.column;
@@ -274,6 +322,9 @@ void ColumnProgram::run(std::span<const double* const> columns, double t, std::s
             }
         }
     }
+    const Code end = code_.back().code;
+    if (scale != nullptr && (end == Code::neg || end == Code::pow_int || end == Code::call))
+        for (std::size_t i = 0; i < n; ++i) out[i] = out[i] * scale[i];
 }
 
 }  // namespace phasespace::sim

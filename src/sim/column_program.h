@@ -4,9 +4,10 @@
 // values, so that each is one loop the compiler vectorises. Variables are read from their
 // columns in place; subtrees of constants and t alone are scalars, evaluated once per call by
 // the tree evaluator; a negation takes no pass of its own where the next operation absorbs it
-// exactly ((-a) * b = -(a * b), a + (-b) = a - b, (-x)^2 = x^2, ...). Each value goes through the
-// same operations as in sim::evaluate(), so a program's results are the tree's, bit for bit
-// (tests/sim/column_program_test.cpp).
+// exactly ((-a) * b = -(a * b), a + (-b) = a - b, (-x)^2 = x^2, ...) or, where none does, the
+// arithmetic instruction that computed the value writes it negated in its own pass. Each value
+// goes through the same operations as in sim::evaluate(), so a program's results are the tree's,
+// bit for bit (tests/sim/column_program_test.cpp).
 
 #include <cstddef>
 #include <cstdint>
@@ -34,9 +35,10 @@ class ColumnProgram {
     std::size_t size() const { return code_.size(); }
 
     /// out[i] = e at variable columns[s][i] (s != t_slot; columns[t_slot] unused) and t, for
-    /// i < n <= kColumnBlock. `scratch` holds scratch_size() values.
+    /// i < n <= kColumnBlock, times scale[i] when `scale` is given (in the last instruction's
+    /// pass: the bits of e's value times scale[i]). `scratch` holds scratch_size() values.
     void run(std::span<const double* const> columns, double t, std::size_t n, double* scratch,
-             double* out) const;
+             double* out, const double* scale = nullptr) const;
 
   private:
     enum class Kind : std::uint8_t { column, reg, constant, t_scalar };
@@ -54,6 +56,7 @@ class ColumnProgram {
         Operand a, b;
         std::uint32_t dst = 0;       ///< register; the last instruction writes `out`
         int exponent = 0;            ///< pow_int
+        bool negate = false;         ///< add ... pow: writes minus the value (exact)
         UnaryFunction fn = nullptr;  ///< call
         Column column = Column::none;
     };

@@ -81,11 +81,11 @@ class ProgramEvaluator final : public ForceEvaluator {
         for (std::size_t i = 0; i < n; ++i) inv_m_[i] = 1 / columns.m[i];
     }
 
-    /// f times the springs' 1/m (a product, not a quotient: last bits may differ from f / m).
-    void acceleration(double t, const double* q, const double* v, const double*, std::size_t n,
+    /// f times the springs' 1/m (a product, not a quotient: last bits may differ from f / m),
+    /// in the pass of f's last instruction.
+    void acceleration(double t, const double* q, const double* v, const double*, std::size_t,
                       double* a) override {
-        run(0, t, q, v, a);
-        for (std::size_t i = 0; i < n; ++i) a[i] = a[i] * inv_m_[i];
+        run(0, t, q, v, a, inv_m_);
     }
 
     void force(double t, const double* q, const double* v, double* f) override {
@@ -98,10 +98,11 @@ class ProgramEvaluator final : public ForceEvaluator {
     }
 
   private:
-    void run(int j, double t, const double* q, const double* v, double* out) {
+    void run(int j, double t, const double* q, const double* v, double* out,
+             const double* scale = nullptr) {
         columns_[kSlotQ] = q;
         columns_[kSlotV] = v;
-        programs_[j].run(columns_, t, n_, scratch_.data(), out);
+        programs_[j].run(columns_, t, n_, scratch_.data(), out, scale);
     }
 
     ColumnProgram programs_[3];

@@ -63,10 +63,10 @@ class PresetEvaluator final : public ForceEvaluator {
     /// The drive's acceleration F0 cos(Omega t) / m of the bound springs at time t into d.
     void drive_at(double t, double* d);
     /// Whether the law has a drive whose Omega is the same for every bound spring: drive_at()
-    /// is then drive_amplitude(i) * drive_cos(t), the same bits.
+    /// is then drive_amplitude(i) * law_cos(drive_omega() * t), the same bits.
     bool uniform_drive() const { return drive_ && uniform_omega_ && n_ > 0; }
-    /// cos(Omega t) of a uniform drive.
-    double drive_cos(double t) const { return law_cos(omega_[0] * t); }
+    /// The Omega of a uniform drive: drive_at()'s cosine at t is law_cos(drive_omega() * t).
+    double drive_omega() const { return omega_[0]; }
     /// Spring i's F0 / m (T = Pack: springs i .. i + 7's).
     template <class T = double>
     T drive_amplitude(std::size_t i) const {

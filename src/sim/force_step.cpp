@@ -239,12 +239,14 @@ class Stepper {
         if (at.empty()) return false;
         evals_per_step_ = at.size();
         drive_tab_.resize(evals_per_step_ * static_cast<std::size_t>(steps));
+        const double omega = preset_->drive_omega();
         for (std::int64_t k = 0; k < steps; ++k) {
             times(static_cast<double>(first + k) * dt);
             for (std::size_t i = 0; i < at.size(); ++i)
-                drive_tab_[static_cast<std::size_t>(k) * evals_per_step_ + i] =
-                    preset_->drive_cos(at[i]);
+                drive_tab_[static_cast<std::size_t>(k) * evals_per_step_ + i] = omega * at[i];
         }
+        // the cosines as one column (vectorised; the bits of law_cos, as drive_at() takes them)
+        cos_columns(drive_tab_.data(), drive_tab_.data(), drive_tab_.size());
         return true;
     }
 

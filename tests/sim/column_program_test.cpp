@@ -72,8 +72,10 @@ void expect_program_equals_tree(const ExprPtr& e, std::mt19937_64& rng, std::siz
     const double t = u(rng);
     std::vector<const double*> ptr;
     for (auto& col : columns) ptr.push_back(col.data());
-    std::vector<double> scratch(program.scratch_size()), out(n);
+    std::vector<double> scratch(program.scratch_size()), out(n), scaled(n), scale(n);
     program.run(ptr, t, n, scratch.data(), out.data());
+    for (double& w : scale) w = u(rng);
+    program.run(ptr, t, n, scratch.data(), scaled.data(), scale.data());
     for (std::size_t i = 0; i < n; ++i) {
         std::vector<double> x(kVars.size());
         for (std::size_t s = 0; s < kVars.size(); ++s) x[s] = columns[s][i];
@@ -81,6 +83,9 @@ void expect_program_equals_tree(const ExprPtr& e, std::mt19937_64& rng, std::siz
         const double tree = evaluate(*e, x);
         ASSERT_TRUE(same_bits(out[i], tree))
             << text << " at lane " << i << ": " << out[i] << " vs " << tree;
+        // a scaled run (the accelerations f / m as f times 1/m) in the last instruction's pass
+        ASSERT_TRUE(same_bits(scaled[i], tree * scale[i]))
+            << text << " scaled at lane " << i << ": " << scaled[i] << " vs " << tree * scale[i];
     }
 }
 
@@ -108,6 +113,18 @@ TEST(ColumnProgram, ScalarsOfTimeAndConstantsAreFoldedOutOfTheColumns) {
     // an expression of t alone, and a lone variable, still fill the output
     expect_program_equals_tree(parse_expression("sin(t) + 1", kVars), rng, 7, "t alone");
     expect_program_equals_tree(parse_expression("q", kVars), rng, 7, "q");
+}
+
+TEST(ColumnProgram, ANegationNoOperationAbsorbsIsWrittenByTheInstructionBefore) {
+    // -k*q - c*v: (-k)*q then minus c*v would need -(k*q) as a value: the product's own pass
+    // writes it negated (3 instructions, not 4 with a negation pass)
+    const ExprPtr e = parse_expression("-k*q - c*v", kVars);
+    EXPECT_EQ(ColumnProgram(e, kVars.size(), kT).size(), 3u);
+    std::mt19937_64 rng(5);
+    expect_program_equals_tree(e, rng, 40, "-k*q - c*v");
+    // a negated result, and a negated constant operand
+    for (const char* text : {"-(q*v)", "-(q - v) - -(k*q)", "(-2)^q", "sin(-(q*v))"})
+        expect_program_equals_tree(parse_expression(text, kVars), rng, 40, text);
 }
 
 TEST(ColumnProgram, NegationsAreAbsorbedWithTheSignsOfZeros) {
