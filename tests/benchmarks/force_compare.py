@@ -47,15 +47,15 @@ def timed(cmd):
     return wall, (after.ru_utime + after.ru_stime) - (before.ru_utime + before.ru_stime)
 
 
-def simulate_times(args, n, steps, pin=False):
-    """(wall, CPU) seconds `simulate -j 1` takes for the steps, each the best of two, the
+def simulate_times(args, n, steps, pin=False, repeat=2):
+    """(wall, CPU) seconds `simulate -j 1` takes for the steps, each the best of `repeat`, the
     set-up and CSV (a 0-step run) subtracted; pinned to CPU 0 when `pin`."""
 
     def best(s):
         cmd = (PIN if pin else []) + [
             EXE, "simulate", "-j", "1", "--every", str(max(s, 1)), "-n", str(s), "--dt", str(DT),
             "-e", f"line:{n}:-1:0:1:0.5", "-o", "-"] + args
-        runs = [timed(cmd) for _ in range(2)]
+        runs = [timed(cmd) for _ in range(repeat)]
         return min(r[0] for r in runs), min(r[1] for r in runs)
 
     full, empty = best(steps), best(0)
@@ -63,8 +63,8 @@ def simulate_times(args, n, steps, pin=False):
 
 
 def simulate_seconds(args, n, steps):
-    """CPU seconds `simulate` takes for the steps, best of two, set-up and CSV subtracted."""
-    return simulate_times(args, n, steps)[1]
+    """CPU seconds `simulate` takes for the steps, best of three, set-up and CSV subtracted."""
+    return simulate_times(args, n, steps, repeat=3)[1]
 
 
 def numpy_times(n, steps):
@@ -120,7 +120,9 @@ def main():
     print(f"# {os.uname().nodename}, load {os.getloadavg()[0]:.2f}, N = {N}, steps = {STEPS}")
     print("# 1. spring-steps/s on one thread; 'vs linear': the linear kernel of the scheme, "
           "'vs preset': the preset the expression writes out")
-    n, steps = max(N // 100, 64), STEPS * 100  # many steps: the stepping dominates
+    # many steps: the stepping dominates (2e8 spring-steps: the linear symplectic Euler kernel
+    # still takes some 40 ms of them)
+    n, steps = max(N // 100, 64), STEPS * 400
     for scheme in ["rk4", "symplectic-euler"]:
         rates = {}
         print(f"{'scheme':18s} {'law':18s} {'M spring-steps/s':>17s} {'vs linear':>10s} "
