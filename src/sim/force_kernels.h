@@ -6,9 +6,12 @@
 
 #include <cmath>
 #include <cstddef>
+#include <cstring>
+#include <type_traits>
 
 #include "sim/elementary.h"
 #include "sim/force.h"
+#include "sim/pack.h"
 
 namespace phasespace::sim {
 
@@ -46,7 +49,8 @@ class PresetEvaluator final : public ForceEvaluator {
         if constexpr (P == ForcePreset::pendulum) {
             const bool in = std::fabs(q) <= kTrigFastMax;
             outside = outside + (in ? 0.0 : 1.0);
-            return -p0_[i] * sin_kernel(in ? q : 0.0) - g_[i] * v;
+            // sin_kernel is finite arithmetic for any finite q (no conversion): no select
+            return -p0_[i] * sin_kernel(q) - g_[i] * v;
         } else {
             const double x = -p1_[i] * q;
             const bool in = std::fabs(x) <= kExpFastMax;
@@ -58,16 +62,40 @@ class PresetEvaluator final : public ForceEvaluator {
 
     /// The drive's acceleration F0 cos(Omega t) / m of the bound springs at time t into d.
     void drive_at(double t, double* d);
+    /// Whether the law has a drive whose Omega is the same for every bound spring: drive_at()
+    /// is then drive_amplitude(i) * law_cos(drive_omega() * t), the same bits.
+    bool uniform_drive() const { return drive_ && uniform_omega_ && n_ > 0; }
+    /// The Omega of a uniform drive: drive_at()'s cosine at t is law_cos(drive_omega() * t).
+    double drive_omega() const { return omega_[0]; }
+    /// Spring i's F0 / m (T = Pack: springs i .. i + 7's).
+    template <class T = double>
+    T drive_amplitude(std::size_t i) const {
+        return at<T>(f0_, i);
+    }
 
-    /// Spring i's acceleration but the drive, for the presets lanewise() names.
-    template <ForcePreset P>
-    double lane(std::size_t i, double q, double v) const {
+    /// Spring i's acceleration but the drive, for the presets lanewise() names; T = Pack: the
+    /// eight springs from i, lane by lane the same operations.
+    template <ForcePreset P, class T>
+    T lane(std::size_t i, T q, T v) const {
+        const T nk = at<T>(nk_, i), g = at<T>(g_, i);
         if constexpr (P == ForcePreset::duffing) {
-            return nk_[i] * q - g_[i] * v - p0_[i] * (q * q * q);
+            return nk * q - g * v - at<T>(p0_, i) * (q * q * q);
         } else if constexpr (P == ForcePreset::van_der_pol) {
-            return p0_[i] * (1 - q * q) * v + nk_[i] * q - g_[i] * v;
+            return at<T>(p0_, i) * (1 - q * q) * v + nk * q - g * v;
         } else {
-            return nk_[i] * q - g_[i] * v;
+            return nk * q - g * v;
+        }
+    }
+
+    /// a[i] (T = double) or the pack a[i .. i + 7] (T = Pack).
+    template <class T>
+    static T at(const double* a, std::size_t i) {
+        if constexpr (std::is_same_v<T, double>) {
+            return a[i];
+        } else {
+            T x;
+            std::memcpy(&x, a + i, sizeof x);
+            return x;
         }
     }
 
