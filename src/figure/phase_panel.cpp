@@ -468,8 +468,9 @@ void add_run(plot::Panel& p, PhaseContext& ctx, const std::string& sc, double dt
     if (has(spec, Overlay::divergence)) note_divergence(p, sc, run, 0.97, text::HAlign::right, col);
 }
 
-/// draw = "density": the runs' current states (their last samples) binned per pixel, with
-/// the area overlay's hulls and note and the divergence note; no orbits.
+/// draw = "density": the runs' current states (their last samples) binned per pixel, or with
+/// density = "time" every sample up to the last (each spring's orbit integrated over the
+/// samples), with the area overlay's hulls and note and the divergence note; no orbits.
 void add_density(plot::Panel& p, const PhaseContext& ctx, const std::vector<sim::BatchRun>& runs) {
     const scene::Panel& spec = ctx.in.spec;
     plot::Density d;
@@ -478,8 +479,11 @@ void add_density(plot::Panel& p, const PhaseContext& ctx, const std::vector<sim:
         for (double dt : ctx.in.dts)
             if (const sim::BatchRun* run = find_run(runs, sc, dt)) {
                 const Samples t(*run);
-                for (std::size_t i = 0; i < ctx.n(); ++i)
-                    d.points.push_back({t.q(i, t.last()), t.v(i, t.last())});
+                const std::size_t from = spec.density_time ? 0 : t.last();
+                d.points.reserve(d.points.size() + ctx.n() * (t.last() - from + 1));
+                for (std::size_t s = from; s <= t.last(); ++s)
+                    for (std::size_t i = 0; i < ctx.n(); ++i)
+                        d.points.push_back({t.q(i, s), t.v(i, s)});
                 const plot::Color col = orbit_style(ctx, sc, dt).color;
                 if (has(spec, Overlay::area) && ctx.n() >= 3)
                     add_area_overlay(p, t, ctx.n(), *run->spec.scheme, dt, ctx.start, col,
@@ -488,7 +492,8 @@ void add_density(plot::Panel& p, const PhaseContext& ctx, const std::vector<sim:
                     note_divergence(p, sc, *run, 0.97, text::HAlign::right, col);
             }
     p.density = std::move(d);
-    p.color_bar = plot::ColorBar{0, 1, "springs per pixel", spec.density_log};
+    p.color_bar = plot::ColorBar{
+        0, 1, spec.density_time ? "samples per pixel" : "springs per pixel", spec.density_log};
 }
 
 }  // namespace

@@ -87,6 +87,8 @@ bool phase_panel_needs(const PanelInstance& in, const std::vector<sim::BatchRun>
             const sim::Ensemble& e = run->final_state;
             const std::size_t n = e.size();
             if (has(spec, scene::Overlay::arrows) && n <= kMaxExactOrbits) return false;
+            // a time-integrated density bins every sample so far
+            if (spec.draw == scene::Draw::density && spec.density_time) return false;
             if (has(spec, scene::Overlay::area) && n >= 3) needs.under_changes = true;
             if (has(spec, scene::Overlay::exact) && n <= kMaxExactOrbits &&
                 exact_orbit_changes(e, duration))

@@ -673,12 +673,16 @@ void draw_color_bar(const Painter& d, const ColorBar& cb, const Rect& bar) {
 /// The density's bins as pixel-exact rectangles: each row's runs of one colour level.
 void draw_density(render::Canvas& canvas, const DensityGrid& grid, bool log) {
     const float s = canvas.scale();
+    const std::vector<std::uint16_t> table = density_levels(grid.max_count, log);
+    auto level_of = [&](std::uint32_t count) {
+        return table.empty() ? density_level(count, grid.max_count, log) : int{table[count]};
+    };
     for (int row = 0; row < grid.height; ++row) {
         const std::uint32_t* c = grid.counts.data() + static_cast<std::size_t>(row) * grid.width;
         for (int a = 0; a < grid.width;) {
-            const int level = density_level(c[a], grid.max_count, log);
+            const int level = level_of(c[a]);
             int b = a + 1;
-            while (b < grid.width && density_level(c[b], grid.max_count, log) == level) ++b;
+            while (b < grid.width && level_of(c[b]) == level) ++b;
             if (level > 0) {
                 const float y = static_cast<float>(grid.y0 + row);
                 canvas.rect({static_cast<float>(grid.x0 + a) / s, y / s},
@@ -784,31 +788,92 @@ glm::vec2 PanelGeometry::to_pixel(glm::dvec2 p) const {
             static_cast<float>(max.y - w * (max.y - min.y))};
 }
 
-DensityGrid bin_density(const Density& density, const PanelGeometry& g, float scale) {
-    DensityGrid grid;
-    const double s = scale;
+DensityBins::DensityBins(const PanelGeometry& g, float scale, std::size_t workers) {
+    DensityGrid& grid = shape_;
+    s_ = scale;
     // the output pixels i whose centres i + 1/2 lie in [min, max)
-    grid.x0 = static_cast<int>(std::ceil(g.min.x * s - 0.5));
-    grid.y0 = static_cast<int>(std::ceil(g.min.y * s - 0.5));
-    grid.width = std::max(0, static_cast<int>(std::ceil(g.max.x * s - 0.5)) - grid.x0);
-    grid.height = std::max(0, static_cast<int>(std::ceil(g.max.y * s - 0.5)) - grid.y0);
-    grid.counts.assign(static_cast<std::size_t>(grid.width) * grid.height, 0);
-    const double xa = axis_value(g.x.first, g.x_log), xb = axis_value(g.x.second, g.x_log);
-    const double ya = axis_value(g.y.first, g.y_log), yb = axis_value(g.y.second, g.y_log);
-    for (const dvec2 p : density.points) {
-        const double u = (axis_value(p.x, g.x_log) - xa) / (xb - xa);
-        const double w = (axis_value(p.y, g.y_log) - ya) / (yb - ya);
-        const double px = (g.min.x + u * (g.max.x - g.min.x)) * s;
-        const double py = (g.max.y - w * (g.max.y - g.min.y)) * s;
-        if (!std::isfinite(px) || !std::isfinite(py)) continue;
-        const double ix = std::floor(px) - grid.x0, iy = std::floor(py) - grid.y0;
-        if (ix < 0 || iy < 0 || ix >= grid.width || iy >= grid.height) continue;
-        std::uint32_t& c =
-            grid.counts[static_cast<std::size_t>(iy) * grid.width + static_cast<std::size_t>(ix)];
-        grid.max_count = std::max(grid.max_count, ++c);
-        ++grid.total;
+    grid.x0 = static_cast<int>(std::ceil(g.min.x * s_ - 0.5));
+    grid.y0 = static_cast<int>(std::ceil(g.min.y * s_ - 0.5));
+    grid.width = std::max(0, static_cast<int>(std::ceil(g.max.x * s_ - 0.5)) - grid.x0);
+    grid.height = std::max(0, static_cast<int>(std::ceil(g.max.y * s_ - 0.5)) - grid.y0);
+    x_log_ = g.x_log, y_log_ = g.y_log;
+    xa_ = axis_value(g.x.first, g.x_log);
+    dx_ = axis_value(g.x.second, g.x_log) - xa_;
+    ya_ = axis_value(g.y.first, g.y_log);
+    dy_ = axis_value(g.y.second, g.y_log) - ya_;
+    // the widths in float, as PanelGeometry's vec2 subtracts them
+    min_x_ = g.min.x, w_ = g.max.x - g.min.x;
+    max_y_ = g.max.y, h_ = g.max.y - g.min.y;
+    counts_.assign(
+        std::max<std::size_t>(workers, 1),
+        std::vector<std::uint32_t>(static_cast<std::size_t>(grid.width) * grid.height + 1, 0));
+}
+
+template <class Get>
+void DensityBins::add_with(std::size_t worker, std::size_t n, Get get) {
+    std::uint32_t* c = counts_[worker].data();
+    const std::size_t outside = counts_[worker].size() - 1;
+    const double width = shape_.width, height = shape_.height;
+    const double x0 = shape_.x0, y0 = shape_.y0;
+    constexpr std::size_t kBlock = 256;
+    std::size_t index[kBlock];
+    for (std::size_t first = 0; first < n; first += kBlock) {
+        const std::size_t count = std::min(kBlock, n - first);
+        // the bin of each state (the compiler vectorises this loop), then the increments
+        for (std::size_t i = 0; i < count; ++i) {
+            const auto [q, v] = get(first + i);
+            const double u = ((x_log_ ? std::log10(q) : q) - xa_) / dx_;
+            const double w = ((y_log_ ? std::log10(v) : v) - ya_) / dy_;
+            const double ix = std::floor((min_x_ + u * w_) * s_) - x0;
+            const double iy = std::floor((max_y_ - w * h_) * s_) - y0;
+            // NaN fails every comparison: non-finite states go to the last bin too
+            const bool in = ix >= 0 && iy >= 0 && ix < width && iy < height;
+            index[i] =
+                in ? static_cast<std::size_t>(iy) * shape_.width + static_cast<std::size_t>(ix)
+                   : outside;
+        }
+        for (std::size_t i = 0; i < count; ++i) ++c[index[i]];
     }
-    return grid;
+}
+
+void DensityBins::add(std::size_t worker, const double* q, const double* v, std::size_t n) {
+    add_with(worker, n, [q, v](std::size_t i) { return std::pair{q[i], v[i]}; });
+}
+
+void DensityBins::add_points(std::size_t worker, const dvec2* points, std::size_t n) {
+    add_with(worker, n, [points](std::size_t i) { return std::pair{points[i].x, points[i].y}; });
+}
+
+void DensityBins::clear() {
+    for (auto& c : counts_) std::fill(c.begin(), c.end(), 0u);
+}
+
+void DensityBins::grid_into(DensityGrid& out) const {
+    const std::size_t bins = counts_[0].size() - 1;
+    out.x0 = shape_.x0, out.y0 = shape_.y0, out.width = shape_.width, out.height = shape_.height;
+    out.counts.resize(bins);
+    std::copy_n(counts_[0].begin(), bins, out.counts.begin());
+    for (std::size_t w = 1; w < counts_.size(); ++w)
+        for (std::size_t i = 0; i < bins; ++i) out.counts[i] += counts_[w][i];
+    std::uint32_t most = 0;
+    std::uint64_t total = 0;
+    for (std::size_t i = 0; i < bins; ++i) {
+        most = std::max(most, out.counts[i]);
+        total += out.counts[i];
+    }
+    out.max_count = most, out.total = total;
+}
+
+DensityGrid DensityBins::grid() const {
+    DensityGrid out;
+    grid_into(out);
+    return out;
+}
+
+DensityGrid bin_density(const Density& density, const PanelGeometry& g, float scale) {
+    DensityBins bins(g, scale, 1);
+    bins.add_points(0, density.points.data(), density.points.size());
+    return bins.grid();
 }
 
 int density_level(std::uint32_t count, std::uint32_t max_count, bool log) {
@@ -820,6 +885,15 @@ int density_level(std::uint32_t count, std::uint32_t max_count, bool log) {
         t = static_cast<double>(count) / max_count;
     }
     return 1 + static_cast<int>(std::lround(std::clamp(t, 0.0, 1.0) * 255));
+}
+
+std::vector<std::uint16_t> density_levels(std::uint32_t max_count, bool log) {
+    std::vector<std::uint16_t> out;
+    if (max_count > (1u << 16)) return out;
+    out.resize(std::size_t{max_count} + 1);
+    for (std::uint32_t c = 0; c <= max_count; ++c)
+        out[c] = static_cast<std::uint16_t>(density_level(c, max_count, log));
+    return out;
 }
 
 std::pair<int, int> grid_shape(int n, int rows, int columns) {

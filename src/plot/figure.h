@@ -201,6 +201,44 @@ DensityGrid bin_density(const Density& density, const PanelGeometry& g, float sc
 /// The colour level (0 = empty, 1 ... 256) of a count: perceptual_color((level - 1) / 255).
 int density_level(std::uint32_t count, std::uint32_t max_count, bool log);
 
+/// density_level of every count 0 ... max_count, or empty when max_count > 2^16 (the caller
+/// then calls density_level per count): the colour map's table for one frame.
+std::vector<std::uint16_t> density_levels(std::uint32_t max_count, bool log);
+
+/// Density counts built from many threads' states at once: one histogram per worker (uint32
+/// counts, allocated and touched once, reused frame after frame by clear()), summed in worker
+/// order by grid(), so the grid has the same bytes whatever the number of workers. A state
+/// goes to the bin bin_density puts it in (the same arithmetic, bit for bit).
+class DensityBins {
+  public:
+    /// Bins for the panel laid out as `g` at `scale` output px per logical px (as
+    /// bin_density), filled by `workers` >= 1 threads.
+    DensityBins(const PanelGeometry& g, float scale, std::size_t workers = 1);
+
+    /// Adds n states (q[i], v[i]) in data coordinates; non-finite states and those outside the
+    /// plot rectangle are not counted. Calls with different workers may run at once.
+    void add(std::size_t worker, const double* q, const double* v, std::size_t n);
+    /// As add(), for points (q, v).
+    void add_points(std::size_t worker, const glm::dvec2* points, std::size_t n);
+    /// Empties every histogram (keeps the memory).
+    void clear();
+    /// The sum of the workers' histograms, its most in a pixel and its total. `out`'s counts
+    /// are reused when their size fits.
+    void grid_into(DensityGrid& out) const;
+    DensityGrid grid() const;
+    std::size_t workers() const { return counts_.size(); }
+
+  private:
+    template <class Get>
+    void add_with(std::size_t worker, std::size_t n, Get get);
+
+    DensityGrid shape_;  ///< x0, y0, width, height
+    double s_ = 1, xa_ = 0, dx_ = 1, ya_ = 0, dy_ = 1, min_x_ = 0, w_ = 0, max_y_ = 0, h_ = 0;
+    bool x_log_ = false, y_log_ = false;
+    /// per worker: width * height bins and one last bin for the states not counted
+    std::vector<std::vector<std::uint32_t>> counts_;
+};
+
 /// Grid shape for n panels when the figure does not say: up to 3 in a row, then near-square.
 std::pair<int, int> grid_shape(int n, int rows, int columns);
 

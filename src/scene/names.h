@@ -66,6 +66,12 @@ inline constexpr auto kDensityScaleNames = name_table<bool>({
     {false, "linear"},
 });
 
+/// density: true = time-integrated (every sample of the run so far), false = current states.
+inline constexpr auto kDensityOfNames = name_table<bool>({
+    {false, "states"},
+    {true, "time"},
+});
+
 inline constexpr auto kRasterNames = name_table<Raster>({
     {Raster::automatic, "auto"},
     {Raster::always, "always"},

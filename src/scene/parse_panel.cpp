@@ -32,6 +32,7 @@ constexpr std::string_view kPanelKeys[] = {"kind",
                                            "window",
                                            "color_by",
                                            "density_scale",
+                                           "density",
                                            "wrap_angle",
                                            "convergence_duration",
                                            "convergence_dt",
@@ -258,6 +259,11 @@ void read_axes(const Reader& r, const Table& t, Panel& p) {
         if (p.draw != Draw::density)
             r.fail(*n, t.key("density_scale"), "only used with draw = \"density\"");
         p.density_log = r.choice(*n, t.key("density_scale"), kDensityScaleNames);
+    }
+    if (const auto* n = t.get("density")) {
+        if (p.draw != Draw::density)
+            r.fail(*n, t.key("density"), "only used with draw = \"density\"");
+        p.density_time = r.choice(*n, t.key("density"), kDensityOfNames);
     }
 }
 

@@ -169,7 +169,10 @@ struct Panel {
     Window window = Window::exact;     ///< phase panels
     ColorBy color_by = ColorBy::none;  ///< phase panels
     bool density_log = true;           ///< draw = "density": log (true) or linear colour scale
-    bool wrap_angle = false;           ///< phase panels: q drawn wrapped into (-pi, pi] (an angle)
+    /// draw = "density": every sample up to the frame binned (time-integrated), or only the
+    /// current states
+    bool density_time = false;
+    bool wrap_angle = false;  ///< phase panels: q drawn wrapped into (-pi, pi] (an angle)
     // convergence panels
     double convergence_duration = 1.0;                ///< T of the global error [s]
     std::array<double, 2> convergence_dt{1e-3, 0.1};  ///< dt range [s]

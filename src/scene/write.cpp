@@ -176,6 +176,8 @@ void write_panel(std::string& out, const Panel& p) {
         line(out, "color_by", quoted(kColorByNames.name_of(p.color_by)));
         if (p.draw == Draw::density)
             line(out, "density_scale", quoted(kDensityScaleNames.name_of(p.density_log)));
+        if (p.draw == Draw::density && p.density_time)
+            line(out, "density", quoted(kDensityOfNames.name_of(p.density_time)));
         if (p.wrap_angle) line(out, "wrap_angle", "true");
     }
     if (p.kind == PanelKind::convergence) {

@@ -9,6 +9,7 @@ add_library(phasespace_sim STATIC
   registry.cpp
   recording.cpp
   run.cpp
+  stepper.cpp
   trajectory.cpp
   schemes/backward_euler.cpp
   schemes/butcher.cpp

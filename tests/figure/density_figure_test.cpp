@@ -68,5 +68,44 @@ TEST_F(DensityFigure, EverySpringInsideThePanelIsCountedOnce) {
     EXPECT_GT(occupied(0), 2 * occupied(1));
 }
 
+TEST_F(DensityFigure, ATimeDensityCountsEverySampleInsideThePanel) {
+    // 2000 springs, 30 steps recorded every 3rd: 11 samples each
+    const std::vector<std::string> set = {"initial.n=2000", "sim.every=3",
+                                          "panel.0.density=\"time\""};
+    const test::Rendered r = render_scene("phase-area-density.toml", set, true);
+    const scene::Scene s = scene::load_scene(test::scene_file("phase-area-density.toml"), set);
+    const std::vector<sim::BatchRun> runs = figure::simulate_scene(s);
+    ASSERT_EQ(runs.size(), 3u);
+    for (std::size_t i = 0; i < 3; ++i) {
+        const plot::Panel& p = r.built.figure.panels[i];
+        ASSERT_TRUE(p.density.has_value());
+        ASSERT_TRUE(p.color_bar.has_value());
+        EXPECT_EQ(p.color_bar->label, "samples per pixel");
+        const sim::Trajectory& t = runs[i].trajectory;
+        ASSERT_EQ(t.samples(), 11u);
+        ASSERT_EQ(p.density->points.size(), 2000u * 11u);
+        // independently: the samples of every spring strictly inside the window by 1 px, none
+        // within 1 px of its edges
+        const plot::PanelGeometry& g = r.layout.panels[i];
+        const double px_q = (g.x.second - g.x.first) / (g.max.x - g.min.x);
+        const double px_v = (g.y.second - g.y.first) / (g.max.y - g.min.y);
+        std::uint64_t inside = 0, edge = 0;
+        for (std::size_t sample = 0; sample < t.samples(); ++sample)
+            for (std::size_t k = 0; k < 2000; ++k) {
+                const double q = t.q(k, sample), v = t.v(k, sample);
+                const bool in = q > g.x.first + px_q && q < g.x.second - px_q &&
+                                v > g.y.first + px_v && v < g.y.second - px_v;
+                const bool out = q < g.x.first - px_q || q > g.x.second + px_q ||
+                                 v < g.y.first - px_v || v > g.y.second + px_v;
+                inside += in;
+                edge += !in && !out;
+            }
+        ASSERT_EQ(edge, 0u) << i;
+        const plot::DensityGrid grid = plot::bin_density(*p.density, g, 1.0f);
+        EXPECT_EQ(grid.total, inside) << i;
+        EXPECT_GT(inside, 11u * 1900u) << i;
+    }
+}
+
 }  // namespace
 }  // namespace phasespace

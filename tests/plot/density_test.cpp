@@ -83,6 +83,48 @@ TEST(Density, ABinIsAnOutputPixelAtEveryScale) {
         }
 }
 
+TEST(Density, WorkersHistogramsSumToTheOneWorkerGridWhateverTheSplit) {
+    Density d;
+    d.points = random_points(30000, 1.5);
+    d.points.push_back({std::nan(""), 0.0});
+    d.points.push_back({-INFINITY, 0.5});
+    const DensityGrid one = bin_density(d, window(), 2.0f);
+    std::vector<double> q, v;
+    for (const glm::dvec2 p : d.points) q.push_back(p.x), v.push_back(p.y);
+    for (std::size_t workers : {1u, 2u, 3u}) {
+        DensityBins bins(window(), 2.0f, workers);
+        for (int frame = 0; frame < 2; ++frame) {  // reused after clear()
+            bins.clear();
+            // uneven slices, each worker's through add() (columns) or add_points()
+            std::size_t first = 0;
+            for (std::size_t w = 0; w < workers; ++w) {
+                const std::size_t last = w + 1 == workers ? q.size() : first + 7001 * (w + 1);
+                if (w % 2 == 0)
+                    bins.add(w, q.data() + first, v.data() + first, last - first);
+                else
+                    bins.add_points(w, d.points.data() + first, last - first);
+                first = last;
+            }
+            const DensityGrid many = bins.grid();
+            EXPECT_EQ(many.counts, one.counts) << workers;
+            EXPECT_EQ(many.total, one.total);
+            EXPECT_EQ(many.max_count, one.max_count);
+            EXPECT_EQ(many.x0, one.x0);
+            EXPECT_EQ(many.width, one.width);
+        }
+    }
+}
+
+TEST(Density, TheLevelTableIsTheLevelOfEveryCount) {
+    for (const bool log : {true, false}) {
+        const std::vector<std::uint16_t> table = density_levels(5000, log);
+        ASSERT_EQ(table.size(), 5001u);
+        for (std::uint32_t c = 0; c <= 5000; ++c)
+            ASSERT_EQ(table[c], density_level(c, 5000, log)) << c;
+    }
+    EXPECT_TRUE(density_levels(1u << 17, true).empty());
+}
+
 TEST(Density, LevelsRunOverTheMapLinearlyOrInLogs) {
     EXPECT_EQ(density_level(0, 100, true), 0);
     EXPECT_EQ(density_level(1, 100, true), 1);      // log 1 / log 100 = 0

@@ -8,4 +8,5 @@ phasespace_add_test(phasespace_sim_tests
     notes_schemes_test.cpp
     recording_test.cpp
     run_test.cpp
+    stepper_test.cpp
   LIBRARIES phasespace_sim GTest::gmock)

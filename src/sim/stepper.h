@@ -1,0 +1,53 @@
+#pragma once
+// States stepped and looked at in one pass: a tile of springs is loaded, stepped by `every`
+// steps, handed to a visitor while it is still in cache, stepped on, and stored back once. No
+// trajectory is kept: what the visitor makes of the states (a density's counts) is all the
+// memory beyond the ensemble. The density panels and their benchmark step through it.
+
+#include <cstddef>
+#include <cstdint>
+#include <functional>
+#include <vector>
+
+#include "sim/ensemble.h"
+#include "sim/registry.h"
+
+namespace phasespace::sim {
+
+/// Sees the states of springs [first, first + count) after a visit's steps: q and v hold
+/// `count` positions [m] and velocities [m/s]. `worker` (< TileStepper::workers()) is the
+/// calling thread's index: calls with different workers may run at once, calls with one
+/// worker never do.
+using TileVisitor = std::function<void(std::size_t worker, std::size_t first, const double* q,
+                                       const double* v, std::size_t count)>;
+
+/// Steps an ensemble under the linear law in place, tile by tile, visiting the states.
+/// The springs' parameters (m, k, c) are read once, at construction: they must not change
+/// afterwards (q and v may). A spring that overflows is stepped on non-finite (no step is
+/// recorded for it, unlike sim::run). States are bit-identical to sim::run's for the same
+/// steps, whatever the thread count.
+class TileStepper {
+  public:
+    /// Throws InvalidInput for an ensemble sim::validate_parameters refuses or one under a
+    /// general force law. `threads` 0 = one per core.
+    TileStepper(const Scheme& scheme, Ensemble& ensemble, int threads = 0);
+
+    /// Threads the visits run on (visitor worker indices are below it).
+    std::size_t workers() const { return workers_; }
+
+    /// Steps every spring by `steps` steps of `dt` [s], calling `visit` after each `every`-th
+    /// step (and after the last; once, unstepped, for steps = 0) for every tile; `visit` may be
+    /// empty. steps >= 0, every >= 1,
+    /// dt finite and > 0 (InvalidRunParams otherwise).
+    void step(double dt, std::int64_t steps, std::int64_t every, const TileVisitor& visit);
+
+  private:
+    const Scheme& scheme_;
+    Ensemble& e_;
+    std::size_t workers_ = 1;
+    /// w2 = k/m and g = c/m of every spring; empty when all springs share one value (uniform_)
+    std::vector<double> w2_, g_;
+    double uniform_w2_ = 0, uniform_g_ = 0;
+};
+
+}  // namespace phasespace::sim
