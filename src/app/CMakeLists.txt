@@ -26,6 +26,7 @@ phasespace_embed(phasespace_scenes scenes FILES
 # The subcommands' building blocks as a library, so tests can drive them.
 add_library(phasespace_app STATIC
   animate.cpp
+  density_counts.cpp
   force_options.cpp
   options.cpp
   render.cpp

@@ -6,6 +6,7 @@
 #include <vector>
 
 #include "app/commands.h"
+#include "app/density_counts.h"
 #include "app/options.h"
 #include "app/sample_output.h"
 #include "core/bounded_read.h"
@@ -22,9 +23,19 @@ struct MergeOptions {
     std::vector<std::string> shards;
     std::string output;
     std::string format;
+    bool density = false;
 };
 
 int run_merge(const MergeOptions& o) {
+    if (o.density) {
+        for (const std::string& shard : o.shards) note_input(shard);
+        if (o.output != "-") {
+            check_output_extension(o.output, {".npy"}, false, "-o", "merge");
+            io::claim_output(o.output, "-o");
+        }
+        sum_density_counts(o.shards, o.output);
+        return exit_code::ok;
+    }
     const DataFormat format = data_format(o.format, o.output);
     for (const std::string& shard : o.shards) {
         if (data_format("", shard) != format)
@@ -66,6 +77,9 @@ void add_merge_command(CLI::App& app, int& status) {
     cmd->add_option("--output,-o", o->output, "File to write ('-' = standard output; not HDF5)")
         ->required();
     cmd->add_option("--format,-f", o->format, "csv, npy or hdf5; default: by -o's extension");
+    cmd->add_flag("--density", o->density,
+                  "The shards are density counts (`render --springs A:B --density-counts`): "
+                  "write their sum (a .npy) for `render --density-from`");
 }
 
 }  // namespace phasespace::app

@@ -8,9 +8,11 @@
 #include <span>
 
 #include "app/commands.h"
+#include "app/density_counts.h"
 #include "app/options.h"
 #include "app/render_options.h"
 #include "app/render_watch.h"
+#include "core/bounded_read.h"
 #include "core/error.h"
 #include "core/streams.h"
 #include "figure/render.h"
@@ -33,7 +35,32 @@ struct RenderOptions {
     std::optional<std::string> format;
     bool watch = false;
     render::Backend backend = render::Backend::auto_;
+    std::string springs, density_counts, density_from;
 };
+
+/// render --density-counts (with --springs) or --density-from: one scene, density panels only.
+int render_density_shard(const RenderOptions& o, const std::vector<std::string>& sets,
+                         const figure::RenderOverrides& overrides) {
+    if (o.scenes.size() != 1 || o.watch || !o.density_counts.empty() == !o.density_from.empty())
+        throw InvalidInput(
+            "--density-counts and --density-from: one scene, one of them, without --watch");
+    const scene::Scene s = scene::load_scene(o.scenes[0], sets);
+    if (!o.density_counts.empty()) {
+        check_output_extension(o.density_counts, {".npy"}, false, "--density-counts", "render");
+        io::claim_output(o.density_counts, "--density-counts");
+        figure::SceneRenderer renderer(o.backend, overrides);
+        write_density_counts(renderer, s, o.springs, o.density_counts);
+        return exit_code::ok;
+    }
+    if (!o.springs.empty()) throw InvalidInput("--springs: only with --density-counts");
+    note_input(o.density_from);
+    const std::filesystem::path dest = figure::output_path(s, o.output, true, scene::Format::png);
+    io::claim_output(dest, "-o");
+    figure::SceneRenderer renderer(o.backend, overrides);
+    render_density_from(renderer, s, o.density_from, dest);
+    if (!io::is_stream_output(dest) && !core::stdout_claimed()) std::cout << dest.string() << "\n";
+    return exit_code::ok;
+}
 
 /// Several scenes as the pages of one PDF (a handout), in the order given.
 int render_handout(figure::SceneRenderer& renderer, const std::vector<scene::Scene>& scenes,
@@ -74,6 +101,9 @@ int run_render(const RenderOptions& o) {
     for (const FlagOverride& f : flags) sets.push_back(f.set);
     check_output_extension(o.output, {".png", ".pdf", ".svg"}, true, "-o", "render");
     const figure::RenderOverrides overrides = render_overrides(o.assets);
+    if (!o.density_counts.empty() || !o.density_from.empty())
+        return render_density_shard(o, sets, overrides);
+    if (!o.springs.empty()) throw InvalidInput("--springs: only with --density-counts");
     std::optional<scene::Format> forced;
     if (o.format) forced = scene::kFormatNames.find(*o.format);
     const std::optional<scene::Format> named = figure::format_of(o.output);
@@ -184,6 +214,17 @@ void add_render_command(CLI::App& app, int& status) {
                   "Render, then render again whenever a scene file (or the --font file, or a "
                   "shader in --shader-dir) changes, until SIGINT or SIGTERM (exit code 0)");
     add_backend_option(*cmd, o->backend);
+    cmd->add_option("--density-counts", o->density_counts,
+                    "Write the counts of the scene's density panels (phase, draw = \"density\", "
+                    "fixed limits, no overlays) to this .npy (uint32, the panels' bins in order) "
+                    "instead of a figure; with --springs, of those springs only (a shard, summed "
+                    "by `merge --density`)");
+    cmd->add_option("--springs", o->springs,
+                    "A:B: with --density-counts, only springs A to B - 1 of the ensemble "
+                    "(0-based, as simulate --springs)");
+    cmd->add_option("--density-from", o->density_from,
+                    "Draw the density panels from these counts (--density-counts, or their sum "
+                    "by `merge --density`) instead of stepping the springs; a PNG");
 }
 
 }  // namespace phasespace::app

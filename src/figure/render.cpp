@@ -72,6 +72,12 @@ io::Image SceneRenderer::render(const scene::Scene& s, const std::vector<sim::Ba
     return canvas.render();
 }
 
+io::Image SceneRenderer::render_figure(const scene::Scene& s, const plot::Figure& figure) {
+    render::Canvas& canvas = canvas_for(s);
+    layout_ = plot::draw_figure(figure, scene_theme(s), canvas, s.figure.width, s.figure.height);
+    return canvas.render();
+}
+
 render::VectorPageStats SceneRenderer::render_page(const scene::Scene& s,
                                                    const std::vector<sim::BatchRun>& runs,
                                                    render::VectorDocument& document) {

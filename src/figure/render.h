@@ -40,6 +40,9 @@ class SceneRenderer {
     io::Image render(const scene::Scene& scene);
     /// The image of `scene` drawn from `runs` (as simulate_scene or runs_until give them).
     io::Image render(const scene::Scene& scene, const std::vector<sim::BatchRun>& runs);
+    /// The image of `figure` (built from `scene`'s runs and changed by the caller: density
+    /// counts from elsewhere) at `scene`'s size, theme and samples.
+    io::Image render_figure(const scene::Scene& scene, const plot::Figure& figure);
     /// Draws `scene` from `runs` as the next page of `document` (page_size_pt's size), through
     /// a recording canvas (no GL context).
     render::VectorPageStats render_page(const scene::Scene& scene,

@@ -3,8 +3,10 @@
 #include <algorithm>
 #include <cassert>
 #include <cmath>
+#include <string>
 #include <utility>
 
+#include "core/error.h"
 #include "sim/registry.h"
 
 namespace phasespace::figure {
@@ -19,7 +21,23 @@ std::vector<SceneRun> scene_runs(const scene::Scene& s) {
 
 void simulate_scene(const scene::Scene& s, std::vector<sim::BatchRun>& runs,
                     const SimulateOptions& options) {
-    const sim::Ensemble initial = scene::make_ensemble(s);
+    sim::Ensemble initial = scene::make_ensemble(s);
+    const std::size_t end = std::min(options.end_spring, initial.size());
+    if (options.first_spring > 0 || end < initial.size()) {
+        if (options.first_spring >= end)
+            throw InvalidInput("springs " + std::to_string(options.first_spring) + ":" +
+                               std::to_string(end) + " hold no spring of the " +
+                               std::to_string(initial.size()));
+        sim::Ensemble part;
+        part.reserve(end - options.first_spring);
+        for (std::size_t i = options.first_spring; i < end; ++i)
+            part.add(initial.q[i], initial.v[i], initial.m[i], initial.k[i], initial.c[i]);
+        part.force = initial.force;
+        for (const std::vector<double>& column : initial.p)
+            part.p.emplace_back(column.begin() + static_cast<std::ptrdiff_t>(options.first_spring),
+                                column.begin() + static_cast<std::ptrdiff_t>(end));
+        initial = std::move(part);
+    }
     std::vector<sim::BatchRun> out;
     std::size_t reuse = 0;
     for (SceneRun& run : scene_runs(s)) {

@@ -27,6 +27,10 @@ struct SimulateOptions {
     bool every_step = false;
     /// once it asks to stop, the runs end early (see sim::RunParams::stop) and are garbage
     core::StopToken stop;
+    /// only springs [first_spring, end_spring) of the scene's ensemble (a shard: each spring
+    /// with the values it has in the whole run); end_spring is clamped to the ensemble
+    std::size_t first_spring = 0;
+    std::size_t end_spring = static_cast<std::size_t>(-1);
 };
 
 /// Simulates the runs of `scene` (scene_runs, from scene::make_ensemble) into `runs`, whose

@@ -6,6 +6,7 @@
 #include <limits>
 #include <tuple>
 
+#include "core/error.h"
 #include "plot/ticks.h"
 
 namespace phasespace::plot {
@@ -756,7 +757,7 @@ void draw_panel_over(const Painter& d, const Panel& p, const PanelGeometry& g, c
     }
     DensityGrid grid;
     if (p.density) {
-        grid = bin_density(*p.density, g, d.canvas.scale());
+        grid = density_grid(*p.density, g, d.canvas.scale());
         grid.max_count = std::max(grid.max_count, density_max);
         draw_density(d.canvas, grid, p.density->log);
     }
@@ -874,6 +875,25 @@ DensityGrid bin_density(const Density& density, const PanelGeometry& g, float sc
     DensityBins bins(g, scale, 1);
     bins.add_points(0, density.points.data(), density.points.size());
     return bins.grid();
+}
+
+DensityGrid density_grid(const Density& density, const PanelGeometry& g, float scale) {
+    if (!density.counts) return bin_density(density, g, scale);
+    DensityGrid shape = DensityBins(g, scale, 1).grid();
+    const DensityGrid& c = *density.counts;
+    if (c.width != shape.width || c.height != shape.height ||
+        c.counts.size() != shape.counts.size()) {
+        throw Error("density counts of " + std::to_string(c.width) + " x " +
+                    std::to_string(c.height) + " bins do not fit the panel's " +
+                    std::to_string(shape.width) + " x " + std::to_string(shape.height));
+    }
+    shape.counts = c.counts;
+    shape.max_count = 0, shape.total = 0;
+    for (const std::uint32_t n : shape.counts) {
+        shape.max_count = std::max(shape.max_count, n);
+        shape.total += n;
+    }
+    return shape;
 }
 
 int density_level(std::uint32_t count, std::uint32_t max_count, bool log) {
@@ -1050,7 +1070,7 @@ FigureLayout draw_figure(const Figure& f, const Theme& t, render::Canvas& canvas
         if (f.panels[i].density)
             density_max = std::max(
                 density_max,
-                bin_density(*f.panels[i].density, layout.panels[i], canvas.scale()).max_count);
+                density_grid(*f.panels[i].density, layout.panels[i], canvas.scale()).max_count);
     const auto over_pass = [&](std::size_t i) {
         d.panel = static_cast<int>(i);
         draw_panel_over(d, f.panels[i], layout.panels[i], cs[i], m, chunked, scratch, density_max);

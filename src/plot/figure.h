@@ -80,14 +80,6 @@ struct Axis {
     bool exact = false;
 };
 
-/// Points binned per output pixel of the plot rectangle (a million springs' states), drawn
-/// through perceptual_color; the panel's colour bar then shows the counts. Only the counts are
-/// kept while drawing: memory is that of the points and one count per pixel.
-struct Density {
-    std::vector<glm::dvec2> points;  ///< data coordinates; non-finite points are skipped
-    bool log = true;                 ///< colour by log(count) / log(max), else count / max
-};
-
 /// The counts of a Density in its panel: one bin per output pixel of the plot rectangle.
 struct DensityGrid {
     int x0 = 0, y0 = 0;                 ///< output pixel of bin (0, 0) (top-left)
@@ -95,6 +87,18 @@ struct DensityGrid {
     std::vector<std::uint32_t> counts;  ///< row-major, top row first
     std::uint32_t max_count = 0;
     std::uint64_t total = 0;  ///< the points inside the plot rectangle
+};
+
+/// Points binned per output pixel of the plot rectangle (a million springs' states), drawn
+/// through perceptual_color; the panel's colour bar then shows the counts. Only the counts are
+/// kept while drawing: memory is that of the points and one count per pixel.
+struct Density {
+    std::vector<glm::dvec2> points;  ///< data coordinates; non-finite points are skipped
+    bool log = true;                 ///< colour by log(count) / log(max), else count / max
+    /// Counts binned elsewhere (the summed shards of a run, `render --density-from`): drawn
+    /// instead of binning `points`; they must have the panel's bins (width, height; Error
+    /// otherwise), and their total and most in a pixel are taken from the counts.
+    std::optional<DensityGrid> counts;
 };
 
 enum class Corner { top_right, top_left, bottom_right, bottom_left };
@@ -197,6 +201,10 @@ FigureLayout draw_figure(const Figure& figure, const Theme& theme, render::Canva
 /// output pixels whose centres lie in the plot rectangle; a point falls in the pixel that
 /// contains its position.
 DensityGrid bin_density(const Density& density, const PanelGeometry& g, float scale);
+
+/// bin_density, or the density's own counts (Density::counts) placed in the panel; throws Error
+/// when their shape is not the panel's bins.
+DensityGrid density_grid(const Density& density, const PanelGeometry& g, float scale);
 
 /// The colour level (0 = empty, 1 ... 256) of a count: perceptual_color((level - 1) / 255).
 int density_level(std::uint32_t count, std::uint32_t max_count, bool log);

@@ -43,6 +43,21 @@ bool finite_lane(const Tile& t, std::size_t lane) {
 
 double* lanes(Pack* p) { return reinterpret_cast<double*>(p); }
 
+/// Trajectories from this size on are written with streaming stores (TileRecorder::stream):
+/// well past the last-level cache, so that their rows are not read again from it.
+constexpr double kStreamBytes = 64.0 * (1 << 20);
+
+/// Whether a tile's rows from spring `first` on are streamed: a large trajectory, rows that
+/// start on 64-byte lines (SampleBuffer pages, strides of whole tiles).
+bool streams(const Trajectory& t, std::size_t first) {
+    const auto aligned = [](const double* p) {
+        return reinterpret_cast<std::uintptr_t>(p) % 64 == 0;
+    };
+    return Trajectory::bytes(static_cast<double>(t.stride()), static_cast<double>(t.samples())) >=
+               kStreamBytes &&
+           aligned(t.q_row(0) + first) && aligned(t.v_row(0) + first) && t.stride() % 8 == 0;
+}
+
 /// Steps springs [first, first + count) (count <= kTileSprings) of the ensemble through the
 /// steps [s0, s0 + n), recording into `traj` when it is set. Springs whose nonfinite_step is
 /// still -1 and that overflow in this interval are replayed step by step to find the step.
@@ -63,7 +78,8 @@ void run_chunk(const Scheme& scheme, Ensemble& e, std::size_t first, std::size_t
                .v = traj->v_row(0) + first,
                .stride = traj->stride(),
                .every = params.every,
-               .first_step = s0};
+               .first_step = s0,
+               .stream = streams(*traj, first)};
     }
     const Tile start = tile;
     scheme.advance(tile.q, tile.v, tp, params.dt, n, traj != nullptr ? &rec : nullptr);

@@ -89,6 +89,10 @@ struct TileRecorder {
     std::size_t lanes = 0;        ///< valid lanes in this tile (<= kTileSprings)
     std::int64_t every = 1;       ///< record after each `every`-th step
     std::int64_t first_step = 0;  ///< global index of the step before this call's first step
+    /// Write rows with non-temporal (streaming) stores, past the caches: for trajectories much
+    /// larger than the caches, where the rows are not read again soon (no read for ownership
+    /// of each line: about twice the write bandwidth). q and v must then be 64-byte aligned.
+    bool stream = false;
 };
 
 /// A time integrator for m q'' = -k q - c q'. The shared step signature: advance a tile of

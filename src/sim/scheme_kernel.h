@@ -12,6 +12,7 @@
 // arithmetic, which gives the same bits for finite states (x - 0 * v = x). Included by
 // scheme sources only.
 
+#include <immintrin.h>
 #include <quadmath.h>
 
 #include <cmath>
@@ -54,6 +55,17 @@ inline T lanewise(T x, F f) {
     } else {
         return f(x);
     }
+}
+
+/// Writes the 8 lanes of `x` to the 64-byte aligned `to` past the caches (a non-temporal
+/// store: no read for ownership of the line).
+inline void stream_pack(double* to, Pack x) {
+#if defined(__AVX512F__)
+    _mm512_stream_pd(to, reinterpret_cast<__m512d>(x));
+#else
+    const double* lanes = reinterpret_cast<const double*>(&x);
+    for (std::size_t i = 0; i < kPackLanes; i += 2) _mm_stream_pd(to + i, _mm_loadu_pd(lanes + i));
+#endif
 }
 
 /// Damping policies a kernel's step is instantiated for.
@@ -162,10 +174,22 @@ class TileScheme final : public Scheme {
         }
 #pragma GCC unroll 8
         for (std::size_t j = 0; j < kTilePacks; ++j) q[j] = qs[j], v[j] = vs[j];
+        // streamed rows are weakly ordered: visible to other threads before this returns
+        if (rec != nullptr && rec->stream) _mm_sfence();
     }
 
     /// Writes all lanes of the tile to sample row `row` (rows are padded to whole tiles).
     static void store(const TileRecorder& rec, std::size_t row, const Pack* qs, const Pack* vs) {
+        if (rec.stream) {
+            double* qd = rec.q + row * rec.stride;
+            double* vd = rec.v + row * rec.stride;
+#pragma GCC unroll 8
+            for (std::size_t j = 0; j < kTilePacks; ++j) {
+                stream_pack(qd + j * kPackLanes, qs[j]);
+                stream_pack(vd + j * kPackLanes, vs[j]);
+            }
+            return;
+        }
         typedef double UnalignedPack __attribute__((vector_size(sizeof(Pack)), aligned(8)));
         auto* qd = reinterpret_cast<UnalignedPack*>(rec.q + row * rec.stride);
         auto* vd = reinterpret_cast<UnalignedPack*>(rec.v + row * rec.stride);

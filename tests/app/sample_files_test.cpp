@@ -155,6 +155,45 @@ TEST(SampleFiles, GnuParallelRunsFourShards) {
     }
 }
 
+TEST(SampleFiles, DensityCountsOfFourSpringShardsSumToTheWholeRunsFigure) {
+    // render --springs A:B --density-counts 4-way through GNU parallel, merge --density sums
+    // the shards to the whole run's counts byte for byte, and render --density-from draws the
+    // whole run's figure from them, byte for byte
+    const auto dir = test::scratch_dir("density-parallel");
+    ASSERT_EQ(std::system("command -v parallel >/dev/null"), 0)
+        << "GNU parallel (Debian: parallel, in scripts/debian-packages.txt) is not installed";
+    const std::string scene = std::string("'") + PHASESPACE_SOURCE_DIR +
+                              "/assets/scenes/phase-area-density.toml' --set initial.n=4000 "
+                              "--set 'panel.0.overlays=[]'";
+    sh(kExe + " render " + scene + " -o whole.png", dir);
+    sh(kExe + " render " + scene + " --density-counts whole.npy", dir);
+    sh("parallel --will-cite -j 2 " + kExe + " render " + scene +
+           " --springs {} --density-counts shard_{#}.npy ::: 0:1000 1000:2500 2500:3999 3999:",
+       dir);
+    sh(kExe + " merge --density shard_1.npy shard_2.npy shard_3.npy shard_4.npy -o sum.npy", dir);
+    EXPECT_TRUE(bytes(dir / "sum.npy") == bytes(dir / "whole.npy"));
+    EXPECT_FALSE(bytes(dir / "shard_1.npy") == bytes(dir / "whole.npy"));
+    sh(kExe + " render " + scene + " --density-from sum.npy -o from.png", dir);
+    EXPECT_TRUE(bytes(dir / "from.png") == bytes(dir / "whole.png"));
+    // the figure is drawn from the counts given: one shard's differ
+    sh(kExe + " render " + scene + " --density-from shard_1.npy -o part.png", dir);
+    EXPECT_FALSE(bytes(dir / "part.png") == bytes(dir / "whole.png"));
+    // numpy reads the counts as written: the shards' totals sum to the whole's, which counts
+    // at most the 3 x 4000 springs
+    sh("/usr/bin/python3 -c \"import numpy as n; w = n.load('whole.npy')['count']; "
+       "s = sum(int(n.load('shard_%d.npy' % k)['count'].sum()) for k in (1, 2, 3, 4)); "
+       "t = int(w.sum()); assert w.dtype == n.uint32 and t == s and 10000 < t <= 12000, (t, s)\"",
+       dir);
+    // a scene whose panels need every spring is refused, naming the flag
+    const test::CommandResult bad = in_dir(kExe + " render '" + PHASESPACE_SOURCE_DIR +
+                                               "/assets/scenes/phase-area-density.toml' "
+                                               "--density-counts x.npy",
+                                           dir);
+    EXPECT_EQ(bad.exit_code, 2);
+    EXPECT_THAT(bad.err, HasSubstr("--density-counts: panel 1"));
+    EXPECT_FALSE(std::filesystem::exists(dir / "x.npy"));
+}
+
 TEST(SampleFiles, GnuParallelAnimatesFourFrameShardsAndSlurmResumes) {
     // animate --frames A:B 4-way through GNU parallel writes the frames of one full run, byte for
     // byte, and the GIF built from them is the full run's; scripts/slurm-animate.sh, run as four
