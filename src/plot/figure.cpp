@@ -789,62 +789,6 @@ glm::vec2 PanelGeometry::to_pixel(glm::dvec2 p) const {
             static_cast<float>(max.y - w * (max.y - min.y))};
 }
 
-DensityBins::DensityBins(const PanelGeometry& g, float scale, std::size_t workers) {
-    DensityGrid& grid = shape_;
-    s_ = scale;
-    // the output pixels i whose centres i + 1/2 lie in [min, max)
-    grid.x0 = static_cast<int>(std::ceil(g.min.x * s_ - 0.5));
-    grid.y0 = static_cast<int>(std::ceil(g.min.y * s_ - 0.5));
-    grid.width = std::max(0, static_cast<int>(std::ceil(g.max.x * s_ - 0.5)) - grid.x0);
-    grid.height = std::max(0, static_cast<int>(std::ceil(g.max.y * s_ - 0.5)) - grid.y0);
-    x_log_ = g.x_log, y_log_ = g.y_log;
-    xa_ = axis_value(g.x.first, g.x_log);
-    dx_ = axis_value(g.x.second, g.x_log) - xa_;
-    ya_ = axis_value(g.y.first, g.y_log);
-    dy_ = axis_value(g.y.second, g.y_log) - ya_;
-    // the widths in float, as PanelGeometry's vec2 subtracts them
-    min_x_ = g.min.x, w_ = g.max.x - g.min.x;
-    max_y_ = g.max.y, h_ = g.max.y - g.min.y;
-    counts_.assign(
-        std::max<std::size_t>(workers, 1),
-        std::vector<std::uint32_t>(static_cast<std::size_t>(grid.width) * grid.height + 1, 0));
-}
-
-template <class Get>
-void DensityBins::add_with(std::size_t worker, std::size_t n, Get get) {
-    std::uint32_t* c = counts_[worker].data();
-    const std::size_t outside = counts_[worker].size() - 1;
-    const double width = shape_.width, height = shape_.height;
-    const double x0 = shape_.x0, y0 = shape_.y0;
-    constexpr std::size_t kBlock = 256;
-    std::size_t index[kBlock];
-    for (std::size_t first = 0; first < n; first += kBlock) {
-        const std::size_t count = std::min(kBlock, n - first);
-        // the bin of each state (the compiler vectorises this loop), then the increments
-        for (std::size_t i = 0; i < count; ++i) {
-            const auto [q, v] = get(first + i);
-            const double u = ((x_log_ ? std::log10(q) : q) - xa_) / dx_;
-            const double w = ((y_log_ ? std::log10(v) : v) - ya_) / dy_;
-            const double ix = std::floor((min_x_ + u * w_) * s_) - x0;
-            const double iy = std::floor((max_y_ - w * h_) * s_) - y0;
-            // NaN fails every comparison: non-finite states go to the last bin too
-            const bool in = ix >= 0 && iy >= 0 && ix < width && iy < height;
-            index[i] =
-                in ? static_cast<std::size_t>(iy) * shape_.width + static_cast<std::size_t>(ix)
-                   : outside;
-        }
-        for (std::size_t i = 0; i < count; ++i) ++c[index[i]];
-    }
-}
-
-void DensityBins::add(std::size_t worker, const double* q, const double* v, std::size_t n) {
-    add_with(worker, n, [q, v](std::size_t i) { return std::pair{q[i], v[i]}; });
-}
-
-void DensityBins::add_points(std::size_t worker, const dvec2* points, std::size_t n) {
-    add_with(worker, n, [points](std::size_t i) { return std::pair{points[i].x, points[i].y}; });
-}
-
 void DensityBins::clear() {
     for (auto& c : counts_) std::fill(c.begin(), c.end(), 0u);
 }

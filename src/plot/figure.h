@@ -238,6 +238,8 @@ class DensityBins {
 
   private:
     template <class Get>
+    void add_any(std::size_t worker, std::size_t n, Get get);
+    template <bool XLog, bool YLog, class Get>
     void add_with(std::size_t worker, std::size_t n, Get get);
 
     DensityGrid shape_;  ///< x0, y0, width, height
