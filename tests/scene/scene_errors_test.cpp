@@ -31,11 +31,12 @@ TEST(SceneErrors, UnknownKeysAndTablesListWhatIsAllowed) {
               "[initial], [sim], [[panel]], [animation])");
     EXPECT_EQ(error_of("[model]\nk = { lin = [1, 2, 3], step = 1 }\n"),
               "x.toml:2:24: model.k.step: unknown key (allowed in model.k: lin, log)");
-    EXPECT_EQ(error_of("[[panel]]\nkind = \"phase\"\n[[panel]]\nlimits = [0, 1]\n"),
-              "x.toml:4:1: panel[1].limits: unknown key (allowed in [[panel]]: kind, repeat, "
-              "title, schemes, dt, overlays, x_limits, y_limits, equal_aspect, log_y, x_label, "
-              "y_label, legend, raster, draw, window, color_by, density_scale, wrap_angle, "
-              "convergence_duration, convergence_dt, convergence_points, omega_dt)");
+    EXPECT_EQ(
+        error_of("[[panel]]\nkind = \"phase\"\n[[panel]]\nlimits = [0, 1]\n"),
+        "x.toml:4:1: panel[1].limits: unknown key (allowed in [[panel]]: kind, repeat, "
+        "title, schemes, dt, overlays, x_limits, y_limits, equal_aspect, log_y, x_label, "
+        "y_label, legend, raster, draw, window, color_by, density_scale, density, wrap_angle, "
+        "convergence_duration, convergence_dt, convergence_points, omega_dt)");
     EXPECT_EQ(error_of("[initial]\nradius_q = 1\n"),
               "x.toml:2:1: initial.radius_q: unknown key (allowed in [initial]: kind, q0, v0, n, "
               "radius, radius_v, nq, nv, q_range, v_range, from, to, seed)");
@@ -249,6 +250,13 @@ TEST(SceneErrors, OverlaysMustFitThePanelAndEnsemble) {
               "x.toml:3:17: panel[0].density_scale: expected one of \"log\" or \"linear\", got "
               "\"cubic\"");
     EXPECT_EQ(error_of("[[panel]]\ndraw = \"density\"\ndensity_scale = \"linear\"\n"), "");
+    // density = "states" | "time": only with draw = "density"
+    EXPECT_EQ(error_of("[[panel]]\ndensity = \"time\"\n"),
+              "x.toml:2:11: panel[0].density: only used with draw = \"density\"");
+    EXPECT_EQ(error_of("[[panel]]\ndraw = \"density\"\ndensity = \"orbits\"\n"),
+              "x.toml:3:11: panel[0].density: expected one of \"states\" or \"time\", got "
+              "\"orbits\"");
+    EXPECT_EQ(error_of("[[panel]]\ndraw = \"density\"\ndensity = \"time\"\n"), "");
     EXPECT_EQ(error_of("[[panel]]\noverlays = [\"exact\", \"exact\"]\n"),
               "x.toml:2:22: panel[0].overlays[1]: overlay \"exact\" is listed twice");
 }
