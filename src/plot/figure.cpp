@@ -6,6 +6,7 @@
 #include <limits>
 #include <tuple>
 
+#include "core/error.h"
 #include "plot/ticks.h"
 
 namespace phasespace::plot {
@@ -673,12 +674,16 @@ void draw_color_bar(const Painter& d, const ColorBar& cb, const Rect& bar) {
 /// The density's bins as pixel-exact rectangles: each row's runs of one colour level.
 void draw_density(render::Canvas& canvas, const DensityGrid& grid, bool log, const Theme& theme) {
     const float s = canvas.scale();
+    const std::vector<std::uint16_t> table = density_levels(grid.max_count, log);
+    auto level_of = [&](std::uint32_t count) {
+        return table.empty() ? density_level(count, grid.max_count, log) : int{table[count]};
+    };
     for (int row = 0; row < grid.height; ++row) {
         const std::uint32_t* c = grid.counts.data() + static_cast<std::size_t>(row) * grid.width;
         for (int a = 0; a < grid.width;) {
-            const int level = density_level(c[a], grid.max_count, log);
+            const int level = level_of(c[a]);
             int b = a + 1;
-            while (b < grid.width && density_level(c[b], grid.max_count, log) == level) ++b;
+            while (b < grid.width && level_of(c[b]) == level) ++b;
             if (level > 0) {
                 const float y = static_cast<float>(grid.y0 + row);
                 canvas.rect({static_cast<float>(grid.x0 + a) / s, y / s},
@@ -752,7 +757,7 @@ void draw_panel_over(const Painter& d, const Panel& p, const PanelGeometry& g, c
     }
     DensityGrid grid;
     if (p.density) {
-        grid = bin_density(*p.density, g, d.canvas.scale());
+        grid = density_grid(*p.density, g, d.canvas.scale());
         grid.max_count = std::max(grid.max_count, density_max);
         draw_density(d.canvas, grid, p.density->log, d.t);
     }
@@ -784,31 +789,55 @@ glm::vec2 PanelGeometry::to_pixel(glm::dvec2 p) const {
             static_cast<float>(max.y - w * (max.y - min.y))};
 }
 
-DensityGrid bin_density(const Density& density, const PanelGeometry& g, float scale) {
-    DensityGrid grid;
-    const double s = scale;
-    // the output pixels i whose centres i + 1/2 lie in [min, max)
-    grid.x0 = static_cast<int>(std::ceil(g.min.x * s - 0.5));
-    grid.y0 = static_cast<int>(std::ceil(g.min.y * s - 0.5));
-    grid.width = std::max(0, static_cast<int>(std::ceil(g.max.x * s - 0.5)) - grid.x0);
-    grid.height = std::max(0, static_cast<int>(std::ceil(g.max.y * s - 0.5)) - grid.y0);
-    grid.counts.assign(static_cast<std::size_t>(grid.width) * grid.height, 0);
-    const double xa = axis_value(g.x.first, g.x_log), xb = axis_value(g.x.second, g.x_log);
-    const double ya = axis_value(g.y.first, g.y_log), yb = axis_value(g.y.second, g.y_log);
-    for (const dvec2 p : density.points) {
-        const double u = (axis_value(p.x, g.x_log) - xa) / (xb - xa);
-        const double w = (axis_value(p.y, g.y_log) - ya) / (yb - ya);
-        const double px = (g.min.x + u * (g.max.x - g.min.x)) * s;
-        const double py = (g.max.y - w * (g.max.y - g.min.y)) * s;
-        if (!std::isfinite(px) || !std::isfinite(py)) continue;
-        const double ix = std::floor(px) - grid.x0, iy = std::floor(py) - grid.y0;
-        if (ix < 0 || iy < 0 || ix >= grid.width || iy >= grid.height) continue;
-        std::uint32_t& c =
-            grid.counts[static_cast<std::size_t>(iy) * grid.width + static_cast<std::size_t>(ix)];
-        grid.max_count = std::max(grid.max_count, ++c);
-        ++grid.total;
+void DensityBins::clear() {
+    for (auto& c : counts_) std::fill(c.begin(), c.end(), 0u);
+}
+
+void DensityBins::grid_into(DensityGrid& out) const {
+    const std::size_t bins = counts_[0].size() - 1;
+    out.x0 = shape_.x0, out.y0 = shape_.y0, out.width = shape_.width, out.height = shape_.height;
+    out.counts.resize(bins);
+    std::copy_n(counts_[0].begin(), bins, out.counts.begin());
+    for (std::size_t w = 1; w < counts_.size(); ++w)
+        for (std::size_t i = 0; i < bins; ++i) out.counts[i] += counts_[w][i];
+    std::uint32_t most = 0;
+    std::uint64_t total = 0;
+    for (std::size_t i = 0; i < bins; ++i) {
+        most = std::max(most, out.counts[i]);
+        total += out.counts[i];
     }
-    return grid;
+    out.max_count = most, out.total = total;
+}
+
+DensityGrid DensityBins::grid() const {
+    DensityGrid out;
+    grid_into(out);
+    return out;
+}
+
+DensityGrid bin_density(const Density& density, const PanelGeometry& g, float scale) {
+    DensityBins bins(g, scale, 1);
+    bins.add_points(0, density.points.data(), density.points.size());
+    return bins.grid();
+}
+
+DensityGrid density_grid(const Density& density, const PanelGeometry& g, float scale) {
+    if (!density.counts) return bin_density(density, g, scale);
+    DensityGrid shape = DensityBins(g, scale, 1).grid();
+    const DensityGrid& c = *density.counts;
+    if (c.width != shape.width || c.height != shape.height ||
+        c.counts.size() != shape.counts.size()) {
+        throw Error("density counts of " + std::to_string(c.width) + " x " +
+                    std::to_string(c.height) + " bins do not fit the panel's " +
+                    std::to_string(shape.width) + " x " + std::to_string(shape.height));
+    }
+    shape.counts = c.counts;
+    shape.max_count = 0, shape.total = 0;
+    for (const std::uint32_t n : shape.counts) {
+        shape.max_count = std::max(shape.max_count, n);
+        shape.total += n;
+    }
+    return shape;
 }
 
 int density_level(std::uint32_t count, std::uint32_t max_count, bool log) {
@@ -820,6 +849,15 @@ int density_level(std::uint32_t count, std::uint32_t max_count, bool log) {
         t = static_cast<double>(count) / max_count;
     }
     return 1 + static_cast<int>(std::lround(std::clamp(t, 0.0, 1.0) * 255));
+}
+
+std::vector<std::uint16_t> density_levels(std::uint32_t max_count, bool log) {
+    std::vector<std::uint16_t> out;
+    if (max_count > (1u << 16)) return out;
+    out.resize(std::size_t{max_count} + 1);
+    for (std::uint32_t c = 0; c <= max_count; ++c)
+        out[c] = static_cast<std::uint16_t>(density_level(c, max_count, log));
+    return out;
 }
 
 std::pair<int, int> grid_shape(int n, int rows, int columns) {
@@ -980,7 +1018,7 @@ FigureLayout draw_figure(const Figure& f, const Theme& t, render::Canvas& canvas
         if (f.panels[i].density)
             density_max = std::max(
                 density_max,
-                bin_density(*f.panels[i].density, layout.panels[i], canvas.scale()).max_count);
+                density_grid(*f.panels[i].density, layout.panels[i], canvas.scale()).max_count);
     const auto over_pass = [&](std::size_t i) {
         d.panel = static_cast<int>(i);
         draw_panel_over(d, f.panels[i], layout.panels[i], cs[i], m, chunked, scratch, density_max);
