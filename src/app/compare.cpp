@@ -277,68 +277,81 @@ io::GifAnimation read_frames_folder(const std::string& dir) {
     return out;
 }
 
-int run_compare_gifs(const CompareCli& o, Validated& v, bool folders) {
-    const io::GifAnimation e = folders ? read_frames_folder(o.expected) : io::read_gif(o.expected);
-    const io::GifAnimation a = folders ? read_frames_folder(o.actual) : io::read_gif(o.actual);
-    if (!o.mask.empty()) v.compare.mask = io::read_png(o.mask);
-    const std::size_t n = std::min(e.frames.size(), a.frames.size());
-    std::vector<compare::CompareResult> results;
-    std::size_t worst = 0;
-    bool frames_pass = true, delays_equal = true;
-    for (std::size_t k = 0; k < n; ++k) {
-        results.push_back(compare::compare_images(e.frames[k], a.frames[k], v.compare));
-        if (results[k].diff_pixels > results[worst].diff_pixels) worst = k;
-        frames_pass &= results[k].pass;
-        delays_equal &= e.delays[k] == a.delays[k];
-    }
-    const bool counts_equal = e.frames.size() == a.frames.size();
-    const bool pass = frames_pass && counts_equal && delays_equal;
-    const int code = pass ? exit_code::ok : exit_code::differs;
-    if (!o.diff.empty()) {
-        const compare::CompareResult& w = results[worst];
-        io::write_png(o.diff, compare::make_diff_image(w.expected, w.actual, w.classes, v.diff));
-    }
+/// One compared frame of two animations (GIFs, PNG folders, videos).
+struct FrameCounts {
+    bool identical = false, pass = false;
+    long long diff_pixels = 0, aa_pixels = 0;
+    double diff_ratio = 0, ssim = 1;
     std::vector<std::string> failures;
-    if (!counts_equal) {
-        failures.push_back(std::to_string(a.frames.size()) + " frames, expected " +
-                           std::to_string(e.frames.size()));
+};
+
+FrameCounts counts_of(const compare::CompareResult& r) {
+    return {r.identical, r.pass, r.diff_pixels, r.aa_pixels, r.diff_ratio, r.ssim, r.failures};
+}
+
+/// Two animations compared frame by frame, as report_animations prints them.
+struct AnimationComparison {
+    const char* kind = "gif";  ///< the JSON's "animation": gif, frames or video
+    const char* text = "GIF";  ///< how the text line names it
+    int expected_width = 0, expected_height = 0, width = 0, height = 0;
+    std::size_t frames_expected = 0, frames_actual = 0;
+    std::vector<FrameCounts> frames;                  ///< the compared pairs
+    std::vector<int> delays_expected, delays_actual;  ///< per compared frame; empty for videos
+    std::size_t worst = 0;                            ///< the most differing pixels, the first
+};
+
+/// The verdict (the frame counts, the delays where there are any, every frame's tolerance),
+/// printed as JSON or text as `o` asks; returns the exit code.
+int report_animations(const CompareCli& o, const AnimationComparison& c) {
+    const std::size_t n = c.frames.size();
+    const bool delays = !c.delays_expected.empty();
+    std::vector<std::string> failures;
+    if (c.frames_expected != c.frames_actual) {
+        failures.push_back(std::to_string(c.frames_actual) + " frames, expected " +
+                           std::to_string(c.frames_expected));
     }
+    bool pass = c.frames_expected == c.frames_actual;
     for (std::size_t k = 0; k < n; ++k) {
-        if (e.delays[k] != a.delays[k]) {
+        if (delays && c.delays_expected[k] != c.delays_actual[k]) {
+            pass = false;
             failures.push_back("frame " + std::to_string(k + 1) + ": delay " +
-                               std::to_string(a.delays[k]) + " cs, expected " +
-                               std::to_string(e.delays[k]));
+                               std::to_string(c.delays_actual[k]) + " cs, expected " +
+                               std::to_string(c.delays_expected[k]));
         }
-        for (const std::string& f : results[k].failures) {
+        pass &= c.frames[k].pass;
+        for (const std::string& f : c.frames[k].failures)
             failures.push_back("frame " + std::to_string(k + 1) + ": " + f);
-        }
     }
+    const int code = pass ? exit_code::ok : exit_code::differs;
     if (o.json) {
         nlohmann::ordered_json frames = nlohmann::ordered_json::array();
         for (std::size_t k = 0; k < n; ++k) {
-            const compare::CompareResult& r = results[k];
-            frames.push_back({{"frame", k + 1},
-                              {"delay_expected", e.delays[k]},
-                              {"delay_actual", a.delays[k]},
-                              {"identical", r.identical},
-                              {"diff_pixels", r.diff_pixels},
-                              {"aa_pixels", r.aa_pixels},
-                              {"diff_ratio", json_number(r.diff_ratio)},
-                              {"ssim", json_number(r.ssim)},
-                              {"pass", r.pass}});
+            const FrameCounts& r = c.frames[k];
+            nlohmann::ordered_json f = {{"frame", k + 1}};
+            if (delays) {
+                f["delay_expected"] = c.delays_expected[k];
+                f["delay_actual"] = c.delays_actual[k];
+            }
+            f["identical"] = r.identical;
+            f["diff_pixels"] = r.diff_pixels;
+            f["aa_pixels"] = r.aa_pixels;
+            f["diff_ratio"] = json_number(r.diff_ratio);
+            f["ssim"] = json_number(r.ssim);
+            f["pass"] = r.pass;
+            frames.push_back(std::move(f));
         }
         const nlohmann::ordered_json j = {
             {"expected", o.expected},
             {"actual", o.actual},
-            {"animation", folders ? "frames" : "gif"},
-            {"expected_size", json_size(e.width, e.height)},
-            {"actual_size", json_size(a.width, a.height)},
-            {"frames_expected", e.frames.size()},
-            {"frames_actual", a.frames.size()},
+            {"animation", c.kind},
+            {"expected_size", json_size(c.expected_width, c.expected_height)},
+            {"actual_size", json_size(c.width, c.height)},
+            {"frames_expected", c.frames_expected},
+            {"frames_actual", c.frames_actual},
             {"frames_compared", n},
             {"frames", frames},
-            {"worst_frame", worst + 1},
-            {"worst_diff_pixels", results[worst].diff_pixels},
+            {"worst_frame", c.worst + 1},
+            {"worst_diff_pixels", n > 0 ? c.frames[c.worst].diff_pixels : 0},
             {"diff_image",
              o.diff.empty() ? nlohmann::ordered_json(nullptr) : nlohmann::ordered_json(o.diff)},
             {"failures", failures},
@@ -352,21 +365,55 @@ int run_compare_gifs(const CompareCli& o, Validated& v, bool folders) {
         return code;
     }
     std::ostringstream t;
-    t << (pass ? "match" : "DIFFERS") << ": " << o.expected << " vs " << o.actual << " ("
-      << (folders ? "PNG frames, " : "GIF, ") << a.width << "x" << a.height << ", "
-      << a.frames.size() << " frames, expected " << e.frames.size() << ")\n";
+    t << (pass ? "match" : "DIFFERS") << ": " << o.expected << " vs " << o.actual << " (" << c.text
+      << ", " << c.width << "x" << c.height << ", " << c.frames_actual << " frames, expected "
+      << c.frames_expected << ")\n";
     for (const std::string& f : failures) t << "  fails: " << f << "\n";
     for (std::size_t k = 0; k < n; ++k) {
-        const compare::CompareResult& r = results[k];
+        const FrameCounts& r = c.frames[k];
         t << "  frame " << k + 1 << ": " << r.diff_pixels << " differing pixels, " << r.aa_pixels
-          << " anti-aliased, delay " << a.delays[k] << " cs (expected " << e.delays[k] << ")"
-          << (r.identical ? ", identical" : "") << "\n";
+          << " anti-aliased";
+        if (delays) {
+            t << ", delay " << c.delays_actual[k] << " cs (expected " << c.delays_expected[k]
+              << ")";
+        } else {
+            t << ", SSIM " << r.ssim;
+        }
+        t << (r.identical ? ", identical" : "") << "\n";
     }
-    t << "  worst frame " << worst + 1 << ": " << results[worst].diff_pixels
-      << " differing pixels\n";
-    if (!o.diff.empty()) t << "  diff image " << o.diff << " (frame " << worst + 1 << ")\n";
+    if (n > 0) {
+        t << "  worst frame " << c.worst + 1 << ": " << c.frames[c.worst].diff_pixels
+          << " differing pixels\n";
+    }
+    if (!o.diff.empty()) t << "  diff image " << o.diff << " (frame " << c.worst + 1 << ")\n";
     std::cout << t.str() << std::flush;
     return code;
+}
+
+int run_compare_gifs(const CompareCli& o, Validated& v, bool folders) {
+    const io::GifAnimation e = folders ? read_frames_folder(o.expected) : io::read_gif(o.expected);
+    const io::GifAnimation a = folders ? read_frames_folder(o.actual) : io::read_gif(o.actual);
+    if (!o.mask.empty()) v.compare.mask = io::read_png(o.mask);
+    AnimationComparison c;
+    c.kind = folders ? "frames" : "gif";
+    c.text = folders ? "PNG frames" : "GIF";
+    c.expected_width = e.width, c.expected_height = e.height, c.width = a.width,
+    c.height = a.height;
+    c.frames_expected = e.frames.size(), c.frames_actual = a.frames.size();
+    const std::size_t n = std::min(e.frames.size(), a.frames.size());
+    std::optional<compare::CompareResult> worst;
+    for (std::size_t k = 0; k < n; ++k) {
+        compare::CompareResult r = compare::compare_images(e.frames[k], a.frames[k], v.compare);
+        c.frames.push_back(counts_of(r));
+        c.delays_expected.push_back(e.delays[k]);
+        c.delays_actual.push_back(a.delays[k]);
+        if (!worst || r.diff_pixels > worst->diff_pixels) c.worst = k, worst = std::move(r);
+    }
+    if (!o.diff.empty() && worst) {
+        io::write_png(o.diff, compare::make_diff_image(worst->expected, worst->actual,
+                                                       worst->classes, v.diff));
+    }
+    return report_animations(o, c);
 }
 
 /// `compare A.mp4 B.mp4`: two videos decoded by ffmpeg side by side, one frame of each in
@@ -375,25 +422,19 @@ int run_compare_gifs(const CompareCli& o, Validated& v, bool folders) {
 int run_compare_videos(const CompareCli& o, Validated& v) {
     io::VideoReader expected(o.expected), actual(o.actual);
     if (!o.mask.empty()) v.compare.mask = io::read_png(o.mask);
-    struct FrameCounts {
-        bool identical = false, pass = false;
-        long long diff_pixels = 0, aa_pixels = 0;
-        double diff_ratio = 0, ssim = 1;
-        std::vector<std::string> failures;
-    };
-    std::vector<FrameCounts> frames;
+    AnimationComparison c;
+    c.kind = "video";
+    c.text = "video";
     std::optional<compare::CompareResult> worst;
-    std::size_t worst_frame = 0;
     io::Image e, a;
     bool more_e = expected.next(e), more_a = actual.next(a);
-    const int width = more_a ? a.width() : 0, height = more_a ? a.height() : 0;
-    const int expected_width = more_e ? e.width() : 0, expected_height = more_e ? e.height() : 0;
+    c.width = more_a ? a.width() : 0, c.height = more_a ? a.height() : 0;
+    c.expected_width = more_e ? e.width() : 0, c.expected_height = more_e ? e.height() : 0;
     while (more_e && more_a) {
         compare::CompareResult r = compare::compare_images(e, a, v.compare);
-        frames.push_back(
-            {r.identical, r.pass, r.diff_pixels, r.aa_pixels, r.diff_ratio, r.ssim, r.failures});
+        c.frames.push_back(counts_of(r));
         if (!worst || r.diff_pixels > worst->diff_pixels) {
-            worst_frame = frames.size() - 1;
+            c.worst = c.frames.size() - 1;
             worst = std::move(r);
         }
         more_e = expected.next(e);
@@ -402,77 +443,13 @@ int run_compare_videos(const CompareCli& o, Validated& v) {
     // the longer one's remaining frames are counted, not compared
     while (more_e) more_e = expected.next(e);
     while (more_a) more_a = actual.next(a);
-    const std::size_t n = frames.size();
-    const std::size_t count_e = std::size_t(expected.frames()),
-                      count_a = std::size_t(actual.frames());
-    std::vector<std::string> failures;
-    if (count_e != count_a) {
-        failures.push_back(std::to_string(count_a) + " frames, expected " +
-                           std::to_string(count_e));
-    }
-    bool frames_pass = true;
-    for (std::size_t k = 0; k < n; ++k) {
-        frames_pass &= frames[k].pass;
-        for (const std::string& f : frames[k].failures) {
-            failures.push_back("frame " + std::to_string(k + 1) + ": " + f);
-        }
-    }
-    const bool pass = frames_pass && count_e == count_a;
-    const int code = pass ? exit_code::ok : exit_code::differs;
-    if (!o.diff.empty()) {
+    c.frames_expected = std::size_t(expected.frames()),
+    c.frames_actual = std::size_t(actual.frames());
+    if (!o.diff.empty() && worst) {
         io::write_png(o.diff, compare::make_diff_image(worst->expected, worst->actual,
                                                        worst->classes, v.diff));
     }
-    if (o.json) {
-        nlohmann::ordered_json list = nlohmann::ordered_json::array();
-        for (std::size_t k = 0; k < n; ++k) {
-            const FrameCounts& r = frames[k];
-            list.push_back({{"frame", k + 1},
-                            {"identical", r.identical},
-                            {"diff_pixels", r.diff_pixels},
-                            {"aa_pixels", r.aa_pixels},
-                            {"diff_ratio", json_number(r.diff_ratio)},
-                            {"ssim", json_number(r.ssim)},
-                            {"pass", r.pass}});
-        }
-        const nlohmann::ordered_json j = {
-            {"expected", o.expected},
-            {"actual", o.actual},
-            {"animation", "video"},
-            {"expected_size", json_size(expected_width, expected_height)},
-            {"actual_size", json_size(width, height)},
-            {"frames_expected", count_e},
-            {"frames_actual", count_a},
-            {"frames_compared", n},
-            {"frames", list},
-            {"worst_frame", worst_frame + 1},
-            {"worst_diff_pixels", frames[worst_frame].diff_pixels},
-            {"diff_image",
-             o.diff.empty() ? nlohmann::ordered_json(nullptr) : nlohmann::ordered_json(o.diff)},
-            {"failures", failures},
-            {"pass", pass},
-            {"verdict", pass ? "match" : "differs"},
-            {"exit_code", code},
-        };
-        std::cout << j.dump(-1, ' ', false, nlohmann::ordered_json::error_handler_t::replace)
-                  << "\n"
-                  << std::flush;
-        return code;
-    }
-    std::ostringstream t;
-    t << (pass ? "match" : "DIFFERS") << ": " << o.expected << " vs " << o.actual << " (video, "
-      << width << "x" << height << ", " << count_a << " frames, expected " << count_e << ")\n";
-    for (const std::string& f : failures) t << "  fails: " << f << "\n";
-    for (std::size_t k = 0; k < n; ++k) {
-        const FrameCounts& r = frames[k];
-        t << "  frame " << k + 1 << ": " << r.diff_pixels << " differing pixels, " << r.aa_pixels
-          << " anti-aliased, SSIM " << r.ssim << (r.identical ? ", identical" : "") << "\n";
-    }
-    t << "  worst frame " << worst_frame + 1 << ": " << frames[worst_frame].diff_pixels
-      << " differing pixels\n";
-    if (!o.diff.empty()) t << "  diff image " << o.diff << " (frame " << worst_frame + 1 << ")\n";
-    std::cout << t.str() << std::flush;
-    return code;
+    return report_animations(o, c);
 }
 
 int run_compare(const CompareCli& o) {

@@ -53,6 +53,16 @@ Metrics metrics_of(const compare::CompareResult& r) {
     return m;
 }
 
+/// Fails a case that has no image to compare: `prefix` ("no image", "no frames") and the
+/// error's first line as its summary, the whole error in its details.
+void no_image(CaseResult& res, const std::string& prefix, const std::exception& e) {
+    res.status = Status::failed;
+    res.failure = Failure::no_image;
+    const std::string what = e.what();
+    res.summary = prefix + ": " + what.substr(0, what.find('\n'));
+    res.details.push_back(what);
+}
+
 std::string seconds_text(double s) {
     std::ostringstream t;
     t.precision(s < 10 ? 2 : 3);
@@ -340,11 +350,7 @@ RunSummary run_golden(const Manifest& m, const RunParams& params, const ImageMak
         } catch (const Interrupted&) {
             throw;
         } catch (const std::exception& e) {
-            res.status = Status::failed;
-            res.failure = Failure::no_image;
-            const std::string what = e.what();
-            res.summary = "no frames: " + what.substr(0, what.find('\n'));
-            res.details.push_back(what);
+            no_image(res, "no frames", e);
             return res;
         }
         check_stop("the report was not written");
@@ -522,11 +528,7 @@ RunSummary run_golden(const Manifest& m, const RunParams& params, const ImageMak
             } catch (const Interrupted&) {
                 throw;
             } catch (const std::exception& e) {
-                res.status = Status::failed;
-                res.failure = Failure::no_image;
-                const std::string what = e.what();
-                res.summary = "no image: " + what.substr(0, what.find('\n'));
-                res.details.push_back(what);
+                no_image(res, "no image", e);
             }
             check_stop("the report was not written");
             locate(c, res);

@@ -18,6 +18,7 @@
 #include <string>
 #include <vector>
 
+#include "../plot/wcag.h"
 #include "figure/runs.h"
 #include "figure/scene_figure.h"
 #include "figure_fixture.h"
@@ -27,27 +28,8 @@
 namespace phasespace {
 namespace {
 
-/// One 8-bit sRGB channel as the PNG stores it, linearised (WCAG 2).
-double channel(float c) {
-    const double s = std::round(std::clamp(static_cast<double>(c), 0.0, 1.0) * 255.0) / 255.0;
-    return s <= 0.04045 ? s / 12.92 : std::pow((s + 0.055) / 1.055, 2.4);
-}
-
-double luminance(plot::Color c) {
-    return 0.2126 * channel(c.r) + 0.7152 * channel(c.g) + 0.0722 * channel(c.b);
-}
-
-double contrast(plot::Color a, plot::Color b) {
-    const double la = luminance(a), lb = luminance(b);
-    return (std::max(la, lb) + 0.05) / (std::min(la, lb) + 0.05);
-}
-
-/// `top` (straight alpha) over the opaque `under`, as GL's blending of sRGB bytes does.
-plot::Color over(plot::Color top, plot::Color under) {
-    const float a = top.a;
-    return {top.r * a + under.r * (1 - a), top.g * a + under.g * (1 - a),
-            top.b * a + under.b * (1 - a), 1};
-}
+using test::contrast;
+using test::over;
 
 /// What each theme is seen on, stated here: white for the light themes; the dark theme's own
 /// background; black and the lightest dark slide (#303030) for transparent-dark.

@@ -1,5 +1,5 @@
 // Every theme's palette, text and frame against what it is seen on, by the WCAG 2 contrast
-// ratio implemented here from its definition (WCAG 2.x, "relative luminance" and "contrast
+// ratio implemented in wcag.h from its definition (WCAG 2.x, "relative luminance" and "contrast
 // ratio"), not from plot's code.
 #include <gtest/gtest.h>
 
@@ -10,34 +10,14 @@
 
 #include "core/error.h"
 #include "plot/theme.h"
+#include "wcag.h"
 
 namespace phasespace {
 namespace {
 
-/// One 8-bit sRGB channel, as the theme's float stores it: the byte it is written as.
-double channel(float c) {
-    const double s = std::round(std::clamp(static_cast<double>(c), 0.0, 1.0) * 255.0) / 255.0;
-    // WCAG 2: R_sRGB <= 0.04045 ? R_sRGB / 12.92 : ((R_sRGB + 0.055) / 1.055) ^ 2.4
-    return s <= 0.04045 ? s / 12.92 : std::pow((s + 0.055) / 1.055, 2.4);
-}
-
-/// WCAG 2 relative luminance: L = 0.2126 R + 0.7152 G + 0.0722 B of the linearised channels.
-double luminance(plot::Color c) {
-    return 0.2126 * channel(c.r) + 0.7152 * channel(c.g) + 0.0722 * channel(c.b);
-}
-
-/// WCAG 2 contrast ratio (L1 + 0.05) / (L2 + 0.05), L1 the lighter.
-double contrast(plot::Color a, plot::Color b) {
-    const double la = luminance(a), lb = luminance(b);
-    return (std::max(la, lb) + 0.05) / (std::min(la, lb) + 0.05);
-}
-
-/// `top` (straight alpha) over the opaque `under`.
-plot::Color over(plot::Color top, plot::Color under) {
-    const float a = top.a;
-    return {top.r * a + under.r * (1 - a), top.g * a + under.g * (1 - a),
-            top.b * a + under.b * (1 - a), 1};
-}
+using test::contrast;
+using test::luminance;
+using test::over;
 
 /// What a theme's lines and text can be drawn on: the figure background, the panel, a legend or
 /// note box, each over the slide the theme is meant for (opaque themes: their background).
