@@ -129,6 +129,9 @@ VideoEncoder::VideoEncoder(std::filesystem::path destination, int width, int hei
     if (::pipe2(fds, O_CLOEXEC) != 0) {
         throw Error(destination_.string() + ": cannot start ffmpeg (" + std::strerror(errno) + ")");
     }
+    // a frame is megabytes: a 1 MiB pipe (Linux's default cap for unprivileged processes)
+    // takes it in 8 writes instead of 128 of the default 64 KiB, each a switch to ffmpeg and back
+    (void)::fcntl(fds[1], F_SETPIPE_SZ, 1 << 20);  // a refusal only keeps the default
     // a dying ffmpeg must give EPIPE on write, not kill us
     std::signal(SIGPIPE, SIG_IGN);
     try {
