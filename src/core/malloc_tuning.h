@@ -37,7 +37,10 @@ inline void tune_malloc() noexcept {
         constexpr std::uintptr_t huge = 2 << 20;
         const auto lo = (reinterpret_cast<std::uintptr_t>(probe) + huge - 1) & ~(huge - 1);
         const auto hi = reinterpret_cast<std::uintptr_t>(sbrk(0)) & ~(huge - 1);
-        if (hi > lo) madvise(reinterpret_cast<void*>(lo), hi - lo, MADV_HUGEPAGE);
+        // only where the probe came from the heap just grown by brk (not an allocator of its
+        // own, as under AddressSanitizer, whose blocks lie elsewhere)
+        if (hi > lo && hi - lo <= (std::uintptr_t{512} << 20))
+            madvise(reinterpret_cast<void*>(lo), hi - lo, MADV_HUGEPAGE);
         std::free(probe);
     }
     mallopt(M_TOP_PAD, 64 << 20);
