@@ -528,6 +528,18 @@ plot::Panel phase_panel(const PanelInstance& in, const std::vector<sim::BatchRun
     }
     if (has(spec, Overlay::energy_sketch)) add_energy_sketch(p, start, theme);
     add_portrait_underlays(p, spec, start, theme, field_t);
+    // a still of a force that depends on t shows its field at one time: say which
+    const bool field_drawn = has(spec, Overlay::flow_field) || has(spec, Overlay::streamlines) ||
+                             has(spec, Overlay::nullclines);
+    if (field_drawn && animation == nullptr && start.force && start.force->depends_on_t()) {
+        plot::Note at_t0;
+        at_t0.text = "field at t = 0 (the force depends on t)";
+        at_t0.at = {0.97, 0.97};
+        at_t0.halign = text::HAlign::right;
+        at_t0.valign = text::VAlign::bottom;
+        at_t0.color = theme.muted;
+        p.notes.push_back(std::move(at_t0));
+    }
     PhaseContext ctx{.in = in,
                      .theme = theme,
                      .animation = animation,

@@ -1,6 +1,7 @@
 // The nonlinear lecture figures and their phase-portrait overlays, built from the scenes in
 // assets/scenes/: what each figure claims is checked on its runs and its plot items.
 
+#include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -169,6 +170,40 @@ equal_aspect = false
         EXPECT_GE(d.x * r.x + d.y * r.y, 0);
     }
     EXPECT_EQ(field, 169u);  // 13 x 13
+}
+
+TEST(PortraitFigures, AStillOfADrivenForceSaysItsFieldIsAtTimeZero) {
+    // the same driven spring as a still: its field is drawn at t = 0, and a note says so; the
+    // undriven spring's field (which does not move) has no such note
+    const auto notes_of = [](const char* drive) {
+        const std::string text = std::string(R"(
+[figure]
+width = 320
+height = 240
+[model]
+k = 1
+)") + drive + R"(
+[initial]
+q0 = 0.5
+[sim]
+schemes = ["rk4"]
+dt = 0.01
+duration = 1
+[[panel]]
+overlays = ["flow-field"]
+x_limits = [-3, 3]
+y_limits = [-3, 3]
+)";
+        const scene::Scene s = scene::parse_scene(text, "still.toml");
+        const figure::SceneFigure f = figure::build_scene_figure(s, figure::simulate_scene(s));
+        std::vector<std::string> out;
+        for (const plot::Note& n : f.figure.panels.at(0).notes) out.push_back(n.text);
+        return out;
+    };
+    EXPECT_THAT(notes_of("drive = { F0 = 2, Omega = 1 }"),
+                ::testing::Contains("field at t = 0 (the force depends on t)"));
+    EXPECT_THAT(notes_of(""),
+                ::testing::Not(::testing::Contains(::testing::HasSubstr("field at"))));
 }
 
 TEST(PortraitFigures, AnimatedFieldOfADrivenForceIsTheFramesNotTheStarts) {
