@@ -84,8 +84,16 @@ class CaseImages {
           budget_sets_(std::move(budget_sets)),
           commands_(manifest_dir, overrides.shader_dir) {}
 
-    std::vector<std::byte> operator()(const golden::Case& c) {
-        return c.kind == golden::CaseKind::scene ? scene_image(c) : commands_.image(c, g_stop);
+    golden::MadeImage operator()(const golden::Case& c) {
+        golden::MadeImage made;
+        if (c.kind == golden::CaseKind::scene) {
+            made.bytes = scene_image(c);
+        } else {
+            io::Image pixels;
+            made.bytes = commands_.image(c, g_stop, &pixels);
+            if (pixels.width() > 0) made.pixels = std::move(pixels);  // a PNG the command wrote
+        }
+        return made;
     }
 
     /// A frames case's frames: a scene's animation rendered in-process (only the selected

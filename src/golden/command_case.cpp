@@ -139,7 +139,8 @@ std::string CommandCases::run_command(const Case& c, const fs::path& out,
     return stderr_tail;
 }
 
-std::vector<std::byte> CommandCases::image(const Case& c, const core::StopToken& stop) {
+std::vector<std::byte> CommandCases::image(const Case& c, const core::StopToken& stop,
+                                           io::Image* pixels) {
     // {out} ends in the extension of what the command is to write, for tools that go by it: an
     // animation case's GIF, or the case's output (png, pdf, svg)
     const fs::path out = scratch(
@@ -165,7 +166,8 @@ std::vector<std::byte> CommandCases::image(const Case& c, const core::StopToken&
         } else {
             bytes = io::read_png_bytes(out, "{out}");
             fs::remove(out, ec);
-            (void)io::decode_png(bytes, "{out}");
+            io::Image decoded = io::decode_png(bytes, "{out}");
+            if (pixels != nullptr) *pixels = std::move(decoded);
         }
     } catch (const Error& e) {
         fs::remove(out, ec);

@@ -30,7 +30,9 @@ class CommandCases {
     /// checked to decode; a PDF or SVG (`output`) rasterised into a PNG. Throws Error saying what
     /// went wrong (exit status, signal, timeout, no file, not an image) with the command's last 8
     /// lines of output; core::Interrupted when `stop` asks to stop (the command is then ended).
-    std::vector<std::byte> image(const Case& c, const core::StopToken& stop);
+    /// `pixels` (when given) gets a PNG's decoded pixels, decoded to check them anyway.
+    std::vector<std::byte> image(const Case& c, const core::StopToken& stop,
+                                 io::Image* pixels = nullptr);
 
     /// A frames case's command run with {out} a GIF, an MP4 or an empty folder (the case's
     /// `output`), then its frames given to `sink` one by one (a video's through ffmpeg, one in

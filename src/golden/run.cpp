@@ -517,10 +517,13 @@ RunSummary run_golden(const Manifest& m, const RunParams& params, const ImageMak
                                       "the GIF at {out})"
                                     : "a GIF baseline is stored as an image (store = \"image\")");
                 }
-                actual_png = make(c);
+                MadeImage made = make(c);
+                actual_png = std::move(made.bytes);
                 if (c.animation()) {
                     animation = io::decode_gif(actual_png, c.name + "'s GIF");
                     actual = animation.frames.front();
+                } else if (made.pixels) {
+                    actual = std::move(*made.pixels);
                 } else {
                     actual = io::decode_png(actual_png, c.name + "'s image");
                 }

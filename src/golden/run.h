@@ -140,9 +140,17 @@ struct RunParams {
     FrameMaker make_frames;
 };
 
-/// Makes a case's image: the PNG file bytes. Throws Error with a user-facing message when it
-/// cannot (the case fails with it) or Interrupted (the run stops).
-using ImageMaker = std::function<std::vector<std::byte>(const Case&)>;
+/// A case's image: the PNG (or an animation case's GIF) file bytes, and their pixels when the
+/// maker decoded them already (a command's PNG is decoded to check it), so that the run does
+/// not decode them again.
+struct MadeImage {
+    std::vector<std::byte> bytes;
+    std::optional<io::Image> pixels;  ///< decode_png(bytes), when the maker has it
+};
+
+/// Makes a case's image. Throws Error with a user-facing message when it cannot (the case fails
+/// with it) or Interrupted (the run stops).
+using ImageMaker = std::function<MadeImage(const Case&)>;
 
 struct RunSummary {
     std::vector<CaseResult> results;

@@ -53,8 +53,11 @@ class ReviewTest : public ::testing::Test {
         const golden::RunSummary s = golden::run_golden(
             manifest_, params,
             [](const golden::Case& c) {
-                return io::encode_png(io::Image(
-                    6, 4, c.name == "a" ? io::Rgba8{0, 0, 255, 255} : io::Rgba8{0, 255, 0, 255}));
+                return golden::MadeImage{
+                    io::encode_png(io::Image(
+                        6, 4,
+                        c.name == "a" ? io::Rgba8{0, 0, 255, 255} : io::Rgba8{0, 255, 0, 255})),
+                    std::nullopt};
             },
             console);
         ASSERT_EQ(s.failed, 1) << console.str();
