@@ -106,12 +106,11 @@ bool compare_with_baseline(const Case& c, const std::vector<std::byte>& baseline
         params.mask.reset();
         r = compare::compare_images(std::move(expected), actual, params);
     }
-    res.metrics = metrics_of(r);
     for (const std::string& n : r.notes) res.details.push_back("note: " + n);
     const bool pass = r.pass && !size_mismatch;
+    if (!pass) compare::add_similarity(r, params);  // the report of a failure shows them
+    res.metrics = metrics_of(r);
     if (!pass) {
-        compare::add_similarity(r, params);
-        res.metrics = metrics_of(r);
         res.diff_png =
             io::encode_png(compare::make_diff_image(r.expected, r.actual, r.classes, {}));
     }
@@ -345,6 +344,7 @@ RunSummary run_golden(const Manifest& m, const RunParams& params, const ImageMak
         try {
             if (!params.make_frames) throw Error("no frame maker: frames cases need one");
             compare::CompareParams cp = compare_params(c.tolerance);
+            cp.similarity = false;  // a keyframe's verdict needs SSIM only under min_ssim
             if (!c.tolerance.mask.empty()) cp.mask = io::read_png(c.tolerance.mask);
             check = check_frames(c, stored, res.baseline.parent_path(), cp, params.make_frames);
         } catch (const Interrupted&) {

@@ -158,21 +158,27 @@ Theme base_theme(std::string_view name) {
                        "transparent, an alias of transparent-light)");
 }
 
+/// Theme kThemes[I], made readable on its first use only (a few thousand colour-map samples:
+/// a process that draws one theme pays for that one).
+template <std::size_t I>
+const Theme& readable_theme() {
+    static const Theme t = [] {
+        Theme out = base_theme(kThemes[I]);
+        make_readable(out);
+        return out;
+    }();
+    return t;
+}
+
 }  // namespace
 
 Theme make_theme(std::string_view name) {
-    // the readable parts are computed once per theme (a few thousand colour-map samples)
-    static const std::array<Theme, kThemes.size()> made = [] {
-        std::array<Theme, kThemes.size()> out;
-        for (std::size_t i = 0; i < kThemes.size(); ++i) {
-            out[i] = base_theme(kThemes[i]);
-            make_readable(out[i]);
-        }
-        return out;
-    }();
+    static_assert(kThemes.size() == 4);
+    constexpr const Theme& (*kMade[])() = {readable_theme<0>, readable_theme<1>, readable_theme<2>,
+                                           readable_theme<3>};
     const std::string_view key = name == "transparent" ? "transparent-light" : name;
     for (std::size_t i = 0; i < kThemes.size(); ++i)
-        if (kThemes[i] == key) return made[i];
+        if (kThemes[i] == key) return kMade[i]();
     return base_theme(name);  // throws InvalidInput for an unknown name
 }
 

@@ -13,6 +13,7 @@
 #include <string>
 #include <vector>
 
+#include "../plot/wcag.h"
 #include "core/error.h"
 #include "figure/render.h"
 #include "figure/runs.h"
@@ -632,14 +633,6 @@ TEST_F(PartBFigures, ModifiedEnergyIsDashedOverRk4sLineAtOne) {
     EXPECT_LT(dash_columns, columns) << "no gaps: RK4 is hidden";
 }
 
-/// WCAG 2 relative luminance of an opaque colour (sRGB channels linearised).
-double wcag_luminance(plot::Color c) {
-    auto ch = [](double v) {
-        return v <= 0.04045 ? v / 12.92 : std::pow((v + 0.055) / 1.055, 2.4);
-    };
-    return 0.2126 * ch(c.r) + 0.7152 * ch(c.g) + 0.0722 * ch(c.b);
-}
-
 /// Pixel (x, y) of a transparent render composited over the opaque `slide`.
 plot::Color over_slide(const io::Image& img, int x, int y, plot::Color slide) {
     const io::Rgba8 p = img.get(x, y);
@@ -685,7 +678,7 @@ TEST_F(PartBFigures, NotesOnTheTransparentThemesReadOnTheirSlides) {
                     for (int y = y0; y <= y1; ++y)
                         for (int x = x0; x <= x1; ++x) {
                             px.push_back(over_slide(r.image, x, y, slide.colour));
-                            lum.push_back(wcag_luminance(px.back()));
+                            lum.push_back(test::luminance(px.back()));
                         }
                     ASSERT_FALSE(px.empty());
                     std::vector<double> sorted = lum;
@@ -695,7 +688,7 @@ TEST_F(PartBFigures, NotesOnTheTransparentThemesReadOnTheirSlides) {
                     // the ink: the pixel farthest in luminance from the ground
                     double best = 1;
                     for (const plot::Color& c : px) {
-                        const double l = wcag_luminance(c);
+                        const double l = test::luminance(c);
                         best = std::max(
                             best, (std::max(l, ground) + 0.05) / (std::min(l, ground) + 0.05));
                     }
