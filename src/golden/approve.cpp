@@ -64,11 +64,13 @@ Fingerprint fingerprint_of(const nlohmann::json& j) {
     return f;
 }
 
-/// True when `file` exists and was modified after `report` was written.
+/// True when `file` exists and was modified after `report` was written, or in the same tick
+/// of the file system's clock (which advances in steps of milliseconds: a baseline approved
+/// right after its run has the report's time, and a second approval must still be refused).
 bool newer_than(const fs::path& file, fs::file_time_type report) {
     std::error_code ec;
     const fs::file_time_type t = fs::last_write_time(file, ec);
-    return !ec && t > report;
+    return !ec && t >= report;
 }
 
 }  // namespace

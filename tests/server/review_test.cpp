@@ -2,7 +2,9 @@
 // the token, approve writing the kept actual image as the baseline, and the request checks
 // (token, Host, Origin) refusing what `phasespace serve` refuses.
 #include <gtest/gtest.h>
+
 #include <httplib.h>
+#include <chrono>
 
 #include <filesystem>
 #include <fstream>
@@ -46,6 +48,11 @@ class ReviewTest : public ::testing::Test {
                                                  "[[case]]\nname = \"b\"\nscene = \"b.toml\"\n";
         io::write_png(dir_ / "a.png", io::Image(6, 4, {255, 0, 0, 255}));
         io::write_png(dir_ / "b.png", io::Image(6, 4, {0, 255, 0, 255}));
+        // baselines are older than the run that compares them (the file system's clock moves in
+        // ticks of milliseconds: one written in the run's tick counts as newer than its report)
+        for (const char* png : {"a.png", "b.png"})
+            fs::last_write_time(dir_ / png,
+                                fs::last_write_time(dir_ / png) - std::chrono::seconds(2));
         manifest_ = golden::load_manifest(dir_ / "manifest.toml");
         golden::RunParams params;
         params.report_dir = dir_ / "report";
