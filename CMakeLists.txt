@@ -33,6 +33,11 @@ if(PHASESPACE_SANITIZE)
   target_compile_options(phasespace_options INTERFACE -fsanitize=address,undefined
                          -fno-sanitize-recover=undefined -fno-omit-frame-pointer)
   target_link_options(phasespace_options INTERFACE -fsanitize=address,undefined)
+  # Executables are not position independent here: the sanitizers' per-check data points at
+  # file names, 1.3 million relocations the loader would apply at every start of every test
+  # process (0.1 s each); a fixed address resolves them at link time.
+  target_link_options(phasespace_options INTERFACE
+                      $<$<STREQUAL:$<TARGET_PROPERTY:TYPE>,EXECUTABLE>:-no-pie>)
 endif()
 if(PHASESPACE_FUZZ)
   # Coverage for libFuzzer in every phasespace library; the fuzz executables link the fuzzer.

@@ -7,6 +7,7 @@ add_library(phasespace_animation STATIC
   pipeline.cpp
   sinks.cpp
   video.cpp
+  yuv.cpp
 )
 phasespace_include_root(phasespace_animation animation)
 target_link_libraries(phasespace_animation PUBLIC phasespace_figure phasespace_io)

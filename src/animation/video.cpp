@@ -15,6 +15,7 @@
 #include <sstream>
 #include <vector>
 
+#include "animation/yuv.h"
 #include "core/error.h"
 #include "io/atomic_file.h"
 
@@ -95,33 +96,40 @@ VideoEncoder::VideoEncoder(std::filesystem::path destination, int width, int hei
         temporary_ = target_.parent_path() / (stem + destination_.extension().string());
         log_ = target_.parent_path() / (stem + ".log");
     }
-    std::vector<std::string> args = {ffmpeg.string(),
-                                     "-hide_banner",
-                                     "-nostdin",
-                                     "-loglevel",
-                                     "error",
-                                     "-y",
-                                     "-f",
-                                     "rawvideo",
-                                     "-pix_fmt",
-                                     "rgba",
-                                     "-s",
-                                     std::to_string(width) + "x" + std::to_string(height),
-                                     "-framerate",
-                                     number_text(fps),
-                                     "-i",
-                                     "-"};
+    std::vector<std::string> args = {
+        ffmpeg.string(),
+        "-hide_banner",
+        "-nostdin",
+        "-loglevel",
+        "error",
+        "-y",
+        "-f",
+        "rawvideo",
+        "-pix_fmt",
+        "yuv420p",
+        "-s",
+        std::to_string(width + width % 2) + "x" + std::to_string(height + height % 2),
+        "-framerate",
+        number_text(fps),
+        "-i",
+        "-"};
+    // The frames come as yuv420p, converted here (rgba_to_yuv420: BT.709, limited range, even
+    // sizes padded black), and are tagged so: a player and ffmpeg's own decoding take them back
+    // to the same RGB. ffmpeg converting RGBA itself (swscale, BT.601 and untagged, which players
+    // read as BT.709 at HD sizes) took 60 % of its time at 1920 x 1080, and the pipe carried 2.7x
+    // the bytes.
+    for (const char* a : {"-colorspace", "bt709", "-color_primaries", "bt709", "-color_trc",
+                          "iec61966-2-1", "-color_range", "tv"})
+        args.emplace_back(a);
     if (codec == VideoCodec::h264) {
         // x264's ultrafast preset: at 1920 x 1080 it encodes 2x faster than the default (medium)
         // and keeps SSIM >= 0.999 against the PNG frames on the lecture scenes (README,
         // Performance); the files are about 2.7x larger (~1 KB a frame of euler-spirals at 1080p)
         for (const char* a :
-             {"-vf", "pad=ceil(iw/2)*2:ceil(ih/2)*2", "-c:v", "libx264", "-preset", "ultrafast",
-              "-pix_fmt", "yuv420p", "-movflags", "+faststart", "-f", "mp4"})
+             {"-c:v", "libx264", "-preset", "ultrafast", "-movflags", "+faststart", "-f", "mp4"})
             args.emplace_back(a);
     } else {
-        for (const char* a : {"-vf", "pad=ceil(iw/2)*2:ceil(ih/2)*2", "-c:v", "libvpx-vp9",
-                              "-pix_fmt", "yuv420p", "-b:v", "0", "-crf", "32", "-f", "webm"})
+        for (const char* a : {"-c:v", "libvpx-vp9", "-b:v", "0", "-crf", "32", "-f", "webm"})
             args.emplace_back(a);
     }
     args.push_back(temporary_.string());
@@ -188,7 +196,8 @@ void VideoEncoder::add_frame(const io::Image& frame) {
     if (frame.width() != width_ || frame.height() != height_) {
         throw Error(destination_.string() + ": a frame of another size");
     }
-    const auto bytes = frame.bytes();
+    rgba_to_yuv420(frame, yuv_);
+    const std::span<const std::uint8_t> bytes = yuv_;
     std::size_t done = 0;
     while (done < bytes.size()) {
         if (stop_.requested()) interrupted();

@@ -1,9 +1,11 @@
 #pragma once
-// Videos through an ffmpeg child process: raw RGBA frames piped to its standard input.
+// Videos through an ffmpeg child process: frames piped to its standard input as raw yuv420p.
 
+#include <cstdint>
 #include <filesystem>
 #include <optional>
 #include <string>
+#include <vector>
 
 #include "core/process.h"
 #include "io/image.h"
@@ -11,8 +13,8 @@
 namespace phasespace::animation {
 
 enum class VideoCodec {
-    h264,  ///< MP4: H.264, yuv420p, even sizes (padded), +faststart
-    vp9,   ///< WebM: VP9, yuv420p
+    h264,  ///< MP4: H.264, yuv420p (BT.709, limited range), even sizes (padded), +faststart
+    vp9,   ///< WebM: VP9, yuv420p (BT.709, limited range), even sizes (padded)
 };
 
 /// The path of `ffmpeg` on PATH; throws Error (exit code 1) naming the Debian package when
@@ -50,6 +52,7 @@ class VideoEncoder {
     int pipe_ = -1;
     core::StopToken stop_;
     std::optional<core::Child> ffmpeg_;
+    std::vector<std::uint8_t> yuv_;  ///< the frame being written, as yuv420p (reused)
 };
 
 }  // namespace phasespace::animation

@@ -4,4 +4,5 @@ phasespace_add_test(phasespace_animation_tests
     gif_test.cpp
     frame_time_test.cpp
     text_layout_test.cpp
+    yuv_test.cpp
   LIBRARIES phasespace_animation GTest::gmock)

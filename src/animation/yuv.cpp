@@ -1,0 +1,80 @@
+#include "animation/yuv.h"
+
+#include <algorithm>
+#include <cstddef>
+
+namespace phasespace::animation {
+namespace {
+
+/// A weight in 16.16 fixed point for values of 0 ... 255 (`scale` of the output range: 219 for
+/// luma, 224 for chroma, over 255).
+constexpr std::int32_t fixed(double weight, double scale) {
+    const double x = weight * scale / 255.0 * 65536.0;
+    return static_cast<std::int32_t>(x < 0 ? x - 0.5 : x + 0.5);
+}
+
+constexpr double kCbScale = 2 * (1 - kLumaBlue), kCrScale = 2 * (1 - kLumaRed);
+constexpr std::int32_t kYr = fixed(kLumaRed, 219), kYg = fixed(kLumaGreen, 219),
+                       kYb = fixed(kLumaBlue, 219);
+constexpr std::int32_t kCbR = fixed(-kLumaRed / kCbScale, 224),
+                       kCbG = fixed(-kLumaGreen / kCbScale, 224), kCbB = fixed(0.5, 224);
+constexpr std::int32_t kCrR = fixed(0.5, 224), kCrG = fixed(-kLumaGreen / kCrScale, 224),
+                       kCrB = fixed(-kLumaBlue / kCrScale, 224);
+
+/// Y of one row of `n` RGBA pixels.
+void luma_row(const std::uint8_t* rgba, std::uint8_t* y, int n) {
+    for (int i = 0; i < n; ++i) {
+        const std::int32_t r = rgba[4 * i], g = rgba[4 * i + 1], b = rgba[4 * i + 2];
+        y[i] =
+            static_cast<std::uint8_t>((kYr * r + kYg * g + kYb * b + (16 << 16) + (1 << 15)) >> 16);
+    }
+}
+
+}  // namespace
+
+void rgba_to_yuv420(const io::Image& frame, std::vector<std::uint8_t>& out) {
+    const int w = frame.width(), h = frame.height();
+    const int cw = (w + 1) / 2, ch = (h + 1) / 2, pw = 2 * cw, ph = 2 * ch;
+    const std::size_t luma = std::size_t(pw) * ph, chroma = std::size_t(cw) * ch;
+    out.resize(luma + 2 * chroma);
+    std::uint8_t* const y_plane = out.data();
+    std::uint8_t* const cb_plane = y_plane + luma;
+    std::uint8_t* const cr_plane = cb_plane + chroma;
+    const std::uint8_t* const pixels = frame.bytes().data();
+    const std::size_t stride = 4 * std::size_t(w);
+    for (int row = 0; row < h; ++row) {
+        std::uint8_t* y = y_plane + std::size_t(row) * pw;
+        luma_row(pixels + row * stride, y, w);
+        if (pw > w) y[w] = 16;  // black
+    }
+    if (ph > h) std::fill_n(y_plane + std::size_t(h) * pw, pw, std::uint8_t{16});
+    // a padded row or column is black: R = G = B = 0 adds nothing to the sums
+    const std::vector<std::uint8_t> black(stride, 0);
+    const int pairs = w / 2;
+    for (int cy = 0; cy < ch; ++cy) {
+        const std::uint8_t* top = pixels + std::size_t(2 * cy) * stride;
+        const std::uint8_t* bottom = 2 * cy + 1 < h ? top + stride : black.data();
+        std::uint8_t* cb = cb_plane + std::size_t(cy) * cw;
+        std::uint8_t* cr = cr_plane + std::size_t(cy) * cw;
+        // sums of four: the weights' 16 fractional bits and two more for the mean
+        const auto put = [&](int cx, std::int32_t r, std::int32_t g, std::int32_t b) {
+            cb[cx] = static_cast<std::uint8_t>(
+                (kCbR * r + kCbG * g + kCbB * b + (128 << 18) + (1 << 17)) >> 18);
+            cr[cx] = static_cast<std::uint8_t>(
+                (kCrR * r + kCrG * g + kCrB * b + (128 << 18) + (1 << 17)) >> 18);
+        };
+        for (int cx = 0; cx < pairs; ++cx) {
+            const std::uint8_t* t = top + 8 * cx;
+            const std::uint8_t* u = bottom + 8 * cx;
+            put(cx, t[0] + t[4] + u[0] + u[4], t[1] + t[5] + u[1] + u[5],
+                t[2] + t[6] + u[2] + u[6]);
+        }
+        if (pairs < cw) {  // an odd width: the last column and its black pad
+            const std::uint8_t* t = top + 8 * pairs;
+            const std::uint8_t* u = bottom + 8 * pairs;
+            put(pairs, t[0] + u[0], t[1] + u[1], t[2] + u[2]);
+        }
+    }
+}
+
+}  // namespace phasespace::animation
