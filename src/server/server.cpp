@@ -29,6 +29,7 @@
 #include "golden/report.h"
 #include "io/atomic_file.h"
 #include "io/png.h"
+#include "plot/theme.h"
 #include "scene/cost.h"
 #include "scene/names.h"
 #include "server/listen.h"
@@ -883,23 +884,23 @@ struct Server::Impl {
         http.Get("/app.css", guarded([this](const auto&, auto& res) {
                      asset(res, "app.css", "text/css; charset=utf-8");
                  }));
-        http.Get(
-            "/api/scenes", guarded([this](const auto&, auto& res) {
-                json names = json::array(), schemes = json::array(), themes = json::array();
-                for (const SceneSource& s : options.scenes) names.push_back(s.name);
-                for (const sim::SchemePtr& s : sim::builtin_schemes())
-                    schemes.push_back(s->info().name);
-                for (const char* t : {"light", "dark", "transparent-light", "transparent-dark"})
-                    themes.push_back(t);
-                reply_json(res, 200,
-                           {{"ok", true},
-                            {"scenes", names},
-                            {"schemes", schemes},
-                            {"themes", themes},
-                            {"forces", {"linear", "duffing", "pendulum", "van-der-pol", "morse"}},
-                            {"ffmpeg", ffmpeg_found()},
-                            {"save", !options.allow_save.empty()}});
-            }));
+        http.Get("/api/scenes", guarded([this](const auto&, auto& res) {
+                     json names = json::array(), schemes = json::array(), themes = json::array();
+                     for (const SceneSource& s : options.scenes) names.push_back(s.name);
+                     for (const sim::SchemePtr& s : sim::builtin_schemes())
+                         schemes.push_back(s->info().name);
+                     for (const std::string_view t : plot::kThemes) themes.push_back(t);
+                     json forces = json::array();
+                     for (const std::string_view f : sim::force_presets()) forces.push_back(f);
+                     reply_json(res, 200,
+                                {{"ok", true},
+                                 {"scenes", names},
+                                 {"schemes", schemes},
+                                 {"themes", themes},
+                                 {"forces", forces},
+                                 {"ffmpeg", ffmpeg_found()},
+                                 {"save", !options.allow_save.empty()}});
+                 }));
         http.Post("/api/clients",
                   guarded([this](const auto& req, auto& res) { new_client(req, res); }));
         http.Post("/api/render", guarded([this](const auto& req, auto& res) { render(req, res); }));

@@ -311,9 +311,18 @@ bool is_force_preset(std::string_view name) {
                        [&](const PresetInfo& p) { return p.name == name; });
 }
 
+std::vector<std::string_view> force_presets() {
+    std::vector<std::string_view> names;
+    for (const PresetInfo& p : presets()) names.push_back(p.name);
+    return names;
+}
+
 std::string force_preset_names() {
     std::string out;
-    for (const PresetInfo& p : presets()) out += (out.empty() ? "" : ", ") + std::string(p.name);
+    for (const std::string_view name : force_presets()) {
+        if (!out.empty()) out += ", ";
+        out += name;
+    }
     return out;
 }
 

@@ -119,4 +119,7 @@ bool is_force_preset(std::string_view name);
 /// The known preset names, for messages.
 std::string force_preset_names();
 
+/// The presets' names in their order, "linear" first.
+std::vector<std::string_view> force_presets();
+
 }  // namespace phasespace::sim
