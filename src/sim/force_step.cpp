@@ -16,6 +16,18 @@ constexpr std::size_t B = kForceBlock;
 /// kernels' tiles (measured: symplectic Euler on duffing 1.7x faster than with 4).
 constexpr std::size_t kLanePacks = 8;
 
+/// Yoshida's triple-jump weights w1, w0 = -2^(1/3) w1, w1 (sim/schemes/yoshida4.cpp's, in
+/// double): the fractions of dt of its three Verlet steps.
+struct YoshidaWeights {
+    double w1, w0;
+};
+/// The weights as every Yoshida step below takes them (one definition, the same bits).
+YoshidaWeights yoshida_weights() {
+    const double cbrt2 = std::cbrt(2.0);
+    const double w1 = 1 / (2 - cbrt2);
+    return {w1, -cbrt2 * w1};
+}
+
 /// Scratch columns of one block.
 struct Scratch {
     explicit Scratch(int stages)
@@ -69,8 +81,7 @@ class Stepper {
             case ForceMethod::Kind::velocity_verlet:
                 return verlet(t, dt, step, q, v);
             case ForceMethod::Kind::yoshida4: {
-                const double cbrt2 = std::cbrt(2.0);
-                const double w1 = 1 / (2 - cbrt2), w0 = -cbrt2 * w1;
+                const auto [w1, w0] = yoshida_weights();
                 if (auto failed = verlet(t, w1 * dt, step, q, v)) return failed;
                 if (auto failed = verlet(t + w1 * dt, w0 * dt, step, q, v)) return failed;
                 return verlet(t + (w1 + w0) * dt, w1 * dt, step, q, v);
@@ -223,8 +234,7 @@ class Stepper {
                     at.push_back(t), at.push_back(t + dt);
                     break;
                 case ForceMethod::Kind::yoshida4: {
-                    const double cbrt2 = std::cbrt(2.0);
-                    const double w1 = 1 / (2 - cbrt2), w0 = -cbrt2 * w1;
+                    const auto [w1, w0] = yoshida_weights();
                     const double t1 = t + w1 * dt, t2 = t + (w1 + w0) * dt;
                     at.push_back(t), at.push_back(t + w1 * dt);
                     at.push_back(t1), at.push_back(t1 + w0 * dt);
@@ -359,8 +369,7 @@ class Stepper {
             }
             case ForceMethod::Kind::yoshida4: {
                 if (p_.v_dependent) return false;
-                const double cbrt2 = std::cbrt(2.0);
-                const double w1 = 1 / (2 - cbrt2), w0 = -cbrt2 * w1;
+                const auto [w1, w0] = yoshida_weights();
                 const double h2s[3] = {w1 * dt, w0 * dt, w1 * dt};
                 lanes<P>(steps, q, v,
                          [&](std::size_t l, std::int64_t k, auto& x, auto& u, double& o) {
@@ -475,8 +484,7 @@ class Stepper {
                 return true;
             case ForceMethod::Kind::yoshida4: {
                 if (p_.v_dependent) return false;
-                const double cbrt2 = std::cbrt(2.0);
-                const double w1 = 1 / (2 - cbrt2), w0 = -cbrt2 * w1;
+                const auto [w1, w0] = yoshida_weights();
                 fused_verlet<P, Drive>(t, w1 * dt, q, v);
                 fused_verlet<P, Drive>(t + w1 * dt, w0 * dt, q, v);
                 fused_verlet<P, Drive>(t + (w1 + w0) * dt, w1 * dt, q, v);
@@ -661,6 +669,7 @@ class Stepper {
                 for (std::size_t l = 0; l < n_; ++l)
                     qs[l] = q[l] + ai * kqj[l], vs[l] = v[l] + ai * kvj[l];
             } else {
+#pragma GCC ivdep
                 for (std::size_t l = 0; l < n_; ++l) {
                     double x = q[l], u = v[l];
 #pragma GCC unroll 4
@@ -673,6 +682,9 @@ class Stepper {
         }
         double b[S];
         for (int i = 0; i < S; ++i) b[i] = db_[static_cast<std::size_t>(i)];
+            // q, v are the block's, kq, kv scratch (no overlap): without ivdep the update loop of
+            // 2 S + 2 columns stays scalar (past GCC's alias-check versioning limit)
+#pragma GCC ivdep
         for (std::size_t l = 0; l < n_; ++l) {
             double x = q[l] + b[0] * v[l], u = v[l] + b[0] * kv[0][l];
 #pragma GCC unroll 4
