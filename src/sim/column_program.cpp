@@ -59,6 +59,85 @@ void binary(Source a, Source b, double* y, std::size_t n, F f, bool negate, cons
     }
 }
 
+/// An operand of fused(): a column, or one value for every lane.
+struct Column {
+    const double* x;
+    double operator[](std::size_t i) const { return x[i]; }
+};
+struct Value {
+    double x;
+    double operator[](std::size_t) const { return x; }
+};
+
+/// k(Column) or k(Value) for s.
+template <class K>
+void with_source(Source s, const K& k) {
+    if (s.column != nullptr) {
+        k(Column{s.column});
+    } else {
+        k(Value{s.value});
+    }
+}
+
+/// y[i] = f(a[i], b[i] * c[i]) (or minus it, `negate`; times w[i] when w is given) over n
+/// lanes, a[i] the product +-(a[i] * d[i]) when a_product; each operand a column or one value.
+/// The product x[i] * y[i], or minus it (Negated).
+template <class X, class Y, bool Negated>
+struct Product {
+    X x;
+    Y y;
+    double operator[](std::size_t i) const {
+        const double p = x[i] * y[i];
+        if constexpr (Negated) {
+            return -p;
+        } else {
+            return p;
+        }
+    }
+};
+
+/// k(operand) for a fused instruction's first term: a, or +-(a * d) when `product`.
+template <class K>
+void with_term(Source a, Source d, bool product, bool negated, const K& k) {
+    if (!product) return with_source(a, k);
+    with_source(a, [&](auto x) {
+        with_source(d, [&](auto y) {
+            using X = decltype(x);
+            using Y = decltype(y);
+            if (negated) {
+                k(Product<X, Y, true>{x, y});
+            } else {
+                k(Product<X, Y, false>{x, y});
+            }
+        });
+    });
+}
+
+template <class F>
+void fused(Source a, Source d, bool a_product, bool a_negated, Source b, Source c, double* y,
+           std::size_t n, F f, bool negate, const double* w) {
+    with_term(a, d, a_product, a_negated, [&](auto x) {
+        with_source(b, [&](auto u) {
+            with_source(c, [&](auto z) {
+                auto pass = [&](auto out) {
+                    for (std::size_t i = 0; i < n; ++i) out(i, f(x[i], u[i] * z[i]));
+                };
+                if (w != nullptr) {
+                    if (negate) {
+                        pass([&](std::size_t i, double r) { y[i] = -r * w[i]; });
+                    } else {
+                        pass([&](std::size_t i, double r) { y[i] = r * w[i]; });
+                    }
+                } else if (negate) {
+                    pass([&](std::size_t i, double r) { y[i] = -r; });
+                } else {
+                    pass([&](std::size_t i, double r) { y[i] = r; });
+                }
+            });
+        });
+    });
+}
+
 }  // namespace
 
 ColumnProgram::ColumnProgram(ExprPtr e, std::size_t n_vars, std::size_t t_slot)
@@ -96,7 +175,8 @@ ColumnProgram::Operand ColumnProgram::plain(Operand o, std::vector<bool>& busy) 
         for (auto in = code_.rbegin(); in != code_.rend(); ++in) {
             if (in->dst != o.index) continue;
             if (in->code == Code::add || in->code == Code::sub || in->code == Code::mul ||
-                in->code == Code::div || in->code == Code::pow) {
+                in->code == Code::div || in->code == Code::pow || in->code == Code::add_mul ||
+                in->code == Code::sub_mul) {
                 in->negate = !in->negate;
                 return o;
             }
@@ -191,6 +271,27 @@ ColumnProgram::Operand ColumnProgram::compile(const Expr& e, std::vector<bool>& 
     // the operands' registers are free once read (an instruction may write over its operand)
     if (in.a.kind == Kind::reg) busy[in.a.index] = false;
     if (binary_op && in.b.kind == Kind::reg) busy[in.b.index] = false;
+    // a +- b where b is the product the last instruction wrote (read here alone: a tree): one
+    // instruction a +- x * z (its factors' registers are not written in between)
+    if ((in.code == Code::add || in.code == Code::sub) && in.b.kind == Kind::reg &&
+        !code_.empty() && code_.back().code == Code::mul && !code_.back().negate &&
+        code_.back().dst == in.b.index && !(in.a.kind == Kind::reg && in.a.index == in.b.index)) {
+        const Instruction product = code_.back();
+        code_.pop_back();
+        in.code = in.code == Code::add ? Code::add_mul : Code::sub_mul;
+        in.b = product.a;
+        in.c = product.b;
+        // and a, when it is the product written just before: +-(x * z) +- b * c
+        if (in.a.kind == Kind::reg && !code_.empty() && code_.back().code == Code::mul &&
+            code_.back().dst == in.a.index) {
+            const Instruction first = code_.back();
+            code_.pop_back();
+            in.a = first.a;
+            in.d = first.b;
+            in.a_product = true;
+            in.a_negated = first.negate;
+        }
+    }
     in.dst = allocate(busy);
     code_.push_back(in);
     return {Kind::reg, in.dst, negated};
@@ -251,6 +352,18 @@ void ColumnProgram::run(std::span<const double* const> columns, double t, std::s
             case Code::pow:
                 binary(
                     a, source(in.b), y, n, [](double x, double z) { return std::pow(x, z); },
+                    in.negate, w);
+                break;
+            case Code::add_mul:
+                fused(
+                    a, in.a_product ? source(in.d) : Source{}, in.a_product, in.a_negated,
+                    source(in.b), source(in.c), y, n, [](double x, double p) { return x + p; },
+                    in.negate, w);
+                break;
+            case Code::sub_mul:
+                fused(
+                    a, in.a_product ? source(in.d) : Source{}, in.a_product, in.a_negated,
+                    source(in.b), source(in.c), y, n, [](double x, double p) { return x - p; },
                     in.negate, w);
                 break;
             case Code::neg: {

@@ -5,7 +5,10 @@
 // columns in place; subtrees of constants and t alone are scalars, evaluated once per call by
 // the tree evaluator; a negation takes no pass of its own where the next operation absorbs it
 // exactly ((-a) * b = -(a * b), a + (-b) = a - b, (-x)^2 = x^2, ...) or, where none does, the
-// arithmetic instruction that computed the value writes it negated in its own pass. Each value
+// arithmetic instruction that computed the value writes it negated in its own pass; a sum or
+// difference whose second term is a product is one instruction (a +- b * c, rounded twice as
+// the two it replaces: per instruction the dispatch costs about as much as the pass), its first
+// term too when that is a product (+-(a * d) +- b * c). Each value
 // goes through the same operations as in sim::evaluate(), so a program's results are the tree's,
 // bit for bit (tests/sim/column_program_test.cpp).
 
@@ -48,15 +51,31 @@ class ColumnProgram {
         /// the value is minus this (a negation the consumer absorbs: a + -b = a - b, ...)
         bool negated = false;
     };
-    enum class Code : std::uint8_t { add, sub, mul, div, pow, pow_int, neg, call };
+    /// add_mul, sub_mul: a + b * c, a - b * c (a sum whose second term is a product: one
+    /// pass, the two roundings of the add and mul instructions it replaces).
+    enum class Code : std::uint8_t {
+        add,
+        sub,
+        mul,
+        div,
+        pow,
+        pow_int,
+        neg,
+        call,
+        add_mul,
+        sub_mul
+    };
     /// Calls with a vectorised column form (sim/elementary.h).
     enum class Column : std::uint8_t { none, sin, cos, exp };
     struct Instruction {
         Code code = Code::add;
-        Operand a, b;
-        std::uint32_t dst = 0;       ///< register; the last instruction writes `out`
-        int exponent = 0;            ///< pow_int
-        bool negate = false;         ///< add ... pow: writes minus the value (exact)
+        Operand a, b, c;  ///< c: add_mul and sub_mul's second factor
+        /// add_mul, sub_mul with a_product: the first term is a * d (minus it, a_negated)
+        Operand d;
+        bool a_product = false, a_negated = false;
+        std::uint32_t dst = 0;  ///< register; the last instruction writes `out`
+        int exponent = 0;       ///< pow_int
+        bool negate = false;    ///< add ... pow, add_mul, sub_mul: writes minus the value (exact)
         UnaryFunction fn = nullptr;  ///< call
         Column column = Column::none;
     };

@@ -20,7 +20,7 @@ void columns(const double* x, double* y, std::size_t n, double fast_max, Kernel 
 }  // namespace
 
 void sin_columns(const double* x, double* y, std::size_t n) {
-    columns(x, y, n, kTrigFastMax, sin_kernel, law_sin);
+    columns(x, y, n, kTrigFastMax, sin_kernel<double>, law_sin);
 }
 
 void cos_columns(const double* x, double* y, std::size_t n) {
@@ -28,7 +28,7 @@ void cos_columns(const double* x, double* y, std::size_t n) {
 }
 
 void exp_columns(const double* x, double* y, std::size_t n) {
-    columns(x, y, n, kExpFastMax, exp_kernel, law_exp);
+    columns(x, y, n, kExpFastMax, exp_kernel<double>, law_exp);
 }
 
 }  // namespace phasespace::sim

@@ -11,6 +11,9 @@
 #include <cmath>
 #include <cstddef>
 #include <cstdint>
+#include <type_traits>
+
+#include "sim/pack.h"
 
 namespace phasespace::sim {
 
@@ -21,10 +24,39 @@ inline constexpr double kExpFastMax = 708.0;
 
 namespace detail {
 
-/// x rounded to the nearest integer (ties to even), for |x| < 2^51.
-inline double round_to_int(double x) {
+/// x rounded to the nearest integer (ties to even), for |x| < 2^51 (T: double or Pack).
+template <class T>
+inline T round_to_int(T x) {
     constexpr double kShift = 0x1.8p52;
     return (x + kShift) - kShift;
+}
+
+/// The bits of a double or of a Pack's lanes, and the integers of both.
+typedef std::uint64_t PackBits __attribute__((vector_size(kPackLanes * sizeof(double))));
+typedef std::int64_t PackInts __attribute__((vector_size(kPackLanes * sizeof(double))));
+inline std::uint64_t to_bits(double x) { return std::bit_cast<std::uint64_t>(x); }
+inline PackBits to_bits(Pack x) { return std::bit_cast<PackBits>(x); }
+template <class T>
+inline T from_bits(std::conditional_t<std::is_same_v<T, double>, std::uint64_t, PackBits> b) {
+    if constexpr (std::is_same_v<T, double>) {
+        return std::bit_cast<double>(b);
+    } else {
+        return std::bit_cast<Pack>(b);
+    }
+}
+/// x (an integer value) converted exactly to a 64-bit integer.
+inline std::int64_t to_int(double x) { return static_cast<std::int64_t>(x); }
+inline PackInts to_int(Pack x) { return __builtin_convertvector(x, PackInts); }
+inline std::uint64_t as_unsigned(std::int64_t k) { return static_cast<std::uint64_t>(k); }
+inline PackBits as_unsigned(PackInts k) { return std::bit_cast<PackBits>(k); }
+/// x in every lane of T.
+template <class T>
+inline T splat_of(double x) {
+    if constexpr (std::is_same_v<T, double>) {
+        return x;
+    } else {
+        return splat(x);
+    }
 }
 
 /// musl's __sin(x, y, 1) on [-pi/4, pi/4], x + y the reduced argument.
@@ -84,22 +116,26 @@ inline double sin_quadrant(double x, std::int64_t quadrant) {
 /// n P2 are exact and r is kept as y0 + y1), then sin(x) = (-1)^n sin(r) by one odd polynomial
 /// r + r^3 P(r^2) of degree 17 (Chebyshev fit of (sin r - r)/r^3, 1.3e-18 relative), its sign
 /// set from n's parity in the bits of the rounding sum. About half the operations of the
-/// quadrant form (two polynomials and a select): at most 2 ulp from libm (tests/sim).
-inline double sin_kernel(double x) {
+/// quadrant form (two polynomials and a select): at most 2 ulp from libm (tests/sim). T = Pack:
+/// eight arguments, each lane the operations of the double.
+template <class T>
+inline T sin_kernel(T x) {
+    using detail::from_bits, detail::to_bits;
     constexpr double kInvPi = 0x1.45f306dc9c883p-2, kShift = 0x1.8p52;
     constexpr double P1 = 0x1.921fb544p+1, P2 = 0x1.0b4611a6p-33, P3 = 0x1.3198a2e037073p-68;
-    const double shifted = x * kInvPi + kShift;  // n in the low bits of its mantissa
-    const double fn = shifted - kShift;
-    const std::uint64_t sign = std::bit_cast<std::uint64_t>(shifted) << 63;
-    const double r1 = x - fn * P1;  // exact
-    const double w = fn * P2;       // exact
-    const double r = r1 - w;
+    constexpr std::uint64_t kSign = 0x8000000000000000;
+    const T shifted = x * kInvPi + kShift;  // n in the low bits of its mantissa
+    const T fn = shifted - kShift;
+    const auto sign = to_bits(shifted) << 63;
+    const T r1 = x - fn * P1;  // exact
+    const T w = fn * P2;       // exact
+    const T r = r1 - w;
     // lo negated (r - nlo keeps the sign of a zero r: sin(-0) = -0)
-    const double nlo = fn * P3 - ((r1 - r) - w);
-    const double y0 = r - nlo;
-    const double y1 = (r - y0) - nlo;
-    const double z = y0 * y0;
-    double p = 2.7314447669863995e-15;
+    const T nlo = fn * P3 - ((r1 - r) - w);
+    const T y0 = r - nlo;
+    const T y1 = (r - y0) - nlo;
+    const T z = y0 * y0;
+    T p = detail::splat_of<T>(2.7314447669863995e-15);
     p = -7.643970296798572e-13 + z * p;
     p = 1.6058977312464087e-10 + z * p;
     p = -2.5052107616996182e-08 + z * p;
@@ -109,21 +145,24 @@ inline double sin_kernel(double x) {
     p = -0.16666666666666666 + z * p;
     // sin(y0 + y1) = sin(y0) + y1 cos(y0), cos(y0) ~ 1 - z/2 to the bits y1 reaches
     // sin(r) has the sign of r on [-pi/2, pi/2]: y0's sign on the sum restores a zero's
-    const double s = std::copysign(y0 + ((y0 * z) * p + y1 * (1.0 - 0.5 * z)), y0);
-    return std::bit_cast<double>(std::bit_cast<std::uint64_t>(s) ^ sign);
+    // (copysign in bits), then n's parity flips it
+    const T s = y0 + ((y0 * z) * p + y1 * (1.0 - 0.5 * z));
+    return from_bits<T>(((to_bits(s) & ~kSign) | (to_bits(y0) & kSign)) ^ sign);
 }
 /// cos(x) for |x| <= kTrigFastMax.
 inline double cos_kernel(double x) { return detail::sin_quadrant(x, 1); }
 
 /// exp(x) for |x| <= kExpFastMax: x = k ln2 + r (Cody-Waite, fdlibm's split of ln 2),
 /// |r| <= ln2 / 2, exp(r) by its Taylor polynomial to degree 13 (truncation < 1e-18), times 2^k.
-inline double exp_kernel(double x) {
+/// T = Pack: eight arguments, each lane the operations of the double.
+template <class T>
+inline T exp_kernel(T x) {
     constexpr double kInvLn2 = 1.44269504088896338700e+00, kLn2Hi = 6.93147180369123816490e-01,
                      kLn2Lo = 1.90821492927058770002e-10;
-    const double fk = detail::round_to_int(x * kInvLn2);
-    const double hi = x - fk * kLn2Hi, lo = fk * kLn2Lo;
-    const double r = hi - lo;
-    double p = 1.0 / 6227020800.0;  // 1/13!
+    const T fk = detail::round_to_int(x * kInvLn2);
+    const T hi = x - fk * kLn2Hi, lo = fk * kLn2Lo;
+    const T r = hi - lo;
+    T p = detail::splat_of<T>(1.0 / 6227020800.0);  // 1/13!
     p = 1.0 / 479001600.0 + r * p;
     p = 1.0 / 39916800.0 + r * p;
     p = 1.0 / 3628800.0 + r * p;
@@ -136,10 +175,10 @@ inline double exp_kernel(double x) {
     p = 1.0 / 6.0 + r * p;
     p = 0.5 + r * p;
     // exp(r) - 1 - r = r^2 p, added last so that r keeps its bits
-    const double e = 1.0 + (r + (r * r) * p);
-    const std::int64_t k = static_cast<std::int64_t>(fk);
-    const double scale = std::bit_cast<double>(static_cast<std::uint64_t>(k + 1023) << 52);
-    return e * scale;
+    const T e = 1.0 + (r + (r * r) * p);
+    // 2^k: k + 1023 in the exponent field (fk is an integer, its conversion exact)
+    const auto k = detail::to_int(fk);
+    return e * detail::from_bits<T>(detail::as_unsigned(k + 1023) << 52);
 }
 
 /// sin(x): sin_kernel on its range, libm past it (and for NaN, inf).

@@ -44,20 +44,32 @@ class PresetEvaluator final : public ForceEvaluator {
     /// lane() for the presets kernel_lanes() names; `outside` += 1 when the argument of sin or
     /// exp is past the kernel's range (the value is then not the law's: the caller retakes the
     /// step by the column path, which is exact everywhere and the same bits on the range).
-    template <ForcePreset P>
-    double lane_checked(std::size_t i, double q, double v, double& outside) const {
+    /// T = Pack (O = Pack, lane by lane): the eight springs from i, the operations of the double.
+    template <ForcePreset P, class T, class O>
+    T lane_checked(std::size_t i, T q, T v, O& outside) const {
         if constexpr (P == ForcePreset::pendulum) {
-            const bool in = std::fabs(q) <= kTrigFastMax;
-            outside = outside + (in ? 0.0 : 1.0);
+            outside = outside + out_of(q, kTrigFastMax);
             // sin_kernel is finite arithmetic for any finite q (no conversion): no select
-            return -p0_[i] * sin_kernel(q) - g_[i] * v;
+            return -at<T>(p0_, i) * sin_kernel(q) - at<T>(g_, i) * v;
         } else {
-            const double x = -p1_[i] * q;
-            const bool in = std::fabs(x) <= kExpFastMax;
-            outside = outside + (in ? 0.0 : 1.0);
-            const double e = exp_kernel(in ? x : 0.0);
-            return -p0_[i] * e * (1 - e) - g_[i] * v;
+            const T x = -at<T>(p1_, i) * q;
+            outside = outside + out_of(x, kExpFastMax);
+            const T e = exp_kernel(within(x, kExpFastMax));
+            return -at<T>(p0_, i) * e * (1 - e) - at<T>(g_, i) * v;
         }
+    }
+
+    /// 1 where |x| > max or x is NaN, else 0 (lane by lane for a Pack).
+    static double out_of(double x, double max) { return std::fabs(x) <= max ? 0.0 : 1.0; }
+    static Pack out_of(Pack x, double max) {
+        return abs_of(x) <= splat(max) ? splat(0.0) : splat(1.0);
+    }
+    /// x where |x| <= max, else 0 (lane by lane for a Pack).
+    static double within(double x, double max) { return std::fabs(x) <= max ? x : 0.0; }
+    static Pack within(Pack x, double max) { return abs_of(x) <= splat(max) ? x : Pack{}; }
+    /// |x| lane by lane (the sign bit cleared, as fabs).
+    static Pack abs_of(Pack x) {
+        return detail::from_bits<Pack>(detail::to_bits(x) & 0x7fffffffffffffff);
     }
 
     /// The drive's acceleration F0 cos(Omega t) / m of the bound springs at time t into d.

@@ -15,6 +15,9 @@ constexpr std::size_t B = kForceBlock;
 /// Packs of eight springs a fused tile keeps across its steps (lanes()): 8, as the linear
 /// kernels' tiles (measured: symplectic Euler on duffing 1.7x faster than with 4).
 constexpr std::size_t kLanePacks = 8;
+/// Packs a tile of the presets with a sin or exp kernel keeps (a kernel's temporaries per pack
+/// take registers of their own).
+constexpr std::size_t kKernelPacks = 2;
 
 /// Yoshida's triple-jump weights w1, w0 = -2^(1/3) w1, w1 (sim/schemes/yoshida4.cpp's, in
 /// double): the fractions of dt of its three Verlet steps.
@@ -271,21 +274,24 @@ class Stepper {
         constexpr std::size_t W = 64;
         std::size_t l = 0;
         double outside = 0;
-        if constexpr (P == ForcePreset::linear || P == ForcePreset::duffing ||
-                      P == ForcePreset::van_der_pol) {
-            constexpr std::size_t K = kLanePacks, L = kPackLanes;
+        {
+            constexpr std::size_t K = P == ForcePreset::pendulum || P == ForcePreset::morse
+                                          ? kKernelPacks
+                                          : kLanePacks,
+                                  L = kPackLanes;
+            Pack oo = {};
             for (; l + K * L <= n_; l += K * L) {
                 Pack qq[K], vv[K];
-                double unused = 0;
                 std::memcpy(qq, q + l, sizeof qq);
                 std::memcpy(vv, v + l, sizeof vv);
                 for (std::int64_t k = 0; k < steps; ++k) {
 #pragma GCC unroll 8
-                    for (std::size_t j = 0; j < K; ++j) step(l + j * L, k, qq[j], vv[j], unused);
+                    for (std::size_t j = 0; j < K; ++j) step(l + j * L, k, qq[j], vv[j], oo);
                 }
                 std::memcpy(q + l, qq, sizeof qq);
                 std::memcpy(v + l, vv, sizeof vv);
             }
+            for (std::size_t j = 0; j < L; ++j) outside = outside + oo[j];
         }
         for (; l + W <= n_; l += W) {
             double qq[W], vv[W], oo[W] = {};
@@ -306,8 +312,8 @@ class Stepper {
 
     /// Spring l's acceleration of preset P (drive aside), range-checked for sin and exp; T a
     /// double, or a Pack of springs l .. l + 7 for the presets of inline arithmetic.
-    template <ForcePreset P, class T>
-    static T acc(const PresetEvaluator& e, std::size_t l, T q, T v, double& o) {
+    template <ForcePreset P, class T, class O>
+    static T acc(const PresetEvaluator& e, std::size_t l, T q, T v, O& o) {
         if constexpr (P == ForcePreset::pendulum || P == ForcePreset::morse) {
             return e.lane_checked<P>(l, q, v, o);
         } else {
@@ -317,9 +323,9 @@ class Stepper {
 
     /// acc() plus, with a drive, spring l's F0/m times the cosine of evaluation `at` of step k
     /// (drive_tab_): the acceleration drive_at() adds.
-    template <ForcePreset P, bool Drive, class T>
+    template <ForcePreset P, bool Drive, class T, class O>
     T acc_at(const PresetEvaluator& e, std::size_t l, std::int64_t k, std::size_t at, T q, T v,
-             double& o) const {
+             O& o) const {
         T a = acc<P>(e, l, q, v, o);
         if constexpr (Drive)
             a = a + e.template drive_amplitude<T>(l) *
@@ -344,14 +350,14 @@ class Stepper {
                 return false;
             case ForceMethod::Kind::symplectic_euler:
                 lanes<P>(steps, q, v,
-                         [&](std::size_t l, std::int64_t k, auto& x, auto& u, double& o) {
+                         [&](std::size_t l, std::int64_t k, auto& x, auto& u, auto& o) {
                              u = u + dt * acc_at<P, Drive>(e, l, k, 0, x, u, o);
                              x = x + dt * u;
                          });
                 return true;
             case ForceMethod::Kind::symplectic_euler_q:
                 lanes<P>(steps, q, v,
-                         [&](std::size_t l, std::int64_t k, auto& x, auto& u, double& o) {
+                         [&](std::size_t l, std::int64_t k, auto& x, auto& u, auto& o) {
                              x = x + dt * u;
                              u = u + dt * acc_at<P, Drive>(e, l, k, 0, x, u, o);
                          });
@@ -360,7 +366,7 @@ class Stepper {
                 if (p_.v_dependent) return false;
                 const double h2 = dt, h = 0.5 * h2;
                 lanes<P>(steps, q, v,
-                         [&](std::size_t l, std::int64_t k, auto& x, auto& u, double& o) {
+                         [&](std::size_t l, std::int64_t k, auto& x, auto& u, auto& o) {
                              const auto vh = u + h * acc_at<P, Drive>(e, l, k, 0, x, u, o);
                              x = x + h2 * vh;
                              u = vh + h * acc_at<P, Drive>(e, l, k, 1, x, vh, o);
@@ -372,7 +378,7 @@ class Stepper {
                 const auto [w1, w0] = yoshida_weights();
                 const double h2s[3] = {w1 * dt, w0 * dt, w1 * dt};
                 lanes<P>(steps, q, v,
-                         [&](std::size_t l, std::int64_t k, auto& x, auto& u, double& o) {
+                         [&](std::size_t l, std::int64_t k, auto& x, auto& u, auto& o) {
                              for (std::size_t j = 0; j < 3; ++j) {
                                  const double h2 = h2s[j], h = 0.5 * h2;
                                  const auto vh = u + h * acc_at<P, Drive>(e, l, k, 2 * j, x, u, o);
@@ -418,7 +424,7 @@ class Stepper {
             for (int j = 0; j < S; ++j) da[i][j] = da_[static_cast<std::size_t>(i * S + j)];
             db[i] = db_[static_cast<std::size_t>(i)];
         }
-        lanes<P>(steps, q, v, [&](std::size_t l, std::int64_t k, auto& x, auto& u, double& o) {
+        lanes<P>(steps, q, v, [&](std::size_t l, std::int64_t k, auto& x, auto& u, auto& o) {
             using T = std::remove_reference_t<decltype(x)>;
             const T q0 = x, v0 = u;
             T kq[S], kv[S];

@@ -106,8 +106,9 @@ TEST(ColumnProgram, ScalarsOfTimeAndConstantsAreFoldedOutOfTheColumns) {
     // 0.3*cos(1.2*t) (a scalar of t) and 2^3 (a constant) take no instruction of their own
     const ExprPtr e = parse_expression("-k*q + 0.3*cos(1.2*t) + 2^3", kVars);
     const ColumnProgram p(e, kVars.size(), kT);
-    // (-k) * q, then the scalar of t minus that (the negation absorbed), + 8
-    EXPECT_EQ(p.size(), 3u);
+    // the scalar of t minus k * q (the negation absorbed, the product fused into the
+    // difference), + 8
+    EXPECT_EQ(p.size(), 2u);
     std::mt19937_64 rng(3);
     expect_program_equals_tree(e, rng, 50, "scalars");
     // an expression of t alone, and a lone variable, still fill the output
@@ -117,9 +118,10 @@ TEST(ColumnProgram, ScalarsOfTimeAndConstantsAreFoldedOutOfTheColumns) {
 
 TEST(ColumnProgram, ANegationNoOperationAbsorbsIsWrittenByTheInstructionBefore) {
     // -k*q - c*v: (-k)*q then minus c*v would need -(k*q) as a value: the product's own pass
-    // writes it negated (3 instructions, not 4 with a negation pass)
+    // writes it negated (3 instructions, not 4 with a negation pass), and the difference of the
+    // two products is one instruction -(k*q) - c*v
     const ExprPtr e = parse_expression("-k*q - c*v", kVars);
-    EXPECT_EQ(ColumnProgram(e, kVars.size(), kT).size(), 3u);
+    EXPECT_EQ(ColumnProgram(e, kVars.size(), kT).size(), 1u);
     std::mt19937_64 rng(5);
     expect_program_equals_tree(e, rng, 40, "-k*q - c*v");
     // a negated result, and a negated constant operand
@@ -153,6 +155,32 @@ TEST(ColumnProgram, NegationsAreAbsorbedWithTheSignsOfZeros) {
             EXPECT_TRUE(same_bits(out[i], evaluate(*e, x)))
                 << text << " at q = " << x[1] << ", v = " << x[2];
         }
+    }
+}
+
+TEST(ColumnProgram, SumsOfProductsAreOneInstructionWithTheSameBits) {
+    // a +- b*c and +-(a*d) +- b*c in one pass each: the presets' formulas written out
+    const struct {
+        const char* text;
+        std::size_t size;
+    } cases[] = {
+        {"-k*q - c*v - beta*q^3", 3},  // -(k*q) - c*v; q^3; that - beta*q^3
+        {"mu*(1 - q^2)*v - k*q - c*v", 5},
+        {"q + v*k", 1},
+        {"q - 2*v", 1},     // a constant factor
+        {"2 + q*v", 1},     // a constant term
+        {"q*v + k*c", 1},   // both terms products
+        {"-(q*v) + k", 1},  // a product first, no product second: the add writes the sum
+        {"-(q + v*k)", 1},  // negated in the pass
+        {"sin(q) - k*q*v", 3},
+    };
+    const std::vector<std::string> vars = {"t", "q", "v", "m", "k", "c", "beta", "mu"};
+    std::mt19937_64 rng(6);
+    for (const auto& c : cases) {
+        const ExprPtr e = parse_expression(c.text, vars);
+        EXPECT_EQ(ColumnProgram(e, vars.size(), kT).size(), c.size) << c.text;
+        expect_program_equals_tree(e, rng, 77, c.text);
+        expect_program_equals_tree(e, rng, kColumnBlock, c.text);
     }
 }
 

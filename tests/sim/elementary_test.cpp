@@ -81,6 +81,30 @@ TEST(Elementary, ExpWithinOneUlpOfLibm) {
     EXPECT_EQ(law_exp(0.0), 1.0);
 }
 
+TEST(Elementary, PackedKernelsEqualTheScalarKernelsBitForBit) {
+    // the fused preset steps take sin_kernel and exp_kernel on packs of eight springs: each
+    // lane the double's bits, on the fast ranges (signed zeros included)
+    std::vector<double> x = trig_sweep();
+    x.push_back(0.0), x.push_back(-0.0);
+    for (std::size_t first = 0; first + kPackLanes <= x.size(); first += kPackLanes) {
+        Pack p, e;
+        for (std::size_t j = 0; j < kPackLanes; ++j) {
+            const double a = x[first + j];
+            p[j] = std::fabs(a) <= kTrigFastMax ? a : 0.5;
+            e[j] = std::fabs(a) <= kExpFastMax ? a : -0.5;
+        }
+        const Pack s = sin_kernel(p), y = exp_kernel(e);
+        for (std::size_t j = 0; j < kPackLanes; ++j) {
+            ASSERT_EQ(std::bit_cast<std::uint64_t>(s[j]),
+                      std::bit_cast<std::uint64_t>(sin_kernel(double{p[j]})))
+                << p[j];
+            ASSERT_EQ(std::bit_cast<std::uint64_t>(y[j]),
+                      std::bit_cast<std::uint64_t>(exp_kernel(double{e[j]})))
+                << e[j];
+        }
+    }
+}
+
 TEST(Elementary, ColumnsEqualTheScalarFunctionsBitForBit) {
     const std::vector<double> all = trig_sweep();
     for (bool with_large : {false, true}) {

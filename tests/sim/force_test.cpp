@@ -389,10 +389,11 @@ TEST(GeneralForce, FusedStepsEqualTheColumnPathBitForBit) {
 }
 
 TEST(GeneralForce, ChunkedAndPackedStepsEqualSingleStepsBitForBit) {
-    // 40 states: the first 32 springs step as packs of 8 in registers (linear, duffing, van der
-    // Pol), the rest one by one; a drive with one Omega in the block steps in chunks from one
-    // table of cosines. Against the same springs stepped one step at a time (a second Omega in
-    // the block) and, without drive, against the first four alone (no pack)
+    // 40 states: the first 32 springs step as packs of 8 in registers (every preset: the
+    // pendulum's and Morse's sin and exp on packs), the rest one by one; a drive with one Omega in
+    // the block steps in chunks from one table of cosines. Against the same springs stepped one
+    // step at a time (a second Omega in the block) and, without drive, against the first four alone
+    // (no pack)
     std::vector<PhasePoint> states;
     for (int i = 0; i < 40; ++i) states.push_back({-1.9 + 0.1 * i, 1.2 - 0.07 * i});
     const std::vector<PhasePoint> four(states.begin(), states.begin() + 4);
