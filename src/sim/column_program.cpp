@@ -22,8 +22,7 @@ struct Source {
     double value = 0;
 };
 
-/// y[i] = f(a[i], b[i]) (times w[i] when Scaled) over n lanes, a or b possibly one value (not
-/// both).
+/// y[i] = f(a[i], b[i]) (times w[i] when Scaled) over n lanes, a or b or both one value.
 template <bool Scaled, class F>
 void binary_pass(Source a, Source b, double* y, std::size_t n, F f, const double* w) {
     auto out = [&](std::size_t i, double value) {
@@ -40,10 +39,14 @@ void binary_pass(Source a, Source b, double* y, std::size_t n, F f, const double
         const double* x = a.column;
         const double s = b.value;
         for (std::size_t i = 0; i < n; ++i) out(i, f(x[i], s));
-    } else {
+    } else if (b.column != nullptr) {
         const double* z = b.column;
         const double s = a.value;
         for (std::size_t i = 0; i < n; ++i) out(i, f(s, z[i]));
+    } else {
+        // two uniform columns (ColumnProgram::run's `uniform`)
+        const double s = a.value, r = b.value;
+        for (std::size_t i = 0; i < n; ++i) out(i, f(s, r));
     }
 }
 
@@ -241,7 +244,14 @@ ColumnProgram::Operand ColumnProgram::compile(const Expr& e, std::vector<bool>& 
             in.a.negated = in.b.negated = false;
             break;
         case Op::pow:
-            if (integer_exponent(*e.b, &in.exponent)) {
+            if (integer_exponent(*e.b, &in.exponent) && in.exponent == 2) {
+                // x^2 is int_power's one product x * x: a mul, which a sum can take in
+                // (1 - q^2 is one instruction); (-x)^2 = x^2 as the product's signs cancel
+                in.code = Code::mul;
+                in.a = compile(*e.a, busy);
+                in.b = in.a;
+                in.a.negated = in.b.negated = false;
+            } else if (integer_exponent(*e.b, &in.exponent)) {
                 in.code = Code::pow_int;
                 in.a = compile(*e.a, busy);
                 // (-x)^n = x^n or -(x^n): every product and 1/r is sign-symmetric
@@ -298,7 +308,8 @@ ColumnProgram::Operand ColumnProgram::compile(const Expr& e, std::vector<bool>& 
 }
 
 void ColumnProgram::run(std::span<const double* const> columns, double t, std::size_t n,
-                        double* scratch, double* out, const double* scale) const {
+                        double* scratch, double* out, const double* scale,
+                        const bool* uniform) const {
     double* const scalars = scratch + registers_ * kColumnBlock;
     if (!t_scalars_.empty()) {
         std::vector<double> vars(n_vars_, 0.0);
@@ -309,6 +320,7 @@ void ColumnProgram::run(std::span<const double* const> columns, double t, std::s
     auto source = [&](const Operand& o) -> Source {
         switch (o.kind) {
             case Kind::column:
+                if (uniform != nullptr && uniform[o.index]) return {nullptr, columns[o.index][0]};
                 return {columns[o.index], 0};
             case Kind::reg:
                 return {scratch + o.index * kColumnBlock, 0};
@@ -326,10 +338,17 @@ void ColumnProgram::run(std::span<const double* const> columns, double t, std::s
             for (std::size_t i = 0; i < n; ++i) out[i] = out[i] * scale[i];
         return;
     }
+    double uniform_column[kColumnBlock];  // a unary operation's uniform operand, n times
     for (const Instruction& in : code_) {
         const bool last = in.dst == UINT32_MAX;
         double* y = last ? out : scratch + in.dst * kColumnBlock;
-        const Source a = source(in.a);
+        Source a = source(in.a);
+        const bool unary =
+            in.code == Code::neg || in.code == Code::pow_int || in.code == Code::call;
+        if (unary && a.column == nullptr) {
+            std::fill_n(uniform_column, n, a.value);
+            a.column = uniform_column;
+        }
         // the last instruction's pass scales its values, if it is one of add ... pow
         const double* w = last ? scale : nullptr;
         switch (in.code) {

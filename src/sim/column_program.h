@@ -40,8 +40,10 @@ class ColumnProgram {
     /// out[i] = e at variable columns[s][i] (s != t_slot; columns[t_slot] unused) and t, for
     /// i < n <= kColumnBlock, times scale[i] when `scale` is given (in the last instruction's
     /// pass: the bits of e's value times scale[i]). `scratch` holds scratch_size() values.
+    /// `uniform`, when given, marks the variables whose column holds one value n times: they
+    /// are read as that one value (fewer loads in a pass; the same bits).
     void run(std::span<const double* const> columns, double t, std::size_t n, double* scratch,
-             double* out, const double* scale = nullptr) const;
+             double* out, const double* scale = nullptr, const bool* uniform = nullptr) const;
 
   private:
     enum class Kind : std::uint8_t { column, reg, constant, t_scalar };

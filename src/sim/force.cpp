@@ -66,7 +66,8 @@ class ProgramEvaluator final : public ForceEvaluator {
         : programs_{ColumnProgram(law.tree(), law.variables().size(), kSlotT),
                     ColumnProgram(law.tree_dq(), law.variables().size(), kSlotT),
                     ColumnProgram(law.tree_dv(), law.variables().size(), kSlotT)},
-          columns_(law.variables().size(), nullptr) {
+          columns_(law.variables().size(), nullptr),
+          uniform_(std::make_unique<bool[]>(law.variables().size())) {
         std::size_t size = 0;
         for (const ColumnProgram& p : programs_) size = std::max(size, p.scratch_size());
         scratch_.resize(size);
@@ -79,6 +80,14 @@ class ProgramEvaluator final : public ForceEvaluator {
         columns_[kSlotC] = columns.c;
         for (std::size_t j = 0; j < columns.p.size(); ++j) columns_[kSlotParams + j] = columns.p[j];
         for (std::size_t i = 0; i < n; ++i) inv_m_[i] = 1 / columns.m[i];
+        // a parameter with one value over the block is read as that value (the same bits)
+        for (std::size_t s = kSlotM; s < columns_.size(); ++s) {
+            const double* x = columns_[s];
+            uniform_[s] =
+                n > 0 && std::all_of(x, x + n, [&](double y) {
+                    return std::bit_cast<std::uint64_t>(y) == std::bit_cast<std::uint64_t>(x[0]);
+                });
+        }
     }
 
     /// f times the springs' 1/m (a product, not a quotient: last bits may differ from f / m),
@@ -102,11 +111,12 @@ class ProgramEvaluator final : public ForceEvaluator {
              const double* scale = nullptr) {
         columns_[kSlotQ] = q;
         columns_[kSlotV] = v;
-        programs_[j].run(columns_, t, n_, scratch_.data(), out, scale);
+        programs_[j].run(columns_, t, n_, scratch_.data(), out, scale, uniform_.get());
     }
 
     ColumnProgram programs_[3];
     std::vector<const double*> columns_;
+    std::unique_ptr<bool[]> uniform_;  ///< per variable: one value over the bound block
     std::vector<double> scratch_;
     double inv_m_[kForceBlock];
     std::size_t n_ = 0;

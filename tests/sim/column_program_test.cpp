@@ -164,8 +164,9 @@ TEST(ColumnProgram, SumsOfProductsAreOneInstructionWithTheSameBits) {
         const char* text;
         std::size_t size;
     } cases[] = {
-        {"-k*q - c*v - beta*q^3", 3},  // -(k*q) - c*v; q^3; that - beta*q^3
-        {"mu*(1 - q^2)*v - k*q - c*v", 5},
+        {"-k*q - c*v - beta*q^3", 3},       // -(k*q) - c*v; q^3; that - beta*q^3
+        {"mu*(1 - q^2)*v - k*q - c*v", 4},  // 1 - q*q; mu*that; that*v - k*q; that - c*v
+        {"k - (q*v)^2", 2},                 // q*v; k - that*that (a square of a register)
         {"q + v*k", 1},
         {"q - 2*v", 1},     // a constant factor
         {"2 + q*v", 1},     // a constant term
@@ -181,6 +182,42 @@ TEST(ColumnProgram, SumsOfProductsAreOneInstructionWithTheSameBits) {
         EXPECT_EQ(ColumnProgram(e, vars.size(), kT).size(), c.size) << c.text;
         expect_program_equals_tree(e, rng, 77, c.text);
         expect_program_equals_tree(e, rng, kColumnBlock, c.text);
+    }
+}
+
+TEST(ColumnProgram, UniformParameterColumnsReadAsOneValueGiveTheSameBits) {
+    // the evaluator marks a parameter whose column holds one value (as a whole ensemble's k):
+    // random expressions, and the cases where every operand of an operation is such a value
+    std::mt19937_64 rng(7);
+    std::uniform_real_distribution<double> u(-3, 3);
+    std::vector<std::string> texts = {"sqrt(abs(k/m))*q", "-(k*c) + q",  "k",
+                                      "sin(k)*q - c*v",   "(k*c)^3 + v", "-k - c*beta*q"};
+    for (int trial = 0; trial < 200; ++trial)
+        texts.push_back(random_expression(rng, 1 + trial % 5));
+    for (const std::string& text : texts) {
+        const ExprPtr e = parse_expression(text, kVars);
+        const ColumnProgram program(e, kVars.size(), kT);
+        const std::size_t n = 1 + rng() % kColumnBlock;
+        std::vector<std::vector<double>> columns(kVars.size(), std::vector<double>(n));
+        bool uniform[8] = {false, false, false, true, true, true, true, true};
+        for (std::size_t s = 0; s < kVars.size(); ++s) {
+            const double one = u(rng);
+            for (double& x : columns[s]) x = uniform[s] ? one : u(rng);
+        }
+        std::vector<const double*> ptr;
+        for (auto& col : columns) ptr.push_back(col.data());
+        std::vector<double> scratch(program.scratch_size()), out(n), scale(n), scaled(n);
+        for (double& w : scale) w = u(rng);
+        program.run(ptr, 0.25, n, scratch.data(), out.data(), nullptr, uniform);
+        program.run(ptr, 0.25, n, scratch.data(), scaled.data(), scale.data(), uniform);
+        for (std::size_t i = 0; i < n; ++i) {
+            std::vector<double> x(kVars.size());
+            for (std::size_t s = 0; s < kVars.size(); ++s) x[s] = columns[s][i];
+            x[kT] = 0.25;
+            const double tree = evaluate(*e, x);
+            ASSERT_TRUE(same_bits(out[i], tree)) << text << " at lane " << i;
+            ASSERT_TRUE(same_bits(scaled[i], tree * scale[i])) << text << " scaled, lane " << i;
+        }
     }
 }
 
