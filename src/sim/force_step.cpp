@@ -13,11 +13,9 @@ namespace {
 
 constexpr std::size_t B = kForceBlock;
 /// Packs of eight springs a fused tile keeps across its steps (lanes()): 8, as the linear
-/// kernels' tiles (measured: symplectic Euler on duffing 1.7x faster than with 4).
+/// kernels' tiles (measured: symplectic Euler on duffing 1.7x faster than with 4, on the
+/// pendulum 1.8x faster than with 2; RK4 the same with 2 to 16).
 constexpr std::size_t kLanePacks = 8;
-/// Packs a tile of the presets with a sin or exp kernel keeps (a kernel's temporaries per pack
-/// take registers of their own).
-constexpr std::size_t kKernelPacks = 2;
 
 /// Yoshida's triple-jump weights w1, w0 = -2^(1/3) w1, w1 (sim/schemes/yoshida4.cpp's, in
 /// double): the fractions of dt of its three Verlet steps.
@@ -275,10 +273,7 @@ class Stepper {
         std::size_t l = 0;
         double outside = 0;
         {
-            constexpr std::size_t K = P == ForcePreset::pendulum || P == ForcePreset::morse
-                                          ? kKernelPacks
-                                          : kLanePacks,
-                                  L = kPackLanes;
+            constexpr std::size_t K = kLanePacks, L = kPackLanes;
             Pack oo = {};
             for (; l + K * L <= n_; l += K * L) {
                 Pack qq[K], vv[K];
