@@ -22,9 +22,19 @@ struct Source {
     double value = 0;
 };
 
+/// An operand read lane by lane: a column, or one value for every lane.
+struct Column {
+    const double* x;
+    double operator[](std::size_t i) const { return x[i]; }
+};
+struct Value {
+    double x;
+    double operator[](std::size_t) const { return x; }
+};
+
 /// y[i] = f(a[i], b[i]) (times w[i] when Scaled) over n lanes, a or b or both one value.
-template <bool Scaled, class F>
-void binary_pass(Source a, Source b, double* y, std::size_t n, F f, const double* w) {
+template <bool Scaled, class F, class W>
+void binary_pass(Source a, Source b, double* y, std::size_t n, F f, W w) {
     auto out = [&](std::size_t i, double value) {
         if constexpr (Scaled) {
             y[i] = value * w[i];
@@ -50,28 +60,6 @@ void binary_pass(Source a, Source b, double* y, std::size_t n, F f, const double
     }
 }
 
-/// binary_pass() of f or, `negate`, of -f; scaled by w[i] when w is given.
-template <class F>
-void binary(Source a, Source b, double* y, std::size_t n, F f, bool negate, const double* w) {
-    auto minus = [&](double x, double z) { return -f(x, z); };
-    if (negate) {
-        w != nullptr ? binary_pass<true>(a, b, y, n, minus, w)
-                     : binary_pass<false>(a, b, y, n, minus, w);
-    } else {
-        w != nullptr ? binary_pass<true>(a, b, y, n, f, w) : binary_pass<false>(a, b, y, n, f, w);
-    }
-}
-
-/// An operand of fused(): a column, or one value for every lane.
-struct Column {
-    const double* x;
-    double operator[](std::size_t i) const { return x[i]; }
-};
-struct Value {
-    double x;
-    double operator[](std::size_t) const { return x; }
-};
-
 /// k(Column) or k(Value) for s.
 template <class K>
 void with_source(Source s, const K& k) {
@@ -82,8 +70,21 @@ void with_source(Source s, const K& k) {
     }
 }
 
-/// y[i] = f(a[i], b[i] * c[i]) (or minus it, `negate`; times w[i] when w is given) over n
-/// lanes, a[i] the product +-(a[i] * d[i]) when a_product; each operand a column or one value.
+/// binary_pass() of f or, `negate`, of -f; scaled by w[i] when w is given.
+template <class F>
+void binary(Source a, Source b, double* y, std::size_t n, F f, bool negate, const Source* w) {
+    auto minus = [&](double x, double z) { return -f(x, z); };
+    auto pass = [&](auto g) {
+        if (w == nullptr) return binary_pass<false>(a, b, y, n, g, Value{1});
+        with_source(*w, [&](auto scale) { binary_pass<true>(a, b, y, n, g, scale); });
+    };
+    if (negate) {
+        pass(minus);
+    } else {
+        pass(f);
+    }
+}
+
 /// The product x[i] * y[i], or minus it (Negated).
 template <class X, class Y, bool Negated>
 struct Product {
@@ -116,9 +117,11 @@ void with_term(Source a, Source d, bool product, bool negated, const K& k) {
     });
 }
 
+/// y[i] = f(a[i], b[i] * c[i]) (or minus it, `negate`; times w[i] when w is given) over n
+/// lanes, a[i] the product +-(a[i] * d[i]) when a_product; each operand a column or one value.
 template <class F>
 void fused(Source a, Source d, bool a_product, bool a_negated, Source b, Source c, double* y,
-           std::size_t n, F f, bool negate, const double* w) {
+           std::size_t n, F f, bool negate, const Source* w) {
     with_term(a, d, a_product, a_negated, [&](auto x) {
         with_source(b, [&](auto u) {
             with_source(c, [&](auto z) {
@@ -126,11 +129,13 @@ void fused(Source a, Source d, bool a_product, bool a_negated, Source b, Source 
                     for (std::size_t i = 0; i < n; ++i) out(i, f(x[i], u[i] * z[i]));
                 };
                 if (w != nullptr) {
-                    if (negate) {
-                        pass([&](std::size_t i, double r) { y[i] = -r * w[i]; });
-                    } else {
-                        pass([&](std::size_t i, double r) { y[i] = r * w[i]; });
-                    }
+                    with_source(*w, [&](auto scale) {
+                        if (negate) {
+                            pass([&](std::size_t i, double r) { y[i] = -r * scale[i]; });
+                        } else {
+                            pass([&](std::size_t i, double r) { y[i] = r * scale[i]; });
+                        }
+                    });
                 } else if (negate) {
                     pass([&](std::size_t i, double r) { y[i] = -r; });
                 } else {
@@ -308,8 +313,8 @@ ColumnProgram::Operand ColumnProgram::compile(const Expr& e, std::vector<bool>& 
 }
 
 void ColumnProgram::run(std::span<const double* const> columns, double t, std::size_t n,
-                        double* scratch, double* out, const double* scale,
-                        const bool* uniform) const {
+                        double* scratch, double* out, const double* scale, const bool* uniform,
+                        bool uniform_scale) const {
     double* const scalars = scratch + registers_ * kColumnBlock;
     if (!t_scalars_.empty()) {
         std::vector<double> vars(n_vars_, 0.0);
@@ -350,7 +355,10 @@ void ColumnProgram::run(std::span<const double* const> columns, double t, std::s
             a.column = uniform_column;
         }
         // the last instruction's pass scales its values, if it is one of add ... pow
-        const double* w = last ? scale : nullptr;
+        const Source scale_source = scale == nullptr ? Source{}
+                                    : uniform_scale  ? Source{nullptr, scale[0]}
+                                                     : Source{scale, 0};
+        const Source* w = last && scale != nullptr ? &scale_source : nullptr;
         switch (in.code) {
             case Code::add:
                 binary(

@@ -41,9 +41,11 @@ class ColumnProgram {
     /// i < n <= kColumnBlock, times scale[i] when `scale` is given (in the last instruction's
     /// pass: the bits of e's value times scale[i]). `scratch` holds scratch_size() values.
     /// `uniform`, when given, marks the variables whose column holds one value n times: they
-    /// are read as that one value (fewer loads in a pass; the same bits).
+    /// are read as that one value (fewer loads in a pass; the same bits); `uniform_scale` says
+    /// the same of `scale`.
     void run(std::span<const double* const> columns, double t, std::size_t n, double* scratch,
-             double* out, const double* scale = nullptr, const bool* uniform = nullptr) const;
+             double* out, const double* scale = nullptr, const bool* uniform = nullptr,
+             bool uniform_scale = false) const;
 
   private:
     enum class Kind : std::uint8_t { column, reg, constant, t_scalar };

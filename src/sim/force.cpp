@@ -111,7 +111,9 @@ class ProgramEvaluator final : public ForceEvaluator {
              const double* scale = nullptr) {
         columns_[kSlotQ] = q;
         columns_[kSlotV] = v;
-        programs_[j].run(columns_, t, n_, scratch_.data(), out, scale, uniform_.get());
+        // 1/m is uniform where m is
+        programs_[j].run(columns_, t, n_, scratch_.data(), out, scale, uniform_.get(),
+                         uniform_[kSlotM]);
     }
 
     ColumnProgram programs_[3];

@@ -207,9 +207,13 @@ TEST(ColumnProgram, UniformParameterColumnsReadAsOneValueGiveTheSameBits) {
         std::vector<const double*> ptr;
         for (auto& col : columns) ptr.push_back(col.data());
         std::vector<double> scratch(program.scratch_size()), out(n), scale(n), scaled(n);
-        for (double& w : scale) w = u(rng);
+        // a uniform scale (1/m of a uniform m) every other trial
+        const bool uniform_scale = rng() % 2 == 0;
+        const double one_scale = u(rng);
+        for (double& w : scale) w = uniform_scale ? one_scale : u(rng);
         program.run(ptr, 0.25, n, scratch.data(), out.data(), nullptr, uniform);
-        program.run(ptr, 0.25, n, scratch.data(), scaled.data(), scale.data(), uniform);
+        program.run(ptr, 0.25, n, scratch.data(), scaled.data(), scale.data(), uniform,
+                    uniform_scale);
         for (std::size_t i = 0; i < n; ++i) {
             std::vector<double> x(kVars.size());
             for (std::size_t s = 0; s < kVars.size(); ++s) x[s] = columns[s][i];
