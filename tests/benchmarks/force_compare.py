@@ -15,6 +15,14 @@ numpy's loop runs in a child process and `simulate -j 1` runs, both pinned to CP
 `taskset -c 0` where it exists (each best of two, simulate's 0-step run subtracted); the CPU
 times are printed beside. The summary at the end lists every ratio of the run.
 
+Why the pendulum and Morse stay near 10 % and 8 % of the linear kernel (2026-12-22, counted in
+the compiled hot loops, vector arithmetic and logic per pack of 8 springs and step): symplectic
+Euler linear 6, duffing 11, pendulum 50, Morse ~51; RK4 linear 38, pendulum ~208, Morse ~212. A
+sin within 2 ulp is a reduction by pi kept as a double-double (15), a degree-17 odd polynomial
+(15) and its assembly with the reduction's tail and signs (10); exp a Cody-Waite reduction (5),
+a degree-13 polynomial (24) and 2^k (5). The ratios of those counts, 12 % (symplectic Euler) and
+18 % (RK4), are the floor at equal throughput; 50 % would leave the sine some 6 operations.
+
     tests/benchmarks/force_compare.py [build/release/bin/phasespace] [N] [STEPS]
 """
 
