@@ -670,7 +670,11 @@ class Stepper {
                 for (std::size_t l = 0; l < n_; ++l)
                     qs[l] = q[l] + ai * kqj[l], vs[l] = v[l] + ai * kvj[l];
             } else {
+#if defined(__clang__)
+#pragma clang loop vectorize(assume_safety)
+#else
 #pragma GCC ivdep
+#endif
                 for (std::size_t l = 0; l < n_; ++l) {
                     double x = q[l], u = v[l];
 #pragma GCC unroll 4
@@ -685,7 +689,11 @@ class Stepper {
         for (int i = 0; i < S; ++i) b[i] = db_[static_cast<std::size_t>(i)];
             // q, v are the block's, kq, kv scratch (no overlap): without ivdep the update loop of
             // 2 S + 2 columns stays scalar (past GCC's alias-check versioning limit)
+#if defined(__clang__)
+#pragma clang loop vectorize(assume_safety)
+#else
 #pragma GCC ivdep
+#endif
         for (std::size_t l = 0; l < n_; ++l) {
             double x = q[l] + b[0] * v[l], u = v[l] + b[0] * kv[0][l];
 #pragma GCC unroll 4
