@@ -22,10 +22,19 @@ struct Source {
     double value = 0;
 };
 
-/// y[i] = f(a[i], b[i]) (times w[i] when Scaled) over n lanes, a or b possibly one value (not
-/// both).
-template <bool Scaled, class F>
-void binary_pass(Source a, Source b, double* y, std::size_t n, F f, const double* w) {
+/// An operand read lane by lane: a column, or one value for every lane.
+struct Column {
+    const double* x;
+    double operator[](std::size_t i) const { return x[i]; }
+};
+struct Value {
+    double x;
+    double operator[](std::size_t) const { return x; }
+};
+
+/// y[i] = f(a[i], b[i]) (times w[i] when Scaled) over n lanes, a or b or both one value.
+template <bool Scaled, class F, class W>
+void binary_pass(Source a, Source b, double* y, std::size_t n, F f, W w) {
     auto out = [&](std::size_t i, double value) {
         if constexpr (Scaled) {
             y[i] = value * w[i];
@@ -40,23 +49,101 @@ void binary_pass(Source a, Source b, double* y, std::size_t n, F f, const double
         const double* x = a.column;
         const double s = b.value;
         for (std::size_t i = 0; i < n; ++i) out(i, f(x[i], s));
-    } else {
+    } else if (b.column != nullptr) {
         const double* z = b.column;
         const double s = a.value;
         for (std::size_t i = 0; i < n; ++i) out(i, f(s, z[i]));
+    } else {
+        // two uniform columns (ColumnProgram::run's `uniform`)
+        const double s = a.value, r = b.value;
+        for (std::size_t i = 0; i < n; ++i) out(i, f(s, r));
+    }
+}
+
+/// k(Column) or k(Value) for s.
+template <class K>
+void with_source(Source s, const K& k) {
+    if (s.column != nullptr) {
+        k(Column{s.column});
+    } else {
+        k(Value{s.value});
     }
 }
 
 /// binary_pass() of f or, `negate`, of -f; scaled by w[i] when w is given.
 template <class F>
-void binary(Source a, Source b, double* y, std::size_t n, F f, bool negate, const double* w) {
+void binary(Source a, Source b, double* y, std::size_t n, F f, bool negate, const Source* w) {
     auto minus = [&](double x, double z) { return -f(x, z); };
+    auto pass = [&](auto g) {
+        if (w == nullptr) return binary_pass<false>(a, b, y, n, g, Value{1});
+        with_source(*w, [&](auto scale) { binary_pass<true>(a, b, y, n, g, scale); });
+    };
     if (negate) {
-        w != nullptr ? binary_pass<true>(a, b, y, n, minus, w)
-                     : binary_pass<false>(a, b, y, n, minus, w);
+        pass(minus);
     } else {
-        w != nullptr ? binary_pass<true>(a, b, y, n, f, w) : binary_pass<false>(a, b, y, n, f, w);
+        pass(f);
     }
+}
+
+/// The product x[i] * y[i], or minus it (Negated).
+template <class X, class Y, bool Negated>
+struct Product {
+    X x;
+    Y y;
+    double operator[](std::size_t i) const {
+        const double p = x[i] * y[i];
+        if constexpr (Negated) {
+            return -p;
+        } else {
+            return p;
+        }
+    }
+};
+
+/// k(operand) for a fused instruction's first term: a, or +-(a * d) when `product`.
+template <class K>
+void with_term(Source a, Source d, bool product, bool negated, const K& k) {
+    if (!product) return with_source(a, k);
+    with_source(a, [&](auto x) {
+        with_source(d, [&](auto y) {
+            using X = decltype(x);
+            using Y = decltype(y);
+            if (negated) {
+                k(Product<X, Y, true>{x, y});
+            } else {
+                k(Product<X, Y, false>{x, y});
+            }
+        });
+    });
+}
+
+/// y[i] = f(a[i], b[i] * c[i]) (or minus it, `negate`; times w[i] when w is given) over n
+/// lanes, a[i] the product +-(a[i] * d[i]) when a_product; each operand a column or one value.
+template <class F>
+void fused(Source a, Source d, bool a_product, bool a_negated, Source b, Source c, double* y,
+           std::size_t n, F f, bool negate, const Source* w) {
+    with_term(a, d, a_product, a_negated, [&](auto x) {
+        with_source(b, [&](auto u) {
+            with_source(c, [&](auto z) {
+                auto pass = [&](auto out) {
+                    for (std::size_t i = 0; i < n; ++i) out(i, f(x[i], u[i] * z[i]));
+                };
+                if (w != nullptr) {
+                    with_source(*w, [&](auto scale) {
+                        if (negate) {
+                            pass([&](std::size_t i, double r) { y[i] = -r * scale[i]; });
+                        } else {
+                            pass([&](std::size_t i, double r) { y[i] = r * scale[i]; });
+                        }
+                    });
+                } else if (negate) {
+                    pass([&](std::size_t i, double r) { y[i] = -r; });
+                } else {
+                    pass([&](std::size_t i, double r) { y[i] = r; });
+                }
+            });
+        });
+    });
 }
 
 }  // namespace
@@ -96,7 +183,8 @@ ColumnProgram::Operand ColumnProgram::plain(Operand o, std::vector<bool>& busy) 
         for (auto in = code_.rbegin(); in != code_.rend(); ++in) {
             if (in->dst != o.index) continue;
             if (in->code == Code::add || in->code == Code::sub || in->code == Code::mul ||
-                in->code == Code::div || in->code == Code::pow) {
+                in->code == Code::div || in->code == Code::pow || in->code == Code::add_mul ||
+                in->code == Code::sub_mul) {
                 in->negate = !in->negate;
                 return o;
             }
@@ -161,7 +249,14 @@ ColumnProgram::Operand ColumnProgram::compile(const Expr& e, std::vector<bool>& 
             in.a.negated = in.b.negated = false;
             break;
         case Op::pow:
-            if (integer_exponent(*e.b, &in.exponent)) {
+            if (integer_exponent(*e.b, &in.exponent) && in.exponent == 2) {
+                // x^2 is int_power's one product x * x: a mul, which a sum can take in
+                // (1 - q^2 is one instruction); (-x)^2 = x^2 as the product's signs cancel
+                in.code = Code::mul;
+                in.a = compile(*e.a, busy);
+                in.b = in.a;
+                in.a.negated = in.b.negated = false;
+            } else if (integer_exponent(*e.b, &in.exponent)) {
                 in.code = Code::pow_int;
                 in.a = compile(*e.a, busy);
                 // (-x)^n = x^n or -(x^n): every product and 1/r is sign-symmetric
@@ -191,13 +286,35 @@ ColumnProgram::Operand ColumnProgram::compile(const Expr& e, std::vector<bool>& 
     // the operands' registers are free once read (an instruction may write over its operand)
     if (in.a.kind == Kind::reg) busy[in.a.index] = false;
     if (binary_op && in.b.kind == Kind::reg) busy[in.b.index] = false;
+    // a +- b where b is the product the last instruction wrote (read here alone: a tree): one
+    // instruction a +- x * z (its factors' registers are not written in between)
+    if ((in.code == Code::add || in.code == Code::sub) && in.b.kind == Kind::reg &&
+        !code_.empty() && code_.back().code == Code::mul && !code_.back().negate &&
+        code_.back().dst == in.b.index && !(in.a.kind == Kind::reg && in.a.index == in.b.index)) {
+        const Instruction product = code_.back();
+        code_.pop_back();
+        in.code = in.code == Code::add ? Code::add_mul : Code::sub_mul;
+        in.b = product.a;
+        in.c = product.b;
+        // and a, when it is the product written just before: +-(x * z) +- b * c
+        if (in.a.kind == Kind::reg && !code_.empty() && code_.back().code == Code::mul &&
+            code_.back().dst == in.a.index) {
+            const Instruction first = code_.back();
+            code_.pop_back();
+            in.a = first.a;
+            in.d = first.b;
+            in.a_product = true;
+            in.a_negated = first.negate;
+        }
+    }
     in.dst = allocate(busy);
     code_.push_back(in);
     return {Kind::reg, in.dst, negated};
 }
 
 void ColumnProgram::run(std::span<const double* const> columns, double t, std::size_t n,
-                        double* scratch, double* out, const double* scale) const {
+                        double* scratch, double* out, const double* scale, const bool* uniform,
+                        bool uniform_scale) const {
     double* const scalars = scratch + registers_ * kColumnBlock;
     if (!t_scalars_.empty()) {
         std::vector<double> vars(n_vars_, 0.0);
@@ -208,6 +325,7 @@ void ColumnProgram::run(std::span<const double* const> columns, double t, std::s
     auto source = [&](const Operand& o) -> Source {
         switch (o.kind) {
             case Kind::column:
+                if (uniform != nullptr && uniform[o.index]) return {nullptr, columns[o.index][0]};
                 return {columns[o.index], 0};
             case Kind::reg:
                 return {scratch + o.index * kColumnBlock, 0};
@@ -225,12 +343,22 @@ void ColumnProgram::run(std::span<const double* const> columns, double t, std::s
             for (std::size_t i = 0; i < n; ++i) out[i] = out[i] * scale[i];
         return;
     }
+    double uniform_column[kColumnBlock];  // a unary operation's uniform operand, n times
     for (const Instruction& in : code_) {
         const bool last = in.dst == UINT32_MAX;
         double* y = last ? out : scratch + in.dst * kColumnBlock;
-        const Source a = source(in.a);
+        Source a = source(in.a);
+        const bool unary =
+            in.code == Code::neg || in.code == Code::pow_int || in.code == Code::call;
+        if (unary && a.column == nullptr) {
+            std::fill_n(uniform_column, n, a.value);
+            a.column = uniform_column;
+        }
         // the last instruction's pass scales its values, if it is one of add ... pow
-        const double* w = last ? scale : nullptr;
+        const Source scale_source = scale == nullptr ? Source{}
+                                    : uniform_scale  ? Source{nullptr, scale[0]}
+                                                     : Source{scale, 0};
+        const Source* w = last && scale != nullptr ? &scale_source : nullptr;
         switch (in.code) {
             case Code::add:
                 binary(
@@ -251,6 +379,18 @@ void ColumnProgram::run(std::span<const double* const> columns, double t, std::s
             case Code::pow:
                 binary(
                     a, source(in.b), y, n, [](double x, double z) { return std::pow(x, z); },
+                    in.negate, w);
+                break;
+            case Code::add_mul:
+                fused(
+                    a, in.a_product ? source(in.d) : Source{}, in.a_product, in.a_negated,
+                    source(in.b), source(in.c), y, n, [](double x, double p) { return x + p; },
+                    in.negate, w);
+                break;
+            case Code::sub_mul:
+                fused(
+                    a, in.a_product ? source(in.d) : Source{}, in.a_product, in.a_negated,
+                    source(in.b), source(in.c), y, n, [](double x, double p) { return x - p; },
                     in.negate, w);
                 break;
             case Code::neg: {

@@ -13,8 +13,21 @@ namespace {
 
 constexpr std::size_t B = kForceBlock;
 /// Packs of eight springs a fused tile keeps across its steps (lanes()): 8, as the linear
-/// kernels' tiles (measured: symplectic Euler on duffing 1.7x faster than with 4).
+/// kernels' tiles (measured: symplectic Euler on duffing 1.7x faster than with 4, on the
+/// pendulum 1.8x faster than with 2; RK4 the same with 2 to 16).
 constexpr std::size_t kLanePacks = 8;
+
+/// Yoshida's triple-jump weights w1, w0 = -2^(1/3) w1, w1 (sim/schemes/yoshida4.cpp's, in
+/// double): the fractions of dt of its three Verlet steps.
+struct YoshidaWeights {
+    double w1, w0;
+};
+/// The weights as every Yoshida step below takes them (one definition, the same bits).
+YoshidaWeights yoshida_weights() {
+    const double cbrt2 = std::cbrt(2.0);
+    const double w1 = 1 / (2 - cbrt2);
+    return {w1, -cbrt2 * w1};
+}
 
 /// Scratch columns of one block.
 struct Scratch {
@@ -69,8 +82,7 @@ class Stepper {
             case ForceMethod::Kind::velocity_verlet:
                 return verlet(t, dt, step, q, v);
             case ForceMethod::Kind::yoshida4: {
-                const double cbrt2 = std::cbrt(2.0);
-                const double w1 = 1 / (2 - cbrt2), w0 = -cbrt2 * w1;
+                const auto [w1, w0] = yoshida_weights();
                 if (auto failed = verlet(t, w1 * dt, step, q, v)) return failed;
                 if (auto failed = verlet(t + w1 * dt, w0 * dt, step, q, v)) return failed;
                 return verlet(t + (w1 + w0) * dt, w1 * dt, step, q, v);
@@ -223,8 +235,7 @@ class Stepper {
                     at.push_back(t), at.push_back(t + dt);
                     break;
                 case ForceMethod::Kind::yoshida4: {
-                    const double cbrt2 = std::cbrt(2.0);
-                    const double w1 = 1 / (2 - cbrt2), w0 = -cbrt2 * w1;
+                    const auto [w1, w0] = yoshida_weights();
                     const double t1 = t + w1 * dt, t2 = t + (w1 + w0) * dt;
                     at.push_back(t), at.push_back(t + w1 * dt);
                     at.push_back(t1), at.push_back(t1 + w0 * dt);
@@ -261,21 +272,21 @@ class Stepper {
         constexpr std::size_t W = 64;
         std::size_t l = 0;
         double outside = 0;
-        if constexpr (P == ForcePreset::linear || P == ForcePreset::duffing ||
-                      P == ForcePreset::van_der_pol) {
+        {
             constexpr std::size_t K = kLanePacks, L = kPackLanes;
+            Pack oo = {};
             for (; l + K * L <= n_; l += K * L) {
                 Pack qq[K], vv[K];
-                double unused = 0;
                 std::memcpy(qq, q + l, sizeof qq);
                 std::memcpy(vv, v + l, sizeof vv);
                 for (std::int64_t k = 0; k < steps; ++k) {
 #pragma GCC unroll 8
-                    for (std::size_t j = 0; j < K; ++j) step(l + j * L, k, qq[j], vv[j], unused);
+                    for (std::size_t j = 0; j < K; ++j) step(l + j * L, k, qq[j], vv[j], oo);
                 }
                 std::memcpy(q + l, qq, sizeof qq);
                 std::memcpy(v + l, vv, sizeof vv);
             }
+            for (std::size_t j = 0; j < L; ++j) outside = outside + oo[j];
         }
         for (; l + W <= n_; l += W) {
             double qq[W], vv[W], oo[W] = {};
@@ -296,8 +307,8 @@ class Stepper {
 
     /// Spring l's acceleration of preset P (drive aside), range-checked for sin and exp; T a
     /// double, or a Pack of springs l .. l + 7 for the presets of inline arithmetic.
-    template <ForcePreset P, class T>
-    static T acc(const PresetEvaluator& e, std::size_t l, T q, T v, double& o) {
+    template <ForcePreset P, class T, class O>
+    static T acc(const PresetEvaluator& e, std::size_t l, T q, T v, O& o) {
         if constexpr (P == ForcePreset::pendulum || P == ForcePreset::morse) {
             return e.lane_checked<P>(l, q, v, o);
         } else {
@@ -307,9 +318,9 @@ class Stepper {
 
     /// acc() plus, with a drive, spring l's F0/m times the cosine of evaluation `at` of step k
     /// (drive_tab_): the acceleration drive_at() adds.
-    template <ForcePreset P, bool Drive, class T>
+    template <ForcePreset P, bool Drive, class T, class O>
     T acc_at(const PresetEvaluator& e, std::size_t l, std::int64_t k, std::size_t at, T q, T v,
-             double& o) const {
+             O& o) const {
         T a = acc<P>(e, l, q, v, o);
         if constexpr (Drive)
             a = a + e.template drive_amplitude<T>(l) *
@@ -334,14 +345,14 @@ class Stepper {
                 return false;
             case ForceMethod::Kind::symplectic_euler:
                 lanes<P>(steps, q, v,
-                         [&](std::size_t l, std::int64_t k, auto& x, auto& u, double& o) {
+                         [&](std::size_t l, std::int64_t k, auto& x, auto& u, auto& o) {
                              u = u + dt * acc_at<P, Drive>(e, l, k, 0, x, u, o);
                              x = x + dt * u;
                          });
                 return true;
             case ForceMethod::Kind::symplectic_euler_q:
                 lanes<P>(steps, q, v,
-                         [&](std::size_t l, std::int64_t k, auto& x, auto& u, double& o) {
+                         [&](std::size_t l, std::int64_t k, auto& x, auto& u, auto& o) {
                              x = x + dt * u;
                              u = u + dt * acc_at<P, Drive>(e, l, k, 0, x, u, o);
                          });
@@ -350,7 +361,7 @@ class Stepper {
                 if (p_.v_dependent) return false;
                 const double h2 = dt, h = 0.5 * h2;
                 lanes<P>(steps, q, v,
-                         [&](std::size_t l, std::int64_t k, auto& x, auto& u, double& o) {
+                         [&](std::size_t l, std::int64_t k, auto& x, auto& u, auto& o) {
                              const auto vh = u + h * acc_at<P, Drive>(e, l, k, 0, x, u, o);
                              x = x + h2 * vh;
                              u = vh + h * acc_at<P, Drive>(e, l, k, 1, x, vh, o);
@@ -359,11 +370,10 @@ class Stepper {
             }
             case ForceMethod::Kind::yoshida4: {
                 if (p_.v_dependent) return false;
-                const double cbrt2 = std::cbrt(2.0);
-                const double w1 = 1 / (2 - cbrt2), w0 = -cbrt2 * w1;
+                const auto [w1, w0] = yoshida_weights();
                 const double h2s[3] = {w1 * dt, w0 * dt, w1 * dt};
                 lanes<P>(steps, q, v,
-                         [&](std::size_t l, std::int64_t k, auto& x, auto& u, double& o) {
+                         [&](std::size_t l, std::int64_t k, auto& x, auto& u, auto& o) {
                              for (std::size_t j = 0; j < 3; ++j) {
                                  const double h2 = h2s[j], h = 0.5 * h2;
                                  const auto vh = u + h * acc_at<P, Drive>(e, l, k, 2 * j, x, u, o);
@@ -409,7 +419,7 @@ class Stepper {
             for (int j = 0; j < S; ++j) da[i][j] = da_[static_cast<std::size_t>(i * S + j)];
             db[i] = db_[static_cast<std::size_t>(i)];
         }
-        lanes<P>(steps, q, v, [&](std::size_t l, std::int64_t k, auto& x, auto& u, double& o) {
+        lanes<P>(steps, q, v, [&](std::size_t l, std::int64_t k, auto& x, auto& u, auto& o) {
             using T = std::remove_reference_t<decltype(x)>;
             const T q0 = x, v0 = u;
             T kq[S], kv[S];
@@ -475,8 +485,7 @@ class Stepper {
                 return true;
             case ForceMethod::Kind::yoshida4: {
                 if (p_.v_dependent) return false;
-                const double cbrt2 = std::cbrt(2.0);
-                const double w1 = 1 / (2 - cbrt2), w0 = -cbrt2 * w1;
+                const auto [w1, w0] = yoshida_weights();
                 fused_verlet<P, Drive>(t, w1 * dt, q, v);
                 fused_verlet<P, Drive>(t + w1 * dt, w0 * dt, q, v);
                 fused_verlet<P, Drive>(t + (w1 + w0) * dt, w1 * dt, q, v);
@@ -661,6 +670,11 @@ class Stepper {
                 for (std::size_t l = 0; l < n_; ++l)
                     qs[l] = q[l] + ai * kqj[l], vs[l] = v[l] + ai * kvj[l];
             } else {
+#if defined(__clang__)
+#pragma clang loop vectorize(assume_safety)
+#else
+#pragma GCC ivdep
+#endif
                 for (std::size_t l = 0; l < n_; ++l) {
                     double x = q[l], u = v[l];
 #pragma GCC unroll 4
@@ -673,6 +687,13 @@ class Stepper {
         }
         double b[S];
         for (int i = 0; i < S; ++i) b[i] = db_[static_cast<std::size_t>(i)];
+            // q, v are the block's, kq, kv scratch (no overlap): without ivdep the update loop of
+            // 2 S + 2 columns stays scalar (past GCC's alias-check versioning limit)
+#if defined(__clang__)
+#pragma clang loop vectorize(assume_safety)
+#else
+#pragma GCC ivdep
+#endif
         for (std::size_t l = 0; l < n_; ++l) {
             double x = q[l] + b[0] * v[l], u = v[l] + b[0] * kv[0][l];
 #pragma GCC unroll 4

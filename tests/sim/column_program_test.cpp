@@ -106,8 +106,9 @@ TEST(ColumnProgram, ScalarsOfTimeAndConstantsAreFoldedOutOfTheColumns) {
     // 0.3*cos(1.2*t) (a scalar of t) and 2^3 (a constant) take no instruction of their own
     const ExprPtr e = parse_expression("-k*q + 0.3*cos(1.2*t) + 2^3", kVars);
     const ColumnProgram p(e, kVars.size(), kT);
-    // (-k) * q, then the scalar of t minus that (the negation absorbed), + 8
-    EXPECT_EQ(p.size(), 3u);
+    // the scalar of t minus k * q (the negation absorbed, the product fused into the
+    // difference), + 8
+    EXPECT_EQ(p.size(), 2u);
     std::mt19937_64 rng(3);
     expect_program_equals_tree(e, rng, 50, "scalars");
     // an expression of t alone, and a lone variable, still fill the output
@@ -117,9 +118,10 @@ TEST(ColumnProgram, ScalarsOfTimeAndConstantsAreFoldedOutOfTheColumns) {
 
 TEST(ColumnProgram, ANegationNoOperationAbsorbsIsWrittenByTheInstructionBefore) {
     // -k*q - c*v: (-k)*q then minus c*v would need -(k*q) as a value: the product's own pass
-    // writes it negated (3 instructions, not 4 with a negation pass)
+    // writes it negated (3 instructions, not 4 with a negation pass), and the difference of the
+    // two products is one instruction -(k*q) - c*v
     const ExprPtr e = parse_expression("-k*q - c*v", kVars);
-    EXPECT_EQ(ColumnProgram(e, kVars.size(), kT).size(), 3u);
+    EXPECT_EQ(ColumnProgram(e, kVars.size(), kT).size(), 1u);
     std::mt19937_64 rng(5);
     expect_program_equals_tree(e, rng, 40, "-k*q - c*v");
     // a negated result, and a negated constant operand
@@ -152,6 +154,73 @@ TEST(ColumnProgram, NegationsAreAbsorbedWithTheSignsOfZeros) {
             x[kT] = 0.5;
             EXPECT_TRUE(same_bits(out[i], evaluate(*e, x)))
                 << text << " at q = " << x[1] << ", v = " << x[2];
+        }
+    }
+}
+
+TEST(ColumnProgram, SumsOfProductsAreOneInstructionWithTheSameBits) {
+    // a +- b*c and +-(a*d) +- b*c in one pass each: the presets' formulas written out
+    const struct {
+        const char* text;
+        std::size_t size;
+    } cases[] = {
+        {"-k*q - c*v - beta*q^3", 3},       // -(k*q) - c*v; q^3; that - beta*q^3
+        {"mu*(1 - q^2)*v - k*q - c*v", 4},  // 1 - q*q; mu*that; that*v - k*q; that - c*v
+        {"k - (q*v)^2", 2},                 // q*v; k - that*that (a square of a register)
+        {"q + v*k", 1},
+        {"q - 2*v", 1},     // a constant factor
+        {"2 + q*v", 1},     // a constant term
+        {"q*v + k*c", 1},   // both terms products
+        {"-(q*v) + k", 1},  // a product first, no product second: the add writes the sum
+        {"-(q + v*k)", 1},  // negated in the pass
+        {"sin(q) - k*q*v", 3},
+    };
+    const std::vector<std::string> vars = {"t", "q", "v", "m", "k", "c", "beta", "mu"};
+    std::mt19937_64 rng(6);
+    for (const auto& c : cases) {
+        const ExprPtr e = parse_expression(c.text, vars);
+        EXPECT_EQ(ColumnProgram(e, vars.size(), kT).size(), c.size) << c.text;
+        expect_program_equals_tree(e, rng, 77, c.text);
+        expect_program_equals_tree(e, rng, kColumnBlock, c.text);
+    }
+}
+
+TEST(ColumnProgram, UniformParameterColumnsReadAsOneValueGiveTheSameBits) {
+    // the evaluator marks a parameter whose column holds one value (as a whole ensemble's k):
+    // random expressions, and the cases where every operand of an operation is such a value
+    std::mt19937_64 rng(7);
+    std::uniform_real_distribution<double> u(-3, 3);
+    std::vector<std::string> texts = {"sqrt(abs(k/m))*q", "-(k*c) + q",  "k",
+                                      "sin(k)*q - c*v",   "(k*c)^3 + v", "-k - c*beta*q"};
+    for (int trial = 0; trial < 200; ++trial)
+        texts.push_back(random_expression(rng, 1 + trial % 5));
+    for (const std::string& text : texts) {
+        const ExprPtr e = parse_expression(text, kVars);
+        const ColumnProgram program(e, kVars.size(), kT);
+        const std::size_t n = 1 + rng() % kColumnBlock;
+        std::vector<std::vector<double>> columns(kVars.size(), std::vector<double>(n));
+        bool uniform[8] = {false, false, false, true, true, true, true, true};
+        for (std::size_t s = 0; s < kVars.size(); ++s) {
+            const double one = u(rng);
+            for (double& x : columns[s]) x = uniform[s] ? one : u(rng);
+        }
+        std::vector<const double*> ptr;
+        for (auto& col : columns) ptr.push_back(col.data());
+        std::vector<double> scratch(program.scratch_size()), out(n), scale(n), scaled(n);
+        // a uniform scale (1/m of a uniform m) every other trial
+        const bool uniform_scale = rng() % 2 == 0;
+        const double one_scale = u(rng);
+        for (double& w : scale) w = uniform_scale ? one_scale : u(rng);
+        program.run(ptr, 0.25, n, scratch.data(), out.data(), nullptr, uniform);
+        program.run(ptr, 0.25, n, scratch.data(), scaled.data(), scale.data(), uniform,
+                    uniform_scale);
+        for (std::size_t i = 0; i < n; ++i) {
+            std::vector<double> x(kVars.size());
+            for (std::size_t s = 0; s < kVars.size(); ++s) x[s] = columns[s][i];
+            x[kT] = 0.25;
+            const double tree = evaluate(*e, x);
+            ASSERT_TRUE(same_bits(out[i], tree)) << text << " at lane " << i;
+            ASSERT_TRUE(same_bits(scaled[i], tree * scale[i])) << text << " scaled, lane " << i;
         }
     }
 }
