@@ -2,6 +2,7 @@
 // handed to the sink of the output's format.
 #include "animation/animate.h"
 
+#include "figure/density_stream.h"
 #include "figure/runs.h"
 
 #include <chrono>
@@ -100,10 +101,30 @@ std::int64_t animate_scene(figure::SceneRenderer& renderer, const scene::Scene& 
     const auto stopped = [&] {
         params.stop.throw_if_requested(params.output.string() + " was not written");
     };
-    sim::WindowedRecording runs = record_scene(s);
-    stopped();
     const std::int64_t total = last - first + 1;
     FrameRenderer frames(renderer, s);
+    if (figure::density_streams(s)) {
+        // density panels only: the runs step from frame to frame and are binned as they go,
+        // with no trajectory (figure/density_stream.h); a shard steps to its first frame
+        figure::DensityStream stream(s);
+        {
+            render::Canvas& canvas = renderer.canvas_for(s);
+            stream.bin_for(canvas.font(), canvas.scale());
+        }
+        stopped();
+        const auto start = std::chrono::steady_clock::now();
+        io::Image image;
+        for (std::int64_t k = first; k <= last; ++k) {
+            frames.render(stream.until(plan.time(k)), &image, &stream);
+            sink->add_recycling(image, k);
+            stopped();
+            if (params.progress) print_progress(k - first + 1, total, start);
+        }
+        sink->finish();
+        return total;
+    }
+    sim::WindowedRecording runs = record_scene(s);
+    stopped();
     // a shard goes through the frames before its first as a full run does, without drawing
     // them: its memory is then that of a full run (flat), not the whole history up to `first`
     for (std::int64_t k = 0; k < first; ++k) {

@@ -10,8 +10,10 @@ namespace phasespace::animation {
 FrameRenderer::FrameRenderer(figure::SceneRenderer& renderer, const scene::Scene& s)
     : renderer_(renderer), scene_(s), theme_(figure::scene_theme(s)) {}
 
-void FrameRenderer::render(const std::vector<sim::BatchRun>& runs, io::Image* image) {
-    const figure::SceneFigure fig = figure::build_scene_figure(scene_, runs);
+void FrameRenderer::render(const std::vector<sim::BatchRun>& runs, io::Image* image,
+                           figure::DensityStream* density) {
+    figure::SceneFigure fig = figure::build_scene_figure(scene_, runs);
+    if (density != nullptr) density->put_counts(fig.figure);
     render::Canvas& canvas = renderer_.canvas_for(scene_);
     const int w = scene_.figure.width, h = scene_.figure.height;
     bool pieces = false;

@@ -6,6 +6,7 @@
 #include <cstdint>
 #include <vector>
 
+#include "figure/density_stream.h"
 #include "figure/render.h"
 #include "io/image.h"
 #include "plot/theme.h"
@@ -27,7 +28,9 @@ class FrameRenderer {
     /// Renders the frame of `runs` into `image`; without an image only brings the layer up to
     /// that frame (a shard's frames before its first: the layer then holds what a full run's
     /// holds, and the samples behind it can go).
-    void render(const std::vector<sim::BatchRun>& runs, io::Image* image);
+    /// With `density`, runs are that stream's and its counts go into the density panels.
+    void render(const std::vector<sim::BatchRun>& runs, io::Image* image,
+                figure::DensityStream* density = nullptr);
 
     /// Per run of `runs` (those just rendered), the first sample a later frame reads.
     std::vector<std::size_t> samples_needed(const std::vector<sim::BatchRun>& runs) const;

@@ -122,7 +122,8 @@ void render_density_from(figure::SceneRenderer& renderer, const scene::Scene& s,
     for (std::size_t i = 0; i < fig.figure.panels.size(); ++i) {
         plot::Panel& p = fig.figure.panels[i];
         if (!p.density) continue;
-        plot::DensityGrid g = plot::DensityBins(layout.panels[i], scale, 1).grid();
+        plot::DensityGrid g = plot::density_shape(layout.panels[i], scale);
+        g.counts.resize(static_cast<std::size_t>(g.width) * g.height);
         if (counts.size() - at < g.counts.size())
             throw InvalidInput("--density-from " + in.string() + ": " +
                                std::to_string(counts.size()) + " counts, too few for the panels");

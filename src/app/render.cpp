@@ -9,6 +9,7 @@
 
 #include "app/commands.h"
 #include "app/density_counts.h"
+#include "figure/density_stream.h"
 #include "app/options.h"
 #include "app/render_options.h"
 #include "app/render_watch.h"
@@ -72,9 +73,14 @@ int render_handout(figure::SceneRenderer& renderer, const std::vector<scene::Sce
         const auto start = std::chrono::steady_clock::now();
         try {
             stop.check(not_written);
-            const std::vector<sim::BatchRun> runs = figure::simulate_scene(s, false, stop.token());
-            stop.check(not_written);
-            renderer.render_page(s, runs, document);
+            if (figure::density_streams(s)) {
+                renderer.render_page(s, document);  // no trajectory: figure/density_stream.h
+            } else {
+                const std::vector<sim::BatchRun> runs =
+                    figure::simulate_scene(s, false, stop.token());
+                stop.check(not_written);
+                renderer.render_page(s, runs, document);
+            }
         } catch (const Interrupted& e) {
             throw Interrupted(e.signal(), e.what_undone() + " (" + std::to_string(i) + " of " +
                                               std::to_string(scenes.size()) + " pages drawn)");

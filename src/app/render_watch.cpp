@@ -19,6 +19,7 @@
 #include <utility>
 
 #include "core/message.h"
+#include "figure/density_stream.h"
 #include "figure/scene_figure.h"
 #include "io/atomic_file.h"
 #include "io/png.h"
@@ -35,17 +36,23 @@ std::filesystem::path render_scene_file(figure::SceneRenderer& renderer, const s
     const scene::Format f = figure::output_format(s, dest, format);
     const std::string not_written = dest.string() + " was not written";
     stop.check(not_written);
-    const std::vector<sim::BatchRun> runs = figure::simulate_scene(s, false, stop.token());
+    // a scene of density panels only streams its runs: no trajectory (figure/density_stream.h)
+    const bool streams = figure::density_streams(s);
+    std::vector<sim::BatchRun> runs;
+    if (!streams) runs = figure::simulate_scene(s, false, stop.token());
     stop.check(not_written);
     if (f != scene::Format::png) {
         render::VectorDocument document(figure::vector_params(f));
-        renderer.render_page(s, runs, document);
+        if (streams)
+            renderer.render_page(s, document);
+        else
+            renderer.render_page(s, runs, document);
         const std::string bytes = document.finish();
         stop.check(not_written);
         io::write_file_atomic(dest, std::as_bytes(std::span(bytes.data(), bytes.size())));
         return dest;
     }
-    const io::Image image = renderer.render(s, runs);
+    const io::Image image = streams ? renderer.render(s) : renderer.render(s, runs);
     stop.check(not_written);
     io::write_png(dest, image);
     return dest;

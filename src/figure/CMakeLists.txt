@@ -3,6 +3,7 @@
 add_library(phasespace_figure STATIC
   area.cpp
   convergence_panel.cpp
+  density_stream.cpp
   panel.cpp
   phase_panel.cpp
   pieces.cpp

@@ -475,11 +475,14 @@ void add_density(plot::Panel& p, const PhaseContext& ctx, const std::vector<sim:
         for (double dt : ctx.in.dts)
             if (const sim::BatchRun* run = find_run(runs, sc, dt)) {
                 const Samples t(*run);
+                // a streamed run's counts are binned while it steps (DensityStream::put_counts)
                 const std::size_t from = spec.density_time ? 0 : t.last();
-                d.points.reserve(d.points.size() + ctx.n() * (t.last() - from + 1));
-                for (std::size_t s = from; s <= t.last(); ++s)
-                    for (std::size_t i = 0; i < ctx.n(); ++i)
-                        d.points.push_back({t.q(i, s), t.v(i, s)});
+                if (!run->initial) {
+                    d.points.reserve(d.points.size() + ctx.n() * (t.last() - from + 1));
+                    for (std::size_t s = from; s <= t.last(); ++s)
+                        for (std::size_t i = 0; i < ctx.n(); ++i)
+                            d.points.push_back({t.q(i, s), t.v(i, s)});
+                }
                 const plot::Color col = orbit_style(ctx, sc, dt).color;
                 if (has(spec, Overlay::area) && ctx.n() >= 3)
                     add_area_overlay(p, t, ctx.n(), *run->spec.scheme, dt, ctx.start, col,
@@ -501,14 +504,23 @@ plot::Panel phase_panel(const PanelInstance& in, const std::vector<sim::BatchRun
     plot::Panel p = titled_panel(in, "position q [m]", "velocity \\dot{q} [m/s]");
     const sim::BatchRun* first = first_run(in, runs);
     if (!first) return p;
-    // the initial states are the trajectory's first sample
+    // the initial states are the trajectory's first sample (a streamed run keeps them whole)
     const Samples t0(*first);
-    sim::Ensemble start = first->final_state;
-    for (std::size_t i = 0; i < start.size(); ++i) start.q[i] = t0.q(i, 0), start.v[i] = t0.v(i, 0);
-    auto window = phase_window(start);
-    // not in an animation: the window must not depend on the samples a frame still holds
-    if (spec.window == scene::Window::orbits && !animation)
-        window = orbits_window(in, runs, window);
+    sim::Ensemble copied;
+    if (!first->initial) {
+        copied = first->final_state;
+        for (std::size_t i = 0; i < copied.size(); ++i)
+            copied.q[i] = t0.q(i, 0), copied.v[i] = t0.v(i, 0);
+    }
+    const sim::Ensemble& start = first->initial ? *first->initial : copied;
+    // the window of the springs, where the scene does not fix both limits
+    std::pair<std::pair<double, double>, std::pair<double, double>> window{{-1, 1}, {-1, 1}};
+    if (!spec.x_limits || !spec.y_limits) {
+        window = phase_window(start);
+        // not in an animation: the window must not depend on the samples a frame still holds
+        if (spec.window == scene::Window::orbits && !animation)
+            window = orbits_window(in, runs, window);
+    }
     const auto [window_q, window_v] = window;
     if (spec.color_by != scene::ColorBy::none) p.color_bar = parameter_bar(start, spec.color_by);
     p.x.limits = limits_or(spec.x_limits, window_q);

@@ -9,6 +9,7 @@
 #include <memory>
 
 #include "core/error.h"
+#include "figure/density_stream.h"
 #include "figure/scene_figure.h"
 #include "io/png.h"
 #include "plot/figure.h"
@@ -62,7 +63,12 @@ render::Canvas& SceneRenderer::canvas_for(const scene::Scene& s) {
     return *canvas_;
 }
 
-io::Image SceneRenderer::render(const scene::Scene& s) { return render(s, simulate_scene(s)); }
+io::Image SceneRenderer::render(const scene::Scene& s) {
+    if (!density_streams(s)) return render(s, simulate_scene(s));
+    render::Canvas& canvas = canvas_for(s);
+    const SceneFigure fig = streamed_scene_figure(s, canvas.font(), canvas.scale());
+    return render_figure(s, fig.figure);
+}
 
 io::Image SceneRenderer::render(const scene::Scene& s, const std::vector<sim::BatchRun>& runs) {
     const SceneFigure fig = build_scene_figure(s, runs);
@@ -81,7 +87,18 @@ io::Image SceneRenderer::render_figure(const scene::Scene& s, const plot::Figure
 render::VectorPageStats SceneRenderer::render_page(const scene::Scene& s,
                                                    const std::vector<sim::BatchRun>& runs,
                                                    render::VectorDocument& document) {
-    const SceneFigure fig = build_scene_figure(s, runs);
+    return page_of(s, build_scene_figure(s, runs).figure, document);
+}
+
+render::VectorPageStats SceneRenderer::render_page(const scene::Scene& s,
+                                                   render::VectorDocument& document) {
+    if (!density_streams(s)) return render_page(s, simulate_scene(s), document);
+    render::Canvas& recorder = recorder_for(s);
+    const SceneFigure fig = streamed_scene_figure(s, recorder.font(), recorder.scale());
+    return page_of(s, fig.figure, document);
+}
+
+render::Canvas& SceneRenderer::recorder_for(const scene::Scene& s) {
     if (!recorder_ || recorder_->scale() != s.figure.scale) {
         render::RenderParams p;
         p.width = s.figure.width;
@@ -92,8 +109,13 @@ render::VectorPageStats SceneRenderer::render_page(const scene::Scene& s,
         if (font_) recorder_->set_font(*font_);
     }
     recorder_->resize(s.figure.width, s.figure.height);
-    layout_ =
-        plot::draw_figure(fig.figure, scene_theme(s), *recorder_, s.figure.width, s.figure.height);
+    return *recorder_;
+}
+
+render::VectorPageStats SceneRenderer::page_of(const scene::Scene& s, const plot::Figure& figure,
+                                               render::VectorDocument& document) {
+    recorder_for(s);
+    layout_ = plot::draw_figure(figure, scene_theme(s), *recorder_, s.figure.width, s.figure.height);
     const std::array<double, 2> pt = page_size_pt(s);
     return document.add_page({recorder_->draw_list(), recorder_->font(), recorder_->width(),
                               recorder_->height(), pt[0], pt[1]});

@@ -36,7 +36,8 @@ class SceneRenderer {
     /// disk. Throws as the constructor does, keeping the font it had.
     void reload();
 
-    /// The image of `scene`.
+    /// The image of `scene`: streamed when density_streams(scene) (figure/density_stream.h: no
+    /// trajectory is recorded; the same pixels), else drawn from simulate_scene's runs.
     io::Image render(const scene::Scene& scene);
     /// The image of `scene` drawn from `runs` (as simulate_scene or runs_until give them).
     io::Image render(const scene::Scene& scene, const std::vector<sim::BatchRun>& runs);
@@ -48,12 +49,21 @@ class SceneRenderer {
     render::VectorPageStats render_page(const scene::Scene& scene,
                                         const std::vector<sim::BatchRun>& runs,
                                         render::VectorDocument& document);
+    /// As render_page() of simulate_scene's runs, streamed when density_streams(scene).
+    render::VectorPageStats render_page(const scene::Scene& scene,
+                                        render::VectorDocument& document);
     /// Where the panels of the last render() went (logical px).
     const plot::FigureLayout& last_layout() const { return layout_; }
     /// The canvas for `scene`'s size, scale and samples (kept while they stay the same).
     render::Canvas& canvas_for(const scene::Scene& scene);
 
   private:
+    /// The recording canvas for `scene`'s size and scale.
+    render::Canvas& recorder_for(const scene::Scene& scene);
+    /// Draws `figure` as the next page of `document`.
+    render::VectorPageStats page_of(const scene::Scene& scene, const plot::Figure& figure,
+                                    render::VectorDocument& document);
+
     render::Backend backend_;
     RenderOverrides overrides_;
     std::optional<text::Font> font_;  ///< the override font, when there is one

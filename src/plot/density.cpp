@@ -19,14 +19,21 @@ double axis_value(double v, bool log) { return log ? std::log10(v) : v; }
 
 }  // namespace
 
-DensityBins::DensityBins(const PanelGeometry& g, float scale, std::size_t workers) {
-    DensityGrid& grid = shape_;
-    s_ = scale;
+DensityGrid density_shape(const PanelGeometry& g, float scale) {
+    DensityGrid grid;
+    const float s = scale;
     // the output pixels i whose centres i + 1/2 lie in [min, max)
-    grid.x0 = static_cast<int>(std::ceil(g.min.x * s_ - 0.5));
-    grid.y0 = static_cast<int>(std::ceil(g.min.y * s_ - 0.5));
-    grid.width = std::max(0, static_cast<int>(std::ceil(g.max.x * s_ - 0.5)) - grid.x0);
-    grid.height = std::max(0, static_cast<int>(std::ceil(g.max.y * s_ - 0.5)) - grid.y0);
+    grid.x0 = static_cast<int>(std::ceil(g.min.x * s - 0.5));
+    grid.y0 = static_cast<int>(std::ceil(g.min.y * s - 0.5));
+    grid.width = std::max(0, static_cast<int>(std::ceil(g.max.x * s - 0.5)) - grid.x0);
+    grid.height = std::max(0, static_cast<int>(std::ceil(g.max.y * s - 0.5)) - grid.y0);
+    return grid;
+}
+
+DensityBins::DensityBins(const PanelGeometry& g, float scale, std::size_t workers)
+    : shape_(density_shape(g, scale)) {
+    const DensityGrid& grid = shape_;
+    s_ = scale;
     x_log_ = g.x_log, y_log_ = g.y_log;
     xa_ = axis_value(g.x.first, g.x_log);
     dx_ = axis_value(g.x.second, g.x_log) - xa_;

@@ -749,15 +749,16 @@ void draw_panel_under(const Painter& d, const Panel& p, const PanelGeometry& g, 
 /// What is drawn over a panel's series: the series after its pieces that are not pieces,
 /// arrows, markers, the frame, labels, notes and the legend.
 void draw_panel_over(const Painter& d, const Panel& p, const PanelGeometry& g, const Cell& cell,
-                     const Metrics& m, bool chunked, Scratch& scratch, std::uint32_t density_max) {
+                     const Metrics& m, bool chunked, Scratch& scratch, DensityGrid* density,
+                     std::uint32_t density_max) {
     const Rect r{g.min, g.max};
     if (chunked) {
         for (std::size_t k = first_piece(p); k < p.series.size(); ++k)
             if (p.series[k].chunk < 0) draw_series(d.canvas, p.series[k], g, scratch);
     }
-    DensityGrid grid;
+    DensityGrid none;
+    DensityGrid& grid = density ? *density : none;
     if (p.density) {
-        grid = density_grid(*p.density, g, d.canvas.scale());
         grid.max_count = std::max(grid.max_count, density_max);
         draw_density(d.canvas, grid, p.density->log, d.t);
     }
@@ -823,13 +824,16 @@ DensityGrid bin_density(const Density& density, const PanelGeometry& g, float sc
 
 DensityGrid density_grid(const Density& density, const PanelGeometry& g, float scale) {
     if (!density.counts) return bin_density(density, g, scale);
-    DensityGrid shape = DensityBins(g, scale, 1).grid();
+    DensityGrid shape = density_shape(g, scale);
     const DensityGrid& c = *density.counts;
     if (c.width != shape.width || c.height != shape.height ||
-        c.counts.size() != shape.counts.size()) {
+        c.counts.size() != static_cast<std::size_t>(shape.width) * shape.height ||
+        c.x0 != shape.x0 || c.y0 != shape.y0) {
         throw Error("density counts of " + std::to_string(c.width) + " x " +
-                    std::to_string(c.height) + " bins do not fit the panel's " +
-                    std::to_string(shape.width) + " x " + std::to_string(shape.height));
+                    std::to_string(c.height) + " bins at (" + std::to_string(c.x0) + ", " +
+                    std::to_string(c.y0) + ") do not fit the panel's " +
+                    std::to_string(shape.width) + " x " + std::to_string(shape.height) +
+                    " at (" + std::to_string(shape.x0) + ", " + std::to_string(shape.y0) + ")");
     }
     shape.counts = c.counts;
     shape.max_count = 0, shape.total = 0;
@@ -1012,16 +1016,19 @@ FigureLayout draw_figure(const Figure& f, const Theme& t, render::Canvas& canvas
         d.panel = static_cast<int>(i);
         draw_panel_under(d, f.panels[i], layout.panels[i], chunked, scratch);
     };
-    // the density panels share one colour scale: the most springs in a pixel of any of them
+    // the density panels share one colour scale: the most springs in a pixel of any of them;
+    // each is binned once
+    std::vector<DensityGrid> densities(f.panels.size());
     std::uint32_t density_max = 0;
     for (std::size_t i = 0; i < f.panels.size(); ++i)
-        if (f.panels[i].density)
-            density_max = std::max(
-                density_max,
-                density_grid(*f.panels[i].density, layout.panels[i], canvas.scale()).max_count);
+        if (f.panels[i].density && (parts.over || !chunked)) {
+            densities[i] = density_grid(*f.panels[i].density, layout.panels[i], canvas.scale());
+            density_max = std::max(density_max, densities[i].max_count);
+        }
     const auto over_pass = [&](std::size_t i) {
         d.panel = static_cast<int>(i);
-        draw_panel_over(d, f.panels[i], layout.panels[i], cs[i], m, chunked, scratch, density_max);
+        draw_panel_over(d, f.panels[i], layout.panels[i], cs[i], m, chunked, scratch,
+                        &densities[i], density_max);
     };
     if (!chunked) {
         for (std::size_t i = 0; i < f.panels.size(); ++i) under_pass(i), over_pass(i);

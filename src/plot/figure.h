@@ -95,9 +95,10 @@ struct DensityGrid {
 struct Density {
     std::vector<glm::dvec2> points;  ///< data coordinates; non-finite points are skipped
     bool log = true;                 ///< colour by log(count) / log(max), else count / max
-    /// Counts binned elsewhere (the summed shards of a run, `render --density-from`): drawn
-    /// instead of binning `points`; they must have the panel's bins (width, height; Error
-    /// otherwise), and their total and most in a pixel are taken from the counts.
+    /// Counts binned elsewhere (the summed shards of a run, `render --density-from`, a streamed
+    /// run's: figure/density_stream.h): drawn instead of binning `points`; they must have the
+    /// panel's bins (x0, y0, width, height; Error otherwise), and their total and most in a
+    /// pixel are taken from the counts.
     std::optional<DensityGrid> counts;
 };
 
@@ -202,8 +203,12 @@ FigureLayout draw_figure(const Figure& figure, const Theme& theme, render::Canva
 /// contains its position.
 DensityGrid bin_density(const Density& density, const PanelGeometry& g, float scale);
 
+/// The bins of a density in the panel laid out as `g` at `scale` (as bin_density's), without
+/// counts: x0, y0, width and height.
+DensityGrid density_shape(const PanelGeometry& g, float scale);
+
 /// bin_density, or the density's own counts (Density::counts) placed in the panel; throws Error
-/// when their shape is not the panel's bins.
+/// when their shape (x0, y0, width, height) is not the panel's bins.
 DensityGrid density_grid(const Density& density, const PanelGeometry& g, float scale);
 
 /// The colour level (0 = empty, 1 ... 256) of a count: map_color(theme, (level - 1) / 255).
@@ -235,6 +240,8 @@ class DensityBins {
     void grid_into(DensityGrid& out) const;
     DensityGrid grid() const;
     std::size_t workers() const { return counts_.size(); }
+    /// The bins' x0, y0, width and height (density_shape), without counts.
+    const DensityGrid& shape() const { return shape_; }
 
   private:
     template <class Get>

@@ -5,6 +5,7 @@
 #include <csignal>
 #include <cstddef>
 #include <cstdint>
+#include <memory>
 #include <vector>
 
 #include "core/stop.h"
@@ -112,6 +113,10 @@ struct BatchRun {
     /// figure's runs_until: an animation frame's exact time, which the last sample at
     /// round(t / dt) steps may miss by up to dt / 2); -1 for a whole run.
     double cut_time = -1;
+    /// A run stepped without a trajectory (figure/density_stream.h): its samples are these
+    /// initial states (sample 0) and, once last_step > 0, final_state at step last_step; the
+    /// trajectory is empty. Null for every other run.
+    std::shared_ptr<const Ensemble> initial;
 };
 
 /// Runs every spec on a copy of `initial` (schemes x dt values), recording trajectories.

@@ -1,6 +1,8 @@
 #include "sim/stepper.h"
 
 #include <algorithm>
+#include <bitset>
+#include <cmath>
 #include <cstring>
 
 #include "core/error.h"
@@ -15,6 +17,12 @@ struct Tile {
 };
 
 double* lanes(Pack* p) { return reinterpret_cast<double*>(p); }
+const double* lanes(const Pack* p) { return reinterpret_cast<const double*>(p); }
+
+/// Whether lane i of the tile holds a finite q and v.
+bool finite_lane(const Tile& t, std::size_t i) {
+    return std::isfinite(lanes(t.q)[i]) && std::isfinite(lanes(t.v)[i]);
+}
 
 }  // namespace
 
@@ -51,6 +59,27 @@ void TileStepper::step(double dt, std::int64_t steps, std::int64_t every,
     RunParams p;
     p.dt = dt, p.steps = steps, p.every = every;
     validate(p);
+    // after every `every`-th step and the last; once, unstepped, for no steps
+    std::vector<std::int64_t> at;
+    for (std::int64_t s = std::min(every, steps); s < steps; s += every) at.push_back(s);
+    at.push_back(steps);
+    StepVisitor indexed;
+    if (visit)
+        indexed = [&visit](std::size_t worker, std::size_t, std::size_t first, const double* q,
+                           const double* v, std::size_t count) { visit(worker, first, q, v, count); };
+    step_visiting(dt, steps, at, indexed);
+}
+
+void TileStepper::step_visiting(double dt, std::int64_t steps, std::span<const std::int64_t> at,
+                                const StepVisitor& visit, std::int64_t* nonfinite,
+                                std::int64_t first_step) {
+    RunParams p;
+    p.dt = dt, p.steps = steps;
+    validate(p);
+    for (std::size_t j = 0; j < at.size(); ++j)
+        if (at[j] < 0 || at[j] > steps || (j > 0 && at[j] < at[j - 1]))
+            throw InvalidRunParams(RunParam::steps,
+                                   "tile stepper: visit steps must ascend within [0, steps]");
     const std::size_t n = e_.size();
     const std::size_t tiles = (n + kTileSprings - 1) / kTileSprings;
     TileParams uniform{};
@@ -74,11 +103,36 @@ void TileStepper::step(double dt, std::int64_t steps, std::int64_t every,
                 std::memcpy(lanes(own.g), &g_[first], count * sizeof(double));
                 tp = &own;
             }
-            if (steps == 0 && visit) visit(worker, first, lanes(tile.q), lanes(tile.v), count);
-            for (std::int64_t s = 0; s < steps; s += every) {
-                scheme_.advance(tile.q, tile.v, *tp, dt, std::min(every, steps - s), nullptr);
-                if (visit) visit(worker, first, lanes(tile.q), lanes(tile.v), count);
+            // steps s0 + 1 ... s0 + k of the tile; with `nonfinite`, the lanes that overflow
+            // in them are replayed from s0 one step at a time to the step they overflowed at
+            const auto advance = [&](std::int64_t s0, std::int64_t k) {
+                if (k <= 0) return;
+                if (nonfinite == nullptr) {
+                    scheme_.advance(tile.q, tile.v, *tp, dt, k, nullptr);
+                    return;
+                }
+                const Tile start = tile;
+                scheme_.advance(tile.q, tile.v, *tp, dt, k, nullptr);
+                std::bitset<kTileSprings> fresh;
+                for (std::size_t i = 0; i < count; ++i)
+                    if (nonfinite[first + i] < 0 && !finite_lane(tile, i)) fresh.set(i);
+                Tile replay = start;
+                for (std::int64_t j = 1; j <= k && fresh.any(); ++j) {
+                    scheme_.advance(replay.q, replay.v, *tp, dt, 1, nullptr);
+                    for (std::size_t i = 0; i < count; ++i)
+                        if (fresh[i] && !finite_lane(replay, i)) {
+                            nonfinite[first + i] = first_step + s0 + j;
+                            fresh.reset(i);
+                        }
+                }
+            };
+            std::int64_t done = 0;
+            for (std::size_t j = 0; j < at.size(); ++j) {
+                advance(done, at[j] - done);
+                done = at[j];
+                if (visit) visit(worker, j, first, lanes(tile.q), lanes(tile.v), count);
             }
+            advance(done, steps - done);
             std::memcpy(&e_.q[first], lanes(tile.q), count * sizeof(double));
             std::memcpy(&e_.v[first], lanes(tile.v), count * sizeof(double));
         }

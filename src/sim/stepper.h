@@ -7,6 +7,7 @@
 #include <cstddef>
 #include <cstdint>
 #include <functional>
+#include <span>
 #include <vector>
 
 #include "sim/ensemble.h"
@@ -21,10 +22,14 @@ namespace phasespace::sim {
 using TileVisitor = std::function<void(std::size_t worker, std::size_t first, const double* q,
                                        const double* v, std::size_t count)>;
 
+/// As TileVisitor, after the step `at[visit]` of a TileStepper::step_visiting call.
+using StepVisitor = std::function<void(std::size_t worker, std::size_t visit, std::size_t first,
+                                       const double* q, const double* v, std::size_t count)>;
+
 /// Steps an ensemble under the linear law in place, tile by tile, visiting the states.
 /// The springs' parameters (m, k, c) are read once, at construction: they must not change
 /// afterwards (q and v may). A spring that overflows is stepped on non-finite (no step is
-/// recorded for it, unlike sim::run). States are bit-identical to sim::run's for the same
+/// recorded for it unless step_visiting is given `nonfinite`). States are bit-identical to sim::run's for the same
 /// steps, whatever the thread count.
 class TileStepper {
   public:
@@ -40,6 +45,16 @@ class TileStepper {
     /// empty. steps >= 0, every >= 1,
     /// dt finite and > 0 (InvalidRunParams otherwise).
     void step(double dt, std::int64_t steps, std::int64_t every, const TileVisitor& visit);
+
+    /// Steps every spring by `steps` steps of `dt` [s], calling `visit` with index j after
+    /// step at[j] for every tile (`at` ascending, each in [0, steps]; 0 visits the unstepped
+    /// states). With `nonfinite` (one entry per spring): a spring whose q or v is first not
+    /// finite after step s of this call gets first_step + s where its entry is negative (the
+    /// exact step, found by replaying the piece step by step, as sim::run finds it: the
+    /// nonfinite_step of a run resumed at first_step). Throws as step() does.
+    void step_visiting(double dt, std::int64_t steps, std::span<const std::int64_t> at,
+                       const StepVisitor& visit, std::int64_t* nonfinite = nullptr,
+                       std::int64_t first_step = 0);
 
   private:
     const Scheme& scheme_;

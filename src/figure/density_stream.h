@@ -1,0 +1,82 @@
+#pragma once
+// Density panels without trajectories: a scene whose runs only density panels read is stepped
+// in place from frame time to frame time (sim::TileStepper under the linear law, sim::resume
+// under a general one), and its panels' states are binned while they are stepped, into one
+// histogram per panel and thread. Memory: the runs' ensembles and the panels' counts, never
+// springs x samples.
+
+#include <cstddef>
+#include <cstdint>
+#include <memory>
+#include <optional>
+#include <vector>
+
+#include "figure/runs.h"
+#include "figure/scene_figure.h"
+#include "plot/figure.h"
+#include "scene/scene.h"
+#include "sim/run.h"
+#include "sim/stepper.h"
+#include "text/font.h"
+
+namespace phasespace::figure {
+
+/// Whether `scene` streams: it has a phase panel with draw = "density", every panel that reads
+/// the runs (phase, energy, position) is one, and none takes its window from the samples
+/// (window = "orbits" in a still, unless x_limits and y_limits are both given). The figure of a
+/// streamed run has the bytes of the recorded run's.
+bool density_streams(const scene::Scene& scene);
+
+/// A scene's runs stepped without trajectories, their density panels binned as they go.
+class DensityStream {
+  public:
+    /// The runs of `scene` (scene_runs on scene::make_ensemble, validated as sim::run validates
+    /// them: InvalidInput) at step 0. density_streams(scene) must hold; `scene` must outlive
+    /// the stream.
+    explicit DensityStream(const scene::Scene& scene);
+    ~DensityStream();
+    DensityStream(const DensityStream&) = delete;
+    DensityStream& operator=(const DensityStream&) = delete;
+
+    /// The runs as they stand: final_state at step last_step, the initial states in
+    /// BatchRun::initial, no trajectory (figure/samples.h reads them as two samples).
+    const std::vector<sim::BatchRun>& runs() const { return runs_; }
+
+    /// Bins the density panels as `layout` lays them out at `scale` output px per logical px
+    /// (layout_figure of build_scene_figure(scene, runs()), before any step: a density =
+    /// "time" panel counts sample 0 here). Once, before until() or to_end().
+    void bin_for(const plot::FigureLayout& layout, float scale);
+    /// bin_for the layout of the scene's figure of runs() set in `font` (a canvas's).
+    void bin_for(const text::Font& font, float scale);
+
+    /// Steps every run to round(t / dt) steps (at most its steps; never back), as
+    /// sim::WindowedRecording::until does: an animation frame at time t (cut_time = t).
+    const std::vector<sim::BatchRun>& until(double t);
+    /// Steps every run to its last step: a still (cut_time = -1).
+    const std::vector<sim::BatchRun>& to_end();
+
+    /// Sets Density::counts of every density panel of `figure` (build_scene_figure of runs())
+    /// to the counts of the states the runs have passed through as the panel asks: their
+    /// current states, or with density = "time" every sample up to them.
+    void put_counts(plot::Figure& figure);
+
+  private:
+    struct Panel;
+    struct Run;
+    void step_to(std::size_t run, std::int64_t steps);
+
+    const scene::Scene& scene_;
+    std::size_t workers_ = 1;
+    std::shared_ptr<const sim::Ensemble> initial_;
+    std::vector<sim::BatchRun> runs_;
+    std::vector<Run> run_state_;
+    std::vector<Panel> panels_;
+    bool binned_ = false;
+};
+
+/// The figure of `scene` (density_streams) with its runs streamed to their end and its density
+/// panels' counts put in, laid out with `font` at `scale` output px per logical px: the figure
+/// build_scene_figure makes of simulate_scene's runs, without their trajectories.
+SceneFigure streamed_scene_figure(const scene::Scene& scene, const text::Font& font, float scale);
+
+}  // namespace phasespace::figure
