@@ -64,8 +64,7 @@ void visit_columns(const sim::Ensemble& e, std::size_t workers, const sim::TileV
     core::parallel_for(w, static_cast<int>(w), [&](std::size_t worker) {
         for (std::size_t t = tiles * worker / w; t < tiles * (worker + 1) / w; ++t) {
             const std::size_t first = t * sim::kTileSprings;
-            visit(worker, first, &e.q[first], &e.v[first],
-                  std::min(sim::kTileSprings, n - first));
+            visit(worker, first, &e.q[first], &e.v[first], std::min(sim::kTileSprings, n - first));
         }
     });
 }
@@ -85,10 +84,11 @@ DensityStream::DensityStream(const scene::Scene& s) : scene_(s) {
         none.steps = 0;  // sim::run's checks of the ensemble, no step
         r.result = sim::run(*r.spec.scheme, r.final_state, none);
         r.initial = initial_;
-        workers_ = std::max(workers_, static_cast<std::size_t>(core::thread_count(run.params.threads)));
+        workers_ =
+            std::max(workers_, static_cast<std::size_t>(core::thread_count(run.params.threads)));
         runs_.push_back(std::move(r));
-        run_state_.push_back(Run{.run = std::move(run), .steps = 0, .stepper = {}, .time_panels = {},
-                                 .now_panels = {}});
+        run_state_.push_back(Run{
+            .run = std::move(run), .steps = 0, .stepper = {}, .time_panels = {}, .now_panels = {}});
     }
     // runs_ no longer moves: the steppers hold its ensembles
     for (std::size_t j = 0; j < runs_.size(); ++j)
@@ -143,8 +143,7 @@ void DensityStream::bin_for(const text::Font& font, float scale) {
     // panels' legends are the portrait overlays', the same at every step); put_counts' grids
     // are checked against the panels' bins when drawn (plot::density_grid)
     scene::Scene bare = scene_;
-    for (scene::Panel& p : bare.panels)
-        std::erase(p.overlays, scene::Overlay::area);
+    for (scene::Panel& p : bare.panels) std::erase(p.overlays, scene::Overlay::area);
     const SceneFigure start = build_scene_figure(bare, runs_);
     bin_for(plot::layout_figure(start.figure, scene_theme(scene_), font, scene_.figure.width,
                                 scene_.figure.height),
@@ -191,11 +190,10 @@ void DensityStream::step_to(std::size_t j, std::int64_t to) {
                         nonfinite[i] = p.first_step + piece.nonfinite_step[i];
                 done = at[v];
             }
-            visit_columns(b.final_state, workers_,
-                          [&](std::size_t worker, std::size_t first, const double* q,
-                              const double* vv, std::size_t count) {
-                              visit(worker, v, first, q, vv, count);
-                          });
+            visit_columns(
+                b.final_state, workers_,
+                [&](std::size_t worker, std::size_t first, const double* q, const double* vv,
+                    std::size_t count) { visit(worker, v, first, q, vv, count); });
         }
     }
     rs.steps = to;

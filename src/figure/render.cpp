@@ -115,7 +115,8 @@ render::Canvas& SceneRenderer::recorder_for(const scene::Scene& s) {
 render::VectorPageStats SceneRenderer::page_of(const scene::Scene& s, const plot::Figure& figure,
                                                render::VectorDocument& document) {
     recorder_for(s);
-    layout_ = plot::draw_figure(figure, scene_theme(s), *recorder_, s.figure.width, s.figure.height);
+    layout_ =
+        plot::draw_figure(figure, scene_theme(s), *recorder_, s.figure.width, s.figure.height);
     const std::array<double, 2> pt = page_size_pt(s);
     return document.add_page({recorder_->draw_list(), recorder_->font(), recorder_->width(),
                               recorder_->height(), pt[0], pt[1]});

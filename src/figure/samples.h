@@ -22,7 +22,7 @@ class Samples {
     explicit Samples(const sim::BatchRun& r)
         : t_(r.trajectory),
           base_(r.first_kept),
-          samples_(r.initial           ? (r.last_step > 0 ? 2 : 1)
+          samples_(r.initial          ? (r.last_step > 0 ? 2 : 1)
                    : r.first_kept > 0 ? r.first_kept + r.trajectory.samples() - 1
                                       : r.trajectory.samples()),
           last_step_(r.first_kept > 0 || r.initial ? r.last_step : 0),

@@ -832,8 +832,8 @@ DensityGrid density_grid(const Density& density, const PanelGeometry& g, float s
         throw Error("density counts of " + std::to_string(c.width) + " x " +
                     std::to_string(c.height) + " bins at (" + std::to_string(c.x0) + ", " +
                     std::to_string(c.y0) + ") do not fit the panel's " +
-                    std::to_string(shape.width) + " x " + std::to_string(shape.height) +
-                    " at (" + std::to_string(shape.x0) + ", " + std::to_string(shape.y0) + ")");
+                    std::to_string(shape.width) + " x " + std::to_string(shape.height) + " at (" +
+                    std::to_string(shape.x0) + ", " + std::to_string(shape.y0) + ")");
     }
     shape.counts = c.counts;
     shape.max_count = 0, shape.total = 0;
@@ -1027,8 +1027,8 @@ FigureLayout draw_figure(const Figure& f, const Theme& t, render::Canvas& canvas
         }
     const auto over_pass = [&](std::size_t i) {
         d.panel = static_cast<int>(i);
-        draw_panel_over(d, f.panels[i], layout.panels[i], cs[i], m, chunked, scratch,
-                        &densities[i], density_max);
+        draw_panel_over(d, f.panels[i], layout.panels[i], cs[i], m, chunked, scratch, &densities[i],
+                        density_max);
     };
     if (!chunked) {
         for (std::size_t i = 0; i < f.panels.size(); ++i) under_pass(i), over_pass(i);

@@ -66,7 +66,8 @@ void TileStepper::step(double dt, std::int64_t steps, std::int64_t every,
     StepVisitor indexed;
     if (visit)
         indexed = [&visit](std::size_t worker, std::size_t, std::size_t first, const double* q,
-                           const double* v, std::size_t count) { visit(worker, first, q, v, count); };
+                           const double* v,
+                           std::size_t count) { visit(worker, first, q, v, count); };
     step_visiting(dt, steps, at, indexed);
 }
 

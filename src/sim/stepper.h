@@ -29,8 +29,8 @@ using StepVisitor = std::function<void(std::size_t worker, std::size_t visit, st
 /// Steps an ensemble under the linear law in place, tile by tile, visiting the states.
 /// The springs' parameters (m, k, c) are read once, at construction: they must not change
 /// afterwards (q and v may). A spring that overflows is stepped on non-finite (no step is
-/// recorded for it unless step_visiting is given `nonfinite`). States are bit-identical to sim::run's for the same
-/// steps, whatever the thread count.
+/// recorded for it unless step_visiting is given `nonfinite`). States are bit-identical to
+/// sim::run's for the same steps, whatever the thread count.
 class TileStepper {
   public:
     /// Throws InvalidInput for an ensemble sim::validate_parameters refuses or one under a

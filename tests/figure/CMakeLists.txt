@@ -7,6 +7,7 @@ phasespace_add_test(phasespace_figure_tests
     stability_figure_test.cpp
     cost_test.cpp
     density_figure_test.cpp
+    density_stream_test.cpp
     contrast_test.cpp
     portrait_figure_test.cpp
   LIBRARIES phasespace_figure GTest::gmock)

@@ -44,6 +44,9 @@ class FigureSuite : public ::testing::Test {
         return r;
     }
 
+    /// The suite's renderer (between SetUpTestSuite and TearDownTestSuite).
+    static figure::SceneRenderer& renderer() { return *renderer_; }
+
   private:
     inline static figure::SceneRenderer* renderer_ = nullptr;
 };

@@ -4,6 +4,7 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <cstring>
 #include <mutex>
 
@@ -77,6 +78,59 @@ TEST_P(TileStepperScheme, StatesAndVisitsAreRunsBitForBit) {
 INSTANTIATE_TEST_SUITE_P(Schemes, TileStepperScheme,
                          ::testing::Values("forward-euler", "symplectic-euler", "backward-euler",
                                            "rk4", "yoshida4"));
+
+TEST(TileStepper, VisitsAtTheStepsAskedAndFindsTheStepsSimRunFindsOverflowsAt) {
+    // stiff springs under forward Euler: |state| grows ~ dt w per step and overflows between
+    // steps 100 and 400, spring by spring
+    sim::Ensemble initial;
+    for (std::size_t i = 0; i < 150; ++i)
+        initial.add(1, 0, 1, 1e4 * (1 + static_cast<double>(i % 13)), 0);
+    const sim::SchemePtr scheme = sim::find_scheme("forward-euler");
+    sim::RunParams p;
+    p.dt = 0.1, p.steps = 400, p.threads = 1;
+    sim::Ensemble at9 = initial, whole = initial;
+    const sim::RunResult want = sim::run(*scheme, whole, p);
+    p.steps = 9;
+    sim::run(*scheme, at9, p);
+    ASSERT_EQ(want.diverged(), 150u);
+    for (const int threads : {1, 2}) {
+        sim::Ensemble e = initial;
+        sim::TileStepper stepper(*scheme, e, threads);
+        std::vector<std::int64_t> nonfinite(150, -1);
+        std::vector<double> q9(150);
+        std::vector<int> seen(150, 0);
+        std::mutex m;
+        // two pieces, as a stream steps from frame to frame: 0 .. 150 (visits after 0, 9 and
+        // 150) and 150 .. 400
+        const std::vector<std::int64_t> at = {0, 9, 150};
+        stepper.step_visiting(
+            0.1, 150, at,
+            [&](std::size_t, std::size_t visit, std::size_t first, const double* q, const double*,
+                std::size_t count) {
+                const std::lock_guard lock(m);
+                for (std::size_t i = 0; i < count; ++i) {
+                    ++seen[first + i];
+                    if (visit == 0) {
+                        EXPECT_EQ(q[i], 1.0);
+                    }
+                    if (visit == 1) q9[first + i] = q[i];
+                }
+            },
+            nonfinite.data(), 0);
+        stepper.step_visiting(0.1, 250, std::vector<std::int64_t>{}, {}, nonfinite.data(), 150);
+        EXPECT_EQ(seen, std::vector<int>(150, 3));
+        EXPECT_TRUE(same_bits(q9, at9.q)) << threads;
+        EXPECT_EQ(nonfinite, want.nonfinite_step) << threads;
+        for (std::size_t i = 0; i < 150; ++i) {
+            EXPECT_GT(nonfinite[i], 100) << i;
+            EXPECT_TRUE(std::isnan(e.q[i]) == std::isnan(whole.q[i])) << i;
+        }
+    }
+    std::vector<std::int64_t> descending = {5, 3};
+    sim::Ensemble e = initial;
+    EXPECT_THROW(sim::TileStepper(*scheme, e).step_visiting(0.1, 9, descending, {}),
+                 sim::InvalidRunParams);
+}
 
 TEST(TileStepper, NoStepsVisitsTheStatesOnceAndBadArgumentsAreRefused) {
     sim::Ensemble e = springs(70, false);
