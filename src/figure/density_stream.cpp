@@ -10,28 +10,7 @@
 
 namespace phasespace::figure {
 
-bool density_streams(const scene::Scene& s) {
-    bool any = false;
-    for (const PanelInstance& in : expand_panels(s)) {
-        const scene::Panel& p = in.spec;
-        switch (p.kind) {
-            case scene::PanelKind::phase:
-                if (p.draw != scene::Draw::density) return false;
-                // a still's window = "orbits" is fitted to every sample
-                if (p.window == scene::Window::orbits && !s.animation &&
-                    !(p.x_limits && p.y_limits))
-                    return false;
-                any = true;
-                break;
-            case scene::PanelKind::energy:
-            case scene::PanelKind::position:
-                return false;
-            default:
-                break;  // drawn from the scene, not from its runs
-        }
-    }
-    return any;
-}
+bool density_streams(const scene::Scene& s) { return scene::streams_density(s); }
 
 /// One density panel: the runs it bins and its counts, one histogram per thread.
 struct DensityStream::Panel {

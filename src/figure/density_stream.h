@@ -21,10 +21,8 @@
 
 namespace phasespace::figure {
 
-/// Whether `scene` streams: it has a phase panel with draw = "density", every panel that reads
-/// the runs (phase, energy, position) is one, and none takes its window from the samples
-/// (window = "orbits" in a still, unless x_limits and y_limits are both given). The figure of a
-/// streamed run has the bytes of the recorded run's.
+/// Whether `scene` streams (scene::streams_density): only density panels read its runs. The
+/// figure of a streamed run has the bytes of the recorded run's.
 bool density_streams(const scene::Scene& scene);
 
 /// A scene's runs stepped without trajectories, their density panels binned as they go.

@@ -37,7 +37,7 @@ int cpu_lines_min_segments(const scene::Scene& s) {
     // line the same way, to the byte.
     constexpr std::size_t cpu_lines_scene_orbits = 200;
     // springs: every combination of initial state x m x k x c (counted, not built)
-    const std::size_t orbits = scene::initial_states(s).size() *
+    const std::size_t orbits = scene::state_count(s) *
                                static_cast<std::size_t>(s.model.combinations()) *
                                s.sim.schemes.size() * s.sim.dt.size();
     return orbits >= cpu_lines_scene_orbits ? 0 : -1;

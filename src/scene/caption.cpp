@@ -18,7 +18,7 @@ double max_of(const std::vector<double>& v) { return *std::max_element(v.begin()
 
 /// The number of springs make_ensemble builds, without building it.
 double spring_count(const Scene& s) {
-    return static_cast<double>(initial_states(s).size()) * s.model.combinations();
+    return static_cast<double>(state_count(s)) * s.model.combinations();
 }
 
 /// Strips trailing zeros (and a trailing point) from a printf "%f"/"%g" text.

@@ -23,6 +23,8 @@ namespace {
 /// panel is drawn, 96 bytes each at most (measured: 77 for a 10 M-point panel); every point of
 /// every panel keeps 4 more (the plot's series)
 constexpr double kBytesPerPanelPoint = 96, kBytesPerDrawnPoint = 4;
+/// The threads a density panel's histograms are counted for, at most (a core each here).
+constexpr double kDensityThreads = 2;
 constexpr double kBytesPerSeries = 49152;  ///< drawn run: series, legend entry (measured 35 K)
 constexpr double kBytesPerPanel = 131072;  ///< panel: axes, ticks, text layouts (measured 44 K)
 /// output pixel: the canvas's colour and MSAA buffers, the read-back image and the PNG
@@ -139,6 +141,15 @@ Cost estimate_cost(const Scene& s, Request request) {
                      c.largest_panel_points * kBytesPerPanelPoint +
                      c.drawn_points * kBytesPerDrawnPoint + series * kBytesPerSeries +
                      c.panels * kBytesPerPanel + image;
+    if (streams_density(s)) {
+        // no trajectory and no point per state (figure/density_stream.h): the runs' ensembles
+        // and a nonfinite step per spring, and per density panel two histograms per thread
+        c.samples = schemes * springs * static_cast<double>(s.sim.dt.size()) * 2;
+        c.drawn_points = c.largest_panel_points = 0;
+        c.memory_bytes = sim::ensemble_bytes(springs) * (runs + 2) + 8 * springs * runs +
+                         c.panels * (kBytesPerPanel + 2 * kDensityThreads * 4 * c.pixels) +
+                         series * kBytesPerSeries + image;
+    }
     const double frames = static_cast<double>(c.frames);
     switch (request) {
         case Request::still:

@@ -11,6 +11,7 @@
 
 #include "core/bounded_read.h"
 #include "core/error.h"
+#include "scene/parse_impl.h"
 #include "sim/registry.h"
 
 namespace phasespace::scene {
@@ -50,6 +51,10 @@ std::vector<std::string> lecture_scheme_names() {
     std::vector<std::string> names;
     for (const sim::SchemePtr& s : sim::lecture_schemes()) names.push_back(s->info().name);
     return names;
+}
+
+std::size_t state_count(const Scene& scene) {
+    return static_cast<std::size_t>(detail::state_count(scene.initial));
 }
 
 std::vector<sim::PhasePoint> initial_states(const Scene& scene) {
@@ -116,6 +121,27 @@ sim::RunParams run_params(const Scene& scene, double dt) {
     p.newton_iterations = scene.sim.newton_iterations;
     p.memory_budget = scene.sim.memory_budget;
     return p;
+}
+
+bool streams_density(const Scene& s) {
+    bool any = false;
+    for (const Panel& p : s.panels) {
+        switch (p.kind) {
+            case PanelKind::phase:
+                if (p.draw != Draw::density) return false;
+                // a still's window = "orbits" is fitted to every sample
+                if (p.window == Window::orbits && !s.animation && !(p.x_limits && p.y_limits))
+                    return false;
+                any = true;
+                break;
+            case PanelKind::energy:
+            case PanelKind::position:
+                return false;
+            default:
+                break;  // drawn from the scene, not from its runs
+        }
+    }
+    return any;  // no panels: a phase panel of lines per scheme
 }
 
 }  // namespace phasespace::scene

@@ -250,11 +250,20 @@ Scene parse_scene(std::string_view toml_text, const std::filesystem::path& sourc
 /// The initial states the scene describes.
 std::vector<sim::PhasePoint> initial_states(const Scene& scene);
 
+/// How many states initial_states returns, counted, not built.
+std::size_t state_count(const Scene& scene);
+
 /// The scene's ensemble (initial states x m x k x c).
 sim::Ensemble make_ensemble(const Scene& scene);
 
 /// The run parameters of the scene at time step `dt` (steps from duration when it is set).
 sim::RunParams run_params(const Scene& scene, double dt);
+
+/// Whether the scene's runs stream (figure/density_stream.h): it has a phase panel with draw =
+/// "density", every panel that reads the runs (phase, energy, position) is one, and none takes
+/// its window from the samples (window = "orbits" in a still, unless x_limits and y_limits are
+/// both given). Such a scene records no trajectory: no trajectory budget applies to it.
+bool streams_density(const Scene& scene);
 
 /// Writes the scene back as TOML that parses to the same Scene.
 std::string to_toml(const Scene& scene);

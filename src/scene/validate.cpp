@@ -45,6 +45,8 @@ void validate_runs(const Reader& r, const Table& sim_table, const Table& initial
                                   "sim.memory_budget");
     }
     double total = 0;
+    // a scene of density panels only records no trajectory (figure/density_stream.h)
+    const bool records = !streams_density(scene);
     for (const double dt : scene.sim.dt) {
         const sim::RunParams p = run_params(scene, dt);
         try {
@@ -55,7 +57,7 @@ void validate_runs(const Reader& r, const Table& sim_table, const Table& initial
             r.fail(sim_table, e.what());
         }
         try {
-            sim::check_trajectory_budget(static_cast<std::size_t>(springs), p);
+            if (records) sim::check_trajectory_budget(static_cast<std::size_t>(springs), p);
         } catch (const sim::InvalidRunParams& e) {
             r.fail(sim_table, std::string(e.what()) +
                                   "; record every n-th step (sim.every), or use fewer steps or "
@@ -63,8 +65,9 @@ void validate_runs(const Reader& r, const Table& sim_table, const Table& initial
                                   format_number(dt) + ")");
         }
         const double samples = static_cast<double>(sim::Trajectory::sample_count(p.steps, p.every));
-        total += static_cast<double>(scene.sim.schemes.size()) *
-                 sim::Trajectory::bytes(springs, samples);
+        if (records)
+            total += static_cast<double>(scene.sim.schemes.size()) *
+                     sim::Trajectory::bytes(springs, samples);
     }
     // The cost model (scene/cost.h) of a still render; animate checks its frames' itself. The
     // work first (a run too long is that, before its trajectories are too large), the rest
