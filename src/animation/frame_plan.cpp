@@ -72,6 +72,11 @@ double highest_energy_ratio(const sim::Scheme& scheme, const sim::Ensemble& spri
 }  // namespace
 
 scene::Scene with_energy_limits(scene::Scene s) {
+    // the ensemble (10^7 springs: seconds) only for an energy panel that needs its limits
+    if (std::none_of(s.panels.begin(), s.panels.end(), [](const scene::Panel& p) {
+            return p.kind == scene::PanelKind::energy && !p.y_limits && !p.log_y;
+        }))
+        return s;
     const sim::Ensemble all = scene::make_ensemble(s);
     if (all.size() == 0) return s;
     // the time panels show the first spring only

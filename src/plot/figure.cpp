@@ -1,6 +1,7 @@
 #include "plot/figure.h"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <cstdint>
 #include <limits>
@@ -678,6 +679,10 @@ void draw_density(render::Canvas& canvas, const DensityGrid& grid, bool log, con
     auto level_of = [&](std::uint32_t count) {
         return table.empty() ? density_level(count, grid.max_count, log) : int{table[count]};
     };
+    // the map's colour of each level, once per draw
+    std::array<Color, 257> colors{};
+    for (int level = 1; level <= 256; ++level)
+        colors[level] = map_color(theme, (level - 1) / 255.0);
     for (int row = 0; row < grid.height; ++row) {
         const std::uint32_t* c = grid.counts.data() + static_cast<std::size_t>(row) * grid.width;
         for (int a = 0; a < grid.width;) {
@@ -688,7 +693,7 @@ void draw_density(render::Canvas& canvas, const DensityGrid& grid, bool log, con
                 const float y = static_cast<float>(grid.y0 + row);
                 canvas.rect({static_cast<float>(grid.x0 + a) / s, y / s},
                             {static_cast<float>(grid.x0 + b) / s, (y + 1) / s},
-                            map_color(theme, (level - 1) / 255.0));
+                            colors[static_cast<std::size_t>(level)]);
             }
             a = b;
         }
