@@ -47,7 +47,7 @@ for run in 1 2 3; do
     for frames in 1 60; do
         rm -rf "$work/frames"
         /usr/bin/time -f "%e %M" -o "$work/time" "$build/bin/phasespace" animate "$scene" -q \
-            --format frames --frames 1:$frames -o "$work/frames"
+            --format frames --frames 1:$frames -o "$work/frames" > /dev/null
         read -r s kb < "$work/time"
         eval "t$frames=$s"
         echo "run $run: animate, $frames frames: $s s, peak RSS $((kb / 1024)) MiB"
