@@ -17,21 +17,17 @@
 
 #include "core/error.h"
 #include "io/atomic_file.h"
+#include "io/temp_dir.h"
 
 namespace phasespace::animation {
 namespace {
 
-/// The last `lines` non-empty lines of a file, joined with " | " (one line for a message).
+/// The last `lines` non-empty lines of a log, joined with " | " (one line for a message).
 std::string tail_of(const std::filesystem::path& path, std::size_t lines) {
-    std::ifstream in(path);
-    std::vector<std::string> all;
-    for (std::string line; std::getline(in, line);) {
-        if (!line.empty()) all.push_back(line);
-    }
     std::string out;
-    for (std::size_t i = all.size() > lines ? all.size() - lines : 0; i < all.size(); ++i) {
+    for (const std::string& line : io::last_lines(path, lines)) {
         if (!out.empty()) out += " | ";
-        out += all[i];
+        out += line;
     }
     return out;
 }
@@ -45,16 +41,7 @@ std::string number_text(double x) {
 }  // namespace
 
 std::filesystem::path check_ffmpeg() {
-    const char* path = std::getenv("PATH");
-    std::string dirs = path ? path : "/usr/local/bin:/usr/bin:/bin";
-    std::size_t start = 0;
-    while (start <= dirs.size()) {
-        const std::size_t end = std::min(dirs.find(':', start), dirs.size());
-        const std::filesystem::path dir = dirs.substr(start, end - start);
-        const std::filesystem::path exe = (dir.empty() ? "." : dir) / "ffmpeg";
-        if (::access(exe.c_str(), X_OK) == 0 && !std::filesystem::is_directory(exe)) return exe;
-        start = end + 1;
-    }
+    if (std::filesystem::path exe = io::find_on_path("ffmpeg"); !exe.empty()) return exe;
     throw Error(
         "ffmpeg is not on PATH; MP4 and WebM output need it (Debian: apt-get install ffmpeg), "
         "or write a GIF (-o NAME.gif) or PNG frames (--format frames)");

@@ -163,6 +163,7 @@ struct GoldenCli {
     std::vector<std::string> approve_cases;  ///< approve: REPORT_OR_MANIFEST then the cases
     bool all_failed = false;
     int port = 0;
+    int jobs = 0;  ///< --jobs: command cases made at once (0: the hardware threads)
     AssetFlags assets;
     std::vector<std::string> budgets;
     render::Backend backend = render::Backend::auto_;
@@ -198,6 +199,7 @@ int run_golden(const GoldenCli& o) {
         }
     }
     params.baseline_set = o.baseline_set;
+    params.jobs = o.jobs;
     if (!o.shard.empty()) {
         int i = 0, n = 0;
         char rest = 0;
@@ -349,6 +351,12 @@ int parse_and_run(std::vector<std::string> args) {
     run->add_option("--annotations", o.annotations,
                     "github: print GitHub Actions ::error/::warning lines for failed and flaky "
                     "cases");
+    run->add_option("-j,--jobs", o.jobs,
+                    "Command cases made at once (their commands run and PNGs decoded ahead on "
+                    "other threads; 0: the hardware threads, 1: one at a time); the output keeps "
+                    "the manifest's order")
+        ->check(CLI::Range(0, 256))
+        ->capture_default_str();
     add_asset_flags(*run, o.assets);
     add_budget_option(*run, o.budgets);
     add_backend_option(*run, o.backend);

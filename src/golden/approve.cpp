@@ -246,17 +246,9 @@ std::vector<Approved> approve_baselines(const Manifest& m, const ApproveParams& 
         if (sets) fs::create_directories(x.target.parent_path(), ec);
         if (x.c->frames_case()) {
             // the hash file and the changed keyframes, committed together
-            std::vector<io::AtomicFile> files;
-            files.emplace_back(x.target, io::InputReplace::allowed);
-            files.back().write(x.frame_hashes);
-            a.written.push_back(x.target);
-            for (const auto& [k, png] : x.keyframes) {
-                const fs::path target = x.target.parent_path() / x.c->keyframe_file(k).filename();
-                files.emplace_back(target, io::InputReplace::allowed);
-                files.back().write(png);
-                a.written.push_back(target);
-            }
-            for (io::AtomicFile& f : files) f.commit();
+            std::vector<std::pair<std::int64_t, std::span<const std::byte>>> pngs;
+            for (const auto& [k, png] : x.keyframes) pngs.emplace_back(k, png);
+            a.written = write_frames_baseline(*x.c, x.target, x.frame_hashes, pngs);
             fingerprints[x.c->name] = fingerprint;
             a.written.push_back(fingerprint_file);
             out.push_back(std::move(a));

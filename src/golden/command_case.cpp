@@ -12,35 +12,13 @@
 #include "core/process.h"
 #include "io/gif_read.h"
 #include "io/png.h"
+#include "io/temp_dir.h"
 #include "io/video_read.h"
 
 extern char** environ;
 
 namespace phasespace::golden {
 namespace fs = std::filesystem;
-
-/// A private temporary folder, removed with everything in it on destruction.
-class CommandCases::TempDir {
-  public:
-    TempDir() {
-        std::string pattern = (fs::temp_directory_path() / "phasespace-golden-XXXXXX").string();
-        if (!::mkdtemp(pattern.data())) {
-            throw WriteError("cannot create a temporary folder in " +
-                             fs::temp_directory_path().string());
-        }
-        path_ = pattern;
-    }
-    ~TempDir() {
-        std::error_code ec;
-        fs::remove_all(path_, ec);
-    }
-    TempDir(const TempDir&) = delete;
-    TempDir& operator=(const TempDir&) = delete;
-    const fs::path& path() const { return path_; }
-
-  private:
-    fs::path path_;
-};
 
 namespace {
 
@@ -67,19 +45,8 @@ std::string replace_all(std::string s, const std::string& from, const std::strin
 /// The last `lines` non-empty lines of the last 64 KiB of a command's log (a command may print
 /// gigabytes, the report needs lines), each on its own "  stderr: " line.
 std::string log_tail(const fs::path& log, std::size_t lines) {
-    const std::string text = read_tail(log, std::size_t{64} << 10);
-    std::vector<std::string> all;
-    std::size_t start = 0;
-    while (start < text.size()) {
-        std::size_t end = text.find('\n', start);
-        if (end == std::string::npos) end = text.size();
-        if (end > start) all.push_back(text.substr(start, end - start));
-        start = end + 1;
-    }
     std::string out;
-    for (std::size_t i = all.size() > lines ? all.size() - lines : 0; i < all.size(); ++i) {
-        out += "\n  stderr: " + all[i];
-    }
+    for (const std::string& line : io::last_lines(log, lines)) out += "\n  stderr: " + line;
     return out;
 }
 
@@ -92,7 +59,8 @@ CommandCases::CommandCases(fs::path manifest_dir, fs::path shader_dir)
 CommandCases::~CommandCases() = default;
 
 fs::path CommandCases::scratch(const std::string& name) {
-    if (!temp_) temp_ = std::make_unique<TempDir>();
+    const std::lock_guard lock(temp_mutex_);
+    if (!temp_) temp_ = std::make_unique<io::TempDir>("phasespace-golden");
     return temp_->path() / name;
 }
 

@@ -6,19 +6,22 @@
 #include <cstddef>
 #include <filesystem>
 #include <memory>
+#include <mutex>
 #include <string>
 #include <vector>
 
 #include "core/stop.h"
 #include "golden/manifest.h"
 #include "golden/run.h"
+#include "io/temp_dir.h"
 
 namespace phasespace::golden {
 
 /// Runs command cases. Each runs in its own process group (a timeout or a stop ends the whole
 /// tree), stdin from /dev/null, stdout and stderr into a log of which the failure message
 /// quotes the last lines; the environment is this process's, with PHASESPACE_SHADER_DIR set to
-/// `shader_dir` when it is given (a command names its own --font).
+/// `shader_dir` when it is given (a command names its own --font). image() and frames() may be
+/// called from several threads at once (golden run --jobs), for cases of different names.
 class CommandCases {
   public:
     CommandCases(std::filesystem::path manifest_dir, std::filesystem::path shader_dir);
@@ -48,7 +51,6 @@ class CommandCases {
     std::filesystem::path scratch(const std::string& name);
 
   private:
-    class TempDir;
     /// Runs case `c`'s command with {out} = `out`; returns the tail of its output for messages.
     /// Throws Error when it fails (exit status, signal, timeout), Interrupted when stopped.
     std::string run_command(const Case& c, const std::filesystem::path& out,
@@ -56,8 +58,9 @@ class CommandCases {
     std::vector<std::string> child_environment() const;
 
     std::filesystem::path dir_;
-    std::filesystem::path shader_dir_;  ///< absolute: the commands run in the manifest's folder
-    std::unique_ptr<TempDir> temp_;     ///< made at the first command case
+    std::filesystem::path shader_dir_;   ///< absolute: the commands run in the manifest's folder
+    std::unique_ptr<io::TempDir> temp_;  ///< made at the first command case
+    std::mutex temp_mutex_;              ///< guards temp_'s making
 };
 
 }  // namespace phasespace::golden

@@ -7,6 +7,7 @@
 #include "compare/diff_image.h"
 #include "core/bounded_read.h"
 #include "golden/baselines.h"
+#include "io/atomic_file.h"
 #include "io/png.h"
 
 namespace phasespace::golden {
@@ -70,11 +71,33 @@ std::optional<FrameHashes> read_frame_hashes(const fs::path& path) {
     return parse_frame_hashes(read_bounded(path, how), path);
 }
 
+const std::vector<std::byte>& FramesCheck::keyframe_png(std::int64_t k) {
+    auto it = keyframe_pngs.find(k);
+    if (it == keyframe_pngs.end())
+        it = keyframe_pngs.emplace(k, io::encode_png(keyframes.at(k))).first;
+    return it->second;
+}
+
+std::vector<fs::path> write_frames_baseline(
+    const Case& c, const fs::path& hash_file, const std::string& hashes_text,
+    const std::vector<std::pair<std::int64_t, std::span<const std::byte>>>& keyframes) {
+    std::vector<fs::path> written = {hash_file};
+    std::vector<io::AtomicFile> files;
+    files.emplace_back(hash_file, io::InputReplace::allowed);
+    files.back().write(hashes_text);
+    for (const auto& [k, png] : keyframes) {
+        written.push_back(hash_file.parent_path() / c.keyframe_file(k).filename());
+        files.emplace_back(written.back(), io::InputReplace::allowed);
+        files.back().write(png);
+    }
+    for (io::AtomicFile& f : files) f.commit();
+    return written;
+}
+
 FramesCheck check_frames(const Case& c, const std::optional<FrameHashes>& stored,
                          const fs::path& keyframe_dir, const compare::CompareParams& params,
                          const FrameMaker& make) {
     FramesCheck out;
-    int kept = 0;
     std::int64_t last = 0;
     const std::int64_t count = make(c, [&](std::int64_t k, const io::Image& frame) {
         if (k <= last || !c.frames->contains(k)) return;
@@ -93,7 +116,7 @@ FramesCheck check_frames(const Case& c, const std::optional<FrameHashes>& stored
         std::error_code ec;
         const bool key_image = fr.keyframe && fs::is_regular_file(key_file, ec);
         if (fr.keyframe) {
-            out.keyframe_pngs[k] = png_of();
+            out.keyframes[k] = frame;  // its PNG is encoded only when written or shown
             if (!key_image) out.missing_keyframes.push_back(k);
         }
         if (!stored) {
@@ -103,7 +126,8 @@ FramesCheck check_frames(const Case& c, const std::optional<FrameHashes>& stored
             return;
         }
         const auto it = stored->hashes.find(k);
-        if (it != stored->hashes.end() && it->second == hash) {
+        fr.hash_matches = it != stored->hashes.end() && it->second == hash;
+        if (fr.hash_matches) {
             fr.passed = true;
             fr.summary = "pixel hash matches";
         } else if (key_image) {
@@ -141,15 +165,14 @@ FramesCheck check_frames(const Case& c, const std::optional<FrameHashes>& stored
         }
         if (!fr.passed) {
             ++out.failed_frames;
-            if (!key_image && out.failed_frames <= kMaxKeptFrames) {
+            if (!key_image && out.failed_frames <= kMaxListedFrames) {
                 out.failures.push_back("fails: frame " + std::to_string(k) + ": " + fr.summary);
-            } else if (!key_image && out.failed_frames == kMaxKeptFrames + 1) {
+            } else if (!key_image && out.failed_frames == kMaxListedFrames + 1) {
                 out.failures.push_back("fails: more frames (the report's frame strip lists all)");
             }
-            if (fr.actual_png.empty() && (fr.keyframe || kept < kMaxKeptFrames)) {
-                fr.actual_png = png_of();
-            }
-            kept += !fr.keyframe;
+            // every failing frame keeps its actual image (NAME.frame-K.actual.png)
+            if (fr.actual_png.empty()) fr.actual_png = png_of();
+            if (fr.keyframe) out.keyframe_pngs[k] = fr.actual_png;
         }
         out.frames.push_back(std::move(fr));
     });

@@ -8,7 +8,9 @@
 #include <filesystem>
 #include <map>
 #include <optional>
+#include <span>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "golden/manifest.h"
@@ -37,11 +39,23 @@ struct FramesCheck {
     FrameHashes actual;                 ///< the hashes of the frames made
     std::vector<FrameResult> frames;    ///< each checked frame's verdict (all pass: no baseline)
     std::vector<std::string> failures;  ///< "fails: ..." lines (count, frames beyond the end)
-    std::map<std::int64_t, std::vector<std::byte>> keyframe_pngs;  ///< every keyframe's PNG
+    std::map<std::int64_t, io::Image> keyframes;  ///< every keyframe's pixels
     std::vector<std::int64_t> missing_keyframes;  ///< keyframes without an image baseline
     int failed_frames = 0;
     bool pass() const { return failures.empty() && failed_frames == 0; }
+    /// Keyframe `k`'s PNG, encoded at the first call (a run whose keyframes match writes and
+    /// shows none of them).
+    const std::vector<std::byte>& keyframe_png(std::int64_t k);
+    std::map<std::int64_t, std::vector<std::byte>> keyframe_pngs;  ///< those encoded so far
 };
+
+/// Writes a frames case's baselines: `hashes_text` as `hash_file` and each of `keyframes`
+/// (frame number, PNG bytes) beside it as case `c`'s NAME.frame-K.png, each atomically and
+/// committed together (all or none). Returns the files written, the hash file first. Throws
+/// WriteError.
+std::vector<std::filesystem::path> write_frames_baseline(
+    const Case& c, const std::filesystem::path& hash_file, const std::string& hashes_text,
+    const std::vector<std::pair<std::int64_t, std::span<const std::byte>>>& keyframes);
 
 /// Makes case `c`'s frames with `make` and checks each selected one against `stored` (none: no
 /// hash file yet, every frame is new) and the keyframe images in `keyframe_dir` (the hash

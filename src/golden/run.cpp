@@ -10,9 +10,11 @@
 #include <chrono>
 #include <cmath>
 #include <fstream>
+#include <future>
 #include <iterator>
 #include <ostream>
 #include <sstream>
+#include <thread>
 
 #include "compare/diff_image.h"
 #include "core/bounded_read.h"
@@ -70,12 +72,24 @@ std::string seconds_text(double s) {
     return t.str();
 }
 
+/// A command case's image made ahead on another thread (RunParams::jobs), with its baseline's
+/// bytes and pixels when they could be read there.
+struct MadeAhead {
+    MadeImage made;
+    fs::path baseline;  ///< the file read (empty: none read)
+    std::vector<std::byte> baseline_png;
+    std::optional<io::Image> baseline_pixels;  ///< decode_png(baseline_png), when it decodes
+};
+
 /// Compares and fills the verdict part of `res`; returns whether the tolerance passed.
+/// `decoded`: the baseline's pixels when they were decoded already.
 bool compare_with_baseline(const Case& c, const std::vector<std::byte>& baseline_png,
-                           const io::Image& actual, CaseResult& res) {
+                           const io::Image& actual, CaseResult& res,
+                           std::optional<io::Image> decoded) {
     io::Image expected;
     try {
-        expected = io::decode_png(baseline_png, res.baseline.string());
+        expected =
+            decoded ? std::move(*decoded) : io::decode_png(baseline_png, res.baseline.string());
     } catch (const Error& e) {
         res.failure = Failure::mismatch;
         res.summary = "the baseline is not a readable PNG";
@@ -371,15 +385,9 @@ RunSummary run_golden(const Manifest& m, const RunParams& params, const ImageMak
             const fs::path target = write_target(c);
             std::error_code ec;
             if (sets) fs::create_directories(target.parent_path(), ec);
-            std::vector<io::AtomicFile> files;
-            files.emplace_back(target, io::InputReplace::allowed);
-            files.back().write(res.actual_frame_hashes);
-            for (const std::int64_t k : keyframes) {
-                files.emplace_back(target.parent_path() / c.keyframe_file(k).filename(),
-                                   io::InputReplace::allowed);
-                files.back().write(check->keyframe_pngs.at(k));
-            }
-            for (io::AtomicFile& f : files) f.commit();
+            std::vector<std::pair<std::int64_t, std::span<const std::byte>>> pngs;
+            for (const std::int64_t k : keyframes) pngs.emplace_back(k, check->keyframe_png(k));
+            (void)write_frames_baseline(c, target, res.actual_frame_hashes, pngs);
             const std::string set = sets ? chain.front() : "";
             Fingerprints& f = fingerprints_of(set);
             f[c.name] = params.fingerprint;
@@ -388,19 +396,14 @@ RunSummary run_golden(const Manifest& m, const RunParams& params, const ImageMak
             res.status = status;
         };
         const bool pass = check->pass();
-        const bool same_hashes = stored && stored->count == check->actual.count && [&] {
-            for (const auto& [k, h] : check->actual.hashes) {
-                const auto it = stored->hashes.find(k);
-                if (it == stored->hashes.end() || it->second != h) return false;
-            }
-            return true;
-        }();
+        // each checked frame's hash was compared once, by check_frames
+        const bool same_hashes = stored && stored->count == check->actual.count &&
+                                 std::all_of(res.frames.begin(), res.frames.end(),
+                                             [](const FrameResult& f) { return f.hash_matches; });
         // the keyframes whose image baseline is missing or whose frame changed
         std::vector<std::int64_t> changed_keyframes = check->missing_keyframes;
         for (const FrameResult& f : res.frames) {
-            const bool differs = !stored || !stored->hashes.contains(f.index) ||
-                                 stored->hashes.at(f.index) != check->actual.hashes[f.index];
-            if (f.keyframe && differs) changed_keyframes.push_back(f.index);
+            if (f.keyframe && !f.hash_matches) changed_keyframes.push_back(f.index);
         }
         std::sort(changed_keyframes.begin(), changed_keyframes.end());
         changed_keyframes.erase(std::unique(changed_keyframes.begin(), changed_keyframes.end()),
@@ -475,18 +478,19 @@ RunSummary run_golden(const Manifest& m, const RunParams& params, const ImageMak
                     if (std::binary_search(changed_keyframes.begin(), changed_keyframes.end(),
                                            f.index) &&
                         f.actual_png.empty()) {
-                        f.actual_png = check->keyframe_pngs.at(f.index);
+                        f.actual_png = check->keyframe_png(f.index);
                     }
                 }
             }
         }
-        // the report shows the first failing frame (else the first keyframe) in the viewer
+        // the report shows the first failing frame (else the first keyframe) in the viewer; a
+        // passed case has no section in it
         for (const FrameResult& f : res.frames) {
+            if (res.status == Status::passed) break;
             if (!f.passed || (res.status != Status::failed && f.keyframe)) {
                 res.expected_png = f.expected_png;
-                res.actual_png = f.actual_png.empty() && f.keyframe
-                                     ? check->keyframe_pngs.at(f.index)
-                                     : f.actual_png;
+                res.actual_png = f.actual_png.empty() && f.keyframe ? check->keyframe_png(f.index)
+                                                                    : f.actual_png;
                 res.diff_png = f.diff_png;
                 break;
             }
@@ -496,11 +500,53 @@ RunSummary run_golden(const Manifest& m, const RunParams& params, const ImageMak
         }
         return res;
     };
+    // --jobs N > 1: the images of the next N command cases are made ahead on other threads
+    // (their commands run, their PNGs decoded; when the run writes no baseline, their PNG
+    // baselines read and decoded too) while this thread judges one case after the other
+    const std::size_t jobs = params.jobs > 0
+                                 ? std::size_t(params.jobs)
+                                 : std::size_t(std::max(1U, std::thread::hardware_concurrency()));
+    std::vector<std::future<MadeAhead>> ahead(cases.size());
+    std::size_t launched = 0;
+    const auto make_ahead = [&](std::size_t position) {
+        for (launched = std::max(launched, position + 1);
+             jobs > 1 && launched < std::min(cases.size(), position + 1 + jobs); ++launched) {
+            const Case& next = *cases[launched];
+            if (next.kind != CaseKind::command || next.frames_case()) continue;
+            fs::path baseline;  // located here: find_baseline reads hash files into hashes_by_set
+            if (params.update == UpdateMode::none && !next.animation()) {
+                CaseResult where;
+                locate(next, where);
+                baseline = where.baseline;
+            }
+            ahead[launched] = std::async(std::launch::async, [&make, &next, baseline] {
+                MadeAhead out;
+                out.made = make(next);
+                std::error_code ec;
+                if (baseline.empty() || !fs::is_regular_file(baseline, ec)) return out;
+                try {
+                    out.baseline_png = read_bytes(baseline);
+                    out.baseline = baseline;
+                    if (out.baseline_png != out.made.bytes) {
+                        out.baseline_pixels = io::decode_png(out.baseline_png, baseline.string());
+                    }
+                } catch (const std::exception&) {
+                    // read again on the run's thread, which reports what is wrong with it
+                    out.baseline.clear(), out.baseline_png.clear(), out.baseline_pixels.reset();
+                }
+                return out;
+            });
+        }
+    };
     RunSummary summary;
-    for (const Case* cp : cases) {
-        const Case& c = *cp;
+    for (std::size_t position = 0; position < cases.size(); ++position) {
+        const Case& c = *cases[position];
         check_stop("the report was not written");
+        make_ahead(position);
         const auto start = std::chrono::steady_clock::now();
+        // the first attempt's image when it was made ahead (a retry makes its own)
+        std::future<MadeAhead>& made_ahead = ahead[position];
+        std::optional<MadeAhead> first;  // what was made ahead, taken by the first attempt
         // one attempt: the image made and judged; a failed attempt writes nothing
         const auto attempt = [&]() -> CaseResult {
             if (c.frames_case()) return frames_attempt(c);
@@ -517,7 +563,9 @@ RunSummary run_golden(const Manifest& m, const RunParams& params, const ImageMak
                                       "the GIF at {out})"
                                     : "a GIF baseline is stored as an image (store = \"image\")");
                 }
-                MadeImage made = make(c);
+                first.reset();  // a retry makes its own image
+                if (made_ahead.valid()) first = made_ahead.get();
+                MadeImage made = first ? std::move(first->made) : make(c);
                 actual_png = std::move(made.bytes);
                 if (c.animation()) {
                     animation = io::decode_gif(actual_png, c.name + "'s GIF");
@@ -569,8 +617,13 @@ RunSummary run_golden(const Manifest& m, const RunParams& params, const ImageMak
                 std::error_code ec;
                 if (fs::is_regular_file(res.baseline, ec)) {
                     try {
-                        baseline = c.animation() ? io::read_gif_bytes(res.baseline)
-                                                 : read_bytes(res.baseline);
+                        if (first && !first->baseline.empty() && first->baseline == res.baseline) {
+                            baseline = std::move(first->baseline_png);
+                        } else {
+                            baseline = c.animation() ? io::read_gif_bytes(res.baseline)
+                                                     : read_bytes(res.baseline);
+                            if (first) first->baseline.clear();  // its pixels are not these
+                        }
                     } catch (const Error& e) {
                         res.details.push_back(e.what());
                         baseline = std::vector<std::byte>{};
@@ -622,7 +675,10 @@ RunSummary run_golden(const Manifest& m, const RunParams& params, const ImageMak
                     const bool pass =
                         c.animation()
                             ? compare_animation_with_baseline(c, *baseline, animation, res)
-                            : compare_with_baseline(c, *baseline, actual, res);
+                            : compare_with_baseline(c, *baseline, actual, res,
+                                                    first && !first->baseline.empty()
+                                                        ? std::move(first->baseline_pixels)
+                                                        : std::nullopt);
                     const bool rewrite = params.update == UpdateMode::all ||
                                          (params.update == UpdateMode::changed && !pass &&
                                           res.failure != Failure::no_image);

@@ -75,15 +75,17 @@ struct FrameResult {
     std::int64_t index = 0;  ///< 1-based
     bool passed = false;
     bool keyframe = false;
+    bool hash_matches = false;   ///< its stored hash is its pixels' (false: none stored)
     std::string summary;         ///< "hash matches", "12 differing pixels", "pixel hash differs"
     long long diff_pixels = -1;  ///< a compared keyframe's count; -1: not compared
-    /// PNG bytes shown in the strip (kept for failing frames, up to kMaxKeptFrames of them,
-    /// and for every keyframe whose hash changed).
+    /// PNG bytes shown in the strip (kept for every failing frame and for every keyframe
+    /// whose hash changed).
     std::vector<std::byte> expected_png, actual_png, diff_png;
 };
 
-/// Failing frames whose images a report keeps (besides keyframes): the rest are listed only.
-inline constexpr int kMaxKeptFrames = 24;
+/// Failing frames (besides compared keyframes) named one by one in a case's details (the
+/// console and JUnit): the rest are summed up in one line; all keep their images.
+inline constexpr int kMaxListedFrames = 24;
 
 struct CaseResult {
     const Case* c = nullptr;
@@ -138,6 +140,12 @@ struct RunParams {
     core::StopToken stop;                  ///< asks the run to stop
     /// Makes the frames of frames cases; empty: such a case fails ("no frame maker").
     FrameMaker make_frames;
+    /// Command cases whose images are made at once (`--jobs`): while one case is judged the
+    /// next ones' commands run and their PNGs are decoded on other threads. 0: the hardware
+    /// threads; 1: one case at a time. Scene and frames cases are always made on the calling
+    /// thread (it owns the GL renderer). Results, console lines and reports keep the manifest's
+    /// order whatever the count.
+    int jobs = 0;
 };
 
 /// A case's image: the PNG (or an animation case's GIF) file bytes, and their pixels when the
@@ -149,7 +157,8 @@ struct MadeImage {
 };
 
 /// Makes a case's image. Throws Error with a user-facing message when it cannot (the case fails
-/// with it) or Interrupted (the run stops).
+/// with it) or Interrupted (the run stops). With RunParams::jobs > 1 it is called for command
+/// cases from other threads, concurrently with each other and with a scene case's call.
 using ImageMaker = std::function<MadeImage(const Case&)>;
 
 struct RunSummary {

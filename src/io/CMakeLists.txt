@@ -17,6 +17,7 @@ add_library(phasespace_io STATIC
   npy.cpp
   png.cpp
   run_deflate.cpp
+  temp_dir.cpp
   video_read.cpp
 )
 phasespace_include_root(phasespace_io io)

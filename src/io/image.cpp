@@ -3,6 +3,7 @@
 #include <sys/mman.h>
 
 #include <cstdint>
+#include <cstring>
 #include <string>
 #include <utility>
 
@@ -26,6 +27,22 @@ Image::Image(int width, int height, Uninitialized) : width_(width), height_(heig
     }
     pixels_.resize(static_cast<std::size_t>(width) * static_cast<std::size_t>(height) * 4);
 }
+
+Image::~Image() = default;
+
+Image::Image(const Image& other) : width_(other.width_), height_(other.height_) {
+    pixels_.resize(other.pixels_.size());  // default-initialised: each byte written once
+    if (!pixels_.empty()) std::memcpy(pixels_.data(), other.pixels_.data(), pixels_.size());
+}
+
+Image& Image::operator=(const Image& other) {
+    if (this != &other) *this = Image(other);
+    return *this;
+}
+
+Image::Image(Image&& other) noexcept = default;
+
+Image& Image::operator=(Image&& other) noexcept = default;
 
 Image Image::from_pixels(int width, int height, PixelBuffer pixels) {
     if (width < 0 || height < 0 ||

@@ -11,6 +11,7 @@
 #include <memory>
 #include <new>
 #include <span>
+#include <type_traits>
 #include <utility>
 #include <vector>
 
@@ -46,6 +47,12 @@ struct PixelAllocator {
             ::new (static_cast<void*>(p)) U(std::forward<Args>(args)...);
         }
     }
+    /// Ends a pixel's lifetime: nothing to do for bytes (std::allocator_traits would otherwise
+    /// call the trivial destructor in a loop that GCC 12 keeps: 4 M iterations per 1024² image).
+    template <class U>
+    void destroy(U* p) noexcept {
+        if constexpr (!std::is_trivially_destructible_v<U>) p->~U();
+    }
     friend bool operator==(const PixelAllocator&, const PixelAllocator&) = default;
 };
 
@@ -75,6 +82,13 @@ class Image {
     /// top-down; its capacity may be larger, as a decoder's buffer). Throws InvalidInput for
     /// another size.
     static Image from_pixels(int width, int height, PixelBuffer pixels);
+    // Out of line (image.cpp, at -O3): an inline copy compiled at -O1 (src/app) is a loop over
+    // the bytes, and the linker may keep that copy for the whole program.
+    ~Image();
+    Image(const Image& other);
+    Image& operator=(const Image& other);
+    Image(Image&& other) noexcept;
+    Image& operator=(Image&& other) noexcept;
 
     int width() const { return width_; }
     int height() const { return height_; }

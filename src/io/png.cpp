@@ -5,6 +5,9 @@
 #include <spng.h>
 #include <sys/stat.h>
 #include <unistd.h>
+#if defined(__SSSE3__)
+#include <immintrin.h>
+#endif
 
 #include <algorithm>
 #include <array>
@@ -316,6 +319,207 @@ Image decode_spng(std::span<const unsigned char> png, const std::string& name) {
     return image;
 }
 
+// ---------------------------------------------------------------------------------------------
+// The fast path of the common file (8-bit RGB or RGBA, not interlaced, only IHDR, IDAT and IEND
+// chunks, as phasespace, stb_image_write and PIL write them): the zlib stream inflated in one
+// call by libdeflate, the rows unfiltered here a pixel at a time. Any other file, and any
+// stream libdeflate refuses (a bad Adler-32, trailing bytes, a short or long stream) or a row
+// with an unknown filter type, goes to libspng, which gives the pixels or the message it gave
+// before. 1024² RGBA: libspng's byte-wise defilter and zlib were half a `golden run` case.
+
+/// Unfilters one row of `n` bytes of `bpp`-byte pixels: `in` (may be `out`) with its filter
+/// `type`, `prev` the previous row unfiltered (zeros for the first). False for a type above 4.
+template <std::size_t bpp>
+bool unfilter_row(unsigned type, const std::uint8_t* in, const std::uint8_t* prev,
+                  std::uint8_t* out, std::size_t n) {
+    switch (type) {
+        case 0:
+            if (in != out) std::memcpy(out, in, n);
+            return true;
+        case 1:
+            for (std::size_t i = 0; i < bpp && i < n; ++i) out[i] = in[i];
+            for (std::size_t i = bpp; i < n; ++i) out[i] = std::uint8_t(in[i] + out[i - bpp]);
+            return true;
+        case 2:
+            for (std::size_t i = 0; i < n; ++i) out[i] = std::uint8_t(in[i] + prev[i]);
+            return true;
+        case 3:
+            for (std::size_t i = 0; i < bpp && i < n; ++i) {
+                out[i] = std::uint8_t(in[i] + (prev[i] >> 1));
+            }
+            for (std::size_t i = bpp; i < n; ++i) {
+                out[i] = std::uint8_t(in[i] + ((out[i - bpp] + prev[i]) >> 1));
+            }
+            return true;
+        case 4:
+            for (std::size_t i = 0; i < bpp && i < n; ++i) out[i] = std::uint8_t(in[i] + prev[i]);
+            for (std::size_t i = bpp; i < n; ++i) {
+                const int a = out[i - bpp], b = prev[i], c = prev[i - bpp];
+                const int pa = std::abs(b - c), pb = std::abs(a - c), pc = std::abs(a + b - 2 * c);
+                out[i] = std::uint8_t(in[i] + (pa <= pb && pa <= pc ? a : pb <= pc ? b : c));
+            }
+            return true;
+        default:
+            return false;
+    }
+}
+
+#if defined(__SSSE3__)
+/// RGBA rows with SSE: a pixel (4 bytes) at a time where each depends on the one before (sub,
+/// average, Paeth, in 16-bit lanes as libpng's filter_sse2_intrinsics.c does), 16 bytes at a
+/// time for up; the same bytes as unfilter_row<4>.
+template <>
+bool unfilter_row<4>(unsigned type, const std::uint8_t* in, const std::uint8_t* prev,
+                     std::uint8_t* out, std::size_t n) {
+    const auto load4 = [](const std::uint8_t* p) {
+        std::int32_t v;
+        std::memcpy(&v, p, 4);
+        return _mm_cvtsi32_si128(v);
+    };
+    const auto store4 = [](std::uint8_t* p, __m128i v) {
+        const std::int32_t x = _mm_cvtsi128_si32(v);
+        std::memcpy(p, &x, 4);
+    };
+    const __m128i zero = _mm_setzero_si128();
+    switch (type) {
+        case 0:
+            if (in != out) std::memcpy(out, in, n);
+            return true;
+        case 1: {
+            __m128i a = zero;
+            for (std::size_t i = 0; i < n; i += 4) {
+                a = _mm_add_epi8(a, load4(in + i));
+                store4(out + i, a);
+            }
+            return true;
+        }
+        case 2: {
+            std::size_t i = 0;
+            for (; i + 16 <= n; i += 16) {
+                const __m128i v =
+                    _mm_add_epi8(_mm_loadu_si128(reinterpret_cast<const __m128i*>(in + i)),
+                                 _mm_loadu_si128(reinterpret_cast<const __m128i*>(prev + i)));
+                _mm_storeu_si128(reinterpret_cast<__m128i*>(out + i), v);
+            }
+            for (; i < n; ++i) out[i] = std::uint8_t(in[i] + prev[i]);
+            return true;
+        }
+        case 3: {
+            // (a + b) >> 1 = avg_epu8(a, b) (which rounds up) less the odd bit of a ^ b
+            const __m128i one = _mm_set1_epi8(1);
+            __m128i a = zero;
+            for (std::size_t i = 0; i < n; i += 4) {
+                const __m128i b = load4(prev + i);
+                const __m128i mean =
+                    _mm_sub_epi8(_mm_avg_epu8(a, b), _mm_and_si128(_mm_xor_si128(a, b), one));
+                a = _mm_add_epi8(load4(in + i), mean);
+                store4(out + i, a);
+            }
+            return true;
+        }
+        case 4: {
+            __m128i a = zero, c = zero;  // 16-bit lanes: left, upper left
+            for (std::size_t i = 0; i < n; i += 4) {
+                const __m128i b = _mm_unpacklo_epi8(load4(prev + i), zero);
+                const __m128i d = _mm_unpacklo_epi8(load4(in + i), zero);
+                __m128i pa = _mm_sub_epi16(b, c), pb = _mm_sub_epi16(a, c);
+                __m128i pc = _mm_add_epi16(pa, pb);
+                pa = _mm_abs_epi16(pa), pb = _mm_abs_epi16(pb), pc = _mm_abs_epi16(pc);
+                const __m128i smallest = _mm_min_epi16(pc, _mm_min_epi16(pa, pb));
+                const __m128i is_a = _mm_cmpeq_epi16(smallest, pa);
+                const __m128i is_b = _mm_cmpeq_epi16(smallest, pb);
+                // a where pa is the smallest, else b where pb is, else c
+                const __m128i b_or_c =
+                    _mm_or_si128(_mm_and_si128(is_b, b), _mm_andnot_si128(is_b, c));
+                const __m128i nearest =
+                    _mm_or_si128(_mm_and_si128(is_a, a), _mm_andnot_si128(is_a, b_or_c));
+                a = _mm_and_si128(_mm_add_epi16(d, nearest), _mm_set1_epi16(0xff));
+                store4(out + i, _mm_packus_epi16(a, zero));
+                c = b;
+            }
+            return true;
+        }
+        default:
+            return false;
+    }
+}
+#endif
+
+struct FreeDecompressor {
+    void operator()(libdeflate_decompressor* d) const { libdeflate_free_decompressor(d); }
+};
+
+/// The fast path's decode of `png` (structure checked), or nullopt: libspng's turn.
+std::optional<Image> decode_common(std::span<const unsigned char> png) {
+    if (png.size() < 33 || png[24] != 8 || (png[25] != 2 && png[25] != 6) || png[26] != 0 ||
+        png[27] != 0 || png[28] != 0) {
+        return std::nullopt;
+    }
+    const std::uint32_t width = read_be32(&png[16]), height = read_be32(&png[20]);
+    if (width == 0 || height == 0 || width > kMaxSide || height > kMaxSide) return std::nullopt;
+    // IHDR, then IDAT chunks one after the other, then IEND: nothing else
+    std::vector<std::span<const unsigned char>> idat;
+    std::size_t at = 33, idat_bytes = 0;
+    bool ended = false;
+    while (png.size() - at >= 12) {
+        const std::uint32_t length = read_be32(&png[at]);
+        const unsigned char* type = &png[at + 4];
+        if (std::memcmp(type, "IDAT", 4) == 0 && !ended) {
+            idat.emplace_back(&png[at + 8], length);
+            idat_bytes += length;
+        } else if (std::memcmp(type, "IEND", 4) == 0 && !idat.empty() && length == 0) {
+            ended = true;
+            break;
+        } else {
+            return std::nullopt;
+        }
+        at += 12 + std::size_t(length);
+    }
+    if (!ended) return std::nullopt;
+    std::vector<unsigned char> joined;
+    std::span<const unsigned char> stream = idat.front();
+    if (idat.size() > 1) {
+        joined.reserve(idat_bytes);
+        for (const auto& part : idat) joined.insert(joined.end(), part.begin(), part.end());
+        stream = joined;
+    }
+    const std::size_t channels = png[25] == 6 ? 4 : 3;
+    const std::size_t w = width, h = height, row = w * channels;
+    const std::size_t raw_bytes = (row + 1) * h;
+    thread_local std::unique_ptr<libdeflate_decompressor, FreeDecompressor> decompressor;
+    if (!decompressor) decompressor.reset(libdeflate_alloc_decompressor());
+    if (!decompressor) return std::nullopt;
+    const auto raw = std::make_unique_for_overwrite<std::uint8_t[]>(raw_bytes);
+    std::size_t in_used = 0, out_made = 0;
+    if (libdeflate_zlib_decompress_ex(decompressor.get(), stream.data(), stream.size(), raw.get(),
+                                      raw_bytes, &in_used, &out_made) != LIBDEFLATE_SUCCESS ||
+        in_used != stream.size() || out_made != raw_bytes) {
+        return std::nullopt;
+    }
+    Image image(int(width), int(height), uninitialized);
+    std::uint8_t* pixels = image.bytes().data();
+    const std::vector<std::uint8_t> zeros(row, 0);
+    for (std::size_t y = 0; y < h; ++y) {
+        std::uint8_t* in = raw.get() + y * (row + 1);
+        if (channels == 4) {
+            // straight into the image's row, against the row above it
+            const std::uint8_t* prev = y == 0 ? zeros.data() : pixels + (y - 1) * row;
+            if (!unfilter_row<4>(in[0], in + 1, prev, pixels + y * row, row)) return std::nullopt;
+        } else {
+            // in place (the row above ends right before this row's filter byte), then widened
+            const std::uint8_t* prev = y == 0 ? zeros.data() : in - row;
+            std::uint8_t* u = in + 1;
+            if (!unfilter_row<3>(in[0], u, prev, u, row)) return std::nullopt;
+            std::uint8_t* out = pixels + y * w * 4;
+            for (std::size_t x = 0; x < w; ++x) {
+                out[4 * x] = u[3 * x], out[4 * x + 1] = u[3 * x + 1];
+                out[4 * x + 2] = u[3 * x + 2], out[4 * x + 3] = 255;
+            }
+        }
+    }
+    return image;
+}
+
 std::span<const unsigned char> as_bytes(std::span<const std::byte> bytes) {
     return {reinterpret_cast<const unsigned char*>(bytes.data()), bytes.size()};
 }
@@ -466,6 +670,7 @@ Image decode_png(std::span<const std::byte> bytes, const std::string& name) {
     const std::span<const unsigned char> png = as_bytes(bytes);
     check_structure(png, name);
     try {
+        if (std::optional<Image> common = decode_common(png)) return std::move(*common);
         return decode_spng(png, name);
     } catch (const std::bad_alloc&) {
         // the allocation's purpose is known here: name it, not "std::bad_alloc"

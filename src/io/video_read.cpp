@@ -16,39 +16,20 @@
 
 #include "io/gif_read.h"
 #include "io/png.h"
+#include "io/temp_dir.h"
 
 namespace phasespace::io {
 namespace {
 
 namespace fs = std::filesystem;
 
-/// `ffmpeg` on PATH, or empty.
-fs::path find_ffmpeg() {
-    const char* path = std::getenv("PATH");
-    const std::string dirs = path ? path : "/usr/local/bin:/usr/bin:/bin";
-    std::size_t start = 0;
-    while (start <= dirs.size()) {
-        const std::size_t end = std::min(dirs.find(':', start), dirs.size());
-        const fs::path dir = dirs.substr(start, end - start);
-        const fs::path exe = (dir.empty() ? "." : dir) / "ffmpeg";
-        std::error_code ec;
-        if (::access(exe.c_str(), X_OK) == 0 && !fs::is_directory(exe, ec)) return exe;
-        start = end + 1;
-    }
-    return {};
-}
-
-/// The last `lines` non-empty lines of the file at `path`, joined by "; ".
-std::string tail_of(const fs::path& path, int lines) {
-    std::ifstream in(path);
-    std::vector<std::string> all;
-    for (std::string line; std::getline(in, line);) {
-        if (!line.empty()) all.push_back(line.substr(0, 300));
-    }
+/// The last `lines` non-empty lines of ffmpeg's log at `path` (each cut at 300 characters),
+/// joined by "; ".
+std::string tail_of(const fs::path& path, std::size_t lines) {
     std::string out;
-    for (std::size_t i = all.size() > std::size_t(lines) ? all.size() - lines : 0; i < all.size();
-         ++i) {
-        out += (out.empty() ? "" : "; ") + all[i];
+    for (const std::string& line : last_lines(path, lines)) {
+        if (!out.empty()) out += "; ";
+        out += line.substr(0, 300);
     }
     return out;
 }
@@ -69,7 +50,7 @@ VideoReader::VideoReader(fs::path file, core::StopToken stop)
         throw UnreadableImage(UnreadableImage::Reason::missing,
                               "cannot read video '" + file_.string() + "': no such file");
     }
-    const fs::path ffmpeg = find_ffmpeg();
+    const fs::path ffmpeg = find_on_path("ffmpeg");
     if (ffmpeg.empty()) {
         throw Error("cannot read video '" + file_.string() +
                     "': ffmpeg is not on PATH; reading MP4 and other videos needs it (Debian: "
@@ -114,23 +95,43 @@ VideoReader::~VideoReader() {
     fs::remove(log_, ec);
 }
 
-bool VideoReader::read_exact(unsigned char* out, std::size_t n) {
-    std::size_t done = 0;
-    while (done < n) {
+std::size_t VideoReader::read_some(unsigned char* out, std::size_t n) {
+    while (true) {
         if (stop_.requested())
             throw core::Interrupted(stop_.signal(), file_.string() + " not read");
         pollfd fds[2] = {{pipe_, POLLIN, 0}, {stop_.wake_fd(), POLLIN, 0}};
         if (::poll(fds, stop_.wake_fd() >= 0 ? 2 : 1, -1) < 0 && errno != EINTR) {
             fail(std::strerror(errno));
         }
-        const ssize_t got = ::read(pipe_, out + done, n - done);
-        if (got > 0) {
-            done += std::size_t(got);
-        } else if (got == 0) {
+        if (fds[0].revents == 0) continue;  // woken by the stop token (or EINTR): look again
+        const ssize_t got = ::read(pipe_, out, n);
+        if (got >= 0) return std::size_t(got);
+        if (errno != EINTR && errno != EAGAIN) fail(std::strerror(errno));
+    }
+}
+
+bool VideoReader::read_exact(unsigned char* out, std::size_t n) {
+    constexpr std::size_t kBuffer = std::size_t{64} << 10;
+    std::size_t done = 0;
+    while (done < n) {
+        if (buffer_at_ < buffer_end_) {
+            const std::size_t take = std::min(n - done, buffer_end_ - buffer_at_);
+            std::memcpy(out + done, buffer_.data() + buffer_at_, take);
+            buffer_at_ += take, done += take;
+            continue;
+        }
+        const bool direct = n - done >= kBuffer;
+        if (!direct && buffer_.empty()) buffer_.resize(kBuffer);
+        const std::size_t got =
+            direct ? read_some(out + done, n - done) : read_some(buffer_.data(), buffer_.size());
+        if (got == 0) {
             if (done == 0) return false;
             fail("a frame ends early");
-        } else if (errno != EINTR && errno != EAGAIN) {
-            fail(std::strerror(errno));
+        }
+        if (direct) {
+            done += got;
+        } else {
+            buffer_at_ = 0, buffer_end_ = got;
         }
     }
     return true;

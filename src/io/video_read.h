@@ -7,6 +7,7 @@
 #include <functional>
 #include <optional>
 #include <string>
+#include <vector>
 
 #include "core/process.h"
 #include "core/stop.h"
@@ -41,8 +42,13 @@ class VideoReader {
     int frames() const { return frames_; }
 
   private:
-    /// Reads exactly `n` bytes; false at a clean end of the stream before the first byte.
+    /// Reads exactly `n` bytes; false at a clean end of the stream before the first byte. Small
+    /// reads (a PAM header, a byte at a time) come from a buffer filled 64 KiB at a time, large
+    /// ones (a frame's pixels) from the pipe straight into `out`.
     bool read_exact(unsigned char* out, std::size_t n);
+    /// Reads up to `n` bytes from the pipe (waiting for them, or for the stop token); 0 at the
+    /// end of the stream.
+    std::size_t read_some(unsigned char* out, std::size_t n);
     /// Ends ffmpeg and throws UnreadableImage naming the file, `what` and ffmpeg's last lines.
     [[noreturn]] void fail(const std::string& what);
 
@@ -50,6 +56,8 @@ class VideoReader {
     core::StopToken stop_;
     int pipe_ = -1;
     int frames_ = 0;
+    std::vector<unsigned char> buffer_;  ///< bytes read ahead: [buffer_at_, buffer_end_)
+    std::size_t buffer_at_ = 0, buffer_end_ = 0;
     std::optional<core::Child> ffmpeg_;
 };
 

@@ -29,6 +29,7 @@
 #include "golden/report.h"
 #include "io/atomic_file.h"
 #include "io/png.h"
+#include "io/temp_dir.h"
 #include "scene/cost.h"
 #include "scene/names.h"
 #include "server/listen.h"
@@ -91,23 +92,6 @@ struct Stream {
     std::string error;  ///< the producer's failure, sent as the last event (mutex)
     std::mutex join_mutex;
     std::thread producer;  ///< set before the stream is published
-};
-
-/// A private temporary folder (mode 0700), removed with what it holds.
-struct TempFolder {
-    TempFolder() {
-        std::string name =
-            (std::filesystem::temp_directory_path() / "phasespace-serve-XXXXXX").string();
-        if (::mkdtemp(name.data()) == nullptr) throw Error("serve: cannot make a temporary folder");
-        path = name;
-    }
-    ~TempFolder() {
-        std::error_code ec;
-        std::filesystem::remove_all(path, ec);
-    }
-    TempFolder(const TempFolder&) = delete;
-    TempFolder& operator=(const TempFolder&) = delete;
-    std::filesystem::path path;
 };
 
 /// The bytes of the file `path` (one the server just wrote).
@@ -694,8 +678,8 @@ struct Server::Impl {
             pool.submit_task(
                     c->id | kDownloadLane, next_download++,
                     [&](figure::SceneRenderer& renderer, RenderResult& out) {
-                        const TempFolder folder;
-                        const std::filesystem::path file = folder.path / ("animation." + format);
+                        const io::TempDir folder("phasespace-serve");
+                        const std::filesystem::path file = folder.path() / ("animation." + format);
                         const auto t0 = Clock::now();
                         animation::AnimateParams params;
                         params.output = file;

@@ -12,6 +12,7 @@
 # (tests/benchmarks/compare_peers.sh); without one the odiff half is skipped (odiff is not a
 # Debian package). The images are made with /usr/bin/python3
 # (numpy, PIL): a smooth 1024x1024 RGBA picture, and a copy with 5 % of its pixels changed.
+# Each case is a command case (a `cp` of the pair's second image), as a tool's screenshot is.
 set -euo pipefail
 root=$(cd "$(dirname "${BASH_SOURCE[0]}")/../.." && pwd)
 phasespace=$(realpath "${1:-$root/build/release/bin/phasespace}")
@@ -59,16 +60,25 @@ for kind in identical differing; do
     done
   } > "$kind/manifest.toml"
 done
-seconds() { /usr/bin/time -f "%e s wall, %U+%S s CPU" "$@" 2>&1 >/dev/null | tail -1; }
+# RUNS (default 3) runs of each, side by side; each line gives wall and CPU time, and the ratio
+# of odiff's wall time to golden run's. JOBS: golden run's --jobs (default: the hardware threads).
+runs=${RUNS:-3}
+jobs=${JOBS:-0}
+wall() { /usr/bin/time -f "%e %U %S" "$@" 2>&1 >/dev/null | tail -1; }
 echo "load before: $(uptime)"
 for kind in identical differing; do
-  echo "$kind: phasespace golden run (100 cases, one process): $(seconds "$phasespace" golden run \
-    "$kind/manifest.toml" --report "$work/report-$kind")"
-  if [ -n "$odiff" ]; then
-    echo "$kind: 100 odiff processes: $(seconds bash -c "for i in \$(seq 100); do \
-      '$odiff' --aa '$work/expected.png' '$work/$kind.png' '$work/odiff-diff.png' >/dev/null || true; done")"
-  else
-    echo "$kind: odiff not found (set ODIFF, or run compare_peers.sh once): skipped"
-  fi
+  for run in $(seq "$runs"); do
+    read -r gw gu gs < <(wall "$phasespace" golden run "$kind/manifest.toml" --jobs "$jobs" \
+      --report "$work/report-$kind")
+    line="$kind run $run: golden run (100 cases, one process, --jobs $jobs): $gw s wall, $gu+$gs s CPU"
+    if [ -n "$odiff" ]; then
+      read -r ow ou os < <(wall bash -c "for i in \$(seq 100); do \
+        '$odiff' --aa '$work/expected.png' '$work/$kind.png' '$work/odiff-diff.png' >/dev/null || true; done")
+      line+="; 100 odiff processes: $ow s wall, $ou+$os s CPU; $(awk -v o="$ow" -v g="$gw" 'BEGIN { printf "%.2fx", o / g }')"
+    else
+      line+="; odiff not found (set ODIFF, or run compare_peers.sh once): skipped"
+    fi
+    echo "$line ($(uptime | sed 's/.*load/load/'))"
+  done
 done
 echo "load after: $(uptime)"

@@ -23,6 +23,7 @@ namespace fs = std::filesystem;
 using test::read_text;
 using ::testing::ElementsAre;
 using ::testing::HasSubstr;
+using ::testing::Not;
 using ::testing::StartsWith;
 
 std::string q(const fs::path& p) {
@@ -261,6 +262,53 @@ TEST(FramesCases, ASceneAnimationStoresOneHashPerFrameAndKeyframeImages) {
     // prune keeps the hash files and the keyframes
     r = run("golden prune " + q(dir / "m.toml") + " --dry-run");
     EXPECT_THAT(r.out, HasSubstr("golden prune: 0 unused")) << r.out;
+}
+
+TEST(FramesCases, EveryFailingFrameKeepsItsActualImageBeyondTheListedOnes) {
+    // 30 frames that all change: the details name the first 24 (kMaxListedFrames), but each of
+    // the 30 keeps NAME.frame-K.actual.png, the frame's own pixels, and its image in the strip
+    const fs::path dir = test::scratch_dir("golden-frames-keep-all");
+    constexpr int kFrames = 30;
+    const auto frame = [](int k, std::uint8_t green) {
+        return io::Image(8, 6, {std::uint8_t(8 * k), green, 40, 255});
+    };
+    const auto write_frames = [&](std::uint8_t green) {
+        fs::remove_all(dir / "src");
+        fs::create_directories(dir / "src");
+        for (int k = 1; k <= kFrames; ++k) {
+            char name[32];
+            std::snprintf(name, sizeof name, "f%03d.png", k);
+            io::write_png(dir / "src" / name, frame(k, green));
+        }
+    };
+    std::ofstream(dir / "m.toml")
+        << "[[case]]\nname = \"many\"\ncommand = \"cp src/*.png {out}/\"\n"
+           "output = \"frames\"\nframes = \"all\"\n";
+    const std::string golden_run = "golden run " + q(dir / "m.toml") + " --report " + q(dir / "r");
+    write_frames(0);
+    auto r = run(golden_run + " --update missing");
+    ASSERT_EQ(r.exit_code, 0) << r.out << r.err;
+    write_frames(9);
+    r = run(golden_run);
+    ASSERT_EQ(r.exit_code, 1) << r.out;
+    EXPECT_THAT(r.out, HasSubstr("FAIL    many: 30 of 30 checked frames of 30 differ"));
+    EXPECT_THAT(r.out, HasSubstr("fails: frame 24: pixel hash differs"));
+    EXPECT_THAT(r.out, Not(HasSubstr("fails: frame 25:")));
+    EXPECT_THAT(r.out, HasSubstr("fails: more frames (the report's frame strip lists all)"));
+    const std::string html = read_text(dir / "r/report.html");
+    for (int k = 1; k <= kFrames; ++k) {
+        const fs::path kept = dir / "r" / ("many.frame-" + std::to_string(k) + ".actual.png");
+        ASSERT_TRUE(fs::exists(kept)) << kept;
+        EXPECT_EQ(io::read_png(kept), frame(k, 9)) << "frame " << k;
+        EXPECT_THAT(html, HasSubstr("<div data-frame=\"" + std::to_string(k) +
+                                    "\"><img alt=\"frame " + std::to_string(k) + " actual\""));
+    }
+    // approve takes the kept hash file; the next run passes and the kept frames go
+    r = run("golden approve " + q(dir / "r") + " many");
+    ASSERT_EQ(r.exit_code, 0) << r.out << r.err;
+    r = run(golden_run);
+    EXPECT_EQ(r.exit_code, 0) << r.out;
+    EXPECT_FALSE(fs::exists(dir / "r/many.frame-30.actual.png"));
 }
 
 TEST(FramesCases, AnAnimationFromFewerFramesFailsNamingTheCount) {

@@ -10,6 +10,7 @@
 #include <chrono>
 #include <cstdlib>
 #include <fstream>
+#include <regex>
 
 #include "../app/fault_util.h"
 #include "golden/fingerprint.h"
@@ -481,6 +482,71 @@ TEST(GoldenCli, CommandCasesWriteTheirPngAtOut) {
     const auto fail = golden(run_args(s, "--filter shell"));
     EXPECT_EQ(fail.exit_code, 1);
     EXPECT_THAT(fail.out, HasSubstr("FAIL    shell: 2 differing pixels"));
+}
+
+/// `text` with every time a run measures replaced by "T": the console's "(0.02 s)", the HTML's
+/// "0.013 s" cells, JUnit's time="..." (also inside the JSON's strings) and the JSON's
+/// "seconds".
+std::string without_times(std::string text) {
+    static const std::regex times(
+        R"re(\([0-9.e+-]+ s\)|>[0-9.e+-]+ s<|time=\\?"[0-9.e+-]+\\?"|"seconds": ?[0-9.e+-]+)re");
+    return std::regex_replace(text, times, "T");
+}
+
+TEST(GoldenCli, JobsMakeCommandCasesAheadButTheOutputIsTheSameForEveryCount) {
+    // command cases between scene cases: passing, failing, missing, one whose command fails
+    // and one that is slow (the next ones are made while it runs): -j 1, 2 and 8 print, report
+    // and keep the same, in manifest order
+    const Suite s = make_suite(
+        "jobs",
+        "[[case]]\nname = \"same\"\ncommand = \"cp a.png {out}\"\nbaseline = \"a.png\"\n"
+        "[[case]]\nname = \"slow\"\ncommand = \"sleep 0.3 && cp b.png {out}\"\n"
+        "baseline = \"b.png\"\n"
+        "[[case]]\nname = \"changed\"\ncommand = \"cp changed.png {out}\"\nbaseline = \"a.png\"\n"
+        "[[case]]\nname = \"scene\"\nscene = \"b.toml\"\nbaseline = \"b.png\"\n"
+        "[[case]]\nname = \"exits\"\ncommand = \"echo broken >&2; exit 3; touch {out}\"\n"
+        "[[case]]\nname = \"missing\"\ncommand = \"cp b.png {out}\"\nbaseline = \"none.png\"\n"
+        "[[case]]\nname = \"other\"\ncommand = \"cp c.png {out}\"\nbaseline = \"a.png\"\n");
+    ASSERT_EQ(golden(run_args(s, "--update missing --filter '[abc]'")).exit_code, 0);
+    fs::copy_file(s.dir / "a.png", s.dir / "changed.png");
+    change_pixels(s.dir / "changed.png", 5);
+    std::vector<std::string> outputs;
+    for (const char* jobs : {"1", "2", "8"}) {
+        const auto r = golden(run_args(s, std::string("-j ") + jobs));
+        EXPECT_EQ(r.exit_code, 1) << r.out << r.err;
+        std::string all = without_times(r.out);
+        for (const char* file : {"report.html", "junit.xml", "report.json", "changed.actual.png",
+                                 "changed.diff.png", "other.actual.png", "missing.actual.png"}) {
+            all += std::string("\n--- ") + file + "\n" + without_times(read_text(s.report / file));
+        }
+        outputs.push_back(all);
+    }
+    EXPECT_EQ(outputs[0], outputs[1]);
+    EXPECT_EQ(outputs[0], outputs[2]);
+    // the order and the verdicts, as the one-at-a-time run gives them
+    const std::string& out = outputs[0];
+    const std::vector<std::string> lines = {"PASS    a: identical bytes",
+                                            "PASS    same: identical bytes",
+                                            "PASS    slow: identical bytes",
+                                            "FAIL    changed: 5 differing pixels",
+                                            "PASS    scene: identical bytes",
+                                            "FAIL    exits: no image: the command exited with "
+                                            "status 3",
+                                            "FAIL    missing: baseline",
+                                            "FAIL    other: "};
+    std::size_t at = 0;
+    for (const std::string& line : lines) {
+        const std::size_t found = out.find(line, at);
+        EXPECT_NE(found, std::string::npos) << line << " after position " << at << " in\n" << out;
+        if (found != std::string::npos) at = found;
+    }
+    EXPECT_THAT(out, HasSubstr("stderr: broken"));
+    EXPECT_THAT(out, HasSubstr("golden: 6 passed, 4 failed, 0 written, 0 updated of 10 cases"));
+    // --jobs takes 0 (the hardware threads) up to 256
+    EXPECT_EQ(golden(run_args(s, "-j 0")).exit_code, 1);
+    const auto bad = golden(run_args(s, "--jobs -1"));
+    EXPECT_EQ(bad.exit_code, 2) << bad.err;
+    EXPECT_THAT(bad.err, HasSubstr("--jobs"));
 }
 
 TEST(GoldenCli, VectorCasesAreRasterisedAndComparedLikePngs) {

@@ -3,7 +3,8 @@
 //   node review_browser_test.mjs PHASESPACE WORKDIR
 // The review tool's views show the pixels they claim (side by side, diff, blink, onion skin,
 // swipe), zoom stays in sync across the views, j/k move between cases, f shows failed only,
-// and the approve button writes the kept actual image as the baseline.
+// and the approve button writes the kept actual image as the baseline, and a frames case's kept
+// hash file and changed keyframe image as its baselines.
 // Exit 0 pass, 1 fail, 77 skipped (no chromium).
 import { spawn, execFileSync } from 'node:child_process';
 import { createRequire } from 'node:module';
@@ -33,7 +34,8 @@ function check(ok, what) {
 }
 
 // three cases: "a" against the render of another scheme (pixels differ), "s" against a
-// narrower render (size mismatch), "p" against its own render (passes)
+// narrower render (size mismatch), "p" against its own render (passes), "f" a frames case whose
+// animation's scheme changed after its baselines were written (every frame differs)
 fs.rmSync(workDir, { recursive: true, force: true });
 fs.mkdirSync(workDir, { recursive: true });
 const scene = (file, scheme, width) => fs.writeFileSync(path.join(workDir, file),
@@ -45,10 +47,21 @@ const render = (s, out) => execFileSync(exe, ['render', path.join(workDir, s), '
 render('other.toml', 'a.png');
 render('narrow.toml', 's.png');
 render('a.toml', 'p.png');
+const orbit = (scheme) => fs.writeFileSync(path.join(workDir, 'orbit.toml'),
+  `[figure]\nwidth = 160\nheight = 120\n[sim]\nschemes = ["${scheme}"]\ndt = 0.01\nduration = 3\n` +
+  '[animation]\nfps = 2\nframes = 6\n');
 fs.writeFileSync(path.join(workDir, 'manifest.toml'),
   '[[case]]\nname = "a"\nscene = "a.toml"\n[[case]]\nname = "s"\nscene = "a.toml"\n' +
-  '[[case]]\nname = "p"\nscene = "a.toml"\n');
+  '[[case]]\nname = "p"\nscene = "a.toml"\n' +
+  '[[case]]\nname = "f"\nscene = "orbit.toml"\nframes = "all"\nkeyframes = [2]\n');
 const report = path.join(workDir, 'report');
+// f's baselines from forward Euler (CI unset: ctest's CI=1 would refuse to write them)
+orbit('forward-euler');
+execFileSync(exe, ['golden', 'run', path.join(workDir, 'manifest.toml'), '--report', path.join(workDir, 'first'),
+  '--filter', 'f', '--update', 'missing'], { stdio: 'pipe', env: { ...process.env, CI: '' } });
+const firstHashes = fs.readFileSync(path.join(workDir, 'f.frames.sha256'), 'utf8');
+const firstKeyframe = fs.readFileSync(path.join(workDir, 'f.frame-2.png'));
+orbit('symplectic-euler');
 
 const server = spawn(exe, ['golden', 'review', path.join(workDir, 'manifest.toml'), '--report', report,
   '--port', '0'], { stdio: ['ignore', 'pipe', 'inherit'] });
@@ -80,7 +93,7 @@ try {
   await page.goto(url);
   await page.evaluate(() => window.phasespaceReview.ready);
   const R = (f, ...args) => page.evaluate(f, ...args);
-  check(await R(() => window.phasespaceReview.cases.map((c) => `${c.name}:${c.kind}`).join(' ')) === 'a:pixels s:size-mismatch',
+  check(await R(() => window.phasespaceReview.cases.map((c) => `${c.name}:${c.kind}`).join(' ')) === 'a:pixels s:size-mismatch f:pixels',
         'the failed cases, with their kinds');
   const kinds = await R(() => document.getElementById('rv-kinds').textContent);
   check(kinds.includes('differing pixels (1): a') && kinds.includes('size mismatch (1): s'),
@@ -209,6 +222,21 @@ try {
   check(status.startsWith('approved'), `the approve button: ${status}`);
   check(fs.readFileSync(path.join(workDir, 'a.png')).equals(fs.readFileSync(path.join(report, 'a.actual.png'))),
         'a.png is now the kept actual image');
+
+  // approve the frames case: its kept hash file and changed keyframe become its baselines
+  const keptHashes = fs.readFileSync(path.join(report, 'f.actual.frames.sha256'), 'utf8');
+  const keptKeyframe = fs.readFileSync(path.join(report, 'f.frame-2.actual.png'));
+  check(keptHashes !== firstHashes && !keptKeyframe.equals(firstKeyframe),
+        'f kept a hash file and a keyframe image that differ from its baselines');
+  await page.click('section[data-case="f"] .rv-approve');
+  await page.waitForFunction(() => window.phasespaceReview.cases[2].approved ||
+    window.phasespaceReview.cases[2].approveStatus.textContent.startsWith('not'), { timeout: 30000 });
+  const fStatus = await R(() => window.phasespaceReview.cases[2].approveStatus.textContent);
+  check(fStatus.startsWith('approved'), `the frames case's approve button: ${fStatus}`);
+  check(fs.readFileSync(path.join(workDir, 'f.frames.sha256'), 'utf8') === keptHashes,
+        'f.frames.sha256 is now the kept hash file');
+  check(fs.readFileSync(path.join(workDir, 'f.frame-2.png')).equals(keptKeyframe),
+        'f.frame-2.png is now the kept keyframe image');
 } catch (e) {
   check(false, `browser session: ${e.stack || e}`);
 } finally {
@@ -219,10 +247,13 @@ server.kill('SIGTERM');
 const end = await serverExit;
 check(end.code === 0, `SIGTERM stops golden review with exit code 0 (got ${end.code ?? end.signal})`);
 // the next run passes the approved case
-const again = spawn(exe, ['golden', 'run', path.join(workDir, 'manifest.toml'), '--report', report, '--filter', 'a'],
+const again = spawn(exe, ['golden', 'run', path.join(workDir, 'manifest.toml'), '--report', report, '--filter', 'a',
+  '--filter', 'f'],
   { stdio: ['ignore', 'pipe', 'inherit'] });
 let againOut = '';
 again.stdout.on('data', (d) => { againOut += d; });
 const againCode = await new Promise((resolve) => again.on('exit', resolve));
-check(againCode === 0 && againOut.includes('PASS    a: identical bytes'), `the next run passes a (${againCode})`);
+check(againCode === 0 && againOut.includes('PASS    a: identical bytes') &&
+      againOut.includes('PASS    f: pixel hashes match: 6 checked frames of 6'),
+      `the next run passes a and f (${againCode}): ${againOut}`);
 process.exit(failures ? 1 : 0);
