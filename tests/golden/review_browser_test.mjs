@@ -96,7 +96,7 @@ try {
   check(await R(() => window.phasespaceReview.cases.map((c) => `${c.name}:${c.kind}`).join(' ')) === 'a:pixels s:size-mismatch f:pixels',
         'the failed cases, with their kinds');
   const kinds = await R(() => document.getElementById('rv-kinds').textContent);
-  check(kinds.includes('differing pixels (1): a') && kinds.includes('size mismatch (1): s'),
+  check(kinds.includes('differing pixels (2): a, f') && kinds.includes('size mismatch (1): s'),
         `failures clustered by kind: ${kinds}`);
 
   // a pixel where expected and actual differ, and the three images' colours there
