@@ -281,6 +281,23 @@ TEST(PngDecode, LargeImageWithEachFilterGivesTheSourcePixels) {
     }
 }
 
+TEST(PngDecode, SplitImageDataWithoutAncillaryChunksGivesTheSourcePixels) {
+    // IHDR, IDAT chunks and IEND only: the 8-bit RGB and RGBA fast path (libdeflate over the
+    // joined stream, the rows unfiltered by decode_png itself), every filter, at odd widths
+    for (const int colour_type : {2, 6}) {
+        for (const int width : {1, 5, 333}) {
+            const Samples s = pattern(width, 9, colour_type);
+            for (int filter = 0; filter <= 5; ++filter) {
+                PngSpec spec;
+                spec.filter = filter, spec.idat_chunks = 4;
+                EXPECT_EQ(decode_png(as_bytes(make_png(s, spec)), "split.png"),
+                          expected_image(s, spec))
+                    << describe(s, spec);
+            }
+        }
+    }
+}
+
 /// Every PNG under tests/ (golden baselines, bad-input corpus, fuzz regressions) decodes or is
 /// refused with a one-line message naming it; the golden baselines all decode, to the pixels
 /// stb_image gives.
