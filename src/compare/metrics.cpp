@@ -22,8 +22,26 @@ double mean_squared_error(const io::Image& expected, const io::Image& actual,
     std::vector<std::uint64_t> sums(static_cast<std::size_t>(bands)), counts(sums.size());
     core::for_row_bands(expected.height(), bands, [&](int band, int y0, int y1) {
         std::uint64_t sum = 0, values = 0;
+        if (ignore.empty()) {
+            // no pixel ignored: one vectorised pass over the bytes, in blocks whose 32-bit sum
+            // cannot overflow (16384 x 255^2 < 2^32)
+            constexpr std::size_t kBlock = 16384;
+            const std::size_t begin = std::size_t(y0) * width * 4,
+                              end = std::size_t(y1) * width * 4;
+            for (std::size_t at = begin; at < end; at += kBlock) {
+                const std::size_t stop = std::min(end, at + kBlock);
+                std::uint32_t block = 0;
+                for (std::size_t c = at; c < stop; ++c) {
+                    const int d = int(a[c]) - int(b[c]);
+                    block += static_cast<std::uint32_t>(d * d);
+                }
+                sum += block;
+            }
+            sums[std::size_t(band)] = sum, counts[std::size_t(band)] = end - begin;
+            return;
+        }
         for (std::size_t i = std::size_t(y0) * width; i < std::size_t(y1) * width; ++i) {
-            if (!ignore.empty() && ignore[i] != 0) continue;
+            if (ignore[i] != 0) continue;
             for (std::size_t c = 4 * i; c < 4 * i + 4; ++c) {
                 const int d = int(a[c]) - int(b[c]);
                 sum += static_cast<std::uint64_t>(d * d);
