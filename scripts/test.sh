@@ -11,4 +11,6 @@ bash "$root/scripts/setup.sh"
 bash "$root/scripts/install-puppeteer.sh"  # the browser test of phasespace serve
 bash "$root/scripts/build.sh" "$@"
 cd "$root"
-exec ctest --preset "$preset"
+# one test per core (CTEST_PARALLEL_LEVEL overrides): the suite is safe to run in parallel, each
+# test in its own scratch folder (CI ran the two suites one test at a time before)
+exec ctest --preset "$preset" -j"${CTEST_PARALLEL_LEVEL:-$(nproc)}"

@@ -35,3 +35,9 @@ if(NODE_EXECUTABLE)
   set_tests_properties(GoldenFrameStripInTheBrowser PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 300
     ENVIRONMENT "PUPPETEER_DIR=${puppeteer_dir}")
 endif()
+if(PHASESPACE_SANITIZE)
+  # GCC 12 at -O1 under the sanitizers warns falsely on std::regex's std::function moves
+  # (-Wmaybe-uninitialized); the release build keeps the warning for this file too
+  set_source_files_properties(golden_cli_test.cpp PROPERTIES
+                              COMPILE_OPTIONS -Wno-maybe-uninitialized)
+endif()
