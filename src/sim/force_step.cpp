@@ -670,9 +670,7 @@ class Stepper {
                 for (std::size_t l = 0; l < n_; ++l)
                     qs[l] = q[l] + ai * kqj[l], vs[l] = v[l] + ai * kvj[l];
             } else {
-#if defined(__clang__)
-#pragma clang loop vectorize(assume_safety)
-#else
+#if !defined(__clang__)  // GCC; clang (the fuzz build, -O1) vectorises no such loop
 #pragma GCC ivdep
 #endif
                 for (std::size_t l = 0; l < n_; ++l) {
@@ -689,9 +687,7 @@ class Stepper {
         for (int i = 0; i < S; ++i) b[i] = db_[static_cast<std::size_t>(i)];
             // q, v are the block's, kq, kv scratch (no overlap): without ivdep the update loop of
             // 2 S + 2 columns stays scalar (past GCC's alias-check versioning limit)
-#if defined(__clang__)
-#pragma clang loop vectorize(assume_safety)
-#else
+#if !defined(__clang__)  // GCC; clang (the fuzz build, -O1) vectorises no such loop
 #pragma GCC ivdep
 #endif
         for (std::size_t l = 0; l < n_; ++l) {
