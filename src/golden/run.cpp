@@ -325,6 +325,16 @@ RunSummary run_golden(const Manifest& m, const RunParams& params, const ImageMak
     const auto write_target = [&](const Case& c) {
         return sets ? m.baselines / chain.front() / c.baseline_file : c.baseline;
     };
+    // a baseline just written at `target`: its fingerprint recorded, the result pointed at it
+    const auto wrote_baseline = [&](const Case& c, const fs::path& target, Status status,
+                                    CaseResult& res) {
+        const std::string set = sets ? chain.front() : "";
+        Fingerprints& f = fingerprints_of(set);
+        f[c.name] = params.fingerprint;
+        write_fingerprints(fingerprint_file(set), f);
+        res.baseline = target, res.baseline_set = set, res.baseline_fallback = false;
+        res.status = status;
+    };
     // CI set: a missing baseline fails instead of being written; --update all|changed still
     // rewrites the existing ones
     const bool may_create = params.update != UpdateMode::none && !params.ci;
@@ -388,12 +398,7 @@ RunSummary run_golden(const Manifest& m, const RunParams& params, const ImageMak
             std::vector<std::pair<std::int64_t, std::span<const std::byte>>> pngs;
             for (const std::int64_t k : keyframes) pngs.emplace_back(k, check->keyframe_png(k));
             (void)write_frames_baseline(c, target, res.actual_frame_hashes, pngs);
-            const std::string set = sets ? chain.front() : "";
-            Fingerprints& f = fingerprints_of(set);
-            f[c.name] = params.fingerprint;
-            write_fingerprints(fingerprint_file(set), f);
-            res.baseline = target, res.baseline_set = set, res.baseline_fallback = false;
-            res.status = status;
+            wrote_baseline(c, target, status, res);
         };
         const bool pass = check->pass();
         // each checked frame's hash was compared once, by check_frames
@@ -604,12 +609,7 @@ RunSummary run_golden(const Manifest& m, const RunParams& params, const ImageMak
                         write_hashes(m.baselines / chain.front() / "hashes.toml", hashes);
                     }
                 }
-                const std::string set = sets ? chain.front() : "";
-                Fingerprints& f = fingerprints_of(set);
-                f[c.name] = params.fingerprint;
-                write_fingerprints(fingerprint_file(set), f);
-                res.baseline = target, res.baseline_set = set, res.baseline_fallback = false;
-                res.status = status;
+                wrote_baseline(c, target, status, res);
                 if (status == Status::written) res.expected_png = actual_png;
             };
             if (have_image) {

@@ -117,19 +117,7 @@ TEST_F(DensityStreamSuite, CountsSumToTheFinalStatesInsideThePanel) {
         // independently: the final states inside the window by more than a pixel, and none
         // within a pixel of its edges
         const plot::PanelGeometry& g = layout.panels[i];
-        const double px_q = (g.x.second - g.x.first) / (g.max.x - g.min.x);
-        const double px_v = (g.y.second - g.y.first) / (g.max.y - g.min.y);
-        std::uint64_t inside = 0, edge = 0;
-        const sim::Ensemble& e = runs[i].final_state;
-        for (std::size_t k = 0; k < e.size(); ++k) {
-            const double q = e.q[k], v = e.v[k];
-            const bool in = q > g.x.first + px_q && q < g.x.second - px_q && v > g.y.first + px_v &&
-                            v < g.y.second - px_v;
-            const bool out = q < g.x.first - px_q || q > g.x.second + px_q ||
-                             v < g.y.first - px_v || v > g.y.second + px_v;
-            inside += in;
-            edge += !in && !out;
-        }
+        const auto [inside, edge] = test::count_in_window(g, runs[i].final_state);
         ASSERT_EQ(edge, 0u) << i;
         const plot::DensityGrid& grid = *p.density->counts;
         std::uint64_t sum = 0;

@@ -4,6 +4,7 @@
 
 #include <gtest/gtest.h>
 
+#include <cstdint>
 #include <filesystem>
 #include <string>
 #include <vector>
@@ -17,6 +18,28 @@ namespace phasespace::test {
 
 inline std::filesystem::path scene_file(const char* name) {
     return std::filesystem::path(PHASESPACE_SOURCE_DIR) / "assets" / "scenes" / name;
+}
+
+/// An independent count of the states of `e` in a panel's window: `inside` by more than a
+/// pixel (in data units) from its edges, `edge` within a pixel of them (where a bin's edge
+/// would decide; a test wants none).
+struct WindowCount {
+    std::uint64_t inside = 0, edge = 0;
+};
+inline WindowCount count_in_window(const plot::PanelGeometry& g, const sim::Ensemble& e) {
+    const double px_q = (g.x.second - g.x.first) / (g.max.x - g.min.x);
+    const double px_v = (g.y.second - g.y.first) / (g.max.y - g.min.y);
+    WindowCount n;
+    for (std::size_t k = 0; k < e.size(); ++k) {
+        const double q = e.q[k], v = e.v[k];
+        const bool in = q > g.x.first + px_q && q < g.x.second - px_q && v > g.y.first + px_v &&
+                        v < g.y.second - px_v;
+        const bool out = q < g.x.first - px_q || q > g.x.second + px_q || v < g.y.first - px_v ||
+                         v > g.y.second + px_v;
+        n.inside += in;
+        n.edge += !in && !out;
+    }
+    return n;
 }
 
 struct Rendered {

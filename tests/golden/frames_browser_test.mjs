@@ -5,32 +5,13 @@
 // keyframe outlined; clicking a frame shows that frame's kept images in the case's views.
 // Exit 0 pass, 1 fail, 77 skipped (no chromium).
 import { execFileSync } from 'node:child_process';
-import { createRequire } from 'node:module';
 import fs from 'node:fs';
 import path from 'node:path';
 import { pathToFileURL } from 'node:url';
+import { browserOrSkip, check, failures } from '../browser_harness.mjs';
 
 const [exe, workDir] = process.argv.slice(2);
-const chromium = process.env.CHROMIUM ||
-  ['/usr/bin/chromium', '/usr/bin/chromium-browser'].find((p) => fs.existsSync(p));
-if (!chromium) {
-  console.log('SKIP: chromium is not installed (Debian: apt-get install chromium)');
-  process.exit(77);
-}
-const pdir = process.env.PUPPETEER_DIR;
-let puppeteer;
-try {
-  puppeteer = createRequire(path.join(pdir, 'package.json'))('puppeteer-core');
-} catch (e) {
-  console.error(`FAIL: puppeteer-core is not installed in PUPPETEER_DIR=${pdir}: ${e.message}`);
-  process.exit(1);
-}
-
-let failures = 0;
-function check(ok, what) {
-  console.log(`${ok ? 'ok  ' : 'FAIL'} ${what}`);
-  if (!ok) failures++;
-}
+const launch = browserOrSkip();
 
 fs.rmSync(workDir, { recursive: true, force: true });
 fs.mkdirSync(workDir, { recursive: true });
@@ -55,10 +36,7 @@ check(run('--update', 'missing') === 0, 'the baselines are written');
 scene('symplectic-euler');
 check(run() === 1, 'another scheme fails');
 
-const browser = await puppeteer.launch({
-  executablePath: chromium, headless: true,
-  args: ['--no-sandbox', '--disable-gpu', '--disable-dev-shm-usage'],
-});
+const browser = await launch();
 try {
   const page = await browser.newPage();
   page.on('pageerror', (e) => check(false, `page error: ${e.message}`));
@@ -112,4 +90,4 @@ try {
 } finally {
   await browser.close();
 }
-process.exit(failures ? 1 : 0);
+process.exit(failures() ? 1 : 0);

@@ -7,31 +7,12 @@
 // hash file and changed keyframe image as its baselines.
 // Exit 0 pass, 1 fail, 77 skipped (no chromium).
 import { spawn, execFileSync } from 'node:child_process';
-import { createRequire } from 'node:module';
 import fs from 'node:fs';
 import path from 'node:path';
+import { browserOrSkip, check, failures } from '../browser_harness.mjs';
 
 const [exe, workDir] = process.argv.slice(2);
-const chromium = process.env.CHROMIUM ||
-  ['/usr/bin/chromium', '/usr/bin/chromium-browser'].find((p) => fs.existsSync(p));
-if (!chromium) {
-  console.log('SKIP: chromium is not installed (Debian: apt-get install chromium)');
-  process.exit(77);
-}
-const pdir = process.env.PUPPETEER_DIR;
-let puppeteer;
-try {
-  puppeteer = createRequire(path.join(pdir, 'package.json'))('puppeteer-core');
-} catch (e) {
-  console.error(`FAIL: puppeteer-core is not installed in PUPPETEER_DIR=${pdir}: ${e.message}`);
-  process.exit(1);
-}
-
-let failures = 0;
-function check(ok, what) {
-  console.log(`${ok ? 'ok  ' : 'FAIL'} ${what}`);
-  if (!ok) failures++;
-}
+const launch = browserOrSkip();
 
 // three cases: "a" against the render of another scheme (pixels differ), "s" against a
 // narrower render (size mismatch), "p" against its own render (passes), "f" a frames case whose
@@ -82,10 +63,7 @@ check(refused.status === 403, `without the token: ${refused.status}`);
 const refusedApprove = await fetch(base + '/api/approve', { method: 'POST', body: '{"case":"a"}' });
 check(refusedApprove.status === 403, `approve without the token: ${refusedApprove.status}`);
 
-const browser = await puppeteer.launch({
-  executablePath: chromium, headless: true,
-  args: ['--no-sandbox', '--disable-gpu', '--disable-dev-shm-usage'],
-});
+const browser = await launch();
 try {
   const page = await browser.newPage();
   page.on('pageerror', (e) => check(false, `page error: ${e.message}`));
@@ -256,4 +234,4 @@ const againCode = await new Promise((resolve) => again.on('exit', resolve));
 check(againCode === 0 && againOut.includes('PASS    a: identical bytes') &&
       againOut.includes('PASS    f: pixel hashes match: 6 checked frames of 6'),
       `the next run passes a and f (${againCode}): ${againOut}`);
-process.exit(failures ? 1 : 0);
+process.exit(failures() ? 1 : 0);

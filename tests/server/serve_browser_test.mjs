@@ -5,33 +5,13 @@
 // Exit 0 pass, 1 fail, 77 skipped (no chromium). Prints the slider-to-image latency p50/p95 at
 // 1280x720 (five-schemes figure); no assertion on speed.
 import { spawn, execFileSync } from 'node:child_process';
-import { createRequire } from 'node:module';
 import fs from 'node:fs';
 import path from 'node:path';
+import { browserOrSkip, check, failures } from '../browser_harness.mjs';
 
 const [exe, workDir, sceneFile, fiveSchemes] = process.argv.slice(2);
 const screenshot = process.env.SERVE_SCREENSHOT;
-const chromium = process.env.CHROMIUM ||
-  ['/usr/bin/chromium', '/usr/bin/chromium-browser'].find((p) => fs.existsSync(p));
-if (!chromium) {
-  console.log('SKIP: chromium is not installed (Debian: apt-get install chromium)');
-  process.exit(77);
-}
-const pdir = process.env.PUPPETEER_DIR;
-let puppeteer;
-try {
-  puppeteer = createRequire(path.join(pdir, 'package.json'))('puppeteer-core');
-} catch (e) {
-  console.error(`FAIL: puppeteer-core is not installed in PUPPETEER_DIR=${pdir} ` +
-                `(scripts/test.sh installs it: npm install puppeteer-core@24): ${e.message}`);
-  process.exit(1);
-}
-
-let failures = 0;
-function check(ok, what) {
-  console.log(`${ok ? 'ok  ' : 'FAIL'} ${what}`);
-  if (!ok) failures++;
-}
+const launch = browserOrSkip();
 
 fs.rmSync(workDir, { recursive: true, force: true });
 fs.mkdirSync(workDir, { recursive: true });
@@ -59,10 +39,7 @@ const refused = await fetch(base + '/api/scenes');
 const refusedBody = await refused.json();
 check(refused.status === 403 && refusedBody.ok === false, `without the token: ${refused.status} ${refusedBody.error}`);
 
-const browser = await puppeteer.launch({
-  executablePath: chromium, headless: true,
-  args: ['--no-sandbox', '--disable-gpu', '--disable-dev-shm-usage'],
-});
+const browser = await launch();
 try {
   const page = await browser.newPage();
   page.on('pageerror', (e) => console.log(`page error: ${e.message}`));
@@ -282,4 +259,4 @@ try {
 server.kill('SIGTERM');
 const end = await serverExit;
 check(end.code === 0, `SIGTERM stops the server with exit code 0 (got ${end.code ?? end.signal})`);
-process.exit(failures ? 1 : 0);
+process.exit(failures() ? 1 : 0);
