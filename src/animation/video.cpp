@@ -103,8 +103,8 @@ VideoEncoder::VideoEncoder(std::filesystem::path destination, int width, int hei
     // The frames come as yuv420p, converted here (rgba_to_yuv420: BT.709, limited range, even
     // sizes padded black), and are tagged so: a player and ffmpeg's own decoding take them back
     // to the same RGB. ffmpeg converting RGBA itself (swscale, BT.601 and untagged, which players
-    // read as BT.709 at HD sizes) took 60 % of its time at 1920 x 1080, and the pipe carried 2.7x
-    // the bytes.
+    // read as BT.709 at HD sizes) was more than half of its time at 1920 x 1080 (300 frames:
+    // 3.1 s of CPU fed RGBA, 1.4 s fed yuv420p), and the pipe carried 2.7x the bytes.
     for (const char* a : {"-colorspace", "bt709", "-color_primaries", "bt709", "-color_trc",
                           "iec61966-2-1", "-color_range", "tv"})
         args.emplace_back(a);
