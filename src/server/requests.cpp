@@ -123,6 +123,8 @@ Located locate(const std::string& message, std::string_view source) {
     for (int& n : numbers) {
         const char* begin = message.data() + at;
         const char* end = message.data() + message.size();
+        // Digits only: from_chars takes a leading '-', and "x.toml:-2:5:" is no location.
+        if (begin == end || *begin < '0' || *begin > '9') return out;
         const auto [stop, ec] = std::from_chars(begin, end, n);
         if (ec != std::errc() || stop == end || *stop != ':') return out;
         at = static_cast<std::size_t>(stop - message.data()) + 1;

@@ -326,6 +326,12 @@ TEST(ServeRequests, HostOriginCookieAndLocationParsers) {
     EXPECT_EQ(l.line, 12);
     EXPECT_EQ(l.column, 3);
     EXPECT_EQ(locate("--set a=1: bad", "x.toml").line, 0);
+    // The fuzzer's find: a signed number is text, not a location.
+    const Located negative = locate("x.toml:-2:5: model.k: bad", "x.toml");
+    EXPECT_EQ(negative.line, 0);
+    EXPECT_EQ(negative.column, 0);
+    EXPECT_EQ(locate("x.toml:2:-5: model.k: bad", "x.toml").column, 0);
+    EXPECT_EQ(locate("x.toml:99999999999:1: bad", "x.toml").line, 0);
     EXPECT_EQ(key_location("[figure]\n  output = \"a\"\n", "output"), std::make_pair(2, 3));
     EXPECT_EQ(key_location("outputs = 1\n", "output"), std::make_pair(0, 0));
 }
