@@ -674,29 +674,27 @@ void draw_color_bar(const Painter& d, const ColorBar& cb, const Rect& bar) {
 
 /// The density's bins as pixel-exact rectangles: each row's runs of one colour level.
 void draw_density(render::Canvas& canvas, const DensityGrid& grid, bool log, const Theme& theme) {
+    if (grid.width <= 0 || grid.height <= 0) return;
     const float s = canvas.scale();
     const std::vector<std::uint16_t> table = density_levels(grid.max_count, log);
-    auto level_of = [&](std::uint32_t count) {
-        return table.empty() ? density_level(count, grid.max_count, log) : int{table[count]};
-    };
-    // the map's colour of each level, once per draw
-    std::array<Color, 257> colors{};
+    // the map's colour of each level, once per draw, as the image's bytes (level 0: transparent)
+    std::array<io::Rgba8, 257> colors{};
     for (int level = 1; level <= 256; ++level)
-        colors[level] = map_color(theme, (level - 1) / 255.0);
-    for (int row = 0; row < grid.height; ++row) {
-        const std::uint32_t* c = grid.counts.data() + static_cast<std::size_t>(row) * grid.width;
-        for (int a = 0; a < grid.width;) {
-            const int level = level_of(c[a]);
-            int b = a + 1;
-            while (b < grid.width && level_of(c[b]) == level) ++b;
-            if (level > 0) {
-                const float y = static_cast<float>(grid.y0 + row);
-                canvas.rect({static_cast<float>(grid.x0 + a) / s, y / s},
-                            {static_cast<float>(grid.x0 + b) / s, (y + 1) / s},
-                            colors[static_cast<std::size_t>(level)]);
-            }
-            a = b;
-        }
+        colors[level] = render::to_rgba8(map_color(theme, (level - 1) / 255.0));
+    // one pixel of the image per bin: the bins are the output pixels under the panel
+    io::Image& image =
+        canvas.image({static_cast<float>(grid.x0) / s, static_cast<float>(grid.y0) / s},
+                     {static_cast<float>(grid.x0 + grid.width) / s,
+                      static_cast<float>(grid.y0 + grid.height) / s},
+                     grid.width, grid.height);
+    std::uint8_t* out = image.bytes().data();
+    const std::uint32_t* c = grid.counts.data();
+    const std::size_t n = grid.counts.size();
+    for (std::size_t i = 0; i < n; ++i, out += 4) {
+        const int level =
+            table.empty() ? density_level(c[i], grid.max_count, log) : int{table[c[i]]};
+        const io::Rgba8 rgba = colors[static_cast<std::size_t>(level)];
+        out[0] = rgba.r, out[1] = rgba.g, out[2] = rgba.b, out[3] = rgba.a;
     }
 }
 

@@ -55,6 +55,8 @@ phasespace_embed(phasespace_shaders shaders FILES
   ${PROJECT_SOURCE_DIR}/shaders/fill.frag
   ${PROJECT_SOURCE_DIR}/shaders/text.vert
   ${PROJECT_SOURCE_DIR}/shaders/text.frag
+  ${PROJECT_SOURCE_DIR}/shaders/image.vert
+  ${PROJECT_SOURCE_DIR}/shaders/image.frag
 )
 
 add_library(phasespace_render STATIC

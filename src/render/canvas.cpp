@@ -40,6 +40,11 @@ struct Canvas::Impl {
     // memory the driver already has (re-allocating tens of MB each frame costs page faults).
     std::size_t line_capacity = 0, marker_capacity = 0, text_capacity = 0;
     gl::VertexArray line_vao, fill_vao, marker_vao, text_vao;
+    gl::VertexArray image_vao;  // no attributes: the image quad is made from gl_VertexID
+
+    // The image draws' texture, re-created when an image of another size comes.
+    gl::Texture image_texture;
+    int image_texture_width = 0, image_texture_height = 0;
 
     // Text: the font and its atlas texture (uploaded at the first render after set_font).
     std::optional<text::Font> font;
@@ -103,6 +108,7 @@ struct Canvas::Impl {
         text_vao = gl::VertexArray(*gl);
         fill_vao = gl::VertexArray(*gl);
         marker_vao = gl::VertexArray(*gl);
+        image_vao = gl::VertexArray(*gl);
         const GLuint lv = line_vao.id();
         gl->VertexArrayVertexBuffer(lv, 0, line_buffer.id(), 0, sizeof(LineVertex));
         auto attrib = [&](GLuint vao, GLuint index, GLint size, GLenum type, bool normalized,
@@ -226,8 +232,9 @@ struct Canvas::Impl {
     void begin_frame(bool over_layer, const std::span<const PixelRect>* restore) {
         const int w = targets.width(), h = targets.height();
         const glm::vec2 viewport{static_cast<float>(w), static_cast<float>(h)};
-        for (const gl::Program* p : {&programs.line, &programs.line_solid, &programs.line_depth,
-                                     &programs.marker, &programs.fill, &programs.text}) {
+        for (const gl::Program* p :
+             {&programs.line, &programs.line_solid, &programs.line_depth, &programs.marker,
+              &programs.fill, &programs.text, &programs.image}) {
             set_uniform(*p, "u_viewport", viewport);
         }
         gl->BindFramebuffer(GL_FRAMEBUFFER, targets.framebuffer().id());
@@ -285,6 +292,9 @@ struct Canvas::Impl {
             case DrawKind::polygon:
                 draw_polygon(c);
                 return i + 1;
+            case DrawKind::image:
+                draw_image(c);
+                return i + 1;
             case DrawKind::text: {
                 GLsizei n = 0;
                 const std::size_t j = contiguous_run(i, n);
@@ -296,6 +306,34 @@ struct Canvas::Impl {
             }
         }
         return i + 1;
+    }
+
+    /// An image command: its pixels uploaded into the image texture (RGBA8, row 0 at v 0), drawn
+    /// as a quad over its rectangle with nearest filtering, premultiplied in the shader.
+    void draw_image(const DrawCommand& c) {
+        const io::Image& image = list.images()[static_cast<std::size_t>(c.first)];
+        if (!image_texture || image_texture_width != image.width() ||
+            image_texture_height != image.height()) {
+            image_texture = gl::Texture(*gl, GL_TEXTURE_2D);
+            const GLuint id = image_texture.id();
+            gl->TextureStorage2D(id, 1, GL_RGBA8, image.width(), image.height());
+            gl->TextureParameteri(id, GL_TEXTURE_MIN_FILTER, GL_NEAREST);
+            gl->TextureParameteri(id, GL_TEXTURE_MAG_FILTER, GL_NEAREST);
+            gl->TextureParameteri(id, GL_TEXTURE_WRAP_S, GL_CLAMP_TO_EDGE);
+            gl->TextureParameteri(id, GL_TEXTURE_WRAP_T, GL_CLAMP_TO_EDGE);
+            image_texture_width = image.width();
+            image_texture_height = image.height();
+        }
+        gl->PixelStorei(GL_UNPACK_ALIGNMENT, 1);
+        gl->TextureSubImage2D(image_texture.id(), 0, 0, 0, image.width(), image.height(), GL_RGBA,
+                              GL_UNSIGNED_BYTE, image.bytes().data());
+        set_uniform(programs.image, "u_lo", c.lo);
+        set_uniform(programs.image, "u_hi", c.hi);
+        gl->UseProgram(programs.image.id());
+        gl->BindVertexArray(image_vao.id());
+        gl->BindTextureUnit(0, image_texture.id());
+        gl->DrawArrays(GL_TRIANGLE_STRIP, 0, 4);
+        gl::check_error(*gl, "drawing an image");
     }
 
     /// The end of the run of commands from `i` of i's kind whose vertices follow each other,
@@ -571,6 +609,10 @@ void Canvas::polygon(std::span<const glm::vec2> points, Color fill,
         closed.push_back(points.front());
         impl_->list.add_polyline(closed, {}, outline->color, *outline);
     }
+}
+
+io::Image& Canvas::image(glm::vec2 min, glm::vec2 max, int width, int height) {
+    return impl_->list.add_image(min, max, width, height);
 }
 
 void Canvas::set_font(const text::Font& font) { impl_->set_font(font); }

@@ -35,6 +35,10 @@ namespace phasespace::render {
 /// A colour with straight (not premultiplied) alpha, components in [0, 1].
 using Color = glm::vec4;
 
+/// `c` as the bytes the canvas draws it with: each component clamped to [0, 1] and rounded to
+/// the nearest of 255 levels.
+io::Rgba8 to_rgba8(Color c);
+
 /// What to render into and with what.
 struct RenderParams {
     int width = 1024;  ///< logical width, px (the image is width * scale pixels wide)
@@ -151,6 +155,14 @@ class Canvas {
     /// A filled polygon (convex or not, even-odd rule), antialiased edges, optional outline.
     void polygon(std::span<const glm::vec2> points, Color fill,
                  const std::optional<LineStyle>& outline = std::nullopt);
+
+    /// An image of width x height pixels (straight alpha) stretched over `min` .. `max` (logical
+    /// px) and blended over what is below, unfiltered: each output pixel takes the pixel under
+    /// its centre, so an image of the rectangle's size in output pixels, at whole output pixels,
+    /// lands pixel for pixel (a density's counts, colour-mapped). Returns the pixels to fill, rows
+    /// from the top; they are indeterminate until written and the canvas's until clear(). Their
+    /// memory is reused frame after frame when the size stays.
+    io::Image& image(glm::vec2 min, glm::vec2 max, int width, int height);
 
     /// Marks the draws from now on, until end_region(), as the content of the plot rectangle
     /// min .. max (logical px): a vector back end may draw them as one image (`raster`).

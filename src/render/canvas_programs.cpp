@@ -65,6 +65,12 @@ CanvasPrograms build_canvas_programs(const GladGLContext& gl, const ShaderLibrar
         p.text = gl::link_program(gl, {&vert, &frag}, "text shaders");
         set_uniform(gl, p.text, "u_atlas", 0);
     }
+    {
+        const gl::Shader vert = compile(GL_VERTEX_SHADER, "image.vert");
+        const gl::Shader frag = compile(GL_FRAGMENT_SHADER, "image.frag");
+        p.image = gl::link_program(gl, {&vert, &frag}, files({"image.vert", "image.frag"}));
+        set_uniform(gl, p.image, "u_image", 0);
+    }
     for (const gl::Program* program : {&p.line, &p.line_solid, &p.line_depth, &p.marker}) {
         set_uniform(gl, *program, "u_margin", aa_margin);
     }

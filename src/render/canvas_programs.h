@@ -17,6 +17,7 @@ struct CanvasPrograms {
     gl::Program marker;
     gl::Program fill;
     gl::Program text;
+    gl::Program image;  ///< image.*: a texture over a rectangle, nearest filtering
 };
 
 /// Compiles and links the programs (errors name the files: "<dir>/polyline.vert +

@@ -8,6 +8,7 @@
 #include <glm/common.hpp>
 #include <glm/geometric.hpp>
 
+#include "core/error.h"
 #include "render/path.h"
 
 namespace phasespace::render {
@@ -20,11 +21,17 @@ bool opaque(std::uint32_t packed) { return (packed >> 24) == 255; }
 
 }  // namespace
 
-std::uint32_t pack(Color c) {
+io::Rgba8 to_rgba8(Color c) {
     auto byte = [](float v) {
-        return static_cast<std::uint32_t>(std::lround(std::clamp(v, 0.0f, 1.0f) * 255.0f));
+        return static_cast<std::uint8_t>(std::lround(std::clamp(v, 0.0f, 1.0f) * 255.0f));
     };
-    return byte(c.r) | byte(c.g) << 8 | byte(c.b) << 16 | byte(c.a) << 24;
+    return {byte(c.r), byte(c.g), byte(c.b), byte(c.a)};
+}
+
+std::uint32_t pack(Color c) {
+    const io::Rgba8 b = to_rgba8(c);
+    return std::uint32_t{b.r} | std::uint32_t{b.g} << 8 | std::uint32_t{b.b} << 16 |
+           std::uint32_t{b.a} << 24;
 }
 
 void DrawList::clear(Color background) {
@@ -35,6 +42,7 @@ void DrawList::clear(Color background) {
     commands_.clear();
     text_runs_.clear();
     regions_.clear();
+    images_used_ = 0;
 }
 
 void DrawList::reserve_line_points(std::size_t points) {
@@ -166,6 +174,18 @@ void DrawList::add_text(const text::Font& font, std::string_view markup, glm::ve
     text_runs_.push_back({std::string(markup), anchor * s, scaled, color});
 }
 
+io::Image& DrawList::add_image(glm::vec2 min, glm::vec2 max, int width, int height) {
+    if (width <= 0 || height <= 0) throw InvalidInput("an image needs at least one pixel");
+    if (images_used_ == images_.size()) images_.emplace_back();
+    io::Image& image = images_[images_used_];
+    if (image.width() != width || image.height() != height)
+        image = io::Image(width, height, io::Uninitialized{});
+    const glm::vec2 lo = glm::min(min, max) * scale_, hi = glm::max(min, max) * scale_;
+    commands_.push_back({DrawKind::image, static_cast<int>(images_used_), 1, {}, lo, hi});
+    ++images_used_;
+    return image;
+}
+
 namespace {
 
 /// The reach of every pixel a draw command can touch, as float corners (lo > hi: none).
@@ -222,6 +242,10 @@ void add_command_reach(const DrawList& list, const DrawCommand& c, float aa_marg
             reach.add(c.lo, glm::vec2(aa_margin));
             reach.add(c.hi, glm::vec2(aa_margin));
             break;
+        case DrawKind::image:
+            reach.add(c.lo, glm::vec2(0));
+            reach.add(c.hi, glm::vec2(0));
+            break;
     }
 }
 
@@ -276,6 +300,11 @@ std::uint64_t DrawList::hash() const {
         add(&c.kind, sizeof c.kind), add(&c.first, sizeof c.first);
         add(&c.count, sizeof c.count), add(&c.color, sizeof c.color);
         add(&c.lo, sizeof c.lo), add(&c.hi, sizeof c.hi);
+    }
+    for (const io::Image& image : images()) {
+        const int size[2] = {image.width(), image.height()};
+        add(size, sizeof size);
+        add(image.bytes().data(), image.bytes().size());
     }
     return h;
 }

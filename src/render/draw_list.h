@@ -13,6 +13,7 @@
 
 #include <glm/vec2.hpp>
 
+#include "io/image.h"
 #include "render/canvas.h"
 #include "render/cpu_lines.h"
 #include "text/font.h"
@@ -57,15 +58,16 @@ struct Region {
     RegionRaster raster = RegionRaster::automatic;
 };
 
-enum class DrawKind { lines, translucent_lines, markers, polygon, text };
+enum class DrawKind { lines, translucent_lines, markers, polygon, text, image };
 
-/// One recorded draw: a range of the vertex array of its kind.
+/// One recorded draw: a range of the vertex array of its kind (an image: its index in
+/// DrawList::images(), count 1).
 struct DrawCommand {
     DrawKind kind;
     int first;
     int count;
     Color color{};         // polygon fill
-    glm::vec2 lo{}, hi{};  // polygon bounding box, output px
+    glm::vec2 lo{}, hi{};  // polygon bounding box; image rectangle; output px
     bool solid = false;    // lines: no dashes, round caps (drawn by the lean shader variant)
 };
 
@@ -91,6 +93,10 @@ class DrawList {
     void add_polygon(std::span<const glm::vec2> points, Color fill);
     void add_text(const text::Font& font, std::string_view markup, glm::vec2 anchor,
                   const text::TextStyle& style, Color color);
+    /// An image of width x height pixels stretched over min .. max (logical px), sampled
+    /// unfiltered (Canvas::image); returns its pixels to fill. The images' memory is kept from
+    /// frame to frame: an image of the size the same command had last frame is not allocated.
+    io::Image& add_image(glm::vec2 min, glm::vec2 max, int width, int height);
 
     /// Marks the commands from now on as drawn in the rectangle min .. max (logical px) until
     /// end_region().
@@ -116,6 +122,8 @@ class DrawList {
     /// The texts, one per text command, in command order.
     const std::vector<TextRun>& text_runs() const { return text_runs_; }
     const std::vector<Region>& regions() const { return regions_; }
+    /// The images, one per image command, by DrawCommand::first.
+    std::span<const io::Image> images() const { return {images_.data(), images_used_}; }
 
   private:
     void add_run(std::span<const glm::vec2> points, std::span<const Color> colors,
@@ -130,6 +138,8 @@ class DrawList {
     std::vector<DrawCommand> commands_;
     std::vector<TextRun> text_runs_;
     std::vector<Region> regions_;
+    std::vector<io::Image> images_;  // the first images_used_ are this frame's
+    std::size_t images_used_ = 0;
 };
 
 }  // namespace phasespace::render

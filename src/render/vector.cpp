@@ -10,6 +10,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstddef>
+#include <cstdint>
 #include <ctime>
 #include <span>
 #include <string>
@@ -288,6 +289,9 @@ class Painter {
             case DrawKind::text:
                 text(list_.text_runs()[text_index_++]);
                 break;
+            case DrawKind::image:
+                image(c);
+                break;
         }
     }
 
@@ -392,6 +396,42 @@ class Painter {
         cairo_set_fill_rule(cr_, CAIRO_FILL_RULE_EVEN_ODD);
         set_source(cr_, c.color);
         cairo_fill(cr_);
+    }
+
+    /// An image command: its pixels as a cairo image (premultiplied native-endian ARGB), painted
+    /// over its rectangle unfiltered, as the GL canvas samples it (PDF and SVG embed it).
+    void image(const DrawCommand& c) {
+        const io::Image& pixels = list_.images()[static_cast<std::size_t>(c.first)];
+        const int w = pixels.width(), h = pixels.height();
+        cairo_surface_t* surface = cairo_image_surface_create(CAIRO_FORMAT_ARGB32, w, h);
+        if (cairo_surface_status(surface) != CAIRO_STATUS_SUCCESS) {
+            cairo_surface_destroy(surface);
+            throw Error("cairo cannot hold a " + std::to_string(w) + " x " + std::to_string(h) +
+                        " image");
+        }
+        unsigned char* data = cairo_image_surface_get_data(surface);
+        const int stride = cairo_image_surface_get_stride(surface);
+        const std::uint8_t* src = pixels.bytes().data();
+        for (int y = 0; y < h; ++y) {
+            auto* row =
+                reinterpret_cast<std::uint32_t*>(data + static_cast<std::ptrdiff_t>(y) * stride);
+            for (int x = 0; x < w; ++x, src += 4) {
+                const std::uint32_t a = src[3];
+                const auto mul = [a](std::uint32_t v) { return (v * a + 127) / 255; };
+                row[x] = a << 24 | mul(src[0]) << 16 | mul(src[1]) << 8 | mul(src[2]);
+            }
+        }
+        cairo_surface_mark_dirty(surface);
+        cairo_save(cr_);
+        cairo_rectangle(cr_, c.lo.x, c.lo.y, c.hi.x - c.lo.x, c.hi.y - c.lo.y);
+        cairo_clip(cr_);
+        cairo_translate(cr_, c.lo.x, c.lo.y);
+        cairo_scale(cr_, (c.hi.x - c.lo.x) / w, (c.hi.y - c.lo.y) / h);
+        cairo_set_source_surface(cr_, surface, 0, 0);
+        cairo_pattern_set_filter(cairo_get_source(cr_), CAIRO_FILTER_NEAREST);
+        cairo_paint(cr_);
+        cairo_restore(cr_);
+        cairo_surface_destroy(surface);
     }
 
     /// The run's glyphs at the layout's pens, in runs of one size, each glyph one cluster of

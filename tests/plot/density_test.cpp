@@ -153,21 +153,33 @@ TEST(Density, EveryNonEmptyPixelHasTheColourOfItsLevel) {
     const io::Image image = canvas.render();
     const DensityGrid grid = bin_density(d, layout.panels.at(0), 1.0f);
     ASSERT_GE(grid.max_count, 40u);
-    int checked = 0;
+    // the same figure without springs: what an empty pixel must show (panel, grid lines)
+    f.panels[0].density->points.clear();
+    draw_figure(f, make_theme("light"), canvas, 480, 360);
+    const io::Image empty = canvas.render();
+    int checked = 0, unchanged = 0;
     // the rows and columns under the frame are drawn over; the interior is the density's
     for (int y = 2; y < grid.height - 2; ++y)
         for (int x = 2; x < grid.width - 2; ++x) {
             const std::uint32_t c = grid.counts[static_cast<std::size_t>(y * grid.width + x)];
-            if (c == 0) continue;
+            const io::Rgba8 got = image.get(grid.x0 + x, grid.y0 + y);
+            if (c == 0) {
+                ASSERT_EQ(got, empty.get(grid.x0 + x, grid.y0 + y)) << x << " " << y;
+                ++unchanged;
+                continue;
+            }
+            // the map's colour, each component rounded to the nearest of 255 levels
             const Color want = map_color(make_theme("light"),
                                          (density_level(c, grid.max_count, true) - 1) / 255.0);
-            const io::Rgba8 got = image.get(grid.x0 + x, grid.y0 + y);
-            ASSERT_NEAR(got.r, want.r * 255, 1.01) << x << " " << y;
-            ASSERT_NEAR(got.g, want.g * 255, 1.01) << x << " " << y;
-            ASSERT_NEAR(got.b, want.b * 255, 1.01) << x << " " << y;
+            const auto level = [](float v) { return std::lround(v * 255.0f); };
+            ASSERT_EQ(got.r, level(want.r)) << x << " " << y;
+            ASSERT_EQ(got.g, level(want.g)) << x << " " << y;
+            ASSERT_EQ(got.b, level(want.b)) << x << " " << y;
+            ASSERT_EQ(got.a, 255) << x << " " << y;
             ++checked;
         }
     EXPECT_GT(checked, 500);
+    EXPECT_GT(unchanged, 500);
 }
 
 }  // namespace

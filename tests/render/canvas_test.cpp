@@ -129,6 +129,100 @@ TEST(Canvas, TranslucentFillOverOpaqueBlendsOver) {
     EXPECT_EQ(p.a, 255);
 }
 
+/// A w x h image whose pixel x, y is a colour made from x and y (every pixel another), alpha `a`.
+void fill_pattern(Image& im, std::uint8_t a) {
+    for (int y = 0; y < im.height(); ++y)
+        for (int x = 0; x < im.width(); ++x)
+            im.set(x, y,
+                   {static_cast<std::uint8_t>(x * 7), static_cast<std::uint8_t>(y * 5),
+                    static_cast<std::uint8_t>((x + y) * 3), a});
+}
+
+TEST(Canvas, AnImageAtWholePixelsLandsPixelForPixelAtEveryScale) {
+    for (const float scale : {1.0f, 2.0f}) {
+        RenderParams p = params(40, 30);
+        p.scale = scale;
+        Canvas c(p);
+        c.clear(white);
+        // 23 x 17 output pixels from output pixel (5, 4): logical corners at scale 2 are halves
+        const int w = 23, h = 17, x0 = 5, y0 = 4;
+        Image& im = c.image({x0 / scale, y0 / scale}, {(x0 + w) / scale, (y0 + h) / scale}, w, h);
+        fill_pattern(im, 255);
+        im.set(3, 2, {0, 0, 0, 0});  // a transparent pixel shows what is below
+        const Image out = c.render();
+        for (int y = 0; y < out.height(); ++y)
+            for (int x = 0; x < out.width(); ++x) {
+                const bool inside =
+                    x >= x0 && x < x0 + w && y >= y0 && y < y0 + h && !(x == x0 + 3 && y == y0 + 2);
+                Rgba8 want{255, 255, 255, 255};
+                if (inside) {
+                    want = {static_cast<std::uint8_t>((x - x0) * 7),
+                            static_cast<std::uint8_t>((y - y0) * 5),
+                            static_cast<std::uint8_t>((x - x0 + y - y0) * 3), 255};
+                }
+                ASSERT_EQ(out.get(x, y), want) << x << " " << y << " at scale " << scale;
+            }
+    }
+}
+
+TEST(Canvas, AStretchedImageTakesThePixelUnderEachCentre) {
+    Canvas c(params(40, 20));
+    c.clear(white);
+    Image& im = c.image({0, 0}, {40, 20}, 4, 2);  // each image pixel 10 x 10 output pixels
+    fill_pattern(im, 255);
+    const Image out = c.render();
+    for (int y = 0; y < 20; ++y)
+        for (int x = 0; x < 40; ++x) {
+            const int u = x / 10, v = y / 10;
+            ASSERT_EQ(out.get(x, y),
+                      (Rgba8{static_cast<std::uint8_t>(u * 7), static_cast<std::uint8_t>(v * 5),
+                             static_cast<std::uint8_t>((u + v) * 3), 255}))
+                << x << " " << y;
+        }
+}
+
+TEST(Canvas, ATranslucentImageBlendsOverAndItsMemoryIsReused) {
+    Canvas c(params(16, 8));
+    c.clear(white);
+    Image* first = &c.image({0, 0}, {16, 8}, 16, 8);
+    fill_pattern(*first, 128);
+    Image out = c.render();
+    // straight alpha a over white: v a / 255 + 255 (1 - a / 255), one level of rounding
+    for (int x = 0; x < 16; ++x) {
+        const double a = 128 / 255.0;
+        const Rgba8 got = out.get(x, 5);
+        EXPECT_NEAR(got.r, x * 7 * a + 255 * (1 - a), 1.0) << x;
+        EXPECT_NEAR(got.g, 25 * a + 255 * (1 - a), 1.0) << x;
+        EXPECT_EQ(got.a, 255);
+    }
+    // the next frame: the same size gets the same memory, and only the new bytes show
+    c.clear(white);
+    Image& again = c.image({0, 0}, {16, 8}, 16, 8);
+    EXPECT_EQ(&again, first);
+    EXPECT_EQ(again.bytes().data(), first->bytes().data());
+    fill_pattern(again, 255);
+    again.set(0, 0, {1, 2, 3, 255});
+    out = c.render();
+    EXPECT_EQ(out.get(0, 0), (Rgba8{1, 2, 3, 255}));
+    EXPECT_EQ(out.get(15, 7), (Rgba8{105, 35, 66, 255}));
+}
+
+TEST(Canvas, AnImagesBoundsAndHashFollowItsRectangleAndPixels) {
+    Canvas c(params(64, 48));
+    c.clear(white);
+    fill_pattern(c.image({10, 8}, {30, 20}, 20, 12), 255);
+    // its rectangle plus the 2 px every bound has
+    EXPECT_EQ(c.draws_bounds(), (PixelRect{8, 6, 32, 22}));
+    const auto a = c.draws_hash();
+    c.clear(white);
+    Image& im = c.image({10, 8}, {30, 20}, 20, 12);
+    fill_pattern(im, 255);
+    EXPECT_EQ(c.draws_hash(), a);
+    im.set(19, 11, {0, 0, 0, 255});  // one pixel: another hash (what caches a layer keys on)
+    EXPECT_NE(c.draws_hash(), a);
+    EXPECT_THROW(c.image({0, 0}, {1, 1}, 0, 1), InvalidInput);
+}
+
 TEST(Canvas, TwoPixelLineMeasuresTwoPixelsAcross) {
     Canvas c(params(80, 60));
     c.clear(transparent);

@@ -266,6 +266,38 @@ TEST(VectorPage, ARasterisedRegionLooksAsTheVectorOne) {
     EXPECT_NEAR(ink(pdf, 255) / ink(png, 255), 1.0, 0.1);
 }
 
+TEST(VectorPage, AnImageIsEmbeddedUnfilteredAndLandsPixelForPixel) {
+    Canvas gl(params(false));
+    Canvas rec(params(true));
+    for (Canvas* c : {&gl, &rec}) {
+        c->clear({1, 1, 1, 1});
+        c->rect({30, 20}, {130, 100}, {0.9f, 0.9f, 0.95f, 1});
+        io::Image& im = c->image({30, 20}, {130, 100}, 100, 80);
+        for (int y = 0; y < 80; ++y)
+            for (int x = 0; x < 100; ++x) {
+                const bool empty = (x / 10 + y / 10) % 3 == 0;  // transparent squares
+                im.set(x, y,
+                       {static_cast<std::uint8_t>(x * 2), static_cast<std::uint8_t>(y * 3),
+                        static_cast<std::uint8_t>(255 - x - y),
+                        static_cast<std::uint8_t>(empty ? 0 : 255)});
+            }
+    }
+    const io::Image png = gl.render();
+    const std::string pdf = pdf_of(rec);
+    EXPECT_NE(pdf.find("/Interpolate false"), std::string::npos);
+    const io::Image page = rasterise(pdf, "image");
+    int differ = 0;
+    for (int y = 20; y < 100; ++y)
+        for (int x = 30; x < 130; ++x) differ += !(page.get(x, y) == png.get(x, y));
+    EXPECT_EQ(differ, 0);
+    // SVG: one embedded image, no rectangle per pixel
+    render::VectorParams vp;
+    vp.format = render::VectorFormat::svg;
+    const std::string svg = pdf_of(rec, vp);
+    EXPECT_NE(svg.find("<image"), std::string::npos);
+    EXPECT_LT(svg.size(), 40000u);
+}
+
 TEST(VectorDocument, PagesDeterministicBytesAndDates) {
     Canvas c(params(true));
     c.clear({1, 1, 1, 1});
