@@ -393,22 +393,49 @@ struct Canvas::Impl {
                             static_cast<GLsizei>(firsts.size()));
     }
 
-    /// The CPU line path (cpu_lines.h): the frame so far is read back, the lines are blended
-    /// into it in draw order, and it is uploaded again; GL draws on from there.
+    /// The CPU line path (cpu_lines.h): the part of the frame the lines can reach is read back
+    /// into a frame-sized buffer, at its place (the lines keep their coordinates, so the bytes
+    /// are those of a whole-frame read-back), the lines are blended into it in draw order, and
+    /// that part is uploaded again; GL draws on from there. A batch of a few tick marks costs
+    /// its rectangle, not twice the frame (a density figure has a batch per tick).
     void draw_lines_on_cpu(const std::vector<GLint>& firsts, const std::vector<GLsizei>& counts) {
         const int w = targets.width(), h = targets.height();
         cpu_pixels.resize(static_cast<std::size_t>(w) * static_cast<std::size_t>(h) * 4);
-        gl->PixelStorei(GL_PACK_ALIGNMENT, 1);
-        gl->ReadPixels(0, 0, w, h, GL_RGBA, GL_UNSIGNED_BYTE, cpu_pixels.data());
         cpu_ranges.clear();
         for (std::size_t k = 0; k < firsts.size(); ++k) {
             cpu_ranges.push_back(
                 {static_cast<std::size_t>(firsts[k]), static_cast<std::size_t>(counts[k])});
         }
-        cpu_lines.draw(list.line_vertices(), cpu_ranges, cpu_pixels, w, h);
+        // every pixel a segment covers lies within half its width + 0.5 px of it (cpu_lines.h)
+        const std::vector<LineVertex>& v = list.line_vertices();
+        glm::vec2 lo{INFINITY, INFINITY}, hi{-INFINITY, -INFINITY};
+        for (const LineRange& r : cpu_ranges)
+            for (std::size_t i = r.first; i < r.first + r.count; ++i) {
+                const glm::vec2 p = v[i].pos;
+                if (!std::isfinite(p.x) || !std::isfinite(p.y)) continue;
+                const float reach = v[i].style.x + 2.5f;
+                lo = glm::min(lo, p - reach);
+                hi = glm::max(hi, p + reach);
+            }
+        if (lo.x > hi.x) return;  // no finite vertex: nothing to draw
+        const auto clamp_to = [](float x, int n) {
+            return static_cast<int>(std::clamp(x, 0.0f, static_cast<float>(n)));
+        };
+        const PixelRect top_down{clamp_to(std::floor(lo.x), w), clamp_to(std::floor(lo.y), h),
+                                 clamp_to(std::ceil(hi.x), w), clamp_to(std::ceil(hi.y), h)};
+        if (top_down.empty()) return;
+        const GlRect r = gl_rect(top_down);
+        std::uint8_t* at = cpu_pixels.data() + (static_cast<std::size_t>(r.y0) * w + r.x0) * 4;
+        gl->PixelStorei(GL_PACK_ALIGNMENT, 1);
+        gl->PixelStorei(GL_PACK_ROW_LENGTH, w);
+        gl->ReadPixels(r.x0, r.y0, r.x1 - r.x0, r.y1 - r.y0, GL_RGBA, GL_UNSIGNED_BYTE, at);
+        gl->PixelStorei(GL_PACK_ROW_LENGTH, 0);
+        cpu_lines.draw(v, cpu_ranges, cpu_pixels, w, h);
         gl->PixelStorei(GL_UNPACK_ALIGNMENT, 1);
-        gl->TextureSubImage2D(targets.color_texture().id(), 0, 0, 0, w, h, GL_RGBA,
-                              GL_UNSIGNED_BYTE, cpu_pixels.data());
+        gl->PixelStorei(GL_UNPACK_ROW_LENGTH, w);
+        gl->TextureSubImage2D(targets.color_texture().id(), 0, r.x0, r.y0, r.x1 - r.x0, r.y1 - r.y0,
+                              GL_RGBA, GL_UNSIGNED_BYTE, at);
+        gl->PixelStorei(GL_UNPACK_ROW_LENGTH, 0);
         gl::check_error(*gl, "drawing lines on the CPU");
     }
 

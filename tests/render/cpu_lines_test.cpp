@@ -14,6 +14,7 @@
 #include "core/error.h"
 #include "render/canvas.h"
 #include "render/cpu_lines.h"
+#include "render/draw_list.h"
 #include "spirals.h"
 
 namespace phasespace::render {
@@ -259,6 +260,54 @@ TEST(CpuLines, TheCanvasSendsOnlyLargeOpaqueSolidBatchesWithoutMsaa) {
     orbits(msaa, solid, 30);
     EXPECT_EQ(msaa.cpu_segment_count(), 0u);
     EXPECT_GE(msaa.segment_count(), 2000u);
+}
+
+TEST(CpuLines, ABatchReadsBackOnlyItsReachAndGivesTheWholeFramesBytes) {
+    // Small batches between GL draws (tick marks between texts): each goes to the CPU path over
+    // the rectangle its lines reach. The reference is the path as it was, written here: the
+    // whole frame without the lines, read back, and CpuLines::draw over all of it.
+    RenderParams p = params(200, 150, 0);
+    Canvas c(p);
+    const LineStyle tick{.width = 1.5f, .color = {0.1f, 0.2f, 0.7f, 1}};
+    auto draw = [&](bool lines) {
+        c.clear(white);
+        c.rect({10, 10}, {60, 60}, {0.9f, 0.1f, 0.1f, 1});  // GL, before and away from them
+        c.marker({100, 75}, {.size = 12, .fill = {0.1f, 0.6f, 0.2f, 1}});
+        if (!lines) return;
+        c.line({120, 100}, {180, 112}, tick);
+        c.line({150, 20}, {150, 80}, tick);
+        c.line({195, 140}, {260, 160}, tick);  // over the frame's corner
+        c.polyline(std::vector<glm::vec2>{{20, 130}, {40, 120}, {NAN, 0}, {60, 140}, {90, 128}},
+                   {.width = 3, .color = {0, 0, 0, 1}});
+    };
+    draw(false);
+    const Image under = c.render();
+    draw(true);
+    const Image got = c.render();
+    EXPECT_GT(c.cpu_segment_count(), 0u);
+    // the lines on the CPU over the whole frame below them (opaque: premultiplied = straight)
+    const int w = under.width(), h = under.height();
+    std::vector<std::uint8_t> bottom_up(static_cast<std::size_t>(w) * h * 4);
+    for (int y = 0; y < h; ++y)
+        std::copy_n(under.bytes().data() + static_cast<std::size_t>(y) * w * 4, w * 4,
+                    bottom_up.data() + static_cast<std::size_t>(h - 1 - y) * w * 4);
+    std::vector<LineRange> ranges;
+    for (const DrawCommand& cmd : c.draw_list().commands())
+        if (cmd.kind == DrawKind::lines)
+            ranges.push_back(
+                {static_cast<std::size_t>(cmd.first), static_cast<std::size_t>(cmd.count)});
+    ASSERT_EQ(ranges.size(), 5u);  // the polyline is two runs: the NaN splits it
+    CpuLines().draw(c.draw_list().line_vertices(), ranges, bottom_up, w, h);
+    int inked = 0;
+    for (int y = 0; y < h; ++y)
+        for (int x = 0; x < w; ++x) {
+            const std::uint8_t* q =
+                bottom_up.data() + (static_cast<std::size_t>(h - 1 - y) * w + x) * 4;
+            const io::Rgba8 want{q[0], q[1], q[2], q[3]};
+            ASSERT_EQ(got.get(x, y), want) << x << " " << y;
+            inked += !(want == under.get(x, y));
+        }
+    EXPECT_GT(inked, 200);  // the lines are there
 }
 
 TEST(CpuLines, ALayerAndTheFrameOverItGiveTheBytesOfOneDraw) {
