@@ -117,6 +117,7 @@ void TileStepper::step_visiting(double dt, std::int64_t steps, std::span<const s
                 std::bitset<kTileSprings> fresh;
                 for (std::size_t i = 0; i < count; ++i)
                     if (nonfinite[first + i] < 0 && !finite_lane(tile, i)) fresh.set(i);
+                if (fresh.none()) return;  // (the usual case: no copy to replay from)
                 Tile replay = start;
                 for (std::int64_t j = 1; j <= k && fresh.any(); ++j) {
                     scheme_.advance(replay.q, replay.v, *tp, dt, 1, nullptr);
