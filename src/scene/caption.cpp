@@ -52,8 +52,8 @@ const std::vector<CaptionField>& caption_fields() {
         {"omega_dt", "omega x dt"},
         {"period", "the first spring's undamped period 2 pi / omega [s]"},
         {"periods", "duration / period"},
-        {"q0", "the first initial position [m]"},
-        {"v0", "the first initial velocity [m/s]"},
+        {"q0", "the initial position [m]: a ring's or disk's centre, else the first state's"},
+        {"v0", "the initial velocity [m/s]: a ring's or disk's centre, else the first state's"},
         {"energy_factor",
          "1 + dt^2 k/m: forward Euler multiplies the undamped first spring's energy by it each "
          "step, backward Euler divides it"},
@@ -93,7 +93,11 @@ bool caption_value(const Scene& s, const std::vector<double>& dts, const std::st
     const double m = s.model.m.front(), k = s.model.k.front(), c = s.model.c.front();
     const double omega = std::sqrt(k / m);
     const auto steps = [&] { return static_cast<double>(run_params(s, dt).steps); };
-    const auto first_state = [&] { return initial_states(s).front(); };
+    // a ring's or disk's centre as [initial] gives it (its first state is a point on or in it)
+    const bool centred = s.initial.kind == InitialKind::ring || s.initial.kind == InitialKind::disk;
+    const auto first_state = [&] {
+        return centred ? sim::PhasePoint{s.initial.q0, s.initial.v0} : initial_states(s).front();
+    };
     if (name == "dt")
         value = dt;
     else if (name == "steps")

@@ -109,6 +109,37 @@ TEST(Captions, EveryLectureCaptionIsFilled) {
     }
 }
 
+// {q0}, {v0} of a ring or disk are its centre, as [initial] gives it, not the first state (a
+// point on the ring or in the disk): the phase-area subtitle said "a disk around (1.009, 0)".
+TEST(Captions, ARingOrDisksQ0AndV0AreItsCentre) {
+    for (const char* kind : {"disk", "ring"}) {
+        const scene::Scene s = scene::parse_scene(std::string(R"(
+[initial]
+kind = ")") + kind + R"("
+n = 400
+q0 = 1
+v0 = -0.5
+radius = 0.25
+)",
+                                                  "centre.toml");
+        const std::vector<double> one{0.02};
+        EXPECT_EQ(scene::fill_caption("around ({q0}, {v0})", s, one, "t"), "around (1, -0.5)")
+            << kind;
+        const std::vector<sim::PhasePoint> states = scene::initial_states(s);
+        EXPECT_NE(states.front().q, 1.0) << kind;  // what the caption showed before
+    }
+    // a single state's and a line's: the first state
+    const scene::Scene line = scene::parse_scene(R"(
+[initial]
+kind = "line"
+n = 3
+from = [0.5, 0.25]
+to = [2, 0]
+)",
+                                                 "line.toml");
+    EXPECT_EQ(scene::fill_caption("{q0} {v0}", line, {0.02}, "t"), "0.5 0.25");
+}
+
 TEST(Captions, PlaceholdersFormatsAndMarkup) {
     const scene::Scene s = scene::parse_scene(R"(
 [model]
