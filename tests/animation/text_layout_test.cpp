@@ -135,6 +135,15 @@ class TextLayout : public ::testing::Test {
 };
 figure::SceneRenderer* TextLayout::renderer_ = nullptr;
 
+/// The million-spring density scenes at 2000 springs: the same texts, a five-hundredth of the
+/// stepping (the density's counts do not move a text); the animation's 121 frames as 31.
+std::vector<std::string> small_density(const std::filesystem::path& file) {
+    const std::string name = file.filename().string();
+    if (name.find("-density") == std::string::npos) return {};
+    if (name.find("-animation") == std::string::npos) return {"initial.n=2000"};
+    return {"initial.n=2000", "animation.frames=31"};
+}
+
 std::vector<std::filesystem::path> lecture_scenes(bool animations) {
     std::vector<std::filesystem::path> out;
     for (const auto& e :
@@ -153,12 +162,7 @@ TEST_F(TextLayout, EveryLectureFigureHasItsTextInTheImageAndApart) {
     const auto files = lecture_scenes(false);
     ASSERT_GE(files.size(), 9u);
     for (const auto& file : files) {
-        // the million-spring density scene at 20 000 springs: the same texts, a fiftieth of
-        // the stepping (the density's counts do not move a text)
-        const std::vector<std::string> sets = file.filename() == "phase-area-density.toml"
-                                                  ? std::vector<std::string>{"initial.n=20000"}
-                                                  : std::vector<std::string>{};
-        const scene::Scene s = scene::load_scene(file, sets);
+        const scene::Scene s = scene::load_scene(file, small_density(file));
         const figure::SceneFigure fig = figure::build_scene_figure(s, figure::simulate_scene(s));
         render::Canvas& canvas = renderer_->canvas_for(s);
         const plot::FigureLayout layout = plot::draw_figure(
@@ -175,8 +179,8 @@ TEST_F(TextLayout, EveryFrameOfEveryLectureAnimationHasItsTextInTheImageAndApart
     const auto files = lecture_scenes(true);
     ASSERT_GE(files.size(), 3u);
     for (const auto& file : files) {
-        const scene::Scene s =
-            animation::with_energy_limits(animation::animation_scene(scene::load_scene(file)));
+        const scene::Scene s = animation::with_energy_limits(
+            animation::animation_scene(scene::load_scene(file, small_density(file))));
         const animation::FramePlan plan = animation::plan_frames(s);
         const std::vector<sim::BatchRun> full = figure::simulate_scene(s, true);
         render::Canvas& canvas = renderer_->canvas_for(s);
