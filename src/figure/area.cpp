@@ -15,12 +15,10 @@ void add_area_overlay(plot::Panel& p, const Samples& t, std::size_t n, const sim
                       double dt, const sim::Ensemble& start, plot::Color color,
                       const plot::Theme& theme) {
     assert(n >= 3);
-    std::vector<glm::dvec2> a, b;
-    for (std::size_t i = 0; i < n; ++i) {
-        a.push_back({t.q(i, 0), t.v(i, 0)});
-        b.push_back({t.q(i, t.last()), t.v(i, t.last())});
-    }
-    a = analysis::convex_hull(a), b = analysis::convex_hull(b);
+    auto hull = [&](std::size_t s) {
+        return analysis::convex_hull({t.q_row(s), n}, {t.v_row(s), n});
+    };
+    const std::vector<glm::dvec2> a = hull(0), b = hull(t.last());
     const double ratio = analysis::polygon_area(b) / analysis::polygon_area(a);
     p.fills.push_back({a, plot::with_alpha(theme.muted, 0.18f),
                        render::LineStyle{.width = 1.5f, .color = theme.muted}});

@@ -52,6 +52,16 @@ class Samples {
         if (initial_) return s == 0 ? initial_->v[spring] : final_->v[spring];
         return t_.v(spring, row(s));
     }
+    /// Sample s of every spring's q (v): the springs' values in order, as q(spring, s) and
+    /// v(spring, s) read them.
+    const double* q_row(std::size_t s) const {
+        if (initial_) return s == 0 ? initial_->q.data() : final_->q.data();
+        return t_.q_row(row(s));
+    }
+    const double* v_row(std::size_t s) const {
+        if (initial_) return s == 0 ? initial_->v.data() : final_->v.data();
+        return t_.v_row(row(s));
+    }
     /// Whether sample s is held.
     bool held(std::size_t s) const { return base_ == 0 || s == 0 || s >= base_; }
     /// The largest finite |q| of a spring over every sample, held or not.
