@@ -223,13 +223,29 @@ void add_orbit_pieces(PhaseContext& ctx, const Samples& t, std::size_t springs,
     }
 }
 
-/// The colour of spring i: its parameter on the colour map when the panel maps one (then drawn
-/// opaque, so that the map's colours stay true), the run's otherwise.
-plot::Color spring_color(const PhaseContext& ctx, std::size_t i, const OrbitStyle& style) {
-    if (ctx.in.spec.color_by == scene::ColorBy::none) return style.line_color(ctx);
+/// The springs' parameter that the panel maps to colours (color_by), with its range.
+struct ColorByValues {
+    const std::vector<double>* values = nullptr;  ///< null without color_by
+    double lo = 0, hi = 0;
+
+    /// Spring i's place on the colour map, in [0, 1]: 0.5 when every spring has one value.
+    double at(std::size_t i) const { return hi > lo ? ((*values)[i] - lo) / (hi - lo) : 0.5; }
+};
+
+/// The panel's color_by values of the springs of `ctx.start` (none without color_by).
+ColorByValues color_by_values(const PhaseContext& ctx) {
+    if (ctx.in.spec.color_by == scene::ColorBy::none) return {};
     const std::vector<double>& v = parameter_values(ctx.start, ctx.in.spec.color_by);
     const auto [lo, hi] = std::minmax_element(v.begin(), v.end());
-    return plot::map_color(ctx.theme, *hi > *lo ? (v[i] - *lo) / (*hi - *lo) : 0.5);
+    return {&v, *lo, *hi};
+}
+
+/// The colour of spring i: its parameter on the colour map when the panel maps one (then drawn
+/// opaque, so that the map's colours stay true), the run's otherwise.
+plot::Color spring_color(const PhaseContext& ctx, const ColorByValues& by, std::size_t i,
+                         const OrbitStyle& style) {
+    if (!by.values) return style.line_color(ctx);
+    return plot::map_color(ctx.theme, by.at(i));
 }
 
 /// Whole orbits, or their trails: a trail fades linearly to the panel over `trail` simulated
@@ -243,8 +259,9 @@ void add_whole_orbits(plot::Panel& p, const PhaseContext& ctx, const Samples& t,
                                         : draw_mode(ctx.in.spec, fastest_omega(ctx.start),
                                                     t.dt() * static_cast<double>(t.every()));
     const float marker_size = ctx.many() ? std::clamp(style.width * 2.5f, 3.0f, 7.0f) : 10.0f;
+    const ColorByValues by = color_by_values(ctx);
     for (std::size_t i = 0; i < springs; ++i) {
-        const plot::Color col = spring_color(ctx, i, style);
+        const plot::Color col = spring_color(ctx, by, i, style);
         if (mode.markers) {
             std::vector<dvec2> pts;
             pts.reserve(t.samples());
@@ -357,26 +374,13 @@ void add_final_states(plot::Panel& p, const PhaseContext& ctx, const Samples& t,
                       const OrbitStyle& style) {
     const std::size_t n = ctx.n();
     const std::size_t every = (n + kMaxFinalStates - 1) / kMaxFinalStates;
-    std::vector<plot::Markers> levels(ctx.in.spec.color_by == scene::ColorBy::none
-                                          ? 1
-                                          : static_cast<std::size_t>(kFinalStateLevels));
-    const std::vector<double>* values = ctx.in.spec.color_by == scene::ColorBy::none
-                                            ? nullptr
-                                            : &parameter_values(ctx.start, ctx.in.spec.color_by);
-    double lo = 0, hi = 0;
-    if (values) {
-        const auto [a, b] = std::minmax_element(values->begin(), values->end());
-        lo = *a, hi = *b;
-    }
+    const ColorByValues by = color_by_values(ctx);
+    std::vector<plot::Markers> levels(by.values ? static_cast<std::size_t>(kFinalStateLevels) : 1);
     for (std::size_t i = 0; i < n; ++i) {
         if (i % every != 0 && i + 1 != n) continue;
-        std::size_t level = 0;
-        if (values && hi > lo) {
-            level = static_cast<std::size_t>(
-                std::lround(((*values)[i] - lo) / (hi - lo) * (kFinalStateLevels - 1)));
-        } else if (values) {
-            level = kFinalStateLevels / 2;
-        }
+        const std::size_t level =
+            by.values ? static_cast<std::size_t>(std::lround(by.at(i) * (kFinalStateLevels - 1)))
+                      : 0;
         levels[level].points.push_back({t.q(i, t.last()), t.v(i, t.last())});
     }
     bool labelled = false;
@@ -384,8 +388,8 @@ void add_final_states(plot::Panel& p, const PhaseContext& ctx, const Samples& t,
         plot::Markers& mk = levels[l];
         if (mk.points.empty()) continue;
         const plot::Color fill =
-            values ? plot::map_color(ctx.theme, static_cast<double>(l) / (kFinalStateLevels - 1))
-                   : style.color;
+            by.values ? plot::map_color(ctx.theme, static_cast<double>(l) / (kFinalStateLevels - 1))
+                      : style.color;
         mk.style = {render::MarkerShape::disc, 12, fill, ctx.theme.text, 1.5f};
         if (!labelled) {
             char buf[64];
