@@ -535,7 +535,7 @@ plot::Panel phase_panel(const PanelInstance& in, const std::vector<sim::BatchRun
     // a time-dependent force's field is drawn at the frame's time: under an animated orbit it
     // moves with the drive (figure/pieces.cpp then redraws what lies under the orbits)
     const double field_t =
-        underlay_time(start, animation, static_cast<double>(t0.step(t0.last())) * t0.dt());
+        underlay_time(spec, start, animation, static_cast<double>(t0.step(t0.last())) * t0.dt());
     if (has(spec, Overlay::flow_field)) {
         if (start.general_force())
             add_general_flow_field(p, start, theme, field_t);
@@ -545,9 +545,7 @@ plot::Panel phase_panel(const PanelInstance& in, const std::vector<sim::BatchRun
     if (has(spec, Overlay::energy_sketch)) add_energy_sketch(p, start, theme);
     add_portrait_underlays(p, spec, start, theme, field_t);
     // a still of a force that depends on t shows its field at one time: say which
-    const bool field_drawn = has(spec, Overlay::flow_field) || has(spec, Overlay::streamlines) ||
-                             has(spec, Overlay::nullclines);
-    if (field_drawn && animation == nullptr && start.force && start.force->depends_on_t()) {
+    if (animation == nullptr && field_moves_with_t(spec, start)) {
         plot::Note at_t0;
         at_t0.text = "field at t = 0 (the force depends on t)";
         at_t0.at = {0.97, 0.97};

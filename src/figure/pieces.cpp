@@ -5,6 +5,7 @@
 #include <numbers>
 
 #include "figure/panel.h"
+#include "figure/portrait.h"
 
 namespace phasespace::figure {
 namespace {
@@ -90,11 +91,7 @@ bool phase_panel_needs(const PanelInstance& in, const std::vector<sim::BatchRun>
             // a time-integrated density bins every sample so far
             if (spec.draw == scene::Draw::density && spec.density_time) return false;
             if (has(spec, scene::Overlay::area) && n >= 3) needs.under_changes = true;
-            // the field of a force of t moves with the frames (figure/portrait.h)
-            if (e.force && e.force->depends_on_t() &&
-                (has(spec, scene::Overlay::flow_field) || has(spec, scene::Overlay::streamlines) ||
-                 has(spec, scene::Overlay::nullclines)))
-                needs.under_changes = true;
+            if (field_moves_with_t(spec, e)) needs.under_changes = true;
             if (has(spec, scene::Overlay::exact) && n <= kMaxExactOrbits &&
                 exact_orbit_changes(e, duration))
                 needs.under_changes = true;

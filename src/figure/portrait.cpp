@@ -115,10 +115,15 @@ void add_streamlines(plot::Panel& p, const analysis::SpringLaw& law, const analy
 
 }  // namespace
 
-double underlay_time(const sim::Ensemble& start, const scene::Animation* animation,
-                     double frame_t) {
-    const bool moves = start.force && start.force->depends_on_t();
-    return animation != nullptr && moves ? frame_t : 0;
+bool field_moves_with_t(const scene::Panel& spec, const sim::Ensemble& start) {
+    const bool field = has(spec, Overlay::flow_field) || has(spec, Overlay::streamlines) ||
+                       has(spec, Overlay::nullclines);
+    return field && start.force && start.force->depends_on_t();
+}
+
+double underlay_time(const scene::Panel& spec, const sim::Ensemble& start,
+                     const scene::Animation* animation, double frame_t) {
+    return animation != nullptr && field_moves_with_t(spec, start) ? frame_t : 0;
 }
 
 void add_general_flow_field(plot::Panel& p, const sim::Ensemble& start, const plot::Theme& theme,

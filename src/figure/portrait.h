@@ -27,10 +27,16 @@ void add_portrait_overlays(plot::Panel& p, const scene::Panel& spec, const sim::
 void add_general_flow_field(plot::Panel& p, const sim::Ensemble& start, const plot::Theme& theme,
                             double t = 0);
 
+/// Whether `spec` draws the field of the force of `start` (flow field, streamlines or
+/// nullclines) and that field moves with t: the force depends on t. A still then shows the
+/// field at t = 0 and says so; an animation redraws it under the orbits every frame.
+bool field_moves_with_t(const scene::Panel& spec, const sim::Ensemble& start);
+
 /// The time at which a phase panel draws the flow field, streamlines and nullclines of the
-/// force: an animation frame's `frame_t` [s] (the time of its last sample) when the force
-/// depends on t, else 0 (one field for the whole run, drawn once in an animation).
-double underlay_time(const sim::Ensemble& start, const scene::Animation* animation, double frame_t);
+/// force: an animation frame's `frame_t` [s] (the time of its last sample) when the field moves
+/// with t, else 0 (one field for the whole run, drawn once in an animation).
+double underlay_time(const scene::Panel& spec, const sim::Ensemble& start,
+                     const scene::Animation* animation, double frame_t);
 
 /// wrap_angle: every series, marker and arrow of the panel with q wrapped into (-pi, pi], a
 /// series broken where the wrap jumps.
