@@ -417,22 +417,7 @@ struct Server::Impl {
         RenderResult r = pool.submit(c->id, seq, std::move(scene)).get();
         const double total_ms =
             std::chrono::duration<double, std::milli>(Clock::now() - submitted).count();
-        switch (r.status) {
-            case RenderResult::Status::ok:
-                break;
-            case RenderResult::Status::stale:
-                reply_json(res, 409, {{"ok", false}, {"stale", true}, {"error", "stale request"}});
-                return;
-            case RenderResult::Status::busy:
-                reply_json(res, 503, {{"ok", false}, {"error", r.error}});
-                return;
-            case RenderResult::Status::invalid:
-                reply_json(res, 400, {{"ok", false}, {"error", r.error}});
-                return;
-            case RenderResult::Status::failed:
-                reply_json(res, 500, {{"ok", false}, {"error", r.error}});
-                return;
-        }
+        if (!reply_failed(res, r)) return;
         {
             const std::lock_guard lock(c->mutex);
             if (seq > c->shown_seq) {
