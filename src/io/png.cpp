@@ -327,6 +327,51 @@ Image decode_spng(std::span<const unsigned char> png, const std::string& name) {
 // with an unknown filter type, goes to libspng, which gives the pixels or the message it gave
 // before. 1024² RGBA: libspng's byte-wise defilter and zlib were half a `golden run` case.
 
+#if defined(__SSSE3__)
+/// The Paeth unfilter of a row of `n` bytes of `bpp`-byte pixels (3 or 4) with SSE: a pixel at
+/// a time (each depends on the one before) in 16-bit lanes, as libpng's
+/// filter_sse2_intrinsics.c does; reads and writes exactly the row's bytes.
+template <std::size_t bpp>
+void unpaeth_sse(const std::uint8_t* in, const std::uint8_t* prev, std::uint8_t* out,
+                 std::size_t n) {
+    static_assert(bpp == 3 || bpp == 4);
+    // four bytes where the row has them (a 3-byte copy through memory would stall the load
+    // that follows it); the fourth of an RGB pixel is worked on and not stored
+    const auto load = [n](const std::uint8_t* row, std::size_t i) {
+        std::int32_t v;
+        if (bpp == 4 || i + 4 <= n) {
+            std::memcpy(&v, row + i, 4);
+        } else {
+            v = row[i] | row[i + 1] << 8 | row[i + 2] << 16;
+        }
+        return _mm_cvtsi32_si128(v);
+    };
+    const auto store = [](std::uint8_t* p, __m128i v) {
+        const std::int32_t x = _mm_cvtsi128_si32(v);
+        std::memcpy(p, &x, bpp);
+    };
+    const __m128i zero = _mm_setzero_si128();
+    __m128i a = zero, c = zero;  // 16-bit lanes: left, upper left
+    for (std::size_t i = 0; i < n; i += bpp) {
+        const __m128i b = _mm_unpacklo_epi8(load(prev, i), zero);
+        const __m128i d = _mm_unpacklo_epi8(load(in, i), zero);
+        __m128i pa = _mm_sub_epi16(b, c), pb = _mm_sub_epi16(a, c);
+        __m128i pc = _mm_add_epi16(pa, pb);
+        pa = _mm_abs_epi16(pa), pb = _mm_abs_epi16(pb), pc = _mm_abs_epi16(pc);
+        const __m128i smallest = _mm_min_epi16(pc, _mm_min_epi16(pa, pb));
+        const __m128i is_a = _mm_cmpeq_epi16(smallest, pa);
+        const __m128i is_b = _mm_cmpeq_epi16(smallest, pb);
+        // a where pa is the smallest, else b where pb is, else c
+        const __m128i b_or_c = _mm_or_si128(_mm_and_si128(is_b, b), _mm_andnot_si128(is_b, c));
+        const __m128i nearest =
+            _mm_or_si128(_mm_and_si128(is_a, a), _mm_andnot_si128(is_a, b_or_c));
+        a = _mm_and_si128(_mm_add_epi16(d, nearest), _mm_set1_epi16(0xff));
+        store(out + i, _mm_packus_epi16(a, zero));
+        c = b;
+    }
+}
+#endif
+
 /// Unfilters one row of `n` bytes of `bpp`-byte pixels: `in` (may be `out`) with its filter
 /// `type`, `prev` the previous row unfiltered (zeros for the first). False for a type above 4.
 template <std::size_t bpp>
@@ -352,6 +397,12 @@ bool unfilter_row(unsigned type, const std::uint8_t* in, const std::uint8_t* pre
             }
             return true;
         case 4:
+#if defined(__SSSE3__)
+            if constexpr (bpp == 3) {
+                unpaeth_sse<3>(in, prev, out, n);
+                return true;
+            }
+#endif
             for (std::size_t i = 0; i < bpp && i < n; ++i) out[i] = std::uint8_t(in[i] + prev[i]);
             for (std::size_t i = bpp; i < n; ++i) {
                 const int a = out[i - bpp], b = prev[i], c = prev[i - bpp];
@@ -366,8 +417,8 @@ bool unfilter_row(unsigned type, const std::uint8_t* in, const std::uint8_t* pre
 
 #if defined(__SSSE3__)
 /// RGBA rows with SSE: a pixel (4 bytes) at a time where each depends on the one before (sub,
-/// average, Paeth, in 16-bit lanes as libpng's filter_sse2_intrinsics.c does), 16 bytes at a
-/// time for up; the same bytes as unfilter_row<4>.
+/// average, Paeth in 16-bit lanes: unpaeth_sse), 16 bytes at a time for up; the same bytes as
+/// unfilter_row<4>.
 template <>
 bool unfilter_row<4>(unsigned type, const std::uint8_t* in, const std::uint8_t* prev,
                      std::uint8_t* out, std::size_t n) {
@@ -417,28 +468,9 @@ bool unfilter_row<4>(unsigned type, const std::uint8_t* in, const std::uint8_t* 
             }
             return true;
         }
-        case 4: {
-            __m128i a = zero, c = zero;  // 16-bit lanes: left, upper left
-            for (std::size_t i = 0; i < n; i += 4) {
-                const __m128i b = _mm_unpacklo_epi8(load4(prev + i), zero);
-                const __m128i d = _mm_unpacklo_epi8(load4(in + i), zero);
-                __m128i pa = _mm_sub_epi16(b, c), pb = _mm_sub_epi16(a, c);
-                __m128i pc = _mm_add_epi16(pa, pb);
-                pa = _mm_abs_epi16(pa), pb = _mm_abs_epi16(pb), pc = _mm_abs_epi16(pc);
-                const __m128i smallest = _mm_min_epi16(pc, _mm_min_epi16(pa, pb));
-                const __m128i is_a = _mm_cmpeq_epi16(smallest, pa);
-                const __m128i is_b = _mm_cmpeq_epi16(smallest, pb);
-                // a where pa is the smallest, else b where pb is, else c
-                const __m128i b_or_c =
-                    _mm_or_si128(_mm_and_si128(is_b, b), _mm_andnot_si128(is_b, c));
-                const __m128i nearest =
-                    _mm_or_si128(_mm_and_si128(is_a, a), _mm_andnot_si128(is_a, b_or_c));
-                a = _mm_and_si128(_mm_add_epi16(d, nearest), _mm_set1_epi16(0xff));
-                store4(out + i, _mm_packus_epi16(a, zero));
-                c = b;
-            }
+        case 4:
+            unpaeth_sse<4>(in, prev, out, n);
             return true;
-        }
         default:
             return false;
     }
