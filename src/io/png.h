@@ -59,7 +59,9 @@ void write_png(const std::filesystem::path& path, const Image& image,
 /// their high byte; interlaced or not; tRNS applied) into RGBA8; `name` is used in error
 /// messages. Throws UnreadableImage, also for an image of more than 2^28 pixels (16384 x 16384)
 /// or more than 2^24 pixels a side, rejected from its header before anything is allocated, and
-/// for a palette index beyond the PLTE. Safe to call from several threads at once.
+/// for a palette index beyond the PLTE. The chunks' CRCs are checked, the zlib stream's Adler-32
+/// is not (as stb_image and browsers): a bad one still gives the pixels. Safe to call from
+/// several threads at once.
 Image decode_png(std::span<const std::byte> bytes, const std::string& name = "<memory>");
 
 /// The bytes of the PNG file at `path` (`name` in messages, the path when empty), read through

@@ -393,6 +393,41 @@ TEST(PngDecode, DeepShallowInterlacedAndKeyedLayouts) {
     }
 }
 
+TEST(PngDecode, BadAdler32FallsBackToLibspngAndGivesThePixels) {
+    // the fast path (RGB, RGBA: libdeflate checks the Adler-32 and refuses) hands the file to
+    // libspng, which checks the chunk CRCs but not the Adler-32: the same pixels as a good
+    // file, whatever the filter, width and IDAT split; so does libspng's own path (ancillary
+    // chunks, a palette)
+    int checked = 0;
+    for (const int colour_type : {2, 6, 3}) {
+        for (const int width : {1, 7, 333}) {
+            for (int filter = 0; filter <= 5; ++filter) {
+                for (const int parts : {1, 3}) {
+                    PngSpec spec;
+                    spec.filter = filter, spec.idat_chunks = parts, spec.ancillary = parts > 1;
+                    const Samples s = pattern(width, 5, colour_type);
+                    for (const int byte : {1, 2, 3, 4}) {  // each of the four Adler-32 bytes
+                        Bytes z = zlib(filtered(s, filter));
+                        z[z.size() - static_cast<std::size_t>(byte)] ^= 0x21;
+                        EXPECT_EQ(decode_png(as_bytes(make_png(s, spec, z)), "adler.png"),
+                                  expected_image(s, spec))
+                            << describe(s, spec) << ", Adler-32 byte " << byte;
+                        ++checked;
+                    }
+                }
+            }
+        }
+    }
+    EXPECT_EQ(checked, 3 * 3 * 6 * 2 * 4);
+    // a bad Adler-32 does not excuse a short stream: still corrupt, in one line
+    const Samples s = pattern(9, 6, 6);
+    const Bytes raw = filtered(s, 4);
+    Bytes z = zlib(Bytes(raw.begin(), raw.end() - 10));
+    z.back() ^= 0x21;
+    EXPECT_EQ(message_of(make_png(s, PngSpec{}, z)),
+              "cannot read PNG 'bad.png': corrupt (not enough pixels)");
+}
+
 TEST(PngDecode, CorruptStreamsSayWhatIsWrong) {
     const Samples s = pattern(9, 6, 6);
     PngSpec spec;
