@@ -88,13 +88,16 @@ plot::ColorBar parameter_bar(const sim::Ensemble& e, scene::ColorBy by) {
     return {*lo, *hi, label, false};
 }
 
-/// Arrows of the vector field (q', v') of the first spring on a 13 x 13 grid over the window,
-/// scaled so that the longest spans 0.6 of a grid cell.
+/// The rows and columns of the flow field's arrows over the window.
+constexpr int kFlowGrid = 13;
+
+/// Arrows of the vector field (q', v') of the first spring on a kFlowGrid x kFlowGrid grid over
+/// the window, scaled so that the longest spans 0.6 of a grid cell.
 void add_flow_field(plot::Panel& p, const sim::Ensemble& start, const plot::Theme& theme) {
     const auto [q0, q1] = *p.x.limits;
     const auto [v0, v1] = *p.y.limits;
     const double m = start.m[0], k = start.k[0], c = start.c[0];
-    const int g = 13;
+    const int g = kFlowGrid;
     double vmax = 0;
     for (int i = 0; i < g; ++i)
         for (int j = 0; j < g; ++j) {
@@ -135,11 +138,14 @@ void add_energy_sketch(plot::Panel& p, const sim::Ensemble& start, const plot::T
                        text::VAlign::bottom,
                        ink,
                        0});
+    // off the v axis, and between the flow field's first two rows of arrows: the first row's
+    // arrow in the middle column starts on the axis and points right, under where the label
+    // would otherwise begin
     p.notes.push_back({"q = 0: spring relaxed, |v| largest",
-                       {0.02 * (q1 - q0), v1 - 0.03 * (v1 - v0)},
+                       {0.02 * (q1 - q0), v1 - (v1 - v0) / kFlowGrid},
                        true,
                        text::HAlign::left,
-                       text::VAlign::top,
+                       text::VAlign::middle,
                        ink,
                        0});
     const auto [aq, av] =
