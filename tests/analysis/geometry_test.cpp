@@ -120,6 +120,11 @@ TEST(Geometry, HullOfManyRandomPointsIsTheGiftWrappingHull) {
         expect_gift_wrap_hull(thin, "thin");
         expect_gift_wrap_hull(disk, "disk");
     }
+    // enough states that the extreme points are looked for among every other one only
+    std::vector<dvec2> disk;
+    for (const sim::PhasePoint p : sim::disk_points(200000, {1, 0}, 0.25, 2.5))
+        disk.push_back({p.q, p.v});
+    expect_gift_wrap_hull(disk, "disk of 200000");
 }
 
 TEST(Geometry, HullOfDegenerateSetsIsTheGiftWrappingHull) {

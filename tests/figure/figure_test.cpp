@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdio>
 #include <numbers>
 
 #include "analysis/energy.h"
@@ -182,6 +183,29 @@ TEST_F(LectureFigures, PhaseAreaGrowsShrinksAndStays) {
         const double ratio = analysis::polygon_area(analysis::convex_hull(b)) /
                              analysis::polygon_area(analysis::convex_hull(a));
         EXPECT_NEAR(ratio, expected[i], 1e-9 * expected[i]) << runs[i].spec.scheme->info().name;
+    }
+}
+
+TEST_F(LectureFigures, PhaseAreaDensityPrintsTheClosedFormsAreaRatioAndDetMn) {
+    // the million-spring still at 20000 springs (the hulls' filter path): each panel's note, the
+    // measured hull area ratio and det M^n, against the closed forms of det M for the linear
+    // spring: forward Euler 1 + (omega dt)^2, backward Euler 1 / (1 + (omega dt)^2),
+    // symplectic Euler 1, over the 0.6 s / 0.02 s = 30 steps
+    const scene::Scene s =
+        scene::load_scene(scene_file("phase-area-density.toml"), {"initial.n=20000"});
+    const auto runs = figure::simulate_scene(s);
+    const figure::SceneFigure f = figure::build_scene_figure(s, runs);
+    ASSERT_EQ(runs.size(), 3u);
+    ASSERT_EQ(f.figure.panels.size(), 3u);
+    const sim::Ensemble& e = runs[0].final_state;
+    const double w2dt2 = e.k[0] / e.m[0] * 0.02 * 0.02;
+    const double det[] = {1 + w2dt2, 1 / (1 + w2dt2), 1.0};
+    for (std::size_t i = 0; i < 3; ++i) {
+        const double ratio = std::pow(det[i], 30);
+        char want[160];
+        std::snprintf(want, sizeof want, "area \u00d7 %.3f  (det M^{n} = %.3f)", ratio, ratio);
+        ASSERT_FALSE(f.figure.panels[i].notes.empty()) << i;
+        EXPECT_EQ(f.figure.panels[i].notes[0].text, want) << runs[i].spec.scheme->info().name;
     }
 }
 
