@@ -88,13 +88,16 @@ plot::ColorBar parameter_bar(const sim::Ensemble& e, scene::ColorBy by) {
     return {*lo, *hi, label, false};
 }
 
-/// Arrows of the vector field (q', v') of the first spring on a 13 x 13 grid over the window,
-/// scaled so that the longest spans 0.6 of a grid cell.
+/// The rows and columns of the flow field's arrows over the window.
+constexpr int kFlowGrid = 13;
+
+/// Arrows of the vector field (q', v') of the first spring on a kFlowGrid x kFlowGrid grid over
+/// the window, scaled so that the longest spans 0.6 of a grid cell.
 void add_flow_field(plot::Panel& p, const sim::Ensemble& start, const plot::Theme& theme) {
     const auto [q0, q1] = *p.x.limits;
     const auto [v0, v1] = *p.y.limits;
     const double m = start.m[0], k = start.k[0], c = start.c[0];
-    const int g = 13;
+    const int g = kFlowGrid;
     double vmax = 0;
     for (int i = 0; i < g; ++i)
         for (int j = 0; j < g; ++j) {
@@ -135,11 +138,14 @@ void add_energy_sketch(plot::Panel& p, const sim::Ensemble& start, const plot::T
                        text::VAlign::bottom,
                        ink,
                        0});
+    // off the v axis, and between the flow field's first two rows of arrows: the first row's
+    // arrow in the middle column starts on the axis and points right, under where the label
+    // would otherwise begin
     p.notes.push_back({"q = 0: spring relaxed, |v| largest",
-                       {0.02 * (q1 - q0), v1 - 0.03 * (v1 - v0)},
+                       {0.02 * (q1 - q0), v1 - (v1 - v0) / kFlowGrid},
                        true,
                        text::HAlign::left,
-                       text::VAlign::top,
+                       text::VAlign::middle,
                        ink,
                        0});
     const auto [aq, av] =
@@ -223,13 +229,29 @@ void add_orbit_pieces(PhaseContext& ctx, const Samples& t, std::size_t springs,
     }
 }
 
-/// The colour of spring i: its parameter on the colour map when the panel maps one (then drawn
-/// opaque, so that the map's colours stay true), the run's otherwise.
-plot::Color spring_color(const PhaseContext& ctx, std::size_t i, const OrbitStyle& style) {
-    if (ctx.in.spec.color_by == scene::ColorBy::none) return style.line_color(ctx);
+/// The springs' parameter that the panel maps to colours (color_by), with its range.
+struct ColorByValues {
+    const std::vector<double>* values = nullptr;  ///< null without color_by
+    double lo = 0, hi = 0;
+
+    /// Spring i's place on the colour map, in [0, 1]: 0.5 when every spring has one value.
+    double at(std::size_t i) const { return hi > lo ? ((*values)[i] - lo) / (hi - lo) : 0.5; }
+};
+
+/// The panel's color_by values of the springs of `ctx.start` (none without color_by).
+ColorByValues color_by_values(const PhaseContext& ctx) {
+    if (ctx.in.spec.color_by == scene::ColorBy::none) return {};
     const std::vector<double>& v = parameter_values(ctx.start, ctx.in.spec.color_by);
     const auto [lo, hi] = std::minmax_element(v.begin(), v.end());
-    return plot::map_color(ctx.theme, *hi > *lo ? (v[i] - *lo) / (*hi - *lo) : 0.5);
+    return {&v, *lo, *hi};
+}
+
+/// The colour of spring i: its parameter on the colour map when the panel maps one (then drawn
+/// opaque, so that the map's colours stay true), the run's otherwise.
+plot::Color spring_color(const PhaseContext& ctx, const ColorByValues& by, std::size_t i,
+                         const OrbitStyle& style) {
+    if (!by.values) return style.line_color(ctx);
+    return plot::map_color(ctx.theme, by.at(i));
 }
 
 /// Whole orbits, or their trails: a trail fades linearly to the panel over `trail` simulated
@@ -243,8 +265,9 @@ void add_whole_orbits(plot::Panel& p, const PhaseContext& ctx, const Samples& t,
                                         : draw_mode(ctx.in.spec, fastest_omega(ctx.start),
                                                     t.dt() * static_cast<double>(t.every()));
     const float marker_size = ctx.many() ? std::clamp(style.width * 2.5f, 3.0f, 7.0f) : 10.0f;
+    const ColorByValues by = color_by_values(ctx);
     for (std::size_t i = 0; i < springs; ++i) {
-        const plot::Color col = spring_color(ctx, i, style);
+        const plot::Color col = spring_color(ctx, by, i, style);
         if (mode.markers) {
             std::vector<dvec2> pts;
             pts.reserve(t.samples());
@@ -357,26 +380,13 @@ void add_final_states(plot::Panel& p, const PhaseContext& ctx, const Samples& t,
                       const OrbitStyle& style) {
     const std::size_t n = ctx.n();
     const std::size_t every = (n + kMaxFinalStates - 1) / kMaxFinalStates;
-    std::vector<plot::Markers> levels(ctx.in.spec.color_by == scene::ColorBy::none
-                                          ? 1
-                                          : static_cast<std::size_t>(kFinalStateLevels));
-    const std::vector<double>* values = ctx.in.spec.color_by == scene::ColorBy::none
-                                            ? nullptr
-                                            : &parameter_values(ctx.start, ctx.in.spec.color_by);
-    double lo = 0, hi = 0;
-    if (values) {
-        const auto [a, b] = std::minmax_element(values->begin(), values->end());
-        lo = *a, hi = *b;
-    }
+    const ColorByValues by = color_by_values(ctx);
+    std::vector<plot::Markers> levels(by.values ? static_cast<std::size_t>(kFinalStateLevels) : 1);
     for (std::size_t i = 0; i < n; ++i) {
         if (i % every != 0 && i + 1 != n) continue;
-        std::size_t level = 0;
-        if (values && hi > lo) {
-            level = static_cast<std::size_t>(
-                std::lround(((*values)[i] - lo) / (hi - lo) * (kFinalStateLevels - 1)));
-        } else if (values) {
-            level = kFinalStateLevels / 2;
-        }
+        const std::size_t level =
+            by.values ? static_cast<std::size_t>(std::lround(by.at(i) * (kFinalStateLevels - 1)))
+                      : 0;
         levels[level].points.push_back({t.q(i, t.last()), t.v(i, t.last())});
     }
     bool labelled = false;
@@ -384,8 +394,8 @@ void add_final_states(plot::Panel& p, const PhaseContext& ctx, const Samples& t,
         plot::Markers& mk = levels[l];
         if (mk.points.empty()) continue;
         const plot::Color fill =
-            values ? plot::map_color(ctx.theme, static_cast<double>(l) / (kFinalStateLevels - 1))
-                   : style.color;
+            by.values ? plot::map_color(ctx.theme, static_cast<double>(l) / (kFinalStateLevels - 1))
+                      : style.color;
         mk.style = {render::MarkerShape::disc, 12, fill, ctx.theme.text, 1.5f};
         if (!labelled) {
             char buf[64];
@@ -531,7 +541,7 @@ plot::Panel phase_panel(const PanelInstance& in, const std::vector<sim::BatchRun
     // a time-dependent force's field is drawn at the frame's time: under an animated orbit it
     // moves with the drive (figure/pieces.cpp then redraws what lies under the orbits)
     const double field_t =
-        underlay_time(start, animation, static_cast<double>(t0.step(t0.last())) * t0.dt());
+        underlay_time(spec, start, animation, static_cast<double>(t0.step(t0.last())) * t0.dt());
     if (has(spec, Overlay::flow_field)) {
         if (start.general_force())
             add_general_flow_field(p, start, theme, field_t);
@@ -541,9 +551,7 @@ plot::Panel phase_panel(const PanelInstance& in, const std::vector<sim::BatchRun
     if (has(spec, Overlay::energy_sketch)) add_energy_sketch(p, start, theme);
     add_portrait_underlays(p, spec, start, theme, field_t);
     // a still of a force that depends on t shows its field at one time: say which
-    const bool field_drawn = has(spec, Overlay::flow_field) || has(spec, Overlay::streamlines) ||
-                             has(spec, Overlay::nullclines);
-    if (field_drawn && animation == nullptr && start.force && start.force->depends_on_t()) {
+    if (animation == nullptr && field_moves_with_t(spec, start)) {
         plot::Note at_t0;
         at_t0.text = "field at t = 0 (the force depends on t)";
         at_t0.at = {0.97, 0.97};
