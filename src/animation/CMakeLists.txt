@@ -6,6 +6,7 @@ add_library(phasespace_animation STATIC
   frame_renderer.cpp
   pipeline.cpp
   sinks.cpp
+  streamed_frames.cpp
   video.cpp
   yuv.cpp
 )

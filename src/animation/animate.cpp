@@ -2,9 +2,6 @@
 // handed to the sink of the output's format.
 #include "animation/animate.h"
 
-#include "figure/density_stream.h"
-#include "figure/runs.h"
-
 #include <chrono>
 #include <cstdio>
 #include <memory>
@@ -13,7 +10,9 @@
 #include <vector>
 
 #include "animation/frame_renderer.h"
+#include "animation/streamed_frames.h"
 #include "core/error.h"
+#include "figure/runs.h"
 #include "io/png.h"
 #include "scene/cost.h"
 #include "sim/registry.h"
@@ -102,20 +101,17 @@ std::int64_t animate_scene(figure::SceneRenderer& renderer, const scene::Scene& 
         params.stop.throw_if_requested(params.output.string() + " was not written");
     };
     const std::int64_t total = last - first + 1;
-    FrameRenderer frames(renderer, s);
     if (figure::density_streams(s)) {
         // density panels only: the runs step from frame to frame and are binned as they go,
-        // with no trajectory (figure/density_stream.h); a shard steps to its first frame
-        figure::DensityStream stream(s);
-        {
-            render::Canvas& canvas = renderer.canvas_for(s);
-            stream.bin_for(canvas.font(), canvas.scale());
-        }
-        stopped();
+        // with no trajectory (streamed_frames.h); a shard steps to its first frame at once
+        StreamedFrames streamed(s, {.first_spring = 0,
+                                    .end_spring = static_cast<std::size_t>(-1),
+                                    .stop = params.stop,
+                                    .undone = params.output.string() + " was not written"});
         const auto start = std::chrono::steady_clock::now();
         io::Image image;
         for (std::int64_t k = first; k <= last; ++k) {
-            frames.render(stream.until(plan.time(k)), &image, &stream);
+            streamed.render(renderer, k, image);
             sink->add_recycling(image, k);
             stopped();
             if (params.progress) print_progress(k - first + 1, total, start);
@@ -123,6 +119,7 @@ std::int64_t animate_scene(figure::SceneRenderer& renderer, const scene::Scene& 
         sink->finish();
         return total;
     }
+    FrameRenderer frames(renderer, s);
     sim::WindowedRecording runs = record_scene(s);
     stopped();
     // a shard goes through the frames before its first as a full run does, without drawing

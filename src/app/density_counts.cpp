@@ -5,7 +5,9 @@
 
 #include "app/sample_output.h"
 #include "core/bounded_read.h"
+#include "core/check.h"
 #include "core/error.h"
+#include "figure/density_stream.h"
 #include "figure/runs.h"
 #include "figure/scene_figure.h"
 #include "io/atomic_file.h"
@@ -85,25 +87,29 @@ void check_density_shardable(const scene::Scene& s, const std::string& flag) {
 }
 
 void write_density_counts(figure::SceneRenderer& renderer, const scene::Scene& s,
-                          const std::string& springs, const std::filesystem::path& out) {
+                          const std::string& springs, const std::filesystem::path& out,
+                          core::StopToken stop) {
     check_density_shardable(s, "--density-counts");
-    figure::SimulateOptions options;
+    figure::StreamOptions options;
+    options.stop = stop;
+    options.undone = out.string() + " was not written";
     if (!springs.empty()) {
-        const SpringSlice slice = parse_spring_slice(springs, scene::make_ensemble(s).size());
+        // the ensemble's size counted, not built: the stream builds it once
+        const auto n = static_cast<std::size_t>(scene::state_count(s) * s.model.combinations());
+        const SpringSlice slice = parse_spring_slice(springs, n);
         options.first_spring = slice.begin, options.end_spring = slice.end;
     }
-    std::vector<sim::BatchRun> runs;
-    figure::simulate_scene(s, runs, options);
-    const figure::SceneFigure fig = figure::build_scene_figure(s, runs);
-    const plot::FigureLayout layout = layout_of(renderer, s, fig.figure);
-    const float scale = renderer.canvas_for(s).scale();
+    render::Canvas& canvas = renderer.canvas_for(s);
+    const figure::StreamedStill still =
+        figure::stream_still(s, canvas.font(), canvas.scale(), std::move(options));
     std::vector<std::uint32_t> counts;
-    for (std::size_t i = 0; i < fig.figure.panels.size(); ++i) {
-        if (!fig.figure.panels[i].density) continue;
-        const plot::DensityGrid g =
-            plot::bin_density(*fig.figure.panels[i].density, layout.panels[i], scale);
-        counts.insert(counts.end(), g.counts.begin(), g.counts.end());
+    for (const plot::Panel& p : still.figure.figure.panels) {
+        if (!p.density) continue;
+        PHASESPACE_CHECK(p.density->counts.has_value());
+        counts.insert(counts.end(), p.density->counts->counts.begin(),
+                      p.density->counts->counts.end());
     }
+    stop.throw_if_requested(options.undone);
     write_counts(out, counts);
 }
 

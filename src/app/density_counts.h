@@ -10,6 +10,7 @@
 #include <string>
 #include <vector>
 
+#include "core/stop.h"
 #include "figure/render.h"
 #include "scene/scene.h"
 
@@ -21,9 +22,12 @@ namespace phasespace::app {
 void check_density_shardable(const scene::Scene& scene, const std::string& flag);
 
 /// Steps springs `springs` ("A:B" as simulate --springs; empty: all) of `scene` and writes the
-/// counts of its density panels to `out` (claimed and written atomically).
+/// counts of its density panels to `out` (claimed and written atomically), streamed
+/// (figure::stream_still: no trajectory). Once `stop` asks to stop (seen between tiles of
+/// springs), throws core::Interrupted and writes nothing.
 void write_density_counts(figure::SceneRenderer& renderer, const scene::Scene& scene,
-                          const std::string& springs, const std::filesystem::path& out);
+                          const std::string& springs, const std::filesystem::path& out,
+                          core::StopToken stop = {});
 
 /// The figure of `scene` with its density panels drawn from the counts in `counts` (as
 /// write_density_counts or merge --density wrote them), written as a PNG to `dest`. Only the

@@ -15,6 +15,7 @@
 #include <sstream>
 
 #include "animation/animate.h"
+#include "animation/streamed_frames.h"
 #include "app/commands.h"
 #include "app/options.h"
 #include "app/render_options.h"
@@ -22,6 +23,7 @@
 #include "core/error.h"
 #include "core/format.h"
 #include "core/stop.h"
+#include "figure/density_stream.h"
 #include "figure/render.h"
 #include "figure/scene_figure.h"
 #include "golden/approve.h"
@@ -104,6 +106,16 @@ class CaseImages {
         sets.insert(sets.end(), budget_sets_.begin(), budget_sets_.end());
         const scene::Scene s = animation::animation_scene(scene::load_scene(c.scene, sets));
         const animation::FramePlan plan = animation::plan_frames(s);
+        if (figure::density_streams(s)) {  // stepped from frame to frame, as animate does
+            animation::StreamedFrames streamed(s, streamed_options());
+            io::Image image;
+            for (const std::int64_t k : c.frames->indices(plan.frames)) {
+                g_stop.throw_if_requested("the report was not written");
+                streamed.render(renderer_, k - 1, image);
+                sink(k, image);
+            }
+            return plan.frames;
+        }
         const std::vector<sim::BatchRun> runs = figure::simulate_scene(s, true);
         for (const std::int64_t k : c.frames->indices(plan.frames)) {
             g_stop.throw_if_requested("the report was not written");
@@ -121,7 +133,7 @@ class CaseImages {
             const scene::Format format =
                 c.output == golden::Output::pdf ? scene::Format::pdf : scene::Format::svg;
             render::VectorDocument document(figure::vector_params(format));
-            renderer_.render_page(s, figure::simulate_scene(s), document);
+            renderer_.render_page(s, document, streamed_options());  // streamed or recorded
             const std::string bytes = document.finish();
             const fs::path file = commands_.scratch(
                 c.name + "." + std::string(golden::kOutputNames.name_of(c.output)));
@@ -132,7 +144,9 @@ class CaseImages {
             fs::remove(file, ec);
             return png;
         }
-        if (!c.frame) return io::encode_png(renderer_.render(scene::load_scene(c.scene, sets)));
+        if (!c.frame)
+            return io::encode_png(
+                renderer_.render(scene::load_scene(c.scene, sets), streamed_options()));
         const scene::Scene s = animation::animation_scene(scene::load_scene(c.scene, sets));
         const animation::FramePlan plan = animation::plan_frames(s);
         if (*c.frame > plan.frames) {
@@ -140,9 +154,23 @@ class CaseImages {
                                c.scene.string() + " has " + std::to_string(plan.frames) +
                                " frames");
         }
+        if (figure::density_streams(s)) {
+            animation::StreamedFrames streamed(s, streamed_options());
+            io::Image image;
+            streamed.render(renderer_, *c.frame - 1, image);
+            return io::encode_png(image);
+        }
         const std::vector<sim::BatchRun> runs = figure::simulate_scene(s, true);
         return io::encode_png(
             renderer_.render(s, figure::runs_until(s, runs, plan.time(*c.frame - 1))));
+    }
+
+    /// How a streamed case steps: stopped by the run's signals between tiles of springs.
+    static figure::StreamOptions streamed_options() {
+        figure::StreamOptions o;
+        o.stop = g_stop;
+        o.undone = "the report was not written";
+        return o;
     }
 
     figure::SceneRenderer renderer_;

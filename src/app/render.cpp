@@ -49,8 +49,9 @@ int render_density_shard(const RenderOptions& o, const std::vector<std::string>&
     if (!o.density_counts.empty()) {
         check_output_extension(o.density_counts, {".npy"}, false, "--density-counts", "render");
         io::claim_output(o.density_counts, "--density-counts");
+        const StopSignals stop;  // seen between tiles of springs: nothing is written then
         figure::SceneRenderer renderer(o.backend, overrides);
-        write_density_counts(renderer, s, o.springs, o.density_counts);
+        write_density_counts(renderer, s, o.springs, o.density_counts, stop.token());
         return exit_code::ok;
     }
     if (!o.springs.empty()) throw InvalidInput("--springs: only with --density-counts");
@@ -74,7 +75,10 @@ int render_handout(figure::SceneRenderer& renderer, const std::vector<scene::Sce
         try {
             stop.check(not_written);
             if (figure::density_streams(s)) {
-                renderer.render_page(s, document);  // no trajectory: figure/density_stream.h
+                figure::StreamOptions streamed;  // no trajectory: figure/density_stream.h
+                streamed.stop = stop.token();
+                streamed.undone = not_written;
+                renderer.render_page(s, document, streamed);
             } else {
                 const std::vector<sim::BatchRun> runs =
                     figure::simulate_scene(s, false, stop.token());

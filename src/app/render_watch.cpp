@@ -41,10 +41,13 @@ std::filesystem::path render_scene_file(figure::SceneRenderer& renderer, const s
     std::vector<sim::BatchRun> runs;
     if (!streams) runs = figure::simulate_scene(s, false, stop.token());
     stop.check(not_written);
+    figure::StreamOptions streamed;  // stopped between tiles of springs
+    streamed.stop = stop.token();
+    streamed.undone = not_written;
     if (f != scene::Format::png) {
         render::VectorDocument document(figure::vector_params(f));
         if (streams)
-            renderer.render_page(s, document);
+            renderer.render_page(s, document, streamed);
         else
             renderer.render_page(s, runs, document);
         const std::string bytes = document.finish();
@@ -52,7 +55,7 @@ std::filesystem::path render_scene_file(figure::SceneRenderer& renderer, const s
         io::write_file_atomic(dest, std::as_bytes(std::span(bytes.data(), bytes.size())));
         return dest;
     }
-    const io::Image image = streams ? renderer.render(s) : renderer.render(s, runs);
+    const io::Image image = streams ? renderer.render(s, streamed) : renderer.render(s, runs);
     stop.check(not_written);
     io::write_png(dest, image);
     return dest;

@@ -4,6 +4,7 @@
 #include <cmath>
 
 #include "core/check.h"
+#include "core/huge_pages.h"
 #include "core/parallel.h"
 #include "figure/panel.h"
 #include "figure/scene_figure.h"
@@ -34,6 +35,19 @@ struct DensityStream::Run {
 
 namespace {
 
+/// A copy of `e` whose columns are filled on huge pages where the kernel gives them
+/// (core/huge_pages.h): a run's own ensemble, copied from the shared initial one.
+sim::Ensemble copy_of(const sim::Ensemble& e) {
+    sim::Ensemble out;
+    out.reserve(e.size());
+    out.q.assign(e.q.begin(), e.q.end()), out.v.assign(e.v.begin(), e.v.end());
+    out.m.assign(e.m.begin(), e.m.end()), out.k.assign(e.k.begin(), e.k.end());
+    out.c.assign(e.c.begin(), e.c.end());
+    out.force = e.force;
+    out.p = e.p;
+    return out;
+}
+
 /// Calls visit(worker, first, q, v, count) for the springs of `e` in tiles, on up to `workers`
 /// threads (each tile once).
 void visit_columns(const sim::Ensemble& e, std::size_t workers, const sim::TileVisitor& visit) {
@@ -50,18 +64,25 @@ void visit_columns(const sim::Ensemble& e, std::size_t workers, const sim::TileV
 
 }  // namespace
 
-DensityStream::DensityStream(const scene::Scene& s) : scene_(s) {
+DensityStream::DensityStream(const scene::Scene& s, StreamOptions options)
+    : scene_(s), options_(std::move(options)) {
     PHASESPACE_CHECK(density_streams(s));
-    auto initial = std::make_shared<sim::Ensemble>(scene::make_ensemble(s));
+    auto initial = std::make_shared<sim::Ensemble>(
+        scene_ensemble(s, options_.first_spring, options_.end_spring));
     initial_ = initial;
+    // sim::run's checks of the ensemble, once for every run (they share it); the scene's
+    // validation checked its states, this the whole ensemble (every m, k and c)
+    sim::validate(*initial);
+    sim::check_initial_force(*initial);
     for (SceneRun& run : scene_runs(s)) {
         sim::validate(run.params);
         sim::BatchRun r;
         r.spec = run.spec;
-        r.final_state = *initial;
-        sim::RunParams none = run.params;
-        none.steps = 0;  // sim::run's checks of the ensemble, no step
-        r.result = sim::run(*r.spec.scheme, r.final_state, none);
+        r.final_state = copy_of(*initial);
+        std::vector<std::int64_t>& nonfinite = r.result.nonfinite_step;
+        nonfinite.reserve(initial->size());
+        core::advise_huge_pages(nonfinite.data(), initial->size() * sizeof(std::int64_t));
+        nonfinite.assign(initial->size(), -1);  // sim::run's at step 0
         r.initial = initial_;
         workers_ =
             std::max(workers_, static_cast<std::size_t>(core::thread_count(run.params.threads)));
@@ -73,7 +94,7 @@ DensityStream::DensityStream(const scene::Scene& s) : scene_(s) {
     for (std::size_t j = 0; j < runs_.size(); ++j)
         if (!runs_[j].final_state.general_force())
             run_state_[j].stepper.emplace(*runs_[j].spec.scheme, runs_[j].final_state,
-                                          run_state_[j].run.params.threads);
+                                          run_state_[j].run.params.threads, options_.stop);
     const std::vector<PanelInstance> instances = expand_panels(s);
     for (std::size_t i = 0; i < instances.size(); ++i) {
         const PanelInstance& in = instances[i];
@@ -155,7 +176,8 @@ void DensityStream::step_to(std::size_t j, std::int64_t to) {
     };
     std::int64_t* nonfinite = b.result.nonfinite_step.data();
     if (rs.stepper) {
-        rs.stepper->step_visiting(b.spec.dt, to - from, at, visit, nonfinite, from);
+        if (!rs.stepper->step_visiting(b.spec.dt, to - from, at, visit, nonfinite, from))
+            options_.stop.throw_if_requested(options_.undone);
     } else {
         // a general force law: sim::resume from visit to visit, then the states in place
         std::int64_t done = 0;
@@ -163,7 +185,9 @@ void DensityStream::step_to(std::size_t j, std::int64_t to) {
             if (at[v] > done) {
                 sim::RunParams p = rs.run.params;
                 p.steps = at[v] - done, p.every = 1, p.first_step = from + done;
+                p.stop = options_.stop;
                 const sim::RunResult piece = sim::resume(*b.spec.scheme, b.final_state, p);
+                options_.stop.throw_if_requested(options_.undone);
                 for (std::size_t i = 0; i < piece.nonfinite_step.size(); ++i)
                     if (piece.nonfinite_step[i] >= 0 && nonfinite[i] < 0)
                         nonfinite[i] = p.first_step + piece.nonfinite_step[i];
@@ -221,12 +245,19 @@ void DensityStream::put_counts(plot::Figure& figure) {
     }
 }
 
-SceneFigure streamed_scene_figure(const scene::Scene& s, const text::Font& font, float scale) {
-    DensityStream stream(s);
-    stream.bin_for(font, scale);
-    SceneFigure out = build_scene_figure(s, stream.to_end());
-    stream.put_counts(out.figure);
+StreamedStill stream_still(const scene::Scene& s, const text::Font& font, float scale,
+                           StreamOptions options) {
+    StreamedStill out;
+    out.stream = std::make_unique<DensityStream>(s, std::move(options));
+    out.stream->bin_for(font, scale);
+    out.figure = build_scene_figure(s, out.stream->to_end());
+    out.stream->put_counts(out.figure.figure);
     return out;
+}
+
+SceneFigure streamed_scene_figure(const scene::Scene& s, const text::Font& font, float scale,
+                                  StreamOptions options) {
+    return std::move(stream_still(s, font, scale, std::move(options)).figure);
 }
 
 }  // namespace phasespace::figure

@@ -63,10 +63,10 @@ render::Canvas& SceneRenderer::canvas_for(const scene::Scene& s) {
     return *canvas_;
 }
 
-io::Image SceneRenderer::render(const scene::Scene& s) {
+io::Image SceneRenderer::render(const scene::Scene& s, const StreamOptions& streamed) {
     if (!density_streams(s)) return render(s, simulate_scene(s));
     render::Canvas& canvas = canvas_for(s);
-    const SceneFigure fig = streamed_scene_figure(s, canvas.font(), canvas.scale());
+    const SceneFigure fig = streamed_scene_figure(s, canvas.font(), canvas.scale(), streamed);
     return render_figure(s, fig.figure);
 }
 
@@ -91,10 +91,11 @@ render::VectorPageStats SceneRenderer::render_page(const scene::Scene& s,
 }
 
 render::VectorPageStats SceneRenderer::render_page(const scene::Scene& s,
-                                                   render::VectorDocument& document) {
+                                                   render::VectorDocument& document,
+                                                   const StreamOptions& streamed) {
     if (!density_streams(s)) return render_page(s, simulate_scene(s), document);
     render::Canvas& recorder = recorder_for(s);
-    const SceneFigure fig = streamed_scene_figure(s, recorder.font(), recorder.scale());
+    const SceneFigure fig = streamed_scene_figure(s, recorder.font(), recorder.scale(), streamed);
     return page_of(s, fig.figure, document);
 }
 

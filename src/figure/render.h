@@ -7,6 +7,7 @@
 #include <string>
 #include <vector>
 
+#include "figure/density_stream.h"
 #include "io/image.h"
 #include "plot/figure.h"
 #include "render/backend.h"
@@ -37,8 +38,9 @@ class SceneRenderer {
     void reload();
 
     /// The image of `scene`: streamed when density_streams(scene) (figure/density_stream.h: no
-    /// trajectory is recorded; the same pixels), else drawn from simulate_scene's runs.
-    io::Image render(const scene::Scene& scene);
+    /// trajectory is recorded; the same pixels; `streamed` says how it stops), else drawn from
+    /// simulate_scene's runs.
+    io::Image render(const scene::Scene& scene, const StreamOptions& streamed = {});
     /// The image of `scene` drawn from `runs` (as simulate_scene or runs_until give them).
     io::Image render(const scene::Scene& scene, const std::vector<sim::BatchRun>& runs);
     /// The image of `figure` (built from `scene`'s runs and changed by the caller: density
@@ -50,8 +52,8 @@ class SceneRenderer {
                                         const std::vector<sim::BatchRun>& runs,
                                         render::VectorDocument& document);
     /// As render_page() of simulate_scene's runs, streamed when density_streams(scene).
-    render::VectorPageStats render_page(const scene::Scene& scene,
-                                        render::VectorDocument& document);
+    render::VectorPageStats render_page(const scene::Scene& scene, render::VectorDocument& document,
+                                        const StreamOptions& streamed = {});
     /// Where the panels of the last render() went (logical px).
     const plot::FigureLayout& last_layout() const { return layout_; }
     /// The canvas for `scene`'s size, scale and samples (kept while they stay the same).

@@ -19,25 +19,27 @@ std::vector<SceneRun> scene_runs(const scene::Scene& s) {
     return out;
 }
 
+sim::Ensemble scene_ensemble(const scene::Scene& s, std::size_t first, std::size_t end_spring) {
+    sim::Ensemble initial = scene::make_ensemble(s);
+    const std::size_t end = std::min(end_spring, initial.size());
+    if (first == 0 && end == initial.size()) return initial;
+    if (first >= end)
+        throw InvalidInput("springs " + std::to_string(first) + ":" + std::to_string(end) +
+                           " hold no spring of the " + std::to_string(initial.size()));
+    sim::Ensemble part;
+    part.reserve(end - first);
+    for (std::size_t i = first; i < end; ++i)
+        part.add(initial.q[i], initial.v[i], initial.m[i], initial.k[i], initial.c[i]);
+    part.force = initial.force;
+    for (const std::vector<double>& column : initial.p)
+        part.p.emplace_back(column.begin() + static_cast<std::ptrdiff_t>(first),
+                            column.begin() + static_cast<std::ptrdiff_t>(end));
+    return part;
+}
+
 void simulate_scene(const scene::Scene& s, std::vector<sim::BatchRun>& runs,
                     const SimulateOptions& options) {
-    sim::Ensemble initial = scene::make_ensemble(s);
-    const std::size_t end = std::min(options.end_spring, initial.size());
-    if (options.first_spring > 0 || end < initial.size()) {
-        if (options.first_spring >= end)
-            throw InvalidInput("springs " + std::to_string(options.first_spring) + ":" +
-                               std::to_string(end) + " hold no spring of the " +
-                               std::to_string(initial.size()));
-        sim::Ensemble part;
-        part.reserve(end - options.first_spring);
-        for (std::size_t i = options.first_spring; i < end; ++i)
-            part.add(initial.q[i], initial.v[i], initial.m[i], initial.k[i], initial.c[i]);
-        part.force = initial.force;
-        for (const std::vector<double>& column : initial.p)
-            part.p.emplace_back(column.begin() + static_cast<std::ptrdiff_t>(options.first_spring),
-                                column.begin() + static_cast<std::ptrdiff_t>(end));
-        initial = std::move(part);
-    }
+    const sim::Ensemble initial = scene_ensemble(s, options.first_spring, options.end_spring);
     std::vector<sim::BatchRun> out;
     std::size_t reuse = 0;
     for (SceneRun& run : scene_runs(s)) {

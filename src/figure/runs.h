@@ -21,6 +21,12 @@ struct SceneRun {
 /// Throws InvalidInput for a scheme the registry does not know.
 std::vector<SceneRun> scene_runs(const scene::Scene& scene);
 
+/// Springs [first, end) of scene::make_ensemble(scene), each with the values it has in the
+/// whole ensemble (end clamped to its size; all of it by default). Throws InvalidInput when the
+/// slice holds no spring.
+sim::Ensemble scene_ensemble(const scene::Scene& scene, std::size_t first = 0,
+                             std::size_t end = static_cast<std::size_t>(-1));
+
 /// How simulate_scene records and stops.
 struct SimulateOptions {
     /// record every step (for runs_until), not every sim.every steps

@@ -1,5 +1,6 @@
 // The whole scene: what sim would reject, checked before anything runs.
 
+#include <algorithm>
 #include <string>
 #include <string_view>
 #include <vector>
@@ -105,8 +106,9 @@ void validate_runs(const Reader& r, const Table& sim_table, const Table& initial
                    "springs, or raise sim.memory_budget");
     }
     check(cost);
-    // The ensemble of the states at the first m, k, c: every state checked by sim itself (the
-    // m, k and c lists were checked value by value above).
+    // The states at the first m, k, c: every state checked by sim itself (the m, k and c lists
+    // were checked value by value above), a block of springs at a time, so that a scene of
+    // 10^7 springs is not built whole here only to be checked (and built again by its runs)
     try {
         const std::vector<sim::PhasePoint> states = initial_states(scene);
         const sim::ForcePtr law = scene.model.force_law();
@@ -115,11 +117,18 @@ void validate_runs(const Reader& r, const Table& sim_table, const Table& initial
             for (const sim::ForceParam& p : law->params())
                 first_params.push_back({scene.model.param_values(p).front()});
         }
-        sim::Ensemble e =
-            sim::make_ensemble(states, {scene.model.m.front()}, {scene.model.k.front()},
-                               {scene.model.c.front()}, law, first_params, scene.sim.memory_budget);
-        sim::validate(e);
-        sim::check_initial_force(e);
+        constexpr std::size_t block = 1 << 14;
+        std::vector<sim::PhasePoint> part;
+        for (std::size_t first = 0; first < states.size() || first == 0; first += block) {
+            const std::size_t end = std::min(states.size(), first + block);
+            part.assign(states.begin() + static_cast<std::ptrdiff_t>(first),
+                        states.begin() + static_cast<std::ptrdiff_t>(end));
+            const sim::Ensemble e = sim::make_ensemble(
+                part, {scene.model.m.front()}, {scene.model.k.front()}, {scene.model.c.front()},
+                law, first_params, scene.sim.memory_budget);
+            sim::validate(e, first);
+            sim::check_initial_force(e, first);
+        }
     } catch (const InvalidInput& e) {
         r.fail(initial_table, e.what());
     }

@@ -9,6 +9,7 @@
 #include <charconv>
 #include <chrono>
 #include <cmath>
+#include <csignal>
 #include <cstdio>
 #include <cstdlib>
 #include <fstream>
@@ -21,10 +22,12 @@
 #include "animation/animate.h"
 #include "animation/frame_plan.h"
 #include "animation/frame_renderer.h"
+#include "animation/streamed_frames.h"
 #include "animation/video.h"
 #include "core/error.h"
 #include "core/format.h"
 #include "embedded/web.h"
+#include "figure/density_stream.h"
 #include "figure/runs.h"
 #include "golden/report.h"
 #include "io/atomic_file.h"
@@ -69,6 +72,7 @@ struct Stream {
     ~Stream() { end(); }
     /// Ends the stream (the page left, a newer play, the server stopping) and joins the producer.
     void end() {
+        stop_flag = SIGTERM;
         queue.close();
         {
             const std::lock_guard lock(mutex);
@@ -91,6 +95,8 @@ struct Stream {
     std::atomic<std::int64_t> skipped = 0;  ///< frames skipped to keep the animation's time
     std::atomic<std::int64_t> sent = 0;     ///< frames written to the page
     std::string error;  ///< the producer's failure, sent as the last event (mutex)
+    /// SIGTERM once the stream ends: a streamed frame's stepping stops between tiles of springs
+    volatile std::sig_atomic_t stop_flag = 0;
     std::mutex join_mutex;
     std::thread producer;  ///< set before the stream is published
 };
@@ -113,6 +119,21 @@ constexpr std::size_t kMaxStreams = 4;
 constexpr std::uint64_t kStreamLane = std::uint64_t{1} << 62;
 constexpr std::uint64_t kDownloadLane = std::uint64_t{1} << 63;
 
+/// The scrubber's frames of a page's scene whose runs stream (figure::density_streams), kept
+/// between /api/frame requests: a later frame steps on from the last one asked, an earlier one
+/// from the start, instead of recording the whole run for each.
+struct Scrub {
+    explicit Scrub(scene::Scene s, core::StopToken stop)
+        : scene(std::move(s)),
+          frames(scene, {.first_spring = 0,
+                         .end_spring = static_cast<std::size_t>(-1),
+                         .stop = stop,
+                         .undone = "the frame was not rendered"}) {}
+    std::mutex mutex;  ///< one frame at a time
+    const scene::Scene scene;
+    animation::StreamedFrames frames;
+};
+
 /// One page: the scene text it edits, the controls it set (KEY=VALUE, one per key, in the order
 /// last set), the session they make, and its last figure.
 struct Client {
@@ -127,6 +148,7 @@ struct Client {
     std::vector<std::byte> png;
     std::string scene_toml;          ///< the scene file that renders png
     std::shared_ptr<Stream> stream;  ///< the play stream, if one runs
+    std::shared_ptr<Scrub> scrub;    ///< the scrubber's streamed frames, if it has asked any
     Clock::time_point used = Clock::now();
 };
 
@@ -229,6 +251,8 @@ struct Server::Impl {
     std::string token;
     Authority authority;
     std::vector<std::string> outputs;  ///< each scene's own figure.output
+    /// SIGTERM once the server stops: streamed frames stop stepping between tiles of springs
+    volatile std::sig_atomic_t stop_flag = 0;
     RenderPool pool;
     std::mutex clients_mutex;
     std::map<std::uint64_t, std::shared_ptr<Client>> clients;
@@ -487,6 +511,19 @@ struct Server::Impl {
         r.encode_ms = std::chrono::duration<double, std::milli>(Clock::now() - t1).count();
     }
 
+    /// As render_frame, of a scene whose runs stream: `frames` steps to frame k's time.
+    static void render_streamed_frame(figure::SceneRenderer& renderer,
+                                      animation::StreamedFrames& frames, std::int64_t k,
+                                      RenderResult& r) {
+        const auto t0 = Clock::now();
+        io::Image image;
+        frames.render(renderer, k, image);
+        const auto t1 = Clock::now();
+        r.png = io::encode_png(image, animation::kFramePng);
+        r.render_ms = std::chrono::duration<double, std::milli>(t1 - t0).count();
+        r.encode_ms = std::chrono::duration<double, std::milli>(Clock::now() - t1).count();
+    }
+
     /// GET /api/frame?client=N&seq=S&frame=K: the scrubber's frame K of the figure on screen
     /// (the state at t = K time_scale / fps), as `animate --format frames` draws it.
     void frame(const httplib::Request& req, httplib::Response& res) {
@@ -504,12 +541,25 @@ struct Server::Impl {
             }
             c->latest_seq = seq;
         }
+        std::shared_ptr<Scrub> scrub;
+        if (figure::density_streams(s)) {
+            const std::lock_guard lock(c->mutex);
+            if (!c->scrub || c->scrub->scene != s)
+                c->scrub = std::make_shared<Scrub>(s, core::StopToken(&stop_flag));
+            scrub = c->scrub;
+        }
         RenderResult r =
-            pool.submit_task(c->id, seq,
-                             [&s, &plan, k](figure::SceneRenderer& renderer, RenderResult& out) {
-                                 sim::WindowedRecording runs = animation::record_scene(s);
-                                 render_frame(renderer, s, plan, k, runs, out);
-                             })
+            pool.submit_task(
+                    c->id, seq,
+                    [&s, &plan, k, &scrub](figure::SceneRenderer& renderer, RenderResult& out) {
+                        if (scrub) {
+                            const std::lock_guard lock(scrub->mutex);
+                            render_streamed_frame(renderer, scrub->frames, k, out);
+                            return;
+                        }
+                        sim::WindowedRecording runs = animation::record_scene(s);
+                        render_frame(renderer, s, plan, k, runs, out);
+                    })
                 .get();
         if (!reply_failed(res, r)) return;
         res.set_header("X-Phasespace-Frame", std::to_string(k));
@@ -574,14 +624,28 @@ struct Server::Impl {
         const std::uint64_t lane = c->id | kStreamLane;
         Stream* raw = stream.get();
         const auto produce = [this, raw, s, plan, from, lane] {
-            sim::WindowedRecording runs = animation::record_scene(*s);
+            // a scene whose runs stream steps from frame to frame (stopped between tiles of
+            // springs when the stream ends), else it is recorded once
+            std::optional<animation::StreamedFrames> streamed;
+            std::optional<sim::WindowedRecording> runs;
+            if (figure::density_streams(*s))
+                streamed.emplace(*s,
+                                 figure::StreamOptions{.first_spring = 0,
+                                                       .end_spring = static_cast<std::size_t>(-1),
+                                                       .stop = core::StopToken(&raw->stop_flag),
+                                                       .undone = "the play stream ended"});
+            else
+                runs.emplace(animation::record_scene(*s));
             const auto start = Clock::now();
             std::uint64_t seq = 0;
             for (std::int64_t k = from; k < plan.frames;) {
                 RenderResult r =
                     pool.submit_task(lane, ++seq,
                                      [&](figure::SceneRenderer& renderer, RenderResult& out) {
-                                         render_frame(renderer, *s, plan, k, runs, out);
+                                         if (streamed)
+                                             render_streamed_frame(renderer, *streamed, k, out);
+                                         else
+                                             render_frame(renderer, *s, plan, k, *runs, out);
                                      })
                         .get();
                 if (r.status == RenderResult::Status::busy) {
@@ -708,10 +772,8 @@ struct Server::Impl {
         RenderResult r =
             pool.submit_task(c->id | kDownloadLane, next_download++,
                              [&](figure::SceneRenderer& renderer, RenderResult& out) {
-                                 const std::vector<sim::BatchRun> runs =
-                                     figure::simulate_scene(s, false);
                                  render::VectorDocument document(figure::vector_params(f));
-                                 renderer.render_page(s, runs, document);
+                                 renderer.render_page(s, document);  // streamed, or recorded
                                  const std::string bytes = document.finish();
                                  const auto* b = reinterpret_cast<const std::byte*>(bytes.data());
                                  out.png.assign(b, b + bytes.size());
@@ -916,6 +978,7 @@ struct Server::Impl {
             {
                 const std::lock_guard lock(streams_mutex);
                 stopping = true;
+                stop_flag = SIGTERM;
                 for (const std::weak_ptr<Stream>& w : streams)
                     if (auto st = w.lock()) open.push_back(std::move(st));
             }

@@ -12,6 +12,7 @@
 #include "animation/animate.h"
 #include "core/error.h"
 #include "core/format.h"
+#include "figure/density_stream.h"
 #include "figure/runs.h"
 #include "io/atomic_file.h"
 #include "io/png.h"
@@ -100,6 +101,7 @@ void Session::commit(scene::Scene base, Clock clock, std::string_view command) {
     scene::Scene current = with_clock(base, clock, command);
     base_ = std::move(base);
     clock_ = clock;
+    still_.reset();  // its stream refers to current_
     current_ = std::move(current);
     runs_valid_ = false;
     image_.reset();
@@ -197,7 +199,18 @@ void Session::reset() {
 }
 
 const std::vector<sim::BatchRun>& Session::runs() {
-    if (runs_valid_) return runs_;
+    if (runs_valid_) return still_ ? still_->stream->runs() : runs_;
+    still_.reset();
+    if (figure::density_streams(current_)) {
+        // only density panels read the runs: streamed, as `render` draws it (no trajectory)
+        render::Canvas& canvas = renderer_.canvas_for(current_);
+        figure::StreamOptions o;
+        o.stop = options_.stop;
+        o.undone = "the runs were not stepped to the clock";
+        still_ = figure::stream_still(current_, canvas.font(), canvas.scale(), std::move(o));
+        runs_valid_ = true;
+        return still_->stream->runs();
+    }
     // into the previous runs, whose trajectory buffers are kept when they are large enough
     figure::simulate_scene(current_, runs_);
     runs_valid_ = true;
@@ -205,7 +218,11 @@ const std::vector<sim::BatchRun>& Session::runs() {
 }
 
 const io::Image& Session::image() {
-    if (!image_) image_ = renderer_.render(current_, runs());
+    if (!image_) {
+        const std::vector<sim::BatchRun>& r = runs();
+        image_ = still_ ? renderer_.render_figure(current_, still_->figure.figure)
+                        : renderer_.render(current_, r);
+    }
     return *image_;
 }
 
@@ -220,7 +237,10 @@ std::filesystem::path Session::render(const std::filesystem::path& path) {
     const scene::Format format = figure::output_format(current_, dest);
     if (format != scene::Format::png) {
         render::VectorDocument document(figure::vector_params(format));
-        renderer_.render_page(current_, runs(), document);
+        if (figure::density_streams(current_))
+            renderer_.render_page(current_, document);  // streamed again, for the recorder's font
+        else
+            renderer_.render_page(current_, runs(), document);
         const std::string bytes = document.finish();
         io::write_file_atomic(dest, std::as_bytes(std::span(bytes.data(), bytes.size())));
         return dest;
@@ -271,7 +291,10 @@ std::vector<RunStatus> Session::status() {
         s.q = e.q[0];
         s.v = e.v[0];
         s.energy = analysis::energy(m, k, s.q, s.v);
-        s.energy0 = analysis::energy(m, k, r.trajectory.q(0, 0), r.trajectory.v(0, 0));
+        // a streamed run's initial states are kept apart (it has no trajectory)
+        const double q0 = r.initial ? r.initial->q[0] : r.trajectory.q(0, 0);
+        const double v0 = r.initial ? r.initial->v[0] : r.trajectory.v(0, 0);
+        s.energy0 = analysis::energy(m, k, q0, v0);
         s.drift = s.energy0 != 0 ? s.energy / s.energy0 - 1 : s.energy - s.energy0;
         const analysis::StepAnalysis a = analysis::analyse_step(*r.spec.scheme, s.dt, m, k, c);
         s.det = a.determinant;

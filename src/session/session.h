@@ -17,6 +17,7 @@
 #include <vector>
 
 #include "core/stop.h"
+#include "figure/density_stream.h"
 #include "figure/render.h"
 #include "io/image.h"
 #include "render/backend.h"
@@ -133,6 +134,9 @@ class Session {
     figure::SceneRenderer renderer_;
     /// of current_ when runs_valid_; else their buffers wait to be reused by the next runs
     std::vector<sim::BatchRun> runs_;
+    /// of current_ when runs_valid_ and its runs stream (figure::density_streams): its runs
+    /// and figure (with the counts) instead of runs_
+    std::optional<figure::StreamedStill> still_;
     bool runs_valid_ = false;
     std::optional<io::Image> image_;  ///< of current_, when rendered
 };

@@ -5,6 +5,7 @@
 
 #include "core/error.h"
 #include "core/format.h"
+#include "core/huge_pages.h"
 
 namespace phasespace::sim {
 
@@ -14,20 +15,25 @@ void Ensemble::add(double q0, double v0, double mass, double stiffness, double d
 }
 
 void Ensemble::reserve(std::size_t n) {
-    q.reserve(n), v.reserve(n), m.reserve(n), k.reserve(n), c.reserve(n);
+    // columns not yet touched: on huge pages where the kernel gives them (core/huge_pages.h)
+    for (std::vector<double>* column : {&q, &v, &m, &k, &c}) {
+        const bool fresh = column->capacity() < n;
+        column->reserve(n);
+        if (fresh) core::advise_huge_pages(column->data(), n * sizeof(double));
+    }
 }
 
 namespace {
 
-void check(const Ensemble& e, bool states) {
+void check(const Ensemble& e, bool states, std::size_t offset = 0) {
     const std::size_t n = e.size();
     if (n == 0) throw InvalidInput("the ensemble has no springs");
     if (e.v.size() != n || e.m.size() != n || e.k.size() != n || e.c.size() != n) {
         throw InvalidInput("ensemble columns have different lengths");
     }
-    auto bad = [](std::size_t i, const char* what, double x, const char* rule) {
-        return InvalidInput("spring " + std::to_string(i) + ": " + what + " = " + format_number(x) +
-                            " " + rule);
+    auto bad = [offset](std::size_t i, const char* what, double x, const char* rule) {
+        return InvalidInput("spring " + std::to_string(offset + i) + ": " + what + " = " +
+                            format_number(x) + " " + rule);
     };
     const bool general = e.general_force();
     if (general && e.p.size() != e.force->params().size()) {
@@ -38,7 +44,7 @@ void check(const Ensemble& e, bool states) {
         if (e.p[j].size() != n) throw InvalidInput("ensemble columns have different lengths");
         for (std::size_t i = 0; i < n; ++i) {
             if (!std::isfinite(e.p[j][i])) {
-                throw InvalidInput("spring " + std::to_string(i) + ": parameter " +
+                throw InvalidInput("spring " + std::to_string(offset + i) + ": parameter " +
                                    e.force->params()[j].name + " = " + format_number(e.p[j][i]) +
                                    " must be finite");
             }
@@ -61,7 +67,7 @@ void check(const Ensemble& e, bool states) {
 
 }  // namespace
 
-void validate(const Ensemble& e) { check(e, true); }
+void validate(const Ensemble& e, std::size_t first_spring) { check(e, true, first_spring); }
 
 void validate_parameters(const Ensemble& e) { check(e, false); }
 

@@ -38,8 +38,9 @@ constexpr double ensemble_bytes(double n) { return n * 5 * sizeof(double); }
 
 /// Throws InvalidInput naming the first invalid value: an empty ensemble, columns of
 /// different lengths, m or k not finite and positive (k only finite under a general force; a
-/// parameter column not finite), c not finite and >= 0, q or v not finite.
-void validate(const Ensemble& ensemble);
+/// parameter column not finite), c not finite and >= 0, q or v not finite. A message names
+/// spring first_spring + i for the ensemble's spring i (a block of a larger ensemble).
+void validate(const Ensemble& ensemble, std::size_t first_spring = 0);
 
 /// validate() without the q and v checks: for the state a run has reached, where springs that
 /// overflowed hold non-finite values (sim::resume).

@@ -8,6 +8,7 @@
 
 #include "core/error.h"
 #include "core/format.h"
+#include "core/huge_pages.h"
 #include "core/text.h"
 
 namespace phasespace::sim {
@@ -83,6 +84,7 @@ std::vector<PhasePoint> disk_points(std::size_t n, PhasePoint centre, double rq,
     const double golden_angle = std::numbers::pi * (3 - std::sqrt(5.0));
     std::vector<PhasePoint> out;
     out.reserve(n);
+    core::advise_huge_pages(out.data(), n * sizeof(PhasePoint));
     for (std::size_t i = 0; i < n; ++i) {
         const double r = std::sqrt((static_cast<double>(i) + 0.5) / static_cast<double>(n));
         const double a = golden_angle * static_cast<double>(i);

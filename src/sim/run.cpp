@@ -295,7 +295,7 @@ RunResult run_validated(const Scheme& scheme, Ensemble& ensemble, const RunParam
 
 }  // namespace
 
-void check_initial_force(const Ensemble& e) {
+void check_initial_force(const Ensemble& e, std::size_t first_spring) {
     if (!e.general_force()) return;
     const std::unique_ptr<ForceEvaluator> eval = e.force->evaluator();
     double f[kForceBlock];
@@ -306,7 +306,8 @@ void check_initial_force(const Ensemble& e) {
         for (std::size_t i = 0; i < count; ++i) {
             if (!std::isfinite(f[i])) {
                 throw InvalidInput("the force " + e.force->formula() + " is " +
-                                   format_number(f[i]) + " at spring " + std::to_string(first + i) +
+                                   format_number(f[i]) + " at spring " +
+                                   std::to_string(first_spring + first + i) +
                                    "'s initial state (q = " + format_number(e.q[first + i]) +
                                    ", v = " + format_number(e.v[first + i]) + ", t = 0)");
             }

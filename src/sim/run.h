@@ -67,8 +67,8 @@ void validate(const RunParams& params);
 void check_trajectory_budget(std::size_t springs, const RunParams& params);
 
 /// Throws InvalidInput naming the first spring whose force is not finite at its initial state
-/// (a general force law only; t = 0).
-void check_initial_force(const Ensemble& ensemble);
+/// (a general force law only; t = 0), as spring first_spring + i for its spring i.
+void check_initial_force(const Ensemble& ensemble, std::size_t first_spring = 0);
 
 /// Steps every spring of `ensemble` in place by params.steps steps of `scheme`. When
 /// `trajectory` is not null it is reset (buffers reused) and receives the samples. Springs

@@ -1,6 +1,7 @@
 #include "sim/stepper.h"
 
 #include <algorithm>
+#include <atomic>
 #include <bitset>
 #include <cmath>
 #include <cstring>
@@ -26,8 +27,9 @@ bool finite_lane(const Tile& t, std::size_t i) {
 
 }  // namespace
 
-TileStepper::TileStepper(const Scheme& scheme, Ensemble& ensemble, int threads)
-    : scheme_(scheme), e_(ensemble) {
+TileStepper::TileStepper(const Scheme& scheme, Ensemble& ensemble, int threads,
+                         core::StopToken stop)
+    : scheme_(scheme), e_(ensemble), stop_(stop) {
     validate_parameters(ensemble);
     if (ensemble.general_force())
         throw InvalidInput("the tile stepper steps the linear law only, not " +
@@ -54,7 +56,7 @@ TileStepper::TileStepper(const Scheme& scheme, Ensemble& ensemble, int threads)
     }
 }
 
-void TileStepper::step(double dt, std::int64_t steps, std::int64_t every,
+bool TileStepper::step(double dt, std::int64_t steps, std::int64_t every,
                        const TileVisitor& visit) {
     RunParams p;
     p.dt = dt, p.steps = steps, p.every = every;
@@ -68,10 +70,10 @@ void TileStepper::step(double dt, std::int64_t steps, std::int64_t every,
         indexed = [&visit](std::size_t worker, std::size_t, std::size_t first, const double* q,
                            const double* v,
                            std::size_t count) { visit(worker, first, q, v, count); };
-    step_visiting(dt, steps, at, indexed);
+    return step_visiting(dt, steps, at, indexed);
 }
 
-void TileStepper::step_visiting(double dt, std::int64_t steps, std::span<const std::int64_t> at,
+bool TileStepper::step_visiting(double dt, std::int64_t steps, std::span<const std::int64_t> at,
                                 const StepVisitor& visit, std::int64_t* nonfinite,
                                 std::int64_t first_step) {
     RunParams p;
@@ -88,11 +90,16 @@ void TileStepper::step_visiting(double dt, std::int64_t steps, std::span<const s
         uniform.w2[j] = splat(uniform_w2_);
         uniform.g[j] = splat(uniform_g_);
     }
+    std::atomic<bool> cut = false;
     auto work = [&](std::size_t worker) {
         const std::size_t begin = tiles * worker / workers_, end = tiles * (worker + 1) / workers_;
         Tile tile{};
         TileParams own{};
         for (std::size_t t = begin; t < end; ++t) {
+            if (stop_.requested()) {  // between tiles: the rest stays as it was
+                cut = true;
+                return;
+            }
             const std::size_t first = t * kTileSprings, count = std::min(kTileSprings, n - first);
             if (count < kTileSprings) tile = Tile{};
             std::memcpy(lanes(tile.q), &e_.q[first], count * sizeof(double));
@@ -139,6 +146,7 @@ void TileStepper::step_visiting(double dt, std::int64_t steps, std::span<const s
         }
     };
     core::parallel_for(workers_, static_cast<int>(workers_), work);
+    return !cut;
 }
 
 }  // namespace phasespace::sim

@@ -12,7 +12,7 @@ add_dependencies(phasespace_animate_cli_tests phasespace)
 
 find_package(nlohmann_json 3.10 REQUIRED)
 phasespace_add_test(phasespace_interactive_tests
-  SOURCES interactive_test.cpp
+  SOURCES interactive_test.cpp density_counts_test.cpp
   LIBRARIES phasespace_app GTest::gmock)
 
 phasespace_add_test(phasespace_interactive_cli_tests

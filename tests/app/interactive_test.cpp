@@ -8,6 +8,9 @@
 #include <sstream>
 
 #include "core/error.h"
+#include "figure/density_stream.h"
+#include "figure/render.h"
+#include "figure/runs.h"
 #include "session/session.h"
 #include "session/session_commands.h"
 
@@ -125,6 +128,37 @@ TEST_F(SessionTest, KeysForCompletionNameTheScenesKeys) {
     for (const char* k : {"figure.width", "sim.dt", "sim.duration", "sim.steps", "model.k",
                           "initial.q0", "panel[0].kind", "panel[0].overlays"}) {
         EXPECT_THAT(keys, Contains(std::string(k)));
+    }
+}
+
+TEST(SessionDensity, AStreamedSceneHasTheRecordedRunsFigureAndStatusAtEveryClock) {
+    // a scene whose runs only a density panel reads: the session streams it (no trajectory),
+    // its preview and `show` are those of the recorded runs, at every clock it is moved to
+    constexpr const char* scene =
+        "[figure]\nwidth = 420\nheight = 300\n"
+        "[initial]\nkind = \"disk\"\nn = 500\nq0 = 1\nv0 = 0\nradius = 0.3\n"
+        "[model]\nk = 4\n"
+        "[sim]\nschemes = [\"forward-euler\"]\ndt = 0.05\nduration = 0.5\n"
+        "[[panel]]\nkind = \"phase\"\ndraw = \"density\"\nx_limits = [-1.6, 1.6]\n"
+        "y_limits = [-3.2, 3.2]\nequal_aspect = false\n";
+    const auto dir = std::filesystem::path(PHASESPACE_BINARY_DIR) / "test-scratch" / "density";
+    std::filesystem::remove_all(dir);
+    session::SessionOptions o;
+    o.preview = dir / "preview.png";
+    session::Session s(scene, "density.toml", o);
+    ASSERT_TRUE(figure::density_streams(s.scene()));
+    figure::SceneRenderer recorder(render::Backend::auto_);
+    for (int k = 0; k < 3; ++k) {
+        if (k == 1) s.step(7);
+        if (k == 2) s.reset();
+        const std::vector<sim::BatchRun> runs = figure::simulate_scene(s.scene());
+        EXPECT_TRUE(s.image() == recorder.render(s.scene(), runs)) << k;
+        const session::RunStatus st = s.status().at(0);
+        EXPECT_EQ(st.q, runs[0].final_state.q[0]) << k;
+        EXPECT_EQ(st.v, runs[0].final_state.v[0]) << k;
+        const double q0 = runs[0].trajectory.q(0, 0), v0 = runs[0].trajectory.v(0, 0);
+        EXPECT_DOUBLE_EQ(st.energy0, 0.5 * v0 * v0 + 0.5 * 4 * q0 * q0) << k;
+        EXPECT_EQ(st.springs, 500u);
     }
 }
 

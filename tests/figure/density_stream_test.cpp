@@ -2,13 +2,16 @@
 // is stepped without a trajectory and binned while it steps. Its figures and animation frames
 // have the bytes the recorded runs give (every scheme, a general force law, density = "time",
 // any thread count); its counts sum to the states inside the panel, counted independently
-// from the recorded runs.
+// from the recorded runs; a slice of the springs bins what the recorded slice bins; a stop
+// request ends the steps between tiles.
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
 #include <algorithm>
 #include <cmath>
+#include <csignal>
 
+#include "core/stop.h"
 #include "figure/density_stream.h"
 #include "figure_fixture.h"
 #include "plot/figure.h"
@@ -160,6 +163,66 @@ TEST_F(DensityStreamSuite, ATimeDensityHoldsEverySampleOfEverySpringInsideThePan
         for (const std::uint32_t c : grid.counts) sum += c;
         EXPECT_EQ(sum, inside) << i;
         EXPECT_GT(inside, 3000u) << i;  // forward Euler carries many out
+    }
+}
+
+TEST_F(DensityStreamSuite, ASliceOfTheSpringsBinsWhatTheRecordedSliceBins) {
+    // a shard's counts (render --springs A:B --density-counts): springs 700 to 2299 streamed
+    // have the bins the same springs recorded put in the same layout
+    for (const char* density : {"states", "time"}) {
+        const scene::Scene s =
+            lecture({"sim.every=4", std::string("panel.0.density=\"") + density + "\"",
+                     "panel.0.x_limits=[-2, 3]", "panel.0.y_limits=[-40, 40]"});
+        std::vector<sim::BatchRun> runs;
+        figure::simulate_scene(
+            s, runs, {.every_step = false, .stop = {}, .first_spring = 700, .end_spring = 2300});
+        ASSERT_EQ(runs[0].final_state.size(), 1600u);
+        const figure::SceneFigure recorded_fig = figure::build_scene_figure(s, runs);
+        (void)renderer().render(s, runs);
+        const plot::FigureLayout layout = renderer().last_layout();
+        render::Canvas& canvas = renderer().canvas_for(s);
+        figure::StreamOptions o;
+        o.first_spring = 700, o.end_spring = 2300;
+        const figure::StreamedStill still =
+            figure::stream_still(s, canvas.font(), canvas.scale(), o);
+        ASSERT_EQ(still.stream->runs()[0].final_state.size(), 1600u);
+        for (std::size_t i = 0; i < 3; ++i) {
+            const plot::DensityGrid want = plot::bin_density(*recorded_fig.figure.panels[i].density,
+                                                             layout.panels[i], canvas.scale());
+            const plot::DensityGrid& got = *still.figure.figure.panels[i].density->counts;
+            EXPECT_EQ(got.width, want.width) << density << i;
+            EXPECT_EQ(got.height, want.height) << density << i;
+            EXPECT_EQ(got.counts, want.counts) << density << i;
+            EXPECT_GT(got.total, 1000u) << density << i;
+        }
+    }
+}
+
+TEST_F(DensityStreamSuite, AStopRequestedEndsTheStepsBetweenTilesAndThrowsInterrupted) {
+    // the flag a SIGINT handler sets, set before the steps: until() steps no tile of any run
+    // (linear law: the tile stepper; a general law: sim::resume) and throws what was undone
+    for (const std::vector<std::string>& sets : std::vector<std::vector<std::string>>{
+             {}, {"model.force=\"duffing\"", "model.params={beta=1}"}}) {
+        const scene::Scene s = lecture(sets);
+        volatile std::sig_atomic_t flag = 0;
+        figure::StreamOptions o;
+        o.stop = core::StopToken(&flag);
+        o.undone = "frames/ was not written";
+        figure::DensityStream stream(s, o);
+        render::Canvas& canvas = renderer().canvas_for(s);
+        stream.bin_for(canvas.font(), canvas.scale());
+        (void)stream.until(0.1);  // not asked to stop: steps
+        const std::vector<double> q5 = stream.runs()[0].final_state.q;
+        flag = SIGINT;
+        try {
+            (void)stream.until(0.5);
+            ADD_FAILURE() << "no Interrupted";
+        } catch (const core::Interrupted& e) {
+            EXPECT_EQ(e.signal(), SIGINT);
+            EXPECT_EQ(std::string(e.what()), "interrupted by SIGINT; frames/ was not written");
+            EXPECT_EQ(e.exit_code(), 130);
+        }
+        EXPECT_EQ(stream.runs()[0].final_state.q, q5);  // the first run: no tile stepped
     }
 }
 

@@ -264,6 +264,43 @@ TEST(FramesCases, ASceneAnimationStoresOneHashPerFrameAndKeyframeImages) {
     EXPECT_THAT(r.out, HasSubstr("golden prune: 0 unused")) << r.out;
 }
 
+TEST(FramesCases, AStreamedDensityScenesFramesAreAnimatesFrames) {
+    // a scene whose runs only a density panel reads streams in the golden run as in animate
+    // (no trajectory): its frames case and its `frame = K` case are animate's frames
+    const fs::path dir = test::scratch_dir("golden-frames-density");
+    std::ofstream(dir / "density.toml")
+        << "[figure]\nwidth = 420\nheight = 300\n[initial]\nkind = \"disk\"\nn = 1500\n"
+           "q0 = 1\nv0 = 0\nradius = 0.3\n[model]\nk = 4\n[sim]\nschemes = "
+           "[\"forward-euler\"]\ndt = 0.05\nduration = 3\n[[panel]]\nkind = \"phase\"\n"
+           "draw = \"density\"\ndensity = \"time\"\nx_limits = [-1.6, 1.6]\ny_limits = [-3.2, "
+           "3.2]\n"
+           "equal_aspect = false\n[animation]\nfps = 2\nframes = 6\n";
+    std::ofstream(dir / "m.toml")
+        << "baselines = \"baselines\"\n[[case]]\nname = \"dens\"\nscene = \"density.toml\"\n"
+           "frames = \"all\"\nkeyframes = [2, 5]\n"
+           "[[case]]\nname = \"one\"\nscene = \"density.toml\"\nframe = 4\n";
+    const std::string golden_run = "golden run " + q(dir / "m.toml") + " --report " + q(dir / "r");
+    auto r = run(golden_run + " --update missing");
+    ASSERT_EQ(r.exit_code, 0) << r.out << r.err;
+    r = run("animate " + q(dir / "density.toml") + " -o " + q(dir / "frames") +
+            " --format frames --quiet");
+    ASSERT_EQ(r.exit_code, 0) << r.err;
+    const fs::path set = fs::directory_iterator(dir / "baselines")->path();
+    const golden::FrameHashes all =
+        golden::parse_frame_hashes(read_text(set / "dens.frames.sha256"), "dens");
+    ASSERT_EQ(all.hashes.size(), 6u);
+    for (int k = 1; k <= 6; ++k) {
+        const fs::path png = dir / "frames" / ("frame_0000" + std::to_string(k) + ".png");
+        EXPECT_EQ(all.hashes.at(k), sha256sum_of_pixels(png, dir)) << "frame " << k;
+    }
+    EXPECT_EQ(io::read_png(set / "dens.frame-2.png"), io::read_png(dir / "frames/frame_00002.png"));
+    EXPECT_EQ(io::read_png(set / "dens.frame-5.png"), io::read_png(dir / "frames/frame_00005.png"));
+    EXPECT_EQ(io::read_png(set / "one.png"), io::read_png(dir / "frames/frame_00004.png"));
+    r = run(golden_run);
+    EXPECT_EQ(r.exit_code, 0) << r.out;
+    EXPECT_THAT(r.out, HasSubstr("PASS    dens: pixel hashes match: 6 checked frames of 6"));
+}
+
 TEST(FramesCases, EveryFailingFrameKeepsItsActualImageBeyondTheListedOnes) {
     // 30 frames that all change: the details name the first 24 (kMaxListedFrames), but each of
     // the 30 keeps NAME.frame-K.actual.png, the frame's own pixels, and its image in the strip

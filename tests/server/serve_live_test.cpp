@@ -48,6 +48,40 @@ fps = 240
 time_scale = 8
 )";
 
+// 2000 springs as two density panels (their runs stream: figure::density_streams), 31 frames
+constexpr const char* kDensityScene = R"(# a small density animation
+[figure]
+width = 720
+height = 260
+
+[initial]
+kind = "disk"
+n = 2000
+q0 = 1
+v0 = 0
+radius = 0.3
+
+[model]
+k = 4
+
+[sim]
+schemes = ["forward-euler", "symplectic-euler"]
+dt = 0.05
+duration = 1.5
+
+[[panel]]
+kind = "phase"
+repeat = "scheme"
+draw = "density"
+density = "time"
+x_limits = [-1.6, 1.6]
+y_limits = [-3.2, 3.2]
+equal_aspect = false
+
+[animation]
+fps = 20
+)";
+
 std::string read_file(const std::filesystem::path& path) {
     std::ifstream in(path, std::ios::binary);
     std::stringstream bytes;
@@ -111,7 +145,7 @@ class ServeLiveTest : public ::testing::Test {
         ServeOptions o;
         o.port = 0;
         o.token = "0123456789abcdef0123456789abcdef";
-        o.scenes = {{"tiny", kScene, "tiny.toml"}};
+        o.scenes = {{"tiny", kScene, "tiny.toml"}, {"density", kDensityScene, "density.toml"}};
         o.contexts = 2;
         server_ = std::make_unique<Server>(o);
     }
@@ -129,8 +163,9 @@ class ServeLiveTest : public ::testing::Test {
         return client().Post(path.c_str(), auth(), body.dump(), "application/json");
     }
     /// A new client with one render (seq 1) on screen.
-    std::uint64_t rendered_client() {
-        const auto made = post("/api/clients", json::object());
+    std::uint64_t rendered_client(std::size_t scene = 0) {
+        const auto made =
+            post("/api/clients", scene == 0 ? json::object() : json{{"scene", scene}});
         EXPECT_EQ(made->status, 200) << made->body;
         const std::uint64_t id = json::parse(made->body).at("client");
         const auto r = post("/api/render", {{"client", id}, {"seq", 1}});
@@ -169,6 +204,40 @@ TEST_F(ServeLiveTest, AScrubbedFrameIsTheFrameAnimateWritesOfTheDownloadedScene)
     }
     EXPECT_EQ(get("/api/frame" + q(id) + "&seq=99&frame=61")->status, 400);  // 61 frames: 0..60
     EXPECT_EQ(get("/api/frame" + q(id) + "&seq=5&frame=1")->status, 409);    // older than 70
+}
+
+TEST_F(ServeLiveTest, AStreamedScenesScrubbedAndPlayedFramesAreTheFramesAnimateWrites) {
+    // density panels only: the scrubber keeps the stream and steps on to a later frame, or
+    // from the start to an earlier one; the player steps from frame to frame
+    const std::uint64_t id = rendered_client(1);
+    const std::filesystem::path dir = scratch("scrub-density");
+    const std::filesystem::path scene = downloaded_scene(id, dir);
+    const std::filesystem::path frames = dir / "frames";
+    (void)cli("animate '" + scene.string() + "' --format frames -o '" + frames.string() + "'",
+              frames / "frame_00001.png");
+    int seq = 10;
+    for (const int k : {4, 4, 20, 2, 30, 0}) {
+        const auto r = get("/api/frame" + q(id) + "&seq=" + std::to_string(++seq) +
+                           "&frame=" + std::to_string(k));
+        ASSERT_EQ(r->status, 200) << r->body;
+        EXPECT_EQ(r->body, read_file(frames / animation::frame_name(k, 31))) << "frame " << k;
+    }
+    std::string text;
+    const auto r = client().Get(("/api/play" + q(id) + "&from=25").c_str(), auth(),
+                                [&](const char* data, std::size_t n) {
+                                    text.append(data, n);
+                                    return true;
+                                });
+    ASSERT_TRUE(r);
+    const auto events = events_of(text);
+    ASSERT_GE(events.size(), 2u);
+    EXPECT_EQ(events.back().first, "end");
+    for (std::size_t i = 0; i + 1 < events.size(); ++i) {
+        const std::int64_t k = events[i].second.at("frame");
+        EXPECT_EQ(unbase64(events[i].second.at("png")),
+                  read_file(frames / animation::frame_name(k, 31)))
+            << "played frame " << k;
+    }
 }
 
 TEST_F(ServeLiveTest, PlayStreamsAnimateFramesInOrderFromTheAskedOneToTheLastThenEnds) {

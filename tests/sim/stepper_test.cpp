@@ -1,14 +1,16 @@
 // The tile stepper: the states it steps and visits are sim::run's, bit for bit, for every
 // scheme and thread count, uniform or varied springs; its visits come after every `every`-th
-// step and the last, once per tile.
+// step and the last, once per tile; a stop request ends a call between tiles.
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <csignal>
 #include <cstring>
 #include <mutex>
 
 #include "core/error.h"
+#include "core/stop.h"
 #include "sim/initial_conditions.h"
 #include "sim/registry.h"
 #include "sim/run.h"
@@ -148,6 +150,42 @@ TEST(TileStepper, NoStepsVisitsTheStatesOnceAndBadArgumentsAreRefused) {
     sim::Ensemble bad = springs(3, false);
     bad.m[1] = -1;
     EXPECT_THROW(sim::TileStepper(*sim::find_scheme("rk4"), bad), InvalidInput);
+}
+
+TEST(TileStepper, AStopRequestedWhileATileStepsStepsNoFurtherTile) {
+    // five tiles on one thread; the visitor of the first asks to stop, as a SIGTERM handler
+    // sets the flag: that tile is stepped and stored, the four after it are left as they were
+    const std::size_t n = 5 * sim::kTileSprings;
+    const sim::Ensemble initial = springs(n, false);
+    const sim::SchemePtr scheme = sim::find_scheme("forward-euler");
+    sim::Ensemble whole = initial;
+    sim::RunParams p;
+    p.dt = 0.01, p.steps = 12, p.threads = 1;
+    sim::run(*scheme, whole, p);
+    volatile std::sig_atomic_t flag = 0;
+    sim::Ensemble e = initial;
+    sim::TileStepper stepper(*scheme, e, 1, core::StopToken(&flag));
+    std::vector<std::size_t> visited;
+    const bool done = stepper.step(
+        0.01, 12, 12,
+        [&](std::size_t, std::size_t first, const double*, const double*, std::size_t) {
+            visited.push_back(first);
+            flag = SIGTERM;
+        });
+    EXPECT_FALSE(done);
+    EXPECT_EQ(visited, std::vector<std::size_t>{0});
+    for (std::size_t i = 0; i < n; ++i) {
+        const sim::Ensemble& want = i < sim::kTileSprings ? whole : initial;
+        ASSERT_EQ(std::memcmp(&e.q[i], &want.q[i], sizeof(double)), 0) << i;
+        ASSERT_EQ(std::memcmp(&e.v[i], &want.v[i], sizeof(double)), 0) << i;
+    }
+    // requested before the call: no tile; never requested: every tile, true
+    sim::Ensemble f = initial;
+    EXPECT_FALSE(sim::TileStepper(*scheme, f, 2, core::StopToken(&flag)).step(0.01, 12, 1, {}));
+    EXPECT_TRUE(same_bits(f.q, initial.q));
+    volatile std::sig_atomic_t never = 0;
+    EXPECT_TRUE(sim::TileStepper(*scheme, f, 2, core::StopToken(&never)).step(0.01, 12, 1, {}));
+    EXPECT_TRUE(same_bits(f.q, whole.q));
 }
 
 }  // namespace
