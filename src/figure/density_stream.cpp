@@ -138,8 +138,8 @@ void DensityStream::bin_for(const plot::FigureLayout& layout, float scale) {
 }
 
 void DensityStream::bin_for(const text::Font& font, float scale) {
-    // the layout without the area overlay, whose hulls of every spring cost a sort each: its
-    // fills and notes place no plot rectangle (a note only moves a legend, and the density
+    // the layout without the area overlay, whose hulls of every spring need not be found for
+    // it: its fills and notes place no plot rectangle (a note only moves a legend, and the density
     // panels' legends are the portrait overlays', the same at every step); put_counts' grids
     // are checked against the panels' bins when drawn (plot::density_grid)
     scene::Scene bare = scene_;
