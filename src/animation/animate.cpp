@@ -135,11 +135,19 @@ std::int64_t animate_scene(figure::SceneRenderer& renderer, const scene::Scene& 
     }
     const auto start = std::chrono::steady_clock::now();
     io::Image image;
+    std::vector<render::PixelRect> changed;
     for (std::int64_t k = first; k <= last; ++k) {
         const std::vector<sim::BatchRun>& cut = runs.until(plan.time(k));
-        frames.render(cut, &image);
-        runs.release(frames.samples_needed(cut));  // memory flat in the length of the run
-        sink->add_recycling(image, k);  // `image` may now be another (spare) frame buffer
+        if (sink->takes_changes()) {
+            // a video converts only what changed, from the renderer's own frame
+            const io::Image& frame = frames.render_changes(cut, changed);
+            runs.release(frames.samples_needed(cut));
+            sink->add_changes(frame, changed, k);
+        } else {
+            frames.render(cut, &image);
+            runs.release(frames.samples_needed(cut));  // memory flat in the length of the run
+            sink->add_recycling(image, k);  // `image` may now be another (spare) frame buffer
+        }
         stopped();
         if (params.progress) print_progress(k - first + 1, total, start);
     }

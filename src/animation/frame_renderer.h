@@ -32,10 +32,23 @@ class FrameRenderer {
     void render(const std::vector<sim::BatchRun>& runs, io::Image* image,
                 figure::DensityStream* density = nullptr);
 
+    /// As render() into an image of the renderer's own, without the copy: the frame, valid
+    /// until the next call, and in `changed` rectangles outside which it has the pixels of the
+    /// frame the last render_changes() gave (the whole frame after another call or none).
+    const io::Image& render_changes(const std::vector<sim::BatchRun>& runs,
+                                    std::vector<render::PixelRect>& changed,
+                                    figure::DensityStream* density = nullptr);
+
     /// Per run of `runs` (those just rendered), the first sample a later frame reads.
     std::vector<std::size_t> samples_needed(const std::vector<sim::BatchRun>& runs) const;
 
   private:
+    /// render()'s work: the frame into frame_ (with `read`) and in `changed` where frame_ now
+    /// differs from what it held; false when it drew into `image` itself (a figure without
+    /// pieces: frame_ then no longer holds a frame).
+    bool draw(const std::vector<sim::BatchRun>& runs, bool read, io::Image* image,
+              std::vector<render::PixelRect>& changed, figure::DensityStream* density);
+
     figure::SceneRenderer& renderer_;
     const scene::Scene& scene_;
     plot::Theme theme_;
@@ -47,6 +60,11 @@ class FrameRenderer {
     io::Image frame_;
     bool frame_valid_ = false;              ///< frame_ holds the framebuffer's pixels as last drawn
     std::vector<render::PixelRect> drawn_;  ///< where the framebuffer differs from the layer
+    /// The framebuffer is the layer with the draws of top_ over it, everywhere: a frame then
+    /// draws anew only where its draws over the layer differ from those (and the layer changed).
+    bool top_valid_ = false;
+    std::vector<render::DrawPrint> top_;
+    bool changes_valid_ = false;      ///< frame_ is the frame render_changes() gave last
     std::uint64_t canvas_draws_ = 0;  ///< the canvas's draws_done() after this renderer's draw
 };
 

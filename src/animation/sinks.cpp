@@ -71,6 +71,16 @@ class VideoFrames final : public FrameSink {
         }
         encoder_->add_frame(frame);
     }
+    bool takes_changes() const override { return true; }
+    /// Converts only the changed rectangles (the encoder keeps the last frame's yuv420p).
+    void add_changes(const io::Image& frame, std::span<const render::PixelRect> changed,
+                     std::int64_t k) override {
+        if (!encoder_) {
+            add(frame, k);
+            return;
+        }
+        encoder_->add_frame(frame, changed);
+    }
     void finish() override {
         if (encoder_) encoder_->finish();
     }

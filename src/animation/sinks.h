@@ -5,10 +5,12 @@
 #include <cstdint>
 #include <filesystem>
 #include <memory>
+#include <span>
 
 #include "core/names.h"
 #include "core/stop.h"
 #include "io/image.h"
+#include "render/canvas.h"
 
 namespace phasespace::animation {
 
@@ -32,6 +34,14 @@ class FrameSink {
     /// add() of a frame the caller is done with: `frame` may be swapped for another image (of
     /// any size and content) that the caller renders its next frame into.
     virtual void add_recycling(io::Image& frame, std::int64_t k) { add(frame, k); }
+    /// Whether the sink takes frames by add_changes() (then without a copy).
+    virtual bool takes_changes() const { return false; }
+    /// add() of a frame that differs from the last frame added only in `changed`.
+    virtual void add_changes(const io::Image& frame, std::span<const render::PixelRect> changed,
+                             std::int64_t k) {
+        (void)changed;
+        add(frame, k);
+    }
     /// Completes the output; a sink destroyed before finish() leaves no partial file.
     virtual void finish() = 0;
 };

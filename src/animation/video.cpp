@@ -184,6 +184,21 @@ void VideoEncoder::add_frame(const io::Image& frame) {
         throw Error(destination_.string() + ": a frame of another size");
     }
     rgba_to_yuv420(frame, yuv_);
+    yuv_valid_ = true;
+    write_frame();
+}
+
+void VideoEncoder::add_frame(const io::Image& frame, std::span<const render::PixelRect> changed) {
+    if (!yuv_valid_ || frame.width() != width_ || frame.height() != height_) {
+        add_frame(frame);
+        return;
+    }
+    for (const render::PixelRect& r : changed)
+        rgba_to_yuv420_rect(frame, yuv_, r.x0, r.y0, r.x1, r.y1);
+    write_frame();
+}
+
+void VideoEncoder::write_frame() {
     const std::span<const std::uint8_t> bytes = yuv_;
     std::size_t done = 0;
     while (done < bytes.size()) {

@@ -4,11 +4,13 @@
 #include <cstdint>
 #include <filesystem>
 #include <optional>
+#include <span>
 #include <string>
 #include <vector>
 
 #include "core/process.h"
 #include "io/image.h"
+#include "render/canvas.h"
 
 namespace phasespace::animation {
 
@@ -38,10 +40,15 @@ class VideoEncoder {
     VideoEncoder& operator=(const VideoEncoder&) = delete;
 
     void add_frame(const io::Image& frame);
+    /// add_frame() of a frame that differs from the last one added only in `changed`: only
+    /// those rectangles are converted (the rest of the last frame's yuv420p stays).
+    void add_frame(const io::Image& frame, std::span<const render::PixelRect> changed);
     void finish();
 
   private:
     [[noreturn]] void fail(const std::string& what);
+    /// Writes yuv_ to ffmpeg.
+    void write_frame();
     [[noreturn]] void interrupted();
     /// Closes the pipe and waits for ffmpeg to end.
     core::ChildExit wait_child();
@@ -53,6 +60,7 @@ class VideoEncoder {
     core::StopToken stop_;
     std::optional<core::Child> ffmpeg_;
     std::vector<std::uint8_t> yuv_;  ///< the frame being written, as yuv420p (reused)
+    bool yuv_valid_ = false;         ///< yuv_ holds the last frame added
 };
 
 }  // namespace phasespace::animation

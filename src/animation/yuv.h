@@ -1,6 +1,7 @@
 #pragma once
 // Frames for a video encoder: RGBA to planar YUV 4:2:0 (ffmpeg's yuv420p), BT.709, limited range.
 
+#include <cstddef>
 #include <cstdint>
 #include <vector>
 
@@ -19,5 +20,15 @@ inline constexpr double kLumaRed = 0.2126, kLumaBlue = 0.0722, kLumaGreen = 1 - 
 /// the mean of its 2 x 2 pixels (centred between them). Integer arithmetic: the same bytes on
 /// every machine.
 void rgba_to_yuv420(const io::Image& frame, std::vector<std::uint8_t>& out);
+
+/// The bytes of a W x H frame as yuv420p (rgba_to_yuv420's layout).
+std::size_t yuv420_size(int width, int height);
+
+/// As rgba_to_yuv420, converting only the samples of pixels [x0, x1) x [y0, y1) (widened to
+/// whole 2 x 2 blocks, with the padding next to them) into `out`, which holds a conversion of
+/// a frame of this size: the rest keeps its bytes. Converting the rectangles where a frame
+/// differs from the one `out` was converted from gives rgba_to_yuv420's bytes of the frame.
+void rgba_to_yuv420_rect(const io::Image& frame, std::vector<std::uint8_t>& out, int x0, int y0,
+                         int x1, int y1);
 
 }  // namespace phasespace::animation

@@ -1,8 +1,10 @@
 #include "render/canvas.h"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <cstdint>
+#include <cstring>
 #include <optional>
 #include <string>
 #include <vector>
@@ -63,6 +65,8 @@ struct Canvas::Impl {
     std::uint64_t draws_done = 0;  ///< draw() calls so far
     // Per-render counters of the depth/stencil tricks.
     DepthStencilCounters counters;
+    /// draw_within()'s scissor box (GL rows) while it draws, which draws' own scissors keep to
+    std::optional<std::array<int, 4>> clip;
 
     explicit Impl(const RenderParams& p) : params(p), list(p.scale, p.simplify_tolerance) {
         if (params.samples != 1 && params.samples != 4) {
@@ -516,10 +520,10 @@ struct Canvas::Impl {
         const int y1 = pixel(std::ceil(c.hi.y), h);
         if (x1 <= x0 || y1 <= y0) return;
         gl->Enable(GL_SCISSOR_TEST);
-        gl->Scissor(x0, h - y1, x1 - x0, y1 - y0);
+        scissor_within_clip(x0, h - y1, x1, h - y0);
         gl->StencilMask(0xFF);
         gl->Clear(GL_STENCIL_BUFFER_BIT);
-        gl->Disable(GL_SCISSOR_TEST);
+        end_scissor();
 
         gl->Enable(GL_STENCIL_TEST);
         gl->ColorMask(GL_FALSE, GL_FALSE, GL_FALSE, GL_FALSE);
@@ -562,6 +566,149 @@ struct Canvas::Impl {
         gl->StencilOp(GL_ZERO, GL_ZERO, GL_ZERO);
         gl->DrawArrays(GL_TRIANGLE_STRIP, c.first + 2 * c.count + 3, 4);
         gl->Disable(GL_STENCIL_TEST);
+    }
+
+    /// Sets the scissor box to GL's [x0, x1) x [y0, y1) within draw_within()'s clip.
+    void scissor_within_clip(int x0, int y0, int x1, int y1) {
+        if (clip) {
+            x0 = std::max(x0, (*clip)[0]), y0 = std::max(y0, (*clip)[1]);
+            x1 = std::min(x1, (*clip)[2]), y1 = std::min(y1, (*clip)[3]);
+        }
+        gl->Scissor(x0, y0, std::max(x1 - x0, 0), std::max(y1 - y0, 0));
+    }
+    /// Ends a draw's own scissor: back to draw_within()'s clip, or none.
+    void end_scissor() {
+        if (!clip) {
+            gl->Disable(GL_SCISSOR_TEST);
+            return;
+        }
+        const auto& c = *clip;
+        gl->Scissor(c[0], c[1], c[2] - c[0], c[3] - c[1]);
+    }
+
+    /// Whether the CPU line path could draw some of the list (it reads back and rewrites the
+    /// whole frame, past any scissor).
+    bool may_draw_lines_on_cpu() const {
+        if (params.samples != 1 || params.cpu_lines_min_segments < 0) return false;
+        std::size_t solid = 0;
+        for (const DrawCommand& c : list.commands())
+            if (c.kind == DrawKind::lines && c.solid)
+                solid += static_cast<std::size_t>(c.count - 3);
+        return solid >= static_cast<std::size_t>(params.cpu_lines_min_segments);
+    }
+
+    /// Canvas::draw_within: one pass of the draws per rectangle, each restoring the layer there
+    /// and drawing under a scissor of it (every pass with the layer's counters: the pixels are
+    /// those of a whole draw_over_layer()).
+    bool draw_within(std::span<const PixelRect> rects) {
+        require_context();
+        context->make_current();
+        ensure_targets();
+        if (!layer.saved()) throw Error("draw_within() without a saved layer");
+        if (may_draw_lines_on_cpu()) return false;
+        upload(line_buffer, line_capacity, list.line_vertices());
+        upload(marker_buffer, marker_capacity, list.marker_vertices());
+        upload(text_buffer, text_capacity, list.text_vertices());
+        if (!list.text_vertices().empty()) ensure_atlas();
+        ++draws_done;
+        std::size_t pass_segments = 0;
+        for (const PixelRect& rect : rects) {
+            const GlRect r = gl_rect(rect);
+            if (r.x1 <= r.x0 || r.y1 <= r.y0) continue;
+            const PixelRect one[] = {rect};
+            const std::span<const PixelRect> restore = one;
+            begin_frame(true, &restore);
+            clip = {r.x0, r.y0, r.x1, r.y1};
+            gl->Enable(GL_SCISSOR_TEST);
+            end_scissor();
+            segments = 0;
+            cpu_segments = 0;
+            const std::vector<DrawCommand>& commands = list.commands();
+            for (std::size_t i = 0; i < commands.size();) i = draw_commands_from(i);
+            pass_segments = segments;
+            clip.reset();
+            gl->Disable(GL_SCISSOR_TEST);
+        }
+        segments = pass_segments;
+        gl->Finish();
+        gl::check_error(*gl, "rendering");
+        return true;
+    }
+
+    /// Canvas::draw_prints: each command's hash (kind, count, colour, box, variant and its
+    /// vertices, not where they lie in the arrays) and reach (as DrawList::rects reckons it).
+    std::vector<DrawPrint> draw_prints() const {
+        const int w = output_width(), h = output_height();
+        const float margin = aa_margin();
+        std::vector<DrawPrint> out;
+        out.reserve(list.commands().size());
+        for (const DrawCommand& c : list.commands()) {
+            // 8 bytes at a time (vertices are 24 or 32 bytes), each word mixed in (splitmix64's
+            // finaliser): a top pass of a million vertices hashes in milliseconds
+            std::uint64_t hash = 0x9e3779b97f4a7c15ull;
+            const auto add = [&hash](const void* data, std::size_t n) {
+                const auto* b = static_cast<const unsigned char*>(data);
+                for (std::size_t i = 0; i < n; i += 8) {
+                    std::uint64_t word = 0;
+                    std::memcpy(&word, b + i, std::min<std::size_t>(8, n - i));
+                    std::uint64_t z = hash ^ (word + 0x9e3779b97f4a7c15ull + (hash << 6));
+                    z = (z ^ (z >> 30)) * 0xbf58476d1ce4e5b9ull;
+                    z = (z ^ (z >> 27)) * 0x94d049bb133111ebull;
+                    hash = z ^ (z >> 31);
+                }
+            };
+            add(&c.kind, sizeof c.kind), add(&c.count, sizeof c.count);
+            add(&c.color, sizeof c.color), add(&c.lo, sizeof c.lo), add(&c.hi, sizeof c.hi);
+            add(&c.solid, sizeof c.solid);
+            glm::vec2 lo{INFINITY, INFINITY}, hi{-INFINITY, -INFINITY};
+            const auto reach = [&](glm::vec2 p, glm::vec2 r) {
+                if (!std::isfinite(p.x) || !std::isfinite(p.y)) return;
+                lo = glm::min(lo, p - r);
+                hi = glm::max(hi, p + r);
+            };
+            const auto from = static_cast<std::size_t>(c.first);
+            const auto count = static_cast<std::size_t>(c.count);
+            // a vertex range of `v` clamped to it, hashed
+            const auto range = [&](const auto& v, std::size_t n) {
+                const std::size_t a = std::min(from, v.size()), b = std::min(from + n, v.size());
+                add(v.data() + a, (b - a) * sizeof v[0]);
+                return std::span(v.data() + a, b - a);
+            };
+            switch (c.kind) {
+                case DrawKind::lines:
+                case DrawKind::translucent_lines:
+                    for (const LineVertex& v : range(list.line_vertices(), count))
+                        reach(v.pos, glm::vec2(2 * (v.style.x + margin)));
+                    break;
+                case DrawKind::markers:
+                    for (const MarkerVertex& m : range(list.marker_vertices(), count))
+                        reach(m.center, m.half + glm::vec2(m.outline_width + 2 * margin));
+                    break;
+                case DrawKind::text:
+                    for (const TextVertex& v : range(list.text_vertices(), count))
+                        reach(v.pos, glm::vec2(margin));
+                    break;
+                case DrawKind::polygon:
+                    // the fan, the outline strip (count + 3) and the cover quad (4)
+                    range(list.line_vertices(), 2 * count + 7);
+                    reach(c.lo, glm::vec2(margin));
+                    reach(c.hi, glm::vec2(margin));
+                    break;
+            }
+            PixelRect r;
+            if (lo.x <= hi.x) {  // widened by 2 px, rounded out, clamped (as DrawList::rects)
+                const auto cx = [&](float x) {
+                    return static_cast<int>(std::clamp(x, 0.0f, static_cast<float>(w)));
+                };
+                const auto cy = [&](float y) {
+                    return static_cast<int>(std::clamp(y, 0.0f, static_cast<float>(h)));
+                };
+                r = {cx(std::floor(lo.x - 2)), cy(std::floor(lo.y - 2)), cx(std::ceil(hi.x + 2)),
+                     cy(std::ceil(hi.y + 2))};
+            }
+            out.push_back({hash, r});
+        }
+        return out;
     }
 
     void read_back(io::Image& image) {
@@ -680,6 +827,8 @@ void Canvas::read_rects_into(io::Image& image, std::span<const PixelRect> rects)
     for (const PixelRect& r : rects)
         impl_->targets.read_back_rect(*impl_->gl, image, r.x0, r.y0, r.x1, r.y1);
 }
+bool Canvas::draw_within(std::span<const PixelRect> rects) { return impl_->draw_within(rects); }
+std::vector<DrawPrint> Canvas::draw_prints() const { return impl_->draw_prints(); }
 bool Canvas::has_layer() const { return impl_->layer.saved(); }
 std::uint64_t Canvas::draws_hash() const { return impl_->list.hash(); }
 void Canvas::read_into(io::Image& image) { impl_->read_back(image); }

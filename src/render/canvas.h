@@ -108,6 +108,14 @@ struct PixelRect {
     bool operator==(const PixelRect&) const = default;
 };
 
+/// One draw as a later frame compares it (Canvas::draw_prints): a hash of what it draws and
+/// the pixels it can reach.
+struct DrawPrint {
+    std::uint64_t hash = 0;  ///< its kind, colour, variant and vertices (not their place)
+    PixelRect reach;         ///< as draws_rects() reckons a draw's bounds
+    bool operator==(const DrawPrint&) const = default;
+};
+
 class Canvas {
   public:
     /// Creates the context (throws Error with the backend's message), compiles the shaders
@@ -201,6 +209,14 @@ class Canvas {
     /// keeps what the last draw left there, which must be the layer's pixels wherever this
     /// frame's draws (draws_bounds()) do not reach.
     void draw_over_layer(std::span<const PixelRect> restore);
+    /// As draw_over_layer(rects), touching only pixels in `rects`: per rectangle, the layer
+    /// there and the draws over it (scissored), so that they may overlap; the rest of the
+    /// framebuffer keeps what it holds. Returns false, drawing nothing, when a draw would take
+    /// the CPU line path (RenderParams::cpu_lines_min_segments), which rewrites every pixel.
+    bool draw_within(std::span<const PixelRect> rects);
+    /// Per draw recorded since clear(), in order, its print: two frames' draws with the same
+    /// print draw the same pixels over the same ground.
+    std::vector<DrawPrint> draw_prints() const;
     /// A rectangle holding every pixel the draws recorded since clear() can touch (their
     /// vertices, line widths, miter joins and antialiasing margins), within the canvas.
     PixelRect draws_bounds() const;
