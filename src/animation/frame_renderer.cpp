@@ -30,15 +30,15 @@ std::vector<PixelRect> merged(std::vector<PixelRect> rects) {
     std::erase_if(rects, [](const PixelRect& r) { return r.empty(); });
     for (bool again = true; again;) {
         again = false;
-        std::int64_t best = -1;
+        std::optional<std::int64_t> best;  // the least growth of a union (< 0: they overlap)
         std::size_t bi = 0, bj = 0;
         for (std::size_t i = 0; i < rects.size(); ++i)
             for (std::size_t j = i + 1; j < rects.size(); ++j) {
                 const std::int64_t growth =
                     area(rects[i].united(rects[j])) - area(rects[i]) - area(rects[j]);
-                if (best < 0 || growth < best) best = growth, bi = i, bj = j;
+                if (!best || growth < *best) best = growth, bi = i, bj = j;
             }
-        if (best >= 0 && (best <= 32 * 32 || rects.size() > kMaxPasses)) {
+        if (best && (*best <= 32 * 32 || rects.size() > kMaxPasses)) {
             rects[bi] = rects[bi].united(rects[bj]);
             rects.erase(rects.begin() + static_cast<std::ptrdiff_t>(bj));
             again = true;

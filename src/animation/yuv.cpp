@@ -101,6 +101,9 @@ void rgba_to_yuv420_rect(const io::Image& frame, std::vector<std::uint8_t>& out,
                          int x1, int y1) {
     PHASESPACE_CHECK(out.size() == yuv420_size(frame.width(), frame.height()));
     const int cw = (frame.width() + 1) / 2, ch = (frame.height() + 1) / 2;
+    x0 = std::clamp(x0, 0, frame.width()), x1 = std::clamp(x1, 0, frame.width());
+    y0 = std::clamp(y0, 0, frame.height()), y1 = std::clamp(y1, 0, frame.height());
+    if (x1 <= x0 || y1 <= y0) return;
     const int cx0 = std::clamp(x0, 0, 2 * cw) / 2, cy0 = std::clamp(y0, 0, 2 * ch) / 2;
     const int cx1 = (std::clamp(x1, 0, 2 * cw) + 1) / 2, cy1 = (std::clamp(y1, 0, 2 * ch) + 1) / 2;
     if (cx1 > cx0 && cy1 > cy0) convert(frame, out.data(), cx0, cy0, cx1, cy1);

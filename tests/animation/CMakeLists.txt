@@ -1,6 +1,7 @@
 phasespace_add_test(phasespace_animation_tests
   SOURCES
     animate_test.cpp
+    changes_test.cpp
     gif_test.cpp
     frame_time_test.cpp
     text_layout_test.cpp

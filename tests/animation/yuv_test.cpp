@@ -9,6 +9,7 @@
 #include <cstdint>
 #include <filesystem>
 #include <random>
+#include <utility>
 #include <vector>
 
 #include "animation/video.h"
@@ -96,6 +97,41 @@ TEST(Yuv420, WhiteBlackAndRedHaveTheirTextbookCodes) {
     for (int x = 0; x < 4; ++x) {
         EXPECT_EQ(yuv[16 + x], cb[x]) << x;
         EXPECT_EQ(yuv[20 + x], cr[x]) << x;
+    }
+}
+
+TEST(Yuv420, ConvertingTheChangedRectanglesGivesTheWholeConversion) {
+    // a frame, then another that differs from it in a few rectangles (at odd and even places,
+    // touching the edges of even and odd sizes): the first's yuv420p with those rectangles
+    // converted is the second's, byte for byte; a pixel outside them changed would not be
+    std::mt19937 rng(7);
+    for (const auto& [w, h] : {std::pair{64, 48}, std::pair{33, 17}, std::pair{1, 1},
+                               std::pair{2, 3}, std::pair{31, 2}}) {
+        io::Image a = random_image(w, h, 11), b = a;
+        std::vector<std::uint8_t> yuv;
+        rgba_to_yuv420(a, yuv);
+        const std::vector<std::uint8_t> before = yuv;
+        std::uniform_int_distribution<int> xs(-2, w + 2), ys(-2, h + 2);
+        for (int n = 0; n < 6; ++n) {
+            int x0 = xs(rng), x1 = xs(rng), y0 = ys(rng), y1 = ys(rng);
+            if (x0 > x1) std::swap(x0, x1);
+            if (y0 > y1) std::swap(y0, y1);
+            if (n == 0) x0 = 0, y0 = 0, x1 = std::min(1, w), y1 = h;  // an edge, one column
+            if (n == 1) x0 = w - 1, y0 = h - 1, x1 = w + 5, y1 = h;   // the far corner
+            const io::Image fresh = random_image(w, h, 100 + n);
+            for (int y = std::max(y0, 0); y < std::min(y1, h); ++y)
+                for (int x = std::max(x0, 0); x < std::min(x1, w); ++x)
+                    b.set(x, y, fresh.get(x, y));
+            rgba_to_yuv420_rect(b, yuv, x0, y0, x1, y1);
+        }
+        std::vector<std::uint8_t> whole;
+        rgba_to_yuv420(b, whole);
+        EXPECT_EQ(yuv, whole) << w << " x " << h;
+        EXPECT_EQ(yuv.size(), yuv420_size(w, h));
+        // an empty rectangle converts nothing
+        std::vector<std::uint8_t> same = before;
+        rgba_to_yuv420_rect(b, same, 5, 5, 5, 9);
+        EXPECT_EQ(same, before);
     }
 }
 
