@@ -2,6 +2,7 @@
 
 #include <fcntl.h>
 #include <poll.h>
+#include <sys/eventfd.h>
 #include <unistd.h>
 
 #include <cerrno>
@@ -146,9 +147,17 @@ VideoEncoder::VideoEncoder(std::filesystem::path destination, int width, int hei
     // non-blocking: a frame is written as ffmpeg takes it, between polls that also watch the
     // stop token, so that an ffmpeg that stops reading cannot hold the command
     ::fcntl(pipe_, F_SETFL, ::fcntl(pipe_, F_GETFL) | O_NONBLOCK);
+    // frame N is written to ffmpeg on a thread of its own while frame N + 1 renders
+    quit_fd_ = ::eventfd(0, EFD_CLOEXEC | EFD_NONBLOCK);
+    if (quit_fd_ < 0) {
+        throw Error(destination_.string() + ": cannot start ffmpeg (" + std::strerror(errno) + ")");
+    }
+    writer_ = std::thread([this] { write_loop(); });
 }
 
 VideoEncoder::~VideoEncoder() {
+    stop_writer();
+    if (quit_fd_ >= 0) ::close(quit_fd_);
     if (pipe_ >= 0) ::close(pipe_);
     if (ffmpeg_) ffmpeg_->terminate(kGraceSeconds);  // still running: SIGTERM, then SIGKILL
     ffmpeg_.reset();
@@ -159,6 +168,7 @@ VideoEncoder::~VideoEncoder() {
 }
 
 core::ChildExit VideoEncoder::wait_child() {
+    stop_writer();
     if (pipe_ >= 0) ::close(pipe_), pipe_ = -1;
     if (!ffmpeg_) return {};
     const core::ChildExit exit =
@@ -179,43 +189,102 @@ void VideoEncoder::fail(const std::string& what) {
                 (tail.empty() ? "" : ": " + tail));
 }
 
-void VideoEncoder::add_frame(const io::Image& frame) {
+void VideoEncoder::add_frame(const io::Image& frame) { submit(frame, nullptr); }
+
+void VideoEncoder::add_frame(const io::Image& frame, std::span<const render::PixelRect> changed) {
+    submit(frame, &changed);
+}
+
+void VideoEncoder::submit(const io::Image& frame,
+                          const std::span<const render::PixelRect>* changed) {
     if (frame.width() != width_ || frame.height() != height_) {
         throw Error(destination_.string() + ": a frame of another size");
     }
-    rgba_to_yuv420(frame, yuv_);
-    yuv_valid_ = true;
-    write_frame();
-}
-
-void VideoEncoder::add_frame(const io::Image& frame, std::span<const render::PixelRect> changed) {
-    if (!yuv_valid_ || frame.width() != width_ || frame.height() != height_) {
-        add_frame(frame);
-        return;
+    // the buffer (not the one being written) holds the frame before the last: this one differs
+    // from it only where the last one and this one changed
+    std::vector<std::uint8_t>& yuv = yuv_[next_];
+    if (changed == nullptr || !yuv_valid_[next_] || last_whole_) {
+        rgba_to_yuv420(frame, yuv);
+    } else {
+        for (const render::PixelRect& r : last_changed_)
+            rgba_to_yuv420_rect(frame, yuv, r.x0, r.y0, r.x1, r.y1);
+        for (const render::PixelRect& r : *changed)
+            rgba_to_yuv420_rect(frame, yuv, r.x0, r.y0, r.x1, r.y1);
     }
-    for (const render::PixelRect& r : changed)
-        rgba_to_yuv420_rect(frame, yuv_, r.x0, r.y0, r.x1, r.y1);
-    write_frame();
+    yuv_valid_[next_] = true;
+    last_whole_ = changed == nullptr;
+    if (changed != nullptr) last_changed_.assign(changed->begin(), changed->end());
+    wait_writer();
+    {
+        const std::lock_guard lock(mutex_);
+        job_ = &yuv;
+    }
+    job_changed_.notify_all();
+    next_ ^= 1;
 }
 
-void VideoEncoder::write_frame() {
-    const std::span<const std::uint8_t> bytes = yuv_;
+void VideoEncoder::wait_writer() {
+    std::unique_lock lock(mutex_);
+    job_changed_.wait(lock, [&] { return job_ == nullptr; });
+    const WriteEnd end = write_end_;
+    lock.unlock();
+    if (end == WriteEnd::broken) fail("stopped reading frames");
+    if (end == WriteEnd::stopped) interrupted();
+}
+
+void VideoEncoder::stop_writer() {
+    if (!writer_.joinable()) return;
+    {
+        const std::lock_guard lock(mutex_);
+        quit_ = true;
+    }
+    job_changed_.notify_all();
+    const std::uint64_t one = 1;
+    (void)!::write(quit_fd_, &one, sizeof one);  // wakes a write waiting for ffmpeg
+    writer_.join();
+}
+
+void VideoEncoder::write_loop() {
+    for (;;) {
+        const std::vector<std::uint8_t>* job = nullptr;
+        {
+            std::unique_lock lock(mutex_);
+            job_changed_.wait(lock, [&] { return job_ != nullptr || quit_; });
+            if (quit_) return;
+            job = job_;
+        }
+        const WriteEnd end = write_all(*job);
+        {
+            const std::lock_guard lock(mutex_);
+            job_ = nullptr;
+            write_end_ = end;
+        }
+        job_changed_.notify_all();
+        if (end != WriteEnd::ok) return;
+    }
+}
+
+VideoEncoder::WriteEnd VideoEncoder::write_all(std::span<const std::uint8_t> bytes) {
     std::size_t done = 0;
     while (done < bytes.size()) {
-        if (stop_.requested()) interrupted();
+        if (stop_.requested()) return WriteEnd::stopped;
         const ssize_t n = ::write(pipe_, bytes.data() + done, bytes.size() - done);
         if (n > 0) {
             done += static_cast<std::size_t>(n);
         } else if (n < 0 && (errno == EAGAIN || errno == EWOULDBLOCK || errno == EINTR)) {
-            pollfd fds[2] = {{pipe_, POLLOUT, 0}, {stop_.wake_fd(), POLLIN, 0}};
-            (void)::poll(fds, 2, -1);  // EINTR: look again
+            pollfd fds[3] = {
+                {pipe_, POLLOUT, 0}, {stop_.wake_fd(), POLLIN, 0}, {quit_fd_, POLLIN, 0}};
+            (void)::poll(fds, 3, -1);  // EINTR: look again
+            if (fds[2].revents != 0) return WriteEnd::stopped;
         } else {
-            fail("stopped reading frames");
+            return WriteEnd::broken;
         }
     }
+    return WriteEnd::ok;
 }
 
 void VideoEncoder::finish() {
+    wait_writer();  // the last frame written (or its failure thrown)
     const core::ChildExit exit = wait_child();
     if (exit.how != core::ChildExit::How::exited || exit.code != 0) {
         const std::string tail = tail_of(log_, 3);

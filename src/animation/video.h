@@ -1,11 +1,15 @@
 #pragma once
 // Videos through an ffmpeg child process: frames piped to its standard input as raw yuv420p.
 
+#include <array>
+#include <condition_variable>
 #include <cstdint>
 #include <filesystem>
+#include <mutex>
 #include <optional>
 #include <span>
 #include <string>
+#include <thread>
 #include <vector>
 
 #include "core/process.h"
@@ -47,8 +51,17 @@ class VideoEncoder {
 
   private:
     [[noreturn]] void fail(const std::string& what);
-    /// Writes yuv_ to ffmpeg.
-    void write_frame();
+    /// Converts `frame` (only the rectangles that changed since the frame its buffer holds,
+    /// given `changed`) and hands it to the writer thread once that is done with the last.
+    void submit(const io::Image& frame, const std::span<const render::PixelRect>* changed);
+    /// Waits until the writer thread wrote the last frame; throws what it met.
+    void wait_writer();
+    /// Ends the writer thread (a write in progress is dropped).
+    void stop_writer();
+    enum class WriteEnd { ok, broken, stopped };
+    /// The writer thread: each frame handed over written to ffmpeg.
+    void write_loop();
+    WriteEnd write_all(std::span<const std::uint8_t> bytes);
     [[noreturn]] void interrupted();
     /// Closes the pipe and waits for ffmpeg to end.
     core::ChildExit wait_child();
@@ -59,8 +72,20 @@ class VideoEncoder {
     int pipe_ = -1;
     core::StopToken stop_;
     std::optional<core::Child> ffmpeg_;
-    std::vector<std::uint8_t> yuv_;  ///< the frame being written, as yuv420p (reused)
-    bool yuv_valid_ = false;         ///< yuv_ holds the last frame added
+    /// Two frames as yuv420p, taken in turn: one is written while the next is converted.
+    std::array<std::vector<std::uint8_t>, 2> yuv_;
+    std::array<bool, 2> yuv_valid_{};              ///< each holds a frame (the one before the last)
+    int next_ = 0;                                 ///< the buffer of the next frame
+    std::vector<render::PixelRect> last_changed_;  ///< where the last frame changed
+    bool last_whole_ = true;                       ///< the last frame came with no rectangles
+    // the writer thread and what it is handed
+    std::mutex mutex_;
+    std::condition_variable job_changed_;
+    const std::vector<std::uint8_t>* job_ = nullptr;  ///< the frame being written, or none
+    WriteEnd write_end_ = WriteEnd::ok;               ///< how the last write ended
+    bool quit_ = false;
+    int quit_fd_ = -1;    ///< an eventfd that ends a write waiting for ffmpeg
+    std::thread writer_;  ///< last: started once the rest is ready
 };
 
 }  // namespace phasespace::animation
