@@ -5,7 +5,9 @@
 # GL context and shaders, and the simulation included; the font atlas is baked at build time);
 # matplotlib's time is that of anim.save() alone.
 #   bash tests/benchmarks/animate_compare.sh [build/release]
-# (ONLY_1080P=1: the 1080p60 rows alone; WRITERS="frames mp4": those writers for them)
+# (ONLY_1080P=1: the 1080p60 rows alone; WRITERS="frames mp4": those writers for them;
+# BASELINE=other/build/release: that build's 1080p60 figures too, measured in turn with this
+# one's under the same load, against the same matplotlib run)
 # Needs python3-matplotlib and ffmpeg (apt-get install python3-matplotlib ffmpeg).
 # 2026-12-14, load 0.6-1.5, medians of 3 runs, one orbit: GIF 3.4 ms/frame (18x), MP4 10.8 ms
 # (4.1x), PNG frames 4.4 ms (11.3x; /usr/bin/time of the frames run 0.52 s, against 0.65 s for
@@ -45,13 +47,20 @@ for writer in ${WRITERS:-frames mp4 gif}; do
     frames) args=(-o "$out/anim" --format frames) ;;
   esac
   ms=$(best_ms "$build/bin/phasespace" "${spirals[@]}" "${args[@]}")
+  base=0
+  [ -n "${BASELINE:-}" ] && base=$(best_ms "$BASELINE/bin/phasespace" "${spirals[@]}" "${args[@]}")
   mpl=$(/usr/bin/python3 "$root/tests/benchmarks/matplotlib_animation.py" --orbits 0 \
     --writer "$writer" | sed -E 's/.*: ([0-9.]+) ms\/frame.*/\1/')
-  awk -v w="$writer" -v ms="$ms" -v mpl="$mpl" 'BEGIN {
-    printf "1080p60 spirals %-6s phasespace %6.1f ms/frame (%5.1f frames/s)  matplotlib %6.1f ms/frame  %5.1fx\n",
-           w, ms / 600, 600000 / ms, mpl, mpl / (ms / 600) }'
+  awk -v w="$writer" -v ms="$ms" -v mpl="$mpl" -v base="$base" 'BEGIN {
+    printf "1080p60 spirals %-6s phasespace %6.1f ms/frame (%5.1f frames/s)  matplotlib %6.1f ms/frame  %5.1fx",
+           w, ms / 600, 600000 / ms, mpl, mpl / (ms / 600)
+    if (base > 0) printf "  (baseline %6.1f ms/frame, %5.1fx)", base / 600, mpl / (base / 600)
+    printf "\n" }'
 done
-[ -n "${ONLY_1080P:-}" ] && exit 0
+if [ -n "${ONLY_1080P:-}" ]; then
+  echo "load: $(cut -d' ' -f1-3 /proc/loadavg)"
+  exit 0
+fi
 for orbits in 1 100; do
   scene=$root/tests/benchmarks/animation-$orbits.toml
   for writer in gif mp4 frames; do
