@@ -694,6 +694,16 @@ struct Canvas::Impl {
                     reach(c.lo, glm::vec2(margin));
                     reach(c.hi, glm::vec2(margin));
                     break;
+                case DrawKind::image:  // its pixels: a density's image changes, not its quad
+                    if (from < list.images().size()) {
+                        const io::Image& image = list.images()[from];
+                        const int size[2] = {image.width(), image.height()};
+                        add(size, sizeof size);
+                        add(image.bytes().data(), image.bytes().size());
+                    }
+                    reach(c.lo, glm::vec2(0));
+                    reach(c.hi, glm::vec2(0));
+                    break;
             }
             PixelRect r;
             if (lo.x <= hi.x) {  // widened by 2 px, rounded out, clamped (as DrawList::rects)
