@@ -2,7 +2,9 @@
 // draws and its own, and the layer is what was saved, not what was drawn since.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <glm/vec2.hpp>
+#include <span>
 #include <vector>
 
 #include "render/canvas.h"
@@ -175,6 +177,77 @@ TEST(CanvasLayer, PartialRestoresAndReadsGiveTheWholeFrame) {
             EXPECT_TRUE(frame == whole.render()) << samples << " samples, frame " << k;
         }
     }
+}
+
+TEST(CanvasLayer, DrawsWithinTheRectanglesOfChangedPrintsGiveTheWholeFrame) {
+    // a frame whose draws over the layer are the last frame's but for a moving marker and a
+    // growing polygon, drawn anew only within the reach of the draws whose print changed (a
+    // frame box, a translucent line and a label drawn the same again keep their pixels): each
+    // frame equals a whole render; the prints of equal draws are equal wherever in the arrays
+    for (const int samples : {1, 4}) {
+        Canvas c(params(200, 120, samples)), whole(params(200, 120, samples));
+        layer_draws(c);
+        c.draw();
+        c.save_layer();
+        const auto draws = [](Canvas& canvas, int k) {
+            if (k % 2 == 1) canvas.marker({150, 20}, MarkerStyle{.size = 5});  // shifts the rest
+            canvas.rect({2, 2}, {198, 118}, {0, 0, 0, 0}, {0.1f, 0.1f, 0.1f, 1}, 2);
+            const std::vector<glm::vec2> line = {{10, 100}, {190, 60}};
+            canvas.polyline(line, LineStyle{.width = 6, .color = {0.2f, 0.5f, 0.9f, 0.5f}});
+            const float x = 20.0f + 17.0f * static_cast<float>(k);
+            canvas.marker({x, 70}, MarkerStyle{.size = 9, .fill = {0.9f, 0.1f, 0.1f, 1}});
+            const std::vector<glm::vec2> poly = {{120, 80}, {130.0f + 4.0f * k, 85}, {125, 110}};
+            canvas.polygon(poly, {0.1f, 0.8f, 0.3f, 0.6f});
+        };
+        c.clear({0, 0, 0, 0});
+        draws(c, 0);
+        c.draw_over_layer();
+        io::Image frame;
+        c.read_into(frame);
+        std::vector<DrawPrint> last = c.draw_prints();
+        for (int k = 1; k < 6; ++k) {
+            c.clear({0, 0, 0, 0});
+            draws(c, k);
+            const std::vector<DrawPrint> now = c.draw_prints();
+            std::vector<PixelRect> changed;
+            const auto add_missing = [&changed](const std::vector<DrawPrint>& from,
+                                                const std::vector<DrawPrint>& in) {
+                for (const DrawPrint& p : from)
+                    if (std::find(in.begin(), in.end(), p) == in.end()) changed.push_back(p.reach);
+            };
+            add_missing(last, now);
+            add_missing(now, last);
+            // the frame box, the line and the polygon's old self: in both, or the marker of
+            // odd frames (in one): 2 or 3 changed draws per side, never the frame box
+            EXPECT_GE(changed.size(), 4u);
+            EXPECT_LE(changed.size(), 6u);
+            for (const PixelRect& r : changed) EXPECT_LT(r.x1 - r.x0, 190) << "frame " << k;
+            ASSERT_TRUE(c.draw_within(changed));
+            c.read_rects_into(frame, changed);
+            last = now;
+            layer_draws(whole);
+            draws(whole, k);
+            EXPECT_TRUE(frame == whole.render()) << samples << " samples, frame " << k;
+        }
+    }
+}
+
+TEST(CanvasLayer, DrawWithinRefusesTheCpuLinePath) {
+    // the CPU line path rewrites the pixels of its batch past any scissor: draw_within draws
+    // nothing and says so, and the frame drawn whole instead is right
+    RenderParams p = params(80, 60, 1);
+    p.cpu_lines_min_segments = 2;
+    Canvas c(p);
+    layer_draws(c);
+    c.draw();
+    c.save_layer();
+    c.clear({0, 0, 0, 0});
+    const std::vector<glm::vec2> solid = {{5, 5}, {40, 50}, {75, 10}};
+    c.polyline(solid, LineStyle{.width = 2, .color = {0, 0, 0, 1}});
+    const std::uint64_t before = c.draws_done();
+    const PixelRect all{0, 0, 80, 60};
+    EXPECT_FALSE(c.draw_within(std::span(&all, 1)));
+    EXPECT_EQ(c.draws_done(), before);
 }
 
 TEST(CanvasLayer, AResizeDropsTheLayer) {
