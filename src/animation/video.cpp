@@ -114,10 +114,10 @@ VideoEncoder::VideoEncoder(std::filesystem::path destination, int width, int hei
         // and keeps SSIM >= 0.999 against the PNG frames on the lecture scenes (README,
         // Performance); the files are about 2.7x larger (~1 KB a frame of euler-spirals at 1080p).
         // One x264 thread: the same bytes on every machine (frame threads, 1.5 per core by
-        // default, change the stream), and on 2 cores 12 % less CPU for the same wall time (the
-        // 1080p60 euler-spirals: 3.3-3.4 s of CPU against 3.8-3.9 s, 3.1-3.4 s wall either way,
-        // load 1.2-1.5), since ffmpeg then encodes on one core while phasespace renders on the
-        // other (the frames go to it on a writer thread)
+        // default, change the stream), and on 2 cores 12 % less CPU (the 1080p60 euler-spirals:
+        // 3.3-3.4 s of CPU against 3.8-3.9 s; wall 3.1-3.4 s either way at load 1.2-1.5, 4.8-5.7
+        // s against 6.9-7.3 s at load 2.5-4), since ffmpeg then encodes on one core while
+        // phasespace renders on the other (the frames go to it on a writer thread)
         for (const char* a : {"-c:v", "libx264", "-preset", "ultrafast", "-threads", "1",
                               "-movflags", "+faststart", "-f", "mp4"})
             args.emplace_back(a);

@@ -13,6 +13,9 @@
 # (4.1x), PNG frames 4.4 ms (11.3x; /usr/bin/time of the frames run 0.52 s, against 0.65 s for
 # the build before the build-time font atlas and the own PNG writer); 100 orbits: 26x, 11.7x,
 # 19.3x.
+# 2026-12-22, 1080p60 (ONLY_1080P=1, BASELINE= the build before frames drew only what changed),
+# 3 runs at load 1.2-7.0: MP4 9.8-13.6 ms/frame (9.0-13.0x; baseline 13.4-16.3 ms, 6.8-9.5x),
+# PNG frames 4.3-11.4 ms (19.6-35.5x), GIF 4.2-9.7 ms (30.2-47.2x).
 set -euo pipefail
 root=$(cd "$(dirname "${BASH_SOURCE[0]}")/../.." && pwd)
 build=${1:-$root/build/release}
@@ -26,7 +29,7 @@ best_ms() {
     rm -rf "$out/anim"
     local t0 t1
     t0=$(date +%s%N)
-    "$@" >/dev/null 2>&1
+    "$@" >/dev/null 2>&1 || { echo "failed: $*" >&2; exit 1; }  # a failed run is no time
     t1=$(date +%s%N)
     best=$(( (t1 - t0) < best ? (t1 - t0) : best ))
   done
