@@ -4,7 +4,6 @@
 #include <array>
 #include <cmath>
 #include <cstdint>
-#include <cstring>
 #include <optional>
 #include <string>
 #include <vector>
@@ -635,90 +634,8 @@ struct Canvas::Impl {
         return true;
     }
 
-    /// Canvas::draw_prints: each command's hash (kind, count, colour, box, variant and its
-    /// vertices, not where they lie in the arrays) and reach (as DrawList::rects reckons it).
     std::vector<DrawPrint> draw_prints() const {
-        const int w = output_width(), h = output_height();
-        const float margin = aa_margin();
-        std::vector<DrawPrint> out;
-        out.reserve(list.commands().size());
-        for (const DrawCommand& c : list.commands()) {
-            // 8 bytes at a time (vertices are 24 or 32 bytes), each word mixed in (splitmix64's
-            // finaliser): a top pass of a million vertices hashes in milliseconds
-            std::uint64_t hash = 0x9e3779b97f4a7c15ull;
-            const auto add = [&hash](const void* data, std::size_t n) {
-                const auto* b = static_cast<const unsigned char*>(data);
-                for (std::size_t i = 0; i < n; i += 8) {
-                    std::uint64_t word = 0;
-                    std::memcpy(&word, b + i, std::min<std::size_t>(8, n - i));
-                    std::uint64_t z = hash ^ (word + 0x9e3779b97f4a7c15ull + (hash << 6));
-                    z = (z ^ (z >> 30)) * 0xbf58476d1ce4e5b9ull;
-                    z = (z ^ (z >> 27)) * 0x94d049bb133111ebull;
-                    hash = z ^ (z >> 31);
-                }
-            };
-            add(&c.kind, sizeof c.kind), add(&c.count, sizeof c.count);
-            add(&c.color, sizeof c.color), add(&c.lo, sizeof c.lo), add(&c.hi, sizeof c.hi);
-            add(&c.solid, sizeof c.solid);
-            glm::vec2 lo{INFINITY, INFINITY}, hi{-INFINITY, -INFINITY};
-            const auto reach = [&](glm::vec2 p, glm::vec2 r) {
-                if (!std::isfinite(p.x) || !std::isfinite(p.y)) return;
-                lo = glm::min(lo, p - r);
-                hi = glm::max(hi, p + r);
-            };
-            const auto from = static_cast<std::size_t>(c.first);
-            const auto count = static_cast<std::size_t>(c.count);
-            // a vertex range of `v` clamped to it, hashed
-            const auto range = [&](const auto& v, std::size_t n) {
-                const std::size_t a = std::min(from, v.size()), b = std::min(from + n, v.size());
-                add(v.data() + a, (b - a) * sizeof v[0]);
-                return std::span(v.data() + a, b - a);
-            };
-            switch (c.kind) {
-                case DrawKind::lines:
-                case DrawKind::translucent_lines:
-                    for (const LineVertex& v : range(list.line_vertices(), count))
-                        reach(v.pos, glm::vec2(2 * (v.style.x + margin)));
-                    break;
-                case DrawKind::markers:
-                    for (const MarkerVertex& m : range(list.marker_vertices(), count))
-                        reach(m.center, m.half + glm::vec2(m.outline_width + 2 * margin));
-                    break;
-                case DrawKind::text:
-                    for (const TextVertex& v : range(list.text_vertices(), count))
-                        reach(v.pos, glm::vec2(margin));
-                    break;
-                case DrawKind::polygon:
-                    // the fan, the outline strip (count + 3) and the cover quad (4)
-                    range(list.line_vertices(), 2 * count + 7);
-                    reach(c.lo, glm::vec2(margin));
-                    reach(c.hi, glm::vec2(margin));
-                    break;
-                case DrawKind::image:  // its pixels: a density's image changes, not its quad
-                    if (from < list.images().size()) {
-                        const io::Image& image = list.images()[from];
-                        const int size[2] = {image.width(), image.height()};
-                        add(size, sizeof size);
-                        add(image.bytes().data(), image.bytes().size());
-                    }
-                    reach(c.lo, glm::vec2(0));
-                    reach(c.hi, glm::vec2(0));
-                    break;
-            }
-            PixelRect r;
-            if (lo.x <= hi.x) {  // widened by 2 px, rounded out, clamped (as DrawList::rects)
-                const auto cx = [&](float x) {
-                    return static_cast<int>(std::clamp(x, 0.0f, static_cast<float>(w)));
-                };
-                const auto cy = [&](float y) {
-                    return static_cast<int>(std::clamp(y, 0.0f, static_cast<float>(h)));
-                };
-                r = {cx(std::floor(lo.x - 2)), cy(std::floor(lo.y - 2)), cx(std::ceil(hi.x + 2)),
-                     cy(std::ceil(hi.y + 2))};
-            }
-            out.push_back({hash, r});
-        }
-        return out;
+        return list.prints(output_width(), output_height(), aa_margin());
     }
 
     void read_back(io::Image& image) {

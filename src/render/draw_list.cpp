@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
+#include <cstring>
 #include <vector>
 
 #include <glm/common.hpp>
@@ -249,7 +250,70 @@ void add_command_reach(const DrawList& list, const DrawCommand& c, float aa_marg
     }
 }
 
+/// A hash of what command `c` draws (DrawList::prints): 8 bytes at a time (vertices are 24
+/// or 32 bytes), each word mixed in (splitmix64's finaliser), so that a top pass of a million
+/// vertices hashes in milliseconds.
+std::uint64_t command_hash(const DrawList& list, const DrawCommand& c) {
+    std::uint64_t hash = 0x9e3779b97f4a7c15ull;
+    const auto add = [&hash](const void* data, std::size_t n) {
+        const auto* b = static_cast<const unsigned char*>(data);
+        for (std::size_t i = 0; i < n; i += 8) {
+            std::uint64_t word = 0;
+            std::memcpy(&word, b + i, std::min<std::size_t>(8, n - i));
+            std::uint64_t z = hash ^ (word + 0x9e3779b97f4a7c15ull + (hash << 6));
+            z = (z ^ (z >> 30)) * 0xbf58476d1ce4e5b9ull;
+            z = (z ^ (z >> 27)) * 0x94d049bb133111ebull;
+            hash = z ^ (z >> 31);
+        }
+    };
+    add(&c.kind, sizeof c.kind), add(&c.count, sizeof c.count);
+    add(&c.color, sizeof c.color), add(&c.lo, sizeof c.lo), add(&c.hi, sizeof c.hi);
+    add(&c.solid, sizeof c.solid);
+    const auto from = static_cast<std::size_t>(c.first);
+    // vertices [from, from + n) of `v`, clamped to it
+    const auto range = [&](const auto& v, std::size_t n) {
+        const std::size_t a = std::min(from, v.size()), b = std::min(from + n, v.size());
+        add(v.data() + a, (b - a) * sizeof v[0]);
+    };
+    const auto count = static_cast<std::size_t>(c.count);
+    switch (c.kind) {
+        case DrawKind::lines:
+        case DrawKind::translucent_lines:
+            range(list.line_vertices(), count);
+            break;
+        case DrawKind::markers:
+            range(list.marker_vertices(), count);
+            break;
+        case DrawKind::text:
+            range(list.text_vertices(), count);
+            break;
+        case DrawKind::polygon:  // the fan, the outline strip (count + 3) and the cover quad (4)
+            range(list.line_vertices(), 2 * count + 7);
+            break;
+        case DrawKind::image:  // its pixels: a density's image changes, not its quad
+            if (from < list.images().size()) {
+                const io::Image& image = list.images()[from];
+                const int size[2] = {image.width(), image.height()};
+                add(size, sizeof size);
+                add(image.bytes().data(), image.bytes().size());
+            }
+            break;
+    }
+    return hash;
+}
+
 }  // namespace
+
+std::vector<DrawPrint> DrawList::prints(int width, int height, float aa_margin) const {
+    std::vector<DrawPrint> out;
+    out.reserve(commands_.size());
+    for (const DrawCommand& c : commands_) {
+        Reach reach;
+        add_command_reach(*this, c, aa_margin, reach);
+        out.push_back({command_hash(*this, c), reach.rect(width, height)});
+    }
+    return out;
+}
 
 PixelRect DrawList::bounds(int width, int height, float aa_margin) const {
     Reach reach;

@@ -111,6 +111,11 @@ class DrawList {
     /// the two (at most 64 commands are kept apart; more give bounds() alone).
     std::vector<PixelRect> rects(int width, int height, float aa_margin) const;
 
+    /// Each command's print (Canvas::draw_prints): a hash of its kind, count, colour, box,
+    /// variant and what it draws (its vertices, not where they lie in the arrays; an image's
+    /// pixels), and its reach as rects() reckons a command's.
+    std::vector<DrawPrint> prints(int width, int height, float aa_margin) const;
+
     /// FNV-1a over the background, the vertices and the commands.
     std::uint64_t hash() const;
 
