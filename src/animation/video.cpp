@@ -14,6 +14,8 @@
 #include <limits>
 #include <span>
 #include <sstream>
+#include <string>
+#include <string_view>
 #include <vector>
 
 #include "animation/yuv.h"
@@ -21,8 +23,34 @@
 #include "io/atomic_file.h"
 #include "io/temp_dir.h"
 
+extern char** environ;
+
 namespace phasespace::animation {
 namespace {
+
+/// The environment ffmpeg runs in: ours, with glibc's malloc keeping blocks of up to 32 MiB on
+/// its heap. ffmpeg allocates each frame's packet anew; left to glibc's adaptive threshold, a
+/// 1080p frame was now and then mmap'ed and unmapped each time, and the pipe's data copied into
+/// fresh pages: the 1080p60 MP4 took 6.8-7.6 s with 205 000 page faults written into
+/// /tmp/abcdefghijklmnop/, 3.6 s with 12 000 into /tmp/dcmp/ (the argument's length moved
+/// ffmpeg's heap), and 3.2-3.3 s into either with the tunables. A GLIBC_TUNABLES of the caller's
+/// comes last, so that its own settings win.
+std::vector<std::string> ffmpeg_environment() {
+    std::string tunables =
+        "glibc.malloc.mmap_threshold=33554432:glibc.malloc.trim_threshold=134217728";
+    std::vector<std::string> env;
+    for (char** e = environ; e != nullptr && *e != nullptr; ++e) {
+        const std::string_view entry(*e);
+        constexpr std::string_view name = "GLIBC_TUNABLES=";
+        if (entry.starts_with(name)) {
+            if (entry.size() > name.size()) tunables.append(":").append(entry.substr(name.size()));
+        } else {
+            env.emplace_back(entry);
+        }
+    }
+    env.push_back("GLIBC_TUNABLES=" + tunables);
+    return env;
+}
 
 /// The last `lines` non-empty lines of a log, joined with " | " (one line for a message).
 std::string tail_of(const std::filesystem::path& path, std::size_t lines) {
@@ -141,6 +169,7 @@ VideoEncoder::VideoEncoder(std::filesystem::path destination, int width, int hei
         spawn.stdin_fd = fds[0];
         spawn.stderr_path = log_.string();
         spawn.own_process_group = true;  // ending it ends what it started (a wrapper's children)
+        spawn.environment = ffmpeg_environment();
         ffmpeg_.emplace(spawn);
     } catch (const Error& e) {
         ::close(fds[0]);

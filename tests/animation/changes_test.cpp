@@ -105,7 +105,9 @@ TEST_F(Animation, AVideosFramesAreTheFullConversionOfEachPngFrame) {
     std::filesystem::create_directories(bin);
     {
         std::ofstream script(bin / "ffmpeg");
-        script << "#!/bin/sh\nfor a; do out=$a; done\ncat > \"$out\"\n";
+        // and the malloc tunables it runs with (video.cpp: ffmpeg_environment)
+        script << "#!/bin/sh\nfor a; do out=$a; done\nprintf %s \"$GLIBC_TUNABLES\" > \""
+               << (dir / "tunables").string() << "\"\ncat > \"$out\"\n";
     }
     ::chmod((bin / "ffmpeg").c_str(), 0755);
     const char* old_path = std::getenv("PATH");
@@ -113,8 +115,12 @@ TEST_F(Animation, AVideosFramesAreTheFullConversionOfEachPngFrame) {
     ::setenv("PATH", (bin.string() + ":" + saved).c_str(), 1);
     struct Restore {
         std::string path;
-        ~Restore() { ::setenv("PATH", path.c_str(), 1); }
+        ~Restore() {
+            ::setenv("PATH", path.c_str(), 1);
+            ::unsetenv("GLIBC_TUNABLES");
+        }
     } restore{saved};
+    ::setenv("GLIBC_TUNABLES", "glibc.malloc.arena_max=4", 1);  // a caller's own, kept last
     for (const std::vector<std::string>& sets :
          {std::vector<std::string>{},
           std::vector<std::string>{"figure.width=251", "figure.height=163"}}) {
@@ -139,6 +145,11 @@ TEST_F(Animation, AVideosFramesAreTheFullConversionOfEachPngFrame) {
             EXPECT_TRUE(std::equal(want.begin(), want.end(), at)) << "frame " << k;
         }
         std::filesystem::remove_all(dir / "frames");
+        std::ifstream t(dir / "tunables");
+        const std::string tunables{std::istreambuf_iterator<char>(t), {}};
+        EXPECT_EQ(tunables,
+                  "glibc.malloc.mmap_threshold=33554432:glibc.malloc.trim_threshold=134217728:"
+                  "glibc.malloc.arena_max=4");
     }
 }
 
