@@ -60,7 +60,7 @@ std::optional<std::vector<dvec2>> hull_candidates(std::size_t n, const At& at) {
         const dvec2 p = at(i);
         lo = {std::min(lo.x, p.x), std::min(lo.y, p.y)};
         hi = {std::max(hi.x, p.x), std::max(hi.y, p.y)};
-        finite &= std::isfinite(p.x) & std::isfinite(p.y);
+        finite &= std::isfinite(p.x) && std::isfinite(p.y);
     }
     if (!finite || !(hi.x > lo.x) || !(hi.y > lo.y)) return std::nullopt;
     // in units of the box (u = x sx, w = y sy) the directions are evenly spread: the extreme

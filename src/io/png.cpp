@@ -483,9 +483,10 @@ struct FreeDecompressor {
 
 /// The fast path's decode of `png` (structure checked), or nullopt: libspng's turn.
 std::optional<Image> decode_common(std::span<const unsigned char> png) {
-    if (png.size() < 33 || png[24] != 8 || (png[25] != 2 && png[25] != 6) || png[26] != 0 ||
-        png[27] != 0 || png[28] != 0) {
-        return std::nullopt;
+    if (png.size() < 33 || read_be32(&png[8]) != 13 || std::memcmp(&png[12], "IHDR", 4) != 0 ||
+        png[24] != 8 || (png[25] != 2 && png[25] != 6) || png[26] != 0 || png[27] != 0 ||
+        png[28] != 0) {
+        return std::nullopt;  // (the chunks are read from offset 33: an IHDR of 13 bytes)
     }
     const std::uint32_t width = read_be32(&png[16]), height = read_be32(&png[20]);
     if (width == 0 || height == 0 || width > kMaxSide || height > kMaxSide) return std::nullopt;
@@ -495,6 +496,8 @@ std::optional<Image> decode_common(std::span<const unsigned char> png) {
     bool ended = false;
     while (png.size() - at >= 12) {
         const std::uint32_t length = read_be32(&png[at]);
+        // a chunk past the file's end (libspng names the error; `at` stays within the file)
+        if (length > png.size() - at - 12) return std::nullopt;
         const unsigned char* type = &png[at + 4];
         if (std::memcmp(type, "IDAT", 4) == 0 && !ended) {
             idat.emplace_back(&png[at + 8], length);
