@@ -33,8 +33,8 @@ namespace {
 /// 1080p frame was now and then mmap'ed and unmapped each time, and the pipe's data copied into
 /// fresh pages: the 1080p60 MP4 took 6.8-7.6 s with 205 000 page faults written into
 /// /tmp/abcdefghijklmnop/, 3.6 s with 12 000 into /tmp/dcmp/ (the argument's length moved
-/// ffmpeg's heap), and 3.2-3.3 s into either with the tunables. A GLIBC_TUNABLES of the caller's
-/// comes last, so that its own settings win.
+/// ffmpeg's heap), and 3.2-3.5 s into any folder with the tunables. A GLIBC_TUNABLES of the
+/// caller's comes last, so that its own settings win.
 std::vector<std::string> ffmpeg_environment() {
     std::string tunables =
         "glibc.malloc.mmap_threshold=33554432:glibc.malloc.trim_threshold=134217728";
