@@ -16,36 +16,9 @@ namespace {
 using render::DrawPrint;
 using render::PixelRect;
 
-std::int64_t area(const PixelRect& r) {
-    return r.empty() ? 0 : std::int64_t{r.x1 - r.x0} * (r.y1 - r.y0);
-}
-
 /// At most this many rectangles are drawn anew per frame (each is a pass over all the draws
-/// over the layer): beyond it, the two whose union grows the least are merged.
+/// over the layer): beyond it, render::merge_rects merges the two whose union grows the least.
 constexpr std::size_t kMaxPasses = 6;
-
-/// `rects` merged while some pair's union costs at most 32 x 32 px more than the pair (as
-/// Canvas::draws_rects), then down to kMaxPasses.
-std::vector<PixelRect> merged(std::vector<PixelRect> rects) {
-    std::erase_if(rects, [](const PixelRect& r) { return r.empty(); });
-    for (bool again = true; again;) {
-        again = false;
-        std::optional<std::int64_t> best;  // the least growth of a union (< 0: they overlap)
-        std::size_t bi = 0, bj = 0;
-        for (std::size_t i = 0; i < rects.size(); ++i)
-            for (std::size_t j = i + 1; j < rects.size(); ++j) {
-                const std::int64_t growth =
-                    area(rects[i].united(rects[j])) - area(rects[i]) - area(rects[j]);
-                if (!best || growth < *best) best = growth, bi = i, bj = j;
-            }
-        if (best && (*best <= 32 * 32 || rects.size() > kMaxPasses)) {
-            rects[bi] = rects[bi].united(rects[bj]);
-            rects.erase(rects.begin() + static_cast<std::ptrdiff_t>(bj));
-            again = true;
-        }
-    }
-    return rects;
-}
 
 /// Where the pixels of draws `now` over a layer can differ from those of draws `before` over
 /// the same layer: the reach of every draw of one that the other does not have (by print).
@@ -178,7 +151,7 @@ bool FrameRenderer::draw(const std::vector<sim::BatchRun>& runs, bool read, io::
         // the framebuffer is the layer (changed in `added`) with the last frame's top over it:
         // only where the draws over the layer differ and where the layer changed is drawn anew
         if (std::optional<std::vector<PixelRect>> diff = changed_between(top_, prints)) {
-            changed = merged(with(std::move(*diff), added));
+            changed = render::merge_rects(with(std::move(*diff), added), kMaxPasses);
             within = canvas.draw_within(changed);
         }
     }

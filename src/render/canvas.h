@@ -108,6 +108,12 @@ struct PixelRect {
     bool operator==(const PixelRect&) const = default;
 };
 
+/// `rects` without the empty ones, the two whose union grows the least merged while that
+/// growth is at most 32 x 32 px or they are more than `at_most`: rectangles that together hold
+/// every pixel the given ones hold (Canvas::draws_rects, the passes of a frame's changes).
+std::vector<PixelRect> merge_rects(std::vector<PixelRect> rects,
+                                   std::size_t at_most = static_cast<std::size_t>(-1));
+
 /// One draw as a later frame compares it (Canvas::draw_prints): a hash of what it draws and
 /// the pixels it can reach.
 struct DrawPrint {

@@ -304,6 +304,24 @@ std::uint64_t command_hash(const DrawList& list, const DrawCommand& c) {
 
 }  // namespace
 
+std::vector<PixelRect> merge_rects(std::vector<PixelRect> rects, std::size_t at_most) {
+    std::erase_if(rects, [](const PixelRect& r) { return r.empty(); });
+    while (rects.size() > 1) {
+        std::int64_t best = 0;  // the least growth of a union (< 0: the two overlap)
+        std::size_t bi = 0, bj = 0;
+        for (std::size_t i = 0; i < rects.size(); ++i)
+            for (std::size_t j = i + 1; j < rects.size(); ++j) {
+                const std::int64_t growth =
+                    area(rects[i].united(rects[j])) - area(rects[i]) - area(rects[j]);
+                if ((i == 0 && j == 1) || growth < best) best = growth, bi = i, bj = j;
+            }
+        if (best > 32 * 32 && rects.size() <= at_most) break;
+        rects[bi] = rects[bi].united(rects[bj]);
+        rects.erase(rects.begin() + static_cast<std::ptrdiff_t>(bj));
+    }
+    return rects;
+}
+
 std::vector<DrawPrint> DrawList::prints(int width, int height, float aa_margin) const {
     std::vector<DrawPrint> out;
     out.reserve(commands_.size());
@@ -334,20 +352,7 @@ std::vector<PixelRect> DrawList::rects(int width, int height, float aa_margin) c
         const PixelRect r = reach.rect(width, height);
         if (!r.empty()) out.push_back(r);
     }
-    // merge while some pair's union costs at most 32 x 32 px more than the pair
-    for (bool merged = true; merged;) {
-        merged = false;
-        for (std::size_t i = 0; i < out.size() && !merged; ++i)
-            for (std::size_t j = i + 1; j < out.size() && !merged; ++j) {
-                const PixelRect u = out[i].united(out[j]);
-                if (area(u) <= area(out[i]) + area(out[j]) + 32 * 32) {
-                    out[i] = u;
-                    out.erase(out.begin() + static_cast<std::ptrdiff_t>(j));
-                    merged = true;
-                }
-            }
-    }
-    return out;
+    return merge_rects(std::move(out));
 }
 
 std::uint64_t DrawList::hash() const {

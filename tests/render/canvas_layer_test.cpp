@@ -36,6 +36,18 @@ void frame_draws(Canvas& c) {
     c.marker({33, 21}, MarkerStyle{.size = 9, .fill = {0, 0, 0, 1}});
 }
 
+TEST(MergeRects, NeighboursMergeFarOnesStayAndAtMostIsHonoured) {
+    const PixelRect a{0, 0, 10, 10}, b{12, 0, 22, 10}, far{200, 200, 210, 210}, none{5, 5, 5, 9};
+    // a and b: their union grows by 2 x 10 px; far would grow it by far more than 32 x 32
+    EXPECT_EQ(merge_rects({a, none, far, b}), (std::vector<PixelRect>{a.united(b), far}));
+    // at most one: everything in one rectangle
+    EXPECT_EQ(merge_rects({a, far, b}, 1), (std::vector<PixelRect>{PixelRect{0, 0, 210, 210}}));
+    EXPECT_TRUE(merge_rects({none}).empty());
+    // an overlap (negative growth) merges first
+    EXPECT_EQ(merge_rects({PixelRect{0, 0, 50, 50}, far, PixelRect{40, 40, 90, 90}}, 2),
+              (std::vector<PixelRect>{PixelRect{0, 0, 90, 90}, far}));
+}
+
 TEST(CanvasLayer, AFrameOverALayerEqualsOneFrameOfAllTheDraws) {
     for (const int samples : {1, 4}) {
         Canvas c(params(63, 41, samples));
