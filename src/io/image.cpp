@@ -1,23 +1,17 @@
 #include "io/image.h"
 
-#include <sys/mman.h>
-
 #include <cstdint>
 #include <cstring>
 #include <string>
 #include <utility>
 
 #include "core/error.h"
+#include "core/huge_pages.h"
 
 namespace phasespace::io {
 
 void advise_huge_pages(void* data, std::size_t size) noexcept {
-    constexpr std::size_t kMin = std::size_t{4} << 20, kHuge = std::size_t{2} << 20;
-    if (data == nullptr || size < kMin) return;
-    const auto begin = reinterpret_cast<std::uintptr_t>(data);
-    const std::uintptr_t first = (begin + kHuge - 1) & ~(kHuge - 1);
-    const std::uintptr_t last = (begin + size) & ~(kHuge - 1);
-    if (last > first) ::madvise(reinterpret_cast<void*>(first), last - first, MADV_HUGEPAGE);
+    core::advise_huge_pages(data, size);
 }
 
 Image::Image(int width, int height, Uninitialized) : width_(width), height_(height) {
